@@ -1,0 +1,12 @@
+#!/usr/bin/env bash
+# Installs every Debian 12 package sabot builds, tests and plots with. Run as root.
+# libsundials-dev pulls in PETSc and Open MPI (about 1.4 GB, about two minutes).
+set -euo pipefail
+export DEBIAN_FRONTEND=noninteractive
+SUDO=""
+if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
+$SUDO apt-get update
+$SUDO apt-get install -y --no-install-recommends \
+  build-essential cmake pkg-config git ca-certificates \
+  libnlopt-dev libsundials-dev libyaml-dev libcyaml-dev libjansson-dev libcmocka-dev \
+  libplplot-dev plplot-driver-cairo jq

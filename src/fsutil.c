@@ -1,0 +1,78 @@
+/* fsutil.c: atomic result files and output folders (see fsutil.h). */
+#include "fsutil.h"
+
+#include <errno.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+int sb_atomic_open(sb_atomic_file *af, const char *path, char *err, size_t errlen)
+{
+    snprintf(af->path, sizeof af->path, "%s", path);
+    snprintf(af->tmp, sizeof af->tmp, "%s.tmp.%ld", path, (long)getpid());
+    af->f = fopen(af->tmp, "w");
+    if (!af->f)
+        return sb_fail(err, errlen, SB_ERR_IO, "%s: cannot write: %s", af->tmp, strerror(errno));
+    return SB_OK;
+}
+
+int sb_atomic_close(sb_atomic_file *af, char *err, size_t errlen)
+{
+    if (!af->f) return sb_fail(err, errlen, SB_ERR_IO, "%s: not open", af->path);
+    int bad = fflush(af->f) != 0 || ferror(af->f);
+    if (!bad) bad = fsync(fileno(af->f)) != 0;
+    bad |= fclose(af->f) != 0;
+    af->f = NULL;
+    if (bad || rename(af->tmp, af->path) != 0) {
+        int e = errno;
+        unlink(af->tmp);
+        return sb_fail(err, errlen, SB_ERR_IO, "%s: cannot write: %s", af->path, strerror(e));
+    }
+    return SB_OK;
+}
+
+void sb_atomic_abort(sb_atomic_file *af)
+{
+    if (af->f) {
+        fclose(af->f);
+        af->f = NULL;
+    }
+    unlink(af->tmp);
+}
+
+int sb_mkdir_p(const char *dir, char *err, size_t errlen)
+{
+    char buf[1024];
+    size_t n = strlen(dir);
+    if (n == 0 || n >= sizeof buf) return sb_fail(err, errlen, SB_ERR_IO, "bad folder name");
+    memcpy(buf, dir, n + 1);
+    for (size_t i = 1; i <= n; i++) {
+        if (buf[i] == '/' || buf[i] == '\0') {
+            char c = buf[i];
+            buf[i] = '\0';
+            if (mkdir(buf, 0777) != 0 && errno != EEXIST)
+                return sb_fail(err, errlen, SB_ERR_IO, "%s: cannot create folder: %s", buf,
+                               strerror(errno));
+            buf[i] = c;
+        }
+    }
+    struct stat st;
+    if (stat(dir, &st) != 0 || !S_ISDIR(st.st_mode))
+        return sb_fail(err, errlen, SB_ERR_IO, "%s: not a folder", dir);
+    return SB_OK;
+}
+
+int sb_path_exists(const char *path)
+{
+    struct stat st;
+    return stat(path, &st) == 0;
+}
+
+void sb_path_join(char *buf, size_t buflen, const char *dir, const char *name)
+{
+    size_t n = strlen(dir);
+    if (n > 0 && dir[n - 1] == '/')
+        snprintf(buf, buflen, "%s%s", dir, name);
+    else
+        snprintf(buf, buflen, "%s/%s", dir, name);
+}
