@@ -22,7 +22,7 @@ if(SABOT_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=address,undefined)
 endif()
-add_compile_definitions(_POSIX_C_SOURCE=200809L SABOT_VERSION="${PROJECT_VERSION}")
+add_compile_definitions(_POSIX_C_SOURCE=200809L _XOPEN_SOURCE=700 _DEFAULT_SOURCE SABOT_VERSION="${PROJECT_VERSION}")
 
 # ---- dependencies (Debian packages; see scripts/install-deps.sh) ----
 find_package(PkgConfig REQUIRED)

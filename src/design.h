@@ -90,7 +90,7 @@ typedef struct sb_runcfg {
     double atol_length;           /* m, absolute tolerance on positions (run.atol_m), default 1e-9 */
     double rk4_step;              /* s (run.rk4_step_s), default 2e-7 */
     double output_interval;       /* m of downrange between output samples (run.output_interval_m), default 0.01 */
-    long max_steps;               /* run.max_steps, default 200000 */
+    long max_steps;               /* run.max_steps, default 50000 */
 } sb_runcfg;
 
 typedef struct sb_design {
@@ -106,26 +106,44 @@ typedef struct sb_design {
 } sb_design;
 
 /* Fills d with the defaults of every optional key and the reference conventional geometry of
- * MODEL.md section 9 (so a caller can build a design in code). */
+ * MODEL.md section 9 (so a caller can build a design in code), name "default", source "".
+ * Defaults of fields that are off: cavity start 21.5 mm, length 12 mm, amplitude 0, pressurised
+ * (the lift-hole placement, so setting geometry.cavity.amplitude_mm alone gives a valid cavity);
+ * explicit mass properties 0; petal_mass 0 (unset). chamfer_height defaults to R_b - r_s. */
 void sb_design_defaults(sb_design *d);
 
 /* Parses and validates a design file. On failure returns SB_ERR_INPUT with
- * "FILE:LINE:COL: error: FIELD: what is wrong (allowed: ...)" in err, and d is unspecified. */
+ * "FILE:LINE:COL: error: FIELD: what is wrong (allowed: ...)" in err, and d is unspecified
+ * (a file that cannot be opened: "FILE: error: cannot open: <strerror>", also SB_ERR_INPUT).
+ * The optional "description" key is checked to be a string and not stored. d->source is set
+ * to the path. */
 int sb_design_load(const char *path, sb_design *d, char *err, size_t errlen);
-/* Same, from a string already in memory (name is used in messages in place of the path). */
+/* Same, from a string already in memory (name is used in messages in place of the path, and
+ * stored in d->source). */
 int sb_design_load_string(const char *text, const char *name, sb_design *d, char *err, size_t errlen);
 
 /* Physical validation of a design (also run by load): lengths > 0, r_p < r_s < R_b, the scoop
- * and cavity lie on the petal, the cavity fits in the wall, Mach > 1, ... */
+ * and cavity lie on the petal, the cavity fits in the wall, Mach > 1, ... Checks run in file
+ * order and the first failure is reported, as "SOURCE: error: FIELD: ..." (or
+ * "design 'NAME': error: ..." when source is ""). The cavity and explicit-mass fields are
+ * checked only when has_cavity / has_explicit are set; the ring's height and length only when
+ * leading_edge is ring; petal_mass only when it is not 0. */
 int sb_design_validate(const sb_design *d, char *err, size_t errlen);
 
-/* Writes d as a design file that sb_design_load() reads back to the same values
- * (numbers printed with %.17g). Returns SB_OK or SB_ERR_IO. */
+/* Writes d as a design file that sb_design_load() reads back to the same values: each number is
+ * the shortest text that reads back to the same double (at most %.17g), in file units. Values
+ * that came from a file, from the defaults or from sb_design_set_number() come back bit for
+ * bit; an SI value stored directly in code that no file value scales to exactly comes back to
+ * within an ulp. The cavity and explicit-mass sections are written only when they are on,
+ * petal_mass only when set. Returns SB_OK or SB_ERR_IO. */
 int sb_design_write(const sb_design *d, FILE *f, char *err, size_t errlen);
 
 /* Numeric parameters by key path, in the file's units (mm, deg, kg ...):
  * "geometry.scoop.position_mm", "geometry.cavity.amplitude_mm", "mass.petal_mass_kg",
- * "flight.mach", ... Returns SB_ERR_INPUT for an unknown or non-numeric key. */
+ * "flight.mach", ... Returns SB_ERR_INPUT for an unknown or non-numeric key. set_number checks
+ * only that the key exists, the value is finite (and an integer for model.max_reflection_cells
+ * and run.max_steps), not the physics (see sb_design_validate); setting a key of
+ * geometry.cavity or mass.explicit turns that section on (has_cavity / has_explicit = 1). */
 int sb_design_get_number(const sb_design *d, const char *key, double *value);
 int sb_design_set_number(sb_design *d, const char *key, double value, char *err, size_t errlen);
 /* NULL-terminated list of every numeric key path (for messages and suggestions). */

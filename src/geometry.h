@@ -63,10 +63,19 @@ typedef struct sb_petal {
 /* Builds the section from the design, checks it is a valid polygon and computes the mass
  * properties (exact polygon integration over the sector; the cavity integrated by composite
  * 8-point Gauss-Legendre on 32 panels, relative error < 1e-12), then applies petal_mass
- * scaling and explicit overrides. SB_ERR_INPUT with a message for a non-physical design. */
+ * scaling and explicit overrides. SB_ERR_INPUT with a message for a non-physical design.
+ * Precedence: explicit mass properties (mass.has_explicit) win over petal_mass, which wins
+ * over the density; mp.density is then the density that gives mp.mass with this volume.
+ * Zero-length edges are dropped (xi_ls = 0: no ring underside; a full-height outer chamfer:
+ * no front face). p needs no freeing; the face labels are string literals. */
 int sb_petal_build(const sb_design *d, sb_petal *p, char *err, size_t errlen);
 
-/* Mass properties of the section alone at a given density (for tests and reports). */
+/* Mass properties of the section alone at a given density (for tests and reports): the
+ * outline p->vxi/vr (clockwise, p->nverts), plus the web rectangle [web_xi1, web_xi2] x
+ * [web_r1, web_r2] at density * web_fraction (when web_fraction > 0 and the rectangle is not
+ * empty), less the cavity when p->has_cavity; sector half-angle p->zeta. No petal_mass or
+ * explicit override. SB_OK, or SB_ERR_INPUT for density <= 0 or a volume <= 0 (for instance a
+ * counter-clockwise outline). */
 int sb_section_massprops(const sb_petal *p, double density, double web_fraction,
                          double web_xi1, double web_xi2, double web_r1, double web_r2,
                          sb_massprops *mp);

@@ -1,15 +1,890 @@
-/* run.c: TEMPORARY stub of the trajectory kernel (kernel.h); replaced by the real kernel. */
-#include <string.h>
+/* run.c: the trajectory kernel: the 3-DoF petal dynamics of MODEL.md section 1 in the three
+ * rotation modes of section 5, integrated by SUNDIALS CVODE with rootfinding on every event
+ * of section 6 (or by a fixed-step RK4 cross-check with event location by step bisection),
+ * and the metrics of section 7.
+ * Depends on aero.h, geometry.h, design.h, kernel.h; SUNDIALS 6 (cvode, nvecserial, dense).
+ * Re-entrant: each run owns its SUNContext, solver memory and buffers; no globals. */
 #include "kernel.h"
+
+#include <cvode/cvode.h>
+#include <math.h>
+#include <nvector/nvector_serial.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sundials/sundials_context.h>
+#include <sunlinsol/sunlinsol_dense.h>
+#include <sunmatrix/sunmatrix_dense.h>
+#include <time.h>
+
+#include "gasdyn.h"
+
+#define NEQ 6
+/* Events of the run: contact points (2), separation level, then the flow's. */
+enum { EV_HEEL = 0, EV_FRONT = 1, EV_SEP = 2, EV_AERO = 3, NEV = EV_AERO + SB_AERO_NEVENTS };
+
+/* Default contact: a line contact of aluminium (E = 70 GPa, nu = 0.33) on the dart's
+ * tungsten alloy (E = 411 GPa, nu = 0.28): E* = 66.8 GPa; linearised line-contact stiffness
+ * k = (pi/4) E* b with b the heel's arc length r_p * sector; damping ratio 0.2. */
+#define E_STAR_AL_W 66.8e9
+#define CONTACT_DAMPING_RATIO 0.2
+
+typedef struct run_ctx {
+    const sb_design *d;
+    sb_petal petal;
+    sb_aero_ctx aero;
+    sb_aero_mode amode;
+    int contact_on[SB_NPOINTS]; /* contact mode: penalty force active */
+    double k_c, c_c;            /* contact stiffness and damping */
+    double lever_x, lever_z;    /* heel mode: CG relative to the heel, body axes */
+    double I_heel;
+    long rhs_evals;
+    int failed;
+    int debug_events; /* SABOT_DEBUG_EVENTS set: print every event on stderr */
+} run_ctx;
+
+/* Pose and CG velocity from the state vector of the mode. cg/contact: y = (u, w, q, x, z,
+ * theta) as in MODEL.md; heel: y = (vHx, vHz, q, Hx, Hz, theta), the heel's velocity and
+ * position in F. */
+static void pose_of(const run_ctx *r, const double *y, sb_pose *s, double *u, double *w)
+{
+    double th = y[5], ct = cos(th), st = sin(th);
+    if (r->d->run.mode == SB_MODE_HEEL) {
+        double lx = r->lever_x, lz = r->lever_z;
+        s->theta = th;
+        s->x = y[3] + lx * ct - lz * st;
+        s->z = y[4] + lx * st + lz * ct;
+        s->vx = y[0] - y[2] * (lx * st + lz * ct);
+        s->vz = y[1] + y[2] * (lx * ct - lz * st);
+    } else {
+        s->theta = th;
+        s->x = y[3];
+        s->z = y[4];
+        s->vx = y[0] * ct - y[1] * st;
+        s->vz = y[0] * st + y[1] * ct;
+    }
+    if (u) *u = s->vx * ct + s->vz * st;
+    if (w) *w = -s->vx * st + s->vz * ct;
+}
+
+/* Radial velocity of a section point. */
+static double point_zdot(const run_ctx *r, const sb_pose *s, double q, double xi, double rr)
+{
+    double xb = r->petal.mp.xi_cg - xi, zb = rr - r->petal.mp.r_cg;
+    return s->vz + q * (xb * cos(s->theta) - zb * sin(s->theta));
+}
+
+typedef struct eval_out {
+    sb_loads L;
+    double Fc[SB_NPOINTS]; /* contact forces */
+    double Fx, Fz, My;     /* totals in F about the CG */
+} eval_out;
+
+static int eval_rhs(run_ctx *r, const double *y, double *dy, eval_out *eo)
+{
+    r->rhs_evals++;
+    const sb_petal *p = &r->petal;
+    sb_pose s;
+    double u, w;
+    pose_of(r, y, &s, &u, &w);
+    eval_out local;
+    if (!eo) eo = &local;
+    if (sb_aero_loads(&r->aero, &s, &r->amode, &eo->L) != SB_OK) return -1;
+    double Fx = eo->L.Fx, Fz = eo->L.Fz, My = eo->L.My;
+    double ct = cos(s.theta), st = sin(s.theta);
+    for (int i = 0; i < SB_NPOINTS; i++) {
+        eo->Fc[i] = 0.0;
+        if (r->d->run.mode != SB_MODE_CONTACT || !r->contact_on[i]) continue;
+        double dl = sb_point_clearance(p, &s, p->pt_xi[i], p->pt_r[i]);
+        double dd = point_zdot(r, &s, y[2], p->pt_xi[i], p->pt_r[i]);
+        double N = -r->k_c * dl - r->c_c * dd;
+        if (N <= 0.0 || dl >= 0.0) continue;
+        eo->Fc[i] = N;
+        /* frictionless: radial force N at the point; moment about the CG (nose-up) */
+        double xb = p->mp.xi_cg - p->pt_xi[i], zb = p->pt_r[i] - p->mp.r_cg;
+        double rx = xb * ct - zb * st;
+        Fz += N;
+        My += rx * N;
+    }
+    eo->Fx = Fx;
+    eo->Fz = Fz;
+    eo->My = My;
+    double m = p->mp.mass;
+    if (r->d->run.mode == SB_MODE_HEEL) {
+        /* rotation about the heel (paper's second method): moment about the heel, inertia
+         * about the heel; the heel translates under the net force */
+        double lx = r->lever_x, lz = r->lever_z;
+        double rx = lx * ct - lz * st, rz = lx * st + lz * ct; /* CG relative to heel, in F */
+        double Mh = My + rx * Fz - rz * Fx;
+        dy[0] = Fx / m;
+        dy[1] = Fz / m;
+        dy[2] = Mh / r->I_heel;
+        dy[3] = y[0];
+        dy[4] = y[1];
+        dy[5] = y[2];
+    } else {
+        double Fxb = Fx * ct + Fz * st, Fzb = -Fx * st + Fz * ct;
+        double q = y[2];
+        dy[0] = Fxb / m + q * w;
+        dy[1] = Fzb / m - q * u;
+        dy[2] = My / p->mp.Iyy;
+        dy[3] = u * ct - w * st;
+        dy[4] = u * st + w * ct;
+        dy[5] = q;
+    }
+    for (int i = 0; i < NEQ; i++)
+        if (!isfinite(dy[i])) return -1;
+    return 0;
+}
+
+/* Lowest point of the section above the projectile (outline vertices; the cavity lies above
+ * the inner face). */
+static double min_clearance(const run_ctx *r, const sb_pose *s)
+{
+    double mc = INFINITY;
+    for (int i = 0; i < r->petal.nverts; i++) {
+        double c = sb_point_clearance(&r->petal, s, r->petal.vxi[i], r->petal.vr[i]);
+        if (c < mc) mc = c;
+    }
+    return mc;
+}
+
+static void eval_events(run_ctx *r, const double *y, double *g)
+{
+    sb_pose s;
+    pose_of(r, y, &s, NULL, NULL);
+    const sb_petal *p = &r->petal;
+    double L = p->xi_heel;
+    g[EV_HEEL] = sb_point_clearance(p, &s, p->pt_xi[SB_POINT_HEEL], p->pt_r[SB_POINT_HEEL]) / L;
+    g[EV_FRONT] = sb_point_clearance(p, &s, p->pt_xi[SB_POINT_FRONT], p->pt_r[SB_POINT_FRONT]) / L;
+    g[EV_SEP] = (min_clearance(r, &s) - r->d->run.separation_clearance) / L;
+    sb_aero_events(&r->aero, &s, &r->amode, g + EV_AERO);
+}
+
+/* ---- CVODE callbacks ---- */
+
+static int cv_rhs(sunrealtype t, N_Vector y, N_Vector dy, void *ud)
+{
+    (void)t;
+    run_ctx *r = ud;
+    if (eval_rhs(r, N_VGetArrayPointer(y), N_VGetArrayPointer(dy), NULL) != 0) {
+        r->failed = 1;
+        return 1; /* recoverable: CVODE retries with a smaller step */
+    }
+    return 0;
+}
+
+static int cv_root(sunrealtype t, N_Vector y, sunrealtype *g, void *ud)
+{
+    (void)t;
+    eval_events(ud, N_VGetArrayPointer(y), g);
+    return 0;
+}
+
+/* CVODE's messages (warnings such as t + h = t) are not printed: a failure is reported
+ * through the run's status and message instead. */
+static void cv_errh(int code, const char *module, const char *function, char *msg, void *ud)
+{
+    (void)code;
+    (void)module;
+    (void)function;
+    (void)msg;
+    (void)ud;
+}
+
+/* ---- metrics bookkeeping ---- */
+
+typedef struct tracker {
+    double t_contact_on; /* start of the current contact interval, or -1 */
+    int sep_above;       /* min clearance above the separation level */
+    double t_sep;        /* last upward crossing */
+    int sep_seen;
+} tracker;
+
+static int res_push(sb_result *res, const sb_sample *s)
+{
+    if (res->nsamples == res->cap) {
+        size_t nc = res->cap ? 2 * res->cap : 1024;
+        sb_sample *ns = realloc(res->samples, nc * sizeof *ns);
+        if (!ns) return -1;
+        res->samples = ns;
+        res->cap = nc;
+    }
+    res->samples[res->nsamples++] = *s;
+    return 0;
+}
+
+static void make_sample(run_ctx *r, double t, const double *y, sb_sample *smp)
+{
+    double dy[NEQ];
+    eval_out eo;
+    sb_pose s;
+    double u, w;
+    pose_of(r, y, &s, &u, &w);
+    memset(smp, 0, sizeof *smp);
+    long saved = r->rhs_evals;
+    if (eval_rhs(r, y, dy, &eo) != 0) memset(&eo, 0, sizeof eo);
+    r->rhs_evals = saved; /* samples are not solver work */
+    const sb_petal *p = &r->petal;
+    smp->t = t;
+    smp->downrange = r->aero.V * t;
+    smp->x = s.x;
+    smp->z = s.z;
+    smp->theta = s.theta;
+    smp->u = u;
+    smp->w = w;
+    smp->q = y[2];
+    smp->vx = s.vx;
+    smp->heel_clearance =
+        sb_point_clearance(p, &s, p->pt_xi[SB_POINT_HEEL], p->pt_r[SB_POINT_HEEL]);
+    smp->front_clearance =
+        sb_point_clearance(p, &s, p->pt_xi[SB_POINT_FRONT], p->pt_r[SB_POINT_FRONT]);
+    smp->min_clearance = min_clearance(r, &s);
+    smp->Fx = eo.Fx;
+    smp->Fz = eo.Fz;
+    smp->My = eo.My;
+    smp->contact_force = eo.Fc[0] + eo.Fc[1];
+    smp->regime = eo.L.regime;
+    smp->reflections = eo.L.reflections;
+}
+
+static int in_contact(const run_ctx *r, const double *g)
+{
+    if (r->d->run.mode == SB_MODE_CONTACT) return r->contact_on[0] || r->contact_on[1];
+    return g[EV_HEEL] < 0.0 || g[EV_FRONT] < 0.0;
+}
+
+/* Apply the flag changes of the events that fired (dir[i] = +1 rising, -1 falling, 0 none)
+ * and update the metrics at event time t. */
+static void handle_events(run_ctx *r, const int *dir, double t, const double *y, tracker *tk,
+                          sb_result *res)
+{
+    double g[NEV];
+    eval_events(r, y, g);
+    int was = (tk->t_contact_on >= 0.0);
+    for (int i = 0; i < SB_NPOINTS; i++) {
+        int ev = i == SB_POINT_HEEL ? EV_HEEL : EV_FRONT;
+        if (!dir[ev]) continue;
+        int entering = dir[ev] < 0;
+        if (r->d->run.mode == SB_MODE_CONTACT) r->contact_on[i] = entering;
+        if (entering && res->contact_point < 0) res->contact_point = i;
+    }
+    /* contact state after the event: from the flags or the event directions */
+    int now;
+    if (r->d->run.mode == SB_MODE_CONTACT) {
+        now = r->contact_on[0] || r->contact_on[1];
+    } else {
+        int heel_below = dir[EV_HEEL] ? dir[EV_HEEL] < 0 : g[EV_HEEL] < 0.0;
+        int front_below = dir[EV_FRONT] ? dir[EV_FRONT] < 0 : g[EV_FRONT] < 0.0;
+        now = heel_below || front_below;
+    }
+    if (!was && now) tk->t_contact_on = t;
+    if (was && !now) {
+        res->contact_time += t - tk->t_contact_on;
+        tk->t_contact_on = -1.0;
+    }
+    if (dir[EV_SEP] > 0) {
+        tk->sep_above = 1;
+        tk->t_sep = t;
+        tk->sep_seen = 1;
+    } else if (dir[EV_SEP] < 0) {
+        tk->sep_above = 0;
+    }
+    /* flow mode flags */
+    const int *da = dir + EV_AERO;
+    if (da[2]) r->amode.detached = da[2] < 0;
+    if (da[5]) r->amode.started = da[5] > 0;
+    int any_aero = 0;
+    for (int i = 0; i < SB_AERO_NEVENTS; i++)
+        any_aero |= da[i] != 0;
+    if (any_aero || dir[EV_HEEL]) {
+        /* a flow event: recount the regular reflections at the event point (the count is
+         * frozen between events so that the loads are smooth there) */
+        sb_pose s;
+        pose_of(r, y, &s, NULL, NULL);
+        sb_aero_mode fresh;
+        sb_aero_classify(&r->aero, &s, &r->amode, &fresh);
+        r->amode.n_regular = fresh.n_regular;
+    }
+    res->events++;
+    if (r->debug_events) {
+        fprintf(stderr, "event t=%.9e:", t);
+        for (int i = 0; i < NEV; i++)
+            if (dir[i]) fprintf(stderr, " %d%c", i, dir[i] > 0 ? '+' : '-');
+        fprintf(stderr, " n_regular=%d detached=%d\n", r->amode.n_regular, r->amode.detached);
+    }
+}
+
+/* ---- setup ---- */
+
+static int setup(run_ctx *r, const sb_design *d, double *y0, sb_result *res, char *err,
+                 size_t errlen)
+{
+    memset(r, 0, sizeof *r);
+    r->d = d;
+    r->debug_events = getenv("SABOT_DEBUG_EVENTS") != NULL;
+    int rc = sb_petal_build(d, &r->petal, err, errlen);
+    if (rc != SB_OK) return rc;
+    rc = sb_aero_ctx_init(&r->aero, d, &r->petal, err, errlen);
+    if (rc != SB_OK) return rc;
+    const sb_massprops *mp = &r->petal.mp;
+    double b = r->petal.r_p * 2.0 * r->petal.zeta;
+    r->k_c = d->contact.stiffness > 0.0 ? d->contact.stiffness : 0.25 * M_PI * E_STAR_AL_W * b;
+    r->c_c = d->contact.damping >= 0.0 ? d->contact.damping
+                                       : 2.0 * CONTACT_DAMPING_RATIO * sqrt(r->k_c * mp->mass);
+    r->lever_x = r->petal.pt_xi[SB_POINT_HEEL] - mp->xi_cg;
+    r->lever_z = mp->r_cg - r->petal.pt_r[SB_POINT_HEEL];
+    r->I_heel = mp->Iyy + mp->mass * (r->lever_x * r->lever_x + r->lever_z * r->lever_z);
+    /* initial state: seated (z = r_cg, theta = 0), velocities from the design */
+    double u0 = d->init.u, w0 = d->init.w, q0 = d->init.q;
+    if (d->run.mode == SB_MODE_HEEL) {
+        /* heel velocity = CG velocity - q x lever */
+        y0[0] = u0 + q0 * r->lever_z;
+        y0[1] = w0 - q0 * r->lever_x;
+        y0[2] = q0;
+        y0[3] = -r->lever_x;
+        y0[4] = mp->r_cg - r->lever_z;
+        y0[5] = 0.0;
+    } else {
+        y0[0] = u0;
+        y0[1] = w0;
+        y0[2] = q0;
+        y0[3] = 0.0;
+        y0[4] = mp->r_cg;
+        y0[5] = 0.0;
+    }
+    sb_pose s;
+    pose_of(r, y0, &s, NULL, NULL);
+    sb_aero_classify(&r->aero, &s, NULL, &r->amode);
+    memset(res, 0, sizeof *res);
+    res->mode = d->run.mode;
+    res->integrator = d->run.integrator;
+    res->mach = d->flight.mach;
+    res->velocity = r->aero.V;
+    res->mp = *mp;
+    res->contact_point = -1;
+    return SB_OK;
+}
+
+static void finish(run_ctx *r, double t, const double *y, tracker *tk, sb_result *res)
+{
+    double g[NEV];
+    eval_events(r, y, g);
+    if (tk->t_contact_on >= 0.0) {
+        res->contact_time += t - tk->t_contact_on;
+        res->in_contact_at_end = 1;
+    }
+    res->contact_distance = res->contact_time * r->aero.V;
+    res->separation_reached = tk->sep_above && tk->sep_seen && g[EV_SEP] > 0.0;
+    res->separation_time = res->separation_reached ? tk->t_sep : 0.0;
+    res->separation_distance = res->separation_reached ? tk->t_sep * r->aero.V : 0.0;
+    res->final_time = t;
+    res->final_downrange = t * r->aero.V;
+    sb_pose s;
+    pose_of(r, y, &s, NULL, NULL);
+    res->axial_velocity_lost = -s.vx;
+    res->rhs_evals = r->rhs_evals;
+}
+
+static void track_sample(sb_result *res, const sb_sample *smp, double dt_prev, int first)
+{
+    if (fabs(smp->theta) > res->max_theta) res->max_theta = fabs(smp->theta);
+    if (smp->contact_force > res->peak_contact_force) res->peak_contact_force = smp->contact_force;
+    (void)dt_prev;
+    (void)first;
+}
+
+/* Event functions that start exactly at zero (the seated petal sits on the no-gap and contact
+ * boundaries): their side is decided by the state one short RK4 step later. Returns the
+ * events as they will be seen just after t = 0 in g (zeros replaced by +-tiny), sets the
+ * contact flags and the tracker. */
+static int rk4_step(run_ctx *r, const double *y, double h, double *out);
+static void settle_events(run_ctx *r, const double *y0, double *g)
+{
+    eval_events(r, y0, g);
+    double yp[NEQ], gp[NEV];
+    double h = 1e-3 * r->d->run.output_interval / r->aero.V;
+    if (rk4_step(r, y0, h, yp) == 0) {
+        eval_events(r, yp, gp);
+        for (int i = 0; i < NEV; i++)
+            if (fabs(g[i]) < 1e-12) g[i] = gp[i] < 0.0 ? -1e-300 : 1e-300;
+    }
+}
+
+static void start_events(run_ctx *r, const double *y0, tracker *tk, sb_result *res, double *g)
+{
+    settle_events(r, y0, g);
+    for (int i = 0; i < SB_NPOINTS; i++) {
+        int ev = i == SB_POINT_HEEL ? EV_HEEL : EV_FRONT;
+        if (g[ev] < 0.0) {
+            if (r->d->run.mode == SB_MODE_CONTACT) r->contact_on[i] = 1;
+            if (res->contact_point < 0) res->contact_point = i;
+        }
+    }
+    if (in_contact(r, g)) tk->t_contact_on = 0.0;
+    tk->sep_above = g[EV_SEP] > 0.0;
+}
+
+/* ---- CVODE driver ---- */
+
+static int run_cvode(run_ctx *r, double *y0, sb_result *res, char *err, size_t errlen)
+{
+    const sb_design *d = r->d;
+    SUNContext sctx = NULL;
+    if (SUNContext_Create(NULL, &sctx) != 0)
+        return sb_fail(err, errlen, SB_ERR_SOLVER, "cannot create SUNDIALS context");
+    N_Vector y = N_VNew_Serial(NEQ, sctx), atol = N_VNew_Serial(NEQ, sctx);
+    SUNMatrix A = SUNDenseMatrix(NEQ, NEQ, sctx);
+    SUNLinearSolver LS = SUNLinSol_Dense(y, A, sctx);
+    void *cv = CVodeCreate(CV_BDF, sctx);
+    int status = SB_OK;
+    if (!y || !atol || !A || !LS || !cv) {
+        status = sb_fail(err, errlen, SB_ERR_NOMEM, "cannot allocate the CVODE solver");
+        goto done;
+    }
+    memcpy(N_VGetArrayPointer(y), y0, NEQ * sizeof(double));
+    double Lp = r->petal.xi_heel, V = r->aero.V;
+    double al = d->run.atol_length;
+    double *at = N_VGetArrayPointer(atol);
+    at[0] = at[1] = al * V / Lp;
+    at[2] = al / Lp * V / Lp;
+    at[3] = at[4] = al;
+    at[5] = al / Lp;
+    double t_end = d->run.until_downrange / V;
+    double dt_out = d->run.output_interval / V;
+    if (CVodeInit(cv, cv_rhs, 0.0, y) != 0 || CVodeSVtolerances(cv, d->run.rtol, atol) != 0 ||
+        CVodeSetUserData(cv, r) != 0 || CVodeSetLinearSolver(cv, LS, A) != 0 ||
+        CVodeRootInit(cv, NEV, cv_root) != 0 || CVodeSetStopTime(cv, t_end) != 0 ||
+        CVodeSetMaxNumSteps(cv, d->run.max_steps) != 0 || CVodeSetMaxStep(cv, dt_out) != 0) {
+        status = sb_fail(err, errlen, SB_ERR_SOLVER, "CVODE setup failed");
+        goto done;
+    }
+    CVodeSetNoInactiveRootWarn(cv);
+    CVodeSetErrHandlerFn(cv, cv_errh, r);
+    tracker tk = {-1.0, 0, 0.0, 0};
+    {
+        double g[NEV];
+        start_events(r, y0, &tk, res, g);
+    }
+    sb_sample smp;
+    make_sample(r, 0.0, y0, &smp);
+    track_sample(res, &smp, 0, 1);
+    if (res_push(res, &smp) != 0) {
+        status = sb_fail(err, errlen, SB_ERR_NOMEM, "out of memory");
+        goto done;
+    }
+    double t = 0.0, tout = dt_out;
+    int rootsfound[NEV];
+    long nsteps_total = 0;
+    double impulse = 0.0, t_last = 0.0, fc_last = 0.0;
+    while (t < t_end * (1.0 - 1e-12)) {
+        if (tout > t_end) tout = t_end;
+        int flag = CVode(cv, tout, y, &t, CV_NORMAL);
+        long ns = 0;
+        CVodeGetNumSteps(cv, &ns);
+        if (flag < 0) {
+            char *fname = CVodeGetReturnFlagName(flag);
+            status = sb_fail(err, errlen, SB_ERR_SOLVER, "CVODE failed at t = %.6g s: %s%s", t,
+                             fname ? fname : "?", r->failed ? " (non-finite load)" : "");
+            free(fname);
+            break;
+        }
+        double *yy = N_VGetArrayPointer(y);
+        make_sample(r, t, yy, &smp);
+        /* contact impulse by the trapezoidal rule over samples and events */
+        impulse += 0.5 * (fc_last + smp.contact_force) * (t - t_last);
+        t_last = t;
+        fc_last = smp.contact_force;
+        track_sample(res, &smp, 0, 0);
+        if (flag == CV_ROOT_RETURN) {
+            CVodeGetRootInfo(cv, rootsfound);
+            handle_events(r, rootsfound, t, yy, &tk, res);
+            nsteps_total += ns;
+            if (nsteps_total > d->run.max_steps) {
+                status = sb_fail(err, errlen, SB_ERR_SOLVER,
+                                 "step limit (run.max_steps = %ld) reached at t = %.6g s",
+                                 d->run.max_steps, t);
+                break;
+            }
+            if (res->events > 100000) {
+                status = sb_fail(err, errlen, SB_ERR_SOLVER,
+                                 "event limit (100000) reached at t = %.6g s (chattering)", t);
+                break;
+            }
+            /* re-initialise: no step straddles the discontinuity of the loads */
+            CVodeReInit(cv, t, y);
+            make_sample(r, t, yy, &smp);
+            fc_last = smp.contact_force;
+            continue;
+        }
+        if (res_push(res, &smp) != 0) {
+            status = sb_fail(err, errlen, SB_ERR_NOMEM, "out of memory");
+            break;
+        }
+        if (nsteps_total + ns > d->run.max_steps) {
+            status = sb_fail(err, errlen, SB_ERR_SOLVER,
+                             "step limit (run.max_steps = %ld) reached at t = %.6g s",
+                             d->run.max_steps, t);
+            break;
+        }
+        tout += dt_out;
+    }
+    long ns = 0;
+    CVodeGetNumSteps(cv, &ns);
+    res->steps = nsteps_total + ns;
+    res->contact_impulse = impulse;
+    finish(r, t, N_VGetArrayPointer(y), &tk, res);
+done:
+    if (cv) CVodeFree(&cv);
+    if (LS) SUNLinSolFree(LS);
+    if (A) SUNMatDestroy(A);
+    if (y) N_VDestroy(y);
+    if (atol) N_VDestroy(atol);
+    SUNContext_Free(&sctx);
+    return status;
+}
+
+/* ---- RK4 driver (the paper's method, kept as a cross-check) ---- */
+
+static int rk4_step(run_ctx *r, const double *y, double h, double *out)
+{
+    double k1[NEQ], k2[NEQ], k3[NEQ], k4[NEQ], yt[NEQ];
+    if (eval_rhs(r, y, k1, NULL)) return -1;
+    for (int i = 0; i < NEQ; i++)
+        yt[i] = y[i] + 0.5 * h * k1[i];
+    if (eval_rhs(r, yt, k2, NULL)) return -1;
+    for (int i = 0; i < NEQ; i++)
+        yt[i] = y[i] + 0.5 * h * k2[i];
+    if (eval_rhs(r, yt, k3, NULL)) return -1;
+    for (int i = 0; i < NEQ; i++)
+        yt[i] = y[i] + h * k3[i];
+    if (eval_rhs(r, yt, k4, NULL)) return -1;
+    for (int i = 0; i < NEQ; i++)
+        out[i] = y[i] + h / 6.0 * (k1[i] + 2 * k2[i] + 2 * k3[i] + k4[i]);
+    return 0;
+}
+
+static int sign_change(const double *g0, const double *g1, int *dir)
+{
+    int any = 0;
+    for (int i = 0; i < NEV; i++) {
+        dir[i] = 0;
+        if (g0[i] < 0.0 && g1[i] >= 0.0) dir[i] = 1;
+        if (g0[i] > 0.0 && g1[i] <= 0.0) dir[i] = -1;
+        if (g0[i] == 0.0 && g1[i] != 0.0) dir[i] = 0; /* just handled at the last event */
+        any |= dir[i] != 0;
+    }
+    return any;
+}
+
+static int run_rk4(run_ctx *r, double *y, sb_result *res, char *err, size_t errlen)
+{
+    const sb_design *d = r->d;
+    double V = r->aero.V;
+    double t_end = d->run.until_downrange / V, dt_out = d->run.output_interval / V;
+    double h = d->run.rk4_step;
+    tracker tk = {-1.0, 0, 0.0, 0};
+    double g0[NEV], g1[NEV];
+    start_events(r, y, &tk, res, g0);
+    sb_sample smp;
+    make_sample(r, 0.0, y, &smp);
+    track_sample(res, &smp, 0, 1);
+    if (res_push(res, &smp)) return sb_fail(err, errlen, SB_ERR_NOMEM, "out of memory");
+    double t = 0.0, tnext_out = dt_out, impulse = 0.0, fc_last = smp.contact_force;
+    long steps = 0;
+    int dir[NEV];
+    while (t < t_end * (1.0 - 1e-12)) {
+        double hs = fmin(h, t_end - t);
+        if (t + hs > tnext_out) hs = tnext_out - t;
+        double y1[NEQ];
+        {
+            /* flow flags from the state at the start of each step (hysteresis kept) */
+            sb_pose ps;
+            pose_of(r, y, &ps, NULL, NULL);
+            sb_aero_mode fresh;
+            sb_aero_classify(&r->aero, &ps, &r->amode, &fresh);
+            r->amode = fresh;
+        }
+        if (rk4_step(r, y, hs, y1))
+            return sb_fail(err, errlen, SB_ERR_SOLVER, "non-finite load at t = %.6g s", t);
+        eval_events(r, y1, g1);
+        if (sign_change(g0, g1, dir)) {
+            /* fixed steps (the paper's method): an event is placed at the linear
+             * interpolation of its function within the step, for the metrics; the mode flags
+             * change from the next step on. The step is never bisected, so it always advances. */
+            double te = t + hs;
+            for (int i = 0; i < NEV; i++)
+                if (dir[i] && g1[i] != g0[i]) {
+                    double f = g0[i] / (g0[i] - g1[i]);
+                    if (f >= 0.0 && f <= 1.0) te = fmin(te, t + f * hs);
+                }
+            handle_events(r, dir, te, y1, &tk, res);
+            if (res->events > 100000)
+                return sb_fail(err, errlen, SB_ERR_SOLVER,
+                               "event limit (100000) reached at t = %.6g s", t);
+        }
+        t += hs;
+        steps++;
+        memcpy(y, y1, sizeof y1);
+        memcpy(g0, g1, sizeof g1);
+        if (steps > d->run.max_steps * 50)
+            return sb_fail(err, errlen, SB_ERR_SOLVER,
+                           "RK4 step limit (50 x run.max_steps) reached at t = %.6g s", t);
+        if (t >= tnext_out * (1.0 - 1e-12) || t >= t_end * (1.0 - 1e-12)) {
+            make_sample(r, t, y, &smp);
+            impulse += 0.5 * (fc_last + smp.contact_force) * (t - (tnext_out - dt_out));
+            fc_last = smp.contact_force;
+            track_sample(res, &smp, 0, 0);
+            if (res_push(res, &smp)) return sb_fail(err, errlen, SB_ERR_NOMEM, "out of memory");
+            tnext_out += dt_out;
+        }
+    }
+    res->steps = steps;
+    res->contact_impulse = impulse;
+    finish(r, t, y, &tk, res);
+    return SB_OK;
+}
+
+static double now_s(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
+
 int sb_run(const sb_design *d, sb_result *res, char *err, size_t errlen)
-{ (void)d; memset(res, 0, sizeof *res); return sb_fail(err, errlen, SB_ERR_SOLVER, "kernel not built yet"); }
-void sb_result_free(sb_result *res) { (void)res; }
+{
+    double t0 = now_s();
+    memset(res, 0, sizeof *res);
+    run_ctx *r = malloc(sizeof *r);
+    if (!r) return sb_fail(err, errlen, SB_ERR_NOMEM, "out of memory");
+    double y[NEQ];
+    int rc = setup(r, d, y, res, err, errlen);
+    if (rc == SB_OK) {
+        if (d->run.integrator == SB_INTEGRATOR_RK4)
+            rc = run_rk4(r, y, res, err, errlen);
+        else
+            rc = run_cvode(r, y, res, err, errlen);
+    }
+    res->rhs_evals = r->rhs_evals;
+    free(r);
+    res->wall_time = now_s() - t0;
+    return rc;
+}
+
+void sb_result_free(sb_result *res)
+{
+    if (!res) return;
+    free(res->samples);
+    res->samples = NULL;
+    res->nsamples = res->cap = 0;
+}
+
+/* ---- metrics by name ---- */
+
+static const char *const metric_names[] = {"contact_time_s",
+                                           "contact_distance_m",
+                                           "separation_distance_m",
+                                           "separation_time_s",
+                                           "max_theta_deg",
+                                           "final_downrange_m",
+                                           "axial_velocity_lost_mps",
+                                           "contact_impulse_Ns",
+                                           "peak_contact_force_N",
+                                           "mass_kg",
+                                           "Iyy_kg_m2",
+                                           "x_cg_m",
+                                           "r_cg_m",
+                                           NULL};
+
+const char *const *sb_metric_names(void)
+{
+    return metric_names;
+}
+
 int sb_result_metric(const sb_result *res, const char *name, double *value, int *reached)
-{ (void)res; (void)name; (void)value; (void)reached; return SB_ERR_INPUT; }
-static const char *const names[] = {NULL};
-const char *const *sb_metric_names(void) { return names; }
-int sb_result_at_downrange(const sb_result *res, double x, sb_sample *out) { (void)res; (void)x; (void)out; return SB_ERR_INPUT; }
-json_t *sb_result_summary_json(const sb_design *d, const sb_result *res) { (void)d; (void)res; return json_object(); }
-int sb_result_write_csv(const sb_result *res, FILE *f) { (void)res; (void)f; return SB_ERR_IO; }
-int sb_compute_coeffs(const sb_design *d, sb_coeffs *c, char *err, size_t errlen) { (void)d; (void)c; return sb_fail(err, errlen, SB_ERR_SOLVER, "kernel not built yet"); }
-const char *sb_regime_name(sb_regime r) { (void)r; return "?"; }
+{
+    int ok = 1;
+    double v = 0.0;
+    if (!strcmp(name, "contact_time_s"))
+        v = res->contact_time;
+    else if (!strcmp(name, "contact_distance_m"))
+        v = res->contact_distance;
+    else if (!strcmp(name, "separation_distance_m")) {
+        v = res->separation_distance;
+        ok = res->separation_reached;
+    } else if (!strcmp(name, "separation_time_s")) {
+        v = res->separation_time;
+        ok = res->separation_reached;
+    } else if (!strcmp(name, "max_theta_deg"))
+        v = res->max_theta * 180.0 / M_PI;
+    else if (!strcmp(name, "final_downrange_m"))
+        v = res->final_downrange;
+    else if (!strcmp(name, "axial_velocity_lost_mps"))
+        v = res->axial_velocity_lost;
+    else if (!strcmp(name, "contact_impulse_Ns"))
+        v = res->contact_impulse;
+    else if (!strcmp(name, "peak_contact_force_N"))
+        v = res->peak_contact_force;
+    else if (!strcmp(name, "mass_kg"))
+        v = res->mp.mass;
+    else if (!strcmp(name, "Iyy_kg_m2"))
+        v = res->mp.Iyy;
+    else if (!strcmp(name, "x_cg_m"))
+        v = res->mp.xi_cg;
+    else if (!strcmp(name, "r_cg_m"))
+        v = res->mp.r_cg;
+    else
+        return SB_ERR_INPUT;
+    *value = v;
+    if (reached) *reached = ok;
+    return SB_OK;
+}
+
+int sb_result_at_downrange(const sb_result *res, double downrange, sb_sample *out)
+{
+    if (!res->nsamples) return SB_ERR_INPUT;
+    const sb_sample *s = res->samples;
+    size_t n = res->nsamples;
+    if (downrange <= s[0].downrange) {
+        *out = s[0];
+        return SB_OK;
+    }
+    if (downrange >= s[n - 1].downrange) {
+        *out = s[n - 1];
+        return SB_OK;
+    }
+    size_t lo = 0, hi = n - 1;
+    while (hi - lo > 1) {
+        size_t mid = (lo + hi) / 2;
+        if (s[mid].downrange <= downrange)
+            lo = mid;
+        else
+            hi = mid;
+    }
+    double f = (downrange - s[lo].downrange) / (s[hi].downrange - s[lo].downrange);
+    *out = s[lo];
+#define LERP(fld) out->fld = s[lo].fld + f * (s[hi].fld - s[lo].fld)
+    LERP(t);
+    LERP(downrange);
+    LERP(x);
+    LERP(z);
+    LERP(theta);
+    LERP(u);
+    LERP(w);
+    LERP(q);
+    LERP(vx);
+    LERP(heel_clearance);
+    LERP(front_clearance);
+    LERP(min_clearance);
+    LERP(Fx);
+    LERP(Fz);
+    LERP(My);
+    LERP(contact_force);
+#undef LERP
+    return SB_OK;
+}
+
+/* ---- outputs ---- */
+
+static const char *point_name(int p)
+{
+    return p == SB_POINT_HEEL ? "heel" : p == SB_POINT_FRONT ? "front" : "none";
+}
+
+json_t *sb_result_summary_json(const sb_design *d, const sb_result *res)
+{
+    json_t *o = json_object();
+    json_object_set_new(o, "design", json_string(d->name));
+    json_object_set_new(o, "mode", json_string(sb_mode_name(res->mode)));
+    if (res->mode == SB_MODE_HEEL)
+        json_object_set_new(o, "mode_note",
+                            json_string("rotation about the heel: the paper's approximation "
+                                        "(drops the coupling of rotation into the heel's "
+                                        "acceleration)"));
+    json_object_set_new(o, "integrator", json_string(sb_integrator_name(res->integrator)));
+    json_object_set_new(o, "mach", json_real(res->mach));
+    json_object_set_new(o, "velocity_mps", json_real(res->velocity));
+    json_object_set_new(o, "mass_kg", json_real(res->mp.mass));
+    json_object_set_new(o, "Iyy_kg_m2", json_real(res->mp.Iyy));
+    json_object_set_new(o, "x_cg_m", json_real(res->mp.xi_cg));
+    json_object_set_new(o, "r_cg_m", json_real(res->mp.r_cg));
+    json_object_set_new(o, "contact_time_s", json_real(res->contact_time));
+    json_object_set_new(o, "contact_distance_m", json_real(res->contact_distance));
+    json_object_set_new(o, "contact_point", json_string(point_name(res->contact_point)));
+    json_object_set_new(o, "in_contact_at_end", json_boolean(res->in_contact_at_end));
+    json_object_set_new(o, "separation_distance_m",
+                        res->separation_reached ? json_real(res->separation_distance)
+                                                : json_null());
+    json_object_set_new(o, "separation_reached", json_boolean(res->separation_reached));
+    json_object_set_new(o, "separation_clearance_m", json_real(d->run.separation_clearance));
+    json_object_set_new(o, "max_theta_deg", json_real(res->max_theta * 180.0 / M_PI));
+    json_object_set_new(o, "final_downrange_m", json_real(res->final_downrange));
+    json_object_set_new(o, "axial_velocity_lost_mps", json_real(res->axial_velocity_lost));
+    json_object_set_new(o, "rhs_evals", json_integer(res->rhs_evals));
+    json_object_set_new(o, "steps", json_integer(res->steps));
+    json_object_set_new(o, "events", json_integer(res->events));
+    json_object_set_new(o, "wall_time_s", json_real(res->wall_time));
+    if (res->mode == SB_MODE_CONTACT) {
+        json_object_set_new(o, "contact_impulse_Ns", json_real(res->contact_impulse));
+        json_object_set_new(o, "peak_contact_force_N", json_real(res->peak_contact_force));
+    }
+    return o;
+}
+
+int sb_result_write_csv(const sb_result *res, FILE *f)
+{
+    int contact = res->mode == SB_MODE_CONTACT;
+    fprintf(f,
+            "t_s,downrange_m,x_m,z_m,theta_deg,u_mps,w_mps,q_degps,vx_mps,heel_clearance_m,"
+            "front_clearance_m,min_clearance_m,Fx_N,Fz_N,My_Nm,regime,reflections%s\n",
+            contact ? ",contact_force_N" : "");
+    for (size_t i = 0; i < res->nsamples; i++) {
+        const sb_sample *s = &res->samples[i];
+        fprintf(f,
+                "%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%s,%d",
+                s->t, s->downrange, s->x, s->z, s->theta * 180.0 / M_PI, s->u, s->w,
+                s->q * 180.0 / M_PI, s->vx, s->heel_clearance, s->front_clearance, s->min_clearance,
+                s->Fx, s->Fz, s->My, sb_regime_name(s->regime), s->reflections);
+        if (contact) fprintf(f, ",%.9g", s->contact_force);
+        fputc('\n', f);
+    }
+    return ferror(f) ? SB_ERR_IO : SB_OK;
+}
+
+/* ---- coefficients (paper Table 3) ---- */
+
+int sb_compute_coeffs(const sb_design *d, sb_coeffs *c, char *err, size_t errlen)
+{
+    run_ctx *r = malloc(sizeof *r);
+    if (!r) return sb_fail(err, errlen, SB_ERR_NOMEM, "out of memory");
+    sb_result res;
+    double y[NEQ];
+    sb_design dd = *d;
+    dd.run.mode = SB_MODE_CG;
+    dd.init.u = dd.init.w = dd.init.q = 0.0;
+    int rc = setup(r, &dd, y, &res, err, errlen);
+    if (rc == SB_OK) {
+        sb_pose s;
+        pose_of(r, y, &s, NULL, NULL);
+        sb_loads L;
+        rc = sb_aero_loads(&r->aero, &s, &r->amode, &L);
+        if (rc != SB_OK) {
+            rc = sb_fail(err, errlen, SB_ERR_SOLVER, "non-finite seated loads");
+        } else {
+            double g = d->flight.gamma, M = d->flight.mach;
+            c->q_inf = 0.5 * g * d->flight.p_inf * M * M;
+            c->S_ref = M_PI * d->geom.R_b * d->geom.R_b;
+            c->L_ref = d->geom.L;
+            c->Fx = L.Fx;
+            c->Fz = L.Fz;
+            c->My = L.My;
+            c->CD = -L.Fx / (c->q_inf * c->S_ref);
+            c->CL = L.Fz / (c->q_inf * c->S_ref);
+            c->CM = L.My / (c->q_inf * c->S_ref * c->L_ref);
+            c->xi_ref = r->petal.mp.xi_cg;
+            c->r_ref = r->petal.mp.r_cg;
+        }
+    }
+    free(r);
+    return rc;
+}

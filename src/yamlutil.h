@@ -32,13 +32,17 @@ int sb_ynode_is_scalar(sb_ynode n);
 int sb_ynode_line(sb_ynode n); /* 1-based */
 int sb_ynode_col(sb_ynode n);  /* 1-based */
 const char *sb_ynode_scalar(sb_ynode n); /* NULL when not a scalar */
+int sb_ynode_is_quoted(sb_ynode n);      /* a scalar written in quotes (a string, never a number) */
+/* What the node is, for messages: "a mapping", "a list", "a scalar", "a quoted string",
+ * "an empty value", "nothing". */
+const char *sb_ynode_kind(sb_ynode n);
 
 /* Mapping access. sb_ymap_get returns an absent node (id 0) when the key is missing. */
 sb_ynode sb_ymap_get(sb_ynode map, const char *key);
 size_t sb_ymap_len(sb_ynode map);
 const char *sb_ymap_key_at(sb_ynode map, size_t i, sb_ynode *key_node, sb_ynode *value);
 /* Fails on the first key of map not in allowed (NULL-terminated), naming the nearest allowed
- * key: "unknown key 'cavty_amplitude', did you mean 'cavity_amplitude'?". ctx prefixes the
+ * key: "unknown key 'cavty': did you mean 'cavity'? (allowed: ...)". ctx prefixes the
  * field name in the message ("geometry.cavity"). Also fails on a duplicated key. */
 int sb_ymap_check_keys(sb_ynode map, const char *const *allowed, const char *ctx, char *err,
                        size_t errlen);
@@ -66,6 +70,21 @@ int sb_yget_string_opt(sb_ynode parent, const char *key, const char *ctx, char *
 /* One of a fixed set of words (NULL-terminated); *index receives its position. */
 int sb_yget_enum_opt(sb_ynode parent, const char *key, const char *ctx,
                      const char *const *words, int *index, char *err, size_t errlen);
+
+/* Typed reads of one node; field is the full dotted name used in messages. An absent node
+ * fails with "missing required field". Numbers: plain (unquoted) decimal scalars that strtod
+ * reads completely, finite ("12mm", "nan", ".inf", "1e999" fail); no range check. Integers:
+ * numbers with no fractional part ("1.5" fails) within [lo, hi]. Booleans: true/false/yes/no
+ * (any case, unquoted). Strings: any scalar but an empty plain one, shorter than buflen.
+ * Enums: exactly one of words, with the nearest word suggested when it is not. */
+int sb_ynode_number(sb_ynode n, const char *field, double *v, char *err, size_t errlen);
+int sb_ynode_integer(sb_ynode n, const char *field, long lo, long hi, long *v, char *err,
+                     size_t errlen);
+int sb_ynode_bool(sb_ynode n, const char *field, int *v, char *err, size_t errlen);
+int sb_ynode_string(sb_ynode n, const char *field, char *buf, size_t buflen, char *err,
+                    size_t errlen);
+int sb_ynode_enum(sb_ynode n, const char *field, const char *const *words, int *index,
+                  char *err, size_t errlen);
 
 /* Formats an error located at node n: "FILE:LINE:COL: error: FIELD: <message>". */
 int sb_yerr(sb_ynode n, const char *field, char *err, size_t errlen, const char *fmt, ...)

@@ -1,0 +1,46 @@
+/* compare.h: the design comparison table an engineer pastes into a report (`sabot compare`):
+ * for each design its mass properties, seated coefficients, contact and separation metrics,
+ * and the state at a chosen downrange distance, as Markdown, CSV or JSON.
+ * Depends on kernel.h (sb_run, sb_compute_coeffs, sb_result_at_downrange) and design.h. */
+#ifndef SB_COMPARE_H
+#define SB_COMPARE_H
+
+#include <stdio.h>
+#include "design.h"
+#include "kernel.h"
+
+typedef enum { SB_COMPARE_MD = 0, SB_COMPARE_CSV = 1, SB_COMPARE_JSON = 2 } sb_compare_format;
+
+/* One design's row, SI units. */
+typedef struct sb_compare_row {
+    char name[SB_NAME_MAX];
+    char path[SB_PATH_MAX];
+    int ok; /* the run succeeded (else err says why; the row shows it) */
+    char err[512];
+    sb_massprops mp;
+    int coeffs_ok;
+    sb_coeffs co;
+    double contact_time, contact_distance;
+    int in_contact_at_end;
+    int separation_reached;
+    double separation_distance;
+    double max_theta;    /* rad */
+    double at_downrange; /* m, the requested distance */
+    double at_clamped;   /* the distance actually used: min(requested, the run's end) */
+    double z_disp_at;    /* m, CG radial displacement from the seated position at it */
+    double theta_at;     /* rad */
+    double vlost;        /* m/s, axial velocity lost at the end */
+    double final_downrange;
+} sb_compare_row;
+
+/* Loads and runs one design (its own run settings) and fills row. Returns SB_OK, or
+ * SB_ERR_INPUT for a design file that does not load (err says why); a kernel failure is
+ * recorded in the row (row->ok = 0) and returns SB_OK. */
+int sb_compare_design(const char *path, double at_downrange, sb_compare_row *row, char *err,
+                      size_t errlen);
+
+/* Writes the table of n rows. Markdown: units in the header, columns aligned, notes on the
+ * coefficient references and on values marked by a footnote sign. */
+int sb_compare_write(const sb_compare_row *rows, size_t n, sb_compare_format fmt, FILE *f);
+
+#endif

@@ -1,0 +1,297 @@
+#!/usr/bin/env bash
+# cli_plot.sh: `sabot plot` on synthetic run, optimisation and Pareto folders, and on a shipped
+# design: every figure exists, is non-empty, the SVG carries its axis labels and legend text,
+# the PNG starts with the PNG signature, and every error exits 2 without leaving a file behind.
+# usage: bash tests/cli_plot.sh /path/to/sabot /path/to/source
+# (KEEP_PLOT_TMP=1 keeps the temporary folder, to look at the figures.)
+set -u
+SABOT=${1:?usage: cli_plot.sh SABOT SOURCE_DIR}
+SRC=${2:?usage: cli_plot.sh SABOT SOURCE_DIR}
+T=$(mktemp -d)
+[ -n "${KEEP_PLOT_TMP:-}" ] && echo "keeping $T"
+[ -n "${KEEP_PLOT_TMP:-}" ] || trap 'rm -rf "$T"' EXIT
+# Under LeakSanitizer: fontconfig, pango, cairo and glib keep process-wide caches that they never
+# free (reported as leaks at exit); suppress those libraries only, so that a leak in sabot (whose
+# allocations never pass through them) still fails the test.
+printf 'leak:%s\n' libfontconfig.so libpango-1.0.so libpangocairo-1.0.so libpangoft2-1.0.so \
+    libcairo.so libglib-2.0.so libgobject-2.0.so libharfbuzz.so libfreetype.so >"$T/lsan.supp"
+export LSAN_OPTIONS="${LSAN_OPTIONS:+$LSAN_OPTIONS:}suppressions=$T/lsan.supp:print_suppressions=0"
+pass=0
+fail=0
+ok() { pass=$((pass + 1)); }
+bad() { fail=$((fail + 1)); echo "FAIL: $*"; }
+check() { # check NAME COMMAND...: passes when the command succeeds
+    local name=$1
+    shift
+    if "$@"; then ok; else bad "$name"; fi
+}
+
+# ---- synthetic inputs ----
+# run RUN_DIR DESIGN MODE K: a trajectory whose heel is below the projectile (clearance < 0)
+# from 0.2 m to 2.3 m downrange, then rises; K scales the motion.
+make_run() {
+    mkdir -p "$1"
+    awk -v k="$4" -v mode="$3" 'BEGIN {
+        printf "t_s,downrange_m,x_m,z_m,theta_deg,u_mps,w_mps,q_degps,vx_mps,heel_clearance_m,"
+        printf "front_clearance_m,min_clearance_m,Fx_N,Fz_N,My_Nm,regime,reflections"
+        if (mode == "contact") printf ",contact_force_N"
+        printf "\n"
+        for (i = 0; i <= 120; i++) {
+            s = 0.05 * i; t = s / 1020.0
+            z = 0.0065 + 0.0004 * k * s * s
+            th = 9.0 * k * s
+            if (s < 0.2) h = 0.0; else if (s < 2.3) h = -0.0004 * sin(3.14159265 * (s - 0.2) / 2.1)
+            else h = 0.0008 * k * (s - 2.3) * (s - 2.3)
+            vx = -3.0 * k * s
+            if (s < 0.2) r = "no-gap"; else if (s < 1.5) r = "attached"
+            else if (s < 3.0) r = "mach-reflection"; else r = "detached"
+            printf "%.9g,%.6g,%.6g,%.9g,%.6g,%.4g,%.4g,%.4g,%.6g,%.9g,%.9g,%.9g,1,2,0.01,%s,%d",
+                   t, s, -0.001 * s, z, th, vx, 5 * k, 50 * k, vx, h, h + 0.001, h, r, i % 4
+            if (mode == "contact") printf ",%.4g", (h < 0 ? -h * 1e6 : 0)
+            printf "\n"
+        }
+    }' >"$1/trajectory.csv"
+    printf '{"design": "%s", "mode": "%s", "contact_time_s": 0.00206, "separation_distance_m": %s}\n' \
+        "$2" "$3" "$([ "$3" = heel ] && echo 3.1 || echo null)" >"$1/summary.json"
+}
+make_run "$T/run_conv" conventional cg 1.0
+make_run "$T/run_lift" lift cg 1.6
+make_run "$T/run_heel_c" conventional heel 0.6
+make_run "$T/run_heel_l" lift heel 0.9
+make_run "$T/run_contact" lift-hole contact 1.2
+
+mkdir -p "$T/opt"
+{
+    echo "eval,objective,status,contact_time_s,geometry.scoop.position_mm,geometry.cavity.amplitude_mm,mass.petal_mass_kg"
+    awk 'BEGIN { for (i = 1; i <= 40; i++) {
+        p = 10 + 8 * sin(i * 0.7); a = 1.5 + sin(i * 1.3); m = 0.004 + 0.001 * cos(i);
+        st = (i % 9 == 0) ? "infeasible" : "ok"
+        obj = (st == "ok") ? sprintf("%.6g", 1 + (p - 14)^2 / 20 + (a - 2)^2 + 10 / i) : (i == 18 ? "" : sprintf("%.6g", 8 + i / 10))
+        printf "%d,%s,%s,0.001,%.6g,%.6g,%.6g\n", i, obj, st, p, a, m } }'
+} >"$T/opt/history.csv"
+cat >"$T/opt/summary.json" <<'EOF'
+{"objective": 1.23, "best": {"eval": 33, "objective": 1.23, "contact_time_s": 0.001,
+ "geometry.scoop.position_mm": 14.1, "geometry.cavity.amplitude_mm": 2.05,
+ "mass.petal_mass_kg": 0.0042}}
+EOF
+
+mkdir -p "$T/par"
+cat >"$T/par/pareto.csv" <<'EOF'
+contact_time_s,separation_distance_m,geometry.scoop.position_mm,objective
+0.0021,1.2,10,0
+0.0004,3.9,18,0
+0.0011,2.1,14,0
+0.0016,1.6,12,0
+0.0002,,20,0
+0.0007,2.8,16,0
+EOF
+cat >"$T/par/baselines.csv" <<'EOF'
+design,contact_time_s,separation_distance_m
+conventional,0.0023,2.4
+lift,0.0009,3.1
+lift-hole,0.0005,4.2
+EOF
+
+# ---- helpers ----
+svg_has() { # svg_has FILE TEXT...: every TEXT is in the SVG (its <title>/<desc>)
+    local f=$1
+    shift
+    for s in "$@"; do
+        if ! grep -qF -- "$s" "$f"; then
+            echo "  $f lacks '$s'"
+            return 1
+        fi
+    done
+}
+is_png() { [ -s "$1" ] && [ "$(head -c 8 "$1" | od -An -tx1 | tr -d ' \n')" = 89504e470d0a1a0a ]; }
+is_svg() { [ -s "$1" ] && grep -q '<svg' "$1" && tail -c 20 "$1" | grep -q '</svg>'; }
+no_files() { # no_files DIR: DIR is absent or holds no figure and no temporary
+    [ ! -d "$1" ] || [ -z "$(find "$1" -name '*.svg*' -o -name '*.png*' | head -1)" ]
+}
+expect_2() { # expect_2 NAME PATTERN COMMAND...: exit 2, one stderr line matching PATTERN
+    local name=$1 pat=$2
+    shift 2
+    "$@" >"$T/out.txt" 2>"$T/err.txt"
+    local rc=$?
+    if [ $rc -ne 2 ]; then
+        bad "$name: exit $rc, expected 2"
+        return
+    fi
+    if [ "$(wc -l <"$T/err.txt")" -ne 1 ] || ! grep -qE -- "$pat" "$T/err.txt"; then
+        bad "$name: stderr '$(cat "$T/err.txt")' does not match '$pat' on one line"
+        return
+    fi
+    ok
+}
+
+# ---- plot trajectory ----
+O=$T/fig_traj
+check "trajectory: exit 0" "$SABOT" plot trajectory "$T/run_conv" "$T/run_lift" --out "$O"
+for f in cg_displacement pitch heel_clearance axial_velocity regime; do
+    check "trajectory: $f.svg is an SVG" is_svg "$O/$f.svg"
+    check "trajectory: $f.png is a PNG" is_png "$O/$f.png"
+    check "trajectory: $f.svg has the x label and both legend entries" \
+        svg_has "$O/$f.svg" "downrange distance (m)" "conventional, about CG" "lift, about CG"
+    check "trajectory: $f.svg title names rotation about the CG" \
+        svg_has "$O/$f.svg" "rotation about the CG"
+done
+check "trajectory: y labels with units" svg_has "$O/cg_displacement.svg" "CG radial displacement z - z0 (mm)"
+check "trajectory: pitch label" svg_has "$O/pitch.svg" "pitch angle θ (deg)"
+check "trajectory: clearance label, zero line, contact legend" svg_has "$O/heel_clearance.svg" \
+    "heel radial clearance (mm)" "projectile surface (clearance 0)" \
+    "contact interval (clearance &lt; 0)"
+check "trajectory: axial velocity label" svg_has "$O/axial_velocity.svg" \
+    "axial velocity relative to the projectile vx (m/s)"
+check "trajectory: regime names on the axis" svg_has "$O/regime.svg" "flow regime" no-gap \
+    attached mach-reflection detached unstarted closed
+check "trajectory: no temporaries left" [ -z "$(find "$O" -name '*.tmp.*')" ]
+
+O=$T/fig_heel
+check "trajectory heel: --format svg exit 0" "$SABOT" plot trajectory "$T/run_heel_c" "$T/run_heel_l" --out "$O" --format svg
+check "trajectory heel: labelled rotation about the heel" svg_has "$O/pitch.svg" \
+    "rotation about the heel" "conventional, about heel" "lift, about heel"
+check "trajectory heel: --format svg writes no PNG" [ ! -e "$O/pitch.png" ]
+
+O=$T/fig_contact
+check "trajectory contact: --format png exit 0" "$SABOT" plot trajectory "$T/run_contact" --out "$O" --format png
+check "trajectory contact: PNG written" is_png "$O/heel_clearance.png"
+check "trajectory contact: --format png writes no SVG" [ ! -e "$O/heel_clearance.svg" ]
+
+O=$T/fig_dup
+check "trajectory: two runs of one design" "$SABOT" plot trajectory "$T/run_conv" "$T/run_conv/" --out "$O" --format svg
+check "trajectory: duplicate labels told apart by folder" svg_has "$O/pitch.svg" "conventional, about CG [run_conv]"
+
+# ---- plot optimize ----
+check "optimize: exit 0" "$SABOT" plot optimize "$T/opt"
+for f in convergence variables; do
+    check "optimize: $f.svg" is_svg "$T/opt/$f.svg"
+    check "optimize: $f.png" is_png "$T/opt/$f.png"
+done
+check "optimize: convergence labels and legend" svg_has "$T/opt/convergence.svg" evaluation \
+    "objective (-)" "objective (status ok)" "best so far (status ok)" "objective (other status)"
+best=$(awk -F, 'NR > 1 && $3 == "ok" && (m == "" || $2 + 0 < m + 0) { m = $2 } END { print m }' "$T/opt/history.csv")
+check "optimize: title gives the best objective over the ok rows ($best)" \
+    svg_has "$T/opt/convergence.svg" "best objective $best"
+check "optimize: one panel per variable, metrics are not variables" svg_has "$T/opt/variables.svg" \
+    geometry.scoop.position_mm geometry.cavity.amplitude_mm mass.petal_mass_kg "best design"
+check "optimize: contact_time_s is not a variable panel" bash -c "! grep -q 'contact_time_s' '$T/opt/variables.svg'"
+check "optimize: --out elsewhere" "$SABOT" plot optimize "$T/opt" --out "$T/opt_out" --format svg
+check "optimize: --out folder used" is_svg "$T/opt_out/variables.svg"
+
+# ---- plot pareto ----
+check "pareto: exit 0" "$SABOT" plot pareto "$T/par"
+check "pareto: SVG" is_svg "$T/par/pareto.svg"
+check "pareto: PNG" is_png "$T/par/pareto.png"
+check "pareto: labels, legend, baselines" svg_has "$T/par/pareto.svg" "contact time (ms)" \
+    "separation distance (m)" "Pareto front (5 designs)" "baseline design" conventional lift-hole \
+    "not shown, separation not reached: 1 front row"
+mkdir -p "$T/par3" && cp "$T/par/pareto.csv" "$T/par3/"
+printf 'design,contact_time_s,separation_distance_m\r\n"lift, ""v2""",0.0009,3.1\r\n\r\nplain,0.001,null\r\n' >"$T/par3/baselines.csv"
+check "pareto: quoted fields and CRLF in baselines.csv" "$SABOT" plot pareto "$T/par3" --format svg
+check "pareto: quoted design name read whole" svg_has "$T/par3/pareto.svg" 'lift, &quot;v2&quot;' \
+    "1 baseline"
+mkdir -p "$T/par2" && cp "$T/par/pareto.csv" "$T/par2/"
+check "pareto: without baselines" "$SABOT" plot pareto "$T/par2" --format png
+check "pareto: without baselines PNG" is_png "$T/par2/pareto.png"
+
+# ---- plot design ----
+D=$SRC/designs/conventional.yaml
+check "design: exit 0" "$SABOT" plot design "$D" --out "$T/fig_design"
+check "design: SVG" is_svg "$T/fig_design/design.svg"
+check "design: PNG" is_png "$T/fig_design/design.png"
+check "design: axes in mm, face kinds, CG and heel" svg_has "$T/fig_design/design.svg" \
+    "rearward from the leading edge (mm)" "r, radius (mm)" "chamber face" "exposed face" \
+    "windward inner face" "centre of gravity (CG)" "heel" "bore R_b" "projectile surface r_p"
+for n in lift lift-hole; do
+    check "design $n: exit 0" "$SABOT" plot design "$SRC/designs/$n.yaml" --out "$T/fig_$n" --format svg
+    check "design $n: SVG" is_svg "$T/fig_$n/design.svg"
+done
+check "design lift-hole: cavity, vented face and web" svg_has "$T/fig_lift-hole/design.svg" \
+    "cavity d = h sin" "vented face" "web ("
+mkdir -p "$T/bad_design"
+printf 'name: broken\ngeometry: {projectile_radius_mm: -4}\n' >"$T/bad_design/broken.yaml"
+expect_2 "design: invalid design file" "broken.yaml" "$SABOT" plot design "$T/bad_design/broken.yaml" --out "$T/e_design"
+check "design: invalid design leaves no file" no_files "$T/e_design"
+expect_2 "design: missing design file" "nope.yaml" "$SABOT" plot design "$T/nope.yaml" --out "$T/e_design"
+expect_2 "design: missing --out" "--out" "$SABOT" plot design "$D"
+
+# ---- errors: exit 2, one line naming the file and what is missing, no file left ----
+"$SABOT" plot >/dev/null 2>&1
+check "no subcommand: exit 2" [ $? -eq 2 ]
+expect_2 "unknown subcommand" "unknown subcommand 'trajectroy'" "$SABOT" plot trajectroy "$T/run_conv" --out "$T/e1"
+expect_2 "unknown option" "unknown option '--colour'" "$SABOT" plot trajectory "$T/run_conv" --out "$T/e1" --colour red
+expect_2 "bad --format" "--format 'jpg'" "$SABOT" plot trajectory "$T/run_conv" --out "$T/e1" --format jpg
+expect_2 "--out without value" "--out needs a value" "$SABOT" plot trajectory "$T/run_conv" --out
+expect_2 "missing run folder" "nowhere: no such run folder" "$SABOT" plot trajectory "$T/run_conv" "$T/nowhere" --out "$T/e1"
+check "missing run folder: no figure" no_files "$T/e1"
+
+mkdir -p "$T/r_nosum" && cp "$T/run_conv/trajectory.csv" "$T/r_nosum/"
+expect_2 "missing summary.json" "r_nosum/summary.json: no such file" "$SABOT" plot trajectory "$T/run_conv" "$T/r_nosum" --out "$T/e2"
+check "missing summary.json: no figure" no_files "$T/e2"
+
+mkdir -p "$T/r_nocol" && cp "$T/run_conv/summary.json" "$T/r_nocol/"
+cut -d, -f1-9,11- "$T/run_conv/trajectory.csv" >"$T/r_nocol/trajectory.csv"
+expect_2 "missing column" "r_nocol/trajectory.csv: missing column 'heel_clearance_m'" "$SABOT" plot trajectory "$T/run_conv" "$T/r_nocol" --out "$T/e3"
+check "missing column: no figure" no_files "$T/e3"
+
+mkdir -p "$T/r_empty" && cp "$T/run_conv/summary.json" "$T/r_empty/"
+head -1 "$T/run_conv/trajectory.csv" >"$T/r_empty/trajectory.csv"
+expect_2 "empty trajectory" "r_empty/trajectory.csv: no data rows" "$SABOT" plot trajectory "$T/r_empty" --out "$T/e4"
+check "empty trajectory: no figure" no_files "$T/e4"
+
+mkdir -p "$T/r_badnum" && cp "$T/run_conv/summary.json" "$T/r_badnum/"
+sed '5s/^\([^,]*\),[^,]*,/\1,oops,/' "$T/run_conv/trajectory.csv" >"$T/r_badnum/trajectory.csv"
+expect_2 "non-numeric value" "trajectory.csv:5: column 'downrange_m': 'oops'" "$SABOT" plot trajectory "$T/r_badnum" --out "$T/e5"
+
+mkdir -p "$T/r_badreg" && cp "$T/run_conv/summary.json" "$T/r_badreg/"
+sed '7s/attached/sideways/;7s/no-gap/sideways/' "$T/run_conv/trajectory.csv" >"$T/r_badreg/trajectory.csv"
+expect_2 "unknown regime" "'sideways' is not a regime" "$SABOT" plot trajectory "$T/r_badreg" --out "$T/e5"
+
+mkdir -p "$T/r_badmode" && cp "$T/run_conv/trajectory.csv" "$T/r_badmode/"
+echo '{"design": "x", "mode": "spin"}' >"$T/r_badmode/summary.json"
+expect_2 "unknown mode" "mode 'spin' unknown" "$SABOT" plot trajectory "$T/r_badmode" --out "$T/e5"
+check "bad inputs: no figure" no_files "$T/e5"
+
+mkdir -p "$T/e_keep" && echo old >"$T/e_keep/pitch.svg"
+expect_2 "error keeps an earlier figure untouched" "no such run folder" "$SABOT" plot trajectory "$T/nowhere" --out "$T/e_keep"
+check "earlier figure untouched" [ "$(cat "$T/e_keep/pitch.svg")" = old ]
+
+echo x >"$T/afile"
+expect_2 "--out under a file" "afile/figs: (cannot create folder|not a folder)" "$SABOT" plot trajectory "$T/run_conv" --out "$T/afile/figs"
+mkdir -p "$T/ro" && chmod 555 "$T/ro"
+if [ "$(id -u)" -ne 0 ]; then
+    expect_2 "unwritable --out" "cannot write" "$SABOT" plot trajectory "$T/run_conv" --out "$T/ro"
+    check "unwritable --out: no file" no_files "$T/ro"
+fi
+
+expect_2 "optimize: missing folder" "nope: no such folder" "$SABOT" plot optimize "$T/nope"
+mkdir -p "$T/o1" && cp "$T/opt/summary.json" "$T/o1/"
+expect_2 "optimize: missing history.csv" "o1/history.csv: no such file" "$SABOT" plot optimize "$T/o1"
+cut -d, -f1,3- "$T/opt/history.csv" >"$T/o1/history.csv"
+expect_2 "optimize: missing objective column" "o1/history.csv: missing column 'objective'" "$SABOT" plot optimize "$T/o1"
+cut -d, -f1-5,7 "$T/opt/history.csv" >"$T/o1/history.csv"
+expect_2 "optimize: missing variable column" "missing column 'geometry.cavity.amplitude_mm'" "$SABOT" plot optimize "$T/o1"
+head -1 "$T/opt/history.csv" >"$T/o1/history.csv"
+expect_2 "optimize: empty history" "o1/history.csv: no data rows" "$SABOT" plot optimize "$T/o1"
+cp "$T/opt/history.csv" "$T/o1/" && echo '{"objective": 1}' >"$T/o1/summary.json"
+expect_2 "optimize: no best object" "o1/summary.json: missing object 'best'" "$SABOT" plot optimize "$T/o1"
+rm "$T/o1/summary.json"
+expect_2 "optimize: missing summary.json" "o1/summary.json: no such file" "$SABOT" plot optimize "$T/o1"
+check "optimize errors: no figure" no_files "$T/o1"
+
+expect_2 "pareto: missing folder" "nope: no such folder" "$SABOT" plot pareto "$T/nope"
+mkdir -p "$T/p1"
+expect_2 "pareto: missing pareto.csv" "p1/pareto.csv: no such file" "$SABOT" plot pareto "$T/p1"
+printf 'contact_time_s,objective\n0.001,1\n' >"$T/p1/pareto.csv"
+expect_2 "pareto: missing column" "p1/pareto.csv: missing column 'separation_distance_m'" "$SABOT" plot pareto "$T/p1"
+printf 'contact_time_s,separation_distance_m\n' >"$T/p1/pareto.csv"
+expect_2 "pareto: empty" "p1/pareto.csv: no data rows" "$SABOT" plot pareto "$T/p1"
+cp "$T/par/pareto.csv" "$T/p1/" && printf 'contact_time_s,separation_distance_m\n0.001,2\n' >"$T/p1/baselines.csv"
+expect_2 "pareto: baselines without design column" "p1/baselines.csv: missing column 'design'" "$SABOT" plot pareto "$T/p1"
+check "pareto errors: no figure" no_files "$T/p1"
+
+check "plot --help exits 0" bash -c "'$SABOT' plot --help >/dev/null"
+check "plot --help names the subcommands" bash -c "'$SABOT' plot --help | grep -q 'plot pareto DIR'"
+
+echo "$pass passed, $fail failed"
+[ "$fail" -eq 0 ]

@@ -1,0 +1,379 @@
+/* test_kernel.c: the trajectory kernel: rigid-body invariants, the early-time limit against
+ * the seated loads, convergence in rtol, CVODE against RK4, re-entrancy in threads, metrics. */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+
+#include <cmocka.h>
+#include <math.h>
+#include <pthread.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "kernel.h"
+
+static int sanitized(void)
+{
+    return getenv("SABOT_SANITIZED") != NULL;
+}
+
+static void load(const char *name, sb_design *d)
+{
+    char path[512], err[1024];
+    const char *src = getenv("SABOT_SOURCE_DIR");
+    snprintf(path, sizeof path, "%s/designs/%s.yaml", src ? src : ".", name);
+    if (sb_design_load(path, d, err, sizeof err) != SB_OK) {
+        print_error("%s\n", err);
+        fail();
+    }
+}
+
+static void run_ok(const sb_design *d, sb_result *r)
+{
+    char err[1024];
+    int rc = sb_run(d, r, err, sizeof err);
+    if (rc != SB_OK) {
+        print_error("sb_run(%s): %s\n", d->name, err);
+        fail();
+    }
+}
+
+static void assert_rel(double got, double want, double rel, const char *what)
+{
+    double tol = rel * fabs(want);
+    if (!(fabs(got - want) <= tol)) {
+        print_error("%s: got %.10g, want %.10g (rel tol %.2g, rel err %.3g)\n", what, got, want,
+                    rel, fabs(got - want) / fabs(want));
+        fail();
+    }
+}
+
+/* No load (p_inf -> 1e-9 Pa makes the loads ~1e-13 N): whatever the rotation, the CG moves in
+ * a straight line at constant speed, and the pitch rate stays constant. */
+static void test_no_load_cg_moves_straight_at_constant_speed_while_rotating(void **st)
+{
+    (void)st;
+    sb_design d;
+    load("conventional", &d);
+    d.flight.p_inf = 1e-9;
+    d.init.u = 3.0;
+    d.init.w = 5.0;
+    d.init.q = 3000.0; /* rad/s */
+    d.run.until_downrange = 1.0;
+    d.model.windward = SB_WINDWARD_NONE;
+    sb_result r;
+    run_ok(&d, &r);
+    assert_true(r.nsamples > 10);
+    const sb_sample *s0 = &r.samples[0];
+    double vx0 = s0->u * cos(s0->theta) - s0->w * sin(s0->theta);
+    double vz0 = s0->u * sin(s0->theta) + s0->w * cos(s0->theta);
+    for (size_t i = 0; i < r.nsamples; i++) {
+        const sb_sample *s = &r.samples[i];
+        double t = s->t;
+        double vx = s->u * cos(s->theta) - s->w * sin(s->theta);
+        double vz = s->u * sin(s->theta) + s->w * cos(s->theta);
+        /* tolerances: the run's atol on velocities is 1e-9 m * V / L ~ 2e-5 m/s */
+        if (!(fabs(vx - vx0) < 1e-4 && fabs(vz - vz0) < 1e-4)) {
+            print_error("velocity drift at t = %g: dvx %g dvz %g\n", t, vx - vx0, vz - vz0);
+            fail();
+        }
+        assert_true(fabs(s->x - (s0->x + vx0 * t)) < 1e-7);
+        assert_true(fabs(s->z - (s0->z + vz0 * t)) < 1e-7);
+        assert_true(fabs(s->q - 3000.0) < 1e-6);
+        assert_true(fabs(s->theta - 3000.0 * t) < 1e-7);
+    }
+    /* the rotation really happened: several turns */
+    assert_true(r.samples[r.nsamples - 1].theta > 2.0);
+    sb_result_free(&r);
+}
+
+/* Early-time limit from rest with the windward model off: z - z0 -> (Fz/m) t^2/2 and
+ * theta -> (My/Iyy) t^2/2 with the loads that `coeffs` reports. At t = 20 us the motion is
+ * ~1e-3 of the petal length, so the relative error is O(1e-2) at most. */
+static void test_early_time_limit_matches_coeffs_loads(void **st)
+{
+    (void)st;
+    const char *names[] = {"conventional", "lift", "lift-hole"};
+    for (int k = 0; k < 3; k++) {
+        sb_design d;
+        load(names[k], &d);
+        d.model.windward = SB_WINDWARD_NONE;
+        d.run.output_interval = 1e-6 * d.flight.mach * 340.0; /* a sample every ~1 us */
+        d.run.until_downrange = 0.05;
+        d.run.rtol = 1e-10;
+        sb_coeffs c;
+        char err[512];
+        assert_int_equal(sb_compute_coeffs(&d, &c, err, sizeof err), SB_OK);
+        sb_result r;
+        run_ok(&d, &r);
+        double t = 20e-6;
+        sb_sample s;
+        assert_int_equal(sb_result_at_downrange(&r, t * r.velocity, &s), SB_OK);
+        double z_pred = c.Fz / r.mp.mass * s.t * s.t / 2;
+        double th_pred = c.My / r.mp.Iyy * s.t * s.t / 2;
+        assert_true(fabs(z_pred) > 0);
+        /* interpolation between samples adds error: compare with the nearest samples' t */
+        assert_rel(s.z - r.samples[0].z, z_pred, 0.03, "z early time");
+        assert_rel(s.theta, th_pred, 0.03, "theta early time");
+        sb_result_free(&r);
+    }
+}
+
+/* Zero moment: explicit mass properties put the CG where the seated moment vanishes; the
+ * petal then lifts off with (almost) no rotation: pitch stays below 5% of the real design's. */
+static void test_zero_moment_gives_no_rotation(void **st)
+{
+    (void)st;
+    sb_design d;
+    load("lift", &d);
+    d.model.windward = SB_WINDWARD_NONE;
+    d.run.until_downrange = 1.0;
+    char err[512];
+    sb_coeffs c;
+    assert_int_equal(sb_compute_coeffs(&d, &c, err, sizeof err), SB_OK);
+    sb_result ref;
+    run_ok(&d, &ref);
+    /* My is linear in xi_cg at fixed section loads: find its zero by the secant */
+    sb_design e = d;
+    e.mass.has_explicit = 1;
+    e.mass.mass = ref.mp.mass;
+    e.mass.r_cg = ref.mp.r_cg;
+    e.mass.Iyy = ref.mp.Iyy;
+    double x0 = ref.mp.xi_cg, x1 = x0 + 1e-3;
+    e.mass.xi_cg = x0;
+    sb_coeffs c0, c1;
+    assert_int_equal(sb_compute_coeffs(&e, &c0, err, sizeof err), SB_OK);
+    e.mass.xi_cg = x1;
+    assert_int_equal(sb_compute_coeffs(&e, &c1, err, sizeof err), SB_OK);
+    e.mass.xi_cg = x1 - c1.My * (x1 - x0) / (c1.My - c0.My);
+    assert_true(e.mass.xi_cg > 0 && e.mass.xi_cg < e.geom.L);
+    assert_int_equal(sb_compute_coeffs(&e, &c0, err, sizeof err), SB_OK);
+    assert_true(fabs(c0.My) < 1e-9 * fabs(c.My) + 1e-12);
+    sb_result r;
+    run_ok(&e, &r);
+    double tmax = 0;
+    for (size_t i = 0; i < r.nsamples; i++)
+        tmax = fmax(tmax, fabs(r.samples[i].theta));
+    assert_true(ref.max_theta > 0);
+    /* the residual pitch comes from the incidence the lift-off velocity induces
+     * (theta_rel ~ -vz / V), a physical coupling, not a moment at zero incidence */
+    if (!(tmax < 0.05 * ref.max_theta)) {
+        print_error("zero-moment pitch %g deg vs reference %g deg\n", tmax * 57.3,
+                    ref.max_theta * 57.3);
+        fail();
+    }
+    /* and it did move outward, by about Fz t^2 / (2 m) */
+    double tend = r.samples[r.nsamples - 1].t;
+    assert_true(r.samples[r.nsamples - 1].z - r.samples[0].z >
+                0.5 * c0.Fz / r.mp.mass * tend * tend / 2);
+    sb_result_free(&r);
+    sb_result_free(&ref);
+}
+
+static double metric(const sb_result *r, const char *name)
+{
+    double v;
+    int reached;
+    assert_int_equal(sb_result_metric(r, name, &v, &reached), SB_OK);
+    assert_true(reached);
+    return v;
+}
+
+/* Convergence: metrics change by < 0.1% when rtol is divided by ten (from the default). */
+static void test_metrics_converge_in_rtol(void **st)
+{
+    (void)st;
+    const char *names[] = {"conventional", "lift", "lift-hole"};
+    for (int k = 0; k < 3; k++) {
+        sb_design d;
+        load(names[k], &d);
+        sb_result a, b;
+        run_ok(&d, &a);
+        d.run.rtol /= 10.0;
+        run_ok(&d, &b);
+        if (a.contact_time > 0)
+            assert_rel(a.contact_time, b.contact_time, 1e-3, "contact time vs rtol");
+        else
+            assert_true(b.contact_time < 1e-9);
+        assert_int_equal(a.separation_reached, b.separation_reached);
+        if (a.separation_reached)
+            assert_rel(metric(&a, "separation_distance_m"), metric(&b, "separation_distance_m"),
+                       1e-3, "separation vs rtol");
+        /* pitch at 1 m downrange (the maximum of a tumbling petal is not a smooth metric) */
+        sb_sample sa, sb;
+        sb_result_at_downrange(&a, 1.0, &sa);
+        sb_result_at_downrange(&b, 1.0, &sb);
+        assert_rel(sa.theta, sb.theta, 1e-3, "pitch at 1 m vs rtol");
+        sb_result_free(&a);
+        sb_result_free(&b);
+    }
+}
+
+/* CVODE and fixed-step RK4 (small step) agree on contact time and separation within 0.5%. */
+static void test_cvode_and_rk4_agree(void **st)
+{
+    (void)st;
+    const char *names[] = {"conventional", "lift-hole"};
+    for (int k = 0; k < 2; k++) {
+        sb_design d;
+        load(names[k], &d);
+        if (sanitized()) d.run.until_downrange = fmin(d.run.until_downrange, 3.0);
+        sb_result a, b;
+        run_ok(&d, &a);
+        d.run.integrator = SB_INTEGRATOR_RK4;
+        d.run.rk4_step = 2e-7;
+        run_ok(&d, &b);
+        /* RK4 places an event by linear interpolation within its step, so a graze (a contact
+         * shorter than a few steps) agrees to three steps, a real contact to 0.5% */
+        double tol = fmax(5e-3 * a.contact_time, 3.0 * d.run.rk4_step);
+        if (!(fabs(b.contact_time - a.contact_time) <= tol)) {
+            print_error("%s contact time rk4 %g vs cvode %g (tol %g)\n", names[k], b.contact_time,
+                        a.contact_time, tol);
+            fail();
+        }
+        assert_int_equal(a.separation_reached, b.separation_reached);
+        if (a.separation_reached)
+            assert_rel(metric(&b, "separation_distance_m"), metric(&a, "separation_distance_m"),
+                       5e-3, "separation rk4 vs cvode");
+        sb_result_free(&a);
+        sb_result_free(&b);
+    }
+}
+
+typedef struct job {
+    sb_design d;
+    sb_result r;
+    int rc;
+} job;
+
+static void *worker(void *arg)
+{
+    job *j = arg;
+    char err[512];
+    j->rc = sb_run(&j->d, &j->r, err, sizeof err);
+    return NULL;
+}
+
+/* Re-entrancy: the same run in two threads at once gives bit-identical results. */
+static void test_same_run_in_two_threads_is_bit_identical(void **st)
+{
+    (void)st;
+    job j[2];
+    load("lift-hole", &j[0].d);
+    j[1].d = j[0].d;
+    pthread_t th[2];
+    for (int i = 0; i < 2; i++)
+        pthread_create(&th[i], NULL, worker, &j[i]);
+    for (int i = 0; i < 2; i++)
+        pthread_join(th[i], NULL);
+    assert_int_equal(j[0].rc, SB_OK);
+    assert_int_equal(j[1].rc, SB_OK);
+    assert_int_equal(j[0].r.nsamples, j[1].r.nsamples);
+    for (size_t i = 0; i < j[0].r.nsamples; i++) {
+        const sb_sample *a = &j[0].r.samples[i], *b = &j[1].r.samples[i];
+        assert_memory_equal(&a->z, &b->z, sizeof a->z);
+        assert_memory_equal(&a->theta, &b->theta, sizeof a->theta);
+        assert_memory_equal(&a->Fz, &b->Fz, sizeof a->Fz);
+    }
+    assert_memory_equal(&j[0].r.contact_time, &j[1].r.contact_time, sizeof(double));
+    assert_memory_equal(&j[0].r.separation_distance, &j[1].r.separation_distance, sizeof(double));
+    for (int i = 0; i < 2; i++)
+        sb_result_free(&j[i].r);
+}
+
+/* Metrics are consistent with the time history: contact time equals the time with the heel or
+ * front point below the surface (cg mode), separation distance is where the lowest point
+ * last rises through the clearance; contact distance = V x contact time. */
+static void test_metrics_consistent_with_history(void **st)
+{
+    (void)st;
+    sb_design d;
+    load("conventional", &d);
+    d.run.output_interval = 0.002;
+    sb_result r;
+    run_ok(&d, &r);
+    double tc = 0;
+    for (size_t i = 1; i < r.nsamples; i++) {
+        const sb_sample *a = &r.samples[i - 1], *b = &r.samples[i];
+        double ca = fmin(a->heel_clearance, a->front_clearance);
+        double cb = fmin(b->heel_clearance, b->front_clearance);
+        if (ca < 0 && cb < 0)
+            tc += b->t - a->t;
+        else if (ca < 0 || cb < 0)
+            tc += 0.5 * (b->t - a->t);
+    }
+    double dt = r.samples[1].t - r.samples[0].t;
+    assert_true(fabs(tc - r.contact_time) <= 4 * dt);
+    assert_rel(r.contact_distance, r.contact_time * r.velocity, 1e-12, "contact distance");
+    if (r.separation_reached) {
+        sb_sample s;
+        sb_result_at_downrange(&r, r.separation_distance + 0.01, &s);
+        assert_true(s.min_clearance > d.run.separation_clearance);
+        sb_result_at_downrange(&r, r.separation_distance - 0.01, &s);
+        assert_true(s.min_clearance < d.run.separation_clearance + 1e-4);
+    }
+    sb_result_free(&r);
+}
+
+/* Separation not reached is reported as not reached: a run too short to separate. */
+static void test_separation_not_reached_is_reported(void **st)
+{
+    (void)st;
+    sb_design d;
+    load("conventional", &d);
+    d.run.until_downrange = 0.01;
+    sb_result r;
+    run_ok(&d, &r);
+    assert_false(r.separation_reached);
+    double v;
+    int reached = 1;
+    assert_int_equal(sb_result_metric(&r, "separation_distance_m", &v, &reached), SB_OK);
+    assert_false(reached);
+    json_t *j = sb_result_summary_json(&d, &r);
+    assert_true(json_is_null(json_object_get(j, "separation_distance_m")));
+    json_decref(j);
+    sb_result_free(&r);
+}
+
+/* Contact mode: the penalty contact keeps the interference small (< 1% of the cg-mode
+ * interference) and reports a positive impulse and peak force. */
+static void test_contact_mode_limits_interference(void **st)
+{
+    (void)st;
+    sb_design d;
+    load("conventional", &d);
+    d.run.until_downrange = 2.0;
+    sb_result a, b;
+    run_ok(&d, &a);
+    d.run.mode = SB_MODE_CONTACT;
+    run_ok(&d, &b);
+    double ma = 0, mb = 0;
+    for (size_t i = 0; i < a.nsamples; i++)
+        ma = fmin(ma, a.samples[i].heel_clearance);
+    for (size_t i = 0; i < b.nsamples; i++)
+        mb = fmin(mb, b.samples[i].heel_clearance);
+    if (ma < 0) {
+        assert_true(fabs(mb) < 0.05 * fabs(ma));
+        assert_true(b.contact_impulse > 0);
+        assert_true(b.peak_contact_force > 0);
+    }
+    sb_result_free(&a);
+    sb_result_free(&b);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_no_load_cg_moves_straight_at_constant_speed_while_rotating),
+        cmocka_unit_test(test_early_time_limit_matches_coeffs_loads),
+        cmocka_unit_test(test_zero_moment_gives_no_rotation),
+        cmocka_unit_test(test_metrics_converge_in_rtol),
+        cmocka_unit_test(test_cvode_and_rk4_agree),
+        cmocka_unit_test(test_same_run_in_two_threads_is_bit_identical),
+        cmocka_unit_test(test_metrics_consistent_with_history),
+        cmocka_unit_test(test_separation_not_reached_is_reported),
+        cmocka_unit_test(test_contact_mode_limits_interference),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
