@@ -244,6 +244,7 @@ int sb_gap_solve(double M1, double p1, double gamma, double h_in, double h_e, do
     g->s_mr = Lw;
     g->p_mr = p1;
     g->M_last = g->M_term = M1;
+    g->margin_min = 1.0;
     g->p0 = p1;
     double alpha = g->alpha;
     if (h_in <= 0.0) {
@@ -342,7 +343,9 @@ int sb_gap_solve(double M1, double p1, double gamma, double h_in, double h_e, do
             double tm, bm;
             sb_gas_theta_max(M, gamma, &tm, &bm);
             sb_gas_oblique_shock(M, tm, gamma, 0, &os);
+            os.theta_max = tm;
         }
+        g->margin_min = fmin(g->margin_min, os.theta_max - alpha);
         nshock++;
         double Ma = os.M2, pa = p * os.p2_p1;
         double xp = xf + hf / tan(os.beta); /* impingement on the projectile */
@@ -375,7 +378,9 @@ int sb_gap_solve(double M1, double p1, double gamma, double h_in, double h_e, do
             double tm, bm;
             sb_gas_theta_max(Ma, gamma, &tm, &bm);
             sb_gas_oblique_shock(Ma, tm, gamma, 0, &os2);
+            os2.theta_max = tm;
         }
+        g->margin_min = fmin(g->margin_min, os2.theta_max - alpha);
         nshock++;
         double tb = tan(os2.beta - alpha);
         double xf2 = (h_in + xp * tb) / (tb + ta); /* arrival on the face */
@@ -730,13 +735,14 @@ void sb_aero_events(const sb_aero_ctx *c, const sb_pose *s, const sb_aero_mode *
             /* the train ends in a Mach reflection on the face: margins of its last regular
              * shock (count drops when it reaches 0) and of the terminal one (count rises) */
             double tm;
-            if (m->n_regular >= 2 && gf.M_last > 1.0 &&
-                sb_gas_theta_max(gf.M_last, c->gamma, &tm, &bmax) == SB_OK)
-                g[3] = tm - alpha;
             g[4] = (gf.M_term > 1.0 && sb_gas_theta_max(gf.M_term, c->gamma, &tm, &bmax) == SB_OK)
                        ? tm - alpha
                        : -1.0;
         }
+        /* every shock the frozen count treats as regular must stay below theta_max: the
+         * smallest margin reaching 0 drops the count (also catches a stale count) */
+        if (gf.regime == SB_REGIME_ATTACHED || gf.regime == SB_REGIME_MACH_REFLECTION)
+            g[3] = gf.margin_min;
         if (gf.regime == SB_REGIME_QUASI1D || gf.regime == SB_REGIME_ATTACHED ||
             gf.regime == SB_REGIME_MACH_REFLECTION)
             g[6] = (gf.x_cap - gf.x_end) / scale;

@@ -84,10 +84,11 @@ typedef struct sb_gap_flow {
     double p_mr; /* pressure after it */
     double x_mr; /* Mach reflection position (-1 none) */
     int reflections;
-    double p0_exit; /* total pressure left at the end of the train */
-    double x_cap;   /* how far the train reaches within the cell cap */
-    double M_last;  /* Mach ahead of the last regular shock (Mach reflection) */
-    double M_term;  /* Mach ahead of the terminal (Mach) reflection */
+    double p0_exit;    /* total pressure left at the end of the train */
+    double x_cap;      /* how far the train reaches within the cell cap */
+    double M_last;     /* Mach ahead of the last regular shock (Mach reflection) */
+    double M_term;     /* Mach ahead of the terminal (Mach) reflection */
+    double margin_min; /* min over the regular shocks of theta_max(M ahead) - alpha */
 } sb_gap_flow;
 
 int sb_gap_solve(double M1, double p1, double gamma, double h_in, double h_e, double Lw,
@@ -107,7 +108,7 @@ void sb_aero_classify(const sb_aero_ctx *c, const sb_pose *s, const sb_aero_mode
  *   g[0] h_in                          the gap opens at the inner face's front end
  *   g[1] h_in - h_e                    converging / diverging
  *   g[2] theta_max(M_rel) - alpha      attached / detached (sets mode.detached)
- *   g[3] theta_max(M_{n-1}) - alpha    the last regular reflection turns Mach (n_regular - 1)
+ *   g[3] min_k theta_max(M_k) - alpha  a shock counted regular can no longer be (count drops)
  *   g[4] theta_max(M_n) - alpha        one more reflection can be regular (n_regular + 1)
  *   g[5] sealed gap: started -> mass-flow margin; unstarted -> h_e/h_in - Kantrowitz ratio
  *   g[6] cell cap: distance the capped train reaches minus the face end (quasi-1-D below 0)

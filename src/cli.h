@@ -12,6 +12,7 @@ int sb_cli_pareto(int argc, char **argv);   /* cli_opt.c */
 int sb_cli_campaign(int argc, char **argv); /* cli_opt.c */
 int sb_cli_compare(int argc, char **argv);  /* cli_opt.c */
 int sb_cli_plot(int argc, char **argv);     /* cli_plot.c */
+int sb_cli_bench(int argc, char **argv);    /* cli_bench.c */
 
 /* Strict number parsing for command-line values: the whole string must be a finite number. */
 int sb_cli_parse_double(const char *s, double *v);

@@ -41,7 +41,7 @@ static int is_help(const char *a)
 
 static int bad_usage(const char *cmd, const char *what, const char *usage)
 {
-    fprintf(stderr, "sabot %s: %s\nusage: %s\n", cmd, what, usage);
+    fprintf(stderr, "sabot %s: %s (usage: %s)\n", cmd, what, usage); /* one line */
     return 2;
 }
 

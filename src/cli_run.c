@@ -240,6 +240,14 @@ int sb_cli_coeffs(int argc, char **argv)
         return 2;
     }
     char err[ERRLEN];
+    /* every file is loaded before anything is printed: bad input writes nothing to stdout */
+    for (int i = 1; i < argc; i++) {
+        sb_design d;
+        if (argv[i][0] != '-' && sb_design_load(argv[i], &d, err, sizeof err) != SB_OK) {
+            fprintf(stderr, "%s\n", err);
+            return 2;
+        }
+    }
     json_t *arr = json_array();
     int status = 0;
     if (!json)

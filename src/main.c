@@ -21,6 +21,7 @@ static void usage(FILE *f)
             "  campaign   run a campaign of studies (threads, journal, --resume)\n"
             "  compare    design comparison table (md, csv, json)\n"
             "  plot       figures of runs, designs, optimisations and Pareto fronts\n"
+            "  bench      benchmarks: trajectories/s, ns per load, RK4 vs CVODE, optimisations\n"
             "\n"
             "`sabot COMMAND --help` describes each command; `sabot --version` prints the version.\n",
             SABOT_VERSION);
@@ -48,11 +49,12 @@ int main(int argc, char **argv)
         {"gas", sb_cli_gas},           {"run", sb_cli_run},         {"coeffs", sb_cli_coeffs},
         {"optimize", sb_cli_optimize}, {"pareto", sb_cli_pareto},   {"campaign", sb_cli_campaign},
         {"compare", sb_cli_compare},   {"plot", sb_cli_plot},
+        {"bench", sb_cli_bench},
     };
     for (size_t i = 0; i < sizeof cmds / sizeof cmds[0]; i++)
         if (!strcmp(cmd, cmds[i].name)) return cmds[i].fn(argc - 1, argv + 1);
     fprintf(stderr, "sabot: unknown command '%s' (allowed: gas, run, coeffs, optimize, pareto, "
-                    "campaign, compare, plot; see sabot --help)\n",
+                    "campaign, compare, plot, bench; see sabot --help)\n",
             cmd);
     return 2;
 }

@@ -208,7 +208,7 @@ static char *read_text(const char *path, char *err, size_t errlen)
 {
     FILE *f = fopen(path, "rb");
     if (!f) {
-        sb_fail(err, errlen, SB_ERR_IO, "%s: cannot read: %s", path, strerror(errno));
+        sb_fail(err, errlen, SB_ERR_IO, "%s: error: cannot read: %s", path, strerror(errno));
         return NULL;
     }
     size_t cap = 4096, n = 0;

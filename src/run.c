@@ -520,6 +520,23 @@ static int run_cvode(run_ctx *r, double *y0, sb_result *res, char *err, size_t e
             status = sb_fail(err, errlen, SB_ERR_NOMEM, "out of memory");
             break;
         }
+        {
+            /* safety net at every output time: frozen flow flags that no longer match the
+             * state (an event function that jumped over zero) are refreshed and the solver
+             * re-initialised, so a stale flag lives at most one output interval */
+            sb_pose ps;
+            pose_of(r, yy, &ps, NULL, NULL);
+            sb_aero_mode fresh;
+            sb_aero_classify(&r->aero, &ps, &r->amode, &fresh);
+            if (fresh.n_regular != r->amode.n_regular || fresh.detached != r->amode.detached) {
+                r->amode.n_regular = fresh.n_regular;
+                r->amode.detached = fresh.detached;
+                nsteps_total += ns;
+                CVodeReInit(cv, t, y);
+                res->events++;
+                ns = 0;
+            }
+        }
         if (nsteps_total + ns > d->run.max_steps) {
             status = sb_fail(err, errlen, SB_ERR_SOLVER,
                              "step limit (run.max_steps = %ld) reached at t = %.6g s",

@@ -62,6 +62,9 @@ static void test_no_load_cg_moves_straight_at_constant_speed_while_rotating(void
     d.init.q = 3000.0; /* rad/s */
     d.run.until_downrange = 1.0;
     d.model.windward = SB_WINDWARD_NONE;
+    /* tight tolerances: the invariant is checked, not the default accuracy */
+    d.run.rtol = 1e-11;
+    d.run.atol_length = 1e-12;
     sb_result r;
     run_ok(&d, &r);
     assert_true(r.nsamples > 10);
@@ -73,8 +76,8 @@ static void test_no_load_cg_moves_straight_at_constant_speed_while_rotating(void
         double t = s->t;
         double vx = s->u * cos(s->theta) - s->w * sin(s->theta);
         double vz = s->u * sin(s->theta) + s->w * cos(s->theta);
-        /* tolerances: the run's atol on velocities is 1e-9 m * V / L ~ 2e-5 m/s */
-        if (!(fabs(vx - vx0) < 1e-4 && fabs(vz - vz0) < 1e-4)) {
+        /* the run's atol on velocities is 1e-12 m * V / L ~ 2e-8 m/s */
+        if (!(fabs(vx - vx0) < 1e-5 && fabs(vz - vz0) < 1e-5)) {
             print_error("velocity drift at t = %g: dvx %g dvz %g\n", t, vx - vx0, vz - vz0);
             fail();
         }

@@ -1,0 +1,44 @@
+#!/usr/bin/env bash
+# The README's main command: installs the dependencies, builds sabot (Release), and runs the main
+# job: the optimisation campaign on the shipped designs (objectives/default-campaign.yaml), the
+# baseline trajectories of the shipped designs, their comparison table and the figures.
+# Everything is written under results/ (results/campaign, results/runs, results/figures,
+# results/comparison.md); earlier main-job results there are replaced (--force).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+if [ "${SABOT_SKIP_INSTALL:-0}" != "1" ]; then bash scripts/install-deps.sh; fi
+cmake -S . -B build -DCMAKE_BUILD_TYPE=Release
+cmake --build build -j"$(nproc)"
+S=./build/sabot
+mkdir -p results
+echo "== campaign: objectives/default-campaign.yaml -> results/campaign"
+$S campaign objectives/default-campaign.yaml --out results/campaign --force --jobs "$(nproc)"
+echo "== baseline trajectories -> results/runs"
+for d in conventional lift lift-hole hvp016; do
+  $S run "designs/$d.yaml" --out "results/runs/$d" --force >/dev/null
+  $S run "designs/$d.yaml" --mode heel --out "results/runs/$d-heel" --force >/dev/null
+done
+echo "== figures -> results/figures"
+$S plot trajectory results/runs/conventional results/runs/lift results/runs/lift-hole \
+  --out results/figures/mach3-cg
+$S plot trajectory results/runs/conventional-heel results/runs/lift-heel results/runs/lift-hole-heel \
+  --out results/figures/mach3-heel
+$S plot trajectory results/runs/hvp016 --out results/figures/hvp016
+for d in conventional lift lift-hole; do
+  $S plot design "designs/$d.yaml" --out "results/figures/design-$d"
+done
+for s in results/campaign/*/; do
+  if [ -f "$s/pareto.csv" ]; then $S plot pareto "$s"; elif [ -f "$s/history.csv" ]; then $S plot optimize "$s"; fi
+done
+echo "== comparison table -> results/comparison.md"
+$S compare designs/conventional.yaml designs/lift.yaml designs/lift-hole.yaml \
+  results/campaign/conventional/best.yaml results/campaign/lift/best.yaml \
+  results/campaign/lift-hole/best.yaml --format md --at-downrange 2 > results/comparison.md.tmp
+mv results/comparison.md.tmp results/comparison.md
+$S coeffs designs/conventional.yaml designs/lift.yaml designs/lift-hole.yaml designs/hvp016.yaml \
+  > results/coeffs.txt
+echo
+cat results/campaign/campaign.csv | cut -d, -f1-8
+echo
+cat results/comparison.md
+echo "done: results/campaign/campaign.csv, results/comparison.md, results/figures/"

@@ -1,0 +1,134 @@
+#!/usr/bin/env bash
+# cli_kill.sh: a campaign killed at any moment resumes to the tables of a run never interrupted.
+# A small campaign over the shipped objectives/min-contact.yaml (~1 s) is run once for the
+# reference tables; then it is started again and killed with SIGKILL after delays spread from
+# 0.05 s to the reference run's length (20 kill points; 5 under SABOT_SANITIZED=1), resumed with
+# --resume, and its campaign.csv and history tables must equal the reference byte for byte, every
+# complete journal line must be valid JSON (jq), and the journal must hold each reference
+# evaluation key (study, task, eval) exactly once. SIGINT and SIGTERM must end the run cleanly
+# (exit 130, outputs written and marked interrupted, journal intact) and it must resume the same.
+# usage: bash tests/cli_kill.sh /path/to/sabot /path/to/source
+set -u
+SABOT=${1:?usage: cli_kill.sh SABOT SOURCE_DIR}
+SRC=${2:?usage: cli_kill.sh SABOT SOURCE_DIR}
+T=$(mktemp -d /tmp/sabot-cli-kill.XXXXXX)
+trap 'rm -rf "$T"' EXIT
+pass=0
+fail=0
+ok() { pass=$((pass + 1)); echo "ok   - $1"; }
+bad() { fail=$((fail + 1)); echo "FAIL - $1"; }
+check() { if eval "$2"; then ok "$1"; else bad "$1"; fi; }
+NKILL=20
+[ "${SABOT_SANITIZED:-0}" = 1 ] && NKILL=5
+if ! command -v jq >/dev/null; then
+    echo "jq not found: cannot check the journal"
+    echo "0 passed, 1 failed"
+    exit 1
+fi
+
+cat >"$T/camp.yaml" <<EOF
+name: kill-test
+studies:
+  - {name: opt, kind: optimize, objective: $SRC/objectives/min-contact.yaml, starts: 2, maxeval: 25}
+  - name: sweep
+    kind: parameter
+    objective: $SRC/objectives/min-contact.yaml
+    sampling: grid
+    variables:
+      geometry.cavity.amplitude_mm: {lower: 2, upper: 5, points: 4}
+      mass.petal_mass_kg: {lower: 0.012, upper: 0.016, points: 2}
+EOF
+STUDIES="opt sweep"
+now() { date +%s.%N; }
+same_tables() { # same campaign.csv and study history tables in $1 and $2
+    cmp -s "$1/campaign.csv" "$2/campaign.csv" || return 1
+    for s in $STUDIES; do cmp -s "$1/$s/history.csv" "$2/$s/history.csv" || return 1; done
+}
+# the evaluation keys of a journal, one "study task eval" a line (header skipped)
+keys() { jq -r 'select(.study != null) | "\(.study) \(.task) \(.eval)"' "$1"; }
+# every newline-terminated line of a journal is valid JSON
+complete_lines_valid() {
+    local n
+    n=$(wc -l <"$1")
+    [ "$n" -eq 0 ] && return 0
+    head -n "$n" "$1" | jq -c . >/dev/null 2>&1
+}
+journal_ok() { # valid, and the reference keys each exactly once
+    complete_lines_valid "$1/journal.jsonl" || return 1
+    [ -z "$(keys "$1/journal.jsonl" | sort | uniq -d)" ] || return 1
+    [ "$(keys "$1/journal.jsonl" | sort)" = "$(keys "$T/ref/journal.jsonl" | sort)" ]
+}
+
+t0=$(now)
+"$SABOT" campaign "$T/camp.yaml" --out "$T/ref" --jobs 1 --quiet >/dev/null 2>"$T/ref.err"
+rc=$?
+t1=$(now)
+LEN=$(awk -v a="$t0" -v b="$t1" 'BEGIN { printf "%.3f", b - a }')
+check "reference campaign exits 0 ($LEN s)" "[ $rc -eq 0 ]"
+nkeys=$(keys "$T/ref/journal.jsonl" | wc -l)
+check "reference journal: valid JSON, $nkeys evaluations, no key twice" \
+    "jq -c . $T/ref/journal.jsonl >/dev/null && [ $nkeys -gt 10 ] && [ -z \"\$(keys $T/ref/journal.jsonl | sort | uniq -d)\" ]"
+
+# ---- SIGKILL at NKILL moments spread over the run ----
+midway=0
+for i in $(seq 0 $((NKILL - 1))); do
+    delay=$(awk -v i="$i" -v n="$NKILL" -v L="$LEN" 'BEGIN { printf "%.3f", 0.05 + (n > 1 ? i * (L - 0.05) / (n - 1) : 0) }')
+    d="$T/k$i"
+    "$SABOT" campaign "$T/camp.yaml" --out "$d" --jobs 2 --quiet >/dev/null 2>&1 &
+    pid=$!
+    sleep "$delay"
+    if kill -9 $pid 2>/dev/null; then
+        wait $pid 2>/dev/null
+        got=$(cat "$d/journal.jsonl" 2>/dev/null | wc -l)
+        [ "$got" -gt 1 ] && [ "$got" -le "$nkeys" ] && midway=$((midway + 1))
+    else
+        wait $pid 2>/dev/null
+        got=done
+    fi
+    what="kill -9 at $delay s ($got journal lines)"
+    if [ -e "$d/journal.jsonl" ] && ! complete_lines_valid "$d/journal.jsonl"; then
+        bad "$what: a complete journal line is not valid JSON"
+    fi
+    "$SABOT" campaign "$T/camp.yaml" --out "$d" --resume --jobs 1 --quiet >/dev/null 2>"$d.err"
+    rc=$?
+    if [ $rc -eq 0 ] && same_tables "$T/ref" "$d" && journal_ok "$d"; then
+        ok "$what: resumed, tables equal the reference, journal complete"
+    else
+        bad "$what: resume exit $rc, tables $(same_tables "$T/ref" "$d" && echo same || echo differ), journal $(journal_ok "$d" && echo ok || echo bad)"
+        head -3 "$d.err" | sed 's/^/    /'
+    fi
+    tmps=$(find "$d" -name '*.tmp.*' | head -1)
+    [ -n "$tmps" ] && bad "$what: temporary file left: $tmps"
+done
+check "kills landed part-way through the run ($midway of $NKILL)" "[ $midway -ge $((NKILL / 2)) ]"
+
+# ---- SIGINT and SIGTERM: a clean stop, marked interrupted, then resumed ----
+for sig in INT TERM; do
+    d="$T/sig$sig"
+    "$SABOT" campaign "$T/camp.yaml" --out "$d" --jobs 2 --quiet >/dev/null 2>"$d.err1" &
+    pid=$!
+    # wait for a third of the evaluations so that the signal lands mid-run
+    for _ in $(seq 1 2000); do
+        [ "$(cat "$d/journal.jsonl" 2>/dev/null | wc -l)" -gt $((nkeys / 3)) ] && break
+        kill -0 $pid 2>/dev/null || break
+        sleep 0.005
+    done
+    kill -$sig $pid 2>/dev/null
+    wait $pid
+    rc=$?
+    check "SIG$sig: exit 130 (interrupted, not a crash: $rc)" "[ $rc -eq 130 ]"
+    check "SIG$sig: campaign.csv written and a study marked interrupted" \
+        "[ -s $d/campaign.csv ] && grep -q ',interrupted,' $d/campaign.csv"
+    check "SIG$sig: a study summary says interrupted: true" \
+        "grep -lq '\"interrupted\": true' $d/*/summary.json"
+    check "SIG$sig: journal intact (every line valid JSON, no key twice)" \
+        "jq -c . $d/journal.jsonl >/dev/null 2>&1 && [ -z \"\$(keys $d/journal.jsonl | sort | uniq -d)\" ]"
+    check "SIG$sig: no temporary file left" "[ -z \"\$(find $d -name '*.tmp.*')\" ]"
+    "$SABOT" campaign "$T/camp.yaml" --out "$d" --resume --jobs 1 --quiet >/dev/null 2>"$d.err2"
+    rc=$?
+    check "SIG$sig: --resume exits 0, tables equal the reference, journal complete" \
+        "[ $rc -eq 0 ] && same_tables $T/ref $d && journal_ok $d"
+done
+
+echo "$pass passed, $fail failed ($NKILL kill points)"
+[ $fail -eq 0 ]
