@@ -490,7 +490,23 @@ struct sb_campaign {
     study *studies;
     size_t n;
     int single;
+    /* task filter (MPI ranks, mpi_campaign.h): run task `index` of `phase` only when it
+     * returns non-zero; NULL runs every task */
+    int (*keep)(int phase, size_t index, void *ud);
+    void *keep_ud;
 };
+
+/* Declared in mpi_campaign.h: which tasks this process runs (phase 1: baselines, starts,
+ * parameter points, the ends of fronts; phase 2: re-evaluations and bounded Pareto runs, in
+ * the order sb_campaign_run lists them). Skipped tasks leave their records empty. */
+void sb_campaign_set_task_filter(sb_campaign *c, int (*keep)(int phase, size_t index, void *ud),
+                                 void *ud);
+void sb_campaign_set_task_filter(sb_campaign *c, int (*keep)(int phase, size_t index, void *ud),
+                                 void *ud)
+{
+    c->keep = keep;
+    c->keep_ud = ud;
+}
 
 typedef struct crun {
     sb_campaign *c;
@@ -1103,6 +1119,7 @@ typedef struct pool {
     crun *r;
     task *tasks;
     size_t n;
+    int phase;
     atomic_size_t next;
 } pool;
 
@@ -1154,16 +1171,19 @@ static void *worker(void *arg)
     for (;;) {
         size_t i = atomic_fetch_add(&p->next, 1);
         if (i >= p->n) break;
+        const sb_campaign *c = p->r->c;
+        if (c->keep && !c->keep(p->phase, i, c->keep_ud)) continue; /* another rank's */
         run_task(p->r, &p->tasks[i]);
     }
     return NULL;
 }
 
-static void run_pool(crun *r, task *tasks, size_t n)
+static void run_pool(crun *r, task *tasks, size_t n, int phase)
 {
     if (n == 0) return;
     pool p;
     p.r = r;
+    p.phase = phase;
     p.tasks = tasks;
     p.n = n;
     atomic_init(&p.next, 0);
@@ -1919,7 +1939,7 @@ int sb_campaign_run(sb_campaign *c, const char *dir, const sb_campaign_opts *o, 
         if (s->opt && sb_optimizer_wrapped(s->opt))
             logf_run(&r, "%s: %s", s->name, sb_optimizer_algorithm_note(s->opt));
     }
-    if (!st) run_pool(&r, tasks, nt);
+    if (!st) run_pool(&r, tasks, nt, 1);
     /* phase 2: re-evaluations of the best points, the bounded runs of each front */
     int stopped = o->stop && atomic_load(o->stop);
     nt = 0;
@@ -1940,7 +1960,7 @@ int sb_campaign_run(sb_campaign *c, const char *dir, const sb_campaign_opts *o, 
                 tasks[nt++] = (task){.s = s, .kind = T_PHASE, .k = p};
         }
     }
-    if (!st) run_pool(&r, tasks, nt);
+    if (!st) run_pool(&r, tasks, nt, 2);
     free(tasks);
     /* outputs, in study order */
     int any_failed = 0, any_interrupted = 0;

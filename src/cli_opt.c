@@ -13,6 +13,9 @@
 #include "cli.h"
 #include "compare.h"
 #include "fsutil.h"
+#ifdef SABOT_HAVE_MPI
+#include "mpi_campaign.h"
+#endif
 
 #define EXIT_INTERRUPTED 130
 
@@ -275,7 +278,18 @@ int sb_cli_campaign(int argc, char **argv)
     o.stop = &g_stop;
     o.log = quiet ? NULL : stderr;
     install_handlers();
+#ifdef SABOT_HAVE_MPI
+    /* under mpirun / srun: the tasks spread over the ranks, rank 0 writes (mpi_campaign.h) */
+    int mpi_rank = 0;
+    int st = sb_mpi_launched() ? sb_mpi_campaign_run(c, dir, &o, &mpi_rank, err, sizeof err)
+                               : sb_campaign_run(c, dir, &o, err, sizeof err);
+    if (mpi_rank != 0) {
+        sb_campaign_free(c);
+        return st == SB_OK ? 0 : st == SB_ERR_INPUT ? 2 : st == SB_ERR_INTERRUPTED ? 130 : 1;
+    }
+#else
     int st = sb_campaign_run(c, dir, &o, err, sizeof err);
+#endif
     int any = 0;
     for (size_t i = 0; i < sb_campaign_nstudies(c); i++) {
         json_t *j = sb_campaign_study_summary(c, i);

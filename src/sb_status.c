@@ -11,8 +11,15 @@ int sb_fail(char *err, size_t errlen, int status, const char *fmt, ...)
         va_start(ap, fmt);
         vsnprintf(err, errlen, fmt, ap);
         va_end(ap);
+        sb_one_line(err);
     }
     return status;
+}
+
+void sb_one_line(char *msg)
+{
+    for (char *p = msg; p && *p; p++)
+        if (*p == '\n' || *p == '\r') *p = ' ';
 }
 
 const char *sb_status_name(int status)

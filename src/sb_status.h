@@ -22,6 +22,10 @@ typedef enum sb_status {
 int sb_fail(char *err, size_t errlen, int status, const char *fmt, ...)
     __attribute__((format(printf, 4, 5)));
 
+/* Makes msg one line: newlines (from a quoted value, e.g. a multi-line YAML scalar) become
+ * spaces. sb_fail() and the located YAML errors apply it. */
+void sb_one_line(char *msg);
+
 /* A short name for a status ("ok", "input", "domain", "solver", "io", "nomem", "interrupted"). */
 const char *sb_status_name(int status);
 

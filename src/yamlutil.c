@@ -297,6 +297,7 @@ static int vyerr(sb_ynode n, const char *field, char *err, size_t errlen, const 
         k = j >= 0 ? k + j : k;
     }
     if (k >= 0 && (size_t)k < errlen) vsnprintf(err + k, errlen - (size_t)k, fmt, ap);
+    if (errlen > 0) sb_one_line(err);
     return SB_ERR_INPUT;
 }
 

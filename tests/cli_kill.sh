@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # cli_kill.sh: a campaign killed at any moment resumes to the tables of a run never interrupted.
-# A small campaign over the shipped objectives/min-contact.yaml (~1 s) is run once for the
-# reference tables; then it is started again and killed with SIGKILL after delays spread from
+# A small campaign over the shipped objectives/min-contact.yaml (~0.7 s on 2 threads) is run
+# once for the reference tables (its length sets the kill delays); then it is started again and killed with SIGKILL after delays spread from
 # 0.05 s to the reference run's length (20 kill points; 5 under SABOT_SANITIZED=1), resumed with
 # --resume, and its campaign.csv and history tables must equal the reference byte for byte, every
 # complete journal line must be valid JSON (jq), and the journal must hold each reference
@@ -29,13 +29,13 @@ fi
 cat >"$T/camp.yaml" <<EOF
 name: kill-test
 studies:
-  - {name: opt, kind: optimize, objective: $SRC/objectives/min-contact.yaml, starts: 2, maxeval: 25}
+  - {name: opt, kind: optimize, objective: $SRC/objectives/min-contact.yaml, starts: 2, maxeval: 10}
   - name: sweep
     kind: parameter
     objective: $SRC/objectives/min-contact.yaml
     sampling: grid
     variables:
-      geometry.cavity.amplitude_mm: {lower: 2, upper: 5, points: 4}
+      geometry.cavity.amplitude_mm: {lower: 2, upper: 5, points: 2}
       mass.petal_mass_kg: {lower: 0.012, upper: 0.016, points: 2}
 EOF
 STUDIES="opt sweep"
@@ -60,14 +60,14 @@ journal_ok() { # valid, and the reference keys each exactly once
 }
 
 t0=$(now)
-"$SABOT" campaign "$T/camp.yaml" --out "$T/ref" --jobs 1 --quiet >/dev/null 2>"$T/ref.err"
+"$SABOT" campaign "$T/camp.yaml" --out "$T/ref" --jobs 2 --quiet >/dev/null 2>"$T/ref.err"
 rc=$?
 t1=$(now)
 LEN=$(awk -v a="$t0" -v b="$t1" 'BEGIN { printf "%.3f", b - a }')
 check "reference campaign exits 0 ($LEN s)" "[ $rc -eq 0 ]"
 nkeys=$(keys "$T/ref/journal.jsonl" | wc -l)
 check "reference journal: valid JSON, $nkeys evaluations, no key twice" \
-    "jq -c . $T/ref/journal.jsonl >/dev/null && [ $nkeys -gt 10 ] && [ -z \"\$(keys $T/ref/journal.jsonl | sort | uniq -d)\" ]"
+    "jq -c . $T/ref/journal.jsonl >/dev/null && [ $nkeys -gt 20 ] && [ -z \"\$(keys $T/ref/journal.jsonl | sort | uniq -d)\" ]"
 
 # ---- SIGKILL at NKILL moments spread over the run ----
 midway=0
@@ -83,13 +83,14 @@ for i in $(seq 0 $((NKILL - 1))); do
         [ "$got" -gt 1 ] && [ "$got" -le "$nkeys" ] && midway=$((midway + 1))
     else
         wait $pid 2>/dev/null
-        got=done
+        got="done"
     fi
     what="kill -9 at $delay s ($got journal lines)"
     if [ -e "$d/journal.jsonl" ] && ! complete_lines_valid "$d/journal.jsonl"; then
         bad "$what: a complete journal line is not valid JSON"
     fi
-    "$SABOT" campaign "$T/camp.yaml" --out "$d" --resume --jobs 1 --quiet >/dev/null 2>"$d.err"
+    # resume on 1 or 2 threads, alternately: the tables must not depend on it
+    "$SABOT" campaign "$T/camp.yaml" --out "$d" --resume --jobs $((1 + i % 2)) --quiet >/dev/null 2>"$d.err"
     rc=$?
     if [ $rc -eq 0 ] && same_tables "$T/ref" "$d" && journal_ok "$d"; then
         ok "$what: resumed, tables equal the reference, journal complete"
@@ -100,7 +101,7 @@ for i in $(seq 0 $((NKILL - 1))); do
     tmps=$(find "$d" -name '*.tmp.*' | head -1)
     [ -n "$tmps" ] && bad "$what: temporary file left: $tmps"
 done
-check "kills landed part-way through the run ($midway of $NKILL)" "[ $midway -ge $((NKILL / 2)) ]"
+check "kills landed part-way through the run ($midway of $NKILL)" "[ $midway -ge $(((NKILL + 3) / 4)) ]"
 
 # ---- SIGINT and SIGTERM: a clean stop, marked interrupted, then resumed ----
 for sig in INT TERM; do

@@ -1,0 +1,256 @@
+#!/usr/bin/env bash
+# cli_badinput.sh: the catalogue of bad inputs. Each bad design, objective or campaign file (or
+# bad command-line value) is run through the real program (run, coeffs, optimize, campaign,
+# compare) and must exit 2 with exactly one line on stderr, "FILE:LINE:COL: error: FIELD: ..."
+# (or "FILE: error: ..." without a position, "sabot CMD: ..." for a command-line value) naming
+# the expected field and a stated key phrase, nothing on stdout, and no output written. Also: an
+# existing output folder is not overwritten without --force, and no *.tmp.* file is left behind.
+# usage: bash tests/cli_badinput.sh /path/to/sabot /path/to/source
+set -u
+SABOT=${1:?usage: cli_badinput.sh SABOT SOURCE_DIR}
+SRC=${2:?usage: cli_badinput.sh SABOT SOURCE_DIR}
+T=$(mktemp -d /tmp/sabot-cli-bad.XXXXXX)
+trap 'rm -rf "$T"' EXIT
+pass=0
+fail=0
+ncase=0
+ok() { pass=$((pass + 1)); echo "ok   - $1"; }
+bad() { fail=$((fail + 1)); echo "FAIL - $1"; }
+
+# regex-quote a literal string for grep -E
+req() { printf '%s' "$1" | sed 's/[][\.*^$+?(){}|/]/\\&/g'; }
+
+# expect LOC FIELD PHRASE -- CMD ARGS...
+#   LOC: "FILE:L" (a located line FILE:L:COL), "FILE:*" (located, any line),
+#        "FILE:" (FILE: error: ..., no position), "cli:CMD" (sabot CMD: ..., a command-line value)
+#   FIELD: the field the message is about ("" for none); PHRASE: a key phrase of the message.
+# The command gets --out $T/out.N appended when it takes one (run, optimize, campaign).
+expect() {
+    local loc=$1 field=$2 phrase=$3
+    shift 4
+    ncase=$((ncase + 1))
+    local out="$T/out.$ncase" cmd=$1
+    local args=("$@")
+    case $cmd in run | optimize | campaign | pareto) args+=(--out "$out") ;; esac
+    "$SABOT" "${args[@]}" >"$T/stdout" 2>"$T/stderr"
+    local rc=$?
+    local nl re file line
+    nl=$(wc -l <"$T/stderr")
+    case $loc in
+    cli:*) re="^sabot ${loc#cli:}: .*" ;;
+    *:\*) re="^$(req "${loc%:\*}"):[0-9]+:[0-9]+: error: " ;;
+    *:) re="^$(req "${loc%:}"): error: " ;;
+    *)
+        file=${loc%:*}
+        line=${loc##*:}
+        [ -z "$line" ] && line='[0-9]+'
+        re="^$(req "$file"):$line:[0-9]+: error: "
+        ;;
+    esac
+    [ -n "$field" ] && re="$re.*$(req "$field"): "
+    re="$re.*$(req "$phrase")"
+    local what="case $ncase: $cmd ${args[1]##*/} -> $field '$phrase'"
+    local why=""
+    [ $rc -eq 2 ] || why="$why exit $rc;"
+    [ "$nl" -eq 1 ] || why="$why $nl stderr lines;"
+    grep -Eq -- "$re" "$T/stderr" || why="$why message does not match /$re/;"
+    [ -s "$T/stdout" ] && why="$why stdout not empty;"
+    [ -e "$out" ] && why="$why $out created;"
+    if [ -z "$why" ]; then ok "$what"; else
+        bad "$what:$why"
+        sed 's/^/    stderr: /' "$T/stderr" | head -3
+    fi
+}
+
+# ---- design files: variants of designs/lift-hole.yaml ----
+BASE="$SRC/designs/lift-hole.yaml"
+D="$T/d"
+mkdir -p "$D"
+# dvar NAME SED-EXPR: the shipped design with one edit
+dvar() { sed "$2" "$BASE" >"$D/$1.yaml"; }
+# line of the first match of a pattern in a file
+ln() { grep -n -m1 -- "$2" "$1" | cut -d: -f1; }
+
+dvar unclosed 's/^  mach: 3 .*/  mach: [3, 4/'
+expect "$D/unclosed.yaml:*" "yaml" "did not find expected" -- run "$D/unclosed.yaml"
+dvar tab 's/^  mach: 3/\tmach: 3/'
+expect "$D/tab.yaml:*" "yaml" "tabs cannot indent" -- run "$D/tab.yaml"
+dvar wrongtype 's/^  mach: 3 .*/  mach: fast/'
+expect "$D/wrongtype.yaml:$(ln "$D/wrongtype.yaml" 'mach: fast')" "flight.mach" "number" -- run "$D/wrongtype.yaml"
+dvar mapfornum 's/^  mach: 3 .*/  mach: {a: 1}/'
+expect "$D/mapfornum.yaml:$(ln "$D/mapfornum.yaml" 'mach: {')" "flight.mach" "" -- coeffs "$D/mapfornum.yaml"
+dvar missing '/^  mach: 3/d'
+expect "$D/missing.yaml:*" "flight.mach" "missing required" -- run "$D/missing.yaml"
+dvar unknown 's/^  mach: 3/  mahc: 3/'
+expect "$D/unknown.yaml:$(ln "$D/unknown.yaml" 'mahc')" "flight.mahc" "did you mean 'mach'" -- run "$D/unknown.yaml"
+dvar dup 's/^  mach: 3 .*/  mach: 3\n  mach: 4/'
+expect "$D/dup.yaml:$(ln "$D/dup.yaml" 'mach: 4')" "flight.mach" "duplicate" -- run "$D/dup.yaml"
+dvar unit 's/^  petal_length_mm: 45 .*/  petal_length_mm: 45mm/'
+expect "$D/unit.yaml:$(ln "$D/unit.yaml" '45mm')" "geometry.petal_length_mm" "number" -- run "$D/unit.yaml"
+dvar nan 's/^  mach: 3 .*/  mach: .nan/'
+expect "$D/nan.yaml:$(ln "$D/nan.yaml" 'mach: .nan')" "flight.mach" "finite" -- run "$D/nan.yaml"
+dvar nanword 's/^  mach: 3 .*/  mach: nan/'
+expect "$D/nanword.yaml:$(ln "$D/nanword.yaml" 'mach: nan')" "flight.mach" "" -- compare "$D/nanword.yaml"
+dvar inf 's/^  p_inf_Pa: 101325 .*/  p_inf_Pa: .inf/'
+expect "$D/inf.yaml:$(ln "$D/inf.yaml" 'p_inf_Pa: .inf')" "flight.p_inf_Pa" "finite" -- run "$D/inf.yaml"
+dvar mach1 's/^  mach: 3 .*/  mach: 1.0/'
+expect "$D/mach1.yaml:$(ln "$D/mach1.yaml" 'mach: 1.0')" "flight.mach" "" -- run "$D/mach1.yaml"
+dvar mach05 's/^  mach: 3 .*/  mach: 0.5/'
+expect "$D/mach05.yaml:$(ln "$D/mach05.yaml" 'mach: 0.5')" "flight.mach" "" -- coeffs "$D/mach05.yaml"
+dvar neglen 's/^  petal_length_mm: 45 .*/  petal_length_mm: -45/'
+expect "$D/neglen.yaml:$(ln "$D/neglen.yaml" 'petal_length_mm: -45')" "geometry.petal_length_mm" "" -- run "$D/neglen.yaml"
+dvar zerorp 's/^  projectile_radius_mm: 4.0 .*/  projectile_radius_mm: 0/'
+expect "$D/zerorp.yaml:$(ln "$D/zerorp.yaml" 'projectile_radius_mm: 0')" "geometry.projectile_radius_mm" "" -- run "$D/zerorp.yaml"
+dvar zerorho 's/^  density_kg_m3: 2800 .*/  density_kg_m3: 0/'
+expect "$D/zerorho.yaml:$(ln "$D/zerorho.yaml" 'density_kg_m3: 0')" "geometry.density_kg_m3" "" -- run "$D/zerorho.yaml"
+dvar negmass 's/^model:/mass:\n  petal_mass_kg: -0.01\nmodel:/'
+expect "$D/negmass.yaml:$(ln "$D/negmass.yaml" 'petal_mass_kg: -0.01')" "mass.petal_mass_kg" "" -- run "$D/negmass.yaml"
+dvar deepcav 's/^    amplitude_mm: 3 .*/    amplitude_mm: 9/'
+expect "$D/deepcav.yaml:$(ln "$D/deepcav.yaml" 'amplitude_mm: 9')" "geometry.cavity.amplitude_mm" "" -- run "$D/deepcav.yaml"
+dvar cavoff 's/^    start_mm: 21.5 .*/    start_mm: 40/'
+expect "$D/cavoff.yaml:*" "geometry.cavity.length_mm" "runs off the inner face" -- run "$D/cavoff.yaml"
+dvar cavfront 's/^    start_mm: 21.5 .*/    start_mm: 5/'
+expect "$D/cavfront.yaml:$(ln "$D/cavfront.yaml" 'start_mm: 5')" "geometry.cavity.start_mm" "" -- run "$D/cavfront.yaml"
+dvar scoopoff 's/^    position_mm: 14 .*/    position_mm: 44/'
+expect "$D/scoopoff.yaml:$(ln "$D/scoopoff.yaml" 'position_mm: 44')" "geometry.scoop.position_mm" "" -- run "$D/scoopoff.yaml"
+dvar rsout 's/^    radius_mm: 9.0 .*/    radius_mm: 13/'
+expect "$D/rsout.yaml:$(ln "$D/rsout.yaml" 'radius_mm: 13')" "geometry.scoop.radius_mm" "" -- run "$D/rsout.yaml"
+dvar enum 's/^  leading_edge: ring .*/  leading_edge: rnig/'
+expect "$D/enum.yaml:$(ln "$D/enum.yaml" 'rnig')" "geometry.leading_edge" "did you mean 'ring'" -- run "$D/enum.yaml"
+dvar mode 's/^  mode: cg .*/  mode: contakt/'
+expect "$D/mode.yaml:$(ln "$D/mode.yaml" 'contakt')" "run.mode" "allowed" -- run "$D/mode.yaml"
+dvar bool 's/^    pressurised: true .*/    pressurised: maybe/'
+expect "$D/bool.yaml:$(ln "$D/bool.yaml" 'maybe')" "geometry.cavity.pressurised" "" -- run "$D/bool.yaml"
+printf 'just a string\n' >"$D/scalar.yaml"
+expect "$D/scalar.yaml:1" "document" "found a scalar" -- run "$D/scalar.yaml"
+: >"$D/empty.yaml"
+expect "$D/empty.yaml:1" "yaml" "empty" -- run "$D/empty.yaml"
+expect "$T/nonexistent.yaml:" "" "cannot open" -- run "$T/nonexistent.yaml"
+expect "$T/nonexistent.yaml:" "" "cannot open" -- compare "$BASE" "$T/nonexistent.yaml"
+
+# ---- objective files: variants of a small objective over designs/lift-hole.yaml ----
+O="$T/o"
+mkdir -p "$O"
+# ovar NAME SED-EXPR: the small objective with one edit
+ovar() {
+    cat >"$O/$1.yaml" <<EOF
+name: small
+base_design: $BASE
+fixed: {run.until_downrange_m: 1, run.max_steps: 5000}
+variables:
+  geometry.scoop.position_mm: {lower: 8, upper: 16, initial: 14}
+  mass.petal_mass_kg: {lower: 0.010, upper: 0.018, initial: 0.0142}
+objective:
+  contact_time_s: {weight: 1, scale: 1.0e-3}
+  separation_distance_m: {weight: 1, scale: 1, if_not_reached: 6}
+penalties: {infeasible: 100, kernel_failure: 100}
+constraints: {petal_mass_min_kg: 0.011, petal_mass_max_kg: 0.017}
+method: {algorithm: LN_COBYLA, maxeval: 3, seed: 1}
+EOF
+    sed -i "$2" "$O/$1.yaml"
+}
+ovar metric 's/^  contact_time_s:/  contact_tim_s:/'
+expect "$O/metric.yaml:8" "objective.contact_tim_s" "did you mean 'contact_time_s'" -- optimize "$O/metric.yaml"
+ovar dkey 's/geometry.scoop.position_mm:/geometry.scoop.positon_mm:/'
+expect "$O/dkey.yaml:5" "variables.geometry.scoop.positon_mm" "did you mean 'geometry.scoop.position_mm'" -- optimize "$O/dkey.yaml"
+ovar inverted 's/lower: 8, upper: 16/lower: 16, upper: 8/'
+expect "$O/inverted.yaml:5" "geometry.scoop.position_mm" "lower" -- optimize "$O/inverted.yaml"
+ovar initout 's/initial: 14}/initial: 20}/'
+expect "$O/initout.yaml:5" "geometry.scoop.position_mm" "initial" -- optimize "$O/initout.yaml"
+ovar algo 's/LN_COBYLA/LN_COBYLAA/'
+expect "$O/algo.yaml:12" "method.algorithm" "did you mean 'LN_COBYLA'" -- optimize "$O/algo.yaml"
+ovar grad 's/LN_COBYLA/LD_MMA/'
+expect "$O/grad.yaml:12" "method.algorithm" "needs gradients" -- optimize "$O/grad.yaml"
+ovar global 's/algorithm: LN_COBYLA, maxeval: 3,/algorithm: GN_ISRES,/'
+expect "$O/global.yaml:12" "method" "needs a stopping budget" -- optimize "$O/global.yaml"
+ovar nobase "s|^base_design: .*|base_design: $T/no-such-design.yaml|"
+expect "$O/nobase.yaml:2" "base_design" "cannot read" -- optimize "$O/nobase.yaml"
+ovar multiline "s|^base_design: .*|base_design: $T/no\\n\\n  such.yaml|"
+expect "$O/multiline.yaml:2" "base_design" "cannot read" -- optimize "$O/multiline.yaml"
+ovar nopen '/^penalties:/d'
+expect "$O/nopen.yaml:*" "penalties" "missing required" -- optimize "$O/nopen.yaml"
+ovar notreached 's/, if_not_reached: 6//'
+expect "$O/notreached.yaml:9" "objective.separation_distance_m" "if_not_reached" -- optimize "$O/notreached.yaml"
+ovar topkey 's/^penalties:/penaltys:/'
+expect "$O/topkey.yaml:10" "penaltys" "did you mean 'penalties'" -- optimize "$O/topkey.yaml"
+ovar fixed 's/run.until_downrange_m: 1/run.until_downrang_m: 1/'
+expect "$O/fixed.yaml:3" "fixed.run.until_downrang_m" "did you mean 'run.until_downrange_m'" -- optimize "$O/fixed.yaml"
+ovar weight 's/weight: 1, scale: 1.0e-3/weight: one, scale: 1.0e-3/'
+expect "$O/weight.yaml:8" "objective.contact_time_s.weight" "not a number" -- optimize "$O/weight.yaml"
+ovar scale0 's/scale: 1.0e-3/scale: 0/'
+expect "$O/scale0.yaml:8" "objective.contact_time_s" "scale 0" -- optimize "$O/scale0.yaml"
+ovar maxevalneg 's/maxeval: 3/maxeval: -3/'
+expect "$O/maxevalneg.yaml:12" "method.maxeval" "out of range" -- optimize "$O/maxevalneg.yaml"
+ovar tab 's/^  mass.petal_mass_kg/\tmass.petal_mass_kg/'
+expect "$O/tab.yaml:*" "yaml" "tabs cannot indent" -- optimize "$O/tab.yaml"
+ovar dupvar 's/^  mass.petal_mass_kg:/  geometry.scoop.position_mm:/'
+expect "$O/dupvar.yaml:6" "geometry.scoop.position_mm" "duplicate" -- optimize "$O/dupvar.yaml"
+expect "$T/no-such-objective.yaml:" "" "cannot read" -- optimize "$T/no-such-objective.yaml"
+
+# ---- campaign files ----
+ovar good ''
+cvar() { printf '%b' "$2" >"$O/$1.yaml"; }
+cvar kind 'name: c\nstudies:\n  - {name: a, kind: optimise, objective: good.yaml}\n'
+expect "$O/kind.yaml:3" "studies[0].kind" "did you mean 'optimize'" -- campaign "$O/kind.yaml"
+cvar noobj 'name: c\nstudies:\n  - {name: a, kind: optimize, objective: missing.yaml}\n'
+expect "$O/noobj.yaml:3" "objective" "cannot read" -- campaign "$O/noobj.yaml"
+cvar nostudies 'name: c\n'
+expect "$O/nostudies.yaml:*" "studies" "missing required" -- campaign "$O/nostudies.yaml"
+cvar dupname 'name: c\nstudies:\n  - {name: a, kind: optimize, objective: good.yaml}\n  - {name: a, kind: optimize, objective: good.yaml}\n'
+expect "$O/dupname.yaml:4" "name" "listed twice" -- campaign "$O/dupname.yaml"
+cvar gridpts 'name: c\nstudies:\n  - name: s\n    kind: parameter\n    objective: good.yaml\n    sampling: grid\n    variables:\n      geometry.cavity.amplitude_mm: {lower: 1, upper: 5, points: 0}\n'
+expect "$O/gridpts.yaml:8" "points" "" -- campaign "$O/gridpts.yaml"
+cvar studykey 'name: c\nstudies:\n  - {name: a, kind: optimize, objective: good.yaml, startz: 2}\n'
+expect "$O/studykey.yaml:3" "studies[0].startz" "did you mean 'starts'" -- campaign "$O/studykey.yaml"
+cvar sampling 'name: c\nstudies:\n  - {name: s, kind: parameter, objective: good.yaml, sampling: random, variables: {geometry.cavity.amplitude_mm: {lower: 1, upper: 5, points: 2}}}\n'
+expect "$O/sampling.yaml:3" "studies[0].sampling" "allowed" -- campaign "$O/sampling.yaml"
+cvar pvar 'name: c\nstudies:\n  - {name: s, kind: parameter, objective: good.yaml, sampling: grid, variables: {geometry.cavity.amplitud_mm: {lower: 1, upper: 5, points: 2}}}\n'
+expect "$O/pvar.yaml:3" "geometry.cavity.amplitud_mm" "did you mean 'geometry.cavity.amplitude_mm'" -- campaign "$O/pvar.yaml"
+cvar pinv 'name: c\nstudies:\n  - {name: s, kind: parameter, objective: good.yaml, sampling: grid, variables: {geometry.cavity.amplitude_mm: {lower: 5, upper: 1, points: 2}}}\n'
+expect "$O/pinv.yaml:3" "geometry.cavity.amplitude_mm" "lower" -- campaign "$O/pinv.yaml"
+
+# ---- command-line values ----
+expect "cli:run" "--rtol" "not a number" -- run "$BASE" --rtol abc
+expect "cli:run" "" "--mach" -- run "$BASE" --mach 0.5
+expect "cli:run" "" "unknown option" -- run "$BASE" --bogus
+expect "cli:run" "" "--mode" -- run "$BASE" --mode fast
+expect "cli:coeffs" "" "unknown option" -- coeffs "$BASE" --bogus
+expect "cli:optimize" "--maxeval" "whole number" -- optimize "$SRC/objectives/min-contact.yaml" --maxeval 2.5
+expect "cli:campaign" "--jobs" "whole number" -- campaign "$SRC/objectives/default-campaign.yaml" --jobs 0
+expect "cli:campaign" "" "exclude" -- campaign "$SRC/objectives/default-campaign.yaml" --resume --force
+expect "cli:compare" "--format" "unknown format" -- compare "$BASE" --format xml
+expect "cli:optimize" "" "unknown option" -- optimize "$O/good.yaml" --bogus
+expect "cli:run" "" "--until-downrange -1 out of range" -- run "$BASE" --until-downrange -1
+
+# ---- an existing output folder is not overwritten without --force; no temporary left ----
+R="$T/runout"
+"$SABOT" run "$BASE" --until-downrange 0.3 --out "$R" >/dev/null 2>"$T/stderr"
+rc=$?
+if [ $rc -eq 0 ] && [ -s "$R/summary.json" ] && [ -s "$R/trajectory.csv" ]; then ok "run --out writes summary.json and trajectory.csv"; else bad "run --out writes its outputs (exit $rc)"; fi
+sum0=$(cksum <"$R/summary.json")
+"$SABOT" run "$BASE" --until-downrange 0.2 --out "$R" >"$T/stdout" 2>"$T/stderr"
+rc=$?
+if [ $rc -eq 2 ] && [ "$(wc -l <"$T/stderr")" -eq 1 ] && grep -q 'use --force' "$T/stderr" && [ ! -s "$T/stdout" ] && [ "$(cksum <"$R/summary.json")" = "$sum0" ]; then
+    ok "run --out over results without --force: exit 2, one line, results untouched"
+else bad "run --out over results without --force (exit $rc)"; fi
+"$SABOT" run "$BASE" --until-downrange 0.2 --out "$R" --force >/dev/null 2>"$T/stderr"
+rc=$?
+if [ $rc -eq 0 ] && [ "$(cksum <"$R/summary.json")" != "$sum0" ]; then ok "run --out --force overwrites"; else bad "run --out --force overwrites (exit $rc)"; fi
+P="$T/optout"
+"$SABOT" optimize "$O/good.yaml" --out "$P" --quiet >/dev/null 2>"$T/stderr"
+rc=$?
+if [ -s "$P/summary.json" ] && [ -s "$P/history.csv" ]; then ok "optimize --out writes its outputs (exit $rc)"; else bad "optimize --out writes its outputs (exit $rc)"; fi
+h0=$(cksum <"$P/history.csv")
+"$SABOT" optimize "$O/good.yaml" --out "$P" --quiet >"$T/stdout" 2>"$T/stderr"
+rc=$?
+if [ $rc -eq 2 ] && [ "$(wc -l <"$T/stderr")" -eq 1 ] && [ ! -s "$T/stdout" ] && [ "$(cksum <"$P/history.csv")" = "$h0" ]; then
+    ok "optimize --out over results without --force: exit 2, one line, results untouched"
+else bad "optimize --out over results without --force (exit $rc)"; sed 's/^/    stderr: /' "$T/stderr"; fi
+"$SABOT" optimize "$O/good.yaml" --out "$P" --force --quiet >/dev/null 2>"$T/stderr"
+rc=$?
+if [ $rc -ne 2 ] && [ "$(cksum <"$P/history.csv")" = "$h0" ]; then ok "optimize --force reruns to the same history (exit $rc)"; else bad "optimize --force reruns (exit $rc)"; fi
+tmps=$(find "$T" -name '*.tmp.*' | head -3)
+if [ -z "$tmps" ]; then ok "no *.tmp.* file left anywhere"; else bad "temporary files left: $tmps"; fi
+
+echo "$pass passed, $fail failed ($ncase cases)"
+[ $fail -eq 0 ]

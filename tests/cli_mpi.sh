@@ -1,0 +1,96 @@
+#!/usr/bin/env bash
+# cli_mpi.sh: `mpirun -n 2 sabot campaign` against the threaded run of the same campaign: a
+# small campaign (a two-start optimisation, a grid and a Latin-hypercube parameter study, a
+# Pareto front of one bound) run with --jobs 2 and under MPI on 2 ranks gives byte-identical
+# campaign.csv, history.csv of every study and pareto.csv; rank 0 alone writes (one output
+# table on stdout); each evaluation is computed once (the journal holds as many evaluations
+# as the threaded one); an output folder with results is refused without --force under MPI
+# too (exit 2). Skipped ("0 passed, 0 failed") only when the binary was built without MPI.
+# usage: bash tests/cli_mpi.sh /path/to/sabot /path/to/source
+set -u
+SABOT=${1:?usage: cli_mpi.sh /path/to/sabot /path/to/source}
+SRC=${2:?usage: cli_mpi.sh /path/to/sabot /path/to/source}
+if ! ldd "$SABOT" 2>/dev/null | grep -q 'libmpi'; then
+    echo "cli_mpi.sh: $SABOT was built without MPI: skipped"
+    echo "0 passed, 0 failed"
+    exit 0
+fi
+SRC=$(cd "$SRC" && pwd)
+command -v mpirun >/dev/null || { echo "cli_mpi.sh: MPI build but no mpirun" >&2; exit 1; }
+T=$(mktemp -d /tmp/sabot-cli-mpi.XXXXXX)
+trap 'rm -rf "$T"' EXIT
+pass=0
+fail=0
+ok() { pass=$((pass + 1)); }
+bad() { fail=$((fail + 1)); echo "FAIL: $1" >&2; }
+check() { if eval "$2"; then ok; else bad "$1"; fi; }
+# Open MPI's own allocations are not ours to leak-check (sanitizer builds)
+export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=0}
+MPIRUN=(mpirun --allow-run-as-root --oversubscribe -n 2)
+
+cat >"$T/small.yaml" <<EOF2
+name: small
+base_design: $SRC/designs/lift-hole.yaml
+fixed: {run.until_downrange_m: 4, run.max_steps: 20000}
+variables:
+  geometry.scoop.position_mm: {lower: 8, upper: 16, initial: 14}
+  geometry.cavity.amplitude_mm: {lower: 2.5, upper: 6, initial: 3}
+  mass.petal_mass_kg: {lower: 0.010, upper: 0.018, initial: 0.0142}
+objective:
+  contact_time_s: {weight: 1, scale: 1.0e-3}
+  separation_distance_m: {weight: 1, scale: 1, if_not_reached: 6}
+penalties: {infeasible: 100, kernel_failure: 100}
+constraints: {petal_mass_min_kg: 0.011, petal_mass_max_kg: 0.017, sabot_mass_max_kg: 0.048}
+method: {algorithm: LN_COBYLA, maxeval: 8, initial_step: 0.2, seed: 1}
+pareto: {points: 1}
+EOF2
+cat >"$T/camp.yaml" <<EOF2
+name: mpi-campaign
+studies:
+  - {name: opt, kind: optimize, objective: small.yaml, starts: 2, maxeval: 6}
+  - name: sweep
+    kind: parameter
+    objective: small.yaml
+    sampling: grid
+    variables:
+      geometry.cavity.amplitude_mm: {lower: 3, upper: 5, points: 3}
+  - {name: lhs, kind: parameter, objective: small.yaml, sampling: lhs, points: 3, seed: 3,
+     variables: {geometry.scoop.position_mm: {lower: 9, upper: 15}}}
+  - {name: front, kind: pareto, objective: small.yaml, points: 1, maxeval: 5}
+EOF2
+
+"$SABOT" campaign "$T/camp.yaml" --out "$T/thr" --jobs 2 --quiet >"$T/thr.out" 2>"$T/thr.err"
+check "threaded campaign (--jobs 2) exits 0" "[ $? -eq 0 ]"
+"${MPIRUN[@]}" "$SABOT" campaign "$T/camp.yaml" --out "$T/mpi" --quiet >"$T/mpi.out" \
+    2>"$T/mpi.err"
+rc=$?
+check "mpirun -n 2 campaign exits 0 ($(head -c 300 "$T/mpi.err"))" "[ $rc -eq 0 ]"
+check "campaign.csv identical to the threaded run" "cmp -s $T/thr/campaign.csv $T/mpi/campaign.csv"
+for s in opt sweep lhs front; do
+    check "$s/history.csv identical to the threaded run" \
+        "cmp -s $T/thr/$s/history.csv $T/mpi/$s/history.csv"
+    check "$s/best.yaml identical to the threaded run" \
+        "cmp -s $T/thr/$s/best.yaml $T/mpi/$s/best.yaml"
+done
+check "front/pareto.csv identical to the threaded run" \
+    "cmp -s $T/thr/front/pareto.csv $T/mpi/front/pareto.csv"
+check "rank 0 alone prints the table (one header line)" \
+    "[ \$(grep -c '^study ' $T/mpi.out) -eq 1 ]"
+check "stdout identical to the threaded run's (but the folder)" \
+    "diff <(sed 's#/thr (#/DIR (#' $T/thr.out) <(sed 's#/mpi (#/DIR (#' $T/mpi.out) >/dev/null"
+check "the journal holds each evaluation once (as many lines as the threaded one)" \
+    "[ \$(wc -l <$T/thr/journal.jsonl) -eq \$(wc -l <$T/mpi/journal.jsonl) ]"
+check "journal: no duplicate keys" \
+    "[ \$(sort $T/mpi/journal.jsonl | uniq -d | wc -l) -eq 0 ]"
+
+# the folder now holds results: refused without --force, on every rank (exit 2)
+"${MPIRUN[@]}" "$SABOT" campaign "$T/camp.yaml" --out "$T/mpi" --quiet >/dev/null 2>"$T/e"
+rc=$?
+check "existing results without --force under MPI: exit 2 (got $rc)" "[ $rc -eq 2 ]"
+"${MPIRUN[@]}" "$SABOT" campaign "$T/camp.yaml" --out "$T/mpi" --force --quiet >/dev/null \
+    2>"$T/e"
+check "--force under MPI exits 0 and gives the same campaign.csv" \
+    "[ $? -eq 0 ] && cmp -s $T/thr/campaign.csv $T/mpi/campaign.csv"
+
+echo "$pass passed, $fail failed"
+[ "$fail" -eq 0 ]

@@ -1,0 +1,81 @@
+# balanced.yaml: tune the lift-separation petal with pressurising holes (designs/lift-hole.yaml)
+# for a short interaction with the projectile AND an early separation, under mass limits.
+#
+#   sabot optimize objectives/balanced.yaml --out results/optimize/balanced
+#
+# Units are in the key names (mm, kg, s, m), exactly as in the design files. Every number here
+# may be tuned; `sabot optimize` checks the file and names any mistake with its line.
+
+name: balanced
+
+# The design the optimiser starts from and modifies (path relative to this file's folder).
+# The optimised design is written as best.yaml, a full design file `sabot run` takes as it is.
+base_design: ../designs/lift-hole.yaml
+
+# Design numbers set before optimising (any numeric key of a design file); none here.
+# fixed:
+#   run.until_downrange_m: 6
+
+# The free variables: any numeric key of a design file, with its bounds and starting value
+# (initial defaults to the base design's value). The optimiser works on each range scaled to
+# [0, 1], so the bounds also set how far it looks.
+variables:
+  geometry.scoop.position_mm:      # xi_ls, axial position of the primary lifting surface
+    lower: 8.0                     #   the 25 deg ring chamfer needs 3.5/tan(25 deg) = 7.5 mm
+    upper: 16.0                    #   the cavity (start 21.5 mm) must stay behind the scoop's foot
+    initial: 14.0
+  geometry.cavity.amplitude_mm:    # h, depth of the pressurised cavity in the inner face
+    lower: 0.5
+    upper: 6.0                     #   the wall is R_b - r_p = 8.5 mm thick
+    initial: 3.0
+  mass.petal_mass_kg:              # fixes the petal mass (density scaled, geometry unchanged)
+    lower: 0.010
+    upper: 0.018
+    initial: 0.0142                #   the base design's own mass is 14.2 g
+
+# The objective, minimised: sum over the terms of weight * value / scale. A scale is the size
+# of a change that matters, in the metric's unit; the ratio of weights trades one term against
+# the other. Metrics: contact_time_s, contact_distance_m, separation_distance_m,
+# separation_time_s, max_theta_deg, final_downrange_m, axial_velocity_lost_mps,
+# contact_impulse_Ns, peak_contact_force_N, mass_kg, Iyy_kg_m2, x_cg_m, r_cg_m.
+objective:
+  contact_time_s:
+    weight: 1.0
+    scale: 1.0e-3                  # 1 ms of contact
+  separation_distance_m:
+    weight: 1.0
+    scale: 1.0                     # 1 m downrange
+    if_not_reached: 8.0            # m counted when separation is not reached within the run
+                                   # (run.until_downrange_m = 6 m): worse than any reached value
+
+# Objective values recorded instead of running or trusting the kernel (stated, never silent).
+penalties:
+  infeasible: 100.0                # a geometric margin < 0: the kernel is not run
+  kernel_failure: 100.0            # the kernel failed on this design (the reason is recorded)
+
+# Constraints, as continuous margins (>= 0 satisfied). Geometric feasibility (cavity in the
+# wall, cavity on the inner face, scoop on the petal, ring chamfer ahead of the scoop) is
+# always checked; mass bounds are optional.
+constraints:
+  petal_mass_min_kg: 0.011
+  petal_mass_max_kg: 0.017
+  sabot_mass_max_kg: 0.048         # petals_per_sabot x petal mass
+  petals_per_sabot: 3
+  min_wall_mm: 1.0                 # wall left above the cavity
+  tolerance: 1.0e-6                # on the scaled margins
+
+# The NLopt method. algorithm: any derivative-free NLopt name (LN_COBYLA, LN_BOBYQA,
+# LN_NELDERMEAD, LN_SBPLX, GN_ISRES, GN_DIRECT_L, G_MLSL_LDS, AUGLAG...); one that cannot take
+# constraints runs inside AUGLAG automatically. local_algorithm: for AUGLAG and MLSL.
+# Global algorithms need maxeval or maxtime_s. maxeval counts kernel runs per start.
+method:
+  algorithm: LN_COBYLA
+  maxeval: 60                      # ~60 kernel runs: a few seconds at the kernel's speed
+  xtol_rel: 1.0e-4
+  initial_step: 0.15               # first steps: 15 % of each range
+  seed: 1                          # the same seed gives the same history, row for row
+  starts: 1                        # starts after the first begin at seeded random points
+
+# `sabot pareto objectives/balanced.yaml`: number of separation-distance bounds.
+pareto:
+  points: 3

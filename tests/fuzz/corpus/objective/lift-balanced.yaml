@@ -1,0 +1,35 @@
+# lift-balanced.yaml: the balanced objective (see balanced.yaml) on the lift-separation petal
+# without holes (designs/lift.yaml): scoop position, scoop angle and petal mass. Used by
+# default-campaign.yaml.
+
+name: lift-balanced
+base_design: ../designs/lift.yaml
+
+variables:
+  geometry.scoop.position_mm: {lower: 8.0, upper: 30.0, initial: 14.0}
+  geometry.scoop.angle_deg: {lower: 20.0, upper: 60.0, initial: 35.0}
+  mass.petal_mass_kg: {lower: 0.010, upper: 0.018, initial: 0.0149}
+
+objective:
+  contact_time_s: {weight: 1.0, scale: 1.0e-3}
+  separation_distance_m: {weight: 1.0, scale: 1.0, if_not_reached: 8.0}
+
+penalties:
+  infeasible: 100.0
+  kernel_failure: 100.0
+
+constraints:
+  petal_mass_min_kg: 0.011
+  petal_mass_max_kg: 0.017
+  sabot_mass_max_kg: 0.048
+  petals_per_sabot: 3
+
+method:
+  algorithm: LN_COBYLA
+  maxeval: 40
+  xtol_rel: 1.0e-4
+  initial_step: 0.15
+  seed: 1
+
+pareto:
+  points: 3

@@ -1,0 +1,52 @@
+# min-contact.yaml: tune the lift-separation petal with pressurising holes
+# (designs/lift-hole.yaml) for the shortest contact
+# with the projectile (contact time: the time any point of the petal's inner side is below the
+# projectile surface), under mass limits. Separation distance is listed with weight 0: it does
+# not count in the objective, but it is recorded and `sabot pareto` uses its scale.
+#
+#   sabot optimize objectives/min-contact.yaml
+#
+# Units are in the key names. See balanced.yaml for every section explained at length.
+
+name: min-contact
+base_design: ../designs/lift-hole.yaml  # relative to this file's folder
+
+variables:                         # any numeric design key: {lower, upper, initial}
+  geometry.scoop.position_mm:      # xi_ls, axial position of the primary lifting surface
+    lower: 8.0                     #   the ring chamfer (7.5 mm long) must fit ahead of it
+    upper: 16.0                    #   the cavity (start 21.5 mm) must stay behind the scoop's
+    initial: 14.0                  #   foot xi_ls + 7.1 mm (a geometric margin, checked)
+  geometry.cavity.amplitude_mm:    # h, depth of the pressurised cavity in the inner face
+    lower: 0.5
+    upper: 6.0                     #   the wall is R_b - r_p = 8.5 mm thick
+    initial: 3.0
+  mass.petal_mass_kg:              # fixes the petal mass; lift-hole.yaml's own is 14.2 g
+    lower: 0.010
+    upper: 0.018
+    initial: 0.0142
+
+objective:                         # minimised: sum of weight * value / scale
+  contact_time_s: {weight: 1.0, scale: 1.0e-3}                         # 1 ms
+  separation_distance_m: {weight: 0.0, scale: 1.0, if_not_reached: 8.0} # m when not reached by
+                                                                        # the run's 6 m
+penalties:
+  infeasible: 100.0                # a geometric margin < 0: the kernel is not run
+  kernel_failure: 100.0            # the kernel failed (reason recorded in history.csv)
+
+constraints:                       # continuous margins, >= 0 satisfied
+  petal_mass_min_kg: 0.011
+  petal_mass_max_kg: 0.017
+  sabot_mass_max_kg: 0.048         # 3 petals
+  petals_per_sabot: 3
+  min_wall_mm: 1.0                 # wall left above a cavity
+
+method:
+  algorithm: LN_COBYLA             # or LN_BOBYQA, LN_SBPLX (through AUGLAG), GN_ISRES, ...
+  maxeval: 60                      # kernel runs per start: ~60 runs take a few seconds
+  xtol_rel: 1.0e-4
+  initial_step: 0.15               # 15 % of each range
+  seed: 1
+  starts: 1
+
+pareto:
+  points: 3

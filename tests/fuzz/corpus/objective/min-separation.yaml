@@ -1,0 +1,58 @@
+# min-separation.yaml: tune the lift-separation petal with pressurising holes
+# (designs/lift-hole.yaml) for the shortest separation distance: the downrange distance at which
+# the lowest point of the petal clears the projectile surface by the separation clearance
+# (1 mm) for good. Contact time is listed with weight 0 (recorded, used by `sabot pareto`).
+#
+#   sabot optimize objectives/min-separation.yaml
+#
+# Units are in the key names. See balanced.yaml for every section explained at length.
+
+name: min-separation
+base_design: ../designs/lift-hole.yaml  # relative to this file's folder
+
+variables:                         # any numeric design key: {lower, upper, initial}
+  geometry.scoop.position_mm:      # xi_ls, axial position of the primary lifting surface
+    lower: 8.0                     #   the ring chamfer (7.5 mm long) must fit ahead of it
+    upper: 20.0
+    initial: 14.0
+  geometry.cavity.start_mm:        # xi_c: the cavity must start behind the scoop's foot
+    lower: 16.0                    #   (xi_ls + 7.1 mm): a geometric margin, checked
+    upper: 30.0
+    initial: 21.5
+  geometry.cavity.amplitude_mm:    # h, depth of the pressurised cavity
+    lower: 0.5
+    upper: 6.0
+    initial: 3.0
+  mass.petal_mass_kg:              # fixes the petal mass; lift-hole.yaml's own is 14.2 g
+    lower: 0.010
+    upper: 0.018
+    initial: 0.0142
+
+objective:                         # minimised: sum of weight * value / scale
+  separation_distance_m:
+    weight: 1.0
+    scale: 1.0                     # 1 m downrange
+    if_not_reached: 8.0            # m counted when not reached within the run (6 m)
+  contact_time_s: {weight: 0.0, scale: 1.0e-3}
+
+penalties:
+  infeasible: 100.0
+  kernel_failure: 100.0
+
+constraints:
+  petal_mass_min_kg: 0.011
+  petal_mass_max_kg: 0.017
+  sabot_mass_max_kg: 0.048
+  petals_per_sabot: 3
+  min_wall_mm: 1.0
+
+method:
+  algorithm: LN_COBYLA
+  maxeval: 60                      # kernel runs per start
+  xtol_rel: 1.0e-4
+  initial_step: 0.15
+  seed: 1
+  starts: 1
+
+pareto:
+  points: 3
