@@ -516,6 +516,17 @@ typedef struct crun {
     pthread_mutex_t log_mu;
 } crun;
 
+/* The evaluation budget of a study for progress lines (0 = not known in advance). */
+static size_t study_budget(const study *s)
+{
+    if (s->kind == SB_STUDY_PARAMETER) return s->npts;
+    if (s->kind != SB_STUDY_OPTIMIZE || !s->obj) return 0;
+    const sb_method *m = sb_objective_method(s->obj);
+    int maxeval = s->maxeval > 0 ? s->maxeval : m->maxeval;
+    int starts = s->starts > 0 ? s->starts : m->starts;
+    return maxeval > 0 ? (size_t)maxeval * (size_t)(starts > 0 ? starts : 1) : 0;
+}
+
 static void logf_run(crun *r, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
 static void logf_run(crun *r, const char *fmt, ...)
 {
@@ -613,9 +624,20 @@ static int journal_eval(sb_eval *ev, void *user_data)
         }
     }
     size_t n = atomic_fetch_add(&c->s->nevals, 1) + 1;
-    if (n % LOG_EVERY == 0)
-        logf_run(r, "%s: %zu evaluations (task %d eval %d: objective %.6g, %s)", c->s->name, n,
-                 ev->task, ev->index, ev->objective, sb_eval_status_name(ev->status));
+    if (n % LOG_EVERY == 0) {
+        /* progress: evaluations, elapsed and, from the study's evaluation budget where it has
+         * one, the remaining time at the rate so far */
+        double el = now_s() - r->t0;
+        size_t budget = study_budget(c->s);
+        if (budget > n)
+            logf_run(r,
+                     "%s: %zu/%zu evaluations, objective %.6g (%s), %.1f s elapsed, ~%.1f s left",
+                     c->s->name, n, budget, ev->objective, sb_eval_status_name(ev->status), el,
+                     el * (double)(budget - n) / (double)n);
+        else
+            logf_run(r, "%s: %zu evaluations, objective %.6g (%s), %.1f s elapsed", c->s->name, n,
+                     ev->objective, sb_eval_status_name(ev->status), el);
+    }
     return SB_OK;
 }
 

@@ -8,6 +8,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "campaign.h"
 #include "cli.h"
@@ -184,7 +185,7 @@ static int single_study(int argc, char **argv, sb_study_kind kind)
     o.flat = 1;
     o.force = force;
     o.stop = &g_stop;
-    o.log = quiet ? NULL : stderr;
+    o.log = (quiet || !isatty(fileno(stderr))) ? NULL : stderr; /* progress on a terminal only */
     install_handlers();
     st = sb_campaign_run(c, dir, &o, err, sizeof err);
     json_t *j = sb_campaign_study_summary(c, 0);
@@ -276,7 +277,9 @@ int sb_cli_campaign(int argc, char **argv)
     o.resume = resume;
     o.force = force;
     o.stop = &g_stop;
-    o.log = quiet ? NULL : stderr;
+    /* a campaign killed while it renamed its outputs into place leaves NAME.tmp.PID files */
+    if (resume) sb_remove_stale_tmp(dir);
+    o.log = (quiet || !isatty(fileno(stderr))) ? NULL : stderr; /* progress on a terminal only */
     install_handlers();
 #ifdef SABOT_HAVE_MPI
     /* under mpirun / srun: the tasks spread over the ranks, rank 0 writes (mpi_campaign.h) */

@@ -1,6 +1,8 @@
 /* fsutil.c: atomic result files and output folders (see fsutil.h). */
 #include "fsutil.h"
 
+#include <ctype.h>
+#include <dirent.h>
 #include <errno.h>
 #include <string.h>
 #include <sys/stat.h>
@@ -75,4 +77,43 @@ void sb_path_join(char *buf, size_t buflen, const char *dir, const char *name)
         snprintf(buf, buflen, "%s%s", dir, name);
     else
         snprintf(buf, buflen, "%s/%s", dir, name);
+}
+
+/* "NAME.tmp.DIGITS" */
+static int is_tmp_name(const char *n)
+{
+    const char *t = strstr(n, ".tmp.");
+    if (!t) return 0;
+    t += 5;
+    if (!*t) return 0;
+    for (; *t; t++)
+        if (!isdigit((unsigned char)*t)) return 0;
+    return 1;
+}
+
+static int remove_tmp_in(const char *dir, int depth)
+{
+    DIR *d = opendir(dir);
+    if (!d) return 0;
+    int n = 0;
+    struct dirent *e;
+    while ((e = readdir(d)) != NULL) {
+        if (!strcmp(e->d_name, ".") || !strcmp(e->d_name, "..")) continue;
+        char p[1100];
+        sb_path_join(p, sizeof p, dir, e->d_name);
+        struct stat st;
+        if (lstat(p, &st) != 0) continue;
+        if (S_ISDIR(st.st_mode)) {
+            if (depth > 0) n += remove_tmp_in(p, depth - 1);
+        } else if (S_ISREG(st.st_mode) && is_tmp_name(e->d_name) && unlink(p) == 0) {
+            n++;
+        }
+    }
+    closedir(d);
+    return n;
+}
+
+int sb_remove_stale_tmp(const char *dir)
+{
+    return remove_tmp_in(dir, 1);
 }

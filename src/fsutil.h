@@ -19,6 +19,9 @@ int sb_atomic_close(sb_atomic_file *af, char *err, size_t errlen);
 void sb_atomic_abort(sb_atomic_file *af);
 /* Creates dir (and parents) if needed. Returns SB_OK or SB_ERR_IO. */
 int sb_mkdir_p(const char *dir, char *err, size_t errlen);
+/* Removes the temporary files ("NAME.tmp.PID") that a killed writer left in dir and in its
+ * direct subfolders: they are never results. Returns the number removed. */
+int sb_remove_stale_tmp(const char *dir);
 /* 1 when path exists. */
 int sb_path_exists(const char *path);
 /* Joins dir and name into buf ("dir/name"). */

@@ -101,7 +101,11 @@ for i in $(seq 0 $((NKILL - 1))); do
     tmps=$(find "$d" -name '*.tmp.*' | head -1)
     [ -n "$tmps" ] && bad "$what: temporary file left: $tmps"
 done
-check "kills landed part-way through the run ($midway of $NKILL)" "[ $midway -ge $(((NKILL + 3) / 4)) ]"
+# a quarter of the kills must land part-way (at least one under the sanitizers, whose timing
+# differs from the reference run's)
+need=$(((NKILL + 3) / 4))
+[ "${SABOT_SANITIZED:-0}" = 1 ] && need=1
+check "kills landed part-way through the run ($midway of $NKILL)" "[ $midway -ge $need ]"
 
 # ---- SIGINT and SIGTERM: a clean stop, marked interrupted, then resumed ----
 for sig in INT TERM; do

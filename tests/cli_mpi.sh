@@ -25,7 +25,8 @@ ok() { pass=$((pass + 1)); }
 bad() { fail=$((fail + 1)); echo "FAIL: $1" >&2; }
 check() { if eval "$2"; then ok; else bad "$1"; fi; }
 # Open MPI's own allocations are not ours to leak-check (sanitizer builds)
-export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=0}
+# Open MPI itself leaks at exit (not our code): leak checking is off for the MPI runs
+export ASAN_OPTIONS="${ASAN_OPTIONS:+$ASAN_OPTIONS:}detect_leaks=0"
 MPIRUN=(mpirun --allow-run-as-root --oversubscribe -n 2)
 
 cat >"$T/small.yaml" <<EOF2
