@@ -85,59 +85,6 @@ static double uniform01(uint64_t *state)
     return (double)(splitmix64(state) >> 11) * 0x1.0p-53;
 }
 
-static char *read_text(const char *path, char *err, size_t errlen)
-{
-    FILE *f = fopen(path, "rb");
-    if (!f) {
-        sb_fail(err, errlen, SB_ERR_IO, "%s: error: cannot read: %s", path, strerror(errno));
-        return NULL;
-    }
-    size_t cap = 4096, n = 0;
-    char *buf = malloc(cap);
-    while (buf) {
-        size_t r = fread(buf + n, 1, cap - n - 1, f);
-        n += r;
-        if (r == 0) break;
-        if (n + 1 == cap) {
-            char *b = realloc(buf, cap * 2);
-            if (!b) {
-                free(buf);
-                buf = NULL;
-                break;
-            }
-            buf = b;
-            cap *= 2;
-        }
-    }
-    fclose(f);
-    if (!buf) {
-        sb_fail(err, errlen, SB_ERR_NOMEM, "out of memory");
-        return NULL;
-    }
-    buf[n] = '\0';
-    return buf;
-}
-
-static void dirname_of(const char *path, char *dir, size_t len)
-{
-    const char *slash = strrchr(path, '/');
-    if (!slash)
-        snprintf(dir, len, ".");
-    else if (slash == path)
-        snprintf(dir, len, "/");
-    else
-        snprintf(dir, len, "%.*s", (int)(slash - path), path);
-}
-
-static void stem_of(const char *path, char *out, size_t len)
-{
-    const char *b = strrchr(path, '/');
-    b = b ? b + 1 : path;
-    const char *dot = strrchr(b, '.');
-    size_t n = dot && dot != b ? (size_t)(dot - b) : strlen(b);
-    snprintf(out, len, "%.*s", (int)n, b);
-}
-
 static int join_rel(char *buf, size_t len, const char *dir, const char *rel)
 {
     int w = rel[0] == '/' ? snprintf(buf, len, "%s", rel) : snprintf(buf, len, "%s/%s", dir, rel);
@@ -336,7 +283,7 @@ static int journal_open(const char *dir, const char *campaign, uint64_t fp, int 
     }
     int fresh = 1;
     if (resume && sb_path_exists(path)) {
-        char *text = read_text(path, err, errlen);
+        char *text = sb_read_text(path, err, errlen);
         if (!text) {
             journal_close(j);
             return SB_ERR_IO;
@@ -981,8 +928,8 @@ int sb_campaign_load(const char *path, sb_campaign **out, char *err, size_t errl
     sb_campaign *c = calloc(1, sizeof *c);
     if (!c) return sb_fail(err, errlen, SB_ERR_NOMEM, "out of memory");
     snprintf(c->path, sizeof c->path, "%s", path);
-    stem_of(path, c->name, sizeof c->name);
-    c->text = read_text(path, err, errlen);
+    sb_stem(path, c->name, sizeof c->name);
+    c->text = sb_read_text(path, err, errlen);
     if (!c->text) {
         sb_campaign_free(c);
         return SB_ERR_INPUT;
@@ -1014,7 +961,7 @@ int sb_campaign_load(const char *path, sb_campaign **out, char *err, size_t errl
         if (!c->studies) st = sb_fail(err, errlen, SB_ERR_NOMEM, "out of memory");
     }
     char dir[SB_PATH_MAX];
-    dirname_of(path, dir, sizeof dir);
+    sb_dirname(path, dir, sizeof dir);
     for (size_t i = 0; !st && i < c->n; i++)
         st = parse_study(c, dir, sb_yseq_at(studies, i), i, &c->studies[i], err, errlen);
     sb_yaml_free(doc);

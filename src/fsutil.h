@@ -22,6 +22,12 @@ int sb_mkdir_p(const char *dir, char *err, size_t errlen);
 /* Removes the temporary files ("NAME.tmp.PID") that a killed writer left in dir and in its
  * direct subfolders: they are never results. Returns the number removed. */
 int sb_remove_stale_tmp(const char *dir);
+/* Reads a whole text file into a NUL-terminated buffer the caller frees; NULL with
+ * "PATH: error: cannot read: ..." in err on failure. */
+char *sb_read_text(const char *path, char *err, size_t errlen);
+/* The folder part of path ("." when none) and the file name without its extension. */
+void sb_dirname(const char *path, char *dir, size_t len);
+void sb_stem(const char *path, char *out, size_t len);
 /* 1 when path exists. */
 int sb_path_exists(const char *path);
 /* Joins dir and name into buf ("dir/name"). */

@@ -2,6 +2,7 @@
  * and the evaluation of one design point (see objective.h).
  * Depends on yamlutil.h, design.h, geometry.h (mass before the kernel), kernel.h, nlopt.h. */
 #include "objective.h"
+#include "fsutil.h"
 
 #include <errno.h>
 #include <math.h>
@@ -203,59 +204,6 @@ struct sb_objective {
     char *text, *base_text;
     int obj_line, obj_col; /* the objective section, for messages */
 };
-
-static char *read_text(const char *path, char *err, size_t errlen)
-{
-    FILE *f = fopen(path, "rb");
-    if (!f) {
-        sb_fail(err, errlen, SB_ERR_IO, "%s: error: cannot read: %s", path, strerror(errno));
-        return NULL;
-    }
-    size_t cap = 4096, n = 0;
-    char *buf = malloc(cap);
-    while (buf) {
-        size_t r = fread(buf + n, 1, cap - n - 1, f);
-        n += r;
-        if (r == 0) break;
-        if (cap - n - 1 == 0) {
-            char *b = realloc(buf, cap * 2);
-            if (!b) {
-                free(buf);
-                buf = NULL;
-                break;
-            }
-            buf = b;
-            cap *= 2;
-        }
-    }
-    fclose(f);
-    if (!buf) {
-        sb_fail(err, errlen, SB_ERR_NOMEM, "out of memory");
-        return NULL;
-    }
-    buf[n] = '\0';
-    return buf;
-}
-
-static void dirname_of(const char *path, char *dir, size_t len)
-{
-    const char *slash = strrchr(path, '/');
-    if (!slash)
-        snprintf(dir, len, ".");
-    else if (slash == path)
-        snprintf(dir, len, "/");
-    else
-        snprintf(dir, len, "%.*s", (int)(slash - path), path);
-}
-
-static void stem_of(const char *path, char *out, size_t len)
-{
-    const char *b = strrchr(path, '/');
-    b = b ? b + 1 : path;
-    const char *dot = strrchr(b, '.');
-    size_t n = dot && dot != b ? (size_t)(dot - b) : strlen(b);
-    snprintf(out, len, "%.*s", (int)n, b);
-}
 
 static int is_separation_metric(const char *m)
 {
@@ -584,7 +532,7 @@ static int parse(sb_objective *o, sb_yaml_doc *doc, char *err, size_t errlen)
         return sb_yerr(bn, "base_design", err, errlen, "path too long (allowed: < %d bytes)",
                        SB_PATH_MAX);
     char e2[1024];
-    o->base_text = read_text(o->base_path, e2, sizeof e2);
+    o->base_text = sb_read_text(o->base_path, e2, sizeof e2);
     if (!o->base_text)
         return sb_yerr(bn, "base_design", err, errlen,
                        "cannot read '%s' (resolved to %s) (allowed: a design file path relative "
@@ -627,7 +575,7 @@ static int load_common(const char *text, const char *name, const char *dir, sb_o
     if (!o) return sb_fail(err, errlen, SB_ERR_NOMEM, "out of memory");
     snprintf(o->path, sizeof o->path, "%s", name);
     snprintf(o->dir, sizeof o->dir, "%s", dir);
-    stem_of(name, o->name, sizeof o->name);
+    sb_stem(name, o->name, sizeof o->name);
     o->mnames = sb_metric_names();
     while (o->mnames[o->nmetrics])
         o->nmetrics++;
@@ -653,10 +601,10 @@ static int load_common(const char *text, const char *name, const char *dir, sb_o
 int sb_objective_load(const char *path, sb_objective **obj, char *err, size_t errlen)
 {
     *obj = NULL;
-    char *text = read_text(path, err, errlen);
+    char *text = sb_read_text(path, err, errlen);
     if (!text) return SB_ERR_INPUT;
     char dir[SB_PATH_MAX];
-    dirname_of(path, dir, sizeof dir);
+    sb_dirname(path, dir, sizeof dir);
     int st = load_common(text, path, dir, obj, err, errlen);
     free(text);
     return st;
