@@ -9,4 +9,5 @@ $SUDO apt-get update
 $SUDO apt-get install -y --no-install-recommends \
   build-essential cmake pkg-config git ca-certificates \
   libnlopt-dev libsundials-dev libyaml-dev libcyaml-dev libjansson-dev libcmocka-dev \
-  libplplot-dev plplot-driver-cairo jq
+  libplplot-dev plplot-driver-cairo jq \
+  clang libclang-rt-14-dev   # libFuzzer harnesses (tests/fuzz)
