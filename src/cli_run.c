@@ -23,8 +23,8 @@ static void run_usage(FILE *f)
 }
 
 /* Writes the run's outputs atomically into dir. */
-static int write_outputs(const char *dir, const sb_design *d, const sb_result *res, json_t *sum,
-                         int force, char *err, size_t errlen)
+static int write_outputs(const char *dir, const sb_result *res, json_t *sum, int force, char *err,
+                         size_t errlen)
 {
     char p_csv[1100], p_json[1100];
     sb_path_join(p_csv, sizeof p_csv, dir, "trajectory.csv");
@@ -44,7 +44,6 @@ static int write_outputs(const char *dir, const sb_design *d, const sb_result *r
         sb_atomic_abort(&a);
         return rc;
     }
-    (void)d;
     if (json_dumpf(sum, b.f, JSON_INDENT(2) | JSON_REAL_PRECISION(12)) != 0) {
         sb_atomic_abort(&a);
         sb_atomic_abort(&b);
@@ -198,7 +197,7 @@ int sb_cli_run(int argc, char **argv)
     }
     json_t *sum = sb_result_summary_json(&d, &res);
     int status = 0;
-    if (out && write_outputs(out, &d, &res, sum, force, err, sizeof err) != SB_OK) {
+    if (out && write_outputs(out, &res, sum, force, err, sizeof err) != SB_OK) {
         fprintf(stderr, "sabot run: %s\n", err);
         status = 1;
     }

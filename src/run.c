@@ -385,12 +385,10 @@ static void finish(run_ctx *r, double t, const double *y, tracker *tk, sb_result
     res->rhs_evals = r->rhs_evals;
 }
 
-static void track_sample(sb_result *res, const sb_sample *smp, double dt_prev, int first)
+static void track_sample(sb_result *res, const sb_sample *smp)
 {
     if (fabs(smp->theta) > res->max_theta) res->max_theta = fabs(smp->theta);
     if (smp->contact_force > res->peak_contact_force) res->peak_contact_force = smp->contact_force;
-    (void)dt_prev;
-    (void)first;
 }
 
 /* Event functions that start exactly at zero (the seated petal sits on the no-gap and contact
@@ -467,7 +465,7 @@ static int run_cvode(run_ctx *r, double *y0, sb_result *res, char *err, size_t e
     }
     sb_sample smp;
     make_sample(r, 0.0, y0, &smp);
-    track_sample(res, &smp, 0, 1);
+    track_sample(res, &smp);
     if (res_push(res, &smp) != 0) {
         status = sb_fail(err, errlen, SB_ERR_NOMEM, "out of memory");
         goto done;
@@ -494,7 +492,7 @@ static int run_cvode(run_ctx *r, double *y0, sb_result *res, char *err, size_t e
         impulse += 0.5 * (fc_last + smp.contact_force) * (t - t_last);
         t_last = t;
         fc_last = smp.contact_force;
-        track_sample(res, &smp, 0, 0);
+        track_sample(res, &smp);
         if (flag == CV_ROOT_RETURN) {
             CVodeGetRootInfo(cv, rootsfound);
             handle_events(r, rootsfound, t, yy, &tk, res);
@@ -604,7 +602,7 @@ static int run_rk4(run_ctx *r, double *y, sb_result *res, char *err, size_t errl
     start_events(r, y, &tk, res, g0);
     sb_sample smp;
     make_sample(r, 0.0, y, &smp);
-    track_sample(res, &smp, 0, 1);
+    track_sample(res, &smp);
     if (res_push(res, &smp)) return sb_fail(err, errlen, SB_ERR_NOMEM, "out of memory");
     double t = 0.0, tnext_out = dt_out, impulse = 0.0, fc_last = smp.contact_force;
     long steps = 0;
@@ -650,7 +648,7 @@ static int run_rk4(run_ctx *r, double *y, sb_result *res, char *err, size_t errl
             make_sample(r, t, y, &smp);
             impulse += 0.5 * (fc_last + smp.contact_force) * (t - (tnext_out - dt_out));
             fc_last = smp.contact_force;
-            track_sample(res, &smp, 0, 0);
+            track_sample(res, &smp);
             if (res_push(res, &smp)) return sb_fail(err, errlen, SB_ERR_NOMEM, "out of memory");
             tnext_out += dt_out;
         }
