@@ -2,39 +2,40 @@
 # Mach 7.5 and p_inf = 0.67 bar.
 #
 # Its Table 1 (dimensions) is an image missing from the paper's text, so this is NOT the real
-# HVP_016 geometry: it is the conventional-type reference geometry of MODEL.md section 9 scaled
+# HVP_016 geometry: it is the conventional-type reference geometry of docs/model.md section 11 scaled
 # by 1.2 to a 30 mm bore (every length x1.2: r_p 4.0 -> 4.8, R_b 12.5 -> 15.0, L 45 -> 54,
 # r_s 9.0 -> 10.8 mm; angles, sector and material unchanged). Units are in the key names.
 name: hvp016
 description: "HVP_016 validation case: conventional reference geometry x1.2 (30 mm bore), Mach 7.5"
 
 geometry:
-  projectile_radius_mm: 4.8     # MODEL.md s9 reference 4.0 mm x1.2 (assumed, Table 1 missing)
-  bore_radius_mm: 15.0          # MODEL.md s9 reference 12.5 mm x1.2: 30 mm bore (assumed)
-  petal_length_mm: 54           # MODEL.md s9 reference 45 mm x1.2 (assumed)
-  sector_angle_deg: 120         # MODEL.md s9: three petals of 120 deg
-  density_kg_m3: 2800           # MODEL.md s9: aluminium alloy (assumed)
-  leading_edge: blunt           # conventional type (MODEL.md s9: "conventional-type geometry")
+  projectile_radius_mm: 4.8     # docs/model.md s11 reference 4.0 mm x1.2 (assumed, Table 1 missing)
+  bore_radius_mm: 15.0          # docs/model.md s11 reference 12.5 mm x1.2: 30 mm bore (assumed)
+  petal_length_mm: 54           # docs/model.md s11 reference 45 mm x1.2 (assumed)
+  sector_angle_deg: 120         # docs/model.md s11: three petals of 120 deg
+  density_kg_m3: 2800           # docs/model.md s11: aluminium alloy (assumed)
+  leading_edge: blunt           # conventional type (docs/model.md s11: "conventional-type geometry")
   scoop:
     position_mm: 0              # conventional: scoop at the leading edge
-    radius_mm: 10.8             # MODEL.md s9 reference 9.0 mm x1.2 (assumed)
-    angle_deg: 35               # MODEL.md s9 reference delta_s, unscaled
+    radius_mm: 10.8             # docs/model.md s11 reference 9.0 mm x1.2 (assumed)
+    angle_deg: 35               # docs/model.md s11 reference delta_s, unscaled
 
 flight:
   mach: 7.5                     # paper: HVP_016 test condition
   p_inf_Pa: 67000               # paper: 0.67 bar
   T_inf_K: 288.15               # not given by the paper: assumed sea-level standard temperature
-  gamma: 1.4                    # MODEL.md: air
-  R_J_kgK: 287.05               # MODEL.md: air
+  gamma: 1.4                    # docs/model.md: air
+  R_J_kgK: 287.05               # docs/model.md: air
 
 model:
-  windward: shock-train         # MODEL.md s3.3 default
-  gap_venting: lateral          # MODEL.md s3.3 default
-  pressure_recovery: 1.0        # paper's assumption (MODEL.md s3.1)
-  expansion: false              # MODEL.md s3.2 default
+  windward: shock-train         # docs/model.md s6 default
+  gap_venting: lateral          # docs/model.md s6 default
+  pressure_recovery: 1.0        # paper's assumption (docs/model.md s5)
+  expansion: false              # docs/model.md s5 default
+  gap_threshold_mm: auto        # viscous limit h_v: boundary layer at the heel (docs/model.md s6)
 
 run:
-  mode: cg                      # paper's first method (MODEL.md s5)
-  integrator: cvode             # MODEL.md s6
+  mode: cg                      # paper's first method (docs/model.md s2)
+  integrator: cvode             # docs/model.md s8
   until_downrange_m: 6          # same window as the Mach 3 designs
-  separation_clearance_mm: 1.0  # project default (MODEL.md s7)
+  separation_clearance_mm: 1.0  # project default (docs/model.md s9)

@@ -32,6 +32,8 @@ studies:
     objective: balanced.yaml
     sampling: grid
     variables:
+      # the cavity from just behind the scoop's foot (22.0 mm) to straddling the CG (27 mm);
+      # depth up to 5 mm leaves 3.5 mm of wall
       geometry.cavity.amplitude_mm: {lower: 1.0, upper: 5.0, points: 3}
       geometry.cavity.start_mm: {lower: 22.0, upper: 28.0, points: 2}
 

@@ -6,9 +6,9 @@ name: lift-balanced
 base_design: ../designs/lift.yaml
 
 variables:
-  geometry.scoop.position_mm: {lower: 8.0, upper: 30.0, initial: 14.0}
+  geometry.scoop.position_mm: {lower: 4.0, upper: 20.0, initial: 12.0}
   geometry.scoop.angle_deg: {lower: 20.0, upper: 60.0, initial: 35.0}
-  mass.petal_mass_kg: {lower: 0.010, upper: 0.018, initial: 0.0149}
+  mass.petal_mass_kg: {lower: 0.010, upper: 0.018, initial: 0.0141}
 
 objective:
   contact_time_s: {weight: 1.0, scale: 1.0e-3}

@@ -12,21 +12,21 @@ base_design: ../designs/lift-hole.yaml  # relative to this file's folder
 
 variables:                         # any numeric design key: {lower, upper, initial}
   geometry.scoop.position_mm:      # xi_ls, axial position of the primary lifting surface
-    lower: 8.0                     #   the ring chamfer (7.5 mm long) must fit ahead of it
+    lower: 4.0                     #   the ring chamfer (3.2 mm long) must fit ahead of it
     upper: 20.0
-    initial: 14.0
+    initial: 12.0
   geometry.cavity.start_mm:        # xi_c: the cavity must start behind the scoop's foot
-    lower: 16.0                    #   (xi_ls + 7.1 mm): a geometric margin, checked
+    lower: 14.0                    #   (xi_ls + 10.0 mm): a geometric margin, checked
     upper: 30.0
-    initial: 21.5
+    initial: 22.2
   geometry.cavity.amplitude_mm:    # h, depth of the pressurised cavity
     lower: 0.5
     upper: 6.0
     initial: 3.0
-  mass.petal_mass_kg:              # fixes the petal mass; lift-hole.yaml's own is 14.2 g
+  mass.petal_mass_kg:              # fixes the petal mass; lift-hole.yaml's own is 13.6 g
     lower: 0.010
     upper: 0.018
-    initial: 0.0142
+    initial: 0.0136
 
 objective:                         # minimised: sum of weight * value / scale
   separation_distance_m:

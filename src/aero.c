@@ -1,4 +1,4 @@
-/* aero.c: aerodynamic loads on a petal (MODEL.md sections 3 and 4).
+/* aero.c: aerodynamic loads on a petal (docs/model.md sections 5-7).
  * Depends on geometry.h (the faces), gasdyn.h (shocks, expansions, area-Mach) and design.h.
  *
  * Each face of the section carries one pressure model: chamber faces the normal-shock
@@ -8,7 +8,7 @@
  * terminal Mach reflection, detached subsonic flow, closed and sealed gaps), vented faces p_inf.
  * Forces are integrated over the 120 deg sector in closed form for straight faces with uniform
  * pressure and by composite Gauss-Legendre quadrature otherwise. All loads are relative to
- * p_inf. The relative wind is the one at the CG (the q x r term is left out, MODEL.md 3.2). */
+ * p_inf. The relative wind is the one at the CG (the q x r term is left out, docs/model.md s5). */
 #include "aero.h"
 
 #include <math.h>
@@ -17,8 +17,8 @@
 #include "gasdyn.h"
 
 static const char *const regime_names[SB_REGIME_COUNT] = {
-    "off",      "no-gap",   "diverging", "attached", "mach-reflection",
-    "quasi-1d", "detached", "unstarted", "closed",   "face-away"};
+    "off",      "no-gap",    "diverging", "attached",  "mach-reflection", "quasi-1d",
+    "detached", "unstarted", "closed",    "face-away", "blocked"};
 
 const char *sb_regime_name(sb_regime r)
 {
@@ -52,7 +52,30 @@ int sb_aero_ctx_init(sb_aero_ctx *c, const sb_design *d, const sb_petal *p, char
     c->a_inf = sqrt(c->gamma * R * T);
     c->V = d->flight.mach * c->a_inf;
     c->rho_inf = c->p_inf / (R * T);
+    c->h_v = sb_gap_threshold(d);
     return SB_OK;
+}
+
+/* Sutherland's law for air (White, Viscous Fluid Flow): mu = mu_ref (T/T_ref)^1.5 (T_ref + S)/(T +
+ * S). */
+#define SUTHERLAND_MU_REF 1.716e-5 /* Pa s at T_ref */
+#define SUTHERLAND_T_REF 273.15    /* K */
+#define SUTHERLAND_S 110.4         /* K */
+/* Turbulent flat-plate boundary-layer thickness, delta/x = 0.37 Re_x^(-1/5) (1/7-power law,
+ * Schlichting). */
+#define BL_TURB_COEFF 0.37
+#define BL_TURB_EXP (-0.2)
+
+double sb_gap_threshold(const sb_design *d)
+{
+    if (d->model.gap_threshold != SB_AUTO) return d->model.gap_threshold;
+    double T = d->flight.T_inf, R = d->flight.R_gas, g = d->flight.gamma;
+    double rho = d->flight.p_inf / (R * T), V = d->flight.mach * sqrt(g * R * T);
+    double mu = SUTHERLAND_MU_REF * pow(T / SUTHERLAND_T_REF, 1.5) *
+                (SUTHERLAND_T_REF + SUTHERLAND_S) / (T + SUTHERLAND_S);
+    double L = d->geom.L;
+    double Re = rho * V * L / mu;
+    return BL_TURB_COEFF * L * pow(Re, BL_TURB_EXP);
 }
 
 /* ---- relative wind ---- */
@@ -111,7 +134,7 @@ static double expansion_pressure(double M, double p, double gamma, double dnu)
     return p * i2.p_p0 / i1.p_p0;
 }
 
-/* Exposed face at inclination delta (rad) to a wind of Mach M: MODEL.md 3.2. */
+/* Exposed face at inclination delta (rad) to a wind of Mach M: docs/model.md s5. */
 static double exposed_pressure(const sb_aero_ctx *c, double M, double delta)
 {
     double g = c->gamma, p = c->p_inf;
@@ -139,7 +162,7 @@ typedef struct acc {
 } acc;
 
 /* Straight segment (xi1,r1)-(xi2,r2) with outward normal (n_xi, n_r) and uniform gauge
- * pressure pg, revolved over [-zeta, zeta] (MODEL.md section 4, closed forms). */
+ * pressure pg, revolved over [-zeta, zeta] (docs/model.md section 7, closed forms). */
 static void seg_uniform(const sb_petal *pt, double xi1, double r1, double xi2, double r2,
                         double n_xi, double n_r, double pg, acc *a)
 {
@@ -168,7 +191,7 @@ static void elem(const sb_petal *pt, double xi, double r, double nds_xi, double 
             pg * nds_xi * (2.0 * sz * r * r - 2.0 * z * pt->mp.r_cg * r);
 }
 
-/* ---- the gap flow under the petal (MODEL.md 3.3) ---- */
+/* ---- the gap flow under the petal (docs/model.md s6) ---- */
 
 int sb_train_regular_count(double M1, double alpha, double gamma, int cap)
 {
@@ -224,10 +247,48 @@ static void set_subsonic(sb_gap_flow *g, sb_regime r, double p0)
     g->p0 = p0;
 }
 
-int sb_gap_solve(double M1, double p1, double gamma, double h_in, double h_e, double Lw,
-                 sb_gap_venting venting, int started, int n_regular, int max_cells, int detached,
-                 sb_gap_flow *g)
+/* Margin of a regular reflection in a flow of Mach M: theta_max(M) - alpha; -alpha at M <= 1
+ * (theta_max -> 0 as M -> 1, so the margin is continuous in M). */
+static double reflection_margin(double M, double alpha, double gamma)
 {
+    double tmax, bmax;
+    if (M <= 1.0 || sb_gas_theta_max(M, gamma, &tmax, &bmax) != SB_OK) return -alpha;
+    return tmax - alpha;
+}
+
+/* One point of the reflection train: position along the face from its front end, and the flow
+ * arriving there (Mach, static pressure), with its margin. */
+typedef struct train_point {
+    double x, M, p, m;
+} train_point;
+
+/* The pressure behind the Mach stem from the flow arriving at a point: normal shock. */
+static double stem_pressure(const train_point *k, double gamma)
+{
+    return k->p * normal_shock_p_ratio(k->M, gamma);
+}
+
+static double stem_total_pressure(const train_point *k, double gamma)
+{
+    sb_normal_shock ns;
+    double p0 = total_pressure(k->M, k->p, gamma);
+    return (k->M > 1.0 && sb_gas_normal_shock(k->M, gamma, &ns) == SB_OK) ? p0 * ns.p02_p01 : p0;
+}
+
+/* Uniform pressure from the front end to the end of the face (or the closure point). */
+static void set_uniform(sb_gap_flow *g, sb_regime r, double p)
+{
+    g->regime = r;
+    g->ncells = 1;
+    g->xb[0] = 0.0;
+    g->xb[1] = g->x_end;
+    g->pc[0] = p;
+}
+
+int sb_gap_solve(const sb_gap_in *in, sb_gap_flow *g)
+{
+    const double M1 = in->M1, p1 = in->p1, gamma = in->gamma;
+    const double h_in = in->h_in, h_e = in->h_e, Lw = in->Lw;
     g->ncells = 0;
     g->continuous = 0;
     g->M1 = M1;
@@ -238,13 +299,12 @@ int sb_gap_solve(double M1, double p1, double gamma, double h_in, double h_e, do
     g->alpha = atan2(h_in - h_e, Lw);
     g->x_end = Lw;
     g->x_mr = -1.0;
+    g->s_stem = -1.0;
     g->reflections = 0;
     g->p0_exit = total_pressure(M1, p1, gamma);
     g->x_cap = 2.0 * Lw;
     g->s_mr = Lw;
     g->p_mr = p1;
-    g->M_last = g->M_term = M1;
-    g->margin_min = 1.0;
     g->p0 = p1;
     double alpha = g->alpha;
     if (h_in <= 0.0) {
@@ -259,48 +319,47 @@ int sb_gap_solve(double M1, double p1, double gamma, double h_in, double h_e, do
     int closed = h_e <= 0.0;
     if (closed) g->x_end = fmin(Lw, h_in / ta);
     double p02 = stagnation_pressure(M1, gamma, p1);
-    if (venting == SB_VENT_NONE) {
-        if (closed) {
-            /* sealed dead-end cavity: stagnation pressure to the closure point */
-            g->regime = SB_REGIME_CLOSED;
-            g->ncells = 1;
-            g->xb[0] = 0.0;
-            g->xb[1] = g->x_end;
-            g->pc[0] = p02;
-            return SB_OK;
-        }
-        if (detached) {
+    if (in->venting == SB_VENT_NONE && closed) {
+        /* sealed dead-end cavity: stagnation pressure to the closure point (it needs no
+         * supersonic core, so the viscous limit does not apply) */
+        set_uniform(g, SB_REGIME_CLOSED, p02);
+        return SB_OK;
+    }
+    if (h_in < in->h_v) {
+        /* viscous limit: a gap thinner than the boundary layer has no supersonic core; the
+         * slots between the petals vent it (docs/model.md, the viscous limit) */
+        g->regime = SB_REGIME_BLOCKED;
+        return SB_OK;
+    }
+    if (in->venting == SB_VENT_NONE) {
+        if (in->detached) {
             set_subsonic(g, SB_REGIME_DETACHED, p02);
             return SB_OK;
         }
-        if (!started) {
+        if (!in->started) {
             set_subsonic(g, SB_REGIME_UNSTARTED, p02);
             return SB_OK;
         }
-    } else if (detached) {
+    } else if (in->detached) {
         if (closed) {
             /* closed with alpha > theta_max: normal-shock pressure held to the closure point */
-            g->regime = SB_REGIME_CLOSED;
-            g->ncells = 1;
-            g->xb[0] = 0.0;
-            g->xb[1] = g->x_end;
-            g->pc[0] = p1 * normal_shock_p_ratio(M1, gamma);
+            set_uniform(g, SB_REGIME_CLOSED, p1 * normal_shock_p_ratio(M1, gamma));
             return SB_OK;
         }
         set_subsonic(g, SB_REGIME_DETACHED, p02);
         return SB_OK;
     }
 
-    /* Attached: the regular train. Odd shocks leave the face (flow parallel to the axis),
-     * even shocks leave the projectile (flow parallel to the face). Face cells: the face
-     * between successive arrivals of even shocks carries the pressure behind the odd shock
-     * that leaves there. */
-    int cap = cell_cap(max_cells);
+    /* Attached: the regular train. Points k = 1, 2, ... alternate face (odd) / projectile (even)
+     * from the face's front end. Odd shocks leave the face into flow parallel to the axis; even
+     * shocks leave the projectile into flow parallel to the face. The face between successive
+     * odd points carries the pressure behind the odd shock that leaves the first of them. */
+    int cap = cell_cap(in->max_cells);
     double x_end = g->x_end;
     /* Cell-count test, continuous in the state: the first cell (face front end to the first
      * return of the reflected shock) times the cap against the face length. */
     int quasi1d = 0;
-    if (n_regular >= 2) {
+    {
         sb_oblique_shock o1, o2;
         if (sb_gas_oblique_shock(M1, alpha, gamma, 0, &o1) == SB_OK &&
             sb_gas_oblique_shock(o1.M2, alpha, gamma, 0, &o2) == SB_OK) {
@@ -310,103 +369,13 @@ int sb_gap_solve(double M1, double p1, double gamma, double h_in, double h_e, do
             quasi1d = g->x_cap < x_end;
         }
     }
-    double M = M1, p = p1, M_prev = M1;
-    double xf = 0.0; /* origin of the current odd shock on the face */
-    int nshock = 0;
-    g->xb[0] = 0.0;
-    for (; !quasi1d;) {
-        if (g->ncells >= SB_TRAIN_MAX - 1) {
-            /* array full (cells shrinking toward a closure point): the last cell's pressure
-             * is held to the end */
-            g->xb[g->ncells] = x_end;
-            break;
-        }
-        /* odd shock from the face at xf */
-        double hf = h_in - xf * ta;
-        if (nshock >= n_regular) {
-            /* Mach reflection at xf: subsonic, normal-shock pressure held to the end */
-            g->M_last = M_prev;
-            g->M_term = M;
-            g->pc[g->ncells] = p * normal_shock_p_ratio(M, gamma);
-            g->xb[++g->ncells] = x_end;
-            g->x_mr = xf;
-            g->regime = SB_REGIME_MACH_REFLECTION;
-            g->reflections = nshock > 0 ? nshock - 1 : 0;
-            sb_normal_shock ns;
-            if (M > 1.0 && sb_gas_normal_shock(M, gamma, &ns) == SB_OK)
-                g->p0_exit = total_pressure(M, p, gamma) * ns.p02_p01;
-            return SB_OK;
-        }
-        sb_oblique_shock os;
-        if (sb_gas_oblique_shock(M, alpha, gamma, 0, &os) != SB_OK) {
-            /* beyond theta_max while the frozen flags say regular (just past an event) */
-            double tm, bm;
-            sb_gas_theta_max(M, gamma, &tm, &bm);
-            sb_gas_oblique_shock(M, tm, gamma, 0, &os);
-            os.theta_max = tm;
-        }
-        g->margin_min = fmin(g->margin_min, os.theta_max - alpha);
-        nshock++;
-        double Ma = os.M2, pa = p * os.p2_p1;
-        double xp = xf + hf / tan(os.beta); /* impingement on the projectile */
-        if (xp >= x_end) {
-            g->pc[g->ncells] = pa;
-            g->xb[++g->ncells] = x_end;
-            M = Ma;
-            p = pa;
-            break;
-        }
-        /* even shock from the projectile at xp */
-        if (nshock >= n_regular) {
-            /* Mach reflection at the projectile: stem across the gap at xp */
-            g->M_last = M;
-            g->M_term = Ma;
-            g->pc[g->ncells] = pa;
-            g->xb[++g->ncells] = xp;
-            g->pc[g->ncells] = pa * normal_shock_p_ratio(Ma, gamma);
-            g->xb[++g->ncells] = x_end;
-            g->x_mr = xp;
-            g->regime = SB_REGIME_MACH_REFLECTION;
-            g->reflections = nshock - 1;
-            sb_normal_shock ns;
-            if (Ma > 1.0 && sb_gas_normal_shock(Ma, gamma, &ns) == SB_OK)
-                g->p0_exit = total_pressure(Ma, pa, gamma) * ns.p02_p01;
-            return SB_OK;
-        }
-        sb_oblique_shock os2;
-        if (sb_gas_oblique_shock(Ma, alpha, gamma, 0, &os2) != SB_OK) {
-            double tm, bm;
-            sb_gas_theta_max(Ma, gamma, &tm, &bm);
-            sb_gas_oblique_shock(Ma, tm, gamma, 0, &os2);
-            os2.theta_max = tm;
-        }
-        g->margin_min = fmin(g->margin_min, os2.theta_max - alpha);
-        nshock++;
-        double tb = tan(os2.beta - alpha);
-        double xf2 = (h_in + xp * tb) / (tb + ta); /* arrival on the face */
-        g->pc[g->ncells] = pa;
-        if (xf2 >= x_end) {
-            g->xb[++g->ncells] = x_end;
-            M = os2.M2;
-            p = pa * os2.p2_p1;
-            break;
-        }
-        g->xb[++g->ncells] = xf2;
-        M_prev = Ma;
-        M = os2.M2;
-        p = pa * os2.p2_p1;
-        xf = xf2;
-    }
     if (quasi1d) {
         /* Quasi-1-D limit of the train (thin gap): the weak-wave train in a converging channel
          * tends to isentropic area-change compression, dA/A = sqrt(M^2-1) dnu with a turn of
-         * 2 alpha per cell (see README). The train ends where theta_max(M) = alpha, in the
-         * normal-shock pressure of the Mach-reflection rule, held to the end. */
+         * 2 alpha per cell. The train ends where theta_max(M) = alpha, in the normal-shock
+         * pressure of the Mach-reflection rule, held to the end. */
         g->regime = SB_REGIME_QUASI1D;
         g->continuous = 1;
-        g->ncells = 0;
-        double tmax1, b1;
-        sb_gas_theta_max(M1, gamma, &tmax1, &b1);
         double Mmr = mach_of_theta_max(alpha, gamma);
         sb_isentropic i1, imr;
         sb_gas_isentropic(M1, gamma, &i1);
@@ -424,9 +393,80 @@ int sb_gap_solve(double M1, double p1, double gamma, double h_in, double h_e, do
         }
         return SB_OK;
     }
+
+    train_point prev = {0.0, M1, p1, reflection_margin(M1, alpha, gamma)};
+    g->xb[0] = 0.0;
+    if (prev.m < 0.0) {
+        /* the frozen flag says attached just past the detachment point (within a step): the
+         * stem stands at the front end, the continuous limit of s -> 0 */
+        g->regime = SB_REGIME_MACH_REFLECTION;
+        g->x_mr = 0.0;
+        g->s_stem = 0.0;
+        g->pc[0] = stem_pressure(&prev, gamma);
+        g->xb[1] = x_end;
+        g->ncells = 1;
+        g->p0_exit = stem_total_pressure(&prev, gamma);
+        return SB_OK;
+    }
+    double p_face = p1; /* pressure on the face in the current cell */
+    int k = 1;          /* index of prev */
+    for (;;) {
+        /* prev is regular: the shock leaving it reaches the opposite wall at the next point */
+        sb_oblique_shock os;
+        sb_gas_oblique_shock(prev.M, alpha, gamma, 0, &os);
+        train_point next;
+        if (k % 2 == 1) {
+            double hf = h_in - prev.x * ta; /* odd: from the face, in axis-parallel flow */
+            next.x = prev.x + hf / tan(os.beta);
+        } else {
+            double tb = tan(os.beta - alpha); /* even: from the projectile, flow along the face */
+            next.x = (h_in + prev.x * tb) / (tb + ta);
+        }
+        next.M = os.M2;
+        next.p = prev.p * os.p2_p1;
+        next.m = reflection_margin(next.M, alpha, gamma);
+        if (k % 2 == 1) {
+            /* a new face cell starts at the odd point prev, behind its shock */
+            if (g->ncells >= SB_TRAIN_MAX - 1) {
+                /* array full (cells shrinking toward a closure point): the last cell's
+                 * pressure is held to the end */
+                break;
+            }
+            if (k > 1) g->xb[g->ncells] = prev.x;
+            p_face = next.p;
+            g->pc[g->ncells++] = p_face;
+        }
+        if (next.m < 0.0) {
+            /* the reflection at next cannot be regular: the Mach stem stands between prev and
+             * next at the fraction s of the margins, with the blended normal-shock pressure */
+            double sfr = prev.m / (prev.m - next.m);
+            double x_mr = prev.x + sfr * (next.x - prev.x);
+            if (x_mr < x_end) {
+                g->xb[g->ncells] = x_mr;
+                g->pc[g->ncells++] =
+                    (1.0 - sfr) * stem_pressure(&prev, gamma) + sfr * stem_pressure(&next, gamma);
+                g->xb[g->ncells] = x_end;
+                g->x_mr = x_mr;
+                g->s_stem = sfr;
+                g->regime = SB_REGIME_MACH_REFLECTION;
+                g->reflections = k - 1;
+                g->p0_exit = (1.0 - sfr) * stem_total_pressure(&prev, gamma) +
+                             sfr * stem_total_pressure(&next, gamma);
+                return SB_OK;
+            }
+            g->p0_exit = total_pressure(next.M, next.p, gamma);
+            break;
+        }
+        if (next.x >= x_end) {
+            g->p0_exit = total_pressure(next.M, next.p, gamma);
+            break;
+        }
+        prev = next;
+        k++;
+    }
+    g->xb[g->ncells] = x_end;
     g->regime = SB_REGIME_ATTACHED;
-    g->reflections = nshock > 0 ? nshock - 1 : 0;
-    g->p0_exit = total_pressure(M, p, gamma);
+    g->reflections = k - 1;
     return SB_OK;
 }
 
@@ -550,15 +590,29 @@ static void gap_heights(const sb_aero_ctx *c, const sb_pose *s, double *h_in, do
     *h_e = sb_point_clearance(p, s, p->xi_heel, p->r_p);
 }
 
+/* The gap's inputs at a pose. */
+static void gap_input(const sb_aero_ctx *c, const sb_pose *s, const wind *w, const sb_aero_mode *m,
+                      sb_gap_in *in)
+{
+    const sb_design *d = c->design;
+    gap_heights(c, s, &in->h_in, &in->h_e);
+    in->M1 = w->M;
+    in->p1 = c->p_inf;
+    in->gamma = c->gamma;
+    in->Lw = c->petal->xi_heel - c->petal->xi_w0;
+    in->h_v = c->h_v;
+    in->venting = d->model.venting;
+    in->started = m->started;
+    in->detached = m->detached;
+    in->max_cells = d->model.max_cells;
+}
+
 static int gap_solve_pose(const sb_aero_ctx *c, const sb_pose *s, const wind *w,
                           const sb_aero_mode *m, sb_gap_flow *g)
 {
-    const sb_design *d = c->design;
-    double h_in, h_e;
-    gap_heights(c, s, &h_in, &h_e);
-    double Lw = c->petal->xi_heel - c->petal->xi_w0;
-    return sb_gap_solve(w->M, c->p_inf, c->gamma, h_in, h_e, Lw, d->model.venting, m->started,
-                        m->n_regular, d->model.max_cells, m->detached, g);
+    sb_gap_in in;
+    gap_input(c, s, w, m, &in);
+    return sb_gap_solve(&in, g);
 }
 
 int sb_aero_loads(const sb_aero_ctx *c, const sb_pose *s, const sb_aero_mode *m, sb_loads *out)
@@ -681,21 +735,19 @@ void sb_aero_classify(const sb_aero_ctx *c, const sb_pose *s, const sb_aero_mode
     double tmax = 0.0, bmax;
     int ok = w.M > 1.0 && sb_gas_theta_max(w.M, c->gamma, &tmax, &bmax) == SB_OK;
     out->detached = !ok || alpha >= tmax;
-    int cap = 2 * cell_cap(c->design->model.max_cells) + 2;
-    out->n_regular = alpha > 0.0 ? sb_train_regular_count(w.M, alpha, c->gamma, cap) : cap;
     if (c->design->model.venting == SB_VENT_NONE) {
-        if (prev) {
-            out->started = prev->started;
-        } else {
-            out->started = 0; /* the seated, closed gap starts as a dead-end cavity */
-        }
+        /* the seated, closed gap starts as a dead-end cavity; afterwards the flag keeps its
+         * hysteresis */
+        out->started = prev ? prev->started : 0;
         if (h_in > 0.0 && h_e > 0.0 && !out->detached) {
             if (!out->started && h_e / h_in > kantrowitz_ratio(w.M, c->gamma)) out->started = 1;
             if (out->started) {
                 sb_aero_mode tmp = *out;
+                sb_gap_in in;
                 sb_gap_flow g;
-                sb_gap_solve(w.M, c->p_inf, c->gamma, h_in, h_e, Lw, SB_VENT_NONE, 1, tmp.n_regular,
-                             c->design->model.max_cells, 0, &g);
+                gap_input(c, s, &w, &tmp, &in);
+                in.h_v = 0.0; /* the mass-flow test is of the inviscid channel */
+                sb_gap_solve(&in, &g);
                 if (massflow_margin(&g, c->gamma) < 0.0) out->started = 0;
             }
         }
@@ -708,43 +760,36 @@ void sb_aero_events(const sb_aero_ctx *c, const sb_pose *s, const sb_aero_mode *
 {
     for (int i = 0; i < SB_AERO_NEVENTS; i++)
         g[i] = 1.0;
-    g[7] = cos(s->theta);
-    if (c->design->model.windward != SB_WINDWARD_SHOCK_TRAIN || g[7] <= 0.0) return;
+    g[SB_AEV_FACE_AWAY] = cos(s->theta);
+    if (c->design->model.windward != SB_WINDWARD_SHOCK_TRAIN || g[SB_AEV_FACE_AWAY] <= 0.0) return;
     wind w;
     relative_wind(c, s, &w);
-    double h_in, h_e;
-    gap_heights(c, s, &h_in, &h_e);
-    double Lw = c->petal->xi_heel - c->petal->xi_w0;
-    double alpha = atan2(h_in - h_e, Lw);
+    sb_gap_in in;
+    gap_input(c, s, &w, m, &in);
+    double alpha = atan2(in.h_in - in.h_e, in.Lw);
     double scale = c->petal->xi_heel; /* lengths scaled by the petal length */
-    g[0] = h_in / scale;
-    g[1] = (h_in - h_e) / scale;
+    g[SB_AEV_GAP_OPEN] = in.h_in / scale;
+    g[SB_AEV_CONVERGENCE] = (in.h_in - in.h_e) / scale;
+    g[SB_AEV_VISCOUS] = (in.h_in - in.h_v) / scale;
     double tmax, bmax;
-    if (w.M > 1.0 && sb_gas_theta_max(w.M, c->gamma, &tmax, &bmax) == SB_OK) g[2] = tmax - alpha;
-    sb_gap_flow gf;
-    if (h_in > 0.0 && alpha > 0.0) {
-        sb_gap_solve(w.M, c->p_inf, c->gamma, h_in, h_e, Lw, c->design->model.venting, m->started,
-                     m->n_regular, c->design->model.max_cells, m->detached, &gf);
-        if (c->design->model.venting == SB_VENT_NONE && h_e > 0.0 && !m->detached) {
-            if (m->started)
-                g[5] = massflow_margin(&gf, c->gamma);
-            else
-                g[5] = h_e / h_in - kantrowitz_ratio(w.M, c->gamma);
+    if (w.M > 1.0 && sb_gas_theta_max(w.M, c->gamma, &tmax, &bmax) == SB_OK)
+        g[SB_AEV_DETACH] = tmax - alpha;
+    if (in.h_in > 0.0 && alpha > 0.0) {
+        sb_gap_flow gf;
+        sb_gap_solve(&in, &gf);
+        if (c->design->model.venting == SB_VENT_NONE && in.h_e > 0.0 && !m->detached) {
+            if (m->started) {
+                /* the mass-flow test is of the inviscid channel, as in sb_aero_classify */
+                sb_gap_in inv = in;
+                sb_gap_flow gi;
+                inv.h_v = 0.0;
+                sb_gap_solve(&inv, &gi);
+                g[SB_AEV_SEALED] = massflow_margin(&gi, c->gamma);
+            } else
+                g[SB_AEV_SEALED] = in.h_e / in.h_in - kantrowitz_ratio(w.M, c->gamma);
         }
-        if (gf.regime == SB_REGIME_MACH_REFLECTION) {
-            /* the train ends in a Mach reflection on the face: margins of its last regular
-             * shock (count drops when it reaches 0) and of the terminal one (count rises) */
-            double tm;
-            g[4] = (gf.M_term > 1.0 && sb_gas_theta_max(gf.M_term, c->gamma, &tm, &bmax) == SB_OK)
-                       ? tm - alpha
-                       : -1.0;
-        }
-        /* every shock the frozen count treats as regular must stay below theta_max: the
-         * smallest margin reaching 0 drops the count (also catches a stale count) */
-        if (gf.regime == SB_REGIME_ATTACHED || gf.regime == SB_REGIME_MACH_REFLECTION)
-            g[3] = gf.margin_min;
         if (gf.regime == SB_REGIME_QUASI1D || gf.regime == SB_REGIME_ATTACHED ||
             gf.regime == SB_REGIME_MACH_REFLECTION)
-            g[6] = (gf.x_cap - gf.x_end) / scale;
+            g[SB_AEV_CELL_CAP] = (gf.x_cap - gf.x_end) / scale;
     }
 }

@@ -1,4 +1,4 @@
-/* aero.h: aerodynamic loads on a petal in a given pose and velocity (MODEL.md sections 3-4).
+/* aero.h: aerodynamic loads on a petal in a given pose and velocity (docs/model.md sections 5-7).
  * Depends on geometry.h, gasdyn.h, design.h. Loads are functions of the state and of the mode
  * flags (sb_aero_mode), which the integrator changes only at events; there is no hidden state,
  * so a solver may evaluate them at any point. */
@@ -21,16 +21,18 @@ typedef enum {
     SB_REGIME_CLOSED,          /* closed gap: dead-end cavity (sealed) or normal-shock pressure */
     SB_REGIME_FACE_AWAY,       /* |theta| >= 90 deg: the inner face no longer faces the projectile;
                                   it is an exposed face */
+    SB_REGIME_BLOCKED,         /* converging gap thinner than the viscous limit h_v: no
+                                  supersonic core, the inner face at p_inf (vented) */
     SB_REGIME_COUNT
 } sb_regime;
 
 const char *sb_regime_name(sb_regime r);
 
-/* Mode flags, frozen between events. */
+/* Mode flags, frozen between events. (The number of regular reflections is not one: the Mach
+ * stem moves continuously with the pose, so a change of count is no discontinuity.) */
 typedef struct sb_aero_mode {
-    int started;   /* sealed gap (gap_venting none): inlet started */
-    int n_regular; /* regular reflections allowed before a Mach reflection (-1: unset) */
-    int detached;  /* alpha above theta_max(M_rel) */
+    int started;  /* sealed gap (gap_venting none): inlet started */
+    int detached; /* alpha above theta_max(M_rel) */
 } sb_aero_mode;
 
 /* The kinematic state the loads need, in the projectile frame F. */
@@ -57,7 +59,15 @@ typedef struct sb_aero_ctx {
     const sb_petal *petal;
     const sb_design *design;
     double gamma, p_inf, a_inf, V, rho_inf;
+    double h_v; /* m, viscous limit of the gap (sb_gap_threshold) */
 } sb_aero_ctx;
+
+/* Viscous limit of the gap h_v (m): model.gap_threshold_mm when it is a number; for `auto` the
+ * turbulent flat-plate boundary-layer thickness at the heel, h_v = 0.37 L Re_L^(-1/5) with
+ * Re_L = rho_inf V L / mu_inf, L the petal length and mu_inf from Sutherland's law at T_inf
+ * (mu = 1.716e-5 (T/273.15)^1.5 (273.15 + 110.4)/(T + 110.4) Pa s). 0.835 mm for the reference
+ * petal (L = 45 mm) at Mach 3, sea level. */
+double sb_gap_threshold(const sb_design *d);
 
 int sb_aero_ctx_init(sb_aero_ctx *c, const sb_design *d, const sb_petal *p, char *err,
                      size_t errlen);
@@ -84,16 +94,29 @@ typedef struct sb_gap_flow {
     double p_mr; /* pressure after it */
     double x_mr; /* Mach reflection position (-1 none) */
     int reflections;
-    double p0_exit;    /* total pressure left at the end of the train */
-    double x_cap;      /* how far the train reaches within the cell cap */
-    double M_last;     /* Mach ahead of the last regular shock (Mach reflection) */
-    double M_term;     /* Mach ahead of the terminal (Mach) reflection */
-    double margin_min; /* min over the regular shocks of theta_max(M ahead) - alpha */
+    double p0_exit; /* total pressure left at the end of the train */
+    double x_cap;   /* how far the train reaches within the cell cap */
+    double s_stem;  /* Mach stem's fraction s between its two reflection points (-1: none) */
 } sb_gap_flow;
 
-int sb_gap_solve(double M1, double p1, double gamma, double h_in, double h_e, double Lw,
-                 sb_gap_venting venting, int started, int n_regular, int max_cells, int detached,
-                 sb_gap_flow *g);
+/* Inputs of the gap flow: the inlet flow, the channel's geometry and the frozen mode flags. */
+typedef struct sb_gap_in {
+    double M1, p1, gamma; /* inlet (relative-wind) Mach number and static pressure */
+    double h_in, h_e, Lw; /* m: gap heights at the face's front end and heel, face length */
+    double h_v;           /* m: viscous limit (below it a converging gap is blocked) */
+    sb_gap_venting venting;
+    int started;   /* sealed gap: inlet started */
+    int detached;  /* alpha above theta_max(M1) (the mode flag) */
+    int max_cells; /* cell cap of the discrete train before the quasi-1-D limit */
+} sb_gap_in;
+
+/* Solves the gap flow. Converging attached train (docs/model.md, the gap under the petal): the
+ * reflection points k = 1, 2, ... alternate face / projectile from the face's front end (k = 1);
+ * with margins m_k = theta_max(M_k) - alpha of the flow arriving at each, the Mach stem of the
+ * first irregular one (m_{n+1} < 0) stands at x_n + s (x_{n+1} - x_n), s = m_n / (m_n - m_{n+1}),
+ * with the blended normal-shock pressure (1 - s) pN_n + s pN_{n+1} behind it: continuous through
+ * a change of reflection count. Returns SB_OK. */
+int sb_gap_solve(const sb_gap_in *in, sb_gap_flow *g);
 double sb_gap_pressure_at(const sb_gap_flow *g, double gamma, double s);
 /* Regular reflections possible in a train at inlet Mach M1 and deflection alpha (capped). */
 int sb_train_regular_count(double M1, double alpha, double gamma, int cap);
@@ -103,18 +126,20 @@ int sb_train_regular_count(double M1, double alpha, double gamma, int cap);
 void sb_aero_classify(const sb_aero_ctx *c, const sb_pose *s, const sb_aero_mode *prev,
                       sb_aero_mode *out);
 
-/* Event functions of the flow (continuous in the state for fixed mode flags); fills
- * SB_AERO_NEVENTS values:
- *   g[0] h_in                          the gap opens at the inner face's front end
- *   g[1] h_in - h_e                    converging / diverging
- *   g[2] theta_max(M_rel) - alpha      attached / detached (sets mode.detached)
- *   g[3] min_k theta_max(M_k) - alpha  a shock counted regular can no longer be (count drops)
- *   g[4] theta_max(M_n) - alpha        one more reflection can be regular (n_regular + 1)
- *   g[5] sealed gap: started -> mass-flow margin; unstarted -> h_e/h_in - Kantrowitz ratio
- *   g[6] cell cap: distance the capped train reaches minus the face end (quasi-1-D below 0)
- *   g[7] cos(theta): the inner face turns away from the projectile (gap model off)
- * Unused ones are held at 1. */
-#define SB_AERO_NEVENTS 8
+/* Event functions of the flow (continuous in the state for fixed mode flags), scaled by the
+ * petal length where they are lengths. Unused ones are held at 1. */
+enum {
+    SB_AEV_GAP_OPEN = 0, /* h_in: the gap opens at the inner face's front end */
+    SB_AEV_CONVERGENCE,  /* h_in - h_e: converging / diverging */
+    SB_AEV_DETACH,       /* theta_max(M_rel) - alpha: attached / detached (mode.detached) */
+    SB_AEV_VISCOUS,      /* h_in - h_v: blocked / open (viscous limit) */
+    SB_AEV_SEALED,       /* sealed gap: started -> mass-flow margin; unstarted -> h_e/h_in minus
+                            the Kantrowitz ratio (mode.started) */
+    SB_AEV_CELL_CAP,     /* distance the capped train reaches minus the face end (quasi-1-D
+                            below 0) */
+    SB_AEV_FACE_AWAY,    /* cos(theta): the inner face turns away from the projectile */
+    SB_AERO_NEVENTS
+};
 void sb_aero_events(const sb_aero_ctx *c, const sb_pose *s, const sb_aero_mode *m, double *g);
 
 #endif

@@ -79,7 +79,10 @@ static void print_summary(const sb_design *d, const sb_result *r)
     else
         printf("separation distance    not reached by %.3f m (clearance %.2f mm)\n",
                r->final_downrange, d->run.separation_clearance * 1e3);
-    printf("max pitch              %.3f deg\n", r->max_theta * RAD2DEG);
+    printf("max pitch              %.3f deg to separation, %.3f deg over the run\n",
+           r->max_theta_to_sep * RAD2DEG, r->max_theta * RAD2DEG);
+    printf("gap viscous limit h_v  %.4f mm%s\n", r->gap_threshold * 1e3,
+           d->model.gap_threshold == SB_AUTO ? " (auto: boundary layer at the heel)" : "");
     printf("axial velocity lost    %.3f m/s\n", r->axial_velocity_lost);
     if (r->mode == SB_MODE_CONTACT)
         printf("contact impulse / peak %.6e N s / %.2f N\n", r->contact_impulse,
@@ -250,8 +253,8 @@ int sb_cli_coeffs(int argc, char **argv)
     json_t *arr = json_array();
     int status = 0;
     if (!json)
-        printf("%-14s %9s %9s %9s %11s %8s %10s %10s %10s\n", "design", "C_D", "C_L", "C_M",
-               "S_ref_mm2", "L_ref_mm", "Fx_N", "Fz_N", "My_Nm");
+        printf("%-14s %9s %9s %9s %11s %8s %10s %10s %10s %8s\n", "design", "C_D", "C_L", "C_M",
+               "S_ref_mm2", "L_ref_mm", "Fx_N", "Fz_N", "My_Nm", "h_v_mm");
     for (int i = 1; i < argc && status == 0; i++) {
         if (argv[i][0] == '-') continue;
         sb_design d;
@@ -281,10 +284,11 @@ int sb_cli_coeffs(int argc, char **argv)
             json_object_set_new(o, "Fx_N", json_real(c.Fx));
             json_object_set_new(o, "Fz_N", json_real(c.Fz));
             json_object_set_new(o, "My_Nm", json_real(c.My));
+            json_object_set_new(o, "gap_threshold_m", json_real(c.h_v));
             json_array_append_new(arr, o);
         } else {
-            printf("%-14s %9.4f %9.4f %9.4f %11.2f %8.2f %10.3f %10.3f %10.5f\n", d.name, c.CD,
-                   c.CL, c.CM, c.S_ref * 1e6, c.L_ref * 1e3, c.Fx, c.Fz, c.My);
+            printf("%-14s %9.4f %9.4f %9.4f %11.2f %8.2f %10.3f %10.3f %10.5f %8.4f\n", d.name,
+                   c.CD, c.CL, c.CM, c.S_ref * 1e6, c.L_ref * 1e3, c.Fx, c.Fz, c.My, c.h_v * 1e3);
         }
     }
     if (status == 0 && json) {
@@ -294,7 +298,8 @@ int sb_cli_coeffs(int argc, char **argv)
     }
     if (status == 0 && !json)
         printf("reference: S_ref = pi R_b^2, L_ref = petal length, moment about the CG, nose-up "
-               "positive; seated, zero incidence\n");
+               "positive; seated, zero incidence; h_v: viscous limit of the gap (below it the gap "
+               "is blocked)\n");
     json_decref(arr);
     return status;
 }

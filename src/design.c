@@ -40,7 +40,8 @@ typedef enum {
 enum {
     KF_REQUIRED = 1,   /* required whenever its section is present */
     KF_ZERO_UNSET = 2, /* 0 in the struct means "not set": never written, and 0 rejected in files */
-    KF_RING_HEIGHT = 4 /* default R_b - r_s (full ring height) */
+    KF_RING_HEIGHT = 4, /* default R_b - r_s (full ring height) */
+    KF_AUTO = 8         /* also takes the word `auto`, stored as SB_AUTO (written as auto) */
 };
 
 typedef struct design_key {
@@ -80,7 +81,7 @@ static const char *const integrator_words[] = {"cvode", "rk4", NULL};
  *   BOOL(path, member, default, flags, doc)
  *   ENUM(path, member, words, default, flags, doc)         default is a word index
  *   STR(path, member, flags, doc)
- * Defaults of the required keys are the reference conventional design of MODEL.md s9. */
+ * Defaults of the required keys are the reference conventional design of docs/model.md s11. */
 #define SB_DESIGN_KEYS(NUM, INT, LNG, BOOL, ENUM, STR)                                             \
     STR("name", name, REQ, "design name")                                                          \
     NUM("geometry.projectile_radius_mm", geom.r_p, MM, 4.0, GT(0), REQ,                            \
@@ -106,9 +107,9 @@ static const char *const integrator_words[] = {"cvode", "rk4", NULL};
         OPT | KF_RING_HEIGHT, "radial extent of the chamfer, <= R_b - r_s (default: all of it)")   \
     NUM("geometry.ring.web_fraction", geom.web_fraction, 1.0, 0.2, CLOSED(0, 1), OPT,              \
         "web mass as a fraction of the volume under the ring")                                     \
-    NUM("geometry.cavity.start_mm", geom.xi_c, MM, 21.5, GE(0), REQ,                               \
+    NUM("geometry.cavity.start_mm", geom.xi_c, MM, 22.2, GE(0), REQ,                               \
         "xi_c, cavity start on the inner face")                                                    \
-    NUM("geometry.cavity.length_mm", geom.cav_l, MM, 12.0, GT(0), REQ, "l, cavity length")         \
+    NUM("geometry.cavity.length_mm", geom.cav_l, MM, 8.0, GT(0), REQ, "l, cavity length")          \
     NUM("geometry.cavity.amplitude_mm", geom.cav_h, MM, 0.0, GE(0), REQ,                           \
         "h, cavity depth amplitude, d(s) = h sin(pi s / l), < R_b - r_p")                          \
     BOOL("geometry.cavity.pressurised", geom.cav_pressurised, 1, OPT,                              \
@@ -136,6 +137,9 @@ static const char *const integrator_words[] = {"cvode", "rk4", NULL};
     BOOL("model.expansion", model.expansion, 0, OPT, "Prandtl-Meyer expansion on leeward faces")   \
     INT("model.max_reflection_cells", model.max_cells, 200, CLOSED(1, 1000), OPT,                  \
         "shock-train cells before the quasi-1-D limit")                                            \
+    NUM("model.gap_threshold_mm", model.gap_threshold, MM, SB_AUTO, CLOSED(0, 100), OPT | KF_AUTO, \
+        "h_v, viscous limit of the gap: below it the gap is blocked (auto: boundary layer, 0: "    \
+        "inviscid)")                                                                               \
     NUM("contact.stiffness_N_m", contact.stiffness, 1.0, 0.0, GE(0), OPT,                          \
         "penalty stiffness, 0 = derived default")                                                  \
     NUM("contact.damping_Ns_m", contact.damping, 1.0, -1.0, ANY, OPT,                              \
@@ -355,6 +359,7 @@ static void range_text(char *buf, size_t len, const design_key *k)
         snprintf(buf, len, "%s %g", k->hi_open ? "<" : "<=", k->hi);
     else
         snprintf(buf, len, "any finite number");
+    if (k->flags & KF_AUTO) snprintf(buf + strlen(buf), len - strlen(buf), " or auto");
 }
 
 static int in_range(double x, const design_key *k)
@@ -374,11 +379,17 @@ static double ring_height(double R_b_mm, double r_s_mm)
 
 /* ---- defaults, names ---- */
 
+/* A KF_AUTO key holding SB_AUTO (the word `auto` in a file). */
+static int holds_auto(const design_key *k, double si)
+{
+    return (k->flags & KF_AUTO) && si == SB_AUTO;
+}
+
 static void set_default(sb_design *d, const design_key *k)
 {
     switch (k->type) {
     case K_REAL:
-        *real_field(d, k) = k->def * k->scale;
+        *real_field(d, k) = holds_auto(k, k->def) ? SB_AUTO : k->def * k->scale;
         break;
     case K_INT:
     case K_BOOL:
@@ -605,6 +616,7 @@ static int validate_design(const sb_design *d, const vctx *v)
                    : k->type == K_INT ? (double)int_value(d, k)
                                       : (double)long_value(d, k);
         if ((k->flags & KF_ZERO_UNSET) && x == 0.0) continue;
+        if (k->type == K_REAL && holds_auto(k, x)) continue;
         if (!in_range(x, k)) {
             range_text(range, sizeof range, k);
             if (!isfinite(x)) return verr(v, k->path, "not a finite number (allowed: %s)", range);
@@ -662,8 +674,27 @@ static int parse_key(pctx *c, size_t i, sb_ynode val)
     int rc = SB_OK, b = 0, idx = 0;
     switch (k->type) {
     case K_REAL:
+        if ((k->flags & KF_AUTO) && sb_ynode_scalar(val) &&
+            strcmp(sb_ynode_scalar(val), "auto") == 0) {
+            c->fileval[i] = SB_AUTO;
+            *real_field(d, k) = SB_AUTO;
+            break;
+        }
         rc = sb_ynode_number(val, k->path, &x, c->err, c->errlen);
+        if (rc != SB_OK && (k->flags & KF_AUTO) && sb_ynode_present(val)) {
+            char range[96];
+            range_text(range, sizeof range, k);
+            return sb_yerr(val, k->path, c->err, c->errlen,
+                           "expected a number or the word auto (allowed: %s)", range);
+        }
         if (rc != SB_OK) break;
+        if (holds_auto(k, x * k->scale)) {
+            /* a number that would read as the auto sentinel (-1000 mm) is out of range */
+            char range[96];
+            range_text(range, sizeof range, k);
+            return sb_yerr(val, k->path, c->err, c->errlen, "%g is out of range (allowed: %s)", x,
+                           range);
+        }
         if ((k->flags & KF_ZERO_UNSET) && x == 0.0) {
             char range[96];
             range_text(range, sizeof range, k);
@@ -905,6 +936,10 @@ int sb_design_write(const sb_design *d, FILE *f, char *err, size_t errlen)
         fprintf(f, "%*s%s: ", 2 * depth_of(k->path), "", leaf(k->path));
         switch (k->type) {
         case K_REAL:
+            if (holds_auto(k, real_value(d, k))) {
+                fputs("auto", f);
+                break;
+            }
             format_exact(num, sizeof num, file_value(real_value(d, k), k->scale));
             fputs(num, f);
             break;
@@ -954,7 +989,7 @@ int sb_design_get_number(const sb_design *d, const char *key, double *value)
     if (!k || !is_numeric(k)) return SB_ERR_INPUT;
     switch (k->type) {
     case K_REAL:
-        *value = file_value(real_value(d, k), k->scale);
+        *value = holds_auto(k, real_value(d, k)) ? SB_AUTO : file_value(real_value(d, k), k->scale);
         break;
     case K_INT:
         *value = int_value(d, k);
@@ -991,7 +1026,7 @@ int sb_design_set_number(sb_design *d, const char *key, double value, char *err,
     }
     switch (k->type) {
     case K_REAL:
-        *real_field(d, k) = value * k->scale;
+        *real_field(d, k) = holds_auto(k, value) ? SB_AUTO : value * k->scale;
         break;
     case K_INT:
         *int_field(d, k) = (int)value;

@@ -1,5 +1,5 @@
 /* geometry.c: the petal's meridian section (outline polygon, faces, contact points) built from
- * the design, and its mass properties (MODEL.md section 2). Depends on geometry.h, design.h,
+ * the design, and its mass properties (docs/model.md section 3). Depends on geometry.h, design.h,
  * sb_status.h and libm.
  *
  * Mass properties: the petal is the section revolved over phi in [-zeta, zeta], volume element

@@ -1,6 +1,6 @@
 /* geometry.h: the petal's meridian section, its faces and its mass properties.
  * Depends on design.h. Section coordinates: xi rearward from the leading edge, r radial.
- * The section is one parametric family (MODEL.md section 2):
+ * The section is one parametric family (docs/model.md section 3):
  *   A (0, r_s) -> B (0, R_b - h_ch) -> C (l_ch, R_b) -> D (L, R_b) -> E (L, r_p) heel
  *   -> F (xi_a, r_p) inner-face front end, xi_a = xi_ls + (r_s - r_p)/tan(delta_s)
  *   -> G (xi_ls, r_s) scoop top -> A along the vented ring underside.

@@ -1,6 +1,6 @@
 /* objective.h: objective tuning files (objectives/NAME.yaml) and the evaluation of a design
  * point against them: free variables, a weighted sum of scaled metrics with stated penalties,
- * and constraints as continuous signed margins (MODEL.md section 8).
+ * and constraints as continuous signed margins (docs/model.md section 12).
  * Depends on design.h, geometry.h (mass properties before the kernel), kernel.h (sb_run and
  * the metric names) and yamlutil.h for the parser. The optimizer (optimizer.h) sits above it.
  *

@@ -1,4 +1,4 @@
-/* run.c: the trajectory kernel: the 3-DoF petal dynamics of MODEL.md section 1 in the three
+/* run.c: the trajectory kernel: the 3-DoF petal dynamics of docs/model.md section 1 in the three
  * rotation modes of section 5, integrated by SUNDIALS CVODE with rootfinding on every event
  * of section 6 (or by a fixed-step RK4 cross-check with event location by step bisection),
  * and the metrics of section 7.
@@ -26,6 +26,8 @@ enum { EV_HEEL = 0, EV_FRONT = 1, EV_SEP = 2, EV_AERO = 3, NEV = EV_AERO + SB_AE
  * tungsten alloy (E = 411 GPa, nu = 0.28): E* = 66.8 GPa; linearised line-contact stiffness
  * k = (pi/4) E* b with b the heel's arc length r_p * sector; damping ratio 0.2. */
 #define E_STAR_AL_W 66.8e9
+/* The first step of a run, from the seated state, as a fraction of an output interval. */
+#define SEATED_STEP_FRACTION 1e-3
 #define CONTACT_DAMPING_RATIO 0.2
 
 typedef struct run_ctx {
@@ -43,7 +45,7 @@ typedef struct run_ctx {
 } run_ctx;
 
 /* Pose and CG velocity from the state vector of the mode. cg/contact: y = (u, w, q, x, z,
- * theta) as in MODEL.md; heel: y = (vHx, vHz, q, Hx, Hz, theta), the heel's velocity and
+ * theta) as in docs/model.md; heel: y = (vHx, vHz, q, Hx, Hz, theta), the heel's velocity and
  * position in F. */
 static void pose_of(const run_ctx *r, const double *y, sb_pose *s, double *u, double *w)
 {
@@ -136,13 +138,18 @@ static int eval_rhs(run_ctx *r, const double *y, double *dy, eval_out *eo)
     return 0;
 }
 
-/* Lowest point of the section above the projectile (outline vertices; the cavity lies above
- * the inner face). */
+/* Lowest point of the whole petal above the projectile: the outline's vertices and the contact
+ * points (the web's foot of a lift petal lies below the ring's outline); the cavity lies above
+ * the inner face. */
 static double min_clearance(const run_ctx *r, const sb_pose *s)
 {
     double mc = INFINITY;
     for (int i = 0; i < r->petal.nverts; i++) {
         double c = sb_point_clearance(&r->petal, s, r->petal.vxi[i], r->petal.vr[i]);
+        if (c < mc) mc = c;
+    }
+    for (int i = 0; i < SB_NPOINTS; i++) {
+        double c = sb_point_clearance(&r->petal, s, r->petal.pt_xi[i], r->petal.pt_r[i]);
         if (c < mc) mc = c;
     }
     return mc;
@@ -193,11 +200,13 @@ static void cv_errh(int code, const char *module, const char *function, char *ms
 
 /* ---- metrics bookkeeping ---- */
 
+/* What the metrics follow between events. A point is in contact while it is below the
+ * projectile surface (in mode contact its penalty force is then on: r->contact_on mirrors it). */
 typedef struct tracker {
-    double t_contact_on; /* start of the current contact interval, or -1 */
-    int sep_above;       /* min clearance above the separation level */
-    double t_sep;        /* last upward crossing */
-    int sep_seen;
+    int below[SB_NPOINTS]; /* contact point below the surface */
+    double t_contact_on;   /* start of the current contact interval, or -1 */
+    int sep_above;         /* lowest point above the separation level */
+    double t_sep;          /* last upward crossing of it */
 } tracker;
 
 static int res_push(sb_result *res, const sb_sample *s)
@@ -247,70 +256,62 @@ static void make_sample(run_ctx *r, double t, const double *y, sb_sample *smp)
     smp->reflections = eo.L.reflections;
 }
 
-static int in_contact(const run_ctx *r, const double *g)
+static int event_of_point(int i)
 {
-    if (r->d->run.mode == SB_MODE_CONTACT) return r->contact_on[0] || r->contact_on[1];
-    return g[EV_HEEL] < 0.0 || g[EV_FRONT] < 0.0;
+    return i == SB_POINT_HEEL ? EV_HEEL : EV_FRONT;
 }
 
-/* Apply the flag changes of the events that fired (dir[i] = +1 rising, -1 falling, 0 none)
- * and update the metrics at event time t. */
-static void handle_events(run_ctx *r, const int *dir, double t, const double *y, tracker *tk,
-                          sb_result *res)
+/* New contact and separation state at time t: contact intervals open and close, the contact
+ * flags of mode contact follow, the last upward crossing of the separation level is kept. */
+static void set_state(run_ctx *r, tracker *tk, sb_result *res, double t, const int *below,
+                      int sep_above)
 {
-    double g[NEV];
-    eval_events(r, y, g);
-    int was = (tk->t_contact_on >= 0.0);
+    int was = tk->t_contact_on >= 0.0, now = 0;
     for (int i = 0; i < SB_NPOINTS; i++) {
-        int ev = i == SB_POINT_HEEL ? EV_HEEL : EV_FRONT;
-        if (!dir[ev]) continue;
-        int entering = dir[ev] < 0;
-        if (r->d->run.mode == SB_MODE_CONTACT) r->contact_on[i] = entering;
-        if (entering && res->contact_point < 0) res->contact_point = i;
-    }
-    /* contact state after the event: from the flags or the event directions */
-    int now;
-    if (r->d->run.mode == SB_MODE_CONTACT) {
-        now = r->contact_on[0] || r->contact_on[1];
-    } else {
-        int heel_below = dir[EV_HEEL] ? dir[EV_HEEL] < 0 : g[EV_HEEL] < 0.0;
-        int front_below = dir[EV_FRONT] ? dir[EV_FRONT] < 0 : g[EV_FRONT] < 0.0;
-        now = heel_below || front_below;
+        if (below[i] && !tk->below[i] && res->contact_point < 0) res->contact_point = i;
+        tk->below[i] = below[i];
+        r->contact_on[i] = r->d->run.mode == SB_MODE_CONTACT && below[i];
+        now |= below[i];
     }
     if (!was && now) tk->t_contact_on = t;
     if (was && !now) {
         res->contact_time += t - tk->t_contact_on;
         tk->t_contact_on = -1.0;
     }
-    if (dir[EV_SEP] > 0) {
-        tk->sep_above = 1;
-        tk->t_sep = t;
-        tk->sep_seen = 1;
-    } else if (dir[EV_SEP] < 0) {
-        tk->sep_above = 0;
+    if (sep_above && !tk->sep_above) tk->t_sep = t;
+    tk->sep_above = sep_above;
+}
+
+/* The state the event functions g show (a point below: g < 0; separated: g > 0). */
+static void state_of(const double *g, int *below, int *sep_above)
+{
+    for (int i = 0; i < SB_NPOINTS; i++)
+        below[i] = g[event_of_point(i)] < 0.0;
+    *sep_above = g[EV_SEP] > 0.0;
+}
+
+/* Apply the flag changes of the events that fired (dir[i] = +1 rising, -1 falling, 0 none)
+ * and update the metrics at event time t. At a root the function is ~0, so the side is the
+ * event's direction, not the sign of g. */
+static void handle_events(run_ctx *r, const int *dir, double t, tracker *tk, sb_result *res)
+{
+    int below[SB_NPOINTS], sep_above = tk->sep_above;
+    for (int i = 0; i < SB_NPOINTS; i++) {
+        int ev = event_of_point(i);
+        below[i] = dir[ev] ? dir[ev] < 0 : tk->below[i];
     }
+    if (dir[EV_SEP]) sep_above = dir[EV_SEP] > 0;
+    set_state(r, tk, res, t, below, sep_above);
     /* flow mode flags */
     const int *da = dir + EV_AERO;
-    if (da[2]) r->amode.detached = da[2] < 0;
-    if (da[5]) r->amode.started = da[5] > 0;
-    int any_aero = 0;
-    for (int i = 0; i < SB_AERO_NEVENTS; i++)
-        any_aero |= da[i] != 0;
-    if (any_aero || dir[EV_HEEL]) {
-        /* a flow event: recount the regular reflections at the event point (the count is
-         * frozen between events so that the loads are smooth there) */
-        sb_pose s;
-        pose_of(r, y, &s, NULL, NULL);
-        sb_aero_mode fresh;
-        sb_aero_classify(&r->aero, &s, &r->amode, &fresh);
-        r->amode.n_regular = fresh.n_regular;
-    }
+    if (da[SB_AEV_DETACH]) r->amode.detached = da[SB_AEV_DETACH] < 0;
+    if (da[SB_AEV_SEALED]) r->amode.started = da[SB_AEV_SEALED] > 0;
     res->events++;
     if (r->debug_events) {
         fprintf(stderr, "event t=%.9e:", t);
         for (int i = 0; i < NEV; i++)
             if (dir[i]) fprintf(stderr, " %d%c", i, dir[i] > 0 ? '+' : '-');
-        fprintf(stderr, " n_regular=%d detached=%d\n", r->amode.n_regular, r->amode.detached);
+        fprintf(stderr, " detached=%d started=%d\n", r->amode.detached, r->amode.started);
     }
 }
 
@@ -362,6 +363,7 @@ static int setup(run_ctx *r, const sb_design *d, double *y0, sb_result *res, cha
     res->velocity = r->aero.V;
     res->mp = *mp;
     res->contact_point = -1;
+    res->gap_threshold = r->aero.h_v;
     return SB_OK;
 }
 
@@ -369,12 +371,15 @@ static void finish(run_ctx *r, double t, const double *y, tracker *tk, sb_result
 {
     double g[NEV];
     eval_events(r, y, g);
-    if (tk->t_contact_on >= 0.0) {
-        res->contact_time += t - tk->t_contact_on;
-        res->in_contact_at_end = 1;
-    }
+    if (tk->t_contact_on >= 0.0) res->contact_time += t - tk->t_contact_on;
+    /* at the end: in contact only if a point is below the surface now (in mode contact its
+     * force then pushes); separated only if the lowest point is above the level now, and then
+     * since the last upward crossing */
+    int below[SB_NPOINTS], sep_above;
+    state_of(g, below, &sep_above);
+    res->in_contact_at_end = below[SB_POINT_HEEL] || below[SB_POINT_FRONT];
+    res->separation_reached = sep_above && tk->sep_above;
     res->contact_distance = res->contact_time * r->aero.V;
-    res->separation_reached = tk->sep_above && tk->sep_seen && g[EV_SEP] > 0.0;
     res->separation_time = res->separation_reached ? tk->t_sep : 0.0;
     res->separation_distance = res->separation_reached ? tk->t_sep * r->aero.V : 0.0;
     res->final_time = t;
@@ -383,6 +388,13 @@ static void finish(run_ctx *r, double t, const double *y, tracker *tk, sb_result
     pose_of(r, y, &s, NULL, NULL);
     res->axial_velocity_lost = -s.vx;
     res->rhs_evals = r->rhs_evals;
+    /* pitch up to the separation point: what the petal does while it can still touch the dart */
+    res->max_theta_to_sep = 0.0;
+    for (size_t i = 0; i < res->nsamples; i++) {
+        const sb_sample *smp = &res->samples[i];
+        if (res->separation_reached && smp->t > res->separation_time) break;
+        res->max_theta_to_sep = fmax(res->max_theta_to_sep, fabs(smp->theta));
+    }
 }
 
 static void track_sample(sb_result *res, const sb_sample *smp)
@@ -391,35 +403,57 @@ static void track_sample(sb_result *res, const sb_sample *smp)
     if (smp->contact_force > res->peak_contact_force) res->peak_contact_force = smp->contact_force;
 }
 
-/* Event functions that start exactly at zero (the seated petal sits on the no-gap and contact
- * boundaries): their side is decided by the state one short RK4 step later. Returns the
- * events as they will be seen just after t = 0 in g (zeros replaced by +-tiny), sets the
- * contact flags and the tracker. */
+/* The seated start: the petal sits on the projectile, so the contact and no-gap event
+ * functions start exactly at zero, where neither a root finder nor the metrics can tell on which
+ * side the petal goes. The first step is one short RK4 step (1e-3 of an output interval); from
+ * its end on no event function is zero, and the state there decides: a point that went below
+ * the surface is in contact from t = 0, a petal that lifts off at once has no contact at all.
+ * y is advanced in place; returns the time reached (0 on failure of the step). */
 static int rk4_step(run_ctx *r, const double *y, double h, double *out);
-static void settle_events(run_ctx *r, const double *y0, double *g)
+static double start_events(run_ctx *r, double *y, tracker *tk, sb_result *res, double *g)
 {
-    eval_events(r, y0, g);
-    double yp[NEQ], gp[NEV];
-    double h = 1e-3 * r->d->run.output_interval / r->aero.V;
-    if (rk4_step(r, y0, h, yp) == 0) {
-        eval_events(r, yp, gp);
-        for (int i = 0; i < NEV; i++)
-            if (fabs(g[i]) < 1e-12) g[i] = gp[i] < 0.0 ? -1e-300 : 1e-300;
+    *tk = (tracker){{0, 0}, -1.0, 0, 0.0};
+    double h = SEATED_STEP_FRACTION * r->d->run.output_interval / r->aero.V, y1[NEQ];
+    double t = 0.0;
+    if (rk4_step(r, y, h, y1) == 0) {
+        memcpy(y, y1, sizeof y1);
+        t = h;
     }
+    eval_events(r, y, g);
+    int below[SB_NPOINTS], sep_above;
+    state_of(g, below, &sep_above);
+    set_state(r, tk, res, 0.0, below, sep_above);
+    return t;
 }
 
-static void start_events(run_ctx *r, const double *y0, tracker *tk, sb_result *res, double *g)
+/* Safety net at every output time: a frozen flag or a metric state that no longer matches the
+ * state (an event function that crossed zero twice within a step, so no root was seen) is
+ * brought in line at this time, so a stale flag lives at most one output interval. Returns 1
+ * when something changed (the solver is then re-initialised; counted as an event). */
+static int resync(run_ctx *r, double t, const double *y, tracker *tk, sb_result *res)
 {
-    settle_events(r, y0, g);
-    for (int i = 0; i < SB_NPOINTS; i++) {
-        int ev = i == SB_POINT_HEEL ? EV_HEEL : EV_FRONT;
-        if (g[ev] < 0.0) {
-            if (r->d->run.mode == SB_MODE_CONTACT) r->contact_on[i] = 1;
-            if (res->contact_point < 0) res->contact_point = i;
-        }
+    int changed = 0;
+    sb_pose ps;
+    pose_of(r, y, &ps, NULL, NULL);
+    sb_aero_mode fresh;
+    sb_aero_classify(&r->aero, &ps, &r->amode, &fresh);
+    if (fresh.detached != r->amode.detached) {
+        r->amode.detached = fresh.detached;
+        changed = 1;
     }
-    if (in_contact(r, g)) tk->t_contact_on = 0.0;
-    tk->sep_above = g[EV_SEP] > 0.0;
+    double g[NEV];
+    eval_events(r, y, g);
+    int below[SB_NPOINTS], sep_above;
+    state_of(g, below, &sep_above);
+    if (below[0] != tk->below[0] || below[1] != tk->below[1] || sep_above != tk->sep_above) {
+        set_state(r, tk, res, t, below, sep_above);
+        changed = 1;
+    }
+    if (changed) {
+        res->events++;
+        if (r->debug_events) fprintf(stderr, "resync t=%.9e\n", t);
+    }
+    return changed;
 }
 
 /* ---- CVODE driver ---- */
@@ -449,7 +483,21 @@ static int run_cvode(run_ctx *r, double *y0, sb_result *res, char *err, size_t e
     at[5] = al / Lp;
     double t_end = d->run.until_downrange / V;
     double dt_out = d->run.output_interval / V;
-    if (CVodeInit(cv, cv_rhs, 0.0, y) != 0 || CVodeSVtolerances(cv, d->run.rtol, atol) != 0 ||
+    sb_sample smp;
+    make_sample(r, 0.0, y0, &smp);
+    track_sample(res, &smp);
+    if (res_push(res, &smp) != 0) {
+        status = sb_fail(err, errlen, SB_ERR_NOMEM, "out of memory");
+        goto done;
+    }
+    tracker tk;
+    double t0;
+    {
+        double g[NEV];
+        t0 = start_events(r, y0, &tk, res, g);
+    }
+    memcpy(N_VGetArrayPointer(y), y0, NEQ * sizeof(double));
+    if (CVodeInit(cv, cv_rhs, t0, y) != 0 || CVodeSVtolerances(cv, d->run.rtol, atol) != 0 ||
         CVodeSetUserData(cv, r) != 0 || CVodeSetLinearSolver(cv, LS, A) != 0 ||
         CVodeRootInit(cv, NEV, cv_root) != 0 || CVodeSetStopTime(cv, t_end) != 0 ||
         CVodeSetMaxNumSteps(cv, d->run.max_steps) != 0 || CVodeSetMaxStep(cv, dt_out) != 0) {
@@ -458,21 +506,9 @@ static int run_cvode(run_ctx *r, double *y0, sb_result *res, char *err, size_t e
     }
     CVodeSetNoInactiveRootWarn(cv);
     CVodeSetErrHandlerFn(cv, cv_errh, r);
-    tracker tk = {-1.0, 0, 0.0, 0};
-    {
-        double g[NEV];
-        start_events(r, y0, &tk, res, g);
-    }
-    sb_sample smp;
-    make_sample(r, 0.0, y0, &smp);
-    track_sample(res, &smp);
-    if (res_push(res, &smp) != 0) {
-        status = sb_fail(err, errlen, SB_ERR_NOMEM, "out of memory");
-        goto done;
-    }
-    double t = 0.0, tout = dt_out;
+    double t = t0, tout = dt_out;
     int rootsfound[NEV];
-    long nsteps_total = 0;
+    long nsteps_total = 1; /* the seated step */
     double impulse = 0.0, t_last = 0.0, fc_last = 0.0;
     while (t < t_end * (1.0 - 1e-12)) {
         if (tout > t_end) tout = t_end;
@@ -495,7 +531,7 @@ static int run_cvode(run_ctx *r, double *y0, sb_result *res, char *err, size_t e
         track_sample(res, &smp);
         if (flag == CV_ROOT_RETURN) {
             CVodeGetRootInfo(cv, rootsfound);
-            handle_events(r, rootsfound, t, yy, &tk, res);
+            handle_events(r, rootsfound, t, &tk, res);
             nsteps_total += ns;
             if (nsteps_total > d->run.max_steps) {
                 status = sb_fail(err, errlen, SB_ERR_SOLVER,
@@ -518,22 +554,10 @@ static int run_cvode(run_ctx *r, double *y0, sb_result *res, char *err, size_t e
             status = sb_fail(err, errlen, SB_ERR_NOMEM, "out of memory");
             break;
         }
-        {
-            /* safety net at every output time: frozen flow flags that no longer match the
-             * state (an event function that jumped over zero) are refreshed and the solver
-             * re-initialised, so a stale flag lives at most one output interval */
-            sb_pose ps;
-            pose_of(r, yy, &ps, NULL, NULL);
-            sb_aero_mode fresh;
-            sb_aero_classify(&r->aero, &ps, &r->amode, &fresh);
-            if (fresh.n_regular != r->amode.n_regular || fresh.detached != r->amode.detached) {
-                r->amode.n_regular = fresh.n_regular;
-                r->amode.detached = fresh.detached;
-                nsteps_total += ns;
-                CVodeReInit(cv, t, y);
-                res->events++;
-                ns = 0;
-            }
+        if (resync(r, t, yy, &tk, res)) {
+            nsteps_total += ns;
+            CVodeReInit(cv, t, y);
+            ns = 0;
         }
         if (nsteps_total + ns > d->run.max_steps) {
             status = sb_fail(err, errlen, SB_ERR_SOLVER,
@@ -597,15 +621,15 @@ static int run_rk4(run_ctx *r, double *y, sb_result *res, char *err, size_t errl
     double V = r->aero.V;
     double t_end = d->run.until_downrange / V, dt_out = d->run.output_interval / V;
     double h = d->run.rk4_step;
-    tracker tk = {-1.0, 0, 0.0, 0};
+    tracker tk;
     double g0[NEV], g1[NEV];
-    start_events(r, y, &tk, res, g0);
     sb_sample smp;
     make_sample(r, 0.0, y, &smp);
     track_sample(res, &smp);
     if (res_push(res, &smp)) return sb_fail(err, errlen, SB_ERR_NOMEM, "out of memory");
-    double t = 0.0, tnext_out = dt_out, impulse = 0.0, fc_last = smp.contact_force;
-    long steps = 0;
+    double t = start_events(r, y, &tk, res, g0);
+    double tnext_out = dt_out, impulse = 0.0, fc_last = smp.contact_force;
+    long steps = 1; /* the seated step */
     int dir[NEV];
     while (t < t_end * (1.0 - 1e-12)) {
         double hs = fmin(h, t_end - t);
@@ -632,7 +656,7 @@ static int run_rk4(run_ctx *r, double *y, sb_result *res, char *err, size_t errl
                     double f = g0[i] / (g0[i] - g1[i]);
                     if (f >= 0.0 && f <= 1.0) te = fmin(te, t + f * hs);
                 }
-            handle_events(r, dir, te, y1, &tk, res);
+            handle_events(r, dir, te, &tk, res);
             if (res->events > 100000)
                 return sb_fail(err, errlen, SB_ERR_SOLVER,
                                "event limit (100000) reached at t = %.6g s", t);
@@ -701,6 +725,7 @@ static const char *const metric_names[] = {"contact_time_s",
                                            "separation_distance_m",
                                            "separation_time_s",
                                            "max_theta_deg",
+                                           "max_theta_to_separation_deg",
                                            "final_downrange_m",
                                            "axial_velocity_lost_mps",
                                            "contact_impulse_Ns",
@@ -732,6 +757,8 @@ int sb_result_metric(const sb_result *res, const char *name, double *value, int 
         ok = res->separation_reached;
     } else if (!strcmp(name, "max_theta_deg"))
         v = res->max_theta * 180.0 / M_PI;
+    else if (!strcmp(name, "max_theta_to_separation_deg"))
+        v = res->max_theta_to_sep * 180.0 / M_PI;
     else if (!strcmp(name, "final_downrange_m"))
         v = res->final_downrange;
     else if (!strcmp(name, "axial_velocity_lost_mps"))
@@ -833,6 +860,9 @@ json_t *sb_result_summary_json(const sb_design *d, const sb_result *res)
     json_object_set_new(o, "separation_reached", json_boolean(res->separation_reached));
     json_object_set_new(o, "separation_clearance_m", json_real(d->run.separation_clearance));
     json_object_set_new(o, "max_theta_deg", json_real(res->max_theta * 180.0 / M_PI));
+    json_object_set_new(o, "max_theta_to_separation_deg",
+                        json_real(res->max_theta_to_sep * 180.0 / M_PI));
+    json_object_set_new(o, "gap_threshold_m", json_real(res->gap_threshold));
     json_object_set_new(o, "final_downrange_m", json_real(res->final_downrange));
     json_object_set_new(o, "axial_velocity_lost_mps", json_real(res->axial_velocity_lost));
     json_object_set_new(o, "rhs_evals", json_integer(res->rhs_evals));
@@ -898,6 +928,7 @@ int sb_compute_coeffs(const sb_design *d, sb_coeffs *c, char *err, size_t errlen
             c->CM = L.My / (c->q_inf * c->S_ref * c->L_ref);
             c->xi_ref = r->petal.mp.xi_cg;
             c->r_ref = r->petal.mp.r_cg;
+            c->h_v = r->aero.h_v;
         }
     }
     free(r);

@@ -107,13 +107,13 @@ dvar negmass 's/^model:/mass:\n  petal_mass_kg: -0.01\nmodel:/'
 expect "$D/negmass.yaml:$(ln "$D/negmass.yaml" 'petal_mass_kg: -0.01')" "mass.petal_mass_kg" "" -- run "$D/negmass.yaml"
 dvar deepcav 's/^    amplitude_mm: 3 .*/    amplitude_mm: 9/'
 expect "$D/deepcav.yaml:$(ln "$D/deepcav.yaml" 'amplitude_mm: 9')" "geometry.cavity.amplitude_mm" "" -- run "$D/deepcav.yaml"
-dvar cavoff 's/^    start_mm: 21.5 .*/    start_mm: 40/'
+dvar cavoff 's/^    start_mm: 22.2 .*/    start_mm: 40/'
 expect "$D/cavoff.yaml:*" "geometry.cavity.length_mm" "runs off the inner face" -- run "$D/cavoff.yaml"
-dvar cavfront 's/^    start_mm: 21.5 .*/    start_mm: 5/'
+dvar cavfront 's/^    start_mm: 22.2 .*/    start_mm: 5/'
 expect "$D/cavfront.yaml:$(ln "$D/cavfront.yaml" 'start_mm: 5')" "geometry.cavity.start_mm" "" -- run "$D/cavfront.yaml"
-dvar scoopoff 's/^    position_mm: 14 .*/    position_mm: 44/'
+dvar scoopoff 's/^    position_mm: 12 .*/    position_mm: 44/'
 expect "$D/scoopoff.yaml:$(ln "$D/scoopoff.yaml" 'position_mm: 44')" "geometry.scoop.position_mm" "" -- run "$D/scoopoff.yaml"
-dvar rsout 's/^    radius_mm: 9.0 .*/    radius_mm: 13/'
+dvar rsout 's/^    radius_mm: 11.0 .*/    radius_mm: 13/'
 expect "$D/rsout.yaml:$(ln "$D/rsout.yaml" 'radius_mm: 13')" "geometry.scoop.radius_mm" "" -- run "$D/rsout.yaml"
 dvar enum 's/^  leading_edge: ring .*/  leading_edge: rnig/'
 expect "$D/enum.yaml:$(ln "$D/enum.yaml" 'rnig')" "geometry.leading_edge" "did you mean 'ring'" -- run "$D/enum.yaml"

@@ -34,9 +34,9 @@ name: small
 base_design: $SRC/designs/lift-hole.yaml
 fixed: {run.until_downrange_m: 4, run.max_steps: 20000}
 variables:
-  geometry.scoop.position_mm: {lower: 8, upper: 16, initial: 14}
+  geometry.scoop.position_mm: {lower: 4, upper: 12.2, initial: 11}
   geometry.cavity.amplitude_mm: {lower: 2.5, upper: 6, initial: 3}
-  mass.petal_mass_kg: {lower: 0.010, upper: 0.018, initial: 0.0142}
+  mass.petal_mass_kg: {lower: 0.010, upper: 0.018, initial: 0.0136}
 objective:
   contact_time_s: {weight: 1, scale: 1.0e-3}
   separation_distance_m: {weight: 1, scale: 1, if_not_reached: 6}
@@ -56,7 +56,7 @@ studies:
     variables:
       geometry.cavity.amplitude_mm: {lower: 3, upper: 5, points: 3}
   - {name: lhs, kind: parameter, objective: small.yaml, sampling: lhs, points: 3, seed: 3,
-     variables: {geometry.scoop.position_mm: {lower: 9, upper: 15}}}
+     variables: {geometry.scoop.position_mm: {lower: 5, upper: 12}}}
   - {name: front, kind: pareto, objective: small.yaml, points: 1, maxeval: 5}
 EOF2
 

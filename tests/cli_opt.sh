@@ -33,9 +33,9 @@ base_design: $SRC/designs/lift-hole.yaml
 # run.max_steps: a kernel run that grinds (CVODE too much work) fails in seconds, not a minute
 fixed: {run.until_downrange_m: 4, run.max_steps: 20000}
 variables:
-  geometry.scoop.position_mm: {lower: 8, upper: 16, initial: 14}
+  geometry.scoop.position_mm: {lower: 4, upper: 12.2, initial: 11}
   geometry.cavity.amplitude_mm: {lower: 2.5, upper: 6, initial: 3}
-  mass.petal_mass_kg: {lower: 0.010, upper: 0.018, initial: 0.0142}
+  mass.petal_mass_kg: {lower: 0.010, upper: 0.018, initial: 0.0136}
 objective:
   contact_time_s: {weight: 1, scale: 1.0e-3}
   separation_distance_m: {weight: 1, scale: 1, if_not_reached: 6}
@@ -91,8 +91,10 @@ rc=$?
 f=$(jnum "$T/ship/summary.json" objective)
 f0=$(jnum "$T/ship/summary.json" baseline_objective)
 check "objectives/min-contact.yaml: exit 0, feasible" "[ $rc -eq 0 ] && grep -q '\"feasible\": true' $T/ship/summary.json"
-check "objectives/min-contact.yaml: optimised objective $f below the baseline's $f0" \
-    "awk -v a='$f' -v b='$f0' 'BEGIN { exit !(a != \"\" && b != \"\" && a < b) }'"
+# (not above: the reference lift-hole petal does not touch in mode cg, so its baseline contact
+# time is already 0, the least possible)
+check "objectives/min-contact.yaml: optimised objective $f not above the baseline's $f0" \
+    "awk -v a='$f' -v b='$f0' 'BEGIN { exit !(a != \"\" && b != \"\" && a <= b) }'"
 
 # same seed -> same history, row for row
 "$SABOT" optimize "$T/small.yaml" --out "$T/o2" --quiet >/dev/null 2>&1
@@ -120,11 +122,11 @@ check "unknown algorithm: exit 2" "[ $rc -eq 2 ]"
 check "unknown algorithm: one line FILE:LINE:COL: error: method.algorithm: ..., nearest suggested" \
     "[ \$(wc -l <$T/e) -eq 1 ] && grep -Eq '^$T/bad1.yaml:[0-9]+:[0-9]+: error: method.algorithm: unknown NLopt algorithm .LN_COBYLO., did you mean .LN_COBYLA.' $T/e"
 check "unknown algorithm: nothing written" "[ ! -e $T/bad1 ]"
-sed 's/lower: 8, upper: 16/lower: 16, upper: 8/' "$T/small.yaml" >"$T/bad2.yaml"
+sed 's/lower: 4, upper: 12.2/lower: 12.2, upper: 4/' "$T/small.yaml" >"$T/bad2.yaml"
 "$SABOT" optimize "$T/bad2.yaml" --out "$T/bad2" >/dev/null 2>"$T/e"
 rc=$?
 check "inverted bounds: exit 2, located, nothing written" \
-    "[ $rc -eq 2 ] && grep -Eq '^$T/bad2.yaml:[0-9]+:[0-9]+: error: variables.geometry.scoop.position_mm: upper 8 is not above lower 16' $T/e && [ ! -e $T/bad2 ]"
+    "[ $rc -eq 2 ] && grep -Eq '^$T/bad2.yaml:[0-9]+:[0-9]+: error: variables.geometry.scoop.position_mm: upper 4 is not above lower 12.2' $T/e && [ ! -e $T/bad2 ]"
 "$SABOT" optimize "$T/nope.yaml" --out "$T/bad3" >/dev/null 2>"$T/e"
 check "missing objective file: exit 2" "[ $? -eq 2 ] && [ ! -e $T/bad3 ]"
 "$SABOT" optimize "$T/small.yaml" --bogus >/dev/null 2>"$T/e"

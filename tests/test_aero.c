@@ -11,6 +11,8 @@
 #include <string.h>
 
 #include "aero.h"
+#include "design.h"
+#include "geometry.h"
 #include "gasdyn.h"
 #include "kernel.h"
 
@@ -23,6 +25,15 @@ static void assert_close(double got, double want, double tol, const char *what)
         print_error("%s: got %.10g, want %.10g +- %.3g\n", what, got, want, tol);
         fail();
     }
+}
+
+/* The gap flow at inlet Mach M and p1 = 1e5 Pa with the given geometry and flags (viscous
+ * limit h_v, 0 = inviscid). */
+static int solve(double M, double h_in, double h_e, double Lw, sb_gap_venting venting, int started,
+                 int max_cells, int detached, double h_v, sb_gap_flow *g)
+{
+    sb_gap_in in = {M, 1e5, G, h_in, h_e, Lw, h_v, venting, started, detached, max_cells};
+    return sb_gap_solve(&in, g);
 }
 
 /* Hand-worked (Anderson, Modern Compressible Flow, oblique-shock chart / NACA 1135 chart 2):
@@ -45,8 +56,7 @@ static void test_reflection_M3_10deg_regular_with_p3_over_p1_3_833(void **st)
     Lw = 0.01;
     h_e = h_in - Lw * tan(10 * DEG);
     assert_true(h_e > 0);
-    assert_int_equal(sb_gap_solve(3.0, 1e5, G, h_in, h_e, Lw, SB_VENT_LATERAL, 1, 1000, 200, 0, &g),
-                     SB_OK);
+    assert_int_equal(solve(3.0, h_in, h_e, Lw, SB_VENT_LATERAL, 1, 200, 0, 0.0, &g), SB_OK);
     assert_true(g.ncells >= 2);
     assert_close(g.pc[0] / 1e5, a.p2_p1, 1e-9, "cell 0 pressure = p behind shock 1");
     /* the reflected shock returns to the face at xf2 from the closed-form geometry */
@@ -84,8 +94,7 @@ static void test_regime_switch_exactly_at_theta_max(void **st)
      * distribution has the sonic exit: p(Lw) = p02 * (p/p0)(1) */
     sb_gap_flow g;
     double h_in = 2e-3, Lw = 0.01, h_e = 1e-3;
-    assert_int_equal(sb_gap_solve(M, 1e5, G, h_in, h_e, Lw, SB_VENT_LATERAL, 1, 0, 200, 1, &g),
-                     SB_OK);
+    assert_int_equal(solve(M, h_in, h_e, Lw, SB_VENT_LATERAL, 1, 200, 1, 0.0, &g), SB_OK);
     assert_int_equal(g.regime, SB_REGIME_DETACHED);
     sb_normal_shock ns;
     sb_gas_normal_shock(M, G, &ns);
@@ -98,27 +107,187 @@ static void test_regime_switch_exactly_at_theta_max(void **st)
                  "inlet subsonic pressure");
 }
 
-static void test_mach_reflection_holds_normal_shock_pressure_to_heel(void **st)
+/* Margin theta_max(M) - alpha of a reflection in a flow of Mach M. */
+static double margin(double M, double alpha)
+{
+    double tm, bm;
+    if (M <= 1.0 || sb_gas_theta_max(M, G, &tm, &bm) != SB_OK) return -alpha;
+    return tm - alpha;
+}
+
+/* The continuous Mach stem, worked by hand from the shock relations: alpha = 20 deg at M = 3.
+ * Point 1 (face front end, M = 3, theta_max 34.07 deg): regular; point 2 (projectile, M2 = 1.99,
+ * theta_max 22.7 deg): regular; point 3 (face, M3 ~ 1.2): cannot be. The stem stands at
+ * x2 + s (x3 - x2), s = m2 / (m2 - m3), with (1 - s) pN2 + s pN3 behind it, held to the heel. */
+static void test_mach_stem_between_reflections_at_margin_fraction(void **st)
 {
     (void)st;
-    /* alpha = 20 deg at M = 3: theta_max(3) = 34.07 deg, so shock 1 is regular; M2 = 1.99 with
-     * theta_max(1.99) = 22.7 deg: shock 2 regular; M3 ~ 1.2: shock 3 Mach reflection. */
-    double alpha = 20 * DEG, M = 3.0;
-    int n = sb_train_regular_count(M, alpha, G, 100);
-    double h_in = 4e-3, Lw = 0.009, h_e = h_in - Lw * tan(alpha);
+    double alpha = 20 * DEG, M = 3.0, ta = tan(alpha);
+    double h_in = 4e-3, Lw = 0.009, h_e = h_in - Lw * ta;
     assert_true(h_e > 0);
+    sb_oblique_shock o1, o2;
+    assert_int_equal(sb_gas_oblique_shock(M, alpha, G, 0, &o1), SB_OK);
+    assert_int_equal(sb_gas_oblique_shock(o1.M2, alpha, G, 0, &o2), SB_OK);
+    double x2 = h_in / tan(o1.beta), tb = tan(o2.beta - alpha);
+    double x3 = (h_in + x2 * tb) / (tb + ta);
+    double m2 = margin(o1.M2, alpha), m3 = margin(o2.M2, alpha);
+    assert_true(m2 > 0 && m3 < 0);
+    double sfr = m2 / (m2 - m3);
+    double p2 = 1e5 * o1.p2_p1, p3 = p2 * o2.p2_p1;
+    sb_normal_shock n2, n3;
+    sb_gas_normal_shock(o1.M2, G, &n2);
+    sb_gas_normal_shock(o2.M2, G, &n3);
+    double p_mr = (1 - sfr) * p2 * n2.p2_p1 + sfr * p3 * n3.p2_p1;
     sb_gap_flow g;
-    assert_int_equal(sb_gap_solve(M, 1e5, G, h_in, h_e, Lw, SB_VENT_LATERAL, 1, n, 200, 0, &g),
-                     SB_OK);
-    if (g.regime == SB_REGIME_MACH_REFLECTION) {
-        assert_true(g.x_mr > 0 && g.x_mr < Lw);
-        double plast = g.pc[g.ncells - 1];
-        assert_close(sb_gap_pressure_at(&g, G, Lw * 0.999999), plast, 0, "held to the heel");
-        /* the terminal pressure is above the last supersonic cell's (normal shock compresses) */
-        assert_true(plast > g.pc[g.ncells - 2]);
-    } else {
-        assert_int_equal(g.regime, SB_REGIME_ATTACHED); /* train left the face first */
+    assert_int_equal(solve(M, h_in, h_e, Lw, SB_VENT_LATERAL, 1, 200, 0, 0.0, &g), SB_OK);
+    assert_int_equal(g.regime, SB_REGIME_MACH_REFLECTION);
+    assert_close(g.x_mr, x2 + sfr * (x3 - x2), 1e-15, "stem position");
+    assert_close(g.s_stem, sfr, 1e-12, "stem fraction");
+    assert_close(sb_gap_pressure_at(&g, G, 0.5 * g.x_mr) / 1e5, o1.p2_p1, 1e-12,
+                 "ahead of the stem: the first cell");
+    assert_close(sb_gap_pressure_at(&g, G, 0.5 * (g.x_mr + Lw)) / p_mr, 1.0, 1e-12,
+                 "behind the stem: blended normal-shock pressure");
+    assert_close(sb_gap_pressure_at(&g, G, Lw * 0.999999) / p_mr, 1.0, 1e-12, "held to the heel");
+    assert_int_equal(g.reflections, 1);
+}
+
+/* Continuity through a change of reflection count in the gap solver alone: the integrated face
+ * pressure along a sweep of the convergence angle has no step at the count changes beyond what
+ * the neighbouring slope explains (revision 2 jumped by up to a third of the load there). */
+static void test_gap_force_continuous_through_count_changes(void **st)
+{
+    (void)st;
+    double Machs[2] = {3.0, 7.5};
+    for (int im = 0; im < 2; im++) {
+        double M = Machs[im], h_in = 3e-3, Lw = 0.02;
+        int N = 4000, changes = 0;
+        double F[4000];
+        int nref[4000];
+        for (int i = 0; i < N; i++) {
+            double alpha = (3.0 + 5.0 * i / (N - 1)) * DEG;
+            double h_e = h_in - Lw * tan(alpha);
+            sb_gap_flow g;
+            assert_int_equal(solve(M, h_in, h_e, Lw, SB_VENT_LATERAL, 1, 1000, 0, 0.0, &g), SB_OK);
+            assert_true(g.regime == SB_REGIME_ATTACHED || g.regime == SB_REGIME_MACH_REFLECTION ||
+                        g.regime == SB_REGIME_CLOSED);
+            double f = 0;
+            int K = 4000;
+            for (int k = 0; k < K; k++)
+                f += (sb_gap_pressure_at(&g, G, (k + 0.5) * Lw / K) - 1e5) * Lw / K;
+            F[i] = f;
+            nref[i] = g.reflections;
+        }
+        for (int i = 2; i + 2 < N; i++) {
+            if (nref[i] == nref[i + 1]) continue;
+            changes++;
+            double d = fabs(F[i + 1] - F[i]);
+            double slope = fmax(fabs(F[i] - F[i - 1]), fabs(F[i + 2] - F[i + 1]));
+            if (!(d <= 3.0 * slope + 1e-9 * fabs(F[i]))) {
+                print_error("M %g: step %.4g at count %d -> %d (alpha %.4f deg), neighbours %.4g\n",
+                            M, d, nref[i], nref[i + 1], 3.0 + 5.0 * i / (N - 1), slope);
+                fail();
+            }
+        }
+        print_message("M %g: %d reflection-count changes crossed without a jump\n", M, changes);
+        assert_true(changes >= 3);
     }
+}
+
+/* The same through the whole load model: the conventional petal's F_x, F_z, M_y along a sweep
+ * of the pitch (the inner face's front end held 2 mm clear, so the gap converges at alpha ~
+ * theta and closes on the heel beyond theta ~ 3 deg) at Mach 3 and 7.5
+ * have no step at a change of reflection count beyond what the neighbouring slope explains. */
+static void test_petal_loads_continuous_through_count_changes(void **st)
+{
+    (void)st;
+    double Machs[2] = {3.0, 7.5}, theta_hi[2] = {8.0, 12.0}; /* deg */
+    for (int im = 0; im < 2; im++) {
+        sb_design d;
+        char err[512];
+        assert_int_equal(sb_design_load("designs/conventional.yaml", &d, err, sizeof err), SB_OK);
+        d.flight.mach = Machs[im];
+        static sb_petal p;
+        assert_int_equal(sb_petal_build(&d, &p, err, sizeof err), SB_OK);
+        sb_aero_ctx c;
+        assert_int_equal(sb_aero_ctx_init(&c, &d, &p, err, sizeof err), SB_OK);
+        enum { N = 3000 };
+        static double F[3][N];
+        static int nref[N];
+        int changes = 0;
+        for (int i = 0; i < N; i++) {
+            sb_pose s = {0};
+            s.theta = (2.0 + (theta_hi[im] - 2.0) * i / (N - 1)) * DEG;
+            s.z = 0.0;
+            s.z = 2e-3 - sb_point_clearance(&p, &s, p.xi_w0, p.r_p);
+            sb_aero_mode m = {1, 0};
+            sb_loads L;
+            assert_int_equal(sb_aero_loads(&c, &s, &m, &L), SB_OK);
+            assert_true(L.regime == SB_REGIME_ATTACHED || L.regime == SB_REGIME_MACH_REFLECTION);
+            F[0][i] = L.Fx;
+            F[1][i] = L.Fz;
+            F[2][i] = L.My;
+            nref[i] = L.reflections;
+        }
+        for (int i = 2; i + 2 < N; i++) {
+            if (nref[i] == nref[i + 1]) continue;
+            changes++;
+            for (int q = 0; q < 3; q++) {
+                double dq = fabs(F[q][i + 1] - F[q][i]);
+                double slope = fmax(fabs(F[q][i] - F[q][i - 1]), fabs(F[q][i + 2] - F[q][i + 1]));
+                if (!(dq <= 3.0 * slope + 1e-9 * fabs(F[q][i]))) {
+                    print_error("M %g, load %d: step %.4g at count %d -> %d (theta %.4f deg), "
+                                "neighbouring steps %.4g\n",
+                                Machs[im], q, dq, nref[i], nref[i + 1],
+                                2.0 + (theta_hi[im] - 2.0) * i / (N - 1), slope);
+                    fail();
+                }
+            }
+        }
+        print_message("conventional petal, M %g: %d reflection-count changes, F_x F_z M_y "
+                      "continuous\n",
+                      Machs[im], changes);
+        assert_true(changes >= 3);
+    }
+}
+
+/* The viscous limit: a converging gap thinner than h_v is blocked at p_inf; above it the train
+ * acts; h_v = 0 restores the inviscid gap. */
+static void test_gap_blocked_below_viscous_limit(void **st)
+{
+    (void)st;
+    double alpha = 5 * DEG, Lw = 0.02, h_v = 0.835e-3;
+    sb_gap_flow g;
+    double h_in = 0.5e-3, h_e = h_in - Lw * tan(alpha);
+    assert_int_equal(solve(3.0, h_in, h_e, Lw, SB_VENT_LATERAL, 1, 200, 0, h_v, &g), SB_OK);
+    assert_int_equal(g.regime, SB_REGIME_BLOCKED);
+    assert_close(sb_gap_pressure_at(&g, G, 0.3 * Lw), 1e5, 0, "blocked: p_inf");
+    assert_int_equal(solve(3.0, h_in, h_e, Lw, SB_VENT_LATERAL, 1, 200, 0, 0.0, &g), SB_OK);
+    assert_true(g.regime != SB_REGIME_BLOCKED);
+    assert_true(sb_gap_pressure_at(&g, G, 0.1 * g.x_end) > 1.3e5); /* p2/p1(3, 5 deg) = 1.45 */
+    /* sealed and closed: the dead-end cavity needs no supersonic core */
+    assert_int_equal(solve(3.0, h_in, h_e, Lw, SB_VENT_NONE, 0, 200, 0, h_v, &g), SB_OK);
+    assert_int_equal(g.regime, SB_REGIME_CLOSED);
+    h_in = 1.0e-3;
+    h_e = h_in - Lw * tan(1 * DEG);
+    assert_int_equal(solve(3.0, h_in, h_e, Lw, SB_VENT_LATERAL, 1, 200, 0, h_v, &g), SB_OK);
+    assert_true(g.regime == SB_REGIME_ATTACHED || g.regime == SB_REGIME_MACH_REFLECTION);
+}
+
+/* The auto threshold: h_v = 0.37 L Re_L^(-1/5), Sutherland viscosity. Independent value worked
+ * by hand for the reference petal (L = 45 mm, Mach 3, 101325 Pa, 288.15 K): mu = 1.7894e-5 Pa s,
+ * rho = 1.2250 kg/m3, V = 1020.9 m/s, Re_L = 3.145e6, h_v = 0.835 mm. */
+static void test_gap_threshold_auto_is_boundary_layer_thickness(void **st)
+{
+    (void)st;
+    sb_design d;
+    char err[512];
+    assert_int_equal(sb_design_load("designs/conventional.yaml", &d, err, sizeof err), SB_OK);
+    assert_true(d.model.gap_threshold == SB_AUTO);
+    assert_close(sb_gap_threshold(&d) * 1e3, 0.835, 0.0005, "h_v auto, mm");
+    d.model.gap_threshold = 0.4e-3;
+    assert_close(sb_gap_threshold(&d), 0.4e-3, 0, "h_v set");
+    d.model.gap_threshold = 0.0;
+    assert_close(sb_gap_threshold(&d), 0.0, 0, "h_v inviscid");
 }
 
 /* The quasi-1-D limit: for a small convergence angle the discrete train (cap large) and the
@@ -130,11 +299,8 @@ static void test_quasi1d_limit_matches_fine_discrete_train(void **st)
     double h_e = h_in - Lw * tan(alpha);
     assert_true(h_e > 0);
     sb_gap_flow fine, q1;
-    int n = sb_train_regular_count(M, alpha, G, 100000);
-    assert_int_equal(sb_gap_solve(M, 1e5, G, h_in, h_e, Lw, SB_VENT_LATERAL, 1, n, 1000, 0, &fine),
-                     SB_OK);
-    assert_int_equal(sb_gap_solve(M, 1e5, G, h_in, h_e, Lw, SB_VENT_LATERAL, 1, n, 1, 0, &q1),
-                     SB_OK);
+    assert_int_equal(solve(M, h_in, h_e, Lw, SB_VENT_LATERAL, 1, 1000, 0, 0.0, &fine), SB_OK);
+    assert_int_equal(solve(M, h_in, h_e, Lw, SB_VENT_LATERAL, 1, 1, 0, 0.0, &q1), SB_OK);
     assert_int_equal(q1.regime, SB_REGIME_QUASI1D);
     assert_true(fine.regime == SB_REGIME_ATTACHED || fine.regime == SB_REGIME_MACH_REFLECTION);
     double If = 0, Iq = 0;
@@ -152,12 +318,10 @@ static void test_diverging_and_no_gap_carry_freestream(void **st)
 {
     (void)st;
     sb_gap_flow g;
-    assert_int_equal(
-        sb_gap_solve(3.0, 1e5, G, 1e-3, 2e-3, 0.02, SB_VENT_LATERAL, 1, 10, 200, 0, &g), SB_OK);
+    assert_int_equal(solve(3.0, 1e-3, 2e-3, 0.02, SB_VENT_LATERAL, 1, 200, 0, 0.0, &g), SB_OK);
     assert_int_equal(g.regime, SB_REGIME_DIVERGING);
     assert_close(sb_gap_pressure_at(&g, G, 0.01), 1e5, 0, "diverging");
-    assert_int_equal(sb_gap_solve(3.0, 1e5, G, 0.0, 0.0, 0.02, SB_VENT_LATERAL, 1, 10, 200, 0, &g),
-                     SB_OK);
+    assert_int_equal(solve(3.0, 0.0, 0.0, 0.02, SB_VENT_LATERAL, 1, 200, 0, 0.0, &g), SB_OK);
     assert_int_equal(g.regime, SB_REGIME_NO_GAP);
 }
 
@@ -166,8 +330,7 @@ static void test_closed_gap_sealed_is_dead_end_at_p02(void **st)
     (void)st;
     sb_gap_flow g;
     double h_in = 1e-3, Lw = 0.02, h_e = -0.5e-3;
-    assert_int_equal(sb_gap_solve(3.0, 1e5, G, h_in, h_e, Lw, SB_VENT_NONE, 0, 10, 200, 0, &g),
-                     SB_OK);
+    assert_int_equal(solve(3.0, h_in, h_e, Lw, SB_VENT_NONE, 0, 200, 0, 0.0, &g), SB_OK);
     assert_int_equal(g.regime, SB_REGIME_CLOSED);
     sb_normal_shock ns;
     sb_gas_normal_shock(3.0, G, &ns);
@@ -182,7 +345,11 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_reflection_M3_10deg_regular_with_p3_over_p1_3_833),
         cmocka_unit_test(test_regime_switch_exactly_at_theta_max),
-        cmocka_unit_test(test_mach_reflection_holds_normal_shock_pressure_to_heel),
+        cmocka_unit_test(test_mach_stem_between_reflections_at_margin_fraction),
+        cmocka_unit_test(test_gap_force_continuous_through_count_changes),
+        cmocka_unit_test(test_petal_loads_continuous_through_count_changes),
+        cmocka_unit_test(test_gap_blocked_below_viscous_limit),
+        cmocka_unit_test(test_gap_threshold_auto_is_boundary_layer_thickness),
         cmocka_unit_test(test_quasi1d_limit_matches_fine_discrete_train),
         cmocka_unit_test(test_diverging_and_no_gap_carry_freestream),
         cmocka_unit_test(test_closed_gap_sealed_is_dead_end_at_p02),

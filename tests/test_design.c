@@ -1,5 +1,5 @@
 /* test_design.c: design files (design.h): the shipped designs load to the reference values of
- * MODEL.md s9 in SI, the defaults, the write/load round trip is bit-identical, get/set by key
+ * docs/model.md s11 in SI, the defaults, the write/load round trip is bit-identical, get/set by key
  * path, and a catalogue of bad inputs each reported at its exact FILE:LINE:COL with its field. */
 #include <math.h>
 #include <setjmp.h>
@@ -93,6 +93,7 @@ static void assert_same_design(const sb_design *a, const sb_design *b)
     EXPECT_SAME(model.eta);
     EXPECT_SAME(model.expansion);
     EXPECT_SAME(model.max_cells);
+    EXPECT_SAME(model.gap_threshold);
     EXPECT_SAME(contact.stiffness);
     EXPECT_SAME(contact.damping);
     EXPECT_SAME(init.u);
@@ -141,7 +142,8 @@ static void assert_default_run(const sb_design *d)
     assert_near(d->mass.petal_mass, 0.0, 0);
 }
 
-/* r_p 4, R_b 12.5, L 45 mm, 120 deg, aluminium, Mach 3 at sea level (MODEL.md s9). */
+/* r_p 4, R_b 12.5, L 45 mm, 120 deg, aluminium, scoop at 35 deg, Mach 3 at sea level (the
+ * reference designs of docs/model.md). */
 static void assert_reference_mach3(const sb_design *d)
 {
     assert_near(d->geom.r_p, 4.0e-3, TOL);
@@ -149,7 +151,6 @@ static void assert_reference_mach3(const sb_design *d)
     assert_near(d->geom.L, 45e-3, TOL);
     assert_near(d->geom.sector, 120 * DEG, TOL);
     assert_near(d->geom.density, 2800, 0);
-    assert_near(d->geom.r_s, 9.0e-3, TOL);
     assert_near(d->geom.delta_s, 35 * DEG, TOL);
     assert_near(d->flight.mach, 3.0, 0);
     assert_near(d->flight.p_inf, 101325, 0);
@@ -166,6 +167,7 @@ static void test_conventional_loads_reference_values_in_si(void **state)
     assert_reference_mach3(&d);
     assert_int_equal(d.geom.leading_edge, SB_LE_BLUNT);
     assert_near(d.geom.xi_ls, 0.0, 0);
+    assert_near(d.geom.r_s, 9.0e-3, TOL);
     assert_int_equal(d.geom.has_cavity, 0);
     assert_near(d.geom.chamfer_height, 3.5e-3, TOL); /* default: full ring height */
 }
@@ -178,10 +180,11 @@ static void test_lift_loads_ring_values_in_si(void **state)
     assert_string_equal(d.name, "lift");
     assert_reference_mach3(&d);
     assert_int_equal(d.geom.leading_edge, SB_LE_RING);
-    assert_near(d.geom.xi_ls, 14e-3, TOL);
+    assert_near(d.geom.xi_ls, 12e-3, TOL);
+    assert_near(d.geom.r_s, 11.0e-3, TOL);
     assert_near(d.geom.chamfer_angle, 25 * DEG, TOL);
     assert_int_equal(d.geom.chamfer_side, SB_CHAMFER_OUTER);
-    assert_near(d.geom.chamfer_height, 3.5e-3, TOL);
+    assert_near(d.geom.chamfer_height, 1.5e-3, TOL); /* the full ring height R_b - r_s */
     assert_near(d.geom.web_fraction, 0.2, 0);
     assert_int_equal(d.geom.has_cavity, 0);
 }
@@ -194,11 +197,12 @@ static void test_lift_hole_loads_cavity_values_in_si(void **state)
     assert_string_equal(d.name, "lift-hole");
     assert_reference_mach3(&d);
     assert_int_equal(d.geom.leading_edge, SB_LE_RING);
-    assert_near(d.geom.xi_ls, 14e-3, TOL);
+    assert_near(d.geom.xi_ls, 12e-3, TOL);
+    assert_near(d.geom.r_s, 11.0e-3, TOL);
     assert_near(d.geom.web_fraction, 0.2, 0);
     assert_int_equal(d.geom.has_cavity, 1);
-    assert_near(d.geom.xi_c, 21.5e-3, TOL);
-    assert_near(d.geom.cav_l, 12e-3, TOL);
+    assert_near(d.geom.xi_c, 22.2e-3, TOL);
+    assert_near(d.geom.cav_l, 8e-3, TOL);
     assert_near(d.geom.cav_h, 3e-3, TOL);
     assert_int_equal(d.geom.cav_pressurised, 1);
 }
@@ -235,6 +239,7 @@ static void test_defaults_are_reference_conventional_in_si(void **state)
     assert_reference_mach3(&d);
     assert_int_equal(d.geom.leading_edge, SB_LE_BLUNT);
     assert_near(d.geom.xi_ls, 0, 0);
+    assert_near(d.geom.r_s, 9.0e-3, TOL);
     assert_near(d.geom.chamfer_angle, 25 * DEG, TOL);
     assert_int_equal(d.geom.chamfer_side, SB_CHAMFER_OUTER);
     assert_near(d.geom.chamfer_height, 3.5e-3, TOL);
@@ -252,27 +257,70 @@ static void test_defaults_are_reference_conventional_in_si(void **state)
     assert_near(d.run.output_interval, 0.01, 0);
     assert_int_equal(d.run.max_steps, 50000);
     assert_int_equal(d.model.max_cells, 200);
+    assert_true(d.model.gap_threshold == SB_AUTO);
     assert_int_equal(sb_design_validate(&d, err, sizeof err), SB_OK);
 }
+
+/* The smallest valid design file: the required keys only. */
+#define MINIMAL_DESIGN                                                                             \
+    "name: t\n"                                                                                    \
+    "geometry:\n"                                                                                  \
+    "  projectile_radius_mm: 4\n"                                                                  \
+    "  bore_radius_mm: 12.5\n"                                                                     \
+    "  petal_length_mm: 45\n"                                                                      \
+    "  density_kg_m3: 2800\n"                                                                      \
+    "  leading_edge: blunt\n"                                                                      \
+    "  scoop: {position_mm: 0, radius_mm: 9, angle_deg: 35}\n"                                     \
+    "flight: {mach: 3, p_inf_Pa: 101325, T_inf_K: 288.15}\n"
 
 static void test_minimal_file_takes_the_defaults(void **state)
 {
     (void)state;
-    static const char text[] = "name: t\n"
-                               "geometry:\n"
-                               "  projectile_radius_mm: 4\n"
-                               "  bore_radius_mm: 12.5\n"
-                               "  petal_length_mm: 45\n"
-                               "  density_kg_m3: 2800\n"
-                               "  leading_edge: blunt\n"
-                               "  scoop: {position_mm: 0, radius_mm: 9, angle_deg: 35}\n"
-                               "flight: {mach: 3, p_inf_Pa: 101325, T_inf_K: 288.15}\n";
+    static const char text[] = MINIMAL_DESIGN;
     sb_design d, def;
     assert_int_equal(sb_design_load_string(text, "t.yaml", &d, err, sizeof err), SB_OK);
     sb_design_defaults(&def);
     snprintf(def.name, sizeof def.name, "t");
     assert_same_design(&d, &def);
     assert_string_equal(d.source, "t.yaml");
+}
+
+/* model.gap_threshold_mm takes a length in mm or the word auto; anything else is refused with
+ * its location and the allowed values. */
+static void test_gap_threshold_takes_a_number_or_auto(void **state)
+{
+    (void)state;
+    static const char base[] = MINIMAL_DESIGN "model:\n"
+                                              "  gap_threshold_mm: %s\n";
+    char text[1024];
+    sb_design d;
+    snprintf(text, sizeof text, base, "auto");
+    assert_int_equal(sb_design_load_string(text, "t.yaml", &d, err, sizeof err), SB_OK);
+    assert_true(d.model.gap_threshold == SB_AUTO);
+    snprintf(text, sizeof text, base, "0.5");
+    assert_int_equal(sb_design_load_string(text, "t.yaml", &d, err, sizeof err), SB_OK);
+    assert_near(d.model.gap_threshold, 0.5e-3, 1e-18);
+    snprintf(text, sizeof text, base, "0");
+    assert_int_equal(sb_design_load_string(text, "t.yaml", &d, err, sizeof err), SB_OK);
+    assert_near(d.model.gap_threshold, 0.0, 0);
+    snprintf(text, sizeof text, base, "automatic");
+    assert_int_equal(sb_design_load_string(text, "t.yaml", &d, err, sizeof err), SB_ERR_INPUT);
+    assert_non_null(strstr(err, "t.yaml:11:21: error: model.gap_threshold_mm: "));
+    assert_non_null(strstr(err, "or auto"));
+    snprintf(text, sizeof text, base, "-1");
+    assert_int_equal(sb_design_load_string(text, "t.yaml", &d, err, sizeof err), SB_ERR_INPUT);
+    assert_non_null(strstr(err, "model.gap_threshold_mm"));
+    assert_non_null(strstr(err, "[0, 100] or auto"));
+    snprintf(text, sizeof text, base, "-1000"); /* -1 m in SI: not to be read as auto */
+    assert_int_equal(sb_design_load_string(text, "t.yaml", &d, err, sizeof err), SB_ERR_INPUT);
+    assert_non_null(strstr(err, "-1000 is out of range"));
+    double v;
+    sb_design_defaults(&d);
+    assert_int_equal(sb_design_get_number(&d, "model.gap_threshold_mm", &v), SB_OK);
+    assert_near(v, SB_AUTO, 0);
+    assert_int_equal(sb_design_set_number(&d, "model.gap_threshold_mm", 0.25, err, sizeof err),
+                     SB_OK);
+    assert_near(d.model.gap_threshold, 0.25e-3, 1e-18);
 }
 
 static void test_write_load_round_trip_is_bit_identical_for_shipped_designs(void **state)
@@ -302,7 +350,8 @@ static void test_round_trip_keeps_every_optional_setting(void **state)
         const char *key;
         double v;
     } set[] = {
-        {"geometry.scoop.position_mm", 13.3333333333333333},
+        {"geometry.scoop.position_mm", 11.3333333333333333},
+        {"model.gap_threshold_mm", 0.4321},
         {"geometry.cavity.amplitude_mm", 2.7182818284590452},
         {"geometry.cavity.length_mm", 0.1 + 0.2},
         {"geometry.scoop.angle_deg", 33.3},
@@ -363,7 +412,7 @@ static void test_get_and_set_by_key_in_file_units(void **state)
     load_shipped("lift", &d);
     double v = 0;
     assert_int_equal(sb_design_get_number(&d, "geometry.scoop.position_mm", &v), SB_OK);
-    assert_near(v, 14, 1e-12);
+    assert_near(v, 12, 1e-12);
     assert_int_equal(sb_design_get_number(&d, "geometry.scoop.angle_deg", &v), SB_OK);
     assert_near(v, 35, 1e-12);
     assert_int_equal(sb_design_get_number(&d, "flight.mach", &v), SB_OK);
@@ -421,7 +470,7 @@ static void test_number_keys_cover_the_optimizer_variables(void **state)
     size_t n = 0;
     while (k[n])
         n++;
-    assert_int_equal(n, 38); /* the numeric keys of the design-file schema */
+    assert_int_equal(n, 39); /* the numeric keys of the design-file schema */
     for (size_t i = 0; i < sizeof want / sizeof want[0]; i++) {
         int found = 0;
         for (size_t j = 0; j < n; j++)
@@ -726,6 +775,7 @@ int main(void)
         cmocka_unit_test(test_defaults_are_reference_conventional_in_si),
         cmocka_unit_test(test_minimal_file_takes_the_defaults),
         cmocka_unit_test(test_write_load_round_trip_is_bit_identical_for_shipped_designs),
+        cmocka_unit_test(test_gap_threshold_takes_a_number_or_auto),
         cmocka_unit_test(test_round_trip_keeps_every_optional_setting),
         cmocka_unit_test(test_round_trip_of_many_values_in_scaled_units),
         cmocka_unit_test(test_get_and_set_by_key_in_file_units),

@@ -1,7 +1,7 @@
 /* test_geometry.c: the petal section, its faces and its mass properties (geometry.h), checked
  * against closed forms: rectangles and triangles integrated independently (iterated integrals
  * and the barycentric-monomial formula), Pappus-type decompositions of the reference designs of
- * MODEL.md section 9, and the cavity's closed-form volume and moments. Designs are built by hand
+ * docs/model.md section 11, and the cavity's closed-form volume and moments. Designs are built by hand
  * so the test does not depend on design.c's defaults. */
 #include <setjmp.h>
 #include <stdarg.h>
@@ -34,7 +34,7 @@ static void assert_rel(double got, double want, double tol, const char *what)
     }
 }
 
-/* ---- reference designs (MODEL.md section 9) ---- */
+/* ---- reference designs (docs/model.md section 11) ---- */
 
 static void conventional(sb_design *d)
 {
@@ -140,7 +140,7 @@ static void tri_add(double M[NMOM], double w, const double X[3], const double R[
     }
 }
 
-/* Mass properties of the sector-revolved region with moments M at density rho (MODEL.md 2). */
+/* Mass properties of the sector-revolved region with moments M at density rho (docs/model.md 2). */
 static void props(const double M[NMOM], double zeta, double rho, sb_massprops *mp)
 {
     double V = 2.0 * zeta * M[0];

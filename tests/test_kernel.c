@@ -12,32 +12,7 @@
 #include <string.h>
 
 #include "kernel.h"
-
-static int sanitized(void)
-{
-    return getenv("SABOT_SANITIZED") != NULL;
-}
-
-static void load(const char *name, sb_design *d)
-{
-    char path[512], err[1024];
-    const char *src = getenv("SABOT_SOURCE_DIR");
-    snprintf(path, sizeof path, "%s/designs/%s.yaml", src ? src : ".", name);
-    if (sb_design_load(path, d, err, sizeof err) != SB_OK) {
-        print_error("%s\n", err);
-        fail();
-    }
-}
-
-static void run_ok(const sb_design *d, sb_result *r)
-{
-    char err[1024];
-    int rc = sb_run(d, r, err, sizeof err);
-    if (rc != SB_OK) {
-        print_error("sb_run(%s): %s\n", d->name, err);
-        fail();
-    }
-}
+#include "kernel_testutil.h"
 
 static void assert_rel(double got, double want, double rel, const char *what)
 {
@@ -365,6 +340,51 @@ static void test_contact_mode_limits_interference(void **st)
     sb_result_free(&b);
 }
 
+/* The reference designs' seated, zero-incidence values, to the printed digits (docs/model.md
+ * section 11: the lift petals were reconstructed from these static properties; S_ref = pi R_b^2,
+ * L_ref = L, about the CG, nose-up positive), and Table 3's order: the conventional petal has
+ * the highest C_D, the lowest C_L and the highest C_M; the petal with holes the least mass and
+ * I_yy. A printed digit d.ddd holds to +-0.0005 (half a unit of the last digit). */
+static void test_reference_designs_seated_values_and_table3_order(void **st)
+{
+    (void)st;
+    static const struct {
+        const char *name;
+        double CD, CL, CM, mass_g, Iyy_gmm2;
+    } ref[3] = {{"conventional", 0.525, 0.288, 0.127, 17.91, 2970},
+                {"lift", 0.440, 0.381, 0.056, 14.08, 1932},
+                {"lift-hole", 0.440, 0.674, 0.060, 13.62, 1925}};
+    sb_coeffs c[3];
+    double mass[3], Iyy[3];
+    for (int i = 0; i < 3; i++) {
+        sb_design d;
+        char err[1024];
+        load(ref[i].name, &d);
+        assert_int_equal(sb_compute_coeffs(&d, &c[i], err, sizeof err), SB_OK);
+        sb_petal p;
+        assert_int_equal(sb_petal_build(&d, &p, err, sizeof err), SB_OK);
+        mass[i] = p.mp.mass * 1e3;
+        Iyy[i] = p.mp.Iyy * 1e9;
+        const double got[5] = {c[i].CD, c[i].CL, c[i].CM, mass[i], Iyy[i]};
+        const double want[5] = {ref[i].CD, ref[i].CL, ref[i].CM, ref[i].mass_g, ref[i].Iyy_gmm2};
+        const double half[5] = {5e-4, 5e-4, 5e-4, 5e-3, 0.5};
+        const char *what[5] = {"C_D", "C_L", "C_M", "mass g", "I_yy g mm^2"};
+        for (int k = 0; k < 5; k++)
+            if (!(fabs(got[k] - want[k]) <= half[k])) {
+                print_error("%s %s: got %.6g, printed %.6g (+- %.1g)\n", ref[i].name, what[k],
+                            got[k], want[k], half[k]);
+                fail();
+            }
+    }
+    assert_true(c[0].CD > c[1].CD && c[0].CD > c[2].CD);
+    assert_true(c[0].CL < c[1].CL && c[0].CL < c[2].CL);
+    assert_true(c[0].CM > c[1].CM && c[0].CM > c[2].CM);
+    assert_true(mass[2] < mass[1] && mass[2] < mass[0]);
+    assert_true(Iyy[2] < Iyy[1] && Iyy[2] < Iyy[0]);
+    /* a nose-up seated moment for both lift petals (the earlier reconstruction was nose-down) */
+    assert_true(c[1].CM > 0 && c[2].CM > 0);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -377,6 +397,7 @@ int main(void)
         cmocka_unit_test(test_metrics_consistent_with_history),
         cmocka_unit_test(test_separation_not_reached_is_reported),
         cmocka_unit_test(test_contact_mode_limits_interference),
+        cmocka_unit_test(test_reference_designs_seated_values_and_table3_order),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -29,8 +29,8 @@ static const char *const base_lines[] = {
     "name: t",                                                             /* 1 */
     "base_design: ../designs/lift-hole.yaml",                              /* 2 */
     "variables:",                                                          /* 3 */
-    "  geometry.scoop.position_mm: {lower: 8, upper: 16, initial: 14}",    /* 4 */
-    "  mass.petal_mass_kg: {lower: 0.010, upper: 0.018, initial: 0.0142}", /* 5 */
+    "  geometry.scoop.position_mm: {lower: 4, upper: 12, initial: 12}",    /* 4 */
+    "  mass.petal_mass_kg: {lower: 0.010, upper: 0.018, initial: 0.0136}", /* 5 */
     "objective:",                                                          /* 6 */
     "  contact_time_s: {weight: 1, scale: 1.0e-3}",                        /* 7 */
     "  separation_distance_m: {weight: 1, scale: 1, if_not_reached: 8}",   /* 8 */
@@ -77,7 +77,7 @@ static void base_file_is_valid(void **state)
     assert_string_equal(sb_objective_var_key(o, 0), "geometry.scoop.position_mm");
     double lo, hi, x0;
     sb_objective_var_bounds(o, 1, &lo, &hi, &x0);
-    assert_true(lo == 0.010 && hi == 0.018 && x0 == 0.0142);
+    assert_true(lo == 0.010 && hi == 0.018 && x0 == 0.0136);
     assert_int_equal(sb_objective_nterms(o), 2);
     assert_int_equal(sb_objective_method(o)->maxeval, 10);
     assert_int_equal(sb_objective_method(o)->starts, 1);
@@ -287,7 +287,7 @@ static void bad_campaign_files_give_located_messages(void **state)
     }
 }
 
-/* The geometric margins are the relations of MODEL.md section 2 on the design's fields. */
+/* The geometric margins are the relations of the section (docs/model.md) on the design's fields. */
 static void geometric_margins_follow_the_design_fields(void **state)
 {
     (void)state;
@@ -298,16 +298,16 @@ static void geometric_margins_follow_the_design_fields(void **state)
     sb_design d = *sb_objective_base(o);
     double g[32], m = 0;
     assert_true(sb_objective_margins(o, &d, g, &m));
-    double xi_a = 14.0 + (9.0 - 4.0) / tan(35 * M_PI / 180); /* mm */
+    double xi_a = 12.0 + (11.0 - 4.0) / tan(35 * M_PI / 180); /* mm */
     for (size_t i = 0; i < sb_objective_ncons(o); i++) {
         const char *n = sb_objective_con_name(o, i);
         double want = NAN;
         if (!strcmp(n, "cavity_wall_mm")) want = 12.5 - 4.0 - 3.0 - 0.5; /* default min wall */
-        if (!strcmp(n, "cavity_front_mm")) want = 21.5 - xi_a;
-        if (!strcmp(n, "cavity_rear_mm")) want = 45.0 - 21.5 - 12.0;
+        if (!strcmp(n, "cavity_front_mm")) want = 22.2 - xi_a;
+        if (!strcmp(n, "cavity_rear_mm")) want = 45.0 - 22.2 - 8.0;
         if (!strcmp(n, "inner_face_mm")) want = 45.0 - xi_a;
-        if (!strcmp(n, "scoop_position_mm")) want = 14.0;
-        if (!strcmp(n, "chamfer_length_mm")) want = 14.0 - 3.5 / tan(25 * M_PI / 180);
+        if (!strcmp(n, "scoop_position_mm")) want = 12.0;
+        if (!strcmp(n, "chamfer_length_mm")) want = 12.0 - 1.5 / tan(25 * M_PI / 180);
         if (!strcmp(n, "petal_mass_max_kg")) want = 0.017 - m;
         if (isnan(want)) continue;
         if (fabs(g[i] - want) > 1e-9) {

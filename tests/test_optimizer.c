@@ -335,7 +335,7 @@ static char *analytic_objective_text(const char *alg, int maxeval)
              "name: analytic\n"
              "base_design: %s/designs/lift.yaml\n"
              "variables:\n"
-             "  geometry.scoop.position_mm: {lower: 8, upper: 36, initial: 12}\n"
+             "  geometry.scoop.position_mm: {lower: 8, upper: 34, initial: 12}\n"
              "  mass.petal_mass_kg: {lower: 0.005, upper: 0.015, initial: 0.007}\n"
              "objective:\n"
              "  contact_time_s: {weight: 1, scale: 1.0e-4}\n"
@@ -430,15 +430,15 @@ static void geometric_infeasible_point_skips_kernel_with_stated_penalty(void **s
     sb_objective_set_runner(obj, analytic_runner, &ud);
     sb_optimizer *o = optimizer_for(obj);
     sb_eval ev = {0};
-    /* xi_ls = 36 mm: the scoop's foot 36 + 5/tan(35 deg) = 43.1 mm... still on the petal */
-    double x_ok[2] = {36.0, 0.008};
+    /* xi_ls = 34 mm: the scoop's foot 34 + 7/tan(35 deg) = 44.0 mm... still on the petal */
+    double x_ok[2] = {34.0, 0.008};
     assert_int_equal(sb_optimizer_eval_point(o, 0, 0, x_ok, &ev, err, sizeof err), SB_OK);
     assert_int_equal(ev.status, SB_EVAL_OK);
     assert_int_equal(ud.calls, 1);
     /* ... not reached beyond 30 mm: the stated value 50 m is counted */
-    assert_true(fabs(ev.objective - (1 + 1.6 * 1.6 + 50.0)) < 1e-9);
-    /* xi_ls = 6 mm: the 25 deg chamfer of height 3.5 mm (7.5 mm long) no longer fits ahead */
-    double x_bad[2] = {6.0, 0.008};
+    assert_true(fabs(ev.objective - (1 + 1.4 * 1.4 + 50.0)) < 1e-9);
+    /* xi_ls = 3 mm: the 25 deg chamfer of height 1.5 mm (3.2 mm long) no longer fits ahead */
+    double x_bad[2] = {3.0, 0.008};
     assert_int_equal(sb_optimizer_eval_point(o, 0, 1, x_bad, &ev, err, sizeof err), SB_OK);
     assert_int_equal(ev.status, SB_EVAL_INFEASIBLE);
     assert_int_equal(ud.calls, 1);
@@ -448,8 +448,8 @@ static void geometric_infeasible_point_skips_kernel_with_stated_penalty(void **s
     for (size_t i = 0; i < sb_objective_ncons(obj); i++)
         if (!strcmp(sb_objective_con_name(obj, i), "chamfer_length_mm")) ic = (int)i;
     assert_true(ic >= 0);
-    /* margin = xi_ls - 3.5 / tan(25 deg) mm */
-    assert_true(fabs(ev.margins[ic] - (6.0 - 3.5 / tan(25 * M_PI / 180))) < 1e-9);
+    /* margin = xi_ls - 1.5 / tan(25 deg) mm */
+    assert_true(fabs(ev.margins[ic] - (3.0 - 1.5 / tan(25 * M_PI / 180))) < 1e-9);
     assert_true(isnan(ev.metrics[0]));
     sb_eval_release(&ev);
     sb_optimizer_free(o);

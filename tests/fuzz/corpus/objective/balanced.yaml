@@ -21,9 +21,9 @@ base_design: ../designs/lift-hole.yaml
 # [0, 1], so the bounds also set how far it looks.
 variables:
   geometry.scoop.position_mm:      # xi_ls, axial position of the primary lifting surface
-    lower: 8.0                     #   the 25 deg ring chamfer needs 3.5/tan(25 deg) = 7.5 mm
-    upper: 16.0                    #   the cavity (start 21.5 mm) must stay behind the scoop's foot
-    initial: 14.0
+    lower: 4.0                     #   the 25 deg ring chamfer needs 1.5/tan(25 deg) = 3.2 mm
+    upper: 12.2                    #   the cavity (start 22.2 mm) must stay behind the scoop's
+    initial: 12.0                  #   foot xi_ls + 10.0 mm (r_s = 11, 35 deg)
   geometry.cavity.amplitude_mm:    # h, depth of the pressurised cavity in the inner face
     lower: 0.5
     upper: 6.0                     #   the wall is R_b - r_p = 8.5 mm thick
@@ -31,7 +31,7 @@ variables:
   mass.petal_mass_kg:              # fixes the petal mass (density scaled, geometry unchanged)
     lower: 0.010
     upper: 0.018
-    initial: 0.0142                #   the base design's own mass is 14.2 g
+    initial: 0.0136                #   the base design's own mass is 13.6 g
 
 # The objective, minimised: sum over the terms of weight * value / scale. A scale is the size
 # of a change that matters, in the metric's unit; the ratio of weights trades one term against

@@ -13,17 +13,17 @@ base_design: ../designs/lift-hole.yaml  # relative to this file's folder
 
 variables:                         # any numeric design key: {lower, upper, initial}
   geometry.scoop.position_mm:      # xi_ls, axial position of the primary lifting surface
-    lower: 8.0                     #   the ring chamfer (7.5 mm long) must fit ahead of it
-    upper: 16.0                    #   the cavity (start 21.5 mm) must stay behind the scoop's
-    initial: 14.0                  #   foot xi_ls + 7.1 mm (a geometric margin, checked)
+    lower: 4.0                     #   the ring chamfer (3.2 mm long) must fit ahead of it
+    upper: 12.2                    #   the cavity (start 22.2 mm) must stay behind the scoop's
+    initial: 12.0                  #   foot xi_ls + 10.0 mm (a geometric margin, checked)
   geometry.cavity.amplitude_mm:    # h, depth of the pressurised cavity in the inner face
     lower: 0.5
     upper: 6.0                     #   the wall is R_b - r_p = 8.5 mm thick
     initial: 3.0
-  mass.petal_mass_kg:              # fixes the petal mass; lift-hole.yaml's own is 14.2 g
+  mass.petal_mass_kg:              # fixes the petal mass; lift-hole.yaml's own is 13.6 g
     lower: 0.010
     upper: 0.018
-    initial: 0.0142
+    initial: 0.0136
 
 objective:                         # minimised: sum of weight * value / scale
   contact_time_s: {weight: 1.0, scale: 1.0e-3}                         # 1 ms

@@ -1,0 +1,44 @@
+/* kernel_testutil.h: helpers shared by the kernel's cmocka tests (include after cmocka.h):
+ * whether the suite runs under the sanitizers, loading a shipped design by name, and running a
+ * trajectory that must succeed. Static functions: each test program gets its own copy. */
+#ifndef SB_KERNEL_TESTUTIL_H
+#define SB_KERNEL_TESTUTIL_H
+
+#include <stdio.h>
+#include <stdlib.h>
+
+#include "kernel.h"
+
+/* SABOT_SANITIZED is set when the suite runs under ASan + UBSan (everything ~5x slower). */
+static inline int sanitized(void)
+{
+    return getenv("SABOT_SANITIZED") != NULL;
+}
+
+/* designs/NAME.yaml under SABOT_SOURCE_DIR (or the working folder); fails the test if it does
+ * not load. */
+static inline void load(const char *name, sb_design *d)
+{
+    char path[512], err[1024];
+    const char *src = getenv("SABOT_SOURCE_DIR");
+    snprintf(path, sizeof path, "%s/designs/%s.yaml", src ? src : ".", name);
+    if (sb_design_load(path, d, err, sizeof err) != SB_OK) {
+        print_error("%s\n", err);
+        fail();
+    }
+}
+
+/* sb_run that must succeed: on failure the design, mode, integrator and reason are printed. */
+static inline void run_ok(const sb_design *d, sb_result *r)
+{
+    char err[1024];
+    int rc = sb_run(d, r, err, sizeof err);
+    if (rc != SB_OK) {
+        print_error("sb_run(%s, mode %s, %s): %s\n", d->name, sb_mode_name(d->run.mode),
+                    sb_integrator_name(d->run.integrator), err);
+        sb_result_free(r);
+        fail();
+    }
+}
+
+#endif
