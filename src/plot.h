@@ -34,7 +34,7 @@ enum { SB_PLOT_SVG = 1, SB_PLOT_PNG = 2, SB_PLOT_BOTH = 3 };
 int sb_plot_format_parse(const char *s);
 
 /* Trajectory figures of one or more runs (paper Figs. 16, 18, 19). Each run_dirs[i] holds
- * trajectory.csv and summary.json written by `sabot run` (summary keys used: design, mode).
+ * trajectory.csv and summary.json written by `sabot run` (summary keys used: design, mode, and separation_distance_m, separation_reached, separation_clearance_m for the separation markers).
  * Writes into out_dir (created if needed): cg_displacement (z - z0 against downrange, mm),
  * pitch (deg), heel_clearance (mm, zero line, contact intervals clearance < 0 shaded),
  * axial_velocity (vx, m/s) and regime (flow regime of the gap against downrange). One curve

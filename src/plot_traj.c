@@ -1,7 +1,9 @@
 /* plot_traj.c: trajectory figures of one or more runs (plot.h sb_plot_trajectory): CG radial
  * displacement and pitch against downrange (paper Fig. 16; Fig. 19 for rotation about the
  * heel), heel clearance with the contact intervals shaded (Fig. 18a), axial velocity relative
- * to the projectile (Fig. 18b) and the flow regime in the gap along the run.
+ * to the projectile (Fig. 18b) and the flow regime in the gap along the run. Each run's
+ * separation point (summary.json separation_distance_m; null: not reached) is marked on the
+ * pitch, CG displacement and heel clearance figures.
  * Depends on csvread.h (trajectory.csv), jansson (summary.json), aero.h (regime names). */
 #include "plot.h"
 
@@ -35,6 +37,8 @@ typedef struct traj_run {
     double *heel;  /* heel clearance, mm */
     double *vx;    /* m/s */
     double *reg;   /* regime index */
+    double sep_s;  /* separation distance, m; NAN: not reached, or not given in summary.json */
+    double sep_clr_mm; /* clearance that counts as separated, mm; NAN: not given */
 } traj_run;
 
 typedef struct traj_set {
@@ -56,8 +60,19 @@ static void run_free(traj_run *r)
     memset(r, 0, sizeof *r);
 }
 
+/* A finite, non-negative number from key of obj, else NAN (key missing, null or malformed). */
+static double optional_length(const json_t *obj, const char *key)
+{
+    const json_t *v = json_object_get(obj, key);
+    if (!json_is_number(v)) return NAN;
+    double x = json_number_value(v);
+    return isfinite(x) && x >= 0.0 ? x : NAN;
+}
+
 static int read_summary(traj_run *r, char *err, size_t errlen)
 {
+    r->sep_s = NAN;
+    r->sep_clr_mm = NAN;
     char path[SB_PATH_MAX + 32];
     sb_path_join(path, sizeof path, r->dir, "summary.json");
     if (!sb_path_exists(path)) return sb_fail(err, errlen, SB_ERR_INPUT, "%s: no such file", path);
@@ -85,6 +100,11 @@ static int read_summary(traj_run *r, char *err, size_t errlen)
         else {
             snprintf(r->design, sizeof r->design, "%s", json_string_value(design));
             snprintf(r->mode, sizeof r->mode, "%s", m);
+            /* Optional keys of the separation marker: a missing, null or malformed value (or
+             * separation_reached: false) leaves the run unmarked, it is not an error. */
+            if (!json_is_false(json_object_get(root, "separation_reached")))
+                r->sep_s = optional_length(root, "separation_distance_m");
+            r->sep_clr_mm = optional_length(root, "separation_clearance_m") * M_TO_MM;
         }
     }
     json_decref(root);
@@ -202,10 +222,79 @@ static void draw_curves(const traj_set *t, int which)
 /* Column offsets into a run's block. */
 enum { W_S = 0, W_DZ = 1, W_THETA = 2, W_HEEL = 3, W_VX = 4, W_REG = 5 };
 
+#define SEP_SYMBOL "●"
+#define SEP_SYMBOL_SCALE 1.1
+
+/* The separation point of run r on column which: (separation distance, the column's value
+ * there, linearly interpolated between samples). 0 when the run is unmarked or the distance
+ * lies outside its samples. */
+static int separation_point(const traj_run *r, int which, PLFLT *x, PLFLT *y)
+{
+    const double *v = r->s + (size_t)which * r->n;
+    double s = r->sep_s;
+    if (!isfinite(s) || r->n == 0 || s < r->s[0] || s > r->s[r->n - 1]) return 0;
+    *x = s;
+    if (s == r->s[0]) {
+        *y = v[0];
+        return 1;
+    }
+    size_t i = 1; /* first sample at or beyond s: s[i - 1] < s <= s[i] */
+    while (r->s[i] < s)
+        i++;
+    *y = v[i - 1] + (s - r->s[i - 1]) / (r->s[i] - r->s[i - 1]) * (v[i] - v[i - 1]);
+    return isfinite(*y);
+}
+
+/* Legend of the separation markers on column which: one entry when every marked run counts
+ * separation at the same clearance (the symbol in the run's colour when only one run is
+ * marked), else one entry per marked run in its colour. */
+static void separation_legend(const traj_set *t, int which, sb_legend *lg)
+{
+    size_t nmarked = 0, first = 0;
+    int same = 1;
+    PLFLT x, y;
+    for (size_t k = 0; k < t->nruns; k++) {
+        const traj_run *r = &t->runs[k];
+        if (!separation_point(r, which, &x, &y)) continue;
+        if (nmarked == 0)
+            first = k;
+        else if (!(r->sep_clr_mm == t->runs[first].sep_clr_mm) &&
+                 !(isnan(r->sep_clr_mm) && isnan(t->runs[first].sep_clr_mm)))
+            same = 0;
+        nmarked++;
+    }
+    if (nmarked == 0) return;
+    char text[SB_LEGEND_TEXT];
+    for (size_t k = 0; k < t->nruns; k++) {
+        const traj_run *r = &t->runs[k];
+        if (!separation_point(r, which, &x, &y) || (same && k != first)) continue;
+        int n = same ? snprintf(text, sizeof text, "separation")
+                     : snprintf(text, sizeof text, "separation, %s", r->label);
+        if (n > 0 && (size_t)n < sizeof text && isfinite(r->sep_clr_mm))
+            snprintf(text + n, sizeof text - (size_t)n, " (min clearance %g mm)", r->sep_clr_mm);
+        int colour = same && nmarked > 1 ? SB_COL_FG : sb_run_colour(k);
+        sb_legend_symbol(lg, text, colour, SEP_SYMBOL, SEP_SYMBOL_SCALE);
+    }
+}
+
+/* Marks each run's separation point on column which, in the run's colour. */
+static void draw_separation(const traj_set *t, int which)
+{
+    sb_fig_char(SEP_SYMBOL_SCALE);
+    for (size_t k = 0; k < t->nruns; k++) {
+        PLFLT x, y;
+        if (!separation_point(&t->runs[k], which, &x, &y)) continue;
+        plcol0(sb_run_colour(k));
+        plstring(1, &x, &y, SEP_SYMBOL);
+    }
+    sb_fig_char(1.0);
+}
+
 typedef struct simple_fig {
     const traj_set *t;
     int which;
     const char *ylabel, *what;
+    int mark_separation; /* mark each run's separation point */
 } simple_fig;
 
 static void draw_simple(sb_fig *f, void *vctx)
@@ -217,10 +306,12 @@ static void draw_simple(sb_fig *f, void *vctx)
     sb_legend lg;
     sb_legend_init(&lg);
     run_legend(c->t, &lg);
+    if (c->mark_separation) separation_legend(c->t, c->which, &lg);
     sb_fig_viewport(&lg, 0.1, 0.11, 0.9);
     plwind(x0, x1, y0, y1);
     sb_fig_axes();
     draw_curves(c->t, c->which);
+    if (c->mark_separation) draw_separation(c->t, c->which);
     char title[256];
     snprintf(title, sizeof title, "%s, %s", c->what, c->t->mode_title);
     sb_fig_label(f, "downrange distance (m)", c->ylabel, title);
@@ -270,6 +361,7 @@ static void draw_heel(sb_fig *f, void *vctx)
             break;
         }
     }
+    separation_legend(t, W_HEEL, &lg);
     sb_fig_viewport(&lg, 0.1, 0.11, 0.9);
     plwind(x0, x1, y0, y1);
     /* contact intervals first, so that curves and axes lie on top */
@@ -289,6 +381,7 @@ static void draw_heel(sb_fig *f, void *vctx)
     plline(2, zx, zy);
     pllsty(1);
     draw_curves(t, W_HEEL);
+    draw_separation(t, W_HEEL);
     char title[256];
     snprintf(title, sizeof title, "Heel clearance, %s", t->mode_title);
     sb_fig_label(f, "downrange distance (m)", "heel radial clearance (mm)", title);
@@ -430,10 +523,11 @@ int sb_plot_trajectory(const char *const *run_dirs, size_t nruns, const char *ou
     sb_figset fs;
     sb_figset_init(&fs, out_dir, formats);
     if (st == SB_OK) {
-        simple_fig cgz = {&t, W_DZ, "CG radial displacement z - z0 (mm)", "CG radial displacement"};
-        simple_fig pitch = {&t, W_THETA, "pitch angle θ (deg)", "Pitch angle"};
+        simple_fig cgz = {&t, W_DZ, "CG radial displacement z - z0 (mm)", "CG radial displacement",
+                          1};
+        simple_fig pitch = {&t, W_THETA, "pitch angle θ (deg)", "Pitch angle", 1};
         simple_fig vx = {&t, W_VX, "axial velocity relative to the projectile vx (m/s)",
-                         "Axial velocity relative to the projectile"};
+                         "Axial velocity relative to the projectile", 0};
         if ((st = sb_figset_render(&fs, "cg_displacement", FIG_W, FIG_H, draw_simple, &cgz, err,
                                    errlen)) == SB_OK &&
             (st = sb_figset_render(&fs, "pitch", FIG_W, FIG_H, draw_simple, &pitch, err, errlen)) ==

@@ -2,9 +2,12 @@
 """Compares the sabot runs with the paper's findings and writes results/paper/report.md.
 
 Mohanan & Rajesh, "Trajectory predictions of new lift separation sabots", Defence Technology
-2021; the six findings are those of MODEL.md section 9. Python 3 standard library only; the
+2021; the six findings are the paper's qualitative results (its Table 3 and Figs. 16-19), the
+designs the reconstructions of docs/model.md section 11. Python 3 standard library only; the
 figures come from `sabot plot` (make.sh). Every verdict is computed here from the run outputs by
-the rule printed beside it; nothing is tuned to make a finding hold.
+the rule printed beside it; nothing is tuned to make a finding hold. The reason given for a
+failed finding is computed from the same outputs as well (signs, orderings and the numbers that
+support them), and says so where the numbers do not establish a mechanism.
 
 Subcommands (called by make.sh):
   variant LIFT_HOLE.yaml HOLE_SUMMARY.json CONV_SUMMARY.json OUT.yaml
@@ -23,6 +26,7 @@ import sys
 
 X_AT = 2.0          # m downrange: where z and theta are compared (paper Fig. 16 window)
 CLEAR_TOL = -1e-6   # m: a heel clearance above -1 um counts as non-negative (solver noise)
+DEG = math.pi / 180.0
 MACH3 = ["conventional", "lift", "lift-hole"]
 
 
@@ -153,6 +157,7 @@ def compute(runs):
         if os.path.isdir(p):
             R[name] = {"s": load_json(os.path.join(p, "summary.json")),
                        "t": load_csv(os.path.join(p, "trajectory.csv"))}
+    K = dict(R=R, coeffs=coeffs)
 
     def z_at(run):
         t = R[run]["t"]
@@ -168,8 +173,7 @@ def compute(runs):
     why = ""
     if not ok:
         lo, hi = min(z, key=z.get), max(z, key=z.get)
-        why = ("Least displacement: %s, most: %s. Likely reason: %s"
-               % (lo, hi, reason1(z, R)))
+        why = "Least displacement: %s, most: %s. %s" % (lo, hi, reason1(K, z))
     F.append(dict(
         n=1, paper="At a fixed downrange the conventional petal has the least CG radial "
         "displacement, the petal with the hole the most (Fig. 16a).",
@@ -198,7 +202,7 @@ def compute(runs):
             parts.append("the lift-hole petal rotates less than the lift petal")
         if not c_c:
             parts.append("with equal inertia the lift-hole petal does not rotate less")
-        why = "Fails because " + "; ".join(parts) + ". Likely reason: " + reason2(R, coeffs)
+        why = "Fails because " + "; ".join(parts) + ". " + reason2(K, th, th_eq, a)
     F.append(dict(
         n=2, paper="The conventional petal rotates most about its CG; the one with the hole "
         "almost as much, because of its low transverse inertia (Fig. 16b); with equal inertia "
@@ -226,7 +230,7 @@ def compute(runs):
     if not ok:
         bad = [n for n, c in (("C_D highest", c_d), ("C_L lowest", c_l), ("C_M highest", c_m))
                if not c]
-        why = "Fails on: %s. Likely reason: %s" % (", ".join(bad), reason3(C, c_l))
+        why = "Fails on: %s. %s" % (", ".join(bad), reason3(C, c_d, c_l, c_m))
     F.append(dict(
         n=3, paper="Conventional: highest C_D, lowest C_L, highest C_M (Table 3).",
         ours="Seated, zero incidence (S_ref = %s m^2, L_ref = %s m, moment about each petal's "
@@ -249,7 +253,7 @@ def compute(runs):
     ok = c_a and c_b
     why = ""
     if not ok:
-        why = "Likely reason: " + reason4(R, heel, cd, pt)
+        why = reason4(K, heel, cd, pt)
     F.append(dict(
         n=4, paper="The conventional heel interferes with the projectile for the first ~2.3 m "
         "downrange, the longest interaction; the petal with the hole clears quickly (Fig. 18a).",
@@ -271,7 +275,7 @@ def compute(runs):
     ok = min(vl, key=vl.get) == "lift"
     why = ""
     if not ok:
-        why = ("Least loss: %s. Likely reason: %s" % (min(vl, key=vl.get), reason5(R, vl)))
+        why = reason5(K, vl)
     F.append(dict(
         n=5, paper="The petal without hole decelerates least axially (Fig. 18b).",
         ours="Axial velocity lost relative to the projectile at %s m (mode cg, "
@@ -300,7 +304,7 @@ def compute(runs):
         if not c_b:
             parts.append("the rotation about the heel is not smaller for %s"
                          % ", ".join(d for d in MACH3 if not smaller[d]))
-        why = "Fails because " + "; ".join(parts) + ". Likely reason: " + reason6(R, thh, th, smaller)
+        why = "Fails because " + "; ".join(parts) + ". " + reason6(K, thh, th, smaller, hmin)
     F.append(dict(
         n=6, paper="Rotating about the heel, the heel clearance stays positive and the rotation "
         "is smaller than about the CG (Fig. 19).",
@@ -320,87 +324,632 @@ def compute(runs):
     return F, R, coeffs
 
 
-# Likely reasons, written from the numbers when a finding fails (stated as likely, not as fact).
+# ---------------------------------------------------------------------------------------------
+# Likely reasons of a failed finding. Every statement below is computed from the run outputs
+# (summary.json, trajectory.csv, coeffs.json) and each claim branches on the sign or ordering it
+# states: where the numbers do not support a mechanism, the text says that it is not
+# established and gives the numbers. Read from the numbers, they are likely reasons, not proofs.
 
-def seated(R, d):
-    t = R["cg-" + d]["t"]
-    return t["Fz_N"][0], t["My_Nm"][0]
-
-
-def reason1(z, R):
-    fz = {d: seated(R, d)[0] for d in MACH3}
-    fc = {d: interp(R["cg-" + d]["t"], "front_clearance_m", X_AT) * 1e3 for d in MACH3}
-    th = {d: interp(R["cg-" + d]["t"], "theta_deg", X_AT) for d in MACH3}
-    return ("the seated radial force is %s / %s / %s N (conventional / lift / lift-hole), but "
-            "the lift petals' seated moment is nose-down (%s and %s N m), so in mode cg they "
-            "pitch nose-down (%s and %s deg at %g m) and, with contact not enforced, their web "
-            "foot passes into the projectile (front clearance %s and %s mm at %g m) instead of "
-            "being held by it; the CG's outward motion stalls (lift) or is checked (lift-hole), "
-            "while the conventional petal pitches nose-up and rides outward on the gap cushion."
-            % (g(fz["conventional"]), g(fz["lift"]), g(fz["lift-hole"]),
-               g(seated(R, "lift")[1]), g(seated(R, "lift-hole")[1]), g(th["lift"]),
-               g(th["lift-hole"]), X_AT, g(fc["lift"]), g(fc["lift-hole"]), X_AT))
+OPEN_GAP_EXCLUDED = ("no-gap", "blocked")   # regimes in which the inner face is at p_inf
+PITCH_BANDS = [(0.0, 30.0), (30.0, 60.0), (60.0, 90.0), (90.0, math.inf)]   # deg, for drag
+GEOM_TOL = 1e-7     # m: largest clearance residual of the recovered heel position
 
 
-def reason2(R, coeffs):
-    m = {d: seated(R, d)[1] for d in MACH3}
-    return ("the lift petals' seated moment is nose-down (%s and %s N m vs %s N m nose-up for the "
-            "conventional), and in mode cg, with no contact enforced, they pitch nose-down through "
-            "the projectile and tumble (max |theta| %s and %s deg vs %s deg), so the pitch at a "
-            "given distance measures the tumbling rather than the rotation the paper compares."
-            % (g(m["lift"]), g(m["lift-hole"]), g(m["conventional"]),
-               g(R["cg-lift"]["s"]["max_theta_deg"]), g(R["cg-lift-hole"]["s"]["max_theta_deg"]),
-               g(R["cg-conventional"]["s"]["max_theta_deg"])))
+def seated(K, d):
+    """Seated loads of design d from coeffs.json: F_x, F_z (N), M_y (N m)."""
+    c = K["coeffs"][d]
+    return c["Fx_N"], c["Fz_N"], c["My_Nm"]
 
 
-def reason3(C, c_l_ok):
-    if not c_l_ok:
-        return ("the lift petal (no hole) loses the conventional petal's leading-edge chamber "
-                "(blunt face and scoop at xi = 0) and carries the scoop behind a vented ring, so "
-                "its seated lift (C_L %s) comes out below the conventional's (%s) in our "
-                "reconstruction; the paper's lift petal geometry (Table 2, missing) may place a "
-                "larger scoop or differ in the windward face. Only the hole's cavity raises C_L "
-                "above the conventional's (%s)."
-                % (g(C["lift"]["C_L"]), g(C["conventional"]["C_L"]), g(C["lift-hole"]["C_L"])))
-    return "the reconstructed geometries (the paper's Tables 1-2 are missing) differ from the paper's."
+def sep_of(K, run):
+    """Separation distance (m) of a run, None when not reached."""
+    s = K["R"][run]["s"]
+    v = s.get("separation_distance_m")
+    return v if s.get("separation_reached") and isinstance(v, (int, float)) else None
 
 
-def reason4(R, heel, cd, pt):
-    fz, my = seated(R, "conventional")
-    return ("our reconstructed conventional petal is pushed outward (F_z %s N) and nose-up "
-            "(M_y %s N m) from the start, and the windward gap cushion lifts it before its heel "
-            "digs in (heel interference %s m); the lift petals' seated moment is nose-down, so "
-            "their web foot (point `%s`) digs in instead, for %s m (lift) and %s m (lift-hole)."
-            % (g(fz), g(my), g(heel["conventional"]), pt["lift"], g(cd["lift"]),
-               g(cd["lift-hole"])))
+def theta_to_sep(K, run):
+    """Largest |theta| (deg) up to the separation point (over the run when not separated)."""
+    s = K["R"][run]["s"]
+    v = s.get("max_theta_to_separation_deg")
+    if isinstance(v, (int, float)):
+        return v
+    t, x_sep = K["R"][run]["t"], sep_of(K, run)
+    return max(abs(th) for x, th in zip(t["downrange_m"], t["theta_deg"])
+               if x_sep is None or x <= x_sep)
 
 
-def reason5(R, vl):
-    return ("the lift petals interfere with the projectile at their web foot and tumble in mode "
-            "cg (max |theta| %s and %s deg), presenting their side to the flow for much of the run, "
-            "while the conventional petal pitches to at most %s deg; drag over the run is "
-            "dominated by that attitude rather than by the seated C_D."
-            % (g(R["cg-lift"]["s"]["max_theta_deg"]), g(R["cg-lift-hole"]["s"]["max_theta_deg"]),
-               g(R["cg-conventional"]["s"]["max_theta_deg"])))
+def dz_mm(tr):
+    return [(z - tr["z_m"][0]) * 1e3 for z in tr["z_m"]]
 
 
-def alpha0(R, run):
+def at(xs, ys, x):
+    """Linear interpolation of ys at x (clamped to the ends)."""
+    if x <= xs[0]:
+        return ys[0]
+    for i in range(1, len(xs)):
+        if xs[i] >= x:
+            f = 0.0 if xs[i] == xs[i - 1] else (x - xs[i - 1]) / (xs[i] - xs[i - 1])
+            return ys[i - 1] + f * (ys[i] - ys[i - 1])
+    return ys[-1]
+
+
+def integral(xs, ys, x0, x1):
+    """Trapezoidal integral of ys over downrange [x0, x1] (ends interpolated)."""
+    tot = 0.0
+    for i in range(1, len(xs)):
+        a, b = max(xs[i - 1], x0), min(xs[i], x1)
+        if b > a:
+            tot += 0.5 * (at(xs, ys, a) + at(xs, ys, b)) * (b - a)
+    return tot
+
+
+def wmean(tr, ys, x0, x1):
+    """Mean of ys over downrange [x0, x1]; downrange = V t, so it is also the time mean."""
+    return integral(tr["downrange_m"], ys, x0, x1) / (x1 - x0)
+
+
+def crossings(xs, d, x0, x1):
+    """Downranges in (x0, x1] where d changes sign (interpolated), the seated start left out."""
+    out = []
+    for i in range(2, len(xs)):
+        if xs[i] <= x0 or xs[i - 1] >= x1:
+            continue
+        a, b = d[i - 1], d[i]
+        if (a > 0) != (b > 0) and a != b:
+            out.append(xs[i - 1] + (xs[i] - xs[i - 1]) * a / (a - b))
+    return out
+
+
+def gap_opens(tr):
+    """First sample at which the gap carries a pressure (a regime other than no-gap and
+    blocked), with the jumps of F_x, F_z, M_y from the sample before; None if never."""
+    for i, r in enumerate(tr["regime"]):
+        if i > 0 and r not in OPEN_GAP_EXCLUDED:
+            return dict(x=tr["downrange_m"][i], regime=r,
+                        dFx=tr["Fx_N"][i] - tr["Fx_N"][i - 1],
+                        dFz=tr["Fz_N"][i] - tr["Fz_N"][i - 1],
+                        dMy=tr["My_Nm"][i] - tr["My_Nm"][i - 1])
+    return None
+
+
+def heel_geometry(K, run):
+    """(L, r_p) in m, the heel's section coordinates, recovered by least squares from the heel
+    clearance history: clr_heel - z - xi_cg sin(theta) + r_cg cos(theta)
+    = -L sin(theta) + r_p (cos(theta) - 1). None when the fit does not reproduce the clearances
+    (then no statement uses it)."""
+    s, t = K["R"][run]["s"], K["R"][run]["t"]
+    xc, rc = s["x_cg_m"], s["r_cg_m"]
+    a11 = a12 = a22 = b1 = b2 = 0.0
+    rows = []
+    for z, th, h in zip(t["z_m"], t["theta_deg"], t["heel_clearance_m"]):
+        sn, cs = math.sin(th * DEG), math.cos(th * DEG)
+        y, p, q = h - z - xc * sn + rc * cs, -sn, cs - 1.0
+        rows.append((y, p, q))
+        a11 += p * p
+        a12 += p * q
+        a22 += q * q
+        b1 += p * y
+        b2 += q * y
+    det = a11 * a22 - a12 * a12
+    if not det > 0:
+        return None
+    L, rp = (b1 * a22 - b2 * a12) / det, (a11 * b2 - a12 * b1) / det
+    if max(abs(y - L * p - rp * q) for y, p, q in rows) > GEOM_TOL:
+        return None
+    return L, rp
+
+
+def heel_moment(K, run, geo):
+    """Per sample: (M_H, M_H - M_y), the moment about the heel, nose-up positive, and the part
+    of it that is the moment of the force at the CG about the heel (the term the pivot adds)."""
+    s, t = K["R"][run]["s"], K["R"][run]["t"]
+    L, rp = geo
+    ax, az = L - s["x_cg_m"], s["r_cg_m"] - rp            # CG relative to the heel, body axes
+    mh, extra = [], []
+    for th, fx, fz, my in zip(t["theta_deg"], t["Fx_N"], t["Fz_N"], t["My_Nm"]):
+        sn, cs = math.sin(th * DEG), math.cos(th * DEG)
+        rx, rz = ax * cs - az * sn, ax * sn + az * cs
+        extra.append(rx * fz - rz * fx)
+        mh.append(my + extra[-1])
+    return mh, extra
+
+
+def alpha0(K, run):
     """Initial angular acceleration (deg/s^2) from the first two samples."""
-    t = R[run]["t"]
+    t = K["R"][run]["t"]
     return t["q_degps"][1] / t["t_s"][1]
 
 
-def reason6(R, thh, th, smaller):
+def gn(v):
+    """3 significant digits, without an exponent for rates of order 1e3-1e6."""
+    if v is not None and 1e3 <= abs(v) < 1e6:
+        return "%d" % int(float("%.3g" % v))
+    return g(v)
+
+
+def negative_intervals(xs, ys, x0, x1):
+    """Downrange intervals within [x0, x1] where ys < 0 (ends interpolated)."""
+    out, start = [], None
+    for i in range(len(xs)):
+        if xs[i] > x1:
+            break
+        neg = ys[i] < 0
+        if neg and start is None:
+            start = xs[0] if i == 0 else xs[i - 1] + (xs[i] - xs[i - 1]) * ys[i - 1] / (
+                ys[i - 1] - ys[i])
+        elif not neg and start is not None:
+            out.append((start, xs[i - 1] + (xs[i] - xs[i - 1]) * ys[i - 1] / (ys[i - 1] - ys[i])))
+            start = None
+    if start is not None:
+        out.append((start, min(x1, xs[-1])))
+    return [(a, b) for a, b in out if b > x0]
+
+
+def pct(a, b):
+    return 100.0 * (a - b) / b
+
+
+def slash(vals, nd=3):
+    return " / ".join(g(v, nd) for v in vals)
+
+
+def order_word(ok):
+    return "yes" if ok else "no"
+
+
+def reason1(K, z):
+    R = K["R"]
+    lo, hi = min(z, key=z.get), max(z, key=z.get)
+    tr = {d: R["cg-" + d]["t"] for d in MACH3}
+    mass = {d: R["cg-" + d]["s"]["mass_kg"] for d in MACH3}
+    fz0 = {d: seated(K, d)[1] for d in MACH3}
+    acc0 = {d: fz0[d] / mass[d] / 1e3 for d in MACH3}                 # km/s^2
+    x_early = min(1.0, 0.5 * X_AT)
+    out, why = [], None
+    if lo != "conventional":
+        c = "conventional"
+        gap = z[c] - z[lo]
+        out.append("At %g m the %s petal's CG displacement is %s mm (%s%%) less than the "
+                   "conventional's%s."
+                   % (X_AT, lo, g(gap), g(100.0 * gap / z[c], 2),
+                      ", practically level" if abs(gap) < 0.02 * abs(z[c]) else ""))
+        xs = tr[c]["downrange_m"]
+        dzc, dzl = dz_mm(tr[c]), dz_mm(tr[lo])
+        cr = crossings(xs, [a - b for a, b in zip(dzc, dzl)], 0.0, X_AT)
+        early = {d: at(tr[d]["downrange_m"], dz_mm(tr[d]), x_early) for d in MACH3}
+        paper_early = (min(early, key=early.get) == "conventional"
+                       and max(early, key=early.get) == "lift-hole")
+        paper_acc = (min(acc0, key=acc0.get) == "conventional"
+                     and max(acc0, key=acc0.get) == "lift-hole")
+        out.append("The seated radial accelerations F_z/m (%s km/s^2, conventional / lift / "
+                   "lift-hole) %s the paper's order, and so do%s the displacements at %g m "
+                   "(%s mm)%s."
+                   % (slash([acc0[d] for d in MACH3]), "follow" if paper_acc else "do not follow",
+                      "" if paper_early else " not", x_early, slash([early[d] for d in MACH3]),
+                      ("; the conventional petal's displacement overtakes the %s petal's at %s m"
+                       % (lo, g(cr[-1]))) if cr else ""))
+        oc, ol = gap_opens(tr[c]), gap_opens(tr[lo])
+        if oc and ol and oc["x"] < X_AT and ol["x"] < X_AT:
+            fzc = wmean(tr[c], tr[c]["Fz_N"], oc["x"], X_AT)
+            fzl = wmean(tr[lo], tr[lo]["Fz_N"], ol["x"], X_AT)
+            ac, al = fzc / mass[c] / 1e3, fzl / mass[lo] / 1e3
+            out.append("Once its gap opens (the end of the `blocked` regime, at %s m) the "
+                       "conventional petal's radial force averages %s N up to %g m, %s times its "
+                       "seated %s N; the %s petal's averages %s N from its gap opening at %s "
+                       "m (%s times its seated %s N): %s vs %s km/s^2 per unit mass."
+                       % (g(oc["x"]), g(fzc), X_AT, g(fzc / fz0[c]), g(fz0[c], 4), lo, g(fzl),
+                          g(ol["x"]), g(fzl / fz0[lo]), g(fz0[lo], 4), g(ac), g(al)))
+            if ac > al and cr:
+                why = ("once both gaps are open, the conventional petal's radial force per unit "
+                       "mass exceeds the %s petal's, and it makes up the %s petal's early lead "
+                       "by %s m" % (lo, lo, g(cr[-1])))
+                if abs(gap) < 0.02 * abs(z[c]):
+                    why += ("; at %g m the two are practically level, so this part of the "
+                            "verdict turns on a %s mm difference" % (X_AT, g(gap)))
+                heel_c = negative_span(tr[c], "heel_clearance_m")
+                heel_l = negative_span(tr[lo], "heel_clearance_m")
+                th1 = {d: at(tr[d]["downrange_m"], tr[d]["theta_deg"], x_early) for d in (c, lo)}
+                if heel_c > heel_l and th1[c] > th1[lo]:
+                    out.append("What differs: the conventional petal's heel is below the "
+                               "projectile surface for the first %s m (%s m for the %s petal; "
+                               "mode cg does not enforce contact) and it pitches faster (%s vs "
+                               "%s deg at %g m), so its gap converges more steeply (tan(alpha) "
+                               "= sin(theta)); that this is why its gap load is the larger is "
+                               "likely, not established by these outputs."
+                               % (g(heel_c), g(heel_l), lo, g(th1[c]), g(th1[lo]), x_early))
+            else:
+                out.append("This does not account for the %s petal being least at %g m: the "
+                           "reason is not established." % (lo, X_AT))
+    if hi != "lift-hole":
+        out.append("Most: %s (%s mm at %g m, lift-hole %s mm), with seated F_z/m %s km/s^2 "
+                   "(conventional / lift / lift-hole); why the %s petal moves out farther is "
+                   "not established by these outputs."
+                   % (hi, g(z[hi]), X_AT, g(z["lift-hole"]), slash([acc0[d] for d in MACH3]), hi))
+    if why:
+        out.append("Most likely reason: " + why + ".")
+    return " ".join(out)
+
+
+def reason2(K, th, th_eq, a):
+    R = K["R"]
+    runs = {d: "cg-" + d for d in MACH3}
+    runs["equal inertia"] = "cg-lift-hole-equal-inertia"
+    out, why = [], []
+    sep = {d: sep_of(K, r) for d, r in runs.items()}
+    all_sep = all(v is not None and v < X_AT for v in sep.values())
+    if all_sep:
+        out.append("At %g m every petal has separated (conventional at %s m, lift %s, lift-hole "
+                   "%s, equal inertia %s m), so the pitch there compares free-flight attitudes, "
+                   "not the rotation during discard."
+                   % (X_AT, g(sep["conventional"]), g(sep["lift"]), g(sep["lift-hole"]),
+                      g(sep["equal inertia"])))
+    else:
+        out.append("Separated before %g m: %s." % (
+            X_AT, ", ".join("%s %s" % (d, "at %s m" % g(v) if v is not None and v < X_AT
+                                       else "no") for d, v in sep.items())))
+    top = max(a, key=a.get)
+    if top != "conventional":
+        c = "conventional"
+        close = [d for d in MACH3 if d not in (top, c) and abs(a[d] - a[c]) < 0.01 * a[c]]
+        out.append("The %s petal pitches most (%s deg vs the conventional's %s)%s."
+                   % (top, g(a[top]), g(a[c]),
+                      ("; the %s petal is within %s deg of the conventional"
+                       % (close[0], g(abs(a[close[0]] - a[c]), 2))) if close else ""))
+        tc, tt = R[runs[c]], R[runs[top]]
+        V = tc["s"]["velocity_mps"]
+        imp = {d: integral(R[runs[d]]["t"]["downrange_m"], R[runs[d]]["t"]["My_Nm"], 0.0, X_AT) / V
+               for d in (c, top)}
+        iyy = {c: tc["s"]["Iyy_kg_m2"], top: tt["s"]["Iyy_kg_m2"]}
+        q2 = {d: at(R[runs[d]]["t"]["downrange_m"], R[runs[d]]["t"]["q_degps"], X_AT)
+              for d in (c, top)}
+        s = ("In mode cg the pitch rate is the angular impulse of M_y over I_yy: over 0-%g m the "
+             "%s petal receives %s N mm s, the conventional %s (ratio %s), with %s times the "
+             "conventional's I_yy; pitch rate at %g m %s vs %s deg/s"
+             % (X_AT, top, g(imp[top] * 1e3), g(imp[c] * 1e3), g(imp[top] / imp[c]),
+                g(iyy[top] / iyy[c]), X_AT, gn(q2[top]), gn(q2[c])))
+        if imp[top] > imp[c] and iyy[top] < iyy[c]:
+            out.append(s + ". Both its larger moment impulse and its smaller inertia favour it.")
+            why.append("the %s petal's smaller I_yy together with a nose-up moment that, once "
+                       "the gaps open, stays larger than the conventional's" % top)
+        elif iyy[top] < iyy[c]:
+            out.append(s + ". Its smaller inertia outweighs its smaller moment impulse.")
+            why.append("the %s petal's smaller I_yy" % top)
+        else:
+            out.append(s + ". Its larger moment impulse outweighs its inertia.")
+            why.append("the %s petal's larger moment impulse" % top)
+        my0 = {d: seated(K, d)[2] for d in (c, top)}
+        oc, ot = gap_opens(tc["t"]), gap_opens(tt["t"])
+        if imp[top] > imp[c] and my0[top] < my0[c] and oc and ot:
+            mc0 = wmean(tc["t"], tc["t"]["My_Nm"], 0.0, oc["x"])
+            mc1 = wmean(tc["t"], tc["t"]["My_Nm"], oc["x"], X_AT)
+            mt1 = wmean(tt["t"], tt["t"]["My_Nm"], ot["x"], X_AT)
+            neg = negative_intervals(tc["t"]["downrange_m"], tc["t"]["My_Nm"], 0.0, X_AT)
+            negt = negative_intervals(tt["t"]["downrange_m"], tt["t"]["My_Nm"], 0.0, X_AT)
+
+            def nd(iv, sep):
+                return ("%snose-down from %s" % (sep, ", ".join("%s to %s m" % (g(p), g(q))
+                                                                for p, q in iv))) if iv else ""
+            s = ("That reverses the seated moments (%s vs %s N m): the conventional petal's "
+                 "moment averages %s N m while its gap is blocked (to %s m) and %s N m from "
+                 "there to %g m%s; the %s petal's averages %s N m over its open gap (%s-%g m%s)."
+                 % (g(my0[top]), g(my0[c]), g(mc0), g(oc["x"]), g(mc1), X_AT,
+                    " (" + nd(neg, "") + ")" if neg else "", top, g(mt1), g(ot["x"]), X_AT,
+                    nd(negt, "; ")))
+            if oc["dFz"] > 0 and oc["dMy"] < 0:
+                s += (" The load that appears when the conventional's gap opens is outward and "
+                      "nose-down (F_z %+.0f N, M_y %+.2f N m between the samples either side), "
+                      "so it acts mainly behind the CG. Why the conventional petal's moment then "
+                      "falls so much more than the %s petal's (by %s vs %s N m from the seated "
+                      "value) is not established by these outputs."
+                      % (oc["dFz"], oc["dMy"], top, g(my0[c] - mc1), g(my0[top] - mt1)))
+            out.append(s)
+        if top == "lift-hole":
+            eq = R["cg-lift-hole-equal-inertia"]
+            xs = eq["t"]["downrange_m"]
+            d_eq = [abs(p) - abs(q) for p, q in zip(eq["t"]["theta_deg"], tc["t"]["theta_deg"])]
+            q2e = at(xs, eq["t"]["q_degps"], X_AT)
+            if abs(th_eq) < a[c]:
+                cr = crossings(xs, d_eq, X_AT, xs[-1])
+                out.append("With the conventional's I_yy the lift-hole petal pitches %s deg at "
+                           "%g m, below the conventional's %s, so at %g m its lower inertia "
+                           "accounts for its excess; but only just: its pitch rate there is %s "
+                           "times the conventional's (%s vs %s deg/s)%s."
+                           % (g(abs(th_eq)), X_AT, g(a[c]), X_AT, g(q2e / q2[c]), gn(q2e),
+                              gn(q2[c]), (", and it passes the conventional at %s m" % g(cr[0]))
+                              if cr else ""))
+            else:
+                out.append("With the conventional's I_yy the lift-hole petal still pitches %s "
+                           "deg at %g m, more than the conventional's %s: inertia alone does not "
+                           "account for it." % (g(abs(th_eq)), X_AT, g(a[c])))
+    if why:
+        s = "Most likely reason: " + "; ".join(why)
+        if all_sep:
+            s += (", acting over a distance in which every petal has separated and flies free, "
+                  "so that the order at %g m is not the order of the rotation during discard "
+                  "(see the extra observation below)" % X_AT)
+        out.append(s + ".")
+    return " ".join(out)
+
+
+def reason3(C, c_d, c_l, c_m):
+    bad = []
+    for ok, key, word in ((c_d, "C_D", "highest"), (c_l, "C_L", "lowest"), (c_m, "C_M", "highest")):
+        if not ok:
+            bad.append("%s %s (conventional / lift / lift-hole): the conventional's is not the %s"
+                       % (key, slash([C[d][key] for d in MACH3]), word))
+    return ("; ".join(bad) + ". The reconstructed designs were chosen to meet this order "
+            "(docs/model.md section 11), so the current geometry no longer does; which face "
+            "causes it is not established by these outputs.")
+
+
+def reason4(K, heel, cd, pt):
+    R = K["R"]
+    out = ["Heel interference %s m, contact distance %s m, first contact point %s "
+           "(conventional / lift / lift-hole)."
+           % (slash([heel[d] for d in MACH3]), slash([cd[d] for d in MACH3]),
+              " / ".join(pt[d] for d in MACH3))]
+    acc = {}
+    for d in MACH3:
+        run = "cg-" + d
+        geo = heel_geometry(K, run)
+        if geo is None:
+            continue
+        s = R[run]["s"]
+        _, fz, my = seated(K, d)
+        # seated heel radial acceleration: the CG's rise minus the heel's descent by rotation
+        acc[d] = (fz / s["mass_kg"] - (geo[0] - s["x_cg_m"]) * my / s["Iyy_kg_m2"]) / 1e3
+    if len(acc) == 3:
+        out.append("Seated radial acceleration of the heel, F_z/m - (L - xi_cg) M_y/I_yy: %s "
+                   "km/s^2 (negative: the rotation drives the heel into the projectile faster "
+                   "than the CG rises). Beyond that start the reason is not established by these "
+                   "outputs." % slash([acc[d] for d in MACH3]))
+    return " ".join(out)
+
+
+def drag_bands(tr):
+    """Per pitch band: (downrange flown, mean -F_x in N or None)."""
+    xs, out = tr["downrange_m"], []
+    for lo_b, hi_b in PITCH_BANDS:
+        dist = num = 0.0
+        for i in range(1, len(xs)):
+            if lo_b <= abs(tr["theta_deg"][i]) < hi_b:
+                dx = xs[i] - xs[i - 1]
+                dist += dx
+                num += -0.5 * (tr["Fx_N"][i] + tr["Fx_N"][i - 1]) * dx
+        out.append((dist, num / dist if dist > 0 else None))
+    return out
+
+
+def band_name(i):
+    lo_b, hi_b = PITCH_BANDS[i]
+    return ("%g-%g deg" % (lo_b, hi_b)) if hi_b != math.inf else ("above %g deg" % lo_b)
+
+
+def reason5(K, vl):
+    R = K["R"]
+    lo = min(vl, key=vl.get)
+    s = {d: R["cg-" + d]["s"] for d in MACH3}
+    T = {d: s[d]["final_downrange_m"] / s[d]["velocity_mps"] for d in MACH3}
+    drag = {d: s[d]["mass_kg"] * vl[d] / T[d] for d in MACH3}         # mean -F_x, N
+    out = ["Least loss: %s. In mode cg the axial loss is the impulse of -F_x over the mass: mean "
+           "drag over the run %s N, mass %s g (conventional / lift / lift-hole)."
+           % (lo, slash([drag[d] for d in MACH3]), slash([s[d]["mass_kg"] * 1e3 for d in MACH3]))]
+    why = None
+    if lo != "lift":
+        a, b = "lift", lo
+        d0 = {d: -seated(K, d)[0] for d in (a, b)}
+        lighter = s[b]["mass_kg"] < s[a]["mass_kg"]
+        txt = ("The %s petal loses %s%% less than the lift petal; its mean drag is %s%% %s and "
+               "its mass %s%% %s"
+               % (b, g(-pct(vl[b], vl[a]), 2), g(abs(pct(drag[b], drag[a])), 2),
+                  "lower" if drag[b] < drag[a] else "higher",
+                  g(abs(pct(s[b]["mass_kg"], s[a]["mass_kg"])), 2),
+                  "lower" if lighter else "higher"))
+        drag_decides = drag[b] < drag[a]
+        if drag[b] < drag[a] and lighter:
+            txt += (" (for the same drag a lighter petal loses more), so its lower drag over the "
+                    "run makes the difference")
+        elif drag[b] < drag[a]:
+            txt += "; both favour it"
+        else:
+            txt += "; its lower mass, not its drag, makes the difference"
+        if abs(d0[a] - d0[b]) < 0.01 * d0[a]:
+            txt += ("; their seated drag is the same (%s N), so the difference arises as they "
+                    "pitch" % g(d0[a], 4))
+        out.append(txt + ".")
+        ba, bb = drag_bands(R["cg-" + a]["t"]), drag_bands(R["cg-" + b]["t"])
+        parts = []
+        for i in range(len(PITCH_BANDS)):
+            if ba[i][0] == 0 and bb[i][0] == 0:
+                continue
+            parts.append("%s: %s %s m at %s N, %s %s m at %s N"
+                         % (band_name(i), a, g(ba[i][0]), g(ba[i][1]) if ba[i][1] else "-",
+                            b, g(bb[i][0]), g(bb[i][1]) if bb[i][1] else "-"))
+        out.append("Distance flown and mean drag by pitch band: " + "; ".join(parts) + ".")
+        if drag_decides:
+            contrib = [ba[i][0] * (ba[i][1] or 0.0) - bb[i][0] * (bb[i][1] or 0.0)
+                       for i in range(len(PITCH_BANDS))]
+            k = max(range(len(contrib)), key=lambda i: contrib[i])
+            lowest = [min((i for i in range(len(bd)) if bd[i][1] is not None),
+                          key=lambda i: bd[i][1]) for bd in (ba, bb)]
+            s_k = ("The difference arises mostly at %s of pitch (drag x distance %s vs %s N m)"
+                   % (band_name(k), g(ba[k][0] * (ba[k][1] or 0.0)),
+                      g(bb[k][0] * (bb[k][1] or 0.0))))
+            if (lowest == [k, k] and bb[k][0] > ba[k][0]
+                    and s[b]["max_theta_deg"] > s[a]["max_theta_deg"]):
+                out.append(s_k + "; that band is where both petals' drag is lowest in this model, "
+                           "and the %s petal, which pitches further (max %s vs %s deg), flies "
+                           "longer in it (%s vs %s m) at a lower mean drag (%s vs %s N). Why the "
+                           "model's drag is lowest there is not established by these outputs."
+                           % (b, g(s[b]["max_theta_deg"]), g(s[a]["max_theta_deg"]),
+                              g(bb[k][0]), g(ba[k][0]), g(bb[k][1]), g(ba[k][1])))
+                why = ("the %s petal pitches further towards 90 deg, where this model's drag of "
+                       "a pitched petal is lowest, so its drag over the run is lower; the "
+                       "seated C_D does not decide it" % b)
+            else:
+                out.append(s_k + "; how the attitude produces it is not established by these "
+                           "outputs.")
+                why = "the drag of the %s petal over the run is lower" % b
+    if why:
+        out.append("Most likely reason: " + why + ".")
+    return " ".join(out)
+
+
+def reason6(K, thh, th, smaller, hmin):
+    R = K["R"]
     bad = [d for d in MACH3 if not smaller[d]]
-    acc = ", ".join("%s %s vs %s" % (d, g(alpha0(R, "heel-" + d)), g(alpha0(R, "cg-" + d)))
-                    for d in bad)
-    return ("for %s the initial angular acceleration is larger about the heel than about the CG "
-            "(%s deg/s^2, heel vs cg): the outward load acting ahead of the heel adds a nose-up "
-            "moment about the pivot that outweighs the larger inertia about it, and the paper's "
-            "approximation drops the coupling of rotation into the heel's acceleration. For the "
-            "lift petals the cg-mode pitch is a nose-down tumble through the projectile, which "
-            "the heel pivot prevents, so their |theta| is smaller about the heel."
-            % (", ".join(bad), acc))
+    out = []
+    if not bad:
+        return ("The heel clearance goes below %g um (minimum %s mm, conventional / lift / "
+                "lift-hole); why is not established by these outputs."
+                % (CLEAR_TOL * 1e6, slash([hmin[d] * 1e3 for d in MACH3])))
+    who = " / ".join(bad)
+    sep = {d: sep_of(K, "heel-" + d) for d in bad}
+    tsep = {d: theta_to_sep(K, "heel-" + d) for d in bad}
+    hc2 = {d: interp(R["heel-" + d]["t"], "heel_clearance_m", X_AT) * 1e3 for d in bad}
+    post = all(sep[d] is not None and sep[d] < X_AT for d in bad)
+    if post:
+        out.append("At %g m the heel-mode petals (%s) have separated (at %s m) and, in the "
+                   "paper's approximation, still pivot about the heel, which is then %s mm from "
+                   "the projectile surface; their pitch grows from %s deg by separation to %s deg "
+                   "at %g m."
+                   % (X_AT, who, slash([sep[d] for d in bad]), slash([hc2[d] for d in bad]),
+                      slash([tsep[d] for d in bad]), slash([abs(thh[d]) for d in bad]), X_AT))
+    parts = []
+    for d in bad:
+        rh, rc = "heel-" + d, "cg-" + d
+        geo = heel_geometry(K, rh)
+        if geo is None:
+            parts = None
+            break
+        sh, tht = R[rh]["s"], R[rh]["t"]
+        V = sh["velocity_mps"]
+        mh, extra = heel_moment(K, rh, geo)
+        xs = tht["downrange_m"]
+        imp_h = integral(xs, mh, 0.0, X_AT) / V
+        imp_f = integral(xs, extra, 0.0, X_AT) / V
+        imp_c = integral(R[rc]["t"]["downrange_m"], R[rc]["t"]["My_Nm"], 0.0, X_AT) / V
+        L, rp = geo
+        r2 = (L - sh["x_cg_m"]) ** 2 + (sh["r_cg_m"] - rp) ** 2
+        x_sep = sep_of(K, rh)
+        post_f = (integral(xs, extra, x_sep, X_AT) / V
+                  if x_sep is not None and x_sep < X_AT else None)
+        parts.append(dict(imp_h=imp_h, share=imp_f / imp_h, imp_c=imp_c, post_f=post_f,
+                          ih=1.0 + sh["mass_kg"] * r2 / sh["Iyy_kg_m2"],
+                          q=at(xs, tht["q_degps"], X_AT) /
+                          at(R[rc]["t"]["downrange_m"], R[rc]["t"]["q_degps"], X_AT),
+                          L=L, rp=rp, ahead=L - sh["x_cg_m"]))
+    force_drives = force_after = False
+    if parts:
+        P = parts
+        force_drives = all(p["share"] > 0.5 and p["imp_h"] / p["imp_c"] > p["ih"] for p in P)
+        force_after = all(p["post_f"] is not None and p["post_f"] > 0 for p in P)
+        out.append("About the heel (its position recovered from the clearance history: L = %s "
+                   "mm, r_p = %s mm; the CG lies %s mm ahead of it) the angular impulse over "
+                   "0-%g m is %s N mm s, of which the moment of the aerodynamic force at the CG "
+                   "about the heel, the term the pivot adds, supplies %s%%. That total is %s "
+                   "times the cg mode's impulse of M_y, while the pivot's inertia I_yy + m r^2 is "
+                   "%s times I_yy, so the pitch rate at %g m is %s times the cg mode's (%s)."
+                   % (g(P[0]["L"] * 1e3), g(P[0]["rp"] * 1e3),
+                      slash([p["ahead"] * 1e3 for p in P]), X_AT,
+                      slash([p["imp_h"] * 1e3 for p in P]),
+                      slash([100.0 * p["share"] for p in P], 2),
+                      slash([p["imp_h"] / p["imp_c"] for p in P]), slash([p["ih"] for p in P]),
+                      X_AT, slash([p["q"] for p in P], 2), who))
+        if force_after:
+            out.append("From separation to %g m that force term alone adds %s N mm s, nose-up."
+                       % (X_AT, slash([p["post_f"] * 1e3 for p in P])))
+    else:
+        out.append("The heel position could not be recovered from the clearances, so the moment "
+                   "about the heel is not evaluated.")
+    a_h = {d: alpha0(K, "heel-" + d) for d in bad}
+    a_c = {d: alpha0(K, "cg-" + d) for d in bad}
+    s = "Angular acceleration over the first sample interval, heel vs cg: %s deg/s^2." % ", ".join(
+        "%s %s vs %s" % (d, g(a_h[d]), g(a_c[d])) for d in bad)
+    faster = []
+    for d in bad:
+        t_h, t_c = R["heel-" + d]["t"], R["cg-" + d]["t"]
+        cr = crossings(t_h["downrange_m"],
+                       [abs(p) - abs(q) for p, q in zip(t_h["theta_deg"], t_c["theta_deg"])],
+                       0.0, X_AT)
+        if a_h[d] < a_c[d]:
+            s += (" The %s petal starts slower about the heel%s." % (
+                d, (" and pitches less than about its CG up to %s m" % g(cr[-1])) if cr else ""))
+        else:
+            faster.append((d, cr))
+    if faster:
+        names = " and ".join(d for d, _ in faster)
+        allmore = all(not cr for _, cr in faster)
+        s += " The %s petal%s start%s faster about the heel%s." % (
+            names, "s" if len(faster) > 1 else "", "" if len(faster) > 1 else "s",
+            " and pitch%s more about it at every sample to %g m" % (
+                "" if len(faster) > 1 else "es", X_AT) if allmore else "")
+    out.append(s)
+    if post and force_drives and force_after:
+        out.append("Most likely reason: the approximation keeps each petal pivoting about its "
+                   "heel after separation, and the aerodynamic force at the CG, ahead of that "
+                   "pivot, keeps adding nose-up moment about it; the comparison at %g m is "
+                   "dominated by this post-separation pivoting (see the extra observation below "
+                   "for the rotation up to separation)." % X_AT)
+    elif force_drives:
+        out.append("Most likely reason: the moment of the aerodynamic force about the heel "
+                   "pivot, which the cg mode does not have, outweighs the pivot's larger "
+                   "inertia.")
+    else:
+        out.append("The numbers above do not single out a mechanism: the reason is not "
+                   "established.")
+    return " ".join(out)
+
+
+# ---------------------------------------------------------------------------------------------
+# Extra observations beside findings 2 and 6: the same comparison up to each petal's own
+# separation point (summary max_theta_to_separation_deg). Not part of any rule: the verdicts
+# stand as computed above.
+
+def extra_observations(K):
+    out = []
+    runs = [("conventional", "cg-conventional"), ("lift", "cg-lift"),
+            ("lift-hole", "cg-lift-hole"), ("equal inertia", "cg-lift-hole-equal-inertia")]
+    ts = {n: theta_to_sep(K, r) for n, r in runs}
+    sp = {n: sep_of(K, r) for n, r in runs}
+    c_a = max(("conventional", "lift", "lift-hole"), key=lambda n: ts[n]) == "conventional"
+    c_b = ts["lift-hole"] > ts["lift"]
+    c_c = ts["equal inertia"] < ts["lift-hole"]
+    txt = ("**Beside finding 2**, up to each petal's own separation point (mode cg, max |theta| "
+           "to separation): %s. By that measure the conventional rotates most: %s; lift-hole > "
+           "lift: %s; equal inertia < lift-hole: %s."
+           % (", ".join("%s %s deg (%s)" % (n, g(ts[n]), "separation at %s m" % g(sp[n])
+                                            if sp[n] is not None else "not separated: over the run")
+                        for n, _ in runs),
+              order_word(c_a), order_word(c_b), order_word(c_c)))
+    if all(v is not None for v in sp.values()):
+        by_theta = sorted(ts, key=ts.get)
+        by_sep = sorted(sp, key=sp.get)
+        if by_theta == by_sep:
+            txt += (" The pitch at separation follows the order of the separation distances: a "
+                    "petal that separates later has had longer to rotate.")
+        else:
+            txt += " The pitch at separation does not follow the order of the separation distances."
+    out.append(txt)
+    parts, less = [], []
+    for d in MACH3:
+        h, c = theta_to_sep(K, "heel-" + d), theta_to_sep(K, "cg-" + d)
+        sh, sc = sep_of(K, "heel-" + d), sep_of(K, "cg-" + d)
+        less.append(h < c)
+        parts.append("%s %s vs %s deg (separation at %s vs %s m)"
+                     % (d, g(h), g(c), g(sh), g(sc)))
+    if all(less):
+        verdict_txt = "smaller about the heel for all three, as the paper says"
+    elif not any(less):
+        verdict_txt = "not smaller about the heel for any of the three"
+    else:
+        verdict_txt = "smaller about the heel for %s only" % ", ".join(
+            d for d, ok in zip(MACH3, less) if ok)
+    out.append("**Beside finding 6**, up to each petal's own separation point (max |theta| to "
+               "separation, heel vs cg): %s. By that measure the rotation is %s."
+               % ("; ".join(parts), verdict_txt))
+    return out
 
 
 # ---------------------------------------------------------------------------------------------
@@ -414,6 +963,7 @@ def cmd_report(args):
     commit = opts.get("--commit", "unknown")
     generated = opts.get("--generated", "unknown")
     F, R, coeffs = compute(os.path.join(d, "runs"))
+    K = dict(R=R, coeffs=coeffs)
 
     L = []
     w = L.append
@@ -427,7 +977,7 @@ def cmd_report(args):
       (generated, commit))
     w("")
     w("The paper's tables and figures are missing from its text: the designs are the reference "
-      "reconstructions of MODEL.md section 9, not the paper's geometry, so the comparison is with "
+      "reconstructions of docs/model.md section 11, not the paper's geometry, so the comparison is with "
       "the paper's qualitative findings, not its numbers. No design was tuned to make a finding "
       "hold; every verdict below is computed by `findings.py` from the run outputs by the stated "
       "rule.")
@@ -446,12 +996,19 @@ def cmd_report(args):
     w("")
     fails = [f for f in F if not f["ok"]]
     if fails:
-        w("Where a finding does not hold, the likely reason (read from the numbers; not "
-          "established):")
+        w("Where a finding does not hold: what the run outputs show, and the most likely "
+          "reason read from them. Every number is computed by `findings.py` from `runs/` "
+          "(summary.json, trajectory.csv, coeffs.json); a mechanism the numbers do not "
+          "establish is said to be so.")
         w("")
         for f in fails:
             w("- **Finding %d.** %s" % (f["n"], f["why"]))
         w("")
+    w("Extra observations (not part of any rule; the verdicts above stand):")
+    w("")
+    for e in extra_observations(K):
+        w("- " + e)
+    w("")
     w("Held: %d of 6." % sum(1 for f in F if f["ok"]))
     w("")
 
@@ -479,22 +1036,28 @@ def cmd_report(args):
     w("## Run summaries")
     w("")
     w("| run | mode | mass [g] | I_yy [kg m^2] | contact time [ms] | contact distance [m] | "
-      "contact point | separation [m] | max theta [deg] | axial velocity lost [m/s] |")
-    w("|---|---|---|---|---|---|---|---|---|---|")
+      "contact point | separation [m] | max pitch to separation [deg] | max pitch over the run "
+      "[deg] | axial velocity lost [m/s] |")
+    w("|---|---|---|---|---|---|---|---|---|---|---|")
     for name in sorted(R):
         s = R[name]["s"]
         ct = g(s["contact_time_s"] * 1e3)
         if s.get("in_contact_at_end"):
             ct += " (still in contact at the end)"
-        w("| %s | %s | %s | %s | %s | %s | %s | %s | %s | %s |"
+        sep = sep_of(K, name)
+        w("| %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s |"
           % (name, s["mode"], g(s["mass_kg"] * 1e3, 4), g(s["Iyy_kg_m2"], 4), ct,
              g(s["contact_distance_m"]), s["contact_point"],
-             g(s["separation_distance_m"]) if s["separation_reached"] else "not reached",
+             g(sep) if sep is not None else "not reached",
+             g(theta_to_sep(K, name)) + ("" if sep is not None else " (not separated)"),
              g(s["max_theta_deg"]), g(s["axial_velocity_lost_mps"])))
     w("")
     w("Contact in modes `cg` and `heel` is geometric interference (contact is not enforced); "
-      "separation is the last upward crossing of the %s mm clearance."
-      % g(R["cg-conventional"]["s"]["separation_clearance_m"] * 1e3))
+      "separation is the last upward crossing of the %s mm clearance by the petal's lowest "
+      "point. Max pitch to separation is the largest |theta| up to that point "
+      "(`max_theta_to_separation_deg`), max pitch over the run includes the free flight after "
+      "it (`max_theta_deg`). In the figures a dot in the run's colour marks each run's "
+      "separation point." % g(R["cg-conventional"]["s"]["separation_clearance_m"] * 1e3))
     w("")
 
     def figs(folder, items):
@@ -532,11 +1095,13 @@ def cmd_report(args):
       "measurements (nor the paper's Table 1 geometry: `designs/hvp016.yaml` is the conventional "
       "reference geometry scaled by 1.2 to a 30 mm bore), so this is a prediction only, not a "
       "validation. Mode cg, p_inf = 0.67 bar: mass %s g, contact %s ms (%s m, point %s), "
-      "separation at %s m, max pitch %s deg, axial velocity lost %s m/s at %s m."
+      "separation at %s m, max pitch %s deg to separation and %s deg over the run, axial "
+      "velocity lost %s m/s at %s m."
       % (g(s["mass_kg"] * 1e3, 4), g(s["contact_time_s"] * 1e3), g(s["contact_distance_m"]),
          s["contact_point"],
-         g(s["separation_distance_m"]) if s["separation_reached"] else "not reached",
-         g(s["max_theta_deg"]), g(s["axial_velocity_lost_mps"]), g(s["final_downrange_m"])))
+         g(sep_of(K, "cg-hvp016")) if sep_of(K, "cg-hvp016") is not None else "not reached",
+         g(theta_to_sep(K, "cg-hvp016")), g(s["max_theta_deg"]),
+         g(s["axial_velocity_lost_mps"]), g(s["final_downrange_m"])))
     w("")
     figs("hvp016", [("cg_displacement", "HVP_016: CG radial displacement"),
                     ("pitch", "HVP_016: pitch angle"),

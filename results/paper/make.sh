@@ -1,7 +1,7 @@
 #!/bin/sh
 # Regenerates results/paper/report.md and its figures from the shipped designs: the paper's
 # Table 3, Figs. 16-19, the HVP_016 case and the six findings (Mohanan & Rajesh 2021; see
-# /work/shared/MODEL.md section 9 and docs/paper.md).
+# docs/model.md section 11 and docs/paper.md).
 #
 # usage: results/paper/make.sh [SABOT_BINARY]     (default: ./build/sabot under the repo root)
 set -eu
