@@ -39,33 +39,91 @@ pkg_check_modules(CMOCKA REQUIRED IMPORTED_TARGET cmocka)
 # PLplot through pkg-config: its CMake config is broken on Debian 12.
 pkg_check_modules(PLPLOT REQUIRED IMPORTED_TARGET plplot)
 
-# ---- the library: every src/*.c except the CLI entry point ----
-file(GLOB SABOT_LIB_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/*.c)
-list(REMOVE_ITEM SABOT_LIB_SOURCES ${CMAKE_SOURCE_DIR}/src/main.c)
-# MPI (optional): src/mpi_*.c spread `sabot campaign` over the ranks of an MPI job.
-list(FILTER SABOT_LIB_SOURCES EXCLUDE REGEX "/src/mpi_[^/]*\\.c$")
+# ---- the libraries, one a layer (include/sabot/ holds the public headers only) ----
+#   sabot_kernel  src/core, src/physics, src/kernel: design files, geometry, gas dynamics, loads,
+#                 trajectories (libyaml, SUNDIALS; no JSON, NLopt, MPI or PLplot)
+#   sabot         src/io, src/opt, src/campaign: run outputs, objectives, the NLopt driver,
+#                 campaigns (jansson, NLopt, pthreads, optional MPI) over sabot_kernel
+#   sabot_plot    src/plot: figures from the outputs (PLplot) over sabot
+#   app/          the command-line program `sabot` and its benchmarks
+include(GNUInstallDirs)
+macro(sabot_sources var)
+  set(${var})
+  foreach(dir ${ARGN})
+    file(GLOB _s CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/${dir}/*.c)
+    list(APPEND ${var} ${_s})
+  endforeach()
+endmacro()
+sabot_sources(SABOT_KERNEL_SOURCES core physics kernel)
+sabot_sources(SABOT_LIB_SOURCES io opt campaign)
+sabot_sources(SABOT_PLOT_SOURCES plot)
+# MPI (optional): src/campaign/mpi_*.c spread `sabot campaign` over the ranks of an MPI job.
+list(FILTER SABOT_LIB_SOURCES EXCLUDE REGEX "/mpi_[^/]*\\.c$")
 option(SABOT_MPI "Build MPI support when MPI is found" ON)
 if(SABOT_MPI)
   find_package(MPI COMPONENTS C QUIET)
 endif()
 if(SABOT_MPI AND MPI_C_FOUND)
   message(STATUS "MPI found (${MPI_C_VERSION}): sabot campaign runs under mpirun")
-  file(GLOB SABOT_MPI_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/mpi_*.c)
+  file(GLOB SABOT_MPI_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/campaign/mpi_*.c)
   list(APPEND SABOT_LIB_SOURCES ${SABOT_MPI_SOURCES})
 endif()
-add_library(sabotlib STATIC ${SABOT_LIB_SOURCES})
-if(SABOT_MPI AND MPI_C_FOUND)
-  target_compile_definitions(sabotlib PUBLIC SABOT_HAVE_MPI=1)
-  target_link_libraries(sabotlib PUBLIC MPI::MPI_C)
-endif()
-set_target_properties(sabotlib PROPERTIES OUTPUT_NAME sabot)
-target_include_directories(sabotlib PUBLIC ${CMAKE_SOURCE_DIR}/src)
-target_link_libraries(sabotlib PUBLIC
-  NLopt::nlopt SUNDIALS::cvode SUNDIALS::nvecserial SUNDIALS::sunlinsoldense SUNDIALS::sunmatrixdense
-  PkgConfig::YAML PkgConfig::JANSSON PkgConfig::PLPLOT Threads::Threads m)
 
-add_executable(sabot ${CMAKE_SOURCE_DIR}/src/main.c)
-target_link_libraries(sabot PRIVATE sabotlib)
+set(SABOT_PUBLIC_INCLUDE $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/include>
+                         $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+add_library(sabot_kernel STATIC ${SABOT_KERNEL_SOURCES})
+target_include_directories(sabot_kernel PUBLIC ${SABOT_PUBLIC_INCLUDE}
+                           PRIVATE ${CMAKE_SOURCE_DIR}/src)
+target_link_libraries(sabot_kernel
+  PUBLIC SUNDIALS::cvode SUNDIALS::nvecserial SUNDIALS::sunlinsoldense SUNDIALS::sunmatrixdense m
+  PRIVATE PkgConfig::YAML)
+
+add_library(sabot STATIC ${SABOT_LIB_SOURCES})
+target_include_directories(sabot PUBLIC ${SABOT_PUBLIC_INCLUDE} PRIVATE ${CMAKE_SOURCE_DIR}/src)
+target_link_libraries(sabot PUBLIC sabot_kernel Threads::Threads
+                      PRIVATE NLopt::nlopt PkgConfig::JANSSON PkgConfig::YAML)
+if(SABOT_MPI AND MPI_C_FOUND)
+  target_compile_definitions(sabot PUBLIC SABOT_HAVE_MPI=1)
+  target_link_libraries(sabot PUBLIC MPI::MPI_C)
+endif()
+
+add_library(sabot_plot STATIC ${SABOT_PLOT_SOURCES})
+target_include_directories(sabot_plot PUBLIC ${SABOT_PUBLIC_INCLUDE} PRIVATE ${CMAKE_SOURCE_DIR}/src)
+target_link_libraries(sabot_plot PUBLIC sabot PRIVATE PkgConfig::PLPLOT PkgConfig::JANSSON)
+
+file(GLOB SABOT_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/app/*.c)
+add_executable(sabot_cli ${SABOT_APP_SOURCES})
+set_target_properties(sabot_cli PROPERTIES OUTPUT_NAME sabot)
+target_include_directories(sabot_cli PRIVATE ${CMAKE_SOURCE_DIR}/src ${CMAKE_SOURCE_DIR}/app)
+target_link_libraries(sabot_cli PRIVATE sabot_plot sabot sabot_kernel PkgConfig::JANSSON
+                      PkgConfig::YAML NLopt::nlopt)
+
+# ---- install: headers, libraries, the program, a CMake package and pkg-config files ----
+install(DIRECTORY include/sabot DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(TARGETS sabot_kernel sabot sabot_plot EXPORT sabotTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(TARGETS sabot_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(EXPORT sabotTargets NAMESPACE sabot:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/sabot)
+include(CMakePackageConfigHelpers)
+if(SABOT_MPI AND MPI_C_FOUND)
+  set(SABOT_HAVE_MPI_CONFIG 1)
+else()
+  set(SABOT_HAVE_MPI_CONFIG 0)
+endif()
+configure_package_config_file(cmake/sabotConfig.cmake.in
+  ${CMAKE_BINARY_DIR}/sabotConfig.cmake INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/sabot)
+write_basic_package_version_file(${CMAKE_BINARY_DIR}/sabotConfigVersion.cmake
+  VERSION ${PROJECT_VERSION} COMPATIBILITY SameMajorVersion)
+install(FILES ${CMAKE_BINARY_DIR}/sabotConfig.cmake ${CMAKE_BINARY_DIR}/sabotConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/sabot)
+# pkg-config files relative to their own folder (prefix = pcfiledir/..), so the installed tree
+# can be moved (cmake --install --prefix DIR)
+file(RELATIVE_PATH SABOT_PC_UP /${CMAKE_INSTALL_LIBDIR}/pkgconfig /)
+string(REGEX REPLACE "/$" "" SABOT_PC_UP "${SABOT_PC_UP}")
+foreach(pc sabot-kernel sabot)
+  configure_file(cmake/${pc}.pc.in ${CMAKE_BINARY_DIR}/${pc}.pc @ONLY)
+  install(FILES ${CMAKE_BINARY_DIR}/${pc}.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+endforeach()
 
 # ---- tests: tests/test_*.c are cmocka programs, tests/cli_*.sh drive the CLI ----
 enable_testing()
@@ -73,13 +131,15 @@ file(GLOB SABOT_UNIT_TESTS CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/test_*.c)
 foreach(src ${SABOT_UNIT_TESTS})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
-  target_link_libraries(${name} PRIVATE sabotlib PkgConfig::CMOCKA)
+  target_include_directories(${name} PRIVATE ${CMAKE_SOURCE_DIR}/src ${CMAKE_SOURCE_DIR}/app)
+  target_link_libraries(${name} PRIVATE sabot_plot sabot sabot_kernel PkgConfig::CMOCKA
+                        PkgConfig::JANSSON PkgConfig::YAML NLopt::nlopt)
   add_test(NAME ${name} COMMAND ${name} WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
   set_tests_properties(${name} PROPERTIES ENVIRONMENT "SABOT_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
 endforeach()
 file(GLOB SABOT_CLI_TESTS CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/cli_*.sh)
 foreach(script ${SABOT_CLI_TESTS})
   get_filename_component(name ${script} NAME_WE)
-  add_test(NAME ${name} COMMAND bash ${script} $<TARGET_FILE:sabot> ${CMAKE_SOURCE_DIR})
+  add_test(NAME ${name} COMMAND bash ${script} $<TARGET_FILE:sabot_cli> ${CMAKE_SOURCE_DIR})
   set_tests_properties(${name} PROPERTIES ENVIRONMENT "SABOT_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
 endforeach()

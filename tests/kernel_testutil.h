@@ -7,7 +7,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 
-#include "kernel.h"
+#include "sabot/kernel.h"
 
 /* SABOT_SANITIZED is set when the suite runs under ASan + UBSan (everything ~5x slower). */
 static inline int sanitized(void)

@@ -10,11 +10,11 @@
 #include <math.h>
 #include <string.h>
 
-#include "aero.h"
-#include "design.h"
-#include "geometry.h"
-#include "gasdyn.h"
-#include "kernel.h"
+#include "sabot/aero.h"
+#include "sabot/design.h"
+#include "sabot/geometry.h"
+#include "sabot/gasdyn.h"
+#include "sabot/kernel.h"
 
 #define DEG (M_PI / 180.0)
 #define G 1.4

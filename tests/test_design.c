@@ -13,7 +13,7 @@
 
 #include <cmocka.h>
 
-#include "design.h"
+#include "sabot/design.h"
 
 #define MM 1e-3
 #define DEG (3.14159265358979323846 / 180.0)

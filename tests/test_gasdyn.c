@@ -27,7 +27,7 @@
 
 #include <cmocka.h>
 
-#include "gasdyn.h"
+#include "sabot/gasdyn.h"
 
 #define G SB_GAMMA_AIR
 #define DEG (3.14159265358979323846 / 180.0)

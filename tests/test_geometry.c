@@ -1,8 +1,8 @@
 /* test_geometry.c: the petal section, its faces and its mass properties (geometry.h), checked
  * against closed forms: rectangles and triangles integrated independently (iterated integrals
  * and the barycentric-monomial formula), Pappus-type decompositions of the reference designs of
- * docs/model.md section 11, and the cavity's closed-form volume and moments. Designs are built by hand
- * so the test does not depend on design.c's defaults. */
+ * docs/model.md section 11, and the cavity's closed-form volume and moments. Designs are built by
+ * hand so the test does not depend on design.c's defaults. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -13,7 +13,7 @@
 #include <stdio.h>
 #include <string.h>
 
-#include "geometry.h"
+#include "sabot/geometry.h"
 
 #define PI 3.14159265358979323846
 #define MM 1e-3

@@ -36,9 +36,9 @@
 #include <string.h>
 #include <time.h>
 
-#include "design.h"
-#include "geometry.h"
-#include "kernel.h"
+#include "sabot/design.h"
+#include "sabot/geometry.h"
+#include "sabot/kernel.h"
 #include "kernel_testutil.h"
 
 #define SWEEP_SEED UINT64_C(0x5AB07C0FFEE15EED)

@@ -11,8 +11,9 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "kernel.h"
+#include "sabot/kernel.h"
 #include "kernel_testutil.h"
+#include "io/run_output.h"
 
 static void assert_rel(double got, double want, double rel, const char *what)
 {

@@ -13,8 +13,8 @@
 #include <string.h>
 #include <unistd.h>
 
-#include "campaign.h"
-#include "objective.h"
+#include "sabot/campaign.h"
+#include "sabot/objective.h"
 
 static const char *src_dir(void)
 {

@@ -15,9 +15,9 @@
 
 #include <sys/stat.h>
 
-#include "campaign.h"
-#include "objective.h"
-#include "optimizer.h"
+#include "sabot/campaign.h"
+#include "sabot/objective.h"
+#include "sabot/optimizer.h"
 
 /* ---- problem 1: min (x0 - 1)^2 + (x1 - 2)^2 subject to the mass-like budget
  * x0 + x1 <= 2 (margin 2 - x0 - x1 >= 0). Optimum: the projection of (1, 2) on the budget

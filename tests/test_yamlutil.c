@@ -12,7 +12,7 @@
 
 #include <cmocka.h>
 
-#include "yamlutil.h"
+#include "core/yamlutil.h"
 
 static char err[1024];
 

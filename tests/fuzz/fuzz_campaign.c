@@ -9,7 +9,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include "campaign.h"
+#include "sabot/campaign.h"
 
 static char g_dir[256];
 static char g_path[512];

@@ -3,7 +3,7 @@
  * one-line "error:" message. Never a crash, a leak or undefined behaviour (ASan/UBSan). */
 #include "fuzz_common.h"
 
-#include "design.h"
+#include "sabot/design.h"
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {

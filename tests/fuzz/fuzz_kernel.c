@@ -9,8 +9,8 @@
 
 #include <math.h>
 
-#include "design.h"
-#include "kernel.h"
+#include "sabot/design.h"
+#include "sabot/kernel.h"
 
 static sb_design g_base;
 

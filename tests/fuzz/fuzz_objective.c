@@ -4,7 +4,7 @@
  * objective's bounds are ordered and hold its initial point. Never a crash or a leak. */
 #include "fuzz_common.h"
 
-#include "objective.h"
+#include "sabot/objective.h"
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {

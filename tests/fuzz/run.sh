@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # run.sh: builds the libFuzzer harnesses (tests/fuzz/fuzz_*.c) with clang, ASan and UBSan, over
-# the library's sources (src/*.c except main.c), and runs each one for SECONDS (default 10) on
+# the library's sources (src/*/*.c but the MPI ones), and runs each one for SECONDS (default 10) on
 # its seed corpus tests/fuzz/corpus/<harness>/ (copied, so that the checked-in corpus does not
 # grow). Exit status 0 when no harness crashed; each crash's input is kept in BUILD/crashes/.
 # usage: bash tests/fuzz/run.sh [SECONDS]
@@ -21,22 +21,22 @@ SAN=(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-fram
 PKGS="yaml-0.1 jansson nlopt plplot"
 # shellcheck disable=SC2207
 CFLAGS=(-std=c11 -gline-tables-only -O1 "${SAN[@]}" -D_POSIX_C_SOURCE=200809L -D_XOPEN_SOURCE=700 -D_DEFAULT_SOURCE
-    '-DSABOT_VERSION="fuzz"' "-DSABOT_SOURCE_DIR=\"$SRC\"" "-I$SRC/src"
+    '-DSABOT_VERSION="fuzz"' "-DSABOT_SOURCE_DIR=\"$SRC\"" "-I$SRC/include" "-I$SRC/src"
     $(pkg-config --cflags $PKGS 2>/dev/null))
 # shellcheck disable=SC2207
 LIBS=($(pkg-config --libs $PKGS) -lsundials_cvode -lsundials_nvecserial
     -lsundials_sunlinsoldense -lsundials_sunmatrixdense -lm -lpthread)
 
 # library objects, rebuilt when their source or a header is newer (two compilers at a time)
-newest_h=$(ls -t "$SRC"/src/*.h | head -1)
-# the library's sources as CMakeLists.txt takes them: src/*.c except main.c and src/mpi_*.c
+newest_h=$(ls -t "$SRC"/src/*/*.h "$SRC"/include/sabot/*.h | head -1)
+# the library's sources as CMakeLists.txt takes them: src/<layer>/*.c except src/campaign/mpi_*.c
 OBJS=()
 nbuilt=0
 failed=0
-for c in "$SRC"/src/*.c; do
+for c in "$SRC"/src/*/*.c; do
     n=$(basename "$c" .c)
-    case $n in main | mpi_*) continue ;; esac
-    o="$B/obj/$n.o"
+    case $n in mpi_*) continue ;; esac
+    o="$B/obj/$(basename "$(dirname "$c")")_$n.o"
     OBJS+=("$o")
     if [ ! -e "$o" ] || [ "$c" -nt "$o" ] || [ "$newest_h" -nt "$o" ]; then
         [ $nbuilt -ge 2 ] && { wait -n || failed=1; }

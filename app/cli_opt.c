@@ -1,0 +1,395 @@
+/* cli_opt.c: `sabot optimize`, `sabot pareto`, `sabot campaign` and `sabot compare`: thin
+ * command-line layers over campaign.h and compare.h. SIGINT / SIGTERM set a flag that the
+ * optimizer polls (nlopt_force_stop); what was done is still written, marked interrupted.
+ * Exit status: 0 done, 1 a failed computation (a study failed, or no feasible design was
+ * found), 2 bad usage or input (nothing written), 130 interrupted. */
+#include <signal.h>
+#include <stdatomic.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "campaign/campaign_json.h"
+#include "sabot/campaign.h"
+#include "cli.h"
+#include "sabot/compare.h"
+#include "core/fsutil.h"
+#ifdef SABOT_HAVE_MPI
+#include "campaign/mpi_campaign.h"
+#endif
+
+#define EXIT_INTERRUPTED 130
+
+static atomic_int g_stop;
+
+static void on_signal(int sig)
+{
+    (void)sig;
+    atomic_store(&g_stop, 1);
+}
+
+static void install_handlers(void)
+{
+    struct sigaction sa;
+    memset(&sa, 0, sizeof sa);
+    sa.sa_handler = on_signal;
+    sigemptyset(&sa.sa_mask);
+    sigaction(SIGINT, &sa, NULL);
+    sigaction(SIGTERM, &sa, NULL);
+}
+
+static int is_help(const char *a)
+{
+    return !strcmp(a, "--help") || !strcmp(a, "-h");
+}
+
+static int bad_usage(const char *cmd, const char *what, const char *usage)
+{
+    fprintf(stderr, "sabot %s: %s (usage: %s)\n", cmd, what, usage); /* one line */
+    return 2;
+}
+
+static void print_summary(const json_t *j, const char *dir)
+{
+    const char *key;
+    json_t *v;
+    printf("%-26s %s\n", "study", json_string_value(json_object_get(j, "study")));
+    printf("%-26s %s\n", "objective file", json_string_value(json_object_get(j, "objective_file")));
+    printf("%-26s %s\n", "base design", json_string_value(json_object_get(j, "base_design")));
+    json_t *alg = json_object_get(j, "algorithm");
+    if (json_is_string(alg)) printf("%-26s %s\n", "algorithm", json_string_value(alg));
+    json_t *note = json_object_get(j, "algorithm_note");
+    if (json_is_string(note) && json_string_length(note))
+        printf("%-26s %s\n", "", json_string_value(note));
+    printf("%-26s %lld (%lld kernel failures, %lld infeasible)\n", "evaluations",
+           (long long)json_integer_value(json_object_get(j, "evaluations")),
+           (long long)json_integer_value(json_object_get(j, "failures")),
+           (long long)json_integer_value(json_object_get(j, "infeasible_points")));
+    json_t *b0 = json_object_get(j, "baseline_objective"), *b = json_object_get(j, "objective");
+    if (json_is_number(b0)) printf("%-26s %.6g\n", "baseline objective", json_number_value(b0));
+    if (json_is_number(b))
+        printf("%-26s %.6g (%s, max constraint violation %.3g)\n", "best objective",
+               json_number_value(b),
+               json_is_true(json_object_get(j, "feasible")) ? "feasible" : "NOT feasible",
+               json_number_value(json_object_get(j, "max_constraint_violation")));
+    else
+        printf("%-26s none\n", "best objective");
+    json_t *best = json_object_get(j, "best");
+    json_object_foreach(best, key, v) printf("  %-24s %.10g\n", key, json_number_value(v));
+    json_t *m = json_object_get(j, "metrics");
+    if (json_is_object(m)) {
+        printf("%-26s\n", "metrics of the best design");
+        json_object_foreach(m, key, v)
+        {
+            if (json_is_number(v))
+                printf("  %-24s %.6g\n", key, json_number_value(v));
+            else
+                printf("  %-24s not reached\n", key);
+        }
+    }
+    json_t *fp = json_object_get(j, "front_points");
+    if (json_is_integer(fp))
+        printf("%-26s %lld non-dominated designs (pareto.csv)\n", "front",
+               (long long)json_integer_value(fp));
+    json_t *res = json_object_get(j, "nlopt_result");
+    if (json_is_string(res)) printf("%-26s %s\n", "nlopt result", json_string_value(res));
+    printf("%-26s %.2f s%s\n", "wall time", json_number_value(json_object_get(j, "wall_time_s")),
+           json_is_true(json_object_get(j, "interrupted")) ? " (interrupted)" : "");
+    printf("%-26s %s\n", "written to", dir);
+}
+
+static int exit_for(int st, const char *cmd, const char *err)
+{
+    if (st == SB_OK) return 0;
+    fprintf(stderr, "sabot %s: %s\n", cmd, err);
+    if (st == SB_ERR_INTERRUPTED) return EXIT_INTERRUPTED;
+    if (st == SB_ERR_INPUT) return 2;
+    return 1;
+}
+
+/* optimize and pareto: one-study runs written flat into their folder. */
+static int single_study(int argc, char **argv, sb_study_kind kind)
+{
+    const char *cmd = kind == SB_STUDY_PARETO ? "pareto" : "optimize";
+    const char *usage =
+        kind == SB_STUDY_PARETO
+            ? "sabot pareto OBJECTIVE.yaml [--points N] [--maxeval N] [--out DIR] [--json] "
+              "[--force] [--quiet]"
+            : "sabot optimize OBJECTIVE.yaml [--maxeval N] [--out DIR] [--json] [--force] "
+              "[--quiet]";
+    const char *path = NULL, *out = NULL;
+    int json = 0, force = 0, quiet = 0, points = 0, maxeval = 0;
+    for (int i = 1; i < argc; i++) {
+        const char *a = argv[i];
+        if (is_help(a)) {
+            printf("usage: %s\n", usage);
+            if (kind == SB_STUDY_PARETO)
+                printf("Traces the trade-off between contact time and separation distance "
+                       "(epsilon-constraint: min contact time with separation distance <= eps, "
+                       "over N bounds spanning the range of the two single-objective ends).\n"
+                       "Writes DIR/pareto.csv, DIR/front-NN.yaml, DIR/history.csv, "
+                       "DIR/summary.json, DIR/best.yaml. Default DIR: results/pareto/NAME.\n");
+            else
+                printf("Optimises the base design of OBJECTIVE.yaml with NLopt. Writes "
+                       "DIR/history.csv, DIR/best.yaml, DIR/summary.json. Default DIR: "
+                       "results/optimize/NAME. --maxeval overrides the file's budget. Ctrl-C "
+                       "stops and writes what is done.\n");
+            return 0;
+        } else if (!strcmp(a, "--out") && i + 1 < argc) {
+            out = argv[++i];
+        } else if (!strcmp(a, "--points") && kind == SB_STUDY_PARETO && i + 1 < argc) {
+            double v;
+            if (sb_cli_parse_double(argv[++i], &v) || v < 1 || v > 100 || v != (int)v)
+                return bad_usage(cmd, "--points: not a whole number in 1 .. 100", usage);
+            points = (int)v;
+        } else if (!strcmp(a, "--maxeval") && i + 1 < argc) {
+            double v;
+            if (sb_cli_parse_double(argv[++i], &v) || v < 1 || v > 1e8 || v != (int)v)
+                return bad_usage(cmd, "--maxeval: not a whole number >= 1", usage);
+            maxeval = (int)v;
+        } else if (!strcmp(a, "--json")) {
+            json = 1;
+        } else if (!strcmp(a, "--force")) {
+            force = 1;
+        } else if (!strcmp(a, "--quiet")) {
+            quiet = 1;
+        } else if (a[0] == '-') {
+            char m[256];
+            snprintf(m, sizeof m,
+                     "unknown option '%s' (allowed: %s--maxeval, --out, --json, --force, --quiet)",
+                     a, kind == SB_STUDY_PARETO ? "--points, " : "");
+            return bad_usage(cmd, m, usage);
+        } else if (!path) {
+            path = a;
+        } else {
+            return bad_usage(cmd, "one objective file only", usage);
+        }
+    }
+    if (!path) return bad_usage(cmd, "missing OBJECTIVE.yaml", usage);
+    char err[4096] = "";
+    sb_campaign *c = NULL;
+    int st = sb_campaign_single(path, kind, points, &c, err, sizeof err);
+    if (st) {
+        fprintf(stderr, "%s\n", err);
+        return 2;
+    }
+    if (maxeval > 0) sb_campaign_set_maxeval(c, maxeval);
+    char dir[SB_PATH_MAX];
+    if (out)
+        snprintf(dir, sizeof dir, "%s", out);
+    else
+        snprintf(dir, sizeof dir, "results/%s/%s", cmd, sb_campaign_name(c));
+    sb_campaign_opts o;
+    sb_campaign_opts_default(&o);
+    o.journal = 0;
+    o.flat = 1;
+    o.force = force;
+    o.stop = &g_stop;
+    o.log = (quiet || !isatty(fileno(stderr))) ? NULL : stderr; /* progress on a terminal only */
+    install_handlers();
+    st = sb_campaign_run(c, dir, &o, err, sizeof err);
+    json_t *j = sb_campaign_study_summary(c, 0);
+    if (j) {
+        if (json) {
+            json_dumpf(j, stdout, JSON_INDENT(2) | JSON_REAL_PRECISION(17));
+            putchar('\n');
+        } else {
+            print_summary(j, dir);
+        }
+    }
+    int rc = exit_for(st, cmd, err);
+    if (rc == 0 && j && !json_is_true(json_object_get(j, "feasible"))) {
+        fprintf(stderr, "sabot %s: no feasible design was found (see %s/history.csv)\n", cmd, dir);
+        rc = 1;
+    }
+    sb_campaign_free(c);
+    return rc;
+}
+
+int sb_cli_optimize(int argc, char **argv)
+{
+    return single_study(argc, argv, SB_STUDY_OPTIMIZE);
+}
+
+int sb_cli_pareto(int argc, char **argv)
+{
+    return single_study(argc, argv, SB_STUDY_PARETO);
+}
+
+int sb_cli_campaign(int argc, char **argv)
+{
+    const char *usage =
+        "sabot campaign CAMPAIGN.yaml [--jobs N] [--resume] [--out DIR] [--force] [--quiet]";
+    const char *path = NULL, *out = NULL;
+    int jobs = 1, resume = 0, force = 0, quiet = 0;
+    for (int i = 1; i < argc; i++) {
+        const char *a = argv[i];
+        if (is_help(a)) {
+            printf("usage: %s\n"
+                   "Runs the studies of CAMPAIGN.yaml (optimisations, parameter studies, Pareto "
+                   "fronts) on N threads. Writes DIR/campaign.csv, DIR/STUDY/... and the journal "
+                   "DIR/journal.jsonl; --resume continues a campaign that was stopped or "
+                   "killed. Default DIR: results/campaign/NAME.\n",
+                   usage);
+            return 0;
+        } else if (!strcmp(a, "--jobs") && i + 1 < argc) {
+            double v;
+            if (sb_cli_parse_double(argv[++i], &v) || v < 1 || v > 256 || v != (int)v)
+                return bad_usage("campaign", "--jobs: not a whole number in 1 .. 256", usage);
+            jobs = (int)v;
+        } else if (!strcmp(a, "--out") && i + 1 < argc) {
+            out = argv[++i];
+        } else if (!strcmp(a, "--resume")) {
+            resume = 1;
+        } else if (!strcmp(a, "--force")) {
+            force = 1;
+        } else if (!strcmp(a, "--quiet")) {
+            quiet = 1;
+        } else if (a[0] == '-') {
+            char m[256];
+            snprintf(m, sizeof m,
+                     "unknown option '%s' (allowed: --jobs, --resume, --out, --force, --quiet)", a);
+            return bad_usage("campaign", m, usage);
+        } else if (!path) {
+            path = a;
+        } else {
+            return bad_usage("campaign", "one campaign file only", usage);
+        }
+    }
+    if (!path) return bad_usage("campaign", "missing CAMPAIGN.yaml", usage);
+    if (resume && force)
+        return bad_usage("campaign", "--resume and --force exclude each other (allowed: one)",
+                         usage);
+    char err[4096] = "";
+    sb_campaign *c = NULL;
+    if (sb_campaign_load(path, &c, err, sizeof err)) {
+        fprintf(stderr, "%s\n", err);
+        return 2;
+    }
+    char dir[SB_PATH_MAX];
+    if (out)
+        snprintf(dir, sizeof dir, "%s", out);
+    else
+        snprintf(dir, sizeof dir, "results/campaign/%s", sb_campaign_name(c));
+    sb_campaign_opts o;
+    sb_campaign_opts_default(&o);
+    o.jobs = jobs;
+    o.resume = resume;
+    o.force = force;
+    o.stop = &g_stop;
+    /* a campaign killed while it renamed its outputs into place leaves NAME.tmp.PID files */
+    if (resume) sb_remove_stale_tmp(dir);
+    o.log = (quiet || !isatty(fileno(stderr))) ? NULL : stderr; /* progress on a terminal only */
+    install_handlers();
+#ifdef SABOT_HAVE_MPI
+    /* under mpirun / srun: the tasks spread over the ranks, rank 0 writes (mpi_campaign.h) */
+    int mpi_rank = 0;
+    int st = sb_mpi_launched() ? sb_mpi_campaign_run(c, dir, &o, &mpi_rank, err, sizeof err)
+                               : sb_campaign_run(c, dir, &o, err, sizeof err);
+    if (mpi_rank != 0) {
+        sb_campaign_free(c);
+        return st == SB_OK ? 0 : st == SB_ERR_INPUT ? 2 : st == SB_ERR_INTERRUPTED ? 130 : 1;
+    }
+#else
+    int st = sb_campaign_run(c, dir, &o, err, sizeof err);
+#endif
+    int any = 0;
+    for (size_t i = 0; i < sb_campaign_nstudies(c); i++) {
+        json_t *j = sb_campaign_study_summary(c, i);
+        if (!j) continue;
+        if (!any)
+            printf("%-28s %-10s %-12s %-14s %-14s %s\n", "study", "kind", "status", "objective",
+                   "baseline", "evaluations");
+        any = 1;
+        json_t *f = json_object_get(j, "objective"), *b = json_object_get(j, "baseline_objective");
+        char fs[32] = "none", bs[32] = "none";
+        if (json_is_number(f)) snprintf(fs, sizeof fs, "%.6g", json_number_value(f));
+        if (json_is_number(b)) snprintf(bs, sizeof bs, "%.6g", json_number_value(b));
+        const char *status = json_is_true(json_object_get(j, "interrupted")) ? "interrupted"
+                             : json_object_get(j, "error")                   ? "failed"
+                             : json_is_true(json_object_get(j, "feasible"))  ? "ok"
+                                                                             : "infeasible";
+        printf("%-28s %-10s %-12s %-14s %-14s %-12lld %lld\n", sb_campaign_study_name(c, i),
+               json_string_value(json_object_get(j, "kind")), status, fs, bs,
+               (long long)json_integer_value(json_object_get(j, "evaluations")),
+               (long long)json_integer_value(json_object_get(j, "failures")));
+    }
+    if (any) printf("written to %s (campaign.csv, one folder per study)\n", dir);
+    sb_campaign_free(c);
+    return exit_for(st, "campaign", err);
+}
+
+int sb_cli_compare(int argc, char **argv)
+{
+    const char *usage = "sabot compare DESIGN.yaml... [--format md|csv|json] [--at-downrange X_M]";
+    sb_compare_format fmt = SB_COMPARE_MD;
+    double at = 1.0; /* m: default downrange of the displacement and pitch columns */
+    int n = 0;
+    const char **paths = calloc((size_t)argc + 1, sizeof *paths);
+    if (!paths) return 1;
+    for (int i = 1; i < argc; i++) {
+        const char *a = argv[i];
+        if (is_help(a)) {
+            printf("usage: %s\n"
+                   "Runs each design and prints the comparison table: mass, I_yy, CG, C_D, C_L, "
+                   "C_M, contact time and distance, separation distance, max pitch, CG radial "
+                   "displacement and pitch at X_M metres downrange (default 1), axial velocity "
+                   "lost.\n",
+                   usage);
+            free(paths);
+            return 0;
+        } else if (!strcmp(a, "--format") && i + 1 < argc) {
+            const char *v = argv[++i];
+            if (!strcmp(v, "md"))
+                fmt = SB_COMPARE_MD;
+            else if (!strcmp(v, "csv"))
+                fmt = SB_COMPARE_CSV;
+            else if (!strcmp(v, "json"))
+                fmt = SB_COMPARE_JSON;
+            else {
+                free(paths);
+                return bad_usage("compare", "--format: unknown format (allowed: md, csv, json)",
+                                 usage);
+            }
+        } else if (!strcmp(a, "--at-downrange") && i + 1 < argc) {
+            if (sb_cli_parse_double(argv[++i], &at) || !(at >= 0)) {
+                free(paths);
+                return bad_usage("compare", "--at-downrange: not a distance in m (allowed: >= 0)",
+                                 usage);
+            }
+        } else if (a[0] == '-') {
+            char m[256];
+            snprintf(m, sizeof m, "unknown option '%s' (allowed: --format, --at-downrange)", a);
+            free(paths);
+            return bad_usage("compare", m, usage);
+        } else {
+            paths[n++] = a;
+        }
+    }
+    if (n == 0) {
+        free(paths);
+        return bad_usage("compare", "missing DESIGN.yaml", usage);
+    }
+    sb_compare_row *rows = calloc((size_t)n, sizeof *rows);
+    if (!rows) {
+        free(paths);
+        return 1;
+    }
+    char err[2048];
+    int rc = 0;
+    for (int i = 0; i < n && rc == 0; i++) {
+        if (sb_compare_design(paths[i], at, &rows[i], err, sizeof err)) {
+            fprintf(stderr, "%s\n", err);
+            rc = 2;
+        }
+    }
+    if (rc == 0) {
+        sb_compare_write(rows, (size_t)n, fmt, stdout);
+        for (int i = 0; i < n; i++)
+            if (!rows[i].ok) rc = 1;
+    }
+    free(rows);
+    free(paths);
+    return rc;
+}

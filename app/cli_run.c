@@ -1,0 +1,270 @@
+/* cli_run.c: `sabot run` (one trajectory) and `sabot coeffs` (seated coefficients, paper
+ * Table 3). Depends on kernel.h, design.h, fsutil.h, jansson. */
+#include <jansson.h>
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "cli.h"
+#include "core/fsutil.h"
+#include "sabot/kernel.h"
+#include "sabot/output.h"
+
+#define ERRLEN 1024
+#define RAD2DEG (180.0 / M_PI)
+
+static void run_usage(FILE *f)
+{
+    fprintf(f, "usage: sabot run DESIGN.yaml [--mode cg|heel|contact] [--integrator cvode|rk4]\n"
+               "                 [--rtol R] [--mach M] [--until-downrange X_M] [--out DIR]\n"
+               "                 [--force] [--json]\n"
+               "Integrates one petal trajectory and prints its summary. With --out DIR writes\n"
+               "DIR/trajectory.csv and DIR/summary.json (an existing DIR with results needs\n"
+               "--force). Options override the design file's run section.\n");
+}
+
+static void print_summary(const sb_design *d, const sb_result *r)
+{
+    printf("design                 %s\n", d->name);
+    printf("mode                   %s%s\n", sb_mode_name(r->mode),
+           r->mode == SB_MODE_HEEL ? " (rotation about the heel: the paper's approximation)" : "");
+    printf("integrator             %s\n", sb_integrator_name(r->integrator));
+    printf("Mach / velocity        %.3f / %.2f m/s\n", r->mach, r->velocity);
+    printf("mass                   %.4f g\n", r->mp.mass * 1e3);
+    printf("I_yy (about CG)        %.6e kg m^2\n", r->mp.Iyy);
+    printf("CG (xi, r)             %.3f mm, %.3f mm\n", r->mp.xi_cg * 1e3, r->mp.r_cg * 1e3);
+    printf("contact time           %.6f ms  (%s%s)\n", r->contact_time * 1e3,
+           r->contact_point == SB_POINT_HEEL    ? "heel"
+           : r->contact_point == SB_POINT_FRONT ? "front contact point"
+                                                : "no contact",
+           r->in_contact_at_end ? ", still in contact at the end" : "");
+    printf("contact distance       %.4f m\n", r->contact_distance);
+    if (r->separation_reached)
+        printf("separation distance    %.4f m  (clearance %.2f mm)\n", r->separation_distance,
+               d->run.separation_clearance * 1e3);
+    else
+        printf("separation distance    not reached by %.3f m (clearance %.2f mm)\n",
+               r->final_downrange, d->run.separation_clearance * 1e3);
+    printf("max pitch              %.3f deg to separation, %.3f deg over the run\n",
+           r->max_theta_to_sep * RAD2DEG, r->max_theta * RAD2DEG);
+    printf("gap viscous limit h_v  %.4f mm%s\n", r->gap_threshold * 1e3,
+           d->model.gap_threshold == SB_AUTO ? " (auto: boundary layer at the heel)" : "");
+    printf("axial velocity lost    %.3f m/s\n", r->axial_velocity_lost);
+    if (r->mode == SB_MODE_CONTACT)
+        printf("contact impulse / peak %.6e N s / %.2f N\n", r->contact_impulse,
+               r->peak_contact_force);
+    printf("solver                 %ld steps, %ld RHS evaluations, %ld events, %.4f s\n", r->steps,
+           r->rhs_evals, r->events, r->wall_time);
+}
+
+int sb_cli_run(int argc, char **argv)
+{
+    const char *path = NULL, *out = NULL;
+    int json = 0, force = 0;
+    const char *mode = NULL, *integ = NULL;
+    double rtol = 0, mach = 0, until = 0;
+    int has_rtol = 0, has_mach = 0, has_until = 0;
+    for (int i = 1; i < argc; i++) {
+        const char *a = argv[i];
+        int more = i + 1 < argc;
+        if (!strcmp(a, "--help") || !strcmp(a, "-h")) {
+            run_usage(stdout);
+            return 0;
+        } else if (!strcmp(a, "--json")) {
+            json = 1;
+        } else if (!strcmp(a, "--force")) {
+            force = 1;
+        } else if (!strcmp(a, "--mode") && more) {
+            mode = argv[++i];
+        } else if (!strcmp(a, "--integrator") && more) {
+            integ = argv[++i];
+        } else if (!strcmp(a, "--out") && more) {
+            out = argv[++i];
+        } else if ((!strcmp(a, "--rtol") || !strcmp(a, "--mach") ||
+                    !strcmp(a, "--until-downrange")) &&
+                   more) {
+            double v;
+            if (sb_cli_parse_double(argv[i + 1], &v)) {
+                fprintf(stderr, "sabot run: %s: '%s' is not a number\n", a, argv[i + 1]);
+                return 2;
+            }
+            i++;
+            if (!strcmp(a, "--rtol")) {
+                if (!(v >= 1e-14 && v <= 1e-2)) {
+                    fprintf(stderr, "sabot run: --rtol %g out of range (allowed: 1e-14..1e-2)\n",
+                            v);
+                    return 2;
+                }
+                rtol = v;
+                has_rtol = 1;
+            } else if (!strcmp(a, "--mach")) {
+                if (!(v > 1.0 && v <= 30.0)) {
+                    fprintf(stderr, "sabot run: --mach %g out of range (allowed: 1 < M <= 30)\n",
+                            v);
+                    return 2;
+                }
+                mach = v;
+                has_mach = 1;
+            } else {
+                if (!(v > 0.0 && v <= 1000.0)) {
+                    fprintf(stderr,
+                            "sabot run: --until-downrange %g out of range (allowed: 0 < X <= "
+                            "1000 m)\n",
+                            v);
+                    return 2;
+                }
+                until = v;
+                has_until = 1;
+            }
+        } else if (a[0] == '-') {
+            fprintf(stderr,
+                    "sabot run: unknown option or missing value '%s' (see sabot run --help)\n", a);
+            return 2;
+        } else if (!path) {
+            path = a;
+        } else {
+            fprintf(stderr, "sabot run: one design file expected, got '%s' too\n", a);
+            return 2;
+        }
+    }
+    if (!path) {
+        run_usage(stderr);
+        return 2;
+    }
+    char err[ERRLEN];
+    sb_design d;
+    if (sb_design_load(path, &d, err, sizeof err) != SB_OK) {
+        fprintf(stderr, "%s\n", err);
+        return 2;
+    }
+    if (mode && sb_mode_parse(mode, &d.run.mode) != SB_OK) {
+        fprintf(stderr, "sabot run: --mode '%s' unknown (allowed: cg, heel, contact)\n", mode);
+        return 2;
+    }
+    if (integ && sb_integrator_parse(integ, &d.run.integrator) != SB_OK) {
+        fprintf(stderr, "sabot run: --integrator '%s' unknown (allowed: cvode, rk4)\n", integ);
+        return 2;
+    }
+    if (has_rtol) d.run.rtol = rtol;
+    if (has_mach) d.flight.mach = mach;
+    if (has_until) d.run.until_downrange = until;
+    if (out && !force) {
+        char p[1100];
+        sb_path_join(p, sizeof p, out, "summary.json");
+        if (sb_path_exists(p)) {
+            fprintf(stderr, "sabot run: %s: holds results already (use --force to overwrite)\n",
+                    out);
+            return 2;
+        }
+    }
+    sb_result res;
+    int rc = sb_run(&d, &res, err, sizeof err);
+    if (rc != SB_OK) {
+        fprintf(stderr, "sabot run: %s: %s\n", path, err);
+        sb_result_free(&res);
+        return rc == SB_ERR_INPUT ? 2 : 1;
+    }
+    int status = 0;
+    if (out && sb_run_write_outputs(&d, &res, out, force, err, sizeof err) != SB_OK) {
+        fprintf(stderr, "sabot run: %s\n", err);
+        status = 1;
+    }
+    if (status == 0) {
+        if (json) {
+            char *s = sb_result_summary_text(&d, &res, 0);
+            if (s) printf("%s\n", s);
+            free(s);
+            if (!s) status = 1;
+        } else {
+            print_summary(&d, &res);
+        }
+    }
+    sb_result_free(&res);
+    return status;
+}
+
+int sb_cli_coeffs(int argc, char **argv)
+{
+    int json = 0, n = 0;
+    for (int i = 1; i < argc; i++) {
+        if (!strcmp(argv[i], "--help") || !strcmp(argv[i], "-h")) {
+            printf("usage: sabot coeffs DESIGN.yaml... [--json]\n"
+                   "Seated, zero-incidence aerodynamic coefficients (paper Table 3): C_D, C_L,\n"
+                   "C_M about the CG (nose-up positive), S_ref = pi R_b^2, L_ref = petal "
+                   "length.\n");
+            return 0;
+        }
+        if (!strcmp(argv[i], "--json"))
+            json = 1;
+        else if (argv[i][0] == '-') {
+            fprintf(stderr, "sabot coeffs: unknown option '%s' (allowed: --json)\n", argv[i]);
+            return 2;
+        } else
+            n++;
+    }
+    if (n == 0) {
+        fprintf(stderr, "usage: sabot coeffs DESIGN.yaml... [--json]\n");
+        return 2;
+    }
+    char err[ERRLEN];
+    /* every file is loaded before anything is printed: bad input writes nothing to stdout */
+    for (int i = 1; i < argc; i++) {
+        sb_design d;
+        if (argv[i][0] != '-' && sb_design_load(argv[i], &d, err, sizeof err) != SB_OK) {
+            fprintf(stderr, "%s\n", err);
+            return 2;
+        }
+    }
+    json_t *arr = json_array();
+    int status = 0;
+    if (!json)
+        printf("%-14s %9s %9s %9s %11s %8s %10s %10s %10s %8s\n", "design", "C_D", "C_L", "C_M",
+               "S_ref_mm2", "L_ref_mm", "Fx_N", "Fz_N", "My_Nm", "h_v_mm");
+    for (int i = 1; i < argc && status == 0; i++) {
+        if (argv[i][0] == '-') continue;
+        sb_design d;
+        sb_coeffs c;
+        if (sb_design_load(argv[i], &d, err, sizeof err) != SB_OK) {
+            fprintf(stderr, "%s\n", err);
+            status = 2;
+            break;
+        }
+        if (sb_compute_coeffs(&d, &c, err, sizeof err) != SB_OK) {
+            fprintf(stderr, "sabot coeffs: %s: %s\n", argv[i], err);
+            status = 1;
+            break;
+        }
+        if (json) {
+            json_t *o = json_object();
+            json_object_set_new(o, "design", json_string(d.name));
+            json_object_set_new(o, "C_D", json_real(c.CD));
+            json_object_set_new(o, "C_L", json_real(c.CL));
+            json_object_set_new(o, "C_M", json_real(c.CM));
+            json_object_set_new(o, "S_ref_m2", json_real(c.S_ref));
+            json_object_set_new(o, "L_ref_m", json_real(c.L_ref));
+            json_object_set_new(o, "q_inf_Pa", json_real(c.q_inf));
+            json_object_set_new(
+                o, "reference_point",
+                json_pack("{s:s,s:f,s:f}", "name", "CG", "xi_m", c.xi_ref, "r_m", c.r_ref));
+            json_object_set_new(o, "Fx_N", json_real(c.Fx));
+            json_object_set_new(o, "Fz_N", json_real(c.Fz));
+            json_object_set_new(o, "My_Nm", json_real(c.My));
+            json_object_set_new(o, "gap_threshold_m", json_real(c.h_v));
+            json_array_append_new(arr, o);
+        } else {
+            printf("%-14s %9.4f %9.4f %9.4f %11.2f %8.2f %10.3f %10.3f %10.5f %8.4f\n", d.name,
+                   c.CD, c.CL, c.CM, c.S_ref * 1e6, c.L_ref * 1e3, c.Fx, c.Fz, c.My, c.h_v * 1e3);
+        }
+    }
+    if (status == 0 && json) {
+        char *s = json_dumps(arr, JSON_COMPACT | JSON_REAL_PRECISION(12));
+        printf("%s\n", s);
+        free(s);
+    }
+    if (status == 0 && !json)
+        printf("reference: S_ref = pi R_b^2, L_ref = petal length, moment about the CG, nose-up "
+               "positive; seated, zero incidence; h_v: viscous limit of the gap (below it the gap "
+               "is blocked)\n");
+    json_decref(arr);
+    return status;
+}

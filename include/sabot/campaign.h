@@ -1,0 +1,80 @@
+/* campaign.h: studies and campaigns. A study is an optimisation of an objective file (possibly
+ * multi-started), a parameter study of a design (grid or Latin hypercube over named keys), or
+ * a Pareto front of contact time against separation distance (epsilon-constraint). A campaign
+ * file (objectives/NAME.yaml with a `studies:` list) runs many studies side by side on N
+ * threads, with an append-only journal that lets a killed campaign resume.
+ * `sabot optimize` and `sabot pareto` are one-study campaigns written flat into their folder.
+ * Depends on optimizer.h, objective.h, design.h; the implementation on fsutil, jansson and
+ * pthreads.
+ *
+ * Outputs (for each study, in DIR/<study>/, or DIR itself for a flat one-study run):
+ *   history.csv   one row per evaluation, ordered by task then evaluation (never by the
+ *                 order of completion): eval, start, start_eval, the variables (by key),
+ *                 every metric, objective, margin_<constraint>..., feasible, status, reason.
+ *                 start -1 is the base design as given, -2 the re-evaluation of the best
+ *                 point; a Pareto front's "start" is its phase (0 min contact time, 1 min
+ *                 separation distance, 2.. the bounded runs). No timing column.
+ *   best.yaml     the best design (sb_design_write), which `sabot run` takes as it is
+ *   summary.json  best, objective, baseline_objective, metrics, max_constraint_violation,
+ *                 feasible, nlopt_result, algorithm, evaluations, failures, seed, wall_time_s,
+ *                 interrupted, ...
+ *   pareto.csv, front-NN.yaml, baselines.csv   (Pareto fronts)
+ * and for a campaign DIR/campaign.csv (one row per study, in file order) and
+ * DIR/journal.jsonl (one JSON line per finished evaluation, written with one write() and an
+ * fsync, keyed by study, task, evaluation index and the variables as %.17g text). */
+#ifndef SB_CAMPAIGN_H
+#define SB_CAMPAIGN_H
+
+#include <stdatomic.h>
+#include <stdio.h>
+
+#include "objective.h"
+
+typedef enum { SB_STUDY_OPTIMIZE = 0, SB_STUDY_PARAMETER = 1, SB_STUDY_PARETO = 2 } sb_study_kind;
+const char *sb_study_kind_name(sb_study_kind k); /* "optimize", "parameter", "pareto" */
+
+typedef struct sb_campaign sb_campaign;
+
+/* Parses a campaign file and every objective file it names (paths relative to the campaign
+ * file's folder). Errors: one line "FILE:LINE:COL: error: FIELD: ..." and SB_ERR_INPUT. */
+int sb_campaign_load(const char *path, sb_campaign **c, char *err, size_t errlen);
+/* A one-study campaign over an objective file: an optimisation, or a Pareto front of
+ * pareto_points bounds (<= 0: the objective's pareto.points). */
+int sb_campaign_single(const char *objective_path, sb_study_kind kind, int pareto_points,
+                       sb_campaign **c, char *err, size_t errlen);
+void sb_campaign_free(sb_campaign *c);
+const char *sb_campaign_name(const sb_campaign *c);
+/* Overrides the evaluation budget (maxeval per start, per Pareto phase) of every study; for a
+ * quick look at an objective file. n >= 1. */
+void sb_campaign_set_maxeval(sb_campaign *c, int n);
+/* Replaces the trajectory kernel of every study (tests). */
+void sb_campaign_set_runner(sb_campaign *c, sb_metric_runner fn, void *user_data);
+
+typedef struct sb_campaign_opts {
+    int jobs;               /* threads, >= 1 */
+    int resume;             /* replay DIR/journal.jsonl and run what it lacks */
+    int force;              /* allow a folder that already holds results */
+    int journal;            /* keep DIR/journal.jsonl */
+    int flat;               /* the single study's files directly in DIR */
+    const atomic_int *stop; /* set by a signal handler: stop, write what is done */
+    FILE *log;              /* progress lines; NULL = quiet */
+} sb_campaign_opts;
+/* jobs 1, journal on, everything else off. */
+void sb_campaign_opts_default(sb_campaign_opts *o);
+
+/* Runs every study and writes the outputs into dir. Returns SB_OK when every study finished,
+ * SB_ERR_INTERRUPTED when the stop flag ended the run (what was done is written, marked
+ * interrupted), SB_ERR_INPUT for a folder with results (without force or resume) or a journal
+ * that does not belong to this campaign, SB_ERR_IO, or SB_ERR_SOLVER when a study failed (the
+ * other studies' results are written). */
+int sb_campaign_run(sb_campaign *c, const char *dir, const sb_campaign_opts *o, char *err,
+                    size_t errlen);
+
+size_t sb_campaign_nstudies(const sb_campaign *c);
+const char *sb_campaign_study_name(const sb_campaign *c, size_t i);
+
+/* 1 when dir holds results of a previous run (summary.json, history.csv, campaign.csv,
+ * pareto.csv or journal.jsonl). */
+int sb_dir_has_results(const char *dir);
+
+#endif

@@ -1,0 +1,88 @@
+/* gasdyn.h: one-dimensional gas dynamics of a calorically perfect gas (NACA Report 1135 forms).
+ * Depends on sb_status.h only. All angles in radians; gamma > 1 is a parameter (1.4 for air).
+ * Every function returns SB_OK or SB_ERR_DOMAIN (never a NaN) and writes its outputs only on
+ * success. Accuracy: closed forms to machine precision unless a function says otherwise. */
+#ifndef SB_GASDYN_H
+#define SB_GASDYN_H
+
+#include "status.h"
+
+#define SB_GAMMA_AIR 1.4
+
+typedef struct sb_isentropic {
+    double p_p0, T_T0, rho_rho0, A_Astar;
+} sb_isentropic;
+
+typedef struct sb_normal_shock {
+    double M2, p2_p1, rho2_rho1, T2_T1, p02_p01, p02_p1; /* p02_p1: Rayleigh pitot ratio */
+} sb_normal_shock;
+
+typedef struct sb_oblique_shock {
+    double beta; /* wave angle, rad */
+    double p2_p1, rho2_rho1, T2_T1, p02_p01, M2;
+    double theta_max; /* maximum deflection at this M1, rad */
+} sb_oblique_shock;
+
+/* Isentropic ratios at Mach M >= 0 (A_Astar is +INFINITY at M = 0). */
+int sb_gas_isentropic(double M, double gamma, sb_isentropic *out);
+/* Inverse of the area-Mach relation A/A* = ratio >= 1 on the subsonic (supersonic = 0) or
+ * supersonic (supersonic != 0) branch. Iterative (Newton in ln M on a bracketed interval): stops
+ * when the step |d ln M| < 1e-14, so |dM| < 1e-13 for M < 10 (relative 1e-14 above). Near
+ * ratio = 1 the problem is ill-conditioned (M - 1 ~ sqrt(ratio - 1)): error ~ 1e-8 at worst. */
+int sb_gas_area_mach_inverse(double ratio, double gamma, int supersonic, double *M);
+/* Mass-flow function A* / A at Mach M (0 <= M), i.e. 1 / (A/A*). */
+int sb_gas_mass_flow_ratio(double M, double gamma, double *Astar_A);
+/* Normal shock at upstream Mach M1 >= 1. */
+int sb_gas_normal_shock(double M1, double gamma, sb_normal_shock *out);
+/* Oblique shock at M1 >= 1 and deflection 0 <= theta <= theta_max(M1); weak (strong = 0) or
+ * strong (strong != 0) branch. Solved as the cubic of the theta-beta-M relation in sin^2(beta)
+ * (NACA 1135 form; trigonometric closed form), then polished by at most a few bracketed Newton
+ * steps on the theta-beta-M relation itself (|d beta| < 1e-14), which restores full precision
+ * where the cubic has a near-double root (theta -> 0 weak, M1 -> 1). theta = 0 gives the Mach wave
+ * (weak, beta = asin(1/M1)) or the normal shock (strong); at theta_max both give beta_max. */
+int sb_gas_oblique_shock(double M1, double theta, double gamma, int strong, sb_oblique_shock *out);
+/* Maximum deflection theta_max(M1) for M1 >= 1 and the wave angle at which it occurs (closed form:
+ * sin^2 beta_max = [(g+1)M^2 - 4 + sqrt((g+1)((g+1)M^4 + 8(g-1)M^2 + 16))] / (4 g M^2)). */
+int sb_gas_theta_max(double M1, double gamma, double *theta_max, double *beta_at_max);
+/* Sonic deflection: the deflection at which M2 = 1 on the weak branch, and its wave angle, M1 >= 1
+ * (closed form: sin^2 beta_s = [(g+1)M^2 - (3-g) + sqrt((g+1)((g+1)M^4 - 2(3-g)M^2 + g + 9))]
+ * / (4 g M^2)). */
+int sb_gas_theta_sonic(double M1, double gamma, double *theta_sonic, double *beta_sonic);
+/* Prandtl-Meyer function nu(M), M >= 1, and its inverse for 0 <= nu < nu_max (see
+ * sb_gas_nu_max). The inverse is iterative (Newton on sqrt(M^2 - 1), bracketed): stops when the
+ * relative step is below 1e-14; M is then accurate to ~1e-14 relative except as nu -> nu_max,
+ * where dM/dnu grows like M^2. */
+int sb_gas_prandtl_meyer(double M, double gamma, double *nu);
+int sb_gas_prandtl_meyer_inverse(double nu, double gamma, double *M);
+/* Mach angle asin(1/M), M >= 1. */
+int sb_gas_mach_angle(double M, double *mu);
+
+/* Limit of the Prandtl-Meyer function, nu_max = (pi/2)(sqrt((g+1)/(g-1)) - 1), rad. */
+int sb_gas_nu_max(double gamma, double *nu_max);
+/* Deflection theta of an oblique shock of wave angle asin(1/M1) <= beta <= pi/2 at M1 >= 1
+ * (the explicit theta-beta-M relation). */
+int sb_gas_oblique_deflection(double M1, double beta, double gamma, double *theta);
+
+/* The same functions with a message: on failure, err (if not NULL, errlen > 0) receives one line
+ * saying what is wrong and what is allowed, with angles in degrees. The plain forms above are
+ * these with err = NULL, and format nothing. */
+int sb_gas_isentropic_msg(double M, double gamma, sb_isentropic *out, char *err, size_t errlen);
+int sb_gas_area_mach_inverse_msg(double ratio, double gamma, int supersonic, double *M, char *err,
+                                 size_t errlen);
+int sb_gas_mass_flow_ratio_msg(double M, double gamma, double *Astar_A, char *err, size_t errlen);
+int sb_gas_normal_shock_msg(double M1, double gamma, sb_normal_shock *out, char *err,
+                            size_t errlen);
+int sb_gas_oblique_shock_msg(double M1, double theta, double gamma, int strong,
+                             sb_oblique_shock *out, char *err, size_t errlen);
+int sb_gas_theta_max_msg(double M1, double gamma, double *theta_max, double *beta_at_max, char *err,
+                         size_t errlen);
+int sb_gas_theta_sonic_msg(double M1, double gamma, double *theta_sonic, double *beta_sonic,
+                           char *err, size_t errlen);
+int sb_gas_prandtl_meyer_msg(double M, double gamma, double *nu, char *err, size_t errlen);
+int sb_gas_prandtl_meyer_inverse_msg(double nu, double gamma, double *M, char *err, size_t errlen);
+int sb_gas_mach_angle_msg(double M, double *mu, char *err, size_t errlen);
+int sb_gas_nu_max_msg(double gamma, double *nu_max, char *err, size_t errlen);
+int sb_gas_oblique_deflection_msg(double M1, double beta, double gamma, double *theta, char *err,
+                                  size_t errlen);
+
+#endif

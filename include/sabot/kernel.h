@@ -1,0 +1,92 @@
+/* kernel.h: the trajectory kernel's public interface: run one petal trajectory, compute the
+ * seated aerodynamic coefficients, read metrics by name (writing the outputs: output.h).
+ * Depends on design.h, geometry.h, aero.h (below it); no third-party types.
+ * Re-entrant: a run owns its SUNDIALS context and all its memory; no globals. */
+#ifndef SB_KERNEL_H
+#define SB_KERNEL_H
+
+#include <stdio.h>
+#include "design.h"
+#include "geometry.h"
+#include "aero.h"
+
+/* One output sample of a trajectory (SI; theta in rad, q in rad/s). */
+typedef struct sb_sample {
+    double t, downrange;    /* s; m (= V t) */
+    double x, z, theta;     /* CG position in F (m) and pitch (rad) */
+    double u, w, q;         /* body-axis CG velocity (m/s), pitch rate (rad/s) */
+    double vx;              /* axial velocity of the CG relative to the projectile, m/s */
+    double heel_clearance;  /* m, radial clearance of the heel (negative: interference) */
+    double front_clearance; /* m, clearance of the front contact point */
+    double min_clearance;   /* m, lowest point of the section above the projectile */
+    double Fx, Fz, My;      /* aerodynamic loads in F (N) and moment about the CG (N m) */
+    double contact_force;   /* N, total contact force (contact mode) */
+    sb_regime regime;
+    int reflections;
+} sb_sample;
+
+typedef struct sb_result {
+    /* run description */
+    sb_mode mode;
+    sb_integrator integrator;
+    double mach, velocity; /* -, m/s */
+    sb_massprops mp;       /* mass properties actually used */
+    /* metrics (docs/model.md section 9) */
+    double contact_time;     /* s */
+    double contact_distance; /* m */
+    int contact_point;       /* SB_POINT_* that touched first (-1 none) */
+    int in_contact_at_end;
+    int separation_reached;
+    double separation_distance; /* m; meaningful only when separation_reached */
+    double separation_time;     /* s */
+    double max_theta;           /* rad, max |theta| over the run */
+    double max_theta_to_sep;    /* rad, max |theta| up to the separation point (the whole run
+                                   when separation is not reached) */
+    double gap_threshold;       /* m, viscous limit h_v of the gap used */
+    double final_downrange;     /* m */
+    double final_time;
+    double axial_velocity_lost; /* m/s, -vx at the end (positive: the petal falls behind) */
+    double contact_impulse;     /* N s (contact mode) */
+    double peak_contact_force;  /* N (contact mode) */
+    /* solver statistics */
+    long rhs_evals, steps, events;
+    double wall_time; /* s */
+    /* time history */
+    sb_sample *samples;
+    size_t nsamples, cap;
+} sb_result;
+
+/* Runs the trajectory the design describes (its run section: mode, integrator, tolerances,
+ * end). res is filled and owns the samples; free with sb_result_free(). On failure
+ * (SB_ERR_SOLVER with the reason, SB_ERR_INPUT for an invalid design) res holds what was
+ * computed up to the failure and must still be freed. */
+int sb_run(const sb_design *d, sb_result *res, char *err, size_t errlen);
+void sb_result_free(sb_result *res);
+
+/* Metric by name, in SI (angles in deg where the name says deg):
+ * contact_time_s, contact_distance_m, separation_distance_m, separation_time_s,
+ * max_theta_deg, max_theta_to_separation_deg, final_downrange_m, axial_velocity_lost_mps,
+ * contact_impulse_Ns, peak_contact_force_N, mass_kg, Iyy_kg_m2, x_cg_m (xi_cg), r_cg_m. *reached is
+ * 0 for separation_* when separation was not reached (value then unspecified). Returns SB_ERR_INPUT
+ * for an unknown name. */
+int sb_result_metric(const sb_result *res, const char *name, double *value, int *reached);
+const char *const *sb_metric_names(void);
+
+/* Interpolated state at a downrange distance (clamped to the run): z, theta, vx. */
+int sb_result_at_downrange(const sb_result *res, double downrange, sb_sample *out);
+
+/* Writing the summary and the time history: output.h. */
+
+/* Seated, zero-incidence aerodynamic coefficients (paper Table 3). Reference area
+ * S_ref = pi R_b^2 (the bore cross-section), reference length L_ref = L (petal length),
+ * moment about the CG, positive nose-up; C_D = -Fx/(q S), C_L = Fz/(q S), C_M = My/(q S L). */
+typedef struct sb_coeffs {
+    double CD, CL, CM;
+    double S_ref, L_ref, q_inf;
+    double Fx, Fz, My;
+    double xi_ref, r_ref; /* reference point (the CG), section coordinates, m */
+    double h_v;           /* m, viscous limit of the gap the design uses (stated) */
+} sb_coeffs;
+int sb_compute_coeffs(const sb_design *d, sb_coeffs *c, char *err, size_t errlen);
+
+#endif

@@ -1,0 +1,188 @@
+/* objective.h: objective tuning files (objectives/NAME.yaml) and the evaluation of a design
+ * point against them: free variables, a weighted sum of scaled metrics with stated penalties,
+ * and constraints as continuous signed margins (docs/model.md section 12).
+ * Depends on design.h, geometry.h (mass properties before the kernel), kernel.h (sb_run and
+ * the metric names) and yamlutil.h for the parser. The optimizer (optimizer.h) sits above it.
+ *
+ * An evaluation (sb_eval) takes the free variables x in the file's units, builds the design
+ * (base design + `fixed` settings + x), computes the geometric and mass margins from the
+ * sb_design fields, and runs the kernel only when every geometric margin is >= 0. Its status:
+ *   ok              the kernel ran; objective = sum_i w_i v_i / s_i (v_i = the metric, or the
+ *                   term's stated if_not_reached value when the kernel reports it not reached)
+ *   infeasible      a geometric margin < 0 or the design fails sb_design_validate: the kernel
+ *                   is not called and objective = penalties.infeasible
+ *   kernel-failure  the kernel failed (reason kept): objective = penalties.kernel_failure
+ * Margins are >= 0 when satisfied. Nothing is global: evaluations of one sb_objective may run
+ * in many threads at once. */
+#ifndef SB_OBJECTIVE_H
+#define SB_OBJECTIVE_H
+
+#include <stddef.h>
+#include "design.h"
+#include "status.h"
+
+/* ---- one evaluation record (shared with the optimizer) ---- */
+
+typedef enum { SB_EVAL_OK = 0, SB_EVAL_INFEASIBLE = 1, SB_EVAL_FAILURE = 2 } sb_eval_status;
+/* "ok", "infeasible", "kernel-failure" */
+const char *sb_eval_status_name(sb_eval_status s);
+
+#define SB_REASON_MAX 512
+
+/* Special task numbers of an evaluation (starts and Pareto phases are >= 0). */
+enum { SB_TASK_BASELINE = -1, SB_TASK_FINAL = -2 };
+
+typedef struct sb_eval {
+    /* set by the caller before the evaluation */
+    int task;        /* start index (>= 0), SB_TASK_BASELINE or SB_TASK_FINAL */
+    int index;       /* evaluation index within the task, from 0 */
+    const double *x; /* nvars values, the variables' file units */
+    /* filled by the evaluation (arrays owned by the caller) */
+    double objective; /* always finite (penalties stand in for infeasible and failed points) */
+    double *metrics;  /* nmetrics values; NAN where not computed */
+    int *reached;     /* nmetrics flags; 0 = not reached (or not computed) */
+    double *margins;  /* ncons margins, >= 0 satisfied; NAN where not computable */
+    sb_eval_status status;
+    char reason[SB_REASON_MAX]; /* why infeasible or failed ("" when ok) */
+    void *mem;                  /* the block holding x and the arrays when a record owns them */
+} sb_eval;
+
+/* The evaluation callback of the optimizer (CVODE style: a function and its user data).
+ * Returns SB_OK when ev is filled (whatever its status); a negative status aborts the run
+ * (an I/O error of the journal, a replay mismatch, ...). */
+typedef int (*sb_eval_fn)(sb_eval *ev, void *user_data);
+
+/* ---- the objective file ---- */
+
+typedef struct sb_objective sb_objective;
+
+/* Parses and validates an objective file and loads its base design (path relative to the
+ * file's folder). Every error is one line "FILE:LINE:COL: error: FIELD: what is wrong
+ * (allowed: ...)" and returns SB_ERR_INPUT. The caller frees with sb_objective_free(). */
+int sb_objective_load(const char *path, sb_objective **obj, char *err, size_t errlen);
+/* Same from memory: name stands for the path in messages, dir is the folder that relative
+ * paths start from. */
+int sb_objective_load_string(const char *text, const char *name, const char *dir,
+                             sb_objective **obj, char *err, size_t errlen);
+void sb_objective_free(sb_objective *obj);
+
+/* Replaces the free variables (used by parameter studies, which sweep their own keys).
+ * keys are design number keys; initial values are the base design's. */
+int sb_objective_set_variables(sb_objective *obj, size_t n, const char *const *keys,
+                               const double *lower, const double *upper, char *err, size_t errlen);
+
+const char *sb_objective_name(const sb_objective *obj);
+const char *sb_objective_path(const sb_objective *obj);
+const char *sb_objective_base_path(const sb_objective *obj); /* the base design file */
+const sb_design *sb_objective_base(const sb_objective *obj); /* base + fixed settings */
+
+size_t sb_objective_nvars(const sb_objective *obj);
+const char *sb_objective_var_key(const sb_objective *obj, size_t i);
+void sb_objective_var_bounds(const sb_objective *obj, size_t i, double *lower, double *upper,
+                             double *initial);
+/* The base design's values of the variables (the baseline point). */
+void sb_objective_base_x(const sb_objective *obj, double *x);
+
+/* Metrics recorded for every evaluation: all of sb_metric_names(). */
+size_t sb_objective_nmetrics(const sb_objective *obj);
+const char *sb_objective_metric_name(const sb_objective *obj, size_t i);
+/* Index of a metric in the list above, -1 if absent. */
+int sb_objective_metric_index(const sb_objective *obj, const char *name);
+
+/* The objective's terms (a subset of the metrics). */
+size_t sb_objective_nterms(const sb_objective *obj);
+/* metric index, weight, scale, whether a not-reached value is stated and the value */
+void sb_objective_term(const sb_objective *obj, size_t i, int *metric, double *weight,
+                       double *scale, int *has_not_reached, double *not_reached);
+/* Term by metric name: 0 when the objective does not list the metric. */
+int sb_objective_term_for(const sb_objective *obj, const char *metric, double *scale,
+                          int *has_not_reached, double *not_reached);
+double sb_objective_penalty_infeasible(const sb_objective *obj);
+double sb_objective_penalty_failure(const sb_objective *obj);
+
+/* Constraint margins: names carry their units ("petal_mass_max_kg", "cavity_wall_mm"), the
+ * scale is what the optimizer divides them by (mass: the bound; geometry: the base design's
+ * wall thickness R_b - r_p in mm). */
+size_t sb_objective_ncons(const sb_objective *obj);
+const char *sb_objective_con_name(const sb_objective *obj, size_t i);
+double sb_objective_con_scale(const sb_objective *obj, size_t i);
+double sb_objective_con_tol(const sb_objective *obj); /* feasibility tolerance (scaled) */
+
+/* NLopt algorithms by name (nlopt_algorithm_from_string), as the method section and the
+ * optimizer use them. */
+typedef struct sb_algo {
+    int alg;         /* nlopt_algorithm */
+    int uses_local;  /* AUGLAG and MLSL variants: they run a local optimizer */
+    int global;      /* GN_*, GD_*, G_* (needs maxeval or maxtime) */
+    int gradient;    /* LD_*, GD_*: refused, the kernel provides no derivatives */
+    int constraints; /* takes nonlinear inequality constraints itself */
+} sb_algo;
+/* Looks name up; on failure returns SB_ERR_INPUT with "unknown NLopt algorithm 'X', did you
+ * mean 'Y'? (allowed: ...)" or the reason it cannot be used (gradients), without location. */
+int sb_algo_lookup(const char *name, sb_algo *a, char *msg, size_t msglen);
+/* Checks algorithm + local + stopping criteria together (message without location; *field
+ * receives the field the message is about: "algorithm", "local_algorithm", "maxeval"). */
+int sb_algo_check(const char *name, const char *local, int maxeval, double maxtime, double xtol_rel,
+                  double ftol_rel, const char **field, char *msg, size_t msglen);
+#define SB_DEFAULT_LOCAL "LN_SBPLX"
+
+/* The method section. */
+typedef struct sb_method {
+    char algorithm[64];        /* NLopt name, e.g. "LN_COBYLA" */
+    char local_algorithm[64];  /* for AUGLAG and MLSL ("" = default LN_SBPLX) */
+    int maxeval;               /* per start; 0 = none */
+    double maxtime;            /* s per start; 0 = none */
+    double xtol_rel, ftol_rel; /* 0 = none */
+    double initial_step;       /* in scaled variables (fraction of each range); 0 = NLopt's */
+    unsigned long seed;
+    int starts;        /* >= 1 */
+    int pareto_points; /* epsilon-constraint bounds for `sabot pareto` (default 5) */
+} sb_method;
+const sb_method *sb_objective_method(const sb_objective *obj);
+sb_method *sb_objective_method_mut(sb_objective *obj);
+
+/* The design at x (base + fixed settings + x). */
+int sb_objective_design_at(const sb_objective *obj, const double *x, sb_design *d, char *err,
+                           size_t errlen);
+
+/* Geometric and mass margins of a design (ncons values, NAN where not computable) and the
+ * per-petal mass (NAN when the section cannot be built). Returns 1 when every geometric
+ * margin is >= 0. */
+int sb_objective_margins(const sb_objective *obj, const sb_design *d, double *margins,
+                         double *petal_mass);
+
+/* Evaluates ev->x (sb_eval_fn signature; user_data is the const sb_objective *). */
+int sb_objective_evaluate(sb_eval *ev, void *user_data);
+
+/* The file's weighted objective from a record's metrics (not-reached metrics count as their
+ * term's if_not_reached value). SB_ERR_SOLVER with the reason when a term's metric is not
+ * reached and no value is stated, or not finite. */
+int sb_objective_value(const sb_objective *obj, const double *metrics, const int *reached,
+                       double *f, char *why, size_t whylen);
+/* One metric's value as the objective counts it (the stated if_not_reached value when not
+ * reached). SB_ERR_INPUT when it has no value. */
+int sb_objective_metric_value(const sb_objective *obj, const char *metric, const double *metrics,
+                              const int *reached, double *v);
+/* Fails with a located message when the objective lacks a term for one of metrics
+ * (NULL-terminated); why says what needs it ("a Pareto front"). */
+int sb_objective_require_terms(const sb_objective *obj, const char *const *metrics, const char *why,
+                               char *err, size_t errlen);
+
+/* What runs the trajectory: fills values[i] / reached[i] for the n metric names, or returns a
+ * negative status with the reason in err (recorded as a kernel failure). The default runner
+ * calls sb_run() and sb_result_metric(); tests plug analytic problems in here, so they go
+ * through the same evaluation code as the kernel. */
+typedef int (*sb_metric_runner)(const sb_design *d, const char *const *names, size_t n,
+                                double *values, int *reached, char *err, size_t errlen,
+                                void *user_data);
+void sb_objective_set_runner(sb_objective *obj, sb_metric_runner fn, void *user_data);
+/* The default runner (user_data unused). */
+int sb_objective_default_runner(const sb_design *d, const char *const *names, size_t n,
+                                double *values, int *reached, char *err, size_t errlen,
+                                void *user_data);
+
+/* The text of every file the objective was built from (for campaign fingerprints). */
+const char *sb_objective_text(const sb_objective *obj);
+const char *sb_objective_base_text(const sb_objective *obj);
+
+#endif

@@ -1,0 +1,32 @@
+/* sb_status.h: status codes and error-message helpers shared by every sabot module.
+ * Depends on nothing. Functions return SB_OK (0) on success and a negative sb_status on
+ * failure, and fill a caller-owned message buffer (char *err, size_t errlen) with context:
+ * file, line, field, value and the allowed range where they are known. */
+#ifndef SB_STATUS_H
+#define SB_STATUS_H
+
+#include <stddef.h>
+
+typedef enum sb_status {
+    SB_OK = 0,
+    SB_ERR_INPUT = -1,      /* bad user input: malformed file, missing field, out of range */
+    SB_ERR_DOMAIN = -2,     /* a request outside the physics (subsonic shock, detached wedge...) */
+    SB_ERR_SOLVER = -3,     /* integrator failure, step limit, non-finite load */
+    SB_ERR_IO = -4,         /* file system */
+    SB_ERR_NOMEM = -5,      /* allocation failure */
+    SB_ERR_INTERRUPTED = -6 /* stopped by a signal / user request */
+} sb_status;
+
+/* Formats a message into err (if err != NULL and errlen > 0); returns status unchanged, so
+ * `return sb_fail(err, errlen, SB_ERR_INPUT, "...", ...);` reads naturally. */
+int sb_fail(char *err, size_t errlen, int status, const char *fmt, ...)
+    __attribute__((format(printf, 4, 5)));
+
+/* Makes msg one line: newlines (from a quoted value, e.g. a multi-line YAML scalar) become
+ * spaces. sb_fail() and the located YAML errors apply it. */
+void sb_one_line(char *msg);
+
+/* A short name for a status ("ok", "input", "domain", "solver", "io", "nomem", "interrupted"). */
+const char *sb_status_name(int status);
+
+#endif

@@ -1,0 +1,173 @@
+/* fsutil.c: atomic result files and output folders (see fsutil.h). */
+#include "core/fsutil.h"
+
+#include <ctype.h>
+#include <dirent.h>
+#include <errno.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+int sb_atomic_open(sb_atomic_file *af, const char *path, char *err, size_t errlen)
+{
+    snprintf(af->path, sizeof af->path, "%s", path);
+    snprintf(af->tmp, sizeof af->tmp, "%s.tmp.%ld", path, (long)getpid());
+    af->f = fopen(af->tmp, "w");
+    if (!af->f)
+        return sb_fail(err, errlen, SB_ERR_IO, "%s: cannot write: %s", af->tmp, strerror(errno));
+    return SB_OK;
+}
+
+int sb_atomic_close(sb_atomic_file *af, char *err, size_t errlen)
+{
+    if (!af->f) return sb_fail(err, errlen, SB_ERR_IO, "%s: not open", af->path);
+    int bad = fflush(af->f) != 0 || ferror(af->f);
+    if (!bad) bad = fsync(fileno(af->f)) != 0;
+    bad |= fclose(af->f) != 0;
+    af->f = NULL;
+    if (bad || rename(af->tmp, af->path) != 0) {
+        int e = errno;
+        unlink(af->tmp);
+        return sb_fail(err, errlen, SB_ERR_IO, "%s: cannot write: %s", af->path, strerror(e));
+    }
+    return SB_OK;
+}
+
+void sb_atomic_abort(sb_atomic_file *af)
+{
+    if (af->f) {
+        fclose(af->f);
+        af->f = NULL;
+    }
+    unlink(af->tmp);
+}
+
+int sb_mkdir_p(const char *dir, char *err, size_t errlen)
+{
+    char buf[1024];
+    size_t n = strlen(dir);
+    if (n == 0 || n >= sizeof buf) return sb_fail(err, errlen, SB_ERR_IO, "bad folder name");
+    memcpy(buf, dir, n + 1);
+    for (size_t i = 1; i <= n; i++) {
+        if (buf[i] == '/' || buf[i] == '\0') {
+            char c = buf[i];
+            buf[i] = '\0';
+            if (mkdir(buf, 0777) != 0 && errno != EEXIST)
+                return sb_fail(err, errlen, SB_ERR_IO, "%s: cannot create folder: %s", buf,
+                               strerror(errno));
+            buf[i] = c;
+        }
+    }
+    struct stat st;
+    if (stat(dir, &st) != 0 || !S_ISDIR(st.st_mode))
+        return sb_fail(err, errlen, SB_ERR_IO, "%s: not a folder", dir);
+    return SB_OK;
+}
+
+int sb_path_exists(const char *path)
+{
+    struct stat st;
+    return stat(path, &st) == 0;
+}
+
+void sb_path_join(char *buf, size_t buflen, const char *dir, const char *name)
+{
+    size_t n = strlen(dir);
+    if (n > 0 && dir[n - 1] == '/')
+        snprintf(buf, buflen, "%s%s", dir, name);
+    else
+        snprintf(buf, buflen, "%s/%s", dir, name);
+}
+
+/* "NAME.tmp.DIGITS" */
+static int is_tmp_name(const char *n)
+{
+    const char *t = strstr(n, ".tmp.");
+    if (!t) return 0;
+    t += 5;
+    if (!*t) return 0;
+    for (; *t; t++)
+        if (!isdigit((unsigned char)*t)) return 0;
+    return 1;
+}
+
+static int remove_tmp_in(const char *dir, int depth)
+{
+    DIR *d = opendir(dir);
+    if (!d) return 0;
+    int n = 0;
+    struct dirent *e;
+    while ((e = readdir(d)) != NULL) {
+        if (!strcmp(e->d_name, ".") || !strcmp(e->d_name, "..")) continue;
+        char p[1100];
+        sb_path_join(p, sizeof p, dir, e->d_name);
+        struct stat st;
+        if (lstat(p, &st) != 0) continue;
+        if (S_ISDIR(st.st_mode)) {
+            if (depth > 0) n += remove_tmp_in(p, depth - 1);
+        } else if (S_ISREG(st.st_mode) && is_tmp_name(e->d_name) && unlink(p) == 0) {
+            n++;
+        }
+    }
+    closedir(d);
+    return n;
+}
+
+int sb_remove_stale_tmp(const char *dir)
+{
+    return remove_tmp_in(dir, 1);
+}
+
+char *sb_read_text(const char *path, char *err, size_t errlen)
+{
+    FILE *f = fopen(path, "rb");
+    if (!f) {
+        sb_fail(err, errlen, SB_ERR_IO, "%s: error: cannot read: %s", path, strerror(errno));
+        return NULL;
+    }
+    size_t cap = 4096, n = 0;
+    char *buf = malloc(cap);
+    while (buf) {
+        size_t r = fread(buf + n, 1, cap - n - 1, f);
+        n += r;
+        if (r == 0) break;
+        if (cap - n - 1 == 0) {
+            char *b = realloc(buf, cap * 2);
+            if (!b) {
+                free(buf);
+                buf = NULL;
+                break;
+            }
+            buf = b;
+            cap *= 2;
+        }
+    }
+    fclose(f);
+    if (!buf) {
+        sb_fail(err, errlen, SB_ERR_NOMEM, "out of memory");
+        return NULL;
+    }
+    buf[n] = '\0';
+    return buf;
+}
+
+void sb_dirname(const char *path, char *dir, size_t len)
+{
+    const char *slash = strrchr(path, '/');
+    if (!slash)
+        snprintf(dir, len, ".");
+    else if (slash == path)
+        snprintf(dir, len, "/");
+    else
+        snprintf(dir, len, "%.*s", (int)(slash - path), path);
+}
+
+void sb_stem(const char *path, char *out, size_t len)
+{
+    const char *b = strrchr(path, '/');
+    b = b ? b + 1 : path;
+    const char *dot = strrchr(b, '.');
+    size_t n = dot && dot != b ? (size_t)(dot - b) : strlen(b);
+    snprintf(out, len, "%.*s", (int)n, b);
+}

@@ -1,0 +1,36 @@
+/* fsutil.h: output files that are never half-written, and output folders.
+ * Depends on sb_status.h. A result file is written to "PATH.tmp.PID" and renamed into place
+ * by sb_atomic_close(); sb_atomic_abort() removes the temporary. */
+#ifndef SB_FSUTIL_H
+#define SB_FSUTIL_H
+
+#include <stdio.h>
+#include "sabot/status.h"
+
+typedef struct sb_atomic_file {
+    FILE *f;
+    char path[1024];
+    char tmp[1100];
+} sb_atomic_file;
+
+int sb_atomic_open(sb_atomic_file *af, const char *path, char *err, size_t errlen);
+/* Flushes, fsyncs, closes and renames into place. */
+int sb_atomic_close(sb_atomic_file *af, char *err, size_t errlen);
+void sb_atomic_abort(sb_atomic_file *af);
+/* Creates dir (and parents) if needed. Returns SB_OK or SB_ERR_IO. */
+int sb_mkdir_p(const char *dir, char *err, size_t errlen);
+/* Removes the temporary files ("NAME.tmp.PID") that a killed writer left in dir and in its
+ * direct subfolders: they are never results. Returns the number removed. */
+int sb_remove_stale_tmp(const char *dir);
+/* Reads a whole text file into a NUL-terminated buffer the caller frees; NULL with
+ * "PATH: error: cannot read: ..." in err on failure. */
+char *sb_read_text(const char *path, char *err, size_t errlen);
+/* The folder part of path ("." when none) and the file name without its extension. */
+void sb_dirname(const char *path, char *dir, size_t len);
+void sb_stem(const char *path, char *out, size_t len);
+/* 1 when path exists. */
+int sb_path_exists(const char *path);
+/* Joins dir and name into buf ("dir/name"). */
+void sb_path_join(char *buf, size_t buflen, const char *dir, const char *name);
+
+#endif

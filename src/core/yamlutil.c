@@ -1,0 +1,704 @@
+/* yamlutil.c: validated access to YAML config files over libyaml's document API (see
+ * yamlutil.h). Depends on sb_status.h and libyaml. Every failure is one line,
+ * "FILE:LINE:COL: error: FIELD: what is wrong (allowed: ...)", with 1-based line and column
+ * taken from libyaml's marks. Scalars are typed here: numbers are plain scalars that strtod
+ * reads completely and that are finite; booleans are true/false/yes/no. */
+#include "core/yamlutil.h"
+
+#include <errno.h>
+#include <limits.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <yaml.h>
+
+/* Largest config file read into memory; design and objective files are a few kB. */
+#define SB_YAML_MAX_BYTES (16L * 1024 * 1024)
+/* Longest dotted field name built for a message. */
+#define SB_FIELD_MAX 256
+/* sb_suggest offers a candidate at most this many edits away. */
+#define SB_SUGGEST_MAX_EDITS 3
+/* Words longer than this are not compared by edit distance. */
+#define SB_SUGGEST_MAX_LEN 64
+
+struct sb_yaml_doc {
+    yaml_document_t doc;
+    char *name;
+};
+
+/* ---- loading ---- */
+
+/* 1-based line and column of byte offset in text (for libyaml reader errors). */
+static void offset_line_col(const char *text, size_t len, size_t offset, int *line, int *col)
+{
+    *line = 1;
+    *col = 1;
+    for (size_t i = 0; i < offset && i < len; i++) {
+        if (text[i] == '\n') {
+            ++*line;
+            *col = 1;
+        } else {
+            ++*col;
+        }
+    }
+}
+
+/* The character at a 0-based (line, column) of text, or '\0'. */
+static char char_at(const char *text, size_t len, size_t line, size_t col)
+{
+    size_t i = 0;
+    for (size_t l = 0; l < line && i < len; i++)
+        if (text[i] == '\n') l++;
+    for (size_t c = 0; c < col && i < len && text[i] != '\n'; c++)
+        i++;
+    return i < len ? text[i] : '\0';
+}
+
+static int parser_error(const yaml_parser_t *p, const char *name, const char *text, size_t len,
+                        char *err, size_t errlen)
+{
+    int line, col;
+    const char *problem = p->problem ? p->problem : "cannot parse";
+    if (p->error == YAML_READER_ERROR) {
+        offset_line_col(text, len, p->problem_offset, &line, &col);
+        return sb_fail(err, errlen, SB_ERR_INPUT, "%s:%d:%d: error: yaml: %s (allowed: UTF-8 text)",
+                       name, line, col, problem);
+    }
+    if (p->error == YAML_MEMORY_ERROR)
+        return sb_fail(err, errlen, SB_ERR_NOMEM, "%s: error: yaml: out of memory", name);
+    line = (int)p->problem_mark.line + 1;
+    col = (int)p->problem_mark.column + 1;
+    const char *hint = "";
+    if (char_at(text, len, p->problem_mark.line, p->problem_mark.column) == '\t' ||
+        strstr(problem, "tab") != NULL)
+        hint = "; tabs cannot indent YAML, use spaces";
+    if (p->context)
+        return sb_fail(err, errlen, SB_ERR_INPUT, "%s:%d:%d: error: yaml: %s (%s at line %d)%s",
+                       name, line, col, problem, p->context, (int)p->context_mark.line + 1, hint);
+    return sb_fail(err, errlen, SB_ERR_INPUT, "%s:%d:%d: error: yaml: %s%s", name, line, col,
+                   problem, hint);
+}
+
+static int load_buffer(const char *text, size_t len, const char *name, sb_yaml_doc **out, char *err,
+                       size_t errlen)
+{
+    *out = NULL;
+    sb_yaml_doc *d = calloc(1, sizeof *d);
+    if (!d) return sb_fail(err, errlen, SB_ERR_NOMEM, "%s: error: out of memory", name);
+    size_t nlen = strlen(name) + 1;
+    d->name = malloc(nlen);
+    if (!d->name) {
+        free(d);
+        return sb_fail(err, errlen, SB_ERR_NOMEM, "%s: error: out of memory", name);
+    }
+    memcpy(d->name, name, nlen);
+
+    yaml_parser_t p;
+    if (!yaml_parser_initialize(&p)) {
+        free(d->name);
+        free(d);
+        return sb_fail(err, errlen, SB_ERR_NOMEM, "%s: error: out of memory", name);
+    }
+    yaml_parser_set_input_string(&p, (const unsigned char *)text, len);
+    if (!yaml_parser_load(&p, &d->doc)) {
+        int rc = parser_error(&p, name, text, len, err, errlen);
+        yaml_parser_delete(&p);
+        free(d->name);
+        free(d);
+        return rc;
+    }
+    int rc = SB_OK;
+    if (!yaml_document_get_root_node(&d->doc)) {
+        rc = sb_fail(err, errlen, SB_ERR_INPUT, "%s:1:1: error: yaml: the file is empty", name);
+    } else {
+        /* One document only: a second one would be silently ignored. */
+        yaml_document_t next;
+        if (!yaml_parser_load(&p, &next)) {
+            rc = parser_error(&p, name, text, len, err, errlen);
+        } else {
+            if (yaml_document_get_root_node(&next))
+                rc = sb_fail(err, errlen, SB_ERR_INPUT,
+                             "%s:%d:%d: error: yaml: a second document (allowed: one document "
+                             "per file)",
+                             name, (int)next.start_mark.line + 1, (int)next.start_mark.column + 1);
+            yaml_document_delete(&next);
+        }
+    }
+    yaml_parser_delete(&p);
+    if (rc != SB_OK) {
+        sb_yaml_free(d);
+        return rc;
+    }
+    *out = d;
+    return SB_OK;
+}
+
+int sb_yaml_load_string(const char *text, const char *name, sb_yaml_doc **doc, char *err,
+                        size_t errlen)
+{
+    return load_buffer(text, strlen(text), name ? name : "<string>", doc, err, errlen);
+}
+
+int sb_yaml_load_file(const char *path, sb_yaml_doc **doc, char *err, size_t errlen)
+{
+    *doc = NULL;
+    FILE *f = fopen(path, "rb");
+    if (!f)
+        return sb_fail(err, errlen, SB_ERR_INPUT, "%s: error: cannot open: %s", path,
+                       strerror(errno));
+    char *buf = NULL;
+    size_t len = 0, cap = 0;
+    int rc = SB_OK;
+    for (;;) {
+        if (len + 4096 + 1 > cap) {
+            size_t ncap = cap ? 2 * cap : 8192;
+            char *nb = realloc(buf, ncap);
+            if (!nb) {
+                rc = sb_fail(err, errlen, SB_ERR_NOMEM, "%s: error: out of memory", path);
+                break;
+            }
+            buf = nb;
+            cap = ncap;
+        }
+        size_t n = fread(buf + len, 1, cap - len - 1, f);
+        len += n;
+        if (len > (size_t)SB_YAML_MAX_BYTES) {
+            rc = sb_fail(err, errlen, SB_ERR_INPUT,
+                         "%s: error: file too large (allowed: at most %ld bytes)", path,
+                         SB_YAML_MAX_BYTES);
+            break;
+        }
+        if (n == 0) {
+            if (ferror(f))
+                rc = sb_fail(err, errlen, SB_ERR_INPUT, "%s: error: cannot read: %s", path,
+                             strerror(errno));
+            break;
+        }
+    }
+    fclose(f);
+    if (rc == SB_OK && buf) {
+        buf[len] = '\0';
+        rc = load_buffer(buf, len, path, doc, err, errlen);
+    }
+    free(buf);
+    return rc;
+}
+
+void sb_yaml_free(sb_yaml_doc *doc)
+{
+    if (!doc) return;
+    yaml_document_delete(&doc->doc);
+    free(doc->name);
+    free(doc);
+}
+
+const char *sb_yaml_name(const sb_yaml_doc *doc)
+{
+    return doc ? doc->name : "";
+}
+
+/* ---- nodes ---- */
+
+static yaml_node_t *node_of(sb_ynode n)
+{
+    if (!n.doc || n.id <= 0) return NULL;
+    return yaml_document_get_node(&n.doc->doc, n.id);
+}
+
+sb_ynode sb_yaml_root(sb_yaml_doc *doc)
+{
+    sb_ynode n = {doc, 0};
+    if (doc && yaml_document_get_root_node(&doc->doc)) n.id = 1; /* libyaml: root is node 1 */
+    return n;
+}
+
+int sb_ynode_present(sb_ynode n)
+{
+    return node_of(n) != NULL;
+}
+
+int sb_ynode_is_map(sb_ynode n)
+{
+    yaml_node_t *y = node_of(n);
+    return y && y->type == YAML_MAPPING_NODE;
+}
+
+int sb_ynode_is_seq(sb_ynode n)
+{
+    yaml_node_t *y = node_of(n);
+    return y && y->type == YAML_SEQUENCE_NODE;
+}
+
+int sb_ynode_is_scalar(sb_ynode n)
+{
+    yaml_node_t *y = node_of(n);
+    return y && y->type == YAML_SCALAR_NODE;
+}
+
+int sb_ynode_line(sb_ynode n)
+{
+    yaml_node_t *y = node_of(n);
+    return y ? (int)y->start_mark.line + 1 : 0;
+}
+
+int sb_ynode_col(sb_ynode n)
+{
+    yaml_node_t *y = node_of(n);
+    return y ? (int)y->start_mark.column + 1 : 0;
+}
+
+const char *sb_ynode_scalar(sb_ynode n)
+{
+    yaml_node_t *y = node_of(n);
+    if (!y || y->type != YAML_SCALAR_NODE) return NULL;
+    return (const char *)y->data.scalar.value;
+}
+
+int sb_ynode_is_quoted(sb_ynode n)
+{
+    yaml_node_t *y = node_of(n);
+    return y && y->type == YAML_SCALAR_NODE && y->data.scalar.style != YAML_PLAIN_SCALAR_STYLE;
+}
+
+const char *sb_ynode_kind(sb_ynode n)
+{
+    yaml_node_t *y = node_of(n);
+    if (!y) return "nothing";
+    switch (y->type) {
+    case YAML_MAPPING_NODE:
+        return "a mapping";
+    case YAML_SEQUENCE_NODE:
+        return "a list";
+    case YAML_SCALAR_NODE:
+        if (y->data.scalar.style != YAML_PLAIN_SCALAR_STYLE) return "a quoted string";
+        if (y->data.scalar.length == 0) return "an empty value";
+        return "a scalar";
+    default:
+        return "nothing";
+    }
+}
+
+/* ---- errors ---- */
+
+static int vyerr(sb_ynode n, const char *field, char *err, size_t errlen, const char *fmt,
+                 va_list ap)
+{
+    if (!err || errlen == 0) return SB_ERR_INPUT;
+    const char *name = n.doc ? n.doc->name : "<input>";
+    int k;
+    if (sb_ynode_present(n))
+        k = snprintf(err, errlen, "%s:%d:%d: error: ", name, sb_ynode_line(n), sb_ynode_col(n));
+    else
+        k = snprintf(err, errlen, "%s: error: ", name);
+    if (k >= 0 && (size_t)k < errlen && field && *field) {
+        int j = snprintf(err + k, errlen - (size_t)k, "%s: ", field);
+        k = j >= 0 ? k + j : k;
+    }
+    if (k >= 0 && (size_t)k < errlen) vsnprintf(err + k, errlen - (size_t)k, fmt, ap);
+    if (errlen > 0) sb_one_line(err);
+    return SB_ERR_INPUT;
+}
+
+int sb_yerr(sb_ynode n, const char *field, char *err, size_t errlen, const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    int rc = vyerr(n, field, err, errlen, fmt, ap);
+    va_end(ap);
+    return rc;
+}
+
+/* ctx.key, or key alone when ctx is empty. */
+static void join_field(char *buf, size_t len, const char *ctx, const char *key)
+{
+    if (ctx && *ctx)
+        snprintf(buf, len, "%s.%s", ctx, key);
+    else
+        snprintf(buf, len, "%s", key);
+}
+
+/* ---- mappings and sequences ---- */
+
+static yaml_node_t *map_node(sb_ynode map)
+{
+    yaml_node_t *y = node_of(map);
+    return y && y->type == YAML_MAPPING_NODE ? y : NULL;
+}
+
+size_t sb_ymap_len(sb_ynode map)
+{
+    yaml_node_t *y = map_node(map);
+    return y ? (size_t)(y->data.mapping.pairs.top - y->data.mapping.pairs.start) : 0;
+}
+
+const char *sb_ymap_key_at(sb_ynode map, size_t i, sb_ynode *key_node, sb_ynode *value)
+{
+    sb_ynode none = {map.doc, 0};
+    if (key_node) *key_node = none;
+    if (value) *value = none;
+    yaml_node_t *y = map_node(map);
+    if (!y || i >= sb_ymap_len(map)) return NULL;
+    yaml_node_pair_t *pair = y->data.mapping.pairs.start + i;
+    sb_ynode k = {map.doc, pair->key}, v = {map.doc, pair->value};
+    if (key_node) *key_node = k;
+    if (value) *value = v;
+    return sb_ynode_scalar(k);
+}
+
+sb_ynode sb_ymap_get(sb_ynode map, const char *key)
+{
+    sb_ynode none = {map.doc, 0};
+    size_t n = sb_ymap_len(map);
+    for (size_t i = 0; i < n; i++) {
+        sb_ynode v;
+        const char *k = sb_ymap_key_at(map, i, NULL, &v);
+        if (k && strcmp(k, key) == 0) return v;
+    }
+    return none;
+}
+
+/* "a, b, c" into buf. */
+static void list_words(char *buf, size_t len, const char *const *words)
+{
+    size_t k = 0;
+    buf[0] = '\0';
+    for (size_t i = 0; words[i]; i++) {
+        int j = snprintf(buf + k, len - k, "%s%s", i ? ", " : "", words[i]);
+        if (j < 0 || (size_t)j >= len - k) break;
+        k += (size_t)j;
+    }
+}
+
+int sb_ymap_check_keys(sb_ynode map, const char *const *allowed, const char *ctx, char *err,
+                       size_t errlen)
+{
+    char field[SB_FIELD_MAX], list[1024];
+    size_t n = sb_ymap_len(map);
+    for (size_t i = 0; i < n; i++) {
+        sb_ynode kn;
+        const char *key = sb_ymap_key_at(map, i, &kn, NULL);
+        if (!key) {
+            return sb_yerr(kn, ctx && *ctx ? ctx : "document", err, errlen,
+                           "a key must be a word, found %s", sb_ynode_kind(kn));
+        }
+        join_field(field, sizeof field, ctx, key);
+        for (size_t j = 0; j < i; j++) {
+            sb_ynode kj;
+            const char *other = sb_ymap_key_at(map, j, &kj, NULL);
+            if (other && strcmp(other, key) == 0)
+                return sb_yerr(kn, field, err, errlen,
+                               "duplicated key '%s' (first given at line %d; allowed: once)", key,
+                               sb_ynode_line(kj));
+        }
+        int known = 0;
+        for (size_t j = 0; allowed[j]; j++)
+            if (strcmp(allowed[j], key) == 0) known = 1;
+        if (!known) {
+            list_words(list, sizeof list, allowed);
+            const char *near = sb_suggest(key, allowed);
+            if (near)
+                return sb_yerr(kn, field, err, errlen,
+                               "unknown key '%s': did you mean '%s'? (allowed: %s)", key, near,
+                               list);
+            return sb_yerr(kn, field, err, errlen, "unknown key '%s' (allowed: %s)", key, list);
+        }
+    }
+    return SB_OK;
+}
+
+int sb_ymap_require_map(sb_ynode parent, const char *key, const char *ctx, sb_ynode *out, char *err,
+                        size_t errlen)
+{
+    char field[SB_FIELD_MAX];
+    join_field(field, sizeof field, ctx, key);
+    sb_ynode v = sb_ymap_get(parent, key);
+    *out = v;
+    if (!sb_ynode_present(v))
+        return sb_yerr(parent, field, err, errlen, "missing required section");
+    if (!sb_ynode_is_map(v))
+        return sb_yerr(v, field, err, errlen, "expected a section (a mapping), found %s",
+                       sb_ynode_kind(v));
+    return SB_OK;
+}
+
+size_t sb_yseq_len(sb_ynode seq)
+{
+    yaml_node_t *y = node_of(seq);
+    if (!y || y->type != YAML_SEQUENCE_NODE) return 0;
+    return (size_t)(y->data.sequence.items.top - y->data.sequence.items.start);
+}
+
+sb_ynode sb_yseq_at(sb_ynode seq, size_t i)
+{
+    sb_ynode n = {seq.doc, 0};
+    if (i < sb_yseq_len(seq)) n.id = node_of(seq)->data.sequence.items.start[i];
+    return n;
+}
+
+/* ---- typed scalars ---- */
+
+static int ascii_lower(int c)
+{
+    return (c >= 'A' && c <= 'Z') ? c - 'A' + 'a' : c;
+}
+
+static int equal_nocase(const char *a, const char *b)
+{
+    for (; *a && *b; a++, b++)
+        if (ascii_lower((unsigned char)*a) != ascii_lower((unsigned char)*b)) return 0;
+    return *a == *b;
+}
+
+/* A YAML or C spelling of infinity or NaN (".inf", "-.Inf", "nan", "Infinity"...). */
+static int is_nonfinite_word(const char *s)
+{
+    if (*s == '+' || *s == '-') s++;
+    if (*s == '.') s++;
+    return equal_nocase(s, "inf") || equal_nocase(s, "infinity") || equal_nocase(s, "nan");
+}
+
+int sb_ynode_number(sb_ynode n, const char *field, double *v, char *err, size_t errlen)
+{
+    if (!sb_ynode_present(n)) return sb_yerr(n, field, err, errlen, "missing required field");
+    const char *s = sb_ynode_scalar(n);
+    if (!s || sb_ynode_is_quoted(n) || *s == '\0')
+        return sb_yerr(n, field, err, errlen, "expected a number, found %s", sb_ynode_kind(n));
+    if (is_nonfinite_word(s))
+        return sb_yerr(n, field, err, errlen, "'%s' is not a finite number (allowed: finite)", s);
+    /* Decimal notation only: digits, sign, point, exponent (no hex, no units). */
+    int digits = 0;
+    for (const char *c = s; *c; c++) {
+        if (*c >= '0' && *c <= '9')
+            digits = 1;
+        else if (!strchr("+-.eE", *c))
+            return sb_yerr(n, field, err, errlen,
+                           "'%s' is not a number (the unit is in the key name; write the bare "
+                           "number)",
+                           s);
+    }
+    errno = 0;
+    char *end;
+    double x = strtod(s, &end);
+    if (!digits || *end != '\0' || end == s)
+        return sb_yerr(n, field, err, errlen, "'%s' is not a number", s);
+    if (!isfinite(x) || (errno == ERANGE && fabs(x) > 1.0))
+        return sb_yerr(n, field, err, errlen,
+                       "'%s' is not a finite number: it overflows a double (allowed: finite)", s);
+    *v = x;
+    return SB_OK;
+}
+
+int sb_ynode_integer(sb_ynode n, const char *field, long lo, long hi, long *v, char *err,
+                     size_t errlen)
+{
+    double x;
+    int rc = sb_ynode_number(n, field, &x, err, errlen);
+    if (rc != SB_OK) return rc;
+    if (x != floor(x))
+        return sb_yerr(n, field, err, errlen, "'%s' is not an integer (allowed: [%ld, %ld])",
+                       sb_ynode_scalar(n), lo, hi);
+    /* 2^63 is the first double beyond a long (LONG_MAX itself rounds up to it). */
+    if (x < (double)lo || x > (double)hi || x >= 9223372036854775808.0 ||
+        x < -9223372036854775808.0)
+        return sb_yerr(n, field, err, errlen, "%s is out of range (allowed: [%ld, %ld])",
+                       sb_ynode_scalar(n), lo, hi);
+    *v = (long)x;
+    return SB_OK;
+}
+
+int sb_ynode_bool(sb_ynode n, const char *field, int *v, char *err, size_t errlen)
+{
+    if (!sb_ynode_present(n)) return sb_yerr(n, field, err, errlen, "missing required field");
+    const char *s = sb_ynode_scalar(n);
+    if (s && !sb_ynode_is_quoted(n)) {
+        if (equal_nocase(s, "true") || equal_nocase(s, "yes")) {
+            *v = 1;
+            return SB_OK;
+        }
+        if (equal_nocase(s, "false") || equal_nocase(s, "no")) {
+            *v = 0;
+            return SB_OK;
+        }
+        if (*s)
+            return sb_yerr(n, field, err, errlen,
+                           "'%s' is not a boolean (allowed: true, false, yes, no)", s);
+    }
+    return sb_yerr(n, field, err, errlen,
+                   "expected a boolean, found %s (allowed: true, false, yes, no)",
+                   sb_ynode_kind(n));
+}
+
+int sb_ynode_string(sb_ynode n, const char *field, char *buf, size_t buflen, char *err,
+                    size_t errlen)
+{
+    if (!sb_ynode_present(n)) return sb_yerr(n, field, err, errlen, "missing required field");
+    const char *s = sb_ynode_scalar(n);
+    if (!s || (!sb_ynode_is_quoted(n) && (*s == '\0' || strcmp(s, "~") == 0)))
+        return sb_yerr(n, field, err, errlen, "expected a string, found %s", sb_ynode_kind(n));
+    size_t len = strlen(s);
+    if (len >= buflen)
+        return sb_yerr(n, field, err, errlen, "too long (allowed: at most %zu characters)",
+                       buflen - 1);
+    memcpy(buf, s, len + 1);
+    return SB_OK;
+}
+
+int sb_ynode_enum(sb_ynode n, const char *field, const char *const *words, int *index, char *err,
+                  size_t errlen)
+{
+    char list[512];
+    list_words(list, sizeof list, words);
+    if (!sb_ynode_present(n)) return sb_yerr(n, field, err, errlen, "missing required field");
+    const char *s = sb_ynode_scalar(n);
+    if (!s || *s == '\0')
+        return sb_yerr(n, field, err, errlen, "expected one of the words %s, found %s", list,
+                       sb_ynode_kind(n));
+    for (int i = 0; words[i]; i++) {
+        if (strcmp(words[i], s) == 0) {
+            *index = i;
+            return SB_OK;
+        }
+    }
+    const char *near = sb_suggest(s, words);
+    if (near)
+        return sb_yerr(n, field, err, errlen,
+                       "unknown value '%s': did you mean '%s'? (allowed: %s)", s, near, list);
+    return sb_yerr(n, field, err, errlen, "unknown value '%s' (allowed: %s)", s, list);
+}
+
+/* Range text "[lo, hi]", ">= lo", "<= hi" or "any finite number". */
+static void range_text(char *buf, size_t len, double lo, double hi)
+{
+    if (isfinite(lo) && isfinite(hi))
+        snprintf(buf, len, "[%g, %g]", lo, hi);
+    else if (isfinite(lo))
+        snprintf(buf, len, ">= %g", lo);
+    else if (isfinite(hi))
+        snprintf(buf, len, "<= %g", hi);
+    else
+        snprintf(buf, len, "any finite number");
+}
+
+static int get_number(sb_ynode parent, const char *key, const char *ctx, double lo, double hi,
+                      double *v, int optional, char *err, size_t errlen)
+{
+    char field[SB_FIELD_MAX];
+    join_field(field, sizeof field, ctx, key);
+    sb_ynode n = sb_ymap_get(parent, key);
+    if (!sb_ynode_present(n)) {
+        if (optional) return SB_OK;
+        return sb_yerr(parent, field, err, errlen, "missing required field");
+    }
+    double x;
+    int rc = sb_ynode_number(n, field, &x, err, errlen);
+    if (rc != SB_OK) return rc;
+    if (!(x >= lo && x <= hi)) {
+        char range[96];
+        range_text(range, sizeof range, lo, hi);
+        return sb_yerr(n, field, err, errlen, "%s is out of range (allowed: %s)",
+                       sb_ynode_scalar(n), range);
+    }
+    *v = x;
+    return SB_OK;
+}
+
+int sb_yget_number(sb_ynode parent, const char *key, const char *ctx, double lo, double hi,
+                   double *v, char *err, size_t errlen)
+{
+    return get_number(parent, key, ctx, lo, hi, v, 0, err, errlen);
+}
+
+int sb_yget_number_opt(sb_ynode parent, const char *key, const char *ctx, double lo, double hi,
+                       double *v, char *err, size_t errlen)
+{
+    return get_number(parent, key, ctx, lo, hi, v, 1, err, errlen);
+}
+
+int sb_yget_bool_opt(sb_ynode parent, const char *key, const char *ctx, int *v, char *err,
+                     size_t errlen)
+{
+    char field[SB_FIELD_MAX];
+    join_field(field, sizeof field, ctx, key);
+    sb_ynode n = sb_ymap_get(parent, key);
+    if (!sb_ynode_present(n)) return SB_OK;
+    return sb_ynode_bool(n, field, v, err, errlen);
+}
+
+static int get_string(sb_ynode parent, const char *key, const char *ctx, char *buf, size_t buflen,
+                      int optional, char *err, size_t errlen)
+{
+    char field[SB_FIELD_MAX];
+    join_field(field, sizeof field, ctx, key);
+    sb_ynode n = sb_ymap_get(parent, key);
+    if (!sb_ynode_present(n)) {
+        if (optional) return SB_OK;
+        return sb_yerr(parent, field, err, errlen, "missing required field");
+    }
+    return sb_ynode_string(n, field, buf, buflen, err, errlen);
+}
+
+int sb_yget_string(sb_ynode parent, const char *key, const char *ctx, char *buf, size_t buflen,
+                   char *err, size_t errlen)
+{
+    return get_string(parent, key, ctx, buf, buflen, 0, err, errlen);
+}
+
+int sb_yget_string_opt(sb_ynode parent, const char *key, const char *ctx, char *buf, size_t buflen,
+                       char *err, size_t errlen)
+{
+    return get_string(parent, key, ctx, buf, buflen, 1, err, errlen);
+}
+
+int sb_yget_enum_opt(sb_ynode parent, const char *key, const char *ctx, const char *const *words,
+                     int *index, char *err, size_t errlen)
+{
+    char field[SB_FIELD_MAX];
+    join_field(field, sizeof field, ctx, key);
+    sb_ynode n = sb_ymap_get(parent, key);
+    if (!sb_ynode_present(n)) return SB_OK;
+    return sb_ynode_enum(n, field, words, index, err, errlen);
+}
+
+/* ---- suggestions ---- */
+
+/* Optimal-string-alignment edit distance (insertions, deletions, substitutions and adjacent
+ * transpositions, each one edit). */
+static int edit_distance(const char *a, const char *b)
+{
+    size_t n = strlen(a), m = strlen(b);
+    if (n > SB_SUGGEST_MAX_LEN || m > SB_SUGGEST_MAX_LEN) return INT_MAX;
+    int d[SB_SUGGEST_MAX_LEN + 1][SB_SUGGEST_MAX_LEN + 1];
+    for (size_t i = 0; i <= n; i++)
+        d[i][0] = (int)i;
+    for (size_t j = 0; j <= m; j++)
+        d[0][j] = (int)j;
+    for (size_t i = 1; i <= n; i++) {
+        for (size_t j = 1; j <= m; j++) {
+            int cost = a[i - 1] != b[j - 1];
+            int best = d[i - 1][j] + 1;
+            if (d[i][j - 1] + 1 < best) best = d[i][j - 1] + 1;
+            if (d[i - 1][j - 1] + cost < best) best = d[i - 1][j - 1] + cost;
+            if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1] &&
+                d[i - 2][j - 2] + 1 < best)
+                best = d[i - 2][j - 2] + 1;
+            d[i][j] = best;
+        }
+    }
+    return d[n][m];
+}
+
+const char *sb_suggest(const char *word, const char *const *candidates)
+{
+    const char *best = NULL;
+    int best_d = SB_SUGGEST_MAX_EDITS + 1;
+    for (size_t i = 0; candidates[i]; i++) {
+        int dist = edit_distance(word, candidates[i]);
+        if (dist < best_d) {
+            best_d = dist;
+            best = candidates[i];
+        }
+    }
+    return best;
+}

@@ -1,0 +1,127 @@
+/* run_output.c: a run's outputs: the summary (JSON, jansson) and the time history (CSV) of
+ * sb_run, and the folder `sabot run --out DIR` writes (trajectory.csv and summary.json, each
+ * written under a temporary name and renamed into place). Depends on kernel.h, output.h,
+ * core/fsutil.h and jansson. */
+#include "io/run_output.h"
+
+#include <jansson.h>
+#include <math.h>
+#include <stdlib.h>
+
+#include "core/fsutil.h"
+#include "sabot/output.h"
+
+static const char *point_name(int p)
+{
+    return p == SB_POINT_HEEL ? "heel" : p == SB_POINT_FRONT ? "front" : "none";
+}
+
+json_t *sb_result_summary_json(const sb_design *d, const sb_result *res)
+{
+    json_t *o = json_object();
+    json_object_set_new(o, "design", json_string(d->name));
+    json_object_set_new(o, "mode", json_string(sb_mode_name(res->mode)));
+    if (res->mode == SB_MODE_HEEL)
+        json_object_set_new(o, "mode_note",
+                            json_string("rotation about the heel: the paper's approximation "
+                                        "(drops the coupling of rotation into the heel's "
+                                        "acceleration)"));
+    json_object_set_new(o, "integrator", json_string(sb_integrator_name(res->integrator)));
+    json_object_set_new(o, "mach", json_real(res->mach));
+    json_object_set_new(o, "velocity_mps", json_real(res->velocity));
+    json_object_set_new(o, "mass_kg", json_real(res->mp.mass));
+    json_object_set_new(o, "Iyy_kg_m2", json_real(res->mp.Iyy));
+    json_object_set_new(o, "x_cg_m", json_real(res->mp.xi_cg));
+    json_object_set_new(o, "r_cg_m", json_real(res->mp.r_cg));
+    json_object_set_new(o, "contact_time_s", json_real(res->contact_time));
+    json_object_set_new(o, "contact_distance_m", json_real(res->contact_distance));
+    json_object_set_new(o, "contact_point", json_string(point_name(res->contact_point)));
+    json_object_set_new(o, "in_contact_at_end", json_boolean(res->in_contact_at_end));
+    json_object_set_new(o, "separation_distance_m",
+                        res->separation_reached ? json_real(res->separation_distance)
+                                                : json_null());
+    json_object_set_new(o, "separation_reached", json_boolean(res->separation_reached));
+    json_object_set_new(o, "separation_clearance_m", json_real(d->run.separation_clearance));
+    json_object_set_new(o, "max_theta_deg", json_real(res->max_theta * 180.0 / M_PI));
+    json_object_set_new(o, "max_theta_to_separation_deg",
+                        json_real(res->max_theta_to_sep * 180.0 / M_PI));
+    json_object_set_new(o, "gap_threshold_m", json_real(res->gap_threshold));
+    json_object_set_new(o, "final_downrange_m", json_real(res->final_downrange));
+    json_object_set_new(o, "axial_velocity_lost_mps", json_real(res->axial_velocity_lost));
+    json_object_set_new(o, "rhs_evals", json_integer(res->rhs_evals));
+    json_object_set_new(o, "steps", json_integer(res->steps));
+    json_object_set_new(o, "events", json_integer(res->events));
+    json_object_set_new(o, "wall_time_s", json_real(res->wall_time));
+    if (res->mode == SB_MODE_CONTACT) {
+        json_object_set_new(o, "contact_impulse_Ns", json_real(res->contact_impulse));
+        json_object_set_new(o, "peak_contact_force_N", json_real(res->peak_contact_force));
+    }
+    return o;
+}
+
+int sb_result_write_csv(const sb_result *res, FILE *f)
+{
+    int contact = res->mode == SB_MODE_CONTACT;
+    fprintf(f,
+            "t_s,downrange_m,x_m,z_m,theta_deg,u_mps,w_mps,q_degps,vx_mps,heel_clearance_m,"
+            "front_clearance_m,min_clearance_m,Fx_N,Fz_N,My_Nm,regime,reflections%s\n",
+            contact ? ",contact_force_N" : "");
+    for (size_t i = 0; i < res->nsamples; i++) {
+        const sb_sample *s = &res->samples[i];
+        fprintf(f,
+                "%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%s,%d",
+                s->t, s->downrange, s->x, s->z, s->theta * 180.0 / M_PI, s->u, s->w,
+                s->q * 180.0 / M_PI, s->vx, s->heel_clearance, s->front_clearance, s->min_clearance,
+                s->Fx, s->Fz, s->My, sb_regime_name(s->regime), s->reflections);
+        if (contact) fprintf(f, ",%.9g", s->contact_force);
+        fputc('\n', f);
+    }
+    return ferror(f) ? SB_ERR_IO : SB_OK;
+}
+
+char *sb_result_summary_text(const sb_design *d, const sb_result *res, int pretty)
+{
+    json_t *o = sb_result_summary_json(d, res);
+    if (!o) return NULL;
+    char *s = json_dumps(o, (pretty ? JSON_INDENT(2) : JSON_COMPACT) | JSON_REAL_PRECISION(12));
+    json_decref(o);
+    return s;
+}
+
+/* Writes the run's outputs atomically into dir (output.h). */
+int sb_run_write_outputs(const sb_design *d, const sb_result *res, const char *dir, int force,
+                         char *err, size_t errlen)
+{
+    char p_csv[1100], p_json[1100];
+    sb_path_join(p_csv, sizeof p_csv, dir, "trajectory.csv");
+    sb_path_join(p_json, sizeof p_json, dir, "summary.json");
+    if (!force && (sb_path_exists(p_csv) || sb_path_exists(p_json)))
+        return sb_fail(err, errlen, SB_ERR_INPUT,
+                       "%s: holds results already (use --force to overwrite)", dir);
+    int rc = sb_mkdir_p(dir, err, errlen);
+    if (rc) return rc;
+    sb_atomic_file a, b;
+    if ((rc = sb_atomic_open(&a, p_csv, err, errlen))) return rc;
+    if (sb_result_write_csv(res, a.f) != SB_OK) {
+        sb_atomic_abort(&a);
+        return sb_fail(err, errlen, SB_ERR_IO, "%s: write failed", p_csv);
+    }
+    if ((rc = sb_atomic_open(&b, p_json, err, errlen))) {
+        sb_atomic_abort(&a);
+        return rc;
+    }
+    json_t *sum = sb_result_summary_json(d, res);
+    int bad = !sum || json_dumpf(sum, b.f, JSON_INDENT(2) | JSON_REAL_PRECISION(12)) != 0;
+    json_decref(sum);
+    if (bad) {
+        sb_atomic_abort(&a);
+        sb_atomic_abort(&b);
+        return sb_fail(err, errlen, SB_ERR_IO, "%s: write failed", p_json);
+    }
+    fputc('\n', b.f);
+    if ((rc = sb_atomic_close(&a, err, errlen))) {
+        sb_atomic_abort(&b);
+        return rc;
+    }
+    return sb_atomic_close(&b, err, errlen);
+}

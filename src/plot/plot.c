@@ -1,0 +1,456 @@
+/* plot.c: the figure machinery of the plotting module (plot.h): PLplot streams on the cairo
+ * driver, the colour map, temporaries renamed into place only when a whole figure set has
+ * been drawn, the SVG's searchable <title>/<desc>, axes and legends. Depends on PLplot. */
+#include "sabot/plot.h"
+#include "core/fsutil.h"
+
+#include <errno.h>
+#include <math.h>
+#include <plplot.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+/* Okabe-Ito colours, readable on white and by colour-blind readers (black replaced by a dark
+ * grey and yellow by a darker ochre so that both show against the axes and the background). */
+static const unsigned char run_rgb[SB_NRUN_COLOURS][3] = {
+    {0, 114, 178}, {213, 94, 0},   {0, 158, 115}, {204, 121, 167},
+    {230, 159, 0}, {86, 180, 233}, {90, 90, 90},  {170, 140, 0},
+};
+#define TINT_ALPHA 0.18
+#define LEGEND_SAMPLE_MM 12.0 /* length of a legend's line sample */
+#define FIG_CHAR_SCALE 0.8
+#define LEGEND_SPACING 2.0                        /* pllegend text_spacing, in character heights */
+#define LEGEND_TEXT_SCALE (0.95 * FIG_CHAR_SCALE) /* pllegend scales the default height */
+#define CHAR_WIDTH_PER_HEIGHT 0.66 /* mean glyph width / character height (DejaVu Sans) */
+
+int sb_plot_format_parse(const char *s)
+{
+    if (!strcmp(s, "svg")) return SB_PLOT_SVG;
+    if (!strcmp(s, "png")) return SB_PLOT_PNG;
+    if (!strcmp(s, "both")) return SB_PLOT_BOTH;
+    return -1;
+}
+
+int sb_run_colour(size_t i)
+{
+    return SB_COL_RUN + (int)(i % SB_NRUN_COLOURS);
+}
+
+int sb_run_tint(size_t i)
+{
+    return SB_COL_TINT + (int)(i % SB_NRUN_COLOURS);
+}
+
+int sb_run_style(size_t i)
+{
+    return 1 + (int)((i / SB_NRUN_COLOURS) % 8);
+}
+
+static void set_colours(void)
+{
+    plscmap0n(SB_NCOLOURS);
+    plscolbg(255, 255, 255);
+    plscol0(SB_COL_BG, 255, 255, 255);
+    plscol0(SB_COL_FG, 0, 0, 0);
+    plscol0(SB_COL_GREY, 128, 128, 128);
+    plscol0(SB_COL_LIGHT, 225, 225, 225);
+    for (int i = 0; i < SB_NRUN_COLOURS; i++) {
+        plscol0(SB_COL_RUN + i, run_rgb[i][0], run_rgb[i][1], run_rgb[i][2]);
+        plscol0a(SB_COL_TINT + i, run_rgb[i][0], run_rgb[i][1], run_rgb[i][2], TINT_ALPHA);
+    }
+    for (int i = SB_COL_SCRATCH; i < SB_NCOLOURS; i++)
+        plscol0(i, 0, 0, 0);
+}
+
+void sb_figset_init(sb_figset *s, const char *out_dir, int formats)
+{
+    memset(s, 0, sizeof *s);
+    snprintf(s->out_dir, sizeof s->out_dir, "%s", out_dir);
+    s->formats = formats;
+}
+
+void sb_figset_abort(sb_figset *s)
+{
+    for (size_t i = 0; i < s->n; i++)
+        unlink(s->tmp[i]);
+    s->n = 0;
+}
+
+int sb_figset_commit(sb_figset *s, char *err, size_t errlen)
+{
+    for (size_t i = 0; i < s->n; i++) {
+        if (rename(s->tmp[i], s->final[i]) != 0) {
+            int e = errno;
+            for (size_t j = i; j < s->n; j++)
+                unlink(s->tmp[j]);
+            s->n = 0;
+            return sb_fail(err, errlen, SB_ERR_IO, "%s: cannot write: %s", s->final[i],
+                           strerror(e));
+        }
+    }
+    s->n = 0;
+    return SB_OK;
+}
+
+static void append(char *buf, size_t n, const char *text)
+{
+    size_t len = strlen(buf);
+    if (len + 1 >= n) return;
+    snprintf(buf + len, n - len, "%s%s", len ? "; " : "", text);
+}
+
+void sb_fig_note(sb_fig *f, const char *text)
+{
+    if (text && *text) append(f->meta, sizeof f->meta, text);
+}
+
+void sb_plot_escape(char *dst, size_t n, const char *src)
+{
+    size_t k = 0;
+    if (n == 0) return;
+    for (; *src && k + 1 < n; src++) {
+        if (*src == '#') {
+            if (k + 2 >= n) break;
+            dst[k++] = '#';
+        }
+        dst[k++] = *src;
+    }
+    dst[k] = '\0';
+}
+
+void sb_fig_label(sb_fig *f, const char *xlabel, const char *ylabel, const char *title)
+{
+    char x[256], y[256], t[256];
+    sb_plot_escape(x, sizeof x, xlabel ? xlabel : "");
+    sb_plot_escape(y, sizeof y, ylabel ? ylabel : "");
+    sb_plot_escape(t, sizeof t, title ? title : "");
+    plcol0(SB_COL_FG);
+    pllab(x, y, t);
+    if (title && *title && !f->title[0]) snprintf(f->title, sizeof f->title, "%s", title);
+    sb_fig_note(f, xlabel);
+    sb_fig_note(f, ylabel);
+    if (title && *title && strcmp(title, f->title)) sb_fig_note(f, title);
+}
+
+void sb_fig_char(double rel)
+{
+    plschr(0.0, FIG_CHAR_SCALE * rel);
+}
+
+void sb_fig_axes(void)
+{
+    plcol0(SB_COL_LIGHT);
+    plwidth(0.5);
+    pllsty(1);
+    plbox("g", 0.0, 0, "g", 0.0, 0);
+    plcol0(SB_COL_FG);
+    plwidth(1.0);
+    plbox("bcnst", 0.0, 0, "bcnstv", 0.0, 0);
+}
+
+void sb_plot_pad(double *lo, double *hi, double frac)
+{
+    if (!isfinite(*lo) || !isfinite(*hi)) {
+        *lo = 0.0;
+        *hi = 1.0;
+        return;
+    }
+    double span = *hi - *lo;
+    if (span <= 0.0) {
+        double m = fabs(*hi) > 0.0 ? 0.1 * fabs(*hi) : 1.0;
+        *lo -= m;
+        *hi += m;
+        return;
+    }
+    *lo -= frac * span;
+    *hi += frac * span;
+}
+
+void sb_legend_init(sb_legend *lg)
+{
+    memset(lg, 0, sizeof *lg);
+}
+
+static int legend_add(sb_legend *lg, const char *text, int opt)
+{
+    if (lg->n >= SB_LEGEND_MAX) return -1;
+    int i = lg->n++;
+    lg->opt[i] = opt;
+    snprintf(lg->text[i], sizeof lg->text[i], "%s", text);
+    lg->line_colour[i] = SB_COL_FG;
+    lg->line_style[i] = 1;
+    lg->line_width[i] = 1.0;
+    lg->sym_colour[i] = SB_COL_FG;
+    lg->sym_number[i] = 3;
+    lg->sym_scale[i] = 1.0;
+    lg->symbol[i] = "";
+    lg->box_colour[i] = SB_COL_BG;
+    return i;
+}
+
+void sb_legend_line(sb_legend *lg, const char *text, int colour, int style, double width)
+{
+    int i = legend_add(lg, text, PL_LEGEND_LINE);
+    if (i < 0) return;
+    lg->line_colour[i] = colour;
+    lg->line_style[i] = style;
+    lg->line_width[i] = width;
+}
+
+void sb_legend_symbol(sb_legend *lg, const char *text, int colour, const char *symbol, double scale)
+{
+    int i = legend_add(lg, text, PL_LEGEND_SYMBOL);
+    if (i < 0) return;
+    lg->sym_colour[i] = colour;
+    lg->symbol[i] = symbol;
+    lg->sym_scale[i] = scale;
+    lg->sym_number[i] = 1;
+}
+
+void sb_legend_box(sb_legend *lg, const char *text, int colour)
+{
+    int i = legend_add(lg, text, PL_LEGEND_COLOR_BOX);
+    if (i < 0) return;
+    lg->box_colour[i] = colour;
+}
+
+void sb_legend_line_symbol(sb_legend *lg, const char *text, int colour, int style, double width,
+                           const char *symbol, double scale)
+{
+    int i = legend_add(lg, text, PL_LEGEND_LINE | PL_LEGEND_SYMBOL);
+    if (i < 0) return;
+    lg->line_colour[i] = colour;
+    lg->line_style[i] = style;
+    lg->line_width[i] = width;
+    lg->sym_colour[i] = colour;
+    lg->symbol[i] = symbol;
+    lg->sym_scale[i] = scale;
+    lg->sym_number[i] = 1;
+}
+
+void sb_legend_text(sb_legend *lg, const char *text)
+{
+    legend_add(lg, text, PL_LEGEND_NONE);
+}
+
+/* Legend width in mm at the current character height. */
+static double legend_width_mm(const sb_legend *lg)
+{
+    PLFLT def, ht;
+    plgchr(&def, &ht);
+    size_t maxc = 0;
+    for (int i = 0; i < lg->n; i++) {
+        size_t c = 0;
+        for (const unsigned char *p = (const unsigned char *)lg->text[i]; *p; p++)
+            if ((*p & 0xC0) != 0x80) c++; /* count UTF-8 code points */
+        if (c > maxc) maxc = c;
+    }
+    (void)ht;
+    double chw = CHAR_WIDTH_PER_HEIGHT * def * LEGEND_TEXT_SCALE;
+    return LEGEND_SAMPLE_MM + chw * (4.5 + (double)maxc);
+}
+
+double sb_legend_width_frac(const sb_legend *lg)
+{
+    if (!lg || lg->n == 0) return 0.0;
+    PLFLT x0, x1, y0, y1;
+    plgspa(&x0, &x1, &y0, &y1);
+    double w = x1 - x0;
+    return w > 0.0 ? legend_width_mm(lg) / w : 0.25;
+}
+
+void sb_fig_viewport(const sb_legend *lg, double left, double bottom, double top)
+{
+    double right = 0.97 - sb_legend_width_frac(lg) - (lg && lg->n ? 0.015 : 0.0);
+    if (right < left + 0.3) right = left + 0.3;
+    plvpor(left, right, bottom, top);
+}
+
+void sb_legend_draw_at(sb_fig *f, const sb_legend *lg, int position, double x, double y,
+                       int ncolumn)
+{
+    if (lg->n == 0) return;
+    const char *text[SB_LEGEND_MAX];
+    char esc[SB_LEGEND_MAX][SB_LEGEND_TEXT + 16];
+    PLINT text_colours[SB_LEGEND_MAX], box_patterns[SB_LEGEND_MAX];
+    PLFLT box_scales[SB_LEGEND_MAX], box_widths[SB_LEGEND_MAX];
+    PLINT opt[SB_LEGEND_MAX], lcol[SB_LEGEND_MAX], lsty[SB_LEGEND_MAX], scol[SB_LEGEND_MAX],
+        snum[SB_LEGEND_MAX], bcol[SB_LEGEND_MAX];
+    PLFLT lw[SB_LEGEND_MAX], ssc[SB_LEGEND_MAX];
+    for (int i = 0; i < lg->n; i++) {
+        sb_plot_escape(esc[i], sizeof esc[i], lg->text[i]);
+        text[i] = esc[i];
+        text_colours[i] = SB_COL_FG;
+        box_patterns[i] = 0;
+        box_scales[i] = 0.8;
+        box_widths[i] = 1.0;
+        opt[i] = lg->opt[i];
+        lcol[i] = lg->line_colour[i];
+        lsty[i] = lg->line_style[i];
+        lw[i] = lg->line_width[i];
+        scol[i] = lg->sym_colour[i];
+        snum[i] = lg->sym_number[i];
+        ssc[i] = lg->sym_scale[i];
+        bcol[i] = lg->box_colour[i];
+        sb_fig_note(f, lg->text[i]);
+    }
+    PLFLT vx0, vx1, vy0, vy1, sx0, sx1, sy0, sy1;
+    plgvpd(&vx0, &vx1, &vy0, &vy1);
+    plgspa(&sx0, &sx1, &sy0, &sy1);
+    double vp_mm = (vx1 - vx0) * (sx1 - sx0);
+    double sample = vp_mm > 0.0 ? LEGEND_SAMPLE_MM / vp_mm : 0.1;
+    PLFLT w, h;
+    pllsty(1);
+    plwidth(1.0);
+    int nrow = ncolumn > 1 ? (lg->n + ncolumn - 1) / ncolumn : 0;
+    pllegend(&w, &h, PL_LEGEND_BACKGROUND | PL_LEGEND_BOUNDING_BOX, position, x, y, sample,
+             SB_COL_BG, SB_COL_FG, 1, nrow, ncolumn > 1 ? ncolumn : 0, lg->n, opt, 1.0,
+             LEGEND_TEXT_SCALE, LEGEND_SPACING, 0.0, text_colours, text, bcol, box_patterns,
+             box_scales, box_widths, lcol, lsty, lw, scol, ssc, snum,
+             (const char *const *)lg->symbol);
+}
+
+void sb_legend_draw(sb_fig *f, const sb_legend *lg)
+{
+    sb_legend_draw_at(f, lg, PL_POSITION_RIGHT | PL_POSITION_OUTSIDE, 0.015, 0.0, 1);
+}
+
+double sb_legend_height_frac(const sb_legend *lg, int ncolumn)
+{
+    if (!lg || lg->n == 0) return 0.0;
+    PLFLT def, ht, x0, x1, y0, y1;
+    plgchr(&def, &ht);
+    plgspa(&x0, &x1, &y0, &y1);
+    int nrow = ncolumn > 1 ? (lg->n + ncolumn - 1) / ncolumn : lg->n;
+    double chh = def * LEGEND_TEXT_SCALE;
+    return (y1 - y0) > 0.0 ? (LEGEND_SPACING * nrow + 1.0) * chh / (y1 - y0) : 0.3;
+}
+
+/* XML text escaping for the SVG metadata. */
+static void xml_put(FILE *f, const char *s)
+{
+    for (; *s; s++) {
+        switch (*s) {
+        case '&':
+            fputs("&amp;", f);
+            break;
+        case '<':
+            fputs("&lt;", f);
+            break;
+        case '>':
+            fputs("&gt;", f);
+            break;
+        case '"':
+            fputs("&quot;", f);
+            break;
+        default:
+            fputc(*s, f);
+        }
+    }
+}
+
+/* Inserts <title> and <desc> after the opening <svg ...> tag of the file at path. */
+static int svg_add_metadata(const char *path, const sb_fig *fig, char *err, size_t errlen)
+{
+    FILE *f = fopen(path, "rb");
+    if (!f)
+        return sb_fail(err, errlen, SB_ERR_IO, "%s: cannot read back: %s", path, strerror(errno));
+    size_t cap = 1 << 16, n = 0;
+    char *buf = malloc(cap);
+    while (buf) {
+        if (n + 1 >= cap) {
+            char *nb = realloc(buf, cap * 2);
+            if (!nb) break;
+            buf = nb;
+            cap *= 2;
+        }
+        size_t got = fread(buf + n, 1, cap - n - 1, f);
+        n += got;
+        if (got == 0) break;
+    }
+    int bad = !buf || ferror(f);
+    fclose(f);
+    if (bad) {
+        free(buf);
+        return sb_fail(err, errlen, SB_ERR_IO, "%s: cannot read back", path);
+    }
+    buf[n] = '\0';
+    char *tag = strstr(buf, "<svg");
+    char *close = tag ? strchr(tag, '>') : NULL;
+    if (!close) {
+        free(buf);
+        return sb_fail(err, errlen, SB_ERR_IO, "%s: PLplot wrote no <svg> element", path);
+    }
+    size_t head = (size_t)(close + 1 - buf);
+    f = fopen(path, "wb");
+    if (!f) {
+        free(buf);
+        return sb_fail(err, errlen, SB_ERR_IO, "%s: cannot write: %s", path, strerror(errno));
+    }
+    fwrite(buf, 1, head, f);
+    fputs("\n<title>", f);
+    xml_put(f, fig->title);
+    fputs("</title>\n<desc>", f);
+    xml_put(f, fig->meta);
+    fputs("</desc>", f);
+    fwrite(buf + head, 1, n - head, f);
+    free(buf);
+    bad = ferror(f);
+    bad |= fclose(f) != 0;
+    if (bad) return sb_fail(err, errlen, SB_ERR_IO, "%s: cannot write", path);
+    return SB_OK;
+}
+
+int sb_figset_render(sb_figset *s, const char *name, int width, int height, sb_fig_draw_fn draw,
+                     void *ctx, char *err, size_t errlen)
+{
+    static const struct {
+        int flag;
+        const char *ext, *device;
+    } fmts[] = {{SB_PLOT_SVG, "svg", "svgcairo"}, {SB_PLOT_PNG, "png", "pngcairo"}};
+    for (size_t k = 0; k < sizeof fmts / sizeof fmts[0]; k++) {
+        if (!(s->formats & fmts[k].flag)) continue;
+        if (s->n >= SB_FIGSET_MAX)
+            return sb_fail(err, errlen, SB_ERR_IO, "too many figures in one set");
+        char base[SB_PATH_MAX], fin[SB_PATH_MAX + 8], tmp[SB_PATH_MAX + 32];
+        snprintf(base, sizeof base, "%s.%s", name, fmts[k].ext);
+        sb_path_join(fin, sizeof fin, s->out_dir, base);
+        if (strlen(fin) + 1 >= SB_PATH_MAX)
+            return sb_fail(err, errlen, SB_ERR_IO, "%s/%s: path too long", s->out_dir, base);
+        snprintf(tmp, sizeof tmp, "%s.tmp.%ld", fin, (long)getpid());
+        memcpy(s->final[s->n], fin, strlen(fin) + 1);
+        memcpy(s->tmp[s->n], tmp, strlen(tmp) + 1);
+        /* PLplot exits the process when it cannot open its output: check first. */
+        FILE *probe = fopen(tmp, "wb");
+        if (!probe)
+            return sb_fail(err, errlen, SB_ERR_IO, "%s: cannot write: %s", fin, strerror(errno));
+        fclose(probe);
+        s->n++;
+
+        sb_fig fig;
+        memset(&fig, 0, sizeof fig);
+        fig.width = width;
+        fig.height = height;
+        PLINT prev, strm;
+        plgstrm(&prev);
+        plmkstrm(&strm);
+        plsdev(fmts[k].device);
+        plsfnam(tmp);
+        plspage(0.0, 0.0, width, height, 0, 0);
+        set_colours();
+        plinit();
+        set_colours();
+        sb_fig_char(1.0);
+        pladv(0);
+        draw(&fig, ctx);
+        plend1();
+        plsstrm(prev);
+        if (fmts[k].flag == SB_PLOT_SVG) {
+            int st = svg_add_metadata(tmp, &fig, err, errlen);
+            if (st != SB_OK) return st;
+        }
+    }
+    return SB_OK;
+}

@@ -1,0 +1,218 @@
+/* plot_design.c: the petal's meridian section drawn to scale on the projectile (plot.h
+ * sb_plot_design): the faces of sb_petal_build() coloured by kind, the cavity as
+ * r = r_p + d(xi), the web under a bore-rider ring, the projectile surface at r_p, the bore at
+ * R_b, the CG and the heel. Depends on geometry.h. */
+#include "sabot/plot.h"
+
+#include <math.h>
+#include <plplot.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "core/fsutil.h"
+#include "sabot/geometry.h"
+
+#define M_TO_MM 1e3
+#define FIG_W 1000
+#define FIG_H 600
+#define LEGEND_COLUMNS 2
+#define XLABEL_SPACE 0.09     /* page fraction under the axis for the tick and axis labels */
+#define LEGEND_DROP_CHARS 4.5 /* legend top below the axis, character heights */
+#define FACE_WIDTH 3.0
+#define CAVITY_POINTS 97
+
+/* Colours of the face kinds (colour map 0 indices beyond the run colours). */
+enum {
+    COL_SOLID = SB_COL_SCRATCH, /* petal material */
+    COL_PROJ,                   /* projectile */
+    COL_WEB,                    /* web under the ring */
+};
+
+static const struct {
+    const char *name;
+    int colour;
+} face_style[] = {
+    [SB_FACE_CHAMBER] = {"chamber face (stagnation pressure)", SB_COL_RUN + 1},
+    [SB_FACE_EXPOSED] = {"exposed face (inclination to the wind)", SB_COL_RUN + 0},
+    [SB_FACE_WINDWARD] = {"windward inner face (gap flow)", SB_COL_RUN + 2},
+    [SB_FACE_VENTED] = {"vented face (p_inf)", SB_COL_RUN + 4},
+    [SB_FACE_CAVITY] = {"cavity d = h sin(πs/l)", SB_COL_RUN + 3},
+};
+#define NKINDS ((int)(sizeof face_style / sizeof face_style[0]))
+
+typedef struct design_fig {
+    const sb_design *d;
+    const sb_petal *p;
+} design_fig;
+
+static void draw_design(sb_fig *f, void *vctx)
+{
+    const design_fig *c = vctx;
+    const sb_design *d = c->d;
+    const sb_petal *p = c->p;
+    const sb_geometry *g = &d->geom;
+    double r_p = g->r_p * M_TO_MM, R_b = g->R_b * M_TO_MM, L = g->L * M_TO_MM;
+
+    plscol0(COL_SOLID, 214, 226, 240);
+    plscol0(COL_PROJ, 200, 200, 200);
+    plscol0a(COL_WEB, 214, 226, 240, 0.6);
+
+    int has_kind[NKINDS] = {0};
+    for (int i = 0; i < p->nfaces; i++)
+        if ((int)p->faces[i].kind >= 0 && (int)p->faces[i].kind < NKINDS)
+            has_kind[p->faces[i].kind] = 1;
+    int web = g->leading_edge == SB_LE_RING && g->xi_ls > 0.0 && g->web_fraction > 0.0;
+
+    sb_legend lg;
+    sb_legend_init(&lg);
+    for (int k = 0; k < NKINDS; k++)
+        if (has_kind[k])
+            sb_legend_line(&lg, face_style[k].name, face_style[k].colour, 1, FACE_WIDTH);
+    sb_legend_box(&lg, "petal section", COL_SOLID);
+    char webtext[96];
+    if (web) {
+        snprintf(webtext, sizeof webtext, "web (%.2g of the volume it spans)", g->web_fraction);
+        sb_legend_box(&lg, webtext, COL_WEB);
+    }
+    sb_legend_box(&lg, "projectile", COL_PROJ);
+    sb_legend_line(&lg, "projectile surface r_p", SB_COL_FG, 1, 1.5);
+    sb_legend_line(&lg, "bore R_b", SB_COL_FG, 2, 1.0);
+    sb_legend_symbol(&lg, "centre of gravity (CG)", SB_COL_FG, "●", 0.8);
+    sb_legend_symbol(&lg, "heel (contact point)", SB_COL_RUN + 1, "▲", 0.8);
+
+    /* window: the petal with a margin, the projectile from its axis up */
+    double x0 = -0.08 * L, x1 = 1.08 * L, y0 = 0.0, y1 = R_b + 0.25 * (R_b - r_p) + 1.0;
+    /* the section on top, the legend in two columns below the x-axis label */
+    double bottom = 0.04 + sb_legend_height_frac(&lg, LEGEND_COLUMNS) + XLABEL_SPACE;
+    plvpas(0.09, 0.97, bottom, 0.86, (y1 - y0) / (x1 - x0));
+    plwind(x0, x1, y0, y1);
+
+    /* projectile below r_p */
+    PLFLT px[4] = {x0, x1, x1, x0}, py[4] = {y0, y0, r_p, r_p};
+    plcol0(COL_PROJ);
+    plfill(4, px, py);
+    /* the petal's solid, less the cavity */
+    PLFLT vx[SB_MAX_VERTS + CAVITY_POINTS], vy[SB_MAX_VERTS + CAVITY_POINTS];
+    int nv = 0;
+    for (int i = 0; i < p->nverts; i++) {
+        vx[nv] = p->vxi[i] * M_TO_MM;
+        vy[nv++] = p->vr[i] * M_TO_MM;
+    }
+    plcol0(COL_SOLID);
+    plfill(nv, vx, vy);
+    if (web) {
+        double a = g->xi_ls * M_TO_MM, rs = g->r_s * M_TO_MM;
+        PLFLT wx[4] = {0.0, a, a, 0.0}, wy[4] = {r_p, r_p, rs, rs};
+        plcol0(COL_WEB);
+        plfill(4, wx, wy);
+        plcol0(SB_COL_GREY);
+        plpsty(3);
+        plfill(4, wx, wy);
+        plpsty(0);
+    }
+    if (p->has_cavity) { /* the cavity is not material: paint it as background */
+        PLFLT cx[CAVITY_POINTS], cy[CAVITY_POINTS];
+        for (int i = 0; i < CAVITY_POINTS; i++) {
+            double xi = p->xi_c + p->cav_l * i / (CAVITY_POINTS - 1);
+            cx[i] = xi * M_TO_MM;
+            cy[i] = (g->r_p + sb_cavity_depth(p, xi)) * M_TO_MM;
+        }
+        plcol0(SB_COL_BG);
+        plfill(CAVITY_POINTS, cx, cy);
+    }
+
+    sb_fig_axes();
+    /* projectile surface and bore */
+    PLFLT lx[2] = {x0, x1}, ly[2] = {r_p, r_p};
+    plcol0(SB_COL_FG);
+    plwidth(1.5);
+    plline(2, lx, ly);
+    ly[0] = ly[1] = R_b;
+    pllsty(2);
+    plwidth(1.0);
+    plline(2, lx, ly);
+    pllsty(1);
+
+    /* faces by kind, with their labels at their midpoints (outside the section) */
+    plwidth(FACE_WIDTH);
+    for (int i = 0; i < p->nfaces; i++) {
+        const sb_face *fc = &p->faces[i];
+        int k = (int)fc->kind;
+        plcol0(k >= 0 && k < NKINDS ? face_style[k].colour : SB_COL_FG);
+        if (fc->kind == SB_FACE_CAVITY) {
+            PLFLT cx[CAVITY_POINTS], cy[CAVITY_POINTS];
+            for (int j = 0; j < CAVITY_POINTS; j++) {
+                double xi = fc->xi1 + (fc->xi2 - fc->xi1) * j / (CAVITY_POINTS - 1);
+                cx[j] = xi * M_TO_MM;
+                cy[j] = (g->r_p + sb_cavity_depth(p, xi)) * M_TO_MM;
+            }
+            plline(CAVITY_POINTS, cx, cy);
+        } else {
+            PLFLT fx[2] = {fc->xi1 * M_TO_MM, fc->xi2 * M_TO_MM};
+            PLFLT fy[2] = {fc->r1 * M_TO_MM, fc->r2 * M_TO_MM};
+            plline(2, fx, fy);
+        }
+    }
+    plwidth(1.0);
+
+    /* CG and heel */
+    PLFLT cgx = p->mp.xi_cg * M_TO_MM, cgy = p->mp.r_cg * M_TO_MM;
+    plcol0(SB_COL_FG);
+    sb_fig_char(1.3);
+    plstring(1, &cgx, &cgy, "●");
+    sb_fig_char(0.9);
+    char text[160];
+    snprintf(text, sizeof text, "  CG (%.2f, %.2f) mm", cgx, cgy);
+    plptex(cgx, cgy, 1.0, 0.0, 0.0, text);
+    sb_fig_note(f, text + 2);
+    PLFLT hx = p->pt_xi[SB_POINT_HEEL] * M_TO_MM, hy = p->pt_r[SB_POINT_HEEL] * M_TO_MM;
+    plcol0(SB_COL_RUN + 1);
+    sb_fig_char(1.3);
+    plstring(1, &hx, &hy, "▲");
+    sb_fig_char(0.9);
+    plcol0(SB_COL_FG);
+    plptex(hx, hy - 0.09 * (R_b - 0.0), 1.0, 0.0, 0.5, "heel");
+    sb_fig_note(f, "heel");
+    plptex(0.5 * (x0 + x1), 0.45 * r_p, 1.0, 0.0, 0.5, "projectile");
+    sb_fig_char(1.0);
+
+    char name[SB_NAME_MAX + 64], sub[256];
+    snprintf(name, sizeof name, "Petal section of %s, to scale", d->name[0] ? d->name : "design");
+    sb_fig_label(f, "ξ, rearward from the leading edge (mm)", "r, radius (mm)", "");
+    char esc[300];
+    sb_plot_escape(esc, sizeof esc, name);
+    sb_fig_char(1.15);
+    plmtex("t", 2.4, 0.5, 0.5, esc);
+    sb_fig_char(1.0);
+    snprintf(f->title, sizeof f->title, "%s", name);
+    snprintf(sub, sizeof sub, "mass %.3g g, I_yy %.3g kg m², r_p %.3g mm, R_b %.3g mm, L %.3g mm",
+             p->mp.mass * 1e3, p->mp.Iyy, r_p, R_b, L);
+    sb_plot_escape(esc, sizeof esc, sub);
+    plmtex("t", 0.9, 0.5, 0.5, esc);
+    sb_fig_note(f, sub);
+    PLFLT def, ht, vx0, vx1, vy0, vy1, sx0, sx1, sy0, sy1;
+    plgchr(&def, &ht);
+    plgvpd(&vx0, &vx1, &vy0, &vy1);
+    plgspa(&sx0, &sx1, &sy0, &sy1);
+    double vp_h = (vy1 - vy0) * (sy1 - sy0);
+    sb_legend_draw_at(f, &lg, PL_POSITION_BOTTOM | PL_POSITION_OUTSIDE, 0.0,
+                      vp_h > 0.0 ? LEGEND_DROP_CHARS * ht / vp_h : 0.2, LEGEND_COLUMNS);
+}
+
+int sb_plot_design(const sb_design *d, const char *out_dir, int formats, char *err, size_t errlen)
+{
+    sb_petal p;
+    char msg[512];
+    int st = sb_petal_build(d, &p, msg, sizeof msg);
+    if (st != SB_OK)
+        return sb_fail(err, errlen, SB_ERR_INPUT, "%s: %s", d->source[0] ? d->source : d->name,
+                       msg);
+    if ((st = sb_mkdir_p(out_dir, err, errlen)) != SB_OK) return st;
+    design_fig c = {d, &p};
+    sb_figset fs;
+    sb_figset_init(&fs, out_dir, formats);
+    st = sb_figset_render(&fs, "design", FIG_W, FIG_H, draw_design, &c, err, errlen);
+    if (st == SB_OK) st = sb_figset_commit(&fs, err, errlen);
+    if (st != SB_OK) sb_figset_abort(&fs);
+    return st;
+}
