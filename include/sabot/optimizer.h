@@ -101,6 +101,8 @@ size_t sb_optimizer_nrecords(const sb_optimizer *o, int k);
 const sb_eval *sb_optimizer_record(const sb_optimizer *o, int k, size_t i);
 /* NLopt's result of start k (nlopt_result value; 0 when the start has not run). */
 int sb_optimizer_start_result(const sb_optimizer *o, int k);
+/* NLopt's name of a start result ("XTOL_REACHED", ...), NULL for 0 (not run). */
+const char *sb_optimizer_result_name(int result);
 int sb_optimizer_interrupted(const sb_optimizer *o);
 
 /* After sb_optimizer_finish: the best record (NULL when nothing was evaluated), the start it

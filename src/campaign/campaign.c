@@ -13,7 +13,6 @@
 #include <errno.h>
 #include <fcntl.h>
 #include <math.h>
-#include <nlopt.h>
 #include <pthread.h>
 #include <stdarg.h>
 #include <stdint.h>
@@ -1441,7 +1440,7 @@ static int outputs_optimize(crun *r, study *s, const char *dir, char *err, size_
                             json_boolean(same_record(s->opt, fin, best)));
     int res = best ? sb_optimizer_start_result(s->opt, bstart) : 0;
     json_object_set_new(j, "nlopt_result",
-                        res ? json_string(nlopt_result_to_string((nlopt_result)res)) : json_null());
+                        res ? json_string(sb_optimizer_result_name(res)) : json_null());
     json_t *starts = json_array();
     for (int k = 0; k < sb_optimizer_starts(s->opt); k++) {
         double bk = NAN;
@@ -1453,7 +1452,7 @@ static int outputs_optimize(crun *r, study *s, const char *dir, char *err, size_
         json_array_append_new(
             starts,
             json_pack("{s:i, s:o, s:i, s:o}", "start", k, "nlopt_result",
-                      rk ? json_string(nlopt_result_to_string((nlopt_result)rk)) : json_null(),
+                      rk ? json_string(sb_optimizer_result_name(rk)) : json_null(),
                       "evaluations", (int)sb_optimizer_nrecords(s->opt, k),
                       "best_feasible_objective", json_num(bk)));
     }
@@ -1697,7 +1696,7 @@ static int outputs_pareto(crun *r, study *s, const char *dir, char *err, size_t 
             json_pack("{s:i, s:s, s:o, s:o, s:i, s:o, s:b}", "phase", p, "problem", what,
                       "separation_bound_m", p >= 2 ? json_real(s->pp[p].eps) : json_null(),
                       "nlopt_result",
-                      rk ? json_string(nlopt_result_to_string((nlopt_result)rk)) : json_null(),
+                      rk ? json_string(sb_optimizer_result_name(rk)) : json_null(),
                       "evaluations", (int)np, "best_objective",
                       b ? json_real(b->objective) : json_null(), "feasible", feas));
     }

@@ -728,6 +728,11 @@ const sb_eval *sb_optimizer_record(const sb_optimizer *o, int k, size_t i)
 {
     return k >= 0 && k < o->starts && i < o->st[k].n ? &o->st[k].recs[i] : NULL;
 }
+const char *sb_optimizer_result_name(int result)
+{
+    return result ? nlopt_result_to_string((nlopt_result)result) : NULL;
+}
+
 int sb_optimizer_start_result(const sb_optimizer *o, int k)
 {
     return k >= 0 && k < o->starts ? o->st[k].result : 0;
