@@ -8,6 +8,6 @@ if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
 $SUDO apt-get update
 $SUDO apt-get install -y --no-install-recommends \
   build-essential cmake pkg-config git ca-certificates \
-  libnlopt-dev libsundials-dev libyaml-dev libcyaml-dev libjansson-dev libcmocka-dev \
+  libnlopt-dev libsundials-dev libyaml-dev libjansson-dev libcmocka-dev \
   libplplot-dev plplot-driver-cairo jq \
-  clang libclang-rt-14-dev   # libFuzzer harnesses (tests/fuzz)
+  clang clang-format clang-tidy libclang-rt-14-dev   # fuzz harnesses, format and tidy checks

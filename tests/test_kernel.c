@@ -386,6 +386,42 @@ static void test_reference_designs_seated_values_and_table3_order(void **st)
     assert_true(c[1].CM > 0 && c[2].CM > 0);
 }
 
+/* sb_run_metrics leaves the loads out of the samples and nothing else: every metric is
+ * bit-identical to sb_run's, in every mode, for a design that touches and one that does not. */
+static void test_run_metrics_gives_the_same_metrics_as_run(void **st)
+{
+    (void)st;
+    const char *names[2] = {"conventional", "lift-hole"};
+    const sb_mode modes[3] = {SB_MODE_CG, SB_MODE_HEEL, SB_MODE_CONTACT};
+    for (int i = 0; i < 2; i++)
+        for (int k = 0; k < 3; k++) {
+            sb_design d;
+            load(names[i], &d);
+            d.run.mode = modes[k];
+            if (sanitized()) d.run.until_downrange = 2.0;
+            sb_result a, b;
+            char err[1024];
+            run_ok(&d, &a);
+            assert_int_equal(sb_run_metrics(&d, &b, err, sizeof err), SB_OK);
+            for (const char *const *m = sb_metric_names(); *m; m++) {
+                double va, vb;
+                int ra, rb;
+                assert_int_equal(sb_result_metric(&a, *m, &va, &ra), SB_OK);
+                assert_int_equal(sb_result_metric(&b, *m, &vb, &rb), SB_OK);
+                assert_int_equal(ra, rb);
+                if (memcmp(&va, &vb, sizeof va) != 0) {
+                    print_error("%s %s %s: %.17g vs %.17g\n", names[i], sb_mode_name(modes[k]), *m,
+                                va, vb);
+                    fail();
+                }
+            }
+            assert_int_equal(a.nsamples, b.nsamples);
+            assert_int_equal(a.rhs_evals, b.rhs_evals);
+            sb_result_free(&a);
+            sb_result_free(&b);
+        }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -399,6 +435,7 @@ int main(void)
         cmocka_unit_test(test_separation_not_reached_is_reported),
         cmocka_unit_test(test_contact_mode_limits_interference),
         cmocka_unit_test(test_reference_designs_seated_values_and_table3_order),
+        cmocka_unit_test(test_run_metrics_gives_the_same_metrics_as_run),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -1,5 +1,5 @@
 /* gasdyn.h: one-dimensional gas dynamics of a calorically perfect gas (NACA Report 1135 forms).
- * Depends on sb_status.h only. All angles in radians; gamma > 1 is a parameter (1.4 for air).
+ * Depends on status.h only. All angles in radians; gamma > 1 is a parameter (1.4 for air).
  * Every function returns SB_OK or SB_ERR_DOMAIN (never a NaN) and writes its outputs only on
  * success. Accuracy: closed forms to machine precision unless a function says otherwise. */
 #ifndef SB_GASDYN_H

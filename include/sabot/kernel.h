@@ -61,6 +61,11 @@ typedef struct sb_result {
  * (SB_ERR_SOLVER with the reason, SB_ERR_INPUT for an invalid design) res holds what was
  * computed up to the failure and must still be freed. */
 int sb_run(const sb_design *d, sb_result *res, char *err, size_t errlen);
+/* The same run for its metrics alone, as an optimiser needs them: the samples keep the state,
+ * the clearances and the contact forces but not the aerodynamic loads (Fx, Fz, My are 0 and the
+ * regime is "off"), which saves one load evaluation per output sample. Every metric of
+ * sb_result_metric() is bit-identical to sb_run()'s. */
+int sb_run_metrics(const sb_design *d, sb_result *res, char *err, size_t errlen);
 void sb_result_free(sb_result *res);
 
 /* Metric by name, in SI (angles in deg where the name says deg):

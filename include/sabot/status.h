@@ -1,4 +1,4 @@
-/* sb_status.h: status codes and error-message helpers shared by every sabot module.
+/* status.h: status codes and error-message helpers shared by every sabot module.
  * Depends on nothing. Functions return SB_OK (0) on success and a negative sb_status on
  * failure, and fill a caller-owned message buffer (char *err, size_t errlen) with context:
  * file, line, field, value and the allowed range where they are known. */

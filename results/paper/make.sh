@@ -63,8 +63,8 @@ for d in conventional lift lift-hole hvp016; do
 done
 
 COMMIT=$(git -C "$ROOT" rev-parse --short HEAD 2>/dev/null || echo unknown)
-if [ "$COMMIT" != unknown ] && [ -n "$(git -C "$ROOT" --no-optional-locks status --porcelain -- src designs 2>/dev/null)" ]; then
-    COMMIT="$COMMIT (with uncommitted changes in src/ or designs/)"
+if [ "$COMMIT" != unknown ] && [ -n "$(git -C "$ROOT" --no-optional-locks status --porcelain -- src include app designs 2>/dev/null)" ]; then
+    COMMIT="$COMMIT (with uncommitted changes in src/, include/, app/ or designs/)"
 fi
 $PY report "$HERE" --commit "$COMMIT" --generated "$(date -u +%Y-%m-%d)"
 echo "make.sh: wrote $HERE/report.md"

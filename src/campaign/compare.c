@@ -28,7 +28,7 @@ int sb_compare_design(const char *path, double at_downrange, sb_compare_row *row
     row->coeffs_ok = sb_compute_coeffs(&d, &row->co, e2, sizeof e2) == SB_OK;
     sb_result res;
     memset(&res, 0, sizeof res);
-    st = sb_run(&d, &res, row->err, sizeof row->err);
+    st = sb_run_metrics(&d, &res, row->err, sizeof row->err);
     row->mp = res.mp;
     if (st == SB_OK && res.nsamples > 0) {
         row->ok = 1;

@@ -1,4 +1,4 @@
-/* sb_status.c: error-message helper and status names (see sb_status.h). */
+/* status.c: error-message helper and status names (see sabot/status.h). */
 #include "sabot/status.h"
 
 #include <stdarg.h>

@@ -1,5 +1,5 @@
 /* yamlutil.c: validated access to YAML config files over libyaml's document API (see
- * yamlutil.h). Depends on sb_status.h and libyaml. Every failure is one line,
+ * yamlutil.h). Depends on sabot/status.h and libyaml. Every failure is one line,
  * "FILE:LINE:COL: error: FIELD: what is wrong (allowed: ...)", with 1-based line and column
  * taken from libyaml's marks. Scalars are typed here: numbers are plain scalars that strtod
  * reads completely and that are finite; booleans are true/false/yes/no. */
@@ -591,7 +591,7 @@ static int get_number(sb_ynode parent, const char *key, const char *ctx, double 
         if (optional) return SB_OK;
         return sb_yerr(parent, field, err, errlen, "missing required field");
     }
-    double x;
+    double x = 0.0;
     int rc = sb_ynode_number(n, field, &x, err, errlen);
     if (rc != SB_OK) return rc;
     if (!(x >= lo && x <= hi)) {

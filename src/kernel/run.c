@@ -12,6 +12,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sundials/sundials_context.h>
+#include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
 #include <sunlinsol/sunlinsol_dense.h>
 #include <sunmatrix/sunmatrix_dense.h>
 #include <time.h>
@@ -26,6 +27,21 @@ enum { EV_HEEL = 0, EV_FRONT = 1, EV_SEP = 2, EV_AERO = 3, NEV = EV_AERO + SB_AE
  * tungsten alloy (E = 411 GPa, nu = 0.28): E* = 66.8 GPa; linearised line-contact stiffness
  * k = (pi/4) E* b with b the heel's arc length r_p * sector; damping ratio 0.2. */
 #define E_STAR_AL_W 66.8e9
+/* A run that handles more events than this is chattering: it stops with a message. */
+#define MAX_EVENTS 100000
+/* Relative slack on the end and output times, so a time equal to them up to round-off counts. */
+#define TIME_SLACK 1e-12
+/* RK4 fixed steps allowed per CVODE step of run.max_steps (its steps are far smaller). */
+#define RK4_STEPS_PER_MAX_STEP 50
+/* CVODE's configuration, chosen by measurement (docs/performance.md; `sabot bench`): Adams
+ * with a fixed-point (functional) iteration, no Jacobian, and a step of at most 5 output
+ * intervals. Against BDF with a dense Newton solver and a step of at most one output interval
+ * (the previous default), on the 12 shipped design x mode runs, RHS evaluations fall from 11,959
+ * to about 4,700 and every separation distance, contact time and max pitch stays within 1.5e-4
+ * of a tight reference (BDF, rtol 1e-11, one output interval); larger steps gain nothing (the
+ * kinks of the loads limit the step), smaller ones cost. The penalty contact is stiff but the
+ * fixed-point iteration converges there with the steps the error test asks for anyway. */
+#define MAX_STEP_OUTPUTS 5.0
 /* The first step of a run, from the seated state, as a fraction of an output interval. */
 #define SEATED_STEP_FRACTION 1e-3
 #define CONTACT_DAMPING_RATIO 0.2
@@ -42,6 +58,7 @@ typedef struct run_ctx {
     long rhs_evals;
     int failed;
     int debug_events; /* SABOT_DEBUG_EVENTS set: print every event on stderr */
+    int sample_loads; /* samples carry the aerodynamic loads (sb_run); 0: sb_run_metrics */
 } run_ctx;
 
 /* Pose and CG velocity from the state vector of the mode. cg/contact: y = (u, w, q, x, z,
@@ -81,6 +98,28 @@ typedef struct eval_out {
     double Fx, Fz, My;     /* totals in F about the CG */
 } eval_out;
 
+/* The penalty contact forces (mode contact, points whose contact is on): Fc[i] per point, added
+ * to the radial force *Fz and the moment about the CG *My. Frictionless: a radial force N at the
+ * point, only while the point is below the surface and pushes. */
+static void contact_forces(const run_ctx *r, const sb_pose *s, double q, double *Fc, double *Fz,
+                           double *My)
+{
+    const sb_petal *p = &r->petal;
+    double ct = cos(s->theta), st = sin(s->theta);
+    for (int i = 0; i < SB_NPOINTS; i++) {
+        Fc[i] = 0.0;
+        if (r->d->run.mode != SB_MODE_CONTACT || !r->contact_on[i]) continue;
+        double dl = sb_point_clearance(p, s, p->pt_xi[i], p->pt_r[i]);
+        double dd = point_zdot(r, s, q, p->pt_xi[i], p->pt_r[i]);
+        double N = -r->k_c * dl - r->c_c * dd;
+        if (N <= 0.0 || dl >= 0.0) continue;
+        Fc[i] = N;
+        double xb = p->mp.xi_cg - p->pt_xi[i], zb = p->pt_r[i] - p->mp.r_cg;
+        *Fz += N;
+        *My += (xb * ct - zb * st) * N;
+    }
+}
+
 static int eval_rhs(run_ctx *r, const double *y, double *dy, eval_out *eo)
 {
     r->rhs_evals++;
@@ -93,20 +132,7 @@ static int eval_rhs(run_ctx *r, const double *y, double *dy, eval_out *eo)
     if (sb_aero_loads(&r->aero, &s, &r->amode, &eo->L) != SB_OK) return -1;
     double Fx = eo->L.Fx, Fz = eo->L.Fz, My = eo->L.My;
     double ct = cos(s.theta), st = sin(s.theta);
-    for (int i = 0; i < SB_NPOINTS; i++) {
-        eo->Fc[i] = 0.0;
-        if (r->d->run.mode != SB_MODE_CONTACT || !r->contact_on[i]) continue;
-        double dl = sb_point_clearance(p, &s, p->pt_xi[i], p->pt_r[i]);
-        double dd = point_zdot(r, &s, y[2], p->pt_xi[i], p->pt_r[i]);
-        double N = -r->k_c * dl - r->c_c * dd;
-        if (N <= 0.0 || dl >= 0.0) continue;
-        eo->Fc[i] = N;
-        /* frictionless: radial force N at the point; moment about the CG (nose-up) */
-        double xb = p->mp.xi_cg - p->pt_xi[i], zb = p->pt_r[i] - p->mp.r_cg;
-        double rx = xb * ct - zb * st;
-        Fz += N;
-        My += rx * N;
-    }
+    contact_forces(r, &s, y[2], eo->Fc, &Fz, &My);
     eo->Fx = Fx;
     eo->Fz = Fz;
     eo->My = My;
@@ -230,9 +256,18 @@ static void make_sample(run_ctx *r, double t, const double *y, sb_sample *smp)
     double u, w;
     pose_of(r, y, &s, &u, &w);
     memset(smp, 0, sizeof *smp);
-    long saved = r->rhs_evals;
-    if (eval_rhs(r, y, dy, &eo) != 0) memset(&eo, 0, sizeof eo);
-    r->rhs_evals = saved; /* samples are not solver work */
+    if (r->sample_loads) {
+        long saved = r->rhs_evals;
+        if (eval_rhs(r, y, dy, &eo) != 0) memset(&eo, 0, sizeof eo);
+        r->rhs_evals = saved; /* samples are not solver work */
+    } else {
+        /* metrics only (sb_run_metrics): no aerodynamic loads in the samples, only what the
+         * metrics read (state, clearances, contact forces) */
+        memset(&eo, 0, sizeof eo);
+        eo.L.regime = SB_REGIME_OFF;
+        double Fz = 0.0, My = 0.0;
+        contact_forces(r, &s, y[2], eo.Fc, &Fz, &My);
+    }
     const sb_petal *p = &r->petal;
     smp->t = t;
     smp->downrange = r->aero.V * t;
@@ -465,11 +500,15 @@ static int run_cvode(run_ctx *r, double *y0, sb_result *res, char *err, size_t e
     if (SUNContext_Create(NULL, &sctx) != 0)
         return sb_fail(err, errlen, SB_ERR_SOLVER, "cannot create SUNDIALS context");
     N_Vector y = N_VNew_Serial(NEQ, sctx), atol = N_VNew_Serial(NEQ, sctx);
+    SUNNonlinearSolver NLS = SUNNonlinSol_FixedPoint(y, 0, sctx);
+    /* a dense linear solver is attached although the fixed-point iteration never calls it:
+     * with it CVODE's iteration takes fewer corrections (measured on the conventional petal,
+     * mode cg: 372 RHS evaluations with it, 553 without, the same metrics within 1e-4) */
     SUNMatrix A = SUNDenseMatrix(NEQ, NEQ, sctx);
     SUNLinearSolver LS = SUNLinSol_Dense(y, A, sctx);
-    void *cv = CVodeCreate(CV_BDF, sctx);
+    void *cv = CVodeCreate(CV_ADAMS, sctx);
     int status = SB_OK;
-    if (!y || !atol || !A || !LS || !cv) {
+    if (!y || !atol || !NLS || !A || !LS || !cv) {
         status = sb_fail(err, errlen, SB_ERR_NOMEM, "cannot allocate the CVODE solver");
         goto done;
     }
@@ -499,8 +538,9 @@ static int run_cvode(run_ctx *r, double *y0, sb_result *res, char *err, size_t e
     memcpy(N_VGetArrayPointer(y), y0, NEQ * sizeof(double));
     if (CVodeInit(cv, cv_rhs, t0, y) != 0 || CVodeSVtolerances(cv, d->run.rtol, atol) != 0 ||
         CVodeSetUserData(cv, r) != 0 || CVodeSetLinearSolver(cv, LS, A) != 0 ||
-        CVodeRootInit(cv, NEV, cv_root) != 0 || CVodeSetStopTime(cv, t_end) != 0 ||
-        CVodeSetMaxNumSteps(cv, d->run.max_steps) != 0 || CVodeSetMaxStep(cv, dt_out) != 0) {
+        CVodeSetNonlinearSolver(cv, NLS) != 0 || CVodeRootInit(cv, NEV, cv_root) != 0 ||
+        CVodeSetStopTime(cv, t_end) != 0 || CVodeSetMaxNumSteps(cv, d->run.max_steps) != 0 ||
+        CVodeSetMaxStep(cv, MAX_STEP_OUTPUTS * dt_out) != 0) {
         status = sb_fail(err, errlen, SB_ERR_SOLVER, "CVODE setup failed");
         goto done;
     }
@@ -510,7 +550,7 @@ static int run_cvode(run_ctx *r, double *y0, sb_result *res, char *err, size_t e
     int rootsfound[NEV];
     long nsteps_total = 1; /* the seated step */
     double impulse = 0.0, t_last = 0.0, fc_last = 0.0;
-    while (t < t_end * (1.0 - 1e-12)) {
+    while (t < t_end * (1.0 - TIME_SLACK)) {
         if (tout > t_end) tout = t_end;
         int flag = CVode(cv, tout, y, &t, CV_NORMAL);
         long ns = 0;
@@ -539,9 +579,10 @@ static int run_cvode(run_ctx *r, double *y0, sb_result *res, char *err, size_t e
                                  d->run.max_steps, t);
                 break;
             }
-            if (res->events > 100000) {
-                status = sb_fail(err, errlen, SB_ERR_SOLVER,
-                                 "event limit (100000) reached at t = %.6g s (chattering)", t);
+            if (res->events > MAX_EVENTS) {
+                status =
+                    sb_fail(err, errlen, SB_ERR_SOLVER,
+                            "event limit (%d) reached at t = %.6g s (chattering)", MAX_EVENTS, t);
                 break;
             }
             /* re-initialise: no step straddles the discontinuity of the loads */
@@ -574,6 +615,7 @@ static int run_cvode(run_ctx *r, double *y0, sb_result *res, char *err, size_t e
     finish(r, t, N_VGetArrayPointer(y), &tk, res);
 done:
     if (cv) CVodeFree(&cv);
+    if (NLS) SUNNonlinSolFree(NLS);
     if (LS) SUNLinSolFree(LS);
     if (A) SUNMatDestroy(A);
     if (y) N_VDestroy(y);
@@ -631,7 +673,7 @@ static int run_rk4(run_ctx *r, double *y, sb_result *res, char *err, size_t errl
     double tnext_out = dt_out, impulse = 0.0, fc_last = smp.contact_force;
     long steps = 1; /* the seated step */
     int dir[NEV];
-    while (t < t_end * (1.0 - 1e-12)) {
+    while (t < t_end * (1.0 - TIME_SLACK)) {
         double hs = fmin(h, t_end - t);
         if (t + hs > tnext_out) hs = tnext_out - t;
         double y1[NEQ];
@@ -657,18 +699,20 @@ static int run_rk4(run_ctx *r, double *y, sb_result *res, char *err, size_t errl
                     if (f >= 0.0 && f <= 1.0) te = fmin(te, t + f * hs);
                 }
             handle_events(r, dir, te, &tk, res);
-            if (res->events > 100000)
+            if (res->events > MAX_EVENTS)
                 return sb_fail(err, errlen, SB_ERR_SOLVER,
-                               "event limit (100000) reached at t = %.6g s", t);
+                               "event limit (%d) reached at t = %.6g s (chattering)", MAX_EVENTS,
+                               t);
         }
         t += hs;
         steps++;
         memcpy(y, y1, sizeof y1);
         memcpy(g0, g1, sizeof g1);
-        if (steps > d->run.max_steps * 50)
+        if (steps > d->run.max_steps * RK4_STEPS_PER_MAX_STEP)
             return sb_fail(err, errlen, SB_ERR_SOLVER,
-                           "RK4 step limit (50 x run.max_steps) reached at t = %.6g s", t);
-        if (t >= tnext_out * (1.0 - 1e-12) || t >= t_end * (1.0 - 1e-12)) {
+                           "RK4 step limit (%d x run.max_steps) reached at t = %.6g s",
+                           RK4_STEPS_PER_MAX_STEP, t);
+        if (t >= tnext_out * (1.0 - TIME_SLACK) || t >= t_end * (1.0 - TIME_SLACK)) {
             make_sample(r, t, y, &smp);
             impulse += 0.5 * (fc_last + smp.contact_force) * (t - (tnext_out - dt_out));
             fc_last = smp.contact_force;
@@ -690,7 +734,7 @@ static double now_s(void)
     return ts.tv_sec + 1e-9 * ts.tv_nsec;
 }
 
-int sb_run(const sb_design *d, sb_result *res, char *err, size_t errlen)
+static int run_with(const sb_design *d, int sample_loads, sb_result *res, char *err, size_t errlen)
 {
     double t0 = now_s();
     memset(res, 0, sizeof *res);
@@ -698,6 +742,7 @@ int sb_run(const sb_design *d, sb_result *res, char *err, size_t errlen)
     if (!r) return sb_fail(err, errlen, SB_ERR_NOMEM, "out of memory");
     double y[NEQ];
     int rc = setup(r, d, y, res, err, errlen);
+    r->sample_loads = sample_loads;
     if (rc == SB_OK) {
         if (d->run.integrator == SB_INTEGRATOR_RK4)
             rc = run_rk4(r, y, res, err, errlen);
@@ -708,6 +753,16 @@ int sb_run(const sb_design *d, sb_result *res, char *err, size_t errlen)
     free(r);
     res->wall_time = now_s() - t0;
     return rc;
+}
+
+int sb_run(const sb_design *d, sb_result *res, char *err, size_t errlen)
+{
+    return run_with(d, 1, res, err, errlen);
+}
+
+int sb_run_metrics(const sb_design *d, sb_result *res, char *err, size_t errlen)
+{
+    return run_with(d, 0, res, err, errlen);
 }
 
 void sb_result_free(sb_result *res)
@@ -805,7 +860,7 @@ int sb_result_at_downrange(const sb_result *res, double downrange, sb_sample *ou
     }
     double f = (downrange - s[lo].downrange) / (s[hi].downrange - s[lo].downrange);
     *out = s[lo];
-#define LERP(fld) out->fld = s[lo].fld + f * (s[hi].fld - s[lo].fld)
+#define LERP(fld) (out->fld = s[lo].fld + f * (s[hi].fld - s[lo].fld))
     LERP(t);
     LERP(downrange);
     LERP(x);

@@ -31,7 +31,7 @@ static const double GL_X[4] = {-0.8611363115940526, -0.3399810435848563, 0.33998
 static const double GL_W[4] = {0.3478548451374538, 0.6521451548625461, 0.6521451548625461,
                                0.3478548451374538};
 /* Panels for the quadrature of continuous gap distributions and of the cavity. Measured with
- * 4 points a panel (README, "Numerical accuracy"): the quasi-1-D distribution integrates to
+ * 4 points a panel (docs/model.md section 7): the quasi-1-D distribution integrates to
  * < 1e-9 relative, the detached one (square-root behaviour at the sonic exit) to < 1e-4. */
 #define QUAD_PANELS 8
 
@@ -285,7 +285,10 @@ static void set_uniform(sb_gap_flow *g, sb_regime r, double p)
     g->pc[0] = p;
 }
 
-int sb_gap_solve(const sb_gap_in *in, sb_gap_flow *g)
+/* The regimes decided before any shock of the train is solved (no gap, diverging, sealed or
+ * closed, blocked, detached, unstarted): fills g and returns 1; otherwise fills the common
+ * fields and returns 0 (the attached train follows). */
+static int gap_regime_before_train(const sb_gap_in *in, sb_gap_flow *g)
 {
     const double M1 = in->M1, p1 = in->p1, gamma = in->gamma;
     const double h_in = in->h_in, h_e = in->h_e, Lw = in->Lw;
@@ -309,66 +312,78 @@ int sb_gap_solve(const sb_gap_in *in, sb_gap_flow *g)
     double alpha = g->alpha;
     if (h_in <= 0.0) {
         g->regime = (h_e <= 0.0) ? SB_REGIME_NO_GAP : SB_REGIME_DIVERGING;
-        return SB_OK;
+        return 1;
     }
     if (alpha <= 0.0) {
         g->regime = SB_REGIME_DIVERGING;
-        return SB_OK;
+        return 1;
     }
     double ta = tan(alpha);
     int closed = h_e <= 0.0;
     if (closed) g->x_end = fmin(Lw, h_in / ta);
-    double p02 = stagnation_pressure(M1, gamma, p1);
     if (in->venting == SB_VENT_NONE && closed) {
         /* sealed dead-end cavity: stagnation pressure to the closure point (it needs no
          * supersonic core, so the viscous limit does not apply) */
-        set_uniform(g, SB_REGIME_CLOSED, p02);
-        return SB_OK;
+        set_uniform(g, SB_REGIME_CLOSED, stagnation_pressure(M1, gamma, p1));
+        return 1;
     }
     if (h_in < in->h_v) {
         /* viscous limit: a gap thinner than the boundary layer has no supersonic core; the
          * slots between the petals vent it (docs/model.md, the viscous limit) */
         g->regime = SB_REGIME_BLOCKED;
-        return SB_OK;
+        return 1;
     }
     if (in->venting == SB_VENT_NONE) {
         if (in->detached) {
-            set_subsonic(g, SB_REGIME_DETACHED, p02);
-            return SB_OK;
+            set_subsonic(g, SB_REGIME_DETACHED, stagnation_pressure(M1, gamma, p1));
+            return 1;
         }
         if (!in->started) {
-            set_subsonic(g, SB_REGIME_UNSTARTED, p02);
-            return SB_OK;
+            set_subsonic(g, SB_REGIME_UNSTARTED, stagnation_pressure(M1, gamma, p1));
+            return 1;
         }
     } else if (in->detached) {
         if (closed) {
             /* closed with alpha > theta_max: normal-shock pressure held to the closure point */
             set_uniform(g, SB_REGIME_CLOSED, p1 * normal_shock_p_ratio(M1, gamma));
-            return SB_OK;
+            return 1;
         }
-        set_subsonic(g, SB_REGIME_DETACHED, p02);
-        return SB_OK;
+        set_subsonic(g, SB_REGIME_DETACHED, stagnation_pressure(M1, gamma, p1));
+        return 1;
     }
+    return 0;
+}
 
+/* Cell-count test of the attached train, continuous in the state: the first cell (face front
+ * end to the first return of the reflected shock) times the cap against the face length. Sets
+ * g->x_cap; returns 1 when the train needs more cells than the cap (the quasi-1-D limit). Used
+ * by the loads and by the event function alike, so that the two agree bit for bit. */
+static int train_beyond_cap(const sb_gap_in *in, sb_gap_flow *g)
+{
+    double alpha = g->alpha, ta = tan(alpha);
+    int cap = cell_cap(in->max_cells);
+    sb_oblique_shock o1, o2;
+    if (sb_gas_oblique_shock(in->M1, alpha, in->gamma, 0, &o1) != SB_OK ||
+        sb_gas_oblique_shock(o1.M2, alpha, in->gamma, 0, &o2) != SB_OK)
+        return 0;
+    double xp1 = in->h_in / tan(o1.beta), tb = tan(o2.beta - alpha);
+    double x_first = (in->h_in + xp1 * tb) / (tb + ta);
+    g->x_cap = cap * x_first;
+    return g->x_cap < g->x_end;
+}
+
+int sb_gap_solve(const sb_gap_in *in, sb_gap_flow *g)
+{
+    if (gap_regime_before_train(in, g)) return SB_OK;
+    const double M1 = in->M1, p1 = in->p1, gamma = in->gamma;
+    const double h_in = in->h_in, alpha = g->alpha, ta = tan(alpha);
+    int cap = cell_cap(in->max_cells);
+    double x_end = g->x_end;
     /* Attached: the regular train. Points k = 1, 2, ... alternate face (odd) / projectile (even)
      * from the face's front end. Odd shocks leave the face into flow parallel to the axis; even
      * shocks leave the projectile into flow parallel to the face. The face between successive
      * odd points carries the pressure behind the odd shock that leaves the first of them. */
-    int cap = cell_cap(in->max_cells);
-    double x_end = g->x_end;
-    /* Cell-count test, continuous in the state: the first cell (face front end to the first
-     * return of the reflected shock) times the cap against the face length. */
-    int quasi1d = 0;
-    {
-        sb_oblique_shock o1, o2;
-        if (sb_gas_oblique_shock(M1, alpha, gamma, 0, &o1) == SB_OK &&
-            sb_gas_oblique_shock(o1.M2, alpha, gamma, 0, &o2) == SB_OK) {
-            double xp1 = h_in / tan(o1.beta), tb = tan(o2.beta - alpha);
-            double x_first = (h_in + xp1 * tb) / (tb + ta);
-            g->x_cap = cap * x_first;
-            quasi1d = g->x_cap < x_end;
-        }
-    }
+    int quasi1d = train_beyond_cap(in, g);
     if (quasi1d) {
         /* Quasi-1-D limit of the train (thin gap): the weak-wave train in a converging channel
          * tends to isentropic area-change compression, dA/A = sqrt(M^2-1) dnu with a turn of
@@ -408,8 +423,7 @@ int sb_gap_solve(const sb_gap_in *in, sb_gap_flow *g)
         g->p0_exit = stem_total_pressure(&prev, gamma);
         return SB_OK;
     }
-    double p_face = p1; /* pressure on the face in the current cell */
-    int k = 1;          /* index of prev */
+    int k = 1; /* index of prev */
     for (;;) {
         /* prev is regular: the shock leaving it reaches the opposite wall at the next point */
         sb_oblique_shock os;
@@ -433,8 +447,7 @@ int sb_gap_solve(const sb_gap_in *in, sb_gap_flow *g)
                 break;
             }
             if (k > 1) g->xb[g->ncells] = prev.x;
-            p_face = next.p;
-            g->pc[g->ncells++] = p_face;
+            g->pc[g->ncells++] = next.p;
         }
         if (next.m < 0.0) {
             /* the reflection at next cannot be regular: the Mach stem stands between prev and
@@ -775,8 +788,11 @@ void sb_aero_events(const sb_aero_ctx *c, const sb_pose *s, const sb_aero_mode *
     if (w.M > 1.0 && sb_gas_theta_max(w.M, c->gamma, &tmax, &bmax) == SB_OK)
         g[SB_AEV_DETACH] = tmax - alpha;
     if (in.h_in > 0.0 && alpha > 0.0) {
+        /* only the regime and the cell-cap test: the events need no shock train */
         sb_gap_flow gf;
-        sb_gap_solve(&in, &gf);
+        if (!gap_regime_before_train(&in, &gf)) {
+            gf.regime = train_beyond_cap(&in, &gf) ? SB_REGIME_QUASI1D : SB_REGIME_ATTACHED;
+        }
         if (c->design->model.venting == SB_VENT_NONE && in.h_e > 0.0 && !m->detached) {
             if (m->started) {
                 /* the mass-flow test is of the inviscid channel, as in sb_aero_classify */

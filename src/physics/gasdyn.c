@@ -1,7 +1,7 @@
 /* gasdyn.c: gas dynamics of a calorically perfect gas (see gasdyn.h): isentropic flow and the
  * area-Mach relation, normal and oblique shocks, maximum and sonic deflection, Prandtl-Meyer
  * expansion. Relations in the NACA Report 1135 forms.
- * Depends on sb_status.h and libm only. No state: every function is re-entrant. */
+ * Depends on sabot/status.h and libm only. No state: every function is re-entrant. */
 #include "sabot/gasdyn.h"
 
 #include <math.h>
