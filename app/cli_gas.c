@@ -11,8 +11,8 @@
 
 #include "cli.h"
 #include "sabot/gasdyn.h"
+#include "sabot/units.h"
 
-#define GAS_DEG (180.0 / 3.14159265358979323846)
 #define GAS_MAX_POS 2
 #define GAS_MAX_FIELDS 12
 #define GAS_ERRLEN 256
@@ -95,18 +95,18 @@ static int run_normal(const gas_args *a, gas_out *o, char *err, size_t errlen)
 static int run_oblique(const gas_args *a, gas_out *o, char *err, size_t errlen)
 {
     sb_oblique_shock r;
-    int rc = sb_gas_oblique_shock_msg(a->pos[0], a->pos[1] / GAS_DEG, a->gamma, a->strong, &r, err,
-                                      errlen);
+    int rc = sb_gas_oblique_shock_msg(a->pos[0], a->pos[1] / SB_DEG_PER_RAD, a->gamma, a->strong,
+                                      &r, err, errlen);
     if (rc) return rc;
     put_num(o, "M1", "M", a->pos[0], "");
     put_num(o, "theta", "theta_deg", a->pos[1], "deg");
     put_num(o, "gamma", "gamma", a->gamma, "");
     put_str(o, "branch", "branch", a->strong ? "strong" : "weak");
-    put_num(o, "beta", "beta_deg", r.beta * GAS_DEG, "deg");
+    put_num(o, "beta", "beta_deg", r.beta * SB_DEG_PER_RAD, "deg");
     put_num(o, "p2/p1", "p2_p1", r.p2_p1, "");
     put_num(o, "M2", "M2", r.M2, "");
     put_num(o, "p02/p01", "p02_p01", r.p02_p01, "");
-    put_num(o, "theta_max", "theta_max_deg", r.theta_max * GAS_DEG, "deg");
+    put_num(o, "theta_max", "theta_max_deg", r.theta_max * SB_DEG_PER_RAD, "deg");
     return SB_OK;
 }
 
@@ -118,9 +118,10 @@ static int run_thetamax(const gas_args *a, gas_out *o, char *err, size_t errlen)
     if ((rc = sb_gas_theta_sonic_msg(a->pos[0], a->gamma, &tson, &bson, err, errlen))) return rc;
     put_num(o, "M1", "M", a->pos[0], "");
     put_num(o, "gamma", "gamma", a->gamma, "");
-    put_num(o, "theta_max", "theta_max_deg", tmax * GAS_DEG, "deg");
-    put_num(o, "beta", "beta_deg", bmax * GAS_DEG, "deg (at theta_max)");
-    put_num(o, "theta_sonic", "theta_sonic_deg", tson * GAS_DEG, "deg (M2 = 1, weak branch)");
+    put_num(o, "theta_max", "theta_max_deg", tmax * SB_DEG_PER_RAD, "deg");
+    put_num(o, "beta", "beta_deg", bmax * SB_DEG_PER_RAD, "deg (at theta_max)");
+    put_num(o, "theta_sonic", "theta_sonic_deg", tson * SB_DEG_PER_RAD,
+            "deg (M2 = 1, weak branch)");
     return SB_OK;
 }
 
@@ -132,15 +133,16 @@ static int run_pm(const gas_args *a, gas_out *o, char *err, size_t errlen)
     if ((rc = sb_gas_mach_angle_msg(a->pos[0], &mu, err, errlen))) return rc;
     put_num(o, "M", "M", a->pos[0], "");
     put_num(o, "gamma", "gamma", a->gamma, "");
-    put_num(o, "nu", "nu_deg", nu * GAS_DEG, "deg");
-    put_num(o, "mu", "mu_deg", mu * GAS_DEG, "deg");
+    put_num(o, "nu", "nu_deg", nu * SB_DEG_PER_RAD, "deg");
+    put_num(o, "mu", "mu_deg", mu * SB_DEG_PER_RAD, "deg");
     return SB_OK;
 }
 
 static int run_pm_inverse(const gas_args *a, gas_out *o, char *err, size_t errlen)
 {
     double M;
-    int rc = sb_gas_prandtl_meyer_inverse_msg(a->pos[0] / GAS_DEG, a->gamma, &M, err, errlen);
+    int rc =
+        sb_gas_prandtl_meyer_inverse_msg(a->pos[0] / SB_DEG_PER_RAD, a->gamma, &M, err, errlen);
     if (rc) return rc;
     put_num(o, "nu", "nu_deg", a->pos[0], "deg");
     put_num(o, "gamma", "gamma", a->gamma, "");

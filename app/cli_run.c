@@ -8,10 +8,10 @@
 #include "cli.h"
 #include "core/fsutil.h"
 #include "sabot/kernel.h"
+#include "sabot/units.h"
 #include "sabot/output.h"
 
 #define ERRLEN 1024
-#define RAD2DEG (180.0 / M_PI)
 
 static void run_usage(FILE *f)
 {
@@ -46,7 +46,7 @@ static void print_summary(const sb_design *d, const sb_result *r)
         printf("separation distance    not reached by %.3f m (clearance %.2f mm)\n",
                r->final_downrange, d->run.separation_clearance * 1e3);
     printf("max pitch              %.3f deg to separation, %.3f deg over the run\n",
-           r->max_theta_to_sep * RAD2DEG, r->max_theta * RAD2DEG);
+           r->max_theta_to_sep * SB_DEG_PER_RAD, r->max_theta * SB_DEG_PER_RAD);
     printf("gap viscous limit h_v  %.4f mm%s\n", r->gap_threshold * 1e3,
            d->model.gap_threshold == SB_AUTO ? " (auto: boundary layer at the heel)" : "");
     printf("axial velocity lost    %.3f m/s\n", r->axial_velocity_lost);

@@ -1,13 +1,13 @@
 /* compare.c: the design comparison table (see compare.h).
  * Depends on kernel.h, design.h and jansson. */
 #include "sabot/compare.h"
+#include "sabot/units.h"
 
 #include <jansson.h>
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
 
-#define RAD_TO_DEG (180.0 / 3.14159265358979323846)
 #define KG_TO_G 1e3
 #define M_TO_MM 1e3
 #define S_TO_MS 1e3
@@ -131,11 +131,12 @@ static int cell(const sb_compare_row *r, int j, int md, char *buf, size_t len)
         snprintf(buf, len, "%.4f", r->separation_distance);
         return 1;
     case 11:
-        snprintf(buf, len, "%.2f", r->max_theta * RAD_TO_DEG);
+        snprintf(buf, len, "%.2f", r->max_theta * SB_DEG_PER_RAD);
         return 1;
     case 12:
     case 13:
-        snprintf(buf, len, "%.3f%s", j == 12 ? r->z_disp_at * M_TO_MM : r->theta_at * RAD_TO_DEG,
+        snprintf(buf, len, "%.3f%s",
+                 j == 12 ? r->z_disp_at * M_TO_MM : r->theta_at * SB_DEG_PER_RAD,
                  md && r->at_clamped < r->at_downrange ? " (c)" : "");
         return 1;
     case 14:
@@ -275,11 +276,11 @@ static void write_json(const sb_compare_row *rows, size_t n, FILE *f)
             json_object_set_new(o, "separation_reached", json_boolean(r->separation_reached));
             json_object_set_new(o, "separation_distance_m",
                                 r->separation_reached ? num(r->separation_distance) : json_null());
-            json_object_set_new(o, "max_pitch_deg", num(r->max_theta * RAD_TO_DEG));
+            json_object_set_new(o, "max_pitch_deg", num(r->max_theta * SB_DEG_PER_RAD));
             json_object_set_new(o, "at_downrange_m", num(r->at_downrange));
             json_object_set_new(o, "at_downrange_used_m", num(r->at_clamped));
             json_object_set_new(o, "z_displacement_at_m", num(r->z_disp_at));
-            json_object_set_new(o, "pitch_at_deg", num(r->theta_at * RAD_TO_DEG));
+            json_object_set_new(o, "pitch_at_deg", num(r->theta_at * SB_DEG_PER_RAD));
             json_object_set_new(o, "axial_velocity_lost_mps", num(r->vlost));
             json_object_set_new(o, "run_end_m", num(r->final_downrange));
         }

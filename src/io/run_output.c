@@ -10,6 +10,7 @@
 
 #include "core/fsutil.h"
 #include "sabot/output.h"
+#include "sabot/units.h"
 
 static const char *point_name(int p)
 {
@@ -42,9 +43,9 @@ json_t *sb_result_summary_json(const sb_design *d, const sb_result *res)
                                                 : json_null());
     json_object_set_new(o, "separation_reached", json_boolean(res->separation_reached));
     json_object_set_new(o, "separation_clearance_m", json_real(d->run.separation_clearance));
-    json_object_set_new(o, "max_theta_deg", json_real(res->max_theta * 180.0 / M_PI));
+    json_object_set_new(o, "max_theta_deg", json_real(res->max_theta * SB_DEG_PER_RAD));
     json_object_set_new(o, "max_theta_to_separation_deg",
-                        json_real(res->max_theta_to_sep * 180.0 / M_PI));
+                        json_real(res->max_theta_to_sep * SB_DEG_PER_RAD));
     json_object_set_new(o, "gap_threshold_m", json_real(res->gap_threshold));
     json_object_set_new(o, "final_downrange_m", json_real(res->final_downrange));
     json_object_set_new(o, "axial_velocity_lost_mps", json_real(res->axial_velocity_lost));
@@ -70,9 +71,9 @@ int sb_result_write_csv(const sb_result *res, FILE *f)
         const sb_sample *s = &res->samples[i];
         fprintf(f,
                 "%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%s,%d",
-                s->t, s->downrange, s->x, s->z, s->theta * 180.0 / M_PI, s->u, s->w,
-                s->q * 180.0 / M_PI, s->vx, s->heel_clearance, s->front_clearance, s->min_clearance,
-                s->Fx, s->Fz, s->My, sb_regime_name(s->regime), s->reflections);
+                s->t, s->downrange, s->x, s->z, s->theta * SB_DEG_PER_RAD, s->u, s->w,
+                s->q * SB_DEG_PER_RAD, s->vx, s->heel_clearance, s->front_clearance,
+                s->min_clearance, s->Fx, s->Fz, s->My, sb_regime_name(s->regime), s->reflections);
         if (contact) fprintf(f, ",%.9g", s->contact_force);
         fputc('\n', f);
     }

@@ -5,6 +5,7 @@
  * Depends on aero.h, geometry.h, design.h, kernel.h; SUNDIALS 6 (cvode, nvecserial, dense).
  * Re-entrant: each run owns its SUNContext, solver memory and buffers; no globals. */
 #include "sabot/kernel.h"
+#include "sabot/units.h"
 
 #include <cvode/cvode.h>
 #include <math.h>
@@ -364,7 +365,7 @@ static int setup(run_ctx *r, const sb_design *d, double *y0, sb_result *res, cha
     if (rc != SB_OK) return rc;
     const sb_massprops *mp = &r->petal.mp;
     double b = r->petal.r_p * 2.0 * r->petal.zeta;
-    r->k_c = d->contact.stiffness > 0.0 ? d->contact.stiffness : 0.25 * M_PI * E_STAR_AL_W * b;
+    r->k_c = d->contact.stiffness > 0.0 ? d->contact.stiffness : 0.25 * SB_PI * E_STAR_AL_W * b;
     r->c_c = d->contact.damping >= 0.0 ? d->contact.damping
                                        : 2.0 * CONTACT_DAMPING_RATIO * sqrt(r->k_c * mp->mass);
     r->lever_x = r->petal.pt_xi[SB_POINT_HEEL] - mp->xi_cg;
@@ -811,9 +812,9 @@ int sb_result_metric(const sb_result *res, const char *name, double *value, int 
         v = res->separation_time;
         ok = res->separation_reached;
     } else if (!strcmp(name, "max_theta_deg"))
-        v = res->max_theta * 180.0 / M_PI;
+        v = res->max_theta * SB_DEG_PER_RAD;
     else if (!strcmp(name, "max_theta_to_separation_deg"))
-        v = res->max_theta_to_sep * 180.0 / M_PI;
+        v = res->max_theta_to_sep * SB_DEG_PER_RAD;
     else if (!strcmp(name, "final_downrange_m"))
         v = res->final_downrange;
     else if (!strcmp(name, "axial_velocity_lost_mps"))
@@ -903,7 +904,7 @@ int sb_compute_coeffs(const sb_design *d, sb_coeffs *c, char *err, size_t errlen
         } else {
             double g = d->flight.gamma, M = d->flight.mach;
             c->q_inf = 0.5 * g * d->flight.p_inf * M * M;
-            c->S_ref = M_PI * d->geom.R_b * d->geom.R_b;
+            c->S_ref = SB_PI * d->geom.R_b * d->geom.R_b;
             c->L_ref = d->geom.L;
             c->Fx = L.Fx;
             c->Fz = L.Fz;

@@ -10,6 +10,7 @@
  * pressure and by composite Gauss-Legendre quadrature otherwise. All loads are relative to
  * p_inf. The relative wind is the one at the CG (the q x r term is left out, docs/model.md s5). */
 #include "sabot/aero.h"
+#include "sabot/units.h"
 
 #include <math.h>
 #include <string.h>
@@ -116,7 +117,7 @@ static double stagnation_pressure(double M, double gamma, double p)
 
 static double chamber_pressure(const sb_aero_ctx *c, const wind *w)
 {
-    if (fabs(w->theta_rel) >= M_PI / 2) return c->p_inf;
+    if (fabs(w->theta_rel) >= SB_PI / 2) return c->p_inf;
     double ct = cos(w->theta_rel);
     double p02 = stagnation_pressure(w->M, c->gamma, c->p_inf);
     return c->p_inf + c->design->model.eta * (p02 - c->p_inf) * ct * ct;
@@ -575,9 +576,9 @@ static void cavity_load(const sb_aero_ctx *c, const sb_gap_flow *g, double pcham
         for (int q = 0; q < 4; q++) {
             double xi = mid + 0.5 * hp * GL_X[q];
             double w = 0.5 * hp * GL_W[q];
-            double ph = M_PI * (xi - xc) / l;
+            double ph = SB_PI * (xi - xc) / l;
             double r = pt->r_p + h * sin(ph);
-            double drdxi = h * M_PI / l * cos(ph);
+            double drdxi = h * SB_PI / l * cos(ph);
             /* traversal dxi = -w, dr = -drdxi w; normal*ds = (-dr, dxi) */
             double nds_xi = drdxi * w, nds_r = -w;
             double p = pchamber >= 0.0

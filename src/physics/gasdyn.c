@@ -3,12 +3,10 @@
  * expansion. Relations in the NACA Report 1135 forms.
  * Depends on sabot/status.h and libm only. No state: every function is re-entrant. */
 #include "sabot/gasdyn.h"
+#include "sabot/units.h"
 
 #include <math.h>
 #include <stddef.h>
-
-static const double SB_PI = 3.14159265358979323846;
-static const double RAD2DEG = 180.0 / 3.14159265358979323846;
 
 /* Iterative solvers: safeguarded Newton, at most this many steps (bisection guarantees the
  * bracket shrinks, so the cap is never reached on a proper bracket). */
@@ -320,17 +318,17 @@ int sb_gas_oblique_shock_msg(double M1, double theta, double gamma, int strong,
         return sb_fail(err, errlen, SB_ERR_DOMAIN,
                        "deflection theta = %g is not a finite number (allowed: 0 <= theta <= "
                        "theta_max = %.6g deg at M1 = %g)",
-                       theta, theta_max * RAD2DEG, M1);
+                       theta, theta_max * SB_DEG_PER_RAD, M1);
     if (theta < 0.0)
         return sb_fail(err, errlen, SB_ERR_DOMAIN,
                        "deflection %g deg is negative: the flow turns away, an expansion, not a "
                        "shock (allowed: 0 <= theta <= theta_max = %.6g deg at M1 = %g)",
-                       theta * RAD2DEG, theta_max * RAD2DEG, M1);
+                       theta * SB_DEG_PER_RAD, theta_max * SB_DEG_PER_RAD, M1);
     if (theta > theta_max)
         return sb_fail(err, errlen, SB_ERR_DOMAIN,
                        "deflection %g deg exceeds theta_max = %.6g deg at M1 = %g (detached shock; "
                        "allowed: 0 <= theta <= theta_max)",
-                       theta * RAD2DEG, theta_max * RAD2DEG, M1);
+                       theta * SB_DEG_PER_RAD, theta_max * SB_DEG_PER_RAD, M1);
     double mu = asin(1.0 / M1);
     double beta;
     if (theta == 0.0) {
@@ -387,7 +385,7 @@ int sb_gas_oblique_deflection_msg(double M1, double beta, double gamma, double *
         return sb_fail(err, errlen, SB_ERR_DOMAIN,
                        "wave angle %g deg is not allowed at M1 = %g (allowed: the Mach angle %.6g "
                        "deg <= beta <= 90 deg)",
-                       beta * RAD2DEG, M1, mu * RAD2DEG);
+                       beta * SB_DEG_PER_RAD, M1, mu * SB_DEG_PER_RAD);
     *theta = deflection(M1, beta, gamma);
     return SB_OK;
 }
@@ -514,7 +512,7 @@ int sb_gas_prandtl_meyer_inverse_msg(double nu, double gamma, double *M, char *e
         return sb_fail(err, errlen, SB_ERR_DOMAIN,
                        "Prandtl-Meyer angle nu = %g deg is not allowed (allowed: 0 <= nu < nu_max "
                        "= %.6g deg for gamma = %g)",
-                       nu * RAD2DEG, nu_max * RAD2DEG, gamma);
+                       nu * SB_DEG_PER_RAD, nu_max * SB_DEG_PER_RAD, gamma);
     if (nu == 0.0) {
         *M = 1.0;
         return SB_OK;
