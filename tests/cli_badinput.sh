@@ -115,6 +115,12 @@ dvar scoopoff 's/^    position_mm: 12 .*/    position_mm: 44/'
 expect "$D/scoopoff.yaml:$(ln "$D/scoopoff.yaml" 'position_mm: 44')" "geometry.scoop.position_mm" "" -- run "$D/scoopoff.yaml"
 dvar rsout 's/^    radius_mm: 11.0 .*/    radius_mm: 13/'
 expect "$D/rsout.yaml:$(ln "$D/rsout.yaml" 'radius_mm: 13')" "geometry.scoop.radius_mm" "" -- run "$D/rsout.yaml"
+# the ring's chamfer must lie on the ring, ahead of the scoop (inner or outer): one test of what
+# can be built (geometry.h), located at the chamfer's angle by run and coeffs alike
+dvar chamferin 's/^    chamfer_side: outer/    chamfer_side: inner/; s/^    chamfer_angle_deg: 25 /    chamfer_angle_deg: 5 /'
+expect "$D/chamferin.yaml:$(ln "$D/chamferin.yaml" 'chamfer_angle_deg: 5 ')" "geometry.ring.chamfer_angle_deg" "inner chamfer of height 1.5 mm 17.1451 mm long, longer than the ring" -- run "$D/chamferin.yaml"
+dvar chamferout 's/^    position_mm: 12 .*/    position_mm: 3/'
+expect "$D/chamferout.yaml:$(ln "$D/chamferout.yaml" 'chamfer_angle_deg: 25')" "geometry.ring.chamfer_angle_deg" "longer than the ring ahead of the scoop, scoop.position_mm = 3" -- coeffs "$D/chamferout.yaml"
 dvar enum 's/^  leading_edge: ring .*/  leading_edge: rnig/'
 expect "$D/enum.yaml:$(ln "$D/enum.yaml" 'rnig')" "geometry.leading_edge" "did you mean 'ring'" -- run "$D/enum.yaml"
 dvar mode 's/^  mode: cg .*/  mode: contakt/'

@@ -14,9 +14,8 @@
 #include <cmocka.h>
 
 #include "sabot/design.h"
+#include "sabot/units.h"
 
-#define MM 1e-3
-#define DEG (3.14159265358979323846 / 180.0)
 /* Tolerance on SI values from the shipped files: they are exact decimal conversions, so a few
  * ulps at most. */
 #define TOL 1e-15
@@ -149,9 +148,9 @@ static void assert_reference_mach3(const sb_design *d)
     assert_near(d->geom.r_p, 4.0e-3, TOL);
     assert_near(d->geom.R_b, 12.5e-3, TOL);
     assert_near(d->geom.L, 45e-3, TOL);
-    assert_near(d->geom.sector, 120 * DEG, TOL);
+    assert_near(d->geom.sector, 120 * SB_RAD_PER_DEG, TOL);
     assert_near(d->geom.density, 2800, 0);
-    assert_near(d->geom.delta_s, 35 * DEG, TOL);
+    assert_near(d->geom.delta_s, 35 * SB_RAD_PER_DEG, TOL);
     assert_near(d->flight.mach, 3.0, 0);
     assert_near(d->flight.p_inf, 101325, 0);
     assert_near(d->flight.T_inf, 288.15, 0);
@@ -182,7 +181,7 @@ static void test_lift_loads_ring_values_in_si(void **state)
     assert_int_equal(d.geom.leading_edge, SB_LE_RING);
     assert_near(d.geom.xi_ls, 12e-3, TOL);
     assert_near(d.geom.r_s, 11.0e-3, TOL);
-    assert_near(d.geom.chamfer_angle, 25 * DEG, TOL);
+    assert_near(d.geom.chamfer_angle, 25 * SB_RAD_PER_DEG, TOL);
     assert_int_equal(d.geom.chamfer_side, SB_CHAMFER_OUTER);
     assert_near(d.geom.chamfer_height, 1.5e-3, TOL); /* the full ring height R_b - r_s */
     assert_near(d.geom.web_fraction, 0.2, 0);
@@ -218,8 +217,8 @@ static void test_hvp016_loads_scaled_geometry_at_mach_7_5(void **state)
     assert_near(d.geom.R_b, 1.2 * 12.5e-3, TOL);
     assert_near(d.geom.L, 1.2 * 45e-3, TOL);
     assert_near(d.geom.r_s, 1.2 * 9.0e-3, TOL);
-    assert_near(d.geom.delta_s, 35 * DEG, TOL);
-    assert_near(d.geom.sector, 120 * DEG, TOL);
+    assert_near(d.geom.delta_s, 35 * SB_RAD_PER_DEG, TOL);
+    assert_near(d.geom.sector, 120 * SB_RAD_PER_DEG, TOL);
     assert_int_equal(d.geom.leading_edge, SB_LE_BLUNT);
     assert_near(d.geom.xi_ls, 0, 0);
     assert_int_equal(d.geom.has_cavity, 0);
@@ -240,7 +239,7 @@ static void test_defaults_are_reference_conventional_in_si(void **state)
     assert_int_equal(d.geom.leading_edge, SB_LE_BLUNT);
     assert_near(d.geom.xi_ls, 0, 0);
     assert_near(d.geom.r_s, 9.0e-3, TOL);
-    assert_near(d.geom.chamfer_angle, 25 * DEG, TOL);
+    assert_near(d.geom.chamfer_angle, 25 * SB_RAD_PER_DEG, TOL);
     assert_int_equal(d.geom.chamfer_side, SB_CHAMFER_OUTER);
     assert_near(d.geom.chamfer_height, 3.5e-3, TOL);
     assert_near(d.geom.web_fraction, 0.2, 0);
@@ -430,7 +429,7 @@ static void test_get_and_set_by_key_in_file_units(void **state)
     assert_true(v == 2.5);
     assert_int_equal(sb_design_set_number(&d, "geometry.scoop.angle_deg", 40, err, sizeof err),
                      SB_OK);
-    assert_near(d.geom.delta_s, 40 * DEG, TOL);
+    assert_near(d.geom.delta_s, 40 * SB_RAD_PER_DEG, TOL);
     assert_int_equal(sb_design_set_number(&d, "initial.q_degps", 180, err, sizeof err), SB_OK);
     assert_near(d.init.q, 3.14159265358979323846, 1e-15);
     assert_int_equal(sb_design_set_number(&d, "mass.petal_mass_kg", 0.021, err, sizeof err), SB_OK);
@@ -650,6 +649,21 @@ static const bad_case bad_cases[] = {
     {"ring chamfer taller than the ring", 7, 1,
      "  leading_edge: ring\n  ring:\n    chamfer_height_mm: 5",
      "t.yaml:9:24: error: geometry.ring.chamfer_height_mm: ", "taller than the ring"},
+    /* the ring's chamfer lies on the ring, ahead of the scoop (geometry.h: chamfer_length_mm),
+     * inner or outer: reported at its angle, the key sb_petal_build names */
+    {"inner ring chamfer longer than the ring", 7, 5,
+     "  leading_edge: ring\n  scoop:\n    position_mm: 2\n    radius_mm: 9\n    angle_deg: 35\n"
+     "  ring:\n    chamfer_angle_deg: 20\n    chamfer_side: inner\n    chamfer_height_mm: 2",
+     "t.yaml:13:24: error: geometry.ring.chamfer_angle_deg: ",
+     "20 deg makes the inner chamfer of height 2 mm 5.49495 mm long, longer than the ring"},
+    {"outer ring chamfer longer than the ring", 7, 5,
+     "  leading_edge: ring\n  scoop:\n    position_mm: 3\n    radius_mm: 11\n    angle_deg: 35\n"
+     "  ring:\n    chamfer_angle_deg: 25\n    chamfer_height_mm: 1.5",
+     "t.yaml:13:24: error: geometry.ring.chamfer_angle_deg: ",
+     "the outer chamfer of height 1.5 mm 3.21676 mm long, longer than the ring ahead of the "
+     "scoop, scoop.position_mm = 3"},
+    {"zero-depth cavity still placed on the inner face", 11, 1, CAVITY("5", "12", "0"),
+     "t.yaml:13:15: error: geometry.cavity.start_mm: ", "the cavity starts off the inner face"},
     {"empty name", 1, 1, "name: \"\"", "t.yaml:1:7: error: name: ", "empty"},
     {"top level is a list", 1, 15, "- a\n- b",
      "t.yaml:1:1: error: document: ", "expected a design (a mapping of sections), found a list"},

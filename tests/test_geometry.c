@@ -15,9 +15,7 @@
 
 #include "sabot/geometry.h"
 
-#define PI 3.14159265358979323846
-#define MM 1e-3
-#define DEG (PI / 180.0)
+#include "sabot/units.h"
 
 /* Relative tolerance of results that are exact up to rounding. */
 #define TOL_EXACT 1e-12
@@ -41,15 +39,15 @@ static void conventional(sb_design *d)
     memset(d, 0, sizeof *d);
     snprintf(d->name, sizeof d->name, "conventional");
     sb_geometry *g = &d->geom;
-    g->r_p = 4.0 * MM;
-    g->R_b = 12.5 * MM;
-    g->L = 45.0 * MM;
-    g->sector = 120.0 * DEG;
+    g->r_p = 4.0 * SB_M_PER_MM;
+    g->R_b = 12.5 * SB_M_PER_MM;
+    g->L = 45.0 * SB_M_PER_MM;
+    g->sector = 120.0 * SB_RAD_PER_DEG;
     g->density = 2800.0;
     g->leading_edge = SB_LE_BLUNT;
     g->xi_ls = 0.0;
-    g->r_s = 9.0 * MM;
-    g->delta_s = 35.0 * DEG;
+    g->r_s = 9.0 * SB_M_PER_MM;
+    g->delta_s = 35.0 * SB_RAD_PER_DEG;
 }
 
 static void lift(sb_design *d)
@@ -58,10 +56,10 @@ static void lift(sb_design *d)
     snprintf(d->name, sizeof d->name, "lift");
     sb_geometry *g = &d->geom;
     g->leading_edge = SB_LE_RING;
-    g->xi_ls = 14.0 * MM;
+    g->xi_ls = 14.0 * SB_M_PER_MM;
     g->chamfer_side = SB_CHAMFER_OUTER;
-    g->chamfer_angle = 25.0 * DEG;
-    g->chamfer_height = 3.5 * MM; /* full height: R_b - r_s */
+    g->chamfer_angle = 25.0 * SB_RAD_PER_DEG;
+    g->chamfer_height = 3.5 * SB_M_PER_MM; /* full height: R_b - r_s */
     g->web_fraction = 0.2;
 }
 
@@ -71,9 +69,9 @@ static void lift_hole(sb_design *d)
     snprintf(d->name, sizeof d->name, "lift-hole");
     sb_geometry *g = &d->geom;
     g->has_cavity = 1;
-    g->xi_c = 21.5 * MM;
-    g->cav_l = 12.0 * MM;
-    g->cav_h = 3.0 * MM;
+    g->xi_c = 21.5 * SB_M_PER_MM;
+    g->cav_l = 12.0 * SB_M_PER_MM;
+    g->cav_h = 3.0 * SB_M_PER_MM;
     g->cav_pressurised = 1;
 }
 
@@ -175,7 +173,7 @@ static void build_ok(const sb_design *d, sb_petal *p)
 static void report(const char *name, const sb_massprops *mp)
 {
     print_message("%-12s mass %.6g g  xi_cg %.6g mm  r_cg %.6g mm  Iyy %.6g kg m^2\n", name,
-                  mp->mass * 1e3, mp->xi_cg / MM, mp->r_cg / MM, mp->Iyy);
+                  mp->mass * 1e3, mp->xi_cg / SB_M_PER_MM, mp->r_cg / SB_M_PER_MM, mp->Iyy);
 }
 
 /* ---- the polygon integrator on shapes with closed forms ---- */
@@ -194,8 +192,9 @@ static void set_polygon(sb_petal *p, double zeta, const double *xi, const double
 static void test_polygon_rectangle_matches_annular_sector_closed_form(void **state)
 {
     (void)state;
-    const double a = 4.0 * MM, b = 12.5 * MM, L = 45.0 * MM, rho = 2800.0;
-    const double zetas[] = {PI / 6.0, PI / 3.0, PI / 2.0, 2.0 * PI / 3.0, PI};
+    const double a = 4.0 * SB_M_PER_MM, b = 12.5 * SB_M_PER_MM, L = 45.0 * SB_M_PER_MM,
+                 rho = 2800.0;
+    const double zetas[] = {SB_PI / 6.0, SB_PI / 3.0, SB_PI / 2.0, 2.0 * SB_PI / 3.0, SB_PI};
     for (size_t i = 0; i < sizeof zetas / sizeof zetas[0]; i++) {
         double zeta = zetas[i];
         double xi[4] = {0.0, 0.0, L, L}, r[4] = {a, b, b, a}; /* clockwise */
@@ -222,13 +221,14 @@ static void test_polygon_triangle_matches_barycentric_formula_from_any_start_ver
 {
     (void)state;
     /* a scalene triangle, clockwise in (xi, r): (2,5) -> (6,9) -> (11,3) mm */
-    const double X[3] = {2.0 * MM, 6.0 * MM, 11.0 * MM}, R[3] = {5.0 * MM, 9.0 * MM, 3.0 * MM};
+    const double X[3] = {2.0 * SB_M_PER_MM, 6.0 * SB_M_PER_MM, 11.0 * SB_M_PER_MM},
+                 R[3] = {5.0 * SB_M_PER_MM, 9.0 * SB_M_PER_MM, 3.0 * SB_M_PER_MM};
     double shoelace = 0.0;
     for (int i = 0; i < 3; i++)
         shoelace += X[i] * R[(i + 1) % 3] - X[(i + 1) % 3] * R[i];
     assert_true(shoelace < 0.0); /* clockwise */
 
-    const double zeta = PI / 3.0, rho = 7800.0;
+    const double zeta = SB_PI / 3.0, rho = 7800.0;
     double M[NMOM] = {0};
     tri_add(M, 1.0, X, R);
     sb_massprops want;
@@ -254,15 +254,16 @@ static void test_polygon_triangle_matches_barycentric_formula_from_any_start_ver
 static void test_section_massprops_rejects_counterclockwise_and_bad_density(void **state)
 {
     (void)state;
-    double xi[4] = {0.0, 10.0 * MM, 10.0 * MM, 0.0},
-           r[4] = {4.0 * MM, 4.0 * MM, 9.0 * MM, 9.0 * MM}; /* counter-clockwise */
+    double xi[4] = {0.0, 10.0 * SB_M_PER_MM, 10.0 * SB_M_PER_MM, 0.0},
+           r[4] = {4.0 * SB_M_PER_MM, 4.0 * SB_M_PER_MM, 9.0 * SB_M_PER_MM,
+                   9.0 * SB_M_PER_MM}; /* counter-clockwise */
     sb_petal p;
     sb_massprops mp;
-    set_polygon(&p, PI / 3.0, xi, r, 4);
+    set_polygon(&p, SB_PI / 3.0, xi, r, 4);
     assert_int_equal(sb_section_massprops(&p, 2800.0, 0.0, 0, 0, 0, 0, &mp), SB_ERR_INPUT);
-    double xc[4] = {0.0, 0.0, 10.0 * MM, 10.0 * MM},
-           rc[4] = {4.0 * MM, 9.0 * MM, 9.0 * MM, 4.0 * MM};
-    set_polygon(&p, PI / 3.0, xc, rc, 4);
+    double xc[4] = {0.0, 0.0, 10.0 * SB_M_PER_MM, 10.0 * SB_M_PER_MM},
+           rc[4] = {4.0 * SB_M_PER_MM, 9.0 * SB_M_PER_MM, 9.0 * SB_M_PER_MM, 4.0 * SB_M_PER_MM};
+    set_polygon(&p, SB_PI / 3.0, xc, rc, 4);
     assert_int_equal(sb_section_massprops(&p, 0.0, 0.0, 0, 0, 0, 0, &mp), SB_ERR_INPUT);
     assert_int_equal(sb_section_massprops(&p, NAN, 0.0, 0, 0, 0, 0, &mp), SB_ERR_INPUT);
     assert_int_equal(sb_section_massprops(&p, 2800.0, 0.0, 0, 0, 0, 0, &mp), SB_OK);
@@ -320,7 +321,7 @@ static void test_lift_partial_outer_chamfer_keeps_exposed_front_face(void **stat
     sb_design d;
     lift(&d);
     sb_geometry *g = &d.geom;
-    g->chamfer_height = 2.0 * MM;
+    g->chamfer_height = 2.0 * SB_M_PER_MM;
     sb_petal p;
     build_ok(&d, &p);
     double l_ch = g->chamfer_height / tan(g->chamfer_angle);
@@ -351,8 +352,8 @@ static void test_inner_chamfer_outline_faces_and_mass(void **state)
     lift(&d);
     sb_geometry *g = &d.geom;
     g->chamfer_side = SB_CHAMFER_INNER;
-    g->chamfer_angle = 30.0 * DEG;
-    g->chamfer_height = 2.0 * MM;
+    g->chamfer_angle = 30.0 * SB_RAD_PER_DEG;
+    g->chamfer_height = 2.0 * SB_M_PER_MM;
     sb_petal p;
     build_ok(&d, &p);
     double l_ch = g->chamfer_height / tan(g->chamfer_angle), xi_a = scoop_foot(g);
@@ -408,12 +409,12 @@ static void test_cavity_volume_and_moments_match_closed_form(void **state)
     const sb_geometry *g = &dh.geom;
     double zeta = g->sector / 2.0, r_p = g->r_p, h = g->cav_h, l = g->cav_l;
     /* Int_0^l sin = 2l/pi, sin^2 = l/2, sin^3 = 4l/(3 pi) */
-    double V_cav = zeta * (2.0 * r_p * (2.0 * h * l / PI) + h * h * l / 2.0);
+    double V_cav = zeta * (2.0 * r_p * (2.0 * h * l / SB_PI) + h * h * l / 2.0);
     /* the depth is symmetric about the cavity's middle */
     double Sxi_cav = V_cav * (g->xi_c + l / 2.0);
     double Sz_cav = 2.0 * sin(zeta) *
-                    (r_p * r_p * h * 2.0 * l / PI + r_p * h * h * l / 2.0 +
-                     h * h * h / 3.0 * 4.0 * l / (3.0 * PI));
+                    (r_p * r_p * h * 2.0 * l / SB_PI + r_p * h * h * l / 2.0 +
+                     h * h * h / 3.0 * 4.0 * l / (3.0 * SB_PI));
 
     assert_rel(pn.mp.volume - ph.mp.volume, V_cav, TOL_EXACT * 20, "cavity volume");
     assert_rel(pn.mp.mass - ph.mp.mass, g->density * V_cav, TOL_EXACT * 20, "cavity mass");
@@ -426,14 +427,15 @@ static void test_cavity_volume_and_moments_match_closed_form(void **state)
      * s^2 sin = l^3 (pi^2 - 4)/pi^3, s sin^2 = l^2/4, s^2 sin^2 = l^3 (1/6 - 1/(4 pi^2)),
      * sin^4 = 3l/8 */
     double xc = g->xi_c, l2 = l * l, l3 = l2 * l;
-    double I_sin_x2 =
-        xc * xc * 2.0 * l / PI + 2.0 * xc * l2 / PI + l3 * (PI * PI - 4.0) / (PI * PI * PI);
+    double I_sin_x2 = xc * xc * 2.0 * l / SB_PI + 2.0 * xc * l2 / SB_PI +
+                      l3 * (SB_PI * SB_PI - 4.0) / (SB_PI * SB_PI * SB_PI);
     double I_sin2_x2 =
-        xc * xc * l / 2.0 + 2.0 * xc * l2 / 4.0 + l3 * (1.0 / 6.0 - 1.0 / (4.0 * PI * PI));
+        xc * xc * l / 2.0 + 2.0 * xc * l2 / 4.0 + l3 * (1.0 / 6.0 - 1.0 / (4.0 * SB_PI * SB_PI));
     double Jxi_cav = 2.0 * zeta * (r_p * h * I_sin_x2 + h * h / 2.0 * I_sin2_x2);
-    double Jz_cav = (zeta + sin(2.0 * zeta) / 2.0) *
-                    (r_p * r_p * r_p * h * 2.0 * l / PI + 1.5 * r_p * r_p * h * h * l / 2.0 +
-                     r_p * h * h * h * 4.0 * l / (3.0 * PI) + h * h * h * h / 4.0 * 3.0 * l / 8.0);
+    double Jz_cav =
+        (zeta + sin(2.0 * zeta) / 2.0) *
+        (r_p * r_p * r_p * h * 2.0 * l / SB_PI + 1.5 * r_p * r_p * h * h * l / 2.0 +
+         r_p * h * h * h * 4.0 * l / (3.0 * SB_PI) + h * h * h * h / 4.0 * 3.0 * l / 8.0);
     /* I_yy/rho = J - V (xi_cg^2 + r_cg^2), J the second moment about the section origin */
     double J_n = pn.mp.Iyy / g->density +
                  pn.mp.volume * (pn.mp.xi_cg * pn.mp.xi_cg + pn.mp.r_cg * pn.mp.r_cg);
@@ -536,14 +538,14 @@ static void test_explicit_mass_properties_override_computed_ones(void **state)
     d.mass.petal_mass = 0.05; /* the explicit values win over petal_mass */
     d.mass.has_explicit = 1;
     d.mass.mass = 0.021;
-    d.mass.xi_cg = 17.0 * MM;
-    d.mass.r_cg = 8.5 * MM;
+    d.mass.xi_cg = 17.0 * SB_M_PER_MM;
+    d.mass.r_cg = 8.5 * SB_M_PER_MM;
     d.mass.Iyy = 3.25e-6;
     sb_petal p;
     build_ok(&d, &p);
     assert_rel(p.mp.mass, 0.021, 0.0, "mass");
-    assert_rel(p.mp.xi_cg, 17.0 * MM, 0.0, "xi_cg");
-    assert_rel(p.mp.r_cg, 8.5 * MM, 0.0, "r_cg");
+    assert_rel(p.mp.xi_cg, 17.0 * SB_M_PER_MM, 0.0, "xi_cg");
+    assert_rel(p.mp.r_cg, 8.5 * SB_M_PER_MM, 0.0, "r_cg");
     assert_rel(p.mp.Iyy, 3.25e-6, 0.0, "Iyy");
     assert_rel(p.mp.density, 0.021 / p.mp.volume, TOL_EXACT, "implied density");
 }
@@ -563,7 +565,8 @@ static void test_mass_versus_ring_length_follows_web_fraction(void **state)
     double V_tri = 2.0 * zeta * (g->r_s - g->r_p) * xi_a0 / 2.0 * (2.0 * g->r_p + g->r_s) / 3.0;
 
     const double wfs[] = {1.0, 0.2, 0.0};
-    const double xls[] = {2.0 * MM, 7.5 * MM, 14.0 * MM, 20.0 * MM};
+    const double xls[] = {2.0 * SB_M_PER_MM, 7.5 * SB_M_PER_MM, 14.0 * SB_M_PER_MM,
+                          20.0 * SB_M_PER_MM};
     for (size_t i = 0; i < sizeof wfs / sizeof wfs[0]; i++) {
         for (size_t j = 0; j < sizeof xls / sizeof xls[0]; j++) {
             sb_design dl = d;
@@ -703,7 +706,7 @@ static void test_face_normals_unit_outward_and_outline_closed(void **state)
     lift_hole(&d[2]);
     lift(&d[3]);
     d[3].geom.chamfer_side = SB_CHAMFER_INNER;
-    d[3].geom.chamfer_height = 1.5 * MM;
+    d[3].geom.chamfer_height = 1.5 * SB_M_PER_MM;
     for (int i = 0; i < 4; i++) {
         sb_petal p;
         build_ok(&d[i], &p);
@@ -734,15 +737,15 @@ static void m_rs_at_bore(sb_design *d)
 }
 static void m_rs_below_rp(sb_design *d)
 {
-    d->geom.r_s = 3.0 * MM;
+    d->geom.r_s = 3.0 * SB_M_PER_MM;
 }
 static void m_rb_below_rp(sb_design *d)
 {
-    d->geom.R_b = 3.0 * MM;
+    d->geom.R_b = 3.0 * SB_M_PER_MM;
 }
 static void m_scoop_past_base(sb_design *d)
 {
-    d->geom.xi_ls = 40.0 * MM;
+    d->geom.xi_ls = 40.0 * SB_M_PER_MM;
 }
 static void m_scoop_flat(sb_design *d)
 {
@@ -750,7 +753,7 @@ static void m_scoop_flat(sb_design *d)
 }
 static void m_neg_length(sb_design *d)
 {
-    d->geom.L = -1.0 * MM;
+    d->geom.L = -1.0 * SB_M_PER_MM;
 }
 static void m_sector_zero(sb_design *d)
 {
@@ -762,28 +765,28 @@ static void m_density_nan(sb_design *d)
 }
 static void m_cav_before_foot(sb_design *d)
 {
-    d->geom.xi_c = 20.0 * MM;
+    d->geom.xi_c = 20.0 * SB_M_PER_MM;
 }
 static void m_cav_past_base(sb_design *d)
 {
-    d->geom.cav_l = 24.0 * MM;
+    d->geom.cav_l = 24.0 * SB_M_PER_MM;
 }
 static void m_cav_through_wall(sb_design *d)
 {
-    d->geom.cav_h = 8.5 * MM;
+    d->geom.cav_h = 8.5 * SB_M_PER_MM;
 }
 static void m_cav_neg(sb_design *d)
 {
-    d->geom.cav_h = -1.0 * MM;
+    d->geom.cav_h = -1.0 * SB_M_PER_MM;
 }
 static void m_chamfer_too_high(sb_design *d)
 {
-    d->geom.chamfer_height = 4.0 * MM;
+    d->geom.chamfer_height = 4.0 * SB_M_PER_MM;
 }
 static void m_inner_chamfer_too_long(sb_design *d)
 {
     d->geom.chamfer_side = SB_CHAMFER_INNER;
-    d->geom.chamfer_angle = 10.0 * DEG; /* 3.5 mm / tan 10 deg = 19.8 mm > 14 mm */
+    d->geom.chamfer_angle = 10.0 * SB_RAD_PER_DEG; /* 3.5 mm / tan 10 deg = 19.8 mm > 14 mm */
 }
 static void m_web_above_one(sb_design *d)
 {
@@ -864,6 +867,209 @@ static void test_builds_are_independent_reentrant(void **state)
     assert_int_equal(pa1.nfaces, pa2.nfaces);
 }
 
+/* ---- one test of what can be built: sb_petal_margins, sb_petal_build, sb_design_validate ---- */
+
+/* The margins of the reference lift-hole petal, from their definitions (geometry.h). */
+static void test_margins_are_the_relations_of_the_section_in_mm(void **state)
+{
+    (void)state;
+    sb_design d;
+    lift_hole(&d);
+    const sb_geometry *g = &d.geom;
+    sb_margins ms;
+    assert_int_equal(sb_petal_margins(&d, &ms), 0);
+    assert_int_equal(ms.first_unmet, -1);
+    double xi_a = scoop_foot(g) / SB_M_PER_MM, l_ch = 3.5 / tan(25.0 * SB_RAD_PER_DEG);
+    const struct {
+        sb_margin_id id;
+        const char *name, *key;
+        double want;
+    } want[] = {
+        {SB_MARGIN_BORE, "bore_mm", "geometry.bore_radius_mm", 8.5},
+        {SB_MARGIN_SCOOP_POSITION, "scoop_position_mm", "geometry.scoop.position_mm", 14.0},
+        {SB_MARGIN_SCOOP_RADIUS, "scoop_radius_mm", "geometry.scoop.radius_mm", 5.0},
+        {SB_MARGIN_SCOOP_TOP, "scoop_top_mm", "geometry.scoop.radius_mm", 3.5},
+        {SB_MARGIN_INNER_FACE, "inner_face_mm", "geometry.scoop.position_mm", 45.0 - xi_a},
+        {SB_MARGIN_FRONT_FACE, "front_face_mm", "geometry.ring.chamfer_height_mm", 0.0},
+        {SB_MARGIN_CHAMFER_LENGTH, "chamfer_length_mm", "geometry.ring.chamfer_angle_deg",
+         14.0 - l_ch},
+        {SB_MARGIN_CAVITY_FRONT, "cavity_front_mm", "geometry.cavity.start_mm", 21.5 - xi_a},
+        {SB_MARGIN_CAVITY_REAR, "cavity_rear_mm", "geometry.cavity.length_mm", 45.0 - 33.5},
+        {SB_MARGIN_CAVITY_WALL, "cavity_wall_mm", "geometry.cavity.amplitude_mm", 5.5},
+    };
+    assert_int_equal(sizeof want / sizeof want[0], SB_NMARGINS);
+    for (size_t i = 0; i < sizeof want / sizeof want[0]; i++) {
+        const sb_margin *m = &ms.m[want[i].id];
+        assert_string_equal(m->name, want[i].name);
+        assert_string_equal(m->key, want[i].key);
+        assert_true(m->active && m->met);
+        if (!(fabs(m->value - want[i].want) < 1e-12)) {
+            print_error("%s: %.17g, want %.17g\n", m->name, m->value, want[i].want);
+            fail();
+        }
+    }
+    /* a blunt petal has no chamfer margin, a petal without a cavity no cavity margins */
+    conventional(&d);
+    assert_int_equal(sb_petal_margins(&d, &ms), 0);
+    assert_false(ms.m[SB_MARGIN_CHAMFER_LENGTH].active);
+    assert_false(ms.m[SB_MARGIN_CAVITY_WALL].active);
+    assert_string_equal(ms.m[SB_MARGIN_FRONT_FACE].key, "geometry.scoop.radius_mm");
+    /* continuous: a cavity 0.1 mm deeper than the wall is -0.1 mm, and the wall itself (0) is
+     * not met: a wall must keep some thickness */
+    lift_hole(&d);
+    d.geom.cav_h = 8.6 * SB_M_PER_MM;
+    assert_int_equal(sb_petal_margins(&d, &ms), 1);
+    assert_int_equal(ms.first_unmet, SB_MARGIN_CAVITY_WALL);
+    assert_true(fabs(ms.m[SB_MARGIN_CAVITY_WALL].value + 0.1) < 1e-12);
+    d.geom.cav_h = d.geom.R_b - d.geom.r_p;
+    assert_int_equal(sb_petal_margins(&d, &ms), 1);
+    char msg[512];
+    sb_margin_message(&d, &ms, SB_MARGIN_CAVITY_WALL, msg, sizeof msg);
+    assert_non_null(strstr(msg, "the cavity is deeper than the wall: 8.5 mm >= "));
+    assert_non_null(strstr(msg, "(allowed: [0, 8.5))"));
+}
+
+/* An outer ring chamfer longer than the ring (the chamfer would run past the scoop's top) is
+ * refused like an inner one, by the builder and by validation, at the chamfer's angle. */
+static void test_ring_chamfer_longer_than_the_ring_is_refused_on_either_side(void **state)
+{
+    (void)state;
+    for (int side = 0; side < 2; side++) {
+        sb_design d;
+        lift(&d);
+        d.geom.chamfer_side = side ? SB_CHAMFER_INNER : SB_CHAMFER_OUTER;
+        d.geom.xi_ls = 5.0 * SB_M_PER_MM; /* the 3.5 mm, 25 deg chamfer is 7.5 mm long */
+        sb_margins ms;
+        assert_int_equal(sb_petal_margins(&d, &ms), 1);
+        assert_int_equal(ms.first_unmet, SB_MARGIN_CHAMFER_LENGTH);
+        assert_true(fabs(ms.m[SB_MARGIN_CHAMFER_LENGTH].value -
+                         (5.0 - 3.5 / tan(25 * SB_RAD_PER_DEG))) < 1e-12);
+        sb_petal p;
+        char err[512] = "";
+        assert_int_equal(sb_petal_build(&d, &p, err, sizeof err), SB_ERR_INPUT);
+        assert_non_null(strstr(err, "geometry.ring.chamfer_angle_deg: 25 deg makes the"));
+        assert_non_null(strstr(err, "longer than the ring"));
+        /* a steeper chamfer fits */
+        d.geom.chamfer_angle = 40.0 * SB_RAD_PER_DEG;
+        build_ok(&d, &p);
+    }
+}
+
+static uint64_t splitmix64(uint64_t *s)
+{
+    uint64_t z = (*s += UINT64_C(0x9E3779B97F4A7C15));
+    z = (z ^ (z >> 30)) * UINT64_C(0xBF58476D1CE4E5B9);
+    z = (z ^ (z >> 27)) * UINT64_C(0x94D049BB133111EB);
+    return z ^ (z >> 31);
+}
+
+static double uniform(uint64_t *s, double lo, double hi)
+{
+    return lo + (hi - lo) * ((double)(splitmix64(s) >> 11) * 0x1.0p-53);
+}
+
+/* A random design: every field in its own range (the design file's key table: lengths > 0,
+ * angles in (0, 90), web fraction in [0, 1]...), the relations between fields free, so that
+ * every margin fails in some draws; some draws sit exactly on a limit (a full-height chamfer,
+ * a cavity starting at the scoop's foot, a cavity as deep as the wall, no ring). */
+static void random_design(uint64_t *s, sb_design *d)
+{
+    sb_design_defaults(d); /* valid flight, model and run settings */
+    snprintf(d->name, sizeof d->name, "random");
+    sb_geometry *g = &d->geom;
+    g->r_p = uniform(s, 2, 8) * SB_M_PER_MM;
+    g->R_b = uniform(s, 3, 16) * SB_M_PER_MM;
+    g->L = uniform(s, 10, 60) * SB_M_PER_MM;
+    g->sector = uniform(s, 30, 180) * SB_RAD_PER_DEG;
+    g->density = uniform(s, 1000, 9000);
+    g->leading_edge = splitmix64(s) & 1 ? SB_LE_RING : SB_LE_BLUNT;
+    g->xi_ls = splitmix64(s) % 5 == 0 ? 0.0 : uniform(s, 0, 30) * SB_M_PER_MM;
+    g->r_s = uniform(s, 1, 17) * SB_M_PER_MM;
+    g->delta_s = uniform(s, 5, 85) * SB_RAD_PER_DEG;
+    g->chamfer_angle = uniform(s, 5, 85) * SB_RAD_PER_DEG;
+    g->chamfer_side = splitmix64(s) & 1 ? SB_CHAMFER_INNER : SB_CHAMFER_OUTER;
+    switch (splitmix64(s) % 4) {
+    case 0:
+        g->chamfer_height = 0.0;
+        break;
+    case 1:
+        g->chamfer_height = fabs(g->R_b - g->r_s); /* the full ring height */
+        break;
+    default:
+        g->chamfer_height = uniform(s, 0, 6) * SB_M_PER_MM;
+    }
+    g->web_fraction = uniform(s, 0, 1);
+    g->has_cavity = (int)(splitmix64(s) & 1);
+    g->xi_c = splitmix64(s) % 6 == 0 ? fabs(scoop_foot(g)) : uniform(s, 0, 50) * SB_M_PER_MM;
+    g->cav_l = uniform(s, 0.5, 30) * SB_M_PER_MM;
+    switch (splitmix64(s) % 6) {
+    case 0:
+        g->cav_h = 0.0;
+        break;
+    case 1:
+        g->cav_h = fabs(g->R_b - g->r_p); /* exactly the wall: not inside it */
+        break;
+    default:
+        g->cav_h = uniform(s, 0, 10) * SB_M_PER_MM;
+    }
+    g->cav_pressurised = (int)(splitmix64(s) & 1);
+}
+
+/* sb_design_validate OK <=> every margin of sb_petal_margins met <=> sb_petal_build OK, and a
+ * refusal names the key of the first margin not met, in both messages. */
+static void test_validate_margins_and_build_agree_on_random_designs(void **state)
+{
+    (void)state;
+    enum { NDESIGNS = 20000 };
+    uint64_t seed = UINT64_C(0x5AB07F3A51B1E);
+    int buildable = 0, first[SB_NMARGINS] = {0};
+    for (int k = 0; k < NDESIGNS; k++) {
+        sb_design d;
+        random_design(&seed, &d);
+        sb_margins ms;
+        char verr[1024] = "", berr[512] = "";
+        int unmet = sb_petal_margins(&d, &ms);
+        int valid = sb_design_validate(&d, verr, sizeof verr) == SB_OK;
+        sb_petal p;
+        int built = sb_petal_build(&d, &p, berr, sizeof berr) == SB_OK;
+        if (valid != (unmet == 0) || built != (unmet == 0)) {
+            print_error("design %d: validate %d (%s), %d margins not met (first %s = %.17g), "
+                        "build %d (%s)\n",
+                        k, valid, verr, unmet, unmet ? ms.m[ms.first_unmet].name : "-",
+                        unmet ? ms.m[ms.first_unmet].value : 0.0, built, berr);
+            sb_design_write(&d, stderr, berr, sizeof berr);
+            fail();
+        }
+        if (unmet) {
+            const sb_margin *m = &ms.m[ms.first_unmet];
+            first[ms.first_unmet]++;
+            if (!strstr(verr, m->key) || !strstr(berr, m->key) || !strstr(berr, "allowed")) {
+                print_error("design %d: %s not named: validate '%s', build '%s'\n", k, m->key, verr,
+                            berr);
+                fail();
+            }
+        } else {
+            buildable++;
+            assert_true(p.mp.mass > 0.0 && p.mp.volume > 0.0);
+        }
+    }
+    print_message("random designs: %d of %d buildable; first margin broken:", buildable,
+                  (int)NDESIGNS);
+    for (int i = 0; i < SB_NMARGINS; i++)
+        print_message(" %d", first[i]);
+    print_message("\n");
+    /* both outcomes are common, and every margin is the first one broken in some draws
+     * (scoop_position_mm only through its range: xi_ls < 0 is not drawn) */
+    assert_true(buildable > NDESIGNS / 20 && buildable < NDESIGNS - NDESIGNS / 20);
+    for (int i = 0; i < SB_NMARGINS; i++) {
+        if (i == SB_MARGIN_SCOOP_POSITION) continue;
+        if (first[i] == 0) {
+            print_error("margin %d never the first one broken\n", i);
+            fail();
+        }
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -886,6 +1092,9 @@ int main(void)
         cmocka_unit_test(test_non_physical_designs_rejected_naming_the_field),
         cmocka_unit_test(test_design_defaults_build_the_reference_conventional_petal),
         cmocka_unit_test(test_builds_are_independent_reentrant),
+        cmocka_unit_test(test_margins_are_the_relations_of_the_section_in_mm),
+        cmocka_unit_test(test_ring_chamfer_longer_than_the_ring_is_refused_on_either_side),
+        cmocka_unit_test(test_validate_margins_and_build_agree_on_random_designs),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

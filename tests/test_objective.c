@@ -1,20 +1,25 @@
 /* test_objective.c: the objective-file parser (objective.h): the shipped objective files load,
  * and every kind of mistake gives its one-line "FILE:LINE:COL: error: FIELD: ..." message with
- * the right position and wording; and the geometric margins are the relations of the
- * sb_design fields they name. */
+ * the right position and wording; the key-table parser (core/keytable.h) those sections are
+ * read with; the geometric margins are the relations of the sb_design fields they name; and
+ * the objective, the design validation and the petal builder agree on what can be built. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
 #include <cmocka.h>
 
 #include <math.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
 
 #include "sabot/campaign.h"
+#include "sabot/geometry.h"
 #include "sabot/objective.h"
+#include "core/keytable.h"
+#include "core/yamlutil.h"
 
 static const char *src_dir(void)
 {
@@ -321,6 +326,373 @@ static void geometric_margins_follow_the_design_fields(void **state)
     sb_objective_free(o);
 }
 
+/* ---- the key-table parser (core/keytable.h) the fixed-shape sections are read with ---- */
+
+typedef struct kt_target {
+    double length;
+    int count;
+    long big;
+    int flag, kind;
+    char name[8];
+    double depth;
+} kt_target;
+
+static const char *const kt_words[] = {"alpha", "beta", NULL};
+static const sb_key kt_keys[] = {
+    SB_KEY_REAL("length_mm", kt_target, length, 1e-3, 0, 100, SB_KEY_REQUIRED | SB_KEY_LO_OPEN,
+                "a length, stored in m"),
+    SB_KEY_INT("count", kt_target, count, 1, 10, 0, "an integer"),
+    SB_KEY_LONG("big", kt_target, big, 0, INFINITY, 0, "a long"),
+    SB_KEY_BOOL("flag", kt_target, flag, 0, "a boolean"),
+    SB_KEY_ENUM("kind", kt_target, kind, kt_words, 0, "a word"),
+    SB_KEY_STRING("name", kt_target, name, 0, "a short string"),
+    SB_KEY_REAL("sub.depth_mm", kt_target, depth, 1.0, 0, 5, 0, "a key of a nested mapping"),
+};
+static const char *const kt_extra[] = {"rows", NULL};
+static const sb_keytable kt_table = {kt_keys, SB_NKEYS(kt_keys), kt_extra};
+
+static int kt_apply(const char *text, kt_target *t, unsigned char *present, char *err,
+                    size_t errlen)
+{
+    sb_yaml_doc *doc = NULL;
+    int st = sb_yaml_load_string(text, "k.yaml", &doc, err, errlen);
+    if (st == SB_OK)
+        st = sb_keytable_apply(sb_yaml_root(doc), &kt_table, "sec", t, present, err, errlen);
+    sb_yaml_free(doc);
+    return st;
+}
+
+static void keytable_reads_each_type_and_locates_each_mistake(void **state)
+{
+    (void)state;
+    char err[1024] = "";
+    kt_target t = {0};
+    t.count = 7; /* a default: kept when the key is absent */
+    unsigned char present[SB_NKEYS(kt_keys)];
+    int st = kt_apply("length_mm: 12\nbig: 123456789012\nflag: yes\nkind: beta\nname: abc\n"
+                      "sub: {depth_mm: 2.5}\nrows: [1, 2]\n",
+                      &t, present, err, sizeof err);
+    if (st) fprintf(stderr, "%s\n", err);
+    assert_int_equal(st, SB_OK);
+    assert_true(t.length == 12 * 1e-3);
+    assert_int_equal(t.count, 7);
+    assert_true(t.big == 123456789012L);
+    assert_int_equal(t.flag, 1);
+    assert_int_equal(t.kind, 1);
+    assert_string_equal(t.name, "abc");
+    assert_true(t.depth == 2.5);
+    const unsigned char want_present[] = {1, 0, 1, 1, 1, 1, 1};
+    assert_memory_equal(present, want_present, sizeof want_present);
+    char range[64];
+    sb_key_range_text(&kt_keys[0], range, sizeof range);
+    assert_string_equal(range, "(0, 100]");
+    sb_key_range_text(&kt_keys[2], range, sizeof range);
+    assert_string_equal(range, ">= 0");
+    assert_ptr_equal(sb_keytable_find(&kt_table, "sub.depth_mm"), &kt_keys[6]);
+    assert_null(sb_keytable_find(&kt_table, "depth_mm"));
+
+    static const struct {
+        const char *text, *where, *says;
+    } bad[] = {
+        {"lenght_mm: 12\n", "k.yaml:1:1: error: sec.lenght_mm: ",
+         "unknown key 'lenght_mm': did you mean 'length_mm'? (allowed: length_mm, count, big, "
+         "flag, kind, name, sub, rows)"},
+        {"count: 2\n", "k.yaml:1:1: error: sec.length_mm: ", "missing required field"},
+        {"length_mm: 0\n",
+         "k.yaml:1:12: error: sec.length_mm: ", "0 is out of range (allowed: (0, 100])"},
+        {"length_mm: 12mm\n", "k.yaml:1:12: error: sec.length_mm: ", "'12mm' is not a number"},
+        {"length_mm: 1\ncount: 2.5\n",
+         "k.yaml:2:8: error: sec.count: ", "'2.5' is not an integer (allowed: [1, 10])"},
+        {"length_mm: 1\ncount: 11\n",
+         "k.yaml:2:8: error: sec.count: ", "11 is out of range (allowed: [1, 10])"},
+        {"length_mm: 1\nflag: maybe\n", "k.yaml:2:7: error: sec.flag: ", "is not a boolean"},
+        {"length_mm: 1\nkind: betta\n", "k.yaml:2:7: error: sec.kind: ",
+         "unknown value 'betta': did you mean 'beta'? (allowed: alpha, beta)"},
+        {"length_mm: 1\nname: abcdefghij\n",
+         "k.yaml:2:7: error: sec.name: ", "too long (allowed: at most 7 characters)"},
+        {"length_mm: 1\nsub: 3\n",
+         "k.yaml:2:6: error: sec.sub: ", "expected a section (a mapping of keys), found a scalar"},
+        {"length_mm: 1\nsub: {dept_mm: 1}\n",
+         "k.yaml:2:7: error: sec.sub.dept_mm: ", "did you mean 'depth_mm'?"},
+        {"length_mm: 1\nsub: {depth_mm: 6}\n",
+         "k.yaml:2:17: error: sec.sub.depth_mm: ", "6 is out of range (allowed: [0, 5])"},
+        {"length_mm: 1\ncount: 3\ncount: 4\n",
+         "k.yaml:3:1: error: sec.count: ", "duplicated key 'count'"},
+        {"- a\n", "k.yaml:1:1: error: sec: ", "expected a section (a mapping of keys)"},
+    };
+    for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
+        err[0] = '\0';
+        assert_int_equal(kt_apply(bad[i].text, &t, NULL, err, sizeof err), SB_ERR_INPUT);
+        if (strncmp(err, bad[i].where, strlen(bad[i].where)) || !strstr(err, bad[i].says) ||
+            strchr(err, '\n')) {
+            fprintf(stderr, "keytable case %zu:\n  got:      %s\n  expected: %s ... %s\n", i, err,
+                    bad[i].where, bad[i].says);
+            fail();
+        }
+    }
+}
+
+/* ---- one test of what can be built: validation, the petal builder and the objective ---- */
+
+/* lift.yaml with the edits (pairs of from, to; NULL-terminated) written into a temporary
+ * folder; the path of the result in path. */
+static char tmpdir[64];
+static void write_lift_variant(const char *name, const char *const *edits, char *path, size_t len)
+{
+    char src[1200], text[16384] = "";
+    snprintf(src, sizeof src, "%s/designs/lift.yaml", src_dir());
+    FILE *f = fopen(src, "r");
+    assert_non_null(f);
+    size_t n = fread(text, 1, sizeof text - 1, f);
+    fclose(f);
+    text[n] = '\0';
+    for (size_t i = 0; edits && edits[i]; i += 2) {
+        char *at = strstr(text, edits[i]);
+        assert_non_null(at);
+        char rest[16384];
+        snprintf(rest, sizeof rest, "%s", at + strlen(edits[i]));
+        snprintf(at, sizeof text - (size_t)(at - text), "%s%s", edits[i + 1], rest);
+    }
+    if (!tmpdir[0]) {
+        snprintf(tmpdir, sizeof tmpdir, "/tmp/sabot-test-feasible-XXXXXX");
+        assert_non_null(mkdtemp(tmpdir));
+    }
+    snprintf(path, len, "%s/%s.yaml", tmpdir, name);
+    f = fopen(path, "w");
+    assert_non_null(f);
+    fputs(text, f);
+    fclose(f);
+}
+
+static int stub_calls;
+static int stub_runner(const sb_design *d, const char *const *names, size_t n, double *values,
+                       int *reached, char *err, size_t errlen, void *user_data)
+{
+    (void)d, (void)names, (void)err, (void)errlen, (void)user_data;
+    stub_calls++;
+    for (size_t i = 0; i < n; i++) {
+        values[i] = 0.0;
+        reached[i] = 1;
+    }
+    return SB_OK;
+}
+
+/* An objective over the design file base, with the scoop's position free in [1, 30] mm. */
+static sb_objective *scoop_objective(const char *base)
+{
+    char text[2048], err[4096] = "";
+    snprintf(text, sizeof text,
+             "name: feasible\n"
+             "base_design: %s\n"
+             "variables:\n"
+             "  geometry.scoop.position_mm: {lower: 1, upper: 30}\n"
+             "objective:\n"
+             "  contact_time_s: {weight: 1, scale: 1.0e-3}\n"
+             "penalties: {infeasible: 100, kernel_failure: 50}\n"
+             "constraints: {petal_mass_max_kg: 0.5, min_wall_mm: 0}\n"
+             "method: {algorithm: LN_COBYLA, maxeval: 10}\n",
+             base);
+    sb_objective *o = NULL;
+    int st = sb_objective_load_string(text, "feasible.yaml", objdir, &o, err, sizeof err);
+    if (st) fprintf(stderr, "%s\n", err);
+    assert_int_equal(st, SB_OK);
+    sb_objective_set_runner(o, stub_runner, NULL);
+    return o;
+}
+
+/* At scoop position xi_mm: sb_design_validate, sb_petal_build, sb_objective_margins and the
+ * evaluation give the same answer, want_ok; a refusal names key (validate and build) and the
+ * margin name (the objective's reason). */
+static void assert_same_answer(const sb_objective *o, double xi_mm, int want_ok, const char *key,
+                               const char *margin)
+{
+    sb_design d;
+    char err[4096] = "", berr[1024] = "";
+    assert_int_equal(sb_objective_design_at(o, &xi_mm, &d, err, sizeof err), SB_OK);
+    int valid = sb_design_validate(&d, err, sizeof err) == SB_OK;
+    sb_petal p;
+    int built = sb_petal_build(&d, &p, berr, sizeof berr) == SB_OK;
+    double g[32], m = NAN;
+    int feasible = sb_objective_margins(o, &d, g, &m);
+    double x[1] = {xi_mm};
+    double metrics[64], margins[32];
+    int reached[64];
+    sb_eval ev = {.x = x, .metrics = metrics, .reached = reached, .margins = margins};
+    int calls = stub_calls;
+    assert_int_equal(sb_objective_evaluate(&ev, (void *)o), SB_OK);
+    int ran = stub_calls > calls;
+    if (valid != want_ok || built != want_ok || feasible != want_ok || ran != want_ok ||
+        (ev.status == SB_EVAL_OK) != want_ok) {
+        fprintf(stderr,
+                "scoop at %g mm: want %d; validate %d (%s), build %d (%s), margins %d, "
+                "evaluation %s (%s)\n",
+                xi_mm, want_ok, valid, err, built, berr, feasible, sb_eval_status_name(ev.status),
+                ev.reason);
+        fail();
+    }
+    if (!want_ok) {
+        assert_non_null(strstr(err, key));
+        assert_non_null(strstr(berr, key));
+        assert_non_null(strstr(ev.reason, margin));
+        assert_true(ev.objective == 100.0);
+        int ic = -1;
+        for (size_t i = 0; i < sb_objective_ncons(o); i++)
+            if (!strcmp(sb_objective_con_name(o, i), margin)) ic = (int)i;
+        assert_true(ic >= 0 && ev.margins[ic] < 0 && g[ic] == ev.margins[ic]);
+    } else {
+        assert_true(isfinite(m) && m > 0);
+        for (size_t i = 0; i < sb_objective_ncons(o); i++)
+            assert_true(g[i] == ev.margins[i]); /* the mass from the same section */
+    }
+}
+
+/* The located line FILE:LINE:COL of the value after `pattern` in the file at path. */
+static void located_at(const char *path, const char *pattern, char *where, size_t len)
+{
+    FILE *f = fopen(path, "r");
+    assert_non_null(f);
+    char line[1024];
+    int ln = 0;
+    while (fgets(line, sizeof line, f)) {
+        ln++;
+        char *at = strstr(line, pattern);
+        if (at) {
+            snprintf(where, len, "%s:%d:%d: error: ", path, ln,
+                     (int)(at - line + strlen(pattern)) + 1);
+            fclose(f);
+            return;
+        }
+    }
+    fclose(f);
+    fail_msg("%s not in %s", pattern, path);
+}
+
+/* The lift design (outer 25 deg chamfer over the 1.5 mm ring: 3.2 mm long): the scoop at 5 mm
+ * is buildable everywhere; at 3 mm the chamfer would run past the scoop's top, and all of them
+ * refuse it (sabot run used to run it while the objective called it infeasible). */
+static void lift_scoop_positions_get_one_answer_everywhere(void **state)
+{
+    (void)state;
+    char path[256], bad[256], err[4096] = "", where[512];
+    write_lift_variant("lift", NULL, path, sizeof path);
+    sb_objective *o = scoop_objective(path);
+    assert_same_answer(o, 5.0, 1, NULL, NULL);
+    assert_same_answer(o, 12.0, 1, NULL, NULL);
+    assert_same_answer(o, 3.0, 0, "geometry.ring.chamfer_angle_deg", "chamfer_length_mm");
+    assert_same_answer(o, 36.0, 0, "geometry.scoop.position_mm", "inner_face_mm");
+    sb_objective_free(o);
+    /* the design file with the scoop at 3 mm: refused at load, at the chamfer's angle */
+    static const char *const at3[] = {"position_mm: 12 ", "position_mm: 3  ", NULL};
+    write_lift_variant("lift-at-3", at3, bad, sizeof bad);
+    sb_design d;
+    assert_int_equal(sb_design_load(bad, &d, err, sizeof err), SB_ERR_INPUT);
+    located_at(bad, "chamfer_angle_deg: ", where, sizeof where);
+    assert_int_equal(strncmp(err, where, strlen(where)), 0);
+    assert_non_null(strstr(err, "geometry.ring.chamfer_angle_deg: 25 deg makes the outer chamfer"));
+    unlink(bad);
+    unlink(path);
+}
+
+/* An inner chamfer longer than the ring: refused at load with its location (it used to load
+ * and fail in the petal builder without one), by the builder and by the objective. */
+static void inner_chamfer_longer_than_the_ring_gets_one_answer_everywhere(void **state)
+{
+    (void)state;
+    char path[256], bad[256], err[4096] = "", where[512];
+    /* 1.5 mm at 5 deg: 17.1 mm long; the base design puts the scoop at 20 mm */
+    static const char *const inner[] = {"chamfer_side: outer",
+                                        "chamfer_side: inner",
+                                        "chamfer_angle_deg: 25",
+                                        "chamfer_angle_deg: 5 ",
+                                        "position_mm: 12 ",
+                                        "position_mm: 20 ",
+                                        NULL};
+    write_lift_variant("inner", inner, path, sizeof path);
+    sb_objective *o = scoop_objective(path);
+    assert_same_answer(o, 20.0, 1, NULL, NULL);
+    assert_same_answer(o, 12.0, 0, "geometry.ring.chamfer_angle_deg", "chamfer_length_mm");
+    sb_objective_free(o);
+    static const char *const inner12[] = {"chamfer_side: outer", "chamfer_side: inner",
+                                          "chamfer_angle_deg: 25", "chamfer_angle_deg: 5 ", NULL};
+    write_lift_variant("inner-12", inner12, bad, sizeof bad);
+    sb_design d;
+    assert_int_equal(sb_design_load(bad, &d, err, sizeof err), SB_ERR_INPUT);
+    located_at(bad, "chamfer_angle_deg: ", where, sizeof where);
+    if (strncmp(err, where, strlen(where)) || !strstr(err, "longer than the ring"))
+        fail_msg("got '%s', want '%s...longer than the ring'", err, where);
+    assert_non_null(strstr(err, "geometry.ring.chamfer_angle_deg: 5 deg makes the inner chamfer"));
+    unlink(bad);
+    unlink(path);
+    rmdir(tmpdir);
+    tmpdir[0] = '\0';
+}
+
+static uint64_t splitmix64(uint64_t *s)
+{
+    uint64_t z = (*s += UINT64_C(0x9E3779B97F4A7C15));
+    z = (z ^ (z >> 30)) * UINT64_C(0xBF58476D1CE4E5B9);
+    z = (z ^ (z >> 27)) * UINT64_C(0x94D049BB133111EB);
+    return z ^ (z >> 31);
+}
+
+static double uniform(uint64_t *s, double lo, double hi)
+{
+    return lo + (hi - lo) * ((double)(splitmix64(s) >> 11) * 0x1.0p-53);
+}
+
+/* Random points of the lift-hole petal's geometry, set through design keys as an objective
+ * does: sb_objective_margins calls a point feasible exactly when sb_design_validate and
+ * sb_petal_build accept it (the file's min_wall_mm is 0: no requirement of its own). */
+static void objective_margins_agree_with_validate_and_build_on_random_points(void **state)
+{
+    (void)state;
+    char text[2048], err[4096] = "";
+    snprintf(text, sizeof text,
+             "base_design: ../designs/lift-hole.yaml\n"
+             "variables: {geometry.scoop.position_mm: {lower: 0, upper: 40}}\n"
+             "objective: {contact_time_s: {weight: 1, scale: 1.0e-3}}\n"
+             "penalties: {infeasible: 100, kernel_failure: 100}\n"
+             "constraints: {min_wall_mm: 0}\n"
+             "method: {algorithm: LN_COBYLA, maxeval: 10}\n");
+    sb_objective *o = NULL;
+    assert_int_equal(load(text, &o, err, sizeof err), SB_OK);
+    static const struct {
+        const char *key;
+        double lo, hi;
+    } keys[] = {
+        {"geometry.projectile_radius_mm", 2, 8},    {"geometry.bore_radius_mm", 6, 15},
+        {"geometry.petal_length_mm", 15, 60},       {"geometry.scoop.position_mm", 0, 30},
+        {"geometry.scoop.radius_mm", 3, 15},        {"geometry.scoop.angle_deg", 10, 80},
+        {"geometry.ring.chamfer_angle_deg", 5, 85}, {"geometry.ring.chamfer_height_mm", 0, 5},
+        {"geometry.cavity.start_mm", 0, 45},        {"geometry.cavity.length_mm", 1, 30},
+        {"geometry.cavity.amplitude_mm", 0, 10},
+    };
+    uint64_t seed = 12345;
+    int feasible_points = 0;
+    enum { NPOINTS = 5000 };
+    for (int k = 0; k < NPOINTS; k++) {
+        sb_design d = *sb_objective_base(o);
+        for (size_t i = 0; i < sizeof keys / sizeof keys[0]; i++)
+            assert_int_equal(sb_design_set_number(&d, keys[i].key,
+                                                  uniform(&seed, keys[i].lo, keys[i].hi), err,
+                                                  sizeof err),
+                             SB_OK);
+        d.geom.chamfer_side = splitmix64(&seed) & 1 ? SB_CHAMFER_INNER : SB_CHAMFER_OUTER;
+        double g[32], m;
+        int feasible = sb_objective_margins(o, &d, g, &m);
+        int valid = sb_design_validate(&d, err, sizeof err) == SB_OK;
+        sb_petal p;
+        char berr[512];
+        int built = sb_petal_build(&d, &p, berr, sizeof berr) == SB_OK;
+        if (feasible != valid || feasible != built)
+            fail_msg("point %d: objective %d, validate %d (%s), build %d (%s)", k, feasible, valid,
+                     err, built, berr);
+        feasible_points += feasible;
+    }
+    assert_true(feasible_points > NPOINTS / 50 && feasible_points < NPOINTS - NPOINTS / 50);
+    sb_objective_free(o);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -330,6 +702,12 @@ int main(void)
         cmocka_unit_test_setup(shipped_objective_files_load, setup),
         cmocka_unit_test_setup(bad_campaign_files_give_located_messages, setup),
         cmocka_unit_test_setup(geometric_margins_follow_the_design_fields, setup),
+        cmocka_unit_test_setup(keytable_reads_each_type_and_locates_each_mistake, setup),
+        cmocka_unit_test_setup(lift_scoop_positions_get_one_answer_everywhere, setup),
+        cmocka_unit_test_setup(inner_chamfer_longer_than_the_ring_gets_one_answer_everywhere,
+                               setup),
+        cmocka_unit_test_setup(objective_margins_agree_with_validate_and_build_on_random_points,
+                               setup),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

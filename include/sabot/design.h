@@ -136,11 +136,15 @@ int sb_design_load(const char *path, sb_design *d, char *err, size_t errlen);
 int sb_design_load_string(const char *text, const char *name, sb_design *d, char *err,
                           size_t errlen);
 
-/* Physical validation of a design (also run by load): lengths > 0, r_p < r_s < R_b, the scoop
- * and cavity lie on the petal, the cavity fits in the wall, Mach > 1, ... Checks run in file
- * order and the first failure is reported, as "SOURCE: error: FIELD: ..." (or
- * "design 'NAME': error: ..." when source is ""). The cavity and explicit-mass fields are
- * checked only when has_cavity / has_explicit are set; the ring's height and length only when
+/* Physical validation of a design (also run by load): every key in its range (lengths > 0,
+ * Mach > 1, ...), the geometric margins of geometry.h (sb_petal_margins: r_p < r_s < R_b, the
+ * scoop, the ring's chamfer and the cavity lie on the petal, the cavity fits in the wall: the
+ * test sb_petal_build applies, so a design that validates can be built) and the explicit CG on
+ * the petal. Checks run in file order and the first failure is reported, as
+ * "SOURCE:LINE:COL: error: FIELD: ..." at the key's value when loading a file, else
+ * "SOURCE: error: FIELD: ..." (or "design 'NAME': error: ..." when source is ""); a margin is
+ * reported at its key, after the last key it depends on. The cavity and explicit-mass fields
+ * are checked only when has_cavity / has_explicit are set; the ring's chamfer only when
  * leading_edge is ring; petal_mass only when it is not 0. */
 int sb_design_validate(const sb_design *d, char *err, size_t errlen);
 

@@ -60,10 +60,79 @@ typedef struct sb_petal {
     sb_massprops mp;
 } sb_petal;
 
+/* ---- geometric margins: the one test of what can be built ----
+ * Every relation between the fields that the section needs, as a continuous signed margin in
+ * mm, each with the design key it belongs to. sb_petal_build() refuses a design when one is
+ * not met, sb_design_validate() reports the first one not met at its key's FILE:LINE:COL, and
+ * the objective (objective.h) records them as constraint margins and calls a point infeasible
+ * on the same test, so the three always agree. In check order (the design file's order of
+ * the keys they depend on):
+ *   name               value (mm)                    key (reported at)             met when
+ *   bore_mm            R_b - r_p                     geometry.bore_radius_mm       > 0
+ *   scoop_position_mm  xi_ls                         geometry.scoop.position_mm    >= 0
+ *   scoop_radius_mm    r_s - r_p                     geometry.scoop.radius_mm      > 0
+ *   scoop_top_mm       R_b - r_s                     geometry.scoop.radius_mm      > 0
+ *   inner_face_mm      L - xi_a                      geometry.scoop.position_mm    > 0
+ *   front_face_mm      R_b - r_s - h_ch (ring)       ring.chamfer_height_mm (ring) >= 0
+ *                                                    (blunt: scoop.radius_mm)
+ *   chamfer_length_mm  xi_ls - h_ch/tan(angle)       ring.chamfer_angle_deg        >= 0 (ring)
+ *   cavity_front_mm    xi_c - xi_a                   cavity.start_mm               >= 0 (cavity)
+ *   cavity_rear_mm     L - xi_c - l                  cavity.length_mm              >= 0 (cavity)
+ *   cavity_wall_mm     R_b - r_p - h                 cavity.amplitude_mm           > 0 (cavity)
+ * with xi_a = xi_ls + (r_s - r_p)/tan(delta_s), the scoop's foot. front_face_mm is the height
+ * of the front face (a chamfer fits in the ring's height R_b - r_s); chamfer_length_mm says
+ * the ring's chamfer, inner or outer, lies on the ring, ahead of the scoop. The chamfer
+ * margins apply to leading_edge ring, the cavity margins when has_cavity is set (whatever the
+ * amplitude). Comparisons allow tol = 1e-12 of the petal's size: ">= 0" is value >= -tol (a
+ * full-height chamfer, R_b - r_s - h_ch = 0 within rounding, is met), "> 0" (a wall, a face,
+ * a radius that must not vanish) is value > tol. A NaN margin is not met. */
+typedef enum {
+    SB_MARGIN_BORE = 0,
+    SB_MARGIN_SCOOP_POSITION,
+    SB_MARGIN_SCOOP_RADIUS,
+    SB_MARGIN_SCOOP_TOP,
+    SB_MARGIN_INNER_FACE,
+    SB_MARGIN_FRONT_FACE,
+    SB_MARGIN_CHAMFER_LENGTH,
+    SB_MARGIN_CAVITY_FRONT,
+    SB_MARGIN_CAVITY_REAR,
+    SB_MARGIN_CAVITY_WALL,
+    SB_NMARGINS
+} sb_margin_id;
+
+typedef struct sb_margin {
+    const char *name;  /* "inner_face_mm" (the objective's constraint name) */
+    const char *key;   /* the design key it is reported at */
+    const char *after; /* the last design key, in file order, of those it depends on */
+    double value;      /* mm, signed */
+    int strict;        /* met only when value > tol (else value >= -tol) */
+    int active;        /* applies to this design */
+    int met;           /* 1 when met or not active */
+} sb_margin;
+
+typedef struct sb_margins {
+    sb_margin m[SB_NMARGINS]; /* indexed by sb_margin_id */
+    double tol;               /* mm, the slack of the comparisons */
+    int first_unmet;          /* the first margin not met in check order, -1 when all are */
+} sb_margins;
+
+/* Computes every geometric margin of d. Arithmetic only (no section is built), defined for
+ * any field values (a NaN field gives NaN margins, not met). Returns the number of margins
+ * not met. */
+int sb_petal_margins(const sb_design *d, sb_margins *ms);
+/* What is wrong with margin id of d, for a message after "FIELD: " (the field is ms->m[id].key):
+ * "the cavity is deeper than the wall: 9 mm >= bore_radius_mm - projectile_radius_mm = 8.5
+ * (allowed: [0, 8.5))". Values in the file's units. */
+void sb_margin_message(const sb_design *d, const sb_margins *ms, sb_margin_id id, char *buf,
+                       size_t len);
+
 /* Builds the section from the design, checks it is a valid polygon and computes the mass
  * properties (exact polygon integration over the sector; the cavity integrated by composite
  * 8-point Gauss-Legendre on 32 panels, relative error < 1e-12), then applies petal_mass
- * scaling and explicit overrides. SB_ERR_INPUT with a message for a non-physical design.
+ * scaling and explicit overrides. SB_ERR_INPUT with a message for a non-physical design:
+ * "FIELD = V UNIT: what (allowed: ...)" for a field out of its own range (finite, positive,
+ * an angle in range, a known word...), then "FIELD: message" (sb_margin_message) for the
+ * first geometric margin not met (sb_petal_margins).
  * Precedence: explicit mass properties (mass.has_explicit) win over petal_mass, which wins
  * over the density; mp.density is then the density that gives mp.mass with this volume.
  * Zero-length edges are dropped (xi_ls = 0: no ring underside; a full-height outer chamfer:

@@ -1,19 +1,25 @@
 /* objective.h: objective tuning files (objectives/NAME.yaml) and the evaluation of a design
  * point against them: free variables, a weighted sum of scaled metrics with stated penalties,
  * and constraints as continuous signed margins (docs/model.md section 12).
- * Depends on design.h, geometry.h (mass properties before the kernel), kernel.h (sb_run and
- * the metric names) and yamlutil.h for the parser. The optimizer (optimizer.h) sits above it.
+ * Depends on design.h, geometry.h (the geometric margins, the mass), kernel.h (sb_run and
+ * the metric names); objective.c reads the file with core/keytable.h and checks the method's
+ * NLopt algorithm through optimizer.h (sb_algo_check), the layer above it.
  *
  * An evaluation (sb_eval) takes the free variables x in the file's units, builds the design
- * (base design + `fixed` settings + x), computes the geometric and mass margins from the
- * sb_design fields, and runs the kernel only when every geometric margin is >= 0. Its status:
+ * (base design + `fixed` settings + x), computes its geometric margins with sb_petal_margins
+ * (geometry.h: the one test of what can be built, which sb_petal_build and sb_design_validate
+ * apply too, so a point is infeasible here exactly when `sabot run` would refuse it, apart from
+ * the file's own min_wall_mm) and the mass margins on top, and runs the kernel only when every
+ * geometric margin is met. Its status:
  *   ok              the kernel ran; objective = sum_i w_i v_i / s_i (v_i = the metric, or the
  *                   term's stated if_not_reached value when the kernel reports it not reached)
- *   infeasible      a geometric margin < 0 or the design fails sb_design_validate: the kernel
- *                   is not called and objective = penalties.infeasible
+ *   infeasible      a geometric margin not met, the cavity's wall thinner than min_wall_mm, or
+ *                   the design fails sb_design_validate: the kernel is not called and
+ *                   objective = penalties.infeasible
  *   kernel-failure  the kernel failed (reason kept): objective = penalties.kernel_failure
- * Margins are >= 0 when satisfied. Nothing is global: evaluations of one sb_objective may run
- * in many threads at once. */
+ * Margins are >= 0 when satisfied. The petal is built once per evaluation: the mass margins of
+ * a point the kernel ran take the kernel's mass (it builds the section); others build it here.
+ * Nothing is global: evaluations of one sb_objective may run in many threads at once. */
 #ifndef SB_OBJECTIVE_H
 #define SB_OBJECTIVE_H
 
@@ -102,29 +108,14 @@ double sb_objective_penalty_failure(const sb_objective *obj);
 
 /* Constraint margins: names carry their units ("petal_mass_max_kg", "cavity_wall_mm"), the
  * scale is what the optimizer divides them by (mass: the bound; geometry: the base design's
- * wall thickness R_b - r_p in mm). */
+ * wall thickness R_b - r_p in mm). The geometric ones are margins of sb_petal_margins under
+ * their names there: cavity_wall_mm, cavity_front_mm, cavity_rear_mm (with a cavity),
+ * inner_face_mm, scoop_position_mm, scoop_radius_mm, front_face_mm, chamfer_length_mm (ring);
+ * cavity_wall_mm less the file's min_wall_mm. */
 size_t sb_objective_ncons(const sb_objective *obj);
 const char *sb_objective_con_name(const sb_objective *obj, size_t i);
 double sb_objective_con_scale(const sb_objective *obj, size_t i);
 double sb_objective_con_tol(const sb_objective *obj); /* feasibility tolerance (scaled) */
-
-/* NLopt algorithms by name (nlopt_algorithm_from_string), as the method section and the
- * optimizer use them. */
-typedef struct sb_algo {
-    int alg;         /* nlopt_algorithm */
-    int uses_local;  /* AUGLAG and MLSL variants: they run a local optimizer */
-    int global;      /* GN_*, GD_*, G_* (needs maxeval or maxtime) */
-    int gradient;    /* LD_*, GD_*: refused, the kernel provides no derivatives */
-    int constraints; /* takes nonlinear inequality constraints itself */
-} sb_algo;
-/* Looks name up; on failure returns SB_ERR_INPUT with "unknown NLopt algorithm 'X', did you
- * mean 'Y'? (allowed: ...)" or the reason it cannot be used (gradients), without location. */
-int sb_algo_lookup(const char *name, sb_algo *a, char *msg, size_t msglen);
-/* Checks algorithm + local + stopping criteria together (message without location; *field
- * receives the field the message is about: "algorithm", "local_algorithm", "maxeval"). */
-int sb_algo_check(const char *name, const char *local, int maxeval, double maxtime, double xtol_rel,
-                  double ftol_rel, const char **field, char *msg, size_t msglen);
-#define SB_DEFAULT_LOCAL "LN_SBPLX"
 
 /* The method section. */
 typedef struct sb_method {
@@ -146,8 +137,9 @@ int sb_objective_design_at(const sb_objective *obj, const double *x, sb_design *
                            size_t errlen);
 
 /* Geometric and mass margins of a design (ncons values, NAN where not computable) and the
- * per-petal mass (NAN when the section cannot be built). Returns 1 when every geometric
- * margin is >= 0. */
+ * per-petal mass (the built section's; the stated one, or NAN, when it cannot be built).
+ * Returns 1 when the design's geometry is feasible: every margin of sb_petal_margins met (the
+ * design can be built) and the cavity's wall at least min_wall_mm thick. */
 int sb_objective_margins(const sb_objective *obj, const sb_design *d, double *margins,
                          double *petal_mass);
 

@@ -2,8 +2,8 @@
  * sb_optimizer_set_* calls, run, read, freed (the NLopt style). The problem is an evaluation
  * callback (sb_eval_fn of objective.h) and its user data, so the same driver minimises the
  * kernel objective of an objective file and the analytic problems of the tests.
- * Depends on objective.h (the evaluation record) and NLopt 2.7. No globals: distinct starts
- * of one optimizer may run at once in different threads (sb_optimizer_run_start).
+ * Depends on objective.h (the evaluation record) and NLopt 2.7 (in optimizer.c only). No globals:
+ * distinct starts of one optimizer may run at once in different threads (sb_optimizer_run_start).
  *
  * What the driver does:
  * - variables are scaled to u in [0, 1] for NLopt (x = lower + u (upper - lower));
@@ -25,6 +25,28 @@
 #include <stdatomic.h>
 #include <stddef.h>
 #include "objective.h"
+
+/* ---- NLopt algorithms by name ----
+ * Everything the project knows about NLopt's algorithms is here (nlopt.h is included by
+ * optimizer.c alone): the names (nlopt_algorithm_from_string), which are derivative-free,
+ * global or take a local optimizer, and whether NLopt itself takes nonlinear inequality
+ * constraints for one (NLopt is asked). The objective file's method section is checked with
+ * sb_algo_check(); the driver below uses sb_algo_lookup(). */
+typedef struct sb_algo {
+    int alg;         /* nlopt_algorithm */
+    int uses_local;  /* AUGLAG and MLSL variants: they run a local optimizer */
+    int global;      /* GN_*, GD_*, G_* (needs maxeval or maxtime) */
+    int gradient;    /* LD_*, GD_*: refused, the kernel provides no derivatives */
+    int constraints; /* takes nonlinear inequality constraints itself */
+} sb_algo;
+/* Looks name up; on failure returns SB_ERR_INPUT with "unknown NLopt algorithm 'X', did you
+ * mean 'Y'? (allowed: ...)" or the reason it cannot be used (gradients), without location. */
+int sb_algo_lookup(const char *name, sb_algo *a, char *msg, size_t msglen);
+/* Checks algorithm + local + stopping criteria together (message without location; *field
+ * receives the field the message is about: "algorithm", "local_algorithm", "maxeval"). */
+int sb_algo_check(const char *name, const char *local, int maxeval, double maxtime, double xtol_rel,
+                  double ftol_rel, const char **field, char *msg, size_t msglen);
+#define SB_DEFAULT_LOCAL "LN_SBPLX"
 
 typedef struct sb_optimizer sb_optimizer;
 

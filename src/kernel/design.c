@@ -1,11 +1,13 @@
 /* design.c: design files (designs/NAME.yaml) to and from sb_design, and the physical checks
- * of a design (see design.h). Depends on design.h, yamlutil.h and libyaml through it.
+ * of a design (see design.h).
  *
  * One table, SB_DESIGN_KEYS below, lists every key of a design file in file order with its
  * struct field, its unit scale (file units to SI), its default and its allowed range in file
  * units. The parser, the writer, the defaults, the validation ranges and get/set by key path
- * all walk that table; only the relations between fields (r_p < r_s < R_b, the scoop and the
- * cavity lie on the petal...) are written out, in validate_design(). */
+ * all walk that table. The relations between fields that the section needs (r_p < r_s < R_b,
+ * the scoop and the cavity lie on the petal...) are geometry.c's margins (sb_petal_margins),
+ * reported here at the file position of their key; validate_design() interleaves them with
+ * the ranges in file order. Depends on design.h, geometry.h, units.h, yamlutil.h (libyaml). */
 #include "sabot/design.h"
 
 #include <limits.h>
@@ -17,13 +19,9 @@
 #include <string.h>
 
 #include "core/yamlutil.h"
+#include "sabot/geometry.h"
+#include "sabot/units.h"
 
-#define SB_PI 3.14159265358979323846
-#define MM 1e-3            /* m per mm */
-#define DEG (SB_PI / 180.) /* rad per degree (and rad/s per deg/s) */
-/* Relative slack when a derived length is compared with the one it was derived from
- * (chamfer_height defaults to R_b - r_s, computed in mm then scaled). */
-#define SB_LENGTH_TOL 1e-12
 #define SB_FIELD_MAX 256
 
 /* ---- the key table ---- */
@@ -84,42 +82,44 @@ static const char *const integrator_words[] = {"cvode", "rk4", NULL};
  * Defaults of the required keys are the reference conventional design of docs/model.md s11. */
 #define SB_DESIGN_KEYS(NUM, INT, LNG, BOOL, ENUM, STR)                                             \
     STR("name", name, REQ, "design name")                                                          \
-    NUM("geometry.projectile_radius_mm", geom.r_p, MM, 4.0, GT(0), REQ,                            \
+    NUM("geometry.projectile_radius_mm", geom.r_p, SB_M_PER_MM, 4.0, GT(0), REQ,                   \
         "r_p, projectile (dart) radius")                                                           \
-    NUM("geometry.bore_radius_mm", geom.R_b, MM, 12.5, GT(0), REQ, "R_b, bore radius, > r_p")      \
-    NUM("geometry.petal_length_mm", geom.L, MM, 45.0, GT(0), REQ, "L, petal length")               \
-    NUM("geometry.sector_angle_deg", geom.sector, DEG, 120.0, LOPEN(0, 180), OPT,                  \
+    NUM("geometry.bore_radius_mm", geom.R_b, SB_M_PER_MM, 12.5, GT(0), REQ,                        \
+        "R_b, bore radius, > r_p")                                                                 \
+    NUM("geometry.petal_length_mm", geom.L, SB_M_PER_MM, 45.0, GT(0), REQ, "L, petal length")      \
+    NUM("geometry.sector_angle_deg", geom.sector, SB_RAD_PER_DEG, 120.0, LOPEN(0, 180), OPT,       \
         "sector angle of one petal (zeta = half of it)")                                           \
     NUM("geometry.density_kg_m3", geom.density, 1.0, 2800.0, GT(0), REQ, "material density")       \
     ENUM("geometry.leading_edge", geom.leading_edge, le_words, SB_LE_BLUNT, REQ,                   \
          "blunt face (conventional) or bore-rider ring (lift separation)")                         \
-    NUM("geometry.scoop.position_mm", geom.xi_ls, MM, 0.0, GE(0), REQ,                             \
+    NUM("geometry.scoop.position_mm", geom.xi_ls, SB_M_PER_MM, 0.0, GE(0), REQ,                    \
         "xi_ls, axial position of the scoop's top, rearward of the leading edge")                  \
-    NUM("geometry.scoop.radius_mm", geom.r_s, MM, 9.0, GT(0), REQ,                                 \
+    NUM("geometry.scoop.radius_mm", geom.r_s, SB_M_PER_MM, 9.0, GT(0), REQ,                        \
         "r_s, radius of the scoop's top, r_p < r_s < R_b")                                         \
-    NUM("geometry.scoop.angle_deg", geom.delta_s, DEG, 35.0, OPEN(0, 90), REQ,                     \
+    NUM("geometry.scoop.angle_deg", geom.delta_s, SB_RAD_PER_DEG, 35.0, OPEN(0, 90), REQ,          \
         "delta_s, scoop cone inclination to the axis")                                             \
-    NUM("geometry.ring.chamfer_angle_deg", geom.chamfer_angle, DEG, 25.0, OPEN(0, 90), OPT,        \
-        "ring leading-edge chamfer angle to the axis")                                             \
+    NUM("geometry.ring.chamfer_angle_deg", geom.chamfer_angle, SB_RAD_PER_DEG, 25.0, OPEN(0, 90),  \
+        OPT, "ring leading-edge chamfer angle to the axis")                                        \
     ENUM("geometry.ring.chamfer_side", geom.chamfer_side, side_words, SB_CHAMFER_OUTER, OPT,       \
          "side of the ring the chamfer cuts")                                                      \
-    NUM("geometry.ring.chamfer_height_mm", geom.chamfer_height, MM, 3.5, GE(0),                    \
+    NUM("geometry.ring.chamfer_height_mm", geom.chamfer_height, SB_M_PER_MM, 3.5, GE(0),           \
         OPT | KF_RING_HEIGHT, "radial extent of the chamfer, <= R_b - r_s (default: all of it)")   \
     NUM("geometry.ring.web_fraction", geom.web_fraction, 1.0, 0.2, CLOSED(0, 1), OPT,              \
         "web mass as a fraction of the volume under the ring")                                     \
-    NUM("geometry.cavity.start_mm", geom.xi_c, MM, 22.2, GE(0), REQ,                               \
+    NUM("geometry.cavity.start_mm", geom.xi_c, SB_M_PER_MM, 22.2, GE(0), REQ,                      \
         "xi_c, cavity start on the inner face")                                                    \
-    NUM("geometry.cavity.length_mm", geom.cav_l, MM, 8.0, GT(0), REQ, "l, cavity length")          \
-    NUM("geometry.cavity.amplitude_mm", geom.cav_h, MM, 0.0, GE(0), REQ,                           \
+    NUM("geometry.cavity.length_mm", geom.cav_l, SB_M_PER_MM, 8.0, GT(0), REQ, "l, cavity length") \
+    NUM("geometry.cavity.amplitude_mm", geom.cav_h, SB_M_PER_MM, 0.0, GE(0), REQ,                  \
         "h, cavity depth amplitude, d(s) = h sin(pi s / l), < R_b - r_p")                          \
     BOOL("geometry.cavity.pressurised", geom.cav_pressurised, 1, OPT,                              \
          "holes carry the chamber pressure into the cavity")                                       \
     NUM("mass.petal_mass_kg", mass.petal_mass, 1.0, 0.0, GT(0), OPT | KF_ZERO_UNSET,               \
         "fixes the petal mass by scaling the density")                                             \
     NUM("mass.explicit.mass_kg", mass.mass, 1.0, 0.0, GT(0), REQ, "petal mass")                    \
-    NUM("mass.explicit.xi_cg_mm", mass.xi_cg, MM, 0.0, GE(0), REQ,                                 \
+    NUM("mass.explicit.xi_cg_mm", mass.xi_cg, SB_M_PER_MM, 0.0, GE(0), REQ,                        \
         "CG rearward of the leading edge, in [0, L]")                                              \
-    NUM("mass.explicit.r_cg_mm", mass.r_cg, MM, 0.0, GT(0), REQ, "CG radius, in [r_p, R_b]")       \
+    NUM("mass.explicit.r_cg_mm", mass.r_cg, SB_M_PER_MM, 0.0, GT(0), REQ,                          \
+        "CG radius, in [r_p, R_b]")                                                                \
     NUM("mass.explicit.Iyy_kg_m2", mass.Iyy, 1.0, 0.0, GT(0), REQ,                                 \
         "pitch moment of inertia about the CG")                                                    \
     NUM("flight.mach", flight.mach, 1.0, 3.0, GT(1), REQ, "free-stream Mach number")               \
@@ -137,7 +137,8 @@ static const char *const integrator_words[] = {"cvode", "rk4", NULL};
     BOOL("model.expansion", model.expansion, 0, OPT, "Prandtl-Meyer expansion on leeward faces")   \
     INT("model.max_reflection_cells", model.max_cells, 200, CLOSED(1, 1000), OPT,                  \
         "shock-train cells before the quasi-1-D limit")                                            \
-    NUM("model.gap_threshold_mm", model.gap_threshold, MM, SB_AUTO, CLOSED(0, 100), OPT | KF_AUTO, \
+    NUM("model.gap_threshold_mm", model.gap_threshold, SB_M_PER_MM, SB_AUTO, CLOSED(0, 100),       \
+        OPT | KF_AUTO,                                                                             \
         "h_v, viscous limit of the gap: below it the gap is blocked (auto: boundary layer, 0: "    \
         "inviscid)")                                                                               \
     NUM("contact.stiffness_N_m", contact.stiffness, 1.0, 0.0, GE(0), OPT,                          \
@@ -146,13 +147,13 @@ static const char *const integrator_words[] = {"cvode", "rk4", NULL};
         "penalty damping, < 0 = derived default")                                                  \
     NUM("initial.u_mps", init.u, 1.0, 0.0, ANY, OPT, "axial CG velocity relative to the dart")     \
     NUM("initial.w_mps", init.w, 1.0, 0.0, ANY, OPT, "radial CG velocity relative to the dart")    \
-    NUM("initial.q_degps", init.q, DEG, 0.0, ANY, OPT, "pitch rate, nose-up positive")             \
+    NUM("initial.q_degps", init.q, SB_RAD_PER_DEG, 0.0, ANY, OPT, "pitch rate, nose-up positive")  \
     ENUM("run.mode", run.mode, mode_words, SB_MODE_CG, OPT, "rotation mode")                       \
     ENUM("run.integrator", run.integrator, integrator_words, SB_INTEGRATOR_CVODE, OPT,             \
          "ODE integrator")                                                                         \
     NUM("run.until_downrange_m", run.until_downrange, 1.0, 6.0, LOPEN(0, 1000), OPT,               \
         "end of the run, downrange distance")                                                      \
-    NUM("run.separation_clearance_mm", run.separation_clearance, MM, 1.0, GT(0), OPT,              \
+    NUM("run.separation_clearance_mm", run.separation_clearance, SB_M_PER_MM, 1.0, GT(0), OPT,     \
         "clearance that counts as separated")                                                      \
     NUM("run.rtol", run.rtol, 1.0, 1e-8, CLOSED(1e-14, 1e-2), OPT, "CVODE relative tolerance")     \
     NUM("run.atol_m", run.atol_length, 1.0, 1e-9, GT(0), OPT, "absolute tolerance on positions")   \
@@ -374,7 +375,7 @@ static int in_range(double x, const design_key *k)
 /* Full ring height R_b - r_s, computed in mm so it is a value a file can hold exactly. */
 static double ring_height(double R_b_mm, double r_s_mm)
 {
-    return (R_b_mm - r_s_mm) * MM;
+    return (R_b_mm - r_s_mm) * SB_M_PER_MM;
 }
 
 /* ---- defaults, names ---- */
@@ -481,101 +482,18 @@ __attribute__((format(printf, 3, 4))) static int verr(const vctx *v, const char 
     return SB_ERR_INPUT;
 }
 
-/* Relations between fields. Each runs right after the range check of the key it is attached
- * to, once that key and every key before it in the table are in range, so the first error
- * reported is the first one in file order. */
-
-/* xi_a, where the scoop cone meets the inner face. */
-static double scoop_foot(const sb_geometry *g)
-{
-    return g->xi_ls + (g->r_s - g->r_p) / tan(g->delta_s);
-}
-
-static int rel_bore(const sb_design *d, const vctx *v)
-{
-    const sb_geometry *g = &d->geom;
-    if (g->R_b > g->r_p) return SB_OK;
-    return verr(v, "geometry.bore_radius_mm",
-                "%g must exceed projectile_radius_mm = %g (allowed: > %g)", g->R_b / MM,
-                g->r_p / MM, g->r_p / MM);
-}
-
-static int rel_scoop_radius(const sb_design *d, const vctx *v)
-{
-    const sb_geometry *g = &d->geom;
-    if (g->r_s > g->r_p && g->r_s < g->R_b) return SB_OK;
-    return verr(v, "geometry.scoop.radius_mm",
-                "%g must lie between projectile_radius_mm and bore_radius_mm (allowed: (%g, %g))",
-                g->r_s / MM, g->r_p / MM, g->R_b / MM);
-}
-
-static int rel_scoop_on_petal(const sb_design *d, const vctx *v)
-{
-    const sb_geometry *g = &d->geom;
-    double xi_a = scoop_foot(g);
-    if (xi_a < g->L) return SB_OK;
-    return verr(v, "geometry.scoop.position_mm",
-                "the scoop runs off the petal: its foot xi_a = position + (r_s - r_p)/tan(angle) "
-                "= %g mm is not ahead of the base at petal_length_mm = %g (allowed: < %g)",
-                xi_a / MM, g->L / MM, (g->L - (xi_a - g->xi_ls)) / MM);
-}
-
-static int rel_chamfer(const sb_design *d, const vctx *v)
-{
-    const sb_geometry *g = &d->geom;
-    if (g->leading_edge != SB_LE_RING) return SB_OK; /* a blunt petal has no ring */
-    double full = g->R_b - g->r_s;
-    if (g->chamfer_height > full + SB_LENGTH_TOL * g->R_b)
-        return verr(v, "geometry.ring.chamfer_height_mm",
-                    "%g mm is taller than the ring, bore_radius_mm - scoop.radius_mm = %g "
-                    "(allowed: [0, %g])",
-                    g->chamfer_height / MM, full / MM, full / MM);
-    double l_ch = g->chamfer_height / tan(g->chamfer_angle);
-    if (!(l_ch <= g->L))
-        return verr(v, "geometry.ring.chamfer_height_mm",
-                    "the chamfer is longer than the petal: height/tan(chamfer_angle) = %g mm > "
-                    "petal_length_mm = %g (allowed: <= %g)",
-                    l_ch / MM, g->L / MM, g->L * tan(g->chamfer_angle) / MM);
-    return SB_OK;
-}
-
-static int rel_cavity_start(const sb_design *d, const vctx *v)
-{
-    const sb_geometry *g = &d->geom;
-    double xi_a = scoop_foot(g);
-    if (g->xi_c >= xi_a) return SB_OK;
-    return verr(v, "geometry.cavity.start_mm",
-                "the cavity starts off the inner face: %g mm is ahead of the scoop's foot xi_a = "
-                "%g mm (allowed: >= %g)",
-                g->xi_c / MM, xi_a / MM, xi_a / MM);
-}
-
-static int rel_cavity_end(const sb_design *d, const vctx *v)
-{
-    const sb_geometry *g = &d->geom;
-    if (g->xi_c + g->cav_l <= g->L) return SB_OK;
-    return verr(v, "geometry.cavity.length_mm",
-                "the cavity runs off the inner face: start + length = %g mm > petal_length_mm = "
-                "%g (allowed: <= %g)",
-                (g->xi_c + g->cav_l) / MM, g->L / MM, (g->L - g->xi_c) / MM);
-}
-
-static int rel_cavity_depth(const sb_design *d, const vctx *v)
-{
-    const sb_geometry *g = &d->geom;
-    double wall = g->R_b - g->r_p;
-    if (g->cav_h < wall) return SB_OK;
-    return verr(v, "geometry.cavity.amplitude_mm",
-                "the cavity is deeper than the wall: %g mm >= bore_radius_mm - "
-                "projectile_radius_mm = %g (allowed: [0, %g))",
-                g->cav_h / MM, wall / MM, wall / MM);
-}
+/* Relations between fields. The geometric ones are geometry.c's margins (sb_petal_margins,
+ * the same test sb_petal_build and the objective apply): each is reported at its key, right
+ * after the range check of the last key it depends on (its `after`), once that key and every
+ * key before it in the table are in range, so the first error reported is the first one in
+ * file order. The explicit mass properties' relations are design.c's own (the section does not
+ * depend on them). */
 
 static int rel_cg_axial(const sb_design *d, const vctx *v)
 {
     if (d->mass.xi_cg <= d->geom.L) return SB_OK;
     return verr(v, "mass.explicit.xi_cg_mm", "%g is not on the petal (allowed: [0, %g])",
-                d->mass.xi_cg / MM, d->geom.L / MM);
+                d->mass.xi_cg * SB_MM_PER_M, d->geom.L * SB_MM_PER_M);
 }
 
 static int rel_cg_radial(const sb_design *d, const vctx *v)
@@ -584,7 +502,7 @@ static int rel_cg_radial(const sb_design *d, const vctx *v)
     if (d->mass.r_cg >= g->r_p && d->mass.r_cg <= g->R_b) return SB_OK;
     return verr(v, "mass.explicit.r_cg_mm",
                 "%g is not between the projectile and the bore (allowed: [%g, %g])",
-                d->mass.r_cg / MM, g->r_p / MM, g->R_b / MM);
+                d->mass.r_cg * SB_MM_PER_M, g->r_p * SB_MM_PER_M, g->R_b * SB_MM_PER_M);
 }
 
 typedef int (*relation_fn)(const sb_design *d, const vctx *v);
@@ -593,22 +511,30 @@ static const struct {
     const char *after; /* key path the relation is checked after */
     relation_fn check;
 } relations[] = {
-    {"geometry.bore_radius_mm", rel_bore},
-    {"geometry.scoop.radius_mm", rel_scoop_radius},
-    {"geometry.scoop.angle_deg", rel_scoop_on_petal},
-    {"geometry.ring.chamfer_height_mm", rel_chamfer},
-    {"geometry.cavity.start_mm", rel_cavity_start},
-    {"geometry.cavity.length_mm", rel_cavity_end},
-    {"geometry.cavity.amplitude_mm", rel_cavity_depth},
     {"mass.explicit.xi_cg_mm", rel_cg_axial},
     {"mass.explicit.r_cg_mm", rel_cg_radial},
 };
+
+/* The first geometric margin not met among those checked after key `after`. */
+static int check_margins(const sb_design *d, const sb_margins *ms, const char *after, const vctx *v)
+{
+    for (int i = 0; i < SB_NMARGINS; i++) {
+        const sb_margin *m = &ms->m[i];
+        if (m->met || strcmp(m->after, after) != 0) continue;
+        char msg[512];
+        sb_margin_message(d, ms, (sb_margin_id)i, msg, sizeof msg);
+        return verr(v, m->key, "%s", msg);
+    }
+    return SB_OK;
+}
 
 /* The table's ranges and the relations, in table order. */
 static int validate_design(const sb_design *d, const vctx *v)
 {
     char range[96];
     if (d->name[0] == '\0') return verr(v, "name", "empty (allowed: a non-empty string)");
+    sb_margins ms;
+    sb_petal_margins(d, &ms);
     for (size_t i = 0; i < NKEYS; i++) {
         const design_key *k = &keys[i];
         if (!is_numeric(k) || !key_active(d, k)) continue;
@@ -622,9 +548,11 @@ static int validate_design(const sb_design *d, const vctx *v)
             if (!isfinite(x)) return verr(v, k->path, "not a finite number (allowed: %s)", range);
             return verr(v, k->path, "%g is out of range (allowed: %s)", x / k->scale, range);
         }
+        int rc = check_margins(d, &ms, k->path, v);
+        if (rc != SB_OK) return rc;
         for (size_t r = 0; r < sizeof relations / sizeof relations[0]; r++) {
             if (strcmp(relations[r].after, k->path) != 0) continue;
-            int rc = relations[r].check(d, v);
+            rc = relations[r].check(d, v);
             if (rc != SB_OK) return rc;
         }
     }

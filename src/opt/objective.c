@@ -1,19 +1,23 @@
-/* objective.c: the objective-file parser, the NLopt algorithm table of the method section,
- * and the evaluation of one design point (see objective.h).
- * Depends on yamlutil.h, design.h, geometry.h (mass before the kernel), kernel.h, nlopt.h. */
+/* objective.c: the objective-file parser and the evaluation of one design point (see
+ * objective.h). The fixed-shape sections (method, constraints, penalties, pareto, the rows of
+ * variables and objective terms) are key tables read by core/keytable.h; the method's NLopt
+ * algorithm is checked through optimizer.h (sb_algo_check). Depends on keytable.h, yamlutil.h,
+ * design.h, geometry.h (the geometric margins and the mass), kernel.h, optimizer.h. */
 #include "sabot/objective.h"
 #include "core/fsutil.h"
 
 #include <errno.h>
 #include <math.h>
-#include <nlopt.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "sabot/geometry.h"
 #include "sabot/kernel.h"
+#include "sabot/optimizer.h"
+#include "core/keytable.h"
 #include "core/yamlutil.h"
+#include "sabot/units.h"
 
 #define OBJ_MAX_VARS 64
 #define OBJ_MAX_TERMS 32
@@ -23,10 +27,6 @@
 #define DEFAULT_CON_TOL 1e-6
 #define DEFAULT_PETALS 3
 #define DEFAULT_PARETO_POINTS 5
-#define MM 1e3 /* m -> mm */
-/* A geometric margin this close to 0 counts as met: limits such as a full-height chamfer
- * (chamfer_height = R_b - r_s) come out within rounding of 0 after the mm -> m conversion. */
-#define GEO_TOL_MM 1e-9
 
 const char *sb_eval_status_name(sb_eval_status s)
 {
@@ -41,110 +41,9 @@ const char *sb_eval_status_name(sb_eval_status s)
     return "?";
 }
 
-/* ---- NLopt algorithms ---- */
-
 static int starts_with(const char *s, const char *p)
 {
     return strncmp(s, p, strlen(p)) == 0;
-}
-
-static void probe_constraint(unsigned m, double *result, unsigned n, const double *x, double *grad,
-                             void *data)
-{
-    (void)n;
-    (void)x;
-    (void)grad;
-    (void)data;
-    for (unsigned i = 0; i < m; i++)
-        result[i] = 0;
-}
-
-/* Derivative-free NLopt names, for suggestions and "allowed" lists. */
-static void algo_names(const char **names, size_t cap, char *list, size_t listlen)
-{
-    size_t n = 0, used = 0;
-    list[0] = '\0';
-    for (int a = 0; a < NLOPT_NUM_ALGORITHMS && n + 1 < cap; a++) {
-        const char *s = nlopt_algorithm_to_string((nlopt_algorithm)a);
-        if (!s || s[1] == 'D') continue; /* LD_*, GD_* */
-        names[n++] = s;
-        int w = snprintf(list + used, listlen - used, "%s%s", used ? ", " : "", s);
-        if (w > 0 && (size_t)w < listlen - used) used += (size_t)w;
-    }
-    names[n] = NULL;
-}
-
-int sb_algo_lookup(const char *name, sb_algo *a, char *msg, size_t msglen)
-{
-    const char *names[NLOPT_NUM_ALGORITHMS + 1];
-    char list[2048];
-    algo_names(names, NLOPT_NUM_ALGORITHMS + 1, list, sizeof list);
-    int alg = (int)nlopt_algorithm_from_string(name);
-    if (alg < 0) {
-        const char *s = sb_suggest(name, names);
-        if (s)
-            return sb_fail(msg, msglen, SB_ERR_INPUT,
-                           "unknown NLopt algorithm '%s', did you mean '%s'? (allowed: %s)", name,
-                           s, list);
-        return sb_fail(msg, msglen, SB_ERR_INPUT, "unknown NLopt algorithm '%s' (allowed: %s)",
-                       name, list);
-    }
-    memset(a, 0, sizeof *a);
-    a->alg = alg;
-    a->gradient = name[1] == 'D' && (name[0] == 'L' || name[0] == 'G');
-    if (a->gradient)
-        return sb_fail(msg, msglen, SB_ERR_INPUT,
-                       "%s needs gradients, which the trajectory kernel does not provide "
-                       "(allowed: derivative-free algorithms: %s)",
-                       name, list);
-    a->global = starts_with(name, "GN_") || starts_with(name, "G_");
-    a->uses_local = strstr(name, "AUGLAG") != NULL || strstr(name, "MLSL") != NULL;
-    /* NLopt refuses inequality constraints for algorithms that cannot take them: ask it */
-    nlopt_opt probe = nlopt_create((nlopt_algorithm)alg, 2);
-    if (probe) {
-        double tol[1] = {0};
-        a->constraints =
-            nlopt_add_inequality_mconstraint(probe, 1, probe_constraint, NULL, tol) >= 0;
-        nlopt_destroy(probe);
-    }
-    return SB_OK;
-}
-
-int sb_algo_check(const char *name, const char *local, int maxeval, double maxtime, double xtol_rel,
-                  double ftol_rel, const char **field, char *msg, size_t msglen)
-{
-    sb_algo a, l;
-    *field = "algorithm";
-    int st = sb_algo_lookup(name, &a, msg, msglen);
-    if (st) return st;
-    if (local && *local) {
-        *field = "local_algorithm";
-        if (!a.uses_local)
-            return sb_fail(msg, msglen, SB_ERR_INPUT,
-                           "'%s': only AUGLAG and MLSL use a local optimizer, %s does not "
-                           "(allowed: leave it out)",
-                           local, name);
-        st = sb_algo_lookup(local, &l, msg, msglen);
-        if (st) return st;
-        if (l.uses_local)
-            return sb_fail(msg, msglen, SB_ERR_INPUT,
-                           "'%s' itself needs a local optimizer (allowed: LN_* or GN_* other "
-                           "than AUGLAG and MLSL)",
-                           local);
-        if (strstr(name, "MLSL") && l.global)
-            return sb_fail(msg, msglen, SB_ERR_INPUT,
-                           "MLSL runs local searches: '%s' is global (allowed: LN_*)", local);
-    }
-    *field = "maxeval";
-    if (a.global && maxeval <= 0 && maxtime <= 0)
-        return sb_fail(msg, msglen, SB_ERR_INPUT,
-                       "%s is a global algorithm and needs a stopping budget (allowed: "
-                       "maxeval >= 1 or maxtime_s > 0)",
-                       name);
-    if (maxeval <= 0 && maxtime <= 0 && xtol_rel <= 0 && ftol_rel <= 0)
-        return sb_fail(msg, msglen, SB_ERR_INPUT,
-                       "no stopping criterion (allowed: maxeval, maxtime_s, xtol_rel, ftol_rel)");
-    return SB_OK;
 }
 
 /* ---- the objective ---- */
@@ -154,18 +53,12 @@ typedef enum {
     CON_PETAL_MAX,
     CON_SABOT_MIN,
     CON_SABOT_MAX,
-    CON_CAVITY_WALL,
-    CON_CAVITY_FRONT,
-    CON_CAVITY_REAR,
-    CON_INNER_FACE,
-    CON_SCOOP_POSITION,
-    CON_SCOOP_RADIUS,
-    CON_FRONT_FACE,
-    CON_CHAMFER_LENGTH
+    CON_GEOMETRIC /* a margin of sb_petal_margins (geometry.h) */
 } con_kind;
 
 typedef struct con_def {
     con_kind kind;
+    sb_margin_id margin; /* CON_GEOMETRIC */
     char name[48];
     double bound; /* mass bounds, kg */
     double scale;
@@ -210,36 +103,123 @@ static int is_separation_metric(const char *m)
     return starts_with(m, "separation_");
 }
 
-/* Integer field (a number with no fraction), optional. */
-static int get_int_opt(sb_ynode parent, const char *key, const char *ctx, double lo, double hi,
-                       int *v, char *err, size_t errlen)
-{
-    sb_ynode n = sb_ymap_get(parent, key);
-    if (!sb_ynode_present(n)) return SB_OK;
-    char field[160];
-    if (ctx && *ctx)
-        snprintf(field, sizeof field, "%s.%s", ctx, key);
-    else
-        snprintf(field, sizeof field, "%s", key);
-    long x = 0;
-    int st = sb_ynode_integer(n, field, (long)lo, (long)hi, &x, err, errlen);
-    if (st) return st;
-    *v = (int)x;
-    return SB_OK;
-}
-
-static int add_con(sb_objective *o, con_kind k, const char *name, double bound, double scale,
-                   int geometric)
+static int add_con(sb_objective *o, con_kind k, const char *name, double bound, double scale)
 {
     if (o->ncons >= OBJ_MAX_CONS) return SB_ERR_INPUT;
     con_def *c = &o->cons[o->ncons++];
     c->kind = k;
+    c->margin = SB_NMARGINS;
     snprintf(c->name, sizeof c->name, "%s", name);
     c->bound = bound;
     c->scale = scale;
-    c->geometric = geometric;
+    c->geometric = 0;
     return SB_OK;
 }
+
+/* A geometric margin of sb_petal_margins, under its name there. */
+static int add_geo(sb_objective *o, const sb_margins *names, sb_margin_id id, double scale)
+{
+    int st = add_con(o, CON_GEOMETRIC, names->m[id].name, 0, scale);
+    if (st) return st;
+    o->cons[o->ncons - 1].margin = id;
+    o->cons[o->ncons - 1].geometric = 1;
+    return SB_OK;
+}
+
+/* ---- fixed-shape sections: key tables (core/keytable.h) ---- */
+
+/* One variable: variables.KEY: {lower, upper, initial} (file units of KEY). */
+typedef struct var_row {
+    double lower, upper, initial;
+} var_row;
+static const sb_key var_keys[] = {
+    SB_KEY_REAL("lower", var_row, lower, 1.0, -INFINITY, INFINITY, SB_KEY_REQUIRED,
+                "lower bound, in the key's units"),
+    SB_KEY_REAL("upper", var_row, upper, 1.0, -INFINITY, INFINITY, SB_KEY_REQUIRED,
+                "upper bound, above lower"),
+    SB_KEY_REAL("initial", var_row, initial, 1.0, -INFINITY, INFINITY, 0,
+                "where start 0 begins (default: the base design's value)"),
+};
+static const sb_keytable var_table = {var_keys, SB_NKEYS(var_keys), NULL};
+enum { VAR_KEY_INITIAL = 2 };
+
+/* One term: objective.METRIC: {weight, scale, if_not_reached} (the metric's units). */
+typedef struct term_row {
+    double weight, scale, nr;
+} term_row;
+static const sb_key term_keys[] = {
+    SB_KEY_REAL("weight", term_row, weight, 1.0, -INFINITY, INFINITY, SB_KEY_REQUIRED,
+                "weight in the sum (0: recorded only)"),
+    SB_KEY_REAL("scale", term_row, scale, 1.0, -INFINITY, INFINITY, SB_KEY_REQUIRED,
+                "the metric is divided by it, > 0"),
+    SB_KEY_REAL("if_not_reached", term_row, nr, 1.0, -INFINITY, INFINITY, 0,
+                "value counted when the kernel reports the metric not reached"),
+};
+static const sb_keytable term_table = {term_keys, SB_NKEYS(term_keys), NULL};
+enum { TERM_KEY_NOT_REACHED = 2 };
+
+/* penalties: {infeasible, kernel_failure} */
+static const sb_key penalty_keys[] = {
+    SB_KEY_REAL("infeasible", sb_objective, pen_infeasible, 1.0, -INFINITY, INFINITY,
+                SB_KEY_REQUIRED, "objective of a point the kernel is not run on"),
+    SB_KEY_REAL("kernel_failure", sb_objective, pen_failure, 1.0, -INFINITY, INFINITY,
+                SB_KEY_REQUIRED, "objective of a point the kernel failed on"),
+};
+static const sb_keytable penalty_table = {penalty_keys, SB_NKEYS(penalty_keys), NULL};
+
+/* constraints: the mass bounds (NAN: none), petals per sabot, the cavity's wall, tolerance */
+typedef struct con_fields {
+    double pmin, pmax, smin, smax;
+    int petals;
+    double min_wall, tol;
+} con_fields;
+static const sb_key con_keys[] = {
+    SB_KEY_REAL("petal_mass_min_kg", con_fields, pmin, 1.0, 0, INFINITY, 0, "m - m_min >= 0"),
+    SB_KEY_REAL("petal_mass_max_kg", con_fields, pmax, 1.0, 0, INFINITY, 0, "m_max - m >= 0"),
+    SB_KEY_REAL("sabot_mass_min_kg", con_fields, smin, 1.0, 0, INFINITY, 0, "n m - M_min >= 0"),
+    SB_KEY_REAL("sabot_mass_max_kg", con_fields, smax, 1.0, 0, INFINITY, 0, "M_max - n m >= 0"),
+    SB_KEY_INT("petals_per_sabot", con_fields, petals, 1, 64, 0, "n, petals of one sabot"),
+    SB_KEY_REAL("min_wall_mm", con_fields, min_wall, 1.0, 0, INFINITY, 0,
+                "wall left above the cavity"),
+    SB_KEY_REAL("tolerance", con_fields, tol, 1.0, 0, 1, 0, "feasibility tolerance, scaled"),
+};
+static const sb_keytable con_table = {con_keys, SB_NKEYS(con_keys), NULL};
+
+/* method: the NLopt algorithm and its stopping criteria */
+static const sb_key method_keys[] = {
+    SB_KEY_STRING("algorithm", sb_method, algorithm, SB_KEY_REQUIRED, "NLopt algorithm name"),
+    SB_KEY_STRING("local_algorithm", sb_method, local_algorithm, 0,
+                  "local optimizer of AUGLAG and MLSL"),
+    SB_KEY_INT("maxeval", sb_method, maxeval, 0, 1e8, 0, "evaluations per start, 0 = none"),
+    SB_KEY_REAL("maxtime_s", sb_method, maxtime, 1.0, 0, INFINITY, 0, "time per start, 0 = none"),
+    SB_KEY_REAL("xtol_rel", sb_method, xtol_rel, 1.0, 0, 1, 0, "relative x tolerance"),
+    SB_KEY_REAL("ftol_rel", sb_method, ftol_rel, 1.0, 0, 1, 0, "relative f tolerance"),
+    SB_KEY_REAL("initial_step", sb_method, initial_step, 1.0, 0, 1, 0,
+                "first step, a fraction of each range"),
+    SB_KEY_LONG("seed", sb_method, seed, 0, 2147483647.0, 0, "random seed"),
+    SB_KEY_INT("starts", sb_method, starts, 1, 1000, 0, "starts (k >= 1 from seeded points)"),
+};
+static const sb_keytable method_table = {method_keys, SB_NKEYS(method_keys), NULL};
+
+/* pareto: {points} */
+static const sb_key pareto_keys[] = {
+    SB_KEY_INT("points", sb_method, pareto_points, 1, 100, 0, "bounds of sabot pareto"),
+};
+static const sb_keytable pareto_table = {pareto_keys, SB_NKEYS(pareto_keys), NULL};
+
+/* The top level: name and base design (the other sections are read by their own parsers). */
+typedef struct root_fields {
+    char name[SB_NAME_MAX];
+    char base_design[SB_PATH_MAX];
+} root_fields;
+static const sb_key root_keys[] = {
+    SB_KEY_STRING("name", root_fields, name, 0, "objective name (default: the file's stem)"),
+    SB_KEY_STRING("base_design", root_fields, base_design, SB_KEY_REQUIRED,
+                  "design file, relative to this file's folder"),
+};
+static const char *const root_sections[] = {"fixed",       "variables", "objective", "penalties",
+                                            "constraints", "method",    "pareto",    NULL};
+static const sb_keytable root_table = {root_keys, SB_NKEYS(root_keys), root_sections};
 
 static int parse_variables(sb_objective *o, sb_ynode root, char *err, size_t errlen)
 {
@@ -256,7 +236,6 @@ static int parse_variables(sb_objective *o, sb_ynode root, char *err, size_t err
     if (n > OBJ_MAX_VARS)
         return sb_yerr(vars, "variables", err, errlen, "%zu variables (allowed: at most %d)", n,
                        OBJ_MAX_VARS);
-    static const char *const vkeys[] = {"lower", "upper", "initial", NULL};
     for (size_t i = 0; i < n; i++) {
         sb_ynode kn, vn;
         const char *key = sb_ymap_key_at(vars, i, &kn, &vn);
@@ -265,24 +244,20 @@ static int parse_variables(sb_objective *o, sb_ynode root, char *err, size_t err
         if (!sb_ynode_is_map(vn))
             return sb_yerr(vn, ctx, err, errlen,
                            "expected a map {lower: ..., upper: ..., initial: ...}");
-        st = sb_ymap_check_keys(vn, vkeys, ctx, err, errlen);
+        double base = 0;
+        if (sb_design_get_number(&o->base, key, &base))
+            return sb_yerr(kn, ctx, err, errlen, "not a numeric design parameter");
+        var_row row = {0, 0, base};
+        unsigned char present[SB_NKEYS(var_keys)];
+        st = sb_keytable_apply(vn, &var_table, ctx, &row, present, err, errlen);
         if (st) return st;
-        double lo = 0, hi = 0, base = 0;
-        st = sb_yget_number(vn, "lower", ctx, -INFINITY, INFINITY, &lo, err, errlen);
-        if (!st) st = sb_yget_number(vn, "upper", ctx, -INFINITY, INFINITY, &hi, err, errlen);
-        if (st) return st;
+        double lo = row.lower, hi = row.upper, init = row.initial;
         if (!(hi > lo))
             return sb_yerr(sb_ymap_get(vn, "upper"), ctx, err, errlen,
                            "upper %g is not above lower %g (allowed: lower < upper)", hi, lo);
-        if (sb_design_get_number(&o->base, key, &base))
-            return sb_yerr(kn, ctx, err, errlen, "not a numeric design parameter");
-        double init = base;
-        sb_ynode in = sb_ymap_get(vn, "initial");
-        st = sb_yget_number_opt(vn, "initial", ctx, -INFINITY, INFINITY, &init, err, errlen);
-        if (st) return st;
         if (init < lo || init > hi) {
-            if (sb_ynode_present(in))
-                return sb_yerr(in, ctx, err, errlen,
+            if (present[VAR_KEY_INITIAL])
+                return sb_yerr(sb_ymap_get(vn, "initial"), ctx, err, errlen,
                                "initial %g lies outside the bounds (allowed: %g .. %g)", init, lo,
                                hi);
             return sb_yerr(kn, ctx, err, errlen,
@@ -319,7 +294,6 @@ static int parse_objective_terms(sb_objective *o, sb_ynode root, char *err, size
                        "%zu terms (allowed: 1 .. %d metrics, e.g. contact_time_s, "
                        "separation_distance_m)",
                        n, OBJ_MAX_TERMS);
-    static const char *const tkeys[] = {"weight", "scale", "if_not_reached", NULL};
     int any_weight = 0;
     for (size_t i = 0; i < n; i++) {
         sb_ynode kn, vn;
@@ -329,28 +303,24 @@ static int parse_objective_terms(sb_objective *o, sb_ynode root, char *err, size
         if (!sb_ynode_is_map(vn))
             return sb_yerr(vn, ctx, err, errlen, "expected a map {weight: ..., scale: ...%s}",
                            is_separation_metric(m) ? ", if_not_reached: ..." : "");
-        st = sb_ymap_check_keys(vn, tkeys, ctx, err, errlen);
+        term_row row = {0, 0, 0};
+        unsigned char present[SB_NKEYS(term_keys)];
+        st = sb_keytable_apply(vn, &term_table, ctx, &row, present, err, errlen);
         if (st) return st;
         term_def *t = &o->terms[i];
         t->metric = sb_objective_metric_index(o, m);
-        st = sb_yget_number(vn, "weight", ctx, -INFINITY, INFINITY, &t->weight, err, errlen);
-        if (!st) st = sb_yget_number(vn, "scale", ctx, -INFINITY, INFINITY, &t->scale, err, errlen);
-        if (st) return st;
+        t->weight = row.weight;
+        t->scale = row.scale;
         if (!(t->scale > 0))
             return sb_yerr(sb_ymap_get(vn, "scale"), ctx, err, errlen,
                            "scale %g (allowed: > 0, in the metric's units)", t->scale);
-        sb_ynode nr = sb_ymap_get(vn, "if_not_reached");
-        t->has_nr = sb_ynode_present(nr);
-        if (t->has_nr) {
-            st =
-                sb_yget_number(vn, "if_not_reached", ctx, -INFINITY, INFINITY, &t->nr, err, errlen);
-            if (st) return st;
-        } else if (is_separation_metric(m)) {
+        t->has_nr = present[TERM_KEY_NOT_REACHED];
+        t->nr = t->has_nr ? row.nr : 0;
+        if (!t->has_nr && is_separation_metric(m))
             return sb_yerr(kn, ctx, err, errlen,
                            "missing if_not_reached: the value this metric counts as when "
                            "separation is not reached within the run (allowed: a number in the "
                            "metric's units, e.g. a distance beyond run.until_downrange_m)");
-        }
         if (t->weight != 0) any_weight = 1;
     }
     if (!any_weight)
@@ -363,68 +333,48 @@ static int parse_objective_terms(sb_objective *o, sb_ynode root, char *err, size
 static int parse_constraints(sb_objective *o, sb_ynode root, char *err, size_t errlen)
 {
     sb_ynode c = sb_ymap_get(root, "constraints");
-    double pmin = NAN, pmax = NAN, smin = NAN, smax = NAN;
-    o->petals = DEFAULT_PETALS;
-    o->min_wall = DEFAULT_MIN_WALL_MM;
-    o->con_tol = DEFAULT_CON_TOL;
+    con_fields cf = {NAN, NAN, NAN, NAN, DEFAULT_PETALS, DEFAULT_MIN_WALL_MM, DEFAULT_CON_TOL};
     if (sb_ynode_present(c)) {
         if (!sb_ynode_is_map(c)) return sb_yerr(c, "constraints", err, errlen, "expected a map");
-        static const char *const ckeys[] = {
-            "petal_mass_min_kg", "petal_mass_max_kg", "sabot_mass_min_kg", "sabot_mass_max_kg",
-            "petals_per_sabot",  "min_wall_mm",       "tolerance",         NULL};
-        int st = sb_ymap_check_keys(c, ckeys, "constraints", err, errlen);
-        if (!st)
-            st = sb_yget_number_opt(c, "petal_mass_min_kg", "constraints", 0, INFINITY, &pmin, err,
-                                    errlen);
-        if (!st)
-            st = sb_yget_number_opt(c, "petal_mass_max_kg", "constraints", 0, INFINITY, &pmax, err,
-                                    errlen);
-        if (!st)
-            st = sb_yget_number_opt(c, "sabot_mass_min_kg", "constraints", 0, INFINITY, &smin, err,
-                                    errlen);
-        if (!st)
-            st = sb_yget_number_opt(c, "sabot_mass_max_kg", "constraints", 0, INFINITY, &smax, err,
-                                    errlen);
-        if (!st)
-            st = get_int_opt(c, "petals_per_sabot", "constraints", 1, 64, &o->petals, err, errlen);
-        if (!st)
-            st = sb_yget_number_opt(c, "min_wall_mm", "constraints", 0, INFINITY, &o->min_wall, err,
-                                    errlen);
-        if (!st)
-            st = sb_yget_number_opt(c, "tolerance", "constraints", 0, 1, &o->con_tol, err, errlen);
+        int st = sb_keytable_apply(c, &con_table, "constraints", &cf, NULL, err, errlen);
         if (st) return st;
-        if (pmin > 0 && pmax > 0 && !(pmax > pmin))
+        if (cf.pmin > 0 && cf.pmax > 0 && !(cf.pmax > cf.pmin))
             return sb_yerr(sb_ymap_get(c, "petal_mass_max_kg"), "constraints.petal_mass_max_kg",
                            err, errlen, "%g is not above petal_mass_min_kg %g (allowed: min < max)",
-                           pmax, pmin);
-        if (smin > 0 && smax > 0 && !(smax > smin))
+                           cf.pmax, cf.pmin);
+        if (cf.smin > 0 && cf.smax > 0 && !(cf.smax > cf.smin))
             return sb_yerr(sb_ymap_get(c, "sabot_mass_max_kg"), "constraints.sabot_mass_max_kg",
                            err, errlen, "%g is not above sabot_mass_min_kg %g (allowed: min < max)",
-                           smax, smin);
+                           cf.smax, cf.smin);
     }
+    double pmin = cf.pmin, pmax = cf.pmax, smin = cf.smin, smax = cf.smax;
+    o->petals = cf.petals;
+    o->min_wall = cf.min_wall;
+    o->con_tol = cf.tol;
     /* mass margins, scaled by their bounds (relative margins) */
-    if (pmin > 0) add_con(o, CON_PETAL_MIN, "petal_mass_min_kg", pmin, pmin, 0);
-    if (pmax > 0) add_con(o, CON_PETAL_MAX, "petal_mass_max_kg", pmax, pmax, 0);
-    if (smin > 0) add_con(o, CON_SABOT_MIN, "sabot_mass_min_kg", smin, smin, 0);
-    if (smax > 0) add_con(o, CON_SABOT_MAX, "sabot_mass_max_kg", smax, smax, 0);
-    /* geometric margins (mm), scaled by the base design's wall thickness */
+    if (pmin > 0) add_con(o, CON_PETAL_MIN, "petal_mass_min_kg", pmin, pmin);
+    if (pmax > 0) add_con(o, CON_PETAL_MAX, "petal_mass_max_kg", pmax, pmax);
+    if (smin > 0) add_con(o, CON_SABOT_MIN, "sabot_mass_min_kg", smin, smin);
+    if (smax > 0) add_con(o, CON_SABOT_MAX, "sabot_mass_max_kg", smax, smax);
+    /* geometric margins (mm, geometry.h), scaled by the base design's wall thickness */
     const sb_geometry *g = &o->base.geom;
-    double wall = (g->R_b - g->r_p) * MM;
+    double wall = (g->R_b - g->r_p) * SB_MM_PER_M;
     if (!(wall > 0)) wall = 1;
+    sb_margins names;
+    sb_petal_margins(&o->base, &names);
     int cavity = g->has_cavity;
     for (size_t i = 0; i < o->nvars; i++)
         if (starts_with(o->keys[i], "geometry.cavity.")) cavity = 1; /* set_number adds it */
     if (cavity) {
-        add_con(o, CON_CAVITY_WALL, "cavity_wall_mm", 0, wall, 1);
-        add_con(o, CON_CAVITY_FRONT, "cavity_front_mm", 0, wall, 1);
-        add_con(o, CON_CAVITY_REAR, "cavity_rear_mm", 0, wall, 1);
+        add_geo(o, &names, SB_MARGIN_CAVITY_WALL, wall);
+        add_geo(o, &names, SB_MARGIN_CAVITY_FRONT, wall);
+        add_geo(o, &names, SB_MARGIN_CAVITY_REAR, wall);
     }
-    add_con(o, CON_INNER_FACE, "inner_face_mm", 0, wall, 1);
-    add_con(o, CON_SCOOP_POSITION, "scoop_position_mm", 0, wall, 1);
-    add_con(o, CON_SCOOP_RADIUS, "scoop_radius_mm", 0, wall, 1);
-    add_con(o, CON_FRONT_FACE, "front_face_mm", 0, wall, 1);
-    if (g->leading_edge == SB_LE_RING)
-        add_con(o, CON_CHAMFER_LENGTH, "chamfer_length_mm", 0, wall, 1);
+    add_geo(o, &names, SB_MARGIN_INNER_FACE, wall);
+    add_geo(o, &names, SB_MARGIN_SCOOP_POSITION, wall);
+    add_geo(o, &names, SB_MARGIN_SCOOP_RADIUS, wall);
+    add_geo(o, &names, SB_MARGIN_FRONT_FACE, wall);
+    if (g->leading_edge == SB_LE_RING) add_geo(o, &names, SB_MARGIN_CHAMFER_LENGTH, wall);
     return SB_OK;
 }
 
@@ -433,32 +383,13 @@ static int parse_method(sb_objective *o, sb_ynode root, char *err, size_t errlen
     sb_ynode m;
     int st = sb_ymap_require_map(root, "method", "", &m, err, errlen);
     if (st) return st;
-    static const char *const mkeys[] = {
-        "algorithm", "local_algorithm", "maxeval", "maxtime_s", "xtol_rel",
-        "ftol_rel",  "initial_step",    "seed",    "starts",    NULL};
-    st = sb_ymap_check_keys(m, mkeys, "method", err, errlen);
-    if (st) return st;
     sb_method *me = &o->method;
     memset(me, 0, sizeof *me);
     me->seed = 1;
     me->starts = 1;
     me->pareto_points = DEFAULT_PARETO_POINTS;
-    st = sb_yget_string(m, "algorithm", "method", me->algorithm, sizeof me->algorithm, err, errlen);
-    if (!st)
-        st = sb_yget_string_opt(m, "local_algorithm", "method", me->local_algorithm,
-                                sizeof me->local_algorithm, err, errlen);
-    if (!st) st = get_int_opt(m, "maxeval", "method", 0, 1e8, &me->maxeval, err, errlen);
-    if (!st)
-        st = sb_yget_number_opt(m, "maxtime_s", "method", 0, INFINITY, &me->maxtime, err, errlen);
-    if (!st) st = sb_yget_number_opt(m, "xtol_rel", "method", 0, 1, &me->xtol_rel, err, errlen);
-    if (!st) st = sb_yget_number_opt(m, "ftol_rel", "method", 0, 1, &me->ftol_rel, err, errlen);
-    if (!st)
-        st = sb_yget_number_opt(m, "initial_step", "method", 0, 1, &me->initial_step, err, errlen);
-    int seed = 1;
-    if (!st) st = get_int_opt(m, "seed", "method", 0, 2147483647.0, &seed, err, errlen);
-    if (!st) st = get_int_opt(m, "starts", "method", 1, 1000, &me->starts, err, errlen);
+    st = sb_keytable_apply(m, &method_table, "method", me, NULL, err, errlen);
     if (st) return st;
-    me->seed = (unsigned long)seed;
     const char *field = NULL;
     char msg[2600];
     st = sb_algo_check(me->algorithm, me->local_algorithm, me->maxeval, me->maxtime, me->xtol_rel,
@@ -475,9 +406,7 @@ static int parse_method(sb_objective *o, sb_ynode root, char *err, size_t errlen
     sb_ynode p = sb_ymap_get(root, "pareto");
     if (sb_ynode_present(p)) {
         if (!sb_ynode_is_map(p)) return sb_yerr(p, "pareto", err, errlen, "expected a map");
-        static const char *const pkeys[] = {"points", NULL};
-        st = sb_ymap_check_keys(p, pkeys, "pareto", err, errlen);
-        if (!st) st = get_int_opt(p, "points", "pareto", 1, 100, &me->pareto_points, err, errlen);
+        st = sb_keytable_apply(p, &pareto_table, "pareto", me, NULL, err, errlen);
         if (st) return st;
     }
     return SB_OK;
@@ -515,16 +444,13 @@ static int parse(sb_objective *o, sb_yaml_doc *doc, char *err, size_t errlen)
         return sb_yerr(root, "objective file", err, errlen,
                        "expected a map with base_design, variables, objective, penalties, "
                        "constraints, method");
-    static const char *const keys[] = {"name",      "base_design", "fixed",       "variables",
-                                       "objective", "penalties",   "constraints", "method",
-                                       "pareto",    NULL};
-    int st = sb_ymap_check_keys(root, keys, "", err, errlen);
+    root_fields rf;
+    snprintf(rf.name, sizeof rf.name, "%s", o->name);
+    rf.base_design[0] = '\0';
+    int st = sb_keytable_apply(root, &root_table, "", &rf, NULL, err, errlen);
     if (st) return st;
-    st = sb_yget_string_opt(root, "name", "", o->name, sizeof o->name, err, errlen);
-    if (st) return st;
-    char rel[SB_PATH_MAX];
-    st = sb_yget_string(root, "base_design", "", rel, sizeof rel, err, errlen);
-    if (st) return st;
+    snprintf(o->name, sizeof o->name, "%s", rf.name);
+    const char *rel = rf.base_design;
     sb_ynode bn = sb_ymap_get(root, "base_design");
     int w = rel[0] == '/' ? snprintf(o->base_path, sizeof o->base_path, "%s", rel)
                           : snprintf(o->base_path, sizeof o->base_path, "%s/%s", o->dir, rel);
@@ -554,14 +480,7 @@ static int parse(sb_objective *o, sb_yaml_doc *doc, char *err, size_t errlen)
     sb_ynode pen;
     st = sb_ymap_require_map(root, "penalties", "", &pen, err, errlen);
     if (st) return st;
-    static const char *const pkeys[] = {"infeasible", "kernel_failure", NULL};
-    st = sb_ymap_check_keys(pen, pkeys, "penalties", err, errlen);
-    if (!st)
-        st = sb_yget_number(pen, "infeasible", "penalties", -INFINITY, INFINITY, &o->pen_infeasible,
-                            err, errlen);
-    if (!st)
-        st = sb_yget_number(pen, "kernel_failure", "penalties", -INFINITY, INFINITY,
-                            &o->pen_failure, err, errlen);
+    st = sb_keytable_apply(pen, &penalty_table, "penalties", o, NULL, err, errlen);
     if (!st) st = parse_constraints(o, root, err, errlen);
     if (!st) st = parse_method(o, root, err, errlen);
     return st;
@@ -785,27 +704,13 @@ int sb_objective_design_at(const sb_objective *o, const double *x, sb_design *d,
     return SB_OK;
 }
 
-int sb_objective_margins(const sb_objective *o, const sb_design *d, double *margins,
-                         double *petal_mass)
+/* The objective's margins of d from its geometric margins ms (sb_petal_margins) and the petal
+ * mass m (NAN: not known). Returns 1 when the point is geometrically feasible: every margin of
+ * ms met (the design can be built: the test sb_petal_build and sb_design_validate apply) and
+ * the cavity's wall at least min_wall_mm thick (the objective's own requirement). */
+static int fill_margins(const sb_objective *o, const sb_margins *ms, double m, double *margins)
 {
-    const sb_geometry *g = &d->geom;
-    /* the scoop's foot on the projectile: xi_a = xi_ls + (r_s - r_p) / tan(delta_s) */
-    double xi_a = g->xi_ls + (g->r_s - g->r_p) / tan(g->delta_s);
-    int ring = g->leading_edge == SB_LE_RING;
-    double l_ch = ring && g->chamfer_height > 0 && g->chamfer_angle > 0
-                      ? g->chamfer_height / tan(g->chamfer_angle)
-                      : 0;
-    double m = NAN;
-    sb_petal p;
-    char e2[256];
-    if (sb_petal_build(d, &p, e2, sizeof e2) == SB_OK)
-        m = p.mp.mass;
-    else if (d->mass.has_explicit)
-        m = d->mass.mass;
-    else if (d->mass.petal_mass > 0)
-        m = d->mass.petal_mass;
-    if (petal_mass) *petal_mass = m;
-    int geo_ok = 1;
+    int geo_ok = ms->first_unmet < 0;
     for (size_t i = 0; i < o->ncons; i++) {
         const con_def *c = &o->cons[i];
         double v = NAN;
@@ -822,41 +727,51 @@ int sb_objective_margins(const sb_objective *o, const sb_design *d, double *marg
         case CON_SABOT_MAX:
             v = c->bound - o->petals * m;
             break;
-        /* the cavity fits in the wall: R_b - r_p - h - min_wall >= 0 */
-        case CON_CAVITY_WALL:
-            v = (g->R_b - g->r_p - g->cav_h) * MM - o->min_wall;
-            break;
-        /* the cavity lies on the inner face, between its front end xi_a and the heel L */
-        case CON_CAVITY_FRONT:
-            v = (g->xi_c - xi_a) * MM;
-            break;
-        case CON_CAVITY_REAR:
-            v = (g->L - g->xi_c - g->cav_l) * MM;
-            break;
-        /* the lifting surface lies on the petal: L - xi_a >= 0 and xi_ls >= 0 */
-        case CON_INNER_FACE:
-            v = (g->L - xi_a) * MM;
-            break;
-        case CON_SCOOP_POSITION:
-            v = g->xi_ls * MM;
-            break;
-        /* the scoop's top lies above the projectile */
-        case CON_SCOOP_RADIUS:
-            v = (g->r_s - g->r_p) * MM;
-            break;
-        /* ... and below the bore; a ring's chamfer fits in the ring's height R_b - r_s */
-        case CON_FRONT_FACE:
-            v = (g->R_b - g->r_s - (ring ? g->chamfer_height : 0)) * MM;
-            break;
-        /* the ring's chamfer fits ahead of the scoop: xi_ls - l_ch >= 0 */
-        case CON_CHAMFER_LENGTH:
-            v = (g->xi_ls - l_ch) * MM;
+        case CON_GEOMETRIC:
+            v = ms->m[c->margin].value;
+            if (c->margin == SB_MARGIN_CAVITY_WALL) {
+                /* the wall left above the cavity: R_b - r_p - h - min_wall */
+                v -= o->min_wall;
+                if (!(v >= -ms->tol)) geo_ok = 0;
+            }
             break;
         }
         margins[i] = v;
-        if (c->geometric && !(v >= -GEO_TOL_MM)) geo_ok = 0;
     }
     return geo_ok;
+}
+
+/* 1 when registered margin i is not met (geometric margins only). */
+static int con_unmet(const sb_objective *o, const sb_margins *ms, const double *margins, size_t i)
+{
+    const con_def *c = &o->cons[i];
+    if (!c->geometric) return 0;
+    if (!ms->m[c->margin].met) return 1;
+    return c->margin == SB_MARGIN_CAVITY_WALL && !(margins[i] >= -ms->tol);
+}
+
+/* The petal mass without running the kernel: the section's when it can be built (the one
+ * petal build of the evaluation), else the stated mass (explicit, then petal_mass), else NAN. */
+static double petal_mass_of(const sb_design *d, const sb_margins *ms)
+{
+    if (ms->first_unmet < 0) {
+        sb_petal p;
+        char e2[256];
+        if (sb_petal_build(d, &p, e2, sizeof e2) == SB_OK) return p.mp.mass;
+    }
+    if (d->mass.has_explicit) return d->mass.mass;
+    if (d->mass.petal_mass > 0) return d->mass.petal_mass;
+    return NAN;
+}
+
+int sb_objective_margins(const sb_objective *o, const sb_design *d, double *margins,
+                         double *petal_mass)
+{
+    sb_margins ms;
+    sb_petal_margins(d, &ms);
+    double m = petal_mass_of(d, &ms);
+    if (petal_mass) *petal_mass = m;
+    return fill_margins(o, &ms, m, margins);
 }
 
 int sb_objective_default_runner(const sb_design *d, const char *const *names, size_t n,
@@ -866,7 +781,7 @@ int sb_objective_default_runner(const sb_design *d, const char *const *names, si
     (void)user_data;
     sb_result res;
     memset(&res, 0, sizeof res);
-    int st = sb_run(d, &res, err, errlen);
+    int st = sb_run_metrics(d, &res, err, errlen);
     if (st == SB_OK) {
         for (size_t i = 0; i < n; i++) {
             double v = NAN;
@@ -883,6 +798,14 @@ int sb_objective_default_runner(const sb_design *d, const char *const *names, si
     return st;
 }
 
+/* Records an infeasible point: the penalty and why (the kernel is not run). */
+static void set_infeasible(const sb_objective *o, sb_eval *ev, const char *why)
+{
+    ev->status = SB_EVAL_INFEASIBLE;
+    ev->objective = o->pen_infeasible;
+    snprintf(ev->reason, sizeof ev->reason, "%s", why);
+}
+
 int sb_objective_evaluate(sb_eval *ev, void *user_data)
 {
     const sb_objective *o = user_data;
@@ -896,35 +819,58 @@ int sb_objective_evaluate(sb_eval *ev, void *user_data)
     if (sb_objective_design_at(o, ev->x, &d, e2, sizeof e2)) {
         for (size_t i = 0; i < o->ncons; i++)
             ev->margins[i] = NAN;
-        ev->status = SB_EVAL_INFEASIBLE;
-        ev->objective = o->pen_infeasible;
-        snprintf(ev->reason, sizeof ev->reason, "%s", e2);
+        set_infeasible(o, ev, e2);
         return SB_OK;
     }
-    double m;
-    if (!sb_objective_margins(o, &d, ev->margins, &m)) {
+    sb_margins ms;
+    sb_petal_margins(&d, &ms);
+    if (!fill_margins(o, &ms, NAN, ev->margins)) {
+        /* the worst registered margin not met; one the file does not list: validate's words */
         size_t worst = o->ncons;
         for (size_t i = 0; i < o->ncons; i++) {
-            if (!o->cons[i].geometric) continue;
+            if (!con_unmet(o, &ms, ev->margins, i)) continue;
             if (worst == o->ncons || isnan(ev->margins[i]) || ev->margins[i] < ev->margins[worst])
                 worst = i;
             if (isnan(ev->margins[i])) break;
         }
-        ev->status = SB_EVAL_INFEASIBLE;
-        ev->objective = o->pen_infeasible;
-        snprintf(ev->reason, sizeof ev->reason, "geometric margin %s = %.6g < 0 (kernel not run)",
-                 o->cons[worst].name, ev->margins[worst]);
+        fill_margins(o, &ms, petal_mass_of(&d, &ms), ev->margins);
+        if (worst < o->ncons) {
+            const con_def *c = &o->cons[worst];
+            int zero = c->geometric && ms.m[c->margin].strict && ev->margins[worst] >= 0;
+            snprintf(e2, sizeof e2, "geometric margin %s = %.6g %s (kernel not run)", c->name,
+                     ev->margins[worst], zero ? "<= 0" : "< 0");
+            set_infeasible(o, ev, e2);
+            return SB_OK;
+        }
+        char e3[SB_REASON_MAX - 64];
+        if (sb_design_validate(&d, e3, sizeof e3) == SB_OK) {
+            sb_margin_message(&d, &ms, (sb_margin_id)ms.first_unmet, e3, sizeof e3);
+            snprintf(e2, sizeof e2, "invalid design (kernel not run): %s: %.400s",
+                     ms.m[ms.first_unmet].key, e3);
+        } else {
+            snprintf(e2, sizeof e2, "invalid design (kernel not run): %.440s", e3);
+        }
+        set_infeasible(o, ev, e2);
         return SB_OK;
     }
     if (sb_design_validate(&d, e2, sizeof e2)) {
-        ev->status = SB_EVAL_INFEASIBLE;
-        ev->objective = o->pen_infeasible;
-        snprintf(ev->reason, sizeof ev->reason, "invalid design (kernel not run): %.440s", e2);
+        fill_margins(o, &ms, petal_mass_of(&d, &ms), ev->margins);
+        char why[SB_REASON_MAX];
+        snprintf(why, sizeof why, "invalid design (kernel not run): %.440s", e2);
+        set_infeasible(o, ev, why);
         return SB_OK;
     }
     e2[0] = '\0';
     int st = o->runner(&d, o->mnames, o->nmetrics, ev->metrics, ev->reached, e2, sizeof e2,
                        o->runner_ud);
+    /* the mass margins: the kernel's own mass when it ran (it built the section), so the
+     * evaluation builds the petal once; another runner's, or a failed run: built here */
+    double m = NAN;
+    int im = sb_objective_metric_index(o, "mass_kg");
+    if (st == SB_OK && o->runner == sb_objective_default_runner && im >= 0 && ev->reached[im])
+        m = ev->metrics[im];
+    if (!isfinite(m)) m = petal_mass_of(&d, &ms);
+    fill_margins(o, &ms, m, ev->margins);
     if (st) {
         ev->status = SB_EVAL_FAILURE;
         ev->objective = o->pen_failure;

@@ -16,16 +16,14 @@
 #include "sabot/geometry.h"
 
 #include <math.h>
+#include <stdio.h>
 
-#define SB_PI 3.14159265358979323846
+#include "sabot/units.h"
 
 /* Two section points closer than this fraction of the petal's size are one point (a zero-length
  * edge is dropped); inputs that meet a limit within it (a full-height chamfer, a cavity that
  * starts at the inner face's front end) are taken as meeting it exactly. */
 #define GEOM_REL_TOL 1e-12
-
-#define M_TO_MM 1e3
-#define RAD_TO_DEG (180.0 / SB_PI)
 
 /* Cavity quadrature: composite Gauss-Legendre. */
 #define CAV_PANELS 32
@@ -159,6 +157,166 @@ double sb_cavity_depth(const sb_petal *p, double xi)
     return p->cav_h * sin(SB_PI * (xi - p->xi_c) / p->cav_l);
 }
 
+/* ---- geometric margins (geometry.h) ---- */
+
+static const struct {
+    const char *name, *key, *after;
+    int strict;
+} margin_defs[SB_NMARGINS] = {
+    [SB_MARGIN_BORE] = {"bore_mm", "geometry.bore_radius_mm", "geometry.bore_radius_mm", 1},
+    [SB_MARGIN_SCOOP_POSITION] = {"scoop_position_mm", "geometry.scoop.position_mm",
+                                  "geometry.scoop.position_mm", 0},
+    [SB_MARGIN_SCOOP_RADIUS] = {"scoop_radius_mm", "geometry.scoop.radius_mm",
+                                "geometry.scoop.radius_mm", 1},
+    [SB_MARGIN_SCOOP_TOP] = {"scoop_top_mm", "geometry.scoop.radius_mm", "geometry.scoop.radius_mm",
+                             1},
+    [SB_MARGIN_INNER_FACE] = {"inner_face_mm", "geometry.scoop.position_mm",
+                              "geometry.scoop.angle_deg", 1},
+    [SB_MARGIN_FRONT_FACE] = {"front_face_mm", "geometry.ring.chamfer_height_mm",
+                              "geometry.ring.chamfer_height_mm", 0},
+    [SB_MARGIN_CHAMFER_LENGTH] = {"chamfer_length_mm", "geometry.ring.chamfer_angle_deg",
+                                  "geometry.ring.chamfer_height_mm", 0},
+    [SB_MARGIN_CAVITY_FRONT] = {"cavity_front_mm", "geometry.cavity.start_mm",
+                                "geometry.cavity.start_mm", 0},
+    [SB_MARGIN_CAVITY_REAR] = {"cavity_rear_mm", "geometry.cavity.length_mm",
+                               "geometry.cavity.length_mm", 0},
+    [SB_MARGIN_CAVITY_WALL] = {"cavity_wall_mm", "geometry.cavity.amplitude_mm",
+                               "geometry.cavity.amplitude_mm", 1},
+};
+
+/* xi_a, where the scoop cone meets the inner face (the same expression everywhere, so every
+ * margin built on it is the same double). */
+static double scoop_foot(const sb_geometry *g)
+{
+    return g->xi_ls + (g->r_s - g->r_p) / tan(g->delta_s);
+}
+
+/* l_ch, the chamfer's axial length (0 without a chamfer). */
+static double chamfer_length(const sb_geometry *g)
+{
+    int ring = g->leading_edge == SB_LE_RING;
+    return ring && g->chamfer_height > 0 && g->chamfer_angle > 0
+               ? g->chamfer_height / tan(g->chamfer_angle)
+               : 0;
+}
+
+int sb_petal_margins(const sb_design *d, sb_margins *ms)
+{
+    const sb_geometry *g = &d->geom;
+    const double mm = SB_MM_PER_M;
+    double xi_a = scoop_foot(g);
+    int ring = g->leading_edge == SB_LE_RING;
+    double value[SB_NMARGINS] = {
+        [SB_MARGIN_BORE] = (g->R_b - g->r_p) * mm,
+        [SB_MARGIN_SCOOP_POSITION] = g->xi_ls * mm,
+        [SB_MARGIN_SCOOP_RADIUS] = (g->r_s - g->r_p) * mm,
+        [SB_MARGIN_SCOOP_TOP] = (g->R_b - g->r_s) * mm,
+        [SB_MARGIN_INNER_FACE] = (g->L - xi_a) * mm,
+        [SB_MARGIN_FRONT_FACE] = (g->R_b - g->r_s - (ring ? g->chamfer_height : 0)) * mm,
+        [SB_MARGIN_CHAMFER_LENGTH] = (g->xi_ls - chamfer_length(g)) * mm,
+        [SB_MARGIN_CAVITY_FRONT] = (g->xi_c - xi_a) * mm,
+        [SB_MARGIN_CAVITY_REAR] = (g->L - g->xi_c - g->cav_l) * mm,
+        [SB_MARGIN_CAVITY_WALL] = (g->R_b - g->r_p - g->cav_h) * mm,
+    };
+    ms->tol = GEOM_REL_TOL * fmax(g->L, g->R_b) * mm;
+    ms->first_unmet = -1;
+    int unmet = 0;
+    for (int i = 0; i < SB_NMARGINS; i++) {
+        sb_margin *m = &ms->m[i];
+        m->name = margin_defs[i].name;
+        m->key = margin_defs[i].key;
+        m->after = margin_defs[i].after;
+        m->strict = margin_defs[i].strict;
+        m->value = value[i];
+        m->active = 1;
+        if (i == SB_MARGIN_CHAMFER_LENGTH) m->active = ring;
+        if (i >= SB_MARGIN_CAVITY_FRONT) m->active = g->has_cavity != 0;
+        /* a blunt petal's front face is the scoop's top up to the bore */
+        if (i == SB_MARGIN_FRONT_FACE && !ring) m->key = "geometry.scoop.radius_mm";
+        m->met = !m->active || (m->strict ? m->value > ms->tol : m->value >= -ms->tol);
+        if (!m->met) {
+            unmet++;
+            if (ms->first_unmet < 0) ms->first_unmet = i;
+        }
+    }
+    return unmet;
+}
+
+void sb_margin_message(const sb_design *d, const sb_margins *ms, sb_margin_id id, char *buf,
+                       size_t len)
+{
+    const sb_geometry *g = &d->geom;
+    const double mm = SB_MM_PER_M;
+    double xi_a = scoop_foot(g), l_ch = chamfer_length(g);
+    switch (id) {
+    case SB_MARGIN_BORE:
+        snprintf(buf, len, "%g must exceed projectile_radius_mm = %g (allowed: > %g)", g->R_b * mm,
+                 g->r_p * mm, g->r_p * mm);
+        return;
+    case SB_MARGIN_SCOOP_POSITION:
+        snprintf(buf, len, "%g is out of range (allowed: >= 0)", g->xi_ls * mm);
+        return;
+    case SB_MARGIN_FRONT_FACE:
+        if (g->leading_edge == SB_LE_RING) {
+            double full = g->R_b - g->r_s;
+            snprintf(buf, len,
+                     "%g mm is taller than the ring, bore_radius_mm - scoop.radius_mm = %g "
+                     "(allowed: [0, %g])",
+                     g->chamfer_height * mm, full * mm, full * mm);
+            return;
+        }
+        /* a blunt petal's front face runs from the scoop's top to the bore */
+        sb_margin_message(d, ms, SB_MARGIN_SCOOP_TOP, buf, len);
+        return;
+    case SB_MARGIN_SCOOP_RADIUS:
+    case SB_MARGIN_SCOOP_TOP:
+        snprintf(buf, len,
+                 "%g must lie between projectile_radius_mm and bore_radius_mm (allowed: (%g, %g))",
+                 g->r_s * mm, g->r_p * mm, g->R_b * mm);
+        return;
+    case SB_MARGIN_INNER_FACE:
+        snprintf(buf, len,
+                 "the scoop runs off the petal: its foot xi_a = position + (r_s - r_p)/tan(angle) "
+                 "= %g mm is not ahead of the base at petal_length_mm = %g (allowed: < %g)",
+                 xi_a * mm, g->L * mm, (g->L - (xi_a - g->xi_ls)) * mm);
+        return;
+    case SB_MARGIN_CHAMFER_LENGTH: {
+        double min_deg = g->xi_ls > 0 ? atan(g->chamfer_height / g->xi_ls) * SB_DEG_PER_RAD : 90;
+        snprintf(buf, len,
+                 "%g deg makes the %s chamfer of height %g mm %g mm long, longer than the ring "
+                 "ahead of the scoop, scoop.position_mm = %g (allowed: a chamfer on the ring: "
+                 "an angle >= %g deg, or a lower chamfer_height_mm)",
+                 g->chamfer_angle * SB_DEG_PER_RAD,
+                 g->chamfer_side == SB_CHAMFER_INNER ? "inner" : "outer", g->chamfer_height * mm,
+                 l_ch * mm, g->xi_ls * mm, min_deg);
+        return;
+    }
+    case SB_MARGIN_CAVITY_FRONT:
+        snprintf(buf, len,
+                 "the cavity starts off the inner face: %g mm is ahead of the scoop's foot xi_a = "
+                 "%g mm (allowed: >= %g)",
+                 g->xi_c * mm, xi_a * mm, xi_a * mm);
+        return;
+    case SB_MARGIN_CAVITY_REAR:
+        snprintf(buf, len,
+                 "the cavity runs off the inner face: start + length = %g mm > petal_length_mm = "
+                 "%g (allowed: <= %g)",
+                 (g->xi_c + g->cav_l) * mm, g->L * mm, (g->L - g->xi_c) * mm);
+        return;
+    case SB_MARGIN_CAVITY_WALL: {
+        double wall = g->R_b - g->r_p;
+        snprintf(buf, len,
+                 "the cavity is deeper than the wall: %g mm >= bore_radius_mm - "
+                 "projectile_radius_mm = %g (allowed: [0, %g))",
+                 g->cav_h * mm, wall * mm, wall * mm);
+        return;
+    }
+    case SB_NMARGINS:
+        break;
+    }
+    snprintf(buf, len, "no such margin (allowed: 0 .. %d)", SB_NMARGINS - 1);
+}
+
 /* ---- validation ---- */
 
 #define FAIL(...) sb_fail(err, errlen, SB_ERR_INPUT, __VA_ARGS__)
@@ -166,7 +324,7 @@ double sb_cavity_depth(const sb_petal *p, double xi)
 static int check_length(const char *key, double v, char *err, size_t errlen)
 {
     if (!isfinite(v) || !(v > 0.0))
-        return FAIL("%s = %g mm: must be a finite length (allowed: > 0)", key, v * M_TO_MM);
+        return FAIL("%s = %g mm: must be a finite length (allowed: > 0)", key, v * SB_MM_PER_M);
     return SB_OK;
 }
 
@@ -181,64 +339,42 @@ typedef struct section_dims {
     double tol;
 } section_dims;
 
-static int validate(const sb_design *d, section_dims *s, char *err, size_t errlen)
+/* Each field in its own range (what the outline and the integrals need of it alone). Designs
+ * loaded from a file meet these (design.c's key table is stricter); designs built in code may
+ * not. */
+static int check_fields(const sb_design *d, char *err, size_t errlen)
 {
     const sb_geometry *g = &d->geom;
     int rc;
-    *s = (section_dims){0};
     if ((rc = check_length("geometry.projectile_radius_mm", g->r_p, err, errlen))) return rc;
     if ((rc = check_length("geometry.bore_radius_mm", g->R_b, err, errlen))) return rc;
     if ((rc = check_length("geometry.petal_length_mm", g->L, err, errlen))) return rc;
-    if (!(g->R_b > g->r_p))
-        return FAIL("geometry.bore_radius_mm = %g mm: must exceed the projectile radius "
-                    "(allowed: > projectile_radius_mm = %g)",
-                    g->R_b * M_TO_MM, g->r_p * M_TO_MM);
     if (!isfinite(g->sector) || !(g->sector > 0.0) || g->sector > 2.0 * SB_PI)
         return FAIL("geometry.sector_angle_deg = %g deg: out of range (allowed: 0 < angle <= 360)",
-                    g->sector * RAD_TO_DEG);
+                    g->sector * SB_DEG_PER_RAD);
     if (!isfinite(g->density) || !(g->density > 0.0))
         return FAIL("geometry.density_kg_m3 = %g kg/m^3: out of range (allowed: > 0)", g->density);
-    if (!isfinite(g->r_s) || !(g->r_s > g->r_p && g->r_s < g->R_b))
-        return FAIL("geometry.scoop.radius_mm = %g mm: out of range (allowed: projectile_radius_mm "
-                    "%g < r_s < bore_radius_mm %g)",
-                    g->r_s * M_TO_MM, g->r_p * M_TO_MM, g->R_b * M_TO_MM);
+    if (!isfinite(g->r_s))
+        return FAIL("geometry.scoop.radius_mm = %g mm: not a finite number (allowed: "
+                    "projectile_radius_mm %g < r_s < bore_radius_mm %g)",
+                    g->r_s * SB_MM_PER_M, g->r_p * SB_MM_PER_M, g->R_b * SB_MM_PER_M);
     if (!isfinite(g->delta_s) || !(g->delta_s > 0.0) || g->delta_s > SB_PI / 2.0)
         return FAIL("geometry.scoop.angle_deg = %g deg: out of range (allowed: 0 < angle <= 90)",
-                    g->delta_s * RAD_TO_DEG);
+                    g->delta_s * SB_DEG_PER_RAD);
     if (!isfinite(g->xi_ls) || g->xi_ls < 0.0)
         return FAIL("geometry.scoop.position_mm = %g mm: out of range (allowed: >= 0)",
-                    g->xi_ls * M_TO_MM);
+                    g->xi_ls * SB_MM_PER_M);
     if (g->leading_edge != SB_LE_BLUNT && g->leading_edge != SB_LE_RING)
         return FAIL("geometry leading edge = %d: unknown (allowed: blunt, ring)",
                     (int)g->leading_edge);
-
-    s->tol = GEOM_REL_TOL * fmax(g->L, g->R_b);
-    s->zeta = g->sector / 2.0;
-    s->r_p = g->r_p;
-    s->R_b = g->R_b;
-    s->L = g->L;
-    s->r_s = g->r_s;
-    s->xi_ls = g->xi_ls;
-    /* foot of the scoop: xi_a = xi_ls + (r_s - r_p)/tan(delta_s) */
-    s->xi_a = g->xi_ls + (g->r_s - g->r_p) / tan(g->delta_s);
-    if (!(s->xi_a < g->L - s->tol))
-        return FAIL("geometry.scoop.position_mm = %g mm: the scoop's foot xi_ls + (r_s - r_p)/"
-                    "tan(delta_s) = %g mm must lie ahead of the base (allowed: xi_ls < %g mm)",
-                    g->xi_ls * M_TO_MM, s->xi_a * M_TO_MM,
-                    (g->L - (g->r_s - g->r_p) / tan(g->delta_s)) * M_TO_MM);
-    s->ring = g->xi_ls > s->tol; /* a ring of no length is no ring */
-
     if (g->leading_edge == SB_LE_RING) {
-        double wall = g->R_b - g->r_s; /* radial extent of the ring */
         if (!isfinite(g->web_fraction) || g->web_fraction < 0.0 || g->web_fraction > 1.0)
             return FAIL("geometry.ring.web_fraction = %g: out of range (allowed: 0 to 1)",
                         g->web_fraction);
-        s->web = s->ring && g->web_fraction > 0.0;
-        if (!isfinite(g->chamfer_height) || g->chamfer_height < 0.0 ||
-            g->chamfer_height > wall + s->tol)
+        if (!isfinite(g->chamfer_height) || g->chamfer_height < 0.0)
             return FAIL("geometry.ring.chamfer_height_mm = %g mm: out of range (allowed: 0 to "
                         "bore_radius_mm - scoop.radius_mm = %g)",
-                        g->chamfer_height * M_TO_MM, wall * M_TO_MM);
+                        g->chamfer_height * SB_MM_PER_M, (g->R_b - g->r_s) * SB_MM_PER_M);
         if (g->chamfer_height > 0.0) {
             if (g->chamfer_side != SB_CHAMFER_OUTER && g->chamfer_side != SB_CHAMFER_INNER)
                 return FAIL("geometry.ring.chamfer_side = %d: unknown (allowed: outer, inner)",
@@ -247,55 +383,20 @@ static int validate(const sb_design *d, section_dims *s, char *err, size_t errle
                 !(g->chamfer_angle < SB_PI / 2.0))
                 return FAIL("geometry.ring.chamfer_angle_deg = %g deg: out of range (allowed: "
                             "0 < angle < 90)",
-                            g->chamfer_angle * RAD_TO_DEG);
-            s->h_ch = fmin(g->chamfer_height, wall);
-            s->l_ch = s->h_ch / tan(g->chamfer_angle);
-            s->inner_chamfer = g->chamfer_side == SB_CHAMFER_INNER;
-            if (s->inner_chamfer && s->l_ch > g->xi_ls + s->tol)
-                return FAIL("geometry.ring.chamfer_angle_deg = %g deg: an inner chamfer of height "
-                            "%g mm is %g mm long, longer than the ring (allowed: length <= "
-                            "scoop.position_mm = %g mm)",
-                            g->chamfer_angle * RAD_TO_DEG, s->h_ch * M_TO_MM, s->l_ch * M_TO_MM,
-                            g->xi_ls * M_TO_MM);
-            if (s->inner_chamfer) s->l_ch = fmin(s->l_ch, g->xi_ls);
-            if (!s->inner_chamfer && s->l_ch > g->L + s->tol)
-                return FAIL("geometry.ring.chamfer_angle_deg = %g deg: an outer chamfer of height "
-                            "%g mm is %g mm long, longer than the petal (allowed: length <= "
-                            "petal_length_mm = %g mm)",
-                            g->chamfer_angle * RAD_TO_DEG, s->h_ch * M_TO_MM, s->l_ch * M_TO_MM,
-                            g->L * M_TO_MM);
-            if (!s->inner_chamfer) s->l_ch = fmin(s->l_ch, g->L);
+                            g->chamfer_angle * SB_DEG_PER_RAD);
         }
     }
-
     if (g->has_cavity) {
         if (!isfinite(g->cav_h) || g->cav_h < 0.0)
             return FAIL("geometry.cavity.amplitude_mm = %g mm: out of range (allowed: >= 0, "
                         "0 = no cavity)",
-                        g->cav_h * M_TO_MM);
-        s->cavity = g->cav_h > 0.0;
-    }
-    if (s->cavity) {
+                        g->cav_h * SB_MM_PER_M);
         if ((rc = check_length("geometry.cavity.length_mm", g->cav_l, err, errlen))) return rc;
-        if (!isfinite(g->xi_c) || g->xi_c < s->xi_a - s->tol)
-            return FAIL("geometry.cavity.start_mm = %g mm: the cavity must lie on the inner face "
-                        "(allowed: >= the scoop's foot at %g mm)",
-                        g->xi_c * M_TO_MM, s->xi_a * M_TO_MM);
-        if (g->xi_c + g->cav_l > g->L + s->tol)
-            return FAIL("geometry.cavity.length_mm = %g mm: the cavity runs past the base at "
-                        "%g mm (allowed: start_mm + length_mm <= petal_length_mm = %g)",
-                        g->cav_l * M_TO_MM, (g->xi_c + g->cav_l) * M_TO_MM, g->L * M_TO_MM);
-        /* The wall above the inner face is thinnest at the cavity's start (the outer boundary
-         * does not descend rearward); the cavity must not break through it. */
-        double top = g->R_b;
-        if (!s->inner_chamfer && s->l_ch > 0.0 && g->xi_c < s->l_ch)
-            top = g->R_b - s->h_ch + g->xi_c * tan(g->chamfer_angle);
-        if (!(g->r_p + g->cav_h < top))
-            return FAIL("geometry.cavity.amplitude_mm = %g mm: the cavity breaks through the "
-                        "wall (allowed: < %g mm, the wall thickness at the cavity)",
-                        g->cav_h * M_TO_MM, (top - g->r_p) * M_TO_MM);
+        if (!isfinite(g->xi_c))
+            return FAIL("geometry.cavity.start_mm = %g mm: not a finite number (allowed: >= the "
+                        "scoop's foot)",
+                        g->xi_c * SB_MM_PER_M);
     }
-
     const sb_mass_override *m = &d->mass;
     if (!isfinite(m->petal_mass) || m->petal_mass < 0.0)
         return FAIL("mass.petal_mass_kg = %g kg: out of range (allowed: > 0, or 0 = unset)",
@@ -306,11 +407,49 @@ static int validate(const sb_design *d, section_dims *s, char *err, size_t errle
         if (!isfinite(m->Iyy) || !(m->Iyy > 0.0))
             return FAIL("mass.explicit.Iyy_kg_m2 = %g kg m^2: out of range (allowed: > 0)", m->Iyy);
         if (!isfinite(m->xi_cg))
-            return FAIL("mass.explicit.xi_cg_mm = %g mm: must be finite", m->xi_cg * M_TO_MM);
+            return FAIL("mass.explicit.xi_cg_mm = %g mm: must be finite", m->xi_cg * SB_MM_PER_M);
         if (!isfinite(m->r_cg) || m->r_cg < 0.0)
             return FAIL("mass.explicit.r_cg_mm = %g mm: out of range (allowed: >= 0)",
-                        m->r_cg * M_TO_MM);
+                        m->r_cg * SB_MM_PER_M);
     }
+    return SB_OK;
+}
+
+/* The fields in range, then the geometric margins; fills s for the outline. */
+static int validate(const sb_design *d, section_dims *s, char *err, size_t errlen)
+{
+    const sb_geometry *g = &d->geom;
+    *s = (section_dims){0};
+    int rc = check_fields(d, err, errlen);
+    if (rc) return rc;
+    sb_margins ms;
+    if (sb_petal_margins(d, &ms) > 0) {
+        char msg[512];
+        const sb_margin *m = &ms.m[ms.first_unmet];
+        sb_margin_message(d, &ms, (sb_margin_id)ms.first_unmet, msg, sizeof msg);
+        return FAIL("%s: %s", m->key, msg);
+    }
+
+    s->tol = GEOM_REL_TOL * fmax(g->L, g->R_b);
+    s->zeta = g->sector / 2.0;
+    s->r_p = g->r_p;
+    s->R_b = g->R_b;
+    s->L = g->L;
+    s->r_s = g->r_s;
+    s->xi_ls = g->xi_ls;
+    s->xi_a = scoop_foot(g);
+    s->ring = g->xi_ls > s->tol; /* a ring of no length is no ring */
+    if (g->leading_edge == SB_LE_RING) {
+        double wall = g->R_b - g->r_s; /* radial extent of the ring */
+        s->web = s->ring && g->web_fraction > 0.0;
+        if (g->chamfer_height > 0.0) {
+            /* within the margins' tolerance of the ring's height and length: clipped to them */
+            s->h_ch = fmin(g->chamfer_height, wall);
+            s->l_ch = fmin(s->h_ch / tan(g->chamfer_angle), g->xi_ls);
+            s->inner_chamfer = g->chamfer_side == SB_CHAMFER_INNER;
+        }
+    }
+    s->cavity = g->has_cavity && g->cav_h > 0.0;
     return SB_OK;
 }
 
@@ -436,7 +575,7 @@ int sb_petal_build(const sb_design *d, sb_petal *p, char *err, size_t errlen)
     if (rc)
         return FAIL("geometry: the section has no positive volume (%g mm^3); check the "
                     "geometry.* dimensions",
-                    p->mp.volume * 1e9);
+                    p->mp.volume * SB_MM_PER_M * SB_MM_PER_M * SB_MM_PER_M);
 
     if (d->mass.petal_mass > 0.0) {
         /* fixed mass, geometry unchanged: density scales, CG stays, I_yy scales with the mass */
