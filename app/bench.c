@@ -16,7 +16,6 @@
 #include <unistd.h>
 
 #include "sabot/aero.h"
-#include "campaign/campaign_json.h"
 #include "sabot/campaign.h"
 #include "core/fsutil.h"
 #include "sabot/gasdyn.h"
@@ -321,8 +320,8 @@ static int run_campaign_timed(sb_campaign *c, const char *tmp, int jobs, int fla
     if (rc != SB_OK) return rc;
     *evals = 0;
     for (size_t i = 0; i < sb_campaign_nstudies(c); i++) {
-        json_t *s = sb_campaign_study_summary(c, i);
-        *evals += (long)json_integer_value(json_object_get(s, "evaluations"));
+        const sb_study_result *s = sb_campaign_study_result(c, i);
+        if (s) *evals += (long)s->evaluations;
     }
     rm_tree(dir);
     return SB_OK;

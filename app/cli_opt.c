@@ -3,6 +3,7 @@
  * optimizer polls (nlopt_force_stop); what was done is still written, marked interrupted.
  * Exit status: 0 done, 1 a failed computation (a study failed, or no feasible design was
  * found), 2 bad usage or input (nothing written), 130 interrupted. */
+#include <math.h>
 #include <signal.h>
 #include <stdatomic.h>
 #include <stdio.h>
@@ -10,7 +11,6 @@
 #include <string.h>
 #include <unistd.h>
 
-#include "campaign/campaign_json.h"
 #include "sabot/campaign.h"
 #include "cli.h"
 #include "sabot/compare.h"
@@ -50,52 +50,39 @@ static int bad_usage(const char *cmd, const char *what, const char *usage)
     return 2;
 }
 
-static void print_summary(const json_t *j, const char *dir)
+static void print_summary(const sb_study_result *r, const char *dir)
 {
-    const char *key;
-    json_t *v;
-    printf("%-26s %s\n", "study", json_string_value(json_object_get(j, "study")));
-    printf("%-26s %s\n", "objective file", json_string_value(json_object_get(j, "objective_file")));
-    printf("%-26s %s\n", "base design", json_string_value(json_object_get(j, "base_design")));
-    json_t *alg = json_object_get(j, "algorithm");
-    if (json_is_string(alg)) printf("%-26s %s\n", "algorithm", json_string_value(alg));
-    json_t *note = json_object_get(j, "algorithm_note");
-    if (json_is_string(note) && json_string_length(note))
-        printf("%-26s %s\n", "", json_string_value(note));
+    printf("%-26s %s\n", "study", r->study);
+    printf("%-26s %s\n", "objective file", r->objective_file);
+    printf("%-26s %s\n", "base design", r->base_design);
+    if (r->algorithm) printf("%-26s %s\n", "algorithm", r->algorithm);
+    if (r->algorithm_note && *r->algorithm_note) printf("%-26s %s\n", "", r->algorithm_note);
     printf("%-26s %lld (%lld kernel failures, %lld infeasible)\n", "evaluations",
-           (long long)json_integer_value(json_object_get(j, "evaluations")),
-           (long long)json_integer_value(json_object_get(j, "failures")),
-           (long long)json_integer_value(json_object_get(j, "infeasible_points")));
-    json_t *b0 = json_object_get(j, "baseline_objective"), *b = json_object_get(j, "objective");
-    if (json_is_number(b0)) printf("%-26s %.6g\n", "baseline objective", json_number_value(b0));
-    if (json_is_number(b))
-        printf("%-26s %.6g (%s, max constraint violation %.3g)\n", "best objective",
-               json_number_value(b),
-               json_is_true(json_object_get(j, "feasible")) ? "feasible" : "NOT feasible",
-               json_number_value(json_object_get(j, "max_constraint_violation")));
+           (long long)r->evaluations, (long long)r->failures, (long long)r->infeasible_points);
+    if (isfinite(r->baseline_objective))
+        printf("%-26s %.6g\n", "baseline objective", r->baseline_objective);
+    if (isfinite(r->objective))
+        printf("%-26s %.6g (%s, max constraint violation %.3g)\n", "best objective", r->objective,
+               r->feasible ? "feasible" : "NOT feasible",
+               isfinite(r->max_constraint_violation) ? r->max_constraint_violation : 0.0);
     else
         printf("%-26s none\n", "best objective");
-    json_t *best = json_object_get(j, "best");
-    json_object_foreach(best, key, v) printf("  %-24s %.10g\n", key, json_number_value(v));
-    json_t *m = json_object_get(j, "metrics");
-    if (json_is_object(m)) {
+    for (size_t i = 0; i < r->nvars; i++)
+        printf("  %-24s %.10g\n", r->var_names[i], r->best_x[i]);
+    if (r->has_best) {
         printf("%-26s\n", "metrics of the best design");
-        json_object_foreach(m, key, v)
-        {
-            if (json_is_number(v))
-                printf("  %-24s %.6g\n", key, json_number_value(v));
+        for (size_t i = 0; i < r->nmetrics; i++) {
+            if (!r->metric_not_reached[i] && isfinite(r->metrics[i]))
+                printf("  %-24s %.6g\n", r->metric_names[i], r->metrics[i]);
             else
-                printf("  %-24s not reached\n", key);
+                printf("  %-24s not reached\n", r->metric_names[i]);
         }
     }
-    json_t *fp = json_object_get(j, "front_points");
-    if (json_is_integer(fp))
+    if (r->front_points >= 0)
         printf("%-26s %lld non-dominated designs (pareto.csv)\n", "front",
-               (long long)json_integer_value(fp));
-    json_t *res = json_object_get(j, "nlopt_result");
-    if (json_is_string(res)) printf("%-26s %s\n", "nlopt result", json_string_value(res));
-    printf("%-26s %.2f s%s\n", "wall time", json_number_value(json_object_get(j, "wall_time_s")),
-           json_is_true(json_object_get(j, "interrupted")) ? " (interrupted)" : "");
+               (long long)r->front_points);
+    if (r->nlopt_result) printf("%-26s %s\n", "nlopt result", r->nlopt_result);
+    printf("%-26s %.2f s%s\n", "wall time", r->wall_time_s, r->interrupted ? " (interrupted)" : "");
     printf("%-26s %s\n", "written to", dir);
 }
 
@@ -108,7 +95,30 @@ static int exit_for(int st, const char *cmd, const char *err)
     return 1;
 }
 
-/* optimize and pareto: one-study runs written flat into their folder. */
+/* After a one-study run of status st: the summary (as text, or its JSON with --json), and
+ * the exit status (1 as well when no feasible design was found). */
+static int report_single(const sb_campaign *c, int st, const char *err, const char *cmd,
+                         const char *dir, int json)
+{
+    const sb_study_result *res = sb_campaign_study_result(c, 0);
+    if (res) {
+        if (json) {
+            fputs(res->summary_json, stdout); /* the text of DIR/summary.json */
+            putchar('\n');
+        } else {
+            print_summary(res, dir);
+        }
+    }
+    int rc = exit_for(st, cmd, err);
+    if (rc == 0 && res && !res->feasible) {
+        fprintf(stderr, "sabot %s: no feasible design was found (see %s/history.csv)\n", cmd, dir);
+        rc = 1;
+    }
+    return rc;
+}
+
+/* optimize and pareto: one-study runs written flat into their folder. About 80 lines: one
+ * branch per command-line option, kept together as the usage line lists them. */
 static int single_study(int argc, char **argv, sb_study_kind kind)
 {
     const char *cmd = kind == SB_STUDY_PARETO ? "pareto" : "optimize";
@@ -189,20 +199,7 @@ static int single_study(int argc, char **argv, sb_study_kind kind)
     o.log = (quiet || !isatty(fileno(stderr))) ? NULL : stderr; /* progress on a terminal only */
     install_handlers();
     st = sb_campaign_run(c, dir, &o, err, sizeof err);
-    json_t *j = sb_campaign_study_summary(c, 0);
-    if (j) {
-        if (json) {
-            json_dumpf(j, stdout, JSON_INDENT(2) | JSON_REAL_PRECISION(17));
-            putchar('\n');
-        } else {
-            print_summary(j, dir);
-        }
-    }
-    int rc = exit_for(st, cmd, err);
-    if (rc == 0 && j && !json_is_true(json_object_get(j, "feasible"))) {
-        fprintf(stderr, "sabot %s: no feasible design was found (see %s/history.csv)\n", cmd, dir);
-        rc = 1;
-    }
+    int rc = report_single(c, st, err, cmd, dir, json);
     sb_campaign_free(c);
     return rc;
 }
@@ -217,6 +214,32 @@ int sb_cli_pareto(int argc, char **argv)
     return single_study(argc, argv, SB_STUDY_PARETO);
 }
 
+/* The campaign's table on stdout: one line per study with a result. */
+static void print_campaign_table(const sb_campaign *c, const char *dir)
+{
+    int any = 0;
+    for (size_t i = 0; i < sb_campaign_nstudies(c); i++) {
+        const sb_study_result *r = sb_campaign_study_result(c, i);
+        if (!r) continue;
+        if (!any)
+            printf("%-28s %-10s %-12s %-14s %-14s %s\n", "study", "kind", "status", "objective",
+                   "baseline", "evaluations");
+        any = 1;
+        char fs[32] = "none", bs[32] = "none";
+        if (isfinite(r->objective)) snprintf(fs, sizeof fs, "%.6g", r->objective);
+        if (isfinite(r->baseline_objective)) snprintf(bs, sizeof bs, "%.6g", r->baseline_objective);
+        const char *status = r->interrupted ? "interrupted"
+                             : r->failed    ? "failed"
+                             : r->feasible  ? "ok"
+                                            : "infeasible";
+        printf("%-28s %-10s %-12s %-14s %-14s %-12lld %lld\n", sb_campaign_study_name(c, i),
+               sb_study_kind_name(r->kind), status, fs, bs, (long long)r->evaluations,
+               (long long)r->failures);
+    }
+    if (any) printf("written to %s (campaign.csv, one folder per study)\n", dir);
+}
+
+/* About 80 lines: one branch per command-line option, then the run (threads or MPI). */
 int sb_cli_campaign(int argc, char **argv)
 {
     const char *usage =
@@ -294,28 +317,7 @@ int sb_cli_campaign(int argc, char **argv)
 #else
     int st = sb_campaign_run(c, dir, &o, err, sizeof err);
 #endif
-    int any = 0;
-    for (size_t i = 0; i < sb_campaign_nstudies(c); i++) {
-        json_t *j = sb_campaign_study_summary(c, i);
-        if (!j) continue;
-        if (!any)
-            printf("%-28s %-10s %-12s %-14s %-14s %s\n", "study", "kind", "status", "objective",
-                   "baseline", "evaluations");
-        any = 1;
-        json_t *f = json_object_get(j, "objective"), *b = json_object_get(j, "baseline_objective");
-        char fs[32] = "none", bs[32] = "none";
-        if (json_is_number(f)) snprintf(fs, sizeof fs, "%.6g", json_number_value(f));
-        if (json_is_number(b)) snprintf(bs, sizeof bs, "%.6g", json_number_value(b));
-        const char *status = json_is_true(json_object_get(j, "interrupted")) ? "interrupted"
-                             : json_object_get(j, "error")                   ? "failed"
-                             : json_is_true(json_object_get(j, "feasible"))  ? "ok"
-                                                                             : "infeasible";
-        printf("%-28s %-10s %-12s %-14s %-14s %-12lld %lld\n", sb_campaign_study_name(c, i),
-               json_string_value(json_object_get(j, "kind")), status, fs, bs,
-               (long long)json_integer_value(json_object_get(j, "evaluations")),
-               (long long)json_integer_value(json_object_get(j, "failures")));
-    }
-    if (any) printf("written to %s (campaign.csv, one folder per study)\n", dir);
+    print_campaign_table(c, dir);
     sb_campaign_free(c);
     return exit_for(st, "campaign", err);
 }

@@ -4,7 +4,7 @@
 # scripts/check-format.sh --fix` formats them in place.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-mapfile -t files < <(git ls-files '*.c' '*.h' 2>/dev/null || find include src app tests examples -name '*.[ch]')
+mapfile -t files < <( (git ls-files --cached --others --exclude-standard '*.c' '*.h' 2>/dev/null || find include src app tests examples -name '*.[ch]') | while read -r f; do [ -f "$f" ] && echo "$f"; done | sort -u)
 if [ "${1:-}" = "--fix" ]; then
   clang-format -i "${files[@]}"
   exit 0

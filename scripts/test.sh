@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
-# The README's test command: installs the dependencies, builds with warnings as errors, checks
-# the formatting, runs the whole ctest suite, installs the library into a scratch prefix and
-# builds and runs examples/ against the installed tree (CMake package and pkg-config), then
-# builds and runs the suite again under AddressSanitizer + UndefinedBehaviorSanitizer.
+# The README's test command: installs the dependencies, checks the formatting, builds with
+# warnings as errors, runs clang-tidy's bug checks (.clang-tidy) and the whole ctest suite,
+# installs the library into a scratch prefix and builds and runs examples/ against the
+# installed tree (CMake package and pkg-config), then builds and runs the suite again under
+# AddressSanitizer + UndefinedBehaviorSanitizer.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
@@ -10,6 +11,7 @@ jobs=$(nproc)
 bash scripts/check-format.sh
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DSABOT_WERROR=ON
 cmake --build build -j"$jobs"
+bash scripts/check-tidy.sh build
 (cd build && ctest --output-on-failure -j"$jobs")
 
 # the installed library, used as a C caller would: examples/ against a scratch prefix

@@ -5,7 +5,9 @@
 # campaign.csv, history.csv of every study and pareto.csv; rank 0 alone writes (one output
 # table on stdout); each evaluation is computed once (the journal holds as many evaluations
 # as the threaded one); an output folder with results is refused without --force under MPI
-# too (exit 2). Skipped ("0 passed, 0 failed") only when the binary was built without MPI.
+# too (exit 2); a journal cut part-way resumes under MPI to the same tables, and a journal of
+# other files is refused there too. Skipped ("0 passed, 0 failed") only when the binary was
+# built without MPI.
 # usage: bash tests/cli_mpi.sh /path/to/sabot /path/to/source
 set -u
 SABOT=${1:?usage: cli_mpi.sh /path/to/sabot /path/to/source}
@@ -92,6 +94,27 @@ check "existing results without --force under MPI: exit 2 (got $rc)" "[ $rc -eq 
     2>"$T/e"
 check "--force under MPI exits 0 and gives the same campaign.csv" \
     "[ $? -eq 0 ] && cmp -s $T/thr/campaign.csv $T/mpi/campaign.csv"
+
+# a journal cut part-way (a killed run) resumes under MPI to the threaded run's tables, each
+# evaluation once; a journal of other files is refused (exit 2), naming DIR/journal.jsonl
+cp -r "$T/thr" "$T/cut"
+rm -f "$T/cut/campaign.csv"
+head -n $(($(wc -l <"$T/thr/journal.jsonl") / 2)) "$T/thr/journal.jsonl" >"$T/cut/journal.jsonl"
+printf '{"study":"opt","ta' >>"$T/cut/journal.jsonl" # a torn last line
+"${MPIRUN[@]}" "$SABOT" campaign "$T/camp.yaml" --out "$T/cut" --resume --quiet >/dev/null \
+    2>"$T/e"
+rc=$?
+check "a cut journal resumed under MPI exits 0 ($(head -c 300 "$T/e"))" "[ $rc -eq 0 ]"
+check "the resumed campaign.csv and history tables are the threaded run's" \
+    "cmp -s $T/thr/campaign.csv $T/cut/campaign.csv && cmp -s $T/thr/opt/history.csv $T/cut/opt/history.csv && cmp -s $T/thr/front/pareto.csv $T/cut/front/pareto.csv"
+check "the resumed journal holds each evaluation once (as many lines as the threaded one)" \
+    "[ \$(wc -l <$T/thr/journal.jsonl) -eq \$(wc -l <$T/cut/journal.jsonl) ] && [ \$(sort $T/cut/journal.jsonl | uniq -d | wc -l) -eq 0 ]"
+sed -i '1s/"fingerprint":"[0-9a-f]*"/"fingerprint":"0000000000000000"/' "$T/cut/journal.jsonl"
+"${MPIRUN[@]}" "$SABOT" campaign "$T/camp.yaml" --out "$T/cut" --resume --quiet >/dev/null \
+    2>"$T/e"
+rc=$?
+check "a journal of other files under MPI: exit 2, located at DIR/journal.jsonl:1 (got $rc)" \
+    "[ $rc -eq 2 ] && grep -q '$T/cut/journal.jsonl:1: error: the journal was written for other files' $T/e"
 
 echo "$pass passed, $fail failed"
 [ "$fail" -eq 0 ]

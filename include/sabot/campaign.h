@@ -4,8 +4,8 @@
  * file (objectives/NAME.yaml with a `studies:` list) runs many studies side by side on N
  * threads, with an append-only journal that lets a killed campaign resume.
  * `sabot optimize` and `sabot pareto` are one-study campaigns written flat into their folder.
- * Depends on optimizer.h, objective.h, design.h; the implementation on fsutil, jansson and
- * pthreads.
+ * Depends on objective.h (types only: nothing of a third-party library is exposed); the
+ * implementation (src/campaign/) on optimizer.h, design.h, fsutil, jansson and pthreads.
  *
  * Outputs (for each study, in DIR/<study>/, or DIR itself for a flat one-study run):
  *   history.csv   one row per evaluation, ordered by task then evaluation (never by the
@@ -72,6 +72,45 @@ int sb_campaign_run(sb_campaign *c, const char *dir, const sb_campaign_opts *o, 
 
 size_t sb_campaign_nstudies(const sb_campaign *c);
 const char *sb_campaign_study_name(const sb_campaign *c, size_t i);
+
+/* The result of study i after sb_campaign_run: what its summary.json and its campaign.csv row
+ * report. Strings and arrays are borrowed from the campaign (valid until the next run or
+ * sb_campaign_free). Numbers that summary.json writes as null are NAN here. */
+typedef struct sb_study_result {
+    const char *study; /* the study's name */
+    sb_study_kind kind;
+    const char *objective_file; /* as given */
+    const char *base_design;    /* the base design file */
+    const char *algorithm;      /* "LN_COBYLA", "AUGLAG(LN_BOBYQA)", "grid", "latin-hypercube" */
+    const char *algorithm_note; /* why it was wrapped in AUGLAG ("" when not) */
+    const char *nlopt_result;   /* NLopt's result of the best start; NULL when none */
+    double baseline_objective;  /* the base design's objective; NAN when not evaluated */
+    int has_best;               /* 0: no best point (nothing evaluated) */
+    double objective;           /* the best objective; NAN when none */
+    int feasible;               /* the best point meets every constraint */
+    double max_constraint_violation;
+    /* the best point's variables (nvars = 0 when has_best is 0) */
+    size_t nvars;
+    const char *const *var_names;
+    const double *best_x;
+    /* the best point's metrics: value (NAN: not computed) and flag (1: the kernel reports the
+     * metric not reached); nmetrics = 0 when has_best is 0 */
+    size_t nmetrics;
+    const char *const *metric_names;
+    const double *metrics;
+    const int *metric_not_reached;
+    size_t evaluations, failures, infeasible_points;
+    int front_points;   /* Pareto fronts: the non-dominated designs (pareto.csv); else -1 */
+    double wall_time_s; /* from the start of the run to the study's last task */
+    int interrupted;    /* the stop flag ended it before its work was done */
+    int failed;         /* a task failed: error holds the first message ("" otherwise) */
+    const char *error;
+    const char *summary_json; /* the text of its summary.json (without the last newline) */
+} sb_study_result;
+
+/* NULL when study i has no result (i out of range, before a run, or when the run stopped
+ * before writing the study's outputs). */
+const sb_study_result *sb_campaign_study_result(const sb_campaign *c, size_t i);
 
 /* 1 when dir holds results of a previous run (summary.json, history.csv, campaign.csv,
  * pareto.csv or journal.jsonl). */

@@ -1,23 +1,25 @@
-/* mpi_campaign.c: a campaign over the ranks of an MPI job (see mpi_campaign.h). The kernel
- * runs only inside sb_campaign_run, on tasks the filter deals to this rank; results move as
- * journal lines (rank-private journals in a temporary folder), so rank 0's last round is an
- * ordinary `--resume` of the whole campaign, answered entirely from the merged journal.
- * Depends on campaign.h, fsutil.h, sb_status.h and MPI. */
-#define _GNU_SOURCE /* mkdtemp, nftw */
+/* mpi_campaign.c: a campaign over the ranks of an MPI job (see mpi_campaign.h). Every rank
+ * holds the same in-memory journal (journal.c): rank 0 reads DIR/journal.jsonl (--resume)
+ * and broadcasts its records. In each of two rounds every rank runs the tasks dealt to it
+ * (camp_run with a task filter and no outputs); the records it computed travel as packed
+ * bytes (journal_take_outbox; MPI_Send / MPI_Recv) to rank 0, which merges them in rank order
+ * and broadcasts the merged bytes, so every rank's journal stays the same. In round 3 rank 0
+ * appends the new records to DIR/journal.jsonl and runs the whole campaign answered from it,
+ * writing the outputs exactly as a threaded run does. No file is shared between ranks.
+ * Depends on campaign_impl.h (camp_run, the journal), fsutil.h, status.h and MPI. */
 #include "campaign/mpi_campaign.h"
 
-#include <ftw.h>
 #include <mpi.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/stat.h>
 
+#include "campaign/campaign_impl.h"
 #include "core/fsutil.h"
 #include "sabot/status.h"
 
-#define JOURNAL_NAME "journal.jsonl"
-#define MPI_ERR_MAX 1024
+#define TAG_RECORDS 7
+#define CHUNK (1 << 30) /* MPI counts are ints: bytes move in chunks below INT_MAX */
 
 typedef struct deal {
     int rank, size;
@@ -42,51 +44,6 @@ int sb_mpi_launched(void)
     return 0;
 }
 
-static int rm_entry(const char *p, const struct stat *sb, int flag, struct FTW *ftw)
-{
-    (void)sb;
-    (void)flag;
-    (void)ftw;
-    return remove(p);
-}
-
-/* The whole file as a string (*len bytes); "" when it does not exist. NULL: out of memory. */
-static char *slurp(const char *path, size_t *len)
-{
-    *len = 0;
-    FILE *f = fopen(path, "rb");
-    if (!f) return calloc(1, 1);
-    size_t cap = 1 << 16;
-    char *b = malloc(cap);
-    size_t n;
-    while (b && (n = fread(b + *len, 1, cap - *len - 1, f)) > 0) {
-        *len += n;
-        if (cap - *len - 1 == 0) {
-            char *nb = realloc(b, cap * 2);
-            if (!nb) {
-                free(b);
-                b = NULL;
-                break;
-            }
-            b = nb;
-            cap *= 2;
-        }
-    }
-    fclose(f);
-    if (b) b[*len] = '\0';
-    return b;
-}
-
-static int write_text(const char *path, const char *text, size_t len, char *err, size_t errlen)
-{
-    FILE *f = fopen(path, "wb");
-    if (!f) return sb_fail(err, errlen, SB_ERR_IO, "%s: cannot write", path);
-    size_t w = fwrite(text, 1, len, f);
-    if (fclose(f) != 0 || w != len)
-        return sb_fail(err, errlen, SB_ERR_IO, "%s: write failed", path);
-    return SB_OK;
-}
-
 /* The same status on every rank: the lowest (errors are negative). */
 static int agree(int st)
 {
@@ -95,8 +52,13 @@ static int agree(int st)
     return all;
 }
 
-/* Broadcasts rank 0's buffer (*buf, *len) to every rank (others' *buf is replaced). */
-static int bcast_text(char **buf, size_t *len, int rank)
+static int chunk_of(size_t rest)
+{
+    return rest > (size_t)CHUNK ? CHUNK : (int)rest;
+}
+
+/* Broadcasts rank 0's bytes (*buf, *len) to every rank (the others' *buf is replaced). */
+static void bcast_bytes(char **buf, size_t *len, int rank)
 {
     unsigned long long n = *len;
     MPI_Bcast(&n, 1, MPI_UNSIGNED_LONG_LONG, 0, MPI_COMM_WORLD);
@@ -104,115 +66,137 @@ static int bcast_text(char **buf, size_t *len, int rank)
         free(*buf);
         *buf = malloc((size_t)n + 1);
         if (!*buf) MPI_Abort(MPI_COMM_WORLD, 1);
-        (*buf)[n] = '\0';
         *len = (size_t)n;
     }
-    /* in chunks below INT_MAX */
     for (size_t off = 0; off < (size_t)n;) {
-        int chunk = (size_t)n - off > (1u << 30) ? (1 << 30) : (int)((size_t)n - off);
-        MPI_Bcast(*buf + off, chunk, MPI_CHAR, 0, MPI_COMM_WORLD);
-        off += (size_t)chunk;
+        int c = chunk_of((size_t)n - off);
+        MPI_Bcast(*buf + off, c, MPI_BYTE, 0, MPI_COMM_WORLD);
+        off += (size_t)c;
     }
-    return SB_OK;
 }
 
-/* Gathers every rank's new journal lines (mine, len bytes) to rank 0 and appends them, in
- * rank order, to *journal there (header first when it is empty). */
-static int gather_lines(const char *mine, size_t len, const char *header, size_t hlen,
-                        char **journal, size_t *jlen, int rank, int size)
+/* Rank 0 gathers every rank's packed records (mine, len bytes), in rank order, into *all. */
+static void gather_bytes(const char *mine, size_t len, char **all, size_t *alen, int rank, int size)
 {
     unsigned long long n = len;
     unsigned long long *lens = rank == 0 ? calloc((size_t)size, sizeof *lens) : NULL;
-    if (rank == 0 && !lens) MPI_Abort(MPI_COMM_WORLD, 1);
+    if (rank == 0 && !lens) {
+        MPI_Abort(MPI_COMM_WORLD, 1);
+        return; /* MPI_Abort does not return */
+    }
     MPI_Gather(&n, 1, MPI_UNSIGNED_LONG_LONG, lens, 1, MPI_UNSIGNED_LONG_LONG, 0, MPI_COMM_WORLD);
+    *all = NULL;
+    *alen = 0;
     if (rank != 0) {
         for (size_t off = 0; off < len;) {
-            int chunk = len - off > (1u << 30) ? (1 << 30) : (int)(len - off);
-            MPI_Send(mine + off, chunk, MPI_CHAR, 0, 7, MPI_COMM_WORLD);
-            off += (size_t)chunk;
+            int c = chunk_of(len - off);
+            MPI_Send(mine + off, c, MPI_BYTE, 0, TAG_RECORDS, MPI_COMM_WORLD);
+            off += (size_t)c;
         }
-        return SB_OK;
+        return;
     }
-    size_t total = *jlen + (*jlen ? 0 : hlen);
+    size_t total = 0;
     for (int r = 0; r < size; r++)
         total += (size_t)lens[r];
-    char *nj = realloc(*journal, total + 1);
-    if (!nj) MPI_Abort(MPI_COMM_WORLD, 1);
-    size_t at = *jlen;
-    if (at == 0) {
-        memcpy(nj, header, hlen);
-        at = hlen;
+    char *b = malloc(total + 1);
+    if (!b) {
+        free(lens);
+        MPI_Abort(MPI_COMM_WORLD, 1);
+        return; /* MPI_Abort does not return */
     }
-    memcpy(nj + at, mine, len);
-    at += len;
+    memcpy(b, mine, len);
+    size_t at = len;
     for (int r = 1; r < size; r++) {
         for (size_t off = 0; off < (size_t)lens[r];) {
-            int chunk =
-                (size_t)lens[r] - off > (1u << 30) ? (1 << 30) : (int)((size_t)lens[r] - off);
-            MPI_Recv(nj + at + off, chunk, MPI_CHAR, r, 7, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
-            off += (size_t)chunk;
+            int c = chunk_of((size_t)lens[r] - off);
+            MPI_Recv(b + at + off, c, MPI_BYTE, r, TAG_RECORDS, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+            off += (size_t)c;
         }
         at += (size_t)lens[r];
     }
-    nj[at] = '\0';
-    *journal = nj;
-    *jlen = at;
     free(lens);
-    return SB_OK;
+    *all = b;
+    *alen = at;
 }
 
-/* One round on this rank: the campaign with filter dl, in the private folder, resumed from
- * journal (when not empty). *fresh / *flen: the journal lines this round added; *header the
- * journal's first line. A failed study (SB_ERR_SOLVER) or a stop (SB_ERR_INTERRUPTED: Ctrl-C,
- * which mpirun forwards to every rank) is not an error here: what was computed is in the
- * journal, and the final round reports it (an interrupted run leaves DIR/journal.jsonl with
- * every finished evaluation, for --resume). */
-static int round_run(sb_campaign *c, const char *pdir, const sb_campaign_opts *o, deal *dl,
-                     const char *journal, size_t jlen, char **fresh, size_t *flen, char **header,
-                     size_t *hlen, char *err, size_t errlen)
+/* Broadcasts rank 0's bytes and merges them into j on the other ranks (rank 0 has them). */
+static int share(journal *j, char *buf, size_t len, int rank, char *err, size_t errlen)
 {
-    char jpath[SB_PATH_MAX + 32];
-    nftw(pdir, rm_entry, 16, FTW_DEPTH | FTW_PHYS);
-    int st = sb_mkdir_p(pdir, err, errlen);
-    sb_path_join(jpath, sizeof jpath, pdir, JOURNAL_NAME);
-    if (!st && jlen) st = write_text(jpath, journal, jlen, err, errlen);
-    if (st) return st;
+    bcast_bytes(&buf, &len, rank);
+    int st = rank != 0 ? journal_merge(j, buf, len, err, errlen) : SB_OK;
+    free(buf);
+    return agree(st);
+}
+
+/* After a round: every rank's new records to rank 0, merged there in rank order (the first
+ * answer of a key stands), then the merged bytes to every rank, merged in the same order. */
+static int exchange(journal *j, int rank, int size, char *err, size_t errlen)
+{
+    size_t len = 0, alen = 0;
+    char *mine = journal_take_outbox(j, &len), *all = NULL;
+    if (!mine) MPI_Abort(MPI_COMM_WORLD, 1);
+    gather_bytes(mine, len, &all, &alen, rank, size);
+    free(mine);
+    int st = rank == 0 ? journal_merge(j, all, alen, err, errlen) : SB_OK;
+    st = agree(st);
+    if (st) {
+        free(all);
+        return st;
+    }
+    return share(j, all, alen, rank, err, errlen);
+}
+
+/* One round on this rank: the tasks of filter dl, answered from j where it can, new
+ * evaluations into j's outbox. A failed study (SB_ERR_SOLVER) or a stop (SB_ERR_INTERRUPTED:
+ * Ctrl-C, which mpirun forwards to every rank) is not an error here: what was computed is
+ * exchanged, and the final round reports it. */
+static int round_run(sb_campaign *c, const sb_campaign_opts *o, journal *j, deal *dl, char *err,
+                     size_t errlen)
+{
     sb_campaign_opts ro = *o;
-    ro.resume = jlen > 0;
-    ro.force = 1;
-    ro.journal = 1;
-    ro.flat = o->flat;
     ro.log = NULL;
-    sb_campaign_set_task_filter(c, keep_task, dl);
-    st = sb_campaign_run(c, pdir, &ro, err, errlen);
-    sb_campaign_set_task_filter(c, NULL, NULL);
+    camp_hooks h = {.keep = keep_task, .keep_ud = dl, .jr = j, .no_outputs = 1};
+    int st = camp_run(c, "", &ro, &h, err, errlen);
     if (st == SB_ERR_SOLVER || st == SB_ERR_INTERRUPTED) {
         st = SB_OK;
         err[0] = '\0';
     }
+    return st;
+}
+
+/* Round 3, on rank 0: DIR/journal.jsonl gets the new records (fresh: it is started anew),
+ * then the whole campaign runs from j into dir, as a threaded run writes it. */
+static int final_round(sb_campaign *c, const char *dir, const sb_campaign_opts *o, journal *j,
+                       int fresh, char *err, size_t errlen)
+{
+    char jpath[SB_PATH_MAX + 32];
+    sb_path_join(jpath, sizeof jpath, dir, CAMP_JOURNAL_NAME);
+    int st = sb_mkdir_p(dir, err, errlen);
+    if (!st && o->journal)
+        st = journal_attach(j, jpath, sb_campaign_name(c), camp_fingerprint(c), fresh, err, errlen);
     if (st) return st;
-    size_t n;
-    char *all = slurp(jpath, &n);
-    if (!all) return sb_fail(err, errlen, SB_ERR_NOMEM, "out of memory");
-    size_t skip = jlen;
-    const char *nl = strchr(all, '\n');
-    size_t h = nl ? (size_t)(nl - all) + 1 : n;
-    if (skip == 0) skip = h; /* a fresh journal: its header line */
-    if (skip > n) skip = n;
-    *header = malloc(h + 1);
-    *fresh = malloc(n - skip + 1);
-    if (!*header || !*fresh) {
-        free(all);
-        return sb_fail(err, errlen, SB_ERR_NOMEM, "out of memory");
-    }
-    memcpy(*header, all, h);
-    (*header)[h] = '\0';
-    *hlen = h;
-    memcpy(*fresh, all + skip, n - skip);
-    (*fresh)[n - skip] = '\0';
-    *flen = n - skip;
-    free(all);
-    return SB_OK;
+    sb_campaign_opts fo = *o;
+    fo.resume = 1; /* every evaluation is answered from j */
+    fo.journal = 1;
+    camp_hooks h = {.jr = j};
+    return camp_run(c, dir, &fo, &h, err, errlen);
+}
+
+/* Rank 0: the folder check of sb_campaign_run and, for --resume, DIR/journal.jsonl into j
+ * (*fresh = 0 when it holds lines). */
+static int start_journal(sb_campaign *c, const char *dir, const sb_campaign_opts *o, journal *j,
+                         int *fresh, char *err, size_t errlen)
+{
+    *fresh = 1;
+    if (sb_dir_has_results(dir) && !o->force && !o->resume)
+        return sb_fail(err, errlen, SB_ERR_INPUT,
+                       "%s holds results of an earlier run (allowed: --force to overwrite "
+                       "them%s, or another --out)",
+                       dir, o->journal ? ", --resume to continue it" : "");
+    char jpath[SB_PATH_MAX + 32];
+    sb_path_join(jpath, sizeof jpath, dir, CAMP_JOURNAL_NAME);
+    if (!o->resume || !sb_path_exists(jpath)) return SB_OK;
+    return journal_load(j, jpath, camp_fingerprint(c), fresh, err, errlen);
 }
 
 int sb_mpi_campaign_run(sb_campaign *c, const char *dir, const sb_campaign_opts *o, int *rank,
@@ -225,76 +209,38 @@ int sb_mpi_campaign_run(sb_campaign *c, const char *dir, const sb_campaign_opts 
     MPI_Comm_size(MPI_COMM_WORLD, &size);
     *rank = me;
     err[0] = '\0';
-    int st = SB_OK;
-    char *journal = NULL;
-    size_t jlen = 0;
-    /* rank 0: the folder check of sb_campaign_run, and the journal to resume from */
-    if (me == 0) {
-        if (sb_dir_has_results(dir) && !o->force && !o->resume)
-            st = sb_fail(err, errlen, SB_ERR_INPUT,
-                         "%s holds results of an earlier run (allowed: --force to overwrite "
-                         "them%s, or another --out)",
-                         dir, o->journal ? ", --resume to continue it" : "");
-        char jpath[SB_PATH_MAX + 32];
-        sb_path_join(jpath, sizeof jpath, dir, JOURNAL_NAME);
-        journal = o->resume ? slurp(jpath, &jlen) : calloc(1, 1);
-        if (!journal) st = sb_fail(err, errlen, SB_ERR_NOMEM, "out of memory");
-    } else {
-        journal = calloc(1, 1);
-    }
+    int fresh = 1;
+    journal *j = journal_new();
+    int st = j ? SB_OK : sb_fail(err, errlen, SB_ERR_NOMEM, "out of memory");
+    if (!st && me == 0) st = start_journal(c, dir, o, j, &fresh, err, errlen);
     st = agree(st);
-    if (st) goto done;
-    bcast_text(&journal, &jlen, me);
-    if (o->log && me == 0)
+    if (!st) {
+        size_t len = 0;
+        char *loaded = me == 0 ? journal_pack_all(j, &len) : calloc(1, 1);
+        if (!loaded) MPI_Abort(MPI_COMM_WORLD, 1);
+        st = share(j, loaded, len, me, err, errlen);
+    }
+    if (!st && o->log && me == 0)
         fprintf(o->log, "sabot: %s: %d MPI ranks, %d thread%s each\n", sb_campaign_name(c), size,
                 o->jobs, o->jobs == 1 ? "" : "s");
-
-    const char *tmp = getenv("TMPDIR");
-    char pdir[SB_PATH_MAX];
-    snprintf(pdir, sizeof pdir, "%s/sabot-mpi-XXXXXX", tmp && *tmp ? tmp : "/tmp");
-    int have_tmp = mkdtemp(pdir) != NULL;
-    st = agree(have_tmp ? SB_OK : sb_fail(err, errlen, SB_ERR_IO, "%s: cannot create", pdir));
-    if (st) goto done;
-    char rdir[SB_PATH_MAX + 16];
-    snprintf(rdir, sizeof rdir, "%s/run", pdir);
+    if (!st) journal_collect(j);
     deal dl = {.rank = me, .size = size, .all_phase1 = 0, .phase2 = 0};
     for (int round = 1; round <= 2 && !st; round++) {
         dl.all_phase1 = round == 2;
         dl.phase2 = round == 2;
-        char *fresh = NULL, *header = NULL;
-        size_t flen = 0, hlen = 0;
-        int rs =
-            round_run(c, rdir, o, &dl, journal, jlen, &fresh, &flen, &header, &hlen, err, errlen);
+        int rs = round_run(c, o, j, &dl, err, errlen);
         if (rs) fprintf(stderr, "sabot: rank %d: %s\n", me, err);
         st = agree(rs);
-        if (!st) {
-            gather_lines(fresh, flen, header, hlen, &journal, &jlen, me, size);
-            bcast_text(&journal, &jlen, me);
-        } else if (!rs) {
+        if (!st)
+            st = exchange(j, me, size, err, errlen);
+        else if (!rs)
             snprintf(err, errlen, "another MPI rank failed (its message is on stderr)");
-        }
-        free(fresh);
-        free(header);
     }
-    nftw(pdir, rm_entry, 16, FTW_DEPTH | FTW_PHYS);
-    if (st) goto done;
-    /* round 3: rank 0 replays everything into dir, as a threaded run writes it */
-    if (me == 0) {
-        char jpath[SB_PATH_MAX + 32];
-        st = sb_mkdir_p(dir, err, errlen);
-        sb_path_join(jpath, sizeof jpath, dir, JOURNAL_NAME);
-        if (!st) st = write_text(jpath, journal, jlen, err, errlen);
-        if (!st) {
-            sb_campaign_opts fo = *o;
-            fo.resume = 1;
-            fo.journal = 1;
-            st = sb_campaign_run(c, dir, &fo, err, errlen);
-            if (!o->journal) remove(jpath);
-        }
+    if (!st) { /* every rank is here (st was agreed): rank 0's result for all */
+        if (me == 0) st = final_round(c, dir, o, j, fresh, err, errlen);
+        MPI_Bcast(&st, 1, MPI_INT, 0, MPI_COMM_WORLD);
     }
-    MPI_Bcast(&st, 1, MPI_INT, 0, MPI_COMM_WORLD);
-done:
-    free(journal);
+    journal_close(j);
     if (!inited) MPI_Finalize();
     return st;
 }

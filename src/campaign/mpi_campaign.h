@@ -1,12 +1,13 @@
 /* mpi_campaign.h: a campaign spread over the ranks of an MPI job (`mpirun -n N sabot campaign
  * FILE --out DIR`). Every rank parses the campaign; the tasks of sb_campaign_run (baselines,
  * optimisation starts, parameter points, Pareto phases) are dealt round-robin by index; the
- * evaluations each rank computes travel as journal lines (the `--resume` format of
- * campaign.h) to rank 0, which replays them all and writes the outputs exactly as a threaded
- * run does. Three rounds: (1) phase-1 tasks, dealt; (2) phase-1 replayed everywhere, phase-2
- * tasks (re-evaluations, bounded Pareto runs) dealt; (3) rank 0 replays everything into DIR.
+ * evaluations each rank computes travel as packed records in MPI messages to rank 0, which
+ * merges them and sends them to every rank. Three rounds: (1) phase-1 tasks, dealt;
+ * (2) phase-1 answered from the merged records everywhere, phase-2 tasks (re-evaluations,
+ * bounded Pareto runs) dealt; (3) rank 0 appends the records to DIR/journal.jsonl and runs
+ * the campaign answered from them, writing the outputs exactly as a threaded run does.
  * Each evaluation runs the kernel once, on one rank.
- * Depends on campaign.h, fsutil.h and MPI (built only when CMake finds MPI: SABOT_HAVE_MPI). */
+ * Depends on campaign.h and MPI (built only when CMake finds MPI: SABOT_HAVE_MPI). */
 #ifndef SB_MPI_CAMPAIGN_H
 #define SB_MPI_CAMPAIGN_H
 
@@ -24,10 +25,5 @@ int sb_mpi_launched(void);
  * 0's result of the final round, or the first error of any rank. */
 int sb_mpi_campaign_run(sb_campaign *c, const char *dir, const sb_campaign_opts *o, int *rank,
                         char *err, size_t errlen);
-
-/* The task filter of campaign.c (defined there): task `index` of `phase` (1 or 2) runs only
- * when keep returns non-zero. NULL restores every task. */
-void sb_campaign_set_task_filter(sb_campaign *c, int (*keep)(int phase, size_t index, void *ud),
-                                 void *ud);
 
 #endif

@@ -318,7 +318,8 @@ static size_t exact_length(double x)
 
 static int same_bits(double a, double b)
 {
-    return memcmp(&a, &b, sizeof a) == 0;
+    /* bit identity is the point here (a file value that reads back to the same double) */
+    return memcmp(&a, &b, sizeof a) == 0; // NOLINT(bugprone-suspicious-memory-comparison)
 }
 
 /* The file value x with x * scale == si bit for bit (so a file holding x loads to si): of the

@@ -742,10 +742,8 @@ int sb_optimizer_finish(sb_optimizer *o, int reevaluate, char *err, size_t errle
                 better = 1;
             else if (f != bf)
                 better = f;
-            else if (f)
-                better = ev->objective < best->objective;
-            else if (v != bv)
-                better = v < bv;
+            else if (!f && v != bv)
+                better = v < bv; /* both infeasible: the smaller violation */
             else
                 better = ev->objective < best->objective;
             if (better) {

@@ -1,0 +1,251 @@
+/* campaign_impl.h: the private model of src/campaign/ (a study, a campaign, the state of one
+ * run, its tasks) and the functions its files share. Not installed: nothing outside
+ * src/campaign/ includes it.
+ * Files: campaign.c (public entry points, the run of a campaign), campaign_file.c (the
+ * campaign-file parser), study.c (the study model, the run of one task of a study), pareto.c
+ * (the epsilon-constraint method), sampling.c (grid and Latin-hypercube points), pool.c (the
+ * thread pool), journal.c (the resume journal and its hash table; journal_impl.h),
+ * journal_pack.c (journal records as bytes, for MPI), results.c (the results as
+ * C structs), tables.c (history.csv, pareto.csv, baselines.csv, campaign.csv, design files),
+ * summary.c (summary.json), common.c (the one clock, RNG and hash), mpi_campaign.c (MPI).
+ * Depends on campaign.h, optimizer.h, objective.h, fsutil.h, pthreads. */
+#ifndef SB_CAMPAIGN_IMPL_H
+#define SB_CAMPAIGN_IMPL_H
+
+#include <pthread.h>
+#include <stdatomic.h>
+#include <stdint.h>
+#include <stdio.h>
+
+#include "core/fsutil.h"
+#include "sabot/campaign.h"
+#include "sabot/optimizer.h"
+
+#define CAMP_JOURNAL_NAME "journal.jsonl" /* DIR/journal.jsonl, the resume journal */
+#define MAX_PARAM_VARS 16
+#define MAX_PARAM_POINTS 10000
+#define KEY_MAX 96
+#define MAX_FRONT 128 /* Pareto phases (2 ends + at most 100 bounds) and front points */
+#define LOG_EVERY 10  /* a progress line every this many evaluations */
+#define CONTACT_METRIC "contact_time_s"
+#define SEPARATION_METRIC "separation_distance_m"
+
+/* ---- common.c: the one clock, random generator and hash of the campaign code ---- */
+
+double camp_now_s(void); /* CLOCK_MONOTONIC, s */
+#define CAMP_HASH_INIT 0xcbf29ce484222325ull
+uint64_t camp_hash(uint64_t h, const char *s); /* FNV-1a (64 bits) of s, continuing from h */
+uint64_t camp_hash_sep(uint64_t h);            /* mixes a 0xff separator into h */
+uint64_t camp_rng_next(uint64_t *state);       /* splitmix64 */
+double camp_rng_uniform(uint64_t *state);      /* uniform in [0, 1), 53 bits */
+
+/* ---- the model ---- */
+
+struct crun;
+struct study;
+typedef struct journal journal;
+
+/* The evaluation callback of every optimizer of a study: journal replay, the evaluation
+ * itself (inner), journal append, progress. */
+typedef struct eval_ctx {
+    struct crun *run;
+    struct study *s;
+    sb_eval_fn inner;
+    void *inner_ud;
+    size_t nvars, nmetrics, ncons;
+} eval_ctx;
+
+typedef struct pareto_phase {
+    struct study *s;
+    int phase;  /* 0: min contact time, 1: min separation distance, >= 2: bounded */
+    double eps; /* phases >= 2: separation distance <= eps (m) */
+} pareto_phase;
+
+/* A point of a Pareto front: the best feasible record of a phase. */
+typedef struct front_pt {
+    int phase;
+    const sb_eval *ev;
+    double ct, sd;  /* contact time, separation distance */
+    int sd_reached; /* separation reached (not the if_not_reached value) */
+    double f;       /* the objective file's weighted objective at the point (NAN: none) */
+} front_pt;
+
+typedef struct study {
+    char name[SB_NAME_MAX];
+    sb_study_kind kind;
+    char obj_path[SB_PATH_MAX];
+    sb_objective *obj;
+    /* overrides from the campaign file (< 0: the objective's) */
+    int starts, maxeval;
+    long seed;
+    /* parameter study */
+    int lhs, npoints;
+    size_t npv;
+    char pkeys[MAX_PARAM_VARS][KEY_MAX];
+    double plo[MAX_PARAM_VARS], phi[MAX_PARAM_VARS];
+    int pgrid[MAX_PARAM_VARS];
+    /* pareto */
+    int points;
+    double s_sd; /* the separation term's scale */
+    /* runtime */
+    sb_optimizer *ev_opt; /* evaluator: the objective's shape (baseline, parameter points) */
+    eval_ctx ev_ctx;
+    sb_optimizer *opt; /* optimize */
+    eval_ctx opt_ctx;
+    sb_eval base;
+    int has_base;
+    double *pts; /* parameter points, npts x npv */
+    sb_eval *prec;
+    size_t npts;
+    sb_optimizer **ph; /* pareto phases */
+    pareto_phase *pp;
+    eval_ctx *pctx;
+    int nph, nph_run;
+    atomic_size_t nevals; /* for progress lines */
+    int failed, interrupted;
+    char message[1024];
+    double t_end;
+    /* results (results.c), filled after the run from the records above */
+    sb_study_result res;
+    int has_res;               /* res is published (sb_campaign_study_result) */
+    const sb_optimizer *shape; /* names of the variables and metrics of the best point */
+    const sb_eval *best_ev;    /* the reported record of the best point (NULL: none) */
+    const sb_eval *best_rec;   /* optimize: the best record (best_ev is its re-evaluation) */
+    int best_start, best_id;   /* optimize: its start; its history.csv row (-1: none) */
+    front_pt front[MAX_FRONT]; /* pareto: the non-dominated points, by contact time */
+    int nfront, front_best;    /* front_best: the point reported as best (-1: none) */
+    const char **res_names;    /* res.var_names then res.metric_names (one block) */
+    int *res_not_reached;
+    char *summary_text;
+} study;
+
+struct sb_campaign {
+    char name[SB_NAME_MAX];
+    char path[SB_PATH_MAX];
+    char *text;
+    study *studies;
+    size_t n;
+    int single;
+};
+
+/* The options of a run beyond sb_campaign_opts (the MPI rounds, mpi_campaign.c). */
+typedef struct camp_hooks {
+    /* task filter: task `index` of `phase` (1: baselines, starts, parameter points, the ends
+     * of fronts; 2: re-evaluations and bounded Pareto runs, in the order of the run) runs only
+     * when keep returns non-zero; skipped tasks leave their records empty. NULL: every task */
+    int (*keep)(int phase, size_t index, void *ud);
+    void *keep_ud;
+    /* the journal to answer from and add to (borrowed), instead of DIR/journal.jsonl; the
+     * caller has made DIR and checked it for results */
+    journal *jr;
+    int no_outputs; /* compute only: no folder, no file, no result */
+} camp_hooks;
+
+/* The state of one sb_campaign_run. */
+typedef struct crun {
+    sb_campaign *c;
+    const sb_campaign_opts *o;
+    journal *jr;
+    double t0;
+    pthread_mutex_t log_mu;
+    int (*keep)(int phase, size_t index, void *ud);
+    void *keep_ud;
+} crun;
+
+/* campaign.c */
+int camp_run(sb_campaign *c, const char *dir, const sb_campaign_opts *o, const camp_hooks *h,
+             char *err, size_t errlen);
+uint64_t camp_fingerprint(const sb_campaign *c); /* of the files the campaign was built from */
+void camp_log(crun *r, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+
+/* campaign_file.c */
+void study_init(study *s); /* no overrides (starts, maxeval, seed < 0) */
+
+/* study.c */
+void study_clear(study *s); /* drops what a run made (optimizers, records, results) */
+int study_prepare(crun *r, study *s, char *err, size_t errlen);
+/* An optimizer over the study's objective; extra: one more constraint (a Pareto bound). */
+sb_optimizer *study_optimizer(crun *r, study *s, int extra, eval_ctx *ctx, sb_eval_fn inner,
+                              void *inner_ud, char *err, size_t errlen);
+
+typedef enum { T_BASELINE, T_START, T_POINT, T_PHASE, T_FINAL } task_kind;
+typedef struct task {
+    study *s;
+    task_kind kind;
+    int k;
+    int status;
+    char err[1024];
+    double t_end;
+} task;
+void study_run_task(crun *r, task *t);
+
+/* pool.c: runs tasks on o->jobs threads (the calling one too), then folds their status into
+ * their studies (failed, interrupted, message, t_end). */
+void pool_run(crun *r, task *tasks, size_t n, int phase);
+
+/* pareto.c */
+int pareto_setup(study *s, char *err, size_t errlen);            /* at load: terms, scale, points */
+int pareto_prepare(crun *r, study *s, char *err, size_t errlen); /* the two ends */
+int pareto_bounds(crun *r, study *s, char *err, size_t errlen);  /* the bounded phases */
+int pareto_front(const study *s, front_pt *out, int cap);
+
+/* sampling.c: the points of a parameter study (grid or Latin hypercube) into s->pts. */
+int sampling_points(study *s);
+
+/* journal.c: DIR/journal.jsonl, one JSON line per finished evaluation, keyed by (study, task,
+ * evaluation index); a kill at any moment leaves whole lines and at most one torn last line. */
+/* Opens dir's journal: replays an existing one (resume) or starts a new one. */
+int journal_open(const char *dir, const char *campaign, uint64_t fp, int resume, journal **out,
+                 char *err, size_t errlen);
+journal *journal_new(void); /* empty, attached to no file; NULL when out of memory */
+void journal_close(journal *j);
+/* Reads the journal file path of the campaign with fingerprint fp into j (a torn last line
+ * is cut from the file); *fresh = 1 when path holds no line. */
+int journal_load(journal *j, const char *path, uint64_t fp, int *fresh, char *err, size_t errlen);
+/* Appends from now on to path (fresh: emptied, then the header line), first writing the
+ * records merged into j since its load. */
+int journal_attach(journal *j, const char *path, const char *campaign, uint64_t fp, int fresh,
+                   char *err, size_t errlen);
+/* 1 when the journal answers ev (study, ev->task, ev->index, the same variables): ev filled;
+ * 0 when it holds no such key; SB_ERR_INPUT when it holds it with other variables or another
+ * table shape. */
+int journal_replay(journal *j, const char *study, size_t nvars, size_t nmetrics, size_t ncons,
+                   sb_eval *ev);
+/* A new evaluation: a line in the file (when attached), a record in the outbox (when
+ * collecting). Thread-safe. */
+int journal_add(journal *j, const char *study, const sb_eval *ev, size_t nvars, size_t nmetrics,
+                size_t ncons, char *err, size_t errlen);
+size_t journal_entries(const journal *j);
+size_t journal_replayed(const journal *j);
+size_t journal_torn(const journal *j);
+/* MPI: from now on journal_add also packs each new record into the outbox, which
+ * journal_take_outbox hands over (malloc'd, *len bytes; the outbox restarts empty) and
+ * journal_merge inserts into the table of another rank's journal (the first answer of a key
+ * stands). The format is private to journal.c (native byte order: one build on every rank). */
+void journal_collect(journal *j);
+char *journal_take_outbox(journal *j, size_t *len);
+/* Every record of j packed as journal_take_outbox packs them. */
+char *journal_pack_all(const journal *j, size_t *len);
+int journal_merge(journal *j, const char *buf, size_t len, char *err, size_t errlen);
+
+/* results.c */
+int study_results(crun *r, study *s, char *err, size_t errlen); /* fills s->res */
+void study_results_clear(study *s);
+
+/* tables.c */
+int camp_open_out(sb_atomic_file *af, const char *dir, const char *name, char *err, size_t errlen);
+int camp_close_out(sb_atomic_file *af, char *err, size_t errlen);
+int write_history(const study *s, const char *dir, char *err, size_t errlen);
+int write_design(const study *s, const double *x, const char *dir, const char *file,
+                 const char *suffix, char *err, size_t errlen);
+int write_pareto_tables(const study *s, const char *dir, char *err, size_t errlen);
+int write_campaign_csv(const sb_campaign *c, const char *dir, char *err, size_t errlen);
+const char *study_status(const study *s); /* campaign.csv: failed, interrupted, infeasible, ok */
+/* history.csv ids: the baseline is row 0, the evaluations count from 1. */
+#define HISTORY_FIRST_ID 1
+
+/* summary.c: builds summary.json from the results and the records, publishes s->res (with
+ * its text) and writes DIR/summary.json. */
+int write_summary(study *s, const char *dir, char *err, size_t errlen);
+
+#endif

@@ -1,0 +1,57 @@
+/* journal_impl.h: the journal's record (one finished evaluation, as a journal line holds it)
+ * and table, shared by journal.c (the file and the table) and journal_pack.c (the byte form
+ * of records that MPI ranks exchange). Private to src/campaign/.
+ * Depends on campaign_impl.h and pthreads. */
+#ifndef SB_JOURNAL_IMPL_H
+#define SB_JOURNAL_IMPL_H
+
+#include "campaign/campaign_impl.h"
+
+#define NOT_ARRAY SIZE_MAX /* a line whose field is not an array: it never matches */
+
+/* One finished evaluation, as a journal line holds it. */
+typedef struct jrec {
+    struct jrec *next; /* hash chain */
+    const char *study;
+    int task, index;
+    int status; /* sb_eval_status */
+    int has_objective;
+    double objective;
+    int x_exact; /* every x was %.17g text that reads back to itself */
+    size_t nx, nm, nrc, ng;
+    double *x, *metrics, *margins;
+    int *reached;
+    const char *reason;
+} jrec;
+
+struct journal {
+    int fd;             /* -1: not attached to a file */
+    pthread_mutex_t mu; /* the file and the outbox */
+    jrec **tab;
+    jrec **order; /* every record, in insertion order */
+    size_t n, cap;
+    size_t nloaded; /* records already in the file */
+    atomic_size_t replayed;
+    size_t torn; /* bytes of a torn last line dropped at load */
+    int collect;
+    char *out;
+    size_t outlen, outcap;
+};
+
+static inline size_t jrec_len(size_t n)
+{
+    return n == NOT_ARRAY ? 0 : n;
+}
+
+/* A record in one block (arrays and strings after the struct); NULL when out of memory. */
+jrec *journal_rec_alloc(const char *study, size_t slen, size_t nx, size_t nm, size_t nrc, size_t ng,
+                        const char *reason, size_t rlen);
+/* Takes r; the first answer of a key stands (a later one is dropped). */
+int journal_insert(journal *j, jrec *r);
+/* Appends n bytes of data to the growing buffer *buf (*len bytes, *cap allocated, kept
+ * NUL-terminated). */
+int journal_append_bytes(char **buf, size_t *len, size_t *cap, const void *data, size_t n);
+/* Appends the packed form of r to the buffer (journal_pack.c). */
+int journal_pack_record(char **buf, size_t *len, size_t *cap, const jrec *r);
+
+#endif

@@ -1,0 +1,202 @@
+/* results.c: the results of a study as C structs, after the run: its best point (the
+ * reported record, its history.csv row, the Pareto front and its best point), counts and
+ * status in sb_study_result (campaign.h), from which the tables, summary.json and the command
+ * line read them.
+ * Depends on campaign_impl.h (study, pareto_front), optimizer.h, objective.h. */
+#include "campaign/campaign_impl.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+void study_results_clear(study *s)
+{
+    free(s->res_names);
+    free(s->res_not_reached);
+    free(s->summary_text);
+    memset(&s->res, 0, sizeof s->res);
+    s->has_res = 0;
+    s->res_names = NULL;
+    s->res_not_reached = NULL;
+    s->summary_text = NULL;
+    s->shape = NULL;
+    s->best_ev = s->best_rec = NULL;
+    s->best_start = s->best_id = -1;
+    s->nfront = 0;
+    s->front_best = -1;
+}
+
+const sb_study_result *sb_campaign_study_result(const sb_campaign *c, size_t i)
+{
+    return i < c->n && c->studies[i].has_res ? &c->studies[i].res : NULL;
+}
+
+static void results_optimize(study *s)
+{
+    sb_study_result *res = &s->res;
+    int bstart = -1, feas = 0;
+    double viol = 0;
+    const sb_eval *best = sb_optimizer_best(s->opt, &bstart, &feas, &viol);
+    const sb_eval *fin = sb_optimizer_final(s->opt);
+    s->shape = s->opt;
+    s->best_rec = best;
+    s->best_start = bstart;
+    if (best) {
+        int id = HISTORY_FIRST_ID;
+        for (int j = 0; j < bstart; j++)
+            id += (int)sb_optimizer_nrecords(s->opt, j);
+        for (size_t i = 0; i < sb_optimizer_nrecords(s->opt, bstart); i++)
+            if (sb_optimizer_record(s->opt, bstart, i) == best) s->best_id = id + (int)i;
+        /* the reported metrics are those of the re-evaluation when there is one */
+        s->best_ev = fin ? fin : best;
+        res->objective = s->best_ev->objective;
+        res->feasible = feas;
+        res->max_constraint_violation = viol;
+        res->nlopt_result = sb_optimizer_result_name(sb_optimizer_start_result(s->opt, bstart));
+    }
+    res->algorithm = sb_optimizer_algorithm_desc(s->opt);
+    res->algorithm_note = sb_optimizer_algorithm_note(s->opt);
+    sb_optimizer_counts(s->opt, &res->evaluations, &res->failures, &res->infeasible_points);
+}
+
+/* The best of a set of records (feasible first, then objective; first wins ties). */
+static long best_of(const sb_optimizer *shape, const sb_eval *recs, size_t n, int *feasible,
+                    double *viol)
+{
+    long b = -1;
+    int bf = 0;
+    double bv = 0;
+    for (size_t i = 0; i < n; i++) {
+        if (!recs[i].mem) continue;
+        int f = sb_optimizer_feasible(shape, &recs[i]);
+        double v = sb_optimizer_violation(shape, &recs[i]);
+        int better =
+            b < 0 || (f != bf ? f
+                              : (f ? recs[i].objective < recs[b].objective
+                                   : (v != bv ? v < bv : recs[i].objective < recs[b].objective)));
+        if (better) {
+            b = (long)i;
+            bf = f;
+            bv = v;
+        }
+    }
+    *feasible = bf;
+    *viol = bv;
+    return b;
+}
+
+static void results_parameter(study *s)
+{
+    sb_study_result *res = &s->res;
+    int feas = 0;
+    double viol = 0;
+    long b = best_of(s->ev_opt, s->prec, s->npts, &feas, &viol);
+    s->shape = s->ev_opt;
+    if (b >= 0) {
+        s->best_id = HISTORY_FIRST_ID;
+        for (long i = 0; i < b; i++)
+            s->best_id += s->prec[i].mem != NULL;
+        s->best_ev = &s->prec[b];
+        res->objective = s->best_ev->objective;
+        res->feasible = feas;
+        res->max_constraint_violation = viol;
+    }
+    res->algorithm = s->lhs ? "latin-hypercube" : "grid";
+    res->algorithm_note = "";
+    for (size_t i = 0; i < s->npts; i++) {
+        if (!s->prec[i].mem) continue;
+        res->evaluations++;
+        res->failures += s->prec[i].status == SB_EVAL_FAILURE;
+        res->infeasible_points += s->prec[i].status == SB_EVAL_INFEASIBLE;
+    }
+}
+
+/* The front, each point's weighted objective (of the objective file), and its best point:
+ * the lowest of those. */
+static void results_pareto(study *s)
+{
+    sb_study_result *res = &s->res;
+    s->shape = s->ph[0];
+    s->nfront = pareto_front(s, s->front, MAX_FRONT);
+    double bestf = INFINITY;
+    for (int i = 0; i < s->nfront; i++) {
+        front_pt *p = &s->front[i];
+        char why[128];
+        if (sb_objective_value(s->obj, p->ev->metrics, p->ev->reached, &p->f, why, sizeof why))
+            p->f = NAN;
+        if (p->f < bestf) {
+            bestf = p->f;
+            s->front_best = i;
+        }
+    }
+    if (s->front_best >= 0) {
+        const front_pt *p = &s->front[s->front_best];
+        s->best_ev = p->ev;
+        res->objective = bestf;
+        res->feasible = 1;
+        res->max_constraint_violation = sb_optimizer_violation(s->ph[p->phase], p->ev);
+    }
+    res->algorithm = sb_optimizer_algorithm_desc(s->ph[0]);
+    res->algorithm_note = sb_optimizer_algorithm_note(s->ph[0]);
+    res->front_points = s->nfront;
+    for (int p = 0; p < s->nph_run; p++) {
+        size_t np, fp, ip;
+        sb_optimizer_counts(s->ph[p], &np, &fp, &ip);
+        res->evaluations += np;
+        res->failures += fp;
+        res->infeasible_points += ip;
+    }
+}
+
+/* The best point's variables and metrics (names of the shape, values of the record). */
+static int results_best_point(study *s)
+{
+    sb_study_result *res = &s->res;
+    const sb_eval *ev = s->best_ev;
+    size_t nv = sb_optimizer_nvars(s->shape), nm = sb_optimizer_nmetrics(s->shape);
+    s->res_names = malloc((nv + nm + 1) * sizeof *s->res_names);
+    s->res_not_reached = malloc((nm + 1) * sizeof *s->res_not_reached);
+    if (!s->res_names || !s->res_not_reached) return SB_ERR_NOMEM;
+    for (size_t i = 0; i < nv; i++)
+        s->res_names[i] = sb_optimizer_var_name(s->shape, i);
+    for (size_t i = 0; i < nm; i++) {
+        s->res_names[nv + i] = sb_optimizer_metric_name(s->shape, i);
+        s->res_not_reached[i] = !isnan(ev->metrics[i]) && !ev->reached[i];
+    }
+    res->has_best = 1;
+    res->nvars = nv;
+    res->var_names = s->res_names;
+    res->best_x = ev->x;
+    res->nmetrics = nm;
+    res->metric_names = s->res_names + nv;
+    res->metrics = ev->metrics;
+    res->metric_not_reached = s->res_not_reached;
+    return SB_OK;
+}
+
+int study_results(crun *r, study *s, char *err, size_t errlen)
+{
+    study_results_clear(s);
+    sb_study_result *res = &s->res;
+    res->study = s->name;
+    res->kind = s->kind;
+    res->objective_file = s->obj_path;
+    res->base_design = sb_objective_base_path(s->obj);
+    res->baseline_objective = s->has_base ? s->base.objective : NAN;
+    res->objective = NAN;
+    res->max_constraint_violation = NAN;
+    res->front_points = -1;
+    res->wall_time_s = s->t_end > r->t0 ? s->t_end - r->t0 : 0;
+    res->interrupted = s->interrupted;
+    res->failed = s->failed;
+    res->error = s->failed ? s->message : "";
+    if (s->kind == SB_STUDY_OPTIMIZE)
+        results_optimize(s);
+    else if (s->kind == SB_STUDY_PARAMETER)
+        results_parameter(s);
+    else
+        results_pareto(s);
+    if (s->best_ev && results_best_point(s) != SB_OK)
+        return sb_fail(err, errlen, SB_ERR_NOMEM, "out of memory");
+    return SB_OK;
+}

@@ -1,0 +1,217 @@
+/* study.c: the study model at run time: its optimizers (one per start set, per Pareto phase,
+ * and an evaluator for baselines and parameter points), the evaluation callback they share
+ * (journal replay, the kernel, journal append, progress lines), and the run of one task of a
+ * study (a baseline, a start, a parameter point, a Pareto phase, a re-evaluation).
+ * Depends on campaign_impl.h (journal, pareto, sampling), optimizer.h, objective.h. */
+#include "campaign/campaign_impl.h"
+
+#include <stdlib.h>
+#include <string.h>
+
+void study_clear(study *s)
+{
+    sb_optimizer_free(s->opt);
+    sb_optimizer_free(s->ev_opt);
+    for (int p = 0; s->ph && p < s->nph; p++)
+        sb_optimizer_free(s->ph[p]);
+    free(s->ph);
+    free(s->pp);
+    free(s->pctx);
+    if (s->has_base) sb_eval_release(&s->base);
+    for (size_t i = 0; s->prec && i < s->npts; i++)
+        sb_eval_release(&s->prec[i]);
+    free(s->prec);
+    free(s->pts);
+    study_results_clear(s);
+    s->opt = s->ev_opt = NULL;
+    s->ph = NULL;
+    s->pp = NULL;
+    s->pctx = NULL;
+    s->nph = s->nph_run = 0;
+    s->has_base = 0;
+    s->prec = NULL;
+    s->pts = NULL;
+    s->npts = 0;
+    s->failed = s->interrupted = 0;
+    s->message[0] = '\0';
+    atomic_store(&s->nevals, 0);
+}
+
+/* The evaluation budget of a study for progress lines (0 = not known in advance). */
+static size_t study_budget(const study *s)
+{
+    if (s->kind == SB_STUDY_PARAMETER) return s->npts;
+    if (s->kind != SB_STUDY_OPTIMIZE || !s->obj) return 0;
+    const sb_method *m = sb_objective_method(s->obj);
+    int maxeval = s->maxeval > 0 ? s->maxeval : m->maxeval;
+    int starts = s->starts > 0 ? s->starts : m->starts;
+    return maxeval > 0 ? (size_t)maxeval * (size_t)(starts > 0 ? starts : 1) : 0;
+}
+
+/* A progress line every LOG_EVERY evaluations: evaluations, elapsed and, from the study's
+ * evaluation budget where it has one, the remaining time at the rate so far. */
+static void progress(crun *r, study *s, const sb_eval *ev)
+{
+    size_t n = atomic_fetch_add(&s->nevals, 1) + 1;
+    if (n % LOG_EVERY != 0) return;
+    double el = camp_now_s() - r->t0;
+    size_t budget = study_budget(s);
+    if (budget > n)
+        camp_log(r, "%s: %zu/%zu evaluations, objective %.6g (%s), %.1f s elapsed, ~%.1f s left",
+                 s->name, n, budget, ev->objective, sb_eval_status_name(ev->status), el,
+                 el * (double)(budget - n) / (double)n);
+    else
+        camp_log(r, "%s: %zu evaluations, objective %.6g (%s), %.1f s elapsed", s->name, n,
+                 ev->objective, sb_eval_status_name(ev->status), el);
+}
+
+/* The callback of every optimizer of a study (sb_eval_fn). */
+static int study_eval(sb_eval *ev, void *user_data)
+{
+    eval_ctx *c = user_data;
+    crun *r = c->run;
+    int got = r->jr ? journal_replay(r->jr, c->s->name, c->nvars, c->nmetrics, c->ncons, ev) : 0;
+    if (got < 0)
+        return sb_fail(ev->reason, sizeof ev->reason, SB_ERR_INPUT,
+                       "journal: study %s task %d evaluation %d does not match this run "
+                       "(the variables or the table shape differ) (allowed: rerun without "
+                       "--resume, with --force)",
+                       c->s->name, ev->task, ev->index);
+    if (!got) {
+        int st = c->inner(ev, c->inner_ud);
+        if (st) return st;
+        if (r->jr) {
+            char e2[256];
+            st = journal_add(r->jr, c->s->name, ev, c->nvars, c->nmetrics, c->ncons, e2, sizeof e2);
+            if (st) return sb_fail(ev->reason, sizeof ev->reason, st, "%s", e2);
+        }
+    }
+    progress(r, c->s, ev);
+    return SB_OK;
+}
+
+/* Variables, metric names, constraints, algorithm and stopping of the study's objective. */
+static int configure(sb_optimizer *o, const study *s, int extra, char *err, size_t errlen)
+{
+    const sb_objective *obj = s->obj;
+    size_t nv = sb_objective_nvars(obj), nm = sb_objective_nmetrics(obj),
+           nc = sb_objective_ncons(obj) + (size_t)extra;
+    int st = SB_OK;
+    for (size_t i = 0; i < nv && !st; i++) {
+        double lo, hi, x0;
+        sb_objective_var_bounds(obj, i, &lo, &hi, &x0);
+        st = sb_optimizer_set_variable(o, i, sb_objective_var_key(obj, i), lo, hi, x0, err, errlen);
+    }
+    for (size_t i = 0; i < nm; i++)
+        sb_optimizer_set_metric_name(o, i, sb_objective_metric_name(obj, i));
+    for (size_t i = 0; i < sb_objective_ncons(obj) && !st; i++)
+        st = sb_optimizer_set_constraint(o, i, sb_objective_con_name(obj, i),
+                                         sb_objective_con_scale(obj, i), err, errlen);
+    if (!st && extra)
+        st = sb_optimizer_set_constraint(o, nc - 1, "separation_bound_m", s->s_sd, err, errlen);
+    sb_optimizer_set_constraint_tol(o, sb_objective_con_tol(obj));
+    const sb_method *m = sb_objective_method(obj);
+    if (!st) st = sb_optimizer_set_algorithm(o, m->algorithm, m->local_algorithm, err, errlen);
+    int maxeval = s->maxeval > 0 ? s->maxeval : m->maxeval;
+    sb_optimizer_set_stopping(o, maxeval, m->maxtime, m->xtol_rel, m->ftol_rel);
+    sb_optimizer_set_initial_step(o, m->initial_step);
+    sb_optimizer_set_seed(o, s->seed >= 0 ? (unsigned long)s->seed : m->seed);
+    if (!st && s->kind == SB_STUDY_OPTIMIZE)
+        st = sb_optimizer_set_starts(o, s->starts > 0 ? s->starts : m->starts, err, errlen);
+    return st;
+}
+
+sb_optimizer *study_optimizer(crun *r, study *s, int extra, eval_ctx *ctx, sb_eval_fn inner,
+                              void *inner_ud, char *err, size_t errlen)
+{
+    const sb_objective *obj = s->obj;
+    size_t nv = sb_objective_nvars(obj), nm = sb_objective_nmetrics(obj),
+           nc = sb_objective_ncons(obj) + (size_t)extra;
+    sb_optimizer *o = sb_optimizer_create(nv, nm, nc);
+    if (!o) {
+        sb_fail(err, errlen, SB_ERR_NOMEM, "out of memory");
+        return NULL;
+    }
+    int st = configure(o, s, extra, err, errlen);
+    ctx->run = r;
+    ctx->s = s;
+    ctx->inner = inner;
+    ctx->inner_ud = inner_ud;
+    ctx->nvars = nv;
+    ctx->nmetrics = nm;
+    ctx->ncons = nc;
+    sb_optimizer_set_eval(o, study_eval, ctx);
+    sb_optimizer_set_stop_flag(o, r->o->stop);
+    if (st) {
+        sb_optimizer_free(o);
+        return NULL;
+    }
+    return o;
+}
+
+int study_prepare(crun *r, study *s, char *err, size_t errlen)
+{
+    study_clear(s);
+    char e2[1024];
+    s->ev_opt = study_optimizer(r, s, 0, &s->ev_ctx, sb_objective_evaluate, s->obj, e2, sizeof e2);
+    if (!s->ev_opt) return sb_fail(err, errlen, SB_ERR_INPUT, "%s: %s", s->name, e2);
+    if (s->kind == SB_STUDY_OPTIMIZE) {
+        s->opt =
+            study_optimizer(r, s, 0, &s->opt_ctx, sb_objective_evaluate, s->obj, e2, sizeof e2);
+        if (!s->opt) return sb_fail(err, errlen, SB_ERR_INPUT, "%s: %s", s->name, e2);
+    } else if (s->kind == SB_STUDY_PARAMETER) {
+        if (sampling_points(s)) return sb_fail(err, errlen, SB_ERR_NOMEM, "out of memory");
+    } else {
+        return pareto_prepare(r, s, err, errlen);
+    }
+    return SB_OK;
+}
+
+/* The base design's point, evaluated into s->base. */
+static int run_baseline(study *s, char *err, size_t errlen)
+{
+    size_t nv = sb_objective_nvars(s->obj);
+    double *x = malloc((nv ? nv : 1) * sizeof *x); /* by the objective's variable count */
+    if (!x) return sb_fail(err, errlen, SB_ERR_NOMEM, "out of memory");
+    sb_objective_base_x(s->obj, x);
+    memset(&s->base, 0, sizeof s->base);
+    int st = sb_optimizer_eval_point(s->ev_opt, SB_TASK_BASELINE, 0, x, &s->base, err, errlen);
+    free(x);
+    if (st == SB_OK)
+        s->has_base = 1;
+    else
+        sb_eval_release(&s->base);
+    return st;
+}
+
+void study_run_task(crun *r, task *t)
+{
+    study *s = t->s;
+    t->err[0] = '\0';
+    int st = SB_OK;
+    switch (t->kind) {
+    case T_BASELINE:
+        st = run_baseline(s, t->err, sizeof t->err);
+        break;
+    case T_START:
+        st = sb_optimizer_run_start(s->opt, t->k, t->err, sizeof t->err);
+        break;
+    case T_POINT:
+        if (r->o->stop && atomic_load(r->o->stop)) {
+            st = SB_ERR_INTERRUPTED;
+            break;
+        }
+        st = sb_optimizer_eval_point(s->ev_opt, 0, t->k, s->pts + (size_t)t->k * s->npv,
+                                     &s->prec[t->k], t->err, sizeof t->err);
+        if (st) sb_eval_release(&s->prec[t->k]);
+        break;
+    case T_PHASE:
+        st = sb_optimizer_run_start(s->ph[t->k], 0, t->err, sizeof t->err);
+        break;
+    case T_FINAL:
+        st = sb_optimizer_finish(s->opt, 1, t->err, sizeof t->err);
+        break;
+    }
+    t->status = st;
+    t->t_end = camp_now_s();
+}
