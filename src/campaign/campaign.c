@@ -89,11 +89,11 @@ int sb_dir_has_results(const char *dir)
 uint64_t camp_fingerprint(const sb_campaign *c)
 {
     uint64_t h = CAMP_HASH_INIT;
-    h = camp_hash_sep(camp_hash(h, c->text));
+    h = sb_hash_sep(sb_hash(h, c->text));
     for (size_t i = 0; i < c->n; i++) {
-        h = camp_hash_sep(camp_hash(h, c->studies[i].name));
-        h = camp_hash_sep(camp_hash(h, sb_objective_text(c->studies[i].obj)));
-        h = camp_hash_sep(camp_hash(h, sb_objective_base_text(c->studies[i].obj)));
+        h = sb_hash_sep(sb_hash(h, c->studies[i].name));
+        h = sb_hash_sep(sb_hash(h, sb_objective_text(c->studies[i].obj)));
+        h = sb_hash_sep(sb_hash(h, sb_objective_base_text(c->studies[i].obj)));
     }
     return h;
 }
@@ -270,7 +270,7 @@ int camp_run(sb_campaign *c, const char *dir, const sb_campaign_opts *o, const c
     memset(&r, 0, sizeof r);
     r.c = c;
     r.o = o;
-    r.t0 = camp_now_s();
+    r.t0 = sb_clock_now();
     if (h) {
         r.keep = h->keep;
         r.keep_ud = h->keep_ud;

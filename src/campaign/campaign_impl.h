@@ -7,7 +7,7 @@
  * thread pool), journal.c (the resume journal and its hash table; journal_impl.h),
  * journal_pack.c (journal records as bytes, for MPI), results.c (the results as
  * C structs), tables.c (history.csv, pareto.csv, baselines.csv, campaign.csv, design files),
- * summary.c (summary.json), common.c (the one clock, RNG and hash), mpi_campaign.c (MPI).
+ * summary.c (summary.json), mpi_campaign.c (MPI); the clock, RNG and hash are core/util.h.
  * Depends on campaign.h, optimizer.h, objective.h, fsutil.h, pthreads. */
 #ifndef SB_CAMPAIGN_IMPL_H
 #define SB_CAMPAIGN_IMPL_H
@@ -18,6 +18,7 @@
 #include <stdio.h>
 
 #include "core/fsutil.h"
+#include "core/util.h"
 #include "sabot/campaign.h"
 #include "sabot/optimizer.h"
 
@@ -30,14 +31,8 @@
 #define CONTACT_METRIC "contact_time_s"
 #define SEPARATION_METRIC "separation_distance_m"
 
-/* ---- common.c: the one clock, random generator and hash of the campaign code ---- */
-
-double camp_now_s(void); /* CLOCK_MONOTONIC, s */
+/* FNV-1a offset basis: the start of the journal's and the fingerprint's hashes (core/util.h) */
 #define CAMP_HASH_INIT 0xcbf29ce484222325ull
-uint64_t camp_hash(uint64_t h, const char *s); /* FNV-1a (64 bits) of s, continuing from h */
-uint64_t camp_hash_sep(uint64_t h);            /* mixes a 0xff separator into h */
-uint64_t camp_rng_next(uint64_t *state);       /* splitmix64 */
-double camp_rng_uniform(uint64_t *state);      /* uniform in [0, 1), 53 bits */
 
 /* ---- the model ---- */
 

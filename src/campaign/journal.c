@@ -4,7 +4,7 @@
  * journal_impl.h); JSON is only the file's format (journal_pack.c has the byte form in which
  * MPI ranks exchange records). Replay: an evaluation found under the same key with the same
  * variables (as %.17g text) and the same table shape is answered from its record.
- * Depends on campaign_impl.h (the hash of common.c), journal_impl.h, optimizer.h (sb_eval),
+ * Depends on campaign_impl.h (the hash of core/util.h), journal_impl.h, optimizer.h (sb_eval),
  * fsutil.h, jansson, pthreads and POSIX I/O. */
 #include "campaign/campaign_impl.h"
 
@@ -162,7 +162,7 @@ static size_t bucket(const char *study, int task, int index)
 {
     char key[SB_NAME_MAX + 48];
     snprintf(key, sizeof key, "%s\x1f%d\x1f%d", study, task, index);
-    return (size_t)(camp_hash(CAMP_HASH_INIT, key) % NBUCKETS);
+    return (size_t)(sb_hash(CAMP_HASH_INIT, key) % NBUCKETS);
 }
 
 static jrec *find(const journal *j, const char *study, int task, int index)

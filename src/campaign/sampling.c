@@ -1,7 +1,7 @@
 /* sampling.c: the points of a parameter study: a full grid (the last key varying fastest, both
  * bounds included) or a Latin hypercube (in each dimension a random permutation of the n
  * strata and a uniform point inside each stratum, from the study's seed).
- * Depends on campaign_impl.h (study, the generator of common.c), objective.h (the seed). */
+ * Depends on campaign_impl.h (study), core/util.h (the generator), objective.h (the seed). */
 #include "campaign/campaign_impl.h"
 
 #include <stdlib.h>
@@ -18,13 +18,13 @@ static int latin_hypercube(study *s, size_t n)
         for (size_t i = 0; i < n; i++)
             perm[i] = i;
         for (size_t i = n; i-- > 1;) {
-            size_t k = (size_t)(camp_rng_next(&state) % (uint64_t)(i + 1));
+            size_t k = (size_t)(sb_rng_next(&state) % (uint64_t)(i + 1));
             size_t t = perm[i];
             perm[i] = perm[k];
             perm[k] = t;
         }
         for (size_t i = 0; i < n; i++) {
-            double u = ((double)perm[i] + camp_rng_uniform(&state)) / (double)n;
+            double u = ((double)perm[i] + sb_rng_uniform(&state)) / (double)n;
             s->pts[i * s->npv + j] = s->plo[j] + u * (s->phi[j] - s->plo[j]);
         }
     }

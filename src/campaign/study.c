@@ -54,7 +54,7 @@ static void progress(crun *r, study *s, const sb_eval *ev)
 {
     size_t n = atomic_fetch_add(&s->nevals, 1) + 1;
     if (n % LOG_EVERY != 0) return;
-    double el = camp_now_s() - r->t0;
+    double el = sb_clock_now() - r->t0;
     size_t budget = study_budget(s);
     if (budget > n)
         camp_log(r, "%s: %zu/%zu evaluations, objective %.6g (%s), %.1f s elapsed, ~%.1f s left",
@@ -213,5 +213,5 @@ void study_run_task(crun *r, task *t)
         break;
     }
     t->status = st;
-    t->t_end = camp_now_s();
+    t->t_end = sb_clock_now();
 }

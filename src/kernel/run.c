@@ -6,6 +6,7 @@
  * Re-entrant: each run owns its SUNContext, solver memory and buffers; no globals. */
 #include "sabot/kernel.h"
 #include "sabot/units.h"
+#include "core/util.h"
 
 #include <cvode/cvode.h>
 #include <math.h>
@@ -728,16 +729,9 @@ static int run_rk4(run_ctx *r, double *y, sb_result *res, char *err, size_t errl
     return SB_OK;
 }
 
-static double now_s(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return ts.tv_sec + 1e-9 * ts.tv_nsec;
-}
-
 static int run_with(const sb_design *d, int sample_loads, sb_result *res, char *err, size_t errlen)
 {
-    double t0 = now_s();
+    double t0 = sb_clock_now();
     memset(res, 0, sizeof *res);
     run_ctx *r = malloc(sizeof *r);
     if (!r) return sb_fail(err, errlen, SB_ERR_NOMEM, "out of memory");
@@ -752,7 +746,7 @@ static int run_with(const sb_design *d, int sample_loads, sb_result *res, char *
     }
     res->rhs_evals = r->rhs_evals;
     free(r);
-    res->wall_time = now_s() - t0;
+    res->wall_time = sb_clock_now() - t0;
     return rc;
 }
 

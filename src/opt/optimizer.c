@@ -3,6 +3,7 @@
  * (names, capabilities, the constraint probe) behind sb_algo_*. The one file that includes
  * nlopt.h. Depends on objective.h (sb_eval), yamlutil.h (sb_suggest) and NLopt 2.7. */
 #include "sabot/optimizer.h"
+#include "core/util.h"
 
 #include <math.h>
 #include <nlopt.h>
@@ -575,14 +576,8 @@ static void nl_constraints(unsigned m, double *result, unsigned n, const double 
     }
 }
 
-/* splitmix64: the generator of the multi-start points (independent of NLopt's). */
-static uint64_t splitmix64(uint64_t *state)
-{
-    uint64_t z = (*state += 0x9E3779B97F4A7C15ull);
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-    return z ^ (z >> 31);
-}
+/* the multi-start points come from the project's splitmix64 (core/util.h), independent of
+ * NLopt's generator */
 
 static void start_point(const sb_optimizer *o, int k, double *u)
 {
@@ -593,7 +588,7 @@ static void start_point(const sb_optimizer *o, int k, double *u)
     }
     uint64_t state = (uint64_t)o->seed * 0x2545F4914F6CDD1Dull + (uint64_t)k;
     for (size_t i = 0; i < o->nvars; i++)
-        u[i] = (double)(splitmix64(&state) >> 11) * 0x1.0p-53;
+        u[i] = sb_rng_uniform(&state);
 }
 
 static nlopt_opt make_local(const sb_optimizer *o, const sb_algo *a)

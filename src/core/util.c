@@ -1,12 +1,11 @@
-/* common.c: the one clock, random generator and hash of src/campaign/ (campaign_impl.h): the
- * run's times (progress lines, wall_time_s), the Latin hypercube's generator, the journal's
- * hash table and the campaign's fingerprint.
- * Depends on campaign_impl.h and POSIX clock_gettime. */
-#include "campaign/campaign_impl.h"
+/* util.c: the project's one clock, random generator and hash (core/util.h): run and campaign
+ * wall times, the multi-start points and the Latin hypercube, the journal's hash table and the
+ * campaign's fingerprint. Depends on POSIX clock_gettime only. */
+#include "core/util.h"
 
 #include <time.h>
 
-double camp_now_s(void)
+double sb_clock_now(void)
 {
     struct timespec ts;
     clock_gettime(CLOCK_MONOTONIC, &ts);
@@ -15,7 +14,7 @@ double camp_now_s(void)
 
 #define FNV_PRIME 0x100000001b3ull
 
-uint64_t camp_hash(uint64_t h, const char *s)
+uint64_t sb_hash(uint64_t h, const char *s)
 {
     for (; *s; s++) {
         h ^= (unsigned char)*s;
@@ -25,14 +24,14 @@ uint64_t camp_hash(uint64_t h, const char *s)
 }
 
 /* so that hashing "ab" then "c" differs from "a" then "bc" */
-uint64_t camp_hash_sep(uint64_t h)
+uint64_t sb_hash_sep(uint64_t h)
 {
     h ^= 0xff;
     h *= FNV_PRIME;
     return h;
 }
 
-uint64_t camp_rng_next(uint64_t *state)
+uint64_t sb_rng_next(uint64_t *state)
 {
     uint64_t z = (*state += 0x9E3779B97F4A7C15ull);
     z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
@@ -40,7 +39,7 @@ uint64_t camp_rng_next(uint64_t *state)
     return z ^ (z >> 31);
 }
 
-double camp_rng_uniform(uint64_t *state)
+double sb_rng_uniform(uint64_t *state)
 {
-    return (double)(camp_rng_next(state) >> 11) * 0x1.0p-53;
+    return (double)(sb_rng_next(state) >> 11) * 0x1.0p-53;
 }

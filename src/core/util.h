@@ -1,0 +1,14 @@
+/* util.h: the project's one clock, random generator and hash. No dependencies but libc and
+ * POSIX clock_gettime; re-entrant (the generator's state is the caller's). */
+#ifndef SB_CORE_UTIL_H
+#define SB_CORE_UTIL_H
+
+#include <stdint.h>
+
+double sb_clock_now(void);                   /* CLOCK_MONOTONIC, s */
+uint64_t sb_hash(uint64_t h, const char *s); /* FNV-1a (64 bits) of s, continuing from h */
+uint64_t sb_hash_sep(uint64_t h);            /* mixes a 0xff separator into h */
+uint64_t sb_rng_next(uint64_t *state);       /* splitmix64 */
+double sb_rng_uniform(uint64_t *state);      /* uniform in [0, 1), 53 bits */
+
+#endif
