@@ -32,9 +32,16 @@
 #define BENCH_MAX_POSES 256    /* poses sampled from a trajectory for the loads bench */
 #define BENCH_QUICK_MAXEVAL 8  /* optimisation budget per start with --quick */
 #define BENCH_GAS_CALLS 200000 /* calls per gas-dynamics timing (quick: a quarter) */
-#define TARGET_TRAJ_PER_S 1000.0
-#define TARGET_OPT_S 1.0
-#define TARGET_EFFICIENCY 0.9
+/* Targets (issue "Performance"): trajectories per second on one core, metrics-only runs as an
+ * optimiser makes them; a 3-variable optimisation; the default campaign on 2 threads. */
+#define TARGET_TRAJ_PER_S 1000.0      /* designs/conventional.yaml, mode cg */
+#define TARGET_LIFT_TRAJ_PER_S 3000.0 /* the slower of lift and lift-hole, mode cg */
+#define TARGET_OPT_S 0.2
+#define TARGET_SPEEDUP_2 1.8
+/* Absolute floors of the relative errors of quantities that can be 0 (a contact time of 1e-12 s
+ * is no contact): |a - ref| / max(|ref|, floor). */
+#define CONTACT_TIME_FLOOR_S 1e-6
+#define SEPARATION_FLOOR_M 1e-3
 
 static const char *const bench_designs[] = {"conventional", "lift", "lift-hole", "hvp016"};
 static const char *const bench_objectives[] = {"min-contact", "min-separation", "balanced"};
@@ -110,7 +117,7 @@ static int run_once(const sb_design *d, sb_result *keep, double *wall, long *rhs
 {
     sb_result res;
     double t0 = now_s();
-    int rc = sb_run(d, &res, err, errlen);
+    int rc = sb_run_metrics(d, &res, err, errlen); /* as an optimiser runs the kernel */
     *wall = now_s() - t0;
     if (rhs) *rhs = res.rhs_evals;
     if (steps) *steps = res.steps;
@@ -179,10 +186,9 @@ static int time_loads(const sb_design *d, const sb_result *res, int repeats, dou
     return SB_OK;
 }
 
-static double rel_err(double a, double ref)
+static double rel_err(double a, double ref, double floor)
 {
-    double s = fabs(ref) > 1e-300 ? fabs(ref) : 1.0;
-    return fabs(a - ref) / s;
+    return fabs(a - ref) / fmax(fabs(ref), floor);
 }
 
 /* CVODE against RK4: halves the RK4 step from BENCH_RK4_FIRST_STEP until contact time and
@@ -206,12 +212,12 @@ static json_t *cvode_vs_rk4(const sb_design *base, const sb_result *cv, double c
         if (run_once(&d, &r, &w, &rhs, NULL, err, errlen) != SB_OK) continue;
         wall = w;
         h_ok = h;
-        e_ct = rel_err(r.contact_time, cv->contact_time);
-        e_sd =
-            r.separation_reached == cv->separation_reached
-                ? (cv->separation_reached ? rel_err(r.separation_distance, cv->separation_distance)
-                                          : 0.0)
-                : INFINITY;
+        e_ct = rel_err(r.contact_time, cv->contact_time, CONTACT_TIME_FLOOR_S);
+        e_sd = r.separation_reached == cv->separation_reached
+                   ? (cv->separation_reached ? rel_err(r.separation_distance,
+                                                       cv->separation_distance, SEPARATION_FLOOR_M)
+                                             : 0.0)
+                   : INFINITY;
         sb_result_free(&r);
         if (e_ct <= BENCH_RK4_REL_TOL && e_sd <= BENCH_RK4_REL_TOL) {
             matched = 1;
@@ -246,7 +252,7 @@ static int bench_trajectory(const sb_bench_opts *o, const char *src, const char 
     d.run.integrator = SB_INTEGRATOR_CVODE;
     double t[32];
     int nr = repeats < 32 ? repeats : 32;
-    long rhs = 0, steps = 0;
+    long rhs = 0, steps = 0, events = 0;
     sb_result first;
     for (int r = 0; r < nr; r++) {
         rc = run_once(&d, r == 0 ? &first : NULL, &t[r], &rhs, &steps, err, errlen);
@@ -256,6 +262,7 @@ static int bench_trajectory(const sb_bench_opts *o, const char *src, const char 
         }
     }
     double wall = sb_bench_median(t, (size_t)nr);
+    events = first.events;
     double ns_loads = NAN;
     size_t nposes = 0;
     rc = time_loads(&d, &first, repeats, &ns_loads, &nposes, err, errlen);
@@ -267,11 +274,12 @@ static int bench_trajectory(const sb_bench_opts *o, const char *src, const char 
     if (rc != SB_OK) return rc;
     if (!cr) return sb_fail(err, errlen, SB_ERR_SOLVER, "%s: RK4 failed at every step", name);
     json_array_append_new(
-        arr, json_pack("{s:s, s:s, s:f, s:f, s:I, s:I, s:f, s:f, s:I, s:o}", "design", name, "mode",
-                       sb_mode_name(mode), "trajectories_per_s", 1.0 / wall, "wall_time_s", wall,
-                       "rhs_evals", (json_int_t)rhs, "steps", (json_int_t)steps, "ns_per_rhs",
-                       1e9 * wall / (double)(rhs > 0 ? rhs : 1), "ns_per_aero_loads", ns_loads,
-                       "aero_poses", (json_int_t)nposes, "cvode_vs_rk4", cr));
+        arr, json_pack("{s:s, s:s, s:f, s:f, s:I, s:I, s:I, s:f, s:f, s:I, s:o}", "design", name,
+                       "mode", sb_mode_name(mode), "trajectories_per_s", 1.0 / wall, "wall_time_s",
+                       wall, "rhs_evals", (json_int_t)rhs, "steps", (json_int_t)steps, "events",
+                       (json_int_t)events, "ns_per_rhs", 1e9 * wall / (double)(rhs > 0 ? rhs : 1),
+                       "ns_per_aero_loads", ns_loads, "aero_poses", (json_int_t)nposes,
+                       "cvode_vs_rk4", cr));
     logf_bench(o, "bench: %-12s %-7s %9.1f traj/s  %6ld rhs  %8.0f ns/rhs  %8.0f ns/loads", name,
                sb_mode_name(mode), 1.0 / wall, rhs, 1e9 * wall / (double)(rhs > 0 ? rhs : 1),
                ns_loads);
@@ -460,30 +468,45 @@ static json_t *bench_gas(const sb_bench_opts *o, int repeats)
 
 /* ---- everything ---- */
 
-static json_t *targets_json(const json_t *traj, const json_t *opts, const json_t *camp)
+/* One target: the measured figure, the target, and met / missed, or "not judged" with the
+ * reason (a --quick run caps the optimisations' budgets and runs a tiny campaign). */
+static json_t *target(double value, double goal, int higher_better, const char *not_judged)
 {
-    double conv = NAN, best_opt = INFINITY;
+    const char *verdict = not_judged                                       ? "not judged"
+                          : !isfinite(value)                               ? "missed"
+                          : (higher_better ? value >= goal : value < goal) ? "met"
+                                                                           : "missed";
+    json_t *t = json_pack("{s:f, s:f, s:s}", "value", isfinite(value) ? value : -1.0, "target",
+                          goal, "verdict", verdict);
+    if (not_judged) json_object_set_new(t, "why_not_judged", json_string(not_judged));
+    return t;
+}
+
+static json_t *targets_json(const json_t *traj, const json_t *opts, const json_t *camp, int quick)
+{
+    double conv = NAN, lift = INFINITY, best_opt = INFINITY;
     size_t i;
     json_t *v;
     json_array_foreach(traj, i, v)
     {
-        if (!strcmp(json_string_value(json_object_get(v, "design")), "conventional") &&
-            !strcmp(json_string_value(json_object_get(v, "mode")), "cg"))
-            conv = json_real_value(json_object_get(v, "trajectories_per_s"));
+        const char *d = json_string_value(json_object_get(v, "design"));
+        if (strcmp(json_string_value(json_object_get(v, "mode")), "cg") != 0) continue;
+        double tps = json_real_value(json_object_get(v, "trajectories_per_s"));
+        if (!strcmp(d, "conventional")) conv = tps;
+        if (!strcmp(d, "lift") || !strcmp(d, "lift-hole")) lift = fmin(lift, tps);
     }
     json_array_foreach(opts, i, v)
     {
         double w = json_real_value(json_object_get(v, "wall_time_s"));
         if (w < best_opt) best_opt = w;
     }
-    double eff = json_real_value(json_object_get(camp, "parallel_efficiency"));
-    return json_pack("{s:f, s:f, s:b, s:f, s:f, s:b, s:f, s:f, s:b}", "conventional_cg_traj_per_s",
-                     conv, "conventional_cg_traj_per_s_target", TARGET_TRAJ_PER_S,
-                     "conventional_cg_traj_per_s_met", conv >= TARGET_TRAJ_PER_S,
-                     "fastest_3var_optimisation_s", best_opt, "fastest_3var_optimisation_s_target",
-                     TARGET_OPT_S, "fastest_3var_optimisation_s_met", best_opt < TARGET_OPT_S,
-                     "parallel_efficiency", eff, "parallel_efficiency_target", TARGET_EFFICIENCY,
-                     "parallel_efficiency_met", eff >= TARGET_EFFICIENCY);
+    double speedup = 2.0 * json_real_value(json_object_get(camp, "parallel_efficiency"));
+    const char *why_q = quick ? "--quick caps the budgets: run without --quick" : NULL;
+    return json_pack("{s:o, s:o, s:o, s:o}", "conventional_cg_traj_per_s",
+                     target(conv, TARGET_TRAJ_PER_S, 1, NULL), "lift_cg_traj_per_s",
+                     target(lift, TARGET_LIFT_TRAJ_PER_S, 1, NULL), "fastest_3var_optimisation_s",
+                     target(best_opt, TARGET_OPT_S, 0, why_q), "campaign_speedup_2_threads",
+                     target(speedup, TARGET_SPEEDUP_2, 1, why_q));
 }
 
 int sb_bench_run(const sb_bench_opts *o, json_t **out, char *err, size_t errlen)
@@ -516,7 +539,7 @@ int sb_bench_run(const sb_bench_opts *o, json_t **out, char *err, size_t errlen)
     }
     json_object_set_new(j, "campaign", camp);
     json_object_set_new(j, "gasdyn", bench_gas(o, repeats));
-    json_object_set_new(j, "targets", targets_json(traj, opts, camp));
+    json_object_set_new(j, "targets", targets_json(traj, opts, camp, o->quick));
     *out = j;
     return SB_OK;
 }
@@ -537,19 +560,24 @@ void sb_bench_print(const json_t *j, FILE *f)
     fprintf(f, "medians of %lld runs%s\n\n",
             (long long)json_integer_value(json_object_get(s, "repeats")),
             json_is_true(json_object_get(s, "quick")) ? " (--quick)" : "");
-    fprintf(f, "%-12s %-7s %10s %8s %9s %9s %10s %10s %10s %6s\n", "design", "mode", "traj/s",
-            "rhs", "ns/rhs", "ns/loads", "cvode_s", "rk4_s", "rk4_step", "match");
+    fprintf(f, "trajectories: metrics-only runs (sb_run_metrics, as an optimiser makes them); "
+               "events = solver re-initialisations; rk4: the fixed-step RK4 at equal accuracy "
+               "(contact time and separation within 0.1 %%, floors 1 us and 1 mm)\n");
+    fprintf(f, "%-12s %-7s %10s %8s %6s %9s %9s %10s %10s %10s %8s %6s\n", "design", "mode",
+            "traj/s", "rhs", "events", "ns/rhs", "ns/loads", "cvode_s", "rk4_s", "rk4_step",
+            "rk4/cv", "match");
     size_t i;
     json_t *v;
     json_array_foreach(json_object_get(j, "trajectories"), i, v)
     {
         const json_t *c = json_object_get(v, "cvode_vs_rk4");
-        fprintf(f, "%-12s %-7s %10.1f %8lld %9.0f %9.0f %10.4f %10.4f %10.2e %6s\n",
+        fprintf(f, "%-12s %-7s %10.1f %8lld %6lld %9.0f %9.0f %10.4f %10.4f %10.2e %8.1f %6s\n",
                 json_string_value(json_object_get(v, "design")),
                 json_string_value(json_object_get(v, "mode")), num(v, "trajectories_per_s"),
                 (long long)json_integer_value(json_object_get(v, "rhs_evals")),
-                num(v, "ns_per_rhs"), num(v, "ns_per_aero_loads"), num(c, "cvode_wall_s"),
-                num(c, "rk4_wall_s"), num(c, "rk4_step_s"),
+                (long long)json_integer_value(json_object_get(v, "events")), num(v, "ns_per_rhs"),
+                num(v, "ns_per_aero_loads"), num(c, "cvode_wall_s"), num(c, "rk4_wall_s"),
+                num(c, "rk4_step_s"), num(c, "rk4_wall_s") / num(c, "cvode_wall_s"),
                 json_is_true(json_object_get(c, "matched")) ? "yes" : "no");
     }
     fprintf(f, "\n%-16s %10s %6s %10s\n", "objective", "wall_s", "evals", "s/eval");
@@ -573,14 +601,15 @@ void sb_bench_print(const json_t *j, FILE *f)
     for (int k = 0; k < GAS_COUNT; k++)
         fprintf(f, " %s %.1f", gas_names[k], num(g, gas_names[k]));
     const json_t *t = json_object_get(j, "targets");
-    fprintf(f,
-            "\n\ntargets: conventional cg %.1f traj/s (target %.0f: %s); fastest 3-variable "
-            "optimisation %.3f s (target < %.0f s: %s); parallel efficiency %.1f %% (target "
-            "%.0f %%: %s)\n",
-            num(t, "conventional_cg_traj_per_s"), TARGET_TRAJ_PER_S,
-            json_is_true(json_object_get(t, "conventional_cg_traj_per_s_met")) ? "met" : "missed",
-            num(t, "fastest_3var_optimisation_s"), TARGET_OPT_S,
-            json_is_true(json_object_get(t, "fastest_3var_optimisation_s_met")) ? "met" : "missed",
-            100.0 * num(t, "parallel_efficiency"), 100.0 * TARGET_EFFICIENCY,
-            json_is_true(json_object_get(t, "parallel_efficiency_met")) ? "met" : "missed");
+    static const char *const tnames[4] = {"conventional_cg_traj_per_s", "lift_cg_traj_per_s",
+                                          "fastest_3var_optimisation_s",
+                                          "campaign_speedup_2_threads"};
+    fprintf(f, "\n\ntargets:\n");
+    for (int k = 0; k < 4; k++) {
+        const json_t *x = json_object_get(t, tnames[k]);
+        const char *why = json_string_value(json_object_get(x, "why_not_judged"));
+        fprintf(f, "  %-30s %10.4g (target %s %g): %s%s%s\n", tnames[k], num(x, "value"),
+                k == 2 ? "<" : ">=", num(x, "target"),
+                json_string_value(json_object_get(x, "verdict")), why ? ", " : "", why ? why : "");
+    }
 }

@@ -79,10 +79,20 @@ for k in normal_shock_ns oblique_shock_ns theta_max_ns prandtl_meyer_inverse_ns 
     area_mach_inverse_ns; do
     check "gasdyn $k" ".gasdyn.$k | $POS"
 done
-for k in conventional_cg_traj_per_s fastest_3var_optimisation_s parallel_efficiency; do
-    check "target $k" ".targets.$k | $POS"
-    check "target ${k}_met" ".targets.${k}_met | type == \"boolean\""
+for k in conventional_cg_traj_per_s lift_cg_traj_per_s fastest_3var_optimisation_s \
+    campaign_speedup_2_threads; do
+    check "target $k" ".targets.$k.value | $POS"
+    check "target $k verdict" '.targets.'$k'.verdict | IN("met", "missed", "not judged")'
 done
+# --quick cannot judge the optimisation and campaign targets, and says so
+for k in fastest_3var_optimisation_s campaign_speedup_2_threads; do
+    check "quick: $k not judged, with the reason" \
+        '.targets.'$k' | .verdict == "not judged" and (.why_not_judged | length > 0)'
+done
+check "trajectory rows have their events" '[.trajectories[] | .events | type == "number"] | all'
+check "traj/s target is the conventional cg row" \
+    '(.trajectories[] | select(.design == "conventional" and .mode == "cg") | .trajectories_per_s) == .targets.conventional_cg_traj_per_s.value'
+
 if [ -n "$(ls -A "$TMP" | grep -v '^out$\|^err$')" ]; then
     bad "bench left files in TMPDIR: $(ls "$TMP")"
 else
