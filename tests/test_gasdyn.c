@@ -595,9 +595,40 @@ static void test_error_messages_say_what_and_what_is_allowed(void **state)
     assert_int_equal(sb_gas_normal_shock_msg(0.5, G, &ns, NULL, 0), SB_ERR_DOMAIN);
 }
 
+/* The static-pressure variant of the oblique shock is the same solver: beta, p2/p1, rho2/rho1,
+ * T2/T1, M2 and theta_max bit for bit over a sweep of M1 in [1.05, 10] and theta in
+ * (0, theta_max), with the total-pressure ratio left out (NAN). */
+static void test_oblique_static_is_bit_identical_to_full(void **st)
+{
+    (void)st;
+    int n = 0;
+    for (int i = 0; i <= 60; i++) {
+        double M = 1.05 + (10.0 - 1.05) * i / 60.0, tmax, bmax;
+        assert_int_equal(sb_gas_theta_max(M, 1.4, &tmax, &bmax), SB_OK);
+        for (int k = 1; k < 40; k++) {
+            double th = tmax * k / 40.0;
+            sb_oblique_shock a, b;
+            assert_int_equal(sb_gas_oblique_shock(M, th, 1.4, 0, &a), SB_OK);
+            assert_int_equal(sb_gas_oblique_shock_static(M, th, 1.4, &b), SB_OK);
+            assert_memory_equal(&a.beta, &b.beta, sizeof a.beta);
+            assert_memory_equal(&a.p2_p1, &b.p2_p1, sizeof a.p2_p1);
+            assert_memory_equal(&a.rho2_rho1, &b.rho2_rho1, sizeof a.rho2_rho1);
+            assert_memory_equal(&a.T2_T1, &b.T2_T1, sizeof a.T2_T1);
+            assert_memory_equal(&a.M2, &b.M2, sizeof a.M2);
+            assert_memory_equal(&a.theta_max, &b.theta_max, sizeof a.theta_max);
+            assert_true(isnan(b.p02_p01) && isfinite(a.p02_p01));
+            n++;
+        }
+    }
+    assert_int_equal(n, 61 * 39);
+    sb_oblique_shock c;
+    assert_int_equal(sb_gas_oblique_shock_static(3.0, 1.0, 1.4, &c), SB_ERR_DOMAIN); /* > tmax */
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_oblique_static_is_bit_identical_to_full),
         cmocka_unit_test(test_isentropic_matches_naca1135_table_I),
         cmocka_unit_test(test_isentropic_M10_matches_anderson_appendix_A),
         cmocka_unit_test(test_isentropic_at_rest_and_sonic),

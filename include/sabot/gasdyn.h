@@ -41,6 +41,10 @@ int sb_gas_normal_shock(double M1, double gamma, sb_normal_shock *out);
  * where the cubic has a near-double root (theta -> 0 weak, M1 -> 1). theta = 0 gives the Mach wave
  * (weak, beta = asin(1/M1)) or the normal shock (strong); at theta_max both give beta_max. */
 int sb_gas_oblique_shock(double M1, double theta, double gamma, int strong, sb_oblique_shock *out);
+/* The weak-branch oblique shock without its total-pressure ratios (p02_p01 is NAN): the same
+ * beta, p2_p1, rho2_rho1, T2_T1, M2 and theta_max bit for bit, two transcendental calls fewer.
+ * For the reflection train, which needs static pressures only. */
+int sb_gas_oblique_shock_static(double M1, double theta, double gamma, sb_oblique_shock *out);
 /* Maximum deflection theta_max(M1) for M1 >= 1 and the wave angle at which it occurs (closed form:
  * sin^2 beta_max = [(g+1)M^2 - 4 + sqrt((g+1)((g+1)M^4 + 8(g-1)M^2 + 16))] / (4 g M^2)). */
 int sb_gas_theta_max(double M1, double gamma, double *theta_max, double *beta_at_max);

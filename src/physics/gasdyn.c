@@ -190,7 +190,9 @@ int sb_gas_area_mach_inverse(double ratio, double gamma, int supersonic, double 
 /* ---- normal shock ---- */
 
 /* Rankine-Hugoniot ratios for a normal Mach number squared m2 >= 1. */
-static void normal_ratios(double m2, double g, sb_normal_shock *o)
+/* Rankine-Hugoniot ratios; the total-pressure ratios (two transcendental calls) only with
+ * total != 0 (they are then NAN). */
+static void normal_ratios_of(double m2, double g, int total, sb_normal_shock *o)
 {
     if (m2 < 1.0) m2 = 1.0; /* rounding of M1 sin(beta) at a Mach wave */
     double p = 1.0 + 2.0 * g / (g + 1.0) * (m2 - 1.0);
@@ -199,12 +201,21 @@ static void normal_ratios(double m2, double g, sb_normal_shock *o)
     o->rho2_rho1 = r;
     o->T2_T1 = p / r;
     o->M2 = sqrt((2.0 + (g - 1.0) * m2) / (2.0 * g * m2 - (g - 1.0)));
+    if (!total) {
+        o->p02_p01 = o->p02_p1 = NAN;
+        return;
+    }
     /* total-pressure ratio: (rho2/rho1)^(g/(g-1)) (p1/p2)^(1/(g-1)), as one exponential (the two
      * powers over- and underflow separately for gamma near 1) */
     o->p02_p01 = exp((g * log(r) - log(p)) / (g - 1.0));
     /* Rayleigh pitot formula: p02/p1 = [(g+1)^2 M^2 / (4 g M^2 - 2(g-1))]^(g/(g-1)) p2/p1 */
     o->p02_p1 =
         pow((g + 1.0) * (g + 1.0) * m2 / (4.0 * g * m2 - 2.0 * (g - 1.0)), g / (g - 1.0)) * p;
+}
+
+static void normal_ratios(double m2, double g, sb_normal_shock *o)
+{
+    normal_ratios_of(m2, g, 1, o);
 }
 
 int sb_gas_normal_shock_msg(double M1, double gamma, sb_normal_shock *out, char *err, size_t errlen)
@@ -305,8 +316,8 @@ static double asin_sqrt(double x)
     return asin(sqrt(x));
 }
 
-int sb_gas_oblique_shock_msg(double M1, double theta, double gamma, int strong,
-                             sb_oblique_shock *out, char *err, size_t errlen)
+static int oblique_shock(double M1, double theta, double gamma, int strong, int total,
+                         sb_oblique_shock *out, char *err, size_t errlen)
 {
     int rc = check_gamma(gamma, err, errlen);
     if (rc) return rc;
@@ -353,7 +364,7 @@ int sb_gas_oblique_shock_msg(double M1, double theta, double gamma, int strong,
     }
     double Mn1 = M1 * sin(beta);
     sb_normal_shock ns;
-    normal_ratios(Mn1 * Mn1, g, &ns);
+    normal_ratios_of(Mn1 * Mn1, g, total, &ns);
     if (!isfinite(ns.p2_p1))
         return sb_fail(
             err, errlen, SB_ERR_DOMAIN,
@@ -369,9 +380,20 @@ int sb_gas_oblique_shock_msg(double M1, double theta, double gamma, int strong,
     return SB_OK;
 }
 
+int sb_gas_oblique_shock_msg(double M1, double theta, double gamma, int strong,
+                             sb_oblique_shock *out, char *err, size_t errlen)
+{
+    return oblique_shock(M1, theta, gamma, strong, 1, out, err, errlen);
+}
+
 int sb_gas_oblique_shock(double M1, double theta, double gamma, int strong, sb_oblique_shock *out)
 {
-    return sb_gas_oblique_shock_msg(M1, theta, gamma, strong, out, NULL, 0);
+    return oblique_shock(M1, theta, gamma, strong, 1, out, NULL, 0);
+}
+
+int sb_gas_oblique_shock_static(double M1, double theta, double gamma, sb_oblique_shock *out)
+{
+    return oblique_shock(M1, theta, gamma, 0, 0, out, NULL, 0);
 }
 
 int sb_gas_oblique_deflection_msg(double M1, double beta, double gamma, double *theta, char *err,
