@@ -1,0 +1,106 @@
+/* dynamics.c: the equations of motion of the petal (docs/model.md section 1) in the three
+ * rotation modes of section 5: the pose and CG velocity from the state vector, the penalty
+ * contact forces of mode contact and the right-hand side dy/dt = f(y) with the aerodynamic loads.
+ * Depends on run_impl.h (run_ctx), aero.h (sb_aero_loads, sb_point_clearance), geometry.h. */
+#include "kernel/run_impl.h"
+
+#include <math.h>
+
+/* Pose and CG velocity from the state vector of the mode. cg/contact: y = (u, w, q, x, z,
+ * theta) as in docs/model.md; heel: y = (vHx, vHz, q, Hx, Hz, theta), the heel's velocity and
+ * position in F. */
+void dyn_pose_of(const run_ctx *r, const double *y, sb_pose *s, double *u, double *w)
+{
+    double th = y[5], ct = cos(th), st = sin(th);
+    if (r->d->run.mode == SB_MODE_HEEL) {
+        double lx = r->lever_x, lz = r->lever_z;
+        s->theta = th;
+        s->x = y[3] + lx * ct - lz * st;
+        s->z = y[4] + lx * st + lz * ct;
+        s->vx = y[0] - y[2] * (lx * st + lz * ct);
+        s->vz = y[1] + y[2] * (lx * ct - lz * st);
+    } else {
+        s->theta = th;
+        s->x = y[3];
+        s->z = y[4];
+        s->vx = y[0] * ct - y[1] * st;
+        s->vz = y[0] * st + y[1] * ct;
+    }
+    if (u) *u = s->vx * ct + s->vz * st;
+    if (w) *w = -s->vx * st + s->vz * ct;
+}
+
+/* Radial velocity of a section point. */
+static double point_zdot(const run_ctx *r, const sb_pose *s, double q, double xi, double rr)
+{
+    double xb = r->petal.mp.xi_cg - xi, zb = rr - r->petal.mp.r_cg;
+    return s->vz + q * (xb * cos(s->theta) - zb * sin(s->theta));
+}
+
+/* The penalty contact forces (mode contact, points whose contact is on): Fc[i] per point, added
+ * to the radial force *Fz and the moment about the CG *My. Frictionless: a radial force N at the
+ * point, only while the point is below the surface and pushes. */
+void dyn_contact_forces(const run_ctx *r, const sb_pose *s, double q, double *Fc, double *Fz,
+                        double *My)
+{
+    const sb_petal *p = &r->petal;
+    double ct = cos(s->theta), st = sin(s->theta);
+    for (int i = 0; i < SB_NPOINTS; i++) {
+        Fc[i] = 0.0;
+        if (r->d->run.mode != SB_MODE_CONTACT || !r->contact_on[i]) continue;
+        double dl = sb_point_clearance(p, s, p->pt_xi[i], p->pt_r[i]);
+        double dd = point_zdot(r, s, q, p->pt_xi[i], p->pt_r[i]);
+        double N = -r->k_c * dl - r->c_c * dd;
+        if (N <= 0.0 || dl >= 0.0) continue;
+        Fc[i] = N;
+        double xb = p->mp.xi_cg - p->pt_xi[i], zb = p->pt_r[i] - p->mp.r_cg;
+        *Fz += N;
+        *My += (xb * ct - zb * st) * N;
+    }
+}
+
+/* The right-hand side dy = f(y) of the mode: aerodynamic loads plus the contact forces; eo (may
+ * be NULL) receives them. Counts the evaluation; -1 on a non-finite load or rate. */
+int dyn_eval_rhs(run_ctx *r, const double *y, double *dy, eval_out *eo)
+{
+    r->rhs_evals++;
+    const sb_petal *p = &r->petal;
+    sb_pose s;
+    double u, w;
+    dyn_pose_of(r, y, &s, &u, &w);
+    eval_out local;
+    if (!eo) eo = &local;
+    if (sb_aero_loads(&r->aero, &s, &r->amode, &eo->L) != SB_OK) return -1;
+    double Fx = eo->L.Fx, Fz = eo->L.Fz, My = eo->L.My;
+    double ct = cos(s.theta), st = sin(s.theta);
+    dyn_contact_forces(r, &s, y[2], eo->Fc, &Fz, &My);
+    eo->Fx = Fx;
+    eo->Fz = Fz;
+    eo->My = My;
+    double m = p->mp.mass;
+    if (r->d->run.mode == SB_MODE_HEEL) {
+        /* rotation about the heel (paper's second method): moment about the heel, inertia
+         * about the heel; the heel translates under the net force */
+        double lx = r->lever_x, lz = r->lever_z;
+        double rx = lx * ct - lz * st, rz = lx * st + lz * ct; /* CG relative to heel, in F */
+        double Mh = My + rx * Fz - rz * Fx;
+        dy[0] = Fx / m;
+        dy[1] = Fz / m;
+        dy[2] = Mh / r->I_heel;
+        dy[3] = y[0];
+        dy[4] = y[1];
+        dy[5] = y[2];
+    } else {
+        double Fxb = Fx * ct + Fz * st, Fzb = -Fx * st + Fz * ct;
+        double q = y[2];
+        dy[0] = Fxb / m + q * w;
+        dy[1] = Fzb / m - q * u;
+        dy[2] = My / p->mp.Iyy;
+        dy[3] = u * ct - w * st;
+        dy[4] = u * st + w * ct;
+        dy[5] = q;
+    }
+    for (int i = 0; i < NEQ; i++)
+        if (!isfinite(dy[i])) return -1;
+    return 0;
+}

@@ -1,0 +1,156 @@
+/* events.c: what happens between the steps of a run: the event functions of the contact
+ * points, the separation level and the flow (docs/model.md section 6), the seated start, the
+ * contact and separation state the metrics follow (contact intervals, the mode-contact flags, the
+ * last upward crossing of the separation level) and the resync at output times.
+ * Depends on run_impl.h (run_ctx, tracker), dynamics.c (the pose), rk4.c (the seated step),
+ * aero.h (sb_aero_events, sb_aero_classify, sb_point_clearance). */
+#include "kernel/run_impl.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+/* The first step of a run, from the seated state, as a fraction of an output interval. */
+#define SEATED_STEP_FRACTION 1e-3
+
+/* Lowest point of the whole petal above the projectile: the outline's vertices and the contact
+ * points (the web's foot of a lift petal lies below the ring's outline); the cavity lies above
+ * the inner face. */
+double events_min_clearance(const run_ctx *r, const sb_pose *s)
+{
+    double mc = INFINITY;
+    for (int i = 0; i < r->petal.nverts; i++) {
+        double c = sb_point_clearance(&r->petal, s, r->petal.vxi[i], r->petal.vr[i]);
+        if (c < mc) mc = c;
+    }
+    for (int i = 0; i < SB_NPOINTS; i++) {
+        double c = sb_point_clearance(&r->petal, s, r->petal.pt_xi[i], r->petal.pt_r[i]);
+        if (c < mc) mc = c;
+    }
+    return mc;
+}
+
+/* The event functions at state y: the clearances of the contact points and the margin above the
+ * separation level, scaled by the petal length, then the flow's (sb_aero_events). */
+void events_eval(run_ctx *r, const double *y, double *g)
+{
+    sb_pose s;
+    dyn_pose_of(r, y, &s, NULL, NULL);
+    const sb_petal *p = &r->petal;
+    double L = p->xi_heel;
+    g[EV_HEEL] = sb_point_clearance(p, &s, p->pt_xi[SB_POINT_HEEL], p->pt_r[SB_POINT_HEEL]) / L;
+    g[EV_FRONT] = sb_point_clearance(p, &s, p->pt_xi[SB_POINT_FRONT], p->pt_r[SB_POINT_FRONT]) / L;
+    g[EV_SEP] = (events_min_clearance(r, &s) - r->d->run.separation_clearance) / L;
+    sb_aero_events(&r->aero, &s, &r->amode, g + EV_AERO);
+}
+
+static int event_of_point(int i)
+{
+    return i == SB_POINT_HEEL ? EV_HEEL : EV_FRONT;
+}
+
+/* New contact and separation state at time t: contact intervals open and close, the contact
+ * flags of mode contact follow, the last upward crossing of the separation level is kept. */
+static void set_state(run_ctx *r, tracker *tk, sb_result *res, double t, const int *below,
+                      int sep_above)
+{
+    int was = tk->t_contact_on >= 0.0, now = 0;
+    for (int i = 0; i < SB_NPOINTS; i++) {
+        if (below[i] && !tk->below[i] && res->contact_point < 0) res->contact_point = i;
+        tk->below[i] = below[i];
+        r->contact_on[i] = r->d->run.mode == SB_MODE_CONTACT && below[i];
+        now |= below[i];
+    }
+    if (!was && now) tk->t_contact_on = t;
+    if (was && !now) {
+        res->contact_time += t - tk->t_contact_on;
+        tk->t_contact_on = -1.0;
+    }
+    if (sep_above && !tk->sep_above) tk->t_sep = t;
+    tk->sep_above = sep_above;
+}
+
+/* The state the event functions g show (a point below: g < 0; separated: g > 0). */
+void events_state_of(const double *g, int *below, int *sep_above)
+{
+    for (int i = 0; i < SB_NPOINTS; i++)
+        below[i] = g[event_of_point(i)] < 0.0;
+    *sep_above = g[EV_SEP] > 0.0;
+}
+
+/* Apply the flag changes of the events that fired (dir[i] = +1 rising, -1 falling, 0 none)
+ * and update the metrics at event time t. At a root the function is ~0, so the side is the
+ * event's direction, not the sign of g. */
+void events_handle(run_ctx *r, const int *dir, double t, tracker *tk, sb_result *res)
+{
+    int below[SB_NPOINTS], sep_above = tk->sep_above;
+    for (int i = 0; i < SB_NPOINTS; i++) {
+        int ev = event_of_point(i);
+        below[i] = dir[ev] ? dir[ev] < 0 : tk->below[i];
+    }
+    if (dir[EV_SEP]) sep_above = dir[EV_SEP] > 0;
+    set_state(r, tk, res, t, below, sep_above);
+    /* flow mode flags */
+    const int *da = dir + EV_AERO;
+    if (da[SB_AEV_DETACH]) r->amode.detached = da[SB_AEV_DETACH] < 0;
+    if (da[SB_AEV_SEALED]) r->amode.started = da[SB_AEV_SEALED] > 0;
+    res->events++;
+    if (r->debug_events) {
+        fprintf(stderr, "event t=%.9e:", t);
+        for (int i = 0; i < NEV; i++)
+            if (dir[i]) fprintf(stderr, " %d%c", i, dir[i] > 0 ? '+' : '-');
+        fprintf(stderr, " detached=%d started=%d\n", r->amode.detached, r->amode.started);
+    }
+}
+
+/* The seated start: the petal sits on the projectile, so the contact and no-gap event
+ * functions start exactly at zero, where neither a root finder nor the metrics can tell on which
+ * side the petal goes. The first step is one short RK4 step (1e-3 of an output interval); from
+ * its end on no event function is zero, and the state there decides: a point that went below
+ * the surface is in contact from t = 0, a petal that lifts off at once has no contact at all.
+ * y is advanced in place; returns the time reached (0 on failure of the step). */
+double events_start(run_ctx *r, double *y, tracker *tk, sb_result *res, double *g)
+{
+    *tk = (tracker){{0, 0}, -1.0, 0, 0.0};
+    double h = SEATED_STEP_FRACTION * r->d->run.output_interval / r->aero.V, y1[NEQ];
+    double t = 0.0;
+    if (rk4_step(r, y, h, y1) == 0) {
+        memcpy(y, y1, sizeof y1);
+        t = h;
+    }
+    events_eval(r, y, g);
+    int below[SB_NPOINTS], sep_above;
+    events_state_of(g, below, &sep_above);
+    set_state(r, tk, res, 0.0, below, sep_above);
+    return t;
+}
+
+/* Safety net at every output time: a frozen flag or a metric state that no longer matches the
+ * state (an event function that crossed zero twice within a step, so no root was seen) is
+ * brought in line at this time, so a stale flag lives at most one output interval. Returns 1
+ * when something changed (the solver is then re-initialised; counted as an event). */
+int events_resync(run_ctx *r, double t, const double *y, tracker *tk, sb_result *res)
+{
+    int changed = 0;
+    sb_pose ps;
+    dyn_pose_of(r, y, &ps, NULL, NULL);
+    sb_aero_mode fresh;
+    sb_aero_classify(&r->aero, &ps, &r->amode, &fresh);
+    if (fresh.detached != r->amode.detached) {
+        r->amode.detached = fresh.detached;
+        changed = 1;
+    }
+    double g[NEV];
+    events_eval(r, y, g);
+    int below[SB_NPOINTS], sep_above;
+    events_state_of(g, below, &sep_above);
+    if (below[0] != tk->below[0] || below[1] != tk->below[1] || sep_above != tk->sep_above) {
+        set_state(r, tk, res, t, below, sep_above);
+        changed = 1;
+    }
+    if (changed) {
+        res->events++;
+        if (r->debug_events) fprintf(stderr, "resync t=%.9e\n", t);
+    }
+    return changed;
+}

@@ -1,0 +1,223 @@
+/* metrics.c: what a run leaves: the output samples (state, clearances, loads and contact
+ * forces), the running maxima, the metrics at the end of a run (docs/model.md section 7), the
+ * metrics by name, the interpolated state at a downrange distance and sb_result_free.
+ * Depends on run_impl.h (run_ctx, tracker), dynamics.c (pose, contact forces, right-hand side),
+ * events.c (event functions and their state), units.h. */
+#include "kernel/run_impl.h"
+#include "sabot/units.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+/* ---- samples and the end of a run ---- */
+
+int metrics_push_sample(sb_result *res, const sb_sample *s)
+{
+    if (res->nsamples == res->cap) {
+        size_t nc = res->cap ? 2 * res->cap : 1024;
+        sb_sample *ns = realloc(res->samples, nc * sizeof *ns);
+        if (!ns) return -1;
+        res->samples = ns;
+        res->cap = nc;
+    }
+    res->samples[res->nsamples++] = *s;
+    return 0;
+}
+
+void metrics_make_sample(run_ctx *r, double t, const double *y, sb_sample *smp)
+{
+    double dy[NEQ];
+    eval_out eo;
+    sb_pose s;
+    double u, w;
+    dyn_pose_of(r, y, &s, &u, &w);
+    memset(smp, 0, sizeof *smp);
+    if (r->sample_loads) {
+        long saved = r->rhs_evals;
+        if (dyn_eval_rhs(r, y, dy, &eo) != 0) memset(&eo, 0, sizeof eo);
+        r->rhs_evals = saved; /* samples are not solver work */
+    } else {
+        /* metrics only (sb_run_metrics): no aerodynamic loads in the samples, only what the
+         * metrics read (state, clearances, contact forces) */
+        memset(&eo, 0, sizeof eo);
+        eo.L.regime = SB_REGIME_OFF;
+        double Fz = 0.0, My = 0.0;
+        dyn_contact_forces(r, &s, y[2], eo.Fc, &Fz, &My);
+    }
+    const sb_petal *p = &r->petal;
+    smp->t = t;
+    smp->downrange = r->aero.V * t;
+    smp->x = s.x;
+    smp->z = s.z;
+    smp->theta = s.theta;
+    smp->u = u;
+    smp->w = w;
+    smp->q = y[2];
+    smp->vx = s.vx;
+    smp->heel_clearance =
+        sb_point_clearance(p, &s, p->pt_xi[SB_POINT_HEEL], p->pt_r[SB_POINT_HEEL]);
+    smp->front_clearance =
+        sb_point_clearance(p, &s, p->pt_xi[SB_POINT_FRONT], p->pt_r[SB_POINT_FRONT]);
+    smp->min_clearance = events_min_clearance(r, &s);
+    smp->Fx = eo.Fx;
+    smp->Fz = eo.Fz;
+    smp->My = eo.My;
+    smp->contact_force = eo.Fc[0] + eo.Fc[1];
+    smp->regime = eo.L.regime;
+    smp->reflections = eo.L.reflections;
+}
+
+void metrics_track_sample(sb_result *res, const sb_sample *smp)
+{
+    if (fabs(smp->theta) > res->max_theta) res->max_theta = fabs(smp->theta);
+    if (smp->contact_force > res->peak_contact_force) res->peak_contact_force = smp->contact_force;
+}
+
+void metrics_finish(run_ctx *r, double t, const double *y, tracker *tk, sb_result *res)
+{
+    double g[NEV];
+    events_eval(r, y, g);
+    if (tk->t_contact_on >= 0.0) res->contact_time += t - tk->t_contact_on;
+    /* at the end: in contact only if a point is below the surface now (in mode contact its
+     * force then pushes); separated only if the lowest point is above the level now, and then
+     * since the last upward crossing */
+    int below[SB_NPOINTS], sep_above;
+    events_state_of(g, below, &sep_above);
+    res->in_contact_at_end = below[SB_POINT_HEEL] || below[SB_POINT_FRONT];
+    res->separation_reached = sep_above && tk->sep_above;
+    res->contact_distance = res->contact_time * r->aero.V;
+    res->separation_time = res->separation_reached ? tk->t_sep : 0.0;
+    res->separation_distance = res->separation_reached ? tk->t_sep * r->aero.V : 0.0;
+    res->final_time = t;
+    res->final_downrange = t * r->aero.V;
+    sb_pose s;
+    dyn_pose_of(r, y, &s, NULL, NULL);
+    res->axial_velocity_lost = -s.vx;
+    res->rhs_evals = r->rhs_evals;
+    /* pitch up to the separation point: what the petal does while it can still touch the dart */
+    res->max_theta_to_sep = 0.0;
+    for (size_t i = 0; i < res->nsamples; i++) {
+        const sb_sample *smp = &res->samples[i];
+        if (res->separation_reached && smp->t > res->separation_time) break;
+        res->max_theta_to_sep = fmax(res->max_theta_to_sep, fabs(smp->theta));
+    }
+}
+
+void sb_result_free(sb_result *res)
+{
+    if (!res) return;
+    free(res->samples);
+    res->samples = NULL;
+    res->nsamples = res->cap = 0;
+}
+
+/* ---- metrics by name ---- */
+
+static const char *const metric_names[] = {"contact_time_s",
+                                           "contact_distance_m",
+                                           "separation_distance_m",
+                                           "separation_time_s",
+                                           "max_theta_deg",
+                                           "max_theta_to_separation_deg",
+                                           "final_downrange_m",
+                                           "axial_velocity_lost_mps",
+                                           "contact_impulse_Ns",
+                                           "peak_contact_force_N",
+                                           "mass_kg",
+                                           "Iyy_kg_m2",
+                                           "x_cg_m",
+                                           "r_cg_m",
+                                           NULL};
+
+const char *const *sb_metric_names(void)
+{
+    return metric_names;
+}
+
+int sb_result_metric(const sb_result *res, const char *name, double *value, int *reached)
+{
+    int ok = 1;
+    double v = 0.0;
+    if (!strcmp(name, "contact_time_s"))
+        v = res->contact_time;
+    else if (!strcmp(name, "contact_distance_m"))
+        v = res->contact_distance;
+    else if (!strcmp(name, "separation_distance_m")) {
+        v = res->separation_distance;
+        ok = res->separation_reached;
+    } else if (!strcmp(name, "separation_time_s")) {
+        v = res->separation_time;
+        ok = res->separation_reached;
+    } else if (!strcmp(name, "max_theta_deg"))
+        v = res->max_theta * SB_DEG_PER_RAD;
+    else if (!strcmp(name, "max_theta_to_separation_deg"))
+        v = res->max_theta_to_sep * SB_DEG_PER_RAD;
+    else if (!strcmp(name, "final_downrange_m"))
+        v = res->final_downrange;
+    else if (!strcmp(name, "axial_velocity_lost_mps"))
+        v = res->axial_velocity_lost;
+    else if (!strcmp(name, "contact_impulse_Ns"))
+        v = res->contact_impulse;
+    else if (!strcmp(name, "peak_contact_force_N"))
+        v = res->peak_contact_force;
+    else if (!strcmp(name, "mass_kg"))
+        v = res->mp.mass;
+    else if (!strcmp(name, "Iyy_kg_m2"))
+        v = res->mp.Iyy;
+    else if (!strcmp(name, "x_cg_m"))
+        v = res->mp.xi_cg;
+    else if (!strcmp(name, "r_cg_m"))
+        v = res->mp.r_cg;
+    else
+        return SB_ERR_INPUT;
+    *value = v;
+    if (reached) *reached = ok;
+    return SB_OK;
+}
+
+/* ---- the state at a downrange distance ---- */
+
+int sb_result_at_downrange(const sb_result *res, double downrange, sb_sample *out)
+{
+    if (!res->nsamples) return SB_ERR_INPUT;
+    const sb_sample *s = res->samples;
+    size_t n = res->nsamples;
+    if (downrange <= s[0].downrange) {
+        *out = s[0];
+        return SB_OK;
+    }
+    if (downrange >= s[n - 1].downrange) {
+        *out = s[n - 1];
+        return SB_OK;
+    }
+    size_t lo = 0, hi = n - 1;
+    while (hi - lo > 1) {
+        size_t mid = (lo + hi) / 2;
+        if (s[mid].downrange <= downrange)
+            lo = mid;
+        else
+            hi = mid;
+    }
+    double f = (downrange - s[lo].downrange) / (s[hi].downrange - s[lo].downrange);
+    *out = s[lo];
+#define LERP(fld) (out->fld = s[lo].fld + f * (s[hi].fld - s[lo].fld))
+    LERP(t);
+    LERP(downrange);
+    LERP(x);
+    LERP(z);
+    LERP(theta);
+    LERP(u);
+    LERP(w);
+    LERP(q);
+    LERP(vx);
+    LERP(heel_clearance);
+    LERP(front_clearance);
+    LERP(min_clearance);
+    LERP(Fx);
+    LERP(Fz);
+    LERP(My);
+    LERP(contact_force);
+#undef LERP
+    return SB_OK;
+}

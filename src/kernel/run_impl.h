@@ -1,0 +1,104 @@
+/* run_impl.h: the private model of the trajectory kernel (the state of one run, the metrics'
+ * tracker, the event numbering) and the functions its files share. Not installed: nothing
+ * outside src/kernel/ includes it.
+ * Files: run.c (setup, the CVODE driver, sb_run / sb_run_metrics), dynamics.c (pose, contact
+ * forces, the right-hand side), events.c (event functions, the seated start, contact and
+ * separation state, resync), rk4.c (the fixed-step RK4 driver), metrics.c (samples, the end of
+ * a run, metrics by name, interpolation, sb_result_free), coeffs.c (sb_compute_coeffs).
+ * Depends on kernel.h, aero.h, geometry.h, design.h. */
+#ifndef SB_KERNEL_RUN_IMPL_H
+#define SB_KERNEL_RUN_IMPL_H
+
+#include <stddef.h>
+
+#include "sabot/kernel.h"
+
+#define NEQ 6
+/* Events of the run: contact points (2), separation level, then the flow's. */
+enum { EV_HEEL = 0, EV_FRONT = 1, EV_SEP = 2, EV_AERO = 3, NEV = EV_AERO + SB_AERO_NEVENTS };
+
+/* A run that handles more events than this is chattering: it stops with a message. */
+#define MAX_EVENTS 100000
+/* Relative slack on the end and output times, so a time equal to them up to round-off counts. */
+#define TIME_SLACK 1e-12
+
+typedef struct run_ctx {
+    const sb_design *d;
+    sb_petal petal;
+    sb_aero_ctx aero;
+    sb_aero_mode amode;
+    int contact_on[SB_NPOINTS]; /* contact mode: penalty force active */
+    double k_c, c_c;            /* contact stiffness and damping */
+    double lever_x, lever_z;    /* heel mode: CG relative to the heel, body axes */
+    double I_heel;
+    long rhs_evals;
+    int failed;
+    int debug_events; /* SABOT_DEBUG_EVENTS set: print every event on stderr */
+    int sample_loads; /* samples carry the aerodynamic loads (sb_run); 0: sb_run_metrics */
+} run_ctx;
+
+typedef struct eval_out {
+    sb_loads L;
+    double Fc[SB_NPOINTS]; /* contact forces */
+    double Fx, Fz, My;     /* totals in F about the CG */
+} eval_out;
+
+/* What the metrics follow between events. A point is in contact while it is below the
+ * projectile surface (in mode contact its penalty force is then on: r->contact_on mirrors it). */
+typedef struct tracker {
+    int below[SB_NPOINTS]; /* contact point below the surface */
+    double t_contact_on;   /* start of the current contact interval, or -1 */
+    int sep_above;         /* lowest point above the separation level */
+    double t_sep;          /* last upward crossing of it */
+} tracker;
+
+/* ---- run.c ---- */
+
+/* Builds the petal and the loads' context, the contact constants and the seated initial state
+ * y0 of the design's mode; clears res and fills its run description. */
+int run_setup(run_ctx *r, const sb_design *d, double *y0, sb_result *res, char *err, size_t errlen);
+
+/* ---- dynamics.c ---- */
+
+/* Pose and CG velocity (body axes u, w; either may be NULL) from the state vector of the mode. */
+void dyn_pose_of(const run_ctx *r, const double *y, sb_pose *s, double *u, double *w);
+/* The penalty contact forces Fc[i], added to *Fz and *My (mode contact, points in contact). */
+void dyn_contact_forces(const run_ctx *r, const sb_pose *s, double q, double *Fc, double *Fz,
+                        double *My);
+/* dy = f(y); eo (may be NULL) receives the loads. Returns -1 on a non-finite load or rate. */
+int dyn_eval_rhs(run_ctx *r, const double *y, double *dy, eval_out *eo);
+
+/* ---- events.c ---- */
+
+/* Lowest point of the whole petal above the projectile surface. */
+double events_min_clearance(const run_ctx *r, const sb_pose *s);
+/* The NEV event functions g at state y. */
+void events_eval(run_ctx *r, const double *y, double *g);
+/* The state the event functions g show (a point below: g < 0; separated: g > 0). */
+void events_state_of(const double *g, int *below, int *sep_above);
+/* Apply the events that fired (dir[i] = +1 rising, -1 falling, 0 none) at time t. */
+void events_handle(run_ctx *r, const int *dir, double t, tracker *tk, sb_result *res);
+/* The seated start: one short RK4 step, then the state decides; returns the time reached. */
+double events_start(run_ctx *r, double *y, tracker *tk, sb_result *res, double *g);
+/* Safety net at an output time; returns 1 when a flag or the metric state changed. */
+int events_resync(run_ctx *r, double t, const double *y, tracker *tk, sb_result *res);
+
+/* ---- rk4.c ---- */
+
+/* One classical RK4 step of size h from y into out; -1 on a non-finite load. */
+int rk4_step(run_ctx *r, const double *y, double h, double *out);
+/* The fixed-step RK4 run from y (advanced in place) to the end of the design's run. */
+int rk4_run(run_ctx *r, double *y, sb_result *res, char *err, size_t errlen);
+
+/* ---- metrics.c ---- */
+
+/* Appends a sample to res (grows the array); -1 when out of memory. */
+int metrics_push_sample(sb_result *res, const sb_sample *s);
+/* The output sample of state y at time t (loads only when r->sample_loads). */
+void metrics_make_sample(run_ctx *r, double t, const double *y, sb_sample *smp);
+/* Running maxima of |theta| and the contact force. */
+void metrics_track_sample(sb_result *res, const sb_sample *smp);
+/* The end of a run at (t, y): closes the contact interval and fills the metrics of res. */
+void metrics_finish(run_ctx *r, double t, const double *y, tracker *tk, sb_result *res);
+
+#endif

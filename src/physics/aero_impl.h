@@ -1,0 +1,55 @@
+/* aero_impl.h: the private model of the aerodynamic loads (the relative wind, the load
+ * accumulator) and the functions the files of the loads share. Not installed: nothing outside
+ * src/physics/ includes it.
+ * Files: aero.c (the loads' context, sb_aero_loads, the inner face and the cavity, the mode
+ * flags and events), faces.c (relative wind, face pressures, closed-form face loads), gap.c
+ * (the gap flow: sb_gap_solve, sb_gap_pressure_at, the viscous limit, the start tests).
+ * Depends on aero.h, geometry.h, design.h. */
+#ifndef SB_PHYSICS_AERO_IMPL_H
+#define SB_PHYSICS_AERO_IMPL_H
+
+#include "sabot/aero.h"
+
+typedef struct wind {
+    double w_xi, w_r; /* unit vector of the air's motion relative to the petal, section axes */
+    double M;         /* relative Mach number */
+    double theta_rel; /* angle of the relative wind to the petal axis */
+} wind;
+
+typedef struct acc {
+    double F_xi, F_r, M; /* section axes (xi rearward, r outward), moment nose-up about CG */
+} acc;
+
+/* ---- faces.c ---- */
+
+/* The relative wind at the CG of pose s. */
+void faces_relative_wind(const sb_aero_ctx *c, const sb_pose *s, wind *w);
+/* Pitot pressure behind a normal shock at M (isentropic stagnation when subsonic). */
+double faces_stagnation_pressure(double M, double gamma, double p);
+/* Pressure on the chamber faces in wind w. */
+double faces_chamber_pressure(const sb_aero_ctx *c, const wind *w);
+/* Prandtl-Meyer expansion from (M, p) through a turn of dnu; vacuum beyond nu_max. */
+double faces_expansion_pressure(double M, double p, double gamma, double dnu);
+/* Exposed face at inclination delta (rad) to a wind of Mach M. */
+double faces_exposed_pressure(const sb_aero_ctx *c, double M, double delta);
+/* Straight segment (xi1,r1)-(xi2,r2), outward normal (n_xi, n_r), uniform gauge pressure pg,
+ * revolved over the sector: added to a. */
+void faces_seg_uniform(const sb_petal *pt, double xi1, double r1, double xi2, double r2,
+                       double n_xi, double n_r, double pg, acc *a);
+/* Surface element at (xi, r) with normal*ds = (nds_xi, nds_r), gauge pg: added to a. */
+void faces_elem(const sb_petal *pt, double xi, double r, double nds_xi, double nds_r, double pg,
+                acc *a);
+
+/* ---- gap.c ---- */
+
+/* The regimes decided before any shock of the train is solved: fills g and returns 1;
+ * otherwise fills the common fields of g and returns 0 (the attached train follows). */
+int gap_regime_before_train(const sb_gap_in *in, sb_gap_flow *g);
+/* Cell-count test of the attached train: sets g->x_cap; 1 when beyond the cap (quasi-1-D). */
+int gap_train_beyond_cap(const sb_gap_in *in, sb_gap_flow *g);
+/* Self-starting contraction h_e/h_in of a sealed gap at inlet Mach M1. */
+double gap_kantrowitz_ratio(double M1, double gamma);
+/* Sealed gap: mass-flow margin of a started inlet (negative: it unstarts). */
+double gap_massflow_margin(const sb_gap_flow *g, double gamma);
+
+#endif
