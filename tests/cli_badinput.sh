@@ -214,6 +214,16 @@ cvar pvar 'name: c\nstudies:\n  - {name: s, kind: parameter, objective: good.yam
 expect "$O/pvar.yaml:3" "geometry.cavity.amplitud_mm" "did you mean 'geometry.cavity.amplitude_mm'" -- campaign "$O/pvar.yaml"
 cvar pinv 'name: c\nstudies:\n  - {name: s, kind: parameter, objective: good.yaml, sampling: grid, variables: {geometry.cavity.amplitude_mm: {lower: 5, upper: 1, points: 2}}}\n'
 expect "$O/pinv.yaml:3" "geometry.cavity.amplitude_mm" "lower" -- campaign "$O/pinv.yaml"
+cvar starts17 'name: c\nstudies:\n  - {name: a, kind: optimize, objective: good.yaml, starts: 1.7}\n'
+expect "$O/starts17.yaml:3" "studies[0].starts" "'1.7' is not an integer (allowed: [1, 1000])" -- campaign "$O/starts17.yaml"
+cvar seedneg 'name: c\nstudies:\n  - {name: a, kind: optimize, objective: good.yaml, seed: -1}\n'
+expect "$O/seedneg.yaml:3" "studies[0].seed" "-1 is out of range (allowed: [0, 2147483647])" -- campaign "$O/seedneg.yaml"
+cvar gridstudypts 'name: c\nstudies:\n  - {name: s, kind: parameter, objective: good.yaml, points: 0, variables: {geometry.cavity.amplitude_mm: {lower: 1, upper: 5, points: 2}}}\n'
+expect "$O/gridstudypts.yaml:3" "points" "a grid takes its points per variable" -- campaign "$O/gridstudypts.yaml"
+cvar lhsnopts 'name: c\nstudies:\n  - {name: s, kind: parameter, objective: good.yaml, sampling: lhs, variables: {geometry.cavity.amplitude_mm: {lower: 1, upper: 5}}}\n'
+expect "$O/lhsnopts.yaml:3" "studies[0].points" "missing required field" -- campaign "$O/lhsnopts.yaml"
+cvar gridvarpts 'name: c\nstudies:\n  - {name: s, kind: parameter, objective: good.yaml, variables: {geometry.cavity.amplitude_mm: {lower: 1, upper: 5, points: 2.5}}}\n'
+expect "$O/gridvarpts.yaml:3" "variables.geometry.cavity.amplitude_mm.points" "'2.5' is not an integer (allowed: [2, 1000])" -- campaign "$O/gridvarpts.yaml"
 
 # ---- command-line values ----
 expect "cli:run" "--rtol" "not a number" -- run "$BASE" --rtol abc

@@ -2,8 +2,9 @@
  * point against them: free variables, a weighted sum of scaled metrics with stated penalties,
  * and constraints as continuous signed margins (docs/model.md section 12).
  * Depends on design.h, geometry.h (the geometric margins, the mass), kernel.h (sb_run and
- * the metric names); objective.c reads the file with core/keytable.h and checks the method's
- * NLopt algorithm through optimizer.h (sb_algo_check), the layer above it.
+ * the metric names); objective_file.c reads the file with core/keytable.h and checks the
+ * method's NLopt algorithm through optimizer.h (sb_algo_check), the layer above it;
+ * objective.c evaluates.
  *
  * An evaluation (sb_eval) takes the free variables x in the file's units, builds the design
  * (base design + `fixed` settings + x), computes its geometric margins with sb_petal_margins

@@ -2,8 +2,9 @@
  * sb_optimizer_set_* calls, run, read, freed (the NLopt style). The problem is an evaluation
  * callback (sb_eval_fn of objective.h) and its user data, so the same driver minimises the
  * kernel objective of an objective file and the analytic problems of the tests.
- * Depends on objective.h (the evaluation record) and NLopt 2.7 (in optimizer.c only). No globals:
- * distinct starts of one optimizer may run at once in different threads (sb_optimizer_run_start).
+ * Depends on objective.h (the evaluation record) and NLopt 2.7 (in optimizer.c and
+ * nlopt_algos.c only). No globals: distinct starts of one optimizer may run at once in
+ * different threads (sb_optimizer_run_start).
  *
  * What the driver does:
  * - variables are scaled to u in [0, 1] for NLopt (x = lower + u (upper - lower));
@@ -27,11 +28,12 @@
 #include "objective.h"
 
 /* ---- NLopt algorithms by name ----
- * Everything the project knows about NLopt's algorithms is here (nlopt.h is included by
- * optimizer.c alone): the names (nlopt_algorithm_from_string), which are derivative-free,
- * global or take a local optimizer, and whether NLopt itself takes nonlinear inequality
- * constraints for one (NLopt is asked). The objective file's method section is checked with
- * sb_algo_check(); the driver below uses sb_algo_lookup(). */
+ * Everything the project knows about NLopt's algorithms is here (answered by nlopt_algos.c;
+ * nlopt.h is included by it and the driver, optimizer.c, alone): the names
+ * (nlopt_algorithm_from_string), which are derivative-free, global or take a local optimizer,
+ * and whether NLopt itself takes nonlinear inequality constraints for one (NLopt is asked).
+ * The objective file's method section is checked with sb_algo_check(); the driver below uses
+ * sb_algo_lookup(). */
 typedef struct sb_algo {
     int alg;         /* nlopt_algorithm */
     int uses_local;  /* AUGLAG and MLSL variants: they run a local optimizer */

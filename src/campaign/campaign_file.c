@@ -1,15 +1,19 @@
 /* campaign_file.c: the campaign-file parser (sb_campaign_load: a `studies:` list of
  * optimisations, parameter studies and Pareto fronts, each over an objective file) and the
  * one-study campaign of `sabot optimize` / `sabot pareto` (sb_campaign_single). Every error is
- * one located line "FILE:LINE:COL: error: FIELD: ..." (SB_ERR_INPUT).
- * Depends on campaign_impl.h, objective.h, design.h (the number keys a parameter study may
- * sweep), yamlutil.h, fsutil.h. */
+ * one located line "FILE:LINE:COL: error: FIELD: ..." (SB_ERR_INPUT). The fixed-shape mappings
+ * (the top level, each study's fields by kind, each variable of a parameter study) are key
+ * tables read by core/keytable.h, as in an objective file; the study list, its kind (which
+ * picks the table) and the variables' design keys are read here. Depends on campaign_impl.h,
+ * objective.h, design.h (the number keys a parameter study may sweep), keytable.h,
+ * yamlutil.h, fsutil.h. */
 #include "campaign/campaign_impl.h"
 
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include "core/keytable.h"
 #include "core/yamlutil.h"
 #include "sabot/design.h"
 
@@ -36,52 +40,123 @@ static int safe_name(const char *s)
     return 1;
 }
 
-/* A whole number parent[key] in [lo, hi]; *v is left as it is when the key is absent and
- * not required. "1.7" is refused, located, as in an objective file (sb_ynode_integer). */
-static int get_whole(sb_ynode parent, const char *key, const char *ctx, long lo, long hi,
-                     int required, long *v, char *err, size_t errlen)
-{
-    double d = 0;
-    int st = required
-                 ? sb_yget_number(parent, key, ctx, (double)lo, (double)hi, &d, err, errlen)
-                 : sb_yget_number_opt(parent, key, ctx, (double)lo, (double)hi, &d, err, errlen);
-    sb_ynode n = sb_ymap_get(parent, key);
-    if (st || !sb_ynode_present(n)) return st;
-    char field[160];
-    snprintf(field, sizeof field, "%s.%s", ctx, key);
-    return sb_ynode_integer(n, field, lo, hi, v, err, errlen);
-}
+/* ---- fixed-shape mappings: key tables (core/keytable.h) ---- */
+
+/* One variable of a parameter study: variables.KEY = {lower, upper[, points]} (grid) or
+ * {lower, upper} (lhs), in the key's units. */
+typedef struct pvar_row {
+    double lower, upper;
+    int points;
+} pvar_row;
+static const sb_key pvar_grid_keys[] = {
+    SB_KEY_REAL("lower", pvar_row, lower, 1.0, -INFINITY, INFINITY, SB_KEY_REQUIRED,
+                "lower bound, in the key's units"),
+    SB_KEY_REAL("upper", pvar_row, upper, 1.0, -INFINITY, INFINITY, SB_KEY_REQUIRED,
+                "upper bound, above lower"),
+    SB_KEY_INT("points", pvar_row, points, 2, 1000, SB_KEY_REQUIRED,
+               "grid points, both bounds included"),
+};
+static const sb_keytable pvar_grid_table = {pvar_grid_keys, SB_NKEYS(pvar_grid_keys), NULL};
+/* lhs: the same rows but the last (points) */
+static const sb_keytable pvar_lhs_table = {pvar_grid_keys, SB_NKEYS(pvar_grid_keys) - 1, NULL};
+
+/* A study: the fields of its kind, a table per kind (a parameter study: per sampling). kind is
+ * read first, by hand (it picks the table), and again by the table, which lists it among the
+ * allowed words in its place. */
+typedef struct study_row {
+    char name[SB_NAME_MAX];
+    int kind;
+    char objective[SB_PATH_MAX];
+    int starts, maxeval; /* -1: the objective's */
+    long seed;           /* -1: the objective's */
+    int points;          /* pareto: bounds; lhs: points (0: not given) */
+    int sampling;        /* parameter: 0 grid, 1 lhs */
+} study_row;
+static const char *const study_kinds[] = {"optimize", "parameter", "pareto", NULL};
+static const char *const samplings[] = {"grid", "lhs", NULL};
+
+#define ROW_NAME                                                                                   \
+    SB_KEY_STRING("name", study_row, name, SB_KEY_REQUIRED, "study name, a folder name")
+#define ROW_KIND                                                                                   \
+    SB_KEY_ENUM("kind", study_row, kind, study_kinds, SB_KEY_REQUIRED,                             \
+                "optimize, parameter or pareto")
+#define ROW_OBJECTIVE                                                                              \
+    SB_KEY_STRING("objective", study_row, objective, SB_KEY_REQUIRED,                              \
+                  "objective file, relative to the campaign file's folder")
+#define ROW_SEED SB_KEY_LONG("seed", study_row, seed, 0, 2147483647.0, 0, "random seed")
+#define ROW_MAXEVAL                                                                                \
+    SB_KEY_INT("maxeval", study_row, maxeval, 1, 1e8, 0, "evaluations per start or phase")
+
+static const sb_key optimize_keys[] = {
+    ROW_NAME,
+    ROW_KIND,
+    ROW_OBJECTIVE,
+    SB_KEY_INT("starts", study_row, starts, 1, 1000, 0, "starts (k >= 1 from seeded points)"),
+    ROW_SEED,
+    ROW_MAXEVAL,
+};
+/* A parameter study's table depends on its sampling: a grid takes its points per variable,
+ * a Latin hypercube its total number of points. */
+#define ROW_SAMPLING                                                                               \
+    SB_KEY_ENUM("sampling", study_row, sampling, samplings, 0, "grid (default) or lhs")
+static const sb_key grid_keys[] = {ROW_NAME, ROW_KIND, ROW_OBJECTIVE, ROW_SAMPLING, ROW_SEED};
+static const char *const grid_extra[] = {"points", "variables", NULL}; /* points: refused */
+static const sb_key lhs_keys[] = {
+    ROW_NAME,
+    ROW_KIND,
+    ROW_OBJECTIVE,
+    ROW_SAMPLING,
+    ROW_SEED,
+    SB_KEY_INT("points", study_row, points, 2, MAX_PARAM_POINTS, SB_KEY_REQUIRED,
+               "Latin-hypercube points"),
+};
+static const char *const lhs_extra[] = {"variables", NULL};
+static const sb_key pareto_keys[] = {
+    ROW_NAME,
+    ROW_KIND,
+    ROW_OBJECTIVE,
+    SB_KEY_INT("points", study_row, points, 1, 100, 0, "bounds between the two ends"),
+    ROW_SEED,
+    ROW_MAXEVAL,
+};
+static const sb_keytable optimize_table = {optimize_keys, SB_NKEYS(optimize_keys), NULL};
+static const sb_keytable grid_table = {grid_keys, SB_NKEYS(grid_keys), grid_extra};
+static const sb_keytable lhs_table = {lhs_keys, SB_NKEYS(lhs_keys), lhs_extra};
+static const sb_keytable pareto_table = {pareto_keys, SB_NKEYS(pareto_keys), NULL};
+
+/* The top level: name (default: the file's stem); description is a free comment, not read;
+ * studies is read by parse_root. */
+static const sb_key root_keys[] = {
+    SB_KEY_STRING("name", sb_campaign, name, 0, "campaign name (default: the file's stem)"),
+};
+static const char *const root_extra[] = {"description", "studies", NULL};
+static const sb_keytable root_table = {root_keys, SB_NKEYS(root_keys), root_extra};
+
+/* ---- studies ---- */
 
 /* One variable of a parameter study: variables.KEY = {lower, upper[, points]}. *total: the
  * grid's points so far. */
 static int parse_param_var(sb_ynode vn, const char *key, size_t j, study *s, size_t *total,
                            char *err, size_t errlen)
 {
-    static const char *const vk_grid[] = {"lower", "upper", "points", NULL};
-    static const char *const vk_lhs[] = {"lower", "upper", NULL};
     char f[160];
     snprintf(f, sizeof f, "variables.%s", key);
     if (!sb_ynode_is_map(vn))
         return sb_yerr(vn, f, err, errlen, "expected {lower: ..., upper: ...%s}",
                        s->lhs ? "" : ", points: ...");
-    int st = sb_ymap_check_keys(vn, s->lhs ? vk_lhs : vk_grid, f, err, errlen);
+    pvar_row row = {0, 0, 0};
+    int st = sb_keytable_apply(vn, s->lhs ? &pvar_lhs_table : &pvar_grid_table, f, &row, NULL, err,
+                               errlen);
     if (st) return st;
-    double lo = 0, hi = 0, np = 0;
-    st = sb_yget_number(vn, "lower", f, -INFINITY, INFINITY, &lo, err, errlen);
-    if (!st) st = sb_yget_number(vn, "upper", f, -INFINITY, INFINITY, &hi, err, errlen);
-    if (!st && !s->lhs) st = sb_yget_number(vn, "points", f, 2, 1000, &np, err, errlen);
-    if (st) return st;
-    if (!(hi > lo))
+    if (!(row.upper > row.lower))
         return sb_yerr(sb_ymap_get(vn, "upper"), f, err, errlen,
-                       "upper %g is not above lower %g (allowed: lower < upper)", hi, lo);
-    if (np != floor(np))
-        return sb_yerr(sb_ymap_get(vn, "points"), f, err, errlen,
-                       "%g is not a whole number (allowed: 2 .. 1000)", np);
+                       "upper %g is not above lower %g (allowed: lower < upper)", row.upper,
+                       row.lower);
     snprintf(s->pkeys[j], KEY_MAX, "%s", key);
-    s->plo[j] = lo;
-    s->phi[j] = hi;
-    s->pgrid[j] = (int)np;
-    if (!s->lhs) *total *= (size_t)np;
+    s->plo[j] = row.lower;
+    s->phi[j] = row.upper;
+    s->pgrid[j] = row.points;
+    if (!s->lhs) *total *= (size_t)row.points;
     if (*total > MAX_PARAM_POINTS)
         return sb_yerr(vn, f, err, errlen,
                        "the grid has more than %d points (allowed: fewer, or sampling: lhs)",
@@ -89,27 +164,11 @@ static int parse_param_var(sb_ynode vn, const char *key, size_t j, study *s, siz
     return SB_OK;
 }
 
-/* The parameter-study fields of a study: sampling, points (lhs), variables. */
+/* The variables of a parameter study (s->lhs and s->npoints are set). */
 static int parse_parameter(sb_ynode item, const char *ctx, study *s, char *err, size_t errlen)
 {
-    static const char *const samp[] = {"grid", "lhs", NULL};
-    int si = 0;
-    int st = sb_yget_enum_opt(item, "sampling", ctx, samp, &si, err, errlen);
-    if (st) return st;
-    s->lhs = si == 1;
-    sb_ynode pn = sb_ymap_get(item, "points");
-    if (s->lhs) {
-        long np = 0;
-        st = get_whole(item, "points", ctx, 2, MAX_PARAM_POINTS, 1, &np, err, errlen);
-        if (st) return st;
-        s->npoints = (int)np;
-    } else if (sb_ynode_present(pn)) {
-        return sb_yerr(pn, "points", err, errlen,
-                       "a grid takes its points per variable (allowed: variables.KEY.points, "
-                       "or sampling: lhs)");
-    }
     sb_ynode vars;
-    st = sb_ymap_require_map(item, "variables", ctx, &vars, err, errlen);
+    int st = sb_ymap_require_map(item, "variables", ctx, &vars, err, errlen);
     if (st) return st;
     st = sb_ymap_check_keys(vars, sb_design_number_keys(), "variables", err, errlen);
     if (st) return st;
@@ -134,12 +193,13 @@ static int parse_parameter(sb_ynode item, const char *ctx, study *s, char *err, 
     return SB_OK;
 }
 
-/* name (a folder name, unique) and objective (a file that exists, loaded) of study idx. */
-static int parse_name_objective(const sb_campaign *c, const char *dir, sb_ynode item,
-                                const char *ctx, size_t idx, study *s, char *err, size_t errlen)
+/* name (a folder name, unique) and objective (a file that exists, loaded) of study idx, as
+ * the table read them into row. */
+static int check_name_objective(const sb_campaign *c, const char *dir, sb_ynode item,
+                                const study_row *row, size_t idx, study *s, char *err,
+                                size_t errlen)
 {
-    int st = sb_yget_string(item, "name", ctx, s->name, sizeof s->name, err, errlen);
-    if (st) return st;
+    snprintf(s->name, sizeof s->name, "%s", row->name);
     sb_ynode nn = sb_ymap_get(item, "name");
     if (!safe_name(s->name))
         return sb_yerr(nn, "name", err, errlen,
@@ -150,17 +210,14 @@ static int parse_name_objective(const sb_campaign *c, const char *dir, sb_ynode 
         if (!strcmp(c->studies[j].name, s->name))
             return sb_yerr(nn, "name", err, errlen,
                            "study '%s' is listed twice (allowed: unique names)", s->name);
-    char rel[SB_PATH_MAX];
-    st = sb_yget_string(item, "objective", ctx, rel, sizeof rel, err, errlen);
-    if (st) return st;
     sb_ynode on = sb_ymap_get(item, "objective");
-    if (join_rel(s->obj_path, sizeof s->obj_path, dir, rel))
+    if (join_rel(s->obj_path, sizeof s->obj_path, dir, row->objective))
         return sb_yerr(on, "objective", err, errlen, "path too long");
     if (!sb_path_exists(s->obj_path))
         return sb_yerr(on, "objective", err, errlen,
                        "cannot read '%s' (resolved to %s) (allowed: an objective file path "
                        "relative to the campaign file's folder)",
-                       rel, s->obj_path);
+                       row->objective, s->obj_path);
     return sb_objective_load(s->obj_path, &s->obj, err, errlen);
 }
 
@@ -172,45 +229,40 @@ static int parse_study(const sb_campaign *c, const char *dir, sb_ynode item, siz
     if (!sb_ynode_is_map(item))
         return sb_yerr(item, ctx, err, errlen,
                        "expected a study (a mapping with name, kind, objective)");
-    static const char *const kinds[] = {"optimize", "parameter", "pareto", NULL};
     int kind = -1;
     if (!sb_ynode_present(sb_ymap_get(item, "kind")))
         return sb_yerr(item, ctx, err, errlen,
                        "kind: missing required field (allowed: optimize, parameter, pareto)");
-    int st = sb_yget_enum_opt(item, "kind", ctx, kinds, &kind, err, errlen);
+    int st = sb_yget_enum_opt(item, "kind", ctx, study_kinds, &kind, err, errlen);
     if (st) return st;
     s->kind = (sb_study_kind)kind;
-    static const char *const k_opt[] = {"name", "kind",    "objective", "starts",
-                                        "seed", "maxeval", NULL};
-    static const char *const k_par[] = {"name",   "kind", "objective", "sampling",
-                                        "points", "seed", "variables", NULL};
-    static const char *const k_pto[] = {"name", "kind",    "objective", "points",
-                                        "seed", "maxeval", NULL};
-    st = sb_ymap_check_keys(item, kind == 0 ? k_opt : kind == 1 ? k_par : k_pto, ctx, err, errlen);
-    if (!st) st = parse_name_objective(c, dir, item, ctx, idx, s, err, errlen);
+    const sb_keytable *t = &optimize_table;
+    if (kind == SB_STUDY_PARETO) t = &pareto_table;
+    if (kind == SB_STUDY_PARAMETER) {
+        const char *sampling = sb_ynode_scalar(sb_ymap_get(item, "sampling")); /* NULL: absent */
+        t = sampling && !strcmp(sampling, "lhs") ? &lhs_table : &grid_table;
+    }
+    study_row row = {.kind = kind, .starts = -1, .maxeval = -1, .seed = -1};
+    st = sb_keytable_apply(item, t, ctx, &row, NULL, err, errlen);
+    if (!st) st = check_name_objective(c, dir, item, &row, idx, s, err, errlen);
     if (st) return st;
     study_init(s);
-    long v = -1;
-    st = get_whole(item, "starts", ctx, 1, 1000, 0, &v, err, errlen);
-    if (st) return st;
-    if (v > 0) s->starts = (int)v;
-    v = -1;
-    st = get_whole(item, "maxeval", ctx, 1, 100000000, 0, &v, err, errlen);
-    if (st) return st;
-    if (v > 0) s->maxeval = (int)v;
-    v = -1;
-    st = get_whole(item, "seed", ctx, 0, 2147483647, 0, &v, err, errlen);
-    if (st) return st;
-    if (v >= 0) s->seed = v;
+    if (row.starts > 0) s->starts = row.starts;
+    if (row.maxeval > 0) s->maxeval = row.maxeval;
+    if (row.seed >= 0) s->seed = row.seed;
     if (kind == SB_STUDY_PARETO) {
-        v = -1;
-        st = get_whole(item, "points", ctx, 1, 100, 0, &v, err, errlen);
-        if (st) return st;
-        s->points = v > 0 ? (int)v : 0;
+        s->points = row.points > 0 ? row.points : 0;
         return pareto_setup(s, err, errlen);
     }
-    if (kind == SB_STUDY_PARAMETER) return parse_parameter(item, ctx, s, err, errlen);
-    return SB_OK;
+    if (kind != SB_STUDY_PARAMETER) return SB_OK;
+    s->lhs = row.sampling == 1;
+    s->npoints = row.points;
+    sb_ynode pn = sb_ymap_get(item, "points");
+    if (!s->lhs && sb_ynode_present(pn))
+        return sb_yerr(pn, "points", err, errlen,
+                       "a grid takes its points per variable (allowed: variables.KEY.points, "
+                       "or sampling: lhs)");
+    return parse_parameter(item, ctx, s, err, errlen);
 }
 
 /* The root mapping: name, description, studies (a non-empty list); *studies receives it. */
@@ -219,9 +271,7 @@ static int parse_root(sb_campaign *c, sb_ynode root, sb_ynode *studies, char *er
     if (!sb_ynode_is_map(root))
         return sb_yerr(root, "campaign file", err, errlen,
                        "expected a mapping with name and studies");
-    static const char *const keys[] = {"name", "description", "studies", NULL};
-    int st = sb_ymap_check_keys(root, keys, "", err, errlen);
-    if (!st) st = sb_yget_string_opt(root, "name", "", c->name, sizeof c->name, err, errlen);
+    int st = sb_keytable_apply(root, &root_table, "", c, NULL, err, errlen);
     if (st) return st;
     *studies = sb_ymap_get(root, "studies");
     if (!sb_ynode_is_seq(*studies) || sb_yseq_len(*studies) == 0)
