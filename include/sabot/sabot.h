@@ -6,6 +6,7 @@
 #define SB_SABOT_H
 
 #include "status.h"
+#include "units.h"
 #include "gasdyn.h"
 #include "design.h"
 #include "geometry.h"
