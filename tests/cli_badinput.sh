@@ -32,7 +32,7 @@ expect() {
     local out="$T/out.$ncase" cmd=$1
     local args=("$@")
     case $cmd in run | optimize | campaign | pareto) args+=(--out "$out") ;; esac
-    "$SABOT" "${args[@]}" >"$T/stdout" 2>"$T/stderr"
+    timeout 60 "$SABOT" "${args[@]}" >"$T/stdout" 2>"$T/stderr" # a hang fails, not blocks
     local rc=$?
     local nl re file line
     nl=$(wc -l <"$T/stderr")
@@ -133,6 +133,19 @@ expect "$D/scalar.yaml:1" "document" "found a scalar" -- run "$D/scalar.yaml"
 expect "$D/empty.yaml:1" "yaml" "empty" -- run "$D/empty.yaml"
 expect "$T/nonexistent.yaml:" "" "cannot open" -- run "$T/nonexistent.yaml"
 expect "$T/nonexistent.yaml:" "" "cannot open" -- compare "$BASE" "$T/nonexistent.yaml"
+# files that are not regular files, or too large, are refused without being read: a FIFO (no
+# writer: reading it would block forever), a device (endless), a folder, a sparse 20 MiB design
+# (the YAML cap is 16 MiB) and a sparse 70 MiB objective (the input cap is 64 MiB); `timeout`
+# turns a hang into a failure
+mkfifo "$D/fifo.yaml"
+expect "$D/fifo.yaml:" "" "not a regular file" -- run "$D/fifo.yaml"
+expect "/dev/zero:" "" "not a regular file" -- run /dev/zero
+expect "/dev/zero:" "" "not a regular file" -- optimize /dev/zero
+expect "$D:" "" "not a regular file" -- run "$D"
+truncate -s 20M "$D/huge.yaml"
+expect "$D/huge.yaml:" "" "file too large" -- run "$D/huge.yaml"
+truncate -s 70M "$D/huge-objective.yaml"
+expect "$D/huge-objective.yaml:" "" "file too large" -- optimize "$D/huge-objective.yaml"
 
 # ---- objective files: variants of a small objective over designs/lift-hole.yaml ----
 O="$T/o"
@@ -191,7 +204,7 @@ ovar tab 's/^  mass.petal_mass_kg/\tmass.petal_mass_kg/'
 expect "$O/tab.yaml:*" "yaml" "tabs cannot indent" -- optimize "$O/tab.yaml"
 ovar dupvar 's/^  mass.petal_mass_kg:/  geometry.scoop.position_mm:/'
 expect "$O/dupvar.yaml:6" "geometry.scoop.position_mm" "duplicate" -- optimize "$O/dupvar.yaml"
-expect "$T/no-such-objective.yaml:" "" "cannot read" -- optimize "$T/no-such-objective.yaml"
+expect "$T/no-such-objective.yaml:" "" "cannot open" -- optimize "$T/no-such-objective.yaml"
 
 # ---- campaign files ----
 ovar good ''

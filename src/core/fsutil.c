@@ -4,6 +4,7 @@
 #include <ctype.h>
 #include <dirent.h>
 #include <errno.h>
+#include <fcntl.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
@@ -119,21 +120,36 @@ int sb_remove_stale_tmp(const char *dir)
     return remove_tmp_in(dir, 1);
 }
 
-char *sb_read_text(const char *path, char *err, size_t errlen)
+char *sb_read_file(const char *path, size_t max_bytes, size_t *len, char *err, size_t errlen)
 {
-    FILE *f = fopen(path, "rb");
-    if (!f) {
-        sb_fail(err, errlen, SB_ERR_IO, "%s: error: cannot read: %s", path, strerror(errno));
+    if (len) *len = 0;
+    int fd = open(path, O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+    if (fd < 0) {
+        sb_fail(err, errlen, SB_ERR_IO, "%s: error: cannot open: %s", path, strerror(errno));
         return NULL;
     }
-    size_t cap = 4096, n = 0;
-    char *buf = malloc(cap);
+    struct stat st;
+    if (fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
+        sb_fail(err, errlen, SB_ERR_INPUT,
+                "%s: error: not a regular file (a FIFO, device, socket or folder is not read; "
+                "allowed: a regular file)",
+                path);
+        close(fd);
+        return NULL;
+    }
+    if ((unsigned long long)st.st_size > (unsigned long long)max_bytes) {
+        sb_fail(err, errlen, SB_ERR_INPUT,
+                "%s: error: file too large: %lld bytes (allowed: at most %zu bytes)", path,
+                (long long)st.st_size, max_bytes);
+        close(fd);
+        return NULL;
+    }
+    size_t cap = (size_t)st.st_size + 1, n = 0;
+    char *buf = malloc(cap + 1);
     while (buf) {
-        size_t r = fread(buf + n, 1, cap - n - 1, f);
-        n += r;
-        if (r == 0) break;
-        if (cap - n - 1 == 0) {
-            char *b = realloc(buf, cap * 2);
+        if (n == cap) { /* the file grew while we read it */
+            if (n > max_bytes) break;
+            char *b = realloc(buf, 2 * cap + 1);
             if (!b) {
                 free(buf);
                 buf = NULL;
@@ -142,14 +158,36 @@ char *sb_read_text(const char *path, char *err, size_t errlen)
             buf = b;
             cap *= 2;
         }
+        ssize_t r = read(fd, buf + n, cap - n);
+        if (r < 0 && errno == EINTR) continue;
+        if (r < 0) {
+            sb_fail(err, errlen, SB_ERR_IO, "%s: error: cannot read: %s", path, strerror(errno));
+            free(buf);
+            close(fd);
+            return NULL;
+        }
+        if (r == 0) break;
+        n += (size_t)r;
     }
-    fclose(f);
+    close(fd);
     if (!buf) {
-        sb_fail(err, errlen, SB_ERR_NOMEM, "out of memory");
+        sb_fail(err, errlen, SB_ERR_NOMEM, "%s: error: out of memory", path);
+        return NULL;
+    }
+    if (n > max_bytes) {
+        sb_fail(err, errlen, SB_ERR_INPUT, "%s: error: file too large (allowed: at most %zu bytes)",
+                path, max_bytes);
+        free(buf);
         return NULL;
     }
     buf[n] = '\0';
+    if (len) *len = n;
     return buf;
+}
+
+char *sb_read_text(const char *path, char *err, size_t errlen)
+{
+    return sb_read_file(path, SB_INPUT_MAX_BYTES, NULL, err, errlen);
 }
 
 void sb_dirname(const char *path, char *dir, size_t len)

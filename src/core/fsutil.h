@@ -22,8 +22,16 @@ int sb_mkdir_p(const char *dir, char *err, size_t errlen);
 /* Removes the temporary files ("NAME.tmp.PID") that a killed writer left in dir and in its
  * direct subfolders: they are never results. Returns the number removed. */
 int sb_remove_stale_tmp(const char *dir);
-/* Reads a whole text file into a NUL-terminated buffer the caller frees; NULL with
- * "PATH: error: cannot read: ..." in err on failure. */
+/* The largest input file the program reads (design, objective, campaign, journal, CSV). */
+#define SB_INPUT_MAX_BYTES (64L * 1024 * 1024)
+/* Reads a whole regular file into a NUL-terminated buffer the caller frees (*len: its bytes,
+ * may be NULL). Refuses without reading: a FIFO, a device, a socket or a directory (opened
+ * non-blocking and checked with fstat, so a FIFO never blocks), and a file of more than
+ * max_bytes (its size checked first, and the read stops there even if the file grows). NULL
+ * with "PATH: error: cannot open: ...", "... not a regular file ...", "... file too large ..."
+ * or "... cannot read: ..." in err on failure. */
+char *sb_read_file(const char *path, size_t max_bytes, size_t *len, char *err, size_t errlen);
+/* sb_read_file with SB_INPUT_MAX_BYTES. */
 char *sb_read_text(const char *path, char *err, size_t errlen);
 /* The folder part of path ("." when none) and the file name without its extension. */
 void sb_dirname(const char *path, char *dir, size_t len);

@@ -5,6 +5,7 @@
  * "FILE:LINE:COL: error: FIELD: what is wrong (allowed: ...)", with 1-based line and column
  * taken from libyaml's marks.
  * Depends on yamlutil_impl.h (yamlutil.h), sabot/status.h and libyaml. */
+#include "core/fsutil.h"
 #include "core/yamlutil_impl.h"
 
 #include <errno.h>
@@ -143,44 +144,10 @@ int sb_yaml_load_string(const char *text, const char *name, sb_yaml_doc **doc, c
 int sb_yaml_load_file(const char *path, sb_yaml_doc **doc, char *err, size_t errlen)
 {
     *doc = NULL;
-    FILE *f = fopen(path, "rb");
-    if (!f)
-        return sb_fail(err, errlen, SB_ERR_INPUT, "%s: error: cannot open: %s", path,
-                       strerror(errno));
-    char *buf = NULL;
-    size_t len = 0, cap = 0;
-    int rc = SB_OK;
-    for (;;) {
-        if (len + 4096 + 1 > cap) {
-            size_t ncap = cap ? 2 * cap : 8192;
-            char *nb = realloc(buf, ncap);
-            if (!nb) {
-                rc = sb_fail(err, errlen, SB_ERR_NOMEM, "%s: error: out of memory", path);
-                break;
-            }
-            buf = nb;
-            cap = ncap;
-        }
-        size_t n = fread(buf + len, 1, cap - len - 1, f);
-        len += n;
-        if (len > (size_t)SB_YAML_MAX_BYTES) {
-            rc = sb_fail(err, errlen, SB_ERR_INPUT,
-                         "%s: error: file too large (allowed: at most %ld bytes)", path,
-                         SB_YAML_MAX_BYTES);
-            break;
-        }
-        if (n == 0) {
-            if (ferror(f))
-                rc = sb_fail(err, errlen, SB_ERR_INPUT, "%s: error: cannot read: %s", path,
-                             strerror(errno));
-            break;
-        }
-    }
-    fclose(f);
-    if (rc == SB_OK && buf) {
-        buf[len] = '\0';
-        rc = load_buffer(buf, len, path, doc, err, errlen);
-    }
+    size_t len = 0;
+    char *buf = sb_read_file(path, (size_t)SB_YAML_MAX_BYTES, &len, err, errlen);
+    if (!buf) return SB_ERR_INPUT;
+    int rc = load_buffer(buf, len, path, doc, err, errlen);
     free(buf);
     return rc;
 }

@@ -2,6 +2,8 @@
  * fields are unquoted in place into one buffer and indexed by (row, column). */
 #include "plot/csvread.h"
 
+#include "core/fsutil.h"
+
 #include <errno.h>
 #include <math.h>
 #include <stdio.h>
@@ -21,39 +23,8 @@ struct sb_csv {
 
 static int read_all(const char *path, char **text, size_t *len, char *err, size_t errlen)
 {
-    FILE *f = fopen(path, "rb");
-    if (!f) return sb_fail(err, errlen, SB_ERR_IO, "%s: cannot open: %s", path, strerror(errno));
-    size_t cap = 4096, n = 0;
-    char *b = malloc(cap);
-    if (!b) {
-        fclose(f);
-        return sb_fail(err, errlen, SB_ERR_NOMEM, "%s: out of memory", path);
-    }
-    for (;;) {
-        if (cap - n < 2) {
-            char *nb = realloc(b, cap * 2);
-            if (!nb) {
-                free(b);
-                fclose(f);
-                return sb_fail(err, errlen, SB_ERR_NOMEM, "%s: out of memory", path);
-            }
-            b = nb;
-            cap *= 2;
-        }
-        size_t got = fread(b + n, 1, cap - n - 1, f);
-        n += got;
-        if (got == 0) break;
-    }
-    int bad = ferror(f);
-    fclose(f);
-    if (bad) {
-        free(b);
-        return sb_fail(err, errlen, SB_ERR_IO, "%s: read error", path);
-    }
-    b[n] = '\0';
-    *text = b;
-    *len = n;
-    return SB_OK;
+    *text = sb_read_file(path, SB_INPUT_MAX_BYTES, len, err, errlen);
+    return *text ? SB_OK : SB_ERR_IO;
 }
 
 /* Appends one row of field pointers (nf fields in tmp) to the table. */
@@ -278,4 +249,17 @@ int sb_csv_number_req(const sb_csv *c, size_t row, int col, double *v, char *err
     return sb_fail(err, errlen, SB_ERR_INPUT, "%s:%d: column '%s': '%s' is not a finite number",
                    c->path, sb_csv_line(c, row), sb_csv_colname(c, (size_t)col),
                    sb_csv_text(c, row, col));
+}
+
+json_t *load_json_file(const char *path, json_error_t *je, char *err, size_t errlen)
+{
+    size_t len = 0;
+    char *text = sb_read_file(path, SB_INPUT_MAX_BYTES, &len, err, errlen);
+    if (!text) {
+        je->line = -2;
+        return NULL;
+    }
+    json_t *root = json_loadb(text, len, 0, je);
+    free(text);
+    return root;
 }

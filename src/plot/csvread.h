@@ -1,13 +1,16 @@
 /* csvread.h: a small reader for the CSV tables sabot itself writes (trajectory.csv,
  * history.csv, pareto.csv, baselines.csv): one header row naming the columns, then one row per
  * record, fields separated by commas, optionally double-quoted ("" inside quotes is a quote),
- * LF or CRLF line ends; blank lines are skipped. Depends on sb_status.h.
+ * LF or CRLF line ends; blank lines are skipped; and the JSON summaries read back the same way.
+ * Depends on sabot/status.h, core/fsutil.h (the capped reader) and jansson.
  * The whole file is read into memory; every field is kept as text and converted on request, so
  * a column may hold numbers or words (regime, status, design). */
 #ifndef SB_CSVREAD_H
 #define SB_CSVREAD_H
 
+#include <jansson.h>
 #include <stddef.h>
+
 #include "sabot/status.h"
 
 typedef struct sb_csv sb_csv;
@@ -40,5 +43,10 @@ int sb_csv_line(const sb_csv *csv, size_t row);
 int sb_csv_number(const sb_csv *csv, size_t row, int col, double *v);
 /* Same, failing with "FILE:LINE: column 'NAME': 'TEXT' is not a finite number". */
 int sb_csv_number_req(const sb_csv *csv, size_t row, int col, double *v, char *err, size_t errlen);
+
+/* A JSON file read back (a run's or a study's summary.json), through sb_read_file: a FIFO, a
+ * device or a file over SB_INPUT_MAX_BYTES is refused with the reason in err and je->line set
+ * to -2; a parse error returns NULL with jansson's message in *je. */
+json_t *load_json_file(const char *path, json_error_t *je, char *err, size_t errlen);
 
 #endif
