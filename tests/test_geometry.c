@@ -16,6 +16,7 @@
 #include "sabot/geometry.h"
 
 #include "sabot/units.h"
+#include "core/util.h"
 
 /* Relative tolerance of results that are exact up to rounding. */
 #define TOL_EXACT 1e-12
@@ -955,17 +956,10 @@ static void test_ring_chamfer_longer_than_the_ring_is_refused_on_either_side(voi
     }
 }
 
-static uint64_t splitmix64(uint64_t *s)
-{
-    uint64_t z = (*s += UINT64_C(0x9E3779B97F4A7C15));
-    z = (z ^ (z >> 30)) * UINT64_C(0xBF58476D1CE4E5B9);
-    z = (z ^ (z >> 27)) * UINT64_C(0x94D049BB133111EB);
-    return z ^ (z >> 31);
-}
-
+/* the project's generator (core/util.h: splitmix64) */
 static double uniform(uint64_t *s, double lo, double hi)
 {
-    return lo + (hi - lo) * ((double)(splitmix64(s) >> 11) * 0x1.0p-53);
+    return lo + (hi - lo) * sb_rng_uniform(s);
 }
 
 /* A random design: every field in its own range (the design file's key table: lengths > 0,
@@ -982,13 +976,13 @@ static void random_design(uint64_t *s, sb_design *d)
     g->L = uniform(s, 10, 60) * SB_M_PER_MM;
     g->sector = uniform(s, 30, 180) * SB_RAD_PER_DEG;
     g->density = uniform(s, 1000, 9000);
-    g->leading_edge = splitmix64(s) & 1 ? SB_LE_RING : SB_LE_BLUNT;
-    g->xi_ls = splitmix64(s) % 5 == 0 ? 0.0 : uniform(s, 0, 30) * SB_M_PER_MM;
+    g->leading_edge = sb_rng_next(s) & 1 ? SB_LE_RING : SB_LE_BLUNT;
+    g->xi_ls = sb_rng_next(s) % 5 == 0 ? 0.0 : uniform(s, 0, 30) * SB_M_PER_MM;
     g->r_s = uniform(s, 1, 17) * SB_M_PER_MM;
     g->delta_s = uniform(s, 5, 85) * SB_RAD_PER_DEG;
     g->chamfer_angle = uniform(s, 5, 85) * SB_RAD_PER_DEG;
-    g->chamfer_side = splitmix64(s) & 1 ? SB_CHAMFER_INNER : SB_CHAMFER_OUTER;
-    switch (splitmix64(s) % 4) {
+    g->chamfer_side = sb_rng_next(s) & 1 ? SB_CHAMFER_INNER : SB_CHAMFER_OUTER;
+    switch (sb_rng_next(s) % 4) {
     case 0:
         g->chamfer_height = 0.0;
         break;
@@ -999,10 +993,10 @@ static void random_design(uint64_t *s, sb_design *d)
         g->chamfer_height = uniform(s, 0, 6) * SB_M_PER_MM;
     }
     g->web_fraction = uniform(s, 0, 1);
-    g->has_cavity = (int)(splitmix64(s) & 1);
-    g->xi_c = splitmix64(s) % 6 == 0 ? fabs(scoop_foot(g)) : uniform(s, 0, 50) * SB_M_PER_MM;
+    g->has_cavity = (int)(sb_rng_next(s) & 1);
+    g->xi_c = sb_rng_next(s) % 6 == 0 ? fabs(scoop_foot(g)) : uniform(s, 0, 50) * SB_M_PER_MM;
     g->cav_l = uniform(s, 0.5, 30) * SB_M_PER_MM;
-    switch (splitmix64(s) % 6) {
+    switch (sb_rng_next(s) % 6) {
     case 0:
         g->cav_h = 0.0;
         break;
@@ -1012,7 +1006,7 @@ static void random_design(uint64_t *s, sb_design *d)
     default:
         g->cav_h = uniform(s, 0, 10) * SB_M_PER_MM;
     }
-    g->cav_pressurised = (int)(splitmix64(s) & 1);
+    g->cav_pressurised = (int)(sb_rng_next(s) & 1);
 }
 
 /* sb_design_validate OK <=> every margin of sb_petal_margins met <=> sb_petal_build OK, and a

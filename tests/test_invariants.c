@@ -40,6 +40,7 @@
 #include "sabot/geometry.h"
 #include "sabot/kernel.h"
 #include "kernel_testutil.h"
+#include "core/util.h"
 
 #define SWEEP_SEED UINT64_C(0x5AB07C0FFEE15EED)
 #define NDESIGNS 100          /* random designs of the sweep (each run in the 3 modes) */
@@ -50,17 +51,10 @@
 
 /* ---- the random family ---- */
 
-static uint64_t splitmix64(uint64_t *s)
-{
-    uint64_t z = (*s += UINT64_C(0x9E3779B97F4A7C15));
-    z = (z ^ (z >> 30)) * UINT64_C(0xBF58476D1CE4E5B9);
-    z = (z ^ (z >> 27)) * UINT64_C(0x94D049BB133111EB);
-    return z ^ (z >> 31);
-}
-
+/* the project's generator (core/util.h: splitmix64) */
 static double uniform(uint64_t *s, double lo, double hi)
 {
-    return lo + (hi - lo) * ((double)(splitmix64(s) >> 11) * 0x1.0p-53);
+    return lo + (hi - lo) * sb_rng_uniform(s);
 }
 
 typedef struct case_vars {
@@ -85,7 +79,7 @@ static void draw_case(int k, case_vars *c)
         /* from just behind the ring chamfer (3.2 mm) to the scoop foot at the cavity start */
         c->scoop_mm = uniform(&s, 4.0, 12.2);
         c->cav_mm = uniform(&s, 0.0, 4.0);
-        if (splitmix64(&s) % 8 == 0) c->cav_mm = 0.0; /* the end point: no cavity depth */
+        if (sb_rng_next(&s) % 8 == 0) c->cav_mm = 0.0; /* the end point: no cavity depth */
     }
     c->mass_kg = uniform(&s, 0.010, 0.020);
     c->q_degps = uniform(&s, -2000.0, 2000.0);

@@ -20,6 +20,7 @@
 #include "sabot/objective.h"
 #include "core/keytable.h"
 #include "core/yamlutil.h"
+#include "core/util.h"
 
 static const char *src_dir(void)
 {
@@ -627,17 +628,10 @@ static void inner_chamfer_longer_than_the_ring_gets_one_answer_everywhere(void *
     tmpdir[0] = '\0';
 }
 
-static uint64_t splitmix64(uint64_t *s)
-{
-    uint64_t z = (*s += UINT64_C(0x9E3779B97F4A7C15));
-    z = (z ^ (z >> 30)) * UINT64_C(0xBF58476D1CE4E5B9);
-    z = (z ^ (z >> 27)) * UINT64_C(0x94D049BB133111EB);
-    return z ^ (z >> 31);
-}
-
+/* the project's generator (core/util.h: splitmix64) */
 static double uniform(uint64_t *s, double lo, double hi)
 {
-    return lo + (hi - lo) * ((double)(splitmix64(s) >> 11) * 0x1.0p-53);
+    return lo + (hi - lo) * sb_rng_uniform(s);
 }
 
 /* Random points of the lift-hole petal's geometry, set through design keys as an objective
@@ -677,7 +671,7 @@ static void objective_margins_agree_with_validate_and_build_on_random_points(voi
                                                   uniform(&seed, keys[i].lo, keys[i].hi), err,
                                                   sizeof err),
                              SB_OK);
-        d.geom.chamfer_side = splitmix64(&seed) & 1 ? SB_CHAMFER_INNER : SB_CHAMFER_OUTER;
+        d.geom.chamfer_side = sb_rng_next(&seed) & 1 ? SB_CHAMFER_INNER : SB_CHAMFER_OUTER;
         double g[32], m;
         int feasible = sb_objective_margins(o, &d, g, &m);
         int valid = sb_design_validate(&d, err, sizeof err) == SB_OK;
