@@ -37,6 +37,7 @@ static int exit_code(int st)
     return st == SB_ERR_NOMEM ? 1 : 2; /* an unwritable --out is bad input too */
 }
 
+/* Over 80 lines: one branch per subcommand and option of `sabot plot`. */
 int sb_cli_plot(int argc, char **argv)
 {
     if (argc < 2) {

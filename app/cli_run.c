@@ -57,6 +57,7 @@ static void print_summary(const sb_design *d, const sb_result *r)
            r->rhs_evals, r->events, r->wall_time);
 }
 
+/* Over 80 lines: one branch per option of `sabot run`, then one run and its outputs. */
 int sb_cli_run(int argc, char **argv)
 {
     const char *path = NULL, *out = NULL;
@@ -183,6 +184,8 @@ int sb_cli_run(int argc, char **argv)
     return status;
 }
 
+/* Over 80 lines: options, then every file loaded before anything is printed, then the table
+ * or the JSON array. */
 int sb_cli_coeffs(int argc, char **argv)
 {
     int json = 0, n = 0;

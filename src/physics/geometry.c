@@ -509,6 +509,8 @@ static void add_face(sb_petal *p, double xi1, double r1, double xi2, double r2, 
     f->label = label;
 }
 
+/* Over 80 lines: the outline is built vertex by vertex in the order of the section's faces
+ * (geometry.h), which reads best as one sequence. */
 int sb_petal_build(const sb_design *d, sb_petal *p, char *err, size_t errlen)
 {
     section_dims s;

@@ -48,6 +48,8 @@ static int push_row(sb_csv *c, char **tmp, size_t nf, int line)
     return SB_OK;
 }
 
+/* Over 80 lines: one pass of the quoting state machine over the whole text, with the row
+ * bookkeeping beside it; split, the state would have to travel between the parts. */
 int sb_csv_read(const char *path, sb_csv **out, char *err, size_t errlen)
 {
     *out = NULL;

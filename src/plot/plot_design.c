@@ -45,6 +45,8 @@ typedef struct design_fig {
     const sb_petal *p;
 } design_fig;
 
+/* Over 80 lines: one drawing sequence (faces, cavity, web, labels, dimensions) on one set of
+ * PLplot state; each step is a few calls and reads top to bottom. */
 static void draw_design(sb_fig *f, void *vctx)
 {
     const design_fig *c = vctx;

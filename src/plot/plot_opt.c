@@ -74,6 +74,7 @@ static int read_best(const char *dir, json_t **root, json_t **best, char *err, s
     return SB_OK;
 }
 
+/* Over 80 lines: one check per history.csv column, each with its own located message. */
 static int read_history(const char *dir, opt_data *o, char *err, size_t errlen)
 {
     char hpath[SB_PATH_MAX + 32], spath[SB_PATH_MAX + 32];
