@@ -205,6 +205,13 @@ expect "$O/tab.yaml:*" "yaml" "tabs cannot indent" -- optimize "$O/tab.yaml"
 ovar dupvar 's/^  mass.petal_mass_kg:/  geometry.scoop.position_mm:/'
 expect "$O/dupvar.yaml:6" "geometry.scoop.position_mm" "duplicate" -- optimize "$O/dupvar.yaml"
 expect "$T/no-such-objective.yaml:" "" "cannot open" -- optimize "$T/no-such-objective.yaml"
+# names become folders: one that climbs out, an empty one, one that is an output file's name
+ovar climb 's|^name: small|name: "../../designs"|'
+expect "$O/climb.yaml:1" "name" "cannot name the output folder" -- optimize "$O/climb.yaml"
+ovar emptyname 's|^name: small|name: ""|'
+expect "$O/emptyname.yaml:1" "name" "cannot name the output folder" -- optimize "$O/emptyname.yaml"
+ovar reserved 's|^name: small|name: best.yaml|'
+expect "$O/reserved.yaml:1" "name" "not the name of an output file" -- optimize "$O/reserved.yaml"
 
 # ---- campaign files ----
 ovar good ''
@@ -214,6 +221,10 @@ expect "$O/kind.yaml:3" "studies[0].kind" "did you mean 'optimize'" -- campaign 
 cvar noobj 'name: c\nstudies:\n  - {name: a, kind: optimize, objective: missing.yaml}\n'
 expect "$O/noobj.yaml:3" "objective" "cannot read" -- campaign "$O/noobj.yaml"
 cvar nostudies 'name: c\n'
+cvar campclimb 'name: ../x\nstudies:\n  - {name: a, kind: optimize, objective: good.yaml}\n'
+expect "$O/campclimb.yaml:1" "name" "cannot name the campaign" -- campaign "$O/campclimb.yaml"
+cvar studyfile 'name: c\nstudies:\n  - {name: campaign.csv, kind: optimize, objective: good.yaml}\n'
+expect "$O/studyfile.yaml:3" "name" "not a folder name" -- campaign "$O/studyfile.yaml"
 expect "$O/nostudies.yaml:*" "studies" "missing required" -- campaign "$O/nostudies.yaml"
 cvar dupname 'name: c\nstudies:\n  - {name: a, kind: optimize, objective: good.yaml}\n  - {name: a, kind: optimize, objective: good.yaml}\n'
 expect "$O/dupname.yaml:4" "name" "listed twice" -- campaign "$O/dupname.yaml"

@@ -29,17 +29,6 @@ static int join_rel(char *buf, size_t len, const char *dir, const char *rel)
     return w >= 0 && (size_t)w < len ? SB_OK : SB_ERR_INPUT;
 }
 
-/* A study name becomes a folder name: letters, digits, '.', '_', '-'. */
-static int safe_name(const char *s)
-{
-    if (!*s || s[0] == '.') return 0;
-    for (; *s; s++)
-        if (!((*s >= 'a' && *s <= 'z') || (*s >= 'A' && *s <= 'Z') || (*s >= '0' && *s <= '9') ||
-              *s == '.' || *s == '_' || *s == '-'))
-            return 0;
-    return 1;
-}
-
 /* ---- fixed-shape mappings: key tables (core/keytable.h) ---- */
 
 /* One variable of a parameter study: variables.KEY = {lower, upper[, points]} (grid) or
@@ -201,11 +190,9 @@ static int check_name_objective(const sb_campaign *c, const char *dir, sb_ynode 
 {
     snprintf(s->name, sizeof s->name, "%s", row->name);
     sb_ynode nn = sb_ymap_get(item, "name");
-    if (!safe_name(s->name))
-        return sb_yerr(nn, "name", err, errlen,
-                       "'%s' is not a folder name (allowed: letters, digits, '.', '_', '-', not "
-                       "starting with '.')",
-                       s->name);
+    if (!sb_safe_name(s->name))
+        return sb_yerr(nn, "name", err, errlen, "'%s' is not a folder name (allowed: %s)", s->name,
+                       SB_SAFE_NAME_ALLOWED);
     for (size_t j = 0; j < idx; j++)
         if (!strcmp(c->studies[j].name, s->name))
             return sb_yerr(nn, "name", err, errlen,
@@ -272,6 +259,12 @@ static int parse_root(sb_campaign *c, sb_ynode root, sb_ynode *studies, char *er
         return sb_yerr(root, "campaign file", err, errlen,
                        "expected a mapping with name and studies");
     int st = sb_keytable_apply(root, &root_table, "", c, NULL, err, errlen);
+    if (!st && !sb_safe_name(c->name))
+        st = sb_yerr(sb_ynode_present(sb_ymap_get(root, "name")) ? sb_ymap_get(root, "name") : root,
+                     "name", err, errlen,
+                     "'%s' cannot name the campaign's folder (allowed: %s; it defaults to the "
+                     "file's stem)",
+                     c->name, SB_SAFE_NAME_ALLOWED);
     if (st) return st;
     *studies = sb_ymap_get(root, "studies");
     if (!sb_ynode_is_seq(*studies) || sb_yseq_len(*studies) == 0)

@@ -209,3 +209,17 @@ void sb_stem(const char *path, char *out, size_t len)
     size_t n = dot && dot != b ? (size_t)(dot - b) : strlen(b);
     snprintf(out, len, "%.*s", (int)n, b);
 }
+
+int sb_safe_name(const char *s)
+{
+    static const char *const reserved[] = {"campaign.csv", "journal.jsonl",  "history.csv",
+                                           "pareto.csv",   "baselines.csv",  "summary.json",
+                                           "best.yaml",    "trajectory.csv", NULL};
+    size_t n = strlen(s);
+    if (n == 0 || n > 128 || s[0] == '.') return 0;
+    for (const char *c = s; *c; c++)
+        if (!isalnum((unsigned char)*c) && *c != '.' && *c != '_' && *c != '-') return 0;
+    for (int i = 0; reserved[i]; i++)
+        if (!strcmp(s, reserved[i])) return 0;
+    return 1;
+}

@@ -33,6 +33,16 @@ int sb_remove_stale_tmp(const char *dir);
 char *sb_read_file(const char *path, size_t max_bytes, size_t *len, char *err, size_t errlen);
 /* sb_read_file with SB_INPUT_MAX_BYTES. */
 char *sb_read_text(const char *path, char *err, size_t errlen);
+/* 1 when s may become a file or folder name the program writes into (an objective's,
+ * campaign's or study's name): 1 to 128 of letters, digits, '.', '_', '-', not starting with
+ * '.', and none of the names of the files it writes itself (campaign.csv, journal.jsonl,
+ * history.csv, pareto.csv, baselines.csv, summary.json, best.yaml, trajectory.csv). So no name
+ * can climb out of its folder ("../x") or replace a result file. */
+int sb_safe_name(const char *s);
+/* The allowed values of sb_safe_name, for messages. */
+#define SB_SAFE_NAME_ALLOWED                                                                       \
+    "letters, digits, '.', '_', '-', at most 128, not starting with '.', not the name of an "      \
+    "output file"
 /* The folder part of path ("." when none) and the file name without its extension. */
 void sb_dirname(const char *path, char *dir, size_t len);
 void sb_stem(const char *path, char *out, size_t len);

@@ -376,6 +376,13 @@ static int parse(sb_objective *o, sb_yaml_doc *doc, char *err, size_t errlen)
     rf.base_design[0] = '\0';
     int st = sb_keytable_apply(root, &root_table, "", &rf, NULL, err, errlen);
     if (st) return st;
+    if (!sb_safe_name(rf.name)) {
+        sb_ynode nn = sb_ymap_get(root, "name");
+        return sb_yerr(sb_ynode_present(nn) ? nn : root, "name", err, errlen,
+                       "'%s' cannot name the output folder (allowed: %s; it defaults to the "
+                       "file's stem)",
+                       rf.name, SB_SAFE_NAME_ALLOWED);
+    }
     snprintf(o->name, sizeof o->name, "%s", rf.name);
     const char *rel = rf.base_design;
     sb_ynode bn = sb_ymap_get(root, "base_design");
