@@ -259,6 +259,17 @@ int sb_aero_loads(const sb_aero_ctx *c, const sb_pose *s, const sb_aero_mode *m,
     return SB_OK;
 }
 
+/* A started sealed gap's mass-flow margin: of the inviscid channel (no viscous limit), the same
+ * for the classifier and the event function. */
+static double sealed_massflow_margin(const sb_gap_in *in, double gamma)
+{
+    sb_gap_in inv = *in;
+    sb_gap_flow g;
+    inv.h_v = 0.0;
+    sb_gap_solve(&inv, &g);
+    return gap_massflow_margin(&g, gamma);
+}
+
 /* ---- mode flags and events ---- */
 
 void sb_aero_classify(const sb_aero_ctx *c, const sb_pose *s, const sb_aero_mode *prev,
@@ -282,11 +293,8 @@ void sb_aero_classify(const sb_aero_ctx *c, const sb_pose *s, const sb_aero_mode
             if (out->started) {
                 sb_aero_mode tmp = *out;
                 sb_gap_in in;
-                sb_gap_flow g;
                 gap_input(c, s, &w, &tmp, &in);
-                in.h_v = 0.0; /* the mass-flow test is of the inviscid channel */
-                sb_gap_solve(&in, &g);
-                if (gap_massflow_margin(&g, c->gamma) < 0.0) out->started = 0;
+                if (sealed_massflow_margin(&in, c->gamma) < 0.0) out->started = 0;
             }
         }
     } else {
@@ -319,14 +327,9 @@ void sb_aero_events(const sb_aero_ctx *c, const sb_pose *s, const sb_aero_mode *
             gf.regime = gap_train_beyond_cap(&in, &gf) ? SB_REGIME_QUASI1D : SB_REGIME_ATTACHED;
         }
         if (c->design->model.venting == SB_VENT_NONE && in.h_e > 0.0 && !m->detached) {
-            if (m->started) {
-                /* the mass-flow test is of the inviscid channel, as in sb_aero_classify */
-                sb_gap_in inv = in;
-                sb_gap_flow gi;
-                inv.h_v = 0.0;
-                sb_gap_solve(&inv, &gi);
-                g[SB_AEV_SEALED] = gap_massflow_margin(&gi, c->gamma);
-            } else
+            if (m->started)
+                g[SB_AEV_SEALED] = sealed_massflow_margin(&in, c->gamma);
+            else
                 g[SB_AEV_SEALED] = in.h_e / in.h_in - gap_kantrowitz_ratio(w.M, c->gamma);
         }
         if (gf.regime == SB_REGIME_QUASI1D || gf.regime == SB_REGIME_ATTACHED ||

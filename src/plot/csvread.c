@@ -253,15 +253,15 @@ int sb_csv_number_req(const sb_csv *c, size_t row, int col, double *v, char *err
                    sb_csv_text(c, row, col));
 }
 
-json_t *load_json_file(const char *path, json_error_t *je, char *err, size_t errlen)
+json_t *load_json_file(const char *path, char *err, size_t errlen)
 {
     size_t len = 0;
     char *text = sb_read_file(path, SB_INPUT_MAX_BYTES, &len, err, errlen);
-    if (!text) {
-        je->line = -2;
-        return NULL;
-    }
-    json_t *root = json_loadb(text, len, 0, je);
+    if (!text) return NULL;
+    json_error_t je;
+    json_t *root = json_loadb(text, len, 0, &je);
     free(text);
+    if (!root)
+        sb_fail(err, errlen, SB_ERR_INPUT, "%s:%d: invalid JSON: %s", path, je.line, je.text);
     return root;
 }

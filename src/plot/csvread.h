@@ -44,9 +44,9 @@ int sb_csv_number(const sb_csv *csv, size_t row, int col, double *v);
 /* Same, failing with "FILE:LINE: column 'NAME': 'TEXT' is not a finite number". */
 int sb_csv_number_req(const sb_csv *csv, size_t row, int col, double *v, char *err, size_t errlen);
 
-/* A JSON file read back (a run's or a study's summary.json), through sb_read_file: a FIFO, a
- * device or a file over SB_INPUT_MAX_BYTES is refused with the reason in err and je->line set
- * to -2; a parse error returns NULL with jansson's message in *je. */
-json_t *load_json_file(const char *path, json_error_t *je, char *err, size_t errlen);
+/* A JSON file read back (a run's or a study's summary.json), through sb_read_file: NULL with
+ * the reason in err when it cannot be read (a FIFO, a device, a file over SB_INPUT_MAX_BYTES)
+ * or parsed ("PATH:LINE: invalid JSON: ..."). */
+json_t *load_json_file(const char *path, char *err, size_t errlen);
 
 #endif

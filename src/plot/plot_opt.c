@@ -58,12 +58,8 @@ static int read_best(const char *dir, json_t **root, json_t **best, char *err, s
     char path[SB_PATH_MAX + 32];
     sb_path_join(path, sizeof path, dir, "summary.json");
     if (!sb_path_exists(path)) return sb_fail(err, errlen, SB_ERR_INPUT, "%s: no such file", path);
-    json_error_t je;
-    *root = load_json_file(path, &je, err, errlen);
-    if (!*root && je.line == -2) return SB_ERR_INPUT; /* not read: the reason is in err */
-    if (!*root)
-        return sb_fail(err, errlen, SB_ERR_INPUT, "%s:%d: invalid JSON: %s", path, je.line,
-                       je.text);
+    *root = load_json_file(path, err, errlen);
+    if (!*root) return SB_ERR_INPUT;
     *best = json_object_get(*root, "best");
     if (!json_is_object(*best)) {
         json_decref(*root);

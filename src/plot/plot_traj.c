@@ -76,12 +76,8 @@ static int read_summary(traj_run *r, char *err, size_t errlen)
     char path[SB_PATH_MAX + 32];
     sb_path_join(path, sizeof path, r->dir, "summary.json");
     if (!sb_path_exists(path)) return sb_fail(err, errlen, SB_ERR_INPUT, "%s: no such file", path);
-    json_error_t je;
-    json_t *root = load_json_file(path, &je, err, errlen);
-    if (!root && je.line == -2) return SB_ERR_INPUT; /* not read: the reason is in err */
-    if (!root)
-        return sb_fail(err, errlen, SB_ERR_INPUT, "%s:%d: invalid JSON: %s", path, je.line,
-                       je.text);
+    json_t *root = load_json_file(path, err, errlen);
+    if (!root) return SB_ERR_INPUT;
     int st = SB_OK;
     json_t *design = json_object_get(root, "design");
     json_t *mode = json_object_get(root, "mode");
