@@ -13,13 +13,15 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 
 #include "campaign/campaign_impl.h"
 #include "core/fsutil.h"
 #include "sabot/status.h"
 
 #define TAG_RECORDS 7
-#define CHUNK (1 << 30) /* MPI counts are ints: bytes move in chunks below INT_MAX */
+#define CHUNK (1 << 30)       /* MPI counts are ints: bytes move in chunks below INT_MAX */
+#define IDLE_POLL_NS 2000000L /* a waiting rank looks every 2 ms whether the others are there */
 
 typedef struct deal {
     int rank, size;
@@ -44,9 +46,27 @@ int sb_mpi_launched(void)
     return 0;
 }
 
-/* The same status on every rank: the lowest (errors are negative). */
+/* Waits until every rank is here, asleep: a blocking collective polls (Open MPI spins a core
+ * at 100 % while it waits), which on a machine with as many ranks as cores takes the core
+ * from the ranks still computing. A non-blocking barrier tested every 2 ms costs nothing. */
+static void idle_barrier(void)
+{
+    MPI_Request req;
+    MPI_Ibarrier(MPI_COMM_WORLD, &req);
+    const struct timespec nap = {0, IDLE_POLL_NS};
+    for (;;) {
+        int done = 0;
+        MPI_Test(&req, &done, MPI_STATUS_IGNORE);
+        if (done) return;
+        nanosleep(&nap, NULL);
+    }
+}
+
+/* The same status on every rank: the lowest (errors are negative). The ranks first meet at
+ * an idle barrier, so the early ones sleep instead of spinning in the reduction. */
 static int agree(int st)
 {
+    idle_barrier();
     int all = st;
     MPI_Allreduce(&st, &all, 1, MPI_INT, MPI_MIN, MPI_COMM_WORLD);
     return all;
@@ -238,6 +258,7 @@ int sb_mpi_campaign_run(sb_campaign *c, const char *dir, const sb_campaign_opts 
     }
     if (!st) { /* every rank is here (st was agreed): rank 0's result for all */
         if (me == 0) st = final_round(c, dir, o, j, fresh, err, errlen);
+        idle_barrier(); /* the others sleep while rank 0 writes the outputs */
         MPI_Bcast(&st, 1, MPI_INT, 0, MPI_COMM_WORLD);
     }
     journal_close(j);
