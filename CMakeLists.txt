@@ -36,14 +36,17 @@ find_package(SUNDIALS 6 CONFIG REQUIRED COMPONENTS cvode nvecserial sunlinsolden
 pkg_check_modules(YAML REQUIRED IMPORTED_TARGET yaml-0.1)
 pkg_check_modules(JANSSON REQUIRED IMPORTED_TARGET jansson)
 pkg_check_modules(CMOCKA REQUIRED IMPORTED_TARGET cmocka)
+# GSL: the Sobol sequence and the normal quantile of src/robust (robust design, docs/robust.md).
+pkg_check_modules(GSL REQUIRED IMPORTED_TARGET gsl)
 # PLplot through pkg-config: its CMake config is broken on Debian 12.
 pkg_check_modules(PLPLOT REQUIRED IMPORTED_TARGET plplot)
 
 # ---- the libraries, one a layer (include/sabot/ holds the public headers only) ----
 #   sabot_kernel  src/core, src/physics, src/kernel: design files, geometry, gas dynamics, loads,
 #                 trajectories (libyaml, SUNDIALS; no JSON, NLopt, MPI or PLplot)
-#   sabot         src/io, src/opt, src/campaign: run outputs, objectives, the NLopt driver,
-#                 campaigns (jansson, NLopt, pthreads, optional MPI) over sabot_kernel
+#   sabot         src/io, src/opt, src/campaign, src/robust: run outputs, objectives, the NLopt
+#                 driver, campaigns, robust design (jansson, NLopt, GSL, pthreads, optional MPI)
+#                 over sabot_kernel
 #   sabot_plot    src/plot: figures from the outputs (PLplot) over sabot
 #   app/          the command-line program `sabot` and its benchmarks
 include(GNUInstallDirs)
@@ -55,7 +58,7 @@ macro(sabot_sources var)
   endforeach()
 endmacro()
 sabot_sources(SABOT_KERNEL_SOURCES core physics kernel)
-sabot_sources(SABOT_LIB_SOURCES io opt campaign)
+sabot_sources(SABOT_LIB_SOURCES io opt campaign robust)
 sabot_sources(SABOT_PLOT_SOURCES plot)
 # MPI (optional): src/campaign/mpi_*.c spread `sabot campaign` over the ranks of an MPI job.
 list(FILTER SABOT_LIB_SOURCES EXCLUDE REGEX "/mpi_[^/]*\\.c$")
@@ -81,7 +84,7 @@ target_link_libraries(sabot_kernel
 add_library(sabot STATIC ${SABOT_LIB_SOURCES})
 target_include_directories(sabot PUBLIC ${SABOT_PUBLIC_INCLUDE} PRIVATE ${CMAKE_SOURCE_DIR}/src)
 target_link_libraries(sabot PUBLIC sabot_kernel Threads::Threads
-                      PRIVATE NLopt::nlopt PkgConfig::JANSSON PkgConfig::YAML)
+                      PRIVATE NLopt::nlopt PkgConfig::JANSSON PkgConfig::YAML PkgConfig::GSL)
 if(SABOT_MPI AND MPI_C_FOUND)
   target_compile_definitions(sabot PUBLIC SABOT_HAVE_MPI=1)
   target_link_libraries(sabot PUBLIC MPI::MPI_C)

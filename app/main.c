@@ -3,6 +3,7 @@
 #include <string.h>
 
 #include "cli.h"
+#include "cli_robust.h"
 
 static void usage(FILE *f)
 {
@@ -23,6 +24,8 @@ static void usage(FILE *f)
         "  compare    design comparison table (md, csv, json)\n"
         "  plot       figures of runs, designs, optimisations and Pareto fronts\n"
         "  bench      benchmarks: trajectories/s, ns per load, RK4 vs CVODE, optimisations\n"
+        "  discard    discard every petal of one sabot: the dart's lateral impulse\n"
+        "  uncertainty statistics and Sobol indices of the discard under uncertain inputs\n"
         "\n"
         "`sabot COMMAND --help` describes each command; `sabot --version` prints the version.\n",
         SABOT_VERSION);
@@ -47,15 +50,23 @@ int main(int argc, char **argv)
         const char *name;
         int (*fn)(int, char **);
     } cmds[] = {
-        {"gas", sb_cli_gas},           {"run", sb_cli_run},       {"coeffs", sb_cli_coeffs},
-        {"optimize", sb_cli_optimize}, {"pareto", sb_cli_pareto}, {"campaign", sb_cli_campaign},
-        {"compare", sb_cli_compare},   {"plot", sb_cli_plot},     {"bench", sb_cli_bench},
+        {"gas", sb_cli_gas},
+        {"run", sb_cli_run},
+        {"coeffs", sb_cli_coeffs},
+        {"optimize", sb_cli_optimize},
+        {"pareto", sb_cli_pareto},
+        {"campaign", sb_cli_campaign},
+        {"compare", sb_cli_compare},
+        {"plot", sb_cli_plot},
+        {"bench", sb_cli_bench},
+        {"discard", sb_cli_discard},
+        {"uncertainty", sb_cli_uncertainty},
     };
     for (size_t i = 0; i < sizeof cmds / sizeof cmds[0]; i++)
         if (!strcmp(cmd, cmds[i].name)) return cmds[i].fn(argc - 1, argv + 1);
     fprintf(stderr,
             "sabot: unknown command '%s' (allowed: gas, run, coeffs, optimize, pareto, "
-            "campaign, compare, plot, bench; see sabot --help)\n",
+            "campaign, compare, plot, bench, discard, uncertainty; see sabot --help)\n",
             cmd);
     return 2;
 }

@@ -9,5 +9,5 @@ $SUDO apt-get update
 $SUDO apt-get install -y --no-install-recommends \
   build-essential cmake pkg-config git ca-certificates \
   libnlopt-dev libsundials-dev libyaml-dev libjansson-dev libcmocka-dev \
-  libplplot-dev plplot-driver-cairo jq \
+  libplplot-dev plplot-driver-cairo libgsl-dev jq \
   clang clang-format clang-tidy libclang-rt-14-dev   # fuzz harnesses, format and tidy checks

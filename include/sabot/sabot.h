@@ -1,7 +1,8 @@
 /* sabot.h: the umbrella header of the sabot library: the trajectory kernel (design, geometry,
  * gas dynamics, loads, runs and their outputs) and the layers above it (objectives, the
- * optimizer, campaigns, design comparison, plots). Link sabot::sabot_kernel for the first group
- * alone, sabot::sabot for the optimizer and campaigns, sabot::sabot_plot for the figures. */
+ * optimizer, campaigns, design comparison, robust design, plots). Link sabot::sabot_kernel for the
+ * first group alone, sabot::sabot for the optimizer and campaigns, sabot::sabot_plot for the
+ * figures. */
 #ifndef SB_SABOT_H
 #define SB_SABOT_H
 
@@ -17,6 +18,7 @@
 #include "optimizer.h"
 #include "campaign.h"
 #include "compare.h"
+#include "robust.h"
 #include "plot.h"
 
 #endif

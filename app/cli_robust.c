@@ -1,0 +1,348 @@
+/* cli_robust.c: `sabot discard` (the petals of one sabot discarded together, the dart's lateral
+ * impulse) and `sabot uncertainty` (statistics and Sobol indices of the discard under an
+ * uncertainty file), thin layers over robust.h: options, outputs, figures, exit status (0 done,
+ * 1 a failed computation, 2 bad usage or input). Depends on robust.h, plot.h, cli.h. */
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "cli.h"
+#include "cli_robust.h"
+#include "sabot/plot.h"
+#include "sabot/robust.h"
+#include "sabot/units.h"
+
+#define ERRLEN 2048
+#define MAX_JOBS 256
+#define SOBOL_MIN_SALTELLI 64 /* measured: docs/robust.md, the indices of a known function */
+
+static int exit_of(int st)
+{
+    return st == SB_OK ? 0 : st == SB_ERR_INPUT ? 2 : 1;
+}
+
+/* A positive integer option value in [lo, hi]; -1 (message printed) when it is not. */
+static long parse_count(const char *cmd, const char *opt, const char *v, long lo, long hi)
+{
+    double x;
+    if (sb_cli_parse_double(v, &x) || x != (double)(long)x || x < (double)lo || x > (double)hi) {
+        fprintf(stderr, "sabot %s: %s '%s' (allowed: an integer %ld to %ld)\n", cmd, opt, v, lo,
+                hi);
+        return -1;
+    }
+    return (long)x;
+}
+
+/* ---- sabot discard ---- */
+
+static void discard_usage(FILE *f)
+{
+    fprintf(f,
+            "usage: sabot discard DESIGN.yaml [--perturb FILE] [--out DIR] [--force]\n"
+            "                     [--format svg|png|both] [--no-plot] [--json]\n"
+            "Discards the petals of one sabot (3 at 0, 120, 240 deg for 120 deg petals), each\n"
+            "its own trajectory (mode contact unless the perturbation file says cg), and sums\n"
+            "what they do to the dart: the lateral force, its impulse, its peak, the transverse\n"
+            "velocity kick and the angle it turns the flight velocity by. FILE gives each\n"
+            "petal's own values (docs/robust.md). With --out DIR: petalK.csv, dart_force.csv,\n"
+            "summary.json and the figure discard (an existing DIR with results needs --force).\n");
+}
+
+static void print_discard(const sb_discard *c, const sb_discard_result *r)
+{
+    printf("design                 %s, %d petals, mode %s, gap reaction %s\n", c->petal[0].name,
+           r->npetals, sb_mode_name(c->petal[0].run.mode), sb_gap_reaction_name(c->gap_reaction));
+    printf("dart                   %.4f kg, %.1f mm; V = %.2f m/s\n", r->dart.mass,
+           r->dart.length * SB_MM_PER_M, r->velocity);
+    for (int i = 0; i < r->npetals; i++) {
+        const sb_result *p = &r->petal[i];
+        printf("petal %d (%5.1f deg)    contact %.4f ms, separation %s%.4f m, max pitch to "
+               "separation %.3f deg\n",
+               i + 1, r->azimuth[i] * SB_DEG_PER_RAD, p->contact_time * 1e3,
+               p->separation_reached ? "" : "not reached by ",
+               p->separation_reached ? p->separation_distance : p->final_downrange,
+               p->max_theta_to_sep * SB_DEG_PER_RAD);
+    }
+    printf("dart lateral impulse   %.6e N s at azimuth %.2f deg (contact %.4e, gap %.4e)\n", r->J,
+           r->J_azimuth * SB_DEG_PER_RAD, r->J_contact, r->J_gap);
+    printf("asymmetry              %.4e (impulse / sum of the petals' radial impulses %.4e N s)\n",
+           r->J_radial_sum > 0 ? r->J / r->J_radial_sum : 0.0, r->J_radial_sum);
+    printf("peak lateral force     %.3f N at t = %.4g ms\n", r->F_peak, r->t_peak * 1e3);
+    printf("dispersion proxy       kick %.4e m/s, angle %.4e mrad (no yaw response, no jump)\n",
+           r->kick, r->kick_angle * 1e3);
+}
+
+typedef struct discard_args {
+    const char *design, *perturb, *out;
+    int force, plot, json, formats;
+} discard_args;
+
+static int discard_options(int argc, char **argv, discard_args *a)
+{
+    memset(a, 0, sizeof *a);
+    a->plot = 1;
+    a->formats = SB_PLOT_BOTH;
+    for (int i = 1; i < argc; i++) {
+        const char *s = argv[i];
+        int more = i + 1 < argc;
+        if (!strcmp(s, "--help") || !strcmp(s, "-h")) {
+            discard_usage(stdout);
+            return 0;
+        } else if (!strcmp(s, "--force")) {
+            a->force = 1;
+        } else if (!strcmp(s, "--no-plot")) {
+            a->plot = 0;
+        } else if (!strcmp(s, "--json")) {
+            a->json = 1;
+        } else if (!strcmp(s, "--perturb") && more) {
+            a->perturb = argv[++i];
+        } else if (!strcmp(s, "--out") && more) {
+            a->out = argv[++i];
+        } else if (!strcmp(s, "--format") && more) {
+            if ((a->formats = sb_plot_format_parse(argv[++i])) < 0) {
+                fprintf(stderr, "sabot discard: --format '%s' unknown (allowed: svg, png, both)\n",
+                        argv[i]);
+                return 2;
+            }
+        } else if (s[0] == '-') {
+            fprintf(stderr,
+                    "sabot discard: unknown option or missing value '%s' (see sabot discard "
+                    "--help)\n",
+                    s);
+            return 2;
+        } else if (!a->design) {
+            a->design = s;
+        } else {
+            fprintf(stderr, "sabot discard: one design file expected, got '%s' too\n", s);
+            return 2;
+        }
+    }
+    if (!a->design) {
+        discard_usage(stderr);
+        return 2;
+    }
+    return -1; /* go on */
+}
+
+int sb_cli_discard(int argc, char **argv)
+{
+    discard_args a;
+    int rc = discard_options(argc, argv, &a);
+    if (rc >= 0) return rc;
+    char err[ERRLEN];
+    sb_design d;
+    if (sb_design_load(a.design, &d, err, sizeof err) != SB_OK) {
+        fprintf(stderr, "%s\n", err);
+        return 2;
+    }
+    sb_discard_setup setup;
+    sb_discard_setup_defaults(&setup);
+    if (a.perturb && sb_discard_setup_load(a.perturb, &setup, err, sizeof err) != SB_OK) {
+        fprintf(stderr, "%s\n", err);
+        return 2;
+    }
+    sb_discard *c = malloc(sizeof *c);
+    if (!c) {
+        fprintf(stderr, "sabot discard: out of memory\n");
+        return 1;
+    }
+    int st = sb_discard_build(&setup, &d, c, err, sizeof err);
+    if (st == SB_OK && a.out) {
+        char p[SB_PATH_MAX + 32];
+        snprintf(p, sizeof p, "%s/summary.json", a.out);
+        if (!a.force && access(p, F_OK) == 0)
+            st = sb_fail(err, sizeof err, SB_ERR_INPUT,
+                         "sabot discard: %s: holds results already (use --force to overwrite)",
+                         a.out);
+    }
+    if (st != SB_OK) {
+        fprintf(stderr, "%s\n", err);
+        free(c);
+        return exit_of(st);
+    }
+    sb_discard_result r;
+    st = sb_discard_run(c, 1, &r, err, sizeof err);
+    if (st != SB_OK) fprintf(stderr, "sabot discard: %s: %s\n", a.design, err);
+    if (st == SB_OK && a.out) {
+        st = sb_discard_write_outputs(c, &r, a.out, a.force, err, sizeof err);
+        if (st == SB_OK && a.plot) st = sb_plot_discard(a.out, a.out, a.formats, err, sizeof err);
+        if (st != SB_OK) fprintf(stderr, "sabot discard: %s\n", err);
+    }
+    if (st == SB_OK) print_discard(c, &r);
+    sb_discard_result_free(&r);
+    free(c);
+    return exit_of(st);
+}
+
+/* ---- sabot uncertainty ---- */
+
+static void uq_usage(FILE *f)
+{
+    fprintf(f,
+            "usage: sabot uncertainty FILE.yaml [--samples N] [--jobs N] [--seed S]\n"
+            "                         [--sampling sobol|lhs] [--sensitivity|--no-sensitivity]\n"
+            "                         [--out DIR] [--force] [--format svg|png|both] [--no-plot]\n"
+            "                         [--quiet]\n"
+            "Runs N discards of the file's design with its uncertain inputs drawn by a Sobol\n"
+            "sequence or a Latin hypercube (seeded; the same results on any --jobs), and prints\n"
+            "the mean, standard deviation and 5/50/95 percentiles of every output and the\n"
+            "probability of contact. With the sensitivity (the file's sensitivity.enabled or\n"
+            "--sensitivity) N is the base sample of Saltelli's scheme, N (k + 2) discards for k\n"
+            "input dimensions, and the first-order and total Sobol indices of the file's outputs\n"
+            "are added. With --out DIR: samples.csv, statistics.csv, convergence.csv,\n"
+            "summary.json, sobol_indices.csv/.md and the figures (docs/robust.md).\n");
+}
+
+typedef struct uq_args {
+    const char *file, *out;
+    long samples, jobs, seed;
+    int sampling, sensitivity, force, plot, quiet, formats;
+} uq_args;
+
+/* The value options of sabot uncertainty; 0 handled, -1 not one of them, 2 bad value. */
+static int uq_value_option(const char *s, const char *v, uq_args *a)
+{
+    if (!strcmp(s, "--out")) {
+        a->out = v;
+    } else if (!strcmp(s, "--samples")) {
+        if ((a->samples = parse_count("uncertainty", s, v, 8, 10000000)) < 0) return 2;
+    } else if (!strcmp(s, "--jobs")) {
+        if ((a->jobs = parse_count("uncertainty", s, v, 1, MAX_JOBS)) < 0) return 2;
+    } else if (!strcmp(s, "--seed")) {
+        if ((a->seed = parse_count("uncertainty", s, v, 0, 4294967295L)) < 0) return 2;
+    } else if (!strcmp(s, "--sampling")) {
+        if (!strcmp(v, "sobol"))
+            a->sampling = SB_SAMPLING_SOBOL;
+        else if (!strcmp(v, "lhs"))
+            a->sampling = SB_SAMPLING_LHS;
+        else {
+            fprintf(stderr, "sabot uncertainty: --sampling '%s' unknown (allowed: sobol, lhs)\n",
+                    v);
+            return 2;
+        }
+    } else if (!strcmp(s, "--format")) {
+        if ((a->formats = sb_plot_format_parse(v)) < 0) {
+            fprintf(stderr, "sabot uncertainty: --format '%s' unknown (allowed: svg, png, both)\n",
+                    v);
+            return 2;
+        }
+    } else {
+        return -1;
+    }
+    return 0;
+}
+
+static int uq_options(int argc, char **argv, uq_args *a)
+{
+    memset(a, 0, sizeof *a);
+    a->samples = a->seed = a->sampling = a->sensitivity = -1;
+    a->jobs = sysconf(_SC_NPROCESSORS_ONLN) > 0 ? sysconf(_SC_NPROCESSORS_ONLN) : 1;
+    if (a->jobs > MAX_JOBS) a->jobs = MAX_JOBS;
+    a->plot = 1;
+    a->formats = SB_PLOT_BOTH;
+    for (int i = 1; i < argc; i++) {
+        const char *s = argv[i];
+        if (!strcmp(s, "--help") || !strcmp(s, "-h")) {
+            uq_usage(stdout);
+            return 0;
+        } else if (!strcmp(s, "--force")) {
+            a->force = 1;
+        } else if (!strcmp(s, "--no-plot")) {
+            a->plot = 0;
+        } else if (!strcmp(s, "--quiet")) {
+            a->quiet = 1;
+        } else if (!strcmp(s, "--sensitivity") || !strcmp(s, "--no-sensitivity")) {
+            a->sensitivity = !strcmp(s, "--sensitivity");
+        } else if (s[0] == '-' && i + 1 < argc) {
+            int rc = uq_value_option(s, argv[i + 1], a);
+            if (rc == 2) return 2;
+            if (rc < 0) {
+                fprintf(stderr,
+                        "sabot uncertainty: unknown option '%s' (see sabot uncertainty --help)\n",
+                        s);
+                return 2;
+            }
+            i++;
+        } else if (s[0] == '-') {
+            fprintf(stderr,
+                    "sabot uncertainty: unknown option or missing value '%s' (see sabot "
+                    "uncertainty --help)\n",
+                    s);
+            return 2;
+        } else if (!a->file) {
+            a->file = s;
+        } else {
+            fprintf(stderr, "sabot uncertainty: one uncertainty file expected, got '%s' too\n", s);
+            return 2;
+        }
+    }
+    if (!a->file) {
+        uq_usage(stderr);
+        return 2;
+    }
+    return -1;
+}
+
+static void progress(size_t done, size_t total, void *ud)
+{
+    (void)ud;
+    if (done == total || done % 16 == 0) {
+        fprintf(stderr, "\rsabot uncertainty: %zu / %zu discards", done, total);
+        if (done == total) fputc('\n', stderr);
+    }
+}
+
+int sb_cli_uncertainty(int argc, char **argv)
+{
+    uq_args a;
+    int rc = uq_options(argc, argv, &a);
+    if (rc >= 0) return rc;
+    char err[ERRLEN];
+    sb_uq_spec *s = malloc(sizeof *s);
+    if (!s) {
+        fprintf(stderr, "sabot uncertainty: out of memory\n");
+        return 1;
+    }
+    int st = sb_uq_spec_load(a.file, s, err, sizeof err);
+    if (st == SB_OK) {
+        if (a.seed >= 0) s->seed = (uint64_t)a.seed;
+        if (a.sampling >= 0) s->sampling = (sb_sampling)a.sampling;
+        if (a.sensitivity >= 0) s->sensitivity = a.sensitivity;
+        if (a.samples > 0) s->samples = a.samples;
+    }
+    if (st == SB_OK && a.out && !a.force) {
+        char p[SB_PATH_MAX + 32];
+        snprintf(p, sizeof p, "%s/summary.json", a.out);
+        if (access(p, F_OK) == 0)
+            st = sb_fail(err, sizeof err, SB_ERR_INPUT,
+                         "sabot uncertainty: %s: holds results already (use --force to "
+                         "overwrite)",
+                         a.out);
+    }
+    if (st != SB_OK) {
+        fprintf(stderr, "%s\n", err);
+        free(s);
+        return exit_of(st);
+    }
+    if (s->sensitivity && s->sampling == SB_SAMPLING_SOBOL && s->samples < SOBOL_MIN_SALTELLI)
+        fprintf(stderr,
+                "sabot uncertainty: warning: N = %ld: below %d rows the Sobol sequence's "
+                "dimensions are correlated and the indices unreliable (docs/robust.md)\n",
+                s->samples, SOBOL_MIN_SALTELLI);
+    sb_uq_study study;
+    int show = !a.quiet && isatty(STDERR_FILENO);
+    st = sb_uq_study_run(s, s->samples, (int)a.jobs, show ? progress : NULL, NULL, &study, err,
+                         sizeof err);
+    if (st != SB_OK) fprintf(stderr, "sabot uncertainty: %s\n", err);
+    if (st == SB_OK && a.out) {
+        st = sb_uq_write_outputs(&study, a.out, a.force, err, sizeof err);
+        if (st == SB_OK && a.plot)
+            st = sb_plot_uncertainty(a.out, a.out, a.formats, err, sizeof err);
+        if (st != SB_OK) fprintf(stderr, "sabot uncertainty: %s\n", err);
+    }
+    if (st == SB_OK) sb_uq_print_summary(&study, stdout);
+    sb_uq_study_free(&study);
+    free(s);
+    return exit_of(st);
+}
