@@ -154,6 +154,8 @@ typedef struct sb_discard_setup {
     sb_dart dart;
     size_t nvalues;
     sb_setup_value value[SB_SETUP_MAX_VALUES]; /* shared, then per petal, in file order */
+    int nlisted;                               /* entries of the file's petal list */
+    int listed_line[SB_DISCARD_MAX_PETALS], listed_col[SB_DISCARD_MAX_PETALS];
 } sb_discard_setup;
 
 void sb_discard_setup_defaults(sb_discard_setup *s);

@@ -110,7 +110,11 @@ int robust_setup_parse(sb_ynode root, sb_discard_setup *s, char *err, size_t err
     for (size_t i = 0; i < n && st == SB_OK; i++) {
         char ctx[32];
         snprintf(ctx, sizeof ctx, "petal[%zu]", i + 1);
-        st = parse_values(sb_yseq_at(pl, i), ctx, (int)i, s, err, errlen);
+        sb_ynode e = sb_yseq_at(pl, i);
+        s->listed_line[i] = sb_ynode_line(e);
+        s->listed_col[i] = sb_ynode_col(e);
+        s->nlisted = (int)i + 1;
+        st = parse_values(e, ctx, (int)i, s, err, errlen);
     }
     return st;
 }
@@ -157,6 +161,14 @@ int sb_discard_build(const sb_discard_setup *s, const sb_design *d, sb_discard *
     if (st != SB_OK) {
         where(s, NULL, loc, sizeof loc);
         return sb_fail(err, errlen, st, "%s%s", loc, e);
+    }
+    if (s->nlisted > c->npetals) {
+        int k = c->npetals; /* the first entry without its petal */
+        sb_setup_value at = {"", k, 0.0, s->listed_line[k], s->listed_col[k]};
+        where(s, &at, loc, sizeof loc);
+        return sb_fail(err, errlen, SB_ERR_INPUT,
+                       "%spetal[%d]: the sabot has %d petals (allowed: at most %d entries)", loc,
+                       k + 1, c->npetals, c->npetals);
     }
     c->gap_reaction = s->gap_reaction;
     c->dart = s->dart;
