@@ -473,11 +473,11 @@ static void draw_indices(sb_fig *f, void *vctx)
         for (size_t j = 0; j < ni; j++) {
             const double *x = u->idx[o][j];
             double yc = (double)(ni - 1 - j);
-            for (int k = 0; k < 2; k++) {
+            for (size_t k = 0; k < 2; k++) {
                 double v = x[3 * k], yb = yc + (k ? -0.38 : 0.02);
                 v = fmax(xlo, fmin(xhi, v));
                 PLFLT bx[4] = {0, v, v, 0}, by[4] = {yb, yb, yb + 0.36, yb + 0.36};
-                plcol0(sb_run_colour((size_t)k));
+                plcol0(sb_run_colour(k));
                 if (isfinite(v)) plfill(4, bx, by);
                 PLFLT wx[2] = {fmax(xlo, x[3 * k + 1]), fmin(xhi, x[3 * k + 2])};
                 PLFLT wy[2] = {yb + 0.18, yb + 0.18};

@@ -107,7 +107,8 @@ int sb_discard_write_outputs(const sb_discard *c, const sb_discard_result *res, 
     }
     if (rc != SB_OK) {
         robust_files_abort(&fs);
-        if (!strstr(err, dir)) sb_fail(err, errlen, rc, "%s: write failed", dir);
+        if (err && errlen > 0 && !strstr(err, dir))
+            sb_fail(err, errlen, rc, "%s: write failed", dir);
         return rc;
     }
     return robust_files_commit(&fs, err, errlen);

@@ -72,30 +72,35 @@ static int petal_gap_reaction(const sb_design *d, sb_gap_reaction rule, const sb
     if (rc == SB_OK) rc = sb_aero_ctx_init(&ctx, d, &p, err, errlen);
     if (rc != SB_OK) return rc;
     size_t n = r->nsamples;
-    double *margin = malloc(n * sizeof *margin);
-    unsigned char *blocked = malloc(n);
-    out->Rgap = malloc(n * sizeof *out->Rgap);
-    if (!margin || !blocked || !out->Rgap) rc = sb_fail(err, errlen, SB_ERR_NOMEM, "out of memory");
+    double *margin = calloc(n, sizeof *margin);
+    unsigned char *blocked = calloc(n, 1);
+    out->Rgap = calloc(n, sizeof *out->Rgap);
+    if (!margin || !blocked || !out->Rgap) {
+        free(margin);
+        free(blocked);
+        return sb_fail(err, errlen, SB_ERR_NOMEM, "out of memory");
+    }
     sb_aero_mode prev = {0, 0}, cur;
-    for (size_t k = 0; k < n && rc == SB_OK; k++) {
+    for (size_t k = 0; k < n; k++) {
         const sb_sample *s = &r->samples[k];
         double ct = cos(s->theta), st = sin(s->theta);
         sb_pose pose = {s->x, s->z, s->theta, s->vx, s->u * st + s->w * ct};
         sb_aero_classify(&ctx, &pose, k ? &prev : NULL, &cur);
         sb_loads L;
         if (sb_aero_loads(&ctx, &pose, &cur, &L) != SB_OK) {
-            rc = sb_fail(err, errlen, SB_ERR_SOLVER, "non-finite load at t = %.6g s", s->t);
-            break;
+            free(margin);
+            free(blocked);
+            return sb_fail(err, errlen, SB_ERR_SOLVER, "non-finite load at t = %.6g s", s->t);
         }
         prev = cur;
         out->Rgap[k] = gap_fraction(rule, &p, &L) * L.F_windward * ct;
         margin[k] = L.h_in - ctx.h_v;
         blocked[k] = L.regime == SB_REGIME_BLOCKED;
     }
-    if (rc == SB_OK) out->impulse = gap_integral(r, out->Rgap, margin, blocked);
+    out->impulse = gap_integral(r, out->Rgap, margin, blocked);
     free(margin);
     free(blocked);
-    return rc;
+    return SB_OK;
 }
 
 /* Value of column y (on the times of run r) at time t, by linear interpolation; the index
@@ -120,10 +125,10 @@ static int alloc_grid(sb_discard_result *res, size_t n, int np)
 {
     res->n = n;
     res->t = malloc(n * sizeof *res->t);
-    res->radial = malloc(n * (size_t)np * sizeof *res->radial);
-    res->radial_gap = malloc(n * (size_t)np * sizeof *res->radial_gap);
-    res->F_az0 = malloc(n * sizeof *res->F_az0);
-    res->F_az90 = malloc(n * sizeof *res->F_az90);
+    res->radial = calloc(n * (size_t)np, sizeof *res->radial);
+    res->radial_gap = calloc(n * (size_t)np, sizeof *res->radial_gap);
+    res->F_az0 = calloc(n, sizeof *res->F_az0);
+    res->F_az90 = calloc(n, sizeof *res->F_az90);
     return res->t && res->radial && res->radial_gap && res->F_az0 && res->F_az90 ? SB_OK
                                                                                  : SB_ERR_NOMEM;
 }
@@ -135,7 +140,7 @@ static int petal_on_grid(sb_discard_result *res, int i, const petal_gap *g, char
     int np = res->npetals;
     const sb_result *ri = &res->petal[i];
     size_t m = ri->nsamples, j = 0, jg = 0;
-    double *Fc = malloc(m * sizeof *Fc);
+    double *Fc = calloc(m ? m : 1, sizeof *Fc);
     if (!Fc) return sb_fail(err, errlen, SB_ERR_NOMEM, "out of memory");
     for (size_t k = 0; k < m; k++)
         Fc[k] = ri->samples[k].contact_force;
@@ -267,14 +272,29 @@ static int dart_loads(const sb_discard *c, sb_discard_result *res, char *err, si
     return SB_OK;
 }
 
+static int same_flight(const sb_flight *a, const sb_flight *b)
+{
+    return a->mach == b->mach && a->p_inf == b->p_inf && a->T_inf == b->T_inf &&
+           a->gamma == b->gamma && a->R_gas == b->R_gas;
+}
+
+static int same_run(const sb_runcfg *a, const sb_runcfg *b)
+{
+    return a->mode == b->mode && a->integrator == b->integrator &&
+           a->until_downrange == b->until_downrange &&
+           a->separation_clearance == b->separation_clearance && a->rtol == b->rtol &&
+           a->atol_length == b->atol_length && a->rk4_step == b->rk4_step &&
+           a->output_interval == b->output_interval && a->max_steps == b->max_steps;
+}
+
 /* The petals fly in one air with one dart and one output grid. */
 static int check_shared(const sb_discard *c, char *err, size_t errlen)
 {
     const sb_design *d0 = &c->petal[0];
     for (int i = 1; i < c->npetals; i++) {
         const sb_design *d = &c->petal[i];
-        if (memcmp(&d->flight, &d0->flight, sizeof d->flight) || d->geom.r_p != d0->geom.r_p ||
-            memcmp(&d->run, &d0->run, sizeof d->run))
+        if (!same_flight(&d->flight, &d0->flight) || d->geom.r_p != d0->geom.r_p ||
+            !same_run(&d->run, &d0->run))
             return sb_fail(err, errlen, SB_ERR_INPUT,
                            "petal %d: its flight, projectile radius or run settings differ from "
                            "petal 1's (they are shared by every petal)",

@@ -330,7 +330,7 @@ int sb_uq_write_outputs(const sb_uq_study *st, const char *dir, int force, char 
     }
     if (rc != SB_OK) {
         robust_files_abort(&fs);
-        if (!err[0]) sb_fail(err, errlen, rc, "%s: write failed", dir);
+        if (err && errlen > 0 && !err[0]) sb_fail(err, errlen, rc, "%s: write failed", dir);
         return rc;
     }
     return robust_files_commit(&fs, err, errlen);

@@ -18,7 +18,7 @@ mkdir -p "$B/obj" "$B/crashes" || exit 2
 
 # shellcheck disable=SC2054
 SAN=(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
-PKGS="yaml-0.1 jansson nlopt plplot"
+PKGS="yaml-0.1 jansson nlopt plplot gsl"
 # shellcheck disable=SC2207
 CFLAGS=(-std=c11 -gline-tables-only -O1 "${SAN[@]}" -D_POSIX_C_SOURCE=200809L -D_XOPEN_SOURCE=700 -D_DEFAULT_SOURCE
     '-DSABOT_VERSION="fuzz"' "-DSABOT_SOURCE_DIR=\"$SRC\"" "-I$SRC/include" "-I$SRC/src"
