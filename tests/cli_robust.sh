@@ -11,6 +11,11 @@ SABOT=${1:?usage: cli_robust.sh SABOT SOURCE_DIR}
 SRC=${2:?usage: cli_robust.sh SABOT SOURCE_DIR}
 T=$(mktemp -d /tmp/sabot-cli-robust.XXXXXX)
 trap 'rm -rf "$T"' EXIT
+# Under LeakSanitizer: the font and text libraries under PLplot's cairo driver keep caches they
+# never free (as in cli_plot.sh); those libraries only are suppressed, a leak in sabot still fails.
+printf 'leak:%s\n' libfontconfig.so libpango-1.0.so libpangocairo-1.0.so libpangoft2-1.0.so \
+    libcairo.so libglib-2.0.so libgobject-2.0.so libharfbuzz.so libfreetype.so >"$T/lsan.supp"
+export LSAN_OPTIONS="${LSAN_OPTIONS:+$LSAN_OPTIONS:}suppressions=$T/lsan.supp:print_suppressions=0"
 pass=0
 fail=0
 ok() { pass=$((pass + 1)); echo "ok   - $1"; }
