@@ -511,7 +511,7 @@ static void draw_indices(sb_fig *f, void *vctx)
     snprintf(title, sizeof title, "Sobol indices: %s", u->name);
     char esc[400];
     sb_plot_escape(esc, sizeof esc, title);
-    plmtex("t", 2.6, 0.5, 0.5, esc);
+    plmtex("t", 2.6, 0.25, 0.5, esc); /* left of centre: the legend stands at the right */
     snprintf(f->title, sizeof f->title, "%s", title);
     plmtex("b", 2.6, 0.5, 0.5, "index (fraction of the output's variance)");
     sb_fig_note(f, "index (fraction of the output's variance)");
