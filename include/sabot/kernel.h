@@ -19,8 +19,9 @@ typedef struct sb_sample {
     double heel_clearance;  /* m, radial clearance of the heel (negative: interference) */
     double front_clearance; /* m, clearance of the front contact point */
     double min_clearance;   /* m, lowest point of the section above the projectile */
-    double Fx, Fz, My;      /* aerodynamic loads in F (N) and moment about the CG (N m) */
-    double contact_force;   /* N, total contact force (contact mode) */
+    double heel_clearance_rate, front_clearance_rate; /* m/s, d/dt of the two clearances */
+    double Fx, Fz, My;    /* aerodynamic loads in F (N) and moment about the CG (N m) */
+    double contact_force; /* N, total contact force (contact mode) */
     sb_regime regime;
     int reflections;
 } sb_sample;
@@ -48,6 +49,17 @@ typedef struct sb_result {
     double axial_velocity_lost; /* m/s, -vx at the end (positive: the petal falls behind) */
     double contact_impulse;     /* N s (contact mode) */
     double peak_contact_force;  /* N (contact mode) */
+    /* continuous contact measures (docs/model.md section 9), on the contact points (heel and
+     * front) whose clearance defines contact */
+    double penetration_integral;  /* m s: the time integral of max(0, -clearance) over the
+                                     run, on the cubic Hermite interpolant of the clearance and
+                                     its rate between samples and events */
+    double min_contact_clearance; /* m: the lowest clearance over the run (the same
+                                     interpolant); <= 0 (the petal starts seated at 0), minus
+                                     the depth of the deepest penetration */
+    /* the last sample the running measures took (kernel-internal) */
+    double track_t, track_c[2], track_d[2]; /* heel, front: clearance and its rate */
+    int tracked;
     /* solver statistics */
     long rhs_evals, steps, events;
     double wall_time; /* s */
@@ -71,9 +83,9 @@ void sb_result_free(sb_result *res);
 /* Metric by name, in SI (angles in deg where the name says deg):
  * contact_time_s, contact_distance_m, separation_distance_m, separation_time_s,
  * max_theta_deg, max_theta_to_separation_deg, final_downrange_m, axial_velocity_lost_mps,
- * contact_impulse_Ns, peak_contact_force_N, mass_kg, Iyy_kg_m2, x_cg_m (xi_cg), r_cg_m. *reached is
- * 0 for separation_* when separation was not reached (value then unspecified). Returns SB_ERR_INPUT
- * for an unknown name. */
+ * contact_impulse_Ns, peak_contact_force_N, penetration_integral_m_s, min_contact_clearance_m,
+ * mass_kg, Iyy_kg_m2, x_cg_m (xi_cg), r_cg_m. *reached is 0 for separation_* when separation was
+ * not reached (value then unspecified). Returns SB_ERR_INPUT for an unknown name. */
 int sb_result_metric(const sb_result *res, const char *name, double *value, int *reached);
 const char *const *sb_metric_names(void);
 

@@ -49,6 +49,8 @@ json_t *sb_result_summary_json(const sb_design *d, const sb_result *res)
     json_object_set_new(o, "gap_threshold_m", json_real(res->gap_threshold));
     json_object_set_new(o, "final_downrange_m", json_real(res->final_downrange));
     json_object_set_new(o, "axial_velocity_lost_mps", json_real(res->axial_velocity_lost));
+    json_object_set_new(o, "penetration_integral_m_s", json_real(res->penetration_integral));
+    json_object_set_new(o, "min_contact_clearance_m", json_real(res->min_contact_clearance));
     json_object_set_new(o, "rhs_evals", json_integer(res->rhs_evals));
     json_object_set_new(o, "steps", json_integer(res->steps));
     json_object_set_new(o, "events", json_integer(res->events));

@@ -25,6 +25,14 @@ int metrics_push_sample(sb_result *res, const sb_sample *s)
     return 0;
 }
 
+/* d/dt of a section point's clearance: its radial velocity in F (the surface is fixed). */
+static double point_clearance_rate(const sb_petal *p, const sb_pose *s, double q, double xi,
+                                   double rr)
+{
+    double xb = p->mp.xi_cg - xi, zb = rr - p->mp.r_cg;
+    return s->vz + q * (xb * cos(s->theta) - zb * sin(s->theta));
+}
+
 void metrics_make_sample(run_ctx *r, double t, const double *y, sb_sample *smp)
 {
     double dy[NEQ];
@@ -60,6 +68,10 @@ void metrics_make_sample(run_ctx *r, double t, const double *y, sb_sample *smp)
     smp->front_clearance =
         sb_point_clearance(p, &s, p->pt_xi[SB_POINT_FRONT], p->pt_r[SB_POINT_FRONT]);
     smp->min_clearance = events_min_clearance(r, &s);
+    smp->heel_clearance_rate =
+        point_clearance_rate(p, &s, y[2], p->pt_xi[SB_POINT_HEEL], p->pt_r[SB_POINT_HEEL]);
+    smp->front_clearance_rate =
+        point_clearance_rate(p, &s, y[2], p->pt_xi[SB_POINT_FRONT], p->pt_r[SB_POINT_FRONT]);
     smp->Fx = eo.Fx;
     smp->Fz = eo.Fz;
     smp->My = eo.My;
@@ -68,10 +80,73 @@ void metrics_make_sample(run_ctx *r, double t, const double *y, sb_sample *smp)
     smp->reflections = eo.L.reflections;
 }
 
+/* Pieces of a sample interval on which the penetration's interpolant is integrated. */
+#define HERMITE_PIECES 64
+/* The largest |basis function| of a cubic Hermite interpolant's slopes: s (1 - s)^2 <= 4/27. */
+#define HERMITE_SLOPE_BOUND (4.0 / 27.0)
+
+/* The cubic Hermite interpolant on [0, h] of values c0, c1 and rates d0, d1, at s in [0, 1]. */
+static double hermite(double c0, double c1, double d0, double d1, double h, double s)
+{
+    double s2 = s * s, s3 = s2 * s;
+    return (2 * s3 - 3 * s2 + 1) * c0 + (s3 - 2 * s2 + s) * h * d0 + (-2 * s3 + 3 * s2) * c1 +
+           (s3 - s2) * h * d1;
+}
+
+/* 1 when the interpolant of a point's clearance stays above 0 over the interval: it is at
+ * least min(c0, c1) - 4/27 h (|d0| + |d1|). */
+static int surely_clear(double c0, double c1, double d0, double d1, double h)
+{
+    return fmin(c0, c1) > HERMITE_SLOPE_BOUND * h * (fabs(d0) + fabs(d1));
+}
+
+/* Over one interval of length h, from the clearances c and rates d of the heel and the front at
+ * its two ends (index 0: start, 1: end): the integral of max(0, -min(heel, front)) on the two
+ * points' Hermite interpolants, and the lowest interpolated clearance in *low (trapezoidal rule
+ * on HERMITE_PIECES pieces, each crossing of zero located linearly). */
+static double penetration_area(const double ch[2], const double dh[2], const double cf[2],
+                               const double df[2], double h, double *low)
+{
+    *low = fmin(fmin(ch[0], ch[1]), fmin(cf[0], cf[1]));
+    if (surely_clear(ch[0], ch[1], dh[0], dh[1], h) && surely_clear(cf[0], cf[1], df[0], df[1], h))
+        return 0.0;
+    double area = 0.0, prev = 0.0, step = h / HERMITE_PIECES;
+    for (int k = 0; k <= HERMITE_PIECES; k++) {
+        double s = (double)k / HERMITE_PIECES;
+        double c = fmin(hermite(ch[0], ch[1], dh[0], dh[1], h, s),
+                        hermite(cf[0], cf[1], df[0], df[1], h, s));
+        double p = -c; /* the penetration, positive below the surface */
+        *low = fmin(*low, c);
+        if (k > 0) {
+            if (prev >= 0.0 && p >= 0.0)
+                area += 0.5 * (prev + p) * step;
+            else if (prev > 0.0 || p > 0.0)
+                area += 0.5 * fmax(prev, p) * step * fmax(prev, p) / (fabs(prev) + fabs(p));
+        }
+        prev = p;
+    }
+    return area;
+}
+
 void metrics_track_sample(sb_result *res, const sb_sample *smp)
 {
     if (fabs(smp->theta) > res->max_theta) res->max_theta = fabs(smp->theta);
     if (smp->contact_force > res->peak_contact_force) res->peak_contact_force = smp->contact_force;
+    double low = fmin(smp->heel_clearance, smp->front_clearance);
+    if (res->tracked && smp->t > res->track_t) {
+        const double ch[2] = {res->track_c[0], smp->heel_clearance};
+        const double dh[2] = {res->track_d[0], smp->heel_clearance_rate};
+        const double cf[2] = {res->track_c[1], smp->front_clearance};
+        const double df[2] = {res->track_d[1], smp->front_clearance_rate};
+        res->penetration_integral += penetration_area(ch, dh, cf, df, smp->t - res->track_t, &low);
+    }
+    if (low < res->min_contact_clearance) res->min_contact_clearance = low;
+    res->track_t = smp->t;
+    res->track_c[0] = smp->heel_clearance;
+    res->track_c[1] = smp->front_clearance;
+    res->track_d[0] = smp->heel_clearance_rate;
+    res->track_d[1] = smp->front_clearance_rate;
+    res->tracked = 1;
 }
 
 void metrics_finish(run_ctx *r, double t, const double *y, tracker *tk, sb_result *res)
@@ -124,6 +199,8 @@ static const char *const metric_names[] = {"contact_time_s",
                                            "axial_velocity_lost_mps",
                                            "contact_impulse_Ns",
                                            "peak_contact_force_N",
+                                           "penetration_integral_m_s",
+                                           "min_contact_clearance_m",
                                            "mass_kg",
                                            "Iyy_kg_m2",
                                            "x_cg_m",
@@ -161,6 +238,10 @@ int sb_result_metric(const sb_result *res, const char *name, double *value, int 
         v = res->contact_impulse;
     else if (!strcmp(name, "peak_contact_force_N"))
         v = res->peak_contact_force;
+    else if (!strcmp(name, "penetration_integral_m_s"))
+        v = res->penetration_integral;
+    else if (!strcmp(name, "min_contact_clearance_m"))
+        v = res->min_contact_clearance;
     else if (!strcmp(name, "mass_kg"))
         v = res->mp.mass;
     else if (!strcmp(name, "Iyy_kg_m2"))
@@ -214,6 +295,8 @@ int sb_result_at_downrange(const sb_result *res, double downrange, sb_sample *ou
     LERP(heel_clearance);
     LERP(front_clearance);
     LERP(min_clearance);
+    LERP(heel_clearance_rate);
+    LERP(front_clearance_rate);
     LERP(Fx);
     LERP(Fz);
     LERP(My);
