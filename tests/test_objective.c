@@ -17,6 +17,7 @@
 
 #include "sabot/campaign.h"
 #include "sabot/geometry.h"
+#include "sabot/kernel.h"
 #include "sabot/objective.h"
 #include "core/keytable.h"
 #include "core/yamlutil.h"
@@ -92,6 +93,9 @@ static void base_file_is_valid(void **state)
     sb_objective_free(o);
 }
 
+/* line 11 as it is, for cases that add a line 12 */
+#define M11 "method: {algorithm: LN_COBYLA, maxeval: 10}"
+
 typedef struct bad_case {
     const char *what;
     int line;          /* the line replaced */
@@ -152,6 +156,38 @@ static const bad_case cases[] = {
     {"every weight zero", 7, "  contact_time_s: {weight: 0, scale: 1.0e-3}", NULL, NULL},
     {"starts below 1", 11, "method: {algorithm: LN_COBYLA, maxeval: 10, starts: 0}",
      "bad.yaml:11:53: error: method.starts:", "out of range"},
+    /* fixed, evaluate and response_constraints (a line 12 after the method) */
+    {"fixed enum word misspelt, suggested", 11, M11 "\nfixed: {run.mode: contat}",
+     "bad.yaml:12:19: error: fixed:", "run.mode: unknown value 'contat', did you mean 'contact'?"},
+    {"fixed boolean not a boolean", 11, M11 "\nfixed: {model.expansion: maybe}",
+     "bad.yaml:12:26: error: fixed:", "'maybe' is not a boolean"},
+    {"evaluate mode misspelt, suggested", 11, M11 "\nevaluate: {modes: [cg, hel]}",
+     "bad.yaml:12:24: error: evaluate.modes:", "did you mean 'heel'?"},
+    {"evaluate case setting the geometry", 11,
+     M11 "\nevaluate: {cases: [{name: a, geometry.scoop.radius_mm: 9}]}",
+     "bad.yaml:12:30: error: evaluate.cases[0]:",
+     "geometry.scoop.radius_mm is not a condition of the run"},
+    {"evaluate with modes and cases", 11,
+     M11 "\nevaluate: {modes: [cg], cases: [{name: a, run.mode: cg}]}",
+     "bad.yaml:12:11: error: evaluate:", "give modes or cases, not both"},
+    {"evaluate combine unknown", 11, M11 "\nevaluate: {modes: [cg, heel], combine: max}",
+     "bad.yaml:12:40: error: evaluate.combine:", "allowed: mean, worst"},
+    {"response metric misspelt, suggested", 11,
+     M11 "\nresponse_constraints: {max_thta_deg: {max: 50}}",
+     "bad.yaml:12:24: error: response_constraints.max_thta_deg:", "did you mean 'max_theta_deg'?"},
+    {"response without a bound", 11, M11 "\nresponse_constraints: {max_theta_deg: {scale: 5}}",
+     "bad.yaml:12:39: error: response_constraints.max_theta_deg:", "no bound"},
+    {"response bound 0 without a scale", 11,
+     M11 "\nresponse_constraints: {peak_contact_force_N: {max: 0}}",
+     "bad.yaml:12:46: error: response_constraints.peak_contact_force_N:",
+     "a bound of 0 needs a scale"},
+    {"response on separation without if_not_reached", 11,
+     M11 "\nresponse_constraints: {separation_distance_m: {max: 2}}",
+     "bad.yaml:12:24: error: response_constraints.separation_distance_m:",
+     "missing if_not_reached"},
+    {"response bounds inverted", 11,
+     M11 "\nresponse_constraints: {max_theta_deg: {min: 50, max: 10}}",
+     "bad.yaml:12:54: error: response_constraints.max_theta_deg:", "max 10 is not above min 50"},
 };
 
 static void each_bad_file_gives_its_located_message(void **state)
@@ -189,6 +225,107 @@ static void each_bad_file_gives_its_located_message(void **state)
         }
     }
     assert_int_equal(bad, 0);
+}
+
+/* An analytic runner that depends on the run mode (0 cg, 1 heel, 2 contact): contact time
+ * (1 + mode) ms, max pitch 10 (1 + mode) deg, separation 0.5 m (not reached in heel). */
+static int mode_runner(const sb_design *d, const char *const *names, size_t n, double *values,
+                       int *reached, char *err, size_t errlen, void *user_data)
+{
+    (void)err;
+    (void)errlen;
+    int *calls = user_data;
+    (*calls)++;
+    double k = 1 + (int)d->run.mode;
+    for (size_t i = 0; i < n; i++) {
+        values[i] = 0;
+        reached[i] = 1;
+        if (!strcmp(names[i], "contact_time_s")) values[i] = 1e-3 * k;
+        if (!strcmp(names[i], "max_theta_deg")) values[i] = 10 * k;
+        if (!strcmp(names[i], "separation_distance_m")) {
+            values[i] = 0.5;
+            reached[i] = d->run.mode != SB_MODE_HEEL;
+        }
+        if (!strcmp(names[i], "mass_kg")) values[i] = d->mass.petal_mass;
+    }
+    return SB_OK;
+}
+
+/* fixed takes any design key (enums, booleans); evaluate runs each point in several modes and
+ * combines them (mean, worst); response_constraints give one margin per bound and case. */
+static void fixed_evaluate_and_response_constraints(void **state)
+{
+    (void)state;
+    char text[4096], err[4096] = "";
+    edited(text, sizeof text, 11,
+           M11 "\nfixed: {run.mode: contact, model.gap_venting: none, model.expansion: true}");
+    sb_objective *o = NULL;
+    int st = load(text, &o, err, sizeof err);
+    if (st) fprintf(stderr, "%s\n", err);
+    assert_int_equal(st, SB_OK);
+    const sb_design *b = sb_objective_base(o);
+    assert_int_equal(b->run.mode, SB_MODE_CONTACT);
+    assert_int_equal(b->model.venting, SB_VENT_NONE);
+    assert_int_equal(b->model.expansion, 1);
+    assert_int_equal(sb_objective_ncases(o), 1);
+    assert_string_equal(sb_objective_metric_name(o, 0), "contact_time_s");
+    sb_objective_free(o);
+
+    for (int worst = 0; worst <= 1; worst++) {
+        char add[512];
+        snprintf(add, sizeof add,
+                 M11 "\nevaluate: {modes: [cg, heel, contact], combine: %s}\n"
+                     "response_constraints:\n"
+                     "  max_theta_deg: {max: 25}\n"
+                     "  separation_distance_m: {max: 1, if_not_reached: 3, scale: 0.5}",
+                 worst ? "worst" : "mean");
+        edited(text, sizeof text, 11, add);
+        st = load(text, &o, err, sizeof err);
+        if (st) fprintf(stderr, "%s\n", err);
+        assert_int_equal(st, SB_OK);
+        size_t nb = 0;
+        while (sb_metric_names()[nb])
+            nb++;
+        assert_int_equal(sb_objective_ncases(o), 3);
+        assert_int_equal(sb_objective_nmetrics(o), 3 * nb);
+        assert_string_equal(sb_objective_metric_name(o, nb), "contact_time_s@heel");
+        int calls = 0;
+        sb_objective_set_runner(o, mode_runner, &calls);
+        size_t nc = sb_objective_ncons(o), nm = sb_objective_nmetrics(o);
+        double x[2] = {10, 0.0136}, *metrics = calloc(nm, sizeof *metrics),
+               *margins = calloc(nc, sizeof *margins);
+        int *reached = calloc(nm, sizeof *reached);
+        sb_eval ev = {.x = x, .metrics = metrics, .reached = reached, .margins = margins};
+        assert_int_equal(sb_objective_evaluate(&ev, o), SB_OK);
+        assert_int_equal(ev.status, SB_EVAL_OK);
+        assert_int_equal(calls, 3);
+        /* per case: contact/1e-3 + separation/1 = (1 + mode) + (0.5, 8 not reached, 0.5) */
+        double f[3] = {1 + 0.5, 2 + 8, 3 + 0.5};
+        double want = worst ? 10.0 : (f[0] + f[1] + f[2]) / 3;
+        assert_true(fabs(ev.objective - want) < 1e-12);
+        /* max pitch 10, 20, 30 deg against 25: margins 15, 5, -5; separation 0.5, 3 (not
+         * reached: the stated value), 0.5 against 1 m: 0.5, -2, 0.5 */
+        const char *names[] = {
+            "max_theta_deg_max@cg",           "max_theta_deg_max@heel",
+            "max_theta_deg_max@contact",      "separation_distance_m_max@cg",
+            "separation_distance_m_max@heel", "separation_distance_m_max@contact"};
+        const double want_m[] = {15, 5, -5, 0.5, -2, 0.5};
+        const double want_s[] = {25, 25, 25, 0.5, 0.5, 0.5};
+        for (int k = 0; k < 6; k++) {
+            size_t i = 0;
+            while (i < nc && strcmp(sb_objective_con_name(o, i), names[k]))
+                i++;
+            assert_true(i < nc);
+            assert_string_equal(sb_objective_con_kind(o, i), "response");
+            assert_true(fabs(margins[i] - want_m[k]) < 1e-12);
+            assert_true(sb_objective_con_scale(o, i) == want_s[k]);
+        }
+        assert_string_equal(sb_objective_con_kind(o, 0), "mass");
+        free(metrics);
+        free(margins);
+        free(reached);
+        sb_objective_free(o);
+    }
 }
 
 static void yaml_syntax_error_is_located(void **state)
@@ -693,6 +830,7 @@ int main(void)
         cmocka_unit_test_setup(base_file_is_valid, setup),
         cmocka_unit_test_setup(each_bad_file_gives_its_located_message, setup),
         cmocka_unit_test_setup(yaml_syntax_error_is_located, setup),
+        cmocka_unit_test_setup(fixed_evaluate_and_response_constraints, setup),
         cmocka_unit_test_setup(shipped_objective_files_load, setup),
         cmocka_unit_test_setup(bad_campaign_files_give_located_messages, setup),
         cmocka_unit_test_setup(geometric_margins_follow_the_design_fields, setup),

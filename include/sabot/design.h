@@ -166,6 +166,16 @@ int sb_design_get_number(const sb_design *d, const char *key, double *value);
 int sb_design_set_number(sb_design *d, const char *key, double value, char *err, size_t errlen);
 /* NULL-terminated list of every numeric key path (for messages and suggestions). */
 const char *const *sb_design_number_keys(void);
+/* Every key path of a design file: numbers, booleans, enums (run.mode, model.gap_venting ...)
+ * and the name. */
+const char *const *sb_design_keys(void);
+/* Any key from the text a design file holds for it: a number (or `auto` where the key takes
+ * it), true / false / yes / no, an enum word ("contact"), the name. SB_ERR_INPUT with what is
+ * allowed (the nearest word for an enum); like set_number, no physics check, and a key of a
+ * flagged section turns it on. */
+int sb_design_set_text(sb_design *d, const char *key, const char *text, char *err, size_t errlen);
+/* The text of a key's value, as sb_design_set_text takes it (numbers exact, shortest form). */
+int sb_design_get_text(const sb_design *d, const char *key, char *buf, size_t len);
 
 const char *sb_mode_name(sb_mode m);
 const char *sb_integrator_name(sb_integrator i);

@@ -90,7 +90,13 @@ void sb_objective_var_bounds(const sb_objective *obj, size_t i, double *lower, d
 /* The base design's values of the variables (the baseline point). */
 void sb_objective_base_x(const sb_objective *obj, double *x);
 
-/* Metrics recorded for every evaluation: all of sb_metric_names(). */
+/* The cases each point is evaluated in (the file's evaluate section: run modes, flight
+ * conditions; one, named "design", when the file has none) and their names. */
+size_t sb_objective_ncases(const sb_objective *obj);
+const char *sb_objective_case_name(const sb_objective *obj, size_t c);
+
+/* Metrics recorded for every evaluation: all of sb_metric_names(), under their names with one
+ * case, else as METRIC@CASE for each case in turn. */
 size_t sb_objective_nmetrics(const sb_objective *obj);
 const char *sb_objective_metric_name(const sb_objective *obj, size_t i);
 /* Index of a metric in the list above, -1 if absent. */
@@ -116,6 +122,8 @@ double sb_objective_penalty_failure(const sb_objective *obj);
 size_t sb_objective_ncons(const sb_objective *obj);
 const char *sb_objective_con_name(const sb_objective *obj, size_t i);
 double sb_objective_con_scale(const sb_objective *obj, size_t i);
+/* "mass", "geometric" or "response" (a bound of response_constraints). */
+const char *sb_objective_con_kind(const sb_objective *obj, size_t i);
 double sb_objective_con_tol(const sb_objective *obj); /* feasibility tolerance (scaled) */
 
 /* The method section. */

@@ -12,6 +12,12 @@
 int pareto_setup(study *s, char *err, size_t errlen)
 {
     static const char *const need[] = {CONTACT_METRIC, SEPARATION_METRIC, NULL};
+    if (sb_objective_ncases(s->obj) > 1)
+        return sb_fail(err, errlen, SB_ERR_INPUT,
+                       "%s: error: evaluate: a Pareto front traces one case's contact time and "
+                       "separation distance, this objective has %zu cases (allowed: an objective "
+                       "without evaluate, or fixed: {run.mode: ...})",
+                       sb_objective_path(s->obj), sb_objective_ncases(s->obj));
     int st = sb_objective_require_terms(s->obj, need, "a Pareto front", err, errlen);
     if (st) return st;
     double nr;

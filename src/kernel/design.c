@@ -5,6 +5,7 @@
  * relations between fields that the section needs (r_p < r_s < R_b, the scoop and the cavity
  * lie on the petal...) are geometry.c's margins (sb_petal_margins), reported here at the file
  * position of their key; dk_validate() interleaves them with the ranges in file order.
+ * Any key, numeric or not, is also set and read as the text a file holds (sb_design_set_text).
  * Depends on design_impl.h, design.h, geometry.h, units.h, yamlutil.h (sb_suggest). */
 #include "sabot/design.h"
 
@@ -12,6 +13,7 @@
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "core/yamlutil.h"
@@ -218,5 +220,114 @@ int sb_design_set_number(sb_design *d, const char *key, double value, char *err,
     }
     const design_section *s = dk_section_of(k->path);
     if (s && s->flagged) *(int *)(void *)((char *)d + s->flag_off) = 1;
+    return SB_OK;
+}
+
+/* ---- any key by path, as text ---- */
+
+static int same_word_nocase(const char *a, const char *b)
+{
+    for (; *a && *b; a++, b++)
+        if ((*a | 0x20) != (*b | 0x20)) return 0;
+    return *a == *b;
+}
+
+/* "cg, heel, contact" */
+static void word_list(const char *const *words, char *buf, size_t len)
+{
+    size_t used = 0;
+    buf[0] = '\0';
+    for (size_t i = 0; words[i]; i++) {
+        int w = snprintf(buf + used, len - used, "%s%s", i ? ", " : "", words[i]);
+        if (w < 0 || (size_t)w >= len - used) break;
+        used += (size_t)w;
+    }
+}
+
+int sb_design_set_text(sb_design *d, const char *key, const char *text, char *err, size_t errlen)
+{
+    const design_key *k = key ? dk_find(key) : NULL;
+    if (!k) {
+        const char *near = key ? sb_suggest(key, sb_design_keys()) : NULL;
+        if (near)
+            return sb_fail(err, errlen, SB_ERR_INPUT, "%s: unknown design key: did you mean '%s'?",
+                           key, near);
+        return sb_fail(err, errlen, SB_ERR_INPUT,
+                       "%s: unknown design key (allowed: the keys of a design file, e.g. "
+                       "run.mode)",
+                       key ? key : "(null)");
+    }
+    if (is_numeric(k)) {
+        if (!strcmp(text, "auto") && (k->flags & KF_AUTO))
+            return sb_design_set_number(d, key, SB_AUTO, err, errlen);
+        char *end = NULL;
+        double v = strtod(text, &end);
+        if (end == text || *end)
+            return sb_fail(err, errlen, SB_ERR_INPUT, "%s: '%s' is not a number%s", key, text,
+                           (k->flags & KF_AUTO) ? " or auto" : "");
+        return sb_design_set_number(d, key, v, err, errlen);
+    }
+    char words[256];
+    switch (k->type) {
+    case K_BOOL: {
+        int b = same_word_nocase(text, "true") || same_word_nocase(text, "yes");
+        if (!b && !same_word_nocase(text, "false") && !same_word_nocase(text, "no"))
+            return sb_fail(err, errlen, SB_ERR_INPUT,
+                           "%s: '%s' is not a boolean (allowed: true, false, yes, no)", key, text);
+        *int_field(d, k) = b;
+        break;
+    }
+    case K_ENUM: {
+        int idx = -1;
+        for (int i = 0; k->words[i]; i++)
+            if (!strcmp(text, k->words[i])) idx = i;
+        if (idx < 0) {
+            word_list(k->words, words, sizeof words);
+            const char *near = sb_suggest(text, k->words);
+            if (near)
+                return sb_fail(err, errlen, SB_ERR_INPUT,
+                               "%s: unknown value '%s', did you mean '%s'? (allowed: %s)", key,
+                               text, near, words);
+            return sb_fail(err, errlen, SB_ERR_INPUT, "%s: unknown value '%s' (allowed: %s)", key,
+                           text, words);
+        }
+        *int_field(d, k) = idx;
+        break;
+    }
+    default: /* K_STRING: the name */
+        if (!text[0] || strlen(text) >= sizeof d->name)
+            return sb_fail(err, errlen, SB_ERR_INPUT, "%s: %s (allowed: 1 .. %d characters)", key,
+                           text[0] ? "too long" : "empty", SB_NAME_MAX - 1);
+        snprintf(d->name, sizeof d->name, "%s", text);
+        break;
+    }
+    const design_section *s = dk_section_of(k->path);
+    if (s && s->flagged) *(int *)(void *)((char *)d + s->flag_off) = 1;
+    return SB_OK;
+}
+
+int sb_design_get_text(const sb_design *d, const char *key, char *buf, size_t len)
+{
+    const design_key *k = key ? dk_find(key) : NULL;
+    if (!k) return SB_ERR_INPUT;
+    double v = 0.0;
+    switch (k->type) {
+    case K_BOOL:
+        snprintf(buf, len, "%s", int_value(d, k) ? "true" : "false");
+        break;
+    case K_ENUM:
+        snprintf(buf, len, "%s", k->words[int_value(d, k)]);
+        break;
+    case K_STRING:
+        snprintf(buf, len, "%s", d->name);
+        break;
+    default:
+        sb_design_get_number(d, key, &v);
+        if (holds_auto(k, v))
+            snprintf(buf, len, "auto");
+        else
+            dk_format_exact(buf, len, v);
+        break;
+    }
     return SB_OK;
 }

@@ -148,6 +148,8 @@ _Static_assert(sizeof dk_keys / sizeof dk_keys[0] <= DK_MAX_KEYS,
 
 static const char *const number_keys[] = {
     SB_DESIGN_KEYS(PATH_OF, PATH_OF, PATH_OF, NO_PATH, NO_PATH, NO_PATH) NULL};
+static const char *const all_keys[] = {
+    SB_DESIGN_KEYS(PATH_OF, PATH_OF, PATH_OF, PATH_OF, PATH_OF, PATH_OF) NULL};
 
 _Static_assert(sizeof(sb_leading_edge) == sizeof(int) && sizeof(sb_chamfer_side) == sizeof(int) &&
                    sizeof(sb_windward_model) == sizeof(int) &&
@@ -331,4 +333,9 @@ int sb_integrator_parse(const char *s, sb_integrator *it)
 const char *const *sb_design_number_keys(void)
 {
     return number_keys;
+}
+
+const char *const *sb_design_keys(void)
+{
+    return all_keys;
 }

@@ -1,8 +1,9 @@
-/* objective.c: an objective's accessors and the evaluation of one design point (see
- * objective.h): the design at x, its margins (the mass bounds and the geometric margins of
- * geometry.h), the kernel run through the metric runner, and the weighted sum of the terms
- * with the penalties. The objective file is read by objective_file.c. Depends on
- * objective_impl.h, design.h, geometry.h (the margins and the petal's mass), kernel.h
+/* objective.c: the evaluation of one design point (see objective.h): the design at x, its
+ * margins (the mass bounds and the geometric margins of geometry.h), the kernel run through
+ * the metric runner in each case, the response constraints' margins, and the weighted sum of
+ * the terms (combined over the cases) with the penalties. The objective file is read by
+ * objective_file.c and objective_sections.c, the accessors are objective_access.c's. Depends
+ * on objective_impl.h, design.h, geometry.h (the margins and the petal's mass), kernel.h
  * (sb_run_metrics). */
 #include "sabot/objective.h"
 
@@ -13,142 +14,6 @@
 #include "opt/objective_impl.h"
 #include "sabot/geometry.h"
 #include "sabot/kernel.h"
-
-const char *sb_eval_status_name(sb_eval_status s)
-{
-    switch (s) {
-    case SB_EVAL_OK:
-        return "ok";
-    case SB_EVAL_INFEASIBLE:
-        return "infeasible";
-    case SB_EVAL_FAILURE:
-        return "kernel-failure";
-    }
-    return "?";
-}
-
-/* ---- accessors ---- */
-
-const char *sb_objective_name(const sb_objective *o)
-{
-    return o->name;
-}
-const char *sb_objective_path(const sb_objective *o)
-{
-    return o->path;
-}
-const char *sb_objective_base_path(const sb_objective *o)
-{
-    return o->base_path;
-}
-const sb_design *sb_objective_base(const sb_objective *o)
-{
-    return &o->base;
-}
-size_t sb_objective_nvars(const sb_objective *o)
-{
-    return o->nvars;
-}
-const char *sb_objective_var_key(const sb_objective *o, size_t i)
-{
-    return i < o->nvars ? o->keys[i] : "";
-}
-void sb_objective_var_bounds(const sb_objective *o, size_t i, double *lower, double *upper,
-                             double *initial)
-{
-    if (lower) *lower = o->lo[i];
-    if (upper) *upper = o->hi[i];
-    if (initial) *initial = o->init[i];
-}
-void sb_objective_base_x(const sb_objective *o, double *x)
-{
-    for (size_t i = 0; i < o->nvars; i++)
-        if (sb_design_get_number(&o->base, o->keys[i], &x[i])) x[i] = NAN;
-}
-size_t sb_objective_nmetrics(const sb_objective *o)
-{
-    return o->nmetrics;
-}
-const char *sb_objective_metric_name(const sb_objective *o, size_t i)
-{
-    return i < o->nmetrics ? o->mnames[i] : "";
-}
-int sb_objective_metric_index(const sb_objective *o, const char *name)
-{
-    for (size_t i = 0; i < o->nmetrics; i++)
-        if (!strcmp(o->mnames[i], name)) return (int)i;
-    return -1;
-}
-size_t sb_objective_nterms(const sb_objective *o)
-{
-    return o->nterms;
-}
-void sb_objective_term(const sb_objective *o, size_t i, int *metric, double *weight, double *scale,
-                       int *has_not_reached, double *not_reached)
-{
-    const term_def *t = &o->terms[i];
-    if (metric) *metric = t->metric;
-    if (weight) *weight = t->weight;
-    if (scale) *scale = t->scale;
-    if (has_not_reached) *has_not_reached = t->has_nr;
-    if (not_reached) *not_reached = t->nr;
-}
-int sb_objective_term_for(const sb_objective *o, const char *metric, double *scale,
-                          int *has_not_reached, double *not_reached)
-{
-    int m = sb_objective_metric_index(o, metric);
-    for (size_t i = 0; m >= 0 && i < o->nterms; i++)
-        if (o->terms[i].metric == m) {
-            sb_objective_term(o, i, NULL, NULL, scale, has_not_reached, not_reached);
-            return 1;
-        }
-    return 0;
-}
-double sb_objective_penalty_infeasible(const sb_objective *o)
-{
-    return o->pen_infeasible;
-}
-double sb_objective_penalty_failure(const sb_objective *o)
-{
-    return o->pen_failure;
-}
-size_t sb_objective_ncons(const sb_objective *o)
-{
-    return o->ncons;
-}
-const char *sb_objective_con_name(const sb_objective *o, size_t i)
-{
-    return i < o->ncons ? o->cons[i].name : "";
-}
-double sb_objective_con_scale(const sb_objective *o, size_t i)
-{
-    return i < o->ncons ? o->cons[i].scale : 1;
-}
-double sb_objective_con_tol(const sb_objective *o)
-{
-    return o->con_tol;
-}
-const sb_method *sb_objective_method(const sb_objective *o)
-{
-    return &o->method;
-}
-sb_method *sb_objective_method_mut(sb_objective *o)
-{
-    return &o->method;
-}
-const char *sb_objective_text(const sb_objective *o)
-{
-    return o->text;
-}
-const char *sb_objective_base_text(const sb_objective *o)
-{
-    return o->base_text ? o->base_text : "";
-}
-void sb_objective_set_runner(sb_objective *o, sb_metric_runner fn, void *user_data)
-{
-    o->runner = fn ? fn : sb_objective_default_runner;
-    o->runner_ud = user_data;
-}
 
 /* ---- evaluation ---- */
 
@@ -194,6 +59,8 @@ static int fill_margins(const sb_objective *o, const sb_margins *ms, double m, d
                 v -= o->min_wall;
                 if (!(v >= -ms->tol)) geo_ok = 0;
             }
+            break;
+        case CON_RESPONSE: /* from the run's metrics (fill_responses) */
             break;
         }
         margins[i] = v;
@@ -300,6 +167,51 @@ static void set_geometric_infeasible(const sb_objective *o, const sb_design *d,
     set_infeasible(o, ev, e2);
 }
 
+/* The kernel's metrics of the design d in every case, case c into metrics + c nbase. A
+ * failure names its case when there are several. */
+static int run_cases(const sb_objective *o, const sb_design *d, double *metrics, int *reached,
+                     char *err, size_t errlen)
+{
+    for (size_t c = 0; c < o->ncases; c++) {
+        sb_design dc = *d;
+        char e2[SB_REASON_MAX - 64] = "";
+        int st = obj_apply_case(o, c, &dc, e2, sizeof e2);
+        if (!st)
+            st = o->runner(&dc, o->base_names, o->nbase, metrics + c * o->nbase,
+                           reached + c * o->nbase, e2, sizeof e2, o->runner_ud);
+        if (st) {
+            if (o->ncases > 1)
+                snprintf(err, errlen, "case %s: %s", o->cases[c].name, e2);
+            else
+                snprintf(err, errlen, "%s", e2);
+            return st;
+        }
+    }
+    return SB_OK;
+}
+
+/* A metric of case c as a constraint or term counts it: its value, or the stated value when
+ * the kernel reports it not reached (NAN when neither). */
+static double counted(const sb_objective *o, size_t c, int m, const double *metrics,
+                      const int *reached, int has_nr, double nr)
+{
+    size_t k = c * o->nbase + (size_t)m;
+    if (reached[k]) return metrics[k];
+    return has_nr ? nr : NAN;
+}
+
+/* The margins of the response constraints from the run's metrics. */
+static void fill_responses(const sb_objective *o, const double *metrics, const int *reached,
+                           double *margins)
+{
+    for (size_t i = 0; i < o->ncons; i++) {
+        const con_def *c = &o->cons[i];
+        if (c->kind != CON_RESPONSE) continue;
+        double v = counted(o, (size_t)c->cas, c->metric, metrics, reached, c->has_nr, c->nr);
+        margins[i] = c->upper ? c->bound - v : v - c->bound;
+    }
+}
+
 int sb_objective_evaluate(sb_eval *ev, void *user_data)
 {
     const sb_objective *o = user_data;
@@ -329,13 +241,11 @@ int sb_objective_evaluate(sb_eval *ev, void *user_data)
         set_infeasible(o, ev, why);
         return SB_OK;
     }
-    e2[0] = '\0';
-    int st = o->runner(&d, o->mnames, o->nmetrics, ev->metrics, ev->reached, e2, sizeof e2,
-                       o->runner_ud);
+    int st = run_cases(o, &d, ev->metrics, ev->reached, e2, sizeof e2);
     /* the mass margins: the kernel's own mass when it ran (it built the section), so the
      * evaluation builds the petal once; another runner's, or a failed run: built here */
     double m = NAN;
-    int im = sb_objective_metric_index(o, "mass_kg");
+    int im = obj_base_index(o, "mass_kg");
     if (st == SB_OK && o->runner == sb_objective_default_runner && im >= 0 && ev->reached[im])
         m = ev->metrics[im];
     if (!isfinite(m)) m = petal_mass_of(&d, &ms);
@@ -347,6 +257,7 @@ int sb_objective_evaluate(sb_eval *ev, void *user_data)
                  e2[0] ? e2 : "no reason given");
         return SB_OK;
     }
+    fill_responses(o, ev->metrics, ev->reached, ev->margins);
     double f = 0;
     if (sb_objective_value(o, ev->metrics, ev->reached, &f, ev->reason, sizeof ev->reason)) {
         ev->status = SB_EVAL_FAILURE;
@@ -374,27 +285,39 @@ int sb_objective_metric_value(const sb_objective *o, const char *metric, const d
     return SB_OK;
 }
 
-int sb_objective_value(const sb_objective *o, const double *metrics, const int *reached, double *f,
-                       char *why, size_t whylen)
+/* The weighted sum of the terms in case c. */
+static int case_value(const sb_objective *o, size_t c, const double *metrics, const int *reached,
+                      double *f, char *why, size_t whylen)
 {
     double sum = 0;
     for (size_t i = 0; i < o->nterms; i++) {
         const term_def *t = &o->terms[i];
-        double v = metrics[t->metric];
-        if (!reached[t->metric]) {
-            if (!t->has_nr)
-                return sb_fail(why, whylen, SB_ERR_SOLVER,
-                               "metric %s not reached and the objective states no "
-                               "if_not_reached",
-                               o->mnames[t->metric]);
-            v = t->nr;
-        }
+        size_t k = c * o->nbase + (size_t)t->metric;
+        if (!reached[k] && !t->has_nr)
+            return sb_fail(why, whylen, SB_ERR_SOLVER,
+                           "metric %s not reached and the objective states no if_not_reached",
+                           o->mnames[k]);
+        double v = counted(o, c, t->metric, metrics, reached, t->has_nr, t->nr);
         if (!isfinite(v))
-            return sb_fail(why, whylen, SB_ERR_SOLVER, "metric %s is not finite",
-                           o->mnames[t->metric]);
+            return sb_fail(why, whylen, SB_ERR_SOLVER, "metric %s is not finite", o->mnames[k]);
         sum += t->weight * v / t->scale;
     }
     *f = sum;
+    return SB_OK;
+}
+
+int sb_objective_value(const sb_objective *o, const double *metrics, const int *reached, double *f,
+                       char *why, size_t whylen)
+{
+    double total = 0, worst = -INFINITY;
+    for (size_t c = 0; c < o->ncases; c++) {
+        double fc = 0;
+        int st = case_value(o, c, metrics, reached, &fc, why, whylen);
+        if (st) return st;
+        total += fc;
+        worst = fmax(worst, fc);
+    }
+    *f = o->combine == COMBINE_WORST ? worst : total / (double)o->ncases;
     return SB_OK;
 }
 

@@ -1,6 +1,7 @@
-/* objective_file.c: the objective-file parser (sb_objective_load, see objective.h) and the
- * variables a parameter study sets in place of the file's (sb_objective_set_variables). The
- * fixed-shape sections (method, constraints, penalties, pareto, the rows of variables and
+/* objective_file.c: the objective-file parser (sb_objective_load, see objective.h): name,
+ * base design, fixed (any design key, as text), variables, objective terms, penalties,
+ * constraints, method and pareto; evaluate and response_constraints are objective_sections.c's.
+ * The fixed-shape sections (method, constraints, penalties, pareto, the rows of variables and
  * objective terms) are key tables read by core/keytable.h; the method's NLopt algorithm is
  * checked through optimizer.h (sb_algo_check); the constraints registered are the mass bounds
  * and the geometric margins of geometry.h. Depends on objective_impl.h, keytable.h,
@@ -30,7 +31,7 @@ static int is_separation_metric(const char *m)
     return starts_with(m, "separation_");
 }
 
-static int add_con(sb_objective *o, con_kind k, const char *name, double bound, double scale)
+int obj_add_con(sb_objective *o, con_kind k, const char *name, double bound, double scale)
 {
     if (o->ncons >= OBJ_MAX_CONS) return SB_ERR_INPUT;
     con_def *c = &o->cons[o->ncons++];
@@ -46,7 +47,7 @@ static int add_con(sb_objective *o, con_kind k, const char *name, double bound, 
 /* A geometric margin of sb_petal_margins, under its name there. */
 static int add_geo(sb_objective *o, const sb_margins *names, sb_margin_id id, double scale)
 {
-    int st = add_con(o, CON_GEOMETRIC, names->m[id].name, 0, scale);
+    int st = obj_add_con(o, CON_GEOMETRIC, names->m[id].name, 0, scale);
     if (st) return st;
     o->cons[o->ncons - 1].margin = id;
     o->cons[o->ncons - 1].geometric = 1;
@@ -144,8 +145,9 @@ static const sb_key root_keys[] = {
     SB_KEY_STRING("base_design", root_fields, base_design, SB_KEY_REQUIRED,
                   "design file, relative to this file's folder"),
 };
-static const char *const root_sections[] = {"fixed",       "variables", "objective", "penalties",
-                                            "constraints", "method",    "pareto",    NULL};
+static const char *const root_sections[] = {
+    "fixed",  "variables", "objective", "penalties", "constraints", "response_constraints",
+    "method", "pareto",    "evaluate",  NULL};
 static const sb_keytable root_table = {root_keys, SB_NKEYS(root_keys), root_sections};
 
 static int parse_variables(sb_objective *o, sb_ynode root, char *err, size_t errlen)
@@ -213,7 +215,7 @@ static int parse_objective_terms(sb_objective *o, sb_ynode root, char *err, size
     if (st) return st;
     o->obj_line = sb_ynode_line(obj);
     o->obj_col = sb_ynode_col(obj);
-    st = sb_ymap_check_keys(obj, o->mnames, "objective", err, errlen);
+    st = sb_ymap_check_keys(obj, o->base_names, "objective", err, errlen);
     if (st) return st;
     size_t n = sb_ymap_len(obj);
     if (n == 0 || n > OBJ_MAX_TERMS)
@@ -235,7 +237,7 @@ static int parse_objective_terms(sb_objective *o, sb_ynode root, char *err, size
         st = sb_keytable_apply(vn, &term_table, ctx, &row, present, err, errlen);
         if (st) return st;
         term_def *t = &o->terms[i];
-        t->metric = sb_objective_metric_index(o, m);
+        t->metric = obj_base_index(o, m);
         t->weight = row.weight;
         t->scale = row.scale;
         if (!(t->scale > 0))
@@ -279,10 +281,10 @@ static int parse_constraints(sb_objective *o, sb_ynode root, char *err, size_t e
     o->min_wall = cf.min_wall;
     o->con_tol = cf.tol;
     /* mass margins, scaled by their bounds (relative margins) */
-    if (pmin > 0) add_con(o, CON_PETAL_MIN, "petal_mass_min_kg", pmin, pmin);
-    if (pmax > 0) add_con(o, CON_PETAL_MAX, "petal_mass_max_kg", pmax, pmax);
-    if (smin > 0) add_con(o, CON_SABOT_MIN, "sabot_mass_min_kg", smin, smin);
-    if (smax > 0) add_con(o, CON_SABOT_MAX, "sabot_mass_max_kg", smax, smax);
+    if (pmin > 0) obj_add_con(o, CON_PETAL_MIN, "petal_mass_min_kg", pmin, pmin);
+    if (pmax > 0) obj_add_con(o, CON_PETAL_MAX, "petal_mass_max_kg", pmax, pmax);
+    if (smin > 0) obj_add_con(o, CON_SABOT_MIN, "sabot_mass_min_kg", smin, smin);
+    if (smax > 0) obj_add_con(o, CON_SABOT_MAX, "sabot_mass_max_kg", smax, smax);
     /* geometric margins (mm, geometry.h), scaled by the base design's wall thickness */
     const sb_geometry *g = &o->base.geom;
     double wall = (g->R_b - g->r_p) * SB_MM_PER_M;
@@ -339,23 +341,26 @@ static int parse_method(sb_objective *o, sb_ynode root, char *err, size_t errlen
     return SB_OK;
 }
 
+/* fixed: any key of a design file (numbers, booleans, enums such as run.mode), set on the base
+ * design as a design file would set it. */
 static int parse_fixed(sb_objective *o, sb_ynode root, char *err, size_t errlen)
 {
     sb_ynode f = sb_ymap_get(root, "fixed");
     if (!sb_ynode_present(f)) return SB_OK;
     if (!sb_ynode_is_map(f))
         return sb_yerr(f, "fixed", err, errlen, "expected a map of design keys to values");
-    int st = sb_ymap_check_keys(f, sb_design_number_keys(), "fixed", err, errlen);
+    int st = sb_ymap_check_keys(f, sb_design_keys(), "fixed", err, errlen);
     if (st) return st;
     for (size_t i = 0; i < sb_ymap_len(f); i++) {
         sb_ynode kn, vn;
         const char *key = sb_ymap_key_at(f, i, &kn, &vn);
-        double v = 0;
-        st = sb_yget_number(f, key, "fixed", -INFINITY, INFINITY, &v, err, errlen);
-        if (st) return st;
+        const char *text = sb_ynode_scalar(vn);
+        if (!text || !*text)
+            return sb_yerr(vn, "fixed", err, errlen, "%s: expected a value, found %s", key,
+                           sb_ynode_kind(vn));
         char e2[512];
-        if (sb_design_set_number(&o->base, key, v, e2, sizeof e2))
-            return sb_yerr(vn, "fixed", err, errlen, "%s: %s", key, e2);
+        if (sb_design_set_text(&o->base, key, text, e2, sizeof e2))
+            return sb_yerr(vn, "fixed", err, errlen, "%s", e2);
     }
     char e2[1024];
     if (sb_design_validate(&o->base, e2, sizeof e2))
@@ -409,13 +414,15 @@ static int parse(sb_objective *o, sb_yaml_doc *doc, char *err, size_t errlen)
             return sb_yerr(fx, "fixed", err, errlen,
                            "%s is also a free variable (allowed: one or the other)", o->keys[i]);
     }
-    st = parse_objective_terms(o, root, err, errlen);
+    st = obj_parse_evaluate(o, root, err, errlen);
+    if (!st) st = parse_objective_terms(o, root, err, errlen);
     if (st) return st;
     sb_ynode pen;
     st = sb_ymap_require_map(root, "penalties", "", &pen, err, errlen);
     if (st) return st;
     st = sb_keytable_apply(pen, &penalty_table, "penalties", o, NULL, err, errlen);
     if (!st) st = parse_constraints(o, root, err, errlen);
+    if (!st) st = obj_parse_responses(o, root, err, errlen);
     if (!st) st = parse_method(o, root, err, errlen);
     return st;
 }
@@ -429,9 +436,9 @@ static int load_common(const char *text, const char *name, const char *dir, sb_o
     snprintf(o->path, sizeof o->path, "%s", name);
     snprintf(o->dir, sizeof o->dir, "%s", dir);
     sb_stem(name, o->name, sizeof o->name);
-    o->mnames = sb_metric_names();
-    while (o->mnames[o->nmetrics])
-        o->nmetrics++;
+    o->base_names = sb_metric_names();
+    while (o->base_names[o->nbase])
+        o->nbase++;
     o->runner = sb_objective_default_runner;
     o->text = malloc(strlen(text) + 1);
     if (!o->text) {
@@ -474,29 +481,7 @@ void sb_objective_free(sb_objective *obj)
     if (!obj) return;
     free(obj->text);
     free(obj->base_text);
+    free(obj->mnames);
+    free(obj->mnames_buf);
     free(obj);
-}
-
-int sb_objective_set_variables(sb_objective *obj, size_t n, const char *const *keys,
-                               const double *lower, const double *upper, char *err, size_t errlen)
-{
-    if (n == 0 || n > OBJ_MAX_VARS)
-        return sb_fail(err, errlen, SB_ERR_INPUT, "%zu variables (allowed: 1 .. %d)", n,
-                       OBJ_MAX_VARS);
-    for (size_t i = 0; i < n; i++) {
-        double b;
-        if (sb_design_get_number(&obj->base, keys[i], &b))
-            return sb_fail(err, errlen, SB_ERR_INPUT, "%s: not a numeric design parameter",
-                           keys[i]);
-        if (!(upper[i] > lower[i]))
-            return sb_fail(err, errlen, SB_ERR_INPUT,
-                           "%s: upper %g is not above lower %g (allowed: lower < upper)", keys[i],
-                           upper[i], lower[i]);
-        snprintf(obj->keys[i], KEY_MAX, "%s", keys[i]);
-        obj->lo[i] = lower[i];
-        obj->hi[i] = upper[i];
-        obj->init[i] = b < lower[i] ? lower[i] : (b > upper[i] ? upper[i] : b);
-    }
-    obj->nvars = n;
-    return SB_OK;
 }

@@ -1,21 +1,27 @@
 /* objective_impl.h: the private model of an objective (struct sb_objective: its variables,
- * terms, penalties and constraints) shared by the two files of src/opt/ that build and use it:
- * objective_file.c (the objective-file parser) and objective.c (the accessors and the
- * evaluation of one design point). Not installed: nothing outside those files includes it.
- * Depends on objective.h, design.h, geometry.h (sb_margin_id). */
+ * terms, penalties, constraints and evaluation cases) shared by the files of src/opt/ that
+ * build and use it: objective_file.c (the objective-file parser), objective_sections.c (the
+ * parsers of its evaluate and response_constraints sections) and objective.c (the accessors and
+ * the evaluation of one design point). Not installed: nothing outside those files includes it.
+ * Depends on objective.h, design.h, geometry.h (sb_margin_id), yamlutil.h (sb_ynode). */
 #ifndef SB_OBJECTIVE_IMPL_H
 #define SB_OBJECTIVE_IMPL_H
 
 #include <string.h>
 
+#include "core/yamlutil.h"
 #include "sabot/design.h"
 #include "sabot/geometry.h"
 #include "sabot/objective.h"
 
 #define OBJ_MAX_VARS 64
 #define OBJ_MAX_TERMS 32
-#define OBJ_MAX_CONS 16
+#define OBJ_MAX_CONS 96
+#define OBJ_MAX_CASES 8
+#define OBJ_MAX_CASE_KEYS 16
 #define KEY_MAX 96
+#define CASE_NAME_MAX 32
+#define TEXT_MAX 64
 
 static inline int starts_with(const char *s, const char *p)
 {
@@ -27,17 +33,33 @@ typedef enum {
     CON_PETAL_MAX,
     CON_SABOT_MIN,
     CON_SABOT_MAX,
-    CON_GEOMETRIC /* a margin of sb_petal_margins (geometry.h) */
+    CON_GEOMETRIC, /* a margin of sb_petal_margins (geometry.h) */
+    CON_RESPONSE   /* a bound on a metric of the run (response_constraints) */
 } con_kind;
 
 typedef struct con_def {
     con_kind kind;
     sb_margin_id margin; /* CON_GEOMETRIC */
-    char name[48];
-    double bound; /* mass bounds, kg */
+    char name[KEY_MAX + CASE_NAME_MAX + 8];
+    double bound; /* mass bounds, kg; a response's bound, in its metric's units */
     double scale;
     int geometric;
+    /* CON_RESPONSE: the metric (index in the kernel's list), the case, upper (1: v <= bound)
+     * or lower (0: v >= bound), the value counted when the metric is not reached */
+    int metric, cas, upper, has_nr;
+    double nr;
 } con_def;
+
+/* One evaluation case: settings (design keys of the run's conditions, as text) applied on top
+ * of the design at x. An objective has at least one (the design as it is). */
+typedef struct case_def {
+    char name[CASE_NAME_MAX];
+    size_t nset;
+    char keys[OBJ_MAX_CASE_KEYS][KEY_MAX];
+    char texts[OBJ_MAX_CASE_KEYS][TEXT_MAX];
+} case_def;
+
+typedef enum { COMBINE_MEAN = 0, COMBINE_WORST = 1 } combine_kind;
 
 typedef struct term_def {
     int metric;
@@ -55,8 +77,16 @@ struct sb_objective {
     size_t nvars;
     char keys[OBJ_MAX_VARS][KEY_MAX];
     double lo[OBJ_MAX_VARS], hi[OBJ_MAX_VARS], init[OBJ_MAX_VARS];
-    const char *const *mnames;
+    /* the kernel's metrics (nbase) and the recorded ones: the same names with one case, else
+     * METRIC@CASE for every case in turn (nmetrics = nbase * ncases) */
+    const char *const *base_names;
+    size_t nbase;
+    const char **mnames;
+    char *mnames_buf;
     size_t nmetrics;
+    size_t ncases;
+    case_def cases[OBJ_MAX_CASES];
+    combine_kind combine;
     size_t nterms;
     term_def terms[OBJ_MAX_TERMS];
     double pen_infeasible, pen_failure;
@@ -71,5 +101,18 @@ struct sb_objective {
     char *text, *base_text;
     int obj_line, obj_col; /* the objective section, for messages */
 };
+
+/* objective_file.c: registers a constraint (SB_ERR_INPUT when the table is full). */
+int obj_add_con(sb_objective *o, con_kind k, const char *name, double bound, double scale);
+/* The index of a kernel metric in base_names, -1 if absent. */
+int obj_base_index(const sb_objective *o, const char *name);
+
+/* objective_sections.c: the evaluate section (the cases and how they combine; one case, the
+ * design as it is, when absent), then the recorded metric names; and the response_constraints
+ * section (after the cases). Located errors as every parser. */
+int obj_parse_evaluate(sb_objective *o, sb_ynode root, char *err, size_t errlen);
+int obj_parse_responses(sb_objective *o, sb_ynode root, char *err, size_t errlen);
+/* Sets case c's settings on d (the design at a point). */
+int obj_apply_case(const sb_objective *o, size_t c, sb_design *d, char *err, size_t errlen);
 
 #endif
