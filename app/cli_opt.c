@@ -50,12 +50,64 @@ static int bad_usage(const char *cmd, const char *what, const char *usage)
     return 2;
 }
 
+/* The best point's variables, each marked when at a bound, and its metrics. */
+static void print_best_point(const sb_study_result *r)
+{
+    for (size_t i = 0; i < r->nvars; i++) {
+        const char *side = "";
+        for (size_t b = 0; b < r->nat_bounds; b++)
+            if (!strcmp(r->at_bound_vars[b], r->var_names[i]))
+                side = strcmp(r->at_bound_sides[b], "upper") ? "  (at its lower bound)"
+                                                             : "  (at its upper bound)";
+        printf("  %-30s %.10g%s\n", r->var_names[i], r->best_x[i], side);
+    }
+    if (!r->has_best) return;
+    printf("%-26s\n", "metrics of the best design");
+    for (size_t i = 0; i < r->nmetrics; i++) {
+        if (r->metric_not_reached[i])
+            printf("  %-30s not reached\n", r->metric_names[i]);
+        else if (isfinite(r->metrics[i]))
+            printf("  %-30s %.6g\n", r->metric_names[i], r->metrics[i]);
+        else
+            printf("  %-30s not computed\n", r->metric_names[i]);
+    }
+    if (isfinite(r->coeffs[0]))
+        printf("%-26s C_D %.4f, C_L %.4f, C_M %.4f (seated)\n", "coefficients", r->coeffs[0],
+               r->coeffs[1], r->coeffs[2]);
+}
+
+/* What to know before trusting the answer: bounds, active constraints, flatness, failures,
+ * NLopt's result in words, and what drives the objective (its sensitivities). */
+static void print_diagnostics(const sb_study_result *r)
+{
+    if (r->nactive) {
+        printf("%-26s", "active constraints");
+        for (size_t i = 0; i < r->nactive; i++)
+            printf("%s %s (%s)", i ? "," : "", r->active_constraints[i], r->active_kinds[i]);
+        putchar('\n');
+    }
+    if (r->flat) printf("%-26s every evaluation gave the same objective: not an optimum\n", "FLAT");
+    if (r->failed_fraction > 0 || r->infeasible_fraction > 0)
+        printf("%-26s %.0f %% kernel failures, %.0f %% infeasible\n", "failed / infeasible",
+               100 * r->failed_fraction, 100 * r->infeasible_fraction);
+    if (r->nlopt_result) printf("%-26s %s\n", "nlopt result", r->nlopt_result);
+    if (r->nlopt_explained && *r->nlopt_explained) printf("%-26s %s\n", "", r->nlopt_explained);
+    if (r->sensitivity_objective) {
+        printf("%-26s\n", "d objective / d variable");
+        for (size_t i = 0; i < r->nvars; i++)
+            printf("  %-30s %.4g\n", r->var_names[i], r->sensitivity_objective[i]);
+    }
+}
+
 static void print_summary(const sb_study_result *r, const char *dir)
 {
     printf("%-26s %s\n", "study", r->study);
+    printf("%-26s %s\n", "status", r->status ? r->status : "");
     printf("%-26s %s\n", "objective file", r->objective_file);
     printf("%-26s %s\n", "base design", r->base_design);
-    if (r->algorithm) printf("%-26s %s\n", "algorithm", r->algorithm);
+    if (r->algorithm)
+        printf("%-26s %s%s%s\n", "algorithm", r->algorithm, r->strategy ? ", strategy " : "",
+               r->strategy ? r->strategy : "");
     if (r->algorithm_note && *r->algorithm_note) printf("%-26s %s\n", "", r->algorithm_note);
     printf("%-26s %lld (%lld kernel failures, %lld infeasible)\n", "evaluations",
            (long long)r->evaluations, (long long)r->failures, (long long)r->infeasible_points);
@@ -67,22 +119,13 @@ static void print_summary(const sb_study_result *r, const char *dir)
                isfinite(r->max_constraint_violation) ? r->max_constraint_violation : 0.0);
     else
         printf("%-26s none\n", "best objective");
-    for (size_t i = 0; i < r->nvars; i++)
-        printf("  %-24s %.10g\n", r->var_names[i], r->best_x[i]);
-    if (r->has_best) {
-        printf("%-26s\n", "metrics of the best design");
-        for (size_t i = 0; i < r->nmetrics; i++) {
-            if (!r->metric_not_reached[i] && isfinite(r->metrics[i]))
-                printf("  %-24s %.6g\n", r->metric_names[i], r->metrics[i]);
-            else
-                printf("  %-24s not reached\n", r->metric_names[i]);
-        }
-    }
+    print_best_point(r);
     if (r->front_points >= 0)
         printf("%-26s %lld non-dominated designs (pareto.csv)\n", "front",
                (long long)r->front_points);
-    if (r->nlopt_result) printf("%-26s %s\n", "nlopt result", r->nlopt_result);
-    printf("%-26s %.2f s%s\n", "wall time", r->wall_time_s, r->interrupted ? " (interrupted)" : "");
+    print_diagnostics(r);
+    printf("%-26s %.2f s of evaluations, %.2f s elapsed%s\n", "wall time", r->wall_time_s,
+           r->elapsed_s, r->interrupted ? " (interrupted)" : "");
     printf("%-26s %s\n", "written to", dir);
 }
 
@@ -214,29 +257,30 @@ int sb_cli_pareto(int argc, char **argv)
     return single_study(argc, argv, SB_STUDY_PARETO);
 }
 
-/* The campaign's table on stdout: one line per study with a result. */
+/* The campaign's table on stdout: one line per study with a result, every value under its
+ * header. */
 static void print_campaign_table(const sb_campaign *c, const char *dir)
 {
     int any = 0;
+    const char *fmt = "%-26s %-10s %-12s %-12s %-12s %11s %8s %9s %6s\n";
     for (size_t i = 0; i < sb_campaign_nstudies(c); i++) {
         const sb_study_result *r = sb_campaign_study_result(c, i);
         if (!r) continue;
         if (!any)
-            printf("%-28s %-10s %-12s %-14s %-14s %s\n", "study", "kind", "status", "objective",
-                   "baseline", "evaluations");
+            printf(fmt, "study", "kind", "status", "objective", "baseline", "evaluations",
+                   "failures", "at bounds", "active");
         any = 1;
-        char fs[32] = "none", bs[32] = "none";
+        char fs[32] = "none", bs[32] = "none", ev[32], fl[32], nb[32], na[32];
         if (isfinite(r->objective)) snprintf(fs, sizeof fs, "%.6g", r->objective);
         if (isfinite(r->baseline_objective)) snprintf(bs, sizeof bs, "%.6g", r->baseline_objective);
-        const char *status = r->interrupted ? "interrupted"
-                             : r->failed    ? "failed"
-                             : r->feasible  ? "ok"
-                                            : "infeasible";
-        printf("%-28s %-10s %-12s %-14s %-14s %-12lld %lld\n", sb_campaign_study_name(c, i),
-               sb_study_kind_name(r->kind), status, fs, bs, (long long)r->evaluations,
-               (long long)r->failures);
+        snprintf(ev, sizeof ev, "%lld", (long long)r->evaluations);
+        snprintf(fl, sizeof fl, "%lld", (long long)r->failures);
+        snprintf(nb, sizeof nb, "%zu", r->nat_bounds);
+        snprintf(na, sizeof na, "%zu", r->nactive);
+        printf(fmt, sb_campaign_study_name(c, i), sb_study_kind_name(r->kind),
+               r->status ? r->status : "", fs, bs, ev, fl, nb, na);
     }
-    if (any) printf("written to %s (campaign.csv, one folder per study)\n", dir);
+    if (any) printf("written to %s (campaign.csv, campaign.md, one folder per study)\n", dir);
 }
 
 /* About 80 lines: one branch per command-line option, then the run (threads or MPI). */

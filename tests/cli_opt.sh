@@ -21,8 +21,10 @@ bad() { fail=$((fail + 1)); echo "FAIL - $1 [$(stamp)]"; }
 check() { if eval "$2"; then ok "$1"; else bad "$1"; fi; }
 SANITIZED=${SABOT_SANITIZED:-0}
 
-# a JSON number field of a pretty-printed summary (first match)
+# a JSON number field of a pretty-printed summary (first match; jlast: the last, the top-level
+# counts come after the per-start ones)
 jnum() { sed -n "s/^ *\"$2\": \([-0-9.eE+]*\),\{0,1\}$/\1/p" "$1" | head -1; }
+jlast() { sed -n "s/^ *\"$2\": \([-0-9.eE+]*\),\{0,1\}$/\1/p" "$1" | tail -1; }
 # 1 when |a - b| <= rtol * |b|
 close() { awk -v a="$1" -v b="$2" -v r="$3" 'BEGIN { d = a - b; if (d < 0) d = -d; m = b < 0 ? -b : b; exit !(a != "" && b != "" && d <= r * m) }'; }
 
@@ -41,7 +43,7 @@ objective:
   separation_distance_m: {weight: 1, scale: 1, if_not_reached: 6}
 penalties: {infeasible: 100, kernel_failure: 100}
 constraints: {petal_mass_min_kg: 0.011, petal_mass_max_kg: 0.017, sabot_mass_max_kg: 0.048}
-method: {algorithm: LN_COBYLA, maxeval: 12, initial_step: 0.2, seed: 1}
+method: {algorithm: LN_COBYLA, sample_points: 8, polish: 2, maxeval: 12, initial_step: 0.2, seed: 1}
 pareto: {points: 2}
 EOF
 
@@ -59,10 +61,11 @@ check "optimised objective $f is below the baseline's $f0" \
 check "summary names nlopt_result, algorithm, evaluations, seed, wall_time_s, interrupted" \
     "grep -q '\"nlopt_result\": \"' $T/o1/summary.json && grep -q '\"algorithm\": \"LN_COBYLA\"' $T/o1/summary.json && grep -q '\"evaluations\": 1[0-9]*' $T/o1/summary.json && grep -q '\"seed\": 1' $T/o1/summary.json && grep -q '\"wall_time_s\"' $T/o1/summary.json && grep -q '\"interrupted\": false' $T/o1/summary.json"
 check "history.csv: header with variables, metrics, margins, status" \
-    "head -1 $T/o1/history.csv | grep -q '^eval,start,start_eval,geometry.scoop.position_mm,geometry.cavity.amplitude_mm,mass.petal_mass_kg,contact_time_s,.*,objective,margin_petal_mass_min_kg,.*,feasible,status,reason$'"
+    "head -1 $T/o1/history.csv | grep -q '^eval,start,start_eval,stage,geometry.scoop.position_mm,geometry.cavity.amplitude_mm,mass.petal_mass_kg,contact_time_s,.*,separation_distance_m_reached,.*objective,margin_petal_mass_min_kg,.*,feasible,status,reason$'"
 nrows=$(($(wc -l <"$T/o1/history.csv") - 1))
-nev=$(jnum "$T/o1/summary.json" evaluations)
-check "history.csv: baseline + $nev evaluations + re-evaluation = $nrows rows" "[ $nrows -eq $((nev + 2)) ]"
+nev=$(jlast "$T/o1/summary.json" evaluations)
+check "history.csv: baseline + $nev evaluations (8 sample points, 2 polishes) + re-evaluation + 6 sensitivity points = $nrows rows" "[ $nrows -eq $((nev + 8)) ] && [ \$(grep -c ',sample,' $T/o1/history.csv) -eq 8 ] && [ \$(grep -c ',sensitivity,' $T/o1/history.csv) -eq 6 ]"
+check "history.csv: no string in a numeric column (not reached: an empty cell and its flag)" "! grep -q not_reached $T/o1/history.csv"
 check "history.csv: no timing column" "! head -1 $T/o1/history.csv | grep -qiE 'wall_time|elapsed|clock|seconds'"
 # best.yaml reproduces the reported metrics
 "$SABOT" run "$T/o1/best.yaml" --json >"$T/run.json" 2>/dev/null
@@ -109,7 +112,7 @@ rc=$?
 check "--force overwrites; --json prints the summary" "[ $rc -eq 0 ] && grep -q '\"nlopt_result\"' $T/o1.json && cmp -s $T/o1/history.csv $T/o2/history.csv"
 
 # a bound-only algorithm is wrapped in AUGLAG, and says so
-sed 's/algorithm: LN_COBYLA, maxeval: 12/algorithm: LN_BOBYQA, maxeval: 10/' "$T/small.yaml" >"$T/bobyqa.yaml"
+sed 's/algorithm: LN_COBYLA,/algorithm: LN_BOBYQA,/' "$T/small.yaml" >"$T/bobyqa.yaml"
 "$SABOT" optimize "$T/bobyqa.yaml" --out "$T/ob" --quiet >/dev/null 2>&1
 check "LN_BOBYQA runs inside AUGLAG and the summary says so" \
     "grep -q '\"algorithm\": \"AUGLAG(LN_BOBYQA)\"' $T/ob/summary.json && grep -q '\"wrapped_in_auglag\": true' $T/ob/summary.json"
@@ -133,7 +136,7 @@ check "missing objective file: exit 2" "[ $? -eq 2 ] && [ ! -e $T/bad3 ]"
 check "unknown option: exit 2" "[ $? -eq 2 ] && grep -q 'allowed' $T/e"
 
 # SIGINT stops the run and still writes it, marked interrupted
-sed 's/algorithm: LN_COBYLA, maxeval: 12/algorithm: GN_ISRES, maxeval: 5000/' "$T/small.yaml" >"$T/long.yaml"
+sed 's/^method: .*/method: {algorithm: GN_ISRES, maxeval: 5000, seed: 1}/' "$T/small.yaml" >"$T/long.yaml"
 "$SABOT" optimize "$T/long.yaml" --out "$T/oi" --quiet >/dev/null 2>&1 &
 pid=$!
 sleep $([ "$SANITIZED" = 1 ] && echo 6 || echo 1.5)
@@ -149,11 +152,11 @@ check "SIGINT: summary marked interrupted, history written" \
 rc=$?
 check "pareto exits 0 and writes pareto.csv" "[ $rc -le 1 ] && [ -s $T/p/pareto.csv ]"
 check "pareto.csv: variables, both metrics and the design file of each point" \
-    "head -1 $T/p/pareto.csv | grep -q '^point,phase,geometry.scoop.position_mm,geometry.cavity.amplitude_mm,mass.petal_mass_kg,contact_time_s,separation_distance_m,objective,design$'"
+    "head -1 $T/p/pareto.csv | grep -q '^point,phase,geometry.scoop.position_mm,geometry.cavity.amplitude_mm,mass.petal_mass_kg,contact_time_s,separation_distance_m,separation_distance_m_reached,objective,design$'"
 check "pareto.csv: every point's design file exists" \
     "tail -n +2 $T/p/pareto.csv | awk -F, '{print \$NF}' | while read -r d; do [ -s $T/p/\$d ] || exit 1; done"
 check "pareto.csv: no point dominates another" \
-    "tail -n +2 $T/p/pareto.csv | awk -F, '{ c[NR] = \$6; s[NR] = (\$7 == \"not_reached\" ? 1e300 : \$7) } END { for (i = 1; i <= NR; i++) for (j = 1; j <= NR; j++) if (i != j && c[j] <= c[i] && s[j] <= s[i] && (c[j] < c[i] || s[j] < s[i])) exit 1 }'"
+    "tail -n +2 $T/p/pareto.csv | awk -F, '{ c[NR] = \$6; s[NR] = (\$8 == 0 ? 1e300 : \$7) } END { for (i = 1; i <= NR; i++) for (j = 1; j <= NR; j++) if (i != j && c[j] <= c[i] && s[j] <= s[i] && (c[j] < c[i] || s[j] < s[i])) exit 1 }'"
 first=$(sed -n '2p' "$T/p/pareto.csv" | awk -F, '{print $NF}')
 "$SABOT" run "$T/p/$first" >/dev/null 2>&1
 check "a front design runs" "[ $? -eq 0 ]"

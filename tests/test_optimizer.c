@@ -490,8 +490,8 @@ static char *slurp(const char *path)
 {
     FILE *f = fopen(path, "rb");
     if (!f) return NULL;
-    char *b = calloc(1, 1 << 20);
-    size_t n = fread(b, 1, (1 << 20) - 1, f);
+    char *b = calloc(1, 1 << 23);
+    size_t n = fread(b, 1, (1 << 23) - 1, f);
     b[n] = '\0';
     fclose(f);
     return b;
@@ -623,13 +623,15 @@ static void campaign_tables_do_not_depend_on_jobs_and_resume_replays(void **stat
     while (k < keep)
         k += *p++ == '\n';
     assert_int_equal(mkdir(c, 0777), 0);
-    char cut[1 << 16];
+    char *cut = calloc(strlen(ja) + 32, 1);
+    assert_non_null(cut);
     size_t nb = (size_t)(p - ja);
     memcpy(cut, ja, nb);
     memcpy(cut + nb, p, 25); /* 25 bytes of the next line, no newline */
     cut[nb + 25] = '\0';
     snprintf(pj, sizeof pj, "%s/journal.jsonl", c);
     write_file(pj, cut);
+    free(cut);
     atomic_store(&tradeoff_calls, 0);
     st = run_campaign(c, 2, 1, err, sizeof err);
     if (st) fprintf(stderr, "%s\n", err);

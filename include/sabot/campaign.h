@@ -101,11 +101,32 @@ typedef struct sb_study_result {
     const int *metric_not_reached;
     size_t evaluations, failures, infeasible_points;
     int front_points;   /* Pareto fronts: the non-dominated designs (pareto.csv); else -1 */
-    double wall_time_s; /* from the start of the run to the study's last task */
+    double wall_time_s; /* the time its evaluations took to compute: the sum of each
+                           evaluation's wall-clock time, kept in the journal, so a resumed
+                           study reports its computation, not the replay */
+    double elapsed_s;   /* this run: from its start to the study's last task */
     int interrupted;    /* the stop flag ended it before its work was done */
     int failed;         /* a task failed: error holds the first message ("" otherwise) */
     const char *error;
     const char *summary_json; /* the text of its summary.json (without the last newline) */
+    /* diagnostics (summary.json "diagnostics"; docs/optimizer.md) */
+    const char *status;   /* ok, flat, infeasible, interrupted, failed (campaign.csv) */
+    const char *strategy; /* sample-polish, starts, grid, latin-hypercube */
+    double coeffs[3];     /* C_D, C_L, C_M of the best design (seated); NAN: none */
+    size_t nat_bounds;    /* variables of the best point at a bound (within 1e-3 of the range) */
+    const char *const *at_bound_vars;
+    const char *const *at_bound_sides; /* "lower" or "upper" */
+    size_t nactive;                    /* constraints active at the best point: the mass ones
+                                          first, then the others in the objective's order */
+    const char *const *active_constraints;
+    const char *const *active_kinds; /* "mass", "geometric", "response" */
+    int flat;                        /* every evaluation of the search gave one objective */
+    double failed_fraction, infeasible_fraction; /* of the search's evaluations */
+    const char *nlopt_explained;                 /* the NLopt result in words ("" none) */
+    const char *best_from;                       /* where the best point came from */
+    /* d objective / d variable at the best point (nvars values, NAN where not computed), or
+     * NULL without sensitivities (sensitivity.csv has every metric and margin) */
+    const double *sensitivity_objective;
 } sb_study_result;
 
 /* NULL when study i has no result (i out of range, before a run, or when the run stopped

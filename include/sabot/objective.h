@@ -36,8 +36,10 @@ const char *sb_eval_status_name(sb_eval_status s);
 
 #define SB_REASON_MAX 512
 
-/* Special task numbers of an evaluation (starts and Pareto phases are >= 0). */
-enum { SB_TASK_BASELINE = -1, SB_TASK_FINAL = -2 };
+/* Special task numbers of an evaluation (starts and Pareto phases are >= 0): the base design,
+ * the re-evaluation of the best point, the global sample of sample-polish, the sensitivity
+ * points. */
+enum { SB_TASK_BASELINE = -1, SB_TASK_FINAL = -2, SB_TASK_SAMPLE = -3, SB_TASK_SENS = -4 };
 
 typedef struct sb_eval {
     /* set by the caller before the evaluation */
@@ -50,6 +52,7 @@ typedef struct sb_eval {
     int *reached;     /* nmetrics flags; 0 = not reached (or not computed) */
     double *margins;  /* ncons margins, >= 0 satisfied; NAN where not computable */
     sb_eval_status status;
+    double time_s;              /* wall-clock time the evaluation took (kept in the journal) */
     char reason[SB_REASON_MAX]; /* why infeasible or failed ("" when ok) */
     void *mem;                  /* the block holding x and the arrays when a record owns them */
 } sb_eval;
@@ -126,8 +129,20 @@ double sb_objective_con_scale(const sb_objective *obj, size_t i);
 const char *sb_objective_con_kind(const sb_objective *obj, size_t i);
 double sb_objective_con_tol(const sb_objective *obj); /* feasibility tolerance (scaled) */
 
+/* The strategy of an optimisation (method.strategy):
+ *   sample-polish  a global stage, sample_points points in the bounds (the initial point and a
+ *                  Latin hypercube, the best of several by its smallest distance), then local
+ *                  polishes by the algorithm from the best `polish` distinct sample points;
+ *   starts         the algorithm from the initial point, then from starts - 1 seeded random
+ *                  points (the only strategy of a global algorithm). */
+typedef enum { SB_STRATEGY_SAMPLE_POLISH = 0, SB_STRATEGY_STARTS = 1 } sb_strategy;
+
 /* The method section. */
 typedef struct sb_method {
+    int strategy;              /* sb_strategy */
+    int sample_points;         /* sample-polish: the global sample's points */
+    int polish;                /* sample-polish: local searches */
+    double sensitivity_step;   /* fraction of each range (default 0.01) */
     char algorithm[64];        /* NLopt name, e.g. "LN_COBYLA" */
     char local_algorithm[64];  /* for AUGLAG and MLSL ("" = default LN_SBPLX) */
     int maxeval;               /* per start; 0 = none */

@@ -17,7 +17,8 @@
  * - the best feasible record is tracked by the driver (not NLopt's final point), and
  *   re-evaluated by sb_optimizer_finish();
  * - start 0 begins at the initial point, starts k >= 1 at points drawn uniformly in the
- *   bounds by a generator seeded with (seed, k); nlopt_srand(seed + k) is called at the
+ *   bounds by a generator seeded with (seed, k), unless a start point is given
+ *   (sb_optimizer_set_start_point); nlopt_srand(seed + k) is called at the
  *   beginning of each start in the thread that runs it, so a seed fixes the history;
  * - a stop flag (set by a signal handler) makes the callback call nlopt_force_stop. */
 #ifndef SB_OPTIMIZER_H
@@ -78,12 +79,15 @@ void sb_optimizer_set_seed(sb_optimizer *o, unsigned long seed);
 int sb_optimizer_set_starts(sb_optimizer *o, int starts, char *err, size_t errlen);
 /* Replaces the initial point of start 0 (values in the variables' units, within bounds). */
 int sb_optimizer_set_initial(sb_optimizer *o, const double *x, char *err, size_t errlen);
+/* Start k begins at x (within bounds) instead of its rule (start 0: the initial point, k >= 1:
+ * a seeded random point): the local polishes of a global sample. After set_starts. */
+int sb_optimizer_set_start_point(sb_optimizer *o, int k, const double *x, char *err, size_t errlen);
 void sb_optimizer_set_eval(sb_optimizer *o, sb_eval_fn fn, void *user_data);
 /* When *flag becomes non-zero the run stops at the next evaluation request. */
 void sb_optimizer_set_stop_flag(sb_optimizer *o, const atomic_int *flag);
-/* Task number given to the evaluations of start k: task_base + k (default 0). Pareto
- * phases use it to keep their evaluations apart in one journal. */
-void sb_optimizer_set_task_base(sb_optimizer *o, int task_base);
+/* Task number given to the evaluations of start k: task_base + stride k (default 0 and 1).
+ * Pareto phases use it to keep their evaluations apart in one journal. */
+void sb_optimizer_set_task_base(sb_optimizer *o, int task_base, int stride);
 
 /* Checks the configuration (algorithm set, stopping criteria, callback). */
 int sb_optimizer_check(const sb_optimizer *o, char *err, size_t errlen);
@@ -111,6 +115,7 @@ size_t sb_optimizer_nvars(const sb_optimizer *o);
 size_t sb_optimizer_nmetrics(const sb_optimizer *o);
 size_t sb_optimizer_ncons(const sb_optimizer *o);
 const char *sb_optimizer_var_name(const sb_optimizer *o, size_t i);
+void sb_optimizer_var_bounds(const sb_optimizer *o, size_t i, double *lower, double *upper);
 const char *sb_optimizer_metric_name(const sb_optimizer *o, size_t i);
 const char *sb_optimizer_con_name(const sb_optimizer *o, size_t i);
 int sb_optimizer_starts(const sb_optimizer *o);

@@ -1,7 +1,7 @@
-/* campaign.c: the public entry points of campaign.h and the run of a campaign: phase 1
- * (baselines, starts, parameter points, the two ends of each front) and phase 2
- * (re-evaluations of the best points, the bounded runs of each front) on the thread pool,
- * then the outputs of each study in file order and campaign.csv.
+/* campaign.c: the public entry points of campaign.h and the run of a campaign: its phases
+ * (phases.c: the global samples, the polishes or starts, the re-evaluations, the bounded runs
+ * of each front, the sensitivities) one after the other on the thread pool, then the outputs
+ * of each study in file order and campaign.csv.
  * Determinism: every task owns its records; tables are assembled after the pool has
  * finished, in study / task / evaluation order, so they do not depend on the number of
  * threads. Replay: a resumed campaign re-runs the (deterministic) optimisers, and each
@@ -114,80 +114,19 @@ void camp_log(crun *r, const char *fmt, ...)
 
 /* ---- the run ---- */
 
-/* Phase 1: every study's baseline, then its starts, points or the two ends of its front. */
-static size_t phase1_tasks(crun *r, task *tasks)
-{
-    const sb_campaign *c = r->c;
-    size_t nt = 0;
-    for (size_t i = 0; i < c->n; i++) {
-        study *s = &c->studies[i];
-        tasks[nt++] = (task){.s = s, .kind = T_BASELINE};
-        if (s->kind == SB_STUDY_OPTIMIZE)
-            for (int k = 0; k < sb_optimizer_starts(s->opt); k++)
-                tasks[nt++] = (task){.s = s, .kind = T_START, .k = k};
-        else if (s->kind == SB_STUDY_PARAMETER)
-            for (size_t k = 0; k < s->npts; k++)
-                tasks[nt++] = (task){.s = s, .kind = T_POINT, .k = (int)k};
-        else
-            for (int p = 0; p < 2; p++)
-                tasks[nt++] = (task){.s = s, .kind = T_PHASE, .k = p};
-        camp_log(r, "%s: %s of %s (%s)", s->name, sb_study_kind_name(s->kind), s->obj_path,
-                 s->opt ? sb_optimizer_algorithm_desc(s->opt)
-                        : (s->ph ? sb_optimizer_algorithm_desc(s->ph[0])
-                                 : (s->lhs ? "latin hypercube" : "grid")));
-        if (s->opt && sb_optimizer_wrapped(s->opt))
-            camp_log(r, "%s: %s", s->name, sb_optimizer_algorithm_note(s->opt));
-    }
-    return nt;
-}
-
-/* Phase 2: the re-evaluation of each optimisation's best point, the bounded runs of each
- * front (a stop before it leaves the studies interrupted). */
-static int phase2_tasks(crun *r, task *tasks, size_t *nt, char *err, size_t errlen)
-{
-    const sb_campaign *c = r->c;
-    int stopped = r->o->stop && atomic_load(r->o->stop);
-    *nt = 0;
-    for (size_t i = 0; i < c->n; i++) {
-        study *s = &c->studies[i];
-        if (s->failed || s->interrupted) continue;
-        if (stopped) { /* its first phase finished, the rest is not done */
-            s->interrupted = 1;
-            continue;
-        }
-        if (s->kind == SB_STUDY_OPTIMIZE) {
-            tasks[(*nt)++] = (task){.s = s, .kind = T_FINAL};
-        } else if (s->kind == SB_STUDY_PARETO) {
-            for (int p = 0; p < 2; p++)
-                sb_optimizer_finish(s->ph[p], 0, NULL, 0);
-            int st = pareto_bounds(r, s, err, errlen);
-            if (st) return st;
-            for (int p = 2; p < s->nph_run; p++)
-                tasks[(*nt)++] = (task){.s = s, .kind = T_PHASE, .k = p};
-        }
-    }
-    return SB_OK;
-}
-
-/* Prepares every study and runs the two phases on the pool. */
+/* Prepares every study and runs the phases on the pool, one after the other. */
 static int run_phases(crun *r, char *err, size_t errlen)
 {
     sb_campaign *c = r->c;
     int st = SB_OK;
     for (size_t i = 0; i < c->n && !st; i++)
         st = study_prepare(r, &c->studies[i], err, errlen);
-    if (st) return st;
-    size_t cap = 16;
-    for (size_t i = 0; i < c->n; i++) {
-        const study *s = &c->studies[i];
-        cap += 1 + (s->opt ? (size_t)sb_optimizer_starts(s->opt) : 0) + s->npts + (size_t)s->nph;
+    task *tasks = NULL;
+    for (int phase = 1; phase <= CAMP_NPHASES && !st; phase++) {
+        size_t nt = 0;
+        st = phase_tasks(r, phase, &tasks, &nt, err, errlen);
+        if (!st) pool_run(r, tasks, nt, phase);
     }
-    task *tasks = calloc(cap, sizeof *tasks);
-    if (!tasks) return sb_fail(err, errlen, SB_ERR_NOMEM, "out of memory");
-    size_t nt = phase1_tasks(r, tasks);
-    pool_run(r, tasks, nt, 1);
-    st = phase2_tasks(r, tasks, &nt, err, errlen);
-    if (!st) pool_run(r, tasks, nt, 2);
     free(tasks);
     return st;
 }
@@ -207,8 +146,11 @@ static int study_outputs(crun *r, study *s, const char *dir, char *err, size_t e
     if (!st && s->best_ev) {
         /* an optimisation's design is its best record (best_ev: its re-evaluation) */
         const double *x = s->best_rec ? s->best_rec->x : s->best_ev->x;
-        st = write_design(s, x, dir, "best.yaml", s->name, err, errlen);
+        char name[SB_NAME_MAX];
+        snprintf(name, sizeof name, "%.100s-best", s->name);
+        st = write_design(s, x, dir, "best.yaml", name, err, errlen);
     }
+    if (!st && s->has_sens) st = write_sensitivity(s, dir, err, errlen);
     if (!st) st = write_summary(s, dir, err, errlen);
     return st;
 }

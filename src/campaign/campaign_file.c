@@ -19,7 +19,7 @@
 
 void study_init(study *s)
 {
-    s->starts = s->maxeval = -1;
+    s->starts = s->maxeval = s->sample_points = -1;
     s->seed = -1;
 }
 
@@ -57,6 +57,7 @@ typedef struct study_row {
     int kind;
     char objective[SB_PATH_MAX];
     int starts, maxeval; /* -1: the objective's */
+    int sample_points;   /* -1: the objective's */
     long seed;           /* -1: the objective's */
     int points;          /* pareto: bounds; lhs: points (0: not given) */
     int sampling;        /* parameter: 0 grid, 1 lhs */
@@ -75,14 +76,19 @@ static const char *const samplings[] = {"grid", "lhs", NULL};
 #define ROW_SEED SB_KEY_LONG("seed", study_row, seed, 0, 2147483647.0, 0, "random seed")
 #define ROW_MAXEVAL                                                                                \
     SB_KEY_INT("maxeval", study_row, maxeval, 1, 1e8, 0, "evaluations per start or phase")
+#define ROW_SAMPLE                                                                                 \
+    SB_KEY_INT("sample_points", study_row, sample_points, 2, 100000, 0,                            \
+               "sample-polish: points of the global sample")
 
 static const sb_key optimize_keys[] = {
     ROW_NAME,
     ROW_KIND,
     ROW_OBJECTIVE,
-    SB_KEY_INT("starts", study_row, starts, 1, 1000, 0, "starts (k >= 1 from seeded points)"),
+    SB_KEY_INT("starts", study_row, starts, 1, 1000, 0,
+               "starts (k >= 1 from seeded points); sample-polish: the polishes"),
     ROW_SEED,
     ROW_MAXEVAL,
+    ROW_SAMPLE,
 };
 /* A parameter study's table depends on its sampling: a grid takes its points per variable,
  * a Latin hypercube its total number of points. */
@@ -107,6 +113,9 @@ static const sb_key pareto_keys[] = {
     SB_KEY_INT("points", study_row, points, 1, 100, 0, "bounds between the two ends"),
     ROW_SEED,
     ROW_MAXEVAL,
+    ROW_SAMPLE,
+    SB_KEY_INT("starts", study_row, starts, 1, 1000, 0,
+               "sample-polish: the polishes of each phase"),
 };
 static const sb_keytable optimize_table = {optimize_keys, SB_NKEYS(optimize_keys), NULL};
 static const sb_keytable grid_table = {grid_keys, SB_NKEYS(grid_keys), grid_extra};
@@ -229,13 +238,14 @@ static int parse_study(const sb_campaign *c, const char *dir, sb_ynode item, siz
         const char *sampling = sb_ynode_scalar(sb_ymap_get(item, "sampling")); /* NULL: absent */
         t = sampling && !strcmp(sampling, "lhs") ? &lhs_table : &grid_table;
     }
-    study_row row = {.kind = kind, .starts = -1, .maxeval = -1, .seed = -1};
+    study_row row = {.kind = kind, .starts = -1, .maxeval = -1, .seed = -1, .sample_points = -1};
     st = sb_keytable_apply(item, t, ctx, &row, NULL, err, errlen);
     if (!st) st = check_name_objective(c, dir, item, &row, idx, s, err, errlen);
     if (st) return st;
     study_init(s);
     if (row.starts > 0) s->starts = row.starts;
     if (row.maxeval > 0) s->maxeval = row.maxeval;
+    if (row.sample_points > 0) s->sample_points = row.sample_points;
     if (row.seed >= 0) s->seed = row.seed;
     if (kind == SB_STUDY_PARETO) {
         s->points = row.points > 0 ? row.points : 0;

@@ -25,9 +25,19 @@
 #define CAMP_JOURNAL_NAME "journal.jsonl" /* DIR/journal.jsonl, the resume journal */
 #define MAX_PARAM_VARS 16
 #define MAX_PARAM_POINTS 10000
+#define SENS_MAX_VARS 64 /* the variables of an objective (objective_impl.h OBJ_MAX_VARS) */
 #define KEY_MAX 96
 #define MAX_FRONT 128 /* Pareto phases (2 ends + at most 100 bounds) and front points */
 #define LOG_EVERY 10  /* a progress line every this many evaluations */
+/* The phases of a run (the task pool runs one after the other; MPI: one round each):
+ *   1 baselines; the global sample (sample-polish) or the starts; parameter points; a front's
+ *     sample or its two ends
+ *   2 the polishes from the best sample points; a front's end polishes or its bounded runs
+ *   3 the re-evaluation of each optimum; a front's bounded runs (sample-polish)
+ *   4 the finite-difference sensitivities at each study's best point */
+#define CAMP_NPHASES 4
+/* Task numbers of a Pareto phase p's start j: p + PARETO_STRIDE j. */
+#define PARETO_STRIDE 1000
 #define CONTACT_METRIC "contact_time_s"
 #define SEPARATION_METRIC "separation_distance_m"
 
@@ -56,6 +66,37 @@ typedef struct pareto_phase {
     double eps; /* phases >= 2: separation distance <= eps (m) */
 } pareto_phase;
 
+/* The sensitivities at a study's best point (strategy.c): for each variable its step, its
+ * scheme and two evaluations (at +-h for central, +h and +2h forward, -h and -2h backward). */
+typedef enum { SENS_CENTRAL = 0, SENS_FORWARD = 1, SENS_BACKWARD = 2 } sens_scheme;
+typedef struct sens_plan {
+    const sb_eval *at; /* the best point's record (its metrics are f(x)) */
+    const sb_optimizer *shape;
+    size_t nvars;
+    double step[SENS_MAX_VARS];
+    sens_scheme scheme[SENS_MAX_VARS];
+    double f0;     /* the file's objective at the best point */
+    double *x;     /* 2 nvars points, nvars values each */
+    sb_eval *recs; /* their records */
+    size_t npts;
+} sens_plan;
+
+/* The diagnostics of a study (diagnostics.c), what summary.json and the tables report. */
+typedef struct diag {
+    size_t nbound;
+    int bound_var[SENS_MAX_VARS];
+    int bound_upper[SENS_MAX_VARS]; /* 1: at its upper bound, 0: lower */
+    size_t nactive;
+    int active_con[128];
+    int flat;             /* every evaluation of the search gave the same objective */
+    int flat_start[1024]; /* per start of the optimizer (optimize): the same */
+    double fmin, fmax;    /* the range of the search's status-ok objectives */
+    size_t nok;
+    double failed_fraction, infeasible_fraction;
+    char explanation[1024]; /* the NLopt result, in words */
+    char best_from[128];    /* where the best point came from ("polish 2", "sample", ...) */
+} diag;
+
 /* A point of a Pareto front: the best feasible record of a phase. */
 typedef struct front_pt {
     int phase;
@@ -70,9 +111,13 @@ typedef struct study {
     sb_study_kind kind;
     char obj_path[SB_PATH_MAX];
     sb_objective *obj;
-    /* overrides from the campaign file (< 0: the objective's) */
-    int starts, maxeval;
+    /* overrides from the campaign file (< 0: the objective's); starts: the polishes of a
+     * sample-polish objective */
+    int starts, maxeval, sample_points;
     long seed;
+    int strategy; /* the objective's (sb_strategy) */
+    int polish;   /* sample-polish: local searches (of each end of a front) */
+    int nsample;  /* sample-polish: points of the global sample */
     /* parameter study */
     int lhs, npoints;
     size_t npv;
@@ -89,9 +134,11 @@ typedef struct study {
     eval_ctx opt_ctx;
     sb_eval base;
     int has_base;
-    double *pts; /* parameter points, npts x npv */
+    double *pts; /* parameter points, npts x npv; or the global sample, npts x nvars */
     sb_eval *prec;
     size_t npts;
+    sens_plan sens; /* the sensitivities at the best point */
+    int has_sens;
     sb_optimizer **ph; /* pareto phases */
     pareto_phase *pp;
     eval_ctx *pctx;
@@ -112,6 +159,10 @@ typedef struct study {
     const char **res_names;    /* res.var_names then res.metric_names (one block) */
     int *res_not_reached;
     char *summary_text;
+    diag dg;
+    const char **dg_names; /* res.at_bound_vars, at_bound_sides, active_constraints,
+                              active_kinds (one block) */
+    double *sens_obj;      /* d objective / d variable at the best point (res) */
 } study;
 
 struct sb_campaign {
@@ -125,9 +176,9 @@ struct sb_campaign {
 
 /* The options of a run beyond sb_campaign_opts (the MPI rounds, mpi_campaign.c). */
 typedef struct camp_hooks {
-    /* task filter: task `index` of `phase` (1: baselines, starts, parameter points, the ends
-     * of fronts; 2: re-evaluations and bounded Pareto runs, in the order of the run) runs only
-     * when keep returns non-zero; skipped tasks leave their records empty. NULL: every task */
+    /* task filter: task `index` of `phase` (1 .. CAMP_NPHASES, in the order of the run) runs
+     * only when keep returns non-zero; skipped tasks leave their records empty. NULL: every
+     * task */
     int (*keep)(int phase, size_t index, void *ud);
     void *keep_ud;
     /* the journal to answer from and add to (borrowed), instead of DIR/journal.jsonl; the
@@ -163,16 +214,46 @@ int study_prepare(crun *r, study *s, char *err, size_t errlen);
 sb_optimizer *study_optimizer(crun *r, study *s, int extra, eval_ctx *ctx, sb_eval_fn inner,
                               void *inner_ud, char *err, size_t errlen);
 
-typedef enum { T_BASELINE, T_START, T_POINT, T_PHASE, T_FINAL } task_kind;
+typedef enum { T_BASELINE, T_START, T_POINT, T_PHASE, T_FINAL, T_SENS } task_kind;
 typedef struct task {
     study *s;
     task_kind kind;
-    int k;
+    int k; /* start, point (of the parameter grid or of the sample), phase, sensitivity point */
+    int j; /* T_PHASE: the phase's start */
     int status;
     char err[1024];
     double t_end;
 } task;
 void study_run_task(crun *r, task *t);
+/* The records of the study's search: its sample (or parameter points) as records. */
+int study_uses_sample(const study *s);
+
+/* phases.c: the tasks of phase 1 .. CAMP_NPHASES of every study, after what the phases before
+ * left (the polishes' start points, a front's bounds, the sensitivity points are set here, in
+ * study order, single-threaded). */
+int phase_tasks(crun *r, int phase, task **tasks, size_t *nt, char *err, size_t errlen);
+
+/* strategy.c: the sample-polish strategy and the sensitivities.
+ * The global sample of a study: the initial point, then a maximin Latin hypercube (the best
+ * of SAMPLE_CANDIDATES by its smallest pairwise distance) into s->pts / s->prec. */
+int strategy_sample(study *s);
+/* The start points of o's starts: the best distinct records of recs (n) under score (NULL:
+ * the record's objective and the optimizer's feasibility; else *ok says whether a record may
+ * be chosen and the return value ranks it, lower first). */
+typedef double (*score_fn)(const sb_eval *ev, void *ud, int *ok);
+int strategy_starts(sb_optimizer *o, const sb_eval *recs, size_t n, score_fn score, void *ud,
+                    char *err, size_t errlen);
+/* The sensitivity points around the record at (of the optimizer shape), into s->sens. */
+int strategy_sens_plan(study *s, const sb_optimizer *shape, const sb_eval *at, char *err,
+                       size_t errlen);
+/* d q / d x_j of quantity q (0: objective, 1..nmetrics: metrics, then the margins) for
+ * variable j; NAN when a point of its scheme is not ok or a metric not reached. */
+double strategy_derivative(const study *s, size_t j, size_t q);
+size_t strategy_nquantities(const study *s);
+const char *strategy_quantity_name(const study *s, size_t q, char *buf, size_t len);
+double strategy_quantity_value(const study *s, size_t q);
+const char *sens_scheme_name(sens_scheme sc);
+void strategy_clear(study *s);
 
 /* pool.c: runs tasks on o->jobs threads (the calling one too), then folds their status into
  * their studies (failed, interrupted, message, t_end). */
@@ -183,9 +264,16 @@ int pareto_setup(study *s, char *err, size_t errlen);            /* at load: ter
 int pareto_prepare(crun *r, study *s, char *err, size_t errlen); /* the two ends */
 int pareto_bounds(crun *r, study *s, char *err, size_t errlen);  /* the bounded phases */
 int pareto_front(const study *s, front_pt *out, int cap);
+/* sample-polish: the start points of phase p's polishes from the study's sample. */
+int pareto_polish_starts(study *s, int p, char *err, size_t errlen);
+/* The front point with the lowest weighted objective of the file (-1: none); fills front. */
+int pareto_best(study *s);
 
 /* sampling.c: the points of a parameter study (grid or Latin hypercube) into s->pts. */
 int sampling_points(study *s);
+/* n points of a Latin hypercube in the unit cube of dim dimensions into u (n x dim), from the
+ * generator state; perm: n entries of scratch. */
+void lhs_unit(uint64_t *state, size_t n, size_t dim, size_t *perm, double *u);
 
 /* journal.c: DIR/journal.jsonl, one JSON line per finished evaluation, keyed by (study, task,
  * evaluation index); a kill at any moment leaves whole lines and at most one torn last line. */
@@ -226,6 +314,18 @@ int journal_merge(journal *j, const char *buf, size_t len, char *err, size_t err
 /* results.c */
 int study_results(crun *r, study *s, char *err, size_t errlen); /* fills s->res */
 void study_results_clear(study *s);
+/* The best of a set of records (feasible first, then objective; first wins ties); -1: none. */
+long records_best(const sb_optimizer *shape, const sb_eval *recs, size_t n, int *feasible,
+                  double *viol);
+/* The study's best point after the search (NULL: none): its record and shape. */
+const sb_eval *study_best_point(study *s, const sb_optimizer **shape);
+
+/* diagnostics.c: fills s->dg from the records and the best point (study_results calls it), and
+ * publishes it (with the sensitivities of the objective) in s->res. */
+void study_diagnostics(study *s);
+int study_publish_diagnostics(study *s);
+/* NLopt's result in words (what it means for the point found). */
+const char *nlopt_result_words(const char *name);
 
 /* tables.c */
 int camp_open_out(sb_atomic_file *af, const char *dir, const char *name, char *err, size_t errlen);
@@ -234,8 +334,18 @@ int write_history(const study *s, const char *dir, char *err, size_t errlen);
 int write_design(const study *s, const double *x, const char *dir, const char *file,
                  const char *suffix, char *err, size_t errlen);
 int write_pareto_tables(const study *s, const char *dir, char *err, size_t errlen);
+/* A CSV field (quoted when needed) and a number (empty when NAN). */
+void csv_text(FILE *f, const char *s);
+void csv_num(FILE *f, double v, const char *fmt);
+/* 1 for a metric the kernel may report not reached (separation_*): its history.csv and
+ * campaign.csv cells are empty then, beside a METRIC_reached flag column. */
+int metric_reachable(const char *name);
+
+/* reports.c: campaign.csv and campaign.md; a study's sensitivity.csv. */
 int write_campaign_csv(const sb_campaign *c, const char *dir, char *err, size_t errlen);
-const char *study_status(const study *s); /* campaign.csv: failed, interrupted, infeasible, ok */
+int write_sensitivity(const study *s, const char *dir, char *err, size_t errlen);
+/* ok, flat, infeasible, interrupted, failed */
+const char *study_status(const study *s);
 /* history.csv ids: the baseline is row 0, the evaluations count from 1. */
 #define HISTORY_FIRST_ID 1
 

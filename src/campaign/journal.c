@@ -102,6 +102,7 @@ static jrec *rec_from_json(const json_t *o)
         r->margins[i] = jr_value(json_array_get(g, i));
     r->has_objective = json_is_number(f);
     r->objective = json_number_value(f);
+    r->time_s = json_number_value(json_object_get(o, "time_s"));
     const char *st = json_string_value(json_object_get(o, "status"));
     r->status = SB_EVAL_OK;
     if (st && !strcmp(st, "infeasible")) r->status = SB_EVAL_INFEASIBLE;
@@ -124,10 +125,11 @@ static char *rec_line(const jrec *r)
         json_array_append_new(rc, json_integer(r->reached[i]));
     for (size_t i = 0; i < jrec_len(r->ng); i++)
         json_array_append_new(g, jr_num(r->margins[i]));
-    json_t *o = json_pack("{s:s, s:i, s:i, s:o, s:s, s:f, s:o, s:o, s:o, s:s}", "study", r->study,
-                          "task", r->task, "eval", r->index, "x", x, "status",
+    json_t *o = json_pack("{s:s, s:i, s:i, s:o, s:s, s:f, s:o, s:o, s:o, s:s, s:f}", "study",
+                          r->study, "task", r->task, "eval", r->index, "x", x, "status",
                           sb_eval_status_name((sb_eval_status)r->status), "objective", r->objective,
-                          "metrics", m, "reached", rc, "margins", g, "reason", r->reason);
+                          "metrics", m, "reached", rc, "margins", g, "reason", r->reason, "time_s",
+                          isfinite(r->time_s) ? r->time_s : 0.0);
     char *line = o ? json_dumps(o, JSON_COMPACT | JSON_REAL_PRECISION(17)) : NULL;
     json_decref(o);
     return line;
@@ -144,6 +146,7 @@ static jrec rec_view(const char *study, const sb_eval *ev, size_t nv, size_t nm,
     r.status = (int)ev->status;
     r.has_objective = 1;
     r.objective = ev->objective;
+    r.time_s = ev->time_s;
     r.x_exact = 1;
     r.nx = nv;
     r.nm = r.nrc = nm;
@@ -260,6 +263,7 @@ int journal_replay(journal *j, const char *study, size_t nvars, size_t nmetrics,
     for (size_t i = 0; i < ncons; i++)
         ev->margins[i] = r->margins[i];
     ev->status = (sb_eval_status)r->status;
+    ev->time_s = r->time_s;
     snprintf(ev->reason, sizeof ev->reason, "%s", r->reason);
     atomic_fetch_add(&j->replayed, 1);
     return 1;

@@ -17,7 +17,8 @@ typedef struct jrec {
     int status; /* sb_eval_status */
     int has_objective;
     double objective;
-    int x_exact; /* every x was %.17g text that reads back to itself */
+    double time_s; /* the evaluation's wall-clock time (0 in journals written before it) */
+    int x_exact;   /* every x was %.17g text that reads back to itself */
     size_t nx, nm, nrc, ng;
     double *x, *metrics, *margins;
     int *reached;

@@ -16,7 +16,7 @@ typedef struct pack_head {
     int32_t task, index, status, has_objective, x_exact;
     uint32_t study_len, reason_len;
     uint64_t nx, nm, nrc, ng; /* UINT64_MAX: not an array */
-    double objective;
+    double objective, time_s;
 } pack_head;
 
 static uint64_t to_u64(size_t n)
@@ -40,6 +40,7 @@ int journal_pack_record(char **buf, size_t *len, size_t *cap, const jrec *r)
     h.nrc = to_u64(r->nrc);
     h.ng = to_u64(r->ng);
     h.objective = r->objective;
+    h.time_s = r->time_s;
     int st = journal_append_bytes(buf, len, cap, &h, sizeof h);
     if (!st) st = journal_append_bytes(buf, len, cap, r->x, jrec_len(r->nx) * sizeof(double));
     if (!st) st = journal_append_bytes(buf, len, cap, r->metrics, jrec_len(r->nm) * sizeof(double));
@@ -92,6 +93,7 @@ static jrec *unpack(const char *buf, size_t len, size_t *off, int *bad)
     r->has_objective = h.has_objective;
     r->x_exact = h.x_exact;
     r->objective = h.objective;
+    r->time_s = h.time_s;
     *off += sizeof h + need;
     return r;
 }

@@ -1,9 +1,10 @@
 /* mpi_campaign.c: a campaign over the ranks of an MPI job (see mpi_campaign.h). Every rank
  * holds the same in-memory journal (journal.c): rank 0 reads DIR/journal.jsonl (--resume)
- * and broadcasts its records. In each of two rounds every rank runs the tasks dealt to it
+ * and broadcasts its records. In round k (one per phase of the run, campaign_impl.h) every
+ * rank runs the phases before k answered from the journal and the tasks of phase k dealt to it
  * (camp_run with a task filter and no outputs); the records it computed travel as packed
  * bytes (journal_take_outbox; MPI_Send / MPI_Recv) to rank 0, which merges them in rank order
- * and broadcasts the merged bytes, so every rank's journal stays the same. In round 3 rank 0
+ * and broadcasts the merged bytes, so every rank's journal stays the same. In a last round rank 0
  * appends the new records to DIR/journal.jsonl and runs the whole campaign answered from it,
  * writing the outputs exactly as a threaded run does. No file is shared between ranks.
  * Depends on campaign_impl.h (camp_run, the journal), fsutil.h, status.h and MPI. */
@@ -23,16 +24,16 @@
 
 typedef struct deal {
     int rank, size;
-    int all_phase1; /* round 2: every phase-1 task (answered from the journal) */
-    int phase2;     /* 0: no phase-2 task; 1: dealt */
+    int round; /* the phases before it: every task (answered from the journal); its own: dealt;
+                  the later ones: none */
 } deal;
 
 static int keep_task(int phase, size_t index, void *ud)
 {
     const deal *d = ud;
     int mine = (int)(index % (size_t)d->size) == d->rank;
-    if (phase == 1) return d->all_phase1 || mine;
-    return d->phase2 && mine;
+    if (phase < d->round) return 1;
+    return phase == d->round && mine;
 }
 
 int sb_mpi_launched(void)
@@ -164,7 +165,7 @@ static int round_run(sb_campaign *c, const sb_campaign_opts *o, journal *j, deal
     return st;
 }
 
-/* Round 3, on rank 0: DIR/journal.jsonl gets the new records (fresh: it is started anew),
+/* The last round, on rank 0: DIR/journal.jsonl gets the new records (fresh: it is started anew),
  * then the whole campaign runs from j into dir, as a threaded run writes it. */
 static int final_round(sb_campaign *c, const char *dir, const sb_campaign_opts *o, journal *j,
                        int fresh, char *err, size_t errlen)
@@ -224,10 +225,9 @@ int sb_mpi_campaign_run(sb_campaign *c, const char *dir, const sb_campaign_opts 
         fprintf(o->log, "sabot: %s: %d MPI ranks, %d thread%s each\n", sb_campaign_name(c), size,
                 o->jobs, o->jobs == 1 ? "" : "s");
     if (!st) journal_collect(j);
-    deal dl = {.rank = me, .size = size, .all_phase1 = 0, .phase2 = 0};
-    for (int round = 1; round <= 2 && !st; round++) {
-        dl.all_phase1 = round == 2;
-        dl.phase2 = round == 2;
+    deal dl = {.rank = me, .size = size, .round = 0};
+    for (int round = 1; round <= CAMP_NPHASES && !st; round++) {
+        dl.round = round;
         int rs = round_run(c, o, j, &dl, err, errlen);
         if (rs) fprintf(stderr, "sabot: rank %d: %s\n", me, err);
         st = agree(rs);

@@ -2,10 +2,11 @@
  * FILE --out DIR`). Every rank parses the campaign; the tasks of sb_campaign_run (baselines,
  * optimisation starts, parameter points, Pareto phases) are dealt round-robin by index; the
  * evaluations each rank computes travel as packed records in MPI messages to rank 0, which
- * merges them and sends them to every rank. Three rounds: (1) phase-1 tasks, dealt;
- * (2) phase-1 answered from the merged records everywhere, phase-2 tasks (re-evaluations,
- * bounded Pareto runs) dealt; (3) rank 0 appends the records to DIR/journal.jsonl and runs
- * the campaign answered from them, writing the outputs exactly as a threaded run does.
+ * merges them and sends them to every rank. One round per phase of the run (campaign_impl.h:
+ * samples and starts, polishes, re-evaluations and bounded Pareto runs, sensitivities): in
+ * round k the phases before k are answered from the merged records everywhere and the tasks
+ * of phase k are dealt; then rank 0 appends the records to DIR/journal.jsonl and runs the
+ * campaign answered from them, writing the outputs exactly as a threaded run does.
  * Each evaluation runs the kernel once, on one rank.
  * Depends on campaign.h and MPI (built only when CMake finds MPI: SABOT_HAVE_MPI). */
 #ifndef SB_MPI_CAMPAIGN_H

@@ -1,8 +1,11 @@
 /* pareto.c: the Pareto front of contact time against separation distance by the
  * epsilon-constraint method: phase 0 minimises contact time, phase 1 separation distance;
  * phases 2.. minimise contact time with separation distance <= eps, for `points` bounds
- * spread evenly between the two ends (warm-started at the separation end); the front is the
- * non-dominated set of the phases' best feasible points.
+ * spread evenly between the two ends; the front is the non-dominated set of the phases' best
+ * feasible points. With sample-polish every phase is polished from the study's one global
+ * sample (each phase from the sample points best for its own problem; a bounded phase also
+ * from the separation end); with starts, the ends start at the initial point and the bounded
+ * phases at the separation end.
  * Depends on campaign_impl.h (study, study_optimizer, camp_log), objective.h, optimizer.h. */
 #include "campaign/campaign_impl.h"
 
@@ -63,8 +66,51 @@ static int make_phase(crun *r, study *s, int p, int extra, char *err, size_t err
     s->pp[p].phase = p;
     s->ph[p] = study_optimizer(r, s, extra, &s->pctx[p], pareto_eval, &s->pp[p], e2, sizeof e2);
     if (!s->ph[p]) return sb_fail(err, errlen, SB_ERR_INPUT, "%s: %s", s->name, e2);
-    sb_optimizer_set_task_base(s->ph[p], p);
+    sb_optimizer_set_task_base(s->ph[p], p, PARETO_STRIDE);
+    if (study_uses_sample(s) && sb_optimizer_set_starts(s->ph[p], s->polish, e2, sizeof e2))
+        return sb_fail(err, errlen, SB_ERR_INPUT, "%s: %s", s->name, e2);
     return SB_OK;
+}
+
+/* What a phase's polishes start from: the sample's (and the separation end's) records that
+ * meet its problem, ranked by its objective. */
+typedef struct phase_score {
+    const study *s;
+    int phase;
+    double eps;
+} phase_score;
+
+static double score_phase(const sb_eval *ev, void *ud, int *ok)
+{
+    const phase_score *ps = ud;
+    const sb_objective *obj = ps->s->obj;
+    double ct = NAN, sd = NAN;
+    *ok = sb_optimizer_feasible(ps->s->ev_opt, ev) &&
+          !sb_objective_metric_value(obj, CONTACT_METRIC, ev->metrics, ev->reached, &ct) &&
+          !sb_objective_metric_value(obj, SEPARATION_METRIC, ev->metrics, ev->reached, &sd);
+    if (*ok && ps->phase >= 2) *ok = sd <= ps->eps;
+    return ps->phase == 1 ? sd : ct;
+}
+
+int pareto_polish_starts(study *s, int p, char *err, size_t errlen)
+{
+    phase_score ps = {s, p, 0};
+    return strategy_starts(s->ph[p], s->prec, s->npts, score_phase, &ps, err, errlen);
+}
+
+/* A bounded phase's polishes: from the sample points and the separation end b1 (which meets
+ * every bound) that meet its bound, by contact time. */
+static int bounded_starts(study *s, int p, const sb_eval *b1, char *err, size_t errlen)
+{
+    sb_eval *cand = calloc(s->npts + 1, sizeof *cand);
+    if (!cand) return sb_fail(err, errlen, SB_ERR_NOMEM, "out of memory");
+    cand[0] = *b1; /* views: nothing is released here */
+    for (size_t i = 0; i < s->npts; i++)
+        cand[i + 1] = s->prec[i];
+    phase_score ps = {s, p, s->pp[p].eps};
+    int st = strategy_starts(s->ph[p], cand, s->npts + 1, score_phase, &ps, err, errlen);
+    free(cand);
+    return st;
 }
 
 int pareto_prepare(crun *r, study *s, char *err, size_t errlen)
@@ -106,10 +152,15 @@ int pareto_bounds(crun *r, study *s, char *err, size_t errlen)
         s->pp[p].eps = sd_min + (double)k / (double)(s->points + 1) * (sd_max - sd_min);
         int st = make_phase(r, s, p, 1, err, errlen);
         if (st) return st;
+        s->nph_run = p + 1;
+        if (study_uses_sample(s)) {
+            st = bounded_starts(s, p, b1, err, errlen);
+            if (st) return st;
+            continue;
+        }
         /* warm start at the separation end, which meets every bound */
         if (sb_optimizer_set_initial(s->ph[p], b1->x, e2, sizeof e2))
             return sb_fail(err, errlen, SB_ERR_INPUT, "%s: %s", s->name, e2);
-        s->nph_run = p + 1;
     }
     return SB_OK;
 }
@@ -151,4 +202,24 @@ int pareto_front(const study *s, front_pt *out, int cap)
     }
     qsort(out, (size_t)n, sizeof *out, by_contact);
     return n;
+}
+
+int pareto_best(study *s)
+{
+    for (int p = 0; p < s->nph_run; p++)
+        sb_optimizer_finish(s->ph[p], 0, NULL, 0);
+    s->nfront = pareto_front(s, s->front, MAX_FRONT);
+    s->front_best = -1;
+    double bestf = INFINITY;
+    for (int i = 0; i < s->nfront; i++) {
+        front_pt *p = &s->front[i];
+        char why[128];
+        if (sb_objective_value(s->obj, p->ev->metrics, p->ev->reached, &p->f, why, sizeof why))
+            p->f = NAN;
+        if (p->f < bestf) {
+            bestf = p->f;
+            s->front_best = i;
+        }
+    }
+    return s->front_best;
 }

@@ -1,11 +1,14 @@
 /* results.c: the results of a study as C structs, after the run: its best point (the
- * reported record, its history.csv row, the Pareto front and its best point), counts and
- * status in sb_study_result (campaign.h), from which the tables, summary.json and the command
- * line read them.
- * Depends on campaign_impl.h (study, pareto_front), optimizer.h, objective.h. */
+ * reported record, its history.csv row, the Pareto front and its best point), counts, times,
+ * the best design's coefficients, the diagnostics and the status in sb_study_result
+ * (campaign.h), from which the tables, summary.json and the command line read them.
+ * Depends on campaign_impl.h (study, pareto_best, study_diagnostics), optimizer.h,
+ * objective.h, kernel.h (sb_compute_coeffs). */
 #include "campaign/campaign_impl.h"
 
 #include <math.h>
+
+#include "sabot/kernel.h" /* sb_compute_coeffs */
 #include <stdlib.h>
 #include <string.h>
 
@@ -14,6 +17,11 @@ void study_results_clear(study *s)
     free(s->res_names);
     free(s->res_not_reached);
     free(s->summary_text);
+    free(s->dg_names);
+    free(s->sens_obj);
+    s->dg_names = NULL;
+    s->sens_obj = NULL;
+    memset(&s->dg, 0, sizeof s->dg);
     memset(&s->res, 0, sizeof s->res);
     s->has_res = 0;
     s->res_names = NULL;
@@ -59,9 +67,8 @@ static void results_optimize(study *s)
     sb_optimizer_counts(s->opt, &res->evaluations, &res->failures, &res->infeasible_points);
 }
 
-/* The best of a set of records (feasible first, then objective; first wins ties). */
-static long best_of(const sb_optimizer *shape, const sb_eval *recs, size_t n, int *feasible,
-                    double *viol)
+long records_best(const sb_optimizer *shape, const sb_eval *recs, size_t n, int *feasible,
+                  double *viol)
 {
     long b = -1;
     int bf = 0;
@@ -90,7 +97,7 @@ static void results_parameter(study *s)
     sb_study_result *res = &s->res;
     int feas = 0;
     double viol = 0;
-    long b = best_of(s->ev_opt, s->prec, s->npts, &feas, &viol);
+    long b = records_best(s->ev_opt, s->prec, s->npts, &feas, &viol);
     s->shape = s->ev_opt;
     if (b >= 0) {
         s->best_id = HISTORY_FIRST_ID;
@@ -117,22 +124,11 @@ static void results_pareto(study *s)
 {
     sb_study_result *res = &s->res;
     s->shape = s->ph[0];
-    s->nfront = pareto_front(s, s->front, MAX_FRONT);
-    double bestf = INFINITY;
-    for (int i = 0; i < s->nfront; i++) {
-        front_pt *p = &s->front[i];
-        char why[128];
-        if (sb_objective_value(s->obj, p->ev->metrics, p->ev->reached, &p->f, why, sizeof why))
-            p->f = NAN;
-        if (p->f < bestf) {
-            bestf = p->f;
-            s->front_best = i;
-        }
-    }
+    pareto_best(s);
     if (s->front_best >= 0) {
         const front_pt *p = &s->front[s->front_best];
         s->best_ev = p->ev;
-        res->objective = bestf;
+        res->objective = p->f;
         res->feasible = 1;
         res->max_constraint_violation = sb_optimizer_violation(s->ph[p->phase], p->ev);
     }
@@ -146,6 +142,76 @@ static void results_pareto(study *s)
         res->failures += fp;
         res->infeasible_points += ip;
     }
+}
+
+/* The global sample's records into the counts. */
+static void count_sample(study *s)
+{
+    if (!study_uses_sample(s)) return;
+    for (size_t i = 0; i < s->npts; i++) {
+        if (!s->prec[i].mem) continue;
+        s->res.evaluations++;
+        s->res.failures += s->prec[i].status == SB_EVAL_FAILURE;
+        s->res.infeasible_points += s->prec[i].status == SB_EVAL_INFEASIBLE;
+    }
+}
+
+const sb_eval *study_best_point(study *s, const sb_optimizer **shape)
+{
+    int feas = 0;
+    double viol = 0;
+    *shape = NULL;
+    if (s->kind == SB_STUDY_OPTIMIZE) {
+        *shape = s->opt;
+        return sb_optimizer_best(s->opt, NULL, &feas, &viol);
+    }
+    if (s->kind == SB_STUDY_PARAMETER) {
+        long b = records_best(s->ev_opt, s->prec, s->npts, &feas, &viol);
+        *shape = s->ev_opt;
+        return b >= 0 ? &s->prec[b] : NULL;
+    }
+    if (pareto_best(s) < 0) return NULL;
+    *shape = s->ph[s->front[s->front_best].phase];
+    return s->front[s->front_best].ev;
+}
+
+/* Seconds the study's evaluations took (each record's time_s, replayed ones from the journal). */
+static double compute_time(const study *s)
+{
+    double t = s->has_base ? s->base.time_s : 0;
+    for (size_t i = 0; s->prec && i < s->npts; i++)
+        if (s->prec[i].mem) t += s->prec[i].time_s;
+    for (size_t i = 0; s->has_sens && i < s->sens.npts; i++)
+        if (s->sens.recs[i].mem) t += s->sens.recs[i].time_s;
+    const sb_optimizer *opts[MAX_FRONT + 1];
+    int n = 0;
+    if (s->opt) opts[n++] = s->opt;
+    for (int p = 0; s->ph && p < s->nph_run && n <= MAX_FRONT; p++)
+        opts[n++] = s->ph[p];
+    for (int k = 0; k < n; k++) {
+        for (int j = 0; j < sb_optimizer_starts(opts[k]); j++)
+            for (size_t i = 0; i < sb_optimizer_nrecords(opts[k], j); i++)
+                t += sb_optimizer_record(opts[k], j, i)->time_s;
+        if (sb_optimizer_final(opts[k])) t += sb_optimizer_final(opts[k])->time_s;
+    }
+    return t;
+}
+
+/* C_D, C_L, C_M of the best design (NAN when it cannot be built or computed). */
+static void best_coeffs(study *s)
+{
+    for (int k = 0; k < 3; k++)
+        s->res.coeffs[k] = NAN;
+    const double *x = s->best_rec ? s->best_rec->x : (s->best_ev ? s->best_ev->x : NULL);
+    sb_design d;
+    sb_coeffs co;
+    char e2[512];
+    if (!x || sb_objective_design_at(s->obj, x, &d, e2, sizeof e2) ||
+        sb_compute_coeffs(&d, &co, e2, sizeof e2))
+        return;
+    s->res.coeffs[0] = co.CD;
+    s->res.coeffs[1] = co.CL;
+    s->res.coeffs[2] = co.CM;
 }
 
 /* The best point's variables and metrics (names of the shape, values of the record). */
@@ -186,7 +252,7 @@ int study_results(crun *r, study *s, char *err, size_t errlen)
     res->objective = NAN;
     res->max_constraint_violation = NAN;
     res->front_points = -1;
-    res->wall_time_s = s->t_end > r->t0 ? s->t_end - r->t0 : 0;
+    res->elapsed_s = s->t_end > r->t0 ? s->t_end - r->t0 : 0;
     res->interrupted = s->interrupted;
     res->failed = s->failed;
     res->error = s->failed ? s->message : "";
@@ -196,7 +262,17 @@ int study_results(crun *r, study *s, char *err, size_t errlen)
         results_parameter(s);
     else
         results_pareto(s);
+    count_sample(s);
+    res->strategy = s->kind == SB_STUDY_PARAMETER ? res->algorithm
+                    : study_uses_sample(s)        ? "sample-polish"
+                                                  : "starts";
+    res->wall_time_s = compute_time(s);
     if (s->best_ev && results_best_point(s) != SB_OK)
         return sb_fail(err, errlen, SB_ERR_NOMEM, "out of memory");
+    best_coeffs(s);
+    study_diagnostics(s);
+    if (study_publish_diagnostics(s) != SB_OK)
+        return sb_fail(err, errlen, SB_ERR_NOMEM, "out of memory");
+    res->status = study_status(s);
     return SB_OK;
 }

@@ -1,10 +1,27 @@
 /* sampling.c: the points of a parameter study: a full grid (the last key varying fastest, both
  * bounds included) or a Latin hypercube (in each dimension a random permutation of the n
- * strata and a uniform point inside each stratum, from the study's seed).
+ * strata and a uniform point inside each stratum, from the study's seed); the unit-cube Latin
+ * hypercube is also the global sample's (strategy.c).
  * Depends on campaign_impl.h (study), core/util.h (the generator), objective.h (the seed). */
 #include "campaign/campaign_impl.h"
 
 #include <stdlib.h>
+
+void lhs_unit(uint64_t *state, size_t n, size_t dim, size_t *perm, double *u)
+{
+    for (size_t j = 0; j < dim; j++) {
+        for (size_t i = 0; i < n; i++)
+            perm[i] = i;
+        for (size_t i = n; i-- > 1;) {
+            size_t k = (size_t)(sb_rng_next(state) % (uint64_t)(i + 1));
+            size_t t = perm[i];
+            perm[i] = perm[k];
+            perm[k] = t;
+        }
+        for (size_t i = 0; i < n; i++)
+            u[i * dim + j] = ((double)perm[i] + sb_rng_uniform(state)) / (double)n;
+    }
+}
 
 static int latin_hypercube(study *s, size_t n)
 {
@@ -14,20 +31,12 @@ static int latin_hypercube(study *s, size_t n)
         17;
     size_t *perm = malloc(n * sizeof *perm);
     if (!perm) return SB_ERR_NOMEM;
-    for (size_t j = 0; j < s->npv; j++) {
-        for (size_t i = 0; i < n; i++)
-            perm[i] = i;
-        for (size_t i = n; i-- > 1;) {
-            size_t k = (size_t)(sb_rng_next(&state) % (uint64_t)(i + 1));
-            size_t t = perm[i];
-            perm[i] = perm[k];
-            perm[k] = t;
-        }
-        for (size_t i = 0; i < n; i++) {
-            double u = ((double)perm[i] + sb_rng_uniform(&state)) / (double)n;
+    lhs_unit(&state, n, s->npv, perm, s->pts);
+    for (size_t i = 0; i < n; i++)
+        for (size_t j = 0; j < s->npv; j++) {
+            double u = s->pts[i * s->npv + j];
             s->pts[i * s->npv + j] = s->plo[j] + u * (s->phi[j] - s->plo[j]);
         }
-    }
     free(perm);
     return SB_OK;
 }

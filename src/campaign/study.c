@@ -22,6 +22,7 @@ void study_clear(study *s)
         sb_eval_release(&s->prec[i]);
     free(s->prec);
     free(s->pts);
+    strategy_clear(s);
     study_results_clear(s);
     s->opt = s->ev_opt = NULL;
     s->ph = NULL;
@@ -44,8 +45,9 @@ static size_t study_budget(const study *s)
     if (s->kind != SB_STUDY_OPTIMIZE || !s->obj) return 0;
     const sb_method *m = sb_objective_method(s->obj);
     int maxeval = s->maxeval > 0 ? s->maxeval : m->maxeval;
-    int starts = s->starts > 0 ? s->starts : m->starts;
-    return maxeval > 0 ? (size_t)maxeval * (size_t)(starts > 0 ? starts : 1) : 0;
+    int starts = study_uses_sample(s) ? s->polish : (s->starts > 0 ? s->starts : m->starts);
+    size_t sample = study_uses_sample(s) ? s->npts : 0;
+    return maxeval > 0 ? sample + (size_t)maxeval * (size_t)(starts > 0 ? starts : 1) : 0;
 }
 
 /* A progress line every LOG_EVERY evaluations: evaluations, elapsed and, from the study's
@@ -78,7 +80,9 @@ static int study_eval(sb_eval *ev, void *user_data)
                        "--resume, with --force)",
                        c->s->name, ev->task, ev->index);
     if (!got) {
+        double t0 = sb_clock_now();
         int st = c->inner(ev, c->inner_ud);
+        ev->time_s = sb_clock_now() - t0;
         if (st) return st;
         if (r->jr) {
             char e2[256];
@@ -117,7 +121,9 @@ static int configure(sb_optimizer *o, const study *s, int extra, char *err, size
     sb_optimizer_set_initial_step(o, m->initial_step);
     sb_optimizer_set_seed(o, s->seed >= 0 ? (unsigned long)s->seed : m->seed);
     if (!st && s->kind == SB_STUDY_OPTIMIZE)
-        st = sb_optimizer_set_starts(o, s->starts > 0 ? s->starts : m->starts, err, errlen);
+        st = sb_optimizer_set_starts(
+            o, study_uses_sample(s) ? s->polish : (s->starts > 0 ? s->starts : m->starts), err,
+            errlen);
     return st;
 }
 
@@ -152,9 +158,15 @@ sb_optimizer *study_optimizer(crun *r, study *s, int extra, eval_ctx *ctx, sb_ev
 int study_prepare(crun *r, study *s, char *err, size_t errlen)
 {
     study_clear(s);
+    const sb_method *m = sb_objective_method(s->obj);
+    s->strategy = m->strategy;
+    s->polish = s->starts > 0 ? s->starts : m->polish;
+    s->nsample = s->sample_points > 0 ? s->sample_points : m->sample_points;
+    if (study_uses_sample(s) && s->nsample < s->polish) s->nsample = s->polish;
     char e2[1024];
     s->ev_opt = study_optimizer(r, s, 0, &s->ev_ctx, sb_objective_evaluate, s->obj, e2, sizeof e2);
     if (!s->ev_opt) return sb_fail(err, errlen, SB_ERR_INPUT, "%s: %s", s->name, e2);
+    int st = SB_OK;
     if (s->kind == SB_STUDY_OPTIMIZE) {
         s->opt =
             study_optimizer(r, s, 0, &s->opt_ctx, sb_objective_evaluate, s->obj, e2, sizeof e2);
@@ -162,9 +174,11 @@ int study_prepare(crun *r, study *s, char *err, size_t errlen)
     } else if (s->kind == SB_STUDY_PARAMETER) {
         if (sampling_points(s)) return sb_fail(err, errlen, SB_ERR_NOMEM, "out of memory");
     } else {
-        return pareto_prepare(r, s, err, errlen);
+        st = pareto_prepare(r, s, err, errlen);
     }
-    return SB_OK;
+    if (!st && study_uses_sample(s) && strategy_sample(s))
+        st = sb_fail(err, errlen, SB_ERR_NOMEM, "out of memory");
+    return st;
 }
 
 /* The base design's point, evaluated into s->base. */
@@ -196,20 +210,33 @@ void study_run_task(crun *r, task *t)
     case T_START:
         st = sb_optimizer_run_start(s->opt, t->k, t->err, sizeof t->err);
         break;
-    case T_POINT:
+    case T_POINT: {
         if (r->o->stop && atomic_load(r->o->stop)) {
             st = SB_ERR_INTERRUPTED;
             break;
         }
-        st = sb_optimizer_eval_point(s->ev_opt, 0, t->k, s->pts + (size_t)t->k * s->npv,
-                                     &s->prec[t->k], t->err, sizeof t->err);
+        size_t nx = study_uses_sample(s) ? sb_objective_nvars(s->obj) : s->npv;
+        st = sb_optimizer_eval_point(s->ev_opt, study_uses_sample(s) ? SB_TASK_SAMPLE : 0, t->k,
+                                     s->pts + (size_t)t->k * nx, &s->prec[t->k], t->err,
+                                     sizeof t->err);
         if (st) sb_eval_release(&s->prec[t->k]);
         break;
+    }
     case T_PHASE:
-        st = sb_optimizer_run_start(s->ph[t->k], 0, t->err, sizeof t->err);
+        st = sb_optimizer_run_start(s->ph[t->k], t->j, t->err, sizeof t->err);
         break;
     case T_FINAL:
         st = sb_optimizer_finish(s->opt, 1, t->err, sizeof t->err);
+        break;
+    case T_SENS:
+        if (r->o->stop && atomic_load(r->o->stop)) {
+            st = SB_ERR_INTERRUPTED;
+            break;
+        }
+        st = sb_optimizer_eval_point(s->ev_opt, SB_TASK_SENS, t->k,
+                                     s->sens.x + (size_t)t->k * s->sens.nvars, &s->sens.recs[t->k],
+                                     t->err, sizeof t->err);
+        if (st) sb_eval_release(&s->sens.recs[t->k]);
         break;
     }
     t->status = st;

@@ -1,5 +1,6 @@
 /* summary.c: DIR/summary.json of a study (campaign.h lists its fields), built from the
- * study's results (results.c) and its records; its text is kept for sb_study_result.
+ * study's results (results.c), its diagnostics (diagnostics.c), its sensitivities
+ * (strategy.c) and its records; its text is kept for sb_study_result.
  * Depends on campaign_impl.h (study, camp_open_out), optimizer.h, objective.h, jansson. */
 #include "campaign/campaign_impl.h"
 
@@ -51,6 +52,72 @@ static int same_record(const sb_optimizer *shape, const sb_eval *a, const sb_eva
     return 1;
 }
 
+/* The diagnostics of diagnostics.c: bounds, active constraints, flatness, fractions, NLopt's
+ * result in words. */
+static json_t *diagnostics_json(const study *s)
+{
+    const diag *g = &s->dg;
+    const sb_study_result *r = &s->res;
+    const sb_eval *ev = s->best_rec ? s->best_rec : s->best_ev;
+    json_t *b = json_array(), *a = json_array(), *fs = json_array();
+    for (size_t i = 0; ev && i < g->nbound; i++) {
+        size_t v = (size_t)g->bound_var[i];
+        double lo, hi;
+        sb_optimizer_var_bounds(s->shape, v, &lo, &hi);
+        json_array_append_new(b, json_pack("{s:s, s:s, s:f, s:f}", "variable", r->at_bound_vars[i],
+                                           "bound", r->at_bound_sides[i], "value", ev->x[v],
+                                           "bound_value", g->bound_upper[i] ? hi : lo));
+    }
+    int mass = 0;
+    for (size_t i = 0; ev && i < g->nactive; i++) {
+        size_t c = (size_t)g->active_con[i];
+        double scale = c < sb_objective_ncons(s->obj) ? sb_objective_con_scale(s->obj, c) : s->s_sd;
+        mass |= !strcmp(r->active_kinds[i], "mass");
+        json_array_append_new(a, json_pack("{s:s, s:s, s:f, s:f}", "constraint",
+                                           r->active_constraints[i], "kind", r->active_kinds[i],
+                                           "margin", ev->margins[c], "scaled_margin",
+                                           ev->margins[c] / scale));
+    }
+    for (int k = 0; s->opt && k < sb_optimizer_starts(s->opt) && k < 1024; k++)
+        if (g->flat_start[k]) json_array_append_new(fs, json_integer(k));
+    json_t *j = json_object();
+    json_object_set_new(j, "variables_at_bounds", b);
+    json_object_set_new(j, "active_constraints", a);
+    json_object_set_new(j, "mass_constraint_active", json_boolean(mass));
+    json_object_set_new(j, "flat", json_boolean(g->flat));
+    json_object_set_new(j, "flat_starts", fs);
+    json_object_set_new(j, "successful_evaluations", json_integer((json_int_t)g->nok));
+    json_object_set_new(j, "objective_range",
+                        g->nok ? json_pack("[f, f]", g->fmin, g->fmax) : json_null());
+    json_object_set_new(j, "failed_fraction", json_real(g->failed_fraction));
+    json_object_set_new(j, "infeasible_fraction", json_real(g->infeasible_fraction));
+    json_object_set_new(j, "best_from", json_string(g->best_from));
+    json_object_set_new(j, "nlopt_result_explained", json_string(g->explanation));
+    return j;
+}
+
+/* The sensitivities at the best point (sensitivity.csv has them as a table). */
+static json_t *sensitivity_json(const study *s)
+{
+    const sens_plan *p = &s->sens;
+    json_t *vars = json_array();
+    for (size_t v = 0; v < p->nvars; v++) {
+        json_t *d = json_object();
+        for (size_t q = 0; q < strategy_nquantities(s); q++) {
+            char name[256];
+            json_object_set_new(d, strategy_quantity_name(s, q, name, sizeof name),
+                                json_num(strategy_derivative(s, v, q)));
+        }
+        json_array_append_new(vars, json_pack("{s:s, s:f, s:f, s:s, s:o}", "variable",
+                                              sb_optimizer_var_name(p->shape, v), "value",
+                                              p->at->x[v], "step", p->step[v], "scheme",
+                                              sens_scheme_name(p->scheme[v]), "derivatives", d));
+    }
+    return json_pack("{s:f, s:s, s:o}", "step_fraction",
+                     sb_objective_method(s->obj)->sensitivity_step, "table", "sensitivity.csv",
+                     "variables", vars);
+}
+
 /* Fields every summary has. */
 static json_t *summary_common(const study *s, const sb_optimizer *algo_of)
 {
@@ -66,9 +133,19 @@ static json_t *summary_common(const study *s, const sb_optimizer *algo_of)
         json_object_set_new(j, "algorithm_note", json_string(res->algorithm_note));
         json_object_set_new(j, "wrapped_in_auglag", json_boolean(sb_optimizer_wrapped(algo_of)));
     }
+    json_object_set_new(j, "strategy", json_string(res->strategy ? res->strategy : ""));
+    if (study_uses_sample(s))
+        json_object_set_new(j, "sample_points", json_integer((json_int_t)s->npts));
+    if (study_uses_sample(s)) json_object_set_new(j, "polish", json_integer(s->polish));
     json_object_set_new(j, "seed", json_integer(s->seed >= 0 ? s->seed : (long)m->seed));
+    json_object_set_new(j, "status", json_string(study_status(s)));
     json_object_set_new(j, "wall_time_s", json_real(res->wall_time_s));
+    json_object_set_new(j, "elapsed_s", json_real(res->elapsed_s));
     json_object_set_new(j, "interrupted", json_boolean(s->interrupted));
+    json_object_set_new(j, "coefficients",
+                        json_pack("{s:o, s:o, s:o}", "C_D", json_num(res->coeffs[0]), "C_L",
+                                  json_num(res->coeffs[1]), "C_M", json_num(res->coeffs[2])));
+
     if (s->failed) json_object_set_new(j, "error", json_string(s->message));
     if (s->has_base) {
         json_object_set_new(j, "baseline_objective", json_real(s->base.objective));
@@ -94,7 +171,7 @@ static void summary_best(json_t *j, const study *s)
     json_object_set_new(j, "best", vars_json(s->shape, best->x));
     json_object_set_new(j, "best_eval", json_integer(s->best_id));
     json_object_set_new(j, "objective", json_real(best->objective));
-    json_object_set_new(j, "status", json_string(sb_eval_status_name(best->status)));
+    json_object_set_new(j, "best_status", json_string(sb_eval_status_name(best->status)));
     json_object_set_new(j, "metrics", metrics_json(s->shape, best, &nr));
     json_object_set_new(j, "metrics_not_reached", nr);
     json_object_set_new(j, "constraints", margins_json(s->shape, best));
@@ -232,6 +309,9 @@ int write_summary(study *s, const char *dir, char *err, size_t errlen)
     json_t *j = s->kind == SB_STUDY_OPTIMIZE    ? summary_optimize(s)
                 : s->kind == SB_STUDY_PARAMETER ? summary_parameter(s)
                                                 : summary_pareto(s);
+    /* last, after the best point and the counts (a reader of the first "objective" gets it) */
+    json_object_set_new(j, "diagnostics", diagnostics_json(s));
+    json_object_set_new(j, "sensitivity", s->has_sens ? sensitivity_json(s) : json_null());
     char *text = j ? json_dumps(j, JSON_INDENT(2) | JSON_REAL_PRECISION(17)) : NULL;
     json_decref(j);
     if (!text) return sb_fail(err, errlen, SB_ERR_NOMEM, "summary.json: out of memory");

@@ -79,7 +79,7 @@ static long ensure(run_ctx *c, const double *u)
         return -1;
     }
     memcpy(ev->mem, c->xbuf, o->nvars * sizeof(double));
-    ev->task = o->task_base + c->k;
+    ev->task = o->task_base + o->task_stride * c->k;
     ev->index = (int)s->n;
     int st = opt_call_eval(o, ev, c->err, c->errlen);
     if (st) {
@@ -120,9 +120,11 @@ static void nl_constraints(unsigned m, double *result, unsigned n, const double 
 
 static void start_point(const sb_optimizer *o, int k, double *u)
 {
-    if (k == 0) {
+    const sb_start *s = &o->st[k];
+    if (k == 0 || s->has_x0) {
+        const double *x = s->has_x0 ? s->x0 : o->x0;
         for (size_t i = 0; i < o->nvars; i++)
-            u[i] = (o->x0[i] - o->lb[i]) / (o->ub[i] - o->lb[i]);
+            u[i] = (x[i] - o->lb[i]) / (o->ub[i] - o->lb[i]);
         return;
     }
     uint64_t state = (uint64_t)o->seed * 0x2545F4914F6CDD1Dull + (uint64_t)k;

@@ -40,6 +40,7 @@ sb_optimizer *sb_optimizer_create(size_t nvars, size_t nmetrics, size_t ncons)
     o->starts = 1;
     o->st = calloc(1, sizeof(sb_start));
     o->con_tol = DEFAULT_CON_TOL;
+    o->task_stride = 1;
     o->best_start = -1;
     o->best_idx = -1;
     if (!o->var_names || !o->lb || !o->ub || !o->x0 || !o->metric_names || !o->con_names ||
@@ -62,6 +63,17 @@ void opt_free_start(sb_start *s)
     for (size_t i = 0; i < s->n; i++)
         sb_eval_release(&s->recs[i]);
     free(s->recs);
+    s->recs = NULL;
+    s->n = s->cap = 0;
+    s->result = 0;
+    s->interrupted = 0;
+}
+
+/* The records and the start point of a start. */
+static void free_start_all(sb_start *s)
+{
+    opt_free_start(s);
+    free(s->x0);
     memset(s, 0, sizeof *s);
 }
 
@@ -82,7 +94,7 @@ void sb_optimizer_free(sb_optimizer *o)
     free(o->ub);
     free(o->x0);
     for (int k = 0; o->st && k < o->starts; k++)
-        opt_free_start(&o->st[k]);
+        free_start_all(&o->st[k]);
     free(o->st);
     if (o->has_final) sb_eval_release(&o->final);
     free(o);
@@ -210,10 +222,28 @@ int sb_optimizer_set_starts(sb_optimizer *o, int starts, char *err, size_t errle
     sb_start *st = calloc((size_t)starts, sizeof *st);
     if (!st) return sb_fail(err, errlen, SB_ERR_NOMEM, "out of memory");
     for (int k = 0; k < o->starts; k++)
-        opt_free_start(&o->st[k]);
+        free_start_all(&o->st[k]);
     free(o->st);
     o->st = st;
     o->starts = starts;
+    return SB_OK;
+}
+
+int sb_optimizer_set_start_point(sb_optimizer *o, int k, const double *x, char *err, size_t errlen)
+{
+    if (k < 0 || k >= o->starts)
+        return sb_fail(err, errlen, SB_ERR_INPUT, "start %d out of range (0..%d)", k,
+                       o->starts - 1);
+    for (size_t i = 0; i < o->nvars; i++)
+        if (!(x[i] >= o->lb[i] && x[i] <= o->ub[i]))
+            return sb_fail(err, errlen, SB_ERR_INPUT,
+                           "%s: start point %g lies outside the bounds (allowed: %g .. %g)",
+                           o->var_names[i] ? o->var_names[i] : "?", x[i], o->lb[i], o->ub[i]);
+    sb_start *s = &o->st[k];
+    if (!s->x0 && !(s->x0 = malloc((o->nvars ? o->nvars : 1) * sizeof(double))))
+        return sb_fail(err, errlen, SB_ERR_NOMEM, "out of memory");
+    memcpy(s->x0, x, o->nvars * sizeof(double));
+    s->has_x0 = 1;
     return SB_OK;
 }
 
@@ -239,9 +269,10 @@ void sb_optimizer_set_stop_flag(sb_optimizer *o, const atomic_int *flag)
     o->stop = flag;
 }
 
-void sb_optimizer_set_task_base(sb_optimizer *o, int task_base)
+void sb_optimizer_set_task_base(sb_optimizer *o, int task_base, int stride)
 {
     o->task_base = task_base;
+    o->task_stride = stride > 0 ? stride : 1;
 }
 
 int sb_optimizer_check(const sb_optimizer *o, char *err, size_t errlen)

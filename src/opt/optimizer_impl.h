@@ -18,6 +18,8 @@ typedef struct sb_start {
     size_t n, cap;
     int result; /* nlopt_result, 0 = not run */
     int interrupted;
+    int has_x0; /* begins at x0 (sb_optimizer_set_start_point), not by the seeded rule */
+    double *x0; /* nvars values, the variables' units */
 } sb_start;
 
 struct sb_optimizer {
@@ -36,7 +38,7 @@ struct sb_optimizer {
     double maxtime, xtol, ftol, step;
     unsigned long seed;
     int starts;
-    int task_base;
+    int task_base, task_stride;
     sb_eval_fn fn;
     void *ud;
     const atomic_int *stop;

@@ -46,6 +46,7 @@ int opt_call_eval(const sb_optimizer *o, sb_eval *ev, char *err, size_t errlen)
     for (size_t i = 0; i < o->ncons; i++)
         ev->margins[i] = NAN;
     ev->status = SB_EVAL_OK;
+    ev->time_s = 0;
     ev->reason[0] = '\0';
     int st = o->fn(ev, o->ud);
     if (st < 0) {
@@ -107,6 +108,12 @@ size_t sb_optimizer_ncons(const sb_optimizer *o)
 const char *sb_optimizer_var_name(const sb_optimizer *o, size_t i)
 {
     return i < o->nvars && o->var_names[i] ? o->var_names[i] : "";
+}
+void sb_optimizer_var_bounds(const sb_optimizer *o, size_t i, double *lower, double *upper)
+{
+    if (i >= o->nvars) return;
+    if (lower) *lower = o->lb[i];
+    if (upper) *upper = o->ub[i];
 }
 const char *sb_optimizer_metric_name(const sb_optimizer *o, size_t i)
 {

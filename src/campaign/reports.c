@@ -1,0 +1,375 @@
+/* reports.c: the tables an engineer puts in a report, from the results of results.c:
+ * - DIR/campaign.csv: one row per study, in file order: its status and objective, one column
+ *   per design variable of any study (empty where a study does not vary it), the seated
+ *   coefficients of its best design, every metric (units in the names, empty when not
+ *   reached, with a reached flag) - numbers or nothing in numeric columns;
+ * - DIR/campaign.md: the same as a Markdown table (the main metrics), with a note per study
+ *   on its variables at bounds, active constraints and flat objective;
+ * - DIR/<study>/sensitivity.csv: d(quantity)/d(variable) at the best point, its step, scheme
+ *   and units, and the change over the variable's range.
+ * Depends on campaign_impl.h (study, results, strategy), objective.h, fsutil.h. */
+#include "campaign/campaign_impl.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+const char *study_status(const study *s)
+{
+    if (s->failed) return "failed";
+    if (s->interrupted) return "interrupted";
+    if (!s->res.feasible) return "infeasible";
+    if (s->dg.flat) return "flat";
+    return "ok";
+}
+
+/* ---- units from names ---- */
+
+static const struct {
+    const char *suffix, *unit;
+} units[] = {
+    {"_kg_m2", "kg m^2"}, {"_kg_m3", "kg/m^3"}, {"_m_s", "m s"},
+    {"_Ns_m", "N s/m"},   {"_N_m", "N/m"},      {"_J_kgK", "J/(kg K)"},
+    {"_degps", "deg/s"},  {"_mps", "m/s"},      {"_Ns", "N s"},
+    {"_mm", "mm"},        {"_deg", "deg"},      {"_kg", "kg"},
+    {"_Pa", "Pa"},        {"_K", "K"},          {"_N", "N"},
+    {"_s", "s"},          {"_m", "m"},
+};
+
+/* A name's base (its unit suffix and @case cut), case ("" or "@cg") and unit ("1": none). */
+static void split_name(const char *name, char *base, size_t blen, char *cas, size_t clen,
+                       const char **unit)
+{
+    const char *at = strchr(name, '@');
+    size_t n = at ? (size_t)(at - name) : strlen(name);
+    snprintf(cas, clen, "%s", at ? at : "");
+    *unit = "1";
+    for (size_t i = 0; i < sizeof units / sizeof units[0]; i++) {
+        size_t ls = strlen(units[i].suffix);
+        if (n > ls && !strncmp(name + n - ls, units[i].suffix, ls)) {
+            *unit = units[i].unit;
+            n -= ls;
+            break;
+        }
+    }
+    snprintf(base, blen, "%.*s", (int)n, name);
+}
+
+static const char *unit_of(const char *name)
+{
+    char b[160], c[64];
+    const char *u;
+    split_name(name, b, sizeof b, c, sizeof c, &u);
+    return u;
+}
+
+/* "scoop.position [mm]", "contact_time@cg [s]" (a design key loses its geometry. section). */
+static void md_header(const char *name, char *buf, size_t len)
+{
+    char b[160], c[64];
+    const char *u;
+    split_name(name, b, sizeof b, c, sizeof c, &u);
+    const char *shown = strncmp(b, "geometry.", 9) ? b : b + 9;
+    if (strcmp(u, "1"))
+        snprintf(buf, len, "%s%s [%s]", shown, c, u);
+    else
+        snprintf(buf, len, "%s%s", shown, c);
+}
+
+/* ---- the columns: every study's variables and metrics, in study order ---- */
+
+typedef struct columns {
+    const char **vars, **metrics;
+    size_t nv, nm;
+} columns;
+
+static int add_unique(const char **list, size_t *n, const char *name)
+{
+    for (size_t i = 0; i < *n; i++)
+        if (!strcmp(list[i], name)) return 0;
+    list[(*n)++] = name;
+    return 1;
+}
+
+static int columns_of(const sb_campaign *c, columns *cols)
+{
+    size_t cv = 0, cm = 0;
+    for (size_t i = 0; i < c->n; i++) {
+        cv += sb_objective_nvars(c->studies[i].obj);
+        cm += sb_objective_nmetrics(c->studies[i].obj);
+    }
+    cols->vars = calloc(cv + 1, sizeof *cols->vars);
+    cols->metrics = calloc(cm + 1, sizeof *cols->metrics);
+    cols->nv = cols->nm = 0;
+    if (!cols->vars || !cols->metrics) return SB_ERR_NOMEM;
+    for (size_t i = 0; i < c->n; i++) {
+        const sb_objective *o = c->studies[i].obj;
+        for (size_t k = 0; k < sb_objective_nvars(o); k++)
+            add_unique(cols->vars, &cols->nv, sb_objective_var_key(o, k));
+        for (size_t k = 0; k < sb_objective_nmetrics(o); k++)
+            add_unique(cols->metrics, &cols->nm, sb_objective_metric_name(o, k));
+    }
+    return SB_OK;
+}
+
+static void columns_free(columns *cols)
+{
+    free(cols->vars);
+    free(cols->metrics);
+}
+
+/* The best point's value of variable `name` (NAN: not a variable of the study, or none). */
+static double var_value(const sb_study_result *res, const char *name)
+{
+    for (size_t k = 0; k < res->nvars; k++)
+        if (!strcmp(res->var_names[k], name)) return res->best_x[k];
+    return NAN;
+}
+
+/* The best point's metric `name`: value (NAN: none or not reached) and reached flag (-1: no
+ * such metric or not computed). */
+static double metric_value(const sb_study_result *res, const char *name, int *reached)
+{
+    *reached = -1;
+    for (size_t k = 0; k < res->nmetrics; k++) {
+        if (strcmp(res->metric_names[k], name)) continue;
+        if (isnan(res->metrics[k])) return NAN;
+        *reached = !res->metric_not_reached[k];
+        return *reached ? res->metrics[k] : NAN;
+    }
+    return NAN;
+}
+
+static int write_campaign_md(const sb_campaign *c, const columns *cols, const char *dir, char *err,
+                             size_t errlen);
+
+/* ---- campaign.csv ---- */
+
+static void list_cell(FILE *f, const char *const *a, const char *const *b, size_t n)
+{
+    char buf[2048];
+    size_t used = 0;
+    buf[0] = '\0';
+    for (size_t i = 0; i < n; i++) {
+        int w = snprintf(buf + used, sizeof buf - used, "%s%s%s%s", i ? " " : "", a[i],
+                         b ? ":" : "", b ? b[i] : "");
+        if (w < 0 || (size_t)w >= sizeof buf - used) break;
+        used += (size_t)w;
+    }
+    fputc(',', f);
+    csv_text(f, buf);
+}
+
+static void campaign_row(FILE *f, const study *s, const columns *cols)
+{
+    static const sb_study_result none = {
+        .objective = NAN, .baseline_objective = NAN, .coeffs = {NAN, NAN, NAN}};
+    const sb_study_result *res = s->has_res ? &s->res : &none;
+    csv_text(f, s->name);
+    fprintf(f, ",%s,%s,%s,%d,", sb_study_kind_name(s->kind), res->strategy ? res->strategy : "",
+            study_status(s), res->feasible);
+    csv_num(f, res->objective, "%.10g");
+    fputc(',', f);
+    csv_num(f, res->baseline_objective, "%.10g");
+    fprintf(f, ",%lld,%lld,%lld", (long long)res->evaluations, (long long)res->failures,
+            (long long)res->infeasible_points);
+    list_cell(f, res->at_bound_vars, res->at_bound_sides, res->nat_bounds);
+    list_cell(f, res->active_constraints, NULL, res->nactive);
+    for (size_t i = 0; i < cols->nv; i++) {
+        fputc(',', f);
+        csv_num(f, var_value(res, cols->vars[i]), "%.10g");
+    }
+    for (int k = 0; k < 3; k++) {
+        fputc(',', f);
+        csv_num(f, res->coeffs[k], "%.6g");
+    }
+    for (size_t i = 0; i < cols->nm; i++) {
+        int reached;
+        fputc(',', f);
+        csv_num(f, metric_value(res, cols->metrics[i], &reached), "%.10g");
+    }
+    for (size_t i = 0; i < cols->nm; i++) {
+        if (!metric_reachable(cols->metrics[i])) continue;
+        int reached;
+        metric_value(res, cols->metrics[i], &reached);
+        fputc(',', f);
+        if (reached >= 0) fprintf(f, "%d", reached);
+    }
+    fputc('\n', f);
+}
+
+int write_campaign_csv(const sb_campaign *c, const char *dir, char *err, size_t errlen)
+{
+    columns cols;
+    if (columns_of(c, &cols)) {
+        columns_free(&cols);
+        return sb_fail(err, errlen, SB_ERR_NOMEM, "out of memory");
+    }
+    sb_atomic_file af;
+    int st = camp_open_out(&af, dir, "campaign.csv", err, errlen);
+    if (!st) {
+        fprintf(af.f, "study,kind,strategy,status,feasible,best_objective,baseline_objective,"
+                      "evaluations,failures,infeasible_points,variables_at_bounds,"
+                      "active_constraints");
+        for (size_t i = 0; i < cols.nv; i++)
+            fprintf(af.f, ",%s", cols.vars[i]);
+        fprintf(af.f, ",C_D,C_L,C_M");
+        for (size_t i = 0; i < cols.nm; i++)
+            fprintf(af.f, ",%s", cols.metrics[i]);
+        for (size_t i = 0; i < cols.nm; i++)
+            if (metric_reachable(cols.metrics[i])) fprintf(af.f, ",%s_reached", cols.metrics[i]);
+        fputc('\n', af.f);
+        for (size_t i = 0; i < c->n; i++)
+            campaign_row(af.f, &c->studies[i], &cols);
+        st = camp_close_out(&af, err, errlen);
+    }
+    if (!st) st = write_campaign_md(c, &cols, dir, err, errlen);
+    columns_free(&cols);
+    return st;
+}
+
+/* ---- campaign.md ---- */
+
+/* The metrics of the Markdown table (each case of a multi-case objective): the report's. */
+static const char *const md_metrics[] = {"contact_time_s",
+                                         "separation_distance_m",
+                                         "max_theta_deg",
+                                         "axial_velocity_lost_mps",
+                                         "penetration_integral_m_s",
+                                         "min_contact_clearance_m",
+                                         "contact_impulse_Ns",
+                                         "peak_contact_force_N",
+                                         "mass_kg",
+                                         NULL};
+
+static int md_metric(const char *name)
+{
+    for (size_t i = 0; md_metrics[i]; i++) {
+        size_t n = strlen(md_metrics[i]);
+        if (!strncmp(name, md_metrics[i], n) && (name[n] == '\0' || name[n] == '@')) return 1;
+    }
+    return 0;
+}
+
+static void md_num(FILE *f, double v)
+{
+    if (isfinite(v))
+        fprintf(f, " %.4g |", v);
+    else
+        fputs(" |", f);
+}
+
+/* One study's note: status, variables at bounds, active constraints, flatness. */
+static void md_note(FILE *f, const study *s)
+{
+    const sb_study_result *r = &s->res;
+    fprintf(f, "- **%s** (%s, %s):", s->name, sb_study_kind_name(s->kind), study_status(s));
+    if (r->nat_bounds) {
+        fputs(" at a bound:", f);
+        for (size_t i = 0; i < r->nat_bounds; i++)
+            fprintf(f, "%s %s (%s)", i ? "," : "", r->at_bound_vars[i], r->at_bound_sides[i]);
+        fputc(';', f);
+    }
+    if (r->nactive) {
+        fputs(" active:", f);
+        for (size_t i = 0; i < r->nactive; i++)
+            fprintf(f, "%s %s (%s)", i ? "," : "", r->active_constraints[i], r->active_kinds[i]);
+        fputc(';', f);
+    }
+    if (!r->nat_bounds && !r->nactive) fputs(" no variable at a bound, no active constraint;", f);
+    if (r->flat) fputs(" the objective is flat: not an optimum;", f);
+    fprintf(f, " %zu evaluations.\n", r->evaluations);
+}
+
+static int write_campaign_md(const sb_campaign *c, const columns *cols, const char *dir, char *err,
+                             size_t errlen)
+{
+    sb_atomic_file af;
+    int st = camp_open_out(&af, dir, "campaign.md", err, errlen);
+    if (st) return st;
+    FILE *f = af.f;
+    char h[256];
+    fprintf(f, "| study | status | objective | baseline |");
+    for (size_t i = 0; i < cols->nv; i++) {
+        md_header(cols->vars[i], h, sizeof h);
+        fprintf(f, " %s |", h);
+    }
+    fprintf(f, " C_D | C_L | C_M |");
+    for (size_t i = 0; i < cols->nm; i++)
+        if (md_metric(cols->metrics[i])) {
+            md_header(cols->metrics[i], h, sizeof h);
+            fprintf(f, " %s |", h);
+        }
+    fputs("\n|:--|:--|--:|--:|", f);
+    size_t ncol = cols->nv + 3;
+    for (size_t i = 0; i < cols->nm; i++)
+        ncol += (size_t)md_metric(cols->metrics[i]);
+    for (size_t i = 0; i < ncol; i++)
+        fputs("--:|", f);
+    fputc('\n', f);
+    for (size_t k = 0; k < c->n; k++) {
+        const study *s = &c->studies[k];
+        const sb_study_result *r = &s->res;
+        fprintf(f, "| %s | %s |", s->name, study_status(s));
+        md_num(f, r->objective);
+        md_num(f, r->baseline_objective);
+        for (size_t i = 0; i < cols->nv; i++)
+            md_num(f, var_value(r, cols->vars[i]));
+        for (int j = 0; j < 3; j++)
+            md_num(f, r->coeffs[j]);
+        for (size_t i = 0; i < cols->nm; i++) {
+            if (!md_metric(cols->metrics[i])) continue;
+            int reached;
+            double v = metric_value(r, cols->metrics[i], &reached);
+            if (reached == 0)
+                fputs(" not reached |", f);
+            else
+                md_num(f, v);
+        }
+        fputc('\n', f);
+    }
+    fputs("\nC_D, C_L, C_M: seated, zero incidence, of each best design (S_ref = pi R_b^2, "
+          "L_ref = L, moment about the CG, positive nose-up). Empty: not a variable of the "
+          "study, or not computed.\n\n",
+          f);
+    for (size_t k = 0; k < c->n; k++)
+        md_note(f, &c->studies[k]);
+    return camp_close_out(&af, err, errlen);
+}
+
+/* ---- sensitivity.csv ---- */
+
+int write_sensitivity(const study *s, const char *dir, char *err, size_t errlen)
+{
+    sb_atomic_file af;
+    int st = camp_open_out(&af, dir, "sensitivity.csv", err, errlen);
+    if (st) return st;
+    FILE *f = af.f;
+    const sens_plan *p = &s->sens;
+    fprintf(f, "variable,value,lower,upper,step,scheme,quantity,quantity_value,derivative,unit,"
+               "change_over_range\n");
+    for (size_t j = 0; j < p->nvars; j++) {
+        double lo, hi;
+        sb_optimizer_var_bounds(p->shape, j, &lo, &hi);
+        const char *var = sb_optimizer_var_name(p->shape, j);
+        for (size_t q = 0; q < strategy_nquantities(s); q++) {
+            char qn[256], unit[64];
+            strategy_quantity_name(s, q, qn, sizeof qn);
+            const char *qu = q == 0 ? "1" : unit_of(strncmp(qn, "margin_", 7) ? qn : qn + 7);
+            snprintf(unit, sizeof unit, "%s/%s", qu, unit_of(var));
+            double d = strategy_derivative(s, j, q);
+            csv_text(f, var);
+            fprintf(f, ",%.10g,%.10g,%.10g,%.6g,%s,", p->at->x[j], lo, hi, p->step[j],
+                    sens_scheme_name(p->scheme[j]));
+            csv_text(f, qn);
+            fputc(',', f);
+            csv_num(f, strategy_quantity_value(s, q), "%.10g");
+            fputc(',', f);
+            csv_num(f, d, "%.6g");
+            fprintf(f, ",%s,", unit);
+            csv_num(f, d * (hi - lo), "%.6g");
+            fputc('\n', f);
+        }
+    }
+    return camp_close_out(&af, err, errlen);
+}
