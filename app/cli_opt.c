@@ -93,7 +93,7 @@ static void print_diagnostics(const sb_study_result *r)
     if (r->nlopt_result) printf("%-26s %s\n", "nlopt result", r->nlopt_result);
     if (r->nlopt_explained && *r->nlopt_explained) printf("%-26s %s\n", "", r->nlopt_explained);
     if (r->sensitivity_objective) {
-        printf("%-26s\n", "d objective / d variable");
+        printf("%-26s (sensitivity.csv: every metric and margin)\n", "d objective / d variable");
         for (size_t i = 0; i < r->nvars; i++)
             printf("  %-30s %.4g\n", r->var_names[i], r->sensitivity_objective[i]);
     }
@@ -106,7 +106,8 @@ static void print_summary(const sb_study_result *r, const char *dir)
     printf("%-26s %s\n", "objective file", r->objective_file);
     printf("%-26s %s\n", "base design", r->base_design);
     if (r->algorithm)
-        printf("%-26s %s%s%s\n", "algorithm", r->algorithm, r->strategy ? ", strategy " : "",
+        printf("%-26s %s%s%s%s%s\n", "algorithm", r->algorithm, r->refine_algorithm ? " then " : "",
+               r->refine_algorithm ? r->refine_algorithm : "", r->strategy ? ", strategy " : "",
                r->strategy ? r->strategy : "");
     if (r->algorithm_note && *r->algorithm_note) printf("%-26s %s\n", "", r->algorithm_note);
     printf("%-26s %lld (%lld kernel failures, %lld infeasible)\n", "evaluations",

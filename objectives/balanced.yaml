@@ -12,9 +12,16 @@ name: balanced
 # The optimised design is written as best.yaml, a full design file `sabot run` takes as it is.
 base_design: ../designs/lift-hole.yaml
 
-# Design numbers set before optimising (any numeric key of a design file); none here.
+# Design settings fixed before optimising: any key of a design file, numbers or words
+# (run.mode: contact, model.gap_venting: none ...); none here.
 # fixed:
 #   run.until_downrange_m: 6
+#
+# Each point may be evaluated in several run modes or flight conditions, their objectives
+# combined by their mean or the worst of them (metrics are then recorded as METRIC@CASE):
+# evaluate:
+#   modes: [cg, contact]
+#   combine: worst
 
 # The free variables: any numeric key of a design file, with its bounds and starting value
 # (initial defaults to the base design's value). The optimiser works on each range scaled to
@@ -64,17 +71,32 @@ constraints:
   min_wall_mm: 1.0                 # wall left above the cavity
   tolerance: 1.0e-6                # on the scaled margins
 
-# The NLopt method. algorithm: any derivative-free NLopt name (LN_COBYLA, LN_BOBYQA,
-# LN_NELDERMEAD, LN_SBPLX, GN_ISRES, GN_DIRECT_L, G_MLSL_LDS, AUGLAG...); one that cannot take
-# constraints runs inside AUGLAG automatically. local_algorithm: for AUGLAG and MLSL.
-# Global algorithms need maxeval or maxtime_s. maxeval counts kernel runs per start.
+# Bounds on any metric of the run (max, min; scale: the size of a margin that matters, default
+# |bound|), as NLopt inequality constraints reported with their margins; none here, e.g.
+# response_constraints:
+#   max_theta_to_separation_deg: {max: 10}
+#   min_contact_clearance_m: {min: -1.0e-4, scale: 1.0e-4}
+
+# The method. strategy sample-polish (the default): a global stage, sample_points points spread
+# over the bounds (the initial point and a Latin hypercube), then local polishes by `algorithm`
+# from the best `polish` distinct sample points, each followed by a short refining LN_COBYLA
+# session that puts the answer on its active constraints. It is made for this landscape:
+# contact time is 0 over much of the space and jumps, separation distance has kinks, so a
+# single local search from one point stalls (docs/optimizer.md). algorithm: any
+# derivative-free NLopt name; one that cannot take constraints runs inside AUGLAG
+# automatically. maxeval counts kernel runs per polish (strategy starts: per start).
 method:
-  algorithm: LN_COBYLA
-  maxeval: 60                      # ~60 kernel runs: a few seconds at the kernel's speed
-  xtol_rel: 1.0e-4
-  initial_step: 0.15               # first steps: 15 % of each range
+  strategy: sample-polish
+  sample_points: 60                # 20 per variable
+  polish: 4                        # local searches from the 4 best distinct sample points
+  algorithm: LN_NELDERMEAD         # robust on kinks; inside AUGLAG for the constraints
+  maxeval: 80                      # per polish
+  refine_algorithm: LN_COBYLA      # then up to refine_maxeval runs on the constraints
+  refine_maxeval: 40
+  xtol_rel: 1.0e-6
+  initial_step: 0.1                # first steps: 10 % of each range
   seed: 1                          # the same seed gives the same history, row for row
-  starts: 1                        # starts after the first begin at seeded random points
+  sensitivity_step: 0.01           # d(metric)/d(variable) at the optimum, step 1 % of the range
 
 # `sabot pareto objectives/balanced.yaml`: number of separation-distance bounds.
 pareto:

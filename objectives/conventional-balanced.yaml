@@ -35,9 +35,14 @@ constraints:
   sabot_mass_max_kg: 0.054
   petals_per_sabot: 3
 
-method:
-  algorithm: LN_COBYLA
-  maxeval: 30                      # the conventional petal is the slowest to integrate
-  xtol_rel: 1.0e-4
-  initial_step: 0.15
+method:                            # sample-polish, as balanced.yaml explains
+  strategy: sample-polish
+  sample_points: 60
+  polish: 4
+  algorithm: LN_NELDERMEAD
+  maxeval: 80
+  refine_algorithm: LN_COBYLA
+  refine_maxeval: 40
+  xtol_rel: 1.0e-6
+  initial_step: 0.1
   seed: 1

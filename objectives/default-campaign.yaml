@@ -1,6 +1,7 @@
 # default-campaign.yaml: the project's main campaign. It optimises the three shipped designs
-# (one optimisation study each, with the variables that make sense for each), sweeps the
-# cavity of the petal with holes, and traces a small contact-time / separation-distance front.
+# (one optimisation study each, with the variables that make sense for each), the conventional
+# petal again in two run modes with response constraints, sweeps the cavity of the petal with
+# holes, and traces a small contact-time / separation-distance front.
 #
 #   sabot campaign objectives/default-campaign.yaml --out results/campaign --force
 #   sabot campaign objectives/default-campaign.yaml --out results/campaign --resume  # after a kill
@@ -12,17 +13,22 @@
 name: default
 
 studies:
-  # optimisations: an objective file each (starts, seed and maxeval may be overridden here)
+  # optimisations: an objective file each (sample-polish: a global sample, then polishes from
+  # its best points; starts, sample_points, seed and maxeval may be overridden here)
   - name: conventional
     kind: optimize
     objective: conventional-balanced.yaml
   - name: lift
     kind: optimize
     objective: lift-balanced.yaml
-    starts: 2                      # a second start from a seeded random point in the bounds
   - name: lift-hole
     kind: optimize
     objective: balanced.yaml
+  # the conventional petal flown in modes cg and contact (the worse counts), its pitch before
+  # separation and its peak contact force bounded (response constraints)
+  - name: conventional-robust
+    kind: optimize
+    objective: conventional-robust.yaml
 
   # a parameter study: the objective file gives the base design, metrics and constraints;
   # the study sweeps its own keys (grid: points per key, both bounds included; or
@@ -42,4 +48,4 @@ studies:
     kind: pareto
     objective: balanced.yaml
     points: 2
-    maxeval: 25                    # per phase (2 ends + 2 bounds)
+    maxeval: 40                    # per polish of each phase (2 ends + 2 bounds, 4 polishes)

@@ -40,13 +40,17 @@ constraints:                       # continuous margins, >= 0 satisfied
   petals_per_sabot: 3
   min_wall_mm: 1.0                 # wall left above a cavity
 
-method:
-  algorithm: LN_COBYLA             # or LN_BOBYQA, LN_SBPLX (through AUGLAG), GN_ISRES, ...
-  maxeval: 60                      # kernel runs per start: ~60 runs take a few seconds
-  xtol_rel: 1.0e-4
-  initial_step: 0.15               # 15 % of each range
+method:                            # sample-polish, as balanced.yaml explains
+  strategy: sample-polish
+  sample_points: 60
+  polish: 4
+  algorithm: LN_NELDERMEAD
+  maxeval: 80
+  refine_algorithm: LN_COBYLA
+  refine_maxeval: 40
+  xtol_rel: 1.0e-6
+  initial_step: 0.1
   seed: 1
-  starts: 1
 
 pareto:
   points: 3

@@ -46,13 +46,17 @@ constraints:
   petals_per_sabot: 3
   min_wall_mm: 1.0
 
-method:
-  algorithm: LN_COBYLA
-  maxeval: 60                      # kernel runs per start
-  xtol_rel: 1.0e-4
-  initial_step: 0.15
+method:                            # sample-polish, as balanced.yaml explains
+  strategy: sample-polish
+  sample_points: 80               # 4 variables
+  polish: 4
+  algorithm: LN_NELDERMEAD
+  maxeval: 80
+  refine_algorithm: LN_COBYLA
+  refine_maxeval: 40
+  xtol_rel: 1.0e-6
+  initial_step: 0.1
   seed: 1
-  starts: 1
 
 pareto:
   points: 3

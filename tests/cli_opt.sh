@@ -199,6 +199,27 @@ check "journal: a header and one line per evaluation ($ref_lines = 1 + $evals)" 
 "$SABOT" campaign "$T/camp.yaml" --out "$T/c1" --quiet >/dev/null 2>"$T/e"
 check "campaign over existing results without --force or --resume: exit 2" "[ $? -eq 2 ]"
 
+# the report tables: one column per variable of any study (empty where a study does not vary
+# it), the coefficients, numbers or nothing in numeric columns, clean design names
+hdr=$(head -1 "$T/c1/campaign.csv")
+check "campaign.csv: a column per variable, C_D C_L C_M, metrics with reached flags" \
+    "echo '$hdr' | grep -q ',active_constraints,geometry.scoop.position_mm,geometry.cavity.amplitude_mm,mass.petal_mass_kg,C_D,C_L,C_M,contact_time_s,' && echo '$hdr' | grep -q ',separation_distance_m_reached'"
+check "campaign.csv: no packed variables, no words in numeric columns" \
+    "! grep -q '=' $T/c1/campaign.csv && ! grep -qi 'not_reached' $T/c1/campaign.csv"
+col() { awk -F, -v name="$2" -v row="$3" 'NR == 1 { for (i = 1; i <= NF; i++) if ($i == name) c = i } $1 == row { print $c }' "$1"; }
+check "campaign.csv: the lhs study (scoop position only) leaves the mass column empty" \
+    "[ -z \"\$(col $T/c1/campaign.csv mass.petal_mass_kg lhs)\" ] && [ -n \"\$(col $T/c1/campaign.csv geometry.scoop.position_mm lhs)\" ]"
+check "campaign.md: a Markdown table, one row per study, a note per study" \
+    "[ \$(grep -c '^| ' $T/c1/campaign.md) -eq 5 ] && [ \$(grep -c '^- \*\*' $T/c1/campaign.md) -eq 4 ] && head -1 $T/c1/campaign.md | grep -q 'scoop.position \[mm\]'"
+check "each study has sensitivity.csv with its step and scheme" \
+    "for s in opt sweep lhs front; do head -1 $T/c1/\$s/sensitivity.csv | grep -q '^variable,value,lower,upper,step,scheme,quantity,' || exit 1; done"
+check "best.yaml is named after its study" "grep -q '^name: .opt-best.' $T/c1/opt/best.yaml"
+"$SABOT" compare "$SRC/designs/lift-hole.yaml" "$T/c1/opt/best.yaml" "$T/c1/sweep/best.yaml" --format csv >"$T/cmpc.csv" 2>/dev/null
+check "compare: the studies' variables as columns, rows named by study" \
+    "head -1 $T/cmpc.csv | grep -q '^design,geometry.scoop.position_mm,geometry.cavity.amplitude_mm,mass.petal_mass_kg,mass_g,' && cut -d, -f1 $T/cmpc.csv | tr '\n' ' ' | grep -q 'design lift-hole opt-best sweep-best '"
+check "compare csv: numbers or nothing in numeric columns, a separation_reached flag" \
+    "! grep -q 'not reached\|n/a' $T/cmpc.csv && head -1 $T/cmpc.csv | grep -q ',separation_reached,'"
+
 # kill -9 at a few moments, resume, compare
 keys() { sed -n 's/.*"study":"\([^"]*\)","task":\(-*[0-9]*\),"eval":\([0-9]*\).*/\1 \2 \3/p' "$1"; }
 moments="2 $((ref_lines / 3)) $((2 * ref_lines / 3))"

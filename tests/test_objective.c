@@ -185,6 +185,22 @@ static const bad_case cases[] = {
      M11 "\nresponse_constraints: {separation_distance_m: {max: 2}}",
      "bad.yaml:12:24: error: response_constraints.separation_distance_m:",
      "missing if_not_reached"},
+    {"sample-polish with a global algorithm", 11,
+     "method: {algorithm: GN_ISRES, strategy: sample-polish, maxeval: 10}",
+     "bad.yaml:11:21: error: method.algorithm:", "GN_ISRES is a global algorithm"},
+    {"starts under sample-polish", 11,
+     "method: {algorithm: LN_COBYLA, strategy: sample-polish, starts: 3}",
+     "bad.yaml:11:65: error: method.starts:", "starts belongs to strategy starts"},
+    {"polish under strategy starts", 11, "method: {algorithm: LN_COBYLA, starts: 2, polish: 2}",
+     "bad.yaml:11:51: error: method.polish:", "polish belongs to strategy sample-polish"},
+    {"more polishes than sample points", 11,
+     "method: {algorithm: LN_COBYLA, sample_points: 3, polish: 4}",
+     "bad.yaml:11:58: error: method.polish:", "4 polishes from 3 sample points"},
+    {"refine by a global algorithm", 11,
+     "method: {algorithm: LN_COBYLA, refine_algorithm: GN_DIRECT}",
+     "bad.yaml:11:50: error: method.refine_algorithm:", "a local algorithm refines"},
+    {"unknown strategy", 11, "method: {algorithm: LN_COBYLA, strategy: multistart}",
+     "bad.yaml:11:42: error: method.strategy:", "sample-polish"},
     {"response bounds inverted", 11,
      M11 "\nresponse_constraints: {max_theta_deg: {min: 50, max: 10}}",
      "bad.yaml:12:54: error: response_constraints.max_theta_deg:", "max 10 is not above min 50"},
@@ -341,8 +357,9 @@ static void yaml_syntax_error_is_located(void **state)
 static void shipped_objective_files_load(void **state)
 {
     (void)state;
-    static const char *const files[] = {"min-contact",           "min-separation", "balanced",
-                                        "conventional-balanced", "lift-balanced",  NULL};
+    static const char *const files[] = {
+        "min-contact",   "min-separation",      "balanced", "conventional-balanced",
+        "lift-balanced", "conventional-robust", NULL};
     for (size_t i = 0; files[i]; i++) {
         char path[1200], err[4096] = "";
         snprintf(path, sizeof path, "%s/%s.yaml", objdir, files[i]);
@@ -352,6 +369,8 @@ static void shipped_objective_files_load(void **state)
         assert_int_equal(st, SB_OK);
         assert_string_equal(sb_objective_name(o), files[i]);
         assert_true(sb_objective_method(o)->maxeval > 0);
+        /* the shipped objectives use the default strategy for rugged landscapes */
+        assert_int_equal(sb_objective_method(o)->strategy, SB_STRATEGY_SAMPLE_POLISH);
         sb_objective_free(o);
     }
     char path[1200], err[4096] = "";
@@ -360,7 +379,7 @@ static void shipped_objective_files_load(void **state)
     int st = sb_campaign_load(path, &c, err, sizeof err);
     if (st) fprintf(stderr, "%s\n", err);
     assert_int_equal(st, SB_OK);
-    assert_int_equal(sb_campaign_nstudies(c), 5);
+    assert_int_equal(sb_campaign_nstudies(c), 6);
     sb_campaign_free(c);
 }
 

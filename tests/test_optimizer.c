@@ -19,6 +19,8 @@
 #include "sabot/objective.h"
 #include "sabot/optimizer.h"
 
+#include "campaign_testutil.h"
+
 /* ---- problem 1: min (x0 - 1)^2 + (x1 - 2)^2 subject to the mass-like budget
  * x0 + x1 <= 2 (margin 2 - x0 - x1 >= 0). Optimum: the projection of (1, 2) on the budget
  * line, x* = (0.5, 1.5), f* = 0.5, with the constraint active. ---- */
@@ -485,26 +487,6 @@ static int tradeoff_runner(const sb_design *d, const char *const *names, size_t 
     return SB_OK;
 }
 
-/* The whole file (caller frees), NULL when missing. */
-static char *slurp(const char *path)
-{
-    FILE *f = fopen(path, "rb");
-    if (!f) return NULL;
-    char *b = calloc(1, 1 << 23);
-    size_t n = fread(b, 1, (1 << 23) - 1, f);
-    b[n] = '\0';
-    fclose(f);
-    return b;
-}
-
-static void write_file(const char *path, const char *text)
-{
-    FILE *f = fopen(path, "w");
-    assert_non_null(f);
-    fputs(text, f);
-    fclose(f);
-}
-
 static char camp_dir[256];
 
 static void make_campaign_files(void)
@@ -547,18 +529,7 @@ static int run_campaign(const char *out, int jobs, int resume, char *err, size_t
 {
     char path[512];
     snprintf(path, sizeof path, "%s/camp.yaml", camp_dir);
-    sb_campaign *c = NULL;
-    int st = sb_campaign_load(path, &c, err, errlen);
-    if (st) return st;
-    sb_campaign_set_runner(c, tradeoff_runner, NULL);
-    sb_campaign_opts o;
-    sb_campaign_opts_default(&o);
-    o.jobs = jobs;
-    o.resume = resume;
-    o.force = !resume;
-    st = sb_campaign_run(c, out, &o, err, errlen);
-    sb_campaign_free(c);
-    return st;
+    return run_campaign_file(path, out, jobs, resume, tradeoff_runner, NULL, err, errlen);
 }
 
 static const char *const tables[] = {"campaign.csv",      "opt/history.csv",  "sweep/history.csv",

@@ -110,10 +110,11 @@ typedef struct sb_study_result {
     const char *error;
     const char *summary_json; /* the text of its summary.json (without the last newline) */
     /* diagnostics (summary.json "diagnostics"; docs/optimizer.md) */
-    const char *status;   /* ok, flat, infeasible, interrupted, failed (campaign.csv) */
-    const char *strategy; /* sample-polish, starts, grid, latin-hypercube */
-    double coeffs[3];     /* C_D, C_L, C_M of the best design (seated); NAN: none */
-    size_t nat_bounds;    /* variables of the best point at a bound (within 1e-3 of the range) */
+    const char *status;           /* ok, flat, infeasible, interrupted, failed (campaign.csv) */
+    const char *strategy;         /* sample-polish, starts, grid, latin-hypercube */
+    const char *refine_algorithm; /* the refining session after each start (NULL: none) */
+    double coeffs[3];             /* C_D, C_L, C_M of the best design (seated); NAN: none */
+    size_t nat_bounds; /* variables of the best point at a bound (within 1e-3 of the range) */
     const char *const *at_bound_vars;
     const char *const *at_bound_sides; /* "lower" or "upper" */
     size_t nactive;                    /* constraints active at the best point: the mass ones

@@ -1,6 +1,9 @@
 /* compare.h: the design comparison table an engineer pastes into a report (`sabot compare`):
- * for each design its mass properties, seated coefficients, contact and separation metrics,
- * and the state at a chosen downrange distance, as Markdown, CSV or JSON.
+ * for each design the design variables of the studies among the files (one column per
+ * variable: each design's own value), its mass properties, seated coefficients, contact and
+ * separation metrics, and the state at a chosen downrange distance, as Markdown, CSV or JSON.
+ * A design file beside a study's summary.json (a best.yaml, a front-NN.yaml) brings that
+ * study's variables (its "best" keys).
  * Depends on kernel.h (sb_run, sb_compute_coeffs, sb_result_at_downrange) and design.h. */
 #ifndef SB_COMPARE_H
 #define SB_COMPARE_H
@@ -12,9 +15,14 @@
 typedef enum { SB_COMPARE_MD = 0, SB_COMPARE_CSV = 1, SB_COMPARE_JSON = 2 } sb_compare_format;
 
 /* One design's row, SI units. */
+#define SB_COMPARE_MAX_VARS 16
+
 typedef struct sb_compare_row {
     char name[SB_NAME_MAX];
     char path[SB_PATH_MAX];
+    sb_design design; /* as loaded: the values of every variable column */
+    size_t nvars;     /* the variables of the study whose summary.json lies beside the file */
+    char vars[SB_COMPARE_MAX_VARS][96];
     int ok; /* the run succeeded (else err says why; the row shows it) */
     char err[512];
     sb_massprops mp;
@@ -39,8 +47,10 @@ typedef struct sb_compare_row {
 int sb_compare_design(const char *path, double at_downrange, sb_compare_row *row, char *err,
                       size_t errlen);
 
-/* Writes the table of n rows. Markdown: units in the header, columns aligned, notes on the
- * coefficient references and on values marked by a footnote sign. */
+/* Writes the table of n rows: a column per variable of any row (empty where the design has no
+ * such section: no cavity, no ring, no petal mass set). Markdown: units in the header, columns
+ * aligned, notes on the coefficient references and on values marked by a footnote sign. CSV:
+ * numbers or empty cells in numeric columns, a separation_reached flag. */
 int sb_compare_write(const sb_compare_row *rows, size_t n, sb_compare_format fmt, FILE *f);
 
 #endif

@@ -143,6 +143,9 @@ typedef struct sb_method {
     int sample_points;         /* sample-polish: the global sample's points */
     int polish;                /* sample-polish: local searches */
     double sensitivity_step;   /* fraction of each range (default 0.01) */
+    char refine_algorithm[64]; /* a refining session after each start ("" none; default
+                                  LN_COBYLA when the algorithm runs inside AUGLAG) */
+    int refine_maxeval;        /* its budget (default maxeval / 2, at least 10) */
     char algorithm[64];        /* NLopt name, e.g. "LN_COBYLA" */
     char local_algorithm[64];  /* for AUGLAG and MLSL ("" = default LN_SBPLX) */
     int maxeval;               /* per start; 0 = none */

@@ -71,6 +71,14 @@ void sb_optimizer_set_constraint_tol(sb_optimizer *o, double tol);
  * SB_ERR_INPUT with the nearest name for an unknown one. */
 int sb_optimizer_set_algorithm(sb_optimizer *o, const char *name, const char *local_name, char *err,
                                size_t errlen);
+/* A refining session after each start's main one: the local algorithm name (NULL or "": none)
+ * from the start's best record, with a first step of 2 % of each range and maxeval
+ * evaluations (its records join the start's; the start's result becomes the refining
+ * session's). The answer of a bound-only algorithm that ran inside AUGLAG lies near, not on,
+ * its active constraints: LN_COBYLA, which takes them itself, puts it on them. */
+int sb_optimizer_set_refine(sb_optimizer *o, const char *name, int maxeval, char *err,
+                            size_t errlen);
+const char *sb_optimizer_refine_desc(const sb_optimizer *o); /* NULL: no refining session */
 /* Stopping criteria per start (0 = unset). Global algorithms need maxeval or maxtime. */
 void sb_optimizer_set_stopping(sb_optimizer *o, int maxeval, double maxtime, double xtol_rel,
                                double ftol_rel);
@@ -128,8 +136,11 @@ int sb_optimizer_wrapped(const sb_optimizer *o); /* 1 when wrapped in AUGLAG aut
 /* Records of start k, in evaluation order (index = position). */
 size_t sb_optimizer_nrecords(const sb_optimizer *o, int k);
 const sb_eval *sb_optimizer_record(const sb_optimizer *o, int k, size_t i);
-/* NLopt's result of start k (nlopt_result value; 0 when the start has not run). */
+/* NLopt's result of start k (nlopt_result value; 0 when the start has not run): of its last
+ * session; sb_optimizer_start_main_result: of the main one when a refining one followed
+ * (else 0). */
 int sb_optimizer_start_result(const sb_optimizer *o, int k);
+int sb_optimizer_start_main_result(const sb_optimizer *o, int k);
 /* NLopt's name of a start result ("XTOL_REACHED", ...), NULL for 0 (not run). */
 const char *sb_optimizer_result_name(int result);
 int sb_optimizer_interrupted(const sb_optimizer *o);

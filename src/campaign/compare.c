@@ -1,18 +1,45 @@
 /* compare.c: the design comparison table (see compare.h).
- * Depends on kernel.h, design.h and jansson. */
+ * Depends on kernel.h, design.h, fsutil.h (reading a study's summary.json) and jansson. */
 #include "sabot/compare.h"
 #include "sabot/units.h"
 
 #include <jansson.h>
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
+
+#include "core/fsutil.h"
 
 #define KG_TO_G 1e3
 #define M_TO_MM 1e3
 #define S_TO_MS 1e3
 #define KGM2_TO_KGMM2 1e6
 #define NCOLS 16
+#define NVAR_MAX ((size_t)4 * SB_COMPARE_MAX_VARS) /* variable columns of a table */
+
+/* The study variables of the summary.json beside path (its "best" keys), into row. */
+static void study_vars(const char *path, sb_compare_row *row)
+{
+    char dir[SB_PATH_MAX], sp[SB_PATH_MAX + 16], e2[256];
+    sb_dirname(path, dir, sizeof dir);
+    sb_path_join(sp, sizeof sp, dir, "summary.json");
+    if (!sb_path_exists(sp)) return;
+    char *text = sb_read_text(sp, e2, sizeof e2);
+    json_t *j = text ? json_loads(text, 0, NULL) : NULL;
+    free(text);
+    json_t *best = json_object_get(j, "best");
+    const char *key;
+    json_t *v;
+    double x;
+    json_object_foreach(best, key, v)
+    {
+        if (row->nvars < SB_COMPARE_MAX_VARS && json_is_number(v) &&
+            sb_design_get_number(&row->design, key, &x) == SB_OK)
+            snprintf(row->vars[row->nvars++], sizeof row->vars[0], "%s", key);
+    }
+    json_decref(j);
+}
 
 int sb_compare_design(const char *path, double at_downrange, sb_compare_row *row, char *err,
                       size_t errlen)
@@ -20,10 +47,12 @@ int sb_compare_design(const char *path, double at_downrange, sb_compare_row *row
     memset(row, 0, sizeof *row);
     snprintf(row->path, sizeof row->path, "%s", path);
     row->at_downrange = at_downrange;
-    sb_design d;
-    int st = sb_design_load(path, &d, err, errlen);
+    sb_design *dp = &row->design;
+    int st = sb_design_load(path, dp, err, errlen);
     if (st) return st;
+    const sb_design d = *dp;
     snprintf(row->name, sizeof row->name, "%s", d.name);
+    study_vars(path, row);
     char e2[512] = "";
     row->coeffs_ok = sb_compute_coeffs(&d, &row->co, e2, sizeof e2) == SB_OK;
     sb_result res;
@@ -83,10 +112,69 @@ static const col cols[NCOLS] = {
     {"run end [m]", "run_end_m"},
 };
 
-/* Cell j of row r as text; md: with footnote marks. Returns 1 for a number. */
-static int cell(const sb_compare_row *r, int j, int md, char *buf, size_t len)
+/* The variable columns of a table: every row's study variables, in row order. */
+typedef struct layout {
+    size_t nv;
+    const char *keys[NVAR_MAX];
+} layout;
+
+static void layout_of(const sb_compare_row *rows, size_t n, layout *L)
+{
+    L->nv = 0;
+    for (size_t i = 0; i < n; i++)
+        for (size_t k = 0; k < rows[i].nvars; k++) {
+            size_t j = 0;
+            while (j < L->nv && strcmp(L->keys[j], rows[i].vars[k]))
+                j++;
+            if (j == L->nv && L->nv < NVAR_MAX) L->keys[L->nv++] = rows[i].vars[k];
+        }
+}
+
+/* A design's value of key, 0 when its section is off (no cavity, no ring, no mass set). */
+static int var_of(const sb_design *d, const char *key, double *v)
+{
+    if (!strncmp(key, "geometry.cavity.", 16) && !d->geom.has_cavity) return 0;
+    if (!strncmp(key, "geometry.ring.", 14) && d->geom.leading_edge != SB_LE_RING) return 0;
+    if (!strncmp(key, "mass.explicit.", 14) && !d->mass.has_explicit) return 0;
+    if (!strcmp(key, "mass.petal_mass_kg") && !(d->mass.petal_mass > 0)) return 0;
+    return sb_design_get_number(d, key, v) == SB_OK;
+}
+
+/* "scoop.position [mm]" (md) for a design key. */
+static void var_header(const char *key, int md, char *buf, size_t len)
+{
+    if (!md) {
+        snprintf(buf, len, "%s", key);
+        return;
+    }
+    const char *k = strncmp(key, "geometry.", 9) ? key : key + 9;
+    const char *u = strrchr(k, '_');
+    if (u && (!strcmp(u, "_mm") || !strcmp(u, "_deg") || !strcmp(u, "_kg") || !strcmp(u, "_m")))
+        snprintf(buf, len, "%.*s [%s]", (int)(u - k), k, u + 1);
+    else
+        snprintf(buf, len, "%s", k);
+}
+
+static int cell_fixed(const sb_compare_row *r, int j, int md, char *buf, size_t len);
+
+/* Cell j of row r as text (the design, the variables, then the fixed columns); md: with
+ * footnote marks and words where a number is missing. Returns 1 for a number. */
+static int cell(const sb_compare_row *r, const layout *L, int j, int md, char *buf, size_t len)
 {
     buf[0] = '\0';
+    if (j >= 1 && (size_t)j <= L->nv) {
+        double v;
+        if (!var_of(&r->design, L->keys[j - 1], &v)) return 0;
+        snprintf(buf, len, md ? "%.6g" : "%.10g", v);
+        return 1;
+    }
+    if (j > 0) j -= (int)L->nv;
+    return cell_fixed(r, j, md, buf, len);
+}
+
+/* Cell j of the fixed columns (cols[]). */
+static int cell_fixed(const sb_compare_row *r, int j, int md, char *buf, size_t len)
+{
     if (j == 0) {
         snprintf(buf, len, "%s", r->name);
         return 0;
@@ -149,32 +237,46 @@ static int cell(const sb_compare_row *r, int j, int md, char *buf, size_t len)
     return 0;
 }
 
+/* The header of column j (the design, the variables, the fixed columns). */
+static void header(const layout *L, int j, int md, double at, char *buf, size_t len)
+{
+    if (j >= 1 && (size_t)j <= L->nv) {
+        var_header(L->keys[j - 1], md, buf, len);
+        return;
+    }
+    if (j > 0) j -= (int)L->nv;
+    if (md && j == 12)
+        snprintf(buf, len, "CG radial displacement at %g m [mm]", at);
+    else if (md && j == 13)
+        snprintf(buf, len, "pitch at %g m [deg]", at);
+    else
+        snprintf(buf, len, "%s", md ? cols[j].md : cols[j].csv);
+}
+
 static void write_md(const sb_compare_row *rows, size_t n, FILE *f)
 {
-    char hdr[NCOLS][64];
-    size_t w[NCOLS];
+    layout L;
+    layout_of(rows, n, &L);
+    int nc = NCOLS + (int)L.nv;
+    char hdr[NCOLS + NVAR_MAX][128];
+    size_t w[NCOLS + NVAR_MAX];
     double at = n ? rows[0].at_downrange : 0;
-    for (int j = 0; j < NCOLS; j++) {
-        if (j == 12)
-            snprintf(hdr[j], sizeof hdr[j], "CG radial displacement at %g m [mm]", at);
-        else if (j == 13)
-            snprintf(hdr[j], sizeof hdr[j], "pitch at %g m [deg]", at);
-        else
-            snprintf(hdr[j], sizeof hdr[j], "%s", cols[j].md);
+    for (int j = 0; j < nc; j++) {
+        header(&L, j, 1, at, hdr[j], sizeof hdr[j]);
         w[j] = strlen(hdr[j]);
         if (w[j] < 3) w[j] = 3;
     }
     char buf[256];
     for (size_t i = 0; i < n; i++)
-        for (int j = 0; j < NCOLS; j++) {
-            cell(&rows[i], j, 1, buf, sizeof buf);
+        for (int j = 0; j < nc; j++) {
+            cell(&rows[i], &L, j, 1, buf, sizeof buf);
             if (strlen(buf) > w[j]) w[j] = strlen(buf);
         }
     fputc('|', f);
-    for (int j = 0; j < NCOLS; j++)
+    for (int j = 0; j < nc; j++)
         fprintf(f, " %-*s |", (int)w[j], hdr[j]);
     fputs("\n|", f);
-    for (int j = 0; j < NCOLS; j++) {
+    for (int j = 0; j < nc; j++) {
         fputc(j == 0 ? ':' : '-', f);
         for (size_t k = 0; k < w[j]; k++)
             fputc('-', f);
@@ -184,8 +286,8 @@ static void write_md(const sb_compare_row *rows, size_t n, FILE *f)
     int any_b = 0, any_c = 0, any_fail = 0;
     for (size_t i = 0; i < n; i++) {
         fputc('|', f);
-        for (int j = 0; j < NCOLS; j++) {
-            int num = cell(&rows[i], j, 1, buf, sizeof buf);
+        for (int j = 0; j < nc; j++) {
+            int num = cell(&rows[i], &L, j, 1, buf, sizeof buf);
             if (j == 0 || !num)
                 fprintf(f, " %-*s |", (int)w[j], buf);
             else
@@ -209,36 +311,41 @@ static void write_md(const sb_compare_row *rows, size_t n, FILE *f)
                 fprintf(f, "%s: %s\n", rows[i].name, rows[i].err);
 }
 
+static void csv_field(FILE *f, const char *s)
+{
+    if (!strpbrk(s, ",\"\n")) {
+        fputs(s, f);
+        return;
+    }
+    fputc('"', f);
+    for (const char *p = s; *p; p++) {
+        if (*p == '"') fputc('"', f);
+        fputc(*p == '\n' ? ' ' : *p, f);
+    }
+    fputc('"', f);
+}
+
 static void write_csv(const sb_compare_row *rows, size_t n, FILE *f)
 {
-    for (int j = 0; j < NCOLS; j++)
-        fprintf(f, "%s%s", j ? "," : "", cols[j].csv);
-    fprintf(f, ",at_downrange_m,in_contact_at_end,error\n");
+    layout L;
+    layout_of(rows, n, &L);
+    int nc = NCOLS + (int)L.nv;
     char buf[256];
+    for (int j = 0; j < nc; j++) {
+        header(&L, j, 0, 0, buf, sizeof buf);
+        fprintf(f, "%s%s", j ? "," : "", buf);
+    }
+    fprintf(f, ",at_downrange_m,in_contact_at_end,separation_reached,error\n");
     for (size_t i = 0; i < n; i++) {
-        for (int j = 0; j < NCOLS; j++) {
-            cell(&rows[i], j, 0, buf, sizeof buf);
+        for (int j = 0; j < nc; j++) {
+            int number = cell(&rows[i], &L, j, 0, buf, sizeof buf);
             if (j) fputc(',', f);
-            if (strpbrk(buf, ",\"")) {
-                fputc('"', f);
-                for (const char *p = buf; *p; p++) {
-                    if (*p == '"') fputc('"', f);
-                    fputc(*p, f);
-                }
-                fputc('"', f);
-            } else {
-                fputs(buf, f);
-            }
+            if (number || j == 0) csv_field(f, buf); /* a word in a numeric column: empty */
         }
         fprintf(f, ",%g,%d,", rows[i].at_downrange, rows[i].in_contact_at_end);
-        if (rows[i].err[0]) {
-            fputc('"', f);
-            for (const char *p = rows[i].err; *p; p++) {
-                if (*p == '"') fputc('"', f);
-                fputc(*p == '\n' ? ' ' : *p, f);
-            }
-            fputc('"', f);
-        }
+        if (rows[i].ok) fprintf(f, "%d", rows[i].separation_reached);
+        fputc(',', f);
+        csv_field(f, rows[i].err);
         fputc('\n', f);
     }
 }
@@ -258,6 +365,15 @@ static void write_json(const sb_compare_row *rows, size_t n, FILE *f)
         json_object_set_new(o, "path", json_string(r->path));
         json_object_set_new(o, "ok", json_boolean(r->ok));
         if (r->err[0]) json_object_set_new(o, "error", json_string(r->err));
+        layout L;
+        layout_of(rows, n, &L);
+        json_t *vars = json_object();
+        for (size_t k = 0; k < L.nv; k++) {
+            double v;
+            json_object_set_new(vars, L.keys[k],
+                                var_of(&r->design, L.keys[k], &v) ? json_real(v) : json_null());
+        }
+        json_object_set_new(o, "variables", vars);
         json_object_set_new(o, "mass_kg", num(r->mp.mass));
         json_object_set_new(o, "Iyy_kg_m2", num(r->mp.Iyy));
         json_object_set_new(o, "x_cg_m", num(r->mp.xi_cg));

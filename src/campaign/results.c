@@ -64,6 +64,7 @@ static void results_optimize(study *s)
     }
     res->algorithm = sb_optimizer_algorithm_desc(s->opt);
     res->algorithm_note = sb_optimizer_algorithm_note(s->opt);
+    res->refine_algorithm = sb_optimizer_refine_desc(s->opt);
     sb_optimizer_counts(s->opt, &res->evaluations, &res->failures, &res->infeasible_points);
 }
 
@@ -134,6 +135,7 @@ static void results_pareto(study *s)
     }
     res->algorithm = sb_optimizer_algorithm_desc(s->ph[0]);
     res->algorithm_note = sb_optimizer_algorithm_note(s->ph[0]);
+    res->refine_algorithm = sb_optimizer_refine_desc(s->ph[0]);
     res->front_points = s->nfront;
     for (int p = 0; p < s->nph_run; p++) {
         size_t np, fp, ip;

@@ -116,6 +116,7 @@ static int configure(sb_optimizer *o, const study *s, int extra, char *err, size
     sb_optimizer_set_constraint_tol(o, sb_objective_con_tol(obj));
     const sb_method *m = sb_objective_method(obj);
     if (!st) st = sb_optimizer_set_algorithm(o, m->algorithm, m->local_algorithm, err, errlen);
+    if (!st) st = sb_optimizer_set_refine(o, m->refine_algorithm, m->refine_maxeval, err, errlen);
     int maxeval = s->maxeval > 0 ? s->maxeval : m->maxeval;
     sb_optimizer_set_stopping(o, maxeval, m->maxtime, m->xtol_rel, m->ftol_rel);
     sb_optimizer_set_initial_step(o, m->initial_step);

@@ -132,6 +132,8 @@ static json_t *summary_common(const study *s, const sb_optimizer *algo_of)
         json_object_set_new(j, "algorithm", json_string(res->algorithm));
         json_object_set_new(j, "algorithm_note", json_string(res->algorithm_note));
         json_object_set_new(j, "wrapped_in_auglag", json_boolean(sb_optimizer_wrapped(algo_of)));
+        const char *ra = sb_optimizer_refine_desc(algo_of);
+        json_object_set_new(j, "refine_algorithm", ra ? json_string(ra) : json_null());
     }
     json_object_set_new(j, "strategy", json_string(res->strategy ? res->strategy : ""));
     if (study_uses_sample(s))

@@ -1,11 +1,10 @@
 /* objective_file.c: the objective-file parser (sb_objective_load, see objective.h): name,
- * base design, fixed (any design key, as text), variables, objective terms, penalties,
- * constraints, method and pareto; evaluate and response_constraints are objective_sections.c's.
- * The fixed-shape sections (method, constraints, penalties, pareto, the rows of variables and
- * objective terms) are key tables read by core/keytable.h; the method's NLopt algorithm is
- * checked through optimizer.h (sb_algo_check); the constraints registered are the mass bounds
- * and the geometric margins of geometry.h. Depends on objective_impl.h, keytable.h,
- * yamlutil.h, fsutil.h, design.h, geometry.h, kernel.h (the metric names), optimizer.h,
+ * base design, fixed (any design key, as text), variables, objective terms, penalties and
+ * constraints; evaluate and response_constraints are objective_sections.c's, method and pareto
+ * objective_method.c's. The fixed-shape sections (constraints, penalties, the rows of variables
+ * and objective terms) are key tables read by core/keytable.h; the constraints registered are
+ * the mass bounds and the geometric margins of geometry.h. Depends on objective_impl.h,
+ * keytable.h, yamlutil.h, fsutil.h, design.h, geometry.h, kernel.h (the metric names),
  * units.h. */
 #include "opt/objective_impl.h"
 
@@ -18,17 +17,11 @@
 #include "core/keytable.h"
 #include "core/yamlutil.h"
 #include "sabot/kernel.h"
-#include "sabot/optimizer.h"
 #include "sabot/units.h"
 
 #define DEFAULT_MIN_WALL_MM 0.5 /* wall left above the cavity when the file does not say */
 #define DEFAULT_CON_TOL 1e-6
 #define DEFAULT_PETALS 3
-#define DEFAULT_PARETO_POINTS 5
-#define DEFAULT_POLISH 3
-#define DEFAULT_SAMPLE_PER_VAR 10 /* sample-polish: 10 points per variable ... */
-#define DEFAULT_SAMPLE_MIN 16     /* ... and at least 16 */
-#define DEFAULT_SENSITIVITY_STEP 0.01
 
 static int is_separation_metric(const char *m)
 {
@@ -116,39 +109,6 @@ static const sb_key con_keys[] = {
     SB_KEY_REAL("tolerance", con_fields, tol, 1.0, 0, 1, 0, "feasibility tolerance, scaled"),
 };
 static const sb_keytable con_table = {con_keys, SB_NKEYS(con_keys), NULL};
-
-/* method: the strategy, the NLopt algorithm and its stopping criteria */
-static const char *const strategy_words[] = {"sample-polish", "starts", NULL};
-static const sb_key method_keys[] = {
-    SB_KEY_STRING("algorithm", sb_method, algorithm, SB_KEY_REQUIRED, "NLopt algorithm name"),
-    SB_KEY_STRING("local_algorithm", sb_method, local_algorithm, 0,
-                  "local optimizer of AUGLAG and MLSL"),
-    SB_KEY_INT("maxeval", sb_method, maxeval, 0, 1e8, 0, "evaluations per start, 0 = none"),
-    SB_KEY_REAL("maxtime_s", sb_method, maxtime, 1.0, 0, INFINITY, 0, "time per start, 0 = none"),
-    SB_KEY_REAL("xtol_rel", sb_method, xtol_rel, 1.0, 0, 1, 0, "relative x tolerance"),
-    SB_KEY_REAL("ftol_rel", sb_method, ftol_rel, 1.0, 0, 1, 0, "relative f tolerance"),
-    SB_KEY_REAL("initial_step", sb_method, initial_step, 1.0, 0, 1, 0,
-                "first step, a fraction of each range"),
-    SB_KEY_LONG("seed", sb_method, seed, 0, 2147483647.0, 0, "random seed"),
-    SB_KEY_INT("starts", sb_method, starts, 1, 1000, 0,
-               "strategy starts: starts (k >= 1 from seeded points)"),
-    SB_KEY_ENUM("strategy", sb_method, strategy, strategy_words, 0,
-                "sample-polish (a global sample, then local polishes) or starts"),
-    SB_KEY_INT("sample_points", sb_method, sample_points, 2, 100000, 0,
-               "sample-polish: points of the global sample (the initial point among them)"),
-    SB_KEY_INT("polish", sb_method, polish, 1, 1000, 0,
-               "sample-polish: local searches from the best distinct sample points"),
-    SB_KEY_REAL("sensitivity_step", sb_method, sensitivity_step, 1.0, 1e-6, 0.25, 0,
-                "finite-difference step of the sensitivities, a fraction of each range"),
-};
-enum { METHOD_KEY_STARTS = 8, METHOD_KEY_STRATEGY, METHOD_KEY_SAMPLE, METHOD_KEY_POLISH };
-static const sb_keytable method_table = {method_keys, SB_NKEYS(method_keys), NULL};
-
-/* pareto: {points} */
-static const sb_key pareto_keys[] = {
-    SB_KEY_INT("points", sb_method, pareto_points, 1, 100, 0, "bounds of sabot pareto"),
-};
-static const sb_keytable pareto_table = {pareto_keys, SB_NKEYS(pareto_keys), NULL};
 
 /* The top level: name and base design (the other sections are read by their own parsers). */
 typedef struct root_fields {
@@ -322,84 +282,6 @@ static int parse_constraints(sb_objective *o, sb_ynode root, char *err, size_t e
     return SB_OK;
 }
 
-/* The strategy (given, or: starts when the file gives starts or a global algorithm, else
- * sample-polish) and its fields; the sample's default size. */
-static int check_strategy(sb_objective *o, sb_ynode m, const unsigned char *present, char *err,
-                          size_t errlen)
-{
-    sb_method *me = &o->method;
-    sb_algo a;
-    char msg[2600];
-    int global = sb_algo_lookup(me->algorithm, &a, msg, sizeof msg) == SB_OK && a.global;
-    if (!present[METHOD_KEY_STRATEGY])
-        me->strategy =
-            present[METHOD_KEY_STARTS] || global ? SB_STRATEGY_STARTS : SB_STRATEGY_SAMPLE_POLISH;
-    if (me->strategy == SB_STRATEGY_STARTS) {
-        const int only_sp[] = {METHOD_KEY_SAMPLE, METHOD_KEY_POLISH};
-        for (int i = 0; i < 2; i++)
-            if (present[only_sp[i]])
-                return sb_yerr(sb_ymap_get(m, method_keys[only_sp[i]].path), "method", err, errlen,
-                               "%s belongs to strategy sample-polish (allowed: starts)",
-                               method_keys[only_sp[i]].path);
-        return SB_OK;
-    }
-    if (present[METHOD_KEY_STARTS])
-        return sb_yerr(sb_ymap_get(m, "starts"), "method.starts", err, errlen,
-                       "starts belongs to strategy starts (allowed: polish, the local searches "
-                       "of sample-polish)");
-    if (global)
-        return sb_yerr(sb_ymap_get(m, "algorithm"), "method.algorithm", err, errlen,
-                       "%s is a global algorithm: sample-polish polishes with a local one "
-                       "(allowed: LN_COBYLA, LN_BOBYQA, LN_SBPLX, ..., or strategy: starts)",
-                       me->algorithm);
-    if (!present[METHOD_KEY_SAMPLE])
-        me->sample_points =
-            (int)fmax(DEFAULT_SAMPLE_MIN, DEFAULT_SAMPLE_PER_VAR * (double)o->nvars);
-    if (me->polish > me->sample_points)
-        return sb_yerr(sb_ymap_get(m, "polish"), "method.polish", err, errlen,
-                       "%d polishes from %d sample points (allowed: polish <= sample_points)",
-                       me->polish, me->sample_points);
-    return SB_OK;
-}
-
-static int parse_method(sb_objective *o, sb_ynode root, char *err, size_t errlen)
-{
-    sb_ynode m;
-    int st = sb_ymap_require_map(root, "method", "", &m, err, errlen);
-    if (st) return st;
-    sb_method *me = &o->method;
-    memset(me, 0, sizeof *me);
-    me->seed = 1;
-    me->starts = 1;
-    me->pareto_points = DEFAULT_PARETO_POINTS;
-    me->polish = DEFAULT_POLISH;
-    me->sensitivity_step = DEFAULT_SENSITIVITY_STEP;
-    unsigned char present[SB_NKEYS(method_keys)];
-    st = sb_keytable_apply(m, &method_table, "method", me, present, err, errlen);
-    if (!st) st = check_strategy(o, m, present, err, errlen);
-    if (st) return st;
-    const char *field = NULL;
-    char msg[2600];
-    st = sb_algo_check(me->algorithm, me->local_algorithm, me->maxeval, me->maxtime, me->xtol_rel,
-                       me->ftol_rel, &field, msg, sizeof msg);
-    if (st) {
-        sb_ynode at = sb_ymap_get(m, field);
-        if (!sb_ynode_present(at)) at = m;
-        char f[64];
-        snprintf(f, sizeof f, "method.%s", field);
-        if (!strcmp(field, "maxeval") && !sb_ynode_present(sb_ymap_get(m, "maxeval")))
-            snprintf(f, sizeof f, "method");
-        return sb_yerr(at, f, err, errlen, "%s", msg);
-    }
-    sb_ynode p = sb_ymap_get(root, "pareto");
-    if (sb_ynode_present(p)) {
-        if (!sb_ynode_is_map(p)) return sb_yerr(p, "pareto", err, errlen, "expected a map");
-        st = sb_keytable_apply(p, &pareto_table, "pareto", me, NULL, err, errlen);
-        if (st) return st;
-    }
-    return SB_OK;
-}
-
 /* fixed: any key of a design file (numbers, booleans, enums such as run.mode), set on the base
  * design as a design file would set it. */
 static int parse_fixed(sb_objective *o, sb_ynode root, char *err, size_t errlen)
@@ -482,7 +364,7 @@ static int parse(sb_objective *o, sb_yaml_doc *doc, char *err, size_t errlen)
     st = sb_keytable_apply(pen, &penalty_table, "penalties", o, NULL, err, errlen);
     if (!st) st = parse_constraints(o, root, err, errlen);
     if (!st) st = obj_parse_responses(o, root, err, errlen);
-    if (!st) st = parse_method(o, root, err, errlen);
+    if (!st) st = obj_parse_method(o, root, err, errlen);
     return st;
 }
 

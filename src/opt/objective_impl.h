@@ -1,8 +1,9 @@
 /* objective_impl.h: the private model of an objective (struct sb_objective: its variables,
  * terms, penalties, constraints and evaluation cases) shared by the files of src/opt/ that
- * build and use it: objective_file.c (the objective-file parser), objective_sections.c (the
- * parsers of its evaluate and response_constraints sections) and objective.c (the accessors and
- * the evaluation of one design point). Not installed: nothing outside those files includes it.
+ * build and use it: objective_file.c (the objective-file parser), objective_sections.c and
+ * objective_method.c (the parsers of its evaluate and response_constraints sections, and of
+ * its method), objective_access.c (the accessors) and objective.c (the evaluation of one
+ * design point). Not installed: nothing outside those files includes it.
  * Depends on objective.h, design.h, geometry.h (sb_margin_id), yamlutil.h (sb_ynode). */
 #ifndef SB_OBJECTIVE_IMPL_H
 #define SB_OBJECTIVE_IMPL_H
@@ -112,6 +113,9 @@ int obj_base_index(const sb_objective *o, const char *name);
  * section (after the cases). Located errors as every parser. */
 int obj_parse_evaluate(sb_objective *o, sb_ynode root, char *err, size_t errlen);
 int obj_parse_responses(sb_objective *o, sb_ynode root, char *err, size_t errlen);
+/* objective_method.c: the method and pareto sections (after the constraints: the default
+ * refining session depends on them). */
+int obj_parse_method(sb_objective *o, sb_ynode root, char *err, size_t errlen);
 /* Sets case c's settings on d (the design at a point). */
 int obj_apply_case(const sb_objective *o, size_t c, sb_design *d, char *err, size_t errlen);
 

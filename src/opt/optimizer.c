@@ -18,6 +18,7 @@
 #include "opt/optimizer_impl.h"
 
 #define DEFAULT_LOCAL_XTOL 1e-4 /* local optimizer of AUGLAG/MLSL when no tolerance is given */
+#define REFINE_STEP 0.02        /* the refining session's first step, a fraction of each range */
 
 /* ---- one start ---- */
 
@@ -144,35 +145,135 @@ static nlopt_opt make_local(const sb_optimizer *o, const sb_algo *a)
     return l;
 }
 
-static nlopt_opt build_nlopt(const sb_optimizer *o)
+/* An NLopt optimizer of algorithm a (wrapped: inside AUGLAG), with the local optimizer of
+ * AUGLAG / MLSL when given. */
+static nlopt_opt build_nlopt(const sb_optimizer *o, const sb_algo *a, int wrapped,
+                             const sb_algo *local)
 {
     unsigned n = (unsigned)o->nvars;
-    nlopt_opt outer = NULL, inner = NULL, local = NULL;
-    if (o->has_local && !(local = make_local(o, &o->local))) goto fail;
-    if (o->wrapped) {
+    nlopt_opt outer = NULL, inner = NULL, lo = NULL;
+    if (local && !(lo = make_local(o, local))) goto fail;
+    if (wrapped) {
         outer = nlopt_create(NLOPT_AUGLAG, n);
-        inner = nlopt_create((nlopt_algorithm)o->algo.alg, n);
+        inner = nlopt_create((nlopt_algorithm)a->alg, n);
         if (!outer || !inner) goto fail;
         if (o->xtol > 0) nlopt_set_xtol_rel(inner, o->xtol);
         if (o->ftol > 0) nlopt_set_ftol_rel(inner, o->ftol);
-        if (o->xtol <= 0 && o->ftol <= 0 && !o->algo.global)
+        if (o->xtol <= 0 && o->ftol <= 0 && !a->global)
             nlopt_set_xtol_rel(inner, DEFAULT_LOCAL_XTOL);
         if (o->step > 0) nlopt_set_initial_step1(inner, o->step);
-        if (local && nlopt_set_local_optimizer(inner, local) < 0) goto fail;
+        if (lo && nlopt_set_local_optimizer(inner, lo) < 0) goto fail;
         if (nlopt_set_local_optimizer(outer, inner) < 0) goto fail;
     } else {
-        outer = nlopt_create((nlopt_algorithm)o->algo.alg, n);
+        outer = nlopt_create((nlopt_algorithm)a->alg, n);
         if (!outer) goto fail;
-        if (local && nlopt_set_local_optimizer(outer, local) < 0) goto fail;
+        if (lo && nlopt_set_local_optimizer(outer, lo) < 0) goto fail;
     }
-    nlopt_destroy(local);
+    nlopt_destroy(lo);
     nlopt_destroy(inner);
     return outer;
 fail:
-    nlopt_destroy(local);
+    nlopt_destroy(lo);
     nlopt_destroy(inner);
     nlopt_destroy(outer);
     return NULL;
+}
+
+/* The stopping criteria of one NLopt session. */
+typedef struct leg {
+    int maxeval;
+    double maxtime, xtol, ftol, step;
+} leg;
+
+/* The problem (the unit box, the objective, the scaled constraints) and the stopping
+ * criteria on opt; 0 when NLopt refuses it. */
+static int set_problem(run_ctx *c, nlopt_opt opt, const leg *lg, const double *tol)
+{
+    const sb_optimizer *o = c->o;
+    if (nlopt_set_lower_bounds1(opt, 0.0) < 0 || nlopt_set_upper_bounds1(opt, 1.0) < 0 ||
+        nlopt_set_min_objective(opt, nl_objective, c) < 0 ||
+        (o->ncons > 0 &&
+         nlopt_add_inequality_mconstraint(opt, (unsigned)o->ncons, nl_constraints, c, tol) < 0))
+        return 0;
+    if (lg->maxeval > 0) nlopt_set_maxeval(opt, lg->maxeval);
+    if (lg->maxtime > 0) nlopt_set_maxtime(opt, lg->maxtime);
+    if (lg->xtol > 0) nlopt_set_xtol_rel(opt, lg->xtol);
+    if (lg->ftol > 0) nlopt_set_ftol_rel(opt, lg->ftol);
+    if (lg->step > 0) nlopt_set_initial_step1(opt, lg->step);
+    return 1;
+}
+
+/* One NLopt session from u (updated) on opt; the start's result is its result. */
+static int run_leg(run_ctx *c, nlopt_opt opt, const leg *lg, const double *tol, double *u)
+{
+    sb_start *s = c->s;
+    if (!set_problem(c, opt, lg, tol))
+        return sb_fail(c->err, c->errlen, SB_ERR_INPUT, "NLopt refused the problem: %s",
+                       nlopt_get_errmsg(opt) ? nlopt_get_errmsg(opt) : "invalid arguments");
+    c->opt = opt;
+    double fmin = HUGE_VAL;
+    nlopt_result r = nlopt_optimize(opt, u, &fmin);
+    s->result = (int)r;
+    if (c->error) return c->error;
+    if (c->stopped) {
+        s->interrupted = 1;
+        return sb_fail(c->err, c->errlen, SB_ERR_INTERRUPTED, "interrupted");
+    }
+    if (r < 0 && r != NLOPT_ROUNDOFF_LIMITED && r != NLOPT_FORCED_STOP && s->n == 0) {
+        const char *m = nlopt_get_errmsg(opt);
+        return sb_fail(c->err, c->errlen, SB_ERR_SOLVER, "NLopt failed: %s%s%s",
+                       nlopt_result_to_string(r), m ? ": " : "", m ? m : "");
+    }
+    return SB_OK; /* otherwise the evaluations stand and the result names a failure */
+}
+
+/* The best so far in a scan of records: feasible first, then the smaller violation, then the
+ * objective; the first on a tie. */
+typedef struct best_scan {
+    const sb_eval *ev;
+    int feasible;
+    double viol;
+} best_scan;
+
+/* 1 when ev becomes the best of the scan. */
+static int scan_record(const sb_optimizer *o, best_scan *b, const sb_eval *ev)
+{
+    int f = sb_optimizer_feasible(o, ev);
+    double v = sb_optimizer_violation(o, ev);
+    int better =
+        !b->ev ||
+        (f != b->feasible ? f
+                          : (!f && v != b->viol ? v < b->viol : ev->objective < b->ev->objective));
+    if (better) *b = (best_scan){ev, f, v};
+    return better;
+}
+
+/* The index of the best record of start s, -1 when it has none. */
+static long best_in_start(const sb_optimizer *o, const sb_start *s)
+{
+    best_scan b = {NULL, 0, 0};
+    long idx = -1;
+    for (size_t i = 0; i < s->n; i++)
+        if (scan_record(o, &b, &s->recs[i])) idx = (long)i;
+    return idx;
+}
+
+/* The refining session after the main one: the refine algorithm from the start's best
+ * record, with a small first step. */
+static int run_refine(run_ctx *c, const double *tol, double *u)
+{
+    const sb_optimizer *o = c->o;
+    long b = best_in_start(o, c->s);
+    if (b < 0) return SB_OK;
+    for (size_t i = 0; i < o->nvars; i++)
+        u[i] = (c->s->recs[b].x[i] - o->lb[i]) / (o->ub[i] - o->lb[i]);
+    nlopt_opt ro = build_nlopt(o, &o->refine, o->ncons > 0 && !o->refine.constraints, NULL);
+    if (!ro) return sb_fail(c->err, c->errlen, SB_ERR_NOMEM, "cannot create the NLopt optimizer");
+    leg lg = {o->refine_maxeval, 0, o->xtol > 0 ? o->xtol : DEFAULT_LOCAL_XTOL, o->ftol,
+              REFINE_STEP};
+    int st = run_leg(c, ro, &lg, tol, u);
+    nlopt_destroy(ro);
+    return st;
 }
 
 int sb_optimizer_run_start(sb_optimizer *o, int k, char *err, size_t errlen)
@@ -191,66 +292,26 @@ int sb_optimizer_run_start(sb_optimizer *o, int k, char *err, size_t errlen)
     }
     /* NLopt's generator is per thread: seed it here, in the thread that runs the start */
     nlopt_srand(o->seed + (unsigned long)k);
-
-    unsigned n = (unsigned)o->nvars;
     double *u = calloc(2 * o->nvars + o->ncons + 1, sizeof(double));
     if (!u) return sb_fail(err, errlen, SB_ERR_NOMEM, "out of memory");
-    double *xbuf = u + o->nvars;
-    double *tol = xbuf + o->nvars;
-    nlopt_opt opt = build_nlopt(o);
+    double *xbuf = u + o->nvars, *tol = xbuf + o->nvars;
+    for (size_t i = 0; i < o->ncons; i++)
+        tol[i] = o->con_tol;
+    nlopt_opt opt = build_nlopt(o, &o->algo, o->wrapped, o->has_local ? &o->local : NULL);
     if (!opt) {
         free(u);
         return sb_fail(err, errlen, SB_ERR_NOMEM, "cannot create the NLopt optimizer");
     }
     run_ctx c = {o, s, k, opt, xbuf, 0, 0, err, errlen};
     if (err && errlen) err[0] = '\0';
-    double zeros[64], ones[64];
-    double *lo = n <= 64 ? zeros : calloc(n, sizeof(double));
-    double *hi = n <= 64 ? ones : calloc(n, sizeof(double));
-    nlopt_result r = NLOPT_INVALID_ARGS;
-    if (!lo || !hi) {
-        st = sb_fail(err, errlen, SB_ERR_NOMEM, "out of memory");
-        goto done;
-    }
-    for (unsigned i = 0; i < n; i++) {
-        lo[i] = 0;
-        hi[i] = 1;
-    }
-    for (size_t i = 0; i < o->ncons; i++)
-        tol[i] = o->con_tol;
-    if (nlopt_set_lower_bounds(opt, lo) < 0 || nlopt_set_upper_bounds(opt, hi) < 0 ||
-        nlopt_set_min_objective(opt, nl_objective, &c) < 0 ||
-        (o->ncons > 0 &&
-         nlopt_add_inequality_mconstraint(opt, (unsigned)o->ncons, nl_constraints, &c, tol) < 0)) {
-        st = sb_fail(err, errlen, SB_ERR_INPUT, "NLopt refused the problem: %s",
-                     nlopt_get_errmsg(opt) ? nlopt_get_errmsg(opt) : "invalid arguments");
-        goto done;
-    }
-    if (o->maxeval > 0) nlopt_set_maxeval(opt, o->maxeval);
-    if (o->maxtime > 0) nlopt_set_maxtime(opt, o->maxtime);
-    if (o->xtol > 0) nlopt_set_xtol_rel(opt, o->xtol);
-    if (o->ftol > 0) nlopt_set_ftol_rel(opt, o->ftol);
-    if (o->step > 0) nlopt_set_initial_step1(opt, o->step);
+    leg lg = {o->maxeval, o->maxtime, o->xtol, o->ftol, o->step};
     start_point(o, k, u);
-    double fmin = HUGE_VAL;
-    r = nlopt_optimize(opt, u, &fmin);
-    s->result = (int)r;
-    if (c.error) {
-        st = c.error;
-    } else if (c.stopped) {
-        s->interrupted = 1;
-        st = sb_fail(err, errlen, SB_ERR_INTERRUPTED, "interrupted");
-    } else if (r < 0 && r != NLOPT_ROUNDOFF_LIMITED && r != NLOPT_FORCED_STOP) {
-        const char *m = nlopt_get_errmsg(opt);
-        if (s->n == 0)
-            st = sb_fail(err, errlen, SB_ERR_SOLVER, "NLopt failed: %s%s%s",
-                         nlopt_result_to_string(r), m ? ": " : "", m ? m : "");
-        /* otherwise the evaluations stand and the result names the failure */
-    }
-done:
-    if (lo != zeros) free(lo);
-    if (hi != ones) free(hi);
+    st = run_leg(&c, opt, &lg, tol, u);
     nlopt_destroy(opt);
+    if (!st && o->has_refine) {
+        s->result_main = s->result;
+        st = run_refine(&c, tol, u);
+    }
     free(u);
     return st;
 }
@@ -265,34 +326,16 @@ int sb_optimizer_finish(sb_optimizer *o, int reevaluate, char *err, size_t errle
         sb_eval_release(&o->final);
         o->has_final = 0;
     }
-    const sb_eval *best = NULL;
-    int bf = 0;
-    double bv = 0;
-    for (int k = 0; k < o->starts; k++) {
-        for (size_t i = 0; i < o->st[k].n; i++) {
-            const sb_eval *ev = &o->st[k].recs[i];
-            int f = sb_optimizer_feasible(o, ev);
-            double v = sb_optimizer_violation(o, ev);
-            int better;
-            if (!best)
-                better = 1;
-            else if (f != bf)
-                better = f;
-            else if (!f && v != bv)
-                better = v < bv; /* both infeasible: the smaller violation */
-            else
-                better = ev->objective < best->objective;
-            if (better) {
-                best = ev;
-                bf = f;
-                bv = v;
+    best_scan b = {NULL, 0, 0};
+    for (int k = 0; k < o->starts; k++)
+        for (size_t i = 0; i < o->st[k].n; i++)
+            if (scan_record(o, &b, &o->st[k].recs[i])) {
                 o->best_start = k;
                 o->best_idx = (long)i;
             }
-        }
-    }
-    o->best_feasible = bf;
-    o->best_viol = bv;
+    const sb_eval *best = b.ev;
+    o->best_feasible = b.feasible;
+    o->best_viol = b.viol;
     if (!best || !reevaluate) return SB_OK;
     if (o->stop && atomic_load(o->stop)) return SB_OK;
     memset(&o->final, 0, sizeof o->final);

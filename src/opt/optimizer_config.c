@@ -65,7 +65,7 @@ void opt_free_start(sb_start *s)
     free(s->recs);
     s->recs = NULL;
     s->n = s->cap = 0;
-    s->result = 0;
+    s->result = s->result_main = 0;
     s->interrupted = 0;
 }
 
@@ -195,6 +195,32 @@ int sb_optimizer_set_algorithm(sb_optimizer *o, const char *name, const char *lo
     else
         o->note[0] = '\0';
     return SB_OK;
+}
+
+int sb_optimizer_set_refine(sb_optimizer *o, const char *name, int maxeval, char *err,
+                            size_t errlen)
+{
+    o->has_refine = 0;
+    if (!name || !*name) return SB_OK;
+    sb_algo a;
+    int st = sb_algo_lookup(name, &a, err, errlen);
+    if (st) return st;
+    if (a.global || a.uses_local)
+        return sb_fail(err, errlen, SB_ERR_INPUT,
+                       "refine algorithm %s: a local algorithm refines (allowed: LN_COBYLA, "
+                       "LN_BOBYQA, LN_SBPLX, ...)",
+                       name);
+    if (maxeval < 1)
+        return sb_fail(err, errlen, SB_ERR_INPUT, "refine maxeval %d (allowed: >= 1)", maxeval);
+    o->refine = a;
+    o->refine_maxeval = maxeval;
+    o->has_refine = 1;
+    return SB_OK;
+}
+
+const char *sb_optimizer_refine_desc(const sb_optimizer *o)
+{
+    return o->has_refine ? opt_algo_name(o->refine.alg) : NULL;
 }
 
 void sb_optimizer_set_stopping(sb_optimizer *o, int maxeval, double maxtime, double xtol_rel,

@@ -16,7 +16,8 @@
 typedef struct sb_start {
     sb_eval *recs;
     size_t n, cap;
-    int result; /* nlopt_result, 0 = not run */
+    int result;      /* nlopt_result of the last session (the refining one), 0 = not run */
+    int result_main; /* of the main session when a refining one followed (else 0) */
     int interrupted;
     int has_x0; /* begins at x0 (sb_optimizer_set_start_point), not by the seeded rule */
     double *x0; /* nvars values, the variables' units */
@@ -33,6 +34,9 @@ struct sb_optimizer {
     int alg_set;
     sb_algo algo, local;
     int has_local, wrapped;
+    int has_refine; /* a refining session after each start (sb_optimizer_set_refine) */
+    sb_algo refine;
+    int refine_maxeval;
     char desc[160], note[256];
     int maxeval;
     double maxtime, xtol, ftol, step;

@@ -156,6 +156,10 @@ int sb_optimizer_start_result(const sb_optimizer *o, int k)
 {
     return k >= 0 && k < o->starts ? o->st[k].result : 0;
 }
+int sb_optimizer_start_main_result(const sb_optimizer *o, int k)
+{
+    return k >= 0 && k < o->starts ? o->st[k].result_main : 0;
+}
 int sb_optimizer_interrupted(const sb_optimizer *o)
 {
     for (int k = 0; k < o->starts; k++)
