@@ -154,6 +154,11 @@ static int report_single(const sb_campaign *c, int st, const char *err, const ch
         }
     }
     int rc = exit_for(st, cmd, err);
+    if (rc == 0 && res && res->flat)
+        fprintf(stderr,
+                "sabot %s: the objective is flat: every evaluation gave %.6g, the answer is not "
+                "an optimum (status flat; see %s/summary.json diagnostics)\n",
+                cmd, res->objective, dir);
     if (rc == 0 && res && !res->feasible) {
         fprintf(stderr, "sabot %s: no feasible design was found (see %s/history.csv)\n", cmd, dir);
         rc = 1;
@@ -185,10 +190,13 @@ static int single_study(int argc, char **argv, sb_study_kind kind)
                        "Writes DIR/pareto.csv, DIR/front-NN.yaml, DIR/history.csv, "
                        "DIR/summary.json, DIR/best.yaml. Default DIR: results/pareto/NAME.\n");
             else
-                printf("Optimises the base design of OBJECTIVE.yaml with NLopt. Writes "
-                       "DIR/history.csv, DIR/best.yaml, DIR/summary.json. Default DIR: "
-                       "results/optimize/NAME. --maxeval overrides the file's budget. Ctrl-C "
-                       "stops and writes what is done.\n");
+                printf("Optimises the base design of OBJECTIVE.yaml (by default a space-filling "
+                       "sample, then NLopt polishes from its best points). Writes "
+                       "DIR/history.csv, DIR/best.yaml, DIR/summary.json (with diagnostics: "
+                       "variables at bounds, active constraints, a flat objective), "
+                       "DIR/sensitivity.csv. Default DIR: results/optimize/NAME. --maxeval "
+                       "overrides the file's budget per polish. Ctrl-C stops and writes what "
+                       "is done.\n");
             return 0;
         } else if (!strcmp(a, "--out") && i + 1 < argc) {
             out = argv[++i];
@@ -296,9 +304,9 @@ int sb_cli_campaign(int argc, char **argv)
         if (is_help(a)) {
             printf("usage: %s\n"
                    "Runs the studies of CAMPAIGN.yaml (optimisations, parameter studies, Pareto "
-                   "fronts) on N threads. Writes DIR/campaign.csv, DIR/STUDY/... and the journal "
-                   "DIR/journal.jsonl; --resume continues a campaign that was stopped or "
-                   "killed. Default DIR: results/campaign/NAME.\n",
+                   "fronts) on N threads. Writes DIR/campaign.csv and DIR/campaign.md (a row per "
+                   "study), DIR/STUDY/... and the journal DIR/journal.jsonl; --resume continues "
+                   "a campaign that was stopped or killed. Default DIR: results/campaign/NAME.\n",
                    usage);
             return 0;
         } else if (!strcmp(a, "--jobs") && i + 1 < argc) {
@@ -379,10 +387,11 @@ int sb_cli_compare(int argc, char **argv)
         const char *a = argv[i];
         if (is_help(a)) {
             printf("usage: %s\n"
-                   "Runs each design and prints the comparison table: mass, I_yy, CG, C_D, C_L, "
-                   "C_M, contact time and distance, separation distance, max pitch, CG radial "
-                   "displacement and pitch at X_M metres downrange (default 1), axial velocity "
-                   "lost.\n",
+                   "Runs each design and prints the comparison table: the variables of the "
+                   "studies whose summary.json lies beside a file (best.yaml), mass, I_yy, CG, "
+                   "C_D, C_L, C_M, contact time and distance, separation distance, max pitch, "
+                   "CG radial displacement and pitch at X_M metres downrange (default 1), "
+                   "axial velocity lost.\n",
                    usage);
             free(paths);
             return 0;

@@ -32,13 +32,14 @@ for s in results/campaign/*/; do
 done
 echo "== comparison table -> results/comparison.md"
 $S compare designs/conventional.yaml designs/lift.yaml designs/lift-hole.yaml \
-  results/campaign/conventional/best.yaml results/campaign/lift/best.yaml \
-  results/campaign/lift-hole/best.yaml --format md --at-downrange 2 > results/comparison.md.tmp
+  results/campaign/conventional/best.yaml results/campaign/conventional-robust/best.yaml \
+  results/campaign/lift/best.yaml results/campaign/lift-hole/best.yaml \
+  --format md --at-downrange 2 > results/comparison.md.tmp
 mv results/comparison.md.tmp results/comparison.md
 $S coeffs designs/conventional.yaml designs/lift.yaml designs/lift-hole.yaml designs/hvp016.yaml \
   > results/coeffs.txt
 echo
-cat results/campaign/campaign.csv | cut -d, -f1-8
+cat results/campaign/campaign.md
 echo
 cat results/comparison.md
-echo "done: results/campaign/campaign.csv, results/comparison.md, results/figures/"
+echo "done: results/campaign/campaign.csv and campaign.md, results/comparison.md, results/figures/"

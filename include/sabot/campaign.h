@@ -114,7 +114,7 @@ typedef struct sb_study_result {
     const char *strategy;         /* sample-polish, starts, grid, latin-hypercube */
     const char *refine_algorithm; /* the refining session after each start (NULL: none) */
     double coeffs[3];             /* C_D, C_L, C_M of the best design (seated); NAN: none */
-    size_t nat_bounds; /* variables of the best point at a bound (within 1e-3 of the range) */
+    size_t nat_bounds; /* variables of the best point at a bound (within 1 % of the range) */
     const char *const *at_bound_vars;
     const char *const *at_bound_sides; /* "lower" or "upper" */
     size_t nactive;                    /* constraints active at the best point: the mass ones

@@ -1,6 +1,6 @@
 /* diagnostics.c: what an engineer should know about a study's answer before trusting it
  * (summary.json "diagnostics", the command line, campaign.csv):
- * - the variables of the best point at a bound (within BOUND_TOL of the range);
+ * - the variables of the best point at a bound (within BOUND_TOL, 1 %, of the range);
  * - the constraints active there (scaled margin below ACTIVE_TOL, or violated), the mass
  *   constraints first;
  * - a flat objective: every status-ok evaluation of the search (or of one start) gave the same
@@ -17,7 +17,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#define BOUND_TOL 1e-3
+#define BOUND_TOL 1e-2
 #define ACTIVE_TOL 1e-3
 #define FLAT_RTOL 1e-12
 

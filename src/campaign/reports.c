@@ -281,44 +281,55 @@ static void md_note(FILE *f, const study *s)
     fprintf(f, " %zu evaluations.\n", r->evaluations);
 }
 
-static int write_campaign_md(const sb_campaign *c, const columns *cols, const char *dir, char *err,
-                             size_t errlen)
+/* Metric column i in the Markdown table: the report's metrics, those of one case (METRIC@CASE)
+ * in the table of the multi-case studies (per_case), the others in the main one. */
+static int md_column(const columns *cols, size_t i, int per_case)
 {
-    sb_atomic_file af;
-    int st = camp_open_out(&af, dir, "campaign.md", err, errlen);
-    if (st) return st;
-    FILE *f = af.f;
+    const char *m = cols->metrics[i];
+    return md_metric(m) && (strchr(m, '@') != NULL) == per_case;
+}
+
+/* 1 when the study records metrics per case (its objective has several). */
+static int has_cases(const study *s)
+{
+    return sb_objective_ncases(s->obj) > 1;
+}
+
+/* One Markdown table: every study with the variables, coefficients and the main metrics, or
+ * (per_case) the multi-case studies with their metrics per case. */
+static void md_table(FILE *f, const sb_campaign *c, const columns *cols, int per_case)
+{
     char h[256];
+    size_t ncol = per_case ? 0 : cols->nv + 3;
     fprintf(f, "| study | status | objective | baseline |");
-    for (size_t i = 0; i < cols->nv; i++) {
+    for (size_t i = 0; !per_case && i < cols->nv; i++) {
         md_header(cols->vars[i], h, sizeof h);
         fprintf(f, " %s |", h);
     }
-    fprintf(f, " C_D | C_L | C_M |");
+    if (!per_case) fprintf(f, " C_D | C_L | C_M |");
     for (size_t i = 0; i < cols->nm; i++)
-        if (md_metric(cols->metrics[i])) {
+        if (md_column(cols, i, per_case)) {
             md_header(cols->metrics[i], h, sizeof h);
             fprintf(f, " %s |", h);
+            ncol++;
         }
     fputs("\n|:--|:--|--:|--:|", f);
-    size_t ncol = cols->nv + 3;
-    for (size_t i = 0; i < cols->nm; i++)
-        ncol += (size_t)md_metric(cols->metrics[i]);
     for (size_t i = 0; i < ncol; i++)
         fputs("--:|", f);
     fputc('\n', f);
     for (size_t k = 0; k < c->n; k++) {
         const study *s = &c->studies[k];
         const sb_study_result *r = &s->res;
+        if (per_case && !has_cases(s)) continue;
         fprintf(f, "| %s | %s |", s->name, study_status(s));
         md_num(f, r->objective);
         md_num(f, r->baseline_objective);
-        for (size_t i = 0; i < cols->nv; i++)
+        for (size_t i = 0; !per_case && i < cols->nv; i++)
             md_num(f, var_value(r, cols->vars[i]));
-        for (int j = 0; j < 3; j++)
+        for (int j = 0; !per_case && j < 3; j++)
             md_num(f, r->coeffs[j]);
         for (size_t i = 0; i < cols->nm; i++) {
-            if (!md_metric(cols->metrics[i])) continue;
+            if (!md_column(cols, i, per_case)) continue;
             int reached;
             double v = metric_value(r, cols->metrics[i], &reached);
             if (reached == 0)
@@ -328,10 +339,28 @@ static int write_campaign_md(const sb_campaign *c, const columns *cols, const ch
         }
         fputc('\n', f);
     }
+}
+
+static int write_campaign_md(const sb_campaign *c, const columns *cols, const char *dir, char *err,
+                             size_t errlen)
+{
+    sb_atomic_file af;
+    int st = camp_open_out(&af, dir, "campaign.md", err, errlen);
+    if (st) return st;
+    FILE *f = af.f;
+    md_table(f, c, cols, 0);
     fputs("\nC_D, C_L, C_M: seated, zero incidence, of each best design (S_ref = pi R_b^2, "
           "L_ref = L, moment about the CG, positive nose-up). Empty: not a variable of the "
-          "study, or not computed.\n\n",
+          "study, or not computed (a study evaluated in several cases has its metrics per case "
+          "below).\n\n",
           f);
+    int any = 0;
+    for (size_t k = 0; k < c->n; k++)
+        any |= has_cases(&c->studies[k]);
+    if (any) {
+        md_table(f, c, cols, 1);
+        fputc('\n', f);
+    }
     for (size_t k = 0; k < c->n; k++)
         md_note(f, &c->studies[k]);
     return camp_close_out(&af, err, errlen);
