@@ -17,7 +17,8 @@
  * - the best feasible record is tracked by the driver (not NLopt's final point), and
  *   re-evaluated by sb_optimizer_finish();
  * - start 0 begins at the initial point, starts k >= 1 at points drawn uniformly in the
- *   bounds by a generator seeded with (seed, k); nlopt_srand(seed + k) is called at the
+ *   bounds by a generator seeded with (seed, k), unless a start point is given
+ *   (sb_optimizer_set_start_point); nlopt_srand(seed + k) is called at the
  *   beginning of each start in the thread that runs it, so a seed fixes the history;
  * - a stop flag (set by a signal handler) makes the callback call nlopt_force_stop. */
 #ifndef SB_OPTIMIZER_H
@@ -70,6 +71,14 @@ void sb_optimizer_set_constraint_tol(sb_optimizer *o, double tol);
  * SB_ERR_INPUT with the nearest name for an unknown one. */
 int sb_optimizer_set_algorithm(sb_optimizer *o, const char *name, const char *local_name, char *err,
                                size_t errlen);
+/* A refining session after each start's main one: the local algorithm name (NULL or "": none)
+ * from the start's best record, with a first step of 2 % of each range and maxeval
+ * evaluations (its records join the start's; the start's result becomes the refining
+ * session's). The answer of a bound-only algorithm that ran inside AUGLAG lies near, not on,
+ * its active constraints: LN_COBYLA, which takes them itself, puts it on them. */
+int sb_optimizer_set_refine(sb_optimizer *o, const char *name, int maxeval, char *err,
+                            size_t errlen);
+const char *sb_optimizer_refine_desc(const sb_optimizer *o); /* NULL: no refining session */
 /* Stopping criteria per start (0 = unset). Global algorithms need maxeval or maxtime. */
 void sb_optimizer_set_stopping(sb_optimizer *o, int maxeval, double maxtime, double xtol_rel,
                                double ftol_rel);
@@ -78,12 +87,15 @@ void sb_optimizer_set_seed(sb_optimizer *o, unsigned long seed);
 int sb_optimizer_set_starts(sb_optimizer *o, int starts, char *err, size_t errlen);
 /* Replaces the initial point of start 0 (values in the variables' units, within bounds). */
 int sb_optimizer_set_initial(sb_optimizer *o, const double *x, char *err, size_t errlen);
+/* Start k begins at x (within bounds) instead of its rule (start 0: the initial point, k >= 1:
+ * a seeded random point): the local polishes of a global sample. After set_starts. */
+int sb_optimizer_set_start_point(sb_optimizer *o, int k, const double *x, char *err, size_t errlen);
 void sb_optimizer_set_eval(sb_optimizer *o, sb_eval_fn fn, void *user_data);
 /* When *flag becomes non-zero the run stops at the next evaluation request. */
 void sb_optimizer_set_stop_flag(sb_optimizer *o, const atomic_int *flag);
-/* Task number given to the evaluations of start k: task_base + k (default 0). Pareto
- * phases use it to keep their evaluations apart in one journal. */
-void sb_optimizer_set_task_base(sb_optimizer *o, int task_base);
+/* Task number given to the evaluations of start k: task_base + stride k (default 0 and 1).
+ * Pareto phases use it to keep their evaluations apart in one journal. */
+void sb_optimizer_set_task_base(sb_optimizer *o, int task_base, int stride);
 
 /* Checks the configuration (algorithm set, stopping criteria, callback). */
 int sb_optimizer_check(const sb_optimizer *o, char *err, size_t errlen);
@@ -111,6 +123,7 @@ size_t sb_optimizer_nvars(const sb_optimizer *o);
 size_t sb_optimizer_nmetrics(const sb_optimizer *o);
 size_t sb_optimizer_ncons(const sb_optimizer *o);
 const char *sb_optimizer_var_name(const sb_optimizer *o, size_t i);
+void sb_optimizer_var_bounds(const sb_optimizer *o, size_t i, double *lower, double *upper);
 const char *sb_optimizer_metric_name(const sb_optimizer *o, size_t i);
 const char *sb_optimizer_con_name(const sb_optimizer *o, size_t i);
 int sb_optimizer_starts(const sb_optimizer *o);
@@ -123,8 +136,11 @@ int sb_optimizer_wrapped(const sb_optimizer *o); /* 1 when wrapped in AUGLAG aut
 /* Records of start k, in evaluation order (index = position). */
 size_t sb_optimizer_nrecords(const sb_optimizer *o, int k);
 const sb_eval *sb_optimizer_record(const sb_optimizer *o, int k, size_t i);
-/* NLopt's result of start k (nlopt_result value; 0 when the start has not run). */
+/* NLopt's result of start k (nlopt_result value; 0 when the start has not run): of its last
+ * session; sb_optimizer_start_main_result: of the main one when a refining one followed
+ * (else 0). */
 int sb_optimizer_start_result(const sb_optimizer *o, int k);
+int sb_optimizer_start_main_result(const sb_optimizer *o, int k);
 /* NLopt's name of a start result ("XTOL_REACHED", ...), NULL for 0 (not run). */
 const char *sb_optimizer_result_name(int result);
 int sb_optimizer_interrupted(const sb_optimizer *o);

@@ -46,6 +46,7 @@ int opt_call_eval(const sb_optimizer *o, sb_eval *ev, char *err, size_t errlen)
     for (size_t i = 0; i < o->ncons; i++)
         ev->margins[i] = NAN;
     ev->status = SB_EVAL_OK;
+    ev->time_s = 0;
     ev->reason[0] = '\0';
     int st = o->fn(ev, o->ud);
     if (st < 0) {
@@ -108,6 +109,12 @@ const char *sb_optimizer_var_name(const sb_optimizer *o, size_t i)
 {
     return i < o->nvars && o->var_names[i] ? o->var_names[i] : "";
 }
+void sb_optimizer_var_bounds(const sb_optimizer *o, size_t i, double *lower, double *upper)
+{
+    if (i >= o->nvars) return;
+    if (lower) *lower = o->lb[i];
+    if (upper) *upper = o->ub[i];
+}
 const char *sb_optimizer_metric_name(const sb_optimizer *o, size_t i)
 {
     return i < o->nmetrics && o->metric_names[i] ? o->metric_names[i] : "";
@@ -148,6 +155,10 @@ const sb_eval *sb_optimizer_record(const sb_optimizer *o, int k, size_t i)
 int sb_optimizer_start_result(const sb_optimizer *o, int k)
 {
     return k >= 0 && k < o->starts ? o->st[k].result : 0;
+}
+int sb_optimizer_start_main_result(const sb_optimizer *o, int k)
+{
+    return k >= 0 && k < o->starts ? o->st[k].result_main : 0;
 }
 int sb_optimizer_interrupted(const sb_optimizer *o)
 {
