@@ -146,6 +146,14 @@ truncate -s 20M "$D/huge.yaml"
 expect "$D/huge.yaml:" "" "file too large" -- run "$D/huge.yaml"
 truncate -s 70M "$D/huge-objective.yaml"
 expect "$D/huge-objective.yaml:" "" "file too large" -- optimize "$D/huge-objective.yaml"
+# nesting, width and aliases are checked on the parser's events before the document is built:
+# 80,000 nested lists (19 s and a wrong message before the limit), 200,000 values, an alias
+{ printf 'name: deep\ngeometry: '; head -c 80000 /dev/zero | tr '\0' '['; head -c 80000 /dev/zero | tr '\0' ']'; echo; } >"$D/deep.yaml"
+expect "$D/deep.yaml:2" "yaml" "nested more than 64 deep" -- run "$D/deep.yaml"
+{ printf 'name: wide\ngeometry: [1'; head -c 400000 /dev/zero | sed 's/\x0\x0/,1/g'; echo ']'; } >"$D/wide.yaml"
+expect "$D/wide.yaml:2" "yaml" "more than 100000 values" -- coeffs "$D/wide.yaml"
+dvar alias 's/^  mach: 3 .*/  mach: \&m 3\n  gamma: *m/'
+expect "$D/alias.yaml:$(ln "$D/alias.yaml" 'gamma: \*m')" "yaml" "alias '*m'" -- run "$D/alias.yaml"
 
 # ---- objective files: variants of a small objective over designs/lift-hole.yaml ----
 O="$T/o"

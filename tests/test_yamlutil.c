@@ -310,6 +310,79 @@ static void test_yerr_formats_file_line_col_field(void **state)
     sb_yaml_free(doc);
 }
 
+/* A text of n nested flow lists under the key "a" ("a: [[...]]"), malloc'd. */
+static char *nested_lists(size_t n)
+{
+    char *t = malloc(2 * n + 8);
+    assert_non_null(t);
+    memcpy(t, "a: ", 3);
+    memset(t + 3, '[', n);
+    memset(t + 3 + n, ']', n);
+    memcpy(t + 3 + 2 * n, "\n", 2);
+    return t;
+}
+
+/* Lists and mappings nest at most 64 deep (the root mapping is the first level), refused at
+ * the first bracket too deep, in the time of a parse: 80,000 levels took libyaml's loader 19 s. */
+static void test_nesting_deeper_than_64_is_refused_where_it_starts(void **state)
+{
+    (void)state;
+    sb_yaml_doc *doc = NULL;
+    char *ok = nested_lists(63); /* 1 + 63 = 64 levels */
+    assert_int_equal(sb_yaml_load_string(ok, "t.yaml", &doc, err, sizeof err), SB_OK);
+    sb_yaml_free(doc);
+    free(ok);
+    char *deep = nested_lists(64);
+    assert_int_equal(sb_yaml_load_string(deep, "t.yaml", &doc, err, sizeof err), SB_ERR_INPUT);
+    assert_null(doc);
+    /* the 64th bracket (column 3 + 64) opens the 65th level */
+    assert_msg("t.yaml:1:67: error: yaml:", "nested more than 64 deep");
+    free(deep);
+    char *huge = nested_lists(80000);
+    assert_int_equal(sb_yaml_load_string(huge, "t.yaml", &doc, err, sizeof err), SB_ERR_INPUT);
+    assert_msg("t.yaml:1:67: error: yaml:", "(allowed: at most 64 levels)");
+    free(huge);
+}
+
+/* At most 100,000 values in a file; the 100,001st is named. */
+static void test_more_than_100000_values_are_refused(void **state)
+{
+    (void)state;
+    size_t n = 100000; /* the root mapping, the key "a", the list and n - 3 items: n values */
+    char *t = malloc(2 * n + 16);
+    assert_non_null(t);
+    size_t k = (size_t)sprintf(t, "a: [");
+    for (size_t i = 0; i < n - 3; i++)
+        k += (size_t)sprintf(t + k, "%s1", i ? "," : "");
+    sprintf(t + k, "]\n");
+    sb_yaml_doc *doc = NULL;
+    assert_int_equal(sb_yaml_load_string(t, "t.yaml", &doc, err, sizeof err), SB_OK);
+    assert_int_equal(sb_yseq_len(sb_ymap_get(sb_yaml_root(doc), "a")), n - 3);
+    sb_yaml_free(doc);
+    sprintf(t + k, ",1]\n"); /* one more: the 100,001st value at column 4 + 2 (n - 3) */
+    assert_int_equal(sb_yaml_load_string(t, "t.yaml", &doc, err, sizeof err), SB_ERR_INPUT);
+    char prefix[64];
+    snprintf(prefix, sizeof prefix, "t.yaml:1:%zu: error: yaml:", 5 + 2 * (n - 3));
+    assert_msg(prefix, "more than 100000 values");
+    free(t);
+}
+
+/* Aliases are refused at the alias (an anchor alone is harmless). */
+static void test_aliases_are_refused(void **state)
+{
+    (void)state;
+    sb_yaml_doc *doc = NULL;
+    assert_int_equal(sb_yaml_load_string("a: &x {b: 1}\nc: *x\n", "t.yaml", &doc, err, sizeof err),
+                     SB_ERR_INPUT);
+    assert_msg("t.yaml:2:4: error: yaml: alias '*x'", "aliases are not read");
+    /* a mapping that would contain itself */
+    assert_int_equal(sb_yaml_load_string("a: &x {b: *x}\n", "t.yaml", &doc, err, sizeof err),
+                     SB_ERR_INPUT);
+    assert_msg("t.yaml:1:11: error: yaml: alias '*x'", NULL);
+    doc = load_ok("a: &x {b: 1}\n");
+    sb_yaml_free(doc);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -327,6 +400,9 @@ int main(void)
         cmocka_unit_test(test_number_range_and_optional_forms),
         cmocka_unit_test(test_integers_booleans_strings_and_enums),
         cmocka_unit_test(test_yerr_formats_file_line_col_field),
+        cmocka_unit_test(test_nesting_deeper_than_64_is_refused_where_it_starts),
+        cmocka_unit_test(test_more_than_100000_values_are_refused),
+        cmocka_unit_test(test_aliases_are_refused),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

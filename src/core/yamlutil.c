@@ -18,6 +18,12 @@
 
 /* Largest config file read into memory; design and objective files are a few kB. */
 #define SB_YAML_MAX_BYTES (16L * 1024 * 1024)
+/* Limits checked on the parser's events before the document is built (libyaml's loader takes
+ * seconds and the memory of a hundred times the file on a deep or wide one): lists and mappings
+ * nested at most this deep, and at most this many values (scalars, lists and mappings) in all;
+ * the shipped files nest 4 deep and hold a few hundred values. */
+#define SB_YAML_MAX_DEPTH 64
+#define SB_YAML_MAX_NODES 100000
 /* sb_suggest offers a candidate at most this many edits away. */
 #define SB_SUGGEST_MAX_EDITS 3
 /* Words longer than this are not compared by edit distance. */
@@ -81,10 +87,64 @@ static int parser_error(const yaml_parser_t *p, const char *name, const char *te
                    problem, hint);
 }
 
+/* The limits above, and no aliases (a "*name" shares its anchor's node: one can make a cycle
+ * of a mapping that contains itself), checked on the parser's events: a syntax error is
+ * reported here exactly as the loader would report it. */
+static int check_events(const char *text, size_t len, const char *name, char *err, size_t errlen)
+{
+    yaml_parser_t p;
+    if (!yaml_parser_initialize(&p))
+        return sb_fail(err, errlen, SB_ERR_NOMEM, "%s: error: out of memory", name);
+    yaml_parser_set_input_string(&p, (const unsigned char *)text, len);
+    int rc = SB_OK, depth = 0;
+    long nodes = 0;
+    for (int done = 0; !done && rc == SB_OK;) {
+        yaml_event_t ev;
+        if (!yaml_parser_parse(&p, &ev)) {
+            rc = parser_error(&p, name, text, len, err, errlen);
+            break;
+        }
+        int line = (int)ev.start_mark.line + 1, col = (int)ev.start_mark.column + 1;
+        int opens = ev.type == YAML_SEQUENCE_START_EVENT || ev.type == YAML_MAPPING_START_EVENT;
+        if (opens && ++depth > SB_YAML_MAX_DEPTH)
+            rc = sb_fail(err, errlen, SB_ERR_INPUT,
+                         "%s:%d:%d: error: yaml: lists and mappings nested more than %d deep "
+                         "(allowed: at most %d levels)",
+                         name, line, col, SB_YAML_MAX_DEPTH, SB_YAML_MAX_DEPTH);
+        else if ((opens || ev.type == YAML_SCALAR_EVENT) && ++nodes > SB_YAML_MAX_NODES)
+            rc = sb_fail(err, errlen, SB_ERR_INPUT,
+                         "%s:%d:%d: error: yaml: more than %d values in the file (allowed: at "
+                         "most %d)",
+                         name, line, col, SB_YAML_MAX_NODES, SB_YAML_MAX_NODES);
+        switch (ev.type) {
+        case YAML_SEQUENCE_END_EVENT:
+        case YAML_MAPPING_END_EVENT:
+            depth--;
+            break;
+        case YAML_ALIAS_EVENT:
+            rc = sb_fail(err, errlen, SB_ERR_INPUT,
+                         "%s:%d:%d: error: yaml: alias '*%s' (allowed: the value written out; "
+                         "aliases are not read)",
+                         name, line, col, (const char *)ev.data.alias.anchor);
+            break;
+        case YAML_STREAM_END_EVENT:
+            done = 1;
+            break;
+        default:
+            break;
+        }
+        yaml_event_delete(&ev);
+    }
+    yaml_parser_delete(&p);
+    return rc;
+}
+
 static int load_buffer(const char *text, size_t len, const char *name, sb_yaml_doc **out, char *err,
                        size_t errlen)
 {
     *out = NULL;
+    int rc0 = check_events(text, len, name, err, errlen);
+    if (rc0 != SB_OK) return rc0;
     sb_yaml_doc *d = calloc(1, sizeof *d);
     if (!d) return sb_fail(err, errlen, SB_ERR_NOMEM, "%s: error: out of memory", name);
     size_t nlen = strlen(name) + 1;
