@@ -4,6 +4,8 @@
 #ifndef SB_CLI_H
 #define SB_CLI_H
 
+#include <stdatomic.h>
+
 int sb_cli_gas(int argc, char **argv);      /* cli_gas.c */
 int sb_cli_run(int argc, char **argv);      /* cli_run.c */
 int sb_cli_coeffs(int argc, char **argv);   /* cli_run.c */
@@ -14,7 +16,26 @@ int sb_cli_compare(int argc, char **argv);  /* cli_opt.c */
 int sb_cli_plot(int argc, char **argv);     /* cli_plot.c */
 int sb_cli_bench(int argc, char **argv);    /* cli_bench.c */
 
-/* Strict number parsing for command-line values: the whole string must be a finite number. */
+/* ---- cli_util.c ---- */
+
+/* Strict number parsing for command-line values, the one reading of file numbers too
+ * (sb_parse_number, core/util.h): the whole string a finite decimal without a leading zero.
+ * sb_cli_parse_double returns 0 or -1; sb_cli_number prints "sabot CMD: OPT: 'S' is not a
+ * number" (or what else is wrong) and returns 2 on failure. */
 int sb_cli_parse_double(const char *s, double *v);
+int sb_cli_number(const char *cmd, const char *opt, const char *s, double *v);
+/* "sabot CMD: OPT needs a value"; returns 2. */
+int sb_cli_missing_value(const char *cmd, const char *opt);
+/* An --out folder's name: not empty, not an option, short enough for every path inside it, not
+ * an existing file. 0, or 2 with one line on stderr. */
+int sb_cli_check_out(const char *cmd, const char *out);
+/* SIGINT, SIGTERM and SIGHUP set the stop flag (a second one ends the process at once, as the
+ * default action would); long work polls the flag and writes what is done. */
+void sb_cli_install_stop_handlers(void);
+const atomic_int *sb_cli_stop_flag(void);
+/* The last word on standard output: flushed and closed; a failed write (a full disk, a closed
+ * pipe's EPIPE, /dev/full) prints "sabot CMD: error: cannot write to standard output: REASON"
+ * and turns a 0 status into 1. Returns the status to exit with. */
+int sb_cli_finish(const char *cmd, int status);
 
 #endif

@@ -26,6 +26,8 @@ int sb_cli_bench(int argc, char **argv)
     o.source_dir = getenv("SABOT_SOURCE_DIR");
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i];
+        if ((!strcmp(a, "--source") || !strcmp(a, "--repeats")) && i + 1 >= argc)
+            return sb_cli_missing_value("bench", a);
         if (!strcmp(a, "--help") || !strcmp(a, "-h")) {
             bench_usage(stdout);
             return 0;
@@ -35,11 +37,12 @@ int sb_cli_bench(int argc, char **argv)
             o.quick = 1;
         } else if (!strcmp(a, "--quiet")) {
             quiet = 1;
-        } else if (!strcmp(a, "--source") && i + 1 < argc) {
+        } else if (!strcmp(a, "--source")) {
             o.source_dir = argv[++i];
-        } else if (!strcmp(a, "--repeats") && i + 1 < argc) {
+        } else if (!strcmp(a, "--repeats")) {
             double v;
-            if (sb_cli_parse_double(argv[++i], &v) || v < 1 || v > 32 || v != (int)v) {
+            if (sb_cli_number("bench", a, argv[++i], &v)) return 2;
+            if (v < 1 || v > 32 || v != (int)v) {
                 fprintf(stderr, "sabot bench: --repeats: '%s' is not an integer in 1..32\n",
                         argv[i]);
                 return 2;

@@ -4,8 +4,6 @@
  * Exit status: 0 done, 1 a failed computation (a study failed, or no feasible design was
  * found), 2 bad usage or input (nothing written), 130 interrupted. */
 #include <math.h>
-#include <signal.h>
-#include <stdatomic.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -20,24 +18,6 @@
 #endif
 
 #define EXIT_INTERRUPTED 130
-
-static atomic_int g_stop;
-
-static void on_signal(int sig)
-{
-    (void)sig;
-    atomic_store(&g_stop, 1);
-}
-
-static void install_handlers(void)
-{
-    struct sigaction sa;
-    memset(&sa, 0, sizeof sa);
-    sa.sa_handler = on_signal;
-    sigemptyset(&sa.sa_mask);
-    sigaction(SIGINT, &sa, NULL);
-    sigaction(SIGTERM, &sa, NULL);
-}
 
 static int is_help(const char *a)
 {
@@ -132,6 +112,9 @@ static int single_study(int argc, char **argv, sb_study_kind kind)
     int json = 0, force = 0, quiet = 0, points = 0, maxeval = 0;
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i];
+        int valued = !strcmp(a, "--out") || !strcmp(a, "--maxeval") ||
+                     (kind == SB_STUDY_PARETO && !strcmp(a, "--points"));
+        if (valued && i + 1 >= argc) return sb_cli_missing_value(cmd, a);
         if (is_help(a)) {
             printf("usage: %s\n", usage);
             if (kind == SB_STUDY_PARETO)
@@ -146,17 +129,20 @@ static int single_study(int argc, char **argv, sb_study_kind kind)
                        "results/optimize/NAME. --maxeval overrides the file's budget. Ctrl-C "
                        "stops and writes what is done.\n");
             return 0;
-        } else if (!strcmp(a, "--out") && i + 1 < argc) {
+        } else if (!strcmp(a, "--out")) {
             out = argv[++i];
-        } else if (!strcmp(a, "--points") && kind == SB_STUDY_PARETO && i + 1 < argc) {
+            if (sb_cli_check_out(cmd, out)) return 2;
+        } else if (!strcmp(a, "--points") && kind == SB_STUDY_PARETO) {
             double v;
-            if (sb_cli_parse_double(argv[++i], &v) || v < 1 || v > 100 || v != (int)v)
+            if (sb_cli_number(cmd, a, argv[++i], &v)) return 2;
+            if (v < 1 || v > 100 || v != (int)v)
                 return bad_usage(cmd, "--points: not a whole number in 1 .. 100", usage);
             points = (int)v;
-        } else if (!strcmp(a, "--maxeval") && i + 1 < argc) {
+        } else if (!strcmp(a, "--maxeval")) {
             double v;
-            if (sb_cli_parse_double(argv[++i], &v) || v < 1 || v > 1e8 || v != (int)v)
-                return bad_usage(cmd, "--maxeval: not a whole number >= 1", usage);
+            if (sb_cli_number(cmd, a, argv[++i], &v)) return 2;
+            if (v < 1 || v > 1e8 || v != (int)v)
+                return bad_usage(cmd, "--maxeval: not a whole number in 1 .. 1e8", usage);
             maxeval = (int)v;
         } else if (!strcmp(a, "--json")) {
             json = 1;
@@ -187,17 +173,17 @@ static int single_study(int argc, char **argv, sb_study_kind kind)
     if (maxeval > 0) sb_campaign_set_maxeval(c, maxeval);
     char dir[SB_PATH_MAX];
     if (out)
-        snprintf(dir, sizeof dir, "%s", out);
+        snprintf(dir, sizeof dir, "%s", out); /* sb_cli_check_out: it fits */
     else
-        snprintf(dir, sizeof dir, "results/%s/%s", cmd, sb_campaign_name(c));
+        snprintf(dir, sizeof dir, "results/%s/%s", cmd, sb_campaign_name(c)); /* a safe name */
     sb_campaign_opts o;
     sb_campaign_opts_default(&o);
     o.journal = 0;
     o.flat = 1;
     o.force = force;
-    o.stop = &g_stop;
+    o.stop = sb_cli_stop_flag();
     o.log = (quiet || !isatty(fileno(stderr))) ? NULL : stderr; /* progress on a terminal only */
-    install_handlers();
+    sb_cli_install_stop_handlers();
     st = sb_campaign_run(c, dir, &o, err, sizeof err);
     int rc = report_single(c, st, err, cmd, dir, json);
     sb_campaign_free(c);
@@ -248,6 +234,8 @@ int sb_cli_campaign(int argc, char **argv)
     int jobs = 1, resume = 0, force = 0, quiet = 0;
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i];
+        if ((!strcmp(a, "--jobs") || !strcmp(a, "--out")) && i + 1 >= argc)
+            return sb_cli_missing_value("campaign", a);
         if (is_help(a)) {
             printf("usage: %s\n"
                    "Runs the studies of CAMPAIGN.yaml (optimisations, parameter studies, Pareto "
@@ -256,13 +244,15 @@ int sb_cli_campaign(int argc, char **argv)
                    "killed. Default DIR: results/campaign/NAME.\n",
                    usage);
             return 0;
-        } else if (!strcmp(a, "--jobs") && i + 1 < argc) {
+        } else if (!strcmp(a, "--jobs")) {
             double v;
-            if (sb_cli_parse_double(argv[++i], &v) || v < 1 || v > 256 || v != (int)v)
+            if (sb_cli_number("campaign", a, argv[++i], &v)) return 2;
+            if (v < 1 || v > 256 || v != (int)v)
                 return bad_usage("campaign", "--jobs: not a whole number in 1 .. 256", usage);
             jobs = (int)v;
-        } else if (!strcmp(a, "--out") && i + 1 < argc) {
+        } else if (!strcmp(a, "--out")) {
             out = argv[++i];
+            if (sb_cli_check_out("campaign", out)) return 2;
         } else if (!strcmp(a, "--resume")) {
             resume = 1;
         } else if (!strcmp(a, "--force")) {
@@ -292,19 +282,19 @@ int sb_cli_campaign(int argc, char **argv)
     }
     char dir[SB_PATH_MAX];
     if (out)
-        snprintf(dir, sizeof dir, "%s", out);
+        snprintf(dir, sizeof dir, "%s", out); /* sb_cli_check_out: it fits */
     else
-        snprintf(dir, sizeof dir, "results/campaign/%s", sb_campaign_name(c));
+        snprintf(dir, sizeof dir, "results/campaign/%s", sb_campaign_name(c)); /* a safe name */
     sb_campaign_opts o;
     sb_campaign_opts_default(&o);
     o.jobs = jobs;
     o.resume = resume;
     o.force = force;
-    o.stop = &g_stop;
+    o.stop = sb_cli_stop_flag();
     /* a campaign killed while it renamed its outputs into place leaves NAME.tmp.PID files */
     if (resume) sb_remove_stale_tmp(dir);
     o.log = (quiet || !isatty(fileno(stderr))) ? NULL : stderr; /* progress on a terminal only */
-    install_handlers();
+    sb_cli_install_stop_handlers();
 #ifdef SABOT_HAVE_MPI
     /* under mpirun / srun: the tasks spread over the ranks, rank 0 writes (mpi_campaign.h) */
     int mpi_rank = 0;
@@ -332,6 +322,10 @@ int sb_cli_compare(int argc, char **argv)
     if (!paths) return 1;
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i];
+        if ((!strcmp(a, "--format") || !strcmp(a, "--at-downrange")) && i + 1 >= argc) {
+            free(paths);
+            return sb_cli_missing_value("compare", a);
+        }
         if (is_help(a)) {
             printf("usage: %s\n"
                    "Runs each design and prints the comparison table: mass, I_yy, CG, C_D, C_L, "
@@ -341,7 +335,7 @@ int sb_cli_compare(int argc, char **argv)
                    usage);
             free(paths);
             return 0;
-        } else if (!strcmp(a, "--format") && i + 1 < argc) {
+        } else if (!strcmp(a, "--format")) {
             const char *v = argv[++i];
             if (!strcmp(v, "md"))
                 fmt = SB_COMPARE_MD;
@@ -354,10 +348,14 @@ int sb_cli_compare(int argc, char **argv)
                 return bad_usage("compare", "--format: unknown format (allowed: md, csv, json)",
                                  usage);
             }
-        } else if (!strcmp(a, "--at-downrange") && i + 1 < argc) {
-            if (sb_cli_parse_double(argv[++i], &at) || !(at >= 0)) {
+        } else if (!strcmp(a, "--at-downrange")) {
+            if (sb_cli_number("compare", a, argv[++i], &at)) {
                 free(paths);
-                return bad_usage("compare", "--at-downrange: not a distance in m (allowed: >= 0)",
+                return 2;
+            }
+            if (!(at >= 0 && at <= 1000)) {
+                free(paths);
+                return bad_usage("compare", "--at-downrange: out of range (allowed: 0 .. 1000 m)",
                                  usage);
             }
         } else if (a[0] == '-') {

@@ -82,6 +82,7 @@ int sb_cli_plot(int argc, char **argv)
             const char *v = argv[++i];
             if (!strcmp(a, "--out")) {
                 out = v;
+                if (sb_cli_check_out("plot", out)) rc = 2;
             } else if ((formats = sb_plot_format_parse(v)) < 0) {
                 fprintf(stderr, "sabot plot %s: --format '%s' unknown (allowed: svg, png, both)\n",
                         sub, v);

@@ -67,7 +67,10 @@ int sb_cli_run(int argc, char **argv)
     int has_rtol = 0, has_mach = 0, has_until = 0;
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i];
-        int more = i + 1 < argc;
+        int valued = !strcmp(a, "--mode") || !strcmp(a, "--integrator") || !strcmp(a, "--out") ||
+                     !strcmp(a, "--rtol") || !strcmp(a, "--mach") ||
+                     !strcmp(a, "--until-downrange");
+        if (valued && i + 1 >= argc) return sb_cli_missing_value("run", a);
         if (!strcmp(a, "--help") || !strcmp(a, "-h")) {
             run_usage(stdout);
             return 0;
@@ -75,21 +78,16 @@ int sb_cli_run(int argc, char **argv)
             json = 1;
         } else if (!strcmp(a, "--force")) {
             force = 1;
-        } else if (!strcmp(a, "--mode") && more) {
+        } else if (!strcmp(a, "--mode")) {
             mode = argv[++i];
-        } else if (!strcmp(a, "--integrator") && more) {
+        } else if (!strcmp(a, "--integrator")) {
             integ = argv[++i];
-        } else if (!strcmp(a, "--out") && more) {
+        } else if (!strcmp(a, "--out")) {
             out = argv[++i];
-        } else if ((!strcmp(a, "--rtol") || !strcmp(a, "--mach") ||
-                    !strcmp(a, "--until-downrange")) &&
-                   more) {
+            if (sb_cli_check_out("run", out)) return 2;
+        } else if (valued) {
             double v;
-            if (sb_cli_parse_double(argv[i + 1], &v)) {
-                fprintf(stderr, "sabot run: %s: '%s' is not a number\n", a, argv[i + 1]);
-                return 2;
-            }
-            i++;
+            if (sb_cli_number("run", a, argv[++i], &v)) return 2;
             if (!strcmp(a, "--rtol")) {
                 if (!(v >= 1e-14 && v <= 1e-2)) {
                     fprintf(stderr, "sabot run: --rtol %g out of range (allowed: 1e-14..1e-2)\n",
@@ -118,8 +116,7 @@ int sb_cli_run(int argc, char **argv)
                 has_until = 1;
             }
         } else if (a[0] == '-') {
-            fprintf(stderr,
-                    "sabot run: unknown option or missing value '%s' (see sabot run --help)\n", a);
+            fprintf(stderr, "sabot run: unknown option '%s' (see sabot run --help)\n", a);
             return 2;
         } else if (!path) {
             path = a;

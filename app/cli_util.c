@@ -1,17 +1,115 @@
-/* cli_util.c: helpers shared by the subcommands (strict number parsing). */
+/* cli_util.c: what the subcommands share: strict numbers (the one reading of core/util.h), an
+ * option given without its value, the check of an --out folder's name, the stop flag the
+ * signal handlers set, and the last check of standard output (every byte written, or a
+ * message and a failed exit). Depends on cli.h, core/util.h, core/fsutil.h. */
 #include <errno.h>
-#include <math.h>
-#include <stdlib.h>
+#include <signal.h>
+#include <stdio.h>
+#include <string.h>
+#include <sys/stat.h>
 
 #include "cli.h"
+#include "core/fsutil.h"
+#include "core/util.h"
 
 int sb_cli_parse_double(const char *s, double *v)
 {
-    if (!s || !*s) return -1;
-    char *end = NULL;
-    errno = 0;
-    double x = strtod(s, &end);
-    if (errno != 0 || end == s || *end != '\0' || !isfinite(x)) return -1;
-    *v = x;
+    return sb_parse_number(s, v) == SB_NUM_OK ? 0 : -1;
+}
+
+int sb_cli_number(const char *cmd, const char *opt, const char *s, double *v)
+{
+    sb_num_status st = sb_parse_number(s, v);
+    if (st == SB_NUM_OK) return 0;
+    fprintf(stderr, "sabot %s: %s: '%s' %s\n", cmd, opt, s, sb_number_problem(st));
+    return 2;
+}
+
+int sb_cli_missing_value(const char *cmd, const char *opt)
+{
+    fprintf(stderr, "sabot %s: %s needs a value (see sabot %s --help)\n", cmd, opt, cmd);
+    return 2;
+}
+
+/* The longest name the program puts under an --out folder: a study's folder (SB_NAME_MAX), a
+ * file name and the temporary suffix. */
+#define OUT_RESERVE 200
+
+int sb_cli_check_out(const char *cmd, const char *out)
+{
+    if (!*out) {
+        fprintf(stderr, "sabot %s: --out: empty folder name (allowed: a folder path)\n", cmd);
+        return 2;
+    }
+    if (out[0] == '-') {
+        fprintf(stderr,
+                "sabot %s: --out: '%s' looks like an option (allowed: a folder path; write "
+                "./%s for a folder of that name)\n",
+                cmd, out, out);
+        return 2;
+    }
+    size_t n = strlen(out);
+    if (n + OUT_RESERVE >= SB_PATH_MAX) {
+        fprintf(stderr,
+                "sabot %s: --out: path too long: %zu characters (allowed: at most %d, room for "
+                "the names inside it)\n",
+                cmd, n, SB_PATH_MAX - OUT_RESERVE - 1);
+        return 2;
+    }
+    struct stat st;
+    if (stat(out, &st) == 0 && !S_ISDIR(st.st_mode)) {
+        fprintf(stderr, "sabot %s: --out: %s is a file, not a folder (allowed: a folder)\n", cmd,
+                out);
+        return 2;
+    }
     return 0;
+}
+
+/* ---- the stop flag ---- */
+
+/* The one flag of the process that signal handlers may touch (a handler sees no context). */
+static atomic_int g_stop;
+
+static void on_signal(int sig)
+{
+    if (atomic_exchange(&g_stop, 1)) { /* a second signal: stop at once, as without handlers */
+        signal(sig, SIG_DFL);
+        raise(sig);
+    }
+}
+
+const atomic_int *sb_cli_stop_flag(void)
+{
+    return &g_stop;
+}
+
+void sb_cli_install_stop_handlers(void)
+{
+    struct sigaction sa;
+    memset(&sa, 0, sizeof sa);
+    sa.sa_handler = on_signal;
+    sigemptyset(&sa.sa_mask);
+    const int sigs[] = {SIGINT, SIGTERM, SIGHUP};
+    for (size_t i = 0; i < sizeof sigs / sizeof sigs[0]; i++)
+        sigaction(sigs[i], &sa, NULL);
+}
+
+/* ---- standard output ---- */
+
+int sb_cli_finish(const char *cmd, int status)
+{
+    int bad = ferror(stdout) != 0, e = 0;
+    if (fflush(stdout) != 0) {
+        bad = 1;
+        e = errno;
+    }
+    if (fclose(stdout) != 0 && !bad) {
+        bad = 1;
+        e = errno;
+    }
+    if (!bad) return status;
+    /* an error seen before the last flush (a full buffer written early) leaves no errno */
+    fprintf(stderr, "sabot %s: error: cannot write to standard output: %s\n", cmd,
+            e ? strerror(e) : "a write failed");
+    return status ? status : 1;
 }

@@ -1,4 +1,5 @@
-/* main.c: the `sabot` command-line program: dispatches to the subcommands of cli.h. */
+/* main.c: the `sabot` command-line program: dispatches to the subcommands of cli.h and checks
+ * that standard output was written (sb_cli_finish). */
 #include <stdio.h>
 #include <string.h>
 
@@ -37,11 +38,11 @@ int main(int argc, char **argv)
     const char *cmd = argv[1];
     if (!strcmp(cmd, "--help") || !strcmp(cmd, "-h") || !strcmp(cmd, "help")) {
         usage(stdout);
-        return 0;
+        return sb_cli_finish("--help", 0);
     }
     if (!strcmp(cmd, "--version") || !strcmp(cmd, "-V")) {
         printf("sabot %s\n", SABOT_VERSION);
-        return 0;
+        return sb_cli_finish("--version", 0);
     }
     static const struct {
         const char *name;
@@ -52,7 +53,7 @@ int main(int argc, char **argv)
         {"compare", sb_cli_compare},   {"plot", sb_cli_plot},     {"bench", sb_cli_bench},
     };
     for (size_t i = 0; i < sizeof cmds / sizeof cmds[0]; i++)
-        if (!strcmp(cmd, cmds[i].name)) return cmds[i].fn(argc - 1, argv + 1);
+        if (!strcmp(cmd, cmds[i].name)) return sb_cli_finish(cmd, cmds[i].fn(argc - 1, argv + 1));
     fprintf(stderr,
             "sabot: unknown command '%s' (allowed: gas, run, coeffs, optimize, pareto, "
             "campaign, compare, plot, bench; see sabot --help)\n",

@@ -24,14 +24,16 @@ req() { printf '%s' "$1" | sed 's/[][\.*^$+?(){}|/]/\\&/g'; }
 #   LOC: "FILE:L" (a located line FILE:L:COL), "FILE:*" (located, any line),
 #        "FILE:" (FILE: error: ..., no position), "cli:CMD" (sabot CMD: ..., a command-line value)
 #   FIELD: the field the message is about ("" for none); PHRASE: a key phrase of the message.
-# The command gets --out $T/out.N appended when it takes one (run, optimize, campaign).
+# The command gets --out $T/out.N appended when it takes one (run, optimize, campaign), unless
+# NOOUT=1 is set.
 expect() {
     local loc=$1 field=$2 phrase=$3
     shift 4
     ncase=$((ncase + 1))
     local out="$T/out.$ncase" cmd=$1
     local args=("$@")
-    case $cmd in run | optimize | campaign | pareto) args+=(--out "$out") ;; esac
+    # NOOUT=1: the case is about the arguments as given (an option without its value)
+    case $cmd in run | optimize | campaign | pareto) [ -z "${NOOUT:-}" ] && args+=(--out "$out") ;; esac
     timeout 60 "$SABOT" "${args[@]}" >"$T/stdout" 2>"$T/stderr" # a hang fails, not blocks
     local rc=$?
     local nl re file line
@@ -141,7 +143,7 @@ mkfifo "$D/fifo.yaml"
 expect "$D/fifo.yaml:" "" "not a regular file" -- run "$D/fifo.yaml"
 expect "/dev/zero:" "" "not a regular file" -- run /dev/zero
 expect "/dev/zero:" "" "not a regular file" -- optimize /dev/zero
-expect "$D:" "" "not a regular file" -- run "$D"
+expect "$D:" "" "is a folder, not a file" -- run "$D"
 truncate -s 20M "$D/huge.yaml"
 expect "$D/huge.yaml:" "" "file too large" -- run "$D/huge.yaml"
 truncate -s 70M "$D/huge-objective.yaml"
@@ -154,6 +156,19 @@ expect "$D/deep.yaml:2" "yaml" "nested more than 64 deep" -- run "$D/deep.yaml"
 expect "$D/wide.yaml:2" "yaml" "more than 100000 values" -- coeffs "$D/wide.yaml"
 dvar alias 's/^  mach: 3 .*/  mach: \&m 3\n  gamma: *m/'
 expect "$D/alias.yaml:$(ln "$D/alias.yaml" 'gamma: \*m')" "yaml" "alias '*m'" -- run "$D/alias.yaml"
+# numbers: one reading for files and the command line (decimal, finite, no leading zero)
+dvar lead0 's/^  mach: 3 .*/  mach: 03/'
+expect "$D/lead0.yaml:$(ln "$D/lead0.yaml" 'mach: 03')" "flight.mach" "leading zero" -- run "$D/lead0.yaml"
+dvar hex 's/^  p_inf_Pa: 101325 .*/  p_inf_Pa: 0x18bcd/'
+expect "$D/hex.yaml:$(ln "$D/hex.yaml" 'p_inf_Pa: 0x')" "flight.p_inf_Pa" "is not a number" -- run "$D/hex.yaml"
+# a design name goes into tables: no '|', no line break
+dvar pipe 's/^name: .*/name: "lift|hole"/'
+expect "$D/pipe.yaml:$(ln "$D/pipe.yaml" '^name:')" "name" "holds '|'" -- compare "$D/pipe.yaml"
+dvar newline 's/^name: .*/name: "lift\\nhole"/'
+expect "$D/newline.yaml:$(ln "$D/newline.yaml" '^name:')" "name" "line break" -- run "$D/newline.yaml"
+# a path longer than the program's buffers is refused, never cut to another file's name
+LONGP="$D/$(printf 'x%.0s' $(seq 1 1100)).yaml"
+expect "${LONGP:0:60}...:" "" "path too long: $((${#LONGP})) characters (allowed: at most 1023)" -- run "$LONGP"
 
 # ---- objective files: variants of a small objective over designs/lift-hole.yaml ----
 O="$T/o"
@@ -269,6 +284,16 @@ expect "cli:campaign" "" "exclude" -- campaign "$SRC/objectives/default-campaign
 expect "cli:compare" "--format" "unknown format" -- compare "$BASE" --format xml
 expect "cli:optimize" "" "unknown option" -- optimize "$O/good.yaml" --bogus
 expect "cli:run" "" "--until-downrange -1 out of range" -- run "$BASE" --until-downrange -1
+expect "cli:run" "--mach" "leading zero" -- run "$BASE" --mach 010
+NOOUT=1 expect "cli:run" "" "--out needs a value" -- run "$BASE" --out
+NOOUT=1 expect "cli:optimize" "" "--maxeval needs a value" -- optimize "$O/good.yaml" --maxeval
+NOOUT=1 expect "cli:campaign" "" "--jobs needs a value" -- campaign "$SRC/objectives/default-campaign.yaml" --jobs
+expect "cli:compare" "" "--format needs a value" -- compare "$BASE" --format
+expect "cli:run" "--out" "empty folder name" -- run "$BASE" --out ""
+expect "cli:optimize" "--out" "looks like an option" -- optimize "$O/good.yaml" --out --force
+expect "cli:campaign" "--out" "path too long" -- campaign "$SRC/objectives/default-campaign.yaml" --out "$T/$(printf 'y%.0s' $(seq 1 900))"
+expect "cli:run" "--out" "is a file, not a folder" -- run "$BASE" --out "$BASE"
+expect "$SRC/designs:" "" "is a folder, not a file" -- run "$SRC/designs"
 
 # ---- an existing output folder is not overwritten without --force; no temporary left ----
 R="$T/runout"
@@ -297,6 +322,28 @@ else bad "optimize --out over results without --force (exit $rc)"; sed 's/^/    
 "$SABOT" optimize "$O/good.yaml" --out "$P" --force --quiet >/dev/null 2>"$T/stderr"
 rc=$?
 if [ $rc -ne 2 ] && [ "$(cksum <"$P/history.csv")" = "$h0" ]; then ok "optimize --force reruns to the same history (exit $rc)"; else bad "optimize --force reruns (exit $rc)"; fi
+# ---- every write is checked: standard output, and result files on a full disk ----
+# /dev/full fails every write with ENOSPC; each command must say so and exit non-zero
+for c in "run $BASE" "coeffs $BASE" "compare $BASE" "gas normal 2" "run $BASE --json"; do
+    # shellcheck disable=SC2086
+    "$SABOT" $c >/dev/full 2>"$T/stderr"
+    rc=$?
+    if [ $rc -eq 1 ] && [ "$(wc -l <"$T/stderr")" -eq 1 ] && grep -q 'cannot write to standard output: No space left on device' "$T/stderr"; then
+        ok "sabot $c >/dev/full: exit 1, the reason on one line"
+    else bad "sabot $c >/dev/full: exit $rc, $(head -1 "$T/stderr")"; fi
+done
+# a file-size limit stands in for a full disk (SIGXFSZ ignored: the write fails with EFBIG)
+F="$T/fsize"
+(trap '' XFSZ; ulimit -f 8; exec "$SABOT" run "$BASE" --out "$F") >/dev/null 2>"$T/stderr"
+rc=$?
+if [ $rc -eq 1 ] && grep -q "$F/trajectory.csv: cannot write: File too large" "$T/stderr" && [ -z "$(ls -A "$F" 2>/dev/null)" ]; then
+    ok "run --out over the file-size limit: exit 1, names the file and the reason, writes nothing"
+else bad "run --out over the file-size limit: exit $rc, $(head -1 "$T/stderr"), left: $(ls "$F" 2>/dev/null | tr '\n' ' ')"; fi
+(trap '' XFSZ; ulimit -f 1; exec "$SABOT" optimize "$O/good.yaml" --out "$F/opt" --quiet) >/dev/null 2>"$T/stderr"
+rc=$?
+if [ $rc -eq 1 ] && grep -q "$F/opt/history.csv: cannot write: File too large" "$T/stderr"; then
+    ok "optimize --out over the file-size limit: exit 1, names the file and the reason"
+else bad "optimize --out over the file-size limit: exit $rc, $(head -1 "$T/stderr")"; fi
 tmps=$(find "$T" -name '*.tmp.*' | head -3)
 if [ -z "$tmps" ]; then ok "no *.tmp.* file left anywhere"; else bad "temporary files left: $tmps"; fi
 

@@ -383,6 +383,51 @@ static void test_aliases_are_refused(void **state)
     sb_yaml_free(doc);
 }
 
+/* One number grammar (core/util.h, the command line's too): no leading zero in the integer part
+ * (YAML 1.1 reads 010 as the octal 8), signs and exponents in their places only. */
+static void test_numbers_have_no_leading_zero_and_one_grammar(void **state)
+{
+    (void)state;
+    static const struct {
+        const char *text;
+        double value;
+    } good[] = {{"0", 0},  {"0.5", 0.5}, {"-0.5", -0.5}, {"0e3", 0},     {".5", 0.5},
+                {"5.", 5}, {"+2", 2},    {"10", 10},     {"1E-2", 0.01}, {"-0", 0}};
+    for (size_t i = 0; i < sizeof good / sizeof good[0]; i++) {
+        char text[64];
+        snprintf(text, sizeof text, "x: %s\n", good[i].text);
+        sb_yaml_doc *doc = load_ok(text);
+        double v = 7;
+        if (sb_yget_number(sb_yaml_root(doc), "x", "", -INFINITY, INFINITY, &v, err, sizeof err))
+            fail_msg("'%s' refused: %s", good[i].text, err);
+        assert_true(v == good[i].value);
+        sb_yaml_free(doc);
+    }
+    static const struct {
+        const char *text, *phrase;
+    } bad[] = {{"010", "'010' has a leading zero"},
+               {"-07.5", "'-07.5' has a leading zero"},
+               {"00", "has a leading zero"},
+               {"1e5.3", "'1e5.3' is not a number"},
+               {"1..2", "is not a number"},
+               {"1e", "is not a number"},
+               {"+-1", "is not a number"},
+               {".", "is not a number"},
+               {"1_000", "the unit is in the key name"}};
+    for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
+        char text[64];
+        snprintf(text, sizeof text, "x: %s\n", bad[i].text);
+        sb_yaml_doc *doc = load_ok(text);
+        double v = 7;
+        assert_int_equal(
+            sb_yget_number(sb_yaml_root(doc), "x", "", -INFINITY, INFINITY, &v, err, sizeof err),
+            SB_ERR_INPUT);
+        assert_msg("t.yaml:1:4: error: x:", bad[i].phrase);
+        assert_true(v == 7);
+        sb_yaml_free(doc);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -403,6 +448,7 @@ int main(void)
         cmocka_unit_test(test_nesting_deeper_than_64_is_refused_where_it_starts),
         cmocka_unit_test(test_more_than_100000_values_are_refused),
         cmocka_unit_test(test_aliases_are_refused),
+        cmocka_unit_test(test_numbers_have_no_leading_zero_and_one_grammar),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -80,8 +80,7 @@ int sb_dir_has_results(const char *dir)
                                         "pareto.csv",   CAMP_JOURNAL_NAME, NULL};
     for (size_t i = 0; names[i]; i++) {
         char p[SB_PATH_MAX + 32];
-        sb_path_join(p, sizeof p, dir, names[i]);
-        if (sb_path_exists(p)) return 1;
+        if (sb_path_join(p, sizeof p, dir, names[i]) == SB_OK && sb_path_exists(p)) return 1;
     }
     return 0;
 }
@@ -221,11 +220,10 @@ static int run_outputs(crun *r, const char *dir, int outputs, int *failed, int *
     int st = SB_OK;
     for (size_t i = 0; i < c->n && !st; i++) {
         study *s = &c->studies[i];
-        char sdir[SB_PATH_MAX + SB_NAME_MAX + 2];
-        if (r->o->flat)
-            snprintf(sdir, sizeof sdir, "%s", dir);
-        else
-            sb_path_join(sdir, sizeof sdir, dir, s->name);
+        char sdir[SB_PATH_MAX];
+        if (r->o->flat ? sb_path_copy(sdir, sizeof sdir, dir)
+                       : sb_path_join(sdir, sizeof sdir, dir, s->name))
+            return sb_path_too_long(err, errlen, dir, SB_PATH_MAX - SB_NAME_MAX - 2);
         if (outputs) st = study_outputs(r, s, sdir, err, errlen);
         *failed |= s->failed;
         *interrupted |= s->interrupted;

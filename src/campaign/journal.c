@@ -413,8 +413,9 @@ int journal_open(const char *dir, const char *campaign, uint64_t fp, int resume,
                  char *err, size_t errlen)
 {
     *out = NULL;
-    char path[SB_PATH_MAX + 32];
-    sb_path_join(path, sizeof path, dir, CAMP_JOURNAL_NAME);
+    char path[SB_PATH_MAX];
+    if (sb_path_join(path, sizeof path, dir, CAMP_JOURNAL_NAME))
+        return sb_path_too_long(err, errlen, dir, SB_PATH_MAX - sizeof CAMP_JOURNAL_NAME - 1);
     journal *j = journal_new();
     if (!j) return sb_fail(err, errlen, SB_ERR_NOMEM, "out of memory");
     int fresh = 1, st = SB_OK;

@@ -33,17 +33,20 @@ static void csv_num(FILE *f, double v, const char *fmt)
 
 int camp_open_out(sb_atomic_file *af, const char *dir, const char *name, char *err, size_t errlen)
 {
-    char p[SB_PATH_MAX + 64];
-    sb_path_join(p, sizeof p, dir, name);
+    char p[SB_PATH_MAX];
+    if (sb_path_join(p, sizeof p, dir, name) != SB_OK) {
+        af->f = NULL;
+        af->buf = NULL;
+        return sb_fail(err, errlen, SB_ERR_INPUT,
+                       "%.60s...: path too long for %s (allowed: at most %d characters)", dir, name,
+                       SB_PATH_MAX - 1);
+    }
     return sb_atomic_open(af, p, err, errlen);
 }
 
+/* The memory stream's errors (no memory) and the file's (its errno) are sb_atomic_close's. */
 int camp_close_out(sb_atomic_file *af, char *err, size_t errlen)
 {
-    if (ferror(af->f)) {
-        sb_atomic_abort(af);
-        return sb_fail(err, errlen, SB_ERR_IO, "%s: cannot write", af->path);
-    }
     return sb_atomic_close(af, err, errlen);
 }
 

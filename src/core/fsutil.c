@@ -1,4 +1,4 @@
-/* fsutil.c: atomic result files and output folders (see fsutil.h). */
+/* fsutil.c: atomic result files, output folders, paths and the capped reader (see fsutil.h). */
 #include "core/fsutil.h"
 
 #include <ctype.h>
@@ -12,27 +12,67 @@
 
 int sb_atomic_open(sb_atomic_file *af, const char *path, char *err, size_t errlen)
 {
-    snprintf(af->path, sizeof af->path, "%s", path);
-    snprintf(af->tmp, sizeof af->tmp, "%s.tmp.%ld", path, (long)getpid());
-    af->f = fopen(af->tmp, "w");
-    if (!af->f)
-        return sb_fail(err, errlen, SB_ERR_IO, "%s: cannot write: %s", af->tmp, strerror(errno));
+    af->f = NULL;
+    af->buf = NULL;
+    af->len = 0;
+    af->tmp[0] = '\0';
+    if (sb_path_copy(af->path, sizeof af->path, path) != SB_OK ||
+        snprintf(af->tmp, sizeof af->tmp, "%s.tmp.%ld", path, (long)getpid()) >=
+            (int)sizeof af->tmp)
+        return sb_path_too_long(err, errlen, path, sizeof af->path - 1);
+    af->f = open_memstream(&af->buf, &af->len);
+    if (!af->f) return sb_fail(err, errlen, SB_ERR_NOMEM, "%s: out of memory", path);
     return SB_OK;
+}
+
+int sb_write_all(int fd, const void *buf, size_t len)
+{
+    const char *p = buf;
+    while (len > 0) {
+        ssize_t w = write(fd, p, len);
+        if (w < 0 && errno == EINTR) continue;
+        if (w < 0) return -1;
+        if (w == 0) {
+            errno = EIO;
+            return -1;
+        }
+        p += w;
+        len -= (size_t)w;
+    }
+    return 0;
+}
+
+/* The text of af to its temporary file, synced and closed: 0, or -1 with errno. */
+static int write_tmp(const sb_atomic_file *af)
+{
+    int fd = open(af->tmp, O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
+    if (fd < 0) return -1;
+    int bad = sb_write_all(fd, af->buf, af->len) != 0 || fsync(fd) != 0;
+    int e = errno;
+    if (close(fd) != 0 && !bad) {
+        bad = 1;
+        e = errno;
+    }
+    errno = e;
+    return bad ? -1 : 0;
 }
 
 int sb_atomic_close(sb_atomic_file *af, char *err, size_t errlen)
 {
     if (!af->f) return sb_fail(err, errlen, SB_ERR_IO, "%s: not open", af->path);
-    int bad = fflush(af->f) != 0 || ferror(af->f);
-    if (!bad) bad = fsync(fileno(af->f)) != 0;
-    bad |= fclose(af->f) != 0;
+    int bad = ferror(af->f) != 0;
+    bad |= fclose(af->f) != 0; /* a memory stream fails only without memory */
     af->f = NULL;
-    if (bad || rename(af->tmp, af->path) != 0) {
-        int e = errno;
+    int rc = SB_OK;
+    if (bad) {
+        rc = sb_fail(err, errlen, SB_ERR_NOMEM, "%s: cannot write: out of memory", af->path);
+    } else if (write_tmp(af) != 0 || rename(af->tmp, af->path) != 0) {
+        rc = sb_fail(err, errlen, SB_ERR_IO, "%s: cannot write: %s", af->path, strerror(errno));
         unlink(af->tmp);
-        return sb_fail(err, errlen, SB_ERR_IO, "%s: cannot write: %s", af->path, strerror(e));
     }
-    return SB_OK;
+    free(af->buf);
+    af->buf = NULL;
+    return rc;
 }
 
 void sb_atomic_abort(sb_atomic_file *af)
@@ -41,7 +81,8 @@ void sb_atomic_abort(sb_atomic_file *af)
         fclose(af->f);
         af->f = NULL;
     }
-    unlink(af->tmp);
+    free(af->buf);
+    af->buf = NULL;
 }
 
 int sb_mkdir_p(const char *dir, char *err, size_t errlen)
@@ -72,13 +113,35 @@ int sb_path_exists(const char *path)
     return stat(path, &st) == 0;
 }
 
-void sb_path_join(char *buf, size_t buflen, const char *dir, const char *name)
+int sb_path_copy(char *buf, size_t buflen, const char *path)
+{
+    size_t n = strlen(path);
+    if (n >= buflen) {
+        if (buflen) buf[0] = '\0';
+        return SB_ERR_INPUT;
+    }
+    memcpy(buf, path, n + 1);
+    return SB_OK;
+}
+
+int sb_path_join(char *buf, size_t buflen, const char *dir, const char *name)
 {
     size_t n = strlen(dir);
-    if (n > 0 && dir[n - 1] == '/')
-        snprintf(buf, buflen, "%s%s", dir, name);
-    else
-        snprintf(buf, buflen, "%s/%s", dir, name);
+    int w = n > 0 && dir[n - 1] == '/' ? snprintf(buf, buflen, "%s%s", dir, name)
+                                       : snprintf(buf, buflen, "%s/%s", dir, name);
+    if (w < 0 || (size_t)w >= buflen) {
+        if (buflen) buf[0] = '\0';
+        return SB_ERR_INPUT;
+    }
+    return SB_OK;
+}
+
+int sb_path_too_long(char *err, size_t errlen, const char *path, size_t max)
+{
+    size_t n = strlen(path);
+    return sb_fail(err, errlen, SB_ERR_INPUT,
+                   "%.60s%s: error: path too long: %zu characters (allowed: at most %zu)", path,
+                   n > 60 ? "..." : "", n, max);
 }
 
 /* "NAME.tmp.DIGITS" */
@@ -101,10 +164,9 @@ static int remove_tmp_in(const char *dir, int depth)
     struct dirent *e;
     while ((e = readdir(d)) != NULL) {
         if (!strcmp(e->d_name, ".") || !strcmp(e->d_name, "..")) continue;
-        char p[1100];
-        sb_path_join(p, sizeof p, dir, e->d_name);
+        char p[SB_PATH_MAX + 256];
         struct stat st;
-        if (lstat(p, &st) != 0) continue;
+        if (sb_path_join(p, sizeof p, dir, e->d_name) != SB_OK || lstat(p, &st) != 0) continue;
         if (S_ISDIR(st.st_mode)) {
             if (depth > 0) n += remove_tmp_in(p, depth - 1);
         } else if (S_ISREG(st.st_mode) && is_tmp_name(e->d_name) && unlink(p) == 0) {
@@ -123,12 +185,22 @@ int sb_remove_stale_tmp(const char *dir)
 char *sb_read_file(const char *path, size_t max_bytes, size_t *len, char *err, size_t errlen)
 {
     if (len) *len = 0;
+    if (strlen(path) >= SB_PATH_MAX) {
+        sb_path_too_long(err, errlen, path, SB_PATH_MAX - 1);
+        return NULL;
+    }
     int fd = open(path, O_RDONLY | O_NONBLOCK | O_CLOEXEC);
     if (fd < 0) {
         sb_fail(err, errlen, SB_ERR_IO, "%s: error: cannot open: %s", path, strerror(errno));
         return NULL;
     }
     struct stat st;
+    if (fstat(fd, &st) == 0 && S_ISDIR(st.st_mode)) {
+        sb_fail(err, errlen, SB_ERR_INPUT, "%s: error: is a folder, not a file (allowed: a file)",
+                path);
+        close(fd);
+        return NULL;
+    }
     if (fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
         sb_fail(err, errlen, SB_ERR_INPUT,
                 "%s: error: not a regular file (a FIFO, device, socket or folder is not read; "
@@ -190,15 +262,23 @@ char *sb_read_text(const char *path, char *err, size_t errlen)
     return sb_read_file(path, SB_INPUT_MAX_BYTES, NULL, err, errlen);
 }
 
+/* snprintf into buf, "" when it does not fit */
+static void copy_part(char *buf, size_t len, const char *s, size_t n)
+{
+    if (n >= len) n = 0;
+    memcpy(buf, s, n);
+    buf[n] = '\0';
+}
+
 void sb_dirname(const char *path, char *dir, size_t len)
 {
     const char *slash = strrchr(path, '/');
     if (!slash)
-        snprintf(dir, len, ".");
+        copy_part(dir, len, ".", 1);
     else if (slash == path)
-        snprintf(dir, len, "/");
+        copy_part(dir, len, "/", 1);
     else
-        snprintf(dir, len, "%.*s", (int)(slash - path), path);
+        copy_part(dir, len, path, (size_t)(slash - path));
 }
 
 void sb_stem(const char *path, char *out, size_t len)
@@ -206,8 +286,7 @@ void sb_stem(const char *path, char *out, size_t len)
     const char *b = strrchr(path, '/');
     b = b ? b + 1 : path;
     const char *dot = strrchr(b, '.');
-    size_t n = dot && dot != b ? (size_t)(dot - b) : strlen(b);
-    snprintf(out, len, "%.*s", (int)n, b);
+    copy_part(out, len, b, dot && dot != b ? (size_t)(dot - b) : strlen(b));
 }
 
 int sb_safe_name(const char *s)

@@ -1,8 +1,13 @@
-/* util.c: the project's one clock, random generator and hash (core/util.h): run and campaign
- * wall times, the multi-start points and the Latin hypercube, the journal's hash table and the
- * campaign's fingerprint. Depends on POSIX clock_gettime only. */
+/* util.c: the project's one clock, random generator, hash and number reader (core/util.h): run
+ * and campaign wall times, the multi-start points and the Latin hypercube, the journal's hash
+ * table and the campaign's fingerprint, the numbers of files and of the command line.
+ * Depends on POSIX clock_gettime only. */
 #include "core/util.h"
 
+#include <errno.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
 #include <time.h>
 
 double sb_clock_now(void)
@@ -42,4 +47,87 @@ uint64_t sb_rng_next(uint64_t *state)
 double sb_rng_uniform(uint64_t *state)
 {
     return (double)(sb_rng_next(state) >> 11) * 0x1.0p-53;
+}
+
+static int is_digit(char c)
+{
+    return c >= '0' && c <= '9';
+}
+
+static int lower_equal(const char *a, const char *b)
+{
+    for (; *a && *b; a++, b++)
+        if ((*a >= 'A' && *a <= 'Z' ? *a - 'A' + 'a' : *a) != *b) return 0;
+    return *a == *b;
+}
+
+/* A YAML or C spelling of infinity or NaN (".inf", "-.Inf", "nan", "Infinity"...). */
+static int is_nonfinite_word(const char *s)
+{
+    if (*s == '+' || *s == '-') s++;
+    if (*s == '.') s++;
+    return lower_equal(s, "inf") || lower_equal(s, "infinity") || lower_equal(s, "nan");
+}
+
+/* The grammar of sb_parse_number; 1 when s matches it. *lead0: the integer part has a leading
+ * zero. */
+static int number_syntax(const char *s, int *lead0)
+{
+    const char *c = s;
+    if (*c == '+' || *c == '-') c++;
+    const char *int0 = c;
+    while (is_digit(*c))
+        c++;
+    size_t nint = (size_t)(c - int0), nfrac = 0;
+    *lead0 = nint > 1 && *int0 == '0';
+    if (*c == '.') {
+        c++;
+        while (is_digit(*c)) {
+            c++;
+            nfrac++;
+        }
+    }
+    if (nint == 0 && nfrac == 0) return 0;
+    if (*c == 'e' || *c == 'E') {
+        c++;
+        if (*c == '+' || *c == '-') c++;
+        if (!is_digit(*c)) return 0;
+        while (is_digit(*c))
+            c++;
+    }
+    return *c == '\0';
+}
+
+sb_num_status sb_parse_number(const char *s, double *v)
+{
+    if (!s || !*s) return SB_NUM_NOT_NUMBER;
+    if (is_nonfinite_word(s)) return SB_NUM_NONFINITE;
+    int lead0 = 0;
+    if (!number_syntax(s, &lead0)) return SB_NUM_NOT_NUMBER;
+    if (lead0) return SB_NUM_LEADING_ZERO;
+    errno = 0;
+    char *end = NULL;
+    double x = strtod(s, &end);
+    if (end == s || *end != '\0') return SB_NUM_NOT_NUMBER;
+    if (!isfinite(x) || (errno == ERANGE && fabs(x) > 1.0)) return SB_NUM_OVERFLOW;
+    *v = x;
+    return SB_NUM_OK;
+}
+
+const char *sb_number_problem(sb_num_status st)
+{
+    switch (st) {
+    case SB_NUM_OK:
+        return "";
+    case SB_NUM_NOT_NUMBER:
+        return "is not a number";
+    case SB_NUM_NONFINITE:
+        return "is not a finite number (allowed: finite)";
+    case SB_NUM_OVERFLOW:
+        return "is not a finite number: it overflows a double (allowed: finite)";
+    case SB_NUM_LEADING_ZERO:
+        return "has a leading zero (allowed: none: YAML 1.1 reads 010 as the octal 8, others as "
+               "10)";
+    }
+    return "is not a number";
 }

@@ -1,8 +1,10 @@
 /* yaml_get.c: the typed reads of YAML scalars (yamlutil.h): numbers, integers, booleans,
  * strings and words of a fixed set, of a node (sb_ynode_*) and of a mapping's key with a range
- * or a default (sb_yget_*). Numbers are plain scalars that strtod reads completely and that are
- * finite; booleans are true/false/yes/no. Every failure is one located line (sb_yerr).
- * Depends on yamlutil_impl.h (yamlutil.h: nodes, mappings, errors); no libyaml. */
+ * or a default (sb_yget_*). Numbers are plain scalars read by sb_parse_number (core/util.h:
+ * decimal, finite, no leading zero); booleans are true/false/yes/no. Every failure is one located
+ * line (sb_yerr). Depends on yamlutil_impl.h (yamlutil.h: nodes, mappings, errors), core/util.h
+ * (numbers); no libyaml. */
+#include "core/util.h"
 #include "core/yamlutil_impl.h"
 
 #include <errno.h>
@@ -23,49 +25,27 @@ static int equal_nocase(const char *a, const char *b)
     return *a == *b;
 }
 
-/* A YAML or C spelling of infinity or NaN (".inf", "-.Inf", "nan", "Infinity"...). */
-static int is_nonfinite_word(const char *s)
-{
-    if (*s == '+' || *s == '-') s++;
-    if (*s == '.') s++;
-    return equal_nocase(s, "inf") || equal_nocase(s, "infinity") || equal_nocase(s, "nan");
-}
-
 int sb_ynode_number(sb_ynode n, const char *field, double *v, char *err, size_t errlen)
 {
     if (!sb_ynode_present(n)) return sb_yerr(n, field, err, errlen, "missing required field");
     const char *s = sb_ynode_scalar(n);
     if (!s || sb_ynode_is_quoted(n) || *s == '\0')
         return sb_yerr(n, field, err, errlen, "expected a number, found %s", sb_ynode_kind(n));
-    if (is_nonfinite_word(s))
-        return sb_yerr(n, field, err, errlen, "'%s' is not a finite number (allowed: finite)", s);
-    /* Decimal notation only: digits, sign, point, exponent (no hex, no units). */
-    int digits = 0;
-    for (const char *c = s; *c; c++) {
-        if (*c >= '0' && *c <= '9')
-            digits = 1;
-        else if (!strchr("+-.eE", *c))
-            return sb_yerr(n, field, err, errlen,
-                           "'%s' is not a number (the unit is in the key name; write the bare "
-                           "number)",
-                           s);
-    }
-    errno = 0;
-    char *end;
-    double x = strtod(s, &end);
-    if (!digits || *end != '\0' || end == s)
-        return sb_yerr(n, field, err, errlen, "'%s' is not a number", s);
-    if (!isfinite(x) || (errno == ERANGE && fabs(x) > 1.0))
+    sb_num_status st = sb_parse_number(s, v);
+    if (st == SB_NUM_OK) return SB_OK;
+    /* letters other than an exponent: most likely a unit */
+    if (st == SB_NUM_NOT_NUMBER && strspn(s, "0123456789+-.eE") != strlen(s))
         return sb_yerr(n, field, err, errlen,
-                       "'%s' is not a finite number: it overflows a double (allowed: finite)", s);
-    *v = x;
-    return SB_OK;
+                       "'%s' is not a number (the unit is in the key name; write the bare "
+                       "number)",
+                       s);
+    return sb_yerr(n, field, err, errlen, "'%s' %s", s, sb_number_problem(st));
 }
 
 int sb_ynode_integer(sb_ynode n, const char *field, long lo, long hi, long *v, char *err,
                      size_t errlen)
 {
-    double x;
+    double x = 0;
     int rc = sb_ynode_number(n, field, &x, err, errlen);
     if (rc != SB_OK) return rc;
     if (x != floor(x))

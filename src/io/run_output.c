@@ -93,9 +93,10 @@ char *sb_result_summary_text(const sb_design *d, const sb_result *res, int prett
 int sb_run_write_outputs(const sb_design *d, const sb_result *res, const char *dir, int force,
                          char *err, size_t errlen)
 {
-    char p_csv[1100], p_json[1100];
-    sb_path_join(p_csv, sizeof p_csv, dir, "trajectory.csv");
-    sb_path_join(p_json, sizeof p_json, dir, "summary.json");
+    char p_csv[SB_PATH_MAX], p_json[SB_PATH_MAX];
+    if (sb_path_join(p_csv, sizeof p_csv, dir, "trajectory.csv") ||
+        sb_path_join(p_json, sizeof p_json, dir, "summary.json"))
+        return sb_path_too_long(err, errlen, dir, SB_PATH_MAX - 16);
     if (!force && (sb_path_exists(p_csv) || sb_path_exists(p_json)))
         return sb_fail(err, errlen, SB_ERR_INPUT,
                        "%s: holds results already (use --force to overwrite)", dir);

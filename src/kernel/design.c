@@ -124,6 +124,13 @@ int dk_validate(const sb_design *d, const vctx *v)
 {
     char range[96];
     if (d->name[0] == '\0') return verr(v, "name", "empty (allowed: a non-empty string)");
+    /* the name goes into tables: a line break or a '|' would break a row */
+    for (const char *c = d->name; *c; c++)
+        if ((unsigned char)*c < 0x20 || *c == 0x7f || *c == '|')
+            return verr(v, "name",
+                        "holds %s (allowed: one line of text without '|', which would break "
+                        "the comparison table)",
+                        *c == '|' ? "'|'" : "a line break or control character");
     sb_margins ms;
     sb_petal_margins(d, &ms);
     for (size_t i = 0; i < dk_nkeys; i++) {
