@@ -29,8 +29,8 @@ int sb_cli_missing_value(const char *cmd, const char *opt);
 /* An --out folder's name: not empty, not an option, short enough for every path inside it, not
  * an existing file. 0, or 2 with one line on stderr. */
 int sb_cli_check_out(const char *cmd, const char *out);
-/* SIGINT, SIGTERM and SIGHUP set the stop flag (a second one ends the process at once, as the
- * default action would); long work polls the flag and writes what is done. */
+/* SIGINT, SIGTERM and SIGHUP set the stop flag; long work (the kernel, the optimiser, a
+ * campaign) polls it, stops within a second and writes what is done. */
 void sb_cli_install_stop_handlers(void);
 const atomic_int *sb_cli_stop_flag(void);
 /* The last word on standard output: flushed and closed; a failed write (a full disk, a closed

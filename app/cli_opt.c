@@ -163,6 +163,7 @@ static int single_study(int argc, char **argv, sb_study_kind kind)
         }
     }
     if (!path) return bad_usage(cmd, "missing OBJECTIVE.yaml", usage);
+    sb_cli_install_stop_handlers(); /* before the files load: a signal is never lost */
     char err[4096] = "";
     sb_campaign *c = NULL;
     int st = sb_campaign_single(path, kind, points, &c, err, sizeof err);
@@ -183,7 +184,6 @@ static int single_study(int argc, char **argv, sb_study_kind kind)
     o.force = force;
     o.stop = sb_cli_stop_flag();
     o.log = (quiet || !isatty(fileno(stderr))) ? NULL : stderr; /* progress on a terminal only */
-    sb_cli_install_stop_handlers();
     st = sb_campaign_run(c, dir, &o, err, sizeof err);
     int rc = report_single(c, st, err, cmd, dir, json);
     sb_campaign_free(c);
@@ -274,6 +274,7 @@ int sb_cli_campaign(int argc, char **argv)
     if (resume && force)
         return bad_usage("campaign", "--resume and --force exclude each other (allowed: one)",
                          usage);
+    sb_cli_install_stop_handlers(); /* before the files load: a signal is never lost */
     char err[4096] = "";
     sb_campaign *c = NULL;
     if (sb_campaign_load(path, &c, err, sizeof err)) {
@@ -294,7 +295,6 @@ int sb_cli_campaign(int argc, char **argv)
     /* a campaign killed while it renamed its outputs into place leaves NAME.tmp.PID files */
     if (resume) sb_remove_stale_tmp(dir);
     o.log = (quiet || !isatty(fileno(stderr))) ? NULL : stderr; /* progress on a terminal only */
-    sb_cli_install_stop_handlers();
 #ifdef SABOT_HAVE_MPI
     /* under mpirun / srun: the tasks spread over the ranks, rank 0 writes (mpi_campaign.h) */
     int mpi_rank = 0;

@@ -86,32 +86,24 @@ int sb_cli_run(int argc, char **argv)
             out = argv[++i];
             if (sb_cli_check_out("run", out)) return 2;
         } else if (valued) {
+            /* the design file's ranges (one table, design.h) */
+            const char *key = !strcmp(a, "--rtol")   ? "run.rtol"
+                              : !strcmp(a, "--mach") ? "flight.mach"
+                                                     : "run.until_downrange_m";
             double v;
+            char e2[256];
             if (sb_cli_number("run", a, argv[++i], &v)) return 2;
+            if (sb_design_check_range(key, v, e2, sizeof e2)) {
+                fprintf(stderr, "sabot run: %s %s\n", a, e2);
+                return 2;
+            }
             if (!strcmp(a, "--rtol")) {
-                if (!(v >= 1e-14 && v <= 1e-2)) {
-                    fprintf(stderr, "sabot run: --rtol %g out of range (allowed: 1e-14..1e-2)\n",
-                            v);
-                    return 2;
-                }
                 rtol = v;
                 has_rtol = 1;
             } else if (!strcmp(a, "--mach")) {
-                if (!(v > 1.0 && v <= 30.0)) {
-                    fprintf(stderr, "sabot run: --mach %g out of range (allowed: 1 < M <= 30)\n",
-                            v);
-                    return 2;
-                }
                 mach = v;
                 has_mach = 1;
             } else {
-                if (!(v > 0.0 && v <= 1000.0)) {
-                    fprintf(stderr,
-                            "sabot run: --until-downrange %g out of range (allowed: 0 < X <= "
-                            "1000 m)\n",
-                            v);
-                    return 2;
-                }
                 until = v;
                 has_until = 1;
             }
@@ -129,6 +121,7 @@ int sb_cli_run(int argc, char **argv)
         run_usage(stderr);
         return 2;
     }
+    sb_cli_install_stop_handlers(); /* before the file loads: a signal is never lost */
     char err[ERRLEN];
     sb_design d;
     if (sb_design_load(path, &d, err, sizeof err) != SB_OK) {
@@ -146,6 +139,10 @@ int sb_cli_run(int argc, char **argv)
     if (has_rtol) d.run.rtol = rtol;
     if (has_mach) d.flight.mach = mach;
     if (has_until) d.run.until_downrange = until;
+    if ((has_mach || has_until) && sb_design_validate(&d, err, sizeof err) != SB_OK) {
+        fprintf(stderr, "sabot run: with the options given: %s\n", err); /* e.g. too many samples */
+        return 2;
+    }
     if (out && !force) {
         char p[1100];
         sb_path_join(p, sizeof p, out, "summary.json");
@@ -156,11 +153,13 @@ int sb_cli_run(int argc, char **argv)
         }
     }
     sb_result res;
-    int rc = sb_run(&d, &res, err, sizeof err);
+    sb_run_opts ro = {.stop = sb_cli_stop_flag()};
+    int rc = sb_run_with(&d, &ro, &res, err, sizeof err);
     if (rc != SB_OK) {
-        fprintf(stderr, "sabot run: %s: %s\n", path, err);
+        fprintf(stderr, "sabot run: %s: %s%s\n", path, err,
+                rc == SB_ERR_INTERRUPTED ? " (nothing written)" : "");
         sb_result_free(&res);
-        return rc == SB_ERR_INPUT ? 2 : 1;
+        return rc == SB_ERR_INPUT ? 2 : rc == SB_ERR_INTERRUPTED ? 130 : 1;
     }
     int status = 0;
     if (out && sb_run_write_outputs(&d, &res, out, force, err, sizeof err) != SB_OK) {

@@ -67,15 +67,15 @@ int sb_cli_check_out(const char *cmd, const char *out)
 
 /* ---- the stop flag ---- */
 
-/* The one flag of the process that signal handlers may touch (a handler sees no context). */
+/* The one flag of the process that signal handlers may touch (a handler sees no context). A
+ * second signal does not end the process: `timeout` sends its signal to the process and to its
+ * group, so one timeout is two signals; the work stops within a second anyway. */
 static atomic_int g_stop;
 
 static void on_signal(int sig)
 {
-    if (atomic_exchange(&g_stop, 1)) { /* a second signal: stop at once, as without handlers */
-        signal(sig, SIG_DFL);
-        raise(sig);
-    }
+    (void)sig;
+    atomic_store(&g_stop, 1);
 }
 
 const atomic_int *sb_cli_stop_flag(void)

@@ -156,6 +156,18 @@ expect "$D/deep.yaml:2" "yaml" "nested more than 64 deep" -- run "$D/deep.yaml"
 expect "$D/wide.yaml:2" "yaml" "more than 100000 values" -- coeffs "$D/wide.yaml"
 dvar alias 's/^  mach: 3 .*/  mach: \&m 3\n  gamma: *m/'
 expect "$D/alias.yaml:$(ln "$D/alias.yaml" 'gamma: \*m')" "yaml" "alias '*m'" -- run "$D/alias.yaml"
+# physically meaningless values: the file's ranges are the command line's (one table)
+dvar mach1e6 's/^  mach: 3 .*/  mach: 1e6/'
+expect "$D/mach1e6.yaml:$(ln "$D/mach1e6.yaml" 'mach: 1e6')" "flight.mach" "1e+06 is out of range (allowed: (1, 30])" -- run "$D/mach1e6.yaml"
+dvar hot 's/^  T_inf_K: 288.15 .*/  T_inf_K: 1e5/'
+expect "$D/hot.yaml:$(ln "$D/hot.yaml" 'T_inf_K: 1e5')" "flight.T_inf_K" "out of range (allowed: (0, 5000])" -- coeffs "$D/hot.yaml"
+# bounded runs: the step limit has a ceiling, the wall-time budget a range, the samples a cap
+dvar steps 's/^run:/run:\n  max_steps: 1000000000/'
+expect "$D/steps.yaml:$(ln "$D/steps.yaml" 'max_steps: 1000000000')" "run.max_steps" "out of range (allowed: [100, 100000000])" -- run "$D/steps.yaml"
+dvar wall0 's/^run:/run:\n  max_wall_s: 0/'
+expect "$D/wall0.yaml:$(ln "$D/wall0.yaml" 'max_wall_s: 0')" "run.max_wall_s" "out of range (allowed: (0, 86400])" -- run "$D/wall0.yaml"
+dvar samples 's/^run:/run:\n  output_interval_m: 0.00001/'
+expect "$D/samples.yaml:$(ln "$D/samples.yaml" 'output_interval_m')" "run.output_interval_m" "output samples" -- run "$D/samples.yaml"
 # numbers: one reading for files and the command line (decimal, finite, no leading zero)
 dvar lead0 's/^  mach: 3 .*/  mach: 03/'
 expect "$D/lead0.yaml:$(ln "$D/lead0.yaml" 'mach: 03')" "flight.mach" "leading zero" -- run "$D/lead0.yaml"
@@ -228,6 +240,9 @@ expect "$O/tab.yaml:*" "yaml" "tabs cannot indent" -- optimize "$O/tab.yaml"
 ovar dupvar 's/^  mass.petal_mass_kg:/  geometry.scoop.position_mm:/'
 expect "$O/dupvar.yaml:6" "geometry.scoop.position_mm" "duplicate" -- optimize "$O/dupvar.yaml"
 expect "$T/no-such-objective.yaml:" "" "cannot open" -- optimize "$T/no-such-objective.yaml"
+# an integer key cannot be a continuous variable
+ovar intvar 's/^  mass.petal_mass_kg: .*/  run.max_steps: {lower: 1000, upper: 9000, initial: 5000}/; s/run.max_steps: 5000//'
+expect "$O/intvar.yaml:6" "variables.run.max_steps" "an integer parameter cannot be a continuous variable" -- optimize "$O/intvar.yaml"
 # names become folders: one that climbs out, an empty one, one that is an output file's name
 ovar climb 's|^name: small|name: "../../designs"|'
 expect "$O/climb.yaml:1" "name" "cannot name the output folder" -- optimize "$O/climb.yaml"
@@ -271,6 +286,8 @@ cvar lhsnopts 'name: c\nstudies:\n  - {name: s, kind: parameter, objective: good
 expect "$O/lhsnopts.yaml:3" "studies[0].points" "missing required field" -- campaign "$O/lhsnopts.yaml"
 cvar gridvarpts 'name: c\nstudies:\n  - {name: s, kind: parameter, objective: good.yaml, variables: {geometry.cavity.amplitude_mm: {lower: 1, upper: 5, points: 2.5}}}\n'
 expect "$O/gridvarpts.yaml:3" "variables.geometry.cavity.amplitude_mm.points" "'2.5' is not an integer (allowed: [2, 1000])" -- campaign "$O/gridvarpts.yaml"
+cvar intgrid 'name: c\nstudies:\n  - {name: s, kind: parameter, objective: good.yaml, variables: {model.max_reflection_cells: {lower: 10, upper: 50, points: 2}}}\n'
+expect "$O/intgrid.yaml:3" "variables.model.max_reflection_cells" "an integer parameter cannot be a sampled variable" -- campaign "$O/intgrid.yaml"
 
 # ---- command-line values ----
 expect "cli:run" "--rtol" "not a number" -- run "$BASE" --rtol abc
@@ -284,6 +301,7 @@ expect "cli:campaign" "" "exclude" -- campaign "$SRC/objectives/default-campaign
 expect "cli:compare" "--format" "unknown format" -- compare "$BASE" --format xml
 expect "cli:optimize" "" "unknown option" -- optimize "$O/good.yaml" --bogus
 expect "cli:run" "" "--until-downrange -1 out of range" -- run "$BASE" --until-downrange -1
+expect "cli:run" "" "--mach 31 out of range (allowed: (1, 30], as flight.mach)" -- run "$BASE" --mach 31
 expect "cli:run" "--mach" "leading zero" -- run "$BASE" --mach 010
 NOOUT=1 expect "cli:run" "" "--out needs a value" -- run "$BASE" --out
 NOOUT=1 expect "cli:optimize" "" "--maxeval needs a value" -- optimize "$O/good.yaml" --maxeval

@@ -5,8 +5,12 @@
 # 0.05 s to the reference run's length (20 kill points; 5 under SABOT_SANITIZED=1), resumed with
 # --resume, and its campaign.csv and history tables must equal the reference byte for byte, every
 # complete journal line must be valid JSON (jq), and the journal must hold each reference
-# evaluation key (study, task, eval) exactly once. SIGINT and SIGTERM must end the run cleanly
-# (exit 130, outputs written and marked interrupted, journal intact) and it must resume the same.
+# evaluation key (study, task, eval) exactly once. SIGINT, SIGTERM and SIGHUP must end the run
+# cleanly (exit 130, outputs written and marked interrupted, journal intact) and it must resume
+# the same. A signal also stops an evaluation in progress: on a design that takes minutes (RK4
+# steps of 1e-10 s), `sabot run`, `optimize` and `campaign` end within seconds of it with exit
+# 130 and say so; the wall-time budget run.max_wall_s fails such a point with its reason and the
+# optimiser goes on.
 # usage: bash tests/cli_kill.sh /path/to/sabot /path/to/source
 set -u
 SABOT=${1:?usage: cli_kill.sh SABOT SOURCE_DIR}
@@ -108,7 +112,7 @@ need=$(((NKILL + 3) / 4))
 check "kills landed part-way through the run ($midway of $NKILL)" "[ $midway -ge $need ]"
 
 # ---- SIGINT and SIGTERM: a clean stop, marked interrupted, then resumed ----
-for sig in INT TERM; do
+for sig in INT TERM HUP; do
     d="$T/sig$sig"
     "$SABOT" campaign "$T/camp.yaml" --out "$d" --jobs 2 --quiet >/dev/null 2>"$d.err1" &
     pid=$!
@@ -134,6 +138,57 @@ for sig in INT TERM; do
     check "SIG$sig: --resume exits 0, tables equal the reference, journal complete" \
         "[ $rc -eq 0 ] && same_tables $T/ref $d && journal_ok $d"
 done
+
+# ---- a signal stops an evaluation in progress ----
+# the conventional petal with RK4 steps of 1e-10 s: about 6e7 steps, minutes of work
+sed 's/^  integrator: cvode .*/  integrator: rk4\n  rk4_step_s: 1.0e-10\n  max_steps: 10000000/' \
+    "$SRC/designs/conventional.yaml" >"$T/slow.yaml"
+elapsed() { awk -v a="$1" -v b="$(now)" 'BEGIN { printf "%.1f", b - a }'; }
+# within E M: E seconds (from the start of the command; its signal comes at 1 s) is below M
+within() { awk -v e="$1" -v m="$2" 'BEGIN { exit !(e < m) }'; }
+LIMIT=8
+[ "${SABOT_SANITIZED:-0}" = 1 ] && LIMIT=20
+t0=$(now)
+timeout --preserve-status -s INT 1 "$SABOT" run "$T/slow.yaml" --out "$T/slowrun" >/dev/null 2>"$T/slowrun.err"
+rc=$?
+e=$(elapsed "$t0")
+check "run: SIGINT during a minutes-long trajectory: exit $rc (130) after $e s, says interrupted, writes nothing" \
+    "[ $rc -eq 130 ] && within $e $LIMIT && grep -q 'interrupted at t = ' $T/slowrun.err && [ ! -e $T/slowrun ]"
+cat >"$T/slowobj.yaml" <<EOF
+name: slow
+base_design: $T/slow.yaml
+fixed: {run.max_wall_s: 0.3}
+variables:
+  mass.petal_mass_kg: {lower: 0.015, upper: 0.020, initial: 0.018}
+objective:
+  contact_time_s: {weight: 1, scale: 1.0e-3}
+penalties: {infeasible: 100, kernel_failure: 100}
+method: {algorithm: LN_COBYLA, maxeval: 3, seed: 1}
+EOF
+# the budget: every point fails after 0.3 s with its reason, and the optimiser goes on
+"$SABOT" optimize "$T/slowobj.yaml" --out "$T/budget" --quiet >/dev/null 2>&1
+rc=$?
+nfail=$(grep -c 'kernel-failure,solver: wall-time budget (run.max_wall_s = 0.3 s) spent at t = ' "$T/budget/history.csv" 2>/dev/null)
+check "optimize: run.max_wall_s fails each point with its reason, the optimiser goes on ($nfail of 5 points, exit $rc)" \
+    "[ $rc -eq 1 ] && [ \"$nfail\" = 5 ]"
+sed -i 's/run.max_wall_s: 0.3/run.max_wall_s: 600/' "$T/slowobj.yaml"
+t0=$(now)
+timeout --preserve-status -s TERM 1 "$SABOT" optimize "$T/slowobj.yaml" --out "$T/slowopt" --quiet >/dev/null 2>"$T/slowopt.err"
+rc=$?
+e=$(elapsed "$t0")
+check "optimize: SIGTERM during an evaluation: exit $rc (130) after $e s, summary interrupted, the point not recorded" \
+    "[ $rc -eq 130 ] && within $e $LIMIT && grep -q '\"interrupted\": true' $T/slowopt/summary.json && [ \$(wc -l <$T/slowopt/history.csv) -eq 1 ]"
+cat >"$T/slowcamp.yaml" <<EOF
+name: slow-camp
+studies:
+  - {name: opt, kind: optimize, objective: $T/slowobj.yaml, maxeval: 2}
+EOF
+t0=$(now)
+timeout --preserve-status -s HUP 1 "$SABOT" campaign "$T/slowcamp.yaml" --out "$T/slowcamp" --quiet >/dev/null 2>&1
+rc=$?
+e=$(elapsed "$t0")
+check "campaign: SIGHUP during an evaluation: exit $rc (130) after $e s, marked interrupted, journal intact" \
+    "[ $rc -eq 130 ] && within $e $LIMIT && grep -q ',interrupted,' $T/slowcamp/campaign.csv && jq -c . $T/slowcamp/journal.jsonl >/dev/null"
 
 echo "$pass passed, $fail failed ($NKILL kill points)"
 [ $fail -eq 0 ]

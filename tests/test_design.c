@@ -364,7 +364,7 @@ static void test_round_trip_keeps_every_optional_setting(void **state)
         {"contact.stiffness_N_m", 2.5e8},
         {"contact.damping_Ns_m", 17.25},
         {"model.max_reflection_cells", 7},
-        {"run.max_steps", 123456789},
+        {"run.max_steps", 12345678},
         {"run.rtol", 3e-9},
     };
     for (size_t i = 0; i < sizeof set / sizeof set[0]; i++)
@@ -397,8 +397,9 @@ static void test_round_trip_of_many_values_in_scaled_units(void **state)
         assert_int_equal(sb_design_set_number(&d, "run.separation_clearance_mm", (u + 0.01) * mag,
                                               err, sizeof err),
                          SB_OK);
-        assert_int_equal(
-            sb_design_set_number(&d, "initial.q_degps", (u - 0.5) * mag, err, sizeof err), SB_OK);
+        assert_int_equal(sb_design_set_number(&d, "initial.q_degps", (u - 0.5) * fmin(mag, 1e7),
+                                              err, sizeof err),
+                         SB_OK); /* within the key's range, [-1e7, 1e7] deg/s */
         round_trip(&d, &back);
         assert_same_design(&d, &back);
     }
@@ -441,7 +442,8 @@ static void test_get_and_set_by_key_in_file_units(void **state)
     assert_int_equal(sb_design_set_number(&d, "geometry.petal_length_mm", -1, err, sizeof err),
                      SB_OK);
     assert_int_equal(sb_design_validate(&d, err, sizeof err), SB_ERR_INPUT);
-    assert_non_null(strstr(err, "geometry.petal_length_mm: -1 is out of range (allowed: > 0)"));
+    assert_non_null(
+        strstr(err, "geometry.petal_length_mm: -1 is out of range (allowed: (0, 1000])"));
 
     assert_int_equal(sb_design_set_number(&d, "geometry.cavty.amplitude_mm", 1, err, sizeof err),
                      SB_ERR_INPUT);
@@ -469,7 +471,7 @@ static void test_number_keys_cover_the_optimizer_variables(void **state)
     size_t n = 0;
     while (k[n])
         n++;
-    assert_int_equal(n, 39); /* the numeric keys of the design-file schema */
+    assert_int_equal(n, 40); /* the numeric keys of the design-file schema */
     for (size_t i = 0; i < sizeof want / sizeof want[0]; i++) {
         int found = 0;
         for (size_t j = 0; j < n; j++)
@@ -598,11 +600,11 @@ static const bad_case bad_cases[] = {
     {"1e999", 15, 1, "  T_inf_K: 1e999",
      "t.yaml:15:12: error: flight.T_inf_K: ", "'1e999' is not a finite number"},
     {"Mach 0.8", 13, 1, "  mach: 0.8",
-     "t.yaml:13:9: error: flight.mach: ", "0.8 is out of range (allowed: > 1)"},
+     "t.yaml:13:9: error: flight.mach: ", "0.8 is out of range (allowed: (1, 30])"},
     {"negative length", 5, 1, "  petal_length_mm: -45",
-     "t.yaml:5:20: error: geometry.petal_length_mm: ", "-45 is out of range (allowed: > 0)"},
+     "t.yaml:5:20: error: geometry.petal_length_mm: ", "-45 is out of range (allowed: (0, 1000])"},
     {"zero density", 6, 1, "  density_kg_m3: 0",
-     "t.yaml:6:18: error: geometry.density_kg_m3: ", "0 is out of range (allowed: > 0)"},
+     "t.yaml:6:18: error: geometry.density_kg_m3: ", "0 is out of range (allowed: (0, 25000])"},
     {"bore inside the projectile", 4, 1, "  bore_radius_mm: 3",
      "t.yaml:4:19: error: geometry.bore_radius_mm: ", "must exceed projectile_radius_mm = 4"},
     {"r_s >= R_b", 10, 1, "    radius_mm: 12.5", "t.yaml:10:16: error: geometry.scoop.radius_mm: ",
@@ -759,8 +761,8 @@ static void test_validate_reports_designs_built_in_code(void **state)
     sb_design_defaults(&d);
     d.flight.mach = NAN;
     assert_int_equal(sb_design_validate(&d, err, sizeof err), SB_ERR_INPUT);
-    assert_string_equal(err,
-                        "design 'default': error: flight.mach: not a finite number (allowed: > 1)");
+    assert_string_equal(
+        err, "design 'default': error: flight.mach: not a finite number (allowed: (1, 30])");
     sb_design_defaults(&d);
     d.geom.has_cavity = 1;
     d.geom.cav_h = d.geom.R_b - d.geom.r_p; /* exactly the wall: not strictly inside */
@@ -773,7 +775,7 @@ static void test_validate_reports_designs_built_in_code(void **state)
     /* Explicit mass properties are checked only when they are on. */
     d.mass.has_explicit = 1;
     assert_int_equal(sb_design_validate(&d, err, sizeof err), SB_ERR_INPUT);
-    assert_non_null(strstr(err, "mass.explicit.mass_kg: 0 is out of range (allowed: > 0)"));
+    assert_non_null(strstr(err, "mass.explicit.mass_kg: 0 is out of range (allowed: (0, 1000])"));
     snprintf(d.source, sizeof d.source, "x.yaml");
     assert_int_equal(sb_design_validate(&d, err, sizeof err), SB_ERR_INPUT);
     assert_int_equal(strncmp(err, "x.yaml: error: mass.explicit.mass_kg:", 37), 0);

@@ -103,7 +103,8 @@ typedef struct sb_runcfg {
     double rk4_step;             /* s (run.rk4_step_s), default 2e-7 */
     double output_interval;      /* m of downrange between output samples (run.output_interval_m),
                                     default 0.01 */
-    long max_steps;              /* run.max_steps, default 50000 */
+    long max_steps;              /* run.max_steps, default 50000, at most 1e8 */
+    double max_wall;             /* s, wall-time budget of one run (run.max_wall_s), default 60 */
 } sb_runcfg;
 
 typedef struct sb_design {
@@ -164,6 +165,12 @@ int sb_design_write(const sb_design *d, FILE *f, char *err, size_t errlen);
  * geometry.cavity or mass.explicit turns that section on (has_cavity / has_explicit = 1). */
 int sb_design_get_number(const sb_design *d, const char *key, double *value);
 int sb_design_set_number(sb_design *d, const char *key, double value, char *err, size_t errlen);
+/* The one table of ranges, for values that do not come from a file (command-line overrides):
+ * SB_OK when value (file units) lies in key's range, else SB_ERR_INPUT with "VALUE out of range
+ * (allowed: RANGE)" in err. */
+int sb_design_check_range(const char *key, double value, char *err, size_t errlen);
+/* 1 when key is an integer parameter (model.max_reflection_cells, run.max_steps). */
+int sb_design_key_is_integer(const char *key);
 /* NULL-terminated list of every numeric key path (for messages and suggestions). */
 const char *const *sb_design_number_keys(void);
 

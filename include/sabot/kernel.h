@@ -5,6 +5,7 @@
 #ifndef SB_KERNEL_H
 #define SB_KERNEL_H
 
+#include <stdatomic.h>
 #include <stdio.h>
 #include "design.h"
 #include "geometry.h"
@@ -67,6 +68,18 @@ int sb_run(const sb_design *d, sb_result *res, char *err, size_t errlen);
  * sb_result_metric() is bit-identical to sb_run()'s. */
 int sb_run_metrics(const sb_design *d, sb_result *res, char *err, size_t errlen);
 void sb_result_free(sb_result *res);
+
+/* What may stop a run from outside its design (the design bounds it by run.max_steps and the
+ * wall-time budget run.max_wall_s). Both runs poll it every few right-hand sides. */
+typedef struct sb_run_opts {
+    const atomic_int *stop; /* nonzero (set by a signal handler): the run stops within a
+                               millisecond with SB_ERR_INTERRUPTED; NULL: none */
+    int metrics_only;       /* the samples of sb_run_metrics */
+} sb_run_opts;
+/* sb_run (or sb_run_metrics) with the options; o may be NULL. A run past run.max_wall_s fails
+ * with SB_ERR_SOLVER ("wall-time budget (run.max_wall_s = 60 s) spent at t = ..."); one the
+ * stop flag ends with SB_ERR_INTERRUPTED. Either way res holds what was computed up to then. */
+int sb_run_with(const sb_design *d, const sb_run_opts *o, sb_result *res, char *err, size_t errlen);
 
 /* Metric by name, in SI (angles in deg where the name says deg):
  * contact_time_s, contact_distance_m, separation_distance_m, separation_time_s,

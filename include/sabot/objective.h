@@ -24,6 +24,7 @@
 #ifndef SB_OBJECTIVE_H
 #define SB_OBJECTIVE_H
 
+#include <stdatomic.h>
 #include <stddef.h>
 #include "design.h"
 #include "status.h"
@@ -169,6 +170,9 @@ typedef int (*sb_metric_runner)(const sb_design *d, const char *const *names, si
                                 double *values, int *reached, char *err, size_t errlen,
                                 void *user_data);
 void sb_objective_set_runner(sb_objective *obj, sb_metric_runner fn, void *user_data);
+/* The stop flag the default runner's kernel polls (NULL: none). A run it stops is no result:
+ * sb_objective_evaluate then returns SB_ERR_INTERRUPTED and fills nothing of the record. */
+void sb_objective_set_stop(sb_objective *obj, const atomic_int *stop);
 /* The default runner (user_data unused). */
 int sb_objective_default_runner(const sb_design *d, const char *const *names, size_t n,
                                 double *values, int *reached, char *err, size_t errlen,

@@ -274,6 +274,8 @@ int camp_run(sb_campaign *c, const char *dir, const sb_campaign_opts *o, const c
         r.keep_ud = h->keep_ud;
         r.jr = h->jr;
     }
+    for (size_t i = 0; i < c->n; i++) /* the kernel stops within a millisecond of a signal */
+        sb_objective_set_stop(c->studies[i].obj, o->stop);
     pthread_mutex_init(&r.log_mu, NULL);
     if (!r.jr && o->journal)
         st = journal_open(dir, c->name, camp_fingerprint(c), o->resume, &r.jr, err, errlen);

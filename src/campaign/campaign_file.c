@@ -130,6 +130,10 @@ static int parse_param_var(sb_ynode vn, const char *key, size_t j, study *s, siz
 {
     char f[160];
     snprintf(f, sizeof f, "variables.%s", key);
+    if (sb_design_key_is_integer(key))
+        return sb_yerr(vn, f, err, errlen,
+                       "an integer parameter cannot be a sampled variable (allowed: a "
+                       "real-valued key; set it in the objective's fixed:)");
     if (!sb_ynode_is_map(vn))
         return sb_yerr(vn, f, err, errlen, "expected {lower: ..., upper: ...%s}",
                        s->lhs ? "" : ", points: ...");

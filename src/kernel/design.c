@@ -96,6 +96,21 @@ static int rel_cg_radial(const sb_design *d, const vctx *v)
                 d->mass.r_cg * SB_MM_PER_M, g->r_p * SB_MM_PER_M, g->R_b * SB_MM_PER_M);
 }
 
+/* The output samples a run keeps (run.until_downrange_m / run.output_interval_m): at most this
+ * many, about 15 MB of samples and 20 MB of trajectory.csv (the shipped designs keep 600). */
+#define MAX_SAMPLES 100000
+
+static int rel_samples(const sb_design *d, const vctx *v)
+{
+    double n = d->run.until_downrange / d->run.output_interval;
+    if (n <= MAX_SAMPLES) return SB_OK;
+    return verr(v, "run.output_interval_m",
+                "%g m gives %.3g output samples over run.until_downrange_m = %g m (allowed: at "
+                "most %d samples, an interval >= %g m)",
+                d->run.output_interval, n, d->run.until_downrange, MAX_SAMPLES,
+                d->run.until_downrange / MAX_SAMPLES);
+}
+
 typedef int (*relation_fn)(const sb_design *d, const vctx *v);
 
 static const struct {
@@ -104,6 +119,7 @@ static const struct {
 } relations[] = {
     {"mass.explicit.xi_cg_mm", rel_cg_axial},
     {"mass.explicit.r_cg_mm", rel_cg_radial},
+    {"run.output_interval_m", rel_samples},
 };
 
 /* The first geometric margin not met among those checked after key `after`. */
@@ -169,6 +185,25 @@ int sb_design_validate(const sb_design *d, char *err, size_t errlen)
 }
 
 /* ---- numeric parameters by key path ---- */
+
+int sb_design_check_range(const char *key, double value, char *err, size_t errlen)
+{
+    const design_key *k = key ? dk_find(key) : NULL;
+    if (!k || !is_numeric(k))
+        return sb_fail(err, errlen, SB_ERR_INPUT, "%s: not a numeric design parameter",
+                       key ? key : "(null)");
+    if (dk_in_range(value * k->scale, k)) return SB_OK;
+    char range[96];
+    dk_range_text(range, sizeof range, k);
+    return sb_fail(err, errlen, SB_ERR_INPUT, "%g out of range (allowed: %s, as %s)", value, range,
+                   k->path);
+}
+
+int sb_design_key_is_integer(const char *key)
+{
+    const design_key *k = key ? dk_find(key) : NULL;
+    return k && (k->type == K_INT || k->type == K_LONG);
+}
 
 int sb_design_get_number(const sb_design *d, const char *key, double *value)
 {

@@ -33,6 +33,9 @@ static const char *const integrator_words[] = {"cvode", "rk4", NULL};
 #define OPEN(a, b) (a), (b), 1, 1   /* (a, b) */
 #define LOPEN(a, b) (a), (b), 1, 0  /* (a, b] */
 #define CLOSED(a, b) (a), (b), 0, 0 /* [a, b] */
+/* Every length and position of the section is within a metre: (0, 1000] mm, [0, 1000] mm. */
+#define MM_LEN LOPEN(0, 1000)
+#define MM_POS CLOSED(0, 1000)
 #define REQ KF_REQUIRED
 #define OPT 0
 
@@ -46,19 +49,20 @@ static const char *const integrator_words[] = {"cvode", "rk4", NULL};
  * Defaults of the required keys are the reference conventional design of docs/model.md s11. */
 #define SB_DESIGN_KEYS(NUM, INT, LNG, BOOL, ENUM, STR)                                             \
     STR("name", name, REQ, "design name")                                                          \
-    NUM("geometry.projectile_radius_mm", geom.r_p, SB_M_PER_MM, 4.0, GT(0), REQ,                   \
+    NUM("geometry.projectile_radius_mm", geom.r_p, SB_M_PER_MM, 4.0, MM_LEN, REQ,                  \
         "r_p, projectile (dart) radius")                                                           \
-    NUM("geometry.bore_radius_mm", geom.R_b, SB_M_PER_MM, 12.5, GT(0), REQ,                        \
+    NUM("geometry.bore_radius_mm", geom.R_b, SB_M_PER_MM, 12.5, MM_LEN, REQ,                       \
         "R_b, bore radius, > r_p")                                                                 \
-    NUM("geometry.petal_length_mm", geom.L, SB_M_PER_MM, 45.0, GT(0), REQ, "L, petal length")      \
+    NUM("geometry.petal_length_mm", geom.L, SB_M_PER_MM, 45.0, MM_LEN, REQ, "L, petal length")     \
     NUM("geometry.sector_angle_deg", geom.sector, SB_RAD_PER_DEG, 120.0, LOPEN(0, 180), OPT,       \
         "sector angle of one petal (zeta = half of it)")                                           \
-    NUM("geometry.density_kg_m3", geom.density, 1.0, 2800.0, GT(0), REQ, "material density")       \
+    NUM("geometry.density_kg_m3", geom.density, 1.0, 2800.0, LOPEN(0, 25000), REQ,                 \
+        "material density")                                                                        \
     ENUM("geometry.leading_edge", geom.leading_edge, le_words, SB_LE_BLUNT, REQ,                   \
          "blunt face (conventional) or bore-rider ring (lift separation)")                         \
-    NUM("geometry.scoop.position_mm", geom.xi_ls, SB_M_PER_MM, 0.0, GE(0), REQ,                    \
+    NUM("geometry.scoop.position_mm", geom.xi_ls, SB_M_PER_MM, 0.0, MM_POS, REQ,                   \
         "xi_ls, axial position of the scoop's top, rearward of the leading edge")                  \
-    NUM("geometry.scoop.radius_mm", geom.r_s, SB_M_PER_MM, 9.0, GT(0), REQ,                        \
+    NUM("geometry.scoop.radius_mm", geom.r_s, SB_M_PER_MM, 9.0, MM_LEN, REQ,                       \
         "r_s, radius of the scoop's top, r_p < r_s < R_b")                                         \
     NUM("geometry.scoop.angle_deg", geom.delta_s, SB_RAD_PER_DEG, 35.0, OPEN(0, 90), REQ,          \
         "delta_s, scoop cone inclination to the axis")                                             \
@@ -66,32 +70,35 @@ static const char *const integrator_words[] = {"cvode", "rk4", NULL};
         OPT, "ring leading-edge chamfer angle to the axis")                                        \
     ENUM("geometry.ring.chamfer_side", geom.chamfer_side, side_words, SB_CHAMFER_OUTER, OPT,       \
          "side of the ring the chamfer cuts")                                                      \
-    NUM("geometry.ring.chamfer_height_mm", geom.chamfer_height, SB_M_PER_MM, 3.5, GE(0),           \
+    NUM("geometry.ring.chamfer_height_mm", geom.chamfer_height, SB_M_PER_MM, 3.5, MM_POS,          \
         OPT | KF_RING_HEIGHT, "radial extent of the chamfer, <= R_b - r_s (default: all of it)")   \
     NUM("geometry.ring.web_fraction", geom.web_fraction, 1.0, 0.2, CLOSED(0, 1), OPT,              \
         "web mass as a fraction of the volume under the ring")                                     \
-    NUM("geometry.cavity.start_mm", geom.xi_c, SB_M_PER_MM, 22.2, GE(0), REQ,                      \
+    NUM("geometry.cavity.start_mm", geom.xi_c, SB_M_PER_MM, 22.2, MM_POS, REQ,                     \
         "xi_c, cavity start on the inner face")                                                    \
-    NUM("geometry.cavity.length_mm", geom.cav_l, SB_M_PER_MM, 8.0, GT(0), REQ, "l, cavity length") \
-    NUM("geometry.cavity.amplitude_mm", geom.cav_h, SB_M_PER_MM, 0.0, GE(0), REQ,                  \
+    NUM("geometry.cavity.length_mm", geom.cav_l, SB_M_PER_MM, 8.0, MM_LEN, REQ,                    \
+        "l, cavity length")                                                                        \
+    NUM("geometry.cavity.amplitude_mm", geom.cav_h, SB_M_PER_MM, 0.0, MM_POS, REQ,                 \
         "h, cavity depth amplitude, d(s) = h sin(pi s / l), < R_b - r_p")                          \
     BOOL("geometry.cavity.pressurised", geom.cav_pressurised, 1, OPT,                              \
          "holes carry the chamber pressure into the cavity")                                       \
-    NUM("mass.petal_mass_kg", mass.petal_mass, 1.0, 0.0, GT(0), OPT | KF_ZERO_UNSET,               \
+    NUM("mass.petal_mass_kg", mass.petal_mass, 1.0, 0.0, LOPEN(0, 1000), OPT | KF_ZERO_UNSET,      \
         "fixes the petal mass by scaling the density")                                             \
-    NUM("mass.explicit.mass_kg", mass.mass, 1.0, 0.0, GT(0), REQ, "petal mass")                    \
-    NUM("mass.explicit.xi_cg_mm", mass.xi_cg, SB_M_PER_MM, 0.0, GE(0), REQ,                        \
+    NUM("mass.explicit.mass_kg", mass.mass, 1.0, 0.0, LOPEN(0, 1000), REQ, "petal mass")           \
+    NUM("mass.explicit.xi_cg_mm", mass.xi_cg, SB_M_PER_MM, 0.0, MM_POS, REQ,                       \
         "CG rearward of the leading edge, in [0, L]")                                              \
-    NUM("mass.explicit.r_cg_mm", mass.r_cg, SB_M_PER_MM, 0.0, GT(0), REQ,                          \
+    NUM("mass.explicit.r_cg_mm", mass.r_cg, SB_M_PER_MM, 0.0, MM_LEN, REQ,                         \
         "CG radius, in [r_p, R_b]")                                                                \
-    NUM("mass.explicit.Iyy_kg_m2", mass.Iyy, 1.0, 0.0, GT(0), REQ,                                 \
+    NUM("mass.explicit.Iyy_kg_m2", mass.Iyy, 1.0, 0.0, LOPEN(0, 1000), REQ,                        \
         "pitch moment of inertia about the CG")                                                    \
-    NUM("flight.mach", flight.mach, 1.0, 3.0, GT(1), REQ, "free-stream Mach number")               \
-    NUM("flight.p_inf_Pa", flight.p_inf, 1.0, 101325.0, GT(0), REQ, "free-stream pressure")        \
-    NUM("flight.T_inf_K", flight.T_inf, 1.0, 288.15, GT(0), REQ, "free-stream temperature")        \
+    NUM("flight.mach", flight.mach, 1.0, 3.0, LOPEN(1, 30), REQ, "free-stream Mach number")        \
+    NUM("flight.p_inf_Pa", flight.p_inf, 1.0, 101325.0, LOPEN(0, 1e8), REQ,                        \
+        "free-stream pressure")                                                                    \
+    NUM("flight.T_inf_K", flight.T_inf, 1.0, 288.15, LOPEN(0, 5000), REQ,                          \
+        "free-stream temperature")                                                                 \
     NUM("flight.gamma", flight.gamma, 1.0, 1.4, LOPEN(1, 5.0 / 3.0), OPT,                          \
         "ratio of specific heats")                                                                 \
-    NUM("flight.R_J_kgK", flight.R_gas, 1.0, 287.05, GT(0), OPT, "gas constant of air")            \
+    NUM("flight.R_J_kgK", flight.R_gas, 1.0, 287.05, LOPEN(0, 10000), OPT, "gas constant of air")  \
     ENUM("model.windward", model.windward, windward_words, SB_WINDWARD_SHOCK_TRAIN, OPT,           \
          "inner-face gap model")                                                                   \
     ENUM("model.gap_venting", model.venting, venting_words, SB_VENT_LATERAL, OPT,                  \
@@ -105,13 +112,16 @@ static const char *const integrator_words[] = {"cvode", "rk4", NULL};
         OPT | KF_AUTO,                                                                             \
         "h_v, viscous limit of the gap: below it the gap is blocked (auto: boundary layer, 0: "    \
         "inviscid)")                                                                               \
-    NUM("contact.stiffness_N_m", contact.stiffness, 1.0, 0.0, GE(0), OPT,                          \
+    NUM("contact.stiffness_N_m", contact.stiffness, 1.0, 0.0, CLOSED(0, 1e15), OPT,                \
         "penalty stiffness, 0 = derived default")                                                  \
     NUM("contact.damping_Ns_m", contact.damping, 1.0, -1.0, ANY, OPT,                              \
         "penalty damping, < 0 = derived default")                                                  \
-    NUM("initial.u_mps", init.u, 1.0, 0.0, ANY, OPT, "axial CG velocity relative to the dart")     \
-    NUM("initial.w_mps", init.w, 1.0, 0.0, ANY, OPT, "radial CG velocity relative to the dart")    \
-    NUM("initial.q_degps", init.q, SB_RAD_PER_DEG, 0.0, ANY, OPT, "pitch rate, nose-up positive")  \
+    NUM("initial.u_mps", init.u, 1.0, 0.0, CLOSED(-1e4, 1e4), OPT,                                 \
+        "axial CG velocity relative to the dart")                                                  \
+    NUM("initial.w_mps", init.w, 1.0, 0.0, CLOSED(-1e4, 1e4), OPT,                                 \
+        "radial CG velocity relative to the dart")                                                 \
+    NUM("initial.q_degps", init.q, SB_RAD_PER_DEG, 0.0, CLOSED(-1e7, 1e7), OPT,                    \
+        "pitch rate, nose-up positive")                                                            \
     ENUM("run.mode", run.mode, mode_words, SB_MODE_CG, OPT, "rotation mode")                       \
     ENUM("run.integrator", run.integrator, integrator_words, SB_INTEGRATOR_CVODE, OPT,             \
          "ODE integrator")                                                                         \
@@ -120,11 +130,14 @@ static const char *const integrator_words[] = {"cvode", "rk4", NULL};
     NUM("run.separation_clearance_mm", run.separation_clearance, SB_M_PER_MM, 1.0, GT(0), OPT,     \
         "clearance that counts as separated")                                                      \
     NUM("run.rtol", run.rtol, 1.0, 1e-8, CLOSED(1e-14, 1e-2), OPT, "CVODE relative tolerance")     \
-    NUM("run.atol_m", run.atol_length, 1.0, 1e-9, GT(0), OPT, "absolute tolerance on positions")   \
+    NUM("run.atol_m", run.atol_length, 1.0, 1e-9, LOPEN(0, 1e-3), OPT,                             \
+        "absolute tolerance on positions")                                                         \
     NUM("run.rk4_step_s", run.rk4_step, 1.0, 2e-7, LOPEN(0, 1e-3), OPT, "RK4 fixed step")          \
-    NUM("run.output_interval_m", run.output_interval, 1.0, 0.01, GT(0), OPT,                       \
+    NUM("run.output_interval_m", run.output_interval, 1.0, 0.01, CLOSED(1e-6, 1000), OPT,          \
         "downrange distance between output samples")                                               \
-    LNG("run.max_steps", run.max_steps, 50000, GE(100), OPT, "integrator step limit")
+    LNG("run.max_steps", run.max_steps, 50000, CLOSED(100, 1e8), OPT, "integrator step limit")     \
+    NUM("run.max_wall_s", run.max_wall, 1.0, 60.0, LOPEN(0, 86400), OPT,                           \
+        "wall-time budget of one run: a run that takes longer fails")
 
 #define ROW_NUM(p, m, sc, df, rg, fl, doc)                                                         \
     {p, offsetof(sb_design, m), sc, df, rg, fl, K_REAL, NULL, doc},

@@ -71,6 +71,7 @@ int rk4_run(run_ctx *r, double *y, sb_result *res, char *err, size_t errlen)
             sb_aero_classify(&r->aero, &ps, &r->amode, &fresh);
             r->amode = fresh;
         }
+        if (run_poll_stop(r)) return run_stop_status(r, t, err, errlen);
         if (rk4_step(r, y, hs, y1))
             return sb_fail(err, errlen, SB_ERR_SOLVER, "non-finite load at t = %.6g s", t);
         events_eval(r, y1, g1);

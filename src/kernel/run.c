@@ -88,10 +88,32 @@ int run_setup(run_ctx *r, const sb_design *d, double *y0, sb_result *res, char *
 
 /* ---- CVODE callbacks ---- */
 
+/* Right-hand sides between two reads of the clock: about 64 us of work, against 20 ns a read. */
+#define POLL_EVERY 64
+
+int run_poll_stop(run_ctx *r)
+{
+    if (r->stopped) return 1;
+    if (r->stop && atomic_load_explicit(r->stop, memory_order_relaxed)) r->stopped = STOP_FLAG;
+    if (!r->stopped && ++r->polls % POLL_EVERY == 0 && sb_clock_now() > r->deadline)
+        r->stopped = STOP_WALL;
+    return r->stopped != 0;
+}
+
+int run_stop_status(const run_ctx *r, double t, char *err, size_t errlen)
+{
+    if (r->stopped == STOP_FLAG)
+        return sb_fail(err, errlen, SB_ERR_INTERRUPTED, "interrupted at t = %.6g s", t);
+    return sb_fail(err, errlen, SB_ERR_SOLVER,
+                   "wall-time budget (run.max_wall_s = %g s) spent at t = %.6g s",
+                   r->d->run.max_wall, t);
+}
+
 static int cv_rhs(sunrealtype t, N_Vector y, N_Vector dy, void *ud)
 {
     (void)t;
     run_ctx *r = ud;
+    if (run_poll_stop(r)) return -1; /* unrecoverable: CVode returns at once */
     if (dyn_eval_rhs(r, N_VGetArrayPointer(y), N_VGetArrayPointer(dy), NULL) != 0) {
         r->failed = 1;
         return 1; /* recoverable: CVODE retries with a smaller step */
@@ -237,7 +259,8 @@ static int cvode_loop(run_ctx *r, cvode_solver *s, tracker *tk, double t0, sb_re
         long ns = 0;
         CVodeGetNumSteps(cv, &ns);
         if (flag < 0) {
-            status = cvode_failure(r, flag, t, err, errlen);
+            status = r->stopped ? run_stop_status(r, t, err, errlen)
+                                : cvode_failure(r, flag, t, err, errlen);
             break;
         }
         double *yy = N_VGetArrayPointer(y);
@@ -304,7 +327,8 @@ static int run_cvode(run_ctx *r, double *y0, sb_result *res, char *err, size_t e
     return status;
 }
 
-static int run_with(const sb_design *d, int sample_loads, sb_result *res, char *err, size_t errlen)
+static int run_with(const sb_design *d, int sample_loads, const atomic_int *stop, sb_result *res,
+                    char *err, size_t errlen)
 {
     double t0 = sb_clock_now();
     memset(res, 0, sizeof *res);
@@ -313,6 +337,8 @@ static int run_with(const sb_design *d, int sample_loads, sb_result *res, char *
     double y[NEQ];
     int rc = run_setup(r, d, y, res, err, errlen);
     r->sample_loads = sample_loads;
+    r->stop = stop;
+    r->deadline = t0 + d->run.max_wall;
     if (rc == SB_OK) {
         if (d->run.integrator == SB_INTEGRATOR_RK4)
             rc = rk4_run(r, y, res, err, errlen);
@@ -327,10 +353,15 @@ static int run_with(const sb_design *d, int sample_loads, sb_result *res, char *
 
 int sb_run(const sb_design *d, sb_result *res, char *err, size_t errlen)
 {
-    return run_with(d, 1, res, err, errlen);
+    return run_with(d, 1, NULL, res, err, errlen);
 }
 
 int sb_run_metrics(const sb_design *d, sb_result *res, char *err, size_t errlen)
 {
-    return run_with(d, 0, res, err, errlen);
+    return run_with(d, 0, NULL, res, err, errlen);
+}
+
+int sb_run_with(const sb_design *d, const sb_run_opts *o, sb_result *res, char *err, size_t errlen)
+{
+    return run_with(d, !(o && o->metrics_only), o ? o->stop : NULL, res, err, errlen);
 }

@@ -35,7 +35,15 @@ typedef struct run_ctx {
     int failed;
     int debug_events; /* SABOT_DEBUG_EVENTS set: print every event on stderr */
     int sample_loads; /* samples carry the aerodynamic loads (sb_run); 0: sb_run_metrics */
+    /* what stops the run from outside (run_poll_stop): the caller's flag and the wall-time
+     * budget's end on sb_clock_now(); stopped: 0, STOP_FLAG or STOP_WALL once seen */
+    const atomic_int *stop;
+    double deadline;
+    unsigned polls;
+    int stopped;
 } run_ctx;
+
+enum { STOP_FLAG = 1, STOP_WALL = 2 };
 
 typedef struct eval_out {
     sb_loads L;
@@ -57,6 +65,12 @@ typedef struct tracker {
 /* Builds the petal and the loads' context, the contact constants and the seated initial state
  * y0 of the design's mode; clears res and fills its run description. */
 int run_setup(run_ctx *r, const sb_design *d, double *y0, sb_result *res, char *err, size_t errlen);
+
+/* 1 when the run must stop (the stop flag, or the wall-time budget spent; r->stopped says
+ * which); reads the clock once every few calls. Called once per right-hand side or RK4 step. */
+int run_poll_stop(run_ctx *r);
+/* The status and message of a run that run_poll_stop stopped at time t. */
+int run_stop_status(const run_ctx *r, double t, char *err, size_t errlen);
 
 /* ---- dynamics.c ---- */
 

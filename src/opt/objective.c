@@ -149,6 +149,10 @@ void sb_objective_set_runner(sb_objective *o, sb_metric_runner fn, void *user_da
     o->runner = fn ? fn : sb_objective_default_runner;
     o->runner_ud = user_data;
 }
+void sb_objective_set_stop(sb_objective *o, const atomic_int *stop)
+{
+    o->stop = stop;
+}
 
 /* ---- evaluation ---- */
 
@@ -234,14 +238,14 @@ int sb_objective_margins(const sb_objective *o, const sb_design *d, double *marg
     return fill_margins(o, &ms, m, margins);
 }
 
-int sb_objective_default_runner(const sb_design *d, const char *const *names, size_t n,
-                                double *values, int *reached, char *err, size_t errlen,
-                                void *user_data)
+/* The default runner with the kernel's stop flag. */
+static int kernel_metrics(const sb_design *d, const atomic_int *stop, const char *const *names,
+                          size_t n, double *values, int *reached, char *err, size_t errlen)
 {
-    (void)user_data;
     sb_result res;
     memset(&res, 0, sizeof res);
-    int st = sb_run_metrics(d, &res, err, errlen);
+    sb_run_opts ro = {.stop = stop, .metrics_only = 1};
+    int st = sb_run_with(d, &ro, &res, err, errlen);
     if (st == SB_OK) {
         for (size_t i = 0; i < n; i++) {
             double v = NAN;
@@ -256,6 +260,14 @@ int sb_objective_default_runner(const sb_design *d, const char *const *names, si
     }
     sb_result_free(&res);
     return st;
+}
+
+int sb_objective_default_runner(const sb_design *d, const char *const *names, size_t n,
+                                double *values, int *reached, char *err, size_t errlen,
+                                void *user_data)
+{
+    (void)user_data;
+    return kernel_metrics(d, NULL, names, n, values, reached, err, errlen);
 }
 
 /* Records an infeasible point: the penalty and why (the kernel is not run). */
@@ -330,8 +342,14 @@ int sb_objective_evaluate(sb_eval *ev, void *user_data)
         return SB_OK;
     }
     e2[0] = '\0';
-    int st = o->runner(&d, o->mnames, o->nmetrics, ev->metrics, ev->reached, e2, sizeof e2,
-                       o->runner_ud);
+    int st = o->runner == sb_objective_default_runner
+                 ? kernel_metrics(&d, o->stop, o->mnames, o->nmetrics, ev->metrics, ev->reached, e2,
+                                  sizeof e2)
+                 : o->runner(&d, o->mnames, o->nmetrics, ev->metrics, ev->reached, e2, sizeof e2,
+                             o->runner_ud);
+    /* a run the stop flag ended is no result: nothing is recorded, the caller stops */
+    if (st == SB_ERR_INTERRUPTED)
+        return sb_fail(ev->reason, sizeof ev->reason, SB_ERR_INTERRUPTED, "%s", e2);
     /* the mass margins: the kernel's own mass when it ran (it built the section), so the
      * evaluation builds the petal once; another runner's, or a failed run: built here */
     double m = NAN;

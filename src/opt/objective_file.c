@@ -174,6 +174,10 @@ static int parse_variables(sb_objective *o, sb_ynode root, char *err, size_t err
         double base = 0;
         if (sb_design_get_number(&o->base, key, &base))
             return sb_yerr(kn, ctx, err, errlen, "not a numeric design parameter");
+        if (sb_design_key_is_integer(key))
+            return sb_yerr(kn, ctx, err, errlen,
+                           "an integer parameter cannot be a continuous variable (allowed: a "
+                           "real-valued key; set it under fixed:)");
         var_row row = {0, 0, base};
         unsigned char present[SB_NKEYS(var_keys)];
         st = sb_keytable_apply(vn, &var_table, ctx, &row, present, err, errlen);

@@ -68,6 +68,7 @@ struct sb_objective {
     sb_method method;
     sb_metric_runner runner;
     void *runner_ud;
+    const atomic_int *stop; /* polled by the kernel (sb_objective_set_stop) */
     char *text, *base_text;
     int obj_line, obj_col; /* the objective section, for messages */
 };
