@@ -292,8 +292,6 @@ int sb_cli_campaign(int argc, char **argv)
     o.resume = resume;
     o.force = force;
     o.stop = sb_cli_stop_flag();
-    /* a campaign killed while it renamed its outputs into place leaves NAME.tmp.PID files */
-    if (resume) sb_remove_stale_tmp(dir);
     o.log = (quiet || !isatty(fileno(stderr))) ? NULL : stderr; /* progress on a terminal only */
 #ifdef SABOT_HAVE_MPI
     /* under mpirun / srun: the tasks spread over the ranks, rank 0 writes (mpi_campaign.h) */

@@ -1,5 +1,5 @@
 /* cli_run.c: `sabot run` (one trajectory) and `sabot coeffs` (seated coefficients, paper
- * Table 3). Depends on kernel.h, design.h, fsutil.h, jansson. */
+ * Table 3). Depends on kernel.h, design.h, output.h, core/outset.h (the --out folder), jansson. */
 #include <jansson.h>
 #include <math.h>
 #include <stdio.h>
@@ -7,6 +7,7 @@
 
 #include "cli.h"
 #include "core/fsutil.h"
+#include "core/outset.h"
 #include "sabot/kernel.h"
 #include "sabot/units.h"
 #include "sabot/output.h"
@@ -19,8 +20,9 @@ static void run_usage(FILE *f)
                "                 [--rtol R] [--mach M] [--until-downrange X_M] [--out DIR]\n"
                "                 [--force] [--json]\n"
                "Integrates one petal trajectory and prints its summary. With --out DIR writes\n"
-               "DIR/trajectory.csv and DIR/summary.json (an existing DIR with results needs\n"
-               "--force). Options override the design file's run section.\n");
+               "DIR/trajectory.csv and DIR/summary.json (an existing DIR with results, or with\n"
+               "files sabot did not write, needs --force, which replaces sabot's files only).\n"
+               "Options override the design file's run section. Ctrl-C stops the run.\n");
 }
 
 static void print_summary(const sb_design *d, const sb_result *r)
@@ -143,14 +145,12 @@ int sb_cli_run(int argc, char **argv)
         fprintf(stderr, "sabot run: with the options given: %s\n", err); /* e.g. too many samples */
         return 2;
     }
-    if (out && !force) {
-        char p[1100];
-        sb_path_join(p, sizeof p, out, "summary.json");
-        if (sb_path_exists(p)) {
-            fprintf(stderr, "sabot run: %s: holds results already (use --force to overwrite)\n",
-                    out);
-            return 2;
-        }
+    /* the folder is taken (locked, checked) before the run, so a refusal costs no run */
+    sb_outset *os = NULL;
+    if (out && sb_outset_open(out, "run", force ? SB_OUT_FORCE : SB_OUT_NEW, sb_run_output_names,
+                              NULL, &os, err, sizeof err) != SB_OK) {
+        fprintf(stderr, "sabot run: %s\n", err);
+        return 2;
     }
     sb_result res;
     sb_run_opts ro = {.stop = sb_cli_stop_flag()};
@@ -159,13 +159,17 @@ int sb_cli_run(int argc, char **argv)
         fprintf(stderr, "sabot run: %s: %s%s\n", path, err,
                 rc == SB_ERR_INTERRUPTED ? " (nothing written)" : "");
         sb_result_free(&res);
+        sb_outset_close(os);
         return rc == SB_ERR_INPUT ? 2 : rc == SB_ERR_INTERRUPTED ? 130 : 1;
     }
     int status = 0;
-    if (out && sb_run_write_outputs(&d, &res, out, force, err, sizeof err) != SB_OK) {
+    if (os && (sb_run_write_files(&d, &res, sb_outset_stage(os), err, sizeof err) != SB_OK ||
+               sb_outset_commit(os, err, sizeof err) != SB_OK)) {
+        sb_outset_tell(os, err, sizeof err);
         fprintf(stderr, "sabot run: %s\n", err);
         status = 1;
     }
+    sb_outset_close(os);
     if (status == 0) {
         if (json) {
             char *s = sb_result_summary_text(&d, &res, 0);

@@ -321,7 +321,7 @@ if [ $rc -eq 0 ] && [ -s "$R/summary.json" ] && [ -s "$R/trajectory.csv" ]; then
 sum0=$(cksum <"$R/summary.json")
 "$SABOT" run "$BASE" --until-downrange 0.2 --out "$R" >"$T/stdout" 2>"$T/stderr"
 rc=$?
-if [ $rc -eq 2 ] && [ "$(wc -l <"$T/stderr")" -eq 1 ] && grep -q 'use --force' "$T/stderr" && [ ! -s "$T/stdout" ] && [ "$(cksum <"$R/summary.json")" = "$sum0" ]; then
+if [ $rc -eq 2 ] && [ "$(wc -l <"$T/stderr")" -eq 1 ] && grep -q 'holds the results of an earlier run (allowed: --force' "$T/stderr" && [ ! -s "$T/stdout" ] && [ "$(cksum <"$R/summary.json")" = "$sum0" ]; then
     ok "run --out over results without --force: exit 2, one line, results untouched"
 else bad "run --out over results without --force (exit $rc)"; fi
 "$SABOT" run "$BASE" --until-downrange 0.2 --out "$R" --force >/dev/null 2>"$T/stderr"

@@ -17,11 +17,8 @@ SABOT=${1:?usage: cli_kill.sh SABOT SOURCE_DIR}
 SRC=${2:?usage: cli_kill.sh SABOT SOURCE_DIR}
 T=$(mktemp -d /tmp/sabot-cli-kill.XXXXXX)
 trap 'rm -rf "$T"' EXIT
-pass=0
-fail=0
-ok() { pass=$((pass + 1)); echo "ok   - $1"; }
-bad() { fail=$((fail + 1)); echo "FAIL - $1"; }
-check() { if eval "$2"; then ok "$1"; else bad "$1"; fi; }
+# shellcheck source=tests/testlib.sh
+. "$SRC/tests/testlib.sh"
 NKILL=20
 [ "${SABOT_SANITIZED:-0}" = 1 ] && NKILL=5
 if ! command -v jq >/dev/null; then
@@ -104,6 +101,8 @@ for i in $(seq 0 $((NKILL - 1))); do
     fi
     tmps=$(find "$d" -name '*.tmp.*' | head -1)
     [ -n "$tmps" ] && bad "$what: temporary file left: $tmps"
+    beside=$(ls -A "$T" | grep "^\.k$i\.sabot-")
+    [ -n "$beside" ] && bad "$what: left beside the folder after the resume: $beside"
 done
 # a quarter of the kills must land part-way (at least one under the sanitizers, whose timing
 # differs from the reference run's)
@@ -190,5 +189,4 @@ e=$(elapsed "$t0")
 check "campaign: SIGHUP during an evaluation: exit $rc (130) after $e s, marked interrupted, journal intact" \
     "[ $rc -eq 130 ] && within $e $LIMIT && grep -q ',interrupted,' $T/slowcamp/campaign.csv && jq -c . $T/slowcamp/journal.jsonl >/dev/null"
 
-echo "$pass passed, $fail failed ($NKILL kill points)"
-[ $fail -eq 0 ]
+finish "$NKILL kill points"

@@ -15,10 +15,19 @@ char *sb_result_summary_text(const sb_design *d, const sb_result *res, int prett
 /* trajectory.csv: header row and one row per sample. SB_OK or SB_ERR_IO. */
 int sb_result_write_csv(const sb_result *res, FILE *f);
 
-/* Writes dir/trajectory.csv and dir/summary.json (dir created if needed), each under a
- * temporary name renamed into place. A dir that already holds them is refused (SB_ERR_INPUT)
- * unless force != 0. SB_OK, or an error with the path in err. */
+/* Writes dir/trajectory.csv and dir/summary.json (dir created if needed) as one set that
+ * replaces the folder's earlier outputs all at once (see docs/reliability.md: the folder is
+ * locked while it is written, and a kill leaves the old set or the new one). Refused
+ * (SB_ERR_INPUT): a dir with results of an earlier run unless force != 0, a dir with files
+ * sabot did not write unless force != 0 (they are then left alone), and a dir in use by another
+ * sabot process. SB_OK, or an error with the path in err. */
 int sb_run_write_outputs(const sb_design *d, const sb_result *res, const char *dir, int force,
                          char *err, size_t errlen);
+/* The names sb_run_write_outputs writes (NULL-terminated). */
+extern const char *const sb_run_output_names[];
+/* The two files into an existing folder dir as they are, without the checks and the lock of
+ * sb_run_write_outputs (each written atomically on its own). */
+int sb_run_write_files(const sb_design *d, const sb_result *res, const char *dir, char *err,
+                       size_t errlen);
 
 #endif

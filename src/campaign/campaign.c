@@ -76,13 +76,30 @@ void sb_campaign_opts_default(sb_campaign_opts *o)
 
 int sb_dir_has_results(const char *dir)
 {
-    static const char *const names[] = {"summary.json", "history.csv",     "campaign.csv",
-                                        "pareto.csv",   CAMP_JOURNAL_NAME, NULL};
-    for (size_t i = 0; names[i]; i++) {
-        char p[SB_PATH_MAX + 32];
-        if (sb_path_join(p, sizeof p, dir, names[i]) == SB_OK && sb_path_exists(p)) return 1;
-    }
-    return 0;
+    return sb_outset_dir_has_set(dir);
+}
+
+int camp_outset_open(const sb_campaign *c, const char *dir, const sb_campaign_opts *o,
+                     sb_outset **os, char *err, size_t errlen)
+{
+    static const char *const flat_names[] = {"history.csv", "best.yaml",     "summary.json",
+                                             "pareto.csv",  "baselines.csv", "front-*.yaml",
+                                             NULL};
+    const char **names = calloc(c->n + 3, sizeof *names);
+    if (!names) return sb_fail(err, errlen, SB_ERR_NOMEM, "out of memory");
+    size_t n = 0;
+    names[n++] = "campaign.csv";
+    names[n++] = CAMP_JOURNAL_NAME;
+    for (size_t i = 0; i < c->n; i++)
+        names[n++] = c->studies[i].name;
+    sb_out_mode mode = o->resume ? SB_OUT_RESUME : o->force ? SB_OUT_FORCE : SB_OUT_NEW;
+    const char *cmd = o->flat ? sb_study_kind_name(c->studies[0].kind) : "campaign";
+    /* a journal put into the folder by hand is the campaign's: its header says whose it is */
+    static const char *const journal_name[] = {CAMP_JOURNAL_NAME, NULL};
+    int st =
+        sb_outset_open(dir, cmd, mode, o->flat ? flat_names : names, journal_name, os, err, errlen);
+    free(names);
+    return st;
 }
 
 uint64_t camp_fingerprint(const sb_campaign *c)
@@ -253,17 +270,18 @@ static int run_status(const sb_campaign *c, const sb_campaign_opts *o, int faile
     return SB_OK;
 }
 
+/* Over 60 lines: the folder, the journal, the two phases, the outputs and the commit, each of
+ * which a hook of the MPI run may take over. */
 int camp_run(sb_campaign *c, const char *dir, const sb_campaign_opts *o, const camp_hooks *h,
              char *err, size_t errlen)
 {
     int outputs = !(h && h->no_outputs);
-    if (!h && sb_dir_has_results(dir) && !o->force && !o->resume)
-        return sb_fail(err, errlen, SB_ERR_INPUT,
-                       "%s holds results of an earlier run (allowed: --force to overwrite them%s, "
-                       "or another --out)",
-                       dir, o->journal ? ", --resume to continue it" : "");
-    int st = outputs ? sb_mkdir_p(dir, err, errlen) : SB_OK;
+    sb_outset *os = h ? h->os : NULL, *own = NULL;
+    int st = outputs && !os ? camp_outset_open(c, dir, o, &own, err, errlen) : SB_OK;
     if (st) return st;
+    if (own) os = own;
+    /* outputs into the staging folder; the journal where it outlives a kill (outset.h) */
+    const char *wdir = os ? sb_outset_stage(os) : dir, *jdir = os ? sb_outset_live(os) : dir;
     crun r;
     memset(&r, 0, sizeof r);
     r.c = c;
@@ -277,14 +295,18 @@ int camp_run(sb_campaign *c, const char *dir, const sb_campaign_opts *o, const c
     for (size_t i = 0; i < c->n; i++) /* the kernel stops within a millisecond of a signal */
         sb_objective_set_stop(c->studies[i].obj, o->stop);
     pthread_mutex_init(&r.log_mu, NULL);
-    if (!r.jr && o->journal)
-        st = journal_open(dir, c->name, camp_fingerprint(c), o->resume, &r.jr, err, errlen);
+    if (!r.jr && o->journal) {
+        st = journal_open(jdir, c->name, camp_fingerprint(c), o->resume, &r.jr, err, errlen);
+        if (!st && os) st = sb_outset_keep(os, CAMP_JOURNAL_NAME, err, errlen);
+    }
     if (!st && r.jr && o->resume)
         camp_log(&r, "%s: resuming from %zu journal entries%s", c->name, journal_entries(r.jr),
                  journal_torn(r.jr) ? " (a torn last line was dropped)" : "");
     int failed = 0, interrupted = 0;
     if (!st) st = run_phases(&r, err, errlen);
-    if (!st) st = run_outputs(&r, dir, outputs, &failed, &interrupted, err, errlen);
+    if (!st) st = run_outputs(&r, wdir, outputs, &failed, &interrupted, err, errlen);
+    if (!st && outputs) st = sb_outset_commit(os, err, errlen); /* the new set, all at once */
+    if (st && os) sb_outset_tell(os, err, errlen);
     if (r.jr) {
         if (o->resume)
             camp_log(&r, "%s: %zu evaluations replayed from the journal", c->name,
@@ -292,6 +314,7 @@ int camp_run(sb_campaign *c, const char *dir, const sb_campaign_opts *o, const c
         if (!(h && h->jr)) journal_close(r.jr);
     }
     pthread_mutex_destroy(&r.log_mu);
+    sb_outset_close(own);
     if (st) return st;
     return run_status(c, o, failed, interrupted, err, errlen);
 }

@@ -18,6 +18,7 @@
 #include <stdio.h>
 
 #include "core/fsutil.h"
+#include "core/outset.h"
 #include "core/util.h"
 #include "sabot/campaign.h"
 #include "sabot/optimizer.h"
@@ -134,6 +135,9 @@ typedef struct camp_hooks {
      * caller has made DIR and checked it for results */
     journal *jr;
     int no_outputs; /* compute only: no folder, no file, no result */
+    /* the output folder, opened by the caller (camp_outset_open; borrowed): the outputs go to
+     * its staging folder and are committed; NULL: camp_run opens and closes its own */
+    sb_outset *os;
 } camp_hooks;
 
 /* The state of one sb_campaign_run. */
@@ -150,6 +154,11 @@ typedef struct crun {
 /* campaign.c */
 int camp_run(sb_campaign *c, const char *dir, const sb_campaign_opts *o, const camp_hooks *h,
              char *err, size_t errlen);
+/* The campaign's output folder (core/outset.h): locked, checked for the run's mode (o->resume,
+ * o->force) and the names it writes (campaign.csv, the journal and the studies' folders; a flat
+ * study's files), with its staging folder. */
+int camp_outset_open(const sb_campaign *c, const char *dir, const sb_campaign_opts *o,
+                     sb_outset **os, char *err, size_t errlen);
 uint64_t camp_fingerprint(const sb_campaign *c); /* of the files the campaign was built from */
 void camp_log(crun *r, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
 

@@ -366,7 +366,7 @@ int journal_load(journal *j, const char *path, uint64_t fp, int *fresh, char *er
 {
     *fresh = 1;
     char *text = sb_read_text(path, err, errlen);
-    if (!text) return SB_ERR_IO;
+    if (!text) return SB_ERR_INPUT; /* as every input file: too large, not a file, unreadable */
     size_t len = strlen(text);
     char *last_nl = strrchr(text, '\n');
     size_t whole = last_nl ? (size_t)(last_nl - text) + 1 : 0;

@@ -164,37 +164,38 @@ static int round_run(sb_campaign *c, const sb_campaign_opts *o, journal *j, deal
     return st;
 }
 
-/* Round 3, on rank 0: DIR/journal.jsonl gets the new records (fresh: it is started anew),
- * then the whole campaign runs from j into dir, as a threaded run writes it. */
+/* Round 3, on rank 0: the journal in os's live folder gets the new records (fresh: it is
+ * started anew), then the whole campaign runs from j into os, as a threaded run writes it. */
 static int final_round(sb_campaign *c, const char *dir, const sb_campaign_opts *o, journal *j,
-                       int fresh, char *err, size_t errlen)
+                       int fresh, sb_outset *os, char *err, size_t errlen)
 {
-    char jpath[SB_PATH_MAX + 32];
-    sb_path_join(jpath, sizeof jpath, dir, CAMP_JOURNAL_NAME);
-    int st = sb_mkdir_p(dir, err, errlen);
-    if (!st && o->journal)
+    char jpath[SB_PATH_MAX];
+    int st = sb_path_join(jpath, sizeof jpath, sb_outset_live(os), CAMP_JOURNAL_NAME)
+                 ? sb_path_too_long(err, errlen, dir, SB_PATH_MAX - 16)
+                 : SB_OK;
+    if (!st && o->journal) {
         st = journal_attach(j, jpath, sb_campaign_name(c), camp_fingerprint(c), fresh, err, errlen);
+        if (!st) st = sb_outset_keep(os, CAMP_JOURNAL_NAME, err, errlen);
+    }
     if (st) return st;
     sb_campaign_opts fo = *o;
     fo.resume = 1; /* every evaluation is answered from j */
     fo.journal = 1;
-    camp_hooks h = {.jr = j};
+    camp_hooks h = {.jr = j, .os = os};
     return camp_run(c, dir, &fo, &h, err, errlen);
 }
 
-/* Rank 0: the folder check of sb_campaign_run and, for --resume, DIR/journal.jsonl into j
- * (*fresh = 0 when it holds lines). */
+/* Rank 0: the output folder of sb_campaign_run (locked and checked: core/outset.h) and, for
+ * --resume, its journal into j (*fresh = 0 when it holds lines). */
 static int start_journal(sb_campaign *c, const char *dir, const sb_campaign_opts *o, journal *j,
-                         int *fresh, char *err, size_t errlen)
+                         int *fresh, sb_outset **os, char *err, size_t errlen)
 {
     *fresh = 1;
-    if (sb_dir_has_results(dir) && !o->force && !o->resume)
-        return sb_fail(err, errlen, SB_ERR_INPUT,
-                       "%s holds results of an earlier run (allowed: --force to overwrite "
-                       "them%s, or another --out)",
-                       dir, o->journal ? ", --resume to continue it" : "");
-    char jpath[SB_PATH_MAX + 32];
-    sb_path_join(jpath, sizeof jpath, dir, CAMP_JOURNAL_NAME);
+    int st = camp_outset_open(c, dir, o, os, err, errlen);
+    if (st) return st;
+    char jpath[SB_PATH_MAX];
+    if (sb_path_join(jpath, sizeof jpath, sb_outset_live(*os), CAMP_JOURNAL_NAME))
+        return sb_path_too_long(err, errlen, dir, SB_PATH_MAX - 16);
     if (!o->resume || !sb_path_exists(jpath)) return SB_OK;
     return journal_load(j, jpath, camp_fingerprint(c), fresh, err, errlen);
 }
@@ -212,7 +213,8 @@ int sb_mpi_campaign_run(sb_campaign *c, const char *dir, const sb_campaign_opts 
     int fresh = 1;
     journal *j = journal_new();
     int st = j ? SB_OK : sb_fail(err, errlen, SB_ERR_NOMEM, "out of memory");
-    if (!st && me == 0) st = start_journal(c, dir, o, j, &fresh, err, errlen);
+    sb_outset *os = NULL; /* rank 0's */
+    if (!st && me == 0) st = start_journal(c, dir, o, j, &fresh, &os, err, errlen);
     st = agree(st);
     if (!st) {
         size_t len = 0;
@@ -237,10 +239,11 @@ int sb_mpi_campaign_run(sb_campaign *c, const char *dir, const sb_campaign_opts 
             snprintf(err, errlen, "another MPI rank failed (its message is on stderr)");
     }
     if (!st) { /* every rank is here (st was agreed): rank 0's result for all */
-        if (me == 0) st = final_round(c, dir, o, j, fresh, err, errlen);
+        if (me == 0) st = final_round(c, dir, o, j, fresh, os, err, errlen);
         MPI_Bcast(&st, 1, MPI_INT, 0, MPI_COMM_WORLD);
     }
     journal_close(j);
+    sb_outset_close(os);
     if (!inited) MPI_Finalize();
     return st;
 }

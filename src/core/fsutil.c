@@ -144,44 +144,6 @@ int sb_path_too_long(char *err, size_t errlen, const char *path, size_t max)
                    n > 60 ? "..." : "", n, max);
 }
 
-/* "NAME.tmp.DIGITS" */
-static int is_tmp_name(const char *n)
-{
-    const char *t = strstr(n, ".tmp.");
-    if (!t) return 0;
-    t += 5;
-    if (!*t) return 0;
-    for (; *t; t++)
-        if (!isdigit((unsigned char)*t)) return 0;
-    return 1;
-}
-
-static int remove_tmp_in(const char *dir, int depth)
-{
-    DIR *d = opendir(dir);
-    if (!d) return 0;
-    int n = 0;
-    struct dirent *e;
-    while ((e = readdir(d)) != NULL) {
-        if (!strcmp(e->d_name, ".") || !strcmp(e->d_name, "..")) continue;
-        char p[SB_PATH_MAX + 256];
-        struct stat st;
-        if (sb_path_join(p, sizeof p, dir, e->d_name) != SB_OK || lstat(p, &st) != 0) continue;
-        if (S_ISDIR(st.st_mode)) {
-            if (depth > 0) n += remove_tmp_in(p, depth - 1);
-        } else if (S_ISREG(st.st_mode) && is_tmp_name(e->d_name) && unlink(p) == 0) {
-            n++;
-        }
-    }
-    closedir(d);
-    return n;
-}
-
-int sb_remove_stale_tmp(const char *dir)
-{
-    return remove_tmp_in(dir, 1);
-}
-
 char *sb_read_file(const char *path, size_t max_bytes, size_t *len, char *err, size_t errlen)
 {
     if (len) *len = 0;

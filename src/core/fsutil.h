@@ -33,9 +33,6 @@ void sb_atomic_abort(sb_atomic_file *af);
 int sb_write_all(int fd, const void *buf, size_t len);
 /* Creates dir (and parents) if needed. Returns SB_OK or SB_ERR_IO. */
 int sb_mkdir_p(const char *dir, char *err, size_t errlen);
-/* Removes the temporary files ("NAME.tmp.PID") that a killed writer left in dir and in its
- * direct subfolders: they are never results. Returns the number removed. */
-int sb_remove_stale_tmp(const char *dir);
 /* The largest input file the program reads (design, objective, campaign, journal, CSV). */
 #define SB_INPUT_MAX_BYTES (64L * 1024 * 1024)
 /* Reads a whole regular file into a NUL-terminated buffer the caller frees (*len: its bytes,

@@ -1,7 +1,6 @@
 /* run_output.c: a run's outputs: the summary (JSON, jansson) and the time history (CSV) of
- * sb_run, and the folder `sabot run --out DIR` writes (trajectory.csv and summary.json, each
- * written under a temporary name and renamed into place). Depends on kernel.h, output.h,
- * core/fsutil.h and jansson. */
+ * sb_run, and the folder `sabot run --out DIR` writes (trajectory.csv and summary.json: one set,
+ * core/outset.h). Depends on kernel.h, output.h, core/fsutil.h, core/outset.h and jansson. */
 #include "io/run_output.h"
 
 #include <jansson.h>
@@ -9,6 +8,7 @@
 #include <stdlib.h>
 
 #include "core/fsutil.h"
+#include "core/outset.h"
 #include "sabot/output.h"
 #include "sabot/units.h"
 
@@ -89,24 +89,21 @@ char *sb_result_summary_text(const sb_design *d, const sb_result *res, int prett
     return s;
 }
 
-/* Writes the run's outputs atomically into dir (output.h). */
-int sb_run_write_outputs(const sb_design *d, const sb_result *res, const char *dir, int force,
-                         char *err, size_t errlen)
+const char *const sb_run_output_names[] = {"trajectory.csv", "summary.json", NULL};
+
+int sb_run_write_files(const sb_design *d, const sb_result *res, const char *dir, char *err,
+                       size_t errlen)
 {
     char p_csv[SB_PATH_MAX], p_json[SB_PATH_MAX];
     if (sb_path_join(p_csv, sizeof p_csv, dir, "trajectory.csv") ||
         sb_path_join(p_json, sizeof p_json, dir, "summary.json"))
         return sb_path_too_long(err, errlen, dir, SB_PATH_MAX - 16);
-    if (!force && (sb_path_exists(p_csv) || sb_path_exists(p_json)))
-        return sb_fail(err, errlen, SB_ERR_INPUT,
-                       "%s: holds results already (use --force to overwrite)", dir);
-    int rc = sb_mkdir_p(dir, err, errlen);
-    if (rc) return rc;
     sb_atomic_file a, b;
-    if ((rc = sb_atomic_open(&a, p_csv, err, errlen))) return rc;
+    int rc = sb_atomic_open(&a, p_csv, err, errlen);
+    if (rc) return rc;
     if (sb_result_write_csv(res, a.f) != SB_OK) {
         sb_atomic_abort(&a);
-        return sb_fail(err, errlen, SB_ERR_IO, "%s: write failed", p_csv);
+        return sb_fail(err, errlen, SB_ERR_NOMEM, "%s: cannot write: out of memory", p_csv);
     }
     if ((rc = sb_atomic_open(&b, p_json, err, errlen))) {
         sb_atomic_abort(&a);
@@ -118,7 +115,7 @@ int sb_run_write_outputs(const sb_design *d, const sb_result *res, const char *d
     if (bad) {
         sb_atomic_abort(&a);
         sb_atomic_abort(&b);
-        return sb_fail(err, errlen, SB_ERR_IO, "%s: write failed", p_json);
+        return sb_fail(err, errlen, SB_ERR_NOMEM, "%s: cannot write: out of memory", p_json);
     }
     fputc('\n', b.f);
     if ((rc = sb_atomic_close(&a, err, errlen))) {
@@ -126,4 +123,17 @@ int sb_run_write_outputs(const sb_design *d, const sb_result *res, const char *d
         return rc;
     }
     return sb_atomic_close(&b, err, errlen);
+}
+
+int sb_run_write_outputs(const sb_design *d, const sb_result *res, const char *dir, int force,
+                         char *err, size_t errlen)
+{
+    sb_outset *os = NULL;
+    int rc = sb_outset_open(dir, "run", force ? SB_OUT_FORCE : SB_OUT_NEW, sb_run_output_names,
+                            NULL, &os, err, errlen);
+    if (!rc) rc = sb_run_write_files(d, res, sb_outset_stage(os), err, errlen);
+    if (!rc) rc = sb_outset_commit(os, err, errlen);
+    if (rc) sb_outset_tell(os, err, errlen);
+    sb_outset_close(os);
+    return rc;
 }

@@ -1,0 +1,649 @@
+/* outset.c: output folders owned by one command at a time and replaced whole (see outset.h):
+ * what is sabot's in a folder (what its manifest lists), the lock, the staging folder beside DIR,
+ * the swap, and the removal of what a killed command left. Depends on outset.h, fsutil.h (paths,
+ * the capped reader, atomic files); POSIX flock, nftw, fnmatch, realpath; Linux renameat2. */
+#include "core/outset.h"
+
+#include <dirent.h>
+#include <errno.h>
+#include <fcntl.h>
+#include <fnmatch.h>
+#include <ftw.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/file.h>
+#include <sys/stat.h>
+#include <unistd.h>
+#ifdef __linux__
+#include <sys/syscall.h>
+#endif
+
+#include "core/fsutil.h"
+
+#define EXCHANGE_FLAG (1 << 1) /* RENAME_EXCHANGE of linux/fs.h */
+#define STAGE_TAG ".sabot-new."
+#define OLD_TAG ".sabot-old."
+#define LISTED_MAX 3                   /* entries a refusal names */
+#define MANIFEST_MAX (1024L * 1024)    /* bytes of a manifest read */
+#define ENTRY_PATH (SB_PATH_MAX + 256) /* a folder and one entry name */
+
+/* ---- name lists ---- */
+
+typedef struct strlist {
+    char **v;
+    size_t n, cap;
+} strlist;
+
+static int sl_add(strlist *l, const char *s)
+{
+    if (l->n == l->cap) {
+        size_t cap = l->cap ? 2 * l->cap : 16;
+        char **v = realloc(l->v, cap * sizeof *v);
+        if (!v) return -1;
+        l->v = v;
+        l->cap = cap;
+    }
+    size_t n = strlen(s) + 1;
+    l->v[l->n] = malloc(n);
+    if (!l->v[l->n]) return -1;
+    memcpy(l->v[l->n++], s, n);
+    return 0;
+}
+
+static int sl_has(const strlist *l, const char *s)
+{
+    for (size_t i = 0; i < l->n; i++)
+        if (!strcmp(l->v[i], s)) return 1;
+    return 0;
+}
+
+static void sl_free(strlist *l)
+{
+    for (size_t i = 0; i < l->n; i++)
+        free(l->v[i]);
+    free(l->v);
+    memset(l, 0, sizeof *l);
+}
+
+struct sb_outset {
+    char dir[SB_PATH_MAX];  /* as given, for messages */
+    char real[SB_PATH_MAX]; /* its real path */
+    char parent[SB_PATH_MAX];
+    char base[256];
+    char stage[SB_PATH_MAX];
+    char command[32];
+    sb_out_mode mode;
+    int lock_fd;
+    int created; /* open made DIR */
+    int has_old; /* DIR held a set of sabot's */
+    int committed;
+    strlist keep; /* entries of DIR kept live for the new set */
+};
+
+/* ---- what is sabot's ---- */
+
+/* The manifest, its temporary, the lock. */
+static int is_control(const char *n)
+{
+    return !strncmp(n, SB_OUTSET_MANIFEST, strlen(SB_OUTSET_MANIFEST)) ||
+           !strcmp(n, SB_OUTSET_LOCK);
+}
+
+static int entry_stat(const char *dir, const char *name, struct stat *st)
+{
+    char p[ENTRY_PATH];
+    return sb_path_join(p, sizeof p, dir, name) == SB_OK && lstat(p, st) == 0 ? 0 : -1;
+}
+
+typedef enum { MF_NONE, MF_STAGING, MF_SET } mf_kind;
+
+/* dir's manifest: "set COMMAND" then one entry a line ('#' comments); a staging folder's says
+ * "staging COMMAND" (all of it is sabot's), and so does one without a "set" line (a staging
+ * folder's manifest is written in place, so a kill can leave it short). */
+static mf_kind read_manifest(const char *dir, strlist *names)
+{
+    char p[ENTRY_PATH], e2[256];
+    if (sb_path_join(p, sizeof p, dir, SB_OUTSET_MANIFEST) != SB_OK || !sb_path_exists(p))
+        return MF_NONE;
+    char *text = sb_read_file(p, MANIFEST_MAX, NULL, e2, sizeof e2);
+    if (!text) return MF_NONE;
+    mf_kind kind = MF_STAGING;
+    int first = 1;
+    char *save = NULL;
+    for (char *line = strtok_r(text, "\n", &save); line; line = strtok_r(NULL, "\n", &save)) {
+        if (line[0] == '#' || line[0] == '\0') continue;
+        if (first) {
+            first = 0;
+            kind = !strncmp(line, "set ", 4) ? MF_SET : MF_STAGING;
+            continue;
+        }
+        if (!strchr(line, '/') && strcmp(line, ".") && strcmp(line, "..") && sl_add(names, line))
+            break;
+    }
+    free(text);
+    return kind;
+}
+
+/* The entries of dir but the manifest and the lock: sabot's (its set) and the others. */
+static int classify(const char *dir, strlist *ours, strlist *theirs)
+{
+    strlist listed = {0};
+    mf_kind mf = read_manifest(dir, &listed);
+    DIR *d = opendir(dir);
+    if (!d) {
+        sl_free(&listed);
+        return -1;
+    }
+    int rc = 0;
+    struct dirent *e;
+    while (rc == 0 && (e = readdir(d)) != NULL) {
+        const char *n = e->d_name;
+        if (!strcmp(n, ".") || !strcmp(n, "..") || is_control(n)) continue;
+        int mine = mf == MF_STAGING || (mf == MF_SET && sl_has(&listed, n));
+        rc = sl_add(mine ? ours : theirs, n);
+    }
+    closedir(d);
+    sl_free(&listed);
+    return rc;
+}
+
+int sb_outset_dir_has_set(const char *dir)
+{
+    strlist ours = {0}, theirs = {0};
+    int has = classify(dir, &ours, &theirs) == 0 && ours.n > 0;
+    sl_free(&ours);
+    sl_free(&theirs);
+    return has;
+}
+
+/* ---- trees beside DIR ---- */
+
+static int rm_entry(const char *path, const struct stat *st, int flag, struct FTW *f)
+{
+    (void)st;
+    (void)flag;
+    (void)f;
+    return remove(path) != 0 && errno != ENOENT ? -1 : 0;
+}
+
+static int remove_tree(const char *path)
+{
+    struct stat st;
+    if (lstat(path, &st) != 0) return errno == ENOENT ? 0 : -1;
+    return nftw(path, rm_entry, 16, FTW_DEPTH | FTW_PHYS);
+}
+
+/* A folder of ours beside DIR (a staging folder, or the old set after the swap): what in it is
+ * not sabot's goes back into DIR when DIR lacks it (a file put into DIR during the swap); the
+ * rest is removed. */
+static void retire_tree(const char *tree, const char *dir)
+{
+    strlist ours = {0}, theirs = {0};
+    if (classify(tree, &ours, &theirs) == 0) {
+        for (size_t i = 0; i < theirs.n; i++) {
+            char src[ENTRY_PATH], dst[ENTRY_PATH];
+            if (sb_path_join(src, sizeof src, tree, theirs.v[i]) == SB_OK &&
+                sb_path_join(dst, sizeof dst, dir, theirs.v[i]) == SB_OK && !sb_path_exists(dst))
+                rename(src, dst);
+        }
+    }
+    sl_free(&ours);
+    sl_free(&theirs);
+    remove_tree(tree);
+}
+
+/* 1 when entry name of the parent is ".BASE" + tag + digits. */
+static int is_beside(const char *name, const char *base, const char *tag)
+{
+    size_t nb = strlen(base), nt = strlen(tag);
+    if (name[0] != '.' || strncmp(name + 1, base, nb) || strncmp(name + 1 + nb, tag, nt)) return 0;
+    const char *d = name + 1 + nb + nt;
+    if (!*d) return 0;
+    for (; *d; d++)
+        if (*d < '0' || *d > '9') return 0;
+    return 1;
+}
+
+/* Calls fn on each folder beside DIR that a command left (tag: STAGE_TAG or OLD_TAG); fn
+ * returns non-zero to stop. */
+static void each_beside(const char *parent, const char *base, const char *tag,
+                        int (*fn)(const char *path, void *ud), void *ud)
+{
+    DIR *d = opendir(parent);
+    if (!d) return;
+    struct dirent *e;
+    while ((e = readdir(d)) != NULL) {
+        char p[ENTRY_PATH];
+        if (is_beside(e->d_name, base, tag) && sb_path_join(p, sizeof p, parent, e->d_name) == 0 &&
+            fn(p, ud))
+            break;
+    }
+    closedir(d);
+}
+
+/* The temporary of DIR's manifest that a command killed while it wrote it left. */
+static void remove_manifest_tmp(const char *dir)
+{
+    DIR *d = opendir(dir);
+    if (!d) return;
+    struct dirent *e;
+    size_t n = strlen(SB_OUTSET_MANIFEST ".tmp.");
+    while ((e = readdir(d)) != NULL) {
+        char p[ENTRY_PATH];
+        if (!strncmp(e->d_name, SB_OUTSET_MANIFEST ".tmp.", n) && e->d_name[n] &&
+            strspn(e->d_name + n, "0123456789") == strlen(e->d_name + n) &&
+            sb_path_join(p, sizeof p, dir, e->d_name) == SB_OK)
+            unlink(p);
+    }
+    closedir(d);
+}
+
+static int retire_cb(const char *path, void *ud)
+{
+    retire_tree(path, ud);
+    return 0;
+}
+
+/* DIR is missing and a two-rename swap was cut between its renames: the old set back. */
+static int restore_cb(const char *path, void *ud)
+{
+    return rename(path, ud) == 0;
+}
+
+/* ---- the swap ---- */
+
+/* .BASE.TAG.PID beside path (path has no trailing '/'). */
+static int beside_path(char *buf, size_t len, const char *path, const char *tag)
+{
+    const char *slash = strrchr(path, '/');
+    int w = slash ? snprintf(buf, len, "%.*s/.%s%s%ld", (int)(slash - path), path, slash + 1, tag,
+                             (long)getpid())
+                  : snprintf(buf, len, ".%s%s%ld", path, tag, (long)getpid());
+    return w >= 0 && (size_t)w < len ? SB_OK : SB_ERR_INPUT;
+}
+
+int sb_outset_swap(const char *a, const char *b, int exchange, char *old, size_t oldlen, char *err,
+                   size_t errlen)
+{
+#ifdef SYS_renameat2
+    if (exchange) {
+        if (syscall(SYS_renameat2, AT_FDCWD, b, AT_FDCWD, a, EXCHANGE_FLAG) == 0)
+            return sb_path_copy(old, oldlen, b);
+        if (errno != EINVAL && errno != ENOSYS && errno != ENOTSUP)
+            return sb_fail(err, errlen, SB_ERR_IO, "%s: cannot put the new outputs in place: %s", a,
+                           strerror(errno));
+    }
+#else
+    (void)exchange;
+#endif
+    if (beside_path(old, oldlen, a, OLD_TAG) != SB_OK)
+        return sb_path_too_long(err, errlen, a, oldlen - 32);
+    if (rename(a, old) != 0)
+        return sb_fail(err, errlen, SB_ERR_IO, "%s: cannot move the old outputs aside: %s", a,
+                       strerror(errno));
+    if (rename(b, a) != 0) {
+        int e = errno;
+        rename(old, a);
+        return sb_fail(err, errlen, SB_ERR_IO, "%s: cannot put the new outputs in place: %s", a,
+                       strerror(e));
+    }
+    return SB_OK;
+}
+
+/* ---- opening ---- */
+
+static void fsync_dir(const char *path)
+{
+    int fd = open(path, O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+    if (fd < 0) return;
+    fsync(fd);
+    close(fd);
+}
+
+/* The folder's real path, parent and name: restored first if a cut swap left it missing, made
+ * (with its parents) if missing; not the current folder or one that holds it (the swap would
+ * move the process's and its shell's folder away). */
+static int locate(sb_outset *o, char *err, size_t errlen)
+{
+    struct stat st;
+    if (stat(o->dir, &st) != 0) {
+        char lex[SB_PATH_MAX], up[SB_PATH_MAX];
+        sb_path_copy(lex, sizeof lex, o->dir);
+        for (size_t n = strlen(lex); n > 1 && lex[n - 1] == '/'; n--)
+            lex[n - 1] = '\0';
+        sb_dirname(lex, up, sizeof up);
+        const char *slash = strrchr(lex, '/');
+        each_beside(up, slash ? slash + 1 : lex, OLD_TAG, restore_cb, lex);
+        o->created = stat(o->dir, &st) != 0;
+    }
+    int rc = sb_mkdir_p(o->dir, err, errlen);
+    if (rc) return rc;
+    if (!realpath(o->dir, o->real))
+        return sb_fail(err, errlen, SB_ERR_IO, "%s: cannot resolve: %s", o->dir, strerror(errno));
+    const char *slash = strrchr(o->real, '/');
+    if (!slash || !slash[1] || strlen(slash + 1) >= sizeof o->base - 32)
+        return sb_fail(err, errlen, SB_ERR_INPUT,
+                       "%s: cannot hold outputs (allowed: a folder below /)", o->dir);
+    snprintf(o->base, sizeof o->base, "%s", slash + 1);
+    snprintf(o->parent, sizeof o->parent, "%.*s", slash == o->real ? 1 : (int)(slash - o->real),
+             o->real);
+    char cwd[SB_PATH_MAX];
+    size_t n = strlen(o->real);
+    if (getcwd(cwd, sizeof cwd) && !strncmp(cwd, o->real, n) && (cwd[n] == '\0' || cwd[n] == '/'))
+        return sb_fail(err, errlen, SB_ERR_INPUT,
+                       "%s is the current folder or holds it: its outputs are replaced as a whole "
+                       "folder (allowed: a folder below the current one, e.g. --out results)",
+                       o->dir);
+    return SB_OK;
+}
+
+static int take_lock(sb_outset *o, char *err, size_t errlen)
+{
+    char p[ENTRY_PATH];
+    if (sb_path_join(p, sizeof p, o->real, SB_OUTSET_LOCK))
+        return sb_path_too_long(err, errlen, o->real, SB_PATH_MAX - 16);
+    int fd = open(p, O_RDWR | O_CREAT | O_CLOEXEC, 0666);
+    if (fd < 0) return sb_fail(err, errlen, SB_ERR_IO, "%s: cannot lock: %s", p, strerror(errno));
+    if (flock(fd, LOCK_EX | LOCK_NB) != 0) {
+        int e = errno;
+        char pid[32] = "";
+        ssize_t r = pread(fd, pid, sizeof pid - 1, 0);
+        pid[r > 0 ? r : 0] = '\0';
+        pid[strcspn(pid, "\n")] = '\0';
+        close(fd);
+        if (e == EWOULDBLOCK)
+            return sb_fail(err, errlen, SB_ERR_INPUT,
+                           "%s is in use by another sabot process (pid %s) (allowed: wait for it "
+                           "to end, or another --out)",
+                           o->dir, pid[0] ? pid : "unknown");
+        return sb_fail(err, errlen, SB_ERR_IO, "%s: cannot lock: %s", p, strerror(e));
+    }
+    char pid[32];
+    int w = snprintf(pid, sizeof pid, "%ld\n", (long)getpid());
+    int noted = ftruncate(fd, 0) == 0 && pwrite(fd, pid, (size_t)w, 0) == w;
+    (void)noted; /* the pid is for the messages of others only */
+    o->lock_fd = fd;
+    return SB_OK;
+}
+
+/* "'a', 'b', 'c' and 2 more" */
+static void list_names(char *buf, size_t len, const strlist *l)
+{
+    size_t k = 0;
+    buf[0] = '\0';
+    for (size_t i = 0; i < l->n && i < LISTED_MAX; i++) {
+        int w = snprintf(buf + k, len - k, "%s'%s'", i ? ", " : "", l->v[i]);
+        if (w < 0 || (size_t)w >= len - k) return;
+        k += (size_t)w;
+    }
+    if (l->n > LISTED_MAX) snprintf(buf + k, len - k, " and %zu more", l->n - LISTED_MAX);
+}
+
+static int matches(const char *name, const char *const *names)
+{
+    for (size_t i = 0; names && names[i]; i++)
+        if (fnmatch(names[i], name, 0) == 0) return 1;
+    return 0;
+}
+
+/* Moves the entries of theirs that match a pattern of adopt into ours. */
+static int adopt_names(strlist *ours, strlist *theirs, const char *const *adopt)
+{
+    for (size_t i = 0; i < theirs->n;) {
+        if (!matches(theirs->v[i], adopt)) {
+            i++;
+            continue;
+        }
+        if (sl_add(ours, theirs->v[i])) return -1;
+        free(theirs->v[i]);
+        theirs->v[i] = theirs->v[--theirs->n];
+    }
+    return 0;
+}
+
+/* The rules of outset.h on what DIR holds. */
+static int check_entries(sb_outset *o, const char *const *names, const char *const *adopt,
+                         char *err, size_t errlen)
+{
+    strlist ours = {0}, theirs = {0};
+    if (classify(o->real, &ours, &theirs) != 0 ||
+        (o->mode == SB_OUT_RESUME && adopt_names(&ours, &theirs, adopt) != 0)) {
+        sl_free(&ours);
+        sl_free(&theirs);
+        return sb_fail(err, errlen, SB_ERR_IO, "%s: cannot read: %s", o->dir, strerror(errno));
+    }
+    o->has_old = ours.n > 0;
+    int rc = SB_OK;
+    char list[512];
+    if (o->mode == SB_OUT_NEW && ours.n) {
+        rc = sb_fail(err, errlen, SB_ERR_INPUT,
+                     "%s holds the results of an earlier run (allowed: --force to replace "
+                     "them%s, or another --out)",
+                     o->dir, !strcmp(o->command, "campaign") ? ", --resume to continue it" : "");
+    } else if (o->mode == SB_OUT_NEW && theirs.n) {
+        list_names(list, sizeof list, &theirs);
+        rc = sb_fail(err, errlen, SB_ERR_INPUT,
+                     "%s holds files that sabot did not write: %s (allowed: --force to write "
+                     "beside them, leaving them alone, or another --out)",
+                     o->dir, list);
+    }
+    for (size_t i = 0; rc == SB_OK && i < theirs.n; i++) {
+        struct stat st;
+        if (entry_stat(o->real, theirs.v[i], &st) == 0 && S_ISDIR(st.st_mode))
+            rc = sb_fail(err, errlen, SB_ERR_INPUT,
+                         "%s/%s: a folder that sabot did not write: the new outputs cannot carry "
+                         "it over (allowed: move it away, or another --out)",
+                         o->dir, theirs.v[i]);
+        else if (matches(theirs.v[i], names))
+            rc = sb_fail(err, errlen, SB_ERR_INPUT,
+                         "%s/%s: not sabot's (the folder's %s does not list it), and --force "
+                         "replaces sabot's own files only (allowed: move it away, or another "
+                         "--out)",
+                         o->dir, theirs.v[i], SB_OUTSET_MANIFEST);
+    }
+    sl_free(&ours);
+    sl_free(&theirs);
+    return rc;
+}
+
+/* The manifest of a set at dir, written atomically. */
+static int write_manifest(const char *dir, const char *command, const strlist *set, char *err,
+                          size_t errlen)
+{
+    char p[ENTRY_PATH];
+    if (sb_path_join(p, sizeof p, dir, SB_OUTSET_MANIFEST))
+        return sb_path_too_long(err, errlen, dir, SB_PATH_MAX - 16);
+    sb_atomic_file af;
+    int rc = sb_atomic_open(&af, p, err, errlen);
+    if (rc) return rc;
+    fprintf(af.f,
+            "# The outputs of `sabot %s`, replaced as one set. Anything else in this folder is\n"
+            "# not sabot's and is left alone.\nset %s\n",
+            command, command);
+    for (size_t i = 0; i < set->n; i++)
+        fprintf(af.f, "%s\n", set->v[i]);
+    return sb_atomic_close(&af, err, errlen);
+}
+
+static int make_stage(sb_outset *o, char *err, size_t errlen)
+{
+    if (beside_path(o->stage, sizeof o->stage, o->real, STAGE_TAG) != SB_OK)
+        return sb_path_too_long(err, errlen, o->real, SB_PATH_MAX - 64);
+    remove_tree(o->stage);
+    struct stat st;
+    if (mkdir(o->stage, 0777) != 0) {
+        int e = errno;
+        o->stage[0] = '\0';
+        return sb_fail(err, errlen, SB_ERR_IO,
+                       "%s: cannot make the staging folder beside it: %s (allowed: a folder whose "
+                       "parent is writable)",
+                       o->dir, strerror(e));
+    }
+    if (stat(o->real, &st) == 0) chmod(o->stage, st.st_mode & 07777); /* DIR's mode stays */
+    /* in place, first of all: whatever a kill leaves of it marks the folder as all sabot's */
+    char p[ENTRY_PATH], text[128];
+    int fd = -1, w = snprintf(text, sizeof text, "# staging folder of sabot %s\nstaging %s\n",
+                              o->command, o->command);
+    if (sb_path_join(p, sizeof p, o->stage, SB_OUTSET_MANIFEST) == SB_OK)
+        fd = open(p, O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+    int bad = fd < 0 || sb_write_all(fd, text, (size_t)w) != 0;
+    if (fd >= 0 && close(fd) != 0) bad = 1;
+    if (bad) return sb_fail(err, errlen, SB_ERR_IO, "%s: cannot write: %s", p, strerror(errno));
+    return SB_OK;
+}
+
+int sb_outset_open(const char *dir, const char *command, sb_out_mode mode, const char *const *names,
+                   const char *const *adopt, sb_outset **out, char *err, size_t errlen)
+{
+    *out = NULL;
+    sb_outset *o = calloc(1, sizeof *o);
+    if (!o) return sb_fail(err, errlen, SB_ERR_NOMEM, "out of memory");
+    o->lock_fd = -1;
+    o->mode = mode;
+    snprintf(o->command, sizeof o->command, "%s", command);
+    int rc = sb_path_copy(o->dir, sizeof o->dir, dir) != SB_OK
+                 ? sb_path_too_long(err, errlen, dir, SB_PATH_MAX - 1)
+                 : locate(o, err, errlen);
+    if (!rc) rc = take_lock(o, err, errlen);
+    if (!rc) remove_manifest_tmp(o->real);
+    if (!rc) each_beside(o->parent, o->base, STAGE_TAG, retire_cb, o->real);
+    if (!rc) each_beside(o->parent, o->base, OLD_TAG, retire_cb, o->real);
+    if (!rc) rc = check_entries(o, names, adopt, err, errlen);
+    if (!rc) rc = make_stage(o, err, errlen);
+    if (rc) {
+        sb_outset_close(o);
+        return rc;
+    }
+    *out = o;
+    return SB_OK;
+}
+
+const char *sb_outset_stage(const sb_outset *o)
+{
+    return o->stage;
+}
+
+const char *sb_outset_live(const sb_outset *o)
+{
+    return o->mode == SB_OUT_FORCE && o->has_old ? o->stage : o->real;
+}
+
+int sb_outset_keep(sb_outset *o, const char *name, char *err, size_t errlen)
+{
+    if (sb_outset_live(o) == o->stage || sl_has(&o->keep, name)) return SB_OK;
+    strlist listed = {0};
+    int rc = sl_add(&o->keep, name) ? sb_fail(err, errlen, SB_ERR_NOMEM, "out of memory") : SB_OK;
+    /* DIR's own manifest lists it, so that after a kill the next command knows it for sabot's
+     * (DIR holds no other set: live is DIR only then, or when resuming one that lists it) */
+    if (!rc && read_manifest(o->real, &listed) != MF_SET) sl_free(&listed);
+    if (!rc && !sl_has(&listed, name)) {
+        rc = sl_add(&listed, name) ? sb_fail(err, errlen, SB_ERR_NOMEM, "out of memory") : SB_OK;
+        if (!rc) rc = write_manifest(o->real, o->command, &listed, err, errlen);
+    }
+    sl_free(&listed);
+    return rc;
+}
+
+void sb_outset_tell(const sb_outset *o, char *msg, size_t len)
+{
+    if (!o || !o->stage[0]) return;
+    size_t ns = strlen(o->stage), nd = strlen(o->dir);
+    char out[4096];
+    size_t k = 0;
+    for (const char *p = msg; *p && k + 1 < sizeof out;) {
+        if (!strncmp(p, o->stage, ns) && k + nd < sizeof out) {
+            memcpy(out + k, o->dir, nd);
+            k += nd;
+            p += ns;
+        } else {
+            out[k++] = *p++;
+        }
+    }
+    out[k] = '\0';
+    snprintf(msg, len, "%s", out);
+}
+
+/* ---- the commit ---- */
+
+/* Hard-links DIR's entry name into the staging folder (gone meanwhile: nothing to keep). */
+static int link_in(const sb_outset *o, const char *name, char *err, size_t errlen)
+{
+    char src[ENTRY_PATH], dst[ENTRY_PATH];
+    if (sb_path_join(src, sizeof src, o->real, name) ||
+        sb_path_join(dst, sizeof dst, o->stage, name))
+        return sb_path_too_long(err, errlen, o->real, SB_PATH_MAX - 1);
+    if (link(src, dst) == 0 || errno == ENOENT) return SB_OK;
+    return sb_fail(err, errlen, SB_ERR_IO,
+                   "%s/%s: cannot keep it beside the new outputs: %s (the old outputs stay)",
+                   o->dir, name, strerror(errno));
+}
+
+/* The set: what was staged and what is kept live. */
+static int staged_set(const sb_outset *o, strlist *set)
+{
+    strlist theirs = {0};
+    int rc = classify(o->stage, set, &theirs);
+    sl_free(&theirs);
+    for (size_t i = 0; rc == 0 && i < o->keep.n; i++)
+        if (!sl_has(set, o->keep.v[i])) rc = sl_add(set, o->keep.v[i]);
+    return rc;
+}
+
+int sb_outset_commit(sb_outset *o, char *err, size_t errlen)
+{
+    if (o->committed || !o->stage[0])
+        return sb_fail(err, errlen, SB_ERR_IO, "%s: no outputs to commit", o->dir);
+    strlist set = {0}, ours = {0}, theirs = {0};
+    int rc = staged_set(o, &set) || classify(o->real, &ours, &theirs)
+                 ? sb_fail(err, errlen, SB_ERR_IO, "%s: cannot read: %s", o->dir, strerror(errno))
+                 : SB_OK;
+    if (!rc) rc = write_manifest(o->stage, o->command, &set, err, errlen);
+    for (size_t i = 0; !rc && i < theirs.n; i++)
+        rc = link_in(o, theirs.v[i], err, errlen);
+    for (size_t i = 0; !rc && i < o->keep.n; i++)
+        rc = link_in(o, o->keep.v[i], err, errlen);
+    if (!rc) rc = link_in(o, SB_OUTSET_LOCK, err, errlen);
+    char old[SB_PATH_MAX + 64];
+    if (!rc) {
+        fsync_dir(o->stage);
+        rc = sb_outset_swap(o->real, o->stage, 1, old, sizeof old, err, errlen);
+    }
+    if (!rc) {
+        o->committed = 1;
+        retire_tree(old, o->real);
+        fsync_dir(o->parent);
+    }
+    sl_free(&set);
+    sl_free(&ours);
+    sl_free(&theirs);
+    return rc;
+}
+
+/* DIR holds nothing but the lock. */
+static int only_lock(const char *dir)
+{
+    DIR *d = opendir(dir);
+    if (!d) return 0;
+    int other = 0;
+    struct dirent *e;
+    while ((e = readdir(d)) != NULL)
+        if (strcmp(e->d_name, ".") && strcmp(e->d_name, "..") && strcmp(e->d_name, SB_OUTSET_LOCK))
+            other = 1;
+    closedir(d);
+    return !other;
+}
+
+void sb_outset_close(sb_outset *o)
+{
+    if (!o) return;
+    if (!o->committed && o->stage[0]) remove_tree(o->stage);
+    if (o->created && !o->committed && o->real[0] && only_lock(o->real)) {
+        char p[ENTRY_PATH];
+        if (sb_path_join(p, sizeof p, o->real, SB_OUTSET_LOCK) == SB_OK) unlink(p);
+        rmdir(o->real);
+    }
+    if (o->lock_fd >= 0) close(o->lock_fd);
+    sl_free(&o->keep);
+    free(o);
+}

@@ -1,0 +1,196 @@
+/* test_outset.c: output folders (core/outset.h) below the command line: the folder swap with
+ * and without RENAME_EXCHANGE (the fallback of file systems that lack it), the restore of a
+ * folder that a kill between the fallback's two renames left missing, the manifest a kept
+ * journal gets, the one-set-at-a-time rule, and messages that name the folder, not the staging
+ * folder. cli_outputs.sh drives the same through the program, with kills injected. */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <cmocka.h>
+
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include "core/fsutil.h"
+#include "core/outset.h"
+
+static char root[256];
+
+static int setup(void **state)
+{
+    (void)state;
+    snprintf(root, sizeof root, "/tmp/sabot-test-outset-XXXXXX");
+    return mkdtemp(root) ? 0 : -1;
+}
+
+static int teardown(void **state)
+{
+    (void)state;
+    char cmd[300];
+    snprintf(cmd, sizeof cmd, "rm -rf '%s'", root);
+    return system(cmd) == 0 ? 0 : -1;
+}
+
+static void put(const char *dir, const char *name, const char *text)
+{
+    char p[600];
+    snprintf(p, sizeof p, "%s/%s", dir, name);
+    FILE *f = fopen(p, "w");
+    assert_non_null(f);
+    fputs(text, f);
+    assert_int_equal(fclose(f), 0);
+}
+
+/* The first line of dir/name, or "" when it cannot be read. */
+static const char *got(const char *dir, const char *name)
+{
+    static char line[256];
+    char p[600];
+    snprintf(p, sizeof p, "%s/%s", dir, name);
+    line[0] = '\0';
+    FILE *f = fopen(p, "r");
+    if (f) {
+        if (!fgets(line, sizeof line, f)) line[0] = '\0';
+        fclose(f);
+    }
+    line[strcspn(line, "\n")] = '\0';
+    return line;
+}
+
+static void path_of(char *buf, size_t len, const char *name)
+{
+    snprintf(buf, len, "%s/%s", root, name);
+}
+
+/* Both forms of the swap put b's content at a, and say where a's went. */
+static void test_swap_with_and_without_exchange(void **state)
+{
+    (void)state;
+    for (int exchange = 1; exchange >= 0; exchange--) {
+        char a[300], b[300], old[400], err[512];
+        path_of(a, sizeof a, exchange ? "a1" : "a0");
+        path_of(b, sizeof b, exchange ? "b1" : "b0");
+        assert_int_equal(mkdir(a, 0777), 0);
+        assert_int_equal(mkdir(b, 0777), 0);
+        put(a, "f", "old\n");
+        put(b, "f", "new\n");
+        assert_int_equal(sb_outset_swap(a, b, exchange, old, sizeof old, err, sizeof err), SB_OK);
+        assert_string_equal(got(a, "f"), "new");
+        assert_string_equal(got(old, "f"), "old");
+        if (exchange)
+            assert_string_equal(old, b);
+        else
+            assert_non_null(strstr(old, "/.a0.sabot-old."));
+    }
+}
+
+/* A kill between the fallback's two renames leaves DIR missing and its set beside it: the
+ * next open on DIR puts it back before anything else. */
+static void test_open_restores_a_folder_a_cut_swap_left_missing(void **state)
+{
+    (void)state;
+    char d[300], aside[400], err[512];
+    path_of(d, sizeof d, "cut");
+    snprintf(aside, sizeof aside, "%s/.cut.sabot-old.12345", root);
+    assert_int_equal(mkdir(aside, 0777), 0);
+    put(aside, SB_OUTSET_MANIFEST, "set run\ntrajectory.csv\n");
+    put(aside, "trajectory.csv", "the old run\n");
+    sb_outset *o = NULL;
+    /* without force: the restored folder holds a set, so a new run is refused */
+    assert_int_equal(sb_outset_open(d, "run", SB_OUT_NEW, NULL, NULL, &o, err, sizeof err),
+                     SB_ERR_INPUT);
+    assert_null(o);
+    assert_non_null(strstr(err, "holds the results of an earlier run"));
+    assert_string_equal(got(d, "trajectory.csv"), "the old run");
+    struct stat st;
+    assert_int_not_equal(stat(aside, &st), 0);
+}
+
+/* A journal kept live in DIR is listed in DIR's manifest at once (a kill then leaves it as
+ * sabot's), and it belongs to the committed set. */
+static void test_a_kept_file_is_listed_at_once_and_committed(void **state)
+{
+    (void)state;
+    char d[300], err[512];
+    path_of(d, sizeof d, "keep");
+    sb_outset *o = NULL;
+    const char *const names[] = {"campaign.csv", "journal.jsonl", NULL};
+    assert_int_equal(sb_outset_open(d, "campaign", SB_OUT_NEW, names, NULL, &o, err, sizeof err),
+                     SB_OK);
+    /* no earlier set: the journal lives in DIR itself, not in the staging folder */
+    assert_true(sb_outset_live(o) != sb_outset_stage(o));
+    put(d, "journal.jsonl", "{\"journal\": 1}\n");
+    assert_int_equal(sb_outset_keep(o, "journal.jsonl", err, sizeof err), SB_OK);
+    assert_int_equal(sb_outset_dir_has_set(d), 1); /* the journal is sabot's from now on */
+    put(sb_outset_stage(o), "campaign.csv", "study\n");
+    assert_int_equal(sb_outset_commit(o, err, sizeof err), SB_OK);
+    sb_outset_close(o);
+    assert_string_equal(got(d, "campaign.csv"), "study");
+    assert_string_equal(got(d, "journal.jsonl"), "{\"journal\": 1}");
+    char man[600];
+    snprintf(man, sizeof man, "%s/%s", d, SB_OUTSET_MANIFEST);
+    char e2[256];
+    char *text = sb_read_file(man, 1 << 16, NULL, e2, sizeof e2);
+    assert_non_null(text);
+    assert_non_null(strstr(text, "\nset campaign\n"));
+    assert_non_null(strstr(text, "\ncampaign.csv\n"));
+    assert_non_null(strstr(text, "\njournal.jsonl\n"));
+    free(text);
+}
+
+/* One open at a time per folder; closing frees it; a folder open created and left empty goes
+ * away at close. */
+static void test_one_open_at_a_time_and_close_tidies(void **state)
+{
+    (void)state;
+    char d[300], err[512];
+    path_of(d, sizeof d, "busy");
+    sb_outset *a = NULL, *b = NULL;
+    assert_int_equal(sb_outset_open(d, "run", SB_OUT_NEW, NULL, NULL, &a, err, sizeof err), SB_OK);
+    /* flock locks are per open file: a second open in the same process is refused too */
+    assert_int_equal(sb_outset_open(d, "run", SB_OUT_FORCE, NULL, NULL, &b, err, sizeof err),
+                     SB_ERR_INPUT);
+    char want[64];
+    snprintf(want, sizeof want, "in use by another sabot process (pid %ld)", (long)getpid());
+    assert_non_null(strstr(err, want));
+    sb_outset_close(a);
+    struct stat st;
+    assert_int_not_equal(stat(d, &st), 0); /* made by open, nothing committed: removed */
+    assert_int_equal(sb_outset_open(d, "run", SB_OUT_NEW, NULL, NULL, &b, err, sizeof err), SB_OK);
+    sb_outset_close(b);
+}
+
+/* A message about a staged file names the file in DIR. */
+static void test_messages_name_the_folder_not_the_staging_folder(void **state)
+{
+    (void)state;
+    char d[300], err[512], msg[1024];
+    path_of(d, sizeof d, "tell");
+    sb_outset *o = NULL;
+    assert_int_equal(sb_outset_open(d, "run", SB_OUT_NEW, NULL, NULL, &o, err, sizeof err), SB_OK);
+    snprintf(msg, sizeof msg, "%s/trajectory.csv: cannot write: File too large",
+             sb_outset_stage(o));
+    sb_outset_tell(o, msg, sizeof msg);
+    char want[600];
+    snprintf(want, sizeof want, "%s/trajectory.csv: cannot write: File too large", d);
+    assert_string_equal(msg, want);
+    sb_outset_close(o);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test_setup_teardown(test_swap_with_and_without_exchange, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_open_restores_a_folder_a_cut_swap_left_missing, setup,
+                                        teardown),
+        cmocka_unit_test_setup_teardown(test_a_kept_file_is_listed_at_once_and_committed, setup,
+                                        teardown),
+        cmocka_unit_test_setup_teardown(test_one_open_at_a_time_and_close_tidies, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_messages_name_the_folder_not_the_staging_folder, setup,
+                                        teardown),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}

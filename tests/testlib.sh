@@ -1,0 +1,13 @@
+# testlib.sh: what the cli_*.sh scripts share (sourced, not a test itself): the pass and fail
+# counters, ok / bad / check, and the closing line with the exit status.
+# check WHAT CONDITION: CONDITION is eval'd; WHAT is printed with ok or FAIL.
+pass=0
+fail=0
+ok() { pass=$((pass + 1)); echo "ok   - $1"; }
+bad() { fail=$((fail + 1)); echo "FAIL - $1"; }
+check() { if eval "$2"; then ok "$1"; else bad "$1"; fi; }
+# finish [NOTE]: "N passed, M failed (NOTE)" and the script's exit status
+finish() {
+    echo "$pass passed, $fail failed${1:+ ($1)}"
+    [ $fail -eq 0 ]
+}
