@@ -1,0 +1,2 @@
+name: &n alias
+geometry: {projectile_radius_mm: 4, bore_radius_mm: *n}
