@@ -8,6 +8,7 @@
 #include "cli.h"
 #include "core/fsutil.h"
 #include "core/outset.h"
+#include "core/yamlutil.h"
 #include "sabot/kernel.h"
 #include "sabot/units.h"
 #include "sabot/output.h"
@@ -57,6 +58,66 @@ static void print_summary(const sb_design *d, const sb_result *r)
                r->peak_contact_force);
     printf("solver                 %ld steps, %ld RHS evaluations, %ld events, %.4f s\n", r->steps,
            r->rhs_evals, r->events, r->wall_time);
+}
+
+/* Events in one run beyond which a limit that stopped it counts as chattering. */
+#define CHATTER_EVENTS 1000
+
+/* A run the kernel could not finish, as an error of the design file: the field most likely
+ * responsible (located where the file sets it, else at its section), the reason and what is
+ * allowed. Returns the exit status: 2 when the design's own setting is at fault (a step limit
+ * too low for the run), 1 otherwise (the wall-time budget, which a faster machine may meet,
+ * chattering, a solver failure). */
+static int kernel_failure(const sb_design *d, const sb_result *res, const char *path,
+                          const char *why)
+{
+    static const struct {
+        const char *phrase, *field, *allowed;
+        int input;
+    } hints[] = {
+        {"RK4 step limit", "run.rk4_step_s",
+         "a larger run.rk4_step_s or run.max_steps (at most 1e8), or a shorter "
+         "run.until_downrange_m",
+         1},
+        {"step limit (run.max_steps", "run.max_steps",
+         "a larger run.max_steps (at most 1e8), or a shorter run.until_downrange_m", 1},
+        {"wall-time budget", "run.max_wall_s",
+         "a larger run.max_wall_s (at most 86400 s), or a shorter run.until_downrange_m", 0},
+    };
+    const char *field = "run", *allowed = "a design the kernel can integrate; see the reason";
+    int input = 0;
+    /* a limit reached after this many events is chattering: more steps would not help */
+    if (strstr(why, "event limit") || res->events >= CHATTER_EVENTS) {
+        if (d->model.venting == SB_VENT_NONE) {
+            field = "model.gap_venting";
+            allowed = "lateral; a sealed gap chatters at the heel of some petals (docs/model.md)";
+        }
+    } else {
+        for (size_t i = 0; i < sizeof hints / sizeof hints[0]; i++) {
+            if (!strstr(why, hints[i].phrase)) continue;
+            field = hints[i].field;
+            allowed = hints[i].allowed;
+            input = hints[i].input;
+            break;
+        }
+    }
+    char e2[256];
+    sb_yaml_doc *doc = NULL;
+    int line = 0, col = 0;
+    if (sb_yaml_load_file(path, &doc, e2, sizeof e2) == SB_OK) {
+        sb_ynode n = sb_ymap_get_path(sb_yaml_root(doc), field, NULL);
+        line = sb_ynode_line(n);
+        col = sb_ynode_col(n);
+    }
+    sb_yaml_free(doc);
+    if (line > 0)
+        fprintf(stderr,
+                "%s:%d:%d: error: %s: the kernel could not finish the run: %s (allowed: %s)\n",
+                path, line, col, field, why, allowed);
+    else
+        fprintf(stderr, "%s: error: %s: the kernel could not finish the run: %s (allowed: %s)\n",
+                path, field, why, allowed);
+    return input ? 2 : 1;
 }
 
 /* Over 80 lines: one branch per option of `sabot run`, then one run and its outputs. */
@@ -156,11 +217,14 @@ int sb_cli_run(int argc, char **argv)
     sb_run_opts ro = {.stop = sb_cli_stop_flag()};
     int rc = sb_run_with(&d, &ro, &res, err, sizeof err);
     if (rc != SB_OK) {
-        fprintf(stderr, "sabot run: %s: %s%s\n", path, err,
-                rc == SB_ERR_INTERRUPTED ? " (nothing written)" : "");
+        int status = 130;
+        if (rc == SB_ERR_INTERRUPTED)
+            fprintf(stderr, "sabot run: %s: %s (nothing written)\n", path, err);
+        else
+            status = kernel_failure(&d, &res, path, err);
         sb_result_free(&res);
         sb_outset_close(os);
-        return rc == SB_ERR_INPUT ? 2 : rc == SB_ERR_INTERRUPTED ? 130 : 1;
+        return status;
     }
     int status = 0;
     if (os && (sb_run_write_files(&d, &res, sb_outset_stage(os), err, sizeof err) != SB_OK ||

@@ -168,6 +168,10 @@ dvar wall0 's/^run:/run:\n  max_wall_s: 0/'
 expect "$D/wall0.yaml:$(ln "$D/wall0.yaml" 'max_wall_s: 0')" "run.max_wall_s" "out of range (allowed: (0, 86400])" -- run "$D/wall0.yaml"
 dvar samples 's/^run:/run:\n  output_interval_m: 0.00001/'
 expect "$D/samples.yaml:$(ln "$D/samples.yaml" 'output_interval_m')" "run.output_interval_m" "output samples" -- run "$D/samples.yaml"
+# a design that loads but that the kernel cannot finish: located at the field most likely
+# responsible (exit 2 when the design's own setting is at fault)
+dvar steplimit 's/^run:/run:\n  max_steps: 100/'
+expect "$D/steplimit.yaml:$(ln "$D/steplimit.yaml" 'max_steps: 100')" "run.max_steps" "the kernel could not finish the run: step limit (run.max_steps = 100) reached" -- run "$D/steplimit.yaml"
 # numbers: one reading for files and the command line (decimal, finite, no leading zero)
 dvar lead0 's/^  mach: 3 .*/  mach: 03/'
 expect "$D/lead0.yaml:$(ln "$D/lead0.yaml" 'mach: 03')" "flight.mach" "leading zero" -- run "$D/lead0.yaml"

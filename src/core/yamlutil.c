@@ -385,6 +385,27 @@ sb_ynode sb_ymap_get(sb_ynode map, const char *key)
     return none;
 }
 
+sb_ynode sb_ymap_get_path(sb_ynode root, const char *dotted, int *depth)
+{
+    sb_ynode n = root;
+    int found = 0;
+    char part[SB_FIELD_MAX];
+    for (const char *p = dotted; *p;) {
+        size_t len = strcspn(p, ".");
+        if (len >= sizeof part) break;
+        memcpy(part, p, len);
+        part[len] = '\0';
+        sb_ynode next = sb_ymap_get(n, part);
+        if (!sb_ynode_present(next)) break;
+        n = next;
+        found++;
+        p += len;
+        if (*p == '.') p++;
+    }
+    if (depth) *depth = found;
+    return n;
+}
+
 /* "a, b, c" into buf. */
 void yutil_list_words(char *buf, size_t len, const char *const *words)
 {

@@ -50,6 +50,11 @@ int sb_ymap_check_keys(sb_ynode map, const char *const *allowed, const char *ctx
 int sb_ymap_require_map(sb_ynode parent, const char *key, const char *ctx, sb_ynode *out, char *err,
                         size_t errlen);
 
+/* The node at a dotted path of mappings ("run.max_steps"); *depth (may be NULL) receives how
+ * many of its parts were found, so the deepest present section can be pointed at when the
+ * key itself is absent (the returned node is then that section, or the root). */
+sb_ynode sb_ymap_get_path(sb_ynode root, const char *dotted, int *depth);
+
 /* Sequence access. */
 size_t sb_yseq_len(sb_ynode seq);
 sb_ynode sb_yseq_at(sb_ynode seq, size_t i);
