@@ -168,6 +168,11 @@ dvar wall0 's/^run:/run:\n  max_wall_s: 0/'
 expect "$D/wall0.yaml:$(ln "$D/wall0.yaml" 'max_wall_s: 0')" "run.max_wall_s" "out of range (allowed: (0, 86400])" -- run "$D/wall0.yaml"
 dvar samples 's/^run:/run:\n  output_interval_m: 0.00001/'
 expect "$D/samples.yaml:$(ln "$D/samples.yaml" 'output_interval_m')" "run.output_interval_m" "output samples" -- run "$D/samples.yaml"
+# bytes that are not text, and a link to an endless device
+printf 'name: a\0b\n' >"$D/nul.yaml"
+expect "$D/nul.yaml:1" "yaml" "control characters are not allowed" -- run "$D/nul.yaml"
+command ln -s /dev/zero "$D/zero-link.yaml"
+expect "$D/zero-link.yaml:" "" "not a regular file" -- coeffs "$D/zero-link.yaml"
 # a design that loads but that the kernel cannot finish: located at the field most likely
 # responsible (exit 2 when the design's own setting is at fault)
 dvar steplimit 's/^run:/run:\n  max_steps: 100/'
@@ -316,6 +321,7 @@ expect "cli:optimize" "--out" "looks like an option" -- optimize "$O/good.yaml" 
 expect "cli:campaign" "--out" "path too long" -- campaign "$SRC/objectives/default-campaign.yaml" --out "$T/$(printf 'y%.0s' $(seq 1 900))"
 expect "cli:run" "--out" "is a file, not a folder" -- run "$BASE" --out "$BASE"
 expect "$SRC/designs:" "" "is a folder, not a file" -- run "$SRC/designs"
+NOOUT=1 expect "cli:run" "" "cannot create folder: Not a directory" -- run "$BASE" --out "$T/d/empty.yaml/x"
 
 # ---- an existing output folder is not overwritten without --force; no temporary left ----
 R="$T/runout"
