@@ -270,8 +270,8 @@ static int run_status(const sb_campaign *c, const sb_campaign_opts *o, int faile
     return SB_OK;
 }
 
-/* Over 60 lines: the folder, the journal, the two phases, the outputs and the commit, each of
- * which a hook of the MPI run may take over. */
+/* The folder, the journal, the two phases, the outputs and the commit; the MPI run's hooks
+ * may bring their own journal and folder. */
 int camp_run(sb_campaign *c, const char *dir, const sb_campaign_opts *o, const camp_hooks *h,
              char *err, size_t errlen)
 {

@@ -1,70 +1,22 @@
 /* outset.c: output folders owned by one command at a time and replaced whole (see outset.h):
- * what is sabot's in a folder (what its manifest lists), the lock, the staging folder beside DIR,
- * the swap, and the removal of what a killed command left. Depends on outset.h, fsutil.h (paths,
- * the capped reader, atomic files); POSIX flock, nftw, fnmatch, realpath; Linux renameat2. */
-#include "core/outset.h"
+ * the folder's place (restored, made, not the current folder), the lock, the rules on what it
+ * holds, the staging folder, the commit and the close. The manifests, the trees beside DIR and
+ * the swap are outset_tree.c's. Depends on outset_impl.h, fsutil.h; POSIX flock, realpath. */
+#include "core/outset_impl.h"
 
 #include <dirent.h>
 #include <errno.h>
 #include <fcntl.h>
-#include <fnmatch.h>
-#include <ftw.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/file.h>
 #include <sys/stat.h>
 #include <unistd.h>
-#ifdef __linux__
-#include <sys/syscall.h>
-#endif
 
 #include "core/fsutil.h"
 
-#define EXCHANGE_FLAG (1 << 1) /* RENAME_EXCHANGE of linux/fs.h */
-#define STAGE_TAG ".sabot-new."
-#define OLD_TAG ".sabot-old."
-#define LISTED_MAX 3                   /* entries a refusal names */
-#define MANIFEST_MAX (1024L * 1024)    /* bytes of a manifest read */
-#define ENTRY_PATH (SB_PATH_MAX + 256) /* a folder and one entry name */
-
-/* ---- name lists ---- */
-
-typedef struct strlist {
-    char **v;
-    size_t n, cap;
-} strlist;
-
-static int sl_add(strlist *l, const char *s)
-{
-    if (l->n == l->cap) {
-        size_t cap = l->cap ? 2 * l->cap : 16;
-        char **v = realloc(l->v, cap * sizeof *v);
-        if (!v) return -1;
-        l->v = v;
-        l->cap = cap;
-    }
-    size_t n = strlen(s) + 1;
-    l->v[l->n] = malloc(n);
-    if (!l->v[l->n]) return -1;
-    memcpy(l->v[l->n++], s, n);
-    return 0;
-}
-
-static int sl_has(const strlist *l, const char *s)
-{
-    for (size_t i = 0; i < l->n; i++)
-        if (!strcmp(l->v[i], s)) return 1;
-    return 0;
-}
-
-static void sl_free(strlist *l)
-{
-    for (size_t i = 0; i < l->n; i++)
-        free(l->v[i]);
-    free(l->v);
-    memset(l, 0, sizeof *l);
-}
+#define LISTED_MAX 3 /* entries a refusal names */
 
 struct sb_outset {
     char dir[SB_PATH_MAX];  /* as given, for messages */
@@ -81,225 +33,7 @@ struct sb_outset {
     strlist keep; /* entries of DIR kept live for the new set */
 };
 
-/* ---- what is sabot's ---- */
-
-/* The manifest, its temporary, the lock. */
-static int is_control(const char *n)
-{
-    return !strncmp(n, SB_OUTSET_MANIFEST, strlen(SB_OUTSET_MANIFEST)) ||
-           !strcmp(n, SB_OUTSET_LOCK);
-}
-
-static int entry_stat(const char *dir, const char *name, struct stat *st)
-{
-    char p[ENTRY_PATH];
-    return sb_path_join(p, sizeof p, dir, name) == SB_OK && lstat(p, st) == 0 ? 0 : -1;
-}
-
-typedef enum { MF_NONE, MF_STAGING, MF_SET } mf_kind;
-
-/* dir's manifest: "set COMMAND" then one entry a line ('#' comments); a staging folder's says
- * "staging COMMAND" (all of it is sabot's), and so does one without a "set" line (a staging
- * folder's manifest is written in place, so a kill can leave it short). */
-static mf_kind read_manifest(const char *dir, strlist *names)
-{
-    char p[ENTRY_PATH], e2[256];
-    if (sb_path_join(p, sizeof p, dir, SB_OUTSET_MANIFEST) != SB_OK || !sb_path_exists(p))
-        return MF_NONE;
-    char *text = sb_read_file(p, MANIFEST_MAX, NULL, e2, sizeof e2);
-    if (!text) return MF_NONE;
-    mf_kind kind = MF_STAGING;
-    int first = 1;
-    char *save = NULL;
-    for (char *line = strtok_r(text, "\n", &save); line; line = strtok_r(NULL, "\n", &save)) {
-        if (line[0] == '#' || line[0] == '\0') continue;
-        if (first) {
-            first = 0;
-            kind = !strncmp(line, "set ", 4) ? MF_SET : MF_STAGING;
-            continue;
-        }
-        if (!strchr(line, '/') && strcmp(line, ".") && strcmp(line, "..") && sl_add(names, line))
-            break;
-    }
-    free(text);
-    return kind;
-}
-
-/* The entries of dir but the manifest and the lock: sabot's (its set) and the others. */
-static int classify(const char *dir, strlist *ours, strlist *theirs)
-{
-    strlist listed = {0};
-    mf_kind mf = read_manifest(dir, &listed);
-    DIR *d = opendir(dir);
-    if (!d) {
-        sl_free(&listed);
-        return -1;
-    }
-    int rc = 0;
-    struct dirent *e;
-    while (rc == 0 && (e = readdir(d)) != NULL) {
-        const char *n = e->d_name;
-        if (!strcmp(n, ".") || !strcmp(n, "..") || is_control(n)) continue;
-        int mine = mf == MF_STAGING || (mf == MF_SET && sl_has(&listed, n));
-        rc = sl_add(mine ? ours : theirs, n);
-    }
-    closedir(d);
-    sl_free(&listed);
-    return rc;
-}
-
-int sb_outset_dir_has_set(const char *dir)
-{
-    strlist ours = {0}, theirs = {0};
-    int has = classify(dir, &ours, &theirs) == 0 && ours.n > 0;
-    sl_free(&ours);
-    sl_free(&theirs);
-    return has;
-}
-
-/* ---- trees beside DIR ---- */
-
-static int rm_entry(const char *path, const struct stat *st, int flag, struct FTW *f)
-{
-    (void)st;
-    (void)flag;
-    (void)f;
-    return remove(path) != 0 && errno != ENOENT ? -1 : 0;
-}
-
-static int remove_tree(const char *path)
-{
-    struct stat st;
-    if (lstat(path, &st) != 0) return errno == ENOENT ? 0 : -1;
-    return nftw(path, rm_entry, 16, FTW_DEPTH | FTW_PHYS);
-}
-
-/* A folder of ours beside DIR (a staging folder, or the old set after the swap): what in it is
- * not sabot's goes back into DIR when DIR lacks it (a file put into DIR during the swap); the
- * rest is removed. */
-static void retire_tree(const char *tree, const char *dir)
-{
-    strlist ours = {0}, theirs = {0};
-    if (classify(tree, &ours, &theirs) == 0) {
-        for (size_t i = 0; i < theirs.n; i++) {
-            char src[ENTRY_PATH], dst[ENTRY_PATH];
-            if (sb_path_join(src, sizeof src, tree, theirs.v[i]) == SB_OK &&
-                sb_path_join(dst, sizeof dst, dir, theirs.v[i]) == SB_OK && !sb_path_exists(dst))
-                rename(src, dst);
-        }
-    }
-    sl_free(&ours);
-    sl_free(&theirs);
-    remove_tree(tree);
-}
-
-/* 1 when entry name of the parent is ".BASE" + tag + digits. */
-static int is_beside(const char *name, const char *base, const char *tag)
-{
-    size_t nb = strlen(base), nt = strlen(tag);
-    if (name[0] != '.' || strncmp(name + 1, base, nb) || strncmp(name + 1 + nb, tag, nt)) return 0;
-    const char *d = name + 1 + nb + nt;
-    if (!*d) return 0;
-    for (; *d; d++)
-        if (*d < '0' || *d > '9') return 0;
-    return 1;
-}
-
-/* Calls fn on each folder beside DIR that a command left (tag: STAGE_TAG or OLD_TAG); fn
- * returns non-zero to stop. */
-static void each_beside(const char *parent, const char *base, const char *tag,
-                        int (*fn)(const char *path, void *ud), void *ud)
-{
-    DIR *d = opendir(parent);
-    if (!d) return;
-    struct dirent *e;
-    while ((e = readdir(d)) != NULL) {
-        char p[ENTRY_PATH];
-        if (is_beside(e->d_name, base, tag) && sb_path_join(p, sizeof p, parent, e->d_name) == 0 &&
-            fn(p, ud))
-            break;
-    }
-    closedir(d);
-}
-
-/* The temporary of DIR's manifest that a command killed while it wrote it left. */
-static void remove_manifest_tmp(const char *dir)
-{
-    DIR *d = opendir(dir);
-    if (!d) return;
-    struct dirent *e;
-    size_t n = strlen(SB_OUTSET_MANIFEST ".tmp.");
-    while ((e = readdir(d)) != NULL) {
-        char p[ENTRY_PATH];
-        if (!strncmp(e->d_name, SB_OUTSET_MANIFEST ".tmp.", n) && e->d_name[n] &&
-            strspn(e->d_name + n, "0123456789") == strlen(e->d_name + n) &&
-            sb_path_join(p, sizeof p, dir, e->d_name) == SB_OK)
-            unlink(p);
-    }
-    closedir(d);
-}
-
-static int retire_cb(const char *path, void *ud)
-{
-    retire_tree(path, ud);
-    return 0;
-}
-
-/* DIR is missing and a two-rename swap was cut between its renames: the old set back. */
-static int restore_cb(const char *path, void *ud)
-{
-    return rename(path, ud) == 0;
-}
-
-/* ---- the swap ---- */
-
-/* .BASE.TAG.PID beside path (path has no trailing '/'). */
-static int beside_path(char *buf, size_t len, const char *path, const char *tag)
-{
-    const char *slash = strrchr(path, '/');
-    int w = slash ? snprintf(buf, len, "%.*s/.%s%s%ld", (int)(slash - path), path, slash + 1, tag,
-                             (long)getpid())
-                  : snprintf(buf, len, ".%s%s%ld", path, tag, (long)getpid());
-    return w >= 0 && (size_t)w < len ? SB_OK : SB_ERR_INPUT;
-}
-
-int sb_outset_swap(const char *a, const char *b, int exchange, char *old, size_t oldlen, char *err,
-                   size_t errlen)
-{
-#ifdef SYS_renameat2
-    if (exchange) {
-        if (syscall(SYS_renameat2, AT_FDCWD, b, AT_FDCWD, a, EXCHANGE_FLAG) == 0)
-            return sb_path_copy(old, oldlen, b);
-        if (errno != EINVAL && errno != ENOSYS && errno != ENOTSUP)
-            return sb_fail(err, errlen, SB_ERR_IO, "%s: cannot put the new outputs in place: %s", a,
-                           strerror(errno));
-    }
-#else
-    (void)exchange;
-#endif
-    if (beside_path(old, oldlen, a, OLD_TAG) != SB_OK)
-        return sb_path_too_long(err, errlen, a, oldlen - 32);
-    if (rename(a, old) != 0)
-        return sb_fail(err, errlen, SB_ERR_IO, "%s: cannot move the old outputs aside: %s", a,
-                       strerror(errno));
-    if (rename(b, a) != 0) {
-        int e = errno;
-        rename(old, a);
-        return sb_fail(err, errlen, SB_ERR_IO, "%s: cannot put the new outputs in place: %s", a,
-                       strerror(e));
-    }
-    return SB_OK;
-}
-
 /* ---- opening ---- */
-
-static void fsync_dir(const char *path)
-{
-    int fd = open(path, O_RDONLY | O_DIRECTORY | O_CLOEXEC);
-    if (fd < 0) return;
-    fsync(fd);
-    close(fd);
-}
 
 /* The folder's real path, parent and name: restored first if a cut swap left it missing, made
  * (with its parents) if missing; not the current folder or one that holds it (the swap would
@@ -314,7 +48,7 @@ static int locate(sb_outset *o, char *err, size_t errlen)
             lex[n - 1] = '\0';
         sb_dirname(lex, up, sizeof up);
         const char *slash = strrchr(lex, '/');
-        each_beside(up, slash ? slash + 1 : lex, OLD_TAG, restore_cb, lex);
+        ot_restore_beside(up, slash ? slash + 1 : lex, lex);
         o->created = stat(o->dir, &st) != 0;
     }
     int rc = sb_mkdir_p(o->dir, err, errlen);
@@ -380,22 +114,15 @@ static void list_names(char *buf, size_t len, const strlist *l)
     if (l->n > LISTED_MAX) snprintf(buf + k, len - k, " and %zu more", l->n - LISTED_MAX);
 }
 
-static int matches(const char *name, const char *const *names)
-{
-    for (size_t i = 0; names && names[i]; i++)
-        if (fnmatch(names[i], name, 0) == 0) return 1;
-    return 0;
-}
-
 /* Moves the entries of theirs that match a pattern of adopt into ours. */
 static int adopt_names(strlist *ours, strlist *theirs, const char *const *adopt)
 {
     for (size_t i = 0; i < theirs->n;) {
-        if (!matches(theirs->v[i], adopt)) {
+        if (!ot_matches(theirs->v[i], adopt)) {
             i++;
             continue;
         }
-        if (sl_add(ours, theirs->v[i])) return -1;
+        if (ot_list_add(ours, theirs->v[i])) return -1;
         free(theirs->v[i]);
         theirs->v[i] = theirs->v[--theirs->n];
     }
@@ -407,10 +134,10 @@ static int check_entries(sb_outset *o, const char *const *names, const char *con
                          char *err, size_t errlen)
 {
     strlist ours = {0}, theirs = {0};
-    if (classify(o->real, &ours, &theirs) != 0 ||
+    if (ot_classify(o->real, &ours, &theirs) != 0 ||
         (o->mode == SB_OUT_RESUME && adopt_names(&ours, &theirs, adopt) != 0)) {
-        sl_free(&ours);
-        sl_free(&theirs);
+        ot_list_free(&ours);
+        ot_list_free(&theirs);
         return sb_fail(err, errlen, SB_ERR_IO, "%s: cannot read: %s", o->dir, strerror(errno));
     }
     o->has_old = ours.n > 0;
@@ -430,47 +157,28 @@ static int check_entries(sb_outset *o, const char *const *names, const char *con
     }
     for (size_t i = 0; rc == SB_OK && i < theirs.n; i++) {
         struct stat st;
-        if (entry_stat(o->real, theirs.v[i], &st) == 0 && S_ISDIR(st.st_mode))
+        if (ot_entry_stat(o->real, theirs.v[i], &st) == 0 && S_ISDIR(st.st_mode))
             rc = sb_fail(err, errlen, SB_ERR_INPUT,
                          "%s/%s: a folder that sabot did not write: the new outputs cannot carry "
                          "it over (allowed: move it away, or another --out)",
                          o->dir, theirs.v[i]);
-        else if (matches(theirs.v[i], names))
+        else if (ot_matches(theirs.v[i], names))
             rc = sb_fail(err, errlen, SB_ERR_INPUT,
                          "%s/%s: not sabot's (the folder's %s does not list it), and --force "
                          "replaces sabot's own files only (allowed: move it away, or another "
                          "--out)",
                          o->dir, theirs.v[i], SB_OUTSET_MANIFEST);
     }
-    sl_free(&ours);
-    sl_free(&theirs);
+    ot_list_free(&ours);
+    ot_list_free(&theirs);
     return rc;
-}
-
-/* The manifest of a set at dir, written atomically. */
-static int write_manifest(const char *dir, const char *command, const strlist *set, char *err,
-                          size_t errlen)
-{
-    char p[ENTRY_PATH];
-    if (sb_path_join(p, sizeof p, dir, SB_OUTSET_MANIFEST))
-        return sb_path_too_long(err, errlen, dir, SB_PATH_MAX - 16);
-    sb_atomic_file af;
-    int rc = sb_atomic_open(&af, p, err, errlen);
-    if (rc) return rc;
-    fprintf(af.f,
-            "# The outputs of `sabot %s`, replaced as one set. Anything else in this folder is\n"
-            "# not sabot's and is left alone.\nset %s\n",
-            command, command);
-    for (size_t i = 0; i < set->n; i++)
-        fprintf(af.f, "%s\n", set->v[i]);
-    return sb_atomic_close(&af, err, errlen);
 }
 
 static int make_stage(sb_outset *o, char *err, size_t errlen)
 {
-    if (beside_path(o->stage, sizeof o->stage, o->real, STAGE_TAG) != SB_OK)
+    if (ot_beside_path(o->stage, sizeof o->stage, o->real, STAGE_TAG) != SB_OK)
         return sb_path_too_long(err, errlen, o->real, SB_PATH_MAX - 64);
-    remove_tree(o->stage);
+    ot_remove_tree(o->stage);
     struct stat st;
     if (mkdir(o->stage, 0777) != 0) {
         int e = errno;
@@ -506,9 +214,8 @@ int sb_outset_open(const char *dir, const char *command, sb_out_mode mode, const
                  ? sb_path_too_long(err, errlen, dir, SB_PATH_MAX - 1)
                  : locate(o, err, errlen);
     if (!rc) rc = take_lock(o, err, errlen);
-    if (!rc) remove_manifest_tmp(o->real);
-    if (!rc) each_beside(o->parent, o->base, STAGE_TAG, retire_cb, o->real);
-    if (!rc) each_beside(o->parent, o->base, OLD_TAG, retire_cb, o->real);
+    if (!rc) ot_remove_manifest_tmp(o->real);
+    if (!rc) ot_retire_beside(o->parent, o->base, o->real);
     if (!rc) rc = check_entries(o, names, adopt, err, errlen);
     if (!rc) rc = make_stage(o, err, errlen);
     if (rc) {
@@ -531,17 +238,19 @@ const char *sb_outset_live(const sb_outset *o)
 
 int sb_outset_keep(sb_outset *o, const char *name, char *err, size_t errlen)
 {
-    if (sb_outset_live(o) == o->stage || sl_has(&o->keep, name)) return SB_OK;
+    if (sb_outset_live(o) == o->stage || ot_list_has(&o->keep, name)) return SB_OK;
     strlist listed = {0};
-    int rc = sl_add(&o->keep, name) ? sb_fail(err, errlen, SB_ERR_NOMEM, "out of memory") : SB_OK;
+    int rc =
+        ot_list_add(&o->keep, name) ? sb_fail(err, errlen, SB_ERR_NOMEM, "out of memory") : SB_OK;
     /* DIR's own manifest lists it, so that after a kill the next command knows it for sabot's
      * (DIR holds no other set: live is DIR only then, or when resuming one that lists it) */
-    if (!rc && read_manifest(o->real, &listed) != MF_SET) sl_free(&listed);
-    if (!rc && !sl_has(&listed, name)) {
-        rc = sl_add(&listed, name) ? sb_fail(err, errlen, SB_ERR_NOMEM, "out of memory") : SB_OK;
-        if (!rc) rc = write_manifest(o->real, o->command, &listed, err, errlen);
+    if (!rc && ot_read_manifest(o->real, &listed) != MF_SET) ot_list_free(&listed);
+    if (!rc && !ot_list_has(&listed, name)) {
+        rc = ot_list_add(&listed, name) ? sb_fail(err, errlen, SB_ERR_NOMEM, "out of memory")
+                                        : SB_OK;
+        if (!rc) rc = ot_write_manifest(o->real, o->command, &listed, err, errlen);
     }
-    sl_free(&listed);
+    ot_list_free(&listed);
     return rc;
 }
 
@@ -583,10 +292,10 @@ static int link_in(const sb_outset *o, const char *name, char *err, size_t errle
 static int staged_set(const sb_outset *o, strlist *set)
 {
     strlist theirs = {0};
-    int rc = classify(o->stage, set, &theirs);
-    sl_free(&theirs);
+    int rc = ot_classify(o->stage, set, &theirs);
+    ot_list_free(&theirs);
     for (size_t i = 0; rc == 0 && i < o->keep.n; i++)
-        if (!sl_has(set, o->keep.v[i])) rc = sl_add(set, o->keep.v[i]);
+        if (!ot_list_has(set, o->keep.v[i])) rc = ot_list_add(set, o->keep.v[i]);
     return rc;
 }
 
@@ -595,10 +304,10 @@ int sb_outset_commit(sb_outset *o, char *err, size_t errlen)
     if (o->committed || !o->stage[0])
         return sb_fail(err, errlen, SB_ERR_IO, "%s: no outputs to commit", o->dir);
     strlist set = {0}, ours = {0}, theirs = {0};
-    int rc = staged_set(o, &set) || classify(o->real, &ours, &theirs)
+    int rc = staged_set(o, &set) || ot_classify(o->real, &ours, &theirs)
                  ? sb_fail(err, errlen, SB_ERR_IO, "%s: cannot read: %s", o->dir, strerror(errno))
                  : SB_OK;
-    if (!rc) rc = write_manifest(o->stage, o->command, &set, err, errlen);
+    if (!rc) rc = ot_write_manifest(o->stage, o->command, &set, err, errlen);
     for (size_t i = 0; !rc && i < theirs.n; i++)
         rc = link_in(o, theirs.v[i], err, errlen);
     for (size_t i = 0; !rc && i < o->keep.n; i++)
@@ -606,17 +315,17 @@ int sb_outset_commit(sb_outset *o, char *err, size_t errlen)
     if (!rc) rc = link_in(o, SB_OUTSET_LOCK, err, errlen);
     char old[SB_PATH_MAX + 64];
     if (!rc) {
-        fsync_dir(o->stage);
+        ot_fsync_dir(o->stage);
         rc = sb_outset_swap(o->real, o->stage, 1, old, sizeof old, err, errlen);
     }
     if (!rc) {
         o->committed = 1;
-        retire_tree(old, o->real);
-        fsync_dir(o->parent);
+        ot_retire_tree(old, o->real);
+        ot_fsync_dir(o->parent);
     }
-    sl_free(&set);
-    sl_free(&ours);
-    sl_free(&theirs);
+    ot_list_free(&set);
+    ot_list_free(&ours);
+    ot_list_free(&theirs);
     return rc;
 }
 
@@ -637,13 +346,13 @@ static int only_lock(const char *dir)
 void sb_outset_close(sb_outset *o)
 {
     if (!o) return;
-    if (!o->committed && o->stage[0]) remove_tree(o->stage);
+    if (!o->committed && o->stage[0]) ot_remove_tree(o->stage);
     if (o->created && !o->committed && o->real[0] && only_lock(o->real)) {
         char p[ENTRY_PATH];
         if (sb_path_join(p, sizeof p, o->real, SB_OUTSET_LOCK) == SB_OK) unlink(p);
         rmdir(o->real);
     }
     if (o->lock_fd >= 0) close(o->lock_fd);
-    sl_free(&o->keep);
+    ot_list_free(&o->keep);
     free(o);
 }

@@ -1,0 +1,58 @@
+/* outset_impl.h: what the two files of output sets share (not installed): outset.c (open,
+ * check, lock, commit, close) and outset_tree.c (manifests, trees beside DIR, the swap).
+ * Depends on outset.h. */
+#ifndef SB_CORE_OUTSET_IMPL_H
+#define SB_CORE_OUTSET_IMPL_H
+
+#include <stddef.h>
+#include <sys/stat.h>
+
+#include "core/fsutil.h"
+#include "core/outset.h"
+
+#define STAGE_TAG ".sabot-new."        /* PARENT/.NAME.sabot-new.PID: a staging folder */
+#define OLD_TAG ".sabot-old."          /* PARENT/.NAME.sabot-old.PID: a two-rename swap's */
+#define ENTRY_PATH (SB_PATH_MAX + 256) /* a folder and one entry name */
+
+/* A list of names (owned copies). */
+typedef struct strlist {
+    char **v;
+    size_t n, cap;
+} strlist;
+int ot_list_add(strlist *l, const char *s); /* 0, or -1 without memory */
+int ot_list_has(const strlist *l, const char *s);
+void ot_list_free(strlist *l);
+
+/* A manifest: none, a staging folder's (everything there is sabot's), or a set's. */
+typedef enum { MF_NONE, MF_STAGING, MF_SET } mf_kind;
+mf_kind ot_read_manifest(const char *dir, strlist *names);
+/* The manifest of a set at dir (names: the set), written atomically. */
+int ot_write_manifest(const char *dir, const char *command, const strlist *set, char *err,
+                      size_t errlen);
+/* The manifest, its temporary, the lock. */
+int ot_is_control(const char *n);
+int ot_entry_stat(const char *dir, const char *name, struct stat *st); /* lstat of dir/name */
+/* dir's entries but the control files: sabot's (its manifest's) and the others; 0 or -1. */
+int ot_classify(const char *dir, strlist *ours, strlist *theirs);
+
+/* Removes a tree (not following links); 0 or -1. */
+int ot_remove_tree(const char *path);
+/* A tree of ours beside DIR: what in it is not sabot's goes back into dir when dir lacks it,
+ * the rest is removed. */
+void ot_retire_tree(const char *tree, const char *dir);
+/* What killed commands left beside DIR (PARENT/.BASE.sabot-new.PID, .sabot-old.PID): each
+ * retired into dir (ot_retire_tree). */
+void ot_retire_beside(const char *parent, const char *base, const char *dir);
+/* DIR (at dir) missing after a two-rename swap cut between its renames: its set, left at
+ * PARENT/.BASE.sabot-old.PID, back in place. */
+void ot_restore_beside(const char *parent, const char *base, const char *dir);
+/* Removes dir's .sabot-outputs.tmp.PID files (a kill while its manifest was written). */
+void ot_remove_manifest_tmp(const char *dir);
+/* PARENT/.NAME + tag + PID for path. */
+int ot_beside_path(char *buf, size_t len, const char *path, const char *tag);
+
+void ot_fsync_dir(const char *path);
+/* 1 when name matches one of the fnmatch patterns (NULL-terminated, or NULL). */
+int ot_matches(const char *name, const char *const *names);
+
+#endif
