@@ -177,16 +177,25 @@ rc=$?
 e=$(elapsed "$t0")
 check "optimize: SIGTERM during an evaluation: exit $rc (130) after $e s, summary interrupted, the point not recorded" \
     "[ $rc -eq 130 ] && within $e $LIMIT && grep -q '\"interrupted\": true' $T/slowopt/summary.json && [ \$(wc -l <$T/slowopt/history.csv) -eq 1 ]"
+# a campaign whose points each take 0.4 s (the budget): SIGHUP at 1 s lands in the third of
+# its five evaluations, which is not recorded; the resume runs it and the rest
+sed 's/run.max_wall_s: 600/run.max_wall_s: 0.4/' "$T/slowobj.yaml" >"$T/slowobj4.yaml"
 cat >"$T/slowcamp.yaml" <<EOF
 name: slow-camp
 studies:
-  - {name: opt, kind: optimize, objective: $T/slowobj.yaml, maxeval: 2}
+  - {name: opt, kind: optimize, objective: $T/slowobj4.yaml}
 EOF
 t0=$(now)
 timeout --preserve-status -s HUP 1 "$SABOT" campaign "$T/slowcamp.yaml" --out "$T/slowcamp" --quiet >/dev/null 2>&1
 rc=$?
 e=$(elapsed "$t0")
-check "campaign: SIGHUP during an evaluation: exit $rc (130) after $e s, marked interrupted, journal intact" \
-    "[ $rc -eq 130 ] && within $e $LIMIT && grep -q ',interrupted,' $T/slowcamp/campaign.csv && jq -c . $T/slowcamp/journal.jsonl >/dev/null"
+n1=$(keys "$T/slowcamp/journal.jsonl" | wc -l)
+check "campaign: SIGHUP during an evaluation: exit $rc (130) after $e s, marked interrupted, journal intact ($n1 of 5 evaluations)" \
+    "[ $rc -eq 130 ] && within $e $LIMIT && grep -q ',interrupted,' $T/slowcamp/campaign.csv && jq -c . $T/slowcamp/journal.jsonl >/dev/null && [ $n1 -lt 5 ]"
+"$SABOT" campaign "$T/slowcamp.yaml" --out "$T/slowcamp" --resume --quiet >/dev/null 2>&1
+rc=$?
+n2=$(keys "$T/slowcamp/journal.jsonl" | wc -l)
+check "campaign: --resume runs the stopped evaluation and the rest: exit $rc, $n2 evaluations journalled once each, history complete" \
+    "[ $rc -eq 0 ] && [ $n2 -eq 5 ] && [ -z \"\$(keys $T/slowcamp/journal.jsonl | sort | uniq -d)\" ] && [ \$(wc -l <$T/slowcamp/opt/history.csv) -eq 6 ] && ! grep -q ',interrupted,' $T/slowcamp/campaign.csv"
 
 finish "$NKILL kill points"
