@@ -1,5 +1,5 @@
 /* cli_run.c: `sabot run` (one trajectory) and `sabot coeffs` (seated coefficients, paper
- * Table 3). Depends on kernel.h, design.h, fsutil.h, jansson. */
+ * Table 3). Depends on kernel.h, design.h, output.h, core/outset.h (the --out folder), jansson. */
 #include <jansson.h>
 #include <math.h>
 #include <stdio.h>
@@ -7,6 +7,8 @@
 
 #include "cli.h"
 #include "core/fsutil.h"
+#include "core/outset.h"
+#include "core/yamlutil.h"
 #include "sabot/kernel.h"
 #include "sabot/units.h"
 #include "sabot/output.h"
@@ -19,8 +21,9 @@ static void run_usage(FILE *f)
                "                 [--rtol R] [--mach M] [--until-downrange X_M] [--out DIR]\n"
                "                 [--force] [--json]\n"
                "Integrates one petal trajectory and prints its summary. With --out DIR writes\n"
-               "DIR/trajectory.csv and DIR/summary.json (an existing DIR with results needs\n"
-               "--force). Options override the design file's run section.\n");
+               "DIR/trajectory.csv and DIR/summary.json (an existing DIR with results, or with\n"
+               "files sabot did not write, needs --force, which replaces sabot's files only).\n"
+               "Options override the design file's run section. Ctrl-C stops the run.\n");
 }
 
 static void print_summary(const sb_design *d, const sb_result *r)
@@ -57,6 +60,66 @@ static void print_summary(const sb_design *d, const sb_result *r)
            r->rhs_evals, r->events, r->wall_time);
 }
 
+/* Events in one run beyond which a limit that stopped it counts as chattering. */
+#define CHATTER_EVENTS 1000
+
+/* A run the kernel could not finish, as an error of the design file: the field most likely
+ * responsible (located where the file sets it, else at its section), the reason and what is
+ * allowed. Returns the exit status: 2 when the design's own setting is at fault (a step limit
+ * too low for the run), 1 otherwise (the wall-time budget, which a faster machine may meet,
+ * chattering, a solver failure). */
+static int kernel_failure(const sb_design *d, const sb_result *res, const char *path,
+                          const char *why)
+{
+    static const struct {
+        const char *phrase, *field, *allowed;
+        int input;
+    } hints[] = {
+        {"RK4 step limit", "run.rk4_step_s",
+         "a larger run.rk4_step_s or run.max_steps (at most 1e8), or a shorter "
+         "run.until_downrange_m",
+         1},
+        {"step limit (run.max_steps", "run.max_steps",
+         "a larger run.max_steps (at most 1e8), or a shorter run.until_downrange_m", 1},
+        {"wall-time budget", "run.max_wall_s",
+         "a larger run.max_wall_s (at most 86400 s), or a shorter run.until_downrange_m", 0},
+    };
+    const char *field = "run", *allowed = "a design the kernel can integrate; see the reason";
+    int input = 0;
+    /* a limit reached after this many events is chattering: more steps would not help */
+    if (strstr(why, "event limit") || res->events >= CHATTER_EVENTS) {
+        if (d->model.venting == SB_VENT_NONE) {
+            field = "model.gap_venting";
+            allowed = "lateral; a sealed gap chatters at the heel of some petals (docs/model.md)";
+        }
+    } else {
+        for (size_t i = 0; i < sizeof hints / sizeof hints[0]; i++) {
+            if (!strstr(why, hints[i].phrase)) continue;
+            field = hints[i].field;
+            allowed = hints[i].allowed;
+            input = hints[i].input;
+            break;
+        }
+    }
+    char e2[256];
+    sb_yaml_doc *doc = NULL;
+    int line = 0, col = 0;
+    if (sb_yaml_load_file(path, &doc, e2, sizeof e2) == SB_OK) {
+        sb_ynode n = sb_ymap_get_path(sb_yaml_root(doc), field, NULL);
+        line = sb_ynode_line(n);
+        col = sb_ynode_col(n);
+    }
+    sb_yaml_free(doc);
+    if (line > 0)
+        fprintf(stderr,
+                "%s:%d:%d: error: %s: the kernel could not finish the run: %s (allowed: %s)\n",
+                path, line, col, field, why, allowed);
+    else
+        fprintf(stderr, "%s: error: %s: the kernel could not finish the run: %s (allowed: %s)\n",
+                path, field, why, allowed);
+    return input ? 2 : 1;
+}
+
 /* Over 80 lines: one branch per option of `sabot run`, then one run and its outputs. */
 int sb_cli_run(int argc, char **argv)
 {
@@ -67,7 +130,10 @@ int sb_cli_run(int argc, char **argv)
     int has_rtol = 0, has_mach = 0, has_until = 0;
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i];
-        int more = i + 1 < argc;
+        int valued = !strcmp(a, "--mode") || !strcmp(a, "--integrator") || !strcmp(a, "--out") ||
+                     !strcmp(a, "--rtol") || !strcmp(a, "--mach") ||
+                     !strcmp(a, "--until-downrange");
+        if (valued && i + 1 >= argc) return sb_cli_missing_value("run", a);
         if (!strcmp(a, "--help") || !strcmp(a, "-h")) {
             run_usage(stdout);
             return 0;
@@ -75,51 +141,37 @@ int sb_cli_run(int argc, char **argv)
             json = 1;
         } else if (!strcmp(a, "--force")) {
             force = 1;
-        } else if (!strcmp(a, "--mode") && more) {
+        } else if (!strcmp(a, "--mode")) {
             mode = argv[++i];
-        } else if (!strcmp(a, "--integrator") && more) {
+        } else if (!strcmp(a, "--integrator")) {
             integ = argv[++i];
-        } else if (!strcmp(a, "--out") && more) {
+        } else if (!strcmp(a, "--out")) {
             out = argv[++i];
-        } else if ((!strcmp(a, "--rtol") || !strcmp(a, "--mach") ||
-                    !strcmp(a, "--until-downrange")) &&
-                   more) {
+            if (sb_cli_check_out("run", out)) return 2;
+        } else if (valued) {
+            /* the design file's ranges (one table, design.h) */
+            const char *key = !strcmp(a, "--rtol")   ? "run.rtol"
+                              : !strcmp(a, "--mach") ? "flight.mach"
+                                                     : "run.until_downrange_m";
             double v;
-            if (sb_cli_parse_double(argv[i + 1], &v)) {
-                fprintf(stderr, "sabot run: %s: '%s' is not a number\n", a, argv[i + 1]);
+            char e2[256];
+            if (sb_cli_number("run", a, argv[++i], &v)) return 2;
+            if (sb_design_check_range(key, v, e2, sizeof e2)) {
+                fprintf(stderr, "sabot run: %s %s\n", a, e2);
                 return 2;
             }
-            i++;
             if (!strcmp(a, "--rtol")) {
-                if (!(v >= 1e-14 && v <= 1e-2)) {
-                    fprintf(stderr, "sabot run: --rtol %g out of range (allowed: 1e-14..1e-2)\n",
-                            v);
-                    return 2;
-                }
                 rtol = v;
                 has_rtol = 1;
             } else if (!strcmp(a, "--mach")) {
-                if (!(v > 1.0 && v <= 30.0)) {
-                    fprintf(stderr, "sabot run: --mach %g out of range (allowed: 1 < M <= 30)\n",
-                            v);
-                    return 2;
-                }
                 mach = v;
                 has_mach = 1;
             } else {
-                if (!(v > 0.0 && v <= 1000.0)) {
-                    fprintf(stderr,
-                            "sabot run: --until-downrange %g out of range (allowed: 0 < X <= "
-                            "1000 m)\n",
-                            v);
-                    return 2;
-                }
                 until = v;
                 has_until = 1;
             }
         } else if (a[0] == '-') {
-            fprintf(stderr,
-                    "sabot run: unknown option or missing value '%s' (see sabot run --help)\n", a);
+            fprintf(stderr, "sabot run: unknown option '%s' (see sabot run --help)\n", a);
             return 2;
         } else if (!path) {
             path = a;
@@ -132,6 +184,7 @@ int sb_cli_run(int argc, char **argv)
         run_usage(stderr);
         return 2;
     }
+    sb_cli_install_stop_handlers(); /* before the file loads: a signal is never lost */
     char err[ERRLEN];
     sb_design d;
     if (sb_design_load(path, &d, err, sizeof err) != SB_OK) {
@@ -149,27 +202,38 @@ int sb_cli_run(int argc, char **argv)
     if (has_rtol) d.run.rtol = rtol;
     if (has_mach) d.flight.mach = mach;
     if (has_until) d.run.until_downrange = until;
-    if (out && !force) {
-        char p[1100];
-        sb_path_join(p, sizeof p, out, "summary.json");
-        if (sb_path_exists(p)) {
-            fprintf(stderr, "sabot run: %s: holds results already (use --force to overwrite)\n",
-                    out);
-            return 2;
-        }
+    if ((has_mach || has_until) && sb_design_validate(&d, err, sizeof err) != SB_OK) {
+        fprintf(stderr, "sabot run: with the options given: %s\n", err); /* e.g. too many samples */
+        return 2;
+    }
+    /* the folder is taken (locked, checked) before the run, so a refusal costs no run */
+    sb_outset *os = NULL;
+    if (out && sb_outset_open(out, "run", force ? SB_OUT_FORCE : SB_OUT_NEW, sb_run_output_names,
+                              NULL, &os, err, sizeof err) != SB_OK) {
+        fprintf(stderr, "sabot run: %s\n", err);
+        return 2;
     }
     sb_result res;
-    int rc = sb_run(&d, &res, err, sizeof err);
+    sb_run_opts ro = {.stop = sb_cli_stop_flag()};
+    int rc = sb_run_with(&d, &ro, &res, err, sizeof err);
     if (rc != SB_OK) {
-        fprintf(stderr, "sabot run: %s: %s\n", path, err);
+        int status = 130;
+        if (rc == SB_ERR_INTERRUPTED)
+            fprintf(stderr, "sabot run: %s: %s (nothing written)\n", path, err);
+        else
+            status = kernel_failure(&d, &res, path, err);
         sb_result_free(&res);
-        return rc == SB_ERR_INPUT ? 2 : 1;
+        sb_outset_close(os);
+        return status;
     }
     int status = 0;
-    if (out && sb_run_write_outputs(&d, &res, out, force, err, sizeof err) != SB_OK) {
+    if (os && (sb_run_write_files(&d, &res, sb_outset_stage(os), err, sizeof err) != SB_OK ||
+               sb_outset_commit(os, err, sizeof err) != SB_OK)) {
+        sb_outset_tell(os, err, sizeof err);
         fprintf(stderr, "sabot run: %s\n", err);
         status = 1;
     }
+    sb_outset_close(os);
     if (status == 0) {
         if (json) {
             char *s = sb_result_summary_text(&d, &res, 0);

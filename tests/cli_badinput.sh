@@ -24,14 +24,16 @@ req() { printf '%s' "$1" | sed 's/[][\.*^$+?(){}|/]/\\&/g'; }
 #   LOC: "FILE:L" (a located line FILE:L:COL), "FILE:*" (located, any line),
 #        "FILE:" (FILE: error: ..., no position), "cli:CMD" (sabot CMD: ..., a command-line value)
 #   FIELD: the field the message is about ("" for none); PHRASE: a key phrase of the message.
-# The command gets --out $T/out.N appended when it takes one (run, optimize, campaign).
+# The command gets --out $T/out.N appended when it takes one (run, optimize, campaign), unless
+# NOOUT=1 is set.
 expect() {
     local loc=$1 field=$2 phrase=$3
     shift 4
     ncase=$((ncase + 1))
     local out="$T/out.$ncase" cmd=$1
     local args=("$@")
-    case $cmd in run | optimize | campaign | pareto) args+=(--out "$out") ;; esac
+    # NOOUT=1: the case is about the arguments as given (an option without its value)
+    case $cmd in run | optimize | campaign | pareto) [ -z "${NOOUT:-}" ] && args+=(--out "$out") ;; esac
     timeout 60 "$SABOT" "${args[@]}" >"$T/stdout" 2>"$T/stderr" # a hang fails, not blocks
     local rc=$?
     local nl re file line
@@ -141,11 +143,53 @@ mkfifo "$D/fifo.yaml"
 expect "$D/fifo.yaml:" "" "not a regular file" -- run "$D/fifo.yaml"
 expect "/dev/zero:" "" "not a regular file" -- run /dev/zero
 expect "/dev/zero:" "" "not a regular file" -- optimize /dev/zero
-expect "$D:" "" "not a regular file" -- run "$D"
+expect "$D:" "" "is a folder, not a file" -- run "$D"
 truncate -s 20M "$D/huge.yaml"
 expect "$D/huge.yaml:" "" "file too large" -- run "$D/huge.yaml"
 truncate -s 70M "$D/huge-objective.yaml"
 expect "$D/huge-objective.yaml:" "" "file too large" -- optimize "$D/huge-objective.yaml"
+# nesting, width and aliases are checked on the parser's events before the document is built:
+# 80,000 nested lists (19 s and a wrong message before the limit), 200,000 values, an alias
+{ printf 'name: deep\ngeometry: '; head -c 80000 /dev/zero | tr '\0' '['; head -c 80000 /dev/zero | tr '\0' ']'; echo; } >"$D/deep.yaml"
+expect "$D/deep.yaml:2" "yaml" "nested more than 64 deep" -- run "$D/deep.yaml"
+{ printf 'name: wide\ngeometry: [1'; head -c 400000 /dev/zero | sed 's/\x0\x0/,1/g'; echo ']'; } >"$D/wide.yaml"
+expect "$D/wide.yaml:2" "yaml" "more than 100000 values" -- coeffs "$D/wide.yaml"
+dvar alias 's/^  mach: 3 .*/  mach: \&m 3\n  gamma: *m/'
+expect "$D/alias.yaml:$(ln "$D/alias.yaml" 'gamma: \*m')" "yaml" "alias '*m'" -- run "$D/alias.yaml"
+# physically meaningless values: the file's ranges are the command line's (one table)
+dvar mach1e6 's/^  mach: 3 .*/  mach: 1e6/'
+expect "$D/mach1e6.yaml:$(ln "$D/mach1e6.yaml" 'mach: 1e6')" "flight.mach" "1e+06 is out of range (allowed: (1, 30])" -- run "$D/mach1e6.yaml"
+dvar hot 's/^  T_inf_K: 288.15 .*/  T_inf_K: 1e5/'
+expect "$D/hot.yaml:$(ln "$D/hot.yaml" 'T_inf_K: 1e5')" "flight.T_inf_K" "out of range (allowed: (0, 5000])" -- coeffs "$D/hot.yaml"
+# bounded runs: the step limit has a ceiling, the wall-time budget a range, the samples a cap
+dvar steps 's/^run:/run:\n  max_steps: 1000000000/'
+expect "$D/steps.yaml:$(ln "$D/steps.yaml" 'max_steps: 1000000000')" "run.max_steps" "out of range (allowed: [100, 100000000])" -- run "$D/steps.yaml"
+dvar wall0 's/^run:/run:\n  max_wall_s: 0/'
+expect "$D/wall0.yaml:$(ln "$D/wall0.yaml" 'max_wall_s: 0')" "run.max_wall_s" "out of range (allowed: (0, 86400])" -- run "$D/wall0.yaml"
+dvar samples 's/^run:/run:\n  output_interval_m: 0.00001/'
+expect "$D/samples.yaml:$(ln "$D/samples.yaml" 'output_interval_m')" "run.output_interval_m" "output samples" -- run "$D/samples.yaml"
+# bytes that are not text, and a link to an endless device
+printf 'name: a\0b\n' >"$D/nul.yaml"
+expect "$D/nul.yaml:1" "yaml" "control characters are not allowed" -- run "$D/nul.yaml"
+command ln -s /dev/zero "$D/zero-link.yaml"
+expect "$D/zero-link.yaml:" "" "not a regular file" -- coeffs "$D/zero-link.yaml"
+# a design that loads but that the kernel cannot finish: located at the field most likely
+# responsible (exit 2 when the design's own setting is at fault)
+dvar steplimit 's/^run:/run:\n  max_steps: 100/'
+expect "$D/steplimit.yaml:$(ln "$D/steplimit.yaml" 'max_steps: 100')" "run.max_steps" "the kernel could not finish the run: step limit (run.max_steps = 100) reached" -- run "$D/steplimit.yaml"
+# numbers: one reading for files and the command line (decimal, finite, no leading zero)
+dvar lead0 's/^  mach: 3 .*/  mach: 03/'
+expect "$D/lead0.yaml:$(ln "$D/lead0.yaml" 'mach: 03')" "flight.mach" "leading zero" -- run "$D/lead0.yaml"
+dvar hex 's/^  p_inf_Pa: 101325 .*/  p_inf_Pa: 0x18bcd/'
+expect "$D/hex.yaml:$(ln "$D/hex.yaml" 'p_inf_Pa: 0x')" "flight.p_inf_Pa" "is not a number" -- run "$D/hex.yaml"
+# a design name goes into tables: no '|', no line break
+dvar pipe 's/^name: .*/name: "lift|hole"/'
+expect "$D/pipe.yaml:$(ln "$D/pipe.yaml" '^name:')" "name" "holds '|'" -- compare "$D/pipe.yaml"
+dvar newline 's/^name: .*/name: "lift\\nhole"/'
+expect "$D/newline.yaml:$(ln "$D/newline.yaml" '^name:')" "name" "line break" -- run "$D/newline.yaml"
+# a path longer than the program's buffers is refused, never cut to another file's name
+LONGP="$D/$(printf 'x%.0s' $(seq 1 1100)).yaml"
+expect "${LONGP:0:60}...:" "" "path too long: $((${#LONGP})) characters (allowed: at most 1023)" -- run "$LONGP"
 
 # ---- objective files: variants of a small objective over designs/lift-hole.yaml ----
 O="$T/o"
@@ -205,6 +249,9 @@ expect "$O/tab.yaml:*" "yaml" "tabs cannot indent" -- optimize "$O/tab.yaml"
 ovar dupvar 's/^  mass.petal_mass_kg:/  geometry.scoop.position_mm:/'
 expect "$O/dupvar.yaml:6" "geometry.scoop.position_mm" "duplicate" -- optimize "$O/dupvar.yaml"
 expect "$T/no-such-objective.yaml:" "" "cannot open" -- optimize "$T/no-such-objective.yaml"
+# an integer key cannot be a continuous variable
+ovar intvar 's/^  mass.petal_mass_kg: .*/  run.max_steps: {lower: 1000, upper: 9000, initial: 5000}/; s/run.max_steps: 5000//'
+expect "$O/intvar.yaml:6" "variables.run.max_steps" "an integer parameter cannot be a continuous variable" -- optimize "$O/intvar.yaml"
 # names become folders: one that climbs out, an empty one, one that is an output file's name
 ovar climb 's|^name: small|name: "../../designs"|'
 expect "$O/climb.yaml:1" "name" "cannot name the output folder" -- optimize "$O/climb.yaml"
@@ -248,6 +295,8 @@ cvar lhsnopts 'name: c\nstudies:\n  - {name: s, kind: parameter, objective: good
 expect "$O/lhsnopts.yaml:3" "studies[0].points" "missing required field" -- campaign "$O/lhsnopts.yaml"
 cvar gridvarpts 'name: c\nstudies:\n  - {name: s, kind: parameter, objective: good.yaml, variables: {geometry.cavity.amplitude_mm: {lower: 1, upper: 5, points: 2.5}}}\n'
 expect "$O/gridvarpts.yaml:3" "variables.geometry.cavity.amplitude_mm.points" "'2.5' is not an integer (allowed: [2, 1000])" -- campaign "$O/gridvarpts.yaml"
+cvar intgrid 'name: c\nstudies:\n  - {name: s, kind: parameter, objective: good.yaml, variables: {model.max_reflection_cells: {lower: 10, upper: 50, points: 2}}}\n'
+expect "$O/intgrid.yaml:3" "variables.model.max_reflection_cells" "an integer parameter cannot be a sampled variable" -- campaign "$O/intgrid.yaml"
 
 # ---- command-line values ----
 expect "cli:run" "--rtol" "not a number" -- run "$BASE" --rtol abc
@@ -261,6 +310,18 @@ expect "cli:campaign" "" "exclude" -- campaign "$SRC/objectives/default-campaign
 expect "cli:compare" "--format" "unknown format" -- compare "$BASE" --format xml
 expect "cli:optimize" "" "unknown option" -- optimize "$O/good.yaml" --bogus
 expect "cli:run" "" "--until-downrange -1 out of range" -- run "$BASE" --until-downrange -1
+expect "cli:run" "" "--mach 31 out of range (allowed: (1, 30], as flight.mach)" -- run "$BASE" --mach 31
+expect "cli:run" "--mach" "leading zero" -- run "$BASE" --mach 010
+NOOUT=1 expect "cli:run" "" "--out needs a value" -- run "$BASE" --out
+NOOUT=1 expect "cli:optimize" "" "--maxeval needs a value" -- optimize "$O/good.yaml" --maxeval
+NOOUT=1 expect "cli:campaign" "" "--jobs needs a value" -- campaign "$SRC/objectives/default-campaign.yaml" --jobs
+expect "cli:compare" "" "--format needs a value" -- compare "$BASE" --format
+expect "cli:run" "--out" "empty folder name" -- run "$BASE" --out ""
+expect "cli:optimize" "--out" "looks like an option" -- optimize "$O/good.yaml" --out --force
+expect "cli:campaign" "--out" "path too long" -- campaign "$SRC/objectives/default-campaign.yaml" --out "$T/$(printf 'y%.0s' $(seq 1 900))"
+expect "cli:run" "--out" "is a file, not a folder" -- run "$BASE" --out "$BASE"
+expect "$SRC/designs:" "" "is a folder, not a file" -- run "$SRC/designs"
+NOOUT=1 expect "cli:run" "" "cannot create folder: Not a directory" -- run "$BASE" --out "$T/d/empty.yaml/x"
 
 # ---- an existing output folder is not overwritten without --force; no temporary left ----
 R="$T/runout"
@@ -270,7 +331,7 @@ if [ $rc -eq 0 ] && [ -s "$R/summary.json" ] && [ -s "$R/trajectory.csv" ]; then
 sum0=$(cksum <"$R/summary.json")
 "$SABOT" run "$BASE" --until-downrange 0.2 --out "$R" >"$T/stdout" 2>"$T/stderr"
 rc=$?
-if [ $rc -eq 2 ] && [ "$(wc -l <"$T/stderr")" -eq 1 ] && grep -q 'use --force' "$T/stderr" && [ ! -s "$T/stdout" ] && [ "$(cksum <"$R/summary.json")" = "$sum0" ]; then
+if [ $rc -eq 2 ] && [ "$(wc -l <"$T/stderr")" -eq 1 ] && grep -q 'holds the results of an earlier run (allowed: --force' "$T/stderr" && [ ! -s "$T/stdout" ] && [ "$(cksum <"$R/summary.json")" = "$sum0" ]; then
     ok "run --out over results without --force: exit 2, one line, results untouched"
 else bad "run --out over results without --force (exit $rc)"; fi
 "$SABOT" run "$BASE" --until-downrange 0.2 --out "$R" --force >/dev/null 2>"$T/stderr"
@@ -289,6 +350,28 @@ else bad "optimize --out over results without --force (exit $rc)"; sed 's/^/    
 "$SABOT" optimize "$O/good.yaml" --out "$P" --force --quiet >/dev/null 2>"$T/stderr"
 rc=$?
 if [ $rc -ne 2 ] && [ "$(cksum <"$P/history.csv")" = "$h0" ]; then ok "optimize --force reruns to the same history (exit $rc)"; else bad "optimize --force reruns (exit $rc)"; fi
+# ---- every write is checked: standard output, and result files on a full disk ----
+# /dev/full fails every write with ENOSPC; each command must say so and exit non-zero
+for c in "run $BASE" "coeffs $BASE" "compare $BASE" "gas normal 2" "run $BASE --json"; do
+    # shellcheck disable=SC2086
+    "$SABOT" $c >/dev/full 2>"$T/stderr"
+    rc=$?
+    if [ $rc -eq 1 ] && [ "$(wc -l <"$T/stderr")" -eq 1 ] && grep -q 'cannot write to standard output: No space left on device' "$T/stderr"; then
+        ok "sabot $c >/dev/full: exit 1, the reason on one line"
+    else bad "sabot $c >/dev/full: exit $rc, $(head -1 "$T/stderr")"; fi
+done
+# a file-size limit stands in for a full disk (SIGXFSZ ignored: the write fails with EFBIG)
+F="$T/fsize"
+(trap '' XFSZ; ulimit -f 8; exec "$SABOT" run "$BASE" --out "$F") >/dev/null 2>"$T/stderr"
+rc=$?
+if [ $rc -eq 1 ] && grep -q "$F/trajectory.csv: cannot write: File too large" "$T/stderr" && [ -z "$(ls -A "$F" 2>/dev/null)" ]; then
+    ok "run --out over the file-size limit: exit 1, names the file and the reason, writes nothing"
+else bad "run --out over the file-size limit: exit $rc, $(head -1 "$T/stderr"), left: $(ls "$F" 2>/dev/null | tr '\n' ' ')"; fi
+(trap '' XFSZ; ulimit -f 1; exec "$SABOT" optimize "$O/good.yaml" --out "$F/opt" --quiet) >/dev/null 2>"$T/stderr"
+rc=$?
+if [ $rc -eq 1 ] && grep -q "$F/opt/history.csv: cannot write: File too large" "$T/stderr"; then
+    ok "optimize --out over the file-size limit: exit 1, names the file and the reason"
+else bad "optimize --out over the file-size limit: exit $rc, $(head -1 "$T/stderr")"; fi
 tmps=$(find "$T" -name '*.tmp.*' | head -3)
 if [ -z "$tmps" ]; then ok "no *.tmp.* file left anywhere"; else bad "temporary files left: $tmps"; fi
 

@@ -90,4 +90,4 @@ fl=$(jnum "$T/local/summary.json" objective)
 echo "# a local search (LN_COBYLA, 100 evaluations) from the initial point: $fl"
 check "default strategy $f not worse than one local search from the initial point ($fl)" \
     "awk -v f='$f' -v l='$fl' 'BEGIN { exit !(f <= l) }'"
-testlib_done
+finish

@@ -5,19 +5,20 @@
 # 0.05 s to the reference run's length (20 kill points; 5 under SABOT_SANITIZED=1), resumed with
 # --resume, and its campaign.csv and history tables must equal the reference byte for byte, every
 # complete journal line must be valid JSON (jq), and the journal must hold each reference
-# evaluation key (study, task, eval) exactly once. SIGINT and SIGTERM must end the run cleanly
-# (exit 130, outputs written and marked interrupted, journal intact) and it must resume the same.
+# evaluation key (study, task, eval) exactly once. SIGINT, SIGTERM and SIGHUP must end the run
+# cleanly (exit 130, outputs written and marked interrupted, journal intact) and it must resume
+# the same. A signal also stops an evaluation in progress: on a design that takes minutes (RK4
+# steps of 1e-10 s), `sabot run`, `optimize` and `campaign` end within seconds of it with exit
+# 130 and say so; the wall-time budget run.max_wall_s fails such a point with its reason and the
+# optimiser goes on.
 # usage: bash tests/cli_kill.sh /path/to/sabot /path/to/source
 set -u
 SABOT=${1:?usage: cli_kill.sh SABOT SOURCE_DIR}
 SRC=${2:?usage: cli_kill.sh SABOT SOURCE_DIR}
 T=$(mktemp -d /tmp/sabot-cli-kill.XXXXXX)
 trap 'rm -rf "$T"' EXIT
-pass=0
-fail=0
-ok() { pass=$((pass + 1)); echo "ok   - $1"; }
-bad() { fail=$((fail + 1)); echo "FAIL - $1"; }
-check() { if eval "$2"; then ok "$1"; else bad "$1"; fi; }
+# shellcheck source=tests/testlib.sh
+. "$SRC/tests/testlib.sh"
 NKILL=20
 [ "${SABOT_SANITIZED:-0}" = 1 ] && NKILL=5
 if ! command -v jq >/dev/null; then
@@ -100,6 +101,8 @@ for i in $(seq 0 $((NKILL - 1))); do
     fi
     tmps=$(find "$d" -name '*.tmp.*' | head -1)
     [ -n "$tmps" ] && bad "$what: temporary file left: $tmps"
+    beside=$(ls -A "$T" | grep "^\.k$i\.sabot-")
+    [ -n "$beside" ] && bad "$what: left beside the folder after the resume: $beside"
 done
 # a quarter of the kills must land part-way (at least one under the sanitizers, whose timing
 # differs from the reference run's)
@@ -108,7 +111,7 @@ need=$(((NKILL + 3) / 4))
 check "kills landed part-way through the run ($midway of $NKILL)" "[ $midway -ge $need ]"
 
 # ---- SIGINT and SIGTERM: a clean stop, marked interrupted, then resumed ----
-for sig in INT TERM; do
+for sig in INT TERM HUP; do
     d="$T/sig$sig"
     "$SABOT" campaign "$T/camp.yaml" --out "$d" --jobs 2 --quiet >/dev/null 2>"$d.err1" &
     pid=$!
@@ -135,5 +138,64 @@ for sig in INT TERM; do
         "[ $rc -eq 0 ] && same_tables $T/ref $d && journal_ok $d"
 done
 
-echo "$pass passed, $fail failed ($NKILL kill points)"
-[ $fail -eq 0 ]
+# ---- a signal stops an evaluation in progress ----
+# the conventional petal with RK4 steps of 1e-10 s: about 6e7 steps, minutes of work
+sed 's/^  integrator: cvode .*/  integrator: rk4\n  rk4_step_s: 1.0e-10\n  max_steps: 10000000/' \
+    "$SRC/designs/conventional.yaml" >"$T/slow.yaml"
+elapsed() { awk -v a="$1" -v b="$(now)" 'BEGIN { printf "%.1f", b - a }'; }
+# within E M: E seconds (from the start of the command; its signal comes at 1 s) is below M
+within() { awk -v e="$1" -v m="$2" 'BEGIN { exit !(e < m) }'; }
+LIMIT=8
+[ "${SABOT_SANITIZED:-0}" = 1 ] && LIMIT=20
+t0=$(now)
+timeout --preserve-status -s INT 1 "$SABOT" run "$T/slow.yaml" --out "$T/slowrun" >/dev/null 2>"$T/slowrun.err"
+rc=$?
+e=$(elapsed "$t0")
+check "run: SIGINT during a minutes-long trajectory: exit $rc (130) after $e s, says interrupted, writes nothing" \
+    "[ $rc -eq 130 ] && within $e $LIMIT && grep -q 'interrupted at t = ' $T/slowrun.err && [ ! -e $T/slowrun ]"
+cat >"$T/slowobj.yaml" <<EOF
+name: slow
+base_design: $T/slow.yaml
+fixed: {run.max_wall_s: 0.3}
+variables:
+  mass.petal_mass_kg: {lower: 0.015, upper: 0.020, initial: 0.018}
+objective:
+  contact_time_s: {weight: 1, scale: 1.0e-3}
+penalties: {infeasible: 100, kernel_failure: 100}
+method: {strategy: starts, algorithm: LN_COBYLA, maxeval: 3, seed: 1}
+EOF
+# the budget: every point fails after 0.3 s with its reason, and the optimiser goes on
+"$SABOT" optimize "$T/slowobj.yaml" --out "$T/budget" --quiet >/dev/null 2>&1
+rc=$?
+nfail=$(grep -c 'kernel-failure,solver: wall-time budget (run.max_wall_s = 0.3 s) spent at t = ' "$T/budget/history.csv" 2>/dev/null)
+check "optimize: run.max_wall_s fails each point with its reason, the optimiser goes on ($nfail of 5 points, exit $rc)" \
+    "[ $rc -eq 1 ] && [ \"$nfail\" = 5 ]"
+sed -i 's/run.max_wall_s: 0.3/run.max_wall_s: 600/' "$T/slowobj.yaml"
+t0=$(now)
+timeout --preserve-status -s TERM 1 "$SABOT" optimize "$T/slowobj.yaml" --out "$T/slowopt" --quiet >/dev/null 2>"$T/slowopt.err"
+rc=$?
+e=$(elapsed "$t0")
+check "optimize: SIGTERM during an evaluation: exit $rc (130) after $e s, summary interrupted, the point not recorded" \
+    "[ $rc -eq 130 ] && within $e $LIMIT && grep -q '\"interrupted\": true' $T/slowopt/summary.json && [ \$(wc -l <$T/slowopt/history.csv) -eq 1 ]"
+# a campaign whose points each take 0.4 s (the budget): SIGHUP at 1 s lands in the third of
+# its five evaluations, which is not recorded; the resume runs it and the rest
+sed 's/run.max_wall_s: 600/run.max_wall_s: 0.4/' "$T/slowobj.yaml" >"$T/slowobj4.yaml"
+cat >"$T/slowcamp.yaml" <<EOF
+name: slow-camp
+studies:
+  - {name: opt, kind: optimize, objective: $T/slowobj4.yaml}
+EOF
+t0=$(now)
+timeout --preserve-status -s HUP 1 "$SABOT" campaign "$T/slowcamp.yaml" --out "$T/slowcamp" --quiet >/dev/null 2>&1
+rc=$?
+e=$(elapsed "$t0")
+n1=$(keys "$T/slowcamp/journal.jsonl" | wc -l)
+check "campaign: SIGHUP during an evaluation: exit $rc (130) after $e s, marked interrupted, journal intact ($n1 of 5 evaluations)" \
+    "[ $rc -eq 130 ] && within $e $LIMIT && grep -q ',interrupted,' $T/slowcamp/campaign.csv && jq -c . $T/slowcamp/journal.jsonl >/dev/null && [ $n1 -lt 5 ]"
+"$SABOT" campaign "$T/slowcamp.yaml" --out "$T/slowcamp" --resume --quiet >/dev/null 2>&1
+rc=$?
+n2=$(keys "$T/slowcamp/journal.jsonl" | wc -l)
+check "campaign: --resume runs the stopped evaluation and the rest: exit $rc, $n2 evaluations journalled once each, history complete" \
+    "[ $rc -eq 0 ] && [ $n2 -eq 5 ] && [ -z \"\$(keys $T/slowcamp/journal.jsonl | sort | uniq -d)\" ] && [ \$(wc -l <$T/slowcamp/opt/history.csv) -eq 6 ] && ! grep -q ',interrupted,' $T/slowcamp/campaign.csv"
+
+finish "$NKILL kill points"

@@ -1,14 +1,19 @@
-# testlib.sh: what a tests/cli_*.sh script sources for its checks: a temporary folder $T
-# removed at exit, the pass / fail counters, ok / bad / check and the closing summary.
-# usage (after SABOT and SRC are set): . "$SRC/tests/testlib.sh" NAME; ...; testlib_done
-T=$(mktemp -d "/tmp/sabot-${1:-cli}.XXXXXX")
-trap 'rm -rf "$T"' EXIT
+# testlib.sh: what the tests/cli_*.sh scripts share (sourced, not a test itself): the pass and
+# fail counters, ok / bad / check, and the closing line with the exit status; given a NAME, also a
+# temporary folder $T removed at exit.
+# usage (after SABOT and SRC are set): . "$SRC/tests/testlib.sh" [NAME]; ...; finish [NOTE]
+# check WHAT CONDITION: CONDITION is eval'd; WHAT is printed with ok or FAIL.
+if [ -n "${1:-}" ]; then
+    T=$(mktemp -d "/tmp/sabot-$1.XXXXXX")
+    trap 'rm -rf "$T"' EXIT
+fi
 pass=0
 fail=0
 ok() { pass=$((pass + 1)); echo "ok   - $1"; }
 bad() { fail=$((fail + 1)); echo "FAIL - $1"; }
 check() { if eval "$2"; then ok "$1"; else bad "$1"; fi; }
-testlib_done() {
-    echo "$pass passed, $fail failed"
+# finish [NOTE]: "N passed, M failed (NOTE)" and the script's exit status
+finish() {
+    echo "$pass passed, $fail failed${1:+ ($1)}"
     [ "$fail" -eq 0 ]
 }

@@ -370,7 +370,7 @@ int journal_load(journal *j, const char *path, uint64_t fp, int *fresh, char *er
 {
     *fresh = 1;
     char *text = sb_read_text(path, err, errlen);
-    if (!text) return SB_ERR_IO;
+    if (!text) return SB_ERR_INPUT; /* as every input file: too large, not a file, unreadable */
     size_t len = strlen(text);
     char *last_nl = strrchr(text, '\n');
     size_t whole = last_nl ? (size_t)(last_nl - text) + 1 : 0;
@@ -417,8 +417,9 @@ int journal_open(const char *dir, const char *campaign, uint64_t fp, int resume,
                  char *err, size_t errlen)
 {
     *out = NULL;
-    char path[SB_PATH_MAX + 32];
-    sb_path_join(path, sizeof path, dir, CAMP_JOURNAL_NAME);
+    char path[SB_PATH_MAX];
+    if (sb_path_join(path, sizeof path, dir, CAMP_JOURNAL_NAME))
+        return sb_path_too_long(err, errlen, dir, SB_PATH_MAX - sizeof CAMP_JOURNAL_NAME - 1);
     journal *j = journal_new();
     if (!j) return sb_fail(err, errlen, SB_ERR_NOMEM, "out of memory");
     int fresh = 1, st = SB_OK;

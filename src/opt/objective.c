@@ -101,14 +101,14 @@ int sb_objective_margins(const sb_objective *o, const sb_design *d, double *marg
     return fill_margins(o, &ms, m, margins);
 }
 
-int sb_objective_default_runner(const sb_design *d, const char *const *names, size_t n,
-                                double *values, int *reached, char *err, size_t errlen,
-                                void *user_data)
+/* The default runner with the kernel's stop flag. */
+static int kernel_metrics(const sb_design *d, const atomic_int *stop, const char *const *names,
+                          size_t n, double *values, int *reached, char *err, size_t errlen)
 {
-    (void)user_data;
     sb_result res;
     memset(&res, 0, sizeof res);
-    int st = sb_run_metrics(d, &res, err, errlen);
+    sb_run_opts ro = {.stop = stop, .metrics_only = 1};
+    int st = sb_run_with(d, &ro, &res, err, errlen);
     if (st == SB_OK) {
         for (size_t i = 0; i < n; i++) {
             double v = NAN;
@@ -123,6 +123,14 @@ int sb_objective_default_runner(const sb_design *d, const char *const *names, si
     }
     sb_result_free(&res);
     return st;
+}
+
+int sb_objective_default_runner(const sb_design *d, const char *const *names, size_t n,
+                                double *values, int *reached, char *err, size_t errlen,
+                                void *user_data)
+{
+    (void)user_data;
+    return kernel_metrics(d, NULL, names, n, values, reached, err, errlen);
 }
 
 /* Records an infeasible point: the penalty and why (the kernel is not run). */
@@ -177,8 +185,11 @@ static int run_cases(const sb_objective *o, const sb_design *d, double *metrics,
         char e2[SB_REASON_MAX - 64] = "";
         int st = obj_apply_case(o, c, &dc, e2, sizeof e2);
         if (!st)
-            st = o->runner(&dc, o->base_names, o->nbase, metrics + c * o->nbase,
-                           reached + c * o->nbase, e2, sizeof e2, o->runner_ud);
+            st = o->runner == sb_objective_default_runner
+                     ? kernel_metrics(&dc, o->stop, o->base_names, o->nbase, metrics + c * o->nbase,
+                                      reached + c * o->nbase, e2, sizeof e2)
+                     : o->runner(&dc, o->base_names, o->nbase, metrics + c * o->nbase,
+                                 reached + c * o->nbase, e2, sizeof e2, o->runner_ud);
         if (st) {
             if (o->ncases > 1)
                 snprintf(err, errlen, "case %s: %s", o->cases[c].name, e2);
@@ -241,7 +252,11 @@ int sb_objective_evaluate(sb_eval *ev, void *user_data)
         set_infeasible(o, ev, why);
         return SB_OK;
     }
+    e2[0] = '\0';
     int st = run_cases(o, &d, ev->metrics, ev->reached, e2, sizeof e2);
+    /* a run the stop flag ended is no result: nothing is recorded, the caller stops */
+    if (st == SB_ERR_INTERRUPTED)
+        return sb_fail(ev->reason, sizeof ev->reason, SB_ERR_INTERRUPTED, "%s", e2);
     /* the mass margins: the kernel's own mass when it ran (it built the section), so the
      * evaluation builds the petal once; another runner's, or a failed run: built here */
     double m = NAN;

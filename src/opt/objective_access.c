@@ -171,6 +171,10 @@ void sb_objective_set_runner(sb_objective *o, sb_metric_runner fn, void *user_da
     o->runner = fn ? fn : sb_objective_default_runner;
     o->runner_ud = user_data;
 }
+void sb_objective_set_stop(sb_objective *o, const atomic_int *stop)
+{
+    o->stop = stop;
+}
 
 int sb_objective_set_variables(sb_objective *obj, size_t n, const char *const *keys,
                                const double *lower, const double *upper, char *err, size_t errlen)
