@@ -78,6 +78,10 @@ int sb_aero_loads(const sb_aero_ctx *c, const sb_pose *s, const sb_aero_mode *m,
 /* Gap heights of the pose: the inner face's front end and the heel, and a contact point's
  * radial clearance above the projectile surface. */
 double sb_point_clearance(const sb_petal *p, const sb_pose *s, double xi, double r);
+/* The same clearance with the pitch's sine and cosine given (st = sin theta, ct = cos theta), for
+ * a caller that needs many points of one pose: the same value bit for bit. */
+double sb_point_clearance_sc(const sb_petal *p, const sb_pose *s, double st, double ct, double xi,
+                             double r);
 
 /* The windward pressure distribution along the inner face, exposed for tests and reports.
  * s is the distance from the face's front end (0 <= s <= Lw). */

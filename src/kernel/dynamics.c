@@ -44,11 +44,16 @@ void dyn_contact_forces(const run_ctx *r, const sb_pose *s, double q, double *Fc
                         double *My)
 {
     const sb_petal *p = &r->petal;
-    double ct = cos(s->theta), st = sin(s->theta);
+    int any = 0;
     for (int i = 0; i < SB_NPOINTS; i++) {
         Fc[i] = 0.0;
-        if (r->d->run.mode != SB_MODE_CONTACT || !r->contact_on[i]) continue;
-        double dl = sb_point_clearance(p, s, p->pt_xi[i], p->pt_r[i]);
+        any |= r->d->run.mode == SB_MODE_CONTACT && r->contact_on[i];
+    }
+    if (!any) return; /* no trigonometry for a point out of contact */
+    double ct = cos(s->theta), st = sin(s->theta);
+    for (int i = 0; i < SB_NPOINTS; i++) {
+        if (!r->contact_on[i]) continue;
+        double dl = sb_point_clearance_sc(p, s, st, ct, p->pt_xi[i], p->pt_r[i]);
         double dd = point_zdot(r, s, q, p->pt_xi[i], p->pt_r[i]);
         double N = -r->k_c * dl - r->c_c * dd;
         if (N <= 0.0 || dl >= 0.0) continue;

@@ -15,19 +15,39 @@
 
 /* Lowest point of the whole petal above the projectile: the outline's vertices and the contact
  * points (the web's foot of a lift petal lies below the ring's outline); the cavity lies above
- * the inner face. */
-double events_min_clearance(const run_ctx *r, const sb_pose *s)
+ * the inner face. st, ct: sin and cos of the pose's pitch. */
+static double min_clearance_sc(const run_ctx *r, const sb_pose *s, double st, double ct)
 {
+    const sb_petal *p = &r->petal;
     double mc = INFINITY;
-    for (int i = 0; i < r->petal.nverts; i++) {
-        double c = sb_point_clearance(&r->petal, s, r->petal.vxi[i], r->petal.vr[i]);
+    for (int i = 0; i < p->nverts; i++) {
+        double c = sb_point_clearance_sc(p, s, st, ct, p->vxi[i], p->vr[i]);
         if (c < mc) mc = c;
     }
     for (int i = 0; i < SB_NPOINTS; i++) {
-        double c = sb_point_clearance(&r->petal, s, r->petal.pt_xi[i], r->petal.pt_r[i]);
+        double c = sb_point_clearance_sc(p, s, st, ct, p->pt_xi[i], p->pt_r[i]);
         if (c < mc) mc = c;
     }
     return mc;
+}
+
+void events_clearances(const run_ctx *r, const sb_pose *s, double *heel, double *front,
+                       double *lowest)
+{
+    const sb_petal *p = &r->petal;
+    double st = sin(s->theta), ct = cos(s->theta);
+    *heel = sb_point_clearance_sc(p, s, st, ct, p->pt_xi[SB_POINT_HEEL], p->pt_r[SB_POINT_HEEL]);
+    *front = sb_point_clearance_sc(p, s, st, ct, p->pt_xi[SB_POINT_FRONT], p->pt_r[SB_POINT_FRONT]);
+    *lowest = min_clearance_sc(r, s, st, ct);
+}
+
+/* The contact and separation event functions from the clearances: scaled by the petal length. */
+static void contact_events(const run_ctx *r, double heel, double front, double lowest, double *g)
+{
+    double L = r->petal.xi_heel;
+    g[EV_HEEL] = heel / L;
+    g[EV_FRONT] = front / L;
+    g[EV_SEP] = (lowest - r->d->run.separation_clearance) / L;
 }
 
 /* The event functions at state y: the clearances of the contact points and the margin above the
@@ -36,11 +56,9 @@ void events_eval(run_ctx *r, const double *y, double *g)
 {
     sb_pose s;
     dyn_pose_of(r, y, &s, NULL, NULL);
-    const sb_petal *p = &r->petal;
-    double L = p->xi_heel;
-    g[EV_HEEL] = sb_point_clearance(p, &s, p->pt_xi[SB_POINT_HEEL], p->pt_r[SB_POINT_HEEL]) / L;
-    g[EV_FRONT] = sb_point_clearance(p, &s, p->pt_xi[SB_POINT_FRONT], p->pt_r[SB_POINT_FRONT]) / L;
-    g[EV_SEP] = (events_min_clearance(r, &s) - r->d->run.separation_clearance) / L;
+    double heel, front, lowest;
+    events_clearances(r, &s, &heel, &front, &lowest);
+    contact_events(r, heel, front, lowest, g);
     sb_aero_events(&r->aero, &s, &r->amode, g + EV_AERO);
 }
 
@@ -127,9 +145,11 @@ double events_start(run_ctx *r, double *y, tracker *tk, sb_result *res, double *
 
 /* Safety net at every output time: a frozen flag or a metric state that no longer matches the
  * state (an event function that crossed zero twice within a step, so no root was seen) is
- * brought in line at this time, so a stale flag lives at most one output interval. Returns 1
- * when something changed (the solver is then re-initialised; counted as an event). */
-int events_resync(run_ctx *r, double t, const double *y, tracker *tk, sb_result *res)
+ * brought in line at this time, so a stale flag lives at most one output interval. smp is the
+ * output sample of y (its clearances give the contact and separation state). Returns 1 when
+ * something changed (the solver is then re-initialised; counted as an event). */
+int events_resync(run_ctx *r, double t, const double *y, const sb_sample *smp, tracker *tk,
+                  sb_result *res)
 {
     int changed = 0;
     sb_pose ps;
@@ -141,7 +161,7 @@ int events_resync(run_ctx *r, double t, const double *y, tracker *tk, sb_result 
         changed = 1;
     }
     double g[NEV];
-    events_eval(r, y, g);
+    contact_events(r, smp->heel_clearance, smp->front_clearance, smp->min_clearance, g);
     int below[SB_NPOINTS], sep_above;
     events_state_of(g, below, &sep_above);
     if (below[0] != tk->below[0] || below[1] != tk->below[1] || sep_above != tk->sep_above) {

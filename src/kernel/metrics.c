@@ -45,7 +45,6 @@ void metrics_make_sample(run_ctx *r, double t, const double *y, sb_sample *smp)
         double Fz = 0.0, My = 0.0;
         dyn_contact_forces(r, &s, y[2], eo.Fc, &Fz, &My);
     }
-    const sb_petal *p = &r->petal;
     smp->t = t;
     smp->downrange = r->aero.V * t;
     smp->x = s.x;
@@ -55,11 +54,7 @@ void metrics_make_sample(run_ctx *r, double t, const double *y, sb_sample *smp)
     smp->w = w;
     smp->q = y[2];
     smp->vx = s.vx;
-    smp->heel_clearance =
-        sb_point_clearance(p, &s, p->pt_xi[SB_POINT_HEEL], p->pt_r[SB_POINT_HEEL]);
-    smp->front_clearance =
-        sb_point_clearance(p, &s, p->pt_xi[SB_POINT_FRONT], p->pt_r[SB_POINT_FRONT]);
-    smp->min_clearance = events_min_clearance(r, &s);
+    events_clearances(r, &s, &smp->heel_clearance, &smp->front_clearance, &smp->min_clearance);
     smp->Fx = eo.Fx;
     smp->Fz = eo.Fz;
     smp->My = eo.My;

@@ -123,6 +123,7 @@ static void cv_errh(int code, const char *module, const char *function, char *ms
 typedef struct cvode_solver {
     SUNContext sctx;
     N_Vector y, atol;
+    N_Vector yo; /* an output time's state, interpolated */
     SUNNonlinearSolver NLS;
     SUNMatrix A;
     SUNLinearSolver LS;
@@ -134,7 +135,11 @@ static int cvode_create(cvode_solver *s, char *err, size_t errlen)
 {
     SUNContext sctx = s->sctx;
     s->y = N_VNew_Serial(NEQ, sctx);
+    /* fused vector operations (one loop for a linear combination instead of one linear sum per
+     * term): CVODE's vectors are clones of y and inherit them */
+    if (s->y) N_VEnableFusedOps_Serial(s->y, SUNTRUE);
     s->atol = N_VNew_Serial(NEQ, sctx);
+    s->yo = N_VNew_Serial(NEQ, sctx);
     s->NLS = SUNNonlinSol_FixedPoint(s->y, 0, sctx);
     /* a dense linear solver is attached although the fixed-point iteration never calls it:
      * with it CVODE's iteration takes fewer corrections (measured on the conventional petal,
@@ -142,7 +147,7 @@ static int cvode_create(cvode_solver *s, char *err, size_t errlen)
     s->A = SUNDenseMatrix(NEQ, NEQ, sctx);
     s->LS = SUNLinSol_Dense(s->y, s->A, sctx);
     s->cv = CVodeCreate(CV_ADAMS, sctx);
-    if (!s->y || !s->atol || !s->NLS || !s->A || !s->LS || !s->cv)
+    if (!s->y || !s->atol || !s->yo || !s->NLS || !s->A || !s->LS || !s->cv)
         return sb_fail(err, errlen, SB_ERR_NOMEM, "cannot allocate the CVODE solver");
     return SB_OK;
 }
@@ -155,6 +160,7 @@ static void cvode_free(cvode_solver *s)
     if (s->A) SUNMatDestroy(s->A);
     if (s->y) N_VDestroy(s->y);
     if (s->atol) N_VDestroy(s->atol);
+    if (s->yo) N_VDestroy(s->yo);
     SUNContext_Free(&s->sctx);
 }
 
@@ -213,80 +219,124 @@ static int cvode_failure(const run_ctx *r, int flag, double t, char *err, size_t
     return rc;
 }
 
-/* The integration from t0 to the end: CVODE to each output time or root, a sample there; at a
- * root the events are handled and CVODE re-initialised; at an output time the resync. A failure
- * stops the loop, and the metrics are then those of the time reached. */
+/* Where the integration stands: the time reached, the next output time, the contact impulse
+ * (trapezoidal rule over samples and events) and the steps of the solver's earlier lives. */
+typedef struct loop_state {
+    double t, tout, t_end, dt_out;
+    double impulse, t_last, fc_last;
+    long nsteps_total;
+} loop_state;
+
+/* The sample of state y at time t: made, added to the impulse and the running maxima. */
+static void take_sample(run_ctx *r, loop_state *ls, double t, const double *y, sb_sample *smp,
+                        sb_result *res)
+{
+    metrics_make_sample(r, t, y, smp);
+    ls->impulse += 0.5 * (ls->fc_last + smp->contact_force) * (t - ls->t_last);
+    ls->t_last = t;
+    ls->fc_last = smp->contact_force;
+    metrics_track_sample(res, smp);
+}
+
+/* Re-initialises CVODE at (t, y): no step straddles a discontinuity of the loads; the steps of
+ * the life that ends are counted. */
+static void restart(cvode_solver *s, loop_state *ls, double t, const double *y)
+{
+    long ns = 0;
+    CVodeGetNumSteps(s->cv, &ns);
+    ls->nsteps_total += ns;
+    double *ys = N_VGetArrayPointer(s->y);
+    if (ys != y) memcpy(ys, y, NEQ * sizeof(double));
+    CVodeReInit(s->cv, t, s->y);
+    ls->t = t;
+}
+
+/* The output times the last step passed (up to t_reach), each interpolated from the step's
+ * polynomial (CVodeGetDky, as CVODE's normal mode does), sampled, stored and resynced. A resync
+ * that changes something re-initialises CVODE at that output time, and the rest of the step is
+ * dropped: returns 1. -1 when out of memory. */
+static int outputs_in_step(run_ctx *r, cvode_solver *s, loop_state *ls, double t_reach, tracker *tk,
+                           sb_result *res)
+{
+    double *yo = N_VGetArrayPointer(s->yo);
+    int rc = 0;
+    while (rc == 0 && ls->tout <= t_reach) {
+        double to = ls->tout;
+        CVodeGetDky(s->cv, to, 0, s->yo);
+        sb_sample smp;
+        take_sample(r, ls, to, yo, &smp, res);
+        if (metrics_push_sample(res, &smp) != 0) {
+            rc = -1;
+            break;
+        }
+        /* the next output time, the end at the latest; none after the end */
+        ls->tout = to >= ls->t_end * (1.0 - TIME_SLACK) ? INFINITY
+                                                        : fmin(ls->tout + ls->dt_out, ls->t_end);
+        if (events_resync(r, to, yo, &smp, tk, res)) {
+            restart(s, ls, to, yo);
+            rc = 1;
+        }
+    }
+    return rc;
+}
+
+/* The integration from t0 to the end, one CVODE step at a time (CV_ONE_STEP): the output times
+ * within each step are interpolated; at a root the events are handled and CVODE re-initialised;
+ * at an output time the resync. A failure stops the loop, and the metrics are then those of the
+ * time reached. */
 static int cvode_loop(run_ctx *r, cvode_solver *s, tracker *tk, double t0, sb_result *res,
                       char *err, size_t errlen)
 {
     const sb_design *d = r->d;
-    void *cv = s->cv;
-    N_Vector y = s->y;
     double V = r->aero.V;
-    double t_end = d->run.until_downrange / V;
-    double dt_out = d->run.output_interval / V;
-    sb_sample smp;
+    loop_state ls = {t0,  0.0, d->run.until_downrange / V, d->run.output_interval / V, 0.0, 0.0,
+                     0.0, 1 /* the seated step */};
+    ls.tout = fmin(ls.dt_out, ls.t_end);
     int status = SB_OK;
-    double t = t0, tout = dt_out;
     int rootsfound[NEV];
-    long nsteps_total = 1; /* the seated step */
-    double impulse = 0.0, t_last = 0.0, fc_last = 0.0;
-    while (t < t_end * (1.0 - TIME_SLACK)) {
-        if (tout > t_end) tout = t_end;
-        int flag = CVode(cv, tout, y, &t, CV_NORMAL);
-        long ns = 0;
-        CVodeGetNumSteps(cv, &ns);
+    while (ls.t < ls.t_end * (1.0 - TIME_SLACK)) {
+        /* in one-step mode tout only sets the first step after an (re)initialisation: the next
+         * output time, as in normal mode */
+        double t_reach;
+        int flag = CVode(s->cv, fmin(ls.tout, ls.t_end), s->y, &t_reach, CV_ONE_STEP);
         if (flag < 0) {
-            status = cvode_failure(r, flag, t, err, errlen);
+            status = cvode_failure(r, flag, t_reach, err, errlen);
             break;
         }
-        double *yy = N_VGetArrayPointer(y);
-        metrics_make_sample(r, t, yy, &smp);
-        /* contact impulse by the trapezoidal rule over samples and events */
-        impulse += 0.5 * (fc_last + smp.contact_force) * (t - t_last);
-        t_last = t;
-        fc_last = smp.contact_force;
-        metrics_track_sample(res, &smp);
-        if (flag == CV_ROOT_RETURN) {
-            CVodeGetRootInfo(cv, rootsfound);
-            events_handle(r, rootsfound, t, tk, res);
-            nsteps_total += ns;
-            if (nsteps_total > d->run.max_steps) {
-                status = step_limit(d, t, err, errlen);
-                break;
-            }
-            if (res->events > MAX_EVENTS) {
-                status =
-                    sb_fail(err, errlen, SB_ERR_SOLVER,
-                            "event limit (%d) reached at t = %.6g s (chattering)", MAX_EVENTS, t);
-                break;
-            }
-            /* re-initialise: no step straddles the discontinuity of the loads */
-            CVodeReInit(cv, t, y);
-            metrics_make_sample(r, t, yy, &smp);
-            fc_last = smp.contact_force;
-            continue;
-        }
-        if (metrics_push_sample(res, &smp) != 0) {
+        int out = outputs_in_step(r, s, &ls, t_reach, tk, res);
+        if (out < 0) {
             status = sb_fail(err, errlen, SB_ERR_NOMEM, "out of memory");
             break;
         }
-        if (events_resync(r, t, yy, tk, res)) {
-            nsteps_total += ns;
-            CVodeReInit(cv, t, y);
-            ns = 0;
-        }
-        if (nsteps_total + ns > d->run.max_steps) {
-            status = step_limit(d, t, err, errlen);
+        long ns = 0;
+        CVodeGetNumSteps(s->cv, &ns);
+        if (ls.nsteps_total + ns > d->run.max_steps) {
+            status = step_limit(d, out ? ls.t : t_reach, err, errlen);
             break;
         }
-        tout += dt_out;
+        if (out) continue; /* re-initialised at an output time before t_reach */
+        ls.t = t_reach;
+        if (flag != CV_ROOT_RETURN) continue;
+        double *yy = N_VGetArrayPointer(s->y);
+        sb_sample smp;
+        take_sample(r, &ls, ls.t, yy, &smp, res);
+        CVodeGetRootInfo(s->cv, rootsfound);
+        events_handle(r, rootsfound, ls.t, tk, res);
+        if (res->events > MAX_EVENTS) {
+            status =
+                sb_fail(err, errlen, SB_ERR_SOLVER,
+                        "event limit (%d) reached at t = %.6g s (chattering)", MAX_EVENTS, ls.t);
+            break;
+        }
+        restart(s, &ls, ls.t, yy);
+        metrics_make_sample(r, ls.t, yy, &smp);
+        ls.fc_last = smp.contact_force;
     }
     long ns = 0;
-    CVodeGetNumSteps(cv, &ns);
-    res->steps = nsteps_total + ns;
-    res->contact_impulse = impulse;
-    metrics_finish(r, t, N_VGetArrayPointer(y), tk, res);
+    CVodeGetNumSteps(s->cv, &ns);
+    res->steps = ls.nsteps_total + ns;
+    res->contact_impulse = ls.impulse;
+    metrics_finish(r, ls.t, N_VGetArrayPointer(s->y), tk, res);
     return status;
 }
 

@@ -70,8 +70,10 @@ int dyn_eval_rhs(run_ctx *r, const double *y, double *dy, eval_out *eo);
 
 /* ---- events.c ---- */
 
-/* Lowest point of the whole petal above the projectile surface. */
-double events_min_clearance(const run_ctx *r, const sb_pose *s);
+/* Clearances of a pose: heel and front contact points, and the lowest point of the whole petal
+ * above the projectile surface. */
+void events_clearances(const run_ctx *r, const sb_pose *s, double *heel, double *front,
+                       double *lowest);
 /* The NEV event functions g at state y. */
 void events_eval(run_ctx *r, const double *y, double *g);
 /* The state the event functions g show (a point below: g < 0; separated: g > 0). */
@@ -80,8 +82,10 @@ void events_state_of(const double *g, int *below, int *sep_above);
 void events_handle(run_ctx *r, const int *dir, double t, tracker *tk, sb_result *res);
 /* The seated start: one short RK4 step, then the state decides; returns the time reached. */
 double events_start(run_ctx *r, double *y, tracker *tk, sb_result *res, double *g);
-/* Safety net at an output time; returns 1 when a flag or the metric state changed. */
-int events_resync(run_ctx *r, double t, const double *y, tracker *tk, sb_result *res);
+/* Safety net at an output time (smp: the sample of y); returns 1 when a flag or the metric state
+ * changed. */
+int events_resync(run_ctx *r, double t, const double *y, const sb_sample *smp, tracker *tk,
+                  sb_result *res);
 
 /* ---- rk4.c ---- */
 

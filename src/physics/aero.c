@@ -121,10 +121,16 @@ static void cavity_load(const sb_aero_ctx *c, const sb_gap_flow *g, double pcham
 
 /* ---- poses and clearances ---- */
 
-double sb_point_clearance(const sb_petal *p, const sb_pose *s, double xi, double r)
+double sb_point_clearance_sc(const sb_petal *p, const sb_pose *s, double st, double ct, double xi,
+                             double r)
 {
     double xb = p->mp.xi_cg - xi, zb = r - p->mp.r_cg;
-    return s->z + xb * sin(s->theta) + zb * cos(s->theta) - p->r_p;
+    return s->z + xb * st + zb * ct - p->r_p;
+}
+
+double sb_point_clearance(const sb_petal *p, const sb_pose *s, double xi, double r)
+{
+    return sb_point_clearance_sc(p, s, sin(s->theta), cos(s->theta), xi, r);
 }
 
 static void gap_heights(const sb_aero_ctx *c, const sb_pose *s, double *h_in, double *h_e)
