@@ -11,7 +11,11 @@
  *  [BM]  Bar-Meir, Fundamentals of Compressible Fluid Mechanics (Potto project), table of the
  *        maximum deflection of the oblique shock, delta_max in degrees to four decimals.
  *  [SY]  University of Sydney Compressible Flow Tables, Part 4, oblique shock waves, weak
- *        solution, gamma = 7/5: wave angle to 0.01 deg, M2 and p2/p1 to three decimals.
+ *        solution, gamma = 7/5: wave angle to 0.01 deg, M2 and p2/p1 to three decimals
+ *        (computed from the NACA 1135 relations; NACA 1135 itself gives oblique shocks as charts
+ *        only). Rows near detachment included (M1 = 1.3, 6 deg: 0.2 deg below theta_max); four rows
+ *        of the table that the 40-digit recomputation contradicts beyond their printed digits
+ *        (1.10/1, 1.15/2, 1.25/5 and 1.30/2 deg) are left out.
  *  [CC]  Cengel & Cimbala, Fluid Mechanics, example "Oblique shock calculations": M1 = 2,
  *        theta = 10 deg: beta 39.3 / 83.7 deg, p2 = 128 / 333 kPa from p1 = 75.0 kPa, M2 = 1.64.
  *  [HW]  the project's hand-worked values (issue): M1 = 3, theta = 10 deg: beta = 27.38 deg,
@@ -380,9 +384,10 @@ static void test_oblique_matches_sydney_tables(void **state)
     static const struct {
         double M, theta, beta, M2, p;
     } row[] = {
-        {1.20, 3.0, 64.34, 1.056, 1.198},
-        {1.30, 5.0, 59.96, 1.090, 1.311},
-        {1.35, 4.0, 53.97, 1.199, 1.224},
+        {1.15, 1.0, 63.16, 1.102, 1.062}, {1.20, 1.0, 58.55, 1.158, 1.056},
+        {1.20, 3.0, 64.34, 1.056, 1.198}, {1.25, 3.0, 59.13, 1.124, 1.176},
+        {1.30, 5.0, 59.96, 1.090, 1.311}, {1.30, 6.0, 63.46, 1.027, 1.411},
+        {1.35, 3.0, 52.22, 1.239, 1.162}, {1.35, 4.0, 53.97, 1.199, 1.224},
     };
     for (size_t i = 0; i < sizeof row / sizeof row[0]; i++) {
         sb_oblique_shock r;
@@ -625,10 +630,124 @@ static void test_oblique_static_is_bit_identical_to_full(void **st)
     assert_int_equal(sb_gas_oblique_shock_static(3.0, 1.0, 1.4, &c), SB_ERR_DOMAIN); /* > tmax */
 }
 
+/* ---- the previous oblique-shock solver, kept here as a reference ---- */
+
+/* The solver of sabot up to commit 6aaf6b3: beta from the trigonometric closed form of the
+ * cubic, polished by Newton steps on the theta-beta-M relation in beta itself (sines and
+ * cosines at every step) on [mu, beta_max] (weak) or [beta_max, pi/2] (strong). */
+static double prev_deflection(double M, double beta, double g)
+{
+    double s = sin(beta), c = cos(beta), im2 = 1.0 / (M * M);
+    return atan2(2.0 * c * (s * s - im2), s * (g + cos(2.0 * beta) + 2.0 * im2));
+}
+
+static double prev_oblique_beta(double M, double theta, double g, int strong)
+{
+    double im2 = 1.0 / (M * M);
+    double sm = ((g + 1.0) - 4.0 * im2 +
+                 sqrt((g + 1.0) * ((g + 1.0) + 8.0 * (g - 1.0) * im2 + 16.0 * im2 * im2))) /
+                (4.0 * g);
+    double bmax = asin(sqrt(fmin(sm, 1.0)));
+    double st = sin(theta), ct = cos(theta), s2 = st * st;
+    double b = -(1.0 + 2.0 * im2) - g * s2;
+    double c = (2.0 + im2) * im2 + (0.25 * (g + 1.0) * (g + 1.0) + (g - 1.0) * im2) * s2;
+    double d = -ct * ct * im2 * im2;
+    double p = c - b * b / 3.0, q = 2.0 * b * b * b / 27.0 - b * c / 3.0 + d;
+    double arg = fmax(-1.0, fmin(1.0, 1.5 * q / p * sqrt(-3.0 / p)));
+    double phi = acos(arg) / 3.0, r = 2.0 * sqrt(-p / 3.0);
+    double x =
+        (strong ? r * cos(phi) : r * cos(phi - 2.0 * 3.14159265358979323846 / 3.0)) - b / 3.0;
+    double beta = asin(sqrt(fmax(0.0, fmin(1.0, x))));
+    double lo = strong ? bmax : asin(1.0 / M), hi = strong ? 2.0 * atan(1.0) : bmax;
+    double tt = tan(theta);
+    for (int it = 0; it < 30; it++) {
+        double s = sin(beta), co = cos(beta), c2b = (co - s) * (co + s), s2b = 2.0 * s * co;
+        double f = 2.0 * co / s * (s * s - im2) - tt * (g + c2b + 2.0 * im2);
+        double df = 2.0 * (c2b + im2 / (s * s)) + 2.0 * tt * s2b;
+        if ((f < 0.0) == !strong)
+            lo = beta;
+        else
+            hi = beta;
+        double bn = beta - f / df;
+        if (!(bn >= lo && bn <= hi)) bn = 0.5 * (lo + hi);
+        if (fabs(bn - beta) <= 1e-14) return bn;
+        beta = bn;
+    }
+    return beta;
+}
+
+/* The solver (closed form + polish on the cubic in u = sin^2 beta - 1/M^2 or w = cos^2 beta)
+ * agrees with the previous one (polish in beta with sines and cosines) to 1e-12 in beta,
+ * p2/p1 and M2, both branches, gamma 1.2 / 1.4 / 5/3, M1 from 1.05 to 10, theta from 1e-3 to
+ * 0.99 of theta_max (nearer theta_max beta is ill-conditioned for both: a rounding of theta
+ * moves it by ~sqrt(eps)). */
+static void test_oblique_matches_the_previous_solver_to_1e_12(void **st)
+{
+    (void)st;
+    static const double gammas[] = {1.4, 1.2, 5.0 / 3.0};
+    static const double Ms[] = {1.05, 1.2, 1.5, 2.0, 3.0, 4.5, 7.0, 10.0};
+    static const double fr[] = {1e-3, 0.01, 0.1, 0.3, 0.5, 0.7, 0.9, 0.99};
+    double worst = 0.0;
+    for (size_t k = 0; k < sizeof gammas / sizeof gammas[0]; k++)
+        for (size_t i = 0; i < sizeof Ms / sizeof Ms[0]; i++) {
+            double g = gammas[k], M = Ms[i], tmax, bmax;
+            assert_int_equal(sb_gas_theta_max(M, g, &tmax, &bmax), SB_OK);
+            assert_near(tmax, prev_deflection(M, bmax, g), 1e-12 * tmax, "theta_max");
+            for (size_t j = 0; j < sizeof fr / sizeof fr[0]; j++)
+                for (int strong = 0; strong <= 1; strong++) {
+                    double th = fr[j] * tmax, beta = prev_oblique_beta(M, th, g, strong);
+                    sb_oblique_shock r;
+                    assert_int_equal(sb_gas_oblique_shock(M, th, g, strong, &r), SB_OK);
+                    double mn = M * sin(beta), m2 = mn * mn;
+                    double p = 1.0 + 2.0 * g / (g + 1.0) * (m2 - 1.0);
+                    double M2 =
+                        sqrt((2.0 + (g - 1.0) * m2) / (2.0 * g * m2 - (g - 1.0))) / sin(beta - th);
+                    assert_near(r.beta, beta, 1e-12 * beta, "beta vs the previous solver");
+                    assert_near(r.p2_p1, p, 1e-12 * p, "p2/p1 vs the previous solver");
+                    assert_near(r.M2, M2, 1e-12 * M2, "M2 vs the previous solver");
+                    worst = fmax(worst, fabs(r.beta - beta) / beta);
+                }
+        }
+    print_message("worst relative difference in beta: %.2e\n", worst);
+}
+
+/* The train's form of the weak shock (a prepared turn, tangents for beta) is the same solver:
+ * p2/p1 and M2 bit for bit, tan(beta), tan(beta - theta) and tan(theta_max) to 1e-14. */
+static void test_oblique_weak_turn_is_the_static_solver(void **st)
+{
+    (void)st;
+    for (int i = 0; i <= 40; i++) {
+        double M = 1.02 + (8.0 - 1.02) * i / 40.0, tmax;
+        assert_int_equal(sb_gas_theta_max(M, G, &tmax, NULL), SB_OK);
+        for (int k = 1; k < 30; k++) {
+            double th = tmax * k / 30.0;
+            sb_gas_turn turn;
+            sb_gas_turn_init(th, &turn);
+            sb_oblique_shock a;
+            sb_oblique_weak b;
+            assert_int_equal(sb_gas_oblique_shock_static(M, th, G, &a), SB_OK);
+            assert_int_equal(sb_gas_oblique_weak_turn(M, G, &turn, &b), SB_OK);
+            assert_memory_equal(&a.p2_p1, &b.p2_p1, sizeof a.p2_p1);
+            assert_memory_equal(&a.M2, &b.M2, sizeof a.M2);
+            assert_near(b.tan_beta, tan(a.beta), 1e-14 * tan(a.beta), "tan beta");
+            assert_near(b.tan_beta_rel, tan(a.beta - th), 1e-13 * tan(a.beta - th),
+                        "tan(beta - theta)");
+            assert_near(b.tan_theta_max, tan(tmax), 1e-14 * tan(tmax), "tan theta_max");
+            assert_true(b.tan_theta_max >= turn.tan_t);
+        }
+    }
+    sb_gas_turn turn;
+    sb_oblique_weak w;
+    sb_gas_turn_init(0.1, &turn);
+    assert_int_equal(sb_gas_oblique_weak_turn(0.9, G, &turn, &w), SB_ERR_DOMAIN);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_oblique_static_is_bit_identical_to_full),
+        cmocka_unit_test(test_oblique_matches_the_previous_solver_to_1e_12),
+        cmocka_unit_test(test_oblique_weak_turn_is_the_static_solver),
         cmocka_unit_test(test_isentropic_matches_naca1135_table_I),
         cmocka_unit_test(test_isentropic_M10_matches_anderson_appendix_A),
         cmocka_unit_test(test_isentropic_at_rest_and_sonic),

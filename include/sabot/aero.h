@@ -109,9 +109,11 @@ typedef struct sb_gap_in {
     double h_in, h_e, Lw; /* m: gap heights at the face's front end and heel, face length */
     double h_v;           /* m: viscous limit (below it a converging gap is blocked) */
     sb_gap_venting venting;
-    int started;   /* sealed gap: inlet started */
-    int detached;  /* alpha above theta_max(M1) (the mode flag) */
-    int max_cells; /* cell cap of the discrete train before the quasi-1-D limit */
+    int started;     /* sealed gap: inlet started */
+    int detached;    /* alpha above theta_max(M1) (the mode flag) */
+    int max_cells;   /* cell cap of the discrete train before the quasi-1-D limit */
+    int skip_totals; /* 1: leave p0_exit unset (NAN), which only a sealed gap's mass flow needs;
+                        0 (a zero-initialised input): computed */
 } sb_gap_in;
 
 /* Solves the gap flow. Converging attached train (docs/model.md, the gap under the petal): the

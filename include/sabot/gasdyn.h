@@ -35,19 +35,43 @@ int sb_gas_mass_flow_ratio(double M, double gamma, double *Astar_A);
 /* Normal shock at upstream Mach M1 >= 1. */
 int sb_gas_normal_shock(double M1, double gamma, sb_normal_shock *out);
 /* Oblique shock at M1 >= 1 and deflection 0 <= theta <= theta_max(M1); weak (strong = 0) or
- * strong (strong != 0) branch. Solved as the cubic of the theta-beta-M relation in sin^2(beta)
- * (NACA 1135 form; trigonometric closed form), then polished by at most a few bracketed Newton
- * steps on the theta-beta-M relation itself (|d beta| < 1e-14), which restores full precision
- * where the cubic has a near-double root (theta -> 0 weak, M1 -> 1). theta = 0 gives the Mach wave
- * (weak, beta = asin(1/M1)) or the normal shock (strong); at theta_max both give beta_max. */
+ * strong (strong != 0) branch. Solved as the cubic of the theta-beta-M relation in x =
+ * sin^2(beta) (NACA 1135 form; trigonometric closed form), then polished by bracketed Newton
+ * steps on the cubic itself, written in u = x - 1/M1^2 (weak) or w = 1 - x (strong) so that it
+ * keeps full precision where the cubic has a near-double root (theta -> 0, M1 -> 1): relative
+ * step below 1e-15; every ratio follows from u and w algebraically (square roots, no other
+ * transcendental call but one atan2 for beta). theta = 0 gives the Mach wave (weak, beta =
+ * asin(1/M1)) or the normal shock (strong); at theta_max both give beta_max. */
 int sb_gas_oblique_shock(double M1, double theta, double gamma, int strong, sb_oblique_shock *out);
 /* The weak-branch oblique shock without its total-pressure ratios (p02_p01 is NAN): the same
  * beta, p2_p1, rho2_rho1, T2_T1, M2 and theta_max bit for bit, two transcendental calls fewer.
  * For the reflection train, which needs static pressures only. */
 int sb_gas_oblique_shock_static(double M1, double theta, double gamma, sb_oblique_shock *out);
 /* Maximum deflection theta_max(M1) for M1 >= 1 and the wave angle at which it occurs (closed form:
- * sin^2 beta_max = [(g+1)M^2 - 4 + sqrt((g+1)((g+1)M^4 + 8(g-1)M^2 + 16))] / (4 g M^2)). */
+ * sin^2 beta_max = [(g+1)M^2 - 4 + sqrt((g+1)((g+1)M^4 + 8(g-1)M^2 + 16))] / (4 g M^2)); one
+ * atan2 for theta_max and one for beta_at_max, which may be NULL (then not computed). */
 int sb_gas_theta_max(double M1, double gamma, double *theta_max, double *beta_at_max);
+/* A deflection prepared for many oblique shocks through it (a reflection train turns the flow
+ * by the same angle at every shock): the angle, its sine, cosine and tangent. */
+typedef struct sb_gas_turn {
+    double theta, sin_t, cos_t, tan_t;
+} sb_gas_turn;
+void sb_gas_turn_init(double theta, sb_gas_turn *turn);
+
+/* What a reflection train needs of a weak oblique shock: p2/p1, M2, tan(beta), tan(beta - theta),
+ * and tan theta_max(M1) for its regularity test. */
+typedef struct sb_oblique_weak {
+    double p2_p1, M2, tan_beta, tan_beta_rel;
+    double tan_theta_max; /* tan theta_max(M1): theta <= theta_max iff tan_t <= this */
+} sb_oblique_weak;
+/* The weak oblique shock at M1 >= 1 through the prepared turn: the solver of
+ * sb_gas_oblique_shock_static, so p2_p1 and M2 are its values bit for bit, with the tangents
+ * in place of beta, and without its theta_max check (no atan2 at all): the caller tests
+ * theta <= theta_max(M1) itself, by tan_theta_max or sb_gas_theta_max; above it the shock at
+ * beta_max (the limit of the weak branch) is returned. SB_ERR_DOMAIN for M1 < 1, gamma <= 1, a
+ * negative angle or an overflow; no message. */
+int sb_gas_oblique_weak_turn(double M1, double gamma, const sb_gas_turn *turn,
+                             sb_oblique_weak *out);
 /* Sonic deflection: the deflection at which M2 = 1 on the weak branch, and its wave angle, M1 >= 1
  * (closed form: sin^2 beta_s = [(g+1)M^2 - (3-g) + sqrt((g+1)((g+1)M^4 - 2(3-g)M^2 + g + 9))]
  * / (4 g M^2)). */

@@ -155,6 +155,8 @@ static void gap_input(const sb_aero_ctx *c, const sb_pose *s, const wind *w, con
     in->started = m->started;
     in->detached = m->detached;
     in->max_cells = d->model.max_cells;
+    in->skip_totals =
+        d->model.venting != SB_VENT_NONE; /* only the sealed gap's margin needs them */
 }
 
 static int gap_solve_pose(const sb_aero_ctx *c, const sb_pose *s, const wind *w,
@@ -287,8 +289,8 @@ void sb_aero_classify(const sb_aero_ctx *c, const sb_pose *s, const sb_aero_mode
     gap_heights(c, s, &h_in, &h_e);
     double Lw = c->petal->xi_heel - c->petal->xi_w0;
     double alpha = atan2(h_in - h_e, Lw);
-    double tmax = 0.0, bmax;
-    int ok = w.M > 1.0 && sb_gas_theta_max(w.M, c->gamma, &tmax, &bmax) == SB_OK;
+    double tmax = 0.0;
+    int ok = w.M > 1.0 && sb_gas_theta_max(w.M, c->gamma, &tmax, NULL) == SB_OK;
     out->detached = !ok || alpha >= tmax;
     if (c->design->model.venting == SB_VENT_NONE) {
         /* the seated, closed gap starts as a dead-end cavity; afterwards the flag keeps its
@@ -323,14 +325,16 @@ void sb_aero_events(const sb_aero_ctx *c, const sb_pose *s, const sb_aero_mode *
     g[SB_AEV_GAP_OPEN] = in.h_in / scale;
     g[SB_AEV_CONVERGENCE] = (in.h_in - in.h_e) / scale;
     g[SB_AEV_VISCOUS] = (in.h_in - in.h_v) / scale;
-    double tmax, bmax;
-    if (w.M > 1.0 && sb_gas_theta_max(w.M, c->gamma, &tmax, &bmax) == SB_OK)
+    double tmax;
+    if (w.M > 1.0 && sb_gas_theta_max(w.M, c->gamma, &tmax, NULL) == SB_OK)
         g[SB_AEV_DETACH] = tmax - alpha;
     if (in.h_in > 0.0 && alpha > 0.0) {
         /* only the regime and the cell-cap test: the events need no shock train */
         sb_gap_flow gf;
         if (!gap_regime_before_train(&in, &gf)) {
-            gf.regime = gap_train_beyond_cap(&in, &gf) ? SB_REGIME_QUASI1D : SB_REGIME_ATTACHED;
+            gap_train_start st;
+            gf.regime =
+                gap_train_beyond_cap(&in, &gf, &st) ? SB_REGIME_QUASI1D : SB_REGIME_ATTACHED;
         }
         if (c->design->model.venting == SB_VENT_NONE && in.h_e > 0.0 && !m->detached) {
             if (m->started)

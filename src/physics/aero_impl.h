@@ -9,6 +9,7 @@
 #define SB_PHYSICS_AERO_IMPL_H
 
 #include "sabot/aero.h"
+#include "sabot/gasdyn.h"
 
 typedef struct wind {
     double w_xi, w_r; /* unit vector of the air's motion relative to the petal, section axes */
@@ -45,8 +46,17 @@ void faces_elem(const sb_petal *pt, double xi, double r, double nds_xi, double n
 /* The regimes decided before any shock of the train is solved: fills g and returns 1;
  * otherwise fills the common fields of g and returns 0 (the attached train follows). */
 int gap_regime_before_train(const sb_gap_in *in, sb_gap_flow *g);
-/* Cell-count test of the attached train: sets g->x_cap; 1 when beyond the cap (quasi-1-D). */
-int gap_train_beyond_cap(const sb_gap_in *in, sb_gap_flow *g);
+/* The attached train's start: the turn alpha and its first two shocks (at M1 from the face's
+ * front end, then from the projectile), each with whether it is regular (alpha <= theta_max by
+ * tangents); the loads' train reuses them. */
+typedef struct gap_train_start {
+    sb_gas_turn turn;
+    sb_oblique_weak o1, o2;
+    int ok1, ok2;
+} gap_train_start;
+/* Cell-count test of the attached train: sets g->x_cap and st; 1 when beyond the cap
+ * (quasi-1-D). */
+int gap_train_beyond_cap(const sb_gap_in *in, sb_gap_flow *g, gap_train_start *st);
 /* Self-starting contraction h_e/h_in of a sealed gap at inlet Mach M1. */
 double gap_kantrowitz_ratio(double M1, double gamma);
 /* Sealed gap: mass-flow margin of a started inlet (negative: it unstarts). */

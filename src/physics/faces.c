@@ -68,8 +68,8 @@ double faces_exposed_pressure(const sb_aero_ctx *c, double M, double delta)
     double g = c->gamma, p = c->p_inf;
     if (delta <= 0.0)
         return c->design->model.expansion ? faces_expansion_pressure(M, p, g, -delta) : p;
-    double tmax, bmax;
-    if (M <= 1.0 || sb_gas_theta_max(M, g, &tmax, &bmax) != SB_OK) {
+    double tmax;
+    if (M <= 1.0 || sb_gas_theta_max(M, g, &tmax, NULL) != SB_OK) {
         /* subsonic relative wind: Newtonian between p_inf and the stagnation pressure */
         double sd = sin(delta);
         return p + (faces_stagnation_pressure(M, g, p) - p) * sd * sd;

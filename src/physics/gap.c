@@ -79,10 +79,10 @@ static double normal_shock_p_ratio(double M, double gamma)
     return (M > 1.0 && sb_gas_normal_shock(M, gamma, &ns) == SB_OK) ? ns.p2_p1 : 1.0;
 }
 
+/* Isentropic total pressure of a flow (M, p): p (1 + (g-1)/2 M^2)^(g/(g-1)), one pow. */
 static double total_pressure(double M, double p, double gamma)
 {
-    sb_isentropic is;
-    return sb_gas_isentropic(M, gamma, &is) == SB_OK ? p / is.p_p0 : p;
+    return p * pow(1.0 + 0.5 * (gamma - 1.0) * M * M, gamma / (gamma - 1.0));
 }
 
 /* Cell cap used internally: the design's cap, at most SB_TRAIN_MAX. */
@@ -103,16 +103,25 @@ static void set_subsonic(sb_gap_flow *g, sb_regime r, double p0)
  * (theta_max -> 0 as M -> 1, so the margin is continuous in M). */
 static double reflection_margin(double M, double alpha, double gamma)
 {
-    double tmax, bmax;
-    if (M <= 1.0 || sb_gas_theta_max(M, gamma, &tmax, &bmax) != SB_OK) return -alpha;
+    double tmax;
+    if (M <= 1.0 || sb_gas_theta_max(M, gamma, &tmax, NULL) != SB_OK) return -alpha;
     return tmax - alpha;
 }
 
 /* One point of the reflection train: position along the face from its front end, and the flow
- * arriving there (Mach, static pressure), with its margin. */
+ * arriving there (Mach, static pressure), with its margin (set only where the train needs its
+ * value: the first point, and the two points about a Mach stem) and whether it reflects
+ * regularly. */
 typedef struct train_point {
     double x, M, p, m;
+    int regular;
 } train_point;
+
+/* The margin of a train point after the first, from its Mach number. */
+static void point_margin(train_point *k, double alpha, double gamma)
+{
+    k->m = reflection_margin(k->M, alpha, gamma);
+}
 
 /* The pressure behind the Mach stem from the flow arriving at a point: normal shock. */
 static double stem_pressure(const train_point *k, double gamma)
@@ -156,7 +165,7 @@ int gap_regime_before_train(const sb_gap_in *in, sb_gap_flow *g)
     g->x_mr = -1.0;
     g->s_stem = -1.0;
     g->reflections = 0;
-    g->p0_exit = total_pressure(M1, p1, gamma);
+    g->p0_exit = NAN; /* set by sb_gap_solve */
     g->x_cap = 2.0 * Lw;
     g->s_mr = Lw;
     g->p_mr = p1;
@@ -208,17 +217,21 @@ int gap_regime_before_train(const sb_gap_in *in, sb_gap_flow *g)
 
 /* Cell-count test of the attached train, continuous in the state: the first cell (face front
  * end to the first return of the reflected shock) times the cap against the face length. Sets
- * g->x_cap; returns 1 when the train needs more cells than the cap (the quasi-1-D limit). Used
- * by the loads and by the event function alike, so that the two agree bit for bit. */
-int gap_train_beyond_cap(const sb_gap_in *in, sb_gap_flow *g)
+ * g->x_cap and st (the turn alpha and the first two shocks, which the train then reuses);
+ * returns 1 when the train needs more cells than the cap (the quasi-1-D limit). Used by the
+ * loads and by the event function alike, so that the two agree bit for bit. */
+int gap_train_beyond_cap(const sb_gap_in *in, sb_gap_flow *g, gap_train_start *st)
 {
-    double alpha = g->alpha, ta = tan(alpha);
+    sb_gas_turn_init(g->alpha, &st->turn);
+    double ta = st->turn.tan_t;
     int cap = cell_cap(in->max_cells);
-    sb_oblique_shock o1, o2;
-    if (sb_gas_oblique_shock_static(in->M1, alpha, in->gamma, &o1) != SB_OK ||
-        sb_gas_oblique_shock_static(o1.M2, alpha, in->gamma, &o2) != SB_OK)
-        return 0;
-    double xp1 = in->h_in / tan(o1.beta), tb = tan(o2.beta - alpha);
+    st->ok1 = sb_gas_oblique_weak_turn(in->M1, in->gamma, &st->turn, &st->o1) == SB_OK &&
+              st->o1.tan_theta_max >= ta;
+    st->ok2 = st->ok1 && st->o1.M2 > 1.0 &&
+              sb_gas_oblique_weak_turn(st->o1.M2, in->gamma, &st->turn, &st->o2) == SB_OK &&
+              st->o2.tan_theta_max >= ta;
+    if (!st->ok2) return 0;
+    double xp1 = in->h_in / st->o1.tan_beta, tb = st->o2.tan_beta_rel;
     double x_first = (in->h_in + xp1 * tb) / (tb + ta);
     g->x_cap = cap * x_first;
     return g->x_cap < g->x_end;
@@ -245,6 +258,7 @@ static void quasi1d_limit(const sb_gap_in *in, sb_gap_flow *g, int cap)
     g->p_mr = p1 * (imr.p_p0 / i1.p_p0) * normal_shock_p_ratio(Mmr, gamma);
     g->x_mr = g->s_mr < x_end ? g->s_mr : -1.0;
     g->reflections = (int)fmin(1e9, 2.0 * x_end / fmax(g->x_cap / cap, 1e-300));
+    if (in->skip_totals) return;
     g->p0_exit = total_pressure(M1, p1, gamma);
     if (g->x_mr >= 0) {
         sb_normal_shock ns;
@@ -252,44 +266,76 @@ static void quasi1d_limit(const sb_gap_in *in, sb_gap_flow *g, int cap)
     }
 }
 
-/* The point after prev (index k) of the regular train, where the shock leaving prev reaches the
- * opposite wall, and the flow behind that shock arriving there. */
-static train_point next_point(const train_point *prev, int k, double h_in, double alpha, double ta,
-                              double gamma)
+/* The train's fixed data: the inlet, the channel and the turn alpha. */
+typedef struct train_ctx {
+    double h_in, alpha, ta, gamma, x_end;
+    const sb_gas_turn *turn;
+} train_ctx;
+
+/* The point after prev (index k) of the regular train, where the shock os leaving prev reaches
+ * the opposite wall, and the flow behind it arriving there; *on receives the shock leaving the
+ * new point (known: already solved, in *on) and its regular flag is set by the tangent test
+ * tan alpha <= tan theta_max(M). */
+static train_point next_point(const train_point *prev, int k, const sb_oblique_weak *os,
+                              const train_ctx *tc, int known, sb_oblique_weak *on)
 {
-    sb_oblique_shock os;
-    sb_gas_oblique_shock_static(prev->M, alpha, gamma, &os);
     train_point next;
     if (k % 2 == 1) {
-        double hf = h_in - prev->x * ta; /* odd: from the face, in axis-parallel flow */
-        next.x = prev->x + hf / tan(os.beta);
+        double hf = tc->h_in - prev->x * tc->ta; /* odd: from the face, in axis-parallel flow */
+        next.x = prev->x + hf / os->tan_beta;
     } else {
-        double tb = tan(os.beta - alpha); /* even: from the projectile, flow along the face */
-        next.x = (h_in + prev->x * tb) / (tb + ta);
+        double tb = os->tan_beta_rel; /* even: from the projectile, flow along the face */
+        next.x = (tc->h_in + prev->x * tb) / (tb + tc->ta);
     }
-    next.M = os.M2;
-    next.p = prev->p * os.p2_p1;
-    next.m = reflection_margin(next.M, alpha, gamma);
+    next.M = os->M2;
+    next.p = prev->p * os->p2_p1;
+    next.m = NAN;
+    next.regular = known ? known > 0
+                         : next.M > 1.0 &&
+                               sb_gas_oblique_weak_turn(next.M, tc->gamma, tc->turn, on) == SB_OK &&
+                               on->tan_theta_max >= tc->ta;
     return next;
 }
 
-int sb_gap_solve(const sb_gap_in *in, sb_gap_flow *g)
+/* The Mach stem between the regular point prev and the irregular next, at the fraction s =
+ * m_prev / (m_prev - m_next) of their margins, with the blended normal-shock pressure behind
+ * it. Returns 1 when it stands before the end of the face (the train ends in it). */
+static int mach_stem(const sb_gap_in *in, const train_ctx *tc, train_point *prev, train_point *next,
+                     int k, sb_gap_flow *g)
 {
-    if (gap_regime_before_train(in, g)) return SB_OK;
-    const double M1 = in->M1, p1 = in->p1, gamma = in->gamma;
-    const double h_in = in->h_in, alpha = g->alpha, ta = tan(alpha);
-    int cap = cell_cap(in->max_cells);
-    double x_end = g->x_end;
-    int quasi1d = gap_train_beyond_cap(in, g);
-    if (quasi1d) {
-        quasi1d_limit(in, g, cap);
-        return SB_OK;
+    double gamma = tc->gamma;
+    if (isnan(prev->m)) point_margin(prev, tc->alpha, gamma);
+    point_margin(next, tc->alpha, gamma);
+    double sfr = fmin(1.0, fmax(0.0, prev->m / (prev->m - next->m)));
+    double x_mr = prev->x + sfr * (next->x - prev->x);
+    if (!(x_mr < tc->x_end)) {
+        if (!in->skip_totals) g->p0_exit = total_pressure(next->M, next->p, gamma);
+        return 0;
     }
-    /* Attached: the regular train. Points k = 1, 2, ... alternate face (odd) / projectile (even)
-     * from the face's front end. Odd shocks leave the face into flow parallel to the axis; even
-     * shocks leave the projectile into flow parallel to the face. The face between successive
-     * odd points carries the pressure behind the odd shock that leaves the first of them. */
-    train_point prev = {0.0, M1, p1, reflection_margin(M1, alpha, gamma)};
+    g->xb[g->ncells] = x_mr;
+    g->pc[g->ncells++] =
+        (1.0 - sfr) * stem_pressure(prev, gamma) + sfr * stem_pressure(next, gamma);
+    g->xb[g->ncells] = tc->x_end;
+    g->x_mr = x_mr;
+    g->s_stem = sfr;
+    g->regime = SB_REGIME_MACH_REFLECTION;
+    g->reflections = k - 1;
+    if (!in->skip_totals)
+        g->p0_exit =
+            (1.0 - sfr) * stem_total_pressure(prev, gamma) + sfr * stem_total_pressure(next, gamma);
+    return 1;
+}
+
+/* The attached train from its start st: points k = 1, 2, ... alternate face (odd) / projectile
+ * (even) from the face's front end. Odd shocks leave the face into flow parallel to the axis;
+ * even shocks leave the projectile into flow parallel to the face. The face between successive
+ * odd points carries the pressure behind the odd shock that leaves the first of them. Each
+ * shock is solved once: the one leaving a point is solved with the point (its theta_max test). */
+static void attached_train(const sb_gap_in *in, const gap_train_start *st, sb_gap_flow *g)
+{
+    const double gamma = in->gamma;
+    train_ctx tc = {in->h_in, g->alpha, st->turn.tan_t, gamma, g->x_end, &st->turn};
+    train_point prev = {0.0, in->M1, in->p1, reflection_margin(in->M1, g->alpha, gamma), 0};
     g->xb[0] = 0.0;
     if (prev.m < 0.0) {
         /* the frozen flag says attached just past the detachment point (within a step): the
@@ -298,15 +344,21 @@ int sb_gap_solve(const sb_gap_in *in, sb_gap_flow *g)
         g->x_mr = 0.0;
         g->s_stem = 0.0;
         g->pc[0] = stem_pressure(&prev, gamma);
-        g->xb[1] = x_end;
+        g->xb[1] = g->x_end;
         g->ncells = 1;
-        g->p0_exit = stem_total_pressure(&prev, gamma);
-        return SB_OK;
+        if (!in->skip_totals) g->p0_exit = stem_total_pressure(&prev, gamma);
+        return;
     }
+    sb_oblique_weak os = st->o1, on;
     int k = 1; /* index of prev */
     for (;;) {
         /* prev is regular: the shock leaving it reaches the opposite wall at the next point */
-        train_point next = next_point(&prev, k, h_in, alpha, ta, gamma);
+        int known = 0; /* the second shock is solved by the cell-cap test */
+        if (k == 1 && st->ok1) {
+            on = st->o2;
+            known = st->ok2 ? 1 : -1;
+        }
+        train_point next = next_point(&prev, k, &os, &tc, known, &on);
         if (k % 2 == 1) {
             /* a new face cell starts at the odd point prev, behind its shock */
             if (g->ncells >= SB_TRAIN_MAX - 1) {
@@ -317,37 +369,34 @@ int sb_gap_solve(const sb_gap_in *in, sb_gap_flow *g)
             if (k > 1) g->xb[g->ncells] = prev.x;
             g->pc[g->ncells++] = next.p;
         }
-        if (next.m < 0.0) {
-            /* the reflection at next cannot be regular: the Mach stem stands between prev and
-             * next at the fraction s of the margins, with the blended normal-shock pressure */
-            double sfr = prev.m / (prev.m - next.m);
-            double x_mr = prev.x + sfr * (next.x - prev.x);
-            if (x_mr < x_end) {
-                g->xb[g->ncells] = x_mr;
-                g->pc[g->ncells++] =
-                    (1.0 - sfr) * stem_pressure(&prev, gamma) + sfr * stem_pressure(&next, gamma);
-                g->xb[g->ncells] = x_end;
-                g->x_mr = x_mr;
-                g->s_stem = sfr;
-                g->regime = SB_REGIME_MACH_REFLECTION;
-                g->reflections = k - 1;
-                g->p0_exit = (1.0 - sfr) * stem_total_pressure(&prev, gamma) +
-                             sfr * stem_total_pressure(&next, gamma);
-                return SB_OK;
-            }
-            g->p0_exit = total_pressure(next.M, next.p, gamma);
+        if (!next.regular) {
+            if (mach_stem(in, &tc, &prev, &next, k, g)) return;
             break;
         }
-        if (next.x >= x_end) {
-            g->p0_exit = total_pressure(next.M, next.p, gamma);
+        if (next.x >= g->x_end) {
+            if (!in->skip_totals) g->p0_exit = total_pressure(next.M, next.p, gamma);
             break;
         }
         prev = next;
+        os = on;
         k++;
     }
-    g->xb[g->ncells] = x_end;
+    g->xb[g->ncells] = g->x_end;
     g->regime = SB_REGIME_ATTACHED;
     g->reflections = k - 1;
+}
+
+int sb_gap_solve(const sb_gap_in *in, sb_gap_flow *g)
+{
+    if (gap_regime_before_train(in, g)) {
+        if (!in->skip_totals) g->p0_exit = total_pressure(in->M1, in->p1, in->gamma);
+        return SB_OK;
+    }
+    gap_train_start st;
+    if (gap_train_beyond_cap(in, g, &st))
+        quasi1d_limit(in, g, cell_cap(in->max_cells));
+    else
+        attached_train(in, &st, g);
     return SB_OK;
 }
 

@@ -15,8 +15,10 @@
 #define AREA_MACH_TOL 1e-14
 /* Prandtl-Meyer inverse: stop when the relative step in sqrt(M^2 - 1) is below this. */
 #define PM_INVERSE_RTOL 1e-14
-/* Oblique-shock polishing: stop when |d beta| (rad) is below this. */
-#define OBLIQUE_BETA_TOL 1e-14
+/* Oblique-shock polishing on the cubic: stop when the relative step in u = sin^2 beta - 1/M^2
+ * (weak) or w = cos^2 beta (strong) is below this; at most OBLIQUE_MAXIT steps (bisection where
+ * Newton leaves the bracket). */
+#define OBLIQUE_RTOL 1e-15
 #define OBLIQUE_MAXIT 30
 /* Below this sqrt(M^2 - 1), nu(M) is summed as its series (the closed form cancels). */
 #define PM_SERIES_S 1e-2
@@ -189,13 +191,14 @@ int sb_gas_area_mach_inverse(double ratio, double gamma, int supersonic, double 
 
 /* ---- normal shock ---- */
 
-/* Rankine-Hugoniot ratios for a normal Mach number squared m2 >= 1. */
-/* Rankine-Hugoniot ratios; the total-pressure ratios (two transcendental calls) only with
- * total != 0 (they are then NAN). */
-static void normal_ratios_of(double m2, double g, int total, sb_normal_shock *o)
+/* Rankine-Hugoniot ratios for a normal Mach number squared m2 = 1 + m2m1 (m2m1 >= 0 given
+ * directly, so that a weak shock keeps its precision); the total-pressure ratios (two
+ * transcendental calls) only with total != 0 (they are then NAN). */
+static void normal_ratios_of(double m2m1, double g, int total, sb_normal_shock *o)
 {
-    if (m2 < 1.0) m2 = 1.0; /* rounding of M1 sin(beta) at a Mach wave */
-    double p = 1.0 + 2.0 * g / (g + 1.0) * (m2 - 1.0);
+    if (m2m1 < 0.0) m2m1 = 0.0; /* rounding at a Mach wave */
+    double m2 = 1.0 + m2m1;
+    double p = 1.0 + 2.0 * g / (g + 1.0) * m2m1;
     double r = (g + 1.0) * m2 / (2.0 + (g - 1.0) * m2);
     o->p2_p1 = p;
     o->rho2_rho1 = r;
@@ -215,7 +218,7 @@ static void normal_ratios_of(double m2, double g, int total, sb_normal_shock *o)
 
 static void normal_ratios(double m2, double g, sb_normal_shock *o)
 {
-    normal_ratios_of(m2, g, 1, o);
+    normal_ratios_of(m2 - 1.0, g, 1, o);
 }
 
 int sb_gas_normal_shock_msg(double M1, double gamma, sb_normal_shock *out, char *err, size_t errlen)
@@ -250,70 +253,189 @@ static double deflection(double M, double beta, double g)
     return atan2(2.0 * c * (s * s - im2), s * (g + cos(2.0 * beta) + 2.0 * im2));
 }
 
-/* Closed-form maximum deflection (NACA 1135). */
-static void theta_max_of(double M, double g, double *theta_max, double *beta_max)
+/* sin^2 beta_max at 1/M^2 = im2 (NACA 1135): [(g+1)M^2 - 4 + sqrt((g+1)((g+1)M^4 + 8(g-1)M^2 +
+ * 16))] / (4 g M^2), divided through by M^2. */
+static double sin2_beta_max(double im2, double g)
 {
-    /* sin^2 beta_max = [(g+1)M^2 - 4 + sqrt((g+1)((g+1)M^4 + 8(g-1)M^2 + 16))] / (4 g M^2),
-     * divided through by M^2 */
-    double im2 = 1.0 / (M * M);
     double s2 = ((g + 1.0) - 4.0 * im2 +
                  sqrt((g + 1.0) * ((g + 1.0) + 8.0 * (g - 1.0) * im2 + 16.0 * im2 * im2))) /
                 (4.0 * g);
-    if (s2 > 1.0) s2 = 1.0;
-    double b = asin(sqrt(s2));
-    *beta_max = b;
-    *theta_max = deflection(M, b, g);
+    return s2 > 1.0 ? 1.0 : s2;
 }
 
-typedef struct obl_ctx {
-    double im2, g, tan_theta; /* im2 = 1 / M^2 */
-} obl_ctx;
-
-/* f(beta) = [2 cot beta (M^2 sin^2 beta - 1) - tan theta (M^2 (g + cos 2 beta) + 2)] / M^2, zero
- * on the theta-beta-M relation; f' = 2 (cos 2 beta + csc^2 beta / M^2) + 2 tan theta sin 2 beta. */
-static void obl_fdf(double beta, const void *vctx, double *f, double *df)
+/* The maximum deflection at 1/M^2 = im2 and x = sin^2 beta_max as tan theta_max = num / den
+ * (den > 0): the theta-beta-M relation with sin and cos of beta_max as square roots; sb and cb
+ * receive them. */
+static void tan_theta_max_parts(double im2, double x, double g, double *num, double *den,
+                                double *sb, double *cb)
 {
-    const obl_ctx *c = vctx;
-    double s = sin(beta), co = cos(beta);
-    double c2b = (co - s) * (co + s), s2b = 2.0 * s * co;
-    *f = 2.0 * co / s * (s * s - c->im2) - c->tan_theta * (c->g + c2b + 2.0 * c->im2);
-    *df = 2.0 * (c2b + c->im2 / (s * s)) + 2.0 * c->tan_theta * s2b;
+    *sb = sqrt(x);
+    *cb = sqrt(1.0 - x);
+    *num = 2.0 * *cb * (x - im2);
+    *den = *sb * (g + 1.0 - 2.0 * x + 2.0 * im2);
 }
 
-/* Weak and strong roots x = sin^2 beta of the theta-beta-M cubic
- * x^3 + b x^2 + c x + d = 0, with
- * b = -(M^2 + 2)/M^2 - g sin^2 theta, c = (2M^2 + 1)/M^4 + ((g+1)^2/4 + (g-1)/M^2) sin^2 theta,
- * d = -cos^2 theta / M^4; of its three real roots the smallest is the spurious one (entropy
- * decrease), the middle one the weak shock and the largest the strong shock. */
-static void oblique_cubic(double M, double theta, double g, double *x_weak, double *x_strong)
+/* Closed-form maximum deflection (one atan2, no other transcendental call); beta_max itself only
+ * when asked for (beta_max != NULL). */
+static double theta_max_of(double M, double g, double *beta_max)
 {
-    double im2 = 1.0 / (M * M);
-    double st = sin(theta), ct = cos(theta);
-    double s2 = st * st;
+    double im2 = 1.0 / (M * M), num, den, sb, cb;
+    tan_theta_max_parts(im2, sin2_beta_max(im2, g), g, &num, &den, &sb, &cb);
+    if (beta_max) *beta_max = atan2(sb, cb);
+    return atan2(num, den);
+}
+
+void sb_gas_turn_init(double theta, sb_gas_turn *turn)
+{
+    turn->theta = theta;
+    turn->sin_t = sin(theta);
+    turn->cos_t = cos(theta);
+    turn->tan_t = turn->sin_t / turn->cos_t;
+}
+
+/* The theta-beta-M cubic in x = sin^2 beta (NACA 1135) at 1/M^2 = im2, s2 = sin^2 theta:
+ * x^3 + b x^2 + c x + d = 0 with b = -(1 + 2 im2) - g s2, c = (2 + im2) im2 + ((g+1)^2/4 +
+ * (g-1) im2) s2, d = -(1 - s2) im2^2. With u = x - im2 and w = 1 - x (u + w = D = 1 - im2) it
+ * factors as P = s2 R(x) - w u^2, R(x) = -g x^2 + ((g+1)^2/4 + (g-1) im2) x + im2^2: the Mach
+ * wave (u = 0) and the normal shock (w = 0) at theta = 0, evaluated without cancellation near
+ * either. P > 0 below the weak root and above the strong one, P < 0 between them. */
+typedef struct obl_cubic {
+    double im2, D, s2, g, k1;
+} obl_cubic;
+
+/* P and dP/dx at x = im2 + u = 1 - w. */
+static void obl_poly(const obl_cubic *c, double u, double w, double *P, double *dP)
+{
+    double x = c->im2 + u;
+    double R = (-c->g * x + c->k1) * x + c->im2 * c->im2, dR = -2.0 * c->g * x + c->k1;
+    *P = c->s2 * R - w * u * u;
+    *dP = u * u - 2.0 * u * w + c->s2 * dR;
+}
+
+/* The trigonometric closed form of the cubic's weak (middle) or strong (largest) root x. Of its
+ * three real roots the smallest is the spurious one (entropy decrease). */
+static double obl_closed_form(const obl_cubic *c, int strong)
+{
+    double im2 = c->im2, s2 = c->s2, g = c->g;
     double b = -(1.0 + 2.0 * im2) - g * s2;
-    double c = (2.0 + im2) * im2 + (0.25 * (g + 1.0) * (g + 1.0) + (g - 1.0) * im2) * s2;
-    double d = -ct * ct * im2 * im2;
+    double cc = (2.0 + im2) * im2 + c->k1 * s2;
+    double d = -(1.0 - s2) * im2 * im2;
     /* depressed cubic y^3 + p y + q = 0, x = y - b/3; three real roots when p < 0 */
-    double p = c - b * b / 3.0;
-    double q = 2.0 * b * b * b / 27.0 - b * c / 3.0 + d;
-    if (!(p < 0.0)) { /* triple root (M1 -> 1) */
-        *x_weak = *x_strong = -b / 3.0;
-        return;
-    }
+    double p = cc - b * b / 3.0;
+    double q = 2.0 * b * b * b / 27.0 - b * cc / 3.0 + d;
+    if (!(p < 0.0)) return -b / 3.0; /* triple root (M1 -> 1) */
     double r = 2.0 * sqrt(-p / 3.0);
     double arg = 1.5 * q / p * sqrt(-3.0 / p);
     if (arg > 1.0) arg = 1.0; /* rounding at the double root theta = theta_max */
     if (arg < -1.0) arg = -1.0;
     double phi = acos(arg) / 3.0;
-    *x_strong = r * cos(phi) - b / 3.0;
-    *x_weak = r * cos(phi - 2.0 * SB_PI / 3.0) - b / 3.0;
+    return (strong ? r * cos(phi) : r * cos(phi - 2.0 * SB_PI / 3.0)) - b / 3.0;
 }
 
-static double asin_sqrt(double x)
+/* Newton polish of the root in v (u on the weak branch, w on the strong one) from v, on the
+ * bracket [0, v_max] (v_max: the double root beta_max), where P changes sign: the cubic
+ * itself, no transcendental call; stops when |dv| <= 1e-15 v, or after OBLIQUE_MAXIT. A start
+ * outside the bracket (the closed form loses its precision where the root is within sqrt(eps)
+ * of u = 0 or w = 0, at theta -> 0) is replaced by the leading term of P there: P ~ s2 R - D u^2
+ * (weak), P ~ s2 R - D^2 w (strong). */
+static double obl_polish(const obl_cubic *c, int strong, double v, double v_max)
 {
-    if (x < 0.0) x = 0.0;
-    if (x > 1.0) x = 1.0;
-    return asin(sqrt(x));
+    double lo = 0.0, hi = v_max;
+    if (!(v > lo && v < hi)) {
+        double P0, dP0;
+        obl_poly(c, strong ? c->D : 0.0, strong ? 0.0 : c->D, &P0, &dP0); /* P at v = 0 */
+        v = strong ? P0 / (c->D * c->D) : sqrt(P0 / c->D);
+        if (!(v > lo && v < hi)) v = 0.5 * (lo + hi);
+    }
+    for (int it = 0; it < OBLIQUE_MAXIT; it++) {
+        double u = strong ? c->D - v : v, w = strong ? v : c->D - v, P, dP;
+        obl_poly(c, u, w, &P, &dP);
+        if (P == 0.0) return v;
+        /* P > 0 at v = 0 on both branches: the root lies beyond a v with P > 0 */
+        if (P > 0.0)
+            lo = v;
+        else
+            hi = v;
+        double dv = strong ? P / dP : -P / dP; /* dw = -dx */
+        if (fabs(dv) <= OBLIQUE_RTOL * v) return v + dv;
+        double vn = v + dv;
+        if (!(vn > lo && vn < hi)) vn = 0.5 * (lo + hi); /* also for a NaN step */
+        v = vn;
+    }
+    return v;
+}
+
+/* The wave angle of the weak (strong = 0) or strong oblique shock at M1 >= 1 through the turn t,
+ * as x = sin^2 beta with u = x - 1/M^2 and w = 1 - x each to full precision: the closed form,
+ * polished on the cubic; the double root beta_max when theta is at (or, by rounding, above)
+ * theta_max, the Mach wave or the normal shock at theta = 0. */
+static void obl_root(double M1, double g, const sb_gas_turn *t, int strong, double x_max, double *u,
+                     double *w)
+{
+    double im2 = 1.0 / (M1 * M1);
+    obl_cubic c = {im2, (M1 - 1.0) * (M1 + 1.0) * im2, t->sin_t * t->sin_t, g,
+                   0.25 * (g + 1.0) * (g + 1.0) + (g - 1.0) * im2};
+    double u_max = x_max - im2, w_max = 1.0 - x_max;
+    if (t->theta == 0.0) {
+        *u = strong ? c.D : 0.0;
+        *w = strong ? 0.0 : c.D;
+        return;
+    }
+    double P, dP;
+    obl_poly(&c, u_max, w_max, &P, &dP);
+    if (!(P < 0.0)) { /* theta within rounding of theta_max: the branches meet */
+        *u = u_max;
+        *w = w_max;
+        return;
+    }
+    double x0 = obl_closed_form(&c, strong);
+    if (strong) {
+        *w = obl_polish(&c, 1, 1.0 - x0, w_max);
+        *u = c.D - *w;
+    } else {
+        *u = obl_polish(&c, 0, x0 - im2, u_max);
+        *w = c.D - *u;
+    }
+}
+
+/* The oblique shock of wave angle sin^2 beta = 1/M^2 + u = 1 - w at M1 through the turn t: the
+ * normal-shock ratios of M1 sin beta and the sines and cosines of beta and beta - theta, all
+ * algebraic (square roots); the total-pressure ratio only with total != 0. */
+typedef struct obl_state {
+    sb_normal_shock ns;
+    double sb, cb, s_rel, c_rel; /* sin and cos of beta and of beta - theta */
+    double M2;
+} obl_state;
+
+static void obl_state_of(double M1, double g, const sb_gas_turn *t, double u, double w, int total,
+                         obl_state *o)
+{
+    normal_ratios_of(u * M1 * M1, g, total, &o->ns);
+    /* sin^2 beta from the smaller of u and w (weak: 1/M1^2 + u, both positive) */
+    o->sb = sqrt(u <= w ? 1.0 / (M1 * M1) + u : 1.0 - w);
+    o->cb = sqrt(w);
+    o->s_rel = o->sb * t->cos_t - o->cb * t->sin_t;
+    o->c_rel = o->cb * t->cos_t + o->sb * t->sin_t;
+    o->M2 = o->ns.M2 / o->s_rel;
+}
+
+int sb_gas_oblique_weak_turn(double M1, double gamma, const sb_gas_turn *turn, sb_oblique_weak *out)
+{
+    if (!(M1 >= 1.0) || !isfinite(M1) || !(gamma > 1.0) || !(turn->theta >= 0.0))
+        return SB_ERR_DOMAIN;
+    double im2 = 1.0 / (M1 * M1), x_max = sin2_beta_max(im2, gamma), num, den, sb, cb;
+    double u, w;
+    obl_root(M1, gamma, turn, 0, x_max, &u, &w);
+    obl_state o;
+    obl_state_of(M1, gamma, turn, u, w, 0, &o);
+    if (!isfinite(o.ns.p2_p1) || !isfinite(o.M2)) return SB_ERR_DOMAIN;
+    tan_theta_max_parts(im2, x_max, gamma, &num, &den, &sb, &cb);
+    out->tan_theta_max = num / den;
+    out->p2_p1 = o.ns.p2_p1;
+    out->M2 = o.M2;
+    out->tan_beta = o.sb / o.cb;
+    out->tan_beta_rel = o.s_rel / o.c_rel;
+    return SB_OK;
 }
 
 static int oblique_shock(double M1, double theta, double gamma, int strong, int total,
@@ -323,8 +445,7 @@ static int oblique_shock(double M1, double theta, double gamma, int strong, int 
     if (rc) return rc;
     if ((rc = check_mach(M1, 1.0, "M1", "shock wave", err, errlen))) return rc;
     double g = gamma;
-    double theta_max, beta_max;
-    theta_max_of(M1, g, &theta_max, &beta_max);
+    double theta_max = theta_max_of(M1, g, NULL);
     if (!isfinite(theta))
         return sb_fail(err, errlen, SB_ERR_DOMAIN,
                        "deflection theta = %g is not a finite number (allowed: 0 <= theta <= "
@@ -340,42 +461,24 @@ static int oblique_shock(double M1, double theta, double gamma, int strong, int 
                        "deflection %g deg exceeds theta_max = %.6g deg at M1 = %g (detached shock; "
                        "allowed: 0 <= theta <= theta_max)",
                        theta * SB_DEG_PER_RAD, theta_max * SB_DEG_PER_RAD, M1);
-    double mu = asin(1.0 / M1);
-    double beta;
-    if (theta == 0.0) {
-        beta = strong ? 0.5 * SB_PI : mu; /* normal shock, or the Mach wave */
-    } else if (theta == theta_max) {
-        beta = beta_max;
-    } else {
-        double x_weak, x_strong;
-        oblique_cubic(M1, theta, g, &x_weak, &x_strong);
-        beta = asin_sqrt(strong ? x_strong : x_weak);
-        obl_ctx c = {1.0 / (M1 * M1), g, tan(theta)};
-        double f_max, df_max;
-        obl_fdf(beta_max, &c, &f_max, &df_max);
-        if (!(f_max > 0.0)) /* theta within rounding of theta_max: the branches meet */
-            beta = beta_max;
-        else if (strong)
-            beta = newton_bracketed(obl_fdf, &c, beta_max, 0.5 * SB_PI, beta, 0, 0.0,
-                                    OBLIQUE_BETA_TOL, OBLIQUE_MAXIT);
-        else
-            beta = newton_bracketed(obl_fdf, &c, mu, beta_max, beta, 1, 0.0, OBLIQUE_BETA_TOL,
-                                    OBLIQUE_MAXIT);
-    }
-    double Mn1 = M1 * sin(beta);
-    sb_normal_shock ns;
-    normal_ratios_of(Mn1 * Mn1, g, total, &ns);
-    if (!isfinite(ns.p2_p1))
+    sb_gas_turn t;
+    sb_gas_turn_init(theta, &t);
+    double u, w;
+    obl_root(M1, g, &t, strong, sin2_beta_max(1.0 / (M1 * M1), g), &u, &w);
+    obl_state o;
+    obl_state_of(M1, g, &t, u, w, total, &o);
+    if (!isfinite(o.ns.p2_p1))
         return sb_fail(
             err, errlen, SB_ERR_DOMAIN,
             "oblique-shock ratios overflow at M1 = %g, gamma = %g (allowed: a representable M1)",
             M1, g);
-    out->beta = beta;
-    out->p2_p1 = ns.p2_p1;
-    out->rho2_rho1 = ns.rho2_rho1;
-    out->T2_T1 = ns.T2_T1;
-    out->p02_p01 = ns.p02_p01;
-    out->M2 = ns.M2 / sin(beta - theta);
+    /* theta = 0: exactly the Mach angle, or the normal shock */
+    out->beta = theta == 0.0 ? (strong ? 0.5 * SB_PI : asin(1.0 / M1)) : atan2(o.sb, o.cb);
+    out->p2_p1 = o.ns.p2_p1;
+    out->rho2_rho1 = o.ns.rho2_rho1;
+    out->T2_T1 = o.ns.T2_T1;
+    out->p02_p01 = o.ns.p02_p01;
+    out->M2 = o.M2;
     out->theta_max = theta_max;
     return SB_OK;
 }
@@ -423,16 +526,22 @@ int sb_gas_theta_max_msg(double M1, double gamma, double *theta_max, double *bet
     int rc = check_gamma(gamma, err, errlen);
     if (rc) return rc;
     if ((rc = check_mach(M1, 1.0, "M1", "shock wave", err, errlen))) return rc;
-    double t, b;
-    theta_max_of(M1, gamma, &t, &b);
+    double b = 0.0, t = theta_max_of(M1, gamma, beta_at_max ? &b : NULL);
     *theta_max = t;
-    *beta_at_max = b;
+    if (beta_at_max) *beta_at_max = b;
     return SB_OK;
 }
 
 int sb_gas_theta_max(double M1, double gamma, double *theta_max, double *beta_at_max)
 {
     return sb_gas_theta_max_msg(M1, gamma, theta_max, beta_at_max, NULL, 0);
+}
+
+static double asin_sqrt(double x)
+{
+    if (x < 0.0) x = 0.0;
+    if (x > 1.0) x = 1.0;
+    return asin(sqrt(x));
 }
 
 int sb_gas_theta_sonic_msg(double M1, double gamma, double *theta_sonic, double *beta_sonic,
