@@ -314,6 +314,118 @@ static void test_quasi1d_limit_matches_fine_discrete_train(void **st)
     assert_close(Iq / If, 1.0, 0.01, "quasi-1-D / discrete face force");
 }
 
+/* ---- pressure moments of the continuous distributions ---- */
+
+static const double GL6X[6] = {-0.9324695142031521, -0.6612093864662645, -0.2386191860831969,
+                               0.2386191860831969,  0.6612093864662645,  0.9324695142031521};
+static const double GL6W[6] = {0.1713244923791704, 0.3607615730481386, 0.4679139345726910,
+                               0.4679139345726910, 0.3607615730481386, 0.1713244923791704};
+
+/* Converged reference of int p ds and int p s ds over [s1, s2] from sb_gap_pressure_at (an
+ * area-Mach inversion at every node), in xi = sqrt(s_t - s), which removes the square-root
+ * behaviour at a sonic throat s_t: 256 panels of 6 Gauss points. */
+static void reference_moments(const sb_gap_flow *g, double s_t, double s1, double s2, double *P0,
+                              double *P1)
+{
+    double x1 = sqrt(s_t - s1), x2 = sqrt(s_t - s2), h = (x1 - x2) / 256.0;
+    *P0 = *P1 = 0.0;
+    for (int i = 0; i < 256; i++)
+        for (int j = 0; j < 6; j++) {
+            double xi = x2 + (i + 0.5 + 0.5 * GL6X[j]) * h, s = s_t - xi * xi;
+            double w = 0.5 * h * GL6W[j] * 2.0 * xi, p = sb_gap_pressure_at(g, G, s);
+            *P0 += w * p;
+            *P1 += w * p * s;
+        }
+}
+
+/* The previous quadrature of the loads: 8 panels of 4 Gauss points in s. */
+static void previous_moments(const sb_gap_flow *g, double s1, double s2, double *P0, double *P1)
+{
+    static const double X4[4] = {-0.8611363115940526, -0.3399810435848563, 0.3399810435848563,
+                                 0.8611363115940526};
+    static const double W4[4] = {0.3478548451374538, 0.6521451548625461, 0.6521451548625461,
+                                 0.3478548451374538};
+    double hp = (s2 - s1) / 8.0;
+    *P0 = *P1 = 0.0;
+    for (int k = 0; k < 8; k++)
+        for (int q = 0; q < 4; q++) {
+            double s = s1 + (k + 0.5 + 0.5 * X4[q]) * hp, w = 0.5 * hp * W4[q];
+            double p = sb_gap_pressure_at(g, G, s);
+            *P0 += w * p;
+            *P1 += w * p * s;
+        }
+}
+
+/* The subsonic distribution with a sonic exit (detached) integrated in Mach-number space: its
+ * pressure moments over the whole face and over an inner piece agree with a converged
+ * reference to 1e-7 relative for area ratios h_in/h_e from 1.01 to 100; the previous
+ * quadrature (8 x 4 Gauss points in s) was within 2e-3 only, worst next to the sonic exit. */
+static void test_detached_moments_match_converged_reference(void **st)
+{
+    (void)st;
+    static const double ratios[] = {1.01, 1.1, 1.5, 2.6, 10.0, 100.0};
+    double Lw = 0.03, worst = 0.0, worst_prev = 0.0;
+    for (size_t i = 0; i < sizeof ratios / sizeof ratios[0]; i++) {
+        double h_e = 2e-3, h_in = ratios[i] * h_e;
+        sb_gap_flow g;
+        assert_int_equal(solve(3.0, h_in, h_e, Lw, SB_VENT_LATERAL, 1, 200, 1, 0.0, &g), SB_OK);
+        assert_int_equal(g.regime, SB_REGIME_DETACHED);
+        const double pieces[3][2] = {{0.0, Lw}, {0.3 * Lw, 0.7 * Lw}, {0.6 * Lw, Lw}};
+        for (int k = 0; k < 3; k++) {
+            double s1 = pieces[k][0], s2 = pieces[k][1], P0, P1, R0, R1, Q0, Q1;
+            sb_gap_pressure_moments(&g, G, s1, s2, &P0, &P1);
+            reference_moments(&g, Lw, s1, s2, &R0, &R1);
+            previous_moments(&g, s1, s2, &Q0, &Q1);
+            assert_close(P0, R0, 1e-7 * R0, "int p ds (Mach space) vs reference");
+            assert_close(P1, R1, 1e-7 * R1, "int p s ds (Mach space) vs reference");
+            assert_close(Q0, R0, 2e-3 * R0, "int p ds (previous quadrature) vs reference");
+            assert_close(Q1, R1, 2e-3 * R1, "int p s ds (previous quadrature) vs reference");
+            worst = fmax(worst, fmax(fabs(P0 - R0) / R0, fabs(P1 - R1) / R1));
+            worst_prev = fmax(worst_prev, fmax(fabs(Q0 - R0) / R0, fabs(Q1 - R1) / R1));
+        }
+    }
+    print_message("detached moments: worst relative error %.2e (previous quadrature %.2e)\n", worst,
+                  worst_prev);
+}
+
+/* The quasi-1-D distribution's moments (supersonic branch up to the Mach reflection at s_mr,
+ * p_mr after it, a closed gap buried beyond its closure point) agree with a converged reference
+ * to 1e-8 relative. */
+static void test_quasi1d_moments_match_converged_reference(void **st)
+{
+    (void)st;
+    double M = 3.0, alpha = 1.0 * DEG, h_in = 0.5e-3, Lw = 0.03;
+    double h_e = h_in - Lw * tan(alpha);
+    sb_gap_flow g;
+    assert_int_equal(solve(M, h_in, h_e, Lw, SB_VENT_LATERAL, 1, 1, 0, 0.0, &g), SB_OK);
+    assert_int_equal(g.regime, SB_REGIME_QUASI1D);
+    assert_true(g.s_mr > 0.0 && g.s_mr < g.x_end && g.x_end < Lw);
+    const double pieces[3][2] = {{0.0, Lw}, {0.0, 0.5 * g.s_mr}, {0.5 * g.s_mr, Lw}};
+    for (int k = 0; k < 3; k++) {
+        double s1 = pieces[k][0], s2 = pieces[k][1], P0, P1, R0 = 0, R1 = 0;
+        sb_gap_pressure_moments(&g, G, s1, s2, &P0, &P1);
+        /* reference: the isentropic part has no throat; the constant part is exact */
+        double e = fmin(s2, g.s_mr), h = (e - s1) / 512.0;
+        for (int i = 0; i < 512 && e > s1; i++)
+            for (int j = 0; j < 6; j++) {
+                double s = s1 + (i + 0.5 + 0.5 * GL6X[j]) * h, w = 0.5 * h * GL6W[j];
+                double p = sb_gap_pressure_at(&g, G, s);
+                R0 += w * p;
+                R1 += w * p * s;
+            }
+        /* p_mr from s_mr to the closure point x_end, p1 (buried) beyond */
+        const double cut[3] = {g.s_mr, g.x_end, Lw}, pu[2] = {g.p_mr, 1e5};
+        for (int u = 0; u < 2; u++) {
+            double a = fmax(s1, cut[u]), b = fmin(s2, cut[u + 1]);
+            if (b <= a) continue;
+            R0 += pu[u] * (b - a);
+            R1 += 0.5 * pu[u] * (b * b - a * a);
+        }
+        assert_close(P0, R0, 1e-8 * R0, "quasi-1-D int p ds");
+        assert_close(P1, R1, 1e-8 * R1, "quasi-1-D int p s ds");
+    }
+}
+
 static void test_diverging_and_no_gap_carry_freestream(void **st)
 {
     (void)st;
@@ -351,6 +463,8 @@ int main(void)
         cmocka_unit_test(test_gap_blocked_below_viscous_limit),
         cmocka_unit_test(test_gap_threshold_auto_is_boundary_layer_thickness),
         cmocka_unit_test(test_quasi1d_limit_matches_fine_discrete_train),
+        cmocka_unit_test(test_detached_moments_match_converged_reference),
+        cmocka_unit_test(test_quasi1d_moments_match_converged_reference),
         cmocka_unit_test(test_diverging_and_no_gap_carry_freestream),
         cmocka_unit_test(test_closed_gap_sealed_is_dead_end_at_p02),
     };

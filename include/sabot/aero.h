@@ -124,6 +124,14 @@ typedef struct sb_gap_in {
  * a change of reflection count. Returns SB_OK. */
 int sb_gap_solve(const sb_gap_in *in, sb_gap_flow *g);
 double sb_gap_pressure_at(const sb_gap_flow *g, double gamma, double s);
+/* The pressure's moments over the piece s1 <= s <= s2 of the face (absolute pressure):
+ * *P0 = int p ds, *P1 = int p s ds. Cells in closed form; the continuous distributions
+ * (detached, unstarted, quasi-1-D) in Mach-number space: P0 exactly (impulse function), P1 by
+ * Gauss-Legendre in 1/M, to < 1e-7 relative (detached) for area ratios h_in/h_e from 1.01 to 100
+ * (tests/test_aero.c); an area-Mach inversion only at an end that is neither the inlet of the
+ * quasi-1-D flow nor a sonic exit. */
+void sb_gap_pressure_moments(const sb_gap_flow *g, double gamma, double s1, double s2, double *P0,
+                             double *P1);
 /* Regular reflections possible in a train at inlet Mach M1 and deflection alpha (capped). */
 int sb_train_regular_count(double M1, double alpha, double gamma, int cap);
 

@@ -8,10 +8,12 @@
  * Prandtl-Meyer; faces.c), the inner face the gap flow under the petal (oblique-shock train with
  * a terminal Mach reflection, detached subsonic flow, closed and sealed gaps; gap.c), vented
  * faces p_inf. Forces are integrated over the 120 deg sector in closed form for straight faces
- * with uniform pressure and by composite Gauss-Legendre quadrature otherwise. All loads are
- * relative to p_inf. The relative wind is the one at the CG (the q x r term is left out,
- * docs/model.md s5).
- * Depends on aero_impl.h (faces.c, gap.c), geometry.h (the faces), gasdyn.h, design.h, units.h. */
+ * with uniform pressure, from the pressure moments of the continuous gap distributions
+ * (gap_moments.c) for the inner face, and by composite Gauss-Legendre quadrature for the
+ * cavity. All loads are relative to p_inf. The relative wind is the one at the CG (the q x r
+ * term is left out, docs/model.md s5).
+ * Depends on aero_impl.h (faces.c, gap.c, gap_moments.c), geometry.h (the faces), gasdyn.h,
+ * design.h, units.h. */
 #include "physics/aero_impl.h"
 #include "sabot/units.h"
 
@@ -25,9 +27,9 @@ static const double GL_X[4] = {-0.8611363115940526, -0.3399810435848563, 0.33998
                                0.8611363115940526};
 static const double GL_W[4] = {0.3478548451374538, 0.6521451548625461, 0.6521451548625461,
                                0.3478548451374538};
-/* Panels for the quadrature of continuous gap distributions and of the cavity. Measured with
- * 4 points a panel (docs/model.md section 7): the quasi-1-D distribution integrates to
- * < 1e-9 relative, the detached one (square-root behaviour at the sonic exit) to < 1e-4. */
+/* Panels of 4 points for the quadrature of the cavity (its smooth sinusoidal integrands; under
+ * the gap flow, its pressure at each point). The inner face under a continuous gap distribution
+ * is integrated by the pressure moments of gap_moments.c instead. */
 #define QUAD_PANELS 8
 
 int sb_aero_ctx_init(sb_aero_ctx *c, const sb_design *d, const sb_petal *p, char *err,
@@ -54,7 +56,7 @@ int sb_aero_ctx_init(sb_aero_ctx *c, const sb_design *d, const sb_petal *p, char
 /* ---- integration of the inner face and the cavity ---- */
 
 /* Inner face piece [xi1, xi2] (xi1 < xi2) at r_p under the gap pressure: cells in closed form,
- * continuous distributions by quadrature. s = xi - xi_w0. */
+ * continuous distributions by their moments (gap_moments.c). s = xi - xi_w0. */
 static void inner_load(const sb_aero_ctx *c, const sb_gap_flow *g, double xi1, double xi2, acc *a)
 {
     const sb_petal *pt = c->petal;
@@ -71,27 +73,15 @@ static void inner_load(const sb_aero_ctx *c, const sb_gap_flow *g, double xi1, d
         }
         return;
     }
-    /* split at the Mach-reflection point of the quasi-1-D distribution (a kink) */
-    double cuts[3] = {s1, s2, s2};
-    int nseg = 1;
-    if (g->regime == SB_REGIME_QUASI1D && g->s_mr > s1 && g->s_mr < s2) {
-        cuts[1] = g->s_mr;
-        nseg = 2;
-    }
-    for (int sgi = 0; sgi < nseg; sgi++) {
-        double lo = cuts[sgi], hi = cuts[sgi + 1];
-        double hp = (hi - lo) / QUAD_PANELS;
-        for (int k = 0; k < QUAD_PANELS; k++) {
-            double mid = lo + (k + 0.5) * hp;
-            for (int q = 0; q < 4; q++) {
-                double s = mid + 0.5 * hp * GL_X[q];
-                double w = 0.5 * hp * GL_W[q];
-                double pg = sb_gap_pressure_at(g, c->gamma, s) - pinf;
-                /* element of the inner face: normal (0,-1), ds = w */
-                faces_elem(pt, pt->xi_w0 + s, rp, 0.0, -w, pg, a);
-            }
-        }
-    }
+    /* continuous distributions: the pressure moments in Mach-number space (gap_moments.c); the
+     * element of the inner face has normal (0, -1), so F_r = 2 sin(zeta) r_p int pg ds and
+     * M = 2 sin(zeta) r_p int pg (xi_cg - xi) ds, xi = xi_w0 + s */
+    double P0, P1;
+    sb_gap_pressure_moments(g, c->gamma, s1, s2, &P0, &P1);
+    double G0 = P0 - pinf * (s2 - s1), G1 = P1 - 0.5 * pinf * (s2 - s1) * (s2 + s1);
+    double k = 2.0 * sin(pt->zeta) * rp;
+    a->F_r += k * G0;
+    a->M += k * ((pt->mp.xi_cg - pt->xi_w0) * G0 - G1);
 }
 
 /* Cavity face r = r_p + h sin(pi (xi - xi_c)/l), traversed from xi_c + l to xi_c (clockwise

@@ -3,7 +3,8 @@
  * src/physics/ includes it.
  * Files: aero.c (the loads' context, sb_aero_loads, the inner face and the cavity, the mode
  * flags and events), faces.c (relative wind, face pressures, closed-form face loads), gap.c
- * (the gap flow: sb_gap_solve, sb_gap_pressure_at, the viscous limit, the start tests).
+ * (the gap flow: sb_gap_solve, sb_gap_pressure_at, the viscous limit, the start tests),
+ * gap_moments.c (sb_gap_pressure_moments: the loads' integrals of the gap pressure).
  * Depends on aero.h, geometry.h, design.h. */
 #ifndef SB_PHYSICS_AERO_IMPL_H
 #define SB_PHYSICS_AERO_IMPL_H
