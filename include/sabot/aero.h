@@ -74,6 +74,12 @@ int sb_aero_ctx_init(sb_aero_ctx *c, const sb_design *d, const sb_petal *p, char
 
 /* Loads at a pose with the given mode flags. Returns SB_OK or SB_ERR_SOLVER (non-finite). */
 int sb_aero_loads(const sb_aero_ctx *c, const sb_pose *s, const sb_aero_mode *m, sb_loads *out);
+/* The _sc forms of sb_aero_loads, sb_aero_classify and sb_aero_events take the sine and cosine
+ * of the pose's pitch (st = sin theta, ct = cos theta) from a caller that has them already
+ * (the trajectory kernel evaluates several functions of one pose): the same results bit for
+ * bit, without the trigonometric calls. */
+int sb_aero_loads_sc(const sb_aero_ctx *c, const sb_pose *s, double st, double ct,
+                     const sb_aero_mode *m, sb_loads *out);
 
 /* Gap heights of the pose: the inner face's front end and the heel, and a contact point's
  * radial clearance above the projectile surface. */
@@ -139,6 +145,8 @@ int sb_train_regular_count(double M1, double alpha, double gamma, int cap);
  * NULL; it carries the hysteresis of the sealed gap's started flag. */
 void sb_aero_classify(const sb_aero_ctx *c, const sb_pose *s, const sb_aero_mode *prev,
                       sb_aero_mode *out);
+void sb_aero_classify_sc(const sb_aero_ctx *c, const sb_pose *s, double st, double ct,
+                         const sb_aero_mode *prev, sb_aero_mode *out);
 
 /* Event functions of the flow (continuous in the state for fixed mode flags), scaled by the
  * petal length where they are lengths. Unused ones are held at 1. */
@@ -155,5 +163,7 @@ enum {
     SB_AERO_NEVENTS
 };
 void sb_aero_events(const sb_aero_ctx *c, const sb_pose *s, const sb_aero_mode *m, double *g);
+void sb_aero_events_sc(const sb_aero_ctx *c, const sb_pose *s, double st, double ct,
+                       const sb_aero_mode *m, double *g);
 
 #endif

@@ -9,9 +9,10 @@
 /* Pose and CG velocity from the state vector of the mode. cg/contact: y = (u, w, q, x, z,
  * theta) as in docs/model.md; heel: y = (vHx, vHz, q, Hx, Hz, theta), the heel's velocity and
  * position in F. */
-void dyn_pose_of(const run_ctx *r, const double *y, sb_pose *s, double *u, double *w)
+void dyn_kin_of(const run_ctx *r, const double *y, kin *k)
 {
     double th = y[5], ct = cos(th), st = sin(th);
+    sb_pose *s = &k->s;
     if (r->d->run.mode == SB_MODE_HEEL) {
         double lx = r->lever_x, lz = r->lever_z;
         s->theta = th;
@@ -26,21 +27,32 @@ void dyn_pose_of(const run_ctx *r, const double *y, sb_pose *s, double *u, doubl
         s->vx = y[0] * ct - y[1] * st;
         s->vz = y[0] * st + y[1] * ct;
     }
-    if (u) *u = s->vx * ct + s->vz * st;
-    if (w) *w = -s->vx * st + s->vz * ct;
+    k->st = st;
+    k->ct = ct;
+    k->u = s->vx * ct + s->vz * st;
+    k->w = -s->vx * st + s->vz * ct;
+}
+
+void dyn_pose_of(const run_ctx *r, const double *y, sb_pose *s, double *u, double *w)
+{
+    kin k;
+    dyn_kin_of(r, y, &k);
+    *s = k.s;
+    if (u) *u = k.u;
+    if (w) *w = k.w;
 }
 
 /* Radial velocity of a section point. */
-static double point_zdot(const run_ctx *r, const sb_pose *s, double q, double xi, double rr)
+static double point_zdot(const run_ctx *r, const kin *k, double q, double xi, double rr)
 {
     double xb = r->petal.mp.xi_cg - xi, zb = rr - r->petal.mp.r_cg;
-    return s->vz + q * (xb * cos(s->theta) - zb * sin(s->theta));
+    return k->s.vz + q * (xb * k->ct - zb * k->st);
 }
 
 /* The penalty contact forces (mode contact, points whose contact is on): Fc[i] per point, added
  * to the radial force *Fz and the moment about the CG *My. Frictionless: a radial force N at the
  * point, only while the point is below the surface and pushes. */
-void dyn_contact_forces(const run_ctx *r, const sb_pose *s, double q, double *Fc, double *Fz,
+void dyn_contact_forces(const run_ctx *r, const kin *k, double q, double *Fc, double *Fz,
                         double *My)
 {
     const sb_petal *p = &r->petal;
@@ -49,12 +61,12 @@ void dyn_contact_forces(const run_ctx *r, const sb_pose *s, double q, double *Fc
         Fc[i] = 0.0;
         any |= r->d->run.mode == SB_MODE_CONTACT && r->contact_on[i];
     }
-    if (!any) return; /* no trigonometry for a point out of contact */
-    double ct = cos(s->theta), st = sin(s->theta);
+    if (!any) return;
+    double ct = k->ct, st = k->st;
     for (int i = 0; i < SB_NPOINTS; i++) {
         if (!r->contact_on[i]) continue;
-        double dl = sb_point_clearance_sc(p, s, st, ct, p->pt_xi[i], p->pt_r[i]);
-        double dd = point_zdot(r, s, q, p->pt_xi[i], p->pt_r[i]);
+        double dl = sb_point_clearance_sc(p, &k->s, st, ct, p->pt_xi[i], p->pt_r[i]);
+        double dd = point_zdot(r, k, q, p->pt_xi[i], p->pt_r[i]);
         double N = -r->k_c * dl - r->c_c * dd;
         if (N <= 0.0 || dl >= 0.0) continue;
         Fc[i] = N;
@@ -70,15 +82,14 @@ int dyn_eval_rhs(run_ctx *r, const double *y, double *dy, eval_out *eo)
 {
     r->rhs_evals++;
     const sb_petal *p = &r->petal;
-    sb_pose s;
-    double u, w;
-    dyn_pose_of(r, y, &s, &u, &w);
+    kin k;
+    dyn_kin_of(r, y, &k);
+    double u = k.u, w = k.w, ct = k.ct, st = k.st;
     eval_out local;
     if (!eo) eo = &local;
-    if (sb_aero_loads(&r->aero, &s, &r->amode, &eo->L) != SB_OK) return -1;
+    if (sb_aero_loads_sc(&r->aero, &k.s, st, ct, &r->amode, &eo->L) != SB_OK) return -1;
     double Fx = eo->L.Fx, Fz = eo->L.Fz, My = eo->L.My;
-    double ct = cos(s.theta), st = sin(s.theta);
-    dyn_contact_forces(r, &s, y[2], eo->Fc, &Fz, &My);
+    dyn_contact_forces(r, &k, y[2], eo->Fc, &Fz, &My);
     eo->Fx = Fx;
     eo->Fz = Fz;
     eo->My = My;

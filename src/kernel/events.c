@@ -31,11 +31,11 @@ static double min_clearance_sc(const run_ctx *r, const sb_pose *s, double st, do
     return mc;
 }
 
-void events_clearances(const run_ctx *r, const sb_pose *s, double *heel, double *front,
-                       double *lowest)
+void events_clearances(const run_ctx *r, const kin *k, double *heel, double *front, double *lowest)
 {
     const sb_petal *p = &r->petal;
-    double st = sin(s->theta), ct = cos(s->theta);
+    const sb_pose *s = &k->s;
+    double st = k->st, ct = k->ct;
     *heel = sb_point_clearance_sc(p, s, st, ct, p->pt_xi[SB_POINT_HEEL], p->pt_r[SB_POINT_HEEL]);
     *front = sb_point_clearance_sc(p, s, st, ct, p->pt_xi[SB_POINT_FRONT], p->pt_r[SB_POINT_FRONT]);
     *lowest = min_clearance_sc(r, s, st, ct);
@@ -54,12 +54,12 @@ static void contact_events(const run_ctx *r, double heel, double front, double l
  * separation level, scaled by the petal length, then the flow's (sb_aero_events). */
 void events_eval(run_ctx *r, const double *y, double *g)
 {
-    sb_pose s;
-    dyn_pose_of(r, y, &s, NULL, NULL);
+    kin k;
+    dyn_kin_of(r, y, &k);
     double heel, front, lowest;
-    events_clearances(r, &s, &heel, &front, &lowest);
+    events_clearances(r, &k, &heel, &front, &lowest);
     contact_events(r, heel, front, lowest, g);
-    sb_aero_events(&r->aero, &s, &r->amode, g + EV_AERO);
+    sb_aero_events_sc(&r->aero, &k.s, k.st, k.ct, &r->amode, g + EV_AERO);
 }
 
 static int event_of_point(int i)
@@ -152,10 +152,10 @@ int events_resync(run_ctx *r, double t, const double *y, const sb_sample *smp, t
                   sb_result *res)
 {
     int changed = 0;
-    sb_pose ps;
-    dyn_pose_of(r, y, &ps, NULL, NULL);
+    kin k;
+    dyn_kin_of(r, y, &k);
     sb_aero_mode fresh;
-    sb_aero_classify(&r->aero, &ps, &r->amode, &fresh);
+    sb_aero_classify_sc(&r->aero, &k.s, k.st, k.ct, &r->amode, &fresh);
     if (fresh.detached != r->amode.detached) {
         r->amode.detached = fresh.detached;
         changed = 1;

@@ -29,9 +29,9 @@ void metrics_make_sample(run_ctx *r, double t, const double *y, sb_sample *smp)
 {
     double dy[NEQ];
     eval_out eo;
-    sb_pose s;
-    double u, w;
-    dyn_pose_of(r, y, &s, &u, &w);
+    kin k;
+    dyn_kin_of(r, y, &k);
+    const sb_pose s = k.s;
     memset(smp, 0, sizeof *smp);
     if (r->sample_loads) {
         long saved = r->rhs_evals;
@@ -43,18 +43,18 @@ void metrics_make_sample(run_ctx *r, double t, const double *y, sb_sample *smp)
         memset(&eo, 0, sizeof eo);
         eo.L.regime = SB_REGIME_OFF;
         double Fz = 0.0, My = 0.0;
-        dyn_contact_forces(r, &s, y[2], eo.Fc, &Fz, &My);
+        dyn_contact_forces(r, &k, y[2], eo.Fc, &Fz, &My);
     }
     smp->t = t;
     smp->downrange = r->aero.V * t;
     smp->x = s.x;
     smp->z = s.z;
     smp->theta = s.theta;
-    smp->u = u;
-    smp->w = w;
+    smp->u = k.u;
+    smp->w = k.w;
     smp->q = y[2];
     smp->vx = s.vx;
-    events_clearances(r, &s, &smp->heel_clearance, &smp->front_clearance, &smp->min_clearance);
+    events_clearances(r, &k, &smp->heel_clearance, &smp->front_clearance, &smp->min_clearance);
     smp->Fx = eo.Fx;
     smp->Fz = eo.Fz;
     smp->My = eo.My;

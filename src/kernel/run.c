@@ -135,11 +135,13 @@ static int cvode_create(cvode_solver *s, char *err, size_t errlen)
 {
     SUNContext sctx = s->sctx;
     s->y = N_VNew_Serial(NEQ, sctx);
-    /* fused vector operations (one loop for a linear combination instead of one linear sum per
-     * term): CVODE's vectors are clones of y and inherit them */
-    if (s->y) N_VEnableFusedOps_Serial(s->y, SUNTRUE);
     s->atol = N_VNew_Serial(NEQ, sctx);
     s->yo = N_VNew_Serial(NEQ, sctx);
+    /* fused vector operations (one loop for a linear combination instead of one linear sum per
+     * term; the operation is the output vector's): CVODE's vectors are clones of y, and
+     * CVodeGetDky writes into yo */
+    if (s->y) N_VEnableFusedOps_Serial(s->y, SUNTRUE);
+    if (s->yo) N_VEnableFusedOps_Serial(s->yo, SUNTRUE);
     s->NLS = SUNNonlinSol_FixedPoint(s->y, 0, sctx);
     /* a dense linear solver is attached although the fixed-point iteration never calls it:
      * with it CVODE's iteration takes fewer corrections (measured on the conventional petal,

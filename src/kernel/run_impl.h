@@ -58,12 +58,22 @@ typedef struct tracker {
  * y0 of the design's mode; clears res and fills its run description. */
 int run_setup(run_ctx *r, const sb_design *d, double *y0, sb_result *res, char *err, size_t errlen);
 
+/* A state's pose with what every function of it needs, computed once: the sine and cosine of
+ * the pitch and the body-axis CG velocity. */
+typedef struct kin {
+    sb_pose s;
+    double st, ct; /* sin and cos of the pitch */
+    double u, w;   /* CG velocity, body axes */
+} kin;
+
 /* ---- dynamics.c ---- */
 
+/* The pose of the state vector y of the mode, with its pitch's sine and cosine. */
+void dyn_kin_of(const run_ctx *r, const double *y, kin *k);
 /* Pose and CG velocity (body axes u, w; either may be NULL) from the state vector of the mode. */
 void dyn_pose_of(const run_ctx *r, const double *y, sb_pose *s, double *u, double *w);
 /* The penalty contact forces Fc[i], added to *Fz and *My (mode contact, points in contact). */
-void dyn_contact_forces(const run_ctx *r, const sb_pose *s, double q, double *Fc, double *Fz,
+void dyn_contact_forces(const run_ctx *r, const kin *k, double q, double *Fc, double *Fz,
                         double *My);
 /* dy = f(y); eo (may be NULL) receives the loads. Returns -1 on a non-finite load or rate. */
 int dyn_eval_rhs(run_ctx *r, const double *y, double *dy, eval_out *eo);
@@ -72,8 +82,7 @@ int dyn_eval_rhs(run_ctx *r, const double *y, double *dy, eval_out *eo);
 
 /* Clearances of a pose: heel and front contact points, and the lowest point of the whole petal
  * above the projectile surface. */
-void events_clearances(const run_ctx *r, const sb_pose *s, double *heel, double *front,
-                       double *lowest);
+void events_clearances(const run_ctx *r, const kin *k, double *heel, double *front, double *lowest);
 /* The NEV event functions g at state y. */
 void events_eval(run_ctx *r, const double *y, double *g);
 /* The state the event functions g show (a point below: g < 0; separated: g > 0). */

@@ -123,20 +123,26 @@ double sb_point_clearance(const sb_petal *p, const sb_pose *s, double xi, double
     return sb_point_clearance_sc(p, s, sin(s->theta), cos(s->theta), xi, r);
 }
 
-static void gap_heights(const sb_aero_ctx *c, const sb_pose *s, double *h_in, double *h_e)
+/* The view of pose s (st, ct: sine and cosine of its pitch): the relative wind, the gap
+ * heights. */
+static void view_of(const sb_aero_ctx *c, const sb_pose *s, double st, double ct, pose_view *v)
 {
     const sb_petal *p = c->petal;
-    *h_in = sb_point_clearance(p, s, p->xi_w0, p->r_p);
-    *h_e = sb_point_clearance(p, s, p->xi_heel, p->r_p);
+    v->st = st;
+    v->ct = ct;
+    faces_relative_wind(c, s, v->st, v->ct, &v->w);
+    v->h_in = sb_point_clearance_sc(p, s, v->st, v->ct, p->xi_w0, p->r_p);
+    v->h_e = sb_point_clearance_sc(p, s, v->st, v->ct, p->xi_heel, p->r_p);
 }
 
 /* The gap's inputs at a pose. */
-static void gap_input(const sb_aero_ctx *c, const sb_pose *s, const wind *w, const sb_aero_mode *m,
+static void gap_input(const sb_aero_ctx *c, const pose_view *v, const sb_aero_mode *m,
                       sb_gap_in *in)
 {
     const sb_design *d = c->design;
-    gap_heights(c, s, &in->h_in, &in->h_e);
-    in->M1 = w->M;
+    in->h_in = v->h_in;
+    in->h_e = v->h_e;
+    in->M1 = v->w.M;
     in->p1 = c->p_inf;
     in->gamma = c->gamma;
     in->Lw = c->petal->xi_heel - c->petal->xi_w0;
@@ -147,14 +153,6 @@ static void gap_input(const sb_aero_ctx *c, const sb_pose *s, const wind *w, con
     in->max_cells = d->model.max_cells;
     in->skip_totals =
         d->model.venting != SB_VENT_NONE; /* only the sealed gap's margin needs them */
-}
-
-static int gap_solve_pose(const sb_aero_ctx *c, const sb_pose *s, const wind *w,
-                          const sb_aero_mode *m, sb_gap_flow *g)
-{
-    sb_gap_in in;
-    gap_input(c, s, w, m, &in);
-    return sb_gap_solve(&in, g);
 }
 
 /* The loads of every face of the section into a: chamber and exposed faces by their pressure
@@ -210,49 +208,55 @@ static void face_loads(const sb_aero_ctx *c, const wind *w, double pch, int face
 
 int sb_aero_loads(const sb_aero_ctx *c, const sb_pose *s, const sb_aero_mode *m, sb_loads *out)
 {
+    return sb_aero_loads_sc(c, s, sin(s->theta), cos(s->theta), m, out);
+}
+
+int sb_aero_loads_sc(const sb_aero_ctx *c, const sb_pose *s, double st, double ct,
+                     const sb_aero_mode *m, sb_loads *out)
+{
     const sb_petal *pt = c->petal;
     const sb_design *d = c->design;
-    wind w;
-    faces_relative_wind(c, s, &w);
+    pose_view v;
+    view_of(c, s, st, ct, &v);
+    const wind w = v.w;
     acc a = {0, 0, 0};
     double pch = faces_chamber_pressure(c, &w);
 
     /* the gap flow (needed by the inner face and an open cavity) */
     sb_gap_flow *g = NULL;
     sb_gap_flow gbuf;
-    double h_in, h_e;
-    gap_heights(c, s, &h_in, &h_e);
     memset(out, 0, sizeof *out);
     out->regime = SB_REGIME_OFF;
     out->x_mr = -1.0;
     /* the gap is a channel only while the inner face faces the projectile (|theta| < 90 deg);
      * beyond, the inner face is an exposed face like any other */
-    int face_away = cos(s->theta) <= 0.0;
+    int face_away = v.ct <= 0.0;
     if (face_away) {
         out->regime = SB_REGIME_FACE_AWAY;
         out->alpha = 0.0;
     } else if (d->model.windward == SB_WINDWARD_SHOCK_TRAIN) {
-        gap_solve_pose(c, s, &w, m, &gbuf);
+        sb_gap_in in;
+        gap_input(c, &v, m, &in);
+        sb_gap_solve(&in, &gbuf);
         g = &gbuf;
         out->regime = g->regime;
         out->reflections = g->reflections;
         out->x_mr = g->x_mr;
         out->alpha = g->alpha;
     } else {
-        out->alpha = atan2(h_in - h_e, pt->xi_heel - pt->xi_w0);
+        out->alpha = atan2(v.h_in - v.h_e, pt->xi_heel - pt->xi_w0);
     }
 
     face_loads(c, &w, pch, face_away, g, out, &a);
     /* section axes -> body axes (x_b = -xi) -> frame F */
     double Fxb = -a.F_xi, Fzb = a.F_r;
-    double ct = cos(s->theta), st = sin(s->theta);
-    out->Fx = Fxb * ct - Fzb * st;
-    out->Fz = Fxb * st + Fzb * ct;
+    out->Fx = Fxb * v.ct - Fzb * v.st;
+    out->Fz = Fxb * v.st + Fzb * v.ct;
     out->My = a.M;
     out->M_rel = w.M;
-    out->theta_rel = w.theta_rel;
-    out->h_in = h_in;
-    out->h_e = h_e;
+    out->theta_rel = atan2(w.w_r, w.w_xi);
+    out->h_in = v.h_in;
+    out->h_e = v.h_e;
     if (!isfinite(out->Fx) || !isfinite(out->Fz) || !isfinite(out->My)) return SB_ERR_SOLVER;
     return SB_OK;
 }
@@ -273,10 +277,16 @@ static double sealed_massflow_margin(const sb_gap_in *in, double gamma)
 void sb_aero_classify(const sb_aero_ctx *c, const sb_pose *s, const sb_aero_mode *prev,
                       sb_aero_mode *out)
 {
-    wind w;
-    faces_relative_wind(c, s, &w);
-    double h_in, h_e;
-    gap_heights(c, s, &h_in, &h_e);
+    sb_aero_classify_sc(c, s, sin(s->theta), cos(s->theta), prev, out);
+}
+
+void sb_aero_classify_sc(const sb_aero_ctx *c, const sb_pose *s, double st, double ct,
+                         const sb_aero_mode *prev, sb_aero_mode *out)
+{
+    pose_view v;
+    view_of(c, s, st, ct, &v);
+    const wind w = v.w;
+    double h_in = v.h_in, h_e = v.h_e;
     double Lw = c->petal->xi_heel - c->petal->xi_w0;
     double alpha = atan2(h_in - h_e, Lw);
     double tmax = 0.0;
@@ -291,7 +301,7 @@ void sb_aero_classify(const sb_aero_ctx *c, const sb_pose *s, const sb_aero_mode
             if (out->started) {
                 sb_aero_mode tmp = *out;
                 sb_gap_in in;
-                gap_input(c, s, &w, &tmp, &in);
+                gap_input(c, &v, &tmp, &in);
                 if (sealed_massflow_margin(&in, c->gamma) < 0.0) out->started = 0;
             }
         }
@@ -302,14 +312,21 @@ void sb_aero_classify(const sb_aero_ctx *c, const sb_pose *s, const sb_aero_mode
 
 void sb_aero_events(const sb_aero_ctx *c, const sb_pose *s, const sb_aero_mode *m, double *g)
 {
+    sb_aero_events_sc(c, s, sin(s->theta), cos(s->theta), m, g);
+}
+
+void sb_aero_events_sc(const sb_aero_ctx *c, const sb_pose *s, double st, double ct,
+                       const sb_aero_mode *m, double *g)
+{
     for (int i = 0; i < SB_AERO_NEVENTS; i++)
         g[i] = 1.0;
-    g[SB_AEV_FACE_AWAY] = cos(s->theta);
+    g[SB_AEV_FACE_AWAY] = ct;
     if (c->design->model.windward != SB_WINDWARD_SHOCK_TRAIN || g[SB_AEV_FACE_AWAY] <= 0.0) return;
-    wind w;
-    faces_relative_wind(c, s, &w);
+    pose_view v;
+    view_of(c, s, st, ct, &v);
+    const wind w = v.w;
     sb_gap_in in;
-    gap_input(c, s, &w, m, &in);
+    gap_input(c, &v, m, &in);
     double alpha = atan2(in.h_in - in.h_e, in.Lw);
     double scale = c->petal->xi_heel; /* lengths scaled by the petal length */
     g[SB_AEV_GAP_OPEN] = in.h_in / scale;

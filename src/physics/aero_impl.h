@@ -13,10 +13,19 @@
 #include "sabot/gasdyn.h"
 
 typedef struct wind {
-    double w_xi, w_r; /* unit vector of the air's motion relative to the petal, section axes */
+    double w_xi, w_r; /* unit vector of the air's motion relative to the petal, section axes;
+                         the angle to the petal axis is atan2(w_r, w_xi) */
     double M;         /* relative Mach number */
-    double theta_rel; /* angle of the relative wind to the petal axis */
 } wind;
+
+/* What the loads, the event functions and the classifier need of a pose, each computed once:
+ * the sine and cosine of its pitch, the relative wind and the gap heights at the inner face's
+ * front end and at the heel. */
+typedef struct pose_view {
+    double st, ct;
+    wind w;
+    double h_in, h_e;
+} pose_view;
 
 typedef struct acc {
     double F_xi, F_r, M; /* section axes (xi rearward, r outward), moment nose-up about CG */
@@ -24,8 +33,8 @@ typedef struct acc {
 
 /* ---- faces.c ---- */
 
-/* The relative wind at the CG of pose s. */
-void faces_relative_wind(const sb_aero_ctx *c, const sb_pose *s, wind *w);
+/* The relative wind at the CG of pose s (st, ct: sine and cosine of its pitch). */
+void faces_relative_wind(const sb_aero_ctx *c, const sb_pose *s, double st, double ct, wind *w);
 /* Pitot pressure behind a normal shock at M (isentropic stagnation when subsonic). */
 double faces_stagnation_pressure(double M, double gamma, double p);
 /* Pressure on the chamber faces in wind w. */

@@ -14,9 +14,8 @@
 
 /* ---- relative wind ---- */
 
-void faces_relative_wind(const sb_aero_ctx *c, const sb_pose *s, wind *w)
+void faces_relative_wind(const sb_aero_ctx *c, const sb_pose *s, double st, double ct, wind *w)
 {
-    double ct = cos(s->theta), st = sin(s->theta);
     /* air velocity relative to the petal in F: (-V - vx, -vz); section axes xi = -x_b, r = z_b */
     double ax = c->V + s->vx, az = s->vz;
     double wxi = ax * ct + az * st;
@@ -25,7 +24,6 @@ void faces_relative_wind(const sb_aero_ctx *c, const sb_pose *s, wind *w)
     w->M = speed / c->a_inf;
     w->w_xi = wxi / speed;
     w->w_r = wr / speed;
-    w->theta_rel = atan2(wr, wxi);
 }
 
 /* ---- face pressures ---- */
@@ -44,8 +42,9 @@ double faces_stagnation_pressure(double M, double gamma, double p)
 
 double faces_chamber_pressure(const sb_aero_ctx *c, const wind *w)
 {
-    if (fabs(w->theta_rel) >= SB_PI / 2) return c->p_inf;
-    double ct = cos(w->theta_rel);
+    /* |angle of the wind to the axis| >= 90 deg: no chamber pressure; its cosine is w_xi */
+    if (!(w->w_xi > 0.0)) return c->p_inf;
+    double ct = w->w_xi;
     double p02 = faces_stagnation_pressure(w->M, c->gamma, c->p_inf);
     return c->p_inf + c->design->model.eta * (p02 - c->p_inf) * ct * ct;
 }
