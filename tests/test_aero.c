@@ -373,7 +373,7 @@ static void test_detached_moments_match_converged_reference(void **st)
         const double pieces[3][2] = {{0.0, Lw}, {0.3 * Lw, 0.7 * Lw}, {0.6 * Lw, Lw}};
         for (int k = 0; k < 3; k++) {
             double s1 = pieces[k][0], s2 = pieces[k][1], P0, P1, R0, R1, Q0, Q1;
-            sb_gap_pressure_moments(&g, G, s1, s2, &P0, &P1);
+            sb_gap_pressure_moments(&g, G, 0.0, s1, s2, &P0, &P1);
             reference_moments(&g, Lw, s1, s2, &R0, &R1);
             previous_moments(&g, s1, s2, &Q0, &Q1);
             assert_close(P0, R0, 1e-7 * R0, "int p ds (Mach space) vs reference");
@@ -403,7 +403,7 @@ static void test_quasi1d_moments_match_converged_reference(void **st)
     const double pieces[3][2] = {{0.0, Lw}, {0.0, 0.5 * g.s_mr}, {0.5 * g.s_mr, Lw}};
     for (int k = 0; k < 3; k++) {
         double s1 = pieces[k][0], s2 = pieces[k][1], P0, P1, R0 = 0, R1 = 0;
-        sb_gap_pressure_moments(&g, G, s1, s2, &P0, &P1);
+        sb_gap_pressure_moments(&g, G, 0.0, s1, s2, &P0, &P1);
         /* reference: the isentropic part has no throat; the constant part is exact */
         double e = fmin(s2, g.s_mr), h = (e - s1) / 512.0;
         for (int i = 0; i < 512 && e > s1; i++)
@@ -424,6 +424,31 @@ static void test_quasi1d_moments_match_converged_reference(void **st)
         assert_close(P0, R0, 1e-8 * R0, "quasi-1-D int p ds");
         assert_close(P1, R1, 1e-8 * R1, "quasi-1-D int p s ds");
     }
+}
+
+/* The moments of a piecewise-constant train are its cells' sums, relative to p_ref; a regime
+ * without cells (diverging) carries p1 (no gauge load at p_ref = p1). */
+static void test_cell_moments_are_the_cells_sums(void **st)
+{
+    (void)st;
+    sb_gap_flow g;
+    assert_int_equal(solve(3.0, 2e-3, 1e-3, 0.03, SB_VENT_LATERAL, 1, 200, 0, 0.0, &g), SB_OK);
+    assert_true(!g.continuous && g.ncells >= 2);
+    double s1 = 0.1 * g.x_end, s2 = 0.9 * g.x_end, G0, G1, R0 = 0.0, R1 = 0.0;
+    sb_gap_pressure_moments(&g, G, 1e5, s1, s2, &G0, &G1);
+    for (int k = 0; k < g.ncells; k++) {
+        double a = fmax(s1, g.xb[k]), b = fmin(s2, g.xb[k + 1]);
+        if (b <= a) continue;
+        R0 += (g.pc[k] - 1e5) * (b - a);
+        R1 += 0.5 * (g.pc[k] - 1e5) * (b * b - a * a);
+    }
+    assert_close(G0, R0, 1e-12 * fabs(R0), "cells: int (p - p_ref) ds");
+    assert_close(G1, R1, 1e-12 * fabs(R1), "cells: int (p - p_ref) s ds");
+    assert_int_equal(solve(3.0, 1e-3, 2e-3, 0.03, SB_VENT_LATERAL, 1, 200, 0, 0.0, &g), SB_OK);
+    assert_int_equal(g.regime, SB_REGIME_DIVERGING);
+    sb_gap_pressure_moments(&g, G, 1e5, 0.0, 0.03, &G0, &G1);
+    assert_close(G0, 0.0, 0.0, "diverging: no gauge load");
+    assert_close(G1, 0.0, 0.0, "diverging: no gauge moment");
 }
 
 static void test_diverging_and_no_gap_carry_freestream(void **st)
@@ -465,6 +490,7 @@ int main(void)
         cmocka_unit_test(test_quasi1d_limit_matches_fine_discrete_train),
         cmocka_unit_test(test_detached_moments_match_converged_reference),
         cmocka_unit_test(test_quasi1d_moments_match_converged_reference),
+        cmocka_unit_test(test_cell_moments_are_the_cells_sums),
         cmocka_unit_test(test_diverging_and_no_gap_carry_freestream),
         cmocka_unit_test(test_closed_gap_sealed_is_dead_end_at_p02),
     };

@@ -60,6 +60,11 @@ typedef struct sb_aero_ctx {
     const sb_design *design;
     double gamma, p_inf, a_inf, V, rho_inf;
     double h_v; /* m, viscous limit of the gap (sb_gap_threshold) */
+    /* The loads (F_xi, F_r, M) of each straight face and of the cavity under a unit uniform
+     * gauge pressure, integrated once by sb_aero_ctx_init: a face under uniform pressure loads
+     * p_g times these. */
+    double face_unit[SB_MAX_FACES][3];
+    double cavity_unit[3];
 } sb_aero_ctx;
 
 /* Viscous limit of the gap h_v (m): model.gap_threshold_mm when it is a number; for `auto` the
@@ -130,14 +135,15 @@ typedef struct sb_gap_in {
  * a change of reflection count. Returns SB_OK. */
 int sb_gap_solve(const sb_gap_in *in, sb_gap_flow *g);
 double sb_gap_pressure_at(const sb_gap_flow *g, double gamma, double s);
-/* The pressure's moments over the piece s1 <= s <= s2 of the face (absolute pressure):
- * *P0 = int p ds, *P1 = int p s ds. Cells in closed form; the continuous distributions
- * (detached, unstarted, quasi-1-D) in Mach-number space: P0 exactly (impulse function), P1 by
- * Gauss-Legendre in 1/M, to < 1e-7 relative (detached) for area ratios h_in/h_e from 1.01 to 100
- * (tests/test_aero.c); an area-Mach inversion only at an end that is neither the inlet of the
- * quasi-1-D flow nor a sonic exit. */
-void sb_gap_pressure_moments(const sb_gap_flow *g, double gamma, double s1, double s2, double *P0,
-                             double *P1);
+/* The moments of the pressure relative to p_ref over the piece s1 <= s <= s2 of the face:
+ * *G0 = int (p - p_ref) ds, *G1 = int (p - p_ref) s ds (p_ref = p_inf: the gauge moments the
+ * loads need). Cells in closed form; the continuous distributions (detached, unstarted,
+ * quasi-1-D) in Mach-number space: int p ds exactly (impulse function), int p s ds by
+ * Gauss-Legendre in 1/M, to < 1e-7 relative (detached) for area ratios h_in/h_e from 1.01 to
+ * 100 (tests/test_aero.c); an area-Mach inversion only at an end that is neither the inlet of
+ * the quasi-1-D flow nor a sonic exit. */
+void sb_gap_pressure_moments(const sb_gap_flow *g, double gamma, double p_ref, double s1, double s2,
+                             double *G0, double *G1);
 /* Regular reflections possible in a train at inlet Mach M1 and deflection alpha (capped). */
 int sb_train_regular_count(double M1, double alpha, double gamma, int cap);
 

@@ -34,6 +34,11 @@ int sb_gas_area_mach_inverse(double ratio, double gamma, int supersonic, double 
 int sb_gas_mass_flow_ratio(double M, double gamma, double *Astar_A);
 /* Normal shock at upstream Mach M1 >= 1. */
 int sb_gas_normal_shock(double M1, double gamma, sb_normal_shock *out);
+/* The normal shock without its total-pressure ratios (p02_p01 and p02_p1 are NAN): the other
+ * ratios bit for bit, no transcendental call but a sqrt. */
+int sb_gas_normal_shock_static(double M1, double gamma, sb_normal_shock *out);
+/* The pitot ratio p02/p1 alone (sb_gas_normal_shock's value bit for bit, one pow). */
+int sb_gas_pitot_ratio(double M1, double gamma, double *p02_p1);
 /* Oblique shock at M1 >= 1 and deflection 0 <= theta <= theta_max(M1); weak (strong = 0) or
  * strong (strong != 0) branch. Solved as the cubic of the theta-beta-M relation in x =
  * sin^2(beta) (NACA 1135 form; trigonometric closed form), then polished by bracketed Newton

@@ -32,6 +32,76 @@ static const double GL_W[4] = {0.3478548451374538, 0.6521451548625461, 0.6521451
  * is integrated by the pressure moments of gap_moments.c instead. */
 #define QUAD_PANELS 8
 
+/* ---- integration of the inner face and the cavity ---- */
+
+/* Inner face piece [xi1, xi2] (xi1 < xi2) at r_p under the gap pressure, from the gauge
+ * pressure's moments (gap_moments.c: cells in closed form, continuous distributions in
+ * Mach-number space); up to the closure point x_end. The element of the inner face has normal
+ * (0, -1), so F_r = 2 sin(zeta) r_p int pg ds and M = 2 sin(zeta) r_p int pg (xi_cg - xi) ds,
+ * xi = xi_w0 + s. */
+static void inner_load(const sb_aero_ctx *c, const sb_gap_flow *g, double xi1, double xi2, acc *a)
+{
+    const sb_petal *pt = c->petal;
+    double s1 = xi1 - pt->xi_w0, s2 = fmin(xi2 - pt->xi_w0, g->x_end);
+    if (s2 <= s1) return;
+    double G0, G1;
+    sb_gap_pressure_moments(g, c->gamma, c->p_inf, s1, s2, &G0, &G1);
+    double k = 2.0 * sin(pt->zeta) * pt->r_p;
+    a->F_r += k * G0;
+    a->M += k * ((pt->mp.xi_cg - pt->xi_w0) * G0 - G1);
+}
+
+/* Cavity face r = r_p + h sin(pi (xi - xi_c)/l), traversed from xi_c + l to xi_c (clockwise
+ * outline), by Gauss-Legendre quadrature: under the pressure p_of (the gap's at each point, g;
+ * g NULL: a unit gauge pressure, for the unit load of a pressurised cavity). */
+static void cavity_quadrature(const sb_aero_ctx *c, const sb_gap_flow *g, acc *a)
+{
+    const sb_petal *pt = c->petal;
+    double xc = pt->xi_c, l = pt->cav_l, h = pt->cav_h;
+    double hp = l / QUAD_PANELS;
+    for (int k = 0; k < QUAD_PANELS; k++) {
+        double mid = xc + (k + 0.5) * hp;
+        for (int q = 0; q < 4; q++) {
+            double xi = mid + 0.5 * hp * GL_X[q];
+            double w = 0.5 * hp * GL_W[q];
+            double ph = SB_PI * (xi - xc) / l;
+            double r = pt->r_p + h * sin(ph);
+            double drdxi = h * SB_PI / l * cos(ph);
+            /* traversal dxi = -w, dr = -drdxi w; normal*ds = (-dr, dxi) */
+            double nds_xi = drdxi * w, nds_r = -w;
+            double pg = g ? sb_gap_pressure_at(g, c->gamma, xi - pt->xi_w0) - c->p_inf : 1.0;
+            faces_elem(pt, xi, r, nds_xi, nds_r, pg, a);
+        }
+    }
+}
+
+/* A load per unit gauge pressure, times pg, into a. */
+static void add_unit(acc *a, const double *unit, double pg)
+{
+    a->F_xi += pg * unit[0];
+    a->F_r += pg * unit[1];
+    a->M += pg * unit[2];
+}
+
+/* The unit loads of the straight faces and of the cavity (sb_aero_ctx_init). */
+static void unit_loads(sb_aero_ctx *c)
+{
+    const sb_petal *pt = c->petal;
+    for (int i = 0; i < pt->nfaces && i < SB_MAX_FACES; i++) {
+        const sb_face *f = &pt->faces[i];
+        acc u = {0, 0, 0};
+        faces_seg_uniform(pt, f->xi1, f->r1, f->xi2, f->r2, f->n_xi, f->n_r, 1.0, &u);
+        c->face_unit[i][0] = u.F_xi;
+        c->face_unit[i][1] = u.F_r;
+        c->face_unit[i][2] = u.M;
+    }
+    acc u = {0, 0, 0};
+    if (pt->has_cavity) cavity_quadrature(c, NULL, &u);
+    c->cavity_unit[0] = u.F_xi;
+    c->cavity_unit[1] = u.F_r;
+    c->cavity_unit[2] = u.M;
+}
+
 int sb_aero_ctx_init(sb_aero_ctx *c, const sb_design *d, const sb_petal *p, char *err,
                      size_t errlen)
 {
@@ -50,63 +120,8 @@ int sb_aero_ctx_init(sb_aero_ctx *c, const sb_design *d, const sb_petal *p, char
     c->V = d->flight.mach * c->a_inf;
     c->rho_inf = c->p_inf / (R * T);
     c->h_v = sb_gap_threshold(d);
+    unit_loads(c);
     return SB_OK;
-}
-
-/* ---- integration of the inner face and the cavity ---- */
-
-/* Inner face piece [xi1, xi2] (xi1 < xi2) at r_p under the gap pressure: cells in closed form,
- * continuous distributions by their moments (gap_moments.c). s = xi - xi_w0. */
-static void inner_load(const sb_aero_ctx *c, const sb_gap_flow *g, double xi1, double xi2, acc *a)
-{
-    const sb_petal *pt = c->petal;
-    double rp = pt->r_p, pinf = c->p_inf;
-    double s1 = xi1 - pt->xi_w0, s2 = fmin(xi2 - pt->xi_w0, g->x_end);
-    if (s2 <= s1) return;
-    if (!g->continuous) {
-        for (int k = 0; k < g->ncells; k++) {
-            double a1 = fmax(s1, g->xb[k]), a2 = fmin(s2, g->xb[k + 1]);
-            if (a2 <= a1) continue;
-            /* inner face traversed rearward->forward in the clockwise outline: normal (0,-1) */
-            faces_seg_uniform(pt, pt->xi_w0 + a2, rp, pt->xi_w0 + a1, rp, 0.0, -1.0,
-                              g->pc[k] - pinf, a);
-        }
-        return;
-    }
-    /* continuous distributions: the pressure moments in Mach-number space (gap_moments.c); the
-     * element of the inner face has normal (0, -1), so F_r = 2 sin(zeta) r_p int pg ds and
-     * M = 2 sin(zeta) r_p int pg (xi_cg - xi) ds, xi = xi_w0 + s */
-    double P0, P1;
-    sb_gap_pressure_moments(g, c->gamma, s1, s2, &P0, &P1);
-    double G0 = P0 - pinf * (s2 - s1), G1 = P1 - 0.5 * pinf * (s2 - s1) * (s2 + s1);
-    double k = 2.0 * sin(pt->zeta) * rp;
-    a->F_r += k * G0;
-    a->M += k * ((pt->mp.xi_cg - pt->xi_w0) * G0 - G1);
-}
-
-/* Cavity face r = r_p + h sin(pi (xi - xi_c)/l), traversed from xi_c + l to xi_c (clockwise
- * outline). pchamber < 0: it carries the gap pressure at each point (no holes). */
-static void cavity_load(const sb_aero_ctx *c, const sb_gap_flow *g, double pchamber, acc *a)
-{
-    const sb_petal *pt = c->petal;
-    double xc = pt->xi_c, l = pt->cav_l, h = pt->cav_h;
-    double hp = l / QUAD_PANELS;
-    for (int k = 0; k < QUAD_PANELS; k++) {
-        double mid = xc + (k + 0.5) * hp;
-        for (int q = 0; q < 4; q++) {
-            double xi = mid + 0.5 * hp * GL_X[q];
-            double w = 0.5 * hp * GL_W[q];
-            double ph = SB_PI * (xi - xc) / l;
-            double r = pt->r_p + h * sin(ph);
-            double drdxi = h * SB_PI / l * cos(ph);
-            /* traversal dxi = -w, dr = -drdxi w; normal*ds = (-dr, dxi) */
-            double nds_xi = drdxi * w, nds_r = -w;
-            double p = pchamber >= 0.0
-                           ? pchamber
-                           : (g ? sb_gap_pressure_at(g, c->gamma, xi - pt->xi_w0) : c->p_inf);
-            faces_elem(pt, xi, r, nds_xi, nds_r, p - c->p_inf, a);
-        }
-    }
 }
 
 /* ---- poses and clearances ---- */
@@ -168,20 +183,17 @@ static void face_loads(const sb_aero_ctx *c, const wind *w, double pch, int face
         const sb_face *f = &pt->faces[i];
         switch (f->kind) {
         case SB_FACE_CHAMBER:
-            faces_seg_uniform(pt, f->xi1, f->r1, f->xi2, f->r2, f->n_xi, f->n_r, pch - c->p_inf, a);
+            add_unit(a, c->face_unit[i], pch - c->p_inf);
             break;
         case SB_FACE_EXPOSED: {
             double delta = asin(fmax(-1.0, fmin(1.0, -(f->n_xi * w->w_xi + f->n_r * w->w_r))));
-            double p = faces_exposed_pressure(c, w->M, delta);
-            faces_seg_uniform(pt, f->xi1, f->r1, f->xi2, f->r2, f->n_xi, f->n_r, p - c->p_inf, a);
+            add_unit(a, c->face_unit[i], faces_exposed_pressure(c, w->M, delta) - c->p_inf);
             break;
         }
         case SB_FACE_WINDWARD:
             if (face_away) {
                 double delta = asin(fmax(-1.0, fmin(1.0, -(f->n_xi * w->w_xi + f->n_r * w->w_r))));
-                double p = faces_exposed_pressure(c, w->M, delta);
-                faces_seg_uniform(pt, f->xi1, f->r1, f->xi2, f->r2, f->n_xi, f->n_r, p - c->p_inf,
-                                  a);
+                add_unit(a, c->face_unit[i], faces_exposed_pressure(c, w->M, delta) - c->p_inf);
             } else if (g) {
                 double before = a->F_r;
                 inner_load(c, g, fmin(f->xi1, f->xi2), fmax(f->xi1, f->xi2), a);
@@ -189,15 +201,14 @@ static void face_loads(const sb_aero_ctx *c, const wind *w, double pch, int face
             } else if (d->model.expansion && out->alpha < 0.0) {
                 /* no gap model but an expansion setting: diverging inner face expands */
                 double p = faces_expansion_pressure(w->M, c->p_inf, c->gamma, -out->alpha);
-                faces_seg_uniform(pt, f->xi1, f->r1, f->xi2, f->r2, f->n_xi, f->n_r, p - c->p_inf,
-                                  a);
+                add_unit(a, c->face_unit[i], p - c->p_inf);
             }
             break;
         case SB_FACE_CAVITY:
             if (pt->cav_pressurised)
-                cavity_load(c, NULL, pch, a);
+                add_unit(a, c->cavity_unit, pch - c->p_inf);
             else if (g && !face_away)
-                cavity_load(c, g, -1.0, a);
+                cavity_quadrature(c, g, a);
             break;
         case SB_FACE_VENTED:
         default:
@@ -340,8 +351,11 @@ void sb_aero_events_sc(const sb_aero_ctx *c, const sb_pose *s, double st, double
         sb_gap_flow gf;
         if (!gap_regime_before_train(&in, &gf)) {
             gap_train_start st;
-            gf.regime =
-                gap_train_beyond_cap(&in, &gf, &st) ? SB_REGIME_QUASI1D : SB_REGIME_ATTACHED;
+            if (gap_train_surely_within_cap(&in, &gf))
+                gf.regime = SB_REGIME_ATTACHED;
+            else
+                gf.regime =
+                    gap_train_beyond_cap(&in, &gf, &st) ? SB_REGIME_QUASI1D : SB_REGIME_ATTACHED;
         }
         if (c->design->model.venting == SB_VENT_NONE && in.h_e > 0.0 && !m->detached) {
             if (m->started)

@@ -67,6 +67,12 @@ typedef struct gap_train_start {
 /* Cell-count test of the attached train: sets g->x_cap and st; 1 when beyond the cap
  * (quasi-1-D). */
 int gap_train_beyond_cap(const sb_gap_in *in, sb_gap_flow *g, gap_train_start *st);
+/* The cell-cap test's shortcut for the event function, which needs only its sign away from its
+ * root: 1 when a lower bound of x_cap (the cap times the first shock's footprint at beta_max,
+ * an atan2 and a tan instead of two oblique shocks) already reaches the face end, and then
+ * g->x_cap is that bound; 0 otherwise (gap_train_beyond_cap decides, as for the loads). Where
+ * it answers 1 the loads' test answers "within the cap" too. */
+int gap_train_surely_within_cap(const sb_gap_in *in, sb_gap_flow *g);
 /* Self-starting contraction h_e/h_in of a sealed gap at inlet Mach M1. */
 double gap_kantrowitz_ratio(double M1, double gamma);
 /* Sealed gap: mass-flow margin of a started inlet (negative: it unstarts). */

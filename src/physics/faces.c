@@ -31,10 +31,8 @@ void faces_relative_wind(const sb_aero_ctx *c, const sb_pose *s, double st, doub
 /* Pitot pressure behind a normal shock at M (isentropic stagnation when subsonic). */
 double faces_stagnation_pressure(double M, double gamma, double p)
 {
-    if (M >= 1.0) {
-        sb_normal_shock ns;
-        if (sb_gas_normal_shock(M, gamma, &ns) == SB_OK) return p * ns.p02_p1;
-    }
+    double pitot;
+    if (M >= 1.0 && sb_gas_pitot_ratio(M, gamma, &pitot) == SB_OK) return p * pitot;
     sb_isentropic is;
     if (sb_gas_isentropic(M, gamma, &is) == SB_OK) return p / is.p_p0;
     return p;

@@ -76,7 +76,7 @@ static double mach_of_theta_max(double alpha, double gamma)
 static double normal_shock_p_ratio(double M, double gamma)
 {
     sb_normal_shock ns;
-    return (M > 1.0 && sb_gas_normal_shock(M, gamma, &ns) == SB_OK) ? ns.p2_p1 : 1.0;
+    return (M > 1.0 && sb_gas_normal_shock_static(M, gamma, &ns) == SB_OK) ? ns.p2_p1 : 1.0;
 }
 
 /* Isentropic total pressure of a flow (M, p): p (1 + (g-1)/2 M^2)^(g/(g-1)), one pow. */
@@ -235,6 +235,18 @@ int gap_train_beyond_cap(const sb_gap_in *in, sb_gap_flow *g, gap_train_start *s
     double x_first = (in->h_in + xp1 * tb) / (tb + ta);
     g->x_cap = cap * x_first;
     return g->x_cap < g->x_end;
+}
+
+int gap_train_surely_within_cap(const sb_gap_in *in, sb_gap_flow *g)
+{
+    double tmax, bmax;
+    if (!(in->M1 > 1.0) || sb_gas_theta_max(in->M1, in->gamma, &tmax, &bmax) != SB_OK) return 0;
+    /* the first cell is longer than the first shock's footprint on the projectile, h_in /
+     * tan(beta_1), and beta_1 <= beta_max(M1) */
+    double lo = cell_cap(in->max_cells) * in->h_in / tan(bmax);
+    if (!(lo >= g->x_end)) return 0;
+    g->x_cap = lo;
+    return 1;
 }
 
 /* Quasi-1-D limit of the train (thin gap; the cell cap g->x_cap set): the weak-wave train in a

@@ -1,15 +1,15 @@
 /* gap_moments.c: the pressure moments of the gap flow over a piece s1 <= s <= s2 of the inner
- * face (docs/model.md sections 6-7), P0 = int p ds and P1 = int p s ds, from which the loads of
- * the face follow. Piecewise-constant cells in closed form. The continuous distributions are
- * isentropic area-Mach flows along a channel of height h(s) = h_in - s tan(alpha): the subsonic
- * one with a sonic exit (detached, unstarted: A/A* = h/h_e) and the quasi-1-D compression
- * (A/A* = (A/A*)(M1) h/h_in, up to the Mach reflection at s_mr, p_mr after it). In Mach-number
- * space the station s and the pressure are explicit, so they are integrated there: P0 exactly by
- * the impulse function (dI = p dA, I = p A (1 + g M^2)), P1 by Gauss-Legendre in q = 1/M on
- * panels of ratio at most 2 (smooth there, also at the sonic throat where s(M) has a double
- * point and at small M where A ~ 1/M). Only the Mach numbers at the ends of the piece need an
- * area-Mach inversion (none at a sonic exit or at the inlet of the quasi-1-D flow).
- * Depends on aero.h (sb_gap_flow), gasdyn.h. */
+ * face (docs/model.md sections 6-7), int (p - p_ref) ds and int (p - p_ref) s ds, from which
+ * the loads of the face follow. Piecewise-constant cells in closed form. The continuous
+ * distributions are isentropic area-Mach flows along a channel of height h(s) = h_in - s
+ * tan(alpha): the subsonic one with a sonic exit (detached, unstarted: A/A* = h/h_e) and the
+ * quasi-1-D compression (A/A* = (A/A*)(M1) h/h_in, up to the Mach reflection at s_mr, p_mr after
+ * it). In Mach-number space the station s and the pressure are explicit, so they are integrated
+ * there: P0 exactly by the impulse function (dI = p dA, I = p A (1 + g M^2)), P1 by Gauss-Legendre
+ * in q = 1/M on panels of ratio at most 2 (smooth there, also at the sonic throat where s(M) has a
+ * double point and at small M where A ~ 1/M). Only the Mach numbers at the ends of the piece need
+ * an area-Mach inversion (none at a sonic exit or at the inlet of the quasi-1-D flow). Depends on
+ * aero.h (sb_gap_flow), gasdyn.h. */
 #include "sabot/aero.h"
 
 #include <math.h>
@@ -138,20 +138,24 @@ static void continuous_moments(const sb_gap_flow *g, double gamma, double s1, do
     *P1 += c1;
 }
 
-void sb_gap_pressure_moments(const sb_gap_flow *g, double gamma, double s1, double s2, double *P0,
-                             double *P1)
+void sb_gap_pressure_moments(const sb_gap_flow *g, double gamma, double p_ref, double s1, double s2,
+                             double *G0, double *G1)
 {
-    *P0 = *P1 = 0.0;
-    /* beyond the closure point the face is buried: p1 there (no load relative to it) */
+    *G0 = *G1 = 0.0;
+    /* beyond the closure point the face is buried: p1 there (as sb_gap_pressure_at) */
     double e = fmin(s2, g->x_end);
-    if (s2 > e) uniform_moments(g->p1, fmax(s1, e), s2, P0, P1);
+    if (s2 > e) uniform_moments(g->p1 - p_ref, fmax(s1, e), s2, G0, G1);
     if (!(e > s1)) return;
     if (g->continuous) {
-        continuous_moments(g, gamma, s1, e, P0, P1);
+        double P0 = 0.0, P1 = 0.0;
+        continuous_moments(g, gamma, s1, e, &P0, &P1);
+        *G0 += P0 - p_ref * (e - s1);
+        *G1 += P1 - 0.5 * p_ref * (e - s1) * (e + s1);
         return;
     }
+    if (g->ncells <= 0) uniform_moments(g->p1 - p_ref, s1, e, G0, G1); /* no cells: p1 */
     for (int k = 0; k < g->ncells; k++) {
         double a = fmax(s1, g->xb[k]), b = fmin(e, g->xb[k + 1]);
-        if (b > a) uniform_moments(g->pc[k], a, b, P0, P1);
+        if (b > a) uniform_moments(g->pc[k] - p_ref, a, b, G0, G1);
     }
 }

@@ -191,9 +191,13 @@ int sb_gas_area_mach_inverse(double ratio, double gamma, int supersonic, double 
 
 /* ---- normal shock ---- */
 
+/* Which total-pressure ratios normal_ratios_of computes (the others are NAN). */
+enum { NS_P0 = 1, NS_PITOT = 2, NS_TOTALS = NS_P0 | NS_PITOT };
+
 /* Rankine-Hugoniot ratios for a normal Mach number squared m2 = 1 + m2m1 (m2m1 >= 0 given
- * directly, so that a weak shock keeps its precision); the total-pressure ratios (two
- * transcendental calls) only with total != 0 (they are then NAN). */
+ * directly, so that a weak shock keeps its precision); of the total-pressure ratios p02/p01
+ * (an exp and two logs) only with NS_P0 in total, the pitot ratio p02/p1 (a pow) only with
+ * NS_PITOT (they are NAN otherwise). */
 static void normal_ratios_of(double m2m1, double g, int total, sb_normal_shock *o)
 {
     if (m2m1 < 0.0) m2m1 = 0.0; /* rounding at a Mach wave */
@@ -204,31 +208,26 @@ static void normal_ratios_of(double m2m1, double g, int total, sb_normal_shock *
     o->rho2_rho1 = r;
     o->T2_T1 = p / r;
     o->M2 = sqrt((2.0 + (g - 1.0) * m2) / (2.0 * g * m2 - (g - 1.0)));
-    if (!total) {
-        o->p02_p01 = o->p02_p1 = NAN;
-        return;
-    }
     /* total-pressure ratio: (rho2/rho1)^(g/(g-1)) (p1/p2)^(1/(g-1)), as one exponential (the two
      * powers over- and underflow separately for gamma near 1) */
-    o->p02_p01 = exp((g * log(r) - log(p)) / (g - 1.0));
+    o->p02_p01 = total & NS_P0 ? exp((g * log(r) - log(p)) / (g - 1.0)) : NAN;
     /* Rayleigh pitot formula: p02/p1 = [(g+1)^2 M^2 / (4 g M^2 - 2(g-1))]^(g/(g-1)) p2/p1 */
     o->p02_p1 =
-        pow((g + 1.0) * (g + 1.0) * m2 / (4.0 * g * m2 - 2.0 * (g - 1.0)), g / (g - 1.0)) * p;
+        total & NS_PITOT
+            ? pow((g + 1.0) * (g + 1.0) * m2 / (4.0 * g * m2 - 2.0 * (g - 1.0)), g / (g - 1.0)) * p
+            : NAN;
 }
 
-static void normal_ratios(double m2, double g, sb_normal_shock *o)
-{
-    normal_ratios_of(m2 - 1.0, g, 1, o);
-}
-
-int sb_gas_normal_shock_msg(double M1, double gamma, sb_normal_shock *out, char *err, size_t errlen)
+/* The normal shock at M1 with the ratios of total (NS_*). */
+static int normal_shock(double M1, double gamma, int total, sb_normal_shock *out, char *err,
+                        size_t errlen)
 {
     int rc = check_gamma(gamma, err, errlen);
     if (rc) return rc;
     if ((rc = check_mach(M1, 1.0, "M1", "shock wave", err, errlen))) return rc;
     sb_normal_shock o;
-    normal_ratios(M1 * M1, gamma, &o);
-    if (!isfinite(o.p2_p1) || !isfinite(o.p02_p1))
+    normal_ratios_of(M1 * M1 - 1.0, gamma, total, &o);
+    if (!isfinite(o.p2_p1) || ((total & NS_PITOT) && !isfinite(o.p02_p1)))
         return sb_fail(
             err, errlen, SB_ERR_DOMAIN,
             "normal-shock ratios overflow at M1 = %g, gamma = %g (allowed: a representable M1)", M1,
@@ -237,9 +236,27 @@ int sb_gas_normal_shock_msg(double M1, double gamma, sb_normal_shock *out, char 
     return SB_OK;
 }
 
+int sb_gas_normal_shock_msg(double M1, double gamma, sb_normal_shock *out, char *err, size_t errlen)
+{
+    return normal_shock(M1, gamma, NS_TOTALS, out, err, errlen);
+}
+
 int sb_gas_normal_shock(double M1, double gamma, sb_normal_shock *out)
 {
-    return sb_gas_normal_shock_msg(M1, gamma, out, NULL, 0);
+    return normal_shock(M1, gamma, NS_TOTALS, out, NULL, 0);
+}
+
+int sb_gas_normal_shock_static(double M1, double gamma, sb_normal_shock *out)
+{
+    return normal_shock(M1, gamma, 0, out, NULL, 0);
+}
+
+int sb_gas_pitot_ratio(double M1, double gamma, double *p02_p1)
+{
+    sb_normal_shock o = {0};
+    int rc = normal_shock(M1, gamma, NS_PITOT, &o, NULL, 0);
+    if (rc == SB_OK) *p02_p1 = o.p02_p1;
+    return rc;
 }
 
 /* ---- oblique shock ---- */
@@ -410,7 +427,7 @@ typedef struct obl_state {
 static void obl_state_of(double M1, double g, const sb_gas_turn *t, double u, double w, int total,
                          obl_state *o)
 {
-    normal_ratios_of(u * M1 * M1, g, total, &o->ns);
+    normal_ratios_of(u * M1 * M1, g, total ? NS_TOTALS : 0, &o->ns);
     /* sin^2 beta from the smaller of u and w (weak: 1/M1^2 + u, both positive) */
     o->sb = sqrt(u <= w ? 1.0 / (M1 * M1) + u : 1.0 - w);
     o->cb = sqrt(w);
