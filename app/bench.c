@@ -561,7 +561,8 @@ void sb_bench_print(const json_t *j, FILE *f)
             (long long)json_integer_value(json_object_get(s, "repeats")),
             json_is_true(json_object_get(s, "quick")) ? " (--quick)" : "");
     fprintf(f, "trajectories: metrics-only runs (sb_run_metrics, as an optimiser makes them); "
-               "events = solver re-initialisations; rk4: the fixed-step RK4 at equal accuracy "
+               "events = events and resyncs handled (CVODE re-initialised at those that change the "
+               "right-hand side); rk4: the fixed-step RK4 at equal accuracy "
                "(contact time and separation within 0.1 %%, floors 1 us and 1 mm)\n");
     fprintf(f, "%-12s %-7s %10s %8s %6s %9s %9s %10s %10s %10s %8s %6s\n", "design", "mode",
             "traj/s", "rhs", "events", "ns/rhs", "ns/loads", "cvode_s", "rk4_s", "rk4_step",

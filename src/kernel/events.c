@@ -69,14 +69,16 @@ static int event_of_point(int i)
 
 /* New contact and separation state at time t: contact intervals open and close, the contact
  * flags of mode contact follow, the last upward crossing of the separation level is kept. */
-static void set_state(run_ctx *r, tracker *tk, sb_result *res, double t, const int *below,
-                      int sep_above)
+static int set_state(run_ctx *r, tracker *tk, sb_result *res, double t, const int *below,
+                     int sep_above)
 {
-    int was = tk->t_contact_on >= 0.0, now = 0;
+    int was = tk->t_contact_on >= 0.0, now = 0, forces = 0;
     for (int i = 0; i < SB_NPOINTS; i++) {
         if (below[i] && !tk->below[i] && res->contact_point < 0) res->contact_point = i;
         tk->below[i] = below[i];
-        r->contact_on[i] = r->d->run.mode == SB_MODE_CONTACT && below[i];
+        int on = r->d->run.mode == SB_MODE_CONTACT && below[i];
+        forces |= on != r->contact_on[i];
+        r->contact_on[i] = on;
         now |= below[i];
     }
     if (!was && now) tk->t_contact_on = t;
@@ -86,6 +88,7 @@ static void set_state(run_ctx *r, tracker *tk, sb_result *res, double t, const i
     }
     if (sep_above && !tk->sep_above) tk->t_sep = t;
     tk->sep_above = sep_above;
+    return forces;
 }
 
 /* The state the event functions g show (a point below: g < 0; separated: g > 0). */
@@ -98,8 +101,10 @@ void events_state_of(const double *g, int *below, int *sep_above)
 
 /* Apply the flag changes of the events that fired (dir[i] = +1 rising, -1 falling, 0 none)
  * and update the metrics at event time t. At a root the function is ~0, so the side is the
- * event's direction, not the sign of g. */
-void events_handle(run_ctx *r, const int *dir, double t, tracker *tk, sb_result *res)
+ * event's direction, not the sign of g. Returns 1 when the right-hand side changes there (a
+ * flow event, or a penalty contact that starts or ends), 0 when only the metrics' state did (a
+ * contact point or the separation level crossed outside mode contact). */
+int events_handle(run_ctx *r, const int *dir, double t, tracker *tk, sb_result *res)
 {
     int below[SB_NPOINTS], sep_above = tk->sep_above;
     for (int i = 0; i < SB_NPOINTS; i++) {
@@ -107,9 +112,11 @@ void events_handle(run_ctx *r, const int *dir, double t, tracker *tk, sb_result 
         below[i] = dir[ev] ? dir[ev] < 0 : tk->below[i];
     }
     if (dir[EV_SEP]) sep_above = dir[EV_SEP] > 0;
-    set_state(r, tk, res, t, below, sep_above);
-    /* flow mode flags */
+    int rhs_changed = set_state(r, tk, res, t, below, sep_above);
+    /* flow mode flags; every flow event is a discontinuity of the loads (a change of regime) */
     const int *da = dir + EV_AERO;
+    for (int i = 0; i < SB_AERO_NEVENTS; i++)
+        rhs_changed |= da[i] != 0;
     if (da[SB_AEV_DETACH]) r->amode.detached = da[SB_AEV_DETACH] < 0;
     if (da[SB_AEV_SEALED]) r->amode.started = da[SB_AEV_SEALED] > 0;
     res->events++;
@@ -119,6 +126,7 @@ void events_handle(run_ctx *r, const int *dir, double t, tracker *tk, sb_result 
             if (dir[i]) fprintf(stderr, " %d%c", i, dir[i] > 0 ? '+' : '-');
         fprintf(stderr, " detached=%d started=%d\n", r->amode.detached, r->amode.started);
     }
+    return rhs_changed;
 }
 
 /* The seated start: the petal sits on the projectile, so the contact and no-gap event
@@ -146,8 +154,9 @@ double events_start(run_ctx *r, double *y, tracker *tk, sb_result *res, double *
 /* Safety net at every output time: a frozen flag or a metric state that no longer matches the
  * state (an event function that crossed zero twice within a step, so no root was seen) is
  * brought in line at this time, so a stale flag lives at most one output interval. smp is the
- * output sample of y (its clearances give the contact and separation state). Returns 1 when
- * something changed (the solver is then re-initialised; counted as an event). */
+ * output sample of y (its clearances give the contact and separation state). Returns 0 when
+ * nothing changed, else RESYNC_STATE (counted as an event) with RESYNC_RHS when the
+ * right-hand side changed too (the solver is then re-initialised). */
 int events_resync(run_ctx *r, double t, const double *y, const sb_sample *smp, tracker *tk,
                   sb_result *res)
 {
@@ -158,15 +167,15 @@ int events_resync(run_ctx *r, double t, const double *y, const sb_sample *smp, t
     sb_aero_classify_sc(&r->aero, &k.s, k.st, k.ct, &r->amode, &fresh);
     if (fresh.detached != r->amode.detached) {
         r->amode.detached = fresh.detached;
-        changed = 1;
+        changed = RESYNC_STATE | RESYNC_RHS;
     }
     double g[NEV];
     contact_events(r, smp->heel_clearance, smp->front_clearance, smp->min_clearance, g);
     int below[SB_NPOINTS], sep_above;
     events_state_of(g, below, &sep_above);
     if (below[0] != tk->below[0] || below[1] != tk->below[1] || sep_above != tk->sep_above) {
-        set_state(r, tk, res, t, below, sep_above);
-        changed = 1;
+        changed |= RESYNC_STATE;
+        if (set_state(r, tk, res, t, below, sep_above)) changed |= RESYNC_RHS;
     }
     if (changed) {
         res->events++;

@@ -274,7 +274,7 @@ static int outputs_in_step(run_ctx *r, cvode_solver *s, loop_state *ls, double t
         /* the next output time, the end at the latest; none after the end */
         ls->tout = to >= ls->t_end * (1.0 - TIME_SLACK) ? INFINITY
                                                         : fmin(ls->tout + ls->dt_out, ls->t_end);
-        if (events_resync(r, to, yo, &smp, tk, res)) {
+        if (events_resync(r, to, yo, &smp, tk, res) & RESYNC_RHS) {
             restart(s, ls, to, yo);
             rc = 1;
         }
@@ -296,11 +296,21 @@ static int cvode_loop(run_ctx *r, cvode_solver *s, tracker *tk, double t0, sb_re
     ls.tout = fmin(ls.dt_out, ls.t_end);
     int status = SB_OK;
     int rootsfound[NEV];
+    int went_on = 0;    /* the last root was passed without a re-initialisation */
+    double y_root[NEQ]; /* the state there */
     while (ls.t < ls.t_end * (1.0 - TIME_SLACK)) {
         /* in one-step mode tout only sets the first step after an (re)initialisation: the next
          * output time, as in normal mode */
         double t_reach;
         int flag = CVode(s->cv, fmin(ls.tout, ls.t_end), s->y, &t_reach, CV_ONE_STEP);
+        if (flag == CV_ILL_INPUT && went_on) {
+            /* CVODE will not go on from a root where an event function stays zero beside it
+             * ("root found at and very near t"): re-initialised there after all */
+            went_on = 0;
+            restart(s, &ls, ls.t, y_root);
+            continue;
+        }
+        went_on = 0;
         if (flag < 0) {
             status = cvode_failure(r, flag, t_reach, err, errlen);
             break;
@@ -323,12 +333,20 @@ static int cvode_loop(run_ctx *r, cvode_solver *s, tracker *tk, double t0, sb_re
         sb_sample smp;
         take_sample(r, &ls, ls.t, yy, &smp, res);
         CVodeGetRootInfo(s->cv, rootsfound);
-        events_handle(r, rootsfound, ls.t, tk, res);
+        int rhs_changed = events_handle(r, rootsfound, ls.t, tk, res);
         if (res->events > MAX_EVENTS) {
             status =
                 sb_fail(err, errlen, SB_ERR_SOLVER,
                         "event limit (%d) reached at t = %.6g s (chattering)", MAX_EVENTS, ls.t);
             break;
+        }
+        /* a re-initialisation only where the loads or the contact forces change: at an event of
+         * the metrics alone CVODE goes on from the root with its history (the rest of the step,
+         * beyond the root, comes with the next call) */
+        if (!rhs_changed) {
+            went_on = 1;
+            memcpy(y_root, yy, sizeof y_root);
+            continue;
         }
         restart(s, &ls, ls.t, yy);
         metrics_make_sample(r, ls.t, yy, &smp);

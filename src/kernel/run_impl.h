@@ -87,12 +87,16 @@ void events_clearances(const run_ctx *r, const kin *k, double *heel, double *fro
 void events_eval(run_ctx *r, const double *y, double *g);
 /* The state the event functions g show (a point below: g < 0; separated: g > 0). */
 void events_state_of(const double *g, int *below, int *sep_above);
-/* Apply the events that fired (dir[i] = +1 rising, -1 falling, 0 none) at time t. */
-void events_handle(run_ctx *r, const int *dir, double t, tracker *tk, sb_result *res);
+/* Apply the events that fired (dir[i] = +1 rising, -1 falling, 0 none) at time t; 1 when the
+ * right-hand side changed (the solver must be re-initialised), 0 when only the metrics' state. */
+int events_handle(run_ctx *r, const int *dir, double t, tracker *tk, sb_result *res);
 /* The seated start: one short RK4 step, then the state decides; returns the time reached. */
 double events_start(run_ctx *r, double *y, tracker *tk, sb_result *res, double *g);
-/* Safety net at an output time (smp: the sample of y); returns 1 when a flag or the metric state
- * changed. */
+/* What events_resync changed: the metrics' state or a flag (counted as an event), the
+ * right-hand side (the solver must be re-initialised). */
+enum { RESYNC_STATE = 1, RESYNC_RHS = 2 };
+/* Safety net at an output time (smp: the sample of y); 0 when nothing changed, else the
+ * RESYNC_* bits. */
 int events_resync(run_ctx *r, double t, const double *y, const sb_sample *smp, tracker *tk,
                   sb_result *res);
 
