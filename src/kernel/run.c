@@ -4,9 +4,11 @@
  * rootfinding on every event of section 6, and sb_run / sb_run_metrics, which pick it or the
  * fixed-step RK4 cross-check (rk4.c).
  * Depends on run_impl.h and the kernel's other files (dynamics.c, events.c, metrics.c, rk4.c),
- * aero.h, geometry.h, design.h, core/util.h (the clock); SUNDIALS 6 (cvode, nvecserial, dense).
+ * nvec_fast.c (the vector operations), aero.h, geometry.h, design.h, core/util.h (the clock);
+ * SUNDIALS 6 (cvode, nvecserial, dense).
  * Re-entrant: each run owns its SUNContext, solver memory and buffers; no globals. */
 #include "kernel/run_impl.h"
+#include "kernel/nvec_fast.h"
 #include "sabot/units.h"
 #include "core/util.h"
 
@@ -142,6 +144,10 @@ static int cvode_create(cvode_solver *s, char *err, size_t errlen)
      * CVodeGetDky writes into yo */
     if (s->y) N_VEnableFusedOps_Serial(s->y, SUNTRUE);
     if (s->yo) N_VEnableFusedOps_Serial(s->yo, SUNTRUE);
+    /* and the kernel's optimised operations in place of the packaged library's (nvec_fast.c) */
+    nvec_fast_ops(s->y);
+    nvec_fast_ops(s->yo);
+    nvec_fast_ops(s->atol);
     s->NLS = SUNNonlinSol_FixedPoint(s->y, 0, sctx);
     /* a dense linear solver is attached although the fixed-point iteration never calls it:
      * with it CVODE's iteration takes fewer corrections (measured on the conventional petal,
