@@ -159,7 +159,8 @@ void sb_aero_classify_sc(const sb_aero_ctx *c, const sb_pose *s, double st, doub
 enum {
     SB_AEV_GAP_OPEN = 0, /* h_in: the gap opens at the inner face's front end */
     SB_AEV_CONVERGENCE,  /* h_in - h_e: converging / diverging */
-    SB_AEV_DETACH,       /* theta_max(M_rel) - alpha: attached / detached (mode.detached) */
+    SB_AEV_DETACH,       /* tan theta_max(M_rel) - tan alpha: attached / detached
+                            (mode.detached) */
     SB_AEV_VISCOUS,      /* h_in - h_v: blocked / open (viscous limit) */
     SB_AEV_SEALED,       /* sealed gap: started -> mass-flow margin; unstarted -> h_e/h_in minus
                             the Kantrowitz ratio (mode.started) */

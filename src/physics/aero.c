@@ -291,6 +291,16 @@ void sb_aero_classify(const sb_aero_ctx *c, const sb_pose *s, const sb_aero_mode
     sb_aero_classify_sc(c, s, sin(s->theta), cos(s->theta), prev, out);
 }
 
+/* The detachment margin of the gap at a pose, tan theta_max(M_rel) - tan alpha: the event
+ * function of the detached flag, whose sign the classifier reads (the same value, so that the two
+ * agree bit for bit); by tangents, with no atan2. *ok = 0 (and 0 returned) at M_rel <= 1. */
+static double detach_margin(const sb_aero_ctx *c, const pose_view *v, int *ok)
+{
+    double ta = (v->h_in - v->h_e) / (c->petal->xi_heel - c->petal->xi_w0), ttm = 0.0;
+    *ok = v->w.M > 1.0 && sb_gas_tan_theta_max(v->w.M, c->gamma, &ttm) == SB_OK;
+    return *ok ? ttm - ta : 0.0;
+}
+
 void sb_aero_classify_sc(const sb_aero_ctx *c, const sb_pose *s, double st, double ct,
                          const sb_aero_mode *prev, sb_aero_mode *out)
 {
@@ -298,11 +308,9 @@ void sb_aero_classify_sc(const sb_aero_ctx *c, const sb_pose *s, double st, doub
     view_of(c, s, st, ct, &v);
     const wind w = v.w;
     double h_in = v.h_in, h_e = v.h_e;
-    double Lw = c->petal->xi_heel - c->petal->xi_w0;
-    double alpha = atan2(h_in - h_e, Lw);
-    double tmax = 0.0;
-    int ok = w.M > 1.0 && sb_gas_theta_max(w.M, c->gamma, &tmax, NULL) == SB_OK;
-    out->detached = !ok || alpha >= tmax;
+    int ok;
+    double margin = detach_margin(c, &v, &ok);
+    out->detached = !ok || margin <= 0.0;
     if (c->design->model.venting == SB_VENT_NONE) {
         /* the seated, closed gap starts as a dead-end cavity; afterwards the flag keeps its
          * hysteresis */
@@ -338,15 +346,14 @@ void sb_aero_events_sc(const sb_aero_ctx *c, const sb_pose *s, double st, double
     const wind w = v.w;
     sb_gap_in in;
     gap_input(c, &v, m, &in);
-    double alpha = atan2(in.h_in - in.h_e, in.Lw);
     double scale = c->petal->xi_heel; /* lengths scaled by the petal length */
     g[SB_AEV_GAP_OPEN] = in.h_in / scale;
     g[SB_AEV_CONVERGENCE] = (in.h_in - in.h_e) / scale;
     g[SB_AEV_VISCOUS] = (in.h_in - in.h_v) / scale;
-    double tmax;
-    if (w.M > 1.0 && sb_gas_theta_max(w.M, c->gamma, &tmax, NULL) == SB_OK)
-        g[SB_AEV_DETACH] = tmax - alpha;
-    if (in.h_in > 0.0 && alpha > 0.0) {
+    int ok;
+    double margin = detach_margin(c, &v, &ok);
+    if (ok) g[SB_AEV_DETACH] = margin;
+    if (in.h_in > 0.0 && in.h_in - in.h_e > 0.0) { /* open and converging (alpha > 0) */
         /* only the regime and the cell-cap test: the events need no shock train */
         sb_gap_flow gf;
         if (!gap_regime_before_train(&in, &gf)) {

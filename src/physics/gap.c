@@ -179,7 +179,7 @@ int gap_regime_before_train(const sb_gap_in *in, sb_gap_flow *g)
         g->regime = SB_REGIME_DIVERGING;
         return 1;
     }
-    double ta = tan(alpha);
+    double ta = (h_in - h_e) / Lw; /* tan(alpha) */
     int closed = h_e <= 0.0;
     if (closed) g->x_end = fmin(Lw, h_in / ta);
     if (in->venting == SB_VENT_NONE && closed) {
@@ -222,7 +222,9 @@ int gap_regime_before_train(const sb_gap_in *in, sb_gap_flow *g)
  * loads and by the event function alike, so that the two agree bit for bit. */
 int gap_train_beyond_cap(const sb_gap_in *in, sb_gap_flow *g, gap_train_start *st)
 {
-    sb_gas_turn_init(g->alpha, &st->turn);
+    /* the turn alpha from the channel's rise and length: no trigonometric call */
+    double dh = in->h_in - in->h_e, r = sqrt(dh * dh + in->Lw * in->Lw);
+    st->turn = (sb_gas_turn){g->alpha, dh / r, in->Lw / r, dh / in->Lw};
     double ta = st->turn.tan_t;
     int cap = cell_cap(in->max_cells);
     st->ok1 = sb_gas_oblique_weak_turn(in->M1, in->gamma, &st->turn, &st->o1) == SB_OK &&

@@ -549,6 +549,15 @@ int sb_gas_theta_max_msg(double M1, double gamma, double *theta_max, double *bet
     return SB_OK;
 }
 
+int sb_gas_tan_theta_max(double M1, double gamma, double *tan_theta_max)
+{
+    if (!(M1 >= 1.0) || !isfinite(M1) || !(gamma > 1.0) || !isfinite(gamma)) return SB_ERR_DOMAIN;
+    double im2 = 1.0 / (M1 * M1), num, den, sb, cb;
+    tan_theta_max_parts(im2, sin2_beta_max(im2, gamma), gamma, &num, &den, &sb, &cb);
+    *tan_theta_max = num / den;
+    return SB_OK;
+}
+
 int sb_gas_theta_max(double M1, double gamma, double *theta_max, double *beta_at_max)
 {
     return sb_gas_theta_max_msg(M1, gamma, theta_max, beta_at_max, NULL, 0);
