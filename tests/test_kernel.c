@@ -1,5 +1,6 @@
 /* test_kernel.c: the trajectory kernel: rigid-body invariants, the early-time limit against
- * the seated loads, convergence in rtol, CVODE against RK4, re-entrancy in threads, metrics. */
+ * the seated loads, convergence in rtol, CVODE against RK4, re-entrancy in threads, metrics,
+ * the default solver configuration against a tight-tolerance reference. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -422,6 +423,60 @@ static void test_run_metrics_gives_the_same_metrics_as_run(void **st)
         }
 }
 
+/* |a - ref| / max(|ref|, floor) <= 1e-3, with a readable failure. */
+static void check_vs_reference(const char *what, const char *design, const char *mode, double a,
+                               double ref, double floor, double *worst)
+{
+    double e = fabs(a - ref) / fmax(fabs(ref), floor);
+    if (e > *worst) *worst = e;
+    if (!(e <= 1e-3)) {
+        print_error("%s %s %s: %.10g vs tight reference %.10g (relative %.3g > 1e-3)\n", design,
+                    mode, what, a, ref, e);
+        fail();
+    }
+}
+
+/* The default solver configuration (docs/performance.md, solver configuration) against a
+ * tight-tolerance reference computed here (rtol 1e-11, run.atol_m 1e-12 m; the same reference
+ * at 1e-12 / 1e-13 agrees with it to 1e-6): every shipped design in every mode keeps separation
+ * distance, contact time and max pitch (whole run and up to separation) within 0.1 %, floors
+ * 1 mm, 1 us and 0.01 deg. */
+static void test_default_solver_within_0p1_percent_of_tight_reference(void **st)
+{
+    (void)st;
+    const char *names[4] = {"conventional", "lift", "lift-hole", "hvp016"};
+    const sb_mode modes[3] = {SB_MODE_CG, SB_MODE_HEEL, SB_MODE_CONTACT};
+    double worst = 0.0;
+    for (int i = 0; i < 4; i++)
+        for (int k = 0; k < 3; k++) {
+            sb_design d;
+            load(names[i], &d);
+            d.run.mode = modes[k];
+            if (sanitized()) d.run.until_downrange = 2.0;
+            sb_result a, b;
+            char err[1024];
+            assert_int_equal(sb_run_metrics(&d, &a, err, sizeof err), SB_OK);
+            d.run.rtol = 1e-11;
+            d.run.atol_length = 1e-12;
+            assert_int_equal(sb_run_metrics(&d, &b, err, sizeof err), SB_OK);
+            const char *m = sb_mode_name(modes[k]);
+            assert_int_equal(a.separation_reached, b.separation_reached);
+            if (b.separation_reached)
+                check_vs_reference("separation distance", names[i], m, a.separation_distance,
+                                   b.separation_distance, 1e-3, &worst);
+            check_vs_reference("contact time", names[i], m, a.contact_time, b.contact_time, 1e-6,
+                               &worst);
+            check_vs_reference("max pitch", names[i], m, a.max_theta * 180.0 / M_PI,
+                               b.max_theta * 180.0 / M_PI, 1e-2, &worst);
+            check_vs_reference("max pitch to separation", names[i], m,
+                               a.max_theta_to_sep * 180.0 / M_PI, b.max_theta_to_sep * 180.0 / M_PI,
+                               1e-2, &worst);
+            sb_result_free(&a);
+            sb_result_free(&b);
+        }
+    print_message("default solver vs tight reference: worst relative difference %.2e\n", worst);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -436,6 +491,7 @@ int main(void)
         cmocka_unit_test(test_contact_mode_limits_interference),
         cmocka_unit_test(test_reference_designs_seated_values_and_table3_order),
         cmocka_unit_test(test_run_metrics_gives_the_same_metrics_as_run),
+        cmocka_unit_test(test_default_solver_within_0p1_percent_of_tight_reference),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
