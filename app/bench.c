@@ -413,19 +413,32 @@ static int bench_campaign(const sb_bench_opts *o, const char *src, const char *t
 
 /* ---- gas dynamics ---- */
 
-enum { GAS_NORMAL, GAS_OBLIQUE, GAS_THETAMAX, GAS_PMINV, GAS_AREAMACH, GAS_COUNT };
-static const char *const gas_names[GAS_COUNT] = {"normal_shock_ns", "oblique_shock_ns",
-                                                 "theta_max_ns", "prandtl_meyer_inverse_ns",
-                                                 "area_mach_inverse_ns"};
+enum {
+    GAS_NORMAL,
+    GAS_OBLIQUE,
+    GAS_OBLIQUE_TRAIN,
+    GAS_THETAMAX,
+    GAS_PMINV,
+    GAS_AREAMACH,
+    GAS_COUNT
+};
+static const char *const gas_names[GAS_COUNT] = {
+    "normal_shock_ns", "oblique_shock_ns",         "oblique_train_shock_ns",
+    "theta_max_ns",    "prandtl_meyer_inverse_ns", "area_mach_inverse_ns"};
+#define GAS_SWEEP 1000 /* inputs swept over this many values */
 
-/* ns per call of primitive k over n calls with inputs swept across their ranges. */
+/* ns per call of primitive k over n calls with inputs swept across their ranges. The train's
+ * shock (sb_gas_oblique_weak_turn) takes its deflection prepared, as a reflection train does. */
 static double gas_time(int k, int n)
 {
     const double g = SB_GAMMA_AIR;
+    static sb_gas_turn turns[GAS_SWEEP];
+    for (int i = 0; i < GAS_SWEEP; i++)
+        sb_gas_turn_init(0.03 + 0.2 * (double)i / GAS_SWEEP, &turns[i]);
     volatile double sink = 0.0;
     double t0 = now_s();
     for (int i = 0; i < n; i++) {
-        double f = (double)(i % 1000) / 1000.0; /* 0 .. 1 */
+        double f = (double)(i % GAS_SWEEP) / GAS_SWEEP; /* 0 .. 1 */
         double M = 1.2 + 3.8 * f, out = 0.0, b = 0.0;
         sb_normal_shock ns;
         sb_oblique_shock os;
@@ -436,6 +449,12 @@ static double gas_time(int k, int n)
         case GAS_OBLIQUE: /* half of theta_max at this M (theta_max(1.2) ~ 3.9 deg) */
             if (sb_gas_oblique_shock(M, 0.03 + 0.2 * f, g, 0, &os) == SB_OK) out = os.beta;
             break;
+        case GAS_OBLIQUE_TRAIN: {
+            sb_oblique_weak ow;
+            if (sb_gas_oblique_weak_turn(M, g, &turns[i % GAS_SWEEP], &ow) == SB_OK)
+                out = ow.tan_beta;
+            break;
+        }
         case GAS_THETAMAX:
             if (sb_gas_theta_max(M, g, &out, &b) == SB_OK) out += b;
             break;

@@ -28,7 +28,8 @@ typedef struct sb_bench_opts {
  *   optimisations  [{objective, wall_time_s, evaluations, s_per_evaluation, maxeval_override}]
  *   campaign       {evaluations, wall_time_1_s, wall_time_2_s, evals_per_s_1, evals_per_s_2,
  *                   parallel_efficiency}
- *   gasdyn         {normal_shock_ns, oblique_shock_ns, theta_max_ns, prandtl_meyer_inverse_ns,
+ *   gasdyn         {normal_shock_ns, oblique_shock_ns, oblique_train_shock_ns (the reflection
+ *                  train's sb_gas_oblique_weak_turn), theta_max_ns, prandtl_meyer_inverse_ns,
  *                   area_mach_inverse_ns}
  *   targets        {conventional_cg_traj_per_s, ..._met, fastest_3var_optimisation_s, ...}
  * Returns SB_OK, or SB_ERR_INPUT / SB_ERR_SOLVER / SB_ERR_IO with the reason in err. */
