@@ -186,14 +186,14 @@ static void face_loads(const sb_aero_ctx *c, const wind *w, double pch, int face
             add_unit(a, c->face_unit[i], pch - c->p_inf);
             break;
         case SB_FACE_EXPOSED: {
-            double delta = asin(fmax(-1.0, fmin(1.0, -(f->n_xi * w->w_xi + f->n_r * w->w_r))));
-            add_unit(a, c->face_unit[i], faces_exposed_pressure(c, w->M, delta) - c->p_inf);
+            double sd = fmax(-1.0, fmin(1.0, -(f->n_xi * w->w_xi + f->n_r * w->w_r)));
+            add_unit(a, c->face_unit[i], faces_exposed_pressure(c, w->M, sd) - c->p_inf);
             break;
         }
         case SB_FACE_WINDWARD:
             if (face_away) {
-                double delta = asin(fmax(-1.0, fmin(1.0, -(f->n_xi * w->w_xi + f->n_r * w->w_r))));
-                add_unit(a, c->face_unit[i], faces_exposed_pressure(c, w->M, delta) - c->p_inf);
+                double sd = fmax(-1.0, fmin(1.0, -(f->n_xi * w->w_xi + f->n_r * w->w_r)));
+                add_unit(a, c->face_unit[i], faces_exposed_pressure(c, w->M, sd) - c->p_inf);
             } else if (g) {
                 double before = a->F_r;
                 inner_load(c, g, fmin(f->xi1, f->xi2), fmax(f->xi1, f->xi2), a);

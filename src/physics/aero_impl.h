@@ -41,8 +41,8 @@ double faces_stagnation_pressure(double M, double gamma, double p);
 double faces_chamber_pressure(const sb_aero_ctx *c, const wind *w);
 /* Prandtl-Meyer expansion from (M, p) through a turn of dnu; vacuum beyond nu_max. */
 double faces_expansion_pressure(double M, double p, double gamma, double dnu);
-/* Exposed face at inclination delta (rad) to a wind of Mach M. */
-double faces_exposed_pressure(const sb_aero_ctx *c, double M, double delta);
+/* Exposed face at inclination delta to a wind of Mach M, given as sin(delta). */
+double faces_exposed_pressure(const sb_aero_ctx *c, double M, double sin_delta);
 /* Straight segment (xi1,r1)-(xi2,r2), outward normal (n_xi, n_r), uniform gauge pressure pg,
  * revolved over the sector: added to a. */
 void faces_seg_uniform(const sb_petal *pt, double xi1, double r1, double xi2, double r2,

@@ -59,26 +59,29 @@ double faces_expansion_pressure(double M, double p, double gamma, double dnu)
     return p * i2.p_p0 / i1.p_p0;
 }
 
-/* Exposed face at inclination delta (rad) to a wind of Mach M: docs/model.md s5. */
-double faces_exposed_pressure(const sb_aero_ctx *c, double M, double delta)
+/* Exposed face at inclination delta to a wind of Mach M, given as sin(delta) (the wind's
+ * component along the face's inward normal): docs/model.md s5. The oblique shock through a
+ * turn prepared from the sine (sb_gas_oblique_weak_turn: no inverse sine, no sine or cosine,
+ * theta <= theta_max by tangents); above theta_max that shock is the one at beta_max, the
+ * blend's start. */
+double faces_exposed_pressure(const sb_aero_ctx *c, double M, double sin_delta)
 {
-    double g = c->gamma, p = c->p_inf;
-    if (delta <= 0.0)
-        return c->design->model.expansion ? faces_expansion_pressure(M, p, g, -delta) : p;
-    double tmax;
-    if (M <= 1.0 || sb_gas_theta_max(M, g, &tmax, NULL) != SB_OK) {
+    double g = c->gamma, p = c->p_inf, sd = sin_delta;
+    if (sd <= 0.0)
+        return c->design->model.expansion ? faces_expansion_pressure(M, p, g, -asin(sd)) : p;
+    if (M <= 1.0) {
         /* subsonic relative wind: Newtonian between p_inf and the stagnation pressure */
-        double sd = sin(delta);
         return p + (faces_stagnation_pressure(M, g, p) - p) * sd * sd;
     }
-    sb_oblique_shock os;
-    if (delta < tmax && sb_gas_oblique_shock_static(M, delta, g, &os) == SB_OK) return p * os.p2_p1;
+    double cd = sqrt(fmax(0.0, 1.0 - sd * sd));
+    sb_gas_turn turn = {atan2(sd, cd), sd, cd, sd / cd};
+    sb_oblique_weak os;
+    if (sb_gas_oblique_weak_turn(M, g, &turn, &os) != SB_OK) return p;
+    if (turn.tan_t < os.tan_theta_max) return p * os.p2_p1;
     /* Newtonian-type blend, continuous at theta_max, p02 at 90 deg */
-    double pw = p;
-    if (sb_gas_oblique_shock_static(M, tmax, g, &os) == SB_OK) pw = p * os.p2_p1;
-    double p02 = faces_stagnation_pressure(M, g, p);
-    double s2 = sin(delta) * sin(delta), s2m = sin(tmax) * sin(tmax);
-    return pw + (p02 - pw) * (s2 - s2m) / (1.0 - s2m);
+    double pw = p * os.p2_p1, p02 = faces_stagnation_pressure(M, g, p);
+    double t2 = os.tan_theta_max * os.tan_theta_max, s2m = t2 / (1.0 + t2);
+    return pw + (p02 - pw) * (sd * sd - s2m) / (1.0 - s2m);
 }
 
 /* ---- integrated loads of a face ---- */
