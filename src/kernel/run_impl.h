@@ -4,7 +4,8 @@
  * Files: run.c (setup, the CVODE driver, sb_run / sb_run_metrics), dynamics.c (pose, contact
  * forces, the right-hand side), events.c (event functions, the seated start, contact and
  * separation state, resync), rk4.c (the fixed-step RK4 driver), metrics.c (samples, the end of
- * a run, metrics by name, interpolation, sb_result_free), coeffs.c (sb_compute_coeffs).
+ * a run, metrics by name, interpolation, sb_result_free), coeffs.c (sb_compute_coeffs),
+ * nvec_fast.c (the CVODE vectors' operations, its own header nvec_fast.h).
  * Depends on kernel.h, aero.h, geometry.h, design.h. */
 #ifndef SB_KERNEL_RUN_IMPL_H
 #define SB_KERNEL_RUN_IMPL_H
