@@ -365,7 +365,9 @@ static int bench_optimisations(const sb_bench_opts *o, const char *src, const ch
     return SB_OK;
 }
 
-/* A parameter study of lift-hole.yaml's cavity depth (the fast design): one task per point. */
+/* A parameter study of lift-hole.yaml's cavity depth (the fast design): one task per point; 64
+ * points (16 with --quick), since at about 1 ms a trajectory a 16-point study (20 ms) measured
+ * the campaign's fixed costs more than its parallel part. */
 static int bench_campaign(const sb_bench_opts *o, const char *src, const char *tmp, int repeats,
                           json_t **out, char *err, size_t errlen)
 {
@@ -373,7 +375,7 @@ static int bench_campaign(const sb_bench_opts *o, const char *src, const char *t
     snprintf(path, sizeof path, "%s/campaign.yaml", tmp);
     FILE *f = fopen(path, "w");
     if (!f) return sb_fail(err, errlen, SB_ERR_IO, "%s: cannot write", path);
-    int points = o->quick ? 8 : 16;
+    int points = o->quick ? 16 : 64;
     char abs_src[PATH_MAX];
     if (!realpath(src, abs_src)) {
         fclose(f);
