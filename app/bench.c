@@ -365,7 +365,9 @@ static int bench_optimisations(const sb_bench_opts *o, const char *src, const ch
     return SB_OK;
 }
 
-/* A parameter study of lift-hole.yaml's cavity depth (the fast design): one task per point. */
+/* A parameter study of lift-hole.yaml's cavity depth (the fast design): one task per point; 64
+ * points (16 with --quick), since at about 1 ms a trajectory a 16-point study (20 ms) measured
+ * the campaign's fixed costs more than its parallel part. */
 static int bench_campaign(const sb_bench_opts *o, const char *src, const char *tmp, int repeats,
                           json_t **out, char *err, size_t errlen)
 {
@@ -373,7 +375,7 @@ static int bench_campaign(const sb_bench_opts *o, const char *src, const char *t
     snprintf(path, sizeof path, "%s/campaign.yaml", tmp);
     FILE *f = fopen(path, "w");
     if (!f) return sb_fail(err, errlen, SB_ERR_IO, "%s: cannot write", path);
-    int points = o->quick ? 8 : 16;
+    int points = o->quick ? 16 : 64;
     char abs_src[PATH_MAX];
     if (!realpath(src, abs_src)) {
         fclose(f);
@@ -413,19 +415,32 @@ static int bench_campaign(const sb_bench_opts *o, const char *src, const char *t
 
 /* ---- gas dynamics ---- */
 
-enum { GAS_NORMAL, GAS_OBLIQUE, GAS_THETAMAX, GAS_PMINV, GAS_AREAMACH, GAS_COUNT };
-static const char *const gas_names[GAS_COUNT] = {"normal_shock_ns", "oblique_shock_ns",
-                                                 "theta_max_ns", "prandtl_meyer_inverse_ns",
-                                                 "area_mach_inverse_ns"};
+enum {
+    GAS_NORMAL,
+    GAS_OBLIQUE,
+    GAS_OBLIQUE_TRAIN,
+    GAS_THETAMAX,
+    GAS_PMINV,
+    GAS_AREAMACH,
+    GAS_COUNT
+};
+static const char *const gas_names[GAS_COUNT] = {
+    "normal_shock_ns", "oblique_shock_ns",         "oblique_train_shock_ns",
+    "theta_max_ns",    "prandtl_meyer_inverse_ns", "area_mach_inverse_ns"};
+#define GAS_SWEEP 1000 /* inputs swept over this many values */
 
-/* ns per call of primitive k over n calls with inputs swept across their ranges. */
+/* ns per call of primitive k over n calls with inputs swept across their ranges. The train's
+ * shock (sb_gas_oblique_weak_turn) takes its deflection prepared, as a reflection train does. */
 static double gas_time(int k, int n)
 {
     const double g = SB_GAMMA_AIR;
+    static sb_gas_turn turns[GAS_SWEEP];
+    for (int i = 0; i < GAS_SWEEP; i++)
+        sb_gas_turn_init(0.03 + 0.2 * (double)i / GAS_SWEEP, &turns[i]);
     volatile double sink = 0.0;
     double t0 = now_s();
     for (int i = 0; i < n; i++) {
-        double f = (double)(i % 1000) / 1000.0; /* 0 .. 1 */
+        double f = (double)(i % GAS_SWEEP) / GAS_SWEEP; /* 0 .. 1 */
         double M = 1.2 + 3.8 * f, out = 0.0, b = 0.0;
         sb_normal_shock ns;
         sb_oblique_shock os;
@@ -436,6 +451,12 @@ static double gas_time(int k, int n)
         case GAS_OBLIQUE: /* half of theta_max at this M (theta_max(1.2) ~ 3.9 deg) */
             if (sb_gas_oblique_shock(M, 0.03 + 0.2 * f, g, 0, &os) == SB_OK) out = os.beta;
             break;
+        case GAS_OBLIQUE_TRAIN: {
+            sb_oblique_weak ow;
+            if (sb_gas_oblique_weak_turn(M, g, &turns[i % GAS_SWEEP], &ow) == SB_OK)
+                out = ow.tan_beta;
+            break;
+        }
         case GAS_THETAMAX:
             if (sb_gas_theta_max(M, g, &out, &b) == SB_OK) out += b;
             break;
@@ -561,7 +582,8 @@ void sb_bench_print(const json_t *j, FILE *f)
             (long long)json_integer_value(json_object_get(s, "repeats")),
             json_is_true(json_object_get(s, "quick")) ? " (--quick)" : "");
     fprintf(f, "trajectories: metrics-only runs (sb_run_metrics, as an optimiser makes them); "
-               "events = solver re-initialisations; rk4: the fixed-step RK4 at equal accuracy "
+               "events = events and resyncs handled (CVODE re-initialised at those that change the "
+               "right-hand side); rk4: the fixed-step RK4 at equal accuracy "
                "(contact time and separation within 0.1 %%, floors 1 us and 1 mm)\n");
     fprintf(f, "%-12s %-7s %10s %8s %6s %9s %9s %10s %10s %10s %8s %6s\n", "design", "mode",
             "traj/s", "rhs", "events", "ns/rhs", "ns/loads", "cvode_s", "rk4_s", "rk4_step",

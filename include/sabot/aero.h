@@ -60,6 +60,11 @@ typedef struct sb_aero_ctx {
     const sb_design *design;
     double gamma, p_inf, a_inf, V, rho_inf;
     double h_v; /* m, viscous limit of the gap (sb_gap_threshold) */
+    /* The loads (F_xi, F_r, M) of each straight face and of the cavity under a unit uniform
+     * gauge pressure, integrated once by sb_aero_ctx_init: a face under uniform pressure loads
+     * p_g times these. */
+    double face_unit[SB_MAX_FACES][3];
+    double cavity_unit[3];
 } sb_aero_ctx;
 
 /* Viscous limit of the gap h_v (m): model.gap_threshold_mm when it is a number; for `auto` the
@@ -74,10 +79,20 @@ int sb_aero_ctx_init(sb_aero_ctx *c, const sb_design *d, const sb_petal *p, char
 
 /* Loads at a pose with the given mode flags. Returns SB_OK or SB_ERR_SOLVER (non-finite). */
 int sb_aero_loads(const sb_aero_ctx *c, const sb_pose *s, const sb_aero_mode *m, sb_loads *out);
+/* The _sc forms of sb_aero_loads, sb_aero_classify and sb_aero_events take the sine and cosine
+ * of the pose's pitch (st = sin theta, ct = cos theta) from a caller that has them already
+ * (the trajectory kernel evaluates several functions of one pose): the same results bit for
+ * bit, without the trigonometric calls. */
+int sb_aero_loads_sc(const sb_aero_ctx *c, const sb_pose *s, double st, double ct,
+                     const sb_aero_mode *m, sb_loads *out);
 
 /* Gap heights of the pose: the inner face's front end and the heel, and a contact point's
  * radial clearance above the projectile surface. */
 double sb_point_clearance(const sb_petal *p, const sb_pose *s, double xi, double r);
+/* The same clearance with the pitch's sine and cosine given (st = sin theta, ct = cos theta), for
+ * a caller that needs many points of one pose: the same value bit for bit. */
+double sb_point_clearance_sc(const sb_petal *p, const sb_pose *s, double st, double ct, double xi,
+                             double r);
 
 /* The windward pressure distribution along the inner face, exposed for tests and reports.
  * s is the distance from the face's front end (0 <= s <= Lw). */
@@ -105,9 +120,11 @@ typedef struct sb_gap_in {
     double h_in, h_e, Lw; /* m: gap heights at the face's front end and heel, face length */
     double h_v;           /* m: viscous limit (below it a converging gap is blocked) */
     sb_gap_venting venting;
-    int started;   /* sealed gap: inlet started */
-    int detached;  /* alpha above theta_max(M1) (the mode flag) */
-    int max_cells; /* cell cap of the discrete train before the quasi-1-D limit */
+    int started;     /* sealed gap: inlet started */
+    int detached;    /* alpha above theta_max(M1) (the mode flag) */
+    int max_cells;   /* cell cap of the discrete train before the quasi-1-D limit */
+    int skip_totals; /* 1: leave p0_exit unset (NAN), which only a sealed gap's mass flow needs;
+                        0 (a zero-initialised input): computed */
 } sb_gap_in;
 
 /* Solves the gap flow. Converging attached train (docs/model.md, the gap under the petal): the
@@ -118,6 +135,15 @@ typedef struct sb_gap_in {
  * a change of reflection count. Returns SB_OK. */
 int sb_gap_solve(const sb_gap_in *in, sb_gap_flow *g);
 double sb_gap_pressure_at(const sb_gap_flow *g, double gamma, double s);
+/* The moments of the pressure relative to p_ref over the piece s1 <= s <= s2 of the face:
+ * *G0 = int (p - p_ref) ds, *G1 = int (p - p_ref) s ds (p_ref = p_inf: the gauge moments the
+ * loads need). Cells in closed form; the continuous distributions (detached, unstarted,
+ * quasi-1-D) in Mach-number space: int p ds exactly (impulse function), int p s ds by
+ * Gauss-Legendre in 1/M, to < 1e-7 relative (detached) for area ratios h_in/h_e from 1.01 to
+ * 100 (tests/test_aero.c); an area-Mach inversion only at an end that is neither the inlet of
+ * the quasi-1-D flow nor a sonic exit. */
+void sb_gap_pressure_moments(const sb_gap_flow *g, double gamma, double p_ref, double s1, double s2,
+                             double *G0, double *G1);
 /* Regular reflections possible in a train at inlet Mach M1 and deflection alpha (capped). */
 int sb_train_regular_count(double M1, double alpha, double gamma, int cap);
 
@@ -125,13 +151,16 @@ int sb_train_regular_count(double M1, double alpha, double gamma, int cap);
  * NULL; it carries the hysteresis of the sealed gap's started flag. */
 void sb_aero_classify(const sb_aero_ctx *c, const sb_pose *s, const sb_aero_mode *prev,
                       sb_aero_mode *out);
+void sb_aero_classify_sc(const sb_aero_ctx *c, const sb_pose *s, double st, double ct,
+                         const sb_aero_mode *prev, sb_aero_mode *out);
 
 /* Event functions of the flow (continuous in the state for fixed mode flags), scaled by the
  * petal length where they are lengths. Unused ones are held at 1. */
 enum {
     SB_AEV_GAP_OPEN = 0, /* h_in: the gap opens at the inner face's front end */
     SB_AEV_CONVERGENCE,  /* h_in - h_e: converging / diverging */
-    SB_AEV_DETACH,       /* theta_max(M_rel) - alpha: attached / detached (mode.detached) */
+    SB_AEV_DETACH,       /* tan theta_max(M_rel) - tan alpha: attached / detached
+                            (mode.detached) */
     SB_AEV_VISCOUS,      /* h_in - h_v: blocked / open (viscous limit) */
     SB_AEV_SEALED,       /* sealed gap: started -> mass-flow margin; unstarted -> h_e/h_in minus
                             the Kantrowitz ratio (mode.started) */
@@ -141,5 +170,7 @@ enum {
     SB_AERO_NEVENTS
 };
 void sb_aero_events(const sb_aero_ctx *c, const sb_pose *s, const sb_aero_mode *m, double *g);
+void sb_aero_events_sc(const sb_aero_ctx *c, const sb_pose *s, double st, double ct,
+                       const sb_aero_mode *m, double *g);
 
 #endif

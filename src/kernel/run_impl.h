@@ -4,7 +4,8 @@
  * Files: run.c (setup, the CVODE driver, sb_run / sb_run_metrics), dynamics.c (pose, contact
  * forces, the right-hand side), events.c (event functions, the seated start, contact and
  * separation state, resync), rk4.c (the fixed-step RK4 driver), metrics.c (samples, the end of
- * a run, metrics by name, interpolation, sb_result_free), coeffs.c (sb_compute_coeffs).
+ * a run, metrics by name, interpolation, sb_result_free), coeffs.c (sb_compute_coeffs),
+ * nvec_fast.c (the CVODE vectors' operations, its own header nvec_fast.h).
  * Depends on kernel.h, aero.h, geometry.h, design.h. */
 #ifndef SB_KERNEL_RUN_IMPL_H
 #define SB_KERNEL_RUN_IMPL_H
@@ -72,30 +73,47 @@ int run_poll_stop(run_ctx *r);
 /* The status and message of a run that run_poll_stop stopped at time t. */
 int run_stop_status(const run_ctx *r, double t, char *err, size_t errlen);
 
+/* A state's pose with what every function of it needs, computed once: the sine and cosine of
+ * the pitch and the body-axis CG velocity. */
+typedef struct kin {
+    sb_pose s;
+    double st, ct; /* sin and cos of the pitch */
+    double u, w;   /* CG velocity, body axes */
+} kin;
+
 /* ---- dynamics.c ---- */
 
+/* The pose of the state vector y of the mode, with its pitch's sine and cosine. */
+void dyn_kin_of(const run_ctx *r, const double *y, kin *k);
 /* Pose and CG velocity (body axes u, w; either may be NULL) from the state vector of the mode. */
 void dyn_pose_of(const run_ctx *r, const double *y, sb_pose *s, double *u, double *w);
 /* The penalty contact forces Fc[i], added to *Fz and *My (mode contact, points in contact). */
-void dyn_contact_forces(const run_ctx *r, const sb_pose *s, double q, double *Fc, double *Fz,
+void dyn_contact_forces(const run_ctx *r, const kin *k, double q, double *Fc, double *Fz,
                         double *My);
 /* dy = f(y); eo (may be NULL) receives the loads. Returns -1 on a non-finite load or rate. */
 int dyn_eval_rhs(run_ctx *r, const double *y, double *dy, eval_out *eo);
 
 /* ---- events.c ---- */
 
-/* Lowest point of the whole petal above the projectile surface. */
-double events_min_clearance(const run_ctx *r, const sb_pose *s);
+/* Clearances of a pose: heel and front contact points, and the lowest point of the whole petal
+ * above the projectile surface. */
+void events_clearances(const run_ctx *r, const kin *k, double *heel, double *front, double *lowest);
 /* The NEV event functions g at state y. */
 void events_eval(run_ctx *r, const double *y, double *g);
 /* The state the event functions g show (a point below: g < 0; separated: g > 0). */
 void events_state_of(const double *g, int *below, int *sep_above);
-/* Apply the events that fired (dir[i] = +1 rising, -1 falling, 0 none) at time t. */
-void events_handle(run_ctx *r, const int *dir, double t, tracker *tk, sb_result *res);
+/* Apply the events that fired (dir[i] = +1 rising, -1 falling, 0 none) at time t; 1 when the
+ * right-hand side changed (the solver must be re-initialised), 0 when only the metrics' state. */
+int events_handle(run_ctx *r, const int *dir, double t, tracker *tk, sb_result *res);
 /* The seated start: one short RK4 step, then the state decides; returns the time reached. */
 double events_start(run_ctx *r, double *y, tracker *tk, sb_result *res, double *g);
-/* Safety net at an output time; returns 1 when a flag or the metric state changed. */
-int events_resync(run_ctx *r, double t, const double *y, tracker *tk, sb_result *res);
+/* What events_resync changed: the metrics' state or a flag (counted as an event), the
+ * right-hand side (the solver must be re-initialised). */
+enum { RESYNC_STATE = 1, RESYNC_RHS = 2 };
+/* Safety net at an output time (smp: the sample of y); 0 when nothing changed, else the
+ * RESYNC_* bits. */
+int events_resync(run_ctx *r, double t, const double *y, const sb_sample *smp, tracker *tk,
+                  sb_result *res);
 
 /* ---- rk4.c ---- */
 

@@ -8,10 +8,12 @@
  * Prandtl-Meyer; faces.c), the inner face the gap flow under the petal (oblique-shock train with
  * a terminal Mach reflection, detached subsonic flow, closed and sealed gaps; gap.c), vented
  * faces p_inf. Forces are integrated over the 120 deg sector in closed form for straight faces
- * with uniform pressure and by composite Gauss-Legendre quadrature otherwise. All loads are
- * relative to p_inf. The relative wind is the one at the CG (the q x r term is left out,
- * docs/model.md s5).
- * Depends on aero_impl.h (faces.c, gap.c), geometry.h (the faces), gasdyn.h, design.h, units.h. */
+ * with uniform pressure, from the pressure moments of the continuous gap distributions
+ * (gap_moments.c) for the inner face, and by composite Gauss-Legendre quadrature for the
+ * cavity. All loads are relative to p_inf. The relative wind is the one at the CG (the q x r
+ * term is left out, docs/model.md s5).
+ * Depends on aero_impl.h (faces.c, gap.c, gap_moments.c), geometry.h (the faces), gasdyn.h,
+ * design.h, units.h. */
 #include "physics/aero_impl.h"
 #include "sabot/units.h"
 
@@ -25,10 +27,80 @@ static const double GL_X[4] = {-0.8611363115940526, -0.3399810435848563, 0.33998
                                0.8611363115940526};
 static const double GL_W[4] = {0.3478548451374538, 0.6521451548625461, 0.6521451548625461,
                                0.3478548451374538};
-/* Panels for the quadrature of continuous gap distributions and of the cavity. Measured with
- * 4 points a panel (docs/model.md section 7): the quasi-1-D distribution integrates to
- * < 1e-9 relative, the detached one (square-root behaviour at the sonic exit) to < 1e-4. */
+/* Panels of 4 points for the quadrature of the cavity (its smooth sinusoidal integrands; under
+ * the gap flow, its pressure at each point). The inner face under a continuous gap distribution
+ * is integrated by the pressure moments of gap_moments.c instead. */
 #define QUAD_PANELS 8
+
+/* ---- integration of the inner face and the cavity ---- */
+
+/* Inner face piece [xi1, xi2] (xi1 < xi2) at r_p under the gap pressure, from the gauge
+ * pressure's moments (gap_moments.c: cells in closed form, continuous distributions in
+ * Mach-number space); up to the closure point x_end. The element of the inner face has normal
+ * (0, -1), so F_r = 2 sin(zeta) r_p int pg ds and M = 2 sin(zeta) r_p int pg (xi_cg - xi) ds,
+ * xi = xi_w0 + s. */
+static void inner_load(const sb_aero_ctx *c, const sb_gap_flow *g, double xi1, double xi2, acc *a)
+{
+    const sb_petal *pt = c->petal;
+    double s1 = xi1 - pt->xi_w0, s2 = fmin(xi2 - pt->xi_w0, g->x_end);
+    if (s2 <= s1) return;
+    double G0, G1;
+    sb_gap_pressure_moments(g, c->gamma, c->p_inf, s1, s2, &G0, &G1);
+    double k = 2.0 * sin(pt->zeta) * pt->r_p;
+    a->F_r += k * G0;
+    a->M += k * ((pt->mp.xi_cg - pt->xi_w0) * G0 - G1);
+}
+
+/* Cavity face r = r_p + h sin(pi (xi - xi_c)/l), traversed from xi_c + l to xi_c (clockwise
+ * outline), by Gauss-Legendre quadrature: under the pressure p_of (the gap's at each point, g;
+ * g NULL: a unit gauge pressure, for the unit load of a pressurised cavity). */
+static void cavity_quadrature(const sb_aero_ctx *c, const sb_gap_flow *g, acc *a)
+{
+    const sb_petal *pt = c->petal;
+    double xc = pt->xi_c, l = pt->cav_l, h = pt->cav_h;
+    double hp = l / QUAD_PANELS;
+    for (int k = 0; k < QUAD_PANELS; k++) {
+        double mid = xc + (k + 0.5) * hp;
+        for (int q = 0; q < 4; q++) {
+            double xi = mid + 0.5 * hp * GL_X[q];
+            double w = 0.5 * hp * GL_W[q];
+            double ph = SB_PI * (xi - xc) / l;
+            double r = pt->r_p + h * sin(ph);
+            double drdxi = h * SB_PI / l * cos(ph);
+            /* traversal dxi = -w, dr = -drdxi w; normal*ds = (-dr, dxi) */
+            double nds_xi = drdxi * w, nds_r = -w;
+            double pg = g ? sb_gap_pressure_at(g, c->gamma, xi - pt->xi_w0) - c->p_inf : 1.0;
+            faces_elem(pt, xi, r, nds_xi, nds_r, pg, a);
+        }
+    }
+}
+
+/* A load per unit gauge pressure, times pg, into a. */
+static void add_unit(acc *a, const double *unit, double pg)
+{
+    a->F_xi += pg * unit[0];
+    a->F_r += pg * unit[1];
+    a->M += pg * unit[2];
+}
+
+/* The unit loads of the straight faces and of the cavity (sb_aero_ctx_init). */
+static void unit_loads(sb_aero_ctx *c)
+{
+    const sb_petal *pt = c->petal;
+    for (int i = 0; i < pt->nfaces && i < SB_MAX_FACES; i++) {
+        const sb_face *f = &pt->faces[i];
+        acc u = {0, 0, 0};
+        faces_seg_uniform(pt, f->xi1, f->r1, f->xi2, f->r2, f->n_xi, f->n_r, 1.0, &u);
+        c->face_unit[i][0] = u.F_xi;
+        c->face_unit[i][1] = u.F_r;
+        c->face_unit[i][2] = u.M;
+    }
+    acc u = {0, 0, 0};
+    if (pt->has_cavity) cavity_quadrature(c, NULL, &u);
+    c->cavity_unit[0] = u.F_xi;
+    c->cavity_unit[1] = u.F_r;
+    c->cavity_unit[2] = u.M;
+}
 
 int sb_aero_ctx_init(sb_aero_ctx *c, const sb_design *d, const sb_petal *p, char *err,
                      size_t errlen)
@@ -48,99 +120,44 @@ int sb_aero_ctx_init(sb_aero_ctx *c, const sb_design *d, const sb_petal *p, char
     c->V = d->flight.mach * c->a_inf;
     c->rho_inf = c->p_inf / (R * T);
     c->h_v = sb_gap_threshold(d);
+    unit_loads(c);
     return SB_OK;
-}
-
-/* ---- integration of the inner face and the cavity ---- */
-
-/* Inner face piece [xi1, xi2] (xi1 < xi2) at r_p under the gap pressure: cells in closed form,
- * continuous distributions by quadrature. s = xi - xi_w0. */
-static void inner_load(const sb_aero_ctx *c, const sb_gap_flow *g, double xi1, double xi2, acc *a)
-{
-    const sb_petal *pt = c->petal;
-    double rp = pt->r_p, pinf = c->p_inf;
-    double s1 = xi1 - pt->xi_w0, s2 = fmin(xi2 - pt->xi_w0, g->x_end);
-    if (s2 <= s1) return;
-    if (!g->continuous) {
-        for (int k = 0; k < g->ncells; k++) {
-            double a1 = fmax(s1, g->xb[k]), a2 = fmin(s2, g->xb[k + 1]);
-            if (a2 <= a1) continue;
-            /* inner face traversed rearward->forward in the clockwise outline: normal (0,-1) */
-            faces_seg_uniform(pt, pt->xi_w0 + a2, rp, pt->xi_w0 + a1, rp, 0.0, -1.0,
-                              g->pc[k] - pinf, a);
-        }
-        return;
-    }
-    /* split at the Mach-reflection point of the quasi-1-D distribution (a kink) */
-    double cuts[3] = {s1, s2, s2};
-    int nseg = 1;
-    if (g->regime == SB_REGIME_QUASI1D && g->s_mr > s1 && g->s_mr < s2) {
-        cuts[1] = g->s_mr;
-        nseg = 2;
-    }
-    for (int sgi = 0; sgi < nseg; sgi++) {
-        double lo = cuts[sgi], hi = cuts[sgi + 1];
-        double hp = (hi - lo) / QUAD_PANELS;
-        for (int k = 0; k < QUAD_PANELS; k++) {
-            double mid = lo + (k + 0.5) * hp;
-            for (int q = 0; q < 4; q++) {
-                double s = mid + 0.5 * hp * GL_X[q];
-                double w = 0.5 * hp * GL_W[q];
-                double pg = sb_gap_pressure_at(g, c->gamma, s) - pinf;
-                /* element of the inner face: normal (0,-1), ds = w */
-                faces_elem(pt, pt->xi_w0 + s, rp, 0.0, -w, pg, a);
-            }
-        }
-    }
-}
-
-/* Cavity face r = r_p + h sin(pi (xi - xi_c)/l), traversed from xi_c + l to xi_c (clockwise
- * outline). pchamber < 0: it carries the gap pressure at each point (no holes). */
-static void cavity_load(const sb_aero_ctx *c, const sb_gap_flow *g, double pchamber, acc *a)
-{
-    const sb_petal *pt = c->petal;
-    double xc = pt->xi_c, l = pt->cav_l, h = pt->cav_h;
-    double hp = l / QUAD_PANELS;
-    for (int k = 0; k < QUAD_PANELS; k++) {
-        double mid = xc + (k + 0.5) * hp;
-        for (int q = 0; q < 4; q++) {
-            double xi = mid + 0.5 * hp * GL_X[q];
-            double w = 0.5 * hp * GL_W[q];
-            double ph = SB_PI * (xi - xc) / l;
-            double r = pt->r_p + h * sin(ph);
-            double drdxi = h * SB_PI / l * cos(ph);
-            /* traversal dxi = -w, dr = -drdxi w; normal*ds = (-dr, dxi) */
-            double nds_xi = drdxi * w, nds_r = -w;
-            double p = pchamber >= 0.0
-                           ? pchamber
-                           : (g ? sb_gap_pressure_at(g, c->gamma, xi - pt->xi_w0) : c->p_inf);
-            faces_elem(pt, xi, r, nds_xi, nds_r, p - c->p_inf, a);
-        }
-    }
 }
 
 /* ---- poses and clearances ---- */
 
-double sb_point_clearance(const sb_petal *p, const sb_pose *s, double xi, double r)
+double sb_point_clearance_sc(const sb_petal *p, const sb_pose *s, double st, double ct, double xi,
+                             double r)
 {
     double xb = p->mp.xi_cg - xi, zb = r - p->mp.r_cg;
-    return s->z + xb * sin(s->theta) + zb * cos(s->theta) - p->r_p;
+    return s->z + xb * st + zb * ct - p->r_p;
 }
 
-static void gap_heights(const sb_aero_ctx *c, const sb_pose *s, double *h_in, double *h_e)
+double sb_point_clearance(const sb_petal *p, const sb_pose *s, double xi, double r)
+{
+    return sb_point_clearance_sc(p, s, sin(s->theta), cos(s->theta), xi, r);
+}
+
+/* The view of pose s (st, ct: sine and cosine of its pitch): the relative wind, the gap
+ * heights. */
+static void view_of(const sb_aero_ctx *c, const sb_pose *s, double st, double ct, pose_view *v)
 {
     const sb_petal *p = c->petal;
-    *h_in = sb_point_clearance(p, s, p->xi_w0, p->r_p);
-    *h_e = sb_point_clearance(p, s, p->xi_heel, p->r_p);
+    v->st = st;
+    v->ct = ct;
+    faces_relative_wind(c, s, v->st, v->ct, &v->w);
+    v->h_in = sb_point_clearance_sc(p, s, v->st, v->ct, p->xi_w0, p->r_p);
+    v->h_e = sb_point_clearance_sc(p, s, v->st, v->ct, p->xi_heel, p->r_p);
 }
 
 /* The gap's inputs at a pose. */
-static void gap_input(const sb_aero_ctx *c, const sb_pose *s, const wind *w, const sb_aero_mode *m,
+static void gap_input(const sb_aero_ctx *c, const pose_view *v, const sb_aero_mode *m,
                       sb_gap_in *in)
 {
     const sb_design *d = c->design;
-    gap_heights(c, s, &in->h_in, &in->h_e);
-    in->M1 = w->M;
+    in->h_in = v->h_in;
+    in->h_e = v->h_e;
+    in->M1 = v->w.M;
     in->p1 = c->p_inf;
     in->gamma = c->gamma;
     in->Lw = c->petal->xi_heel - c->petal->xi_w0;
@@ -149,14 +166,8 @@ static void gap_input(const sb_aero_ctx *c, const sb_pose *s, const wind *w, con
     in->started = m->started;
     in->detached = m->detached;
     in->max_cells = d->model.max_cells;
-}
-
-static int gap_solve_pose(const sb_aero_ctx *c, const sb_pose *s, const wind *w,
-                          const sb_aero_mode *m, sb_gap_flow *g)
-{
-    sb_gap_in in;
-    gap_input(c, s, w, m, &in);
-    return sb_gap_solve(&in, g);
+    in->skip_totals =
+        d->model.venting != SB_VENT_NONE; /* only the sealed gap's margin needs them */
 }
 
 /* The loads of every face of the section into a: chamber and exposed faces by their pressure
@@ -172,20 +183,17 @@ static void face_loads(const sb_aero_ctx *c, const wind *w, double pch, int face
         const sb_face *f = &pt->faces[i];
         switch (f->kind) {
         case SB_FACE_CHAMBER:
-            faces_seg_uniform(pt, f->xi1, f->r1, f->xi2, f->r2, f->n_xi, f->n_r, pch - c->p_inf, a);
+            add_unit(a, c->face_unit[i], pch - c->p_inf);
             break;
         case SB_FACE_EXPOSED: {
-            double delta = asin(fmax(-1.0, fmin(1.0, -(f->n_xi * w->w_xi + f->n_r * w->w_r))));
-            double p = faces_exposed_pressure(c, w->M, delta);
-            faces_seg_uniform(pt, f->xi1, f->r1, f->xi2, f->r2, f->n_xi, f->n_r, p - c->p_inf, a);
+            double sd = fmax(-1.0, fmin(1.0, -(f->n_xi * w->w_xi + f->n_r * w->w_r)));
+            add_unit(a, c->face_unit[i], faces_exposed_pressure(c, w->M, sd) - c->p_inf);
             break;
         }
         case SB_FACE_WINDWARD:
             if (face_away) {
-                double delta = asin(fmax(-1.0, fmin(1.0, -(f->n_xi * w->w_xi + f->n_r * w->w_r))));
-                double p = faces_exposed_pressure(c, w->M, delta);
-                faces_seg_uniform(pt, f->xi1, f->r1, f->xi2, f->r2, f->n_xi, f->n_r, p - c->p_inf,
-                                  a);
+                double sd = fmax(-1.0, fmin(1.0, -(f->n_xi * w->w_xi + f->n_r * w->w_r)));
+                add_unit(a, c->face_unit[i], faces_exposed_pressure(c, w->M, sd) - c->p_inf);
             } else if (g) {
                 double before = a->F_r;
                 inner_load(c, g, fmin(f->xi1, f->xi2), fmax(f->xi1, f->xi2), a);
@@ -193,15 +201,14 @@ static void face_loads(const sb_aero_ctx *c, const wind *w, double pch, int face
             } else if (d->model.expansion && out->alpha < 0.0) {
                 /* no gap model but an expansion setting: diverging inner face expands */
                 double p = faces_expansion_pressure(w->M, c->p_inf, c->gamma, -out->alpha);
-                faces_seg_uniform(pt, f->xi1, f->r1, f->xi2, f->r2, f->n_xi, f->n_r, p - c->p_inf,
-                                  a);
+                add_unit(a, c->face_unit[i], p - c->p_inf);
             }
             break;
         case SB_FACE_CAVITY:
             if (pt->cav_pressurised)
-                cavity_load(c, NULL, pch, a);
+                add_unit(a, c->cavity_unit, pch - c->p_inf);
             else if (g && !face_away)
-                cavity_load(c, g, -1.0, a);
+                cavity_quadrature(c, g, a);
             break;
         case SB_FACE_VENTED:
         default:
@@ -212,49 +219,55 @@ static void face_loads(const sb_aero_ctx *c, const wind *w, double pch, int face
 
 int sb_aero_loads(const sb_aero_ctx *c, const sb_pose *s, const sb_aero_mode *m, sb_loads *out)
 {
+    return sb_aero_loads_sc(c, s, sin(s->theta), cos(s->theta), m, out);
+}
+
+int sb_aero_loads_sc(const sb_aero_ctx *c, const sb_pose *s, double st, double ct,
+                     const sb_aero_mode *m, sb_loads *out)
+{
     const sb_petal *pt = c->petal;
     const sb_design *d = c->design;
-    wind w;
-    faces_relative_wind(c, s, &w);
+    pose_view v;
+    view_of(c, s, st, ct, &v);
+    const wind w = v.w;
     acc a = {0, 0, 0};
     double pch = faces_chamber_pressure(c, &w);
 
     /* the gap flow (needed by the inner face and an open cavity) */
     sb_gap_flow *g = NULL;
     sb_gap_flow gbuf;
-    double h_in, h_e;
-    gap_heights(c, s, &h_in, &h_e);
     memset(out, 0, sizeof *out);
     out->regime = SB_REGIME_OFF;
     out->x_mr = -1.0;
     /* the gap is a channel only while the inner face faces the projectile (|theta| < 90 deg);
      * beyond, the inner face is an exposed face like any other */
-    int face_away = cos(s->theta) <= 0.0;
+    int face_away = v.ct <= 0.0;
     if (face_away) {
         out->regime = SB_REGIME_FACE_AWAY;
         out->alpha = 0.0;
     } else if (d->model.windward == SB_WINDWARD_SHOCK_TRAIN) {
-        gap_solve_pose(c, s, &w, m, &gbuf);
+        sb_gap_in in;
+        gap_input(c, &v, m, &in);
+        sb_gap_solve(&in, &gbuf);
         g = &gbuf;
         out->regime = g->regime;
         out->reflections = g->reflections;
         out->x_mr = g->x_mr;
         out->alpha = g->alpha;
     } else {
-        out->alpha = atan2(h_in - h_e, pt->xi_heel - pt->xi_w0);
+        out->alpha = atan2(v.h_in - v.h_e, pt->xi_heel - pt->xi_w0);
     }
 
     face_loads(c, &w, pch, face_away, g, out, &a);
     /* section axes -> body axes (x_b = -xi) -> frame F */
     double Fxb = -a.F_xi, Fzb = a.F_r;
-    double ct = cos(s->theta), st = sin(s->theta);
-    out->Fx = Fxb * ct - Fzb * st;
-    out->Fz = Fxb * st + Fzb * ct;
+    out->Fx = Fxb * v.ct - Fzb * v.st;
+    out->Fz = Fxb * v.st + Fzb * v.ct;
     out->My = a.M;
     out->M_rel = w.M;
-    out->theta_rel = w.theta_rel;
-    out->h_in = h_in;
-    out->h_e = h_e;
+    out->theta_rel = atan2(w.w_r, w.w_xi);
+    out->h_in = v.h_in;
+    out->h_e = v.h_e;
     if (!isfinite(out->Fx) || !isfinite(out->Fz) || !isfinite(out->My)) return SB_ERR_SOLVER;
     return SB_OK;
 }
@@ -275,15 +288,29 @@ static double sealed_massflow_margin(const sb_gap_in *in, double gamma)
 void sb_aero_classify(const sb_aero_ctx *c, const sb_pose *s, const sb_aero_mode *prev,
                       sb_aero_mode *out)
 {
-    wind w;
-    faces_relative_wind(c, s, &w);
-    double h_in, h_e;
-    gap_heights(c, s, &h_in, &h_e);
-    double Lw = c->petal->xi_heel - c->petal->xi_w0;
-    double alpha = atan2(h_in - h_e, Lw);
-    double tmax = 0.0, bmax;
-    int ok = w.M > 1.0 && sb_gas_theta_max(w.M, c->gamma, &tmax, &bmax) == SB_OK;
-    out->detached = !ok || alpha >= tmax;
+    sb_aero_classify_sc(c, s, sin(s->theta), cos(s->theta), prev, out);
+}
+
+/* The detachment margin of the gap at a pose, tan theta_max(M_rel) - tan alpha: the event
+ * function of the detached flag, whose sign the classifier reads (the same value, so that the two
+ * agree bit for bit); by tangents, with no atan2. *ok = 0 (and 0 returned) at M_rel <= 1. */
+static double detach_margin(const sb_aero_ctx *c, const pose_view *v, int *ok)
+{
+    double ta = (v->h_in - v->h_e) / (c->petal->xi_heel - c->petal->xi_w0), ttm = 0.0;
+    *ok = v->w.M > 1.0 && sb_gas_tan_theta_max(v->w.M, c->gamma, &ttm) == SB_OK;
+    return *ok ? ttm - ta : 0.0;
+}
+
+void sb_aero_classify_sc(const sb_aero_ctx *c, const sb_pose *s, double st, double ct,
+                         const sb_aero_mode *prev, sb_aero_mode *out)
+{
+    pose_view v;
+    view_of(c, s, st, ct, &v);
+    const wind w = v.w;
+    double h_in = v.h_in, h_e = v.h_e;
+    int ok;
+    double margin = detach_margin(c, &v, &ok);
+    out->detached = !ok || margin <= 0.0;
     if (c->design->model.venting == SB_VENT_NONE) {
         /* the seated, closed gap starts as a dead-end cavity; afterwards the flag keeps its
          * hysteresis */
@@ -293,7 +320,7 @@ void sb_aero_classify(const sb_aero_ctx *c, const sb_pose *s, const sb_aero_mode
             if (out->started) {
                 sb_aero_mode tmp = *out;
                 sb_gap_in in;
-                gap_input(c, s, &w, &tmp, &in);
+                gap_input(c, &v, &tmp, &in);
                 if (sealed_massflow_margin(&in, c->gamma) < 0.0) out->started = 0;
             }
         }
@@ -304,27 +331,38 @@ void sb_aero_classify(const sb_aero_ctx *c, const sb_pose *s, const sb_aero_mode
 
 void sb_aero_events(const sb_aero_ctx *c, const sb_pose *s, const sb_aero_mode *m, double *g)
 {
+    sb_aero_events_sc(c, s, sin(s->theta), cos(s->theta), m, g);
+}
+
+void sb_aero_events_sc(const sb_aero_ctx *c, const sb_pose *s, double st, double ct,
+                       const sb_aero_mode *m, double *g)
+{
     for (int i = 0; i < SB_AERO_NEVENTS; i++)
         g[i] = 1.0;
-    g[SB_AEV_FACE_AWAY] = cos(s->theta);
+    g[SB_AEV_FACE_AWAY] = ct;
     if (c->design->model.windward != SB_WINDWARD_SHOCK_TRAIN || g[SB_AEV_FACE_AWAY] <= 0.0) return;
-    wind w;
-    faces_relative_wind(c, s, &w);
+    pose_view v;
+    view_of(c, s, st, ct, &v);
+    const wind w = v.w;
     sb_gap_in in;
-    gap_input(c, s, &w, m, &in);
-    double alpha = atan2(in.h_in - in.h_e, in.Lw);
+    gap_input(c, &v, m, &in);
     double scale = c->petal->xi_heel; /* lengths scaled by the petal length */
     g[SB_AEV_GAP_OPEN] = in.h_in / scale;
     g[SB_AEV_CONVERGENCE] = (in.h_in - in.h_e) / scale;
     g[SB_AEV_VISCOUS] = (in.h_in - in.h_v) / scale;
-    double tmax, bmax;
-    if (w.M > 1.0 && sb_gas_theta_max(w.M, c->gamma, &tmax, &bmax) == SB_OK)
-        g[SB_AEV_DETACH] = tmax - alpha;
-    if (in.h_in > 0.0 && alpha > 0.0) {
+    int ok;
+    double margin = detach_margin(c, &v, &ok);
+    if (ok) g[SB_AEV_DETACH] = margin;
+    if (in.h_in > 0.0 && in.h_in - in.h_e > 0.0) { /* open and converging (alpha > 0) */
         /* only the regime and the cell-cap test: the events need no shock train */
         sb_gap_flow gf;
         if (!gap_regime_before_train(&in, &gf)) {
-            gf.regime = gap_train_beyond_cap(&in, &gf) ? SB_REGIME_QUASI1D : SB_REGIME_ATTACHED;
+            gap_train_start st;
+            if (gap_train_surely_within_cap(&in, &gf))
+                gf.regime = SB_REGIME_ATTACHED;
+            else
+                gf.regime =
+                    gap_train_beyond_cap(&in, &gf, &st) ? SB_REGIME_QUASI1D : SB_REGIME_ATTACHED;
         }
         if (c->design->model.venting == SB_VENT_NONE && in.h_e > 0.0 && !m->detached) {
             if (m->started)

@@ -3,18 +3,29 @@
  * src/physics/ includes it.
  * Files: aero.c (the loads' context, sb_aero_loads, the inner face and the cavity, the mode
  * flags and events), faces.c (relative wind, face pressures, closed-form face loads), gap.c
- * (the gap flow: sb_gap_solve, sb_gap_pressure_at, the viscous limit, the start tests).
+ * (the gap flow: sb_gap_solve, sb_gap_pressure_at, the viscous limit, the start tests),
+ * gap_moments.c (sb_gap_pressure_moments: the loads' integrals of the gap pressure).
  * Depends on aero.h, geometry.h, design.h. */
 #ifndef SB_PHYSICS_AERO_IMPL_H
 #define SB_PHYSICS_AERO_IMPL_H
 
 #include "sabot/aero.h"
+#include "sabot/gasdyn.h"
 
 typedef struct wind {
-    double w_xi, w_r; /* unit vector of the air's motion relative to the petal, section axes */
+    double w_xi, w_r; /* unit vector of the air's motion relative to the petal, section axes;
+                         the angle to the petal axis is atan2(w_r, w_xi) */
     double M;         /* relative Mach number */
-    double theta_rel; /* angle of the relative wind to the petal axis */
 } wind;
+
+/* What the loads, the event functions and the classifier need of a pose, each computed once:
+ * the sine and cosine of its pitch, the relative wind and the gap heights at the inner face's
+ * front end and at the heel. */
+typedef struct pose_view {
+    double st, ct;
+    wind w;
+    double h_in, h_e;
+} pose_view;
 
 typedef struct acc {
     double F_xi, F_r, M; /* section axes (xi rearward, r outward), moment nose-up about CG */
@@ -22,16 +33,16 @@ typedef struct acc {
 
 /* ---- faces.c ---- */
 
-/* The relative wind at the CG of pose s. */
-void faces_relative_wind(const sb_aero_ctx *c, const sb_pose *s, wind *w);
+/* The relative wind at the CG of pose s (st, ct: sine and cosine of its pitch). */
+void faces_relative_wind(const sb_aero_ctx *c, const sb_pose *s, double st, double ct, wind *w);
 /* Pitot pressure behind a normal shock at M (isentropic stagnation when subsonic). */
 double faces_stagnation_pressure(double M, double gamma, double p);
 /* Pressure on the chamber faces in wind w. */
 double faces_chamber_pressure(const sb_aero_ctx *c, const wind *w);
 /* Prandtl-Meyer expansion from (M, p) through a turn of dnu; vacuum beyond nu_max. */
 double faces_expansion_pressure(double M, double p, double gamma, double dnu);
-/* Exposed face at inclination delta (rad) to a wind of Mach M. */
-double faces_exposed_pressure(const sb_aero_ctx *c, double M, double delta);
+/* Exposed face at inclination delta to a wind of Mach M, given as sin(delta). */
+double faces_exposed_pressure(const sb_aero_ctx *c, double M, double sin_delta);
 /* Straight segment (xi1,r1)-(xi2,r2), outward normal (n_xi, n_r), uniform gauge pressure pg,
  * revolved over the sector: added to a. */
 void faces_seg_uniform(const sb_petal *pt, double xi1, double r1, double xi2, double r2,
@@ -45,8 +56,23 @@ void faces_elem(const sb_petal *pt, double xi, double r, double nds_xi, double n
 /* The regimes decided before any shock of the train is solved: fills g and returns 1;
  * otherwise fills the common fields of g and returns 0 (the attached train follows). */
 int gap_regime_before_train(const sb_gap_in *in, sb_gap_flow *g);
-/* Cell-count test of the attached train: sets g->x_cap; 1 when beyond the cap (quasi-1-D). */
-int gap_train_beyond_cap(const sb_gap_in *in, sb_gap_flow *g);
+/* The attached train's start: the turn alpha and its first two shocks (at M1 from the face's
+ * front end, then from the projectile), each with whether it is regular (alpha <= theta_max by
+ * tangents); the loads' train reuses them. */
+typedef struct gap_train_start {
+    sb_gas_turn turn;
+    sb_oblique_weak o1, o2;
+    int ok1, ok2;
+} gap_train_start;
+/* Cell-count test of the attached train: sets g->x_cap and st; 1 when beyond the cap
+ * (quasi-1-D). */
+int gap_train_beyond_cap(const sb_gap_in *in, sb_gap_flow *g, gap_train_start *st);
+/* The cell-cap test's shortcut for the event function, which needs only its sign away from its
+ * root: 1 when a lower bound of x_cap (the cap times the first shock's footprint at beta_max,
+ * an atan2 and a tan instead of two oblique shocks) already reaches the face end, and then
+ * g->x_cap is that bound; 0 otherwise (gap_train_beyond_cap decides, as for the loads). Where
+ * it answers 1 the loads' test answers "within the cap" too. */
+int gap_train_surely_within_cap(const sb_gap_in *in, sb_gap_flow *g);
 /* Self-starting contraction h_e/h_in of a sealed gap at inlet Mach M1. */
 double gap_kantrowitz_ratio(double M1, double gamma);
 /* Sealed gap: mass-flow margin of a started inlet (negative: it unstarts). */

@@ -14,9 +14,8 @@
 
 /* ---- relative wind ---- */
 
-void faces_relative_wind(const sb_aero_ctx *c, const sb_pose *s, wind *w)
+void faces_relative_wind(const sb_aero_ctx *c, const sb_pose *s, double st, double ct, wind *w)
 {
-    double ct = cos(s->theta), st = sin(s->theta);
     /* air velocity relative to the petal in F: (-V - vx, -vz); section axes xi = -x_b, r = z_b */
     double ax = c->V + s->vx, az = s->vz;
     double wxi = ax * ct + az * st;
@@ -25,7 +24,6 @@ void faces_relative_wind(const sb_aero_ctx *c, const sb_pose *s, wind *w)
     w->M = speed / c->a_inf;
     w->w_xi = wxi / speed;
     w->w_r = wr / speed;
-    w->theta_rel = atan2(wr, wxi);
 }
 
 /* ---- face pressures ---- */
@@ -33,10 +31,8 @@ void faces_relative_wind(const sb_aero_ctx *c, const sb_pose *s, wind *w)
 /* Pitot pressure behind a normal shock at M (isentropic stagnation when subsonic). */
 double faces_stagnation_pressure(double M, double gamma, double p)
 {
-    if (M >= 1.0) {
-        sb_normal_shock ns;
-        if (sb_gas_normal_shock(M, gamma, &ns) == SB_OK) return p * ns.p02_p1;
-    }
+    double pitot;
+    if (M >= 1.0 && sb_gas_pitot_ratio(M, gamma, &pitot) == SB_OK) return p * pitot;
     sb_isentropic is;
     if (sb_gas_isentropic(M, gamma, &is) == SB_OK) return p / is.p_p0;
     return p;
@@ -44,8 +40,9 @@ double faces_stagnation_pressure(double M, double gamma, double p)
 
 double faces_chamber_pressure(const sb_aero_ctx *c, const wind *w)
 {
-    if (fabs(w->theta_rel) >= SB_PI / 2) return c->p_inf;
-    double ct = cos(w->theta_rel);
+    /* |angle of the wind to the axis| >= 90 deg: no chamber pressure; its cosine is w_xi */
+    if (!(w->w_xi > 0.0)) return c->p_inf;
+    double ct = w->w_xi;
     double p02 = faces_stagnation_pressure(w->M, c->gamma, c->p_inf);
     return c->p_inf + c->design->model.eta * (p02 - c->p_inf) * ct * ct;
 }
@@ -62,26 +59,29 @@ double faces_expansion_pressure(double M, double p, double gamma, double dnu)
     return p * i2.p_p0 / i1.p_p0;
 }
 
-/* Exposed face at inclination delta (rad) to a wind of Mach M: docs/model.md s5. */
-double faces_exposed_pressure(const sb_aero_ctx *c, double M, double delta)
+/* Exposed face at inclination delta to a wind of Mach M, given as sin(delta) (the wind's
+ * component along the face's inward normal): docs/model.md s5. The oblique shock through a
+ * turn prepared from the sine (sb_gas_oblique_weak_turn: no inverse sine, no sine or cosine,
+ * theta <= theta_max by tangents); above theta_max that shock is the one at beta_max, the
+ * blend's start. */
+double faces_exposed_pressure(const sb_aero_ctx *c, double M, double sin_delta)
 {
-    double g = c->gamma, p = c->p_inf;
-    if (delta <= 0.0)
-        return c->design->model.expansion ? faces_expansion_pressure(M, p, g, -delta) : p;
-    double tmax, bmax;
-    if (M <= 1.0 || sb_gas_theta_max(M, g, &tmax, &bmax) != SB_OK) {
+    double g = c->gamma, p = c->p_inf, sd = sin_delta;
+    if (sd <= 0.0)
+        return c->design->model.expansion ? faces_expansion_pressure(M, p, g, -asin(sd)) : p;
+    if (M <= 1.0) {
         /* subsonic relative wind: Newtonian between p_inf and the stagnation pressure */
-        double sd = sin(delta);
         return p + (faces_stagnation_pressure(M, g, p) - p) * sd * sd;
     }
-    sb_oblique_shock os;
-    if (delta < tmax && sb_gas_oblique_shock_static(M, delta, g, &os) == SB_OK) return p * os.p2_p1;
+    double cd = sqrt(fmax(0.0, 1.0 - sd * sd));
+    sb_gas_turn turn = {atan2(sd, cd), sd, cd, sd / cd};
+    sb_oblique_weak os;
+    if (sb_gas_oblique_weak_turn(M, g, &turn, &os) != SB_OK) return p;
+    if (turn.tan_t < os.tan_theta_max) return p * os.p2_p1;
     /* Newtonian-type blend, continuous at theta_max, p02 at 90 deg */
-    double pw = p;
-    if (sb_gas_oblique_shock_static(M, tmax, g, &os) == SB_OK) pw = p * os.p2_p1;
-    double p02 = faces_stagnation_pressure(M, g, p);
-    double s2 = sin(delta) * sin(delta), s2m = sin(tmax) * sin(tmax);
-    return pw + (p02 - pw) * (s2 - s2m) / (1.0 - s2m);
+    double pw = p * os.p2_p1, p02 = faces_stagnation_pressure(M, g, p);
+    double t2 = os.tan_theta_max * os.tan_theta_max, s2m = t2 / (1.0 + t2);
+    return pw + (p02 - pw) * (sd * sd - s2m) / (1.0 - s2m);
 }
 
 /* ---- integrated loads of a face ---- */
