@@ -13,7 +13,9 @@ set -u
 SABOT=${1:?usage: cli_check.sh SABOT SOURCE_DIR}
 SRC=${2:?usage: cli_check.sh SABOT SOURCE_DIR}
 # shellcheck source=tests/testlib.sh
-. "$SRC/tests/testlib.sh" cli-check
+. "$SRC/tests/testlib.sh"
+T=$(mktemp -d /tmp/sabot-cli-check.XXXXXX)
+trap 'rm -rf "$T"' EXIT
 OBJ="$SRC/tests/objectives/check-cavity.yaml"
 KEYS="geometry.cavity.start_mm geometry.cavity.length_mm geometry.cavity.amplitude_mm"
 LO=(22.2 4.0 0.5)

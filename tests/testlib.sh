@@ -1,12 +1,7 @@
 # testlib.sh: what the tests/cli_*.sh scripts share (sourced, not a test itself): the pass and
-# fail counters, ok / bad / check, and the closing line with the exit status; given a NAME, also a
-# temporary folder $T removed at exit.
-# usage (after SABOT and SRC are set): . "$SRC/tests/testlib.sh" [NAME]; ...; finish [NOTE]
+# fail counters, ok / bad / check, and the closing line with the exit status.
+# usage (after SABOT and SRC are set): . "$SRC/tests/testlib.sh"; ...; finish [NOTE]
 # check WHAT CONDITION: CONDITION is eval'd; WHAT is printed with ok or FAIL.
-if [ -n "${1:-}" ]; then
-    T=$(mktemp -d "/tmp/sabot-$1.XXXXXX")
-    trap 'rm -rf "$T"' EXIT
-fi
 pass=0
 fail=0
 ok() { pass=$((pass + 1)); echo "ok   - $1"; }
