@@ -106,5 +106,32 @@ check "a missing file: exit 2" "[ $? -eq 2 ] && grep -q 'missing.yaml' $T/e"
 "$SABOT" uncertainty "$SRC/objectives/discard-uncertainty.yaml" --help >/dev/null
 check "uncertainty --help exits 0" "[ $? -eq 0 ]"
 
+# ---- campaign study kind uncertainty ----
+cat >"$T/camp.yaml" <<EOF2
+name: uqcamp
+studies:
+  - {name: hole, kind: uncertainty, uncertainty: uq.yaml, samples: 8, sensitivity: false}
+  - {name: lift, kind: uncertainty, uncertainty: uq.yaml, design: $SRC/designs/lift.yaml, samples: 8, sensitivity: false}
+EOF2
+"$SABOT" campaign "$T/camp.yaml" --jobs 1 --out "$T/c1" >/dev/null 2>"$T/e"
+check "campaign of two uncertainty studies runs (exit 0)" "[ $? -eq 0 ] && [ -s $T/c1/campaign.csv ]"
+"$SABOT" campaign "$T/camp.yaml" --jobs 2 --out "$T/c2" >/dev/null 2>&1
+check "uncertainty studies: samples.csv, statistics.csv, campaign.csv the same on 1 and 2 jobs" \
+    "cmp -s $T/c1/hole/samples.csv $T/c2/hole/samples.csv && cmp -s $T/c1/lift/statistics.csv $T/c2/lift/statistics.csv && cmp -s $T/c1/campaign.csv $T/c2/campaign.csv"
+"$SABOT" uncertainty "$T/uq.yaml" --samples 8 --no-sensitivity --out "$T/u3" --no-plot >/dev/null 2>&1
+check "the campaign study's samples.csv is what sabot uncertainty writes for the same file" \
+    "cmp -s $T/c1/hole/samples.csv $T/u3/samples.csv"
+m_camp=$(awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) if ($i == "dart_impulse_mean_Ns") c = i } $1 == "lift" { print $c }' "$T/c1/campaign.csv")
+m_lift=$(awk -F, '$1 == "dart_impulse_Ns" { print $4 }' "$T/c1/lift/statistics.csv")
+check "campaign.csv's mean impulse of lift ($m_camp) is its statistics.csv mean ($m_lift)" \
+    "awk -v a=$m_camp -v b=$m_lift 'BEGIN { d = a - b; if (d < 0) d = -d; exit !(b > 0 && d <= 1e-9 * b) }'"
+check "the lift study ran on designs/lift.yaml" "grep -q 'designs/lift.yaml' $T/c1/lift/summary.json"
+"$SABOT" campaign "$T/camp.yaml" --jobs 2 --out "$T/c1" --resume >/dev/null 2>&1
+check "a resumed campaign recomputes the rows to the same campaign.csv" "cmp -s $T/c1/campaign.csv $T/c2/campaign.csv"
+sed 's/uncertainty: uq.yaml, samples: 8/uncertainty: nope.yaml, samples: 8/' "$T/camp.yaml" >"$T/campbad.yaml"
+"$SABOT" campaign "$T/campbad.yaml" --out "$T/cbad" >/dev/null 2>"$T/e"
+check "a missing uncertainty file: exit 2, located, nothing written" \
+    "[ $? -eq 2 ] && grep -q 'campbad.yaml:3:.*uncertainty.*nope.yaml' $T/e && [ ! -e $T/cbad ]"
+
 echo "$pass passed, $fail failed"
 [ "$fail" -eq 0 ]

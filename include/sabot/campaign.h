@@ -30,8 +30,13 @@
 
 #include "objective.h"
 
-typedef enum { SB_STUDY_OPTIMIZE = 0, SB_STUDY_PARAMETER = 1, SB_STUDY_PARETO = 2 } sb_study_kind;
-const char *sb_study_kind_name(sb_study_kind k); /* "optimize", "parameter", "pareto" */
+typedef enum {
+    SB_STUDY_OPTIMIZE = 0,
+    SB_STUDY_PARAMETER = 1,
+    SB_STUDY_PARETO = 2,
+    SB_STUDY_UNCERTAINTY = 3 /* an uncertainty file's study (docs/robust.md) */
+} sb_study_kind;
+const char *sb_study_kind_name(sb_study_kind k); /* "optimize", ..., "uncertainty" */
 
 typedef struct sb_campaign sb_campaign;
 

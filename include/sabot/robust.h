@@ -344,6 +344,20 @@ void sb_uq_study_free(sb_uq_study *st);
 /* The rows of the statistics sample (the A rows of a Saltelli design): row r of the sample is
  * table row sb_uq_study_row(st, r). */
 size_t sb_uq_study_row(const sb_uq_study *st, size_t r);
+/* The same study in steps, for a caller that runs the rows itself (a campaign's tasks):
+ * begin makes the points and an empty table (every row status SB_ERR_INTERRUPTED, values
+ * NAN); eval_rows runs rows [r0, r1) on the calling thread (disjoint ranges may run on
+ * different threads at once; a row's result depends only on its index); end computes the
+ * indices and the wall time. sb_uq_study_run is begin, every row on jobs threads, end. */
+int sb_uq_study_begin(const sb_uq_spec *s, long n, sb_uq_study *st, char *err, size_t errlen);
+size_t sb_uq_study_nrows(const sb_uq_study *st);
+int sb_uq_study_eval_rows(sb_uq_study *st, size_t r0, size_t r1, char *err, size_t errlen);
+int sb_uq_study_end(sb_uq_study *st, char *err, size_t errlen);
+/* Over the statistics rows: the fraction of the successful rows where output name is > 0
+ * (NAN when none succeeded; *nok: those rows, may be NULL), and the statistics of output name
+ * (SB_ERR_INPUT for an unknown name, SB_ERR_NOMEM). */
+double sb_uq_study_probability(const sb_uq_study *st, const char *name, size_t *nok);
+int sb_uq_study_stats(const sb_uq_study *st, const char *name, sb_stats *out);
 /* Writes DIR/samples.csv, statistics.csv, convergence.csv, summary.json, and with the
  * sensitivity sobol_indices.csv and sobol_indices.md; temporary names renamed into place; a DIR
  * holding a summary.json is refused unless force. */

@@ -24,6 +24,8 @@ const char *sb_study_kind_name(sb_study_kind k)
         return "parameter";
     case SB_STUDY_PARETO:
         return "pareto";
+    case SB_STUDY_UNCERTAINTY:
+        return "uncertainty";
     }
     return "?";
 }
@@ -33,6 +35,7 @@ void sb_campaign_free(sb_campaign *c)
     if (!c) return;
     for (size_t i = 0; i < c->n; i++) {
         study_clear(&c->studies[i]);
+        uqc_free(&c->studies[i]);
         sb_objective_free(c->studies[i].obj);
     }
     free(c->studies);
@@ -54,7 +57,7 @@ void sb_campaign_set_maxeval(sb_campaign *c, int n)
 void sb_campaign_set_runner(sb_campaign *c, sb_metric_runner fn, void *user_data)
 {
     for (size_t i = 0; i < c->n; i++)
-        sb_objective_set_runner(c->studies[i].obj, fn, user_data);
+        if (c->studies[i].obj) sb_objective_set_runner(c->studies[i].obj, fn, user_data);
 }
 
 size_t sb_campaign_nstudies(const sb_campaign *c)
@@ -92,6 +95,10 @@ uint64_t camp_fingerprint(const sb_campaign *c)
     h = sb_hash_sep(sb_hash(h, c->text));
     for (size_t i = 0; i < c->n; i++) {
         h = sb_hash_sep(sb_hash(h, c->studies[i].name));
+        if (c->studies[i].uq) {
+            h = uqc_hash(&c->studies[i], h);
+            continue;
+        }
         h = sb_hash_sep(sb_hash(h, sb_objective_text(c->studies[i].obj)));
         h = sb_hash_sep(sb_hash(h, sb_objective_base_text(c->studies[i].obj)));
     }
@@ -134,6 +141,7 @@ static int run_phases(crun *r, char *err, size_t errlen)
 /* The results and files of one study in dir (its folder). */
 static int study_outputs(crun *r, study *s, const char *dir, char *err, size_t errlen)
 {
+    if (s->kind == SB_STUDY_UNCERTAINTY) return uqc_outputs(r, s, dir, err, errlen);
     if (s->kind == SB_STUDY_OPTIMIZE && !sb_optimizer_final(s->opt))
         sb_optimizer_finish(s->opt, 0, NULL, 0); /* the best so far, no re-evaluation */
     if (s->kind == SB_STUDY_PARETO)

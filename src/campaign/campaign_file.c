@@ -62,7 +62,7 @@ typedef struct study_row {
     int points;          /* pareto: bounds; lhs: points (0: not given) */
     int sampling;        /* parameter: 0 grid, 1 lhs */
 } study_row;
-static const char *const study_kinds[] = {"optimize", "parameter", "pareto", NULL};
+static const char *const study_kinds[] = {"optimize", "parameter", "pareto", "uncertainty", NULL};
 static const char *const samplings[] = {"grid", "lhs", NULL};
 
 #define ROW_NAME                                                                                   \
@@ -193,11 +193,9 @@ static int parse_parameter(sb_ynode item, const char *ctx, study *s, char *err, 
 
 /* name (a folder name, unique) and objective (a file that exists, loaded) of study idx, as
  * the table read them into row. */
-static int check_name_objective(const sb_campaign *c, const char *dir, sb_ynode item,
-                                const study_row *row, size_t idx, study *s, char *err,
-                                size_t errlen)
+static int check_name(const sb_campaign *c, sb_ynode item, size_t idx, study *s, char *err,
+                      size_t errlen)
 {
-    snprintf(s->name, sizeof s->name, "%s", row->name);
     sb_ynode nn = sb_ymap_get(item, "name");
     if (!sb_safe_name(s->name))
         return sb_yerr(nn, "name", err, errlen, "'%s' is not a folder name (allowed: %s)", s->name,
@@ -206,6 +204,16 @@ static int check_name_objective(const sb_campaign *c, const char *dir, sb_ynode 
         if (!strcmp(c->studies[j].name, s->name))
             return sb_yerr(nn, "name", err, errlen,
                            "study '%s' is listed twice (allowed: unique names)", s->name);
+    return SB_OK;
+}
+
+static int check_name_objective(const sb_campaign *c, const char *dir, sb_ynode item,
+                                const study_row *row, size_t idx, study *s, char *err,
+                                size_t errlen)
+{
+    snprintf(s->name, sizeof s->name, "%s", row->name);
+    int st = check_name(c, item, idx, s, err, errlen);
+    if (st) return st;
     sb_ynode on = sb_ymap_get(item, "objective");
     if (join_rel(s->obj_path, sizeof s->obj_path, dir, row->objective))
         return sb_yerr(on, "objective", err, errlen, "path too long");
@@ -227,11 +235,18 @@ static int parse_study(const sb_campaign *c, const char *dir, sb_ynode item, siz
                        "expected a study (a mapping with name, kind, objective)");
     int kind = -1;
     if (!sb_ynode_present(sb_ymap_get(item, "kind")))
-        return sb_yerr(item, ctx, err, errlen,
-                       "kind: missing required field (allowed: optimize, parameter, pareto)");
+        return sb_yerr(
+            item, ctx, err, errlen,
+            "kind: missing required field (allowed: optimize, parameter, pareto, uncertainty)");
     int st = sb_yget_enum_opt(item, "kind", ctx, study_kinds, &kind, err, errlen);
     if (st) return st;
     s->kind = (sb_study_kind)kind;
+    if (kind == SB_STUDY_UNCERTAINTY) {
+        study_init(s);
+        st = sb_yget_string(item, "name", ctx, s->name, sizeof s->name, err, errlen);
+        if (!st) st = check_name(c, item, idx, s, err, errlen);
+        return st ? st : uqc_parse(item, dir, s, err, errlen);
+    }
     const sb_keytable *t = &optimize_table;
     if (kind == SB_STUDY_PARETO) t = &pareto_table;
     if (kind == SB_STUDY_PARAMETER) {

@@ -18,6 +18,7 @@
 #include <stdio.h>
 
 #include "core/fsutil.h"
+#include "core/yamlutil.h"
 #include "core/util.h"
 #include "sabot/campaign.h"
 #include "sabot/optimizer.h"
@@ -106,6 +107,8 @@ typedef struct front_pt {
     double f;       /* the objective file's weighted objective at the point (NAN: none) */
 } front_pt;
 
+struct uqc; /* an uncertainty study (uq_campaign.c) */
+
 typedef struct study {
     char name[SB_NAME_MAX];
     sb_study_kind kind;
@@ -163,6 +166,7 @@ typedef struct study {
     const char **dg_names; /* res.at_bound_vars, at_bound_sides, active_constraints,
                               active_kinds (one block) */
     double *sens_obj;      /* d objective / d variable at the best point (res) */
+    struct uqc *uq;        /* kind uncertainty: its file, sample and rows (obj is NULL) */
 } study;
 
 struct sb_campaign {
@@ -348,6 +352,18 @@ int write_sensitivity(const study *s, const char *dir, char *err, size_t errlen)
 const char *study_status(const study *s);
 /* history.csv ids: the baseline is row 0, the evaluations count from 1. */
 #define HISTORY_FIRST_ID 1
+
+/* uq_campaign.c: a study of kind uncertainty. parse: its keys (uncertainty, design, samples)
+ * after the name; prepare: the sample and an empty table, s->npts tasks of rows; task k: its
+ * rows; outputs: sb_uq_write_outputs into dir and the result (UQC_NMETRICS metrics). */
+#define UQC_NMETRICS 3
+int uqc_parse(sb_ynode item, const char *dir, study *s, char *err, size_t errlen);
+void uqc_free(study *s);
+uint64_t uqc_hash(const study *s, uint64_t h);
+int uqc_prepare(crun *r, study *s, char *err, size_t errlen);
+int uqc_task(study *s, int k, char *err, size_t errlen);
+int uqc_outputs(crun *r, study *s, const char *dir, char *err, size_t errlen);
+const char *const *uqc_metric_names(void);
 
 /* summary.c: builds summary.json from the results and the records, publishes s->res (with
  * its text) and writes DIR/summary.json. */

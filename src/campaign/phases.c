@@ -64,6 +64,7 @@ static void log_start(crun *r, const study *s)
 
 static int phase1(crun *r, study *s, tlist *l)
 {
+    if (s->kind == SB_STUDY_UNCERTAINTY) return add_points(l, s);
     log_start(r, s);
     int st = add(l, (task){.s = s, .kind = T_BASELINE});
     if (st) return st;
@@ -136,7 +137,7 @@ int phase_tasks(crun *r, int phase, task **tasks, size_t *nt, char *err, size_t 
             st = phase1(r, s, &l);
             continue;
         }
-        if (s->failed || s->interrupted) continue;
+        if (s->failed || s->interrupted || s->kind == SB_STUDY_UNCERTAINTY) continue;
         if (phase == 2) st = phase2(r, s, &l, err, errlen);
         if (phase == 3) st = phase3(r, s, &l, err, errlen);
         if (phase == 4) st = phase4(s, &l, err, errlen);

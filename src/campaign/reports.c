@@ -95,8 +95,8 @@ static int columns_of(const sb_campaign *c, columns *cols)
 {
     size_t cv = 0, cm = 0;
     for (size_t i = 0; i < c->n; i++) {
-        cv += sb_objective_nvars(c->studies[i].obj);
-        cm += sb_objective_nmetrics(c->studies[i].obj);
+        if (c->studies[i].obj) cv += sb_objective_nvars(c->studies[i].obj);
+        cm += c->studies[i].obj ? sb_objective_nmetrics(c->studies[i].obj) : UQC_NMETRICS;
     }
     cols->vars = calloc(cv + 1, sizeof *cols->vars);
     cols->metrics = calloc(cm + 1, sizeof *cols->metrics);
@@ -104,6 +104,11 @@ static int columns_of(const sb_campaign *c, columns *cols)
     if (!cols->vars || !cols->metrics) return SB_ERR_NOMEM;
     for (size_t i = 0; i < c->n; i++) {
         const sb_objective *o = c->studies[i].obj;
+        if (!o) { /* an uncertainty study */
+            for (size_t k = 0; k < UQC_NMETRICS; k++)
+                add_unique(cols->metrics, &cols->nm, uqc_metric_names()[k]);
+            continue;
+        }
         for (size_t k = 0; k < sb_objective_nvars(o); k++)
             add_unique(cols->vars, &cols->nv, sb_objective_var_key(o, k));
         for (size_t k = 0; k < sb_objective_nmetrics(o); k++)
@@ -292,7 +297,7 @@ static int md_column(const columns *cols, size_t i, int per_case)
 /* 1 when the study records metrics per case (its objective has several). */
 static int has_cases(const study *s)
 {
-    return sb_objective_ncases(s->obj) > 1;
+    return s->obj && sb_objective_ncases(s->obj) > 1;
 }
 
 /* One Markdown table: every study with the variables, coefficients and the main metrics, or

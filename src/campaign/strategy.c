@@ -23,7 +23,8 @@
 
 int study_uses_sample(const study *s)
 {
-    return s->kind != SB_STUDY_PARAMETER && s->strategy == SB_STRATEGY_SAMPLE_POLISH;
+    return s->kind != SB_STUDY_PARAMETER && s->kind != SB_STUDY_UNCERTAINTY &&
+           s->strategy == SB_STRATEGY_SAMPLE_POLISH;
 }
 
 /* The smallest squared distance between two of the n points of u (dim each). */

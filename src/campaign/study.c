@@ -42,6 +42,7 @@ void study_clear(study *s)
 static size_t study_budget(const study *s)
 {
     if (s->kind == SB_STUDY_PARAMETER) return s->npts;
+    if (s->kind == SB_STUDY_UNCERTAINTY) return 0;
     if (s->kind != SB_STUDY_OPTIMIZE || !s->obj) return 0;
     const sb_method *m = sb_objective_method(s->obj);
     int maxeval = s->maxeval > 0 ? s->maxeval : m->maxeval;
@@ -159,6 +160,7 @@ sb_optimizer *study_optimizer(crun *r, study *s, int extra, eval_ctx *ctx, sb_ev
 int study_prepare(crun *r, study *s, char *err, size_t errlen)
 {
     study_clear(s);
+    if (s->kind == SB_STUDY_UNCERTAINTY) return uqc_prepare(r, s, err, errlen);
     const sb_method *m = sb_objective_method(s->obj);
     s->strategy = m->strategy;
     s->polish = s->starts > 0 ? s->starts : m->polish;
@@ -214,6 +216,10 @@ void study_run_task(crun *r, task *t)
     case T_POINT: {
         if (r->o->stop && atomic_load(r->o->stop)) {
             st = SB_ERR_INTERRUPTED;
+            break;
+        }
+        if (s->kind == SB_STUDY_UNCERTAINTY) {
+            st = uqc_task(s, t->k, t->err, sizeof t->err);
             break;
         }
         size_t nx = study_uses_sample(s) ? sb_objective_nvars(s->obj) : s->npv;

@@ -22,22 +22,6 @@ static double *column(const sb_uq_study *st, int col, size_t n)
     return v;
 }
 
-/* Fraction of the successful statistics rows where output name is > 0. */
-static double probability_positive(const sb_uq_study *st, const char *name, size_t *nok)
-{
-    int col = sb_uq_table_column(&st->table, name);
-    size_t ok = 0, pos = 0;
-    for (size_t r = 0; r < st->n && col >= 0; r++) {
-        size_t row = sb_uq_study_row(st, r);
-        if (st->table.status[row] != SB_OK) continue;
-        ok++;
-        double v = st->table.values[row * st->table.nout + (size_t)col];
-        if (v > 0.0) pos++;
-    }
-    if (nok) *nok = ok;
-    return ok ? (double)pos / (double)ok : NAN;
-}
-
 static size_t failed_rows(const sb_uq_study *st)
 {
     size_t k = 0;
@@ -234,17 +218,18 @@ static json_t *stats_json(const sb_uq_study *st)
 static json_t *probabilities_json(const sb_uq_study *st)
 {
     json_t *o = json_object();
-    json_object_set_new(o, "contact_any_petal",
-                        robust_json_number(probability_positive(st, "sabot_contact_time_s", NULL)));
+    json_object_set_new(
+        o, "contact_any_petal",
+        robust_json_number(sb_uq_study_probability(st, "sabot_contact_time_s", NULL)));
     for (int p = 0; p < st->npetals; p++) {
         char name[64], key[64];
         snprintf(name, sizeof name, "petal%d.contact_time_s", p + 1);
         snprintf(key, sizeof key, "contact_petal%d", p + 1);
-        json_object_set_new(o, key, robust_json_number(probability_positive(st, name, NULL)));
+        json_object_set_new(o, key, robust_json_number(sb_uq_study_probability(st, name, NULL)));
     }
     json_object_set_new(
         o, "separation_all_petals",
-        robust_json_number(probability_positive(st, "sabot_separation_distance_m", NULL)));
+        robust_json_number(sb_uq_study_probability(st, "sabot_separation_distance_m", NULL)));
     return o;
 }
 
@@ -354,7 +339,7 @@ void sb_uq_print_summary(const sb_uq_study *st, FILE *f)
                 x.p95);
     }
     size_t ok = 0;
-    double pc = probability_positive(st, "sabot_contact_time_s", &ok);
+    double pc = sb_uq_study_probability(st, "sabot_contact_time_s", &ok);
     fprintf(f, "probability of contact (any petal) %.4f over %zu samples\n", pc, ok);
     if (!st->saltelli) return;
     for (size_t o = 0; o < s->noutputs; o++) {

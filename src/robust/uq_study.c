@@ -66,14 +66,38 @@ static int sensitivity(const sb_uq_spec *s, sb_uq_study *st, char *err, size_t e
     return rc == SB_OK ? SB_OK : sb_fail(err, errlen, rc, "out of memory");
 }
 
-int sb_uq_study_run(const sb_uq_spec *s, long n, int jobs,
-                    void (*progress)(size_t done, size_t total, void *ud), void *ud,
-                    sb_uq_study *st, char *err, size_t errlen)
+/* The table of nrows rows before any evaluation: every value NAN, every row failed
+ * ("not evaluated") until sb_uq_study_eval_rows fills it. */
+static int table_alloc(sb_uq_table *t, int npetals, size_t nrows)
+{
+    t->names = sb_discard_metric_names(npetals);
+    size_t k = 0;
+    while (t->names && t->names[k])
+        k++;
+    t->nout = k;
+    t->nrows = nrows;
+    t->values = malloc((nrows ? nrows : 1) * (k ? k : 1) * sizeof *t->values);
+    t->status = malloc((nrows ? nrows : 1) * sizeof *t->status);
+    t->message = calloc(nrows ? nrows : 1, sizeof *t->message);
+    if (!t->names || !t->values || !t->status || !t->message) return SB_ERR_NOMEM;
+    for (size_t i = 0; i < nrows * k; i++)
+        t->values[i] = NAN;
+    for (size_t r = 0; r < nrows; r++)
+        t->status[r] = SB_ERR_INTERRUPTED;
+    return SB_OK;
+}
+
+size_t sb_uq_study_nrows(const sb_uq_study *st)
+{
+    return st->saltelli ? st->n * (st->dims + 2) : st->n;
+}
+
+int sb_uq_study_begin(const sb_uq_spec *s, long n, sb_uq_study *st, char *err, size_t errlen)
 {
     memset(st, 0, sizeof *st);
-    double t0 = sb_clock_now();
+    st->wall_time = sb_clock_now(); /* the start, until sb_uq_study_end */
     st->spec = s;
-    st->jobs = jobs;
+    st->jobs = 1;
     st->n = (size_t)(n > 0 ? n : s->samples);
     st->saltelli = s->sensitivity;
     sb_discard *nominal = malloc(sizeof *nominal);
@@ -84,10 +108,78 @@ int sb_uq_study_run(const sb_uq_spec *s, long n, int jobs,
     if (rc != SB_OK) return rc;
     st->dims = sb_uq_dims(s, st->npetals);
     rc = study_points(s, st, err, errlen);
-    size_t nrows = st->saltelli ? st->n * (st->dims + 2) : st->n;
-    if (rc == SB_OK)
-        rc = sb_uq_evaluate(s, NULL, st->u, nrows, jobs, progress, ud, &st->table, err, errlen);
-    if (rc == SB_OK && st->saltelli) rc = sensitivity(s, st, err, errlen);
-    st->wall_time = sb_clock_now() - t0;
+    if (rc == SB_OK && table_alloc(&st->table, st->npetals, sb_uq_study_nrows(st)) != SB_OK)
+        rc = sb_fail(err, errlen, SB_ERR_NOMEM, "out of memory");
     return rc;
+}
+
+int sb_uq_study_eval_rows(sb_uq_study *st, size_t r0, size_t r1, char *err, size_t errlen)
+{
+    sb_uq_table sub;
+    memset(&sub, 0, sizeof sub);
+    int rc = sb_uq_evaluate(st->spec, NULL, st->u + r0 * st->dims, r1 - r0, 1, NULL, NULL, &sub,
+                            err, errlen);
+    sb_uq_table *t = &st->table;
+    if (rc == SB_OK && sub.nout != t->nout)
+        rc = sb_fail(err, errlen, SB_ERR_INPUT, "the table's columns changed");
+    for (size_t r = 0; rc == SB_OK && r < r1 - r0; r++) {
+        memcpy(t->values + (r0 + r) * t->nout, sub.values + r * t->nout,
+               t->nout * sizeof *t->values);
+        t->status[r0 + r] = sub.status[r];
+        t->message[r0 + r] = sub.message[r];
+        sub.message[r] = NULL;
+    }
+    sb_uq_table_free(&sub);
+    return rc;
+}
+
+int sb_uq_study_end(sb_uq_study *st, char *err, size_t errlen)
+{
+    int rc = st->saltelli ? sensitivity(st->spec, st, err, errlen) : SB_OK;
+    st->wall_time = sb_clock_now() - st->wall_time;
+    return rc;
+}
+
+int sb_uq_study_run(const sb_uq_spec *s, long n, int jobs,
+                    void (*progress)(size_t done, size_t total, void *ud), void *ud,
+                    sb_uq_study *st, char *err, size_t errlen)
+{
+    int rc = sb_uq_study_begin(s, n, st, err, errlen);
+    st->jobs = jobs;
+    if (rc == SB_OK) {
+        sb_uq_table_free(&st->table);
+        rc = sb_uq_evaluate(s, NULL, st->u, sb_uq_study_nrows(st), jobs, progress, ud, &st->table,
+                            err, errlen);
+    }
+    if (rc == SB_OK) rc = sb_uq_study_end(st, err, errlen);
+    return rc;
+}
+
+double sb_uq_study_probability(const sb_uq_study *st, const char *name, size_t *nok)
+{
+    int col = sb_uq_table_column(&st->table, name);
+    size_t ok = 0, pos = 0;
+    for (size_t r = 0; r < st->n && col >= 0; r++) {
+        size_t row = sb_uq_study_row(st, r);
+        if (st->table.status[row] != SB_OK) continue;
+        ok++;
+        double v = st->table.values[row * st->table.nout + (size_t)col];
+        if (v > 0.0) pos++;
+    }
+    if (nok) *nok = ok;
+    return ok ? (double)pos / (double)ok : NAN;
+}
+
+int sb_uq_study_stats(const sb_uq_study *st, const char *name, sb_stats *out)
+{
+    memset(out, 0, sizeof *out);
+    int col = sb_uq_table_column(&st->table, name);
+    if (col < 0) return SB_ERR_INPUT;
+    double *v = malloc((st->n ? st->n : 1) * sizeof *v);
+    if (!v) return SB_ERR_NOMEM;
+    for (size_t r = 0; r < st->n; r++)
+        v[r] = st->table.values[sb_uq_study_row(st, r) * st->table.nout + (size_t)col];
+    sb_stats_compute(v, st->n, 1, out);
+    free(v);
+    return SB_OK;
 }

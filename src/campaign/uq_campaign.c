@@ -1,0 +1,211 @@
+/* uq_campaign.c: a campaign study of kind uncertainty (docs/robust.md): an uncertainty file
+ * (optionally on another design, with another sample size) evaluated as sabot uncertainty
+ * evaluates it, its rows split into tasks for the campaign's pool (a row's result depends only
+ * on its index, so the tables are the same whatever --jobs is), its outputs written by
+ * sb_uq_write_outputs into the study's folder, and a result (the mean and 95th percentile of
+ * the dart's lateral impulse, the probability of contact) for campaign.csv. The rows are not
+ * journalled: a resumed campaign computes them again.
+ * Depends on campaign_impl.h, robust.h, yamlutil.h, fsutil.h. */
+#include "campaign/campaign_impl.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "core/yamlutil.h"
+#include "sabot/robust.h"
+
+#define UQ_CHUNK 4 /* rows per task */
+#define UQ_IMPULSE "dart_impulse_Ns"
+#define UQ_CONTACT "sabot_contact_time_s"
+
+struct uqc {
+    sb_uq_spec spec; /* the file's, its design replaced by the study's design: */
+    long samples;    /* the study's sample size (0: the file's) */
+    char *text;      /* the uncertainty file's and the design file's text (fingerprint) */
+    sb_uq_study st;
+    int begun;
+    double metric[UQC_NMETRICS];
+    int not_reached[UQC_NMETRICS];
+};
+
+static const char *const metric_names[UQC_NMETRICS] = {
+    "dart_impulse_mean_Ns", "dart_impulse_p95_Ns", "contact_probability"};
+
+const char *const *uqc_metric_names(void)
+{
+    return metric_names;
+}
+
+static int join_rel(char *buf, size_t len, const char *dir, const char *rel)
+{
+    int w = rel[0] == '/' ? snprintf(buf, len, "%s", rel) : snprintf(buf, len, "%s/%s", dir, rel);
+    return w >= 0 && (size_t)w < len ? SB_OK : SB_ERR_INPUT;
+}
+
+/* The texts of the files the study reads, one after the other (the fingerprint's input). */
+static char *files_text(const char *a, const char *b, char *err, size_t errlen)
+{
+    char *ta = sb_read_text(a, err, errlen), *tb = ta ? sb_read_text(b, err, errlen) : NULL;
+    size_t na = ta ? strlen(ta) : 0, nb = tb ? strlen(tb) : 0;
+    char *t = ta && tb ? malloc(na + nb + 2) : NULL;
+    if (t) snprintf(t, na + nb + 2, "%s\n%s", ta, tb);
+    free(ta);
+    free(tb);
+    return t;
+}
+
+static const char *const keys[] = {"name",    "kind",        "uncertainty", "design",
+                                   "samples", "sensitivity", NULL};
+
+static int parse_files(sb_ynode item, const char *dir, struct uqc *u, char *err, size_t errlen)
+{
+    char rel[SB_PATH_MAX], path[SB_PATH_MAX], e2[1024];
+    int st = sb_yget_string(item, "uncertainty", "uncertainty", rel, sizeof rel, err, errlen);
+    if (st) return st;
+    sb_ynode un = sb_ymap_get(item, "uncertainty");
+    if (join_rel(path, sizeof path, dir, rel) || !sb_path_exists(path))
+        return sb_yerr(un, "uncertainty", err, errlen,
+                       "cannot read '%s' (allowed: an uncertainty file path relative to the "
+                       "campaign file's folder)",
+                       rel);
+    if (sb_uq_spec_load(path, &u->spec, e2, sizeof e2))
+        return sb_yerr(un, "uncertainty", err, errlen, "%s", e2);
+    sb_ynode dn = sb_ymap_get(item, "design");
+    if (sb_ynode_present(dn)) {
+        st = sb_yget_string(item, "design", "design", rel, sizeof rel, err, errlen);
+        if (st) return st;
+        if (join_rel(u->spec.design_path, sizeof u->spec.design_path, dir, rel) ||
+            !sb_path_exists(u->spec.design_path))
+            return sb_yerr(dn, "design", err, errlen,
+                           "cannot read '%s' (allowed: a design file path relative to the "
+                           "campaign file's folder)",
+                           rel);
+        if (sb_design_load(u->spec.design_path, &u->spec.design, e2, sizeof e2))
+            return sb_yerr(dn, "design", err, errlen, "%s", e2);
+    }
+    u->text = files_text(path, u->spec.design_path, err, errlen);
+    return u->text ? SB_OK : SB_ERR_INPUT;
+}
+
+int uqc_parse(sb_ynode item, const char *dir, study *s, char *err, size_t errlen)
+{
+    int st = sb_ymap_check_keys(item, keys, s->name, err, errlen);
+    if (st) return st;
+    struct uqc *u = calloc(1, sizeof *u);
+    if (!u) return sb_fail(err, errlen, SB_ERR_NOMEM, "out of memory");
+    s->uq = u;
+    st = parse_files(item, dir, u, err, errlen);
+    sb_ynode nn = sb_ymap_get(item, "samples");
+    if (!st && sb_ynode_present(nn))
+        st = sb_ynode_integer(nn, "samples", 2, 1000000, &u->samples, err, errlen);
+    int sens = u->spec.sensitivity;
+    if (!st) st = sb_yget_bool_opt(item, "sensitivity", "sensitivity", &sens, err, errlen);
+    u->spec.sensitivity = sens;
+    if (!st) snprintf(s->obj_path, sizeof s->obj_path, "%s", u->spec.source);
+    return st;
+}
+
+void uqc_free(study *s)
+{
+    if (!s->uq) return;
+    sb_uq_study_free(&s->uq->st);
+    free(s->uq->text);
+    free(s->uq);
+    s->uq = NULL;
+}
+
+uint64_t uqc_hash(const study *s, uint64_t h)
+{
+    char n[32];
+    snprintf(n, sizeof n, "%ld %d", s->uq->samples, s->uq->spec.sensitivity);
+    return sb_hash_sep(sb_hash(sb_hash_sep(sb_hash(h, s->uq->text)), n));
+}
+
+int uqc_prepare(crun *r, study *s, char *err, size_t errlen)
+{
+    struct uqc *u = s->uq;
+    sb_uq_study_free(&u->st);
+    u->begun = 0;
+    int st = sb_uq_study_begin(&u->spec, u->samples, &u->st, err, errlen);
+    if (st) return st;
+    u->begun = 1;
+    size_t rows = sb_uq_study_nrows(&u->st);
+    s->npts = (rows + UQ_CHUNK - 1) / UQ_CHUNK;
+    camp_log(r, "%s: uncertainty of %s on %s: %zu discards (%zu samples%s) in %zu tasks", s->name,
+             u->spec.source, u->spec.design_path, rows, u->st.n,
+             u->st.saltelli ? ", Saltelli design" : "", s->npts);
+    return SB_OK;
+}
+
+int uqc_task(study *s, int k, char *err, size_t errlen)
+{
+    size_t rows = sb_uq_study_nrows(&s->uq->st), r0 = (size_t)k * UQ_CHUNK;
+    size_t r1 = r0 + UQ_CHUNK < rows ? r0 + UQ_CHUNK : rows;
+    int st = sb_uq_study_eval_rows(&s->uq->st, r0, r1, err, errlen);
+    atomic_fetch_add(&s->nevals, r1 - r0);
+    return st;
+}
+
+/* campaign.csv's result: the three statistics as the study's metrics. */
+static void fill_result(crun *r, study *s)
+{
+    struct uqc *u = s->uq;
+    sb_stats im;
+    sb_uq_study_stats(&u->st, UQ_IMPULSE, &im);
+    u->metric[0] = im.n ? im.mean : NAN;
+    u->metric[1] = im.n ? im.p95 : NAN;
+    u->metric[2] = sb_uq_study_probability(&u->st, UQ_CONTACT, NULL);
+    sb_study_result *res = &s->res;
+    memset(res, 0, sizeof *res);
+    res->study = s->name;
+    res->kind = s->kind;
+    res->objective_file = s->obj_path;
+    res->base_design = u->spec.design_path;
+    res->algorithm = u->spec.sampling == SB_SAMPLING_SOBOL ? "sobol" : "latin-hypercube";
+    res->strategy = res->algorithm;
+    res->baseline_objective = NAN;
+    res->objective = u->metric[0];
+    res->has_best = 1;
+    res->feasible = 1;
+    res->max_constraint_violation = NAN;
+    res->nmetrics = UQC_NMETRICS;
+    res->metric_names = metric_names;
+    res->metrics = u->metric;
+    res->metric_not_reached = u->not_reached;
+    res->evaluations = u->st.table.nrows;
+    for (size_t i = 0; i < u->st.table.nrows; i++)
+        res->failures += u->st.table.status[i] != SB_OK;
+    res->front_points = -1;
+    res->wall_time_s = u->st.wall_time;
+    res->elapsed_s = s->t_end > r->t0 ? s->t_end - r->t0 : 0;
+    res->interrupted = s->interrupted;
+    res->failed = s->failed;
+    res->error = s->failed ? s->message : "";
+    res->coeffs[0] = res->coeffs[1] = res->coeffs[2] = NAN;
+    res->status = study_status(s);
+    res->nlopt_explained = res->best_from = "";
+}
+
+int uqc_outputs(crun *r, study *s, const char *dir, char *err, size_t errlen)
+{
+    struct uqc *u = s->uq;
+    if (!u->begun || s->failed || s->interrupted) return SB_OK;
+    int st = sb_uq_study_end(&u->st, err, errlen);
+    if (!st) st = sb_mkdir_p(dir, err, errlen);
+    if (!st) st = sb_uq_write_outputs(&u->st, dir, 1, err, errlen);
+    if (st) return st;
+    fill_result(r, s);
+    char path[SB_PATH_MAX + 16];
+    sb_path_join(path, sizeof path, dir, "summary.json");
+    free(s->summary_text);
+    s->summary_text = sb_read_text(path, err, errlen);
+    if (!s->summary_text) return SB_ERR_IO;
+    size_t n = strlen(s->summary_text);
+    if (n && s->summary_text[n - 1] == '\n') s->summary_text[n - 1] = '\0';
+    s->res.summary_json = s->summary_text;
+    s->has_res = 1;
+    camp_log(r, "%s: lateral impulse mean %.4g N s, p95 %.4g N s; probability of contact %.3f",
+             s->name, u->metric[0], u->metric[1], u->metric[2]);
+    return SB_OK;
+}
