@@ -23,3 +23,8 @@ studies:
     design: ../designs/lift.yaml
     samples: 64
     sensitivity: false           # statistics only (the file asks for the indices)
+  # robust optimisation (objectives/lift-robust.yaml): the lift petal's scoop position and
+  # angle for the least mean + 2 sd of the lateral impulse, on 8 common Sobol points
+  - name: lift-robust
+    kind: optimize
+    objective: lift-robust.yaml

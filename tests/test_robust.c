@@ -20,6 +20,8 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "sabot/objective.h"
+#include "sabot/optimizer.h"
 #include "sabot/robust.h"
 #include "kernel_testutil.h"
 
@@ -483,6 +485,74 @@ static void files_locate_their_mistakes(void **state)
     assert_true(c.dart.mass == 0.2);
 }
 
+/* The objective of a robust objective file at petal mass m (kg); the file's uncertainty is the
+ * shared petal mass, uniform +-1 g about the candidate's own, so the robust term is known in
+ * closed form: petal 1's mass has mean m and sd 1 g / sqrt(3). */
+static double robust_objective_at(const char *statistic, double m)
+{
+    char uq[400], text[2048], err[1024];
+    const char *src = getenv("SABOT_SOURCE_DIR");
+    snprintf(uq, sizeof uq, "%s/robust-mass.yaml", tmpdir);
+    snprintf(text, sizeof text,
+             "design: %s/designs/lift.yaml\n"
+             "discard: {output_interval_mm: 2}\n"
+             "shared: {run.until_downrange_m: 0.3}\n"
+             "inputs:\n"
+             "  - {key: mass.petal_mass_kg, distribution: uniform, half_width: 0.001}\n"
+             "sampling: {method: sobol, samples: 8, seed: 3}\n",
+             src ? src : ".");
+    write_file(uq, text);
+    snprintf(text, sizeof text,
+             "base_design: %s/designs/lift.yaml\n"
+             "variables:\n"
+             "  mass.petal_mass_kg: {lower: 0.010, upper: 0.018, initial: 0.0136}\n"
+             "objective:\n"
+             "  contact_time_s: {weight: 0, scale: 1.0e-3}\n"
+             "penalties: {infeasible: 100, kernel_failure: 100}\n"
+             "constraints: {petals_per_sabot: 3}\n"
+             "robust: {uncertainty: robust-mass.yaml, samples: 16, metric: petal1.mass_kg,\n"
+             "         statistic: %s, k: 2, scale: 0.001}\n"
+             "method: {algorithm: LN_COBYLA, maxeval: 10}\n",
+             src ? src : ".", statistic);
+    sb_objective *o = NULL;
+    int st =
+        sb_objective_load_string(text, "robust-mass-objective.yaml", tmpdir, &o, err, sizeof err);
+    if (st) print_error("%s\n", err);
+    assert_int_equal(st, SB_OK);
+    size_t nm = sb_objective_nmetrics(o), nc = sb_objective_ncons(o);
+    double x[1] = {m}, *metrics = calloc(nm, sizeof *metrics),
+           *margins = calloc(nc ? nc : 1, sizeof *margins);
+    int *reached = calloc(nm, sizeof *reached);
+    sb_eval ev = {.x = x, .metrics = metrics, .reached = reached, .margins = margins};
+    assert_int_equal(sb_objective_evaluate(&ev, o), SB_OK);
+    if (ev.status != SB_EVAL_OK) print_error("%s\n", ev.reason);
+    assert_int_equal(ev.status, SB_EVAL_OK);
+    free(metrics);
+    free(margins);
+    free(reached);
+    sb_objective_free(o);
+    return ev.objective;
+}
+
+/* mean + 2 sd of a uniform +-1 g about m, in g: m + 2 / sqrt(3) (16 Sobol points: the sample
+ * mean is within 0.1 % of m, the sample sd within 2 % of 1/sqrt(3) g); the mean alone is m; the
+ * same point twice gives the same value to the bit (common random numbers). */
+static void robust_objective_has_its_closed_form(void **state)
+{
+    (void)state;
+    double m = 0.0125, g = 1e3 * m;
+    double f = robust_objective_at("mean_plus_k_sigma", m);
+    double want = g + 2.0 / sqrt(3.0);
+    assert_true(fabs(f - want) < 0.02 * 2.0 / sqrt(3.0));
+    double fm = robust_objective_at("mean", m);
+    assert_true(fabs(fm - g) < 1e-3 * g);
+    double f2 = robust_objective_at("mean_plus_k_sigma", m);
+    assert_memory_equal(&f, &f2, sizeof f);
+    /* another design on the same points: the term moves by the mass difference exactly */
+    double f3 = robust_objective_at("mean_plus_k_sigma", m + 0.001);
+    assert_true(fabs((f3 - f) - 1.0) < 1e-9);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -498,6 +568,7 @@ int main(void)
         cmocka_unit_test(saltelli_estimators_recover_the_ishigami_indices),
         cmocka_unit_test(study_is_the_same_on_any_jobs),
         cmocka_unit_test(files_locate_their_mistakes),
+        cmocka_unit_test(robust_objective_has_its_closed_form),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
 }

@@ -264,8 +264,14 @@ int sb_objective_evaluate(sb_eval *ev, void *user_data)
         ev->objective = o->pen_failure;
         return SB_OK;
     }
+    double term = 0, stat = 0;
+    if (o->robust && obj_robust_value(o, &d, &term, &stat, ev->reason, sizeof ev->reason)) {
+        ev->status = SB_EVAL_FAILURE;
+        ev->objective = o->pen_failure;
+        return SB_OK;
+    }
     ev->status = SB_EVAL_OK;
-    ev->objective = f;
+    ev->objective = f + term;
     return SB_OK;
 }
 

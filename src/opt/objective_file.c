@@ -122,7 +122,7 @@ static const sb_key root_keys[] = {
 };
 static const char *const root_sections[] = {
     "fixed",  "variables", "objective", "penalties", "constraints", "response_constraints",
-    "method", "pareto",    "evaluate",  NULL};
+    "method", "pareto",    "evaluate",  "robust",    NULL};
 static const sb_keytable root_table = {root_keys, SB_NKEYS(root_keys), root_sections};
 
 static int parse_variables(sb_objective *o, sb_ynode root, char *err, size_t errlen)
@@ -227,9 +227,10 @@ static int parse_objective_terms(sb_objective *o, sb_ynode root, char *err, size
                            "metric's units, e.g. a distance beyond run.until_downrange_m)");
         if (t->weight != 0) any_weight = 1;
     }
-    if (!any_weight)
+    if (!any_weight && !sb_ynode_present(sb_ymap_get(root, "robust")))
         return sb_yerr(obj, "objective", err, errlen,
-                       "every weight is 0 (allowed: at least one non-zero weight)");
+                       "every weight is 0 (allowed: at least one non-zero weight, or a robust "
+                       "term)");
     o->nterms = n;
     return SB_OK;
 }
@@ -365,6 +366,7 @@ static int parse(sb_objective *o, sb_yaml_doc *doc, char *err, size_t errlen)
     if (!st) st = parse_constraints(o, root, err, errlen);
     if (!st) st = obj_parse_responses(o, root, err, errlen);
     if (!st) st = obj_parse_method(o, root, err, errlen);
+    if (!st) st = obj_parse_robust(o, root, err, errlen);
     return st;
 }
 
@@ -424,5 +426,6 @@ void sb_objective_free(sb_objective *obj)
     free(obj->base_text);
     free(obj->mnames);
     free(obj->mnames_buf);
+    obj_robust_free(obj);
     free(obj);
 }

@@ -100,7 +100,8 @@ struct sb_objective {
     sb_metric_runner runner;
     void *runner_ud;
     char *text, *base_text;
-    int obj_line, obj_col; /* the objective section, for messages */
+    int obj_line, obj_col;     /* the objective section, for messages */
+    struct obj_robust *robust; /* the robust term (objective_robust.c); NULL: none */
 };
 
 /* objective_file.c: registers a constraint (SB_ERR_INPUT when the table is full). */
@@ -118,5 +119,13 @@ int obj_parse_responses(sb_objective *o, sb_ynode root, char *err, size_t errlen
 int obj_parse_method(sb_objective *o, sb_ynode root, char *err, size_t errlen);
 /* Sets case c's settings on d (the design at a point). */
 int obj_apply_case(const sb_objective *o, size_t c, sb_design *d, char *err, size_t errlen);
+
+/* objective_robust.c: the robust section (after the terms; NULL o->robust when absent), its
+ * term at design d (weight * statistic / scale; *stat: the statistic, in the metric's unit; a
+ * failed or incomplete sample fails the evaluation with the reason), and its release. */
+int obj_parse_robust(sb_objective *o, sb_ynode root, char *err, size_t errlen);
+int obj_robust_value(const sb_objective *o, const sb_design *d, double *term, double *stat,
+                     char *why, size_t whylen);
+void obj_robust_free(sb_objective *o);
 
 #endif
