@@ -57,8 +57,9 @@ int sb_gas_oblique_shock_static(double M1, double theta, double gamma, sb_obliqu
  * atan2 for theta_max and one for beta_at_max, which may be NULL (then not computed). */
 int sb_gas_theta_max(double M1, double gamma, double *theta_max, double *beta_at_max);
 /* tan theta_max(M1), M1 >= 1, from the same closed form with no transcendental call (square
- * roots): for tests theta <= theta_max by tangents. No message. */
-int sb_gas_tan_theta_max(double M1, double gamma, double *tan_theta_max);
+ * roots): for tests theta <= theta_max by tangents; and tan beta_max (may be NULL). No
+ * message. */
+int sb_gas_tan_theta_max(double M1, double gamma, double *tan_theta_max, double *tan_beta_max);
 /* A deflection prepared for many oblique shocks through it (a reflection train turns the flow
  * by the same angle at every shock): the angle, its sine, cosine and tangent. */
 typedef struct sb_gas_turn {

@@ -297,7 +297,7 @@ void sb_aero_classify(const sb_aero_ctx *c, const sb_pose *s, const sb_aero_mode
 static double detach_margin(const sb_aero_ctx *c, const pose_view *v, int *ok)
 {
     double ta = (v->h_in - v->h_e) / (c->petal->xi_heel - c->petal->xi_w0), ttm = 0.0;
-    *ok = v->w.M > 1.0 && sb_gas_tan_theta_max(v->w.M, c->gamma, &ttm) == SB_OK;
+    *ok = v->w.M > 1.0 && sb_gas_tan_theta_max(v->w.M, c->gamma, &ttm, NULL) == SB_OK;
     return *ok ? ttm - ta : 0.0;
 }
 

@@ -241,11 +241,11 @@ int gap_train_beyond_cap(const sb_gap_in *in, sb_gap_flow *g, gap_train_start *s
 
 int gap_train_surely_within_cap(const sb_gap_in *in, sb_gap_flow *g)
 {
-    double tmax, bmax;
-    if (!(in->M1 > 1.0) || sb_gas_theta_max(in->M1, in->gamma, &tmax, &bmax) != SB_OK) return 0;
+    double ttm, tbm;
+    if (!(in->M1 > 1.0) || sb_gas_tan_theta_max(in->M1, in->gamma, &ttm, &tbm) != SB_OK) return 0;
     /* the first cell is longer than the first shock's footprint on the projectile, h_in /
      * tan(beta_1), and beta_1 <= beta_max(M1) */
-    double lo = cell_cap(in->max_cells) * in->h_in / tan(bmax);
+    double lo = cell_cap(in->max_cells) * in->h_in / tbm;
     if (!(lo >= g->x_end)) return 0;
     g->x_cap = lo;
     return 1;
@@ -349,9 +349,11 @@ static void attached_train(const sb_gap_in *in, const gap_train_start *st, sb_ga
 {
     const double gamma = in->gamma;
     train_ctx tc = {in->h_in, g->alpha, st->turn.tan_t, gamma, g->x_end, &st->turn};
-    train_point prev = {0.0, in->M1, in->p1, reflection_margin(in->M1, g->alpha, gamma), 0};
+    /* the first point's regularity is the cell-cap test's (tangents, as the classifier's); its
+     * margin only where a Mach stem needs it */
+    train_point prev = {0.0, in->M1, in->p1, NAN, st->ok1};
     g->xb[0] = 0.0;
-    if (prev.m < 0.0) {
+    if (!prev.regular) {
         /* the frozen flag says attached just past the detachment point (within a step): the
          * stem stands at the front end, the continuous limit of s -> 0 */
         g->regime = SB_REGIME_MACH_REFLECTION;

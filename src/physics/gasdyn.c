@@ -549,12 +549,13 @@ int sb_gas_theta_max_msg(double M1, double gamma, double *theta_max, double *bet
     return SB_OK;
 }
 
-int sb_gas_tan_theta_max(double M1, double gamma, double *tan_theta_max)
+int sb_gas_tan_theta_max(double M1, double gamma, double *tan_theta_max, double *tan_beta_max)
 {
     if (!(M1 >= 1.0) || !isfinite(M1) || !(gamma > 1.0) || !isfinite(gamma)) return SB_ERR_DOMAIN;
     double im2 = 1.0 / (M1 * M1), num, den, sb, cb;
     tan_theta_max_parts(im2, sin2_beta_max(im2, gamma), gamma, &num, &den, &sb, &cb);
     *tan_theta_max = num / den;
+    if (tan_beta_max) *tan_beta_max = sb / cb;
     return SB_OK;
 }
 
