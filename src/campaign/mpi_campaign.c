@@ -234,6 +234,14 @@ int sb_mpi_campaign_run(sb_campaign *c, const char *dir, const sb_campaign_opts 
     int fresh = 1;
     journal *j = journal_new();
     int st = j ? SB_OK : sb_fail(err, errlen, SB_ERR_NOMEM, "out of memory");
+    /* an uncertainty study's rows are not journalled, so they cannot travel between ranks:
+     * refused on more than one rank rather than reported from one rank's share */
+    for (size_t i = 0; !st && size > 1 && i < c->n; i++)
+        if (c->studies[i].kind == SB_STUDY_UNCERTAINTY)
+            st = sb_fail(err, errlen, SB_ERR_INPUT,
+                         "%s: study %s: kind uncertainty does not run under MPI yet (run it "
+                         "with --jobs N on one rank)",
+                         c->path, c->studies[i].name);
     sb_outset *os = NULL; /* rank 0's */
     if (!st && me == 0) st = start_journal(c, dir, o, j, &fresh, &os, err, errlen);
     st = agree(st);
