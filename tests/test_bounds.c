@@ -91,7 +91,8 @@ static void test_a_stop_flag_set_during_the_run_stops_it_within_a_second(void **
         int rc = sb_run_with(&d, &o, &r, err, sizeof err);
         pthread_join(th, NULL);
         assert_int_equal(rc, SB_ERR_INTERRUPTED);
-        assert_true(r.wall_time >= 0.05 && r.wall_time < 1.0);
+        assert_true(r.wall_time < 1.0); /* within a second of the flag (its own clock starts after
+                                           the setup, so no lower bound: the setup may be slow) */
         /* what was computed stands: the run got some way, not to its end */
         assert_true(r.final_downrange < d.run.until_downrange);
         sb_result_free(&r);

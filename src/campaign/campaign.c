@@ -243,7 +243,8 @@ int camp_run(sb_campaign *c, const char *dir, const sb_campaign_opts *o, const c
         r.jr = h->jr;
     }
     for (size_t i = 0; i < c->n; i++) /* the kernel stops within a millisecond of a signal */
-        sb_objective_set_stop(c->studies[i].obj, o->stop);
+        if (c->studies[i].obj)
+            sb_objective_set_stop(c->studies[i].obj, o->stop); /* uncertainty studies have none */
     pthread_mutex_init(&r.log_mu, NULL);
     if (!r.jr && o->journal) {
         st = journal_open(jdir, c->name, camp_fingerprint(c), o->resume, &r.jr, err, errlen);
