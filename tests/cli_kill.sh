@@ -36,9 +36,10 @@ studies:
     objective: $SRC/objectives/min-contact.yaml
     sampling: grid
     variables:
-      geometry.cavity.amplitude_mm: {lower: 2, upper: 5, points: 2}
-      mass.petal_mass_kg: {lower: 0.012, upper: 0.016, points: 2}
+      geometry.cavity.amplitude_mm: {lower: 2, upper: 5, points: 6}
+      mass.petal_mass_kg: {lower: 0.012, upper: 0.016, points: 6}
 EOF
+# 36 sweep points: at ~1 ms a trajectory a smaller campaign could end before a signal landed
 STUDIES="opt sweep"
 now() { date +%s.%N; }
 same_tables() { # same campaign.csv and study history tables in $1 and $2
