@@ -98,7 +98,7 @@ typedef struct sb_runcfg {
     sb_integrator integrator;    /* run.integrator: cvode (default) | rk4 */
     double until_downrange;      /* m (run.until_downrange_m), default 6 */
     double separation_clearance; /* m (run.separation_clearance_mm), default 1 mm */
-    double rtol;                 /* run.rtol, default 1e-8 */
+    double rtol;                 /* run.rtol, default 1e-5 (performance.md) */
     double atol_length;          /* m, absolute tolerance on positions (run.atol_m), default 1e-9 */
     double rk4_step;             /* s (run.rk4_step_s), default 2e-7 */
     double output_interval;      /* m of downrange between output samples (run.output_interval_m),

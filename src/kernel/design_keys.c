@@ -129,7 +129,7 @@ static const char *const integrator_words[] = {"cvode", "rk4", NULL};
         "end of the run, downrange distance")                                                      \
     NUM("run.separation_clearance_mm", run.separation_clearance, SB_M_PER_MM, 1.0, GT(0), OPT,     \
         "clearance that counts as separated")                                                      \
-    NUM("run.rtol", run.rtol, 1.0, 1e-8, CLOSED(1e-14, 1e-2), OPT, "CVODE relative tolerance")     \
+    NUM("run.rtol", run.rtol, 1.0, 1e-5, CLOSED(1e-14, 1e-2), OPT, "CVODE relative tolerance")     \
     NUM("run.atol_m", run.atol_length, 1.0, 1e-9, LOPEN(0, 1e-3), OPT,                             \
         "absolute tolerance on positions")                                                         \
     NUM("run.rk4_step_s", run.rk4_step, 1.0, 2e-7, LOPEN(0, 1e-3), OPT, "RK4 fixed step")          \
