@@ -255,6 +255,7 @@ int camp_run(sb_campaign *c, const char *dir, const sb_campaign_opts *o, const c
                  journal_torn(r.jr) ? " (a torn last line was dropped)" : "");
     int failed = 0, interrupted = 0;
     if (!st) st = run_phases(&r, err, errlen);
+    if (!st) st = journal_sync(r.jr, err, errlen);
     if (!st) st = run_outputs(&r, wdir, outputs, &failed, &interrupted, err, errlen);
     if (!st && outputs) st = sb_outset_commit(os, err, errlen); /* the new set, all at once */
     if (st && os) sb_outset_tell(os, err, errlen);

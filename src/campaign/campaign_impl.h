@@ -295,6 +295,8 @@ int journal_open(const char *dir, const char *campaign, uint64_t fp, int resume,
                  char *err, size_t errlen);
 journal *journal_new(void); /* empty, attached to no file; NULL when out of memory */
 void journal_close(journal *j);
+/* fsyncs the lines written since the last fsync (journal_add syncs at most every 0.1 s). */
+int journal_sync(journal *j, char *err, size_t errlen);
 /* Reads the journal file path of the campaign with fingerprint fp into j (a torn last line
  * is cut from the file); *fresh = 1 when path holds no line. */
 int journal_load(journal *j, const char *path, uint64_t fp, int *fresh, char *err, size_t errlen);

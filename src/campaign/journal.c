@@ -216,6 +216,7 @@ journal *journal_new(void)
 void journal_close(journal *j)
 {
     if (!j) return;
+    if (j->fd >= 0 && j->unsynced) (void)fsync(j->fd); /* journal_sync reports its errors */
     if (j->fd >= 0) close(j->fd);
     for (size_t i = 0; i < j->n; i++)
         free(j->order[i]);
@@ -273,7 +274,13 @@ int journal_replay(journal *j, const char *study, size_t nvars, size_t nmetrics,
 
 /* Writes text (n bytes) with one write() loop, then fsync: a kill at any moment leaves whole
  * lines and at most one torn last line. The caller holds j->mu. */
-static int write_synced(journal *j, const char *text, size_t n, char *err, size_t errlen)
+/* A line reaches the file with write(2) at once, so a killed process loses nothing; the file
+ * is fsynced (against a crash of the machine) at most every JOURNAL_SYNC_S, by the writer that
+ * finds the interval over, outside the lock, and at journal_sync(). Syncing every line under
+ * the lock cost ~0.3 ms a line and serialised the threads: a third of a two-thread campaign. */
+#define JOURNAL_SYNC_S 0.1
+
+static int write_all(journal *j, const char *text, size_t n, char *err, size_t errlen)
 {
     size_t off = 0;
     int bad = 0;
@@ -286,9 +293,37 @@ static int write_synced(journal *j, const char *text, size_t n, char *err, size_
         }
         off += (size_t)w;
     }
-    if (!bad && fsync(j->fd) != 0) bad = errno;
     if (bad) return sb_fail(err, errlen, SB_ERR_IO, "journal: cannot write: %s", strerror(bad));
     return SB_OK;
+}
+
+static int sync_fd(int fd, char *err, size_t errlen)
+{
+    if (fsync(fd) != 0)
+        return sb_fail(err, errlen, SB_ERR_IO, "journal: cannot write: %s", strerror(errno));
+    return SB_OK;
+}
+
+/* Called with j->mu held: 1 when the caller is to fsync (after unlocking). */
+static int claim_sync(journal *j)
+{
+    j->unsynced++;
+    double t = sb_clock_now();
+    if (t - j->last_sync < JOURNAL_SYNC_S) return 0;
+    j->last_sync = t;
+    j->unsynced = 0;
+    return 1;
+}
+
+int journal_sync(journal *j, char *err, size_t errlen)
+{
+    if (!j || j->fd < 0) return SB_OK;
+    pthread_mutex_lock(&j->mu);
+    int need = j->unsynced > 0;
+    j->unsynced = 0;
+    j->last_sync = sb_clock_now();
+    pthread_mutex_unlock(&j->mu);
+    return need ? sync_fd(j->fd, err, errlen) : SB_OK;
 }
 
 int journal_append_bytes(char **buf, size_t *len, size_t *cap, const void *data, size_t n)
@@ -407,7 +442,9 @@ int journal_attach(journal *j, const char *path, const char *campaign, uint64_t 
     for (size_t i = j->nloaded; i < j->n && !st; i++)
         st = append_line(&buf, &len, &cap, rec_line(j->order[i]));
     if (st) st = sb_fail(err, errlen, SB_ERR_NOMEM, "journal: out of memory");
-    if (!st && len) st = write_synced(j, buf, len, err, errlen);
+    if (!st && len) st = write_all(j, buf, len, err, errlen);
+    if (!st && len) st = sync_fd(j->fd, err, errlen);
+    j->last_sync = sb_clock_now();
     free(buf);
     j->nloaded = j->n;
     return st;
@@ -444,10 +481,12 @@ int journal_add(journal *j, const char *study, const sb_eval *ev, size_t nvars, 
         return sb_fail(err, errlen, SB_ERR_NOMEM, "journal: out of memory");
     }
     pthread_mutex_lock(&j->mu);
-    int st = j->fd >= 0 ? write_synced(j, buf, len, err, errlen) : SB_OK;
+    int st = j->fd >= 0 ? write_all(j, buf, len, err, errlen) : SB_OK;
+    int sync = !st && j->fd >= 0 && claim_sync(j);
     if (!st && j->collect && journal_pack_record(&j->out, &j->outlen, &j->outcap, &r) != SB_OK)
         st = sb_fail(err, errlen, SB_ERR_NOMEM, "journal: out of memory");
     pthread_mutex_unlock(&j->mu);
     free(buf);
+    if (!st && sync) st = sync_fd(j->fd, err, errlen);
     return st;
 }

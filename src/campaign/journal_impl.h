@@ -27,7 +27,9 @@ typedef struct jrec {
 
 struct journal {
     int fd;             /* -1: not attached to a file */
-    pthread_mutex_t mu; /* the file and the outbox */
+    pthread_mutex_t mu; /* the file, the outbox and the sync clock */
+    double last_sync;   /* sb_clock_now() of the last fsync claimed (JOURNAL_SYNC_S) */
+    int unsynced;       /* lines written since that fsync was claimed */
     jrec **tab;
     jrec **order; /* every record, in insertion order */
     size_t n, cap;
