@@ -24,6 +24,7 @@
 
 #define BENCH_DEFAULT_REPEATS 5
 #define BENCH_QUICK_REPEATS 3
+#define BENCH_CAMPAIGN_REPEATS 3  /* the default campaign takes ~6 s on 1 + 2 threads */
 #define BENCH_RK4_FIRST_STEP 1e-6 /* s: the RK4 search starts here and halves */
 #define BENCH_RK4_MAX_HALVINGS 6  /* down to 1.6e-8 s */
 #define BENCH_RK4_BUDGET_S 4.0    /* no halving whose run would take longer than this */
@@ -310,8 +311,8 @@ static int make_tmp(char *buf, size_t len, char *err, size_t errlen)
 }
 
 /* Runs campaign c into a fresh subfolder of tmp; *wall its wall time, *evals its evaluations. */
-static int run_campaign_timed(sb_campaign *c, const char *tmp, int jobs, int flat, double *wall,
-                              long *evals, char *err, size_t errlen)
+static int run_campaign_timed(sb_campaign *c, const char *tmp, int jobs, int flat, int journal,
+                              double *wall, long *evals, char *err, size_t errlen)
 {
     char dir[4096];
     snprintf(dir, sizeof dir, "%s/run", tmp);
@@ -319,7 +320,7 @@ static int run_campaign_timed(sb_campaign *c, const char *tmp, int jobs, int fla
     sb_campaign_opts co;
     sb_campaign_opts_default(&co);
     co.jobs = jobs;
-    co.journal = 0;
+    co.journal = journal;
     co.force = 1;
     co.flat = flat;
     double t0 = now_s();
@@ -345,37 +346,37 @@ static int bench_optimisations(const sb_bench_opts *o, const char *src, const ch
         int rc = sb_campaign_single(path, SB_STUDY_OPTIMIZE, 0, &c, err, errlen);
         if (rc != SB_OK) return rc;
         if (o->quick) sb_campaign_set_maxeval(c, BENCH_QUICK_MAXEVAL);
-        double t[32];
+        double t[32], t2[32];
         int nr = repeats < 32 ? repeats : 32;
         long evals = 0;
-        for (int r = 0; r < nr && rc == SB_OK; r++)
-            rc = run_campaign_timed(c, tmp, 1, 1, &t[r], &evals, err, errlen);
+        for (int r = 0; r < nr && (rc == SB_OK || rc == SB_ERR_SOLVER); r++) {
+            rc = run_campaign_timed(c, tmp, 1, 1, 0, &t[r], &evals, err, errlen);
+            /* a study that ends without a feasible point still timed its work */
+            if (rc == SB_OK || rc == SB_ERR_SOLVER)
+                rc = run_campaign_timed(c, tmp, 2, 1, 0, &t2[r], &evals, err, errlen);
+        }
         sb_campaign_free(c);
-        /* a study that ends without a feasible point still timed its work */
         if (rc != SB_OK && rc != SB_ERR_SOLVER) return rc;
-        double wall = sb_bench_median(t, (size_t)nr);
+        double wall = sb_bench_median(t, (size_t)nr), wall2 = sb_bench_median(t2, (size_t)nr);
         json_array_append_new(
-            arr, json_pack("{s:s, s:f, s:I, s:f, s:I}", "objective", bench_objectives[i],
-                           "wall_time_s", wall, "evaluations", (json_int_t)evals,
-                           "s_per_evaluation", wall / (double)(evals > 0 ? evals : 1),
-                           "maxeval_override", (json_int_t)(o->quick ? BENCH_QUICK_MAXEVAL : 0)));
-        logf_bench(o, "bench: optimise %-15s %7.3f s  %ld evaluations", bench_objectives[i], wall,
-                   evals);
+            arr,
+            json_pack("{s:s, s:f, s:f, s:I, s:f, s:I}", "objective", bench_objectives[i],
+                      "wall_time_s", wall, "wall_time_2_threads_s", wall2, "evaluations",
+                      (json_int_t)evals, "s_per_evaluation", wall / (double)(evals > 0 ? evals : 1),
+                      "maxeval_override", (json_int_t)(o->quick ? BENCH_QUICK_MAXEVAL : 0)));
+        logf_bench(o, "bench: optimise %-15s %7.3f s (%.3f s on 2 threads)  %ld evaluations",
+                   bench_objectives[i], wall, wall2, evals);
     }
     return SB_OK;
 }
 
-/* A parameter study of lift-hole.yaml's cavity depth (the fast design): one task per point; 64
- * points (16 with --quick), since at about 1 ms a trajectory a 16-point study (20 ms) measured
- * the campaign's fixed costs more than its parallel part. */
-static int bench_campaign(const sb_bench_opts *o, const char *src, const char *tmp, int repeats,
-                          json_t **out, char *err, size_t errlen)
+/* With --quick, a 16-point parameter study of lift-hole.yaml's cavity depth (one task per
+ * point); else the default campaign itself (objectives/default-campaign.yaml: every phase of
+ * the sample-polish strategy, the Pareto front, the journal), as the main job runs it. */
+static int write_quick_campaign(const char *path, const char *src, char *err, size_t errlen)
 {
-    char path[4096];
-    snprintf(path, sizeof path, "%s/campaign.yaml", tmp);
     FILE *f = fopen(path, "w");
     if (!f) return sb_fail(err, errlen, SB_ERR_IO, "%s: cannot write", path);
-    int points = o->quick ? 16 : 64;
     char abs_src[PATH_MAX];
     if (!realpath(src, abs_src)) {
         fclose(f);
@@ -389,26 +390,42 @@ static int bench_campaign(const sb_bench_opts *o, const char *src, const char *t
             "    objective: %s/objectives/min-contact.yaml\n"
             "    sampling: grid\n"
             "    variables:\n"
-            "      geometry.cavity.amplitude_mm: {lower: 1, upper: 5, points: %d}\n",
-            abs_src, points);
+            "      geometry.cavity.amplitude_mm: {lower: 1, upper: 5, points: 16}\n",
+            abs_src);
     if (fclose(f) != 0) return sb_fail(err, errlen, SB_ERR_IO, "%s: cannot write", path);
+    return SB_OK;
+}
+
+static int bench_campaign(const sb_bench_opts *o, const char *src, const char *tmp, int repeats,
+                          json_t **out, char *err, size_t errlen)
+{
+    char path[4096];
+    int rc = SB_OK;
+    if (o->quick) {
+        snprintf(path, sizeof path, "%s/campaign.yaml", tmp);
+        rc = write_quick_campaign(path, src, err, errlen);
+    } else {
+        snprintf(path, sizeof path, "%s/objectives/default-campaign.yaml", src);
+    }
     sb_campaign *c = NULL;
-    int rc = sb_campaign_load(path, &c, err, errlen);
+    if (rc == SB_OK) rc = sb_campaign_load(path, &c, err, errlen);
     if (rc != SB_OK) return rc;
     double t1[32], t2[32];
-    int nr = repeats < 32 ? repeats : 32;
+    int cap = o->quick ? 32 : BENCH_CAMPAIGN_REPEATS, nr = repeats < cap ? repeats : cap;
     long evals = 0;
     for (int r = 0; r < nr && rc == SB_OK; r++) {
-        rc = run_campaign_timed(c, tmp, 1, 0, &t1[r], &evals, err, errlen);
-        if (rc == SB_OK) rc = run_campaign_timed(c, tmp, 2, 0, &t2[r], &evals, err, errlen);
+        rc = run_campaign_timed(c, tmp, 1, 0, 1, &t1[r], &evals, err, errlen);
+        if (rc == SB_OK) rc = run_campaign_timed(c, tmp, 2, 0, 1, &t2[r], &evals, err, errlen);
     }
     sb_campaign_free(c);
     if (rc != SB_OK) return rc;
     double w1 = sb_bench_median(t1, (size_t)nr), w2 = sb_bench_median(t2, (size_t)nr);
-    *out = json_pack("{s:I, s:f, s:f, s:f, s:f, s:f}", "evaluations", (json_int_t)evals,
-                     "wall_time_1_s", w1, "wall_time_2_s", w2, "evals_per_s_1", (double)evals / w1,
-                     "evals_per_s_2", (double)evals / w2, "parallel_efficiency", w1 / (2.0 * w2));
-    logf_bench(o, "bench: campaign %ld evaluations: %.3f s on 1 thread, %.3f s on 2 (%.0f %%)",
+    const char *name = o->quick ? "16-point parameter study" : "default campaign";
+    *out = json_pack("{s:s, s:I, s:f, s:f, s:f, s:f, s:f}", "campaign", name, "evaluations",
+                     (json_int_t)evals, "wall_time_1_s", w1, "wall_time_2_s", w2, "evals_per_s_1",
+                     (double)evals / w1, "evals_per_s_2", (double)evals / w2, "parallel_efficiency",
+                     w1 / (2.0 * w2));
+    logf_bench(o, "bench: %s, %ld evaluations: %.3f s on 1 thread, %.3f s on 2 (%.0f %%)", name,
                evals, w1, w2, 100.0 * w1 / (2.0 * w2));
     return SB_OK;
 }
@@ -523,11 +540,12 @@ static json_t *targets_json(const json_t *traj, const json_t *opts, const json_t
     }
     double speedup = 2.0 * json_real_value(json_object_get(camp, "parallel_efficiency"));
     const char *why_q = quick ? "--quick caps the budgets: run without --quick" : NULL;
+    const char *why_c = quick ? "--quick runs a 16-point study, not the default campaign" : NULL;
     return json_pack("{s:o, s:o, s:o, s:o}", "conventional_cg_traj_per_s",
                      target(conv, TARGET_TRAJ_PER_S, 1, NULL), "lift_cg_traj_per_s",
                      target(lift, TARGET_LIFT_TRAJ_PER_S, 1, NULL), "fastest_3var_optimisation_s",
                      target(best_opt, TARGET_OPT_S, 0, why_q), "campaign_speedup_2_threads",
-                     target(speedup, TARGET_SPEEDUP_2, 1, why_q));
+                     target(speedup, TARGET_SPEEDUP_2, 1, why_c));
 }
 
 int sb_bench_run(const sb_bench_opts *o, json_t **out, char *err, size_t errlen)
@@ -602,19 +620,23 @@ void sb_bench_print(const json_t *j, FILE *f)
                 num(c, "rk4_step_s"), num(c, "rk4_wall_s") / num(c, "cvode_wall_s"),
                 json_is_true(json_object_get(c, "matched")) ? "yes" : "no");
     }
-    fprintf(f, "\n%-16s %10s %6s %10s\n", "objective", "wall_s", "evals", "s/eval");
+    fprintf(f, "\n%-16s %10s %12s %6s %10s\n", "objective", "wall_s", "wall_2thr_s", "evals",
+            "s/eval");
     json_array_foreach(json_object_get(j, "optimisations"), i, v)
     {
-        fprintf(
-            f, "%-16s %10.3f %6lld %10.4f%s\n", json_string_value(json_object_get(v, "objective")),
-            num(v, "wall_time_s"), (long long)json_integer_value(json_object_get(v, "evaluations")),
-            num(v, "s_per_evaluation"),
-            json_integer_value(json_object_get(v, "maxeval_override")) ? "  (maxeval capped)" : "");
+        fprintf(f, "%-16s %10.3f %12.3f %6lld %10.4f%s\n",
+                json_string_value(json_object_get(v, "objective")), num(v, "wall_time_s"),
+                num(v, "wall_time_2_threads_s"),
+                (long long)json_integer_value(json_object_get(v, "evaluations")),
+                num(v, "s_per_evaluation"),
+                json_integer_value(json_object_get(v, "maxeval_override")) ? "  (maxeval capped)"
+                                                                           : "");
     }
     const json_t *c = json_object_get(j, "campaign");
     fprintf(f,
-            "\ncampaign: %lld evaluations, %.3f s on 1 thread (%.1f eval/s), %.3f s on 2 (%.1f "
-            "eval/s), parallel efficiency %.1f %%\n",
+            "\ncampaign (%s): %lld evaluations, %.3f s on 1 thread (%.1f eval/s), %.3f s on 2 "
+            "(%.1f eval/s), parallel efficiency %.1f %%\n",
+            json_string_value(json_object_get(c, "campaign")),
             (long long)json_integer_value(json_object_get(c, "evaluations")),
             num(c, "wall_time_1_s"), num(c, "evals_per_s_1"), num(c, "wall_time_2_s"),
             num(c, "evals_per_s_2"), 100.0 * num(c, "parallel_efficiency"));

@@ -65,7 +65,7 @@ check "3 optimisations" '.optimisations | length == 3'
 for o in min-contact min-separation balanced; do
     sel=".optimisations[] | select(.objective == \"$o\")"
     check "$o present" "[$sel] | length == 1"
-    for k in wall_time_s evaluations s_per_evaluation; do
+    for k in wall_time_s wall_time_2_threads_s evaluations s_per_evaluation; do
         check "$o $k" "$sel | .$k | $POS"
     done
 done
@@ -73,6 +73,8 @@ for k in evaluations wall_time_1_s wall_time_2_s evals_per_s_1 evals_per_s_2 \
     parallel_efficiency; do
     check "campaign $k" ".campaign.$k | $POS"
 done
+check "quick campaign named" '.campaign.campaign == "16-point parameter study"'
+check "quick campaign: 16 evaluations" '.campaign.evaluations == 16'
 check "efficiency is t1 / (2 t2)" \
     '.campaign | ((.wall_time_1_s / (2 * .wall_time_2_s)) - .parallel_efficiency | fabs) < 1e-4'
 for k in normal_shock_ns oblique_shock_ns theta_max_ns prandtl_meyer_inverse_ns \
