@@ -265,7 +265,7 @@ static void algorithm_errors_name_the_problem(void **state)
     assert_non_null(strstr(err, "needs gradients"));
     assert_int_equal(sb_optimizer_set_algorithm(o, "LN_COBYLA", "LN_SBPLX", err, sizeof err),
                      SB_ERR_INPUT);
-    assert_non_null(strstr(err, "only used by AUGLAG and MLSL"));
+    assert_non_null(strstr(err, "only AUGLAG and MLSL use a local optimizer"));
     /* a global algorithm needs a budget */
     quad_ud ud = {0};
     sb_optimizer_set_eval(o, quad_eval, &ud);

@@ -45,6 +45,10 @@ typedef struct sb_algo {
 /* Looks name up; on failure returns SB_ERR_INPUT with "unknown NLopt algorithm 'X', did you
  * mean 'Y'? (allowed: ...)" or the reason it cannot be used (gradients), without location. */
 int sb_algo_lookup(const char *name, sb_algo *a, char *msg, size_t msglen);
+/* Looks up the local optimizer `local` of algorithm a (named name) into l and checks the pair:
+ * only AUGLAG and MLSL take one, it must not need one itself, MLSL's must be local. */
+int sb_algo_local(const char *name, const sb_algo *a, const char *local, sb_algo *l, char *msg,
+                  size_t msglen);
 /* Checks algorithm + local + stopping criteria together (message without location; *field
  * receives the field the message is about: "algorithm", "local_algorithm", "maxeval"). */
 int sb_algo_check(const char *name, const char *local, int maxeval, double maxtime, double xtol_rel,

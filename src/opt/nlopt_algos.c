@@ -80,6 +80,27 @@ int sb_algo_lookup(const char *name, sb_algo *a, char *msg, size_t msglen)
     return SB_OK;
 }
 
+int sb_algo_local(const char *name, const sb_algo *a, const char *local, sb_algo *l, char *msg,
+                  size_t msglen)
+{
+    if (!a->uses_local)
+        return sb_fail(msg, msglen, SB_ERR_INPUT,
+                       "'%s': only AUGLAG and MLSL use a local optimizer, %s does not "
+                       "(allowed: leave it out)",
+                       local, name);
+    int st = sb_algo_lookup(local, l, msg, msglen);
+    if (st) return st;
+    if (l->uses_local)
+        return sb_fail(msg, msglen, SB_ERR_INPUT,
+                       "'%s' itself needs a local optimizer (allowed: LN_* or GN_* other "
+                       "than AUGLAG and MLSL)",
+                       local);
+    if (strstr(name, "MLSL") && l->global)
+        return sb_fail(msg, msglen, SB_ERR_INPUT,
+                       "MLSL runs local searches: '%s' is global (allowed: LN_*)", local);
+    return SB_OK;
+}
+
 int sb_algo_check(const char *name, const char *local, int maxeval, double maxtime, double xtol_rel,
                   double ftol_rel, const char **field, char *msg, size_t msglen)
 {
@@ -89,21 +110,8 @@ int sb_algo_check(const char *name, const char *local, int maxeval, double maxti
     if (st) return st;
     if (local && *local) {
         *field = "local_algorithm";
-        if (!a.uses_local)
-            return sb_fail(msg, msglen, SB_ERR_INPUT,
-                           "'%s': only AUGLAG and MLSL use a local optimizer, %s does not "
-                           "(allowed: leave it out)",
-                           local, name);
-        st = sb_algo_lookup(local, &l, msg, msglen);
+        st = sb_algo_local(name, &a, local, &l, msg, msglen);
         if (st) return st;
-        if (l.uses_local)
-            return sb_fail(msg, msglen, SB_ERR_INPUT,
-                           "'%s' itself needs a local optimizer (allowed: LN_* or GN_* other "
-                           "than AUGLAG and MLSL)",
-                           local);
-        if (strstr(name, "MLSL") && l.global)
-            return sb_fail(msg, msglen, SB_ERR_INPUT,
-                           "MLSL runs local searches: '%s' is global (allowed: LN_*)", local);
     }
     *field = "maxeval";
     if (a.global && maxeval <= 0 && maxtime <= 0)

@@ -157,20 +157,11 @@ int sb_optimizer_set_algorithm(sb_optimizer *o, const char *name, const char *lo
     memset(&l, 0, sizeof l);
     int st = sb_algo_lookup(name, &a, err, errlen);
     if (st) return st;
-    int has_local = 0;
-    if (a.uses_local) {
+    int has_local = a.uses_local || (local_name && *local_name);
+    if (has_local) {
         const char *ln = (local_name && *local_name) ? local_name : SB_DEFAULT_LOCAL;
-        st = sb_algo_lookup(ln, &l, err, errlen);
+        st = sb_algo_local(name, &a, ln, &l, err, errlen);
         if (st) return st;
-        if (l.uses_local)
-            return sb_fail(err, errlen, SB_ERR_INPUT,
-                           "local algorithm %s itself needs a local optimizer (allowed: LN_*, "
-                           "GN_* other than AUGLAG and MLSL)",
-                           ln);
-        has_local = 1;
-    } else if (local_name && *local_name) {
-        return sb_fail(err, errlen, SB_ERR_INPUT,
-                       "a local algorithm is only used by AUGLAG and MLSL, not by %s", name);
     }
     o->algo = a;
     o->local = l;
