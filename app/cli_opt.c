@@ -1,5 +1,6 @@
 /* cli_opt.c: `sabot optimize`, `sabot pareto`, `sabot campaign` and `sabot compare`: thin
- * command-line layers over campaign.h and compare.h. SIGINT / SIGTERM set a flag that the
+ * command-line layers over campaign.h and compare.h (and plot.h: the figures of a campaign's
+ * uncertainty studies). SIGINT / SIGTERM set a flag that the
  * optimizer polls (nlopt_force_stop); what was done is still written, marked interrupted.
  * Exit status: 0 done, 1 a failed computation (a study failed, or no feasible design was
  * found), 2 bad usage or input (nothing written), 130 interrupted. */
@@ -12,6 +13,8 @@
 #include "sabot/campaign.h"
 #include "cli.h"
 #include "sabot/compare.h"
+#include "sabot/plot.h"
+#include "sabot/robust.h"
 #include "core/fsutil.h"
 #ifdef SABOT_HAVE_MPI
 #include "campaign/mpi_campaign.h"
@@ -278,25 +281,53 @@ static void print_campaign_table(const sb_campaign *c, const char *dir)
     if (any) printf("written to %s (campaign.csv, campaign.md, one folder per study)\n", dir);
 }
 
-/* About 80 lines: one branch per command-line option, then the run (threads or MPI). */
+/* The figures of every uncertainty study whose outputs were written (sb_plot_uncertainty
+ * into its folder, beside its tables), as `sabot uncertainty` draws them; after the commit. */
+static int plot_uncertainty_studies(const sb_campaign *c, const char *dir, int formats)
+{
+    int rc = 0;
+    for (size_t i = 0; i < sb_campaign_nstudies(c); i++) {
+        const sb_study_result *r = sb_campaign_study_result(c, i);
+        if (!r || r->kind != SB_STUDY_UNCERTAINTY) continue;
+        char sdir[SB_PATH_MAX], err[2048] = "";
+        if (sb_path_join(sdir, sizeof sdir, dir, r->study) ||
+            sb_plot_uncertainty(sdir, sdir, formats, err, sizeof err) != SB_OK) {
+            fprintf(stderr, "sabot campaign: study %s: figures: %s\n", r->study,
+                    err[0] ? err : "path too long");
+            rc = 1;
+        }
+    }
+    return rc;
+}
+
+/* About 90 lines: one branch per command-line option, then the run (threads or MPI). */
 int sb_cli_campaign(int argc, char **argv)
 {
-    const char *usage =
-        "sabot campaign CAMPAIGN.yaml [--jobs N] [--resume] [--out DIR] [--force] [--quiet]";
+    const char *usage = "sabot campaign CAMPAIGN.yaml [--jobs N] [--resume] [--out DIR] [--force] "
+                        "[--format svg|png|both] [--no-plot] [--quiet]";
     const char *path = NULL, *out = NULL;
-    int jobs = 1, resume = 0, force = 0, quiet = 0;
+    int jobs = 1, resume = 0, force = 0, quiet = 0, plot = 1, formats = SB_PLOT_BOTH;
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i];
-        if ((!strcmp(a, "--jobs") || !strcmp(a, "--out")) && i + 1 >= argc)
+        if ((!strcmp(a, "--jobs") || !strcmp(a, "--out") || !strcmp(a, "--format")) &&
+            i + 1 >= argc)
             return sb_cli_missing_value("campaign", a);
         if (is_help(a)) {
             printf("usage: %s\n"
                    "Runs the studies of CAMPAIGN.yaml (optimisations, parameter studies, Pareto "
-                   "fronts) on N threads. Writes DIR/campaign.csv and DIR/campaign.md (a row per "
-                   "study), DIR/STUDY/... and the journal DIR/journal.jsonl; --resume continues "
-                   "a campaign that was stopped or killed. Default DIR: results/campaign/NAME.\n",
+                   "fronts, uncertainty studies) on N threads. Writes DIR/campaign.csv and "
+                   "DIR/campaign.md (a row per study), DIR/STUDY/... and the journal "
+                   "DIR/journal.jsonl; --resume continues a campaign that was stopped or "
+                   "killed. An uncertainty study's folder gets its figures too (--format, "
+                   "default both; --no-plot: none). Default DIR: results/campaign/NAME.\n",
                    usage);
             return 0;
+        } else if (!strcmp(a, "--format")) {
+            if ((formats = sb_plot_format_parse(argv[++i])) < 0)
+                return bad_usage("campaign", "--format: unknown format (allowed: svg, png, both)",
+                                 usage);
+        } else if (!strcmp(a, "--no-plot")) {
+            plot = 0;
         } else if (!strcmp(a, "--jobs")) {
             double v;
             if (sb_cli_number("campaign", a, argv[++i], &v)) return 2;
@@ -315,7 +346,9 @@ int sb_cli_campaign(int argc, char **argv)
         } else if (a[0] == '-') {
             char m[256];
             snprintf(m, sizeof m,
-                     "unknown option '%s' (allowed: --jobs, --resume, --out, --force, --quiet)", a);
+                     "unknown option '%s' (allowed: --jobs, --resume, --out, --force, --format, "
+                     "--no-plot, --quiet)",
+                     a);
             return bad_usage("campaign", m, usage);
         } else if (!path) {
             path = a;
@@ -359,8 +392,13 @@ int sb_cli_campaign(int argc, char **argv)
     int st = sb_campaign_run(c, dir, &o, err, sizeof err);
 #endif
     print_campaign_table(c, dir);
+    /* the outputs are committed unless the run failed before them */
+    int drawn = !plot || (st != SB_OK && st != SB_ERR_INTERRUPTED && st != SB_ERR_SOLVER)
+                    ? 0
+                    : plot_uncertainty_studies(c, dir, formats);
     sb_campaign_free(c);
-    return exit_for(st, "campaign", err);
+    int rc = exit_for(st, "campaign", err);
+    return rc ? rc : drawn;
 }
 
 int sb_cli_compare(int argc, char **argv)

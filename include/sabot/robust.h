@@ -62,6 +62,8 @@ typedef struct sb_discard {
                                                geometry); flight and r_p must be the same */
     sb_dart dart;
     sb_gap_reaction gap_reaction;
+    const atomic_int *stop; /* polled by every petal's run (kernel.h sb_run_opts): nonzero
+                               stops the discard with SB_ERR_INTERRUPTED; NULL: none */
 } sb_discard;
 
 /* A symmetric discard of design d: npetals (0: 360 deg / sector angle, rounded) petals at
@@ -231,6 +233,9 @@ typedef struct sb_uq_spec {
     double confidence;
     size_t noutputs; /* outputs of the sensitivity analysis */
     char output[SB_UQ_MAX_OUTPUTS][96];
+    /* not from the file: the stop flag every discard of the spec polls (NULL: none; load sets
+     * NULL). A row it stops is left with status SB_ERR_INTERRUPTED and NAN values. */
+    const atomic_int *stop;
 } sb_uq_spec;
 
 /* Parses and validates an uncertainty file (and the design it names): "FILE:LINE:COL: error:
@@ -245,8 +250,9 @@ int sb_uq_dim_info(const sb_uq_spec *s, int npetals, size_t dim, size_t *input, 
 
 /* The discard at unit point u (sb_uq_dims values in (0, 1)): the nominal discard (sb_discard_build
  * of the spec's set-up on its design) with each input set to its quantile; each input whose
- * mean is not given is centred on the nominal value (nominal's). Petal designs are validated:
- * SB_ERR_INPUT names the petal and the inputs' values when one is not physical. */
+ * mean is not given is centred on the nominal value (nominal's); c polls the spec's stop flag.
+ * Petal designs are validated: SB_ERR_INPUT names the petal and the inputs' values when one is not
+ * physical. */
 int sb_uq_discard_at(const sb_uq_spec *s, const sb_discard *nominal, const double *u, sb_discard *c,
                      char *err, size_t errlen);
 

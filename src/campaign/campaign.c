@@ -220,6 +220,14 @@ static int run_status(const sb_campaign *c, const sb_campaign_opts *o, int faile
     return SB_OK;
 }
 
+/* Every study polls the run's stop flag: an objective's runs, an uncertainty study's
+ * discards. */
+static void set_stop(study *s, const atomic_int *stop)
+{
+    if (s->obj) sb_objective_set_stop(s->obj, stop);
+    if (s->uq) uqc_set_stop(s, stop);
+}
+
 /* The folder, the journal, the two phases, the outputs and the commit; the MPI run's hooks
  * may bring their own journal and folder. */
 int camp_run(sb_campaign *c, const char *dir, const sb_campaign_opts *o, const camp_hooks *h,
@@ -243,8 +251,7 @@ int camp_run(sb_campaign *c, const char *dir, const sb_campaign_opts *o, const c
         r.jr = h->jr;
     }
     for (size_t i = 0; i < c->n; i++) /* the kernel stops within a millisecond of a signal */
-        if (c->studies[i].obj)
-            sb_objective_set_stop(c->studies[i].obj, o->stop); /* uncertainty studies have none */
+        set_stop(&c->studies[i], o->stop);
     pthread_mutex_init(&r.log_mu, NULL);
     if (!r.jr && o->journal) {
         st = journal_open(jdir, c->name, camp_fingerprint(c), o->resume, &r.jr, err, errlen);

@@ -311,6 +311,26 @@ int journal_replay(journal *j, const char *study, size_t nvars, size_t nmetrics,
  * collecting). Thread-safe. */
 int journal_add(journal *j, const char *study, const sb_eval *ev, size_t nvars, size_t nmetrics,
                 size_t ncons, char *err, size_t errlen);
+/* A row of an uncertainty study as the journal keeps it, under the key (study,
+ * JOURNAL_TASK_UQ_ROW, row): its unit point as the variables (checked on replay as an
+ * evaluation's are), its outputs as the metrics (no reached flags, no margins), its sb_status
+ * as the objective (0, or the negative code of its failure; the line's status is ok or
+ * kernel-failure) and its failure message as the reason. */
+#define JOURNAL_TASK_UQ_ROW (-10)
+typedef struct jrow {
+    int row;
+    const double *u; /* dims values */
+    size_t dims;
+    double *values; /* nout outputs: read by add, filled by replay */
+    size_t nout;
+    int status;          /* SB_OK or the row's failure */
+    const char *message; /* NULL or the failure; replay: the journal's copy (its lifetime) */
+    double time_s;
+} jrow;
+int journal_add_row(journal *j, const char *study, const jrow *row, char *err, size_t errlen);
+/* 1: row filled from the journal; 0: no such key; SB_ERR_INPUT: the key with another point
+ * or table shape. */
+int journal_replay_row(journal *j, const char *study, jrow *row);
 size_t journal_entries(const journal *j);
 size_t journal_replayed(const journal *j);
 size_t journal_torn(const journal *j);
@@ -370,7 +390,9 @@ int uqc_parse(sb_ynode item, const char *dir, study *s, char *err, size_t errlen
 void uqc_free(study *s);
 uint64_t uqc_hash(const study *s, uint64_t h);
 int uqc_prepare(crun *r, study *s, char *err, size_t errlen);
-int uqc_task(study *s, int k, char *err, size_t errlen);
+/* task k: its rows, each answered from the journal or evaluated and journalled */
+int uqc_task(crun *r, study *s, int k, char *err, size_t errlen);
+void uqc_set_stop(study *s, const atomic_int *stop); /* polled by every discard */
 int uqc_outputs(crun *r, study *s, const char *dir, char *err, size_t errlen);
 const char *const *uqc_metric_names(void);
 

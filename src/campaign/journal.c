@@ -241,18 +241,25 @@ size_t journal_torn(const journal *j)
     return j->torn;
 }
 
+/* 1 when the record's variables are x (n values) as %.17g text. */
+static int same_x(const jrec *r, const double *x, size_t n)
+{
+    if (r->nx != n || !r->x_exact) return 0;
+    for (size_t i = 0; i < n; i++) {
+        char a[40], b[40];
+        snprintf(a, sizeof a, "%.17g", x[i]);
+        snprintf(b, sizeof b, "%.17g", r->x[i]);
+        if (strcmp(a, b)) return 0;
+    }
+    return 1;
+}
+
 int journal_replay(journal *j, const char *study, size_t nvars, size_t nmetrics, size_t ncons,
                    sb_eval *ev)
 {
     const jrec *r = find(j, study, ev->task, ev->index);
     if (!r) return 0;
-    if (r->nx != nvars || !r->x_exact) return SB_ERR_INPUT;
-    for (size_t i = 0; i < nvars; i++) {
-        char a[40], b[40];
-        snprintf(a, sizeof a, "%.17g", ev->x[i]);
-        snprintf(b, sizeof b, "%.17g", r->x[i]);
-        if (strcmp(a, b)) return SB_ERR_INPUT;
-    }
+    if (!same_x(r, ev->x, nvars)) return SB_ERR_INPUT;
     if (r->nm != nmetrics || r->nrc != nmetrics || r->ng != ncons || !r->has_objective)
         return SB_ERR_INPUT;
     ev->objective = r->objective;
@@ -433,21 +440,66 @@ int journal_open(const char *dir, const char *campaign, uint64_t fp, int resume,
     return SB_OK;
 }
 
-int journal_add(journal *j, const char *study, const sb_eval *ev, size_t nvars, size_t nmetrics,
-                size_t ncons, char *err, size_t errlen)
+/* A new record: its line in the file (when attached), its packed form in the outbox (when
+ * collecting). */
+static int add_record(journal *j, const jrec *r, char *err, size_t errlen)
 {
-    jrec r = rec_view(study, ev, nvars, nmetrics, ncons);
     char *buf = NULL;
     size_t len = 0, cap = 0;
-    if (j->fd >= 0 && append_line(&buf, &len, &cap, rec_line(&r)) != SB_OK) {
+    if (j->fd >= 0 && append_line(&buf, &len, &cap, rec_line(r)) != SB_OK) {
         free(buf);
         return sb_fail(err, errlen, SB_ERR_NOMEM, "journal: out of memory");
     }
     pthread_mutex_lock(&j->mu);
     int st = j->fd >= 0 ? write_synced(j, buf, len, err, errlen) : SB_OK;
-    if (!st && j->collect && journal_pack_record(&j->out, &j->outlen, &j->outcap, &r) != SB_OK)
+    if (!st && j->collect && journal_pack_record(&j->out, &j->outlen, &j->outcap, r) != SB_OK)
         st = sb_fail(err, errlen, SB_ERR_NOMEM, "journal: out of memory");
     pthread_mutex_unlock(&j->mu);
     free(buf);
     return st;
+}
+
+int journal_add(journal *j, const char *study, const sb_eval *ev, size_t nvars, size_t nmetrics,
+                size_t ncons, char *err, size_t errlen)
+{
+    jrec r = rec_view(study, ev, nvars, nmetrics, ncons);
+    return add_record(j, &r, err, errlen);
+}
+
+/* ---- the rows of an uncertainty study ---- */
+
+int journal_add_row(journal *j, const char *study, const jrow *row, char *err, size_t errlen)
+{
+    jrec r;
+    memset(&r, 0, sizeof r);
+    r.study = study;
+    r.task = JOURNAL_TASK_UQ_ROW;
+    r.index = row->row;
+    r.status = row->status == SB_OK ? SB_EVAL_OK : SB_EVAL_FAILURE;
+    r.has_objective = 1;
+    r.objective = row->status; /* the row's sb_status */
+    r.time_s = row->time_s;
+    r.x_exact = 1;
+    r.nx = row->dims;
+    r.x = (double *)row->u;
+    r.nm = row->nout;
+    r.metrics = row->values;
+    r.reason = row->message ? row->message : "";
+    return add_record(j, &r, err, errlen);
+}
+
+int journal_replay_row(journal *j, const char *study, jrow *row)
+{
+    const jrec *r = find(j, study, JOURNAL_TASK_UQ_ROW, row->row);
+    if (!r) return 0;
+    if (!same_x(r, row->u, row->dims) || r->nm != row->nout || jrec_len(r->nrc) != 0 ||
+        jrec_len(r->ng) != 0 || !r->has_objective || r->objective != (int)r->objective ||
+        r->objective > 0 || r->objective < SB_ERR_INTERRUPTED)
+        return SB_ERR_INPUT;
+    memcpy(row->values, r->metrics, row->nout * sizeof *row->values);
+    row->status = (int)r->objective;
+    row->message = r->reason;
+    row->time_s = r->time_s;
+    atomic_fetch_add(&j->replayed, 1);
+    return 1;
 }

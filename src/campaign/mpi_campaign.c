@@ -6,7 +6,9 @@
  * bytes (journal_take_outbox; MPI_Send / MPI_Recv) to rank 0, which merges them in rank order
  * and broadcasts the merged bytes, so every rank's journal stays the same. In a last round rank 0
  * appends the new records to DIR/journal.jsonl and runs the whole campaign answered from it,
- * writing the outputs exactly as a threaded run does. No file is shared between ranks.
+ * writing the outputs exactly as a threaded run does. An uncertainty study's tasks (its rows,
+ * UQ_CHUNK at a time) are dealt the same way and each row travels as one record (jrow). No
+ * file is shared between ranks.
  * Depends on campaign_impl.h (camp_run, the journal), fsutil.h, status.h and MPI. */
 #include "campaign/mpi_campaign.h"
 
@@ -234,14 +236,6 @@ int sb_mpi_campaign_run(sb_campaign *c, const char *dir, const sb_campaign_opts 
     int fresh = 1;
     journal *j = journal_new();
     int st = j ? SB_OK : sb_fail(err, errlen, SB_ERR_NOMEM, "out of memory");
-    /* an uncertainty study's rows are not journalled, so they cannot travel between ranks:
-     * refused on more than one rank rather than reported from one rank's share */
-    for (size_t i = 0; !st && size > 1 && i < c->n; i++)
-        if (c->studies[i].kind == SB_STUDY_UNCERTAINTY)
-            st = sb_fail(err, errlen, SB_ERR_INPUT,
-                         "%s: study %s: kind uncertainty does not run under MPI yet (run it "
-                         "with --jobs N on one rank)",
-                         c->path, c->studies[i].name);
     sb_outset *os = NULL; /* rank 0's */
     if (!st && me == 0) st = start_journal(c, dir, o, j, &fresh, &os, err, errlen);
     st = agree(st);

@@ -219,7 +219,7 @@ void study_run_task(crun *r, task *t)
             break;
         }
         if (s->kind == SB_STUDY_UNCERTAINTY) {
-            st = uqc_task(s, t->k, t->err, sizeof t->err);
+            st = uqc_task(r, s, t->k, t->err, sizeof t->err);
             break;
         }
         size_t nx = study_uses_sample(s) ? sb_objective_nvars(s->obj) : s->npv;

@@ -3,8 +3,10 @@
  * evaluates it, its rows split into tasks for the campaign's pool (a row's result depends only
  * on its index, so the tables are the same whatever --jobs is), its outputs written by
  * sb_uq_write_outputs into the study's folder, and a result (the mean and 95th percentile of
- * the dart's lateral impulse, the probability of contact) for campaign.csv. The rows are not
- * journalled: a resumed campaign computes them again.
+ * the dart's lateral impulse, the probability of contact) for campaign.csv. Every finished row
+ * is journalled (journal.c, jrow) and a resumed campaign, or the last round of an MPI run,
+ * answers it from there; a stop (the spec's stop flag, polled by every petal's run) leaves the
+ * rows not done with status interrupted, and the study's outputs say so.
  * Depends on campaign_impl.h, robust.h, yamlutil.h, fsutil.h. */
 #include "campaign/campaign_impl.h"
 
@@ -138,12 +140,67 @@ int uqc_prepare(crun *r, study *s, char *err, size_t errlen)
     return SB_OK;
 }
 
-int uqc_task(study *s, int k, char *err, size_t errlen)
+void uqc_set_stop(study *s, const atomic_int *stop)
+{
+    s->uq->spec.stop = stop;
+}
+
+/* Row r from the journal: 1 when it was there (the table's row filled), 0 when not. */
+static int replay_row(crun *r, study *s, size_t row, char *err, size_t errlen)
+{
+    sb_uq_study *q = &s->uq->st;
+    sb_uq_table *t = &q->table;
+    jrow jr = {.row = (int)row,
+               .u = q->u + row * q->dims,
+               .dims = q->dims,
+               .values = t->values + row * t->nout,
+               .nout = t->nout};
+    int got = r->jr ? journal_replay_row(r->jr, s->name, &jr) : 0;
+    if (got < 0)
+        return sb_fail(err, errlen, SB_ERR_INPUT,
+                       "journal: study %s row %zu does not match this run (its point or its "
+                       "outputs differ) (allowed: rerun without --resume, with --force)",
+                       s->name, row);
+    if (got) {
+        t->status[row] = jr.status;
+        free(t->message[row]);
+        t->message[row] = jr.status != SB_OK && jr.message ? strdup(jr.message) : NULL;
+    }
+    return got;
+}
+
+/* Row r evaluated on this thread, then journalled (a row a stop cut short is not). */
+static int eval_row(crun *r, study *s, size_t row, char *err, size_t errlen)
+{
+    sb_uq_study *q = &s->uq->st;
+    sb_uq_table *t = &q->table;
+    double t0 = sb_clock_now();
+    int st = sb_uq_study_eval_rows(q, row, row + 1, err, errlen);
+    if (st) return st;
+    if (t->status[row] == SB_ERR_INTERRUPTED)
+        return sb_fail(err, errlen, SB_ERR_INTERRUPTED, "%s: interrupted at row %zu", s->name, row);
+    jrow jr = {.row = (int)row,
+               .u = q->u + row * q->dims,
+               .dims = q->dims,
+               .values = t->values + row * t->nout,
+               .nout = t->nout,
+               .status = t->status[row],
+               .message = t->message[row],
+               .time_s = sb_clock_now() - t0};
+    return r->jr ? journal_add_row(r->jr, s->name, &jr, err, errlen) : SB_OK;
+}
+
+int uqc_task(crun *r, study *s, int k, char *err, size_t errlen)
 {
     size_t rows = sb_uq_study_nrows(&s->uq->st), r0 = (size_t)k * UQ_CHUNK;
     size_t r1 = r0 + UQ_CHUNK < rows ? r0 + UQ_CHUNK : rows;
-    int st = sb_uq_study_eval_rows(&s->uq->st, r0, r1, err, errlen);
-    atomic_fetch_add(&s->nevals, r1 - r0);
+    int st = SB_OK;
+    for (size_t row = r0; row < r1 && !st; row++) {
+        st = replay_row(r, s, row, err, errlen);
+        if (st == 0) st = eval_row(r, s, row, err, errlen);
+        if (st == 1) st = SB_OK;
+        if (!st) atomic_fetch_add(&s->nevals, 1);
+    }
     return st;
 }
 
@@ -173,9 +230,11 @@ static void fill_result(crun *r, study *s)
     res->metric_names = metric_names;
     res->metrics = u->metric;
     res->metric_not_reached = u->not_reached;
-    res->evaluations = u->st.table.nrows;
-    for (size_t i = 0; i < u->st.table.nrows; i++)
-        res->failures += u->st.table.status[i] != SB_OK;
+    for (size_t i = 0; i < u->st.table.nrows; i++) { /* rows a stop left are neither */
+        int rs = u->st.table.status[i];
+        res->evaluations += rs != SB_ERR_INTERRUPTED;
+        res->failures += rs != SB_OK && rs != SB_ERR_INTERRUPTED;
+    }
     res->front_points = -1;
     res->wall_time_s = u->st.wall_time;
     res->elapsed_s = s->t_end > r->t0 ? s->t_end - r->t0 : 0;
@@ -190,7 +249,7 @@ static void fill_result(crun *r, study *s)
 int uqc_outputs(crun *r, study *s, const char *dir, char *err, size_t errlen)
 {
     struct uqc *u = s->uq;
-    if (!u->begun || s->failed || s->interrupted) return SB_OK;
+    if (!u->begun || s->failed) return SB_OK; /* interrupted: the rows done, marked so */
     int st = sb_uq_study_end(&u->st, err, errlen);
     if (!st) st = sb_mkdir_p(dir, err, errlen);
     if (!st) st = sb_uq_write_outputs(&u->st, dir, 1, err, errlen);

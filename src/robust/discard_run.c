@@ -317,8 +317,8 @@ int sb_discard_run(const sb_discard *c, int full, sb_discard_result *res, char *
     sb_dart_resolve(&c->dart, &c->petal[0], &res->dart);
     for (int i = 0; i < np && rc == SB_OK; i++) {
         char e[768] = "";
-        rc = full ? sb_run(&c->petal[i], &res->petal[i], e, sizeof e)
-                  : sb_run_metrics(&c->petal[i], &res->petal[i], e, sizeof e);
+        const sb_run_opts ro = {.stop = c->stop, .metrics_only = !full};
+        rc = sb_run_with(&c->petal[i], &ro, &res->petal[i], e, sizeof e);
         if (rc != SB_OK)
             sb_fail(err, errlen, rc, "petal %d: %s", i + 1, e);
         else if (res->petal[i].nsamples < 2)

@@ -17,6 +17,7 @@ int sb_uq_discard_at(const sb_uq_spec *s, const sb_discard *nominal, const doubl
                      char *err, size_t errlen)
 {
     *c = *nominal;
+    c->stop = s->stop;
     size_t dims = sb_uq_dims(s, nominal->npetals);
     char e[768];
     for (size_t d = 0; d < dims; d++) {

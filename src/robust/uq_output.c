@@ -22,11 +22,20 @@ static double *column(const sb_uq_study *st, int col, size_t n)
     return v;
 }
 
+/* Rows whose discard failed; rows a stop left unevaluated (SB_ERR_INTERRUPTED) are not. */
 static size_t failed_rows(const sb_uq_study *st)
 {
     size_t k = 0;
     for (size_t r = 0; r < st->table.nrows; r++)
-        k += st->table.status[r] != SB_OK;
+        k += st->table.status[r] != SB_OK && st->table.status[r] != SB_ERR_INTERRUPTED;
+    return k;
+}
+
+static size_t unevaluated_rows(const sb_uq_study *st)
+{
+    size_t k = 0;
+    for (size_t r = 0; r < st->table.nrows; r++)
+        k += st->table.status[r] == SB_ERR_INTERRUPTED;
     return k;
 }
 
@@ -274,6 +283,9 @@ static json_t *summary_json(const sb_uq_study *st)
     json_object_set_new(o, "samples", json_integer((json_int_t)st->n));
     json_object_set_new(o, "discards", json_integer((json_int_t)st->table.nrows));
     json_object_set_new(o, "failed", json_integer((json_int_t)failed_rows(st)));
+    /* a stopped study: its rows not evaluated (status interrupted in samples.csv) */
+    json_object_set_new(o, "interrupted", json_boolean(unevaluated_rows(st) > 0));
+    json_object_set_new(o, "not_evaluated", json_integer((json_int_t)unevaluated_rows(st)));
     json_object_set_new(o, "dimensions", json_integer((json_int_t)st->dims));
     json_object_set_new(o, "jobs", json_integer(st->jobs));
     json_object_set_new(o, "wall_time_s", json_real(st->wall_time));
