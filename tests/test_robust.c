@@ -485,7 +485,8 @@ static void files_locate_their_mistakes(void **state)
     assert_true(c.dart.mass == 0.2);
 }
 
-/* The objective of a robust objective file at petal mass m (kg); the file's uncertainty is the
+/* The objective of a robust objective file at petal mass m (kg), statistic the text of its
+ * statistic (and k); the file's uncertainty is the
  * shared petal mass, uniform +-1 g about the candidate's own, so the robust term is known in
  * closed form: petal 1's mass has mean m and sd 1 g / sqrt(3). */
 static double robust_objective_at(const char *statistic, double m)
@@ -511,7 +512,7 @@ static double robust_objective_at(const char *statistic, double m)
              "penalties: {infeasible: 100, kernel_failure: 100}\n"
              "constraints: {petals_per_sabot: 3}\n"
              "robust: {uncertainty: robust-mass.yaml, samples: 16, metric: petal1.mass_kg,\n"
-             "         statistic: %s, k: 2, scale: 0.001}\n"
+             "         statistic: %s, scale: 0.001}\n"
              "method: {algorithm: LN_COBYLA, maxeval: 10}\n",
              src ? src : ".", statistic);
     sb_objective *o = NULL;
@@ -541,15 +542,15 @@ static void robust_objective_has_its_closed_form(void **state)
 {
     (void)state;
     double m = 0.0125, g = 1e3 * m;
-    double f = robust_objective_at("mean_plus_k_sigma", m);
+    double f = robust_objective_at("mean_plus_k_sigma, k: 2", m);
     double want = g + 2.0 / sqrt(3.0);
     assert_true(fabs(f - want) < 0.02 * 2.0 / sqrt(3.0));
     double fm = robust_objective_at("mean", m);
     assert_true(fabs(fm - g) < 1e-3 * g);
-    double f2 = robust_objective_at("mean_plus_k_sigma", m);
+    double f2 = robust_objective_at("mean_plus_k_sigma, k: 2", m);
     assert_memory_equal(&f, &f2, sizeof f);
     /* another design on the same points: the term moves by the mass difference exactly */
-    double f3 = robust_objective_at("mean_plus_k_sigma", m + 0.001);
+    double f3 = robust_objective_at("mean_plus_k_sigma, k: 2", m + 0.001);
     assert_true(fabs((f3 - f) - 1.0) < 1e-9);
 }
 

@@ -207,5 +207,7 @@ int sb_objective_default_runner(const sb_design *d, const char *const *names, si
 /* The text of every file the objective was built from (for campaign fingerprints). */
 const char *sb_objective_text(const sb_objective *obj);
 const char *sb_objective_base_text(const sb_objective *obj);
+/* The text of the uncertainty file of the objective's robust term (NULL: no robust term). */
+const char *sb_objective_robust_text(const sb_objective *obj);
 
 #endif

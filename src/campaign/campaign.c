@@ -117,6 +117,8 @@ uint64_t camp_fingerprint(const sb_campaign *c)
         }
         h = sb_hash_sep(sb_hash(h, sb_objective_text(c->studies[i].obj)));
         h = sb_hash_sep(sb_hash(h, sb_objective_base_text(c->studies[i].obj)));
+        const char *ut = sb_objective_robust_text(c->studies[i].obj); /* a robust term's file */
+        if (ut) h = sb_hash_sep(sb_hash(h, ut));
     }
     return h;
 }

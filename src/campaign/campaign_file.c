@@ -234,15 +234,15 @@ static int parse_study(const sb_campaign *c, const char *dir, sb_ynode item, siz
 {
     char ctx[64];
     snprintf(ctx, sizeof ctx, "studies[%zu]", idx);
-    if (!sb_ynode_is_map(item))
-        return sb_yerr(item, ctx, err, errlen,
-                       "expected a study (a mapping with name, kind, objective)");
+    int st = sb_keytable_expect_map(item, ctx, "a study: name, kind, objective or uncertainty", err,
+                                    errlen);
+    if (st) return st;
     int kind = -1;
     if (!sb_ynode_present(sb_ymap_get(item, "kind")))
         return sb_yerr(
             item, ctx, err, errlen,
             "kind: missing required field (allowed: optimize, parameter, pareto, uncertainty)");
-    int st = sb_yget_enum_opt(item, "kind", ctx, study_kinds, &kind, err, errlen);
+    st = sb_yget_enum_opt(item, "kind", ctx, study_kinds, &kind, err, errlen);
     if (st) return st;
     s->kind = (sb_study_kind)kind;
     if (kind == SB_STUDY_UNCERTAINTY) {
@@ -284,10 +284,9 @@ static int parse_study(const sb_campaign *c, const char *dir, sb_ynode item, siz
 /* The root mapping: name, description, studies (a non-empty list); *studies receives it. */
 static int parse_root(sb_campaign *c, sb_ynode root, sb_ynode *studies, char *err, size_t errlen)
 {
-    if (!sb_ynode_is_map(root))
-        return sb_yerr(root, "campaign file", err, errlen,
-                       "expected a mapping with name and studies");
-    int st = sb_keytable_apply(root, &root_table, "", c, NULL, err, errlen);
+    int st =
+        sb_keytable_expect_map(root, "campaign file", "name, description, studies", err, errlen);
+    if (!st) st = sb_keytable_apply(root, &root_table, "", c, NULL, err, errlen);
     if (!st && !sb_safe_name(c->name))
         st = sb_yerr(sb_ynode_present(sb_ymap_get(root, "name")) ? sb_ymap_get(root, "name") : root,
                      "name", err, errlen,

@@ -197,15 +197,22 @@ static void add_word(const char **words, char store[][KT_WORD_MAX], size_t *n, c
     (*n)++;
 }
 
+int sb_keytable_expect_map(sb_ynode node, const char *field, const char *what, char *err,
+                           size_t errlen)
+{
+    if (sb_ynode_is_map(node)) return SB_OK;
+    return sb_yerr(node, field, err, errlen, "expected a section (a mapping of keys%s%s), found %s",
+                   what ? ": " : "", what ? what : "", sb_ynode_kind(node));
+}
+
 /* Applies the rows below section prefix to map (the mapping at that section). */
 static int apply_level(sb_ynode map, const sb_keytable *t, const char *ctx, const char *prefix,
                        void *obj, unsigned char *present, char *err, size_t errlen)
 {
     char field[KT_FIELD_MAX];
     join(field, sizeof field, ctx, prefix);
-    if (!sb_ynode_is_map(map))
-        return sb_yerr(map, *field ? field : "document", err, errlen,
-                       "expected a section (a mapping of keys), found %s", sb_ynode_kind(map));
+    int st = sb_keytable_expect_map(map, *field ? field : "document", NULL, err, errlen);
+    if (st) return st;
 
     /* the words this level allows: its keys and nested mappings, then the caller's extras */
     static const char *const none[] = {NULL};

@@ -118,6 +118,13 @@ typedef struct sb_keytable {
 int sb_keytable_apply(sb_ynode map, const sb_keytable *t, const char *ctx, void *obj,
                       unsigned char *present, char *err, size_t errlen);
 
+/* The check every section of a file (its root, an optional section when present) makes
+ * before its keys are read: SB_OK when node is a mapping, else SB_ERR_INPUT with "FIELD:
+ * expected a section (a mapping of keys[: WHAT]), found KIND" located at node (what: the
+ * keys it takes, or NULL). */
+int sb_keytable_expect_map(sb_ynode node, const char *field, const char *what, char *err,
+                           size_t errlen);
+
 /* The value node of a dotted path below map (an absent node when any step is missing). */
 sb_ynode sb_keytable_node(sb_ynode map, const char *path);
 

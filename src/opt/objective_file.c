@@ -244,8 +244,8 @@ static int parse_constraints(sb_objective *o, sb_ynode root, char *err, size_t e
     sb_ynode c = sb_ymap_get(root, "constraints");
     con_fields cf = {NAN, NAN, NAN, NAN, DEFAULT_PETALS, DEFAULT_MIN_WALL_MM, DEFAULT_CON_TOL};
     if (sb_ynode_present(c)) {
-        if (!sb_ynode_is_map(c)) return sb_yerr(c, "constraints", err, errlen, "expected a map");
-        int st = sb_keytable_apply(c, &con_table, "constraints", &cf, NULL, err, errlen);
+        int st = sb_keytable_expect_map(c, "constraints", NULL, err, errlen);
+        if (!st) st = sb_keytable_apply(c, &con_table, "constraints", &cf, NULL, err, errlen);
         if (st) return st;
         if (cf.pmin > 0 && cf.pmax > 0 && !(cf.pmax > cf.pmin))
             return sb_yerr(sb_ymap_get(c, "petal_mass_max_kg"), "constraints.petal_mass_max_kg",
@@ -293,9 +293,8 @@ static int parse_fixed(sb_objective *o, sb_ynode root, char *err, size_t errlen)
 {
     sb_ynode f = sb_ymap_get(root, "fixed");
     if (!sb_ynode_present(f)) return SB_OK;
-    if (!sb_ynode_is_map(f))
-        return sb_yerr(f, "fixed", err, errlen, "expected a map of design keys to values");
-    int st = sb_ymap_check_keys(f, sb_design_keys(), "fixed", err, errlen);
+    int st = sb_keytable_expect_map(f, "fixed", "design keys to values", err, errlen);
+    if (!st) st = sb_ymap_check_keys(f, sb_design_keys(), "fixed", err, errlen);
     if (st) return st;
     for (size_t i = 0; i < sb_ymap_len(f); i++) {
         sb_ynode kn, vn;
@@ -318,14 +317,15 @@ static int parse_fixed(sb_objective *o, sb_ynode root, char *err, size_t errlen)
 static int parse(sb_objective *o, sb_yaml_doc *doc, char *err, size_t errlen)
 {
     sb_ynode root = sb_yaml_root(doc);
-    if (!sb_ynode_is_map(root))
-        return sb_yerr(root, "objective file", err, errlen,
-                       "expected a map with base_design, variables, objective, penalties, "
-                       "constraints, method");
+    int st = sb_keytable_expect_map(root, "objective file",
+                                    "base_design, variables, objective, penalties, constraints, "
+                                    "method",
+                                    err, errlen);
+    if (st) return st;
     root_fields rf;
     snprintf(rf.name, sizeof rf.name, "%s", o->name);
     rf.base_design[0] = '\0';
-    int st = sb_keytable_apply(root, &root_table, "", &rf, NULL, err, errlen);
+    st = sb_keytable_apply(root, &root_table, "", &rf, NULL, err, errlen);
     if (st) return st;
     if (!sb_safe_name(rf.name)) {
         sb_ynode nn = sb_ymap_get(root, "name");

@@ -5,12 +5,15 @@
  * seed), and every design point is evaluated at the same points: common random numbers, so the
  * term is a deterministic function of the design (the same point gives the same value to the
  * bit) and two designs are compared on the same scatter.
- * Depends on objective_impl.h, robust.h (sb_uq_spec_load, sb_unit_points, sb_uq_evaluate). */
+ * Depends on objective_impl.h, robust.h (sb_uq_spec_load, sb_unit_points, sb_uq_evaluate),
+ * fsutil.h (the file's text, for the campaign's fingerprint), keytable.h. */
 #include "opt/objective_impl.h"
 
 #include <math.h>
 #include <stdlib.h>
 
+#include "core/fsutil.h"
+#include "core/keytable.h"
 #include "sabot/robust.h"
 
 typedef enum { STAT_MEAN = 0, STAT_MEAN_K_SIGMA = 1, STAT_P95 = 2 } stat_kind;
@@ -25,12 +28,14 @@ struct obj_robust {
     char metric[96];
     stat_kind stat;
     double k, weight, scale;
+    char *text; /* the uncertainty file's text (the campaign's fingerprint covers it) */
 };
 
 void obj_robust_free(sb_objective *o)
 {
     if (!o->robust) return;
     free(o->robust->u);
+    free(o->robust->text);
     free(o->robust);
     o->robust = NULL;
 }
@@ -44,6 +49,10 @@ static int load_points(sb_objective *o, sb_ynode sec, struct obj_robust *r, char
     if (st) return st;
     snprintf(path, sizeof path, rel[0] == '/' ? "%s%s" : "%s/%s", rel[0] == '/' ? "" : o->dir, rel);
     if (sb_uq_spec_load(path, &r->spec, e2, sizeof e2))
+        return sb_yerr(sb_ymap_get(sec, "uncertainty"), "robust.uncertainty", err, errlen, "%s",
+                       e2);
+    r->text = sb_read_text(path, e2, sizeof e2);
+    if (!r->text)
         return sb_yerr(sb_ymap_get(sec, "uncertainty"), "robust.uncertainty", err, errlen, "%s",
                        e2);
     /* the points of the candidate's discard: its petal count is the file's set-up on the
@@ -65,11 +74,9 @@ int obj_parse_robust(sb_objective *o, sb_ynode root, char *err, size_t errlen)
 {
     sb_ynode sec = sb_ymap_get(root, "robust");
     if (!sb_ynode_present(sec)) return SB_OK;
-    if (!sb_ynode_is_map(sec))
-        return sb_yerr(sec, "robust", err, errlen,
-                       "expected a mapping (uncertainty, samples, metric, statistic, k, weight, "
-                       "scale)");
-    int st = sb_ymap_check_keys(sec, robust_keys, "robust", err, errlen);
+    int st = sb_keytable_expect_map(
+        sec, "robust", "uncertainty, samples, metric, statistic, k, weight, scale", err, errlen);
+    if (!st) st = sb_ymap_check_keys(sec, robust_keys, "robust", err, errlen);
     if (st) return st;
     struct obj_robust *r = calloc(1, sizeof *r);
     if (!r) return sb_fail(err, errlen, SB_ERR_NOMEM, "out of memory");
@@ -88,6 +95,11 @@ int obj_parse_robust(sb_objective *o, sb_ynode root, char *err, size_t errlen)
     if (!st) st = sb_yget_number_opt(sec, "k", "robust", 0.0, 10.0, &r->k, err, errlen);
     if (!st) st = sb_yget_number_opt(sec, "weight", "robust", 0.0, 1e12, &r->weight, err, errlen);
     if (!st) st = sb_yget_number(sec, "scale", "robust", 1e-300, 1e300, &r->scale, err, errlen);
+    if (!st && stat != STAT_MEAN_K_SIGMA && sb_ynode_present(sb_ymap_get(sec, "k")))
+        st = sb_yerr(sb_ymap_get(sec, "k"), "robust.k", err, errlen,
+                     "k is the factor of mean_plus_k_sigma, not of statistic %s (allowed: drop k, "
+                     "or statistic: mean_plus_k_sigma)",
+                     stat_words[stat]);
     if (st) return st;
     r->samples = (size_t)n;
     r->stat = (stat_kind)stat;
@@ -106,6 +118,11 @@ int obj_parse_robust(sb_objective *o, sb_ynode root, char *err, size_t errlen)
                        "docs/robust.md)",
                        r->metric);
     return SB_OK;
+}
+
+const char *sb_objective_robust_text(const sb_objective *o)
+{
+    return o->robust ? o->robust->text : NULL;
 }
 
 int obj_robust_value(const sb_objective *o, const sb_design *d, double *term, double *stat,

@@ -324,10 +324,9 @@ static int load_design(sb_ynode root, const root_fields *rf, sb_uq_spec *s, char
 
 static int parse(sb_ynode root, sb_uq_spec *s, char *err, size_t errlen)
 {
-    if (!sb_ynode_is_map(root))
-        return sb_yerr(root, "uncertainty file", err, errlen,
-                       "expected a map with design, inputs and optional sections");
-    int st = sb_ymap_check_keys(root, root_keys, "", err, errlen);
+    int st = sb_keytable_expect_map(root, "uncertainty file",
+                                    "design, inputs and optional sections", err, errlen);
+    if (!st) st = sb_ymap_check_keys(root, root_keys, "", err, errlen);
     root_fields rf;
     memset(&rf, 0, sizeof rf);
     sb_stem(s->source, rf.name, sizeof rf.name);
