@@ -6,8 +6,9 @@
 # table on stdout); each evaluation is computed once (the journal holds as many evaluations
 # as the threaded one); an output folder with results is refused without --force under MPI
 # too (exit 2); a journal cut part-way resumes under MPI to the same tables, and a journal of
-# other files is refused there too. Skipped ("0 passed, 0 failed") only when the binary was
-# built without MPI.
+# other files is refused there too; a campaign of uncertainty studies gives the tables of
+# --jobs 1 under MPI and resumes there from a cut journal. Skipped ("0 passed, 0 failed") only
+# when the binary was built without MPI.
 # usage: bash tests/cli_mpi.sh /path/to/sabot /path/to/source
 set -u
 SABOT=${1:?usage: cli_mpi.sh /path/to/sabot /path/to/source}
@@ -115,6 +116,45 @@ sed -i '1s/"fingerprint":"[0-9a-f]*"/"fingerprint":"0000000000000000"/' "$T/cut/
 rc=$?
 check "a journal of other files under MPI: exit 2, located at DIR/journal.jsonl:1 (got $rc)" \
     "[ $rc -eq 2 ] && grep -q '$T/cut/journal.jsonl:1: error: the journal was written for other files' $T/e"
+
+# uncertainty studies (their rows dealt to the ranks in tasks of 4, each row a journal record):
+# the tables of --jobs 1, each row journalled once, and a cut journal resumed under MPI
+cat >"$T/uq.yaml" <<EOF2
+design: $SRC/designs/lift-hole.yaml
+discard: {output_interval_mm: 2}
+shared: {run.until_downrange_m: 0.5}
+inputs:
+  - {key: initial.q_degps, petals: each, distribution: normal, mean: 0, sd: 300}
+  - {key: mass.petal_mass_kg, petals: 2, distribution: uniform, half_width: 0.0005}
+sampling: {method: sobol, samples: 8, seed: 5}
+sensitivity: {enabled: true, bootstrap: 10, outputs: [dart_impulse_Ns]}
+EOF2
+cat >"$T/uqcamp.yaml" <<EOF2
+name: mpi-uq
+studies:
+  - {name: indices, kind: uncertainty, uncertainty: uq.yaml}
+  - {name: lift, kind: uncertainty, uncertainty: uq.yaml, design: $SRC/designs/lift.yaml, sensitivity: false}
+EOF2
+uq_same() { # uq_same A B: every table of the two studies and campaign.csv byte for byte
+    for f in campaign.csv indices/samples.csv indices/statistics.csv indices/convergence.csv \
+        indices/sobol_indices.csv lift/samples.csv lift/statistics.csv; do
+        cmp -s "$1/$f" "$2/$f" || return 1
+    done
+}
+"$SABOT" campaign "$T/uqcamp.yaml" --out "$T/uqthr" --jobs 1 --quiet --no-plot >/dev/null 2>&1
+"${MPIRUN[@]}" "$SABOT" campaign "$T/uqcamp.yaml" --out "$T/uqmpi" --quiet --no-plot >/dev/null \
+    2>"$T/e"
+rc=$?
+check "uncertainty studies under mpirun -n 2: exit 0 ($(head -c 300 "$T/e"))" "[ $rc -eq 0 ]"
+check "uncertainty studies under MPI: every table byte-identical to --jobs 1" "uq_same $T/uqthr $T/uqmpi"
+check "uncertainty studies under MPI: 8 x 6 + 8 rows journalled, each once" \
+    "[ \$(wc -l <$T/uqmpi/journal.jsonl) -eq 57 ] && [ \$(sort $T/uqmpi/journal.jsonl | uniq -d | wc -l) -eq 0 ]"
+mkdir -p "$T/uqcut"
+head -n 20 "$T/uqthr/journal.jsonl" >"$T/uqcut/journal.jsonl"
+"${MPIRUN[@]}" "$SABOT" campaign "$T/uqcamp.yaml" --out "$T/uqcut" --resume --quiet --no-plot \
+    >/dev/null 2>"$T/e"
+check "uncertainty studies: a cut journal resumed under MPI gives the same tables" \
+    "[ $? -eq 0 ] && uq_same $T/uqthr $T/uqcut && [ \$(wc -l <$T/uqcut/journal.jsonl) -eq 57 ]"
 
 echo "$pass passed, $fail failed"
 [ "$fail" -eq 0 ]
