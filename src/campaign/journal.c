@@ -494,7 +494,7 @@ int journal_replay_row(journal *j, const char *study, jrow *row)
     if (!r) return 0;
     if (!same_x(r, row->u, row->dims) || r->nm != row->nout || jrec_len(r->nrc) != 0 ||
         jrec_len(r->ng) != 0 || !r->has_objective || r->objective != (int)r->objective ||
-        r->objective > 0 || r->objective < SB_ERR_INTERRUPTED)
+        r->objective > SB_OK || r->objective < SB_ERR_NOMEM) /* a stopped row is never kept */
         return SB_ERR_INPUT;
     memcpy(row->values, r->metrics, row->nout * sizeof *row->values);
     row->status = (int)r->objective;
