@@ -309,7 +309,7 @@ int journal_append_bytes(char **buf, size_t *len, size_t *cap, const void *data,
         *buf = b;
         *cap = c;
     }
-    memcpy(*buf + *len, data, n);
+    if (n) memcpy(*buf + *len, data, n); /* data may be NULL for an empty array */
     *len += n;
     (*buf)[*len] = '\0';
     return SB_OK;
