@@ -145,16 +145,25 @@ void uqc_set_stop(study *s, const atomic_int *stop)
     s->uq->spec.stop = stop;
 }
 
-/* Row r from the journal: 1 when it was there (the table's row filled), 0 when not. */
-static int replay_row(crun *r, study *s, size_t row, char *err, size_t errlen)
+/* The journal's view of a row of the study's table: its index, point and outputs. */
+static jrow row_view(sb_uq_study *q, size_t row)
 {
-    sb_uq_study *q = &s->uq->st;
     sb_uq_table *t = &q->table;
     jrow jr = {.row = (int)row,
                .u = q->u + row * q->dims,
                .dims = q->dims,
                .values = t->values + row * t->nout,
-               .nout = t->nout};
+               .nout = t->nout,
+               .status = t->status[row],
+               .message = t->message[row]};
+    return jr;
+}
+
+/* A row from the journal: 1 when it was there (the table's row filled), 0 when not. */
+static int replay_row(crun *r, study *s, size_t row, char *err, size_t errlen)
+{
+    sb_uq_table *t = &s->uq->st.table;
+    jrow jr = row_view(&s->uq->st, row);
     int got = r->jr ? journal_replay_row(r->jr, s->name, &jr) : 0;
     if (got < 0)
         return sb_fail(err, errlen, SB_ERR_INPUT,
@@ -169,24 +178,17 @@ static int replay_row(crun *r, study *s, size_t row, char *err, size_t errlen)
     return got;
 }
 
-/* Row r evaluated on this thread, then journalled (a row a stop cut short is not). */
+/* A row evaluated on this thread, then journalled (a row a stop cut short is not). */
 static int eval_row(crun *r, study *s, size_t row, char *err, size_t errlen)
 {
     sb_uq_study *q = &s->uq->st;
-    sb_uq_table *t = &q->table;
     double t0 = sb_clock_now();
     int st = sb_uq_study_eval_rows(q, row, row + 1, err, errlen);
     if (st) return st;
-    if (t->status[row] == SB_ERR_INTERRUPTED)
+    if (q->table.status[row] == SB_ERR_INTERRUPTED)
         return sb_fail(err, errlen, SB_ERR_INTERRUPTED, "%s: interrupted at row %zu", s->name, row);
-    jrow jr = {.row = (int)row,
-               .u = q->u + row * q->dims,
-               .dims = q->dims,
-               .values = t->values + row * t->nout,
-               .nout = t->nout,
-               .status = t->status[row],
-               .message = t->message[row],
-               .time_s = sb_clock_now() - t0};
+    jrow jr = row_view(q, row);
+    jr.time_s = sb_clock_now() - t0;
     return r->jr ? journal_add_row(r->jr, s->name, &jr, err, errlen) : SB_OK;
 }
 
