@@ -280,7 +280,9 @@ int sb_objective_evaluate(sb_eval *ev, void *user_data)
         return SB_OK;
     }
     double term = 0, stat = 0;
-    if (o->robust && obj_robust_value(o, &d, &term, &stat, ev->reason, sizeof ev->reason)) {
+    st = o->robust ? obj_robust_value(o, &d, &term, &stat, ev->reason, sizeof ev->reason) : SB_OK;
+    if (st == SB_ERR_INTERRUPTED) return st; /* as a stopped kernel run above */
+    if (st) {
         ev->status = SB_EVAL_FAILURE;
         ev->objective = o->pen_failure;
         return SB_OK;

@@ -174,6 +174,7 @@ void sb_objective_set_runner(sb_objective *o, sb_metric_runner fn, void *user_da
 void sb_objective_set_stop(sb_objective *o, const atomic_int *stop)
 {
     o->stop = stop;
+    obj_robust_set_stop(o, stop);
 }
 
 int sb_objective_set_variables(sb_objective *obj, size_t n, const char *const *keys,

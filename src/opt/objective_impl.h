@@ -128,5 +128,7 @@ int obj_parse_robust(sb_objective *o, sb_ynode root, char *err, size_t errlen);
 int obj_robust_value(const sb_objective *o, const sb_design *d, double *term, double *stat,
                      char *why, size_t whylen);
 void obj_robust_free(sb_objective *o);
+/* Hands the stop flag to the discards of the robust term (none: nothing). */
+void obj_robust_set_stop(sb_objective *o, const atomic_int *stop);
 
 #endif

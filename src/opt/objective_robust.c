@@ -125,6 +125,11 @@ const char *sb_objective_robust_text(const sb_objective *o)
     return o->robust ? o->robust->text : NULL;
 }
 
+void obj_robust_set_stop(sb_objective *o, const atomic_int *stop)
+{
+    if (o->robust) o->robust->spec.stop = stop; /* every discard of the statistic polls it */
+}
+
 int obj_robust_value(const sb_objective *o, const sb_design *d, double *term, double *stat,
                      char *why, size_t whylen)
 {
@@ -139,6 +144,11 @@ int obj_robust_value(const sb_objective *o, const sb_design *d, double *term, do
     }
     int col = sb_uq_table_column(&t, r->metric);
     size_t failed = 0, first = 0;
+    for (size_t i = 0; i < t.nrows; i++)
+        if (t.status[i] == SB_ERR_INTERRUPTED) { /* a stop is no result: nothing recorded */
+            sb_uq_table_free(&t);
+            return sb_fail(why, whylen, SB_ERR_INTERRUPTED, "robust: interrupted");
+        }
     for (size_t i = t.nrows; i-- > 0;)
         if (t.status[i] != SB_OK) {
             failed++;
