@@ -1,22 +1,43 @@
 /* cli_plot.c: `sabot plot`: figures of runs, designs, optimisations and Pareto fronts.
  * A thin layer over plot.h: parses the arguments, loads the design for `plot design`, and
  * maps the library's status to the exit status (0 written, 2 bad usage or input, including
- * an --out folder that cannot be written, 1 out of memory). Depends on plot.h and design.h. */
+ * an --out folder refused, 1 a failed write or no memory). The figures join the set of the
+ * --out folder (core/outset.h, SB_OUT_ADD): locked, drawn into its staging folder, committed
+ * whole. Depends on plot.h, design.h, core/outset.h. */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 
 #include "cli.h"
+#include "core/outset.h"
 #include "sabot/design.h"
 #include "sabot/plot.h"
+
+/* The figures each subcommand writes (as NAME.svg and NAME.png): the names of its set. */
+static const char *const traj_names[] = {"cg_displacement.svg",
+                                         "cg_displacement.png",
+                                         "pitch.svg",
+                                         "pitch.png",
+                                         "heel_clearance.svg",
+                                         "heel_clearance.png",
+                                         "axial_velocity.svg",
+                                         "axial_velocity.png",
+                                         "regime.svg",
+                                         "regime.png",
+                                         NULL};
+static const char *const design_names[] = {"design.svg", "design.png", NULL};
+static const char *const opt_names[] = {"convergence.svg", "convergence.png", "variables.svg",
+                                        "variables.png", NULL};
+static const char *const pareto_names[] = {"pareto.svg", "pareto.png", NULL};
 
 static void usage(FILE *f)
 {
     fprintf(f,
-            "usage: sabot plot trajectory RUN_DIR... --out DIR [--format svg|png|both]\n"
-            "       sabot plot design DESIGN.yaml --out DIR [--format svg|png|both]\n"
-            "       sabot plot optimize DIR [--out DIR] [--format svg|png|both]\n"
-            "       sabot plot pareto DIR [--out DIR] [--format svg|png|both]\n"
+            "usage: sabot plot trajectory RUN_DIR... --out DIR [--format svg|png|both] [--force]\n"
+            "       sabot plot design DESIGN.yaml --out DIR [--format svg|png|both] [--force]\n"
+            "       sabot plot optimize DIR [--out DIR] [--format svg|png|both] [--force]\n"
+            "       sabot plot pareto DIR [--out DIR] [--format svg|png|both] [--force]\n"
             "\n"
             "Figures (PLplot, cairo driver) as SVG and/or PNG; --format defaults to both.\n"
             "  trajectory  runs written by `sabot run DESIGN --out RUN_DIR` (trajectory.csv,\n"
@@ -28,13 +49,61 @@ static void usage(FILE *f)
             "  pareto      a `sabot pareto` folder (pareto.csv, optional baselines.csv): pareto\n"
             "\n"
             "Every figure of a command is written, or none: a missing folder, file or column or\n"
-            "empty data stops the command with exit status 2 before anything is written.\n");
+            "empty data stops the command with exit status 2 before anything is written, a\n"
+            "failed write with exit status 1. The figures join the set of sabot's files in DIR\n"
+            "(replacing earlier figures of the same names); a DIR holding files sabot did not\n"
+            "write needs --force, which writes beside them and leaves them alone.\n");
 }
 
 static int exit_code(int st)
 {
     if (st == SB_OK) return 0;
-    return st == SB_ERR_NOMEM ? 1 : 2; /* an unwritable --out is bad input too */
+    return st == SB_ERR_NOMEM || st == SB_ERR_IO ? 1 : 2;
+}
+
+/* The figures of subcommand sub drawn into the staging folder stage. */
+static int draw(const char *sub, const char **pos, size_t npos, const char *stage, int formats,
+                char *err, size_t errlen)
+{
+    if (!strcmp(sub, "trajectory"))
+        return sb_plot_trajectory(pos, npos, stage, formats, err, errlen);
+    if (!strcmp(sub, "optimize")) return sb_plot_optimize(pos[0], stage, formats, err, errlen);
+    if (!strcmp(sub, "pareto")) return sb_plot_pareto(pos[0], stage, formats, err, errlen);
+    sb_design *d = malloc(sizeof *d);
+    if (!d) return sb_fail(err, errlen, SB_ERR_NOMEM, "out of memory");
+    int st = sb_design_load(pos[0], d, err, errlen);
+    if (st == SB_OK)
+        st = sb_plot_design(d, stage, formats, err, errlen);
+    else if (st == SB_ERR_IO)
+        st = SB_ERR_INPUT; /* a design file that cannot be read is bad input */
+    free(d);
+    return st;
+}
+
+/* The figures into out as one set (core/outset.h): locked, checked, staged, committed. */
+static int plot_into(const char *sub, const char **pos, size_t npos, const char *out, int formats,
+                     int force)
+{
+    const char *const *names = !strcmp(sub, "trajectory") ? traj_names
+                               : !strcmp(sub, "design")   ? design_names
+                               : !strcmp(sub, "optimize") ? opt_names
+                                                          : pareto_names;
+    char err[2048] = "";
+    sb_outset *os = NULL;
+    int st = sb_outset_open(out, "plot", force ? SB_OUT_ADD_FORCE : SB_OUT_ADD, names, NULL, &os,
+                            err, sizeof err);
+    if (st != SB_OK) {
+        fprintf(stderr, "sabot plot %s: %s\n", sub, err);
+        return 2; /* a folder refused or that cannot be set up, as for run */
+    }
+    st = draw(sub, pos, npos, sb_outset_stage(os), formats, err, sizeof err);
+    if (st == SB_OK) st = sb_outset_commit(os, err, sizeof err);
+    if (st != SB_OK) {
+        sb_outset_tell(os, err, sizeof err);
+        fprintf(stderr, "sabot plot %s: %s\n", sub, err);
+    }
+    sb_outset_close(os);
+    return exit_code(st);
 }
 
 /* Over 80 lines: one branch per subcommand and option of `sabot plot`. */
@@ -58,7 +127,7 @@ int sb_cli_plot(int argc, char **argv)
         return 2;
     }
     const char *out = NULL;
-    int formats = SB_PLOT_BOTH;
+    int formats = SB_PLOT_BOTH, force = 0;
     const char **pos = calloc((size_t)argc, sizeof *pos);
     if (!pos) {
         fprintf(stderr, "sabot plot: out of memory\n");
@@ -73,7 +142,9 @@ int sb_cli_plot(int argc, char **argv)
             free(pos);
             return 0;
         }
-        if (!strcmp(a, "--out") || !strcmp(a, "--format")) {
+        if (!strcmp(a, "--force")) {
+            force = 1;
+        } else if (!strcmp(a, "--out") || !strcmp(a, "--format")) {
             if (i + 1 >= argc || !argv[i + 1][0]) {
                 fprintf(stderr, "sabot plot %s: %s needs a value\n", sub, a);
                 rc = 2;
@@ -89,7 +160,8 @@ int sb_cli_plot(int argc, char **argv)
                 rc = 2;
             }
         } else if (a[0] == '-' && a[1] != '\0') {
-            fprintf(stderr, "sabot plot %s: unknown option '%s' (allowed: --out, --format)\n", sub,
+            fprintf(stderr,
+                    "sabot plot %s: unknown option '%s' (allowed: --out, --format, --force)\n", sub,
                     a);
             rc = 2;
         } else {
@@ -117,27 +189,15 @@ int sb_cli_plot(int argc, char **argv)
         return rc;
     }
 
-    char err[1024] = "";
-    int st = SB_OK;
-    if (!strcmp(sub, "trajectory")) {
-        st = sb_plot_trajectory(pos, npos, out, formats, err, sizeof err);
-    } else if (!strcmp(sub, "design")) {
-        sb_design *d = malloc(sizeof *d);
-        if (!d) {
-            st = SB_ERR_NOMEM;
-            snprintf(err, sizeof err, "out of memory");
-        } else if ((st = sb_design_load(pos[0], d, err, sizeof err)) == SB_OK) {
-            st = sb_plot_design(d, out, formats, err, sizeof err);
-        } else if (st == SB_ERR_IO) {
-            st = SB_ERR_INPUT; /* a design file that cannot be read is bad input */
-        }
-        free(d);
-    } else if (!strcmp(sub, "optimize")) {
-        st = sb_plot_optimize(pos[0], out ? out : pos[0], formats, err, sizeof err);
-    } else {
-        st = sb_plot_pareto(pos[0], out ? out : pos[0], formats, err, sizeof err);
+    struct stat st;
+    if ((!strcmp(sub, "optimize") || !strcmp(sub, "pareto")) &&
+        (stat(pos[0], &st) != 0 || !S_ISDIR(st.st_mode))) {
+        /* before the folder is taken as the output folder, which would make it */
+        fprintf(stderr, "sabot plot %s: %s: no such folder\n", sub, pos[0]);
+        free(pos);
+        return 2;
     }
+    rc = plot_into(sub, pos, npos, out ? out : pos[0], formats, force);
     free(pos);
-    if (st != SB_OK) fprintf(stderr, "sabot plot %s: %s\n", sub, err);
-    return exit_code(st);
+    return rc;
 }

@@ -11,11 +11,9 @@ SABOT=${1:?usage: cli_badinput.sh SABOT SOURCE_DIR}
 SRC=${2:?usage: cli_badinput.sh SABOT SOURCE_DIR}
 T=$(mktemp -d /tmp/sabot-cli-bad.XXXXXX)
 trap 'rm -rf "$T"' EXIT
-pass=0
-fail=0
 ncase=0
-ok() { pass=$((pass + 1)); echo "ok   - $1"; }
-bad() { fail=$((fail + 1)); echo "FAIL - $1"; }
+# shellcheck source=tests/testlib.sh
+. "$SRC/tests/testlib.sh"
 
 # regex-quote a literal string for grep -E
 req() { printf '%s' "$1" | sed 's/[][\.*^$+?(){}|/]/\\&/g'; }
@@ -375,5 +373,4 @@ else bad "optimize --out over the file-size limit: exit $rc, $(head -1 "$T/stder
 tmps=$(find "$T" -name '*.tmp.*' | head -3)
 if [ -z "$tmps" ]; then ok "no *.tmp.* file left anywhere"; else bad "temporary files left: $tmps"; fi
 
-echo "$pass passed, $fail failed ($ncase cases)"
-[ $fail -eq 0 ]
+finish "$ncase cases"

@@ -16,14 +16,16 @@ T=$(mktemp -d)
 printf 'leak:%s\n' libfontconfig.so libpango-1.0.so libpangocairo-1.0.so libpangoft2-1.0.so \
     libcairo.so libglib-2.0.so libgobject-2.0.so libharfbuzz.so libfreetype.so >"$T/lsan.supp"
 export LSAN_OPTIONS="${LSAN_OPTIONS:+$LSAN_OPTIONS:}suppressions=$T/lsan.supp:print_suppressions=0"
-pass=0
-fail=0
-ok() { pass=$((pass + 1)); }
-bad() { fail=$((fail + 1)); echo "FAIL: $*"; }
-check() { # check NAME COMMAND...: passes when the command succeeds
-    local name=$1
-    shift
-    if "$@"; then ok; else bad "$name"; fi
+# shellcheck source=tests/testlib.sh
+. "$SRC/tests/testlib.sh"
+
+# own DIR COMMAND NAME...: DIR is a set of sabot's, as COMMAND writes it (its manifest)
+own() {
+    local d=$1 c=$2
+    shift 2
+    mkdir -p "$d"
+    printf 'set %s\n' "$c" >"$d/.sabot-outputs"
+    printf '%s\n' "$@" >>"$d/.sabot-outputs"
 }
 
 # ---- synthetic inputs ----
@@ -60,7 +62,7 @@ make_run "$T/run_heel_c" conventional heel 0.6
 make_run "$T/run_heel_l" lift heel 0.9
 make_run "$T/run_contact" lift-hole contact 1.2
 
-mkdir -p "$T/opt"
+own "$T/opt" optimize history.csv summary.json
 {
     echo "eval,objective,status,contact_time_s,geometry.scoop.position_mm,geometry.cavity.amplitude_mm,mass.petal_mass_kg"
     awk 'BEGIN { for (i = 1; i <= 40; i++) {
@@ -75,7 +77,7 @@ cat >"$T/opt/summary.json" <<'EOF'
  "mass.petal_mass_kg": 0.0042}}
 EOF
 
-mkdir -p "$T/par"
+own "$T/par" pareto pareto.csv baselines.csv
 cat >"$T/par/pareto.csv" <<'EOF'
 contact_time_s,separation_distance_m,geometry.scoop.position_mm,objective
 0.0021,1.2,10,0
@@ -121,123 +123,123 @@ expect_2() { # expect_2 NAME PATTERN COMMAND...: exit 2, one stderr line matchin
         bad "$name: stderr '$(cat "$T/err.txt")' does not match '$pat' on one line"
         return
     fi
-    ok
+    ok "$name"
 }
 
 # ---- plot trajectory ----
 O=$T/fig_traj
-check "trajectory: exit 0" "$SABOT" plot trajectory "$T/run_conv" "$T/run_lift" --out "$O"
+check_run "trajectory: exit 0" "$SABOT" plot trajectory "$T/run_conv" "$T/run_lift" --out "$O"
 for f in cg_displacement pitch heel_clearance axial_velocity regime; do
-    check "trajectory: $f.svg is an SVG" is_svg "$O/$f.svg"
-    check "trajectory: $f.png is a PNG" is_png "$O/$f.png"
-    check "trajectory: $f.svg has the x label and both legend entries" \
+    check_run "trajectory: $f.svg is an SVG" is_svg "$O/$f.svg"
+    check_run "trajectory: $f.png is a PNG" is_png "$O/$f.png"
+    check_run "trajectory: $f.svg has the x label and both legend entries" \
         svg_has "$O/$f.svg" "downrange distance (m)" "conventional, about CG" "lift, about CG"
-    check "trajectory: $f.svg title names rotation about the CG" \
+    check_run "trajectory: $f.svg title names rotation about the CG" \
         svg_has "$O/$f.svg" "rotation about the CG"
 done
-check "trajectory: y labels with units" svg_has "$O/cg_displacement.svg" "CG radial displacement z - z0 (mm)"
-check "trajectory: pitch label" svg_has "$O/pitch.svg" "pitch angle θ (deg)"
-check "trajectory: clearance label, zero line, contact legend" svg_has "$O/heel_clearance.svg" \
+check_run "trajectory: y labels with units" svg_has "$O/cg_displacement.svg" "CG radial displacement z - z0 (mm)"
+check_run "trajectory: pitch label" svg_has "$O/pitch.svg" "pitch angle θ (deg)"
+check_run "trajectory: clearance label, zero line, contact legend" svg_has "$O/heel_clearance.svg" \
     "heel radial clearance (mm)" "projectile surface (clearance 0)" \
     "contact interval (clearance &lt; 0)"
-check "trajectory: axial velocity label" svg_has "$O/axial_velocity.svg" \
+check_run "trajectory: axial velocity label" svg_has "$O/axial_velocity.svg" \
     "axial velocity relative to the projectile vx (m/s)"
-check "trajectory: regime names on the axis" svg_has "$O/regime.svg" "flow regime" no-gap \
+check_run "trajectory: regime names on the axis" svg_has "$O/regime.svg" "flow regime" no-gap \
     attached mach-reflection detached unstarted closed
-check "trajectory: no temporaries left" [ -z "$(find "$O" -name '*.tmp.*')" ]
+check_run "trajectory: no temporaries left" [ -z "$(find "$O" -name '*.tmp.*')" ]
 
 O=$T/fig_heel
-check "trajectory heel: --format svg exit 0" "$SABOT" plot trajectory "$T/run_heel_c" "$T/run_heel_l" --out "$O" --format svg
-check "trajectory heel: labelled rotation about the heel" svg_has "$O/pitch.svg" \
+check_run "trajectory heel: --format svg exit 0" "$SABOT" plot trajectory "$T/run_heel_c" "$T/run_heel_l" --out "$O" --format svg
+check_run "trajectory heel: labelled rotation about the heel" svg_has "$O/pitch.svg" \
     "rotation about the heel" "conventional, about heel" "lift, about heel"
-check "trajectory heel: --format svg writes no PNG" [ ! -e "$O/pitch.png" ]
+check_run "trajectory heel: --format svg writes no PNG" [ ! -e "$O/pitch.png" ]
 
 O=$T/fig_contact
-check "trajectory contact: --format png exit 0" "$SABOT" plot trajectory "$T/run_contact" --out "$O" --format png
-check "trajectory contact: PNG written" is_png "$O/heel_clearance.png"
-check "trajectory contact: --format png writes no SVG" [ ! -e "$O/heel_clearance.svg" ]
+check_run "trajectory contact: --format png exit 0" "$SABOT" plot trajectory "$T/run_contact" --out "$O" --format png
+check_run "trajectory contact: PNG written" is_png "$O/heel_clearance.png"
+check_run "trajectory contact: --format png writes no SVG" [ ! -e "$O/heel_clearance.svg" ]
 
 O=$T/fig_dup
-check "trajectory: two runs of one design" "$SABOT" plot trajectory "$T/run_conv" "$T/run_conv/" --out "$O" --format svg
-check "trajectory: duplicate labels told apart by folder" svg_has "$O/pitch.svg" "conventional, about CG [run_conv]"
+check_run "trajectory: two runs of one design" "$SABOT" plot trajectory "$T/run_conv" "$T/run_conv/" --out "$O" --format svg
+check_run "trajectory: duplicate labels told apart by folder" svg_has "$O/pitch.svg" "conventional, about CG [run_conv]"
 
 # ---- plot optimize ----
-check "optimize: exit 0" "$SABOT" plot optimize "$T/opt"
+check_run "optimize: exit 0" "$SABOT" plot optimize "$T/opt"
 for f in convergence variables; do
-    check "optimize: $f.svg" is_svg "$T/opt/$f.svg"
-    check "optimize: $f.png" is_png "$T/opt/$f.png"
+    check_run "optimize: $f.svg" is_svg "$T/opt/$f.svg"
+    check_run "optimize: $f.png" is_png "$T/opt/$f.png"
 done
-check "optimize: convergence labels and legend" svg_has "$T/opt/convergence.svg" evaluation \
+check_run "optimize: convergence labels and legend" svg_has "$T/opt/convergence.svg" evaluation \
     "objective (-)" "objective (status ok)" "best so far (status ok)" "objective (other status)"
 best=$(awk -F, 'NR > 1 && $3 == "ok" && (m == "" || $2 + 0 < m + 0) { m = $2 } END { print m }' "$T/opt/history.csv")
-check "optimize: title gives the best objective over the ok rows ($best)" \
+check_run "optimize: title gives the best objective over the ok rows ($best)" \
     svg_has "$T/opt/convergence.svg" "best objective $best"
-check "optimize: one panel per variable, metrics are not variables" svg_has "$T/opt/variables.svg" \
+check_run "optimize: one panel per variable, metrics are not variables" svg_has "$T/opt/variables.svg" \
     geometry.scoop.position_mm geometry.cavity.amplitude_mm mass.petal_mass_kg "best design"
-check "optimize: contact_time_s is not a variable panel" bash -c "! grep -q 'contact_time_s' '$T/opt/variables.svg'"
-check "optimize: --out elsewhere" "$SABOT" plot optimize "$T/opt" --out "$T/opt_out" --format svg
-check "optimize: --out folder used" is_svg "$T/opt_out/variables.svg"
+check_run "optimize: contact_time_s is not a variable panel" bash -c "! grep -q 'contact_time_s' '$T/opt/variables.svg'"
+check_run "optimize: --out elsewhere" "$SABOT" plot optimize "$T/opt" --out "$T/opt_out" --format svg
+check_run "optimize: --out folder used" is_svg "$T/opt_out/variables.svg"
 
 # ---- plot pareto ----
-check "pareto: exit 0" "$SABOT" plot pareto "$T/par"
-check "pareto: SVG" is_svg "$T/par/pareto.svg"
-check "pareto: PNG" is_png "$T/par/pareto.png"
-check "pareto: labels, legend, baselines" svg_has "$T/par/pareto.svg" "contact time (ms)" \
+check_run "pareto: exit 0" "$SABOT" plot pareto "$T/par"
+check_run "pareto: SVG" is_svg "$T/par/pareto.svg"
+check_run "pareto: PNG" is_png "$T/par/pareto.png"
+check_run "pareto: labels, legend, baselines" svg_has "$T/par/pareto.svg" "contact time (ms)" \
     "separation distance (m)" "Pareto front (5 designs)" "baseline design" conventional lift-hole \
     "not shown, separation not reached: 1 front row"
-mkdir -p "$T/par3" && cp "$T/par/pareto.csv" "$T/par3/"
+own "$T/par3" pareto pareto.csv baselines.csv && cp "$T/par/pareto.csv" "$T/par3/"
 printf 'design,contact_time_s,separation_distance_m\r\n"lift, ""v2""",0.0009,3.1\r\n\r\nplain,0.001,null\r\n' >"$T/par3/baselines.csv"
-check "pareto: quoted fields and CRLF in baselines.csv" "$SABOT" plot pareto "$T/par3" --format svg
-check "pareto: quoted design name read whole" svg_has "$T/par3/pareto.svg" 'lift, &quot;v2&quot;' \
+check_run "pareto: quoted fields and CRLF in baselines.csv" "$SABOT" plot pareto "$T/par3" --format svg
+check_run "pareto: quoted design name read whole" svg_has "$T/par3/pareto.svg" 'lift, &quot;v2&quot;' \
     "1 baseline"
-mkdir -p "$T/par2" && cp "$T/par/pareto.csv" "$T/par2/"
-check "pareto: without baselines" "$SABOT" plot pareto "$T/par2" --format png
-check "pareto: without baselines PNG" is_png "$T/par2/pareto.png"
+own "$T/par2" pareto pareto.csv && cp "$T/par/pareto.csv" "$T/par2/"
+check_run "pareto: without baselines" "$SABOT" plot pareto "$T/par2" --format png
+check_run "pareto: without baselines PNG" is_png "$T/par2/pareto.png"
 
 # ---- plot design ----
 D=$SRC/designs/conventional.yaml
-check "design: exit 0" "$SABOT" plot design "$D" --out "$T/fig_design"
-check "design: SVG" is_svg "$T/fig_design/design.svg"
-check "design: PNG" is_png "$T/fig_design/design.png"
-check "design: axes in mm, face kinds, CG and heel" svg_has "$T/fig_design/design.svg" \
+check_run "design: exit 0" "$SABOT" plot design "$D" --out "$T/fig_design"
+check_run "design: SVG" is_svg "$T/fig_design/design.svg"
+check_run "design: PNG" is_png "$T/fig_design/design.png"
+check_run "design: axes in mm, face kinds, CG and heel" svg_has "$T/fig_design/design.svg" \
     "rearward from the leading edge (mm)" "r, radius (mm)" "chamber face" "exposed face" \
     "windward inner face" "centre of gravity (CG)" "heel" "bore R_b" "projectile surface r_p"
 for n in lift lift-hole; do
-    check "design $n: exit 0" "$SABOT" plot design "$SRC/designs/$n.yaml" --out "$T/fig_$n" --format svg
-    check "design $n: SVG" is_svg "$T/fig_$n/design.svg"
+    check_run "design $n: exit 0" "$SABOT" plot design "$SRC/designs/$n.yaml" --out "$T/fig_$n" --format svg
+    check_run "design $n: SVG" is_svg "$T/fig_$n/design.svg"
 done
-check "design lift-hole: cavity, vented face and web" svg_has "$T/fig_lift-hole/design.svg" \
+check_run "design lift-hole: cavity, vented face and web" svg_has "$T/fig_lift-hole/design.svg" \
     "cavity d = h sin" "vented face" "web ("
 mkdir -p "$T/bad_design"
 printf 'name: broken\ngeometry: {projectile_radius_mm: -4}\n' >"$T/bad_design/broken.yaml"
 expect_2 "design: invalid design file" "broken.yaml" "$SABOT" plot design "$T/bad_design/broken.yaml" --out "$T/e_design"
-check "design: invalid design leaves no file" no_files "$T/e_design"
+check_run "design: invalid design leaves no file" no_files "$T/e_design"
 expect_2 "design: missing design file" "nope.yaml" "$SABOT" plot design "$T/nope.yaml" --out "$T/e_design"
 expect_2 "design: missing --out" "--out" "$SABOT" plot design "$D"
 
 # ---- errors: exit 2, one line naming the file and what is missing, no file left ----
 "$SABOT" plot >/dev/null 2>&1
-check "no subcommand: exit 2" [ $? -eq 2 ]
+check_run "no subcommand: exit 2" [ $? -eq 2 ]
 expect_2 "unknown subcommand" "unknown subcommand 'trajectroy'" "$SABOT" plot trajectroy "$T/run_conv" --out "$T/e1"
 expect_2 "unknown option" "unknown option '--colour'" "$SABOT" plot trajectory "$T/run_conv" --out "$T/e1" --colour red
 expect_2 "bad --format" "--format 'jpg'" "$SABOT" plot trajectory "$T/run_conv" --out "$T/e1" --format jpg
 expect_2 "--out without value" "--out needs a value" "$SABOT" plot trajectory "$T/run_conv" --out
 expect_2 "missing run folder" "nowhere: no such run folder" "$SABOT" plot trajectory "$T/run_conv" "$T/nowhere" --out "$T/e1"
-check "missing run folder: no figure" no_files "$T/e1"
+check_run "missing run folder: no figure" no_files "$T/e1"
 
 mkdir -p "$T/r_nosum" && cp "$T/run_conv/trajectory.csv" "$T/r_nosum/"
 expect_2 "missing summary.json" "r_nosum/summary.json: no such file" "$SABOT" plot trajectory "$T/run_conv" "$T/r_nosum" --out "$T/e2"
-check "missing summary.json: no figure" no_files "$T/e2"
+check_run "missing summary.json: no figure" no_files "$T/e2"
 
 mkdir -p "$T/r_nocol" && cp "$T/run_conv/summary.json" "$T/r_nocol/"
 cut -d, -f1-9,11- "$T/run_conv/trajectory.csv" >"$T/r_nocol/trajectory.csv"
 expect_2 "missing column" "r_nocol/trajectory.csv: missing column 'heel_clearance_m'" "$SABOT" plot trajectory "$T/run_conv" "$T/r_nocol" --out "$T/e3"
-check "missing column: no figure" no_files "$T/e3"
+check_run "missing column: no figure" no_files "$T/e3"
 
 mkdir -p "$T/r_empty" && cp "$T/run_conv/summary.json" "$T/r_empty/"
 head -1 "$T/run_conv/trajectory.csv" >"$T/r_empty/trajectory.csv"
 expect_2 "empty trajectory" "r_empty/trajectory.csv: no data rows" "$SABOT" plot trajectory "$T/r_empty" --out "$T/e4"
-check "empty trajectory: no figure" no_files "$T/e4"
+check_run "empty trajectory: no figure" no_files "$T/e4"
 
 mkdir -p "$T/r_badnum" && cp "$T/run_conv/summary.json" "$T/r_badnum/"
 sed '5s/^\([^,]*\),[^,]*,/\1,oops,/' "$T/run_conv/trajectory.csv" >"$T/r_badnum/trajectory.csv"
@@ -250,22 +252,23 @@ expect_2 "unknown regime" "'sideways' is not a regime" "$SABOT" plot trajectory 
 mkdir -p "$T/r_badmode" && cp "$T/run_conv/trajectory.csv" "$T/r_badmode/"
 echo '{"design": "x", "mode": "spin"}' >"$T/r_badmode/summary.json"
 expect_2 "unknown mode" "mode 'spin' unknown" "$SABOT" plot trajectory "$T/r_badmode" --out "$T/e5"
-check "bad inputs: no figure" no_files "$T/e5"
+check_run "bad inputs: no figure" no_files "$T/e5"
 
-mkdir -p "$T/e_keep" && echo old >"$T/e_keep/pitch.svg"
+"$SABOT" plot trajectory "$T/run_conv" --out "$T/e_keep" --format svg
+sum_keep=$(cat "$T/e_keep"/* | md5sum)
 expect_2 "error keeps an earlier figure untouched" "no such run folder" "$SABOT" plot trajectory "$T/nowhere" --out "$T/e_keep"
-check "earlier figure untouched" [ "$(cat "$T/e_keep/pitch.svg")" = old ]
+check_run "earlier figures untouched" [ "$(cat "$T/e_keep"/* | md5sum)" = "$sum_keep" ]
 
 echo x >"$T/afile"
 expect_2 "--out under a file" "afile/figs: (cannot create folder|not a folder)" "$SABOT" plot trajectory "$T/run_conv" --out "$T/afile/figs"
 mkdir -p "$T/ro" && chmod 555 "$T/ro"
 if [ "$(id -u)" -ne 0 ]; then
     expect_2 "unwritable --out" "cannot write" "$SABOT" plot trajectory "$T/run_conv" --out "$T/ro"
-    check "unwritable --out: no file" no_files "$T/ro"
+    check_run "unwritable --out: no file" no_files "$T/ro"
 fi
 
 expect_2 "optimize: missing folder" "nope: no such folder" "$SABOT" plot optimize "$T/nope"
-mkdir -p "$T/o1" && cp "$T/opt/summary.json" "$T/o1/"
+own "$T/o1" optimize history.csv summary.json && cp "$T/opt/summary.json" "$T/o1/"
 expect_2 "optimize: missing history.csv" "o1/history.csv: no such file" "$SABOT" plot optimize "$T/o1"
 cut -d, -f1,3- "$T/opt/history.csv" >"$T/o1/history.csv"
 expect_2 "optimize: missing objective column" "o1/history.csv: missing column 'objective'" "$SABOT" plot optimize "$T/o1"
@@ -277,10 +280,10 @@ cp "$T/opt/history.csv" "$T/o1/" && echo '{"objective": 1}' >"$T/o1/summary.json
 expect_2 "optimize: no best object" "o1/summary.json: missing object 'best'" "$SABOT" plot optimize "$T/o1"
 rm "$T/o1/summary.json"
 expect_2 "optimize: missing summary.json" "o1/summary.json: no such file" "$SABOT" plot optimize "$T/o1"
-check "optimize errors: no figure" no_files "$T/o1"
+check_run "optimize errors: no figure" no_files "$T/o1"
 
 expect_2 "pareto: missing folder" "nope: no such folder" "$SABOT" plot pareto "$T/nope"
-mkdir -p "$T/p1"
+own "$T/p1" pareto pareto.csv baselines.csv
 expect_2 "pareto: missing pareto.csv" "p1/pareto.csv: no such file" "$SABOT" plot pareto "$T/p1"
 printf 'contact_time_s,objective\n0.001,1\n' >"$T/p1/pareto.csv"
 expect_2 "pareto: missing column" "p1/pareto.csv: missing column 'separation_distance_m'" "$SABOT" plot pareto "$T/p1"
@@ -288,10 +291,88 @@ printf 'contact_time_s,separation_distance_m\n' >"$T/p1/pareto.csv"
 expect_2 "pareto: empty" "p1/pareto.csv: no data rows" "$SABOT" plot pareto "$T/p1"
 cp "$T/par/pareto.csv" "$T/p1/" && printf 'contact_time_s,separation_distance_m\n0.001,2\n' >"$T/p1/baselines.csv"
 expect_2 "pareto: baselines without design column" "p1/baselines.csv: missing column 'design'" "$SABOT" plot pareto "$T/p1"
-check "pareto errors: no figure" no_files "$T/p1"
+check_run "pareto errors: no figure" no_files "$T/p1"
 
-check "plot --help exits 0" bash -c "'$SABOT' plot --help >/dev/null"
-check "plot --help names the subcommands" bash -c "'$SABOT' plot --help | grep -q 'plot pareto DIR'"
+# ---- the output folder's rules (core/outset.h): a set of sabot's, added to ----
+R=$T/real_run
+"$SABOT" run "$SRC/designs/lift.yaml" --out "$R" >/dev/null
+check_run "into a run's folder: exit 0" "$SABOT" plot trajectory "$R" --out "$R" --format svg
+check_run "into a run's folder: the set keeps the run's files and its command" \
+    grep -qx 'set run' "$R/.sabot-outputs"
+check_run "into a run's folder: the figures join its set" bash -c \
+    "grep -qx trajectory.csv '$R/.sabot-outputs' && grep -qx pitch.svg '$R/.sabot-outputs'"
+ino=$(stat -c %i "$R/trajectory.csv")
+check_run "again, PNG: exit 0 and the SVG figures stay" bash -c \
+    "'$SABOT' plot trajectory '$R' --out '$R' --format png && [ -s '$R/pitch.svg' ] && [ -s '$R/pitch.png' ]"
+check_run "the run's files carried over (same inode)" [ "$(stat -c %i "$R/trajectory.csv")" = "$ino" ]
+check_run "run --force replaces the set, figures included" bash -c \
+    "'$SABOT' run '$SRC/designs/lift.yaml' --out '$R' --force >/dev/null && [ ! -e '$R/pitch.svg' ]"
+mkdir -p "$T/designs_copy" && cp "$SRC/designs/lift.yaml" "$T/designs_copy/"
+expect_2 "into a folder of the user's files: refused" "designs_copy holds files that sabot did not write: 'lift.yaml'" \
+    "$SABOT" plot design "$SRC/designs/lift.yaml" --out "$T/designs_copy"
+check_run "refused: nothing written" no_files "$T/designs_copy"
+ino=$(stat -c %i "$T/designs_copy/lift.yaml")
+check_run "with --force: written beside them" "$SABOT" plot design "$SRC/designs/lift.yaml" --out "$T/designs_copy" --force --format svg
+check_run "with --force: the user's file left alone (same inode)" [ "$(stat -c %i "$T/designs_copy/lift.yaml")" = "$ino" ]
+check_run "with --force: the figure is sabot's" grep -qx design.svg "$T/designs_copy/.sabot-outputs"
+mkdir -p "$T/theirs" && echo mine >"$T/theirs/pitch.svg"
+expect_2 "--force never replaces a user's file of a figure's name" "theirs/pitch.svg: not sabot's" \
+    "$SABOT" plot trajectory "$T/run_conv" --out "$T/theirs" --force
+check_run "the user's pitch.svg untouched" [ "$(cat "$T/theirs/pitch.svg")" = mine ]
+own "$T/camp" campaign study1 campaign.csv
+mkdir -p "$T/camp/study1" && cp "$T/opt/history.csv" "$T/opt/summary.json" "$T/camp/study1/"
+check_run "into a campaign's study folder (no manifest of its own): exit 0" \
+    "$SABOT" plot optimize "$T/camp/study1" --format svg
+check_run "the study folder's files are kept and listed" bash -c \
+    "[ -s '$T/camp/study1/history.csv' ] && grep -qx history.csv '$T/camp/study1/.sabot-outputs'"
+check_run "nothing left beside the folders" [ -z "$(find "$T" -name '.*sabot-new*' -o -name '.*sabot-old*' -o -name '*.tmp.*')" ]
 
-echo "$pass passed, $fail failed"
-[ "$fail" -eq 0 ]
+# ---- a failed write: a full disk ----
+# Each figure is rendered into memory and written with write(2) and fsync: a failed write names
+# the file and the reason, exit 1, and the figures of the folder are the old ones.
+F=$T/full
+"$SABOT" plot pareto "$T/par" --out "$F" --format both
+sum_full=$(cat "$F"/pareto.* | md5sum)
+if command -v strace >/dev/null && strace -f -o /dev/null true 2>/dev/null; then
+    nw=$(strace -f -c -e trace=write -o "$T/strace.txt" "$SABOT" plot pareto "$T/par" --out "$T/full_probe" >/dev/null 2>&1
+        awk '$NF == "write" { print $4 }' "$T/strace.txt")
+    echo "plot pareto: ${nw:-?} write calls"
+    for n in 1 2 3 $((nw / 2)) $((nw - 1)) "$nw"; do
+        strace -f -o /dev/null -e inject=write:error=ENOSPC:when="$n" \
+            "$SABOT" plot pareto "$T/par" --out "$F" >"$T/out.txt" 2>"$T/err.txt"
+        rc=$?
+        # a write of sabot's fails with the file's name and the reason, one of the cairo
+        # driver's with the file's name and what is wrong with the figure; PLplot itself,
+        # failing a write of its own, exits with its own message
+        if [ $rc -eq 0 ]; then
+            check_run "ENOSPC at write $n: a whole new set" bash -c "cmp -s '$F/pareto.png' '$T/full_probe/pareto.png'"
+        else
+            check_run "ENOSPC at write $n: exit $rc (2 when the folder cannot be set up), naming the file and the reason" bash -c \
+                "[ $rc -eq 1 ] || [ $rc -eq 2 ] && grep -qE 'full(/pareto\.(svg|png)|/\.sabot-outputs)?: cannot write.*: .*(No space left on device|not a whole|is empty)|PLPLOT ERROR' '$T/err.txt'"
+            check_run "ENOSPC at write $n: the old figures intact" [ "$(cat "$F"/pareto.* | md5sum)" = "$sum_full" ]
+        fi
+    done
+else
+    echo "strace missing or not allowed to trace: the injected ENOSPC cases are skipped"
+fi
+# a 128 KiB tmpfs holds the PNG (40 kB) but not the SVG (114 kB) beside it
+if [ "$(id -u)" -eq 0 ] && mkdir -p "$T/small" && mount -t tmpfs -o size=128k tmpfs "$T/small" 2>/dev/null; then
+    trap 'umount "$T/small" 2>/dev/null; rm -rf "$T"' EXIT
+    "$SABOT" plot pareto "$T/par" --out "$T/small/figs" --format png
+    sum_small=$(md5sum <"$T/small/figs/pareto.png")
+    "$SABOT" plot pareto "$T/par" --out "$T/small/figs" --format both >"$T/out.txt" 2>"$T/err.txt"
+    rc=$?
+    check_run "a full 128 KiB tmpfs: exit 1 ($rc), one line naming the figure and ENOSPC" bash -c \
+        "[ $rc -eq 1 ] && [ \$(wc -l <'$T/err.txt') -eq 1 ] && grep -q 'small/figs/pareto\.svg: cannot write: No space left on device' '$T/err.txt'"
+    check_run "a full tmpfs: the old figure intact, no SVG" bash -c \
+        "[ \"\$(md5sum <'$T/small/figs/pareto.png')\" = '$sum_small' ] && [ ! -e '$T/small/figs/pareto.svg' ]"
+    check_run "a full tmpfs: nothing left beside" [ "$(ls -A "$T/small")" = figs ]
+    umount "$T/small"
+else
+    echo "not root or no tmpfs: the full-tmpfs case is skipped"
+fi
+
+check_run "plot --help exits 0" bash -c "'$SABOT' plot --help >/dev/null"
+check_run "plot --help names the subcommands" bash -c "'$SABOT' plot --help | grep -q 'plot pareto DIR'"
+
+finish

@@ -2,11 +2,18 @@
 # fail counters, ok / bad / check, and the closing line with the exit status.
 # usage (after SABOT and SRC are set): . "$SRC/tests/testlib.sh"; ...; finish [NOTE]
 # check WHAT CONDITION: CONDITION is eval'd; WHAT is printed with ok or FAIL.
+# (ok / bad / check / check_run; the scripts define no counters of their own)
 pass=0
 fail=0
 ok() { pass=$((pass + 1)); echo "ok   - $1"; }
 bad() { fail=$((fail + 1)); echo "FAIL - $1"; }
 check() { if eval "$2"; then ok "$1"; else bad "$1"; fi; }
+# check_run WHAT COMMAND...: passes when COMMAND (run as given, not eval'd) succeeds
+check_run() {
+    local what=$1
+    shift
+    if "$@"; then ok "$what"; else bad "$what"; fi
+}
 # finish [NOTE]: "N passed, M failed (NOTE)" and the script's exit status
 finish() {
     echo "$pass passed, $fail failed${1:+ ($1)}"

@@ -114,6 +114,27 @@ static void list_names(char *buf, size_t len, const strlist *l)
     if (l->n > LISTED_MAX) snprintf(buf + k, len - k, " and %zu more", l->n - LISTED_MAX);
 }
 
+static int adding(const sb_outset *o)
+{
+    return o->mode == SB_OUT_ADD || o->mode == SB_OUT_ADD_FORCE;
+}
+
+/* DIR's entries, sabot's and the others (ot_classify); when adding to a DIR without a manifest
+ * that its parent's set lists (a study's folder in a campaign's), all of them are sabot's. */
+static int classify_dir(const sb_outset *o, strlist *ours, strlist *theirs)
+{
+    if (ot_classify(o->real, ours, theirs) != 0) return -1;
+    strlist none = {0}, up = {0};
+    int inherit = adding(o) && theirs->n && ot_read_manifest(o->real, &none) == MF_NONE &&
+                  ot_read_manifest(o->parent, &up) == MF_SET && ot_list_has(&up, o->base);
+    ot_list_free(&none);
+    ot_list_free(&up);
+    for (size_t i = 0; inherit && i < theirs->n; i++)
+        if (ot_list_add(ours, theirs->v[i])) return -1;
+    if (inherit) ot_list_free(theirs);
+    return 0;
+}
+
 /* Moves the entries of theirs that match a pattern of adopt into ours. */
 static int adopt_names(strlist *ours, strlist *theirs, const char *const *adopt)
 {
@@ -134,13 +155,15 @@ static int check_entries(sb_outset *o, const char *const *names, const char *con
                          char *err, size_t errlen)
 {
     strlist ours = {0}, theirs = {0};
-    if (ot_classify(o->real, &ours, &theirs) != 0 ||
+    if (classify_dir(o, &ours, &theirs) != 0 ||
         (o->mode == SB_OUT_RESUME && adopt_names(&ours, &theirs, adopt) != 0)) {
         ot_list_free(&ours);
         ot_list_free(&theirs);
         return sb_fail(err, errlen, SB_ERR_IO, "%s: cannot read: %s", o->dir, strerror(errno));
     }
     o->has_old = ours.n > 0;
+    /* a set added to stays the command's that made it */
+    if (adding(o) && ours.n) ot_manifest_command(o->real, o->command, sizeof o->command);
     int rc = SB_OK;
     char list[512];
     if (o->mode == SB_OUT_NEW && ours.n) {
@@ -148,7 +171,7 @@ static int check_entries(sb_outset *o, const char *const *names, const char *con
                      "%s holds the results of an earlier run (allowed: --force to replace "
                      "them%s, or another --out)",
                      o->dir, !strcmp(o->command, "campaign") ? ", --resume to continue it" : "");
-    } else if (o->mode == SB_OUT_NEW && theirs.n) {
+    } else if ((o->mode == SB_OUT_NEW || o->mode == SB_OUT_ADD) && theirs.n) {
         list_names(list, sizeof list, &theirs);
         rc = sb_fail(err, errlen, SB_ERR_INPUT,
                      "%s holds files that sabot did not write: %s (allowed: --force to write "
@@ -197,7 +220,10 @@ static int make_stage(sb_outset *o, char *err, size_t errlen)
         fd = open(p, O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
     int bad = fd < 0 || sb_write_all(fd, text, (size_t)w) != 0;
     if (fd >= 0 && close(fd) != 0) bad = 1;
-    if (bad) return sb_fail(err, errlen, SB_ERR_IO, "%s: cannot write: %s", p, strerror(errno));
+    if (bad)
+        return sb_fail(err, errlen, SB_ERR_IO,
+                       "%s: cannot write the manifest of its staging folder beside it: %s", o->dir,
+                       strerror(errno));
     return SB_OK;
 }
 
@@ -288,6 +314,20 @@ static int link_in(const sb_outset *o, const char *name, char *err, size_t errle
                    o->dir, name, strerror(errno));
 }
 
+/* Entry name of DIR's set, not written again, into the new set (a copy of hard links). */
+static int carry(const sb_outset *o, const char *name, strlist *set, char *err, size_t errlen)
+{
+    char src[ENTRY_PATH], dst[ENTRY_PATH];
+    if (sb_path_join(src, sizeof src, o->real, name) ||
+        sb_path_join(dst, sizeof dst, o->stage, name))
+        return sb_path_too_long(err, errlen, o->real, SB_PATH_MAX - 1);
+    if (ot_link_tree(src, dst) != 0)
+        return sb_fail(err, errlen, SB_ERR_IO,
+                       "%s/%s: cannot carry it into the new outputs: %s (the old outputs stay)",
+                       o->dir, name, strerror(errno));
+    return ot_list_add(set, name) ? sb_fail(err, errlen, SB_ERR_NOMEM, "out of memory") : SB_OK;
+}
+
 /* The set: what was staged and what is kept live. */
 static int staged_set(const sb_outset *o, strlist *set)
 {
@@ -304,9 +344,11 @@ int sb_outset_commit(sb_outset *o, char *err, size_t errlen)
     if (o->committed || !o->stage[0])
         return sb_fail(err, errlen, SB_ERR_IO, "%s: no outputs to commit", o->dir);
     strlist set = {0}, ours = {0}, theirs = {0};
-    int rc = staged_set(o, &set) || ot_classify(o->real, &ours, &theirs)
+    int rc = staged_set(o, &set) || classify_dir(o, &ours, &theirs)
                  ? sb_fail(err, errlen, SB_ERR_IO, "%s: cannot read: %s", o->dir, strerror(errno))
                  : SB_OK;
+    for (size_t i = 0; !rc && adding(o) && i < ours.n; i++)
+        if (!ot_list_has(&set, ours.v[i])) rc = carry(o, ours.v[i], &set, err, errlen);
     if (!rc) rc = ot_write_manifest(o->stage, o->command, &set, err, errlen);
     for (size_t i = 0; !rc && i < theirs.n; i++)
         rc = link_in(o, theirs.v[i], err, errlen);

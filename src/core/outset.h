@@ -35,6 +35,12 @@ typedef enum {
     SB_OUT_NEW = 0,    /* refuse a folder that holds a set already */
     SB_OUT_FORCE = 1,  /* replace sabot's set, write beside what is not sabot's */
     SB_OUT_RESUME = 2, /* continue the set in place (a campaign's journal) */
+    /* add to DIR's set (figures into a run's or an optimisation's folder): the entries of the
+     * set that the command does not write again are carried into the new one; DIR's entries
+     * are sabot's also when DIR has no manifest but the set of its parent lists it (a study's
+     * folder in a campaign's) */
+    SB_OUT_ADD = 3,       /* and refuse what is not sabot's */
+    SB_OUT_ADD_FORCE = 4, /* and write beside what is not sabot's */
 } sb_out_mode;
 
 typedef struct sb_outset sb_outset;

@@ -26,6 +26,8 @@ void ot_list_free(strlist *l);
 /* A manifest: none, a staging folder's (everything there is sabot's), or a set's. */
 typedef enum { MF_NONE, MF_STAGING, MF_SET } mf_kind;
 mf_kind ot_read_manifest(const char *dir, strlist *names);
+/* The command of dir's set ("set COMMAND") into buf; 0, or -1 when there is none. */
+int ot_manifest_command(const char *dir, char *buf, size_t len);
 /* The manifest of a set at dir (names: the set), written atomically. */
 int ot_write_manifest(const char *dir, const char *command, const strlist *set, char *err,
                       size_t errlen);
@@ -35,6 +37,8 @@ int ot_entry_stat(const char *dir, const char *name, struct stat *st); /* lstat 
 /* dir's entries but the control files: sabot's (its manifest's) and the others; 0 or -1. */
 int ot_classify(const char *dir, strlist *ours, strlist *theirs);
 
+/* A copy of the tree src at dst made of hard links (folders made anew); 0 or -1 (errno). */
+int ot_link_tree(const char *src, const char *dst);
 /* Removes a tree (not following links); 0 or -1. */
 int ot_remove_tree(const char *path);
 /* A tree of ours beside DIR: what in it is not sabot's goes back into dir when dir lacks it,

@@ -97,6 +97,27 @@ mf_kind ot_read_manifest(const char *dir, strlist *names)
     return kind;
 }
 
+int ot_manifest_command(const char *dir, char *buf, size_t len)
+{
+    char p[ENTRY_PATH], e2[256];
+    if (sb_path_join(p, sizeof p, dir, SB_OUTSET_MANIFEST) != SB_OK || !sb_path_exists(p))
+        return -1;
+    char *text = sb_read_file(p, MANIFEST_MAX, NULL, e2, sizeof e2);
+    if (!text) return -1;
+    int rc = -1;
+    char *save = NULL;
+    for (char *line = strtok_r(text, "\n", &save); line; line = strtok_r(NULL, "\n", &save)) {
+        if (line[0] == '#' || line[0] == '\0') continue;
+        if (!strncmp(line, "set ", 4) && line[4] && strlen(line + 4) < len) {
+            memcpy(buf, line + 4, strlen(line + 4) + 1);
+            rc = 0;
+        }
+        break;
+    }
+    free(text);
+    return rc;
+}
+
 /* The entries of dir but the manifest and the lock: sabot's (its set) and the others. */
 int ot_classify(const char *dir, strlist *ours, strlist *theirs)
 {
@@ -149,6 +170,33 @@ int sb_outset_dir_has_set(const char *dir)
 }
 
 /* ---- trees beside DIR ---- */
+
+int ot_link_tree(const char *src, const char *dst)
+{
+    struct stat st;
+    if (lstat(src, &st) != 0) return -1;
+    if (!S_ISDIR(st.st_mode)) return link(src, dst);
+    if (mkdir(dst, st.st_mode & 07777) != 0) return -1;
+    DIR *d = opendir(src);
+    if (!d) return -1;
+    int rc = 0;
+    struct dirent *e;
+    while (rc == 0 && (e = readdir(d)) != NULL) {
+        char a[ENTRY_PATH], b[ENTRY_PATH];
+        if (!strcmp(e->d_name, ".") || !strcmp(e->d_name, "..")) continue;
+        if (sb_path_join(a, sizeof a, src, e->d_name) ||
+            sb_path_join(b, sizeof b, dst, e->d_name)) {
+            errno = ENAMETOOLONG;
+            rc = -1;
+        } else {
+            rc = ot_link_tree(a, b);
+        }
+    }
+    int e2 = errno;
+    closedir(d);
+    errno = e2;
+    return rc;
+}
 
 static int rm_entry(const char *path, const struct stat *st, int flag, struct FTW *f)
 {

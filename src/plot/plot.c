@@ -5,11 +5,14 @@
 #include "core/fsutil.h"
 
 #include <errno.h>
+#include <fcntl.h>
 #include <math.h>
 #include <plplot.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
+#include <sys/syscall.h>
 #include <unistd.h>
 
 /* Okabe-Ito colours, readable on white and by colour-blind readers (black replaced by a dark
@@ -328,7 +331,79 @@ double sb_legend_height_frac(const sb_legend *lg, int ncolumn)
     return (y1 - y0) > 0.0 ? (LEGEND_SPACING * nrow + 1.0) * chh / (y1 - y0) : 0.3;
 }
 
-/* XML text escaping for the SVG metadata. */
+/* ---- checked figure files ----
+ * PLplot's cairo driver does not report a failed write (and writes the PNG after the stream
+ * ends), so it never writes onto the disk: it renders into a memory file (memfd, reached
+ * through /proc/self/fd), whose bytes are then checked whole (a PNG ending in its IEND chunk,
+ * an SVG ending in </svg>) and written with write(2) and fsync, every failure named. Without
+ * a memory file it renders into the temporary, checked the same way. */
+
+#define MFD_CLOEXEC_FLAG 1u /* MFD_CLOEXEC of linux/memfd.h */
+#define FIGURE_MAX (256L * 1024 * 1024)
+
+/* A memory file for PLplot to render into, its /proc path in path; -1 without one. */
+static int memory_target(char *path, size_t len)
+{
+#ifdef SYS_memfd_create
+    int fd = (int)syscall(SYS_memfd_create, "sabot-figure", MFD_CLOEXEC_FLAG);
+    if (fd < 0) return -1;
+    snprintf(path, len, "/proc/self/fd/%d", fd);
+    if (access(path, W_OK) != 0) {
+        close(fd);
+        return -1;
+    }
+    return fd;
+#else
+    (void)path;
+    (void)len;
+    return -1;
+#endif
+}
+
+/* The whole of fd from its start, NUL-terminated (*n bytes); NULL on failure. */
+static char *read_all(int fd, size_t *n)
+{
+    struct stat st;
+    if (fstat(fd, &st) != 0 || st.st_size < 0 || st.st_size > FIGURE_MAX) return NULL;
+    size_t size = (size_t)st.st_size, k = 0;
+    char *buf = malloc(size + 1);
+    while (buf && k < size) {
+        ssize_t r = pread(fd, buf + k, size - k, (off_t)k);
+        if (r < 0 && errno == EINTR) continue;
+        if (r <= 0) break;
+        k += (size_t)r;
+    }
+    if (buf && k < size) {
+        free(buf);
+        return NULL;
+    }
+    if (buf) buf[k] = '\0';
+    *n = k;
+    return buf;
+}
+
+/* NULL when the figure's bytes are a whole file of its format, else what is wrong. */
+static const char *incomplete(const char *b, size_t n, int png)
+{
+    static const unsigned char sig[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+    static const unsigned char iend[12] = {0, 0, 0, 0, 'I', 'E', 'N', 'D', 0xae, 0x42, 0x60, 0x82};
+    if (n == 0) return "the figure is empty";
+    if (png) {
+        if (n < sizeof sig + sizeof iend || memcmp(b, sig, sizeof sig))
+            return "not a whole PNG (no signature)";
+        if (memcmp(b + n - sizeof iend, iend, sizeof iend))
+            return "not a whole PNG (it does not end in the IEND chunk)";
+        return NULL;
+    }
+    while (n > 0 && (b[n - 1] == '\n' || b[n - 1] == ' ' || b[n - 1] == '\r'))
+        n--;
+    if (!strstr(b, "<svg")) return "not an SVG (no <svg> element)";
+    if (n < 6 || memcmp(b + n - 6, "</svg>", 6))
+        return "not a whole SVG (it does not end in </svg>)";
+    return NULL;
+}
+
+/* XML text escaping for the SVG metadata, into a memory stream. */
 static void xml_put(FILE *f, const char *s)
 {
     for (; *s; s++) {
@@ -351,55 +426,65 @@ static void xml_put(FILE *f, const char *s)
     }
 }
 
-/* Inserts <title> and <desc> after the opening <svg ...> tag of the file at path. */
-static int svg_add_metadata(const char *path, const sb_fig *fig, char *err, size_t errlen)
+/* The SVG with <title> and <desc> after its opening <svg ...> tag (NULL without memory). */
+static char *svg_with_metadata(const char *b, size_t n, const sb_fig *fig, size_t *out_n)
 {
-    FILE *f = fopen(path, "rb");
-    if (!f)
-        return sb_fail(err, errlen, SB_ERR_IO, "%s: cannot read back: %s", path, strerror(errno));
-    size_t cap = 1 << 16, n = 0;
-    char *buf = malloc(cap);
-    while (buf) {
-        if (n + 1 >= cap) {
-            char *nb = realloc(buf, cap * 2);
-            if (!nb) break;
-            buf = nb;
-            cap *= 2;
-        }
-        size_t got = fread(buf + n, 1, cap - n - 1, f);
-        n += got;
-        if (got == 0) break;
-    }
-    int bad = !buf || ferror(f);
-    fclose(f);
-    if (bad) {
-        free(buf);
-        return sb_fail(err, errlen, SB_ERR_IO, "%s: cannot read back", path);
-    }
-    buf[n] = '\0';
-    char *tag = strstr(buf, "<svg");
-    char *close = tag ? strchr(tag, '>') : NULL;
-    if (!close) {
-        free(buf);
-        return sb_fail(err, errlen, SB_ERR_IO, "%s: PLplot wrote no <svg> element", path);
-    }
-    size_t head = (size_t)(close + 1 - buf);
-    f = fopen(path, "wb");
-    if (!f) {
-        free(buf);
-        return sb_fail(err, errlen, SB_ERR_IO, "%s: cannot write: %s", path, strerror(errno));
-    }
-    fwrite(buf, 1, head, f);
+    const char *tag = strstr(b, "<svg");
+    const char *close = tag ? strchr(tag, '>') : NULL;
+    size_t head = close ? (size_t)(close + 1 - b) : 0;
+    char *out = NULL;
+    FILE *f = open_memstream(&out, out_n);
+    if (!f) return NULL;
+    fwrite(b, 1, head, f);
     fputs("\n<title>", f);
     xml_put(f, fig->title);
     fputs("</title>\n<desc>", f);
     xml_put(f, fig->meta);
     fputs("</desc>", f);
-    fwrite(buf + head, 1, n - head, f);
-    free(buf);
-    bad = ferror(f);
-    bad |= fclose(f) != 0;
-    if (bad) return sb_fail(err, errlen, SB_ERR_IO, "%s: cannot write", path);
+    fwrite(b + head, 1, n - head, f);
+    int bad = ferror(f) != 0;
+    if (fclose(f) != 0 || bad) {
+        free(out);
+        return NULL;
+    }
+    return out;
+}
+
+/* The figure just rendered (into the memory file mfd, or the temporary tmp when mfd < 0)
+ * checked and written to tmp with write(2) and fsync; messages name the final file fin. */
+static int finish_figure(int mfd, const char *tmp, const char *fin, int png, const sb_fig *fig,
+                         char *err, size_t errlen)
+{
+    errno = 0;
+    int rfd = mfd >= 0 ? mfd : open(tmp, O_RDONLY | O_CLOEXEC);
+    size_t n = 0;
+    char *bytes = rfd >= 0 ? read_all(rfd, &n) : NULL;
+    if (rfd >= 0 && rfd != mfd) close(rfd);
+    if (!bytes)
+        return sb_fail(err, errlen, SB_ERR_IO, "%s: cannot read back the figure: %s", fin,
+                       errno ? strerror(errno) : "too large");
+    const char *bad = incomplete(bytes, n, png);
+    if (bad) {
+        free(bytes);
+        return sb_fail(err, errlen, SB_ERR_IO,
+                       "%s: cannot write: %s, %zu bytes (PLplot's cairo driver reports no write "
+                       "error)",
+                       fin, bad, n);
+    }
+    if (!png) {
+        size_t m = 0;
+        char *svg = svg_with_metadata(bytes, n, fig, &m);
+        free(bytes);
+        if (!svg) return sb_fail(err, errlen, SB_ERR_NOMEM, "%s: out of memory", fin);
+        bytes = svg;
+        n = m;
+    }
+    int fd = open(tmp, O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
+    int e = fd < 0 ? errno : 0;
+    if (fd >= 0 && (sb_write_all(fd, bytes, n) != 0 || fsync(fd) != 0)) e = errno ? errno : EIO;
+    if (fd >= 0 && close(fd) != 0 && !e) e = errno;
+    free(bytes);
+    if (e) return sb_fail(err, errlen, SB_ERR_IO, "%s: cannot write: %s", fin, strerror(e));
     return SB_OK;
 }
 
@@ -437,7 +522,9 @@ int sb_figset_render(sb_figset *s, const char *name, int width, int height, sb_f
         plgstrm(&prev);
         plmkstrm(&strm);
         plsdev(fmts[k].device);
-        plsfnam(tmp);
+        char target[64];
+        int mfd = memory_target(target, sizeof target);
+        plsfnam(mfd >= 0 ? target : tmp);
         plspage(0.0, 0.0, width, height, 0, 0);
         set_colours();
         plinit();
@@ -447,10 +534,9 @@ int sb_figset_render(sb_figset *s, const char *name, int width, int height, sb_f
         draw(&fig, ctx);
         plend1();
         plsstrm(prev);
-        if (fmts[k].flag == SB_PLOT_SVG) {
-            int st = svg_add_metadata(tmp, &fig, err, errlen);
-            if (st != SB_OK) return st;
-        }
+        int st = finish_figure(mfd, tmp, fin, fmts[k].flag == SB_PLOT_PNG, &fig, err, errlen);
+        if (mfd >= 0) close(mfd);
+        if (st != SB_OK) return st;
     }
     return SB_OK;
 }
