@@ -1,7 +1,10 @@
 /* cli_robust.c: `sabot discard` (the petals of one sabot discarded together, the dart's lateral
  * impulse) and `sabot uncertainty` (statistics and Sobol indices of the discard under an
  * uncertainty file), thin layers over robust.h: options, outputs, figures, exit status (0 done,
- * 1 a failed computation, 2 bad usage or input). Depends on robust.h, plot.h, cli.h. */
+ * 1 a failed computation or write, 2 bad usage or input). An --out folder is a set of sabot's
+ * (core/outset.h), as for run and optimize: taken (locked, checked) before the computation,
+ * written into its staging folder with the figures, committed whole. Depends on robust.h,
+ * plot.h, cli.h, core/outset.h. */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -9,6 +12,7 @@
 
 #include "cli.h"
 #include "cli_robust.h"
+#include "core/outset.h"
 #include "sabot/plot.h"
 #include "sabot/robust.h"
 #include "sabot/units.h"
@@ -32,6 +36,53 @@ static long parse_count(const char *cmd, const char *opt, const char *v, long lo
         return -1;
     }
     return (long)x;
+}
+
+/* The names the two commands write into --out (core/outset.h). */
+static const char *const discard_names[] = {"petal*.csv",  "dart_force.csv", "summary.json",
+                                            "discard.svg", "discard.png",    NULL};
+static const char *const uq_names[] = {"samples.csv",
+                                       "statistics.csv",
+                                       "convergence.csv",
+                                       "summary.json",
+                                       "sobol_indices.csv",
+                                       "sobol_indices.md",
+                                       "impulse_histogram.svg",
+                                       "impulse_histogram.png",
+                                       "contact_time_histogram.svg",
+                                       "contact_time_histogram.png",
+                                       "impulse_polar.svg",
+                                       "impulse_polar.png",
+                                       "sobol_indices.svg",
+                                       "sobol_indices.png",
+                                       NULL};
+
+/* Takes the --out folder out of `sabot cmd` (none without one: *os NULL); 0, or 2 with the
+ * message printed (refused, or the folder cannot be set up, as for run). */
+static int open_out(const char *cmd, const char *out, int force, const char *const *names,
+                    sb_outset **os)
+{
+    *os = NULL;
+    if (!out) return 0;
+    if (sb_cli_check_out(cmd, out)) return 2;
+    char err[ERRLEN];
+    if (sb_outset_open(out, cmd, force ? SB_OUT_FORCE : SB_OUT_NEW, names, NULL, os, err,
+                       sizeof err) == SB_OK)
+        return 0;
+    fprintf(stderr, "sabot %s: %s\n", cmd, err);
+    return 2;
+}
+
+/* The staged set committed; a failure (st, err, about the staging folder) told about --out. */
+static int commit_out(const char *cmd, sb_outset *os, int st, char *err, size_t errlen)
+{
+    if (st == SB_OK) st = sb_outset_commit(os, err, errlen);
+    if (st != SB_OK) {
+        sb_outset_tell(os, err, errlen);
+        fprintf(stderr, "sabot %s: %s\n", cmd, err);
+    }
+    sb_outset_close(os);
+    return st;
 }
 
 /* ---- sabot discard ---- */
@@ -148,26 +199,26 @@ int sb_cli_discard(int argc, char **argv)
         return 1;
     }
     int st = sb_discard_build(&setup, &d, c, err, sizeof err);
-    if (st == SB_OK && a.out) {
-        char p[SB_PATH_MAX + 32];
-        snprintf(p, sizeof p, "%s/summary.json", a.out);
-        if (!a.force && access(p, F_OK) == 0)
-            st = sb_fail(err, sizeof err, SB_ERR_INPUT,
-                         "sabot discard: %s: holds results already (use --force to overwrite)",
-                         a.out);
-    }
     if (st != SB_OK) {
         fprintf(stderr, "%s\n", err);
         free(c);
         return exit_of(st);
     }
+    sb_outset *os = NULL;
+    if (open_out("discard", a.out, a.force, discard_names, &os)) {
+        free(c);
+        return 2;
+    }
     sb_discard_result r;
     st = sb_discard_run(c, 1, &r, err, sizeof err);
     if (st != SB_OK) fprintf(stderr, "sabot discard: %s: %s\n", a.design, err);
-    if (st == SB_OK && a.out) {
-        st = sb_discard_write_outputs(c, &r, a.out, a.force, err, sizeof err);
-        if (st == SB_OK && a.plot) st = sb_plot_discard(a.out, a.out, a.formats, err, sizeof err);
-        if (st != SB_OK) fprintf(stderr, "sabot discard: %s\n", err);
+    if (st == SB_OK && os) {
+        const char *stage = sb_outset_stage(os);
+        st = sb_discard_write_outputs(c, &r, stage, 0, err, sizeof err);
+        if (st == SB_OK && a.plot) st = sb_plot_discard(stage, stage, a.formats, err, sizeof err);
+        st = commit_out("discard", os, st, err, sizeof err);
+    } else {
+        sb_outset_close(os);
     }
     if (st == SB_OK) print_discard(c, &r);
     sb_discard_result_free(&r);
@@ -311,19 +362,15 @@ int sb_cli_uncertainty(int argc, char **argv)
         if (a.sensitivity >= 0) s->sensitivity = a.sensitivity;
         if (a.samples > 0) s->samples = a.samples;
     }
-    if (st == SB_OK && a.out && !a.force) {
-        char p[SB_PATH_MAX + 32];
-        snprintf(p, sizeof p, "%s/summary.json", a.out);
-        if (access(p, F_OK) == 0)
-            st = sb_fail(err, sizeof err, SB_ERR_INPUT,
-                         "sabot uncertainty: %s: holds results already (use --force to "
-                         "overwrite)",
-                         a.out);
-    }
     if (st != SB_OK) {
         fprintf(stderr, "%s\n", err);
         free(s);
         return exit_of(st);
+    }
+    sb_outset *os = NULL;
+    if (open_out("uncertainty", a.out, a.force, uq_names, &os)) {
+        free(s);
+        return 2;
     }
     if (s->sensitivity && s->sampling == SB_SAMPLING_SOBOL && s->samples < SOBOL_MIN_SALTELLI)
         fprintf(stderr,
@@ -335,11 +382,14 @@ int sb_cli_uncertainty(int argc, char **argv)
     st = sb_uq_study_run(s, s->samples, (int)a.jobs, show ? progress : NULL, NULL, &study, err,
                          sizeof err);
     if (st != SB_OK) fprintf(stderr, "sabot uncertainty: %s\n", err);
-    if (st == SB_OK && a.out) {
-        st = sb_uq_write_outputs(&study, a.out, a.force, err, sizeof err);
+    if (st == SB_OK && os) {
+        const char *stage = sb_outset_stage(os);
+        st = sb_uq_write_outputs(&study, stage, 0, err, sizeof err);
         if (st == SB_OK && a.plot)
-            st = sb_plot_uncertainty(a.out, a.out, a.formats, err, sizeof err);
-        if (st != SB_OK) fprintf(stderr, "sabot uncertainty: %s\n", err);
+            st = sb_plot_uncertainty(stage, stage, a.formats, err, sizeof err);
+        st = commit_out("uncertainty", os, st, err, sizeof err);
+    } else {
+        sb_outset_close(os);
     }
     if (st == SB_OK) sb_uq_print_summary(&study, stdout);
     sb_uq_study_free(&study);

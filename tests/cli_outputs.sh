@@ -173,4 +173,57 @@ else
     done
 fi
 
+# ---- (4) sabot discard and sabot uncertainty: the same rules ----
+cat >"$T/uq.yaml" <<EOF
+name: small
+design: $SRC/designs/lift-hole.yaml
+discard: {output_interval_mm: 2}
+shared: {run.until_downrange_m: 0.5}
+inputs:
+  - {key: initial.q_degps, petals: each, distribution: normal, mean: 0, sd: 300}
+sampling: {method: lhs, samples: 8, seed: 5}
+EOF
+dis() { "$SABOT" discard "$SRC/designs/lift-hole.yaml" "$@" >"$T/out" 2>"$T/err"; }
+uq() { "$SABOT" uncertainty "$T/uq.yaml" --jobs 1 --no-sensitivity --quiet "$@" >"$T/out" 2>"$T/err"; }
+mkdir R && echo "notes" >R/notes.txt && ino=$(stat -c %i R/notes.txt)
+dis --out R
+check "discard into a folder with notes: refused without --force, named, nothing written" \
+    "[ $? -eq 2 ] && one_line \"'notes.txt'\" && [ \"\$(ls -A R | grep -v '^.sabot-lock$')\" = notes.txt ] && [ ! -s $T/out ]"
+dis --out R --force
+check "discard --force: its set beside the notes (the same file), listed in the manifest" \
+    "[ $? -eq 0 ] && [ -s R/petal3.csv ] && [ -s R/discard.png ] && [ \$(stat -c %i R/notes.txt) = $ino ] && grep -qx petal1.csv R/.sabot-outputs && grep -qx discard.svg R/.sabot-outputs && ! grep -q notes R/.sabot-outputs"
+dis --out R
+check "discard again without --force: refused (an earlier run's results)" \
+    "[ $? -eq 2 ] && one_line 'holds the results of an earlier run (allowed: --force'"
+uq --out R --force
+check "uncertainty --force over the discard: the whole set replaced (no petal1.csv), notes kept" \
+    "[ $? -eq 0 ] && [ -s R/samples.csv ] && [ -s R/impulse_polar.svg ] && [ ! -e R/petal1.csv ] && [ ! -e R/discard.png ] && [ \$(stat -c %i R/notes.txt) = $ino ] && clean R"
+uq --out R
+check "uncertainty again without --force: refused" "[ $? -eq 2 ] && one_line 'holds the results of an earlier run'"
+mkdir -p Rf && echo mine >Rf/summary.json
+uq --out Rf --force
+check "uncertainty --force never replaces a user's summary.json" \
+    "[ $? -eq 2 ] && one_line \"Rf/summary.json: not sabot's\" && [ \"\$(cat Rf/summary.json)\" = mine ]"
+"$SABOT" discard "$SRC/designs/lift-hole.yaml" --out Rs >/dev/full 2>"$T/err"
+check "discard with standard output on /dev/full: exit 1, said" \
+    "[ $? -eq 1 ] && one_line 'cannot write to standard output'"
+"$SABOT" uncertainty "$T/uq.yaml" --jobs 1 --no-sensitivity >/dev/full 2>"$T/err"
+check "uncertainty with standard output on /dev/full: exit 1, said" \
+    "[ $? -eq 1 ] && grep -q 'cannot write to standard output' $T/err"
+# a failed write: the file and the reason, exit 1, the old set whole (ulimit -f: EFBIG, as a
+# full disk gives ENOSPC; SIGXFSZ ignored so that the write fails instead)
+sumR=$(cat R/* | md5sum)
+(trap '' XFSZ; ulimit -f 8; "$SABOT" uncertainty "$T/uq.yaml" --jobs 1 --no-sensitivity --quiet --out R --force >/dev/null 2>"$T/err")
+check "uncertainty --force under a file-size limit of 8 KiB: exit 1 naming the file, the old set whole" \
+    "[ $? -eq 1 ] && one_line 'R/samples.csv: .*File too large' && [ \"\$(cat R/* | md5sum)\" = '$sumR' ] && clean R"
+(trap '' XFSZ; ulimit -f 64; "$SABOT" discard "$SRC/designs/lift-hole.yaml" --out R --force >/dev/null 2>"$T/err")
+check "discard --force under a limit of 64 KiB: exit 1 naming the file, the old set whole" \
+    "[ $? -eq 1 ] && one_line 'R/petal1.csv: cannot write: File too large' && [ \"\$(cat R/* | md5sum)\" = '$sumR' ] && clean R"
+if command -v strace >/dev/null && strace -f -o /dev/null true 2>/dev/null; then
+    (strace -f -o /dev/null -e inject=renameat2:signal=SIGKILL:when=1 "$SABOT" discard "$SRC/designs/lift-hole.yaml" --out R --force >/dev/null 2>&1
+        echo $? >"$T/rc") 2>/dev/null
+    check "discard --force killed at its swap (exit $(cat "$T/rc")): the old set whole, cleaned by the next command" \
+        "[ $(cat "$T/rc") -eq 137 ] && [ \"\$(cat R/* | md5sum)\" = '$sumR' ] && { dis --out R; [ \$? -eq 2 ]; } && clean R"
+fi
+
 finish
