@@ -1,6 +1,7 @@
 /* test_outset.c: output folders (core/outset.h) below the command line: the folder swap with
  * and without RENAME_EXCHANGE (the fallback of file systems that lack it), the restore of a
- * folder that a kill between the fallback's two renames left missing, the manifest a kept
+ * folder that a kill between the fallback's two renames left missing, a second command refused
+ * between those renames while the first runs, adding to a set, the manifest a kept
  * journal gets, the one-set-at-a-time rule, and messages that name the folder, not the staging
  * folder. cli_outputs.sh drives the same through the program, with kills injected. */
 #include <setjmp.h>
@@ -109,6 +110,105 @@ static void test_open_restores_a_folder_a_cut_swap_left_missing(void **state)
     assert_int_not_equal(stat(aside, &st), 0);
 }
 
+/* Without RENAME_EXCHANGE the swap is two renames, DIR missing between them: a second command
+ * that comes then finds the lock of the old set beside DIR held and is refused with the
+ * holder's pid, without restoring DIR or making a fresh one; once the holder is gone (killed
+ * between the renames), the next command restores DIR. */
+static void test_the_window_between_the_two_renames_is_locked(void **state)
+{
+    (void)state;
+    char d[300], aside[400], err[512], want[96];
+    path_of(d, sizeof d, "win");
+    snprintf(aside, sizeof aside, "%s/.win.sabot-old.%ld", root, (long)getpid());
+    sb_outset *a = NULL, *b = NULL;
+    assert_int_equal(sb_outset_open(d, "run", SB_OUT_NEW, NULL, NULL, &a, err, sizeof err), SB_OK);
+    put(d, "notes.txt", "mine\n");
+    assert_int_equal(rename(d, aside), 0); /* the first of the two renames */
+    assert_int_equal(sb_outset_open(d, "run", SB_OUT_FORCE, NULL, NULL, &b, err, sizeof err),
+                     SB_ERR_INPUT);
+    assert_null(b);
+    snprintf(want, sizeof want, "in use by another sabot process (pid %ld)", (long)getpid());
+    assert_non_null(strstr(err, want));
+    struct stat st;
+    assert_int_not_equal(stat(d, &st), 0); /* neither made nor restored */
+    assert_string_equal(got(aside, "notes.txt"), "mine");
+    sb_outset_close(a); /* the holder gone, DIR still missing */
+    assert_int_equal(sb_outset_open(d, "run", SB_OUT_FORCE, NULL, NULL, &b, err, sizeof err),
+                     SB_OK);
+    assert_string_equal(got(d, "notes.txt"), "mine"); /* restored */
+    assert_int_not_equal(stat(aside, &st), 0);
+    sb_outset_close(b);
+}
+
+static ino_t inode(const char *dir, const char *name)
+{
+    char p[600];
+    struct stat st;
+    snprintf(p, sizeof p, "%s/%s", dir, name);
+    return stat(p, &st) == 0 ? st.st_ino : 0;
+}
+
+/* Adding to a set (figures into a run's folder): the set's other entries, a folder of them
+ * included, are carried into the new set as the same files, and the set stays the run's; a
+ * file not sabot's is refused without force and left alone with it; a folder without a
+ * manifest that its parent's set lists (a study's folder) is sabot's. */
+static void test_adding_to_a_set_carries_the_rest(void **state)
+{
+    (void)state;
+    char d[300], sub[400], err[512];
+    path_of(d, sizeof d, "add");
+    snprintf(sub, sizeof sub, "%s/deep", d);
+    assert_int_equal(mkdir(d, 0777), 0);
+    assert_int_equal(mkdir(sub, 0777), 0);
+    put(d, SB_OUTSET_MANIFEST, "set run\ntrajectory.csv\ndeep\n");
+    put(d, "trajectory.csv", "the run\n");
+    put(sub, "x.csv", "deep\n");
+    ino_t t0 = inode(d, "trajectory.csv"), x0 = inode(sub, "x.csv");
+    const char *const names[] = {"pitch.svg", NULL};
+    sb_outset *o = NULL;
+    assert_int_equal(sb_outset_open(d, "plot", SB_OUT_ADD, names, NULL, &o, err, sizeof err),
+                     SB_OK);
+    put(sb_outset_stage(o), "pitch.svg", "<svg/>\n");
+    assert_int_equal(sb_outset_commit(o, err, sizeof err), SB_OK);
+    sb_outset_close(o);
+    assert_string_equal(got(d, "pitch.svg"), "<svg/>");
+    assert_true(inode(d, "trajectory.csv") == t0 && inode(sub, "x.csv") == x0);
+    char man[600], e2[256];
+    snprintf(man, sizeof man, "%s/%s", d, SB_OUTSET_MANIFEST);
+    char *text = sb_read_file(man, 1 << 16, NULL, e2, sizeof e2);
+    assert_non_null(text);
+    assert_non_null(strstr(text, "\nset run\n"));
+    assert_non_null(strstr(text, "\ntrajectory.csv\n"));
+    assert_non_null(strstr(text, "\ndeep\n"));
+    assert_non_null(strstr(text, "\npitch.svg\n"));
+    free(text);
+    /* a file not sabot's: refused, then written beside with force */
+    put(d, "notes.txt", "mine\n");
+    assert_int_equal(sb_outset_open(d, "plot", SB_OUT_ADD, names, NULL, &o, err, sizeof err),
+                     SB_ERR_INPUT);
+    assert_non_null(strstr(err, "'notes.txt'"));
+    ino_t n0 = inode(d, "notes.txt");
+    assert_int_equal(sb_outset_open(d, "plot", SB_OUT_ADD_FORCE, names, NULL, &o, err, sizeof err),
+                     SB_OK);
+    put(sb_outset_stage(o), "pitch.svg", "<svg>2</svg>\n");
+    assert_int_equal(sb_outset_commit(o, err, sizeof err), SB_OK);
+    sb_outset_close(o);
+    assert_string_equal(got(d, "pitch.svg"), "<svg>2</svg>");
+    assert_true(inode(d, "notes.txt") == n0 && inode(d, "trajectory.csv") == t0);
+    /* the study's folder of a set: sabot's without a manifest of its own */
+    char study[400];
+    snprintf(study, sizeof study, "%s/s1", root);
+    put(root, SB_OUTSET_MANIFEST, "set campaign\ns1\n");
+    assert_int_equal(mkdir(study, 0777), 0);
+    put(study, "history.csv", "eval\n");
+    assert_int_equal(sb_outset_open(study, "plot", SB_OUT_ADD, names, NULL, &o, err, sizeof err),
+                     SB_OK);
+    assert_int_equal(sb_outset_commit(o, err, sizeof err), SB_OK);
+    sb_outset_close(o);
+    assert_string_equal(got(study, "history.csv"), "eval");
+    assert_int_equal(sb_outset_dir_has_set(study), 1);
+}
+
 /* A journal kept live in DIR is listed in DIR's manifest at once (a kill then leaves it as
  * sabot's), and it belongs to the committed set. */
 static void test_a_kept_file_is_listed_at_once_and_committed(void **state)
@@ -186,6 +286,9 @@ int main(void)
         cmocka_unit_test_setup_teardown(test_swap_with_and_without_exchange, setup, teardown),
         cmocka_unit_test_setup_teardown(test_open_restores_a_folder_a_cut_swap_left_missing, setup,
                                         teardown),
+        cmocka_unit_test_setup_teardown(test_the_window_between_the_two_renames_is_locked, setup,
+                                        teardown),
+        cmocka_unit_test_setup_teardown(test_adding_to_a_set_carries_the_rest, setup, teardown),
         cmocka_unit_test_setup_teardown(test_a_kept_file_is_listed_at_once_and_committed, setup,
                                         teardown),
         cmocka_unit_test_setup_teardown(test_one_open_at_a_time_and_close_tidies, setup, teardown),

@@ -35,20 +35,31 @@ struct sb_outset {
 
 /* ---- opening ---- */
 
-/* The folder's real path, parent and name: restored first if a cut swap left it missing, made
+static int in_use(const char *dir, const char *pid, char *err, size_t errlen)
+{
+    return sb_fail(err, errlen, SB_ERR_INPUT,
+                   "%s is in use by another sabot process (pid %s) (allowed: wait for it to end, "
+                   "or another --out)",
+                   dir, pid[0] ? pid : "unknown");
+}
+
+/* The folder's real path, parent and name: restored first if a cut swap left it missing (unless
+ * the command whose swap it is still runs: the lock of the old set beside it is held), made
  * (with its parents) if missing; not the current folder or one that holds it (the swap would
  * move the process's and its shell's folder away). */
 static int locate(sb_outset *o, char *err, size_t errlen)
 {
     struct stat st;
     if (stat(o->dir, &st) != 0) {
-        char lex[SB_PATH_MAX], up[SB_PATH_MAX];
+        char lex[SB_PATH_MAX], up[SB_PATH_MAX], pid[32];
         sb_path_copy(lex, sizeof lex, o->dir);
         for (size_t n = strlen(lex); n > 1 && lex[n - 1] == '/'; n--)
             lex[n - 1] = '\0';
         sb_dirname(lex, up, sizeof up);
         const char *slash = strrchr(lex, '/');
-        ot_restore_beside(up, slash ? slash + 1 : lex, lex);
+        const char *base = slash ? slash + 1 : lex;
+        if (ot_beside_held(up, base, pid, sizeof pid)) return in_use(o->dir, pid, err, errlen);
+        ot_restore_beside(up, base, lex);
         o->created = stat(o->dir, &st) != 0;
     }
     int rc = sb_mkdir_p(o->dir, err, errlen);
@@ -86,11 +97,7 @@ static int take_lock(sb_outset *o, char *err, size_t errlen)
         pid[r > 0 ? r : 0] = '\0';
         pid[strcspn(pid, "\n")] = '\0';
         close(fd);
-        if (e == EWOULDBLOCK)
-            return sb_fail(err, errlen, SB_ERR_INPUT,
-                           "%s is in use by another sabot process (pid %s) (allowed: wait for it "
-                           "to end, or another --out)",
-                           o->dir, pid[0] ? pid : "unknown");
+        if (e == EWOULDBLOCK) return in_use(o->dir, pid, err, errlen);
         return sb_fail(err, errlen, SB_ERR_IO, "%s: cannot lock: %s", p, strerror(e));
     }
     char pid[32];

@@ -50,6 +50,10 @@ void ot_retire_beside(const char *parent, const char *base, const char *dir);
 /* DIR (at dir) missing after a two-rename swap cut between its renames: its set, left at
  * PARENT/.BASE.sabot-old.PID, back in place. */
 void ot_restore_beside(const char *parent, const char *base, const char *dir);
+/* 1 when the lock of an old set beside DIR (PARENT/.BASE.sabot-old.PID/.sabot-lock) is held:
+ * a command is between the two renames of the swap without RENAME_EXCHANGE, and DIR is its;
+ * the holder's pid into pid ("" when unknown). */
+int ot_beside_held(const char *parent, const char *base, char *pid, size_t len);
 /* Removes dir's .sabot-outputs.tmp.PID files (a kill while its manifest was written). */
 void ot_remove_manifest_tmp(const char *dir);
 /* PARENT/.NAME + tag + PID for path. */

@@ -12,6 +12,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/file.h>
 #include <sys/stat.h>
 #include <unistd.h>
 #ifdef __linux__
@@ -247,7 +248,7 @@ static int is_beside(const char *name, const char *base, const char *tag)
 /* Calls fn on each folder beside DIR that a command left (tag: STAGE_TAG or OLD_TAG); fn
  * returns non-zero to stop. */
 static void each_beside(const char *parent, const char *base, const char *tag,
-                        int (*fn)(const char *path, const char *dir), const char *dir)
+                        int (*fn)(const char *path, void *ctx), void *ctx)
 {
     DIR *d = opendir(parent);
     if (!d) return;
@@ -255,7 +256,7 @@ static void each_beside(const char *parent, const char *base, const char *tag,
     while ((e = readdir(d)) != NULL) {
         char p[ENTRY_PATH];
         if (is_beside(e->d_name, base, tag) && sb_path_join(p, sizeof p, parent, e->d_name) == 0 &&
-            fn(p, dir))
+            fn(p, ctx))
             break;
     }
     closedir(d);
@@ -278,7 +279,7 @@ void ot_remove_manifest_tmp(const char *dir)
     closedir(d);
 }
 
-static int retire_cb(const char *path, const char *dir)
+static int retire_cb(const char *path, void *dir)
 {
     ot_retire_tree(path, dir);
     return 0;
@@ -286,18 +287,50 @@ static int retire_cb(const char *path, const char *dir)
 
 void ot_retire_beside(const char *parent, const char *base, const char *dir)
 {
-    each_beside(parent, base, STAGE_TAG, retire_cb, dir);
-    each_beside(parent, base, OLD_TAG, retire_cb, dir);
+    each_beside(parent, base, STAGE_TAG, retire_cb, (void *)dir);
+    each_beside(parent, base, OLD_TAG, retire_cb, (void *)dir);
 }
 
-static int restore_cb(const char *path, const char *dir)
+static int restore_cb(const char *path, void *dir)
 {
-    return rename(path, dir) == 0;
+    return rename(path, (const char *)dir) == 0;
 }
 
 void ot_restore_beside(const char *parent, const char *base, const char *dir)
 {
-    each_beside(parent, base, OLD_TAG, restore_cb, dir);
+    each_beside(parent, base, OLD_TAG, restore_cb, (void *)dir);
+}
+
+typedef struct held_ctx {
+    char *pid;
+    size_t len;
+    int held;
+} held_ctx;
+
+/* The lock of a folder beside DIR held: its holder's pid into the context. */
+static int held_cb(const char *path, void *ctx)
+{
+    held_ctx *h = ctx;
+    char p[ENTRY_PATH];
+    if (sb_path_join(p, sizeof p, path, SB_OUTSET_LOCK)) return 0;
+    int fd = open(p, O_RDONLY | O_CLOEXEC);
+    if (fd < 0) return 0;
+    if (flock(fd, LOCK_EX | LOCK_NB) != 0 && errno == EWOULDBLOCK) {
+        ssize_t r = pread(fd, h->pid, h->len - 1, 0);
+        h->pid[r > 0 ? r : 0] = '\0';
+        h->pid[strcspn(h->pid, "\n")] = '\0';
+        h->held = 1;
+    }
+    close(fd); /* a lock taken here goes with it */
+    return h->held;
+}
+
+int ot_beside_held(const char *parent, const char *base, char *pid, size_t len)
+{
+    held_ctx h = {pid, len, 0};
+    pid[0] = '\0';
+    each_beside(parent, base, OLD_TAG, held_cb, &h);
+    return h.held;
 }
 
 /* ---- the swap ---- */
