@@ -80,6 +80,16 @@ static int draw(const char *sub, const char **pos, size_t npos, const char *stag
     return st;
 }
 
+/* The set being written: PLplot calls exit() on its fatal errors, and the staging folder is
+ * then removed at exit, not left for the next command. */
+static sb_outset *open_set;
+
+static void drop_open_set(void)
+{
+    sb_outset_close(open_set);
+    open_set = NULL;
+}
+
 /* The figures into out as one set (core/outset.h): locked, checked, staged, committed. */
 static int plot_into(const char *sub, const char **pos, size_t npos, const char *out, int formats,
                      int force)
@@ -96,13 +106,15 @@ static int plot_into(const char *sub, const char **pos, size_t npos, const char 
         fprintf(stderr, "sabot plot %s: %s\n", sub, err);
         return 2; /* a folder refused or that cannot be set up, as for run */
     }
+    open_set = os;
+    atexit(drop_open_set);
     st = draw(sub, pos, npos, sb_outset_stage(os), formats, err, sizeof err);
     if (st == SB_OK) st = sb_outset_commit(os, err, sizeof err);
     if (st != SB_OK) {
         sb_outset_tell(os, err, sizeof err);
         fprintf(stderr, "sabot plot %s: %s\n", sub, err);
     }
-    sb_outset_close(os);
+    drop_open_set();
     return exit_code(st);
 }
 

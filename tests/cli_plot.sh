@@ -293,6 +293,41 @@ cp "$T/par/pareto.csv" "$T/p1/" && printf 'contact_time_s,separation_distance_m\
 expect_2 "pareto: baselines without design column" "p1/baselines.csv: missing column 'design'" "$SABOT" plot pareto "$T/p1"
 check_run "pareto errors: no figure" no_files "$T/p1"
 
+# ---- hostile inputs: each one located line, exit 2, nothing written ----
+hostile() { # hostile NAME PATTERN: run folder $T/h_NAME (a copy of run_conv changed by the caller)
+    expect_2 "hostile $1" "$2" timeout 60 "$SABOT" plot trajectory "$T/h_$1" --out "$T/hf_$1"
+    check_run "hostile $1: no folder, nothing beside" bash -c "[ ! -e '$T/hf_$1' ] && [ -z \"\$(ls -A '$T' | grep '^\.hf_')\" ]"
+}
+mk_h() { mkdir -p "$T/h_$1" && cp "$T/run_conv/summary.json" "$T/h_$1/"; }
+mk_h cut && head -c 5000 "$T/run_conv/trajectory.csv" >"$T/h_cut/trajectory.csv"
+hostile cut "h_cut/trajectory.csv:[0-9]+: [0-9]+ fields where the header has 17"
+mk_h binary && head -c 3000 /dev/urandom | tr -d ',\n' | sed 's/^/x,/' >"$T/h_binary/trajectory.csv"
+hostile binary "h_binary/trajectory.csv"
+mk_h fifo && mkfifo "$T/h_fifo/trajectory.csv"
+hostile fifo "h_fifo/trajectory.csv: error: not a regular file"
+mk_h huge && truncate -s 70M "$T/h_huge/trajectory.csv"
+hostile huge "h_huge/trajectory.csv: error: file too large"
+mk_h zero && ln -s /dev/zero "$T/h_zero/trajectory.csv"
+hostile zero "h_zero/trajectory.csv: error: not a regular file"
+mkdir -p "$T/h_sumdir/summary.json" && cp "$T/run_conv/trajectory.csv" "$T/h_sumdir/"
+hostile sumdir "h_sumdir/summary.json: error: is a folder"
+mk_h nul && { head -3 "$T/run_conv/trajectory.csv"; printf '1,2\0,3\n'; } >"$T/h_nul/trajectory.csv"
+hostile nul "h_nul/trajectory.csv:4: "
+# without its cairo drivers PLplot asks for a device on standard input and exits: refused first
+PLPLOT_DRV_DIR=$T/nowhere "$SABOT" plot trajectory "$T/run_conv" --out "$T/nodrv" </dev/null >"$T/out.txt" 2>"$T/err.txt"
+rc=$?
+check_run "no PLplot drivers: exit 1 ($rc), said, nothing on stdout, nothing written or left beside" bash -c \
+    "[ $rc -eq 1 ] && grep -q 'PLplot has no svgcairo driver' '$T/err.txt' && [ ! -s '$T/out.txt' ] && [ ! -e '$T/nodrv' ] && [ -z \"\$(ls -A '$T' | grep '^\.nodrv')\" ]"
+mkdir -p "$T/userdir" && echo mine >"$T/userdir/lift.yaml" && ln -s "$T/userdir" "$T/userlink"
+expect_2 "--out through a symbolic link to the user's folder: refused" "holds files that sabot did not write: 'lift.yaml'" \
+    "$SABOT" plot trajectory "$T/run_conv" --out "$T/userlink"
+expect_2 "--out a design file" "is a file, not a folder" "$SABOT" plot trajectory "$T/run_conv" --out "$T/userdir/lift.yaml"
+mkdir -p "$T/runs" && cp -r "$T/run_conv" "$T/run_lift" "$T/runs/"
+expect_2 "--out the folder holding the input runs, with --force: refused (it cannot carry them over)" \
+    "runs/run_(conv|lift): a folder that sabot did not write" \
+    "$SABOT" plot trajectory "$T/runs/run_conv" --out "$T/runs" --force
+check_run "the input runs untouched" [ -s "$T/runs/run_conv/trajectory.csv" ]
+
 # ---- the output folder's rules (core/outset.h): a set of sabot's, added to ----
 R=$T/real_run
 "$SABOT" run "$SRC/designs/lift.yaml" --out "$R" >/dev/null

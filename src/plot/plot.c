@@ -488,6 +488,20 @@ static int finish_figure(int mfd, const char *tmp, const char *fin, int png, con
     return SB_OK;
 }
 
+#define DEVICES_MAX 128
+
+/* PLplot has the device: without it plinit() asks for another on standard input and exits. */
+static int have_device(const char *device)
+{
+    static PLCHAR_VECTOR menu[DEVICES_MAX], names[DEVICES_MAX];
+    PLCHAR_VECTOR *m = menu, *d = names;
+    int n = DEVICES_MAX;
+    plgDevs(&m, &d, &n);
+    for (int i = 0; i < n && i < DEVICES_MAX; i++)
+        if (d[i] && !strcmp(d[i], device)) return 1;
+    return 0;
+}
+
 int sb_figset_render(sb_figset *s, const char *name, int width, int height, sb_fig_draw_fn draw,
                      void *ctx, char *err, size_t errlen)
 {
@@ -499,6 +513,11 @@ int sb_figset_render(sb_figset *s, const char *name, int width, int height, sb_f
         if (!(s->formats & fmts[k].flag)) continue;
         if (s->n >= SB_FIGSET_MAX)
             return sb_fail(err, errlen, SB_ERR_IO, "too many figures in one set");
+        if (!have_device(fmts[k].device))
+            return sb_fail(err, errlen, SB_ERR_IO,
+                           "PLplot has no %s driver (allowed: PLplot's cairo drivers, package "
+                           "plplot-driver-cairo; PLPLOT_DRV_DIR, when set, must name their folder)",
+                           fmts[k].device);
         char base[SB_PATH_MAX], fin[SB_PATH_MAX + 8], tmp[SB_PATH_MAX + 32];
         snprintf(base, sizeof base, "%s.%s", name, fmts[k].ext);
         sb_path_join(fin, sizeof fin, s->out_dir, base);
