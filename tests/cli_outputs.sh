@@ -15,6 +15,7 @@ T=$(mktemp -d /tmp/sabot-cli-out.XXXXXX)
 trap 'rm -rf "$T"' EXIT
 # shellcheck source=tests/testlib.sh
 . "$SRC/tests/testlib.sh"
+lsan_font_caches "$T" # discard and uncertainty draw figures
 cd "$T" || exit 1
 
 cat >"$T/obj.yaml" <<EOF

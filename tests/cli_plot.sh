@@ -10,14 +10,9 @@ SRC=${2:?usage: cli_plot.sh SABOT SOURCE_DIR}
 T=$(mktemp -d)
 [ -n "${KEEP_PLOT_TMP:-}" ] && echo "keeping $T"
 [ -n "${KEEP_PLOT_TMP:-}" ] || trap 'rm -rf "$T"' EXIT
-# Under LeakSanitizer: fontconfig, pango, cairo and glib keep process-wide caches that they never
-# free (reported as leaks at exit); suppress those libraries only, so that a leak in sabot (whose
-# allocations never pass through them) still fails the test.
-printf 'leak:%s\n' libfontconfig.so libpango-1.0.so libpangocairo-1.0.so libpangoft2-1.0.so \
-    libcairo.so libglib-2.0.so libgobject-2.0.so libharfbuzz.so libfreetype.so >"$T/lsan.supp"
-export LSAN_OPTIONS="${LSAN_OPTIONS:+$LSAN_OPTIONS:}suppressions=$T/lsan.supp:print_suppressions=0"
 # shellcheck source=tests/testlib.sh
 . "$SRC/tests/testlib.sh"
+lsan_font_caches "$T"
 
 # own DIR COMMAND NAME...: DIR is a set of sabot's, as COMMAND writes it (its manifest)
 own() {
@@ -369,11 +364,12 @@ F=$T/full
 "$SABOT" plot pareto "$T/par" --out "$F" --format both
 sum_full=$(cat "$F"/pareto.* | md5sum)
 if command -v strace >/dev/null && strace -f -o /dev/null true 2>/dev/null; then
-    nw=$(strace -f -c -e trace=write -o "$T/strace.txt" "$SABOT" plot pareto "$T/par" --out "$T/full_probe" >/dev/null 2>&1
+    noleak="${ASAN_OPTIONS:+$ASAN_OPTIONS:}detect_leaks=0" # LeakSanitizer fails under ptrace
+    nw=$(ASAN_OPTIONS=$noleak strace -f -c -e trace=write -o "$T/strace.txt" "$SABOT" plot pareto "$T/par" --out "$T/full_probe" >/dev/null 2>&1
         awk '$NF == "write" { print $4 }' "$T/strace.txt")
     echo "plot pareto: ${nw:-?} write calls"
     for n in 1 2 3 $((nw / 2)) $((nw - 1)) "$nw"; do
-        strace -f -o /dev/null -e inject=write:error=ENOSPC:when="$n" \
+        ASAN_OPTIONS=$noleak strace -f -o /dev/null -e inject=write:error=ENOSPC:when="$n" \
             "$SABOT" plot pareto "$T/par" --out "$F" >"$T/out.txt" 2>"$T/err.txt"
         rc=$?
         # a write of sabot's fails with the file's name and the reason, one of the cairo

@@ -19,3 +19,12 @@ finish() {
     echo "$pass passed, $fail failed${1:+ ($1)}"
     [ "$fail" -eq 0 ]
 }
+# lsan_font_caches DIR: under LeakSanitizer, fontconfig, pango, cairo and glib keep process-wide
+# caches that they never free (reported as leaks at exit by any command that draws a figure);
+# suppress those libraries only (the file DIR/lsan.supp), so that a leak in sabot (whose
+# allocations never pass through them) still fails the test.
+lsan_font_caches() {
+    printf 'leak:%s\n' libfontconfig.so libpango-1.0.so libpangocairo-1.0.so libpangoft2-1.0.so \
+        libcairo.so libglib-2.0.so libgobject-2.0.so libharfbuzz.so libfreetype.so >"$1/lsan.supp"
+    export LSAN_OPTIONS="${LSAN_OPTIONS:+$LSAN_OPTIONS:}suppressions=$1/lsan.supp:print_suppressions=0"
+}
