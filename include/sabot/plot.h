@@ -9,8 +9,12 @@
  * entries are added after the opening <svg> tag so that the file is searchable and accessible.
  *
  * Files are never half-written: all inputs are read and checked first, every figure of the set
- * is rendered to "PATH.tmp.PID", and only when all of them have succeeded are they renamed into
- * place; on any failure the temporaries are removed and no figure of the set is left behind.
+ * is rendered into memory (PLplot's cairo driver reports no failed write), checked whole (a PNG
+ * ending in its IEND chunk, an SVG in </svg>), written to "PATH.tmp.PID" with write(2) and
+ * fsync (SB_ERR_IO naming PATH and the reason), and only when all of them have succeeded are
+ * they renamed into place; on any failure the temporaries are removed and no figure of the set
+ * is left behind. The command line writes into an output folder's staging folder
+ * (core/outset.h), so the figures of a command also reach their folder at once.
  *
  * Not thread-safe: PLplot keeps global state. Each figure uses its own stream (plmkstrm ...
  * plend1) and restores the caller's current stream, but these functions must be called from

@@ -1,6 +1,8 @@
 /* plot.c: the figure machinery of the plotting module (plot.h): PLplot streams on the cairo
- * driver, the colour map, temporaries renamed into place only when a whole figure set has
- * been drawn, the SVG's searchable <title>/<desc>, axes and legends. Depends on PLplot. */
+ * driver (looked up first), each figure rendered into memory, checked whole and written with
+ * write(2) and fsync, temporaries renamed into place only when a whole figure set has been
+ * drawn, the SVG's searchable <title>/<desc>, axes and legends. Depends on PLplot; Linux
+ * memfd_create (without it the figure is rendered into its temporary and checked there). */
 #include "sabot/plot.h"
 #include "core/fsutil.h"
 
@@ -11,6 +13,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/mman.h>
 #include <sys/stat.h>
 #include <sys/syscall.h>
 #include <unistd.h>
@@ -360,26 +363,63 @@ static int memory_target(char *path, size_t len)
 #endif
 }
 
-/* The whole of fd from its start, NUL-terminated (*n bytes); NULL on failure. */
-static char *read_all(int fd, size_t *n)
+/* The bytes of a rendered figure: the memory file mapped (no copy), or the temporary read. */
+typedef struct figure_bytes {
+    char *b;
+    size_t n;
+    int mapped;
+} figure_bytes;
+
+/* 0, or -1 (errno; EFBIG above FIGURE_MAX). */
+static int figure_load(figure_bytes *f, int fd, int map)
 {
     struct stat st;
-    if (fstat(fd, &st) != 0 || st.st_size < 0 || st.st_size > FIGURE_MAX) return NULL;
-    size_t size = (size_t)st.st_size, k = 0;
-    char *buf = malloc(size + 1);
-    while (buf && k < size) {
-        ssize_t r = pread(fd, buf + k, size - k, (off_t)k);
+    memset(f, 0, sizeof *f);
+    if (fstat(fd, &st) != 0) return -1;
+    if (st.st_size < 0 || st.st_size > FIGURE_MAX) {
+        errno = EFBIG;
+        return -1;
+    }
+    f->n = (size_t)st.st_size;
+    if (f->n == 0) return 0;
+    if (map) {
+        void *m = mmap(NULL, f->n, PROT_READ, MAP_PRIVATE, fd, 0);
+        if (m == MAP_FAILED) return -1;
+        f->b = m;
+        f->mapped = 1;
+        return 0;
+    }
+    f->b = malloc(f->n);
+    size_t k = 0;
+    while (f->b && k < f->n) {
+        ssize_t r = pread(fd, f->b + k, f->n - k, (off_t)k);
         if (r < 0 && errno == EINTR) continue;
         if (r <= 0) break;
         k += (size_t)r;
     }
-    if (buf && k < size) {
-        free(buf);
-        return NULL;
-    }
-    if (buf) buf[k] = '\0';
-    *n = k;
-    return buf;
+    if (f->b && k == f->n) return 0;
+    free(f->b);
+    f->b = NULL;
+    if (!errno) errno = EIO;
+    return -1;
+}
+
+static void figure_free(figure_bytes *f)
+{
+    if (f->mapped)
+        munmap(f->b, f->n);
+    else
+        free(f->b);
+    memset(f, 0, sizeof *f);
+}
+
+/* The first occurrence of the text s in the n bytes at b (which need not end in NUL). */
+static const char *find(const char *b, size_t n, const char *s)
+{
+    size_t k = strlen(s);
+    for (size_t i = 0; i + k <= n; i++)
+        if (b[i] == s[0] && !memcmp(b + i, s, k)) return b + i;
+    return NULL;
 }
 
 /* NULL when the figure's bytes are a whole file of its format, else what is wrong. */
@@ -395,9 +435,9 @@ static const char *incomplete(const char *b, size_t n, int png)
             return "not a whole PNG (it does not end in the IEND chunk)";
         return NULL;
     }
+    if (!find(b, n < 4096 ? n : 4096, "<svg")) return "not an SVG (no <svg> element)";
     while (n > 0 && (b[n - 1] == '\n' || b[n - 1] == ' ' || b[n - 1] == '\r'))
         n--;
-    if (!strstr(b, "<svg")) return "not an SVG (no <svg> element)";
     if (n < 6 || memcmp(b + n - 6, "</svg>", 6))
         return "not a whole SVG (it does not end in </svg>)";
     return NULL;
@@ -426,22 +466,17 @@ static void xml_put(FILE *f, const char *s)
     }
 }
 
-/* The SVG with <title> and <desc> after its opening <svg ...> tag (NULL without memory). */
-static char *svg_with_metadata(const char *b, size_t n, const sb_fig *fig, size_t *out_n)
+/* The <title> and <desc> of the figure (NULL without memory). */
+static char *svg_metadata(const sb_fig *fig, size_t *len)
 {
-    const char *tag = strstr(b, "<svg");
-    const char *close = tag ? strchr(tag, '>') : NULL;
-    size_t head = close ? (size_t)(close + 1 - b) : 0;
     char *out = NULL;
-    FILE *f = open_memstream(&out, out_n);
+    FILE *f = open_memstream(&out, len);
     if (!f) return NULL;
-    fwrite(b, 1, head, f);
     fputs("\n<title>", f);
     xml_put(f, fig->title);
     fputs("</title>\n<desc>", f);
     xml_put(f, fig->meta);
     fputs("</desc>", f);
-    fwrite(b + head, 1, n - head, f);
     int bad = ferror(f) != 0;
     if (fclose(f) != 0 || bad) {
         free(out);
@@ -451,39 +486,48 @@ static char *svg_with_metadata(const char *b, size_t n, const sb_fig *fig, size_
 }
 
 /* The figure just rendered (into the memory file mfd, or the temporary tmp when mfd < 0)
- * checked and written to tmp with write(2) and fsync; messages name the final file fin. */
+ * checked and written to tmp with write(2) and fsync (an SVG with its <title> and <desc> after
+ * the opening <svg ...> tag); messages name the final file fin. */
 static int finish_figure(int mfd, const char *tmp, const char *fin, int png, const sb_fig *fig,
                          char *err, size_t errlen)
 {
     errno = 0;
     int rfd = mfd >= 0 ? mfd : open(tmp, O_RDONLY | O_CLOEXEC);
-    size_t n = 0;
-    char *bytes = rfd >= 0 ? read_all(rfd, &n) : NULL;
+    figure_bytes f;
+    int rc = rfd >= 0 ? figure_load(&f, rfd, mfd >= 0) : -1;
+    int e = errno;
     if (rfd >= 0 && rfd != mfd) close(rfd);
-    if (!bytes)
+    if (rc != 0)
         return sb_fail(err, errlen, SB_ERR_IO, "%s: cannot read back the figure: %s", fin,
-                       errno ? strerror(errno) : "too large");
-    const char *bad = incomplete(bytes, n, png);
+                       strerror(e ? e : EIO));
+    const char *bad = incomplete(f.b, f.n, png);
     if (bad) {
-        free(bytes);
+        size_t n = f.n;
+        figure_free(&f);
         return sb_fail(err, errlen, SB_ERR_IO,
                        "%s: cannot write: %s, %zu bytes (PLplot's cairo driver reports no write "
                        "error)",
                        fin, bad, n);
     }
+    size_t head = f.n, mlen = 0;
+    char *meta = NULL;
     if (!png) {
-        size_t m = 0;
-        char *svg = svg_with_metadata(bytes, n, fig, &m);
-        free(bytes);
-        if (!svg) return sb_fail(err, errlen, SB_ERR_NOMEM, "%s: out of memory", fin);
-        bytes = svg;
-        n = m;
+        const char *tag = find(f.b, f.n, "<svg"); /* there: incomplete() looked */
+        const char *close_tag = tag ? memchr(tag, '>', f.n - (size_t)(tag - f.b)) : NULL;
+        head = close_tag ? (size_t)(close_tag + 1 - f.b) : 0;
+        if (!(meta = svg_metadata(fig, &mlen))) {
+            figure_free(&f);
+            return sb_fail(err, errlen, SB_ERR_NOMEM, "%s: out of memory", fin);
+        }
     }
     int fd = open(tmp, O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
-    int e = fd < 0 ? errno : 0;
-    if (fd >= 0 && (sb_write_all(fd, bytes, n) != 0 || fsync(fd) != 0)) e = errno ? errno : EIO;
+    e = fd < 0 ? errno : 0;
+    if (fd >= 0 && (sb_write_all(fd, f.b, head) != 0 || sb_write_all(fd, meta, mlen) != 0 ||
+                    sb_write_all(fd, f.b + head, f.n - head) != 0 || fsync(fd) != 0))
+        e = errno ? errno : EIO;
     if (fd >= 0 && close(fd) != 0 && !e) e = errno;
-    free(bytes);
+    figure_free(&f);
+    free(meta);
     if (e) return sb_fail(err, errlen, SB_ERR_IO, "%s: cannot write: %s", fin, strerror(e));
     return SB_OK;
 }
