@@ -132,11 +132,24 @@ static void test_the_window_between_the_two_renames_is_locked(void **state)
     struct stat st;
     assert_int_not_equal(stat(d, &st), 0); /* neither made nor restored */
     assert_string_equal(got(aside, "notes.txt"), "mine");
+    /* the same through a symbolic link to DIR, dangling in the window */
+    char link[300];
+    path_of(link, sizeof link, "winlink");
+    assert_int_equal(symlink("win", link), 0);
+    assert_int_equal(sb_outset_open(link, "run", SB_OUT_FORCE, NULL, NULL, &b, err, sizeof err),
+                     SB_ERR_INPUT);
+    assert_non_null(strstr(err, want));
     sb_outset_close(a); /* the holder gone, DIR still missing */
     assert_int_equal(sb_outset_open(d, "run", SB_OUT_FORCE, NULL, NULL, &b, err, sizeof err),
                      SB_OK);
     assert_string_equal(got(d, "notes.txt"), "mine"); /* restored */
     assert_int_not_equal(stat(aside, &st), 0);
+    sb_outset_close(b);
+    /* killed in the window, reached through the link: restored through it */
+    assert_int_equal(rename(d, aside), 0);
+    assert_int_equal(sb_outset_open(link, "run", SB_OUT_FORCE, NULL, NULL, &b, err, sizeof err),
+                     SB_OK);
+    assert_string_equal(got(d, "notes.txt"), "mine");
     sb_outset_close(b);
 }
 

@@ -43,18 +43,37 @@ static int in_use(const char *dir, const char *pid, char *err, size_t errlen)
                    dir, pid[0] ? pid : "unknown");
 }
 
-/* The folder's real path, parent and name: restored first if a cut swap left it missing (unless
- * the command whose swap it is still runs: the lock of the old set beside it is held), made
- * (with its parents) if missing; not the current folder or one that holds it (the swap would
- * move the process's and its shell's folder away). */
+/* The folder a missing DIR names: DIR itself, or what a dangling symbolic link DIR points at
+ * (its target moved aside by a cut swap), into lex without a trailing '/'. */
+static void missing_target(const char *dir, char *lex, size_t len)
+{
+    sb_path_copy(lex, len, dir);
+    for (int hops = 0; hops < 8; hops++) {
+        for (size_t n = strlen(lex); n > 1 && lex[n - 1] == '/'; n--)
+            lex[n - 1] = '\0';
+        struct stat st;
+        char to[SB_PATH_MAX], up[SB_PATH_MAX], joined[SB_PATH_MAX];
+        if (lstat(lex, &st) != 0 || !S_ISLNK(st.st_mode)) return;
+        ssize_t k = readlink(lex, to, sizeof to - 1);
+        if (k <= 0) return;
+        to[k] = '\0';
+        sb_dirname(lex, up, sizeof up);
+        if (to[0] != '/' && sb_path_join(joined, sizeof joined, up, to) != SB_OK) return;
+        sb_path_copy(lex, len, to[0] == '/' ? to : joined);
+    }
+}
+
+/* The folder's real path, parent and name: restored first if a cut swap left it (or the
+ * target of the symbolic link it is) missing, unless the command whose swap it is still runs
+ * (the lock of the old set beside it is held); made (with its parents) if missing; not the
+ * current folder or one that holds it (the swap would move the process's and its shell's
+ * folder away). */
 static int locate(sb_outset *o, char *err, size_t errlen)
 {
     struct stat st;
     if (stat(o->dir, &st) != 0) {
         char lex[SB_PATH_MAX], up[SB_PATH_MAX], pid[32];
-        sb_path_copy(lex, sizeof lex, o->dir);
-        for (size_t n = strlen(lex); n > 1 && lex[n - 1] == '/'; n--)
-            lex[n - 1] = '\0';
+        missing_target(o->dir, lex, sizeof lex);
         sb_dirname(lex, up, sizeof up);
         const char *slash = strrchr(lex, '/');
         const char *base = slash ? slash + 1 : lex;
