@@ -368,6 +368,28 @@ if command -v strace >/dev/null && strace -f -o /dev/null true 2>/dev/null; then
     nw=$(ASAN_OPTIONS=$noleak strace -f -c -e trace=write -o "$T/strace.txt" "$SABOT" plot pareto "$T/par" --out "$T/full_probe" >/dev/null 2>&1
         awk '$NF == "write" { print $4 }' "$T/strace.txt")
     echo "plot pareto: ${nw:-?} write calls"
+    # a kill while figures are added to a run's set: at the link carrying the run's files in,
+    # at the swap (both: the old set), at the removal of the old set's folder (the new one)
+    K=$T/kill_run
+    "$SABOT" run "$SRC/designs/lift.yaml" --out "$K" >/dev/null
+    "$SABOT" plot trajectory "$K" --out "$K" --format svg
+    old_names=$(ls -A "$K" | sort | tr '\n' ' ')
+    old_sum=$(cat "$K"/*.svg | md5sum)
+    for inj in link:1 renameat2:1 rmdir:1; do
+        (ASAN_OPTIONS=$noleak strace -f -o /dev/null -e inject="${inj%:*}":signal=SIGKILL:when="${inj#*:}" \
+            "$SABOT" plot trajectory "$K" --out "$K" --format both >/dev/null 2>&1
+            echo $? >"$T/rc") 2>/dev/null
+        rc=$(cat "$T/rc")
+        if [ "${inj%:*}" = rmdir ]; then
+            check_run "plot killed at ${inj%:*} no. ${inj#*:} (exit $rc): the new set, PNGs too" \
+                bash -c "[ $rc -eq 137 ] && [ -s '$K/pitch.png' ] && [ -s '$K/trajectory.csv' ]"
+        else
+            check_run "plot killed at ${inj%:*} no. ${inj#*:} (exit $rc): the old set, byte for byte" \
+                bash -c "[ $rc -eq 137 ] && [ \"\$(ls -A '$K' | sort | tr '\n' ' ')\" = '$old_names' ] && [ \"\$(cat '$K'/*.svg | md5sum)\" = '$old_sum' ]"
+        fi
+        "$SABOT" plot trajectory "$K" --out "$K" --format svg
+        check_run "... and the next plot leaves nothing beside" [ -z "$(ls -A "$T" | grep '^\.kill_run\.')" ]
+    done
     for n in 1 2 3 $((nw / 2)) $((nw - 1)) "$nw"; do
         ASAN_OPTIONS=$noleak strace -f -o /dev/null -e inject=write:error=ENOSPC:when="$n" \
             "$SABOT" plot pareto "$T/par" --out "$F" >"$T/out.txt" 2>"$T/err.txt"
