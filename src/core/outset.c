@@ -35,20 +35,50 @@ struct sb_outset {
 
 /* ---- opening ---- */
 
-/* The folder's real path, parent and name: restored first if a cut swap left it missing, made
- * (with its parents) if missing; not the current folder or one that holds it (the swap would
- * move the process's and its shell's folder away). */
+static int in_use(const char *dir, const char *pid, char *err, size_t errlen)
+{
+    return sb_fail(err, errlen, SB_ERR_INPUT,
+                   "%s is in use by another sabot process (pid %s) (allowed: wait for it to end, "
+                   "or another --out)",
+                   dir, pid[0] ? pid : "unknown");
+}
+
+/* The folder a missing DIR names: DIR itself, or what a dangling symbolic link DIR points at
+ * (its target moved aside by a cut swap), into lex without a trailing '/'. */
+static void missing_target(const char *dir, char *lex, size_t len)
+{
+    sb_path_copy(lex, len, dir);
+    for (int hops = 0; hops < 8; hops++) {
+        for (size_t n = strlen(lex); n > 1 && lex[n - 1] == '/'; n--)
+            lex[n - 1] = '\0';
+        struct stat st;
+        char to[SB_PATH_MAX], up[SB_PATH_MAX], joined[SB_PATH_MAX];
+        if (lstat(lex, &st) != 0 || !S_ISLNK(st.st_mode)) return;
+        ssize_t k = readlink(lex, to, sizeof to - 1);
+        if (k <= 0) return;
+        to[k] = '\0';
+        sb_dirname(lex, up, sizeof up);
+        if (to[0] != '/' && sb_path_join(joined, sizeof joined, up, to) != SB_OK) return;
+        sb_path_copy(lex, len, to[0] == '/' ? to : joined);
+    }
+}
+
+/* The folder's real path, parent and name: restored first if a cut swap left it (or the
+ * target of the symbolic link it is) missing, unless the command whose swap it is still runs
+ * (the lock of the old set beside it is held); made (with its parents) if missing; not the
+ * current folder or one that holds it (the swap would move the process's and its shell's
+ * folder away). */
 static int locate(sb_outset *o, char *err, size_t errlen)
 {
     struct stat st;
     if (stat(o->dir, &st) != 0) {
-        char lex[SB_PATH_MAX], up[SB_PATH_MAX];
-        sb_path_copy(lex, sizeof lex, o->dir);
-        for (size_t n = strlen(lex); n > 1 && lex[n - 1] == '/'; n--)
-            lex[n - 1] = '\0';
+        char lex[SB_PATH_MAX], up[SB_PATH_MAX], pid[32];
+        missing_target(o->dir, lex, sizeof lex);
         sb_dirname(lex, up, sizeof up);
         const char *slash = strrchr(lex, '/');
-        ot_restore_beside(up, slash ? slash + 1 : lex, lex);
+        const char *base = slash ? slash + 1 : lex;
+        if (ot_beside_held(up, base, pid, sizeof pid)) return in_use(o->dir, pid, err, errlen);
+        ot_restore_beside(up, base, lex);
         o->created = stat(o->dir, &st) != 0;
     }
     int rc = sb_mkdir_p(o->dir, err, errlen);
@@ -86,11 +116,7 @@ static int take_lock(sb_outset *o, char *err, size_t errlen)
         pid[r > 0 ? r : 0] = '\0';
         pid[strcspn(pid, "\n")] = '\0';
         close(fd);
-        if (e == EWOULDBLOCK)
-            return sb_fail(err, errlen, SB_ERR_INPUT,
-                           "%s is in use by another sabot process (pid %s) (allowed: wait for it "
-                           "to end, or another --out)",
-                           o->dir, pid[0] ? pid : "unknown");
+        if (e == EWOULDBLOCK) return in_use(o->dir, pid, err, errlen);
         return sb_fail(err, errlen, SB_ERR_IO, "%s: cannot lock: %s", p, strerror(e));
     }
     char pid[32];
@@ -114,6 +140,27 @@ static void list_names(char *buf, size_t len, const strlist *l)
     if (l->n > LISTED_MAX) snprintf(buf + k, len - k, " and %zu more", l->n - LISTED_MAX);
 }
 
+static int adding(const sb_outset *o)
+{
+    return o->mode == SB_OUT_ADD || o->mode == SB_OUT_ADD_FORCE;
+}
+
+/* DIR's entries, sabot's and the others (ot_classify); when adding to a DIR without a manifest
+ * that its parent's set lists (a study's folder in a campaign's), all of them are sabot's. */
+static int classify_dir(const sb_outset *o, strlist *ours, strlist *theirs)
+{
+    if (ot_classify(o->real, ours, theirs) != 0) return -1;
+    strlist none = {0}, up = {0};
+    int inherit = adding(o) && theirs->n && ot_read_manifest(o->real, &none) == MF_NONE &&
+                  ot_read_manifest(o->parent, &up) == MF_SET && ot_list_has(&up, o->base);
+    ot_list_free(&none);
+    ot_list_free(&up);
+    for (size_t i = 0; inherit && i < theirs->n; i++)
+        if (ot_list_add(ours, theirs->v[i])) return -1;
+    if (inherit) ot_list_free(theirs);
+    return 0;
+}
+
 /* Moves the entries of theirs that match a pattern of adopt into ours. */
 static int adopt_names(strlist *ours, strlist *theirs, const char *const *adopt)
 {
@@ -134,13 +181,15 @@ static int check_entries(sb_outset *o, const char *const *names, const char *con
                          char *err, size_t errlen)
 {
     strlist ours = {0}, theirs = {0};
-    if (ot_classify(o->real, &ours, &theirs) != 0 ||
+    if (classify_dir(o, &ours, &theirs) != 0 ||
         (o->mode == SB_OUT_RESUME && adopt_names(&ours, &theirs, adopt) != 0)) {
         ot_list_free(&ours);
         ot_list_free(&theirs);
         return sb_fail(err, errlen, SB_ERR_IO, "%s: cannot read: %s", o->dir, strerror(errno));
     }
     o->has_old = ours.n > 0;
+    /* a set added to stays the command's that made it */
+    if (adding(o) && ours.n) ot_manifest_command(o->real, o->command, sizeof o->command);
     int rc = SB_OK;
     char list[512];
     if (o->mode == SB_OUT_NEW && ours.n) {
@@ -148,7 +197,7 @@ static int check_entries(sb_outset *o, const char *const *names, const char *con
                      "%s holds the results of an earlier run (allowed: --force to replace "
                      "them%s, or another --out)",
                      o->dir, !strcmp(o->command, "campaign") ? ", --resume to continue it" : "");
-    } else if (o->mode == SB_OUT_NEW && theirs.n) {
+    } else if ((o->mode == SB_OUT_NEW || o->mode == SB_OUT_ADD) && theirs.n) {
         list_names(list, sizeof list, &theirs);
         rc = sb_fail(err, errlen, SB_ERR_INPUT,
                      "%s holds files that sabot did not write: %s (allowed: --force to write "
@@ -197,7 +246,10 @@ static int make_stage(sb_outset *o, char *err, size_t errlen)
         fd = open(p, O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
     int bad = fd < 0 || sb_write_all(fd, text, (size_t)w) != 0;
     if (fd >= 0 && close(fd) != 0) bad = 1;
-    if (bad) return sb_fail(err, errlen, SB_ERR_IO, "%s: cannot write: %s", p, strerror(errno));
+    if (bad)
+        return sb_fail(err, errlen, SB_ERR_IO,
+                       "%s: cannot write the manifest of its staging folder beside it: %s", o->dir,
+                       strerror(errno));
     return SB_OK;
 }
 
@@ -288,6 +340,20 @@ static int link_in(const sb_outset *o, const char *name, char *err, size_t errle
                    o->dir, name, strerror(errno));
 }
 
+/* Entry name of DIR's set, not written again, into the new set (a copy of hard links). */
+static int carry(const sb_outset *o, const char *name, strlist *set, char *err, size_t errlen)
+{
+    char src[ENTRY_PATH], dst[ENTRY_PATH];
+    if (sb_path_join(src, sizeof src, o->real, name) ||
+        sb_path_join(dst, sizeof dst, o->stage, name))
+        return sb_path_too_long(err, errlen, o->real, SB_PATH_MAX - 1);
+    if (ot_link_tree(src, dst) != 0)
+        return sb_fail(err, errlen, SB_ERR_IO,
+                       "%s/%s: cannot carry it into the new outputs: %s (the old outputs stay)",
+                       o->dir, name, strerror(errno));
+    return ot_list_add(set, name) ? sb_fail(err, errlen, SB_ERR_NOMEM, "out of memory") : SB_OK;
+}
+
 /* The set: what was staged and what is kept live. */
 static int staged_set(const sb_outset *o, strlist *set)
 {
@@ -304,9 +370,11 @@ int sb_outset_commit(sb_outset *o, char *err, size_t errlen)
     if (o->committed || !o->stage[0])
         return sb_fail(err, errlen, SB_ERR_IO, "%s: no outputs to commit", o->dir);
     strlist set = {0}, ours = {0}, theirs = {0};
-    int rc = staged_set(o, &set) || ot_classify(o->real, &ours, &theirs)
+    int rc = staged_set(o, &set) || classify_dir(o, &ours, &theirs)
                  ? sb_fail(err, errlen, SB_ERR_IO, "%s: cannot read: %s", o->dir, strerror(errno))
                  : SB_OK;
+    for (size_t i = 0; !rc && adding(o) && i < ours.n; i++)
+        if (!ot_list_has(&set, ours.v[i])) rc = carry(o, ours.v[i], &set, err, errlen);
     if (!rc) rc = ot_write_manifest(o->stage, o->command, &set, err, errlen);
     for (size_t i = 0; !rc && i < theirs.n; i++)
         rc = link_in(o, theirs.v[i], err, errlen);

@@ -1,15 +1,21 @@
 /* plot.c: the figure machinery of the plotting module (plot.h): PLplot streams on the cairo
- * driver, the colour map, temporaries renamed into place only when a whole figure set has
- * been drawn, the SVG's searchable <title>/<desc>, axes and legends. Depends on PLplot. */
+ * driver (looked up first), each figure rendered into memory, checked whole and written with
+ * write(2) and fsync, temporaries renamed into place only when a whole figure set has been
+ * drawn, the SVG's searchable <title>/<desc>, axes and legends. Depends on PLplot; Linux
+ * memfd_create (without it the figure is rendered into its temporary and checked there). */
 #include "sabot/plot.h"
 #include "core/fsutil.h"
 
 #include <errno.h>
+#include <fcntl.h>
 #include <math.h>
 #include <plplot.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/mman.h>
+#include <sys/stat.h>
+#include <sys/syscall.h>
 #include <unistd.h>
 
 /* Okabe-Ito colours, readable on white and by colour-blind readers (black replaced by a dark
@@ -328,7 +334,116 @@ double sb_legend_height_frac(const sb_legend *lg, int ncolumn)
     return (y1 - y0) > 0.0 ? (LEGEND_SPACING * nrow + 1.0) * chh / (y1 - y0) : 0.3;
 }
 
-/* XML text escaping for the SVG metadata. */
+/* ---- checked figure files ----
+ * PLplot's cairo driver does not report a failed write (and writes the PNG after the stream
+ * ends), so it never writes onto the disk: it renders into a memory file (memfd, reached
+ * through /proc/self/fd), whose bytes are then checked whole (a PNG ending in its IEND chunk,
+ * an SVG ending in </svg>) and written with write(2) and fsync, every failure named. Without
+ * a memory file it renders into the temporary, checked the same way. */
+
+#define MFD_CLOEXEC_FLAG 1u /* MFD_CLOEXEC of linux/memfd.h */
+#define FIGURE_MAX (256L * 1024 * 1024)
+
+/* A memory file for PLplot to render into, its /proc path in path; -1 without one. */
+static int memory_target(char *path, size_t len)
+{
+#ifdef SYS_memfd_create
+    int fd = (int)syscall(SYS_memfd_create, "sabot-figure", MFD_CLOEXEC_FLAG);
+    if (fd < 0) return -1;
+    snprintf(path, len, "/proc/self/fd/%d", fd);
+    if (access(path, W_OK) != 0) {
+        close(fd);
+        return -1;
+    }
+    return fd;
+#else
+    (void)path;
+    (void)len;
+    return -1;
+#endif
+}
+
+/* The bytes of a rendered figure: the memory file mapped (no copy), or the temporary read. */
+typedef struct figure_bytes {
+    char *b;
+    size_t n;
+    int mapped;
+} figure_bytes;
+
+/* 0, or -1 (errno; EFBIG above FIGURE_MAX). */
+static int figure_load(figure_bytes *f, int fd, int map)
+{
+    struct stat st;
+    memset(f, 0, sizeof *f);
+    if (fstat(fd, &st) != 0) return -1;
+    if (st.st_size < 0 || st.st_size > FIGURE_MAX) {
+        errno = EFBIG;
+        return -1;
+    }
+    f->n = (size_t)st.st_size;
+    if (f->n == 0) return 0;
+    if (map) {
+        void *m = mmap(NULL, f->n, PROT_READ, MAP_PRIVATE, fd, 0);
+        if (m == MAP_FAILED) return -1;
+        f->b = m;
+        f->mapped = 1;
+        return 0;
+    }
+    f->b = malloc(f->n);
+    size_t k = 0;
+    while (f->b && k < f->n) {
+        ssize_t r = pread(fd, f->b + k, f->n - k, (off_t)k);
+        if (r < 0 && errno == EINTR) continue;
+        if (r <= 0) break;
+        k += (size_t)r;
+    }
+    if (f->b && k == f->n) return 0;
+    free(f->b);
+    f->b = NULL;
+    if (!errno) errno = EIO;
+    return -1;
+}
+
+static void figure_free(figure_bytes *f)
+{
+    if (f->mapped)
+        munmap(f->b, f->n);
+    else
+        free(f->b);
+    memset(f, 0, sizeof *f);
+}
+
+/* The first occurrence of the text s in the n bytes at b (which need not end in NUL). */
+static const char *find(const char *b, size_t n, const char *s)
+{
+    size_t k = strlen(s);
+    for (size_t i = 0; i + k <= n; i++)
+        if (b[i] == s[0] && !memcmp(b + i, s, k)) return b + i;
+    return NULL;
+}
+
+/* NULL when the figure's bytes are a whole file of its format, else what is wrong. */
+static const char *incomplete(const char *b, size_t n, int png)
+{
+    static const unsigned char sig[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+    static const unsigned char iend[12] = {0, 0, 0, 0, 'I', 'E', 'N', 'D', 0xae, 0x42, 0x60, 0x82};
+    if (n == 0) return "the figure is empty";
+    if (png) {
+        if (n < sizeof sig + sizeof iend || memcmp(b, sig, sizeof sig))
+            return "not a whole PNG (no signature)";
+        if (memcmp(b + n - sizeof iend, iend, sizeof iend))
+            return "not a whole PNG (it does not end in the IEND chunk)";
+        return NULL;
+    }
+    if (!find(b, n < 4096 ? n : 4096, "<svg")) return "not an SVG (no <svg> element)";
+    while (n > 0 && (b[n - 1] == '\n' || b[n - 1] == ' ' || b[n - 1] == '\r'))
+        n--;
+    if (n < 6 || memcmp(b + n - 6, "</svg>", 6))
+        return "not a whole SVG (it does not end in </svg>)";
+    return NULL;
+}
+
+/* XML text escaping for the SVG metadata, into a memory stream. */
 static void xml_put(FILE *f, const char *s)
 {
     for (; *s; s++) {
@@ -351,56 +466,84 @@ static void xml_put(FILE *f, const char *s)
     }
 }
 
-/* Inserts <title> and <desc> after the opening <svg ...> tag of the file at path. */
-static int svg_add_metadata(const char *path, const sb_fig *fig, char *err, size_t errlen)
+/* The <title> and <desc> of the figure (NULL without memory). */
+static char *svg_metadata(const sb_fig *fig, size_t *len)
 {
-    FILE *f = fopen(path, "rb");
-    if (!f)
-        return sb_fail(err, errlen, SB_ERR_IO, "%s: cannot read back: %s", path, strerror(errno));
-    size_t cap = 1 << 16, n = 0;
-    char *buf = malloc(cap);
-    while (buf) {
-        if (n + 1 >= cap) {
-            char *nb = realloc(buf, cap * 2);
-            if (!nb) break;
-            buf = nb;
-            cap *= 2;
-        }
-        size_t got = fread(buf + n, 1, cap - n - 1, f);
-        n += got;
-        if (got == 0) break;
-    }
-    int bad = !buf || ferror(f);
-    fclose(f);
-    if (bad) {
-        free(buf);
-        return sb_fail(err, errlen, SB_ERR_IO, "%s: cannot read back", path);
-    }
-    buf[n] = '\0';
-    char *tag = strstr(buf, "<svg");
-    char *close = tag ? strchr(tag, '>') : NULL;
-    if (!close) {
-        free(buf);
-        return sb_fail(err, errlen, SB_ERR_IO, "%s: PLplot wrote no <svg> element", path);
-    }
-    size_t head = (size_t)(close + 1 - buf);
-    f = fopen(path, "wb");
-    if (!f) {
-        free(buf);
-        return sb_fail(err, errlen, SB_ERR_IO, "%s: cannot write: %s", path, strerror(errno));
-    }
-    fwrite(buf, 1, head, f);
+    char *out = NULL;
+    FILE *f = open_memstream(&out, len);
+    if (!f) return NULL;
     fputs("\n<title>", f);
     xml_put(f, fig->title);
     fputs("</title>\n<desc>", f);
     xml_put(f, fig->meta);
     fputs("</desc>", f);
-    fwrite(buf + head, 1, n - head, f);
-    free(buf);
-    bad = ferror(f);
-    bad |= fclose(f) != 0;
-    if (bad) return sb_fail(err, errlen, SB_ERR_IO, "%s: cannot write", path);
+    int bad = ferror(f) != 0;
+    if (fclose(f) != 0 || bad) {
+        free(out);
+        return NULL;
+    }
+    return out;
+}
+
+/* The figure just rendered (into the memory file mfd, or the temporary tmp when mfd < 0)
+ * checked and written to tmp with write(2) and fsync (an SVG with its <title> and <desc> after
+ * the opening <svg ...> tag); messages name the final file fin. */
+static int finish_figure(int mfd, const char *tmp, const char *fin, int png, const sb_fig *fig,
+                         char *err, size_t errlen)
+{
+    errno = 0;
+    int rfd = mfd >= 0 ? mfd : open(tmp, O_RDONLY | O_CLOEXEC);
+    figure_bytes f;
+    int rc = rfd >= 0 ? figure_load(&f, rfd, mfd >= 0) : -1;
+    int e = errno;
+    if (rfd >= 0 && rfd != mfd) close(rfd);
+    if (rc != 0)
+        return sb_fail(err, errlen, SB_ERR_IO, "%s: cannot read back the figure: %s", fin,
+                       strerror(e ? e : EIO));
+    const char *bad = incomplete(f.b, f.n, png);
+    if (bad) {
+        size_t n = f.n;
+        figure_free(&f);
+        return sb_fail(err, errlen, SB_ERR_IO,
+                       "%s: cannot write: %s, %zu bytes (PLplot's cairo driver reports no write "
+                       "error)",
+                       fin, bad, n);
+    }
+    size_t head = f.n, mlen = 0;
+    char *meta = NULL;
+    if (!png) {
+        const char *tag = find(f.b, f.n, "<svg"); /* there: incomplete() looked */
+        const char *close_tag = tag ? memchr(tag, '>', f.n - (size_t)(tag - f.b)) : NULL;
+        head = close_tag ? (size_t)(close_tag + 1 - f.b) : 0;
+        if (!(meta = svg_metadata(fig, &mlen))) {
+            figure_free(&f);
+            return sb_fail(err, errlen, SB_ERR_NOMEM, "%s: out of memory", fin);
+        }
+    }
+    int fd = open(tmp, O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
+    e = fd < 0 ? errno : 0;
+    if (fd >= 0 && (sb_write_all(fd, f.b, head) != 0 || sb_write_all(fd, meta, mlen) != 0 ||
+                    sb_write_all(fd, f.b + head, f.n - head) != 0 || fsync(fd) != 0))
+        e = errno ? errno : EIO;
+    if (fd >= 0 && close(fd) != 0 && !e) e = errno;
+    figure_free(&f);
+    free(meta);
+    if (e) return sb_fail(err, errlen, SB_ERR_IO, "%s: cannot write: %s", fin, strerror(e));
     return SB_OK;
+}
+
+#define DEVICES_MAX 128
+
+/* PLplot has the device: without it plinit() asks for another on standard input and exits. */
+static int have_device(const char *device)
+{
+    static PLCHAR_VECTOR menu[DEVICES_MAX], names[DEVICES_MAX];
+    PLCHAR_VECTOR *m = menu, *d = names;
+    int n = DEVICES_MAX;
+    plgDevs(&m, &d, &n);
+    for (int i = 0; i < n && i < DEVICES_MAX; i++)
+        if (d[i] && !strcmp(d[i], device)) return 1;
+    return 0;
 }
 
 int sb_figset_render(sb_figset *s, const char *name, int width, int height, sb_fig_draw_fn draw,
@@ -414,6 +557,11 @@ int sb_figset_render(sb_figset *s, const char *name, int width, int height, sb_f
         if (!(s->formats & fmts[k].flag)) continue;
         if (s->n >= SB_FIGSET_MAX)
             return sb_fail(err, errlen, SB_ERR_IO, "too many figures in one set");
+        if (!have_device(fmts[k].device))
+            return sb_fail(err, errlen, SB_ERR_IO,
+                           "PLplot has no %s driver (allowed: PLplot's cairo drivers, package "
+                           "plplot-driver-cairo; PLPLOT_DRV_DIR, when set, must name their folder)",
+                           fmts[k].device);
         char base[SB_PATH_MAX], fin[SB_PATH_MAX + 8], tmp[SB_PATH_MAX + 32];
         snprintf(base, sizeof base, "%s.%s", name, fmts[k].ext);
         sb_path_join(fin, sizeof fin, s->out_dir, base);
@@ -437,7 +585,9 @@ int sb_figset_render(sb_figset *s, const char *name, int width, int height, sb_f
         plgstrm(&prev);
         plmkstrm(&strm);
         plsdev(fmts[k].device);
-        plsfnam(tmp);
+        char target[64];
+        int mfd = memory_target(target, sizeof target);
+        plsfnam(mfd >= 0 ? target : tmp);
         plspage(0.0, 0.0, width, height, 0, 0);
         set_colours();
         plinit();
@@ -447,10 +597,9 @@ int sb_figset_render(sb_figset *s, const char *name, int width, int height, sb_f
         draw(&fig, ctx);
         plend1();
         plsstrm(prev);
-        if (fmts[k].flag == SB_PLOT_SVG) {
-            int st = svg_add_metadata(tmp, &fig, err, errlen);
-            if (st != SB_OK) return st;
-        }
+        int st = finish_figure(mfd, tmp, fin, fmts[k].flag == SB_PLOT_PNG, &fig, err, errlen);
+        if (mfd >= 0) close(mfd);
+        if (st != SB_OK) return st;
     }
     return SB_OK;
 }
