@@ -21,9 +21,14 @@
 #define MAX_JOBS 256
 #define SOBOL_MIN_SALTELLI 64 /* measured: docs/robust.md, the indices of a known function */
 
+#define EXIT_INTERRUPTED 130
+
 static int exit_of(int st)
 {
-    return st == SB_OK ? 0 : st == SB_ERR_INPUT ? 2 : 1;
+    return st == SB_OK                ? 0
+           : st == SB_ERR_INPUT       ? 2
+           : st == SB_ERR_INTERRUPTED ? EXIT_INTERRUPTED
+                                      : 1;
 }
 
 /* A positive integer option value in [lo, hi]; -1 (message printed) when it is not. */
@@ -181,6 +186,7 @@ int sb_cli_discard(int argc, char **argv)
     discard_args a;
     int rc = discard_options(argc, argv, &a);
     if (rc >= 0) return rc;
+    sb_cli_install_stop_handlers(); /* before the files load: a signal is never lost */
     char err[ERRLEN];
     sb_design d;
     if (sb_design_load(a.design, &d, err, sizeof err) != SB_OK) {
@@ -210,8 +216,12 @@ int sb_cli_discard(int argc, char **argv)
         return 2;
     }
     sb_discard_result r;
+    c->stop = sb_cli_stop_flag(); /* a stopped discard writes nothing: the old set stays */
     st = sb_discard_run(c, 1, &r, err, sizeof err);
-    if (st != SB_OK) fprintf(stderr, "sabot discard: %s: %s\n", a.design, err);
+    if (st == SB_ERR_INTERRUPTED)
+        fprintf(stderr, "sabot discard: %s: interrupted (nothing written)\n", a.design);
+    else if (st != SB_OK)
+        fprintf(stderr, "sabot discard: %s: %s\n", a.design, err);
     if (st == SB_OK && os) {
         const char *stage = sb_outset_stage(os);
         st = sb_discard_write_outputs(c, &r, stage, 0, err, sizeof err);
@@ -344,11 +354,21 @@ static void progress(size_t done, size_t total, void *ud)
     }
 }
 
+/* The rows a stop left unevaluated. */
+static size_t unevaluated(const sb_uq_study *st)
+{
+    size_t k = 0;
+    for (size_t r = 0; r < st->table.nrows; r++)
+        k += st->table.status[r] == SB_ERR_INTERRUPTED;
+    return k;
+}
+
 int sb_cli_uncertainty(int argc, char **argv)
 {
     uq_args a;
     int rc = uq_options(argc, argv, &a);
     if (rc >= 0) return rc;
+    sb_cli_install_stop_handlers(); /* before the files load: a signal is never lost */
     char err[ERRLEN];
     sb_uq_spec *s = malloc(sizeof *s);
     if (!s) {
@@ -378,6 +398,7 @@ int sb_cli_uncertainty(int argc, char **argv)
                 "dimensions are correlated and the indices unreliable (docs/robust.md)\n",
                 s->samples, SOBOL_MIN_SALTELLI);
     sb_uq_study study;
+    s->stop = sb_cli_stop_flag(); /* a stop leaves its rows interrupted; what is done is written */
     int show = !a.quiet && isatty(STDERR_FILENO);
     st = sb_uq_study_run(s, s->samples, (int)a.jobs, show ? progress : NULL, NULL, &study, err,
                          sizeof err);
@@ -392,6 +413,13 @@ int sb_cli_uncertainty(int argc, char **argv)
         sb_outset_close(os);
     }
     if (st == SB_OK) sb_uq_print_summary(&study, stdout);
+    if (st == SB_OK && unevaluated(&study)) {
+        fprintf(stderr,
+                "sabot uncertainty: interrupted: %zu of %zu rows not evaluated (written as "
+                "interrupted; samples.csv marks them)\n",
+                unevaluated(&study), study.table.nrows);
+        st = SB_ERR_INTERRUPTED;
+    }
     sb_uq_study_free(&study);
     free(s);
     return exit_of(st);

@@ -209,6 +209,17 @@ rc1=$?
 "$SABOT" campaign "$T/campr.yaml" --out "$T/r2" --jobs 2 >/dev/null 2>&1
 check "robust optimisation: history.csv, best.yaml, sensitivity.csv, campaign.csv the same on 1 and 2 jobs" \
     "[ $rc1 -eq 0 ] && [ \$(wc -l <$T/r1/lift-robust/history.csv) -gt 5 ] && (for f in campaign.csv lift-robust/history.csv lift-robust/best.yaml lift-robust/sensitivity.csv; do cmp -s $T/r1/\$f $T/r2/\$f || exit 1; done)"
+# sabot uncertainty stopped by SIGINT: what is done is written, the rest marked interrupted
+"$SABOT" uncertainty "$SRC/objectives/discard-uncertainty.yaml" --samples 512 --no-plot \
+    --out "$T/ustop" >/dev/null 2>"$T/e" &
+pid=$!
+sleep 1
+kill -INT $pid
+wait $pid
+rc=$?
+check "sabot uncertainty stopped by SIGINT: exit 130, says so, summary interrupted, rows marked" \
+    "[ $rc -eq 130 ] && grep -q 'interrupted' $T/e && grep -q '\"interrupted\": true' $T/ustop/summary.json && grep -q ',interrupted' $T/ustop/samples.csv"
+
 # SIGINT mid-evaluation: the robust term's discards poll the stop flag, and the evaluation they
 # leave is not recorded (a stop is no kernel failure)
 "$SABOT" optimize "$SRC/objectives/lift-robust.yaml" --out "$T/rstop" >/dev/null 2>&1 &
