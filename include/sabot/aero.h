@@ -153,6 +153,9 @@ void sb_aero_classify(const sb_aero_ctx *c, const sb_pose *s, const sb_aero_mode
                       sb_aero_mode *out);
 void sb_aero_classify_sc(const sb_aero_ctx *c, const sb_pose *s, double st, double ct,
                          const sb_aero_mode *prev, sb_aero_mode *out);
+/* The detached flag of sb_aero_classify_sc alone (it has no hysteresis), bit for bit the same,
+ * without the sealed gap's started flag: the kernel's check at every output time. */
+int sb_aero_detached_sc(const sb_aero_ctx *c, const sb_pose *s, double st, double ct);
 
 /* Event functions of the flow (continuous in the state for fixed mode flags), scaled by the
  * petal length where they are lengths. Unused ones are held at 1. */

@@ -154,19 +154,17 @@ double events_start(run_ctx *r, double *y, tracker *tk, sb_result *res, double *
 /* Safety net at every output time: a frozen flag or a metric state that no longer matches the
  * state (an event function that crossed zero twice within a step, so no root was seen) is
  * brought in line at this time, so a stale flag lives at most one output interval. smp is the
- * output sample of y (its clearances give the contact and separation state). Returns 0 when
+ * output sample of a state and k its pose (the clearances give the contact and separation
+ * state; the pose the flow's detached flag, the only flow flag without hysteresis). Returns 0 when
  * nothing changed, else RESYNC_STATE (counted as an event) with RESYNC_RHS when the
  * right-hand side changed too (the solver is then re-initialised). */
-int events_resync(run_ctx *r, double t, const double *y, const sb_sample *smp, tracker *tk,
+int events_resync(run_ctx *r, double t, const kin *k, const sb_sample *smp, tracker *tk,
                   sb_result *res)
 {
     int changed = 0;
-    kin k;
-    dyn_kin_of(r, y, &k);
-    sb_aero_mode fresh;
-    sb_aero_classify_sc(&r->aero, &k.s, k.st, k.ct, &r->amode, &fresh);
-    if (fresh.detached != r->amode.detached) {
-        r->amode.detached = fresh.detached;
+    int detached = sb_aero_detached_sc(&r->aero, &k->s, k->st, k->ct);
+    if (detached != r->amode.detached) {
+        r->amode.detached = detached;
         changed = RESYNC_STATE | RESYNC_RHS;
     }
     double g[NEV];

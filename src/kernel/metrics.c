@@ -26,19 +26,20 @@ int metrics_push_sample(sb_result *res, const sb_sample *s)
 }
 
 /* d/dt of a section point's clearance: its radial velocity in F (the surface is fixed). */
-static double point_clearance_rate(const sb_petal *p, const sb_pose *s, double q, double xi,
-                                   double rr)
+static double point_clearance_rate(const sb_petal *p, const kin *k, double q, double xi, double rr)
 {
     double xb = p->mp.xi_cg - xi, zb = rr - p->mp.r_cg;
-    return s->vz + q * (xb * cos(s->theta) - zb * sin(s->theta));
+    return k->s.vz + q * (xb * k->ct - zb * k->st);
 }
 
-void metrics_make_sample(run_ctx *r, double t, const double *y, sb_sample *smp)
+void metrics_make_sample(run_ctx *r, double t, const double *y, sb_sample *smp, kin *kout)
 {
     double dy[NEQ];
     eval_out eo;
-    kin k;
-    dyn_kin_of(r, y, &k);
+    kin local;
+    kin *kp = kout ? kout : &local;
+    dyn_kin_of(r, y, kp);
+    const kin k = *kp;
     const sb_pose s = k.s;
     memset(smp, 0, sizeof *smp);
     if (r->sample_loads) {
@@ -65,9 +66,9 @@ void metrics_make_sample(run_ctx *r, double t, const double *y, sb_sample *smp)
     events_clearances(r, &k, &smp->heel_clearance, &smp->front_clearance, &smp->min_clearance);
     const sb_petal *p = &r->petal;
     smp->heel_clearance_rate =
-        point_clearance_rate(p, &s, y[2], p->pt_xi[SB_POINT_HEEL], p->pt_r[SB_POINT_HEEL]);
+        point_clearance_rate(p, &k, y[2], p->pt_xi[SB_POINT_HEEL], p->pt_r[SB_POINT_HEEL]);
     smp->front_clearance_rate =
-        point_clearance_rate(p, &s, y[2], p->pt_xi[SB_POINT_FRONT], p->pt_r[SB_POINT_FRONT]);
+        point_clearance_rate(p, &k, y[2], p->pt_xi[SB_POINT_FRONT], p->pt_r[SB_POINT_FRONT]);
     smp->Fx = eo.Fx;
     smp->Fz = eo.Fz;
     smp->My = eo.My;

@@ -52,7 +52,7 @@ int rk4_run(run_ctx *r, double *y, sb_result *res, char *err, size_t errlen)
     tracker tk;
     double g0[NEV], g1[NEV];
     sb_sample smp;
-    metrics_make_sample(r, 0.0, y, &smp);
+    metrics_make_sample(r, 0.0, y, &smp, NULL);
     metrics_track_sample(res, &smp);
     if (metrics_push_sample(res, &smp)) return sb_fail(err, errlen, SB_ERR_NOMEM, "out of memory");
     double t = events_start(r, y, &tk, res, g0);
@@ -100,7 +100,7 @@ int rk4_run(run_ctx *r, double *y, sb_result *res, char *err, size_t errlen)
                            "RK4 step limit (%d x run.max_steps) reached at t = %.6g s",
                            RK4_STEPS_PER_MAX_STEP, t);
         if (t >= tnext_out * (1.0 - TIME_SLACK) || t >= t_end * (1.0 - TIME_SLACK)) {
-            metrics_make_sample(r, t, y, &smp);
+            metrics_make_sample(r, t, y, &smp, NULL);
             impulse += 0.5 * (fc_last + smp.contact_force) * (t - (tnext_out - dt_out));
             fc_last = smp.contact_force;
             metrics_track_sample(res, &smp);

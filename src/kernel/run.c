@@ -148,6 +148,9 @@ typedef struct cvode_solver {
     SUNContext sctx;
     N_Vector y, atol;
     N_Vector yo; /* an output time's state, interpolated */
+    /* CVODE's Nordsieck vectors z0 (the state at the step's end) and z1 (the step times the
+     * derivative there), read after each step (CVodeGetNonlinearSystemData); not owned */
+    N_Vector zn0, zn1;
     SUNNonlinearSolver NLS;
     SUNMatrix A;
     SUNLinearSolver LS;
@@ -212,7 +215,7 @@ static int cvode_start(run_ctx *r, cvode_solver *s, double *y0, sb_result *res, 
     double t_end = d->run.until_downrange / V;
     double dt_out = d->run.output_interval / V;
     sb_sample smp;
-    metrics_make_sample(r, 0.0, y0, &smp);
+    metrics_make_sample(r, 0.0, y0, &smp, NULL);
     metrics_track_sample(res, &smp);
     if (metrics_push_sample(res, &smp) != 0)
         return sb_fail(err, errlen, SB_ERR_NOMEM, "out of memory");
@@ -229,6 +232,14 @@ static int cvode_start(run_ctx *r, cvode_solver *s, double *y0, sb_result *res, 
         return sb_fail(err, errlen, SB_ERR_SOLVER, "CVODE setup failed");
     CVodeSetNoInactiveRootWarn(cv);
     CVodeSetErrHandlerFn(cv, cv_errh, r);
+    {
+        /* the vectors live as long as CVODE's memory (CVodeReInit keeps them) */
+        double tc, gam, rl1;
+        N_Vector yn, fn;
+        void *ud;
+        if (CVodeGetNonlinearSystemData(cv, &tc, &s->zn0, &yn, &fn, &gam, &rl1, &s->zn1, &ud) != 0)
+            return sb_fail(err, errlen, SB_ERR_SOLVER, "CVODE setup failed");
+    }
     return SB_OK;
 }
 
@@ -249,19 +260,71 @@ static int cvode_failure(const run_ctx *r, int flag, double t, char *err, size_t
     return rc;
 }
 
+/* The cubic Hermite interpolant of the last step [ta, tb] from the states and derivatives at
+ * its two ends (CVODE's Nordsieck z0 and z1 / h at each step's end): the output samples inside
+ * the step at a few multiplications each instead of a CVodeGetDky. valid is 0 in the first
+ * step of a solver life, whose start has no such end (CVodeGetDky is used there). */
+typedef struct step_interp {
+    int valid, has_end;
+    long nst; /* CVODE's step count at tb */
+    double ta, tb;
+    double ya[NEQ], da[NEQ], yb[NEQ], db[NEQ];
+} step_interp;
+
 /* Where the integration stands: the time reached, the next output time, the contact impulse
- * (trapezoidal rule over samples and events) and the steps of the solver's earlier lives. */
+ * (trapezoidal rule over samples and events), the steps of the solver's earlier lives and the
+ * interpolant of the last step. */
 typedef struct loop_state {
     double t, tout, t_end, dt_out;
     double impulse, t_last, fc_last;
     long nsteps_total;
+    step_interp ip;
 } loop_state;
+
+/* After a return of CVode: a new step's end becomes the interpolant's, the last one its start
+ * (a return at a root and the next, at the step's end, share one step). */
+static void interp_update(cvode_solver *s, step_interp *ip)
+{
+    long ns = 0;
+    CVodeGetNumSteps(s->cv, &ns);
+    if (ip->has_end && ns == ip->nst) return;
+    double hu = 0.0, tn = 0.0;
+    CVodeGetLastStep(s->cv, &hu);
+    CVodeGetCurrentTime(s->cv, &tn);
+    ip->valid = ip->has_end && ns == ip->nst + 1 && hu > 0.0;
+    ip->ta = ip->tb;
+    memcpy(ip->ya, ip->yb, sizeof ip->ya);
+    memcpy(ip->da, ip->db, sizeof ip->da);
+    const double *z0 = N_VGetArrayPointer(s->zn0), *z1 = N_VGetArrayPointer(s->zn1);
+    ip->tb = tn;
+    for (int i = 0; i < NEQ; i++) {
+        ip->yb[i] = z0[i];
+        ip->db[i] = hu > 0.0 ? z1[i] / hu : 0.0;
+    }
+    ip->nst = ns;
+    ip->has_end = ns > 0;
+}
+
+/* The state at time t of the last step: the Hermite interpolant, or CVODE's own in the first
+ * step of a life. */
+static void interp_state(cvode_solver *s, const step_interp *ip, double t, double *y)
+{
+    if (!ip->valid) {
+        CVodeGetDky(s->cv, t, 0, s->yo);
+        memcpy(y, N_VGetArrayPointer(s->yo), NEQ * sizeof(double));
+        return;
+    }
+    double h = ip->tb - ip->ta, u = (t - ip->ta) / h, u2 = u * u, u3 = u2 * u;
+    double ha = 2 * u3 - 3 * u2 + 1, hb = 1.0 - ha, ga = (u3 - 2 * u2 + u) * h, gb = (u3 - u2) * h;
+    for (int i = 0; i < NEQ; i++)
+        y[i] = ha * ip->ya[i] + hb * ip->yb[i] + ga * ip->da[i] + gb * ip->db[i];
+}
 
 /* The sample of state y at time t: made, added to the impulse and the running maxima. */
 static void take_sample(run_ctx *r, loop_state *ls, double t, const double *y, sb_sample *smp,
-                        sb_result *res)
+                        kin *k, sb_result *res)
 {
-    metrics_make_sample(r, t, y, smp);
+    metrics_make_sample(r, t, y, smp, k);
     ls->impulse += 0.5 * (ls->fc_last + smp->contact_force) * (t - ls->t_last);
     ls->t_last = t;
     ls->fc_last = smp->contact_force;
@@ -279,22 +342,24 @@ static void restart(cvode_solver *s, loop_state *ls, double t, const double *y)
     if (ys != y) memcpy(ys, y, NEQ * sizeof(double));
     CVodeReInit(s->cv, t, s->y);
     ls->t = t;
+    ls->ip.valid = ls->ip.has_end = 0;
 }
 
-/* The output times the last step passed (up to t_reach), each interpolated from the step's
- * polynomial (CVodeGetDky, as CVODE's normal mode does), sampled, stored and resynced. A resync
- * that changes something re-initialises CVODE at that output time, and the rest of the step is
- * dropped: returns 1. -1 when out of memory. */
+/* The output times the last step passed (up to t_reach), each interpolated within the step
+ * (interp_state), sampled, stored and resynced. A resync that changes something re-initialises
+ * CVODE at that output time, and the rest of the step is dropped: returns 1. -1 when out of
+ * memory. */
 static int outputs_in_step(run_ctx *r, cvode_solver *s, loop_state *ls, double t_reach, tracker *tk,
                            sb_result *res)
 {
-    double *yo = N_VGetArrayPointer(s->yo);
+    double yo[NEQ];
     int rc = 0;
     while (rc == 0 && ls->tout <= t_reach) {
         double to = ls->tout;
-        CVodeGetDky(s->cv, to, 0, s->yo);
+        interp_state(s, &ls->ip, to, yo);
         sb_sample smp;
-        take_sample(r, ls, to, yo, &smp, res);
+        kin k;
+        take_sample(r, ls, to, yo, &smp, &k, res);
         if (metrics_push_sample(res, &smp) != 0) {
             rc = -1;
             break;
@@ -302,7 +367,7 @@ static int outputs_in_step(run_ctx *r, cvode_solver *s, loop_state *ls, double t
         /* the next output time, the end at the latest; none after the end */
         ls->tout = to >= ls->t_end * (1.0 - TIME_SLACK) ? INFINITY
                                                         : fmin(ls->tout + ls->dt_out, ls->t_end);
-        if (events_resync(r, to, yo, &smp, tk, res) & RESYNC_RHS) {
+        if (events_resync(r, to, &k, &smp, tk, res) & RESYNC_RHS) {
             restart(s, ls, to, yo);
             rc = 1;
         }
@@ -319,8 +384,12 @@ static int cvode_loop(run_ctx *r, cvode_solver *s, tracker *tk, double t0, sb_re
 {
     const sb_design *d = r->d;
     double V = r->aero.V;
-    loop_state ls = {t0,  0.0, d->run.until_downrange / V, d->run.output_interval / V, 0.0, 0.0,
-                     0.0, 1 /* the seated step */};
+    loop_state ls;
+    memset(&ls, 0, sizeof ls);
+    ls.t = t0;
+    ls.t_end = d->run.until_downrange / V;
+    ls.dt_out = d->run.output_interval / V;
+    ls.nsteps_total = 1; /* the seated step */
     ls.tout = fmin(ls.dt_out, ls.t_end);
     int status = SB_OK;
     int rootsfound[NEV];
@@ -344,6 +413,7 @@ static int cvode_loop(run_ctx *r, cvode_solver *s, tracker *tk, double t0, sb_re
                                 : cvode_failure(r, flag, t_reach, err, errlen);
             break;
         }
+        interp_update(s, &ls.ip);
         int out = outputs_in_step(r, s, &ls, t_reach, tk, res);
         if (out < 0) {
             status = sb_fail(err, errlen, SB_ERR_NOMEM, "out of memory");
@@ -360,7 +430,7 @@ static int cvode_loop(run_ctx *r, cvode_solver *s, tracker *tk, double t0, sb_re
         if (flag != CV_ROOT_RETURN) continue;
         double *yy = N_VGetArrayPointer(s->y);
         sb_sample smp;
-        take_sample(r, &ls, ls.t, yy, &smp, res);
+        take_sample(r, &ls, ls.t, yy, &smp, NULL, res);
         CVodeGetRootInfo(s->cv, rootsfound);
         int rhs_changed = events_handle(r, rootsfound, ls.t, tk, res);
         if (res->events > MAX_EVENTS) {
@@ -378,7 +448,7 @@ static int cvode_loop(run_ctx *r, cvode_solver *s, tracker *tk, double t0, sb_re
             continue;
         }
         restart(s, &ls, ls.t, yy);
-        metrics_make_sample(r, ls.t, yy, &smp);
+        metrics_make_sample(r, ls.t, yy, &smp, NULL);
         ls.fc_last = smp.contact_force;
     }
     long ns = 0;

@@ -110,9 +110,9 @@ double events_start(run_ctx *r, double *y, tracker *tk, sb_result *res, double *
 /* What events_resync changed: the metrics' state or a flag (counted as an event), the
  * right-hand side (the solver must be re-initialised). */
 enum { RESYNC_STATE = 1, RESYNC_RHS = 2 };
-/* Safety net at an output time (smp: the sample of y); 0 when nothing changed, else the
- * RESYNC_* bits. */
-int events_resync(run_ctx *r, double t, const double *y, const sb_sample *smp, tracker *tk,
+/* Safety net at an output time (smp: the sample of a state, k its pose); 0 when nothing
+ * changed, else the RESYNC_* bits. */
+int events_resync(run_ctx *r, double t, const kin *k, const sb_sample *smp, tracker *tk,
                   sb_result *res);
 
 /* ---- rk4.c ---- */
@@ -126,8 +126,9 @@ int rk4_run(run_ctx *r, double *y, sb_result *res, char *err, size_t errlen);
 
 /* Appends a sample to res (grows the array); -1 when out of memory. */
 int metrics_push_sample(sb_result *res, const sb_sample *s);
-/* The output sample of state y at time t (loads only when r->sample_loads). */
-void metrics_make_sample(run_ctx *r, double t, const double *y, sb_sample *smp);
+/* The output sample of state y at time t (loads only when r->sample_loads); the pose it used in
+ * *k (may be NULL). */
+void metrics_make_sample(run_ctx *r, double t, const double *y, sb_sample *smp, kin *k);
 /* Running maxima of |theta| and the contact force. */
 void metrics_track_sample(sb_result *res, const sb_sample *smp);
 /* The end of a run at (t, y): closes the contact interval and fills the metrics of res. */

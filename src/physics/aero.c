@@ -329,6 +329,15 @@ void sb_aero_classify_sc(const sb_aero_ctx *c, const sb_pose *s, double st, doub
     }
 }
 
+int sb_aero_detached_sc(const sb_aero_ctx *c, const sb_pose *s, double st, double ct)
+{
+    pose_view v;
+    view_of(c, s, st, ct, &v);
+    int ok;
+    double margin = detach_margin(c, &v, &ok);
+    return !ok || margin <= 0.0;
+}
+
 void sb_aero_events(const sb_aero_ctx *c, const sb_pose *s, const sb_aero_mode *m, double *g)
 {
     sb_aero_events_sc(c, s, sin(s->theta), cos(s->theta), m, g);
