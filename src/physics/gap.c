@@ -11,6 +11,7 @@
 #include <math.h>
 
 #include "sabot/gasdyn.h"
+#include "physics/pow_exact.h"
 
 static const char *const regime_names[SB_REGIME_COUNT] = {
     "off",      "no-gap",    "diverging", "attached",  "mach-reflection", "quasi-1d",
@@ -82,7 +83,7 @@ static double normal_shock_p_ratio(double M, double gamma)
 /* Isentropic total pressure of a flow (M, p): p (1 + (g-1)/2 M^2)^(g/(g-1)), one pow. */
 static double total_pressure(double M, double p, double gamma)
 {
-    return p * pow(1.0 + 0.5 * (gamma - 1.0) * M * M, gamma / (gamma - 1.0));
+    return p * pow_exact(1.0 + 0.5 * (gamma - 1.0) * M * M, gamma / (gamma - 1.0));
 }
 
 /* Cell cap used internally: the design's cap, at most SB_TRAIN_MAX. */

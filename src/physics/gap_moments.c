@@ -15,6 +15,7 @@
 #include <math.h>
 
 #include "sabot/gasdyn.h"
+#include "physics/pow_exact.h"
 
 /* 6-point Gauss-Legendre nodes and weights on [-1, 1]. */
 static const double GL6_X[6] = {-0.9324695142031521, -0.6612093864662645, -0.2386191860831969,
@@ -39,7 +40,7 @@ static channel channel_of(double gamma, double P0, double hstar, double h_in, do
     c.g = gamma;
     c.a = 0.5 * (gamma - 1.0);
     c.k = (gamma + 1.0) / (2.0 * (gamma - 1.0));
-    c.dsk = pow(0.5 * (gamma + 1.0), c.k);
+    c.dsk = pow_exact(0.5 * (gamma + 1.0), c.k);
     c.P0 = P0;
     c.hstar = hstar;
     c.h_in = h_in;
@@ -52,7 +53,7 @@ static channel channel_of(double gamma, double P0, double hstar, double h_in, do
 static double station(const channel *c, double M)
 {
     double D = 1.0 + c->a * M * M;
-    return (c->h_in - c->hstar * pow(D, c->k) / (M * c->dsk)) / c->ta;
+    return (c->h_in - c->hstar * pow_exact(D, c->k) / (M * c->dsk)) / c->ta;
 }
 
 /* Impulse function I = p A (1 + g M^2) per unit A*: P0 (1 + g M^2) / (M ((g+1)/2)^k sqrt(D)). */

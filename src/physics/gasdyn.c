@@ -4,6 +4,7 @@
  * Depends on sabot/status.h and libm only. No state: every function is re-entrant. */
 #include "sabot/gasdyn.h"
 #include "sabot/units.h"
+#include "physics/pow_exact.h"
 
 #include <math.h>
 #include <stddef.h>
@@ -108,8 +109,8 @@ int sb_gas_isentropic_msg(double M, double gamma, sb_isentropic *out, char *err,
         return sb_fail(err, errlen, SB_ERR_DOMAIN,
                        "A/A* overflows at M = %g, gamma = %g (allowed: a representable M)", M, g);
     out->T_T0 = 1.0 / D;
-    out->p_p0 = pow(D, -g / (g - 1.0));
-    out->rho_rho0 = pow(D, -1.0 / (g - 1.0));
+    out->p_p0 = pow_exact(D, -g / (g - 1.0));
+    out->rho_rho0 = pow_exact(D, -1.0 / (g - 1.0));
     out->A_Astar = A;
     return SB_OK;
 }
@@ -212,10 +213,11 @@ static void normal_ratios_of(double m2m1, double g, int total, sb_normal_shock *
      * powers over- and underflow separately for gamma near 1) */
     o->p02_p01 = total & NS_P0 ? exp((g * log(r) - log(p)) / (g - 1.0)) : NAN;
     /* Rayleigh pitot formula: p02/p1 = [(g+1)^2 M^2 / (4 g M^2 - 2(g-1))]^(g/(g-1)) p2/p1 */
-    o->p02_p1 =
-        total & NS_PITOT
-            ? pow((g + 1.0) * (g + 1.0) * m2 / (4.0 * g * m2 - 2.0 * (g - 1.0)), g / (g - 1.0)) * p
-            : NAN;
+    o->p02_p1 = total & NS_PITOT
+                    ? pow_exact((g + 1.0) * (g + 1.0) * m2 / (4.0 * g * m2 - 2.0 * (g - 1.0)),
+                                g / (g - 1.0)) *
+                          p
+                    : NAN;
 }
 
 /* The normal shock at M1 with the ratios of total (NS_*). */
