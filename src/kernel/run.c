@@ -27,14 +27,18 @@
  * k = (pi/4) E* b with b the heel's arc length r_p * sector; damping ratio 0.2. */
 #define E_STAR_AL_W 66.8e9
 /* CVODE's configuration, chosen by measurement (docs/performance.md; `sabot bench`): Adams
- * with a fixed-point (functional) iteration, no Jacobian, and a step of at most 5 output
+ * with a fixed-point (functional) iteration, no Jacobian, and a step of at most 20 output
  * intervals. Against BDF with a dense Newton solver and a step of at most one output interval
- * (the previous default), on the 12 shipped design x mode runs, RHS evaluations fall from 11,959
+ * (an earlier default), on the 12 shipped design x mode runs, RHS evaluations fall from 11,959
  * to about 4,700 and every separation distance, contact time and max pitch stays within 1.5e-4
- * of a tight reference (BDF, rtol 1e-11, one output interval); larger steps gain nothing (the
- * kinks of the loads limit the step), smaller ones cost. The penalty contact is stiff but the
- * fixed-point iteration converges there with the steps the error test asks for anyway. */
-#define MAX_STEP_OUTPUTS 5.0
+ * of a tight reference (BDF, rtol 1e-11, one output interval). Since the output samples are
+ * interpolated on each step's Hermite cubic (step_interp), a step may span many of them: 20
+ * output intervals against 5 take lift cg from 199 to about 160 steps (4.10 -> 3.69 M
+ * instructions) and keep every metric of the 12 runs within 2.3e-4 of a rtol 1e-11 reference
+ * (5: 3.3e-4); beyond 20 the error test limits the step anyway. The penalty contact is stiff
+ * but the fixed-point iteration converges there with the steps the error test asks for. */
+#define MAX_STEP_OUTPUTS 20.0
+#define MAX_STEP_CONTACT_OUTPUTS 5.0
 #define CONTACT_DAMPING_RATIO 0.2
 
 /* ---- setup ---- */
@@ -197,6 +201,14 @@ static void cvode_free(cvode_solver *s)
     SUNContext_Free(&s->sctx);
 }
 
+/* The largest step: MAX_STEP_OUTPUTS output intervals dt_out, MAX_STEP_CONTACT_OUTPUTS while a
+ * penalty contact force is on (set at each re-initialisation, which every change of it makes). */
+static double max_step(const run_ctx *r, double dt_out)
+{
+    int on = r->contact_on[SB_POINT_HEEL] || r->contact_on[SB_POINT_FRONT];
+    return (on ? MAX_STEP_CONTACT_OUTPUTS : MAX_STEP_OUTPUTS) * dt_out;
+}
+
 /* The start of a run: the tolerances, the first sample, the seated start (events_start, which
  * advances y0) and CVODE's configuration from the state it reached at *t0. */
 static int cvode_start(run_ctx *r, cvode_solver *s, double *y0, sb_result *res, tracker *tk,
@@ -228,7 +240,7 @@ static int cvode_start(run_ctx *r, cvode_solver *s, double *y0, sb_result *res, 
         CVodeSetUserData(cv, r) != 0 || CVodeSetLinearSolver(cv, s->LS, s->A) != 0 ||
         CVodeSetNonlinearSolver(cv, s->NLS) != 0 || CVodeRootInit(cv, NEV, cv_root) != 0 ||
         CVodeSetStopTime(cv, t_end) != 0 || CVodeSetMaxNumSteps(cv, d->run.max_steps) != 0 ||
-        CVodeSetMaxStep(cv, MAX_STEP_OUTPUTS * dt_out) != 0)
+        CVodeSetMaxStep(cv, max_step(r, dt_out)) != 0)
         return sb_fail(err, errlen, SB_ERR_SOLVER, "CVODE setup failed");
     CVodeSetNoInactiveRootWarn(cv);
     CVodeSetErrHandlerFn(cv, cv_errh, r);
@@ -333,7 +345,7 @@ static void take_sample(run_ctx *r, loop_state *ls, double t, const double *y, s
 
 /* Re-initialises CVODE at (t, y): no step straddles a discontinuity of the loads; the steps of
  * the life that ends are counted. */
-static void restart(cvode_solver *s, loop_state *ls, double t, const double *y)
+static void restart(run_ctx *r, cvode_solver *s, loop_state *ls, double t, const double *y)
 {
     long ns = 0;
     CVodeGetNumSteps(s->cv, &ns);
@@ -341,6 +353,7 @@ static void restart(cvode_solver *s, loop_state *ls, double t, const double *y)
     double *ys = N_VGetArrayPointer(s->y);
     if (ys != y) memcpy(ys, y, NEQ * sizeof(double));
     CVodeReInit(s->cv, t, s->y);
+    CVodeSetMaxStep(s->cv, max_step(r, ls->dt_out));
     ls->t = t;
     ls->ip.valid = ls->ip.has_end = 0;
 }
@@ -368,7 +381,7 @@ static int outputs_in_step(run_ctx *r, cvode_solver *s, loop_state *ls, double t
         ls->tout = to >= ls->t_end * (1.0 - TIME_SLACK) ? INFINITY
                                                         : fmin(ls->tout + ls->dt_out, ls->t_end);
         if (events_resync(r, to, &k, &smp, tk, res) & RESYNC_RHS) {
-            restart(s, ls, to, yo);
+            restart(r, s, ls, to, yo);
             rc = 1;
         }
     }
@@ -404,7 +417,7 @@ static int cvode_loop(run_ctx *r, cvode_solver *s, tracker *tk, double t0, sb_re
             /* CVODE will not go on from a root where an event function stays zero beside it
              * ("root found at and very near t"): re-initialised there after all */
             went_on = 0;
-            restart(s, &ls, ls.t, y_root);
+            restart(r, s, &ls, ls.t, y_root);
             continue;
         }
         went_on = 0;
@@ -447,7 +460,7 @@ static int cvode_loop(run_ctx *r, cvode_solver *s, tracker *tk, double t0, sb_re
             memcpy(y_root, yy, sizeof y_root);
             continue;
         }
-        restart(s, &ls, ls.t, yy);
+        restart(r, s, &ls, ls.t, yy);
         metrics_make_sample(r, ls.t, yy, &smp, NULL);
         ls.fc_last = smp.contact_force;
     }
