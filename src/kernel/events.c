@@ -15,17 +15,13 @@
 
 /* Lowest point of the whole petal above the projectile: the outline's vertices and the contact
  * points (the web's foot of a lift petal lies below the ring's outline); the cavity lies above
- * the inner face. st, ct: sin and cos of the pose's pitch. */
+ * the inner face. st, ct: sin and cos of the pose's pitch. sb_point_clearance_sc's formula on
+ * the offsets run_setup keeps (r->low_xb, r->low_zb), the same value without a call a point. */
 static double min_clearance_sc(const run_ctx *r, const sb_pose *s, double st, double ct)
 {
-    const sb_petal *p = &r->petal;
-    double mc = INFINITY;
-    for (int i = 0; i < p->nverts; i++) {
-        double c = sb_point_clearance_sc(p, s, st, ct, p->vxi[i], p->vr[i]);
-        if (c < mc) mc = c;
-    }
-    for (int i = 0; i < SB_NPOINTS; i++) {
-        double c = sb_point_clearance_sc(p, s, st, ct, p->pt_xi[i], p->pt_r[i]);
+    double mc = INFINITY, z = s->z, rp = r->petal.r_p;
+    for (int i = 0; i < r->nlow; i++) {
+        double c = z + r->low_xb[i] * st + r->low_zb[i] * ct - rp;
         if (c < mc) mc = c;
     }
     return mc;

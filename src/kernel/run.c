@@ -60,6 +60,13 @@ int run_setup(run_ctx *r, const sb_design *d, double *y0, sb_result *res, char *
     r->lever_x = r->petal.pt_xi[SB_POINT_HEEL] - mp->xi_cg;
     r->lever_z = mp->r_cg - r->petal.pt_r[SB_POINT_HEEL];
     r->I_heel = mp->Iyy + mp->mass * (r->lever_x * r->lever_x + r->lever_z * r->lever_z);
+    const sb_petal *p = &r->petal;
+    for (int i = 0; i < p->nverts + SB_NPOINTS; i++) {
+        int v = i < p->nverts;
+        r->low_xb[i] = mp->xi_cg - (v ? p->vxi[i] : p->pt_xi[i - p->nverts]);
+        r->low_zb[i] = (v ? p->vr[i] : p->pt_r[i - p->nverts]) - mp->r_cg;
+    }
+    r->nlow = p->nverts + SB_NPOINTS;
     /* initial state: seated (z = r_cg, theta = 0), velocities from the design */
     double u0 = d->init.u, w0 = d->init.w, q0 = d->init.q;
     if (d->run.mode == SB_MODE_HEEL) {

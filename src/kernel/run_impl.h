@@ -32,6 +32,11 @@ typedef struct run_ctx {
     double k_c, c_c;            /* contact stiffness and damping */
     double lever_x, lever_z;    /* heel mode: CG relative to the heel, body axes */
     double I_heel;
+    /* the lowest-point candidates (the outline's vertices, then the contact points): their
+     * offsets from the CG in body axes, xi_cg - xi and r - r_cg, as sb_point_clearance_sc forms
+     * them, so the clearance z + xb sin + zb cos - r_p is the same bit for bit */
+    double low_xb[SB_MAX_VERTS + SB_NPOINTS], low_zb[SB_MAX_VERTS + SB_NPOINTS];
+    int nlow;
     long rhs_evals;
     int failed;
     int debug_events; /* SABOT_DEBUG_EVENTS set: print every event on stderr */
