@@ -7,7 +7,14 @@
  * conventional petal in mode cg: the heel dips for 1.34 ms) and short touches of the front
  * point (the lift petal in mode heel, launched nose-down at 200, 1000 and 3000 deg/s: touches
  * of 6 us to 90 us, shorter than one to nine output intervals). Invariants: zero exactly when
- * there is no contact, bounded by depth x contact time, and the same under sb_run_metrics. */
+ * there is no contact, bounded by depth x contact time, and the same under sb_run_metrics.
+ * The contact impulse (mode contact: the time integral of the penalty force, N s), a quadrature
+ * over the solver's steps: against the fine RK4 run (its own trapezoidal rule on every 2e-8 s
+ * step, converged to 3e-6) for the long contact of the conventional petal and for contacts of
+ * the lift petal of 4 to 10 us, shorter than one output interval (10 us), which the former
+ * trapezoidal rule on the output samples reported as 0 or tens of % off; and against the
+ * trapezoidal rule on the run's own samples at an output interval of 1 um (the same trajectory,
+ * a quadrature of another kind). */
 #include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>
@@ -86,6 +93,81 @@ static void short_front_touches_match_fine_rk4(void **st)
     }
 }
 
+/* The impulse of the CVODE run against the fine RK4 run, to until_m. */
+static void check_impulse(const char *what, sb_design *d, double until_m, double tol)
+{
+    sb_result cv, rk;
+    d->run.mode = SB_MODE_CONTACT;
+    run_pair(d, until_m, &cv, &rk);
+    double j_cv = metric(&cv, "contact_impulse_Ns"), j_rk = metric(&rk, "contact_impulse_Ns");
+    print_message("%-34s contact %.4g s (RK4 %.4g s): impulse %.6e vs RK4 %.6e (%.1e)\n", what,
+                  cv.contact_time, rk.contact_time, j_cv, j_rk, fabs(j_cv / j_rk - 1));
+    assert_true(cv.contact_time > 0 && j_rk > 0);
+    assert_true(fabs(j_cv - j_rk) <= tol * j_rk);
+    sb_result_free(&cv);
+    sb_result_free(&rk);
+}
+
+/* The long contact to 1e-3 (measured 1e-4); the short ones, which start at the seated start, to
+ * 3e-3 (measured 1.2e-3 to 2.1e-3). Not the quadrature's error (the next test checks it alone)
+ * but the seated start's: its first step, an RK4 step of 1e-3 output interval (10 ns here),
+ * carries no contact force (the state at its end decides the contact), and the trajectory
+ * keeps that 10 ns delay; at an output interval of 1 um the two runs agree to 2e-5. */
+static void contact_impulse_matches_fine_rk4(void **st)
+{
+    (void)st;
+    sb_design d;
+    load("conventional", &d);
+    check_impulse("conventional, contact (0.37 ms)", &d, 1.0, 1e-3);
+    const double rates[] = {200, -1000, -3000};
+    for (int k = 0; k < 3; k++) {
+        load("lift", &d);
+        d.init.q = rates[k] * M_PI / 180;
+        char what[64];
+        snprintf(what, sizeof what, "lift, contact, q0 = %g deg/s", rates[k]);
+        check_impulse(what, &d, 0.1, 3e-3); /* the contacts end before 0.02 m */
+    }
+}
+
+/* The quadrature alone: within one run, the trapezoidal rule on output samples 1 um (1 ns)
+ * apart (from the onset on, located linearly between two samples: the damping term makes the
+ * force jump there) agrees with the step quadrature to 2e-6 (measured 1.9e-7 and 3.5e-7). */
+static void contact_impulse_matches_dense_samples(void **st)
+{
+    (void)st;
+    const double rates[] = {200, -3000};
+    for (int k = 0; k < 2; k++) {
+        sb_design d;
+        load("lift", &d);
+        d.run.mode = SB_MODE_CONTACT;
+        d.init.q = rates[k] * M_PI / 180;
+        d.run.until_downrange = 0.02;
+        d.run.output_interval = 1e-6;
+        d.run.max_steps = 1000000;
+        sb_result r;
+        run_ok(&d, &r);
+        double trap = 0.0;
+        for (size_t i = 1; i < r.nsamples; i++) {
+            const sb_sample *a = &r.samples[i - 1], *b = &r.samples[i];
+            double ca = fmin(a->heel_clearance, a->front_clearance);
+            double cb = fmin(b->heel_clearance, b->front_clearance);
+            if (a->contact_force == 0.0 && b->contact_force > 0.0 && ca >= 0.0 && cb < 0.0) {
+                /* the onset, where the damping term makes the force jump: from the crossing
+                 * of zero (linear in the clearances) on */
+                double t_on = a->t + ca / (ca - cb) * (b->t - a->t);
+                trap += b->contact_force * (b->t - t_on);
+            } else {
+                trap += 0.5 * (a->contact_force + b->contact_force) * (b->t - a->t);
+            }
+        }
+        double j = metric(&r, "contact_impulse_Ns");
+        print_message("lift, contact, q0 = %g deg/s: impulse %.9e, dense samples %.9e (%.1e)\n",
+                      rates[k], j, trap, fabs(j / trap - 1));
+        assert_true(j > 0 && fabs(j - trap) <= 2e-6 * trap);
+        sb_result_free(&r);
+    }
+}
+
 /* No contact: both measures exactly 0; sb_run_metrics gives the same bits as sb_run. */
 static void no_contact_gives_zero_and_metrics_run_agrees(void **st)
 {
@@ -119,6 +201,8 @@ int main(void)
         cmocka_unit_test(long_heel_contact_matches_fine_rk4_to_1em3),
         cmocka_unit_test(short_front_touches_match_fine_rk4),
         cmocka_unit_test(no_contact_gives_zero_and_metrics_run_agrees),
+        cmocka_unit_test(contact_impulse_matches_fine_rk4),
+        cmocka_unit_test(contact_impulse_matches_dense_samples),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

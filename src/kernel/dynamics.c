@@ -76,6 +76,23 @@ void dyn_contact_forces(const run_ctx *r, const kin *k, double q, double *Fc, do
     }
 }
 
+double dyn_contact_total(const run_ctx *r, const double *y, unsigned *active)
+{
+    double Fc[SB_NPOINTS], Fz = 0.0, My = 0.0;
+    unsigned act = 0;
+    if (r->contact_on[SB_POINT_HEEL] || r->contact_on[SB_POINT_FRONT]) {
+        kin k;
+        dyn_kin_of(r, y, &k);
+        dyn_contact_forces(r, &k, y[2], Fc, &Fz, &My);
+        for (int i = 0; i < SB_NPOINTS; i++)
+            act |= Fc[i] > 0.0 ? 1u << i : 0u;
+    } else {
+        Fc[0] = Fc[1] = 0.0;
+    }
+    if (active) *active = act;
+    return Fc[0] + Fc[1];
+}
+
 /* The right-hand side dy = f(y) of the mode: aerodynamic loads plus the contact forces; eo (may
  * be NULL) receives them. Counts the evaluation; -1 on a non-finite load or rate. */
 int dyn_eval_rhs(run_ctx *r, const double *y, double *dy, eval_out *eo)

@@ -56,7 +56,7 @@ int rk4_run(run_ctx *r, double *y, sb_result *res, char *err, size_t errlen)
     metrics_track_sample(res, &smp);
     if (metrics_push_sample(res, &smp)) return sb_fail(err, errlen, SB_ERR_NOMEM, "out of memory");
     double t = events_start(r, y, &tk, res, g0);
-    double tnext_out = dt_out, impulse = 0.0, fc_last = smp.contact_force;
+    double tnext_out = dt_out, impulse = 0.0;
     long steps = 1; /* the seated step */
     int dir[NEV];
     while (t < t_end * (1.0 - TIME_SLACK)) {
@@ -74,6 +74,8 @@ int rk4_run(run_ctx *r, double *y, sb_result *res, char *err, size_t errlen)
         if (run_poll_stop(r)) return run_stop_status(r, t, err, errlen);
         if (rk4_step(r, y, hs, y1))
             return sb_fail(err, errlen, SB_ERR_SOLVER, "non-finite load at t = %.6g s", t);
+        /* the contact impulse by the trapezoidal rule on every step (the flags of the step) */
+        impulse += 0.5 * hs * (dyn_contact_total(r, y, NULL) + dyn_contact_total(r, y1, NULL));
         events_eval(r, y1, g1);
         if (sign_change(g0, g1, dir)) {
             /* fixed steps (the paper's method): an event is placed at the linear
@@ -101,8 +103,6 @@ int rk4_run(run_ctx *r, double *y, sb_result *res, char *err, size_t errlen)
                            RK4_STEPS_PER_MAX_STEP, t);
         if (t >= tnext_out * (1.0 - TIME_SLACK) || t >= t_end * (1.0 - TIME_SLACK)) {
             metrics_make_sample(r, t, y, &smp, NULL);
-            impulse += 0.5 * (fc_last + smp.contact_force) * (t - (tnext_out - dt_out));
-            fc_last = smp.contact_force;
             metrics_track_sample(res, &smp);
             if (metrics_push_sample(res, &smp))
                 return sb_fail(err, errlen, SB_ERR_NOMEM, "out of memory");

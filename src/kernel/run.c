@@ -291,11 +291,11 @@ typedef struct step_interp {
 } step_interp;
 
 /* Where the integration stands: the time reached, the next output time, the contact impulse
- * (trapezoidal rule over samples and events), the steps of the solver's earlier lives and the
- * interpolant of the last step. */
+ * and the time up to which it is integrated (impulse_to), the steps of the solver's earlier
+ * lives and the interpolant of the last step. */
 typedef struct loop_state {
     double t, tout, t_end, dt_out;
-    double impulse, t_last, fc_last;
+    double impulse, t_imp;
     long nsteps_total;
     step_interp ip;
 } loop_state;
@@ -339,15 +339,71 @@ static void interp_state(cvode_solver *s, const step_interp *ip, double t, doubl
         y[i] = ha * ip->ya[i] + hb * ip->yb[i] + ga * ip->da[i] + gb * ip->db[i];
 }
 
-/* The sample of state y at time t: made, added to the impulse and the running maxima. */
-static void take_sample(run_ctx *r, loop_state *ls, double t, const double *y, sb_sample *smp,
-                        kin *k, sb_result *res)
+/* The sample of state y at time t: made and added to the running maxima. */
+static void take_sample(run_ctx *r, double t, const double *y, sb_sample *smp, kin *k,
+                        sb_result *res)
 {
     metrics_make_sample(r, t, y, smp, k);
-    ls->impulse += 0.5 * (ls->fc_last + smp->contact_force) * (t - ls->t_last);
-    ls->t_last = t;
-    ls->fc_last = smp->contact_force;
     metrics_track_sample(res, smp);
+}
+
+/* ---- the contact impulse: a quadrature of the contact force over the steps ---- */
+
+/* Bisections that locate a point's start or end of pushing within an interval (to 2^-40 of
+ * it), and how many such changes one interval may hold. */
+#define IMPULSE_BISECTIONS 40
+#define IMPULSE_MAX_CHANGES 4
+
+/* The total contact force at time t of the last step, and which points push there. */
+static double force_at(run_ctx *r, cvode_solver *s, const step_interp *ip, double t,
+                       unsigned *active)
+{
+    double y[NEQ];
+    interp_state(s, ip, t, y);
+    return dyn_contact_total(r, y, active);
+}
+
+/* int_a^b of the contact force on the step's interpolant, where the same points push at both
+ * ends (act_a, act_b) and so it is smooth: two-point Gauss-Legendre (exact for the cubic the
+ * interpolant is, up to the pose's sine and cosine). Where the ends differ (the damping term
+ * lets a point's force fall to 0 while it is still below the surface: a kink, with no event),
+ * the change is located by bisection and each side integrated on its own. */
+static double impulse_piece(run_ctx *r, cvode_solver *s, const step_interp *ip, double a, double b,
+                            unsigned act_a, unsigned act_b, int changes)
+{
+    if (act_a != act_b && changes > 0) {
+        double lo = a, hi = b;
+        unsigned act_hi = act_b;
+        for (int i = 0; i < IMPULSE_BISECTIONS; i++) {
+            double m = 0.5 * (lo + hi);
+            unsigned am;
+            (void)force_at(r, s, ip, m, &am);
+            if (am == act_a) {
+                lo = m;
+            } else {
+                hi = m;
+                act_hi = am;
+            }
+        }
+        return impulse_piece(r, s, ip, a, lo, act_a, act_a, 0) +
+               impulse_piece(r, s, ip, hi, b, act_hi, act_b, changes - 1);
+    }
+    double mid = 0.5 * (a + b), half = 0.5 * (b - a), off = half / sqrt(3.0);
+    unsigned dummy;
+    return half * (force_at(r, s, ip, mid - off, &dummy) + force_at(r, s, ip, mid + off, &dummy));
+}
+
+/* The impulse from ls->t_imp to t (within the last step, before any re-initialisation there):
+ * nothing to do while no penalty contact is on. */
+static void impulse_to(run_ctx *r, cvode_solver *s, loop_state *ls, double t)
+{
+    double a = ls->t_imp;
+    ls->t_imp = t;
+    if (!(t > a) || !(r->contact_on[SB_POINT_HEEL] || r->contact_on[SB_POINT_FRONT])) return;
+    unsigned act_a, act_b;
+    (void)force_at(r, s, &ls->ip, a, &act_a);
+    (void)force_at(r, s, &ls->ip, t, &act_b);
+    ls->impulse += impulse_piece(r, s, &ls->ip, a, t, act_a, act_b, IMPULSE_MAX_CHANGES);
 }
 
 /* Re-initialises CVODE at (t, y): no step straddles a discontinuity of the loads; the steps of
@@ -379,7 +435,7 @@ static int outputs_in_step(run_ctx *r, cvode_solver *s, loop_state *ls, double t
         interp_state(s, &ls->ip, to, yo);
         sb_sample smp;
         kin k;
-        take_sample(r, ls, to, yo, &smp, &k, res);
+        take_sample(r, to, yo, &smp, &k, res);
         if (metrics_push_sample(res, &smp) != 0) {
             rc = -1;
             break;
@@ -387,6 +443,7 @@ static int outputs_in_step(run_ctx *r, cvode_solver *s, loop_state *ls, double t
         /* the next output time, the end at the latest; none after the end */
         ls->tout = to >= ls->t_end * (1.0 - TIME_SLACK) ? INFINITY
                                                         : fmin(ls->tout + ls->dt_out, ls->t_end);
+        impulse_to(r, s, ls, to); /* with the flags before a resync changes them */
         if (events_resync(r, to, &k, &smp, tk, res) & RESYNC_RHS) {
             restart(r, s, ls, to, yo);
             rc = 1;
@@ -410,6 +467,7 @@ static int cvode_loop(run_ctx *r, cvode_solver *s, tracker *tk, double t0, sb_re
     ls.t_end = d->run.until_downrange / V;
     ls.dt_out = d->run.output_interval / V;
     ls.nsteps_total = 1; /* the seated step */
+    ls.t_imp = t0;
     ls.tout = fmin(ls.dt_out, ls.t_end);
     int status = SB_OK;
     int rootsfound[NEV];
@@ -446,11 +504,12 @@ static int cvode_loop(run_ctx *r, cvode_solver *s, tracker *tk, double t0, sb_re
             break;
         }
         if (out) continue; /* re-initialised at an output time before t_reach */
+        impulse_to(r, s, &ls, t_reach);
         ls.t = t_reach;
         if (flag != CV_ROOT_RETURN) continue;
         double *yy = N_VGetArrayPointer(s->y);
         sb_sample smp;
-        take_sample(r, &ls, ls.t, yy, &smp, NULL, res);
+        take_sample(r, ls.t, yy, &smp, NULL, res);
         CVodeGetRootInfo(s->cv, rootsfound);
         int rhs_changed = events_handle(r, rootsfound, ls.t, tk, res);
         if (res->events > MAX_EVENTS) {
@@ -468,8 +527,6 @@ static int cvode_loop(run_ctx *r, cvode_solver *s, tracker *tk, double t0, sb_re
             continue;
         }
         restart(r, s, &ls, ls.t, yy);
-        metrics_make_sample(r, ls.t, yy, &smp, NULL);
-        ls.fc_last = smp.contact_force;
     }
     long ns = 0;
     CVodeGetNumSteps(s->cv, &ns);

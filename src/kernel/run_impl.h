@@ -95,6 +95,9 @@ void dyn_pose_of(const run_ctx *r, const double *y, sb_pose *s, double *u, doubl
 /* The penalty contact forces Fc[i], added to *Fz and *My (mode contact, points in contact). */
 void dyn_contact_forces(const run_ctx *r, const kin *k, double q, double *Fc, double *Fz,
                         double *My);
+/* The total penalty contact force at state y (0 outside mode contact or with no contact on);
+ * *active (may be NULL) gets bit i set when point i pushes. */
+double dyn_contact_total(const run_ctx *r, const double *y, unsigned *active);
 /* dy = f(y); eo (may be NULL) receives the loads. Returns -1 on a non-finite load or rate. */
 int dyn_eval_rhs(run_ctx *r, const double *y, double *dy, eval_out *eo);
 
