@@ -387,40 +387,57 @@ static void test_reference_designs_seated_values_and_table3_order(void **st)
     assert_true(c[1].CM > 0 && c[2].CM > 0);
 }
 
-/* sb_run_metrics leaves the loads out of the samples and nothing else: every metric is
- * bit-identical to sb_run's, in every mode, for a design that touches and one that does not. */
-static void test_run_metrics_gives_the_same_metrics_as_run(void **st)
+/* What a check over designs x modes runs on each: the design (loaded, its mode set, shortened
+ * to 2 m under the sanitizers), its name and its mode's. */
+typedef void (*design_mode_check)(sb_design *d, const char *design, const char *mode, void *ctx);
+
+/* check on every one of the n shipped designs names in the modes cg, heel and contact. */
+static void for_each_design_and_mode(const char *const *names, int n, design_mode_check check,
+                                     void *ctx)
 {
-    (void)st;
-    const char *names[2] = {"conventional", "lift-hole"};
     const sb_mode modes[3] = {SB_MODE_CG, SB_MODE_HEEL, SB_MODE_CONTACT};
-    for (int i = 0; i < 2; i++)
+    for (int i = 0; i < n; i++)
         for (int k = 0; k < 3; k++) {
             sb_design d;
             load(names[i], &d);
             d.run.mode = modes[k];
             if (sanitized()) d.run.until_downrange = 2.0;
-            sb_result a, b;
-            char err[1024];
-            run_ok(&d, &a);
-            assert_int_equal(sb_run_metrics(&d, &b, err, sizeof err), SB_OK);
-            for (const char *const *m = sb_metric_names(); *m; m++) {
-                double va, vb;
-                int ra, rb;
-                assert_int_equal(sb_result_metric(&a, *m, &va, &ra), SB_OK);
-                assert_int_equal(sb_result_metric(&b, *m, &vb, &rb), SB_OK);
-                assert_int_equal(ra, rb);
-                if (memcmp(&va, &vb, sizeof va) != 0) {
-                    print_error("%s %s %s: %.17g vs %.17g\n", names[i], sb_mode_name(modes[k]), *m,
-                                va, vb);
-                    fail();
-                }
-            }
-            assert_int_equal(a.nsamples, b.nsamples);
-            assert_int_equal(a.rhs_evals, b.rhs_evals);
-            sb_result_free(&a);
-            sb_result_free(&b);
+            check(&d, names[i], sb_mode_name(modes[k]), ctx);
         }
+}
+
+/* One design and mode of the next test: sb_run and sb_run_metrics, metric by metric. */
+static void metrics_run_agrees(sb_design *d, const char *design, const char *mode, void *ctx)
+{
+    (void)ctx;
+    sb_result a, b;
+    char err[1024];
+    run_ok(d, &a);
+    assert_int_equal(sb_run_metrics(d, &b, err, sizeof err), SB_OK);
+    for (const char *const *m = sb_metric_names(); *m; m++) {
+        double va, vb;
+        int ra, rb;
+        assert_int_equal(sb_result_metric(&a, *m, &va, &ra), SB_OK);
+        assert_int_equal(sb_result_metric(&b, *m, &vb, &rb), SB_OK);
+        assert_int_equal(ra, rb);
+        if (memcmp(&va, &vb, sizeof va) != 0) {
+            print_error("%s %s %s: %.17g vs %.17g\n", design, mode, *m, va, vb);
+            fail();
+        }
+    }
+    assert_int_equal(a.nsamples, b.nsamples);
+    assert_int_equal(a.rhs_evals, b.rhs_evals);
+    sb_result_free(&a);
+    sb_result_free(&b);
+}
+
+/* sb_run_metrics leaves the loads out of the samples and nothing else: every metric is
+ * bit-identical to sb_run's, in every mode, for a design that touches and one that does not. */
+static void test_run_metrics_gives_the_same_metrics_as_run(void **st)
+{
+    (void)st;
+    const char *const names[2] = {"conventional", "lift-hole"};
+    for_each_design_and_mode(names, 2, metrics_run_agrees, NULL);
 }
 
 /* |a - ref| / max(|ref|, floor) <= 1e-3, with a readable failure. */
@@ -436,6 +453,30 @@ static void check_vs_reference(const char *what, const char *design, const char 
     }
 }
 
+/* One design and mode of the next test: the default run against the tight one (ctx: the
+ * worst relative difference so far). */
+static void default_run_near_tight(sb_design *d, const char *design, const char *m, void *ctx)
+{
+    double *worst = ctx;
+    sb_result a, b;
+    char err[1024];
+    assert_int_equal(sb_run_metrics(d, &a, err, sizeof err), SB_OK);
+    d->run.rtol = 1e-11;
+    d->run.atol_length = 1e-12;
+    assert_int_equal(sb_run_metrics(d, &b, err, sizeof err), SB_OK);
+    assert_int_equal(a.separation_reached, b.separation_reached);
+    if (b.separation_reached)
+        check_vs_reference("separation distance", design, m, a.separation_distance,
+                           b.separation_distance, 1e-3, worst);
+    check_vs_reference("contact time", design, m, a.contact_time, b.contact_time, 1e-6, worst);
+    check_vs_reference("max pitch", design, m, a.max_theta * 180.0 / M_PI,
+                       b.max_theta * 180.0 / M_PI, 1e-2, worst);
+    check_vs_reference("max pitch to separation", design, m, a.max_theta_to_sep * 180.0 / M_PI,
+                       b.max_theta_to_sep * 180.0 / M_PI, 1e-2, worst);
+    sb_result_free(&a);
+    sb_result_free(&b);
+}
+
 /* The default solver configuration (docs/performance.md, solver configuration) against a
  * tight-tolerance reference computed here (rtol 1e-11, run.atol_m 1e-12 m; the same reference
  * at 1e-12 / 1e-13 agrees with it to 1e-6): every shipped design in every mode keeps separation
@@ -444,36 +485,9 @@ static void check_vs_reference(const char *what, const char *design, const char 
 static void test_default_solver_within_0p1_percent_of_tight_reference(void **st)
 {
     (void)st;
-    const char *names[4] = {"conventional", "lift", "lift-hole", "hvp016"};
-    const sb_mode modes[3] = {SB_MODE_CG, SB_MODE_HEEL, SB_MODE_CONTACT};
+    const char *const names[4] = {"conventional", "lift", "lift-hole", "hvp016"};
     double worst = 0.0;
-    for (int i = 0; i < 4; i++)
-        for (int k = 0; k < 3; k++) {
-            sb_design d;
-            load(names[i], &d);
-            d.run.mode = modes[k];
-            if (sanitized()) d.run.until_downrange = 2.0;
-            sb_result a, b;
-            char err[1024];
-            assert_int_equal(sb_run_metrics(&d, &a, err, sizeof err), SB_OK);
-            d.run.rtol = 1e-11;
-            d.run.atol_length = 1e-12;
-            assert_int_equal(sb_run_metrics(&d, &b, err, sizeof err), SB_OK);
-            const char *m = sb_mode_name(modes[k]);
-            assert_int_equal(a.separation_reached, b.separation_reached);
-            if (b.separation_reached)
-                check_vs_reference("separation distance", names[i], m, a.separation_distance,
-                                   b.separation_distance, 1e-3, &worst);
-            check_vs_reference("contact time", names[i], m, a.contact_time, b.contact_time, 1e-6,
-                               &worst);
-            check_vs_reference("max pitch", names[i], m, a.max_theta * 180.0 / M_PI,
-                               b.max_theta * 180.0 / M_PI, 1e-2, &worst);
-            check_vs_reference("max pitch to separation", names[i], m,
-                               a.max_theta_to_sep * 180.0 / M_PI, b.max_theta_to_sep * 180.0 / M_PI,
-                               1e-2, &worst);
-            sb_result_free(&a);
-            sb_result_free(&b);
-        }
+    for_each_design_and_mode(names, 4, default_run_near_tight, &worst);
     print_message("default solver vs tight reference: worst relative difference %.2e\n", worst);
 }
 

@@ -296,6 +296,8 @@ typedef struct step_interp {
 typedef struct loop_state {
     double t, tout, t_end, dt_out;
     double impulse, t_imp;
+    unsigned act_imp; /* which points push at t_imp (act_known: computed with the flags there) */
+    int act_known;
     long nsteps_total;
     step_interp ip;
 } loop_state;
@@ -349,9 +351,9 @@ static void take_sample(run_ctx *r, double t, const double *y, sb_sample *smp, k
 
 /* ---- the contact impulse: a quadrature of the contact force over the steps ---- */
 
-/* Bisections that locate a point's start or end of pushing within an interval (to 2^-40 of
+/* Bisections that locate a point's start or end of pushing within an interval (to 2^-16 of
  * it), and how many such changes one interval may hold. */
-#define IMPULSE_BISECTIONS 40
+#define IMPULSE_BISECTIONS 16
 #define IMPULSE_MAX_CHANGES 4
 
 /* The total contact force at time t of the last step, and which points push there. */
@@ -394,16 +396,22 @@ static double impulse_piece(run_ctx *r, cvode_solver *s, const step_interp *ip, 
 }
 
 /* The impulse from ls->t_imp to t (within the last step, before any re-initialisation there):
- * nothing to do while no penalty contact is on. */
+ * nothing to do while no penalty contact is on. The pushing points at t are kept for the next
+ * interval, which starts there (until the flags change: ls->act_known = 0). */
 static void impulse_to(run_ctx *r, cvode_solver *s, loop_state *ls, double t)
 {
     double a = ls->t_imp;
     ls->t_imp = t;
-    if (!(t > a) || !(r->contact_on[SB_POINT_HEEL] || r->contact_on[SB_POINT_FRONT])) return;
-    unsigned act_a, act_b;
-    (void)force_at(r, s, &ls->ip, a, &act_a);
+    if (!(t > a) || !(r->contact_on[SB_POINT_HEEL] || r->contact_on[SB_POINT_FRONT])) {
+        ls->act_known = 0;
+        return;
+    }
+    unsigned act_a = ls->act_imp, act_b;
+    if (!ls->act_known) (void)force_at(r, s, &ls->ip, a, &act_a);
     (void)force_at(r, s, &ls->ip, t, &act_b);
     ls->impulse += impulse_piece(r, s, &ls->ip, a, t, act_a, act_b, IMPULSE_MAX_CHANGES);
+    ls->act_imp = act_b;
+    ls->act_known = 1;
 }
 
 /* Re-initialises CVODE at (t, y): no step straddles a discontinuity of the loads; the steps of
@@ -418,6 +426,7 @@ static void restart(run_ctx *r, cvode_solver *s, loop_state *ls, double t, const
     CVodeReInit(s->cv, t, s->y);
     CVodeSetMaxStep(s->cv, max_step(r, ls->dt_out));
     ls->t = t;
+    ls->act_known = 0;
     ls->ip.valid = ls->ip.has_end = 0;
 }
 
@@ -443,8 +452,15 @@ static int outputs_in_step(run_ctx *r, cvode_solver *s, loop_state *ls, double t
         /* the next output time, the end at the latest; none after the end */
         ls->tout = to >= ls->t_end * (1.0 - TIME_SLACK) ? INFINITY
                                                         : fmin(ls->tout + ls->dt_out, ls->t_end);
-        impulse_to(r, s, ls, to); /* with the flags before a resync changes them */
+        int on[SB_NPOINTS];
+        memcpy(on, r->contact_on, sizeof on);
         if (events_resync(r, to, &k, &smp, tk, res) & RESYNC_RHS) {
+            /* the impulse up to here, with the flags before the resync changed them */
+            int now[SB_NPOINTS];
+            memcpy(now, r->contact_on, sizeof now);
+            memcpy(r->contact_on, on, sizeof on);
+            impulse_to(r, s, ls, to);
+            memcpy(r->contact_on, now, sizeof now);
             restart(r, s, ls, to, yo);
             rc = 1;
         }
