@@ -20,7 +20,9 @@ void faces_relative_wind(const sb_aero_ctx *c, const sb_pose *s, double st, doub
     double ax = c->V + s->vx, az = s->vz;
     double wxi = ax * ct + az * st;
     double wr = ax * st - az * ct;
-    double speed = hypot(wxi, wr);
+    /* |w| by sqrt, not hypot (a third of its cost; within an ulp, no overflow at the speeds of
+     * a flight) */
+    double speed = sqrt(wxi * wxi + wr * wr);
     w->M = speed / c->a_inf;
     w->w_xi = wxi / speed;
     w->w_r = wr / speed;
