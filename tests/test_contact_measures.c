@@ -14,7 +14,8 @@
  * the lift petal of 4 to 10 us, shorter than one output interval (10 us), which the former
  * trapezoidal rule on the output samples reported as 0 or tens of % off; and against the
  * trapezoidal rule on the run's own samples at an output interval of 1 um (the same trajectory,
- * a quadrature of another kind). */
+ * a quadrature of another kind). The peak contact force, taken at the quadrature's points as
+ * well as the samples, against the fine RK4 run's. */
 #include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>
@@ -100,19 +101,25 @@ static void check_impulse(const char *what, sb_design *d, double until_m, double
     d->run.mode = SB_MODE_CONTACT;
     run_pair(d, until_m, &cv, &rk);
     double j_cv = metric(&cv, "contact_impulse_Ns"), j_rk = metric(&rk, "contact_impulse_Ns");
-    print_message("%-34s contact %.4g s (RK4 %.4g s): impulse %.6e vs RK4 %.6e (%.1e)\n", what,
-                  cv.contact_time, rk.contact_time, j_cv, j_rk, fabs(j_cv / j_rk - 1));
+    double f_cv = metric(&cv, "peak_contact_force_N"), f_rk = metric(&rk, "peak_contact_force_N");
+    print_message("%-34s contact %.4g s (RK4 %.4g s): impulse %.6e vs RK4 %.6e (%.1e), peak %.5g "
+                  "vs %.5g N (%.1e)\n",
+                  what, cv.contact_time, rk.contact_time, j_cv, j_rk, fabs(j_cv / j_rk - 1), f_cv,
+                  f_rk, fabs(f_cv / f_rk - 1));
     assert_true(cv.contact_time > 0 && j_rk > 0);
     assert_true(fabs(j_cv - j_rk) <= tol * j_rk);
+    assert_true(fabs(f_cv - f_rk) <= 1e-2 * f_rk);
     sb_result_free(&cv);
     sb_result_free(&rk);
 }
 
-/* The long contact to 1e-3 (measured 1e-4); the short ones, which start at the seated start, to
- * 3e-3 (measured 1.2e-3 to 2.1e-3). Not the quadrature's error (the next test checks it alone)
- * but the seated start's: its first step, an RK4 step of 1e-3 output interval (10 ns here),
- * carries no contact force (the state at its end decides the contact), and the trajectory
- * keeps that 10 ns delay; at an output interval of 1 um the two runs agree to 2e-5. */
+/* The peak force to 1e-2 (measured 1.8e-3 to 4.8e-3: sampled at the quadrature's points, RK4's at
+ * its steps). The impulse of the long contact to 1e-3 (measured 1e-4); the short ones, which
+ * start at the seated start, to 3e-3 (measured 1.2e-3 to 2.1e-3). Not the quadrature's error (the
+ * next test checks it alone) but the seated start's: its first step, an RK4 step of 1e-3 output
+ * interval (10 ns here), carries no contact force (the state at its end decides the contact), and
+ * the trajectory keeps that 10 ns delay; at an output interval of 1 um the two runs agree to 2e-5.
+ */
 static void contact_impulse_matches_fine_rk4(void **st)
 {
     (void)st;

@@ -74,8 +74,11 @@ int rk4_run(run_ctx *r, double *y, sb_result *res, char *err, size_t errlen)
         if (run_poll_stop(r)) return run_stop_status(r, t, err, errlen);
         if (rk4_step(r, y, hs, y1))
             return sb_fail(err, errlen, SB_ERR_SOLVER, "non-finite load at t = %.6g s", t);
-        /* the contact impulse by the trapezoidal rule on every step (the flags of the step) */
-        impulse += 0.5 * hs * (dyn_contact_total(r, y, NULL) + dyn_contact_total(r, y1, NULL));
+        /* the contact impulse by the trapezoidal rule on every step (the flags of the step), the
+         * peak force at every step's end */
+        double f1 = dyn_contact_total(r, y1, NULL);
+        impulse += 0.5 * hs * (dyn_contact_total(r, y, NULL) + f1);
+        res->peak_contact_force = fmax(res->peak_contact_force, f1);
         events_eval(r, y1, g1);
         if (sign_change(g0, g1, dir)) {
             /* fixed steps (the paper's method): an event is placed at the linear

@@ -296,6 +296,7 @@ typedef struct step_interp {
 typedef struct loop_state {
     double t, tout, t_end, dt_out;
     double impulse, t_imp;
+    double peak;      /* the largest contact force at the quadrature's points */
     unsigned act_imp; /* which points push at t_imp (act_known: computed with the flags there) */
     int act_known;
     long nsteps_total;
@@ -371,7 +372,7 @@ static double force_at(run_ctx *r, cvode_solver *s, const step_interp *ip, doubl
  * lets a point's force fall to 0 while it is still below the surface: a kink, with no event),
  * the change is located by bisection and each side integrated on its own. */
 static double impulse_piece(run_ctx *r, cvode_solver *s, const step_interp *ip, double a, double b,
-                            unsigned act_a, unsigned act_b, int changes)
+                            unsigned act_a, unsigned act_b, int changes, double *peak)
 {
     if (act_a != act_b && changes > 0) {
         double lo = a, hi = b;
@@ -387,12 +388,14 @@ static double impulse_piece(run_ctx *r, cvode_solver *s, const step_interp *ip, 
                 act_hi = am;
             }
         }
-        return impulse_piece(r, s, ip, a, lo, act_a, act_a, 0) +
-               impulse_piece(r, s, ip, hi, b, act_hi, act_b, changes - 1);
+        return impulse_piece(r, s, ip, a, lo, act_a, act_a, 0, peak) +
+               impulse_piece(r, s, ip, hi, b, act_hi, act_b, changes - 1, peak);
     }
     double mid = 0.5 * (a + b), half = 0.5 * (b - a), off = half / sqrt(3.0);
     unsigned dummy;
-    return half * (force_at(r, s, ip, mid - off, &dummy) + force_at(r, s, ip, mid + off, &dummy));
+    double f1 = force_at(r, s, ip, mid - off, &dummy), f2 = force_at(r, s, ip, mid + off, &dummy);
+    *peak = fmax(*peak, fmax(f1, f2));
+    return half * (f1 + f2);
 }
 
 /* The impulse from ls->t_imp to t (within the last step, before any re-initialisation there):
@@ -407,9 +410,9 @@ static void impulse_to(run_ctx *r, cvode_solver *s, loop_state *ls, double t)
         return;
     }
     unsigned act_a = ls->act_imp, act_b;
-    if (!ls->act_known) (void)force_at(r, s, &ls->ip, a, &act_a);
-    (void)force_at(r, s, &ls->ip, t, &act_b);
-    ls->impulse += impulse_piece(r, s, &ls->ip, a, t, act_a, act_b, IMPULSE_MAX_CHANGES);
+    if (!ls->act_known) ls->peak = fmax(ls->peak, force_at(r, s, &ls->ip, a, &act_a));
+    ls->peak = fmax(ls->peak, force_at(r, s, &ls->ip, t, &act_b));
+    ls->impulse += impulse_piece(r, s, &ls->ip, a, t, act_a, act_b, IMPULSE_MAX_CHANGES, &ls->peak);
     ls->act_imp = act_b;
     ls->act_known = 1;
 }
@@ -548,6 +551,7 @@ static int cvode_loop(run_ctx *r, cvode_solver *s, tracker *tk, double t0, sb_re
     CVodeGetNumSteps(s->cv, &ns);
     res->steps = ls.nsteps_total + ns;
     res->contact_impulse = ls.impulse;
+    res->peak_contact_force = fmax(res->peak_contact_force, ls.peak);
     metrics_finish(r, ls.t, N_VGetArrayPointer(s->y), tk, res);
     return status;
 }
