@@ -15,6 +15,7 @@
 #include "sabot/kernel.h"
 #include "kernel_testutil.h"
 #include "io/run_output.h"
+#include "physics/pow_exact.h"
 
 static void assert_rel(double got, double want, double rel, const char *what)
 {
@@ -491,6 +492,41 @@ static void test_default_solver_within_0p1_percent_of_tight_reference(void **st)
     print_message("default solver vs tight reference: worst relative difference %.2e\n", worst);
 }
 
+/* pow_exact (the gas dynamics' powers of gamma-only exponents) against pow: for gamma 1.4,
+ * 5/3, 1.2 and 1.1 (exponents 1.5 to 11, half-integers up to rounding, and their negatives) and
+ * x from 1e-3 to 1e3, within the bound |e - n/2| |ln x| + 4e-15 relative (measured: 3.1e-15 at
+ * gamma 1.4, 1.2e-14 at 1.2, where e is 5.5 + 1.8e-15); exponents that are no half-integer
+ * (gamma 1.3) or beyond 8 (gamma 1.1: 2e > 16) give pow's value bit for bit. */
+static void test_pow_exact_matches_pow(void **st)
+{
+    (void)st;
+    const double gammas[] = {1.4, 5.0 / 3.0, 1.2, 1.1, 1.3};
+    double worst = 0.0;
+    for (int i = 0; i < 5; i++) {
+        double g = gammas[i];
+        const double e[] = {(g + 1.0) / (2.0 * (g - 1.0)), g / (g - 1.0), 1.0 / (g - 1.0),
+                            -g / (g - 1.0), -1.0 / (g - 1.0)};
+        for (int k = 0; k < 5; k++) {
+            double n2 = 2.0 * e[k];
+            int half = fabs(n2 - nearbyint(n2)) < 1e-9 && fabs(n2) <= 16.0;
+            for (int j = 0; j <= 60; j++) {
+                double x = pow(10.0, -3.0 + 0.1 * j), a = pow_exact(x, e[k]), b = pow(x, e[k]);
+                if (half) {
+                    /* the exponent's own offset from n/2 times ln x, and 4e-15 of roundings */
+                    double rel = fabs(a - b) / b;
+                    double bound = 1.01 * fabs(e[k] - 0.5 * nearbyint(n2)) * fabs(log(x)) + 4e-15;
+                    worst = fmax(worst, rel);
+                    assert_true(rel <= bound);
+                } else {
+                    assert_memory_equal(&a, &b, sizeof a);
+                }
+            }
+        }
+    }
+    print_message("pow_exact vs pow: worst relative difference %.2e\n", worst);
+    assert_true(worst > 0.0); /* the half-integer path was taken */
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -505,6 +541,7 @@ int main(void)
         cmocka_unit_test(test_contact_mode_limits_interference),
         cmocka_unit_test(test_reference_designs_seated_values_and_table3_order),
         cmocka_unit_test(test_run_metrics_gives_the_same_metrics_as_run),
+        cmocka_unit_test(test_pow_exact_matches_pow),
         cmocka_unit_test(test_default_solver_within_0p1_percent_of_tight_reference),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

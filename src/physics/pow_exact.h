@@ -3,7 +3,7 @@
  * rounding of gamma - 1. A half-integer exponent n/2 (|n| <= 16, within 1e-12 relative of 2e)
  * is taken by multiplications and one square root, about a tenth of the cost of pow; any other
  * exponent goes to pow. The two differ by |e - n/2| |ln x| relative plus a few roundings: at
- * gamma = 1.4 about 1e-15 (tests/test_kernel.c bounds it). Header-only, for the files of
+ * gamma = 1.4 about 3e-15 (tests/test_kernel.c bounds it). Header-only, for the files of
  * src/physics/. Depends on math.h. */
 #ifndef SB_PHYSICS_POW_EXACT_H
 #define SB_PHYSICS_POW_EXACT_H
