@@ -367,10 +367,10 @@ static double force_at(run_ctx *r, cvode_solver *s, const step_interp *ip, doubl
 }
 
 /* int_a^b of the contact force on the step's interpolant, where the same points push at both
- * ends (act_a, act_b) and so it is smooth: two-point Gauss-Legendre (exact for the cubic the
- * interpolant is, up to the pose's sine and cosine). Where the ends differ (the damping term
- * lets a point's force fall to 0 while it is still below the surface: a kink, with no event),
- * the change is located by bisection and each side integrated on its own. */
+ * ends (act_a, act_b) and so it is smooth: two-point Gauss-Legendre (fourth order; within 4e-7
+ * of a trapezoidal rule on 1 ns samples, tests/test_contact_measures.c). Where the ends differ (the
+ * damping term lets a point's force fall to 0 while it is still below the surface: a kink, with no
+ * event), the change is located by bisection and each side integrated on its own. */
 static double impulse_piece(run_ctx *r, cvode_solver *s, const step_interp *ip, double a, double b,
                             unsigned act_a, unsigned act_b, int changes, double *peak)
 {
