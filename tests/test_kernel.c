@@ -15,6 +15,7 @@
 #include "sabot/kernel.h"
 #include "kernel_testutil.h"
 #include "io/run_output.h"
+#include "physics/pow_exact.h"
 
 static void assert_rel(double got, double want, double rel, const char *what)
 {
@@ -387,40 +388,57 @@ static void test_reference_designs_seated_values_and_table3_order(void **st)
     assert_true(c[1].CM > 0 && c[2].CM > 0);
 }
 
-/* sb_run_metrics leaves the loads out of the samples and nothing else: every metric is
- * bit-identical to sb_run's, in every mode, for a design that touches and one that does not. */
-static void test_run_metrics_gives_the_same_metrics_as_run(void **st)
+/* What a check over designs x modes runs on each: the design (loaded, its mode set, shortened
+ * to 2 m under the sanitizers), its name and its mode's. */
+typedef void (*design_mode_check)(sb_design *d, const char *design, const char *mode, void *ctx);
+
+/* check on every one of the n shipped designs names in the modes cg, heel and contact. */
+static void for_each_design_and_mode(const char *const *names, int n, design_mode_check check,
+                                     void *ctx)
 {
-    (void)st;
-    const char *names[2] = {"conventional", "lift-hole"};
     const sb_mode modes[3] = {SB_MODE_CG, SB_MODE_HEEL, SB_MODE_CONTACT};
-    for (int i = 0; i < 2; i++)
+    for (int i = 0; i < n; i++)
         for (int k = 0; k < 3; k++) {
             sb_design d;
             load(names[i], &d);
             d.run.mode = modes[k];
             if (sanitized()) d.run.until_downrange = 2.0;
-            sb_result a, b;
-            char err[1024];
-            run_ok(&d, &a);
-            assert_int_equal(sb_run_metrics(&d, &b, err, sizeof err), SB_OK);
-            for (const char *const *m = sb_metric_names(); *m; m++) {
-                double va, vb;
-                int ra, rb;
-                assert_int_equal(sb_result_metric(&a, *m, &va, &ra), SB_OK);
-                assert_int_equal(sb_result_metric(&b, *m, &vb, &rb), SB_OK);
-                assert_int_equal(ra, rb);
-                if (memcmp(&va, &vb, sizeof va) != 0) {
-                    print_error("%s %s %s: %.17g vs %.17g\n", names[i], sb_mode_name(modes[k]), *m,
-                                va, vb);
-                    fail();
-                }
-            }
-            assert_int_equal(a.nsamples, b.nsamples);
-            assert_int_equal(a.rhs_evals, b.rhs_evals);
-            sb_result_free(&a);
-            sb_result_free(&b);
+            check(&d, names[i], sb_mode_name(modes[k]), ctx);
         }
+}
+
+/* One design and mode of the next test: sb_run and sb_run_metrics, metric by metric. */
+static void metrics_run_agrees(sb_design *d, const char *design, const char *mode, void *ctx)
+{
+    (void)ctx;
+    sb_result a, b;
+    char err[1024];
+    run_ok(d, &a);
+    assert_int_equal(sb_run_metrics(d, &b, err, sizeof err), SB_OK);
+    for (const char *const *m = sb_metric_names(); *m; m++) {
+        double va, vb;
+        int ra, rb;
+        assert_int_equal(sb_result_metric(&a, *m, &va, &ra), SB_OK);
+        assert_int_equal(sb_result_metric(&b, *m, &vb, &rb), SB_OK);
+        assert_int_equal(ra, rb);
+        if (memcmp(&va, &vb, sizeof va) != 0) {
+            print_error("%s %s %s: %.17g vs %.17g\n", design, mode, *m, va, vb);
+            fail();
+        }
+    }
+    assert_int_equal(a.nsamples, b.nsamples);
+    assert_int_equal(a.rhs_evals, b.rhs_evals);
+    sb_result_free(&a);
+    sb_result_free(&b);
+}
+
+/* sb_run_metrics leaves the loads out of the samples and nothing else: every metric is
+ * bit-identical to sb_run's, in every mode, for a design that touches and one that does not. */
+static void test_run_metrics_gives_the_same_metrics_as_run(void **st)
+{
+    (void)st;
+    const char *const names[2] = {"conventional", "lift-hole"};
+    for_each_design_and_mode(names, 2, metrics_run_agrees, NULL);
 }
 
 /* |a - ref| / max(|ref|, floor) <= 1e-3, with a readable failure. */
@@ -436,6 +454,30 @@ static void check_vs_reference(const char *what, const char *design, const char 
     }
 }
 
+/* One design and mode of the next test: the default run against the tight one (ctx: the
+ * worst relative difference so far). */
+static void default_run_near_tight(sb_design *d, const char *design, const char *m, void *ctx)
+{
+    double *worst = ctx;
+    sb_result a, b;
+    char err[1024];
+    assert_int_equal(sb_run_metrics(d, &a, err, sizeof err), SB_OK);
+    d->run.rtol = 1e-11;
+    d->run.atol_length = 1e-12;
+    assert_int_equal(sb_run_metrics(d, &b, err, sizeof err), SB_OK);
+    assert_int_equal(a.separation_reached, b.separation_reached);
+    if (b.separation_reached)
+        check_vs_reference("separation distance", design, m, a.separation_distance,
+                           b.separation_distance, 1e-3, worst);
+    check_vs_reference("contact time", design, m, a.contact_time, b.contact_time, 1e-6, worst);
+    check_vs_reference("max pitch", design, m, a.max_theta * 180.0 / M_PI,
+                       b.max_theta * 180.0 / M_PI, 1e-2, worst);
+    check_vs_reference("max pitch to separation", design, m, a.max_theta_to_sep * 180.0 / M_PI,
+                       b.max_theta_to_sep * 180.0 / M_PI, 1e-2, worst);
+    sb_result_free(&a);
+    sb_result_free(&b);
+}
+
 /* The default solver configuration (docs/performance.md, solver configuration) against a
  * tight-tolerance reference computed here (rtol 1e-11, run.atol_m 1e-12 m; the same reference
  * at 1e-12 / 1e-13 agrees with it to 1e-6): every shipped design in every mode keeps separation
@@ -444,37 +486,45 @@ static void check_vs_reference(const char *what, const char *design, const char 
 static void test_default_solver_within_0p1_percent_of_tight_reference(void **st)
 {
     (void)st;
-    const char *names[4] = {"conventional", "lift", "lift-hole", "hvp016"};
-    const sb_mode modes[3] = {SB_MODE_CG, SB_MODE_HEEL, SB_MODE_CONTACT};
+    const char *const names[4] = {"conventional", "lift", "lift-hole", "hvp016"};
     double worst = 0.0;
-    for (int i = 0; i < 4; i++)
-        for (int k = 0; k < 3; k++) {
-            sb_design d;
-            load(names[i], &d);
-            d.run.mode = modes[k];
-            if (sanitized()) d.run.until_downrange = 2.0;
-            sb_result a, b;
-            char err[1024];
-            assert_int_equal(sb_run_metrics(&d, &a, err, sizeof err), SB_OK);
-            d.run.rtol = 1e-11;
-            d.run.atol_length = 1e-12;
-            assert_int_equal(sb_run_metrics(&d, &b, err, sizeof err), SB_OK);
-            const char *m = sb_mode_name(modes[k]);
-            assert_int_equal(a.separation_reached, b.separation_reached);
-            if (b.separation_reached)
-                check_vs_reference("separation distance", names[i], m, a.separation_distance,
-                                   b.separation_distance, 1e-3, &worst);
-            check_vs_reference("contact time", names[i], m, a.contact_time, b.contact_time, 1e-6,
-                               &worst);
-            check_vs_reference("max pitch", names[i], m, a.max_theta * 180.0 / M_PI,
-                               b.max_theta * 180.0 / M_PI, 1e-2, &worst);
-            check_vs_reference("max pitch to separation", names[i], m,
-                               a.max_theta_to_sep * 180.0 / M_PI, b.max_theta_to_sep * 180.0 / M_PI,
-                               1e-2, &worst);
-            sb_result_free(&a);
-            sb_result_free(&b);
-        }
+    for_each_design_and_mode(names, 4, default_run_near_tight, &worst);
     print_message("default solver vs tight reference: worst relative difference %.2e\n", worst);
+}
+
+/* pow_exact (the gas dynamics' powers of gamma-only exponents) against pow: for gamma 1.4,
+ * 5/3, 1.2 and 1.1 (exponents 1.5 to 11, half-integers up to rounding, and their negatives) and
+ * x from 1e-3 to 1e3, within the bound |e - n/2| |ln x| + 4e-15 relative (measured: 3.1e-15 at
+ * gamma 1.4, 1.2e-14 at 1.2, where e is 5.5 + 1.8e-15); exponents that are no half-integer
+ * (gamma 1.3) or beyond 8 (gamma 1.1: 2e > 16) give pow's value bit for bit. */
+static void test_pow_exact_matches_pow(void **st)
+{
+    (void)st;
+    const double gammas[] = {1.4, 5.0 / 3.0, 1.2, 1.1, 1.3};
+    double worst = 0.0;
+    for (int i = 0; i < 5; i++) {
+        double g = gammas[i];
+        const double e[] = {(g + 1.0) / (2.0 * (g - 1.0)), g / (g - 1.0), 1.0 / (g - 1.0),
+                            -g / (g - 1.0), -1.0 / (g - 1.0)};
+        for (int k = 0; k < 5; k++) {
+            double n2 = 2.0 * e[k];
+            int half = fabs(n2 - nearbyint(n2)) < 1e-9 && fabs(n2) <= 16.0;
+            for (int j = 0; j <= 60; j++) {
+                double x = pow(10.0, -3.0 + 0.1 * j), a = pow_exact(x, e[k]), b = pow(x, e[k]);
+                if (half) {
+                    /* the exponent's own offset from n/2 times ln x, and 4e-15 of roundings */
+                    double rel = fabs(a - b) / b;
+                    double bound = 1.01 * fabs(e[k] - 0.5 * nearbyint(n2)) * fabs(log(x)) + 4e-15;
+                    worst = fmax(worst, rel);
+                    assert_true(rel <= bound);
+                } else {
+                    assert_memory_equal(&a, &b, sizeof a);
+                }
+            }
+        }
+    }
+    print_message("pow_exact vs pow: worst relative difference %.2e\n", worst);
+    assert_true(worst > 0.0); /* the half-integer path was taken */
 }
 
 int main(void)
@@ -491,6 +541,7 @@ int main(void)
         cmocka_unit_test(test_contact_mode_limits_interference),
         cmocka_unit_test(test_reference_designs_seated_values_and_table3_order),
         cmocka_unit_test(test_run_metrics_gives_the_same_metrics_as_run),
+        cmocka_unit_test(test_pow_exact_matches_pow),
         cmocka_unit_test(test_default_solver_within_0p1_percent_of_tight_reference),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

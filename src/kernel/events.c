@@ -15,17 +15,13 @@
 
 /* Lowest point of the whole petal above the projectile: the outline's vertices and the contact
  * points (the web's foot of a lift petal lies below the ring's outline); the cavity lies above
- * the inner face. st, ct: sin and cos of the pose's pitch. */
+ * the inner face. st, ct: sin and cos of the pose's pitch. sb_point_clearance_sc's formula on
+ * the offsets run_setup keeps (r->low_xb, r->low_zb), the same value without a call a point. */
 static double min_clearance_sc(const run_ctx *r, const sb_pose *s, double st, double ct)
 {
-    const sb_petal *p = &r->petal;
-    double mc = INFINITY;
-    for (int i = 0; i < p->nverts; i++) {
-        double c = sb_point_clearance_sc(p, s, st, ct, p->vxi[i], p->vr[i]);
-        if (c < mc) mc = c;
-    }
-    for (int i = 0; i < SB_NPOINTS; i++) {
-        double c = sb_point_clearance_sc(p, s, st, ct, p->pt_xi[i], p->pt_r[i]);
+    double mc = INFINITY, z = s->z, rp = r->petal.r_p;
+    for (int i = 0; i < r->nlow; i++) {
+        double c = z + r->low_xb[i] * st + r->low_zb[i] * ct - rp;
         if (c < mc) mc = c;
     }
     return mc;
@@ -154,19 +150,17 @@ double events_start(run_ctx *r, double *y, tracker *tk, sb_result *res, double *
 /* Safety net at every output time: a frozen flag or a metric state that no longer matches the
  * state (an event function that crossed zero twice within a step, so no root was seen) is
  * brought in line at this time, so a stale flag lives at most one output interval. smp is the
- * output sample of y (its clearances give the contact and separation state). Returns 0 when
+ * output sample of a state and k its pose (the clearances give the contact and separation
+ * state; the pose the flow's detached flag, the only flow flag without hysteresis). Returns 0 when
  * nothing changed, else RESYNC_STATE (counted as an event) with RESYNC_RHS when the
  * right-hand side changed too (the solver is then re-initialised). */
-int events_resync(run_ctx *r, double t, const double *y, const sb_sample *smp, tracker *tk,
+int events_resync(run_ctx *r, double t, const kin *k, const sb_sample *smp, tracker *tk,
                   sb_result *res)
 {
     int changed = 0;
-    kin k;
-    dyn_kin_of(r, y, &k);
-    sb_aero_mode fresh;
-    sb_aero_classify_sc(&r->aero, &k.s, k.st, k.ct, &r->amode, &fresh);
-    if (fresh.detached != r->amode.detached) {
-        r->amode.detached = fresh.detached;
+    int detached = sb_aero_detached_sc(&r->aero, &k->s, k->st, k->ct);
+    if (detached != r->amode.detached) {
+        r->amode.detached = detached;
         changed = RESYNC_STATE | RESYNC_RHS;
     }
     double g[NEV];

@@ -52,11 +52,11 @@ int rk4_run(run_ctx *r, double *y, sb_result *res, char *err, size_t errlen)
     tracker tk;
     double g0[NEV], g1[NEV];
     sb_sample smp;
-    metrics_make_sample(r, 0.0, y, &smp);
+    metrics_make_sample(r, 0.0, y, &smp, NULL);
     metrics_track_sample(res, &smp);
     if (metrics_push_sample(res, &smp)) return sb_fail(err, errlen, SB_ERR_NOMEM, "out of memory");
     double t = events_start(r, y, &tk, res, g0);
-    double tnext_out = dt_out, impulse = 0.0, fc_last = smp.contact_force;
+    double tnext_out = dt_out, impulse = 0.0;
     long steps = 1; /* the seated step */
     int dir[NEV];
     while (t < t_end * (1.0 - TIME_SLACK)) {
@@ -74,6 +74,11 @@ int rk4_run(run_ctx *r, double *y, sb_result *res, char *err, size_t errlen)
         if (run_poll_stop(r)) return run_stop_status(r, t, err, errlen);
         if (rk4_step(r, y, hs, y1))
             return sb_fail(err, errlen, SB_ERR_SOLVER, "non-finite load at t = %.6g s", t);
+        /* the contact impulse by the trapezoidal rule on every step (the flags of the step), the
+         * peak force at every step's end */
+        double f1 = dyn_contact_total(r, y1, NULL);
+        impulse += 0.5 * hs * (dyn_contact_total(r, y, NULL) + f1);
+        res->peak_contact_force = fmax(res->peak_contact_force, f1);
         events_eval(r, y1, g1);
         if (sign_change(g0, g1, dir)) {
             /* fixed steps (the paper's method): an event is placed at the linear
@@ -100,9 +105,7 @@ int rk4_run(run_ctx *r, double *y, sb_result *res, char *err, size_t errlen)
                            "RK4 step limit (%d x run.max_steps) reached at t = %.6g s",
                            RK4_STEPS_PER_MAX_STEP, t);
         if (t >= tnext_out * (1.0 - TIME_SLACK) || t >= t_end * (1.0 - TIME_SLACK)) {
-            metrics_make_sample(r, t, y, &smp);
-            impulse += 0.5 * (fc_last + smp.contact_force) * (t - (tnext_out - dt_out));
-            fc_last = smp.contact_force;
+            metrics_make_sample(r, t, y, &smp, NULL);
             metrics_track_sample(res, &smp);
             if (metrics_push_sample(res, &smp))
                 return sb_fail(err, errlen, SB_ERR_NOMEM, "out of memory");

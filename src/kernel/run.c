@@ -27,14 +27,18 @@
  * k = (pi/4) E* b with b the heel's arc length r_p * sector; damping ratio 0.2. */
 #define E_STAR_AL_W 66.8e9
 /* CVODE's configuration, chosen by measurement (docs/performance.md; `sabot bench`): Adams
- * with a fixed-point (functional) iteration, no Jacobian, and a step of at most 5 output
+ * with a fixed-point (functional) iteration, no Jacobian, and a step of at most 20 output
  * intervals. Against BDF with a dense Newton solver and a step of at most one output interval
- * (the previous default), on the 12 shipped design x mode runs, RHS evaluations fall from 11,959
+ * (an earlier default), on the 12 shipped design x mode runs, RHS evaluations fall from 11,959
  * to about 4,700 and every separation distance, contact time and max pitch stays within 1.5e-4
- * of a tight reference (BDF, rtol 1e-11, one output interval); larger steps gain nothing (the
- * kinks of the loads limit the step), smaller ones cost. The penalty contact is stiff but the
- * fixed-point iteration converges there with the steps the error test asks for anyway. */
-#define MAX_STEP_OUTPUTS 5.0
+ * of a tight reference (BDF, rtol 1e-11, one output interval). Since the output samples are
+ * interpolated on each step's Hermite cubic (step_interp), a step may span many of them: 20
+ * output intervals against 5 take lift cg from 199 to about 160 steps (4.10 -> 3.69 M
+ * instructions) and keep every metric of the 12 runs within 2.3e-4 of a rtol 1e-11 reference
+ * (5: 3.3e-4); beyond 20 the error test limits the step anyway. The penalty contact is stiff
+ * but the fixed-point iteration converges there with the steps the error test asks for. */
+#define MAX_STEP_OUTPUTS 20.0
+#define MAX_STEP_CONTACT_OUTPUTS 5.0
 #define CONTACT_DAMPING_RATIO 0.2
 
 /* ---- setup ---- */
@@ -56,6 +60,13 @@ int run_setup(run_ctx *r, const sb_design *d, double *y0, sb_result *res, char *
     r->lever_x = r->petal.pt_xi[SB_POINT_HEEL] - mp->xi_cg;
     r->lever_z = mp->r_cg - r->petal.pt_r[SB_POINT_HEEL];
     r->I_heel = mp->Iyy + mp->mass * (r->lever_x * r->lever_x + r->lever_z * r->lever_z);
+    const sb_petal *p = &r->petal;
+    for (int i = 0; i < p->nverts + SB_NPOINTS; i++) {
+        int v = i < p->nverts;
+        r->low_xb[i] = mp->xi_cg - (v ? p->vxi[i] : p->pt_xi[i - p->nverts]);
+        r->low_zb[i] = (v ? p->vr[i] : p->pt_r[i - p->nverts]) - mp->r_cg;
+    }
+    r->nlow = p->nverts + SB_NPOINTS;
     /* initial state: seated (z = r_cg, theta = 0), velocities from the design */
     double u0 = d->init.u, w0 = d->init.w, q0 = d->init.q;
     if (d->run.mode == SB_MODE_HEEL) {
@@ -148,6 +159,9 @@ typedef struct cvode_solver {
     SUNContext sctx;
     N_Vector y, atol;
     N_Vector yo; /* an output time's state, interpolated */
+    /* CVODE's Nordsieck vectors z0 (the state at the step's end) and z1 (the step times the
+     * derivative there), read after each step (CVodeGetNonlinearSystemData); not owned */
+    N_Vector zn0, zn1;
     SUNNonlinearSolver NLS;
     SUNMatrix A;
     SUNLinearSolver LS;
@@ -194,6 +208,14 @@ static void cvode_free(cvode_solver *s)
     SUNContext_Free(&s->sctx);
 }
 
+/* The largest step: MAX_STEP_OUTPUTS output intervals dt_out, MAX_STEP_CONTACT_OUTPUTS while a
+ * penalty contact force is on (set at each re-initialisation, which every change of it makes). */
+static double max_step(const run_ctx *r, double dt_out)
+{
+    int on = r->contact_on[SB_POINT_HEEL] || r->contact_on[SB_POINT_FRONT];
+    return (on ? MAX_STEP_CONTACT_OUTPUTS : MAX_STEP_OUTPUTS) * dt_out;
+}
+
 /* The start of a run: the tolerances, the first sample, the seated start (events_start, which
  * advances y0) and CVODE's configuration from the state it reached at *t0. */
 static int cvode_start(run_ctx *r, cvode_solver *s, double *y0, sb_result *res, tracker *tk,
@@ -212,7 +234,7 @@ static int cvode_start(run_ctx *r, cvode_solver *s, double *y0, sb_result *res, 
     double t_end = d->run.until_downrange / V;
     double dt_out = d->run.output_interval / V;
     sb_sample smp;
-    metrics_make_sample(r, 0.0, y0, &smp);
+    metrics_make_sample(r, 0.0, y0, &smp, NULL);
     metrics_track_sample(res, &smp);
     if (metrics_push_sample(res, &smp) != 0)
         return sb_fail(err, errlen, SB_ERR_NOMEM, "out of memory");
@@ -225,10 +247,18 @@ static int cvode_start(run_ctx *r, cvode_solver *s, double *y0, sb_result *res, 
         CVodeSetUserData(cv, r) != 0 || CVodeSetLinearSolver(cv, s->LS, s->A) != 0 ||
         CVodeSetNonlinearSolver(cv, s->NLS) != 0 || CVodeRootInit(cv, NEV, cv_root) != 0 ||
         CVodeSetStopTime(cv, t_end) != 0 || CVodeSetMaxNumSteps(cv, d->run.max_steps) != 0 ||
-        CVodeSetMaxStep(cv, MAX_STEP_OUTPUTS * dt_out) != 0)
+        CVodeSetMaxStep(cv, max_step(r, dt_out)) != 0)
         return sb_fail(err, errlen, SB_ERR_SOLVER, "CVODE setup failed");
     CVodeSetNoInactiveRootWarn(cv);
     CVodeSetErrHandlerFn(cv, cv_errh, r);
+    {
+        /* the vectors live as long as CVODE's memory (CVodeReInit keeps them) */
+        double tc, gam, rl1;
+        N_Vector yn, fn;
+        void *ud;
+        if (CVodeGetNonlinearSystemData(cv, &tc, &s->zn0, &yn, &fn, &gam, &rl1, &s->zn1, &ud) != 0)
+            return sb_fail(err, errlen, SB_ERR_SOLVER, "CVODE setup failed");
+    }
     return SB_OK;
 }
 
@@ -249,28 +279,147 @@ static int cvode_failure(const run_ctx *r, int flag, double t, char *err, size_t
     return rc;
 }
 
+/* The cubic Hermite interpolant of the last step [ta, tb] from the states and derivatives at
+ * its two ends (CVODE's Nordsieck z0 and z1 / h at each step's end): the output samples inside
+ * the step at a few multiplications each instead of a CVodeGetDky. valid is 0 in the first
+ * step of a solver life, whose start has no such end (CVodeGetDky is used there). */
+typedef struct step_interp {
+    int valid, has_end;
+    long nst; /* CVODE's step count at tb */
+    double ta, tb;
+    double ya[NEQ], da[NEQ], yb[NEQ], db[NEQ];
+} step_interp;
+
 /* Where the integration stands: the time reached, the next output time, the contact impulse
- * (trapezoidal rule over samples and events) and the steps of the solver's earlier lives. */
+ * and the time up to which it is integrated (impulse_to), the steps of the solver's earlier
+ * lives and the interpolant of the last step. */
 typedef struct loop_state {
     double t, tout, t_end, dt_out;
-    double impulse, t_last, fc_last;
+    double impulse, t_imp;
+    double peak;      /* the largest contact force at the quadrature's points */
+    unsigned act_imp; /* which points push at t_imp (act_known: computed with the flags there) */
+    int act_known;
     long nsteps_total;
+    step_interp ip;
 } loop_state;
 
-/* The sample of state y at time t: made, added to the impulse and the running maxima. */
-static void take_sample(run_ctx *r, loop_state *ls, double t, const double *y, sb_sample *smp,
+/* After a return of CVode: a new step's end becomes the interpolant's, the last one its start
+ * (a return at a root and the next, at the step's end, share one step). */
+static void interp_update(cvode_solver *s, step_interp *ip)
+{
+    long ns = 0;
+    CVodeGetNumSteps(s->cv, &ns);
+    if (ip->has_end && ns == ip->nst) return;
+    double hu = 0.0, tn = 0.0;
+    CVodeGetLastStep(s->cv, &hu);
+    CVodeGetCurrentTime(s->cv, &tn);
+    ip->valid = ip->has_end && ns == ip->nst + 1 && hu > 0.0;
+    ip->ta = ip->tb;
+    memcpy(ip->ya, ip->yb, sizeof ip->ya);
+    memcpy(ip->da, ip->db, sizeof ip->da);
+    const double *z0 = N_VGetArrayPointer(s->zn0), *z1 = N_VGetArrayPointer(s->zn1);
+    ip->tb = tn;
+    for (int i = 0; i < NEQ; i++) {
+        ip->yb[i] = z0[i];
+        ip->db[i] = hu > 0.0 ? z1[i] / hu : 0.0;
+    }
+    ip->nst = ns;
+    ip->has_end = ns > 0;
+}
+
+/* The state at time t of the last step: the Hermite interpolant, or CVODE's own in the first
+ * step of a life. */
+static void interp_state(cvode_solver *s, const step_interp *ip, double t, double *y)
+{
+    if (!ip->valid) {
+        CVodeGetDky(s->cv, t, 0, s->yo);
+        memcpy(y, N_VGetArrayPointer(s->yo), NEQ * sizeof(double));
+        return;
+    }
+    double h = ip->tb - ip->ta, u = (t - ip->ta) / h, u2 = u * u, u3 = u2 * u;
+    double ha = 2 * u3 - 3 * u2 + 1, hb = 1.0 - ha, ga = (u3 - 2 * u2 + u) * h, gb = (u3 - u2) * h;
+    for (int i = 0; i < NEQ; i++)
+        y[i] = ha * ip->ya[i] + hb * ip->yb[i] + ga * ip->da[i] + gb * ip->db[i];
+}
+
+/* The sample of state y at time t: made and added to the running maxima. */
+static void take_sample(run_ctx *r, double t, const double *y, sb_sample *smp, kin *k,
                         sb_result *res)
 {
-    metrics_make_sample(r, t, y, smp);
-    ls->impulse += 0.5 * (ls->fc_last + smp->contact_force) * (t - ls->t_last);
-    ls->t_last = t;
-    ls->fc_last = smp->contact_force;
+    metrics_make_sample(r, t, y, smp, k);
     metrics_track_sample(res, smp);
+}
+
+/* ---- the contact impulse: a quadrature of the contact force over the steps ---- */
+
+/* Bisections that locate a point's start or end of pushing within an interval (to 2^-16 of
+ * it), and how many such changes one interval may hold. */
+#define IMPULSE_BISECTIONS 16
+#define IMPULSE_MAX_CHANGES 4
+
+/* The total contact force at time t of the last step, and which points push there. */
+static double force_at(run_ctx *r, cvode_solver *s, const step_interp *ip, double t,
+                       unsigned *active)
+{
+    double y[NEQ];
+    interp_state(s, ip, t, y);
+    return dyn_contact_total(r, y, active);
+}
+
+/* int_a^b of the contact force on the step's interpolant, where the same points push at both
+ * ends (act_a, act_b) and so it is smooth: two-point Gauss-Legendre (fourth order; within 4e-7
+ * of a trapezoidal rule on 1 ns samples, tests/test_contact_measures.c). Where the ends differ (the
+ * damping term lets a point's force fall to 0 while it is still below the surface: a kink, with no
+ * event), the change is located by bisection and each side integrated on its own. */
+static double impulse_piece(run_ctx *r, cvode_solver *s, const step_interp *ip, double a, double b,
+                            unsigned act_a, unsigned act_b, int changes, double *peak)
+{
+    if (act_a != act_b && changes > 0) {
+        double lo = a, hi = b;
+        unsigned act_hi = act_b;
+        for (int i = 0; i < IMPULSE_BISECTIONS; i++) {
+            double m = 0.5 * (lo + hi);
+            unsigned am;
+            (void)force_at(r, s, ip, m, &am);
+            if (am == act_a) {
+                lo = m;
+            } else {
+                hi = m;
+                act_hi = am;
+            }
+        }
+        return impulse_piece(r, s, ip, a, lo, act_a, act_a, 0, peak) +
+               impulse_piece(r, s, ip, hi, b, act_hi, act_b, changes - 1, peak);
+    }
+    double mid = 0.5 * (a + b), half = 0.5 * (b - a), off = half / sqrt(3.0);
+    unsigned dummy;
+    double f1 = force_at(r, s, ip, mid - off, &dummy), f2 = force_at(r, s, ip, mid + off, &dummy);
+    *peak = fmax(*peak, fmax(f1, f2));
+    return half * (f1 + f2);
+}
+
+/* The impulse from ls->t_imp to t (within the last step, before any re-initialisation there):
+ * nothing to do while no penalty contact is on. The pushing points at t are kept for the next
+ * interval, which starts there (until the flags change: ls->act_known = 0). */
+static void impulse_to(run_ctx *r, cvode_solver *s, loop_state *ls, double t)
+{
+    double a = ls->t_imp;
+    ls->t_imp = t;
+    if (!(t > a) || !(r->contact_on[SB_POINT_HEEL] || r->contact_on[SB_POINT_FRONT])) {
+        ls->act_known = 0;
+        return;
+    }
+    unsigned act_a = ls->act_imp, act_b;
+    if (!ls->act_known) ls->peak = fmax(ls->peak, force_at(r, s, &ls->ip, a, &act_a));
+    ls->peak = fmax(ls->peak, force_at(r, s, &ls->ip, t, &act_b));
+    ls->impulse += impulse_piece(r, s, &ls->ip, a, t, act_a, act_b, IMPULSE_MAX_CHANGES, &ls->peak);
+    ls->act_imp = act_b;
+    ls->act_known = 1;
 }
 
 /* Re-initialises CVODE at (t, y): no step straddles a discontinuity of the loads; the steps of
  * the life that ends are counted. */
-static void restart(cvode_solver *s, loop_state *ls, double t, const double *y)
+static void restart(run_ctx *r, cvode_solver *s, loop_state *ls, double t, const double *y)
 {
     long ns = 0;
     CVodeGetNumSteps(s->cv, &ns);
@@ -278,23 +427,27 @@ static void restart(cvode_solver *s, loop_state *ls, double t, const double *y)
     double *ys = N_VGetArrayPointer(s->y);
     if (ys != y) memcpy(ys, y, NEQ * sizeof(double));
     CVodeReInit(s->cv, t, s->y);
+    CVodeSetMaxStep(s->cv, max_step(r, ls->dt_out));
     ls->t = t;
+    ls->act_known = 0;
+    ls->ip.valid = ls->ip.has_end = 0;
 }
 
-/* The output times the last step passed (up to t_reach), each interpolated from the step's
- * polynomial (CVodeGetDky, as CVODE's normal mode does), sampled, stored and resynced. A resync
- * that changes something re-initialises CVODE at that output time, and the rest of the step is
- * dropped: returns 1. -1 when out of memory. */
+/* The output times the last step passed (up to t_reach), each interpolated within the step
+ * (interp_state), sampled, stored and resynced. A resync that changes something re-initialises
+ * CVODE at that output time, and the rest of the step is dropped: returns 1. -1 when out of
+ * memory. */
 static int outputs_in_step(run_ctx *r, cvode_solver *s, loop_state *ls, double t_reach, tracker *tk,
                            sb_result *res)
 {
-    double *yo = N_VGetArrayPointer(s->yo);
+    double yo[NEQ];
     int rc = 0;
     while (rc == 0 && ls->tout <= t_reach) {
         double to = ls->tout;
-        CVodeGetDky(s->cv, to, 0, s->yo);
+        interp_state(s, &ls->ip, to, yo);
         sb_sample smp;
-        take_sample(r, ls, to, yo, &smp, res);
+        kin k;
+        take_sample(r, to, yo, &smp, &k, res);
         if (metrics_push_sample(res, &smp) != 0) {
             rc = -1;
             break;
@@ -302,8 +455,16 @@ static int outputs_in_step(run_ctx *r, cvode_solver *s, loop_state *ls, double t
         /* the next output time, the end at the latest; none after the end */
         ls->tout = to >= ls->t_end * (1.0 - TIME_SLACK) ? INFINITY
                                                         : fmin(ls->tout + ls->dt_out, ls->t_end);
-        if (events_resync(r, to, yo, &smp, tk, res) & RESYNC_RHS) {
-            restart(s, ls, to, yo);
+        int on[SB_NPOINTS];
+        memcpy(on, r->contact_on, sizeof on);
+        if (events_resync(r, to, &k, &smp, tk, res) & RESYNC_RHS) {
+            /* the impulse up to here, with the flags before the resync changed them */
+            int now[SB_NPOINTS];
+            memcpy(now, r->contact_on, sizeof now);
+            memcpy(r->contact_on, on, sizeof on);
+            impulse_to(r, s, ls, to);
+            memcpy(r->contact_on, now, sizeof now);
+            restart(r, s, ls, to, yo);
             rc = 1;
         }
     }
@@ -319,8 +480,13 @@ static int cvode_loop(run_ctx *r, cvode_solver *s, tracker *tk, double t0, sb_re
 {
     const sb_design *d = r->d;
     double V = r->aero.V;
-    loop_state ls = {t0,  0.0, d->run.until_downrange / V, d->run.output_interval / V, 0.0, 0.0,
-                     0.0, 1 /* the seated step */};
+    loop_state ls;
+    memset(&ls, 0, sizeof ls);
+    ls.t = t0;
+    ls.t_end = d->run.until_downrange / V;
+    ls.dt_out = d->run.output_interval / V;
+    ls.nsteps_total = 1; /* the seated step */
+    ls.t_imp = t0;
     ls.tout = fmin(ls.dt_out, ls.t_end);
     int status = SB_OK;
     int rootsfound[NEV];
@@ -335,7 +501,7 @@ static int cvode_loop(run_ctx *r, cvode_solver *s, tracker *tk, double t0, sb_re
             /* CVODE will not go on from a root where an event function stays zero beside it
              * ("root found at and very near t"): re-initialised there after all */
             went_on = 0;
-            restart(s, &ls, ls.t, y_root);
+            restart(r, s, &ls, ls.t, y_root);
             continue;
         }
         went_on = 0;
@@ -344,6 +510,7 @@ static int cvode_loop(run_ctx *r, cvode_solver *s, tracker *tk, double t0, sb_re
                                 : cvode_failure(r, flag, t_reach, err, errlen);
             break;
         }
+        interp_update(s, &ls.ip);
         int out = outputs_in_step(r, s, &ls, t_reach, tk, res);
         if (out < 0) {
             status = sb_fail(err, errlen, SB_ERR_NOMEM, "out of memory");
@@ -356,11 +523,12 @@ static int cvode_loop(run_ctx *r, cvode_solver *s, tracker *tk, double t0, sb_re
             break;
         }
         if (out) continue; /* re-initialised at an output time before t_reach */
+        impulse_to(r, s, &ls, t_reach);
         ls.t = t_reach;
         if (flag != CV_ROOT_RETURN) continue;
         double *yy = N_VGetArrayPointer(s->y);
         sb_sample smp;
-        take_sample(r, &ls, ls.t, yy, &smp, res);
+        take_sample(r, ls.t, yy, &smp, NULL, res);
         CVodeGetRootInfo(s->cv, rootsfound);
         int rhs_changed = events_handle(r, rootsfound, ls.t, tk, res);
         if (res->events > MAX_EVENTS) {
@@ -377,14 +545,13 @@ static int cvode_loop(run_ctx *r, cvode_solver *s, tracker *tk, double t0, sb_re
             memcpy(y_root, yy, sizeof y_root);
             continue;
         }
-        restart(s, &ls, ls.t, yy);
-        metrics_make_sample(r, ls.t, yy, &smp);
-        ls.fc_last = smp.contact_force;
+        restart(r, s, &ls, ls.t, yy);
     }
     long ns = 0;
     CVodeGetNumSteps(s->cv, &ns);
     res->steps = ls.nsteps_total + ns;
     res->contact_impulse = ls.impulse;
+    res->peak_contact_force = fmax(res->peak_contact_force, ls.peak);
     metrics_finish(r, ls.t, N_VGetArrayPointer(s->y), tk, res);
     return status;
 }

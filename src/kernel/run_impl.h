@@ -32,6 +32,11 @@ typedef struct run_ctx {
     double k_c, c_c;            /* contact stiffness and damping */
     double lever_x, lever_z;    /* heel mode: CG relative to the heel, body axes */
     double I_heel;
+    /* the lowest-point candidates (the outline's vertices, then the contact points): their
+     * offsets from the CG in body axes, xi_cg - xi and r - r_cg, as sb_point_clearance_sc forms
+     * them, so the clearance z + xb sin + zb cos - r_p is the same bit for bit */
+    double low_xb[SB_MAX_VERTS + SB_NPOINTS], low_zb[SB_MAX_VERTS + SB_NPOINTS];
+    int nlow;
     long rhs_evals;
     int failed;
     int debug_events; /* SABOT_DEBUG_EVENTS set: print every event on stderr */
@@ -90,6 +95,9 @@ void dyn_pose_of(const run_ctx *r, const double *y, sb_pose *s, double *u, doubl
 /* The penalty contact forces Fc[i], added to *Fz and *My (mode contact, points in contact). */
 void dyn_contact_forces(const run_ctx *r, const kin *k, double q, double *Fc, double *Fz,
                         double *My);
+/* The total penalty contact force at state y (0 outside mode contact or with no contact on);
+ * *active (may be NULL) gets bit i set when point i pushes. */
+double dyn_contact_total(const run_ctx *r, const double *y, unsigned *active);
 /* dy = f(y); eo (may be NULL) receives the loads. Returns -1 on a non-finite load or rate. */
 int dyn_eval_rhs(run_ctx *r, const double *y, double *dy, eval_out *eo);
 
@@ -110,9 +118,9 @@ double events_start(run_ctx *r, double *y, tracker *tk, sb_result *res, double *
 /* What events_resync changed: the metrics' state or a flag (counted as an event), the
  * right-hand side (the solver must be re-initialised). */
 enum { RESYNC_STATE = 1, RESYNC_RHS = 2 };
-/* Safety net at an output time (smp: the sample of y); 0 when nothing changed, else the
- * RESYNC_* bits. */
-int events_resync(run_ctx *r, double t, const double *y, const sb_sample *smp, tracker *tk,
+/* Safety net at an output time (smp: the sample of a state, k its pose); 0 when nothing
+ * changed, else the RESYNC_* bits. */
+int events_resync(run_ctx *r, double t, const kin *k, const sb_sample *smp, tracker *tk,
                   sb_result *res);
 
 /* ---- rk4.c ---- */
@@ -126,8 +134,9 @@ int rk4_run(run_ctx *r, double *y, sb_result *res, char *err, size_t errlen);
 
 /* Appends a sample to res (grows the array); -1 when out of memory. */
 int metrics_push_sample(sb_result *res, const sb_sample *s);
-/* The output sample of state y at time t (loads only when r->sample_loads). */
-void metrics_make_sample(run_ctx *r, double t, const double *y, sb_sample *smp);
+/* The output sample of state y at time t (loads only when r->sample_loads); the pose it used in
+ * *k (may be NULL). */
+void metrics_make_sample(run_ctx *r, double t, const double *y, sb_sample *smp, kin *k);
 /* Running maxima of |theta| and the contact force. */
 void metrics_track_sample(sb_result *res, const sb_sample *smp);
 /* The end of a run at (t, y): closes the contact interval and fills the metrics of res. */
