@@ -11,6 +11,15 @@ cmake -S . -B build -DCMAKE_BUILD_TYPE=Release
 cmake --build build -j"$(nproc)"
 S=./build/sabot
 mkdir -p results
+# Folders of a main job older than the output manifest (.sabot-outputs) are not sabot's to this
+# version, and --force refuses them: move them aside once instead of failing (nothing deleted).
+for f in results/campaign results/runs/* results/figures/*; do
+  if [ -d "$f" ] && [ ! -e "$f/.sabot-outputs" ]; then
+    mkdir -p "results/pre-manifest/$(dirname "$f")"
+    mv "$f" "results/pre-manifest/$f.$(date +%Y%m%d%H%M%S)"
+    echo "== moved $f (written by an older sabot, without a manifest) to results/pre-manifest/"
+  fi
+done
 echo "== campaign: objectives/default-campaign.yaml -> results/campaign"
 $S campaign objectives/default-campaign.yaml --out results/campaign --force --jobs "$(nproc)"
 echo "== baseline trajectories -> results/runs"
