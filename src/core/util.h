@@ -5,6 +5,13 @@
 #define SB_CORE_UTIL_H
 
 #include <stdint.h>
+#include <string.h>
+
+/* Whether s begins with p. */
+static inline int sb_starts_with(const char *s, const char *p)
+{
+    return strncmp(s, p, strlen(p)) == 0;
+}
 
 double sb_clock_now(void);                   /* CLOCK_MONOTONIC, s */
 uint64_t sb_hash(uint64_t h, const char *s); /* FNV-1a (64 bits) of s, continuing from h */

@@ -3,20 +3,17 @@
  * local optimizer, whether NLopt takes nonlinear inequality constraints for one (a probe asks
  * NLopt itself), the checks of an objective file's method section, and the names of
  * algorithms and results. With optimizer.c (the driver), the one file that includes nlopt.h.
- * Depends on optimizer.h, optimizer_impl.h, yamlutil.h (sb_suggest) and NLopt 2.7. */
+ * Depends on optimizer.h, optimizer_impl.h, util.h (sb_starts_with), yamlutil.h (sb_suggest) and
+ * NLopt 2.7. */
 #include "sabot/optimizer.h"
 
 #include <nlopt.h>
 #include <stdio.h>
 #include <string.h>
 
+#include "core/util.h"     /* sb_starts_with */
 #include "core/yamlutil.h" /* sb_suggest */
 #include "opt/optimizer_impl.h"
-
-static int starts_with(const char *s, const char *p)
-{
-    return strncmp(s, p, strlen(p)) == 0;
-}
 
 static void probe_constraint(unsigned m, double *result, unsigned n, const double *x, double *grad,
                              void *data)
@@ -67,7 +64,7 @@ int sb_algo_lookup(const char *name, sb_algo *a, char *msg, size_t msglen)
                        "%s needs gradients, which the trajectory kernel does not provide "
                        "(allowed: derivative-free algorithms: %s)",
                        name, list);
-    a->global = starts_with(name, "GN_") || starts_with(name, "G_");
+    a->global = sb_starts_with(name, "GN_") || sb_starts_with(name, "G_");
     a->uses_local = strstr(name, "AUGLAG") != NULL || strstr(name, "MLSL") != NULL;
     /* NLopt refuses inequality constraints for algorithms that cannot take them: ask it */
     nlopt_opt probe = nlopt_create((nlopt_algorithm)alg, 2);

@@ -25,7 +25,7 @@
 
 static int is_separation_metric(const char *m)
 {
-    return starts_with(m, "separation_");
+    return sb_starts_with(m, "separation_");
 }
 
 int obj_add_con(sb_objective *o, con_kind k, const char *name, double bound, double scale)
@@ -273,7 +273,7 @@ static int parse_constraints(sb_objective *o, sb_ynode root, char *err, size_t e
     sb_petal_margins(&o->base, &names);
     int cavity = g->has_cavity;
     for (size_t i = 0; i < o->nvars; i++)
-        if (starts_with(o->keys[i], "geometry.cavity.")) cavity = 1; /* set_number adds it */
+        if (sb_starts_with(o->keys[i], "geometry.cavity.")) cavity = 1; /* set_number adds it */
     if (cavity) {
         add_geo(o, &names, SB_MARGIN_CAVITY_WALL, wall);
         add_geo(o, &names, SB_MARGIN_CAVITY_FRONT, wall);

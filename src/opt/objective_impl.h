@@ -10,6 +10,7 @@
 
 #include <string.h>
 
+#include "core/util.h" /* sb_starts_with */
 #include "core/yamlutil.h"
 #include "sabot/design.h"
 #include "sabot/geometry.h"
@@ -23,11 +24,6 @@
 #define KEY_MAX 96
 #define CASE_NAME_MAX 32
 #define TEXT_MAX 64
-
-static inline int starts_with(const char *s, const char *p)
-{
-    return strncmp(s, p, strlen(p)) == 0;
-}
 
 typedef enum {
     CON_PETAL_MIN,

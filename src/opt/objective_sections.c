@@ -29,7 +29,7 @@ static const char *const condition_sections[] = {"flight.",  "model.", "contact.
 static int is_condition_key(const char *key)
 {
     for (size_t i = 0; condition_sections[i]; i++)
-        if (starts_with(key, condition_sections[i])) return 1;
+        if (sb_starts_with(key, condition_sections[i])) return 1;
     return 0;
 }
 
@@ -254,7 +254,7 @@ static int parse_response(sb_objective *o, sb_ynode kn, sb_ynode vn, const char 
     if (present[RESP_SCALE] && !(row.scale > 0))
         return sb_yerr(sb_ymap_get(vn, "scale"), ctx, err, errlen,
                        "scale %g (allowed: > 0, in the metric's units)", row.scale);
-    if (!present[RESP_NR] && starts_with(metric, "separation_"))
+    if (!present[RESP_NR] && sb_starts_with(metric, "separation_"))
         return sb_yerr(kn, ctx, err, errlen,
                        "missing if_not_reached: the value this metric counts as when separation "
                        "is not reached within the run (allowed: a number in the metric's units)");
