@@ -102,7 +102,8 @@ static void discard_usage(FILE *f)
             "what they do to the dart: the lateral force, its impulse, its peak, the transverse\n"
             "velocity kick and the angle it turns the flight velocity by. FILE gives each\n"
             "petal's own values (docs/robust.md). With --out DIR: petalK.csv, dart_force.csv,\n"
-            "summary.json and the figure discard (an existing DIR with results needs --force).\n");
+            "summary.json and the figure discard (an existing DIR with results needs --force).\n"
+            "Ctrl-C, SIGTERM or SIGHUP stop it (exit 130) and write nothing.\n");
 }
 
 static void print_discard(const sb_discard *c, const sb_discard_result *r)
@@ -252,7 +253,9 @@ static void uq_usage(FILE *f)
             "--sensitivity) N is the base sample of Saltelli's scheme, N (k + 2) discards for k\n"
             "input dimensions, and the first-order and total Sobol indices of the file's outputs\n"
             "are added. With --out DIR: samples.csv, statistics.csv, convergence.csv,\n"
-            "summary.json, sobol_indices.csv/.md and the figures (docs/robust.md).\n");
+            "summary.json, sobol_indices.csv/.md and the figures (docs/robust.md).\n"
+            "Ctrl-C, SIGTERM or SIGHUP stop it within a trajectory (exit 130): the rows done\n"
+            "are written, the others marked interrupted.\n");
 }
 
 typedef struct uq_args {
