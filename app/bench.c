@@ -336,6 +336,12 @@ static int run_campaign_timed(sb_campaign *c, const char *tmp, int jobs, int fla
     return SB_OK;
 }
 
+/* A run that timed its work: done, or a study that ended without a feasible point. */
+static int timed(int rc)
+{
+    return rc == SB_OK || rc == SB_ERR_SOLVER;
+}
+
 static int bench_optimisations(const sb_bench_opts *o, const char *src, const char *tmp,
                                int repeats, json_t *arr, char *err, size_t errlen)
 {
@@ -349,14 +355,12 @@ static int bench_optimisations(const sb_bench_opts *o, const char *src, const ch
         double t[32], t2[32];
         int nr = repeats < 32 ? repeats : 32;
         long evals = 0;
-        for (int r = 0; r < nr && (rc == SB_OK || rc == SB_ERR_SOLVER); r++) {
+        for (int r = 0; r < nr && timed(rc); r++) {
             rc = run_campaign_timed(c, tmp, 1, 1, 0, &t[r], &evals, err, errlen);
-            /* a study that ends without a feasible point still timed its work */
-            if (rc == SB_OK || rc == SB_ERR_SOLVER)
-                rc = run_campaign_timed(c, tmp, 2, 1, 0, &t2[r], &evals, err, errlen);
+            if (timed(rc)) rc = run_campaign_timed(c, tmp, 2, 1, 0, &t2[r], &evals, err, errlen);
         }
         sb_campaign_free(c);
-        if (rc != SB_OK && rc != SB_ERR_SOLVER) return rc;
+        if (!timed(rc)) return rc;
         double wall = sb_bench_median(t, (size_t)nr), wall2 = sb_bench_median(t2, (size_t)nr);
         json_array_append_new(
             arr,

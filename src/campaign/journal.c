@@ -279,14 +279,14 @@ int journal_replay(journal *j, const char *study, size_t nvars, size_t nmetrics,
 
 /* ---- the file ---- */
 
-/* Writes text (n bytes) with one write() loop, then fsync: a kill at any moment leaves whole
- * lines and at most one torn last line. The caller holds j->mu. */
 /* A line reaches the file with write(2) at once, so a killed process loses nothing; the file
  * is fsynced (against a crash of the machine) at most every JOURNAL_SYNC_S, by the writer that
  * finds the interval over, outside the lock, and at journal_sync(). Syncing every line under
  * the lock cost ~0.3 ms a line and serialised the threads: a third of a two-thread campaign. */
 #define JOURNAL_SYNC_S 0.1
 
+/* Writes text (n bytes) with one write() loop: a kill at any moment leaves whole lines and at
+ * most one torn last line. The caller holds j->mu (or is alone, attaching). */
 static int write_all(journal *j, const char *text, size_t n, char *err, size_t errlen)
 {
     size_t off = 0;
@@ -449,8 +449,10 @@ int journal_attach(journal *j, const char *path, const char *campaign, uint64_t 
     for (size_t i = j->nloaded; i < j->n && !st; i++)
         st = append_line(&buf, &len, &cap, rec_line(j->order[i]));
     if (st) st = sb_fail(err, errlen, SB_ERR_NOMEM, "journal: out of memory");
-    if (!st && len) st = write_all(j, buf, len, err, errlen);
-    if (!st && len) st = sync_fd(j->fd, err, errlen);
+    if (!st && len) {
+        st = write_all(j, buf, len, err, errlen);
+        if (!st) st = sync_fd(j->fd, err, errlen);
+    }
     j->last_sync = sb_clock_now();
     free(buf);
     j->nloaded = j->n;

@@ -301,6 +301,14 @@ static double detach_margin(const sb_aero_ctx *c, const pose_view *v, int *ok)
     return *ok ? ttm - ta : 0.0;
 }
 
+/* The detached flag at a pose: no supersonic relative wind, or a margin <= 0. */
+static int detached_at(const sb_aero_ctx *c, const pose_view *v)
+{
+    int ok;
+    double margin = detach_margin(c, v, &ok);
+    return !ok || margin <= 0.0;
+}
+
 void sb_aero_classify_sc(const sb_aero_ctx *c, const sb_pose *s, double st, double ct,
                          const sb_aero_mode *prev, sb_aero_mode *out)
 {
@@ -308,9 +316,7 @@ void sb_aero_classify_sc(const sb_aero_ctx *c, const sb_pose *s, double st, doub
     view_of(c, s, st, ct, &v);
     const wind w = v.w;
     double h_in = v.h_in, h_e = v.h_e;
-    int ok;
-    double margin = detach_margin(c, &v, &ok);
-    out->detached = !ok || margin <= 0.0;
+    out->detached = detached_at(c, &v);
     if (c->design->model.venting == SB_VENT_NONE) {
         /* the seated, closed gap starts as a dead-end cavity; afterwards the flag keeps its
          * hysteresis */
@@ -333,9 +339,7 @@ int sb_aero_detached_sc(const sb_aero_ctx *c, const sb_pose *s, double st, doubl
 {
     pose_view v;
     view_of(c, s, st, ct, &v);
-    int ok;
-    double margin = detach_margin(c, &v, &ok);
-    return !ok || margin <= 0.0;
+    return detached_at(c, &v);
 }
 
 void sb_aero_events(const sb_aero_ctx *c, const sb_pose *s, const sb_aero_mode *m, double *g)
