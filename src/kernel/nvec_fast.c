@@ -13,20 +13,36 @@
 #include <math.h>
 #include <nvector/nvector_serial.h>
 
+/* zd[i] = EXPR for i < n, EXPR in the index i. The kernel's vectors have six components: for
+ * exactly six the loop has a fixed count, which the compiler unrolls and vectorises, and every
+ * value is computed before any is stored, so an output that is also an input stays right (the
+ * same values, bit for bit, as the plain loop). */
+#define NV_KERNEL_LEN 6
+#define ELEMENTWISE(n, zd, EXPR)                                                                   \
+    do {                                                                                           \
+        if ((n) == NV_KERNEL_LEN) {                                                                \
+            sunrealtype t_[NV_KERNEL_LEN];                                                         \
+            for (int i = 0; i < NV_KERNEL_LEN; i++)                                                \
+                t_[i] = (EXPR);                                                                    \
+            for (int i = 0; i < NV_KERNEL_LEN; i++)                                                \
+                (zd)[i] = t_[i];                                                                   \
+        } else {                                                                                   \
+            for (sunindextype i = 0; i < (n); i++)                                                 \
+                (zd)[i] = (EXPR);                                                                  \
+        }                                                                                          \
+    } while (0)
+
 static void lin_sum(sunrealtype a, N_Vector x, sunrealtype b, N_Vector y, N_Vector z)
 {
     sunindextype n = NV_LENGTH_S(x);
     const sunrealtype *xd = NV_DATA_S(x), *yd = NV_DATA_S(y);
     sunrealtype *zd = NV_DATA_S(z);
     if (a == b && !(a == 1.0)) { /* SUNDIALS' VScaleSum */
-        for (sunindextype i = 0; i < n; i++)
-            zd[i] = a * (xd[i] + yd[i]);
+        ELEMENTWISE(n, zd, a * (xd[i] + yd[i]));
     } else if (a == -b && !(a == 1.0 || a == -1.0)) { /* VScaleDiff */
-        for (sunindextype i = 0; i < n; i++)
-            zd[i] = a * (xd[i] - yd[i]);
+        ELEMENTWISE(n, zd, a * (xd[i] - yd[i]));
     } else { /* every other case rounds as a x + b y (the factors 1 and -1 are exact) */
-        for (sunindextype i = 0; i < n; i++)
-            zd[i] = a * xd[i] + b * yd[i];
+        ELEMENTWISE(n, zd, a * xd[i] + b * yd[i]);
     }
 }
 
@@ -43,8 +59,7 @@ static void prod(N_Vector x, N_Vector y, N_Vector z)
     sunindextype n = NV_LENGTH_S(x);
     const sunrealtype *xd = NV_DATA_S(x), *yd = NV_DATA_S(y);
     sunrealtype *zd = NV_DATA_S(z);
-    for (sunindextype i = 0; i < n; i++)
-        zd[i] = xd[i] * yd[i];
+    ELEMENTWISE(n, zd, xd[i] * yd[i]);
 }
 
 static void divide(N_Vector x, N_Vector y, N_Vector z)
@@ -52,8 +67,7 @@ static void divide(N_Vector x, N_Vector y, N_Vector z)
     sunindextype n = NV_LENGTH_S(x);
     const sunrealtype *xd = NV_DATA_S(x), *yd = NV_DATA_S(y);
     sunrealtype *zd = NV_DATA_S(z);
-    for (sunindextype i = 0; i < n; i++)
-        zd[i] = xd[i] / yd[i];
+    ELEMENTWISE(n, zd, xd[i] / yd[i]);
 }
 
 static void scale(sunrealtype c, N_Vector x, N_Vector z)
@@ -61,8 +75,7 @@ static void scale(sunrealtype c, N_Vector x, N_Vector z)
     sunindextype n = NV_LENGTH_S(x);
     const sunrealtype *xd = NV_DATA_S(x);
     sunrealtype *zd = NV_DATA_S(z);
-    for (sunindextype i = 0; i < n; i++)
-        zd[i] = c * xd[i];
+    ELEMENTWISE(n, zd, c * xd[i]);
 }
 
 static void vabs(N_Vector x, N_Vector z)
@@ -70,8 +83,7 @@ static void vabs(N_Vector x, N_Vector z)
     sunindextype n = NV_LENGTH_S(x);
     const sunrealtype *xd = NV_DATA_S(x);
     sunrealtype *zd = NV_DATA_S(z);
-    for (sunindextype i = 0; i < n; i++)
-        zd[i] = fabs(xd[i]);
+    ELEMENTWISE(n, zd, fabs(xd[i]));
 }
 
 static void inv(N_Vector x, N_Vector z)
@@ -79,8 +91,7 @@ static void inv(N_Vector x, N_Vector z)
     sunindextype n = NV_LENGTH_S(x);
     const sunrealtype *xd = NV_DATA_S(x);
     sunrealtype *zd = NV_DATA_S(z);
-    for (sunindextype i = 0; i < n; i++)
-        zd[i] = 1.0 / xd[i];
+    ELEMENTWISE(n, zd, 1.0 / xd[i]);
 }
 
 static void add_const(N_Vector x, sunrealtype b, N_Vector z)
@@ -88,8 +99,7 @@ static void add_const(N_Vector x, sunrealtype b, N_Vector z)
     sunindextype n = NV_LENGTH_S(x);
     const sunrealtype *xd = NV_DATA_S(x);
     sunrealtype *zd = NV_DATA_S(z);
-    for (sunindextype i = 0; i < n; i++)
-        zd[i] = xd[i] + b;
+    ELEMENTWISE(n, zd, xd[i] + b);
 }
 
 static sunrealtype max_norm(N_Vector x)
@@ -135,13 +145,12 @@ static int lin_comb(int nvec, sunrealtype *c, N_Vector *X, N_Vector z)
     sunrealtype *zd = NV_DATA_S(z);
     if (X[0] != z || !(c[0] == 1.0)) {
         const sunrealtype *xd = NV_DATA_S(X[0]);
-        for (sunindextype j = 0; j < n; j++)
-            zd[j] = c[0] * xd[j];
+        ELEMENTWISE(n, zd, c[0] * xd[i]);
     }
-    for (int i = 1; i < nvec; i++) {
-        const sunrealtype *xd = NV_DATA_S(X[i]);
-        for (sunindextype j = 0; j < n; j++)
-            zd[j] += c[i] * xd[j];
+    for (int k = 1; k < nvec; k++) {
+        const sunrealtype *xd = NV_DATA_S(X[k]);
+        sunrealtype ci = c[k];
+        ELEMENTWISE(n, zd, zd[i] + ci * xd[i]);
     }
     return 0;
 }
@@ -156,11 +165,11 @@ static int scale_add_multi(int nvec, sunrealtype *a, N_Vector x, N_Vector *Y, N_
     }
     sunindextype n = NV_LENGTH_S(x);
     const sunrealtype *xd = NV_DATA_S(x);
-    for (int i = 0; i < nvec; i++) {
-        const sunrealtype *yd = NV_DATA_S(Y[i]);
-        sunrealtype *zd = NV_DATA_S(Z[i]);
-        for (sunindextype j = 0; j < n; j++)
-            zd[j] = a[i] * xd[j] + yd[j];
+    for (int k = 0; k < nvec; k++) {
+        const sunrealtype *yd = NV_DATA_S(Y[k]);
+        sunrealtype *zd = NV_DATA_S(Z[k]);
+        sunrealtype ai = a[k];
+        ELEMENTWISE(n, zd, ai * xd[i] + yd[i]);
     }
     return 0;
 }
