@@ -36,10 +36,11 @@ studies:
     objective: $SRC/objectives/min-contact.yaml
     sampling: grid
     variables:
-      geometry.cavity.amplitude_mm: {lower: 2, upper: 5, points: 6}
-      mass.petal_mass_kg: {lower: 0.012, upper: 0.016, points: 6}
+      geometry.cavity.amplitude_mm: {lower: 2, upper: 5, points: 10}
+      mass.petal_mass_kg: {lower: 0.012, upper: 0.016, points: 10}
 EOF
-# 36 sweep points: at ~1 ms a trajectory a smaller campaign could end before a signal landed
+# 100 sweep points: at well under 1 ms a trajectory a smaller campaign could end before a signal
+# landed (with 36 it sometimes did)
 STUDIES="opt sweep"
 now() { date +%s.%N; }
 same_tables() { # same campaign.csv and study history tables in $1 and $2

@@ -1,6 +1,7 @@
 /* kernel_testutil.h: helpers shared by the kernel's cmocka tests (include after cmocka.h):
- * whether the suite runs under the sanitizers, loading a shipped design by name, and running a
- * trajectory that must succeed. Static functions: each test program gets its own copy. */
+ * whether the suite runs under the sanitizers, loading a shipped design by name, running a
+ * trajectory that must succeed, and a trajectory for a thread. Static functions: each test program
+ * gets its own copy. */
 #ifndef SB_KERNEL_TESTUTIL_H
 #define SB_KERNEL_TESTUTIL_H
 
@@ -39,6 +40,23 @@ static inline void run_ok(const sb_design *d, sb_result *r)
         sb_result_free(r);
         fail();
     }
+}
+
+/* A trajectory for a thread of its own: the design in, the result and the status out
+ * (metrics_only: sb_run_metrics, as an optimiser runs the kernel; 0: sb_run). */
+typedef struct run_job {
+    sb_design d;
+    sb_result r;
+    int rc, metrics_only;
+} run_job;
+
+static inline void *run_job_thread(void *arg)
+{
+    run_job *j = arg;
+    char err[1024];
+    j->rc = j->metrics_only ? sb_run_metrics(&j->d, &j->r, err, sizeof err)
+                            : sb_run(&j->d, &j->r, err, sizeof err);
+    return NULL;
 }
 
 #endif

@@ -32,7 +32,7 @@ static void assert_close(double got, double want, double tol, const char *what)
 static int solve(double M, double h_in, double h_e, double Lw, sb_gap_venting venting, int started,
                  int max_cells, int detached, double h_v, sb_gap_flow *g)
 {
-    sb_gap_in in = {M, 1e5, G, h_in, h_e, Lw, h_v, venting, started, detached, max_cells, 0};
+    sb_gap_in in = {M, 1e5, G, h_in, h_e, Lw, h_v, venting, started, detached, max_cells, 0, 0};
     return sb_gap_solve(&in, g);
 }
 

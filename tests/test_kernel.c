@@ -222,30 +222,16 @@ static void test_cvode_and_rk4_agree(void **st)
     }
 }
 
-typedef struct job {
-    sb_design d;
-    sb_result r;
-    int rc;
-} job;
-
-static void *worker(void *arg)
-{
-    job *j = arg;
-    char err[512];
-    j->rc = sb_run(&j->d, &j->r, err, sizeof err);
-    return NULL;
-}
-
 /* Re-entrancy: the same run in two threads at once gives bit-identical results. */
 static void test_same_run_in_two_threads_is_bit_identical(void **st)
 {
     (void)st;
-    job j[2];
+    run_job j[2] = {0};
     load("lift-hole", &j[0].d);
     j[1].d = j[0].d;
     pthread_t th[2];
     for (int i = 0; i < 2; i++)
-        pthread_create(&th[i], NULL, worker, &j[i]);
+        pthread_create(&th[i], NULL, run_job_thread, &j[i]);
     for (int i = 0; i < 2; i++)
         pthread_join(th[i], NULL);
     assert_int_equal(j[0].rc, SB_OK);

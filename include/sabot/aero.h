@@ -125,6 +125,8 @@ typedef struct sb_gap_in {
     int max_cells;   /* cell cap of the discrete train before the quasi-1-D limit */
     int skip_totals; /* 1: leave p0_exit unset (NAN), which only a sealed gap's mass flow needs;
                         0 (a zero-initialised input): computed */
+    int train_table; /* 1: the attached train's points from the train table where it serves
+                        (model.train_table); 0 (a zero-initialised input): every shock solved */
 } sb_gap_in;
 
 /* Solves the gap flow. Converging attached train (docs/model.md, the gap under the petal): the

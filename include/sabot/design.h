@@ -72,7 +72,8 @@ typedef struct sb_model {
     sb_gap_venting venting;     /* model.gap_venting: lateral (default) | none */
     double eta;                 /* model.pressure_recovery, chamber recovery factor, default 1 */
     int expansion;              /* model.expansion: Prandtl-Meyer on leeward faces, default false */
-    int max_cells; /* model.max_reflection_cells: above it, the quasi-1-D limit (default 200) */
+    int train_table; /* model.train_table: the attached train from the table (default true) */
+    int max_cells;   /* model.max_reflection_cells: above it, the quasi-1-D limit (default 200) */
     double gap_threshold; /* m, model.gap_threshold_mm: viscous limit h_v of the gap;
                              SB_AUTO (default) = turbulent boundary-layer thickness at
                              the heel (sb_gap_threshold in aero.h), 0 = inviscid gap */

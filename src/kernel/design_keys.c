@@ -106,6 +106,8 @@ static const char *const integrator_words[] = {"cvode", "rk4", NULL};
     NUM("model.pressure_recovery", model.eta, 1.0, 1.0, LOPEN(0, 1), OPT,                          \
         "eta, chamber pressure recovery factor")                                                   \
     BOOL("model.expansion", model.expansion, 0, OPT, "Prandtl-Meyer expansion on leeward faces")   \
+    BOOL("model.train_table", model.train_table, 1, OPT,                                           \
+         "reflection train interpolated from a table over (M1, alpha)")                            \
     INT("model.max_reflection_cells", model.max_cells, 200, CLOSED(1, 1000), OPT,                  \
         "shock-train cells before the quasi-1-D limit")                                            \
     NUM("model.gap_threshold_mm", model.gap_threshold, SB_M_PER_MM, SB_AUTO, CLOSED(0, 100),       \

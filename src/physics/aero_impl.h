@@ -4,13 +4,15 @@
  * Files: aero.c (the loads' context, sb_aero_loads, the inner face and the cavity, the mode
  * flags and events), faces.c (relative wind, face pressures, closed-form face loads), gap.c
  * (the gap flow: sb_gap_solve, sb_gap_pressure_at, the viscous limit, the start tests),
- * gap_moments.c (sb_gap_pressure_moments: the loads' integrals of the gap pressure).
+ * gap_moments.c (sb_gap_pressure_moments: the loads' integrals of the gap pressure),
+ * train_table.c (the attached train tabulated over (M1, alpha)).
  * Depends on aero.h, geometry.h, design.h. */
 #ifndef SB_PHYSICS_AERO_IMPL_H
 #define SB_PHYSICS_AERO_IMPL_H
 
 #include "sabot/aero.h"
 #include "sabot/gasdyn.h"
+#include "sabot/units.h"
 
 typedef struct wind {
     double w_xi, w_r; /* unit vector of the air's motion relative to the petal, section axes;
@@ -51,6 +53,50 @@ void faces_seg_uniform(const sb_petal *pt, double xi1, double r1, double xi2, do
 void faces_elem(const sb_petal *pt, double xi, double r, double nds_xi, double nds_r, double pg,
                 acc *a);
 
+/* ---- train_table.c ---- */
+
+/* Points a node of the train table holds (k = 1 the inlet .. TT_POINTS), the values of each
+ * point, and the guard: a point is interpolated only if every shock before it, at every node of
+ * its stencil, has a margin theta_max(M) - alpha of at least TT_GUARD (rad). */
+#define TT_POINTS 48
+enum { TT_XI, TT_PR, TT_M, TT_MG, TT_VALUES }; /* x tan(alpha) / h_in, p / p_1, M, margin (rad) */
+#define TT_GUARD (4.0 * SB_PI / 180.0)
+/* A train's interpolation: the 16 nodes about (M1, alpha) with their bicubic weights, and the
+ * last point k = n_ok that may be interpolated (n_ok < 3: the table does not serve). Every
+ * point before n_ok has a margin of at least TT_GUARD at all 16 nodes, so it is regular; point
+ * n_ok may not be. */
+typedef struct train_interp {
+    const double *node[16];
+    double w[16];
+    int n_ok;
+} train_interp;
+/* Prepares ti for the train at (M1, alpha, gamma), building the nodes it needs; returns n_ok (0
+ * outside the table: M1 in [1.525, 9.95), alpha in [0.202, 43.4] deg). */
+int train_table_lookup(double M1, double alpha, double gamma, train_interp *ti);
+/* Point k's position and pressure (2 <= k <= ti->n_ok): *xi (TT_XI) and *pr (TT_PR), the 16
+ * nodes' values weighed. */
+static inline void train_table_xp(const train_interp *ti, int k, double *xi, double *pr)
+{
+    size_t at = (size_t)(k - 2) * TT_VALUES;
+    double a[2] = {0.0, 0.0};
+    for (int q = 0; q < 16; q++) {
+        const double *nv = ti->node[q] + at, w = ti->w[q];
+        for (int j = 0; j < 2; j++)
+            a[j] += w * nv[j];
+    }
+    *xi = a[0];
+    *pr = a[1];
+}
+/* Value what (TT_XI .. TT_MG) of point k. */
+static inline double train_table_value(const train_interp *ti, int k, int what)
+{
+    size_t at = (size_t)(k - 2) * TT_VALUES + (size_t)what;
+    double a = 0.0;
+    for (int q = 0; q < 16; q++)
+        a += ti->w[q] * ti->node[q][at];
+    return a;
+}
+
 /* ---- gap.c ---- */
 
 /* The regimes decided before any shock of the train is solved: fills g and returns 1;
@@ -61,8 +107,9 @@ int gap_regime_before_train(const sb_gap_in *in, sb_gap_flow *g);
  * tangents); the loads' train reuses them. */
 typedef struct gap_train_start {
     sb_gas_turn turn;
-    sb_oblique_weak o1, o2;
+    sb_oblique_weak o1, o2; /* solved only when the table does not serve (ti.n_ok < 3) */
     int ok1, ok2;
+    train_interp ti; /* the train table's interpolation (in->train_table) */
 } gap_train_start;
 /* Cell-count test of the attached train: sets g->x_cap and st; 1 when beyond the cap
  * (quasi-1-D). */

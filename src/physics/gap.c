@@ -1,11 +1,12 @@
 /* gap.c: the gap flow under the petal (docs/model.md section 6): the names of its regimes, the
  * viscous limit h_v, the regimes decided before the train (no gap, diverging, closed, blocked,
- * detached, unstarted), the regular oblique-shock train with its terminal Mach reflection, the
+ * detached, unstarted), the regular oblique-shock train with its terminal Mach reflection (its
+ * points from the train table of train_table.c where it serves, shock by shock elsewhere), the
  * quasi-1-D limit beyond the cell cap, the pressure along the inner face, and the sealed gap's
  * start tests (Kantrowitz ratio, mass-flow margin). Apart from sb_gap_threshold (of the design),
  * functions of sb_gap_in and sb_gap_flow alone: no pose, no petal.
- * Depends on aero_impl.h (faces_stagnation_pressure of faces.c), aero.h (sb_gap_in,
- * sb_gap_flow), design.h, gasdyn.h. */
+ * Depends on aero_impl.h (faces_stagnation_pressure of faces.c, the train table), aero.h
+ * (sb_gap_in, sb_gap_flow), design.h, gasdyn.h. */
 #include "physics/aero_impl.h"
 
 #include <math.h>
@@ -228,6 +229,14 @@ int gap_train_beyond_cap(const sb_gap_in *in, sb_gap_flow *g, gap_train_start *s
     st->turn = (sb_gas_turn){g->alpha, dh / r, in->Lw / r, dh / in->Lw};
     double ta = st->turn.tan_t;
     int cap = cell_cap(in->max_cells);
+    st->ti.n_ok = 0;
+    if (in->train_table && train_table_lookup(in->M1, g->alpha, in->gamma, &st->ti) >= 3) {
+        /* the first two shocks are regular with margins above the guard: the first cell's end,
+         * point 3, from the table */
+        st->ok1 = st->ok2 = 1;
+        g->x_cap = cap * in->h_in / ta * train_table_value(&st->ti, 3, TT_XI);
+        return g->x_cap < g->x_end;
+    }
     st->ok1 = sb_gas_oblique_weak_turn(in->M1, in->gamma, &st->turn, &st->o1) == SB_OK &&
               st->o1.tan_theta_max >= ta;
     st->ok2 = st->ok1 && st->o1.M2 > 1.0 &&
@@ -320,7 +329,7 @@ static int mach_stem(const sb_gap_in *in, const train_ctx *tc, train_point *prev
 {
     double gamma = tc->gamma;
     if (isnan(prev->m)) point_margin(prev, tc->alpha, gamma);
-    point_margin(next, tc->alpha, gamma);
+    if (isnan(next->m)) point_margin(next, tc->alpha, gamma);
     double sfr = fmin(1.0, fmax(0.0, prev->m / (prev->m - next->m)));
     double x_mr = prev->x + sfr * (next->x - prev->x);
     if (!(x_mr < tc->x_end)) {
@@ -339,6 +348,59 @@ static int mach_stem(const sb_gap_in *in, const train_ctx *tc, train_point *prev
         g->p0_exit =
             (1.0 - sfr) * stem_total_pressure(prev, gamma) + sfr * stem_total_pressure(next, gamma);
     return 1;
+}
+
+/* How a part of the train ended. */
+enum { TRAIN_GOES_ON, TRAIN_STEM, TRAIN_ENDS };
+
+/* Point k of the train from the table: its position and pressure; its Mach number and margin
+ * (NAN until table_point_flow) only where they are needed. Points before ti->n_ok are regular
+ * (their margins at all 16 nodes are at least the guard). */
+static train_point table_point(const train_interp *ti, int k, const train_ctx *tc, double p1)
+{
+    double xi, pr;
+    train_table_xp(ti, k, &xi, &pr);
+    train_point pt = {tc->h_in / tc->ta * xi, NAN, p1 * pr, NAN, 1};
+    return pt;
+}
+
+static void table_point_flow(const train_interp *ti, int k, train_point *pt)
+{
+    pt->M = train_table_value(ti, k, TT_M);
+    pt->m = train_table_value(ti, k, TT_MG);
+}
+
+/* The points 2 .. ti->n_ok of the train from the table, after the inlet *prev (k = 1), with the
+ * cells, stem and end rules of attached_train. TRAIN_GOES_ON: *prev is point *k = n_ok, regular,
+ * with its Mach number, and the train goes on from it shock by shock. */
+static int table_points(const sb_gap_in *in, const train_ctx *tc, const train_interp *ti,
+                        train_point *prev, int *k, sb_gap_flow *g)
+{
+    for (int n = 2; n <= ti->n_ok; n++) {
+        train_point next = table_point(ti, n, tc, in->p1);
+        if (n == ti->n_ok) {
+            table_point_flow(ti, n, &next);
+            next.regular = next.m >= 0.0;
+        }
+        if (*k % 2 == 1) {
+            if (*k > 1) g->xb[g->ncells] = prev->x;
+            g->pc[g->ncells++] = next.p;
+        }
+        if (!next.regular) {
+            if (*k > 1) table_point_flow(ti, *k, prev);
+            return mach_stem(in, tc, prev, &next, *k, g) ? TRAIN_STEM : TRAIN_ENDS;
+        }
+        if (next.x >= g->x_end) {
+            if (!in->skip_totals) {
+                if (isnan(next.M)) table_point_flow(ti, n, &next);
+                g->p0_exit = total_pressure(next.M, next.p, tc->gamma);
+            }
+            return TRAIN_ENDS;
+        }
+        *prev = next;
+        (*k)++;
+    }
+    return TRAIN_GOES_ON;
 }
 
 /* The attached train from its start st: points k = 1, 2, ... alternate face (odd) / projectile
@@ -368,10 +430,18 @@ static void attached_train(const sb_gap_in *in, const gap_train_start *st, sb_ga
     }
     sb_oblique_weak os = st->o1, on;
     int k = 1; /* index of prev */
+    if (st->ti.n_ok >= 3) {
+        int end = table_points(in, &tc, &st->ti, &prev, &k, g);
+        if (end == TRAIN_STEM) return;
+        /* beyond the table's points, the shocks one by one from the last of them */
+        if (end == TRAIN_ENDS || !(prev.M > 1.0) ||
+            sb_gas_oblique_weak_turn(prev.M, gamma, &st->turn, &os) != SB_OK)
+            goto done;
+    }
     for (;;) {
         /* prev is regular: the shock leaving it reaches the opposite wall at the next point */
         int known = 0; /* the second shock is solved by the cell-cap test */
-        if (k == 1 && st->ok1) {
+        if (k == 1 && st->ok1 && st->ti.n_ok < 3) {
             on = st->o2;
             known = st->ok2 ? 1 : -1;
         }
@@ -398,6 +468,7 @@ static void attached_train(const sb_gap_in *in, const gap_train_start *st, sb_ga
         os = on;
         k++;
     }
+done:
     g->xb[g->ncells] = g->x_end;
     g->regime = SB_REGIME_ATTACHED;
     g->reflections = k - 1;
