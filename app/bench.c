@@ -508,6 +508,64 @@ static json_t *bench_gas(const sb_bench_opts *o, int repeats)
     return j;
 }
 
+/* ---- the reflection train: its cost against its length ---- */
+
+/* Trains at M1 5, alpha 0.5 deg in a 20 mm gap, from 4 mm down to 0.1 mm at the front end: 1 to
+ * about 150 reflections. Each timed with the train table and shock by shock. */
+#define TRAIN_M1 5.0
+#define TRAIN_ALPHA_DEG 0.5
+#define TRAIN_LW 0.02
+static const double train_h_in[] = {4e-3, 1e-3, 5e-4, 3e-4, 1e-4};
+#define NTRAINS (sizeof train_h_in / sizeof train_h_in[0])
+
+/* ns per sb_gap_solve of the train with front-end height h_in; *points: its reflections. */
+static double train_time(double h_in, int table, int n, int *points)
+{
+    double alpha = TRAIN_ALPHA_DEG * M_PI / 180.0;
+    sb_gap_in in = {0};
+    in.M1 = TRAIN_M1;
+    in.p1 = 1e5;
+    in.gamma = SB_GAMMA_AIR;
+    in.h_in = h_in;
+    in.h_e = h_in - TRAIN_LW * tan(alpha);
+    in.Lw = TRAIN_LW;
+    in.venting = SB_VENT_LATERAL;
+    in.max_cells = 1000;
+    in.skip_totals = 1;
+    in.train_table = table;
+    static sb_gap_flow g;
+    sb_gap_solve(&in, &g); /* builds the table's nodes first */
+    *points = g.reflections;
+    volatile double sink = 0.0;
+    double t0 = now_s();
+    for (int i = 0; i < n; i++) {
+        in.M1 = TRAIN_M1 + 1e-9 * (i & 7); /* a new state each call, as in a run */
+        sb_gap_solve(&in, &g);
+        sink += g.pc[0];
+    }
+    (void)sink;
+    return 1e9 * (now_s() - t0) / (double)n;
+}
+
+static json_t *bench_trains(const sb_bench_opts *o, int repeats)
+{
+    json_t *arr = json_array();
+    int n = o->quick ? BENCH_GAS_CALLS / 40 : BENCH_GAS_CALLS / 10;
+    for (size_t k = 0; k < NTRAINS; k++) {
+        double t[2][32];
+        int nr = repeats < 32 ? repeats : 32, points = 0;
+        for (int table = 0; table < 2; table++)
+            for (int r = 0; r < nr; r++)
+                t[table][r] = train_time(train_h_in[k], table, n, &points);
+        json_array_append_new(arr, json_pack("{s:f, s:f, s:f, s:i, s:f, s:f}", "M1", TRAIN_M1,
+                                             "alpha_deg", TRAIN_ALPHA_DEG, "h_in_mm",
+                                             1e3 * train_h_in[k], "reflections", points, "exact_ns",
+                                             sb_bench_median(t[0], (size_t)nr), "table_ns",
+                                             sb_bench_median(t[1], (size_t)nr)));
+    }
+    return arr;
+}
+
 /* ---- everything ---- */
 
 /* One target: the measured figure, the target, and met / missed, or "not judged" with the
@@ -582,6 +640,7 @@ int sb_bench_run(const sb_bench_opts *o, json_t **out, char *err, size_t errlen)
     }
     json_object_set_new(j, "campaign", camp);
     json_object_set_new(j, "gasdyn", bench_gas(o, repeats));
+    json_object_set_new(j, "trains", bench_trains(o, repeats));
     json_object_set_new(j, "targets", targets_json(traj, opts, camp, o->quick));
     *out = j;
     return SB_OK;
@@ -648,6 +707,18 @@ void sb_bench_print(const json_t *j, FILE *f)
     fprintf(f, "\ngas dynamics (ns/call):");
     for (int k = 0; k < GAS_COUNT; k++)
         fprintf(f, " %s %.1f", gas_names[k], num(g, gas_names[k]));
+    const json_t *tr = json_object_get(j, "trains");
+    fprintf(f, "\n\nreflection trains (M1 %g, alpha %g deg, %g mm gap; ns per sb_gap_solve):\n",
+            TRAIN_M1, TRAIN_ALPHA_DEG, 1e3 * TRAIN_LW);
+    fprintf(f, "  %8s %11s %10s %10s %10s %12s\n", "h_in_mm", "reflections", "exact_ns", "table_ns",
+            "exact/table", "table_ns/refl");
+    for (size_t i = 0; i < json_array_size(tr); i++) {
+        const json_t *x = json_array_get(tr, i);
+        double r = num(x, "reflections");
+        fprintf(f, "  %8.3g %11.0f %10.0f %10.0f %10.1f %12.1f\n", num(x, "h_in_mm"), r,
+                num(x, "exact_ns"), num(x, "table_ns"), num(x, "exact_ns") / num(x, "table_ns"),
+                num(x, "table_ns") / (r > 0 ? r : 1));
+    }
     const json_t *t = json_object_get(j, "targets");
     static const char *const tnames[4] = {"conventional_cg_traj_per_s", "lift_cg_traj_per_s",
                                           "fastest_3var_optimisation_s",

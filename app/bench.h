@@ -31,6 +31,9 @@ typedef struct sb_bench_opts {
  *   gasdyn         {normal_shock_ns, oblique_shock_ns, oblique_train_shock_ns (the reflection
  *                  train's sb_gas_oblique_weak_turn), theta_max_ns, prandtl_meyer_inverse_ns,
  *                   area_mach_inverse_ns}
+ *   trains         [{M1, alpha_deg, h_in_mm, reflections, exact_ns, table_ns}]: one
+ *                  sb_gap_solve of trains of 1 to ~150 reflections, shock by shock and from
+ *                  the train table
  *   targets        {conventional_cg_traj_per_s, ..._met, fastest_3var_optimisation_s, ...}
  * Returns SB_OK, or SB_ERR_INPUT / SB_ERR_SOLVER / SB_ERR_IO with the reason in err. */
 int sb_bench_run(const sb_bench_opts *o, json_t **out, char *err, size_t errlen);

@@ -81,6 +81,12 @@ for k in normal_shock_ns oblique_shock_ns theta_max_ns prandtl_meyer_inverse_ns 
     area_mach_inverse_ns; do
     check "gasdyn $k" ".gasdyn.$k | $POS"
 done
+check "trains: five lengths" '.trains | length == 5'
+for k in h_in_mm exact_ns table_ns; do
+    check "trains $k" "[.trains[].$k | $POS] | all"
+done
+check "trains: reflections rise as the gap thins" \
+    '[.trains[].reflections] | . == sort and .[0] < .[-1]'
 for k in conventional_cg_traj_per_s lift_cg_traj_per_s fastest_3var_optimisation_s \
     campaign_speedup_2_threads; do
     check "target $k" ".targets.$k.value | $POS"

@@ -127,7 +127,7 @@ static void test_table_is_the_exact_train_at_its_nodes(void **st)
 
 /* Between the nodes, over the whole table (M1 1.6 to 9.8, alpha 0.3 to 40 deg, h_in 0.1 to 3
  * mm, attached trains only): the moments of the face pressure within 2e-5 of the exact
- * train's (measured: median 3.4e-8, 99 % 7.9e-7, max 3.9e-6 in 200,000 draws); most trains
+ * train's (measured: median 2.6e-8, 99 % 9.8e-7, max 4.7e-6); most trains
  * are served by the table. */
 static void test_table_within_2e_5_of_exact_train_between_nodes(void **st)
 {
@@ -216,7 +216,7 @@ static void test_other_gamma_solves_every_shock(void **st)
 /* The shipped designs in every mode at rtol 1e-10 and atol 1e-12 m (so that the integrator's
  * own error, about 1e-4 at the default atol whatever rtol, is below the table's): separation
  * distance, contact time, max pitch (whole run and to separation), contact impulse within 1e-5
- * of the exact train (floors 1 mm, 1 us, 0.01 deg, 1e-6 N s; measured: 1.4e-7 at most). */
+ * of the exact train (floors 1 mm, 1 us, 0.01 deg, 1e-6 N s; measured: 8.6e-7 at most). */
 static void test_shipped_metrics_within_1e_5_of_exact_train(void **st)
 {
     (void)st;

@@ -58,7 +58,7 @@ void faces_elem(const sb_petal *pt, double xi, double r, double nds_xi, double n
 /* Points a node of the train table holds (k = 1 the inlet .. TT_POINTS), the values of each
  * point, and the guard: a point is interpolated only if every shock before it, at every node of
  * its stencil, has a margin theta_max(M) - alpha of at least TT_GUARD (rad). */
-#define TT_POINTS 48
+#define TT_POINTS 400
 enum { TT_XI, TT_PR, TT_M, TT_MG, TT_VALUES }; /* x tan(alpha) / h_in, p / p_1, M, margin (rad) */
 #define TT_GUARD (4.0 * SB_PI / 180.0)
 /* A train's interpolation: the 16 nodes about (M1, alpha) with their bicubic weights, and the

@@ -1,16 +1,18 @@
 /* train_table.c: the attached reflection train tabulated over (M1, alpha) (docs/model.md, "The
- * train table"). Every point of a train of turn alpha from an inlet at M1 lies at x_k = h_in
- * xi_k(M1, alpha), with p_k = p_1 pi_k(M1, alpha) and margin m_k(M1, alpha) = theta_max(M_k) -
- * alpha: the train is a function of two variables, scaled by h_in and p_1. A node of the grid
- * holds its train's points (xi, ln pi, M, m), solved shock by shock as sb_gap_solve does, up to
- * the first irregular point or TT_POINTS points; a query interpolates them bicubically
- * (Catmull-Rom: C1 across the nodes) over the 4 x 4 nodes about (M1, alpha). A point is
- * interpolated only where, at all 16 nodes, every shock before it has a margin of at least
+ * train table"). Every point of a train of turn alpha from an inlet at M1 lies at x_k = (h_in /
+ * tan alpha) X_k(M1, alpha), with p_k = p_1 P_k(M1, alpha) and margin m_k(M1, alpha) =
+ * theta_max(M_k) - alpha: the train is a function of two variables, scaled by h_in and p_1. A
+ * node of the grid holds its train's points (X, P, M, m), solved shock by shock as sb_gap_solve
+ * does, up to the first irregular point or TT_POINTS points; a query interpolates them
+ * bicubically (Catmull-Rom: C1 across the nodes) over the 4 x 4 nodes about (M1, alpha). A point
+ * is interpolated only where, at all 16 nodes, every shock before it has a margin of at least
  * TT_GUARD: near detachment the shock angle goes as the square root of the margin, which a
  * polynomial does not follow, and there gap.c solves the remaining shocks exactly.
  * The nodes are built on first use, each once per process, and shared by every thread: a node
  * is published by an atomic compare-and-exchange of its pointer, and its content depends on its
- * (M1, alpha, gamma) alone, so the results do not depend on which thread built it or when.
+ * (M1, alpha) alone, so the results do not depend on which thread built it or when. A thread
+ * keeps its last lookup: the loads, the event function and the classifier ask for the train of
+ * one state in turn.
  * Depends on aero_impl.h (the table's interface), gasdyn.h. */
 #include "physics/aero_impl.h"
 
@@ -33,7 +35,7 @@
 /* The gas the table is for: air (every shipped design). A design of another gamma solves every
  * shock: a table per gamma would make a study that varies gamma build one per run, and a
  * fixed number of them would make the results depend on which gammas came first. */
-#define TT_GAMMA 1.4
+#define TT_GAMMA SB_GAMMA_AIR
 
 /* A node's train: points k = 2 .. n at v[k - 2] (the inlet, k = 1, is never interpolated), in a
  * block of its own size (most trains at large alpha end after a few points). */
