@@ -223,12 +223,26 @@ static int start_journal(sb_campaign *c, const char *dir, const sb_campaign_opts
     return journal_load(j, jpath, camp_fingerprint(c), fresh, err, errlen);
 }
 
+/* Open MPI with every rank on one node: its ob1 transport (shared memory between the ranks)
+ * unless the user chose one (OMPI_MCA_pml). Its default, UCX, spends 0.2 s of every start
+ * probing for networks that one node does not use (docs/performance.md). Open MPI sets the
+ * sizes in the environment before it starts a rank. */
+static void prefer_shared_memory(void)
+{
+    const char *local = getenv("OMPI_COMM_WORLD_LOCAL_SIZE"), *all = getenv("OMPI_COMM_WORLD_SIZE");
+    if (local && all && !strcmp(local, all) && !getenv("OMPI_MCA_pml"))
+        setenv("OMPI_MCA_pml", "ob1", 0);
+}
+
 int sb_mpi_campaign_run(sb_campaign *c, const char *dir, const sb_campaign_opts *o, int *rank,
                         char *err, size_t errlen)
 {
     int inited = 0, size = 1, me = 0;
     MPI_Initialized(&inited);
-    if (!inited) MPI_Init(NULL, NULL);
+    if (!inited) {
+        prefer_shared_memory();
+        MPI_Init(NULL, NULL);
+    }
     MPI_Comm_rank(MPI_COMM_WORLD, &me);
     MPI_Comm_size(MPI_COMM_WORLD, &size);
     *rank = me;
