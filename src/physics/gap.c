@@ -350,9 +350,6 @@ static int mach_stem(const sb_gap_in *in, const train_ctx *tc, train_point *prev
     return 1;
 }
 
-/* How a part of the train ended. */
-enum { TRAIN_GOES_ON, TRAIN_STEM, TRAIN_ENDS };
-
 /* Point k of the train from the table: its position and pressure; its Mach number and margin
  * (NAN until table_point_flow) only where they are needed. Points before ti->n_ok are regular
  * (their margins at all 16 nodes are at least the guard). */
@@ -368,39 +365,6 @@ static void table_point_flow(const train_interp *ti, int k, train_point *pt)
 {
     pt->M = train_table_value(ti, k, TT_M);
     pt->m = train_table_value(ti, k, TT_MG);
-}
-
-/* The points 2 .. ti->n_ok of the train from the table, after the inlet *prev (k = 1), with the
- * cells, stem and end rules of attached_train. TRAIN_GOES_ON: *prev is point *k = n_ok, regular,
- * with its Mach number, and the train goes on from it shock by shock. */
-static int table_points(const sb_gap_in *in, const train_ctx *tc, const train_interp *ti,
-                        train_point *prev, int *k, sb_gap_flow *g)
-{
-    for (int n = 2; n <= ti->n_ok; n++) {
-        train_point next = table_point(ti, n, tc, in->p1);
-        if (n == ti->n_ok) {
-            table_point_flow(ti, n, &next);
-            next.regular = next.m >= 0.0;
-        }
-        if (*k % 2 == 1) {
-            if (*k > 1) g->xb[g->ncells] = prev->x;
-            g->pc[g->ncells++] = next.p;
-        }
-        if (!next.regular) {
-            if (*k > 1) table_point_flow(ti, *k, prev);
-            return mach_stem(in, tc, prev, &next, *k, g) ? TRAIN_STEM : TRAIN_ENDS;
-        }
-        if (next.x >= g->x_end) {
-            if (!in->skip_totals) {
-                if (isnan(next.M)) table_point_flow(ti, n, &next);
-                g->p0_exit = total_pressure(next.M, next.p, tc->gamma);
-            }
-            return TRAIN_ENDS;
-        }
-        *prev = next;
-        (*k)++;
-    }
-    return TRAIN_GOES_ON;
 }
 
 /* The attached train from its start st: points k = 1, 2, ... alternate face (odd) / projectile
@@ -428,24 +392,32 @@ static void attached_train(const sb_gap_in *in, const gap_train_start *st, sb_ga
         if (!in->skip_totals) g->p0_exit = stem_total_pressure(&prev, gamma);
         return;
     }
-    sb_oblique_weak os = st->o1, on;
+    /* points 2 .. n_tab from the table (0: none), the rest shock by shock */
+    const int n_tab = st->ti.n_ok >= 3 ? st->ti.n_ok : 0;
+    sb_oblique_weak os, on;
+    if (!n_tab) os = st->o1;
     int k = 1; /* index of prev */
-    if (st->ti.n_ok >= 3) {
-        int end = table_points(in, &tc, &st->ti, &prev, &k, g);
-        if (end == TRAIN_STEM) return;
-        /* beyond the table's points, the shocks one by one from the last of them */
-        if (end == TRAIN_ENDS || !(prev.M > 1.0) ||
-            sb_gas_oblique_weak_turn(prev.M, gamma, &st->turn, &os) != SB_OK)
-            goto done;
-    }
     for (;;) {
-        /* prev is regular: the shock leaving it reaches the opposite wall at the next point */
-        int known = 0; /* the second shock is solved by the cell-cap test */
-        if (k == 1 && st->ok1 && st->ti.n_ok < 3) {
-            on = st->o2;
-            known = st->ok2 ? 1 : -1;
+        train_point next;
+        if (k < n_tab) {
+            next = table_point(&st->ti, k + 1, &tc, in->p1);
+            if (k + 1 == n_tab) { /* the last point from the table: its own regularity test */
+                table_point_flow(&st->ti, k + 1, &next);
+                next.regular = next.m >= 0.0;
+            }
+        } else {
+            /* prev is regular: the shock leaving it reaches the opposite wall at the next point */
+            int known = 0; /* the second shock is solved by the cell-cap test */
+            if (k == 1 && st->ok1 && !n_tab) {
+                on = st->o2;
+                known = st->ok2 ? 1 : -1;
+            }
+            /* beyond the table's points, the shocks one by one from the last of them */
+            if (k == n_tab && (!(prev.M > 1.0) ||
+                               sb_gas_oblique_weak_turn(prev.M, gamma, &st->turn, &os) != SB_OK))
+                break;
+            next = next_point(&prev, k, &os, &tc, known, &on);
         }
-        train_point next = next_point(&prev, k, &os, &tc, known, &on);
         if (k % 2 == 1) {
             /* a new face cell starts at the odd point prev, behind its shock */
             if (g->ncells >= SB_TRAIN_MAX - 1) {
@@ -457,18 +429,21 @@ static void attached_train(const sb_gap_in *in, const gap_train_start *st, sb_ga
             g->pc[g->ncells++] = next.p;
         }
         if (!next.regular) {
+            if (isnan(prev.M)) table_point_flow(&st->ti, k, &prev); /* a table point */
             if (mach_stem(in, &tc, &prev, &next, k, g)) return;
             break;
         }
         if (next.x >= g->x_end) {
-            if (!in->skip_totals) g->p0_exit = total_pressure(next.M, next.p, gamma);
+            if (!in->skip_totals) {
+                if (isnan(next.M)) table_point_flow(&st->ti, k + 1, &next);
+                g->p0_exit = total_pressure(next.M, next.p, gamma);
+            }
             break;
         }
         prev = next;
-        os = on;
+        if (k >= n_tab) os = on;
         k++;
     }
-done:
     g->xb[g->ncells] = g->x_end;
     g->regime = SB_REGIME_ATTACHED;
     g->reflections = k - 1;
