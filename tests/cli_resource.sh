@@ -4,7 +4,7 @@
 # needs terabytes of address space), under `ulimit -v` (400 MB of address space; a run needs
 # about 150 MB), and must end with its stated exit status and message, not a crash, a hang or
 # a memory failure: deep and wide YAML, a run asking for a billion output samples or steps, a
-# trajectory of minutes under a wall-time budget, a chattering trajectory, endless and huge
+# trajectory of minutes under a wall-time budget, a stiff trajectory, endless and huge
 # input files.
 # usage: bash tests/cli_resource.sh /path/to/sabot /path/to/source
 set -u
@@ -69,9 +69,10 @@ sed 's/^run:/run:\n  max_steps: 1000000000/' "$D" >"$T/steps.yaml"
 bounded 10 2 "out of range (allowed: [100, 100000000])" "a billion steps asked for" -- run "$T/steps.yaml"
 sed 's/^  integrator: cvode .*/  integrator: rk4\n  rk4_step_s: 1.0e-10\n  max_steps: 10000000\n  max_wall_s: 1/' "$D" >"$T/rk4.yaml"
 bounded 20 1 "wall-time budget (run.max_wall_s = 1 s) spent" "an RK4 trajectory of minutes under a 1 s budget" -- run "$T/rk4.yaml"
-# the sealed gap chatters at the heel of the conventional petal (docs/model.md): 24 s of
-# CPU to the event limit with a step limit of 1e7; the budget ends it
-sed 's/gap_venting: lateral/gap_venting: none/; s/^run:/run:\n  max_steps: 10000000\n  max_wall_s: 2/' "$D" >"$T/chatter.yaml"
-bounded 30 1 "wall-time budget (run.max_wall_s = 2 s) spent" "a chattering CVODE trajectory under a 2 s budget" -- run "$T/chatter.yaml"
+# a stiff trajectory: rtol 1e-14 and a 1e15 N/m penalty contact in mode contact take about
+# 10 million steps (30 s of CPU) to the step limit of 1e7; the budget ends it
+sed 's/^run:/run:\n  max_steps: 10000000\n  max_wall_s: 2\n  rtol: 1.0e-14\n  atol_m: 1.0e-30/; s/^  mode: cg .*/  mode: contact/' "$D" >"$T/stiff.yaml"
+printf 'contact:\n  stiffness_N_m: 1.0e15\n' >>"$T/stiff.yaml"
+bounded 30 1 "wall-time budget (run.max_wall_s = 2 s) spent" "a stiff CVODE trajectory under a 2 s budget" -- run "$T/stiff.yaml"
 
 finish

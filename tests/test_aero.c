@@ -32,7 +32,8 @@ static void assert_close(double got, double want, double tol, const char *what)
 static int solve(double M, double h_in, double h_e, double Lw, sb_gap_venting venting, int started,
                  int max_cells, int detached, double h_v, sb_gap_flow *g)
 {
-    sb_gap_in in = {M, 1e5, G, h_in, h_e, Lw, h_v, venting, started, detached, max_cells, 0, 0};
+    (void)detached; /* detachment is no mode flag since revision 4: the train's own limit */
+    sb_gap_in in = {M, 1e5, G, h_in, h_e, Lw, h_v, venting, started, max_cells, 0, 0};
     return sb_gap_solve(&in, g);
 }
 
@@ -90,12 +91,26 @@ static void test_regime_switch_exactly_at_theta_max(void **st)
     }
     double tm;
     assert_true(Mk <= 1.0 || (sb_gas_theta_max(Mk, G, &tm, &bmax) == SB_OK && tm <= alpha));
-    /* the gap solver switches to detached when the classify flag says so, and the detached
-     * distribution has the sonic exit: p(Lw) = p02 * (p/p0)(1) */
+    /* laterally vented and detached (alpha = 40 deg > theta_max = 34.07 deg): the normal-shock
+     * pressure of the inlet flow, p1 (p2/p1)_n(3) = 10.333 p1 (NACA 1135 Table II), uniform to
+     * the heel, the Mach stem's limit at the front end */
     sb_gap_flow g;
-    double h_in = 2e-3, Lw = 0.01, h_e = 1e-3;
-    assert_int_equal(solve(M, h_in, h_e, Lw, SB_VENT_LATERAL, 1, 200, 1, 0.0, &g), SB_OK);
+    double Lw = 0.01, h_in = 10e-3, h_e = h_in - Lw * tan(40 * DEG);
+    assert_int_equal(solve(M, h_in, h_e, Lw, SB_VENT_LATERAL, 1, 200, 0, 0.0, &g), SB_OK);
     assert_int_equal(g.regime, SB_REGIME_DETACHED);
+    assert_close(sb_gap_pressure_at(&g, G, 0.0) / 1e5, 10.333, 1e-3, "detached: normal shock");
+    assert_close(sb_gap_pressure_at(&g, G, Lw) / 1e5, 10.333, 1e-3, "detached: to the heel");
+    /* just below theta_max the stem stands next to the front end with nearly that pressure */
+    h_e = h_in - Lw * tan(tmax * (1 - 1e-7));
+    assert_int_equal(solve(M, h_in, h_e, Lw, SB_VENT_LATERAL, 1, 200, 0, 0.0, &g), SB_OK);
+    assert_true(g.x_mr >= 0.0 && g.x_mr < 1e-3 * Lw);
+    assert_close(sb_gap_pressure_at(&g, G, 0.5 * Lw) / 1e5, 10.333, 2e-3, "stem at theta_max-");
+    /* a sealed, unstarted inlet: the subsonic distribution with the sonic exit, p(Lw) = p02
+     * (p/p0)(1) */
+    h_in = 2e-3;
+    h_e = 1e-3;
+    assert_int_equal(solve(M, h_in, h_e, Lw, SB_VENT_NONE, 0, 200, 0, 0.0, &g), SB_OK);
+    assert_int_equal(g.regime, SB_REGIME_UNSTARTED);
     sb_normal_shock ns;
     sb_gas_normal_shock(M, G, &ns);
     double pstar = 1e5 * ns.p02_p1 * pow(2.0 / (G + 1), G / (G - 1));
@@ -219,7 +234,7 @@ static void test_petal_loads_continuous_through_count_changes(void **st)
             s.theta = (2.0 + (theta_hi[im] - 2.0) * i / (N - 1)) * DEG;
             s.z = 0.0;
             s.z = 2e-3 - sb_point_clearance(&p, &s, p.xi_w0, p.r_p);
-            sb_aero_mode m = {1, 0};
+            sb_aero_mode m = {1};
             sb_loads L;
             assert_int_equal(sb_aero_loads(&c, &s, &m, &L), SB_OK);
             assert_true(L.regime == SB_REGIME_ATTACHED || L.regime == SB_REGIME_MACH_REFLECTION);
@@ -250,27 +265,56 @@ static void test_petal_loads_continuous_through_count_changes(void **st)
     }
 }
 
-/* The viscous limit: a converging gap thinner than h_v is blocked at p_inf; above it the train
- * acts; h_v = 0 restores the inviscid gap. */
+/* The viscous limit (revision 4): the gap flow itself has no viscous switch; the loads fade its
+ * gauge pressure out with beta(h_in) = S((h_in - h_v/2)/h_v), so a converging gap thinner than
+ * h_v/2 is at p_inf (regime blocked), one thicker than 3 h_v/2 carries the whole train, and the
+ * force between is continuous and monotonic in h_in; h_v = 0 restores the inviscid gap. */
 static void test_gap_blocked_below_viscous_limit(void **st)
 {
     (void)st;
-    double alpha = 5 * DEG, Lw = 0.02, h_v = 0.835e-3;
+    sb_design d;
+    char err[512];
+    assert_int_equal(sb_design_load("designs/conventional.yaml", &d, err, sizeof err), SB_OK);
+    static sb_petal p;
+    assert_int_equal(sb_petal_build(&d, &p, err, sizeof err), SB_OK);
+    sb_aero_ctx c;
+    assert_int_equal(sb_aero_ctx_init(&c, &d, &p, err, sizeof err), SB_OK);
+    double h_v = c.h_v, theta = 2 * DEG, prev = 0.0;
+    sb_aero_mode m = {1};
+    /* the windward face's force at front-end gaps h_in from 0.3 h_v to 2 h_v */
+    double F_lo = 0.0, F_hi = 0.0;
+    for (int i = 0; i <= 170; i++) {
+        double h_in = (0.3 + 0.01 * i) * h_v;
+        sb_pose s = {0};
+        s.theta = theta;
+        s.z = h_in - sb_point_clearance(&p, &s, p.xi_w0, p.r_p);
+        sb_loads L;
+        assert_int_equal(sb_aero_loads(&c, &s, &m, &L), SB_OK);
+        double beta = h_in < 0.5 * h_v ? 0.0 : h_in > 1.5 * h_v ? 1.0 : -1.0;
+        if (beta == 0.0) {
+            assert_int_equal(L.regime, SB_REGIME_BLOCKED);
+            assert_close(L.F_windward, 0.0, 0.0, "blocked: p_inf on the inner face");
+            assert_close(L.viscous_weight, 0.0, 0.0, "beta below h_v / 2");
+        } else if (beta == 1.0) {
+            assert_close(L.viscous_weight, 1.0, 0.0, "beta above 3 h_v / 2");
+        }
+        /* no step: S's slope is at most 1.5 / h_v, so a step of 0.01 h_v moves the force by at
+         * most 1.5 % of the full cushion plus the train's own change (the old switch: 100 %) */
+        if (i > 0) assert_true(fabs(L.F_windward - prev) <= 0.05 * fmax(fabs(prev), 50.0));
+        if (i == 0) F_lo = L.F_windward;
+        F_hi = L.F_windward;
+        prev = L.F_windward;
+    }
+    assert_true(F_lo == 0.0 && F_hi > 50.0);
+    /* the gap flow alone, at 0.5 mm: the train (the viscous weight is the caller's) */
     sb_gap_flow g;
-    double h_in = 0.5e-3, h_e = h_in - Lw * tan(alpha);
+    double alpha = 5 * DEG, Lw = 0.02, h_in = 0.5e-3, h_e = h_in - Lw * tan(alpha);
     assert_int_equal(solve(3.0, h_in, h_e, Lw, SB_VENT_LATERAL, 1, 200, 0, h_v, &g), SB_OK);
-    assert_int_equal(g.regime, SB_REGIME_BLOCKED);
-    assert_close(sb_gap_pressure_at(&g, G, 0.3 * Lw), 1e5, 0, "blocked: p_inf");
-    assert_int_equal(solve(3.0, h_in, h_e, Lw, SB_VENT_LATERAL, 1, 200, 0, 0.0, &g), SB_OK);
     assert_true(g.regime != SB_REGIME_BLOCKED);
     assert_true(sb_gap_pressure_at(&g, G, 0.1 * g.x_end) > 1.3e5); /* p2/p1(3, 5 deg) = 1.45 */
-    /* sealed and closed: the dead-end cavity needs no supersonic core */
+    /* sealed and closed: the dead-end cavity */
     assert_int_equal(solve(3.0, h_in, h_e, Lw, SB_VENT_NONE, 0, 200, 0, h_v, &g), SB_OK);
     assert_int_equal(g.regime, SB_REGIME_CLOSED);
-    h_in = 1.0e-3;
-    h_e = h_in - Lw * tan(1 * DEG);
-    assert_int_equal(solve(3.0, h_in, h_e, Lw, SB_VENT_LATERAL, 1, 200, 0, h_v, &g), SB_OK);
-    assert_true(g.regime == SB_REGIME_ATTACHED || g.regime == SB_REGIME_MACH_REFLECTION);
 }
 
 /* The auto threshold: h_v = 0.37 L Re_L^(-1/5), Sutherland viscosity. Independent value worked
@@ -356,8 +400,8 @@ static void previous_moments(const sb_gap_flow *g, double s1, double s2, double 
         }
 }
 
-/* The subsonic distribution with a sonic exit (detached) integrated in Mach-number space: its
- * pressure moments over the whole face and over an inner piece agree with a converged
+/* The subsonic distribution with a sonic exit (a sealed, unstarted inlet) integrated in Mach-number
+ * space: its pressure moments over the whole face and over an inner piece agree with a converged
  * reference to 1e-7 relative for area ratios h_in/h_e from 1.01 to 100; the previous
  * quadrature (8 x 4 Gauss points in s) was within 2e-3 only, worst next to the sonic exit. */
 static void test_detached_moments_match_converged_reference(void **st)
@@ -368,8 +412,8 @@ static void test_detached_moments_match_converged_reference(void **st)
     for (size_t i = 0; i < sizeof ratios / sizeof ratios[0]; i++) {
         double h_e = 2e-3, h_in = ratios[i] * h_e;
         sb_gap_flow g;
-        assert_int_equal(solve(3.0, h_in, h_e, Lw, SB_VENT_LATERAL, 1, 200, 1, 0.0, &g), SB_OK);
-        assert_int_equal(g.regime, SB_REGIME_DETACHED);
+        assert_int_equal(solve(3.0, h_in, h_e, Lw, SB_VENT_NONE, 0, 200, 0, 0.0, &g), SB_OK);
+        assert_int_equal(g.regime, SB_REGIME_UNSTARTED);
         const double pieces[3][2] = {{0.0, Lw}, {0.3 * Lw, 0.7 * Lw}, {0.6 * Lw, Lw}};
         for (int k = 0; k < 3; k++) {
             double s1 = pieces[k][0], s2 = pieces[k][1], P0, P1, R0, R1, Q0, Q1;

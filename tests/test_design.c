@@ -251,7 +251,7 @@ static void test_defaults_are_reference_conventional_in_si(void **state)
     assert_near(d.init.w, 0, 0);
     assert_near(d.init.q, 0, 0);
     assert_near(d.run.rtol, 1e-5, 0);
-    assert_near(d.run.atol_length, 1e-9, 0);
+    assert_near(d.run.atol_length, 3e-10, 0);
     assert_near(d.run.rk4_step, 2e-7, 0);
     assert_near(d.run.output_interval, 0.01, 0);
     assert_int_equal(d.run.max_steps, 50000);

@@ -43,9 +43,6 @@ static void gap(double M, double alpha, double h_in, double gamma, int table, sb
     in.max_cells = 200;
     in.skip_totals = 1;
     in.train_table = table;
-    double tmax;
-    assert_int_equal(sb_gas_theta_max(M, gamma, &tmax, NULL), SB_OK);
-    in.detached = alpha > tmax;
     assert_int_equal(sb_gap_solve(&in, g), SB_OK);
     if (mo) sb_gap_pressure_moments(g, gamma, 0.0, 0.0, LW, &mo[0], &mo[1]);
 }

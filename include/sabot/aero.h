@@ -16,29 +16,32 @@ typedef enum {
     SB_REGIME_ATTACHED,        /* regular oblique-shock train to the heel or the closure point */
     SB_REGIME_MACH_REFLECTION, /* regular train ending in a Mach reflection on the face */
     SB_REGIME_QUASI1D,         /* cell count above the cap: quasi-1-D (isentropic) limit */
-    SB_REGIME_DETACHED,        /* normal shock ahead of the gap, subsonic area-Mach flow */
+    SB_REGIME_DETACHED,        /* normal shock ahead of the gap: laterally vented, the normal-shock
+                                  pressure to the heel; sealed, subsonic area-Mach flow */
     SB_REGIME_UNSTARTED,       /* sealed gap that cannot pass the captured mass flow */
     SB_REGIME_CLOSED,          /* closed gap: dead-end cavity (sealed) or normal-shock pressure */
-    SB_REGIME_FACE_AWAY,       /* |theta| >= 90 deg: the inner face no longer faces the projectile;
-                                  it is an exposed face */
-    SB_REGIME_BLOCKED,         /* converging gap thinner than the viscous limit h_v: no
-                                  supersonic core, the inner face at p_inf (vented) */
+    SB_REGIME_FAR_FIELD,       /* the gap model's weight is 0 (far from the projectile, or pitched
+                                  beyond 85 deg): the inner face is an exposed face */
+    SB_REGIME_BLOCKED,         /* converging gap thinner than half the viscous limit h_v: no
+                                  supersonic core, the gap's pressure faded out to p_inf */
     SB_REGIME_COUNT
 } sb_regime;
 
 const char *sb_regime_name(sb_regime r);
 
-/* Mode flags, frozen between events. (The number of regular reflections is not one: the Mach
- * stem moves continuously with the pose, so a change of count is no discontinuity.) */
+/* Mode flags, frozen between events. (Neither the number of regular reflections nor detachment
+ * is one: the Mach stem moves continuously with the pose, and a detached laterally vented gap is
+ * the stem's limit at the front end, so neither is a discontinuity.) */
 typedef struct sb_aero_mode {
-    int started;  /* sealed gap (gap_venting none): inlet started */
-    int detached; /* alpha above theta_max(M_rel) */
+    int started; /* sealed gap (gap_venting none): inlet started; 1 with lateral venting */
 } sb_aero_mode;
 
 /* The kinematic state the loads need, in the projectile frame F. */
 typedef struct sb_pose {
     double x, z, theta; /* CG position (m) and pitch (rad) */
     double vx, vz;      /* CG velocity in F (m/s) */
+    double q;           /* pitch rate (rad/s, nose-up): each face's wind is the one at its own
+                           centroid (pitch damping); 0 gives the wind at the CG everywhere */
 } sb_pose;
 
 typedef struct sb_loads {
@@ -52,7 +55,24 @@ typedef struct sb_loads {
     int reflections;   /* regular reflections on the face */
     double x_mr;       /* m along the face from its front end to the Mach reflection (-1: none) */
     double F_windward; /* N, radial force of the windward face alone (in body z) */
+    double gap_weight; /* chi: the gap model's weight on the inner face (1 near the dart) */
+    double viscous_weight; /* beta(h_in): the gap pressure's viscous fade (0 below 0.5 h_v) */
+    double chamber_weight; /* chi_c: the chamber rule's weight (1 while the scoop is closed) */
+    double side_weight;    /* sigma: the side faces' exposure (0 while the petals are close) */
 } sb_loads;
+
+/* A straight face's constant data for its loads: under a unit uniform gauge pressure (unit:
+ * F_xi, F_r, M), per unit of the azimuthal moments of its pressure A0 = int p_g dphi and A1 =
+ * int p_g cos(phi) dphi (k0, k1: the exposed law at the local incidence across the sector),
+ * its outward normal and its area centroid relative to the CG in body axes (xb forward, zb
+ * outward; its wind with pitch damping). weight: a web face's fraction, else 1. */
+typedef struct sb_aero_face {
+    double unit[3], k0[3], k1[3];
+    double n_xi, n_r, xb, zb, weight;
+} sb_aero_face;
+
+/* Chords of the cavity's sinusoid for its exposed load (far from the dart). */
+#define SB_CAVITY_CHORDS 8
 
 /* Everything the loads depend on that is constant during a run. */
 typedef struct sb_aero_ctx {
@@ -62,9 +82,21 @@ typedef struct sb_aero_ctx {
     double h_v; /* m, viscous limit of the gap (sb_gap_threshold) */
     /* The loads (F_xi, F_r, M) of each straight face and of the cavity under a unit uniform
      * gauge pressure, integrated once by sb_aero_ctx_init: a face under uniform pressure loads
-     * p_g times these. */
+     * p_g times these (face_unit[i] = face[i].unit). */
     double face_unit[SB_MAX_FACES][3];
     double cavity_unit[3];
+    sb_aero_face face[SB_MAX_FACES];
+    sb_aero_face cav_chord[SB_CAVITY_CHORDS]; /* the cavity as chords (has_cavity) */
+    double cav_xb, cav_zb;                    /* the cavity's centroid (its wind) */
+    sb_aero_face web[2]; /* a lift petal's web under the ring: front and foot (nweb) */
+    int nweb;
+    /* the two radial side faces (planes at phi = +-zeta): the section's area and its first
+     * moment in xi (less the cavity), their centroid relative to the CG (body axes) */
+    double side_A, side_Sxi, side_xb, side_zb;
+    double inner_xb, inner_zb; /* the inner face's midpoint: the gap's inlet wind */
+    double L_w;                /* m, inner face length */
+    double h_m;                /* m, the scoop mouth's height r_s - r_p (chamber exposure) */
+    double thickness;          /* m, R_b - r_p: the side faces' shielding scale */
 } sb_aero_ctx;
 
 /* Viscous limit of the gap h_v (m): model.gap_threshold_mm when it is a number; for `auto` the
@@ -117,11 +149,12 @@ typedef struct sb_gap_flow {
 /* Inputs of the gap flow: the inlet flow, the channel's geometry and the frozen mode flags. */
 typedef struct sb_gap_in {
     double M1, p1, gamma; /* inlet (relative-wind) Mach number and static pressure */
-    double h_in, h_e, Lw; /* m: gap heights at the face's front end and heel, face length */
-    double h_v;           /* m: viscous limit (below it a converging gap is blocked) */
+    double h_in, h_e, Lw; /* m: gap heights at the face's front end and heel, and the channel's
+                             axial length (the face's length times cos theta); every station s of
+                             the flow is axial, from the front end */
+    double h_v;           /* m: viscous limit (used by the callers' viscous weight, not here) */
     sb_gap_venting venting;
     int started;     /* sealed gap: inlet started */
-    int detached;    /* alpha above theta_max(M1) (the mode flag) */
     int max_cells;   /* cell cap of the discrete train before the quasi-1-D limit */
     int skip_totals; /* 1: leave p0_exit unset (NAN), which only a sealed gap's mass flow needs;
                         0 (a zero-initialised input): computed */
@@ -155,23 +188,19 @@ void sb_aero_classify(const sb_aero_ctx *c, const sb_pose *s, const sb_aero_mode
                       sb_aero_mode *out);
 void sb_aero_classify_sc(const sb_aero_ctx *c, const sb_pose *s, double st, double ct,
                          const sb_aero_mode *prev, sb_aero_mode *out);
-/* The detached flag of sb_aero_classify_sc alone (it has no hysteresis), bit for bit the same,
- * without the sealed gap's started flag: the kernel's check at every output time. */
-int sb_aero_detached_sc(const sb_aero_ctx *c, const sb_pose *s, double st, double ct);
 
 /* Event functions of the flow (continuous in the state for fixed mode flags), scaled by the
- * petal length where they are lengths. Unused ones are held at 1. */
+ * petal length where they are lengths. Unused ones are held at 1. Only the switches that are
+ * discontinuities of the loads are events: the sealed gap's (its opening and convergence, its
+ * inlet's start and unstart) and the quasi-1-D cell cap; with h_v = 0 (the inviscid gap) the
+ * opening of the gap too. */
 enum {
     SB_AEV_GAP_OPEN = 0, /* h_in: the gap opens at the inner face's front end */
     SB_AEV_CONVERGENCE,  /* h_in - h_e: converging / diverging */
-    SB_AEV_DETACH,       /* tan theta_max(M_rel) - tan alpha: attached / detached
-                            (mode.detached) */
-    SB_AEV_VISCOUS,      /* h_in - h_v: blocked / open (viscous limit) */
-    SB_AEV_SEALED,       /* sealed gap: started -> mass-flow margin; unstarted -> h_e/h_in minus
-                            the Kantrowitz ratio (mode.started) */
+    SB_AEV_SEALED,       /* sealed gap: started -> min(mass-flow margin, detachment margin);
+                            unstarted -> min(h_e - K h_in, detachment margin) (mode.started) */
     SB_AEV_CELL_CAP,     /* distance the capped train reaches minus the face end (quasi-1-D
                             below 0) */
-    SB_AEV_FACE_AWAY,    /* cos(theta): the inner face turns away from the projectile */
     SB_AERO_NEVENTS
 };
 void sb_aero_events(const sb_aero_ctx *c, const sb_pose *s, const sb_aero_mode *m, double *g);

@@ -14,6 +14,7 @@ typedef enum { SB_LE_BLUNT = 0, SB_LE_RING = 1 } sb_leading_edge;
 typedef enum { SB_CHAMFER_OUTER = 0, SB_CHAMFER_INNER = 1 } sb_chamfer_side;
 typedef enum { SB_WINDWARD_SHOCK_TRAIN = 0, SB_WINDWARD_NONE = 1 } sb_windward_model;
 typedef enum { SB_VENT_LATERAL = 0, SB_VENT_NONE = 1 } sb_gap_venting;
+typedef enum { SB_BASE_NONE = 0, SB_BASE_EMPIRICAL = 1 } sb_base_pressure;
 typedef enum { SB_MODE_CG = 0, SB_MODE_HEEL = 1, SB_MODE_CONTACT = 2 } sb_mode;
 typedef enum { SB_INTEGRATOR_CVODE = 0, SB_INTEGRATOR_RK4 = 1 } sb_integrator;
 
@@ -77,6 +78,12 @@ typedef struct sb_model {
     double gap_threshold; /* m, model.gap_threshold_mm: viscous limit h_v of the gap;
                              SB_AUTO (default) = turbulent boundary-layer thickness at
                              the heel (sb_gap_threshold in aero.h), 0 = inviscid gap */
+    int far_field; /* model.far_field: the far-field blends of docs/model.md s5 (the gap model's
+                      reach by proximity, the chamber faces' exposure away from the dart, the
+                      side faces, the ring underside and the webs); default true. false keeps
+                      the near-field model everywhere: a check of their effect near the dart */
+    sb_base_pressure base_pressure; /* model.base_pressure: none (default, the paper's) |
+                                       empirical (Cp_b = -1/M^2 on leeward faces) */
 } sb_model;
 
 /* Stored in a key that also takes the word `auto` (model.gap_threshold_mm): the value is derived

@@ -23,6 +23,7 @@ static const char *const le_words[] = {"blunt", "ring", NULL};
 static const char *const side_words[] = {"outer", "inner", NULL};
 static const char *const windward_words[] = {"shock-train", "none", NULL};
 static const char *const venting_words[] = {"lateral", "none", NULL};
+static const char *const base_words[] = {"none", "empirical", NULL};
 static const char *const mode_words[] = {"cg", "heel", "contact", NULL};
 static const char *const integrator_words[] = {"cvode", "rk4", NULL};
 
@@ -108,12 +109,16 @@ static const char *const integrator_words[] = {"cvode", "rk4", NULL};
     BOOL("model.expansion", model.expansion, 0, OPT, "Prandtl-Meyer expansion on leeward faces")   \
     BOOL("model.train_table", model.train_table, 1, OPT,                                           \
          "reflection train interpolated from a table over (M1, alpha)")                            \
+    BOOL("model.far_field", model.far_field, 1, OPT,                                               \
+         "far-field blends: gap reach, exposed chambers, side faces, ring underside and webs")     \
+    ENUM("model.base_pressure", model.base_pressure, base_words, SB_BASE_NONE, OPT,                \
+         "base pressure on leeward faces: none, or empirical Cp_b = -1/M^2")                       \
     INT("model.max_reflection_cells", model.max_cells, 200, CLOSED(1, 1000), OPT,                  \
         "shock-train cells before the quasi-1-D limit")                                            \
     NUM("model.gap_threshold_mm", model.gap_threshold, SB_M_PER_MM, SB_AUTO, CLOSED(0, 100),       \
         OPT | KF_AUTO,                                                                             \
-        "h_v, viscous limit of the gap: below it the gap is blocked (auto: boundary layer, 0: "    \
-        "inviscid)")                                                                               \
+        "h_v, viscous limit of the gap: its pressure fades out from 1.5 h_v to 0.5 h_v (auto: "    \
+        "boundary layer, 0: inviscid)")                                                            \
     NUM("contact.stiffness_N_m", contact.stiffness, 1.0, 0.0, CLOSED(0, 1e15), OPT,                \
         "penalty stiffness, 0 = derived default")                                                  \
     NUM("contact.damping_Ns_m", contact.damping, 1.0, -1.0, ANY, OPT,                              \
@@ -132,7 +137,7 @@ static const char *const integrator_words[] = {"cvode", "rk4", NULL};
     NUM("run.separation_clearance_mm", run.separation_clearance, SB_M_PER_MM, 1.0, GT(0), OPT,     \
         "clearance that counts as separated")                                                      \
     NUM("run.rtol", run.rtol, 1.0, 1e-5, CLOSED(1e-14, 1e-2), OPT, "CVODE relative tolerance")     \
-    NUM("run.atol_m", run.atol_length, 1.0, 1e-9, LOPEN(0, 1e-3), OPT,                             \
+    NUM("run.atol_m", run.atol_length, 1.0, 3e-10, LOPEN(0, 1e-3), OPT,                            \
         "absolute tolerance on positions")                                                         \
     NUM("run.rk4_step_s", run.rk4_step, 1.0, 2e-7, LOPEN(0, 1e-3), OPT, "RK4 fixed step")          \
     NUM("run.output_interval_m", run.output_interval, 1.0, 0.01, CLOSED(1e-6, 1000), OPT,          \
@@ -169,7 +174,7 @@ static const char *const all_keys[] = {
 _Static_assert(sizeof(sb_leading_edge) == sizeof(int) && sizeof(sb_chamfer_side) == sizeof(int) &&
                    sizeof(sb_windward_model) == sizeof(int) &&
                    sizeof(sb_gap_venting) == sizeof(int) && sizeof(sb_mode) == sizeof(int) &&
-                   sizeof(sb_integrator) == sizeof(int),
+                   sizeof(sb_base_pressure) == sizeof(int) && sizeof(sb_integrator) == sizeof(int),
                "enum fields are stored through int");
 
 const design_section dk_sections[] = {

@@ -27,6 +27,7 @@ void dyn_kin_of(const run_ctx *r, const double *y, kin *k)
         s->vx = y[0] * ct - y[1] * st;
         s->vz = y[0] * st + y[1] * ct;
     }
+    s->q = y[2];
     k->st = st;
     k->ct = ct;
     k->u = s->vx * ct + s->vz * st;

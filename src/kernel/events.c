@@ -113,14 +113,13 @@ int events_handle(run_ctx *r, const int *dir, double t, tracker *tk, sb_result *
     const int *da = dir + EV_AERO;
     for (int i = 0; i < SB_AERO_NEVENTS; i++)
         rhs_changed |= da[i] != 0;
-    if (da[SB_AEV_DETACH]) r->amode.detached = da[SB_AEV_DETACH] < 0;
     if (da[SB_AEV_SEALED]) r->amode.started = da[SB_AEV_SEALED] > 0;
     res->events++;
     if (r->debug_events) {
         fprintf(stderr, "event t=%.9e:", t);
         for (int i = 0; i < NEV; i++)
             if (dir[i]) fprintf(stderr, " %d%c", i, dir[i] > 0 ? '+' : '-');
-        fprintf(stderr, " detached=%d started=%d\n", r->amode.detached, r->amode.started);
+        fprintf(stderr, " started=%d\n", r->amode.started);
     }
     return rhs_changed;
 }
@@ -158,11 +157,7 @@ int events_resync(run_ctx *r, double t, const kin *k, const sb_sample *smp, trac
                   sb_result *res)
 {
     int changed = 0;
-    int detached = sb_aero_detached_sc(&r->aero, &k->s, k->st, k->ct);
-    if (detached != r->amode.detached) {
-        r->amode.detached = detached;
-        changed = RESYNC_STATE | RESYNC_RHS;
-    }
+    (void)k;
     double g[NEV];
     contact_events(r, smp->heel_clearance, smp->front_clearance, smp->min_clearance, g);
     int below[SB_NPOINTS], sep_above;

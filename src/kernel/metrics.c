@@ -174,6 +174,12 @@ void metrics_finish(run_ctx *r, double t, const double *y, tracker *tk, sb_resul
         if (res->separation_reached && smp->t > res->separation_time) break;
         res->max_theta_to_sep = fmax(res->max_theta_to_sep, fabs(smp->theta));
     }
+    /* and the pitch at the separation time itself (interpolated between its samples), so that
+     * the metric does not jump by a sample's pitch increment when t_sep crosses a sample time */
+    sb_sample at;
+    if (res->separation_reached &&
+        sb_result_at_downrange(res, res->separation_distance, &at) == SB_OK)
+        res->max_theta_to_sep = fmax(res->max_theta_to_sep, fabs(at.theta));
 }
 
 void sb_result_free(sb_result *res)

@@ -33,10 +33,29 @@ typedef struct acc {
     double F_xi, F_r, M; /* section axes (xi rearward, r outward), moment nose-up about CG */
 } acc;
 
+/* The smooth step S(x) = 3x^2 - 2x^3 clamped to [0, 1] (docs/model.md s5: every blend of the
+ * loads between two models): 0 for x <= 0, 1 for x >= 1, with zero slope at both ends. */
+static inline double sb_smoothstep(double x)
+{
+    if (!(x > 0.0)) return 0.0;
+    if (x >= 1.0) return 1.0;
+    return x * x * (3.0 - 2.0 * x);
+}
+
 /* ---- faces.c ---- */
 
 /* The relative wind at the CG of pose s (st, ct: sine and cosine of its pitch). */
 void faces_relative_wind(const sb_aero_ctx *c, const sb_pose *s, double st, double ct, wind *w);
+/* The relative wind at the point of body coordinates (xb, zb) from the CG (xb forward, zb
+ * outward): the CG's wind less the point's rotation q x r (pitch damping). */
+void faces_wind_at(const sb_aero_ctx *c, const sb_pose *s, double st, double ct, double xb,
+                   double zb, wind *w);
+/* A revolved straight face whose local incidence across the sector is sin(delta(phi)) = a +
+ * b cos(phi) (a = -n_xi w_xi, b = -n_r w_r): the exposed law's gauge pressure integrated over
+ * phi in [-zeta, zeta], *A0 = int p_g dphi and *A1 = int p_g cos(phi) dphi (4-point
+ * Gauss-Legendre on the windward and leeward parts, split at the zero of sin delta). */
+void faces_exposed_azimuthal(const sb_aero_ctx *c, double M, double a, double b, double *A0,
+                             double *A1);
 /* Pitot pressure behind a normal shock at M (isentropic stagnation when subsonic). */
 double faces_stagnation_pressure(double M, double gamma, double p);
 /* Pressure on the chamber faces in wind w. */

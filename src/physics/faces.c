@@ -16,8 +16,21 @@
 
 void faces_relative_wind(const sb_aero_ctx *c, const sb_pose *s, double st, double ct, wind *w)
 {
+    faces_wind_at(c, s, st, ct, 0.0, 0.0, w);
+}
+
+void faces_wind_at(const sb_aero_ctx *c, const sb_pose *s, double st, double ct, double xb,
+                   double zb, wind *w)
+{
+    /* the point's velocity in F: the CG's plus q x r, r = xb x_b + zb z_b, x_b = (ct, st),
+     * z_b = (-st, ct) (docs/model.md s4, pitch damping) */
+    double vx = s->vx, vz = s->vz;
+    if (s->q != 0.0) {
+        vx -= s->q * (xb * st + zb * ct);
+        vz += s->q * (xb * ct - zb * st);
+    }
     /* air velocity relative to the petal in F: (-V - vx, -vz); section axes xi = -x_b, r = z_b */
-    double ax = c->V + s->vx, az = s->vz;
+    double ax = c->V + vx, az = vz;
     double wxi = ax * ct + az * st;
     double wr = ax * st - az * ct;
     /* |w| by sqrt, not hypot (a third of its cost; within an ulp, no overflow at the speeds of
@@ -61,29 +74,132 @@ double faces_expansion_pressure(double M, double p, double gamma, double dnu)
     return p * i2.p_p0 / i1.p_p0;
 }
 
+/* Leeward faces (sin delta <= 0): p_inf, the Prandtl-Meyer expansion with model.expansion, and
+ * with model.base_pressure empirical the base pressure p_inf (1 + (gamma/2) M^2 Cp_b), Cp_b =
+ * -1/M^2 (floored by vacuum), reached over a band of BASE_BAND in -sin(delta) so that the law
+ * stays continuous at delta = 0. */
+#define BASE_BAND 0.2
+static double leeward_pressure(const sb_aero_ctx *c, double M, double sd)
+{
+    double g = c->gamma, p = c->p_inf;
+    double pl = c->design->model.expansion ? faces_expansion_pressure(M, p, g, -asin(sd)) : p;
+    if (c->design->model.base_pressure != SB_BASE_EMPIRICAL) return pl;
+    double pb = fmax(0.0, p * (1.0 - 0.5 * g)); /* Cp_b = -1/M^2: q_inf Cp_b = -gamma p / 2 */
+    if (pb >= pl) return pl;
+    return pl + (pb - pl) * sb_smoothstep(-sd / BASE_BAND);
+}
+
+/* d(p2/p1)/d(theta) of the weak oblique shock at M whose wave angle has tangent tb: from
+ * p2/p1 = 1 + 2g/(g+1) (M^2 sin^2 beta - 1) and the theta-beta-M relation tan theta = f(beta) =
+ * 2 cos(beta) N / (sin(beta) D), N = M^2 sin^2 beta - 1, D = M^2 (g + cos 2 beta) + 2. */
+static double wedge_slope(double M, double g, double tb)
+{
+    double cb = 1.0 / sqrt(1.0 + tb * tb), sb = tb * cb, M2 = M * M;
+    double N = M2 * sb * sb - 1.0, D = M2 * (g + cb * cb - sb * sb) + 2.0;
+    double dN = 2.0 * M2 * sb * cb, dD = -4.0 * M2 * sb * cb;
+    double num = cb * N, den = sb * D;
+    double dnum = -sb * N + cb * dN, dden = cb * D + sb * dD;
+    double f = 2.0 * num / den, df = 2.0 * (dnum * den - num * dden) / (den * den);
+    double dtheta = df / (1.0 + f * f);
+    double dp = 4.0 * g / (g + 1.0) * M2 * sb * cb;
+    return dp / dtheta;
+}
+
 /* Exposed face at inclination delta to a wind of Mach M, given as sin(delta) (the wind's
- * component along the face's inward normal): docs/model.md s5. The oblique shock through a
- * turn prepared from the sine (sb_gas_oblique_weak_turn: no inverse sine, no sine or cosine,
- * theta <= theta_max by tangents); above theta_max that shock is the one at beta_max, the
- * blend's start. */
+ * component along the face's inward normal): docs/model.md s5. Below theta_max - JOIN_BAND the
+ * weak oblique shock (tangent wedge) through a turn prepared from the sine; above theta_max the
+ * Newtonian-type blend p_w + (p02 - p_w) (sin^2 delta - sin^2 tm) / (1 - sin^2 tm), p_w the wedge
+ * pressure at theta_max; between them a cubic Hermite in delta that matches the value and slope
+ * of each at its end (the weak shock's pressure has an infinite slope at theta_max, which a
+ * face sweeping through it would see as a jump). */
+#define JOIN_BAND (2.0 * SB_PI / 180.0)
 double faces_exposed_pressure(const sb_aero_ctx *c, double M, double sin_delta)
 {
-    double g = c->gamma, p = c->p_inf, sd = sin_delta;
-    if (sd <= 0.0)
-        return c->design->model.expansion ? faces_expansion_pressure(M, p, g, -asin(sd)) : p;
+    double g = c->gamma, p = c->p_inf, sd = fmin(1.0, sin_delta);
+    if (sd <= 0.0) return leeward_pressure(c, M, sd);
     if (M <= 1.0) {
         /* subsonic relative wind: Newtonian between p_inf and the stagnation pressure */
         return p + (faces_stagnation_pressure(M, g, p) - p) * sd * sd;
     }
+    double ttm;
+    if (sb_gas_tan_theta_max(M, g, &ttm, NULL) != SB_OK) return p;
+    double ctm = 1.0 / sqrt(1.0 + ttm * ttm), stm = ttm * ctm, tm = atan(ttm);
+    double band = fmin(JOIN_BAND, 0.5 * tm), da = tm - band;
+    double sda = sin(da);
     double cd = sqrt(fmax(0.0, 1.0 - sd * sd));
-    sb_gas_turn turn = {atan2(sd, cd), sd, cd, sd / cd};
-    sb_oblique_weak os;
-    if (sb_gas_oblique_weak_turn(M, g, &turn, &os) != SB_OK) return p;
-    if (turn.tan_t < os.tan_theta_max) return p * os.p2_p1;
-    /* Newtonian-type blend, continuous at theta_max, p02 at 90 deg */
-    double pw = p * os.p2_p1, p02 = faces_stagnation_pressure(M, g, p);
-    double t2 = os.tan_theta_max * os.tan_theta_max, s2m = t2 / (1.0 + t2);
-    return pw + (p02 - pw) * (sd * sd - s2m) / (1.0 - s2m);
+    if (sd < sda) {
+        sb_gas_turn turn = {atan2(sd, cd), sd, cd, sd / cd};
+        sb_oblique_weak os;
+        if (sb_gas_oblique_weak_turn(M, g, &turn, &os) != SB_OK) return p;
+        return p * os.p2_p1;
+    }
+    /* the wedge pressure at theta_max (the shock at beta_max) and the blend's end values */
+    sb_gas_turn tmax = {tm, stm, ctm, ttm};
+    sb_oblique_weak ow;
+    if (sb_gas_oblique_weak_turn(M, g, &tmax, &ow) != SB_OK) return p;
+    double pw = p * ow.p2_p1, p02 = faces_stagnation_pressure(M, g, p), s2m = stm * stm;
+    if (sd >= stm) return pw + (p02 - pw) * (sd * sd - s2m) / (1.0 - s2m);
+    /* the join: Hermite in delta on [da, tm] */
+    sb_gas_turn ta;
+    sb_gas_turn_init(da, &ta);
+    sb_oblique_weak oa;
+    if (sb_gas_oblique_weak_turn(M, g, &ta, &oa) != SB_OK) return p;
+    double pa = p * oa.p2_p1, dpa = p * wedge_slope(M, g, oa.tan_beta);
+    double dpb = (p02 - pw) * 2.0 * stm * ctm / (1.0 - s2m);
+    double t = (asin(sd) - da) / band, t2 = t * t, t3 = t2 * t;
+    return (2 * t3 - 3 * t2 + 1) * pa + (t3 - 2 * t2 + t) * band * dpa + (-2 * t3 + 3 * t2) * pw +
+           (t3 - t2) * band * dpb;
+}
+
+/* 4-point Gauss-Legendre on [0, 1]. */
+static const double AZ_X[4] = {0.0694318442029737, 0.3300094782075719, 0.6699905217924281,
+                               0.9305681557970263};
+static const double AZ_W[4] = {0.1739274225687269, 0.3260725774312731, 0.3260725774312731,
+                               0.1739274225687269};
+
+/* The gauge pressure's two moments in azimuth over [phi1, phi2] (4-point Gauss-Legendre). */
+static void azimuth_piece(const sb_aero_ctx *c, double M, double a, double b, double phi1,
+                          double phi2, double *A0, double *A1)
+{
+    double h = phi2 - phi1;
+    if (!(h > 0.0)) return;
+    for (int k = 0; k < 4; k++) {
+        double phi = phi1 + h * AZ_X[k], cp = cos(phi);
+        double pg = faces_exposed_pressure(c, M, fmax(-1.0, fmin(1.0, a + b * cp))) - c->p_inf;
+        *A0 += h * AZ_W[k] * pg;
+        *A1 += h * AZ_W[k] * pg * cp;
+    }
+}
+
+void faces_exposed_azimuthal(const sb_aero_ctx *c, double M, double a, double b, double *A0,
+                             double *A1)
+{
+    double z = c->petal->zeta, cz = cos(z);
+    *A0 = *A1 = 0.0;
+    /* uniform across the sector (b = 0: a face normal to the axis, or the wind in the face's
+     * meridian plane at zero incidence): one pressure */
+    if (fabs(b) <= 1e-12 * fmax(1.0, fabs(a))) {
+        double pg = faces_exposed_pressure(c, M, fmax(-1.0, fmin(1.0, a + b))) - c->p_inf;
+        *A0 = 2.0 * z * pg;
+        *A1 = 2.0 * sin(z) * pg;
+        return;
+    }
+    /* sin(delta) = a + b cos(phi) is monotonic in phi on [0, zeta]; its zero splits the face
+     * into a windward and a leeward part, each smooth, integrated apart */
+    double lo = fmin(a + b, a + b * cz), hi = fmax(a + b, a + b * cz);
+    int lee_zero = !c->design->model.expansion && c->design->model.base_pressure == SB_BASE_NONE;
+    if (hi <= 0.0 && lee_zero) return; /* leeward across the sector: p_inf */
+    double a0 = 0.0, a1 = 0.0;
+    if (lo < 0.0 && hi > 0.0) {
+        double phi0 = acos(fmax(-1.0, fmin(1.0, -a / b)));
+        int wind_inner = a + b > 0.0; /* windward at phi = 0 */
+        if (!lee_zero || wind_inner) azimuth_piece(c, M, a, b, 0.0, phi0, &a0, &a1);
+        if (!lee_zero || !wind_inner) azimuth_piece(c, M, a, b, phi0, z, &a0, &a1);
+    } else {
+        azimuth_piece(c, M, a, b, 0.0, z, &a0, &a1);
+    }
+    *A0 = 2.0 * a0; /* the sector is symmetric about phi = 0 */
+    *A1 = 2.0 * a1;
 }
 
 /* ---- integrated loads of a face ---- */

@@ -16,7 +16,7 @@
 
 static const char *const regime_names[SB_REGIME_COUNT] = {
     "off",      "no-gap",    "diverging", "attached",  "mach-reflection", "quasi-1d",
-    "detached", "unstarted", "closed",    "face-away", "blocked"};
+    "detached", "unstarted", "closed",    "far-field", "blocked"};
 
 const char *sb_regime_name(sb_regime r)
 {
@@ -184,36 +184,21 @@ int gap_regime_before_train(const sb_gap_in *in, sb_gap_flow *g)
     double ta = (h_in - h_e) / Lw; /* tan(alpha) */
     int closed = h_e <= 0.0;
     if (closed) g->x_end = fmin(Lw, h_in / ta);
-    if (in->venting == SB_VENT_NONE && closed) {
-        /* sealed dead-end cavity: stagnation pressure to the closure point (it needs no
-         * supersonic core, so the viscous limit does not apply) */
-        set_uniform(g, SB_REGIME_CLOSED, faces_stagnation_pressure(M1, gamma, p1));
-        return 1;
-    }
-    if (h_in < in->h_v) {
-        /* viscous limit: a gap thinner than the boundary layer has no supersonic core; the
-         * slots between the petals vent it (docs/model.md, the viscous limit) */
-        g->regime = SB_REGIME_BLOCKED;
-        return 1;
-    }
     if (in->venting == SB_VENT_NONE) {
-        if (in->detached) {
-            set_subsonic(g, SB_REGIME_DETACHED, faces_stagnation_pressure(M1, gamma, p1));
+        /* sealed: a closed gap is a dead-end cavity at the stagnation pressure to the closure
+         * point, the limit h_e -> 0+ of the unstarted flow (the caller fades both out with the
+         * viscous weight); an unstarted inlet the subsonic flow with a sonic exit */
+        if (closed) {
+            set_uniform(g, SB_REGIME_CLOSED, faces_stagnation_pressure(M1, gamma, p1));
             return 1;
         }
         if (!in->started) {
             set_subsonic(g, SB_REGIME_UNSTARTED, faces_stagnation_pressure(M1, gamma, p1));
             return 1;
         }
-    } else if (in->detached) {
-        if (closed) {
-            /* closed with alpha > theta_max: normal-shock pressure held to the closure point */
-            set_uniform(g, SB_REGIME_CLOSED, p1 * normal_shock_p_ratio(M1, gamma));
-            return 1;
-        }
-        set_subsonic(g, SB_REGIME_DETACHED, faces_stagnation_pressure(M1, gamma, p1));
-        return 1;
     }
+    /* laterally vented (and a started sealed inlet): the train, whose first reflection's
+     * irregularity (detachment) is the Mach stem's limit at the front end */
     return 0;
 }
 
@@ -381,9 +366,10 @@ static void attached_train(const sb_gap_in *in, const gap_train_start *st, sb_ga
     train_point prev = {0.0, in->M1, in->p1, NAN, st->ok1};
     g->xb[0] = 0.0;
     if (!prev.regular) {
-        /* the frozen flag says attached just past the detachment point (within a step): the
-         * stem stands at the front end, the continuous limit of s -> 0 */
-        g->regime = SB_REGIME_MACH_REFLECTION;
+        /* detached (alpha > theta_max(M1)): the normal-shock pressure of the inlet flow to the
+         * heel or the closure point, the Mach stem's limit s -> 0 at the front end, so the loads
+         * pass continuously through detachment (docs/model.md s6) */
+        g->regime = SB_REGIME_DETACHED;
         g->x_mr = 0.0;
         g->s_stem = 0.0;
         g->pc[0] = stem_pressure(&prev, gamma);

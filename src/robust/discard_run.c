@@ -40,25 +40,14 @@ typedef struct petal_gap {
     double impulse; /* N s */
 } petal_gap;
 
-/* The integral of the gap reaction over the samples of a run. The viscous limit makes it a step
- * (docs/model.md limitation 3: blocked, at p_inf, below h_in = h_v): in an interval where the
- * gap goes from blocked to open or back, the crossing time t* is placed by linear
- * interpolation of h_in - h_v and each side is integrated with its own end value, which makes
- * the error of the step second order in the sample interval instead of first. */
-static double gap_integral(const sb_result *r, const double *Rg, const double *hv_margin,
-                           const unsigned char *blocked)
+/* The integral of the gap reaction over the samples of a run, by the trapezoidal rule: the gap's
+ * pressure fades in and out continuously with the viscous weight (docs/model.md s6), so the
+ * reaction has no step. */
+static double gap_integral(const sb_result *r, const double *Rg)
 {
     double J = 0.0;
-    for (size_t k = 1; k < r->nsamples; k++) {
-        double t0 = r->samples[k - 1].t, t1 = r->samples[k].t, h = t1 - t0;
-        double a = hv_margin[k - 1], b = hv_margin[k];
-        if (blocked[k - 1] != blocked[k] && a != b) {
-            double f = fmin(1.0, fmax(0.0, a / (a - b)));
-            J += Rg[k - 1] * f * h + Rg[k] * (1.0 - f) * h;
-        } else {
-            J += 0.5 * (Rg[k - 1] + Rg[k]) * h;
-        }
-    }
+    for (size_t k = 1; k < r->nsamples; k++)
+        J += 0.5 * (Rg[k - 1] + Rg[k]) * (r->samples[k].t - r->samples[k - 1].t);
     return J;
 }
 
@@ -72,34 +61,21 @@ static int petal_gap_reaction(const sb_design *d, sb_gap_reaction rule, const sb
     if (rc == SB_OK) rc = sb_aero_ctx_init(&ctx, d, &p, err, errlen);
     if (rc != SB_OK) return rc;
     size_t n = r->nsamples;
-    double *margin = calloc(n, sizeof *margin);
-    unsigned char *blocked = calloc(n, 1);
     out->Rgap = calloc(n, sizeof *out->Rgap);
-    if (!margin || !blocked || !out->Rgap) {
-        free(margin);
-        free(blocked);
-        return sb_fail(err, errlen, SB_ERR_NOMEM, "out of memory");
-    }
-    sb_aero_mode prev = {0, 0}, cur;
+    if (!out->Rgap) return sb_fail(err, errlen, SB_ERR_NOMEM, "out of memory");
+    sb_aero_mode prev = {0}, cur;
     for (size_t k = 0; k < n; k++) {
         const sb_sample *s = &r->samples[k];
         double ct = cos(s->theta), st = sin(s->theta);
-        sb_pose pose = {s->x, s->z, s->theta, s->vx, s->u * st + s->w * ct};
+        sb_pose pose = {s->x, s->z, s->theta, s->vx, s->u * st + s->w * ct, s->q};
         sb_aero_classify(&ctx, &pose, k ? &prev : NULL, &cur);
         sb_loads L;
-        if (sb_aero_loads(&ctx, &pose, &cur, &L) != SB_OK) {
-            free(margin);
-            free(blocked);
+        if (sb_aero_loads(&ctx, &pose, &cur, &L) != SB_OK)
             return sb_fail(err, errlen, SB_ERR_SOLVER, "non-finite load at t = %.6g s", s->t);
-        }
         prev = cur;
         out->Rgap[k] = gap_fraction(rule, &p, &L) * L.F_windward * ct;
-        margin[k] = L.h_in - ctx.h_v;
-        blocked[k] = L.regime == SB_REGIME_BLOCKED;
     }
-    out->impulse = gap_integral(r, out->Rgap, margin, blocked);
-    free(margin);
-    free(blocked);
+    out->impulse = gap_integral(r, out->Rgap);
     return SB_OK;
 }
 
