@@ -497,7 +497,7 @@ static void check_design(const char *name, int *failures)
     for (int i = 0; i < n; i++) {
         double th = i * dth;
         if (i == i90) th = 0.5 * M_PI;
-        sb_pose pose = {0.0, p.mp.r_cg + FAR_LENGTHS * d.geom.L, th, 0.0, 0.0};
+        sb_pose pose = {0.0, p.mp.r_cg + FAR_LENGTHS * d.geom.L, th, 0.0, 0.0, 0.0};
         sb_aero_mode m;
         memset(&m, 0, sizeof m);
         sb_aero_classify(&c, &pose, NULL, &m);

@@ -121,7 +121,7 @@ static void eval(bench *b, const series *s, double x, point *out)
         }
         b->ctx_mach = mach;
     }
-    sb_pose pose = {0.0, b->p.mp.r_cg + offset, theta, 0.0, 0.0};
+    sb_pose pose = {0.0, b->p.mp.r_cg + offset, theta, 0.0, 0.0, 0.0};
     memset(&out->m, 0, sizeof out->m);
     sb_aero_classify(&b->c, &pose, NULL, &out->m);
     sb_loads l;
