@@ -30,7 +30,7 @@ static void print_summary(const sb_design *d, const sb_result *r)
 {
     printf("design                 %s\n", d->name);
     printf("mode                   %s%s\n", sb_mode_name(r->mode),
-           r->mode == SB_MODE_HEEL ? " (rotation about the heel: the paper's approximation)" : "");
+           r->mode == SB_MODE_HEEL ? " (a unilateral pivot at the heel, then contact)" : "");
     printf("integrator             %s\n", sb_integrator_name(r->integrator));
     printf("Mach / velocity        %.3f / %.2f m/s\n", r->mach, r->velocity);
     printf("mass                   %.4f g\n", r->mp.mass * 1e3);
@@ -50,10 +50,27 @@ static void print_summary(const sb_design *d, const sb_result *r)
                r->final_downrange, d->run.separation_clearance * 1e3);
     printf("max pitch              %.3f deg to separation, %.3f deg over the run\n",
            r->max_theta_to_sep * SB_DEG_PER_RAD, r->max_theta * SB_DEG_PER_RAD);
+    if (r->separation_reached)
+        printf("re-approach            %.4f mm at %.4f m%s\n", r->min_clearance_after_sep * 1e3,
+               r->reapproach_distance,
+               r->approaching_at_end ? "  (still approaching at the end)" : "");
+    else
+        printf("re-approach            not reached (no separation)\n");
+    if (r->mode == SB_MODE_HEEL) {
+        if (!r->pivot_started)
+            printf("pivot                  released at the start (t = 0: %s)\n",
+                   d->init.lift > 0.0 || d->init.theta != 0.0 ? "lifted start"
+                                                              : "the pin would pull");
+        else if (r->pivot_released)
+            printf("pivot                  released at %.4f m (%.6f ms)\n",
+                   r->pivot_release_distance, r->pivot_release_time * 1e3);
+        else
+            printf("pivot                  still pinned at the end\n");
+    }
     printf("gap viscous limit h_v  %.4f mm%s\n", r->gap_threshold * 1e3,
            d->model.gap_threshold == SB_AUTO ? " (auto: boundary layer at the heel)" : "");
     printf("axial velocity lost    %.3f m/s\n", r->axial_velocity_lost);
-    if (r->mode == SB_MODE_CONTACT)
+    if (r->mode != SB_MODE_CG)
         printf("contact impulse / peak %.6e N s / %.2f N\n", r->contact_impulse,
                r->peak_contact_force);
     printf("solver                 %ld steps, %ld RHS evaluations, %ld events, %.4f s\n", r->steps,

@@ -86,10 +86,12 @@ static void short_front_touches_match_fine_rk4(void **st)
     for (int k = 0; k < 3; k++) {
         sb_design d;
         load("lift", &d);
-        d.run.mode = SB_MODE_HEEL;
+        /* mode cg, which does not enforce contact (mode heel, since the unilateral pivot, meets
+         * a touch after the release with the penalty contact of mode contact) */
+        d.run.mode = SB_MODE_CG;
         d.init.q = rates[k] * M_PI / 180;
         char what[64];
-        snprintf(what, sizeof what, "lift, heel, q0 = %g deg/s (front)", rates[k]);
+        snprintf(what, sizeof what, "lift, cg, q0 = %g deg/s (front)", rates[k]);
         check_case(what, &d, 0.3, tol[k], 1e-2); /* the touches end before 0.1 m */
     }
 }

@@ -196,11 +196,12 @@ static void run_range(size_t from, size_t to)
         pthread_join(th[i], NULL);
 }
 
-/* In contact at a sample: cg/heel, a contact point below the surface; contact mode, a contact
- * force (so that a run cut there ends well inside the contact). */
+/* In contact at a sample: cg, a contact point below the surface; modes contact and heel, a
+ * contact force (the penalty's, or the pivot's reaction while pinned) or a pinned heel (so that
+ * a run cut there ends well inside the contact). */
 static int sample_in_contact(sb_mode mode, const sb_sample *s)
 {
-    if (mode == SB_MODE_CONTACT) return s->contact_force > 0.0;
+    if (mode != SB_MODE_CG) return s->contact_force > 0.0 || s->pinned;
     return fmin(s->heel_clearance, s->front_clearance) < 0.0;
 }
 
@@ -358,8 +359,10 @@ static double sampled_contact_time(const sb_result *r, int contact_mode)
     double tc = 0.0;
     for (size_t i = 1; i < r->nsamples; i++) {
         const sb_sample *a = &r->samples[i - 1], *b = &r->samples[i];
-        int ca = contact_clearance(a) < 0.0 || (contact_mode && a->contact_force > 0.0);
-        int cb = contact_clearance(b) < 0.0 || (contact_mode && b->contact_force > 0.0);
+        int ca =
+            contact_clearance(a) < 0.0 || (contact_mode && (a->contact_force > 0.0 || a->pinned));
+        int cb =
+            contact_clearance(b) < 0.0 || (contact_mode && (b->contact_force > 0.0 || b->pinned));
         if (ca || cb) tc += b->t - a->t;
     }
     return tc;
@@ -476,9 +479,10 @@ static void test_random_family_is_mostly_valid_and_every_design_runs(void **st)
     assert_true(S.nruns >= NMODES * (size_t)(S.attempted - S.skipped));
 }
 
-/* Invariant 1. cg and heel: contact_time > 0 iff some sample has a contact point below the
+/* Invariant 1. cg: contact_time > 0 iff some sample has a contact point below the
  * surface (min over samples of min(heel, front clearance) < 0); a contact seen by no sample
- * must be shorter than two output intervals. contact mode: contact_time > 0 iff
+ * must be shorter than two output intervals. Modes contact and heel (whose pivot's reaction
+ * counts as a contact force, the pinned time as contact time): contact_time > 0 iff
  * contact_impulse > 0, and peak_contact_force > 0 iff contact_time > 0. The impulse and the
  * peak force are accumulated at the samples too, so there the same allowance holds for a
  * contact without an impulse (shorter than two output intervals); an impulse or a peak force
@@ -495,7 +499,7 @@ static void test_contact_time_positive_iff_clearance_went_negative(void **st)
         const sb_result *r = &rr->res;
         checked++;
         double two = 2.0 * dt_out(&rr->d, r);
-        int cm = rr->mode == SB_MODE_CONTACT;
+        int cm = rr->mode != SB_MODE_CG; /* heel: the pivot, then the penalty contact */
         n[cm]++;
         if (r->contact_time > 0.0)
             with_contact[cm]++;
@@ -533,14 +537,14 @@ static void test_contact_time_positive_iff_clearance_went_negative(void **st)
                           r->peak_contact_force, r->contact_time);
         }
     }
-    print_message("cg/heel runs: %d with contact, %d without; contact-mode runs: %d with "
+    print_message("cg runs: %d with contact, %d without; contact/heel-mode runs: %d with "
                   "contact, %d without\n",
                   with_contact[0], without[0], with_contact[1], without[1]);
     end_of_checks("contact_time > 0 iff clearance < 0", bad, checked);
-    exercised("cg/heel runs with contact_time > 0", with_contact[0], n[0]);
-    exercised("cg/heel runs with contact_time = 0", without[0], n[0]);
-    exercised("contact-mode runs with contact_time > 0", with_contact[1], n[1]);
-    exercised("contact-mode runs with contact_time = 0", without[1], n[1]);
+    exercised("cg runs with contact_time > 0", with_contact[0], n[0]);
+    exercised("cg runs with contact_time = 0", without[0], n[0]);
+    exercised("contact/heel-mode runs with contact_time > 0", with_contact[1], n[1]);
+    exercised("contact/heel-mode runs with contact_time = 0", without[1], n[1]);
 }
 
 /* Invariant 2. A separated petal is not in contact at the end, and from one output interval
@@ -613,7 +617,7 @@ static void test_in_contact_at_end_matches_last_sample(void **st)
         checked++;
         const sb_sample *l = &r->samples[r->nsamples - 1];
         double c = contact_clearance(l);
-        int expect = c < 0.0 || (rr->mode == SB_MODE_CONTACT && l->contact_force > 0.0);
+        int expect = c < 0.0 || (rr->mode != SB_MODE_CG && (l->contact_force > 0.0 || l->pinned));
         if (expect)
             yes++;
         else
@@ -677,8 +681,8 @@ static void test_seated_start_is_not_contact(void **st)
             assert_true(r.nsamples >= 2);
             const sb_sample *s1 = &r.samples[1];
             double two = 2.0 * dt_out(&d, &r);
-            double seen = sampled_contact_time(&r, modes[m] == SB_MODE_CONTACT);
-            int clear = s1->heel_clearance > 0.0 && s1->front_clearance > 0.0;
+            double seen = sampled_contact_time(&r, modes[m] != SB_MODE_CG);
+            int clear = s1->heel_clearance > 0.0 && s1->front_clearance > 0.0 && !s1->pinned;
             print_message("%s %s: first sample at %.6g m: heel %.4g m, front %.4g m; "
                           "contact_time %.6g s, sampled contact %.6g s, in_contact_at_end %d\n",
                           names[k], sb_mode_name(modes[m]), s1->downrange, s1->heel_clearance,

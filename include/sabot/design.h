@@ -91,7 +91,10 @@ typedef struct sb_contact {
 typedef struct sb_initial {
     double u,
         w; /* m/s body-axis CG velocity relative to the projectile (initial.u_mps, initial.w_mps) */
-    double q; /* rad/s pitch rate (initial.q_degps) */
+    double q;     /* rad/s pitch rate (initial.q_degps) */
+    double lift;  /* m, radial displacement of the CG from its seated position at t = 0
+                     (initial.lift_mm, default 0: seated); > 0 is a lifted start, not a seated one */
+    double theta; /* rad, initial pitch about the CG (initial.theta_deg, default 0) */
 } sb_initial;
 
 typedef struct sb_runcfg {

@@ -21,8 +21,11 @@ typedef struct sb_sample {
     double front_clearance; /* m, clearance of the front contact point */
     double min_clearance;   /* m, lowest point of the section above the projectile */
     double heel_clearance_rate, front_clearance_rate; /* m/s, d/dt of the two clearances */
-    double Fx, Fz, My;    /* aerodynamic loads in F (N) and moment about the CG (N m) */
-    double contact_force; /* N, total contact force (contact mode) */
+    double Fx, Fz, My;     /* aerodynamic loads in F (N) and moment about the CG (N m) */
+    double contact_force;  /* N, total contact force: the penalty forces (modes contact and heel)
+                              plus the pivot's reaction while pinned (mode heel) */
+    double pivot_reaction; /* N, R of the heel's pin while pinned (mode heel; 0 otherwise) */
+    int pinned;            /* mode heel: the heel is pinned to the surface at this sample */
     sb_regime regime;
     int reflections;
 } sb_sample;
@@ -48,8 +51,28 @@ typedef struct sb_result {
     double final_downrange;     /* m */
     double final_time;
     double axial_velocity_lost; /* m/s, -vx at the end (positive: the petal falls behind) */
-    double contact_impulse;     /* N s (contact mode) */
-    double peak_contact_force;  /* N (contact mode) */
+    double contact_impulse;     /* N s: penalty impulse (modes contact, heel) plus the
+                                   integral of the pivot's reaction R dt while pinned (heel) */
+    double peak_contact_force;  /* N: the largest penalty force or pivot reaction */
+    /* mode heel: the unilateral pivot (docs/model.md section 2) */
+    int pivot_started;             /* the run started pinned (mode heel, seated) */
+    int pivot_released;            /* the pin released (R fell to 0, or at t = 0) */
+    double pivot_release_time;     /* s; meaningful only when pivot_released */
+    double pivot_release_distance; /* m (= V t) */
+    double pinned_time;            /* s, time spent pinned */
+    /* separation that lasts (docs/model.md section 7): the closest re-approach of the lowest
+     * point after separation (the local minima of its clearance after the last upward crossing of
+     * the separation level, located by an event on its rate, and the clearance at the end) */
+    double min_clearance_after_sep; /* m; meaningful only when separation_reached */
+    double reapproach_time;         /* s, where that minimum is */
+    double reapproach_distance;     /* m (= V t) */
+    int approaching_at_end; /* separated, and at the end the lowest point's clearance is below
+                               SB_APPROACH_MULTIPLE x the separation clearance and falling */
+    double final_lowest_clearance, final_lowest_rate; /* m, m/s: the lowest point at the end */
+    /* the energy book (sb_run_opts.work): the work of the loads on the petal (aerodynamic force
+     * and moment, penalty contact forces; the pivot's reaction does none), the integral of
+     * their power on each step's interpolant, and of its magnitude; NaN when not asked */
+    double work, work_abs; /* J */
     /* continuous contact measures (docs/model.md section 9), on the contact points (heel and
      * front) whose clearance defines contact */
     double penetration_integral;  /* m s: the time integral of max(0, -clearance) over the
@@ -87,6 +110,8 @@ typedef struct sb_run_opts {
     const atomic_int *stop; /* nonzero (set by a signal handler): the run stops within a
                                millisecond with SB_ERR_INTERRUPTED; NULL: none */
     int metrics_only;       /* the samples of sb_run_metrics */
+    int work;               /* integrate the work of the loads (sb_result.work; two more load
+                               evaluations a step) */
 } sb_run_opts;
 /* sb_run (or sb_run_metrics) with the options; o may be NULL. A run past run.max_wall_s fails
  * with SB_ERR_SOLVER ("wall-time budget (run.max_wall_s = 60 s) spent at t = ..."); one the
@@ -97,10 +122,19 @@ int sb_run_with(const sb_design *d, const sb_run_opts *o, sb_result *res, char *
  * contact_time_s, contact_distance_m, separation_distance_m, separation_time_s,
  * max_theta_deg, max_theta_to_separation_deg, final_downrange_m, axial_velocity_lost_mps,
  * contact_impulse_Ns, peak_contact_force_N, penetration_integral_m_s, min_contact_clearance_m,
- * mass_kg, Iyy_kg_m2, x_cg_m (xi_cg), r_cg_m. *reached is 0 for separation_* when separation was
- * not reached (value then unspecified). Returns SB_ERR_INPUT for an unknown name. */
+ * min_clearance_after_separation_m, reapproach_distance_m, approaching_at_end (0 or 1), mass_kg,
+ * Iyy_kg_m2, x_cg_m (xi_cg), r_cg_m. *reached is 0 for separation_* when separation was not reached
+ * (value then unspecified), and for the re-approach metrics when no separation. Returns
+ * SB_ERR_INPUT for an unknown name. */
 int sb_result_metric(const sb_result *res, const char *name, double *value, int *reached);
 const char *const *sb_metric_names(void);
+/* 1 for a metric that may be "not reached" (separation_*, min_clearance_after_separation_m,
+ * reapproach_distance_m: they exist only once the petal separated), 0 otherwise. */
+int sb_metric_reachable(const char *name);
+/* approaching_at_end: the lowest point below this multiple of the separation clearance */
+#define SB_APPROACH_MULTIPLE 3.0
+/* The kinetic energy of a sample in F (translational + rotational), with the mass and I_yy. */
+double sb_sample_kinetic_energy(const sb_result *res, const sb_sample *s);
 
 /* Interpolated state at a downrange distance (clamped to the run): z, theta, vx. */
 int sb_result_at_downrange(const sb_result *res, double downrange, sb_sample *out);

@@ -24,9 +24,9 @@ json_t *sb_result_summary_json(const sb_design *d, const sb_result *res)
     json_object_set_new(o, "mode", json_string(sb_mode_name(res->mode)));
     if (res->mode == SB_MODE_HEEL)
         json_object_set_new(o, "mode_note",
-                            json_string("rotation about the heel: the paper's approximation "
-                                        "(drops the coupling of rotation into the heel's "
-                                        "acceleration)"));
+                            json_string("a unilateral pivot at the heel (pinned radially, free to "
+                                        "slide axially, while its reaction pushes), then a free "
+                                        "body with the penalty contact of mode contact"));
     json_object_set_new(o, "integrator", json_string(sb_integrator_name(res->integrator)));
     json_object_set_new(o, "mach", json_real(res->mach));
     json_object_set_new(o, "velocity_mps", json_real(res->velocity));
@@ -51,11 +51,28 @@ json_t *sb_result_summary_json(const sb_design *d, const sb_result *res)
     json_object_set_new(o, "axial_velocity_lost_mps", json_real(res->axial_velocity_lost));
     json_object_set_new(o, "penetration_integral_m_s", json_real(res->penetration_integral));
     json_object_set_new(o, "min_contact_clearance_m", json_real(res->min_contact_clearance));
+    int sep = res->separation_reached;
+    json_object_set_new(o, "min_clearance_after_separation_m",
+                        sep ? json_real(res->min_clearance_after_sep) : json_null());
+    json_object_set_new(o, "reapproach_distance_m",
+                        sep ? json_real(res->reapproach_distance) : json_null());
+    json_object_set_new(o, "approaching_at_end", json_boolean(res->approaching_at_end));
+    json_object_set_new(o, "final_lowest_clearance_m", json_real(res->final_lowest_clearance));
+    if (res->mode == SB_MODE_HEEL) {
+        int rel = res->pivot_released;
+        json_object_set_new(o, "pivot_started", json_boolean(res->pivot_started));
+        json_object_set_new(o, "pivot_released", json_boolean(rel));
+        json_object_set_new(o, "pivot_release_distance_m",
+                            rel ? json_real(res->pivot_release_distance) : json_null());
+        json_object_set_new(o, "pivot_release_time_s",
+                            rel ? json_real(res->pivot_release_time) : json_null());
+        json_object_set_new(o, "pinned_time_s", json_real(res->pinned_time));
+    }
     json_object_set_new(o, "rhs_evals", json_integer(res->rhs_evals));
     json_object_set_new(o, "steps", json_integer(res->steps));
     json_object_set_new(o, "events", json_integer(res->events));
     json_object_set_new(o, "wall_time_s", json_real(res->wall_time));
-    if (res->mode == SB_MODE_CONTACT) {
+    if (res->mode != SB_MODE_CG) {
         json_object_set_new(o, "contact_impulse_Ns", json_real(res->contact_impulse));
         json_object_set_new(o, "peak_contact_force_N", json_real(res->peak_contact_force));
     }
@@ -64,7 +81,7 @@ json_t *sb_result_summary_json(const sb_design *d, const sb_result *res)
 
 int sb_result_write_csv(const sb_result *res, FILE *f)
 {
-    int contact = res->mode == SB_MODE_CONTACT;
+    int contact = res->mode != SB_MODE_CG;
     fprintf(f,
             "t_s,downrange_m,x_m,z_m,theta_deg,u_mps,w_mps,q_degps,vx_mps,heel_clearance_m,"
             "front_clearance_m,min_clearance_m,Fx_N,Fz_N,My_Nm,regime,reflections%s\n",

@@ -1,27 +1,30 @@
 /* dynamics.c: the equations of motion of the petal (docs/model.md section 1) in the three
  * rotation modes of section 5: the pose and CG velocity from the state vector, the penalty
- * contact forces of mode contact and the right-hand side dy/dt = f(y) with the aerodynamic loads.
+ * contact forces of modes contact and heel, the unilateral pivot of mode heel and the
+ * right-hand side dy/dt = f(y) with the aerodynamic loads.
  * Depends on run_impl.h (run_ctx), aero.h (sb_aero_loads, sb_point_clearance), geometry.h. */
 #include "kernel/run_impl.h"
 
 #include <math.h>
 
-/* Pose and CG velocity from the state vector of the mode. cg/contact: y = (u, w, q, x, z,
- * theta) as in docs/model.md; heel: y = (vHx, vHz, q, Hx, Hz, theta), the heel's velocity and
- * position in F. */
+/* Pose and CG velocity from the state vector. The free body (modes cg and contact, mode heel
+ * after the release): y = (u, w, q, x, z, theta) as in docs/model.md. Mode heel while pinned:
+ * y = (vHx, 0, q, Hx, 0, theta), the heel's axial velocity and position in F; the heel's radial
+ * position is r_p, so the CG is at (Hx + r_x, r_p + r_z) with r = (r_x, r_z) the CG relative to
+ * the heel in F, and its velocity (vHx - q r_z, q r_x). */
 void dyn_kin_of(const run_ctx *r, const double *y, kin *k)
 {
     double th = y[5], ct = cos(th), st = sin(th);
     sb_pose *s = &k->s;
-    if (r->d->run.mode == SB_MODE_HEEL) {
+    s->theta = th;
+    if (r->pinned) {
         double lx = r->lever_x, lz = r->lever_z;
-        s->theta = th;
-        s->x = y[3] + lx * ct - lz * st;
-        s->z = y[4] + lx * st + lz * ct;
-        s->vx = y[0] - y[2] * (lx * st + lz * ct);
-        s->vz = y[1] + y[2] * (lx * ct - lz * st);
+        double rx = lx * ct - lz * st, rz = lx * st + lz * ct;
+        s->x = y[3] + rx;
+        s->z = r->petal.r_p + rz;
+        s->vx = y[0] - y[2] * rz;
+        s->vz = y[2] * rx;
     } else {
-        s->theta = th;
         s->x = y[3];
         s->z = y[4];
         s->vx = y[0] * ct - y[1] * st;
@@ -31,6 +34,22 @@ void dyn_kin_of(const run_ctx *r, const double *y, kin *k)
     k->ct = ct;
     k->u = s->vx * ct + s->vz * st;
     k->w = -s->vx * st + s->vz * ct;
+}
+
+void dyn_unpin_state(const run_ctx *r, double *y)
+{
+    kin k;
+    dyn_kin_of(r, y, &k);
+    y[0] = k.u;
+    y[1] = k.w;
+    y[3] = k.s.x;
+    y[4] = k.s.z;
+}
+
+int dyn_penalty_on_point(const run_ctx *r, int i)
+{
+    if (r->d->run.mode == SB_MODE_CONTACT) return 1;
+    return r->d->run.mode == SB_MODE_HEEL && !(r->pinned && i == SB_POINT_HEEL);
 }
 
 void dyn_pose_of(const run_ctx *r, const double *y, sb_pose *s, double *u, double *w)
@@ -59,7 +78,7 @@ void dyn_contact_forces(const run_ctx *r, const kin *k, double q, double *Fc, do
     int any = 0;
     for (int i = 0; i < SB_NPOINTS; i++) {
         Fc[i] = 0.0;
-        any |= r->d->run.mode == SB_MODE_CONTACT && r->contact_on[i];
+        any |= r->contact_on[i];
     }
     if (!any) return;
     double ct = k->ct, st = k->st;
@@ -78,7 +97,7 @@ void dyn_contact_forces(const run_ctx *r, const kin *k, double q, double *Fc, do
 
 double dyn_contact_total(const run_ctx *r, const double *y, unsigned *active)
 {
-    double Fc[SB_NPOINTS], Fz = 0.0, My = 0.0;
+    double Fc[SB_NPOINTS], Fz = 0.0, My = 0.0, R = 0.0;
     unsigned act = 0;
     if (r->contact_on[SB_POINT_HEEL] || r->contact_on[SB_POINT_FRONT]) {
         kin k;
@@ -89,8 +108,24 @@ double dyn_contact_total(const run_ctx *r, const double *y, unsigned *active)
     } else {
         Fc[0] = Fc[1] = 0.0;
     }
+    if (r->pinned && dyn_pivot_reaction((run_ctx *)r, y, &R) == 0 && R > 0.0)
+        act |= 1u << SB_POINT_HEEL;
     if (active) *active = act;
-    return Fc[0] + Fc[1];
+    return Fc[0] + Fc[1] + (R > 0.0 ? R : 0.0);
+}
+
+int dyn_pivot_reaction(run_ctx *r, const double *y, double *R)
+{
+    *R = 0.0;
+    if (!r->pinned) return 0;
+    double dy[NEQ];
+    eval_out eo;
+    long saved = r->rhs_evals; /* not solver work */
+    int rc = dyn_eval_rhs(r, y, dy, &eo);
+    r->rhs_evals = saved;
+    if (rc != 0) return -1;
+    *R = eo.R;
+    return 0;
 }
 
 /* The right-hand side dy = f(y) of the mode: aerodynamic loads plus the contact forces; eo (may
@@ -110,22 +145,24 @@ int dyn_eval_rhs(run_ctx *r, const double *y, double *dy, eval_out *eo)
     eo->Fx = Fx;
     eo->Fz = Fz;
     eo->My = My;
-    double m = p->mp.mass;
-    if (r->d->run.mode == SB_MODE_HEEL) {
-        /* rotation about the heel (paper's second method): moment about the heel, inertia
-         * about the heel; the heel translates under the net force */
+    double m = p->mp.mass, q = y[2];
+    eo->power = Fx * k.s.vx + Fz * k.s.vz + My * q;
+    eo->R = 0.0;
+    if (r->pinned) {
+        /* the unilateral pivot (docs/model.md section 2): m a_cg = F + (0, R), I_yy qdot = M_y
+         * - r_x R, the heel's radial acceleration zero: a_cg,z = qdot r_x - q^2 r_z */
         double lx = r->lever_x, lz = r->lever_z;
         double rx = lx * ct - lz * st, rz = lx * st + lz * ct; /* CG relative to heel, in F */
-        double Mh = My + rx * Fz - rz * Fx;
-        dy[0] = Fx / m;
-        dy[1] = Fz / m;
-        dy[2] = Mh / r->I_heel;
+        double qd = (My + rx * Fz + m * q * q * rx * rz) / (p->mp.Iyy + m * rx * rx);
+        eo->R = m * (qd * rx - q * q * rz) - Fz;
+        dy[0] = Fx / m + qd * rz + q * q * rx; /* the heel's axial acceleration */
+        dy[1] = 0.0;
+        dy[2] = qd;
         dy[3] = y[0];
-        dy[4] = y[1];
-        dy[5] = y[2];
+        dy[4] = 0.0;
+        dy[5] = q;
     } else {
         double Fxb = Fx * ct + Fz * st, Fzb = -Fx * st + Fz * ct;
-        double q = y[2];
         dy[0] = Fxb / m + q * w;
         dy[1] = Fzb / m - q * u;
         dy[2] = My / p->mp.Iyy;

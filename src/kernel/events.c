@@ -27,6 +27,21 @@ static double min_clearance_sc(const run_ctx *r, const sb_pose *s, double st, do
     return mc;
 }
 
+void events_lowest(const run_ctx *r, const kin *k, double q, double *lowest, double *rate)
+{
+    double mc = INFINITY, z = k->s.z, rp = r->petal.r_p, st = k->st, ct = k->ct;
+    int im = 0;
+    for (int i = 0; i < r->nlow; i++) {
+        double c = z + r->low_xb[i] * st + r->low_zb[i] * ct - rp;
+        if (c < mc) {
+            mc = c;
+            im = i;
+        }
+    }
+    *lowest = mc;
+    *rate = k->s.vz + q * (r->low_xb[im] * ct - r->low_zb[im] * st);
+}
+
 void events_clearances(const run_ctx *r, const kin *k, double *heel, double *front, double *lowest)
 {
     const sb_petal *p = &r->petal;
@@ -37,11 +52,12 @@ void events_clearances(const run_ctx *r, const kin *k, double *heel, double *fro
     *lowest = min_clearance_sc(r, s, st, ct);
 }
 
-/* The contact and separation event functions from the clearances: scaled by the petal length. */
+/* The contact and separation event functions from the clearances: scaled by the petal length.
+ * A pinned heel (mode heel) is in contact, whatever the round-off of its clearance. */
 static void contact_events(const run_ctx *r, double heel, double front, double lowest, double *g)
 {
     double L = r->petal.xi_heel;
-    g[EV_HEEL] = heel / L;
+    g[EV_HEEL] = r->pinned ? -1.0 : heel / L;
     g[EV_FRONT] = front / L;
     g[EV_SEP] = (lowest - r->d->run.separation_clearance) / L;
 }
@@ -55,6 +71,20 @@ void events_eval(run_ctx *r, const double *y, double *g)
     double heel, front, lowest;
     events_clearances(r, &k, &heel, &front, &lowest);
     contact_events(r, heel, front, lowest, g);
+    /* the pivot's reaction while pinned, scaled by m V^2 / L (falling through 0: the release) */
+    g[EV_PIVOT] = 1.0;
+    if (r->pinned) {
+        double R = 0.0;
+        (void)dyn_pivot_reaction(r, y, &R);
+        g[EV_PIVOT] = R * r->petal.xi_heel / (r->petal.mp.mass * r->aero.V * r->aero.V);
+    }
+    /* the lowest point's clearance rate while separated (rising through 0: a local minimum) */
+    g[EV_LOWRATE] = 1.0;
+    if (r->separated) {
+        double lo, rate;
+        events_lowest(r, &k, y[2], &lo, &rate);
+        g[EV_LOWRATE] = rate / r->aero.V;
+    }
     sb_aero_events_sc(&r->aero, &k.s, k.st, k.ct, &r->amode, g + EV_AERO);
 }
 
@@ -72,7 +102,7 @@ static int set_state(run_ctx *r, tracker *tk, sb_result *res, double t, const in
     for (int i = 0; i < SB_NPOINTS; i++) {
         if (below[i] && !tk->below[i] && res->contact_point < 0) res->contact_point = i;
         tk->below[i] = below[i];
-        int on = r->d->run.mode == SB_MODE_CONTACT && below[i];
+        int on = dyn_penalty_on_point(r, i) && below[i];
         forces |= on != r->contact_on[i];
         r->contact_on[i] = on;
         now |= below[i];
@@ -82,8 +112,13 @@ static int set_state(run_ctx *r, tracker *tk, sb_result *res, double t, const in
         res->contact_time += t - tk->t_contact_on;
         tk->t_contact_on = -1.0;
     }
-    if (sep_above && !tk->sep_above) tk->t_sep = t;
+    if (sep_above && !tk->sep_above) {
+        tk->t_sep = t;
+        tk->reap_min = INFINITY; /* the re-approach counts from the last upward crossing */
+        tk->t_reap = t;
+    }
     tk->sep_above = sep_above;
+    r->separated = sep_above;
     return forces;
 }
 
@@ -125,25 +160,81 @@ int events_handle(run_ctx *r, const int *dir, double t, tracker *tk, sb_result *
     return rhs_changed;
 }
 
+void events_release(run_ctx *r, double *y, double t, tracker *tk, sb_result *res)
+{
+    dyn_unpin_state(r, y);
+    r->pinned = 0;
+    res->pivot_released = 1;
+    res->pivot_release_time = t;
+    res->pivot_release_distance = t * r->aero.V;
+    res->pinned_time = t;
+    /* the heel leaves the surface (its clearance is 0 and its radial velocity 0 there, and the
+     * free body's radial acceleration of the heel is R / m = 0): no longer in contact */
+    int below[SB_NPOINTS] = {0, tk->below[SB_POINT_FRONT]};
+    set_state(r, tk, res, t, below, tk->sep_above);
+    if (r->debug_events) fprintf(stderr, "pivot released t=%.9e\n", t);
+}
+
+void events_reapproach(tracker *tk, double t, double lowest)
+{
+    if (!tk->sep_above || !(lowest < tk->reap_min)) return;
+    tk->reap_min = lowest;
+    tk->t_reap = t;
+}
+
+/* Mode heel at the seated start: the pin holds only while it pushes (R >= 0) and the heel
+ * does not move away from the surface of its own initial velocity; else it releases at t = 0
+ * and the run starts from the free body's state (the state of mode cg, bit for bit). */
+void events_pivot_start(run_ctx *r, double *y, sb_result *res)
+{
+    if (!r->pinned) return;
+    const sb_petal *p = &r->petal;
+    double R = 0.0;
+    int bad = dyn_pivot_reaction(r, y, &R) != 0;
+    kin k; /* the heel's own radial velocity, before the pin: the free body's */
+    double xb = p->mp.xi_cg - p->pt_xi[SB_POINT_HEEL], zb = p->pt_r[SB_POINT_HEEL] - p->mp.r_cg;
+    r->pinned = 0;
+    dyn_kin_of(r, r->y0_free, &k);
+    double vh = k.s.vz + r->y0_free[2] * (xb * k.ct - zb * k.st);
+    if (!bad && R >= 0.0 && vh <= 0.0) {
+        r->pinned = 1;
+        res->pivot_started = 1;
+        return;
+    }
+    memcpy(y, r->y0_free, sizeof r->y0_free);
+    res->pivot_released = 1;
+    res->pivot_release_time = res->pivot_release_distance = res->pinned_time = 0.0;
+}
+
 /* The seated start: the petal sits on the projectile, so the contact and no-gap event
  * functions start exactly at zero, where neither a root finder nor the metrics can tell on which
  * side the petal goes. The first step is one short RK4 step (1e-3 of an output interval); from
  * its end on no event function is zero, and the state there decides: a point that went below
  * the surface is in contact from t = 0, a petal that lifts off at once has no contact at all.
+ * A lifted start (initial.lift_mm > 0 or initial.theta_deg) is not seated: no step, the state at
+ * t = 0 decides. Mode heel: the pin holds from t = 0 or released there (events_pivot_start); a pin
+ * whose reaction fell below 0 within the seated step releases at its end.
  * y is advanced in place; returns the time reached (0 on failure of the step). */
 double events_start(run_ctx *r, double *y, tracker *tk, sb_result *res, double *g)
 {
-    *tk = (tracker){{0, 0}, -1.0, 0, 0.0};
-    double h = SEATED_STEP_FRACTION * r->d->run.output_interval / r->aero.V, y1[NEQ];
+    *tk = (tracker){{0, 0}, -1.0, 0, 0.0, INFINITY, 0.0};
+    r->separated = 0;
     double t = 0.0;
-    if (rk4_step(r, y, h, y1) == 0) {
-        memcpy(y, y1, sizeof y1);
-        t = h;
+    if (r->seated) {
+        double h = SEATED_STEP_FRACTION * r->d->run.output_interval / r->aero.V, y1[NEQ];
+        if (rk4_step(r, y, h, y1) == 0) {
+            memcpy(y, y1, sizeof y1);
+            t = h;
+        }
     }
     events_eval(r, y, g);
     int below[SB_NPOINTS], sep_above;
     events_state_of(g, below, &sep_above);
     set_state(r, tk, res, 0.0, below, sep_above);
+    if (r->pinned && g[EV_PIVOT] < 0.0) {
+        events_release(r, y, t, tk, res);
+        events_eval(r, y, g);
+    }
     return t;
 }
 
@@ -165,6 +256,8 @@ int events_resync(run_ctx *r, double t, const kin *k, const sb_sample *smp, trac
     }
     double g[NEV];
     contact_events(r, smp->heel_clearance, smp->front_clearance, smp->min_clearance, g);
+    if (r->pinned && smp->pivot_reaction < 0.0)
+        changed = RESYNC_STATE | RESYNC_RHS | RESYNC_RELEASE;
     int below[SB_NPOINTS], sep_above;
     events_state_of(g, below, &sep_above);
     if (below[0] != tk->below[0] || below[1] != tk->below[1] || sep_above != tk->sep_above) {

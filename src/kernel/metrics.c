@@ -53,6 +53,7 @@ void metrics_make_sample(run_ctx *r, double t, const double *y, sb_sample *smp, 
         eo.L.regime = SB_REGIME_OFF;
         double Fz = 0.0, My = 0.0;
         dyn_contact_forces(r, &k, y[2], eo.Fc, &Fz, &My);
+        if (r->pinned && dyn_pivot_reaction(r, y, &eo.R) != 0) eo.R = 0.0;
     }
     smp->t = t;
     smp->downrange = r->aero.V * t;
@@ -72,7 +73,9 @@ void metrics_make_sample(run_ctx *r, double t, const double *y, sb_sample *smp, 
     smp->Fx = eo.Fx;
     smp->Fz = eo.Fz;
     smp->My = eo.My;
-    smp->contact_force = eo.Fc[0] + eo.Fc[1];
+    smp->pinned = r->pinned;
+    smp->pivot_reaction = r->pinned ? eo.R : 0.0;
+    smp->contact_force = eo.Fc[0] + eo.Fc[1] + (r->pinned ? fmax(eo.R, 0.0) : 0.0);
     smp->regime = eo.L.regime;
     smp->reflections = eo.L.reflections;
 }
@@ -174,6 +177,36 @@ void metrics_finish(run_ctx *r, double t, const double *y, tracker *tk, sb_resul
         if (res->separation_reached && smp->t > res->separation_time) break;
         res->max_theta_to_sep = fmax(res->max_theta_to_sep, fabs(smp->theta));
     }
+    /* mode heel: a pin that never released held to the end */
+    if (res->pivot_started && !res->pivot_released) res->pinned_time = t;
+    /* the re-approach after separation: the lowest local minimum of the lowest point's
+     * clearance since the last upward crossing (events_reapproach), or the clearance at the end
+     * when it is lower (a petal still approaching, or one that never came back) */
+    kin k;
+    dyn_kin_of(r, y, &k);
+    events_lowest(r, &k, y[2], &res->final_lowest_clearance, &res->final_lowest_rate);
+    res->min_clearance_after_sep = NAN;
+    res->reapproach_time = res->reapproach_distance = NAN;
+    res->approaching_at_end = 0;
+    if (res->separation_reached) {
+        double m = tk->reap_min, tm = tk->t_reap;
+        if (!(m <= res->final_lowest_clearance)) {
+            m = res->final_lowest_clearance;
+            tm = t;
+        }
+        res->min_clearance_after_sep = m;
+        res->reapproach_time = tm;
+        res->reapproach_distance = tm * r->aero.V;
+        res->approaching_at_end =
+            res->final_lowest_clearance < SB_APPROACH_MULTIPLE * r->d->run.separation_clearance &&
+            res->final_lowest_rate < 0.0;
+    }
+}
+
+double sb_sample_kinetic_energy(const sb_result *res, const sb_sample *s)
+{
+    /* u, w are the body-axis components of the CG velocity: |v|^2 = u^2 + w^2 */
+    return 0.5 * res->mp.mass * (s->u * s->u + s->w * s->w) + 0.5 * res->mp.Iyy * s->q * s->q;
 }
 
 void sb_result_free(sb_result *res)
@@ -198,6 +231,9 @@ static const char *const metric_names[] = {"contact_time_s",
                                            "peak_contact_force_N",
                                            "penetration_integral_m_s",
                                            "min_contact_clearance_m",
+                                           "min_clearance_after_separation_m",
+                                           "reapproach_distance_m",
+                                           "approaching_at_end",
                                            "mass_kg",
                                            "Iyy_kg_m2",
                                            "x_cg_m",
@@ -207,6 +243,13 @@ static const char *const metric_names[] = {"contact_time_s",
 const char *const *sb_metric_names(void)
 {
     return metric_names;
+}
+
+int sb_metric_reachable(const char *name)
+{
+    return !strncmp(name, "separation_", strlen("separation_")) ||
+           !strcmp(name, "min_clearance_after_separation_m") ||
+           !strcmp(name, "reapproach_distance_m");
 }
 
 int sb_result_metric(const sb_result *res, const char *name, double *value, int *reached)
@@ -239,6 +282,14 @@ int sb_result_metric(const sb_result *res, const char *name, double *value, int 
         v = res->penetration_integral;
     else if (!strcmp(name, "min_contact_clearance_m"))
         v = res->min_contact_clearance;
+    else if (!strcmp(name, "min_clearance_after_separation_m")) {
+        v = res->min_clearance_after_sep;
+        ok = res->separation_reached;
+    } else if (!strcmp(name, "reapproach_distance_m")) {
+        v = res->reapproach_distance;
+        ok = res->separation_reached;
+    } else if (!strcmp(name, "approaching_at_end"))
+        v = res->approaching_at_end;
     else if (!strcmp(name, "mass_kg"))
         v = res->mp.mass;
     else if (!strcmp(name, "Iyy_kg_m2"))

@@ -38,6 +38,7 @@ static int sign_change(const double *g0, const double *g1, int *dir)
         if (g0[i] < 0.0 && g1[i] >= 0.0) dir[i] = 1;
         if (g0[i] > 0.0 && g1[i] <= 0.0) dir[i] = -1;
         if (g0[i] == 0.0 && g1[i] != 0.0) dir[i] = 0; /* just handled at the last event */
+        if ((i == EV_PIVOT && dir[i] > 0) || (i == EV_LOWRATE && dir[i] < 0)) dir[i] = 0;
         any |= dir[i] != 0;
     }
     return any;
@@ -91,6 +92,16 @@ int rk4_run(run_ctx *r, double *y, sb_result *res, char *err, size_t errlen)
                     if (f >= 0.0 && f <= 1.0) te = fmin(te, t + f * hs);
                 }
             events_handle(r, dir, te, &tk, res);
+            if (dir[EV_LOWRATE] > 0) {
+                /* the lower end of the step stands for the minimum within it */
+                double sc = r->d->run.separation_clearance, L = r->petal.xi_heel;
+                events_reapproach(&tk, te, fmin(g0[EV_SEP], g1[EV_SEP]) * L + sc);
+            }
+            if (dir[EV_PIVOT] < 0 && r->pinned) {
+                /* the pin releases at the step's end (the flags change from the next step on) */
+                events_release(r, y1, te, &tk, res);
+                events_eval(r, y1, g1);
+            }
             if (res->events > MAX_EVENTS)
                 return sb_fail(err, errlen, SB_ERR_SOLVER,
                                "event limit (%d) reached at t = %.6g s (chattering)", MAX_EVENTS,

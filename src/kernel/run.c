@@ -59,7 +59,6 @@ int run_setup(run_ctx *r, const sb_design *d, double *y0, sb_result *res, char *
                                        : 2.0 * CONTACT_DAMPING_RATIO * sqrt(r->k_c * mp->mass);
     r->lever_x = r->petal.pt_xi[SB_POINT_HEEL] - mp->xi_cg;
     r->lever_z = mp->r_cg - r->petal.pt_r[SB_POINT_HEEL];
-    r->I_heel = mp->Iyy + mp->mass * (r->lever_x * r->lever_x + r->lever_z * r->lever_z);
     const sb_petal *p = &r->petal;
     for (int i = 0; i < p->nverts + SB_NPOINTS; i++) {
         int v = i < p->nverts;
@@ -67,23 +66,27 @@ int run_setup(run_ctx *r, const sb_design *d, double *y0, sb_result *res, char *
         r->low_zb[i] = (v ? p->vr[i] : p->pt_r[i - p->nverts]) - mp->r_cg;
     }
     r->nlow = p->nverts + SB_NPOINTS;
-    /* initial state: seated (z = r_cg, theta = 0), velocities from the design */
-    double u0 = d->init.u, w0 = d->init.w, q0 = d->init.q;
-    if (d->run.mode == SB_MODE_HEEL) {
-        /* heel velocity = CG velocity - q x lever */
-        y0[0] = u0 + q0 * r->lever_z;
-        y0[1] = w0 - q0 * r->lever_x;
-        y0[2] = q0;
-        y0[3] = -r->lever_x;
-        y0[4] = mp->r_cg - r->lever_z;
-        y0[5] = 0.0;
-    } else {
-        y0[0] = u0;
-        y0[1] = w0;
-        y0[2] = q0;
-        y0[3] = 0.0;
-        y0[4] = mp->r_cg;
-        y0[5] = 0.0;
+    /* initial state: seated (z = r_cg, theta = 0) unless initial.lift_mm or initial.theta_deg
+     * move it, velocities from the design */
+    r->seated = d->init.lift == 0.0 && d->init.theta == 0.0;
+    y0[0] = d->init.u;
+    y0[1] = d->init.w;
+    y0[2] = d->init.q;
+    y0[3] = 0.0;
+    y0[4] = mp->r_cg + d->init.lift;
+    y0[5] = d->init.theta;
+    memcpy(r->y0_free, y0, sizeof r->y0_free);
+    if (d->run.mode == SB_MODE_HEEL && r->seated) {
+        /* the heel on the surface: pinned, the state the heel's (dyn_kin_of); CG velocity = heel
+         * velocity + q x lever, and the heel's radial velocity is 0 (the pin) */
+        double ct = cos(y0[5]), st = sin(y0[5]);
+        double vx = y0[0] * ct - y0[1] * st;
+        double rz = r->lever_x * st + r->lever_z * ct;
+        r->pinned = 1;
+        y0[0] = vx + y0[2] * rz;
+        y0[1] = 0.0;
+        y0[3] = -(r->lever_x * ct - r->lever_z * st);
+        y0[4] = 0.0;
     }
     sb_pose s;
     dyn_pose_of(r, y0, &s, NULL, NULL);
@@ -96,6 +99,9 @@ int run_setup(run_ctx *r, const sb_design *d, double *y0, sb_result *res, char *
     res->mp = *mp;
     res->contact_point = -1;
     res->gap_threshold = r->aero.h_v;
+    res->work = res->work_abs = NAN;
+    res->min_clearance_after_sep = res->reapproach_time = res->reapproach_distance = NAN;
+    events_pivot_start(r, y0, res);
     return SB_OK;
 }
 
@@ -249,6 +255,15 @@ static int cvode_start(run_ctx *r, cvode_solver *s, double *y0, sb_result *res, 
         CVodeSetStopTime(cv, t_end) != 0 || CVodeSetMaxNumSteps(cv, d->run.max_steps) != 0 ||
         CVodeSetMaxStep(cv, max_step(r, dt_out)) != 0)
         return sb_fail(err, errlen, SB_ERR_SOLVER, "CVODE setup failed");
+    {
+        /* the pivot releases as its reaction falls through 0; a local minimum of the lowest
+         * point's clearance is its rate rising through 0; every other event both ways */
+        int dirs[NEV] = {0};
+        dirs[EV_PIVOT] = -1;
+        dirs[EV_LOWRATE] = 1;
+        if (CVodeSetRootDirection(cv, dirs) != 0)
+            return sb_fail(err, errlen, SB_ERR_SOLVER, "CVODE setup failed");
+    }
     CVodeSetNoInactiveRootWarn(cv);
     CVodeSetErrHandlerFn(cv, cv_errh, r);
     {
@@ -296,7 +311,8 @@ typedef struct step_interp {
 typedef struct loop_state {
     double t, tout, t_end, dt_out;
     double impulse, t_imp;
-    double peak;      /* the largest contact force at the quadrature's points */
+    double work, work_abs; /* the loads' work and the integral of |power| (r->track_work) */
+    double peak;           /* the largest contact force at the quadrature's points */
     unsigned act_imp; /* which points push at t_imp (act_known: computed with the flags there) */
     int act_known;
     long nsteps_total;
@@ -398,14 +414,44 @@ static double impulse_piece(run_ctx *r, cvode_solver *s, const step_interp *ip, 
     return half * (f1 + f2);
 }
 
+/* The power of the loads at time t of the last step (and its magnitude in *absp). */
+static double power_at(run_ctx *r, cvode_solver *s, const step_interp *ip, double t, double *absp)
+{
+    double y[NEQ], dy[NEQ];
+    eval_out eo;
+    interp_state(s, ip, t, y);
+    long saved = r->rhs_evals; /* not solver work */
+    int rc = dyn_eval_rhs(r, y, dy, &eo);
+    r->rhs_evals = saved;
+    double p = rc == 0 ? eo.power : NAN;
+    *absp = fabs(p);
+    return p;
+}
+
+/* The work of the loads from a to b on the step's interpolant (where the loads are smooth: a
+ * step never straddles a change of regime or of the contact flags, which re-initialise CVODE):
+ * three-point Gauss-Legendre (sixth order). */
+static void work_piece(run_ctx *r, cvode_solver *s, loop_state *ls, double a, double b)
+{
+    static const double node = 0.77459666924148337704, w0 = 8.0 / 9.0, w1 = 5.0 / 9.0;
+    double mid = 0.5 * (a + b), half = 0.5 * (b - a), q0, q1, q2;
+    double p0 = power_at(r, s, &ls->ip, mid, &q0);
+    double p1 = power_at(r, s, &ls->ip, mid - node * half, &q1);
+    double p2 = power_at(r, s, &ls->ip, mid + node * half, &q2);
+    ls->work += half * (w0 * p0 + w1 * (p1 + p2));
+    ls->work_abs += half * (w0 * q0 + w1 * (q1 + q2));
+}
+
 /* The impulse from ls->t_imp to t (within the last step, before any re-initialisation there):
- * nothing to do while no penalty contact is on. The pushing points at t are kept for the next
- * interval, which starts there (until the flags change: ls->act_known = 0). */
+ * nothing to do while no penalty contact is on and no pin holds. The pushing points at t are
+ * kept for the next interval, which starts there (until the flags change: ls->act_known = 0).
+ * The work of the loads (r->track_work) over the same interval. */
 static void impulse_to(run_ctx *r, cvode_solver *s, loop_state *ls, double t)
 {
     double a = ls->t_imp;
     ls->t_imp = t;
-    if (!(t > a) || !(r->contact_on[SB_POINT_HEEL] || r->contact_on[SB_POINT_FRONT])) {
+    if (r->track_work && t > a) work_piece(r, s, ls, a, t);
+    if (!(t > a) || !(r->contact_on[SB_POINT_HEEL] || r->contact_on[SB_POINT_FRONT] || r->pinned)) {
         ls->act_known = 0;
         return;
     }
@@ -457,13 +503,15 @@ static int outputs_in_step(run_ctx *r, cvode_solver *s, loop_state *ls, double t
                                                         : fmin(ls->tout + ls->dt_out, ls->t_end);
         int on[SB_NPOINTS];
         memcpy(on, r->contact_on, sizeof on);
-        if (events_resync(r, to, &k, &smp, tk, res) & RESYNC_RHS) {
+        int rs = events_resync(r, to, &k, &smp, tk, res);
+        if (rs & RESYNC_RHS) {
             /* the impulse up to here, with the flags before the resync changed them */
             int now[SB_NPOINTS];
             memcpy(now, r->contact_on, sizeof now);
             memcpy(r->contact_on, on, sizeof on);
             impulse_to(r, s, ls, to);
             memcpy(r->contact_on, now, sizeof now);
+            if (rs & RESYNC_RELEASE) events_release(r, yo, to, tk, res);
             restart(r, s, ls, to, yo);
             rc = 1;
         }
@@ -531,6 +579,11 @@ static int cvode_loop(run_ctx *r, cvode_solver *s, tracker *tk, double t0, sb_re
         take_sample(r, ls.t, yy, &smp, NULL, res);
         CVodeGetRootInfo(s->cv, rootsfound);
         int rhs_changed = events_handle(r, rootsfound, ls.t, tk, res);
+        if (rootsfound[EV_LOWRATE] > 0) events_reapproach(tk, ls.t, smp.min_clearance);
+        if (rootsfound[EV_PIVOT] < 0 && r->pinned) {
+            events_release(r, yy, ls.t, tk, res);
+            rhs_changed = 1;
+        }
         if (res->events > MAX_EVENTS) {
             status =
                 sb_fail(err, errlen, SB_ERR_SOLVER,
@@ -552,6 +605,8 @@ static int cvode_loop(run_ctx *r, cvode_solver *s, tracker *tk, double t0, sb_re
     res->steps = ls.nsteps_total + ns;
     res->contact_impulse = ls.impulse;
     res->peak_contact_force = fmax(res->peak_contact_force, ls.peak);
+    res->work = r->track_work ? ls.work : NAN;
+    res->work_abs = r->track_work ? ls.work_abs : NAN;
     metrics_finish(r, ls.t, N_VGetArrayPointer(s->y), tk, res);
     return status;
 }
@@ -570,8 +625,8 @@ static int run_cvode(run_ctx *r, double *y0, sb_result *res, char *err, size_t e
     return status;
 }
 
-static int run_with(const sb_design *d, int sample_loads, const atomic_int *stop, sb_result *res,
-                    char *err, size_t errlen)
+static int run_with(const sb_design *d, int sample_loads, const atomic_int *stop, int work,
+                    sb_result *res, char *err, size_t errlen)
 {
     double t0 = sb_clock_now();
     memset(res, 0, sizeof *res);
@@ -580,6 +635,7 @@ static int run_with(const sb_design *d, int sample_loads, const atomic_int *stop
     double y[NEQ];
     int rc = run_setup(r, d, y, res, err, errlen);
     r->sample_loads = sample_loads;
+    r->track_work = work;
     r->stop = stop;
     r->deadline = t0 + d->run.max_wall;
     if (rc == SB_OK) {
@@ -596,15 +652,16 @@ static int run_with(const sb_design *d, int sample_loads, const atomic_int *stop
 
 int sb_run(const sb_design *d, sb_result *res, char *err, size_t errlen)
 {
-    return run_with(d, 1, NULL, res, err, errlen);
+    return run_with(d, 1, NULL, 0, res, err, errlen);
 }
 
 int sb_run_metrics(const sb_design *d, sb_result *res, char *err, size_t errlen)
 {
-    return run_with(d, 0, NULL, res, err, errlen);
+    return run_with(d, 0, NULL, 0, res, err, errlen);
 }
 
 int sb_run_with(const sb_design *d, const sb_run_opts *o, sb_result *res, char *err, size_t errlen)
 {
-    return run_with(d, !(o && o->metrics_only), o ? o->stop : NULL, res, err, errlen);
+    return run_with(d, !(o && o->metrics_only), o ? o->stop : NULL, o ? o->work : 0, res, err,
+                    errlen);
 }

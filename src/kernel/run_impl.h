@@ -15,8 +15,18 @@
 #include "sabot/kernel.h"
 
 #define NEQ 6
-/* Events of the run: contact points (2), separation level, then the flow's. */
-enum { EV_HEEL = 0, EV_FRONT = 1, EV_SEP = 2, EV_AERO = 3, NEV = EV_AERO + SB_AERO_NEVENTS };
+/* Events of the run: contact points (2), separation level, the pivot's reaction (mode heel,
+ * while pinned), the lowest point's clearance rate (rising through 0: a local minimum of the
+ * clearance, while separated), then the flow's. */
+enum {
+    EV_HEEL = 0,
+    EV_FRONT = 1,
+    EV_SEP = 2,
+    EV_PIVOT = 3,
+    EV_LOWRATE = 4,
+    EV_AERO = 5,
+    NEV = EV_AERO + SB_AERO_NEVENTS
+};
 
 /* A run that handles more events than this is chattering: it stops with a message. */
 #define MAX_EVENTS 100000
@@ -28,10 +38,18 @@ typedef struct run_ctx {
     sb_petal petal;
     sb_aero_ctx aero;
     sb_aero_mode amode;
-    int contact_on[SB_NPOINTS]; /* contact mode: penalty force active */
+    int contact_on[SB_NPOINTS]; /* modes contact and heel (released): penalty force active */
     double k_c, c_c;            /* contact stiffness and damping */
     double lever_x, lever_z;    /* heel mode: CG relative to the heel, body axes */
-    double I_heel;
+    /* mode heel: the heel pinned radially to the surface (docs/model.md section 2). While
+     * pinned the state is y = (vHx, 0, q, Hx, 0, theta): the heel's axial velocity and position
+     * in F, its radial position fixed at r_p (so no drift), and the state of the free body
+     * after the release. */
+    int pinned;
+    double y0_free[NEQ]; /* the free body's initial state (a release at t = 0 starts from it) */
+    int seated;          /* the run starts seated (initial.lift_mm = 0, initial.theta_deg = 0) */
+    int separated;       /* mirrors tracker.sep_above: EV_LOWRATE is live only then */
+    int track_work;      /* integrate the work of the loads (sb_run_opts.work) */
     /* the lowest-point candidates (the outline's vertices, then the contact points): their
      * offsets from the CG in body axes, xi_cg - xi and r - r_cg, as sb_point_clearance_sc forms
      * them, so the clearance z + xb sin + zb cos - r_p is the same bit for bit */
@@ -54,16 +72,20 @@ enum { STOP_FLAG = 1, STOP_WALL = 2 };
 typedef struct eval_out {
     sb_loads L;
     double Fc[SB_NPOINTS]; /* contact forces */
-    double Fx, Fz, My;     /* totals in F about the CG */
+    double Fx, Fz, My;     /* totals in F about the CG (without the pivot's reaction) */
+    double R;              /* the pivot's reaction while pinned (mode heel), else 0 */
+    double power;          /* the loads' power: F . v_cg + M_y q (the pivot's does no work) */
 } eval_out;
 
 /* What the metrics follow between events. A point is in contact while it is below the
  * projectile surface (in mode contact its penalty force is then on: r->contact_on mirrors it). */
 typedef struct tracker {
-    int below[SB_NPOINTS]; /* contact point below the surface */
-    double t_contact_on;   /* start of the current contact interval, or -1 */
-    int sep_above;         /* lowest point above the separation level */
-    double t_sep;          /* last upward crossing of it */
+    int below[SB_NPOINTS];   /* contact point below the surface */
+    double t_contact_on;     /* start of the current contact interval, or -1 */
+    int sep_above;           /* lowest point above the separation level */
+    double t_sep;            /* last upward crossing of it */
+    double reap_min, t_reap; /* the lowest local minimum of the lowest point's clearance since
+                                t_sep (INFINITY: none yet) and its time */
 } tracker;
 
 /* ---- run.c ---- */
@@ -100,6 +122,12 @@ void dyn_contact_forces(const run_ctx *r, const kin *k, double q, double *Fc, do
 double dyn_contact_total(const run_ctx *r, const double *y, unsigned *active);
 /* dy = f(y); eo (may be NULL) receives the loads. Returns -1 on a non-finite load or rate. */
 int dyn_eval_rhs(run_ctx *r, const double *y, double *dy, eval_out *eo);
+/* Mode heel: the pivot's reaction R at y while pinned (0 when free); -1 on a non-finite load. */
+int dyn_pivot_reaction(run_ctx *r, const double *y, double *R);
+/* The free body's state y = (u, w, q, x, z, theta) of a pinned state (in place). */
+void dyn_unpin_state(const run_ctx *r, double *y);
+/* The penalty contact model acts on point i (mode contact; mode heel but for the pinned heel). */
+int dyn_penalty_on_point(const run_ctx *r, int i);
 
 /* ---- events.c ---- */
 
@@ -113,13 +141,28 @@ void events_state_of(const double *g, int *below, int *sep_above);
 /* Apply the events that fired (dir[i] = +1 rising, -1 falling, 0 none) at time t; 1 when the
  * right-hand side changed (the solver must be re-initialised), 0 when only the metrics' state. */
 int events_handle(run_ctx *r, const int *dir, double t, tracker *tk, sb_result *res);
-/* The seated start: one short RK4 step, then the state decides; returns the time reached. */
+/* Mode heel: the pin releases at time t; y (pinned layout) becomes the free body's state and
+ * the metrics close the pinned interval. */
+void events_release(run_ctx *r, double *y, double t, tracker *tk, sb_result *res);
+/* Mode heel, seated: the pin holds at t = 0 if its reaction R >= 0 and the heel's own initial
+ * velocity does not take it off the surface; else it releases at t = 0 and y0 becomes the free
+ * body's state (mode cg's). Called by run_setup, before the first sample. */
+void events_pivot_start(run_ctx *r, double *y, sb_result *res);
+/* A local minimum of the lowest point's clearance (EV_LOWRATE rising) at time t, with the
+ * clearance there: kept when separated and lower than the ones before. */
+void events_reapproach(tracker *tk, double t, double lowest);
+/* The lowest point's clearance and its rate (the rate of the point that is lowest). */
+void events_lowest(const run_ctx *r, const kin *k, double q, double *lowest, double *rate);
+/* The seated start: one short RK4 step, then the state decides; returns the time reached. A
+ * lifted start (initial.lift_mm > 0 or a pitch) starts at t = 0 without it. In mode heel the
+ * pivot releases at t = 0 when its reaction is negative at once. */
 double events_start(run_ctx *r, double *y, tracker *tk, sb_result *res, double *g);
 /* What events_resync changed: the metrics' state or a flag (counted as an event), the
  * right-hand side (the solver must be re-initialised). */
-enum { RESYNC_STATE = 1, RESYNC_RHS = 2 };
+enum { RESYNC_STATE = 1, RESYNC_RHS = 2, RESYNC_RELEASE = 4 };
 /* Safety net at an output time (smp: the sample of a state, k its pose); 0 when nothing
- * changed, else the RESYNC_* bits. */
+ * changed, else the RESYNC_* bits (RESYNC_RELEASE: a pinned heel whose reaction is negative
+ * there, a release the event missed: the caller releases it, events_release). */
 int events_resync(run_ctx *r, double t, const kin *k, const sb_sample *smp, tracker *tk,
                   sb_result *res);
 
