@@ -72,10 +72,17 @@ constraints:
   tolerance: 1.0e-6                # on the scaled margins
 
 # Bounds on any metric of the run (max, min; scale: the size of a margin that matters, default
-# |bound|), as NLopt inequality constraints reported with their margins; none here, e.g.
-# response_constraints:
+# |bound|), as NLopt inequality constraints reported with their margins; others could be e.g.
 #   max_theta_to_separation_deg: {max: 10}
 #   min_contact_clearance_m: {min: -1.0e-4, scale: 1.0e-4}
+# The petal must stay away once it has separated (docs/model.md section 7): the closest
+# re-approach of its lowest point to the dart after separation, to the end of the run, at
+# least 3 mm. A petal that lifts off and then falls back to within a few mm of the dart (the
+# prototype's lift optimum came back to 1.1 mm at 4.8-6 m) is a re-contact or fin-strike hazard,
+# not a separation; 3 mm is three separation clearances. A run with no separation counts as 0
+# (if_not_reached): infeasible.
+response_constraints:
+  min_clearance_after_separation_m: {min: 0.003, scale: 0.001, if_not_reached: 0.0}
 
 # The method. strategy sample-polish (the default): a global stage, sample_points points spread
 # over the bounds (the initial point and a Latin hypercube), then local polishes by `algorithm`

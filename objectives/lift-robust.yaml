@@ -37,6 +37,15 @@ penalties:
 constraints:
   petals_per_sabot: 3
 
+# The petal must stay away once it has separated (docs/model.md section 7): the closest
+# re-approach of its lowest point to the dart after separation, to the end of the run, at
+# least 3 mm. A petal that lifts off and then falls back to within a few mm of the dart (the
+# prototype's lift optimum came back to 1.1 mm at 4.8-6 m) is a re-contact or fin-strike hazard,
+# not a separation; 3 mm is three separation clearances. A run with no separation counts as 0
+# (if_not_reached): infeasible.
+response_constraints:
+  min_clearance_after_separation_m: {min: 0.003, scale: 0.001, if_not_reached: 0.0}
+
 method:
   strategy: sample-polish
   sample_points: 8

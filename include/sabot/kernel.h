@@ -129,7 +129,8 @@ int sb_run_with(const sb_design *d, const sb_run_opts *o, sb_result *res, char *
 int sb_result_metric(const sb_result *res, const char *name, double *value, int *reached);
 const char *const *sb_metric_names(void);
 /* 1 for a metric that may be "not reached" (separation_*, min_clearance_after_separation_m,
- * reapproach_distance_m: they exist only once the petal separated), 0 otherwise. */
+ * reapproach_distance_m: they exist only once the petal separated), 0 otherwise; name may
+ * carry a case suffix (METRIC@CASE). */
 int sb_metric_reachable(const char *name);
 /* approaching_at_end: the lowest point below this multiple of the separation clearance */
 #define SB_APPROACH_MULTIPLE 3.0

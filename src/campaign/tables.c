@@ -5,6 +5,7 @@
  * reached is an empty cell beside its reached flag.
  * Depends on campaign_impl.h (study, results), optimizer.h, objective.h, design.h, fsutil.h. */
 #include "campaign/campaign_impl.h"
+#include "sabot/kernel.h"
 
 #include <math.h>
 #include <string.h>
@@ -55,7 +56,7 @@ int camp_close_out(sb_atomic_file *af, char *err, size_t errlen)
 
 int metric_reachable(const char *name)
 {
-    return strncmp(name, "separation_", strlen("separation_")) == 0;
+    return sb_metric_reachable(name);
 }
 
 /* One history.csv row; shape: the optimizer the record belongs to; ncols_margin: the

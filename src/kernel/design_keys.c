@@ -124,6 +124,10 @@ static const char *const integrator_words[] = {"cvode", "rk4", NULL};
         "radial CG velocity relative to the dart")                                                 \
     NUM("initial.q_degps", init.q, SB_RAD_PER_DEG, 0.0, CLOSED(-1e7, 1e7), OPT,                    \
         "pitch rate, nose-up positive")                                                            \
+    NUM("initial.lift_mm", init.lift, SB_M_PER_MM, 0.0, CLOSED(0, 10000), OPT,                     \
+        "radial displacement of the CG from its seated position (0: seated)")                      \
+    NUM("initial.theta_deg", init.theta, SB_RAD_PER_DEG, 0.0, CLOSED(-360, 360), OPT,              \
+        "initial pitch about the CG, nose-up positive")                                            \
     ENUM("run.mode", run.mode, mode_words, SB_MODE_CG, OPT, "rotation mode")                       \
     ENUM("run.integrator", run.integrator, integrator_words, SB_INTEGRATOR_CVODE, OPT,             \
          "ODE integrator")                                                                         \

@@ -245,11 +245,18 @@ const char *const *sb_metric_names(void)
     return metric_names;
 }
 
+/* name is the metric or the metric with a case suffix (METRIC@CASE) */
+static int names_metric(const char *name, const char *metric)
+{
+    size_t n = strlen(metric);
+    return !strncmp(name, metric, n) && (name[n] == '\0' || name[n] == '@');
+}
+
 int sb_metric_reachable(const char *name)
 {
     return !strncmp(name, "separation_", strlen("separation_")) ||
-           !strcmp(name, "min_clearance_after_separation_m") ||
-           !strcmp(name, "reapproach_distance_m");
+           names_metric(name, "min_clearance_after_separation_m") ||
+           names_metric(name, "reapproach_distance_m");
 }
 
 int sb_result_metric(const sb_result *res, const char *name, double *value, int *reached)

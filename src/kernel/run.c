@@ -101,6 +101,7 @@ int run_setup(run_ctx *r, const sb_design *d, double *y0, sb_result *res, char *
     res->gap_threshold = r->aero.h_v;
     res->work = res->work_abs = NAN;
     res->min_clearance_after_sep = res->reapproach_time = res->reapproach_distance = NAN;
+    if (d->run.mode == SB_MODE_HEEL && !r->seated) res->pivot_released = 1; /* at t = 0 */
     events_pivot_start(r, y0, res);
     return SB_OK;
 }

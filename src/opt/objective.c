@@ -351,14 +351,13 @@ int sb_objective_require_terms(const sb_objective *o, const char *const *metrics
         double scale, nr;
         int has_nr;
         if (!sb_objective_term_for(o, metrics[i], &scale, &has_nr, &nr))
-            return sb_fail(
-                err, errlen, SB_ERR_INPUT,
-                "%s:%d:%d: error: objective: %s needs the term %s (its scale%s; "
-                "weight 0 keeps it out of the weighted sum) (allowed: add "
-                "'%s: {weight: 0, scale: ...%s}')",
-                o->path, o->obj_line, o->obj_col, why, metrics[i],
-                sb_starts_with(metrics[i], "separation_") ? " and if_not_reached" : "", metrics[i],
-                sb_starts_with(metrics[i], "separation_") ? ", if_not_reached: ..." : "");
+            return sb_fail(err, errlen, SB_ERR_INPUT,
+                           "%s:%d:%d: error: objective: %s needs the term %s (its scale%s; "
+                           "weight 0 keeps it out of the weighted sum) (allowed: add "
+                           "'%s: {weight: 0, scale: ...%s}')",
+                           o->path, o->obj_line, o->obj_col, why, metrics[i],
+                           sb_metric_reachable(metrics[i]) ? " and if_not_reached" : "", metrics[i],
+                           sb_metric_reachable(metrics[i]) ? ", if_not_reached: ..." : "");
     }
     return SB_OK;
 }

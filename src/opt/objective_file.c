@@ -23,9 +23,10 @@
 #define DEFAULT_CON_TOL 1e-6
 #define DEFAULT_PETALS 3
 
+/* separation_* and the re-approach metrics, which exist only once the petal separated */
 static int is_separation_metric(const char *m)
 {
-    return sb_starts_with(m, "separation_");
+    return sb_metric_reachable(m);
 }
 
 int obj_add_con(sb_objective *o, con_kind k, const char *name, double bound, double scale)

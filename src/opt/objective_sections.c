@@ -18,6 +18,7 @@
 #include "core/fsutil.h"
 #include "core/keytable.h"
 #include "core/yamlutil.h"
+#include "sabot/kernel.h"
 
 static const char *const combine_words[] = {"mean", "worst", NULL};
 static const char *const evaluate_keys[] = {"modes", "cases", "combine", NULL};
@@ -254,7 +255,7 @@ static int parse_response(sb_objective *o, sb_ynode kn, sb_ynode vn, const char 
     if (present[RESP_SCALE] && !(row.scale > 0))
         return sb_yerr(sb_ymap_get(vn, "scale"), ctx, err, errlen,
                        "scale %g (allowed: > 0, in the metric's units)", row.scale);
-    if (!present[RESP_NR] && sb_starts_with(metric, "separation_"))
+    if (!present[RESP_NR] && sb_metric_reachable(metric))
         return sb_yerr(kn, ctx, err, errlen,
                        "missing if_not_reached: the value this metric counts as when separation "
                        "is not reached within the run (allowed: a number in the metric's units)");
