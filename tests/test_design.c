@@ -471,7 +471,7 @@ static void test_number_keys_cover_the_optimizer_variables(void **state)
     size_t n = 0;
     while (k[n])
         n++;
-    assert_int_equal(n, 40); /* the numeric keys of the design-file schema */
+    assert_int_equal(n, 42); /* the numeric keys of the design-file schema */
     for (size_t i = 0; i < sizeof want / sizeof want[0]; i++) {
         int found = 0;
         for (size_t j = 0; j < n; j++)
