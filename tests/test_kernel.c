@@ -455,7 +455,23 @@ static void default_run_near_tight(sb_design *d, const char *design, const char 
     if (b.separation_reached)
         check_vs_reference("separation distance", design, m, a.separation_distance,
                            b.separation_distance, 1e-3, worst);
-    check_vs_reference("contact time", design, m, a.contact_time, b.contact_time, 1e-6, worst);
+    /* mode heel: after the pivot's release the heel's clearance grows like t^3 (the reaction
+     * falls through 0 with zero radial velocity and acceleration), so for tens of microseconds
+     * it lies within the integrator's error and a grazing penalty contact of 0 to 0.7 us follows
+     * (conventional: 0.67 us at rtol 1e-5, 0.36 at 1e-6, 0 at 1e-8, 0.25 at 1e-10): its contact
+     * time is held to 0.1 % or 1 us (1 mm of downrange), the pinned time to 0.1 % */
+    if (d->run.mode == SB_MODE_HEEL) {
+        double e = fabs(a.contact_time - b.contact_time);
+        if (!(e <= fmax(1e-3 * b.contact_time, 1e-6))) {
+            print_error("%s %s contact time: %.10g vs tight reference %.10g (%.3g s > 0.1 %% and "
+                        "1 us)\n",
+                        design, m, a.contact_time, b.contact_time, e);
+            fail();
+        }
+        check_vs_reference("pinned time", design, m, a.pinned_time, b.pinned_time, 1e-6, worst);
+    } else {
+        check_vs_reference("contact time", design, m, a.contact_time, b.contact_time, 1e-6, worst);
+    }
     check_vs_reference("max pitch", design, m, a.max_theta * 180.0 / M_PI,
                        b.max_theta * 180.0 / M_PI, 1e-2, worst);
     check_vs_reference("max pitch to separation", design, m, a.max_theta_to_sep * 180.0 / M_PI,
