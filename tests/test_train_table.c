@@ -212,7 +212,8 @@ static void test_other_gamma_solves_every_shock(void **st)
 
 /* The shipped designs in every mode at rtol 1e-10 and atol 1e-12 m (so that the integrator's
  * own error, about 1e-4 at the default atol whatever rtol, is below the table's): separation
- * distance, contact time, max pitch (whole run and to separation), contact impulse within 1e-5
+ * distance, contact time (mode heel: pinned time), max pitch (whole run and to separation),
+ * contact impulse within 1e-5
  * of the exact train (floors 1 mm, 1 us, 0.01 deg, 1e-6 N s; measured: 8.6e-7 at most). */
 static void test_shipped_metrics_within_1e_5_of_exact_train(void **st)
 {
@@ -233,7 +234,9 @@ static void test_shipped_metrics_within_1e_5_of_exact_train(void **st)
                 run_job_thread(&j);
                 assert_int_equal(j.rc, SB_OK);
                 v[t][0] = j.r.separation_distance;
-                v[t][1] = j.r.contact_time;
+                /* mode heel: the pinned time (the grazing re-contact after the release is the
+                 * integrator's noise, not the table's: tests/test_kernel.c) */
+                v[t][1] = mode == SB_MODE_HEEL ? j.r.pinned_time : j.r.contact_time;
                 v[t][2] = j.r.max_theta / DEG;
                 v[t][3] = j.r.max_theta_to_sep / DEG;
                 v[t][4] = j.r.contact_impulse;

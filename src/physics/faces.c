@@ -111,61 +111,100 @@ static double wedge_slope(double M, double g, double tb)
  * Newtonian-type blend p_w + (p02 - p_w) (sin^2 delta - sin^2 tm) / (1 - sin^2 tm), p_w the wedge
  * pressure at theta_max; between them a cubic Hermite in delta that matches the value and slope
  * of each at its end (the weak shock's pressure has an infinite slope at theta_max, which a
- * face sweeping through it would see as a jump). */
+ * face sweeping through it would see as a jump). The law is prepared once for a Mach number
+ * (exposed_law_at: theta_max and the band's start), the join's end values only when a face
+ * reaches the band (exposed_law_join). */
 #define JOIN_BAND (2.0 * SB_PI / 180.0)
-double faces_exposed_pressure(const sb_aero_ctx *c, double M, double sin_delta)
+typedef struct exposed_law {
+    double M;
+    int supersonic;           /* M > 1 and theta_max known */
+    double ttm, stm, ctm, tm; /* theta_max: its tangent, sine, cosine, angle */
+    double band, da, sda;     /* the join's width, start and the sine of its start */
+    int joined;               /* the join's end values below are set */
+    double pw, p02, pa, dpa, dpb;
+} exposed_law;
+
+static void exposed_law_at(const sb_aero_ctx *c, double M, exposed_law *e)
 {
-    double g = c->gamma, p = c->p_inf, sd = fmin(1.0, sin_delta);
+    e->M = M;
+    e->joined = 0;
+    e->supersonic = M > 1.0 && sb_gas_tan_theta_max(M, c->gamma, &e->ttm, NULL) == SB_OK;
+    if (!e->supersonic) return;
+    e->ctm = 1.0 / sqrt(1.0 + e->ttm * e->ttm);
+    e->stm = e->ttm * e->ctm;
+    e->tm = atan(e->ttm);
+    e->band = fmin(JOIN_BAND, 0.5 * e->tm);
+    e->da = e->tm - e->band;
+    e->sda = sin(e->da);
+}
+
+/* The wedge pressure at theta_max (the shock at beta_max), the stagnation pressure and the
+ * wedge's value and slope at the join's start. 0 when a shock cannot be solved. */
+static int exposed_law_join(const sb_aero_ctx *c, exposed_law *e)
+{
+    if (e->joined) return 1;
+    double g = c->gamma, p = c->p_inf, M = e->M;
+    sb_gas_turn tmax = {e->tm, e->stm, e->ctm, e->ttm}, ta;
+    sb_oblique_weak ow, oa;
+    sb_gas_turn_init(e->da, &ta);
+    if (sb_gas_oblique_weak_turn(M, g, &tmax, &ow) != SB_OK ||
+        sb_gas_oblique_weak_turn(M, g, &ta, &oa) != SB_OK)
+        return 0;
+    e->pw = p * ow.p2_p1;
+    e->p02 = faces_stagnation_pressure(M, g, p);
+    e->pa = p * oa.p2_p1;
+    e->dpa = p * wedge_slope(M, g, oa.tan_beta);
+    e->dpb = (e->p02 - e->pw) * 2.0 * e->stm * e->ctm / (1.0 - e->stm * e->stm);
+    e->joined = 1;
+    return 1;
+}
+
+static double exposed_law_pressure(const sb_aero_ctx *c, exposed_law *e, double sin_delta)
+{
+    double g = c->gamma, p = c->p_inf, sd = fmin(1.0, sin_delta), M = e->M;
     if (sd <= 0.0) return leeward_pressure(c, M, sd);
     if (M <= 1.0) {
         /* subsonic relative wind: Newtonian between p_inf and the stagnation pressure */
         return p + (faces_stagnation_pressure(M, g, p) - p) * sd * sd;
     }
-    double ttm;
-    if (sb_gas_tan_theta_max(M, g, &ttm, NULL) != SB_OK) return p;
-    double ctm = 1.0 / sqrt(1.0 + ttm * ttm), stm = ttm * ctm, tm = atan(ttm);
-    double band = fmin(JOIN_BAND, 0.5 * tm), da = tm - band;
-    double sda = sin(da);
+    if (!e->supersonic) return p;
     double cd = sqrt(fmax(0.0, 1.0 - sd * sd));
-    if (sd < sda) {
+    if (sd < e->sda) {
         sb_gas_turn turn = {atan2(sd, cd), sd, cd, sd / cd};
         sb_oblique_weak os;
         if (sb_gas_oblique_weak_turn(M, g, &turn, &os) != SB_OK) return p;
         return p * os.p2_p1;
     }
-    /* the wedge pressure at theta_max (the shock at beta_max) and the blend's end values */
-    sb_gas_turn tmax = {tm, stm, ctm, ttm};
-    sb_oblique_weak ow;
-    if (sb_gas_oblique_weak_turn(M, g, &tmax, &ow) != SB_OK) return p;
-    double pw = p * ow.p2_p1, p02 = faces_stagnation_pressure(M, g, p), s2m = stm * stm;
-    if (sd >= stm) return pw + (p02 - pw) * (sd * sd - s2m) / (1.0 - s2m);
+    if (!exposed_law_join(c, e)) return p;
+    double s2m = e->stm * e->stm;
+    if (sd >= e->stm) return e->pw + (e->p02 - e->pw) * (sd * sd - s2m) / (1.0 - s2m);
     /* the join: Hermite in delta on [da, tm] */
-    sb_gas_turn ta;
-    sb_gas_turn_init(da, &ta);
-    sb_oblique_weak oa;
-    if (sb_gas_oblique_weak_turn(M, g, &ta, &oa) != SB_OK) return p;
-    double pa = p * oa.p2_p1, dpa = p * wedge_slope(M, g, oa.tan_beta);
-    double dpb = (p02 - pw) * 2.0 * stm * ctm / (1.0 - s2m);
-    double t = (asin(sd) - da) / band, t2 = t * t, t3 = t2 * t;
-    return (2 * t3 - 3 * t2 + 1) * pa + (t3 - 2 * t2 + t) * band * dpa + (-2 * t3 + 3 * t2) * pw +
-           (t3 - t2) * band * dpb;
+    double band = e->band, t = (asin(sd) - e->da) / band, t2 = t * t, t3 = t2 * t;
+    return (2 * t3 - 3 * t2 + 1) * e->pa + (t3 - 2 * t2 + t) * band * e->dpa +
+           (-2 * t3 + 3 * t2) * e->pw + (t3 - t2) * band * e->dpb;
 }
 
-/* 4-point Gauss-Legendre on [0, 1]. */
-static const double AZ_X[4] = {0.0694318442029737, 0.3300094782075719, 0.6699905217924281,
-                               0.9305681557970263};
-static const double AZ_W[4] = {0.1739274225687269, 0.3260725774312731, 0.3260725774312731,
-                               0.1739274225687269};
+double faces_exposed_pressure(const sb_aero_ctx *c, double M, double sin_delta)
+{
+    exposed_law e;
+    exposed_law_at(c, M, &e);
+    return exposed_law_pressure(c, &e, sin_delta);
+}
 
-/* The gauge pressure's two moments in azimuth over [phi1, phi2] (4-point Gauss-Legendre). */
-static void azimuth_piece(const sb_aero_ctx *c, double M, double a, double b, double phi1,
+/* AZ_N-point Gauss-Legendre on [0, 1]. */
+#define AZ_N 3
+static const double AZ_X[AZ_N] = {0.1127016653792583, 0.5, 0.8872983346207417};
+static const double AZ_W[AZ_N] = {5.0 / 18.0, 8.0 / 18.0, 5.0 / 18.0};
+
+/* The gauge pressure's two moments in azimuth over [phi1, phi2] (AZ_N-point Gauss-Legendre). */
+static void azimuth_piece(const sb_aero_ctx *c, exposed_law *e, double a, double b, double phi1,
                           double phi2, double *A0, double *A1)
 {
     double h = phi2 - phi1;
     if (!(h > 0.0)) return;
-    for (int k = 0; k < 4; k++) {
+    for (int k = 0; k < AZ_N; k++) {
         double phi = phi1 + h * AZ_X[k], cp = cos(phi);
-        double pg = faces_exposed_pressure(c, M, fmax(-1.0, fmin(1.0, a + b * cp))) - c->p_inf;
+        double pg = exposed_law_pressure(c, e, fmax(-1.0, fmin(1.0, a + b * cp))) - c->p_inf;
         *A0 += h * AZ_W[k] * pg;
         *A1 += h * AZ_W[k] * pg * cp;
     }
@@ -176,10 +215,12 @@ void faces_exposed_azimuthal(const sb_aero_ctx *c, double M, double a, double b,
 {
     double z = c->petal->zeta, cz = cos(z);
     *A0 = *A1 = 0.0;
+    exposed_law e;
+    exposed_law_at(c, M, &e);
     /* uniform across the sector (b = 0: a face normal to the axis, or the wind in the face's
      * meridian plane at zero incidence): one pressure */
     if (fabs(b) <= 1e-12 * fmax(1.0, fabs(a))) {
-        double pg = faces_exposed_pressure(c, M, fmax(-1.0, fmin(1.0, a + b))) - c->p_inf;
+        double pg = exposed_law_pressure(c, &e, fmax(-1.0, fmin(1.0, a + b))) - c->p_inf;
         *A0 = 2.0 * z * pg;
         *A1 = 2.0 * sin(z) * pg;
         return;
@@ -193,10 +234,10 @@ void faces_exposed_azimuthal(const sb_aero_ctx *c, double M, double a, double b,
     if (lo < 0.0 && hi > 0.0) {
         double phi0 = acos(fmax(-1.0, fmin(1.0, -a / b)));
         int wind_inner = a + b > 0.0; /* windward at phi = 0 */
-        if (!lee_zero || wind_inner) azimuth_piece(c, M, a, b, 0.0, phi0, &a0, &a1);
-        if (!lee_zero || !wind_inner) azimuth_piece(c, M, a, b, phi0, z, &a0, &a1);
+        if (!lee_zero || wind_inner) azimuth_piece(c, &e, a, b, 0.0, phi0, &a0, &a1);
+        if (!lee_zero || !wind_inner) azimuth_piece(c, &e, a, b, phi0, z, &a0, &a1);
     } else {
-        azimuth_piece(c, M, a, b, 0.0, z, &a0, &a1);
+        azimuth_piece(c, &e, a, b, 0.0, z, &a0, &a1);
     }
     *A0 = 2.0 * a0; /* the sector is symmetric about phi = 0 */
     *A1 = 2.0 * a1;
