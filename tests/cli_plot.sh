@@ -136,7 +136,7 @@ check_run "trajectory: y labels with units" svg_has "$O/cg_displacement.svg" "CG
 check_run "trajectory: pitch label" svg_has "$O/pitch.svg" "pitch angle θ (deg)"
 check_run "trajectory: clearance label, zero line, contact legend" svg_has "$O/heel_clearance.svg" \
     "heel radial clearance (mm)" "projectile surface (clearance 0)" \
-    "contact interval (clearance &lt; 0)"
+    "contact interval (clearance &lt; 0 or contact force)"
 check_run "trajectory: axial velocity label" svg_has "$O/axial_velocity.svg" \
     "axial velocity relative to the projectile vx (m/s)"
 check_run "trajectory: regime names on the axis" svg_has "$O/regime.svg" "flow regime" no-gap \

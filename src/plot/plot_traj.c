@@ -37,6 +37,7 @@ typedef struct traj_run {
     double *heel;      /* heel clearance, mm */
     double *vx;        /* m/s */
     double *reg;       /* regime index */
+    double *force;     /* contact force (N; 0 without the column: mode cg) */
     double sep_s;      /* separation distance, m; NAN: not reached, or not given in summary.json */
     double sep_clr_mm; /* clearance that counts as separated, mm; NAN: not given */
 } traj_run;
@@ -132,7 +133,7 @@ static int read_trajectory(traj_run *r, char *err, size_t errlen)
     size_t n = sb_csv_nrows(c);
     if (st == SB_OK && n == 0) st = sb_fail(err, errlen, SB_ERR_INPUT, "%s: no data rows", path);
     if (st == SB_OK) {
-        double *block = malloc(6 * n * sizeof *block);
+        double *block = calloc(7 * n, sizeof *block);
         if (!block)
             st = sb_fail(err, errlen, SB_ERR_NOMEM, "%s: out of memory", path);
         else {
@@ -143,8 +144,12 @@ static int read_trajectory(traj_run *r, char *err, size_t errlen)
             r->heel = block + 3 * n;
             r->vx = block + 4 * n;
             r->reg = block + 5 * n;
+            r->force = block + 6 * n;
         }
     }
+    /* the contact force, where the run has it (modes heel and contact): a pinned heel touches
+     * the dart with its clearance 0, and counts as contact */
+    int c_force = st == SB_OK ? sb_csv_find(c, "contact_force_N") : -1;
     double z0 = 0.0;
     for (size_t i = 0; i < n && st == SB_OK; i++) {
         double z;
@@ -155,6 +160,7 @@ static int read_trajectory(traj_run *r, char *err, size_t errlen)
             (st = sb_csv_number_req(c, i, col[C_VX], &r->vx[i], err, errlen)))
             break;
         if (i == 0) z0 = z;
+        if (c_force >= 0 && sb_csv_number(c, i, c_force, &r->force[i]) != SB_OK) r->force[i] = 0.0;
         r->dz[i] = (z - z0) * M_TO_MM;
         r->heel[i] *= M_TO_MM;
         const char *w = sb_csv_text(c, i, col[C_REG]);
@@ -315,24 +321,34 @@ static void draw_simple(sb_fig *f, void *vctx)
     sb_legend_draw(f, &lg);
 }
 
-/* Start and end of the next interval with clearance < 0 from index *i (linear interpolation of
- * the zero crossings); 0 when there is none. */
+/* Whether sample k is in contact: the heel below the surface, or a contact force acting (a
+ * pinned heel, a penalty contact). */
+static int in_contact(const traj_run *r, size_t k)
+{
+    return r->heel[k] < 0.0 || r->force[k] > 0.0;
+}
+
+/* Where contact starts or ends between samples k-1 and k: the zero crossing of the clearance
+ * by linear interpolation where it crosses, else the sample at k. */
+static double contact_edge(const traj_run *r, size_t k)
+{
+    double h0 = r->heel[k - 1], h1 = r->heel[k];
+    if ((h0 < 0.0) != (h1 < 0.0) && h0 != h1)
+        return r->s[k - 1] + (r->s[k] - r->s[k - 1]) * h0 / (h0 - h1);
+    return r->s[k];
+}
+
+/* Start and end of the next contact interval from index *i; 0 when there is none. */
 static int next_contact(const traj_run *r, size_t *i, double *a, double *b)
 {
     size_t k = *i;
-    while (k < r->n && !(r->heel[k] < 0.0))
+    while (k < r->n && !in_contact(r, k))
         k++;
     if (k >= r->n) return 0;
-    if (k == 0)
-        *a = r->s[0];
-    else
-        *a = r->s[k - 1] + (r->s[k] - r->s[k - 1]) * r->heel[k - 1] / (r->heel[k - 1] - r->heel[k]);
-    while (k < r->n && r->heel[k] < 0.0)
+    *a = k == 0 ? r->s[0] : contact_edge(r, k);
+    while (k < r->n && in_contact(r, k))
         k++;
-    if (k >= r->n)
-        *b = r->s[r->n - 1];
-    else
-        *b = r->s[k - 1] + (r->s[k] - r->s[k - 1]) * r->heel[k - 1] / (r->heel[k - 1] - r->heel[k]);
+    *b = k >= r->n ? r->s[r->n - 1] : contact_edge(r, k);
     *i = k;
     return 1;
 }
@@ -354,7 +370,7 @@ static void draw_heel(sb_fig *f, void *vctx)
         size_t i = 0;
         double a, b;
         if (next_contact(&t->runs[k], &i, &a, &b)) {
-            sb_legend_box(&lg, "contact interval (clearance < 0)", sb_run_tint(k));
+            sb_legend_box(&lg, "contact interval (clearance < 0 or contact force)", sb_run_tint(k));
             break;
         }
     }
@@ -469,7 +485,7 @@ static void set_titles(traj_set *t)
     if ((size_t)cg == n)
         s = "rotation about the CG";
     else if ((size_t)heel == n)
-        s = "rotation about the heel (paper's approximation)";
+        s = "rotation about the heel (unilateral pivot)";
     else if ((size_t)contact == n)
         s = "free body with heel contact";
     snprintf(t->mode_title, sizeof t->mode_title, "%s", s);
