@@ -413,6 +413,28 @@ def gap_opens(tr):
     return None
 
 
+def fade(K, run):
+    """The viscous fade of the gap pressure (MODEL.md 10.6: zero below h_in = h_v/2, full above
+    1.5 h_v), read where the petal's front clearance is its gap's inlet height h_in: the check is
+    that the `blocked` regime ends where the front clearance crosses h_v/2. Returns the
+    downranges where the front clearance reaches h_v/2 and 1.5 h_v and the changes of F_z and
+    M_y between the last blocked sample and the first at 1.5 h_v or more; None otherwise."""
+    s, tr = K["R"][run]["s"], K["R"][run]["t"]
+    hv = s.get("gap_threshold_m")
+    op = gap_opens(tr)
+    if not hv or op is None:
+        return None
+    xs, fc = tr["downrange_m"], tr["front_clearance_m"]
+    i0 = xs.index(op["x"])
+    if tr["regime"][i0 - 1] != "blocked" or not fc[i0 - 1] < 0.5 * hv <= fc[i0]:
+        return None
+    i1 = next((i for i in range(i0, len(xs)) if fc[i] >= 1.5 * hv), None)
+    if i1 is None:
+        return None
+    return dict(x0=op["x"], x1=xs[i1], dFz=tr["Fz_N"][i1] - tr["Fz_N"][i0 - 1],
+                dMy=tr["My_Nm"][i1] - tr["My_Nm"][i0 - 1])
+
+
 def heel_geometry(K, run):
     """(L, r_p) in m, the heel's section coordinates, recovered by least squares from the heel
     clearance history: clr_heel - z - xi_cg sin(theta) + r_cg cos(theta)
@@ -438,27 +460,6 @@ def heel_geometry(K, run):
     if max(abs(y - L * p - rp * q) for y, p, q in rows) > GEOM_TOL:
         return None
     return L, rp
-
-
-def heel_moment(K, run, geo):
-    """Per sample: (M_H, M_H - M_y), the moment about the heel, nose-up positive, and the part
-    of it that is the moment of the force at the CG about the heel (the term the pivot adds)."""
-    s, t = K["R"][run]["s"], K["R"][run]["t"]
-    L, rp = geo
-    ax, az = L - s["x_cg_m"], s["r_cg_m"] - rp            # CG relative to the heel, body axes
-    mh, extra = [], []
-    for th, fx, fz, my in zip(t["theta_deg"], t["Fx_N"], t["Fz_N"], t["My_Nm"]):
-        sn, cs = math.sin(th * DEG), math.cos(th * DEG)
-        rx, rz = ax * cs - az * sn, ax * sn + az * cs
-        extra.append(rx * fz - rz * fx)
-        mh.append(my + extra[-1])
-    return mh, extra
-
-
-def alpha0(K, run):
-    """Initial angular acceleration (deg/s^2) from the first two samples."""
-    t = K["R"][run]["t"]
-    return t["q_degps"][1] / t["t_s"][1]
 
 
 def gn(v):
@@ -534,8 +535,9 @@ def reason1(K, z):
             fzc = wmean(tr[c], tr[c]["Fz_N"], oc["x"], X_AT)
             fzl = wmean(tr[lo], tr[lo]["Fz_N"], ol["x"], X_AT)
             ac, al = fzc / mass[c] / 1e3, fzl / mass[lo] / 1e3
-            out.append("Once its gap opens (the end of the `blocked` regime, at %s m) the "
-                       "conventional petal's radial force averages %s N up to %g m, %s times its "
+            out.append("Once its gap starts to carry load (the end of the `blocked` regime, "
+                       "h_in = h_v/2, where the viscous fade of the gap pressure starts from "
+                       "zero; at %s m) the conventional petal's radial force averages %s N up to %g m, %s times its "
                        "seated %s N; the %s petal's averages %s N from its gap opening at %s "
                        "m (%s times its seated %s N): %s vs %s km/s^2 per unit mass."
                        % (g(oc["x"]), g(fzc), X_AT, g(fzc / fz0[c]), g(fz0[c], 4), lo, g(fzl),
@@ -554,8 +556,8 @@ def reason1(K, z):
                     out.append("What differs: the conventional petal's heel is below the "
                                "projectile surface for the first %s m (%s m for the %s petal; "
                                "mode cg does not enforce contact) and it pitches faster (%s vs "
-                               "%s deg at %g m), so its gap converges more steeply (tan(alpha) "
-                               "= sin(theta)); that this is why its gap load is the larger is "
+                               "%s deg at %g m), so its gap converges more steeply (the wall "
+                               "angle alpha equals the pitch theta for the straight face); that this is why its gap load is the larger is "
                                "likely, not established by these outputs."
                                % (g(heel_c), g(heel_l), lo, g(th1[c]), g(th1[lo]), x_early))
             else:
@@ -631,18 +633,22 @@ def reason2(K, th, th_eq, a):
                 return ("%snose-down from %s" % (sep, ", ".join("%s to %s m" % (g(p), g(q))
                                                                 for p, q in iv))) if iv else ""
             s = ("That reverses the seated moments (%s vs %s N m): the conventional petal's "
-                 "moment averages %s N m while its gap is blocked (to %s m) and %s N m from "
+                 "moment averages %s N m while its gap is blocked (h_in < h_v/2, no gap "
+                 "pressure; to %s m) and %s N m from "
                  "there to %g m%s; the %s petal's averages %s N m over its open gap (%s-%g m%s)."
                  % (g(my0[top]), g(my0[c]), g(mc0), g(oc["x"]), g(mc1), X_AT,
                     " (" + nd(neg, "") + ")" if neg else "", top, g(mt1), g(ot["x"]), X_AT,
                     nd(negt, "; ")))
-            if oc["dFz"] > 0 and oc["dMy"] < 0:
-                s += (" The load that appears when the conventional's gap opens is outward and "
-                      "nose-down (F_z %+.0f N, M_y %+.2f N m between the samples either side), "
-                      "so it acts mainly behind the CG. Why the conventional petal's moment then "
-                      "falls so much more than the %s petal's (by %s vs %s N m from the seated "
+            fd = fade(K, runs[c])
+            if fd and fd["dFz"] > 0 and fd["dMy"] < 0:
+                s += (" The load that the viscous fade brings in on the conventional petal "
+                      "(front clearance h_v/2 to 1.5 h_v, %s to %s m) is outward and nose-down "
+                      "(F_z %+.0f N, M_y %+.2f N m over it, the pitch changing too), so it acts "
+                      "mainly behind the CG. Why the conventional petal's mean moment then falls "
+                      "so much more than the %s petal's (%+.2f vs %+.2f N m from the seated "
                       "value) is not established by these outputs."
-                      % (oc["dFz"], oc["dMy"], top, g(my0[c] - mc1), g(my0[top] - mt1)))
+                      % (g(fd["x0"]), g(fd["x1"]), fd["dFz"], fd["dMy"], top, mc1 - my0[c],
+                         mt1 - my0[top]))
             out.append(s)
         if top == "lift-hole":
             eq = R["cg-lift-hole-equal-inertia"]
@@ -747,13 +753,20 @@ def reason5(K, vl):
                   g(abs(pct(s[b]["mass_kg"], s[a]["mass_kg"])), 2),
                   "lower" if lighter else "higher"))
         drag_decides = drag[b] < drag[a]
+        dpm = {d: drag[d] / (s[d]["mass_kg"] * 1e3) for d in MACH3}       # N/g
         if drag[b] < drag[a] and lighter:
             txt += (" (for the same drag a lighter petal loses more), so its lower drag over the "
                     "run makes the difference")
         elif drag[b] < drag[a]:
             txt += "; both favour it"
+        elif not lighter:
+            txt += ("; for the same drag a heavier petal loses less, and its mass exceeds the "
+                    "lift petal's by more than its drag does (mean drag per unit mass %s N/g, "
+                    "conventional / lift / lift-hole), so its larger mass, not a lower drag, "
+                    "makes the difference" % slash([dpm[d] for d in MACH3]))
         else:
-            txt += "; its lower mass, not its drag, makes the difference"
+            txt += ("; with a higher drag and a lower mass it should lose more: the "
+                    "mean-drag book does not explain it")
         if abs(d0[a] - d0[b]) < 0.01 * d0[a]:
             txt += ("; their seated drag is the same (%s N), so the difference arises as they "
                     "pitch" % g(d0[a], 4))
@@ -767,6 +780,25 @@ def reason5(K, vl):
                          % (band_name(i), a, g(ba[i][0]), g(ba[i][1]) if ba[i][1] else "-",
                             b, g(bb[i][0]), g(bb[i][1]) if bb[i][1] else "-"))
         out.append("Distance flown and mean drag by pitch band: " + "; ".join(parts) + ".")
+        after = {}
+        for d in MACH3:
+            xs_ = sep_of(K, "cg-" + d)
+            if xs_ is not None:
+                vsep = -interp(R["cg-" + d]["t"], "vx_mps", xs_)
+                after[d] = (vsep, 100.0 * (vl[d] - vsep) / vl[d])
+        if len(after) == 3:
+            out.append("Lost up to each petal's separation: %s m/s, so %s%% of the loss accrues "
+                       "after separation, in free flight (conventional / lift / lift-hole)."
+                       % (slash([after[d][0] for d in MACH3]),
+                          slash([after[d][1] for d in MACH3], 2)))
+        if not drag_decides and not lighter:
+            why = ("the %s petal's drag per unit mass over the run is the lowest: its %s%% "
+                   "higher mass outweighs its %s%% higher mean drag%s; why its free-flight drag "
+                   "exceeds the lift petal's by less than its mass does is not established by "
+                   "these outputs"
+                   % (b, g(pct(s[b]["mass_kg"], s[a]["mass_kg"]), 2), g(pct(drag[b], drag[a]), 2),
+                      (", and most of the loss accrues after separation"
+                       if len(after) == 3 and all(after[d][1] > 50 for d in MACH3) else "")))
         if drag_decides:
             contrib = [ba[i][0] * (ba[i][1] or 0.0) - bb[i][0] * (bb[i][1] or 0.0)
                        for i in range(len(PITCH_BANDS))]
@@ -796,109 +828,100 @@ def reason5(K, vl):
     return " ".join(out)
 
 
+def seated_reaction(K, d):
+    """Seated start of mode heel (MODEL.md 10.7, q = 0, theta = 0): the pin's radial reaction
+    R = (m r_x M_y - I_yy F_z) / (I_yy + m r_x^2) (N, positive: the pin pushes) and the free
+    body's heel radial acceleration F_z/m - r_x M_y/I_yy (km/s^2), with r_x = L - xi_cg the CG
+    ahead of the heel (heel position recovered from the cg run) and the seated loads of
+    coeffs.json; None when the heel position is not recovered."""
+    s = K["R"]["cg-" + d]["s"]
+    geo = heel_geometry(K, "cg-" + d)
+    if geo is None:
+        return None
+    _, fz, my = seated(K, d)
+    m, iyy, rx = s["mass_kg"], s["Iyy_kg_m2"], geo[0] - s["x_cg_m"]
+    return dict(R=(m * rx * my - iyy * fz) / (iyy + m * rx * rx),
+                a_free=(fz / m - rx * my / iyy) / 1e3, rx=rx)
+
+
+def same_run(K, a, b):
+    """Largest differences of pitch (deg) and CG radial position (mm) between two runs sampled
+    at the same downranges; None when the samples differ."""
+    ta, tb = K["R"][a]["t"], K["R"][b]["t"]
+    if ta["downrange_m"] != tb["downrange_m"]:
+        return None
+    return (max(abs(p - q) for p, q in zip(ta["theta_deg"], tb["theta_deg"])),
+            max(abs(p - q) for p, q in zip(ta["z_m"], tb["z_m"])) * 1e3)
+
+
 def reason6(K, thh, th, smaller, hmin):
     R = K["R"]
     bad = [d for d in MACH3 if not smaller[d]]
-    out = []
     if not bad:
         return ("The heel clearance goes below %g um (minimum %s mm, conventional / lift / "
                 "lift-hole); why is not established by these outputs."
                 % (CLEAR_TOL * 1e6, slash([hmin[d] * 1e3 for d in MACH3])))
-    who = " / ".join(bad)
-    sep = {d: sep_of(K, "heel-" + d) for d in bad}
-    tsep = {d: theta_to_sep(K, "heel-" + d) for d in bad}
-    hc2 = {d: interp(R["heel-" + d]["t"], "heel_clearance_m", X_AT) * 1e3 for d in bad}
-    post = all(sep[d] is not None and sep[d] < X_AT for d in bad)
-    if post:
-        out.append("At %g m the heel-mode petals (%s) have separated (at %s m) and, in the "
-                   "paper's approximation, still pivot about the heel, which is then %s mm from "
-                   "the projectile surface; their pitch grows from %s deg by separation to %s deg "
-                   "at %g m."
-                   % (X_AT, who, slash([sep[d] for d in bad]), slash([hc2[d] for d in bad]),
-                      slash([tsep[d] for d in bad]), slash([abs(thh[d]) for d in bad]), X_AT))
-    parts = []
-    for d in bad:
-        rh, rc = "heel-" + d, "cg-" + d
-        geo = heel_geometry(K, rh)
-        if geo is None:
-            parts = None
-            break
-        sh, tht = R[rh]["s"], R[rh]["t"]
-        V = sh["velocity_mps"]
-        mh, extra = heel_moment(K, rh, geo)
-        xs = tht["downrange_m"]
-        imp_h = integral(xs, mh, 0.0, X_AT) / V
-        imp_f = integral(xs, extra, 0.0, X_AT) / V
-        imp_c = integral(R[rc]["t"]["downrange_m"], R[rc]["t"]["My_Nm"], 0.0, X_AT) / V
-        L, rp = geo
-        r2 = (L - sh["x_cg_m"]) ** 2 + (sh["r_cg_m"] - rp) ** 2
-        x_sep = sep_of(K, rh)
-        post_f = (integral(xs, extra, x_sep, X_AT) / V
-                  if x_sep is not None and x_sep < X_AT else None)
-        parts.append(dict(imp_h=imp_h, share=imp_f / imp_h, imp_c=imp_c, post_f=post_f,
-                          ih=1.0 + sh["mass_kg"] * r2 / sh["Iyy_kg_m2"],
-                          q=at(xs, tht["q_degps"], X_AT) /
-                          at(R[rc]["t"]["downrange_m"], R[rc]["t"]["q_degps"], X_AT),
-                          L=L, rp=rp, ahead=L - sh["x_cg_m"]))
-    force_drives = force_after = False
-    if parts:
-        P = parts
-        force_drives = all(p["share"] > 0.5 and p["imp_h"] / p["imp_c"] > p["ih"] for p in P)
-        force_after = all(p["post_f"] is not None and p["post_f"] > 0 for p in P)
-        out.append("About the heel (its position recovered from the clearance history: L = %s "
-                   "mm, r_p = %s mm; the CG lies %s mm ahead of it) the angular impulse over "
-                   "0-%g m is %s N mm s, of which the moment of the aerodynamic force at the CG "
-                   "about the heel, the term the pivot adds, supplies %s%%. That total is %s "
-                   "times the cg mode's impulse of M_y, while the pivot's inertia I_yy + m r^2 is "
-                   "%s times I_yy, so the pitch rate at %g m is %s times the cg mode's (%s)."
-                   % (g(P[0]["L"] * 1e3), g(P[0]["rp"] * 1e3),
-                      slash([p["ahead"] * 1e3 for p in P]), X_AT,
-                      slash([p["imp_h"] * 1e3 for p in P]),
-                      slash([100.0 * p["share"] for p in P], 2),
-                      slash([p["imp_h"] / p["imp_c"] for p in P]), slash([p["ih"] for p in P]),
-                      X_AT, slash([p["q"] for p in P], 2), who))
-        if force_after:
-            out.append("From separation to %g m that force term alone adds %s N mm s, nose-up."
-                       % (X_AT, slash([p["post_f"] * 1e3 for p in P])))
+    out = []
+    S = {d: R["heel-" + d]["s"] for d in MACH3}
+    R0 = {d: seated_reaction(K, d) for d in MACH3}
+    never = [d for d in bad if not S[d].get("pivot_started") and S[d].get("pinned_time_s", 0) == 0]
+    held = [d for d in MACH3 if S[d].get("pivot_started")]
+    out.append("Mode heel is a unilateral pivot: the heel is pinned radially to the projectile "
+               "while the pin's reaction R pushes (R >= 0) and released, as an event, when R "
+               "reaches zero; the petal then flies free, with penalty contact on re-contact.")
+    if never and all(R0[d] is not None for d in never):
+        same = {d: same_run(K, "heel-" + d, "cg-" + d) for d in never}
+        who = " / ".join(never)
+        s = ("For the %s petal%s the pivot never holds (`pivot_started` false, pinned time 0, "
+             "released at %s m): at the seated start the reaction R = (m r_x M_y - I_yy F_z) / "
+             "(I_yy + m r_x^2), with the CG %s mm ahead of the heel (r_x) and the seated loads "
+             "of Table 3, is %s N"
+             % (who, "s" if len(never) > 1 else "",
+                slash([S[d].get("pivot_release_distance_m", 0.0) for d in never]),
+                slash([R0[d]["rx"] * 1e3 for d in never]), slash([R0[d]["R"] for d in never])))
+        if all(R0[d]["R"] < 0 for d in never):
+            s += (": negative, the pin would have to pull. Free, their heel would rise at F_z/m "
+                  "- r_x M_y/I_yy = %s km/s^2: the lift raises the heel faster than the nose-up "
+                  "moment swings it down, so nothing presses it on the projectile"
+                  % slash([R0[d]["a_free"] for d in never]))
+        s += "."
+        if all(same[d] is not None for d in never):
+            s += (" Mode heel is then mode cg: over the whole run the two differ by at most %s "
+                  "deg of pitch and %s mm of CG position, so the pitch at %g m is equal (%s deg "
+                  "about the heel vs %s about the CG), not smaller."
+                  % (slash([same[d][0] for d in never]), slash([same[d][1] for d in never]),
+                     X_AT, slash([abs(thh[d]) for d in never]), slash([abs(th[d]) for d in never])))
+        out.append(s)
+    for d in held:
+        sh = S[d]
+        sc = R["cg-" + d]["s"]
+        pk = sh.get("peak_contact_force_N")
+        s = ("The %s petal's seated reaction is %s N%s: the pivot holds, pinned for %s ms, and "
+             "releases at %s m (`pivot_release_distance_m`); after that the petal is free "
+             "(contact time %s ms in all, the pinned time included). It separates at %s m "
+             "instead of %s m in mode cg, with %s instead of %s deg of pitch to separation, and "
+             "pitches %s vs %s deg at %g m: for it the rotation about the heel is %s."
+             % (d, g(R0[d]["R"]) if R0[d] else "(not recovered)",
+                (" (the run's peak reaction `peak_contact_force_N`: %s N)" % g(pk)) if pk else "",
+                g(sh.get("pinned_time_s", 0.0) * 1e3), g(sh.get("pivot_release_distance_m")),
+                g(sh["contact_time_s"] * 1e3), g(sep_of(K, "heel-" + d)),
+                g(sep_of(K, "cg-" + d)), g(theta_to_sep(K, "heel-" + d)),
+                g(theta_to_sep(K, "cg-" + d)), g(abs(thh[d])), g(abs(th[d])), X_AT,
+                "smaller, as the paper says" if smaller[d] else "not smaller"))
+        out.append(s)
+    if never and set(bad) == set(never) and all(R0[d] and R0[d]["R"] < 0 for d in never):
+        out.append("Most likely reason: in this model the heel pivot can push but not pull, so "
+                   "it changes the rotation only of a petal whose seated moment drives the heel "
+                   "into the projectile faster than its lift raises it; of these three that is "
+                   "the conventional petal alone, and the lift petals' larger lift and smaller "
+                   "seated moment lift their heel at once. The paper's rotation about the heel "
+                   "made the lift petals rotate less as well, so it held them at the heel; how "
+                   "(a hinge that also pulls, or an approximation its text does not describe) is "
+                   "not established by these outputs.")
     else:
-        out.append("The heel position could not be recovered from the clearances, so the moment "
-                   "about the heel is not evaluated.")
-    a_h = {d: alpha0(K, "heel-" + d) for d in bad}
-    a_c = {d: alpha0(K, "cg-" + d) for d in bad}
-    s = "Angular acceleration over the first sample interval, heel vs cg: %s deg/s^2." % ", ".join(
-        "%s %s vs %s" % (d, g(a_h[d]), g(a_c[d])) for d in bad)
-    faster = []
-    for d in bad:
-        t_h, t_c = R["heel-" + d]["t"], R["cg-" + d]["t"]
-        cr = crossings(t_h["downrange_m"],
-                       [abs(p) - abs(q) for p, q in zip(t_h["theta_deg"], t_c["theta_deg"])],
-                       0.0, X_AT)
-        if a_h[d] < a_c[d]:
-            s += (" The %s petal starts slower about the heel%s." % (
-                d, (" and pitches less than about its CG up to %s m" % g(cr[-1])) if cr else ""))
-        else:
-            faster.append((d, cr))
-    if faster:
-        names = " and ".join(d for d, _ in faster)
-        allmore = all(not cr for _, cr in faster)
-        s += " The %s petal%s start%s faster about the heel%s." % (
-            names, "s" if len(faster) > 1 else "", "" if len(faster) > 1 else "s",
-            " and pitch%s more about it at every sample to %g m" % (
-                "" if len(faster) > 1 else "es", X_AT) if allmore else "")
-    out.append(s)
-    if post and force_drives and force_after:
-        out.append("Most likely reason: the approximation keeps each petal pivoting about its "
-                   "heel after separation, and the aerodynamic force at the CG, ahead of that "
-                   "pivot, keeps adding nose-up moment about it; the comparison at %g m is "
-                   "dominated by this post-separation pivoting (see the extra observation below "
-                   "for the rotation up to separation)." % X_AT)
-    elif force_drives:
-        out.append("Most likely reason: the moment of the aerodynamic force about the heel "
-                   "pivot, which the cg mode does not have, outweighs the pivot's larger "
-                   "inertia.")
-    else:
-        out.append("The numbers above do not single out a mechanism: the reason is not "
-                   "established.")
+        rest = [d for d in bad if d not in never] or bad
+        out.append("The numbers above do not single out a mechanism for %s: the reason is not "
+                   "established." % " / ".join(rest))
     return " ".join(out)
 
 
@@ -909,6 +932,27 @@ def reason6(K, thh, th, smaller, hmin):
 
 def extra_observations(K):
     out = []
+    R = K["R"]
+    z = {d: (interp(R["cg-" + d]["t"], "z_m", X_AT) - R["cg-" + d]["t"]["z_m"][0]) * 1e3
+         for d in MACH3}
+    others = sorted((d for d in MACH3 if d != "conventional"), key=z.get)
+    nxt = others[0]
+    tc, tn = R["cg-conventional"]["t"], R["cg-" + nxt]["t"]
+    cr = crossings(tc["downrange_m"], [a - b for a, b in zip(dz_mm(tc), dz_mm(tn))], 0.0,
+                   tc["downrange_m"][-1])
+    if min(z, key=z.get) == "conventional":
+        out.append("**Beside finding 1**, the conventional petal's CG displacement at %g m is "
+                   "%s mm (%s%%) less than the %s petal's, the next smallest; the two curves "
+                   "cross at %s m, so the order holds at %g m but not over the whole run."
+                   % (X_AT, g(z[nxt] - z["conventional"]),
+                      g(100.0 * (z[nxt] - z["conventional"]) / z[nxt], 2), nxt,
+                      ", ".join(g(x) for x in cr) if cr else "no point", X_AT)
+                   if cr else
+                   "**Beside finding 1**, the conventional petal's CG displacement at %g m is "
+                   "%s mm (%s%%) less than the %s petal's, the next smallest, and stays below it "
+                   "over the whole run." % (X_AT, g(z[nxt] - z["conventional"]),
+                                            g(100.0 * (z[nxt] - z["conventional"]) / z[nxt], 2),
+                                            nxt))
     runs = [("conventional", "cg-conventional"), ("lift", "cg-lift"),
             ("lift-hole", "cg-lift-hole"), ("equal inertia", "cg-lift-hole-equal-inertia")]
     ts = {n: theta_to_sep(K, r) for n, r in runs}
@@ -932,11 +976,13 @@ def extra_observations(K):
         else:
             txt += " The pitch at separation does not follow the order of the separation distances."
     out.append(txt)
-    parts, less = [], []
+    parts, less, equal = [], [], []
     for d in MACH3:
         h, c = theta_to_sep(K, "heel-" + d), theta_to_sep(K, "cg-" + d)
         sh, sc = sep_of(K, "heel-" + d), sep_of(K, "cg-" + d)
         less.append(h < c)
+        if h == c:
+            equal.append(d)
         parts.append("%s %s vs %s deg (separation at %s vs %s m)"
                      % (d, g(h), g(c), g(sh), g(sc)))
     if all(less):
@@ -946,10 +992,112 @@ def extra_observations(K):
     else:
         verdict_txt = "smaller about the heel for %s only" % ", ".join(
             d for d, ok in zip(MACH3, less) if ok)
+    if equal:
+        verdict_txt += ("; equal for %s, whose pivot never holds (finding 6 above)"
+                        % " and ".join(equal))
     out.append("**Beside finding 6**, up to each petal's own separation point (max |theta| to "
                "separation, heel vs cg): %s. By that measure the rotation is %s."
                % ("; ".join(parts), verdict_txt))
+    _, txt = free_flight_text(K)
+    out.append("**Free flight after separation** (table below): " + txt)
     return out
+
+
+STOP_MAX = 30.0     # deg: the stopping estimate KE/|M_y| is quoted only below this
+FF_RUNS = ["cg-conventional", "cg-lift", "cg-lift-hole", "cg-lift-hole-equal-inertia",
+           "cg-hvp016", "heel-conventional"]
+
+
+def first_pass(tr, level):
+    """Downrange (m) where |theta| first reaches level (deg), interpolated; None if never."""
+    xs, th = tr["downrange_m"], [abs(v) for v in tr["theta_deg"]]
+    for i in range(1, len(xs)):
+        if th[i] >= level > th[i - 1]:
+            return xs[i - 1] + (xs[i] - xs[i - 1]) * (level - th[i - 1]) / (th[i] - th[i - 1])
+    return None
+
+
+def free_flight(K, run):
+    """Free flight after separation, from trajectory.csv and summary.json."""
+    s, tr = K["R"][run]["s"], K["R"][run]["t"]
+    xs, th, q, my = tr["downrange_m"], tr["theta_deg"], tr["q_degps"], tr["My_Nm"]
+    x_sep = sep_of(K, run)
+    k = max(range(len(xs)), key=lambda i: abs(q[i]))
+    out = dict(sep=x_sep, p90=first_pass(tr, 90.0), p180=first_pass(tr, 180.0),
+               p360=first_pass(tr, 360.0), qmax=q[k], xq=xs[k], thmax=s["max_theta_deg"],
+               vl=s["axial_velocity_lost_mps"],
+               vsep=-interp(tr, "vx_mps", x_sep) if x_sep is not None else None,
+               th_end=th[-1], q_end=q[-1], my_end=my[-1], trim=None, ke_trim=None,
+               ke_max=0.5 * s["Iyy_kg_m2"] * (q[k] * DEG) ** 2,
+               ke_end=0.5 * s["Iyy_kg_m2"] * (q[-1] * DEG) ** 2, stop=None,
+               mind=s.get("min_clearance_after_separation_m"),
+               xmin=s.get("reapproach_distance_m"), appr=s.get("approaching_at_end"))
+    # the base-first trim: where the moment first turns nose-down beyond 90 deg of pitch
+    for i in range(1, len(xs)):
+        if 90.0 < abs(th[i]) < 270.0 and my[i - 1] > 0 >= my[i]:
+            f = my[i - 1] / (my[i - 1] - my[i])
+            out["trim"] = th[i - 1] + f * (th[i] - th[i - 1])
+            qt = q[i - 1] + f * (q[i] - q[i - 1])
+            out["ke_trim"] = 0.5 * s["Iyy_kg_m2"] * (qt * DEG) ** 2
+            out["x_trim"] = xs[i - 1] + f * (xs[i] - xs[i - 1])
+            break
+    # at the end: the pitch still to go against the present restoring moment, KE / |M_y|
+    if q[-1] * my[-1] < 0:
+        out["stop"] = out["ke_end"] / abs(my[-1]) / DEG
+    return out
+
+
+def free_flight_text(K):
+    FF = {r: free_flight(K, r) for r in FF_RUNS}
+    ok = [r for r in FF_RUNS if r.startswith("cg-") and r != "cg-hvp016"]
+    lines = []
+    trims = [r for r in ok if FF[r]["trim"] is not None]
+    if len(trims) == len(ok):
+        lines.append("Far from the dart the pitching moment stays nose-up past broadside and "
+                     "turns nose-down only at a trim beyond it: M_y changes sign at %s deg "
+                     "(%s, mode cg), so the nose-forward attitude in which a petal leaves the "
+                     "dart is unstable and that trim (near base-first for the ring petals) "
+                     "stable. The petals reach "
+                     "that trim with rotational energy I_yy q^2 / 2 = %s J and swing through it "
+                     "(the rotational energy is the work of M_y: I_yy qdot = M_y in mode cg)."
+                     % (slash([FF[r]["trim"] for r in ok]),
+                        " / ".join(r[3:] for r in ok), slash([FF[r]["ke_trim"] for r in ok])))
+    for r in ok:
+        f = FF[r]
+        if f["p360"] is not None:
+            lines.append("The %s petal passes 360 deg at %s m with %s deg/s left (M_y %s N m at "
+                         "6 m): it turns over once and goes on."
+                         % (r[3:], g(f["p360"]), gn(f["q_end"]), g(f["my_end"])))
+        elif f["stop"] is not None and f["trim"] is not None and f["stop"] > STOP_MAX:
+            lines.append("The %s petal is at %s deg at the end, %s deg past its trim and still "
+                         "pitching at %s deg/s against a restoring moment of %s N m: where "
+                         "its swing ends lies beyond the run."
+                         % (r[3:], g(f["th_end"]), g(f["th_end"] - f["trim"]), gn(f["q_end"]),
+                            g(f["my_end"])))
+        elif f["stop"] is not None and f["trim"] is not None:
+            reach = f["th_end"] + f["stop"]
+            lines.append("The %s petal is at %s deg at the end, pitching at %s deg/s against a "
+                         "restoring %s N m: at that moment it would stop within %s deg (at "
+                         "about %s deg, %s)."
+                         % (r[3:], g(f["th_end"]), gn(f["q_end"]), g(f["my_end"]),
+                            g(f["stop"], 2), g(reach),
+                            "short of a full turn" if reach < 360 else "past a full turn"))
+    lift = [r for r in ("cg-lift", "cg-lift-hole") if FF[r]["trim"] is not None]
+    if len(lift) == 2 and all(FF[r]["thmax"] > 2 * FF[r]["trim"] - 30 for r in lift):
+        lines.append("So the lift petals swing from near one unstable attitude to about the "
+                     "next (%s deg beyond the trim, against %s before it), like a lightly damped "
+                     "pendulum released near its inverted position: the large pitch over the "
+                     "run is this swing, not a rotation that grows. Whether a real petal's "
+                     "damping (unsteady flow, wake) is larger than this quasi-steady model's is "
+                     "not established here."
+                     % (slash([FF[r]["thmax"] - FF[r]["trim"] for r in lift]),
+                        slash([FF[r]["trim"] for r in lift])))
+    al = [r for r in ok if FF[r]["vsep"] is not None]
+    if al:
+        lines.append("Of the axial velocity lost by 6 m, %s%% is lost after separation (%s)."
+                     % (slash([100.0 * (FF[r]["vl"] - FF[r]["vsep"]) / FF[r]["vl"] for r in al],
+                              2), " / ".join(r[3:] for r in al)))
+    return FF, " ".join(lines)
 
 
 # ---------------------------------------------------------------------------------------------
@@ -1052,12 +1200,56 @@ def cmd_report(args):
              g(theta_to_sep(K, name)) + ("" if sep is not None else " (not separated)"),
              g(s["max_theta_deg"]), g(s["axial_velocity_lost_mps"])))
     w("")
-    w("Contact in modes `cg` and `heel` is geometric interference (contact is not enforced); "
+    w("Contact in mode `cg` is geometric interference (contact is not enforced); in mode "
+      "`heel` the contact time is the time the pivot holds the heel on the projectile plus any "
+      "penalty contact after its release (table below); "
       "separation is the last upward crossing of the %s mm clearance by the petal's lowest "
       "point. Max pitch to separation is the largest |theta| up to that point "
       "(`max_theta_to_separation_deg`), max pitch over the run includes the free flight after "
       "it (`max_theta_deg`). In the figures a dot in the run's colour marks each run's "
       "separation point." % g(R["cg-conventional"]["s"]["separation_clearance_m"] * 1e3))
+    w("")
+    w("Mode `heel`, the pivot (summary.json): the heel is pinned radially to the projectile "
+      "while the pin's reaction pushes, released when it reaches zero. The seated reaction is "
+      "computed here from Table 3's loads, the mass properties and the heel position (see "
+      "finding 6).")
+    w("")
+    w("| run | pivot started | pivot released | released at [m] | pinned time [ms] | seated "
+      "reaction [N] | peak reaction [N] | contact time [ms] |")
+    w("|---|---|---|---|---|---|---|---|")
+    for dn in MACH3:
+        s = R["heel-" + dn]["s"]
+        r0 = seated_reaction(K, dn)
+        w("| heel-%s | %s | %s | %s | %s | %s | %s | %s |"
+          % (dn, order_word(bool(s.get("pivot_started"))),
+             order_word(bool(s.get("pivot_released"))), g(s.get("pivot_release_distance_m")),
+             g(s.get("pinned_time_s", 0.0) * 1e3), g(r0["R"]) if r0 else "-",
+             g(s.get("peak_contact_force_N")), g(s["contact_time_s"] * 1e3)))
+    w("")
+    FF, _ = free_flight_text(K)
+    w("Free flight after separation (trajectory.csv, sampled every %s m; summary.json for the "
+      "re-approach): where |theta| first reaches 90, 180 and 360 deg, the largest pitch rate "
+      "and where, the axial velocity lost up to separation and over the run, and the lowest "
+      "point's closest re-approach to the projectile after separation."
+      % g(R["cg-conventional"]["t"]["downrange_m"][1]))
+    w("")
+    w("| run | separation [m] | 90 deg at [m] | 180 deg at [m] | 360 deg at [m] | max pitch "
+      "[deg] | max pitch rate [deg/s] | at [m] | trim, M_y turns nose-down [deg] | axial velocity lost "
+      "at separation / at the end [m/s] | closest re-approach [mm] | at [m] | approaching at "
+      "the end |")
+    w("|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+    for r in FF_RUNS:
+        f = FF[r]
+        w("| %s | %s | %s | %s | %s | %s | %s | %s | %s | %s / %s | %s | %s | %s |"
+          % (r, g(f["sep"]), g(f["p90"]), g(f["p180"]), g(f["p360"]), g(f["thmax"]),
+             gn(f["qmax"]), g(f["xq"]), g(f["trim"]) if f["trim"] is not None else "-",
+             g(f["vsep"]), g(f["vl"]), g(f["mind"] * 1e3) if f["mind"] is not None else "-",
+             g(f["xmin"]), order_word(bool(f["appr"]))))
+    w("")
+    w("A 360 deg entry means the petal has turned over once; \"not reached\" that it has "
+      "not by the end of the run. The trim is where M_y first turns nose-down beyond "
+      "90 deg of pitch. A closest re-approach at the run's end (%s m) means the "
+      "clearance was still growing." % g(R["cg-conventional"]["s"]["final_downrange_m"]))
     w("")
 
     def figs(folder, items):
@@ -1083,7 +1275,16 @@ def cmd_report(args):
     w("")
     figs("fig17-equal-inertia", [("pitch", "Fig. 17: pitch angle, equal inertia"),
                                  ("cg_displacement", "Fig. 17: CG radial displacement")])
-    w("## Fig. 19: rotation about the heel (mode heel, the paper's approximation)")
+    w("## Fig. 19: rotation about the heel (mode heel: a unilateral pivot at the heel)")
+    w("")
+    free = [dn for dn in MACH3 if not R["heel-" + dn]["s"].get("pivot_started")
+            and same_run(K, "heel-" + dn, "cg-" + dn) == (0.0, 0.0)]
+    w("Mode `heel` pins the heel radially to the projectile while the pin pushes and releases "
+      "it when the reaction reaches zero (docs/model.md; the pivot table above).%s The plot "
+      "titles' \"paper's approximation\" is `sabot plot`'s label, not a description of this "
+      "mode." % ((" The %s petal%s pivot never holds, so %s curves are those of mode cg."
+                  % (" and ".join(free), "s'" if len(free) > 1 else "'s",
+                     "their" if len(free) > 1 else "its")) if free else ""))
     w("")
     figs("fig19-heel", [("pitch", "Fig. 19: pitch angle about the heel"),
                         ("heel_clearance", "Fig. 19: heel clearance about the heel"),

@@ -62,6 +62,11 @@ for d in conventional lift lift-hole hvp016; do
     "$SABOT" plot design "$DES/$d.yaml" --out "$FIGS/design-$d" --format png >/dev/null
 done
 
+# sabot's per-folder lock (it holds the pid of the command) and output manifest are not
+# results: drop them so that the checked-in outputs are deterministic (the folders are wiped
+# and rewritten above, so the manifest is not needed to replace them).
+find "$RUNS" "$FIGS" \( -name .sabot-lock -o -name .sabot-outputs \) -type f -exec rm -f {} +
+
 COMMIT=$(git -C "$ROOT" rev-parse --short HEAD 2>/dev/null || echo unknown)
 if [ "$COMMIT" != unknown ] && [ -n "$(git -C "$ROOT" --no-optional-locks status --porcelain -- src include app designs 2>/dev/null)" ]; then
     COMMIT="$COMMIT (with uncommitted changes in src/, include/, app/ or designs/)"
