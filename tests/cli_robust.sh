@@ -274,4 +274,22 @@ printf '%s\nrobust: 3\n%s\n' "$head_part" "$tail_part" >"$T/rb-scalar.yaml"
 check "robust: 3 (not a section): exit 2, one located line, nothing written" \
     "[ $? -eq 2 ] && [ \$(wc -l <$T/e) -eq 1 ] && grep -q '^$T/rb-scalar.yaml:$((n_head + 1)):9: error: robust: expected a section' $T/e && [ ! -e $T/rbo-scalar ]"
 
+# ---- the viscous limit as an uncertain input (docs/model.md s6: a model uncertainty) ----
+cat >"$T/uq-hv.yaml" <<EOF2
+name: hv
+design: $SRC/designs/conventional.yaml
+discard: {petals: 3, mode: contact, output_interval_mm: 1}
+shared: {run.until_downrange_m: 0.8}
+inputs:
+  - {key: model.gap_threshold_mm, petals: all, distribution: uniform, min: 0.4, max: 1.3}
+sampling: {method: sobol, samples: 8, seed: 1}
+sensitivity: {enabled: false}
+EOF2
+"$SABOT" uncertainty "$T/uq-hv.yaml" --out "$T/uq-hv" --no-plot >/dev/null 2>"$T/e"
+rc=$?
+# the thicker the boundary layer the longer the gap stays faded out and the heel in contact:
+# the sample of the largest h_v has the longest contact time, the smallest h_v the shortest
+check "model.gap_threshold_mm uncertain: the contact time rises with h_v over the samples" \
+    "[ $rc -eq 0 ] && awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) { if (\$i == \"model.gap_threshold_mm\") h = i; if (\$i == \"sabot_contact_time_s\") c = i } next } { if (hmax == \"\" || \$h > hmax) { hmax = \$h; cmax = \$c } if (hmin == \"\" || \$h < hmin) { hmin = \$h; cmin = \$c } } END { exit !(h && c && cmax > cmin) }' $T/uq-hv/samples.csv"
+
 finish
