@@ -346,9 +346,10 @@ int sb_cli_coeffs(int argc, char **argv)
         free(s);
     }
     if (status == 0 && !json)
-        printf("reference: S_ref = pi R_b^2, L_ref = petal length, moment about the CG, nose-up "
-               "positive; seated, zero incidence; h_v: viscous limit of the gap (below it the gap "
-               "is blocked)\n");
+        printf(
+            "reference: S_ref = pi R_b^2, L_ref = petal length, moment about the CG, nose-up "
+            "positive; seated, zero incidence; h_v: viscous limit of the gap (its pressure fades "
+            "in from 0.5 h_v to 1.5 h_v)\n");
     json_decref(arr);
     return status;
 }
