@@ -41,10 +41,11 @@ int sb_plot_format_parse(const char *s);
  * trajectory.csv and summary.json written by `sabot run` (summary keys used: design, mode, and
  * separation_distance_m, separation_reached, separation_clearance_m for the separation markers).
  * Writes into out_dir (created if needed): cg_displacement (z - z0 against downrange, mm),
- * pitch (deg), heel_clearance (mm, zero line, contact intervals clearance < 0 shaded),
- * axial_velocity (vx, m/s) and regime (flow regime of the gap against downrange). One curve
- * per run; legend "DESIGN, about CG|about heel|contact". Titles name the rotation mode
- * (rotation about the heel for mode heel runs: the paper's Fig. 19 approximation). */
+ * pitch (deg), heel_clearance (mm, zero line, contact intervals shaded: clearance < 0 or a
+ * contact force), axial_velocity (vx, m/s) and regime (flow regime of the gap against
+ * downrange). One curve per run; legend "DESIGN, about CG|about heel|contact". Titles name the
+ * rotation mode (rotation about the heel for mode heel runs: the unilateral pivot, the paper's
+ * Fig. 19). */
 int sb_plot_trajectory(const char *const *run_dirs, size_t nruns, const char *out_dir, int formats,
                        char *err, size_t errlen);
 

@@ -52,7 +52,7 @@ void faces_wind_at(const sb_aero_ctx *c, const sb_pose *s, double st, double ct,
                    double zb, wind *w);
 /* A revolved straight face whose local incidence across the sector is sin(delta(phi)) = a +
  * b cos(phi) (a = -n_xi w_xi, b = -n_r w_r): the exposed law's gauge pressure integrated over
- * phi in [-zeta, zeta], *A0 = int p_g dphi and *A1 = int p_g cos(phi) dphi (3-point
+ * phi in [-zeta, zeta], *A0 = int p_g dphi and *A1 = int p_g cos(phi) dphi (4-point
  * Gauss-Legendre on the windward and leeward parts, split at the zero of sin delta). */
 void faces_exposed_azimuthal(const sb_aero_ctx *c, double M, double a, double b, double *A0,
                              double *A1);

@@ -191,10 +191,14 @@ double faces_exposed_pressure(const sb_aero_ctx *c, double M, double sin_delta)
     return exposed_law_pressure(c, &e, sin_delta);
 }
 
-/* AZ_N-point Gauss-Legendre on [0, 1]. */
-#define AZ_N 3
-static const double AZ_X[AZ_N] = {0.1127016653792583, 0.5, 0.8872983346207417};
-static const double AZ_W[AZ_N] = {5.0 / 18.0, 8.0 / 18.0, 5.0 / 18.0};
+/* AZ_N-point Gauss-Legendre on [0, 1]. 4 points: over a turn at rest the loads stay within 1.6 %
+ * (F_x), 2.3 % (F_z) and 2.1 % (M_y) of the largest of a fine panel integral at every pose; 3
+ * points cost 4 % less per trajectory and double those errors (tests/test_closed_surface.c). */
+#define AZ_N 4
+static const double AZ_X[AZ_N] = {0.0694318442029737, 0.3300094782075719, 0.6699905217924281,
+                                  0.9305681557970263};
+static const double AZ_W[AZ_N] = {0.1739274225687269, 0.3260725774312731, 0.3260725774312731,
+                                  0.1739274225687269};
 
 /* The gauge pressure's two moments in azimuth over [phi1, phi2] (AZ_N-point Gauss-Legendre). */
 static void azimuth_piece(const sb_aero_ctx *c, exposed_law *e, double a, double b, double phi1,
