@@ -192,8 +192,9 @@ static double rel_err(double a, double ref, double floor)
     return fabs(a - ref) / fmax(fabs(ref), floor);
 }
 
-/* CVODE against RK4: halves the RK4 step from BENCH_RK4_FIRST_STEP until contact time and
- * separation distance agree with CVODE's to BENCH_RK4_REL_TOL (or the halvings run out). */
+/* CVODE against RK4: halves the RK4 step from BENCH_RK4_FIRST_STEP until contact time (mode
+ * heel: pinned time) and separation distance agree with CVODE's to BENCH_RK4_REL_TOL (or the
+ * halvings run out). */
 static json_t *cvode_vs_rk4(const sb_design *base, const sb_result *cv, double cv_wall, int repeats,
                             double budget, char *err, size_t errlen)
 {
@@ -213,7 +214,11 @@ static json_t *cvode_vs_rk4(const sb_design *base, const sb_result *cv, double c
         if (run_once(&d, &r, &w, &rhs, NULL, err, errlen) != SB_OK) continue;
         wall = w;
         h_ok = h;
-        e_ct = rel_err(r.contact_time, cv->contact_time, CONTACT_TIME_FLOOR_S);
+        /* mode heel: the pinned time (the grazing re-contact after the pivot's release is the
+         * integrators' noise, below 1 us: docs/model.md s2) */
+        e_ct = d.run.mode == SB_MODE_HEEL
+                   ? rel_err(r.pinned_time, cv->pinned_time, CONTACT_TIME_FLOOR_S)
+                   : rel_err(r.contact_time, cv->contact_time, CONTACT_TIME_FLOOR_S);
         e_sd = r.separation_reached == cv->separation_reached
                    ? (cv->separation_reached ? rel_err(r.separation_distance,
                                                        cv->separation_distance, SEPARATION_FLOOR_M)
