@@ -72,27 +72,77 @@ if(SABOT_MPI AND MPI_C_FOUND)
   list(APPEND SABOT_LIB_SOURCES ${SABOT_MPI_SOURCES})
 endif()
 
+# The version a program can ask for (include/sabot/version.h, generated; sb_version()).
+configure_file(cmake/version.h.in ${CMAKE_BINARY_DIR}/include/sabot/version.h @ONLY)
 set(SABOT_PUBLIC_INCLUDE $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/include>
+                         $<BUILD_INTERFACE:${CMAKE_BINARY_DIR}/include>
                          $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-add_library(sabot_kernel STATIC ${SABOT_KERNEL_SOURCES})
-target_include_directories(sabot_kernel PUBLIC ${SABOT_PUBLIC_INCLUDE}
-                           PRIVATE ${CMAKE_SOURCE_DIR}/src)
-target_link_libraries(sabot_kernel
-  PUBLIC SUNDIALS::cvode SUNDIALS::nvecserial SUNDIALS::sunlinsoldense SUNDIALS::sunmatrixdense m
-  PRIVATE PkgConfig::YAML)
 
-add_library(sabot STATIC ${SABOT_LIB_SOURCES})
-target_include_directories(sabot PUBLIC ${SABOT_PUBLIC_INCLUDE} PRIVATE ${CMAKE_SOURCE_DIR}/src)
-target_link_libraries(sabot PUBLIC sabot_kernel Threads::Threads
-                      PRIVATE NLopt::nlopt PkgConfig::JANSSON PkgConfig::YAML PkgConfig::GSL)
+# Each layer is compiled once, position-independent and with hidden visibility, into an object
+# library; the static library and (SABOT_SHARED) the shared one are made of the same objects.
+# Only the functions include/sabot/ declares with SB_API (export.h) leave a shared library
+# (scripts/check-symbols.sh checks it). The shared libraries' soname carries the version:
+# libsabot_kernel.so.MAJOR.MINOR while the major version is 0 (a minor release may break the
+# ABI then), libsabot_kernel.so.MAJOR from 1.0 on.
+option(SABOT_SHARED "Build shared libraries beside the static ones" ON)
+set(CMAKE_C_VISIBILITY_PRESET hidden)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(PROJECT_VERSION_MAJOR EQUAL 0)
+  set(SABOT_SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})
+else()
+  set(SABOT_SOVERSION ${PROJECT_VERSION_MAJOR})
+endif()
+# sabot_layer(NAME SOURCES <files> PUBLIC <libs> PRIVATE <libs>): NAME (static), NAME_shared
+# (SABOT_SHARED; file name libNAME.so), from the objects of NAME_objects.
+function(sabot_layer name)
+  cmake_parse_arguments(L "" "" "SOURCES;PUBLIC;PRIVATE;SHARED_PUBLIC" ${ARGN})
+  add_library(${name}_objects OBJECT ${L_SOURCES})
+  target_include_directories(${name}_objects PUBLIC ${SABOT_PUBLIC_INCLUDE}
+                             PRIVATE ${CMAKE_SOURCE_DIR}/src)
+  target_link_libraries(${name}_objects PUBLIC ${L_PUBLIC} PRIVATE ${L_PRIVATE})
+  add_library(${name} STATIC $<TARGET_OBJECTS:${name}_objects>)
+  target_include_directories(${name} PUBLIC ${SABOT_PUBLIC_INCLUDE})
+  target_link_libraries(${name} PUBLIC ${L_PUBLIC} PRIVATE ${L_PRIVATE})
+  if(SABOT_SHARED)
+    add_library(${name}_shared SHARED $<TARGET_OBJECTS:${name}_objects>)
+    set_target_properties(${name}_shared PROPERTIES OUTPUT_NAME ${name}
+                          VERSION ${PROJECT_VERSION} SOVERSION ${SABOT_SOVERSION})
+    target_include_directories(${name}_shared PUBLIC ${SABOT_PUBLIC_INCLUDE})
+    target_link_libraries(${name}_shared PUBLIC ${L_SHARED_PUBLIC} PRIVATE ${L_PRIVATE})
+  endif()
+endfunction()
+
+set(SABOT_KERNEL_DEPS SUNDIALS::cvode SUNDIALS::nvecserial SUNDIALS::sunlinsoldense
+                      SUNDIALS::sunmatrixdense m)
+sabot_layer(sabot_kernel SOURCES ${SABOT_KERNEL_SOURCES} PUBLIC ${SABOT_KERNEL_DEPS}
+            SHARED_PUBLIC ${SABOT_KERNEL_DEPS} PRIVATE PkgConfig::YAML)
+
+set(SABOT_LIB_PUBLIC Threads::Threads)
 if(SABOT_MPI AND MPI_C_FOUND)
-  target_compile_definitions(sabot PUBLIC SABOT_HAVE_MPI=1)
-  target_link_libraries(sabot PUBLIC MPI::MPI_C)
+  list(APPEND SABOT_LIB_PUBLIC MPI::MPI_C)
+endif()
+set(SABOT_LIB_SHARED_PUBLIC ${SABOT_LIB_PUBLIC})
+if(SABOT_SHARED)
+  list(APPEND SABOT_LIB_SHARED_PUBLIC sabot_kernel_shared)
+endif()
+sabot_layer(sabot SOURCES ${SABOT_LIB_SOURCES} PUBLIC sabot_kernel ${SABOT_LIB_PUBLIC}
+            SHARED_PUBLIC ${SABOT_LIB_SHARED_PUBLIC}
+            PRIVATE NLopt::nlopt PkgConfig::JANSSON PkgConfig::YAML PkgConfig::GSL)
+if(SABOT_MPI AND MPI_C_FOUND)
+  foreach(t sabot_objects sabot)
+    target_compile_definitions(${t} PUBLIC SABOT_HAVE_MPI=1)
+  endforeach()
+  if(SABOT_SHARED)
+    target_compile_definitions(sabot_shared PUBLIC SABOT_HAVE_MPI=1)
+  endif()
 endif()
 
-add_library(sabot_plot STATIC ${SABOT_PLOT_SOURCES})
-target_include_directories(sabot_plot PUBLIC ${SABOT_PUBLIC_INCLUDE} PRIVATE ${CMAKE_SOURCE_DIR}/src)
-target_link_libraries(sabot_plot PUBLIC sabot PRIVATE PkgConfig::PLPLOT PkgConfig::JANSSON)
+set(SABOT_PLOT_SHARED_PUBLIC)
+if(SABOT_SHARED)
+  set(SABOT_PLOT_SHARED_PUBLIC sabot_shared)
+endif()
+sabot_layer(sabot_plot SOURCES ${SABOT_PLOT_SOURCES} PUBLIC sabot
+            SHARED_PUBLIC ${SABOT_PLOT_SHARED_PUBLIC} PRIVATE PkgConfig::PLPLOT PkgConfig::JANSSON)
 
 file(GLOB SABOT_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/app/*.c)
 add_executable(sabot_cli ${SABOT_APP_SOURCES})
@@ -103,8 +153,16 @@ target_link_libraries(sabot_cli PRIVATE sabot_plot sabot sabot_kernel PkgConfig:
 
 # ---- install: headers, libraries, the program, a CMake package and pkg-config files ----
 install(DIRECTORY include/sabot DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-install(TARGETS sabot_kernel sabot sabot_plot EXPORT sabotTargets
-        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(FILES ${CMAKE_BINARY_DIR}/include/sabot/version.h
+        DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/sabot)
+set(SABOT_INSTALL_LIBS sabot_kernel sabot sabot_plot)
+if(SABOT_SHARED)
+  list(APPEND SABOT_INSTALL_LIBS sabot_kernel_shared sabot_shared sabot_plot_shared)
+endif()
+install(TARGETS ${SABOT_INSTALL_LIBS} EXPORT sabotTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(TARGETS sabot_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(EXPORT sabotTargets NAMESPACE sabot:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/sabot)
 include(CMakePackageConfigHelpers)

@@ -16,6 +16,8 @@ int main(int argc, char **argv)
         fprintf(stderr, "usage: run_design DESIGN.yaml\n");
         return 2;
     }
+    /* the library's own version (a shared library may be newer than these headers) */
+    printf("library_version %s\n", sb_version());
     char err[1024];
     sb_design d;
     if (sb_design_load(argv[1], &d, err, sizeof err) != SB_OK) {

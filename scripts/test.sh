@@ -12,19 +12,30 @@ bash scripts/check-format.sh
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DSABOT_WERROR=ON
 cmake --build build -j"$jobs"
 bash scripts/check-tidy.sh build
+bash scripts/check-symbols.sh build
+# the public headers compile as C++ (extern "C", C++23 for <stdatomic.h>)
+printf '#include "sabot/sabot.h"\nint main() { return sb_version_number() > 0 ? 0 : 1; }\n' |
+  g++ -std=c++23 -Wall -Wextra -Werror -fsyntax-only -Iinclude -Ibuild/include -x c++ -
 (cd build && ctest --output-on-failure -j"$jobs")
 
-# the installed library, used as a C caller would: examples/ against a scratch prefix
+# the installed library, used as a C caller would: examples/ against a scratch prefix, with the
+# static libraries and with the shared ones (CMake package), and through pkg-config
 prefix=$(mktemp -d)
-trap 'rm -rf "$prefix" build-examples' EXIT
+trap 'rm -rf "$prefix" build-examples build-examples-shared' EXIT
 cmake --install build --prefix "$prefix" >/dev/null
 cmake -S examples -B build-examples -DCMAKE_PREFIX_PATH="$prefix" >/dev/null
 cmake --build build-examples -j"$jobs"
 build-examples/run_design designs/conventional.yaml | grep -q '^contact_time_s'
+cmake -S examples -B build-examples-shared -DCMAKE_PREFIX_PATH="$prefix" \
+  -DSABOT_EXAMPLES_SHARED=ON >/dev/null
+cmake --build build-examples-shared -j"$jobs"
+ldd build-examples-shared/run_design | grep -q "$prefix/lib/libsabot_kernel.so"
+build-examples-shared/run_design designs/hvp016.yaml | grep -q '^contact_time_s'
 cc -std=c11 -Wall -Wextra -Werror examples/run_design.c -o build-examples/run_design_pc \
-  $(PKG_CONFIG_PATH="$prefix/lib/pkgconfig" pkg-config --cflags --libs --static sabot-kernel)
+  $(PKG_CONFIG_PATH="$prefix/lib/pkgconfig" pkg-config --cflags --libs sabot-kernel) \
+  -Wl,-rpath,"$prefix/lib"
 build-examples/run_design_pc designs/lift.yaml | grep -q '^separation_distance_m'
-echo "examples: run_design built against the installed tree (CMake package and pkg-config) and ran"
+echo "examples: run_design built against the installed tree (CMake package, static and shared; pkg-config) and ran"
 
 if [ "${SABOT_SKIP_SANITIZE:-0}" != "1" ]; then
   cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Debug -DSABOT_WERROR=ON -DSABOT_SANITIZE=ON

@@ -7,6 +7,11 @@
 
 #include "design.h"
 #include "geometry.h"
+#include "export.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
 
 /* Flow pattern in the gap under the petal (the windward face). */
 typedef enum {
@@ -27,7 +32,7 @@ typedef enum {
     SB_REGIME_COUNT
 } sb_regime;
 
-const char *sb_regime_name(sb_regime r);
+SB_API const char *sb_regime_name(sb_regime r);
 
 /* Mode flags, frozen between events. (Neither the number of regular reflections nor detachment
  * is one: the Mach stem moves continuously with the pose, and a detached laterally vented gap is
@@ -104,27 +109,28 @@ typedef struct sb_aero_ctx {
  * Re_L = rho_inf V L / mu_inf, L the petal length and mu_inf from Sutherland's law at T_inf
  * (mu = 1.716e-5 (T/273.15)^1.5 (273.15 + 110.4)/(T + 110.4) Pa s). 0.835 mm for the reference
  * petal (L = 45 mm) at Mach 3, sea level. */
-double sb_gap_threshold(const sb_design *d);
+SB_API double sb_gap_threshold(const sb_design *d);
 
-int sb_aero_ctx_init(sb_aero_ctx *c, const sb_design *d, const sb_petal *p, char *err,
-                     size_t errlen);
+SB_API int sb_aero_ctx_init(sb_aero_ctx *c, const sb_design *d, const sb_petal *p, char *err,
+                            size_t errlen);
 
 /* Loads at a pose with the given mode flags. Returns SB_OK or SB_ERR_SOLVER (non-finite). */
-int sb_aero_loads(const sb_aero_ctx *c, const sb_pose *s, const sb_aero_mode *m, sb_loads *out);
+SB_API int sb_aero_loads(const sb_aero_ctx *c, const sb_pose *s, const sb_aero_mode *m,
+                         sb_loads *out);
 /* The _sc forms of sb_aero_loads, sb_aero_classify and sb_aero_events take the sine and cosine
  * of the pose's pitch (st = sin theta, ct = cos theta) from a caller that has them already
  * (the trajectory kernel evaluates several functions of one pose): the same results bit for
  * bit, without the trigonometric calls. */
-int sb_aero_loads_sc(const sb_aero_ctx *c, const sb_pose *s, double st, double ct,
-                     const sb_aero_mode *m, sb_loads *out);
+SB_API int sb_aero_loads_sc(const sb_aero_ctx *c, const sb_pose *s, double st, double ct,
+                            const sb_aero_mode *m, sb_loads *out);
 
 /* Gap heights of the pose: the inner face's front end and the heel, and a contact point's
  * radial clearance above the projectile surface. */
-double sb_point_clearance(const sb_petal *p, const sb_pose *s, double xi, double r);
+SB_API double sb_point_clearance(const sb_petal *p, const sb_pose *s, double xi, double r);
 /* The same clearance with the pitch's sine and cosine given (st = sin theta, ct = cos theta), for
  * a caller that needs many points of one pose: the same value bit for bit. */
-double sb_point_clearance_sc(const sb_petal *p, const sb_pose *s, double st, double ct, double xi,
-                             double r);
+SB_API double sb_point_clearance_sc(const sb_petal *p, const sb_pose *s, double st, double ct,
+                                    double xi, double r);
 
 /* The windward pressure distribution along the inner face, exposed for tests and reports.
  * s is the distance from the face's front end (0 <= s <= Lw). */
@@ -168,8 +174,8 @@ typedef struct sb_gap_in {
  * first irregular one (m_{n+1} < 0) stands at x_n + s (x_{n+1} - x_n), s = m_n / (m_n - m_{n+1}),
  * with the blended normal-shock pressure (1 - s) pN_n + s pN_{n+1} behind it: continuous through
  * a change of reflection count. Returns SB_OK. */
-int sb_gap_solve(const sb_gap_in *in, sb_gap_flow *g);
-double sb_gap_pressure_at(const sb_gap_flow *g, double gamma, double s);
+SB_API int sb_gap_solve(const sb_gap_in *in, sb_gap_flow *g);
+SB_API double sb_gap_pressure_at(const sb_gap_flow *g, double gamma, double s);
 /* The moments of the pressure relative to p_ref over the piece s1 <= s <= s2 of the face:
  * *G0 = int (p - p_ref) ds, *G1 = int (p - p_ref) s ds (p_ref = p_inf: the gauge moments the
  * loads need). Cells in closed form; the continuous distributions (detached, unstarted,
@@ -177,17 +183,17 @@ double sb_gap_pressure_at(const sb_gap_flow *g, double gamma, double s);
  * Gauss-Legendre in 1/M, to < 1e-7 relative (detached) for area ratios h_in/h_e from 1.01 to
  * 100 (tests/test_aero.c); an area-Mach inversion only at an end that is neither the inlet of
  * the quasi-1-D flow nor a sonic exit. */
-void sb_gap_pressure_moments(const sb_gap_flow *g, double gamma, double p_ref, double s1, double s2,
-                             double *G0, double *G1);
+SB_API void sb_gap_pressure_moments(const sb_gap_flow *g, double gamma, double p_ref, double s1,
+                                    double s2, double *G0, double *G1);
 /* Regular reflections possible in a train at inlet Mach M1 and deflection alpha (capped). */
-int sb_train_regular_count(double M1, double alpha, double gamma, int cap);
+SB_API int sb_train_regular_count(double M1, double alpha, double gamma, int cap);
 
 /* The mode flags that hold at a pose (used at the start and after each event). prev may be
  * NULL; it carries the hysteresis of the sealed gap's started flag. */
-void sb_aero_classify(const sb_aero_ctx *c, const sb_pose *s, const sb_aero_mode *prev,
-                      sb_aero_mode *out);
-void sb_aero_classify_sc(const sb_aero_ctx *c, const sb_pose *s, double st, double ct,
-                         const sb_aero_mode *prev, sb_aero_mode *out);
+SB_API void sb_aero_classify(const sb_aero_ctx *c, const sb_pose *s, const sb_aero_mode *prev,
+                             sb_aero_mode *out);
+SB_API void sb_aero_classify_sc(const sb_aero_ctx *c, const sb_pose *s, double st, double ct,
+                                const sb_aero_mode *prev, sb_aero_mode *out);
 
 /* Event functions of the flow (continuous in the state for fixed mode flags), scaled by the
  * petal length where they are lengths. Unused ones are held at 1. Only the switches that are
@@ -203,8 +209,13 @@ enum {
                             below 0) */
     SB_AERO_NEVENTS
 };
-void sb_aero_events(const sb_aero_ctx *c, const sb_pose *s, const sb_aero_mode *m, double *g);
-void sb_aero_events_sc(const sb_aero_ctx *c, const sb_pose *s, double st, double ct,
-                       const sb_aero_mode *m, double *g);
+SB_API void sb_aero_events(const sb_aero_ctx *c, const sb_pose *s, const sb_aero_mode *m,
+                           double *g);
+SB_API void sb_aero_events_sc(const sb_aero_ctx *c, const sb_pose *s, double st, double ct,
+                              const sb_aero_mode *m, double *g);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

@@ -29,6 +29,11 @@
 #include <stdio.h>
 
 #include "objective.h"
+#include "export.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
 
 typedef enum {
     SB_STUDY_OPTIMIZE = 0,
@@ -36,24 +41,24 @@ typedef enum {
     SB_STUDY_PARETO = 2,
     SB_STUDY_UNCERTAINTY = 3 /* an uncertainty file's study (docs/robust.md) */
 } sb_study_kind;
-const char *sb_study_kind_name(sb_study_kind k); /* "optimize", ..., "uncertainty" */
+SB_API const char *sb_study_kind_name(sb_study_kind k); /* "optimize", ..., "uncertainty" */
 
 typedef struct sb_campaign sb_campaign;
 
 /* Parses a campaign file and every objective file it names (paths relative to the campaign
  * file's folder). Errors: one line "FILE:LINE:COL: error: FIELD: ..." and SB_ERR_INPUT. */
-int sb_campaign_load(const char *path, sb_campaign **c, char *err, size_t errlen);
+SB_API int sb_campaign_load(const char *path, sb_campaign **c, char *err, size_t errlen);
 /* A one-study campaign over an objective file: an optimisation, or a Pareto front of
  * pareto_points bounds (<= 0: the objective's pareto.points). */
-int sb_campaign_single(const char *objective_path, sb_study_kind kind, int pareto_points,
-                       sb_campaign **c, char *err, size_t errlen);
-void sb_campaign_free(sb_campaign *c);
-const char *sb_campaign_name(const sb_campaign *c);
+SB_API int sb_campaign_single(const char *objective_path, sb_study_kind kind, int pareto_points,
+                              sb_campaign **c, char *err, size_t errlen);
+SB_API void sb_campaign_free(sb_campaign *c);
+SB_API const char *sb_campaign_name(const sb_campaign *c);
 /* Overrides the evaluation budget (maxeval per start, per Pareto phase) of every study; for a
  * quick look at an objective file. n >= 1. */
-void sb_campaign_set_maxeval(sb_campaign *c, int n);
+SB_API void sb_campaign_set_maxeval(sb_campaign *c, int n);
 /* Replaces the trajectory kernel of every study (tests). */
-void sb_campaign_set_runner(sb_campaign *c, sb_metric_runner fn, void *user_data);
+SB_API void sb_campaign_set_runner(sb_campaign *c, sb_metric_runner fn, void *user_data);
 
 typedef struct sb_campaign_opts {
     int jobs;               /* threads, >= 1 */
@@ -65,18 +70,18 @@ typedef struct sb_campaign_opts {
     FILE *log;              /* progress lines; NULL = quiet */
 } sb_campaign_opts;
 /* jobs 1, journal on, everything else off. */
-void sb_campaign_opts_default(sb_campaign_opts *o);
+SB_API void sb_campaign_opts_default(sb_campaign_opts *o);
 
 /* Runs every study and writes the outputs into dir. Returns SB_OK when every study finished,
  * SB_ERR_INTERRUPTED when the stop flag ended the run (what was done is written, marked
  * interrupted), SB_ERR_INPUT for a folder with results (without force or resume) or a journal
  * that does not belong to this campaign, SB_ERR_IO, or SB_ERR_SOLVER when a study failed (the
  * other studies' results are written). */
-int sb_campaign_run(sb_campaign *c, const char *dir, const sb_campaign_opts *o, char *err,
-                    size_t errlen);
+SB_API int sb_campaign_run(sb_campaign *c, const char *dir, const sb_campaign_opts *o, char *err,
+                           size_t errlen);
 
-size_t sb_campaign_nstudies(const sb_campaign *c);
-const char *sb_campaign_study_name(const sb_campaign *c, size_t i);
+SB_API size_t sb_campaign_nstudies(const sb_campaign *c);
+SB_API const char *sb_campaign_study_name(const sb_campaign *c, size_t i);
 
 /* The result of study i after sb_campaign_run: what its summary.json and its campaign.csv row
  * report. Strings and arrays are borrowed from the campaign (valid until the next run or
@@ -137,10 +142,14 @@ typedef struct sb_study_result {
 
 /* NULL when study i has no result (i out of range, before a run, or when the run stopped
  * before writing the study's outputs). */
-const sb_study_result *sb_campaign_study_result(const sb_campaign *c, size_t i);
+SB_API const sb_study_result *sb_campaign_study_result(const sb_campaign *c, size_t i);
 
 /* 1 when dir holds results of a previous run (summary.json, history.csv, campaign.csv,
  * pareto.csv or journal.jsonl). */
-int sb_dir_has_results(const char *dir);
+SB_API int sb_dir_has_results(const char *dir);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

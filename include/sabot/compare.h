@@ -11,6 +11,11 @@
 #include <stdio.h>
 #include "design.h"
 #include "kernel.h"
+#include "export.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
 
 typedef enum { SB_COMPARE_MD = 0, SB_COMPARE_CSV = 1, SB_COMPARE_JSON = 2 } sb_compare_format;
 
@@ -44,13 +49,17 @@ typedef struct sb_compare_row {
 /* Loads and runs one design (its own run settings) and fills row. Returns SB_OK, or
  * SB_ERR_INPUT for a design file that does not load (err says why); a kernel failure is
  * recorded in the row (row->ok = 0) and returns SB_OK. */
-int sb_compare_design(const char *path, double at_downrange, sb_compare_row *row, char *err,
-                      size_t errlen);
+SB_API int sb_compare_design(const char *path, double at_downrange, sb_compare_row *row, char *err,
+                             size_t errlen);
 
 /* Writes the table of n rows: a column per variable of any row (empty where the design has no
  * such section: no cavity, no ring, no petal mass set). Markdown: units in the header, columns
  * aligned, notes on the coefficient references and on values marked by a footnote sign. CSV:
  * numbers or empty cells in numeric columns, a separation_reached flag. */
-int sb_compare_write(const sb_compare_row *rows, size_t n, sb_compare_format fmt, FILE *f);
+SB_API int sb_compare_write(const sb_compare_row *rows, size_t n, sb_compare_format fmt, FILE *f);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

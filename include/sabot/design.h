@@ -9,6 +9,11 @@
 
 #include <stdio.h>
 #include "status.h"
+#include "export.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
 
 typedef enum { SB_LE_BLUNT = 0, SB_LE_RING = 1 } sb_leading_edge;
 typedef enum { SB_CHAMFER_OUTER = 0, SB_CHAMFER_INNER = 1 } sb_chamfer_side;
@@ -135,18 +140,18 @@ typedef struct sb_design {
  * Defaults of fields that are off: cavity start 21.5 mm, length 12 mm, amplitude 0, pressurised
  * (the lift-hole placement, so setting geometry.cavity.amplitude_mm alone gives a valid cavity);
  * explicit mass properties 0; petal_mass 0 (unset). chamfer_height defaults to R_b - r_s. */
-void sb_design_defaults(sb_design *d);
+SB_API void sb_design_defaults(sb_design *d);
 
 /* Parses and validates a design file. On failure returns SB_ERR_INPUT with
  * "FILE:LINE:COL: error: FIELD: what is wrong (allowed: ...)" in err, and d is unspecified
  * (a file that cannot be opened: "FILE: error: cannot open: <strerror>", also SB_ERR_INPUT).
  * The optional "description" key is checked to be a string and not stored. d->source is set
  * to the path. */
-int sb_design_load(const char *path, sb_design *d, char *err, size_t errlen);
+SB_API int sb_design_load(const char *path, sb_design *d, char *err, size_t errlen);
 /* Same, from a string already in memory (name is used in messages in place of the path, and
  * stored in d->source). */
-int sb_design_load_string(const char *text, const char *name, sb_design *d, char *err,
-                          size_t errlen);
+SB_API int sb_design_load_string(const char *text, const char *name, sb_design *d, char *err,
+                                 size_t errlen);
 
 /* Physical validation of a design (also run by load): every key in its range (lengths > 0,
  * Mach > 1, ...), the geometric margins of geometry.h (sb_petal_margins: r_p < r_s < R_b, the
@@ -158,7 +163,7 @@ int sb_design_load_string(const char *text, const char *name, sb_design *d, char
  * reported at its key, after the last key it depends on. The cavity and explicit-mass fields
  * are checked only when has_cavity / has_explicit are set; the ring's chamfer only when
  * leading_edge is ring; petal_mass only when it is not 0. */
-int sb_design_validate(const sb_design *d, char *err, size_t errlen);
+SB_API int sb_design_validate(const sb_design *d, char *err, size_t errlen);
 
 /* Writes d as a design file that sb_design_load() reads back to the same values: each number is
  * the shortest text that reads back to the same double (at most %.17g), in file units. Values
@@ -166,7 +171,7 @@ int sb_design_validate(const sb_design *d, char *err, size_t errlen);
  * bit; an SI value stored directly in code that no file value scales to exactly comes back to
  * within an ulp. The cavity and explicit-mass sections are written only when they are on,
  * petal_mass only when set. Returns SB_OK or SB_ERR_IO. */
-int sb_design_write(const sb_design *d, FILE *f, char *err, size_t errlen);
+SB_API int sb_design_write(const sb_design *d, FILE *f, char *err, size_t errlen);
 
 /* Numeric parameters by key path, in the file's units (mm, deg, kg ...):
  * "geometry.scoop.position_mm", "geometry.cavity.amplitude_mm", "mass.petal_mass_kg",
@@ -174,30 +179,36 @@ int sb_design_write(const sb_design *d, FILE *f, char *err, size_t errlen);
  * only that the key exists, the value is finite (and an integer for model.max_reflection_cells
  * and run.max_steps), not the physics (see sb_design_validate); setting a key of
  * geometry.cavity or mass.explicit turns that section on (has_cavity / has_explicit = 1). */
-int sb_design_get_number(const sb_design *d, const char *key, double *value);
-int sb_design_set_number(sb_design *d, const char *key, double value, char *err, size_t errlen);
+SB_API int sb_design_get_number(const sb_design *d, const char *key, double *value);
+SB_API int sb_design_set_number(sb_design *d, const char *key, double value, char *err,
+                                size_t errlen);
 /* The one table of ranges, for values that do not come from a file (command-line overrides):
  * SB_OK when value (file units) lies in key's range, else SB_ERR_INPUT with "VALUE out of range
  * (allowed: RANGE)" in err. */
-int sb_design_check_range(const char *key, double value, char *err, size_t errlen);
+SB_API int sb_design_check_range(const char *key, double value, char *err, size_t errlen);
 /* 1 when key is an integer parameter (model.max_reflection_cells, run.max_steps). */
-int sb_design_key_is_integer(const char *key);
+SB_API int sb_design_key_is_integer(const char *key);
 /* NULL-terminated list of every numeric key path (for messages and suggestions). */
-const char *const *sb_design_number_keys(void);
+SB_API const char *const *sb_design_number_keys(void);
 /* Every key path of a design file: numbers, booleans, enums (run.mode, model.gap_venting ...)
  * and the name. */
-const char *const *sb_design_keys(void);
+SB_API const char *const *sb_design_keys(void);
 /* Any key from the text a design file holds for it: a number (or `auto` where the key takes
  * it), true / false / yes / no, an enum word ("contact"), the name. SB_ERR_INPUT with what is
  * allowed (the nearest word for an enum); like set_number, no physics check, and a key of a
  * flagged section turns it on. */
-int sb_design_set_text(sb_design *d, const char *key, const char *text, char *err, size_t errlen);
+SB_API int sb_design_set_text(sb_design *d, const char *key, const char *text, char *err,
+                              size_t errlen);
 /* The text of a key's value, as sb_design_set_text takes it (numbers exact, shortest form). */
-int sb_design_get_text(const sb_design *d, const char *key, char *buf, size_t len);
+SB_API int sb_design_get_text(const sb_design *d, const char *key, char *buf, size_t len);
 
-const char *sb_mode_name(sb_mode m);
-const char *sb_integrator_name(sb_integrator i);
-int sb_mode_parse(const char *s, sb_mode *m);
-int sb_integrator_parse(const char *s, sb_integrator *i);
+SB_API const char *sb_mode_name(sb_mode m);
+SB_API const char *sb_integrator_name(sb_integrator i);
+SB_API int sb_mode_parse(const char *s, sb_mode *m);
+SB_API int sb_integrator_parse(const char *s, sb_integrator *i);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

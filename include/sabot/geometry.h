@@ -12,6 +12,11 @@
 #define SB_GEOMETRY_H
 
 #include "design.h"
+#include "export.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
 
 typedef enum {
     SB_FACE_CHAMBER = 0,  /* carries the chamber (stagnation) pressure while it faces the wind */
@@ -119,12 +124,12 @@ typedef struct sb_margins {
 /* Computes every geometric margin of d. Arithmetic only (no section is built), defined for
  * any field values (a NaN field gives NaN margins, not met). Returns the number of margins
  * not met. */
-int sb_petal_margins(const sb_design *d, sb_margins *ms);
+SB_API int sb_petal_margins(const sb_design *d, sb_margins *ms);
 /* What is wrong with margin id of d, for a message after "FIELD: " (the field is ms->m[id].key):
  * "the cavity is deeper than the wall: 9 mm >= bore_radius_mm - projectile_radius_mm = 8.5
  * (allowed: [0, 8.5))". Values in the file's units. */
-void sb_margin_message(const sb_design *d, const sb_margins *ms, sb_margin_id id, char *buf,
-                       size_t len);
+SB_API void sb_margin_message(const sb_design *d, const sb_margins *ms, sb_margin_id id, char *buf,
+                              size_t len);
 
 /* Builds the section from the design, checks it is a valid polygon and computes the mass
  * properties (exact polygon integration over the sector; the cavity integrated by composite
@@ -137,7 +142,7 @@ void sb_margin_message(const sb_design *d, const sb_margins *ms, sb_margin_id id
  * over the density; mp.density is then the density that gives mp.mass with this volume.
  * Zero-length edges are dropped (xi_ls = 0: no ring underside; a full-height outer chamfer:
  * no front face). p needs no freeing; the face labels are string literals. */
-int sb_petal_build(const sb_design *d, sb_petal *p, char *err, size_t errlen);
+SB_API int sb_petal_build(const sb_design *d, sb_petal *p, char *err, size_t errlen);
 
 /* Mass properties of the section alone at a given density (for tests and reports): the
  * outline p->vxi/vr (clockwise, p->nverts), plus the web rectangle [web_xi1, web_xi2] x
@@ -145,10 +150,15 @@ int sb_petal_build(const sb_design *d, sb_petal *p, char *err, size_t errlen);
  * empty), less the cavity when p->has_cavity; sector half-angle p->zeta. No petal_mass or
  * explicit override. SB_OK, or SB_ERR_INPUT for density <= 0 or a volume <= 0 (for instance a
  * counter-clockwise outline). */
-int sb_section_massprops(const sb_petal *p, double density, double web_fraction, double web_xi1,
-                         double web_xi2, double web_r1, double web_r2, sb_massprops *mp);
+SB_API int sb_section_massprops(const sb_petal *p, double density, double web_fraction,
+                                double web_xi1, double web_xi2, double web_r1, double web_r2,
+                                sb_massprops *mp);
 
 /* Cavity depth d(xi) (0 outside the cavity). */
-double sb_cavity_depth(const sb_petal *p, double xi);
+SB_API double sb_cavity_depth(const sb_petal *p, double xi);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

@@ -10,6 +10,11 @@
 #include "design.h"
 #include "geometry.h"
 #include "aero.h"
+#include "export.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
 
 /* One output sample of a trajectory (SI; theta in rad, q in rad/s). */
 typedef struct sb_sample {
@@ -96,13 +101,13 @@ typedef struct sb_result {
  * end). res is filled and owns the samples; free with sb_result_free(). On failure
  * (SB_ERR_SOLVER with the reason, SB_ERR_INPUT for an invalid design) res holds what was
  * computed up to the failure and must still be freed. */
-int sb_run(const sb_design *d, sb_result *res, char *err, size_t errlen);
+SB_API int sb_run(const sb_design *d, sb_result *res, char *err, size_t errlen);
 /* The same run for its metrics alone, as an optimiser needs them: the samples keep the state,
  * the clearances and the contact forces but not the aerodynamic loads (Fx, Fz, My are 0 and the
  * regime is "off"), which saves one load evaluation per output sample. Every metric of
  * sb_result_metric() is bit-identical to sb_run()'s. */
-int sb_run_metrics(const sb_design *d, sb_result *res, char *err, size_t errlen);
-void sb_result_free(sb_result *res);
+SB_API int sb_run_metrics(const sb_design *d, sb_result *res, char *err, size_t errlen);
+SB_API void sb_result_free(sb_result *res);
 
 /* What may stop a run from outside its design (the design bounds it by run.max_steps and the
  * wall-time budget run.max_wall_s). Both runs poll it every few right-hand sides. */
@@ -116,7 +121,8 @@ typedef struct sb_run_opts {
 /* sb_run (or sb_run_metrics) with the options; o may be NULL. A run past run.max_wall_s fails
  * with SB_ERR_SOLVER ("wall-time budget (run.max_wall_s = 60 s) spent at t = ..."); one the
  * stop flag ends with SB_ERR_INTERRUPTED. Either way res holds what was computed up to then. */
-int sb_run_with(const sb_design *d, const sb_run_opts *o, sb_result *res, char *err, size_t errlen);
+SB_API int sb_run_with(const sb_design *d, const sb_run_opts *o, sb_result *res, char *err,
+                       size_t errlen);
 
 /* Metric by name, in SI (angles in deg where the name says deg):
  * contact_time_s, contact_distance_m, separation_distance_m, separation_time_s,
@@ -126,19 +132,19 @@ int sb_run_with(const sb_design *d, const sb_run_opts *o, sb_result *res, char *
  * Iyy_kg_m2, x_cg_m (xi_cg), r_cg_m. *reached is 0 for separation_* when separation was not reached
  * (value then unspecified), and for the re-approach metrics when no separation. Returns
  * SB_ERR_INPUT for an unknown name. */
-int sb_result_metric(const sb_result *res, const char *name, double *value, int *reached);
-const char *const *sb_metric_names(void);
+SB_API int sb_result_metric(const sb_result *res, const char *name, double *value, int *reached);
+SB_API const char *const *sb_metric_names(void);
 /* 1 for a metric that may be "not reached" (separation_*, min_clearance_after_separation_m,
  * reapproach_distance_m: they exist only once the petal separated), 0 otherwise; name may
  * carry a case suffix (METRIC@CASE). */
-int sb_metric_reachable(const char *name);
+SB_API int sb_metric_reachable(const char *name);
 /* approaching_at_end: the lowest point below this multiple of the separation clearance */
 #define SB_APPROACH_MULTIPLE 3.0
 /* The kinetic energy of a sample in F (translational + rotational), with the mass and I_yy. */
-double sb_sample_kinetic_energy(const sb_result *res, const sb_sample *s);
+SB_API double sb_sample_kinetic_energy(const sb_result *res, const sb_sample *s);
 
 /* Interpolated state at a downrange distance (clamped to the run): z, theta, vx. */
-int sb_result_at_downrange(const sb_result *res, double downrange, sb_sample *out);
+SB_API int sb_result_at_downrange(const sb_result *res, double downrange, sb_sample *out);
 
 /* Writing the summary and the time history: output.h. */
 
@@ -152,6 +158,10 @@ typedef struct sb_coeffs {
     double xi_ref, r_ref; /* reference point (the CG), section coordinates, m */
     double h_v;           /* m, viscous limit of the gap the design uses (stated) */
 } sb_coeffs;
-int sb_compute_coeffs(const sb_design *d, sb_coeffs *c, char *err, size_t errlen);
+SB_API int sb_compute_coeffs(const sb_design *d, sb_coeffs *c, char *err, size_t errlen);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

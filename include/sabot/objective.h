@@ -28,12 +28,17 @@
 #include <stddef.h>
 #include "design.h"
 #include "status.h"
+#include "export.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
 
 /* ---- one evaluation record (shared with the optimizer) ---- */
 
 typedef enum { SB_EVAL_OK = 0, SB_EVAL_INFEASIBLE = 1, SB_EVAL_FAILURE = 2 } sb_eval_status;
 /* "ok", "infeasible", "kernel-failure" */
-const char *sb_eval_status_name(sb_eval_status s);
+SB_API const char *sb_eval_status_name(sb_eval_status s);
 
 #define SB_REASON_MAX 512
 
@@ -70,52 +75,53 @@ typedef struct sb_objective sb_objective;
 /* Parses and validates an objective file and loads its base design (path relative to the
  * file's folder). Every error is one line "FILE:LINE:COL: error: FIELD: what is wrong
  * (allowed: ...)" and returns SB_ERR_INPUT. The caller frees with sb_objective_free(). */
-int sb_objective_load(const char *path, sb_objective **obj, char *err, size_t errlen);
+SB_API int sb_objective_load(const char *path, sb_objective **obj, char *err, size_t errlen);
 /* Same from memory: name stands for the path in messages, dir is the folder that relative
  * paths start from. */
-int sb_objective_load_string(const char *text, const char *name, const char *dir,
-                             sb_objective **obj, char *err, size_t errlen);
-void sb_objective_free(sb_objective *obj);
+SB_API int sb_objective_load_string(const char *text, const char *name, const char *dir,
+                                    sb_objective **obj, char *err, size_t errlen);
+SB_API void sb_objective_free(sb_objective *obj);
 
 /* Replaces the free variables (used by parameter studies, which sweep their own keys).
  * keys are design number keys; initial values are the base design's. */
-int sb_objective_set_variables(sb_objective *obj, size_t n, const char *const *keys,
-                               const double *lower, const double *upper, char *err, size_t errlen);
+SB_API int sb_objective_set_variables(sb_objective *obj, size_t n, const char *const *keys,
+                                      const double *lower, const double *upper, char *err,
+                                      size_t errlen);
 
-const char *sb_objective_name(const sb_objective *obj);
-const char *sb_objective_path(const sb_objective *obj);
-const char *sb_objective_base_path(const sb_objective *obj); /* the base design file */
-const sb_design *sb_objective_base(const sb_objective *obj); /* base + fixed settings */
+SB_API const char *sb_objective_name(const sb_objective *obj);
+SB_API const char *sb_objective_path(const sb_objective *obj);
+SB_API const char *sb_objective_base_path(const sb_objective *obj); /* the base design file */
+SB_API const sb_design *sb_objective_base(const sb_objective *obj); /* base + fixed settings */
 
-size_t sb_objective_nvars(const sb_objective *obj);
-const char *sb_objective_var_key(const sb_objective *obj, size_t i);
-void sb_objective_var_bounds(const sb_objective *obj, size_t i, double *lower, double *upper,
-                             double *initial);
+SB_API size_t sb_objective_nvars(const sb_objective *obj);
+SB_API const char *sb_objective_var_key(const sb_objective *obj, size_t i);
+SB_API void sb_objective_var_bounds(const sb_objective *obj, size_t i, double *lower, double *upper,
+                                    double *initial);
 /* The base design's values of the variables (the baseline point). */
-void sb_objective_base_x(const sb_objective *obj, double *x);
+SB_API void sb_objective_base_x(const sb_objective *obj, double *x);
 
 /* The cases each point is evaluated in (the file's evaluate section: run modes, flight
  * conditions; one, named "design", when the file has none) and their names. */
-size_t sb_objective_ncases(const sb_objective *obj);
-const char *sb_objective_case_name(const sb_objective *obj, size_t c);
+SB_API size_t sb_objective_ncases(const sb_objective *obj);
+SB_API const char *sb_objective_case_name(const sb_objective *obj, size_t c);
 
 /* Metrics recorded for every evaluation: all of sb_metric_names(), under their names with one
  * case, else as METRIC@CASE for each case in turn. */
-size_t sb_objective_nmetrics(const sb_objective *obj);
-const char *sb_objective_metric_name(const sb_objective *obj, size_t i);
+SB_API size_t sb_objective_nmetrics(const sb_objective *obj);
+SB_API const char *sb_objective_metric_name(const sb_objective *obj, size_t i);
 /* Index of a metric in the list above, -1 if absent. */
-int sb_objective_metric_index(const sb_objective *obj, const char *name);
+SB_API int sb_objective_metric_index(const sb_objective *obj, const char *name);
 
 /* The objective's terms (a subset of the metrics). */
-size_t sb_objective_nterms(const sb_objective *obj);
+SB_API size_t sb_objective_nterms(const sb_objective *obj);
 /* metric index, weight, scale, whether a not-reached value is stated and the value */
-void sb_objective_term(const sb_objective *obj, size_t i, int *metric, double *weight,
-                       double *scale, int *has_not_reached, double *not_reached);
+SB_API void sb_objective_term(const sb_objective *obj, size_t i, int *metric, double *weight,
+                              double *scale, int *has_not_reached, double *not_reached);
 /* Term by metric name: 0 when the objective does not list the metric. */
-int sb_objective_term_for(const sb_objective *obj, const char *metric, double *scale,
-                          int *has_not_reached, double *not_reached);
-double sb_objective_penalty_infeasible(const sb_objective *obj);
-double sb_objective_penalty_failure(const sb_objective *obj);
+SB_API int sb_objective_term_for(const sb_objective *obj, const char *metric, double *scale,
+                                 int *has_not_reached, double *not_reached);
+SB_API double sb_objective_penalty_infeasible(const sb_objective *obj);
+SB_API double sb_objective_penalty_failure(const sb_objective *obj);
 
 /* Constraint margins: names carry their units ("petal_mass_max_kg", "cavity_wall_mm"), the
  * scale is what the optimizer divides them by (mass: the bound; geometry: the base design's
@@ -123,12 +129,12 @@ double sb_objective_penalty_failure(const sb_objective *obj);
  * their names there: cavity_wall_mm, cavity_front_mm, cavity_rear_mm (with a cavity),
  * inner_face_mm, scoop_position_mm, scoop_radius_mm, front_face_mm, chamfer_length_mm (ring);
  * cavity_wall_mm less the file's min_wall_mm. */
-size_t sb_objective_ncons(const sb_objective *obj);
-const char *sb_objective_con_name(const sb_objective *obj, size_t i);
-double sb_objective_con_scale(const sb_objective *obj, size_t i);
+SB_API size_t sb_objective_ncons(const sb_objective *obj);
+SB_API const char *sb_objective_con_name(const sb_objective *obj, size_t i);
+SB_API double sb_objective_con_scale(const sb_objective *obj, size_t i);
 /* "mass", "geometric" or "response" (a bound of response_constraints). */
-const char *sb_objective_con_kind(const sb_objective *obj, size_t i);
-double sb_objective_con_tol(const sb_objective *obj); /* feasibility tolerance (scaled) */
+SB_API const char *sb_objective_con_kind(const sb_objective *obj, size_t i);
+SB_API double sb_objective_con_tol(const sb_objective *obj); /* feasibility tolerance (scaled) */
 
 /* The strategy of an optimisation (method.strategy):
  *   sample-polish  a global stage, sample_points points in the bounds (the initial point and a
@@ -157,36 +163,36 @@ typedef struct sb_method {
     int starts;        /* >= 1 */
     int pareto_points; /* epsilon-constraint bounds for `sabot pareto` (default 5) */
 } sb_method;
-const sb_method *sb_objective_method(const sb_objective *obj);
-sb_method *sb_objective_method_mut(sb_objective *obj);
+SB_API const sb_method *sb_objective_method(const sb_objective *obj);
+SB_API sb_method *sb_objective_method_mut(sb_objective *obj);
 
 /* The design at x (base + fixed settings + x). */
-int sb_objective_design_at(const sb_objective *obj, const double *x, sb_design *d, char *err,
-                           size_t errlen);
+SB_API int sb_objective_design_at(const sb_objective *obj, const double *x, sb_design *d, char *err,
+                                  size_t errlen);
 
 /* Geometric and mass margins of a design (ncons values, NAN where not computable) and the
  * per-petal mass (the built section's; the stated one, or NAN, when it cannot be built).
  * Returns 1 when the design's geometry is feasible: every margin of sb_petal_margins met (the
  * design can be built) and the cavity's wall at least min_wall_mm thick. */
-int sb_objective_margins(const sb_objective *obj, const sb_design *d, double *margins,
-                         double *petal_mass);
+SB_API int sb_objective_margins(const sb_objective *obj, const sb_design *d, double *margins,
+                                double *petal_mass);
 
 /* Evaluates ev->x (sb_eval_fn signature; user_data is the const sb_objective *). */
-int sb_objective_evaluate(sb_eval *ev, void *user_data);
+SB_API int sb_objective_evaluate(sb_eval *ev, void *user_data);
 
 /* The file's weighted objective from a record's metrics (not-reached metrics count as their
  * term's if_not_reached value). SB_ERR_SOLVER with the reason when a term's metric is not
  * reached and no value is stated, or not finite. */
-int sb_objective_value(const sb_objective *obj, const double *metrics, const int *reached,
-                       double *f, char *why, size_t whylen);
+SB_API int sb_objective_value(const sb_objective *obj, const double *metrics, const int *reached,
+                              double *f, char *why, size_t whylen);
 /* One metric's value as the objective counts it (the stated if_not_reached value when not
  * reached). SB_ERR_INPUT when it has no value. */
-int sb_objective_metric_value(const sb_objective *obj, const char *metric, const double *metrics,
-                              const int *reached, double *v);
+SB_API int sb_objective_metric_value(const sb_objective *obj, const char *metric,
+                                     const double *metrics, const int *reached, double *v);
 /* Fails with a located message when the objective lacks a term for one of metrics
  * (NULL-terminated); why says what needs it ("a Pareto front"). */
-int sb_objective_require_terms(const sb_objective *obj, const char *const *metrics, const char *why,
-                               char *err, size_t errlen);
+SB_API int sb_objective_require_terms(const sb_objective *obj, const char *const *metrics,
+                                      const char *why, char *err, size_t errlen);
 
 /* What runs the trajectory: fills values[i] / reached[i] for the n metric names, or returns a
  * negative status with the reason in err (recorded as a kernel failure). The default runner
@@ -195,19 +201,23 @@ int sb_objective_require_terms(const sb_objective *obj, const char *const *metri
 typedef int (*sb_metric_runner)(const sb_design *d, const char *const *names, size_t n,
                                 double *values, int *reached, char *err, size_t errlen,
                                 void *user_data);
-void sb_objective_set_runner(sb_objective *obj, sb_metric_runner fn, void *user_data);
+SB_API void sb_objective_set_runner(sb_objective *obj, sb_metric_runner fn, void *user_data);
 /* The stop flag the default runner's kernel polls (NULL: none). A run it stops is no result:
  * sb_objective_evaluate then returns SB_ERR_INTERRUPTED and fills nothing of the record. */
-void sb_objective_set_stop(sb_objective *obj, const atomic_int *stop);
+SB_API void sb_objective_set_stop(sb_objective *obj, const atomic_int *stop);
 /* The default runner (user_data unused). */
-int sb_objective_default_runner(const sb_design *d, const char *const *names, size_t n,
-                                double *values, int *reached, char *err, size_t errlen,
-                                void *user_data);
+SB_API int sb_objective_default_runner(const sb_design *d, const char *const *names, size_t n,
+                                       double *values, int *reached, char *err, size_t errlen,
+                                       void *user_data);
 
 /* The text of every file the objective was built from (for campaign fingerprints). */
-const char *sb_objective_text(const sb_objective *obj);
-const char *sb_objective_base_text(const sb_objective *obj);
+SB_API const char *sb_objective_text(const sb_objective *obj);
+SB_API const char *sb_objective_base_text(const sb_objective *obj);
 /* The text of the uncertainty file of the objective's robust term (NULL: no robust term). */
-const char *sb_objective_robust_text(const sb_objective *obj);
+SB_API const char *sb_objective_robust_text(const sb_objective *obj);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

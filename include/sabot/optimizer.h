@@ -27,6 +27,11 @@
 #include <stdatomic.h>
 #include <stddef.h>
 #include "objective.h"
+#include "export.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
 
 /* ---- NLopt algorithms by name ----
  * Everything the project knows about NLopt's algorithms is here (answered by nlopt_algos.c;
@@ -44,124 +49,130 @@ typedef struct sb_algo {
 } sb_algo;
 /* Looks name up; on failure returns SB_ERR_INPUT with "unknown NLopt algorithm 'X', did you
  * mean 'Y'? (allowed: ...)" or the reason it cannot be used (gradients), without location. */
-int sb_algo_lookup(const char *name, sb_algo *a, char *msg, size_t msglen);
+SB_API int sb_algo_lookup(const char *name, sb_algo *a, char *msg, size_t msglen);
 /* Looks up the local optimizer `local` of algorithm a (named name) into l and checks the pair:
  * only AUGLAG and MLSL take one, it must not need one itself, MLSL's must be local. */
-int sb_algo_local(const char *name, const sb_algo *a, const char *local, sb_algo *l, char *msg,
-                  size_t msglen);
+SB_API int sb_algo_local(const char *name, const sb_algo *a, const char *local, sb_algo *l,
+                         char *msg, size_t msglen);
 /* Checks algorithm + local + stopping criteria together (message without location; *field
  * receives the field the message is about: "algorithm", "local_algorithm", "maxeval"). */
-int sb_algo_check(const char *name, const char *local, int maxeval, double maxtime, double xtol_rel,
-                  double ftol_rel, const char **field, char *msg, size_t msglen);
+SB_API int sb_algo_check(const char *name, const char *local, int maxeval, double maxtime,
+                         double xtol_rel, double ftol_rel, const char **field, char *msg,
+                         size_t msglen);
 #define SB_DEFAULT_LOCAL "LN_SBPLX"
 
 typedef struct sb_optimizer sb_optimizer;
 
 /* A problem of nvars variables (>= 1), recording nmetrics metrics, with ncons constraint
  * margins. NULL when out of memory. */
-sb_optimizer *sb_optimizer_create(size_t nvars, size_t nmetrics, size_t ncons);
-void sb_optimizer_free(sb_optimizer *o);
+SB_API sb_optimizer *sb_optimizer_create(size_t nvars, size_t nmetrics, size_t ncons);
+SB_API void sb_optimizer_free(sb_optimizer *o);
 
 /* Variable i: its name (copied), bounds lower < upper and initial value within them. */
-int sb_optimizer_set_variable(sb_optimizer *o, size_t i, const char *name, double lower,
-                              double upper, double initial, char *err, size_t errlen);
-void sb_optimizer_set_metric_name(sb_optimizer *o, size_t i, const char *name);
+SB_API int sb_optimizer_set_variable(sb_optimizer *o, size_t i, const char *name, double lower,
+                                     double upper, double initial, char *err, size_t errlen);
+SB_API void sb_optimizer_set_metric_name(sb_optimizer *o, size_t i, const char *name);
 /* Constraint i: its name and scale (> 0). */
-int sb_optimizer_set_constraint(sb_optimizer *o, size_t i, const char *name, double scale,
-                                char *err, size_t errlen);
+SB_API int sb_optimizer_set_constraint(sb_optimizer *o, size_t i, const char *name, double scale,
+                                       char *err, size_t errlen);
 /* Feasibility tolerance on the scaled margins (default 1e-6). */
-void sb_optimizer_set_constraint_tol(sb_optimizer *o, double tol);
+SB_API void sb_optimizer_set_constraint_tol(sb_optimizer *o, double tol);
 /* NLopt algorithm by name, and the local one for AUGLAG / MLSL (NULL or "" = LN_SBPLX).
  * SB_ERR_INPUT with the nearest name for an unknown one. */
-int sb_optimizer_set_algorithm(sb_optimizer *o, const char *name, const char *local_name, char *err,
-                               size_t errlen);
+SB_API int sb_optimizer_set_algorithm(sb_optimizer *o, const char *name, const char *local_name,
+                                      char *err, size_t errlen);
 /* A refining session after each start's main one: the local algorithm name (NULL or "": none)
  * from the start's best record, with a first step of 2 % of each range and maxeval
  * evaluations (its records join the start's; the start's result becomes the refining
  * session's). The answer of a bound-only algorithm that ran inside AUGLAG lies near, not on,
  * its active constraints: LN_COBYLA, which takes them itself, puts it on them. */
-int sb_optimizer_set_refine(sb_optimizer *o, const char *name, int maxeval, char *err,
-                            size_t errlen);
-const char *sb_optimizer_refine_desc(const sb_optimizer *o); /* NULL: no refining session */
+SB_API int sb_optimizer_set_refine(sb_optimizer *o, const char *name, int maxeval, char *err,
+                                   size_t errlen);
+SB_API const char *sb_optimizer_refine_desc(const sb_optimizer *o); /* NULL: no refining session */
 /* Stopping criteria per start (0 = unset). Global algorithms need maxeval or maxtime. */
-void sb_optimizer_set_stopping(sb_optimizer *o, int maxeval, double maxtime, double xtol_rel,
-                               double ftol_rel);
-void sb_optimizer_set_initial_step(sb_optimizer *o, double step); /* scaled; 0 = NLopt's */
-void sb_optimizer_set_seed(sb_optimizer *o, unsigned long seed);
-int sb_optimizer_set_starts(sb_optimizer *o, int starts, char *err, size_t errlen);
+SB_API void sb_optimizer_set_stopping(sb_optimizer *o, int maxeval, double maxtime, double xtol_rel,
+                                      double ftol_rel);
+SB_API void sb_optimizer_set_initial_step(sb_optimizer *o, double step); /* scaled; 0 = NLopt's */
+SB_API void sb_optimizer_set_seed(sb_optimizer *o, unsigned long seed);
+SB_API int sb_optimizer_set_starts(sb_optimizer *o, int starts, char *err, size_t errlen);
 /* Replaces the initial point of start 0 (values in the variables' units, within bounds). */
-int sb_optimizer_set_initial(sb_optimizer *o, const double *x, char *err, size_t errlen);
+SB_API int sb_optimizer_set_initial(sb_optimizer *o, const double *x, char *err, size_t errlen);
 /* Start k begins at x (within bounds) instead of its rule (start 0: the initial point, k >= 1:
  * a seeded random point): the local polishes of a global sample. After set_starts. */
-int sb_optimizer_set_start_point(sb_optimizer *o, int k, const double *x, char *err, size_t errlen);
-void sb_optimizer_set_eval(sb_optimizer *o, sb_eval_fn fn, void *user_data);
+SB_API int sb_optimizer_set_start_point(sb_optimizer *o, int k, const double *x, char *err,
+                                        size_t errlen);
+SB_API void sb_optimizer_set_eval(sb_optimizer *o, sb_eval_fn fn, void *user_data);
 /* When *flag becomes non-zero the run stops at the next evaluation request. */
-void sb_optimizer_set_stop_flag(sb_optimizer *o, const atomic_int *flag);
+SB_API void sb_optimizer_set_stop_flag(sb_optimizer *o, const atomic_int *flag);
 /* Task number given to the evaluations of start k: task_base + stride k (default 0 and 1).
  * Pareto phases use it to keep their evaluations apart in one journal. */
-void sb_optimizer_set_task_base(sb_optimizer *o, int task_base, int stride);
+SB_API void sb_optimizer_set_task_base(sb_optimizer *o, int task_base, int stride);
 
 /* Checks the configuration (algorithm set, stopping criteria, callback). */
-int sb_optimizer_check(const sb_optimizer *o, char *err, size_t errlen);
+SB_API int sb_optimizer_check(const sb_optimizer *o, char *err, size_t errlen);
 
 /* Runs start k (0 <= k < starts). Distinct starts may run at once in different threads.
  * Returns SB_OK (whatever NLopt's result, which sb_optimizer_start_result gives),
  * SB_ERR_INTERRUPTED when the stop flag ended it, or the callback's error. */
-int sb_optimizer_run_start(sb_optimizer *o, int k, char *err, size_t errlen);
+SB_API int sb_optimizer_run_start(sb_optimizer *o, int k, char *err, size_t errlen);
 /* Picks the best record over all starts run so far and, when reevaluate is set and there is
  * one, evaluates it again as task SB_TASK_FINAL (index 0). */
-int sb_optimizer_finish(sb_optimizer *o, int reevaluate, char *err, size_t errlen);
+SB_API int sb_optimizer_finish(sb_optimizer *o, int reevaluate, char *err, size_t errlen);
 /* Every start in turn, then sb_optimizer_finish(o, 1): the whole optimisation. */
-int sb_optimizer_run(sb_optimizer *o, char *err, size_t errlen);
+SB_API int sb_optimizer_run(sb_optimizer *o, char *err, size_t errlen);
 
 /* Evaluates one point through the callback into the caller's ev (arrays sized by the
  * optimizer: use sb_optimizer_eval_alloc). */
-int sb_optimizer_eval_point(const sb_optimizer *o, int task, int index, const double *x,
-                            sb_eval *ev, char *err, size_t errlen);
+SB_API int sb_optimizer_eval_point(const sb_optimizer *o, int task, int index, const double *x,
+                                   sb_eval *ev, char *err, size_t errlen);
 /* Allocates ev's arrays (one block, released by sb_eval_release) for this problem. */
-int sb_optimizer_eval_alloc(const sb_optimizer *o, sb_eval *ev);
-void sb_eval_release(sb_eval *ev);
+SB_API int sb_optimizer_eval_alloc(const sb_optimizer *o, sb_eval *ev);
+SB_API void sb_eval_release(sb_eval *ev);
 
 /* ---- results ---- */
-size_t sb_optimizer_nvars(const sb_optimizer *o);
-size_t sb_optimizer_nmetrics(const sb_optimizer *o);
-size_t sb_optimizer_ncons(const sb_optimizer *o);
-const char *sb_optimizer_var_name(const sb_optimizer *o, size_t i);
-void sb_optimizer_var_bounds(const sb_optimizer *o, size_t i, double *lower, double *upper);
-const char *sb_optimizer_metric_name(const sb_optimizer *o, size_t i);
-const char *sb_optimizer_con_name(const sb_optimizer *o, size_t i);
-int sb_optimizer_starts(const sb_optimizer *o);
-unsigned long sb_optimizer_seed(const sb_optimizer *o);
+SB_API size_t sb_optimizer_nvars(const sb_optimizer *o);
+SB_API size_t sb_optimizer_nmetrics(const sb_optimizer *o);
+SB_API size_t sb_optimizer_ncons(const sb_optimizer *o);
+SB_API const char *sb_optimizer_var_name(const sb_optimizer *o, size_t i);
+SB_API void sb_optimizer_var_bounds(const sb_optimizer *o, size_t i, double *lower, double *upper);
+SB_API const char *sb_optimizer_metric_name(const sb_optimizer *o, size_t i);
+SB_API const char *sb_optimizer_con_name(const sb_optimizer *o, size_t i);
+SB_API int sb_optimizer_starts(const sb_optimizer *o);
+SB_API unsigned long sb_optimizer_seed(const sb_optimizer *o);
 /* "LN_COBYLA", or "AUGLAG(LN_BOBYQA)" with the reason it was wrapped in note (may be ""). */
-const char *sb_optimizer_algorithm_desc(const sb_optimizer *o);
-const char *sb_optimizer_algorithm_note(const sb_optimizer *o);
-int sb_optimizer_wrapped(const sb_optimizer *o); /* 1 when wrapped in AUGLAG automatically */
+SB_API const char *sb_optimizer_algorithm_desc(const sb_optimizer *o);
+SB_API const char *sb_optimizer_algorithm_note(const sb_optimizer *o);
+SB_API int sb_optimizer_wrapped(const sb_optimizer *o); /* 1 when wrapped in AUGLAG automatically */
 
 /* Records of start k, in evaluation order (index = position). */
-size_t sb_optimizer_nrecords(const sb_optimizer *o, int k);
-const sb_eval *sb_optimizer_record(const sb_optimizer *o, int k, size_t i);
+SB_API size_t sb_optimizer_nrecords(const sb_optimizer *o, int k);
+SB_API const sb_eval *sb_optimizer_record(const sb_optimizer *o, int k, size_t i);
 /* NLopt's result of start k (nlopt_result value; 0 when the start has not run): of its last
  * session; sb_optimizer_start_main_result: of the main one when a refining one followed
  * (else 0). */
-int sb_optimizer_start_result(const sb_optimizer *o, int k);
-int sb_optimizer_start_main_result(const sb_optimizer *o, int k);
+SB_API int sb_optimizer_start_result(const sb_optimizer *o, int k);
+SB_API int sb_optimizer_start_main_result(const sb_optimizer *o, int k);
 /* NLopt's name of a start result ("XTOL_REACHED", ...), NULL for 0 (not run). */
-const char *sb_optimizer_result_name(int result);
-int sb_optimizer_interrupted(const sb_optimizer *o);
+SB_API const char *sb_optimizer_result_name(int result);
+SB_API int sb_optimizer_interrupted(const sb_optimizer *o);
 
 /* After sb_optimizer_finish: the best record (NULL when nothing was evaluated), the start it
  * came from, whether it is feasible, and its largest scaled constraint violation. */
-const sb_eval *sb_optimizer_best(const sb_optimizer *o, int *start, int *feasible,
-                                 double *max_violation);
+SB_API const sb_eval *sb_optimizer_best(const sb_optimizer *o, int *start, int *feasible,
+                                        double *max_violation);
 /* The re-evaluation of the best point (NULL when not done). */
-const sb_eval *sb_optimizer_final(const sb_optimizer *o);
+SB_API const sb_eval *sb_optimizer_final(const sb_optimizer *o);
 /* Totals over every start: evaluations, kernel failures, infeasible points. */
-void sb_optimizer_counts(const sb_optimizer *o, size_t *evaluations, size_t *failures,
-                         size_t *infeasible);
+SB_API void sb_optimizer_counts(const sb_optimizer *o, size_t *evaluations, size_t *failures,
+                                size_t *infeasible);
 
 /* Largest scaled violation of a record's margins (0 when all satisfied; NAN margins are
  * skipped) and whether it is feasible (status ok and violation <= tol). */
-double sb_optimizer_violation(const sb_optimizer *o, const sb_eval *ev);
-int sb_optimizer_feasible(const sb_optimizer *o, const sb_eval *ev);
+SB_API double sb_optimizer_violation(const sb_optimizer *o, const sb_eval *ev);
+SB_API int sb_optimizer_feasible(const sb_optimizer *o, const sb_eval *ev);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

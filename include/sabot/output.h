@@ -6,14 +6,19 @@
 #include <stdio.h>
 
 #include "kernel.h"
+#include "export.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
 
 /* The run summary as JSON text (the keys of summary.json: design, mode, mass_kg, contact_time_s,
  * separation_distance_m (null when not reached), ...); compact, or indented with pretty != 0.
  * Returns a malloc'd string the caller frees, or NULL when out of memory. */
-char *sb_result_summary_text(const sb_design *d, const sb_result *res, int pretty);
+SB_API char *sb_result_summary_text(const sb_design *d, const sb_result *res, int pretty);
 
 /* trajectory.csv: header row and one row per sample. SB_OK or SB_ERR_IO. */
-int sb_result_write_csv(const sb_result *res, FILE *f);
+SB_API int sb_result_write_csv(const sb_result *res, FILE *f);
 
 /* Writes dir/trajectory.csv and dir/summary.json (dir created if needed) as one set that
  * replaces the folder's earlier outputs all at once (see docs/reliability.md: the folder is
@@ -21,13 +26,17 @@ int sb_result_write_csv(const sb_result *res, FILE *f);
  * (SB_ERR_INPUT): a dir with results of an earlier run unless force != 0, a dir with files
  * sabot did not write unless force != 0 (they are then left alone), and a dir in use by another
  * sabot process. SB_OK, or an error with the path in err. */
-int sb_run_write_outputs(const sb_design *d, const sb_result *res, const char *dir, int force,
-                         char *err, size_t errlen);
+SB_API int sb_run_write_outputs(const sb_design *d, const sb_result *res, const char *dir,
+                                int force, char *err, size_t errlen);
 /* The names sb_run_write_outputs writes (NULL-terminated). */
 extern const char *const sb_run_output_names[];
 /* The two files into an existing folder dir as they are, without the checks and the lock of
  * sb_run_write_outputs (each written atomically on its own). */
-int sb_run_write_files(const sb_design *d, const sb_result *res, const char *dir, char *err,
-                       size_t errlen);
+SB_API int sb_run_write_files(const sb_design *d, const sb_result *res, const char *dir, char *err,
+                              size_t errlen);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

@@ -30,12 +30,17 @@
 #include <stddef.h>
 #include "design.h"
 #include "status.h"
+#include "export.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
 
 /* Output formats, as a bit set. */
 enum { SB_PLOT_SVG = 1, SB_PLOT_PNG = 2, SB_PLOT_BOTH = 3 };
 
 /* Parses "svg", "png" or "both" into a bit set; -1 for anything else. */
-int sb_plot_format_parse(const char *s);
+SB_API int sb_plot_format_parse(const char *s);
 
 /* Trajectory figures of one or more runs (paper Figs. 16, 18, 19). Each run_dirs[i] holds
  * trajectory.csv and summary.json written by `sabot run` (summary keys used: design, mode, and
@@ -46,26 +51,29 @@ int sb_plot_format_parse(const char *s);
  * downrange). One curve per run; legend "DESIGN, about CG|about heel|contact". Titles name the
  * rotation mode (rotation about the heel for mode heel runs: the unilateral pivot, the paper's
  * Fig. 19). */
-int sb_plot_trajectory(const char *const *run_dirs, size_t nruns, const char *out_dir, int formats,
-                       char *err, size_t errlen);
+SB_API int sb_plot_trajectory(const char *const *run_dirs, size_t nruns, const char *out_dir,
+                              int formats, char *err, size_t errlen);
 
 /* The petal's meridian section of design d drawn to scale on the projectile: out_dir/design.
  * Builds the section with sb_petal_build(); faces coloured by kind, cavity drawn as
  * r = r_p + d(xi), CG and heel marked, projectile surface at r_p and bore at R_b. */
-int sb_plot_design(const sb_design *d, const char *out_dir, int formats, char *err, size_t errlen);
+SB_API int sb_plot_design(const sb_design *d, const char *out_dir, int formats, char *err,
+                          size_t errlen);
 
 /* Optimisation history of dir (history.csv, summary.json written by `sabot optimize`):
  * out_dir/convergence (objective per evaluation and best-so-far over status "ok" rows;
  * minimisation) and out_dir/variables (one panel per variable). The variables are the keys of
  * summary.json's "best" object (or of best.variables when that is an object) that are
  * numeric design keys (sb_design_number_keys) and columns of history.csv. */
-int sb_plot_optimize(const char *dir, const char *out_dir, int formats, char *err, size_t errlen);
+SB_API int sb_plot_optimize(const char *dir, const char *out_dir, int formats, char *err,
+                            size_t errlen);
 
 /* Pareto front of dir (pareto.csv: contact_time_s, separation_distance_m, ...): out_dir/pareto,
  * points sorted by contact time and joined; rows whose separation was not reached (empty,
  * null, nan) are left out and counted in the legend. When dir/baselines.csv exists (columns
  * design, contact_time_s, separation_distance_m) its designs are marked and labelled. */
-int sb_plot_pareto(const char *dir, const char *out_dir, int formats, char *err, size_t errlen);
+SB_API int sb_plot_pareto(const char *dir, const char *out_dir, int formats, char *err,
+                          size_t errlen);
 
 /* ---- Figure machinery shared by plot*.c (internal to the plotting module) ----
  * A figure set collects the temporaries of every figure a command renders; a figure is drawn by
@@ -106,29 +114,29 @@ typedef struct sb_fig {
 
 typedef void (*sb_fig_draw_fn)(sb_fig *fig, void *ctx);
 
-void sb_figset_init(sb_figset *s, const char *out_dir, int formats);
+SB_API void sb_figset_init(sb_figset *s, const char *out_dir, int formats);
 /* Renders out_dir/name.{svg,png} (the set's formats) to temporaries by calling draw once per
  * format. Fails with SB_ERR_IO when a temporary cannot be written. */
-int sb_figset_render(sb_figset *s, const char *name, int width, int height, sb_fig_draw_fn draw,
-                     void *ctx, char *err, size_t errlen);
+SB_API int sb_figset_render(sb_figset *s, const char *name, int width, int height,
+                            sb_fig_draw_fn draw, void *ctx, char *err, size_t errlen);
 /* Renames every temporary into place. On failure the remaining temporaries are removed. */
-int sb_figset_commit(sb_figset *s, char *err, size_t errlen);
+SB_API int sb_figset_commit(sb_figset *s, char *err, size_t errlen);
 /* Removes every temporary. */
-void sb_figset_abort(sb_figset *s);
+SB_API void sb_figset_abort(sb_figset *s);
 
 /* PLplot text: copies src to dst doubling PLplot's escape character '#'. */
-void sb_plot_escape(char *dst, size_t n, const char *src);
+SB_API void sb_plot_escape(char *dst, size_t n, const char *src);
 /* pllab() with plain (unescaped) text, recorded in the figure's metadata. */
-void sb_fig_label(sb_fig *f, const char *xlabel, const char *ylabel, const char *title);
+SB_API void sb_fig_label(sb_fig *f, const char *xlabel, const char *ylabel, const char *title);
 /* Records text shown in the figure (legend entry, annotation) in its metadata. */
-void sb_fig_note(sb_fig *f, const char *text);
+SB_API void sb_fig_note(sb_fig *f, const char *text);
 /* Character height relative to the figures' base size (plschr). */
-void sb_fig_char(double rel);
+SB_API void sb_fig_char(double rel);
 /* Axes: light grey grid, black box with ticks and numeric labels (y labels horizontal). */
-void sb_fig_axes(void);
+SB_API void sb_fig_axes(void);
 /* Lower and upper bounds of a window padded by frac of the span (or a sensible span when the
  * data are constant). lo/hi in, padded values out. */
-void sb_plot_pad(double *lo, double *hi, double frac);
+SB_API void sb_plot_pad(double *lo, double *hi, double frac);
 
 typedef struct sb_legend {
     int n;
@@ -142,34 +150,38 @@ typedef struct sb_legend {
     int box_colour[SB_LEGEND_MAX];
 } sb_legend;
 
-void sb_legend_init(sb_legend *lg);
+SB_API void sb_legend_init(sb_legend *lg);
 /* Entries: a line, a symbol (UTF-8 glyph), a line with a symbol, a filled colour box. Text is
  * plain (escaped when drawn). Entries beyond SB_LEGEND_MAX are dropped. */
-void sb_legend_line(sb_legend *lg, const char *text, int colour, int style, double width);
-void sb_legend_symbol(sb_legend *lg, const char *text, int colour, const char *symbol,
-                      double scale);
-void sb_legend_box(sb_legend *lg, const char *text, int colour);
-void sb_legend_line_symbol(sb_legend *lg, const char *text, int colour, int style, double width,
-                           const char *symbol, double scale);
+SB_API void sb_legend_line(sb_legend *lg, const char *text, int colour, int style, double width);
+SB_API void sb_legend_symbol(sb_legend *lg, const char *text, int colour, const char *symbol,
+                             double scale);
+SB_API void sb_legend_box(sb_legend *lg, const char *text, int colour);
+SB_API void sb_legend_line_symbol(sb_legend *lg, const char *text, int colour, int style,
+                                  double width, const char *symbol, double scale);
 /* An entry of text alone (a note such as "3 rows not shown: ..."). */
-void sb_legend_text(sb_legend *lg, const char *text);
+SB_API void sb_legend_text(sb_legend *lg, const char *text);
 /* Fraction of the page width the legend needs at the right of the plot (estimate). */
-double sb_legend_width_frac(const sb_legend *lg);
+SB_API double sb_legend_width_frac(const sb_legend *lg);
 /* Draws the legend outside the current viewport, at its right, and records its entries. */
-void sb_legend_draw(sb_fig *f, const sb_legend *lg);
+SB_API void sb_legend_draw(sb_fig *f, const sb_legend *lg);
 /* Same at a pllegend position (PL_POSITION_*, offsets x, y in viewport units) in ncolumn
  * columns. */
-void sb_legend_draw_at(sb_fig *f, const sb_legend *lg, int position, double x, double y,
-                       int ncolumn);
+SB_API void sb_legend_draw_at(sb_fig *f, const sb_legend *lg, int position, double x, double y,
+                              int ncolumn);
 /* Fraction of the page height a legend of ncolumn columns needs (estimate). */
-double sb_legend_height_frac(const sb_legend *lg, int ncolumn);
+SB_API double sb_legend_height_frac(const sb_legend *lg, int ncolumn);
 /* The viewport of a single-panel figure: from x = left (fraction of the page) to the legend's
  * edge, y from bottom to top. */
-void sb_fig_viewport(const sb_legend *lg, double left, double bottom, double top);
+SB_API void sb_fig_viewport(const sb_legend *lg, double left, double bottom, double top);
 
 /* Style of run i of a set: colour, tint, line style. */
-int sb_run_colour(size_t i);
-int sb_run_tint(size_t i);
-int sb_run_style(size_t i);
+SB_API int sb_run_colour(size_t i);
+SB_API int sb_run_tint(size_t i);
+SB_API int sb_run_style(size_t i);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

@@ -19,6 +19,11 @@
 
 #include "design.h"
 #include "kernel.h"
+#include "export.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
 
 /* ---- the dart (dispersion proxy) ---- */
 
@@ -35,7 +40,7 @@ typedef struct sb_dart {
 } sb_dart;
 
 /* The values a dart of design d uses (defaults resolved), in kg and m. */
-void sb_dart_resolve(const sb_dart *in, const sb_design *d, sb_dart *out);
+SB_API void sb_dart_resolve(const sb_dart *in, const sb_design *d, sb_dart *out);
 
 /* ---- one discard: the petals of a sabot, each its own trajectory ---- */
 
@@ -52,8 +57,8 @@ typedef enum {
     SB_GAP_REACTION_FULL = 1,
     SB_GAP_REACTION_NONE = 2
 } sb_gap_reaction;
-const char *sb_gap_reaction_name(sb_gap_reaction g);
-int sb_gap_reaction_parse(const char *s, sb_gap_reaction *g);
+SB_API const char *sb_gap_reaction_name(sb_gap_reaction g);
+SB_API int sb_gap_reaction_parse(const char *s, sb_gap_reaction *g);
 
 typedef struct sb_discard {
     int npetals;
@@ -71,19 +76,19 @@ typedef struct sb_discard {
  * dart. SB_ERR_INPUT when the petal count is outside [2, SB_DISCARD_MAX_PETALS], when the
  * petals would overlap (npetals x sector angle > 360 deg) or for mode heel (a petal pivoting
  * on its heel puts no computed force on the dart). */
-int sb_discard_init(sb_discard *c, const sb_design *d, int npetals, sb_mode mode, char *err,
-                    size_t errlen);
+SB_API int sb_discard_init(sb_discard *c, const sb_design *d, int npetals, sb_mode mode, char *err,
+                           size_t errlen);
 
 /* Sets a numeric key on petal (0-based) or on every petal (petal < 0), in the key's file
  * units: any design key of sb_design_number_keys(), or dart.mass_kg, dart.length_mm (shared
  * only). Shared-only keys (flight.*, geometry.projectile_radius_mm, dart.*) are refused for
  * one petal: the petals fly with one dart in one air. SB_ERR_INPUT with the reason. */
-int sb_discard_set(sb_discard *c, int petal, const char *key, double value, char *err,
-                   size_t errlen);
+SB_API int sb_discard_set(sb_discard *c, int petal, const char *key, double value, char *err,
+                          size_t errlen);
 /* 1 when key must be the same for every petal. */
-int sb_discard_key_shared_only(const char *key);
+SB_API int sb_discard_key_shared_only(const char *key);
 /* The nominal value of key on petal (0-based; dart keys: the resolved dart). */
-int sb_discard_get(const sb_discard *c, int petal, const char *key, double *value);
+SB_API int sb_discard_get(const sb_discard *c, int petal, const char *key, double *value);
 
 typedef struct sb_discard_result {
     int npetals;
@@ -117,8 +122,9 @@ typedef struct sb_discard_result {
  * along the petal's radial direction, f by c->gap_reaction. res owns its arrays; free with
  * sb_discard_result_free() (also after a failure). SB_ERR_INPUT for an invalid petal design
  * ("petal 2: ..."), SB_ERR_SOLVER for a failed run, with the petal named. */
-int sb_discard_run(const sb_discard *c, int full, sb_discard_result *res, char *err, size_t errlen);
-void sb_discard_result_free(sb_discard_result *res);
+SB_API int sb_discard_run(const sb_discard *c, int full, sb_discard_result *res, char *err,
+                          size_t errlen);
+SB_API void sb_discard_result_free(sb_discard_result *res);
 
 /* The scalar outputs of a discard, by name (NULL-terminated list for npetals petals; the
  * caller frees the array, whose strings are owned by it too; NULL when out of memory):
@@ -128,10 +134,10 @@ void sb_discard_result_free(sb_discard_result *res);
  *   longest of the petals), sabot_separation_distance_m (the last petal to separate; NAN when
  *   one does not), then petalK.METRIC for K = 1..npetals and every METRIC of
  *   sb_metric_names() (NAN for a separation not reached). */
-char **sb_discard_metric_names(int npetals);
-void sb_discard_metric_names_free(char **names);
+SB_API char **sb_discard_metric_names(int npetals);
+SB_API void sb_discard_metric_names_free(char **names);
 /* The value of one of those names; SB_ERR_INPUT for an unknown name. */
-int sb_discard_metric(const sb_discard_result *res, const char *name, double *value);
+SB_API int sb_discard_metric(const sb_discard_result *res, const char *name, double *value);
 
 /* ---- discard set-ups: what a perturbation file says, apart from the design ---- */
 
@@ -160,7 +166,7 @@ typedef struct sb_discard_setup {
     int listed_line[SB_DISCARD_MAX_PETALS], listed_col[SB_DISCARD_MAX_PETALS];
 } sb_discard_setup;
 
-void sb_discard_setup_defaults(sb_discard_setup *s);
+SB_API void sb_discard_setup_defaults(sb_discard_setup *s);
 /* Reads a perturbation file (`sabot discard --perturb FILE`, docs/robust.md):
  *   discard: {petals, mode, output_interval_mm, gap_reaction}   all optional
  *   dart: {mass_kg, length_mm}                                  optional
@@ -169,18 +175,18 @@ void sb_discard_setup_defaults(sb_discard_setup *s);
  * KEY: a numeric design key in its file units (initial.q_degps, mass.petal_mass_kg, ...);
  * shared-only keys (flight.*, run.*, geometry.projectile_radius_mm) only under shared.
  * "FILE:LINE:COL: error: FIELD: ..." on bad input. */
-int sb_discard_setup_load(const char *path, sb_discard_setup *s, char *err, size_t errlen);
+SB_API int sb_discard_setup_load(const char *path, sb_discard_setup *s, char *err, size_t errlen);
 /* The discard of design d under set-up s: sb_discard_init, then the output interval, the gap
  * rule, the dart and the values; each petal's design is validated (a message located at the
  * value that broke it when it came from a file). */
-int sb_discard_build(const sb_discard_setup *s, const sb_design *d, sb_discard *c, char *err,
-                     size_t errlen);
+SB_API int sb_discard_build(const sb_discard_setup *s, const sb_design *d, sb_discard *c, char *err,
+                            size_t errlen);
 
 /* Writes DIR/petalK.csv (trajectory.csv columns of each petal), DIR/dart_force.csv and
  * DIR/summary.json, each under a temporary name renamed into place; a DIR that holds a
  * summary.json already is refused unless force. */
-int sb_discard_write_outputs(const sb_discard *c, const sb_discard_result *res, const char *dir,
-                             int force, char *err, size_t errlen);
+SB_API int sb_discard_write_outputs(const sb_discard *c, const sb_discard_result *res,
+                                    const char *dir, int force, char *err, size_t errlen);
 
 /* ---- uncertainty files: distributions of inputs ---- */
 
@@ -197,8 +203,8 @@ typedef struct sb_dist {
 /* The value of quantile u in (0, 1) of the distribution (inverse CDF; the truncated normal
  * through the upper tail when its bounds lie above the mean, for accuracy); x0 is the key's
  * nominal value (used when centred or given by half_width). */
-double sb_dist_quantile(const sb_dist *d, double x0, double u);
-const char *sb_dist_name(sb_dist_kind k);
+SB_API double sb_dist_quantile(const sb_dist *d, double x0, double u);
+SB_API const char *sb_dist_name(sb_dist_kind k);
 
 /* One uncertain input: a key (a design key, a dart key, or initial.* per petal) with a
  * distribution, shared by every petal (petal = -1, one dimension), one petal's own (petal =
@@ -240,21 +246,21 @@ typedef struct sb_uq_spec {
 
 /* Parses and validates an uncertainty file (and the design it names): "FILE:LINE:COL: error:
  * FIELD: ..." on bad input (SB_ERR_INPUT). */
-int sb_uq_spec_load(const char *path, sb_uq_spec *s, char *err, size_t errlen);
+SB_API int sb_uq_spec_load(const char *path, sb_uq_spec *s, char *err, size_t errlen);
 /* The dimensions of the input space for a discard of npetals petals (a per-petal input counts
  * npetals) and, for dimension dim, its input index, its petal (-1: shared) and a label
  * ("initial.q_degps[petal2]"). */
-size_t sb_uq_dims(const sb_uq_spec *s, int npetals);
-int sb_uq_dim_info(const sb_uq_spec *s, int npetals, size_t dim, size_t *input, int *petal,
-                   char *label, size_t len);
+SB_API size_t sb_uq_dims(const sb_uq_spec *s, int npetals);
+SB_API int sb_uq_dim_info(const sb_uq_spec *s, int npetals, size_t dim, size_t *input, int *petal,
+                          char *label, size_t len);
 
 /* The discard at unit point u (sb_uq_dims values in (0, 1)): the nominal discard (sb_discard_build
  * of the spec's set-up on its design) with each input set to its quantile; each input whose
  * mean is not given is centred on the nominal value (nominal's); c polls the spec's stop flag.
  * Petal designs are validated: SB_ERR_INPUT names the petal and the inputs' values when one is not
  * physical. */
-int sb_uq_discard_at(const sb_uq_spec *s, const sb_discard *nominal, const double *u, sb_discard *c,
-                     char *err, size_t errlen);
+SB_API int sb_uq_discard_at(const sb_uq_spec *s, const sb_discard *nominal, const double *u,
+                            sb_discard *c, char *err, size_t errlen);
 
 /* ---- sampling of the unit hypercube ---- */
 
@@ -264,8 +270,8 @@ int sb_uq_discard_at(const sb_uq_spec *s, const sb_discard *nominal, const doubl
  * its cell of 2^-30); or a Latin hypercube from seed (one point in each of the n strata of
  * every dimension, strata permuted independently, uniform inside). SB_ERR_INPUT for dims
  * beyond the generator. */
-int sb_unit_points(sb_sampling m, uint64_t seed, size_t n, size_t dims, double *u, char *err,
-                   size_t errlen);
+SB_API int sb_unit_points(sb_sampling m, uint64_t seed, size_t n, size_t dims, double *u, char *err,
+                          size_t errlen);
 #define SB_SOBOL_MAX_DIMS 40
 
 /* ---- statistics ---- */
@@ -278,7 +284,7 @@ typedef struct sb_stats {
 } sb_stats;
 
 /* Statistics of the finite values of x[0], x[stride], ... (n values). */
-void sb_stats_compute(const double *x, size_t n, size_t stride, sb_stats *st);
+SB_API void sb_stats_compute(const double *x, size_t n, size_t stride, sb_stats *st);
 
 /* ---- variance-based sensitivity: Saltelli's scheme ---- */
 
@@ -286,7 +292,7 @@ void sb_stats_compute(const double *x, size_t n, size_t stride, sb_stats *st);
  * columns, B = the last dims, and the k-th evaluation block of row j is
  *   block 0: A_j,  block 1: B_j,  block 2 + i: A_j with column i from B_j.
  * Fills x (n (dims + 2) rows x dims, row j (dims + 2) + block). */
-void sb_saltelli_points(const double *u2, size_t n, size_t dims, double *x);
+SB_API void sb_saltelli_points(const double *u2, size_t n, size_t dims, double *x);
 
 typedef struct sb_sobol_index {
     double S1, ST;       /* first-order (Saltelli 2010), total (Jansen 1999) */
@@ -299,8 +305,8 @@ typedef struct sb_sobol_index {
  * (*nused rows are used). V is the variance of f over the A and B rows. With V = 0 every index
  * is NAN. nboot resamples of the rows (seeded) give the intervals at the confidence level
  * (0 resamples: intervals NAN). SB_ERR_NOMEM or SB_OK. */
-int sb_sobol_indices(const double *y, size_t n, size_t dims, long nboot, double confidence,
-                     uint64_t seed, sb_sobol_index *idx, size_t *nused, double *variance);
+SB_API int sb_sobol_indices(const double *y, size_t n, size_t dims, long nboot, double confidence,
+                            uint64_t seed, sb_sobol_index *idx, size_t *nused, double *variance);
 
 /* ---- a study: the spec evaluated over a sample (phase 2's robust objectives use this) ---- */
 
@@ -318,12 +324,13 @@ typedef struct sb_uq_table {
  * numbers. A row whose discard fails is recorded (status, message) and is not an error of the
  * study. progress (may be NULL) is called from the workers under a lock with the rows done.
  * SB_OK, SB_ERR_NOMEM, or SB_ERR_INPUT when the design cannot make a discard. */
-int sb_uq_evaluate(const sb_uq_spec *s, const sb_design *design, const double *u, size_t nrows,
-                   int jobs, void (*progress)(size_t done, size_t total, void *ud), void *ud,
-                   sb_uq_table *t, char *err, size_t errlen);
-void sb_uq_table_free(sb_uq_table *t);
+SB_API int sb_uq_evaluate(const sb_uq_spec *s, const sb_design *design, const double *u,
+                          size_t nrows, int jobs,
+                          void (*progress)(size_t done, size_t total, void *ud), void *ud,
+                          sb_uq_table *t, char *err, size_t errlen);
+SB_API void sb_uq_table_free(sb_uq_table *t);
 /* The column of name, or -1. */
-int sb_uq_table_column(const sb_uq_table *t, const char *name);
+SB_API int sb_uq_table_column(const sb_uq_table *t, const char *name);
 
 /* ---- the study's outputs (`sabot uncertainty`) ---- */
 
@@ -343,43 +350,49 @@ typedef struct sb_uq_study {
 } sb_uq_study;
 
 /* Runs the study of spec: n samples (statistics) or the Saltelli design of n base rows. */
-int sb_uq_study_run(const sb_uq_spec *s, long n, int jobs,
-                    void (*progress)(size_t done, size_t total, void *ud), void *ud,
-                    sb_uq_study *st, char *err, size_t errlen);
-void sb_uq_study_free(sb_uq_study *st);
+SB_API int sb_uq_study_run(const sb_uq_spec *s, long n, int jobs,
+                           void (*progress)(size_t done, size_t total, void *ud), void *ud,
+                           sb_uq_study *st, char *err, size_t errlen);
+SB_API void sb_uq_study_free(sb_uq_study *st);
 /* The rows of the statistics sample (the A rows of a Saltelli design): row r of the sample is
  * table row sb_uq_study_row(st, r). */
-size_t sb_uq_study_row(const sb_uq_study *st, size_t r);
+SB_API size_t sb_uq_study_row(const sb_uq_study *st, size_t r);
 /* The same study in steps, for a caller that runs the rows itself (a campaign's tasks):
  * begin makes the points and an empty table (every row status SB_ERR_INTERRUPTED, values
  * NAN); eval_rows runs rows [r0, r1) on the calling thread (disjoint ranges may run on
  * different threads at once; a row's result depends only on its index); end computes the
  * indices and the wall time. sb_uq_study_run is begin, every row on jobs threads, end. */
-int sb_uq_study_begin(const sb_uq_spec *s, long n, sb_uq_study *st, char *err, size_t errlen);
-size_t sb_uq_study_nrows(const sb_uq_study *st);
-int sb_uq_study_eval_rows(sb_uq_study *st, size_t r0, size_t r1, char *err, size_t errlen);
-int sb_uq_study_end(sb_uq_study *st, char *err, size_t errlen);
+SB_API int sb_uq_study_begin(const sb_uq_spec *s, long n, sb_uq_study *st, char *err,
+                             size_t errlen);
+SB_API size_t sb_uq_study_nrows(const sb_uq_study *st);
+SB_API int sb_uq_study_eval_rows(sb_uq_study *st, size_t r0, size_t r1, char *err, size_t errlen);
+SB_API int sb_uq_study_end(sb_uq_study *st, char *err, size_t errlen);
 /* Over the statistics rows: the fraction of the successful rows where output name is > 0
  * (NAN when none succeeded; *nok: those rows, may be NULL), and the statistics of output name
  * (SB_ERR_INPUT for an unknown name, SB_ERR_NOMEM). */
-double sb_uq_study_probability(const sb_uq_study *st, const char *name, size_t *nok);
-int sb_uq_study_stats(const sb_uq_study *st, const char *name, sb_stats *out);
+SB_API double sb_uq_study_probability(const sb_uq_study *st, const char *name, size_t *nok);
+SB_API int sb_uq_study_stats(const sb_uq_study *st, const char *name, sb_stats *out);
 /* Writes DIR/samples.csv, statistics.csv, convergence.csv, summary.json, and with the
  * sensitivity sobol_indices.csv and sobol_indices.md; temporary names renamed into place; a DIR
  * holding a summary.json is refused unless force. */
-int sb_uq_write_outputs(const sb_uq_study *st, const char *dir, int force, char *err,
-                        size_t errlen);
+SB_API int sb_uq_write_outputs(const sb_uq_study *st, const char *dir, int force, char *err,
+                               size_t errlen);
 /* The statistics as text (one line per output) to f: what the command prints. */
-void sb_uq_print_summary(const sb_uq_study *st, FILE *f);
+SB_API void sb_uq_print_summary(const sb_uq_study *st, FILE *f);
 
 /* ---- figures (library sabot_plot; PLplot; read the files written above, as plot.h) ---- */
 
 /* DIR written by sb_discard_write_outputs: out_dir/discard (the petals' CG paths and pitch,
  * the dart's lateral force). formats: plot.h's SB_PLOT_* bit set. */
-int sb_plot_discard(const char *dir, const char *out_dir, int formats, char *err, size_t errlen);
+SB_API int sb_plot_discard(const char *dir, const char *out_dir, int formats, char *err,
+                           size_t errlen);
 /* DIR written by sb_uq_write_outputs: out_dir/impulse_histogram, contact_time_histogram,
  * impulse_polar and (with sobol_indices.csv) sobol_indices. */
-int sb_plot_uncertainty(const char *dir, const char *out_dir, int formats, char *err,
-                        size_t errlen);
+SB_API int sb_plot_uncertainty(const char *dir, const char *out_dir, int formats, char *err,
+                               size_t errlen);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

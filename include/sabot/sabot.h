@@ -6,6 +6,7 @@
 #ifndef SB_SABOT_H
 #define SB_SABOT_H
 
+#include "version.h"
 #include "status.h"
 #include "units.h"
 #include "gasdyn.h"
@@ -20,5 +21,12 @@
 #include "compare.h"
 #include "robust.h"
 #include "plot.h"
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

@@ -6,6 +6,11 @@
 #define SB_STATUS_H
 
 #include <stddef.h>
+#include "export.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
 
 typedef enum sb_status {
     SB_OK = 0,
@@ -19,14 +24,18 @@ typedef enum sb_status {
 
 /* Formats a message into err (if err != NULL and errlen > 0); returns status unchanged, so
  * `return sb_fail(err, errlen, SB_ERR_INPUT, "...", ...);` reads naturally. */
-int sb_fail(char *err, size_t errlen, int status, const char *fmt, ...)
+SB_API int sb_fail(char *err, size_t errlen, int status, const char *fmt, ...)
     __attribute__((format(printf, 4, 5)));
 
 /* Makes msg one line: newlines (from a quoted value, e.g. a multi-line YAML scalar) become
  * spaces. sb_fail() and the located YAML errors apply it. */
-void sb_one_line(char *msg);
+SB_API void sb_one_line(char *msg);
 
 /* A short name for a status ("ok", "input", "domain", "solver", "io", "nomem", "interrupted"). */
-const char *sb_status_name(int status);
+SB_API const char *sb_status_name(int status);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

@@ -5,6 +5,9 @@
  * for it, so a file value scaled to SI is the same double wherever it is computed. */
 #ifndef SB_UNITS_H
 #define SB_UNITS_H
+#ifdef __cplusplus
+extern "C" {
+#endif
 
 #define SB_PI 3.14159265358979323846
 
@@ -16,5 +19,9 @@
 
 #define SB_KG_PER_G 1e-3 /* kg per g: g -> kg */
 #define SB_G_PER_KG 1e3  /* g per kg: kg -> g */
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

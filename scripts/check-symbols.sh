@@ -1,0 +1,39 @@
+#!/usr/bin/env bash
+# check-symbols.sh: what leaves the libraries. Every symbol a shared library of BUILD exports
+# (nm -D --defined-only) must be a function or variable declared in include/sabot/ (the public
+# headers, SB_API); anything else is listed and the script exits 1. It also counts, for
+# information, the global symbols of the static archives that no public header declares (the
+# internals a static link can collide with; they carry no common prefix yet: issue #22).
+# usage: scripts/check-symbols.sh [BUILD]     (default: build)
+set -euo pipefail
+root=$(cd "$(dirname "$0")/.." && pwd)
+build=${1:-$root/build}
+public=$(mktemp)
+trap 'rm -f "$public" "$public.x"' EXIT
+# the names declared in the public headers (SB_API declarations, the generated version.h too)
+cat "$root"/include/sabot/*.h "$build"/include/sabot/version.h |
+    grep -o 'SB_API[^(]*(' | grep -o 'sb_[A-Za-z0-9_]*($' | tr -d '(' | sort -u >"$public"
+[ -s "$public" ] || { echo "check-symbols: no SB_API declarations found" >&2; exit 2; }
+status=0
+found=0
+for so in "$build"/libsabot_kernel.so "$build"/libsabot.so "$build"/libsabot_plot.so; do
+    [ -e "$so" ] || continue
+    found=$((found + 1))
+    nm -D --defined-only "$so" | awk '$2 ~ /^[TDBRVW]$/ { print $3 }' | sort -u >"$public.x"
+    extra=$(comm -23 "$public.x" "$public")
+    n=$(wc -l <"$public.x")
+    if [ -n "$extra" ]; then
+        echo "check-symbols: $(basename "$so") exports $(echo "$extra" | wc -l) symbol(s) no public header declares:"
+        echo "$extra" | sed 's/^/  /'
+        status=1
+    else
+        echo "check-symbols: $(basename "$so"): $n exported symbols, every one declared in include/sabot/"
+    fi
+done
+[ "$found" -gt 0 ] || { echo "check-symbols: no shared library in $build (SABOT_SHARED=OFF?)" >&2; exit 2; }
+for a in "$build"/libsabot_kernel.a "$build"/libsabot.a "$build"/libsabot_plot.a; do
+    [ -e "$a" ] || continue
+    nm --defined-only "$a" 2>/dev/null | awk '$2 ~ /^[TDBRVW]$/ { print $3 }' | sort -u >"$public.x"
+    echo "check-symbols: $(basename "$a"): $(comm -23 "$public.x" "$public" | wc -l) global internal symbols (no public declaration), $(comm -23 "$public.x" "$public" | grep -vc '^sb_') of them without the sb_ prefix"
+done
+exit $status
