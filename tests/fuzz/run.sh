@@ -16,12 +16,22 @@ CC=${CC:-clang}
 HARNESSES=${FUZZ_HARNESSES:-design objective campaign kernel}
 mkdir -p "$B/obj" "$B/crashes" || exit 2
 
+# sabot/version.h, as CMake generates it from cmake/version.h.in with the project's version
+ver=$(sed -n 's/^project(sabot VERSION \([0-9.]*\).*/\1/p' "$SRC/CMakeLists.txt")
+IFS=. read -r vmaj vmin vpat <<<"$ver"
+mkdir -p "$B/include/sabot"
+sed -e "s/@PROJECT_VERSION_MAJOR@/$vmaj/; s/@PROJECT_VERSION_MINOR@/$vmin/" \
+    -e "s/@PROJECT_VERSION_PATCH@/$vpat/; s/@PROJECT_VERSION@/$ver/" \
+    "$SRC/cmake/version.h.in" >"$B/include/sabot/version.h.new"
+cmp -s "$B/include/sabot/version.h.new" "$B/include/sabot/version.h" ||
+    mv "$B/include/sabot/version.h.new" "$B/include/sabot/version.h"
+rm -f "$B/include/sabot/version.h.new"
 # shellcheck disable=SC2054
 SAN=(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
 PKGS="yaml-0.1 jansson nlopt plplot gsl"
 # shellcheck disable=SC2207
 CFLAGS=(-std=c11 -gline-tables-only -O1 "${SAN[@]}" -D_POSIX_C_SOURCE=200809L -D_XOPEN_SOURCE=700 -D_DEFAULT_SOURCE
-    '-DSABOT_VERSION="fuzz"' "-DSABOT_SOURCE_DIR=\"$SRC\"" "-I$SRC/include" "-I$SRC/src"
+    '-DSABOT_VERSION="fuzz"' "-DSABOT_SOURCE_DIR=\"$SRC\"" "-I$SRC/include" "-I$B/include" "-I$SRC/src"
     $(pkg-config --cflags $PKGS 2>/dev/null))
 # shellcheck disable=SC2207
 LIBS=($(pkg-config --libs $PKGS) -lsundials_cvode -lsundials_nvecserial
