@@ -43,19 +43,25 @@ static inline void run_ok(const sb_design *d, sb_result *r)
 }
 
 /* A trajectory for a thread of its own: the design in, the result and the status out
- * (metrics_only: sb_run_metrics, as an optimiser runs the kernel; 0: sb_run). */
+ * (metrics_only: sb_run_metrics, as an optimiser runs the kernel; 0: sb_run), on the train
+ * table `table` (NULL: the default one). */
 typedef struct run_job {
     sb_design d;
     sb_result r;
     int rc, metrics_only;
+    sb_train_table *table;
 } run_job;
 
 static inline void *run_job_thread(void *arg)
 {
     run_job *j = arg;
     char err[1024];
-    j->rc = j->metrics_only ? sb_run_metrics(&j->d, &j->r, err, sizeof err)
-                            : sb_run(&j->d, &j->r, err, sizeof err);
+    if (j->table) {
+        const sb_run_opts o = {.metrics_only = j->metrics_only, .train_table = j->table};
+        j->rc = sb_run_with(&j->d, &o, &j->r, err, sizeof err);
+    } else
+        j->rc = j->metrics_only ? sb_run_metrics(&j->d, &j->r, err, sizeof err)
+                                : sb_run(&j->d, &j->r, err, sizeof err);
     return NULL;
 }
 

@@ -33,7 +33,7 @@ static int solve(double M, double h_in, double h_e, double Lw, sb_gap_venting ve
                  int max_cells, int detached, double h_v, sb_gap_flow *g)
 {
     (void)detached; /* detachment is no mode flag since revision 4: the train's own limit */
-    sb_gap_in in = {M, 1e5, G, h_in, h_e, Lw, h_v, venting, started, max_cells, 0, 0};
+    sb_gap_in in = {M, 1e5, G, h_in, h_e, Lw, h_v, venting, started, max_cells, 0, 0, NULL};
     return sb_gap_solve(&in, g);
 }
 

@@ -70,7 +70,7 @@ static void one_turn_work(const sb_design *d, double *net, double *mag)
     double y0[NEQ];
     sb_result res;
     char err[256];
-    assert_int_equal(run_setup(r, d, y0, &res, err, sizeof err), SB_OK);
+    assert_int_equal(run_setup(r, d, NULL, y0, &res, err, sizeof err), SB_OK);
     const int n = 720;
     *net = *mag = 0.0;
     for (int i = 0; i < n; i++) {

@@ -53,7 +53,7 @@ static void pivot_equations_are_the_constrained_newton_euler(void **st)
     double y0[NEQ];
     sb_result res;
     char err[256];
-    assert_int_equal(run_setup(r, &d, y0, &res, err, sizeof err), SB_OK);
+    assert_int_equal(run_setup(r, &d, NULL, y0, &res, err, sizeof err), SB_OK);
     assert_true(r->pinned); /* the conventional petal's pin pushes at the seated start */
     const double m = r->petal.mp.mass, I = r->petal.mp.Iyy;
     double worst = 0.0, worst_power = 0.0;

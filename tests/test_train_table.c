@@ -1,8 +1,10 @@
 /* test_train_table.c: the reflection train from the table over (M1, alpha) (src/physics/
  * train_table.c) against the same train solved shock by shock: exact at the table's nodes,
  * within a stated error between them over the whole table, no step in the loads that the exact
- * train does not have, the same results whichever thread builds the nodes, and the shipped
- * designs' metrics within 1e-5 of the exact train at tight tolerances. */
+ * train does not have, the same results whichever thread builds the nodes and whichever table
+ * object holds them (a table shared by threads, two tables, a freed and recreated one, the
+ * default), and the shipped designs' metrics within 1e-5 of the exact train at tight
+ * tolerances. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -60,35 +62,125 @@ static int cmp_double(const void *a, const void *b)
     return (x > y) - (x < y);
 }
 
-/* First in the file, while no node is built: two threads running the same lift trajectory
- * build the table's nodes at once; both give what a third run, on built nodes, gives, bit for
- * bit (a node's content depends on its (M1, alpha) alone). */
-static void test_nodes_built_by_two_threads_give_identical_results(void **st)
+/* Two results bit for bit the same: the counts, two metrics and every sample. */
+static void assert_same_run(const sb_result *a, const sb_result *b)
+{
+    assert_int_equal(a->rhs_evals, b->rhs_evals);
+    assert_int_equal(a->nsamples, b->nsamples);
+    assert_memory_equal(&a->separation_distance, &b->separation_distance, sizeof(double));
+    assert_memory_equal(&a->max_theta, &b->max_theta, sizeof(double));
+    assert_memory_equal(a->samples, b->samples, b->nsamples * sizeof(sb_sample));
+}
+
+/* First in the file, while no node of the default table is built: two threads running the same
+ * lift trajectory share one new table and build its nodes at once; both give what a third run,
+ * on the default table (built by that run alone), gives, bit for bit (a node's content depends
+ * on its (M1, alpha) alone). The shared table holds each node once: as many nodes as the
+ * default table, which one thread built, and a run on the built table adds none. */
+static void test_threads_sharing_a_table_give_identical_results(void **st)
 {
     (void)st;
-    static run_job j[3];
-    for (int i = 0; i < 3; i++) {
+    sb_train_table *t = sb_train_table_create();
+    assert_non_null(t);
+    size_t n0 = 1, nd = 0;
+    sb_train_table_stats(t, &n0, NULL);
+    assert_int_equal(n0, 0);
+    static run_job j[4];
+    for (int i = 0; i < 4; i++) {
+        memset(&j[i], 0, sizeof j[i]);
         load("lift", &j[i].d);
         j[i].metrics_only = 1;
+        j[i].table = i == 2 ? NULL : t;
     }
     pthread_t th[2];
     for (int i = 0; i < 2; i++)
         assert_int_equal(pthread_create(&th[i], NULL, run_job_thread, &j[i]), 0);
     for (int i = 0; i < 2; i++)
         assert_int_equal(pthread_join(th[i], NULL), 0);
+    size_t n1 = 0, bytes = 0;
+    sb_train_table_stats(t, &n1, &bytes);
     run_job_thread(&j[2]);
-    for (int i = 0; i < 3; i++)
+    sb_train_table_stats(NULL, &nd, NULL);
+    run_job_thread(&j[3]);
+    size_t n2 = 0;
+    sb_train_table_stats(t, &n2, NULL);
+    print_message("lift cg: %zu nodes (%.1f MB) in the shared table, %zu in the default\n", n1,
+                  bytes / 1e6, nd);
+    assert_true(n1 > 0);
+    assert_int_equal(n1, nd);
+    assert_int_equal(n2, n1);
+    for (int i = 0; i < 4; i++)
         assert_int_equal(j[i].rc, SB_OK);
-    for (int i = 0; i < 2; i++) {
-        assert_int_equal(j[i].r.rhs_evals, j[2].r.rhs_evals);
-        assert_int_equal(j[i].r.nsamples, j[2].r.nsamples);
-        assert_memory_equal(&j[i].r.separation_distance, &j[2].r.separation_distance,
-                            sizeof(double));
-        assert_memory_equal(&j[i].r.max_theta, &j[2].r.max_theta, sizeof(double));
-        assert_memory_equal(j[i].r.samples, j[2].r.samples, j[2].r.nsamples * sizeof(sb_sample));
-    }
-    for (int i = 0; i < 3; i++)
+    for (int i = 0; i < 4; i++)
+        if (i != 2) assert_same_run(&j[i].r, &j[2].r);
+    for (int i = 0; i < 4; i++)
         sb_result_free(&j[i].r);
+    sb_train_table_free(t);
+}
+
+/* Full runs (samples with the loads) on two tables, on a table created after freeing the
+ * first (its address may be the freed one's: the thread's last lookup must not be taken from
+ * the freed table), on the default table, and on the default table recreated after
+ * sb_train_table_free_default: bit for bit the same. And one gap flow on a given table and on
+ * the default: the same cells. */
+static void test_two_tables_and_recreated_ones_give_identical_results(void **st)
+{
+    (void)st;
+    enum { RUNS = 5 };
+    static run_job j[RUNS];
+    sb_train_table *t1 = sb_train_table_create(), *t2 = sb_train_table_create();
+    assert_non_null(t1);
+    assert_non_null(t2);
+    for (int i = 0; i < RUNS; i++) {
+        memset(&j[i], 0, sizeof j[i]);
+        load("conventional", &j[i].d);
+    }
+    j[0].table = t1;
+    run_job_thread(&j[0]);
+    j[1].table = t2;
+    run_job_thread(&j[1]);
+    sb_train_table_free(t1);
+    sb_train_table *t3 = sb_train_table_create();
+    assert_non_null(t3);
+    j[2].table = t3;
+    run_job_thread(&j[2]);
+    run_job_thread(&j[3]); /* the default */
+    sb_train_table_free_default();
+    size_t nd = 1;
+    sb_train_table_stats(NULL, &nd, NULL);
+    assert_int_equal(nd, 0);
+    run_job_thread(&j[4]); /* the default, recreated */
+    sb_train_table_stats(NULL, &nd, NULL);
+    assert_true(nd > 0);
+    for (int i = 0; i < RUNS; i++)
+        assert_int_equal(j[i].rc, SB_OK);
+    for (int i = 1; i < RUNS; i++)
+        assert_same_run(&j[i].r, &j[0].r);
+    for (int i = 0; i < RUNS; i++)
+        sb_result_free(&j[i].r);
+
+    sb_gap_in in;
+    memset(&in, 0, sizeof in);
+    in.M1 = 4.0;
+    in.p1 = 1e5;
+    in.gamma = G;
+    in.h_in = 1e-3;
+    in.h_e = in.h_in - LW * tan(3.0 * DEG);
+    in.Lw = LW;
+    in.venting = SB_VENT_LATERAL;
+    in.max_cells = 200;
+    in.skip_totals = 1;
+    in.train_table = 1;
+    sb_gap_flow g0, g1;
+    assert_int_equal(sb_gap_solve(&in, &g0), SB_OK);
+    in.table = t2;
+    assert_int_equal(sb_gap_solve(&in, &g1), SB_OK);
+    assert_int_equal(g0.ncells, g1.ncells);
+    assert_true(g0.ncells > 2);
+    assert_memory_equal(g0.xb, g1.xb, (size_t)(g0.ncells + 1) * sizeof(double));
+    assert_memory_equal(g0.pc, g1.pc, (size_t)g0.ncells * sizeof(double));
+    sb_train_table_free(t2);
+    sb_train_table_free(t3);
 }
 
 /* At a node of the grid the bicubic weights are (0, 1, 0, 0) in each direction: the table's
@@ -103,7 +195,7 @@ static void test_table_is_the_exact_train_at_its_nodes(void **st)
         for (int b = 0; b < 5; b++) {
             double M = 1.5 + 0.025 * is[a], alpha = 0.2 * DEG * exp(0.01 * js[b]);
             train_interp ti;
-            if (train_table_lookup(M, alpha, G, &ti) < 3) continue;
+            if (train_table_lookup(NULL, M, alpha, G, &ti) < 3) continue;
             served++;
             sb_gap_flow g0, g1;
             double m0[2], m1[2];
@@ -140,7 +232,7 @@ static void test_table_within_2e_5_of_exact_train_between_nodes(void **st)
         if (alpha > tmax) continue;
         tried++;
         train_interp ti;
-        if (train_table_lookup(M, alpha, G, &ti) >= 3) served++;
+        if (train_table_lookup(NULL, M, alpha, G, &ti) >= 3) served++;
         sb_gap_flow g0, g1;
         double m0[2], m1[2];
         gap(M, alpha, h_in, G, 0, &g0, m0);
@@ -259,12 +351,15 @@ static void test_shipped_metrics_within_1e_5_of_exact_train(void **st)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_nodes_built_by_two_threads_give_identical_results),
+        cmocka_unit_test(test_threads_sharing_a_table_give_identical_results),
+        cmocka_unit_test(test_two_tables_and_recreated_ones_give_identical_results),
         cmocka_unit_test(test_table_is_the_exact_train_at_its_nodes),
         cmocka_unit_test(test_table_within_2e_5_of_exact_train_between_nodes),
         cmocka_unit_test(test_table_load_has_no_step_of_its_own),
         cmocka_unit_test(test_other_gamma_solves_every_shock),
         cmocka_unit_test(test_shipped_metrics_within_1e_5_of_exact_train),
     };
-    return cmocka_run_group_tests(tests, NULL, NULL);
+    int failed = cmocka_run_group_tests(tests, NULL, NULL);
+    sb_train_table_free_default();
+    return failed;
 }

@@ -8,6 +8,29 @@
 #include "design.h"
 #include "geometry.h"
 
+/* ---- The train table (docs/model.md section 6, "The train table") ----
+ * The attached reflection train tabulated over (M1, alpha): nodes built on first use, each once
+ * per table, up to 404 MB when every node is built (1,268 nodes, 0.5 MB, for one run of a
+ * shipped design). A table is an object a caller creates, shares between threads (a node is
+ * published by an atomic compare-and-exchange; no lock) and frees once no run uses it. Every
+ * table gives the same results bit for bit: a node depends on its (M1, alpha) alone.
+ * A run given none (sb_gap_in.table, sb_aero_ctx.train_table, sb_run_opts.train_table NULL)
+ * uses the library's default table: one process-wide object, created on first use and kept
+ * until sb_train_table_free_default() or the process's end. */
+typedef struct sb_train_table sb_train_table;
+/* A new empty table; NULL when out of memory. */
+sb_train_table *sb_train_table_create(void);
+/* Frees t and its nodes (NULL: nothing); no run may be using it. */
+void sb_train_table_free(sb_train_table *t);
+/* The default table, created on first use (thread-safe; NULL when out of memory). */
+sb_train_table *sb_train_table_default(void);
+/* Frees the default table (the next run that needs it creates a new one). No run may be using
+ * it: call it when no other thread runs, e.g. at the end of a program or a library unload. */
+void sb_train_table_free_default(void);
+/* The nodes built in t so far and the bytes they hold (t NULL: the default table's, 0 before
+ * it exists); either pointer may be NULL. */
+void sb_train_table_stats(const sb_train_table *t, size_t *nodes, size_t *bytes);
+
 /* Flow pattern in the gap under the petal (the windward face). */
 typedef enum {
     SB_REGIME_OFF = 0,         /* windward model 'none': p_inf */
@@ -93,10 +116,12 @@ typedef struct sb_aero_ctx {
     /* the two radial side faces (planes at phi = +-zeta): the section's area and its first
      * moment in xi (less the cavity), their centroid relative to the CG (body axes) */
     double side_A, side_Sxi, side_xb, side_zb;
-    double inner_xb, inner_zb; /* the inner face's midpoint: the gap's inlet wind */
-    double L_w;                /* m, inner face length */
-    double h_m;                /* m, the scoop mouth's height r_s - r_p (chamber exposure) */
-    double thickness;          /* m, R_b - r_p: the side faces' shielding scale */
+    double inner_xb, inner_zb;   /* the inner face's midpoint: the gap's inlet wind */
+    double L_w;                  /* m, inner face length */
+    double h_m;                  /* m, the scoop mouth's height r_s - r_p (chamber exposure) */
+    double thickness;            /* m, R_b - r_p: the side faces' shielding scale */
+    sb_train_table *train_table; /* the train table of the loads (model.train_table); NULL (as
+                                    sb_aero_ctx_init leaves it): the default table */
 } sb_aero_ctx;
 
 /* Viscous limit of the gap h_v (m): model.gap_threshold_mm when it is a number; for `auto` the
@@ -160,6 +185,7 @@ typedef struct sb_gap_in {
                         0 (a zero-initialised input): computed */
     int train_table; /* 1: the attached train's points from the train table where it serves
                         (model.train_table); 0 (a zero-initialised input): every shock solved */
+    sb_train_table *table; /* the table train_table uses; NULL: the default table */
 } sb_gap_in;
 
 /* Solves the gap flow. Converging attached train (docs/model.md, the gap under the petal): the

@@ -1,7 +1,8 @@
 /* kernel.h: the trajectory kernel's public interface: run one petal trajectory, compute the
  * seated aerodynamic coefficients, read metrics by name (writing the outputs: output.h).
  * Depends on design.h, geometry.h, aero.h (below it); no third-party types.
- * Re-entrant: a run owns its SUNDIALS context and all its memory; no globals. */
+ * Re-entrant: a run owns its SUNDIALS context and all its memory; the one state it shares is
+ * the train table it is given (sb_run_opts.train_table) or the library's default one (aero.h). */
 #ifndef SB_KERNEL_H
 #define SB_KERNEL_H
 
@@ -81,15 +82,12 @@ typedef struct sb_result {
     double min_contact_clearance; /* m: the lowest clearance over the run (the same
                                      interpolant); <= 0 (the petal starts seated at 0), minus
                                      the depth of the deepest penetration */
-    /* the last sample the running measures took (kernel-internal) */
-    double track_t, track_c[2], track_d[2]; /* heel, front: clearance and its rate */
-    int tracked;
     /* solver statistics */
     long rhs_evals, steps, events;
     double wall_time; /* s */
-    /* time history */
+    /* time history (allocated by the run, freed by sb_result_free) */
     sb_sample *samples;
-    size_t nsamples, cap;
+    size_t nsamples;
 } sb_result;
 
 /* Runs the trajectory the design describes (its run section: mode, integrator, tolerances,
@@ -107,11 +105,13 @@ void sb_result_free(sb_result *res);
 /* What may stop a run from outside its design (the design bounds it by run.max_steps and the
  * wall-time budget run.max_wall_s). Both runs poll it every few right-hand sides. */
 typedef struct sb_run_opts {
-    const atomic_int *stop; /* nonzero (set by a signal handler): the run stops within a
-                               millisecond with SB_ERR_INTERRUPTED; NULL: none */
-    int metrics_only;       /* the samples of sb_run_metrics */
-    int work;               /* integrate the work of the loads (sb_result.work; two more load
-                               evaluations a step) */
+    const atomic_int *stop;      /* nonzero (set by a signal handler): the run stops within a
+                                    millisecond with SB_ERR_INTERRUPTED; NULL: none */
+    int metrics_only;            /* the samples of sb_run_metrics */
+    int work;                    /* integrate the work of the loads (sb_result.work; two more load
+                                    evaluations a step) */
+    sb_train_table *train_table; /* the train table of the run's loads (aero.h), shared with
+                                    other runs and threads; NULL: the default table */
 } sb_run_opts;
 /* sb_run (or sb_run_metrics) with the options; o may be NULL. A run past run.max_wall_s fails
  * with SB_ERR_SOLVER ("wall-time budget (run.max_wall_s = 60 s) spent at t = ..."); one the

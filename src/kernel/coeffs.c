@@ -15,7 +15,7 @@ int sb_compute_coeffs(const sb_design *d, sb_coeffs *c, char *err, size_t errlen
     sb_design dd = *d;
     dd.run.mode = SB_MODE_CG;
     dd.init.u = dd.init.w = dd.init.q = dd.init.lift = dd.init.theta = 0.0;
-    int rc = run_setup(r, &dd, y, &res, err, errlen);
+    int rc = run_setup(r, &dd, NULL, y, &res, err, errlen);
     if (rc == SB_OK) {
         sb_pose s;
         dyn_pose_of(r, y, &s, NULL, NULL);

@@ -14,12 +14,13 @@
 
 int metrics_push_sample(sb_result *res, const sb_sample *s)
 {
-    if (res->nsamples == res->cap) {
-        size_t nc = res->cap ? 2 * res->cap : 1024;
+    /* the capacity follows from nsamples: 1024, then doubled when full (a power of two) */
+    size_t n = res->nsamples;
+    if (n == 0 || (n >= 1024 && (n & (n - 1)) == 0)) {
+        size_t nc = n ? 2 * n : 1024;
         sb_sample *ns = realloc(res->samples, nc * sizeof *ns);
         if (!ns) return -1;
         res->samples = ns;
-        res->cap = nc;
     }
     res->samples[res->nsamples++] = *s;
     return 0;
@@ -128,25 +129,25 @@ static double penetration_area(const double ch[2], const double dh[2], const dou
     return area;
 }
 
-void metrics_track_sample(sb_result *res, const sb_sample *smp)
+void metrics_track_sample(run_ctx *r, sb_result *res, const sb_sample *smp)
 {
     if (fabs(smp->theta) > res->max_theta) res->max_theta = fabs(smp->theta);
     if (smp->contact_force > res->peak_contact_force) res->peak_contact_force = smp->contact_force;
     double low = fmin(smp->heel_clearance, smp->front_clearance);
-    if (res->tracked && smp->t > res->track_t) {
-        const double ch[2] = {res->track_c[0], smp->heel_clearance};
-        const double dh[2] = {res->track_d[0], smp->heel_clearance_rate};
-        const double cf[2] = {res->track_c[1], smp->front_clearance};
-        const double df[2] = {res->track_d[1], smp->front_clearance_rate};
-        res->penetration_integral += penetration_area(ch, dh, cf, df, smp->t - res->track_t, &low);
+    if (r->tracked && smp->t > r->track_t) {
+        const double ch[2] = {r->track_c[0], smp->heel_clearance};
+        const double dh[2] = {r->track_d[0], smp->heel_clearance_rate};
+        const double cf[2] = {r->track_c[1], smp->front_clearance};
+        const double df[2] = {r->track_d[1], smp->front_clearance_rate};
+        res->penetration_integral += penetration_area(ch, dh, cf, df, smp->t - r->track_t, &low);
     }
     if (low < res->min_contact_clearance) res->min_contact_clearance = low;
-    res->track_t = smp->t;
-    res->track_c[0] = smp->heel_clearance;
-    res->track_c[1] = smp->front_clearance;
-    res->track_d[0] = smp->heel_clearance_rate;
-    res->track_d[1] = smp->front_clearance_rate;
-    res->tracked = 1;
+    r->track_t = smp->t;
+    r->track_c[0] = smp->heel_clearance;
+    r->track_c[1] = smp->front_clearance;
+    r->track_d[0] = smp->heel_clearance_rate;
+    r->track_d[1] = smp->front_clearance_rate;
+    r->tracked = 1;
 }
 
 void metrics_finish(run_ctx *r, double t, const double *y, tracker *tk, sb_result *res)
@@ -220,7 +221,7 @@ void sb_result_free(sb_result *res)
     if (!res) return;
     free(res->samples);
     res->samples = NULL;
-    res->nsamples = res->cap = 0;
+    res->nsamples = 0;
 }
 
 /* ---- metrics by name ---- */

@@ -54,7 +54,7 @@ int rk4_run(run_ctx *r, double *y, sb_result *res, char *err, size_t errlen)
     double g0[NEV], g1[NEV];
     sb_sample smp;
     metrics_make_sample(r, 0.0, y, &smp, NULL);
-    metrics_track_sample(res, &smp);
+    metrics_track_sample(r, res, &smp);
     if (metrics_push_sample(res, &smp)) return sb_fail(err, errlen, SB_ERR_NOMEM, "out of memory");
     double t = events_start(r, y, &tk, res, g0);
     double tnext_out = dt_out, impulse = 0.0;
@@ -117,7 +117,7 @@ int rk4_run(run_ctx *r, double *y, sb_result *res, char *err, size_t errlen)
                            RK4_STEPS_PER_MAX_STEP, t);
         if (t >= tnext_out * (1.0 - TIME_SLACK) || t >= t_end * (1.0 - TIME_SLACK)) {
             metrics_make_sample(r, t, y, &smp, NULL);
-            metrics_track_sample(res, &smp);
+            metrics_track_sample(r, res, &smp);
             if (metrics_push_sample(res, &smp))
                 return sb_fail(err, errlen, SB_ERR_NOMEM, "out of memory");
             tnext_out += dt_out;

@@ -43,7 +43,8 @@
 
 /* ---- setup ---- */
 
-int run_setup(run_ctx *r, const sb_design *d, double *y0, sb_result *res, char *err, size_t errlen)
+int run_setup(run_ctx *r, const sb_design *d, sb_train_table *table, double *y0, sb_result *res,
+              char *err, size_t errlen)
 {
     memset(r, 0, sizeof *r);
     r->d = d;
@@ -52,6 +53,7 @@ int run_setup(run_ctx *r, const sb_design *d, double *y0, sb_result *res, char *
     if (rc != SB_OK) return rc;
     rc = sb_aero_ctx_init(&r->aero, d, &r->petal, err, errlen);
     if (rc != SB_OK) return rc;
+    r->aero.train_table = table;
     const sb_massprops *mp = &r->petal.mp;
     double b = r->petal.r_p * 2.0 * r->petal.zeta;
     r->k_c = d->contact.stiffness > 0.0 ? d->contact.stiffness : 0.25 * SB_PI * E_STAR_AL_W * b;
@@ -242,7 +244,7 @@ static int cvode_start(run_ctx *r, cvode_solver *s, double *y0, sb_result *res, 
     double dt_out = d->run.output_interval / V;
     sb_sample smp;
     metrics_make_sample(r, 0.0, y0, &smp, NULL);
-    metrics_track_sample(res, &smp);
+    metrics_track_sample(r, res, &smp);
     if (metrics_push_sample(res, &smp) != 0)
         return sb_fail(err, errlen, SB_ERR_NOMEM, "out of memory");
     {
@@ -364,7 +366,7 @@ static void take_sample(run_ctx *r, double t, const double *y, sb_sample *smp, k
                         sb_result *res)
 {
     metrics_make_sample(r, t, y, smp, k);
-    metrics_track_sample(res, smp);
+    metrics_track_sample(r, res, smp);
 }
 
 /* ---- the contact impulse: a quadrature of the contact force over the steps ---- */
@@ -626,18 +628,18 @@ static int run_cvode(run_ctx *r, double *y0, sb_result *res, char *err, size_t e
     return status;
 }
 
-static int run_with(const sb_design *d, int sample_loads, const atomic_int *stop, int work,
-                    sb_result *res, char *err, size_t errlen)
+static int run_with(const sb_design *d, int sample_loads, const sb_run_opts *o, sb_result *res,
+                    char *err, size_t errlen)
 {
     double t0 = sb_clock_now();
     memset(res, 0, sizeof *res);
     run_ctx *r = malloc(sizeof *r);
     if (!r) return sb_fail(err, errlen, SB_ERR_NOMEM, "out of memory");
     double y[NEQ];
-    int rc = run_setup(r, d, y, res, err, errlen);
+    int rc = run_setup(r, d, o ? o->train_table : NULL, y, res, err, errlen);
     r->sample_loads = sample_loads;
-    r->track_work = work;
-    r->stop = stop;
+    r->track_work = o ? o->work : 0;
+    r->stop = o ? o->stop : NULL;
     r->deadline = t0 + d->run.max_wall;
     if (rc == SB_OK) {
         if (d->run.integrator == SB_INTEGRATOR_RK4)
@@ -653,16 +655,15 @@ static int run_with(const sb_design *d, int sample_loads, const atomic_int *stop
 
 int sb_run(const sb_design *d, sb_result *res, char *err, size_t errlen)
 {
-    return run_with(d, 1, NULL, 0, res, err, errlen);
+    return run_with(d, 1, NULL, res, err, errlen);
 }
 
 int sb_run_metrics(const sb_design *d, sb_result *res, char *err, size_t errlen)
 {
-    return run_with(d, 0, NULL, 0, res, err, errlen);
+    return run_with(d, 0, NULL, res, err, errlen);
 }
 
 int sb_run_with(const sb_design *d, const sb_run_opts *o, sb_result *res, char *err, size_t errlen)
 {
-    return run_with(d, !(o && o->metrics_only), o ? o->stop : NULL, o ? o->work : 0, res, err,
-                    errlen);
+    return run_with(d, !(o && o->metrics_only), o, res, err, errlen);
 }

@@ -55,6 +55,10 @@ typedef struct run_ctx {
      * them, so the clearance z + xb sin + zb cos - r_p is the same bit for bit */
     double low_xb[SB_MAX_VERTS + SB_NPOINTS], low_zb[SB_MAX_VERTS + SB_NPOINTS];
     int nlow;
+    /* the last sample the continuous contact measures took (metrics_track_sample): its time,
+     * the heel's and the front point's clearances and their rates; tracked: 0 before the first */
+    double track_t, track_c[2], track_d[2];
+    int tracked;
     long rhs_evals;
     int failed;
     int debug_events; /* SABOT_DEBUG_EVENTS set: print every event on stderr */
@@ -90,9 +94,11 @@ typedef struct tracker {
 
 /* ---- run.c ---- */
 
-/* Builds the petal and the loads' context, the contact constants and the seated initial state
- * y0 of the design's mode; clears res and fills its run description. */
-int run_setup(run_ctx *r, const sb_design *d, double *y0, sb_result *res, char *err, size_t errlen);
+/* Builds the petal and the loads' context (with the train table `table`, NULL: the default
+ * one), the contact constants and the seated initial state y0 of the design's mode; clears res
+ * and fills its run description. */
+int run_setup(run_ctx *r, const sb_design *d, sb_train_table *table, double *y0, sb_result *res,
+              char *err, size_t errlen);
 
 /* 1 when the run must stop (the stop flag, or the wall-time budget spent; r->stopped says
  * which); reads the clock once every few calls. Called once per right-hand side or RK4 step. */
@@ -175,13 +181,15 @@ int rk4_run(run_ctx *r, double *y, sb_result *res, char *err, size_t errlen);
 
 /* ---- metrics.c ---- */
 
-/* Appends a sample to res (grows the array); -1 when out of memory. */
+/* Appends a sample to res (grows the array: 1024 samples, doubled whenever nsamples reaches a
+ * power of two beyond); -1 when out of memory. */
 int metrics_push_sample(sb_result *res, const sb_sample *s);
 /* The output sample of state y at time t (loads only when r->sample_loads); the pose it used in
  * *k (may be NULL). */
 void metrics_make_sample(run_ctx *r, double t, const double *y, sb_sample *smp, kin *k);
-/* Running maxima of |theta| and the contact force. */
-void metrics_track_sample(sb_result *res, const sb_sample *smp);
+/* Running maxima of |theta| and the contact force, and the continuous contact measures from
+ * the last sample r tracked to smp. */
+void metrics_track_sample(run_ctx *r, sb_result *res, const sb_sample *smp);
 /* The end of a run at (t, y): closes the contact interval and fills the metrics of res. */
 void metrics_finish(run_ctx *r, double t, const double *y, tracker *tk, sb_result *res);
 

@@ -265,6 +265,7 @@ static void gap_input(const sb_aero_ctx *c, const pose_view *v, const sb_aero_mo
     in->started = m->started;
     in->max_cells = d->model.max_cells;
     in->train_table = d->model.train_table;
+    in->table = c->train_table;
     in->skip_totals =
         d->model.venting != SB_VENT_NONE; /* only the sealed gap's margin needs them */
 }

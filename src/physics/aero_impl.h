@@ -89,9 +89,10 @@ typedef struct train_interp {
     double w[16];
     int n_ok;
 } train_interp;
-/* Prepares ti for the train at (M1, alpha, gamma), building the nodes it needs; returns n_ok (0
- * outside the table: M1 in [1.525, 9.95), alpha in [0.202, 43.4] deg). */
-int train_table_lookup(double M1, double alpha, double gamma, train_interp *ti);
+/* Prepares ti for the train at (M1, alpha, gamma) from table t (NULL: the default table,
+ * sb_train_table_default), building the nodes it needs; returns n_ok (0 outside the table: M1
+ * in [1.525, 9.95), alpha in [0.202, 43.4] deg; and 0 when out of memory). */
+int train_table_lookup(sb_train_table *t, double M1, double alpha, double gamma, train_interp *ti);
 /* Point k's position and pressure (2 <= k <= ti->n_ok): *xi (TT_XI) and *pr (TT_PR), the 16
  * nodes' values weighed. */
 static inline void train_table_xp(const train_interp *ti, int k, double *xi, double *pr)

@@ -215,7 +215,8 @@ int gap_train_beyond_cap(const sb_gap_in *in, sb_gap_flow *g, gap_train_start *s
     double ta = st->turn.tan_t;
     int cap = cell_cap(in->max_cells);
     st->ti.n_ok = 0;
-    if (in->train_table && train_table_lookup(in->M1, g->alpha, in->gamma, &st->ti) >= 3) {
+    if (in->train_table &&
+        train_table_lookup(in->table, in->M1, g->alpha, in->gamma, &st->ti) >= 3) {
         /* the first two shocks are regular with margins above the guard: the first cell's end,
          * point 3, from the table */
         st->ok1 = st->ok2 = 1;

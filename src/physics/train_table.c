@@ -8,11 +8,14 @@
  * is interpolated only where, at all 16 nodes, every shock before it has a margin of at least
  * TT_GUARD: near detachment the shock angle goes as the square root of the margin, which a
  * polynomial does not follow, and there gap.c solves the remaining shocks exactly.
- * The nodes are built on first use, each once per process, and shared by every thread: a node
- * is published by an atomic compare-and-exchange of its pointer, and its content depends on its
- * (M1, alpha) alone, so the results do not depend on which thread built it or when. A thread
- * keeps its last lookup: the loads, the event function and the classifier ask for the train of
- * one state in turn.
+ * The nodes live in a table object (aero.h sb_train_table) that a caller creates, shares between
+ * threads and frees; a run given none uses the library's default table, created on first use
+ * (sb_train_table_default) and freed by sb_train_table_free_default. In a table each node is
+ * built on first use, once, and shared by every thread using the table: a node is published by
+ * an atomic compare-and-exchange of its pointer, and its content depends on its (M1, alpha)
+ * alone, so the results do not depend on the table, on which thread built the node or when. A
+ * thread keeps its last lookup: the loads, the event function and the classifier ask for the
+ * train of one state in turn.
  * Depends on aero_impl.h (the table's interface), gasdyn.h. */
 #include "physics/aero_impl.h"
 
@@ -45,8 +48,62 @@ typedef struct tt_node {
     double v[][TT_VALUES];
 } tt_node;
 
-/* The nodes, NULL until built (untouched pages of this array cost no memory). */
-static _Atomic(tt_node *) nodes[TT_NM * TT_NA];
+/* A table: its nodes, NULL until built (calloc'd: untouched pages of the array cost no memory),
+ * how many are built and their bytes, and an id no other table of the process had (the
+ * thread's last lookup names its table by it, since a freed table's address may come back). */
+struct sb_train_table {
+    unsigned long id;
+    atomic_size_t built, bytes;
+    _Atomic(tt_node *) nodes[TT_NM * TT_NA];
+};
+
+/* The process-wide state of the tables: the ids given so far and the default table. */
+static atomic_ulong table_ids;
+static _Atomic(sb_train_table *) default_table;
+
+sb_train_table *sb_train_table_create(void)
+{
+    /* all bits zero: null node pointers and zero counts (the lock-free atomics of every
+     * platform the project builds on), without touching the array's pages */
+    sb_train_table *t = calloc(1, sizeof *t);
+    if (!t) return NULL;
+    t->id = atomic_fetch_add_explicit(&table_ids, 1, memory_order_relaxed) + 1;
+    return t;
+}
+
+void sb_train_table_free(sb_train_table *t)
+{
+    if (!t) return;
+    for (size_t c = 0; c < (size_t)TT_NM * TT_NA; c++)
+        free(atomic_load_explicit(&t->nodes[c], memory_order_acquire));
+    free(t);
+}
+
+sb_train_table *sb_train_table_default(void)
+{
+    sb_train_table *t = atomic_load_explicit(&default_table, memory_order_acquire);
+    if (t) return t;
+    sb_train_table *mine = sb_train_table_create();
+    if (!mine) return NULL;
+    sb_train_table *expect = NULL;
+    if (atomic_compare_exchange_strong_explicit(&default_table, &expect, mine, memory_order_acq_rel,
+                                                memory_order_acquire))
+        return mine;
+    sb_train_table_free(mine); /* another thread published the default first */
+    return expect;
+}
+
+void sb_train_table_free_default(void)
+{
+    sb_train_table_free(atomic_exchange_explicit(&default_table, NULL, memory_order_acq_rel));
+}
+
+void sb_train_table_stats(const sb_train_table *t, size_t *nodes, size_t *bytes)
+{
+    if (!t) t = atomic_load_explicit(&default_table, memory_order_acquire);
+    if (nodes) *nodes = t ? atomic_load_explicit(&t->built, memory_order_relaxed) : 0;
+    if (bytes) *bytes = t ? atomic_load_explicit(&t->bytes, memory_order_relaxed) : 0;
+}
 
 /* The train of one node, h_in = 1, p_1 = 1, into v (points 2 .. TT_POINTS at v[k - 2]): the
  * rules of gap.c's next_point, with every point's margin. Sets *n and *n_safe. */
@@ -87,9 +144,9 @@ static void build_train(double M1, double alpha, double gamma, double v[][TT_VAL
 
 /* Node (i, j), built on first use; NULL only when out of memory (the train is then solved shock
  * by shock). */
-static const tt_node *node_at(int i, int j)
+static const tt_node *node_at(sb_train_table *t, int i, int j)
 {
-    _Atomic(tt_node *) *cell = &nodes[(size_t)i * TT_NA + j];
+    _Atomic(tt_node *) *cell = &t->nodes[(size_t)i * TT_NA + j];
     tt_node *nd = atomic_load_explicit(cell, memory_order_acquire);
     if (nd) return nd;
     double v[TT_POINTS - 1][TT_VALUES];
@@ -103,8 +160,11 @@ static const tt_node *node_at(int i, int j)
     memcpy(mine->v, v, bytes);
     tt_node *expect = NULL;
     if (atomic_compare_exchange_strong_explicit(cell, &expect, mine, memory_order_acq_rel,
-                                                memory_order_acquire))
+                                                memory_order_acquire)) {
+        atomic_fetch_add_explicit(&t->built, 1, memory_order_relaxed);
+        atomic_fetch_add_explicit(&t->bytes, sizeof *mine + bytes, memory_order_relaxed);
         return mine;
+    }
     free(mine); /* another thread published the same node first */
     return expect;
 }
@@ -119,22 +179,29 @@ static void cr_weights(double u, double w[4])
     w[3] = 0.5 * (u3 - u2);
 }
 
-/* The last lookup of this thread: the solver asks for the train of one state from the loads, the
- * event function and the classifier in turn. */
+/* The last lookup of this thread, in the table of id `id` (0: none yet): the solver asks for
+ * the train of one state from the loads, the event function and the classifier in turn. */
 static _Thread_local struct {
+    unsigned long id;
     double M1, alpha, gamma;
     train_interp ti;
-} last = {0.0, 0.0, 0.0, {{NULL}, {0.0}, 0}};
+} last = {0, 0.0, 0.0, 0.0, {{NULL}, {0.0}, 0}};
 
-static int lookup(double M1, double alpha, double gamma, train_interp *ti);
+static int lookup(sb_train_table *t, double M1, double alpha, double gamma, train_interp *ti);
 
-int train_table_lookup(double M1, double alpha, double gamma, train_interp *ti)
+int train_table_lookup(sb_train_table *t, double M1, double alpha, double gamma, train_interp *ti)
 {
-    if (M1 == last.M1 && alpha == last.alpha && gamma == last.gamma) {
+    if (!t) t = sb_train_table_default();
+    if (!t) {
+        ti->n_ok = 0; /* out of memory: every shock solved */
+        return 0;
+    }
+    if (t->id == last.id && M1 == last.M1 && alpha == last.alpha && gamma == last.gamma) {
         *ti = last.ti;
         return ti->n_ok;
     }
-    int n = lookup(M1, alpha, gamma, ti);
+    int n = lookup(t, M1, alpha, gamma, ti);
+    last.id = t->id;
     last.M1 = M1;
     last.alpha = alpha;
     last.gamma = gamma;
@@ -142,7 +209,7 @@ int train_table_lookup(double M1, double alpha, double gamma, train_interp *ti)
     return n;
 }
 
-static int lookup(double M1, double alpha, double gamma, train_interp *ti)
+static int lookup(sb_train_table *t, double M1, double alpha, double gamma, train_interp *ti)
 {
     ti->n_ok = 0;
     if (gamma != TT_GAMMA || !(alpha > 0.0)) return 0;
@@ -154,7 +221,7 @@ static int lookup(double M1, double alpha, double gamma, train_interp *ti)
     cr_weights(fv - j, wv);
     for (int a = 0; a < 4; a++)
         for (int b = 0; b < 4; b++) {
-            const tt_node *nd = node_at(i - 1 + a, j - 1 + b);
+            const tt_node *nd = node_at(t, i - 1 + a, j - 1 + b);
             if (!nd) return 0;
             if (nd->n_safe < n_ok) n_ok = nd->n_safe;
             ti->node[4 * a + b] = &nd->v[0][0];
