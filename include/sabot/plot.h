@@ -1,4 +1,5 @@
-/* plot.h: figures of runs, designs, optimisations and Pareto fronts (PLplot, cairo driver).
+/* plot.h: figures of runs, designs, optimisations, Pareto fronts, discards and uncertainty
+ * studies (PLplot, cairo driver).
  * Depends on design.h, geometry.h (the petal section), aero.h (regime names), csvread.h,
  * fsutil.h, jansson and PLplot. This is the top of the data flow: it reads the files the run,
  * optimize and pareto commands write and never calls the kernel.
@@ -66,6 +67,15 @@ int sb_plot_optimize(const char *dir, const char *out_dir, int formats, char *er
  * null, nan) are left out and counted in the legend. When dir/baselines.csv exists (columns
  * design, contact_time_s, separation_distance_m) its designs are marked and labelled. */
 int sb_plot_pareto(const char *dir, const char *out_dir, int formats, char *err, size_t errlen);
+
+/* The figures of a discard (DIR written by robust.h's sb_discard_write_outputs):
+ * out_dir/discard (the petals' CG paths and pitch, the dart's lateral force). */
+int sb_plot_discard(const char *dir, const char *out_dir, int formats, char *err, size_t errlen);
+/* The figures of an uncertainty study (DIR written by robust.h's sb_uq_write_outputs):
+ * out_dir/impulse_histogram, contact_time_histogram, impulse_polar and (with
+ * sobol_indices.csv) sobol_indices. */
+int sb_plot_uncertainty(const char *dir, const char *out_dir, int formats, char *err,
+                        size_t errlen);
 
 /* ---- Figure machinery shared by plot*.c (internal to the plotting module) ----
  * A figure set collects the temporaries of every figure a command renders; a figure is drawn by

@@ -372,14 +372,7 @@ int sb_uq_write_outputs(const sb_uq_study *st, const char *dir, int force, char 
 /* The statistics as text (one line per output) to f: what the command prints. */
 void sb_uq_print_summary(const sb_uq_study *st, FILE *f);
 
-/* ---- figures (library sabot_plot; PLplot; read the files written above, as plot.h) ---- */
-
-/* DIR written by sb_discard_write_outputs: out_dir/discard (the petals' CG paths and pitch,
- * the dart's lateral force). formats: plot.h's SB_PLOT_* bit set. */
-int sb_plot_discard(const char *dir, const char *out_dir, int formats, char *err, size_t errlen);
-/* DIR written by sb_uq_write_outputs: out_dir/impulse_histogram, contact_time_histogram,
- * impulse_polar and (with sobol_indices.csv) sobol_indices. */
-int sb_plot_uncertainty(const char *dir, const char *out_dir, int formats, char *err,
-                        size_t errlen);
+/* The figures of a discard and of an uncertainty study are plot.h's (sb_plot_discard,
+ * sb_plot_uncertainty; library sabot_plot). */
 
 #endif

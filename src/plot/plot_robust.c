@@ -1,12 +1,13 @@
-/* plot_robust.c: figures of a discard and of an uncertainty study (robust.h sb_plot_discard,
+/* plot_robust.c: figures of a discard and of an uncertainty study (plot.h sb_plot_discard,
  * sb_plot_uncertainty): the petals' CG displacement and pitch with the radial force each puts
  * on the dart and the dart's lateral force; histograms of the dart's impulse and of the contact
  * time, the impulse vectors on a polar plot with the petals' azimuths, and the Sobol indices
  * as bars with their bootstrap intervals. Reads the files the commands write (csvread.h,
- * jansson) and never calls the kernel. Depends on plot.h, robust.h (declarations), csvread.h,
+ * jansson) and never calls the kernel. Depends on plot.h, robust.h (the limits
+ * SB_DISCARD_MAX_PETALS, SB_UQ_MAX_DIMS), csvread.h,
  * fsutil.h, PLplot. */
 #include "sabot/plot.h"
-#include "sabot/robust.h"
+#include "sabot/robust.h" /* SB_DISCARD_MAX_PETALS, SB_UQ_MAX_DIMS */
 
 #include <jansson.h>
 #include <math.h>
