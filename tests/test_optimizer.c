@@ -282,6 +282,40 @@ static void algorithm_errors_name_the_problem(void **state)
     sb_optimizer_free(o);
 }
 
+/* The algorithms by name through the public functions alone (the table is the driver's): the
+ * derivative-free names, and what each is. */
+static void algorithm_names_and_properties(void **state)
+{
+    (void)state;
+    char err[4096];
+    size_t n = 0, cobyla = 0;
+    for (const char *s; (s = sb_algo_name(n)) != NULL; n++) {
+        assert_true(s[1] == 'N' || s[0] == 'G' || s[0] == 'A');
+        unsigned p = 99;
+        assert_int_equal(sb_algo_properties(s, &p, err, sizeof err), SB_OK);
+        cobyla += !strcmp(s, "LN_COBYLA");
+    }
+    assert_true(n >= 20);
+    assert_int_equal(cobyla, 1);
+    unsigned p = 0;
+    assert_int_equal(sb_algo_properties("LN_COBYLA", &p, err, sizeof err), SB_OK);
+    assert_int_equal(p, SB_ALGO_CONSTRAINTS);
+    assert_int_equal(sb_algo_properties("LN_BOBYQA", &p, err, sizeof err), SB_OK);
+    assert_int_equal(p, 0);
+    assert_int_equal(sb_algo_properties("GN_ISRES", &p, err, sizeof err), SB_OK);
+    assert_int_equal(p, SB_ALGO_GLOBAL | SB_ALGO_CONSTRAINTS);
+    assert_int_equal(sb_algo_properties("AUGLAG", &p, err, sizeof err), SB_OK);
+    assert_true(p & SB_ALGO_USES_LOCAL);
+    assert_int_equal(sb_algo_properties("G_MLSL_LDS", &p, err, sizeof err), SB_OK);
+    assert_int_equal(p & (SB_ALGO_USES_LOCAL | SB_ALGO_GLOBAL),
+                     SB_ALGO_USES_LOCAL | SB_ALGO_GLOBAL);
+    assert_int_equal(sb_algo_properties("LD_MMA", &p, err, sizeof err), SB_ERR_INPUT);
+    assert_non_null(strstr(err, "needs gradients"));
+    assert_int_equal(p, 0);
+    assert_int_equal(sb_algo_properties("LN_COBYLO", &p, err, sizeof err), SB_ERR_INPUT);
+    assert_non_null(strstr(err, "did you mean 'LN_COBYLA'"));
+}
+
 static void bad_bounds_and_initial_are_refused(void **state)
 {
     (void)state;
@@ -639,6 +673,7 @@ int main(void)
         cmocka_unit_test(failures_are_recorded_and_counted),
         cmocka_unit_test(stop_flag_ends_run_as_interrupted_after_5_evaluations),
         cmocka_unit_test(algorithm_errors_name_the_problem),
+        cmocka_unit_test(algorithm_names_and_properties),
         cmocka_unit_test(bad_bounds_and_initial_are_refused),
         cmocka_unit_test(cobyla_optimises_objective_file_to_0p01mm_and_1em6kg),
         cmocka_unit_test(bobyqa_via_auglag_optimises_objective_file_to_0p05mm_and_1em5kg),

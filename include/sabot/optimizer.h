@@ -29,28 +29,27 @@
 #include "objective.h"
 
 /* ---- NLopt algorithms by name ----
- * Everything the project knows about NLopt's algorithms is here (answered by nlopt_algos.c;
- * nlopt.h is included by it and the driver, optimizer.c, alone): the names
- * (nlopt_algorithm_from_string), which are derivative-free, global or take a local optimizer,
- * and whether NLopt itself takes nonlinear inequality constraints for one (NLopt is asked).
- * The objective file's method section is checked with sb_algo_check(); the driver below uses
- * sb_algo_lookup(). */
-typedef struct sb_algo {
-    int alg;         /* nlopt_algorithm */
-    int uses_local;  /* AUGLAG and MLSL variants: they run a local optimizer */
-    int global;      /* GN_*, GD_*, G_* (needs maxeval or maxtime) */
-    int gradient;    /* LD_*, GD_*: refused, the kernel provides no derivatives */
-    int constraints; /* takes nonlinear inequality constraints itself */
-} sb_algo;
-/* Looks name up; on failure returns SB_ERR_INPUT with "unknown NLopt algorithm 'X', did you
- * mean 'Y'? (allowed: ...)" or the reason it cannot be used (gradients), without location. */
-int sb_algo_lookup(const char *name, sb_algo *a, char *msg, size_t msglen);
-/* Looks up the local optimizer `local` of algorithm a (named name) into l and checks the pair:
- * only AUGLAG and MLSL take one, it must not need one itself, MLSL's must be local. */
-int sb_algo_local(const char *name, const sb_algo *a, const char *local, sb_algo *l, char *msg,
-                  size_t msglen);
-/* Checks algorithm + local + stopping criteria together (message without location; *field
- * receives the field the message is about: "algorithm", "local_algorithm", "maxeval"). */
+ * An algorithm is known by its NLopt name ("LN_COBYLA"); its table (NLopt's enumeration value,
+ * which are derivative-free, global or take a local optimizer, and whether NLopt itself takes
+ * nonlinear inequality constraints for one: NLopt is asked) is private to the driver
+ * (src/opt/nlopt_algos.c; nlopt.h is included by it and the driver, optimizer.c, alone). */
+/* The derivative-free algorithms' names, i = 0, 1, ...: NULL past the last. */
+const char *sb_algo_name(size_t i);
+/* What an algorithm is, as a bit set. */
+enum {
+    SB_ALGO_USES_LOCAL = 1,  /* AUGLAG and MLSL variants: they run a local optimizer */
+    SB_ALGO_GLOBAL = 2,      /* GN_*, G_* (needs maxeval or maxtime) */
+    SB_ALGO_CONSTRAINTS = 4, /* takes nonlinear inequality constraints itself (else the driver
+                                wraps it in AUGLAG) */
+};
+/* The properties of algorithm name into *props; SB_ERR_INPUT with "unknown NLopt algorithm
+ * 'X', did you mean 'Y'? (allowed: ...)", or the reason it cannot be used (gradients: LD_*,
+ * GD_*, which the kernel cannot serve), without location. */
+int sb_algo_properties(const char *name, unsigned *props, char *msg, size_t msglen);
+/* Checks algorithm + local + stopping criteria together, as an objective file's method section
+ * is checked (message without location; *field receives the field the message is about:
+ * "algorithm", "local_algorithm", "maxeval"). Only AUGLAG and MLSL take a local optimizer; it
+ * must not need one itself, and MLSL's must be local. */
 int sb_algo_check(const char *name, const char *local, int maxeval, double maxtime, double xtol_rel,
                   double ftol_rel, const char **field, char *msg, size_t msglen);
 #define SB_DEFAULT_LOCAL "LN_SBPLX"

@@ -1,4 +1,6 @@
-/* nlopt_algos.c: what the project knows about NLopt's algorithms (optimizer.h: sb_algo_*):
+/* nlopt_algos.c: what the project knows about NLopt's algorithms (the private table of
+ * optimizer_impl.h: sb_algo, sb_algo_lookup, sb_algo_local; optimizer.h: sb_algo_name,
+ * sb_algo_properties, sb_algo_check):
  * the derivative-free names (for suggestions and "allowed" lists), which are global or run a
  * local optimizer, whether NLopt takes nonlinear inequality constraints for one (a probe asks
  * NLopt itself), the checks of an objective file's method section, and the names of
@@ -39,6 +41,28 @@ static void algo_names(const char **names, size_t cap, char *list, size_t listle
         if (w > 0 && (size_t)w < listlen - used) used += (size_t)w;
     }
     names[n] = NULL;
+}
+
+const char *sb_algo_name(size_t i)
+{
+    for (int a = 0; a < NLOPT_NUM_ALGORITHMS; a++) {
+        const char *s = nlopt_algorithm_to_string((nlopt_algorithm)a);
+        if (!s || s[1] == 'D') continue; /* LD_*, GD_* */
+        if (i-- == 0) return s;
+    }
+    return NULL;
+}
+
+int sb_algo_properties(const char *name, unsigned *props, char *msg, size_t msglen)
+{
+    sb_algo a;
+    *props = 0;
+    int st = sb_algo_lookup(name, &a, msg, msglen);
+    if (st != SB_OK) return st;
+    *props = (a.uses_local ? (unsigned)SB_ALGO_USES_LOCAL : 0u) |
+             (a.global ? (unsigned)SB_ALGO_GLOBAL : 0u) |
+             (a.constraints ? (unsigned)SB_ALGO_CONSTRAINTS : 0u);
+    return SB_OK;
 }
 
 int sb_algo_lookup(const char *name, sb_algo *a, char *msg, size_t msglen)

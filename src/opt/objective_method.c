@@ -1,7 +1,8 @@
 /* objective_method.c: the method section of an objective file (see objective.h, sb_method):
  * the strategy (sample-polish or starts) and its defaults, the NLopt algorithm checked through
- * optimizer.h (sb_algo_check), the stopping criteria, the refining session, the sensitivity
- * step; and the pareto section. Read with core/keytable.h; located errors as every parser.
+ * optimizer.h (sb_algo_check, sb_algo_properties), the stopping criteria, the refining
+ * session, the sensitivity step; and the pareto section. Read with core/keytable.h; located
+ * errors as every parser.
  * Depends on objective_impl.h, keytable.h, yamlutil.h, optimizer.h. */
 #include "opt/objective_impl.h"
 
@@ -85,9 +86,10 @@ static int check_strategy(sb_objective *o, sb_ynode m, const unsigned char *pres
                           size_t errlen)
 {
     sb_method *me = &o->method;
-    sb_algo a;
+    unsigned a;
     char msg[2600];
-    int global = sb_algo_lookup(me->algorithm, &a, msg, sizeof msg) == SB_OK && a.global;
+    int global =
+        sb_algo_properties(me->algorithm, &a, msg, sizeof msg) == SB_OK && (a & SB_ALGO_GLOBAL);
     if (!present[METHOD_KEY_STRATEGY])
         me->strategy =
             present[METHOD_KEY_STARTS] || global ? SB_STRATEGY_STARTS : SB_STRATEGY_SAMPLE_POLISH;
@@ -139,18 +141,18 @@ static int check_refine(sb_objective *o, sb_ynode m, const unsigned char *presen
         me->refine_algorithm[0] = '\0';
         return SB_OK;
     }
-    sb_algo a;
+    unsigned a;
     char msg[2600];
     if (!present[METHOD_KEY_REFINE]) {
-        int wrapped = sb_algo_lookup(me->algorithm, &a, msg, sizeof msg) == SB_OK &&
-                      !a.constraints && !a.global && o->ncons > 0;
+        int wrapped = sb_algo_properties(me->algorithm, &a, msg, sizeof msg) == SB_OK &&
+                      !(a & (SB_ALGO_CONSTRAINTS | SB_ALGO_GLOBAL)) && o->ncons > 0;
         snprintf(me->refine_algorithm, sizeof me->refine_algorithm, "%s",
                  wrapped ? DEFAULT_REFINE : "");
-    } else if (sb_algo_lookup(me->refine_algorithm, &a, msg, sizeof msg) || a.global ||
-               a.uses_local) {
+    } else if (sb_algo_properties(me->refine_algorithm, &a, msg, sizeof msg) ||
+               (a & (SB_ALGO_GLOBAL | SB_ALGO_USES_LOCAL))) {
         return sb_yerr(sb_ymap_get(m, "refine_algorithm"), "method.refine_algorithm", err, errlen,
                        "%s",
-                       a.global || a.uses_local
+                       a & (SB_ALGO_GLOBAL | SB_ALGO_USES_LOCAL)
                            ? "a local algorithm refines (allowed: LN_COBYLA, LN_BOBYQA, ..., none)"
                            : msg);
     }

@@ -2,7 +2,8 @@
  * of its starts) shared by the files of src/opt/ that make up the driver: optimizer_config.c
  * (create, free, the sb_optimizer_set_* configuration), optimizer_records.c (evaluation
  * records and the results read back), optimizer.c (the run of a start through NLopt, the best
- * point) and nlopt_algos.c (the NLopt algorithm table behind sb_algo_*). Not installed. No
+ * point) and nlopt_algos.c (the NLopt algorithm table behind sb_algo_*, private: sb_algo holds
+ * NLopt's enumeration value in an int). Not installed. No
  * NLopt type appears here: nlopt.h is included by optimizer.c and nlopt_algos.c alone.
  * Depends on optimizer.h, objective.h (sb_eval). */
 #ifndef SB_OPTIMIZER_IMPL_H
@@ -12,6 +13,23 @@
 #include <stddef.h>
 
 #include "sabot/optimizer.h"
+
+/* nlopt_algos.c: an NLopt algorithm as the driver needs it (optimizer.h's sb_algo_properties
+ * gives its properties to a caller by name). */
+typedef struct sb_algo {
+    int alg;         /* nlopt_algorithm */
+    int uses_local;  /* AUGLAG and MLSL variants: they run a local optimizer */
+    int global;      /* GN_*, GD_*, G_* (needs maxeval or maxtime) */
+    int gradient;    /* LD_*, GD_*: refused, the kernel provides no derivatives */
+    int constraints; /* takes nonlinear inequality constraints itself */
+} sb_algo;
+/* Looks name up; on failure returns SB_ERR_INPUT with "unknown NLopt algorithm 'X', did you
+ * mean 'Y'? (allowed: ...)" or the reason it cannot be used (gradients), without location. */
+int sb_algo_lookup(const char *name, sb_algo *a, char *msg, size_t msglen);
+/* Looks up the local optimizer `local` of algorithm a (named name) into l and checks the pair:
+ * only AUGLAG and MLSL take one, it must not need one itself, MLSL's must be local. */
+int sb_algo_local(const char *name, const sb_algo *a, const char *local, sb_algo *l, char *msg,
+                  size_t msglen);
 
 typedef struct sb_start {
     sb_eval *recs;
