@@ -129,6 +129,18 @@ foreach(pc sabot-kernel sabot)
 endforeach()
 
 # ---- tests: tests/test_*.c are cmocka programs, tests/cli_*.sh drive the CLI ----
+# Labels: unit (tests/test_*.c), cli (tests/cli_*.sh), slow (over ~10 s in a Release build under
+# ctest -j2 on 2 cores, measured: cli_fuzz 93 s, cli_kill 71 s, cli_bench 29 s, ...). The fast
+# suite: ctest -L unit -LE slow.
+set(SABOT_SLOW_TESTS test_continuity cli_badinput cli_bench cli_check cli_fuzz cli_kill cli_mpi
+    cli_opt cli_outputs cli_plot cli_resource cli_robust)
+macro(sabot_test_labels name kind)
+  if(${name} IN_LIST SABOT_SLOW_TESTS)
+    set_tests_properties(${name} PROPERTIES LABELS "${kind};slow")
+  else()
+    set_tests_properties(${name} PROPERTIES LABELS "${kind}")
+  endif()
+endmacro()
 enable_testing()
 file(GLOB SABOT_UNIT_TESTS CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/test_*.c)
 foreach(src ${SABOT_UNIT_TESTS})
@@ -139,10 +151,12 @@ foreach(src ${SABOT_UNIT_TESTS})
                         PkgConfig::JANSSON PkgConfig::YAML NLopt::nlopt)
   add_test(NAME ${name} COMMAND ${name} WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
   set_tests_properties(${name} PROPERTIES ENVIRONMENT "SABOT_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
+  sabot_test_labels(${name} unit)
 endforeach()
 file(GLOB SABOT_CLI_TESTS CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/cli_*.sh)
 foreach(script ${SABOT_CLI_TESTS})
   get_filename_component(name ${script} NAME_WE)
   add_test(NAME ${name} COMMAND bash ${script} $<TARGET_FILE:sabot_cli> ${CMAKE_SOURCE_DIR})
   set_tests_properties(${name} PROPERTIES ENVIRONMENT "SABOT_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
+  sabot_test_labels(${name} cli)
 endforeach()
