@@ -7,6 +7,7 @@
 #include "campaign/campaign_impl.h"
 #include "campaign/journal_impl.h"
 
+#include <assert.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -58,6 +59,7 @@ int journal_pack_record(char **buf, size_t *len, size_t *cap, const jrec *r)
 static jrec *unpack(const char *buf, size_t len, size_t *off, int *bad)
 {
     pack_head h;
+    assert(buf && *off <= len); /* len - *off below must not wrap */
     *bad = 1;
     if (len - *off < sizeof h) return NULL;
     memcpy(&h, buf + *off, sizeof h);

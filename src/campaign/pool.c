@@ -5,6 +5,7 @@
  * Depends on campaign_impl.h (task, study_run_task) and pthreads. */
 #include "campaign/campaign_impl.h"
 
+#include <assert.h>
 #include <stdio.h>
 
 #define POOL_MAX_THREADS 256
@@ -33,6 +34,7 @@ static void *worker(void *arg)
 void pool_run(crun *r, task *tasks, size_t n, int phase)
 {
     if (n == 0) return;
+    assert(r && r->o && tasks);
     pool p;
     p.r = r;
     p.phase = phase;
@@ -52,6 +54,7 @@ void pool_run(crun *r, task *tasks, size_t n, int phase)
     for (size_t i = 0; i < n; i++) {
         task *t = &tasks[i];
         study *s = t->s;
+        assert(s); /* every task belongs to a study */
         if (t->t_end > s->t_end) s->t_end = t->t_end;
         if (t->status == SB_ERR_INTERRUPTED) {
             s->interrupted = 1;

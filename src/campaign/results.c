@@ -6,6 +6,7 @@
  * objective.h, kernel.h (sb_compute_coeffs). */
 #include "campaign/campaign_impl.h"
 
+#include <assert.h>
 #include <math.h>
 
 #include "sabot/kernel.h" /* sb_compute_coeffs */
@@ -55,6 +56,7 @@ static void results_optimize(study *s)
             id += (int)sb_optimizer_nrecords(s->opt, j);
         for (size_t i = 0; i < sb_optimizer_nrecords(s->opt, bstart); i++)
             if (sb_optimizer_record(s->opt, bstart, i) == best) s->best_id = id + (int)i;
+        assert(s->best_id >= HISTORY_FIRST_ID); /* the best is one of its start's records */
         /* the reported metrics are those of the re-evaluation when there is one */
         s->best_ev = fin ? fin : best;
         res->objective = s->best_ev->objective;

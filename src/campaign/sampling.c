@@ -5,6 +5,7 @@
  * Depends on campaign_impl.h (study), core/util.h (the generator), objective.h (the seed). */
 #include "campaign/campaign_impl.h"
 
+#include <assert.h>
 #include <stdlib.h>
 
 void lhs_unit(uint64_t *state, size_t n, size_t dim, size_t *perm, double *u)
@@ -46,6 +47,7 @@ static void grid(study *s, size_t n)
     for (size_t i = 0; i < n; i++) {
         size_t rem = i;
         for (size_t j = s->npv; j-- > 0;) {
+            assert(s->pgrid[j] >= 1);
             size_t q = rem % (size_t)s->pgrid[j];
             rem /= (size_t)s->pgrid[j];
             double u = (double)q / (double)(s->pgrid[j] - 1);
@@ -57,6 +59,7 @@ static void grid(study *s, size_t n)
 
 int sampling_points(study *s)
 {
+    assert(s->npv >= 1 && (!s->lhs || s->npoints >= 1));
     size_t n = 1;
     if (s->lhs) {
         n = (size_t)s->npoints;

@@ -1,11 +1,13 @@
 /* status.c: error-message helper and status names (see sabot/status.h). */
 #include "sabot/status.h"
 
+#include <assert.h>
 #include <stdarg.h>
 #include <stdio.h>
 
 int sb_fail(char *err, size_t errlen, int status, const char *fmt, ...)
 {
+    assert(status < 0 && "sb_fail reports a failure: a negative sb_status");
     if (err && errlen > 0) {
         va_list ap;
         va_start(ap, fmt);

@@ -4,6 +4,7 @@
  * Depends on POSIX clock_gettime only. */
 #include "core/util.h"
 
+#include <assert.h>
 #include <errno.h>
 #include <math.h>
 #include <stdlib.h>
@@ -21,6 +22,7 @@ double sb_clock_now(void)
 
 uint64_t sb_hash(uint64_t h, const char *s)
 {
+    assert(s);
     for (; *s; s++) {
         h ^= (unsigned char)*s;
         h *= FNV_PRIME;
@@ -38,6 +40,7 @@ uint64_t sb_hash_sep(uint64_t h)
 
 uint64_t sb_rng_next(uint64_t *state)
 {
+    assert(state);
     uint64_t z = (*state += 0x9E3779B97F4A7C15ull);
     z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
     z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;

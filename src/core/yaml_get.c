@@ -7,6 +7,7 @@
 #include "core/util.h"
 #include "core/yamlutil_impl.h"
 
+#include <assert.h>
 #include <errno.h>
 #include <math.h>
 #include <stdio.h>
@@ -45,6 +46,7 @@ int sb_ynode_number(sb_ynode n, const char *field, double *v, char *err, size_t 
 int sb_ynode_integer(sb_ynode n, const char *field, long lo, long hi, long *v, char *err,
                      size_t errlen)
 {
+    assert(lo <= hi && v);
     double x = 0;
     int rc = sb_ynode_number(n, field, &x, err, errlen);
     if (rc != SB_OK) return rc;
@@ -85,6 +87,7 @@ int sb_ynode_bool(sb_ynode n, const char *field, int *v, char *err, size_t errle
 int sb_ynode_string(sb_ynode n, const char *field, char *buf, size_t buflen, char *err,
                     size_t errlen)
 {
+    assert(buf && buflen > 0); /* the message below names buflen - 1 */
     if (!sb_ynode_present(n)) return sb_yerr(n, field, err, errlen, "missing required field");
     const char *s = sb_ynode_scalar(n);
     if (!s || (!sb_ynode_is_quoted(n) && (*s == '\0' || strcmp(s, "~") == 0)))

@@ -8,6 +8,7 @@
 #include "core/fsutil.h"
 #include "core/yamlutil_impl.h"
 
+#include <assert.h>
 #include <errno.h>
 #include <limits.h>
 #include <stdarg.h>
@@ -375,6 +376,7 @@ const char *sb_ymap_key_at(sb_ynode map, size_t i, sb_ynode *key_node, sb_ynode 
 
 sb_ynode sb_ymap_get(sb_ynode map, const char *key)
 {
+    assert(key);
     sb_ynode none = {map.doc, 0};
     size_t n = sb_ymap_len(map);
     for (size_t i = 0; i < n; i++) {

@@ -4,6 +4,7 @@
  * Depends on objective_impl.h, design.h. */
 #include "sabot/objective.h"
 
+#include <assert.h>
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
@@ -52,6 +53,7 @@ const char *sb_objective_var_key(const sb_objective *o, size_t i)
 void sb_objective_var_bounds(const sb_objective *o, size_t i, double *lower, double *upper,
                              double *initial)
 {
+    assert(i < o->nvars);
     if (lower) *lower = o->lo[i];
     if (upper) *upper = o->hi[i];
     if (initial) *initial = o->init[i];
@@ -96,6 +98,7 @@ size_t sb_objective_nterms(const sb_objective *o)
 void sb_objective_term(const sb_objective *o, size_t i, int *metric, double *weight, double *scale,
                        int *has_not_reached, double *not_reached)
 {
+    assert(i < o->nterms);
     const term_def *t = &o->terms[i];
     if (metric) *metric = t->metric;
     if (weight) *weight = t->weight;

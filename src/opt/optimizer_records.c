@@ -4,6 +4,7 @@
  * counts). Depends on optimizer_impl.h, optimizer.h, objective.h (sb_eval). */
 #include "sabot/optimizer.h"
 
+#include <assert.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -38,6 +39,8 @@ void sb_eval_release(sb_eval *ev)
 /* Calls the callback on a record whose arrays are allocated, after resetting its outputs. */
 int opt_call_eval(const sb_optimizer *o, sb_eval *ev, char *err, size_t errlen)
 {
+    assert(o->fn && ev->mem && ev->metrics && ev->reached);
+    assert(o->ncons == 0 || ev->margins);
     ev->objective = NAN;
     for (size_t i = 0; i < o->nmetrics; i++) {
         ev->metrics[i] = NAN;
@@ -80,6 +83,7 @@ double sb_optimizer_violation(const sb_optimizer *o, const sb_eval *ev)
     for (size_t i = 0; i < o->ncons; i++) {
         double g = ev->margins[i];
         if (isnan(g)) continue;
+        assert(o->con_scale[i] > 0); /* sb_optimizer_set_constraint checks it */
         double s = -g / o->con_scale[i];
         if (s > v) v = s;
     }
@@ -170,6 +174,8 @@ const sb_eval *sb_optimizer_best(const sb_optimizer *o, int *start, int *feasibl
                                  double *max_violation)
 {
     if (o->best_start < 0) return NULL;
+    assert(o->best_start < o->starts && o->best_idx >= 0 &&
+           (size_t)o->best_idx < o->st[o->best_start].n);
     if (start) *start = o->best_start;
     if (feasible) *feasible = o->best_feasible;
     if (max_violation) *max_violation = o->best_viol;
