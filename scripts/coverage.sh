@@ -22,12 +22,15 @@ find "$build" -name '*.gcda' -delete # counts from this run only
 status=0
 (cd "$build" && ctest --output-on-failure -j"$jobs" "${label[@]}") || status=$?
 
-# Each src/ file is compiled once, into one of the three libraries: its .gcno/.gcda pair is
-# there. gcov --json-format --stdout prints one JSON document per source (headers included);
-# only src/*.c and src/*.h lines are counted, each line once per file.
-mapfile -t gcda < <(find "$build/CMakeFiles" -path '*/src/*' -name '*.gcda' | sort)
-[ ${#gcda[@]} -gt 0 ] || { echo "coverage: no .gcda files under $build (did a test run?)" >&2; exit 1; }
-table=$(for f in "${gcda[@]}"; do
+# Each src/ file is compiled once, into one of the three libraries: its .gcno (and, once it
+# ran, its .gcda) is there; a file no test linked has no .gcda and counts as not run. gcov
+# --json-format --stdout prints one JSON document per source (headers included); only src/
+# lines are counted, each line once per file.
+mapfile -t gcno < <(find "$build/CMakeFiles" -path '*/src/*' -name '*.gcno' | sort)
+[ ${#gcno[@]} -gt 0 ] || { echo "coverage: no .gcno files under $build" >&2; exit 1; }
+ls "$build"/CMakeFiles/*/src/*/*.gcda >/dev/null 2>&1 ||
+  { echo "coverage: no .gcda files under $build (did a test run?)" >&2; exit 1; }
+table=$(for f in "${gcno[@]}"; do
   (cd "$(dirname "$f")" && gcov --json-format --stdout "$(basename "$f")" 2>/dev/null)
 done | jq -r --arg root "$root/" '
   .files[] | select(.file | startswith($root + "src/") or startswith("src/"))
