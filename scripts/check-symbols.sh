@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
 # check-symbols.sh: what leaves the libraries. Every symbol a shared library of BUILD exports
 # (nm -D --defined-only) must be a function or variable declared in include/sabot/ (the public
-# headers, SB_API); anything else is listed and the script exits 1. It also counts, for
-# information, the global symbols of the static archives that no public header declares (the
-# internals a static link can collide with; they carry no common prefix yet: issue #22).
+# headers, SB_API); anything else is listed and the script exits 1. Every global symbol of the
+# static archives that no public header declares (the internals, which a static link shares
+# with the caller's program) must carry the library's prefix, sbi_ (or sb_ for the few older
+# internals of the kernel): anything else is listed and the script exits 1.
 # usage: scripts/check-symbols.sh [BUILD]     (default: build)
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
@@ -34,6 +35,14 @@ done
 for a in "$build"/libsabot_kernel.a "$build"/libsabot.a "$build"/libsabot_plot.a; do
     [ -e "$a" ] || continue
     nm --defined-only "$a" 2>/dev/null | awk '$2 ~ /^[TDBRVW]$/ { print $3 }' | sort -u >"$public.x"
-    echo "check-symbols: $(basename "$a"): $(comm -23 "$public.x" "$public" | wc -l) global internal symbols (no public declaration), $(comm -23 "$public.x" "$public" | grep -vc '^sb_') of them without the sb_ prefix"
+    internal=$(comm -23 "$public.x" "$public")
+    bare=$(echo "$internal" | grep -v '^sbi_\|^sb_' || true)
+    if [ -n "$bare" ]; then
+        echo "check-symbols: $(basename "$a") holds $(echo "$bare" | wc -l) global symbol(s) without the sbi_ prefix:"
+        echo "$bare" | sed 's/^/  /'
+        status=1
+    else
+        echo "check-symbols: $(basename "$a"): $(echo "$internal" | grep -c .) internal global symbols, every one prefixed (sbi_ $(echo "$internal" | grep -c '^sbi_'), sb_ $(echo "$internal" | grep -c '^sb_'))"
+    fi
 done
 exit $status

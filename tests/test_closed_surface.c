@@ -38,7 +38,7 @@
  *
  * Face law (absolute pressure, every panel): sin(delta) = -(n . w), w the unit vector of the
  * air's motion relative to the petal (at rest and pitch theta: w = (cos theta, sin theta, 0) in
- * (xi, z, y), as faces_relative_wind gives); delta <= 0: p_inf; 0 < delta < theta_max - D
+ * (xi, z, y), as sbi_faces_relative_wind gives); delta <= 0: p_inf; 0 < delta < theta_max - D
  * (D = 2 deg): the weak oblique shock; theta_max - D <= delta < theta_max: a cubic Hermite in
  * delta matching the wedge's value and slope at theta_max - D and the Newtonian-type blend's at
  * theta_max; delta >= theta_max: p_w + (p02 - p_w) (sin^2 delta - sin^2 theta_max) /

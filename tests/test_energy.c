@@ -70,7 +70,7 @@ static void one_turn_work(const sb_design *d, double *net, double *mag)
     double y0[NEQ];
     sb_result res;
     char err[256];
-    assert_int_equal(run_setup(r, d, NULL, y0, &res, err, sizeof err), SB_OK);
+    assert_int_equal(sbi_run_setup(r, d, NULL, y0, &res, err, sizeof err), SB_OK);
     const int n = 720;
     *net = *mag = 0.0;
     for (int i = 0; i < n; i++) {
@@ -78,10 +78,10 @@ static void one_turn_work(const sb_design *d, double *net, double *mag)
         memcpy(y, y0, sizeof y);
         y[5] = 2 * M_PI * i / n;
         sb_pose ps;
-        dyn_pose_of(r, y, &ps, NULL, NULL);
+        sbi_dyn_pose_of(r, y, &ps, NULL, NULL);
         sb_aero_classify(&r->aero, &ps, NULL, &r->amode);
         eval_out eo;
-        assert_int_equal(dyn_eval_rhs(r, y, dy, &eo), 0);
+        assert_int_equal(sbi_dyn_eval_rhs(r, y, dy, &eo), 0);
         *net += eo.My * 2 * M_PI / n;
         *mag += fabs(eo.My) * 2 * M_PI / n;
     }

@@ -53,7 +53,7 @@ static void pivot_equations_are_the_constrained_newton_euler(void **st)
     double y0[NEQ];
     sb_result res;
     char err[256];
-    assert_int_equal(run_setup(r, &d, NULL, y0, &res, err, sizeof err), SB_OK);
+    assert_int_equal(sbi_run_setup(r, &d, NULL, y0, &res, err, sizeof err), SB_OK);
     assert_true(r->pinned); /* the conventional petal's pin pushes at the seated start */
     const double m = r->petal.mp.mass, I = r->petal.mp.Iyy;
     double worst = 0.0, worst_power = 0.0;
@@ -65,9 +65,9 @@ static void pivot_equations_are_the_constrained_newton_euler(void **st)
                 double y[NEQ] = {c * 20.0, 0.0, q, -r->lever_x, 0.0, th}, dy[NEQ];
                 eval_out eo;
                 sb_pose ps;
-                dyn_pose_of(r, y, &ps, NULL, NULL);
+                sbi_dyn_pose_of(r, y, &ps, NULL, NULL);
                 sb_aero_classify(&r->aero, &ps, NULL, &r->amode);
-                assert_int_equal(dyn_eval_rhs(r, y, dy, &eo), 0);
+                assert_int_equal(sbi_dyn_eval_rhs(r, y, dy, &eo), 0);
                 double ct = cos(th), st = sin(th);
                 double rx = r->lever_x * ct - r->lever_z * st,
                        rz = r->lever_x * st + r->lever_z * ct;
@@ -80,12 +80,12 @@ static void pivot_equations_are_the_constrained_newton_euler(void **st)
                 worst = fmax(worst, fmax(e1, fmax(e2, e3)));
                 /* the heel's radial velocity is 0: the pin does no work */
                 kin k;
-                dyn_kin_of(r, y, &k);
+                sbi_dyn_kin_of(r, y, &k);
                 double vhz = k.s.vz - q * rx;
                 worst_power = fmax(worst_power, fabs(eo.R * vhz) / (scale * (1.0 + fabs(k.s.vz))));
                 /* and the heel is on the surface */
                 double heel, front, low;
-                events_clearances(r, &k, &heel, &front, &low);
+                sbi_events_clearances(r, &k, &heel, &front, &low);
                 assert_true(fabs(heel) <= 1e-15);
                 n++;
             }

@@ -195,7 +195,7 @@ static void test_table_is_the_exact_train_at_its_nodes(void **st)
         for (int b = 0; b < 5; b++) {
             double M = 1.5 + 0.025 * is[a], alpha = 0.2 * DEG * exp(0.01 * js[b]);
             train_interp ti;
-            if (train_table_lookup(NULL, M, alpha, G, &ti) < 3) continue;
+            if (sbi_train_table_lookup(NULL, M, alpha, G, &ti) < 3) continue;
             served++;
             sb_gap_flow g0, g1;
             double m0[2], m1[2];
@@ -232,7 +232,7 @@ static void test_table_within_2e_5_of_exact_train_between_nodes(void **st)
         if (alpha > tmax) continue;
         tried++;
         train_interp ti;
-        if (train_table_lookup(NULL, M, alpha, G, &ti) >= 3) served++;
+        if (sbi_train_table_lookup(NULL, M, alpha, G, &ti) >= 3) served++;
         sb_gap_flow g0, g1;
         double m0[2], m1[2];
         gap(M, alpha, h_in, G, 0, &g0, m0);

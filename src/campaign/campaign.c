@@ -34,8 +34,8 @@ void sb_campaign_free(sb_campaign *c)
 {
     if (!c) return;
     for (size_t i = 0; i < c->n; i++) {
-        study_clear(&c->studies[i]);
-        uqc_free(&c->studies[i]);
+        sbi_study_clear(&c->studies[i]);
+        sbi_uqc_free(&c->studies[i]);
         sb_objective_free(c->studies[i].obj);
     }
     free(c->studies);
@@ -82,8 +82,8 @@ int sb_dir_has_results(const char *dir)
     return sb_outset_dir_has_set(dir);
 }
 
-int camp_outset_open(const sb_campaign *c, const char *dir, const sb_campaign_opts *o,
-                     sb_outset **os, char *err, size_t errlen)
+int sbi_camp_outset_open(const sb_campaign *c, const char *dir, const sb_campaign_opts *o,
+                         sb_outset **os, char *err, size_t errlen)
 {
     static const char *const flat_names[] = {"history.csv", "best.yaml",     "summary.json",
                                              "pareto.csv",  "baselines.csv", "front-*.yaml",
@@ -105,14 +105,14 @@ int camp_outset_open(const sb_campaign *c, const char *dir, const sb_campaign_op
     return st;
 }
 
-uint64_t camp_fingerprint(const sb_campaign *c)
+uint64_t sbi_camp_fingerprint(const sb_campaign *c)
 {
     uint64_t h = CAMP_HASH_INIT;
     h = sb_hash_sep(sb_hash(h, c->text));
     for (size_t i = 0; i < c->n; i++) {
         h = sb_hash_sep(sb_hash(h, c->studies[i].name));
         if (c->studies[i].uq) {
-            h = uqc_hash(&c->studies[i], h);
+            h = sbi_uqc_hash(&c->studies[i], h);
             continue;
         }
         h = sb_hash_sep(sb_hash(h, sb_objective_text(c->studies[i].obj)));
@@ -123,7 +123,7 @@ uint64_t camp_fingerprint(const sb_campaign *c)
     return h;
 }
 
-void camp_log(crun *r, const char *fmt, ...)
+void sbi_camp_log(crun *r, const char *fmt, ...)
 {
     if (!r->o->log) return;
     va_list ap;
@@ -145,12 +145,12 @@ static int run_phases(crun *r, char *err, size_t errlen)
     sb_campaign *c = r->c;
     int st = SB_OK;
     for (size_t i = 0; i < c->n && !st; i++)
-        st = study_prepare(r, &c->studies[i], err, errlen);
+        st = sbi_study_prepare(r, &c->studies[i], err, errlen);
     task *tasks = NULL;
     for (int phase = 1; phase <= CAMP_NPHASES && !st; phase++) {
         size_t nt = 0;
-        st = phase_tasks(r, phase, &tasks, &nt, err, errlen);
-        if (!st) pool_run(r, tasks, nt, phase);
+        st = sbi_phase_tasks(r, phase, &tasks, &nt, err, errlen);
+        if (!st) sbi_pool_run(r, tasks, nt, phase);
     }
     free(tasks);
     return st;
@@ -159,25 +159,25 @@ static int run_phases(crun *r, char *err, size_t errlen)
 /* The results and files of one study in dir (its folder). */
 static int study_outputs(crun *r, study *s, const char *dir, char *err, size_t errlen)
 {
-    if (s->kind == SB_STUDY_UNCERTAINTY) return uqc_outputs(r, s, dir, err, errlen);
+    if (s->kind == SB_STUDY_UNCERTAINTY) return sbi_uqc_outputs(r, s, dir, err, errlen);
     if (s->kind == SB_STUDY_OPTIMIZE && !sb_optimizer_final(s->opt))
         sb_optimizer_finish(s->opt, 0, NULL, 0); /* the best so far, no re-evaluation */
     if (s->kind == SB_STUDY_PARETO)
         for (int p = 0; p < s->nph_run; p++)
             sb_optimizer_finish(s->ph[p], 0, NULL, 0);
     int st = sb_mkdir_p(dir, err, errlen);
-    if (!st) st = study_results(r, s, err, errlen);
-    if (!st) st = write_history(s, dir, err, errlen);
-    if (!st && s->kind == SB_STUDY_PARETO) st = write_pareto_tables(s, dir, err, errlen);
+    if (!st) st = sbi_study_results(r, s, err, errlen);
+    if (!st) st = sbi_write_history(s, dir, err, errlen);
+    if (!st && s->kind == SB_STUDY_PARETO) st = sbi_write_pareto_tables(s, dir, err, errlen);
     if (!st && s->best_ev) {
         /* an optimisation's design is its best record (best_ev: its re-evaluation) */
         const double *x = s->best_rec ? s->best_rec->x : s->best_ev->x;
         char name[SB_NAME_MAX];
         snprintf(name, sizeof name, "%.100s-best", s->name);
-        st = write_design(s, x, dir, "best.yaml", name, err, errlen);
+        st = sbi_write_design(s, x, dir, "best.yaml", name, err, errlen);
     }
-    if (!st && s->has_sens) st = write_sensitivity(s, dir, err, errlen);
-    if (!st) st = write_summary(s, dir, err, errlen);
+    if (!st && s->has_sens) st = sbi_write_sensitivity(s, dir, err, errlen);
+    if (!st) st = sbi_write_summary(s, dir, err, errlen);
     return st;
 }
 
@@ -199,12 +199,12 @@ static int run_outputs(crun *r, const char *dir, int outputs, int *failed, int *
         if (!outputs) continue;
         const sb_study_result *res = sb_campaign_study_result(c, i);
         int has = res && isfinite(res->objective);
-        camp_log(r, "%s: %s, objective %s%.6g (baseline %.6g), %s", s->name, study_status(s),
-                 has ? "" : "none ", has ? res->objective : 0.0,
-                 s->has_base ? s->base.objective : NAN, sdir);
-        if (s->failed) camp_log(r, "%s: failed: %s", s->name, s->message);
+        sbi_camp_log(r, "%s: %s, objective %s%.6g (baseline %.6g), %s", s->name,
+                     sbi_study_status(s), has ? "" : "none ", has ? res->objective : 0.0,
+                     s->has_base ? s->base.objective : NAN, sdir);
+        if (s->failed) sbi_camp_log(r, "%s: failed: %s", s->name, s->message);
     }
-    if (!st && outputs && !r->o->flat) st = write_campaign_csv(c, dir, err, errlen);
+    if (!st && outputs && !r->o->flat) st = sbi_write_campaign_csv(c, dir, err, errlen);
     return st;
 }
 
@@ -227,17 +227,17 @@ static int run_status(const sb_campaign *c, const sb_campaign_opts *o, int faile
 static void set_stop(study *s, const atomic_int *stop)
 {
     if (s->obj) sb_objective_set_stop(s->obj, stop);
-    if (s->uq) uqc_set_stop(s, stop);
+    if (s->uq) sbi_uqc_set_stop(s, stop);
 }
 
 /* The folder, the journal, the two phases, the outputs and the commit; the MPI run's hooks
  * may bring their own journal and folder. */
-int camp_run(sb_campaign *c, const char *dir, const sb_campaign_opts *o, const camp_hooks *h,
-             char *err, size_t errlen)
+int sbi_camp_run(sb_campaign *c, const char *dir, const sb_campaign_opts *o, const camp_hooks *h,
+                 char *err, size_t errlen)
 {
     int outputs = !(h && h->no_outputs);
     sb_outset *os = h ? h->os : NULL, *own = NULL;
-    int st = outputs && !os ? camp_outset_open(c, dir, o, &own, err, errlen) : SB_OK;
+    int st = outputs && !os ? sbi_camp_outset_open(c, dir, o, &own, err, errlen) : SB_OK;
     if (st) return st;
     if (own) os = own;
     /* outputs into the staging folder; the journal where it outlives a kill (outset.h) */
@@ -256,23 +256,25 @@ int camp_run(sb_campaign *c, const char *dir, const sb_campaign_opts *o, const c
         set_stop(&c->studies[i], o->stop);
     pthread_mutex_init(&r.log_mu, NULL);
     if (!r.jr && o->journal) {
-        st = journal_open(jdir, c->name, camp_fingerprint(c), o->resume, &r.jr, err, errlen);
+        st =
+            sbi_journal_open(jdir, c->name, sbi_camp_fingerprint(c), o->resume, &r.jr, err, errlen);
         if (!st && os) st = sb_outset_keep(os, CAMP_JOURNAL_NAME, err, errlen);
     }
     if (!st && r.jr && o->resume)
-        camp_log(&r, "%s: resuming from %zu journal entries%s", c->name, journal_entries(r.jr),
-                 journal_torn(r.jr) ? " (a torn last line was dropped)" : "");
+        sbi_camp_log(&r, "%s: resuming from %zu journal entries%s", c->name,
+                     sbi_journal_entries(r.jr),
+                     sbi_journal_torn(r.jr) ? " (a torn last line was dropped)" : "");
     int failed = 0, interrupted = 0;
     if (!st) st = run_phases(&r, err, errlen);
-    if (!st) st = journal_sync(r.jr, err, errlen);
+    if (!st) st = sbi_journal_sync(r.jr, err, errlen);
     if (!st) st = run_outputs(&r, wdir, outputs, &failed, &interrupted, err, errlen);
     if (!st && outputs) st = sb_outset_commit(os, err, errlen); /* the new set, all at once */
     if (st && os) sb_outset_tell(os, err, errlen);
     if (r.jr) {
         if (o->resume)
-            camp_log(&r, "%s: %zu evaluations replayed from the journal", c->name,
-                     journal_replayed(r.jr));
-        if (!(h && h->jr)) journal_close(r.jr);
+            sbi_camp_log(&r, "%s: %zu evaluations replayed from the journal", c->name,
+                         sbi_journal_replayed(r.jr));
+        if (!(h && h->jr)) sbi_journal_close(r.jr);
     }
     pthread_mutex_destroy(&r.log_mu);
     sb_outset_close(own);
@@ -283,5 +285,5 @@ int camp_run(sb_campaign *c, const char *dir, const sb_campaign_opts *o, const c
 int sb_campaign_run(sb_campaign *c, const char *dir, const sb_campaign_opts *o, char *err,
                     size_t errlen)
 {
-    return camp_run(c, dir, o, NULL, err, errlen);
+    return sbi_camp_run(c, dir, o, NULL, err, errlen);
 }

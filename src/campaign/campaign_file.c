@@ -17,7 +17,7 @@
 #include "core/yamlutil.h"
 #include "sabot/design.h"
 
-void study_init(study *s)
+void sbi_study_init(study *s)
 {
     s->starts = s->maxeval = s->sample_points = -1;
     s->seed = -1;
@@ -246,10 +246,10 @@ static int parse_study(const sb_campaign *c, const char *dir, sb_ynode item, siz
     if (st) return st;
     s->kind = (sb_study_kind)kind;
     if (kind == SB_STUDY_UNCERTAINTY) {
-        study_init(s);
+        sbi_study_init(s);
         st = sb_yget_string(item, "name", ctx, s->name, sizeof s->name, err, errlen);
         if (!st) st = check_name(c, item, idx, s, err, errlen);
-        return st ? st : uqc_parse(item, dir, s, err, errlen);
+        return st ? st : sbi_uqc_parse(item, dir, s, err, errlen);
     }
     const sb_keytable *t = &optimize_table;
     if (kind == SB_STUDY_PARETO) t = &pareto_table;
@@ -261,14 +261,14 @@ static int parse_study(const sb_campaign *c, const char *dir, sb_ynode item, siz
     st = sb_keytable_apply(item, t, ctx, &row, NULL, err, errlen);
     if (!st) st = check_name_objective(c, dir, item, &row, idx, s, err, errlen);
     if (st) return st;
-    study_init(s);
+    sbi_study_init(s);
     if (row.starts > 0) s->starts = row.starts;
     if (row.maxeval > 0) s->maxeval = row.maxeval;
     if (row.sample_points > 0) s->sample_points = row.sample_points;
     if (row.seed >= 0) s->seed = row.seed;
     if (kind == SB_STUDY_PARETO) {
         s->points = row.points > 0 ? row.points : 0;
-        return pareto_setup(s, err, errlen);
+        return sbi_pareto_setup(s, err, errlen);
     }
     if (kind != SB_STUDY_PARAMETER) return SB_OK;
     s->lhs = row.sampling == 1;
@@ -351,11 +351,11 @@ int sb_campaign_single(const char *objective_path, sb_study_kind kind, int paret
     }
     study *s = &c->studies[0];
     s->kind = kind;
-    study_init(s);
+    sbi_study_init(s);
     s->points = pareto_points;
     snprintf(s->obj_path, sizeof s->obj_path, "%s", objective_path);
     int st = sb_objective_load(objective_path, &s->obj, err, errlen);
-    if (!st && kind == SB_STUDY_PARETO) st = pareto_setup(s, err, errlen);
+    if (!st && kind == SB_STUDY_PARETO) st = sbi_pareto_setup(s, err, errlen);
     if (!st && kind == SB_STUDY_PARAMETER)
         st = sb_fail(err, errlen, SB_ERR_INPUT, "a parameter study needs a campaign file");
     if (st) {

@@ -190,8 +190,8 @@ typedef struct camp_hooks {
      * caller has made DIR and checked it for results */
     journal *jr;
     int no_outputs; /* compute only: no folder, no file, no result */
-    /* the output folder, opened by the caller (camp_outset_open; borrowed): the outputs go to
-     * its staging folder and are committed; NULL: camp_run opens and closes its own */
+    /* the output folder, opened by the caller (sbi_camp_outset_open; borrowed): the outputs go to
+     * its staging folder and are committed; NULL: sbi_camp_run opens and closes its own */
     sb_outset *os;
 } camp_hooks;
 
@@ -207,25 +207,25 @@ typedef struct crun {
 } crun;
 
 /* campaign.c */
-int camp_run(sb_campaign *c, const char *dir, const sb_campaign_opts *o, const camp_hooks *h,
-             char *err, size_t errlen);
+int sbi_camp_run(sb_campaign *c, const char *dir, const sb_campaign_opts *o, const camp_hooks *h,
+                 char *err, size_t errlen);
 /* The campaign's output folder (core/outset.h): locked, checked for the run's mode (o->resume,
  * o->force) and the names it writes (campaign.csv, the journal and the studies' folders; a flat
  * study's files), with its staging folder. */
-int camp_outset_open(const sb_campaign *c, const char *dir, const sb_campaign_opts *o,
-                     sb_outset **os, char *err, size_t errlen);
-uint64_t camp_fingerprint(const sb_campaign *c); /* of the files the campaign was built from */
-void camp_log(crun *r, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+int sbi_camp_outset_open(const sb_campaign *c, const char *dir, const sb_campaign_opts *o,
+                         sb_outset **os, char *err, size_t errlen);
+uint64_t sbi_camp_fingerprint(const sb_campaign *c); /* of the files the campaign was built from */
+void sbi_camp_log(crun *r, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
 
 /* campaign_file.c */
-void study_init(study *s); /* no overrides (starts, maxeval, seed < 0) */
+void sbi_study_init(study *s); /* no overrides (starts, maxeval, seed < 0) */
 
 /* study.c */
-void study_clear(study *s); /* drops what a run made (optimizers, records, results) */
-int study_prepare(crun *r, study *s, char *err, size_t errlen);
+void sbi_study_clear(study *s); /* drops what a run made (optimizers, records, results) */
+int sbi_study_prepare(crun *r, study *s, char *err, size_t errlen);
 /* An optimizer over the study's objective; extra: one more constraint (a Pareto bound). */
-sb_optimizer *study_optimizer(crun *r, study *s, int extra, eval_ctx *ctx, sb_eval_fn inner,
-                              void *inner_ud, char *err, size_t errlen);
+sb_optimizer *sbi_study_optimizer(crun *r, study *s, int extra, eval_ctx *ctx, sb_eval_fn inner,
+                                  void *inner_ud, char *err, size_t errlen);
 
 typedef enum { T_BASELINE, T_START, T_POINT, T_PHASE, T_FINAL, T_SENS } task_kind;
 typedef struct task {
@@ -237,82 +237,83 @@ typedef struct task {
     char err[1024];
     double t_end;
 } task;
-void study_run_task(crun *r, task *t);
+void sbi_study_run_task(crun *r, task *t);
 /* The records of the study's search: its sample (or parameter points) as records. */
-int study_uses_sample(const study *s);
+int sbi_study_uses_sample(const study *s);
 
 /* phases.c: the tasks of phase 1 .. CAMP_NPHASES of every study, after what the phases before
  * left (the polishes' start points, a front's bounds, the sensitivity points are set here, in
  * study order, single-threaded). */
-int phase_tasks(crun *r, int phase, task **tasks, size_t *nt, char *err, size_t errlen);
+int sbi_phase_tasks(crun *r, int phase, task **tasks, size_t *nt, char *err, size_t errlen);
 
 /* strategy.c: the sample-polish strategy and the sensitivities.
  * The global sample of a study: the initial point, then a maximin Latin hypercube (the best
  * of SAMPLE_CANDIDATES by its smallest pairwise distance) into s->pts / s->prec. */
-int strategy_sample(study *s);
+int sbi_strategy_sample(study *s);
 /* The start points of o's starts: the best distinct records of recs (n) under score (NULL:
  * the record's objective and the optimizer's feasibility; else *ok says whether a record may
  * be chosen and the return value ranks it, lower first). */
 typedef double (*score_fn)(const sb_eval *ev, void *ud, int *ok);
-int strategy_starts(sb_optimizer *o, const sb_eval *recs, size_t n, score_fn score, void *ud,
-                    char *err, size_t errlen);
+int sbi_strategy_starts(sb_optimizer *o, const sb_eval *recs, size_t n, score_fn score, void *ud,
+                        char *err, size_t errlen);
 /* The sensitivity points around the record at (of the optimizer shape), into s->sens. */
-int strategy_sens_plan(study *s, const sb_optimizer *shape, const sb_eval *at, char *err,
-                       size_t errlen);
+int sbi_strategy_sens_plan(study *s, const sb_optimizer *shape, const sb_eval *at, char *err,
+                           size_t errlen);
 /* d q / d x_j of quantity q (0: objective, 1..nmetrics: metrics, then the margins) for
  * variable j; NAN when a point of its scheme is not ok or a metric not reached. */
-double strategy_derivative(const study *s, size_t j, size_t q);
-size_t strategy_nquantities(const study *s);
-const char *strategy_quantity_name(const study *s, size_t q, char *buf, size_t len);
-double strategy_quantity_value(const study *s, size_t q);
-const char *sens_scheme_name(sens_scheme sc);
-void strategy_clear(study *s);
+double sbi_strategy_derivative(const study *s, size_t j, size_t q);
+size_t sbi_strategy_nquantities(const study *s);
+const char *sbi_strategy_quantity_name(const study *s, size_t q, char *buf, size_t len);
+double sbi_strategy_quantity_value(const study *s, size_t q);
+const char *sbi_sens_scheme_name(sens_scheme sc);
+void sbi_strategy_clear(study *s);
 
 /* pool.c: runs tasks on o->jobs threads (the calling one too), then folds their status into
  * their studies (failed, interrupted, message, t_end). */
-void pool_run(crun *r, task *tasks, size_t n, int phase);
+void sbi_pool_run(crun *r, task *tasks, size_t n, int phase);
 
 /* pareto.c */
-int pareto_setup(study *s, char *err, size_t errlen);            /* at load: terms, scale, points */
-int pareto_prepare(crun *r, study *s, char *err, size_t errlen); /* the two ends */
-int pareto_bounds(crun *r, study *s, char *err, size_t errlen);  /* the bounded phases */
-int pareto_front(const study *s, front_pt *out, int cap);
+int sbi_pareto_setup(study *s, char *err, size_t errlen); /* at load: terms, scale, points */
+int sbi_pareto_prepare(crun *r, study *s, char *err, size_t errlen); /* the two ends */
+int sbi_pareto_bounds(crun *r, study *s, char *err, size_t errlen);  /* the bounded phases */
+int sbi_pareto_front(const study *s, front_pt *out, int cap);
 /* sample-polish: the start points of phase p's polishes from the study's sample. */
-int pareto_polish_starts(study *s, int p, char *err, size_t errlen);
+int sbi_pareto_polish_starts(study *s, int p, char *err, size_t errlen);
 /* The front point with the lowest weighted objective of the file (-1: none); fills front. */
-int pareto_best(study *s);
+int sbi_pareto_best(study *s);
 
 /* sampling.c: the points of a parameter study (grid or Latin hypercube) into s->pts. */
-int sampling_points(study *s);
+int sbi_sampling_points(study *s);
 /* n points of a Latin hypercube in the unit cube of dim dimensions into u (n x dim), from the
  * generator state; perm: n entries of scratch. */
-void lhs_unit(uint64_t *state, size_t n, size_t dim, size_t *perm, double *u);
+void sbi_lhs_unit(uint64_t *state, size_t n, size_t dim, size_t *perm, double *u);
 
 /* journal.c: DIR/journal.jsonl, one JSON line per finished evaluation, keyed by (study, task,
  * evaluation index); a kill at any moment leaves whole lines and at most one torn last line. */
 /* Opens dir's journal: replays an existing one (resume) or starts a new one. */
-int journal_open(const char *dir, const char *campaign, uint64_t fp, int resume, journal **out,
-                 char *err, size_t errlen);
-journal *journal_new(void); /* empty, attached to no file; NULL when out of memory */
-void journal_close(journal *j);
-/* fsyncs the lines written since the last fsync (journal_add syncs at most every 0.1 s). */
-int journal_sync(journal *j, char *err, size_t errlen);
+int sbi_journal_open(const char *dir, const char *campaign, uint64_t fp, int resume, journal **out,
+                     char *err, size_t errlen);
+journal *sbi_journal_new(void); /* empty, attached to no file; NULL when out of memory */
+void sbi_journal_close(journal *j);
+/* fsyncs the lines written since the last fsync (sbi_journal_add syncs at most every 0.1 s). */
+int sbi_journal_sync(journal *j, char *err, size_t errlen);
 /* Reads the journal file path of the campaign with fingerprint fp into j (a torn last line
  * is cut from the file); *fresh = 1 when path holds no line. */
-int journal_load(journal *j, const char *path, uint64_t fp, int *fresh, char *err, size_t errlen);
+int sbi_journal_load(journal *j, const char *path, uint64_t fp, int *fresh, char *err,
+                     size_t errlen);
 /* Appends from now on to path (fresh: emptied, then the header line), first writing the
  * records merged into j since its load. */
-int journal_attach(journal *j, const char *path, const char *campaign, uint64_t fp, int fresh,
-                   char *err, size_t errlen);
+int sbi_journal_attach(journal *j, const char *path, const char *campaign, uint64_t fp, int fresh,
+                       char *err, size_t errlen);
 /* 1 when the journal answers ev (study, ev->task, ev->index, the same variables): ev filled;
  * 0 when it holds no such key; SB_ERR_INPUT when it holds it with other variables or another
  * table shape. */
-int journal_replay(journal *j, const char *study, size_t nvars, size_t nmetrics, size_t ncons,
-                   sb_eval *ev);
+int sbi_journal_replay(journal *j, const char *study, size_t nvars, size_t nmetrics, size_t ncons,
+                       sb_eval *ev);
 /* A new evaluation: a line in the file (when attached), a record in the outbox (when
  * collecting). Thread-safe. */
-int journal_add(journal *j, const char *study, const sb_eval *ev, size_t nvars, size_t nmetrics,
-                size_t ncons, char *err, size_t errlen);
+int sbi_journal_add(journal *j, const char *study, const sb_eval *ev, size_t nvars, size_t nmetrics,
+                    size_t ncons, char *err, size_t errlen);
 /* A row of an uncertainty study as the journal keeps it, under the key (study,
  * JOURNAL_TASK_UQ_ROW, row): its unit point as the variables (checked on replay as an
  * evaluation's are), its outputs as the metrics (no reached flags, no margins), its sb_status
@@ -329,58 +330,59 @@ typedef struct jrow {
     const char *message; /* NULL or the failure; replay: the journal's copy (its lifetime) */
     double time_s;
 } jrow;
-int journal_add_row(journal *j, const char *study, const jrow *row, char *err, size_t errlen);
+int sbi_journal_add_row(journal *j, const char *study, const jrow *row, char *err, size_t errlen);
 /* 1: row filled from the journal; 0: no such key; SB_ERR_INPUT: the key with another point
  * or table shape. */
-int journal_replay_row(journal *j, const char *study, jrow *row);
-size_t journal_entries(const journal *j);
-size_t journal_replayed(const journal *j);
-size_t journal_torn(const journal *j);
-/* MPI: from now on journal_add also packs each new record into the outbox, which
- * journal_take_outbox hands over (malloc'd, *len bytes; the outbox restarts empty) and
- * journal_merge inserts into the table of another rank's journal (the first answer of a key
+int sbi_journal_replay_row(journal *j, const char *study, jrow *row);
+size_t sbi_journal_entries(const journal *j);
+size_t sbi_journal_replayed(const journal *j);
+size_t sbi_journal_torn(const journal *j);
+/* MPI: from now on sbi_journal_add also packs each new record into the outbox, which
+ * sbi_journal_take_outbox hands over (malloc'd, *len bytes; the outbox restarts empty) and
+ * sbi_journal_merge inserts into the table of another rank's journal (the first answer of a key
  * stands). The format is private to journal.c (native byte order: one build on every rank). */
-void journal_collect(journal *j);
-char *journal_take_outbox(journal *j, size_t *len);
-/* Every record of j packed as journal_take_outbox packs them. */
-char *journal_pack_all(const journal *j, size_t *len);
-int journal_merge(journal *j, const char *buf, size_t len, char *err, size_t errlen);
+void sbi_journal_collect(journal *j);
+char *sbi_journal_take_outbox(journal *j, size_t *len);
+/* Every record of j packed as sbi_journal_take_outbox packs them. */
+char *sbi_journal_pack_all(const journal *j, size_t *len);
+int sbi_journal_merge(journal *j, const char *buf, size_t len, char *err, size_t errlen);
 
 /* results.c */
-int study_results(crun *r, study *s, char *err, size_t errlen); /* fills s->res */
-void study_results_clear(study *s);
+int sbi_study_results(crun *r, study *s, char *err, size_t errlen); /* fills s->res */
+void sbi_study_results_clear(study *s);
 /* The best of a set of records (feasible first, then objective; first wins ties); -1: none. */
-long records_best(const sb_optimizer *shape, const sb_eval *recs, size_t n, int *feasible,
-                  double *viol);
+long sbi_records_best(const sb_optimizer *shape, const sb_eval *recs, size_t n, int *feasible,
+                      double *viol);
 /* The study's best point after the search (NULL: none): its record and shape. */
-const sb_eval *study_best_point(study *s, const sb_optimizer **shape);
+const sb_eval *sbi_study_best_point(study *s, const sb_optimizer **shape);
 
-/* diagnostics.c: fills s->dg from the records and the best point (study_results calls it), and
+/* diagnostics.c: fills s->dg from the records and the best point (sbi_study_results calls it), and
  * publishes it (with the sensitivities of the objective) in s->res. */
-void study_diagnostics(study *s);
-int study_publish_diagnostics(study *s);
+void sbi_study_diagnostics(study *s);
+int sbi_study_publish_diagnostics(study *s);
 /* NLopt's result in words (what it means for the point found). */
-const char *nlopt_result_words(const char *name);
+const char *sbi_nlopt_result_words(const char *name);
 
 /* tables.c */
-int camp_open_out(sb_atomic_file *af, const char *dir, const char *name, char *err, size_t errlen);
-int camp_close_out(sb_atomic_file *af, char *err, size_t errlen);
-int write_history(const study *s, const char *dir, char *err, size_t errlen);
-int write_design(const study *s, const double *x, const char *dir, const char *file,
-                 const char *suffix, char *err, size_t errlen);
-int write_pareto_tables(const study *s, const char *dir, char *err, size_t errlen);
+int sbi_camp_open_out(sb_atomic_file *af, const char *dir, const char *name, char *err,
+                      size_t errlen);
+int sbi_camp_close_out(sb_atomic_file *af, char *err, size_t errlen);
+int sbi_write_history(const study *s, const char *dir, char *err, size_t errlen);
+int sbi_write_design(const study *s, const double *x, const char *dir, const char *file,
+                     const char *suffix, char *err, size_t errlen);
+int sbi_write_pareto_tables(const study *s, const char *dir, char *err, size_t errlen);
 /* A CSV field (quoted when needed) and a number (empty when NAN). */
-void csv_text(FILE *f, const char *s);
-void csv_num(FILE *f, double v, const char *fmt);
+void sbi_csv_text(FILE *f, const char *s);
+void sbi_csv_num(FILE *f, double v, const char *fmt);
 /* 1 for a metric the kernel may report not reached (separation_*): its history.csv and
  * campaign.csv cells are empty then, beside a METRIC_reached flag column. */
-int metric_reachable(const char *name);
+int sbi_metric_reachable(const char *name);
 
 /* reports.c: campaign.csv and campaign.md; a study's sensitivity.csv. */
-int write_campaign_csv(const sb_campaign *c, const char *dir, char *err, size_t errlen);
-int write_sensitivity(const study *s, const char *dir, char *err, size_t errlen);
+int sbi_write_campaign_csv(const sb_campaign *c, const char *dir, char *err, size_t errlen);
+int sbi_write_sensitivity(const study *s, const char *dir, char *err, size_t errlen);
 /* ok, flat, infeasible, interrupted, failed */
-const char *study_status(const study *s);
+const char *sbi_study_status(const study *s);
 /* history.csv ids: the baseline is row 0, the evaluations count from 1. */
 #define HISTORY_FIRST_ID 1
 
@@ -388,18 +390,18 @@ const char *study_status(const study *s);
  * after the name; prepare: the sample and an empty table, s->npts tasks of rows; task k: its
  * rows; outputs: sb_uq_write_outputs into dir and the result (UQC_NMETRICS metrics). */
 #define UQC_NMETRICS 3
-int uqc_parse(sb_ynode item, const char *dir, study *s, char *err, size_t errlen);
-void uqc_free(study *s);
-uint64_t uqc_hash(const study *s, uint64_t h);
-int uqc_prepare(crun *r, study *s, char *err, size_t errlen);
+int sbi_uqc_parse(sb_ynode item, const char *dir, study *s, char *err, size_t errlen);
+void sbi_uqc_free(study *s);
+uint64_t sbi_uqc_hash(const study *s, uint64_t h);
+int sbi_uqc_prepare(crun *r, study *s, char *err, size_t errlen);
 /* task k: its rows, each answered from the journal or evaluated and journalled */
-int uqc_task(crun *r, study *s, int k, char *err, size_t errlen);
-void uqc_set_stop(study *s, const atomic_int *stop); /* polled by every discard */
-int uqc_outputs(crun *r, study *s, const char *dir, char *err, size_t errlen);
-const char *const *uqc_metric_names(void);
+int sbi_uqc_task(crun *r, study *s, int k, char *err, size_t errlen);
+void sbi_uqc_set_stop(study *s, const atomic_int *stop); /* polled by every discard */
+int sbi_uqc_outputs(crun *r, study *s, const char *dir, char *err, size_t errlen);
+const char *const *sbi_uqc_metric_names(void);
 
 /* summary.c: builds summary.json from the results and the records, publishes s->res (with
  * its text) and writes DIR/summary.json. */
-int write_summary(study *s, const char *dir, char *err, size_t errlen);
+int sbi_write_summary(study *s, const char *dir, char *err, size_t errlen);
 
 #endif

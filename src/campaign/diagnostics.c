@@ -21,7 +21,7 @@
 #define ACTIVE_TOL 1e-3
 #define FLAT_RTOL 1e-12
 
-const char *nlopt_result_words(const char *name)
+const char *sbi_nlopt_result_words(const char *name)
 {
     static const struct {
         const char *name, *words;
@@ -96,7 +96,7 @@ static int tally_search(study *s, tally *t)
         }
     /* a front's phases minimise different objectives: its sample decides, or both its ends
      * (one end flat, e.g. a contact time of 0 everywhere, leaves a front of one point) */
-    if (s->ph && !study_uses_sample(s)) {
+    if (s->ph && !sbi_study_uses_sample(s)) {
         tally ends[2] = {{0}, {0}};
         for (int p = 0; p < 2 && p < s->nph_run; p++)
             for (int k = 0; k < sb_optimizer_starts(s->ph[p]); k++)
@@ -185,10 +185,10 @@ static void bounds_and_constraints(study *s, const sb_eval *ev)
 static void explain(study *s)
 {
     diag *g = &s->dg;
-    const char *words = nlopt_result_words(s->res.nlopt_result);
+    const char *words = sbi_nlopt_result_words(s->res.nlopt_result);
     if (s->kind == SB_STUDY_OPTIMIZE && s->best_start >= 0)
         snprintf(g->best_from, sizeof g->best_from, "%s %d",
-                 study_uses_sample(s) ? "polish" : "start", s->best_start);
+                 sbi_study_uses_sample(s) ? "polish" : "start", s->best_start);
     else if (s->kind == SB_STUDY_PARAMETER && s->best_id >= 0)
         snprintf(g->best_from, sizeof g->best_from, "point %d", s->best_id - HISTORY_FIRST_ID);
     else if (s->kind == SB_STUDY_PARETO && s->front_best >= 0)
@@ -205,7 +205,7 @@ static void explain(study *s)
     }
 }
 
-void study_diagnostics(study *s)
+void sbi_study_diagnostics(study *s)
 {
     diag *g = &s->dg;
     memset(g, 0, sizeof *g);
@@ -222,7 +222,7 @@ void study_diagnostics(study *s)
     explain(s);
 }
 
-int study_publish_diagnostics(study *s)
+int sbi_study_publish_diagnostics(study *s)
 {
     diag *g = &s->dg;
     sb_study_result *res = &s->res;
@@ -257,7 +257,7 @@ int study_publish_diagnostics(study *s)
         s->sens_obj = calloc(s->sens.nvars ? s->sens.nvars : 1, sizeof *s->sens_obj);
         if (!s->sens_obj) return SB_ERR_NOMEM;
         for (size_t j = 0; j < s->sens.nvars; j++)
-            s->sens_obj[j] = strategy_derivative(s, j, 0);
+            s->sens_obj[j] = sbi_strategy_derivative(s, j, 0);
         res->sensitivity_objective = s->sens_obj;
     }
     return SB_OK;

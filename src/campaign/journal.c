@@ -23,8 +23,8 @@
 #define NBUCKETS 4096
 /* ---- records ---- */
 
-jrec *journal_rec_alloc(const char *study, size_t slen, size_t nx, size_t nm, size_t nrc, size_t ng,
-                        const char *reason, size_t rlen)
+jrec *sbi_journal_rec_alloc(const char *study, size_t slen, size_t nx, size_t nm, size_t nrc,
+                            size_t ng, const char *reason, size_t rlen)
 {
     size_t nd = jrec_len(nx) + jrec_len(nm) + jrec_len(ng);
     size_t size =
@@ -81,8 +81,8 @@ static jrec *rec_from_json(const json_t *o)
                  *f = json_object_get(o, "objective");
     const char *why = json_string_value(json_object_get(o, "reason"));
     if (!why) why = "";
-    jrec *r = journal_rec_alloc(study, strlen(study), array_len(x), array_len(m), array_len(rc),
-                                array_len(g), why, strlen(why));
+    jrec *r = sbi_journal_rec_alloc(study, strlen(study), array_len(x), array_len(m), array_len(rc),
+                                    array_len(g), why, strlen(why));
     if (!r) return NULL;
     r->task = (int)json_integer_value(json_object_get(o, "task"));
     r->index = (int)json_integer_value(json_object_get(o, "eval"));
@@ -175,7 +175,7 @@ static jrec *find(const journal *j, const char *study, int task, int index)
     return NULL;
 }
 
-int journal_insert(journal *j, jrec *r)
+int sbi_journal_insert(journal *j, jrec *r)
 {
     if (find(j, r->study, r->task, r->index)) {
         free(r);
@@ -198,7 +198,7 @@ int journal_insert(journal *j, jrec *r)
     return SB_OK;
 }
 
-journal *journal_new(void)
+journal *sbi_journal_new(void)
 {
     journal *j = calloc(1, sizeof *j);
     if (!j) return NULL;
@@ -207,16 +207,16 @@ journal *journal_new(void)
     atomic_init(&j->replayed, 0);
     j->tab = calloc(NBUCKETS, sizeof *j->tab);
     if (!j->tab) {
-        journal_close(j);
+        sbi_journal_close(j);
         return NULL;
     }
     return j;
 }
 
-void journal_close(journal *j)
+void sbi_journal_close(journal *j)
 {
     if (!j) return;
-    if (j->fd >= 0 && j->unsynced) (void)fsync(j->fd); /* journal_sync reports its errors */
+    if (j->fd >= 0 && j->unsynced) (void)fsync(j->fd); /* sbi_journal_sync reports its errors */
     if (j->fd >= 0) close(j->fd);
     for (size_t i = 0; i < j->n; i++)
         free(j->order[i]);
@@ -227,17 +227,17 @@ void journal_close(journal *j)
     free(j);
 }
 
-size_t journal_entries(const journal *j)
+size_t sbi_journal_entries(const journal *j)
 {
     return j->n;
 }
 
-size_t journal_replayed(const journal *j)
+size_t sbi_journal_replayed(const journal *j)
 {
     return atomic_load(&j->replayed);
 }
 
-size_t journal_torn(const journal *j)
+size_t sbi_journal_torn(const journal *j)
 {
     return j->torn;
 }
@@ -255,8 +255,8 @@ static int same_x(const jrec *r, const double *x, size_t n)
     return 1;
 }
 
-int journal_replay(journal *j, const char *study, size_t nvars, size_t nmetrics, size_t ncons,
-                   sb_eval *ev)
+int sbi_journal_replay(journal *j, const char *study, size_t nvars, size_t nmetrics, size_t ncons,
+                       sb_eval *ev)
 {
     const jrec *r = find(j, study, ev->task, ev->index);
     if (!r) return 0;
@@ -281,7 +281,7 @@ int journal_replay(journal *j, const char *study, size_t nvars, size_t nmetrics,
 
 /* A line reaches the file with write(2) at once, so a killed process loses nothing; the file
  * is fsynced (against a crash of the machine) at most every JOURNAL_SYNC_S, by the writer that
- * finds the interval over, outside the lock, and at journal_sync(). Syncing every line under
+ * finds the interval over, outside the lock, and at sbi_journal_sync(). Syncing every line under
  * the lock cost ~0.3 ms a line and serialised the threads: a third of a two-thread campaign. */
 #define JOURNAL_SYNC_S 0.1
 
@@ -322,7 +322,7 @@ static int claim_sync(journal *j)
     return 1;
 }
 
-int journal_sync(journal *j, char *err, size_t errlen)
+int sbi_journal_sync(journal *j, char *err, size_t errlen)
 {
     if (!j || j->fd < 0) return SB_OK;
     pthread_mutex_lock(&j->mu);
@@ -333,7 +333,7 @@ int journal_sync(journal *j, char *err, size_t errlen)
     return need ? sync_fd(j->fd, err, errlen) : SB_OK;
 }
 
-int journal_append_bytes(char **buf, size_t *len, size_t *cap, const void *data, size_t n)
+int sbi_journal_append_bytes(char **buf, size_t *len, size_t *cap, const void *data, size_t n)
 {
     if (*len + n + 1 > *cap) {
         size_t c = *cap ? *cap : 4096;
@@ -353,8 +353,8 @@ int journal_append_bytes(char **buf, size_t *len, size_t *cap, const void *data,
 static int append_line(char **buf, size_t *len, size_t *cap, char *line)
 {
     if (!line) return SB_ERR_NOMEM;
-    int st = journal_append_bytes(buf, len, cap, line, strlen(line));
-    if (!st) st = journal_append_bytes(buf, len, cap, "\n", 1);
+    int st = sbi_journal_append_bytes(buf, len, cap, line, strlen(line));
+    if (!st) st = sbi_journal_append_bytes(buf, len, cap, "\n", 1);
     free(line);
     return st;
 }
@@ -401,14 +401,15 @@ static int load_line(journal *j, const char *path, int lineno, const char *line,
                      "%s:%d: error: a journal line without study, task and eval", path, lineno);
     } else {
         jrec *r = rec_from_json(o);
-        if (!r || journal_insert(j, r) != SB_OK)
+        if (!r || sbi_journal_insert(j, r) != SB_OK)
             st = sb_fail(err, errlen, SB_ERR_NOMEM, "out of memory");
     }
     json_decref(o);
     return st;
 }
 
-int journal_load(journal *j, const char *path, uint64_t fp, int *fresh, char *err, size_t errlen)
+int sbi_journal_load(journal *j, const char *path, uint64_t fp, int *fresh, char *err,
+                     size_t errlen)
 {
     *fresh = 1;
     char *text = sb_read_text(path, err, errlen);
@@ -437,8 +438,8 @@ int journal_load(journal *j, const char *path, uint64_t fp, int *fresh, char *er
     return SB_OK;
 }
 
-int journal_attach(journal *j, const char *path, const char *campaign, uint64_t fp, int fresh,
-                   char *err, size_t errlen)
+int sbi_journal_attach(journal *j, const char *path, const char *campaign, uint64_t fp, int fresh,
+                       char *err, size_t errlen)
 {
     j->fd = open(path, O_WRONLY | O_CREAT | O_APPEND | (fresh ? O_TRUNC : 0), 0666);
     if (j->fd < 0)
@@ -459,20 +460,20 @@ int journal_attach(journal *j, const char *path, const char *campaign, uint64_t 
     return st;
 }
 
-int journal_open(const char *dir, const char *campaign, uint64_t fp, int resume, journal **out,
-                 char *err, size_t errlen)
+int sbi_journal_open(const char *dir, const char *campaign, uint64_t fp, int resume, journal **out,
+                     char *err, size_t errlen)
 {
     *out = NULL;
     char path[SB_PATH_MAX];
     if (sb_path_join(path, sizeof path, dir, CAMP_JOURNAL_NAME))
         return sb_path_too_long(err, errlen, dir, SB_PATH_MAX - sizeof CAMP_JOURNAL_NAME - 1);
-    journal *j = journal_new();
+    journal *j = sbi_journal_new();
     if (!j) return sb_fail(err, errlen, SB_ERR_NOMEM, "out of memory");
     int fresh = 1, st = SB_OK;
-    if (resume && sb_path_exists(path)) st = journal_load(j, path, fp, &fresh, err, errlen);
-    if (!st) st = journal_attach(j, path, campaign, fp, fresh, err, errlen);
+    if (resume && sb_path_exists(path)) st = sbi_journal_load(j, path, fp, &fresh, err, errlen);
+    if (!st) st = sbi_journal_attach(j, path, campaign, fp, fresh, err, errlen);
     if (st) {
-        journal_close(j);
+        sbi_journal_close(j);
         return st;
     }
     *out = j;
@@ -492,7 +493,7 @@ static int add_record(journal *j, const jrec *r, char *err, size_t errlen)
     pthread_mutex_lock(&j->mu);
     int st = j->fd >= 0 ? write_all(j, buf, len, err, errlen) : SB_OK;
     int sync = !st && j->fd >= 0 && claim_sync(j);
-    if (!st && j->collect && journal_pack_record(&j->out, &j->outlen, &j->outcap, r) != SB_OK)
+    if (!st && j->collect && sbi_journal_pack_record(&j->out, &j->outlen, &j->outcap, r) != SB_OK)
         st = sb_fail(err, errlen, SB_ERR_NOMEM, "journal: out of memory");
     pthread_mutex_unlock(&j->mu);
     free(buf);
@@ -500,8 +501,8 @@ static int add_record(journal *j, const jrec *r, char *err, size_t errlen)
     return st;
 }
 
-int journal_add(journal *j, const char *study, const sb_eval *ev, size_t nvars, size_t nmetrics,
-                size_t ncons, char *err, size_t errlen)
+int sbi_journal_add(journal *j, const char *study, const sb_eval *ev, size_t nvars, size_t nmetrics,
+                    size_t ncons, char *err, size_t errlen)
 {
     jrec r = rec_view(study, ev, nvars, nmetrics, ncons);
     return add_record(j, &r, err, errlen);
@@ -509,7 +510,7 @@ int journal_add(journal *j, const char *study, const sb_eval *ev, size_t nvars, 
 
 /* ---- the rows of an uncertainty study ---- */
 
-int journal_add_row(journal *j, const char *study, const jrow *row, char *err, size_t errlen)
+int sbi_journal_add_row(journal *j, const char *study, const jrow *row, char *err, size_t errlen)
 {
     jrec r;
     memset(&r, 0, sizeof r);
@@ -529,7 +530,7 @@ int journal_add_row(journal *j, const char *study, const jrow *row, char *err, s
     return add_record(j, &r, err, errlen);
 }
 
-int journal_replay_row(journal *j, const char *study, jrow *row)
+int sbi_journal_replay_row(journal *j, const char *study, jrow *row)
 {
     const jrec *r = find(j, study, JOURNAL_TASK_UQ_ROW, row->row);
     if (!r) return 0;

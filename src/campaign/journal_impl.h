@@ -47,14 +47,14 @@ static inline size_t jrec_len(size_t n)
 }
 
 /* A record in one block (arrays and strings after the struct); NULL when out of memory. */
-jrec *journal_rec_alloc(const char *study, size_t slen, size_t nx, size_t nm, size_t nrc, size_t ng,
-                        const char *reason, size_t rlen);
+jrec *sbi_journal_rec_alloc(const char *study, size_t slen, size_t nx, size_t nm, size_t nrc,
+                            size_t ng, const char *reason, size_t rlen);
 /* Takes r; the first answer of a key stands (a later one is dropped). */
-int journal_insert(journal *j, jrec *r);
+int sbi_journal_insert(journal *j, jrec *r);
 /* Appends n bytes of data to the growing buffer *buf (*len bytes, *cap allocated, kept
  * NUL-terminated). */
-int journal_append_bytes(char **buf, size_t *len, size_t *cap, const void *data, size_t n);
+int sbi_journal_append_bytes(char **buf, size_t *len, size_t *cap, const void *data, size_t n);
 /* Appends the packed form of r to the buffer (journal_pack.c). */
-int journal_pack_record(char **buf, size_t *len, size_t *cap, const jrec *r);
+int sbi_journal_pack_record(char **buf, size_t *len, size_t *cap, const jrec *r);
 
 #endif

@@ -2,7 +2,7 @@
  * (mpi_campaign.c): a fixed head (task, index, status, flags, array lengths, objective), the
  * arrays (doubles, then reached as int32) and the study and reason bytes, record after
  * record, in native byte order (every rank runs the same build). journal_add packs each new
- * record into the outbox of a collecting journal; journal_merge inserts packed records.
+ * record into the outbox of a collecting journal; sbi_journal_merge inserts packed records.
  * Depends on campaign_impl.h, journal_impl.h. */
 #include "campaign/campaign_impl.h"
 #include "campaign/journal_impl.h"
@@ -25,7 +25,7 @@ static uint64_t to_u64(size_t n)
     return n == NOT_ARRAY ? UINT64_MAX : (uint64_t)n;
 }
 
-int journal_pack_record(char **buf, size_t *len, size_t *cap, const jrec *r)
+int sbi_journal_pack_record(char **buf, size_t *len, size_t *cap, const jrec *r)
 {
     pack_head h;
     memset(&h, 0, sizeof h); /* no uninitialised padding on the wire */
@@ -42,16 +42,18 @@ int journal_pack_record(char **buf, size_t *len, size_t *cap, const jrec *r)
     h.ng = to_u64(r->ng);
     h.objective = r->objective;
     h.time_s = r->time_s;
-    int st = journal_append_bytes(buf, len, cap, &h, sizeof h);
-    if (!st) st = journal_append_bytes(buf, len, cap, r->x, jrec_len(r->nx) * sizeof(double));
-    if (!st) st = journal_append_bytes(buf, len, cap, r->metrics, jrec_len(r->nm) * sizeof(double));
-    if (!st) st = journal_append_bytes(buf, len, cap, r->margins, jrec_len(r->ng) * sizeof(double));
+    int st = sbi_journal_append_bytes(buf, len, cap, &h, sizeof h);
+    if (!st) st = sbi_journal_append_bytes(buf, len, cap, r->x, jrec_len(r->nx) * sizeof(double));
+    if (!st)
+        st = sbi_journal_append_bytes(buf, len, cap, r->metrics, jrec_len(r->nm) * sizeof(double));
+    if (!st)
+        st = sbi_journal_append_bytes(buf, len, cap, r->margins, jrec_len(r->ng) * sizeof(double));
     for (size_t i = 0; i < jrec_len(r->nrc) && !st; i++) {
         int32_t v = r->reached[i];
-        st = journal_append_bytes(buf, len, cap, &v, sizeof v);
+        st = sbi_journal_append_bytes(buf, len, cap, &v, sizeof v);
     }
-    if (!st) st = journal_append_bytes(buf, len, cap, r->study, h.study_len);
-    if (!st) st = journal_append_bytes(buf, len, cap, r->reason, h.reason_len);
+    if (!st) st = sbi_journal_append_bytes(buf, len, cap, r->study, h.study_len);
+    if (!st) st = sbi_journal_append_bytes(buf, len, cap, r->reason, h.reason_len);
     return st;
 }
 
@@ -77,8 +79,8 @@ static jrec *unpack(const char *buf, size_t len, size_t *off, int *bad)
     const char *p = buf + *off + sizeof h;
     const char *arrays = p, *strings = p + need - h.study_len - h.reason_len;
     *bad = 0;
-    jrec *r = journal_rec_alloc(strings, h.study_len, n[0], n[1], n[2], n[3], strings + h.study_len,
-                                h.reason_len);
+    jrec *r = sbi_journal_rec_alloc(strings, h.study_len, n[0], n[1], n[2], n[3],
+                                    strings + h.study_len, h.reason_len);
     if (!r) return NULL;
     memcpy(r->x, arrays, c[0] * sizeof(double));
     memcpy(r->metrics, arrays + c[0] * sizeof(double), c[1] * sizeof(double));
@@ -100,12 +102,12 @@ static jrec *unpack(const char *buf, size_t len, size_t *off, int *bad)
     return r;
 }
 
-void journal_collect(journal *j)
+void sbi_journal_collect(journal *j)
 {
     j->collect = 1;
 }
 
-char *journal_take_outbox(journal *j, size_t *len)
+char *sbi_journal_take_outbox(journal *j, size_t *len)
 {
     char *b = j->out ? j->out : calloc(1, 1);
     *len = j->outlen;
@@ -114,27 +116,27 @@ char *journal_take_outbox(journal *j, size_t *len)
     return b;
 }
 
-char *journal_pack_all(const journal *j, size_t *len)
+char *sbi_journal_pack_all(const journal *j, size_t *len)
 {
     char *buf = NULL;
     size_t cap = 0;
     *len = 0;
     for (size_t i = 0; i < j->n; i++)
-        if (journal_pack_record(&buf, len, &cap, j->order[i]) != SB_OK) {
+        if (sbi_journal_pack_record(&buf, len, &cap, j->order[i]) != SB_OK) {
             free(buf);
             return NULL;
         }
     return buf ? buf : calloc(1, 1);
 }
 
-int journal_merge(journal *j, const char *buf, size_t len, char *err, size_t errlen)
+int sbi_journal_merge(journal *j, const char *buf, size_t len, char *err, size_t errlen)
 {
     for (size_t off = 0; off < len;) {
         int bad = 0;
         jrec *r = unpack(buf, len, &off, &bad);
         if (!r && bad)
             return sb_fail(err, errlen, SB_ERR_IO, "journal: a damaged record from another rank");
-        if (!r || journal_insert(j, r) != SB_OK)
+        if (!r || sbi_journal_insert(j, r) != SB_OK)
             return sb_fail(err, errlen, SB_ERR_NOMEM, "out of memory");
     }
     return SB_OK;

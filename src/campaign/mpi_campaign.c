@@ -2,14 +2,14 @@
  * holds the same in-memory journal (journal.c): rank 0 reads DIR/journal.jsonl (--resume)
  * and broadcasts its records. In round k (one per phase of the run, campaign_impl.h) every
  * rank runs the phases before k answered from the journal and the tasks of phase k dealt to it
- * (camp_run with a task filter and no outputs); the records it computed travel as packed
- * bytes (journal_take_outbox; MPI_Send / MPI_Recv) to rank 0, which merges them in rank order
+ * (sbi_camp_run with a task filter and no outputs); the records it computed travel as packed
+ * bytes (sbi_journal_take_outbox; MPI_Send / MPI_Recv) to rank 0, which merges them in rank order
  * and broadcasts the merged bytes, so every rank's journal stays the same. In a last round rank 0
  * appends the new records to DIR/journal.jsonl and runs the whole campaign answered from it,
  * writing the outputs exactly as a threaded run does. An uncertainty study's tasks (its rows,
  * UQ_CHUNK at a time) are dealt the same way and each row travels as one record (jrow). No
  * file is shared between ranks.
- * Depends on campaign_impl.h (camp_run, the journal), fsutil.h, status.h and MPI. */
+ * Depends on campaign_impl.h (sbi_camp_run, the journal), fsutil.h, status.h and MPI. */
 #include "campaign/mpi_campaign.h"
 
 #include <mpi.h>
@@ -146,7 +146,7 @@ static void gather_bytes(const char *mine, size_t len, char **all, size_t *alen,
 static int share(journal *j, char *buf, size_t len, int rank, char *err, size_t errlen)
 {
     bcast_bytes(&buf, &len, rank);
-    int st = rank != 0 ? journal_merge(j, buf, len, err, errlen) : SB_OK;
+    int st = rank != 0 ? sbi_journal_merge(j, buf, len, err, errlen) : SB_OK;
     free(buf);
     return agree(st);
 }
@@ -156,11 +156,11 @@ static int share(journal *j, char *buf, size_t len, int rank, char *err, size_t 
 static int exchange(journal *j, int rank, int size, char *err, size_t errlen)
 {
     size_t len = 0, alen = 0;
-    char *mine = journal_take_outbox(j, &len), *all = NULL;
+    char *mine = sbi_journal_take_outbox(j, &len), *all = NULL;
     if (!mine) MPI_Abort(MPI_COMM_WORLD, 1);
     gather_bytes(mine, len, &all, &alen, rank, size);
     free(mine);
-    int st = rank == 0 ? journal_merge(j, all, alen, err, errlen) : SB_OK;
+    int st = rank == 0 ? sbi_journal_merge(j, all, alen, err, errlen) : SB_OK;
     st = agree(st);
     if (st) {
         free(all);
@@ -179,7 +179,7 @@ static int round_run(sb_campaign *c, const sb_campaign_opts *o, journal *j, deal
     sb_campaign_opts ro = *o;
     ro.log = NULL;
     camp_hooks h = {.keep = keep_task, .keep_ud = dl, .jr = j, .no_outputs = 1};
-    int st = camp_run(c, "", &ro, &h, err, errlen);
+    int st = sbi_camp_run(c, "", &ro, &h, err, errlen);
     if (st == SB_ERR_SOLVER || st == SB_ERR_INTERRUPTED) {
         st = SB_OK;
         err[0] = '\0';
@@ -197,7 +197,8 @@ static int final_round(sb_campaign *c, const char *dir, const sb_campaign_opts *
                  ? sb_path_too_long(err, errlen, dir, SB_PATH_MAX - 16)
                  : SB_OK;
     if (!st && o->journal) {
-        st = journal_attach(j, jpath, sb_campaign_name(c), camp_fingerprint(c), fresh, err, errlen);
+        st = sbi_journal_attach(j, jpath, sb_campaign_name(c), sbi_camp_fingerprint(c), fresh, err,
+                                errlen);
         if (!st) st = sb_outset_keep(os, CAMP_JOURNAL_NAME, err, errlen);
     }
     if (st) return st;
@@ -205,7 +206,7 @@ static int final_round(sb_campaign *c, const char *dir, const sb_campaign_opts *
     fo.resume = 1; /* every evaluation is answered from j */
     fo.journal = 1;
     camp_hooks h = {.jr = j, .os = os};
-    return camp_run(c, dir, &fo, &h, err, errlen);
+    return sbi_camp_run(c, dir, &fo, &h, err, errlen);
 }
 
 /* Rank 0: the output folder of sb_campaign_run (locked and checked: core/outset.h) and, for
@@ -214,13 +215,13 @@ static int start_journal(sb_campaign *c, const char *dir, const sb_campaign_opts
                          int *fresh, sb_outset **os, char *err, size_t errlen)
 {
     *fresh = 1;
-    int st = camp_outset_open(c, dir, o, os, err, errlen);
+    int st = sbi_camp_outset_open(c, dir, o, os, err, errlen);
     if (st) return st;
     char jpath[SB_PATH_MAX];
     if (sb_path_join(jpath, sizeof jpath, sb_outset_live(*os), CAMP_JOURNAL_NAME))
         return sb_path_too_long(err, errlen, dir, SB_PATH_MAX - 16);
     if (!o->resume || !sb_path_exists(jpath)) return SB_OK;
-    return journal_load(j, jpath, camp_fingerprint(c), fresh, err, errlen);
+    return sbi_journal_load(j, jpath, sbi_camp_fingerprint(c), fresh, err, errlen);
 }
 
 /* Open MPI with every rank on one node: its ob1 transport (shared memory between the ranks)
@@ -248,21 +249,21 @@ int sb_mpi_campaign_run(sb_campaign *c, const char *dir, const sb_campaign_opts 
     *rank = me;
     err[0] = '\0';
     int fresh = 1;
-    journal *j = journal_new();
+    journal *j = sbi_journal_new();
     int st = j ? SB_OK : sb_fail(err, errlen, SB_ERR_NOMEM, "out of memory");
     sb_outset *os = NULL; /* rank 0's */
     if (!st && me == 0) st = start_journal(c, dir, o, j, &fresh, &os, err, errlen);
     st = agree(st);
     if (!st) {
         size_t len = 0;
-        char *loaded = me == 0 ? journal_pack_all(j, &len) : calloc(1, 1);
+        char *loaded = me == 0 ? sbi_journal_pack_all(j, &len) : calloc(1, 1);
         if (!loaded) MPI_Abort(MPI_COMM_WORLD, 1);
         st = share(j, loaded, len, me, err, errlen);
     }
     if (!st && o->log && me == 0)
         fprintf(o->log, "sabot: %s: %d MPI ranks, %d thread%s each\n", sb_campaign_name(c), size,
                 o->jobs, o->jobs == 1 ? "" : "s");
-    if (!st) journal_collect(j);
+    if (!st) sbi_journal_collect(j);
     deal dl = {.rank = me, .size = size, .round = 0};
     for (int round = 1; round <= CAMP_NPHASES && !st; round++) {
         dl.round = round;
@@ -279,7 +280,7 @@ int sb_mpi_campaign_run(sb_campaign *c, const char *dir, const sb_campaign_opts 
         idle_barrier(); /* the others sleep while rank 0 writes the outputs */
         MPI_Bcast(&st, 1, MPI_INT, 0, MPI_COMM_WORLD);
     }
-    journal_close(j);
+    sbi_journal_close(j);
     sb_outset_close(os);
     if (!inited) MPI_Finalize();
     return st;

@@ -6,13 +6,14 @@
  * sample (each phase from the sample points best for its own problem; a bounded phase also
  * from the separation end); with starts, the ends start at the initial point and the bounded
  * phases at the separation end.
- * Depends on campaign_impl.h (study, study_optimizer, camp_log), objective.h, optimizer.h. */
+ * Depends on campaign_impl.h (study, sbi_study_optimizer, sbi_camp_log), objective.h, optimizer.h.
+ */
 #include "campaign/campaign_impl.h"
 
 #include <math.h>
 #include <stdlib.h>
 
-int pareto_setup(study *s, char *err, size_t errlen)
+int sbi_pareto_setup(study *s, char *err, size_t errlen)
 {
     static const char *const need[] = {CONTACT_METRIC, SEPARATION_METRIC, NULL};
     if (sb_objective_ncases(s->obj) > 1)
@@ -64,10 +65,10 @@ static int make_phase(crun *r, study *s, int p, int extra, char *err, size_t err
     char e2[1024];
     s->pp[p].s = s;
     s->pp[p].phase = p;
-    s->ph[p] = study_optimizer(r, s, extra, &s->pctx[p], pareto_eval, &s->pp[p], e2, sizeof e2);
+    s->ph[p] = sbi_study_optimizer(r, s, extra, &s->pctx[p], pareto_eval, &s->pp[p], e2, sizeof e2);
     if (!s->ph[p]) return sb_fail(err, errlen, SB_ERR_INPUT, "%s: %s", s->name, e2);
     sb_optimizer_set_task_base(s->ph[p], p, PARETO_STRIDE);
-    if (study_uses_sample(s) && sb_optimizer_set_starts(s->ph[p], s->polish, e2, sizeof e2))
+    if (sbi_study_uses_sample(s) && sb_optimizer_set_starts(s->ph[p], s->polish, e2, sizeof e2))
         return sb_fail(err, errlen, SB_ERR_INPUT, "%s: %s", s->name, e2);
     return SB_OK;
 }
@@ -92,10 +93,10 @@ static double score_phase(const sb_eval *ev, void *ud, int *ok)
     return ps->phase == 1 ? sd : ct;
 }
 
-int pareto_polish_starts(study *s, int p, char *err, size_t errlen)
+int sbi_pareto_polish_starts(study *s, int p, char *err, size_t errlen)
 {
     phase_score ps = {s, p, 0};
-    return strategy_starts(s->ph[p], s->prec, s->npts, score_phase, &ps, err, errlen);
+    return sbi_strategy_starts(s->ph[p], s->prec, s->npts, score_phase, &ps, err, errlen);
 }
 
 /* A bounded phase's polishes: from the sample points and the separation end b1 (which meets
@@ -108,12 +109,12 @@ static int bounded_starts(study *s, int p, const sb_eval *b1, char *err, size_t 
     for (size_t i = 0; i < s->npts; i++)
         cand[i + 1] = s->prec[i];
     phase_score ps = {s, p, s->pp[p].eps};
-    int st = strategy_starts(s->ph[p], cand, s->npts + 1, score_phase, &ps, err, errlen);
+    int st = sbi_strategy_starts(s->ph[p], cand, s->npts + 1, score_phase, &ps, err, errlen);
     free(cand);
     return st;
 }
 
-int pareto_prepare(crun *r, study *s, char *err, size_t errlen)
+int sbi_pareto_prepare(crun *r, study *s, char *err, size_t errlen)
 {
     s->nph = 2 + s->points;
     s->ph = calloc((size_t)s->nph, sizeof *s->ph);
@@ -129,13 +130,13 @@ int pareto_prepare(crun *r, study *s, char *err, size_t errlen)
 }
 
 /* After the two single-objective ends: the bounded phases, or none without a trade-off. */
-int pareto_bounds(crun *r, study *s, char *err, size_t errlen)
+int sbi_pareto_bounds(crun *r, study *s, char *err, size_t errlen)
 {
     int f0 = 0, f1 = 0;
     const sb_eval *b0 = sb_optimizer_best(s->ph[0], NULL, &f0, NULL);
     const sb_eval *b1 = sb_optimizer_best(s->ph[1], NULL, &f1, NULL);
     if (!b0 || !b1 || !f0 || !f1) {
-        camp_log(r, "%s: no feasible end of the front, no bounded runs", s->name);
+        sbi_camp_log(r, "%s: no feasible end of the front, no bounded runs", s->name);
         return SB_OK;
     }
     double sd_max, sd_min;
@@ -143,7 +144,7 @@ int pareto_bounds(crun *r, study *s, char *err, size_t errlen)
         sb_objective_metric_value(s->obj, SEPARATION_METRIC, b1->metrics, b1->reached, &sd_min))
         return SB_OK;
     if (!(sd_max > sd_min * (1 + 1e-9))) {
-        camp_log(r, "%s: the two ends coincide (no trade-off), no bounded runs", s->name);
+        sbi_camp_log(r, "%s: the two ends coincide (no trade-off), no bounded runs", s->name);
         return SB_OK;
     }
     char e2[1024];
@@ -153,7 +154,7 @@ int pareto_bounds(crun *r, study *s, char *err, size_t errlen)
         int st = make_phase(r, s, p, 1, err, errlen);
         if (st) return st;
         s->nph_run = p + 1;
-        if (study_uses_sample(s)) {
+        if (sbi_study_uses_sample(s)) {
             st = bounded_starts(s, p, b1, err, errlen);
             if (st) return st;
             continue;
@@ -173,7 +174,7 @@ static int by_contact(const void *a, const void *b)
 }
 
 /* The non-dominated set of the phases' best feasible points, sorted by contact time. */
-int pareto_front(const study *s, front_pt *out, int cap)
+int sbi_pareto_front(const study *s, front_pt *out, int cap)
 {
     front_pt cand[MAX_FRONT];
     int nc = 0;
@@ -204,11 +205,11 @@ int pareto_front(const study *s, front_pt *out, int cap)
     return n;
 }
 
-int pareto_best(study *s)
+int sbi_pareto_best(study *s)
 {
     for (int p = 0; p < s->nph_run; p++)
         sb_optimizer_finish(s->ph[p], 0, NULL, 0);
-    s->nfront = pareto_front(s, s->front, MAX_FRONT);
+    s->nfront = sbi_pareto_front(s, s->front, MAX_FRONT);
     s->front_best = -1;
     double bestf = INFINITY;
     for (int i = 0; i < s->nfront; i++) {

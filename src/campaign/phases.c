@@ -52,14 +52,15 @@ static void log_start(crun *r, const study *s)
                        : s->ph  ? sb_optimizer_algorithm_desc(s->ph[0])
                        : s->lhs ? "latin hypercube"
                                 : "grid";
-    if (study_uses_sample(s))
-        camp_log(r, "%s: %s of %s: a sample of %zu points, then %d polish%s by %s", s->name,
-                 sb_study_kind_name(s->kind), s->obj_path, s->npts, s->polish,
-                 s->polish == 1 ? "" : "es", algo);
+    if (sbi_study_uses_sample(s))
+        sbi_camp_log(r, "%s: %s of %s: a sample of %zu points, then %d polish%s by %s", s->name,
+                     sb_study_kind_name(s->kind), s->obj_path, s->npts, s->polish,
+                     s->polish == 1 ? "" : "es", algo);
     else
-        camp_log(r, "%s: %s of %s (%s)", s->name, sb_study_kind_name(s->kind), s->obj_path, algo);
+        sbi_camp_log(r, "%s: %s of %s (%s)", s->name, sb_study_kind_name(s->kind), s->obj_path,
+                     algo);
     if (s->opt && sb_optimizer_wrapped(s->opt))
-        camp_log(r, "%s: %s", s->name, sb_optimizer_algorithm_note(s->opt));
+        sbi_camp_log(r, "%s: %s", s->name, sb_optimizer_algorithm_note(s->opt));
 }
 
 static int phase1(crun *r, study *s, tlist *l)
@@ -68,7 +69,7 @@ static int phase1(crun *r, study *s, tlist *l)
     log_start(r, s);
     int st = add(l, (task){.s = s, .kind = T_BASELINE});
     if (st) return st;
-    if (s->kind == SB_STUDY_PARAMETER || study_uses_sample(s)) return add_points(l, s);
+    if (s->kind == SB_STUDY_PARAMETER || sbi_study_uses_sample(s)) return add_points(l, s);
     if (s->kind == SB_STUDY_OPTIMIZE) return add_starts(l, s, s->opt, T_START, 0);
     for (int p = 0; p < 2 && !st; p++)
         st = add_starts(l, s, s->ph[p], T_PHASE, p);
@@ -80,7 +81,7 @@ static int add_bounded(crun *r, study *s, tlist *l, char *err, size_t errlen)
 {
     for (int p = 0; p < 2; p++)
         sb_optimizer_finish(s->ph[p], 0, NULL, 0);
-    int st = pareto_bounds(r, s, err, errlen);
+    int st = sbi_pareto_bounds(r, s, err, errlen);
     for (int p = 2; p < s->nph_run && !st; p++)
         st = add_starts(l, s, s->ph[p], T_PHASE, p);
     return st;
@@ -88,15 +89,15 @@ static int add_bounded(crun *r, study *s, tlist *l, char *err, size_t errlen)
 
 static int phase2(crun *r, study *s, tlist *l, char *err, size_t errlen)
 {
-    if (!study_uses_sample(s))
+    if (!sbi_study_uses_sample(s))
         return s->kind == SB_STUDY_PARETO ? add_bounded(r, s, l, err, errlen) : SB_OK;
     int st = SB_OK;
     if (s->kind == SB_STUDY_OPTIMIZE) {
-        st = strategy_starts(s->opt, s->prec, s->npts, NULL, NULL, err, errlen);
+        st = sbi_strategy_starts(s->opt, s->prec, s->npts, NULL, NULL, err, errlen);
         return st ? st : add_starts(l, s, s->opt, T_START, 0);
     }
     for (int p = 0; p < 2 && !st; p++) {
-        st = pareto_polish_starts(s, p, err, errlen);
+        st = sbi_pareto_polish_starts(s, p, err, errlen);
         if (!st) st = add_starts(l, s, s->ph[p], T_PHASE, p);
     }
     return st;
@@ -105,7 +106,7 @@ static int phase2(crun *r, study *s, tlist *l, char *err, size_t errlen)
 static int phase3(crun *r, study *s, tlist *l, char *err, size_t errlen)
 {
     if (s->kind == SB_STUDY_OPTIMIZE) return add(l, (task){.s = s, .kind = T_FINAL});
-    if (s->kind == SB_STUDY_PARETO && study_uses_sample(s))
+    if (s->kind == SB_STUDY_PARETO && sbi_study_uses_sample(s))
         return add_bounded(r, s, l, err, errlen);
     return SB_OK;
 }
@@ -114,15 +115,15 @@ static int phase3(crun *r, study *s, tlist *l, char *err, size_t errlen)
 static int phase4(study *s, tlist *l, char *err, size_t errlen)
 {
     const sb_optimizer *shape = NULL;
-    const sb_eval *best = study_best_point(s, &shape);
+    const sb_eval *best = sbi_study_best_point(s, &shape);
     if (!best || !shape || !sb_optimizer_feasible(shape, best)) return SB_OK;
-    int st = strategy_sens_plan(s, shape, best, err, errlen);
+    int st = sbi_strategy_sens_plan(s, shape, best, err, errlen);
     for (size_t k = 0; k < s->sens.npts && !st; k++)
         st = add(l, (task){.s = s, .kind = T_SENS, .k = (int)k});
     return st;
 }
 
-int phase_tasks(crun *r, int phase, task **tasks, size_t *nt, char *err, size_t errlen)
+int sbi_phase_tasks(crun *r, int phase, task **tasks, size_t *nt, char *err, size_t errlen)
 {
     const sb_campaign *c = r->c;
     int stopped = r->o->stop && atomic_load(r->o->stop);

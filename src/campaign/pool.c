@@ -2,7 +2,7 @@
  * take the tasks of a phase in index order from an atomic counter, skipping those the task
  * filter gives to another MPI rank; after the join, the tasks' status is folded into their
  * studies in task order (so the first error reported does not depend on the threads).
- * Depends on campaign_impl.h (task, study_run_task) and pthreads. */
+ * Depends on campaign_impl.h (task, sbi_study_run_task) and pthreads. */
 #include "campaign/campaign_impl.h"
 
 #include <assert.h>
@@ -26,12 +26,12 @@ static void *worker(void *arg)
         if (i >= p->n) break;
         const crun *r = p->r;
         if (r->keep && !r->keep(p->phase, i, r->keep_ud)) continue; /* another rank's */
-        study_run_task(p->r, &p->tasks[i]);
+        sbi_study_run_task(p->r, &p->tasks[i]);
     }
     return NULL;
 }
 
-void pool_run(crun *r, task *tasks, size_t n, int phase)
+void sbi_pool_run(crun *r, task *tasks, size_t n, int phase)
 {
     if (n == 0) return;
     assert(r && r->o && tasks);

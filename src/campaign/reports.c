@@ -14,7 +14,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-const char *study_status(const study *s)
+const char *sbi_study_status(const study *s)
 {
     if (s->failed) return "failed";
     if (s->interrupted) return "interrupted";
@@ -106,7 +106,7 @@ static int columns_of(const sb_campaign *c, columns *cols)
         const sb_objective *o = c->studies[i].obj;
         if (!o) { /* an uncertainty study */
             for (size_t k = 0; k < UQC_NMETRICS; k++)
-                add_unique(cols->metrics, &cols->nm, uqc_metric_names()[k]);
+                add_unique(cols->metrics, &cols->nm, sbi_uqc_metric_names()[k]);
             continue;
         }
         for (size_t k = 0; k < sb_objective_nvars(o); k++)
@@ -162,7 +162,7 @@ static void list_cell(FILE *f, const char *const *a, const char *const *b, size_
         used += (size_t)w;
     }
     fputc(',', f);
-    csv_text(f, buf);
+    sbi_csv_text(f, buf);
 }
 
 static void campaign_row(FILE *f, const study *s, const columns *cols)
@@ -170,31 +170,31 @@ static void campaign_row(FILE *f, const study *s, const columns *cols)
     static const sb_study_result none = {
         .objective = NAN, .baseline_objective = NAN, .coeffs = {NAN, NAN, NAN}};
     const sb_study_result *res = s->has_res ? &s->res : &none;
-    csv_text(f, s->name);
+    sbi_csv_text(f, s->name);
     fprintf(f, ",%s,%s,%s,%d,", sb_study_kind_name(s->kind), res->strategy ? res->strategy : "",
-            study_status(s), res->feasible);
-    csv_num(f, res->objective, "%.10g");
+            sbi_study_status(s), res->feasible);
+    sbi_csv_num(f, res->objective, "%.10g");
     fputc(',', f);
-    csv_num(f, res->baseline_objective, "%.10g");
+    sbi_csv_num(f, res->baseline_objective, "%.10g");
     fprintf(f, ",%lld,%lld,%lld", (long long)res->evaluations, (long long)res->failures,
             (long long)res->infeasible_points);
     list_cell(f, res->at_bound_vars, res->at_bound_sides, res->nat_bounds);
     list_cell(f, res->active_constraints, NULL, res->nactive);
     for (size_t i = 0; i < cols->nv; i++) {
         fputc(',', f);
-        csv_num(f, var_value(res, cols->vars[i]), "%.10g");
+        sbi_csv_num(f, var_value(res, cols->vars[i]), "%.10g");
     }
     for (int k = 0; k < 3; k++) {
         fputc(',', f);
-        csv_num(f, res->coeffs[k], "%.6g");
+        sbi_csv_num(f, res->coeffs[k], "%.6g");
     }
     for (size_t i = 0; i < cols->nm; i++) {
         int reached;
         fputc(',', f);
-        csv_num(f, metric_value(res, cols->metrics[i], &reached), "%.10g");
+        sbi_csv_num(f, metric_value(res, cols->metrics[i], &reached), "%.10g");
     }
     for (size_t i = 0; i < cols->nm; i++) {
-        if (!metric_reachable(cols->metrics[i])) continue;
+        if (!sbi_metric_reachable(cols->metrics[i])) continue;
         int reached;
         metric_value(res, cols->metrics[i], &reached);
         fputc(',', f);
@@ -203,7 +203,7 @@ static void campaign_row(FILE *f, const study *s, const columns *cols)
     fputc('\n', f);
 }
 
-int write_campaign_csv(const sb_campaign *c, const char *dir, char *err, size_t errlen)
+int sbi_write_campaign_csv(const sb_campaign *c, const char *dir, char *err, size_t errlen)
 {
     columns cols;
     if (columns_of(c, &cols)) {
@@ -211,7 +211,7 @@ int write_campaign_csv(const sb_campaign *c, const char *dir, char *err, size_t 
         return sb_fail(err, errlen, SB_ERR_NOMEM, "out of memory");
     }
     sb_atomic_file af;
-    int st = camp_open_out(&af, dir, "campaign.csv", err, errlen);
+    int st = sbi_camp_open_out(&af, dir, "campaign.csv", err, errlen);
     if (!st) {
         fprintf(af.f, "study,kind,strategy,status,feasible,best_objective,baseline_objective,"
                       "evaluations,failures,infeasible_points,variables_at_bounds,"
@@ -222,11 +222,12 @@ int write_campaign_csv(const sb_campaign *c, const char *dir, char *err, size_t 
         for (size_t i = 0; i < cols.nm; i++)
             fprintf(af.f, ",%s", cols.metrics[i]);
         for (size_t i = 0; i < cols.nm; i++)
-            if (metric_reachable(cols.metrics[i])) fprintf(af.f, ",%s_reached", cols.metrics[i]);
+            if (sbi_metric_reachable(cols.metrics[i]))
+                fprintf(af.f, ",%s_reached", cols.metrics[i]);
         fputc('\n', af.f);
         for (size_t i = 0; i < c->n; i++)
             campaign_row(af.f, &c->studies[i], &cols);
-        st = camp_close_out(&af, err, errlen);
+        st = sbi_camp_close_out(&af, err, errlen);
     }
     if (!st) st = write_campaign_md(c, &cols, dir, err, errlen);
     columns_free(&cols);
@@ -269,7 +270,7 @@ static void md_num(FILE *f, double v)
 static void md_note(FILE *f, const study *s)
 {
     const sb_study_result *r = &s->res;
-    fprintf(f, "- **%s** (%s, %s):", s->name, sb_study_kind_name(s->kind), study_status(s));
+    fprintf(f, "- **%s** (%s, %s):", s->name, sb_study_kind_name(s->kind), sbi_study_status(s));
     if (r->nat_bounds) {
         fputs(" at a bound:", f);
         for (size_t i = 0; i < r->nat_bounds; i++)
@@ -327,7 +328,7 @@ static void md_table(FILE *f, const sb_campaign *c, const columns *cols, int per
         const study *s = &c->studies[k];
         const sb_study_result *r = &s->res;
         if (per_case && !has_cases(s)) continue;
-        fprintf(f, "| %s | %s |", s->name, study_status(s));
+        fprintf(f, "| %s | %s |", s->name, sbi_study_status(s));
         md_num(f, r->objective);
         md_num(f, r->baseline_objective);
         for (size_t i = 0; !per_case && i < cols->nv; i++)
@@ -351,7 +352,7 @@ static int write_campaign_md(const sb_campaign *c, const columns *cols, const ch
                              size_t errlen)
 {
     sb_atomic_file af;
-    int st = camp_open_out(&af, dir, "campaign.md", err, errlen);
+    int st = sbi_camp_open_out(&af, dir, "campaign.md", err, errlen);
     if (st) return st;
     FILE *f = af.f;
     md_table(f, c, cols, 0);
@@ -369,15 +370,15 @@ static int write_campaign_md(const sb_campaign *c, const columns *cols, const ch
     }
     for (size_t k = 0; k < c->n; k++)
         md_note(f, &c->studies[k]);
-    return camp_close_out(&af, err, errlen);
+    return sbi_camp_close_out(&af, err, errlen);
 }
 
 /* ---- sensitivity.csv ---- */
 
-int write_sensitivity(const study *s, const char *dir, char *err, size_t errlen)
+int sbi_write_sensitivity(const study *s, const char *dir, char *err, size_t errlen)
 {
     sb_atomic_file af;
-    int st = camp_open_out(&af, dir, "sensitivity.csv", err, errlen);
+    int st = sbi_camp_open_out(&af, dir, "sensitivity.csv", err, errlen);
     if (st) return st;
     FILE *f = af.f;
     const sens_plan *p = &s->sens;
@@ -387,24 +388,24 @@ int write_sensitivity(const study *s, const char *dir, char *err, size_t errlen)
         double lo, hi;
         sb_optimizer_var_bounds(p->shape, j, &lo, &hi);
         const char *var = sb_optimizer_var_name(p->shape, j);
-        for (size_t q = 0; q < strategy_nquantities(s); q++) {
+        for (size_t q = 0; q < sbi_strategy_nquantities(s); q++) {
             char qn[256], unit[64];
-            strategy_quantity_name(s, q, qn, sizeof qn);
+            sbi_strategy_quantity_name(s, q, qn, sizeof qn);
             const char *qu = q == 0 ? "1" : unit_of(strncmp(qn, "margin_", 7) ? qn : qn + 7);
             snprintf(unit, sizeof unit, "%s/%s", qu, unit_of(var));
-            double d = strategy_derivative(s, j, q);
-            csv_text(f, var);
+            double d = sbi_strategy_derivative(s, j, q);
+            sbi_csv_text(f, var);
             fprintf(f, ",%.10g,%.10g,%.10g,%.6g,%s,", p->at->x[j], lo, hi, p->step[j],
-                    sens_scheme_name(p->scheme[j]));
-            csv_text(f, qn);
+                    sbi_sens_scheme_name(p->scheme[j]));
+            sbi_csv_text(f, qn);
             fputc(',', f);
-            csv_num(f, strategy_quantity_value(s, q), "%.10g");
+            sbi_csv_num(f, sbi_strategy_quantity_value(s, q), "%.10g");
             fputc(',', f);
-            csv_num(f, d, "%.6g");
+            sbi_csv_num(f, d, "%.6g");
             fprintf(f, ",%s,", unit);
-            csv_num(f, d * (hi - lo), "%.6g");
+            sbi_csv_num(f, d * (hi - lo), "%.6g");
             fputc('\n', f);
         }
     }
-    return camp_close_out(&af, err, errlen);
+    return sbi_camp_close_out(&af, err, errlen);
 }

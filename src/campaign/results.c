@@ -2,7 +2,7 @@
  * reported record, its history.csv row, the Pareto front and its best point), counts, times,
  * the best design's coefficients, the diagnostics and the status in sb_study_result
  * (campaign.h), from which the tables, summary.json and the command line read them.
- * Depends on campaign_impl.h (study, pareto_best, study_diagnostics), optimizer.h,
+ * Depends on campaign_impl.h (study, sbi_pareto_best, sbi_study_diagnostics), optimizer.h,
  * objective.h, kernel.h (sb_compute_coeffs). */
 #include "campaign/campaign_impl.h"
 
@@ -13,7 +13,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-void study_results_clear(study *s)
+void sbi_study_results_clear(study *s)
 {
     free(s->res_names);
     free(s->res_not_reached);
@@ -70,8 +70,8 @@ static void results_optimize(study *s)
     sb_optimizer_counts(s->opt, &res->evaluations, &res->failures, &res->infeasible_points);
 }
 
-long records_best(const sb_optimizer *shape, const sb_eval *recs, size_t n, int *feasible,
-                  double *viol)
+long sbi_records_best(const sb_optimizer *shape, const sb_eval *recs, size_t n, int *feasible,
+                      double *viol)
 {
     long b = -1;
     int bf = 0;
@@ -100,7 +100,7 @@ static void results_parameter(study *s)
     sb_study_result *res = &s->res;
     int feas = 0;
     double viol = 0;
-    long b = records_best(s->ev_opt, s->prec, s->npts, &feas, &viol);
+    long b = sbi_records_best(s->ev_opt, s->prec, s->npts, &feas, &viol);
     s->shape = s->ev_opt;
     if (b >= 0) {
         s->best_id = HISTORY_FIRST_ID;
@@ -127,7 +127,7 @@ static void results_pareto(study *s)
 {
     sb_study_result *res = &s->res;
     s->shape = s->ph[0];
-    pareto_best(s);
+    sbi_pareto_best(s);
     if (s->front_best >= 0) {
         const front_pt *p = &s->front[s->front_best];
         s->best_ev = p->ev;
@@ -151,7 +151,7 @@ static void results_pareto(study *s)
 /* The global sample's records into the counts. */
 static void count_sample(study *s)
 {
-    if (!study_uses_sample(s)) return;
+    if (!sbi_study_uses_sample(s)) return;
     for (size_t i = 0; i < s->npts; i++) {
         if (!s->prec[i].mem) continue;
         s->res.evaluations++;
@@ -160,7 +160,7 @@ static void count_sample(study *s)
     }
 }
 
-const sb_eval *study_best_point(study *s, const sb_optimizer **shape)
+const sb_eval *sbi_study_best_point(study *s, const sb_optimizer **shape)
 {
     int feas = 0;
     double viol = 0;
@@ -170,11 +170,11 @@ const sb_eval *study_best_point(study *s, const sb_optimizer **shape)
         return sb_optimizer_best(s->opt, NULL, &feas, &viol);
     }
     if (s->kind == SB_STUDY_PARAMETER) {
-        long b = records_best(s->ev_opt, s->prec, s->npts, &feas, &viol);
+        long b = sbi_records_best(s->ev_opt, s->prec, s->npts, &feas, &viol);
         *shape = s->ev_opt;
         return b >= 0 ? &s->prec[b] : NULL;
     }
-    if (pareto_best(s) < 0) return NULL;
+    if (sbi_pareto_best(s) < 0) return NULL;
     *shape = s->ph[s->front[s->front_best].phase];
     return s->front[s->front_best].ev;
 }
@@ -244,9 +244,9 @@ static int results_best_point(study *s)
     return SB_OK;
 }
 
-int study_results(crun *r, study *s, char *err, size_t errlen)
+int sbi_study_results(crun *r, study *s, char *err, size_t errlen)
 {
-    study_results_clear(s);
+    sbi_study_results_clear(s);
     sb_study_result *res = &s->res;
     res->study = s->name;
     res->kind = s->kind;
@@ -268,15 +268,15 @@ int study_results(crun *r, study *s, char *err, size_t errlen)
         results_pareto(s);
     count_sample(s);
     res->strategy = s->kind == SB_STUDY_PARAMETER ? res->algorithm
-                    : study_uses_sample(s)        ? "sample-polish"
+                    : sbi_study_uses_sample(s)    ? "sample-polish"
                                                   : "starts";
     res->wall_time_s = compute_time(s);
     if (s->best_ev && results_best_point(s) != SB_OK)
         return sb_fail(err, errlen, SB_ERR_NOMEM, "out of memory");
     best_coeffs(s);
-    study_diagnostics(s);
-    if (study_publish_diagnostics(s) != SB_OK)
+    sbi_study_diagnostics(s);
+    if (sbi_study_publish_diagnostics(s) != SB_OK)
         return sb_fail(err, errlen, SB_ERR_NOMEM, "out of memory");
-    res->status = study_status(s);
+    res->status = sbi_study_status(s);
     return SB_OK;
 }

@@ -8,7 +8,7 @@
 #include <assert.h>
 #include <stdlib.h>
 
-void lhs_unit(uint64_t *state, size_t n, size_t dim, size_t *perm, double *u)
+void sbi_lhs_unit(uint64_t *state, size_t n, size_t dim, size_t *perm, double *u)
 {
     for (size_t j = 0; j < dim; j++) {
         for (size_t i = 0; i < n; i++)
@@ -32,7 +32,7 @@ static int latin_hypercube(study *s, size_t n)
         17;
     size_t *perm = malloc(n * sizeof *perm);
     if (!perm) return SB_ERR_NOMEM;
-    lhs_unit(&state, n, s->npv, perm, s->pts);
+    sbi_lhs_unit(&state, n, s->npv, perm, s->pts);
     for (size_t i = 0; i < n; i++)
         for (size_t j = 0; j < s->npv; j++) {
             double u = s->pts[i * s->npv + j];
@@ -57,7 +57,7 @@ static void grid(study *s, size_t n)
     }
 }
 
-int sampling_points(study *s)
+int sbi_sampling_points(study *s)
 {
     assert(s->npv >= 1 && (!s->lhs || s->npoints >= 1));
     size_t n = 1;

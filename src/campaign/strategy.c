@@ -11,7 +11,7 @@
  *   evaluations: central (x + h, x - h) inside the bounds, else second-order one-sided
  *   (x + h, x + 2h or x - h, x - 2h) at a bound; d q / dx for the objective, every metric and
  *   every margin.
- * Depends on campaign_impl.h (study, lhs_unit), optimizer.h, objective.h, core/util.h. */
+ * Depends on campaign_impl.h (study, sbi_lhs_unit), optimizer.h, objective.h, core/util.h. */
 #include "campaign/campaign_impl.h"
 
 #include <math.h>
@@ -21,7 +21,7 @@
 #define SAMPLE_CANDIDATES 16
 #define MIN_START_DISTANCE 0.1
 
-int study_uses_sample(const study *s)
+int sbi_study_uses_sample(const study *s)
 {
     return s->kind != SB_STUDY_PARAMETER && s->kind != SB_STUDY_UNCERTAINTY &&
            s->strategy == SB_STRATEGY_SAMPLE_POLISH;
@@ -43,7 +43,7 @@ static double min_distance2(const double *u, size_t n, size_t dim)
     return best;
 }
 
-int strategy_sample(study *s)
+int sbi_strategy_sample(study *s)
 {
     size_t nv = sb_objective_nvars(s->obj), n = (size_t)s->nsample;
     s->pts = calloc(n * nv, sizeof *s->pts);
@@ -63,7 +63,7 @@ int strategy_sample(study *s)
             trial[i] = (x0 - lo) / (hi - lo);
         }
         for (int c = 0; c < SAMPLE_CANDIDATES; c++) {
-            if (n > 1) lhs_unit(&state, n - 1, nv, perm, trial + nv);
+            if (n > 1) sbi_lhs_unit(&state, n - 1, nv, perm, trial + nv);
             double d = min_distance2(trial, n, nv);
             if (d > best_d) {
                 best_d = d;
@@ -112,8 +112,8 @@ static double scaled_distance(const sb_optimizer *o, const double *a, const doub
     return d;
 }
 
-int strategy_starts(sb_optimizer *o, const sb_eval *recs, size_t n, score_fn score, void *ud,
-                    char *err, size_t errlen)
+int sbi_strategy_starts(sb_optimizer *o, const sb_eval *recs, size_t n, score_fn score, void *ud,
+                        char *err, size_t errlen)
 {
     size_t k = (size_t)sb_optimizer_starts(o), nr = 0;
     ranked *r = calloc(n ? n : 1, sizeof *r);
@@ -155,12 +155,12 @@ int strategy_starts(sb_optimizer *o, const sb_eval *recs, size_t n, score_fn sco
 
 /* ---- sensitivities ---- */
 
-const char *sens_scheme_name(sens_scheme sc)
+const char *sbi_sens_scheme_name(sens_scheme sc)
 {
     return sc == SENS_CENTRAL ? "central" : sc == SENS_FORWARD ? "forward" : "backward";
 }
 
-void strategy_clear(study *s)
+void sbi_strategy_clear(study *s)
 {
     for (size_t i = 0; s->sens.recs && i < s->sens.npts; i++)
         sb_eval_release(&s->sens.recs[i]);
@@ -170,10 +170,10 @@ void strategy_clear(study *s)
     s->has_sens = 0;
 }
 
-int strategy_sens_plan(study *s, const sb_optimizer *shape, const sb_eval *at, char *err,
-                       size_t errlen)
+int sbi_strategy_sens_plan(study *s, const sb_optimizer *shape, const sb_eval *at, char *err,
+                           size_t errlen)
 {
-    strategy_clear(s);
+    sbi_strategy_clear(s);
     sens_plan *p = &s->sens;
     size_t nv = sb_optimizer_nvars(shape);
     if (nv > SENS_MAX_VARS) return SB_OK;
@@ -210,13 +210,13 @@ int strategy_sens_plan(study *s, const sb_optimizer *shape, const sb_eval *at, c
     return SB_OK;
 }
 
-size_t strategy_nquantities(const study *s)
+size_t sbi_strategy_nquantities(const study *s)
 {
     const sb_optimizer *sh = s->sens.shape;
     return sh ? 1 + sb_optimizer_nmetrics(sh) + sb_optimizer_ncons(sh) : 0;
 }
 
-const char *strategy_quantity_name(const study *s, size_t q, char *buf, size_t len)
+const char *sbi_strategy_quantity_name(const study *s, size_t q, char *buf, size_t len)
 {
     const sb_optimizer *sh = s->sens.shape;
     size_t nm = sb_optimizer_nmetrics(sh);
@@ -240,12 +240,12 @@ static double quantity(const study *s, const sb_eval *ev, size_t q, double f0)
     return ev->margins[q - 1 - nm];
 }
 
-double strategy_quantity_value(const study *s, size_t q)
+double sbi_strategy_quantity_value(const study *s, size_t q)
 {
     return quantity(s, s->sens.at, q, s->sens.f0);
 }
 
-double strategy_derivative(const study *s, size_t j, size_t q)
+double sbi_strategy_derivative(const study *s, size_t j, size_t q)
 {
     const sens_plan *p = &s->sens;
     double f0 = quantity(s, p->at, q, p->f0);

@@ -8,7 +8,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-void study_clear(study *s)
+void sbi_study_clear(study *s)
 {
     sb_optimizer_free(s->opt);
     sb_optimizer_free(s->ev_opt);
@@ -22,8 +22,8 @@ void study_clear(study *s)
         sb_eval_release(&s->prec[i]);
     free(s->prec);
     free(s->pts);
-    strategy_clear(s);
-    study_results_clear(s);
+    sbi_strategy_clear(s);
+    sbi_study_results_clear(s);
     s->opt = s->ev_opt = NULL;
     s->ph = NULL;
     s->pp = NULL;
@@ -46,8 +46,8 @@ static size_t study_budget(const study *s)
     if (s->kind != SB_STUDY_OPTIMIZE || !s->obj) return 0;
     const sb_method *m = sb_objective_method(s->obj);
     int maxeval = s->maxeval > 0 ? s->maxeval : m->maxeval;
-    int starts = study_uses_sample(s) ? s->polish : (s->starts > 0 ? s->starts : m->starts);
-    size_t sample = study_uses_sample(s) ? s->npts : 0;
+    int starts = sbi_study_uses_sample(s) ? s->polish : (s->starts > 0 ? s->starts : m->starts);
+    size_t sample = sbi_study_uses_sample(s) ? s->npts : 0;
     return maxeval > 0 ? sample + (size_t)maxeval * (size_t)(starts > 0 ? starts : 1) : 0;
 }
 
@@ -60,12 +60,13 @@ static void progress(crun *r, study *s, const sb_eval *ev)
     double el = sb_clock_now() - r->t0;
     size_t budget = study_budget(s);
     if (budget > n)
-        camp_log(r, "%s: %zu/%zu evaluations, objective %.6g (%s), %.1f s elapsed, ~%.1f s left",
-                 s->name, n, budget, ev->objective, sb_eval_status_name(ev->status), el,
-                 el * (double)(budget - n) / (double)n);
+        sbi_camp_log(r,
+                     "%s: %zu/%zu evaluations, objective %.6g (%s), %.1f s elapsed, ~%.1f s left",
+                     s->name, n, budget, ev->objective, sb_eval_status_name(ev->status), el,
+                     el * (double)(budget - n) / (double)n);
     else
-        camp_log(r, "%s: %zu evaluations, objective %.6g (%s), %.1f s elapsed", s->name, n,
-                 ev->objective, sb_eval_status_name(ev->status), el);
+        sbi_camp_log(r, "%s: %zu evaluations, objective %.6g (%s), %.1f s elapsed", s->name, n,
+                     ev->objective, sb_eval_status_name(ev->status), el);
 }
 
 /* The callback of every optimizer of a study (sb_eval_fn). */
@@ -73,7 +74,8 @@ static int study_eval(sb_eval *ev, void *user_data)
 {
     eval_ctx *c = user_data;
     crun *r = c->run;
-    int got = r->jr ? journal_replay(r->jr, c->s->name, c->nvars, c->nmetrics, c->ncons, ev) : 0;
+    int got =
+        r->jr ? sbi_journal_replay(r->jr, c->s->name, c->nvars, c->nmetrics, c->ncons, ev) : 0;
     if (got < 0)
         return sb_fail(ev->reason, sizeof ev->reason, SB_ERR_INPUT,
                        "journal: study %s task %d evaluation %d does not match this run "
@@ -87,7 +89,8 @@ static int study_eval(sb_eval *ev, void *user_data)
         if (st) return st;
         if (r->jr) {
             char e2[256];
-            st = journal_add(r->jr, c->s->name, ev, c->nvars, c->nmetrics, c->ncons, e2, sizeof e2);
+            st = sbi_journal_add(r->jr, c->s->name, ev, c->nvars, c->nmetrics, c->ncons, e2,
+                                 sizeof e2);
             if (st) return sb_fail(ev->reason, sizeof ev->reason, st, "%s", e2);
         }
     }
@@ -124,13 +127,13 @@ static int configure(sb_optimizer *o, const study *s, int extra, char *err, size
     sb_optimizer_set_seed(o, s->seed >= 0 ? (unsigned long)s->seed : m->seed);
     if (!st && s->kind == SB_STUDY_OPTIMIZE)
         st = sb_optimizer_set_starts(
-            o, study_uses_sample(s) ? s->polish : (s->starts > 0 ? s->starts : m->starts), err,
+            o, sbi_study_uses_sample(s) ? s->polish : (s->starts > 0 ? s->starts : m->starts), err,
             errlen);
     return st;
 }
 
-sb_optimizer *study_optimizer(crun *r, study *s, int extra, eval_ctx *ctx, sb_eval_fn inner,
-                              void *inner_ud, char *err, size_t errlen)
+sb_optimizer *sbi_study_optimizer(crun *r, study *s, int extra, eval_ctx *ctx, sb_eval_fn inner,
+                                  void *inner_ud, char *err, size_t errlen)
 {
     const sb_objective *obj = s->obj;
     size_t nv = sb_objective_nvars(obj), nm = sb_objective_nmetrics(obj),
@@ -157,29 +160,30 @@ sb_optimizer *study_optimizer(crun *r, study *s, int extra, eval_ctx *ctx, sb_ev
     return o;
 }
 
-int study_prepare(crun *r, study *s, char *err, size_t errlen)
+int sbi_study_prepare(crun *r, study *s, char *err, size_t errlen)
 {
-    study_clear(s);
-    if (s->kind == SB_STUDY_UNCERTAINTY) return uqc_prepare(r, s, err, errlen);
+    sbi_study_clear(s);
+    if (s->kind == SB_STUDY_UNCERTAINTY) return sbi_uqc_prepare(r, s, err, errlen);
     const sb_method *m = sb_objective_method(s->obj);
     s->strategy = m->strategy;
     s->polish = s->starts > 0 ? s->starts : m->polish;
     s->nsample = s->sample_points > 0 ? s->sample_points : m->sample_points;
-    if (study_uses_sample(s) && s->nsample < s->polish) s->nsample = s->polish;
+    if (sbi_study_uses_sample(s) && s->nsample < s->polish) s->nsample = s->polish;
     char e2[1024];
-    s->ev_opt = study_optimizer(r, s, 0, &s->ev_ctx, sb_objective_evaluate, s->obj, e2, sizeof e2);
+    s->ev_opt =
+        sbi_study_optimizer(r, s, 0, &s->ev_ctx, sb_objective_evaluate, s->obj, e2, sizeof e2);
     if (!s->ev_opt) return sb_fail(err, errlen, SB_ERR_INPUT, "%s: %s", s->name, e2);
     int st = SB_OK;
     if (s->kind == SB_STUDY_OPTIMIZE) {
         s->opt =
-            study_optimizer(r, s, 0, &s->opt_ctx, sb_objective_evaluate, s->obj, e2, sizeof e2);
+            sbi_study_optimizer(r, s, 0, &s->opt_ctx, sb_objective_evaluate, s->obj, e2, sizeof e2);
         if (!s->opt) return sb_fail(err, errlen, SB_ERR_INPUT, "%s: %s", s->name, e2);
     } else if (s->kind == SB_STUDY_PARAMETER) {
-        if (sampling_points(s)) return sb_fail(err, errlen, SB_ERR_NOMEM, "out of memory");
+        if (sbi_sampling_points(s)) return sb_fail(err, errlen, SB_ERR_NOMEM, "out of memory");
     } else {
-        st = pareto_prepare(r, s, err, errlen);
+        st = sbi_pareto_prepare(r, s, err, errlen);
     }
-    if (!st && study_uses_sample(s) && strategy_sample(s))
+    if (!st && sbi_study_uses_sample(s) && sbi_strategy_sample(s))
         st = sb_fail(err, errlen, SB_ERR_NOMEM, "out of memory");
     return st;
 }
@@ -201,7 +205,7 @@ static int run_baseline(study *s, char *err, size_t errlen)
     return st;
 }
 
-void study_run_task(crun *r, task *t)
+void sbi_study_run_task(crun *r, task *t)
 {
     study *s = t->s;
     t->err[0] = '\0';
@@ -219,11 +223,11 @@ void study_run_task(crun *r, task *t)
             break;
         }
         if (s->kind == SB_STUDY_UNCERTAINTY) {
-            st = uqc_task(r, s, t->k, t->err, sizeof t->err);
+            st = sbi_uqc_task(r, s, t->k, t->err, sizeof t->err);
             break;
         }
-        size_t nx = study_uses_sample(s) ? sb_objective_nvars(s->obj) : s->npv;
-        st = sb_optimizer_eval_point(s->ev_opt, study_uses_sample(s) ? SB_TASK_SAMPLE : 0, t->k,
+        size_t nx = sbi_study_uses_sample(s) ? sb_objective_nvars(s->obj) : s->npv;
+        st = sb_optimizer_eval_point(s->ev_opt, sbi_study_uses_sample(s) ? SB_TASK_SAMPLE : 0, t->k,
                                      s->pts + (size_t)t->k * nx, &s->prec[t->k], t->err,
                                      sizeof t->err);
         if (st) sb_eval_release(&s->prec[t->k]);

@@ -1,7 +1,7 @@
 /* summary.c: DIR/summary.json of a study (campaign.h lists its fields), built from the
  * study's results (results.c), its diagnostics (diagnostics.c), its sensitivities
  * (strategy.c) and its records; its text is kept for sb_study_result.
- * Depends on campaign_impl.h (study, camp_open_out), optimizer.h, objective.h, jansson. */
+ * Depends on campaign_impl.h (study, sbi_camp_open_out), optimizer.h, objective.h, jansson. */
 #include "campaign/campaign_impl.h"
 
 #include <jansson.h>
@@ -103,15 +103,16 @@ static json_t *sensitivity_json(const study *s)
     json_t *vars = json_array();
     for (size_t v = 0; v < p->nvars; v++) {
         json_t *d = json_object();
-        for (size_t q = 0; q < strategy_nquantities(s); q++) {
+        for (size_t q = 0; q < sbi_strategy_nquantities(s); q++) {
             char name[256];
-            json_object_set_new(d, strategy_quantity_name(s, q, name, sizeof name),
-                                json_num(strategy_derivative(s, v, q)));
+            json_object_set_new(d, sbi_strategy_quantity_name(s, q, name, sizeof name),
+                                json_num(sbi_strategy_derivative(s, v, q)));
         }
-        json_array_append_new(vars, json_pack("{s:s, s:f, s:f, s:s, s:o}", "variable",
-                                              sb_optimizer_var_name(p->shape, v), "value",
-                                              p->at->x[v], "step", p->step[v], "scheme",
-                                              sens_scheme_name(p->scheme[v]), "derivatives", d));
+        json_array_append_new(vars,
+                              json_pack("{s:s, s:f, s:f, s:s, s:o}", "variable",
+                                        sb_optimizer_var_name(p->shape, v), "value", p->at->x[v],
+                                        "step", p->step[v], "scheme",
+                                        sbi_sens_scheme_name(p->scheme[v]), "derivatives", d));
     }
     return json_pack("{s:f, s:s, s:o}", "step_fraction",
                      sb_objective_method(s->obj)->sensitivity_step, "table", "sensitivity.csv",
@@ -136,11 +137,11 @@ static json_t *summary_common(const study *s, const sb_optimizer *algo_of)
         json_object_set_new(j, "refine_algorithm", ra ? json_string(ra) : json_null());
     }
     json_object_set_new(j, "strategy", json_string(res->strategy ? res->strategy : ""));
-    if (study_uses_sample(s))
+    if (sbi_study_uses_sample(s))
         json_object_set_new(j, "sample_points", json_integer((json_int_t)s->npts));
-    if (study_uses_sample(s)) json_object_set_new(j, "polish", json_integer(s->polish));
+    if (sbi_study_uses_sample(s)) json_object_set_new(j, "polish", json_integer(s->polish));
     json_object_set_new(j, "seed", json_integer(s->seed >= 0 ? s->seed : (long)m->seed));
-    json_object_set_new(j, "status", json_string(study_status(s)));
+    json_object_set_new(j, "status", json_string(sbi_study_status(s)));
     json_object_set_new(j, "wall_time_s", json_real(res->wall_time_s));
     json_object_set_new(j, "elapsed_s", json_real(res->elapsed_s));
     json_object_set_new(j, "interrupted", json_boolean(s->interrupted));
@@ -306,7 +307,7 @@ static json_t *summary_pareto(const study *s)
     return j;
 }
 
-int write_summary(study *s, const char *dir, char *err, size_t errlen)
+int sbi_write_summary(study *s, const char *dir, char *err, size_t errlen)
 {
     json_t *j = s->kind == SB_STUDY_OPTIMIZE    ? summary_optimize(s)
                 : s->kind == SB_STUDY_PARAMETER ? summary_parameter(s)
@@ -321,9 +322,9 @@ int write_summary(study *s, const char *dir, char *err, size_t errlen)
     s->res.summary_json = text;
     s->has_res = 1;
     sb_atomic_file af;
-    int st = camp_open_out(&af, dir, "summary.json", err, errlen);
+    int st = sbi_camp_open_out(&af, dir, "summary.json", err, errlen);
     if (st) return st;
     fputs(text, af.f);
     fputc('\n', af.f);
-    return camp_close_out(&af, err, errlen);
+    return sbi_camp_close_out(&af, err, errlen);
 }

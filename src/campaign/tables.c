@@ -13,7 +13,7 @@
 #include "sabot/design.h"
 
 /* A CSV field, quoted when it holds a comma, a quote or a line break. */
-void csv_text(FILE *f, const char *s)
+void sbi_csv_text(FILE *f, const char *s)
 {
     if (!strpbrk(s, ",\"\n\r")) {
         fputs(s, f);
@@ -27,13 +27,14 @@ void csv_text(FILE *f, const char *s)
     fputc('"', f);
 }
 
-void csv_num(FILE *f, double v, const char *fmt)
+void sbi_csv_num(FILE *f, double v, const char *fmt)
 {
     if (isnan(v)) return; /* empty: not computed */
     fprintf(f, fmt, v);
 }
 
-int camp_open_out(sb_atomic_file *af, const char *dir, const char *name, char *err, size_t errlen)
+int sbi_camp_open_out(sb_atomic_file *af, const char *dir, const char *name, char *err,
+                      size_t errlen)
 {
     char p[SB_PATH_MAX];
     if (sb_path_join(p, sizeof p, dir, name) != SB_OK) {
@@ -47,14 +48,14 @@ int camp_open_out(sb_atomic_file *af, const char *dir, const char *name, char *e
 }
 
 /* The memory stream's errors (no memory) and the file's (its errno) are sb_atomic_close's. */
-int camp_close_out(sb_atomic_file *af, char *err, size_t errlen)
+int sbi_camp_close_out(sb_atomic_file *af, char *err, size_t errlen)
 {
     return sb_atomic_close(af, err, errlen);
 }
 
 /* ---- history.csv ---- */
 
-int metric_reachable(const char *name)
+int sbi_metric_reachable(const char *name)
 {
     return sb_metric_reachable(name);
 }
@@ -72,20 +73,20 @@ static void history_row(FILE *f, int id, const char *stage, const sb_optimizer *
         fprintf(f, ",%.17g", ev->x[i]);
     for (size_t i = 0; i < nm; i++) {
         fputc(',', f);
-        if (ev->reached[i]) csv_num(f, ev->metrics[i], "%.12g");
+        if (ev->reached[i]) sbi_csv_num(f, ev->metrics[i], "%.12g");
     }
     for (size_t i = 0; i < nm; i++) {
-        if (!metric_reachable(sb_optimizer_metric_name(shape, i))) continue;
+        if (!sbi_metric_reachable(sb_optimizer_metric_name(shape, i))) continue;
         fputc(',', f);
         if (!isnan(ev->metrics[i])) fprintf(f, "%d", ev->reached[i] != 0);
     }
     fprintf(f, ",%.12g", ev->objective);
     for (size_t i = 0; i < ncols_margin; i++) {
         fputc(',', f);
-        if (i < nc) csv_num(f, ev->margins[i], "%.12g");
+        if (i < nc) sbi_csv_num(f, ev->margins[i], "%.12g");
     }
     fprintf(f, ",%d,%s,", sb_optimizer_feasible(shape, ev), sb_eval_status_name(ev->status));
-    csv_text(f, ev->reason);
+    sbi_csv_text(f, ev->reason);
     fputc('\n', f);
 }
 
@@ -97,7 +98,7 @@ static void history_header(FILE *f, const sb_optimizer *shape, const sb_optimize
     for (size_t i = 0; i < sb_optimizer_nmetrics(shape); i++)
         fprintf(f, ",%s", sb_optimizer_metric_name(shape, i));
     for (size_t i = 0; i < sb_optimizer_nmetrics(shape); i++)
-        if (metric_reachable(sb_optimizer_metric_name(shape, i)))
+        if (sbi_metric_reachable(sb_optimizer_metric_name(shape, i)))
             fprintf(f, ",%s_reached", sb_optimizer_metric_name(shape, i));
     fprintf(f, ",objective");
     for (size_t i = 0; i < sb_optimizer_ncons(wide); i++)
@@ -128,10 +129,10 @@ static void history_starts(hist *h, const char *stage, const sb_optimizer *o)
 /* Rows by task then evaluation: the baseline (row 0), the global sample, then the starts or
  * polishes and the re-evaluation, the parameter points, or the Pareto phases; last the
  * sensitivity points. */
-int write_history(const study *s, const char *dir, char *err, size_t errlen)
+int sbi_write_history(const study *s, const char *dir, char *err, size_t errlen)
 {
     sb_atomic_file af;
-    int st = camp_open_out(&af, dir, "history.csv", err, errlen);
+    int st = sbi_camp_open_out(&af, dir, "history.csv", err, errlen);
     if (st) return st;
     const sb_optimizer *wide = s->ev_opt; /* the table with the most margin columns */
     if (s->kind == SB_STUDY_OPTIMIZE) wide = s->opt;
@@ -142,7 +143,7 @@ int write_history(const study *s, const char *dir, char *err, size_t errlen)
     history_records(&h, s->kind == SB_STUDY_PARAMETER ? "point" : "sample", s->ev_opt, s->prec,
                     s->prec ? s->npts : 0);
     if (s->kind == SB_STUDY_OPTIMIZE) {
-        history_starts(&h, study_uses_sample(s) ? "polish" : "start", s->opt);
+        history_starts(&h, sbi_study_uses_sample(s) ? "polish" : "start", s->opt);
         const sb_eval *fin = sb_optimizer_final(s->opt);
         if (fin) history_row(af.f, h.id++, "final", s->opt, fin, h.ncm);
     } else if (s->kind == SB_STUDY_PARETO) {
@@ -150,13 +151,13 @@ int write_history(const study *s, const char *dir, char *err, size_t errlen)
             history_starts(&h, "phase", s->ph[p]);
     }
     if (s->has_sens) history_records(&h, "sensitivity", s->ev_opt, s->sens.recs, s->sens.npts);
-    return camp_close_out(&af, err, errlen);
+    return sbi_camp_close_out(&af, err, errlen);
 }
 
 /* ---- design files ---- */
 
-int write_design(const study *s, const double *x, const char *dir, const char *file,
-                 const char *suffix, char *err, size_t errlen)
+int sbi_write_design(const study *s, const double *x, const char *dir, const char *file,
+                     const char *suffix, char *err, size_t errlen)
 {
     sb_design d;
     char e2[512];
@@ -165,14 +166,14 @@ int write_design(const study *s, const double *x, const char *dir, const char *f
     snprintf(d.name, sizeof d.name, "%s", suffix); /* "<study>-best", "<study>-front-NN" */
     d.source[0] = '\0';
     sb_atomic_file af;
-    int st = camp_open_out(&af, dir, file, err, errlen);
+    int st = sbi_camp_open_out(&af, dir, file, err, errlen);
     if (st) return st;
     st = sb_design_write(&d, af.f, err, errlen);
     if (st) {
         sb_atomic_abort(&af);
         return st;
     }
-    return camp_close_out(&af, err, errlen);
+    return sbi_camp_close_out(&af, err, errlen);
 }
 
 /* ---- a Pareto front: pareto.csv, front-NN.yaml, baselines.csv ---- */
@@ -189,26 +190,26 @@ static int write_baselines(const study *s, const char *dir, int ict, int isd, ch
                            size_t errlen)
 {
     sb_atomic_file af;
-    int st = camp_open_out(&af, dir, "baselines.csv", err, errlen);
+    int st = sbi_camp_open_out(&af, dir, "baselines.csv", err, errlen);
     if (st) return st;
     fprintf(af.f, "design,%s,%s,%s_reached\n", CONTACT_METRIC, SEPARATION_METRIC,
             SEPARATION_METRIC);
-    csv_text(af.f, sb_objective_base(s->obj)->name);
+    sbi_csv_text(af.f, sb_objective_base(s->obj)->name);
     int ok = s->base.status == SB_EVAL_OK;
     pareto_metric_cell(af.f, s->base.metrics[ict], ok && !isnan(s->base.metrics[ict]));
     pareto_metric_cell(af.f, s->base.metrics[isd], ok && s->base.reached[isd]);
     fprintf(af.f, ",%d\n", ok && s->base.reached[isd]);
-    return camp_close_out(&af, err, errlen);
+    return sbi_camp_close_out(&af, err, errlen);
 }
 
 /* pareto.csv and one design file per point (front-NN.yaml), then baselines.csv. */
-int write_pareto_tables(const study *s, const char *dir, char *err, size_t errlen)
+int sbi_write_pareto_tables(const study *s, const char *dir, char *err, size_t errlen)
 {
     int isd = sb_objective_metric_index(s->obj, SEPARATION_METRIC);
     int ict = sb_objective_metric_index(s->obj, CONTACT_METRIC);
     const sb_optimizer *shape = s->ph[0];
     sb_atomic_file af;
-    int st = camp_open_out(&af, dir, "pareto.csv", err, errlen);
+    int st = sbi_camp_open_out(&af, dir, "pareto.csv", err, errlen);
     if (st) return st;
     fprintf(af.f, "point,phase");
     for (size_t i = 0; i < sb_optimizer_nvars(shape); i++)
@@ -226,15 +227,15 @@ int write_pareto_tables(const study *s, const char *dir, char *err, size_t errle
         pareto_metric_cell(af.f, p->ev->metrics[ict], 1);
         pareto_metric_cell(af.f, p->ev->metrics[isd], p->sd_reached);
         fprintf(af.f, ",%d,", p->sd_reached);
-        csv_num(af.f, p->f, "%.12g");
+        sbi_csv_num(af.f, p->f, "%.12g");
         fprintf(af.f, ",%s\n", file);
-        st = write_design(s, p->ev->x, dir, file, suffix, err, errlen);
+        st = sbi_write_design(s, p->ev->x, dir, file, suffix, err, errlen);
     }
     if (st) {
         sb_atomic_abort(&af);
         return st;
     }
-    st = camp_close_out(&af, err, errlen);
+    st = sbi_camp_close_out(&af, err, errlen);
     if (!st && s->has_base) st = write_baselines(s, dir, ict, isd, err, errlen);
     return st;
 }

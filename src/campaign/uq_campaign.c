@@ -34,7 +34,7 @@ struct uqc {
 static const char *const metric_names[UQC_NMETRICS] = {
     "dart_impulse_mean_Ns", "dart_impulse_p95_Ns", "contact_probability"};
 
-const char *const *uqc_metric_names(void)
+const char *const *sbi_uqc_metric_names(void)
 {
     return metric_names;
 }
@@ -90,7 +90,7 @@ static int parse_files(sb_ynode item, const char *dir, struct uqc *u, char *err,
     return u->text ? SB_OK : SB_ERR_INPUT;
 }
 
-int uqc_parse(sb_ynode item, const char *dir, study *s, char *err, size_t errlen)
+int sbi_uqc_parse(sb_ynode item, const char *dir, study *s, char *err, size_t errlen)
 {
     int st = sb_ymap_check_keys(item, keys, s->name, err, errlen);
     if (st) return st;
@@ -108,7 +108,7 @@ int uqc_parse(sb_ynode item, const char *dir, study *s, char *err, size_t errlen
     return st;
 }
 
-void uqc_free(study *s)
+void sbi_uqc_free(study *s)
 {
     if (!s->uq) return;
     sb_uq_study_free(&s->uq->st);
@@ -117,14 +117,14 @@ void uqc_free(study *s)
     s->uq = NULL;
 }
 
-uint64_t uqc_hash(const study *s, uint64_t h)
+uint64_t sbi_uqc_hash(const study *s, uint64_t h)
 {
     char n[32];
     snprintf(n, sizeof n, "%ld %d", s->uq->samples, s->uq->spec.sensitivity);
     return sb_hash_sep(sb_hash(sb_hash_sep(sb_hash(h, s->uq->text)), n));
 }
 
-int uqc_prepare(crun *r, study *s, char *err, size_t errlen)
+int sbi_uqc_prepare(crun *r, study *s, char *err, size_t errlen)
 {
     struct uqc *u = s->uq;
     sb_uq_study_free(&u->st);
@@ -134,13 +134,13 @@ int uqc_prepare(crun *r, study *s, char *err, size_t errlen)
     u->begun = 1;
     size_t rows = sb_uq_study_nrows(&u->st);
     s->npts = (rows + UQ_CHUNK - 1) / UQ_CHUNK;
-    camp_log(r, "%s: uncertainty of %s on %s: %zu discards (%zu samples%s) in %zu tasks", s->name,
-             u->spec.source, u->spec.design_path, rows, u->st.n,
-             u->st.saltelli ? ", Saltelli design" : "", s->npts);
+    sbi_camp_log(r, "%s: uncertainty of %s on %s: %zu discards (%zu samples%s) in %zu tasks",
+                 s->name, u->spec.source, u->spec.design_path, rows, u->st.n,
+                 u->st.saltelli ? ", Saltelli design" : "", s->npts);
     return SB_OK;
 }
 
-void uqc_set_stop(study *s, const atomic_int *stop)
+void sbi_uqc_set_stop(study *s, const atomic_int *stop)
 {
     s->uq->spec.stop = stop;
 }
@@ -164,7 +164,7 @@ static int replay_row(crun *r, study *s, size_t row, char *err, size_t errlen)
 {
     sb_uq_table *t = &s->uq->st.table;
     jrow jr = row_view(&s->uq->st, row);
-    int got = r->jr ? journal_replay_row(r->jr, s->name, &jr) : 0;
+    int got = r->jr ? sbi_journal_replay_row(r->jr, s->name, &jr) : 0;
     if (got < 0)
         return sb_fail(err, errlen, SB_ERR_INPUT,
                        "journal: study %s row %zu does not match this run (its point or its "
@@ -189,10 +189,10 @@ static int eval_row(crun *r, study *s, size_t row, char *err, size_t errlen)
         return sb_fail(err, errlen, SB_ERR_INTERRUPTED, "%s: interrupted at row %zu", s->name, row);
     jrow jr = row_view(q, row);
     jr.time_s = sb_clock_now() - t0;
-    return r->jr ? journal_add_row(r->jr, s->name, &jr, err, errlen) : SB_OK;
+    return r->jr ? sbi_journal_add_row(r->jr, s->name, &jr, err, errlen) : SB_OK;
 }
 
-int uqc_task(crun *r, study *s, int k, char *err, size_t errlen)
+int sbi_uqc_task(crun *r, study *s, int k, char *err, size_t errlen)
 {
     size_t rows = sb_uq_study_nrows(&s->uq->st), r0 = (size_t)k * UQ_CHUNK;
     size_t r1 = r0 + UQ_CHUNK < rows ? r0 + UQ_CHUNK : rows;
@@ -244,11 +244,11 @@ static void fill_result(crun *r, study *s)
     res->failed = s->failed;
     res->error = s->failed ? s->message : "";
     res->coeffs[0] = res->coeffs[1] = res->coeffs[2] = NAN;
-    res->status = study_status(s);
+    res->status = sbi_study_status(s);
     res->nlopt_explained = res->best_from = "";
 }
 
-int uqc_outputs(crun *r, study *s, const char *dir, char *err, size_t errlen)
+int sbi_uqc_outputs(crun *r, study *s, const char *dir, char *err, size_t errlen)
 {
     struct uqc *u = s->uq;
     if (!u->begun || s->failed) return SB_OK; /* interrupted: the rows done, marked so */
@@ -266,7 +266,7 @@ int uqc_outputs(crun *r, study *s, const char *dir, char *err, size_t errlen)
     if (n && s->summary_text[n - 1] == '\n') s->summary_text[n - 1] = '\0';
     s->res.summary_json = s->summary_text;
     s->has_res = 1;
-    camp_log(r, "%s: lateral impulse mean %.4g N s, p95 %.4g N s; probability of contact %.3f",
-             s->name, u->metric[0], u->metric[1], u->metric[2]);
+    sbi_camp_log(r, "%s: lateral impulse mean %.4g N s, p95 %.4g N s; probability of contact %.3f",
+                 s->name, u->metric[0], u->metric[1], u->metric[2]);
     return SB_OK;
 }

@@ -77,8 +77,8 @@ static int locate(sb_outset *o, char *err, size_t errlen)
         sb_dirname(lex, up, sizeof up);
         const char *slash = strrchr(lex, '/');
         const char *base = slash ? slash + 1 : lex;
-        if (ot_beside_held(up, base, pid, sizeof pid)) return in_use(o->dir, pid, err, errlen);
-        ot_restore_beside(up, base, lex);
+        if (sbi_ot_beside_held(up, base, pid, sizeof pid)) return in_use(o->dir, pid, err, errlen);
+        sbi_ot_restore_beside(up, base, lex);
         o->created = stat(o->dir, &st) != 0;
     }
     int rc = sb_mkdir_p(o->dir, err, errlen);
@@ -145,19 +145,19 @@ static int adding(const sb_outset *o)
     return o->mode == SB_OUT_ADD || o->mode == SB_OUT_ADD_FORCE;
 }
 
-/* DIR's entries, sabot's and the others (ot_classify); when adding to a DIR without a manifest
+/* DIR's entries, sabot's and the others (sbi_ot_classify); when adding to a DIR without a manifest
  * that its parent's set lists (a study's folder in a campaign's), all of them are sabot's. */
 static int classify_dir(const sb_outset *o, strlist *ours, strlist *theirs)
 {
-    if (ot_classify(o->real, ours, theirs) != 0) return -1;
+    if (sbi_ot_classify(o->real, ours, theirs) != 0) return -1;
     strlist none = {0}, up = {0};
-    int inherit = adding(o) && theirs->n && ot_read_manifest(o->real, &none) == MF_NONE &&
-                  ot_read_manifest(o->parent, &up) == MF_SET && ot_list_has(&up, o->base);
-    ot_list_free(&none);
-    ot_list_free(&up);
+    int inherit = adding(o) && theirs->n && sbi_ot_read_manifest(o->real, &none) == MF_NONE &&
+                  sbi_ot_read_manifest(o->parent, &up) == MF_SET && sbi_ot_list_has(&up, o->base);
+    sbi_ot_list_free(&none);
+    sbi_ot_list_free(&up);
     for (size_t i = 0; inherit && i < theirs->n; i++)
-        if (ot_list_add(ours, theirs->v[i])) return -1;
-    if (inherit) ot_list_free(theirs);
+        if (sbi_ot_list_add(ours, theirs->v[i])) return -1;
+    if (inherit) sbi_ot_list_free(theirs);
     return 0;
 }
 
@@ -165,11 +165,11 @@ static int classify_dir(const sb_outset *o, strlist *ours, strlist *theirs)
 static int adopt_names(strlist *ours, strlist *theirs, const char *const *adopt)
 {
     for (size_t i = 0; i < theirs->n;) {
-        if (!ot_matches(theirs->v[i], adopt)) {
+        if (!sbi_ot_matches(theirs->v[i], adopt)) {
             i++;
             continue;
         }
-        if (ot_list_add(ours, theirs->v[i])) return -1;
+        if (sbi_ot_list_add(ours, theirs->v[i])) return -1;
         free(theirs->v[i]);
         theirs->v[i] = theirs->v[--theirs->n];
     }
@@ -183,13 +183,13 @@ static int check_entries(sb_outset *o, const char *const *names, const char *con
     strlist ours = {0}, theirs = {0};
     if (classify_dir(o, &ours, &theirs) != 0 ||
         (o->mode == SB_OUT_RESUME && adopt_names(&ours, &theirs, adopt) != 0)) {
-        ot_list_free(&ours);
-        ot_list_free(&theirs);
+        sbi_ot_list_free(&ours);
+        sbi_ot_list_free(&theirs);
         return sb_fail(err, errlen, SB_ERR_IO, "%s: cannot read: %s", o->dir, strerror(errno));
     }
     o->has_old = ours.n > 0;
     /* a set added to stays the command's that made it */
-    if (adding(o) && ours.n) ot_manifest_command(o->real, o->command, sizeof o->command);
+    if (adding(o) && ours.n) sbi_ot_manifest_command(o->real, o->command, sizeof o->command);
     int rc = SB_OK;
     char list[512];
     if (o->mode == SB_OUT_NEW && ours.n) {
@@ -206,28 +206,28 @@ static int check_entries(sb_outset *o, const char *const *names, const char *con
     }
     for (size_t i = 0; rc == SB_OK && i < theirs.n; i++) {
         struct stat st;
-        if (ot_entry_stat(o->real, theirs.v[i], &st) == 0 && S_ISDIR(st.st_mode))
+        if (sbi_ot_entry_stat(o->real, theirs.v[i], &st) == 0 && S_ISDIR(st.st_mode))
             rc = sb_fail(err, errlen, SB_ERR_INPUT,
                          "%s/%s: a folder that sabot did not write: the new outputs cannot carry "
                          "it over (allowed: move it away, or another --out)",
                          o->dir, theirs.v[i]);
-        else if (ot_matches(theirs.v[i], names))
+        else if (sbi_ot_matches(theirs.v[i], names))
             rc = sb_fail(err, errlen, SB_ERR_INPUT,
                          "%s/%s: not sabot's (the folder's %s does not list it), and --force "
                          "replaces sabot's own files only (allowed: move it away, or another "
                          "--out)",
                          o->dir, theirs.v[i], SB_OUTSET_MANIFEST);
     }
-    ot_list_free(&ours);
-    ot_list_free(&theirs);
+    sbi_ot_list_free(&ours);
+    sbi_ot_list_free(&theirs);
     return rc;
 }
 
 static int make_stage(sb_outset *o, char *err, size_t errlen)
 {
-    if (ot_beside_path(o->stage, sizeof o->stage, o->real, STAGE_TAG) != SB_OK)
+    if (sbi_ot_beside_path(o->stage, sizeof o->stage, o->real, STAGE_TAG) != SB_OK)
         return sb_path_too_long(err, errlen, o->real, SB_PATH_MAX - 64);
-    ot_remove_tree(o->stage);
+    sbi_ot_remove_tree(o->stage);
     struct stat st;
     if (mkdir(o->stage, 0777) != 0) {
         int e = errno;
@@ -266,8 +266,8 @@ int sb_outset_open(const char *dir, const char *command, sb_out_mode mode, const
                  ? sb_path_too_long(err, errlen, dir, SB_PATH_MAX - 1)
                  : locate(o, err, errlen);
     if (!rc) rc = take_lock(o, err, errlen);
-    if (!rc) ot_remove_manifest_tmp(o->real);
-    if (!rc) ot_retire_beside(o->parent, o->base, o->real);
+    if (!rc) sbi_ot_remove_manifest_tmp(o->real);
+    if (!rc) sbi_ot_retire_beside(o->parent, o->base, o->real);
     if (!rc) rc = check_entries(o, names, adopt, err, errlen);
     if (!rc) rc = make_stage(o, err, errlen);
     if (rc) {
@@ -290,19 +290,19 @@ const char *sb_outset_live(const sb_outset *o)
 
 int sb_outset_keep(sb_outset *o, const char *name, char *err, size_t errlen)
 {
-    if (sb_outset_live(o) == o->stage || ot_list_has(&o->keep, name)) return SB_OK;
+    if (sb_outset_live(o) == o->stage || sbi_ot_list_has(&o->keep, name)) return SB_OK;
     strlist listed = {0};
-    int rc =
-        ot_list_add(&o->keep, name) ? sb_fail(err, errlen, SB_ERR_NOMEM, "out of memory") : SB_OK;
+    int rc = sbi_ot_list_add(&o->keep, name) ? sb_fail(err, errlen, SB_ERR_NOMEM, "out of memory")
+                                             : SB_OK;
     /* DIR's own manifest lists it, so that after a kill the next command knows it for sabot's
      * (DIR holds no other set: live is DIR only then, or when resuming one that lists it) */
-    if (!rc && ot_read_manifest(o->real, &listed) != MF_SET) ot_list_free(&listed);
-    if (!rc && !ot_list_has(&listed, name)) {
-        rc = ot_list_add(&listed, name) ? sb_fail(err, errlen, SB_ERR_NOMEM, "out of memory")
-                                        : SB_OK;
-        if (!rc) rc = ot_write_manifest(o->real, o->command, &listed, err, errlen);
+    if (!rc && sbi_ot_read_manifest(o->real, &listed) != MF_SET) sbi_ot_list_free(&listed);
+    if (!rc && !sbi_ot_list_has(&listed, name)) {
+        rc = sbi_ot_list_add(&listed, name) ? sb_fail(err, errlen, SB_ERR_NOMEM, "out of memory")
+                                            : SB_OK;
+        if (!rc) rc = sbi_ot_write_manifest(o->real, o->command, &listed, err, errlen);
     }
-    ot_list_free(&listed);
+    sbi_ot_list_free(&listed);
     return rc;
 }
 
@@ -347,21 +347,21 @@ static int carry(const sb_outset *o, const char *name, strlist *set, char *err, 
     if (sb_path_join(src, sizeof src, o->real, name) ||
         sb_path_join(dst, sizeof dst, o->stage, name))
         return sb_path_too_long(err, errlen, o->real, SB_PATH_MAX - 1);
-    if (ot_link_tree(src, dst) != 0)
+    if (sbi_ot_link_tree(src, dst) != 0)
         return sb_fail(err, errlen, SB_ERR_IO,
                        "%s/%s: cannot carry it into the new outputs: %s (the old outputs stay)",
                        o->dir, name, strerror(errno));
-    return ot_list_add(set, name) ? sb_fail(err, errlen, SB_ERR_NOMEM, "out of memory") : SB_OK;
+    return sbi_ot_list_add(set, name) ? sb_fail(err, errlen, SB_ERR_NOMEM, "out of memory") : SB_OK;
 }
 
 /* The set: what was staged and what is kept live. */
 static int staged_set(const sb_outset *o, strlist *set)
 {
     strlist theirs = {0};
-    int rc = ot_classify(o->stage, set, &theirs);
-    ot_list_free(&theirs);
+    int rc = sbi_ot_classify(o->stage, set, &theirs);
+    sbi_ot_list_free(&theirs);
     for (size_t i = 0; rc == 0 && i < o->keep.n; i++)
-        if (!ot_list_has(set, o->keep.v[i])) rc = ot_list_add(set, o->keep.v[i]);
+        if (!sbi_ot_list_has(set, o->keep.v[i])) rc = sbi_ot_list_add(set, o->keep.v[i]);
     return rc;
 }
 
@@ -374,8 +374,8 @@ int sb_outset_commit(sb_outset *o, char *err, size_t errlen)
                  ? sb_fail(err, errlen, SB_ERR_IO, "%s: cannot read: %s", o->dir, strerror(errno))
                  : SB_OK;
     for (size_t i = 0; !rc && adding(o) && i < ours.n; i++)
-        if (!ot_list_has(&set, ours.v[i])) rc = carry(o, ours.v[i], &set, err, errlen);
-    if (!rc) rc = ot_write_manifest(o->stage, o->command, &set, err, errlen);
+        if (!sbi_ot_list_has(&set, ours.v[i])) rc = carry(o, ours.v[i], &set, err, errlen);
+    if (!rc) rc = sbi_ot_write_manifest(o->stage, o->command, &set, err, errlen);
     for (size_t i = 0; !rc && i < theirs.n; i++)
         rc = link_in(o, theirs.v[i], err, errlen);
     for (size_t i = 0; !rc && i < o->keep.n; i++)
@@ -383,17 +383,17 @@ int sb_outset_commit(sb_outset *o, char *err, size_t errlen)
     if (!rc) rc = link_in(o, SB_OUTSET_LOCK, err, errlen);
     char old[SB_PATH_MAX + 64];
     if (!rc) {
-        ot_fsync_dir(o->stage);
+        sbi_ot_fsync_dir(o->stage);
         rc = sb_outset_swap(o->real, o->stage, 1, old, sizeof old, err, errlen);
     }
     if (!rc) {
         o->committed = 1;
-        ot_retire_tree(old, o->real);
-        ot_fsync_dir(o->parent);
+        sbi_ot_retire_tree(old, o->real);
+        sbi_ot_fsync_dir(o->parent);
     }
-    ot_list_free(&set);
-    ot_list_free(&ours);
-    ot_list_free(&theirs);
+    sbi_ot_list_free(&set);
+    sbi_ot_list_free(&ours);
+    sbi_ot_list_free(&theirs);
     return rc;
 }
 
@@ -414,13 +414,13 @@ static int only_lock(const char *dir)
 void sb_outset_close(sb_outset *o)
 {
     if (!o) return;
-    if (!o->committed && o->stage[0]) ot_remove_tree(o->stage);
+    if (!o->committed && o->stage[0]) sbi_ot_remove_tree(o->stage);
     if (o->created && !o->committed && o->real[0] && only_lock(o->real)) {
         char p[ENTRY_PATH];
         if (sb_path_join(p, sizeof p, o->real, SB_OUTSET_LOCK) == SB_OK) unlink(p);
         rmdir(o->real);
     }
     if (o->lock_fd >= 0) close(o->lock_fd);
-    ot_list_free(&o->keep);
+    sbi_ot_list_free(&o->keep);
     free(o);
 }

@@ -24,7 +24,7 @@
 
 /* ---- name lists ---- */
 
-int ot_list_add(strlist *l, const char *s)
+int sbi_ot_list_add(strlist *l, const char *s)
 {
     if (l->n == l->cap) {
         size_t cap = l->cap ? 2 * l->cap : 16;
@@ -40,14 +40,14 @@ int ot_list_add(strlist *l, const char *s)
     return 0;
 }
 
-int ot_list_has(const strlist *l, const char *s)
+int sbi_ot_list_has(const strlist *l, const char *s)
 {
     for (size_t i = 0; i < l->n; i++)
         if (!strcmp(l->v[i], s)) return 1;
     return 0;
 }
 
-void ot_list_free(strlist *l)
+void sbi_ot_list_free(strlist *l)
 {
     for (size_t i = 0; i < l->n; i++)
         free(l->v[i]);
@@ -58,13 +58,13 @@ void ot_list_free(strlist *l)
 /* ---- what is sabot's ---- */
 
 /* The manifest, its temporary, the lock. */
-int ot_is_control(const char *n)
+int sbi_ot_is_control(const char *n)
 {
     return !strncmp(n, SB_OUTSET_MANIFEST, strlen(SB_OUTSET_MANIFEST)) ||
            !strcmp(n, SB_OUTSET_LOCK);
 }
 
-int ot_entry_stat(const char *dir, const char *name, struct stat *st)
+int sbi_ot_entry_stat(const char *dir, const char *name, struct stat *st)
 {
     char p[ENTRY_PATH];
     return sb_path_join(p, sizeof p, dir, name) == SB_OK && lstat(p, st) == 0 ? 0 : -1;
@@ -73,7 +73,7 @@ int ot_entry_stat(const char *dir, const char *name, struct stat *st)
 /* dir's manifest: "set COMMAND" then one entry a line ('#' comments); a staging folder's says
  * "staging COMMAND" (all of it is sabot's), and so does one without a "set" line (a staging
  * folder's manifest is written in place, so a kill can leave it short). */
-mf_kind ot_read_manifest(const char *dir, strlist *names)
+mf_kind sbi_ot_read_manifest(const char *dir, strlist *names)
 {
     char p[ENTRY_PATH], e2[256];
     if (sb_path_join(p, sizeof p, dir, SB_OUTSET_MANIFEST) != SB_OK || !sb_path_exists(p))
@@ -91,14 +91,14 @@ mf_kind ot_read_manifest(const char *dir, strlist *names)
             continue;
         }
         if (!strchr(line, '/') && strcmp(line, ".") && strcmp(line, "..") &&
-            ot_list_add(names, line))
+            sbi_ot_list_add(names, line))
             break;
     }
     free(text);
     return kind;
 }
 
-int ot_manifest_command(const char *dir, char *buf, size_t len)
+int sbi_ot_manifest_command(const char *dir, char *buf, size_t len)
 {
     char p[ENTRY_PATH], e2[256];
     if (sb_path_join(p, sizeof p, dir, SB_OUTSET_MANIFEST) != SB_OK || !sb_path_exists(p))
@@ -120,31 +120,31 @@ int ot_manifest_command(const char *dir, char *buf, size_t len)
 }
 
 /* The entries of dir but the manifest and the lock: sabot's (its set) and the others. */
-int ot_classify(const char *dir, strlist *ours, strlist *theirs)
+int sbi_ot_classify(const char *dir, strlist *ours, strlist *theirs)
 {
     strlist listed = {0};
-    mf_kind mf = ot_read_manifest(dir, &listed);
+    mf_kind mf = sbi_ot_read_manifest(dir, &listed);
     DIR *d = opendir(dir);
     if (!d) {
-        ot_list_free(&listed);
+        sbi_ot_list_free(&listed);
         return -1;
     }
     int rc = 0;
     struct dirent *e;
     while (rc == 0 && (e = readdir(d)) != NULL) {
         const char *n = e->d_name;
-        if (!strcmp(n, ".") || !strcmp(n, "..") || ot_is_control(n)) continue;
-        int mine = mf == MF_STAGING || (mf == MF_SET && ot_list_has(&listed, n));
-        rc = ot_list_add(mine ? ours : theirs, n);
+        if (!strcmp(n, ".") || !strcmp(n, "..") || sbi_ot_is_control(n)) continue;
+        int mine = mf == MF_STAGING || (mf == MF_SET && sbi_ot_list_has(&listed, n));
+        rc = sbi_ot_list_add(mine ? ours : theirs, n);
     }
     closedir(d);
-    ot_list_free(&listed);
+    sbi_ot_list_free(&listed);
     return rc;
 }
 
 /* The manifest of a set at dir, written atomically. */
-int ot_write_manifest(const char *dir, const char *command, const strlist *set, char *err,
-                      size_t errlen)
+int sbi_ot_write_manifest(const char *dir, const char *command, const strlist *set, char *err,
+                          size_t errlen)
 {
     char p[ENTRY_PATH];
     if (sb_path_join(p, sizeof p, dir, SB_OUTSET_MANIFEST))
@@ -164,15 +164,15 @@ int ot_write_manifest(const char *dir, const char *command, const strlist *set, 
 int sb_outset_dir_has_set(const char *dir)
 {
     strlist ours = {0}, theirs = {0};
-    int has = ot_classify(dir, &ours, &theirs) == 0 && ours.n > 0;
-    ot_list_free(&ours);
-    ot_list_free(&theirs);
+    int has = sbi_ot_classify(dir, &ours, &theirs) == 0 && ours.n > 0;
+    sbi_ot_list_free(&ours);
+    sbi_ot_list_free(&theirs);
     return has;
 }
 
 /* ---- trees beside DIR ---- */
 
-int ot_link_tree(const char *src, const char *dst)
+int sbi_ot_link_tree(const char *src, const char *dst)
 {
     struct stat st;
     if (lstat(src, &st) != 0) return -1;
@@ -190,7 +190,7 @@ int ot_link_tree(const char *src, const char *dst)
             errno = ENAMETOOLONG;
             rc = -1;
         } else {
-            rc = ot_link_tree(a, b);
+            rc = sbi_ot_link_tree(a, b);
         }
     }
     int e2 = errno;
@@ -207,7 +207,7 @@ static int rm_entry(const char *path, const struct stat *st, int flag, struct FT
     return remove(path) != 0 && errno != ENOENT ? -1 : 0;
 }
 
-int ot_remove_tree(const char *path)
+int sbi_ot_remove_tree(const char *path)
 {
     struct stat st;
     if (lstat(path, &st) != 0) return errno == ENOENT ? 0 : -1;
@@ -217,10 +217,10 @@ int ot_remove_tree(const char *path)
 /* A folder of ours beside DIR (a staging folder, or the old set after the swap): what in it is
  * not sabot's goes back into DIR when DIR lacks it (a file put into DIR during the swap); the
  * rest is removed. */
-void ot_retire_tree(const char *tree, const char *dir)
+void sbi_ot_retire_tree(const char *tree, const char *dir)
 {
     strlist ours = {0}, theirs = {0};
-    if (ot_classify(tree, &ours, &theirs) == 0) {
+    if (sbi_ot_classify(tree, &ours, &theirs) == 0) {
         for (size_t i = 0; i < theirs.n; i++) {
             char src[ENTRY_PATH], dst[ENTRY_PATH];
             if (sb_path_join(src, sizeof src, tree, theirs.v[i]) == SB_OK &&
@@ -228,9 +228,9 @@ void ot_retire_tree(const char *tree, const char *dir)
                 rename(src, dst);
         }
     }
-    ot_list_free(&ours);
-    ot_list_free(&theirs);
-    ot_remove_tree(tree);
+    sbi_ot_list_free(&ours);
+    sbi_ot_list_free(&theirs);
+    sbi_ot_remove_tree(tree);
 }
 
 /* 1 when entry name of the parent is ".BASE" + tag + digits. */
@@ -263,7 +263,7 @@ static void each_beside(const char *parent, const char *base, const char *tag,
 }
 
 /* The temporary of DIR's manifest that a command killed while it wrote it left. */
-void ot_remove_manifest_tmp(const char *dir)
+void sbi_ot_remove_manifest_tmp(const char *dir)
 {
     DIR *d = opendir(dir);
     if (!d) return;
@@ -281,11 +281,11 @@ void ot_remove_manifest_tmp(const char *dir)
 
 static int retire_cb(const char *path, void *dir)
 {
-    ot_retire_tree(path, dir);
+    sbi_ot_retire_tree(path, dir);
     return 0;
 }
 
-void ot_retire_beside(const char *parent, const char *base, const char *dir)
+void sbi_ot_retire_beside(const char *parent, const char *base, const char *dir)
 {
     each_beside(parent, base, STAGE_TAG, retire_cb, (void *)dir);
     each_beside(parent, base, OLD_TAG, retire_cb, (void *)dir);
@@ -296,7 +296,7 @@ static int restore_cb(const char *path, void *dir)
     return rename(path, (const char *)dir) == 0;
 }
 
-void ot_restore_beside(const char *parent, const char *base, const char *dir)
+void sbi_ot_restore_beside(const char *parent, const char *base, const char *dir)
 {
     each_beside(parent, base, OLD_TAG, restore_cb, (void *)dir);
 }
@@ -325,7 +325,7 @@ static int held_cb(const char *path, void *ctx)
     return h->held;
 }
 
-int ot_beside_held(const char *parent, const char *base, char *pid, size_t len)
+int sbi_ot_beside_held(const char *parent, const char *base, char *pid, size_t len)
 {
     held_ctx h = {pid, len, 0};
     pid[0] = '\0';
@@ -336,7 +336,7 @@ int ot_beside_held(const char *parent, const char *base, char *pid, size_t len)
 /* ---- the swap ---- */
 
 /* .BASE.TAG.PID beside path (path has no trailing '/'). */
-int ot_beside_path(char *buf, size_t len, const char *path, const char *tag)
+int sbi_ot_beside_path(char *buf, size_t len, const char *path, const char *tag)
 {
     const char *slash = strrchr(path, '/');
     int w = slash ? snprintf(buf, len, "%.*s/.%s%s%ld", (int)(slash - path), path, slash + 1, tag,
@@ -359,7 +359,7 @@ int sb_outset_swap(const char *a, const char *b, int exchange, char *old, size_t
 #else
     (void)exchange;
 #endif
-    if (ot_beside_path(old, oldlen, a, OLD_TAG) != SB_OK)
+    if (sbi_ot_beside_path(old, oldlen, a, OLD_TAG) != SB_OK)
         return sb_path_too_long(err, errlen, a, oldlen - 32);
     if (rename(a, old) != 0)
         return sb_fail(err, errlen, SB_ERR_IO, "%s: cannot move the old outputs aside: %s", a,
@@ -375,7 +375,7 @@ int sb_outset_swap(const char *a, const char *b, int exchange, char *old, size_t
 
 /* ---- small helpers ---- */
 
-void ot_fsync_dir(const char *path)
+void sbi_ot_fsync_dir(const char *path)
 {
     int fd = open(path, O_RDONLY | O_DIRECTORY | O_CLOEXEC);
     if (fd < 0) return;
@@ -383,7 +383,7 @@ void ot_fsync_dir(const char *path)
     close(fd);
 }
 
-int ot_matches(const char *name, const char *const *names)
+int sbi_ot_matches(const char *name, const char *const *names)
 {
     for (size_t i = 0; names && names[i]; i++)
         if (fnmatch(names[i], name, 0) == 0) return 1;

@@ -104,7 +104,7 @@ int sb_ynode_enum(sb_ynode n, const char *field, const char *const *words, int *
                   size_t errlen)
 {
     char list[512];
-    yutil_list_words(list, sizeof list, words);
+    sbi_yutil_list_words(list, sizeof list, words);
     if (!sb_ynode_present(n)) return sb_yerr(n, field, err, errlen, "missing required field");
     const char *s = sb_ynode_scalar(n);
     if (!s || *s == '\0')
@@ -140,7 +140,7 @@ static int get_number(sb_ynode parent, const char *key, const char *ctx, double 
                       double *v, int optional, char *err, size_t errlen)
 {
     char field[SB_FIELD_MAX];
-    yutil_join_field(field, sizeof field, ctx, key);
+    sbi_yutil_join_field(field, sizeof field, ctx, key);
     sb_ynode n = sb_ymap_get(parent, key);
     if (!sb_ynode_present(n)) {
         if (optional) return SB_OK;
@@ -175,7 +175,7 @@ int sb_yget_bool_opt(sb_ynode parent, const char *key, const char *ctx, int *v, 
                      size_t errlen)
 {
     char field[SB_FIELD_MAX];
-    yutil_join_field(field, sizeof field, ctx, key);
+    sbi_yutil_join_field(field, sizeof field, ctx, key);
     sb_ynode n = sb_ymap_get(parent, key);
     if (!sb_ynode_present(n)) return SB_OK;
     return sb_ynode_bool(n, field, v, err, errlen);
@@ -185,7 +185,7 @@ static int get_string(sb_ynode parent, const char *key, const char *ctx, char *b
                       int optional, char *err, size_t errlen)
 {
     char field[SB_FIELD_MAX];
-    yutil_join_field(field, sizeof field, ctx, key);
+    sbi_yutil_join_field(field, sizeof field, ctx, key);
     sb_ynode n = sb_ymap_get(parent, key);
     if (!sb_ynode_present(n)) {
         if (optional) return SB_OK;
@@ -210,7 +210,7 @@ int sb_yget_enum_opt(sb_ynode parent, const char *key, const char *ctx, const ch
                      int *index, char *err, size_t errlen)
 {
     char field[SB_FIELD_MAX];
-    yutil_join_field(field, sizeof field, ctx, key);
+    sbi_yutil_join_field(field, sizeof field, ctx, key);
     sb_ynode n = sb_ymap_get(parent, key);
     if (!sb_ynode_present(n)) return SB_OK;
     return sb_ynode_enum(n, field, words, index, err, errlen);

@@ -338,7 +338,7 @@ int sb_yerr(sb_ynode n, const char *field, char *err, size_t errlen, const char 
 }
 
 /* ctx.key, or key alone when ctx is empty. */
-void yutil_join_field(char *buf, size_t len, const char *ctx, const char *key)
+void sbi_yutil_join_field(char *buf, size_t len, const char *ctx, const char *key)
 {
     if (ctx && *ctx)
         snprintf(buf, len, "%s.%s", ctx, key);
@@ -409,7 +409,7 @@ sb_ynode sb_ymap_get_path(sb_ynode root, const char *dotted, int *depth)
 }
 
 /* "a, b, c" into buf. */
-void yutil_list_words(char *buf, size_t len, const char *const *words)
+void sbi_yutil_list_words(char *buf, size_t len, const char *const *words)
 {
     size_t k = 0;
     buf[0] = '\0';
@@ -432,7 +432,7 @@ int sb_ymap_check_keys(sb_ynode map, const char *const *allowed, const char *ctx
             return sb_yerr(kn, ctx && *ctx ? ctx : "document", err, errlen,
                            "a key must be a word, found %s", sb_ynode_kind(kn));
         }
-        yutil_join_field(field, sizeof field, ctx, key);
+        sbi_yutil_join_field(field, sizeof field, ctx, key);
         for (size_t j = 0; j < i; j++) {
             sb_ynode kj;
             const char *other = sb_ymap_key_at(map, j, &kj, NULL);
@@ -445,7 +445,7 @@ int sb_ymap_check_keys(sb_ynode map, const char *const *allowed, const char *ctx
         for (size_t j = 0; allowed[j]; j++)
             if (strcmp(allowed[j], key) == 0) known = 1;
         if (!known) {
-            yutil_list_words(list, sizeof list, allowed);
+            sbi_yutil_list_words(list, sizeof list, allowed);
             const char *near = sb_suggest(key, allowed);
             if (near)
                 return sb_yerr(kn, field, err, errlen,
@@ -461,7 +461,7 @@ int sb_ymap_require_map(sb_ynode parent, const char *key, const char *ctx, sb_yn
                         size_t errlen)
 {
     char field[SB_FIELD_MAX];
-    yutil_join_field(field, sizeof field, ctx, key);
+    sbi_yutil_join_field(field, sizeof field, ctx, key);
     sb_ynode v = sb_ymap_get(parent, key);
     *out = v;
     if (!sb_ynode_present(v))

@@ -13,8 +13,8 @@
 #define SB_FIELD_MAX 256
 
 /* ctx.key, or key alone when ctx is empty. */
-void yutil_join_field(char *buf, size_t len, const char *ctx, const char *key);
+void sbi_yutil_join_field(char *buf, size_t len, const char *ctx, const char *key);
 /* "a, b, c" into buf (words NULL-terminated; cut at a whole word when buf is full). */
-void yutil_list_words(char *buf, size_t len, const char *const *words);
+void sbi_yutil_list_words(char *buf, size_t len, const char *const *words);
 
 #endif

@@ -1,6 +1,6 @@
 /* coeffs.c: the seated, zero-incidence aerodynamic coefficients of a design (paper Table 3;
  * sb_compute_coeffs in kernel.h): the loads of the seated pose in mode cg, made dimensionless.
- * Depends on run_impl.h (run_setup, the pose), aero.h (sb_aero_loads), units.h. */
+ * Depends on run_impl.h (sbi_run_setup, the pose), aero.h (sb_aero_loads), units.h. */
 #include "kernel/run_impl.h"
 #include "sabot/units.h"
 
@@ -15,10 +15,10 @@ int sb_compute_coeffs(const sb_design *d, sb_coeffs *c, char *err, size_t errlen
     sb_design dd = *d;
     dd.run.mode = SB_MODE_CG;
     dd.init.u = dd.init.w = dd.init.q = dd.init.lift = dd.init.theta = 0.0;
-    int rc = run_setup(r, &dd, NULL, y, &res, err, errlen);
+    int rc = sbi_run_setup(r, &dd, NULL, y, &res, err, errlen);
     if (rc == SB_OK) {
         sb_pose s;
-        dyn_pose_of(r, y, &s, NULL, NULL);
+        sbi_dyn_pose_of(r, y, &s, NULL, NULL);
         sb_loads L;
         rc = sb_aero_loads(&r->aero, &s, &r->amode, &L);
         if (rc != SB_OK) {

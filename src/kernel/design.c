@@ -4,7 +4,7 @@
  * Every check walks the key table (design_keys.c): each key in its range, in file order. The
  * relations between fields that the section needs (r_p < r_s < R_b, the scoop and the cavity
  * lie on the petal...) are geometry.c's margins (sb_petal_margins), reported here at the file
- * position of their key; dk_validate() interleaves them with the ranges in file order.
+ * position of their key; sbi_dk_validate() interleaves them with the ranges in file order.
  * Any key, numeric or not, is also set and read as the text a file holds (sb_design_set_text).
  * Depends on design_impl.h, design.h, geometry.h, units.h, yamlutil.h (sb_suggest). */
 #include "sabot/design.h"
@@ -46,10 +46,10 @@ void sb_design_defaults(sb_design *d)
 {
     memset(d, 0, sizeof *d);
     snprintf(d->name, sizeof d->name, "default");
-    for (size_t i = 0; i < dk_nkeys; i++)
-        set_default(d, &dk_keys[i]);
-    d->geom.chamfer_height = dk_ring_height(dk_find("geometry.bore_radius_mm")->def,
-                                            dk_find("geometry.scoop.radius_mm")->def);
+    for (size_t i = 0; i < sbi_dk_nkeys; i++)
+        set_default(d, &sbi_dk_keys[i]);
+    d->geom.chamfer_height = sbi_dk_ring_height(sbi_dk_find("geometry.bore_radius_mm")->def,
+                                                sbi_dk_find("geometry.scoop.radius_mm")->def);
 }
 
 /* ---- validation ---- */
@@ -59,8 +59,8 @@ __attribute__((format(printf, 3, 4))) static int verr(const vctx *v, const char 
                                                       const char *fmt, ...)
 {
     if (!v->err || v->errlen == 0) return SB_ERR_INPUT;
-    const design_key *k = dk_find(field);
-    const key_pos *p = (k && v->pos) ? &v->pos[k - dk_keys] : NULL;
+    const design_key *k = sbi_dk_find(field);
+    const key_pos *p = (k && v->pos) ? &v->pos[k - sbi_dk_keys] : NULL;
     int n;
     if (p && p->line > 0)
         n = snprintf(v->err, v->errlen, "%s:%d:%d: error: %s: ", v->where, p->line, p->col, field);
@@ -138,7 +138,7 @@ static int check_margins(const sb_design *d, const sb_margins *ms, const char *a
 }
 
 /* The table's ranges and the relations, in table order (see design_impl.h). */
-int dk_validate(const sb_design *d, const vctx *v)
+int sbi_dk_validate(const sb_design *d, const vctx *v)
 {
     char range[96];
     if (d->name[0] == '\0') return verr(v, "name", "empty (allowed: a non-empty string)");
@@ -151,16 +151,16 @@ int dk_validate(const sb_design *d, const vctx *v)
                         *c == '|' ? "'|'" : "a line break or control character");
     sb_margins ms;
     sb_petal_margins(d, &ms);
-    for (size_t i = 0; i < dk_nkeys; i++) {
-        const design_key *k = &dk_keys[i];
-        if (!is_numeric(k) || !dk_active(d, k)) continue;
+    for (size_t i = 0; i < sbi_dk_nkeys; i++) {
+        const design_key *k = &sbi_dk_keys[i];
+        if (!is_numeric(k) || !sbi_dk_active(d, k)) continue;
         double x = k->type == K_REAL  ? real_value(d, k)
                    : k->type == K_INT ? (double)int_value(d, k)
                                       : (double)long_value(d, k);
         if ((k->flags & KF_ZERO_UNSET) && x == 0.0) continue;
         if (k->type == K_REAL && holds_auto(k, x)) continue;
-        if (!dk_in_range(x, k)) {
-            dk_range_text(range, sizeof range, k);
+        if (!sbi_dk_in_range(x, k)) {
+            sbi_dk_range_text(range, sizeof range, k);
             if (!isfinite(x)) return verr(v, k->path, "not a finite number (allowed: %s)", range);
             return verr(v, k->path, "%g is out of range (allowed: %s)", x / k->scale, range);
         }
@@ -183,38 +183,38 @@ int sb_design_validate(const sb_design *d, char *err, size_t errlen)
     else
         snprintf(where, sizeof where, "design '%s'", d->name);
     vctx v = {where, NULL, err, errlen};
-    return dk_validate(d, &v);
+    return sbi_dk_validate(d, &v);
 }
 
 /* ---- numeric parameters by key path ---- */
 
 int sb_design_check_range(const char *key, double value, char *err, size_t errlen)
 {
-    const design_key *k = key ? dk_find(key) : NULL;
+    const design_key *k = key ? sbi_dk_find(key) : NULL;
     if (!k || !is_numeric(k))
         return sb_fail(err, errlen, SB_ERR_INPUT, "%s: not a numeric design parameter",
                        key ? key : "(null)");
-    if (dk_in_range(value * k->scale, k)) return SB_OK;
+    if (sbi_dk_in_range(value * k->scale, k)) return SB_OK;
     char range[96];
-    dk_range_text(range, sizeof range, k);
+    sbi_dk_range_text(range, sizeof range, k);
     return sb_fail(err, errlen, SB_ERR_INPUT, "%g out of range (allowed: %s, as %s)", value, range,
                    k->path);
 }
 
 int sb_design_key_is_integer(const char *key)
 {
-    const design_key *k = key ? dk_find(key) : NULL;
+    const design_key *k = key ? sbi_dk_find(key) : NULL;
     return k && (k->type == K_INT || k->type == K_LONG);
 }
 
 int sb_design_get_number(const sb_design *d, const char *key, double *value)
 {
-    const design_key *k = key ? dk_find(key) : NULL;
+    const design_key *k = key ? sbi_dk_find(key) : NULL;
     if (!k || !is_numeric(k)) return SB_ERR_INPUT;
     switch (k->type) {
     case K_REAL:
-        *value =
-            holds_auto(k, real_value(d, k)) ? SB_AUTO : dk_file_value(real_value(d, k), k->scale);
+        *value = holds_auto(k, real_value(d, k)) ? SB_AUTO
+                                                 : sbi_dk_file_value(real_value(d, k), k->scale);
         break;
     case K_INT:
         *value = int_value(d, k);
@@ -228,7 +228,7 @@ int sb_design_get_number(const sb_design *d, const char *key, double *value)
 
 int sb_design_set_number(sb_design *d, const char *key, double value, char *err, size_t errlen)
 {
-    const design_key *k = key ? dk_find(key) : NULL;
+    const design_key *k = key ? sbi_dk_find(key) : NULL;
     if (!k) {
         const char *near = key ? sb_suggest(key, sb_design_number_keys()) : NULL;
         if (near)
@@ -260,7 +260,7 @@ int sb_design_set_number(sb_design *d, const char *key, double value, char *err,
         *long_field(d, k) = (long)value;
         break;
     }
-    const design_section *s = dk_section_of(k->path);
+    const design_section *s = sbi_dk_section_of(k->path);
     if (s && s->flagged) *(int *)(void *)((char *)d + s->flag_off) = 1;
     return SB_OK;
 }
@@ -288,7 +288,7 @@ static void word_list(const char *const *words, char *buf, size_t len)
 
 int sb_design_set_text(sb_design *d, const char *key, const char *text, char *err, size_t errlen)
 {
-    const design_key *k = key ? dk_find(key) : NULL;
+    const design_key *k = key ? sbi_dk_find(key) : NULL;
     if (!k) {
         const char *near = key ? sb_suggest(key, sb_design_keys()) : NULL;
         if (near)
@@ -343,14 +343,14 @@ int sb_design_set_text(sb_design *d, const char *key, const char *text, char *er
         snprintf(d->name, sizeof d->name, "%s", text);
         break;
     }
-    const design_section *s = dk_section_of(k->path);
+    const design_section *s = sbi_dk_section_of(k->path);
     if (s && s->flagged) *(int *)(void *)((char *)d + s->flag_off) = 1;
     return SB_OK;
 }
 
 int sb_design_get_text(const sb_design *d, const char *key, char *buf, size_t len)
 {
-    const design_key *k = key ? dk_find(key) : NULL;
+    const design_key *k = key ? sbi_dk_find(key) : NULL;
     if (!k) return SB_ERR_INPUT;
     double v = 0.0;
     switch (k->type) {
@@ -368,7 +368,7 @@ int sb_design_get_text(const sb_design *d, const char *key, char *buf, size_t le
         if (holds_auto(k, v))
             snprintf(buf, len, "auto");
         else
-            dk_format_exact(buf, len, v);
+            sbi_dk_format_exact(buf, len, v);
         break;
     }
     return SB_OK;

@@ -54,13 +54,13 @@ typedef struct design_section {
     const char *doc;
 } design_section;
 
-/* Every key of a design file in file order (dk_nkeys rows, at most DK_MAX_KEYS), and every
+/* Every key of a design file in file order (sbi_dk_nkeys rows, at most DK_MAX_KEYS), and every
  * section in file order. */
 #define DK_MAX_KEYS 64
-extern const design_key dk_keys[];
-extern const size_t dk_nkeys;
-extern const design_section dk_sections[];
-extern const size_t dk_nsections;
+extern const design_key sbi_dk_keys[];
+extern const size_t sbi_dk_nkeys;
+extern const design_section sbi_dk_sections[];
+extern const size_t sbi_dk_nsections;
 
 /* ---- table helpers (design_keys.c) ---- */
 
@@ -106,25 +106,25 @@ static inline int holds_auto(const design_key *k, double si)
     return (k->flags & KF_AUTO) && si == SB_AUTO;
 }
 
-const design_key *dk_find(const char *path); /* the row of a key path, or NULL */
-const char *dk_leaf(const char *path);       /* the last word of a dotted path */
+const design_key *sbi_dk_find(const char *path); /* the row of a key path, or NULL */
+const char *sbi_dk_leaf(const char *path);       /* the last word of a dotted path */
 /* 1 when path's parent section is exactly sec ("" for the top level). */
-int dk_is_child_of(const char *path, const char *sec);
+int sbi_dk_is_child_of(const char *path, const char *sec);
 /* The section a key belongs to (NULL for a top-level key). */
-const design_section *dk_section_of(const char *path);
+const design_section *sbi_dk_section_of(const char *path);
 /* A key is active unless it sits in a flagged section whose flag is off. */
-int dk_active(const sb_design *d, const design_key *k);
+int sbi_dk_active(const sb_design *d, const design_key *k);
 /* "(0, 180]", "> 0", ">= 100", "any finite number" (" or auto" for a KF_AUTO key). */
-void dk_range_text(char *buf, size_t len, const design_key *k);
-int dk_in_range(double x, const design_key *k); /* SI value x within the key's range */
+void sbi_dk_range_text(char *buf, size_t len, const design_key *k);
+int sbi_dk_in_range(double x, const design_key *k); /* SI value x within the key's range */
 /* Full ring height R_b - r_s, computed in mm so it is a value a file can hold exactly. */
-double dk_ring_height(double R_b_mm, double r_s_mm);
+double sbi_dk_ring_height(double R_b_mm, double r_s_mm);
 /* The shortest %.Ng text (N = 1..17) that strtod reads back as exactly x; returns its
  * length. */
-size_t dk_format_exact(char *buf, size_t len, double x);
+size_t sbi_dk_format_exact(char *buf, size_t len, double x);
 /* The file value x with x * scale == si bit for bit, the shortest such text (see
  * design_keys.c). */
-double dk_file_value(double si, double scale);
+double sbi_dk_file_value(double si, double scale);
 
 /* ---- validation (design.c) ---- */
 
@@ -134,13 +134,13 @@ typedef struct key_pos {
 
 typedef struct vctx {
     const char *where;  /* file name or "design 'NAME'" */
-    const key_pos *pos; /* per key (index into dk_keys[]), or NULL */
+    const key_pos *pos; /* per key (index into sbi_dk_keys[]), or NULL */
     char *err;
     size_t errlen;
 } vctx;
 
 /* The table's ranges and the relations between fields, in table order; the first failure is
  * reported, at the key's position in pos when known (see sb_design_validate). */
-int dk_validate(const sb_design *d, const vctx *v);
+int sbi_dk_validate(const sb_design *d, const vctx *v);
 
 #endif

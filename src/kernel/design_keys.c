@@ -164,10 +164,10 @@ static const char *const integrator_words[] = {"cvode", "rk4", NULL};
 #define PATH_OF(p, ...) p,
 #define NO_PATH(...)
 
-const design_key dk_keys[] = {
+const design_key sbi_dk_keys[] = {
     SB_DESIGN_KEYS(ROW_NUM, ROW_INT, ROW_LNG, ROW_BOOL, ROW_ENUM, ROW_STR)};
-const size_t dk_nkeys = sizeof dk_keys / sizeof dk_keys[0];
-_Static_assert(sizeof dk_keys / sizeof dk_keys[0] <= DK_MAX_KEYS,
+const size_t sbi_dk_nkeys = sizeof sbi_dk_keys / sizeof sbi_dk_keys[0];
+_Static_assert(sizeof sbi_dk_keys / sizeof sbi_dk_keys[0] <= DK_MAX_KEYS,
                "DK_MAX_KEYS (design_impl.h) holds every key of the table");
 
 static const char *const number_keys[] = {
@@ -181,7 +181,7 @@ _Static_assert(sizeof(sb_leading_edge) == sizeof(int) && sizeof(sb_chamfer_side)
                    sizeof(sb_base_pressure) == sizeof(int) && sizeof(sb_integrator) == sizeof(int),
                "enum fields are stored through int");
 
-const design_section dk_sections[] = {
+const design_section sbi_dk_sections[] = {
     {"geometry", 1, 0, 0, "meridian section of the petal"},
     {"geometry.scoop", 1, 0, 0, "primary lifting surface (conical scoop)"},
     {"geometry.ring", 0, 0, 0, "bore-rider ring (used when leading_edge: ring)"},
@@ -196,47 +196,47 @@ const design_section dk_sections[] = {
     {"initial", 0, 0, 0, "initial state relative to the projectile"},
     {"run", 0, 0, 0, "integration settings"},
 };
-const size_t dk_nsections = sizeof dk_sections / sizeof dk_sections[0];
+const size_t sbi_dk_nsections = sizeof sbi_dk_sections / sizeof sbi_dk_sections[0];
 
 /* ---- table helpers ---- */
 
-const design_key *dk_find(const char *path)
+const design_key *sbi_dk_find(const char *path)
 {
-    for (size_t i = 0; i < dk_nkeys; i++)
-        if (strcmp(dk_keys[i].path, path) == 0) return &dk_keys[i];
+    for (size_t i = 0; i < sbi_dk_nkeys; i++)
+        if (strcmp(sbi_dk_keys[i].path, path) == 0) return &sbi_dk_keys[i];
     return NULL;
 }
 
-const char *dk_leaf(const char *path)
+const char *sbi_dk_leaf(const char *path)
 {
     const char *dot = strrchr(path, '.');
     return dot ? dot + 1 : path;
 }
 
-int dk_is_child_of(const char *path, const char *sec)
+int sbi_dk_is_child_of(const char *path, const char *sec)
 {
     const char *dot = strrchr(path, '.');
     size_t plen = dot ? (size_t)(dot - path) : 0;
     return strlen(sec) == plen && strncmp(path, sec, plen) == 0;
 }
 
-const design_section *dk_section_of(const char *path)
+const design_section *sbi_dk_section_of(const char *path)
 {
-    for (size_t i = 0; i < dk_nsections; i++)
-        if (dk_is_child_of(path, dk_sections[i].path)) return &dk_sections[i];
+    for (size_t i = 0; i < sbi_dk_nsections; i++)
+        if (sbi_dk_is_child_of(path, sbi_dk_sections[i].path)) return &sbi_dk_sections[i];
     return NULL;
 }
 
-int dk_active(const sb_design *d, const design_key *k)
+int sbi_dk_active(const sb_design *d, const design_key *k)
 {
-    const design_section *s = dk_section_of(k->path);
+    const design_section *s = sbi_dk_section_of(k->path);
     if (!s || !s->flagged) return 1;
     return *(const int *)(const void *)((const char *)d + s->flag_off) != 0;
 }
 
 /* The shortest %.Ng text (N = 1..17) that strtod reads back as exactly x ("120", not
  * "1.2e+02"); returns its length. */
-size_t dk_format_exact(char *buf, size_t len, double x)
+size_t sbi_dk_format_exact(char *buf, size_t len, double x)
 {
     char cand[40];
     size_t best = SIZE_MAX;
@@ -255,7 +255,7 @@ size_t dk_format_exact(char *buf, size_t len, double x)
 static size_t exact_length(double x)
 {
     char buf[40];
-    return dk_format_exact(buf, sizeof buf, x);
+    return sbi_dk_format_exact(buf, sizeof buf, x);
 }
 
 static int same_bits(double a, double b)
@@ -268,7 +268,7 @@ static int same_bits(double a, double b)
  * candidates within a few ulps of si / scale, the one with the shortest decimal text, the
  * nearest on a tie. Every value that came from a file or from set_number has one. Others (SI
  * values set directly in code) get si / scale and round trip to within an ulp. */
-double dk_file_value(double si, double scale)
+double sbi_dk_file_value(double si, double scale)
 {
     if (scale == 1.0 || !isfinite(si) || si == 0.0) return si / scale;
     enum { SEARCH_ULPS = 8 };
@@ -290,7 +290,7 @@ double dk_file_value(double si, double scale)
     return best;
 }
 
-void dk_range_text(char *buf, size_t len, const design_key *k)
+void sbi_dk_range_text(char *buf, size_t len, const design_key *k)
 {
     int has_lo = isfinite(k->lo), has_hi = isfinite(k->hi);
     if (has_lo && has_hi)
@@ -305,7 +305,7 @@ void dk_range_text(char *buf, size_t len, const design_key *k)
     if (k->flags & KF_AUTO) snprintf(buf + strlen(buf), len - strlen(buf), " or auto");
 }
 
-int dk_in_range(double x, const design_key *k)
+int sbi_dk_in_range(double x, const design_key *k)
 {
     if (!isfinite(x)) return 0;
     double lo = k->lo * k->scale, hi = k->hi * k->scale; /* same product as the parser's */
@@ -314,7 +314,7 @@ int dk_in_range(double x, const design_key *k)
     return 1;
 }
 
-double dk_ring_height(double R_b_mm, double r_s_mm)
+double sbi_dk_ring_height(double R_b_mm, double r_s_mm)
 {
     return (R_b_mm - r_s_mm) * SB_M_PER_MM;
 }

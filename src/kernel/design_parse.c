@@ -1,7 +1,7 @@
 /* design_parse.c: design files (designs/NAME.yaml) to sb_design (sb_design_load, see
  * design.h). The parser walks the key table (design_keys.c): each section is checked for
  * unknown keys, then its keys are read in table order, then its subsections; each value's
- * position is kept so that the validation after the parse (dk_validate, design.c) reports a
+ * position is kept so that the validation after the parse (sbi_dk_validate, design.c) reports a
  * bad value at its key. Depends on design_impl.h, design.h, yamlutil.h (libyaml). */
 #include "sabot/design.h"
 
@@ -27,17 +27,19 @@ typedef struct pctx {
 static void allowed_words(const char *sec, const char **words, size_t cap)
 {
     size_t n = 0;
-    for (size_t i = 0; i < dk_nkeys && n + 1 < cap; i++)
-        if (dk_is_child_of(dk_keys[i].path, sec)) words[n++] = dk_leaf(dk_keys[i].path);
-    for (size_t i = 0; i < dk_nsections && n + 1 < cap; i++)
-        if (dk_is_child_of(dk_sections[i].path, sec)) words[n++] = dk_leaf(dk_sections[i].path);
+    for (size_t i = 0; i < sbi_dk_nkeys && n + 1 < cap; i++)
+        if (sbi_dk_is_child_of(sbi_dk_keys[i].path, sec))
+            words[n++] = sbi_dk_leaf(sbi_dk_keys[i].path);
+    for (size_t i = 0; i < sbi_dk_nsections && n + 1 < cap; i++)
+        if (sbi_dk_is_child_of(sbi_dk_sections[i].path, sec))
+            words[n++] = sbi_dk_leaf(sbi_dk_sections[i].path);
     if (sec[0] == '\0' && n + 1 < cap) words[n++] = "description";
     words[n] = NULL;
 }
 
 static int parse_key(pctx *c, size_t i, sb_ynode val)
 {
-    const design_key *k = &dk_keys[i];
+    const design_key *k = &sbi_dk_keys[i];
     sb_design *d = c->d;
     double x;
     long l;
@@ -53,7 +55,7 @@ static int parse_key(pctx *c, size_t i, sb_ynode val)
         rc = sb_ynode_number(val, k->path, &x, c->err, c->errlen);
         if (rc != SB_OK && (k->flags & KF_AUTO) && sb_ynode_present(val)) {
             char range[96];
-            dk_range_text(range, sizeof range, k);
+            sbi_dk_range_text(range, sizeof range, k);
             return sb_yerr(val, k->path, c->err, c->errlen,
                            "expected a number or the word auto (allowed: %s)", range);
         }
@@ -61,13 +63,13 @@ static int parse_key(pctx *c, size_t i, sb_ynode val)
         if (holds_auto(k, x * k->scale)) {
             /* a number that would read as the auto sentinel (-1000 mm) is out of range */
             char range[96];
-            dk_range_text(range, sizeof range, k);
+            sbi_dk_range_text(range, sizeof range, k);
             return sb_yerr(val, k->path, c->err, c->errlen, "%g is out of range (allowed: %s)", x,
                            range);
         }
         if ((k->flags & KF_ZERO_UNSET) && x == 0.0) {
             char range[96];
-            dk_range_text(range, sizeof range, k);
+            sbi_dk_range_text(range, sizeof range, k);
             return sb_yerr(val, k->path, c->err, c->errlen,
                            "0 is not allowed; leave the key out to leave it unset (allowed: %s)",
                            range);
@@ -121,21 +123,22 @@ static int parse_section(pctx *c, sb_ynode map, const char *sec)
         rc = sb_yget_string_opt(map, "description", "", desc, sizeof desc, c->err, c->errlen);
         if (rc != SB_OK) return rc;
     }
-    for (size_t i = 0; i < dk_nkeys; i++) {
-        if (!dk_is_child_of(dk_keys[i].path, sec)) continue;
-        sb_ynode val = sb_ymap_get(map, dk_leaf(dk_keys[i].path));
+    for (size_t i = 0; i < sbi_dk_nkeys; i++) {
+        if (!sbi_dk_is_child_of(sbi_dk_keys[i].path, sec)) continue;
+        sb_ynode val = sb_ymap_get(map, sbi_dk_leaf(sbi_dk_keys[i].path));
         if (!sb_ynode_present(val)) {
-            if (dk_keys[i].flags & KF_REQUIRED)
-                return sb_yerr(map, dk_keys[i].path, c->err, c->errlen, "missing required field");
+            if (sbi_dk_keys[i].flags & KF_REQUIRED)
+                return sb_yerr(map, sbi_dk_keys[i].path, c->err, c->errlen,
+                               "missing required field");
             continue;
         }
         rc = parse_key(c, i, val);
         if (rc != SB_OK) return rc;
     }
-    for (size_t i = 0; i < dk_nsections; i++) {
-        const design_section *s = &dk_sections[i];
-        if (!dk_is_child_of(s->path, sec)) continue;
-        sb_ynode sub = sb_ymap_get(map, dk_leaf(s->path));
+    for (size_t i = 0; i < sbi_dk_nsections; i++) {
+        const design_section *s = &sbi_dk_sections[i];
+        if (!sbi_dk_is_child_of(s->path, sec)) continue;
+        sb_ynode sub = sb_ymap_get(map, sbi_dk_leaf(s->path));
         if (!sb_ynode_present(sub)) {
             if (s->required)
                 return sb_yerr(map, s->path, c->err, c->errlen, "missing required section");
@@ -170,16 +173,16 @@ static int parse_doc(sb_yaml_doc *doc, sb_design *d, char *err, size_t errlen)
     else
         rc = parse_section(c, root, "");
     if (rc == SB_OK) {
-        for (size_t i = 0; i < dk_nkeys; i++) {
-            if ((dk_keys[i].flags & KF_RING_HEIGHT) && !c->seen[i]) {
-                const design_key *rb = dk_find("geometry.bore_radius_mm");
-                const design_key *rs = dk_find("geometry.scoop.radius_mm");
-                *real_field(d, &dk_keys[i]) =
-                    dk_ring_height(c->fileval[rb - dk_keys], c->fileval[rs - dk_keys]);
+        for (size_t i = 0; i < sbi_dk_nkeys; i++) {
+            if ((sbi_dk_keys[i].flags & KF_RING_HEIGHT) && !c->seen[i]) {
+                const design_key *rb = sbi_dk_find("geometry.bore_radius_mm");
+                const design_key *rs = sbi_dk_find("geometry.scoop.radius_mm");
+                *real_field(d, &sbi_dk_keys[i]) =
+                    sbi_dk_ring_height(c->fileval[rb - sbi_dk_keys], c->fileval[rs - sbi_dk_keys]);
             }
         }
         vctx v = {sb_yaml_name(doc), c->pos, err, errlen};
-        rc = dk_validate(d, &v);
+        rc = sbi_dk_validate(d, &v);
     }
     free(c);
     return rc;

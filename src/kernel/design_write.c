@@ -1,7 +1,8 @@
 /* design_write.c: sb_design to a design file (sb_design_write, see design.h). The writer walks
  * the key table (design_keys.c) in file order: section headers with their comments, each key
  * with its doc and allowed range, each number as the shortest text that reads back to the same
- * double in file units (dk_file_value, dk_format_exact). Depends on design_impl.h, design.h. */
+ * double in file units (sbi_dk_file_value, sbi_dk_format_exact). Depends on design_impl.h,
+ * design.h. */
 #include "sabot/design.h"
 
 #include <stdio.h>
@@ -65,10 +66,10 @@ static void open_section(FILE *f, const char *sec, char *open, size_t openlen)
                 memcpy(part, sec, j);
                 part[j] = '\0';
                 const char *doc = "";
-                for (size_t s = 0; s < dk_nsections; s++)
-                    if (strcmp(dk_sections[s].path, part) == 0) doc = dk_sections[s].doc;
+                for (size_t s = 0; s < sbi_dk_nsections; s++)
+                    if (strcmp(sbi_dk_sections[s].path, part) == 0) doc = sbi_dk_sections[s].doc;
                 if (comp == 0) fputc('\n', f);
-                fprintf(f, "%*s%s:", 2 * comp, "", dk_leaf(part));
+                fprintf(f, "%*s%s:", 2 * comp, "", sbi_dk_leaf(part));
                 if (*doc) fprintf(f, "  # %s", doc);
                 fputc('\n', f);
             }
@@ -88,16 +89,16 @@ int sb_design_write(const sb_design *d, FILE *f, char *err, size_t errlen)
             "number\n# is written so that it reads back to the same binary value.\n",
             SABOT_VERSION);
     if (d->source[0]) fprintf(f, "# from: %s\n", d->source);
-    for (size_t i = 0; i < dk_nkeys; i++) {
-        const design_key *k = &dk_keys[i];
+    for (size_t i = 0; i < sbi_dk_nkeys; i++) {
+        const design_key *k = &sbi_dk_keys[i];
         const char *dot = strrchr(k->path, '.');
         size_t slen = dot ? (size_t)(dot - k->path) : 0;
         memcpy(sec, k->path, slen);
         sec[slen] = '\0';
-        if (!dk_active(d, k)) {
-            if (strcmp(skipped, dk_section_of(k->path)->path) != 0) {
-                skipped = dk_section_of(k->path)->path;
-                fprintf(f, "# %s: none (%s)\n", skipped, dk_section_of(k->path)->doc);
+        if (!sbi_dk_active(d, k)) {
+            if (strcmp(skipped, sbi_dk_section_of(k->path)->path) != 0) {
+                skipped = sbi_dk_section_of(k->path)->path;
+                fprintf(f, "# %s: none (%s)\n", skipped, sbi_dk_section_of(k->path)->doc);
             }
             continue;
         }
@@ -106,14 +107,14 @@ int sb_design_write(const sb_design *d, FILE *f, char *err, size_t errlen)
             continue;
         }
         if (slen) open_section(f, sec, open, sizeof open);
-        fprintf(f, "%*s%s: ", 2 * depth_of(k->path), "", dk_leaf(k->path));
+        fprintf(f, "%*s%s: ", 2 * depth_of(k->path), "", sbi_dk_leaf(k->path));
         switch (k->type) {
         case K_REAL:
             if (holds_auto(k, real_value(d, k))) {
                 fputs("auto", f);
                 break;
             }
-            dk_format_exact(num, sizeof num, dk_file_value(real_value(d, k), k->scale));
+            sbi_dk_format_exact(num, sizeof num, sbi_dk_file_value(real_value(d, k), k->scale));
             fputs(num, f);
             break;
         case K_INT:
@@ -137,7 +138,7 @@ int sb_design_write(const sb_design *d, FILE *f, char *err, size_t errlen)
             break;
         }
         if (is_numeric(k)) {
-            dk_range_text(range, sizeof range, k);
+            sbi_dk_range_text(range, sizeof range, k);
             fprintf(f, "  # %s (allowed: %s)\n", k->doc, range);
         } else if (k->type == K_ENUM) {
             char list[128] = "";

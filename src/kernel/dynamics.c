@@ -12,7 +12,7 @@
  * y = (vHx, 0, q, Hx, 0, theta), the heel's axial velocity and position in F; the heel's radial
  * position is r_p, so the CG is at (Hx + r_x, r_p + r_z) with r = (r_x, r_z) the CG relative to
  * the heel in F, and its velocity (vHx - q r_z, q r_x). */
-void dyn_kin_of(const run_ctx *r, const double *y, kin *k)
+void sbi_dyn_kin_of(const run_ctx *r, const double *y, kin *k)
 {
     double th = y[5], ct = cos(th), st = sin(th);
     sb_pose *s = &k->s;
@@ -37,26 +37,26 @@ void dyn_kin_of(const run_ctx *r, const double *y, kin *k)
     k->w = -s->vx * st + s->vz * ct;
 }
 
-void dyn_unpin_state(const run_ctx *r, double *y)
+void sbi_dyn_unpin_state(const run_ctx *r, double *y)
 {
     kin k;
-    dyn_kin_of(r, y, &k);
+    sbi_dyn_kin_of(r, y, &k);
     y[0] = k.u;
     y[1] = k.w;
     y[3] = k.s.x;
     y[4] = k.s.z;
 }
 
-int dyn_penalty_on_point(const run_ctx *r, int i)
+int sbi_dyn_penalty_on_point(const run_ctx *r, int i)
 {
     if (r->d->run.mode == SB_MODE_CONTACT) return 1;
     return r->d->run.mode == SB_MODE_HEEL && !(r->pinned && i == SB_POINT_HEEL);
 }
 
-void dyn_pose_of(const run_ctx *r, const double *y, sb_pose *s, double *u, double *w)
+void sbi_dyn_pose_of(const run_ctx *r, const double *y, sb_pose *s, double *u, double *w)
 {
     kin k;
-    dyn_kin_of(r, y, &k);
+    sbi_dyn_kin_of(r, y, &k);
     *s = k.s;
     if (u) *u = k.u;
     if (w) *w = k.w;
@@ -72,8 +72,8 @@ static double point_zdot(const run_ctx *r, const kin *k, double q, double xi, do
 /* The penalty contact forces (mode contact, points whose contact is on): Fc[i] per point, added
  * to the radial force *Fz and the moment about the CG *My. Frictionless: a radial force N at the
  * point, only while the point is below the surface and pushes. */
-void dyn_contact_forces(const run_ctx *r, const kin *k, double q, double *Fc, double *Fz,
-                        double *My)
+void sbi_dyn_contact_forces(const run_ctx *r, const kin *k, double q, double *Fc, double *Fz,
+                            double *My)
 {
     const sb_petal *p = &r->petal;
     int any = 0;
@@ -96,33 +96,33 @@ void dyn_contact_forces(const run_ctx *r, const kin *k, double q, double *Fc, do
     }
 }
 
-double dyn_contact_total(const run_ctx *r, const double *y, unsigned *active)
+double sbi_dyn_contact_total(const run_ctx *r, const double *y, unsigned *active)
 {
     double Fc[SB_NPOINTS], Fz = 0.0, My = 0.0, R = 0.0;
     unsigned act = 0;
     if (r->contact_on[SB_POINT_HEEL] || r->contact_on[SB_POINT_FRONT]) {
         kin k;
-        dyn_kin_of(r, y, &k);
-        dyn_contact_forces(r, &k, y[2], Fc, &Fz, &My);
+        sbi_dyn_kin_of(r, y, &k);
+        sbi_dyn_contact_forces(r, &k, y[2], Fc, &Fz, &My);
         for (int i = 0; i < SB_NPOINTS; i++)
             act |= Fc[i] > 0.0 ? 1u << i : 0u;
     } else {
         Fc[0] = Fc[1] = 0.0;
     }
-    if (r->pinned && dyn_pivot_reaction((run_ctx *)r, y, &R) == 0 && R > 0.0)
+    if (r->pinned && sbi_dyn_pivot_reaction((run_ctx *)r, y, &R) == 0 && R > 0.0)
         act |= 1u << SB_POINT_HEEL;
     if (active) *active = act;
     return Fc[0] + Fc[1] + (R > 0.0 ? R : 0.0);
 }
 
-int dyn_pivot_reaction(run_ctx *r, const double *y, double *R)
+int sbi_dyn_pivot_reaction(run_ctx *r, const double *y, double *R)
 {
     *R = 0.0;
     if (!r->pinned) return 0;
     double dy[NEQ];
     eval_out eo;
     long saved = r->rhs_evals; /* not solver work */
-    int rc = dyn_eval_rhs(r, y, dy, &eo);
+    int rc = sbi_dyn_eval_rhs(r, y, dy, &eo);
     r->rhs_evals = saved;
     if (rc != 0) return -1;
     *R = eo.R;
@@ -131,18 +131,18 @@ int dyn_pivot_reaction(run_ctx *r, const double *y, double *R)
 
 /* The right-hand side dy = f(y) of the mode: aerodynamic loads plus the contact forces; eo (may
  * be NULL) receives them. Counts the evaluation; -1 on a non-finite load or rate. */
-int dyn_eval_rhs(run_ctx *r, const double *y, double *dy, eval_out *eo)
+int sbi_dyn_eval_rhs(run_ctx *r, const double *y, double *dy, eval_out *eo)
 {
     r->rhs_evals++;
     const sb_petal *p = &r->petal;
     kin k;
-    dyn_kin_of(r, y, &k);
+    sbi_dyn_kin_of(r, y, &k);
     double u = k.u, w = k.w, ct = k.ct, st = k.st;
     eval_out local;
     if (!eo) eo = &local;
     if (sb_aero_loads_sc(&r->aero, &k.s, st, ct, &r->amode, &eo->L) != SB_OK) return -1;
     double Fx = eo->L.Fx, Fz = eo->L.Fz, My = eo->L.My;
-    dyn_contact_forces(r, &k, y[2], eo->Fc, &Fz, &My);
+    sbi_dyn_contact_forces(r, &k, y[2], eo->Fc, &Fz, &My);
     eo->Fx = Fx;
     eo->Fz = Fz;
     eo->My = My;

@@ -16,7 +16,7 @@
 /* Lowest point of the whole petal above the projectile: the outline's vertices and the contact
  * points (the web's foot of a lift petal lies below the ring's outline); the cavity lies above
  * the inner face. st, ct: sin and cos of the pose's pitch. sb_point_clearance_sc's formula on
- * the offsets run_setup keeps (r->low_xb, r->low_zb), the same value without a call a point. */
+ * the offsets sbi_run_setup keeps (r->low_xb, r->low_zb), the same value without a call a point. */
 static double min_clearance_sc(const run_ctx *r, const sb_pose *s, double st, double ct)
 {
     double mc = INFINITY, z = s->z, rp = r->petal.r_p;
@@ -27,7 +27,7 @@ static double min_clearance_sc(const run_ctx *r, const sb_pose *s, double st, do
     return mc;
 }
 
-void events_lowest(const run_ctx *r, const kin *k, double q, double *lowest, double *rate)
+void sbi_events_lowest(const run_ctx *r, const kin *k, double q, double *lowest, double *rate)
 {
     double mc = INFINITY, z = k->s.z, rp = r->petal.r_p, st = k->st, ct = k->ct;
     int im = 0;
@@ -42,7 +42,8 @@ void events_lowest(const run_ctx *r, const kin *k, double q, double *lowest, dou
     *rate = k->s.vz + q * (r->low_xb[im] * ct - r->low_zb[im] * st);
 }
 
-void events_clearances(const run_ctx *r, const kin *k, double *heel, double *front, double *lowest)
+void sbi_events_clearances(const run_ctx *r, const kin *k, double *heel, double *front,
+                           double *lowest)
 {
     const sb_petal *p = &r->petal;
     const sb_pose *s = &k->s;
@@ -64,25 +65,25 @@ static void contact_events(const run_ctx *r, double heel, double front, double l
 
 /* The event functions at state y: the clearances of the contact points and the margin above the
  * separation level, scaled by the petal length, then the flow's (sb_aero_events). */
-void events_eval(run_ctx *r, const double *y, double *g)
+void sbi_events_eval(run_ctx *r, const double *y, double *g)
 {
     kin k;
-    dyn_kin_of(r, y, &k);
+    sbi_dyn_kin_of(r, y, &k);
     double heel, front, lowest;
-    events_clearances(r, &k, &heel, &front, &lowest);
+    sbi_events_clearances(r, &k, &heel, &front, &lowest);
     contact_events(r, heel, front, lowest, g);
     /* the pivot's reaction while pinned, scaled by m V^2 / L (falling through 0: the release) */
     g[EV_PIVOT] = 1.0;
     if (r->pinned) {
         double R = 0.0;
-        (void)dyn_pivot_reaction(r, y, &R);
+        (void)sbi_dyn_pivot_reaction(r, y, &R);
         g[EV_PIVOT] = R * r->petal.xi_heel / (r->petal.mp.mass * r->aero.V * r->aero.V);
     }
     /* the lowest point's clearance rate while separated (rising through 0: a local minimum) */
     g[EV_LOWRATE] = 1.0;
     if (r->separated) {
         double lo, rate;
-        events_lowest(r, &k, y[2], &lo, &rate);
+        sbi_events_lowest(r, &k, y[2], &lo, &rate);
         g[EV_LOWRATE] = rate / r->aero.V;
     }
     sb_aero_events_sc(&r->aero, &k.s, k.st, k.ct, &r->amode, g + EV_AERO);
@@ -102,7 +103,7 @@ static int set_state(run_ctx *r, tracker *tk, sb_result *res, double t, const in
     for (int i = 0; i < SB_NPOINTS; i++) {
         if (below[i] && !tk->below[i] && res->contact_point < 0) res->contact_point = i;
         tk->below[i] = below[i];
-        int on = dyn_penalty_on_point(r, i) && below[i];
+        int on = sbi_dyn_penalty_on_point(r, i) && below[i];
         forces |= on != r->contact_on[i];
         r->contact_on[i] = on;
         now |= below[i];
@@ -123,7 +124,7 @@ static int set_state(run_ctx *r, tracker *tk, sb_result *res, double t, const in
 }
 
 /* The state the event functions g show (a point below: g < 0; separated: g > 0). */
-void events_state_of(const double *g, int *below, int *sep_above)
+void sbi_events_state_of(const double *g, int *below, int *sep_above)
 {
     for (int i = 0; i < SB_NPOINTS; i++)
         below[i] = g[event_of_point(i)] < 0.0;
@@ -135,7 +136,7 @@ void events_state_of(const double *g, int *below, int *sep_above)
  * event's direction, not the sign of g. Returns 1 when the right-hand side changes there (a
  * flow event, or a penalty contact that starts or ends), 0 when only the metrics' state did (a
  * contact point or the separation level crossed outside mode contact). */
-int events_handle(run_ctx *r, const int *dir, double t, tracker *tk, sb_result *res)
+int sbi_events_handle(run_ctx *r, const int *dir, double t, tracker *tk, sb_result *res)
 {
     int below[SB_NPOINTS], sep_above = tk->sep_above;
     for (int i = 0; i < SB_NPOINTS; i++) {
@@ -159,9 +160,9 @@ int events_handle(run_ctx *r, const int *dir, double t, tracker *tk, sb_result *
     return rhs_changed;
 }
 
-void events_release(run_ctx *r, double *y, double t, tracker *tk, sb_result *res)
+void sbi_events_release(run_ctx *r, double *y, double t, tracker *tk, sb_result *res)
 {
-    dyn_unpin_state(r, y);
+    sbi_dyn_unpin_state(r, y);
     r->pinned = 0;
     res->pivot_released = 1;
     res->pivot_release_time = t;
@@ -174,7 +175,7 @@ void events_release(run_ctx *r, double *y, double t, tracker *tk, sb_result *res
     if (r->debug_events) fprintf(stderr, "pivot released t=%.9e\n", t);
 }
 
-void events_reapproach(tracker *tk, double t, double lowest)
+void sbi_events_reapproach(tracker *tk, double t, double lowest)
 {
     if (!tk->sep_above || !(lowest < tk->reap_min)) return;
     tk->reap_min = lowest;
@@ -184,16 +185,16 @@ void events_reapproach(tracker *tk, double t, double lowest)
 /* Mode heel at the seated start: the pin holds only while it pushes (R >= 0) and the heel
  * does not move away from the surface of its own initial velocity; else it releases at t = 0
  * and the run starts from the free body's state (the state of mode cg, bit for bit). */
-void events_pivot_start(run_ctx *r, double *y, sb_result *res)
+void sbi_events_pivot_start(run_ctx *r, double *y, sb_result *res)
 {
     if (!r->pinned) return;
     const sb_petal *p = &r->petal;
     double R = 0.0;
-    int bad = dyn_pivot_reaction(r, y, &R) != 0;
+    int bad = sbi_dyn_pivot_reaction(r, y, &R) != 0;
     kin k; /* the heel's own radial velocity, before the pin: the free body's */
     double xb = p->mp.xi_cg - p->pt_xi[SB_POINT_HEEL], zb = p->pt_r[SB_POINT_HEEL] - p->mp.r_cg;
     r->pinned = 0;
-    dyn_kin_of(r, r->y0_free, &k);
+    sbi_dyn_kin_of(r, r->y0_free, &k);
     double vh = k.s.vz + r->y0_free[2] * (xb * k.ct - zb * k.st);
     if (!bad && R >= 0.0 && vh <= 0.0) {
         r->pinned = 1;
@@ -211,28 +212,28 @@ void events_pivot_start(run_ctx *r, double *y, sb_result *res)
  * its end on no event function is zero, and the state there decides: a point that went below
  * the surface is in contact from t = 0, a petal that lifts off at once has no contact at all.
  * A lifted start (initial.lift_mm > 0 or initial.theta_deg) is not seated: no step, the state at
- * t = 0 decides. Mode heel: the pin holds from t = 0 or released there (events_pivot_start); a pin
- * whose reaction fell below 0 within the seated step releases at its end.
- * y is advanced in place; returns the time reached (0 on failure of the step). */
-double events_start(run_ctx *r, double *y, tracker *tk, sb_result *res, double *g)
+ * t = 0 decides. Mode heel: the pin holds from t = 0 or released there (sbi_events_pivot_start); a
+ * pin whose reaction fell below 0 within the seated step releases at its end. y is advanced in
+ * place; returns the time reached (0 on failure of the step). */
+double sbi_events_start(run_ctx *r, double *y, tracker *tk, sb_result *res, double *g)
 {
     *tk = (tracker){{0, 0}, -1.0, 0, 0.0, INFINITY, 0.0};
     r->separated = 0;
     double t = 0.0;
     if (r->seated) {
         double h = SEATED_STEP_FRACTION * r->d->run.output_interval / r->aero.V, y1[NEQ];
-        if (rk4_step(r, y, h, y1) == 0) {
+        if (sbi_rk4_step(r, y, h, y1) == 0) {
             memcpy(y, y1, sizeof y1);
             t = h;
         }
     }
-    events_eval(r, y, g);
+    sbi_events_eval(r, y, g);
     int below[SB_NPOINTS], sep_above;
-    events_state_of(g, below, &sep_above);
+    sbi_events_state_of(g, below, &sep_above);
     set_state(r, tk, res, 0.0, below, sep_above);
     if (r->pinned && g[EV_PIVOT] < 0.0) {
-        events_release(r, y, t, tk, res);
-        events_eval(r, y, g);
+        sbi_events_release(r, y, t, tk, res);
+        sbi_events_eval(r, y, g);
     }
     return t;
 }
@@ -245,8 +246,8 @@ double events_start(run_ctx *r, double *y, tracker *tk, sb_result *res, double *
  * revision 4, so k is unused). Returns 0 when
  * nothing changed, else RESYNC_STATE (counted as an event) with RESYNC_RHS when the
  * right-hand side changed too (the solver is then re-initialised). */
-int events_resync(run_ctx *r, double t, const kin *k, const sb_sample *smp, tracker *tk,
-                  sb_result *res)
+int sbi_events_resync(run_ctx *r, double t, const kin *k, const sb_sample *smp, tracker *tk,
+                      sb_result *res)
 {
     int changed = 0;
     (void)k;
@@ -255,7 +256,7 @@ int events_resync(run_ctx *r, double t, const kin *k, const sb_sample *smp, trac
     if (r->pinned && smp->pivot_reaction < 0.0)
         changed = RESYNC_STATE | RESYNC_RHS | RESYNC_RELEASE;
     int below[SB_NPOINTS], sep_above;
-    events_state_of(g, below, &sep_above);
+    sbi_events_state_of(g, below, &sep_above);
     if (below[0] != tk->below[0] || below[1] != tk->below[1] || sep_above != tk->sep_above) {
         changed |= RESYNC_STATE;
         if (set_state(r, tk, res, t, below, sep_above)) changed |= RESYNC_RHS;

@@ -12,7 +12,7 @@
 
 /* ---- samples and the end of a run ---- */
 
-int metrics_push_sample(sb_result *res, const sb_sample *s)
+int sbi_metrics_push_sample(sb_result *res, const sb_sample *s)
 {
     /* the capacity follows from nsamples: 1024, then doubled when full (a power of two) */
     size_t n = res->nsamples;
@@ -33,19 +33,19 @@ static double point_clearance_rate(const sb_petal *p, const kin *k, double q, do
     return k->s.vz + q * (xb * k->ct - zb * k->st);
 }
 
-void metrics_make_sample(run_ctx *r, double t, const double *y, sb_sample *smp, kin *kout)
+void sbi_metrics_make_sample(run_ctx *r, double t, const double *y, sb_sample *smp, kin *kout)
 {
     double dy[NEQ];
     eval_out eo;
     kin local;
     kin *kp = kout ? kout : &local;
-    dyn_kin_of(r, y, kp);
+    sbi_dyn_kin_of(r, y, kp);
     const kin k = *kp;
     const sb_pose s = k.s;
     memset(smp, 0, sizeof *smp);
     if (r->sample_loads) {
         long saved = r->rhs_evals;
-        if (dyn_eval_rhs(r, y, dy, &eo) != 0) memset(&eo, 0, sizeof eo);
+        if (sbi_dyn_eval_rhs(r, y, dy, &eo) != 0) memset(&eo, 0, sizeof eo);
         r->rhs_evals = saved; /* samples are not solver work */
     } else {
         /* metrics only (sb_run_metrics): no aerodynamic loads in the samples, only what the
@@ -53,8 +53,8 @@ void metrics_make_sample(run_ctx *r, double t, const double *y, sb_sample *smp, 
         memset(&eo, 0, sizeof eo);
         eo.L.regime = SB_REGIME_OFF;
         double Fz = 0.0, My = 0.0;
-        dyn_contact_forces(r, &k, y[2], eo.Fc, &Fz, &My);
-        if (r->pinned && dyn_pivot_reaction(r, y, &eo.R) != 0) eo.R = 0.0;
+        sbi_dyn_contact_forces(r, &k, y[2], eo.Fc, &Fz, &My);
+        if (r->pinned && sbi_dyn_pivot_reaction(r, y, &eo.R) != 0) eo.R = 0.0;
     }
     smp->t = t;
     smp->downrange = r->aero.V * t;
@@ -65,7 +65,7 @@ void metrics_make_sample(run_ctx *r, double t, const double *y, sb_sample *smp, 
     smp->w = k.w;
     smp->q = y[2];
     smp->vx = s.vx;
-    events_clearances(r, &k, &smp->heel_clearance, &smp->front_clearance, &smp->min_clearance);
+    sbi_events_clearances(r, &k, &smp->heel_clearance, &smp->front_clearance, &smp->min_clearance);
     const sb_petal *p = &r->petal;
     smp->heel_clearance_rate =
         point_clearance_rate(p, &k, y[2], p->pt_xi[SB_POINT_HEEL], p->pt_r[SB_POINT_HEEL]);
@@ -129,7 +129,7 @@ static double penetration_area(const double ch[2], const double dh[2], const dou
     return area;
 }
 
-void metrics_track_sample(run_ctx *r, sb_result *res, const sb_sample *smp)
+void sbi_metrics_track_sample(run_ctx *r, sb_result *res, const sb_sample *smp)
 {
     if (fabs(smp->theta) > res->max_theta) res->max_theta = fabs(smp->theta);
     if (smp->contact_force > res->peak_contact_force) res->peak_contact_force = smp->contact_force;
@@ -150,16 +150,16 @@ void metrics_track_sample(run_ctx *r, sb_result *res, const sb_sample *smp)
     r->tracked = 1;
 }
 
-void metrics_finish(run_ctx *r, double t, const double *y, tracker *tk, sb_result *res)
+void sbi_metrics_finish(run_ctx *r, double t, const double *y, tracker *tk, sb_result *res)
 {
     double g[NEV];
-    events_eval(r, y, g);
+    sbi_events_eval(r, y, g);
     if (tk->t_contact_on >= 0.0) res->contact_time += t - tk->t_contact_on;
     /* at the end: in contact only if a point is below the surface now (in mode contact its
      * force then pushes); separated only if the lowest point is above the level now, and then
      * since the last upward crossing */
     int below[SB_NPOINTS], sep_above;
-    events_state_of(g, below, &sep_above);
+    sbi_events_state_of(g, below, &sep_above);
     res->in_contact_at_end = below[SB_POINT_HEEL] || below[SB_POINT_FRONT];
     res->separation_reached = sep_above && tk->sep_above;
     res->contact_distance = res->contact_time * r->aero.V;
@@ -168,7 +168,7 @@ void metrics_finish(run_ctx *r, double t, const double *y, tracker *tk, sb_resul
     res->final_time = t;
     res->final_downrange = t * r->aero.V;
     sb_pose s;
-    dyn_pose_of(r, y, &s, NULL, NULL);
+    sbi_dyn_pose_of(r, y, &s, NULL, NULL);
     res->axial_velocity_lost = -s.vx;
     res->rhs_evals = r->rhs_evals;
     /* pitch up to the separation point: what the petal does while it can still touch the dart */
@@ -187,11 +187,11 @@ void metrics_finish(run_ctx *r, double t, const double *y, tracker *tk, sb_resul
     /* mode heel: a pin that never released held to the end */
     if (res->pivot_started && !res->pivot_released) res->pinned_time = t;
     /* the re-approach after separation: the lowest local minimum of the lowest point's
-     * clearance since the last upward crossing (events_reapproach), or the clearance at the end
+     * clearance since the last upward crossing (sbi_events_reapproach), or the clearance at the end
      * when it is lower (a petal still approaching, or one that never came back) */
     kin k;
-    dyn_kin_of(r, y, &k);
-    events_lowest(r, &k, y[2], &res->final_lowest_clearance, &res->final_lowest_rate);
+    sbi_dyn_kin_of(r, y, &k);
+    sbi_events_lowest(r, &k, y[2], &res->final_lowest_clearance, &res->final_lowest_rate);
     res->min_clearance_after_sep = NAN;
     res->reapproach_time = res->reapproach_distance = NAN;
     res->approaching_at_end = 0;

@@ -183,7 +183,7 @@ static int scale_array(int nvec, sunrealtype *c, N_Vector *X, N_Vector *Z)
     return 0;
 }
 
-void nvec_fast_ops(N_Vector v)
+void sbi_nvec_fast_ops(N_Vector v)
 {
     if (!v || N_VGetVectorID(v) != SUNDIALS_NVEC_SERIAL) return;
     v->ops->nvlinearsum = lin_sum;

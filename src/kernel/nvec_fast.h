@@ -7,6 +7,6 @@
 
 /* Replaces the operations of the serial vector v (and of its later clones) by the kernel's,
  * which compute the same values; any other vector is left as it is. */
-void nvec_fast_ops(N_Vector v);
+void sbi_nvec_fast_ops(N_Vector v);
 
 #endif

@@ -43,8 +43,8 @@
 
 /* ---- setup ---- */
 
-int run_setup(run_ctx *r, const sb_design *d, sb_train_table *table, double *y0, sb_result *res,
-              char *err, size_t errlen)
+int sbi_run_setup(run_ctx *r, const sb_design *d, sb_train_table *table, double *y0, sb_result *res,
+                  char *err, size_t errlen)
 {
     memset(r, 0, sizeof *r);
     r->d = d;
@@ -79,8 +79,8 @@ int run_setup(run_ctx *r, const sb_design *d, sb_train_table *table, double *y0,
     y0[5] = d->init.theta;
     memcpy(r->y0_free, y0, sizeof r->y0_free);
     if (d->run.mode == SB_MODE_HEEL && r->seated) {
-        /* the heel on the surface: pinned, the state the heel's (dyn_kin_of); CG velocity = heel
-         * velocity + q x lever, and the heel's radial velocity is 0 (the pin) */
+        /* the heel on the surface: pinned, the state the heel's (sbi_dyn_kin_of); CG velocity =
+         * heel velocity + q x lever, and the heel's radial velocity is 0 (the pin) */
         double ct = cos(y0[5]), st = sin(y0[5]);
         double vx = y0[0] * ct - y0[1] * st;
         double rz = r->lever_x * st + r->lever_z * ct;
@@ -91,7 +91,7 @@ int run_setup(run_ctx *r, const sb_design *d, sb_train_table *table, double *y0,
         y0[4] = 0.0;
     }
     sb_pose s;
-    dyn_pose_of(r, y0, &s, NULL, NULL);
+    sbi_dyn_pose_of(r, y0, &s, NULL, NULL);
     sb_aero_classify(&r->aero, &s, NULL, &r->amode);
     memset(res, 0, sizeof *res);
     res->mode = d->run.mode;
@@ -104,7 +104,7 @@ int run_setup(run_ctx *r, const sb_design *d, sb_train_table *table, double *y0,
     res->work = res->work_abs = NAN;
     res->min_clearance_after_sep = res->reapproach_time = res->reapproach_distance = NAN;
     if (d->run.mode == SB_MODE_HEEL && !r->seated) res->pivot_released = 1; /* at t = 0 */
-    events_pivot_start(r, y0, res);
+    sbi_events_pivot_start(r, y0, res);
     return SB_OK;
 }
 
@@ -113,7 +113,7 @@ int run_setup(run_ctx *r, const sb_design *d, sb_train_table *table, double *y0,
 /* Right-hand sides between two reads of the clock: about 64 us of work, against 20 ns a read. */
 #define POLL_EVERY 64
 
-int run_poll_stop(run_ctx *r)
+int sbi_run_poll_stop(run_ctx *r)
 {
     if (r->stopped) return 1;
     if (r->stop && atomic_load_explicit(r->stop, memory_order_relaxed)) r->stopped = STOP_FLAG;
@@ -122,7 +122,7 @@ int run_poll_stop(run_ctx *r)
     return r->stopped != 0;
 }
 
-int run_stop_status(const run_ctx *r, double t, char *err, size_t errlen)
+int sbi_run_stop_status(const run_ctx *r, double t, char *err, size_t errlen)
 {
     if (r->stopped == STOP_FLAG)
         return sb_fail(err, errlen, SB_ERR_INTERRUPTED, "interrupted at t = %.6g s", t);
@@ -135,8 +135,8 @@ static int cv_rhs(sunrealtype t, N_Vector y, N_Vector dy, void *ud)
 {
     (void)t;
     run_ctx *r = ud;
-    if (run_poll_stop(r)) return -1; /* unrecoverable: CVode returns at once */
-    if (dyn_eval_rhs(r, N_VGetArrayPointer(y), N_VGetArrayPointer(dy), NULL) != 0) {
+    if (sbi_run_poll_stop(r)) return -1; /* unrecoverable: CVode returns at once */
+    if (sbi_dyn_eval_rhs(r, N_VGetArrayPointer(y), N_VGetArrayPointer(dy), NULL) != 0) {
         r->failed = 1;
         return 1; /* recoverable: CVODE retries with a smaller step */
     }
@@ -146,7 +146,7 @@ static int cv_rhs(sunrealtype t, N_Vector y, N_Vector dy, void *ud)
 static int cv_root(sunrealtype t, N_Vector y, sunrealtype *g, void *ud)
 {
     (void)t;
-    events_eval(ud, N_VGetArrayPointer(y), g);
+    sbi_events_eval(ud, N_VGetArrayPointer(y), g);
     return 0;
 }
 
@@ -190,9 +190,9 @@ static int cvode_create(cvode_solver *s, char *err, size_t errlen)
     if (s->y) N_VEnableFusedOps_Serial(s->y, SUNTRUE);
     if (s->yo) N_VEnableFusedOps_Serial(s->yo, SUNTRUE);
     /* and the kernel's optimised operations in place of the packaged library's (nvec_fast.c) */
-    nvec_fast_ops(s->y);
-    nvec_fast_ops(s->yo);
-    nvec_fast_ops(s->atol);
+    sbi_nvec_fast_ops(s->y);
+    sbi_nvec_fast_ops(s->yo);
+    sbi_nvec_fast_ops(s->atol);
     s->NLS = SUNNonlinSol_FixedPoint(s->y, 0, sctx);
     /* a dense linear solver is attached although the fixed-point iteration never calls it:
      * with it CVODE's iteration takes fewer corrections (measured on the conventional petal,
@@ -225,7 +225,7 @@ static double max_step(const run_ctx *r, double dt_out)
     return (on ? MAX_STEP_CONTACT_OUTPUTS : MAX_STEP_OUTPUTS) * dt_out;
 }
 
-/* The start of a run: the tolerances, the first sample, the seated start (events_start, which
+/* The start of a run: the tolerances, the first sample, the seated start (sbi_events_start, which
  * advances y0) and CVODE's configuration from the state it reached at *t0. */
 static int cvode_start(run_ctx *r, cvode_solver *s, double *y0, sb_result *res, tracker *tk,
                        double *t0, char *err, size_t errlen)
@@ -243,13 +243,13 @@ static int cvode_start(run_ctx *r, cvode_solver *s, double *y0, sb_result *res, 
     double t_end = d->run.until_downrange / V;
     double dt_out = d->run.output_interval / V;
     sb_sample smp;
-    metrics_make_sample(r, 0.0, y0, &smp, NULL);
-    metrics_track_sample(r, res, &smp);
-    if (metrics_push_sample(res, &smp) != 0)
+    sbi_metrics_make_sample(r, 0.0, y0, &smp, NULL);
+    sbi_metrics_track_sample(r, res, &smp);
+    if (sbi_metrics_push_sample(res, &smp) != 0)
         return sb_fail(err, errlen, SB_ERR_NOMEM, "out of memory");
     {
         double g[NEV];
-        *t0 = events_start(r, y0, tk, res, g);
+        *t0 = sbi_events_start(r, y0, tk, res, g);
     }
     memcpy(N_VGetArrayPointer(s->y), y0, NEQ * sizeof(double));
     if (CVodeInit(cv, cv_rhs, *t0, s->y) != 0 || CVodeSVtolerances(cv, d->run.rtol, s->atol) != 0 ||
@@ -365,8 +365,8 @@ static void interp_state(cvode_solver *s, const step_interp *ip, double t, doubl
 static void take_sample(run_ctx *r, double t, const double *y, sb_sample *smp, kin *k,
                         sb_result *res)
 {
-    metrics_make_sample(r, t, y, smp, k);
-    metrics_track_sample(r, res, smp);
+    sbi_metrics_make_sample(r, t, y, smp, k);
+    sbi_metrics_track_sample(r, res, smp);
 }
 
 /* ---- the contact impulse: a quadrature of the contact force over the steps ---- */
@@ -382,7 +382,7 @@ static double force_at(run_ctx *r, cvode_solver *s, const step_interp *ip, doubl
 {
     double y[NEQ];
     interp_state(s, ip, t, y);
-    return dyn_contact_total(r, y, active);
+    return sbi_dyn_contact_total(r, y, active);
 }
 
 /* int_a^b of the contact force on the step's interpolant, where the same points push at both
@@ -424,7 +424,7 @@ static double power_at(run_ctx *r, cvode_solver *s, const step_interp *ip, doubl
     eval_out eo;
     interp_state(s, ip, t, y);
     long saved = r->rhs_evals; /* not solver work */
-    int rc = dyn_eval_rhs(r, y, dy, &eo);
+    int rc = sbi_dyn_eval_rhs(r, y, dy, &eo);
     r->rhs_evals = saved;
     double p = rc == 0 ? eo.power : NAN;
     *absp = fabs(p);
@@ -497,7 +497,7 @@ static int outputs_in_step(run_ctx *r, cvode_solver *s, loop_state *ls, double t
         sb_sample smp;
         kin k;
         take_sample(r, to, yo, &smp, &k, res);
-        if (metrics_push_sample(res, &smp) != 0) {
+        if (sbi_metrics_push_sample(res, &smp) != 0) {
             rc = -1;
             break;
         }
@@ -506,7 +506,7 @@ static int outputs_in_step(run_ctx *r, cvode_solver *s, loop_state *ls, double t
                                                         : fmin(ls->tout + ls->dt_out, ls->t_end);
         int on[SB_NPOINTS];
         memcpy(on, r->contact_on, sizeof on);
-        int rs = events_resync(r, to, &k, &smp, tk, res);
+        int rs = sbi_events_resync(r, to, &k, &smp, tk, res);
         if (rs & RESYNC_RHS) {
             /* the impulse up to here, with the flags before the resync changed them */
             int now[SB_NPOINTS];
@@ -514,7 +514,7 @@ static int outputs_in_step(run_ctx *r, cvode_solver *s, loop_state *ls, double t
             memcpy(r->contact_on, on, sizeof on);
             impulse_to(r, s, ls, to);
             memcpy(r->contact_on, now, sizeof now);
-            if (rs & RESYNC_RELEASE) events_release(r, yo, to, tk, res);
+            if (rs & RESYNC_RELEASE) sbi_events_release(r, yo, to, tk, res);
             restart(r, s, ls, to, yo);
             rc = 1;
         }
@@ -557,7 +557,7 @@ static int cvode_loop(run_ctx *r, cvode_solver *s, tracker *tk, double t0, sb_re
         }
         went_on = 0;
         if (flag < 0) {
-            status = r->stopped ? run_stop_status(r, t_reach, err, errlen)
+            status = r->stopped ? sbi_run_stop_status(r, t_reach, err, errlen)
                                 : cvode_failure(r, flag, t_reach, err, errlen);
             break;
         }
@@ -581,10 +581,10 @@ static int cvode_loop(run_ctx *r, cvode_solver *s, tracker *tk, double t0, sb_re
         sb_sample smp;
         take_sample(r, ls.t, yy, &smp, NULL, res);
         CVodeGetRootInfo(s->cv, rootsfound);
-        int rhs_changed = events_handle(r, rootsfound, ls.t, tk, res);
-        if (rootsfound[EV_LOWRATE] > 0) events_reapproach(tk, ls.t, smp.min_clearance);
+        int rhs_changed = sbi_events_handle(r, rootsfound, ls.t, tk, res);
+        if (rootsfound[EV_LOWRATE] > 0) sbi_events_reapproach(tk, ls.t, smp.min_clearance);
         if (rootsfound[EV_PIVOT] < 0 && r->pinned) {
-            events_release(r, yy, ls.t, tk, res);
+            sbi_events_release(r, yy, ls.t, tk, res);
             rhs_changed = 1;
         }
         if (res->events > MAX_EVENTS) {
@@ -610,7 +610,7 @@ static int cvode_loop(run_ctx *r, cvode_solver *s, tracker *tk, double t0, sb_re
     res->peak_contact_force = fmax(res->peak_contact_force, ls.peak);
     res->work = r->track_work ? ls.work : NAN;
     res->work_abs = r->track_work ? ls.work_abs : NAN;
-    metrics_finish(r, ls.t, N_VGetArrayPointer(s->y), tk, res);
+    sbi_metrics_finish(r, ls.t, N_VGetArrayPointer(s->y), tk, res);
     return status;
 }
 
@@ -636,14 +636,14 @@ static int run_with(const sb_design *d, int sample_loads, const sb_run_opts *o, 
     run_ctx *r = malloc(sizeof *r);
     if (!r) return sb_fail(err, errlen, SB_ERR_NOMEM, "out of memory");
     double y[NEQ];
-    int rc = run_setup(r, d, o ? o->train_table : NULL, y, res, err, errlen);
+    int rc = sbi_run_setup(r, d, o ? o->train_table : NULL, y, res, err, errlen);
     r->sample_loads = sample_loads;
     r->track_work = o ? o->work : 0;
     r->stop = o ? o->stop : NULL;
     r->deadline = t0 + d->run.max_wall;
     if (rc == SB_OK) {
         if (d->run.integrator == SB_INTEGRATOR_RK4)
-            rc = rk4_run(r, y, res, err, errlen);
+            rc = sbi_rk4_run(r, y, res, err, errlen);
         else
             rc = run_cvode(r, y, res, err, errlen);
     }

@@ -55,7 +55,7 @@ typedef struct run_ctx {
      * them, so the clearance z + xb sin + zb cos - r_p is the same bit for bit */
     double low_xb[SB_MAX_VERTS + SB_NPOINTS], low_zb[SB_MAX_VERTS + SB_NPOINTS];
     int nlow;
-    /* the last sample the continuous contact measures took (metrics_track_sample): its time,
+    /* the last sample the continuous contact measures took (sbi_metrics_track_sample): its time,
      * the heel's and the front point's clearances and their rates; tracked: 0 before the first */
     double track_t, track_c[2], track_d[2];
     int tracked;
@@ -63,7 +63,7 @@ typedef struct run_ctx {
     int failed;
     int debug_events; /* SABOT_DEBUG_EVENTS set: print every event on stderr */
     int sample_loads; /* samples carry the aerodynamic loads (sb_run); 0: sb_run_metrics */
-    /* what stops the run from outside (run_poll_stop): the caller's flag and the wall-time
+    /* what stops the run from outside (sbi_run_poll_stop): the caller's flag and the wall-time
      * budget's end on sb_clock_now(); stopped: 0, STOP_FLAG or STOP_WALL once seen */
     const atomic_int *stop;
     double deadline;
@@ -97,14 +97,14 @@ typedef struct tracker {
 /* Builds the petal and the loads' context (with the train table `table`, NULL: the default
  * one), the contact constants and the seated initial state y0 of the design's mode; clears res
  * and fills its run description. */
-int run_setup(run_ctx *r, const sb_design *d, sb_train_table *table, double *y0, sb_result *res,
-              char *err, size_t errlen);
+int sbi_run_setup(run_ctx *r, const sb_design *d, sb_train_table *table, double *y0, sb_result *res,
+                  char *err, size_t errlen);
 
 /* 1 when the run must stop (the stop flag, or the wall-time budget spent; r->stopped says
  * which); reads the clock once every few calls. Called once per right-hand side or RK4 step. */
-int run_poll_stop(run_ctx *r);
-/* The status and message of a run that run_poll_stop stopped at time t. */
-int run_stop_status(const run_ctx *r, double t, char *err, size_t errlen);
+int sbi_run_poll_stop(run_ctx *r);
+/* The status and message of a run that sbi_run_poll_stop stopped at time t. */
+int sbi_run_stop_status(const run_ctx *r, double t, char *err, size_t errlen);
 
 /* A state's pose with what every function of it needs, computed once: the sine and cosine of
  * the pitch and the body-axis CG velocity. */
@@ -117,80 +117,81 @@ typedef struct kin {
 /* ---- dynamics.c ---- */
 
 /* The pose of the state vector y of the mode, with its pitch's sine and cosine. */
-void dyn_kin_of(const run_ctx *r, const double *y, kin *k);
+void sbi_dyn_kin_of(const run_ctx *r, const double *y, kin *k);
 /* Pose and CG velocity (body axes u, w; either may be NULL) from the state vector of the mode. */
-void dyn_pose_of(const run_ctx *r, const double *y, sb_pose *s, double *u, double *w);
+void sbi_dyn_pose_of(const run_ctx *r, const double *y, sb_pose *s, double *u, double *w);
 /* The penalty contact forces Fc[i], added to *Fz and *My (mode contact, points in contact). */
-void dyn_contact_forces(const run_ctx *r, const kin *k, double q, double *Fc, double *Fz,
-                        double *My);
+void sbi_dyn_contact_forces(const run_ctx *r, const kin *k, double q, double *Fc, double *Fz,
+                            double *My);
 /* The total penalty contact force at state y (0 outside mode contact or with no contact on);
  * *active (may be NULL) gets bit i set when point i pushes. */
-double dyn_contact_total(const run_ctx *r, const double *y, unsigned *active);
+double sbi_dyn_contact_total(const run_ctx *r, const double *y, unsigned *active);
 /* dy = f(y); eo (may be NULL) receives the loads. Returns -1 on a non-finite load or rate. */
-int dyn_eval_rhs(run_ctx *r, const double *y, double *dy, eval_out *eo);
+int sbi_dyn_eval_rhs(run_ctx *r, const double *y, double *dy, eval_out *eo);
 /* Mode heel: the pivot's reaction R at y while pinned (0 when free); -1 on a non-finite load. */
-int dyn_pivot_reaction(run_ctx *r, const double *y, double *R);
+int sbi_dyn_pivot_reaction(run_ctx *r, const double *y, double *R);
 /* The free body's state y = (u, w, q, x, z, theta) of a pinned state (in place). */
-void dyn_unpin_state(const run_ctx *r, double *y);
+void sbi_dyn_unpin_state(const run_ctx *r, double *y);
 /* The penalty contact model acts on point i (mode contact; mode heel but for the pinned heel). */
-int dyn_penalty_on_point(const run_ctx *r, int i);
+int sbi_dyn_penalty_on_point(const run_ctx *r, int i);
 
 /* ---- events.c ---- */
 
 /* Clearances of a pose: heel and front contact points, and the lowest point of the whole petal
  * above the projectile surface. */
-void events_clearances(const run_ctx *r, const kin *k, double *heel, double *front, double *lowest);
+void sbi_events_clearances(const run_ctx *r, const kin *k, double *heel, double *front,
+                           double *lowest);
 /* The NEV event functions g at state y. */
-void events_eval(run_ctx *r, const double *y, double *g);
+void sbi_events_eval(run_ctx *r, const double *y, double *g);
 /* The state the event functions g show (a point below: g < 0; separated: g > 0). */
-void events_state_of(const double *g, int *below, int *sep_above);
+void sbi_events_state_of(const double *g, int *below, int *sep_above);
 /* Apply the events that fired (dir[i] = +1 rising, -1 falling, 0 none) at time t; 1 when the
  * right-hand side changed (the solver must be re-initialised), 0 when only the metrics' state. */
-int events_handle(run_ctx *r, const int *dir, double t, tracker *tk, sb_result *res);
+int sbi_events_handle(run_ctx *r, const int *dir, double t, tracker *tk, sb_result *res);
 /* Mode heel: the pin releases at time t; y (pinned layout) becomes the free body's state and
  * the metrics close the pinned interval. */
-void events_release(run_ctx *r, double *y, double t, tracker *tk, sb_result *res);
+void sbi_events_release(run_ctx *r, double *y, double t, tracker *tk, sb_result *res);
 /* Mode heel, seated: the pin holds at t = 0 if its reaction R >= 0 and the heel's own initial
  * velocity does not take it off the surface; else it releases at t = 0 and y0 becomes the free
- * body's state (mode cg's). Called by run_setup, before the first sample. */
-void events_pivot_start(run_ctx *r, double *y, sb_result *res);
+ * body's state (mode cg's). Called by sbi_run_setup, before the first sample. */
+void sbi_events_pivot_start(run_ctx *r, double *y, sb_result *res);
 /* A local minimum of the lowest point's clearance (EV_LOWRATE rising) at time t, with the
  * clearance there: kept when separated and lower than the ones before. */
-void events_reapproach(tracker *tk, double t, double lowest);
+void sbi_events_reapproach(tracker *tk, double t, double lowest);
 /* The lowest point's clearance and its rate (the rate of the point that is lowest). */
-void events_lowest(const run_ctx *r, const kin *k, double q, double *lowest, double *rate);
+void sbi_events_lowest(const run_ctx *r, const kin *k, double q, double *lowest, double *rate);
 /* The seated start: one short RK4 step, then the state decides; returns the time reached. A
  * lifted start (initial.lift_mm > 0 or a pitch) starts at t = 0 without it. In mode heel the
  * pivot releases at t = 0 when its reaction is negative at once. */
-double events_start(run_ctx *r, double *y, tracker *tk, sb_result *res, double *g);
-/* What events_resync changed: the metrics' state or a flag (counted as an event), the
+double sbi_events_start(run_ctx *r, double *y, tracker *tk, sb_result *res, double *g);
+/* What sbi_events_resync changed: the metrics' state or a flag (counted as an event), the
  * right-hand side (the solver must be re-initialised). */
 enum { RESYNC_STATE = 1, RESYNC_RHS = 2, RESYNC_RELEASE = 4 };
 /* Safety net at an output time (smp: the sample of a state, k its pose); 0 when nothing
  * changed, else the RESYNC_* bits (RESYNC_RELEASE: a pinned heel whose reaction is negative
- * there, a release the event missed: the caller releases it, events_release). */
-int events_resync(run_ctx *r, double t, const kin *k, const sb_sample *smp, tracker *tk,
-                  sb_result *res);
+ * there, a release the event missed: the caller releases it, sbi_events_release). */
+int sbi_events_resync(run_ctx *r, double t, const kin *k, const sb_sample *smp, tracker *tk,
+                      sb_result *res);
 
 /* ---- rk4.c ---- */
 
 /* One classical RK4 step of size h from y into out; -1 on a non-finite load. */
-int rk4_step(run_ctx *r, const double *y, double h, double *out);
+int sbi_rk4_step(run_ctx *r, const double *y, double h, double *out);
 /* The fixed-step RK4 run from y (advanced in place) to the end of the design's run. */
-int rk4_run(run_ctx *r, double *y, sb_result *res, char *err, size_t errlen);
+int sbi_rk4_run(run_ctx *r, double *y, sb_result *res, char *err, size_t errlen);
 
 /* ---- metrics.c ---- */
 
 /* Appends a sample to res (grows the array: 1024 samples, doubled whenever nsamples reaches a
  * power of two beyond); -1 when out of memory. */
-int metrics_push_sample(sb_result *res, const sb_sample *s);
+int sbi_metrics_push_sample(sb_result *res, const sb_sample *s);
 /* The output sample of state y at time t (loads only when r->sample_loads); the pose it used in
  * *k (may be NULL). */
-void metrics_make_sample(run_ctx *r, double t, const double *y, sb_sample *smp, kin *k);
+void sbi_metrics_make_sample(run_ctx *r, double t, const double *y, sb_sample *smp, kin *k);
 /* Running maxima of |theta| and the contact force, and the continuous contact measures from
  * the last sample r tracked to smp. */
-void metrics_track_sample(run_ctx *r, sb_result *res, const sb_sample *smp);
+void sbi_metrics_track_sample(run_ctx *r, sb_result *res, const sb_sample *smp);
 /* The end of a run at (t, y): closes the contact interval and fills the metrics of res. */
-void metrics_finish(run_ctx *r, double t, const double *y, tracker *tk, sb_result *res);
+void sbi_metrics_finish(run_ctx *r, double t, const double *y, tracker *tk, sb_result *res);
 
 #endif

@@ -146,7 +146,7 @@ int sb_algo_check(const char *name, const char *local, int maxeval, double maxti
     return SB_OK;
 }
 
-const char *opt_algo_name(int alg)
+const char *sbi_opt_algo_name(int alg)
 {
     return nlopt_algorithm_to_string((nlopt_algorithm)alg);
 }

@@ -183,7 +183,7 @@ static int run_cases(const sb_objective *o, const sb_design *d, double *metrics,
     for (size_t c = 0; c < o->ncases; c++) {
         sb_design dc = *d;
         char e2[SB_REASON_MAX - 64] = "";
-        int st = obj_apply_case(o, c, &dc, e2, sizeof e2);
+        int st = sbi_obj_apply_case(o, c, &dc, e2, sizeof e2);
         if (!st)
             st = o->runner == sb_objective_default_runner
                      ? kernel_metrics(&dc, o->stop, o->base_names, o->nbase, metrics + c * o->nbase,
@@ -260,7 +260,7 @@ int sb_objective_evaluate(sb_eval *ev, void *user_data)
     /* the mass margins: the kernel's own mass when it ran (it built the section), so the
      * evaluation builds the petal once; another runner's, or a failed run: built here */
     double m = NAN;
-    int im = obj_base_index(o, "mass_kg");
+    int im = sbi_obj_base_index(o, "mass_kg");
     if (st == SB_OK && o->runner == sb_objective_default_runner && im >= 0 && ev->reached[im])
         m = ev->metrics[im];
     if (!isfinite(m)) m = petal_mass_of(&d, &ms);
@@ -280,7 +280,8 @@ int sb_objective_evaluate(sb_eval *ev, void *user_data)
         return SB_OK;
     }
     double term = 0, stat = 0;
-    st = o->robust ? obj_robust_value(o, &d, &term, &stat, ev->reason, sizeof ev->reason) : SB_OK;
+    st = o->robust ? sbi_obj_robust_value(o, &d, &term, &stat, ev->reason, sizeof ev->reason)
+                   : SB_OK;
     if (st == SB_ERR_INTERRUPTED) return st; /* as a stopped kernel run above */
     if (st) {
         ev->status = SB_EVAL_FAILURE;

@@ -77,7 +77,7 @@ int sb_objective_metric_index(const sb_objective *o, const char *name)
         if (!strcmp(o->mnames[i], name)) return (int)i;
     return -1;
 }
-int obj_base_index(const sb_objective *o, const char *name)
+int sbi_obj_base_index(const sb_objective *o, const char *name)
 {
     for (size_t i = 0; i < o->nbase; i++)
         if (!strcmp(o->base_names[i], name)) return (int)i;
@@ -109,7 +109,7 @@ void sb_objective_term(const sb_objective *o, size_t i, int *metric, double *wei
 int sb_objective_term_for(const sb_objective *o, const char *metric, double *scale,
                           int *has_not_reached, double *not_reached)
 {
-    int m = obj_base_index(o, metric);
+    int m = sbi_obj_base_index(o, metric);
     for (size_t i = 0; m >= 0 && i < o->nterms; i++)
         if (o->terms[i].metric == m) {
             sb_objective_term(o, i, NULL, NULL, scale, has_not_reached, not_reached);
@@ -177,7 +177,7 @@ void sb_objective_set_runner(sb_objective *o, sb_metric_runner fn, void *user_da
 void sb_objective_set_stop(sb_objective *o, const atomic_int *stop)
 {
     o->stop = stop;
-    obj_robust_set_stop(o, stop);
+    sbi_obj_robust_set_stop(o, stop);
 }
 
 int sb_objective_set_variables(sb_objective *obj, size_t n, const char *const *keys,

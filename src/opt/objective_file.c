@@ -29,7 +29,7 @@ static int is_separation_metric(const char *m)
     return sb_metric_reachable(m);
 }
 
-int obj_add_con(sb_objective *o, con_kind k, const char *name, double bound, double scale)
+int sbi_obj_add_con(sb_objective *o, con_kind k, const char *name, double bound, double scale)
 {
     if (o->ncons >= OBJ_MAX_CONS) return SB_ERR_INPUT;
     con_def *c = &o->cons[o->ncons++];
@@ -45,7 +45,7 @@ int obj_add_con(sb_objective *o, con_kind k, const char *name, double bound, dou
 /* A geometric margin of sb_petal_margins, under its name there. */
 static int add_geo(sb_objective *o, const sb_margins *names, sb_margin_id id, double scale)
 {
-    int st = obj_add_con(o, CON_GEOMETRIC, names->m[id].name, 0, scale);
+    int st = sbi_obj_add_con(o, CON_GEOMETRIC, names->m[id].name, 0, scale);
     if (st) return st;
     o->cons[o->ncons - 1].margin = id;
     o->cons[o->ncons - 1].geometric = 1;
@@ -217,7 +217,7 @@ static int parse_objective_terms(sb_objective *o, sb_ynode root, char *err, size
         st = sb_keytable_apply(vn, &term_table, ctx, &row, present, err, errlen);
         if (st) return st;
         term_def *t = &o->terms[i];
-        t->metric = obj_base_index(o, m);
+        t->metric = sbi_obj_base_index(o, m);
         t->weight = row.weight;
         t->scale = row.scale;
         if (!(t->scale > 0))
@@ -262,10 +262,10 @@ static int parse_constraints(sb_objective *o, sb_ynode root, char *err, size_t e
     o->min_wall = cf.min_wall;
     o->con_tol = cf.tol;
     /* mass margins, scaled by their bounds (relative margins) */
-    if (pmin > 0) obj_add_con(o, CON_PETAL_MIN, "petal_mass_min_kg", pmin, pmin);
-    if (pmax > 0) obj_add_con(o, CON_PETAL_MAX, "petal_mass_max_kg", pmax, pmax);
-    if (smin > 0) obj_add_con(o, CON_SABOT_MIN, "sabot_mass_min_kg", smin, smin);
-    if (smax > 0) obj_add_con(o, CON_SABOT_MAX, "sabot_mass_max_kg", smax, smax);
+    if (pmin > 0) sbi_obj_add_con(o, CON_PETAL_MIN, "petal_mass_min_kg", pmin, pmin);
+    if (pmax > 0) sbi_obj_add_con(o, CON_PETAL_MAX, "petal_mass_max_kg", pmax, pmax);
+    if (smin > 0) sbi_obj_add_con(o, CON_SABOT_MIN, "sabot_mass_min_kg", smin, smin);
+    if (smax > 0) sbi_obj_add_con(o, CON_SABOT_MAX, "sabot_mass_max_kg", smax, smax);
     /* geometric margins (mm, geometry.h), scaled by the base design's wall thickness */
     const sb_geometry *g = &o->base.geom;
     double wall = (g->R_b - g->r_p) * SB_MM_PER_M;
@@ -361,7 +361,7 @@ static int parse(sb_objective *o, sb_yaml_doc *doc, char *err, size_t errlen)
             return sb_yerr(fx, "fixed", err, errlen,
                            "%s is also a free variable (allowed: one or the other)", o->keys[i]);
     }
-    st = obj_parse_evaluate(o, root, err, errlen);
+    st = sbi_obj_parse_evaluate(o, root, err, errlen);
     if (!st) st = parse_objective_terms(o, root, err, errlen);
     if (st) return st;
     sb_ynode pen;
@@ -369,9 +369,9 @@ static int parse(sb_objective *o, sb_yaml_doc *doc, char *err, size_t errlen)
     if (st) return st;
     st = sb_keytable_apply(pen, &penalty_table, "penalties", o, NULL, err, errlen);
     if (!st) st = parse_constraints(o, root, err, errlen);
-    if (!st) st = obj_parse_responses(o, root, err, errlen);
-    if (!st) st = obj_parse_method(o, root, err, errlen);
-    if (!st) st = obj_parse_robust(o, root, err, errlen);
+    if (!st) st = sbi_obj_parse_responses(o, root, err, errlen);
+    if (!st) st = sbi_obj_parse_method(o, root, err, errlen);
+    if (!st) st = sbi_obj_parse_robust(o, root, err, errlen);
     return st;
 }
 
@@ -431,6 +431,6 @@ void sb_objective_free(sb_objective *obj)
     free(obj->base_text);
     free(obj->mnames);
     free(obj->mnames_buf);
-    obj_robust_free(obj);
+    sbi_obj_robust_free(obj);
     free(obj);
 }

@@ -102,29 +102,29 @@ struct sb_objective {
 };
 
 /* objective_file.c: registers a constraint (SB_ERR_INPUT when the table is full). */
-int obj_add_con(sb_objective *o, con_kind k, const char *name, double bound, double scale);
+int sbi_obj_add_con(sb_objective *o, con_kind k, const char *name, double bound, double scale);
 /* The index of a kernel metric in base_names, -1 if absent. */
-int obj_base_index(const sb_objective *o, const char *name);
+int sbi_obj_base_index(const sb_objective *o, const char *name);
 
 /* objective_sections.c: the evaluate section (the cases and how they combine; one case, the
  * design as it is, when absent), then the recorded metric names; and the response_constraints
  * section (after the cases). Located errors as every parser. */
-int obj_parse_evaluate(sb_objective *o, sb_ynode root, char *err, size_t errlen);
-int obj_parse_responses(sb_objective *o, sb_ynode root, char *err, size_t errlen);
+int sbi_obj_parse_evaluate(sb_objective *o, sb_ynode root, char *err, size_t errlen);
+int sbi_obj_parse_responses(sb_objective *o, sb_ynode root, char *err, size_t errlen);
 /* objective_method.c: the method and pareto sections (after the constraints: the default
  * refining session depends on them). */
-int obj_parse_method(sb_objective *o, sb_ynode root, char *err, size_t errlen);
+int sbi_obj_parse_method(sb_objective *o, sb_ynode root, char *err, size_t errlen);
 /* Sets case c's settings on d (the design at a point). */
-int obj_apply_case(const sb_objective *o, size_t c, sb_design *d, char *err, size_t errlen);
+int sbi_obj_apply_case(const sb_objective *o, size_t c, sb_design *d, char *err, size_t errlen);
 
 /* objective_robust.c: the robust section (after the terms; NULL o->robust when absent), its
  * term at design d (weight * statistic / scale; *stat: the statistic, in the metric's unit; a
  * failed or incomplete sample fails the evaluation with the reason), and its release. */
-int obj_parse_robust(sb_objective *o, sb_ynode root, char *err, size_t errlen);
-int obj_robust_value(const sb_objective *o, const sb_design *d, double *term, double *stat,
-                     char *why, size_t whylen);
-void obj_robust_free(sb_objective *o);
+int sbi_obj_parse_robust(sb_objective *o, sb_ynode root, char *err, size_t errlen);
+int sbi_obj_robust_value(const sb_objective *o, const sb_design *d, double *term, double *stat,
+                         char *why, size_t whylen);
+void sbi_obj_robust_free(sb_objective *o);
 /* Hands the stop flag to the discards of the robust term (none: nothing). */
-void obj_robust_set_stop(sb_objective *o, const atomic_int *stop);
+void sbi_obj_robust_set_stop(sb_objective *o, const atomic_int *stop);
 
 #endif

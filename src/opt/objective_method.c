@@ -161,7 +161,7 @@ static int check_refine(sb_objective *o, sb_ynode m, const unsigned char *presen
     return SB_OK;
 }
 
-int obj_parse_method(sb_objective *o, sb_ynode root, char *err, size_t errlen)
+int sbi_obj_parse_method(sb_objective *o, sb_ynode root, char *err, size_t errlen)
 {
     sb_ynode m;
     int st = sb_ymap_require_map(root, "method", "", &m, err, errlen);

@@ -31,7 +31,7 @@ struct obj_robust {
     char *text; /* the uncertainty file's text (the campaign's fingerprint covers it) */
 };
 
-void obj_robust_free(sb_objective *o)
+void sbi_obj_robust_free(sb_objective *o)
 {
     if (!o->robust) return;
     free(o->robust->u);
@@ -70,7 +70,7 @@ static int load_points(sb_objective *o, sb_ynode sec, struct obj_robust *r, char
     return SB_OK;
 }
 
-int obj_parse_robust(sb_objective *o, sb_ynode root, char *err, size_t errlen)
+int sbi_obj_parse_robust(sb_objective *o, sb_ynode root, char *err, size_t errlen)
 {
     sb_ynode sec = sb_ymap_get(root, "robust");
     if (!sb_ynode_present(sec)) return SB_OK;
@@ -125,13 +125,13 @@ const char *sb_objective_robust_text(const sb_objective *o)
     return o->robust ? o->robust->text : NULL;
 }
 
-void obj_robust_set_stop(sb_objective *o, const atomic_int *stop)
+void sbi_obj_robust_set_stop(sb_objective *o, const atomic_int *stop)
 {
     if (o->robust) o->robust->spec.stop = stop; /* every discard of the statistic polls it */
 }
 
-int obj_robust_value(const sb_objective *o, const sb_design *d, double *term, double *stat,
-                     char *why, size_t whylen)
+int sbi_obj_robust_value(const sb_objective *o, const sb_design *d, double *term, double *stat,
+                         char *why, size_t whylen)
 {
     const struct obj_robust *r = o->robust;
     sb_uq_table t;

@@ -6,7 +6,7 @@
  *                         metric names (METRIC@CASE with more than one case);
  *   response_constraints  bounds on metrics of the run (METRIC: {max, min, scale,
  *                         if_not_reached}), one margin per bound and case.
- * Also the application of a case's settings to a design (obj_apply_case).
+ * Also the application of a case's settings to a design (sbi_obj_apply_case).
  * Depends on objective_impl.h, keytable.h, yamlutil.h, design.h. */
 #include "opt/objective_impl.h"
 
@@ -34,7 +34,7 @@ static int is_condition_key(const char *key)
     return 0;
 }
 
-int obj_apply_case(const sb_objective *o, size_t c, sb_design *d, char *err, size_t errlen)
+int sbi_obj_apply_case(const sb_objective *o, size_t c, sb_design *d, char *err, size_t errlen)
 {
     const case_def *cs = &o->cases[c];
     for (size_t i = 0; i < cs->nset; i++) {
@@ -77,7 +77,7 @@ static int check_case(const sb_objective *o, size_t c, sb_ynode at, const char *
 {
     sb_design d = o->base;
     char e2[1024];
-    if (obj_apply_case(o, c, &d, e2, sizeof e2) || sb_design_validate(&d, e2, sizeof e2))
+    if (sbi_obj_apply_case(o, c, &d, e2, sizeof e2) || sb_design_validate(&d, e2, sizeof e2))
         return sb_yerr(at, ctx, err, errlen, "the base design in case %s is invalid: %s",
                        o->cases[c].name, e2);
     return SB_OK;
@@ -160,7 +160,7 @@ static int make_names(sb_objective *o, char *err, size_t errlen)
     return SB_OK;
 }
 
-int obj_parse_evaluate(sb_objective *o, sb_ynode root, char *err, size_t errlen)
+int sbi_obj_parse_evaluate(sb_objective *o, sb_ynode root, char *err, size_t errlen)
 {
     sb_ynode ev = sb_ymap_get(root, "evaluate");
     o->ncases = 1;
@@ -224,7 +224,7 @@ static int add_response(sb_objective *o, int m, int upper, double bound, double 
         char name[KEY_MAX + CASE_NAME_MAX + 8];
         snprintf(name, sizeof name, "%s_%s%s%s", o->base_names[m], upper ? "max" : "min",
                  o->ncases > 1 ? "@" : "", o->ncases > 1 ? o->cases[c].name : "");
-        if (obj_add_con(o, CON_RESPONSE, name, bound, scale)) return SB_ERR_INPUT;
+        if (sbi_obj_add_con(o, CON_RESPONSE, name, bound, scale)) return SB_ERR_INPUT;
         con_def *cd = &o->cons[o->ncons - 1];
         cd->metric = m;
         cd->cas = (int)c;
@@ -259,7 +259,7 @@ static int parse_response(sb_objective *o, sb_ynode kn, sb_ynode vn, const char 
         return sb_yerr(kn, ctx, err, errlen,
                        "missing if_not_reached: the value this metric counts as when separation "
                        "is not reached within the run (allowed: a number in the metric's units)");
-    int m = obj_base_index(o, metric);
+    int m = sbi_obj_base_index(o, metric);
     for (int upper = 0; upper <= 1; upper++) {
         if (!present[upper ? RESP_MAX : RESP_MIN]) continue;
         double bound = upper ? row.max : row.min;
@@ -275,7 +275,7 @@ static int parse_response(sb_objective *o, sb_ynode kn, sb_ynode vn, const char 
     return SB_OK;
 }
 
-int obj_parse_responses(sb_objective *o, sb_ynode root, char *err, size_t errlen)
+int sbi_obj_parse_responses(sb_objective *o, sb_ynode root, char *err, size_t errlen)
 {
     sb_ynode rc = sb_ymap_get(root, "response_constraints");
     if (!sb_ynode_present(rc)) return SB_OK;

@@ -82,7 +82,7 @@ static long ensure(run_ctx *c, const double *u)
     memcpy(ev->mem, c->xbuf, o->nvars * sizeof(double));
     ev->task = o->task_base + o->task_stride * c->k;
     ev->index = (int)s->n;
-    int st = opt_call_eval(o, ev, c->err, c->errlen);
+    int st = sbi_opt_call_eval(o, ev, c->err, c->errlen);
     if (st) {
         sb_eval_release(ev);
         c->error = st;
@@ -284,7 +284,7 @@ int sb_optimizer_run_start(sb_optimizer *o, int k, char *err, size_t errlen)
     int st = sb_optimizer_check(o, err, errlen);
     if (st) return st;
     sb_start *s = &o->st[k];
-    opt_free_start(s);
+    sbi_opt_free_start(s);
     if (o->stop && atomic_load(o->stop)) {
         s->interrupted = 1;
         s->result = NLOPT_FORCED_STOP;

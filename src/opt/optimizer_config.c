@@ -58,7 +58,7 @@ sb_optimizer *sb_optimizer_create(size_t nvars, size_t nmetrics, size_t ncons)
     return o;
 }
 
-void opt_free_start(sb_start *s)
+void sbi_opt_free_start(sb_start *s)
 {
     for (size_t i = 0; i < s->n; i++)
         sb_eval_release(&s->recs[i]);
@@ -72,7 +72,7 @@ void opt_free_start(sb_start *s)
 /* The records and the start point of a start. */
 static void free_start_all(sb_start *s)
 {
-    opt_free_start(s);
+    sbi_opt_free_start(s);
     free(s->x0);
     memset(s, 0, sizeof *s);
 }
@@ -168,8 +168,8 @@ int sb_optimizer_set_algorithm(sb_optimizer *o, const char *name, const char *lo
     o->has_local = has_local;
     o->alg_set = 1;
     o->wrapped = o->ncons > 0 && !a.constraints;
-    const char *an = opt_algo_name(a.alg);
-    const char *lnm = has_local ? opt_algo_name(l.alg) : NULL;
+    const char *an = sbi_opt_algo_name(a.alg);
+    const char *lnm = has_local ? sbi_opt_algo_name(l.alg) : NULL;
     if (o->wrapped && has_local)
         snprintf(o->desc, sizeof o->desc, "AUGLAG(%s(%s))", an, lnm);
     else if (o->wrapped)
@@ -211,7 +211,7 @@ int sb_optimizer_set_refine(sb_optimizer *o, const char *name, int maxeval, char
 
 const char *sb_optimizer_refine_desc(const sb_optimizer *o)
 {
-    return o->has_refine ? opt_algo_name(o->refine.alg) : NULL;
+    return o->has_refine ? sbi_opt_algo_name(o->refine.alg) : NULL;
 }
 
 void sb_optimizer_set_stopping(sb_optimizer *o, int maxeval, double maxtime, double xtol_rel,
@@ -298,7 +298,7 @@ int sb_optimizer_check(const sb_optimizer *o, char *err, size_t errlen)
     if (!o->fn) return sb_fail(err, errlen, SB_ERR_INPUT, "no evaluation callback set");
     const char *field = NULL;
     char local[64] = "";
-    if (o->has_local) snprintf(local, sizeof local, "%s", opt_algo_name(o->local.alg));
-    return sb_algo_check(opt_algo_name(o->algo.alg), local, o->maxeval, o->maxtime, o->xtol,
+    if (o->has_local) snprintf(local, sizeof local, "%s", sbi_opt_algo_name(o->local.alg));
+    return sb_algo_check(sbi_opt_algo_name(o->algo.alg), local, o->maxeval, o->maxtime, o->xtol,
                          o->ftol, &field, err, errlen);
 }

@@ -75,13 +75,13 @@ struct sb_optimizer {
 };
 
 /* optimizer_config.c: releases the records of a start and empties it. */
-void opt_free_start(sb_start *s);
+void sbi_opt_free_start(sb_start *s);
 
 /* optimizer_records.c: calls the callback on a record whose arrays are allocated, after
  * resetting its outputs; a non-finite objective is an error (SB_ERR_SOLVER). */
-int opt_call_eval(const sb_optimizer *o, sb_eval *ev, char *err, size_t errlen);
+int sbi_opt_call_eval(const sb_optimizer *o, sb_eval *ev, char *err, size_t errlen);
 
 /* nlopt_algos.c: NLopt's name of an algorithm (sb_algo.alg), "LN_COBYLA". */
-const char *opt_algo_name(int alg);
+const char *sbi_opt_algo_name(int alg);
 
 #endif

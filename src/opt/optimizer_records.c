@@ -37,7 +37,7 @@ void sb_eval_release(sb_eval *ev)
 }
 
 /* Calls the callback on a record whose arrays are allocated, after resetting its outputs. */
-int opt_call_eval(const sb_optimizer *o, sb_eval *ev, char *err, size_t errlen)
+int sbi_opt_call_eval(const sb_optimizer *o, sb_eval *ev, char *err, size_t errlen)
 {
     assert(o->fn && ev->mem && ev->metrics && ev->reached);
     assert(o->ncons == 0 || ev->margins);
@@ -74,7 +74,7 @@ int sb_optimizer_eval_point(const sb_optimizer *o, int task, int index, const do
     ev->x = (const double *)ev->mem;
     ev->task = task;
     ev->index = index;
-    return opt_call_eval(o, ev, err, errlen);
+    return sbi_opt_call_eval(o, ev, err, errlen);
 }
 
 double sb_optimizer_violation(const sb_optimizer *o, const sb_eval *ev)

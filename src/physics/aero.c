@@ -88,7 +88,7 @@ static void cavity_quadrature(const sb_aero_ctx *c, const sb_gap_flow *g, double
             double nds_xi = drdxi * wq, nds_r = -wq;
             double pg =
                 g ? w * (sb_gap_pressure_at(g, c->gamma, (xi - pt->xi_w0) * ct) - c->p_inf) : 1.0;
-            faces_elem(pt, xi, r, nds_xi, nds_r, pg, a);
+            sbi_faces_elem(pt, xi, r, nds_xi, nds_r, pg, a);
         }
     }
 }
@@ -102,14 +102,14 @@ static void add_unit(acc *a, const double *unit, double pg)
 }
 
 /* The constant data of the straight face (xi1, r1)-(xi2, r2) with outward normal (n_xi, n_r):
- * its unit loads (faces_seg_uniform), the coefficients of its azimuthal moments, its area
+ * its unit loads (sbi_faces_seg_uniform), the coefficients of its azimuthal moments, its area
  * centroid. */
 static void face_geometry(const sb_petal *pt, double xi1, double r1, double xi2, double r2,
                           double n_xi, double n_r, double weight, sb_aero_face *f)
 {
     memset(f, 0, sizeof *f);
     acc u = {0, 0, 0};
-    faces_seg_uniform(pt, xi1, r1, xi2, r2, n_xi, n_r, 1.0, &u);
+    sbi_faces_seg_uniform(pt, xi1, r1, xi2, r2, n_xi, n_r, 1.0, &u);
     f->unit[0] = u.F_xi;
     f->unit[1] = u.F_r;
     f->unit[2] = u.M;
@@ -244,7 +244,7 @@ static void view_of(const sb_aero_ctx *c, const sb_pose *s, double st, double ct
     const sb_petal *p = c->petal;
     v->st = st;
     v->ct = ct;
-    faces_wind_at(c, s, st, ct, c->inner_xb, c->inner_zb, &v->w);
+    sbi_faces_wind_at(c, s, st, ct, c->inner_xb, c->inner_zb, &v->w);
     v->h_in = sb_point_clearance_sc(p, s, v->st, v->ct, p->xi_w0, p->r_p);
     v->h_e = sb_point_clearance_sc(p, s, v->st, v->ct, p->xi_heel, p->r_p);
 }
@@ -307,7 +307,7 @@ static void exposed_face(const sb_aero_ctx *c, const sb_aero_face *f, const wind
 {
     if (!(weight > 0.0)) return;
     double A0, A1;
-    faces_exposed_azimuthal(c, w->M, -f->n_xi * w->w_xi, -f->n_r * w->w_r, &A0, &A1);
+    sbi_faces_exposed_azimuthal(c, w->M, -f->n_xi * w->w_xi, -f->n_r * w->w_r, &A0, &A1);
     a->F_xi += weight * (f->k0[0] * A0 + f->k1[0] * A1);
     a->F_r += weight * (f->k0[1] * A0 + f->k1[1] * A1);
     a->M += weight * (f->k0[2] * A0 + f->k1[2] * A1);
@@ -317,7 +317,7 @@ static void exposed_face(const sb_aero_ctx *c, const sb_aero_face *f, const wind
 static void face_wind(const sb_aero_ctx *c, const sb_pose *s, const pose_view *v,
                       const sb_aero_face *f, wind *w)
 {
-    faces_wind_at(c, s, v->st, v->ct, f->xb, f->zb, w);
+    sbi_faces_wind_at(c, s, v->st, v->ct, f->xb, f->zb, w);
 }
 
 /* What the faces' pressure models share at a pose: the gap flow (NULL where its weight is 0)
@@ -333,10 +333,10 @@ static void cavity_load(const sb_aero_ctx *c, const sb_pose *s, const pose_view 
                         acc *a)
 {
     wind wc;
-    faces_wind_at(c, s, v->st, v->ct, c->cav_xb, c->cav_zb, &wc);
+    sbi_faces_wind_at(c, s, v->st, v->ct, c->cav_xb, c->cav_zb, &wc);
     double w_exp;
     if (c->petal->cav_pressurised) {
-        add_unit(a, c->cavity_unit, b->chi_c * (faces_chamber_pressure(c, &wc) - c->p_inf));
+        add_unit(a, c->cavity_unit, b->chi_c * (sbi_faces_chamber_pressure(c, &wc) - c->p_inf));
         w_exp = 1.0 - b->chi_c;
     } else {
         if (b->g) cavity_quadrature(c, b->g, v->ct, b->chi * b->beta, a);
@@ -356,9 +356,9 @@ static void side_load(const sb_aero_ctx *c, const sb_pose *s, const pose_view *v
 {
     if (!(sigma > 0.0) || !(c->side_A > 0.0)) return;
     wind ws;
-    faces_wind_at(c, s, v->st, v->ct, c->side_xb, c->side_zb, &ws);
+    sbi_faces_wind_at(c, s, v->st, v->ct, c->side_xb, c->side_zb, &ws);
     double sz = sin(c->petal->zeta);
-    double pg = faces_exposed_pressure(c, ws.M, fmax(-1.0, fmin(1.0, sz * ws.w_r))) - c->p_inf;
+    double pg = sbi_faces_exposed_pressure(c, ws.M, fmax(-1.0, fmin(1.0, sz * ws.w_r))) - c->p_inf;
     double k = sigma * 2.0 * sz * pg;
     a->F_r += k * c->side_A;
     a->M += k * (c->petal->mp.xi_cg * c->side_A - c->side_Sxi);
@@ -380,7 +380,7 @@ static void face_loads(const sb_aero_ctx *c, const sb_pose *s, const pose_view *
         switch (f->kind) {
         case SB_FACE_CHAMBER:
             face_wind(c, s, v, af, &w);
-            add_unit(a, af->unit, b->chi_c * (faces_chamber_pressure(c, &w) - c->p_inf));
+            add_unit(a, af->unit, b->chi_c * (sbi_faces_chamber_pressure(c, &w) - c->p_inf));
             exposed_face(c, af, &w, 1.0 - b->chi_c, a);
             break;
         case SB_FACE_EXPOSED:
@@ -395,7 +395,7 @@ static void face_loads(const sb_aero_ctx *c, const sb_pose *s, const pose_view *
             } else if (d->model.windward != SB_WINDWARD_SHOCK_TRAIN && d->model.expansion &&
                        out->alpha < 0.0) {
                 /* no gap model but an expansion setting: diverging inner face expands */
-                double p = faces_expansion_pressure(v->w.M, c->p_inf, c->gamma, -out->alpha);
+                double p = sbi_faces_expansion_pressure(v->w.M, c->p_inf, c->gamma, -out->alpha);
                 add_unit(a, af->unit, b->chi * (p - c->p_inf));
             }
             if (b->chi < 1.0) {
@@ -483,7 +483,7 @@ int sb_aero_loads_sc(const sb_aero_ctx *c, const sb_pose *s, double st, double c
     out->Fz = Fxb * v.st + Fzb * v.ct;
     out->My = a.M;
     wind wcg;
-    faces_relative_wind(c, s, st, ct, &wcg);
+    sbi_faces_relative_wind(c, s, st, ct, &wcg);
     out->M_rel = wcg.M;
     out->theta_rel = atan2(wcg.w_r, wcg.w_xi);
     out->h_in = v.h_in;
@@ -502,7 +502,7 @@ static double sealed_massflow_margin(const sb_gap_in *in, double gamma)
     sb_gap_flow g;
     inv.h_v = 0.0;
     sb_gap_solve(&inv, &g);
-    return gap_massflow_margin(&g, gamma);
+    return sbi_gap_massflow_margin(&g, gamma);
 }
 
 /* The detachment margin of the gap at a pose, tan theta_max(M_rel) - tan alpha (by tangents,
@@ -526,7 +526,7 @@ static double sealed_event(const sb_aero_ctx *c, const pose_view *v, int started
     if (!(in.Lw > 0.0)) return -1.0;
     double dm = detach_margin(c, v, &in);
     if (started) return fmin(sealed_massflow_margin(&in, c->gamma), dm);
-    double K = gap_kantrowitz_ratio(v->w.M, c->gamma);
+    double K = sbi_gap_kantrowitz_ratio(v->w.M, c->gamma);
     return fmin((in.h_e - K * in.h_in) / c->petal->xi_heel, dm);
 }
 
@@ -586,13 +586,13 @@ void sb_aero_events_sc(const sb_aero_ctx *c, const sb_pose *s, double st, double
         if (!(viscous_weight(c, in.h_in) > 0.0)) return;
         /* only the regime and the cell-cap test: the events need no shock train */
         sb_gap_flow gf;
-        if (!gap_regime_before_train(&in, &gf)) {
+        if (!sbi_gap_regime_before_train(&in, &gf)) {
             gap_train_start st0;
-            if (gap_train_surely_within_cap(&in, &gf))
+            if (sbi_gap_train_surely_within_cap(&in, &gf))
                 gf.regime = SB_REGIME_ATTACHED;
             else
-                gf.regime =
-                    gap_train_beyond_cap(&in, &gf, &st0) ? SB_REGIME_QUASI1D : SB_REGIME_ATTACHED;
+                gf.regime = sbi_gap_train_beyond_cap(&in, &gf, &st0) ? SB_REGIME_QUASI1D
+                                                                     : SB_REGIME_ATTACHED;
             g[SB_AEV_CELL_CAP] = (gf.x_cap - gf.x_end) / scale;
         }
     }

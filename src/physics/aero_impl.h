@@ -45,32 +45,32 @@ static inline double sb_smoothstep(double x)
 /* ---- faces.c ---- */
 
 /* The relative wind at the CG of pose s (st, ct: sine and cosine of its pitch). */
-void faces_relative_wind(const sb_aero_ctx *c, const sb_pose *s, double st, double ct, wind *w);
+void sbi_faces_relative_wind(const sb_aero_ctx *c, const sb_pose *s, double st, double ct, wind *w);
 /* The relative wind at the point of body coordinates (xb, zb) from the CG (xb forward, zb
  * outward): the CG's wind less the point's rotation q x r (pitch damping). */
-void faces_wind_at(const sb_aero_ctx *c, const sb_pose *s, double st, double ct, double xb,
-                   double zb, wind *w);
+void sbi_faces_wind_at(const sb_aero_ctx *c, const sb_pose *s, double st, double ct, double xb,
+                       double zb, wind *w);
 /* A revolved straight face whose local incidence across the sector is sin(delta(phi)) = a +
  * b cos(phi) (a = -n_xi w_xi, b = -n_r w_r): the exposed law's gauge pressure integrated over
  * phi in [-zeta, zeta], *A0 = int p_g dphi and *A1 = int p_g cos(phi) dphi (4-point
  * Gauss-Legendre on the windward and leeward parts, split at the zero of sin delta). */
-void faces_exposed_azimuthal(const sb_aero_ctx *c, double M, double a, double b, double *A0,
-                             double *A1);
+void sbi_faces_exposed_azimuthal(const sb_aero_ctx *c, double M, double a, double b, double *A0,
+                                 double *A1);
 /* Pitot pressure behind a normal shock at M (isentropic stagnation when subsonic). */
-double faces_stagnation_pressure(double M, double gamma, double p);
+double sbi_faces_stagnation_pressure(double M, double gamma, double p);
 /* Pressure on the chamber faces in wind w. */
-double faces_chamber_pressure(const sb_aero_ctx *c, const wind *w);
+double sbi_faces_chamber_pressure(const sb_aero_ctx *c, const wind *w);
 /* Prandtl-Meyer expansion from (M, p) through a turn of dnu; vacuum beyond nu_max. */
-double faces_expansion_pressure(double M, double p, double gamma, double dnu);
+double sbi_faces_expansion_pressure(double M, double p, double gamma, double dnu);
 /* Exposed face at inclination delta to a wind of Mach M, given as sin(delta). */
-double faces_exposed_pressure(const sb_aero_ctx *c, double M, double sin_delta);
+double sbi_faces_exposed_pressure(const sb_aero_ctx *c, double M, double sin_delta);
 /* Straight segment (xi1,r1)-(xi2,r2), outward normal (n_xi, n_r), uniform gauge pressure pg,
  * revolved over the sector: added to a. */
-void faces_seg_uniform(const sb_petal *pt, double xi1, double r1, double xi2, double r2,
-                       double n_xi, double n_r, double pg, acc *a);
+void sbi_faces_seg_uniform(const sb_petal *pt, double xi1, double r1, double xi2, double r2,
+                           double n_xi, double n_r, double pg, acc *a);
 /* Surface element at (xi, r) with normal*ds = (nds_xi, nds_r), gauge pg: added to a. */
-void faces_elem(const sb_petal *pt, double xi, double r, double nds_xi, double nds_r, double pg,
-                acc *a);
+void sbi_faces_elem(const sb_petal *pt, double xi, double r, double nds_xi, double nds_r, double pg,
+                    acc *a);
 
 /* ---- train_table.c ---- */
 
@@ -92,7 +92,8 @@ typedef struct train_interp {
 /* Prepares ti for the train at (M1, alpha, gamma) from table t (NULL: the default table,
  * sb_train_table_default), building the nodes it needs; returns n_ok (0 outside the table: M1
  * in [1.525, 9.95), alpha in [0.202, 43.4] deg; and 0 when out of memory). */
-int train_table_lookup(sb_train_table *t, double M1, double alpha, double gamma, train_interp *ti);
+int sbi_train_table_lookup(sb_train_table *t, double M1, double alpha, double gamma,
+                           train_interp *ti);
 /* Point k's position and pressure (2 <= k <= ti->n_ok): *xi (TT_XI) and *pr (TT_PR), the 16
  * nodes' values weighed. */
 static inline void train_table_xp(const train_interp *ti, int k, double *xi, double *pr)
@@ -121,7 +122,7 @@ static inline double train_table_value(const train_interp *ti, int k, int what)
 
 /* The regimes decided before any shock of the train is solved: fills g and returns 1;
  * otherwise fills the common fields of g and returns 0 (the attached train follows). */
-int gap_regime_before_train(const sb_gap_in *in, sb_gap_flow *g);
+int sbi_gap_regime_before_train(const sb_gap_in *in, sb_gap_flow *g);
 /* The attached train's start: the turn alpha and its first two shocks (at M1 from the face's
  * front end, then from the projectile), each with whether it is regular (alpha <= theta_max by
  * tangents); the loads' train reuses them. */
@@ -133,16 +134,16 @@ typedef struct gap_train_start {
 } gap_train_start;
 /* Cell-count test of the attached train: sets g->x_cap and st; 1 when beyond the cap
  * (quasi-1-D). */
-int gap_train_beyond_cap(const sb_gap_in *in, sb_gap_flow *g, gap_train_start *st);
+int sbi_gap_train_beyond_cap(const sb_gap_in *in, sb_gap_flow *g, gap_train_start *st);
 /* The cell-cap test's shortcut for the event function, which needs only its sign away from its
  * root: 1 when a lower bound of x_cap (the cap times the first shock's footprint at beta_max,
  * an atan2 and a tan instead of two oblique shocks) already reaches the face end, and then
- * g->x_cap is that bound; 0 otherwise (gap_train_beyond_cap decides, as for the loads). Where
+ * g->x_cap is that bound; 0 otherwise (sbi_gap_train_beyond_cap decides, as for the loads). Where
  * it answers 1 the loads' test answers "within the cap" too. */
-int gap_train_surely_within_cap(const sb_gap_in *in, sb_gap_flow *g);
+int sbi_gap_train_surely_within_cap(const sb_gap_in *in, sb_gap_flow *g);
 /* Self-starting contraction h_e/h_in of a sealed gap at inlet Mach M1. */
-double gap_kantrowitz_ratio(double M1, double gamma);
+double sbi_gap_kantrowitz_ratio(double M1, double gamma);
 /* Sealed gap: mass-flow margin of a started inlet (negative: it unstarts). */
-double gap_massflow_margin(const sb_gap_flow *g, double gamma);
+double sbi_gap_massflow_margin(const sb_gap_flow *g, double gamma);
 
 #endif

@@ -14,13 +14,13 @@
 
 /* ---- relative wind ---- */
 
-void faces_relative_wind(const sb_aero_ctx *c, const sb_pose *s, double st, double ct, wind *w)
+void sbi_faces_relative_wind(const sb_aero_ctx *c, const sb_pose *s, double st, double ct, wind *w)
 {
-    faces_wind_at(c, s, st, ct, 0.0, 0.0, w);
+    sbi_faces_wind_at(c, s, st, ct, 0.0, 0.0, w);
 }
 
-void faces_wind_at(const sb_aero_ctx *c, const sb_pose *s, double st, double ct, double xb,
-                   double zb, wind *w)
+void sbi_faces_wind_at(const sb_aero_ctx *c, const sb_pose *s, double st, double ct, double xb,
+                       double zb, wind *w)
 {
     /* the point's velocity in F: the CG's plus q x r, r = xb x_b + zb z_b, x_b = (ct, st),
      * z_b = (-st, ct) (docs/model.md s4, pitch damping) */
@@ -44,7 +44,7 @@ void faces_wind_at(const sb_aero_ctx *c, const sb_pose *s, double st, double ct,
 /* ---- face pressures ---- */
 
 /* Pitot pressure behind a normal shock at M (isentropic stagnation when subsonic). */
-double faces_stagnation_pressure(double M, double gamma, double p)
+double sbi_faces_stagnation_pressure(double M, double gamma, double p)
 {
     double pitot;
     if (M >= 1.0 && sb_gas_pitot_ratio(M, gamma, &pitot) == SB_OK) return p * pitot;
@@ -53,17 +53,17 @@ double faces_stagnation_pressure(double M, double gamma, double p)
     return p;
 }
 
-double faces_chamber_pressure(const sb_aero_ctx *c, const wind *w)
+double sbi_faces_chamber_pressure(const sb_aero_ctx *c, const wind *w)
 {
     /* |angle of the wind to the axis| >= 90 deg: no chamber pressure; its cosine is w_xi */
     if (!(w->w_xi > 0.0)) return c->p_inf;
     double ct = w->w_xi;
-    double p02 = faces_stagnation_pressure(w->M, c->gamma, c->p_inf);
+    double p02 = sbi_faces_stagnation_pressure(w->M, c->gamma, c->p_inf);
     return c->p_inf + c->design->model.eta * (p02 - c->p_inf) * ct * ct;
 }
 
 /* Prandtl-Meyer expansion from (M, p) through a turn of dnu; vacuum beyond nu_max. */
-double faces_expansion_pressure(double M, double p, double gamma, double dnu)
+double sbi_faces_expansion_pressure(double M, double p, double gamma, double dnu)
 {
     double nu1, M2;
     if (M < 1.0 || sb_gas_prandtl_meyer(M, gamma, &nu1) != SB_OK) return p;
@@ -82,7 +82,7 @@ double faces_expansion_pressure(double M, double p, double gamma, double dnu)
 static double leeward_pressure(const sb_aero_ctx *c, double M, double sd)
 {
     double g = c->gamma, p = c->p_inf;
-    double pl = c->design->model.expansion ? faces_expansion_pressure(M, p, g, -asin(sd)) : p;
+    double pl = c->design->model.expansion ? sbi_faces_expansion_pressure(M, p, g, -asin(sd)) : p;
     if (c->design->model.base_pressure != SB_BASE_EMPIRICAL) return pl;
     double pb = fmax(0.0, p * (1.0 - 0.5 * g)); /* Cp_b = -1/M^2: q_inf Cp_b = -gamma p / 2 */
     if (pb >= pl) return pl;
@@ -151,7 +151,7 @@ static int exposed_law_join(const sb_aero_ctx *c, exposed_law *e)
         sb_gas_oblique_weak_turn(M, g, &ta, &oa) != SB_OK)
         return 0;
     e->pw = p * ow.p2_p1;
-    e->p02 = faces_stagnation_pressure(M, g, p);
+    e->p02 = sbi_faces_stagnation_pressure(M, g, p);
     e->pa = p * oa.p2_p1;
     e->dpa = p * wedge_slope(M, g, oa.tan_beta);
     e->dpb = (e->p02 - e->pw) * 2.0 * e->stm * e->ctm / (1.0 - e->stm * e->stm);
@@ -165,7 +165,7 @@ static double exposed_law_pressure(const sb_aero_ctx *c, exposed_law *e, double 
     if (sd <= 0.0) return leeward_pressure(c, M, sd);
     if (M <= 1.0) {
         /* subsonic relative wind: Newtonian between p_inf and the stagnation pressure */
-        return p + (faces_stagnation_pressure(M, g, p) - p) * sd * sd;
+        return p + (sbi_faces_stagnation_pressure(M, g, p) - p) * sd * sd;
     }
     if (!e->supersonic) return p;
     double cd = sqrt(fmax(0.0, 1.0 - sd * sd));
@@ -184,7 +184,7 @@ static double exposed_law_pressure(const sb_aero_ctx *c, exposed_law *e, double 
            (-2 * t3 + 3 * t2) * e->pw + (t3 - t2) * band * e->dpb;
 }
 
-double faces_exposed_pressure(const sb_aero_ctx *c, double M, double sin_delta)
+double sbi_faces_exposed_pressure(const sb_aero_ctx *c, double M, double sin_delta)
 {
     exposed_law e;
     exposed_law_at(c, M, &e);
@@ -214,8 +214,8 @@ static void azimuth_piece(const sb_aero_ctx *c, exposed_law *e, double a, double
     }
 }
 
-void faces_exposed_azimuthal(const sb_aero_ctx *c, double M, double a, double b, double *A0,
-                             double *A1)
+void sbi_faces_exposed_azimuthal(const sb_aero_ctx *c, double M, double a, double b, double *A0,
+                                 double *A1)
 {
     double z = c->petal->zeta, cz = cos(z);
     *A0 = *A1 = 0.0;
@@ -251,8 +251,8 @@ void faces_exposed_azimuthal(const sb_aero_ctx *c, double M, double a, double b,
 
 /* Straight segment (xi1,r1)-(xi2,r2) with outward normal (n_xi, n_r) and uniform gauge
  * pressure pg, revolved over [-zeta, zeta] (docs/model.md section 7, closed forms). */
-void faces_seg_uniform(const sb_petal *pt, double xi1, double r1, double xi2, double r2,
-                       double n_xi, double n_r, double pg, acc *a)
+void sbi_faces_seg_uniform(const sb_petal *pt, double xi1, double r1, double xi2, double r2,
+                           double n_xi, double n_r, double pg, acc *a)
 {
     if (pg == 0.0) return;
     double len = hypot(xi2 - xi1, r2 - r1);
@@ -269,8 +269,8 @@ void faces_seg_uniform(const sb_petal *pt, double xi1, double r1, double xi2, do
 }
 
 /* Load density of a surface element at (xi, r) with normal*ds = (nds_xi, nds_r), gauge pg. */
-void faces_elem(const sb_petal *pt, double xi, double r, double nds_xi, double nds_r, double pg,
-                acc *a)
+void sbi_faces_elem(const sb_petal *pt, double xi, double r, double nds_xi, double nds_r, double pg,
+                    acc *a)
 {
     double z = pt->zeta, sz = sin(z);
     a->F_xi += -pg * nds_xi * 2.0 * z * r;

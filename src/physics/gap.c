@@ -5,7 +5,7 @@
  * quasi-1-D limit beyond the cell cap, the pressure along the inner face, and the sealed gap's
  * start tests (Kantrowitz ratio, mass-flow margin). Apart from sb_gap_threshold (of the design),
  * functions of sb_gap_in and sb_gap_flow alone: no pose, no petal.
- * Depends on aero_impl.h (faces_stagnation_pressure of faces.c, the train table), aero.h
+ * Depends on aero_impl.h (sbi_faces_stagnation_pressure of faces.c, the train table), aero.h
  * (sb_gap_in, sb_gap_flow), design.h, gasdyn.h. */
 #include "physics/aero_impl.h"
 
@@ -151,7 +151,7 @@ static void set_uniform(sb_gap_flow *g, sb_regime r, double p)
 /* The regimes decided before any shock of the train is solved (no gap, diverging, sealed or
  * closed, blocked, detached, unstarted): fills g and returns 1; otherwise fills the common
  * fields and returns 0 (the attached train follows). */
-int gap_regime_before_train(const sb_gap_in *in, sb_gap_flow *g)
+int sbi_gap_regime_before_train(const sb_gap_in *in, sb_gap_flow *g)
 {
     const double M1 = in->M1, p1 = in->p1, gamma = in->gamma;
     const double h_in = in->h_in, h_e = in->h_e, Lw = in->Lw;
@@ -189,11 +189,11 @@ int gap_regime_before_train(const sb_gap_in *in, sb_gap_flow *g)
          * point, the limit h_e -> 0+ of the unstarted flow (the caller fades both out with the
          * viscous weight); an unstarted inlet the subsonic flow with a sonic exit */
         if (closed) {
-            set_uniform(g, SB_REGIME_CLOSED, faces_stagnation_pressure(M1, gamma, p1));
+            set_uniform(g, SB_REGIME_CLOSED, sbi_faces_stagnation_pressure(M1, gamma, p1));
             return 1;
         }
         if (!in->started) {
-            set_subsonic(g, SB_REGIME_UNSTARTED, faces_stagnation_pressure(M1, gamma, p1));
+            set_subsonic(g, SB_REGIME_UNSTARTED, sbi_faces_stagnation_pressure(M1, gamma, p1));
             return 1;
         }
     }
@@ -207,7 +207,7 @@ int gap_regime_before_train(const sb_gap_in *in, sb_gap_flow *g)
  * g->x_cap and st (the turn alpha and the first two shocks, which the train then reuses);
  * returns 1 when the train needs more cells than the cap (the quasi-1-D limit). Used by the
  * loads and by the event function alike, so that the two agree bit for bit. */
-int gap_train_beyond_cap(const sb_gap_in *in, sb_gap_flow *g, gap_train_start *st)
+int sbi_gap_train_beyond_cap(const sb_gap_in *in, sb_gap_flow *g, gap_train_start *st)
 {
     /* the turn alpha from the channel's rise and length: no trigonometric call */
     double dh = in->h_in - in->h_e, r = sqrt(dh * dh + in->Lw * in->Lw);
@@ -216,7 +216,7 @@ int gap_train_beyond_cap(const sb_gap_in *in, sb_gap_flow *g, gap_train_start *s
     int cap = cell_cap(in->max_cells);
     st->ti.n_ok = 0;
     if (in->train_table &&
-        train_table_lookup(in->table, in->M1, g->alpha, in->gamma, &st->ti) >= 3) {
+        sbi_train_table_lookup(in->table, in->M1, g->alpha, in->gamma, &st->ti) >= 3) {
         /* the first two shocks are regular with margins above the guard: the first cell's end,
          * point 3, from the table */
         st->ok1 = st->ok2 = 1;
@@ -235,7 +235,7 @@ int gap_train_beyond_cap(const sb_gap_in *in, sb_gap_flow *g, gap_train_start *s
     return g->x_cap < g->x_end;
 }
 
-int gap_train_surely_within_cap(const sb_gap_in *in, sb_gap_flow *g)
+int sbi_gap_train_surely_within_cap(const sb_gap_in *in, sb_gap_flow *g)
 {
     double ttm, tbm;
     if (!(in->M1 > 1.0) || sb_gas_tan_theta_max(in->M1, in->gamma, &ttm, &tbm) != SB_OK) return 0;
@@ -438,12 +438,12 @@ static void attached_train(const sb_gap_in *in, const gap_train_start *st, sb_ga
 
 int sb_gap_solve(const sb_gap_in *in, sb_gap_flow *g)
 {
-    if (gap_regime_before_train(in, g)) {
+    if (sbi_gap_regime_before_train(in, g)) {
         if (!in->skip_totals) g->p0_exit = total_pressure(in->M1, in->p1, in->gamma);
         return SB_OK;
     }
     gap_train_start st;
-    if (gap_train_beyond_cap(in, g, &st))
+    if (sbi_gap_train_beyond_cap(in, g, &st))
         quasi1d_limit(in, g, cell_cap(in->max_cells));
     else
         attached_train(in, &st, g);
@@ -490,7 +490,7 @@ double sb_gap_pressure_at(const sb_gap_flow *g, double gamma, double s)
 
 /* ---- the sealed gap's start tests ---- */
 
-double gap_kantrowitz_ratio(double M1, double gamma)
+double sbi_gap_kantrowitz_ratio(double M1, double gamma)
 {
     /* self-starting contraction h_e/h_in: (A*)/A(M1) / (p02/p01)(M1) */
     sb_isentropic is;
@@ -502,7 +502,7 @@ double gap_kantrowitz_ratio(double M1, double gamma)
 }
 
 /* Sealed gap: mass-flow margin of a started inlet, p0_exit h_e - p01 h_in A* / A(M1). */
-double gap_massflow_margin(const sb_gap_flow *g, double gamma)
+double sbi_gap_massflow_margin(const sb_gap_flow *g, double gamma)
 {
     sb_isentropic is;
     sb_gas_isentropic(g->M1, gamma, &is);

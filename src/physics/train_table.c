@@ -189,7 +189,8 @@ static _Thread_local struct {
 
 static int lookup(sb_train_table *t, double M1, double alpha, double gamma, train_interp *ti);
 
-int train_table_lookup(sb_train_table *t, double M1, double alpha, double gamma, train_interp *ti)
+int sbi_train_table_lookup(sb_train_table *t, double M1, double alpha, double gamma,
+                           train_interp *ti)
 {
     if (!t) t = sb_train_table_default();
     if (!t) {

@@ -253,7 +253,7 @@ int sb_csv_number_req(const sb_csv *c, size_t row, int col, double *v, char *err
                    sb_csv_text(c, row, col));
 }
 
-json_t *load_json_file(const char *path, char *err, size_t errlen)
+json_t *sbi_load_json_file(const char *path, char *err, size_t errlen)
 {
     size_t len = 0;
     char *text = sb_read_file(path, SB_INPUT_MAX_BYTES, &len, err, errlen);

@@ -47,6 +47,6 @@ int sb_csv_number_req(const sb_csv *csv, size_t row, int col, double *v, char *e
 /* A JSON file read back (a run's or a study's summary.json), through sb_read_file: NULL with
  * the reason in err when it cannot be read (a FIFO, a device, a file over SB_INPUT_MAX_BYTES)
  * or parsed ("PATH:LINE: invalid JSON: ..."). */
-json_t *load_json_file(const char *path, char *err, size_t errlen);
+json_t *sbi_load_json_file(const char *path, char *err, size_t errlen);
 
 #endif

@@ -58,7 +58,7 @@ static int read_best(const char *dir, json_t **root, json_t **best, char *err, s
     char path[SB_PATH_MAX + 32];
     sb_path_join(path, sizeof path, dir, "summary.json");
     if (!sb_path_exists(path)) return sb_fail(err, errlen, SB_ERR_INPUT, "%s: no such file", path);
-    *root = load_json_file(path, err, errlen);
+    *root = sbi_load_json_file(path, err, errlen);
     if (!*root) return SB_ERR_INPUT;
     *best = json_object_get(*root, "best");
     if (!json_is_object(*best)) {

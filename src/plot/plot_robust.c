@@ -79,7 +79,7 @@ static json_t *read_summary(const char *dir, char *err, size_t errlen)
         sb_fail(err, errlen, SB_ERR_INPUT, "%s: no such file", p);
         return NULL;
     }
-    json_t *root = load_json_file(p, err, errlen);
+    json_t *root = sbi_load_json_file(p, err, errlen);
     if (root && !json_is_integer(json_object_get(root, "petals"))) {
         sb_fail(err, errlen, SB_ERR_INPUT, "%s: missing integer 'petals'", p);
         json_decref(root);

@@ -77,7 +77,7 @@ static int read_summary(traj_run *r, char *err, size_t errlen)
     char path[SB_PATH_MAX + 32];
     sb_path_join(path, sizeof path, r->dir, "summary.json");
     if (!sb_path_exists(path)) return sb_fail(err, errlen, SB_ERR_INPUT, "%s: no such file", path);
-    json_t *root = load_json_file(path, err, errlen);
+    json_t *root = sbi_load_json_file(path, err, errlen);
     if (!root) return SB_ERR_INPUT;
     int st = SB_OK;
     json_t *design = json_object_get(root, "design");

@@ -74,7 +74,7 @@ static int parse_values(sb_ynode map, const char *ctx, int petal, sb_discard_set
     return SB_OK;
 }
 
-int robust_setup_parse(sb_ynode root, sb_discard_setup *s, char *err, size_t errlen)
+int sbi_robust_setup_parse(sb_ynode root, sb_discard_setup *s, char *err, size_t errlen)
 {
     sb_discard_setup_defaults(s);
     snprintf(s->source, sizeof s->source, "%s", sb_yaml_name(root.doc));
@@ -131,7 +131,7 @@ int sb_discard_setup_load(const char *path, sb_discard_setup *s, char *err, size
         st = sb_yerr(root, "perturbation file", err, errlen,
                      "expected a map with discard, dart, shared, petal (all optional)");
     if (st == SB_OK) st = sb_ymap_check_keys(root, setup_root_keys, "", err, errlen);
-    if (st == SB_OK) st = robust_setup_parse(root, s, err, errlen);
+    if (st == SB_OK) st = sbi_robust_setup_parse(root, s, err, errlen);
     sb_yaml_free(doc);
     return st;
 }
@@ -198,7 +198,7 @@ int sb_discard_build(const sb_discard_setup *s, const sb_design *d, sb_discard *
     return SB_OK;
 }
 
-int robust_resolve_path(char *out, size_t len, const char *file, const char *rel)
+int sbi_robust_resolve_path(char *out, size_t len, const char *file, const char *rel)
 {
     int w;
     if (rel[0] == '/') {

@@ -69,7 +69,7 @@ static json_t *summary_json(const sb_discard *c, const sb_discard_result *r)
         if (!strncmp(names[k], "petal", 5)) continue; /* in the petals' run summaries */
         double v = NAN;
         sb_discard_metric(r, names[k], &v);
-        json_object_set_new(m, names[k], robust_json_number(v));
+        json_object_set_new(m, names[k], sbi_robust_json_number(v));
     }
     sb_discard_metric_names_free(names);
     json_object_set_new(o, "outputs", m);
@@ -89,27 +89,27 @@ int sb_discard_write_outputs(const sb_discard *c, const sb_discard_result *res, 
 {
     if (err && errlen) err[0] = '\0';
     robust_files fs;
-    int rc = robust_files_begin(&fs, dir, force, "sabot discard", err, errlen);
+    int rc = sbi_robust_files_begin(&fs, dir, force, "sabot discard", err, errlen);
     if (rc != SB_OK) return rc;
     for (int i = 0; i < res->npetals && rc == SB_OK; i++) {
         char name[32];
         snprintf(name, sizeof name, "petal%d.csv", i + 1);
-        FILE *f = robust_files_open(&fs, name, err, errlen);
+        FILE *f = sbi_robust_files_open(&fs, name, err, errlen);
         rc = !f ? SB_ERR_IO : sb_result_write_csv(&res->petal[i], f);
     }
-    FILE *f = rc == SB_OK ? robust_files_open(&fs, "dart_force.csv", err, errlen) : NULL;
+    FILE *f = rc == SB_OK ? sbi_robust_files_open(&fs, "dart_force.csv", err, errlen) : NULL;
     if (rc == SB_OK) rc = !f ? SB_ERR_IO : write_force_csv(res, f);
-    f = rc == SB_OK ? robust_files_open(&fs, "summary.json", err, errlen) : NULL;
+    f = rc == SB_OK ? sbi_robust_files_open(&fs, "summary.json", err, errlen) : NULL;
     if (rc == SB_OK) {
         json_t *sum = f ? summary_json(c, res) : NULL;
-        rc = !f ? SB_ERR_IO : robust_json_write(sum, f);
+        rc = !f ? SB_ERR_IO : sbi_robust_json_write(sum, f);
         json_decref(sum);
     }
     if (rc != SB_OK) {
-        robust_files_abort(&fs);
+        sbi_robust_files_abort(&fs);
         if (err && errlen > 0 && !strstr(err, dir))
             sb_fail(err, errlen, rc, "%s: write failed", dir);
         return rc;
     }
-    return robust_files_commit(&fs, err, errlen);
+    return sbi_robust_files_commit(&fs, err, errlen);
 }

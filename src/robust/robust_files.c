@@ -7,8 +7,8 @@
 #include <math.h>
 #include <string.h>
 
-int robust_files_begin(robust_files *fs, const char *dir, int force, const char *cmd, char *err,
-                       size_t errlen)
+int sbi_robust_files_begin(robust_files *fs, const char *dir, int force, const char *cmd, char *err,
+                           size_t errlen)
 {
     memset(fs, 0, sizeof *fs);
     snprintf(fs->dir, sizeof fs->dir, "%s", dir);
@@ -20,7 +20,7 @@ int robust_files_begin(robust_files *fs, const char *dir, int force, const char 
     return sb_mkdir_p(dir, err, errlen);
 }
 
-FILE *robust_files_open(robust_files *fs, const char *name, char *err, size_t errlen)
+FILE *sbi_robust_files_open(robust_files *fs, const char *name, char *err, size_t errlen)
 {
     if (fs->n >= ROBUST_MAX_FILES) {
         sb_fail(err, errlen, SB_ERR_IO, "%s: too many output files", fs->dir);
@@ -32,12 +32,12 @@ FILE *robust_files_open(robust_files *fs, const char *name, char *err, size_t er
     return fs->f[fs->n++].f;
 }
 
-int robust_files_commit(robust_files *fs, char *err, size_t errlen)
+int sbi_robust_files_commit(robust_files *fs, char *err, size_t errlen)
 {
     for (size_t i = 0; i < fs->n; i++)
         if (ferror(fs->f[i].f)) {
             int rc = sb_fail(err, errlen, SB_ERR_IO, "%s: write failed", fs->f[i].path);
-            robust_files_abort(fs);
+            sbi_robust_files_abort(fs);
             return rc;
         }
     for (size_t i = 0; i < fs->n; i++) {
@@ -53,21 +53,21 @@ int robust_files_commit(robust_files *fs, char *err, size_t errlen)
     return SB_OK;
 }
 
-void robust_files_abort(robust_files *fs)
+void sbi_robust_files_abort(robust_files *fs)
 {
     for (size_t i = 0; i < fs->n; i++)
         sb_atomic_abort(&fs->f[i]);
     fs->n = 0;
 }
 
-int robust_json_write(json_t *v, FILE *f)
+int sbi_robust_json_write(json_t *v, FILE *f)
 {
     if (!v || json_dumpf(v, f, JSON_INDENT(2) | JSON_REAL_PRECISION(12)) != 0) return SB_ERR_IO;
     fputc('\n', f);
     return ferror(f) ? SB_ERR_IO : SB_OK;
 }
 
-json_t *robust_json_number(double v)
+json_t *sbi_robust_json_number(double v)
 {
     return isfinite(v) ? json_real(v) : json_null();
 }

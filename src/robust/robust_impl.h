@@ -16,11 +16,11 @@
 
 /* Reads the discard sections of root (discard, dart, shared, petal) into s (defaults first).
  * Other keys of root are the caller's to check. */
-int robust_setup_parse(sb_ynode root, sb_discard_setup *s, char *err, size_t errlen);
+int sbi_robust_setup_parse(sb_ynode root, sb_discard_setup *s, char *err, size_t errlen);
 
 /* Path of rel relative to the folder of file (rel itself when absolute). 0, or -1 when it does
  * not fit. */
-int robust_resolve_path(char *out, size_t len, const char *file, const char *rel);
+int sbi_robust_resolve_path(char *out, size_t len, const char *file, const char *rel);
 
 /* A set of output files written together: every file goes to a temporary name, and only when
  * all are written are they renamed into place, in the order opened (summary.json last). */
@@ -32,16 +32,16 @@ typedef struct robust_files {
 } robust_files;
 
 /* Refuses a dir holding a summary.json unless force, creates dir, starts an empty set. */
-int robust_files_begin(robust_files *fs, const char *dir, int force, const char *cmd, char *err,
-                       size_t errlen);
+int sbi_robust_files_begin(robust_files *fs, const char *dir, int force, const char *cmd, char *err,
+                           size_t errlen);
 /* Opens dir/name in the set; NULL with the message in err. */
-FILE *robust_files_open(robust_files *fs, const char *name, char *err, size_t errlen);
+FILE *sbi_robust_files_open(robust_files *fs, const char *name, char *err, size_t errlen);
 /* Checks every stream, then renames every file into place; on failure removes the rest. */
-int robust_files_commit(robust_files *fs, char *err, size_t errlen);
-void robust_files_abort(robust_files *fs);
+int sbi_robust_files_commit(robust_files *fs, char *err, size_t errlen);
+void sbi_robust_files_abort(robust_files *fs);
 /* Writes a JSON value indented (reals to 12 digits) and a newline: SB_OK or SB_ERR_IO. */
-int robust_json_write(json_t *v, FILE *f);
+int sbi_robust_json_write(json_t *v, FILE *f);
 /* A JSON real, or null for a non-finite value. */
-json_t *robust_json_number(double v);
+json_t *sbi_robust_json_number(double v);
 
 #endif

@@ -214,11 +214,11 @@ static json_t *stats_json(const sb_uq_study *st)
         sb_stats s;
         stats_of(st, (int)k, st->n, &s);
         json_t *v = json_pack("{s:I,s:I}", "n", (json_int_t)s.n, "missing", (json_int_t)s.nmissing);
-        json_object_set_new(v, "mean", robust_json_number(s.mean));
-        json_object_set_new(v, "sd", robust_json_number(s.sd));
-        json_object_set_new(v, "p5", robust_json_number(s.p5));
-        json_object_set_new(v, "p50", robust_json_number(s.p50));
-        json_object_set_new(v, "p95", robust_json_number(s.p95));
+        json_object_set_new(v, "mean", sbi_robust_json_number(s.mean));
+        json_object_set_new(v, "sd", sbi_robust_json_number(s.sd));
+        json_object_set_new(v, "p5", sbi_robust_json_number(s.p5));
+        json_object_set_new(v, "p50", sbi_robust_json_number(s.p50));
+        json_object_set_new(v, "p95", sbi_robust_json_number(s.p95));
         json_object_set_new(o, st->table.names[k], v);
     }
     return o;
@@ -229,16 +229,17 @@ static json_t *probabilities_json(const sb_uq_study *st)
     json_t *o = json_object();
     json_object_set_new(
         o, "contact_any_petal",
-        robust_json_number(sb_uq_study_probability(st, "sabot_contact_time_s", NULL)));
+        sbi_robust_json_number(sb_uq_study_probability(st, "sabot_contact_time_s", NULL)));
     for (int p = 0; p < st->npetals; p++) {
         char name[64], key[64];
         snprintf(name, sizeof name, "petal%d.contact_time_s", p + 1);
         snprintf(key, sizeof key, "contact_petal%d", p + 1);
-        json_object_set_new(o, key, robust_json_number(sb_uq_study_probability(st, name, NULL)));
+        json_object_set_new(o, key,
+                            sbi_robust_json_number(sb_uq_study_probability(st, name, NULL)));
     }
     json_object_set_new(
         o, "separation_all_petals",
-        robust_json_number(sb_uq_study_probability(st, "sabot_separation_distance_m", NULL)));
+        sbi_robust_json_number(sb_uq_study_probability(st, "sabot_separation_distance_m", NULL)));
     return o;
 }
 
@@ -253,14 +254,14 @@ static json_t *sensitivity_json(const sb_uq_study *st)
             char label[128];
             sb_uq_dim_info(s, st->npetals, j, NULL, NULL, label, sizeof label);
             json_t *e = json_pack("{s:s}", "input", label);
-            json_object_set_new(e, "S1", robust_json_number(x->S1));
-            json_object_set_new(
-                e, "S1_interval",
-                json_pack("[o,o]", robust_json_number(x->S1_lo), robust_json_number(x->S1_hi)));
-            json_object_set_new(e, "ST", robust_json_number(x->ST));
-            json_object_set_new(
-                e, "ST_interval",
-                json_pack("[o,o]", robust_json_number(x->ST_lo), robust_json_number(x->ST_hi)));
+            json_object_set_new(e, "S1", sbi_robust_json_number(x->S1));
+            json_object_set_new(e, "S1_interval",
+                                json_pack("[o,o]", sbi_robust_json_number(x->S1_lo),
+                                          sbi_robust_json_number(x->S1_hi)));
+            json_object_set_new(e, "ST", sbi_robust_json_number(x->ST));
+            json_object_set_new(e, "ST_interval",
+                                json_pack("[o,o]", sbi_robust_json_number(x->ST_lo),
+                                          sbi_robust_json_number(x->ST_hi)));
             json_array_append_new(a, e);
         }
         json_object_set_new(o, s->output[k], a);
@@ -302,9 +303,9 @@ int sb_uq_write_outputs(const sb_uq_study *st, const char *dir, int force, char 
 {
     if (err && errlen) err[0] = '\0';
     robust_files fs;
-    int rc = robust_files_begin(&fs, dir, force, "sabot uncertainty", err, errlen);
+    int rc = sbi_robust_files_begin(&fs, dir, force, "sabot uncertainty", err, errlen);
     if (rc != SB_OK) return rc;
-    FILE *f = robust_files_open(&fs, "samples.csv", err, errlen);
+    FILE *f = sbi_robust_files_open(&fs, "samples.csv", err, errlen);
     rc = f ? write_samples(st, f, err, errlen) : SB_ERR_IO;
     static const struct {
         const char *name;
@@ -316,21 +317,21 @@ int sb_uq_write_outputs(const sb_uq_study *st, const char *dir, int force, char 
                  {"sobol_indices.md", write_indices_md, 1}};
     for (size_t i = 0; i < sizeof files / sizeof files[0] && rc == SB_OK; i++) {
         if (files[i].sens && !st->saltelli) continue;
-        f = robust_files_open(&fs, files[i].name, err, errlen);
+        f = sbi_robust_files_open(&fs, files[i].name, err, errlen);
         rc = f ? files[i].fn(st, f) : SB_ERR_IO;
     }
     if (rc == SB_OK) {
-        f = robust_files_open(&fs, "summary.json", err, errlen);
+        f = sbi_robust_files_open(&fs, "summary.json", err, errlen);
         json_t *sum = f ? summary_json(st) : NULL;
-        rc = f ? robust_json_write(sum, f) : SB_ERR_IO;
+        rc = f ? sbi_robust_json_write(sum, f) : SB_ERR_IO;
         json_decref(sum);
     }
     if (rc != SB_OK) {
-        robust_files_abort(&fs);
+        sbi_robust_files_abort(&fs);
         if (err && errlen > 0 && !err[0]) sb_fail(err, errlen, rc, "%s: write failed", dir);
         return rc;
     }
-    return robust_files_commit(&fs, err, errlen);
+    return sbi_robust_files_commit(&fs, err, errlen);
 }
 
 void sb_uq_print_summary(const sb_uq_study *st, FILE *f)

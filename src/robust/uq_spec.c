@@ -308,7 +308,7 @@ static int load_design(sb_ynode root, const root_fields *rf, sb_uq_spec *s, char
                        size_t errlen)
 {
     sb_ynode dn = sb_ymap_get(root, "design");
-    if (robust_resolve_path(s->design_path, sizeof s->design_path, s->source, rf->design))
+    if (sbi_robust_resolve_path(s->design_path, sizeof s->design_path, s->source, rf->design))
         return sb_yerr(dn, "design", err, errlen, "path too long (allowed: < %d bytes)",
                        SB_PATH_MAX);
     char e2[1024];
@@ -334,7 +334,7 @@ static int parse(sb_ynode root, sb_uq_spec *s, char *err, size_t errlen)
     if (st) return st;
     snprintf(s->name, sizeof s->name, "%s", rf.name);
     st = load_design(root, &rf, s, err, errlen);
-    if (!st) st = robust_setup_parse(root, &s->setup, err, errlen);
+    if (!st) st = sbi_robust_setup_parse(root, &s->setup, err, errlen);
     if (!st) st = parse_inputs(root, s, err, errlen);
     if (!st) st = parse_sampling(root, s, err, errlen);
     if (st) return st;
