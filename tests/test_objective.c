@@ -245,9 +245,11 @@ static void each_bad_file_gives_its_located_message(void **state)
 
 /* An analytic runner that depends on the run mode (0 cg, 1 heel, 2 contact): contact time
  * (1 + mode) ms, max pitch 10 (1 + mode) deg, separation 0.5 m (not reached in heel). */
-static int mode_runner(const sb_design *d, const char *const *names, size_t n, double *values,
-                       int *reached, char *err, size_t errlen, void *user_data)
+static int mode_runner(const sb_design *d, const sb_run_opts *opts, const char *const *names,
+                       size_t n, double *values, int *reached, char *err, size_t errlen,
+                       void *user_data)
 {
+    (void)opts;
     (void)err;
     (void)errlen;
     int *calls = user_data;
@@ -622,11 +624,17 @@ static void write_lift_variant(const char *name, const char *const *edits, char 
 }
 
 static int stub_calls;
-static int stub_runner(const sb_design *d, const char *const *names, size_t n, double *values,
-                       int *reached, char *err, size_t errlen, void *user_data)
+/* the run options the last call was given */
+static const atomic_int *stub_stop;
+static int stub_metrics_only;
+static int stub_runner(const sb_design *d, const sb_run_opts *opts, const char *const *names,
+                       size_t n, double *values, int *reached, char *err, size_t errlen,
+                       void *user_data)
 {
     (void)d, (void)names, (void)err, (void)errlen, (void)user_data;
     stub_calls++;
+    stub_stop = opts ? opts->stop : NULL;
+    stub_metrics_only = opts ? opts->metrics_only : -1;
     for (size_t i = 0; i < n; i++) {
         values[i] = 0.0;
         reached[i] = 1;
@@ -843,9 +851,35 @@ static void objective_margins_agree_with_validate_and_build_on_random_points(voi
     sb_objective_free(o);
 }
 
+/* The stop flag and the run options reach any runner through its own argument (issue #22): a
+ * plugged runner sees the objective's stop flag and metrics-only runs, as the kernel would. */
+static void test_runner_gets_the_stop_flag_and_run_options(void **st)
+{
+    (void)st;
+    sb_objective *o = scoop_objective("../designs/lift.yaml");
+    static atomic_int flag;
+    atomic_store(&flag, 0);
+    sb_objective_set_stop(o, &flag);
+    double x[1] = {12.0}, metrics[64], margins[32];
+    int reached[64];
+    sb_eval ev = {.x = x, .metrics = metrics, .reached = reached, .margins = margins};
+    stub_stop = NULL;
+    stub_metrics_only = -1;
+    int calls = stub_calls;
+    assert_int_equal(sb_objective_evaluate(&ev, (void *)o), SB_OK);
+    assert_true(stub_calls > calls);
+    assert_ptr_equal(stub_stop, &flag);
+    assert_int_equal(stub_metrics_only, 1);
+    sb_objective_set_stop(o, NULL);
+    assert_int_equal(sb_objective_evaluate(&ev, (void *)o), SB_OK);
+    assert_null(stub_stop);
+    sb_objective_free(o);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
+        cmocka_unit_test_setup(test_runner_gets_the_stop_flag_and_run_options, setup),
         cmocka_unit_test_setup(base_file_is_valid, setup),
         cmocka_unit_test_setup(each_bad_file_gives_its_located_message, setup),
         cmocka_unit_test_setup(yaml_syntax_error_is_located, setup),

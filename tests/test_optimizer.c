@@ -341,9 +341,11 @@ typedef struct an_ud {
     int calls;
 } an_ud;
 
-static int analytic_runner(const sb_design *d, const char *const *names, size_t n, double *values,
-                           int *reached, char *err, size_t errlen, void *user_data)
+static int analytic_runner(const sb_design *d, const sb_run_opts *opts, const char *const *names,
+                           size_t n, double *values, int *reached, char *err, size_t errlen,
+                           void *user_data)
 {
+    (void)opts;
     (void)err;
     (void)errlen;
     an_ud *u = user_data;
@@ -500,9 +502,11 @@ static void geometric_infeasible_point_skips_kernel_with_stated_penalty(void **s
 
 static atomic_int tradeoff_calls;
 
-static int tradeoff_runner(const sb_design *d, const char *const *names, size_t n, double *values,
-                           int *reached, char *err, size_t errlen, void *user_data)
+static int tradeoff_runner(const sb_design *d, const sb_run_opts *opts, const char *const *names,
+                           size_t n, double *values, int *reached, char *err, size_t errlen,
+                           void *user_data)
 {
+    (void)opts;
     (void)err;
     (void)errlen;
     (void)user_data;

@@ -117,9 +117,10 @@ static void zero_metrics(size_t n, double *values, int *reached)
 #define BASIN_XI 24.5
 #define BASIN_M 0.012
 
-static int basin_runner(const sb_design *d, const char *const *names, size_t n, double *values,
-                        int *reached, char *err, size_t errlen, void *ud)
+static int basin_runner(const sb_design *d, const sb_run_opts *opts, const char *const *names,
+                        size_t n, double *values, int *reached, char *err, size_t errlen, void *ud)
 {
+    (void)opts;
     (void)err;
     (void)errlen;
     (void)ud;
@@ -183,9 +184,11 @@ static void plateau_stalls_local_search_and_sample_polish_finds_the_basin(void *
  * m(xi) = 0.01 / (0.75 - 0.0005 (xi - 10)^2); the optimum minimises F(xi) = 1 + ((xi - 20)/10)^2
  * + m(xi)/0.01 (found here by a golden-section search), where the response constraint is
  * active; the mass bound is active too when m(xi*) > 0.0145, which it is not here. */
-static int tradeoff_runner(const sb_design *d, const char *const *names, size_t n, double *values,
-                           int *reached, char *err, size_t errlen, void *ud)
+static int tradeoff_runner(const sb_design *d, const sb_run_opts *opts, const char *const *names,
+                           size_t n, double *values, int *reached, char *err, size_t errlen,
+                           void *ud)
 {
+    (void)opts;
     (void)err;
     (void)errlen;
     (void)ud;

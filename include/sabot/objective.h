@@ -27,6 +27,7 @@
 #include <stdatomic.h>
 #include <stddef.h>
 #include "design.h"
+#include "kernel.h"
 #include "status.h"
 #include "export.h"
 
@@ -195,20 +196,26 @@ SB_API int sb_objective_require_terms(const sb_objective *obj, const char *const
                                       const char *why, char *err, size_t errlen);
 
 /* What runs the trajectory: fills values[i] / reached[i] for the n metric names, or returns a
- * negative status with the reason in err (recorded as a kernel failure). The default runner
- * calls sb_run() and sb_result_metric(); tests plug analytic problems in here, so they go
- * through the same evaluation code as the kernel. */
-typedef int (*sb_metric_runner)(const sb_design *d, const char *const *names, size_t n,
-                                double *values, int *reached, char *err, size_t errlen,
-                                void *user_data);
+ * negative status with the reason in err (recorded as a kernel failure). opts are the kernel's
+ * run options the evaluation asks for (the stop flag of sb_objective_set_stop, metrics only):
+ * a runner that runs the kernel passes them on to sb_run_with, so a stop reaches it whatever
+ * runner it is. The default runner calls sb_run_with() and sb_result_metric(); tests plug
+ * analytic problems in here, so they go through the same evaluation code as the kernel. */
+typedef int (*sb_metric_runner)(const sb_design *d, const sb_run_opts *opts,
+                                const char *const *names, size_t n, double *values, int *reached,
+                                char *err, size_t errlen, void *user_data);
+/* The runner of obj's evaluations (fn NULL: the default runner). With the default runner an
+ * evaluation takes the mass margins from the kernel's mass_kg (the kernel built the petal's
+ * section); with another runner it builds the section itself. */
 SB_API void sb_objective_set_runner(sb_objective *obj, sb_metric_runner fn, void *user_data);
-/* The stop flag the default runner's kernel polls (NULL: none). A run it stops is no result:
- * sb_objective_evaluate then returns SB_ERR_INTERRUPTED and fills nothing of the record. */
+/* The stop flag the runner's kernel polls (NULL: none), passed in its run options. A run it
+ * stops is no result: sb_objective_evaluate then returns SB_ERR_INTERRUPTED and fills nothing
+ * of the record. */
 SB_API void sb_objective_set_stop(sb_objective *obj, const atomic_int *stop);
-/* The default runner (user_data unused). */
-SB_API int sb_objective_default_runner(const sb_design *d, const char *const *names, size_t n,
-                                       double *values, int *reached, char *err, size_t errlen,
-                                       void *user_data);
+/* The default runner: sb_run_with(d, opts) and the metrics by name (user_data unused). */
+SB_API int sb_objective_default_runner(const sb_design *d, const sb_run_opts *opts,
+                                       const char *const *names, size_t n, double *values,
+                                       int *reached, char *err, size_t errlen, void *user_data);
 
 /* The text of every file the objective was built from (for campaign fingerprints). */
 SB_API const char *sb_objective_text(const sb_objective *obj);

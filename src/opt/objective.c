@@ -101,14 +101,14 @@ int sb_objective_margins(const sb_objective *o, const sb_design *d, double *marg
     return fill_margins(o, &ms, m, margins);
 }
 
-/* The default runner with the kernel's stop flag. */
-static int kernel_metrics(const sb_design *d, const atomic_int *stop, const char *const *names,
-                          size_t n, double *values, int *reached, char *err, size_t errlen)
+int sb_objective_default_runner(const sb_design *d, const sb_run_opts *opts,
+                                const char *const *names, size_t n, double *values, int *reached,
+                                char *err, size_t errlen, void *user_data)
 {
+    (void)user_data;
     sb_result res;
     memset(&res, 0, sizeof res);
-    sb_run_opts ro = {.stop = stop, .metrics_only = 1};
-    int st = sb_run_with(d, &ro, &res, err, errlen);
+    int st = sb_run_with(d, opts, &res, err, errlen);
     if (st == SB_OK) {
         for (size_t i = 0; i < n; i++) {
             double v = NAN;
@@ -123,14 +123,6 @@ static int kernel_metrics(const sb_design *d, const atomic_int *stop, const char
     }
     sb_result_free(&res);
     return st;
-}
-
-int sb_objective_default_runner(const sb_design *d, const char *const *names, size_t n,
-                                double *values, int *reached, char *err, size_t errlen,
-                                void *user_data)
-{
-    (void)user_data;
-    return kernel_metrics(d, NULL, names, n, values, reached, err, errlen);
 }
 
 /* Records an infeasible point: the penalty and why (the kernel is not run). */
@@ -184,12 +176,11 @@ static int run_cases(const sb_objective *o, const sb_design *d, double *metrics,
         sb_design dc = *d;
         char e2[SB_REASON_MAX - 64] = "";
         int st = sbi_obj_apply_case(o, c, &dc, e2, sizeof e2);
+        /* the kernel's run options reach it through the runner's own argument */
+        sb_run_opts ro = {.stop = o->stop, .metrics_only = 1};
         if (!st)
-            st = o->runner == sb_objective_default_runner
-                     ? kernel_metrics(&dc, o->stop, o->base_names, o->nbase, metrics + c * o->nbase,
-                                      reached + c * o->nbase, e2, sizeof e2)
-                     : o->runner(&dc, o->base_names, o->nbase, metrics + c * o->nbase,
-                                 reached + c * o->nbase, e2, sizeof e2, o->runner_ud);
+            st = o->runner(&dc, &ro, o->base_names, o->nbase, metrics + c * o->nbase,
+                           reached + c * o->nbase, e2, sizeof e2, o->runner_ud);
         if (st) {
             if (o->ncases > 1)
                 snprintf(err, errlen, "case %s: %s", o->cases[c].name, e2);
@@ -261,8 +252,7 @@ int sb_objective_evaluate(sb_eval *ev, void *user_data)
      * evaluation builds the petal once; another runner's, or a failed run: built here */
     double m = NAN;
     int im = sbi_obj_base_index(o, "mass_kg");
-    if (st == SB_OK && o->runner == sb_objective_default_runner && im >= 0 && ev->reached[im])
-        m = ev->metrics[im];
+    if (st == SB_OK && o->runner_is_kernel && im >= 0 && ev->reached[im]) m = ev->metrics[im];
     if (!isfinite(m)) m = petal_mass_of(&d, &ms);
     fill_margins(o, &ms, m, ev->margins);
     if (st) {

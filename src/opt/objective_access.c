@@ -172,6 +172,7 @@ const char *sb_objective_base_text(const sb_objective *o)
 void sb_objective_set_runner(sb_objective *o, sb_metric_runner fn, void *user_data)
 {
     o->runner = fn ? fn : sb_objective_default_runner;
+    o->runner_is_kernel = o->runner == sb_objective_default_runner;
     o->runner_ud = user_data;
 }
 void sb_objective_set_stop(sb_objective *o, const atomic_int *stop)

@@ -388,6 +388,7 @@ static int load_common(const char *text, const char *name, const char *dir, sb_o
     while (o->base_names[o->nbase])
         o->nbase++;
     o->runner = sb_objective_default_runner;
+    o->runner_is_kernel = 1;
     o->text = malloc(strlen(text) + 1);
     if (!o->text) {
         free(o);

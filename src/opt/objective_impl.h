@@ -94,6 +94,7 @@ struct sb_objective {
     double con_tol;
     sb_method method;
     sb_metric_runner runner;
+    int runner_is_kernel; /* the default runner: its mass_kg is the kernel's (the mass margins) */
     void *runner_ud;
     const atomic_int *stop; /* polled by the kernel (sb_objective_set_stop) */
     char *text, *base_text;
