@@ -25,16 +25,23 @@ trap 'rm -rf "$prefix" build-examples build-examples-shared' EXIT
 cmake --install build --prefix "$prefix" >/dev/null
 cmake -S examples -B build-examples -DCMAKE_PREFIX_PATH="$prefix" >/dev/null
 cmake --build build-examples -j"$jobs"
-build-examples/run_design designs/conventional.yaml | grep -q '^contact_time_s'
+# (outputs into files, then grep: grep -q on a pipe ends its writer with SIGPIPE, which
+# pipefail turns into a failure)
+out_ex="$prefix/run_design.out"
+build-examples/run_design designs/conventional.yaml >"$out_ex"
+grep -q '^contact_time_s' "$out_ex"
 cmake -S examples -B build-examples-shared -DCMAKE_PREFIX_PATH="$prefix" \
   -DSABOT_EXAMPLES_SHARED=ON >/dev/null
 cmake --build build-examples-shared -j"$jobs"
-ldd build-examples-shared/run_design | grep -q "$prefix/lib/libsabot_kernel.so"
-build-examples-shared/run_design designs/hvp016.yaml | grep -q '^contact_time_s'
+ldd build-examples-shared/run_design >"$out_ex"
+grep -q "$prefix/lib/libsabot_kernel.so" "$out_ex"
+build-examples-shared/run_design designs/hvp016.yaml >"$out_ex"
+grep -q '^contact_time_s' "$out_ex"
 cc -std=c11 -Wall -Wextra -Werror examples/run_design.c -o build-examples/run_design_pc \
   $(PKG_CONFIG_PATH="$prefix/lib/pkgconfig" pkg-config --cflags --libs sabot-kernel) \
   -Wl,-rpath,"$prefix/lib"
-build-examples/run_design_pc designs/lift.yaml | grep -q '^separation_distance_m'
+build-examples/run_design_pc designs/lift.yaml >"$out_ex"
+grep -q '^separation_distance_m' "$out_ex"
 echo "examples: run_design built against the installed tree (CMake package, static and shared; pkg-config) and ran"
 
 if [ "${SABOT_SKIP_SANITIZE:-0}" != "1" ]; then
