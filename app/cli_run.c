@@ -1,13 +1,12 @@
 /* cli_run.c: `sabot run` (one trajectory) and `sabot coeffs` (seated coefficients, paper
- * Table 3). Depends on kernel.h, design.h, output.h, core/outset.h (the --out folder), jansson. */
+ * Table 3). Depends on kernel.h, design.h, output.h (the --out folder: sb_run_output),
+ * core/yamlutil.h (the failing field located in the file), jansson. */
 #include <jansson.h>
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
 
 #include "cli.h"
-#include "core/fsutil.h"
-#include "core/outset.h"
 #include "core/yamlutil.h"
 #include "sabot/kernel.h"
 #include "sabot/units.h"
@@ -224,9 +223,8 @@ int sb_cli_run(int argc, char **argv)
         return 2;
     }
     /* the folder is taken (locked, checked) before the run, so a refusal costs no run */
-    sb_outset *os = NULL;
-    if (out && sb_outset_open(out, "run", force ? SB_OUT_FORCE : SB_OUT_NEW, sb_run_output_names,
-                              NULL, &os, err, sizeof err) != SB_OK) {
+    sb_run_output *os = NULL;
+    if (out && sb_run_output_open(out, force, &os, err, sizeof err) != SB_OK) {
         fprintf(stderr, "sabot run: %s\n", err);
         return 2;
     }
@@ -240,17 +238,16 @@ int sb_cli_run(int argc, char **argv)
         else
             status = kernel_failure(&d, &res, path, err);
         sb_result_free(&res);
-        sb_outset_close(os);
+        sb_run_output_close(os);
         return status;
     }
     int status = 0;
-    if (os && (sb_run_write_files(&d, &res, sb_outset_stage(os), err, sizeof err) != SB_OK ||
-               sb_outset_commit(os, err, sizeof err) != SB_OK)) {
-        sb_outset_tell(os, err, sizeof err);
+    /* the library's own writer of the set (output.h), in the folder taken above */
+    if (os && sb_run_output_commit(os, &d, &res, err, sizeof err) != SB_OK) {
         fprintf(stderr, "sabot run: %s\n", err);
         status = 1;
     }
-    sb_outset_close(os);
+    sb_run_output_close(os);
     if (status == 0) {
         if (json) {
             char *s = sb_result_summary_text(&d, &res, 0);

@@ -28,6 +28,19 @@ SB_API int sb_result_write_csv(const sb_result *res, FILE *f);
  * sabot process. SB_OK, or an error with the path in err. */
 SB_API int sb_run_write_outputs(const sb_design *d, const sb_result *res, const char *dir,
                                 int force, char *err, size_t errlen);
+/* The same in two steps, for a caller that takes the folder before the run, so that a refusal
+ * costs no run (what `sabot run --out` does): sb_run_output_open checks and locks dir as
+ * sb_run_write_outputs does (the same refusals) and gives the output set in *out;
+ * sb_run_output_commit writes the run's two files into it and swaps them in as one set (on
+ * failure the folder keeps its earlier set, and err says where the new files are, if they
+ * were kept); sb_run_output_close releases the lock and frees the set (NULL allowed); a set
+ * closed without a commit writes nothing. */
+typedef struct sb_run_output sb_run_output;
+SB_API int sb_run_output_open(const char *dir, int force, sb_run_output **out, char *err,
+                              size_t errlen);
+SB_API int sb_run_output_commit(sb_run_output *o, const sb_design *d, const sb_result *res,
+                                char *err, size_t errlen);
+SB_API void sb_run_output_close(sb_run_output *o);
 /* The names sb_run_write_outputs writes (NULL-terminated). */
 extern const char *const sb_run_output_names[];
 /* The two files into an existing folder dir as they are, without the checks and the lock of

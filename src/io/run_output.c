@@ -144,15 +144,48 @@ int sb_run_write_files(const sb_design *d, const sb_result *res, const char *dir
     return sb_atomic_close(&b, err, errlen);
 }
 
+/* The output set of a run: the locked folder (core/outset.h). */
+struct sb_run_output {
+    sb_outset *os;
+};
+
+int sb_run_output_open(const char *dir, int force, sb_run_output **out, char *err, size_t errlen)
+{
+    *out = NULL;
+    sb_run_output *o = calloc(1, sizeof *o);
+    if (!o) return sb_fail(err, errlen, SB_ERR_NOMEM, "%s: out of memory", dir);
+    int rc = sb_outset_open(dir, "run", force ? SB_OUT_FORCE : SB_OUT_NEW, sb_run_output_names,
+                            NULL, &o->os, err, errlen);
+    if (rc) {
+        free(o);
+        return rc;
+    }
+    *out = o;
+    return SB_OK;
+}
+
+int sb_run_output_commit(sb_run_output *o, const sb_design *d, const sb_result *res, char *err,
+                         size_t errlen)
+{
+    int rc = sb_run_write_files(d, res, sb_outset_stage(o->os), err, errlen);
+    if (!rc) rc = sb_outset_commit(o->os, err, errlen);
+    if (rc) sb_outset_tell(o->os, err, errlen);
+    return rc;
+}
+
+void sb_run_output_close(sb_run_output *o)
+{
+    if (!o) return;
+    sb_outset_close(o->os);
+    free(o);
+}
+
 int sb_run_write_outputs(const sb_design *d, const sb_result *res, const char *dir, int force,
                          char *err, size_t errlen)
 {
-    sb_outset *os = NULL;
-    int rc = sb_outset_open(dir, "run", force ? SB_OUT_FORCE : SB_OUT_NEW, sb_run_output_names,
-                            NULL, &os, err, errlen);
-    if (!rc) rc = sb_run_write_files(d, res, sb_outset_stage(os), err, errlen);
-    if (!rc) rc = sb_outset_commit(os, err, errlen);
-    if (rc) sb_outset_tell(os, err, errlen);
-    sb_outset_close(os);
+    sb_run_output *o = NULL;
+    int rc = sb_run_output_open(dir, force, &o, err, errlen);
+    if (!rc) rc = sb_run_output_commit(o, d, res, err, errlen);
+    sb_run_output_close(o);
     return rc;
 }
