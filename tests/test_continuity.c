@@ -454,6 +454,47 @@ static void test_conventional_sealed_gap_no_jump_where_flags_hold(void **st)
     }
 }
 
+/* The leeward law's options (docs/model.md s5): the empirical base pressure, reached over a band
+ * of sin(delta), with and without the Prandtl-Meyer expansion, is continuous too. Pitch and
+ * CG-offset sweeps of the conventional petal and of the petal with holes. */
+static void test_base_pressure_and_expansion_have_no_jump(void **st)
+{
+    (void)st;
+    const char *const names[2] = {"conventional", "lift-hole"};
+    for (int k = 0; k < 2; k++)
+        for (int expansion = 0; expansion < 2; expansion++) {
+            static bench b;
+            bench_init(&b, names[k], SB_VENT_LATERAL);
+            /* the seated drag without the options, to check below that they act */
+            sb_pose seated = {0.0, b.p.mp.r_cg, 0.0, 0.0, 0.0, 0.0};
+            sb_aero_mode m0;
+            sb_aero_classify(&b.c, &seated, NULL, &m0);
+            sb_loads L0, L1;
+            assert_int_equal(sb_aero_loads(&b.c, &seated, &m0, &L0), SB_OK);
+            char err[1024];
+            b.d.model.base_pressure = SB_BASE_EMPIRICAL;
+            b.d.model.expansion = expansion;
+            if (sb_aero_ctx_init(&b.c, &b.d, &b.p, err, sizeof err) != SB_OK) {
+                print_error("%s: %s\n", names[k], err);
+                fail();
+            }
+            /* the base's gauge pressure -0.7 p_inf: more drag (F_x more negative) */
+            assert_int_equal(sb_aero_loads(&b.c, &seated, &m0, &L1), SB_OK);
+            assert_true(L1.Fx < L0.Fx - 1.0);
+            tally t = {0, 0, 0, 0};
+            sweep_pitch(&b, 0, &t);
+            if (!sanitized()) sweep_offset(&b, 0, &t);
+            print_message("continuity: %s, base pressure empirical, expansion %s: %d steps "
+                          "bisected, %d jumps, %d points not finite\n",
+                          names[k], expansion ? "on" : "off", t.bisected, t.jumps, t.failed);
+            if (t.jumps || t.failed) {
+                print_error("%s: %d jumps and %d non-finite points (listed above)\n", names[k],
+                            t.jumps, t.failed);
+                fail();
+            }
+        }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -462,6 +503,7 @@ int main(void)
         cmocka_unit_test(test_lift_hole_loads_have_no_jump),
         cmocka_unit_test(test_hvp016_loads_have_no_jump),
         cmocka_unit_test(test_conventional_sealed_gap_no_jump_where_flags_hold),
+        cmocka_unit_test(test_base_pressure_and_expansion_have_no_jump),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
