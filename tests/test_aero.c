@@ -27,13 +27,12 @@ static void assert_close(double got, double want, double tol, const char *what)
     }
 }
 
-/* The gap flow at inlet Mach M and p1 = 1e5 Pa with the given geometry and flags (viscous
- * limit h_v, 0 = inviscid). */
+/* The gap flow at inlet Mach M and p1 = 1e5 Pa with the given geometry and flags (the flow
+ * itself has no viscous limit: the loads fade it, test_gap_blocked_below_viscous_limit). */
 static int solve(double M, double h_in, double h_e, double Lw, sb_gap_venting venting, int started,
-                 int max_cells, int detached, double h_v, sb_gap_flow *g)
+                 int max_cells, sb_gap_flow *g)
 {
-    (void)detached; /* detachment is no mode flag since revision 4: the train's own limit */
-    sb_gap_in in = {M, 1e5, G, h_in, h_e, Lw, h_v, venting, started, max_cells, 0, 0, NULL};
+    sb_gap_in in = {M, 1e5, G, h_in, h_e, Lw, venting, started, max_cells, 0, 0, NULL};
     return sb_gap_solve(&in, g);
 }
 
@@ -57,7 +56,7 @@ static void test_reflection_M3_10deg_regular_with_p3_over_p1_3_833(void **st)
     Lw = 0.01;
     h_e = h_in - Lw * tan(10 * DEG);
     assert_true(h_e > 0);
-    assert_int_equal(solve(3.0, h_in, h_e, Lw, SB_VENT_LATERAL, 1, 200, 0, 0.0, &g), SB_OK);
+    assert_int_equal(solve(3.0, h_in, h_e, Lw, SB_VENT_LATERAL, 1, 200, &g), SB_OK);
     assert_true(g.ncells >= 2);
     assert_close(g.pc[0] / 1e5, a.p2_p1, 1e-9, "cell 0 pressure = p behind shock 1");
     /* the reflected shock returns to the face at xf2 from the closed-form geometry */
@@ -96,20 +95,20 @@ static void test_regime_switch_exactly_at_theta_max(void **st)
      * the heel, the Mach stem's limit at the front end */
     sb_gap_flow g;
     double Lw = 0.01, h_in = 10e-3, h_e = h_in - Lw * tan(40 * DEG);
-    assert_int_equal(solve(M, h_in, h_e, Lw, SB_VENT_LATERAL, 1, 200, 0, 0.0, &g), SB_OK);
+    assert_int_equal(solve(M, h_in, h_e, Lw, SB_VENT_LATERAL, 1, 200, &g), SB_OK);
     assert_int_equal(g.regime, SB_REGIME_DETACHED);
     assert_close(sb_gap_pressure_at(&g, G, 0.0) / 1e5, 10.333, 1e-3, "detached: normal shock");
     assert_close(sb_gap_pressure_at(&g, G, Lw) / 1e5, 10.333, 1e-3, "detached: to the heel");
     /* just below theta_max the stem stands next to the front end with nearly that pressure */
     h_e = h_in - Lw * tan(tmax * (1 - 1e-7));
-    assert_int_equal(solve(M, h_in, h_e, Lw, SB_VENT_LATERAL, 1, 200, 0, 0.0, &g), SB_OK);
+    assert_int_equal(solve(M, h_in, h_e, Lw, SB_VENT_LATERAL, 1, 200, &g), SB_OK);
     assert_true(g.x_mr >= 0.0 && g.x_mr < 1e-3 * Lw);
     assert_close(sb_gap_pressure_at(&g, G, 0.5 * Lw) / 1e5, 10.333, 2e-3, "stem at theta_max-");
     /* a sealed, unstarted inlet: the subsonic distribution with the sonic exit, p(Lw) = p02
      * (p/p0)(1) */
     h_in = 2e-3;
     h_e = 1e-3;
-    assert_int_equal(solve(M, h_in, h_e, Lw, SB_VENT_NONE, 0, 200, 0, 0.0, &g), SB_OK);
+    assert_int_equal(solve(M, h_in, h_e, Lw, SB_VENT_NONE, 0, 200, &g), SB_OK);
     assert_int_equal(g.regime, SB_REGIME_UNSTARTED);
     sb_normal_shock ns;
     sb_gas_normal_shock(M, G, &ns);
@@ -154,7 +153,7 @@ static void test_mach_stem_between_reflections_at_margin_fraction(void **st)
     sb_gas_normal_shock(o2.M2, G, &n3);
     double p_mr = (1 - sfr) * p2 * n2.p2_p1 + sfr * p3 * n3.p2_p1;
     sb_gap_flow g;
-    assert_int_equal(solve(M, h_in, h_e, Lw, SB_VENT_LATERAL, 1, 200, 0, 0.0, &g), SB_OK);
+    assert_int_equal(solve(M, h_in, h_e, Lw, SB_VENT_LATERAL, 1, 200, &g), SB_OK);
     assert_int_equal(g.regime, SB_REGIME_MACH_REFLECTION);
     assert_close(g.x_mr, x2 + sfr * (x3 - x2), 1e-15, "stem position");
     assert_close(g.s_stem, sfr, 1e-12, "stem fraction");
@@ -182,7 +181,7 @@ static void test_gap_force_continuous_through_count_changes(void **st)
             double alpha = (3.0 + 5.0 * i / (N - 1)) * DEG;
             double h_e = h_in - Lw * tan(alpha);
             sb_gap_flow g;
-            assert_int_equal(solve(M, h_in, h_e, Lw, SB_VENT_LATERAL, 1, 1000, 0, 0.0, &g), SB_OK);
+            assert_int_equal(solve(M, h_in, h_e, Lw, SB_VENT_LATERAL, 1, 1000, &g), SB_OK);
             assert_true(g.regime == SB_REGIME_ATTACHED || g.regime == SB_REGIME_MACH_REFLECTION ||
                         g.regime == SB_REGIME_CLOSED);
             double f = 0;
@@ -268,7 +267,7 @@ static void test_petal_loads_continuous_through_count_changes(void **st)
 /* The viscous limit (revision 4): the gap flow itself has no viscous switch; the loads fade its
  * gauge pressure out with beta(h_in) = S((h_in - h_v/2)/h_v), so a converging gap thinner than
  * h_v/2 is at p_inf (regime blocked), one thicker than 3 h_v/2 carries the whole train, and the
- * force between is continuous and monotonic in h_in; h_v = 0 restores the inviscid gap. */
+ * force between is continuous in h_in; h_v = 0 restores the inviscid gap. */
 static void test_gap_blocked_below_viscous_limit(void **st)
 {
     (void)st;
@@ -309,11 +308,11 @@ static void test_gap_blocked_below_viscous_limit(void **st)
     /* the gap flow alone, at 0.5 mm: the train (the viscous weight is the caller's) */
     sb_gap_flow g;
     double alpha = 5 * DEG, Lw = 0.02, h_in = 0.5e-3, h_e = h_in - Lw * tan(alpha);
-    assert_int_equal(solve(3.0, h_in, h_e, Lw, SB_VENT_LATERAL, 1, 200, 0, h_v, &g), SB_OK);
+    assert_int_equal(solve(3.0, h_in, h_e, Lw, SB_VENT_LATERAL, 1, 200, &g), SB_OK);
     assert_true(g.regime != SB_REGIME_BLOCKED);
     assert_true(sb_gap_pressure_at(&g, G, 0.1 * g.x_end) > 1.3e5); /* p2/p1(3, 5 deg) = 1.45 */
     /* sealed and closed: the dead-end cavity */
-    assert_int_equal(solve(3.0, h_in, h_e, Lw, SB_VENT_NONE, 0, 200, 0, h_v, &g), SB_OK);
+    assert_int_equal(solve(3.0, h_in, h_e, Lw, SB_VENT_NONE, 0, 200, &g), SB_OK);
     assert_int_equal(g.regime, SB_REGIME_CLOSED);
 }
 
@@ -343,8 +342,8 @@ static void test_quasi1d_limit_matches_fine_discrete_train(void **st)
     double h_e = h_in - Lw * tan(alpha);
     assert_true(h_e > 0);
     sb_gap_flow fine, q1;
-    assert_int_equal(solve(M, h_in, h_e, Lw, SB_VENT_LATERAL, 1, 1000, 0, 0.0, &fine), SB_OK);
-    assert_int_equal(solve(M, h_in, h_e, Lw, SB_VENT_LATERAL, 1, 1, 0, 0.0, &q1), SB_OK);
+    assert_int_equal(solve(M, h_in, h_e, Lw, SB_VENT_LATERAL, 1, 1000, &fine), SB_OK);
+    assert_int_equal(solve(M, h_in, h_e, Lw, SB_VENT_LATERAL, 1, 1, &q1), SB_OK);
     assert_int_equal(q1.regime, SB_REGIME_QUASI1D);
     assert_true(fine.regime == SB_REGIME_ATTACHED || fine.regime == SB_REGIME_MACH_REFLECTION);
     double If = 0, Iq = 0;
@@ -412,7 +411,7 @@ static void test_detached_moments_match_converged_reference(void **st)
     for (size_t i = 0; i < sizeof ratios / sizeof ratios[0]; i++) {
         double h_e = 2e-3, h_in = ratios[i] * h_e;
         sb_gap_flow g;
-        assert_int_equal(solve(3.0, h_in, h_e, Lw, SB_VENT_NONE, 0, 200, 0, 0.0, &g), SB_OK);
+        assert_int_equal(solve(3.0, h_in, h_e, Lw, SB_VENT_NONE, 0, 200, &g), SB_OK);
         assert_int_equal(g.regime, SB_REGIME_UNSTARTED);
         const double pieces[3][2] = {{0.0, Lw}, {0.3 * Lw, 0.7 * Lw}, {0.6 * Lw, Lw}};
         for (int k = 0; k < 3; k++) {
@@ -441,7 +440,7 @@ static void test_quasi1d_moments_match_converged_reference(void **st)
     double M = 3.0, alpha = 1.0 * DEG, h_in = 0.5e-3, Lw = 0.03;
     double h_e = h_in - Lw * tan(alpha);
     sb_gap_flow g;
-    assert_int_equal(solve(M, h_in, h_e, Lw, SB_VENT_LATERAL, 1, 1, 0, 0.0, &g), SB_OK);
+    assert_int_equal(solve(M, h_in, h_e, Lw, SB_VENT_LATERAL, 1, 1, &g), SB_OK);
     assert_int_equal(g.regime, SB_REGIME_QUASI1D);
     assert_true(g.s_mr > 0.0 && g.s_mr < g.x_end && g.x_end < Lw);
     const double pieces[3][2] = {{0.0, Lw}, {0.0, 0.5 * g.s_mr}, {0.5 * g.s_mr, Lw}};
@@ -476,7 +475,7 @@ static void test_cell_moments_are_the_cells_sums(void **st)
 {
     (void)st;
     sb_gap_flow g;
-    assert_int_equal(solve(3.0, 2e-3, 1e-3, 0.03, SB_VENT_LATERAL, 1, 200, 0, 0.0, &g), SB_OK);
+    assert_int_equal(solve(3.0, 2e-3, 1e-3, 0.03, SB_VENT_LATERAL, 1, 200, &g), SB_OK);
     assert_true(!g.continuous && g.ncells >= 2);
     double s1 = 0.1 * g.x_end, s2 = 0.9 * g.x_end, G0, G1, R0 = 0.0, R1 = 0.0;
     sb_gap_pressure_moments(&g, G, 1e5, s1, s2, &G0, &G1);
@@ -488,7 +487,7 @@ static void test_cell_moments_are_the_cells_sums(void **st)
     }
     assert_close(G0, R0, 1e-12 * fabs(R0), "cells: int (p - p_ref) ds");
     assert_close(G1, R1, 1e-12 * fabs(R1), "cells: int (p - p_ref) s ds");
-    assert_int_equal(solve(3.0, 1e-3, 2e-3, 0.03, SB_VENT_LATERAL, 1, 200, 0, 0.0, &g), SB_OK);
+    assert_int_equal(solve(3.0, 1e-3, 2e-3, 0.03, SB_VENT_LATERAL, 1, 200, &g), SB_OK);
     assert_int_equal(g.regime, SB_REGIME_DIVERGING);
     sb_gap_pressure_moments(&g, G, 1e5, 0.0, 0.03, &G0, &G1);
     assert_close(G0, 0.0, 0.0, "diverging: no gauge load");
@@ -499,10 +498,10 @@ static void test_diverging_and_no_gap_carry_freestream(void **st)
 {
     (void)st;
     sb_gap_flow g;
-    assert_int_equal(solve(3.0, 1e-3, 2e-3, 0.02, SB_VENT_LATERAL, 1, 200, 0, 0.0, &g), SB_OK);
+    assert_int_equal(solve(3.0, 1e-3, 2e-3, 0.02, SB_VENT_LATERAL, 1, 200, &g), SB_OK);
     assert_int_equal(g.regime, SB_REGIME_DIVERGING);
     assert_close(sb_gap_pressure_at(&g, G, 0.01), 1e5, 0, "diverging");
-    assert_int_equal(solve(3.0, 0.0, 0.0, 0.02, SB_VENT_LATERAL, 1, 200, 0, 0.0, &g), SB_OK);
+    assert_int_equal(solve(3.0, 0.0, 0.0, 0.02, SB_VENT_LATERAL, 1, 200, &g), SB_OK);
     assert_int_equal(g.regime, SB_REGIME_NO_GAP);
 }
 
@@ -511,7 +510,7 @@ static void test_closed_gap_sealed_is_dead_end_at_p02(void **st)
     (void)st;
     sb_gap_flow g;
     double h_in = 1e-3, Lw = 0.02, h_e = -0.5e-3;
-    assert_int_equal(solve(3.0, h_in, h_e, Lw, SB_VENT_NONE, 0, 200, 0, 0.0, &g), SB_OK);
+    assert_int_equal(solve(3.0, h_in, h_e, Lw, SB_VENT_NONE, 0, 200, &g), SB_OK);
     assert_int_equal(g.regime, SB_REGIME_CLOSED);
     sb_normal_shock ns;
     sb_gas_normal_shock(3.0, G, &ns);

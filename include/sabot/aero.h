@@ -183,7 +183,6 @@ typedef struct sb_gap_in {
     double h_in, h_e, Lw; /* m: gap heights at the face's front end and heel, and the channel's
                              axial length (the face's length times cos theta); every station s of
                              the flow is axial, from the front end */
-    double h_v;           /* m: viscous limit (used by the callers' viscous weight, not here) */
     sb_gap_venting venting;
     int started;     /* sealed gap: inlet started */
     int max_cells;   /* cell cap of the discrete train before the quasi-1-D limit */

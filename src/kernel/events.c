@@ -241,16 +241,13 @@ double sbi_events_start(run_ctx *r, double *y, tracker *tk, sb_result *res, doub
 /* Safety net at every output time: a frozen flag or a metric state that no longer matches the
  * state (an event function that crossed zero twice within a step, so no root was seen) is
  * brought in line at this time, so a stale flag lives at most one output interval. smp is the
- * output sample of a state and k its pose (the clearances give the contact and separation
- * state, the pivot's reaction its release; the flow has no flag without hysteresis since
- * revision 4, so k is unused). Returns 0 when
- * nothing changed, else RESYNC_STATE (counted as an event) with RESYNC_RHS when the
- * right-hand side changed too (the solver is then re-initialised). */
-int sbi_events_resync(run_ctx *r, double t, const kin *k, const sb_sample *smp, tracker *tk,
-                      sb_result *res)
+ * output sample of a state (its clearances give the contact and separation state, the pivot's
+ * reaction its release; the flow has no flag without hysteresis since revision 4, so the pose
+ * itself is not needed). Returns 0 when nothing changed, else RESYNC_STATE (counted as an event)
+ * with RESYNC_RHS when the right-hand side changed too (the solver is then re-initialised). */
+int sbi_events_resync(run_ctx *r, double t, const sb_sample *smp, tracker *tk, sb_result *res)
 {
     int changed = 0;
-    (void)k;
     double g[NEV];
     contact_events(r, smp->heel_clearance, smp->front_clearance, smp->min_clearance, g);
     if (r->pinned && smp->pivot_reaction < 0.0)

@@ -495,8 +495,7 @@ static int outputs_in_step(run_ctx *r, cvode_solver *s, loop_state *ls, double t
         double to = ls->tout;
         interp_state(s, &ls->ip, to, yo);
         sb_sample smp;
-        kin k;
-        take_sample(r, to, yo, &smp, &k, res);
+        take_sample(r, to, yo, &smp, NULL, res);
         if (sbi_metrics_push_sample(res, &smp) != 0) {
             rc = -1;
             break;
@@ -506,7 +505,7 @@ static int outputs_in_step(run_ctx *r, cvode_solver *s, loop_state *ls, double t
                                                         : fmin(ls->tout + ls->dt_out, ls->t_end);
         int on[SB_NPOINTS];
         memcpy(on, r->contact_on, sizeof on);
-        int rs = sbi_events_resync(r, to, &k, &smp, tk, res);
+        int rs = sbi_events_resync(r, to, &smp, tk, res);
         if (rs & RESYNC_RHS) {
             /* the impulse up to here, with the flags before the resync changed them */
             int now[SB_NPOINTS];

@@ -167,11 +167,10 @@ double sbi_events_start(run_ctx *r, double *y, tracker *tk, sb_result *res, doub
 /* What sbi_events_resync changed: the metrics' state or a flag (counted as an event), the
  * right-hand side (the solver must be re-initialised). */
 enum { RESYNC_STATE = 1, RESYNC_RHS = 2, RESYNC_RELEASE = 4 };
-/* Safety net at an output time (smp: the sample of a state, k its pose); 0 when nothing
+/* Safety net at an output time (smp: the sample of a state); 0 when nothing
  * changed, else the RESYNC_* bits (RESYNC_RELEASE: a pinned heel whose reaction is negative
  * there, a release the event missed: the caller releases it, sbi_events_release). */
-int sbi_events_resync(run_ctx *r, double t, const kin *k, const sb_sample *smp, tracker *tk,
-                      sb_result *res);
+int sbi_events_resync(run_ctx *r, double t, const sb_sample *smp, tracker *tk, sb_result *res);
 
 /* ---- rk4.c ---- */
 

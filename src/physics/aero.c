@@ -260,7 +260,6 @@ static void gap_input(const sb_aero_ctx *c, const pose_view *v, const sb_aero_mo
     in->p1 = c->p_inf;
     in->gamma = c->gamma;
     in->Lw = c->L_w * v->ct;
-    in->h_v = c->h_v;
     in->venting = d->model.venting;
     in->started = m->started;
     in->max_cells = d->model.max_cells;
@@ -494,14 +493,13 @@ int sb_aero_loads_sc(const sb_aero_ctx *c, const sb_pose *s, double st, double c
 
 /* ---- mode flag and events ---- */
 
-/* A started sealed gap's mass-flow margin: of the inviscid channel (no viscous limit), the same
- * for the classifier and the event function. */
+/* A started sealed gap's mass-flow margin, the same for the classifier and the event function:
+ * of the inviscid channel (the gap flow has no viscous limit: the loads' viscous weight is
+ * applied outside it). */
 static double sealed_massflow_margin(const sb_gap_in *in, double gamma)
 {
-    sb_gap_in inv = *in;
     sb_gap_flow g;
-    inv.h_v = 0.0;
-    sb_gap_solve(&inv, &g);
+    sb_gap_solve(in, &g);
     return sbi_gap_massflow_margin(&g, gamma);
 }
 
