@@ -2,9 +2,8 @@
  * impulse) and `sabot uncertainty` (statistics and Sobol indices of the discard under an
  * uncertainty file), thin layers over robust.h: options, outputs, figures, exit status (0 done,
  * 1 a failed computation or write, 2 bad usage or input). An --out folder is a set of sabot's
- * (core/outset.h), as for run and optimize: taken (locked, checked) before the computation,
- * written into its staging folder with the figures, committed whole. Depends on robust.h,
- * plot.h, cli.h, core/outset.h. */
+ * (robust.h's output sets), as for run and optimize: taken (locked, checked) before the
+ * computation, written with the figures, committed whole. Depends on robust.h, plot.h, cli.h. */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -12,7 +11,6 @@
 
 #include "cli.h"
 #include "cli_robust.h"
-#include "core/outset.h"
 #include "sabot/plot.h"
 #include "sabot/robust.h"
 #include "sabot/units.h"
@@ -43,50 +41,28 @@ static long parse_count(const char *cmd, const char *opt, const char *v, long lo
     return (long)x;
 }
 
-/* The names the two commands write into --out (core/outset.h). */
-static const char *const discard_names[] = {"petal*.csv",  "dart_force.csv", "summary.json",
-                                            "discard.svg", "discard.png",    NULL};
-static const char *const uq_names[] = {"samples.csv",
-                                       "statistics.csv",
-                                       "convergence.csv",
-                                       "summary.json",
-                                       "sobol_indices.csv",
-                                       "sobol_indices.md",
-                                       "impulse_histogram.svg",
-                                       "impulse_histogram.png",
-                                       "contact_time_histogram.svg",
-                                       "contact_time_histogram.png",
-                                       "impulse_polar.svg",
-                                       "impulse_polar.png",
-                                       "sobol_indices.svg",
-                                       "sobol_indices.png",
-                                       NULL};
-
-/* Takes the --out folder out of `sabot cmd` (none without one: *os NULL); 0, or 2 with the
- * message printed (refused, or the folder cannot be set up, as for run). */
-static int open_out(const char *cmd, const char *out, int force, const char *const *names,
-                    sb_outset **os)
+/* Takes the --out folder out of `sabot cmd` with open_set (sb_discard_output_open or
+ * sb_uq_output_open; none without one: *os NULL); 0, or 2 with the message printed (refused, or
+ * the folder cannot be set up, as for run). */
+typedef int (*open_fn)(const char *dir, int force, sb_robust_output **out, char *err,
+                       size_t errlen);
+static int open_out(const char *cmd, const char *out, int force, open_fn open_set,
+                    sb_robust_output **os)
 {
     *os = NULL;
     if (!out) return 0;
     if (sb_cli_check_out(cmd, out)) return 2;
     char err[ERRLEN];
-    if (sb_outset_open(out, cmd, force ? SB_OUT_FORCE : SB_OUT_NEW, names, NULL, os, err,
-                       sizeof err) == SB_OK)
-        return 0;
+    if (open_set(out, force, os, err, sizeof err) == SB_OK) return 0;
     fprintf(stderr, "sabot %s: %s\n", cmd, err);
     return 2;
 }
 
-/* The staged set committed; a failure (st, err, about the staging folder) told about --out. */
-static int commit_out(const char *cmd, sb_outset *os, int st, char *err, size_t errlen)
+/* The set closed after its commit; a failure (st, err, about --out) told. */
+static int commit_out(const char *cmd, sb_robust_output *os, int st, const char *err)
 {
-    if (st == SB_OK) st = sb_outset_commit(os, err, errlen);
-    if (st != SB_OK) {
-        sb_outset_tell(os, err, errlen);
-        fprintf(stderr, "sabot %s: %s\n", cmd, err);
-    }
-    sb_outset_close(os);
+    if (st != SB_OK) fprintf(stderr, "sabot %s: %s\n", cmd, err);
+    sb_robust_output_close(os);
     return st;
 }
 
@@ -134,6 +110,12 @@ typedef struct discard_args {
     const char *design, *perturb, *out;
     int force, plot, json, formats;
 } discard_args;
+
+/* The figure of a discard, drawn into its set (robust.h sb_robust_extra_fn). */
+static int discard_figures(const char *dir, void *ud, char *err, size_t errlen)
+{
+    return sb_plot_discard(dir, dir, ((const discard_args *)ud)->formats, err, errlen);
+}
 
 static int discard_options(int argc, char **argv, discard_args *a)
 {
@@ -211,8 +193,8 @@ int sb_cli_discard(int argc, char **argv)
         free(c);
         return exit_of(st);
     }
-    sb_outset *os = NULL;
-    if (open_out("discard", a.out, a.force, discard_names, &os)) {
+    sb_robust_output *os = NULL;
+    if (open_out("discard", a.out, a.force, sb_discard_output_open, &os)) {
         free(c);
         return 2;
     }
@@ -224,12 +206,11 @@ int sb_cli_discard(int argc, char **argv)
     else if (st != SB_OK)
         fprintf(stderr, "sabot discard: %s: %s\n", a.design, err);
     if (st == SB_OK && os) {
-        const char *stage = sb_outset_stage(os);
-        st = sb_discard_write_outputs(c, &r, stage, 0, err, sizeof err);
-        if (st == SB_OK && a.plot) st = sb_plot_discard(stage, stage, a.formats, err, sizeof err);
-        st = commit_out("discard", os, st, err, sizeof err);
+        st = sb_discard_output_commit(os, c, &r, a.plot ? discard_figures : NULL, &a, err,
+                                      sizeof err);
+        st = commit_out("discard", os, st, err);
     } else {
-        sb_outset_close(os);
+        sb_robust_output_close(os);
     }
     if (st == SB_OK) print_discard(c, &r);
     sb_discard_result_free(&r);
@@ -263,6 +244,12 @@ typedef struct uq_args {
     long samples, jobs, seed;
     int sampling, sensitivity, force, plot, quiet, formats;
 } uq_args;
+
+/* The figures of a study, drawn into its set (robust.h sb_robust_extra_fn). */
+static int uq_figures(const char *dir, void *ud, char *err, size_t errlen)
+{
+    return sb_plot_uncertainty(dir, dir, ((const uq_args *)ud)->formats, err, errlen);
+}
 
 /* The value options of sabot uncertainty; 0 handled, -1 not one of them, 2 bad value. */
 static int uq_value_option(const char *s, const char *v, uq_args *a)
@@ -390,8 +377,8 @@ int sb_cli_uncertainty(int argc, char **argv)
         free(s);
         return exit_of(st);
     }
-    sb_outset *os = NULL;
-    if (open_out("uncertainty", a.out, a.force, uq_names, &os)) {
+    sb_robust_output *os = NULL;
+    if (open_out("uncertainty", a.out, a.force, sb_uq_output_open, &os)) {
         free(s);
         return 2;
     }
@@ -407,13 +394,10 @@ int sb_cli_uncertainty(int argc, char **argv)
                          sizeof err);
     if (st != SB_OK) fprintf(stderr, "sabot uncertainty: %s\n", err);
     if (st == SB_OK && os) {
-        const char *stage = sb_outset_stage(os);
-        st = sb_uq_write_outputs(&study, stage, 0, err, sizeof err);
-        if (st == SB_OK && a.plot)
-            st = sb_plot_uncertainty(stage, stage, a.formats, err, sizeof err);
-        st = commit_out("uncertainty", os, st, err, sizeof err);
+        st = sb_uq_output_commit(os, &study, a.plot ? uq_figures : NULL, &a, err, sizeof err);
+        st = commit_out("uncertainty", os, st, err);
     } else {
-        sb_outset_close(os);
+        sb_robust_output_close(os);
     }
     if (st == SB_OK) sb_uq_print_summary(&study, stdout);
     if (st == SB_OK && unevaluated(&study)) {

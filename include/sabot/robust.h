@@ -182,12 +182,6 @@ SB_API int sb_discard_setup_load(const char *path, sb_discard_setup *s, char *er
 SB_API int sb_discard_build(const sb_discard_setup *s, const sb_design *d, sb_discard *c, char *err,
                             size_t errlen);
 
-/* Writes DIR/petalK.csv (trajectory.csv columns of each petal), DIR/dart_force.csv and
- * DIR/summary.json, each under a temporary name renamed into place; a DIR that holds a
- * summary.json already is refused unless force. */
-SB_API int sb_discard_write_outputs(const sb_discard *c, const sb_discard_result *res,
-                                    const char *dir, int force, char *err, size_t errlen);
-
 /* ---- uncertainty files: distributions of inputs ---- */
 
 typedef enum { SB_DIST_NORMAL = 0, SB_DIST_UNIFORM = 1, SB_DIST_TRUNCNORMAL = 2 } sb_dist_kind;
@@ -372,13 +366,62 @@ SB_API int sb_uq_study_end(sb_uq_study *st, char *err, size_t errlen);
  * (SB_ERR_INPUT for an unknown name, SB_ERR_NOMEM). */
 SB_API double sb_uq_study_probability(const sb_uq_study *st, const char *name, size_t *nok);
 SB_API int sb_uq_study_stats(const sb_uq_study *st, const char *name, sb_stats *out);
-/* Writes DIR/samples.csv, statistics.csv, convergence.csv, summary.json, and with the
- * sensitivity sobol_indices.csv and sobol_indices.md; temporary names renamed into place; a DIR
- * holding a summary.json is refused unless force. */
-SB_API int sb_uq_write_outputs(const sb_uq_study *st, const char *dir, int force, char *err,
-                               size_t errlen);
 /* The statistics as text (one line per output) to f: what the command prints. */
 SB_API void sb_uq_print_summary(const sb_uq_study *st, FILE *f);
+
+/* ---- output folders: what `sabot discard --out DIR` and `sabot uncertainty --out DIR` write ----
+ *
+ * A discard's files: DIR/petalK.csv (the trajectory.csv columns of each petal),
+ * DIR/dart_force.csv and DIR/summary.json. A study's: DIR/samples.csv, statistics.csv,
+ * convergence.csv, summary.json, and with the sensitivity sobol_indices.csv and
+ * sobol_indices.md. DIR is an output set as for sb_run_write_outputs (output.h,
+ * docs/reliability.md): created with its parents if missing, locked while it is written, its
+ * set listed in DIR/.sabot-outputs, and the new set swapped in whole, so that a failure or a kill
+ * leaves the old set or the new one, never a mix. Refused (SB_ERR_INPUT, DIR named): a DIR with
+ * the results of an earlier run (of any command) unless force != 0, then replaced whole; a DIR
+ * with files sabot did not write unless force != 0, then left alone (the same files); even with
+ * force, a folder that is not sabot's inside DIR or a file that is not sabot's under a name the
+ * set writes (its files and the figures of plot.h's sb_plot_discard, discard.svg and
+ * discard.png, or of sb_plot_uncertainty); and a DIR in use by another sabot process (its pid
+ * named). */
+
+/* Writes the set in one call: open, commit (no extra files), close. SB_OK, or an error with
+ * the path in err. */
+SB_API int sb_discard_write_outputs(const sb_discard *c, const sb_discard_result *res,
+                                    const char *dir, int force, char *err, size_t errlen);
+SB_API int sb_uq_write_outputs(const sb_uq_study *st, const char *dir, int force, char *err,
+                               size_t errlen);
+
+/* The same in steps, for a caller that takes the folder before the computation, so that a
+ * refusal costs none, and that adds its own files to the set (what the commands do with their
+ * figures): open checks and locks dir (the refusals above) and gives the set in *out (NULL on
+ * failure); commit writes the discard's (or the study's) files into the set's staging folder,
+ * calls extra (NULL: none) to add more there, and swaps the set in (on failure DIR keeps its
+ * earlier set, and err names the file under DIR, not the staging folder); close releases the
+ * lock and frees the set (NULL allowed); a set closed without a commit writes nothing. A set is
+ * committed by the commit of its own kind (the other: SB_ERR_INPUT). */
+typedef struct sb_robust_output sb_robust_output;
+/* Files a caller adds to a set: written into dir (the staging folder, which holds the set's
+ * files already; everything in it becomes the set's), ud as given to the commit. SB_OK, or a
+ * status with err filled: the set is then not committed. */
+typedef int (*sb_robust_extra_fn)(const char *dir, void *ud, char *err, size_t errlen);
+SB_API int sb_discard_output_open(const char *dir, int force, sb_robust_output **out, char *err,
+                                  size_t errlen);
+SB_API int sb_discard_output_commit(sb_robust_output *o, const sb_discard *c,
+                                    const sb_discard_result *res, sb_robust_extra_fn extra,
+                                    void *ud, char *err, size_t errlen);
+SB_API int sb_uq_output_open(const char *dir, int force, sb_robust_output **out, char *err,
+                             size_t errlen);
+SB_API int sb_uq_output_commit(sb_robust_output *o, const sb_uq_study *st, sb_robust_extra_fn extra,
+                               void *ud, char *err, size_t errlen);
+SB_API void sb_robust_output_close(sb_robust_output *o);
+
+/* The files alone into an existing folder dir as they are, without the checks, the lock and
+ * the manifest of a set (each written atomically on its own): for a folder inside a set the
+ * caller owns (a campaign's study folder). */
+SB_API int sb_discard_write_files(const sb_discard *c, const sb_discard_result *res,
+                                  const char *dir, char *err, size_t errlen);
+SB_API int sb_uq_write_files(const sb_uq_study *st, const char *dir, char *err, size_t errlen);
 
 /* The figures of a discard and of an uncertainty study are plot.h's (sb_plot_discard,
  * sb_plot_uncertainty; library sabot_plot). */

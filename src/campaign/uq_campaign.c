@@ -2,11 +2,12 @@
  * (optionally on another design, with another sample size) evaluated as sabot uncertainty
  * evaluates it, its rows split into tasks for the campaign's pool (a row's result depends only
  * on its index, so the tables are the same whatever --jobs is), its outputs written by
- * sb_uq_write_outputs into the study's folder, and a result (the mean and 95th percentile of
- * the dart's lateral impulse, the probability of contact) for campaign.csv. Every finished row
- * is journalled (journal.c, jrow) and a resumed campaign, or the last round of an MPI run,
- * answers it from there; a stop (the spec's stop flag, polled by every petal's run) leaves the
- * rows not done with status interrupted, and the study's outputs say so.
+ * sb_uq_write_files into the study's folder (inside the campaign's own output set, no set of
+ * their own), and a result (the mean and 95th percentile of the dart's lateral impulse, the
+ * probability of contact) for campaign.csv. Every finished row is journalled (journal.c, jrow)
+ * and a resumed campaign, or the last round of an MPI run, answers it from there; a stop (the
+ * spec's stop flag, polled by every petal's run) leaves the rows not done with status
+ * interrupted, and the study's outputs say so.
  * Depends on campaign_impl.h, robust.h, yamlutil.h, fsutil.h. */
 #include "campaign/campaign_impl.h"
 
@@ -254,7 +255,7 @@ int sbi_uqc_outputs(crun *r, study *s, const char *dir, char *err, size_t errlen
     if (!u->begun || s->failed) return SB_OK; /* interrupted: the rows done, marked so */
     int st = sb_uq_study_end(&u->st, err, errlen);
     if (!st) st = sb_mkdir_p(dir, err, errlen);
-    if (!st) st = sb_uq_write_outputs(&u->st, dir, 1, err, errlen);
+    if (!st) st = sb_uq_write_files(&u->st, dir, err, errlen); /* the campaign's set */
     if (st) return st;
     fill_result(r, s);
     char path[SB_PATH_MAX + 16];

@@ -397,6 +397,16 @@ int sb_outset_commit(sb_outset *o, char *err, size_t errlen)
     return rc;
 }
 
+int sb_outset_finish(sb_outset *o, int rc,
+                     int (*extra)(const char *dir, void *ud, char *err, size_t errlen), void *ud,
+                     char *err, size_t errlen)
+{
+    if (rc == SB_OK && extra) rc = extra(o->stage, ud, err, errlen);
+    if (rc == SB_OK) rc = sb_outset_commit(o, err, errlen);
+    if (rc != SB_OK) sb_outset_tell(o, err, errlen);
+    return rc;
+}
+
 /* DIR holds nothing but the lock. */
 static int only_lock(const char *dir)
 {

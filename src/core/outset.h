@@ -71,6 +71,13 @@ void sb_outset_tell(const sb_outset *o, char *msg, size_t len);
 /* Makes the staged set DIR's (see above). SB_ERR_IO with the reason on failure: DIR then holds
  * the old set. */
 int sb_outset_commit(sb_outset *o, char *err, size_t errlen);
+/* The commit of a writer whose files went into the staging folder with status rc (what the
+ * library's writers of output sets do): on SB_OK extra (NULL: none) adds more files there
+ * (called with the staging folder and ud), then sb_outset_commit; a failure's message in err
+ * told (sb_outset_tell). The first failure, or SB_OK. */
+int sb_outset_finish(sb_outset *o, int rc,
+                     int (*extra)(const char *dir, void *ud, char *err, size_t errlen), void *ud,
+                     char *err, size_t errlen);
 /* Releases the lock and frees o; a staging folder not committed is removed, and a DIR that
  * sb_outset_open created and that holds nothing is removed. NULL is fine. */
 void sb_outset_close(sb_outset *o);

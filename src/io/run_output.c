@@ -169,9 +169,7 @@ int sb_run_output_commit(sb_run_output *o, const sb_design *d, const sb_result *
 {
     if (!o) return sb_fail(err, errlen, SB_ERR_INPUT, "no output set (sb_run_output_open failed?)");
     int rc = sb_run_write_files(d, res, sb_outset_stage(o->os), err, errlen);
-    if (!rc) rc = sb_outset_commit(o->os, err, errlen);
-    if (rc) sb_outset_tell(o->os, err, errlen);
-    return rc;
+    return sb_outset_finish(o->os, rc, NULL, NULL, err, errlen);
 }
 
 void sb_run_output_close(sb_run_output *o)

@@ -1,8 +1,9 @@
-/* discard_output.c: the outputs of one discard (robust.h sb_discard_write_outputs): each
- * petal's trajectory (petalK.csv, the columns of `sabot run`'s trajectory.csv), the dart's
- * lateral force history (dart_force.csv) and summary.json (the set-up, the dart, every output
- * of sb_discard_metric_names, each petal's run summary). Depends on robust_impl.h, output.h
- * (the trajectory CSV and run summary), jansson, units.h. */
+/* discard_output.c: the outputs of one discard (robust.h sb_discard_write_files and its
+ * output set, sb_discard_output_*, sb_discard_write_outputs): each petal's trajectory
+ * (petalK.csv, the columns of `sabot run`'s trajectory.csv), the dart's lateral force history
+ * (dart_force.csv) and summary.json (the set-up, the dart, every output of
+ * sb_discard_metric_names, each petal's run summary). Depends on robust_impl.h (the files, the
+ * set), output.h (the trajectory CSV and run summary), jansson, units.h. */
 #include "robust/robust_impl.h"
 
 #include <math.h>
@@ -84,13 +85,12 @@ static json_t *summary_json(const sb_discard *c, const sb_discard_result *r)
     return o;
 }
 
-int sb_discard_write_outputs(const sb_discard *c, const sb_discard_result *res, const char *dir,
-                             int force, char *err, size_t errlen)
+int sb_discard_write_files(const sb_discard *c, const sb_discard_result *res, const char *dir,
+                           char *err, size_t errlen)
 {
-    if (err && errlen) err[0] = '\0';
     robust_files fs;
-    int rc = sbi_robust_files_begin(&fs, dir, force, "sabot discard", err, errlen);
-    if (rc != SB_OK) return rc;
+    sbi_robust_files_init(&fs, dir, err, errlen);
+    int rc = SB_OK;
     for (int i = 0; i < res->npetals && rc == SB_OK; i++) {
         char name[32];
         snprintf(name, sizeof name, "petal%d.csv", i + 1);
@@ -105,11 +105,34 @@ int sb_discard_write_outputs(const sb_discard *c, const sb_discard_result *res, 
         rc = !f ? SB_ERR_IO : sbi_robust_json_write(sum, f);
         json_decref(sum);
     }
-    if (rc != SB_OK) {
-        sbi_robust_files_abort(&fs);
-        if (err && errlen > 0 && !strstr(err, dir))
-            sb_fail(err, errlen, rc, "%s: write failed", dir);
-        return rc;
-    }
-    return sbi_robust_files_commit(&fs, err, errlen);
+    return sbi_robust_files_end(&fs, rc, err, errlen);
+}
+
+/* The names of the set: the files and the figures of plot.h's sb_plot_discard. */
+static const char *const set_names[] = {"petal*.csv",  "dart_force.csv", "summary.json",
+                                        "discard.svg", "discard.png",    NULL};
+
+int sb_discard_output_open(const char *dir, int force, sb_robust_output **out, char *err,
+                           size_t errlen)
+{
+    return sbi_robust_output_open(dir, "discard", set_names, force, out, err, errlen);
+}
+
+int sb_discard_output_commit(sb_robust_output *o, const sb_discard *c, const sb_discard_result *res,
+                             sb_robust_extra_fn extra, void *ud, char *err, size_t errlen)
+{
+    const char *stage = sbi_robust_output_stage(o, "discard", err, errlen);
+    if (!stage) return SB_ERR_INPUT;
+    int rc = sb_discard_write_files(c, res, stage, err, errlen);
+    return sbi_robust_output_finish(o, rc, extra, ud, err, errlen);
+}
+
+int sb_discard_write_outputs(const sb_discard *c, const sb_discard_result *res, const char *dir,
+                             int force, char *err, size_t errlen)
+{
+    sb_robust_output *o = NULL;
+    int rc = sb_discard_output_open(dir, force, &o, err, errlen);
+    if (rc == SB_OK) rc = sb_discard_output_commit(o, c, res, NULL, NULL, err, errlen);
+    sb_robust_output_close(o);
+    return rc;
 }

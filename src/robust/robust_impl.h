@@ -1,6 +1,6 @@
 /* robust_impl.h: what the files of src/robust share (internal): the parser of the discard
- * sections that perturbation and uncertainty files have in common. Depends on robust.h,
- * core/yamlutil.h. */
+ * sections that perturbation and uncertainty files have in common, and the output sets and
+ * files of a discard and of a study. Depends on robust.h, core/yamlutil.h, core/fsutil.h. */
 #ifndef SB_ROBUST_IMPL_H
 #define SB_ROBUST_IMPL_H
 
@@ -22,8 +22,10 @@ int sbi_robust_setup_parse(sb_ynode root, sb_discard_setup *s, char *err, size_t
  * not fit. */
 int sbi_robust_resolve_path(char *out, size_t len, const char *file, const char *rel);
 
-/* A set of output files written together: every file goes to a temporary name, and only when
- * all are written are they renamed into place, in the order opened (summary.json last). */
+/* The output files of a discard or a study, opened in dir one by one: each is written into
+ * memory and, when all are, written to a temporary name and renamed into place, in the order
+ * opened (summary.json last). Into an output set's staging folder, or a folder of the caller's
+ * (a campaign's study folder). */
 #define ROBUST_MAX_FILES 16
 typedef struct robust_files {
     char dir[SB_PATH_MAX];
@@ -31,14 +33,29 @@ typedef struct robust_files {
     sb_atomic_file f[ROBUST_MAX_FILES];
 } robust_files;
 
-/* Refuses a dir holding a summary.json unless force, creates dir, starts an empty set. */
-int sbi_robust_files_begin(robust_files *fs, const char *dir, int force, const char *cmd, char *err,
-                           size_t errlen);
-/* Opens dir/name in the set; NULL with the message in err. */
+/* An empty list of files for the existing folder dir (err emptied). */
+void sbi_robust_files_init(robust_files *fs, const char *dir, char *err, size_t errlen);
+/* Opens dir/name in the list; NULL with the message in err. */
 FILE *sbi_robust_files_open(robust_files *fs, const char *name, char *err, size_t errlen);
-/* Checks every stream, then renames every file into place; on failure removes the rest. */
-int sbi_robust_files_commit(robust_files *fs, char *err, size_t errlen);
-void sbi_robust_files_abort(robust_files *fs);
+/* The end of the writing, rc its status: on SB_OK every stream is checked and every file
+ * renamed into place, else every file dropped (err says "DIR: write failed" when the writer
+ * left it empty). On failure, the files not yet renamed are removed. */
+int sbi_robust_files_end(robust_files *fs, int rc, char *err, size_t errlen);
+
+/* The output set of `sabot command` in dir (robust.h sb_robust_output): core/outset.h with
+ * the set's names (fnmatch patterns), refused as sb_outset_open refuses (force: SB_OUT_FORCE,
+ * else SB_OUT_NEW). */
+int sbi_robust_output_open(const char *dir, const char *command, const char *const *names,
+                           int force, sb_robust_output **out, char *err, size_t errlen);
+/* The staging folder of o, opened for `sabot command`; NULL with err filled (SB_ERR_INPUT) when o
+ * is NULL or another command's set. */
+const char *sbi_robust_output_stage(const sb_robust_output *o, const char *command, char *err,
+                                    size_t errlen);
+/* The commit of o's set, whose files were written into its staging folder with status rc:
+ * then extra (may be NULL), then the swap; a failure's message (err) names DIR, not the
+ * staging folder. */
+int sbi_robust_output_finish(sb_robust_output *o, int rc, sb_robust_extra_fn extra, void *ud,
+                             char *err, size_t errlen);
 /* Writes a JSON value indented (reals to 12 digits) and a newline: SB_OK or SB_ERR_IO. */
 int sbi_robust_json_write(json_t *v, FILE *f);
 /* A JSON real, or null for a non-finite value. */

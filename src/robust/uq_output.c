@@ -1,8 +1,9 @@
-/* uq_output.c: the outputs of an uncertainty study (robust.h sb_uq_write_outputs,
- * sb_uq_print_summary): every sample's inputs and outputs (samples.csv), the statistics of
- * every output (statistics.csv), their convergence with the sample size at N/8, N/4, N/2, N
- * (convergence.csv), the Sobol indices (sobol_indices.csv, sobol_indices.md) and
- * summary.json. Depends on robust_impl.h, jansson. */
+/* uq_output.c: the outputs of an uncertainty study (robust.h sb_uq_write_files and its output
+ * set, sb_uq_output_*, sb_uq_write_outputs; sb_uq_print_summary): every sample's inputs and
+ * outputs (samples.csv), the statistics of every output (statistics.csv), their convergence
+ * with the sample size at N/8, N/4, N/2, N (convergence.csv), the Sobol indices
+ * (sobol_indices.csv, sobol_indices.md) and summary.json. Depends on robust_impl.h (the files,
+ * the set), jansson. */
 #include "robust/robust_impl.h"
 
 #include <math.h>
@@ -299,14 +300,12 @@ static json_t *summary_json(const sb_uq_study *st)
 
 typedef int (*writer_fn)(const sb_uq_study *, FILE *);
 
-int sb_uq_write_outputs(const sb_uq_study *st, const char *dir, int force, char *err, size_t errlen)
+int sb_uq_write_files(const sb_uq_study *st, const char *dir, char *err, size_t errlen)
 {
-    if (err && errlen) err[0] = '\0';
     robust_files fs;
-    int rc = sbi_robust_files_begin(&fs, dir, force, "sabot uncertainty", err, errlen);
-    if (rc != SB_OK) return rc;
+    sbi_robust_files_init(&fs, dir, err, errlen);
     FILE *f = sbi_robust_files_open(&fs, "samples.csv", err, errlen);
-    rc = f ? write_samples(st, f, err, errlen) : SB_ERR_IO;
+    int rc = f ? write_samples(st, f, err, errlen) : SB_ERR_IO;
     static const struct {
         const char *name;
         writer_fn fn;
@@ -326,12 +325,47 @@ int sb_uq_write_outputs(const sb_uq_study *st, const char *dir, int force, char 
         rc = f ? sbi_robust_json_write(sum, f) : SB_ERR_IO;
         json_decref(sum);
     }
-    if (rc != SB_OK) {
-        sbi_robust_files_abort(&fs);
-        if (err && errlen > 0 && !err[0]) sb_fail(err, errlen, rc, "%s: write failed", dir);
-        return rc;
-    }
-    return sbi_robust_files_commit(&fs, err, errlen);
+    return sbi_robust_files_end(&fs, rc, err, errlen);
+}
+
+/* The names of the set: the files and the figures of plot.h's sb_plot_uncertainty. */
+static const char *const set_names[] = {"samples.csv",
+                                        "statistics.csv",
+                                        "convergence.csv",
+                                        "summary.json",
+                                        "sobol_indices.csv",
+                                        "sobol_indices.md",
+                                        "impulse_histogram.svg",
+                                        "impulse_histogram.png",
+                                        "contact_time_histogram.svg",
+                                        "contact_time_histogram.png",
+                                        "impulse_polar.svg",
+                                        "impulse_polar.png",
+                                        "sobol_indices.svg",
+                                        "sobol_indices.png",
+                                        NULL};
+
+int sb_uq_output_open(const char *dir, int force, sb_robust_output **out, char *err, size_t errlen)
+{
+    return sbi_robust_output_open(dir, "uncertainty", set_names, force, out, err, errlen);
+}
+
+int sb_uq_output_commit(sb_robust_output *o, const sb_uq_study *st, sb_robust_extra_fn extra,
+                        void *ud, char *err, size_t errlen)
+{
+    const char *stage = sbi_robust_output_stage(o, "uncertainty", err, errlen);
+    if (!stage) return SB_ERR_INPUT;
+    int rc = sb_uq_write_files(st, stage, err, errlen);
+    return sbi_robust_output_finish(o, rc, extra, ud, err, errlen);
+}
+
+int sb_uq_write_outputs(const sb_uq_study *st, const char *dir, int force, char *err, size_t errlen)
+{
+    sb_robust_output *o = NULL;
+    int rc = sb_uq_output_open(dir, force, &o, err, errlen);
+    if (rc == SB_OK) rc = sb_uq_output_commit(o, st, NULL, NULL, err, errlen);
+    sb_robust_output_close(o);
+    return rc;
 }
 
 void sb_uq_print_summary(const sb_uq_study *st, FILE *f)
