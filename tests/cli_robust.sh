@@ -5,9 +5,9 @@
 # gives no impulse; existing results are refused without --force; a study writes its tables and
 # figures, the same samples.csv on 1 and 2 jobs, the statistics of its own samples; bad input
 # exits 2, located, and writes nothing. In campaigns: uncertainty studies draw their figures
-# (not with --no-plot), journal every row (a cut journal resumes to byte-identical tables, and
-# the rows are answered from it), stop on SIGINT marked interrupted and resume to the tables of
-# an uninterrupted run; a changed uncertainty file (of a study or of a robust objective) makes
+# (not with --no-plot), are written into the campaign's set with no set of their own, journal
+# every row (a cut journal resumes to byte-identical tables, and the rows are answered from it),
+# stop on SIGINT marked interrupted and resume to the tables of an uninterrupted run; a changed uncertainty file (of a study or of a robust objective) makes
 # --resume refuse; a robust optimisation gives the same tables on 1 and 2 jobs; bad robust
 # sections exit 2 with one located line and write nothing.
 # usage: bash tests/cli_robust.sh /path/to/sabot /path/to/source
@@ -118,6 +118,8 @@ EOF2
 check "campaign of two uncertainty studies runs (exit 0)" "[ $? -eq 0 ] && [ -s $T/c1/campaign.csv ]"
 check "the campaign draws each uncertainty study's figures into its folder (png only)" \
     "(for s in hole lift; do for f in impulse_histogram contact_time_histogram impulse_polar; do [ -s $T/c1/\$s/\$f.png ] && [ ! -e $T/c1/\$s/\$f.svg ] || exit 1; done; done)"
+check "each uncertainty study is written into the campaign's set, with no set of its own" \
+    "grep -qx hole $T/c1/.sabot-outputs && grep -qx lift $T/c1/.sabot-outputs && [ -s $T/c1/hole/samples.csv ] && [ ! -e $T/c1/hole/.sabot-outputs ] && [ ! -e $T/c1/hole/.sabot-lock ] && [ -z \"\$(ls -A $T/c1 $T/c1/hole | grep sabot-new)\" ]"
 "$SABOT" campaign "$T/camp.yaml" --jobs 2 --out "$T/c2" --no-plot >/dev/null 2>&1
 check "uncertainty studies: samples.csv, statistics.csv, campaign.csv the same on 1 and 2 jobs" \
     "cmp -s $T/c1/hole/samples.csv $T/c2/hole/samples.csv && cmp -s $T/c1/lift/statistics.csv $T/c2/lift/statistics.csv && cmp -s $T/c1/campaign.csv $T/c2/campaign.csv"

@@ -17,33 +17,8 @@
 
 #include "core/fsutil.h"
 #include "core/outset.h"
-
-static char root[256];
-
-static int setup(void **state)
-{
-    (void)state;
-    snprintf(root, sizeof root, "/tmp/sabot-test-outset-XXXXXX");
-    return mkdtemp(root) ? 0 : -1;
-}
-
-static int teardown(void **state)
-{
-    (void)state;
-    char cmd[300];
-    snprintf(cmd, sizeof cmd, "rm -rf '%s'", root);
-    return system(cmd) == 0 ? 0 : -1;
-}
-
-static void put(const char *dir, const char *name, const char *text)
-{
-    char p[600];
-    snprintf(p, sizeof p, "%s/%s", dir, name);
-    FILE *f = fopen(p, "w");
-    assert_non_null(f);
-    fputs(text, f);
-    assert_int_equal(fclose(f), 0);
-}
+#define FOLDER_TEST_NAME "outset"
+#include "folder_testutil.h"
 
 /* The first line of dir/name, or "" when it cannot be read. */
 static const char *got(const char *dir, const char *name)
@@ -59,11 +34,6 @@ static const char *got(const char *dir, const char *name)
     }
     line[strcspn(line, "\n")] = '\0';
     return line;
-}
-
-static void path_of(char *buf, size_t len, const char *name)
-{
-    snprintf(buf, len, "%s/%s", root, name);
 }
 
 /* Both forms of the swap put b's content at a, and say where a's went. */
@@ -151,14 +121,6 @@ static void test_the_window_between_the_two_renames_is_locked(void **state)
                      SB_OK);
     assert_string_equal(got(d, "notes.txt"), "mine");
     sb_outset_close(b);
-}
-
-static ino_t inode(const char *dir, const char *name)
-{
-    char p[600];
-    struct stat st;
-    snprintf(p, sizeof p, "%s/%s", dir, name);
-    return stat(p, &st) == 0 ? st.st_ino : 0;
 }
 
 /* Adding to a set (figures into a run's folder): the set's other entries, a folder of them
