@@ -1,8 +1,8 @@
 /* sabot.h: the umbrella header of the sabot library: the trajectory kernel (design, geometry,
- * gas dynamics, loads, runs and their outputs) and the layers above it (objectives, the
- * optimizer, campaigns, design comparison, robust design, plots). Link sabot::sabot_kernel for the
- * first group alone, sabot::sabot for the optimizer and campaigns, sabot::sabot_plot for the
- * figures. */
+ * launch loads, gas dynamics, aerodynamic loads, runs and their outputs) and the layers above
+ * it (objectives, the optimizer, campaigns, design comparison, robust design, plots). Link
+ * sabot::sabot_kernel for the first group alone, sabot::sabot for the optimizer and campaigns,
+ * sabot::sabot_plot for the figures. */
 #ifndef SB_SABOT_H
 #define SB_SABOT_H
 
@@ -12,6 +12,7 @@
 #include "gasdyn.h"
 #include "design.h"
 #include "geometry.h"
+#include "launch.h"
 #include "aero.h"
 #include "kernel.h"
 #include "output.h"
