@@ -665,6 +665,45 @@ static void campaign_tables_do_not_depend_on_jobs_and_resume_replays(void **stat
     assert_int_equal(system(cmd), 0);
 }
 
+/* sb_campaign_single over one objective file: an optimisation and a front take it, a parameter
+ * or an uncertainty study refuses it (it needs a campaign file), an unknown kind is refused;
+ * the kinds' names. */
+static void single_study_kinds_take_or_refuse_an_objective_file(void **state)
+{
+    (void)state;
+    const char *src = getenv("SABOT_SOURCE_DIR");
+    char path[512], err[4096] = "";
+    snprintf(path, sizeof path, "%s/objectives/balanced.yaml", src ? src : ".");
+    static const struct {
+        sb_study_kind kind;
+        int status;
+        const char *name, *message;
+    } want[] = {
+        {SB_STUDY_OPTIMIZE, SB_OK, "optimize", NULL},
+        {SB_STUDY_PARAMETER, SB_ERR_INPUT, "parameter", "a parameter study needs a campaign file"},
+        {SB_STUDY_PARETO, SB_OK, "pareto", NULL},
+        {SB_STUDY_UNCERTAINTY, SB_ERR_INPUT, "uncertainty",
+         "an uncertainty study needs a campaign file"},
+        {(sb_study_kind)7, SB_ERR_INPUT, "?", "study kind 7 (allowed: an sb_study_kind, 0 .. 3)"},
+    };
+    for (size_t i = 0; i < sizeof want / sizeof want[0]; i++) {
+        sb_campaign *c = NULL;
+        err[0] = '\0';
+        assert_string_equal(sb_study_kind_name(want[i].kind), want[i].name);
+        int st = sb_campaign_single(path, want[i].kind, 0, &c, err, sizeof err);
+        assert_int_equal(st, want[i].status);
+        if (want[i].message) {
+            assert_null(c);
+            assert_non_null(strstr(err, want[i].message));
+            continue;
+        }
+        assert_non_null(c);
+        assert_int_equal(sb_campaign_nstudies(c), 1);
+        assert_string_equal(sb_campaign_study_name(c, 0), "balanced");
+        sb_campaign_free(c);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -683,6 +722,7 @@ int main(void)
         cmocka_unit_test(bobyqa_via_auglag_optimises_objective_file_to_0p05mm_and_1em5kg),
         cmocka_unit_test(geometric_infeasible_point_skips_kernel_with_stated_penalty),
         cmocka_unit_test(campaign_tables_do_not_depend_on_jobs_and_resume_replays),
+        cmocka_unit_test(single_study_kinds_take_or_refuse_an_objective_file),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

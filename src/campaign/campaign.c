@@ -7,36 +7,26 @@
  * threads. Replay: a resumed campaign re-runs the (deterministic) optimisers, and each
  * evaluation found in the journal under the same key and the same variables is answered
  * from it instead of the kernel.
- * Depends on campaign_impl.h (every other file of src/campaign/), optimizer.h, fsutil.h. */
+ * What a study does of its own kind (its preparation, tasks, outputs, fingerprint) is called
+ * through its table of operations (s->ops, study_kind.h), so this file knows no kind.
+ * Depends on campaign_impl.h, study_kind.h (phases, pool, study, journal, reports, camp_log),
+ * optimizer.h, fsutil.h. */
 #include "campaign/campaign_impl.h"
 
 #include <math.h>
-#include <stdarg.h>
 #include <stdlib.h>
 #include <string.h>
 
-const char *sb_study_kind_name(sb_study_kind k)
-{
-    switch (k) {
-    case SB_STUDY_OPTIMIZE:
-        return "optimize";
-    case SB_STUDY_PARAMETER:
-        return "parameter";
-    case SB_STUDY_PARETO:
-        return "pareto";
-    case SB_STUDY_UNCERTAINTY:
-        return "uncertainty";
-    }
-    return "?";
-}
+#include "campaign/study_kind.h"
 
 void sb_campaign_free(sb_campaign *c)
 {
     if (!c) return;
     for (size_t i = 0; i < c->n; i++) {
-        sbi_study_clear(&c->studies[i]);
-        sbi_uqc_free(&c->studies[i]);
-        sb_objective_free(c->studies[i].obj);
+        study *s = &c->studies[i];
+        sbi_study_clear(s);
+        if (s->ops && s->ops->free) s->ops->free(s); /* NULL: a study the parser did not reach */
+        sb_objective_free(s->obj);
     }
     free(c->studies);
     free(c->text);
@@ -111,30 +101,9 @@ uint64_t sbi_camp_fingerprint(const sb_campaign *c)
     h = sb_hash_sep(sb_hash(h, c->text));
     for (size_t i = 0; i < c->n; i++) {
         h = sb_hash_sep(sb_hash(h, c->studies[i].name));
-        if (c->studies[i].uq) {
-            h = sbi_uqc_hash(&c->studies[i], h);
-            continue;
-        }
-        h = sb_hash_sep(sb_hash(h, sb_objective_text(c->studies[i].obj)));
-        h = sb_hash_sep(sb_hash(h, sb_objective_base_text(c->studies[i].obj)));
-        const char *ut = sb_objective_robust_text(c->studies[i].obj); /* a robust term's file */
-        if (ut) h = sb_hash_sep(sb_hash(h, ut));
+        h = c->studies[i].ops->hash(&c->studies[i], h);
     }
     return h;
-}
-
-void sbi_camp_log(crun *r, const char *fmt, ...)
-{
-    if (!r->o->log) return;
-    va_list ap;
-    va_start(ap, fmt);
-    pthread_mutex_lock(&r->log_mu);
-    fprintf(r->o->log, "sabot: ");
-    vfprintf(r->o->log, fmt, ap);
-    fputc('\n', r->o->log);
-    fflush(r->o->log);
-    pthread_mutex_unlock(&r->log_mu);
-    va_end(ap);
 }
 
 /* ---- the run ---- */
@@ -156,31 +125,6 @@ static int run_phases(crun *r, char *err, size_t errlen)
     return st;
 }
 
-/* The results and files of one study in dir (its folder). */
-static int study_outputs(crun *r, study *s, const char *dir, char *err, size_t errlen)
-{
-    if (s->kind == SB_STUDY_UNCERTAINTY) return sbi_uqc_outputs(r, s, dir, err, errlen);
-    if (s->kind == SB_STUDY_OPTIMIZE && !sb_optimizer_final(s->opt))
-        sb_optimizer_finish(s->opt, 0, NULL, 0); /* the best so far, no re-evaluation */
-    if (s->kind == SB_STUDY_PARETO)
-        for (int p = 0; p < s->nph_run; p++)
-            sb_optimizer_finish(s->ph[p], 0, NULL, 0);
-    int st = sb_mkdir_p(dir, err, errlen);
-    if (!st) st = sbi_study_results(r, s, err, errlen);
-    if (!st) st = sbi_write_history(s, dir, err, errlen);
-    if (!st && s->kind == SB_STUDY_PARETO) st = sbi_write_pareto_tables(s, dir, err, errlen);
-    if (!st && s->best_ev) {
-        /* an optimisation's design is its best record (best_ev: its re-evaluation) */
-        const double *x = s->best_rec ? s->best_rec->x : s->best_ev->x;
-        char name[SB_NAME_MAX];
-        snprintf(name, sizeof name, "%.100s-best", s->name);
-        st = sbi_write_design(s, x, dir, "best.yaml", name, err, errlen);
-    }
-    if (!st && s->has_sens) st = sbi_write_sensitivity(s, dir, err, errlen);
-    if (!st) st = sbi_write_summary(s, dir, err, errlen);
-    return st;
-}
-
 /* The outputs in study order, then campaign.csv; *failed / *interrupted: of any study. */
 static int run_outputs(crun *r, const char *dir, int outputs, int *failed, int *interrupted,
                        char *err, size_t errlen)
@@ -193,7 +137,7 @@ static int run_outputs(crun *r, const char *dir, int outputs, int *failed, int *
         if (r->o->flat ? sb_path_copy(sdir, sizeof sdir, dir)
                        : sb_path_join(sdir, sizeof sdir, dir, s->name))
             return sb_path_too_long(err, errlen, dir, SB_PATH_MAX - SB_NAME_MAX - 2);
-        if (outputs) st = study_outputs(r, s, sdir, err, errlen);
+        if (outputs) st = s->ops->outputs(r, s, sdir, err, errlen);
         *failed |= s->failed;
         *interrupted |= s->interrupted;
         if (!outputs) continue;
@@ -222,14 +166,6 @@ static int run_status(const sb_campaign *c, const sb_campaign_opts *o, int faile
     return SB_OK;
 }
 
-/* Every study polls the run's stop flag: an objective's runs, an uncertainty study's
- * discards. */
-static void set_stop(study *s, const atomic_int *stop)
-{
-    if (s->obj) sb_objective_set_stop(s->obj, stop);
-    if (s->uq) sbi_uqc_set_stop(s, stop);
-}
-
 /* The folder, the journal, the two phases, the outputs and the commit; the MPI run's hooks
  * may bring their own journal and folder. */
 int sbi_camp_run(sb_campaign *c, const char *dir, const sb_campaign_opts *o, const camp_hooks *h,
@@ -252,8 +188,10 @@ int sbi_camp_run(sb_campaign *c, const char *dir, const sb_campaign_opts *o, con
         r.keep_ud = h->keep_ud;
         r.jr = h->jr;
     }
-    for (size_t i = 0; i < c->n; i++) /* the kernel stops within a millisecond of a signal */
-        set_stop(&c->studies[i], o->stop);
+    /* every study polls the stop flag (an objective's runs, an uncertainty study's discards): the
+     * kernel stops within a millisecond of a signal */
+    for (size_t i = 0; i < c->n; i++)
+        c->studies[i].ops->set_stop(&c->studies[i], o->stop);
     pthread_mutex_init(&r.log_mu, NULL);
     if (!r.jr && o->journal) {
         st =

@@ -1,13 +1,23 @@
 /* campaign_impl.h: the private model of src/campaign/ (a study, a campaign, the state of one
  * run, its tasks) and the functions its files share. Not installed: nothing outside
- * src/campaign/ includes it.
- * Files: campaign.c (public entry points, the run of a campaign), campaign_file.c (the
- * campaign-file parser), study.c (the study model, the run of one task of a study), pareto.c
- * (the epsilon-constraint method), sampling.c (grid and Latin-hypercube points), pool.c (the
- * thread pool), journal.c (the resume journal and its hash table; journal_impl.h),
- * journal_pack.c (journal records as bytes, for MPI), results.c (the results as
- * C structs), tables.c (history.csv, pareto.csv, baselines.csv, campaign.csv, design files),
- * summary.c (summary.json), mpi_campaign.c (MPI); the clock, RNG and hash are core/util.h.
+ * src/campaign/ includes it. What a study kind does is a table of operations (study_kind.h),
+ * one per kind in its own file; the files below call a kind only through s->ops.
+ * Files, the lower first (a file calls only files listed before it, so no circle):
+ *   camp_log.c (the run's log lines), study_kinds.c (the kinds' names), sampling.c (grid and
+ *   Latin-hypercube points), journal_table.c, journal_pack.c, journal.c (the resume journal:
+ *   its records and hash table, their byte form for MPI, the file; journal_impl.h),
+ *   strategy.c (the global sample, the polishes' starts, the sensitivities), tables.c
+ *   (history.csv, design files, a front's tables), diagnostics.c, results.c (the results as
+ *   C structs), reports.c (campaign.csv, campaign.md, sensitivity.csv), summary.c
+ *   (summary.json), study.c (a study's optimizers and evaluation callback, the run of one
+ *   task), pool.c (the thread pool), phases.c (the tasks of each phase), study_file.c (the
+ *   campaign-file rows every objective study shares), study_outputs.c (an objective study's
+ *   files), pareto.c (the epsilon-constraint method);
+ *   the kinds: study_optimize.c, study_parameter.c, study_pareto.c, uq_campaign.c;
+ *   campaign.c (public entry points, the run of a campaign), campaign_file.c (the
+ *   campaign-file parser and the table of kinds), mpi_campaign.c (MPI);
+ *   and apart, calling none of them: compare.c (the comparison table, compare.h).
+ * The clock, RNG and hash are core/util.h.
  * Depends on campaign.h, optimizer.h, objective.h, fsutil.h, pthreads. */
 #ifndef SB_CAMPAIGN_IMPL_H
 #define SB_CAMPAIGN_IMPL_H
@@ -110,9 +120,12 @@ typedef struct front_pt {
 
 struct uqc; /* an uncertainty study (uq_campaign.c) */
 
+typedef struct sbi_study_ops sbi_study_ops; /* a kind's operations (study_kind.h) */
+
 typedef struct study {
     char name[SB_NAME_MAX];
     sb_study_kind kind;
+    const sbi_study_ops *ops; /* its kind's: set with the kind, before anything the kind makes */
     char obj_path[SB_PATH_MAX];
     sb_objective *obj;
     /* overrides from the campaign file (< 0: the objective's); starts: the polishes of a
@@ -206,6 +219,14 @@ typedef struct crun {
     void *keep_ud;
 } crun;
 
+/* camp_log.c: a line "sabot: ..." on the run's log (o->log; none when NULL), one at a time. */
+void sbi_camp_log(crun *r, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+
+/* study_kinds.c: the kinds' words ("optimize", ...; NULL-terminated), indexed by sb_study_kind:
+ * the campaign file's kind field, summary.json's and campaign.csv's kind. */
+#define SBI_NKINDS 4
+extern const char *const sbi_study_kind_words[SBI_NKINDS + 1];
+
 /* campaign.c */
 int sbi_camp_run(sb_campaign *c, const char *dir, const sb_campaign_opts *o, const camp_hooks *h,
                  char *err, size_t errlen);
@@ -215,14 +236,10 @@ int sbi_camp_run(sb_campaign *c, const char *dir, const sb_campaign_opts *o, con
 int sbi_camp_outset_open(const sb_campaign *c, const char *dir, const sb_campaign_opts *o,
                          sb_outset **os, char *err, size_t errlen);
 uint64_t sbi_camp_fingerprint(const sb_campaign *c); /* of the files the campaign was built from */
-void sbi_camp_log(crun *r, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
-
-/* campaign_file.c */
-void sbi_study_init(study *s); /* no overrides (starts, maxeval, seed < 0) */
 
 /* study.c */
 void sbi_study_clear(study *s); /* drops what a run made (optimizers, records, results) */
-int sbi_study_prepare(crun *r, study *s, char *err, size_t errlen);
+int sbi_study_prepare(crun *r, study *s, char *err, size_t errlen); /* clears, then its kind's */
 /* An optimizer over the study's objective; extra: one more constraint (a Pareto bound). */
 sb_optimizer *sbi_study_optimizer(crun *r, study *s, int extra, eval_ctx *ctx, sb_eval_fn inner,
                                   void *inner_ud, char *err, size_t errlen);
@@ -238,7 +255,8 @@ typedef struct task {
     double t_end;
 } task;
 void sbi_study_run_task(crun *r, task *t);
-/* The records of the study's search: its sample (or parameter points) as records. */
+/* strategy.c: 1 when the study runs the sample-polish strategy: its kind searches
+ * (ops->sample_polish) and its objective's method asks for it (s->strategy, set by prepare). */
 int sbi_study_uses_sample(const study *s);
 
 /* phases.c: the tasks of phase 1 .. CAMP_NPHASES of every study, after what the phases before
@@ -355,6 +373,8 @@ long sbi_records_best(const sb_optimizer *shape, const sb_eval *recs, size_t n, 
                       double *viol);
 /* The study's best point after the search (NULL: none): its record and shape. */
 const sb_eval *sbi_study_best_point(study *s, const sb_optimizer **shape);
+/* ok, flat, infeasible, interrupted, failed */
+const char *sbi_study_status(const study *s);
 
 /* diagnostics.c: fills s->dg from the records and the best point (sbi_study_results calls it), and
  * publishes it (with the sensitivities of the objective) in s->res. */
@@ -381,24 +401,8 @@ int sbi_metric_reachable(const char *name);
 /* reports.c: campaign.csv and campaign.md; a study's sensitivity.csv. */
 int sbi_write_campaign_csv(const sb_campaign *c, const char *dir, char *err, size_t errlen);
 int sbi_write_sensitivity(const study *s, const char *dir, char *err, size_t errlen);
-/* ok, flat, infeasible, interrupted, failed */
-const char *sbi_study_status(const study *s);
 /* history.csv ids: the baseline is row 0, the evaluations count from 1. */
 #define HISTORY_FIRST_ID 1
-
-/* uq_campaign.c: a study of kind uncertainty. parse: its keys (uncertainty, design, samples)
- * after the name; prepare: the sample and an empty table, s->npts tasks of rows; task k: its
- * rows; outputs: sb_uq_write_outputs into dir and the result (UQC_NMETRICS metrics). */
-#define UQC_NMETRICS 3
-int sbi_uqc_parse(sb_ynode item, const char *dir, study *s, char *err, size_t errlen);
-void sbi_uqc_free(study *s);
-uint64_t sbi_uqc_hash(const study *s, uint64_t h);
-int sbi_uqc_prepare(crun *r, study *s, char *err, size_t errlen);
-/* task k: its rows, each answered from the journal or evaluated and journalled */
-int sbi_uqc_task(crun *r, study *s, int k, char *err, size_t errlen);
-void sbi_uqc_set_stop(study *s, const atomic_int *stop); /* polled by every discard */
-int sbi_uqc_outputs(crun *r, study *s, const char *dir, char *err, size_t errlen);
-const char *const *sbi_uqc_metric_names(void);
 
 /* summary.c: builds summary.json from the results and the records, publishes s->res (with
  * its text) and writes DIR/summary.json. */

@@ -10,12 +10,15 @@
  * - NLopt's result in words, and where the best point came from.
  * The search is the sample, the starts or polishes, the parameter points or the front's phases;
  * not the baseline, the re-evaluation or the sensitivity points.
- * Depends on campaign_impl.h (study, results), optimizer.h, objective.h. */
+ * Where the best point came from is the kind's to say (ops->best_from).
+ * Depends on campaign_impl.h, study_kind.h (strategy), optimizer.h, objective.h. */
 #include "campaign/campaign_impl.h"
 
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+
+#include "campaign/study_kind.h"
 
 #define BOUND_TOL 1e-2
 #define ACTIVE_TOL 1e-3
@@ -186,13 +189,7 @@ static void explain(study *s)
 {
     diag *g = &s->dg;
     const char *words = sbi_nlopt_result_words(s->res.nlopt_result);
-    if (s->kind == SB_STUDY_OPTIMIZE && s->best_start >= 0)
-        snprintf(g->best_from, sizeof g->best_from, "%s %d",
-                 sbi_study_uses_sample(s) ? "polish" : "start", s->best_start);
-    else if (s->kind == SB_STUDY_PARAMETER && s->best_id >= 0)
-        snprintf(g->best_from, sizeof g->best_from, "point %d", s->best_id - HISTORY_FIRST_ID);
-    else if (s->kind == SB_STUDY_PARETO && s->front_best >= 0)
-        snprintf(g->best_from, sizeof g->best_from, "phase %d", s->front[s->front_best].phase);
+    s->ops->best_from(s, g->best_from, sizeof g->best_from); /* "" when there is none */
     if (*words)
         snprintf(g->explanation, sizeof g->explanation, "%s (%s): %s", s->res.nlopt_result,
                  g->best_from, words);

@@ -1,11 +1,11 @@
 /* journal.c: the resume journal DIR/journal.jsonl (a header line, then one JSON line per
- * finished evaluation, each written with one write() and an fsync) and the hash table of its
- * records, keyed by (study, task, evaluation index). Records are C structs (jrec,
- * journal_impl.h); JSON is only the file's format (journal_pack.c has the byte form in which
- * MPI ranks exchange records). Replay: an evaluation found under the same key with the same
+ * finished evaluation, each written with one write() and an fsync) over the table of its
+ * records (journal_table.c), keyed by (study, task, evaluation index). Records are C structs
+ * (jrec, journal_impl.h); JSON is only the file's format (journal_pack.c has the byte form in
+ * which MPI ranks exchange records). Replay: an evaluation found under the same key with the same
  * variables (as %.17g text) and the same table shape is answered from its record.
- * Depends on campaign_impl.h (the hash of core/util.h), journal_impl.h, optimizer.h (sb_eval),
- * fsutil.h, jansson, pthreads and POSIX I/O. */
+ * Depends on campaign_impl.h, journal_impl.h (journal_table.c, journal_pack.c), optimizer.h
+ * (sb_eval), fsutil.h, jansson, pthreads and POSIX I/O. */
 #include "campaign/campaign_impl.h"
 
 #include <errno.h>
@@ -20,35 +20,7 @@
 
 #define JOURNAL_FORMAT "sabot-campaign-journal"
 #define JOURNAL_VERSION 1
-#define NBUCKETS 4096
 /* ---- records ---- */
-
-jrec *sbi_journal_rec_alloc(const char *study, size_t slen, size_t nx, size_t nm, size_t nrc,
-                            size_t ng, const char *reason, size_t rlen)
-{
-    size_t nd = jrec_len(nx) + jrec_len(nm) + jrec_len(ng);
-    size_t size =
-        sizeof(jrec) + nd * sizeof(double) + jrec_len(nrc) * sizeof(int) + slen + rlen + 2;
-    jrec *r = calloc(1, size);
-    if (!r) return NULL;
-    double *d = (double *)(r + 1);
-    r->x = d;
-    r->metrics = d + jrec_len(nx);
-    r->margins = r->metrics + jrec_len(nm);
-    r->reached = (int *)(r->margins + jrec_len(ng));
-    char *s = (char *)(r->reached + jrec_len(nrc));
-    memcpy(s, study, slen);
-    s[slen] = '\0';
-    memcpy(s + slen + 1, reason, rlen);
-    s[slen + 1 + rlen] = '\0';
-    r->study = s;
-    r->reason = s + slen + 1;
-    r->nx = nx;
-    r->nm = nm;
-    r->nrc = nrc;
-    r->ng = ng;
-    return r;
-}
 
 /* Journal numbers round-trip exactly: finite ones as JSON reals (17 digits), the others as
  * the strings "nan", "inf", "-inf". */
@@ -159,45 +131,6 @@ static jrec rec_view(const char *study, const sb_eval *ev, size_t nv, size_t nm,
     return r;
 }
 
-/* ---- the table ---- */
-
-static size_t bucket(const char *study, int task, int index)
-{
-    char key[SB_NAME_MAX + 48];
-    snprintf(key, sizeof key, "%s\x1f%d\x1f%d", study, task, index);
-    return (size_t)(sb_hash(CAMP_HASH_INIT, key) % NBUCKETS);
-}
-
-static jrec *find(const journal *j, const char *study, int task, int index)
-{
-    for (jrec *e = j->tab[bucket(study, task, index)]; e; e = e->next)
-        if (e->task == task && e->index == index && !strcmp(e->study, study)) return e;
-    return NULL;
-}
-
-int sbi_journal_insert(journal *j, jrec *r)
-{
-    if (find(j, r->study, r->task, r->index)) {
-        free(r);
-        return SB_OK;
-    }
-    if (j->n == j->cap) {
-        size_t cap = j->cap ? 2 * j->cap : 256;
-        jrec **o = realloc(j->order, cap * sizeof *o);
-        if (!o) {
-            free(r);
-            return SB_ERR_NOMEM;
-        }
-        j->order = o;
-        j->cap = cap;
-    }
-    size_t b = bucket(r->study, r->task, r->index);
-    r->next = j->tab[b];
-    j->tab[b] = r;
-    j->order[j->n++] = r;
-    return SB_OK;
-}
-
 journal *sbi_journal_new(void)
 {
     journal *j = calloc(1, sizeof *j);
@@ -205,7 +138,7 @@ journal *sbi_journal_new(void)
     j->fd = -1;
     pthread_mutex_init(&j->mu, NULL);
     atomic_init(&j->replayed, 0);
-    j->tab = calloc(NBUCKETS, sizeof *j->tab);
+    j->tab = calloc(JOURNAL_NBUCKETS, sizeof *j->tab);
     if (!j->tab) {
         sbi_journal_close(j);
         return NULL;
@@ -258,7 +191,7 @@ static int same_x(const jrec *r, const double *x, size_t n)
 int sbi_journal_replay(journal *j, const char *study, size_t nvars, size_t nmetrics, size_t ncons,
                        sb_eval *ev)
 {
-    const jrec *r = find(j, study, ev->task, ev->index);
+    const jrec *r = sbi_journal_find(j, study, ev->task, ev->index);
     if (!r) return 0;
     if (!same_x(r, ev->x, nvars)) return SB_ERR_INPUT;
     if (r->nm != nmetrics || r->nrc != nmetrics || r->ng != ncons || !r->has_objective)
@@ -331,23 +264,6 @@ int sbi_journal_sync(journal *j, char *err, size_t errlen)
     j->last_sync = sb_clock_now();
     pthread_mutex_unlock(&j->mu);
     return need ? sync_fd(j->fd, err, errlen) : SB_OK;
-}
-
-int sbi_journal_append_bytes(char **buf, size_t *len, size_t *cap, const void *data, size_t n)
-{
-    if (*len + n + 1 > *cap) {
-        size_t c = *cap ? *cap : 4096;
-        while (c < *len + n + 1)
-            c *= 2;
-        char *b = realloc(*buf, c);
-        if (!b) return SB_ERR_NOMEM;
-        *buf = b;
-        *cap = c;
-    }
-    if (n) memcpy(*buf + *len, data, n); /* data may be NULL for an empty array */
-    *len += n;
-    (*buf)[*len] = '\0';
-    return SB_OK;
 }
 
 static int append_line(char **buf, size_t *len, size_t *cap, char *line)
@@ -532,7 +448,7 @@ int sbi_journal_add_row(journal *j, const char *study, const jrow *row, char *er
 
 int sbi_journal_replay_row(journal *j, const char *study, jrow *row)
 {
-    const jrec *r = find(j, study, JOURNAL_TASK_UQ_ROW, row->row);
+    const jrec *r = sbi_journal_find(j, study, JOURNAL_TASK_UQ_ROW, row->row);
     if (!r) return 0;
     if (!same_x(r, row->u, row->dims) || r->nm != row->nout || jrec_len(r->nrc) != 0 ||
         jrec_len(r->ng) != 0 || !r->has_objective || r->objective != (int)r->objective ||

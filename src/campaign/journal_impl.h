@@ -1,13 +1,15 @@
 /* journal_impl.h: the journal's record (one finished evaluation, as a journal line holds it)
- * and table, shared by journal.c (the file and the table) and journal_pack.c (the byte form
- * of records that MPI ranks exchange). Private to src/campaign/.
+ * and table, shared by journal_table.c (the records and their hash table), journal.c (the
+ * file) and journal_pack.c (the byte form of records that MPI ranks exchange). Private to
+ * src/campaign/.
  * Depends on campaign_impl.h and pthreads. */
 #ifndef SB_JOURNAL_IMPL_H
 #define SB_JOURNAL_IMPL_H
 
 #include "campaign/campaign_impl.h"
 
-#define NOT_ARRAY SIZE_MAX /* a line whose field is not an array: it never matches */
+#define NOT_ARRAY SIZE_MAX    /* a line whose field is not an array: it never matches */
+#define JOURNAL_NBUCKETS 4096 /* of the hash table */
 
 /* One finished evaluation, as a journal line holds it. */
 typedef struct jrec {
@@ -46,11 +48,14 @@ static inline size_t jrec_len(size_t n)
     return n == NOT_ARRAY ? 0 : n;
 }
 
-/* A record in one block (arrays and strings after the struct); NULL when out of memory. */
+/* journal_table.c: a record in one block (arrays and strings after the struct); NULL when out
+ * of memory. */
 jrec *sbi_journal_rec_alloc(const char *study, size_t slen, size_t nx, size_t nm, size_t nrc,
                             size_t ng, const char *reason, size_t rlen);
 /* Takes r; the first answer of a key stands (a later one is dropped). */
 int sbi_journal_insert(journal *j, jrec *r);
+/* The record of a key (NULL: none). */
+const jrec *sbi_journal_find(const journal *j, const char *study, int task, int index);
 /* Appends n bytes of data to the growing buffer *buf (*len bytes, *cap allocated, kept
  * NUL-terminated). */
 int sbi_journal_append_bytes(char **buf, size_t *len, size_t *cap, const void *data, size_t n);

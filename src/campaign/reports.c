@@ -7,21 +7,15 @@
  *   on its variables at bounds, active constraints and flat objective;
  * - DIR/<study>/sensitivity.csv: d(quantity)/d(variable) at the best point, its step, scheme
  *   and units, and the change over the variable's range.
- * Depends on campaign_impl.h (study, results, strategy), objective.h, fsutil.h. */
+ * A study's columns are those its kind names (ops->columns).
+ * Depends on campaign_impl.h, study_kind.h (results, strategy, tables), objective.h, fsutil.h. */
 #include "campaign/campaign_impl.h"
 
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
-const char *sbi_study_status(const study *s)
-{
-    if (s->failed) return "failed";
-    if (s->interrupted) return "interrupted";
-    if (!s->res.feasible) return "infeasible";
-    if (s->dg.flat) return "flat";
-    return "ok";
-}
+#include "campaign/study_kind.h"
 
 /* ---- units from names ---- */
 
@@ -91,30 +85,39 @@ static int add_unique(const char **list, size_t *n, const char *name)
     return 1;
 }
 
+/* The names of one kind of column (metrics 0: variables) of every study, the first of each
+ * name only; scratch: room for any study's. */
+static void add_columns(const sb_campaign *c, int metrics, const char **list, size_t *n,
+                        const char **scratch)
+{
+    for (size_t i = 0; i < c->n; i++) {
+        const study *s = &c->studies[i];
+        size_t k = s->ops->columns(s, metrics, scratch);
+        for (size_t j = 0; j < k; j++)
+            add_unique(list, n, scratch[j]);
+    }
+}
+
 static int columns_of(const sb_campaign *c, columns *cols)
 {
-    size_t cv = 0, cm = 0;
+    size_t cv = 0, cm = 0, most = 0;
     for (size_t i = 0; i < c->n; i++) {
-        if (c->studies[i].obj) cv += sb_objective_nvars(c->studies[i].obj);
-        cm += c->studies[i].obj ? sb_objective_nmetrics(c->studies[i].obj) : UQC_NMETRICS;
+        const study *s = &c->studies[i];
+        size_t v = s->ops->columns(s, 0, NULL), m = s->ops->columns(s, 1, NULL);
+        cv += v;
+        cm += m;
+        most = v > most ? v : most;
+        most = m > most ? m : most;
     }
     cols->vars = calloc(cv + 1, sizeof *cols->vars);
     cols->metrics = calloc(cm + 1, sizeof *cols->metrics);
+    const char **scratch = calloc(most + 1, sizeof *scratch);
     cols->nv = cols->nm = 0;
-    if (!cols->vars || !cols->metrics) return SB_ERR_NOMEM;
-    for (size_t i = 0; i < c->n; i++) {
-        const sb_objective *o = c->studies[i].obj;
-        if (!o) { /* an uncertainty study */
-            for (size_t k = 0; k < UQC_NMETRICS; k++)
-                add_unique(cols->metrics, &cols->nm, sbi_uqc_metric_names()[k]);
-            continue;
-        }
-        for (size_t k = 0; k < sb_objective_nvars(o); k++)
-            add_unique(cols->vars, &cols->nv, sb_objective_var_key(o, k));
-        for (size_t k = 0; k < sb_objective_nmetrics(o); k++)
-            add_unique(cols->metrics, &cols->nm, sb_objective_metric_name(o, k));
-    }
-    return SB_OK;
+    int st = cols->vars && cols->metrics && scratch ? SB_OK : SB_ERR_NOMEM;
+    if (!st) add_columns(c, 0, cols->vars, &cols->nv, scratch);
+    if (!st) add_columns(c, 1, cols->metrics, &cols->nm, scratch);
+    free(scratch);
+    return st;
 }
 
 static void columns_free(columns *cols)

@@ -1,17 +1,28 @@
-/* results.c: the results of a study as C structs, after the run: its best point (the
- * reported record, its history.csv row, the Pareto front and its best point), counts, times,
- * the best design's coefficients, the diagnostics and the status in sb_study_result
- * (campaign.h), from which the tables, summary.json and the command line read them.
- * Depends on campaign_impl.h (study, sbi_pareto_best, sbi_study_diagnostics), optimizer.h,
- * objective.h, kernel.h (sb_compute_coeffs). */
+/* results.c: the results of a study over an objective file as C structs, after the run: what
+ * every kind has (counts of the sample, times, the best point's variables and metrics, the
+ * best design's coefficients, the diagnostics, the status) in sb_study_result (campaign.h),
+ * from which the tables, summary.json and the command line read them; its kind's part (the
+ * best point, the algorithm, the search's counts) is ops->results. Also the best of a set of
+ * records and a study's status.
+ * Depends on campaign_impl.h, study_kind.h (diagnostics, strategy), optimizer.h, objective.h,
+ * kernel.h (sb_compute_coeffs). */
 #include "campaign/campaign_impl.h"
 
-#include <assert.h>
 #include <math.h>
-
-#include "sabot/kernel.h" /* sb_compute_coeffs */
 #include <stdlib.h>
 #include <string.h>
+
+#include "campaign/study_kind.h"
+#include "sabot/kernel.h" /* sb_compute_coeffs */
+
+const char *sbi_study_status(const study *s)
+{
+    if (s->failed) return "failed";
+    if (s->interrupted) return "interrupted";
+    if (!s->res.feasible) return "infeasible";
+    if (s->dg.flat) return "flat";
+    return "ok";
+}
 
 void sbi_study_results_clear(study *s)
 {
@@ -40,36 +51,6 @@ const sb_study_result *sb_campaign_study_result(const sb_campaign *c, size_t i)
     return i < c->n && c->studies[i].has_res ? &c->studies[i].res : NULL;
 }
 
-static void results_optimize(study *s)
-{
-    sb_study_result *res = &s->res;
-    int bstart = -1, feas = 0;
-    double viol = 0;
-    const sb_eval *best = sb_optimizer_best(s->opt, &bstart, &feas, &viol);
-    const sb_eval *fin = sb_optimizer_final(s->opt);
-    s->shape = s->opt;
-    s->best_rec = best;
-    s->best_start = bstart;
-    if (best) {
-        int id = HISTORY_FIRST_ID;
-        for (int j = 0; j < bstart; j++)
-            id += (int)sb_optimizer_nrecords(s->opt, j);
-        for (size_t i = 0; i < sb_optimizer_nrecords(s->opt, bstart); i++)
-            if (sb_optimizer_record(s->opt, bstart, i) == best) s->best_id = id + (int)i;
-        assert(s->best_id >= HISTORY_FIRST_ID); /* the best is one of its start's records */
-        /* the reported metrics are those of the re-evaluation when there is one */
-        s->best_ev = fin ? fin : best;
-        res->objective = s->best_ev->objective;
-        res->feasible = feas;
-        res->max_constraint_violation = viol;
-        res->nlopt_result = sb_optimizer_result_name(sb_optimizer_start_result(s->opt, bstart));
-    }
-    res->algorithm = sb_optimizer_algorithm_desc(s->opt);
-    res->algorithm_note = sb_optimizer_algorithm_note(s->opt);
-    res->refine_algorithm = sb_optimizer_refine_desc(s->opt);
-    sb_optimizer_counts(s->opt, &res->evaluations, &res->failures, &res->infeasible_points);
-}
-
 long sbi_records_best(const sb_optimizer *shape, const sb_eval *recs, size_t n, int *feasible,
                       double *viol)
 {
@@ -95,59 +76,6 @@ long sbi_records_best(const sb_optimizer *shape, const sb_eval *recs, size_t n, 
     return b;
 }
 
-static void results_parameter(study *s)
-{
-    sb_study_result *res = &s->res;
-    int feas = 0;
-    double viol = 0;
-    long b = sbi_records_best(s->ev_opt, s->prec, s->npts, &feas, &viol);
-    s->shape = s->ev_opt;
-    if (b >= 0) {
-        s->best_id = HISTORY_FIRST_ID;
-        for (long i = 0; i < b; i++)
-            s->best_id += s->prec[i].mem != NULL;
-        s->best_ev = &s->prec[b];
-        res->objective = s->best_ev->objective;
-        res->feasible = feas;
-        res->max_constraint_violation = viol;
-    }
-    res->algorithm = s->lhs ? "latin-hypercube" : "grid";
-    res->algorithm_note = "";
-    for (size_t i = 0; i < s->npts; i++) {
-        if (!s->prec[i].mem) continue;
-        res->evaluations++;
-        res->failures += s->prec[i].status == SB_EVAL_FAILURE;
-        res->infeasible_points += s->prec[i].status == SB_EVAL_INFEASIBLE;
-    }
-}
-
-/* The front, each point's weighted objective (of the objective file), and its best point:
- * the lowest of those. */
-static void results_pareto(study *s)
-{
-    sb_study_result *res = &s->res;
-    s->shape = s->ph[0];
-    sbi_pareto_best(s);
-    if (s->front_best >= 0) {
-        const front_pt *p = &s->front[s->front_best];
-        s->best_ev = p->ev;
-        res->objective = p->f;
-        res->feasible = 1;
-        res->max_constraint_violation = sb_optimizer_violation(s->ph[p->phase], p->ev);
-    }
-    res->algorithm = sb_optimizer_algorithm_desc(s->ph[0]);
-    res->algorithm_note = sb_optimizer_algorithm_note(s->ph[0]);
-    res->refine_algorithm = sb_optimizer_refine_desc(s->ph[0]);
-    res->front_points = s->nfront;
-    for (int p = 0; p < s->nph_run; p++) {
-        size_t np, fp, ip;
-        sb_optimizer_counts(s->ph[p], &np, &fp, &ip);
-        res->evaluations += np;
-        res->failures += fp;
-        res->infeasible_points += ip;
-    }
-}
-
 /* The global sample's records into the counts. */
 static void count_sample(study *s)
 {
@@ -162,21 +90,8 @@ static void count_sample(study *s)
 
 const sb_eval *sbi_study_best_point(study *s, const sb_optimizer **shape)
 {
-    int feas = 0;
-    double viol = 0;
     *shape = NULL;
-    if (s->kind == SB_STUDY_OPTIMIZE) {
-        *shape = s->opt;
-        return sb_optimizer_best(s->opt, NULL, &feas, &viol);
-    }
-    if (s->kind == SB_STUDY_PARAMETER) {
-        long b = sbi_records_best(s->ev_opt, s->prec, s->npts, &feas, &viol);
-        *shape = s->ev_opt;
-        return b >= 0 ? &s->prec[b] : NULL;
-    }
-    if (sbi_pareto_best(s) < 0) return NULL;
-    *shape = s->ph[s->front[s->front_best].phase];
-    return s->front[s->front_best].ev;
+    return s->ops->best_point(s, shape);
 }
 
 /* Seconds the study's evaluations took (each record's time_s, replayed ones from the journal). */
@@ -260,16 +175,9 @@ int sbi_study_results(crun *r, study *s, char *err, size_t errlen)
     res->interrupted = s->interrupted;
     res->failed = s->failed;
     res->error = s->failed ? s->message : "";
-    if (s->kind == SB_STUDY_OPTIMIZE)
-        results_optimize(s);
-    else if (s->kind == SB_STUDY_PARAMETER)
-        results_parameter(s);
-    else
-        results_pareto(s);
+    res->strategy = sbi_study_uses_sample(s) ? "sample-polish" : "starts"; /* a kind's may differ */
+    s->ops->results(s);
     count_sample(s);
-    res->strategy = s->kind == SB_STUDY_PARAMETER ? res->algorithm
-                    : sbi_study_uses_sample(s)    ? "sample-polish"
-                                                  : "starts";
     res->wall_time_s = compute_time(s);
     if (s->best_ev && results_best_point(s) != SB_OK)
         return sb_fail(err, errlen, SB_ERR_NOMEM, "out of memory");

@@ -11,20 +11,22 @@
  *   evaluations: central (x + h, x - h) inside the bounds, else second-order one-sided
  *   (x + h, x + 2h or x - h, x - 2h) at a bound; d q / dx for the objective, every metric and
  *   every margin.
- * Depends on campaign_impl.h (study, sbi_lhs_unit), optimizer.h, objective.h, core/util.h. */
+ * Depends on campaign_impl.h (study, sbi_lhs_unit), study_kind.h (ops->sample_polish),
+ * optimizer.h, objective.h, core/util.h. */
 #include "campaign/campaign_impl.h"
 
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include "campaign/study_kind.h"
+
 #define SAMPLE_CANDIDATES 16
 #define MIN_START_DISTANCE 0.1
 
 int sbi_study_uses_sample(const study *s)
 {
-    return s->kind != SB_STUDY_PARAMETER && s->kind != SB_STUDY_UNCERTAINTY &&
-           s->strategy == SB_STRATEGY_SAMPLE_POLISH;
+    return s->ops->sample_polish && s->strategy == SB_STRATEGY_SAMPLE_POLISH;
 }
 
 /* The smallest squared distance between two of the n points of u (dim each). */

@@ -1,12 +1,18 @@
 /* study.c: the study model at run time: its optimizers (one per start set, per Pareto phase,
  * and an evaluator for baselines and parameter points), the evaluation callback they share
  * (journal replay, the kernel, journal append, progress lines), and the run of one task of a
- * study (a baseline, a start, a parameter point, a Pareto phase, a re-evaluation).
- * Depends on campaign_impl.h (journal, pareto, sampling), optimizer.h, objective.h. */
+ * study (a baseline, a start, a point of its kind, a Pareto phase, a re-evaluation, a
+ * sensitivity point). Also the parts the kinds over an objective file share (study_kind.h):
+ * their preparation's common part, a sample or grid point, their fingerprint, stop flag and
+ * campaign.csv columns. What is a kind's own is called through s->ops.
+ * Depends on campaign_impl.h, study_kind.h (journal, strategy, results, camp_log), optimizer.h,
+ * objective.h. */
 #include "campaign/campaign_impl.h"
 
 #include <stdlib.h>
 #include <string.h>
+
+#include "campaign/study_kind.h"
 
 void sbi_study_clear(study *s)
 {
@@ -38,19 +44,6 @@ void sbi_study_clear(study *s)
     atomic_store(&s->nevals, 0);
 }
 
-/* The evaluation budget of a study for progress lines (0 = not known in advance). */
-static size_t study_budget(const study *s)
-{
-    if (s->kind == SB_STUDY_PARAMETER) return s->npts;
-    if (s->kind == SB_STUDY_UNCERTAINTY) return 0;
-    if (s->kind != SB_STUDY_OPTIMIZE || !s->obj) return 0;
-    const sb_method *m = sb_objective_method(s->obj);
-    int maxeval = s->maxeval > 0 ? s->maxeval : m->maxeval;
-    int starts = sbi_study_uses_sample(s) ? s->polish : (s->starts > 0 ? s->starts : m->starts);
-    size_t sample = sbi_study_uses_sample(s) ? s->npts : 0;
-    return maxeval > 0 ? sample + (size_t)maxeval * (size_t)(starts > 0 ? starts : 1) : 0;
-}
-
 /* A progress line every LOG_EVERY evaluations: evaluations, elapsed and, from the study's
  * evaluation budget where it has one, the remaining time at the rate so far. */
 static void progress(crun *r, study *s, const sb_eval *ev)
@@ -58,7 +51,7 @@ static void progress(crun *r, study *s, const sb_eval *ev)
     size_t n = atomic_fetch_add(&s->nevals, 1) + 1;
     if (n % LOG_EVERY != 0) return;
     double el = sb_clock_now() - r->t0;
-    size_t budget = study_budget(s);
+    size_t budget = s->ops->budget ? s->ops->budget(s) : 0; /* 0: not known in advance */
     if (budget > n)
         sbi_camp_log(r,
                      "%s: %zu/%zu evaluations, objective %.6g (%s), %.1f s elapsed, ~%.1f s left",
@@ -125,10 +118,6 @@ static int configure(sb_optimizer *o, const study *s, int extra, char *err, size
     sb_optimizer_set_stopping(o, maxeval, m->maxtime, m->xtol_rel, m->ftol_rel);
     sb_optimizer_set_initial_step(o, m->initial_step);
     sb_optimizer_set_seed(o, s->seed >= 0 ? (unsigned long)s->seed : m->seed);
-    if (!st && s->kind == SB_STUDY_OPTIMIZE)
-        st = sb_optimizer_set_starts(
-            o, sbi_study_uses_sample(s) ? s->polish : (s->starts > 0 ? s->starts : m->starts), err,
-            errlen);
     return st;
 }
 
@@ -163,7 +152,11 @@ sb_optimizer *sbi_study_optimizer(crun *r, study *s, int extra, eval_ctx *ctx, s
 int sbi_study_prepare(crun *r, study *s, char *err, size_t errlen)
 {
     sbi_study_clear(s);
-    if (s->kind == SB_STUDY_UNCERTAINTY) return sbi_uqc_prepare(r, s, err, errlen);
+    return s->ops->prepare(r, s, err, errlen);
+}
+
+int sbi_study_prepare_objective(crun *r, study *s, char *err, size_t errlen)
+{
     const sb_method *m = sb_objective_method(s->obj);
     s->strategy = m->strategy;
     s->polish = s->starts > 0 ? s->starts : m->polish;
@@ -173,19 +166,39 @@ int sbi_study_prepare(crun *r, study *s, char *err, size_t errlen)
     s->ev_opt =
         sbi_study_optimizer(r, s, 0, &s->ev_ctx, sb_objective_evaluate, s->obj, e2, sizeof e2);
     if (!s->ev_opt) return sb_fail(err, errlen, SB_ERR_INPUT, "%s: %s", s->name, e2);
-    int st = SB_OK;
-    if (s->kind == SB_STUDY_OPTIMIZE) {
-        s->opt =
-            sbi_study_optimizer(r, s, 0, &s->opt_ctx, sb_objective_evaluate, s->obj, e2, sizeof e2);
-        if (!s->opt) return sb_fail(err, errlen, SB_ERR_INPUT, "%s: %s", s->name, e2);
-    } else if (s->kind == SB_STUDY_PARAMETER) {
-        if (sbi_sampling_points(s)) return sb_fail(err, errlen, SB_ERR_NOMEM, "out of memory");
-    } else {
-        st = sbi_pareto_prepare(r, s, err, errlen);
-    }
-    if (!st && sbi_study_uses_sample(s) && sbi_strategy_sample(s))
-        st = sb_fail(err, errlen, SB_ERR_NOMEM, "out of memory");
+    return SB_OK;
+}
+
+int sbi_study_point(crun *r, study *s, int k, char *err, size_t errlen)
+{
+    (void)r;
+    size_t nx = sbi_study_uses_sample(s) ? sb_objective_nvars(s->obj) : s->npv;
+    int st = sb_optimizer_eval_point(s->ev_opt, sbi_study_uses_sample(s) ? SB_TASK_SAMPLE : 0, k,
+                                     s->pts + (size_t)k * nx, &s->prec[k], err, errlen);
+    if (st) sb_eval_release(&s->prec[k]);
     return st;
+}
+
+uint64_t sbi_study_hash_objective(const study *s, uint64_t h)
+{
+    h = sb_hash_sep(sb_hash(h, sb_objective_text(s->obj)));
+    h = sb_hash_sep(sb_hash(h, sb_objective_base_text(s->obj)));
+    const char *ut = sb_objective_robust_text(s->obj); /* a robust term's file */
+    if (ut) h = sb_hash_sep(sb_hash(h, ut));
+    return h;
+}
+
+void sbi_study_set_stop_objective(study *s, const atomic_int *stop)
+{
+    sb_objective_set_stop(s->obj, stop);
+}
+
+size_t sbi_study_columns_objective(const study *s, int metrics, const char **out)
+{
+    size_t n = metrics ? sb_objective_nmetrics(s->obj) : sb_objective_nvars(s->obj);
+    for (size_t k = 0; out && k < n; k++)
+        out[k] = metrics ? sb_objective_metric_name(s->obj, k) : sb_objective_var_key(s->obj, k);
+    return n;
 }
 
 /* The base design's point, evaluated into s->base. */
@@ -217,22 +230,13 @@ void sbi_study_run_task(crun *r, task *t)
     case T_START:
         st = sb_optimizer_run_start(s->opt, t->k, t->err, sizeof t->err);
         break;
-    case T_POINT: {
+    case T_POINT: /* a point of the kind's: of its sample or grid, rows of an uncertainty table */
         if (r->o->stop && atomic_load(r->o->stop)) {
             st = SB_ERR_INTERRUPTED;
             break;
         }
-        if (s->kind == SB_STUDY_UNCERTAINTY) {
-            st = sbi_uqc_task(r, s, t->k, t->err, sizeof t->err);
-            break;
-        }
-        size_t nx = sbi_study_uses_sample(s) ? sb_objective_nvars(s->obj) : s->npv;
-        st = sb_optimizer_eval_point(s->ev_opt, sbi_study_uses_sample(s) ? SB_TASK_SAMPLE : 0, t->k,
-                                     s->pts + (size_t)t->k * nx, &s->prec[t->k], t->err,
-                                     sizeof t->err);
-        if (st) sb_eval_release(&s->prec[t->k]);
+        st = s->ops->point(r, s, t->k, t->err, sizeof t->err);
         break;
-    }
     case T_PHASE:
         st = sb_optimizer_run_start(s->ph[t->k], t->j, t->err, sizeof t->err);
         break;

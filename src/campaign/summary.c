@@ -1,7 +1,9 @@
-/* summary.c: DIR/summary.json of a study (campaign.h lists its fields), built from the
- * study's results (results.c), its diagnostics (diagnostics.c), its sensitivities
- * (strategy.c) and its records; its text is kept for sb_study_result.
- * Depends on campaign_impl.h (study, sbi_camp_open_out), optimizer.h, objective.h, jansson. */
+/* summary.c: DIR/summary.json of a study over an objective file (campaign.h lists its
+ * fields): its kind's part (ops->summary, built from the parts here: the fields every summary
+ * has, the best point, the counts), then the diagnostics (diagnostics.c) and the
+ * sensitivities (strategy.c); its text is kept for sb_study_result.
+ * Depends on campaign_impl.h, study_kind.h (tables, results, strategy), optimizer.h,
+ * objective.h, jansson. */
 #include "campaign/campaign_impl.h"
 
 #include <jansson.h>
@@ -9,12 +11,14 @@
 #include <stdlib.h>
 #include <string.h>
 
-static json_t *json_num(double v)
+#include "campaign/study_kind.h"
+
+json_t *sbi_json_num(double v)
 {
     return isfinite(v) ? json_real(v) : json_null();
 }
 
-static json_t *vars_json(const sb_optimizer *shape, const double *x)
+json_t *sbi_json_vars(const sb_optimizer *shape, const double *x)
 {
     json_t *o = json_object();
     for (size_t i = 0; i < sb_optimizer_nvars(shape); i++)
@@ -22,14 +26,14 @@ static json_t *vars_json(const sb_optimizer *shape, const double *x)
     return o;
 }
 
-static json_t *metrics_json(const sb_optimizer *shape, const sb_eval *ev, json_t **not_reached)
+json_t *sbi_json_metrics(const sb_optimizer *shape, const sb_eval *ev, json_t **not_reached)
 {
     json_t *o = json_object();
     if (not_reached) *not_reached = json_array();
     for (size_t i = 0; i < sb_optimizer_nmetrics(shape); i++) {
         const char *m = sb_optimizer_metric_name(shape, i);
         int nr = !isnan(ev->metrics[i]) && !ev->reached[i];
-        json_object_set_new(o, m, nr ? json_null() : json_num(ev->metrics[i]));
+        json_object_set_new(o, m, nr ? json_null() : sbi_json_num(ev->metrics[i]));
         if (nr && not_reached) json_array_append_new(*not_reached, json_string(m));
     }
     return o;
@@ -39,17 +43,8 @@ static json_t *margins_json(const sb_optimizer *shape, const sb_eval *ev)
 {
     json_t *o = json_object();
     for (size_t i = 0; i < sb_optimizer_ncons(shape); i++)
-        json_object_set_new(o, sb_optimizer_con_name(shape, i), json_num(ev->margins[i]));
+        json_object_set_new(o, sb_optimizer_con_name(shape, i), sbi_json_num(ev->margins[i]));
     return o;
-}
-
-static int same_record(const sb_optimizer *shape, const sb_eval *a, const sb_eval *b)
-{
-    if (a->objective != b->objective || a->status != b->status) return 0;
-    for (size_t i = 0; i < sb_optimizer_nmetrics(shape); i++)
-        if (!(a->metrics[i] == b->metrics[i] || (isnan(a->metrics[i]) && isnan(b->metrics[i]))))
-            return 0;
-    return 1;
 }
 
 /* The diagnostics of diagnostics.c: bounds, active constraints, flatness, fractions, NLopt's
@@ -106,7 +101,7 @@ static json_t *sensitivity_json(const study *s)
         for (size_t q = 0; q < sbi_strategy_nquantities(s); q++) {
             char name[256];
             json_object_set_new(d, sbi_strategy_quantity_name(s, q, name, sizeof name),
-                                json_num(sbi_strategy_derivative(s, v, q)));
+                                sbi_json_num(sbi_strategy_derivative(s, v, q)));
         }
         json_array_append_new(vars,
                               json_pack("{s:s, s:f, s:f, s:s, s:o}", "variable",
@@ -120,7 +115,7 @@ static json_t *sensitivity_json(const study *s)
 }
 
 /* Fields every summary has. */
-static json_t *summary_common(const study *s, const sb_optimizer *algo_of)
+json_t *sbi_summary_common(const study *s, const sb_optimizer *algo_of)
 {
     const sb_study_result *res = &s->res;
     const sb_method *m = sb_objective_method(s->obj);
@@ -146,14 +141,15 @@ static json_t *summary_common(const study *s, const sb_optimizer *algo_of)
     json_object_set_new(j, "elapsed_s", json_real(res->elapsed_s));
     json_object_set_new(j, "interrupted", json_boolean(s->interrupted));
     json_object_set_new(j, "coefficients",
-                        json_pack("{s:o, s:o, s:o}", "C_D", json_num(res->coeffs[0]), "C_L",
-                                  json_num(res->coeffs[1]), "C_M", json_num(res->coeffs[2])));
+                        json_pack("{s:o, s:o, s:o}", "C_D", sbi_json_num(res->coeffs[0]), "C_L",
+                                  sbi_json_num(res->coeffs[1]), "C_M",
+                                  sbi_json_num(res->coeffs[2])));
 
     if (s->failed) json_object_set_new(j, "error", json_string(s->message));
     if (s->has_base) {
         json_object_set_new(j, "baseline_objective", json_real(s->base.objective));
         json_object_set_new(j, "baseline_status", json_string(sb_eval_status_name(s->base.status)));
-        json_object_set_new(j, "baseline_metrics", metrics_json(s->ev_opt, &s->base, NULL));
+        json_object_set_new(j, "baseline_metrics", sbi_json_metrics(s->ev_opt, &s->base, NULL));
     } else {
         json_object_set_new(j, "baseline_objective", json_null());
     }
@@ -161,7 +157,7 @@ static json_t *summary_common(const study *s, const sb_optimizer *algo_of)
 }
 
 /* The best point of an optimisation or a parameter study. */
-static void summary_best(json_t *j, const study *s)
+void sbi_summary_best(json_t *j, const study *s)
 {
     const sb_eval *best = s->best_ev;
     if (!best) {
@@ -171,11 +167,11 @@ static void summary_best(json_t *j, const study *s)
         return;
     }
     json_t *nr = NULL;
-    json_object_set_new(j, "best", vars_json(s->shape, best->x));
+    json_object_set_new(j, "best", sbi_json_vars(s->shape, best->x));
     json_object_set_new(j, "best_eval", json_integer(s->best_id));
     json_object_set_new(j, "objective", json_real(best->objective));
     json_object_set_new(j, "best_status", json_string(sb_eval_status_name(best->status)));
-    json_object_set_new(j, "metrics", metrics_json(s->shape, best, &nr));
+    json_object_set_new(j, "metrics", sbi_json_metrics(s->shape, best, &nr));
     json_object_set_new(j, "metrics_not_reached", nr);
     json_object_set_new(j, "constraints", margins_json(s->shape, best));
     json_object_set_new(j, "max_constraint_violation", json_real(s->res.max_constraint_violation));
@@ -183,135 +179,21 @@ static void summary_best(json_t *j, const study *s)
     json_object_set_new(j, "best_design", json_string("best.yaml"));
 }
 
-static json_t *nlopt_name(int result)
+json_t *sbi_json_nlopt_name(int result)
 {
     return result ? json_string(sb_optimizer_result_name(result)) : json_null();
 }
 
-static void summary_counts(json_t *j, const sb_study_result *res)
+void sbi_summary_counts(json_t *j, const sb_study_result *res)
 {
     json_object_set_new(j, "evaluations", json_integer((json_int_t)res->evaluations));
     json_object_set_new(j, "failures", json_integer((json_int_t)res->failures));
     json_object_set_new(j, "infeasible_points", json_integer((json_int_t)res->infeasible_points));
 }
 
-static json_t *summary_optimize(const study *s)
-{
-    json_t *j = summary_common(s, s->opt);
-    const sb_eval *fin = sb_optimizer_final(s->opt);
-    summary_best(j, s);
-    json_object_set_new(j, "reevaluated", json_boolean(fin != NULL));
-    if (fin)
-        json_object_set_new(j, "reevaluation_matches",
-                            json_boolean(same_record(s->opt, fin, s->best_rec)));
-    json_object_set_new(j, "nlopt_result",
-                        s->res.nlopt_result ? json_string(s->res.nlopt_result) : json_null());
-    json_t *starts = json_array();
-    for (int k = 0; k < sb_optimizer_starts(s->opt); k++) {
-        double bk = NAN;
-        for (size_t i = 0; i < sb_optimizer_nrecords(s->opt, k); i++) {
-            const sb_eval *ev = sb_optimizer_record(s->opt, k, i);
-            if (sb_optimizer_feasible(s->opt, ev) && !(ev->objective >= bk)) bk = ev->objective;
-        }
-        json_array_append_new(starts,
-                              json_pack("{s:i, s:o, s:i, s:o}", "start", k, "nlopt_result",
-                                        nlopt_name(sb_optimizer_start_result(s->opt, k)),
-                                        "evaluations", (int)sb_optimizer_nrecords(s->opt, k),
-                                        "best_feasible_objective", json_num(bk)));
-    }
-    json_object_set_new(j, "starts", starts);
-    summary_counts(j, &s->res);
-    return j;
-}
-
-static json_t *summary_parameter(const study *s)
-{
-    json_t *j = summary_common(s, NULL);
-    summary_best(j, s);
-    json_object_set_new(j, "sampling", json_string(s->lhs ? "lhs" : "grid"));
-    json_object_set_new(j, "algorithm", json_string(s->res.algorithm));
-    json_object_set_new(j, "nlopt_result", json_null());
-    json_object_set_new(j, "points", json_integer((json_int_t)s->npts));
-    summary_counts(j, &s->res);
-    return j;
-}
-
-/* One line of a front's phases: its problem, bound, result, evaluations, best. */
-static json_t *pareto_phase_json(const study *s, int p)
-{
-    size_t np, fp, ip;
-    sb_optimizer_counts(s->ph[p], &np, &fp, &ip);
-    int feas = 0;
-    const sb_eval *b = sb_optimizer_best(s->ph[p], NULL, &feas, NULL);
-    char what[160];
-    if (p == 0)
-        snprintf(what, sizeof what, "min %s", CONTACT_METRIC);
-    else if (p == 1)
-        snprintf(what, sizeof what, "min %s", SEPARATION_METRIC);
-    else
-        snprintf(what, sizeof what, "min %s, %s <= %.6g", CONTACT_METRIC, SEPARATION_METRIC,
-                 s->pp[p].eps);
-    return json_pack("{s:i, s:s, s:o, s:o, s:i, s:o, s:b}", "phase", p, "problem", what,
-                     "separation_bound_m", p >= 2 ? json_real(s->pp[p].eps) : json_null(),
-                     "nlopt_result", nlopt_name(sb_optimizer_start_result(s->ph[p], 0)),
-                     "evaluations", (int)np, "best_objective",
-                     b ? json_real(b->objective) : json_null(), "feasible", feas);
-}
-
-static json_t *pareto_front_json(const study *s)
-{
-    json_t *front = json_array();
-    for (int i = 0; i < s->nfront; i++) {
-        const front_pt *p = &s->front[i];
-        char file[64];
-        snprintf(file, sizeof file, "front-%02d.yaml", i + 1);
-        json_t *nr = NULL;
-        json_t *mj = metrics_json(s->shape, p->ev, &nr); /* sets nr: before the pack */
-        json_array_append_new(front,
-                              json_pack("{s:i, s:i, s:s, s:o, s:o, s:o, s:o}", "point", i + 1,
-                                        "phase", p->phase, "design", file, "variables",
-                                        vars_json(s->shape, p->ev->x), "metrics", mj,
-                                        "metrics_not_reached", nr, "objective", json_num(p->f)));
-    }
-    return front;
-}
-
-static json_t *summary_pareto(const study *s)
-{
-    json_t *j = summary_common(s, s->ph[0]);
-    if (s->best_ev) {
-        /* best: the front point with the lowest weighted objective of the file */
-        json_t *nr = NULL;
-        json_object_set_new(j, "best", vars_json(s->shape, s->best_ev->x));
-        json_object_set_new(j, "objective", json_real(s->res.objective));
-        json_object_set_new(j, "metrics", metrics_json(s->shape, s->best_ev, &nr));
-        json_object_set_new(j, "metrics_not_reached", nr);
-        json_object_set_new(j, "max_constraint_violation",
-                            json_real(s->res.max_constraint_violation));
-        json_object_set_new(j, "feasible", json_true());
-        json_object_set_new(j, "best_design", json_string("best.yaml"));
-    } else {
-        json_object_set_new(j, "best", json_object());
-        json_object_set_new(j, "objective", json_null());
-        json_object_set_new(j, "feasible", json_false());
-    }
-    json_t *phases = json_array();
-    for (int p = 0; p < s->nph_run; p++)
-        json_array_append_new(phases, pareto_phase_json(s, p));
-    json_object_set_new(j, "phases", phases);
-    json_object_set_new(j, "front", pareto_front_json(s));
-    json_object_set_new(j, "front_points", json_integer(s->nfront));
-    json_object_set_new(j, "bounds", json_integer(s->points));
-    json_object_set_new(j, "nlopt_result", json_null());
-    summary_counts(j, &s->res);
-    return j;
-}
-
 int sbi_write_summary(study *s, const char *dir, char *err, size_t errlen)
 {
-    json_t *j = s->kind == SB_STUDY_OPTIMIZE    ? summary_optimize(s)
-                : s->kind == SB_STUDY_PARAMETER ? summary_parameter(s)
-                                                : summary_pareto(s);
+    json_t *j = s->ops->summary(s);
     /* last, after the best point and the counts (a reader of the first "objective" gets it) */
     json_object_set_new(j, "diagnostics", diagnostics_json(s));
     json_object_set_new(j, "sensitivity", s->has_sens ? sensitivity_json(s) : json_null());

@@ -3,14 +3,17 @@
  * front's pareto.csv and baselines.csv; the report tables (campaign.csv, campaign.md,
  * sensitivity.csv) are reports.c's. Numeric columns hold numbers or nothing: a metric not
  * reached is an empty cell beside its reached flag.
- * Depends on campaign_impl.h (study, results), optimizer.h, objective.h, design.h, fsutil.h. */
+ * history.csv's rows of the search are the kind's (ops->history, from the rows here).
+ * Depends on campaign_impl.h, study_kind.h (sbi_hist), optimizer.h, objective.h, design.h,
+ * fsutil.h. */
 #include "campaign/campaign_impl.h"
-#include "sabot/kernel.h"
 
 #include <math.h>
 #include <string.h>
 
+#include "campaign/study_kind.h"
 #include "sabot/design.h"
+#include "sabot/kernel.h"
 
 /* A CSV field, quoted when it holds a comma, a quote or a line break. */
 void sbi_csv_text(FILE *f, const char *s)
@@ -63,8 +66,8 @@ int sbi_metric_reachable(const char *name)
 /* One history.csv row; shape: the optimizer the record belongs to; ncols_margin: the
  * table's margin columns (a record with fewer leaves the rest empty). A metric not computed or
  * not reached is an empty cell; the reached flags follow the metrics. */
-static void history_row(FILE *f, int id, const char *stage, const sb_optimizer *shape,
-                        const sb_eval *ev, size_t ncols_margin)
+static void history_line(FILE *f, int id, const char *stage, const sb_optimizer *shape,
+                         const sb_eval *ev, size_t ncols_margin)
 {
     size_t nv = sb_optimizer_nvars(shape), nm = sb_optimizer_nmetrics(shape),
            nc = sb_optimizer_ncons(shape);
@@ -106,51 +109,51 @@ static void history_header(FILE *f, const sb_optimizer *shape, const sb_optimize
     fprintf(f, ",feasible,status,reason\n");
 }
 
-typedef struct hist {
-    FILE *f;
-    int id;
-    size_t ncm;
-} hist;
-
-static void history_records(hist *h, const char *stage, const sb_optimizer *shape,
-                            const sb_eval *recs, size_t n)
+void sbi_history_row(sbi_hist *h, int id, const char *stage, const sb_optimizer *shape,
+                     const sb_eval *ev)
 {
-    for (size_t i = 0; i < n; i++)
-        if (recs[i].mem) history_row(h->f, h->id++, stage, shape, &recs[i], h->ncm);
+    history_line(h->f, id, stage, shape, ev, h->ncm);
 }
 
-static void history_starts(hist *h, const char *stage, const sb_optimizer *o)
+void sbi_history_records(sbi_hist *h, const char *stage, const sb_optimizer *shape,
+                         const sb_eval *recs, size_t n)
+{
+    for (size_t i = 0; i < n; i++)
+        if (recs[i].mem) history_line(h->f, h->id++, stage, shape, &recs[i], h->ncm);
+}
+
+void sbi_history_starts(sbi_hist *h, const char *stage, const sb_optimizer *o)
 {
     for (int k = 0; k < sb_optimizer_starts(o); k++)
         for (size_t i = 0; i < sb_optimizer_nrecords(o, k); i++)
-            history_row(h->f, h->id++, stage, o, sb_optimizer_record(o, k, i), h->ncm);
+            history_line(h->f, h->id++, stage, o, sb_optimizer_record(o, k, i), h->ncm);
 }
 
-/* Rows by task then evaluation: the baseline (row 0), the global sample, then the starts or
- * polishes and the re-evaluation, the parameter points, or the Pareto phases; last the
- * sensitivity points. */
+/* The table with the most margin columns: the first of the study's optimizers with the most
+ * constraints (a front's bounded phases have one more; the others have the evaluator's). */
+static const sb_optimizer *widest(const study *s)
+{
+    const sb_optimizer *w = s->ev_opt;
+    if (s->opt && sb_optimizer_ncons(s->opt) > sb_optimizer_ncons(w)) w = s->opt;
+    for (int p = 0; s->ph && p < s->nph_run; p++)
+        if (sb_optimizer_ncons(s->ph[p]) > sb_optimizer_ncons(w)) w = s->ph[p];
+    return w;
+}
+
+/* Rows by task then evaluation: the baseline (row 0), then the search as its kind has it (the
+ * global sample, the starts or polishes and the re-evaluation; the parameter points; or the
+ * Pareto phases); last the sensitivity points. */
 int sbi_write_history(const study *s, const char *dir, char *err, size_t errlen)
 {
     sb_atomic_file af;
     int st = sbi_camp_open_out(&af, dir, "history.csv", err, errlen);
     if (st) return st;
-    const sb_optimizer *wide = s->ev_opt; /* the table with the most margin columns */
-    if (s->kind == SB_STUDY_OPTIMIZE) wide = s->opt;
-    if (s->kind == SB_STUDY_PARETO) wide = s->nph_run > 2 ? s->ph[2] : s->ph[0];
+    const sb_optimizer *wide = widest(s);
     history_header(af.f, s->ev_opt, wide);
-    hist h = {af.f, HISTORY_FIRST_ID, sb_optimizer_ncons(wide)};
-    if (s->has_base) history_row(af.f, 0, "baseline", s->ev_opt, &s->base, h.ncm);
-    history_records(&h, s->kind == SB_STUDY_PARAMETER ? "point" : "sample", s->ev_opt, s->prec,
-                    s->prec ? s->npts : 0);
-    if (s->kind == SB_STUDY_OPTIMIZE) {
-        history_starts(&h, sbi_study_uses_sample(s) ? "polish" : "start", s->opt);
-        const sb_eval *fin = sb_optimizer_final(s->opt);
-        if (fin) history_row(af.f, h.id++, "final", s->opt, fin, h.ncm);
-    } else if (s->kind == SB_STUDY_PARETO) {
-        for (int p = 0; p < s->nph_run; p++)
-            history_starts(&h, "phase", s->ph[p]);
-    }
-    if (s->has_sens) history_records(&h, "sensitivity", s->ev_opt, s->sens.recs, s->sens.npts);
+    sbi_hist h = {af.f, HISTORY_FIRST_ID, sb_optimizer_ncons(wide)};
+    if (s->has_base) sbi_history_row(&h, 0, "baseline", s->ev_opt, &s->base);
+    s->ops->history(&h, s);
+    if (s->has_sens) sbi_history_records(&h, "sensitivity", s->ev_opt, s->sens.recs, s->sens.npts);
     return sbi_camp_close_out(&af, err, errlen);
 }
 

@@ -6,18 +6,25 @@
  * the dart's lateral impulse, the probability of contact) for campaign.csv. Every finished row
  * is journalled (journal.c, jrow) and a resumed campaign, or the last round of an MPI run,
  * answers it from there; a stop (the spec's stop flag, polled by every petal's run) leaves the
- * rows not done with status interrupted, and the study's outputs say so.
- * Depends on campaign_impl.h, robust.h, yamlutil.h, fsutil.h. */
+ * rows not done with status interrupted, and the study's outputs say so. Its table of
+ * operations is sbi_uncertainty_ops (study_kind.h): its campaign-file keys (uncertainty,
+ * design, samples, sensitivity after the name), its fingerprint (the two files' texts), its
+ * preparation (the sample and an empty table, s->npts tasks of rows in phase 1, nothing after),
+ * a task's rows, and its outputs (no objective file, so none of the objective kinds' parts).
+ * Depends on campaign_impl.h, study_kind.h (study_file, phases, results, journal, camp_log),
+ * robust.h, yamlutil.h, fsutil.h. */
 #include "campaign/campaign_impl.h"
 
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include "campaign/study_kind.h"
 #include "core/yamlutil.h"
 #include "sabot/robust.h"
 
-#define UQ_CHUNK 4 /* rows per task */
+#define UQC_NMETRICS 3 /* the result's metrics, campaign.csv's columns */
+#define UQ_CHUNK 4     /* rows per task */
 #define UQ_IMPULSE "dart_impulse_Ns"
 #define UQ_CONTACT "sabot_contact_time_s"
 
@@ -34,9 +41,12 @@ struct uqc {
 static const char *const metric_names[UQC_NMETRICS] = {
     "dart_impulse_mean_Ns", "dart_impulse_p95_Ns", "contact_probability"};
 
-const char *const *sbi_uqc_metric_names(void)
+static size_t uqc_columns(const study *s, int metrics, const char **out)
 {
-    return metric_names;
+    (void)s;
+    for (size_t k = 0; metrics && out && k < UQC_NMETRICS; k++)
+        out[k] = metric_names[k];
+    return metrics ? UQC_NMETRICS : 0;
 }
 
 static int join_rel(char *buf, size_t len, const char *dir, const char *rel)
@@ -90,9 +100,14 @@ static int parse_files(sb_ynode item, const char *dir, struct uqc *u, char *err,
     return u->text ? SB_OK : SB_ERR_INPUT;
 }
 
-int sbi_uqc_parse(sb_ynode item, const char *dir, study *s, char *err, size_t errlen)
+/* After the name (a folder name, unique): the keys, the two files, samples and sensitivity. */
+static int uqc_parse(const sb_campaign *c, const char *dir, sb_ynode item, size_t idx,
+                     const char *ctx, study *s, char *err, size_t errlen)
 {
-    int st = sb_ymap_check_keys(item, keys, s->name, err, errlen);
+    sbi_study_init(s);
+    int st = sb_yget_string(item, "name", ctx, s->name, sizeof s->name, err, errlen);
+    if (!st) st = sbi_study_check_name(c, item, idx, s, err, errlen);
+    if (!st) st = sb_ymap_check_keys(item, keys, s->name, err, errlen);
     if (st) return st;
     struct uqc *u = calloc(1, sizeof *u);
     if (!u) return sb_fail(err, errlen, SB_ERR_NOMEM, "out of memory");
@@ -108,7 +123,13 @@ int sbi_uqc_parse(sb_ynode item, const char *dir, study *s, char *err, size_t er
     return st;
 }
 
-void sbi_uqc_free(study *s)
+static int uqc_single(study *s, char *err, size_t errlen)
+{
+    (void)s;
+    return sb_fail(err, errlen, SB_ERR_INPUT, "an uncertainty study needs a campaign file");
+}
+
+static void uqc_free(study *s)
 {
     if (!s->uq) return;
     sb_uq_study_free(&s->uq->st);
@@ -117,14 +138,14 @@ void sbi_uqc_free(study *s)
     s->uq = NULL;
 }
 
-uint64_t sbi_uqc_hash(const study *s, uint64_t h)
+static uint64_t uqc_hash(const study *s, uint64_t h)
 {
     char n[32];
     snprintf(n, sizeof n, "%ld %d", s->uq->samples, s->uq->spec.sensitivity);
     return sb_hash_sep(sb_hash(sb_hash_sep(sb_hash(h, s->uq->text)), n));
 }
 
-int sbi_uqc_prepare(crun *r, study *s, char *err, size_t errlen)
+static int uqc_prepare(crun *r, study *s, char *err, size_t errlen)
 {
     struct uqc *u = s->uq;
     sb_uq_study_free(&u->st);
@@ -140,9 +161,18 @@ int sbi_uqc_prepare(crun *r, study *s, char *err, size_t errlen)
     return SB_OK;
 }
 
-void sbi_uqc_set_stop(study *s, const atomic_int *stop)
+static void uqc_set_stop(study *s, const atomic_int *stop)
 {
-    s->uq->spec.stop = stop;
+    s->uq->spec.stop = stop; /* polled by every discard */
+}
+
+/* Phase 1: the tasks of rows; nothing after (no best point, no sensitivities). */
+static int uqc_tasks(crun *r, study *s, int phase, sbi_tasks *l, char *err, size_t errlen)
+{
+    (void)r;
+    (void)err;
+    (void)errlen;
+    return phase == 1 ? sbi_tasks_points(l, s) : SB_OK;
 }
 
 /* The journal's view of a row of the study's table: its index, point and outputs. */
@@ -192,7 +222,8 @@ static int eval_row(crun *r, study *s, size_t row, char *err, size_t errlen)
     return r->jr ? sbi_journal_add_row(r->jr, s->name, &jr, err, errlen) : SB_OK;
 }
 
-int sbi_uqc_task(crun *r, study *s, int k, char *err, size_t errlen)
+/* Task k: its rows, each answered from the journal or evaluated and journalled. */
+static int uqc_task(crun *r, study *s, int k, char *err, size_t errlen)
 {
     size_t rows = sb_uq_study_nrows(&s->uq->st), r0 = (size_t)k * UQ_CHUNK;
     size_t r1 = r0 + UQ_CHUNK < rows ? r0 + UQ_CHUNK : rows;
@@ -248,7 +279,8 @@ static void fill_result(crun *r, study *s)
     res->nlopt_explained = res->best_from = "";
 }
 
-int sbi_uqc_outputs(crun *r, study *s, const char *dir, char *err, size_t errlen)
+/* sb_uq_write_outputs into dir and the result (UQC_NMETRICS metrics). */
+static int uqc_outputs(crun *r, study *s, const char *dir, char *err, size_t errlen)
 {
     struct uqc *u = s->uq;
     if (!u->begun || s->failed) return SB_OK; /* interrupted: the rows done, marked so */
@@ -270,3 +302,18 @@ int sbi_uqc_outputs(crun *r, study *s, const char *dir, char *err, size_t errlen
                  s->name, u->metric[0], u->metric[1], u->metric[2]);
     return SB_OK;
 }
+
+const sbi_study_ops sbi_uncertainty_ops = {
+    .kind = SB_STUDY_UNCERTAINTY,
+    .sample_polish = 0,
+    .parse = uqc_parse,
+    .single = uqc_single,
+    .hash = uqc_hash,
+    .set_stop = uqc_set_stop,
+    .prepare = uqc_prepare,
+    .tasks = uqc_tasks,
+    .point = uqc_task,
+    .outputs = uqc_outputs,
+    .columns = uqc_columns,
+    .free = uqc_free,
+};
