@@ -157,6 +157,28 @@ endif()
 sabot_layer(sabot_plot SOURCES ${SABOT_PLOT_SOURCES} PUBLIC sabot
             SHARED_PUBLIC ${SABOT_PLOT_SHARED_PUBLIC} PRIVATE PkgConfig::PLPLOT PkgConfig::JANSSON)
 
+# src/core's internals (files, YAML, key tables, output sets, numbers) serve every layer, but
+# only the public functions leave libsabot_kernel.so: the upper shared libraries carry their own
+# hidden copy of the core objects they use (an archive of them linked with --exclude-libs; core
+# holds no state, so the copies cannot disagree). Every shared library is linked with
+# --no-undefined, so a use of another layer's internals fails when the library is built, not
+# when a program links it.
+if(SABOT_SHARED)
+  add_library(sabot_core_pic STATIC
+              $<FILTER:$<TARGET_OBJECTS:sabot_kernel_objects>,INCLUDE,/src/core/>)
+  target_link_libraries(sabot_core_pic PRIVATE PkgConfig::YAML)
+  foreach(t sabot_shared sabot_plot_shared)
+    # libsabot_kernel.so first: the public functions come from it, not from the archive
+    target_link_libraries(${t} PRIVATE sabot_kernel_shared sabot_core_pic)
+    target_link_options(${t} PRIVATE -Wl,--exclude-libs,$<TARGET_FILE_NAME:sabot_core_pic>)
+  endforeach()
+  if(NOT SABOT_SANITIZE AND NOT SABOT_TSAN AND NOT SABOT_COVERAGE)
+    foreach(t sabot_kernel_shared sabot_shared sabot_plot_shared)
+      target_link_options(${t} PRIVATE -Wl,--no-undefined)
+    endforeach()
+  endif()
+endif()
+
 file(GLOB SABOT_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/app/*.c)
 add_executable(sabot_cli ${SABOT_APP_SOURCES})
 set_target_properties(sabot_cli PROPERTIES OUTPUT_NAME sabot)
