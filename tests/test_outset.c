@@ -3,7 +3,8 @@
  * folder that a kill between the fallback's two renames left missing, a second command refused
  * between those renames while the first runs, adding to a set, the manifest a kept
  * journal gets, the one-set-at-a-time rule, and messages that name the folder, not the staging
- * folder. cli_outputs.sh drives the same through the program, with kills injected. */
+ * folder; and the public face of output sets (sabot/output.h: sb_output_*), its flags mapped to
+ * those rules. cli_outputs.sh drives the same through the program, with kills injected. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -17,6 +18,7 @@
 
 #include "core/fsutil.h"
 #include "core/outset.h"
+#include "sabot/output.h"
 #define FOLDER_TEST_NAME "outset"
 #include "folder_testutil.h"
 
@@ -255,6 +257,76 @@ static void test_messages_name_the_folder_not_the_staging_folder(void **state)
     sb_outset_close(o);
 }
 
+/* sb_output_*: flags 0 make a new set and refuse one over an earlier set; SB_OUTPUT_FORCE
+ * replaces it (and a set closed without a commit changes nothing); SB_OUTPUT_ADD carries the
+ * set's other entries and refuses a file not sabot's, which SB_OUTPUT_ADD | SB_OUTPUT_FORCE
+ * leaves alone; unknown flags are refused; the messages name DIR, not the staging folder. */
+static void test_the_public_output_set_follows_its_flags(void **state)
+{
+    (void)state;
+    char d[300], err[512], msg[1024], want[700];
+    path_of(d, sizeof d, "pub");
+    const char *const names[] = {"summary.json", "petal*.csv", NULL};
+    sb_output *o = NULL;
+    assert_int_equal(sb_output_open(d, "discard", SB_OUTPUT_NEW, names, &o, err, sizeof err),
+                     SB_OK);
+    assert_string_not_equal(sb_output_dir(o), d); /* the staging folder beside d */
+    put(sb_output_dir(o), "summary.json", "1\n");
+    put(sb_output_dir(o), "petal1.csv", "p\n");
+    snprintf(msg, sizeof msg, "%s/summary.json: cannot write", sb_output_dir(o));
+    sb_output_tell(o, msg, sizeof msg);
+    snprintf(want, sizeof want, "%s/summary.json: cannot write", d);
+    assert_string_equal(msg, want);
+    assert_int_equal(sb_output_commit(o, err, sizeof err), SB_OK);
+    sb_output_close(o);
+    assert_string_equal(got(d, "summary.json"), "1");
+    assert_int_equal(sb_outset_dir_has_set(d), 1);
+    /* a new set over it: refused (and *out cleared: o held the closed set's address) */
+    assert_int_equal(sb_output_open(d, "discard", SB_OUTPUT_NEW, names, &o, err, sizeof err),
+                     SB_ERR_INPUT);
+    assert_null(o);
+    assert_non_null(strstr(err, "holds the results of an earlier run"));
+    /* forced, closed without a commit: nothing changes; committed: replaced */
+    assert_int_equal(sb_output_open(d, "discard", SB_OUTPUT_FORCE, names, &o, err, sizeof err),
+                     SB_OK);
+    put(sb_output_dir(o), "summary.json", "2\n");
+    sb_output_close(o);
+    assert_string_equal(got(d, "summary.json"), "1");
+    assert_int_equal(sb_output_open(d, "discard", SB_OUTPUT_FORCE, names, &o, err, sizeof err),
+                     SB_OK);
+    put(sb_output_dir(o), "summary.json", "3\n");
+    assert_int_equal(sb_output_commit(o, err, sizeof err), SB_OK);
+    sb_output_close(o);
+    assert_string_equal(got(d, "summary.json"), "3");
+    assert_string_equal(got(d, "petal1.csv"), ""); /* not written again: not in the new set */
+    /* added to: the set's summary stays beside the figure */
+    const char *const fig[] = {"discard.svg", NULL};
+    assert_int_equal(sb_output_open(d, "plot", SB_OUTPUT_ADD, fig, &o, err, sizeof err), SB_OK);
+    put(sb_output_dir(o), "discard.svg", "<svg/>\n");
+    assert_int_equal(sb_output_commit(o, err, sizeof err), SB_OK);
+    sb_output_close(o);
+    assert_string_equal(got(d, "summary.json"), "3");
+    assert_string_equal(got(d, "discard.svg"), "<svg/>");
+    put(d, "notes.txt", "mine\n");
+    assert_int_equal(sb_output_open(d, "plot", SB_OUTPUT_ADD, fig, &o, err, sizeof err),
+                     SB_ERR_INPUT);
+    assert_non_null(strstr(err, "'notes.txt'"));
+    assert_int_equal(
+        sb_output_open(d, "plot", SB_OUTPUT_ADD | SB_OUTPUT_FORCE, fig, &o, err, sizeof err),
+        SB_OK);
+    put(sb_output_dir(o), "discard.svg", "<svg>2</svg>\n");
+    assert_int_equal(sb_output_commit(o, err, sizeof err), SB_OK);
+    sb_output_close(o);
+    assert_string_equal(got(d, "discard.svg"), "<svg>2</svg>");
+    assert_string_equal(got(d, "summary.json"), "3");
+    assert_string_equal(got(d, "notes.txt"), "mine");
+    /* flags it does not know */
+    assert_int_equal(sb_output_open(d, "plot", 4, fig, &o, err, sizeof err), SB_ERR_INPUT);
+    assert_null(o);
+    assert_non_null(strstr(err, "flags 4 unknown"));
+    sb_output_close(NULL);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -267,6 +339,8 @@ int main(void)
         cmocka_unit_test_setup_teardown(test_a_kept_file_is_listed_at_once_and_committed, setup,
                                         teardown),
         cmocka_unit_test_setup_teardown(test_one_open_at_a_time_and_close_tidies, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_the_public_output_set_follows_its_flags, setup,
+                                        teardown),
         cmocka_unit_test_setup_teardown(test_messages_name_the_folder_not_the_staging_folder, setup,
                                         teardown),
     };

@@ -1,6 +1,7 @@
 /* test_yamlutil.c: the validated-YAML layer (yamlutil.h): loading, node positions, typed
  * scalars, key checks with suggestions, and the one-line "FILE:LINE:COL: error: FIELD: ..."
- * messages. */
+ * messages; and its public face (sabot/input.h): the number reader and where a file sets a
+ * field. */
 #include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>
@@ -13,6 +14,7 @@
 #include <cmocka.h>
 
 #include "core/yamlutil.h"
+#include "sabot/input.h"
 
 static char err[1024];
 
@@ -108,24 +110,38 @@ static void test_missing_file_reports_strerror(void **state)
                         "/nonexistent-dir/x.yaml: error: cannot open: No such file or directory");
 }
 
+/* A new temporary file holding text; its name into path (a mkstemp template). */
+static void temp_file(char *path, const char *text)
+{
+    int fd = mkstemp(path);
+    assert_true(fd >= 0);
+    FILE *f = fdopen(fd, "w");
+    assert_non_null(f);
+    fputs(text, f);
+    assert_int_equal(fclose(f), 0);
+}
+
+/* path rewritten to hold text. */
+static void rewrite(const char *path, const char *text)
+{
+    FILE *f = fopen(path, "w");
+    assert_non_null(f);
+    fputs(text, f);
+    assert_int_equal(fclose(f), 0);
+}
+
 static void test_load_file_reads_and_names_the_file(void **state)
 {
     (void)state;
     char path[] = "/tmp/sabot-yamlutil-XXXXXX";
-    int fd = mkstemp(path);
-    assert_true(fd >= 0);
-    FILE *f = fdopen(fd, "w");
-    fputs("x: 2.5\ny:\n  z: [\n", f);
-    fclose(f);
+    temp_file(path, "x: 2.5\ny:\n  z: [\n");
     sb_yaml_doc *doc = NULL;
     int rc = sb_yaml_load_file(path, &doc, err, sizeof err);
     assert_int_equal(rc, SB_ERR_INPUT);
     char prefix[64];
     snprintf(prefix, sizeof prefix, "%s:4:1: error: yaml:", path);
     assert_msg(prefix, NULL);
-    f = fopen(path, "w");
-    fputs("x: 2.5\n", f);
-    fclose(f);
+    rewrite(path, "x: 2.5\n");
     assert_int_equal(sb_yaml_load_file(path, &doc, err, sizeof err), SB_OK);
     assert_string_equal(sb_yaml_name(doc), path);
     double x = 0;
@@ -428,6 +444,66 @@ static void test_numbers_have_no_leading_zero_and_one_grammar(void **state)
     }
 }
 
+/* The public number reader (input.h) is the files' one: the same grammar, the same words. */
+static void test_the_public_number_reader_takes_the_files_grammar(void **state)
+{
+    (void)state;
+    double v = 7;
+    assert_int_equal(sb_parse_number("-0.5e1", &v), SB_NUM_OK);
+    assert_true(v == -5.0);
+    assert_int_equal(sb_parse_number("0e3", &v), SB_NUM_OK);
+    assert_true(v == 0.0);
+    static const struct {
+        const char *text;
+        sb_num_status st;
+        const char *problem;
+    } bad[] = {{"", SB_NUM_NOT_NUMBER, "is not a number"},
+               {"12mm", SB_NUM_NOT_NUMBER, "is not a number"},
+               {"nan", SB_NUM_NONFINITE, "is not a finite number (allowed: finite)"},
+               {"-Infinity", SB_NUM_NONFINITE, "is not a finite number (allowed: finite)"},
+               {"1e999", SB_NUM_OVERFLOW, "it overflows a double"},
+               {"010", SB_NUM_LEADING_ZERO, "has a leading zero"}};
+    for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
+        v = 7;
+        if (sb_parse_number(bad[i].text, &v) != bad[i].st) fail_msg("'%s'", bad[i].text);
+        assert_true(v == 7); /* untouched */
+        assert_non_null(strstr(sb_number_problem(bad[i].st), bad[i].problem));
+    }
+    assert_int_equal(sb_parse_number(NULL, &v), SB_NUM_NOT_NUMBER);
+    assert_string_equal(sb_number_problem(SB_NUM_OK), "");
+}
+
+/* sb_yaml_locate: the line and column of a dotted field's value; of its deepest section the
+ * file has when the key is missing; of the document when no part is there; 0 and the load's
+ * message when the file cannot be read or parsed. */
+static void test_locate_names_the_line_of_a_field_or_its_section(void **state)
+{
+    (void)state;
+    char path[] = "/tmp/sabot-yamlutil-XXXXXX";
+    temp_file(path,
+              "# a design\nname: x\nrun:\n  rtol: 1e-8\n  max_steps:   500\nmodel:\n  a: 1\n");
+    int line = -1, col = -1;
+    assert_int_equal(sb_yaml_locate(path, "run.max_steps", &line, &col, err, sizeof err), SB_OK);
+    assert_int_equal(line, 5);
+    assert_int_equal(col, 16);
+    assert_int_equal(sb_yaml_locate(path, "model.gap_venting", &line, &col, NULL, 0), SB_OK);
+    assert_int_equal(line, 7); /* the section model: its mapping starts at "a: 1" */
+    assert_int_equal(col, 3);
+    assert_int_equal(sb_yaml_locate(path, "flight.mach", &line, &col, NULL, 0), SB_OK);
+    assert_int_equal(line, 2); /* the document's mapping */
+    assert_int_equal(col, 1);
+    rewrite(path, "run: [\n");
+    err[0] = '\0';
+    assert_int_equal(sb_yaml_locate(path, "run.rtol", &line, &col, err, sizeof err), SB_ERR_INPUT);
+    assert_int_equal(line, 0);
+    assert_int_equal(col, 0);
+    assert_non_null(strstr(err, path));
+    unlink(path);
+    line = col = -1;
+    assert_int_equal(sb_yaml_locate(path, "run.rtol", &line, &col, NULL, 0), SB_ERR_INPUT);
+    assert_true(line == 0 && col == 0);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -449,6 +525,8 @@ int main(void)
         cmocka_unit_test(test_more_than_100000_values_are_refused),
         cmocka_unit_test(test_aliases_are_refused),
         cmocka_unit_test(test_numbers_have_no_leading_zero_and_one_grammar),
+        cmocka_unit_test(test_the_public_number_reader_takes_the_files_grammar),
+        cmocka_unit_test(test_locate_names_the_line_of_a_field_or_its_section),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -3,10 +3,12 @@
  * their keys) and sequences, the located error messages and the nearest-word suggestions. The
  * typed reads of scalars are in yaml_get.c. Every failure is one line,
  * "FILE:LINE:COL: error: FIELD: what is wrong (allowed: ...)", with 1-based line and column
- * taken from libyaml's marks.
- * Depends on yamlutil_impl.h (yamlutil.h), sabot/status.h and libyaml. */
+ * taken from libyaml's marks. Also where a file sets a dotted field (sb_yaml_locate, public:
+ * sabot/input.h).
+ * Depends on yamlutil_impl.h (yamlutil.h), sabot/status.h, sabot/input.h and libyaml. */
 #include "core/fsutil.h"
 #include "core/yamlutil_impl.h"
+#include "sabot/input.h"
 
 #include <assert.h>
 #include <errno.h>
@@ -406,6 +408,26 @@ sb_ynode sb_ymap_get_path(sb_ynode root, const char *dotted, int *depth)
     }
     if (depth) *depth = found;
     return n;
+}
+
+int sb_yaml_locate(const char *path, const char *field, int *line, int *col, char *err,
+                   size_t errlen)
+{
+    *line = *col = 0;
+    char own[256];
+    if (!err) {
+        err = own;
+        errlen = sizeof own;
+    }
+    sb_yaml_doc *doc = NULL;
+    int rc = sb_yaml_load_file(path, &doc, err, errlen);
+    if (rc == SB_OK) {
+        sb_ynode n = sb_ymap_get_path(sb_yaml_root(doc), field, NULL);
+        *line = sb_ynode_line(n);
+        *col = sb_ynode_col(n);
+    }
+    sb_yaml_free(doc);
+    return rc;
 }
 
 /* "a, b, c" into buf. */
