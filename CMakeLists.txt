@@ -179,12 +179,19 @@ if(SABOT_SHARED)
   endif()
 endif()
 
+# The program uses the public interface only, as a front end built against the installed tree
+# would (scripts/test.sh builds it so): its include path is app/ and the libraries' public one
+# (include/ and the generated sabot/version.h), never src/, so an internal header does not
+# compile here.
 file(GLOB SABOT_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/app/*.c)
 add_executable(sabot_cli ${SABOT_APP_SOURCES})
 set_target_properties(sabot_cli PROPERTIES OUTPUT_NAME sabot)
-target_include_directories(sabot_cli PRIVATE ${CMAKE_SOURCE_DIR}/src ${CMAKE_SOURCE_DIR}/app)
-target_link_libraries(sabot_cli PRIVATE sabot_plot sabot sabot_kernel PkgConfig::JANSSON
-                      PkgConfig::YAML NLopt::nlopt)
+target_include_directories(sabot_cli PRIVATE ${CMAKE_SOURCE_DIR}/app)
+target_link_libraries(sabot_cli PRIVATE sabot_plot sabot sabot_kernel PkgConfig::JANSSON)
+get_target_property(_app_inc sabot_cli INCLUDE_DIRECTORIES)
+if(_app_inc MATCHES "${CMAKE_SOURCE_DIR}/src")
+  message(FATAL_ERROR "sabot_cli must not see src/ (the program uses include/sabot/ only)")
+endif()
 
 # ---- install: headers, libraries, the program, a CMake package and pkg-config files ----
 install(DIRECTORY include/sabot DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
@@ -215,6 +222,11 @@ install(FILES ${CMAKE_BINARY_DIR}/sabotConfig.cmake ${CMAKE_BINARY_DIR}/sabotCon
 # pkg-config files relative to their own folder (prefix = pcfiledir/..), so the installed tree
 # can be moved (cmake --install --prefix DIR)
 file(RELATIVE_PATH SABOT_PC_UP /${CMAKE_INSTALL_LIBDIR}/pkgconfig /)
+# sabot.pc's users see what sabot::sabot's see: SABOT_HAVE_MPI (campaign.h's MPI run)
+set(SABOT_PC_CFLAGS "")
+if(SABOT_MPI AND MPI_C_FOUND)
+  set(SABOT_PC_CFLAGS " -DSABOT_HAVE_MPI=1")
+endif()
 string(REGEX REPLACE "/$" "" SABOT_PC_UP "${SABOT_PC_UP}")
 foreach(pc sabot-kernel sabot)
   configure_file(cmake/${pc}.pc.in ${CMAKE_BINARY_DIR}/${pc}.pc @ONLY)

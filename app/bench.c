@@ -2,7 +2,7 @@
  * CLOCK_MONOTONIC around library calls (sb_run, sb_aero_loads, sb_campaign_run, the gas-dynamics
  * primitives) and reported as the median of repeated runs. Optimisations and campaigns write
  * into a temporary folder that is removed afterwards.
- * Depends on kernel.h, aero.h, gasdyn.h, campaign.h, fsutil.h and jansson. */
+ * Depends on kernel.h, aero.h, gasdyn.h, campaign.h and jansson. */
 #define _GNU_SOURCE /* mkdtemp, nftw (also in POSIX 2008 / XSI) */
 #include "bench.h"
 
@@ -17,7 +17,6 @@
 
 #include "sabot/aero.h"
 #include "sabot/campaign.h"
-#include "core/fsutil.h"
 #include "sabot/gasdyn.h"
 #include "sabot/kernel.h"
 #include "sabot/status.h"

@@ -19,7 +19,7 @@ int sb_cli_bench(int argc, char **argv);    /* cli_bench.c */
 /* ---- cli_util.c ---- */
 
 /* Strict number parsing for command-line values, the one reading of file numbers too
- * (sb_parse_number, core/util.h): the whole string a finite decimal without a leading zero.
+ * (sb_parse_number, sabot/input.h): the whole string a finite decimal without a leading zero.
  * sb_cli_parse_double returns 0 or -1; sb_cli_number prints "sabot CMD: OPT: 'S' is not a
  * number" (or what else is wrong) and returns 2 on failure. */
 int sb_cli_parse_double(const char *s, double *v);

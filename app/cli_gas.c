@@ -1,6 +1,6 @@
 /* cli_gas.c: `sabot gas`, the compressible-flow calculator over gasdyn.h. Parses one subcommand
  * and its numbers (degrees on the command line, radians in the library), prints an aligned table
- * or one JSON object (jansson). Depends on gasdyn.h, cli.h, jansson. */
+ * or one JSON object (jansson). Depends on gasdyn.h, version.h, cli.h, jansson. */
 #include <ctype.h>
 #include <math.h>
 #include <stdio.h>
@@ -12,6 +12,7 @@
 #include "cli.h"
 #include "sabot/gasdyn.h"
 #include "sabot/units.h"
+#include "sabot/version.h"
 
 #define GAS_MAX_POS 2
 #define GAS_MAX_FIELDS 12
@@ -395,7 +396,7 @@ int sb_cli_gas(int argc, char **argv)
         return 0;
     }
     if (!strcmp(name, "--version")) {
-        printf("sabot %s\n", SABOT_VERSION);
+        printf("sabot %s\n", sb_version());
         return 0;
     }
     const gas_sub *s = NULL;

@@ -1,6 +1,7 @@
 /* cli_opt.c: `sabot optimize`, `sabot pareto`, `sabot campaign` and `sabot compare`: thin
  * command-line layers over campaign.h and compare.h (and plot.h: the figures of a campaign's
- * uncertainty studies). SIGINT / SIGTERM set a flag that the
+ * uncertainty studies; campaign.h's sb_campaign_run_mpi under mpirun, when the library was built
+ * with MPI: SABOT_HAVE_MPI). SIGINT / SIGTERM set a flag that the
  * optimizer polls (nlopt_force_stop); what was done is still written, marked interrupted.
  * Exit status: 0 done, 1 a failed computation (a study failed, or no feasible design was
  * found), 2 bad usage or input (nothing written), 130 interrupted. */
@@ -15,10 +16,6 @@
 #include "sabot/compare.h"
 #include "sabot/plot.h"
 #include "sabot/robust.h"
-#include "core/fsutil.h"
-#ifdef SABOT_HAVE_MPI
-#include "campaign/mpi_campaign.h"
-#endif
 
 #define EXIT_INTERRUPTED 130
 
@@ -290,7 +287,10 @@ static int plot_uncertainty_studies(const sb_campaign *c, const char *dir, int f
         const sb_study_result *r = sb_campaign_study_result(c, i);
         if (!r || r->kind != SB_STUDY_UNCERTAINTY) continue;
         char sdir[SB_PATH_MAX], err[2048] = "";
-        if (sb_path_join(sdir, sizeof sdir, dir, r->study) ||
+        size_t n = strlen(dir);
+        int w =
+            snprintf(sdir, sizeof sdir, "%s%s%s", dir, n && dir[n - 1] == '/' ? "" : "/", r->study);
+        if (w < 0 || (size_t)w >= sizeof sdir ||
             sb_plot_uncertainty(sdir, sdir, formats, err, sizeof err) != SB_OK) {
             fprintf(stderr, "sabot campaign: study %s: figures: %s\n", r->study,
                     err[0] ? err : "path too long");
@@ -380,9 +380,9 @@ int sb_cli_campaign(int argc, char **argv)
     o.stop = sb_cli_stop_flag();
     o.log = (quiet || !isatty(fileno(stderr))) ? NULL : stderr; /* progress on a terminal only */
 #ifdef SABOT_HAVE_MPI
-    /* under mpirun / srun: the tasks spread over the ranks, rank 0 writes (mpi_campaign.h) */
+    /* under mpirun / srun: the tasks spread over the ranks, rank 0 writes (campaign.h) */
     int mpi_rank = 0;
-    int st = sb_mpi_launched() ? sb_mpi_campaign_run(c, dir, &o, &mpi_rank, err, sizeof err)
+    int st = sb_mpi_launched() ? sb_campaign_run_mpi(c, dir, &o, &mpi_rank, err, sizeof err)
                                : sb_campaign_run(c, dir, &o, err, sizeof err);
     if (mpi_rank != 0) {
         sb_campaign_free(c);

@@ -2,16 +2,16 @@
  * A thin layer over plot.h: parses the arguments, loads the design for `plot design`, and
  * maps the library's status to the exit status (0 written, 2 bad usage or input, including
  * an --out folder refused, 1 a failed write or no memory). The figures join the set of the
- * --out folder (core/outset.h, SB_OUT_ADD): locked, drawn into its staging folder, committed
- * whole. Depends on plot.h, design.h, core/outset.h. */
+ * --out folder (an output set, output.h, SB_OUTPUT_ADD): locked, drawn into its staging folder,
+ * committed whole. Depends on plot.h, design.h, output.h. */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
 
 #include "cli.h"
-#include "core/outset.h"
 #include "sabot/design.h"
+#include "sabot/output.h"
 #include "sabot/plot.h"
 
 /* The figures each subcommand writes (as NAME.svg and NAME.png): the names of its set. */
@@ -82,15 +82,15 @@ static int draw(const char *sub, const char **pos, size_t npos, const char *stag
 
 /* The set being written: PLplot calls exit() on its fatal errors, and the staging folder is
  * then removed at exit, not left for the next command. */
-static sb_outset *open_set;
+static sb_output *open_set;
 
 static void drop_open_set(void)
 {
-    sb_outset_close(open_set);
+    sb_output_close(open_set);
     open_set = NULL;
 }
 
-/* The figures into out as one set (core/outset.h): locked, checked, staged, committed. */
+/* The figures into out as one set (output.h): locked, checked, staged, committed. */
 static int plot_into(const char *sub, const char **pos, size_t npos, const char *out, int formats,
                      int force)
 {
@@ -99,8 +99,8 @@ static int plot_into(const char *sub, const char **pos, size_t npos, const char 
                                : !strcmp(sub, "optimize") ? opt_names
                                                           : pareto_names;
     char err[2048] = "";
-    sb_outset *os = NULL;
-    int st = sb_outset_open(out, "plot", force ? SB_OUT_ADD_FORCE : SB_OUT_ADD, names, NULL, &os,
+    sb_output *os = NULL;
+    int st = sb_output_open(out, "plot", SB_OUTPUT_ADD | (force ? SB_OUTPUT_FORCE : 0), names, &os,
                             err, sizeof err);
     if (st != SB_OK) {
         fprintf(stderr, "sabot plot %s: %s\n", sub, err);
@@ -108,10 +108,10 @@ static int plot_into(const char *sub, const char **pos, size_t npos, const char 
     }
     open_set = os;
     atexit(drop_open_set);
-    st = draw(sub, pos, npos, sb_outset_stage(os), formats, err, sizeof err);
-    if (st == SB_OK) st = sb_outset_commit(os, err, sizeof err);
+    st = draw(sub, pos, npos, sb_output_dir(os), formats, err, sizeof err);
+    if (st == SB_OK) st = sb_output_commit(os, err, sizeof err);
     if (st != SB_OK) {
-        sb_outset_tell(os, err, sizeof err);
+        sb_output_tell(os, err, sizeof err);
         fprintf(stderr, "sabot plot %s: %s\n", sub, err);
     }
     drop_open_set();

@@ -1,13 +1,13 @@
 /* cli_run.c: `sabot run` (one trajectory) and `sabot coeffs` (seated coefficients, paper
  * Table 3). Depends on kernel.h, design.h, output.h (the --out folder: sb_run_output),
- * core/yamlutil.h (the failing field located in the file), jansson. */
+ * input.h (the failing field located in the file: sb_yaml_locate), jansson. */
 #include <jansson.h>
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
 
 #include "cli.h"
-#include "core/yamlutil.h"
+#include "sabot/input.h"
 #include "sabot/kernel.h"
 #include "sabot/units.h"
 #include "sabot/output.h"
@@ -117,15 +117,8 @@ static int kernel_failure(const sb_design *d, const sb_result *res, const char *
             break;
         }
     }
-    char e2[256];
-    sb_yaml_doc *doc = NULL;
     int line = 0, col = 0;
-    if (sb_yaml_load_file(path, &doc, e2, sizeof e2) == SB_OK) {
-        sb_ynode n = sb_ymap_get_path(sb_yaml_root(doc), field, NULL);
-        line = sb_ynode_line(n);
-        col = sb_ynode_col(n);
-    }
-    sb_yaml_free(doc);
+    sb_yaml_locate(path, field, &line, &col, NULL, 0); /* no line when the file cannot be read */
     if (line > 0)
         fprintf(stderr,
                 "%s:%d:%d: error: %s: the kernel could not finish the run: %s (allowed: %s)\n",

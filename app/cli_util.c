@@ -1,7 +1,8 @@
-/* cli_util.c: what the subcommands share: strict numbers (the one reading of core/util.h), an
- * option given without its value, the check of an --out folder's name, the stop flag the
- * signal handlers set, and the last check of standard output (every byte written, or a
- * message and a failed exit). Depends on cli.h, core/util.h, core/fsutil.h. */
+/* cli_util.c: what the subcommands share: strict numbers (the library's one reading of number
+ * text, input.h), an option given without its value, the check of an --out folder's name, the
+ * stop flag the signal handlers set, and the last check of standard output (every byte
+ * written, or a message and a failed exit). Depends on cli.h, sabot/input.h, sabot/design.h
+ * (SB_PATH_MAX). */
 #include <errno.h>
 #include <signal.h>
 #include <stdio.h>
@@ -9,8 +10,8 @@
 #include <sys/stat.h>
 
 #include "cli.h"
-#include "core/fsutil.h"
-#include "core/util.h"
+#include "sabot/design.h"
+#include "sabot/input.h"
 
 int sb_cli_parse_double(const char *s, double *v)
 {

@@ -1,10 +1,12 @@
 /* main.c: the `sabot` command-line program: dispatches to the subcommands of cli.h and checks
- * that standard output was written (sb_cli_finish). */
+ * that standard output was written (sb_cli_finish). Depends on cli.h and version.h (sb_version:
+ * the version of the library it runs with). */
 #include <stdio.h>
 #include <string.h>
 
 #include "cli.h"
 #include "cli_robust.h"
+#include "sabot/version.h"
 
 static void usage(FILE *f)
 {
@@ -29,7 +31,7 @@ static void usage(FILE *f)
         "  uncertainty statistics and Sobol indices of the discard under uncertain inputs\n"
         "\n"
         "`sabot COMMAND --help` describes each command; `sabot --version` prints the version.\n",
-        SABOT_VERSION);
+        sb_version());
 }
 
 int main(int argc, char **argv)
@@ -44,7 +46,7 @@ int main(int argc, char **argv)
         return sb_cli_finish("--help", 0);
     }
     if (!strcmp(cmd, "--version") || !strcmp(cmd, "-V")) {
-        printf("sabot %s\n", SABOT_VERSION);
+        printf("sabot %s\n", sb_version());
         return sb_cli_finish("--version", 0);
     }
     static const struct {

@@ -4,7 +4,9 @@
 # headers, SB_API); anything else is listed and the script exits 1. Every global symbol of the
 # static archives that no public header declares (the internals, which a static link shares
 # with the caller's program) must carry the library's prefix, sbi_ (or sb_ for the few older
-# internals of the kernel): anything else is listed and the script exits 1.
+# internals of the kernel): anything else is listed and the script exits 1. And the sabot
+# program (app/) calls public functions only, as a front end built against the installed tree
+# must: every sb_ / sbi_ name its objects use and do not define is declared in include/sabot/.
 # usage: scripts/check-symbols.sh [BUILD]     (default: build)
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
@@ -45,4 +47,17 @@ for a in "$build"/libsabot_kernel.a "$build"/libsabot.a "$build"/libsabot_plot.a
         echo "check-symbols: $(basename "$a"): $(echo "$internal" | grep -c .) internal global symbols, every one prefixed (sbi_ $(echo "$internal" | grep -c '^sbi_'), sb_ $(echo "$internal" | grep -c '^sb_'))"
     fi
 done
+app_objs=("$build"/CMakeFiles/sabot_cli.dir/app/*.o)
+if [ -e "${app_objs[0]}" ]; then
+    nm --defined-only "${app_objs[@]}" | awk '$2 ~ /^[TDBRVW]$/ { print $3 }' | sort -u >"$public.x"
+    used=$(nm --undefined-only "${app_objs[@]}" | awk '{ print $2 }' | grep '^sbi\?_' | sort -u |
+        comm -23 - "$public.x" | comm -23 - "$public" || true)
+    if [ -n "$used" ]; then
+        echo "check-symbols: the sabot program uses $(echo "$used" | wc -l) function(s) no public header declares:"
+        echo "$used" | sed 's/^/  /'
+        status=1
+    else
+        echo "check-symbols: the sabot program (app/) uses public functions only"
+    fi
+fi
 exit $status

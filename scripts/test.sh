@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
 # The README's test command: installs the dependencies, checks the formatting, builds with
 # warnings as errors, runs clang-tidy's bug checks (.clang-tidy) and the whole ctest suite,
-# installs the library into a scratch prefix and builds and runs examples/ against the
-# installed tree (CMake package and pkg-config), then builds and runs the suite again under
-# AddressSanitizer + UndefinedBehaviorSanitizer.
+# installs the library into a scratch prefix and builds and runs examples/ and the sabot program
+# (app/) against the installed tree (CMake package and pkg-config), then builds and runs the
+# suite again under AddressSanitizer + UndefinedBehaviorSanitizer.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
@@ -43,6 +43,29 @@ cc -std=c11 -Wall -Wextra -Werror examples/run_design.c -o build-examples/run_de
 build-examples/run_design_pc designs/lift.yaml >"$out_ex"
 grep -q '^separation_distance_m' "$out_ex"
 echo "examples: run_design built against the installed tree (CMake package, static and shared; pkg-config) and ran"
+# the sabot program itself from app/ against the installed tree (its public headers, its shared
+# libraries, which export the public functions only, through pkg-config): a front end needs
+# nothing the installation lacks. Its version and a run (summary and trajectory.csv, the
+# summary's wall time aside) are the in-tree program's.
+cc -std=c11 -Wall -Wextra -Werror -D_POSIX_C_SOURCE=200809L -D_XOPEN_SOURCE=700 -D_DEFAULT_SOURCE \
+  -Iapp app/*.c -o build-examples/sabot_pc \
+  $(PKG_CONFIG_PATH="$prefix/lib/pkgconfig" pkg-config --cflags --libs sabot jansson) -lm \
+  -Wl,-rpath,"$prefix/lib"
+ldd build-examples/sabot_pc >"$out_ex"
+grep -q "$prefix/lib/libsabot.so" "$out_ex"
+[ "$(build-examples/sabot_pc --version)" = "$(build/sabot --version)" ]
+build-examples/sabot_pc run designs/lift.yaml --json --out "$prefix/run-pc" >"$prefix/run-pc.json"
+build/sabot run designs/lift.yaml --json --out "$prefix/run-tree" >"$prefix/run-tree.json"
+sed -i -E 's/"wall_time_s":[^,}]*,?//' "$prefix/run-pc.json" "$prefix/run-tree.json"
+cmp "$prefix/run-pc.json" "$prefix/run-tree.json"
+cmp "$prefix/run-pc/trajectory.csv" "$prefix/run-tree/trajectory.csv"
+# campaign.h's MPI run reaches the program when the library has it (SABOT_HAVE_MPI, sabot.pc)
+nm -D --defined-only "$prefix/lib/libsabot.so" >"$out_ex"
+if grep -q ' sb_campaign_run_mpi$' "$out_ex"; then
+  nm -D --undefined-only build-examples/sabot_pc >"$out_ex"
+  grep -q ' sb_campaign_run_mpi$' "$out_ex"
+fi
+echo "sabot: the program built from app/ against the installed tree (pkg-config, shared) and ran as the in-tree one"
 
 if [ "${SABOT_SKIP_SANITIZE:-0}" != "1" ]; then
   cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Debug -DSABOT_WERROR=ON -DSABOT_SANITIZE=ON

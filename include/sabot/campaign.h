@@ -80,6 +80,25 @@ SB_API void sb_campaign_opts_default(sb_campaign_opts *o);
 SB_API int sb_campaign_run(sb_campaign *c, const char *dir, const sb_campaign_opts *o, char *err,
                            size_t errlen);
 
+#ifdef SABOT_HAVE_MPI
+/* ---- over the ranks of an MPI job (a library built with MPI: SABOT_HAVE_MPI, which the
+ * CMake targets sabot::sabot* and the pkg-config file sabot.pc define for their users) ---- */
+
+/* 1 when the process was started by an MPI launcher (mpirun, mpiexec, srun): the environment
+ * names a rank (OMPI_COMM_WORLD_SIZE, PMI_SIZE, PMIX_RANK, MPI_LOCALNRANKS); 0 otherwise. */
+SB_API int sb_mpi_launched(void);
+
+/* sb_campaign_run spread over the ranks of MPI_COMM_WORLD (`mpirun -n N sabot campaign`):
+ * initialises MPI if needed and then finalises it. Every rank runs with c parsed from the same
+ * file and with o (o->jobs threads on each rank); the evaluations are dealt over the ranks, each
+ * computed once, and rank 0 alone writes dir, exactly as sb_campaign_run does with o (its c
+ * then holds the results sb_campaign_study_result gives). *rank receives this process's rank.
+ * The returned status is the same on every rank: rank 0's result of the final round, or the
+ * first error of any rank. */
+SB_API int sb_campaign_run_mpi(sb_campaign *c, const char *dir, const sb_campaign_opts *o,
+                               int *rank, char *err, size_t errlen);
+#endif
+
 SB_API size_t sb_campaign_nstudies(const sb_campaign *c);
 SB_API const char *sb_campaign_study_name(const sb_campaign *c, size_t i);
 

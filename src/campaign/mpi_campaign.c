@@ -1,16 +1,21 @@
-/* mpi_campaign.c: a campaign over the ranks of an MPI job (see mpi_campaign.h). Every rank
- * holds the same in-memory journal (journal.c): rank 0 reads DIR/journal.jsonl (--resume)
- * and broadcasts its records. In round k (one per phase of the run, campaign_impl.h) every
- * rank runs the phases before k answered from the journal and the tasks of phase k dealt to it
- * (sbi_camp_run with a task filter and no outputs); the records it computed travel as packed
- * bytes (sbi_journal_take_outbox; MPI_Send / MPI_Recv) to rank 0, which merges them in rank order
- * and broadcasts the merged bytes, so every rank's journal stays the same. In a last round rank 0
- * appends the new records to DIR/journal.jsonl and runs the whole campaign answered from it,
- * writing the outputs exactly as a threaded run does. An uncertainty study's tasks (its rows,
- * UQ_CHUNK at a time) are dealt the same way and each row travels as one record (jrow). No
- * file is shared between ranks.
- * Depends on campaign_impl.h (sbi_camp_run, the journal), fsutil.h, status.h and MPI. */
-#include "campaign/mpi_campaign.h"
+/* mpi_campaign.c: a campaign over the ranks of an MPI job (`mpirun -n N sabot campaign FILE
+ * --out DIR`; sb_mpi_launched and sb_campaign_run_mpi, public: campaign.h, in a library built
+ * with MPI). Every rank parses the campaign; the tasks of sb_campaign_run (baselines,
+ * optimisation starts, parameter points, Pareto phases) are dealt round-robin by index, and each
+ * evaluation runs the kernel once, on one rank. Every rank holds the same in-memory journal
+ * (journal.c): rank 0 reads DIR/journal.jsonl (--resume) and broadcasts its records. In round k
+ * (one per phase of the run, campaign_impl.h: samples and starts, polishes, re-evaluations and
+ * bounded Pareto runs, sensitivities) every rank runs the phases before k answered from the
+ * journal and the tasks of phase k dealt to it (sbi_camp_run with a task filter and no
+ * outputs); the records it computed travel as packed bytes (sbi_journal_take_outbox; MPI_Send /
+ * MPI_Recv) to rank 0, which merges them in rank order and broadcasts the merged bytes, so every
+ * rank's journal stays the same. In a last round rank 0 appends the new records to
+ * DIR/journal.jsonl and runs the whole campaign answered from it, writing the outputs exactly as
+ * a threaded run does. An uncertainty study's tasks (its rows, UQ_CHUNK at a time) are dealt the
+ * same way and each row travels as one record (jrow). No file is shared between ranks.
+ * Built only when CMake finds MPI (SABOT_HAVE_MPI). Depends on campaign.h, campaign_impl.h
+ * (sbi_camp_run, the journal), fsutil.h, status.h and MPI. */
+#include "sabot/campaign.h"
 
 #include <mpi.h>
 #include <stdio.h>
@@ -235,7 +240,7 @@ static void prefer_shared_memory(void)
         setenv("OMPI_MCA_pml", "ob1", 0);
 }
 
-int sb_mpi_campaign_run(sb_campaign *c, const char *dir, const sb_campaign_opts *o, int *rank,
+int sb_campaign_run_mpi(sb_campaign *c, const char *dir, const sb_campaign_opts *o, int *rank,
                         char *err, size_t errlen)
 {
     int inited = 0, size = 1, me = 0;
