@@ -1,6 +1,7 @@
 /* yamlutil_impl.h: what the two files of the YAML layer share beyond yamlutil.h: the length of
  * a dotted field name and the helpers that build the words of a message. Not installed: only
- * src/core/yamlutil.c and src/core/yaml_get.c include it.
+ * src/core/yamlutil.c, src/core/yaml_get.c and the key-table engine's values
+ * (src/core/keytable_value.c) include it.
  * Depends on yamlutil.h. */
 #ifndef SB_CORE_YAMLUTIL_IMPL_H
 #define SB_CORE_YAMLUTIL_IMPL_H
