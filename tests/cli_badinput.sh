@@ -156,7 +156,7 @@ dvar alias 's/^  mach: 3 .*/  mach: \&m 3\n  gamma: *m/'
 expect "$D/alias.yaml:$(ln "$D/alias.yaml" 'gamma: \*m')" "yaml" "alias '*m'" -- run "$D/alias.yaml"
 # physically meaningless values: the file's ranges are the command line's (one table)
 dvar mach1e6 's/^  mach: 3 .*/  mach: 1e6/'
-expect "$D/mach1e6.yaml:$(ln "$D/mach1e6.yaml" 'mach: 1e6')" "flight.mach" "1e+06 is out of range (allowed: (1, 30])" -- run "$D/mach1e6.yaml"
+expect "$D/mach1e6.yaml:$(ln "$D/mach1e6.yaml" 'mach: 1e6')" "flight.mach" "1e6 is out of range (allowed: (1, 30])" -- run "$D/mach1e6.yaml"
 dvar hot 's/^  T_inf_K: 288.15 .*/  T_inf_K: 1e5/'
 expect "$D/hot.yaml:$(ln "$D/hot.yaml" 'T_inf_K: 1e5')" "flight.T_inf_K" "out of range (allowed: (0, 5000])" -- coeffs "$D/hot.yaml"
 # bounded runs: the step limit has a ceiling, the wall-time budget a range, the samples a cap

@@ -166,7 +166,8 @@ static void test_file_and_command_line_ranges_are_one_table(void **state)
                                            "288.15}\n",
                                            "m.yaml", &d, err, sizeof err),
                      SB_ERR_INPUT);
-    assert_non_null(strstr(err, "m.yaml:3:16: error: flight.mach: 1e+06 is out of range "
+    /* the value as the file writes it, as every file read by the key-table engine says it */
+    assert_non_null(strstr(err, "m.yaml:3:16: error: flight.mach: 1.0e6 is out of range "
                                 "(allowed: (1, 30])"));
 }
 
