@@ -1,12 +1,14 @@
 /* kernel_testutil.h: helpers shared by the kernel's cmocka tests (include after cmocka.h):
  * whether the suite runs under the sanitizers, loading a shipped design by name, running a
- * trajectory that must succeed, and a trajectory for a thread. Static functions: each test program
+ * trajectory that must succeed, comparing two runs' metrics bit for bit, and a trajectory for
+ * a thread. Static functions: each test program
  * gets its own copy. */
 #ifndef SB_KERNEL_TESTUTIL_H
 #define SB_KERNEL_TESTUTIL_H
 
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include "sabot/kernel.h"
 
@@ -39,6 +41,23 @@ static inline void run_ok(const sb_design *d, sb_result *r)
                     sb_integrator_name(d->run.integrator), err);
         sb_result_free(r);
         fail();
+    }
+}
+
+/* Every metric of a and b the same, bit for bit, and as reached; what names the runs in a
+ * failure's message. */
+static inline void assert_same_metrics(const sb_result *a, const sb_result *b, const char *what)
+{
+    for (const char *const *m = sb_metric_names(); *m; m++) {
+        double va, vb;
+        int ra, rb;
+        assert_int_equal(sb_result_metric(a, *m, &va, &ra), SB_OK);
+        assert_int_equal(sb_result_metric(b, *m, &vb, &rb), SB_OK);
+        assert_int_equal(ra, rb);
+        if (memcmp(&va, &vb, sizeof va) != 0) {
+            print_error("%s %s: %.17g vs %.17g\n", what, *m, va, vb);
+            fail();
+        }
     }
 }
 

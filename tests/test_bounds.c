@@ -3,7 +3,8 @@
  * interruption, the wall-time budget run.max_wall_s fails a run that takes longer, and the
  * objective records nothing of a run the flag stopped; the one table of ranges that the
  * command line's overrides use (sb_design_check_range), the hard upper bounds of run.max_steps
- * and of the output samples, and the integer keys. */
+ * and of the output samples, and the integer keys; and that table's check of a design built or
+ * changed in code, which every run makes (once: a caller that made it says so). */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -199,6 +200,118 @@ static void test_integer_keys_are_known(void **state)
     assert_false(sb_design_key_is_integer("no.such.key"));
 }
 
+/* The one table applies to a design built or changed in code, not only to files: every run
+ * (sb_run, sb_run_metrics, sb_run_with with either integrator) and sb_compute_coeffs refuse an
+ * invalid design at once, before any work (no step, no right-hand side, no sample), with
+ * SB_ERR_INPUT and the check's message naming the key. The expected messages are written out
+ * from the design file's table (flight.mach in (1, 30], run.max_steps in [100, 1e8], at most
+ * 100,000 output samples), not taken from the validator. */
+static void mach_1e6(sb_design *d)
+{
+    d->flight.mach = 1e6;
+}
+static void max_steps_negative(sb_design *d)
+{
+    d->run.max_steps = -5;
+}
+static void a_billion_samples(sb_design *d)
+{
+    d->run.until_downrange = 1000.0; /* both in range: their ratio is not */
+    d->run.output_interval = 1e-6;
+}
+static void length_nan(sb_design *d)
+{
+    d->geom.L = NAN;
+}
+
+static void test_a_run_refuses_an_invalid_design_built_in_code(void **state)
+{
+    (void)state;
+    static const struct {
+        void (*mutate)(sb_design *d);
+        const char *msg;
+    } cases[] = {
+        {mach_1e6,
+         "design 'default': error: flight.mach: 1e+06 is out of range (allowed: (1, 30])"},
+        {max_steps_negative,
+         "design 'default': error: run.max_steps: -5 is out of range (allowed: [100, 1e+08])"},
+        {a_billion_samples,
+         "design 'default': error: run.output_interval_m: 1e-06 m gives 1e+09 output samples over "
+         "run.until_downrange_m = 1000 m (allowed: at most 100000 samples, an interval >= 0.01 "
+         "m)"},
+        {length_nan, "design 'default': error: geometry.petal_length_mm: not a finite number "
+                     "(allowed: (0, 1000])"},
+    };
+    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+        for (int entry = 0; entry < 4; entry++) {
+            sb_design d;
+            sb_design_defaults(&d); /* valid: name "default", no source file */
+            cases[i].mutate(&d);
+            if (entry == 3) d.run.integrator = SB_INTEGRATOR_RK4;
+            sb_result r;
+            char err[512] = "";
+            sb_run_opts o = {.metrics_only = entry == 2};
+            int rc = entry == 0   ? sb_run(&d, &r, err, sizeof err)
+                     : entry == 1 ? sb_run_metrics(&d, &r, err, sizeof err)
+                                  : sb_run_with(&d, &o, &r, err, sizeof err);
+            if (rc != SB_ERR_INPUT || strcmp(err, cases[i].msg) != 0)
+                fail_msg("case %zu, entry %d: rc %d, '%s' (want '%s')", i, entry, rc, err,
+                         cases[i].msg);
+            assert_int_equal(r.rhs_evals, 0);
+            assert_int_equal(r.steps, 0);
+            assert_int_equal(r.nsamples, 0);
+            sb_result_free(&r);
+        }
+        sb_design d;
+        sb_design_defaults(&d);
+        cases[i].mutate(&d);
+        sb_coeffs c;
+        char err[512] = "";
+        assert_int_equal(sb_compute_coeffs(&d, &c, err, sizeof err), SB_ERR_INPUT);
+        assert_string_equal(err, cases[i].msg);
+    }
+    /* a design from a file, changed in code: the message starts with the file it came from */
+    sb_design d;
+    load("lift-hole", &d);
+    d.flight.mach = 1e6;
+    sb_result r;
+    char err[1024] = "";
+    assert_int_equal(sb_run(&d, &r, err, sizeof err), SB_ERR_INPUT);
+    assert_non_null(strstr(err, "lift-hole.yaml: error: flight.mach: 1e+06 is out of range"));
+    sb_result_free(&r);
+}
+
+/* A caller that has checked the design itself says so (sb_run_opts.validated, what the
+ * objective does): the run then skips its own check and gives the same result bit for bit. */
+static void test_a_validated_run_is_the_same_run(void **state)
+{
+    (void)state;
+    static const char *const names[] = {"conventional", "lift-hole"};
+    for (size_t i = 0; i < 2; i++) {
+        sb_design d;
+        load(names[i], &d);
+        d.run.mode = i ? SB_MODE_CONTACT : SB_MODE_HEEL;
+        char err[1024];
+        assert_int_equal(sb_design_validate(&d, err, sizeof err), SB_OK);
+        sb_result a, b;
+        sb_run_opts checked = {.metrics_only = 1}, trusted = {.metrics_only = 1, .validated = 1};
+        assert_int_equal(sb_run_with(&d, &checked, &a, err, sizeof err), SB_OK);
+        assert_int_equal(sb_run_with(&d, &trusted, &b, err, sizeof err), SB_OK);
+        assert_int_equal(a.nsamples, b.nsamples);
+        assert_int_equal(a.rhs_evals, b.rhs_evals);
+        assert_memory_equal(&a.mp, &b.mp, sizeof a.mp);
+        for (size_t k = 0; k < a.nsamples; k++) { /* the doubles, then the ints (no padding) */
+            assert_memory_equal(&a.samples[k], &b.samples[k], offsetof(sb_sample, pinned));
+            assert_int_equal(a.samples[k].pinned, b.samples[k].pinned);
+            assert_int_equal(a.samples[k].regime, b.samples[k].regime);
+            assert_int_equal(a.samples[k].reflections, b.samples[k].reflections);
+        }
+        assert_same_metrics(&a, &b, names[i]);
+        sb_result_free(&a);
+        sb_result_free(&b);
+    }
+}
+
 /* An objective evaluation the stop flag ends records nothing: it returns SB_ERR_INTERRUPTED
  * (the optimiser and the journal then stop instead of storing a failed point). */
 static void test_an_interrupted_evaluation_is_not_a_result(void **state)
@@ -238,6 +351,8 @@ int main(void)
         cmocka_unit_test(test_a_stop_flag_set_during_the_run_stops_it_within_a_second),
         cmocka_unit_test(test_the_wall_time_budget_fails_a_longer_run),
         cmocka_unit_test(test_max_wall_s_is_a_design_key_with_a_range),
+        cmocka_unit_test(test_a_run_refuses_an_invalid_design_built_in_code),
+        cmocka_unit_test(test_a_validated_run_is_the_same_run),
         cmocka_unit_test(test_file_and_command_line_ranges_are_one_table),
         cmocka_unit_test(test_output_samples_are_bounded),
         cmocka_unit_test(test_integer_keys_are_known),

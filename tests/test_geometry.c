@@ -2,7 +2,8 @@
  * against closed forms: rectangles and triangles integrated independently (iterated integrals
  * and the barycentric-monomial formula), Pappus-type decompositions of the reference designs of
  * docs/model.md section 11, and the cavity's closed-form volume and moments. Designs are built by
- * hand so the test does not depend on design.c's defaults. */
+ * hand so the test does not depend on design.c's defaults (the validation cases put their
+ * sections into the default design, for its valid flight and run settings). */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -13,6 +14,7 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "sabot/design.h"
 #include "sabot/geometry.h"
 
 #include "sabot/units.h"
@@ -730,6 +732,7 @@ static void test_face_normals_unit_outward_and_outline_closed(void **state)
 typedef struct bad_case {
     const char *what, *field;
     void (*mutate)(sb_design *d);
+    int margin; /* 1: a relation between fields (a geometric margin), 0: a field's own range */
 } bad_case;
 
 static void m_rs_at_bore(sb_design *d)
@@ -803,38 +806,54 @@ static void m_explicit_zero_mass(sb_design *d)
     d->mass.Iyy = 1e-6;
 }
 
+/* A non-physical design is refused naming the field and what is allowed: a field out of its
+ * own range by the design's key table (sb_design_validate, which every run applies), a
+ * relation between fields, a geometric margin, by the table's check and by sb_petal_build
+ * alike (the section's builder tests the margins only: the fields' ranges are the table's). */
 static void test_non_physical_designs_rejected_naming_the_field(void **state)
 {
     (void)state;
     const bad_case cases[] = {
-        {"r_s at the bore", "geometry.scoop.radius_mm", m_rs_at_bore},
-        {"r_s below r_p", "geometry.scoop.radius_mm", m_rs_below_rp},
-        {"bore below projectile", "geometry.bore_radius_mm", m_rb_below_rp},
-        {"scoop foot past the base", "geometry.scoop.position_mm", m_scoop_past_base},
-        {"flat scoop", "geometry.scoop.angle_deg", m_scoop_flat},
-        {"negative length", "geometry.petal_length_mm", m_neg_length},
-        {"zero sector", "geometry.sector_angle_deg", m_sector_zero},
-        {"NaN density", "geometry.density_kg_m3", m_density_nan},
-        {"cavity ahead of the inner face", "geometry.cavity.start_mm", m_cav_before_foot},
-        {"cavity past the base", "geometry.cavity.length_mm", m_cav_past_base},
-        {"cavity through the wall", "geometry.cavity.amplitude_mm", m_cav_through_wall},
-        {"negative cavity", "geometry.cavity.amplitude_mm", m_cav_neg},
-        {"chamfer above the ring", "geometry.ring.chamfer_height_mm", m_chamfer_too_high},
+        {"r_s at the bore", "geometry.scoop.radius_mm", m_rs_at_bore, 1},
+        {"r_s below r_p", "geometry.scoop.radius_mm", m_rs_below_rp, 1},
+        {"bore below projectile", "geometry.bore_radius_mm", m_rb_below_rp, 1},
+        {"scoop foot past the base", "geometry.scoop.position_mm", m_scoop_past_base, 1},
+        {"flat scoop", "geometry.scoop.angle_deg", m_scoop_flat, 0},
+        {"negative length", "geometry.petal_length_mm", m_neg_length, 0},
+        {"zero sector", "geometry.sector_angle_deg", m_sector_zero, 0},
+        {"NaN density", "geometry.density_kg_m3", m_density_nan, 0},
+        {"cavity ahead of the inner face", "geometry.cavity.start_mm", m_cav_before_foot, 1},
+        {"cavity past the base", "geometry.cavity.length_mm", m_cav_past_base, 1},
+        {"cavity through the wall", "geometry.cavity.amplitude_mm", m_cav_through_wall, 1},
+        {"negative cavity", "geometry.cavity.amplitude_mm", m_cav_neg, 0},
+        {"chamfer above the ring", "geometry.ring.chamfer_height_mm", m_chamfer_too_high, 1},
         {"inner chamfer longer than the ring", "geometry.ring.chamfer_angle_deg",
-         m_inner_chamfer_too_long},
-        {"web fraction above 1", "geometry.ring.web_fraction", m_web_above_one},
-        {"negative petal mass", "mass.petal_mass_kg", m_petal_mass_neg},
-        {"explicit zero mass", "mass.explicit.mass_kg", m_explicit_zero_mass},
+         m_inner_chamfer_too_long, 1},
+        {"web fraction above 1", "geometry.ring.web_fraction", m_web_above_one, 0},
+        {"negative petal mass", "mass.petal_mass_kg", m_petal_mass_neg, 0},
+        {"explicit zero mass", "mass.explicit.mass_kg", m_explicit_zero_mass, 0},
     };
     for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
-        sb_design d;
+        sb_design d, full;
         lift_hole(&d);
         cases[i].mutate(&d);
-        sb_petal p;
+        /* the hand-built section in a design whose flight and run settings are valid */
+        sb_design_defaults(&full);
+        full.geom = d.geom;
+        full.mass = d.mass;
         char err[512] = "";
-        int rc = sb_petal_build(&d, &p, err, sizeof err);
+        int rc = sb_design_validate(&full, err, sizeof err);
         if (rc != SB_ERR_INPUT || !strstr(err, cases[i].field) || !strstr(err, "allowed")) {
-            print_error("%s: rc %d, message \"%s\" (want field %s and the allowed range)\n",
+            print_error("%s: validate rc %d, message \"%s\" (want field %s and the allowed "
+                        "range)\n",
+                        cases[i].what, rc, err, cases[i].field);
+            fail();
+        }
+        if (!cases[i].margin) continue;
+        sb_petal p;
+        rc = sb_petal_build(&d, &p, err, sizeof err);
+        if (rc != SB_ERR_INPUT || !strstr(err, cases[i].field) || !strstr(err, "allowed")) {
+            print_error("%s: build rc %d, message \"%s\" (want field %s and the allowed range)\n",
                         cases[i].what, rc, err, cases[i].field);
             fail();
         }

@@ -401,17 +401,9 @@ static void metrics_run_agrees(sb_design *d, const char *design, const char *mod
     char err[1024];
     run_ok(d, &a);
     assert_int_equal(sb_run_metrics(d, &b, err, sizeof err), SB_OK);
-    for (const char *const *m = sb_metric_names(); *m; m++) {
-        double va, vb;
-        int ra, rb;
-        assert_int_equal(sb_result_metric(&a, *m, &va, &ra), SB_OK);
-        assert_int_equal(sb_result_metric(&b, *m, &vb, &rb), SB_OK);
-        assert_int_equal(ra, rb);
-        if (memcmp(&va, &vb, sizeof va) != 0) {
-            print_error("%s %s %s: %.17g vs %.17g\n", design, mode, *m, va, vb);
-            fail();
-        }
-    }
+    char what[256];
+    snprintf(what, sizeof what, "%s %s", design, mode);
+    assert_same_metrics(&a, &b, what);
     assert_int_equal(a.nsamples, b.nsamples);
     assert_int_equal(a.rhs_evals, b.rhs_evals);
     sb_result_free(&a);

@@ -1,9 +1,10 @@
 /* design.h: the petal design, its flight condition and the model/run settings, in SI units.
  * Depends on sb_status.h. Design files (designs/NAME.yaml) are parsed into an sb_design by
  * sb_design_load(); every key of the file carries its unit in its name (mm, deg, kg, Pa, K...)
- * and is converted to SI here. The same key paths ("geometry.scoop.position_mm") name the
- * numeric parameters that sb_design_get/set_number() read and write in the file's units, which
- * is how the optimizer varies a design. */
+ * and is converted to SI here, by the key-table engine every input file shares (one table
+ * of the design's keys: units, defaults, ranges). The same key paths
+ * ("geometry.scoop.position_mm") name the numeric parameters that sb_design_get/set_number()
+ * read and write in the file's units, which is how the optimizer varies a design. */
 #ifndef SB_DESIGN_H
 #define SB_DESIGN_H
 
@@ -153,16 +154,19 @@ SB_API int sb_design_load(const char *path, sb_design *d, char *err, size_t errl
 SB_API int sb_design_load_string(const char *text, const char *name, sb_design *d, char *err,
                                  size_t errlen);
 
-/* Physical validation of a design (also run by load): every key in its range (lengths > 0,
- * Mach > 1, ...), the geometric margins of geometry.h (sb_petal_margins: r_p < r_s < R_b, the
- * scoop, the ring's chamfer and the cavity lie on the petal, the cavity fits in the wall: the
- * test sb_petal_build applies, so a design that validates can be built) and the explicit CG on
- * the petal. Checks run in file order and the first failure is reported, as
- * "SOURCE:LINE:COL: error: FIELD: ..." at the key's value when loading a file, else
- * "SOURCE: error: FIELD: ..." (or "design 'NAME': error: ..." when source is ""); a margin is
- * reported at its key, after the last key it depends on. The cavity and explicit-mass fields
- * are checked only when has_cavity / has_explicit are set; the ring's chamfer only when
- * leading_edge is ring; petal_mass only when it is not 0. */
+/* Physical validation of a design (also run by load, and by sb_run before every run): every
+ * key in its range (lengths > 0, Mach > 1, ...: the design file's one table of keys), the
+ * geometric margins of geometry.h (sb_petal_margins: r_p < r_s < R_b, the scoop, the ring's
+ * chamfer and the cavity lie on the petal, the cavity fits in the wall: the test sb_petal_build
+ * applies, so a design that validates can be built), the explicit CG on the petal and at most
+ * 100,000 output samples. Checks run in file order and the first failure is reported, as
+ * "SOURCE:LINE:COL: error: FIELD: ..." at the key's value when loading a file (an
+ * out-of-range number as the file writes it: "1.0e6 is out of range (allowed: (1, 30])"),
+ * else "SOURCE: error: FIELD: ..." (or "design 'NAME': error: ..." when source is ""; the
+ * value as %g: "1e+06 is out of range ..."); a margin is reported at its key, after the last
+ * key it depends on. The cavity and explicit-mass fields are checked only when has_cavity /
+ * has_explicit are set; the ring's chamfer only when leading_edge is ring; petal_mass only
+ * when it is not 0. */
 SB_API int sb_design_validate(const sb_design *d, char *err, size_t errlen);
 
 /* Writes d as a design file that sb_design_load() reads back to the same values: each number is

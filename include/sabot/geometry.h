@@ -67,7 +67,8 @@ typedef struct sb_petal {
 
 /* ---- geometric margins: the one test of what can be built ----
  * Every relation between the fields that the section needs, as a continuous signed margin in
- * mm, each with the design key it belongs to. sb_petal_build() refuses a design when one is
+ * mm, each with the design key it belongs to: the one test of the design the physics layer
+ * makes itself. sb_petal_build() refuses a design when one is
  * not met, sb_design_validate() reports the first one not met at its key's FILE:LINE:COL, and
  * the objective (objective.h) records them as constraint margins and calls a point infeasible
  * on the same test, so the three always agree. In check order (the design file's order of
@@ -134,10 +135,13 @@ SB_API void sb_margin_message(const sb_design *d, const sb_margins *ms, sb_margi
 /* Builds the section from the design, checks it is a valid polygon and computes the mass
  * properties (exact polygon integration over the sector; the cavity integrated by composite
  * 8-point Gauss-Legendre on 32 panels, relative error < 1e-12), then applies petal_mass
- * scaling and explicit overrides. SB_ERR_INPUT with a message for a non-physical design:
- * "FIELD = V UNIT: what (allowed: ...)" for a field out of its own range (finite, positive,
- * an angle in range, a known word...), then "FIELD: message" (sb_margin_message) for the
- * first geometric margin not met (sb_petal_margins).
+ * scaling and explicit overrides. SB_ERR_INPUT with "FIELD: message" (sb_margin_message) for
+ * the first geometric margin not met (sb_petal_margins), or "geometry: the section has no
+ * positive volume ..." (a zero sector, a density <= 0, a NaN). The fields' own ranges (a
+ * length > 0, an angle in (0, 90), web_fraction in [0, 1], a known word...) are not tested
+ * here: they are the design's key table's, which lives above this layer (design.h
+ * sb_design_validate, which sb_run applies to every design); a design built in code should
+ * pass it first. A field out of its range gives a section of no use, never a crash.
  * Precedence: explicit mass properties (mass.has_explicit) win over petal_mass, which wins
  * over the density; mp.density is then the density that gives mp.mass with this volume.
  * Zero-length edges are dropped (xi_ls = 0: no ring underside; a full-height outer chamfer:

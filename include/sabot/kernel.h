@@ -96,9 +96,14 @@ typedef struct sb_result {
 } sb_result;
 
 /* Runs the trajectory the design describes (its run section: mode, integrator, tolerances,
- * end). res is filled and owns the samples; free with sb_result_free(). On failure
- * (SB_ERR_SOLVER with the reason, SB_ERR_INPUT for an invalid design) res holds what was
- * computed up to the failure and must still be freed. */
+ * end). The design is checked first by the one table of design.h (sb_design_validate: every
+ * key in its range, the geometric margins, the relations between keys), whether it came from
+ * a file or was built or changed in code: an invalid one (flight.mach = 1e6, run.max_steps =
+ * -5, an output interval that gives millions of samples) is refused at once with SB_ERR_INPUT
+ * and sb_design_validate's message, which names the key ("design 'x': error: flight.mach:
+ * 1e+06 is out of range (allowed: (1, 30])"). res is filled and owns the samples; free with
+ * sb_result_free(). On failure (SB_ERR_SOLVER with the reason, SB_ERR_INPUT for an invalid
+ * design) res holds what was computed up to the failure and must still be freed. */
 SB_API int sb_run(const sb_design *d, sb_result *res, char *err, size_t errlen);
 /* The same run for its metrics alone, as an optimiser needs them: the samples keep the state,
  * the clearances and the contact forces but not the aerodynamic loads (Fx, Fz, My are 0 and the
@@ -117,6 +122,11 @@ typedef struct sb_run_opts {
                                     evaluations a step) */
     sb_train_table *train_table; /* the train table of the run's loads (aero.h), shared with
                                     other runs and threads; NULL: the default table */
+    int validated; /* 1: the caller has just checked d with sb_design_validate (SB_OK) and not
+                      changed it since, so the run does not check it again (the objective's
+                      evaluations: one check a run). A design that would fail the check then
+                      runs unchecked, with results of no meaning. 0 (the default): the run
+                      checks d first */
 } sb_run_opts;
 /* sb_run (or sb_run_metrics) with the options; o may be NULL. A run past run.max_wall_s fails
  * with SB_ERR_SOLVER ("wall-time budget (run.max_wall_s = 60 s) spent at t = ..."); one the
@@ -158,6 +168,7 @@ typedef struct sb_coeffs {
     double xi_ref, r_ref; /* reference point (the CG), section coordinates, m */
     double h_v;           /* m, viscous limit of the gap the design uses (stated) */
 } sb_coeffs;
+/* d is checked first as sb_run checks it (SB_ERR_INPUT with sb_design_validate's message). */
 SB_API int sb_compute_coeffs(const sb_design *d, sb_coeffs *c, char *err, size_t errlen);
 
 #ifdef __cplusplus

@@ -1,6 +1,7 @@
 /* coeffs.c: the seated, zero-incidence aerodynamic coefficients of a design (paper Table 3;
  * sb_compute_coeffs in kernel.h): the loads of the seated pose in mode cg, made dimensionless.
- * Depends on run_impl.h (sbi_run_setup, the pose), aero.h (sb_aero_loads), units.h. */
+ * The design is checked first (sb_design_validate), as a run checks it.
+ * Depends on run_impl.h (sbi_run_setup, the pose), design.h, aero.h (sb_aero_loads), units.h. */
 #include "kernel/run_impl.h"
 #include "sabot/units.h"
 
@@ -8,14 +9,16 @@
 
 int sb_compute_coeffs(const sb_design *d, sb_coeffs *c, char *err, size_t errlen)
 {
-    run_ctx *r = malloc(sizeof *r);
-    if (!r) return sb_fail(err, errlen, SB_ERR_NOMEM, "out of memory");
     sb_result res;
     double y[NEQ];
     sb_design dd = *d;
     dd.run.mode = SB_MODE_CG;
     dd.init.u = dd.init.w = dd.init.q = dd.init.lift = dd.init.theta = 0.0;
-    int rc = sbi_run_setup(r, &dd, NULL, y, &res, err, errlen);
+    int rc = sb_design_validate(&dd, err, errlen); /* the setup's section needs it */
+    if (rc != SB_OK) return rc;
+    run_ctx *r = malloc(sizeof *r);
+    if (!r) return sb_fail(err, errlen, SB_ERR_NOMEM, "out of memory");
+    rc = sbi_run_setup(r, &dd, NULL, y, &res, err, errlen);
     if (rc == SB_OK) {
         sb_pose s;
         sbi_dyn_pose_of(r, y, &s, NULL, NULL);

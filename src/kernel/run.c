@@ -3,12 +3,17 @@
  * dynamics of docs/model.md section 1 in the three rotation modes of section 5 with
  * rootfinding on every event of section 6, and sb_run / sb_run_metrics, which pick it or the
  * fixed-step RK4 cross-check (rk4.c).
+ * Every run checks its design first (sb_design_validate: the key table's ranges, the geometric
+ * margins and the relations), once: the setup then builds the section without testing the
+ * margins again (sbi_petal_build_checked), and a caller that checked the design itself (the
+ * objective) says so with sb_run_opts.validated.
  * Depends on run_impl.h and the kernel's other files (dynamics.c, events.c, metrics.c, rk4.c),
- * nvec_fast.c (the vector operations), aero.h, geometry.h, design.h, core/util.h (the clock);
- * SUNDIALS 6 (cvode, nvecserial, dense).
+ * nvec_fast.c (the vector operations), aero.h, geometry.h and physics/geometry_impl.h, design.h,
+ * core/util.h (the clock); SUNDIALS 6 (cvode, nvecserial, dense).
  * Re-entrant: each run owns its SUNContext, solver memory and buffers; no globals. */
 #include "kernel/run_impl.h"
 #include "kernel/nvec_fast.h"
+#include "physics/geometry_impl.h"
 #include "sabot/units.h"
 #include "core/util.h"
 
@@ -49,7 +54,8 @@ int sbi_run_setup(run_ctx *r, const sb_design *d, sb_train_table *table, double 
     memset(r, 0, sizeof *r);
     r->d = d;
     r->debug_events = getenv("SABOT_DEBUG_EVENTS") != NULL;
-    int rc = sb_petal_build(d, &r->petal, err, errlen);
+    /* d is checked (sb_design_validate, margins included): the section without its margins */
+    int rc = sbi_petal_build_checked(d, &r->petal, err, errlen);
     if (rc != SB_OK) return rc;
     rc = sb_aero_ctx_init(&r->aero, d, &r->petal, err, errlen);
     if (rc != SB_OK) return rc;
@@ -632,6 +638,11 @@ static int run_with(const sb_design *d, int sample_loads, const sb_run_opts *o, 
 {
     double t0 = sb_clock_now();
     memset(res, 0, sizeof *res);
+    /* the one check of the design (its key table and margins), unless the caller made it */
+    if (!(o && o->validated)) {
+        int rc = sb_design_validate(d, err, errlen);
+        if (rc != SB_OK) return rc;
+    }
     run_ctx *r = malloc(sizeof *r);
     if (!r) return sb_fail(err, errlen, SB_ERR_NOMEM, "out of memory");
     double y[NEQ];

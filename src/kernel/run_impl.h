@@ -96,7 +96,8 @@ typedef struct tracker {
 
 /* Builds the petal and the loads' context (with the train table `table`, NULL: the default
  * one), the contact constants and the seated initial state y0 of the design's mode; clears res
- * and fills its run description. */
+ * and fills its run description. d must have passed sb_design_validate (the callers check it:
+ * the section is built without testing its margins again). */
 int sbi_run_setup(run_ctx *r, const sb_design *d, sb_train_table *table, double *y0, sb_result *res,
                   char *err, size_t errlen);
 

@@ -1,6 +1,6 @@
 /* geometry.c: the petal's meridian section (outline polygon, faces, contact points) built from
- * the design, and its mass properties (docs/model.md section 3). Depends on geometry.h, design.h,
- * sb_status.h and libm.
+ * the design, and its mass properties (docs/model.md section 3). Depends on geometry.h,
+ * geometry_impl.h, design.h, sb_status.h and libm.
  *
  * Mass properties: the petal is the section revolved over phi in [-zeta, zeta], volume element
  * r dr dxi dphi, z = r cos(phi) in the plane of symmetry. For a region R of the section, with
@@ -12,12 +12,21 @@
  * each edge integrated with 3-point Gauss-Legendre, exact for the degree <= 4 edge integrands.
  * The cavity {xi_c <= xi <= xi_c + l, r_p <= r <= r_p + d(xi)} is integrated in xi by composite
  * 8-point Gauss-Legendre on 32 panels (error far below 1e-12 relative for the smooth sine),
- * with the r integral in closed form. No state outside the caller's structs: re-entrant. */
+ * with the r integral in closed form. No state outside the caller's structs: re-entrant.
+ *
+ * What this file checks of a design: the geometric margins (sb_petal_margins), the relations
+ * between fields the section needs, and a positive volume. Each field's own range is the
+ * design's key table's (src/kernel/design_keys.c, through the key-table engine): that table is
+ * the design file's and lives in the kernel, above this layer, which never includes it; the
+ * kernel checks every design against it before a run (sb_design_validate in sb_run) and then
+ * builds the section with sbi_petal_build_checked (geometry_impl.h), without testing the
+ * margins a second time. */
 #include "sabot/geometry.h"
 
 #include <math.h>
 #include <stdio.h>
 
+#include "physics/geometry_impl.h"
 #include "sabot/units.h"
 
 /* Two section points closer than this fraction of the petal's size are one point (a zero-length
@@ -317,18 +326,11 @@ void sb_margin_message(const sb_design *d, const sb_margins *ms, sb_margin_id id
     snprintf(buf, len, "no such margin (allowed: 0 .. %d)", SB_NMARGINS - 1);
 }
 
-/* ---- validation ---- */
+/* ---- the section's dimensions ---- */
 
 #define FAIL(...) sb_fail(err, errlen, SB_ERR_INPUT, __VA_ARGS__)
 
-static int check_length(const char *key, double v, char *err, size_t errlen)
-{
-    if (!isfinite(v) || !(v > 0.0))
-        return FAIL("%s = %g mm: must be a finite length (allowed: > 0)", key, v * SB_MM_PER_M);
-    return SB_OK;
-}
-
-/* The quantities the outline needs, derived from a validated design. */
+/* The quantities the outline needs, derived from a design whose margins are met. */
 typedef struct section_dims {
     double zeta, r_p, R_b, L, r_s, xi_ls, xi_a;
     int ring;          /* a ring ahead of the scoop (xi_ls > 0): A-B is exposed, G-A vented */
@@ -339,97 +341,14 @@ typedef struct section_dims {
     double tol;
 } section_dims;
 
-/* Each field in its own range (what the outline and the integrals need of it alone). Designs
- * loaded from a file meet these (design.c's key table is stricter); designs built in code may
- * not. */
-static int check_fields(const sb_design *d, char *err, size_t errlen)
-{
-    const sb_geometry *g = &d->geom;
-    int rc;
-    if ((rc = check_length("geometry.projectile_radius_mm", g->r_p, err, errlen))) return rc;
-    if ((rc = check_length("geometry.bore_radius_mm", g->R_b, err, errlen))) return rc;
-    if ((rc = check_length("geometry.petal_length_mm", g->L, err, errlen))) return rc;
-    if (!isfinite(g->sector) || !(g->sector > 0.0) || g->sector > 2.0 * SB_PI)
-        return FAIL("geometry.sector_angle_deg = %g deg: out of range (allowed: 0 < angle <= 360)",
-                    g->sector * SB_DEG_PER_RAD);
-    if (!isfinite(g->density) || !(g->density > 0.0))
-        return FAIL("geometry.density_kg_m3 = %g kg/m^3: out of range (allowed: > 0)", g->density);
-    if (!isfinite(g->r_s))
-        return FAIL("geometry.scoop.radius_mm = %g mm: not a finite number (allowed: "
-                    "projectile_radius_mm %g < r_s < bore_radius_mm %g)",
-                    g->r_s * SB_MM_PER_M, g->r_p * SB_MM_PER_M, g->R_b * SB_MM_PER_M);
-    if (!isfinite(g->delta_s) || !(g->delta_s > 0.0) || g->delta_s > SB_PI / 2.0)
-        return FAIL("geometry.scoop.angle_deg = %g deg: out of range (allowed: 0 < angle <= 90)",
-                    g->delta_s * SB_DEG_PER_RAD);
-    if (!isfinite(g->xi_ls) || g->xi_ls < 0.0)
-        return FAIL("geometry.scoop.position_mm = %g mm: out of range (allowed: >= 0)",
-                    g->xi_ls * SB_MM_PER_M);
-    if (g->leading_edge != SB_LE_BLUNT && g->leading_edge != SB_LE_RING)
-        return FAIL("geometry leading edge = %d: unknown (allowed: blunt, ring)",
-                    (int)g->leading_edge);
-    if (g->leading_edge == SB_LE_RING) {
-        if (!isfinite(g->web_fraction) || g->web_fraction < 0.0 || g->web_fraction > 1.0)
-            return FAIL("geometry.ring.web_fraction = %g: out of range (allowed: 0 to 1)",
-                        g->web_fraction);
-        if (!isfinite(g->chamfer_height) || g->chamfer_height < 0.0)
-            return FAIL("geometry.ring.chamfer_height_mm = %g mm: out of range (allowed: 0 to "
-                        "bore_radius_mm - scoop.radius_mm = %g)",
-                        g->chamfer_height * SB_MM_PER_M, (g->R_b - g->r_s) * SB_MM_PER_M);
-        if (g->chamfer_height > 0.0) {
-            if (g->chamfer_side != SB_CHAMFER_OUTER && g->chamfer_side != SB_CHAMFER_INNER)
-                return FAIL("geometry.ring.chamfer_side = %d: unknown (allowed: outer, inner)",
-                            (int)g->chamfer_side);
-            if (!isfinite(g->chamfer_angle) || !(g->chamfer_angle > 0.0) ||
-                !(g->chamfer_angle < SB_PI / 2.0))
-                return FAIL("geometry.ring.chamfer_angle_deg = %g deg: out of range (allowed: "
-                            "0 < angle < 90)",
-                            g->chamfer_angle * SB_DEG_PER_RAD);
-        }
-    }
-    if (g->has_cavity) {
-        if (!isfinite(g->cav_h) || g->cav_h < 0.0)
-            return FAIL("geometry.cavity.amplitude_mm = %g mm: out of range (allowed: >= 0, "
-                        "0 = no cavity)",
-                        g->cav_h * SB_MM_PER_M);
-        if ((rc = check_length("geometry.cavity.length_mm", g->cav_l, err, errlen))) return rc;
-        if (!isfinite(g->xi_c))
-            return FAIL("geometry.cavity.start_mm = %g mm: not a finite number (allowed: >= the "
-                        "scoop's foot)",
-                        g->xi_c * SB_MM_PER_M);
-    }
-    const sb_mass_override *m = &d->mass;
-    if (!isfinite(m->petal_mass) || m->petal_mass < 0.0)
-        return FAIL("mass.petal_mass_kg = %g kg: out of range (allowed: > 0, or 0 = unset)",
-                    m->petal_mass);
-    if (m->has_explicit) {
-        if (!isfinite(m->mass) || !(m->mass > 0.0))
-            return FAIL("mass.explicit.mass_kg = %g kg: out of range (allowed: > 0)", m->mass);
-        if (!isfinite(m->Iyy) || !(m->Iyy > 0.0))
-            return FAIL("mass.explicit.Iyy_kg_m2 = %g kg m^2: out of range (allowed: > 0)", m->Iyy);
-        if (!isfinite(m->xi_cg))
-            return FAIL("mass.explicit.xi_cg_mm = %g mm: must be finite", m->xi_cg * SB_MM_PER_M);
-        if (!isfinite(m->r_cg) || m->r_cg < 0.0)
-            return FAIL("mass.explicit.r_cg_mm = %g mm: out of range (allowed: >= 0)",
-                        m->r_cg * SB_MM_PER_M);
-    }
-    return SB_OK;
-}
-
-/* The fields in range, then the geometric margins; fills s for the outline. */
-static int validate(const sb_design *d, section_dims *s, char *err, size_t errlen)
+/* Fills s for the outline. No field is checked against its own range here: that is the
+ * design's key table's (design.h sb_design_validate, in the kernel, which sb_run applies
+ * before every run). A field out of its range builds a section of no use or fails the margins
+ * or the volume test; it never makes the build read or write out of bounds. */
+static void dims_of(const sb_design *d, section_dims *s)
 {
     const sb_geometry *g = &d->geom;
     *s = (section_dims){0};
-    int rc = check_fields(d, err, errlen);
-    if (rc) return rc;
-    sb_margins ms;
-    if (sb_petal_margins(d, &ms) > 0) {
-        char msg[512];
-        const sb_margin *m = &ms.m[ms.first_unmet];
-        sb_margin_message(d, &ms, (sb_margin_id)ms.first_unmet, msg, sizeof msg);
-        return FAIL("%s: %s", m->key, msg);
-    }
-
     s->tol = GEOM_REL_TOL * fmax(g->L, g->R_b);
     s->zeta = g->sector / 2.0;
     s->r_p = g->r_p;
@@ -450,7 +369,6 @@ static int validate(const sb_design *d, section_dims *s, char *err, size_t errle
         }
     }
     s->cavity = g->has_cavity && g->cav_h > 0.0;
-    return SB_OK;
 }
 
 /* ---- outline and faces ---- */
@@ -509,15 +427,28 @@ static void add_face(sb_petal *p, double xi1, double r1, double xi2, double r2, 
     f->label = label;
 }
 
+int sb_petal_build(const sb_design *d, sb_petal *p, char *err, size_t errlen)
+{
+    sb_margins ms;
+    if (sb_petal_margins(d, &ms) > 0) {
+        char msg[512];
+        const sb_margin *m = &ms.m[ms.first_unmet];
+        *p = (sb_petal){0};
+        sb_margin_message(d, &ms, (sb_margin_id)ms.first_unmet, msg, sizeof msg);
+        return FAIL("%s: %s", m->key, msg);
+    }
+    return sbi_petal_build_checked(d, p, err, errlen);
+}
+
 /* Over 80 lines: the outline is built vertex by vertex in the order of the section's faces
  * (geometry.h), which reads best as one sequence. */
-int sb_petal_build(const sb_design *d, sb_petal *p, char *err, size_t errlen)
+int sbi_petal_build_checked(const sb_design *d, sb_petal *p, char *err, size_t errlen)
 {
     section_dims s;
     *p = (sb_petal){0};
-    int rc = validate(d, &s, err, errlen);
-    if (rc) return rc;
+    dims_of(d, &s);
     const sb_geometry *g = &d->geom;
+    int rc;
 
     outline o = {.n = 0, .tol = s.tol};
     sb_face_kind front_kind = s.ring ? SB_FACE_EXPOSED : SB_FACE_CHAMBER;
