@@ -15,11 +15,13 @@
  *   ok              the kernel ran; objective = sum_i w_i v_i / s_i (v_i = the metric, or the
  *                   term's stated if_not_reached value when the kernel reports it not reached)
  *   infeasible      a geometric margin not met, the cavity's wall thinner than min_wall_mm, or
- *                   the design fails sb_design_validate: the kernel is not called and
- *                   objective = penalties.infeasible
+ *                   the design of a case fails sb_design_validate: the kernel is not called
+ *                   and objective = penalties.infeasible
  *   kernel-failure  the kernel failed (reason kept): objective = penalties.kernel_failure
  * Margins are >= 0 when satisfied. The petal is built once per evaluation: the mass margins of
  * a point the kernel ran take the kernel's mass (it builds the section); others build it here.
+ * Each case's design is checked once, before any runs, and run with sb_run_opts.validated set
+ * (the kernel does not check it again).
  * Nothing is global: evaluations of one sb_objective may run in many threads at once. */
 #ifndef SB_OBJECTIVE_H
 #define SB_OBJECTIVE_H
@@ -197,10 +199,11 @@ SB_API int sb_objective_require_terms(const sb_objective *obj, const char *const
 
 /* What runs the trajectory: fills values[i] / reached[i] for the n metric names, or returns a
  * negative status with the reason in err (recorded as a kernel failure). opts are the kernel's
- * run options the evaluation asks for (the stop flag of sb_objective_set_stop, metrics only):
- * a runner that runs the kernel passes them on to sb_run_with, so a stop reaches it whatever
- * runner it is. The default runner calls sb_run_with() and sb_result_metric(); tests plug
- * analytic problems in here, so they go through the same evaluation code as the kernel. */
+ * run options the evaluation asks for (the stop flag of sb_objective_set_stop, metrics only,
+ * validated: the evaluation has checked d with sb_design_validate): a runner that runs the
+ * kernel passes them on to sb_run_with, so a stop reaches it whatever runner it is. The default
+ * runner calls sb_run_with() and sb_result_metric(); tests plug analytic problems in here, so they
+ * go through the same evaluation code as the kernel. */
 typedef int (*sb_metric_runner)(const sb_design *d, const sb_run_opts *opts,
                                 const char *const *names, size_t n, double *values, int *reached,
                                 char *err, size_t errlen, void *user_data);

@@ -1,7 +1,9 @@
 /* objective.c: the evaluation of one design point (see objective.h): the design at x, its
  * margins (the mass bounds and the geometric margins of geometry.h), the kernel run through
  * the metric runner in each case, the response constraints' margins, and the weighted sum of
- * the terms (combined over the cases) with the penalties. The objective file is read by
+ * the terms (combined over the cases) with the penalties. The design of each case is checked
+ * once (sb_design_validate) before any runs, and its run told so (sb_run_opts.validated): one
+ * check a run, not one here and another in the kernel. The objective file is read by
  * objective_file.c and objective_sections.c, the accessors are objective_access.c's. Depends
  * on objective_impl.h, design.h, geometry.h (the margins and the petal's mass), kernel.h
  * (sb_run_metrics). */
@@ -167,17 +169,42 @@ static void set_geometric_infeasible(const sb_objective *o, const sb_design *d,
     set_infeasible(o, ev, e2);
 }
 
-/* The kernel's metrics of the design d in every case, case c into metrics + c nbase. A
- * failure names its case when there are several. */
+/* The design of case c at the point's design d: the case's settings on top of it. */
+static int case_design(const sb_objective *o, size_t c, const sb_design *d, sb_design *dc,
+                       char *err, size_t errlen)
+{
+    *dc = *d;
+    return sbi_obj_apply_case(o, c, dc, err, errlen);
+}
+
+/* The evaluation's one check of what it runs (sb_design_validate: the key table's ranges, the
+ * geometric margins, the relations): the design of every case, before any runs (with one case
+ * that sets nothing, the point's design itself). A case whose settings do not apply is left
+ * to run_cases, which reports it. SB_OK, or the first failure with its message. */
+static int validate_cases(const sb_objective *o, const sb_design *d, char *err, size_t errlen)
+{
+    for (size_t c = 0; c < o->ncases; c++) {
+        sb_design dc;
+        char e2[SB_REASON_MAX];
+        if (case_design(o, c, d, &dc, e2, sizeof e2) != SB_OK) continue;
+        int st = sb_design_validate(&dc, err, errlen);
+        if (st != SB_OK) return st;
+    }
+    return SB_OK;
+}
+
+/* The kernel's metrics of the design d in every case, case c into metrics + c nbase, each
+ * case's design checked by validate_cases (so the kernel does not check it again). A failure
+ * names its case when there are several. */
 static int run_cases(const sb_objective *o, const sb_design *d, double *metrics, int *reached,
                      char *err, size_t errlen)
 {
     for (size_t c = 0; c < o->ncases; c++) {
-        sb_design dc = *d;
+        sb_design dc;
         char e2[SB_REASON_MAX - 64] = "";
-        int st = sbi_obj_apply_case(o, c, &dc, e2, sizeof e2);
+        int st = case_design(o, c, d, &dc, e2, sizeof e2);
         /* the kernel's run options reach it through the runner's own argument */
-        sb_run_opts ro = {.stop = o->stop, .metrics_only = 1};
+        sb_run_opts ro = {.stop = o->stop, .metrics_only = 1, .validated = 1};
         if (!st)
             st = o->runner(&dc, &ro, o->base_names, o->nbase, metrics + c * o->nbase,
                            reached + c * o->nbase, e2, sizeof e2, o->runner_ud);
@@ -236,7 +263,7 @@ int sb_objective_evaluate(sb_eval *ev, void *user_data)
         set_geometric_infeasible(o, &d, &ms, ev);
         return SB_OK;
     }
-    if (sb_design_validate(&d, e2, sizeof e2)) {
+    if (validate_cases(o, &d, e2, sizeof e2)) {
         fill_margins(o, &ms, petal_mass_of(&d, &ms), ev->margins);
         char why[SB_REASON_MAX];
         snprintf(why, sizeof why, "invalid design (kernel not run): %.440s", e2);
