@@ -6,11 +6,34 @@
 #ifndef SB_KERNEL_TESTUTIL_H
 #define SB_KERNEL_TESTUTIL_H
 
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "sabot/kernel.h"
+
+/* got within a relative tolerance tol of want (want = 0: within 1e-300); fails the test with
+ * both values and the error. */
+static inline void assert_rel(double got, double want, double tol, const char *what)
+{
+    double err = fabs(got - want) / fmax(fabs(want), 1e-300);
+    if (!(err <= tol)) {
+        print_error("%s: got %.17g, want %.17g (relative error %.3g > %.3g)\n", what, got, want,
+                    err, tol);
+        fail();
+    }
+}
+
+/* got within an absolute tolerance tol of want. */
+static inline void assert_abs(double got, double want, double tol, const char *what)
+{
+    if (!(fabs(got - want) <= tol)) {
+        print_error("%s: got %.17g, want %.17g (|error| %.3g > %.3g)\n", what, got, want,
+                    fabs(got - want), tol);
+        fail();
+    }
+}
 
 /* SABOT_SANITIZED is set when the suite runs under ASan + UBSan (everything ~5x slower). */
 static inline int sanitized(void)

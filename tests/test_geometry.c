@@ -19,21 +19,12 @@
 
 #include "sabot/units.h"
 #include "core/util.h"
+#include "kernel_testutil.h"
 
 /* Relative tolerance of results that are exact up to rounding. */
 #define TOL_EXACT 1e-12
 /* The brief's tolerance for the reference designs against their decompositions. */
 #define TOL_REF 1e-10
-
-static void assert_rel(double got, double want, double tol, const char *what)
-{
-    double err = fabs(got - want) / fmax(fabs(want), 1e-300);
-    if (!(err <= tol)) {
-        print_error("%s: got %.17g, want %.17g (relative error %.3g > %.3g)\n", what, got, want,
-                    err, tol);
-        fail();
-    }
-}
 
 /* ---- reference designs (docs/model.md section 11) ---- */
 

@@ -17,16 +17,6 @@
 #include "io/run_output.h"
 #include "physics/pow_exact.h"
 
-static void assert_rel(double got, double want, double rel, const char *what)
-{
-    double tol = rel * fabs(want);
-    if (!(fabs(got - want) <= tol)) {
-        print_error("%s: got %.10g, want %.10g (rel tol %.2g, rel err %.3g)\n", what, got, want,
-                    rel, fabs(got - want) / fabs(want));
-        fail();
-    }
-}
-
 /* No load (p_inf -> 1e-9 Pa makes the loads ~1e-13 N): whatever the rotation, the CG moves in
  * a straight line at constant speed, and the pitch rate stays constant. */
 static void test_no_load_cg_moves_straight_at_constant_speed_while_rotating(void **st)

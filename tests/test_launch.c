@@ -35,25 +35,6 @@
 static const char *const shipped[] = {"conventional", "lift", "lift-hole", "hvp016"};
 #define NSHIPPED (sizeof shipped / sizeof shipped[0])
 
-static void assert_rel(double got, double want, double tol, const char *what)
-{
-    double err = fabs(got - want) / fmax(fabs(want), 1e-300);
-    if (!(err <= tol)) {
-        print_error("%s: got %.17g, want %.17g (relative error %.3g > %.3g)\n", what, got, want,
-                    err, tol);
-        fail();
-    }
-}
-
-static void assert_abs(double got, double want, double tol, const char *what)
-{
-    if (!(fabs(got - want) <= tol)) {
-        print_error("%s: got %.17g, want %.17g (|error| %.3g > %.3g)\n", what, got, want,
-                    fabs(got - want), tol);
-        fail();
-    }
-}
-
 static void build(const sb_design *d, sb_petal *p)
 {
     char err[1024];
