@@ -74,9 +74,10 @@ SB_API void sb_campaign_opts_default(sb_campaign_opts *o);
 
 /* Runs every study and writes the outputs into dir. Returns SB_OK when every study finished,
  * SB_ERR_INTERRUPTED when the stop flag ended the run (what was done is written, marked
- * interrupted), SB_ERR_INPUT for a folder with results (without force or resume) or a journal
- * that does not belong to this campaign, SB_ERR_IO, or SB_ERR_SOLVER when a study failed (the
- * other studies' results are written). */
+ * interrupted), SB_ERR_INPUT for a folder with results (without force or resume) or, with
+ * resume, a journal that is damaged or does not match this campaign ("DIR/journal.jsonl:LINE:
+ * error: ..."; nothing is committed and the folder is left as it was), SB_ERR_IO, or
+ * SB_ERR_SOLVER when a study failed (the other studies' results are written). */
 SB_API int sb_campaign_run(sb_campaign *c, const char *dir, const sb_campaign_opts *o, char *err,
                            size_t errlen);
 

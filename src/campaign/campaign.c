@@ -166,6 +166,30 @@ static int run_status(const sb_campaign *c, const sb_campaign_opts *o, int faile
     return SB_OK;
 }
 
+/* What a resumed run starts from: the journal's entries, and the torn last line it dropped. */
+static void log_resume(crun *r, const char *jdir)
+{
+    int line = 0;
+    size_t torn = sbi_journal_torn(r->jr, &line);
+    sbi_camp_log(r, "%s: resuming from %zu journal entries", r->c->name,
+                 sbi_journal_entries(r->jr));
+    if (torn)
+        sbi_camp_log(r,
+                     "%s/%s:%d: note: a torn last line (%zu bytes without a newline: a write cut "
+                     "short) was dropped; what it held runs again",
+                     jdir, CAMP_JOURNAL_NAME, line, torn);
+}
+
+/* 1 when the run asked for everything it needs: every task ran (no filter), and no study failed
+ * or was interrupted (so every record of its journal answered an evaluation). */
+static int run_complete(const crun *r)
+{
+    if (r->keep || (r->o->stop && atomic_load(r->o->stop))) return 0;
+    for (size_t i = 0; i < r->c->n; i++)
+        if (r->c->studies[i].failed || r->c->studies[i].interrupted) return 0;
+    return 1;
+}
+
 /* The folder, the journal, the two phases, the outputs and the commit; the MPI run's hooks
  * may bring their own journal and folder. */
 int sbi_camp_run(sb_campaign *c, const char *dir, const sb_campaign_opts *o, const camp_hooks *h,
@@ -194,16 +218,14 @@ int sbi_camp_run(sb_campaign *c, const char *dir, const sb_campaign_opts *o, con
         c->studies[i].ops->set_stop(&c->studies[i], o->stop);
     pthread_mutex_init(&r.log_mu, NULL);
     if (!r.jr && o->journal) {
-        st =
-            sbi_journal_open(jdir, c->name, sbi_camp_fingerprint(c), o->resume, &r.jr, err, errlen);
+        st = sbi_journal_open(jdir, c, sbi_camp_fingerprint(c), o->resume, &r.jr, err, errlen);
         if (!st && os) st = sb_outset_keep(os, CAMP_JOURNAL_NAME, err, errlen);
     }
-    if (!st && r.jr && o->resume)
-        sbi_camp_log(&r, "%s: resuming from %zu journal entries%s", c->name,
-                     sbi_journal_entries(r.jr),
-                     sbi_journal_torn(r.jr) ? " (a torn last line was dropped)" : "");
+    if (!st && r.jr && o->resume) log_resume(&r, jdir);
     int failed = 0, interrupted = 0;
     if (!st) st = run_phases(&r, err, errlen);
+    /* a journal that does not match the run refuses it before any output (put back as it was) */
+    if (!st && r.jr) st = sbi_journal_verdict(r.jr, run_complete(&r), err, errlen);
     if (!st) st = sbi_journal_sync(r.jr, err, errlen);
     if (!st) st = run_outputs(&r, wdir, outputs, &failed, &interrupted, err, errlen);
     if (!st && outputs) st = sb_outset_commit(os, err, errlen); /* the new set, all at once */

@@ -4,8 +4,9 @@
  * one per kind in its own file; the files below call a kind only through s->ops.
  * Files, the lower first (a file calls only files listed before it, so no circle):
  *   camp_log.c (the run's log lines), study_kinds.c (the kinds' names), sampling.c (grid and
- *   Latin-hypercube points), journal_table.c, journal_pack.c, journal.c (the resume journal:
- *   its records and hash table, their byte form for MPI, the file; journal_impl.h),
+ *   Latin-hypercube points), journal_table.c, journal_pack.c, journal_read.c, journal.c (the
+ *   resume journal: its records and hash table, their byte form for MPI, its lines read back
+ *   and checked, the file; journal_impl.h),
  *   strategy.c (the global sample, the polishes' starts, the sensitivities), tables.c
  *   (history.csv, design files, a front's tables), diagnostics.c, results.c (the results as
  *   C structs), reports.c (campaign.csv, campaign.md, sensitivity.csv), summary.c
@@ -307,25 +308,31 @@ int sbi_sampling_points(study *s);
 void sbi_lhs_unit(uint64_t *state, size_t n, size_t dim, size_t *perm, double *u);
 
 /* journal.c: DIR/journal.jsonl, one JSON line per finished evaluation, keyed by (study, task,
- * evaluation index); a kill at any moment leaves whole lines and at most one torn last line. */
+ * evaluation index); a kill at any moment leaves whole lines and at most one torn last line.
+ * Read back, it is an input like any other (journal_read.c): a torn last line (the bytes after
+ * the last newline) is dropped; anything else that is not what the writer writes (a NUL byte,
+ * a line that is not one record, a field out of its range, a key twice) refuses the resume
+ * with SB_ERR_INPUT and one line "PATH:LINE: error: ...", and the file is left as it is. */
 /* Opens dir's journal: replays an existing one (resume) or starts a new one. */
-int sbi_journal_open(const char *dir, const char *campaign, uint64_t fp, int resume, journal **out,
+int sbi_journal_open(const char *dir, const sb_campaign *c, uint64_t fp, int resume, journal **out,
                      char *err, size_t errlen);
 journal *sbi_journal_new(void); /* empty, attached to no file; NULL when out of memory */
 void sbi_journal_close(journal *j);
 /* fsyncs the lines written since the last fsync (sbi_journal_add syncs at most every 0.1 s). */
 int sbi_journal_sync(journal *j, char *err, size_t errlen);
-/* Reads the journal file path of the campaign with fingerprint fp into j (a torn last line
- * is cut from the file); *fresh = 1 when path holds no line. */
-int sbi_journal_load(journal *j, const char *path, uint64_t fp, int *fresh, char *err,
-                     size_t errlen);
+/* Reads the journal file path of campaign c (fingerprint fp) into j, every line checked (the
+ * file is not changed: a torn last line is cut by sbi_journal_attach); *fresh = 1 when path
+ * holds no whole line. */
+int sbi_journal_load(journal *j, const char *path, const sb_campaign *c, uint64_t fp, int *fresh,
+                     char *err, size_t errlen);
 /* Appends from now on to path (fresh: emptied, then the header line), first writing the
  * records merged into j since its load. */
 int sbi_journal_attach(journal *j, const char *path, const char *campaign, uint64_t fp, int fresh,
                        char *err, size_t errlen);
 /* 1 when the journal answers ev (study, ev->task, ev->index, the same variables): ev filled;
  * 0 when it holds no such key; SB_ERR_INPUT when it holds it with other variables or another
- * table shape. */
+ * table shape: the journal does not match the run, and from then on every replay and add
+ * fails (sbi_journal_verdict says where). */
 int sbi_journal_replay(journal *j, const char *study, size_t nvars, size_t nmetrics, size_t ncons,
                        sb_eval *ev);
 /* A new evaluation: a line in the file (when attached), a record in the outbox (when
@@ -354,7 +361,14 @@ int sbi_journal_add_row(journal *j, const char *study, const jrow *row, char *er
 int sbi_journal_replay_row(journal *j, const char *study, jrow *row);
 size_t sbi_journal_entries(const journal *j);
 size_t sbi_journal_replayed(const journal *j);
-size_t sbi_journal_torn(const journal *j);
+/* The bytes of the torn last line the load dropped (0: none) and its line number. */
+size_t sbi_journal_torn(const journal *j, int *line);
+/* After the phases of a run over j: SB_ERR_INPUT with the located reason when a replay found
+ * the journal does not match the run, or, when the run is complete (every study asked for all
+ * it needs: none failed, none interrupted, no task left out), when a record read from the file
+ * answered nothing (an extra record). On a refusal the file is put back as the load found it
+ * (what this run appended cut, a torn last line restored). SB_OK otherwise. */
+int sbi_journal_verdict(journal *j, int complete, char *err, size_t errlen);
 /* MPI: from now on sbi_journal_add also packs each new record into the outbox, which
  * sbi_journal_take_outbox hands over (malloc'd, *len bytes; the outbox restarts empty) and
  * sbi_journal_merge inserts into the table of another rank's journal (the first answer of a key

@@ -1,25 +1,30 @@
 /* journal.c: the resume journal DIR/journal.jsonl (a header line, then one JSON line per
  * finished evaluation, each written with one write() and an fsync) over the table of its
  * records (journal_table.c), keyed by (study, task, evaluation index). Records are C structs
- * (jrec, journal_impl.h); JSON is only the file's format (journal_pack.c has the byte form in
- * which MPI ranks exchange records). Replay: an evaluation found under the same key with the same
- * variables (as %.17g text) and the same table shape is answered from its record.
- * Depends on campaign_impl.h, journal_impl.h (journal_table.c, journal_pack.c), optimizer.h
- * (sb_eval), fsutil.h, jansson, pthreads and POSIX I/O. */
+ * (jrec, journal_impl.h); JSON is only the file's format (journal_read.c checks each line read
+ * back, journal_pack.c has the byte form in which MPI ranks exchange records).
+ * Load: the whole lines are checked and nothing in the file changes; the torn last line (the
+ * bytes after the last newline: a kill mid-write) is cut when the journal is attached, before
+ * anything is appended. Replay: an evaluation found under the same key with the same
+ * variables (as %.17g text) and the same table shape is answered from its record; one found
+ * with others marks the journal as not matching the run, which the verdict after the phases
+ * refuses, as it refuses a record the complete run never asked for, and the file is put back
+ * as it was loaded.
+ * Depends on campaign_impl.h, journal_impl.h (journal_table.c, journal_read.c,
+ * journal_pack.c), optimizer.h (sb_eval), fsutil.h, jansson, pthreads and POSIX I/O. */
 #include "campaign/campaign_impl.h"
 
 #include <errno.h>
 #include <fcntl.h>
 #include <jansson.h>
 #include <math.h>
+#include <stdarg.h>
 #include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
 
 #include "campaign/journal_impl.h"
 
-#define JOURNAL_FORMAT "sabot-campaign-journal"
-#define JOURNAL_VERSION 1
 /* ---- records ---- */
 
 /* Journal numbers round-trip exactly: finite ones as JSON reals (17 digits), the others as
@@ -28,58 +33,6 @@ static json_t *jr_num(double v)
 {
     if (isfinite(v)) return json_real(v);
     return json_string(isnan(v) ? "nan" : (v > 0 ? "inf" : "-inf"));
-}
-
-static double jr_value(const json_t *v)
-{
-    if (json_is_number(v)) return json_number_value(v);
-    const char *s = json_string_value(v);
-    if (s && !strcmp(s, "inf")) return INFINITY;
-    if (s && !strcmp(s, "-inf")) return -INFINITY;
-    return NAN;
-}
-
-static size_t array_len(const json_t *a)
-{
-    return json_is_array(a) ? json_array_size(a) : NOT_ARRAY;
-}
-
-/* The record of a journal line (study, task and eval checked by the caller). */
-static jrec *rec_from_json(const json_t *o)
-{
-    const char *study = json_string_value(json_object_get(o, "study"));
-    const json_t *x = json_object_get(o, "x"), *m = json_object_get(o, "metrics"),
-                 *rc = json_object_get(o, "reached"), *g = json_object_get(o, "margins"),
-                 *f = json_object_get(o, "objective");
-    const char *why = json_string_value(json_object_get(o, "reason"));
-    if (!why) why = "";
-    jrec *r = sbi_journal_rec_alloc(study, strlen(study), array_len(x), array_len(m), array_len(rc),
-                                    array_len(g), why, strlen(why));
-    if (!r) return NULL;
-    r->task = (int)json_integer_value(json_object_get(o, "task"));
-    r->index = (int)json_integer_value(json_object_get(o, "eval"));
-    r->x_exact = 1;
-    for (size_t i = 0; i < jrec_len(r->nx); i++) {
-        const char *s = json_string_value(json_array_get(x, i));
-        char buf[40];
-        r->x[i] = s ? strtod(s, NULL) : NAN;
-        snprintf(buf, sizeof buf, "%.17g", r->x[i]);
-        if (!s || strcmp(s, buf)) r->x_exact = 0;
-    }
-    for (size_t i = 0; i < jrec_len(r->nm); i++)
-        r->metrics[i] = jr_value(json_array_get(m, i));
-    for (size_t i = 0; i < jrec_len(r->nrc); i++)
-        r->reached[i] = (int)json_integer_value(json_array_get(rc, i));
-    for (size_t i = 0; i < jrec_len(r->ng); i++)
-        r->margins[i] = jr_value(json_array_get(g, i));
-    r->has_objective = json_is_number(f);
-    r->objective = json_number_value(f);
-    r->time_s = json_number_value(json_object_get(o, "time_s"));
-    const char *st = json_string_value(json_object_get(o, "status"));
-    r->status = SB_EVAL_OK;
-    if (st && !strcmp(st, "infeasible")) r->status = SB_EVAL_INFEASIBLE;
-    if (st && !strcmp(st, "kernel-failure")) r->status = SB_EVAL_FAILURE;
-    return r;
 }
 
 /* The journal line of a record (without its newline); NULL when out of memory. */
@@ -156,6 +109,7 @@ void sbi_journal_close(journal *j)
     free(j->order);
     free(j->tab);
     free(j->out);
+    free(j->torn_text);
     pthread_mutex_destroy(&j->mu);
     free(j);
 }
@@ -170,32 +124,85 @@ size_t sbi_journal_replayed(const journal *j)
     return atomic_load(&j->replayed);
 }
 
-size_t sbi_journal_torn(const journal *j)
+size_t sbi_journal_torn(const journal *j, int *line)
 {
+    *line = j->torn_line;
     return j->torn;
 }
 
-/* 1 when the record's variables are x (n values) as %.17g text. */
-static int same_x(const jrec *r, const double *x, size_t n)
+/* The first variable where the record's x (r->nx values) and x (n) differ as %.17g text
+ * (n when they agree, SIZE_MAX when their counts differ). */
+static size_t first_other_x(const jrec *r, const double *x, size_t n, char *a, char *b)
 {
-    if (r->nx != n || !r->x_exact) return 0;
+    if (r->nx != n || !r->x_exact) return SIZE_MAX;
     for (size_t i = 0; i < n; i++) {
-        char a[40], b[40];
-        snprintf(a, sizeof a, "%.17g", x[i]);
-        snprintf(b, sizeof b, "%.17g", r->x[i]);
-        if (strcmp(a, b)) return 0;
+        snprintf(a, 40, "%.17g", r->x[i]);
+        snprintf(b, 40, "%.17g", x[i]);
+        if (strcmp(a, b)) return i;
     }
-    return 1;
+    return n;
+}
+
+/* Marks j as not matching the run, with what the record r (found for the run's key) says
+ * otherwise (the first one found stands); SB_ERR_INPUT. From then on nothing is replayed or
+ * written: each evaluation still asked for fails at once, and the campaign is refused. */
+static int mismatch(journal *j, const jrec *r, const char *fmt, ...)
+    __attribute__((format(printf, 3, 4)));
+static int mismatch(journal *j, const jrec *r, const char *fmt, ...)
+{
+    char what[512];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(what, sizeof what, fmt, ap);
+    va_end(ap);
+    pthread_mutex_lock(&j->mu);
+    if (!atomic_load(&j->bad))
+        snprintf(j->bad_msg, sizeof j->bad_msg,
+                 "%s:%d: error: study %s task %d evaluation %d: %s; " JOURNAL_MISMATCH,
+                 j->path[0] ? j->path : CAMP_JOURNAL_NAME, r->line, r->study, r->task, r->index,
+                 what);
+    atomic_store(&j->bad, 1);
+    pthread_mutex_unlock(&j->mu);
+    return SB_ERR_INPUT;
+}
+
+/* The record answering the key with variables x (n), checked against them and the table shape
+ * of the run (nm metrics and reached flags, ng margins); NULL with *st 0 when the journal has
+ * no such key, NULL with *st SB_ERR_INPUT when it does not match (or did not before). */
+static jrec *answer(journal *j, const char *study, int task, int index, const double *x, size_t n,
+                    size_t nm, size_t nrc, size_t ng, int *st)
+{
+    *st = atomic_load(&j->bad) ? SB_ERR_INPUT : SB_OK;
+    if (*st) return NULL;
+    jrec *r = sbi_journal_find(j, study, task, index);
+    if (!r) return NULL;
+    char a[40], b[40];
+    size_t k = first_other_x(r, x, n, a, b);
+    if (k == SIZE_MAX)
+        *st = mismatch(j, r, "%zu variables where this run has %zu", jrec_len(r->nx), n);
+    else if (k < n)
+        *st =
+            mismatch(j, r, "x[%zu] is %s where this run evaluates %s (an edited value?)", k, a, b);
+    else if (r->nm != nm || r->nrc != nrc || r->ng != ng)
+        *st = mismatch(j, r,
+                       "%zu metrics, %zu reached flags and %zu margins where this run has %zu, "
+                       "%zu and %zu",
+                       jrec_len(r->nm), jrec_len(r->nrc), jrec_len(r->ng), nm, nrc, ng);
+    else if (!r->has_objective)
+        *st = mismatch(j, r, "no objective");
+    if (*st) return NULL;
+    atomic_store(&r->used, 1);
+    atomic_fetch_add(&j->replayed, 1);
+    return r;
 }
 
 int sbi_journal_replay(journal *j, const char *study, size_t nvars, size_t nmetrics, size_t ncons,
                        sb_eval *ev)
 {
-    const jrec *r = sbi_journal_find(j, study, ev->task, ev->index);
-    if (!r) return 0;
-    if (!same_x(r, ev->x, nvars)) return SB_ERR_INPUT;
-    if (r->nm != nmetrics || r->nrc != nmetrics || r->ng != ncons || !r->has_objective)
-        return SB_ERR_INPUT;
+    int st;
+    const jrec *r =
+        answer(j, study, ev->task, ev->index, ev->x, nvars, nmetrics, nmetrics, ncons, &st);
+    if (!r) return st;
     ev->objective = r->objective;
     for (size_t i = 0; i < nmetrics; i++) {
         ev->metrics[i] = r->metrics[i];
@@ -206,7 +213,6 @@ int sbi_journal_replay(journal *j, const char *study, size_t nvars, size_t nmetr
     ev->status = (sb_eval_status)r->status;
     ev->time_s = r->time_s;
     snprintf(ev->reason, sizeof ev->reason, "%s", r->reason);
-    atomic_fetch_add(&j->replayed, 1);
     return 1;
 }
 
@@ -286,69 +292,74 @@ static char *header_line(const char *campaign, uint64_t fp)
     return line;
 }
 
-/* Line lineno of the journal file path: the header (the campaign's fingerprint) or a record. */
-static int load_line(journal *j, const char *path, int lineno, const char *line, uint64_t fp,
-                     char *err, size_t errlen)
+/* Line lineno of the journal file path (n bytes, NUL-terminated in place): the header (the
+ * campaign's fingerprint) or a record of campaign c, each key once. */
+static int load_line(journal *j, const sb_campaign *c, const char *path, int lineno,
+                     const char *line, size_t n, uint64_t fp, char *err, size_t errlen)
 {
+    const char *nul = memchr(line, '\0', n);
+    if (nul)
+        return sb_fail(err, errlen, SB_ERR_INPUT,
+                       "%s:%d: error: a NUL byte (byte %zu of the line); " JOURNAL_DAMAGED, path,
+                       lineno, (size_t)(nul - line) + 1);
     json_error_t je;
-    json_t *o = json_loads(line, 0, &je);
+    json_t *o = json_loadb(line, n, JSON_REJECT_DUPLICATES, &je);
     int st = SB_OK;
     if (!json_is_object(o)) {
         st = sb_fail(err, errlen, SB_ERR_INPUT,
-                     "%s:%d: error: not a journal line (%s); the journal is damaged "
-                     "(allowed: rerun without --resume, with --force)",
-                     path, lineno, je.text);
+                     "%s:%d: error: not a journal line (%s); " JOURNAL_DAMAGED, path, lineno,
+                     o ? "not a JSON object" : je.text);
     } else if (lineno == 1) {
-        const char *fmt = json_string_value(json_object_get(o, "journal"));
-        const char *f = json_string_value(json_object_get(o, "fingerprint"));
-        char hex[32];
-        snprintf(hex, sizeof hex, "%016llx", (unsigned long long)fp);
-        if (!fmt || strcmp(fmt, JOURNAL_FORMAT) || !f || strcmp(f, hex))
-            st = sb_fail(err, errlen, SB_ERR_INPUT,
-                         "%s:1: error: the journal was written for other files "
-                         "(fingerprint %s, this campaign %s: a campaign, objective or "
-                         "design file changed) (allowed: rerun without --resume, with "
-                         "--force)",
-                         path, f ? f : "none", hex);
-    } else if (!json_is_string(json_object_get(o, "study")) ||
-               !json_is_integer(json_object_get(o, "task")) ||
-               !json_is_integer(json_object_get(o, "eval"))) {
-        st = sb_fail(err, errlen, SB_ERR_INPUT,
-                     "%s:%d: error: a journal line without study, task and eval", path, lineno);
+        st = sbi_journal_read_header(o, path, fp, err, errlen);
     } else {
-        jrec *r = rec_from_json(o);
-        if (!r || sbi_journal_insert(j, r) != SB_OK)
+        jrec *r = sbi_journal_read_record(o, c, path, lineno, &st, err, errlen);
+        const jrec *first = r ? sbi_journal_find(j, r->study, r->task, r->index) : NULL;
+        if (first)
+            st = sb_fail(err, errlen, SB_ERR_INPUT,
+                         "%s:%d: error: study %s task %d evaluation %d is journalled twice "
+                         "(first at line %d; each evaluation has one line); " JOURNAL_DAMAGED,
+                         path, lineno, r->study, r->task, r->index, first->line);
+        if (first)
+            free(r);
+        else if (r && sbi_journal_insert(j, r) != SB_OK)
             st = sb_fail(err, errlen, SB_ERR_NOMEM, "out of memory");
     }
     json_decref(o);
     return st;
 }
 
-int sbi_journal_load(journal *j, const char *path, uint64_t fp, int *fresh, char *err,
-                     size_t errlen)
+int sbi_journal_load(journal *j, const char *path, const sb_campaign *c, uint64_t fp, int *fresh,
+                     char *err, size_t errlen)
 {
     *fresh = 1;
-    char *text = sb_read_text(path, err, errlen);
+    size_t len = 0;
+    char *text = sb_read_file(path, SB_INPUT_MAX_BYTES, &len, err, errlen);
     if (!text) return SB_ERR_INPUT; /* as every input file: too large, not a file, unreadable */
-    size_t len = strlen(text);
-    char *last_nl = strrchr(text, '\n');
-    size_t whole = last_nl ? (size_t)(last_nl - text) + 1 : 0;
-    j->torn = len - whole; /* a torn last line (killed mid-write): ignored */
-    if (j->torn && truncate(path, (off_t)whole) != 0) {
-        free(text);
-        return sb_fail(err, errlen, SB_ERR_IO, "%s: cannot drop the torn last line: %s", path,
-                       strerror(errno));
-    }
-    text[whole] = '\0';
+    size_t whole = len;             /* the whole lines; a torn last line (a kill) after them */
+    while (whole > 0 && text[whole - 1] != '\n')
+        whole--;
     int lineno = 0, st = SB_OK;
-    for (char *line = text, *nl; *line && st == SB_OK; line = nl + 1) {
-        nl = strchr(line, '\n');
+    for (size_t off = 0; off < whole && st == SB_OK;) {
+        char *line = text + off, *nl = memchr(line, '\n', whole - off); /* found: text[whole-1] */
+        size_t n = (size_t)(nl - line);
         *nl = '\0';
-        lineno++;
-        st = load_line(j, path, lineno, line, fp, err, errlen);
+        st = load_line(j, c, path, ++lineno, line, n, fp, err, errlen);
+        off += n + 1;
+    }
+    if (!st && len > whole) {
+        j->torn_text = malloc(len - whole);
+        if (!j->torn_text)
+            st = sb_fail(err, errlen, SB_ERR_NOMEM, "out of memory");
+        else
+            memcpy(j->torn_text, text + whole, len - whole);
     }
     free(text);
     if (st) return st;
+    (void)sb_path_copy(j->path, sizeof j->path, path); /* it fits: sb_read_file took it */
+    j->from_file = 1;
+    j->whole = whole;
+    j->torn = len - whole;
+    j->torn_line = lineno + 1;
     *fresh = lineno == 0;
     j->nloaded = j->n;
     return SB_OK;
@@ -360,6 +371,10 @@ int sbi_journal_attach(journal *j, const char *path, const char *campaign, uint6
     j->fd = open(path, O_WRONLY | O_CREAT | O_APPEND | (fresh ? O_TRUNC : 0), 0666);
     if (j->fd < 0)
         return sb_fail(err, errlen, SB_ERR_IO, "%s: cannot open: %s", path, strerror(errno));
+    /* a torn last line is cut before anything is appended (the load read the file whole) */
+    if (!fresh && j->torn && ftruncate(j->fd, (off_t)j->whole) != 0)
+        return sb_fail(err, errlen, SB_ERR_IO, "%s: cannot drop the torn last line: %s", path,
+                       strerror(errno));
     char *buf = NULL;
     size_t len = 0, cap = 0;
     int st = fresh ? append_line(&buf, &len, &cap, header_line(campaign, fp)) : SB_OK;
@@ -376,7 +391,7 @@ int sbi_journal_attach(journal *j, const char *path, const char *campaign, uint6
     return st;
 }
 
-int sbi_journal_open(const char *dir, const char *campaign, uint64_t fp, int resume, journal **out,
+int sbi_journal_open(const char *dir, const sb_campaign *c, uint64_t fp, int resume, journal **out,
                      char *err, size_t errlen)
 {
     *out = NULL;
@@ -386,8 +401,8 @@ int sbi_journal_open(const char *dir, const char *campaign, uint64_t fp, int res
     journal *j = sbi_journal_new();
     if (!j) return sb_fail(err, errlen, SB_ERR_NOMEM, "out of memory");
     int fresh = 1, st = SB_OK;
-    if (resume && sb_path_exists(path)) st = sbi_journal_load(j, path, fp, &fresh, err, errlen);
-    if (!st) st = sbi_journal_attach(j, path, campaign, fp, fresh, err, errlen);
+    if (resume && sb_path_exists(path)) st = sbi_journal_load(j, path, c, fp, &fresh, err, errlen);
+    if (!st) st = sbi_journal_attach(j, path, c->name, fp, fresh, err, errlen);
     if (st) {
         sbi_journal_close(j);
         return st;
@@ -400,6 +415,8 @@ int sbi_journal_open(const char *dir, const char *campaign, uint64_t fp, int res
  * collecting). */
 static int add_record(journal *j, const jrec *r, char *err, size_t errlen)
 {
+    if (atomic_load(&j->bad)) /* the campaign is refused: the file stays as it was loaded */
+        return sb_fail(err, errlen, SB_ERR_INPUT, "journal: not written: " JOURNAL_MISMATCH);
     char *buf = NULL;
     size_t len = 0, cap = 0;
     if (j->fd >= 0 && append_line(&buf, &len, &cap, rec_line(r)) != SB_OK) {
@@ -448,16 +465,47 @@ int sbi_journal_add_row(journal *j, const char *study, const jrow *row, char *er
 
 int sbi_journal_replay_row(journal *j, const char *study, jrow *row)
 {
-    const jrec *r = sbi_journal_find(j, study, JOURNAL_TASK_UQ_ROW, row->row);
-    if (!r) return 0;
-    if (!same_x(r, row->u, row->dims) || r->nm != row->nout || jrec_len(r->nrc) != 0 ||
-        jrec_len(r->ng) != 0 || !r->has_objective || r->objective != (int)r->objective ||
-        r->objective > SB_OK || r->objective < SB_ERR_NOMEM) /* a stopped row is never kept */
-        return SB_ERR_INPUT;
+    int st;
+    const jrec *r =
+        answer(j, study, JOURNAL_TASK_UQ_ROW, row->row, row->u, row->dims, row->nout, 0, 0, &st);
+    if (!r) return st; /* the row's fields were checked at load (journal_read.c) */
     memcpy(row->values, r->metrics, row->nout * sizeof *row->values);
     row->status = (int)r->objective;
     row->message = r->reason;
     row->time_s = r->time_s;
-    atomic_fetch_add(&j->replayed, 1);
     return 1;
+}
+
+/* ---- the verdict of a resumed run ---- */
+
+/* Puts the file back as sbi_journal_load found it: the lines this run appended cut, a torn
+ * last line restored. */
+static int rollback(journal *j, char *err, size_t errlen)
+{
+    if (j->fd < 0 || !j->from_file) return SB_OK;
+    int bad = ftruncate(j->fd, (off_t)j->whole) != 0 ? errno : 0;
+    if (!bad && j->torn) bad = write_all(j, j->torn_text, j->torn, err, errlen) ? EIO : 0;
+    if (!bad && fsync(j->fd) != 0) bad = errno;
+    if (!bad) return SB_OK;
+    size_t n = strlen(err);
+    snprintf(err + n, errlen - n, "; %s could not be put back as it was: %s", j->path,
+             strerror(bad));
+    return SB_ERR_IO;
+}
+
+int sbi_journal_verdict(journal *j, int complete, char *err, size_t errlen)
+{
+    int st = SB_OK;
+    if (atomic_load(&j->bad)) st = sb_fail(err, errlen, SB_ERR_INPUT, "%s", j->bad_msg);
+    for (size_t i = 0; complete && !st && i < j->n; i++) {
+        const jrec *r = j->order[i];
+        if (r->line > 0 && !atomic_load(&r->used))
+            st = sb_fail(err, errlen, SB_ERR_INPUT,
+                         "%s:%d: error: study %s task %d evaluation %d is not an evaluation of "
+                         "this campaign (an extra record: the run that resumed never asked for "
+                         "it); " JOURNAL_MISMATCH,
+                         j->path, r->line, r->study, r->task, r->index);
+    }
+    if (st) (void)rollback(j, err, errlen);
+    return st;
 }

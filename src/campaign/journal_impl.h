@@ -1,12 +1,21 @@
 /* journal_impl.h: the journal's record (one finished evaluation, as a journal line holds it)
  * and table, shared by journal_table.c (the records and their hash table), journal.c (the
- * file) and journal_pack.c (the byte form of records that MPI ranks exchange). Private to
- * src/campaign/.
+ * file), journal_read.c (the file's lines read back and checked) and journal_pack.c (the byte
+ * form of records that MPI ranks exchange). Private to src/campaign/.
  * Depends on campaign_impl.h and pthreads. */
 #ifndef SB_JOURNAL_IMPL_H
 #define SB_JOURNAL_IMPL_H
 
 #include "campaign/campaign_impl.h"
+
+struct json_t; /* jansson's (journal_read.c) */
+
+#define JOURNAL_FORMAT "sabot-campaign-journal" /* the header line's "journal" */
+#define JOURNAL_VERSION 1
+/* the end of every refusal of a journal: how to go on */
+#define JOURNAL_REFUSED "(allowed: rerun without --resume, with --force)"
+#define JOURNAL_DAMAGED "the journal is damaged " JOURNAL_REFUSED
+#define JOURNAL_MISMATCH "the journal does not match this campaign " JOURNAL_REFUSED
 
 #define NOT_ARRAY SIZE_MAX    /* a line whose field is not an array: it never matches */
 #define JOURNAL_NBUCKETS 4096 /* of the hash table */
@@ -25,6 +34,8 @@ typedef struct jrec {
     double *x, *metrics, *margins;
     int *reached;
     const char *reason;
+    int line;        /* its line in the journal file (0: not read from it) */
+    atomic_int used; /* a replay of this run was answered from it */
 } jrec;
 
 struct journal {
@@ -37,7 +48,18 @@ struct journal {
     size_t n, cap;
     size_t nloaded; /* records already in the file */
     atomic_size_t replayed;
-    size_t torn; /* bytes of a torn last line dropped at load */
+    /* the file as sbi_journal_load found it: its path, the bytes of its whole lines and the
+     * torn last line after them (cut when attaching, put back by a refusal) */
+    char path[SB_PATH_MAX];
+    int from_file;
+    size_t whole;
+    char *torn_text;
+    size_t torn;
+    int torn_line;
+    /* set by the first replay that finds the journal does not match the run (bad_msg says
+     * where and how): from then on nothing is replayed or written */
+    atomic_int bad;
+    char bad_msg[SB_PATH_MAX + 1024];
     int collect;
     char *out;
     size_t outlen, outcap;
@@ -55,11 +77,19 @@ jrec *sbi_journal_rec_alloc(const char *study, size_t slen, size_t nx, size_t nm
 /* Takes r; the first answer of a key stands (a later one is dropped). */
 int sbi_journal_insert(journal *j, jrec *r);
 /* The record of a key (NULL: none). */
-const jrec *sbi_journal_find(const journal *j, const char *study, int task, int index);
+jrec *sbi_journal_find(const journal *j, const char *study, int task, int index);
 /* Appends n bytes of data to the growing buffer *buf (*len bytes, *cap allocated, kept
  * NUL-terminated). */
 int sbi_journal_append_bytes(char **buf, size_t *len, size_t *cap, const void *data, size_t n);
 /* Appends the packed form of r to the buffer (journal_pack.c). */
 int sbi_journal_pack_record(char **buf, size_t *len, size_t *cap, const jrec *r);
+/* journal_read.c: the record of the journal line o (line lineno of path), every field checked
+ * against what the writer writes and the campaign c (its studies): NULL with the line's
+ * located error in err (SB_ERR_INPUT in *st; SB_ERR_NOMEM when out of memory). */
+jrec *sbi_journal_read_record(const struct json_t *o, const sb_campaign *c, const char *path,
+                              int lineno, int *st, char *err, size_t errlen);
+/* line 1 of path: the header of the campaign with fingerprint fp (SB_OK) or the error. */
+int sbi_journal_read_header(const struct json_t *o, const char *path, uint64_t fp, char *err,
+                            size_t errlen);
 
 #endif

@@ -1,5 +1,6 @@
 /* journal_pack.c: the packed byte form of journal records, in which MPI ranks exchange them
- * (mpi_campaign.c): a fixed head (task, index, status, flags, array lengths, objective), the
+ * (mpi_campaign.c): a fixed head (task, index, status, flags, the journal line it was read
+ * from, array lengths, objective), the
  * arrays (doubles, then reached as int32) and the study and reason bytes, record after
  * record, in native byte order (every rank runs the same build). journal_add packs each new
  * record into the outbox of a collecting journal; sbi_journal_merge inserts packed records.
@@ -14,7 +15,7 @@
 /* The fixed part of a packed record; x, metrics, margins (doubles), reached (int32), the
  * study and the reason (bytes) follow. */
 typedef struct pack_head {
-    int32_t task, index, status, has_objective, x_exact;
+    int32_t task, index, status, has_objective, x_exact, line;
     uint32_t study_len, reason_len;
     uint64_t nx, nm, nrc, ng; /* UINT64_MAX: not an array */
     double objective, time_s;
@@ -34,6 +35,7 @@ int sbi_journal_pack_record(char **buf, size_t *len, size_t *cap, const jrec *r)
     h.status = r->status;
     h.has_objective = r->has_objective;
     h.x_exact = r->x_exact;
+    h.line = r->line;
     h.study_len = (uint32_t)strlen(r->study);
     h.reason_len = (uint32_t)strlen(r->reason);
     h.nx = to_u64(r->nx);
@@ -96,6 +98,7 @@ static jrec *unpack(const char *buf, size_t len, size_t *off, int *bad)
     r->status = h.status;
     r->has_objective = h.has_objective;
     r->x_exact = h.x_exact;
+    r->line = h.line;
     r->objective = h.objective;
     r->time_s = h.time_s;
     *off += sizeof h + need;

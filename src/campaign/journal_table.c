@@ -44,9 +44,9 @@ static size_t bucket(const char *study, int task, int index)
     return (size_t)(sb_hash(CAMP_HASH_INIT, key) % JOURNAL_NBUCKETS);
 }
 
-const jrec *sbi_journal_find(const journal *j, const char *study, int task, int index)
+jrec *sbi_journal_find(const journal *j, const char *study, int task, int index)
 {
-    for (const jrec *e = j->tab[bucket(study, task, index)]; e; e = e->next)
+    for (jrec *e = j->tab[bucket(study, task, index)]; e; e = e->next)
         if (e->task == task && e->index == index && !strcmp(e->study, study)) return e;
     return NULL;
 }

@@ -221,7 +221,7 @@ static int start_journal(sb_campaign *c, const char *dir, const sb_campaign_opts
     if (sb_path_join(jpath, sizeof jpath, sb_outset_live(*os), CAMP_JOURNAL_NAME))
         return sb_path_too_long(err, errlen, dir, SB_PATH_MAX - 16);
     if (!o->resume || !sb_path_exists(jpath)) return SB_OK;
-    return sbi_journal_load(j, jpath, sbi_camp_fingerprint(c), fresh, err, errlen);
+    return sbi_journal_load(j, jpath, c, sbi_camp_fingerprint(c), fresh, err, errlen);
 }
 
 /* Open MPI with every rank on one node: its ob1 transport (shared memory between the ranks)
