@@ -6,7 +6,7 @@
  *   camp_log.c (the run's log lines), study_kinds.c (the kinds' names), sampling.c (grid and
  *   Latin-hypercube points), journal_table.c, journal_pack.c, journal_read.c, journal.c (the
  *   resume journal: its records and hash table, their byte form for MPI, its lines read back
- *   and checked, the file; journal_impl.h),
+ *   and checked, the file; journal_rec.h),
  *   strategy.c (the global sample, the polishes' starts, the sensitivities), tables.c
  *   (history.csv, design files, a front's tables), diagnostics.c, results.c (the results as
  *   C structs), reports.c (campaign.csv, campaign.md, sensitivity.csv), summary.c

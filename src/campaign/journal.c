@@ -1,7 +1,7 @@
 /* journal.c: the resume journal DIR/journal.jsonl (a header line, then one JSON line per
  * finished evaluation, each written with one write() and an fsync) over the table of its
  * records (journal_table.c), keyed by (study, task, evaluation index). Records are C structs
- * (jrec, journal_impl.h); JSON is only the file's format (journal_read.c checks each line read
+ * (jrec, journal_rec.h); JSON is only the file's format (journal_read.c checks each line read
  * back, journal_pack.c has the byte form in which MPI ranks exchange records).
  * Load: the whole lines are checked and nothing in the file changes; the torn last line (the
  * bytes after the last newline: a kill mid-write) is cut when the journal is attached, before
@@ -10,7 +10,7 @@
  * with others marks the journal as not matching the run, which the verdict after the phases
  * refuses, as it refuses a record the complete run never asked for, and the file is put back
  * as it was loaded.
- * Depends on campaign_impl.h, journal_impl.h (journal_table.c, journal_read.c,
+ * Depends on campaign_impl.h, journal_rec.h (journal_table.c, journal_read.c,
  * journal_pack.c), optimizer.h (sb_eval), fsutil.h, jansson, pthreads and POSIX I/O. */
 #include "campaign/campaign_impl.h"
 
@@ -23,7 +23,7 @@
 #include <string.h>
 #include <unistd.h>
 
-#include "campaign/journal_impl.h"
+#include "campaign/journal_rec.h"
 
 /* ---- records ---- */
 

@@ -4,9 +4,9 @@
  * arrays (doubles, then reached as int32) and the study and reason bytes, record after
  * record, in native byte order (every rank runs the same build). journal_add packs each new
  * record into the outbox of a collecting journal; sbi_journal_merge inserts packed records.
- * Depends on campaign_impl.h, journal_impl.h. */
+ * Depends on campaign_impl.h, journal_rec.h. */
 #include "campaign/campaign_impl.h"
-#include "campaign/journal_impl.h"
+#include "campaign/journal_rec.h"
 
 #include <assert.h>
 #include <stdlib.h>

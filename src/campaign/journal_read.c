@@ -8,7 +8,7 @@
  * time_s (a number >= 0; absent in journals written before it). An uncertainty row's record
  * (task JOURNAL_TASK_UQ_ROW) holds its sb_status as the objective: an integer from
  * SB_ERR_NOMEM to SB_OK, ok exactly when it is SB_OK, and no reached flags nor margins.
- * Depends on campaign_impl.h, journal_impl.h (journal_table.c), objective.h (the status
+ * Depends on campaign_impl.h, journal_rec.h (journal_table.c), objective.h (the status
  * names), jansson. */
 #include "campaign/campaign_impl.h"
 
@@ -19,7 +19,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "campaign/journal_impl.h"
+#include "campaign/journal_rec.h"
 
 /* The problem with a field, into why (n bytes); returns 1. */
 static int field_bad(char *why, size_t n, const char *fmt, ...)

@@ -2,13 +2,13 @@
  * evaluation index), where the first answer of a key stands; and the growing byte buffer the
  * journal's lines and packed records are assembled in. journal.c (the file) and
  * journal_pack.c (the byte form MPI ranks exchange) build on it; it calls neither.
- * Depends on campaign_impl.h (the hash of core/util.h), journal_impl.h. */
+ * Depends on campaign_impl.h (the hash of core/util.h), journal_rec.h. */
 #include "campaign/campaign_impl.h"
 
 #include <stdlib.h>
 #include <string.h>
 
-#include "campaign/journal_impl.h"
+#include "campaign/journal_rec.h"
 
 jrec *sbi_journal_rec_alloc(const char *study, size_t slen, size_t nx, size_t nm, size_t nrc,
                             size_t ng, const char *reason, size_t rlen)

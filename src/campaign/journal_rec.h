@@ -1,10 +1,10 @@
-/* journal_impl.h: the journal's record (one finished evaluation, as a journal line holds it)
+/* journal_rec.h: the journal's record (one finished evaluation, as a journal line holds it)
  * and table, shared by journal_table.c (the records and their hash table), journal.c (the
  * file), journal_read.c (the file's lines read back and checked) and journal_pack.c (the byte
  * form of records that MPI ranks exchange). Private to src/campaign/.
  * Depends on campaign_impl.h and pthreads. */
-#ifndef SB_JOURNAL_IMPL_H
-#define SB_JOURNAL_IMPL_H
+#ifndef SB_JOURNAL_REC_H
+#define SB_JOURNAL_REC_H
 
 #include "campaign/campaign_impl.h"
 
