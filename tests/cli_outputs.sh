@@ -95,7 +95,8 @@ check "the first campaign was not disturbed: it stops on SIGINT, written as inte
     "[ $? -eq 130 ] && grep -q ',interrupted,' L/campaign.csv"
 "$SABOT" campaign "$T/camp.yaml" --out L --force --quiet >/dev/null 2>"$T/err" &
 pid=$!
-sleep 0.3
+# SIGINT once it holds the folder (a fixed sleep raced a slow start under the sanitizers)
+for _ in $(seq 1 1000); do [ "$(cat L/.sabot-lock 2>/dev/null)" = "$pid" ] && break; sleep 0.01; done
 kill -INT $pid
 wait $pid
 check "once it ended the folder is free again (the lock goes with its process)" "[ $? -eq 130 ] && clean L"
