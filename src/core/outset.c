@@ -27,7 +27,8 @@ struct sb_outset {
     char command[32];
     sb_out_mode mode;
     int lock_fd;
-    int created; /* open made DIR */
+    int lock_made; /* open made DIR's lock file */
+    int created;   /* open made DIR */
     int has_old; /* DIR held a set of sabot's */
     int committed;
     strlist keep; /* entries of DIR kept live for the new set */
@@ -63,6 +64,49 @@ static void missing_target(const char *dir, char *lex, size_t len)
     }
 }
 
+/* What DIR lies inside: every folder above it (and, when DIR is missing, the deepest one that
+ * exists) must hold no set of sabot's, since a set's folders are replaced whole with it. Adding
+ * (figures into a study's folder) may go into a folder of a set that lists it, at every level
+ * up to the set. */
+static int check_above(const sb_outset *o, int adding_to, char *err, size_t errlen)
+{
+    char p[SB_PATH_MAX], cur[SB_PATH_MAX], up[SB_PATH_MAX], cmd[32];
+    struct stat st;
+    sb_path_copy(p, sizeof p, o->dir);
+    int exists = 1;
+    for (size_t n = strlen(p); n > 1 && p[n - 1] == '/'; n--)
+        p[n - 1] = '\0';
+    while (stat(p, &st) != 0) {
+        char *slash = strrchr(p, '/');
+        exists = 0;
+        if (!slash) snprintf(p, sizeof p, ".");
+        else if (slash == p) p[1] = '\0';
+        else *slash = '\0';
+    }
+    if (!realpath(p, cur)) return SB_OK; /* locate says why */
+    int chain = adding_to && exists;
+    strlist listed = {0};
+    int rc = SB_OK;
+    for (int first = !exists; rc == SB_OK && strcmp(cur, "/"); first = 0) {
+        const char *slash = strrchr(cur, '/');
+        const char *name = slash ? slash + 1 : cur;
+        snprintf(up, sizeof up, "%.*s", slash == cur ? 1 : (int)(slash - cur), cur);
+        const char *at = first ? cur : up; /* the folder whose manifest is read */
+        mf_kind k = sbi_ot_read_manifest(at, &listed);
+        if (k == MF_SET && !(chain && !first && sbi_ot_list_has(&listed, name))) {
+            if (sbi_ot_manifest_command(at, cmd, sizeof cmd)) snprintf(cmd, sizeof cmd, "?");
+            rc = sb_fail(err, errlen, SB_ERR_INPUT,
+                         "%s lies inside %s, the outputs of `sabot %s`, whose folders are "
+                         "replaced with it (allowed: another --out, outside it)",
+                         o->dir, at, cmd);
+        }
+        if (k != MF_SET) chain = 0;
+        sbi_ot_list_free(&listed);
+        if (!first) sb_path_copy(cur, sizeof cur, up);
+    }
+    return rc;
+}
+
 /* The folder's real path, parent and name: restored first if a cut swap left it (or the
  * target of the symbolic link it is) missing, unless the command whose swap it is still runs
  * (the lock of the old set beside it is held); made (with its parents) if missing; not the
@@ -81,7 +125,8 @@ static int locate(sb_outset *o, char *err, size_t errlen)
         sbi_ot_restore_beside(up, base, lex);
         o->created = stat(o->dir, &st) != 0;
     }
-    int rc = sb_mkdir_p(o->dir, err, errlen);
+    int rc = check_above(o, o->mode == SB_OUT_ADD || o->mode == SB_OUT_ADD_FORCE, err, errlen);
+    if (!rc) rc = sb_mkdir_p(o->dir, err, errlen);
     if (rc) return rc;
     if (!realpath(o->dir, o->real))
         return sb_fail(err, errlen, SB_ERR_IO, "%s: cannot resolve: %s", o->dir, strerror(errno));
@@ -107,7 +152,9 @@ static int take_lock(sb_outset *o, char *err, size_t errlen)
     char p[ENTRY_PATH];
     if (sb_path_join(p, sizeof p, o->real, SB_OUTSET_LOCK))
         return sb_path_too_long(err, errlen, o->real, SB_PATH_MAX - 16);
-    int fd = open(p, O_RDWR | O_CREAT | O_CLOEXEC, 0666);
+    int fd = open(p, O_RDWR | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+    o->lock_made = fd >= 0;
+    if (fd < 0 && errno == EEXIST) fd = open(p, O_RDWR | O_CREAT | O_CLOEXEC, 0666);
     if (fd < 0) return sb_fail(err, errlen, SB_ERR_IO, "%s: cannot lock: %s", p, strerror(errno));
     if (flock(fd, LOCK_EX | LOCK_NB) != 0) {
         int e = errno;
@@ -176,6 +223,59 @@ static int adopt_names(strlist *ours, strlist *theirs, const char *const *adopt)
     return 0;
 }
 
+/* DIR's folder rel (of its set) and every folder of the set below it: the entries that the
+ * manifest of their level does not list (a folder without one, written before they were, is
+ * all sabot's), which replacing the set would delete, refused by name. */
+static int check_below(const sb_outset *o, const char *rel, int depth, char *err, size_t errlen)
+{
+    char p[ENTRY_PATH], sub[ENTRY_PATH];
+    if (sb_path_join(p, sizeof p, o->real, rel) != SB_OK) return SB_OK;
+    strlist ours = {0}, theirs = {0};
+    int none = sbi_ot_read_manifest(p, &ours) == MF_NONE;
+    sbi_ot_list_free(&ours);
+    int rc = sbi_ot_classify(p, &ours, none ? &ours : &theirs) != 0
+                 ? sb_fail(err, errlen, SB_ERR_IO, "%s/%s: cannot read: %s", o->dir, rel,
+                           strerror(errno))
+                 : SB_OK;
+    if (!rc && theirs.n)
+        rc = sb_fail(err, errlen, SB_ERR_INPUT,
+                     "%s/%s/%s: not sabot's (the folder's %s does not list it), and the new "
+                     "outputs replace the folder that holds it (allowed: move it away, or "
+                     "another --out)",
+                     o->dir, rel, theirs.v[0], SB_OUTSET_MANIFEST);
+    for (size_t i = 0; !rc && depth < 16 && i < ours.n; i++) {
+        struct stat st;
+        if (sbi_ot_entry_stat(p, ours.v[i], &st) == 0 && S_ISDIR(st.st_mode) &&
+            sb_path_join(sub, sizeof sub, rel, ours.v[i]) == SB_OK)
+            rc = check_below(o, sub, depth + 1, err, errlen);
+    }
+    sbi_ot_list_free(&ours);
+    sbi_ot_list_free(&theirs);
+    return rc;
+}
+
+/* --resume continues a set of the same command, or a journal put there by hand (adopted):
+ * another command's set, or a folder of files that sabot did not write, is not one. */
+static int check_resume(const sb_outset *o, const strlist *ours, const strlist *theirs, char *err,
+                        size_t errlen)
+{
+    char cmd[32], list[512];
+    strlist listed = {0};
+    mf_kind k = sbi_ot_read_manifest(o->real, &listed);
+    sbi_ot_list_free(&listed);
+    if (k != MF_NONE && (sbi_ot_manifest_command(o->real, cmd, sizeof cmd) || strcmp(cmd, o->command)))
+        return sb_fail(err, errlen, SB_ERR_INPUT,
+                       "%s holds the outputs of `sabot %s`: no %s to resume here (allowed: "
+                       "another --out, or --force to replace them)",
+                       o->dir, k == MF_SET ? cmd : "?", o->command);
+    if (ours->n || !theirs->n) return SB_OK;
+    list_names(list, sizeof list, theirs);
+    return sb_fail(err, errlen, SB_ERR_INPUT,
+                   "%s: no %s to resume here: it holds files that sabot did not write: %s "
+                   "(allowed: another --out)",
+                   o->dir, o->command, list);
+}
+
 /* The rules of outset.h on what DIR holds. */
 static int check_entries(sb_outset *o, const char *const *names, const char *const *adopt,
                          char *err, size_t errlen)
@@ -188,8 +288,9 @@ static int check_entries(sb_outset *o, const char *const *names, const char *con
         return sb_fail(err, errlen, SB_ERR_IO, "%s: cannot read: %s", o->dir, strerror(errno));
     }
     o->has_old = ours.n > 0;
-    /* a set added to stays the command's that made it */
-    if (adding(o) && ours.n) sbi_ot_manifest_command(o->real, o->command, sizeof o->command);
+    /* a set added to stays the command's that made it (a study's folder: the campaign's) */
+    if (adding(o) && ours.n && sbi_ot_manifest_command(o->real, o->command, sizeof o->command))
+        sbi_ot_manifest_command(o->parent, o->command, sizeof o->command);
     int rc = SB_OK;
     char list[512];
     if (o->mode == SB_OUT_NEW && ours.n) {
@@ -197,7 +298,10 @@ static int check_entries(sb_outset *o, const char *const *names, const char *con
                      "%s holds the results of an earlier run (allowed: --force to replace "
                      "them%s, or another --out)",
                      o->dir, !strcmp(o->command, "campaign") ? ", --resume to continue it" : "");
-    } else if ((o->mode == SB_OUT_NEW || o->mode == SB_OUT_ADD) && theirs.n) {
+    } else if (o->mode == SB_OUT_RESUME) {
+        rc = check_resume(o, &ours, &theirs, err, errlen);
+    }
+    if (rc == SB_OK && (o->mode == SB_OUT_NEW || o->mode == SB_OUT_ADD) && theirs.n) {
         list_names(list, sizeof list, &theirs);
         rc = sb_fail(err, errlen, SB_ERR_INPUT,
                      "%s holds files that sabot did not write: %s (allowed: --force to write "
@@ -217,6 +321,12 @@ static int check_entries(sb_outset *o, const char *const *names, const char *con
                          "replaces sabot's own files only (allowed: move it away, or another "
                          "--out)",
                          o->dir, theirs.v[i], SB_OUTSET_MANIFEST);
+    }
+    /* what replacing the set would delete, at every level of it */
+    for (size_t i = 0; rc == SB_OK && !adding(o) && i < ours.n; i++) {
+        struct stat st;
+        if (sbi_ot_entry_stat(o->real, ours.v[i], &st) == 0 && S_ISDIR(st.st_mode))
+            rc = check_below(o, ours.v[i], 0, err, errlen);
     }
     sbi_ot_list_free(&ours);
     sbi_ot_list_free(&theirs);
@@ -365,6 +475,33 @@ static int staged_set(const sb_outset *o, strlist *set)
     return rc;
 }
 
+/* The manifest of every folder of the staged set below its top (its entries: all sabot's), so
+ * that what is put there later is known for not sabot's; a folder carried over keeps its own. */
+static int manifest_below(const sb_outset *o, const char *dir, const strlist *set, int depth,
+                          char *err, size_t errlen)
+{
+    int rc = SB_OK;
+    for (size_t i = 0; !rc && depth < 16 && i < set->n; i++) {
+        char p[ENTRY_PATH];
+        struct stat st;
+        strlist ours = {0}, other = {0};
+        if (sb_path_join(p, sizeof p, dir, set->v[i]) != SB_OK || lstat(p, &st) != 0 ||
+            !S_ISDIR(st.st_mode))
+            continue;
+        int has = sbi_ot_read_manifest(p, &other) != MF_NONE;
+        sbi_ot_list_free(&other);
+        /* below a folder with a manifest, only what it lists (the rest is not sabot's) */
+        rc = sbi_ot_classify(p, &ours, has ? &other : &ours) != 0
+                 ? sb_fail(err, errlen, SB_ERR_IO, "%s: cannot read: %s", p, strerror(errno))
+                 : SB_OK;
+        if (!rc && !has) rc = sbi_ot_write_manifest(p, o->command, &ours, err, errlen);
+        if (!rc) rc = manifest_below(o, p, &ours, depth + 1, err, errlen);
+        sbi_ot_list_free(&ours);
+        sbi_ot_list_free(&other);
+    }
+    return rc;
+}
+
 int sb_outset_commit(sb_outset *o, char *err, size_t errlen)
 {
     if (o->committed || !o->stage[0])
@@ -375,6 +512,7 @@ int sb_outset_commit(sb_outset *o, char *err, size_t errlen)
                  : SB_OK;
     for (size_t i = 0; !rc && adding(o) && i < ours.n; i++)
         if (!sbi_ot_list_has(&set, ours.v[i])) rc = carry(o, ours.v[i], &set, err, errlen);
+    if (!rc) rc = manifest_below(o, o->stage, &set, 0, err, errlen);
     if (!rc) rc = sbi_ot_write_manifest(o->stage, o->command, &set, err, errlen);
     for (size_t i = 0; !rc && i < theirs.n; i++)
         rc = link_in(o, theirs.v[i], err, errlen);
@@ -429,6 +567,10 @@ void sb_outset_close(sb_outset *o)
         char p[ENTRY_PATH];
         if (sb_path_join(p, sizeof p, o->real, SB_OUTSET_LOCK) == SB_OK) unlink(p);
         rmdir(o->real);
+    } else if (o->lock_made && !o->committed && o->real[0]) {
+        /* a refused or abandoned command leaves DIR as it found it */
+        char p[ENTRY_PATH];
+        if (sb_path_join(p, sizeof p, o->real, SB_OUTSET_LOCK) == SB_OK) unlink(p);
     }
     if (o->lock_fd >= 0) close(o->lock_fd);
     sbi_ot_list_free(&o->keep);
