@@ -166,12 +166,18 @@ static int take_lock(sb_outset *o, char *err, size_t errlen)
         if (e == EWOULDBLOCK) return in_use(o->dir, pid, err, errlen);
         return sb_fail(err, errlen, SB_ERR_IO, "%s: cannot lock: %s", p, strerror(e));
     }
-    char pid[32];
-    int w = snprintf(pid, sizeof pid, "%ld\n", (long)getpid());
-    int noted = ftruncate(fd, 0) == 0 && pwrite(fd, pid, (size_t)w, 0) == w;
-    (void)noted; /* the pid is for the messages of others only */
     o->lock_fd = fd;
     return SB_OK;
+}
+
+/* The holder's pid into the lock, once DIR is the command's (a refused command changes
+ * nothing); it is for the messages of others only. */
+static void note_pid(const sb_outset *o)
+{
+    char pid[32];
+    int w = snprintf(pid, sizeof pid, "%ld\n", (long)getpid());
+    int noted = ftruncate(o->lock_fd, 0) == 0 && pwrite(o->lock_fd, pid, (size_t)w, 0) == w;
+    (void)noted;
 }
 
 /* "'a', 'b', 'c' and 2 more" */
@@ -380,6 +386,7 @@ int sb_outset_open(const char *dir, const char *command, sb_out_mode mode, const
     if (!rc) sbi_ot_retire_beside(o->parent, o->base, o->real);
     if (!rc) rc = check_entries(o, names, adopt, err, errlen);
     if (!rc) rc = make_stage(o, err, errlen);
+    if (!rc) note_pid(o);
     if (rc) {
         sb_outset_close(o);
         return rc;
