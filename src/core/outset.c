@@ -29,7 +29,7 @@ struct sb_outset {
     int lock_fd;
     int lock_made; /* open made DIR's lock file */
     int created;   /* open made DIR */
-    int has_old; /* DIR held a set of sabot's */
+    int has_old;   /* DIR held a set of sabot's */
     int committed;
     strlist keep; /* entries of DIR kept live for the new set */
 };
@@ -79,9 +79,12 @@ static int check_above(const sb_outset *o, int adding_to, char *err, size_t errl
     while (stat(p, &st) != 0) {
         char *slash = strrchr(p, '/');
         exists = 0;
-        if (!slash) snprintf(p, sizeof p, ".");
-        else if (slash == p) p[1] = '\0';
-        else *slash = '\0';
+        if (!slash)
+            snprintf(p, sizeof p, ".");
+        else if (slash == p)
+            p[1] = '\0';
+        else
+            *slash = '\0';
     }
     if (!realpath(p, cur)) return SB_OK; /* locate says why */
     int chain = adding_to && exists;
@@ -269,7 +272,8 @@ static int check_resume(const sb_outset *o, const strlist *ours, const strlist *
     strlist listed = {0};
     mf_kind k = sbi_ot_read_manifest(o->real, &listed);
     sbi_ot_list_free(&listed);
-    if (k != MF_NONE && (sbi_ot_manifest_command(o->real, cmd, sizeof cmd) || strcmp(cmd, o->command)))
+    if (k != MF_NONE &&
+        (sbi_ot_manifest_command(o->real, cmd, sizeof cmd) || strcmp(cmd, o->command)))
         return sb_fail(err, errlen, SB_ERR_INPUT,
                        "%s holds the outputs of `sabot %s`: no %s to resume here (allowed: "
                        "another --out, or --force to replace them)",
