@@ -1,10 +1,10 @@
 /* cli_opt.c: `sabot optimize`, `sabot pareto`, `sabot campaign` and `sabot compare`: thin
- * command-line layers over campaign.h and compare.h (and plot.h: the figures of a campaign's
- * uncertainty studies; campaign.h's sb_campaign_run_mpi under mpirun, when the library was built
- * with MPI: SABOT_HAVE_MPI). SIGINT / SIGTERM set a flag that the
- * optimizer polls (nlopt_force_stop); what was done is still written, marked interrupted.
- * Exit status: 0 done, 1 a failed computation (a study failed, or no feasible design was
- * found), 2 bad usage or input (nothing written), 130 interrupted. */
+ * command-line layers over campaign.h and compare.h (and plot.h, output.h: the figures of a
+ * campaign's uncertainty studies, added to each study folder's set; campaign.h's
+ * sb_campaign_run_mpi under mpirun, when the library was built with MPI: SABOT_HAVE_MPI). SIGINT /
+ * SIGTERM set a flag that the optimizer polls (nlopt_force_stop); what was done is still written,
+ * marked interrupted. Exit status: 0 done, 1 a failed computation (a study failed, or no feasible
+ * design was found), 2 bad usage or input (nothing written), 130 interrupted. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -14,6 +14,7 @@
 #include "sabot/campaign.h"
 #include "cli.h"
 #include "sabot/compare.h"
+#include "sabot/output.h"
 #include "sabot/plot.h"
 #include "sabot/robust.h"
 
@@ -278,8 +279,26 @@ static void print_campaign_table(const sb_campaign *c, const char *dir)
     if (any) printf("written to %s (campaign.csv, campaign.md, one folder per study)\n", dir);
 }
 
-/* The figures of every uncertainty study whose outputs were written (sb_plot_uncertainty
- * into its folder, beside its tables), as `sabot uncertainty` draws them; after the commit. */
+/* The figures of an uncertainty study into its folder sdir, added to the campaign's set there
+ * (output.h, SB_OUTPUT_ADD: the folder's manifest lists them, so that the campaign's next
+ * --force or --resume knows them for its own). */
+static int plot_uncertainty_into(const char *sdir, int formats, char *err, size_t errlen)
+{
+    static const char *const names[] = {
+        "impulse_histogram.svg",      "impulse_histogram.png", "contact_time_histogram.svg",
+        "contact_time_histogram.png", "impulse_polar.svg",     "impulse_polar.png",
+        "sobol_indices.svg",          "sobol_indices.png",     NULL};
+    sb_output *os = NULL;
+    int st = sb_output_open(sdir, "plot", SB_OUTPUT_ADD, names, &os, err, errlen);
+    if (st == SB_OK) st = sb_plot_uncertainty(sdir, sb_output_dir(os), formats, err, errlen);
+    if (st == SB_OK) st = sb_output_commit(os, err, errlen);
+    if (st != SB_OK) sb_output_tell(os, err, errlen);
+    sb_output_close(os);
+    return st;
+}
+
+/* The figures of every uncertainty study whose outputs were written (into its folder, beside
+ * its tables), as `sabot uncertainty` draws them; after the commit. */
 static int plot_uncertainty_studies(const sb_campaign *c, const char *dir, int formats)
 {
     int rc = 0;
@@ -291,7 +310,7 @@ static int plot_uncertainty_studies(const sb_campaign *c, const char *dir, int f
         int w =
             snprintf(sdir, sizeof sdir, "%s%s%s", dir, n && dir[n - 1] == '/' ? "" : "/", r->study);
         if (w < 0 || (size_t)w >= sizeof sdir ||
-            sb_plot_uncertainty(sdir, sdir, formats, err, sizeof err) != SB_OK) {
+            plot_uncertainty_into(sdir, formats, err, sizeof err) != SB_OK) {
             fprintf(stderr, "sabot campaign: study %s: figures: %s\n", r->study,
                     err[0] ? err : "path too long");
             rc = 1;

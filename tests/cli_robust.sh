@@ -118,8 +118,12 @@ EOF2
 check "campaign of two uncertainty studies runs (exit 0)" "[ $? -eq 0 ] && [ -s $T/c1/campaign.csv ]"
 check "the campaign draws each uncertainty study's figures into its folder (png only)" \
     "(for s in hole lift; do for f in impulse_histogram contact_time_histogram impulse_polar; do [ -s $T/c1/\$s/\$f.png ] && [ ! -e $T/c1/\$s/\$f.svg ] || exit 1; done; done)"
-check "each uncertainty study is written into the campaign's set, with no set of its own" \
-    "grep -qx hole $T/c1/.sabot-outputs && grep -qx lift $T/c1/.sabot-outputs && [ -s $T/c1/hole/samples.csv ] && [ ! -e $T/c1/hole/.sabot-outputs ] && [ ! -e $T/c1/hole/.sabot-lock ] && [ -z \"\$(ls -A $T/c1 $T/c1/hole | grep sabot-new)\" ]"
+check "each uncertainty study is written into the campaign's set, its folder's manifest the campaign's listing its tables and figures" \
+    "grep -qx hole $T/c1/.sabot-outputs && grep -qx lift $T/c1/.sabot-outputs && [ -s $T/c1/hole/samples.csv ] && grep -qx 'set campaign' $T/c1/hole/.sabot-outputs && grep -qx samples.csv $T/c1/hole/.sabot-outputs && grep -qx impulse_polar.png $T/c1/hole/.sabot-outputs && [ -z \"\$(ls -A $T/c1 $T/c1/hole | grep sabot-new)\" ]"
+cp "$T/c1/campaign.csv" "$T/c1.csv"
+"$SABOT" campaign "$T/camp.yaml" --jobs 1 --out "$T/c1" --format png --force >/dev/null 2>"$T/e"
+check "... so the campaign's --force replaces them with the rest (exit 0, the same table)" \
+    "[ $? -eq 0 ] && cmp -s $T/c1/campaign.csv $T/c1.csv && [ -s $T/c1/hole/impulse_polar.png ]"
 "$SABOT" campaign "$T/camp.yaml" --jobs 2 --out "$T/c2" --no-plot >/dev/null 2>&1
 check "uncertainty studies: samples.csv, statistics.csv, campaign.csv the same on 1 and 2 jobs" \
     "cmp -s $T/c1/hole/samples.csv $T/c2/hole/samples.csv && cmp -s $T/c1/lift/statistics.csv $T/c2/lift/statistics.csv && cmp -s $T/c1/campaign.csv $T/c2/campaign.csv"

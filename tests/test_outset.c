@@ -1,7 +1,9 @@
 /* test_outset.c: output folders (core/outset.h) below the command line: the folder swap with
  * and without RENAME_EXCHANGE (the fallback of file systems that lack it), the restore of a
  * folder that a kill between the fallback's two renames left missing, a second command refused
- * between those renames while the first runs, adding to a set, the manifest a kept
+ * between those renames while the first runs, adding to a set, a set's every level owned (a
+ * file its level's manifest does not list, an open inside a set, a resume of another
+ * command's set), the manifest a kept
  * journal gets, the one-set-at-a-time rule, and messages that name the folder, not the staging
  * folder; and the public face of output sets (sabot/output.h: sb_output_*), its flags mapped to
  * those rules. cli_outputs.sh drives the same through the program, with kills injected. */
@@ -327,6 +329,83 @@ static void test_the_public_output_set_follows_its_flags(void **state)
     sb_output_close(NULL);
 }
 
+/* dir/name holds the line line (the whole line). */
+static int has_line(const char *dir, const char *name, const char *line)
+{
+    char p[600], buf[256];
+    snprintf(p, sizeof p, "%s/%s", dir, name);
+    FILE *f = fopen(p, "r");
+    int found = 0;
+    while (f && !found && fgets(buf, sizeof buf, f)) {
+        buf[strcspn(buf, "\n")] = '\0';
+        found = !strcmp(buf, line);
+    }
+    if (f) fclose(f);
+    return found;
+}
+
+/* Every folder of a committed set gets its own manifest; --force and --resume refuse a file
+ * that its level's manifest does not list (left alone); an open inside another set is refused
+ * (nothing made), except adding to a folder its set lists; --resume refuses another command's
+ * set. */
+static void test_a_set_owns_every_level(void **state)
+{
+    (void)state;
+    char d[300], s1[400], in[500], err[512];
+    path_of(d, sizeof d, "own");
+    snprintf(s1, sizeof s1, "%s/s1", d);
+    snprintf(in, sizeof in, "%s/s1/inner", d);
+    const char *const names[] = {"campaign.csv", "s1", NULL};
+    sb_outset *o = NULL;
+    assert_int_equal(sb_outset_open(d, "campaign", SB_OUT_NEW, names, NULL, &o, err, sizeof err),
+                     SB_OK);
+    char st1[400];
+    snprintf(st1, sizeof st1, "%s/s1", sb_outset_stage(o));
+    assert_int_equal(mkdir(st1, 0777), 0);
+    put(st1, "best.yaml", "x: 1\n");
+    put(sb_outset_stage(o), "campaign.csv", "study\n");
+    assert_int_equal(sb_outset_commit(o, err, sizeof err), SB_OK);
+    sb_outset_close(o);
+    assert_true(has_line(s1, SB_OUTSET_MANIFEST, "set campaign"));
+    assert_true(has_line(s1, SB_OUTSET_MANIFEST, "best.yaml"));
+    put(s1, "notes.txt", "mine\n");
+    for (int mode = SB_OUT_FORCE; mode <= SB_OUT_RESUME; mode++) {
+        assert_int_equal(
+            sb_outset_open(d, "campaign", (sb_out_mode)mode, names, NULL, &o, err, sizeof err),
+            SB_ERR_INPUT);
+        assert_null(o);
+        assert_non_null(strstr(err, "own/s1/notes.txt: not sabot's"));
+        assert_string_equal(got(s1, "notes.txt"), "mine");
+    }
+    assert_int_equal(sb_outset_open(in, "run", SB_OUT_FORCE, names, NULL, &o, err, sizeof err),
+                     SB_ERR_INPUT);
+    assert_non_null(strstr(err, "s1/inner lies inside"));
+    assert_int_equal(inode(s1, "inner"), 0);
+    assert_int_equal(sb_outset_open(s1, "run", SB_OUT_FORCE, names, NULL, &o, err, sizeof err),
+                     SB_ERR_INPUT);
+    assert_non_null(strstr(err, "the outputs of `sabot campaign`"));
+    sb_output *po = NULL;
+    const char *const fig[] = {"pitch.svg", NULL};
+    assert_int_equal(sb_output_open(in, "plot", SB_OUTPUT_ADD, fig, &po, err, sizeof err),
+                     SB_ERR_INPUT);
+    char notes[500];
+    snprintf(notes, sizeof notes, "%s/notes.txt", s1);
+    assert_int_equal(unlink(notes), 0);
+    /* figures into the study's folder: its manifest lists them and stays the campaign's */
+    assert_int_equal(sb_output_open(s1, "plot", SB_OUTPUT_ADD, fig, &po, err, sizeof err), SB_OK);
+    put(sb_output_dir(po), "pitch.svg", "<svg/>\n");
+    assert_int_equal(sb_output_commit(po, err, sizeof err), SB_OK);
+    sb_output_close(po);
+    assert_true(has_line(s1, SB_OUTSET_MANIFEST, "set campaign"));
+    assert_true(has_line(s1, SB_OUTSET_MANIFEST, "pitch.svg"));
+    assert_int_equal(sb_outset_open(d, "optimize", SB_OUT_RESUME, names, NULL, &o, err, sizeof err),
+                     SB_ERR_INPUT);
+    assert_non_null(strstr(err, "holds the outputs of `sabot campaign`: no optimize to resume"));
+    assert_int_equal(sb_outset_open(d, "campaign", SB_OUT_RESUME, names, NULL, &o, err, sizeof err),
+                     SB_OK);
+    sb_outset_close(o);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -336,6 +415,7 @@ int main(void)
         cmocka_unit_test_setup_teardown(test_the_window_between_the_two_renames_is_locked, setup,
                                         teardown),
         cmocka_unit_test_setup_teardown(test_adding_to_a_set_carries_the_rest, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_a_set_owns_every_level, setup, teardown),
         cmocka_unit_test_setup_teardown(test_a_kept_file_is_listed_at_once_and_committed, setup,
                                         teardown),
         cmocka_unit_test_setup_teardown(test_one_open_at_a_time_and_close_tidies, setup, teardown),

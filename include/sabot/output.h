@@ -24,7 +24,8 @@ extern "C" {
  * (PARENT/.NAME.sabot-new.PID); the command writes its new set there (sb_output_dir);
  * sb_output_commit swaps the staged set in with one rename, keeping what is not sabot's, so a
  * kill at any moment leaves DIR with the old set or the new one, never a mix (what a kill
- * leaves beside DIR, the next sb_output_open on DIR removes). */
+ * leaves beside DIR, the next sb_output_open on DIR removes). Each folder of a set has a
+ * manifest of its own, and a set is never made inside another. */
 typedef struct sb_output sb_output;
 
 /* sb_output_open's flags, or'd; 0 (SB_OUTPUT_NEW): a new set, refused over an earlier set and
@@ -47,7 +48,11 @@ typedef enum {
  * command holds (its pid named); a set of an earlier command unless SB_OUTPUT_FORCE or
  * SB_OUTPUT_ADD; entries that are not sabot's unless SB_OUTPUT_FORCE; and even then a folder
  * that is not sabot's (it cannot be carried over) or a file that is not sabot's under one of
- * names; a path too long; flags other than the above. SB_ERR_IO when dir or its staging folder
+ * names; with SB_OUTPUT_FORCE alone, an entry of a folder of the set that the manifest of its
+ * level does not list (replacing the set would delete it); a dir inside another set (a
+ * folder above it holds a set's manifest; SB_OUTPUT_ADD may go into a folder its set lists,
+ * such as a campaign's study folder); a path too long; flags other than the above. A
+ * refusal leaves what dir holds as it was. SB_ERR_IO when dir or its staging folder
  * cannot be made, SB_ERR_NOMEM. SB_OK with the set in *out, which the caller closes with
  * sb_output_close; *out NULL on failure. */
 SB_API int sb_output_open(const char *dir, const char *command, int flags, const char *const *names,

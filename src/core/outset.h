@@ -10,16 +10,23 @@
  *     second command on the same folder is refused with the holder's pid;
  *   - removes what a killed command left beside DIR (PARENT/.NAME.sabot-new.PID), moving back
  *     into DIR anything there that was not sabot's;
- *   - refuses (SB_ERR_INPUT, one line naming the entries): a set of an earlier run unless
- *     SB_OUT_FORCE or SB_OUT_RESUME; entries that are not sabot's unless SB_OUT_FORCE (resume
- *     keeps them); and even then a folder that is not sabot's (it cannot be carried over) or a
- *     file that is not sabot's under a name the command writes;
+ *   - refuses (SB_ERR_INPUT, one line naming the entries): a DIR inside another set (a folder
+ *     above it holds a set's manifest; adding may go into a folder its set lists); a set of an
+ *     earlier run unless SB_OUT_FORCE or SB_OUT_RESUME; entries that are not sabot's unless
+ *     SB_OUT_FORCE (resume keeps them); and even then a folder that is not sabot's (it cannot
+ *     be carried over) or a file that is not sabot's under a name the command writes; under
+ *     SB_OUT_FORCE and SB_OUT_RESUME, an entry of a folder of the set, at any level, that the
+ *     manifest of its level does not list (replacing the set would delete it); under
+ *     SB_OUT_RESUME, a set of another command, or only entries that are not sabot's (nothing
+ *     to resume). A refused open leaves DIR as it was;
  *   - makes the staging folder PARENT/.NAME.sabot-new.PID, where the new set is written.
- * sb_outset_commit() writes the manifest, hard-links into the staging folder what stays (the
- * entries that are not sabot's, the lock, and what the command kept live in DIR, such as a
- * campaign's journal) and swaps the two folders with one rename(2) (renameat2 RENAME_EXCHANGE),
- * then removes the old set. A kill at any moment leaves DIR holding the old set or the new one,
- * never a mix; what it leaves beside DIR the next command on DIR removes.
+ * sb_outset_commit() writes the manifest (and one in each folder of the set that has none,
+ * listing what it holds, so that what is put there later is known for not sabot's), hard-links into
+ * the staging folder what stays (the entries that are not sabot's, the lock, and what the command
+ * kept live in DIR, such as a campaign's journal) and swaps the two folders with one rename(2)
+ * (renameat2 RENAME_EXCHANGE), then removes the old set. A kill at any moment leaves DIR holding
+ * the old set or the new one, never a mix; what it leaves beside DIR the next command on DIR
+ * removes.
  *
  * Depends on status.h, fsutil.h; Linux renameat2 (without it, or on a file system that lacks
  * RENAME_EXCHANGE: two renames, and a kill between them leaves DIR missing, which the next
