@@ -49,6 +49,19 @@ geometry:
     amplitude_mm: 3             # docs/model.md s11 reference h
     pressurised: true           # docs/model.md s11: holes (paper Fig. 8c)
 
+launch:
+  # Launch loads at peak base pressure (docs/model.md s14). Stated assumptions, not measured
+  # data for this round: they rank designs and set a consistent floor, they do not certify one.
+  base_pressure_MPa: 350        # peak base pressure of the 350 MPa class of high-velocity guns
+  dart_mass_kg: auto            # the discard's default dart: tungsten L/D 27 on r_p (0.191 kg)
+  yield_strength_MPa: 503       # 7075-T6 aluminium (the 2800 kg/m^3 alloy), 0.2% proof stress
+  safety_factor: 1.0            # assumption: margins against yield itself at the peak pressure
+  groove_start_mm: auto         # grooves over the inner face on the dart: from the scoop's foot
+  groove_end_mm: auto           # ... to the heel, less the cavity (no groove contact under it)
+  engagement_factor: 0.5        # assumption: half the inner face's arc carries tooth shear
+  load_introduction_mm: auto    # one local wall thickness at the rear face (not checked there)
+  petals: 0                     # 0: 360 deg / sector angle = 3 petals
+
 flight:
   mach: 3                       # docs/model.md s11 / paper: Mach 3 launch
   p_inf_Pa: 101325              # docs/model.md s11: sea-level standard atmosphere

@@ -98,6 +98,16 @@ static void assert_same_design(const sb_design *a, const sb_design *b)
     EXPECT_SAME(init.u);
     EXPECT_SAME(init.w);
     EXPECT_SAME(init.q);
+    EXPECT_SAME(launch.has_launch);
+    EXPECT_SAME(launch.p_b);
+    EXPECT_SAME(launch.m_d);
+    EXPECT_SAME(launch.sigma_y);
+    EXPECT_SAME(launch.SF);
+    EXPECT_SAME(launch.xi_g0);
+    EXPECT_SAME(launch.xi_g1);
+    EXPECT_SAME(launch.f_e);
+    EXPECT_SAME(launch.l_intro);
+    EXPECT_SAME(launch.n);
     EXPECT_SAME(run.mode);
     EXPECT_SAME(run.integrator);
     EXPECT_SAME(run.until_downrange);
@@ -366,6 +376,15 @@ static void test_round_trip_keeps_every_optional_setting(void **state)
         {"model.max_reflection_cells", 7},
         {"run.max_steps", 12345678},
         {"run.rtol", 3e-9},
+        {"launch.base_pressure_MPa", 123.456789},
+        {"launch.dart_mass_kg", 0.1 + 0.2},
+        {"launch.yield_strength_MPa", 480.1},
+        {"launch.safety_factor", 1.25},
+        {"launch.groove_start_mm", 23.3},
+        {"launch.groove_end_mm", 44.9},
+        {"launch.engagement_factor", 0.37},
+        {"launch.load_introduction_mm", 7.77},
+        {"launch.petals", 2},
     };
     for (size_t i = 0; i < sizeof set / sizeof set[0]; i++)
         assert_int_equal(sb_design_set_number(&d, set[i].key, set[i].v, err, sizeof err), SB_OK);
@@ -467,11 +486,12 @@ static void test_number_keys_cover_the_optimizer_variables(void **state)
     const char *const *k = sb_design_number_keys();
     const char *const want[] = {"geometry.scoop.position_mm", "geometry.cavity.amplitude_mm",
                                 "geometry.cavity.length_mm",  "geometry.scoop.angle_deg",
-                                "mass.petal_mass_kg",         "flight.mach"};
+                                "mass.petal_mass_kg",         "flight.mach",
+                                "launch.base_pressure_MPa",   "launch.yield_strength_MPa"};
     size_t n = 0;
     while (k[n])
         n++;
-    assert_int_equal(n, 42); /* the numeric keys of the design-file schema */
+    assert_int_equal(n, 51); /* the numeric keys of the design-file schema */
     for (size_t i = 0; i < sizeof want / sizeof want[0]; i++) {
         int found = 0;
         for (size_t j = 0; j < n; j++)

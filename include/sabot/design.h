@@ -66,6 +66,28 @@ typedef struct sb_mass_override {
     double Iyy;       /* kg m^2 about the CG (mass.explicit.Iyy_kg_m2) */
 } sb_mass_override;
 
+/* The launch-load check's inputs (a `launch:` section; docs/model.md section 14): the petal at
+ * peak base pressure in the bore. Optional: without it no strength metric is computed. The
+ * words `auto` (SB_AUTO) and 0 (petals) take the value the built petal gives
+ * (sb_launch_from_design in launch.h). */
+typedef struct sb_launch_design {
+    int has_launch; /* a launch: section is present */
+    double p_b;     /* Pa, peak base pressure (launch.base_pressure_MPa), required */
+    double m_d;     /* kg, the dart's mass (launch.dart_mass_kg), required: a number or auto,
+                       the discard's default dart (a tungsten cylinder of L/D 27 on r_p) */
+    double sigma_y; /* Pa, the petal material's yield strength (launch.yield_strength_MPa),
+                       required */
+    double SF;      /* required safety factor (launch.safety_factor), default 1 */
+    double xi_g0;   /* m, front end of the grooves (launch.groove_start_mm); auto: the scoop's
+                       foot (the inner face's front end) */
+    double xi_g1;   /* m, rear end of the grooves (launch.groove_end_mm); auto: the heel */
+    double f_e;     /* groove engagement factor (launch.engagement_factor), default 0.5 */
+    double l_intro; /* m, rear-face load-introduction length (launch.load_introduction_mm);
+                       auto: one local wall thickness at the rear face */
+    int n;          /* petals of the launch package (launch.petals); 0 (default): 360 deg /
+                       geometry.sector_angle_deg, rounded */
+} sb_launch_design;
+
 typedef struct sb_flight {
     double mach;  /* flight.mach */
     double p_inf; /* Pa  flight.p_inf_Pa */
@@ -129,6 +151,7 @@ typedef struct sb_design {
     char source[SB_PATH_MAX]; /* the file it was loaded from ("" if built in code) */
     sb_geometry geom;
     sb_mass_override mass;
+    sb_launch_design launch;
     sb_flight flight;
     sb_model model;
     sb_contact contact;

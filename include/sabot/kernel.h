@@ -87,6 +87,19 @@ typedef struct sb_result {
     double min_contact_clearance; /* m: the lowest clearance over the run (the same
                                      interpolant); <= 0 (the petal starts seated at 0), minus
                                      the depth of the deepest penetration */
+    /* launch loads (docs/model.md section 14): sb_launch_check of the petal under the design's
+     * launch section, at peak base pressure in the bore (no trajectory in it). computed is 0
+     * when the design has no launch section: the fields are then NaN and the metrics by name
+     * are "not computed" (reached 0; null in the summary JSON) */
+    struct {
+        int computed;
+        double groove_shear_margin, wall_stress_margin, strength_margin; /* >= 0: holds */
+        int governing;       /* sb_launch_governing of launch.h: 0 groove shear, 1 wall stress */
+        double xi_governing; /* m, the governing check's station (rearward of the leading edge) */
+        double tau;          /* Pa, groove shear stress */
+        double sigma_max;    /* Pa, the wall check's largest |axial stress| */
+        double setback, setback_g; /* m/s^2 and g, setback acceleration */
+    } launch;
     /* solver statistics */
     long rhs_evals, steps, events;
     double wall_time; /* s */
@@ -139,9 +152,12 @@ SB_API int sb_run_with(const sb_design *d, const sb_run_opts *o, sb_result *res,
  * max_theta_deg, max_theta_to_separation_deg, final_downrange_m, axial_velocity_lost_mps,
  * contact_impulse_Ns, peak_contact_force_N, penetration_integral_m_s, min_contact_clearance_m,
  * min_clearance_after_separation_m, reapproach_distance_m, approaching_at_end (0 or 1), mass_kg,
- * Iyy_kg_m2, x_cg_m (xi_cg), r_cg_m. *reached is 0 for separation_* when separation was not reached
- * (value then unspecified), and for the re-approach metrics when no separation. Returns
- * SB_ERR_INPUT for an unknown name. */
+ * Iyy_kg_m2, x_cg_m (xi_cg), r_cg_m, and the launch loads' groove_shear_margin,
+ * wall_stress_margin, strength_margin, strength_governing (0 groove shear, 1 wall stress),
+ * strength_station_m, groove_shear_MPa, wall_stress_MPa, setback_mps2, setback_g.
+ * *reached is 0 for separation_* when separation was not reached (value then unspecified), for
+ * the re-approach metrics when no separation, and for the launch metrics when the design has
+ * no launch section ("not computed", value NaN). Returns SB_ERR_INPUT for an unknown name. */
 SB_API int sb_result_metric(const sb_result *res, const char *name, double *value, int *reached);
 SB_API const char *const *sb_metric_names(void);
 /* 1 for a metric that may be "not reached" (separation_*, min_clearance_after_separation_m,

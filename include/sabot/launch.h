@@ -31,13 +31,11 @@
 
 #include "export.h"
 #include "geometry.h"
+#include "units.h"
 
 #ifdef __cplusplus
 extern "C" {
 #endif
-
-/* Standard gravity, m/s^2 (the setback in g). */
-#define SB_STANDARD_GRAVITY 9.80665
 
 /* Stations of the profile in sb_launch_out: uniform from the leading edge (0) to the rear face
  * (L), both included. */
@@ -134,6 +132,29 @@ SB_API void sb_launch_defaults(const sb_petal *p, sb_launch_in *in);
  * and the web's volumes are in closed form. out may be written on failure. */
 SB_API int sb_launch_check(const sb_petal *p, const sb_launch_in *in, sb_launch_out *out, char *err,
                            size_t errlen);
+
+/* The dart's default (shared with the discard's dart, robust.h's sb_dart_resolve): a solid
+ * cylinder of the projectile radius r_p, length SB_DART_LD_DEFAULT x 2 r_p, of tungsten heavy
+ * alloy (SB_DART_DENSITY_DEFAULT): 216 mm and 0.191 kg for r_p = 4 mm. Fins and tip are not
+ * counted. */
+#define SB_DART_LD_DEFAULT 27.0
+#define SB_DART_DENSITY_DEFAULT 17600.0 /* kg/m^3 */
+
+/* The mass of the default dart of projectile radius r_p (m), kg: the same double as
+ * sb_dart_resolve's for a dart with neither mass nor length given. */
+SB_API double sb_dart_default_mass(double r_p);
+
+/* The check's inputs of design d (its launch section, design.h) on its built petal p:
+ * sb_launch_defaults(p), then every field the section sets; `auto` (SB_AUTO) and petals 0
+ * keep the default, launch.dart_mass_kg auto is sb_dart_default_mass(r_p). d->launch.has_launch
+ * is not looked at: the caller asks only for a design that has the section. */
+SB_API void sb_launch_from_design(const sb_design *d, const sb_petal *p, sb_launch_in *in);
+
+/* The input checks of sb_launch_check alone (the petal and every field of in), with its
+ * messages: what a design's check (sb_design_validate) reports at the launch keys. SB_OK or
+ * SB_ERR_INPUT. */
+SB_API int sb_launch_validate(const sb_petal *p, const sb_launch_in *in, char *err,
+                              size_t errlen);
 
 /* "groove_shear" or "wall_stress" (the names of the metrics' tables), "unknown" else. */
 SB_API const char *sb_launch_governing_name(sb_launch_governing g);

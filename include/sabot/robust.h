@@ -19,6 +19,7 @@
 
 #include "design.h"
 #include "kernel.h"
+#include "launch.h"
 #include "export.h"
 
 #ifdef __cplusplus
@@ -27,12 +28,12 @@ extern "C" {
 
 /* ---- the dart (dispersion proxy) ---- */
 
-/* Stated defaults for the reference 25 mm round (docs/robust.md): a solid cylinder of the
- * design's projectile radius r_p, length L/D = 27 (the paper's dart) times 2 r_p, of tungsten
- * heavy alloy (17,600 kg/m^3, the material of the kernel's contact stiffness): 216 mm and
- * 0.191 kg for r_p = 4 mm. Fins and tip are not counted. */
-#define SB_DART_LD_DEFAULT 27.0
-#define SB_DART_DENSITY_DEFAULT 17600.0 /* kg/m^3 */
+/* Stated defaults for the reference 25 mm round (docs/robust.md): launch.h's
+ * SB_DART_LD_DEFAULT and SB_DART_DENSITY_DEFAULT, a solid cylinder of the design's projectile
+ * radius r_p, length L/D = 27 (the paper's dart) times 2 r_p, of tungsten heavy alloy
+ * (17,600 kg/m^3, the material of the kernel's contact stiffness): 216 mm and 0.191 kg for
+ * r_p = 4 mm. Fins and tip are not counted. The design's launch check (launch.dart_mass_kg:
+ * auto) uses the same dart. */
 
 typedef struct sb_dart {
     double mass;   /* kg (dart.mass_kg); 0: the default from the length and r_p */

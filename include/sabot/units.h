@@ -20,6 +20,11 @@ extern "C" {
 #define SB_KG_PER_G 1e-3 /* kg per g: g -> kg */
 #define SB_G_PER_KG 1e3  /* g per kg: kg -> g */
 
+#define SB_PA_PER_MPA 1e6  /* Pa per MPa: MPa -> Pa */
+#define SB_MPA_PER_PA 1e-6 /* MPa per Pa: Pa -> MPa */
+
+#define SB_STANDARD_GRAVITY 9.80665 /* m/s^2 per g (standard gravity): an acceleration in g */
+
 #ifdef __cplusplus
 }
 #endif

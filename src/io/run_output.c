@@ -1,6 +1,7 @@
 /* run_output.c: a run's outputs: the summary (JSON, jansson) and the time history (CSV) of
  * sb_run, and the folder `sabot run --out DIR` writes (trajectory.csv and summary.json: one set,
- * core/outset.h). Depends on kernel.h, output.h, core/fsutil.h, core/outset.h and jansson. */
+ * core/outset.h). Depends on kernel.h, launch.h (the governing check's word), output.h,
+ * core/fsutil.h, core/outset.h and jansson. */
 #include "io/run_output.h"
 
 #include <jansson.h>
@@ -9,12 +10,36 @@
 
 #include "core/fsutil.h"
 #include "core/outset.h"
+#include "sabot/launch.h"
 #include "sabot/output.h"
 #include "sabot/units.h"
 
 static const char *point_name(int p)
 {
     return p == SB_POINT_HEEL ? "heel" : p == SB_POINT_FRONT ? "front" : "none";
+}
+
+/* The launch-load metrics (sb_result.launch) under their metric names: launch_computed
+ * false and every one null for a design without a launch section; strength_governing is the
+ * check's word (groove_shear, wall_stress). */
+static void launch_json(json_t *o, const sb_result *res)
+{
+    static const char *const names[] = {"groove_shear_margin", "wall_stress_margin",
+                                        "strength_margin",     "strength_station_m",
+                                        "groove_shear_MPa",    "wall_stress_MPa",
+                                        "setback_mps2",        "setback_g"};
+    int on = res->launch.computed;
+    json_object_set_new(o, "launch_computed", json_boolean(on));
+    json_object_set_new(
+        o, "strength_governing",
+        on ? json_string(sb_launch_governing_name((sb_launch_governing)res->launch.governing))
+           : json_null());
+    for (size_t i = 0; i < sizeof names / sizeof names[0]; i++) {
+        double v = NAN;
+        int reached = 0;
+        if (sb_result_metric(res, names[i], &v, &reached) != SB_OK) reached = 0;
+        json_object_set_new(o, names[i], on && reached && isfinite(v) ? json_real(v) : json_null());
+    }
 }
 
 json_t *sb_result_summary_json(const sb_design *d, const sb_result *res)
@@ -76,6 +101,7 @@ json_t *sb_result_summary_json(const sb_design *d, const sb_result *res)
         json_object_set_new(o, "contact_impulse_Ns", json_real(res->contact_impulse));
         json_object_set_new(o, "peak_contact_force_N", json_real(res->peak_contact_force));
     }
+    launch_json(o, res);
     return o;
 }
 

@@ -10,17 +10,20 @@
  * only the geometric margins: the relations the section needs (r_p < r_s < R_b, the scoop and
  * the cavity lie on the petal...) are geometry.c's sb_petal_margins, reported here at the file
  * position of their key, interleaved with the ranges in file order.
- * Depends on design_impl.h, design.h, geometry.h, keytable.h, units.h, yamlutil.h
- * (sb_suggest). */
+ * The launch section's relations to the petal are launch.c's input check on the built petal
+ * (rel_launch). Depends on design_impl.h, design.h, geometry.h, launch.h, keytable.h, units.h,
+ * yamlutil.h (sb_suggest). */
 #include "sabot/design.h"
 
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "core/yamlutil.h"
 #include "kernel/design_impl.h"
 #include "sabot/geometry.h"
+#include "sabot/launch.h"
 #include "sabot/units.h"
 
 /* ---- defaults ---- */
@@ -84,6 +87,42 @@ static int rel_samples(const sb_design *d, const sb_keycheck *c, char *err, size
                     d->run.until_downrange / MAX_SAMPLES);
 }
 
+/* The launch section against the petal it loads (the grooves on its inner face, the petals
+ * not overlapping, the load-introduction length within it): launch.c's own input check
+ * (sb_launch_validate) on the built petal, its message "launch.KEY = VALUE: what" reported at
+ * KEY. Checked after the section's last key, when the geometric margins are met (else the
+ * petal cannot be built, and the margin's error comes first). */
+static int rel_launch(const sb_design *d, const sb_keycheck *c, char *err, size_t errlen)
+{
+    const relctx *v = c->user;
+    if (!d->launch.has_launch || v->nunmet > 0) return SB_OK;
+    sb_petal *p = malloc(sizeof *p);
+    if (!p) return sb_fail(err, errlen, SB_ERR_NOMEM, "out of memory");
+    char msg[512];
+    sb_launch_in in;
+    int rc = sb_petal_build(d, p, msg, sizeof msg);
+    if (rc == SB_OK) {
+        sb_launch_from_design(d, p, &in);
+        rc = sb_launch_validate(p, &in, msg, sizeof msg);
+    }
+    free(p);
+    if (rc == SB_OK) return SB_OK;
+    if (rc != SB_ERR_INPUT) return sb_fail(err, errlen, rc, "%s", msg);
+    /* "launch.KEY = VALUE: what" or "launch.KEY: what": located at KEY, as "VALUE: what" */
+    char key[96];
+    size_t n = strcspn(msg, " :");
+    if (n >= sizeof key) n = 0;
+    memcpy(key, msg, n);
+    key[n] = '\0';
+    if (!sbi_dk_find(key)) return REL_FAIL("launch.base_pressure_MPa", "%s", msg);
+    const char *what = msg + n;
+    if (!strncmp(what, " = ", 3))
+        what += 3;
+    else if (!strncmp(what, ": ", 2))
+        what += 2;
+    return REL_FAIL(key, "%s", what);
+}
+
 typedef int (*relation_fn)(const sb_design *d, const sb_keycheck *c, char *err, size_t errlen);
 
 static const struct {
@@ -92,6 +131,7 @@ static const struct {
 } relations[] = {
     {"mass.explicit.xi_cg_mm", rel_cg_axial},
     {"mass.explicit.r_cg_mm", rel_cg_radial},
+    {"launch.petals", rel_launch},
     {"run.output_interval_m", rel_samples},
 };
 

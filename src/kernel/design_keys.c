@@ -103,6 +103,26 @@ static const char *const integrator_words[] = {"cvode", "rk4", NULL};
         "CG radius, in [r_p, R_b]")                                                                \
     NUM("mass.explicit.Iyy_kg_m2", mass.Iyy, 1.0, 0.0, LOPEN(0, 1000), REQ,                        \
         "pitch moment of inertia about the CG")                                                    \
+    SWS("launch", launch.has_launch, OPT,                                                          \
+        "launch loads: the petal at peak base pressure (docs/model.md s14)")                       \
+    NUM("launch.base_pressure_MPa", launch.p_b, SB_PA_PER_MPA, 350.0, LOPEN(0, 10000), REQ,        \
+        "p_b, peak base pressure")                                                                 \
+    NUM("launch.dart_mass_kg", launch.m_d, 1.0, SB_AUTO, LOPEN(0, 1000), REQ | SB_KEY_AUTO,        \
+        "m_d, dart mass (auto: the discard's default dart, tungsten L/D 27 on r_p)")               \
+    NUM("launch.yield_strength_MPa", launch.sigma_y, SB_PA_PER_MPA, 503.0, LOPEN(0, 10000), REQ,   \
+        "sigma_y, yield strength of the petal material")                                           \
+    NUM("launch.safety_factor", launch.SF, 1.0, 1.0, CLOSED(1, 100), OPT,                          \
+        "SF, required safety factor on yield")                                                     \
+    NUM("launch.groove_start_mm", launch.xi_g0, SB_M_PER_MM, SB_AUTO, MM_POS, OPT | SB_KEY_AUTO,   \
+        "front end of the grooves on the inner face (auto: the scoop's foot)")                     \
+    NUM("launch.groove_end_mm", launch.xi_g1, SB_M_PER_MM, SB_AUTO, MM_POS, OPT | SB_KEY_AUTO,     \
+        "rear end of the grooves (auto: the heel)")                                                \
+    NUM("launch.engagement_factor", launch.f_e, 1.0, 0.5, LOPEN(0, 1), OPT,                        \
+        "f_e, fraction of the inner face's arc whose teeth carry shear")                           \
+    NUM("launch.load_introduction_mm", launch.l_intro, SB_M_PER_MM, SB_AUTO, MM_POS,               \
+        OPT | SB_KEY_AUTO, "rear-face load-introduction length (auto: one wall thickness)")        \
+    INT("launch.petals", launch.n, 0, CLOSED(0, 64), OPT,                                          \
+        "n, petals of the launch package (0: 360 deg / sector angle)")                             \
     SEC("flight", REQ, "free-stream condition")                                                    \
     NUM("flight.mach", flight.mach, 1.0, 3.0, LOPEN(1, 30), REQ, "free-stream Mach number")        \
     NUM("flight.p_inf_Pa", flight.p_inf, 1.0, 101325.0, LOPEN(0, 1e8), REQ,                        \

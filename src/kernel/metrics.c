@@ -1,9 +1,11 @@
 /* metrics.c: what a run leaves: the output samples (state, clearances, loads and contact
  * forces), the running maxima, the metrics at the end of a run (docs/model.md section 7), the
  * metrics by name, the interpolated state at a downrange distance and sb_result_free.
+ * The launch-load metrics (sbi_metrics_launch) are launch.c's check of the built petal.
  * Depends on run_impl.h (run_ctx, tracker), dynamics.c (pose, contact forces, right-hand side),
- * events.c (event functions and their state), units.h. */
+ * events.c (event functions and their state), launch.h, units.h. */
 #include "kernel/run_impl.h"
+#include "sabot/launch.h"
 #include "sabot/units.h"
 
 #include <math.h>
@@ -245,6 +247,15 @@ static const char *const metric_names[] = {"contact_time_s",
                                            "Iyy_kg_m2",
                                            "x_cg_m",
                                            "r_cg_m",
+                                           "groove_shear_margin",
+                                           "wall_stress_margin",
+                                           "strength_margin",
+                                           "strength_governing",
+                                           "strength_station_m",
+                                           "groove_shear_MPa",
+                                           "wall_stress_MPa",
+                                           "setback_mps2",
+                                           "setback_g",
                                            NULL};
 
 const char *const *sb_metric_names(void)
@@ -264,6 +275,66 @@ int sb_metric_reachable(const char *name)
     return !strncmp(name, "separation_", strlen("separation_")) ||
            names_metric(name, "min_clearance_after_separation_m") ||
            names_metric(name, "reapproach_distance_m");
+}
+
+/* The launch metrics by name: 1 and *v for one of them (NaN when not computed), else 0. */
+static int launch_metric(const sb_result *res, const char *name, double *v)
+{
+    const double nan = NAN;
+    int on = res->launch.computed;
+    if (!strcmp(name, "groove_shear_margin"))
+        *v = res->launch.groove_shear_margin;
+    else if (!strcmp(name, "wall_stress_margin"))
+        *v = res->launch.wall_stress_margin;
+    else if (!strcmp(name, "strength_margin"))
+        *v = res->launch.strength_margin;
+    else if (!strcmp(name, "strength_governing"))
+        *v = on ? (double)res->launch.governing : nan;
+    else if (!strcmp(name, "strength_station_m"))
+        *v = res->launch.xi_governing;
+    else if (!strcmp(name, "groove_shear_MPa"))
+        *v = res->launch.tau * SB_MPA_PER_PA;
+    else if (!strcmp(name, "wall_stress_MPa"))
+        *v = res->launch.sigma_max * SB_MPA_PER_PA;
+    else if (!strcmp(name, "setback_mps2"))
+        *v = res->launch.setback;
+    else if (!strcmp(name, "setback_g"))
+        *v = res->launch.setback_g;
+    else
+        return 0;
+    if (!on) *v = nan;
+    return 1;
+}
+
+int sbi_metrics_launch(const sb_design *d, const sb_petal *p, sb_result *res, char *err,
+                       size_t errlen)
+{
+    const double nan = NAN;
+    res->launch.computed = 0;
+    res->launch.groove_shear_margin = res->launch.wall_stress_margin = nan;
+    res->launch.strength_margin = res->launch.xi_governing = nan;
+    res->launch.tau = res->launch.sigma_max = res->launch.setback = res->launch.setback_g = nan;
+    res->launch.governing = 0;
+    if (!d->launch.has_launch) return SB_OK;
+    sb_launch_in in;
+    sb_launch_out *out = malloc(sizeof *out);
+    if (!out) return sb_fail(err, errlen, SB_ERR_NOMEM, "out of memory");
+    sb_launch_from_design(d, p, &in);
+    int rc = sb_launch_check(p, &in, out, err, errlen);
+    if (rc == SB_OK) {
+        res->launch.computed = 1;
+        res->launch.groove_shear_margin = out->groove_shear_margin;
+        res->launch.wall_stress_margin = out->wall_stress_margin;
+        res->launch.strength_margin = out->strength_margin;
+        res->launch.governing = (int)out->governing;
+        res->launch.xi_governing = out->xi_governing;
+        res->launch.tau = out->tau;
+        res->launch.sigma_max = out->sigma_max;
+        res->launch.setback = out->a;
+        res->launch.setback_g = out->a_g;
+    }
+    free(out);
+    return rc;
 }
 
 int sb_result_metric(const sb_result *res, const char *name, double *value, int *reached)
@@ -312,6 +383,8 @@ int sb_result_metric(const sb_result *res, const char *name, double *value, int 
         v = res->mp.xi_cg;
     else if (!strcmp(name, "r_cg_m"))
         v = res->mp.r_cg;
+    else if (launch_metric(res, name, &v))
+        ok = res->launch.computed;
     else
         return SB_ERR_INPUT;
     *value = v;

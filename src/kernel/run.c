@@ -651,6 +651,7 @@ static int run_with(const sb_design *d, int sample_loads, const sb_run_opts *o, 
     r->track_work = o ? o->work : 0;
     r->stop = o ? o->stop : NULL;
     r->deadline = t0 + d->run.max_wall;
+    if (rc == SB_OK) rc = sbi_metrics_launch(d, &r->petal, res, err, errlen);
     if (rc == SB_OK) {
         if (d->run.integrator == SB_INTEGRATOR_RK4)
             rc = sbi_rk4_run(r, y, res, err, errlen);

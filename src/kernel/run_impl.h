@@ -193,5 +193,9 @@ void sbi_metrics_make_sample(run_ctx *r, double t, const double *y, sb_sample *s
 void sbi_metrics_track_sample(run_ctx *r, sb_result *res, const sb_sample *smp);
 /* The end of a run at (t, y): closes the contact interval and fills the metrics of res. */
 void sbi_metrics_finish(run_ctx *r, double t, const double *y, tracker *tk, sb_result *res);
+/* The launch-load metrics of res (res->launch) from d's launch section on its built petal p:
+ * all NaN and computed 0 without one. SB_OK, or sb_launch_check's error. */
+int sbi_metrics_launch(const sb_design *d, const sb_petal *p, sb_result *res, char *err,
+                       size_t errlen);
 
 #endif

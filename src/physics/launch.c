@@ -47,8 +47,6 @@
 #include "sabot/status.h"
 #include "sabot/units.h"
 
-/* MPa per Pa: the launch keys' unit (messages). */
-#define MPA_PER_PA 1e-6
 /* Two stations closer than this fraction of the petal's size are one; a groove end within it of
  * the inner face's end is on the face. The same as geometry.c's GEOM_REL_TOL. */
 #define LAUNCH_REL_TOL 1e-12
@@ -341,7 +339,7 @@ static int check_inputs(const sb_petal *p, const section *s, const sb_launch_in 
 {
     const double mm = SB_MM_PER_M;
     int rc;
-    if ((rc = check_positive("launch.base_pressure_MPa", in->p_b, MPA_PER_PA, err, errlen)))
+    if ((rc = check_positive("launch.base_pressure_MPa", in->p_b, SB_MPA_PER_PA, err, errlen)))
         return rc;
     if ((rc = check_positive("launch.dart_mass_kg", in->m_d, 1.0, err, errlen))) return rc;
     double sector = 2.0 * p->zeta;
@@ -350,7 +348,7 @@ static int check_inputs(const sb_petal *p, const section *s, const sb_launch_in 
         return FAIL("launch.petals = %d: out of range (allowed: 1 to %d, petals x "
                     "geometry.sector_angle_deg %g <= 360)",
                     in->n, n_max, sector * SB_DEG_PER_RAD);
-    if ((rc = check_positive("launch.yield_strength_MPa", in->sigma_y, MPA_PER_PA, err, errlen)))
+    if ((rc = check_positive("launch.yield_strength_MPa", in->sigma_y, SB_MPA_PER_PA, err, errlen)))
         return rc;
     if (!isfinite(in->SF) || !(in->SF >= 1.0))
         return FAIL("launch.safety_factor = %g: out of range (allowed: >= 1)", in->SF);
@@ -378,6 +376,40 @@ static int check_inputs(const sb_petal *p, const section *s, const sb_launch_in 
                     "petal's length)",
                     in->l_intro * mm, L * mm);
     return SB_OK;
+}
+
+int sb_launch_validate(const sb_petal *p, const sb_launch_in *in, char *err, size_t errlen)
+{
+    section s;
+    int rc = check_petal(p, err, errlen);
+    if (rc) return rc;
+    if (section_init(p, &s) != SB_OK || !(s.xi_rear > s.xi_front))
+        return FAIL("petal: the section has no positive volume (allowed: a petal from "
+                    "sb_petal_build)");
+    return check_inputs(p, &s, in, err, errlen);
+}
+
+/* ---- from a design ---- */
+
+double sb_dart_default_mass(double r_p)
+{
+    double length = SB_DART_LD_DEFAULT * 2.0 * r_p;
+    return SB_DART_DENSITY_DEFAULT * SB_PI * r_p * r_p * length;
+}
+
+void sb_launch_from_design(const sb_design *d, const sb_petal *p, sb_launch_in *in)
+{
+    const sb_launch_design *l = &d->launch;
+    sb_launch_defaults(p, in);
+    in->p_b = l->p_b;
+    in->m_d = l->m_d == SB_AUTO ? sb_dart_default_mass(d->geom.r_p) : l->m_d;
+    in->sigma_y = l->sigma_y;
+    in->SF = l->SF;
+    in->f_e = l->f_e;
+    if (l->xi_g0 != SB_AUTO) in->xi_g0 = l->xi_g0;
+    if (l->xi_g1 != SB_AUTO) in->xi_g1 = l->xi_g1;
+    if (l->l_intro != SB_AUTO) in->l_intro = l->l_intro;
+    if (l->n != 0) in->n = l->n;
 }
 
 /* ---- the check ---- */
