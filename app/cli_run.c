@@ -72,6 +72,15 @@ static void print_summary(const sb_design *d, const sb_result *r)
     if (r->mode != SB_MODE_CG)
         printf("contact impulse / peak %.6e N s / %.2f N\n", r->contact_impulse,
                r->peak_contact_force);
+    if (r->launch.computed)
+        printf("strength margin        %.4f (%s at %.3f mm; groove shear %.4f, wall %.4f), "
+               "setback %.0f g\n",
+               r->launch.strength_margin,
+               r->launch.governing ? "wall stress" : "groove shear",
+               r->launch.xi_governing * SB_MM_PER_M, r->launch.groove_shear_margin,
+               r->launch.wall_stress_margin, r->launch.setback_g);
+    else
+        printf("strength margin        not computed (the design has no launch section)\n");
     printf("solver                 %ld steps, %ld RHS evaluations, %ld events, %.4f s\n", r->steps,
            r->rhs_evals, r->events, r->wall_time);
 }

@@ -44,6 +44,12 @@ typedef struct sb_compare_row {
     double theta_at;     /* rad */
     double vlost;        /* m/s, axial velocity lost at the end */
     double final_downrange;
+    /* launch loads (kernel.h's sb_result.launch): launch_computed 0 when the design has no
+     * launch section (the cells say "not computed") */
+    int launch_computed;
+    double strength_margin; /* >= 0: the petal holds */
+    int strength_governing; /* 0 groove shear, 1 wall stress */
+    double setback_g;       /* setback acceleration in g */
 } sb_compare_row;
 
 /* Loads and runs one design (its own run settings) and fills row. Returns SB_OK, or

@@ -15,7 +15,7 @@
 #define M_TO_MM 1e3
 #define S_TO_MS 1e3
 #define KGM2_TO_KGMM2 1e6
-#define NCOLS 16
+#define NCOLS 18
 #define NVAR_MAX ((size_t)4 * SB_COMPARE_MAX_VARS) /* variable columns of a table */
 
 /* The study variables of the summary.json beside path (its "best" keys), into row. */
@@ -69,6 +69,10 @@ int sb_compare_design(const char *path, double at_downrange, sb_compare_row *row
         row->max_theta = res.max_theta;
         row->vlost = res.axial_velocity_lost;
         row->final_downrange = res.final_downrange;
+        row->launch_computed = res.launch.computed;
+        row->strength_margin = res.launch.strength_margin;
+        row->strength_governing = res.launch.governing;
+        row->setback_g = res.launch.setback_g;
         row->at_clamped = at_downrange < res.final_downrange ? at_downrange : res.final_downrange;
         sb_sample s;
         if (sb_result_at_downrange(&res, at_downrange, &s) == SB_OK) {
@@ -110,6 +114,8 @@ static const col cols[NCOLS] = {
     {"pitch at X [deg]", "pitch_at_X_deg"},
     {"axial velocity lost [m/s]", "axial_velocity_lost_mps"},
     {"run end [m]", "run_end_m"},
+    {"strength margin (governs)", "strength_margin"},
+    {"setback [g]", "setback_g"},
 };
 
 /* The variable columns of a table: every row's study variables, in row order. */
@@ -137,6 +143,7 @@ static int var_of(const sb_design *d, const char *key, double *v)
     if (!strncmp(key, "geometry.ring.", 14) && d->geom.leading_edge != SB_LE_RING) return 0;
     if (!strncmp(key, "mass.explicit.", 14) && !d->mass.has_explicit) return 0;
     if (!strcmp(key, "mass.petal_mass_kg") && !(d->mass.petal_mass > 0)) return 0;
+    if (!strncmp(key, "launch.", 7) && !d->launch.has_launch) return 0;
     return sb_design_get_number(d, key, v) == SB_OK;
 }
 
@@ -232,6 +239,20 @@ static int cell_fixed(const sb_compare_row *r, int j, int md, char *buf, size_t 
         return 1;
     case 15:
         snprintf(buf, len, "%.3f", r->final_downrange);
+        return 1;
+    case 16:
+    case 17:
+        if (!r->launch_computed) {
+            snprintf(buf, len, "not computed");
+            return 0;
+        }
+        if (j == 17)
+            snprintf(buf, len, "%.0f", r->setback_g);
+        else if (md)
+            snprintf(buf, len, "%.4f (%s)", r->strength_margin,
+                     r->strength_governing ? "wall" : "grooves");
+        else
+            snprintf(buf, len, "%.6g", r->strength_margin);
         return 1;
     }
     return 0;
@@ -399,6 +420,14 @@ static void write_json(const sb_compare_row *rows, size_t n, FILE *f)
             json_object_set_new(o, "pitch_at_deg", num(r->theta_at * SB_DEG_PER_RAD));
             json_object_set_new(o, "axial_velocity_lost_mps", num(r->vlost));
             json_object_set_new(o, "run_end_m", num(r->final_downrange));
+            json_object_set_new(o, "launch_computed", json_boolean(r->launch_computed));
+            int on = r->launch_computed;
+            json_object_set_new(o, "strength_margin", on ? num(r->strength_margin) : json_null());
+            json_object_set_new(o, "strength_governing",
+                                on ? json_string(r->strength_governing ? "wall_stress"
+                                                                       : "groove_shear")
+                                   : json_null());
+            json_object_set_new(o, "setback_g", on ? num(r->setback_g) : json_null());
         }
         json_array_append_new(a, o);
     }
