@@ -426,6 +426,66 @@ static void study_is_the_same_on_any_jobs(void **state)
     free(s);
 }
 
+/* A scattered base pressure gives the probability of failure the closed form gives. Every
+ * force of the launch check is linear in p_b, so strength_margin + 1 is proportional to 1 / p_b
+ * and the petal fails exactly when p_b > p_crit = p_b0 (1 + strength_margin(p_b0)). For p_b
+ * normal (mean mu, sd s), P(fail) = Q((p_crit - mu) / s). The study draws N = 256 Sobol points;
+ * the tolerance is three binomial standard deviations sqrt(P (1 - P) / N) (about 0.08), the
+ * error of independent random draws, which the Sobol points' stratified draw of one input
+ * beats. */
+static void scattered_base_pressure_gives_the_normal_failure_probability(void **state)
+{
+    (void)state;
+    const double mu = 400.0, sd = 20.0;
+    const size_t N = 256;
+    const char *src = getenv("SABOT_SOURCE_DIR");
+    char path[400], text[2048], err[1024];
+    snprintf(path, sizeof path, "%s/designs/conventional.yaml", src ? src : ".");
+    sb_design d;
+    assert_int_equal(sb_design_load(path, &d, err, sizeof err), SB_OK);
+    assert_true(d.launch.has_launch);
+    sb_petal *p = malloc(sizeof *p);
+    sb_launch_out *lo = malloc(sizeof *lo);
+    sb_launch_in in;
+    assert_int_equal(sb_petal_build(&d, p, err, sizeof err), SB_OK);
+    sb_launch_from_design(&d, p, &in);
+    in.n = 3; /* the discard's petals and (auto) dart */
+    assert_int_equal(sb_launch_check(p, &in, lo, err, sizeof err), SB_OK);
+    double p_crit = d.launch.p_b * SB_MPA_PER_PA * (1.0 + lo->strength_margin);
+    double want = 0.5 * erfc((p_crit - mu) / sd / sqrt(2.0));
+    free(p);
+    free(lo);
+
+    snprintf(path, sizeof path, "%s/pfail.yaml", tmpdir);
+    snprintf(text, sizeof text,
+             "design: %s/designs/conventional.yaml\n"
+             "discard: {output_interval_mm: 2}\n"
+             "shared: {run.until_downrange_m: 0.05}\n"
+             "inputs:\n"
+             "  - {key: launch.base_pressure_MPa, distribution: normal, mean: %g, sd: %g}\n"
+             "sampling: {method: sobol, samples: %zu, seed: 1}\n"
+             "sensitivity: {enabled: false}\n",
+             src ? src : ".", mu, sd, N);
+    write_file(path, text);
+    sb_uq_spec *s = malloc(sizeof *s);
+    int rc = sb_uq_spec_load(path, s, err, sizeof err);
+    if (rc != SB_OK) print_error("%s\n", err);
+    assert_int_equal(rc, SB_OK);
+    sb_uq_study st;
+    assert_int_equal(sb_uq_study_run(s, 0, 2, NULL, NULL, &st, err, sizeof err), SB_OK);
+    size_t ok = 0;
+    double got = sb_uq_study_failure(&st, "sabot_strength_margin", &ok);
+    assert_int_equal(ok, N);
+    double tol = 3.0 * sqrt(want * (1.0 - want) / (double)N);
+    if (fabs(got - want) > tol)
+        print_error("P(fail) %g, closed form %g (p_crit %g MPa), tolerance %g\n", got, want,
+                    p_crit, tol);
+    assert_true(fabs(got - want) <= tol);
+    assert_true(want > 0.1 && want < 0.9); /* the case tests the count, not a tail */
+    sb_uq_study_free(&st);
+    free(s);
+}
+
 /* Mistakes in uncertainty and perturbation files: "FILE:LINE:COL: error: FIELD: ..." at the
  * place of the mistake. */
 static void files_locate_their_mistakes(void **state)
@@ -569,6 +629,7 @@ int main(void)
         cmocka_unit_test(statistics_follow_the_order_statistics),
         cmocka_unit_test(saltelli_estimators_recover_the_ishigami_indices),
         cmocka_unit_test(study_is_the_same_on_any_jobs),
+        cmocka_unit_test(scattered_base_pressure_gives_the_normal_failure_probability),
         cmocka_unit_test(files_locate_their_mistakes),
         cmocka_unit_test(robust_objective_has_its_closed_form),
     };

@@ -133,7 +133,9 @@ SB_API void sb_discard_result_free(sb_discard_result *res);
  *   dart_contact_impulse_Ns, dart_gap_impulse_Ns, dart_asymmetry, dart_peak_force_N,
  *   dart_peak_force_time_s, dart_kick_mps, dart_kick_angle_mrad, sabot_contact_time_s (the
  *   longest of the petals), sabot_separation_distance_m (the last petal to separate; NAN when
- *   one does not), then petalK.METRIC for K = 1..npetals and every METRIC of
+ *   one does not), sabot_strength_margin (the weakest petal's launch-load strength margin; NAN
+ *   when the design has no launch section: the discard's dart and petal count load every
+ *   petal, whatever launch.dart_mass_kg and launch.petals say), then petalK.METRIC for K = 1..npetals and every METRIC of
  *   sb_metric_names() (NAN for a separation not reached). */
 SB_API char **sb_discard_metric_names(int npetals);
 SB_API void sb_discard_metric_names_free(char **names);
@@ -366,6 +368,11 @@ SB_API int sb_uq_study_end(sb_uq_study *st, char *err, size_t errlen);
  * (NAN when none succeeded; *nok: those rows, may be NULL), and the statistics of output name
  * (SB_ERR_INPUT for an unknown name, SB_ERR_NOMEM). */
 SB_API double sb_uq_study_probability(const sb_uq_study *st, const char *name, size_t *nok);
+/* The probability of failure of a margin: the fraction of the successful rows where output
+ * name is < 0, over the rows where it is not NaN (a margin not computed: a design without a
+ * launch section); NAN when there are none (*nok: those rows, may be NULL). With
+ * sabot_strength_margin: P(the weakest petal yields at launch). */
+SB_API double sb_uq_study_failure(const sb_uq_study *st, const char *name, size_t *nok);
 SB_API int sb_uq_study_stats(const sb_uq_study *st, const char *name, sb_stats *out);
 /* The statistics as text (one line per output) to f: what the command prints. */
 SB_API void sb_uq_print_summary(const sb_uq_study *st, FILE *f);

@@ -1,6 +1,6 @@
 /* discard_metrics.c: the scalar outputs of a discard by name (robust.h): the dart's impulse,
- * force and dispersion proxy, the sabot's contact time and separation, and each petal's
- * kernel metrics as petalK.METRIC. Depends on robust.h, kernel.h, units.h. */
+ * force and dispersion proxy, the sabot's contact time, separation and weakest strength
+ * margin, and each petal's kernel metrics as petalK.METRIC. Depends on robust.h, kernel.h, units.h. */
 #include "sabot/robust.h"
 
 #include <math.h>
@@ -25,6 +25,7 @@ static const char *const dart_names[] = {"dart_impulse_Ns",
                                          "dart_kick_angle_mrad",
                                          "sabot_contact_time_s",
                                          "sabot_separation_distance_m",
+                                         "sabot_strength_margin",
                                          NULL};
 
 static size_t count(const char *const *v)
@@ -84,6 +85,18 @@ static double sabot_separation(const sb_discard_result *r)
     return s;
 }
 
+/* The weakest petal's launch-load strength margin (kernel.h: sb_result.launch), NaN when a
+ * petal's design has no launch section. */
+static double sabot_strength(const sb_discard_result *r)
+{
+    double m = INFINITY;
+    for (int i = 0; i < r->npetals; i++) {
+        if (!r->petal[i].launch.computed) return NAN;
+        m = fmin(m, r->petal[i].launch.strength_margin);
+    }
+    return r->npetals > 0 ? m : NAN;
+}
+
 /* A petalK.METRIC name. */
 static int petal_metric(const sb_discard_result *r, const char *name, double *value)
 {
@@ -111,7 +124,8 @@ int sb_discard_metric(const sb_discard_result *r, const char *name, double *valu
                         r->kick,
                         r->kick_angle * MRAD_PER_RAD,
                         sabot_contact_time(r),
-                        sabot_separation(r)};
+                        sabot_separation(r),
+                        sabot_strength(r)};
     for (size_t i = 0; dart_names[i]; i++)
         if (!strcmp(name, dart_names[i])) {
             *value = v[i];

@@ -294,7 +294,13 @@ int sb_discard_run(const sb_discard *c, int full, sb_discard_result *res, char *
     for (int i = 0; i < np && rc == SB_OK; i++) {
         char e[768] = "";
         const sb_run_opts ro = {.stop = c->stop, .metrics_only = !full};
-        rc = sb_run_with(&c->petal[i], &ro, &res->petal[i], e, sizeof e);
+        /* the launch package is this discard's: its dart and its petals load each petal */
+        sb_design pd = c->petal[i];
+        if (pd.launch.has_launch) {
+            pd.launch.m_d = res->dart.mass;
+            pd.launch.n = np;
+        }
+        rc = sb_run_with(&pd, &ro, &res->petal[i], e, sizeof e);
         if (rc != SB_OK)
             sb_fail(err, errlen, rc, "petal %d: %s", i + 1, e);
         else if (res->petal[i].nsamples < 2)

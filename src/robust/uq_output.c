@@ -241,6 +241,10 @@ static json_t *probabilities_json(const sb_uq_study *st)
     json_object_set_new(
         o, "separation_all_petals",
         sbi_robust_json_number(sb_uq_study_probability(st, "sabot_separation_distance_m", NULL)));
+    /* P(strength_margin < 0) of the weakest petal; null without a launch section */
+    json_object_set_new(
+        o, "strength_failure",
+        sbi_robust_json_number(sb_uq_study_failure(st, "sabot_strength_margin", NULL)));
     return o;
 }
 
@@ -388,6 +392,11 @@ void sb_uq_print_summary(const sb_uq_study *st, FILE *f)
     size_t ok = 0;
     double pc = sb_uq_study_probability(st, "sabot_contact_time_s", &ok);
     fprintf(f, "probability of contact (any petal) %.4f over %zu samples\n", pc, ok);
+    double pf = sb_uq_study_failure(st, "sabot_strength_margin", &ok);
+    if (ok)
+        fprintf(f, "probability of failure (strength_margin < 0, weakest petal) %.4f over %zu "
+                   "samples\n",
+                pf, ok);
     if (!st->saltelli) return;
     for (size_t o = 0; o < s->noutputs; o++) {
         fprintf(f, "Sobol indices of %s (rows used %zu):\n", s->output[o], st->nused[o]);

@@ -170,6 +170,22 @@ double sb_uq_study_probability(const sb_uq_study *st, const char *name, size_t *
     return ok ? (double)pos / (double)ok : NAN;
 }
 
+double sb_uq_study_failure(const sb_uq_study *st, const char *name, size_t *nok)
+{
+    int col = sb_uq_table_column(&st->table, name);
+    size_t ok = 0, neg = 0;
+    for (size_t r = 0; r < st->n && col >= 0; r++) {
+        size_t row = sb_uq_study_row(st, r);
+        if (st->table.status[row] != SB_OK) continue;
+        double v = st->table.values[row * st->table.nout + (size_t)col];
+        if (isnan(v)) continue;
+        ok++;
+        if (v < 0.0) neg++;
+    }
+    if (nok) *nok = ok;
+    return ok ? (double)neg / (double)ok : NAN;
+}
+
 int sb_uq_study_stats(const sb_uq_study *st, const char *name, sb_stats *out)
 {
     memset(out, 0, sizeof *out);
