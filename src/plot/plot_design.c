@@ -1,16 +1,22 @@
 /* plot_design.c: the petal's meridian section drawn to scale on the projectile (plot.h
  * sb_plot_design): the faces of sb_petal_build() coloured by kind, the cavity as
  * r = r_p + d(xi), the web under a bore-rider ring, the projectile surface at r_p, the bore at
- * R_b, the CG and the heel. Depends on geometry.h. */
+ * R_b, the CG and the heel; and, for a design with a launch section, the launch loads
+ * (out_dir/launch): the axial stress along the petal at peak base pressure, the allowed stress,
+ * the grooves, the zone the wall check leaves out and the governing station (launch.h).
+ * Depends on geometry.h, launch.h, units.h. */
 #include "sabot/plot.h"
 
 #include <math.h>
 #include <plplot.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "core/fsutil.h"
 #include "sabot/geometry.h"
+#include "sabot/launch.h"
+#include "sabot/units.h"
 
 #define M_TO_MM 1e3
 #define FIG_W 1000
@@ -201,6 +207,157 @@ static void draw_design(sb_fig *f, void *vctx)
                       vp_h > 0.0 ? LEGEND_DROP_CHARS * ht / vp_h : 0.2, LEGEND_COLUMNS);
 }
 
+/* ---- the launch loads: axial stress along the petal ---- */
+
+typedef struct launch_fig {
+    const sb_design *d;
+    const sb_launch_in *in;
+    const sb_launch_out *lo;
+} launch_fig;
+
+/* A band over [a, b] of the x axis, the full height of the window, in colour col. */
+static void band(double a, double b, double y0, double y1, int col)
+{
+    PLFLT bx[4] = {a, b, b, a}, by[4] = {y0, y0, y1, y1};
+    plcol0(col);
+    plfill(4, bx, by);
+}
+
+/* Over 80 lines: one figure's drawing sequence (window, bands, curve, limits, marks, labels),
+ * each step a few calls, read top to bottom. */
+static void draw_launch(sb_fig *f, void *vctx)
+{
+    const launch_fig *c = vctx;
+    const sb_launch_in *in = c->in;
+    const sb_launch_out *lo = c->lo;
+    const int n = SB_LAUNCH_NSTATIONS;
+    PLFLT x[SB_LAUNCH_NSTATIONS], y[SB_LAUNCH_NSTATIONS];
+    double ymax = in->sigma_y / in->SF * SB_MPA_PER_PA, ymin = 0.0;
+    for (int k = 0; k < n; k++) {
+        x[k] = lo->xi[k] * M_TO_MM;
+        y[k] = lo->sigma[k] * SB_MPA_PER_PA;
+        ymax = fmax(ymax, y[k]);
+        ymin = fmin(ymin, y[k]);
+    }
+    double L = lo->xi[n - 1] * M_TO_MM, x0 = -0.03 * L, x1 = 1.03 * L;
+    double y0 = ymin - 0.05 * (ymax - ymin), y1 = 1.12 * ymax;
+    plscol0(COL_SOLID, 214, 226, 240);
+    plscol0a(COL_WEB, 200, 200, 200, 0.5);
+
+    sb_legend lg;
+    sb_legend_init(&lg);
+    sb_legend_line(&lg, "axial stress σ = N/A (compression > 0)", SB_COL_RUN + 0, 1, 2.0);
+    sb_legend_line(&lg, "allowed σ_y / SF", SB_COL_RUN + 1, 2, 1.5);
+    sb_legend_box(&lg, "grooves carrying the drive", COL_SOLID);
+    sb_legend_box(&lg, "rear-face load introduction (not checked)", COL_WEB);
+    sb_legend_symbol(&lg, "largest |σ| of the wall check", SB_COL_RUN + 2, "●", 0.9);
+    sb_legend_line(&lg, "governing station", SB_COL_FG, 3, 1.0);
+    double bottom = 0.04 + sb_legend_height_frac(&lg, LEGEND_COLUMNS) + XLABEL_SPACE;
+    plvpor(0.09, 0.97, bottom, 0.8);
+    plwind(x0, x1, y0, y1);
+
+    /* the grooves (the cavity's part has no contact) and the zone the check leaves out */
+    double g0 = in->xi_g0 * M_TO_MM, g1 = in->xi_g1 * M_TO_MM;
+    const sb_geometry *g = &c->d->geom;
+    if (g->has_cavity && g->cav_h > 0.0) {
+        double c0 = fmax(g0, g->xi_c * M_TO_MM), c1 = fmin(g1, (g->xi_c + g->cav_l) * M_TO_MM);
+        if (c0 > g0) band(g0, c0, y0, y1, COL_SOLID);
+        if (c1 < g1) band(fmax(c1, g0), g1, y0, y1, COL_SOLID);
+        if (!(c1 > c0)) band(g0, g1, y0, y1, COL_SOLID);
+    } else {
+        band(g0, g1, y0, y1, COL_SOLID);
+    }
+    band(lo->xi_check_end * M_TO_MM, L, y0, y1, COL_WEB);
+    sb_fig_axes();
+
+    /* the stress, the allowed stress and zero */
+    plcol0(SB_COL_RUN + 0);
+    plwidth(2.0);
+    plline(n, x, y);
+    PLFLT lx[2] = {x0, x1}, ly[2] = {in->sigma_y / in->SF * SB_MPA_PER_PA, 0.0};
+    ly[1] = ly[0];
+    plcol0(SB_COL_RUN + 1);
+    pllsty(2);
+    plwidth(1.5);
+    plline(2, lx, ly);
+    pllsty(1);
+    plwidth(1.0);
+
+    /* the wall check's largest stress and the governing station */
+    PLFLT wx = lo->xi_wall * M_TO_MM, wy = lo->sigma_max * SB_MPA_PER_PA;
+    plcol0(SB_COL_RUN + 2);
+    sb_fig_char(1.3);
+    plstring(1, &wx, &wy, "●");
+    sb_fig_char(0.85);
+    char text[256];
+    snprintf(text, sizeof text, "|σ| max %.0f MPa at %.2f mm  ", wy, wx);
+    plcol0(SB_COL_FG);
+    plptex(wx, wy, 1.0, 0.0, 1.0, text);
+    sb_fig_note(f, text);
+    PLFLT gx[2] = {lo->xi_governing * M_TO_MM, lo->xi_governing * M_TO_MM}, gy[2] = {y0, y1};
+    pllsty(3);
+    plline(2, gx, gy);
+    pllsty(1);
+    snprintf(text, sizeof text, " %s governs: margin %.3f",
+             lo->governing == SB_LAUNCH_GROOVE_SHEAR ? "groove shear" : "wall stress",
+             lo->strength_margin);
+    plptex(gx[0], y0 + 0.93 * (y1 - y0), 1.0, 0.0, 0.0, text);
+    sb_fig_note(f, text + 1);
+    sb_fig_char(1.0);
+
+    char name[SB_NAME_MAX + 64], sub[320], esc[400];
+    snprintf(name, sizeof name, "Launch loads of %s at peak base pressure",
+             c->d->name[0] ? c->d->name : "design");
+    sb_fig_label(f, "ξ, rearward from the leading edge (mm)", "axial stress (MPa)", "");
+    sb_plot_escape(esc, sizeof esc, name);
+    sb_fig_char(1.15);
+    plmtex("t", 4.2, 0.5, 0.5, esc);
+    sb_fig_char(0.9);
+    snprintf(sub, sizeof sub,
+             "p_b %.0f MPa, dart %.3g kg, %d petals: setback %.0f g; σ_y %.0f MPa, SF %.3g",
+             in->p_b * SB_MPA_PER_PA, in->m_d, in->n, lo->a_g, in->sigma_y * SB_MPA_PER_PA,
+             in->SF);
+    sb_plot_escape(esc, sizeof esc, sub);
+    plmtex("t", 2.5, 0.5, 0.5, esc);
+    sb_fig_note(f, sub);
+    snprintf(sub, sizeof sub,
+             "grooves %.1f mm (f_e %.2g): τ %.0f MPa, allowed %.0f MPa, margin %.3f; wall "
+             "margin %.3f",
+             lo->l_g * M_TO_MM, in->f_e, lo->tau * SB_MPA_PER_PA,
+             in->sigma_y / (sqrt(3.0) * in->SF) * SB_MPA_PER_PA, lo->groove_shear_margin,
+             lo->wall_stress_margin);
+    sb_plot_escape(esc, sizeof esc, sub);
+    plmtex("t", 1.0, 0.5, 0.5, esc);
+    sb_fig_note(f, sub);
+    sb_fig_char(1.0);
+    PLFLT def, ht, vx0, vx1, vy0, vy1, sx0, sx1, sy0, sy1;
+    plgchr(&def, &ht);
+    plgvpd(&vx0, &vx1, &vy0, &vy1);
+    plgspa(&sx0, &sx1, &sy0, &sy1);
+    double vp_h = (vy1 - vy0) * (sy1 - sy0);
+    sb_legend_draw_at(f, &lg, PL_POSITION_BOTTOM | PL_POSITION_OUTSIDE, 0.0,
+                      vp_h > 0.0 ? LEGEND_DROP_CHARS * ht / vp_h : 0.2, LEGEND_COLUMNS);
+}
+
+/* The launch figure of d on its built petal p, when d has a launch section. */
+static int render_launch(sb_figset *fs, const sb_design *d, const sb_petal *p, char *err,
+                         size_t errlen)
+{
+    if (!d->launch.has_launch) return SB_OK;
+    sb_launch_in in;
+    sb_launch_out *lo = malloc(sizeof *lo);
+    if (!lo) return sb_fail(err, errlen, SB_ERR_NOMEM, "out of memory");
+    sb_launch_from_design(d, p, &in);
+    char msg[512];
+    int st = sb_launch_check(p, &in, lo, msg, sizeof msg);
+    if (st != SB_OK)
+        st = sb_fail(err, errlen, st, "%s: %s", d->source[0] ? d->source : d->name, msg);
+    launch_fig c = {d, &in, lo};
+    if (st == SB_OK) st = sb_figset_render(fs, "launch", FIG_W, FIG_H, draw_launch, &c, err, errlen);
+    free(lo);
+    return st;
+}
+
 int sb_plot_design(const sb_design *d, const char *out_dir, int formats, char *err, size_t errlen)
 {
     sb_petal p;
@@ -214,6 +371,7 @@ int sb_plot_design(const sb_design *d, const char *out_dir, int formats, char *e
     sb_figset fs;
     sb_figset_init(&fs, out_dir, formats);
     st = sb_figset_render(&fs, "design", FIG_W, FIG_H, draw_design, &c, err, errlen);
+    if (st == SB_OK) st = render_launch(&fs, d, &p, err, errlen);
     if (st == SB_OK) st = sb_figset_commit(&fs, err, errlen);
     if (st != SB_OK) sb_figset_abort(&fs);
     return st;
