@@ -1,7 +1,8 @@
 # default-campaign.yaml: the project's main campaign. It optimises the three shipped designs
 # (one optimisation study each, with the variables that make sense for each), the conventional
-# petal again in two run modes with response constraints, sweeps the cavity of the petal with
-# holes, and traces a small contact-time / separation-distance front.
+# petal again in two run modes with response constraints, the petal with holes again against its
+# launch-load strength instead of a mass floor, sweeps the cavity of the petal with holes, and
+# traces a small contact-time / separation-distance front.
 #
 #   sabot campaign objectives/default-campaign.yaml --out results/campaign --force
 #   sabot campaign objectives/default-campaign.yaml --out results/campaign --resume  # after a kill
@@ -24,6 +25,11 @@ studies:
   - name: lift-hole
     kind: optimize
     objective: balanced.yaml
+  # the lift-hole petal with its strength under launch loads (strength_margin >= 0) in place of
+  # the mass floor, the mass following the geometry (docs/optimizer.md)
+  - name: lift-hole-strength
+    kind: optimize
+    objective: lift-hole-strength.yaml
   # the conventional petal flown in modes cg and contact (the worse counts), its pitch before
   # separation and its peak contact force bounded (response constraints)
   - name: conventional-robust

@@ -107,6 +107,23 @@ dvar negmass 's/^model:/mass:\n  petal_mass_kg: -0.01\nmodel:/'
 expect "$D/negmass.yaml:$(ln "$D/negmass.yaml" 'petal_mass_kg: -0.01')" "mass.petal_mass_kg" "" -- run "$D/negmass.yaml"
 dvar deepcav 's/^    amplitude_mm: 3 .*/    amplitude_mm: 9/'
 expect "$D/deepcav.yaml:$(ln "$D/deepcav.yaml" 'amplitude_mm: 9')" "geometry.cavity.amplitude_mm" "" -- run "$D/deepcav.yaml"
+# the launch section (docs/model.md s14): each bad value located at its key
+dvar negpb 's/^  base_pressure_MPa: 350 .*/  base_pressure_MPa: -350/'
+expect "$D/negpb.yaml:$(ln "$D/negpb.yaml" 'base_pressure_MPa: -350')" "launch.base_pressure_MPa" "out of range" -- run "$D/negpb.yaml"
+dvar nodart '/^  dart_mass_kg: auto/d'
+expect "$D/nodart.yaml:*" "launch.dart_mass_kg" "missing required" -- run "$D/nodart.yaml"
+dvar lowsf 's/^  safety_factor: 1.0 .*/  safety_factor: 0.8/'
+expect "$D/lowsf.yaml:$(ln "$D/lowsf.yaml" 'safety_factor: 0.8')" "launch.safety_factor" "out of range (allowed: [1, 100])" -- run "$D/lowsf.yaml"
+dvar grooveoff 's/^  groove_end_mm: auto .*/  groove_end_mm: 50/'
+expect "$D/grooveoff.yaml:$(ln "$D/grooveoff.yaml" 'groove_end_mm: 50')" "launch.groove_end_mm" "off the inner face" -- run "$D/grooveoff.yaml"
+dvar groovefront 's/^  groove_start_mm: auto .*/  groove_start_mm: 10/'
+expect "$D/groovefront.yaml:$(ln "$D/groovefront.yaml" 'groove_start_mm: 10')" "launch.groove_start_mm" "off the inner face" -- coeffs "$D/groovefront.yaml"
+dvar groovecav 's/^  groove_start_mm: auto .*/  groove_start_mm: 23/; s/^  groove_end_mm: auto .*/  groove_end_mm: 29/'
+expect "$D/groovecav.yaml:$(ln "$D/groovecav.yaml" 'groove_end_mm: 29')" "launch.groove_end_mm" "under the cavity" -- run "$D/groovecav.yaml"
+dvar manypetals 's/^  petals: 0 .*/  petals: 4/'
+expect "$D/manypetals.yaml:$(ln "$D/manypetals.yaml" 'petals: 4')" "launch.petals" "out of range" -- run "$D/manypetals.yaml"
+dvar fe 's/^  engagement_factor: 0.5 .*/  engagement_factor: 1.5/'
+expect "$D/fe.yaml:$(ln "$D/fe.yaml" 'engagement_factor: 1.5')" "launch.engagement_factor" "out of range" -- compare "$D/fe.yaml"
 dvar cavoff 's/^    start_mm: 22.2 .*/    start_mm: 40/'
 expect "$D/cavoff.yaml:*" "geometry.cavity.length_mm" "runs off the inner face" -- run "$D/cavoff.yaml"
 dvar cavfront 's/^    start_mm: 22.2 .*/    start_mm: 5/'

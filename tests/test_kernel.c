@@ -13,6 +13,8 @@
 #include <string.h>
 
 #include "sabot/kernel.h"
+#include "sabot/launch.h"
+#include "sabot/output.h"
 #include "kernel_testutil.h"
 #include "io/run_output.h"
 #include "physics/pow_exact.h"
@@ -273,6 +275,83 @@ static void test_metrics_consistent_with_history(void **st)
     sb_result_free(&r);
 }
 
+/* The launch metrics of a run equal sb_launch_check's on the design's own petal: by name to
+ * 1e-15 relative, and in its summary JSON (as `sabot run --json` prints it, 12 significant
+ * digits) to the text's rounding (within 5e-12 relative, and exactly the check's value printed
+ * with %.12g); without a launch section they are "not computed": null in the JSON, not
+ * reached by name. */
+static void test_launch_metrics_in_the_summary_equal_the_check(void **st)
+{
+    (void)st;
+    const char *const names[] = {"conventional", "lift-hole"};
+    for (size_t k = 0; k < 2; k++) {
+        sb_design d;
+        load(names[k], &d);
+        assert_true(d.launch.has_launch);
+        d.run.until_downrange = 0.05;
+        sb_petal *p = malloc(sizeof *p);
+        sb_launch_out *lo = malloc(sizeof *lo);
+        sb_launch_in in;
+        char err[512];
+        assert_int_equal(sb_petal_build(&d, p, err, sizeof err), SB_OK);
+        sb_launch_from_design(&d, p, &in);
+        assert_int_equal(sb_launch_check(p, &in, lo, err, sizeof err), SB_OK);
+        sb_result r;
+        run_ok(&d, &r);
+        char *text = sb_result_summary_text(&d, &r, 0);
+        json_t *j = json_loads(text, 0, NULL);
+        assert_non_null(j);
+        const struct {
+            const char *name;
+            double want;
+        } m[] = {
+            {"groove_shear_margin", lo->groove_shear_margin},
+            {"wall_stress_margin", lo->wall_stress_margin},
+            {"strength_margin", lo->strength_margin},
+            {"strength_station_m", lo->xi_governing},
+            {"groove_shear_MPa", lo->tau * 1e-6},
+            {"wall_stress_MPa", lo->sigma_max * 1e-6},
+            {"setback_mps2", lo->a},
+            {"setback_g", lo->a_g},
+        };
+        for (size_t i = 0; i < sizeof m / sizeof m[0]; i++) {
+            json_t *v = json_object_get(j, m[i].name);
+            assert_true(json_is_number(v));
+            char txt[64];
+            snprintf(txt, sizeof txt, "%.12g", m[i].want); /* what the summary's text holds */
+            assert_rel(json_number_value(v), m[i].want, 5e-12, m[i].name);
+            assert_true(json_number_value(v) == strtod(txt, NULL));
+            double x;
+            int reached = 0;
+            assert_int_equal(sb_result_metric(&r, m[i].name, &x, &reached), SB_OK);
+            assert_true(reached);
+            assert_rel(x, m[i].want, 1e-15, m[i].name);
+        }
+        assert_string_equal(json_string_value(json_object_get(j, "strength_governing")),
+                            sb_launch_governing_name(lo->governing));
+        assert_true(json_is_true(json_object_get(j, "launch_computed")));
+        json_decref(j);
+        free(text);
+        sb_result_free(&r);
+
+        d.launch.has_launch = 0; /* no section: not computed */
+        run_ok(&d, &r);
+        j = sb_result_summary_json(&d, &r);
+        assert_true(json_is_false(json_object_get(j, "launch_computed")));
+        assert_true(json_is_null(json_object_get(j, "strength_margin")));
+        assert_true(json_is_null(json_object_get(j, "strength_governing")));
+        double x;
+        int reached = 1;
+        assert_int_equal(sb_result_metric(&r, "strength_margin", &x, &reached), SB_OK);
+        assert_false(reached);
+        assert_true(isnan(x));
+        json_decref(j);
+        sb_result_free(&r);
+        free(p);
+        free(lo);
+    }
+}
+
 /* Separation not reached is reported as not reached: a run too short to separate. */
 static void test_separation_not_reached_is_reported(void **st)
 {
@@ -522,6 +601,7 @@ int main(void)
         cmocka_unit_test(test_same_run_in_two_threads_is_bit_identical),
         cmocka_unit_test(test_metrics_consistent_with_history),
         cmocka_unit_test(test_separation_not_reached_is_reported),
+        cmocka_unit_test(test_launch_metrics_in_the_summary_equal_the_check),
         cmocka_unit_test(test_contact_mode_limits_interference),
         cmocka_unit_test(test_reference_designs_seated_values_and_table3_order),
         cmocka_unit_test(test_run_metrics_gives_the_same_metrics_as_run),

@@ -18,6 +18,7 @@
 #include "sabot/campaign.h"
 #include "sabot/geometry.h"
 #include "sabot/kernel.h"
+#include "sabot/launch.h"
 #include "sabot/objective.h"
 #include "core/keytable.h"
 #include "core/yamlutil.h"
@@ -269,6 +270,65 @@ static int mode_runner(const sb_design *d, const sb_run_opts *opts, const char *
     return SB_OK;
 }
 
+/* A response constraint on the launch-load strength_margin (docs/model.md s14) runs through the
+ * kernel: its margin at a point is the launch check's strength margin of the design at that
+ * point, computed here independently (sb_launch_check on the built petal), less the bound; the
+ * lift-hole petal with its scoop at 12 mm violates it (grooves too short), at 4 mm it is met
+ * less badly (longer grooves). */
+static void response_constraint_on_the_strength_margin(void **state)
+{
+    (void)state;
+    char text[4096], err[4096] = "";
+    edited(text, sizeof text, 11,
+           M11 "\nfixed: {run.until_downrange_m: 0.05}\n"
+               "response_constraints: {strength_margin: {min: -0.5, scale: 0.05}}");
+    sb_objective *o = NULL;
+    int st = load(text, &o, err, sizeof err);
+    if (st) fprintf(stderr, "%s\n", err);
+    assert_int_equal(st, SB_OK);
+    size_t nc = sb_objective_ncons(o), nm = sb_objective_nmetrics(o), ic = 0;
+    while (ic < nc && strcmp(sb_objective_con_name(o, ic), "strength_margin_min"))
+        ic++;
+    assert_true(ic < nc);
+    assert_string_equal(sb_objective_con_kind(o, ic), "response");
+    assert_true(sb_objective_con_scale(o, ic) == 0.05);
+    double got[2];
+    const double xs[2] = {12.0, 4.0};
+    for (int k = 0; k < 2; k++) {
+        double x[2] = {xs[k], 0.0136}, *metrics = calloc(nm, sizeof *metrics),
+               *margins = calloc(nc, sizeof *margins);
+        int *reached = calloc(nm, sizeof *reached);
+        sb_eval ev = {.x = x, .metrics = metrics, .reached = reached, .margins = margins};
+        assert_int_equal(sb_objective_evaluate(&ev, o), SB_OK);
+        assert_int_equal(ev.status, SB_EVAL_OK);
+        /* the same design, checked here */
+        sb_design d = *sb_objective_base(o);
+        assert_int_equal(sb_design_set_number(&d, "geometry.scoop.position_mm", xs[k], err,
+                                              sizeof err),
+                         SB_OK);
+        assert_int_equal(sb_design_set_number(&d, "mass.petal_mass_kg", 0.0136, err, sizeof err),
+                         SB_OK);
+        sb_petal *p = malloc(sizeof *p);
+        sb_launch_out *lo = malloc(sizeof *lo);
+        sb_launch_in in;
+        assert_int_equal(sb_petal_build(&d, p, err, sizeof err), SB_OK);
+        sb_launch_from_design(&d, p, &in);
+        assert_int_equal(sb_launch_check(p, &in, lo, err, sizeof err), SB_OK);
+        got[k] = margins[ic];
+        if (!(fabs(margins[ic] - (lo->strength_margin + 0.5)) < 1e-12))
+            fail_msg("x %g: margin %.17g, check %.17g", xs[k], margins[ic],
+                     lo->strength_margin + 0.5);
+        free(p);
+        free(lo);
+        free(metrics);
+        free(margins);
+        free(reached);
+    }
+    assert_true(got[0] < 0.0);    /* scoop at 12 mm: -0.558 + 0.5 */
+    assert_true(got[1] > got[0]); /* scoop forward: longer grooves */
+    sb_objective_free(o);
+}
+
 /* fixed takes any design key (enums, booleans); evaluate runs each point in several modes and
  * combines them (mean, worst); response_constraints give one margin per bound and case. */
 static void fixed_evaluate_and_response_constraints(void **state)
@@ -361,7 +421,7 @@ static void shipped_objective_files_load(void **state)
     (void)state;
     static const char *const files[] = {
         "min-contact",   "min-separation",      "balanced", "conventional-balanced",
-        "lift-balanced", "conventional-robust", NULL};
+        "lift-balanced", "conventional-robust", "lift-hole-strength", NULL};
     for (size_t i = 0; files[i]; i++) {
         char path[1200], err[4096] = "";
         snprintf(path, sizeof path, "%s/%s.yaml", objdir, files[i]);
@@ -381,7 +441,7 @@ static void shipped_objective_files_load(void **state)
     int st = sb_campaign_load(path, &c, err, sizeof err);
     if (st) fprintf(stderr, "%s\n", err);
     assert_int_equal(st, SB_OK);
-    assert_int_equal(sb_campaign_nstudies(c), 6);
+    assert_int_equal(sb_campaign_nstudies(c), 7);
     sb_campaign_free(c);
 }
 
@@ -884,6 +944,7 @@ int main(void)
         cmocka_unit_test_setup(each_bad_file_gives_its_located_message, setup),
         cmocka_unit_test_setup(yaml_syntax_error_is_located, setup),
         cmocka_unit_test_setup(fixed_evaluate_and_response_constraints, setup),
+        cmocka_unit_test_setup(response_constraint_on_the_strength_margin, setup),
         cmocka_unit_test_setup(shipped_objective_files_load, setup),
         cmocka_unit_test_setup(bad_campaign_files_give_located_messages, setup),
         cmocka_unit_test_setup(geometric_margins_follow_the_design_fields, setup),

@@ -250,6 +250,7 @@ static const char *const md_metrics[] = {"contact_time_s",
                                          "contact_impulse_Ns",
                                          "peak_contact_force_N",
                                          "mass_kg",
+                                         "strength_margin",
                                          NULL};
 
 static int md_metric(const char *name)
