@@ -75,8 +75,7 @@ static void print_summary(const sb_design *d, const sb_result *r)
     if (r->launch.computed)
         printf("strength margin        %.4f (%s at %.3f mm; groove shear %.4f, wall %.4f), "
                "setback %.0f g\n",
-               r->launch.strength_margin,
-               r->launch.governing ? "wall stress" : "groove shear",
+               r->launch.strength_margin, r->launch.governing ? "wall stress" : "groove shear",
                r->launch.xi_governing * SB_MM_PER_M, r->launch.groove_shear_margin,
                r->launch.wall_stress_margin, r->launch.setback_g);
     else

@@ -303,9 +303,8 @@ static void response_constraint_on_the_strength_margin(void **state)
         assert_int_equal(ev.status, SB_EVAL_OK);
         /* the same design, checked here */
         sb_design d = *sb_objective_base(o);
-        assert_int_equal(sb_design_set_number(&d, "geometry.scoop.position_mm", xs[k], err,
-                                              sizeof err),
-                         SB_OK);
+        assert_int_equal(
+            sb_design_set_number(&d, "geometry.scoop.position_mm", xs[k], err, sizeof err), SB_OK);
         assert_int_equal(sb_design_set_number(&d, "mass.petal_mass_kg", 0.0136, err, sizeof err),
                          SB_OK);
         sb_petal *p = malloc(sizeof *p);
@@ -420,7 +419,7 @@ static void shipped_objective_files_load(void **state)
 {
     (void)state;
     static const char *const files[] = {
-        "min-contact",   "min-separation",      "balanced", "conventional-balanced",
+        "min-contact",   "min-separation",      "balanced",           "conventional-balanced",
         "lift-balanced", "conventional-robust", "lift-hole-strength", NULL};
     for (size_t i = 0; files[i]; i++) {
         char path[1200], err[4096] = "";

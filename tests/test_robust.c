@@ -478,8 +478,8 @@ static void scattered_base_pressure_gives_the_normal_failure_probability(void **
     assert_int_equal(ok, N);
     double tol = 3.0 * sqrt(want * (1.0 - want) / (double)N);
     if (fabs(got - want) > tol)
-        print_error("P(fail) %g, closed form %g (p_crit %g MPa), tolerance %g\n", got, want,
-                    p_crit, tol);
+        print_error("P(fail) %g, closed form %g (p_crit %g MPa), tolerance %g\n", got, want, p_crit,
+                    tol);
     assert_true(fabs(got - want) <= tol);
     assert_true(want > 0.1 && want < 0.9); /* the case tests the count, not a tail */
     sb_uq_study_free(&st);

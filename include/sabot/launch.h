@@ -46,7 +46,8 @@ extern "C" {
 #define SB_LAUNCH_SAFETY_DEFAULT 1.0     /* margins against yield itself */
 
 /* What the check takes. The keys in brackets are the design-file keys (a `launch:` section,
- * still to come); messages name them and give values in their units. */
+ * design.h's sb_launch_design; sb_launch_from_design fills this from it); messages name them
+ * and give values in their units. */
 typedef struct sb_launch_in {
     double p_b;     /* Pa, peak base pressure [launch.base_pressure_MPa]; > 0, required */
     double m_d;     /* kg, the dart's mass [launch.dart_mass_kg]; > 0, required */
@@ -153,8 +154,7 @@ SB_API void sb_launch_from_design(const sb_design *d, const sb_petal *p, sb_laun
 /* The input checks of sb_launch_check alone (the petal and every field of in), with its
  * messages: what a design's check (sb_design_validate) reports at the launch keys. SB_OK or
  * SB_ERR_INPUT. */
-SB_API int sb_launch_validate(const sb_petal *p, const sb_launch_in *in, char *err,
-                              size_t errlen);
+SB_API int sb_launch_validate(const sb_petal *p, const sb_launch_in *in, char *err, size_t errlen);
 
 /* "groove_shear" or "wall_stress" (the names of the metrics' tables), "unknown" else. */
 SB_API const char *sb_launch_governing_name(sb_launch_governing g);

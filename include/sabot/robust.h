@@ -135,8 +135,8 @@ SB_API void sb_discard_result_free(sb_discard_result *res);
  *   longest of the petals), sabot_separation_distance_m (the last petal to separate; NAN when
  *   one does not), sabot_strength_margin (the weakest petal's launch-load strength margin; NAN
  *   when the design has no launch section: the discard's dart and petal count load every
- *   petal, whatever launch.dart_mass_kg and launch.petals say), then petalK.METRIC for K = 1..npetals and every METRIC of
- *   sb_metric_names() (NAN for a separation not reached). */
+ *   petal, whatever launch.dart_mass_kg and launch.petals say), then petalK.METRIC for K
+ * = 1..npetals and every METRIC of sb_metric_names() (NAN for a separation not reached). */
 SB_API char **sb_discard_metric_names(int npetals);
 SB_API void sb_discard_metric_names_free(char **names);
 /* The value of one of those names; SB_ERR_INPUT for an unknown name. */

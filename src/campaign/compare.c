@@ -423,10 +423,10 @@ static void write_json(const sb_compare_row *rows, size_t n, FILE *f)
             json_object_set_new(o, "launch_computed", json_boolean(r->launch_computed));
             int on = r->launch_computed;
             json_object_set_new(o, "strength_margin", on ? num(r->strength_margin) : json_null());
-            json_object_set_new(o, "strength_governing",
-                                on ? json_string(r->strength_governing ? "wall_stress"
-                                                                       : "groove_shear")
-                                   : json_null());
+            json_object_set_new(
+                o, "strength_governing",
+                on ? json_string(r->strength_governing ? "wall_stress" : "groove_shear")
+                   : json_null());
             json_object_set_new(o, "setback_g", on ? num(r->setback_g) : json_null());
         }
         json_array_append_new(a, o);

@@ -24,10 +24,9 @@ static const char *point_name(int p)
  * check's word (groove_shear, wall_stress). */
 static void launch_json(json_t *o, const sb_result *res)
 {
-    static const char *const names[] = {"groove_shear_margin", "wall_stress_margin",
-                                        "strength_margin",     "strength_station_m",
-                                        "groove_shear_MPa",    "wall_stress_MPa",
-                                        "setback_mps2",        "setback_g"};
+    static const char *const names[] = {
+        "groove_shear_margin", "wall_stress_margin", "strength_margin", "strength_station_m",
+        "groove_shear_MPa",    "wall_stress_MPa",    "setback_mps2",    "setback_g"};
     int on = res->launch.computed;
     json_object_set_new(o, "launch_computed", json_boolean(on));
     json_object_set_new(

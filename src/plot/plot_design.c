@@ -315,8 +315,7 @@ static void draw_launch(sb_fig *f, void *vctx)
     sb_fig_char(0.9);
     snprintf(sub, sizeof sub,
              "p_b %.0f MPa, dart %.3g kg, %d petals: setback %.0f g; σ_y %.0f MPa, SF %.3g",
-             in->p_b * SB_MPA_PER_PA, in->m_d, in->n, lo->a_g, in->sigma_y * SB_MPA_PER_PA,
-             in->SF);
+             in->p_b * SB_MPA_PER_PA, in->m_d, in->n, lo->a_g, in->sigma_y * SB_MPA_PER_PA, in->SF);
     sb_plot_escape(esc, sizeof esc, sub);
     plmtex("t", 2.5, 0.5, 0.5, esc);
     sb_fig_note(f, sub);
@@ -353,7 +352,8 @@ static int render_launch(sb_figset *fs, const sb_design *d, const sb_petal *p, c
     if (st != SB_OK)
         st = sb_fail(err, errlen, st, "%s: %s", d->source[0] ? d->source : d->name, msg);
     launch_fig c = {d, &in, lo};
-    if (st == SB_OK) st = sb_figset_render(fs, "launch", FIG_W, FIG_H, draw_launch, &c, err, errlen);
+    if (st == SB_OK)
+        st = sb_figset_render(fs, "launch", FIG_W, FIG_H, draw_launch, &c, err, errlen);
     free(lo);
     return st;
 }

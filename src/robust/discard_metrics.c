@@ -1,6 +1,7 @@
 /* discard_metrics.c: the scalar outputs of a discard by name (robust.h): the dart's impulse,
  * force and dispersion proxy, the sabot's contact time, separation and weakest strength
- * margin, and each petal's kernel metrics as petalK.METRIC. Depends on robust.h, kernel.h, units.h. */
+ * margin, and each petal's kernel metrics as petalK.METRIC. Depends on robust.h, kernel.h, units.h.
+ */
 #include "sabot/robust.h"
 
 #include <math.h>

@@ -394,8 +394,9 @@ void sb_uq_print_summary(const sb_uq_study *st, FILE *f)
     fprintf(f, "probability of contact (any petal) %.4f over %zu samples\n", pc, ok);
     double pf = sb_uq_study_failure(st, "sabot_strength_margin", &ok);
     if (ok)
-        fprintf(f, "probability of failure (strength_margin < 0, weakest petal) %.4f over %zu "
-                   "samples\n",
+        fprintf(f,
+                "probability of failure (strength_margin < 0, weakest petal) %.4f over %zu "
+                "samples\n",
                 pf, ok);
     if (!st->saltelli) return;
     for (size_t o = 0; o < s->noutputs; o++) {
