@@ -43,6 +43,7 @@ echo "== comparison table -> results/comparison.md"
 $S compare designs/conventional.yaml designs/lift.yaml designs/lift-hole.yaml \
   results/campaign/conventional/best.yaml results/campaign/conventional-robust/best.yaml \
   results/campaign/lift/best.yaml results/campaign/lift-hole/best.yaml \
+  results/campaign/lift-hole-strength/best.yaml \
   --format md --at-downrange 2 > results/comparison.md.tmp
 mv results/comparison.md.tmp results/comparison.md
 $S coeffs designs/conventional.yaml designs/lift.yaml designs/lift-hole.yaml designs/hvp016.yaml \
