@@ -158,12 +158,12 @@ expect "$D/alias.yaml:$(ln "$D/alias.yaml" 'gamma: \*m')" "yaml" "alias '*m'" --
 dvar mach1e6 's/^  mach: 3 .*/  mach: 1e6/'
 expect "$D/mach1e6.yaml:$(ln "$D/mach1e6.yaml" 'mach: 1e6')" "flight.mach" "1e6 is out of range (allowed: (1, 30])" -- run "$D/mach1e6.yaml"
 dvar hot 's/^  T_inf_K: 288.15 .*/  T_inf_K: 1e5/'
-expect "$D/hot.yaml:$(ln "$D/hot.yaml" 'T_inf_K: 1e5')" "flight.T_inf_K" "out of range (allowed: (0, 5000])" -- coeffs "$D/hot.yaml"
+expect "$D/hot.yaml:$(ln "$D/hot.yaml" 'T_inf_K: 1e5')" "flight.T_inf_K" "out of range (allowed: [1, 5000])" -- coeffs "$D/hot.yaml"
 # bounded runs: the step limit has a ceiling, the wall-time budget a range, the samples a cap
 dvar steps 's/^run:/run:\n  max_steps: 1000000000/'
 expect "$D/steps.yaml:$(ln "$D/steps.yaml" 'max_steps: 1000000000')" "run.max_steps" "out of range (allowed: [100, 100000000])" -- run "$D/steps.yaml"
 dvar wall0 's/^run:/run:\n  max_wall_s: 0/'
-expect "$D/wall0.yaml:$(ln "$D/wall0.yaml" 'max_wall_s: 0')" "run.max_wall_s" "out of range (allowed: (0, 86400])" -- run "$D/wall0.yaml"
+expect "$D/wall0.yaml:$(ln "$D/wall0.yaml" 'max_wall_s: 0')" "run.max_wall_s" "out of range (allowed: [0.001, 86400])" -- run "$D/wall0.yaml"
 dvar samples 's/^run:/run:\n  output_interval_m: 0.00001/'
 expect "$D/samples.yaml:$(ln "$D/samples.yaml" 'output_interval_m')" "run.output_interval_m" "output samples" -- run "$D/samples.yaml"
 # bytes that are not text, and a link to an endless device

@@ -132,7 +132,7 @@ static void test_max_wall_s_is_a_design_key_with_a_range(void **state)
     assert_int_equal(sb_design_check_range("run.max_wall_s", 0, err, sizeof err), SB_ERR_INPUT);
     assert_int_equal(sb_design_check_range("run.max_wall_s", 86400, err, sizeof err), SB_OK);
     assert_int_equal(sb_design_check_range("run.max_wall_s", 86401, err, sizeof err), SB_ERR_INPUT);
-    assert_string_equal(err, "86401 out of range (allowed: (0, 86400], as run.max_wall_s)");
+    assert_string_equal(err, "86401 out of range (allowed: [0.001, 86400], as run.max_wall_s)");
 }
 
 /* The ranges the command line checks are the file's: one table (--mach stopped at 30 while
@@ -240,7 +240,7 @@ static void test_a_run_refuses_an_invalid_design_built_in_code(void **state)
          "run.until_downrange_m = 1000 m (allowed: at most 100000 samples, an interval >= 0.01 "
          "m)"},
         {length_nan, "design 'default': error: geometry.petal_length_mm: not a finite number "
-                     "(allowed: (0, 1000])"},
+                     "(allowed: [0.01, 1000])"},
     };
     for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
         for (int entry = 0; entry < 4; entry++) {

@@ -34,7 +34,7 @@ static void test_no_load_cg_moves_straight_at_constant_speed_while_rotating(void
     (void)st;
     sb_design d;
     load("conventional", &d);
-    d.flight.p_inf = 1e-9;
+    d.flight.p_inf = 1e-6; /* the key's lowest: loads ~1e-11 of sea level's */
     d.init.u = 3.0;
     d.init.w = 5.0;
     d.init.q = 3000.0; /* rad/s */

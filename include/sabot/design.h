@@ -98,7 +98,7 @@ typedef struct sb_model {
 
 typedef struct sb_contact {
     double stiffness; /* N/m  (contact.stiffness_N_m); 0 = derived default (Al line contact on W) */
-    double damping;   /* N s/m (contact.damping_Ns_m); < 0 = derived default (damping ratio 0.2) */
+    double damping;   /* N s/m (contact.damping_Ns_m); SB_AUTO = derived (damping ratio 0.2) */
 } sb_contact;
 
 typedef struct sb_initial {

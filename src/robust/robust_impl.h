@@ -1,6 +1,7 @@
 /* robust_impl.h: what the files of src/robust share (internal): the parser of the discard
  * sections that perturbation and uncertainty files have in common, and the output sets and
- * files of a discard and of a study. Depends on robust.h, core/yamlutil.h, core/fsutil.h. */
+ * files of a discard and of a study, and the up-front check of an uncertainty study's draws.
+ * Depends on robust.h, core/yamlutil.h, core/fsutil.h. */
 #ifndef SB_ROBUST_IMPL_H
 #define SB_ROBUST_IMPL_H
 
@@ -20,6 +21,11 @@ int sbi_robust_setup_parse(sb_ynode root, sb_discard_setup *s, char *err, size_t
 
 /* Path of rel relative to the folder of file (rel itself when absolute). 0, or -1 when it does
  * not fit. */
+/* Refuses an uncertainty study whose draws reach outside their key's range about the nominal
+ * discard (uq_spec.c; docs/robust.md): a uniform's ends, a truncated normal's bounds or
+ * mean +- 6 sd, a normal's mean +- 6 sd, each set on a copy of nominal by sb_discard_set.
+ * SB_ERR_INPUT with "FILE:LINE: error: inputs[N].PARAM: the DIST draws reach KEY = V ...". */
+int sbi_uq_check_reach(const sb_uq_spec *s, const sb_discard *nominal, char *err, size_t errlen);
 int sbi_robust_resolve_path(char *out, size_t len, const char *file, const char *rel);
 
 /* The output files of a discard or a study, opened in dir one by one: each is written into

@@ -18,6 +18,9 @@
 #define DEFAULT_BOOTSTRAP 200
 #define DEFAULT_CONFIDENCE 0.95
 #define MAX_SD_BOUND 37.0 /* beyond it the normal tail underflows in double precision */
+/* The reach of a normal's draws checked against its key's range: mean +- 6 sd (a draw beyond
+ * it has probability 2e-9; one that still happens is a failed sample). */
+#define NORMAL_REACH_SD 6.0
 
 static const char *const root_keys[] = {"name",     "description", "design", ROBUST_SETUP_KEYS,
                                         "sampling", "sensitivity", "inputs", NULL};
@@ -353,13 +356,75 @@ static int parse(sb_ynode root, sb_uq_spec *s, char *err, size_t errlen)
             st = sb_fail(err, errlen, SB_ERR_INPUT, "%s:%d: error: inputs[%zu].petals: %s",
                          s->source, s->input[i].line, i + 1, msg);
         }
-    free(c);
     if (!st && sb_uq_dims(s, np) > SB_UQ_MAX_DIMS)
         st = sb_yerr(sb_ymap_get(root, "inputs"), "inputs", err, errlen,
                      "%zu dimensions (allowed: at most %d; a per-petal input counts one a "
                      "petal)",
                      sb_uq_dims(s, np), SB_UQ_MAX_DIMS);
+    if (!st) st = sbi_uq_check_reach(s, c, err, errlen);
+    free(c);
     if (!st) st = parse_sensitivity(root, s, np, err, errlen);
+    return st;
+}
+
+/* The two ends an input's draws reach about the nominal value x0, and the parameter that sets
+ * each end (for the message). */
+static void draw_reach(const sb_dist *d, double x0, double end[2], const char *by[2])
+{
+    double mean = d->centred ? x0 : d->mean, k = NORMAL_REACH_SD * d->sd;
+    switch (d->kind) {
+    case SB_DIST_UNIFORM:
+        end[0] = d->half_width > 0.0 ? x0 - d->half_width : d->lo;
+        end[1] = d->half_width > 0.0 ? x0 + d->half_width : d->hi;
+        by[0] = d->half_width > 0.0 ? "half_width" : "min";
+        by[1] = d->half_width > 0.0 ? "half_width" : "max";
+        return;
+    case SB_DIST_TRUNCNORMAL:
+        end[0] = fmax(d->lo, mean - k);
+        end[1] = fmin(d->hi, mean + k);
+        by[0] = d->lo >= mean - k ? "min" : "sd";
+        by[1] = d->hi <= mean + k ? "max" : "sd";
+        return;
+    case SB_DIST_NORMAL:
+    default:
+        end[0] = mean - k;
+        end[1] = mean + k;
+        by[0] = by[1] = "sd";
+        return;
+    }
+}
+
+int sbi_uq_check_reach(const sb_uq_spec *s, const sb_discard *nominal, char *err, size_t errlen)
+{
+    sb_discard *c = malloc(sizeof *c);
+    if (!c) return sb_fail(err, errlen, SB_ERR_NOMEM, "out of memory");
+    int st = SB_OK;
+    size_t dims = sb_uq_dims(s, nominal->npetals);
+    for (size_t dim = 0; st == SB_OK && dim < dims; dim++) {
+        size_t i = 0;
+        int petal = -1;
+        sb_uq_dim_info(s, nominal->npetals, dim, &i, &petal, NULL, 0);
+        const sb_uq_input *in = &s->input[i];
+        double x0 = 0.0, end[2];
+        const char *by[2];
+        sb_discard_get(nominal, petal, in->key, &x0);
+        draw_reach(&in->dist, x0, end, by);
+        for (int e = 0; st == SB_OK && e < 2; e++) {
+            char why[512];
+            *c = *nominal;
+            if (sb_discard_set(c, petal, in->key, end[e], why, sizeof why) == SB_OK) continue;
+            char pt[24] = "";
+            if (petal >= 0) snprintf(pt, sizeof pt, " (petal %d)", petal + 1);
+            st = sb_fail(err, errlen, SB_ERR_INPUT,
+                         "%s:%d: error: inputs[%zu].%s: the %s draws reach %s = %.17g%s, outside "
+                         "the key's range: %s (allowed: draws within the key's range: a "
+                         "uniform's min and max or nominal +- half_width, a normal's mean +- "
+                         "%g sd)",
+                         s->source, in->line, i + 1, by[e], sb_dist_name(in->dist.kind), in->key,
+                         end[e], pt, why, NORMAL_REACH_SD);
+        }
+    }
+    free(c);
     return st;
 }
 

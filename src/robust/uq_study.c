@@ -1,7 +1,7 @@
 /* uq_study.c: a study of an uncertainty file (robust.h sb_uq_study_run): the sample (n points,
  * or Saltelli's design of n base rows when the sensitivity is wanted), its discards, and the
  * Sobol indices of each output the file names. Depends on robust.h, core/util.h (the clock). */
-#include "sabot/robust.h"
+#include "robust/robust_impl.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -103,6 +103,7 @@ int sb_uq_study_begin(const sb_uq_spec *s, long n, sb_uq_study *st, char *err, s
     sb_discard *nominal = malloc(sizeof *nominal);
     if (!nominal) return sb_fail(err, errlen, SB_ERR_NOMEM, "out of memory");
     int rc = sb_discard_build(&s->setup, &s->design, nominal, err, errlen);
+    if (rc == SB_OK) rc = sbi_uq_check_reach(s, nominal, err, errlen); /* a replaced design */
     st->npetals = nominal->npetals;
     free(nominal);
     if (rc != SB_OK) return rc;
