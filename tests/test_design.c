@@ -394,9 +394,9 @@ static void test_round_trip_of_many_values_in_scaled_units(void **state)
         x ^= x << 17;
         double u = (double)(x >> 11) / 9007199254740992.0; /* [0, 1) */
         double mag = pow(10.0, (double)(i % 35) - 20.0);
-        assert_int_equal(sb_design_set_number(&d, "contact.stiffness_N_m", (u + 0.01) * mag, err,
-                                              sizeof err),
-                         SB_OK); /* within the key's range, [0, 1e15] N/m */
+        assert_int_equal(
+            sb_design_set_number(&d, "contact.stiffness_N_m", (u + 0.01) * mag, err, sizeof err),
+            SB_OK); /* within the key's range, [0, 1e15] N/m */
         assert_int_equal(sb_design_set_number(&d, "initial.q_degps", (u - 0.5) * fmin(mag, 1e7),
                                               err, sizeof err),
                          SB_OK); /* within the key's range, [-1e7, 1e7] deg/s */
@@ -602,7 +602,8 @@ static const bad_case bad_cases[] = {
     {"Mach 0.8", 13, 1, "  mach: 0.8",
      "t.yaml:13:9: error: flight.mach: ", "0.8 is out of range (allowed: (1, 30])"},
     {"negative length", 5, 1, "  petal_length_mm: -45",
-     "t.yaml:5:20: error: geometry.petal_length_mm: ", "-45 is out of range (allowed: [0.01, 1000])"},
+     "t.yaml:5:20: error: geometry.petal_length_mm: ",
+     "-45 is out of range (allowed: [0.01, 1000])"},
     {"zero density", 6, 1, "  density_kg_m3: 0",
      "t.yaml:6:18: error: geometry.density_kg_m3: ", "0 is out of range (allowed: [1, 30000])"},
     {"bore inside the projectile", 4, 1, "  bore_radius_mm: 3",
@@ -775,7 +776,8 @@ static void test_validate_reports_designs_built_in_code(void **state)
     /* Explicit mass properties are checked only when they are on. */
     d.mass.has_explicit = 1;
     assert_int_equal(sb_design_validate(&d, err, sizeof err), SB_ERR_INPUT);
-    assert_non_null(strstr(err, "mass.explicit.mass_kg: 0 is out of range (allowed: [1e-06, 1000])"));
+    assert_non_null(
+        strstr(err, "mass.explicit.mass_kg: 0 is out of range (allowed: [1e-06, 1000])"));
     snprintf(d.source, sizeof d.source, "x.yaml");
     assert_int_equal(sb_design_validate(&d, err, sizeof err), SB_ERR_INPUT);
     assert_int_equal(strncmp(err, "x.yaml: error: mass.explicit.mass_kg:", 37), 0);

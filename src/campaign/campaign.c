@@ -18,6 +18,7 @@
 #include <string.h>
 
 #include "campaign/study_kind.h"
+#include "core/numloc.h"
 
 void sb_campaign_free(sb_campaign *c)
 {
@@ -220,8 +221,14 @@ int sbi_camp_run(sb_campaign *c, const char *dir, const sb_campaign_opts *o, con
     return run_status(c, o, failed, interrupted, err, errlen);
 }
 
+static int campaign_run_in_c(sb_campaign *c, const char *dir, const sb_campaign_opts *o, char *err,
+                             size_t errlen)
+{
+    return sbi_camp_run(c, dir, o, NULL, err, errlen);
+}
+
 int sb_campaign_run(sb_campaign *c, const char *dir, const sb_campaign_opts *o, char *err,
                     size_t errlen)
 {
-    return sbi_camp_run(c, dir, o, NULL, err, errlen);
+    SBI_IN_C_NUMBERS(int, campaign_run_in_c(c, dir, o, err, errlen));
 }

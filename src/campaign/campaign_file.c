@@ -17,6 +17,7 @@
 #include "campaign/study_kind.h"
 #include "core/keytable.h"
 #include "core/yamlutil.h"
+#include "core/numloc.h"
 
 /* The kinds' operations, indexed by sb_study_kind (the words of study_kinds.c). */
 static const sbi_study_ops *const kinds[SBI_NKINDS] = {
@@ -87,7 +88,7 @@ static int parse_root(sb_campaign *c, sb_ynode root, sb_ynode *studies, char *er
     return SB_OK;
 }
 
-int sb_campaign_load(const char *path, sb_campaign **out, char *err, size_t errlen)
+static int campaign_load_in_c(const char *path, sb_campaign **out, char *err, size_t errlen)
 {
     *out = NULL;
     sb_campaign *c = calloc(1, sizeof *c);
@@ -116,8 +117,13 @@ int sb_campaign_load(const char *path, sb_campaign **out, char *err, size_t errl
     return SB_OK;
 }
 
-int sb_campaign_single(const char *objective_path, sb_study_kind kind, int pareto_points,
-                       sb_campaign **out, char *err, size_t errlen)
+int sb_campaign_load(const char *path, sb_campaign **out, char *err, size_t errlen)
+{
+    SBI_IN_C_NUMBERS(int, campaign_load_in_c(path, out, err, errlen));
+}
+
+static int campaign_single_in_c(const char *objective_path, sb_study_kind kind, int pareto_points,
+                                sb_campaign **out, char *err, size_t errlen)
 {
     *out = NULL;
     sb_campaign *c = calloc(1, sizeof *c);
@@ -153,4 +159,11 @@ int sb_campaign_single(const char *objective_path, sb_study_kind kind, int paret
     snprintf(c->path, sizeof c->path, "%s", objective_path);
     *out = c;
     return SB_OK;
+}
+
+int sb_campaign_single(const char *objective_path, sb_study_kind kind, int pareto_points,
+                       sb_campaign **out, char *err, size_t errlen)
+{
+    SBI_IN_C_NUMBERS(int,
+                     campaign_single_in_c(objective_path, kind, pareto_points, out, err, errlen));
 }

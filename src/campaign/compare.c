@@ -10,6 +10,7 @@
 #include <string.h>
 
 #include "core/fsutil.h"
+#include "core/numloc.h"
 
 #define KG_TO_G 1e3
 #define M_TO_MM 1e3
@@ -407,7 +408,7 @@ static void write_json(const sb_compare_row *rows, size_t n, FILE *f)
     json_decref(a);
 }
 
-int sb_compare_write(const sb_compare_row *rows, size_t n, sb_compare_format fmt, FILE *f)
+static int compare_write_in_c(const sb_compare_row *rows, size_t n, sb_compare_format fmt, FILE *f)
 {
     if (fmt == SB_COMPARE_MD)
         write_md(rows, n, f);
@@ -416,4 +417,9 @@ int sb_compare_write(const sb_compare_row *rows, size_t n, sb_compare_format fmt
     else
         write_json(rows, n, f);
     return ferror(f) ? SB_ERR_IO : SB_OK;
+}
+
+int sb_compare_write(const sb_compare_row *rows, size_t n, sb_compare_format fmt, FILE *f)
+{
+    SBI_IN_C_NUMBERS(int, compare_write_in_c(rows, n, fmt, f));
 }

@@ -4,6 +4,7 @@
  * studies in task order (so the first error reported does not depend on the threads).
  * Depends on campaign_impl.h (task, sbi_study_run_task) and pthreads. */
 #include "campaign/campaign_impl.h"
+#include "core/numloc.h"
 
 #include <assert.h>
 #include <stdio.h>
@@ -18,7 +19,7 @@ typedef struct pool {
     atomic_size_t next;
 } pool;
 
-static void *worker(void *arg)
+static void *worker_in_c(void *arg)
 {
     pool *p = arg;
     for (;;) {
@@ -29,6 +30,12 @@ static void *worker(void *arg)
         sbi_study_run_task(p->r, &p->tasks[i]);
     }
     return NULL;
+}
+
+/* A thread of the pool: its numbers in the C locale, as its caller's (core/numloc.h). */
+static void *worker(void *arg)
+{
+    SBI_IN_C_NUMBERS(void *, worker_in_c(arg));
 }
 
 void sbi_pool_run(crun *r, task *tasks, size_t n, int phase)

@@ -4,6 +4,7 @@
  * suggestion and the located messages are yamlutil's, so every parser built on a table says
  * things the same way. */
 #include "core/keytable.h"
+#include "core/numloc.h"
 
 #include <limits.h>
 #include <math.h>
@@ -78,7 +79,7 @@ int sb_key_is_number(const sb_key *k)
     return k->type == SB_KEY_TYPE_REAL || k->type == SB_KEY_TYPE_INT || k->type == SB_KEY_TYPE_LONG;
 }
 
-void sb_key_range_text(const sb_key *k, char *buf, size_t len)
+static void key_range_text_in_c(const sb_key *k, char *buf, size_t len)
 {
     int has_lo = isfinite(k->lo), has_hi = isfinite(k->hi);
     int lo_open = (k->flags & SB_KEY_LO_OPEN) != 0, hi_open = (k->flags & SB_KEY_HI_OPEN) != 0;
@@ -92,6 +93,11 @@ void sb_key_range_text(const sb_key *k, char *buf, size_t len)
         snprintf(buf, len, "any finite number");
     size_t n = strlen(buf);
     if ((k->flags & SB_KEY_AUTO) && n < len) snprintf(buf + n, len - n, " or auto");
+}
+
+void sb_key_range_text(const sb_key *k, char *buf, size_t len)
+{
+    SBI_IN_C_NUMBERS_VOID(key_range_text_in_c(k, buf, len));
 }
 
 /* x (file units, as read) within the row's range. */
@@ -469,7 +475,10 @@ static int vfail(const sb_keycheck *c, const sb_ynode *node, const char *path, c
 {
     char field[KT_FIELD_MAX], msg[1024];
     join(field, sizeof field, c->ctx, path);
+    sbi_numloc l;
+    sbi_numloc_enter(&l);
     vsnprintf(msg, sizeof msg, fmt, ap);
+    sbi_numloc_leave(&l);
     if (node && sb_ynode_present(*node)) return sb_yerr(*node, field, err, errlen, "%s", msg);
     if (err && errlen)
         snprintf(err, errlen, "%s: error: %s: %s", c->where ? c->where : "", field, msg);

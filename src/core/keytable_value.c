@@ -5,6 +5,7 @@
  * (sb_suggest; yamlutil_impl.h: the word lists of messages), sb_status.h (sb_fail). */
 #include "core/keytable.h"
 #include "core/yamlutil_impl.h"
+#include "core/numloc.h"
 
 #include <limits.h>
 #include <math.h>
@@ -90,7 +91,7 @@ void sb_keytable_defaults(const sb_keytable *t, void *obj)
 
 /* ---- exact number text ---- */
 
-size_t sb_key_format_exact(char *buf, size_t len, double x)
+static size_t key_format_exact_in_c(char *buf, size_t len, double x)
 {
     char cand[40];
     size_t best = SIZE_MAX;
@@ -103,6 +104,11 @@ size_t sb_key_format_exact(char *buf, size_t len, double x)
         }
     }
     return best;
+}
+
+size_t sb_key_format_exact(char *buf, size_t len, double x)
+{
+    SBI_IN_C_NUMBERS(size_t, key_format_exact_in_c(buf, len, x));
 }
 
 /* Length of the shortest exact text of x. */

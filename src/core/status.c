@@ -1,9 +1,12 @@
-/* status.c: error-message helper and status names (see sabot/status.h). */
+/* status.c: error-message helper and status names (see sabot/status.h). Messages are
+ * formatted in the C locale (core/numloc.h). */
 #include "sabot/status.h"
 
 #include <assert.h>
 #include <stdarg.h>
 #include <stdio.h>
+
+#include "core/numloc.h"
 
 int sb_fail(char *err, size_t errlen, int status, const char *fmt, ...)
 {
@@ -11,7 +14,10 @@ int sb_fail(char *err, size_t errlen, int status, const char *fmt, ...)
     if (err && errlen > 0) {
         va_list ap;
         va_start(ap, fmt);
+        sbi_numloc l;
+        sbi_numloc_enter(&l);
         vsnprintf(err, errlen, fmt, ap);
+        sbi_numloc_leave(&l);
         va_end(ap);
         sb_one_line(err);
     }

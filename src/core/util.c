@@ -3,6 +3,7 @@
  * table and the campaign's fingerprint, the numbers of files and of the command line.
  * Depends on POSIX clock_gettime only. */
 #include "core/util.h"
+#include "core/numloc.h"
 
 #include <assert.h>
 #include <errno.h>
@@ -101,7 +102,7 @@ static int number_syntax(const char *s, int *lead0)
     return *c == '\0';
 }
 
-sb_num_status sb_parse_number(const char *s, double *v)
+static sb_num_status parse_number_in_c(const char *s, double *v)
 {
     if (!s || !*s) return SB_NUM_NOT_NUMBER;
     if (is_nonfinite_word(s)) return SB_NUM_NONFINITE;
@@ -115,6 +116,11 @@ sb_num_status sb_parse_number(const char *s, double *v)
     if (!isfinite(x) || (errno == ERANGE && fabs(x) > 1.0)) return SB_NUM_OVERFLOW;
     *v = x;
     return SB_NUM_OK;
+}
+
+sb_num_status sb_parse_number(const char *s, double *v)
+{
+    SBI_IN_C_NUMBERS(sb_num_status, parse_number_in_c(s, v));
 }
 
 const char *sb_number_problem(sb_num_status st)

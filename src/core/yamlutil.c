@@ -7,6 +7,7 @@
  * sabot/input.h).
  * Depends on yamlutil_impl.h (yamlutil.h), sabot/status.h, sabot/input.h and libyaml. */
 #include "core/fsutil.h"
+#include "core/numloc.h"
 #include "core/yamlutil_impl.h"
 #include "sabot/input.h"
 
@@ -325,7 +326,12 @@ static int vyerr(sb_ynode n, const char *field, char *err, size_t errlen, const 
         int j = snprintf(err + k, errlen - (size_t)k, "%s: ", field);
         k = j >= 0 ? k + j : k;
     }
-    if (k >= 0 && (size_t)k < errlen) vsnprintf(err + k, errlen - (size_t)k, fmt, ap);
+    if (k >= 0 && (size_t)k < errlen) {
+        sbi_numloc l;
+        sbi_numloc_enter(&l);
+        vsnprintf(err + k, errlen - (size_t)k, fmt, ap);
+        sbi_numloc_leave(&l);
+    }
     if (errlen > 0) sb_one_line(err);
     return SB_ERR_INPUT;
 }

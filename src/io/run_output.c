@@ -11,6 +11,7 @@
 #include "core/outset.h"
 #include "sabot/output.h"
 #include "sabot/units.h"
+#include "core/numloc.h"
 
 static const char *point_name(int p)
 {
@@ -79,7 +80,7 @@ json_t *sb_result_summary_json(const sb_design *d, const sb_result *res)
     return o;
 }
 
-int sb_result_write_csv(const sb_result *res, FILE *f)
+static int result_write_csv_in_c(const sb_result *res, FILE *f)
 {
     int contact = res->mode != SB_MODE_CG;
     fprintf(f,
@@ -99,7 +100,12 @@ int sb_result_write_csv(const sb_result *res, FILE *f)
     return ferror(f) ? SB_ERR_IO : SB_OK;
 }
 
-char *sb_result_summary_text(const sb_design *d, const sb_result *res, int pretty)
+int sb_result_write_csv(const sb_result *res, FILE *f)
+{
+    SBI_IN_C_NUMBERS(int, result_write_csv_in_c(res, f));
+}
+
+static char *result_summary_text_in_c(const sb_design *d, const sb_result *res, int pretty)
 {
     json_t *o = sb_result_summary_json(d, res);
     if (!o) return NULL;
@@ -108,10 +114,15 @@ char *sb_result_summary_text(const sb_design *d, const sb_result *res, int prett
     return s;
 }
 
+char *sb_result_summary_text(const sb_design *d, const sb_result *res, int pretty)
+{
+    SBI_IN_C_NUMBERS(char *, result_summary_text_in_c(d, res, pretty));
+}
+
 const char *const sb_run_output_names[] = {"trajectory.csv", "summary.json", NULL};
 
-int sb_run_write_files(const sb_design *d, const sb_result *res, const char *dir, char *err,
-                       size_t errlen)
+static int run_write_files_in_c(const sb_design *d, const sb_result *res, const char *dir,
+                                char *err, size_t errlen)
 {
     char p_csv[SB_PATH_MAX], p_json[SB_PATH_MAX];
     if (sb_path_join(p_csv, sizeof p_csv, dir, "trajectory.csv") ||
@@ -144,6 +155,12 @@ int sb_run_write_files(const sb_design *d, const sb_result *res, const char *dir
     return sb_atomic_close(&b, err, errlen);
 }
 
+int sb_run_write_files(const sb_design *d, const sb_result *res, const char *dir, char *err,
+                       size_t errlen)
+{
+    SBI_IN_C_NUMBERS(int, run_write_files_in_c(d, res, dir, err, errlen));
+}
+
 /* The output set of a run: the locked folder (core/outset.h). */
 struct sb_run_output {
     sb_outset *os;
@@ -164,12 +181,18 @@ int sb_run_output_open(const char *dir, int force, sb_run_output **out, char *er
     return SB_OK;
 }
 
-int sb_run_output_commit(sb_run_output *o, const sb_design *d, const sb_result *res, char *err,
-                         size_t errlen)
+static int run_output_commit_in_c(sb_run_output *o, const sb_design *d, const sb_result *res,
+                                  char *err, size_t errlen)
 {
     if (!o) return sb_fail(err, errlen, SB_ERR_INPUT, "no output set (sb_run_output_open failed?)");
     int rc = sb_run_write_files(d, res, sb_outset_stage(o->os), err, errlen);
     return sb_outset_finish(o->os, rc, NULL, NULL, err, errlen);
+}
+
+int sb_run_output_commit(sb_run_output *o, const sb_design *d, const sb_result *res, char *err,
+                         size_t errlen)
+{
+    SBI_IN_C_NUMBERS(int, run_output_commit_in_c(o, d, res, err, errlen));
 }
 
 void sb_run_output_close(sb_run_output *o)
@@ -179,12 +202,18 @@ void sb_run_output_close(sb_run_output *o)
     free(o);
 }
 
-int sb_run_write_outputs(const sb_design *d, const sb_result *res, const char *dir, int force,
-                         char *err, size_t errlen)
+static int run_write_outputs_in_c(const sb_design *d, const sb_result *res, const char *dir,
+                                  int force, char *err, size_t errlen)
 {
     sb_run_output *o = NULL;
     int rc = sb_run_output_open(dir, force, &o, err, errlen);
     if (!rc) rc = sb_run_output_commit(o, d, res, err, errlen);
     sb_run_output_close(o);
     return rc;
+}
+
+int sb_run_write_outputs(const sb_design *d, const sb_result *res, const char *dir, int force,
+                         char *err, size_t errlen)
+{
+    SBI_IN_C_NUMBERS(int, run_write_outputs_in_c(d, res, dir, force, err, errlen));
 }

@@ -22,6 +22,7 @@
 #include "kernel/design_impl.h"
 #include "sabot/geometry.h"
 #include "sabot/units.h"
+#include "core/numloc.h"
 
 /* ---- defaults ---- */
 
@@ -151,13 +152,18 @@ int sb_design_validate(const sb_design *d, char *err, size_t errlen)
 
 /* ---- keys by path ---- */
 
-int sb_design_check_range(const char *key, double value, char *err, size_t errlen)
+static int design_check_range_in_c(const char *key, double value, char *err, size_t errlen)
 {
     const sb_key *k = sbi_dk_find(key);
     if (!k || !sb_key_is_number(k))
         return sb_fail(err, errlen, SB_ERR_INPUT, "%s: not a numeric design parameter",
                        key ? key : "(null)");
     return sb_key_check_value(k, value, err, errlen);
+}
+
+int sb_design_check_range(const char *key, double value, char *err, size_t errlen)
+{
+    SBI_IN_C_NUMBERS(int, design_check_range_in_c(key, value, err, errlen));
 }
 
 int sb_design_key_is_integer(const char *key)
@@ -189,7 +195,8 @@ int sb_design_set_number(sb_design *d, const char *key, double value, char *err,
     return sb_keytable_set_number(&sbi_design_table, k, d, value, err, errlen);
 }
 
-int sb_design_set_text(sb_design *d, const char *key, const char *text, char *err, size_t errlen)
+static int design_set_text_in_c(sb_design *d, const char *key, const char *text, char *err,
+                                size_t errlen)
 {
     const sb_key *k = sbi_dk_find(key);
     if (!k) {
@@ -205,9 +212,19 @@ int sb_design_set_text(sb_design *d, const char *key, const char *text, char *er
     return sb_keytable_set_text(&sbi_design_table, k, d, text, err, errlen);
 }
 
-int sb_design_get_text(const sb_design *d, const char *key, char *buf, size_t len)
+int sb_design_set_text(sb_design *d, const char *key, const char *text, char *err, size_t errlen)
+{
+    SBI_IN_C_NUMBERS(int, design_set_text_in_c(d, key, text, err, errlen));
+}
+
+static int design_get_text_in_c(const sb_design *d, const char *key, char *buf, size_t len)
 {
     const sb_key *k = sbi_dk_find(key);
     if (!k) return SB_ERR_INPUT;
     return sb_key_get_text(k, d, buf, len);
+}
+
+int sb_design_get_text(const sb_design *d, const char *key, char *buf, size_t len)
+{
+    SBI_IN_C_NUMBERS(int, design_get_text_in_c(d, key, buf, len));
 }

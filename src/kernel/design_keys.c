@@ -69,9 +69,9 @@ static const char *const integrator_words[] = {"cvode", "rk4", NULL};
     NUM("geometry.bore_radius_mm", geom.R_b, SB_M_PER_MM, 12.5, MM_LEN, REQ,                       \
         "R_b, bore radius, > r_p")                                                                 \
     NUM("geometry.petal_length_mm", geom.L, SB_M_PER_MM, 45.0, MM_LEN, REQ, "L, petal length")     \
-    NUM("geometry.sector_angle_deg", geom.sector, SB_RAD_PER_DEG, 120.0, CLOSED(1, 180), OPT,       \
-        "sector angle of one petal (zeta = half of it), 1 to 180 deg (2 to 360 petals)")                                           \
-    NUM("geometry.density_kg_m3", geom.density, 1.0, 2800.0, KG_M3_DENSITY, REQ,                 \
+    NUM("geometry.sector_angle_deg", geom.sector, SB_RAD_PER_DEG, 120.0, CLOSED(1, 180), OPT,      \
+        "sector angle of one petal (zeta = half of it), 1 to 180 deg (2 to 360 petals)")           \
+    NUM("geometry.density_kg_m3", geom.density, 1.0, 2800.0, KG_M3_DENSITY, REQ,                   \
         "material density")                                                                        \
     ENUM("geometry.leading_edge", geom.leading_edge, le_words, SB_LE_BLUNT, REQ,                   \
          "blunt face (conventional) or bore-rider ring (lift separation)")                         \
@@ -101,27 +101,27 @@ static const char *const integrator_words[] = {"cvode", "rk4", NULL};
     BOOL("geometry.cavity.pressurised", geom.cav_pressurised, 1, OPT,                              \
          "holes carry the chamber pressure into the cavity")                                       \
     SEC("mass", OPT, "mass overrides")                                                             \
-    NUM("mass.petal_mass_kg", mass.petal_mass, 1.0, 0.0, KG_MASS, OPT | SB_KEY_ZERO_UNSET,  \
+    NUM("mass.petal_mass_kg", mass.petal_mass, 1.0, 0.0, KG_MASS, OPT | SB_KEY_ZERO_UNSET,         \
         "fixes the petal mass by scaling the density")                                             \
     SWS("mass.explicit", mass.has_explicit, OPT,                                                   \
         "explicit mass properties, overriding the computed ones")                                  \
-    NUM("mass.explicit.mass_kg", mass.mass, 1.0, 0.0, KG_MASS, REQ, "petal mass")           \
+    NUM("mass.explicit.mass_kg", mass.mass, 1.0, 0.0, KG_MASS, REQ, "petal mass")                  \
     NUM("mass.explicit.xi_cg_mm", mass.xi_cg, SB_M_PER_MM, 0.0, MM_POS, REQ,                       \
         "CG rearward of the leading edge, in [0, L]")                                              \
     NUM("mass.explicit.r_cg_mm", mass.r_cg, SB_M_PER_MM, 0.0, MM_LEN, REQ,                         \
         "CG radius, in [r_p, R_b]")                                                                \
-    NUM("mass.explicit.Iyy_kg_m2", mass.Iyy, 1.0, 0.0, KG_M2_INERTIA, REQ,                        \
+    NUM("mass.explicit.Iyy_kg_m2", mass.Iyy, 1.0, 0.0, KG_M2_INERTIA, REQ,                         \
         "pitch moment of inertia about the CG")                                                    \
     SEC("flight", REQ, "free-stream condition")                                                    \
     NUM("flight.mach", flight.mach, 1.0, 3.0, LOPEN(1, 30), REQ, "free-stream Mach number")        \
     NUM("flight.p_inf_Pa", flight.p_inf, 1.0, 101325.0, CLOSED(1e-6, 1e8), REQ,                    \
-        "free-stream pressure (1e-6 Pa: low Earth orbit; 1e8 Pa: a gun chamber)")                                                                    \
+        "free-stream pressure (1e-6 Pa: low Earth orbit; 1e8 Pa: a gun chamber)")                  \
     NUM("flight.T_inf_K", flight.T_inf, 1.0, 288.15, CLOSED(1, 5000), REQ,                         \
         "free-stream temperature")                                                                 \
     NUM("flight.gamma", flight.gamma, 1.0, 1.4, CLOSED(1.05, 5.0 / 3.0), OPT,                      \
-        "ratio of specific heats (heavy polyatomic gases ~1.1 to monatomic 5/3)")                                                                 \
-    NUM("flight.R_J_kgK", flight.R_gas, 1.0, 287.05, CLOSED(1, 10000), OPT,                           \
-        "gas constant of air (hydrogen: 4124)")                                                  \
+        "ratio of specific heats (heavy polyatomic gases ~1.1 to monatomic 5/3)")                  \
+    NUM("flight.R_J_kgK", flight.R_gas, 1.0, 287.05, CLOSED(1, 10000), OPT,                        \
+        "gas constant of air (hydrogen: 4124)")                                                    \
     SEC("model", OPT, "pressure-model settings")                                                   \
     ENUM("model.windward", model.windward, windward_words, SB_WINDWARD_SHOCK_TRAIN, OPT,           \
          "inner-face gap model")                                                                   \
@@ -145,8 +145,8 @@ static const char *const integrator_words[] = {"cvode", "rk4", NULL};
     SEC("contact", OPT, "penalty contact (run.mode: contact)")                                     \
     NUM("contact.stiffness_N_m", contact.stiffness, 1.0, 0.0, CLOSED(0, 1e15), OPT,                \
         "penalty stiffness, 0 = derived default")                                                  \
-    NUM("contact.damping_Ns_m", contact.damping, 1.0, SB_KEY_AUTO_VALUE, CLOSED(0, 1e6),          \
-        OPT | SB_KEY_AUTO, "penalty damping (auto: derived, damping ratio 0.2)")                                                  \
+    NUM("contact.damping_Ns_m", contact.damping, 1.0, SB_KEY_AUTO_VALUE, CLOSED(0, 1e6),           \
+        OPT | SB_KEY_AUTO, "penalty damping (auto: derived, damping ratio 0.2)")                   \
     SEC("initial", OPT, "initial state relative to the projectile")                                \
     NUM("initial.u_mps", init.u, 1.0, 0.0, CLOSED(-1e4, 1e4), OPT,                                 \
         "axial CG velocity relative to the dart")                                                  \
@@ -164,12 +164,12 @@ static const char *const integrator_words[] = {"cvode", "rk4", NULL};
          "ODE integrator")                                                                         \
     NUM("run.until_downrange_m", run.until_downrange, 1.0, 6.0, CLOSED(0.001, 1000), OPT,          \
         "end of the run, downrange distance")                                                      \
-    NUM("run.separation_clearance_mm", run.separation_clearance, SB_M_PER_MM, 1.0, CLOSED(0.001, 1000),\
-        OPT, "clearance that counts as separated")                                                      \
+    NUM("run.separation_clearance_mm", run.separation_clearance, SB_M_PER_MM, 1.0,                 \
+        CLOSED(0.001, 1000), OPT, "clearance that counts as separated")                            \
     NUM("run.rtol", run.rtol, 1.0, 1e-5, CLOSED(1e-14, 1e-2), OPT, "CVODE relative tolerance")     \
     NUM("run.atol_m", run.atol_length, 1.0, 3e-10, CLOSED(1e-15, 1e-3), OPT,                       \
         "absolute tolerance on positions")                                                         \
-    NUM("run.rk4_step_s", run.rk4_step, 1.0, 2e-7, CLOSED(1e-12, 1e-3), OPT, "RK4 fixed step")          \
+    NUM("run.rk4_step_s", run.rk4_step, 1.0, 2e-7, CLOSED(1e-12, 1e-3), OPT, "RK4 fixed step")     \
     NUM("run.output_interval_m", run.output_interval, 1.0, 0.01, CLOSED(1e-6, 1000), OPT,          \
         "downrange distance between output samples")                                               \
     LNG("run.max_steps", run.max_steps, 50000, CLOSED(100, 1e8), OPT, "integrator step limit")     \

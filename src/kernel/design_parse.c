@@ -15,6 +15,7 @@
 #include "core/keytable.h"
 #include "core/yamlutil.h"
 #include "kernel/design_impl.h"
+#include "core/numloc.h"
 
 /* The number a required key of the file holds, as written (file units). */
 static double file_number(const sb_ynode *at, const char *path)
@@ -55,7 +56,7 @@ static int parse_doc(sb_yaml_doc *doc, sb_design *d, char *err, size_t errlen)
     return rc;
 }
 
-int sb_design_load(const char *path, sb_design *d, char *err, size_t errlen)
+static int design_load_in_c(const char *path, sb_design *d, char *err, size_t errlen)
 {
     sb_yaml_doc *doc;
     int rc = sb_yaml_load_file(path, &doc, err, errlen);
@@ -65,8 +66,13 @@ int sb_design_load(const char *path, sb_design *d, char *err, size_t errlen)
     return rc;
 }
 
-int sb_design_load_string(const char *text, const char *name, sb_design *d, char *err,
-                          size_t errlen)
+int sb_design_load(const char *path, sb_design *d, char *err, size_t errlen)
+{
+    SBI_IN_C_NUMBERS(int, design_load_in_c(path, d, err, errlen));
+}
+
+static int design_load_string_in_c(const char *text, const char *name, sb_design *d, char *err,
+                                   size_t errlen)
 {
     sb_yaml_doc *doc;
     int rc = sb_yaml_load_string(text, name, &doc, err, errlen);
@@ -74,4 +80,10 @@ int sb_design_load_string(const char *text, const char *name, sb_design *d, char
     rc = parse_doc(doc, d, err, errlen);
     sb_yaml_free(doc);
     return rc;
+}
+
+int sb_design_load_string(const char *text, const char *name, sb_design *d, char *err,
+                          size_t errlen)
+{
+    SBI_IN_C_NUMBERS(int, design_load_string_in_c(text, name, d, err, errlen));
 }

@@ -9,8 +9,9 @@
 
 #include "core/keytable.h"
 #include "kernel/design_impl.h"
+#include "core/numloc.h"
 
-int sb_design_write(const sb_design *d, FILE *f, char *err, size_t errlen)
+static int design_write_in_c(const sb_design *d, FILE *f, char *err, size_t errlen)
 {
     fprintf(f,
             "# sabot design file, written by sabot %s. Units are in the key names; every "
@@ -20,4 +21,9 @@ int sb_design_write(const sb_design *d, FILE *f, char *err, size_t errlen)
     if (sb_keytable_write(&sbi_design_table, d, f) != SB_OK)
         return sb_fail(err, errlen, SB_ERR_IO, "cannot write design '%s'", d->name);
     return SB_OK;
+}
+
+int sb_design_write(const sb_design *d, FILE *f, char *err, size_t errlen)
+{
+    SBI_IN_C_NUMBERS(int, design_write_in_c(d, f, err, errlen));
 }

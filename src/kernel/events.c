@@ -151,12 +151,6 @@ int sbi_events_handle(run_ctx *r, const int *dir, double t, tracker *tk, sb_resu
         rhs_changed |= da[i] != 0;
     if (da[SB_AEV_SEALED]) r->amode.started = da[SB_AEV_SEALED] > 0;
     res->events++;
-    if (r->debug_events) {
-        fprintf(stderr, "event t=%.9e:", t);
-        for (int i = 0; i < NEV; i++)
-            if (dir[i]) fprintf(stderr, " %d%c", i, dir[i] > 0 ? '+' : '-');
-        fprintf(stderr, " started=%d\n", r->amode.started);
-    }
     return rhs_changed;
 }
 
@@ -172,7 +166,6 @@ void sbi_events_release(run_ctx *r, double *y, double t, tracker *tk, sb_result 
      * free body's radial acceleration of the heel is R / m = 0): no longer in contact */
     int below[SB_NPOINTS] = {0, tk->below[SB_POINT_FRONT]};
     set_state(r, tk, res, t, below, tk->sep_above);
-    if (r->debug_events) fprintf(stderr, "pivot released t=%.9e\n", t);
 }
 
 void sbi_events_reapproach(tracker *tk, double t, double lowest)
@@ -258,9 +251,6 @@ int sbi_events_resync(run_ctx *r, double t, const sb_sample *smp, tracker *tk, s
         changed |= RESYNC_STATE;
         if (set_state(r, tk, res, t, below, sep_above)) changed |= RESYNC_RHS;
     }
-    if (changed) {
-        res->events++;
-        if (r->debug_events) fprintf(stderr, "resync t=%.9e\n", t);
-    }
+    if (changed) res->events++;
     return changed;
 }

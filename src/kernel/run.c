@@ -53,7 +53,6 @@ int sbi_run_setup(run_ctx *r, const sb_design *d, sb_train_table *table, double 
 {
     memset(r, 0, sizeof *r);
     r->d = d;
-    r->debug_events = getenv("SABOT_DEBUG_EVENTS") != NULL;
     /* d is checked (sb_design_validate, margins included): the section without its margins */
     int rc = sbi_petal_build_checked(d, &r->petal, err, errlen);
     if (rc != SB_OK) return rc;
@@ -156,15 +155,17 @@ static int cv_root(sunrealtype t, N_Vector y, sunrealtype *g, void *ud)
     return 0;
 }
 
-/* CVODE's messages (warnings such as t + h = t) are not printed: a failure is reported
- * through the run's status and message instead. */
+/* Where CVODE's error handler keeps the last error's text (ud: a char[CV_MSG_LEN]). */
+#define CV_MSG_LEN 256
+
+/* CVODE's messages are never printed (the library does not print, docs/library.md): warnings
+ * (t + h = t) are dropped, and the last error's text is kept for the run's message. Installed
+ * as soon as CVODE's memory exists, so that setup calls report through it too. */
 static void cv_errh(int code, const char *module, const char *function, char *msg, void *ud)
 {
-    (void)code;
-    (void)module;
-    (void)function;
-    (void)msg;
-    (void)ud;
+    if (code >= 0 || !ud) return; /* a warning */
+    snprintf((char *)ud, CV_MSG_LEN, "%s: %s: %s", module ? module : "CVODE",
+             function ? function : "?", msg ? msg : "?");
 }
 
 /* ---- CVODE driver ---- */
@@ -181,6 +182,7 @@ typedef struct cvode_solver {
     SUNMatrix A;
     SUNLinearSolver LS;
     void *cv;
+    char msg[CV_MSG_LEN]; /* CVODE's last error message ("" for none): cv_errh */
 } cvode_solver;
 
 /* The state vector, the tolerances, the solvers and CVODE's memory (s->sctx created). */
@@ -206,6 +208,7 @@ static int cvode_create(cvode_solver *s, char *err, size_t errlen)
     s->A = SUNDenseMatrix(NEQ, NEQ, sctx);
     s->LS = SUNLinSol_Dense(s->y, s->A, sctx);
     s->cv = CVodeCreate(CV_ADAMS, sctx);
+    if (s->cv) CVodeSetErrHandlerFn(s->cv, cv_errh, s->msg);
     if (!s->y || !s->atol || !s->yo || !s->NLS || !s->A || !s->LS || !s->cv)
         return sb_fail(err, errlen, SB_ERR_NOMEM, "cannot allocate the CVODE solver");
     return SB_OK;
@@ -233,6 +236,13 @@ static double max_step(const run_ctx *r, double dt_out)
 
 /* The start of a run: the tolerances, the first sample, the seated start (sbi_events_start, which
  * advances y0) and CVODE's configuration from the state it reached at *t0. */
+/* A setup call refused: its own message, captured by cv_errh. */
+static int setup_failed(const cvode_solver *s, char *err, size_t errlen)
+{
+    return sb_fail(err, errlen, SB_ERR_SOLVER, "CVODE setup failed: %s",
+                   s->msg[0] ? s->msg : "no message");
+}
+
 static int cvode_start(run_ctx *r, cvode_solver *s, double *y0, sb_result *res, tracker *tk,
                        double *t0, char *err, size_t errlen)
 {
@@ -263,25 +273,23 @@ static int cvode_start(run_ctx *r, cvode_solver *s, double *y0, sb_result *res, 
         CVodeSetNonlinearSolver(cv, s->NLS) != 0 || CVodeRootInit(cv, NEV, cv_root) != 0 ||
         CVodeSetStopTime(cv, t_end) != 0 || CVodeSetMaxNumSteps(cv, d->run.max_steps) != 0 ||
         CVodeSetMaxStep(cv, max_step(r, dt_out)) != 0)
-        return sb_fail(err, errlen, SB_ERR_SOLVER, "CVODE setup failed");
+        return setup_failed(s, err, errlen);
     {
         /* the pivot releases as its reaction falls through 0; a local minimum of the lowest
          * point's clearance is its rate rising through 0; every other event both ways */
         int dirs[NEV] = {0};
         dirs[EV_PIVOT] = -1;
         dirs[EV_LOWRATE] = 1;
-        if (CVodeSetRootDirection(cv, dirs) != 0)
-            return sb_fail(err, errlen, SB_ERR_SOLVER, "CVODE setup failed");
+        if (CVodeSetRootDirection(cv, dirs) != 0) return setup_failed(s, err, errlen);
     }
     CVodeSetNoInactiveRootWarn(cv);
-    CVodeSetErrHandlerFn(cv, cv_errh, r);
     {
         /* the vectors live as long as CVODE's memory (CVodeReInit keeps them) */
         double tc, gam, rl1;
         N_Vector yn, fn;
         void *ud;
         if (CVodeGetNonlinearSystemData(cv, &tc, &s->zn0, &yn, &fn, &gam, &rl1, &s->zn1, &ud) != 0)
-            return sb_fail(err, errlen, SB_ERR_SOLVER, "CVODE setup failed");
+            return setup_failed(s, err, errlen);
     }
     return SB_OK;
 }

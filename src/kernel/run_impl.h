@@ -61,7 +61,6 @@ typedef struct run_ctx {
     int tracked;
     long rhs_evals;
     int failed;
-    int debug_events; /* SABOT_DEBUG_EVENTS set: print every event on stderr */
     int sample_loads; /* samples carry the aerodynamic loads (sb_run); 0: sb_run_metrics */
     /* what stops the run from outside (sbi_run_poll_stop): the caller's flag and the wall-time
      * budget's end on sb_clock_now(); stopped: 0, STOP_FLAG or STOP_WALL once seen */

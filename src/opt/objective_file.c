@@ -18,6 +18,7 @@
 #include "core/yamlutil.h"
 #include "sabot/kernel.h"
 #include "sabot/units.h"
+#include "core/numloc.h"
 
 #define DEFAULT_MIN_WALL_MM 0.5 /* wall left above the cavity when the file does not say */
 #define DEFAULT_CON_TOL 1e-6
@@ -407,7 +408,7 @@ static int load_common(const char *text, const char *name, const char *dir, sb_o
     return SB_OK;
 }
 
-int sb_objective_load(const char *path, sb_objective **obj, char *err, size_t errlen)
+static int objective_load_in_c(const char *path, sb_objective **obj, char *err, size_t errlen)
 {
     *obj = NULL;
     char *text = sb_read_text(path, err, errlen);
@@ -419,10 +420,21 @@ int sb_objective_load(const char *path, sb_objective **obj, char *err, size_t er
     return st;
 }
 
+int sb_objective_load(const char *path, sb_objective **obj, char *err, size_t errlen)
+{
+    SBI_IN_C_NUMBERS(int, objective_load_in_c(path, obj, err, errlen));
+}
+
+static int objective_load_string_in_c(const char *text, const char *name, const char *dir,
+                                      sb_objective **obj, char *err, size_t errlen)
+{
+    return load_common(text, name, dir, obj, err, errlen);
+}
+
 int sb_objective_load_string(const char *text, const char *name, const char *dir,
                              sb_objective **obj, char *err, size_t errlen)
 {
-    return load_common(text, name, dir, obj, err, errlen);
+    SBI_IN_C_NUMBERS(int, objective_load_string_in_c(text, name, dir, obj, err, errlen));
 }
 
 void sb_objective_free(sb_objective *obj)

@@ -11,6 +11,7 @@
 
 #include "core/fsutil.h"
 #include "sabot/geometry.h"
+#include "core/numloc.h"
 
 #define M_TO_MM 1e3
 #define FIG_W 1000
@@ -201,7 +202,8 @@ static void draw_design(sb_fig *f, void *vctx)
                       vp_h > 0.0 ? LEGEND_DROP_CHARS * ht / vp_h : 0.2, LEGEND_COLUMNS);
 }
 
-int sb_plot_design(const sb_design *d, const char *out_dir, int formats, char *err, size_t errlen)
+static int plot_design_in_c(const sb_design *d, const char *out_dir, int formats, char *err,
+                            size_t errlen)
 {
     sb_petal p;
     char msg[512];
@@ -217,4 +219,9 @@ int sb_plot_design(const sb_design *d, const char *out_dir, int formats, char *e
     if (st == SB_OK) st = sb_figset_commit(&fs, err, errlen);
     if (st != SB_OK) sb_figset_abort(&fs);
     return st;
+}
+
+int sb_plot_design(const sb_design *d, const char *out_dir, int formats, char *err, size_t errlen)
+{
+    SBI_IN_C_NUMBERS(int, plot_design_in_c(d, out_dir, formats, err, errlen));
 }

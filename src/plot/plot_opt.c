@@ -13,6 +13,7 @@
 
 #include "plot/csvread.h"
 #include "core/fsutil.h"
+#include "core/numloc.h"
 
 #define FIG_W 960
 #define FIG_H 620
@@ -314,7 +315,8 @@ static void draw_variables(sb_fig *f, void *vctx)
     }
 }
 
-int sb_plot_optimize(const char *dir, const char *out_dir, int formats, char *err, size_t errlen)
+static int plot_optimize_in_c(const char *dir, const char *out_dir, int formats, char *err,
+                              size_t errlen)
 {
     if (!sb_path_exists(dir)) return sb_fail(err, errlen, SB_ERR_INPUT, "%s: no such folder", dir);
     opt_data o;
@@ -335,6 +337,11 @@ int sb_plot_optimize(const char *dir, const char *out_dir, int formats, char *er
     }
     opt_free(&o);
     return st;
+}
+
+int sb_plot_optimize(const char *dir, const char *out_dir, int formats, char *err, size_t errlen)
+{
+    SBI_IN_C_NUMBERS(int, plot_optimize_in_c(dir, out_dir, formats, err, errlen));
 }
 
 /* ---------------- pareto ---------------- */
@@ -478,7 +485,8 @@ static void draw_pareto(sb_fig *f, void *vctx)
     sb_legend_draw(f, &lg);
 }
 
-int sb_plot_pareto(const char *dir, const char *out_dir, int formats, char *err, size_t errlen)
+static int plot_pareto_in_c(const char *dir, const char *out_dir, int formats, char *err,
+                            size_t errlen)
 {
     if (!sb_path_exists(dir)) return sb_fail(err, errlen, SB_ERR_INPUT, "%s: no such folder", dir);
     char path[SB_PATH_MAX + 32], bpath[SB_PATH_MAX + 32];
@@ -505,4 +513,9 @@ int sb_plot_pareto(const char *dir, const char *out_dir, int formats, char *err,
     free(p.base);
     free(p.base_name);
     return st;
+}
+
+int sb_plot_pareto(const char *dir, const char *out_dir, int formats, char *err, size_t errlen)
+{
+    SBI_IN_C_NUMBERS(int, plot_pareto_in_c(dir, out_dir, formats, err, errlen));
 }

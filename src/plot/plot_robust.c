@@ -18,6 +18,7 @@
 
 #include "core/fsutil.h"
 #include "plot/csvread.h"
+#include "core/numloc.h"
 
 #define PI 3.14159265358979323846
 #define M_TO_MM 1e3
@@ -289,7 +290,8 @@ static int load_discard(const char *dir, discard_fig *d, char *err, size_t errle
     return st;
 }
 
-int sb_plot_discard(const char *dir, const char *out_dir, int formats, char *err, size_t errlen)
+static int plot_discard_in_c(const char *dir, const char *out_dir, int formats, char *err,
+                             size_t errlen)
 {
     discard_fig d;
     int st = load_discard(dir, &d, err, errlen);
@@ -304,6 +306,11 @@ int sb_plot_discard(const char *dir, const char *out_dir, int formats, char *err
         sb_figset_abort(&fs);
     discard_fig_free(&d);
     return st;
+}
+
+int sb_plot_discard(const char *dir, const char *out_dir, int formats, char *err, size_t errlen)
+{
+    SBI_IN_C_NUMBERS(int, plot_discard_in_c(dir, out_dir, formats, err, errlen));
 }
 
 /* ---- the uncertainty figures ---- */
@@ -571,7 +578,8 @@ static int load_uq(const char *dir, uq_fig *u, char *err, size_t errlen)
     return st;
 }
 
-int sb_plot_uncertainty(const char *dir, const char *out_dir, int formats, char *err, size_t errlen)
+static int plot_uncertainty_in_c(const char *dir, const char *out_dir, int formats, char *err,
+                                 size_t errlen)
 {
     uq_fig *u = malloc(sizeof *u);
     if (!u) return sb_fail(err, errlen, SB_ERR_NOMEM, "out of memory");
@@ -612,4 +620,9 @@ int sb_plot_uncertainty(const char *dir, const char *out_dir, int formats, char 
     free(u->col);
     free(u);
     return st;
+}
+
+int sb_plot_uncertainty(const char *dir, const char *out_dir, int formats, char *err, size_t errlen)
+{
+    SBI_IN_C_NUMBERS(int, plot_uncertainty_in_c(dir, out_dir, formats, err, errlen));
 }

@@ -17,6 +17,7 @@
 #include "sabot/aero.h"
 #include "plot/csvread.h"
 #include "core/fsutil.h"
+#include "core/numloc.h"
 
 #define M_TO_MM 1e3
 #define FIG_W 1100
@@ -508,8 +509,8 @@ static void set_titles(traj_set *t)
     }
 }
 
-int sb_plot_trajectory(const char *const *run_dirs, size_t nruns, const char *out_dir, int formats,
-                       char *err, size_t errlen)
+static int plot_trajectory_in_c(const char *const *run_dirs, size_t nruns, const char *out_dir,
+                                int formats, char *err, size_t errlen)
 {
     if (nruns == 0) return sb_fail(err, errlen, SB_ERR_INPUT, "no run folder given");
     traj_set t;
@@ -558,4 +559,10 @@ int sb_plot_trajectory(const char *const *run_dirs, size_t nruns, const char *ou
         run_free(&t.runs[k]);
     free(t.runs);
     return st;
+}
+
+int sb_plot_trajectory(const char *const *run_dirs, size_t nruns, const char *out_dir, int formats,
+                       char *err, size_t errlen)
+{
+    SBI_IN_C_NUMBERS(int, plot_trajectory_in_c(run_dirs, nruns, out_dir, formats, err, errlen));
 }

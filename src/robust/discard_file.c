@@ -9,6 +9,7 @@
 
 #include "core/keytable.h"
 #include "sabot/units.h"
+#include "core/numloc.h"
 
 void sb_discard_setup_defaults(sb_discard_setup *s)
 {
@@ -121,7 +122,7 @@ int sbi_robust_setup_parse(sb_ynode root, sb_discard_setup *s, char *err, size_t
 
 static const char *const setup_root_keys[] = {ROBUST_SETUP_KEYS, "description", NULL};
 
-int sb_discard_setup_load(const char *path, sb_discard_setup *s, char *err, size_t errlen)
+static int discard_setup_load_in_c(const char *path, sb_discard_setup *s, char *err, size_t errlen)
 {
     sb_yaml_doc *doc = NULL;
     int st = sb_yaml_load_file(path, &doc, err, errlen);
@@ -134,6 +135,11 @@ int sb_discard_setup_load(const char *path, sb_discard_setup *s, char *err, size
     if (st == SB_OK) st = sbi_robust_setup_parse(root, s, err, errlen);
     sb_yaml_free(doc);
     return st;
+}
+
+int sb_discard_setup_load(const char *path, sb_discard_setup *s, char *err, size_t errlen)
+{
+    SBI_IN_C_NUMBERS(int, discard_setup_load_in_c(path, s, err, errlen));
 }
 
 /* "SOURCE:LINE:COL: error: " of a value, or "discard: error: ". */

@@ -12,6 +12,7 @@
 
 #include "sabot/output.h"
 #include "sabot/units.h"
+#include "core/numloc.h"
 
 static int write_force_csv(const sb_discard_result *r, FILE *f)
 {
@@ -85,8 +86,8 @@ static json_t *summary_json(const sb_discard *c, const sb_discard_result *r)
     return o;
 }
 
-int sb_discard_write_files(const sb_discard *c, const sb_discard_result *res, const char *dir,
-                           char *err, size_t errlen)
+static int discard_write_files_in_c(const sb_discard *c, const sb_discard_result *res,
+                                    const char *dir, char *err, size_t errlen)
 {
     robust_files fs;
     sbi_robust_files_init(&fs, dir, err, errlen);
@@ -108,6 +109,12 @@ int sb_discard_write_files(const sb_discard *c, const sb_discard_result *res, co
     return sbi_robust_files_end(&fs, rc, err, errlen);
 }
 
+int sb_discard_write_files(const sb_discard *c, const sb_discard_result *res, const char *dir,
+                           char *err, size_t errlen)
+{
+    SBI_IN_C_NUMBERS(int, discard_write_files_in_c(c, res, dir, err, errlen));
+}
+
 /* The names of the set: the files and the figures of plot.h's sb_plot_discard. */
 static const char *const set_names[] = {"petal*.csv",  "dart_force.csv", "summary.json",
                                         "discard.svg", "discard.png",    NULL};
@@ -118,8 +125,9 @@ int sb_discard_output_open(const char *dir, int force, sb_robust_output **out, c
     return sbi_robust_output_open(dir, "discard", set_names, force, out, err, errlen);
 }
 
-int sb_discard_output_commit(sb_robust_output *o, const sb_discard *c, const sb_discard_result *res,
-                             sb_robust_extra_fn extra, void *ud, char *err, size_t errlen)
+static int discard_output_commit_in_c(sb_robust_output *o, const sb_discard *c,
+                                      const sb_discard_result *res, sb_robust_extra_fn extra,
+                                      void *ud, char *err, size_t errlen)
 {
     const char *stage = sbi_robust_output_stage(o, "discard", err, errlen);
     if (!stage) return SB_ERR_INPUT;
@@ -127,12 +135,24 @@ int sb_discard_output_commit(sb_robust_output *o, const sb_discard *c, const sb_
     return sbi_robust_output_finish(o, rc, extra, ud, err, errlen);
 }
 
-int sb_discard_write_outputs(const sb_discard *c, const sb_discard_result *res, const char *dir,
-                             int force, char *err, size_t errlen)
+int sb_discard_output_commit(sb_robust_output *o, const sb_discard *c, const sb_discard_result *res,
+                             sb_robust_extra_fn extra, void *ud, char *err, size_t errlen)
+{
+    SBI_IN_C_NUMBERS(int, discard_output_commit_in_c(o, c, res, extra, ud, err, errlen));
+}
+
+static int discard_write_outputs_in_c(const sb_discard *c, const sb_discard_result *res,
+                                      const char *dir, int force, char *err, size_t errlen)
 {
     sb_robust_output *o = NULL;
     int rc = sb_discard_output_open(dir, force, &o, err, errlen);
     if (rc == SB_OK) rc = sb_discard_output_commit(o, c, res, NULL, NULL, err, errlen);
     sb_robust_output_close(o);
     return rc;
+}
+
+int sb_discard_write_outputs(const sb_discard *c, const sb_discard_result *res, const char *dir,
+                             int force, char *err, size_t errlen)
+{
+    SBI_IN_C_NUMBERS(int, discard_write_outputs_in_c(c, res, dir, force, err, errlen));
 }

@@ -4,6 +4,7 @@
  * own place in the table, so the table is the same whatever the number of threads.
  * Depends on robust.h, design.h, kernel.h (re-entrant runs), pthreads. */
 #include "robust/robust_impl.h"
+#include "core/numloc.h"
 
 #include <math.h>
 #include <pthread.h>
@@ -89,7 +90,7 @@ static void eval_row(pool *p, size_t r, sb_discard *c, char *e)
     if (st != SB_OK) t->message[r] = strdup(e);
 }
 
-static void *worker(void *arg)
+static void *worker_in_c(void *arg)
 {
     pool *p = arg;
     sb_discard *c = malloc(sizeof *c);
@@ -115,6 +116,12 @@ static void *worker(void *arg)
     free(c);
     free(e);
     return NULL;
+}
+
+/* A thread of the pool: its numbers in the C locale, as its caller's (core/numloc.h). */
+static void *worker(void *arg)
+{
+    SBI_IN_C_NUMBERS(void *, worker_in_c(arg));
 }
 
 static int table_alloc(sb_uq_table *t, size_t nrows, int npetals)

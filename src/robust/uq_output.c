@@ -5,6 +5,7 @@
  * (sobol_indices.csv, sobol_indices.md) and summary.json. Depends on robust_impl.h (the files,
  * the set), jansson. */
 #include "robust/robust_impl.h"
+#include "core/numloc.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -300,7 +301,7 @@ static json_t *summary_json(const sb_uq_study *st)
 
 typedef int (*writer_fn)(const sb_uq_study *, FILE *);
 
-int sb_uq_write_files(const sb_uq_study *st, const char *dir, char *err, size_t errlen)
+static int uq_write_files_in_c(const sb_uq_study *st, const char *dir, char *err, size_t errlen)
 {
     robust_files fs;
     sbi_robust_files_init(&fs, dir, err, errlen);
@@ -328,6 +329,11 @@ int sb_uq_write_files(const sb_uq_study *st, const char *dir, char *err, size_t 
     return sbi_robust_files_end(&fs, rc, err, errlen);
 }
 
+int sb_uq_write_files(const sb_uq_study *st, const char *dir, char *err, size_t errlen)
+{
+    SBI_IN_C_NUMBERS(int, uq_write_files_in_c(st, dir, err, errlen));
+}
+
 /* The names of the set: the files and the figures of plot.h's sb_plot_uncertainty. */
 static const char *const set_names[] = {"samples.csv",
                                         "statistics.csv",
@@ -350,8 +356,8 @@ int sb_uq_output_open(const char *dir, int force, sb_robust_output **out, char *
     return sbi_robust_output_open(dir, "uncertainty", set_names, force, out, err, errlen);
 }
 
-int sb_uq_output_commit(sb_robust_output *o, const sb_uq_study *st, sb_robust_extra_fn extra,
-                        void *ud, char *err, size_t errlen)
+static int uq_output_commit_in_c(sb_robust_output *o, const sb_uq_study *st,
+                                 sb_robust_extra_fn extra, void *ud, char *err, size_t errlen)
 {
     const char *stage = sbi_robust_output_stage(o, "uncertainty", err, errlen);
     if (!stage) return SB_ERR_INPUT;
@@ -359,7 +365,14 @@ int sb_uq_output_commit(sb_robust_output *o, const sb_uq_study *st, sb_robust_ex
     return sbi_robust_output_finish(o, rc, extra, ud, err, errlen);
 }
 
-int sb_uq_write_outputs(const sb_uq_study *st, const char *dir, int force, char *err, size_t errlen)
+int sb_uq_output_commit(sb_robust_output *o, const sb_uq_study *st, sb_robust_extra_fn extra,
+                        void *ud, char *err, size_t errlen)
+{
+    SBI_IN_C_NUMBERS(int, uq_output_commit_in_c(o, st, extra, ud, err, errlen));
+}
+
+static int uq_write_outputs_in_c(const sb_uq_study *st, const char *dir, int force, char *err,
+                                 size_t errlen)
 {
     sb_robust_output *o = NULL;
     int rc = sb_uq_output_open(dir, force, &o, err, errlen);
@@ -368,7 +381,12 @@ int sb_uq_write_outputs(const sb_uq_study *st, const char *dir, int force, char 
     return rc;
 }
 
-void sb_uq_print_summary(const sb_uq_study *st, FILE *f)
+int sb_uq_write_outputs(const sb_uq_study *st, const char *dir, int force, char *err, size_t errlen)
+{
+    SBI_IN_C_NUMBERS(int, uq_write_outputs_in_c(st, dir, force, err, errlen));
+}
+
+static void uq_print_summary_in_c(const sb_uq_study *st, FILE *f)
 {
     const sb_uq_spec *s = st->spec;
     fprintf(f, "study %s: design %s, %d petals, %zu inputs (%zu dimensions)\n", s->name,
@@ -399,4 +417,9 @@ void sb_uq_print_summary(const sb_uq_study *st, FILE *f)
                     x->S1_lo, x->S1_hi, x->ST, x->ST_lo, x->ST_hi);
         }
     }
+}
+
+void sb_uq_print_summary(const sb_uq_study *st, FILE *f)
+{
+    SBI_IN_C_NUMBERS_VOID(uq_print_summary_in_c(st, f));
 }

@@ -13,6 +13,7 @@
 
 #include "core/fsutil.h"
 #include "core/keytable.h"
+#include "core/numloc.h"
 
 #define DEFAULT_SAMPLES 64
 #define DEFAULT_BOOTSTRAP 200
@@ -428,7 +429,7 @@ int sbi_uq_check_reach(const sb_uq_spec *s, const sb_discard *nominal, char *err
     return st;
 }
 
-int sb_uq_spec_load(const char *path, sb_uq_spec *s, char *err, size_t errlen)
+static int uq_spec_load_in_c(const char *path, sb_uq_spec *s, char *err, size_t errlen)
 {
     memset(s, 0, sizeof *s);
     snprintf(s->source, sizeof s->source, "%s", path);
@@ -438,6 +439,11 @@ int sb_uq_spec_load(const char *path, sb_uq_spec *s, char *err, size_t errlen)
     st = parse(sb_yaml_root(doc), s, err, errlen);
     sb_yaml_free(doc);
     return st;
+}
+
+int sb_uq_spec_load(const char *path, sb_uq_spec *s, char *err, size_t errlen)
+{
+    SBI_IN_C_NUMBERS(int, uq_spec_load_in_c(path, s, err, errlen));
 }
 
 size_t sb_uq_dims(const sb_uq_spec *s, int npetals)
