@@ -153,7 +153,8 @@ SB_API int sb_metric_reachable(const char *name);
 /* The kinetic energy of a sample in F (translational + rotational), with the mass and I_yy. */
 SB_API double sb_sample_kinetic_energy(const sb_result *res, const sb_sample *s);
 
-/* Interpolated state at a downrange distance (clamped to the run): z, theta, vx. */
+/* Interpolated state at a downrange distance (clamped to the run): z, theta, vx. SB_OK, or
+ * SB_ERR_INPUT (*out unchanged) for a result without samples or a NaN downrange. */
 SB_API int sb_result_at_downrange(const sb_result *res, double downrange, sb_sample *out);
 
 /* Writing the summary and the time history: output.h. */

@@ -323,7 +323,7 @@ int sb_result_metric(const sb_result *res, const char *name, double *value, int 
 
 int sb_result_at_downrange(const sb_result *res, double downrange, sb_sample *out)
 {
-    if (!res->nsamples) return SB_ERR_INPUT;
+    if (!res->nsamples || isnan(downrange)) return SB_ERR_INPUT;
     const sb_sample *s = res->samples;
     size_t n = res->nsamples;
     if (downrange <= s[0].downrange) {
