@@ -1,7 +1,9 @@
 /* aero.h: aerodynamic loads on a petal in a given pose and velocity (docs/model.md sections 5-7).
  * Depends on geometry.h, gasdyn.h, design.h. Loads are functions of the state and of the mode
  * flags (sb_aero_mode), which the integrator changes only at events; there is no hidden state,
- * so a solver may evaluate them at any point. */
+ * so a solver may evaluate them at any point.
+ * Arguments: the rule status.h states for every header (no NULL pointer unless allowed; err
+ * NULL or errlen 0 not written, errlen 1 the NUL only; NaN numbers refused; C-locale numbers). */
 #ifndef SB_AERO_H
 #define SB_AERO_H
 

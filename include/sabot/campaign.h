@@ -21,7 +21,9 @@
  *   pareto.csv, front-NN.yaml, baselines.csv   (Pareto fronts)
  * and for a campaign DIR/campaign.csv (one row per study, in file order) and
  * DIR/journal.jsonl (one JSON line per finished evaluation, written with one write() and an
- * fsync, keyed by study, task, evaluation index and the variables as %.17g text). */
+ * fsync, keyed by study, task, evaluation index and the variables as %.17g text).
+ * Arguments: the rule status.h states for every header (no NULL pointer unless allowed; err
+ * NULL or errlen 0 not written, errlen 1 the NUL only; NaN numbers refused; C-locale numbers). */
 #ifndef SB_CAMPAIGN_H
 #define SB_CAMPAIGN_H
 

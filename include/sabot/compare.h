@@ -4,7 +4,9 @@
  * separation metrics, and the state at a chosen downrange distance, as Markdown, CSV or JSON.
  * A design file beside a study's summary.json (a best.yaml, a front-NN.yaml) brings that
  * study's variables (its "best" keys).
- * Depends on kernel.h (sb_run, sb_compute_coeffs, sb_result_at_downrange) and design.h. */
+ * Depends on kernel.h (sb_run, sb_compute_coeffs, sb_result_at_downrange) and design.h.
+ * Arguments: the rule status.h states for every header (no NULL pointer unless allowed; err
+ * NULL or errlen 0 not written, errlen 1 the NUL only; NaN numbers refused; C-locale numbers). */
 #ifndef SB_COMPARE_H
 #define SB_COMPARE_H
 

@@ -4,7 +4,9 @@
  * and is converted to SI here, by the key-table engine every input file shares (one table
  * of the design's keys: units, defaults, ranges). The same key paths
  * ("geometry.scoop.position_mm") name the numeric parameters that sb_design_get/set_number()
- * read and write in the file's units, which is how the optimizer varies a design. */
+ * read and write in the file's units, which is how the optimizer varies a design.
+ * Arguments: the rule status.h states for every header (no NULL pointer unless allowed; err
+ * NULL or errlen 0 not written, errlen 1 the NUL only; NaN numbers refused; C-locale numbers). */
 #ifndef SB_DESIGN_H
 #define SB_DESIGN_H
 

@@ -1,7 +1,9 @@
 /* gasdyn.h: one-dimensional gas dynamics of a calorically perfect gas (NACA Report 1135 forms).
  * Depends on status.h only. All angles in radians; gamma > 1 is a parameter (1.4 for air).
  * Every function returns SB_OK or SB_ERR_DOMAIN (never a NaN) and writes its outputs only on
- * success. Accuracy: closed forms to machine precision unless a function says otherwise. */
+ * success. Accuracy: closed forms to machine precision unless a function says otherwise.
+ * Arguments: the rule status.h states for every header (no NULL pointer unless allowed; err
+ * NULL or errlen 0 not written, errlen 1 the NUL only; NaN numbers refused; C-locale numbers). */
 #ifndef SB_GASDYN_H
 #define SB_GASDYN_H
 

@@ -7,7 +7,9 @@
  * With xi_ls = 0 the ring has no length and A-B is the conventional blunt leading-edge face
  * (a chamber face); with xi_ls > 0 A-B is the ring's front (an exposed face) and a web of
  * density fraction web_fraction fills (0..xi_ls) x (r_p..r_s). The vertex order is clockwise in
- * the (xi, r) plane, so a face from P1 to P2 has the outward normal (-(r2-r1), xi2-xi1)/length. */
+ * the (xi, r) plane, so a face from P1 to P2 has the outward normal (-(r2-r1), xi2-xi1)/length.
+ * Arguments: the rule status.h states for every header (no NULL pointer unless allowed; err
+ * NULL or errlen 0 not written, errlen 1 the NUL only; NaN numbers refused; C-locale numbers). */
 #ifndef SB_GEOMETRY_H
 #define SB_GEOMETRY_H
 

@@ -2,7 +2,9 @@
  * way: the one reading of number text (the numbers of design, objective, campaign and
  * uncertainty files, and the command line's), and where a YAML input file sets a field (so a
  * message about a value can name its line). Depends on status.h; the implementation
- * (src/core/util.c, src/core/yamlutil.c) on libyaml. */
+ * (src/core/util.c, src/core/yamlutil.c) on libyaml.
+ * Arguments: the rule status.h states for every header (no NULL pointer unless allowed; err
+ * NULL or errlen 0 not written, errlen 1 the NUL only; NaN numbers refused; C-locale numbers). */
 #ifndef SB_INPUT_H
 #define SB_INPUT_H
 

@@ -2,7 +2,9 @@
  * seated aerodynamic coefficients, read metrics by name (writing the outputs: output.h).
  * Depends on design.h, geometry.h, aero.h (below it); no third-party types.
  * Re-entrant: a run owns its SUNDIALS context and all its memory; the one state it shares is
- * the train table it is given (sb_run_opts.train_table) or the library's default one (aero.h). */
+ * the train table it is given (sb_run_opts.train_table) or the library's default one (aero.h).
+ * Arguments: the rule status.h states for every header (no NULL pointer unless allowed; err
+ * NULL or errlen 0 not written, errlen 1 the NUL only; NaN numbers refused; C-locale numbers). */
 #ifndef SB_KERNEL_H
 #define SB_KERNEL_H
 

@@ -23,7 +23,9 @@
  * directly (mass.petal_mass_kg, mass.explicit.mass_kg) is a uniform density scale, so
  * m_behind(front) = m_petal. Not modelled: hoop and bending stress, dynamic amplification, the
  * obturator, balloting, confinement by the bore; the margins rank designs and set a consistent
- * floor, they do not certify one. No state outside the caller's structs: re-entrant. */
+ * floor, they do not certify one. No state outside the caller's structs: re-entrant.
+ * Arguments: the rule status.h states for every header (no NULL pointer unless allowed; err
+ * NULL or errlen 0 not written, errlen 1 the NUL only; NaN numbers refused; C-locale numbers). */
 #ifndef SB_LAUNCH_H
 #define SB_LAUNCH_H
 

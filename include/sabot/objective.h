@@ -22,7 +22,9 @@
  * a point the kernel ran take the kernel's mass (it builds the section); others build it here.
  * Each case's design is checked once, before any runs, and run with sb_run_opts.validated set
  * (the kernel does not check it again).
- * Nothing is global: evaluations of one sb_objective may run in many threads at once. */
+ * Nothing is global: evaluations of one sb_objective may run in many threads at once.
+ * Arguments: the rule status.h states for every header (no NULL pointer unless allowed; err
+ * NULL or errlen 0 not written, errlen 1 the NUL only; NaN numbers refused; C-locale numbers). */
 #ifndef SB_OBJECTIVE_H
 #define SB_OBJECTIVE_H
 

@@ -20,7 +20,9 @@
  *   bounds by a generator seeded with (seed, k), unless a start point is given
  *   (sb_optimizer_set_start_point); nlopt_srand(seed + k) is called at the
  *   beginning of each start in the thread that runs it, so a seed fixes the history;
- * - a stop flag (set by a signal handler) makes the callback call nlopt_force_stop. */
+ * - a stop flag (set by a signal handler) makes the callback call nlopt_force_stop.
+ * Arguments: the rule status.h states for every header (no NULL pointer unless allowed; err
+ * NULL or errlen 0 not written, errlen 1 the NUL only; NaN numbers refused; C-locale numbers). */
 #ifndef SB_OPTIMIZER_H
 #define SB_OPTIMIZER_H
 

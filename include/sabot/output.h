@@ -2,7 +2,9 @@
  * command owns at a time and that changes all at once, the rule every folder the library and
  * `sabot` write into follows (docs/reliability.md). A run's outputs, as `sabot run` writes them:
  * the summary (JSON text) and the time history (CSV) of an sb_run result, and its folder, an
- * output set of two files. Depends on kernel.h. */
+ * output set of two files. Depends on kernel.h.
+ * Arguments: the rule status.h states for every header (no NULL pointer unless allowed; err
+ * NULL or errlen 0 not written, errlen 1 the NUL only; NaN numbers refused; C-locale numbers). */
 #ifndef SB_OUTPUT_H
 #define SB_OUTPUT_H
 

@@ -24,7 +24,9 @@
  * not happen on bad user data.
  *
  * All functions return SB_OK, SB_ERR_INPUT (missing folder, file, column or data; the message
- * names the file and what is missing), SB_ERR_IO (cannot write) or SB_ERR_NOMEM. */
+ * names the file and what is missing), SB_ERR_IO (cannot write) or SB_ERR_NOMEM.
+ * Arguments: the rule status.h states for every header (no NULL pointer unless allowed; err
+ * NULL or errlen 0 not written, errlen 1 the NUL only; NaN numbers refused; C-locale numbers). */
 #ifndef SB_PLOT_H
 #define SB_PLOT_H
 

@@ -9,7 +9,9 @@
  * which a direction is an azimuth phi, measured from the plane of symmetry of petal 1
  * (phi = 0) towards petal 2. Petal i (1-based) sits at phi_i, by default (i - 1) 360 deg / n.
  * Forces and impulses in that plane are given by their components along phi = 0 ("az0") and
- * phi = 90 deg ("az90"), or by magnitude and azimuth. */
+ * phi = 90 deg ("az90"), or by magnitude and azimuth.
+ * Arguments: the rule status.h states for every header (no NULL pointer unless allowed; err
+ * NULL or errlen 0 not written, errlen 1 the NUL only; NaN numbers refused; C-locale numbers). */
 #ifndef SB_ROBUST_H
 #define SB_ROBUST_H
 

@@ -2,7 +2,9 @@
  * launch loads, gas dynamics, aerodynamic loads, runs and their outputs) and the layers above
  * it (objectives, the optimizer, campaigns, design comparison, robust design, plots). Link
  * sabot::sabot_kernel for the first group alone, sabot::sabot for the optimizer and campaigns,
- * sabot::sabot_plot for the figures. */
+ * sabot::sabot_plot for the figures.
+ * Arguments: the rule status.h states for every header (no NULL pointer unless allowed; err
+ * NULL or errlen 0 not written, errlen 1 the NUL only; NaN numbers refused; C-locale numbers). */
 #ifndef SB_SABOT_H
 #define SB_SABOT_H
 

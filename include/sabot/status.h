@@ -1,7 +1,17 @@
 /* status.h: status codes and error-message helpers shared by every sabot module.
  * Depends on nothing. Functions return SB_OK (0) on success and a negative sb_status on
  * failure, and fill a caller-owned message buffer (char *err, size_t errlen) with context:
- * file, line, field, value and the allowed range where they are known. */
+ * file, line, field, value and the allowed range where they are known.
+ *
+ * The arguments' rule of every header of include/sabot/: a pointer must not be NULL unless its
+ * function says NULL is allowed (a NULL one is undefined behaviour, as in the C library); a
+ * message buffer err of errlen bytes may be NULL or have errlen 0, and is then not written,
+ * errlen 1 receives the terminating NUL only, and a longer message is cut to errlen - 1
+ * characters; a NaN given where a number is expected is refused (SB_ERR_INPUT, or
+ * SB_ERR_DOMAIN in gasdyn.h) by a function that returns a status, unless the function gives
+ * NaN a meaning ("unset"); numbers are written and read with a decimal point whatever the
+ * caller's locale (the calling thread's locale is switched for the call and restored); and
+ * the library never prints: messages go to err, logs to a FILE the caller gives. */
 #ifndef SB_STATUS_H
 #define SB_STATUS_H
 

@@ -2,7 +2,9 @@
  * (design.h); files and messages use the units in the key names (mm, deg, g...). Each name
  * says which way it converts: SB_M_PER_MM is metres per millimetre (a length in mm times it is
  * in m), SB_MM_PER_M its inverse: a conversion is always a product with the constant named
- * for it, so a file value scaled to SI is the same double wherever it is computed. */
+ * for it, so a file value scaled to SI is the same double wherever it is computed.
+ * Arguments: the rule status.h states for every header (no NULL pointer unless allowed; err
+ * NULL or errlen 0 not written, errlen 1 the NUL only; NaN numbers refused; C-locale numbers). */
 #ifndef SB_UNITS_H
 #define SB_UNITS_H
 #ifdef __cplusplus
