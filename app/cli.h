@@ -37,5 +37,11 @@ const atomic_int *sb_cli_stop_flag(void);
  * pipe's EPIPE, /dev/full) prints "sabot CMD: error: cannot write to standard output: REASON"
  * and turns a 0 status into 1. Returns the status to exit with. */
 int sb_cli_finish(const char *cmd, int status);
+/* After an --out set could not be written (a full disk, a file-size limit: SB_ERR_IO), the
+ * last line names what the folder kept, as it is on disk: "sabot CMD: nothing of this run was
+ * written: DIR keeps its earlier result set" (had: sb_dir_has_results(DIR) before the run; a
+ * failed commit leaves the old set as it was), "... DIR keeps journal.jsonl (--resume
+ * continues from it)", "... DIR was not created" or "... DIR holds none of its results". */
+void sb_cli_report_kept(const char *cmd, const char *dir, int had);
 
 #endif

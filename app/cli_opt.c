@@ -79,7 +79,7 @@ static void print_diagnostics(const sb_study_result *r)
     }
 }
 
-static void print_summary(const sb_study_result *r, const char *dir)
+static void print_summary(const sb_study_result *r, const char *dir, int written)
 {
     printf("%-26s %s\n", "study", r->study);
     printf("%-26s %s\n", "status", r->status ? r->status : "");
@@ -107,7 +107,13 @@ static void print_summary(const sb_study_result *r, const char *dir)
     print_diagnostics(r);
     printf("%-26s %.2f s of evaluations, %.2f s elapsed%s\n", "wall time", r->wall_time_s,
            r->elapsed_s, r->interrupted ? " (interrupted)" : "");
-    printf("%-26s %s\n", "written to", dir);
+    if (written) printf("%-26s %s\n", "written to", dir);
+}
+
+/* 1 when every evaluation of a study failed: it produced no valid result. */
+static int all_failed(const sb_study_result *r)
+{
+    return r && r->evaluations > 0 && r->failures == r->evaluations;
 }
 
 static int exit_for(int st, const char *cmd, const char *err)
@@ -122,7 +128,7 @@ static int exit_for(int st, const char *cmd, const char *err)
 /* After a one-study run of status st: the summary (as text, or its JSON with --json), and
  * the exit status (1 as well when no feasible design was found). */
 static int report_single(const sb_campaign *c, int st, const char *err, const char *cmd,
-                         const char *dir, int json)
+                         const char *dir, int json, int had)
 {
     const sb_study_result *res = sb_campaign_study_result(c, 0);
     if (res) {
@@ -130,16 +136,23 @@ static int report_single(const sb_campaign *c, int st, const char *err, const ch
             fputs(res->summary_json, stdout); /* the text of DIR/summary.json */
             putchar('\n');
         } else {
-            print_summary(res, dir);
+            print_summary(res, dir, st != SB_ERR_IO);
         }
     }
     int rc = exit_for(st, cmd, err);
+    if (st == SB_ERR_IO) sb_cli_report_kept(cmd, dir, had); /* the last line: what was kept */
     if (rc == 0 && res && res->flat)
         fprintf(stderr,
                 "sabot %s: the objective is flat: every evaluation gave %.6g, the answer is not "
                 "an optimum (status flat; see %s/summary.json diagnostics)\n",
                 cmd, res->objective, dir);
-    if (rc == 0 && res && !res->feasible) {
+    if (rc == 0 && all_failed(res)) {
+        fprintf(stderr,
+                "sabot %s: every one of the %lld evaluations failed in the kernel, no valid "
+                "result (see %s/history.csv)\n",
+                cmd, (long long)res->evaluations, dir);
+        rc = 1;
+    } else if (rc == 0 && res && !res->feasible) {
         fprintf(stderr, "sabot %s: no feasible design was found (see %s/history.csv)\n", cmd, dir);
         rc = 1;
     }
@@ -236,8 +249,9 @@ static int single_study(int argc, char **argv, sb_study_kind kind)
     o.force = force;
     o.stop = sb_cli_stop_flag();
     o.log = (quiet || !isatty(fileno(stderr))) ? NULL : stderr; /* progress on a terminal only */
+    int had = sb_dir_has_results(dir);
     st = sb_campaign_run(c, dir, &o, err, sizeof err);
-    int rc = report_single(c, st, err, cmd, dir, json);
+    int rc = report_single(c, st, err, cmd, dir, json, had);
     sb_campaign_free(c);
     return rc;
 }
@@ -254,7 +268,7 @@ int sb_cli_pareto(int argc, char **argv)
 
 /* The campaign's table on stdout: one line per study with a result, every value under its
  * header. */
-static void print_campaign_table(const sb_campaign *c, const char *dir)
+static void print_campaign_table(const sb_campaign *c, const char *dir, int written)
 {
     int any = 0;
     const char *fmt = "%-26s %-10s %-12s %-12s %-12s %11s %8s %9s %6s\n";
@@ -275,17 +289,34 @@ static void print_campaign_table(const sb_campaign *c, const char *dir)
         printf(fmt, sb_campaign_study_name(c, i), sb_study_kind_name(r->kind),
                r->status ? r->status : "", fs, bs, ev, fl, nb, na);
     }
-    if (any) printf("written to %s (campaign.csv, campaign.md, one folder per study)\n", dir);
+    if (any && written)
+        printf("written to %s (campaign.csv, campaign.md, one folder per study)\n", dir);
 }
 
 /* The figures of every uncertainty study whose outputs were written (sb_plot_uncertainty
  * into its folder, beside its tables), as `sabot uncertainty` draws them; after the commit. */
+/* The studies whose every evaluation failed, one line each on stderr; 1 when there is one. */
+static int report_all_failed(const sb_campaign *c, const char *dir)
+{
+    int rc = 0;
+    for (size_t i = 0; i < sb_campaign_nstudies(c); i++) {
+        const sb_study_result *r = sb_campaign_study_result(c, i);
+        if (!all_failed(r)) continue;
+        fprintf(stderr,
+                "sabot campaign: study %s: every one of its %lld evaluations failed, no valid "
+                "result (see %s/%s)\n",
+                r->study, (long long)r->evaluations, dir, r->study);
+        rc = 1;
+    }
+    return rc;
+}
+
 static int plot_uncertainty_studies(const sb_campaign *c, const char *dir, int formats)
 {
     int rc = 0;
     for (size_t i = 0; i < sb_campaign_nstudies(c); i++) {
         const sb_study_result *r = sb_campaign_study_result(c, i);
-        if (!r || r->kind != SB_STUDY_UNCERTAINTY) continue;
+        if (!r || r->kind != SB_STUDY_UNCERTAINTY || all_failed(r)) continue; /* nothing to draw */
         char sdir[SB_PATH_MAX], err[2048] = "";
         size_t n = strlen(dir);
         int w =
@@ -379,6 +410,7 @@ int sb_cli_campaign(int argc, char **argv)
     o.force = force;
     o.stop = sb_cli_stop_flag();
     o.log = (quiet || !isatty(fileno(stderr))) ? NULL : stderr; /* progress on a terminal only */
+    int had = sb_dir_has_results(dir);
 #ifdef SABOT_HAVE_MPI
     /* under mpirun / srun: the tasks spread over the ranks, rank 0 writes (campaign.h) */
     int mpi_rank = 0;
@@ -391,14 +423,16 @@ int sb_cli_campaign(int argc, char **argv)
 #else
     int st = sb_campaign_run(c, dir, &o, err, sizeof err);
 #endif
-    print_campaign_table(c, dir);
+    print_campaign_table(c, dir, st != SB_ERR_IO);
     /* the outputs are committed unless the run failed before them */
     int drawn = !plot || (st != SB_OK && st != SB_ERR_INTERRUPTED && st != SB_ERR_SOLVER)
                     ? 0
                     : plot_uncertainty_studies(c, dir, formats);
+    int failed = st == SB_OK || st == SB_ERR_INTERRUPTED ? report_all_failed(c, dir) : 0;
     sb_campaign_free(c);
     int rc = exit_for(st, "campaign", err);
-    return rc ? rc : drawn;
+    if (st == SB_ERR_IO) sb_cli_report_kept("campaign", dir, had); /* the last line */
+    return rc ? rc : drawn ? drawn : failed;
 }
 
 int sb_cli_compare(int argc, char **argv)

@@ -11,6 +11,7 @@
 
 #include "cli.h"
 #include "cli_robust.h"
+#include "sabot/campaign.h"
 #include "sabot/plot.h"
 #include "sabot/robust.h"
 #include "sabot/units.h"
@@ -59,10 +60,12 @@ static int open_out(const char *cmd, const char *out, int force, open_fn open_se
 }
 
 /* The set closed after its commit; a failure (st, err, about --out) told. */
-static int commit_out(const char *cmd, sb_robust_output *os, int st, const char *err)
+static int commit_out(const char *cmd, sb_robust_output *os, int st, const char *err,
+                      const char *dir, int had)
 {
     if (st != SB_OK) fprintf(stderr, "sabot %s: %s\n", cmd, err);
     sb_robust_output_close(os);
+    if (st == SB_ERR_IO) sb_cli_report_kept(cmd, dir, had); /* the last line: what was kept */
     return st;
 }
 
@@ -194,6 +197,7 @@ int sb_cli_discard(int argc, char **argv)
         return exit_of(st);
     }
     sb_robust_output *os = NULL;
+    int had = a.out && sb_dir_has_results(a.out);
     if (open_out("discard", a.out, a.force, sb_discard_output_open, &os)) {
         free(c);
         return 2;
@@ -208,7 +212,7 @@ int sb_cli_discard(int argc, char **argv)
     if (st == SB_OK && os) {
         st = sb_discard_output_commit(os, c, &r, a.plot ? discard_figures : NULL, &a, err,
                                       sizeof err);
-        st = commit_out("discard", os, st, err);
+        st = commit_out("discard", os, st, err, a.out, had);
     } else {
         sb_robust_output_close(os);
     }
@@ -353,6 +357,20 @@ static size_t unevaluated(const sb_uq_study *st)
     return k;
 }
 
+/* The rows that failed (not interrupted); *first: the first one's message (or NULL). */
+static size_t failed_rows(const sb_uq_study *st, const char **first)
+{
+    size_t k = 0;
+    *first = NULL;
+    for (size_t r = 0; r < st->table.nrows; r++) {
+        int s = st->table.status[r];
+        if (s == SB_OK || s == SB_ERR_INTERRUPTED) continue;
+        if (!k && st->table.message) *first = st->table.message[r];
+        k++;
+    }
+    return k;
+}
+
 int sb_cli_uncertainty(int argc, char **argv)
 {
     uq_args a;
@@ -378,6 +396,7 @@ int sb_cli_uncertainty(int argc, char **argv)
         return exit_of(st);
     }
     sb_robust_output *os = NULL;
+    int had = a.out && sb_dir_has_results(a.out);
     if (open_out("uncertainty", a.out, a.force, sb_uq_output_open, &os)) {
         free(s);
         return 2;
@@ -393,11 +412,24 @@ int sb_cli_uncertainty(int argc, char **argv)
     st = sb_uq_study_run(s, s->samples, (int)a.jobs, show ? progress : NULL, NULL, &study, err,
                          sizeof err);
     if (st != SB_OK) fprintf(stderr, "sabot uncertainty: %s\n", err);
+    const char *first = NULL;
+    /* every discard failed: the tables record it, there is nothing to draw or to sum up */
+    int none = st == SB_OK && study.table.nrows > 0 &&
+               failed_rows(&study, &first) == study.table.nrows;
     if (st == SB_OK && os) {
-        st = sb_uq_output_commit(os, &study, a.plot ? uq_figures : NULL, &a, err, sizeof err);
-        st = commit_out("uncertainty", os, st, err);
+        st = sb_uq_output_commit(os, &study, a.plot && !none ? uq_figures : NULL, &a, err,
+                                 sizeof err);
+        st = commit_out("uncertainty", os, st, err, a.out, had);
     } else {
         sb_robust_output_close(os);
+    }
+    if (st == SB_OK && none) {
+        fprintf(stderr,
+                "sabot uncertainty: every one of the %zu discards failed, no statistics (the "
+                "first: %s)%s\n",
+                study.table.nrows, first ? first : "no message",
+                a.out ? "; samples.csv records each failure" : "");
+        st = SB_ERR_SOLVER;
     }
     if (st == SB_OK) sb_uq_print_summary(&study, stdout);
     if (st == SB_OK && unevaluated(&study)) {

@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "cli.h"
+#include "sabot/campaign.h"
 #include "sabot/input.h"
 #include "sabot/kernel.h"
 #include "sabot/units.h"
@@ -217,6 +218,7 @@ int sb_cli_run(int argc, char **argv)
     }
     /* the folder is taken (locked, checked) before the run, so a refusal costs no run */
     sb_run_output *os = NULL;
+    int had = out && sb_dir_has_results(out);
     if (out && sb_run_output_open(out, force, &os, err, sizeof err) != SB_OK) {
         fprintf(stderr, "sabot run: %s\n", err);
         return 2;
@@ -236,11 +238,13 @@ int sb_cli_run(int argc, char **argv)
     }
     int status = 0;
     /* the library's own writer of the set (output.h), in the folder taken above */
-    if (os && sb_run_output_commit(os, &d, &res, err, sizeof err) != SB_OK) {
+    int cst = os ? sb_run_output_commit(os, &d, &res, err, sizeof err) : SB_OK;
+    if (cst != SB_OK) {
         fprintf(stderr, "sabot run: %s\n", err);
         status = 1;
     }
     sb_run_output_close(os);
+    if (cst == SB_ERR_IO) sb_cli_report_kept("run", out, had); /* the last line: what was kept */
     if (status == 0) {
         if (json) {
             char *s = sb_result_summary_text(&d, &res, 0);

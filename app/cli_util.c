@@ -97,6 +97,30 @@ void sb_cli_install_stop_handlers(void)
 
 /* ---- standard output ---- */
 
+void sb_cli_report_kept(const char *cmd, const char *dir, int had)
+{
+    if (!dir) return;
+    struct stat sd, sj;
+    char journal[4096];
+    snprintf(journal, sizeof journal, "%s/journal.jsonl", dir);
+    int has_journal = stat(journal, &sj) == 0 && S_ISREG(sj.st_mode);
+    if (stat(dir, &sd) != 0)
+        fprintf(stderr, "sabot %s: nothing of this run was written: %s was not created\n", cmd,
+                dir);
+    else if (had)
+        fprintf(stderr, "sabot %s: nothing of this run was written: %s keeps its earlier result "
+                        "set%s\n",
+                cmd, dir, has_journal ? " and journal.jsonl" : "");
+    else if (has_journal)
+        fprintf(stderr,
+                "sabot %s: no result set was written: %s keeps journal.jsonl only (--resume "
+                "continues from it)\n",
+                cmd, dir);
+    else
+        fprintf(stderr, "sabot %s: nothing of this run was written: %s holds none of its results\n",
+                cmd, dir);
+}
+
 int sb_cli_finish(const char *cmd, int status)
 {
     int bad = ferror(stdout) != 0, e = 0;

@@ -159,6 +159,23 @@ dvar mach1e6 's/^  mach: 3 .*/  mach: 1e6/'
 expect "$D/mach1e6.yaml:$(ln "$D/mach1e6.yaml" 'mach: 1e6')" "flight.mach" "1e6 is out of range (allowed: (1, 30])" -- run "$D/mach1e6.yaml"
 dvar hot 's/^  T_inf_K: 288.15 .*/  T_inf_K: 1e5/'
 expect "$D/hot.yaml:$(ln "$D/hot.yaml" 'T_inf_K: 1e5')" "flight.T_inf_K" "out of range (allowed: [1, 5000])" -- coeffs "$D/hot.yaml"
+# every field a physical range, refused at its own line (not later as a step limit or a
+# non-finite load elsewhere: docs/reliability.md class "exit status and messages tell the truth")
+dvar pvac 's/^  p_inf_Pa: 101325 .*/  p_inf_Pa: 1e-300/'
+expect "$D/pvac.yaml:$(ln "$D/pvac.yaml" 'p_inf_Pa: 1e-300')" "flight.p_inf_Pa" "1e-300 is out of range (allowed: [1e-06, 1e+08])" -- run "$D/pvac.yaml"
+dvar sliver 's/^  sector_angle_deg: 120 .*/  sector_angle_deg: 1e-308/'
+expect "$D/sliver.yaml:$(ln "$D/sliver.yaml" 'sector_angle_deg: 1e-308')" "geometry.sector_angle_deg" "1e-308 is out of range (allowed: [1, 180])" -- run "$D/sliver.yaml"
+dvar rare 's/^  density_kg_m3: 2800 .*/  density_kg_m3: 1e-320/'
+expect "$D/rare.yaml:$(ln "$D/rare.yaml" 'density_kg_m3: 1e-320')" "geometry.density_kg_m3" "1e-320 is out of range (allowed: [1, 30000])" -- run "$D/rare.yaml"
+dvar stiffdamp 's/^run:/contact:\n  damping_Ns_m: 1e300\nrun:/'
+expect "$D/stiffdamp.yaml:$(ln "$D/stiffdamp.yaml" 'damping_Ns_m: 1e300')" "contact.damping_Ns_m" "1e300 is out of range (allowed: [0, 1e+06] or auto)" -- run "$D/stiffdamp.yaml"
+dvar negdamp 's/^run:/contact:\n  damping_Ns_m: -5\nrun:/'
+expect "$D/negdamp.yaml:$(ln "$D/negdamp.yaml" 'damping_Ns_m: -5')" "contact.damping_Ns_m" "-5 is out of range (allowed: [0, 1e+06] or auto)" -- run "$D/negdamp.yaml"
+# an uncertainty study whose draws leave a key's range is refused at the input's line
+printf 'design: %s\ninputs:\n  - {key: flight.mach, petals: all, distribution: uniform, half_width: 2.5}\n' "$BASE" >"$D/uqwide.yaml"
+expect "$D/uqwide.yaml:3" "inputs[1].half_width" "the uniform draws reach flight.mach = 0.5" -- uncertainty "$D/uqwide.yaml"
+printf 'design: %s\ninputs:\n  - {key: flight.mach, petals: all, distribution: normal, sd: 0.5}\n' "$BASE" >"$D/uqsd.yaml"
+expect "$D/uqsd.yaml:3" "inputs[1].sd" "the normal draws reach flight.mach = 0: 0 out of range (allowed: (1, 30], as flight.mach; a normal's draws reach its mean +- 6 sd)" -- uncertainty "$D/uqsd.yaml"
 # bounded runs: the step limit has a ceiling, the wall-time budget a range, the samples a cap
 dvar steps 's/^run:/run:\n  max_steps: 1000000000/'
 expect "$D/steps.yaml:$(ln "$D/steps.yaml" 'max_steps: 1000000000')" "run.max_steps" "out of range (allowed: [100, 100000000])" -- run "$D/steps.yaml"

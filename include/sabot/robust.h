@@ -211,6 +211,7 @@ typedef struct sb_uq_input {
     int petal;     /* -1: shared (or per_petal) */
     int per_petal; /* one independent draw per petal */
     int line;      /* in the file, for messages */
+    int col;       /* the input's column there */
 } sb_uq_input;
 
 typedef enum { SB_SAMPLING_SOBOL = 0, SB_SAMPLING_LHS = 1 } sb_sampling;

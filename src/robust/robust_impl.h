@@ -23,7 +23,8 @@ int sbi_robust_setup_parse(sb_ynode root, sb_discard_setup *s, char *err, size_t
  * not fit. */
 /* Refuses an uncertainty study whose draws reach outside their key's range about the nominal
  * discard (uq_spec.c; docs/robust.md): a uniform's ends, a truncated normal's bounds or
- * mean +- 6 sd, a normal's mean +- 6 sd, each set on a copy of nominal by sb_discard_set.
+ * mean +- 6 sd, a normal's mean +- 6 sd, each set on a copy of nominal by sb_discard_set and
+ * checked against the key's range (sb_design_check_range).
  * SB_ERR_INPUT with "FILE:LINE: error: inputs[N].PARAM: the DIST draws reach KEY = V ...". */
 int sbi_uq_check_reach(const sb_uq_spec *s, const sb_discard *nominal, char *err, size_t errlen);
 int sbi_robust_resolve_path(char *out, size_t len, const char *file, const char *rel);

@@ -203,6 +203,7 @@ static int parse_input(sb_ynode row, size_t i, sb_uq_spec *s, char *err, size_t 
     if (st) return st;
     snprintf(in->key, sizeof in->key, "%s", f.key);
     in->line = sb_ynode_line(row);
+    in->col = sb_ynode_col(row);
     in->dist.kind = (sb_dist_kind)f.dist;
     in->dist.mean = f.mean;
     in->dist.sd = f.sd;
@@ -413,16 +414,26 @@ int sbi_uq_check_reach(const sb_uq_spec *s, const sb_discard *nominal, char *err
         for (int e = 0; st == SB_OK && e < 2; e++) {
             char why[512];
             *c = *nominal;
-            if (sb_discard_set(c, petal, in->key, end[e], why, sizeof why) == SB_OK) continue;
+            /* sb_discard_set checks the dart's keys; a design key's range is the table's */
+            if (sb_discard_set(c, petal, in->key, end[e], why, sizeof why) == SB_OK &&
+                (!strncmp(in->key, "dart.", 5) ||
+                 sb_design_check_range(in->key, end[e], why, sizeof why) == SB_OK))
+                continue;
             char pt[24] = "";
             if (petal >= 0) snprintf(pt, sizeof pt, " (petal %d)", petal + 1);
+            /* why: "V out of range (allowed: RANGE, as KEY)"; a normal's reach is said inside */
+            size_t n = strlen(why);
+            int normal = in->dist.kind != SB_DIST_UNIFORM && n > 0 && why[n - 1] == ')';
+            char reach[64] = "";
+            if (normal) {
+                why[n - 1] = '\0';
+                snprintf(reach, sizeof reach, "; a normal's draws reach its mean +- %g sd)",
+                         NORMAL_REACH_SD);
+            }
             st = sb_fail(err, errlen, SB_ERR_INPUT,
-                         "%s:%d: error: inputs[%zu].%s: the %s draws reach %s = %.17g%s, outside "
-                         "the key's range: %s (allowed: draws within the key's range: a "
-                         "uniform's min and max or nominal +- half_width, a normal's mean +- "
-                         "%g sd)",
-                         s->source, in->line, i + 1, by[e], sb_dist_name(in->dist.kind), in->key,
-                         end[e], pt, why, NORMAL_REACH_SD);
+                         "%s:%d:%d: error: inputs[%zu].%s: the %s draws reach %s = %.17g%s: %s%s",
+                         s->source, in->line, in->col, i + 1, by[e], sb_dist_name(in->dist.kind), in->key,
+                         end[e], pt, why, reach);
         }
     }
     free(c);
