@@ -10,5 +10,5 @@ $SUDO apt-get install -y --no-install-recommends \
   build-essential cmake pkg-config git ca-certificates \
   libnlopt-dev libsundials-dev libyaml-dev libjansson-dev libcmocka-dev \
   libplplot-dev plplot-driver-cairo libgsl-dev jq \
-  strace \
-  clang clang-format clang-tidy libclang-rt-14-dev   # fuzz harnesses, format and tidy checks; strace: kills injected by cli_outputs.sh
+  strace locales \
+  clang clang-format clang-tidy libclang-rt-14-dev   # fuzz harnesses, format and tidy checks; strace: kills injected by cli_outputs.sh; locales: the de_DE source test_locale.c builds with localedef
