@@ -55,7 +55,9 @@ static int add_geo(sb_objective *o, const sb_margins *names, sb_margin_id id, do
 
 /* ---- fixed-shape sections: key tables (core/keytable.h) ---- */
 
-/* One variable: variables.KEY: {lower, upper, initial} (file units of KEY). */
+/* One variable: variables.KEY: {lower, upper, initial} (file units of KEY): no range of their
+ * own here, each is checked against KEY's row of the design table where the variables are
+ * read. */
 typedef struct var_row {
     double lower, upper, initial;
 } var_row;
@@ -70,7 +72,9 @@ static const sb_key var_keys[] = {
 static const sb_keytable var_table = {var_keys, SB_NKEYS(var_keys), NULL};
 enum { VAR_KEY_INITIAL = 2 };
 
-/* One term: objective.METRIC: {weight, scale, if_not_reached} (the metric's units). */
+/* One term: objective.METRIC: {weight, scale, if_not_reached} (the metric's units, whose
+ * magnitudes span 1e-17 N s to 1e3 m: any finite number; scale > 0 is checked where the term
+ * is read). */
 typedef struct term_row {
     double weight, scale, nr;
 } term_row;
@@ -100,13 +104,15 @@ typedef struct con_fields {
     int petals;
     double min_wall, tol;
 } con_fields;
+/* Physical ranges: the masses of the design file's petals (at most a tonne each, 64 of them),
+ * a wall within the design's metre. */
 static const sb_key con_keys[] = {
-    SB_KEY_REAL("petal_mass_min_kg", con_fields, pmin, 1.0, 0, INFINITY, 0, "m - m_min >= 0"),
-    SB_KEY_REAL("petal_mass_max_kg", con_fields, pmax, 1.0, 0, INFINITY, 0, "m_max - m >= 0"),
-    SB_KEY_REAL("sabot_mass_min_kg", con_fields, smin, 1.0, 0, INFINITY, 0, "n m - M_min >= 0"),
-    SB_KEY_REAL("sabot_mass_max_kg", con_fields, smax, 1.0, 0, INFINITY, 0, "M_max - n m >= 0"),
+    SB_KEY_REAL("petal_mass_min_kg", con_fields, pmin, 1.0, 0, 1000, 0, "m - m_min >= 0"),
+    SB_KEY_REAL("petal_mass_max_kg", con_fields, pmax, 1.0, 0, 1000, 0, "m_max - m >= 0"),
+    SB_KEY_REAL("sabot_mass_min_kg", con_fields, smin, 1.0, 0, 64000, 0, "n m - M_min >= 0"),
+    SB_KEY_REAL("sabot_mass_max_kg", con_fields, smax, 1.0, 0, 64000, 0, "M_max - n m >= 0"),
     SB_KEY_INT("petals_per_sabot", con_fields, petals, 1, 64, 0, "n, petals of one sabot"),
-    SB_KEY_REAL("min_wall_mm", con_fields, min_wall, 1.0, 0, INFINITY, 0,
+    SB_KEY_REAL("min_wall_mm", con_fields, min_wall, 1.0, 0, 1000, 0,
                 "wall left above the cavity"),
     SB_KEY_REAL("tolerance", con_fields, tol, 1.0, 0, 1, 0, "feasibility tolerance, scaled"),
 };

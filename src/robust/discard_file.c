@@ -34,10 +34,11 @@ static const sb_key discard_keys[] = {
 };
 static const sb_keytable discard_table = {discard_keys, SB_NKEYS(discard_keys), NULL};
 
+/* Physical ranges: a dart of a gram to a tonne, a millimetre to 10 m long. */
 static const sb_key dart_keys[] = {
-    SB_KEY_REAL("mass_kg", sb_dart, mass, 1.0, 0, INFINITY, SB_KEY_LO_OPEN,
+    SB_KEY_REAL("mass_kg", sb_dart, mass, 1.0, 1e-3, 1000, 0,
                 "dart mass (default: tungsten alloy cylinder)"),
-    SB_KEY_REAL("length_mm", sb_dart, length, SB_M_PER_MM, 0, INFINITY, SB_KEY_LO_OPEN,
+    SB_KEY_REAL("length_mm", sb_dart, length, SB_M_PER_MM, 1, 10000, 0,
                 "dart length (default L/D 27)"),
 };
 static const sb_keytable dart_table = {dart_keys, SB_NKEYS(dart_keys), NULL};
