@@ -414,8 +414,8 @@ int sb_cli_uncertainty(int argc, char **argv)
     if (st != SB_OK) fprintf(stderr, "sabot uncertainty: %s\n", err);
     const char *first = NULL;
     /* every discard failed: the tables record it, there is nothing to draw or to sum up */
-    int none = st == SB_OK && study.table.nrows > 0 &&
-               failed_rows(&study, &first) == study.table.nrows;
+    int none =
+        st == SB_OK && study.table.nrows > 0 && failed_rows(&study, &first) == study.table.nrows;
     if (st == SB_OK && os) {
         st = sb_uq_output_commit(os, &study, a.plot && !none ? uq_figures : NULL, &a, err,
                                  sizeof err);

@@ -108,8 +108,9 @@ void sb_cli_report_kept(const char *cmd, const char *dir, int had)
         fprintf(stderr, "sabot %s: nothing of this run was written: %s was not created\n", cmd,
                 dir);
     else if (had)
-        fprintf(stderr, "sabot %s: nothing of this run was written: %s keeps its earlier result "
-                        "set%s\n",
+        fprintf(stderr,
+                "sabot %s: nothing of this run was written: %s keeps its earlier result "
+                "set%s\n",
                 cmd, dir, has_journal ? " and journal.jsonl" : "");
     else if (has_journal)
         fprintf(stderr,

@@ -1,5 +1,5 @@
-/* test_contract.c: the library keeps the contract its headers state (the headers of include/sabot/, the
- * "Arguments" rule of each header's opening comment; docs/library.md, docs/reliability.md):
+/* test_contract.c: the library keeps the contract its headers state (the headers of include/sabot/,
+ * the "Arguments" rule of each header's opening comment; docs/library.md, docs/reliability.md):
  *   - a message buffer of errlen 0 (or a NULL one) is not written, errlen 1 receives only the
  *     terminating NUL, a short buffer the message cut to errlen - 1 characters, for every
  *     kind of failure (a file that cannot be read, a bad value at its line, a design built in
@@ -120,8 +120,7 @@ static void test_message_buffers_of_every_length_are_kept(void **st)
         memset(buf, 'x', sizeof buf);
         assert_int_equal(calls[i].fn(buf, 8), rc);
         if (strlen(buf) != 7 || strncmp(buf, full, 7) != 0 || buf[8] != 'x')
-            fail_msg("%s: errlen 8 gave '%s', want the first 7 of '%s'", calls[i].name, buf,
-                     full);
+            fail_msg("%s: errlen 8 gave '%s', want the first 7 of '%s'", calls[i].name, buf, full);
     }
 }
 

@@ -112,8 +112,7 @@ static const sb_key con_keys[] = {
     SB_KEY_REAL("sabot_mass_min_kg", con_fields, smin, 1.0, 0, 64000, 0, "n m - M_min >= 0"),
     SB_KEY_REAL("sabot_mass_max_kg", con_fields, smax, 1.0, 0, 64000, 0, "M_max - n m >= 0"),
     SB_KEY_INT("petals_per_sabot", con_fields, petals, 1, 64, 0, "n, petals of one sabot"),
-    SB_KEY_REAL("min_wall_mm", con_fields, min_wall, 1.0, 0, 1000, 0,
-                "wall left above the cavity"),
+    SB_KEY_REAL("min_wall_mm", con_fields, min_wall, 1.0, 0, 1000, 0, "wall left above the cavity"),
     SB_KEY_REAL("tolerance", con_fields, tol, 1.0, 0, 1, 0, "feasibility tolerance, scaled"),
 };
 static const sb_keytable con_table = {con_keys, SB_NKEYS(con_keys), NULL};

@@ -432,8 +432,8 @@ int sbi_uq_check_reach(const sb_uq_spec *s, const sb_discard *nominal, char *err
             }
             st = sb_fail(err, errlen, SB_ERR_INPUT,
                          "%s:%d:%d: error: inputs[%zu].%s: the %s draws reach %s = %.17g%s: %s%s",
-                         s->source, in->line, in->col, i + 1, by[e], sb_dist_name(in->dist.kind), in->key,
-                         end[e], pt, why, reach);
+                         s->source, in->line, in->col, i + 1, by[e], sb_dist_name(in->dist.kind),
+                         in->key, end[e], pt, why, reach);
         }
     }
     free(c);
