@@ -384,6 +384,7 @@ int sb_cli_uncertainty(int argc, char **argv)
         return 1;
     }
     int st = sb_uq_spec_load(a.file, s, err, sizeof err);
+    if (st == SB_OK) st = sb_uq_spec_check(s, err, sizeof err); /* draws within the ranges */
     if (st == SB_OK) {
         if (a.seed >= 0) s->seed = (uint64_t)a.seed;
         if (a.sampling >= 0) s->sampling = (sb_sampling)a.sampling;

@@ -197,7 +197,7 @@ check "campaign: SIGHUP during an evaluation: exit $rc (130) after $e s, marked 
 "$SABOT" campaign "$T/slowcamp.yaml" --out "$T/slowcamp" --resume --quiet >/dev/null 2>&1
 rc=$?
 n2=$(keys "$T/slowcamp/journal.jsonl" | wc -l)
-check "campaign: --resume runs the stopped evaluation and the rest: exit $rc, $n2 evaluations journalled once each, history complete" \
-    "[ $rc -eq 0 ] && [ $n2 -eq 5 ] && [ -z \"\$(keys $T/slowcamp/journal.jsonl | sort | uniq -d)\" ] && [ \$(wc -l <$T/slowcamp/opt/history.csv) -eq 6 ] && ! grep -q ',interrupted,' $T/slowcamp/campaign.csv"
+check "campaign: --resume runs the stopped evaluation and the rest: exit $rc (1: every point spends its budget, no valid result), $n2 evaluations journalled once each, history complete" \
+    "[ $rc -eq 1 ] && [ $n2 -eq 5 ] && [ -z \"\$(keys $T/slowcamp/journal.jsonl | sort | uniq -d)\" ] && [ \$(wc -l <$T/slowcamp/opt/history.csv) -eq 6 ] && ! grep -q ',interrupted,' $T/slowcamp/campaign.csv"
 
 finish "$NKILL kill points"

@@ -125,7 +125,7 @@ discard: {output_interval_mm: 2}
 shared: {run.until_downrange_m: 0.5}
 inputs:
   - {key: initial.q_degps, petals: each, distribution: normal, mean: 0, sd: 300}
-  - {key: mass.petal_mass_kg, petals: 2, distribution: uniform, half_width: 0.0005}
+  - {key: mass.petal_mass_kg, petals: 2, distribution: uniform, min: 0.0131, max: 0.0141}
 sampling: {method: sobol, samples: 8, seed: 5}
 sensitivity: {enabled: true, bootstrap: 10, outputs: [dart_impulse_Ns]}
 EOF2

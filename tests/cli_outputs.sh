@@ -33,6 +33,9 @@ method: {strategy: starts, algorithm: LN_COBYLA, maxeval: 4, seed: 1}
 EOF
 opt() { "$SABOT" optimize "$T/obj.yaml" --quiet "$@" >/dev/null 2>"$T/err"; }
 one_line() { [ "$(wc -l <"$T/err")" -eq 1 ] && grep -q -- "$1" "$T/err"; }
+# a failed write of a set that had results: the file and its reason, then the last line says
+# the folder keeps its earlier set (sb_cli_report_kept)
+kept_old() { [ "$(wc -l <"$T/err")" -eq 2 ] && head -1 "$T/err" | grep -q -- "$1" && tail -1 "$T/err" | grep -q 'nothing of this run was written: R keeps its earlier result set'; }
 # nothing left beside folder $1 (staging folders) and no temporary file in it
 clean() { [ -z "$(ls -A "$(dirname "$1")" | grep -F ".$(basename "$1").sabot-")" ] && [ -z "$(find "$1" -name '*.tmp.*')" ]; }
 
@@ -216,10 +219,10 @@ check "uncertainty with standard output on /dev/full: exit 1, said" \
 sumR=$(cat R/* | md5sum)
 (trap '' XFSZ; ulimit -f 8; "$SABOT" uncertainty "$T/uq.yaml" --jobs 1 --no-sensitivity --quiet --out R --force >/dev/null 2>"$T/err")
 check "uncertainty --force under a file-size limit of 8 KiB: exit 1 naming the file, the old set whole" \
-    "[ $? -eq 1 ] && one_line 'R/samples.csv: .*File too large' && [ \"\$(cat R/* | md5sum)\" = '$sumR' ] && clean R"
+    "[ $? -eq 1 ] && kept_old 'R/samples.csv: .*File too large' && [ \"\$(cat R/* | md5sum)\" = '$sumR' ] && clean R"
 (trap '' XFSZ; ulimit -f 64; "$SABOT" discard "$SRC/designs/lift-hole.yaml" --out R --force >/dev/null 2>"$T/err")
 check "discard --force under a limit of 64 KiB: exit 1 naming the file, the old set whole" \
-    "[ $? -eq 1 ] && one_line 'R/petal1.csv: cannot write: File too large' && [ \"\$(cat R/* | md5sum)\" = '$sumR' ] && clean R"
+    "[ $? -eq 1 ] && kept_old 'R/petal1.csv: cannot write: File too large' && [ \"\$(cat R/* | md5sum)\" = '$sumR' ] && clean R"
 if command -v strace >/dev/null && strace -f -o /dev/null true 2>/dev/null; then
     (strace -f -o /dev/null -e inject=renameat2:signal=SIGKILL:when=1 "$SABOT" discard "$SRC/designs/lift-hole.yaml" --out R --force >/dev/null 2>&1
         echo $? >"$T/rc") 2>/dev/null

@@ -244,6 +244,14 @@ typedef struct sb_uq_spec {
 /* Parses and validates an uncertainty file (and the design it names): "FILE:LINE:COL: error:
  * FIELD: ..." on bad input (SB_ERR_INPUT). */
 SB_API int sb_uq_spec_load(const char *path, sb_uq_spec *s, char *err, size_t errlen);
+/* Refuses a study whose draws reach outside their keys' ranges about s->design (the file's,
+ * or the one that replaced it): a uniform's ends (exact), a truncated normal's bounds or mean
+ * +- 6 sd, a normal's mean +- 6 sd, for every petal an input applies to. SB_OK, or
+ * SB_ERR_INPUT with "FILE:LINE:COL: error: inputs[N].PARAM: the DIST draws reach KEY = V: V out
+ * of range (allowed: RANGE, as KEY...)". sb_uq_study_begin makes the same check; a robust
+ * objective, whose design changes with each candidate, does not (a draw outside the range is
+ * a failed sample there). */
+SB_API int sb_uq_spec_check(const sb_uq_spec *s, char *err, size_t errlen);
 /* The dimensions of the input space for a discard of npetals petals (a per-petal input counts
  * npetals) and, for dimension dim, its input index, its petal (-1: shared) and a label
  * ("initial.q_degps[petal2]"). */

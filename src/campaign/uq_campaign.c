@@ -97,6 +97,8 @@ static int parse_files(sb_ynode item, const char *dir, struct uqc *u, char *err,
         if (sb_design_load(u->spec.design_path, &u->spec.design, e2, sizeof e2))
             return sb_yerr(dn, "design", err, errlen, "%s", e2);
     }
+    if (sb_uq_spec_check(&u->spec, e2, sizeof e2)) /* the draws about the study's design */
+        return sb_yerr(un, "uncertainty", err, errlen, "%s", e2);
     u->text = files_text(path, u->spec.design_path, err, errlen);
     return u->text ? SB_OK : SB_ERR_INPUT;
 }

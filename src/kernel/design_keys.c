@@ -167,8 +167,8 @@ static const char *const integrator_words[] = {"cvode", "rk4", NULL};
     NUM("run.separation_clearance_mm", run.separation_clearance, SB_M_PER_MM, 1.0,                 \
         CLOSED(0.001, 1000), OPT, "clearance that counts as separated")                            \
     NUM("run.rtol", run.rtol, 1.0, 1e-5, CLOSED(1e-14, 1e-2), OPT, "CVODE relative tolerance")     \
-    NUM("run.atol_m", run.atol_length, 1.0, 3e-10, CLOSED(1e-15, 1e-3), OPT,                       \
-        "absolute tolerance on positions")                                                         \
+    NUM("run.atol_m", run.atol_length, 1.0, 3e-10, CLOSED(1e-30, 1e-3), OPT,                       \
+        "absolute tolerance on positions (1e-30: stiff on purpose, tests/cli_resource.sh)")        \
     NUM("run.rk4_step_s", run.rk4_step, 1.0, 2e-7, CLOSED(1e-12, 1e-3), OPT, "RK4 fixed step")     \
     NUM("run.output_interval_m", run.output_interval, 1.0, 0.01, CLOSED(1e-6, 1000), OPT,          \
         "downrange distance between output samples")                                               \

@@ -27,6 +27,7 @@ int sbi_robust_setup_parse(sb_ynode root, sb_discard_setup *s, char *err, size_t
  * checked against the key's range (sb_design_check_range).
  * SB_ERR_INPUT with "FILE:LINE: error: inputs[N].PARAM: the DIST draws reach KEY = V ...". */
 int sbi_uq_check_reach(const sb_uq_spec *s, const sb_discard *nominal, char *err, size_t errlen);
+/* (sb_uq_spec_check, robust.h, is this about the spec's own design.) */
 int sbi_robust_resolve_path(char *out, size_t len, const char *file, const char *rel);
 
 /* The output files of a discard or a study, opened in dir one by one: each is written into

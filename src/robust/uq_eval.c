@@ -161,7 +161,6 @@ int sb_uq_evaluate(const sb_uq_spec *s, const sb_design *design, const double *u
     sb_discard *nominal = malloc(sizeof *nominal);
     if (!nominal) return sb_fail(err, errlen, SB_ERR_NOMEM, "out of memory");
     int st = sb_discard_build(&s->setup, design ? design : &s->design, nominal, err, errlen);
-    if (st == SB_OK && design) st = sbi_uq_check_reach(s, nominal, err, errlen);
     if (st == SB_OK && table_alloc(t, nrows, nominal->npetals) != SB_OK)
         st = sb_fail(err, errlen, SB_ERR_NOMEM, "out of memory");
     if (st == SB_OK) {

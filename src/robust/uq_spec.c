@@ -363,7 +363,6 @@ static int parse(sb_ynode root, sb_uq_spec *s, char *err, size_t errlen)
                      "%zu dimensions (allowed: at most %d; a per-petal input counts one a "
                      "petal)",
                      sb_uq_dims(s, np), SB_UQ_MAX_DIMS);
-    if (!st) st = sbi_uq_check_reach(s, c, err, errlen);
     free(c);
     if (!st) st = parse_sensitivity(root, s, np, err, errlen);
     return st;
@@ -449,6 +448,16 @@ static int uq_spec_load_in_c(const char *path, sb_uq_spec *s, char *err, size_t 
     if (st != SB_OK) return st == SB_ERR_IO ? SB_ERR_INPUT : st;
     st = parse(sb_yaml_root(doc), s, err, errlen);
     sb_yaml_free(doc);
+    return st;
+}
+
+int sb_uq_spec_check(const sb_uq_spec *s, char *err, size_t errlen)
+{
+    sb_discard *nominal = malloc(sizeof *nominal);
+    if (!nominal) return sb_fail(err, errlen, SB_ERR_NOMEM, "out of memory");
+    int st = sb_discard_build(&s->setup, &s->design, nominal, err, errlen);
+    if (st == SB_OK) st = sbi_uq_check_reach(s, nominal, err, errlen);
+    free(nominal);
     return st;
 }
 
