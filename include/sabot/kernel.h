@@ -2,7 +2,9 @@
  * seated aerodynamic coefficients, read metrics by name (writing the outputs: output.h).
  * Depends on design.h, geometry.h, aero.h (below it); no third-party types.
  * Re-entrant: a run owns its SUNDIALS context and all its memory; the one state it shares is
- * the train table it is given (sb_run_opts.train_table) or the library's default one (aero.h). */
+ * the train table it is given (sb_run_opts.train_table) or the library's default one (aero.h).
+ * Arguments: the rule status.h states for every header (no NULL pointer unless allowed; err
+ * NULL or errlen 0 not written, errlen 1 the NUL only; NaN numbers refused; C-locale numbers). */
 #ifndef SB_KERNEL_H
 #define SB_KERNEL_H
 
@@ -169,7 +171,8 @@ SB_API int sb_metric_reachable(const char *name);
 /* The kinetic energy of a sample in F (translational + rotational), with the mass and I_yy. */
 SB_API double sb_sample_kinetic_energy(const sb_result *res, const sb_sample *s);
 
-/* Interpolated state at a downrange distance (clamped to the run): z, theta, vx. */
+/* Interpolated state at a downrange distance (clamped to the run): z, theta, vx. SB_OK, or
+ * SB_ERR_INPUT (*out unchanged) for a result without samples or a NaN downrange. */
 SB_API int sb_result_at_downrange(const sb_result *res, double downrange, sb_sample *out);
 
 /* Writing the summary and the time history: output.h. */

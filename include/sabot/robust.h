@@ -9,7 +9,9 @@
  * which a direction is an azimuth phi, measured from the plane of symmetry of petal 1
  * (phi = 0) towards petal 2. Petal i (1-based) sits at phi_i, by default (i - 1) 360 deg / n.
  * Forces and impulses in that plane are given by their components along phi = 0 ("az0") and
- * phi = 90 deg ("az90"), or by magnitude and azimuth. */
+ * phi = 90 deg ("az90"), or by magnitude and azimuth.
+ * Arguments: the rule status.h states for every header (no NULL pointer unless allowed; err
+ * NULL or errlen 0 not written, errlen 1 the NUL only; NaN numbers refused; C-locale numbers). */
 #ifndef SB_ROBUST_H
 #define SB_ROBUST_H
 
@@ -212,6 +214,7 @@ typedef struct sb_uq_input {
     int petal;     /* -1: shared (or per_petal) */
     int per_petal; /* one independent draw per petal */
     int line;      /* in the file, for messages */
+    int col;       /* the input's column there */
 } sb_uq_input;
 
 typedef enum { SB_SAMPLING_SOBOL = 0, SB_SAMPLING_LHS = 1 } sb_sampling;
@@ -244,6 +247,14 @@ typedef struct sb_uq_spec {
 /* Parses and validates an uncertainty file (and the design it names): "FILE:LINE:COL: error:
  * FIELD: ..." on bad input (SB_ERR_INPUT). */
 SB_API int sb_uq_spec_load(const char *path, sb_uq_spec *s, char *err, size_t errlen);
+/* Refuses a study whose draws reach outside their keys' ranges about s->design (the file's,
+ * or the one that replaced it): a uniform's ends (exact), a truncated normal's bounds or mean
+ * +- 6 sd, a normal's mean +- 6 sd, for every petal an input applies to. SB_OK, or
+ * SB_ERR_INPUT with "FILE:LINE:COL: error: inputs[N].PARAM: the DIST draws reach KEY = V: V out
+ * of range (allowed: RANGE, as KEY...)". sb_uq_study_begin makes the same check; a robust
+ * objective, whose design changes with each candidate, does not (a draw outside the range is
+ * a failed sample there). */
+SB_API int sb_uq_spec_check(const sb_uq_spec *s, char *err, size_t errlen);
 /* The dimensions of the input space for a discard of npetals petals (a per-petal input counts
  * npetals) and, for dimension dim, its input index, its petal (-1: shared) and a label
  * ("initial.q_degps[petal2]"). */

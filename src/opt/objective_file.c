@@ -18,6 +18,7 @@
 #include "core/yamlutil.h"
 #include "sabot/kernel.h"
 #include "sabot/units.h"
+#include "core/numloc.h"
 
 #define DEFAULT_MIN_WALL_MM 0.5 /* wall left above the cavity when the file does not say */
 #define DEFAULT_CON_TOL 1e-6
@@ -54,7 +55,9 @@ static int add_geo(sb_objective *o, const sb_margins *names, sb_margin_id id, do
 
 /* ---- fixed-shape sections: key tables (core/keytable.h) ---- */
 
-/* One variable: variables.KEY: {lower, upper, initial} (file units of KEY). */
+/* One variable: variables.KEY: {lower, upper, initial} (file units of KEY): no range of their
+ * own here, each is checked against KEY's row of the design table where the variables are
+ * read. */
 typedef struct var_row {
     double lower, upper, initial;
 } var_row;
@@ -69,7 +72,9 @@ static const sb_key var_keys[] = {
 static const sb_keytable var_table = {var_keys, SB_NKEYS(var_keys), NULL};
 enum { VAR_KEY_INITIAL = 2 };
 
-/* One term: objective.METRIC: {weight, scale, if_not_reached} (the metric's units). */
+/* One term: objective.METRIC: {weight, scale, if_not_reached} (the metric's units, whose
+ * magnitudes span 1e-17 N s to 1e3 m: any finite number; scale > 0 is checked where the term
+ * is read). */
 typedef struct term_row {
     double weight, scale, nr;
 } term_row;
@@ -99,14 +104,15 @@ typedef struct con_fields {
     int petals;
     double min_wall, tol;
 } con_fields;
+/* Physical ranges: the masses of the design file's petals (at most a tonne each, 64 of them),
+ * a wall within the design's metre. */
 static const sb_key con_keys[] = {
-    SB_KEY_REAL("petal_mass_min_kg", con_fields, pmin, 1.0, 0, INFINITY, 0, "m - m_min >= 0"),
-    SB_KEY_REAL("petal_mass_max_kg", con_fields, pmax, 1.0, 0, INFINITY, 0, "m_max - m >= 0"),
-    SB_KEY_REAL("sabot_mass_min_kg", con_fields, smin, 1.0, 0, INFINITY, 0, "n m - M_min >= 0"),
-    SB_KEY_REAL("sabot_mass_max_kg", con_fields, smax, 1.0, 0, INFINITY, 0, "M_max - n m >= 0"),
+    SB_KEY_REAL("petal_mass_min_kg", con_fields, pmin, 1.0, 0, 1000, 0, "m - m_min >= 0"),
+    SB_KEY_REAL("petal_mass_max_kg", con_fields, pmax, 1.0, 0, 1000, 0, "m_max - m >= 0"),
+    SB_KEY_REAL("sabot_mass_min_kg", con_fields, smin, 1.0, 0, 64000, 0, "n m - M_min >= 0"),
+    SB_KEY_REAL("sabot_mass_max_kg", con_fields, smax, 1.0, 0, 64000, 0, "M_max - n m >= 0"),
     SB_KEY_INT("petals_per_sabot", con_fields, petals, 1, 64, 0, "n, petals of one sabot"),
-    SB_KEY_REAL("min_wall_mm", con_fields, min_wall, 1.0, 0, INFINITY, 0,
-                "wall left above the cavity"),
+    SB_KEY_REAL("min_wall_mm", con_fields, min_wall, 1.0, 0, 1000, 0, "wall left above the cavity"),
     SB_KEY_REAL("tolerance", con_fields, tol, 1.0, 0, 1, 0, "feasibility tolerance, scaled"),
 };
 static const sb_keytable con_table = {con_keys, SB_NKEYS(con_keys), NULL};
@@ -407,7 +413,7 @@ static int load_common(const char *text, const char *name, const char *dir, sb_o
     return SB_OK;
 }
 
-int sb_objective_load(const char *path, sb_objective **obj, char *err, size_t errlen)
+static int objective_load_in_c(const char *path, sb_objective **obj, char *err, size_t errlen)
 {
     *obj = NULL;
     char *text = sb_read_text(path, err, errlen);
@@ -419,10 +425,21 @@ int sb_objective_load(const char *path, sb_objective **obj, char *err, size_t er
     return st;
 }
 
+int sb_objective_load(const char *path, sb_objective **obj, char *err, size_t errlen)
+{
+    SBI_IN_C_NUMBERS(int, objective_load_in_c(path, obj, err, errlen));
+}
+
+static int objective_load_string_in_c(const char *text, const char *name, const char *dir,
+                                      sb_objective **obj, char *err, size_t errlen)
+{
+    return load_common(text, name, dir, obj, err, errlen);
+}
+
 int sb_objective_load_string(const char *text, const char *name, const char *dir,
                              sb_objective **obj, char *err, size_t errlen)
 {
-    return load_common(text, name, dir, obj, err, errlen);
+    SBI_IN_C_NUMBERS(int, objective_load_string_in_c(text, name, dir, obj, err, errlen));
 }
 
 void sb_objective_free(sb_objective *obj)

@@ -17,6 +17,7 @@
 #include "sabot/geometry.h"
 #include "sabot/launch.h"
 #include "sabot/units.h"
+#include "core/numloc.h"
 
 #define M_TO_MM 1e3
 #define FIG_W 1000
@@ -358,7 +359,8 @@ static int render_launch(sb_figset *fs, const sb_design *d, const sb_petal *p, c
     return st;
 }
 
-int sb_plot_design(const sb_design *d, const char *out_dir, int formats, char *err, size_t errlen)
+static int plot_design_in_c(const sb_design *d, const char *out_dir, int formats, char *err,
+                            size_t errlen)
 {
     sb_petal p;
     char msg[512];
@@ -375,4 +377,9 @@ int sb_plot_design(const sb_design *d, const char *out_dir, int formats, char *e
     if (st == SB_OK) st = sb_figset_commit(&fs, err, errlen);
     if (st != SB_OK) sb_figset_abort(&fs);
     return st;
+}
+
+int sb_plot_design(const sb_design *d, const char *out_dir, int formats, char *err, size_t errlen)
+{
+    SBI_IN_C_NUMBERS(int, plot_design_in_c(d, out_dir, formats, err, errlen));
 }

@@ -9,6 +9,7 @@
 
 #include "core/keytable.h"
 #include "sabot/units.h"
+#include "core/numloc.h"
 
 void sb_discard_setup_defaults(sb_discard_setup *s)
 {
@@ -33,10 +34,11 @@ static const sb_key discard_keys[] = {
 };
 static const sb_keytable discard_table = {discard_keys, SB_NKEYS(discard_keys), NULL};
 
+/* Physical ranges: a dart of a gram to a tonne, a millimetre to 10 m long. */
 static const sb_key dart_keys[] = {
-    SB_KEY_REAL("mass_kg", sb_dart, mass, 1.0, 0, INFINITY, SB_KEY_LO_OPEN,
+    SB_KEY_REAL("mass_kg", sb_dart, mass, 1.0, 1e-3, 1000, 0,
                 "dart mass (default: tungsten alloy cylinder)"),
-    SB_KEY_REAL("length_mm", sb_dart, length, SB_M_PER_MM, 0, INFINITY, SB_KEY_LO_OPEN,
+    SB_KEY_REAL("length_mm", sb_dart, length, SB_M_PER_MM, 1, 10000, 0,
                 "dart length (default L/D 27)"),
 };
 static const sb_keytable dart_table = {dart_keys, SB_NKEYS(dart_keys), NULL};
@@ -121,7 +123,7 @@ int sbi_robust_setup_parse(sb_ynode root, sb_discard_setup *s, char *err, size_t
 
 static const char *const setup_root_keys[] = {ROBUST_SETUP_KEYS, "description", NULL};
 
-int sb_discard_setup_load(const char *path, sb_discard_setup *s, char *err, size_t errlen)
+static int discard_setup_load_in_c(const char *path, sb_discard_setup *s, char *err, size_t errlen)
 {
     sb_yaml_doc *doc = NULL;
     int st = sb_yaml_load_file(path, &doc, err, errlen);
@@ -134,6 +136,11 @@ int sb_discard_setup_load(const char *path, sb_discard_setup *s, char *err, size
     if (st == SB_OK) st = sbi_robust_setup_parse(root, s, err, errlen);
     sb_yaml_free(doc);
     return st;
+}
+
+int sb_discard_setup_load(const char *path, sb_discard_setup *s, char *err, size_t errlen)
+{
+    SBI_IN_C_NUMBERS(int, discard_setup_load_in_c(path, s, err, errlen));
 }
 
 /* "SOURCE:LINE:COL: error: " of a value, or "discard: error: ". */

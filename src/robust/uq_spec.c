@@ -13,11 +13,15 @@
 
 #include "core/fsutil.h"
 #include "core/keytable.h"
+#include "core/numloc.h"
 
 #define DEFAULT_SAMPLES 64
 #define DEFAULT_BOOTSTRAP 200
 #define DEFAULT_CONFIDENCE 0.95
 #define MAX_SD_BOUND 37.0 /* beyond it the normal tail underflows in double precision */
+/* The reach of a normal's draws checked against its key's range: mean +- 6 sd (a draw beyond
+ * it has probability 2e-9; one that still happens is a failed sample). */
+#define NORMAL_REACH_SD 6.0
 
 static const char *const root_keys[] = {"name",     "description", "design", ROBUST_SETUP_KEYS,
                                         "sampling", "sensitivity", "inputs", NULL};
@@ -199,6 +203,7 @@ static int parse_input(sb_ynode row, size_t i, sb_uq_spec *s, char *err, size_t 
     if (st) return st;
     snprintf(in->key, sizeof in->key, "%s", f.key);
     in->line = sb_ynode_line(row);
+    in->col = sb_ynode_col(row);
     in->dist.kind = (sb_dist_kind)f.dist;
     in->dist.mean = f.mean;
     in->dist.sd = f.sd;
@@ -353,17 +358,88 @@ static int parse(sb_ynode root, sb_uq_spec *s, char *err, size_t errlen)
             st = sb_fail(err, errlen, SB_ERR_INPUT, "%s:%d: error: inputs[%zu].petals: %s",
                          s->source, s->input[i].line, i + 1, msg);
         }
-    free(c);
     if (!st && sb_uq_dims(s, np) > SB_UQ_MAX_DIMS)
         st = sb_yerr(sb_ymap_get(root, "inputs"), "inputs", err, errlen,
                      "%zu dimensions (allowed: at most %d; a per-petal input counts one a "
                      "petal)",
                      sb_uq_dims(s, np), SB_UQ_MAX_DIMS);
+    free(c);
     if (!st) st = parse_sensitivity(root, s, np, err, errlen);
     return st;
 }
 
-int sb_uq_spec_load(const char *path, sb_uq_spec *s, char *err, size_t errlen)
+/* The two ends an input's draws reach about the nominal value x0, and the parameter that sets
+ * each end (for the message). */
+static void draw_reach(const sb_dist *d, double x0, double end[2], const char *by[2])
+{
+    double mean = d->centred ? x0 : d->mean, k = NORMAL_REACH_SD * d->sd;
+    switch (d->kind) {
+    case SB_DIST_UNIFORM:
+        end[0] = d->half_width > 0.0 ? x0 - d->half_width : d->lo;
+        end[1] = d->half_width > 0.0 ? x0 + d->half_width : d->hi;
+        by[0] = d->half_width > 0.0 ? "half_width" : "min";
+        by[1] = d->half_width > 0.0 ? "half_width" : "max";
+        return;
+    case SB_DIST_TRUNCNORMAL:
+        end[0] = fmax(d->lo, mean - k);
+        end[1] = fmin(d->hi, mean + k);
+        by[0] = d->lo >= mean - k ? "min" : "sd";
+        by[1] = d->hi <= mean + k ? "max" : "sd";
+        return;
+    case SB_DIST_NORMAL:
+    default:
+        end[0] = mean - k;
+        end[1] = mean + k;
+        by[0] = by[1] = "sd";
+        return;
+    }
+}
+
+int sbi_uq_check_reach(const sb_uq_spec *s, const sb_discard *nominal, char *err, size_t errlen)
+{
+    sb_discard *c = malloc(sizeof *c);
+    if (!c) return sb_fail(err, errlen, SB_ERR_NOMEM, "out of memory");
+    int st = SB_OK;
+    size_t dims = sb_uq_dims(s, nominal->npetals);
+    for (size_t dim = 0; st == SB_OK && dim < dims; dim++) {
+        size_t i = 0;
+        int petal = -1;
+        sb_uq_dim_info(s, nominal->npetals, dim, &i, &petal, NULL, 0);
+        const sb_uq_input *in = &s->input[i];
+        double x0 = 0.0, end[2];
+        const char *by[2];
+        sb_discard_get(nominal, petal, in->key, &x0);
+        draw_reach(&in->dist, x0, end, by);
+        for (int e = 0; st == SB_OK && e < 2; e++) {
+            char why[512];
+            *c = *nominal;
+            /* sb_discard_set checks the dart's keys; a design key's range is the table's */
+            if (sb_discard_set(c, petal, in->key, end[e], why, sizeof why) == SB_OK &&
+                (!strncmp(in->key, "dart.", 5) ||
+                 sb_design_check_range(in->key, end[e], why, sizeof why) == SB_OK))
+                continue;
+            char pt[24] = "";
+            if (petal >= 0) snprintf(pt, sizeof pt, " (petal %d)", petal + 1);
+            /* why: "V out of range (allowed: RANGE, as KEY)"; a normal's reach is said inside */
+            size_t n = strlen(why);
+            int normal = in->dist.kind != SB_DIST_UNIFORM && n > 0 && why[n - 1] == ')';
+            char reach[64] = "";
+            if (normal) {
+                why[n - 1] = '\0';
+                snprintf(reach, sizeof reach, "; a normal's draws reach its mean +- %g sd)",
+                         NORMAL_REACH_SD);
+            }
+            st = sb_fail(err, errlen, SB_ERR_INPUT,
+                         "%s:%d:%d: error: inputs[%zu].%s: the %s draws reach %s = %.17g%s: %s%s",
+                         s->source, in->line, in->col, i + 1, by[e], sb_dist_name(in->dist.kind),
+                         in->key, end[e], pt, why, reach);
+        }
+    }
+    free(c);
+    return st;
+}
+
+static int uq_spec_load_in_c(const char *path, sb_uq_spec *s, char *err, size_t errlen)
 {
     memset(s, 0, sizeof *s);
     snprintf(s->source, sizeof s->source, "%s", path);
@@ -373,6 +449,21 @@ int sb_uq_spec_load(const char *path, sb_uq_spec *s, char *err, size_t errlen)
     st = parse(sb_yaml_root(doc), s, err, errlen);
     sb_yaml_free(doc);
     return st;
+}
+
+int sb_uq_spec_check(const sb_uq_spec *s, char *err, size_t errlen)
+{
+    sb_discard *nominal = malloc(sizeof *nominal);
+    if (!nominal) return sb_fail(err, errlen, SB_ERR_NOMEM, "out of memory");
+    int st = sb_discard_build(&s->setup, &s->design, nominal, err, errlen);
+    if (st == SB_OK) st = sbi_uq_check_reach(s, nominal, err, errlen);
+    free(nominal);
+    return st;
+}
+
+int sb_uq_spec_load(const char *path, sb_uq_spec *s, char *err, size_t errlen)
+{
+    SBI_IN_C_NUMBERS(int, uq_spec_load_in_c(path, s, err, errlen));
 }
 
 size_t sb_uq_dims(const sb_uq_spec *s, int npetals)
