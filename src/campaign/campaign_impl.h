@@ -370,9 +370,11 @@ size_t sbi_journal_torn(const journal *j, int *line);
  * (what this run appended cut, a torn last line restored). SB_OK otherwise. */
 int sbi_journal_verdict(journal *j, int complete, char *err, size_t errlen);
 /* MPI: from now on sbi_journal_add also packs each new record into the outbox, which
- * sbi_journal_take_outbox hands over (malloc'd, *len bytes; the outbox restarts empty) and
- * sbi_journal_merge inserts into the table of another rank's journal (the first answer of a key
- * stands). The format is private to journal.c (native byte order: one build on every rank). */
+ * sbi_journal_take_outbox hands over (malloc'd, *len bytes; the outbox restarts empty;
+ * thread-safe against sbi_journal_add) and sbi_journal_merge inserts into the table of another
+ * rank's journal (the first answer of a key stands), writing each new one to that journal's file
+ * when it is attached to one. The format is private to journal.c (native byte order: one build
+ * on every rank). */
 void sbi_journal_collect(journal *j);
 char *sbi_journal_take_outbox(journal *j, size_t *len);
 /* Every record of j packed as sbi_journal_take_outbox packs them. */

@@ -412,8 +412,8 @@ int sbi_journal_open(const char *dir, const sb_campaign *c, uint64_t fp, int res
 }
 
 /* A new record: its line in the file (when attached), its packed form in the outbox (when
- * collecting). */
-static int add_record(journal *j, const jrec *r, char *err, size_t errlen)
+ * collecting and pack). */
+static int add_record(journal *j, const jrec *r, int pack, char *err, size_t errlen)
 {
     if (atomic_load(&j->bad)) /* the campaign is refused: the file stays as it was loaded */
         return sb_fail(err, errlen, SB_ERR_INPUT, "journal: not written: " JOURNAL_MISMATCH);
@@ -426,7 +426,8 @@ static int add_record(journal *j, const jrec *r, char *err, size_t errlen)
     pthread_mutex_lock(&j->mu);
     int st = j->fd >= 0 ? write_all(j, buf, len, err, errlen) : SB_OK;
     int sync = !st && j->fd >= 0 && claim_sync(j);
-    if (!st && j->collect && sbi_journal_pack_record(&j->out, &j->outlen, &j->outcap, r) != SB_OK)
+    if (!st && pack && j->collect &&
+        sbi_journal_pack_record(&j->out, &j->outlen, &j->outcap, r) != SB_OK)
         st = sb_fail(err, errlen, SB_ERR_NOMEM, "journal: out of memory");
     pthread_mutex_unlock(&j->mu);
     free(buf);
@@ -434,11 +435,25 @@ static int add_record(journal *j, const jrec *r, char *err, size_t errlen)
     return st;
 }
 
+int sbi_journal_put(journal *j, jrec *r, char *err, size_t errlen)
+{
+    if (sbi_journal_find(j, r->study, r->task, r->index)) {
+        free(r); /* the first answer of a key stands */
+        return SB_OK;
+    }
+    int st = add_record(j, r, 0, err, errlen);
+    if (st) {
+        free(r);
+        return st;
+    }
+    return sbi_journal_insert(j, r) ? sb_fail(err, errlen, SB_ERR_NOMEM, "out of memory") : SB_OK;
+}
+
 int sbi_journal_add(journal *j, const char *study, const sb_eval *ev, size_t nvars, size_t nmetrics,
                     size_t ncons, char *err, size_t errlen)
 {
     jrec r = rec_view(study, ev, nvars, nmetrics, ncons);
-    return add_record(j, &r, err, errlen);
+    return add_record(j, &r, 1, err, errlen);
 }
 
 /* ---- the rows of an uncertainty study ---- */
@@ -460,7 +475,7 @@ int sbi_journal_add_row(journal *j, const char *study, const jrow *row, char *er
     r.nm = row->nout;
     r.metrics = row->values;
     r.reason = row->message ? row->message : "";
-    return add_record(j, &r, err, errlen);
+    return add_record(j, &r, 1, err, errlen);
 }
 
 int sbi_journal_replay_row(journal *j, const char *study, jrow *row)

@@ -3,7 +3,8 @@
  * from, array lengths, objective), the
  * arrays (doubles, then reached as int32) and the study and reason bytes, record after
  * record, in native byte order (every rank runs the same build). journal_add packs each new
- * record into the outbox of a collecting journal; sbi_journal_merge inserts packed records.
+ * record into the outbox of a collecting journal; sbi_journal_merge puts packed records into
+ * a journal (sbi_journal_put: its table and, when it has a file, the file).
  * Depends on campaign_impl.h, journal_rec.h. */
 #include "campaign/campaign_impl.h"
 #include "campaign/journal_rec.h"
@@ -112,10 +113,14 @@ void sbi_journal_collect(journal *j)
 
 char *sbi_journal_take_outbox(journal *j, size_t *len)
 {
+    pthread_mutex_lock(&j->mu); /* the evaluations of a round go on adding */
     char *b = j->out ? j->out : calloc(1, 1);
-    *len = j->outlen;
-    j->out = NULL;
-    j->outlen = j->outcap = 0;
+    *len = b ? j->outlen : 0;
+    if (b) {
+        j->out = NULL;
+        j->outlen = j->outcap = 0;
+    }
+    pthread_mutex_unlock(&j->mu);
     return b;
 }
 
@@ -139,8 +144,9 @@ int sbi_journal_merge(journal *j, const char *buf, size_t len, char *err, size_t
         jrec *r = unpack(buf, len, &off, &bad);
         if (!r && bad)
             return sb_fail(err, errlen, SB_ERR_IO, "journal: a damaged record from another rank");
-        if (!r || sbi_journal_insert(j, r) != SB_OK)
-            return sb_fail(err, errlen, SB_ERR_NOMEM, "out of memory");
+        if (!r) return sb_fail(err, errlen, SB_ERR_NOMEM, "out of memory");
+        int st = sbi_journal_put(j, r, err, errlen); /* written too when j has a file */
+        if (st) return st;
     }
     return SB_OK;
 }

@@ -76,6 +76,10 @@ jrec *sbi_journal_rec_alloc(const char *study, size_t slen, size_t nx, size_t nm
                             size_t ng, const char *reason, size_t rlen);
 /* Takes r; the first answer of a key stands (a later one is dropped). */
 int sbi_journal_insert(journal *j, jrec *r);
+/* journal.c: takes r, a record computed elsewhere (another MPI rank): dropped when its key is
+ * known (the first answer stands), else its line written to j's file (when attached) and r
+ * inserted. */
+int sbi_journal_put(journal *j, jrec *r, char *err, size_t errlen);
 /* The record of a key (NULL: none). */
 jrec *sbi_journal_find(const journal *j, const char *study, int task, int index);
 /* Appends n bytes of data to the growing buffer *buf (*len bytes, *cap allocated, kept

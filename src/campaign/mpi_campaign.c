@@ -3,21 +3,28 @@
  * with MPI). Every rank parses the campaign; the tasks of sb_campaign_run (baselines,
  * optimisation starts, parameter points, Pareto phases) are dealt round-robin by index, and each
  * evaluation runs the kernel once, on one rank. Every rank holds the same in-memory journal
- * (journal.c): rank 0 reads DIR/journal.jsonl (--resume) and broadcasts its records. In round k
- * (one per phase of the run, campaign_impl.h: samples and starts, polishes, re-evaluations and
- * bounded Pareto runs, sensitivities) every rank runs the phases before k answered from the
- * journal and the tasks of phase k dealt to it (sbi_camp_run with a task filter and no
- * outputs); the records it computed travel as packed bytes (sbi_journal_take_outbox; MPI_Send /
- * MPI_Recv) to rank 0, which merges them in rank order and broadcasts the merged bytes, so every
- * rank's journal stays the same. In a last round rank 0 appends the new records to
- * DIR/journal.jsonl and runs the whole campaign answered from it, writing the outputs exactly as
- * a threaded run does. An uncertainty study's tasks (its rows, UQ_CHUNK at a time) are dealt the
- * same way and each row travels as one record (jrow). No file is shared between ranks.
+ * (journal.c): rank 0 opens DIR/journal.jsonl as a threaded run does (--resume: reads it) and
+ * broadcasts its records. In round k (one per phase of the run, campaign_impl.h: samples and
+ * starts, polishes, re-evaluations and bounded Pareto runs, sensitivities) every rank runs the
+ * phases before k answered from the journal and the tasks of phase k dealt to it (sbi_camp_run
+ * with a task filter and no outputs), on a thread of its own; meanwhile the calling thread sends
+ * the records it computed, every 2 ms, as packed bytes (sbi_journal_take_outbox; MPI_Send /
+ * MPI_Recv) to rank 0, which writes each one to DIR/journal.jsonl as it arrives (its own too):
+ * a kill of any rank loses only the evaluations in progress, and --resume, with or without MPI,
+ * continues. After the round rank 0 merges the round's records in rank order and broadcasts
+ * the merged bytes, so every rank's journal stays the same. In a last round rank 0 runs the
+ * whole campaign answered from DIR's journal, writing the outputs exactly as a threaded run
+ * does. A signal (mpirun sends SIGTERM to every rank on Ctrl-C) stops every rank's work as it
+ * stops a threaded run's; the rounds end at once, and rank 0 writes what was done. An
+ * uncertainty study's tasks (its rows, UQ_CHUNK at a time) are dealt the same way and each row
+ * travels as one record (jrow). No file is shared between ranks.
  * Built only when CMake finds MPI (SABOT_HAVE_MPI). Depends on campaign.h, campaign_impl.h
- * (sbi_camp_run, the journal), fsutil.h, status.h and MPI. */
+ * (sbi_camp_run, the journal), fsutil.h, status.h, pthreads and MPI. */
 #include "sabot/campaign.h"
 
 #include <mpi.h>
+#include <pthread.h>
+#include <stdatomic.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -28,6 +35,7 @@
 #include "sabot/status.h"
 
 #define TAG_RECORDS 7
+#define TAG_BATCH 8 /* a batch's head: its length, and whether it is its rank's last of the round */
 #define CHUNK (1 << 30)       /* MPI counts are ints: bytes move in chunks below INT_MAX */
 #define IDLE_POLL_NS 2000000L /* a waiting rank looks every 2 ms whether the others are there */
 
@@ -103,50 +111,6 @@ static void bcast_bytes(char **buf, size_t *len, int rank)
     }
 }
 
-/* Rank 0 gathers every rank's packed records (mine, len bytes), in rank order, into *all. */
-static void gather_bytes(const char *mine, size_t len, char **all, size_t *alen, int rank, int size)
-{
-    unsigned long long n = len;
-    unsigned long long *lens = rank == 0 ? calloc((size_t)size, sizeof *lens) : NULL;
-    if (rank == 0 && !lens) {
-        MPI_Abort(MPI_COMM_WORLD, 1);
-        return; /* MPI_Abort does not return */
-    }
-    MPI_Gather(&n, 1, MPI_UNSIGNED_LONG_LONG, lens, 1, MPI_UNSIGNED_LONG_LONG, 0, MPI_COMM_WORLD);
-    *all = NULL;
-    *alen = 0;
-    if (rank != 0) {
-        for (size_t off = 0; off < len;) {
-            int c = chunk_of(len - off);
-            MPI_Send(mine + off, c, MPI_BYTE, 0, TAG_RECORDS, MPI_COMM_WORLD);
-            off += (size_t)c;
-        }
-        return;
-    }
-    size_t total = 0;
-    for (int r = 0; r < size; r++)
-        total += (size_t)lens[r];
-    char *b = malloc(total + 1);
-    if (!b) {
-        free(lens);
-        MPI_Abort(MPI_COMM_WORLD, 1);
-        return; /* MPI_Abort does not return */
-    }
-    memcpy(b, mine, len);
-    size_t at = len;
-    for (int r = 1; r < size; r++) {
-        for (size_t off = 0; off < (size_t)lens[r];) {
-            int c = chunk_of((size_t)lens[r] - off);
-            MPI_Recv(b + at + off, c, MPI_BYTE, r, TAG_RECORDS, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
-            off += (size_t)c;
-        }
-        at += (size_t)lens[r];
-    }
-    free(lens);
-    *all = b;
-    *alen = at;
-}
-
 /* Broadcasts rank 0's bytes and merges them into j on the other ranks (rank 0 has them). */
 static int share(journal *j, char *buf, size_t len, int rank, char *err, size_t errlen)
 {
@@ -156,77 +120,210 @@ static int share(journal *j, char *buf, size_t len, int rank, char *err, size_t 
     return agree(st);
 }
 
-/* After a round: every rank's new records to rank 0, merged there in rank order (the first
- * answer of a key stands), then the merged bytes to every rank, merged in the same order. */
-static int exchange(journal *j, int rank, int size, char *err, size_t errlen)
+/* ---- a round, its records streamed to rank 0 as they finish ---- */
+
+/* Rank 0's side of the records of a round: each rank's packed bytes (rank order: the merge
+ * after the round), the ranks that said they are done, and the journal file where every record
+ * goes as it arrives (NULL without one) with the first error writing it. */
+typedef struct stream {
+    int rank, size;
+    journal *file;
+    char **buf;
+    size_t *len, *cap;
+    int ndone;
+    int st;
+    char err[512];
+} stream;
+
+/* Appends n bytes to rank r's buffer of the round. */
+static void stream_keep_bytes(stream *s, int r, const char *b, size_t n)
 {
-    size_t len = 0, alen = 0;
-    char *mine = sbi_journal_take_outbox(j, &len), *all = NULL;
-    if (!mine) MPI_Abort(MPI_COMM_WORLD, 1);
-    gather_bytes(mine, len, &all, &alen, rank, size);
-    free(mine);
-    int st = rank == 0 ? sbi_journal_merge(j, all, alen, err, errlen) : SB_OK;
+    if (s->len[r] + n + 1 > s->cap[r]) {
+        size_t cap = 2 * (s->len[r] + n + 1);
+        char *g = realloc(s->buf[r], cap);
+        if (!g) MPI_Abort(MPI_COMM_WORLD, 1);
+        s->buf[r] = g;
+        s->cap[r] = cap;
+    }
+    memcpy(s->buf[r] + s->len[r], b, n);
+    s->len[r] += n;
+}
+
+/* Rank r's new records (n bytes) on rank 0: into the journal file at once, and kept for the
+ * exchange after the round. */
+static void stream_keep(stream *s, int r, const char *b, size_t n)
+{
+    if (n == 0) return;
+    if (s->file && !s->st) s->st = sbi_journal_merge(s->file, b, n, s->err, sizeof s->err);
+    stream_keep_bytes(s, r, b, n);
+}
+
+/* A rank other than 0: its records (n bytes; last: the round is over on this rank) to rank 0,
+ * a head (length, last) and the bytes in chunks. */
+static void send_batch(const char *b, size_t n, int last)
+{
+    unsigned long long head[2] = {n, (unsigned long long)last};
+    MPI_Send(head, 2, MPI_UNSIGNED_LONG_LONG, 0, TAG_BATCH, MPI_COMM_WORLD);
+    for (size_t off = 0; off < n;) {
+        int c = chunk_of(n - off);
+        MPI_Send(b + off, c, MPI_BYTE, 0, TAG_RECORDS, MPI_COMM_WORLD);
+        off += (size_t)c;
+    }
+}
+
+/* Rank 0: every batch that has arrived; returns how many. */
+static int receive_batches(stream *s)
+{
+    int got = 0;
+    for (;;) {
+        int flag = 0;
+        MPI_Status ms;
+        MPI_Iprobe(MPI_ANY_SOURCE, TAG_BATCH, MPI_COMM_WORLD, &flag, &ms);
+        if (!flag) return got;
+        int src = ms.MPI_SOURCE;
+        unsigned long long head[2];
+        MPI_Recv(head, 2, MPI_UNSIGNED_LONG_LONG, src, TAG_BATCH, MPI_COMM_WORLD,
+                 MPI_STATUS_IGNORE);
+        size_t n = (size_t)head[0];
+        char *b = malloc(n + 1);
+        if (!b) MPI_Abort(MPI_COMM_WORLD, 1);
+        for (size_t off = 0; off < n;) {
+            int c = chunk_of(n - off);
+            MPI_Recv(b + off, c, MPI_BYTE, src, TAG_RECORDS, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+            off += (size_t)c;
+        }
+        stream_keep(s, src, b, n);
+        free(b);
+        if (head[1]) s->ndone++;
+        got++;
+    }
+}
+
+/* One round's work on a thread of its own, so that the calling thread (the one MPI was
+ * initialised on) moves the records meanwhile. */
+typedef struct round_job {
+    sb_campaign *c;
+    const sb_campaign_opts *o;
+    journal *j;
+    deal *dl;
+    char *err;
+    size_t errlen;
+    int status;
+    atomic_int done;
+} round_job;
+
+/* One round on this rank: the tasks of filter dl, answered from j where it can, new
+ * evaluations into j's outbox. A failed study (SB_ERR_SOLVER) or a stop (SB_ERR_INTERRUPTED:
+ * a signal; mpirun sends SIGTERM to every rank on Ctrl-C) is not an error here: what was
+ * computed is exchanged, and the final round reports it. */
+static void *round_main(void *arg)
+{
+    round_job *rj = arg;
+    sb_campaign_opts ro = *rj->o;
+    ro.log = NULL;
+    camp_hooks h = {.keep = keep_task, .keep_ud = rj->dl, .jr = rj->j, .no_outputs = 1};
+    int st = sbi_camp_run(rj->c, "", &ro, &h, rj->err, rj->errlen);
+    if (st == SB_ERR_SOLVER || st == SB_ERR_INTERRUPTED) {
+        st = SB_OK;
+        rj->err[0] = '\0';
+    }
+    rj->status = st;
+    atomic_store(&rj->done, 1);
+    return NULL;
+}
+
+/* Round dl->round on this rank while its records travel: every IDLE_POLL_NS the new ones go to
+ * rank 0 (the others) or into the journal file (rank 0: its own and what has arrived), so a
+ * kill of any rank loses only the evaluations in progress. Each rank ends with a last batch;
+ * rank 0 returns when its round is over and every rank's last batch is in. Without a thread
+ * (threads 0: MPI without MPI_THREAD_FUNNELED) the round runs first and its records follow. */
+static int stream_round(sb_campaign *c, const sb_campaign_opts *o, journal *j, deal *dl,
+                        stream *s, int threads, char *err, size_t errlen)
+{
+    round_job rj = {.c = c, .o = o, .j = j, .dl = dl, .err = err, .errlen = errlen};
+    atomic_init(&rj.done, 0);
+    pthread_t th;
+    int running = threads && pthread_create(&th, NULL, round_main, &rj) == 0;
+    if (!running) round_main(&rj);
+    const struct timespec nap = {0, IDLE_POLL_NS};
+    for (;;) {
+        int over = atomic_load(&rj.done); /* before the outbox is taken: nothing comes after */
+        if (over && running) {
+            pthread_join(th, NULL);
+            running = 0;
+        }
+        size_t n = 0;
+        char *mine = sbi_journal_take_outbox(j, &n);
+        if (!mine) MPI_Abort(MPI_COMM_WORLD, 1);
+        int got = 0;
+        if (s->rank != 0) {
+            if (n || over) send_batch(mine, n, over);
+        } else {
+            stream_keep(s, 0, mine, n);
+            got = receive_batches(s);
+        }
+        free(mine);
+        if (over && (s->rank != 0 || s->ndone == s->size - 1)) break;
+        if (!got) nanosleep(&nap, NULL);
+    }
+    return rj.status;
+}
+
+/* After a round: rank 0 merges the round's records in rank order (the first answer of a key
+ * stands) and sends the merged bytes to every rank, merged there in the same order. */
+static int exchange(journal *j, stream *s, char *err, size_t errlen)
+{
+    size_t alen = 0;
+    char *all = NULL;
+    int st = SB_OK;
+    if (s->rank == 0) {
+        for (int r = 0; r < s->size; r++)
+            alen += s->len[r];
+        all = malloc(alen + 1);
+        if (!all) MPI_Abort(MPI_COMM_WORLD, 1);
+        size_t at = 0;
+        for (int r = 0; r < s->size; r++) {
+            if (s->len[r]) memcpy(all + at, s->buf[r], s->len[r]);
+            at += s->len[r];
+            s->len[r] = 0; /* the next round's start */
+        }
+        s->ndone = 0;
+        st = sbi_journal_merge(j, all, alen, err, errlen);
+    } else {
+        all = calloc(1, 1);
+        if (!all) MPI_Abort(MPI_COMM_WORLD, 1);
+    }
     st = agree(st);
     if (st) {
         free(all);
         return st;
     }
-    return share(j, all, alen, rank, err, errlen);
+    return share(j, all, alen, s->rank, err, errlen);
 }
 
-/* One round on this rank: the tasks of filter dl, answered from j where it can, new
- * evaluations into j's outbox. A failed study (SB_ERR_SOLVER) or a stop (SB_ERR_INTERRUPTED:
- * Ctrl-C, which mpirun forwards to every rank) is not an error here: what was computed is
- * exchanged, and the final round reports it. */
-static int round_run(sb_campaign *c, const sb_campaign_opts *o, journal *j, deal *dl, char *err,
-                     size_t errlen)
-{
-    sb_campaign_opts ro = *o;
-    ro.log = NULL;
-    camp_hooks h = {.keep = keep_task, .keep_ud = dl, .jr = j, .no_outputs = 1};
-    int st = sbi_camp_run(c, "", &ro, &h, err, errlen);
-    if (st == SB_ERR_SOLVER || st == SB_ERR_INTERRUPTED) {
-        st = SB_OK;
-        err[0] = '\0';
-    }
-    return st;
-}
-
-/* The last round, on rank 0: the journal in os's live folder gets the new records (fresh: it
- * is started anew), then the whole campaign runs from j into os, as a threaded run writes it. */
+/* The last round, on rank 0: the whole campaign runs from j (rank 0's journal of DIR, which
+ * holds every record, or the in-memory one without a journal) into os, as a threaded run
+ * writes it. */
 static int final_round(sb_campaign *c, const char *dir, const sb_campaign_opts *o, journal *j,
-                       int fresh, sb_outset *os, char *err, size_t errlen)
+                       sb_outset *os, char *err, size_t errlen)
 {
-    char jpath[SB_PATH_MAX];
-    int st = sb_path_join(jpath, sizeof jpath, sb_outset_live(os), CAMP_JOURNAL_NAME)
-                 ? sb_path_too_long(err, errlen, dir, SB_PATH_MAX - 16)
-                 : SB_OK;
-    if (!st && o->journal) {
-        st = sbi_journal_attach(j, jpath, sb_campaign_name(c), sbi_camp_fingerprint(c), fresh, err,
-                                errlen);
-        if (!st) st = sb_outset_keep(os, CAMP_JOURNAL_NAME, err, errlen);
-    }
-    if (st) return st;
     sb_campaign_opts fo = *o;
     fo.resume = 1; /* every evaluation is answered from j */
-    fo.journal = 1;
     camp_hooks h = {.jr = j, .os = os};
     return sbi_camp_run(c, dir, &fo, &h, err, errlen);
 }
 
-/* Rank 0: the output folder of sb_campaign_run (locked and checked: core/outset.h) and, for
- * --resume, its journal into j (*fresh = 0 when it holds lines). */
-static int start_journal(sb_campaign *c, const char *dir, const sb_campaign_opts *o, journal *j,
-                         int *fresh, sb_outset **os, char *err, size_t errlen)
+/* Rank 0: the output folder of sb_campaign_run (locked and checked: core/outset.h) and its
+ * journal *file, opened as a threaded run opens it (--resume: read; appended to from now on). */
+static int start_journal(sb_campaign *c, const char *dir, const sb_campaign_opts *o,
+                         journal **file, sb_outset **os, char *err, size_t errlen)
 {
-    *fresh = 1;
     int st = sbi_camp_outset_open(c, dir, o, os, err, errlen);
-    if (st) return st;
-    char jpath[SB_PATH_MAX];
-    if (sb_path_join(jpath, sizeof jpath, sb_outset_live(*os), CAMP_JOURNAL_NAME))
-        return sb_path_too_long(err, errlen, dir, SB_PATH_MAX - 16);
-    if (!o->resume || !sb_path_exists(jpath)) return SB_OK;
-    return sbi_journal_load(j, jpath, c, sbi_camp_fingerprint(c), fresh, err, errlen);
+    if (st || !o->journal) return st;
+    st = sbi_journal_open(sb_outset_live(*os), c, sbi_camp_fingerprint(c), o->resume, file, err,
+                          errlen);
+    if (!st) st = sb_outset_keep(*os, CAMP_JOURNAL_NAME, err, errlen);
+    return st;
 }
 
 /* Open MPI with every rank on one node: its ob1 transport (shared memory between the ranks)
@@ -240,30 +337,71 @@ static void prefer_shared_memory(void)
         setenv("OMPI_MCA_pml", "ob1", 0);
 }
 
+/* Initialises MPI unless the caller has; 1 when the calling thread may make MPI calls while
+ * another thread computes (MPI_THREAD_FUNNELED on the main thread, or more). */
+static int init_mpi(int *inited)
+{
+    int provided = MPI_THREAD_SINGLE, is_main = 0;
+    MPI_Initialized(inited);
+    if (!*inited) {
+        prefer_shared_memory();
+        MPI_Init_thread(NULL, NULL, MPI_THREAD_FUNNELED, &provided);
+    } else {
+        MPI_Query_thread(&provided);
+    }
+    MPI_Is_thread_main(&is_main);
+    return provided >= MPI_THREAD_SERIALIZED || (provided == MPI_THREAD_FUNNELED && is_main);
+}
+
+/* Rank 0's buffers of a round's records (stream); SB_ERR_NOMEM when out of memory. */
+static int stream_init(stream *s, int rank, int size, journal *file)
+{
+    memset(s, 0, sizeof *s);
+    s->rank = rank;
+    s->size = size;
+    s->file = file;
+    if (rank != 0) return SB_OK;
+    s->buf = calloc((size_t)size, sizeof *s->buf);
+    s->len = calloc((size_t)size, sizeof *s->len);
+    s->cap = calloc((size_t)size, sizeof *s->cap);
+    return s->buf && s->len && s->cap ? SB_OK : SB_ERR_NOMEM;
+}
+
+static void stream_clear(stream *s)
+{
+    for (int r = 0; s->buf && r < s->size; r++)
+        free(s->buf[r]);
+    free(s->buf);
+    free(s->len);
+    free(s->cap);
+}
+
 int sb_campaign_run_mpi(sb_campaign *c, const char *dir, const sb_campaign_opts *o, int *rank,
                         char *err, size_t errlen)
 {
     int inited = 0, size = 1, me = 0;
-    MPI_Initialized(&inited);
-    if (!inited) {
-        prefer_shared_memory();
-        MPI_Init(NULL, NULL);
-    }
+    int threads = init_mpi(&inited);
     MPI_Comm_rank(MPI_COMM_WORLD, &me);
     MPI_Comm_size(MPI_COMM_WORLD, &size);
     *rank = me;
     err[0] = '\0';
-    int fresh = 1;
-    journal *j = sbi_journal_new();
+    journal *j = sbi_journal_new(), *file = NULL; /* file: rank 0's journal of DIR */
     int st = j ? SB_OK : sb_fail(err, errlen, SB_ERR_NOMEM, "out of memory");
     sb_outset *os = NULL; /* rank 0's */
-    if (!st && me == 0) st = start_journal(c, dir, o, j, &fresh, &os, err, errlen);
+    if (!st && me == 0) st = start_journal(c, dir, o, &file, &os, err, errlen);
+    stream s;
+    if (stream_init(&s, me, size, file) && !st) st = sb_fail(err, errlen, SB_ERR_NOMEM, "out of memory");
     st = agree(st);
-    if (!st) {
+    if (!st) { /* what DIR's journal holds (--resume), on every rank */
         size_t len = 0;
-        char *loaded = me == 0 ? sbi_journal_pack_all(j, &len) : calloc(1, 1);
+        char *loaded = file ? sbi_journal_pack_all(file, &len) : calloc(1, 1);
         if (!loaded) MPI_Abort(MPI_COMM_WORLD, 1);
-        st = share(j, loaded, len, me, err, errlen);
+        if (me == 0) st = sbi_journal_merge(j, loaded, len, err, errlen);
+        st = agree(st);
+        if (!st)
+            st = share(j, loaded, len, me, err, errlen);
+        else
+            free(loaded);
     }
     if (!st && o->log && me == 0)
         fprintf(o->log, "sabot: %s: %d MPI ranks, %d thread%s each\n", sb_campaign_name(c), size,
@@ -272,19 +410,22 @@ int sb_campaign_run_mpi(sb_campaign *c, const char *dir, const sb_campaign_opts 
     deal dl = {.rank = me, .size = size, .round = 0};
     for (int round = 1; round <= CAMP_NPHASES && !st; round++) {
         dl.round = round;
-        int rs = round_run(c, o, j, &dl, err, errlen);
+        int rs = stream_round(c, o, j, &dl, &s, threads, err, errlen);
         if (rs) fprintf(stderr, "sabot: rank %d: %s\n", me, err);
+        if (!rs && s.st) rs = sb_fail(err, errlen, s.st, "%s", s.err); /* rank 0's file */
         st = agree(rs);
         if (!st)
-            st = exchange(j, me, size, err, errlen);
+            st = exchange(j, &s, err, errlen);
         else if (!rs)
             snprintf(err, errlen, "another MPI rank failed (its message is on stderr)");
     }
     if (!st) { /* every rank is here (st was agreed): rank 0's result for all */
-        if (me == 0) st = final_round(c, dir, o, j, fresh, os, err, errlen);
+        if (me == 0) st = final_round(c, dir, o, file ? file : j, os, err, errlen);
         idle_barrier(); /* the others sleep while rank 0 writes the outputs */
         MPI_Bcast(&st, 1, MPI_INT, 0, MPI_COMM_WORLD);
     }
+    stream_clear(&s);
+    sbi_journal_close(file);
     sbi_journal_close(j);
     sb_outset_close(os);
     if (!inited) MPI_Finalize();
