@@ -8,7 +8,8 @@
 # line valid JSON, no key twice, fewer than the whole campaign's), and --resume (under MPI and
 # threaded after the kill of rank 1, threaded after rank 0's, under MPI after a SIGINT) must give campaign.csv and history tables byte-identical to an uninterrupted
 # --jobs 1 run, with the journal then holding each of its evaluation keys exactly once. A SIGINT
-# that reaches the ranks ends the job with exit 130, the outputs written and marked interrupted.
+# that reaches the ranks ends the job with exit 130, the outputs written and marked interrupted,
+# their history tables holding every journalled evaluation (as a threaded run's do).
 # Skipped ("skipped: no mpirun") only when the binary was built without MPI.
 # usage: bash tests/cli_mpi_kill.sh /path/to/sabot /path/to/source
 set -u
@@ -140,6 +141,10 @@ check "SIGINT to every rank: exit 130 ($rc), says interrupted, campaign.csv mark
     "[ $rc -eq 130 ] && grep -q 'interrupted: what was done is written; --resume continues' $d.err && grep -q ',interrupted,' $d/campaign.csv"
 check "SIGINT to every rank: the journal keeps the finished evaluations ($(lines "$d") lines)" \
     "kept $d"
+# as a threaded run's, the outputs hold what was done: a history row for each journalled one
+rows=$(($(cat "$d/opt/history.csv" "$d/sweep/history.csv" | wc -l) - 2))
+check "SIGINT to every rank: the history tables hold every journalled evaluation ($rows rows)" \
+    "[ $rows -eq \$(keys $d/journal.jsonl | wc -l) ]"
 resumed "SIGINT to every rank" "$d" mpi
 
 finish

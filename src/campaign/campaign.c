@@ -211,6 +211,7 @@ int sbi_camp_run(sb_campaign *c, const char *dir, const sb_campaign_opts *o, con
         r.keep = h->keep;
         r.keep_ud = h->keep_ud;
         r.jr = h->jr;
+        r.replay_only = h->replay_only;
     }
     /* every study polls the stop flag (an objective's runs, an uncertainty study's discards): the
      * kernel stops within a millisecond of a signal */

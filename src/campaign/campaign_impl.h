@@ -204,6 +204,9 @@ typedef struct camp_hooks {
      * caller has made DIR and checked it for results */
     journal *jr;
     int no_outputs; /* compute only: no folder, no file, no result */
+    /* answer from jr only: an evaluation it does not hold ends interrupted, as in a run that was
+     * stopped (the last MPI round after a signal to any rank) */
+    int replay_only;
     /* the output folder, opened by the caller (sbi_camp_outset_open; borrowed): the outputs go to
      * its staging folder and are committed; NULL: sbi_camp_run opens and closes its own */
     sb_outset *os;
@@ -218,6 +221,7 @@ typedef struct crun {
     pthread_mutex_t log_mu;
     int (*keep)(int phase, size_t index, void *ud);
     void *keep_ud;
+    int replay_only; /* camp_hooks' */
 } crun;
 
 /* camp_log.c: a line "sabot: ..." on the run's log (o->log; none when NULL), one at a time. */

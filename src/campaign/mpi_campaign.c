@@ -303,13 +303,15 @@ static int exchange(journal *j, stream *s, char *err, size_t errlen)
 
 /* The last round, on rank 0: the whole campaign runs from j (rank 0's journal of DIR, which
  * holds every record, or the in-memory one without a journal) into os, as a threaded run
- * writes it. */
+ * writes it. After a signal to any rank (stopped) it answers from j only: what was done is
+ * written, each evaluation the signal cut short ends interrupted, as in a threaded run. */
 static int final_round(sb_campaign *c, const char *dir, const sb_campaign_opts *o, journal *j,
-                       sb_outset *os, char *err, size_t errlen)
+                       int stopped, sb_outset *os, char *err, size_t errlen)
 {
     sb_campaign_opts fo = *o;
     fo.resume = 1; /* every evaluation is answered from j */
-    camp_hooks h = {.jr = j, .os = os};
+    if (stopped) fo.stop = NULL; /* the stop flag would skip the answered ones too */
+    camp_hooks h = {.jr = j, .os = os, .replay_only = stopped};
     return sbi_camp_run(c, dir, &fo, &h, err, errlen);
 }
 
@@ -420,7 +422,9 @@ int sb_campaign_run_mpi(sb_campaign *c, const char *dir, const sb_campaign_opts 
             snprintf(err, errlen, "another MPI rank failed (its message is on stderr)");
     }
     if (!st) { /* every rank is here (st was agreed): rank 0's result for all */
-        if (me == 0) st = final_round(c, dir, o, file ? file : j, os, err, errlen);
+        int stopped = o->stop && atomic_load(o->stop), any = stopped;
+        MPI_Allreduce(&stopped, &any, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
+        if (me == 0) st = final_round(c, dir, o, file ? file : j, any, os, err, errlen);
         idle_barrier(); /* the others sleep while rank 0 writes the outputs */
         MPI_Bcast(&st, 1, MPI_INT, 0, MPI_COMM_WORLD);
     }

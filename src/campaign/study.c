@@ -75,6 +75,8 @@ static int study_eval(sb_eval *ev, void *user_data)
                        "(the variables or the table shape differ) (allowed: rerun without "
                        "--resume, with --force)",
                        c->s->name, ev->task, ev->index);
+    if (!got && r->replay_only) /* as a kernel run stopped by a signal */
+        return sb_fail(ev->reason, sizeof ev->reason, SB_ERR_INTERRUPTED, "interrupted");
     if (!got) {
         double t0 = sb_clock_now();
         int st = c->inner(ev, c->inner_ud);

@@ -209,14 +209,15 @@ static int replay_row(crun *r, study *s, size_t row, char *err, size_t errlen)
     return got;
 }
 
-/* A row evaluated on this thread, then journalled (a row a stop cut short is not). */
+/* A row evaluated on this thread, then journalled (a row a stop cut short is not; a run that
+ * answers from the journal only stops at it). */
 static int eval_row(crun *r, study *s, size_t row, char *err, size_t errlen)
 {
     sb_uq_study *q = &s->uq->st;
     double t0 = sb_clock_now();
-    int st = sb_uq_study_eval_rows(q, row, row + 1, err, errlen);
+    int st = r->replay_only ? SB_OK : sb_uq_study_eval_rows(q, row, row + 1, err, errlen);
     if (st) return st;
-    if (q->table.status[row] == SB_ERR_INTERRUPTED)
+    if (r->replay_only || q->table.status[row] == SB_ERR_INTERRUPTED)
         return sb_fail(err, errlen, SB_ERR_INTERRUPTED, "%s: interrupted at row %zu", s->name, row);
     jrow jr = row_view(q, row);
     jr.time_s = sb_clock_now() - t0;
