@@ -95,7 +95,12 @@ SB_API int sb_mpi_launched(void);
  * computed once, and rank 0 alone writes dir, exactly as sb_campaign_run does with o (its c
  * then holds the results sb_campaign_study_result gives). *rank receives this process's rank.
  * The returned status is the same on every rank: rank 0's result of the final round, or the
- * first error of any rank. */
+ * first error of any rank. Rank 0 writes each evaluation to dir's journal as soon as the rank
+ * that computed it has sent it (within a few ms), so a process killed on any rank loses only the
+ * evaluations in progress, and a later run with o->resume, under MPI or not, continues. When
+ * o->stop is set on any rank, every rank stops and rank 0 writes what was done, marked
+ * interrupted (SB_ERR_INTERRUPTED). MPI is initialised with MPI_THREAD_FUNNELED (a caller that
+ * initialised it with less gets the records at the end of each round instead). */
 SB_API int sb_campaign_run_mpi(sb_campaign *c, const char *dir, const sb_campaign_opts *o,
                                int *rank, char *err, size_t errlen);
 #endif
