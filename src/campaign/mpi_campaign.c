@@ -35,7 +35,7 @@
 #include "sabot/status.h"
 
 #define TAG_RECORDS 7
-#define TAG_BATCH 8 /* a batch's head: its length, and whether it is its rank's last of the round */
+#define TAG_BATCH 8           /* a batch's head: its length, and whether its rank's round is over */
 #define CHUNK (1 << 30)       /* MPI counts are ints: bytes move in chunks below INT_MAX */
 #define IDLE_POLL_NS 2000000L /* a waiting rank looks every 2 ms whether the others are there */
 
@@ -88,6 +88,14 @@ static int agree(int st)
     return all;
 }
 
+/* Out of memory while the ranks exchange records: the job cannot go on in step (MPI_Abort
+ * ends every rank; it does not return). */
+__attribute__((noreturn)) static void abort_job(void)
+{
+    MPI_Abort(MPI_COMM_WORLD, 1);
+    abort();
+}
+
 static int chunk_of(size_t rest)
 {
     return rest > (size_t)CHUNK ? CHUNK : (int)rest;
@@ -101,7 +109,7 @@ static void bcast_bytes(char **buf, size_t *len, int rank)
     if (rank != 0) {
         free(*buf);
         *buf = malloc((size_t)n + 1);
-        if (!*buf) MPI_Abort(MPI_COMM_WORLD, 1);
+        if (!*buf) abort_job();
         *len = (size_t)n;
     }
     for (size_t off = 0; off < (size_t)n;) {
@@ -141,7 +149,7 @@ static void stream_keep_bytes(stream *s, int r, const char *b, size_t n)
     if (s->len[r] + n + 1 > s->cap[r]) {
         size_t cap = 2 * (s->len[r] + n + 1);
         char *g = realloc(s->buf[r], cap);
-        if (!g) MPI_Abort(MPI_COMM_WORLD, 1);
+        if (!g) abort_job();
         s->buf[r] = g;
         s->cap[r] = cap;
     }
@@ -186,7 +194,7 @@ static int receive_batches(stream *s)
                  MPI_STATUS_IGNORE);
         size_t n = (size_t)head[0];
         char *b = malloc(n + 1);
-        if (!b) MPI_Abort(MPI_COMM_WORLD, 1);
+        if (!b) abort_job();
         for (size_t off = 0; off < n;) {
             int c = chunk_of(n - off);
             MPI_Recv(b + off, c, MPI_BYTE, src, TAG_RECORDS, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
@@ -237,8 +245,8 @@ static void *round_main(void *arg)
  * kill of any rank loses only the evaluations in progress. Each rank ends with a last batch;
  * rank 0 returns when its round is over and every rank's last batch is in. Without a thread
  * (threads 0: MPI without MPI_THREAD_FUNNELED) the round runs first and its records follow. */
-static int stream_round(sb_campaign *c, const sb_campaign_opts *o, journal *j, deal *dl,
-                        stream *s, int threads, char *err, size_t errlen)
+static int stream_round(sb_campaign *c, const sb_campaign_opts *o, journal *j, deal *dl, stream *s,
+                        int threads, char *err, size_t errlen)
 {
     round_job rj = {.c = c, .o = o, .j = j, .dl = dl, .err = err, .errlen = errlen};
     atomic_init(&rj.done, 0);
@@ -254,7 +262,7 @@ static int stream_round(sb_campaign *c, const sb_campaign_opts *o, journal *j, d
         }
         size_t n = 0;
         char *mine = sbi_journal_take_outbox(j, &n);
-        if (!mine) MPI_Abort(MPI_COMM_WORLD, 1);
+        if (!mine) abort_job();
         int got = 0;
         if (s->rank != 0) {
             if (n || over) send_batch(mine, n, over);
@@ -280,7 +288,7 @@ static int exchange(journal *j, stream *s, char *err, size_t errlen)
         for (int r = 0; r < s->size; r++)
             alen += s->len[r];
         all = malloc(alen + 1);
-        if (!all) MPI_Abort(MPI_COMM_WORLD, 1);
+        if (!all) abort_job();
         size_t at = 0;
         for (int r = 0; r < s->size; r++) {
             if (s->len[r]) memcpy(all + at, s->buf[r], s->len[r]);
@@ -291,7 +299,7 @@ static int exchange(journal *j, stream *s, char *err, size_t errlen)
         st = sbi_journal_merge(j, all, alen, err, errlen);
     } else {
         all = calloc(1, 1);
-        if (!all) MPI_Abort(MPI_COMM_WORLD, 1);
+        if (!all) abort_job();
     }
     st = agree(st);
     if (st) {
@@ -309,7 +317,7 @@ static int final_round(sb_campaign *c, const char *dir, const sb_campaign_opts *
                        int stopped, sb_outset *os, char *err, size_t errlen)
 {
     sb_campaign_opts fo = *o;
-    fo.resume = 1; /* every evaluation is answered from j */
+    fo.resume = 1;               /* every evaluation is answered from j */
     if (stopped) fo.stop = NULL; /* the stop flag would skip the answered ones too */
     camp_hooks h = {.jr = j, .os = os, .replay_only = stopped};
     return sbi_camp_run(c, dir, &fo, &h, err, errlen);
@@ -317,8 +325,8 @@ static int final_round(sb_campaign *c, const char *dir, const sb_campaign_opts *
 
 /* Rank 0: the output folder of sb_campaign_run (locked and checked: core/outset.h) and its
  * journal *file, opened as a threaded run opens it (--resume: read; appended to from now on). */
-static int start_journal(sb_campaign *c, const char *dir, const sb_campaign_opts *o,
-                         journal **file, sb_outset **os, char *err, size_t errlen)
+static int start_journal(sb_campaign *c, const char *dir, const sb_campaign_opts *o, journal **file,
+                         sb_outset **os, char *err, size_t errlen)
 {
     int st = sbi_camp_outset_open(c, dir, o, os, err, errlen);
     if (st || !o->journal) return st;
@@ -392,12 +400,13 @@ int sb_campaign_run_mpi(sb_campaign *c, const char *dir, const sb_campaign_opts 
     sb_outset *os = NULL; /* rank 0's */
     if (!st && me == 0) st = start_journal(c, dir, o, &file, &os, err, errlen);
     stream s;
-    if (stream_init(&s, me, size, file) && !st) st = sb_fail(err, errlen, SB_ERR_NOMEM, "out of memory");
+    if (stream_init(&s, me, size, file) && !st)
+        st = sb_fail(err, errlen, SB_ERR_NOMEM, "out of memory");
     st = agree(st);
     if (!st) { /* what DIR's journal holds (--resume), on every rank */
         size_t len = 0;
         char *loaded = file ? sbi_journal_pack_all(file, &len) : calloc(1, 1);
-        if (!loaded) MPI_Abort(MPI_COMM_WORLD, 1);
+        if (!loaded) abort_job();
         if (me == 0) st = sbi_journal_merge(j, loaded, len, err, errlen);
         st = agree(st);
         if (!st)
