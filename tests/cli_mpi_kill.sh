@@ -2,8 +2,9 @@
 # cli_mpi_kill.sh: an MPI campaign keeps what it finished. A small campaign (a two-start
 # optimisation and a 200-point grid over the shipped objectives/min-contact.yaml) runs under
 # `mpirun -n 2`; once its journal holds at least MIN_LINES lines, one rank is SIGKILLed (rank 1,
-# then rank 0), or mpirun is sent SIGINT (Ctrl-C: Open MPI sends SIGTERM to every rank, SIGKILL
-# a second later, and exits 1 itself), or every rank is (as srun forwards Ctrl-C). The journal
+# then rank 0), or every rank is sent SIGINT (as srun forwards Ctrl-C); at its first record,
+# mpirun is sent SIGINT (Ctrl-C: Open MPI sends SIGTERM to every rank a second later, SIGKILL a
+# second after that, and exits 1 itself). The journal
 # must keep the evaluations finished before the signal (at least MIN_LINES lines, every complete
 # line valid JSON, no key twice, fewer than the whole campaign's), and --resume (under MPI and
 # threaded after the kill of rank 1, threaded after rank 0's, under MPI after a SIGINT) must give campaign.csv and history tables byte-identical to an uninterrupted
@@ -51,25 +52,25 @@ same_tables() { # same campaign.csv and study history tables in $1 and $2
 # the evaluation keys of a journal, one "study task eval" a line (header skipped)
 keys() { jq -r 'select(.study != null) | "\(.study) \(.task) \(.eval)"' "$1"; }
 lines() { cat "$1/journal.jsonl" 2>/dev/null | wc -l; }
-# kept DIR: after the signal, the finished evaluations are in DIR's journal: at least
-# MIN_LINES lines, every complete one valid JSON, no key twice, not yet the whole campaign
+# kept DIR [MIN]: after the signal, the finished evaluations are in DIR's journal: at least MIN
+# lines (MIN_LINES), every complete one valid JSON, no key twice, not yet the whole campaign
 kept() {
     local n
     n=$(lines "$1")
-    [ "$n" -ge "$MIN_LINES" ] && head -n "$n" "$1/journal.jsonl" | jq -c . >/dev/null 2>&1 &&
+    [ "$n" -ge "${2:-$MIN_LINES}" ] && head -n "$n" "$1/journal.jsonl" | jq -c . >/dev/null 2>&1 &&
         [ -z "$(keys "$1/journal.jsonl" | sort | uniq -d)" ] &&
         [ "$(keys "$1/journal.jsonl" | wc -l)" -lt "$nkeys" ]
 }
 complete() { # the reference's evaluation keys, each exactly once
     [ "$(keys "$1/journal.jsonl" | sort)" = "$(keys "$T/ref/journal.jsonl" | sort)" ]
 }
-# start DIR: the campaign under mpirun into DIR, in the background (pid in $pid), returning
-# once DIR's journal holds MIN_LINES lines (or the job has ended)
+# start DIR [MIN]: the campaign under mpirun into DIR, in the background (pid in $pid),
+# returning once DIR's journal holds MIN lines (MIN_LINES; or the job has ended)
 start() {
     "${MPIRUN[@]}" "$SABOT" campaign "$T/camp.yaml" --out "$1" --quiet >"$1.out" 2>"$1.err" &
     pid=$!
     for _ in $(seq 1 4000); do
-        [ "$(lines "$1")" -ge "$MIN_LINES" ] && return 0
+        [ "$(lines "$1")" -ge "${2:-$MIN_LINES}" ] && return 0
         kill -0 $pid 2>/dev/null || return 0
         sleep 0.005
     done
@@ -120,14 +121,15 @@ for r in 1 0; do
     fi
 done
 
-# ---- SIGINT to mpirun (Ctrl-C): every rank gets SIGTERM; the journal keeps what was done ----
+# ---- SIGINT to mpirun (Ctrl-C): SIGTERM to every rank a second later; the journal keeps what
+# was done. The signal goes at the first record, so that the second it takes ends mid-run ----
 d="$T/int"
-start "$d"
+start "$d" 2
 kill -INT $pid
 wait $pid
 rc=$?
 check "SIGINT to mpirun: the job ends ($rc: Open MPI's mpirun exits 1 on its own signal), the journal keeps the finished evaluations ($(lines "$d") lines)" \
-    "[ $rc -ne 0 ] && kept $d"
+    "[ $rc -ne 0 ] && kept $d 2"
 resumed "SIGINT to mpirun" "$d" mpi
 
 # ---- SIGINT to every rank (as srun forwards Ctrl-C): exit 130, outputs marked interrupted ----
