@@ -47,8 +47,9 @@ EOF
 resume() { # resume DIR [OPTIONS]: stdout to DIR.out, stderr to DIR.err; the exit status
     local d=$1
     shift
-    "$SABOT" campaign "$T/camp.yaml" --out "$d" --resume --quiet --no-plot "$@" >"$d.out" 2>"$d.err"
+    "${RUN[@]}" "$SABOT" campaign "$T/camp.yaml" --out "$d" --resume --quiet --no-plot "$@" >"$d.out" 2>"$d.err"
 }
+RUN=() # the resumes' launcher: none, or mpirun (the MPI cases at the end)
 "$SABOT" campaign "$T/camp.yaml" --out "$T/ref" --jobs 2 --quiet --no-plot >/dev/null 2>"$T/ref.err"
 check "reference campaign exits 0" "[ $? -eq 0 ]"
 REF=$T/ref/journal.jsonl
@@ -88,8 +89,11 @@ refused() {
     local rc=$? n
     n=$(wc -l <"$d.err")
     listing "$d" >"$d.after"
-    if [ $rc -eq 2 ] && [ "$n" -eq 1 ] && [ ! -s "$d.out" ] &&
-        grep -q "^sabot campaign: $d/journal.jsonl:$line: error: .*$phrase" "$d.err" &&
+    # under MPI the ranks name the line as journal.jsonl:LINE, and mpirun adds its own lines
+    local at="^sabot campaign: $d/journal.jsonl:$line: error: .*$phrase" lines=1
+    [ ${#RUN[@]} -gt 0 ] && at="journal.jsonl:$line: error: .*$phrase" lines=20
+    if [ $rc -eq 2 ] && [ "$n" -ge 1 ] && [ "$n" -le $lines ] && [ ! -s "$d.out" ] &&
+        grep -q "$at" "$d.err" &&
         cmp -s "$d.before" "$d.after" && [ -z "$(find "$T" -maxdepth 1 -name ".$name.sabot-*")" ]; then
         ok "$name: exit 2 at journal.jsonl:$line, the folder byte for byte as it was"
     else
@@ -187,4 +191,25 @@ head -c 30 "$REF" >"$T/header/journal.jsonl"
 resume "$T/header" --jobs 2
 check "a journal holding part of its header: afresh (exit 0), the reference tables, each key once" \
     "[ $? -eq 0 ] && same_tables $T/header && once $T/header/journal.jsonl"
+
+# ---- under MPI (rank 0 reads the journal as a threaded run does and streams the ranks' new
+# records into it): the same refusals, the folder byte for byte as it was ----
+if ldd "$SABOT" 2>/dev/null | grep -q libmpi && command -v mpirun >/dev/null; then
+    export ASAN_OPTIONS="${ASAN_OPTIONS:+$ASAN_OPTIONS:}detect_leaks=0" # Open MPI's own leaks
+    RUN=(mpirun --allow-run-as-root --oversubscribe -n 2)
+    refused mpi-nul "$L" "a NUL byte" 'sed -i "${L}s/\"status\"/\"sta\x00tus\"/" "$J" && truncate -s -30 "$J"'
+    refused mpi-edited-value "$L" "study opt task 0 evaluation 5: x\[1\] is 4 where this run evaluates 3" 'jqline "$J" $L ".x[1] = \"4\""'
+    refused mpi-start-beyond-starts $((NREF + 1)) "study opt task 7 evaluation 5 is not an evaluation of this campaign" \
+        'sed -n "${L}p" "$J" | jq -c ".task = 7" >>"$J"'
+    # the grid's points run again and streamed to the journal first: cut again, the torn line
+    # put back
+    refused mpi-after-new-work "$E" "study opt task 1 evaluation 3: x\[0\] is 1 where" \
+        'sed -i "/\"study\":\"sweep\",\"task\":0,/d" "$J" && jqline "$J" $E ".x[0] = \"1\"" && head -c -20 "$J" >"$J.cut" && mv "$J.cut" "$J"'
+    cp -a "$T/ref" "$T/mpitorn"
+    head -c -40 "$REF" >"$T/mpitorn/journal.jsonl"
+    resume "$T/mpitorn" --jobs 1
+    check "under MPI, a torn last line: resumed (exit 0) to the reference tables, $NREF lines, each key once" \
+        "[ $? -eq 0 ] && same_tables $T/mpitorn && [ \$(wc -l <$T/mpitorn/journal.jsonl) -eq $NREF ] && once $T/mpitorn/journal.jsonl"
+    RUN=()
+fi
 finish

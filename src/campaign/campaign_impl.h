@@ -373,6 +373,12 @@ size_t sbi_journal_torn(const journal *j, int *line);
  * answered nothing (an extra record). On a refusal the file is put back as the load found it
  * (what this run appended cut, a torn last line restored). SB_OK otherwise. */
 int sbi_journal_verdict(journal *j, int complete, char *err, size_t errlen);
+/* MPI: 1 when a replay found j (a rank's copy of the journal) does not match the run. */
+int sbi_journal_mismatched(const journal *j);
+/* MPI: the run was refused on another rank (its copy did not match): from now on nothing is
+ * written to j, and j's file is put back as sbi_journal_load found it, as the verdict's refusal
+ * puts it back (SB_ERR_IO, appended to err, when it cannot be). */
+int sbi_journal_put_back(journal *j, char *err, size_t errlen);
 /* MPI: from now on sbi_journal_add also packs each new record into the outbox, which
  * sbi_journal_take_outbox hands over (malloc'd, *len bytes; the outbox restarts empty;
  * thread-safe against sbi_journal_add) and sbi_journal_merge inserts into the table of another

@@ -524,3 +524,14 @@ int sbi_journal_verdict(journal *j, int complete, char *err, size_t errlen)
     if (st) (void)rollback(j, err, errlen);
     return st;
 }
+
+int sbi_journal_mismatched(const journal *j)
+{
+    return j && atomic_load(&j->bad);
+}
+
+int sbi_journal_put_back(journal *j, char *err, size_t errlen)
+{
+    atomic_store(&j->bad, 1);
+    return rollback(j, err, errlen);
+}

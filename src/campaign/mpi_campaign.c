@@ -430,6 +430,13 @@ int sb_campaign_run_mpi(sb_campaign *c, const char *dir, const sb_campaign_opts 
         else if (!rs)
             snprintf(err, errlen, "another MPI rank failed (its message is on stderr)");
     }
+    if (st) { /* agreed: a rank whose copy of the journal did not match the run refuses it */
+        int bad = sbi_journal_mismatched(j), any = bad;
+        MPI_Allreduce(&bad, &any, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
+        /* rank 0's file as the load found it (what the rounds streamed cut, a torn last line
+         * restored), as a threaded run's refusal leaves it (sbi_journal_verdict) */
+        if (any && file) st = sbi_journal_put_back(file, err, errlen) ? SB_ERR_IO : st;
+    }
     if (!st) { /* every rank is here (st was agreed): rank 0's result for all */
         int stopped = o->stop && atomic_load(o->stop), any = stopped;
         MPI_Allreduce(&stopped, &any, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
