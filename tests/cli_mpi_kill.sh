@@ -2,13 +2,15 @@
 # cli_mpi_kill.sh: an MPI campaign keeps what it finished. A small campaign (a two-start
 # optimisation and a 200-point grid over the shipped objectives/min-contact.yaml) runs under
 # `mpirun -n 2`; once its journal holds at least MIN_LINES lines, one rank is SIGKILLed (rank 1,
-# then rank 0), or every rank is sent SIGINT (as srun forwards Ctrl-C); at its first record,
-# mpirun is sent SIGINT (Ctrl-C: Open MPI sends SIGTERM to every rank a second later, SIGKILL a
-# second after that, and exits 1 itself). The journal
+# then rank 0), or every rank is sent SIGINT (as srun forwards Ctrl-C), or mpirun is (Ctrl-C:
+# Open MPI sends every rank SIGTERM and SIGKILL, each after odls_base_sigkill_timeout, set to 0
+# here so that the stop lands mid-run on any machine, and exits 1 itself). Each signal goes at
+# once when the journal has the lines, and the campaign has hundreds more to do. The journal
 # must keep the evaluations finished before the signal (at least MIN_LINES lines, every complete
 # line valid JSON, no key twice, fewer than the whole campaign's), and --resume (under MPI and
-# threaded after the kill of rank 1, threaded after rank 0's, under MPI after a SIGINT) must give campaign.csv and history tables byte-identical to an uninterrupted
-# --jobs 1 run, with the journal then holding each of its evaluation keys exactly once. A SIGINT
+# threaded after the kill of rank 1, threaded after rank 0's, under MPI after a SIGINT) must
+# give campaign.csv and history tables byte-identical to an uninterrupted --jobs 1 run, with
+# the journal then holding each of its evaluation keys exactly once. A SIGINT
 # that reaches the ranks ends the job with exit 130, the outputs written and marked interrupted,
 # their history tables holding every journalled evaluation (as a threaded run's do).
 # Skipped ("skipped: no mpirun") only when the binary was built without MPI.
@@ -64,13 +66,16 @@ kept() {
 complete() { # the reference's evaluation keys, each exactly once
     [ "$(keys "$1/journal.jsonl" | sort)" = "$(keys "$T/ref/journal.jsonl" | sort)" ]
 }
-# start DIR [MIN]: the campaign under mpirun into DIR, in the background (pid in $pid),
-# returning once DIR's journal holds MIN lines (MIN_LINES; or the job has ended)
+# start DIR [MIN [OPTION...]]: the campaign under mpirun (with OPTIONs) into DIR, in the
+# background (pid in $pid), returning once DIR's journal holds MIN lines (MIN_LINES; or the job
+# has ended)
 start() {
-    "${MPIRUN[@]}" "$SABOT" campaign "$T/camp.yaml" --out "$1" --quiet >"$1.out" 2>"$1.err" &
+    local d=$1 min=${2:-$MIN_LINES}
+    shift $(($# < 2 ? $# : 2))
+    "${MPIRUN[@]}" "$@" "$SABOT" campaign "$T/camp.yaml" --out "$d" --quiet >"$d.out" 2>"$d.err" &
     pid=$!
     for _ in $(seq 1 4000); do
-        [ "$(lines "$1")" -ge "${2:-$MIN_LINES}" ] && return 0
+        [ "$(lines "$d")" -ge "$min" ] && return 0
         kill -0 $pid 2>/dev/null || return 0
         sleep 0.005
     done
@@ -121,15 +126,16 @@ for r in 1 0; do
     fi
 done
 
-# ---- SIGINT to mpirun (Ctrl-C): SIGTERM to every rank a second later; the journal keeps what
-# was done. The signal goes at the first record, so that the second it takes ends mid-run ----
+# ---- SIGINT to mpirun (Ctrl-C): SIGTERM and SIGKILL to every rank; the journal keeps what was
+# done. Open MPI waits a second before each (odls_base_sigkill_timeout); with 0 they go at once,
+# so the stop lands mid-run however fast the machine is ----
 d="$T/int"
-start "$d" 2
+start "$d" "$MIN_LINES" --mca odls_base_sigkill_timeout 0
 kill -INT $pid
 wait $pid
 rc=$?
 check "SIGINT to mpirun: the job ends ($rc: Open MPI's mpirun exits 1 on its own signal), the journal keeps the finished evaluations ($(lines "$d") lines)" \
-    "[ $rc -ne 0 ] && kept $d 2"
+    "[ $rc -ne 0 ] && kept $d"
 resumed "SIGINT to mpirun" "$d" mpi
 
 # ---- SIGINT to every rank (as srun forwards Ctrl-C): exit 130, outputs marked interrupted ----
