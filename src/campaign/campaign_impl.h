@@ -204,6 +204,9 @@ typedef struct camp_hooks {
      * caller has made DIR and checked it for results */
     journal *jr;
     int no_outputs; /* compute only: no folder, no file, no result */
+    /* answer from jr only: an evaluation it does not hold ends interrupted, as in a run that was
+     * stopped (the last MPI round after a signal to any rank) */
+    int replay_only;
     /* the output folder, opened by the caller (sbi_camp_outset_open; borrowed): the outputs go to
      * its staging folder and are committed; NULL: sbi_camp_run opens and closes its own */
     sb_outset *os;
@@ -218,6 +221,7 @@ typedef struct crun {
     pthread_mutex_t log_mu;
     int (*keep)(int phase, size_t index, void *ud);
     void *keep_ud;
+    int replay_only; /* camp_hooks' */
 } crun;
 
 /* camp_log.c: a line "sabot: ..." on the run's log (o->log; none when NULL), one at a time. */
@@ -369,10 +373,18 @@ size_t sbi_journal_torn(const journal *j, int *line);
  * answered nothing (an extra record). On a refusal the file is put back as the load found it
  * (what this run appended cut, a torn last line restored). SB_OK otherwise. */
 int sbi_journal_verdict(journal *j, int complete, char *err, size_t errlen);
+/* MPI: 1 when a replay found j (a rank's copy of the journal) does not match the run. */
+int sbi_journal_mismatched(const journal *j);
+/* MPI: the run was refused on another rank (its copy did not match): from now on nothing is
+ * written to j, and j's file is put back as sbi_journal_load found it, as the verdict's refusal
+ * puts it back (SB_ERR_IO, appended to err, when it cannot be). */
+int sbi_journal_put_back(journal *j, char *err, size_t errlen);
 /* MPI: from now on sbi_journal_add also packs each new record into the outbox, which
- * sbi_journal_take_outbox hands over (malloc'd, *len bytes; the outbox restarts empty) and
- * sbi_journal_merge inserts into the table of another rank's journal (the first answer of a key
- * stands). The format is private to journal.c (native byte order: one build on every rank). */
+ * sbi_journal_take_outbox hands over (malloc'd, *len bytes; the outbox restarts empty;
+ * thread-safe against sbi_journal_add) and sbi_journal_merge inserts into the table of another
+ * rank's journal (the first answer of a key stands), writing each new one to that journal's file
+ * when it is attached to one. The format is private to journal.c (native byte order: one build
+ * on every rank). */
 void sbi_journal_collect(journal *j);
 char *sbi_journal_take_outbox(journal *j, size_t *len);
 /* Every record of j packed as sbi_journal_take_outbox packs them. */
