@@ -20,6 +20,16 @@
 #include "sabot/output.h"
 #include "kernel_testutil.h"
 
+/* Under LeakSanitizer: glibc's newlocale, with LOCPATH set (the generated locale's folder),
+ * leaks the search path it splits with __argz_add_sep (41 bytes a call, glibc 2.36), inside
+ * glibc and only when LOCPATH is set. That allocation alone is suppressed: a leak of sabot's
+ * own still fails the test. The hook is read by LeakSanitizer only. */
+const char *__lsan_default_suppressions(void);
+__attribute__((visibility("default"))) const char *__lsan_default_suppressions(void)
+{
+    return "leak:__argz_add_sep\n";
+}
+
 static char locdir[] = "/tmp/sabot-locale.XXXXXX";
 static int have_comma;
 
