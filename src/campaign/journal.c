@@ -449,6 +449,20 @@ int sbi_journal_put(journal *j, jrec *r, char *err, size_t errlen)
     return sbi_journal_insert(j, r) ? sb_fail(err, errlen, SB_ERR_NOMEM, "out of memory") : SB_OK;
 }
 
+int sbi_journal_merge(journal *j, const char *buf, size_t len, char *err, size_t errlen)
+{
+    for (size_t off = 0; off < len;) {
+        int bad = 0;
+        jrec *r = sbi_journal_unpack_record(buf, len, &off, &bad);
+        if (!r && bad)
+            return sb_fail(err, errlen, SB_ERR_IO, "journal: a damaged record from another rank");
+        if (!r) return sb_fail(err, errlen, SB_ERR_NOMEM, "out of memory");
+        int st = sbi_journal_put(j, r, err, errlen); /* written too when j has a file */
+        if (st) return st;
+    }
+    return SB_OK;
+}
+
 int sbi_journal_add(journal *j, const char *study, const sb_eval *ev, size_t nvars, size_t nmetrics,
                     size_t ncons, char *err, size_t errlen)
 {

@@ -3,8 +3,8 @@
  * from, array lengths, objective), the
  * arrays (doubles, then reached as int32) and the study and reason bytes, record after
  * record, in native byte order (every rank runs the same build). journal_add packs each new
- * record into the outbox of a collecting journal; sbi_journal_merge puts packed records into
- * a journal (sbi_journal_put: its table and, when it has a file, the file).
+ * record into the outbox of a collecting journal; sbi_journal_unpack_record reads one back
+ * (for sbi_journal_merge, journal.c). A leaf: it calls nothing of journal.c.
  * Depends on campaign_impl.h, journal_rec.h. */
 #include "campaign/campaign_impl.h"
 #include "campaign/journal_rec.h"
@@ -61,7 +61,7 @@ int sbi_journal_pack_record(char **buf, size_t *len, size_t *cap, const jrec *r)
 }
 
 /* The record at *off of buf (len bytes); NULL for a damaged buffer (*bad) or no memory. */
-static jrec *unpack(const char *buf, size_t len, size_t *off, int *bad)
+jrec *sbi_journal_unpack_record(const char *buf, size_t len, size_t *off, int *bad)
 {
     pack_head h;
     assert(buf && *off <= len); /* len - *off below must not wrap */
@@ -135,18 +135,4 @@ char *sbi_journal_pack_all(const journal *j, size_t *len)
             return NULL;
         }
     return buf ? buf : calloc(1, 1);
-}
-
-int sbi_journal_merge(journal *j, const char *buf, size_t len, char *err, size_t errlen)
-{
-    for (size_t off = 0; off < len;) {
-        int bad = 0;
-        jrec *r = unpack(buf, len, &off, &bad);
-        if (!r && bad)
-            return sb_fail(err, errlen, SB_ERR_IO, "journal: a damaged record from another rank");
-        if (!r) return sb_fail(err, errlen, SB_ERR_NOMEM, "out of memory");
-        int st = sbi_journal_put(j, r, err, errlen); /* written too when j has a file */
-        if (st) return st;
-    }
-    return SB_OK;
 }

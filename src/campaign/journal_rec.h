@@ -87,6 +87,9 @@ jrec *sbi_journal_find(const journal *j, const char *study, int task, int index)
 int sbi_journal_append_bytes(char **buf, size_t *len, size_t *cap, const void *data, size_t n);
 /* Appends the packed form of r to the buffer (journal_pack.c). */
 int sbi_journal_pack_record(char **buf, size_t *len, size_t *cap, const jrec *r);
+/* The packed record at *off of buf (len bytes), *off moved past it (journal_pack.c); NULL for a
+ * damaged buffer (*bad set) or when out of memory. */
+jrec *sbi_journal_unpack_record(const char *buf, size_t len, size_t *off, int *bad);
 /* journal_read.c: the record of the journal line o (line lineno of path), every field checked
  * against what the writer writes and the campaign c (its studies): NULL with the line's
  * located error in err (SB_ERR_INPUT in *st; SB_ERR_NOMEM when out of memory). */
