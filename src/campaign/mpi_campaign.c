@@ -22,6 +22,7 @@
  * (sbi_camp_run, the journal), fsutil.h, status.h, pthreads and MPI. */
 #include "sabot/campaign.h"
 
+#include <limits.h>
 #include <mpi.h>
 #include <pthread.h>
 #include <stdatomic.h>
@@ -32,6 +33,7 @@
 
 #include "campaign/campaign_impl.h"
 #include "core/fsutil.h"
+#include "core/numloc.h"
 #include "sabot/status.h"
 
 #define TAG_RECORDS 7
@@ -86,6 +88,20 @@ static int agree(int st)
     int all = st;
     MPI_Allreduce(&st, &all, 1, MPI_INT, MPI_MIN, MPI_COMM_WORLD);
     return all;
+}
+
+/* After a round that failed on some rank (every rank calls it, as agree): the message of the
+ * lowest failing rank, "rank K: ...", into err on every rank, so that rank 0 returns it to its
+ * caller (the library prints nothing itself). rs: this rank's own status of the round. */
+static void share_failure(int rs, int me, char *err, size_t errlen)
+{
+    int who = rs ? me : INT_MAX, first = who;
+    MPI_Allreduce(&who, &first, 1, MPI_INT, MPI_MIN, MPI_COMM_WORLD);
+    if (first == INT_MAX) return; /* cannot be: the agreed status is some rank's */
+    char msg[1024] = "";
+    if (me == first) snprintf(msg, sizeof msg, "rank %d: %s", me, errlen ? err : "");
+    MPI_Bcast(msg, (int)sizeof msg, MPI_CHAR, first, MPI_COMM_WORLD);
+    if (errlen) snprintf(err, errlen, "%s", msg);
 }
 
 /* Out of memory while the ranks exchange records: the job cannot go on in step (MPI_Abort
@@ -386,15 +402,15 @@ static void stream_clear(stream *s)
     free(s->cap);
 }
 
-int sb_campaign_run_mpi(sb_campaign *c, const char *dir, const sb_campaign_opts *o, int *rank,
-                        char *err, size_t errlen)
+static int campaign_run_mpi_in_c(sb_campaign *c, const char *dir, const sb_campaign_opts *o,
+                                 int *rank, char *err, size_t errlen)
 {
     int inited = 0, size = 1, me = 0;
     int threads = init_mpi(&inited);
     MPI_Comm_rank(MPI_COMM_WORLD, &me);
     MPI_Comm_size(MPI_COMM_WORLD, &size);
     *rank = me;
-    err[0] = '\0';
+    if (errlen) err[0] = '\0';
     journal *j = sbi_journal_new(), *file = NULL; /* file: rank 0's journal of DIR */
     int st = j ? SB_OK : sb_fail(err, errlen, SB_ERR_NOMEM, "out of memory");
     sb_outset *os = NULL; /* rank 0's */
@@ -422,13 +438,12 @@ int sb_campaign_run_mpi(sb_campaign *c, const char *dir, const sb_campaign_opts 
     for (int round = 1; round <= CAMP_NPHASES && !st; round++) {
         dl.round = round;
         int rs = stream_round(c, o, j, &dl, &s, threads, err, errlen);
-        if (rs) fprintf(stderr, "sabot: rank %d: %s\n", me, err);
         if (!rs && s.st) rs = sb_fail(err, errlen, s.st, "%s", s.err); /* rank 0's file */
         st = agree(rs);
         if (!st)
             st = exchange(j, &s, err, errlen);
-        else if (!rs)
-            snprintf(err, errlen, "another MPI rank failed (its message is on stderr)");
+        else
+            share_failure(rs, me, err, errlen);
     }
     if (st) { /* agreed: a rank whose copy of the journal did not match the run refuses it */
         int bad = sbi_journal_mismatched(j), any = bad;
@@ -450,4 +465,10 @@ int sb_campaign_run_mpi(sb_campaign *c, const char *dir, const sb_campaign_opts 
     sb_outset_close(os);
     if (!inited) MPI_Finalize();
     return st;
+}
+
+int sb_campaign_run_mpi(sb_campaign *c, const char *dir, const sb_campaign_opts *o, int *rank,
+                        char *err, size_t errlen)
+{
+    SBI_IN_C_NUMBERS(int, campaign_run_mpi_in_c(c, dir, o, rank, err, errlen));
 }
