@@ -47,6 +47,8 @@ printf 'name: allfail\nstudies:\n  - name: uq\n    kind: uncertainty\n    uncert
 rc=$?
 check "campaign, a study with no valid result: exit 1, names it, draws nothing for it" \
     "[ $rc -eq 1 ] && grep -q 'study uq: every one of its 8 evaluations failed' $T/err && ! grep -q 'figures' $T/err"
+check "... and campaign.csv says so: status all-failed" \
+    "[ \"\$(awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) if (\$i == \"status\") c = i } NR == 2 { print \$c }' $T/c/campaign.csv)\" = all-failed ]"
 # the good case stays 0
 "$SABOT" optimize "$SRC/objectives/min-contact.yaml" --maxeval 4 --out "$T/good" --quiet >"$T/out" 2>"$T/err"
 rc=$?

@@ -19,6 +19,8 @@ const char *sbi_study_status(const study *s)
 {
     if (s->failed) return "failed";
     if (s->interrupted) return "interrupted";
+    if (s->res.evaluations > 0 && s->res.failures == s->res.evaluations)
+        return "all-failed"; /* ran, but no evaluation gave a result */
     if (!s->res.feasible) return "infeasible";
     if (s->dg.flat) return "flat";
     return "ok";
