@@ -52,6 +52,19 @@ typedef struct design_fig {
     const sb_petal *p;
 } design_fig;
 
+/* The legend lg below the axes of the current viewport, its top LEGEND_DROP_CHARS character
+ * heights under the axis (clear of the x label), in LEGEND_COLUMNS columns. */
+static void legend_below_axes(sb_fig *f, const sb_legend *lg)
+{
+    PLFLT def, ht, vx0, vx1, vy0, vy1, sx0, sx1, sy0, sy1;
+    plgchr(&def, &ht);
+    plgvpd(&vx0, &vx1, &vy0, &vy1);
+    plgspa(&sx0, &sx1, &sy0, &sy1);
+    double vp_h = (vy1 - vy0) * (sy1 - sy0);
+    sb_legend_draw_at(f, lg, PL_POSITION_BOTTOM | PL_POSITION_OUTSIDE, 0.0,
+                      vp_h > 0.0 ? LEGEND_DROP_CHARS * ht / vp_h : 0.2, LEGEND_COLUMNS);
+}
+
 /* Over 80 lines: one drawing sequence (faces, cavity, web, labels, dimensions) on one set of
  * PLplot state; each step is a few calls and reads top to bottom. */
 static void draw_design(sb_fig *f, void *vctx)
@@ -199,13 +212,7 @@ static void draw_design(sb_fig *f, void *vctx)
     sb_plot_escape(esc, sizeof esc, sub);
     plmtex("t", 0.9, 0.5, 0.5, esc);
     sb_fig_note(f, sub);
-    PLFLT def, ht, vx0, vx1, vy0, vy1, sx0, sx1, sy0, sy1;
-    plgchr(&def, &ht);
-    plgvpd(&vx0, &vx1, &vy0, &vy1);
-    plgspa(&sx0, &sx1, &sy0, &sy1);
-    double vp_h = (vy1 - vy0) * (sy1 - sy0);
-    sb_legend_draw_at(f, &lg, PL_POSITION_BOTTOM | PL_POSITION_OUTSIDE, 0.0,
-                      vp_h > 0.0 ? LEGEND_DROP_CHARS * ht / vp_h : 0.2, LEGEND_COLUMNS);
+    legend_below_axes(f, &lg);
 }
 
 /* ---- the launch loads: axial stress along the petal ---- */
@@ -330,13 +337,7 @@ static void draw_launch(sb_fig *f, void *vctx)
     plmtex("t", 1.0, 0.5, 0.5, esc);
     sb_fig_note(f, sub);
     sb_fig_char(1.0);
-    PLFLT def, ht, vx0, vx1, vy0, vy1, sx0, sx1, sy0, sy1;
-    plgchr(&def, &ht);
-    plgvpd(&vx0, &vx1, &vy0, &vy1);
-    plgspa(&sx0, &sx1, &sy0, &sy1);
-    double vp_h = (vy1 - vy0) * (sy1 - sy0);
-    sb_legend_draw_at(f, &lg, PL_POSITION_BOTTOM | PL_POSITION_OUTSIDE, 0.0,
-                      vp_h > 0.0 ? LEGEND_DROP_CHARS * ht / vp_h : 0.2, LEGEND_COLUMNS);
+    legend_below_axes(f, &lg);
 }
 
 /* The launch figure of d on its built petal p, when d has a launch section. */
