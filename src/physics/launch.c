@@ -378,15 +378,22 @@ static int check_inputs(const sb_petal *p, const section *s, const sb_launch_in 
     return SB_OK;
 }
 
+/* The checks of both entry points: a built petal with a section of positive volume (into s)
+ * and inputs in range for it. */
+static int prepare(const sb_petal *p, const sb_launch_in *in, section *s, char *err, size_t errlen)
+{
+    int rc = check_petal(p, err, errlen);
+    if (rc) return rc;
+    if (section_init(p, s) != SB_OK || !(s->xi_rear > s->xi_front))
+        return FAIL("petal: the section has no positive volume (allowed: a petal from "
+                    "sb_petal_build)");
+    return check_inputs(p, s, in, err, errlen);
+}
+
 int sb_launch_validate(const sb_petal *p, const sb_launch_in *in, char *err, size_t errlen)
 {
     section s;
-    int rc = check_petal(p, err, errlen);
-    if (rc) return rc;
-    if (section_init(p, &s) != SB_OK || !(s.xi_rear > s.xi_front))
-        return FAIL("petal: the section has no positive volume (allowed: a petal from "
-                    "sb_petal_build)");
-    return check_inputs(p, &s, in, err, errlen);
+    return prepare(p, in, &s, err, errlen);
 }
 
 /* ---- from a design ---- */
@@ -463,12 +470,8 @@ int sb_launch_check(const sb_petal *p, const sb_launch_in *in, sb_launch_out *ou
                     size_t errlen)
 {
     section s;
-    int rc = check_petal(p, err, errlen);
+    int rc = prepare(p, in, &s, err, errlen);
     if (rc) return rc;
-    if (section_init(p, &s) != SB_OK || !(s.xi_rear > s.xi_front))
-        return FAIL("petal: the section has no positive volume (allowed: a petal from "
-                    "sb_petal_build)");
-    if ((rc = check_inputs(p, &s, in, err, errlen))) return rc;
 
     *out = (sb_launch_out){0};
     const double zeta = p->zeta, r_p = p->r_p;
