@@ -78,13 +78,18 @@ check "--out through a symbolic link: the folder it names is written, the link s
 check "no staging folder or temporary file left by any of these" "clean u && clean n && clean f && clean real"
 
 # ---- (2) one command at a time per folder ----
+# wait_holder DIR PID N: until DIR's lock names PID (the command holds the folder), at most N
+# times 10 ms
+wait_holder() {
+    for _ in $(seq 1 "$3"); do [ "$(cat "$1/.sabot-lock" 2>/dev/null)" = "$2" ] && return; sleep 0.01; done
+}
 sed 's/^  integrator: cvode .*/  integrator: rk4\n  rk4_step_s: 1.0e-10\n  max_steps: 10000000/' \
     "$SRC/designs/conventional.yaml" >"$T/slow.yaml" # minutes of work
 sed "s|^base_design: .*|base_design: $T/slow.yaml|" "$T/obj.yaml" >"$T/slowobj.yaml"
 printf 'name: slow\nstudies:\n  - {name: opt, kind: optimize, objective: %s}\n' "$T/slowobj.yaml" >"$T/camp.yaml"
 "$SABOT" campaign "$T/camp.yaml" --out L --quiet >/dev/null 2>&1 &
 pid=$!
-for _ in $(seq 1 500); do [ "$(cat L/.sabot-lock 2>/dev/null)" = "$pid" ] && break; sleep 0.01; done
+wait_holder L $pid 500
 "$SABOT" campaign "$T/camp.yaml" --out L --quiet >/dev/null 2>"$T/err"
 check "a second campaign on a folder in use: refused, with the holder's pid" \
     "[ $? -eq 2 ] && one_line \"L is in use by another sabot process (pid $pid)\""
@@ -99,7 +104,7 @@ check "the first campaign was not disturbed: it stops on SIGINT, written as inte
 "$SABOT" campaign "$T/camp.yaml" --out L --force --quiet >/dev/null 2>"$T/err" &
 pid=$!
 # SIGINT once it holds the folder (a fixed sleep raced a slow start under the sanitizers)
-for _ in $(seq 1 1000); do [ "$(cat L/.sabot-lock 2>/dev/null)" = "$pid" ] && break; sleep 0.01; done
+wait_holder L $pid 1000
 kill -INT $pid
 wait $pid
 check "once it ended the folder is free again (the lock goes with its process)" "[ $? -eq 130 ] && clean L"
