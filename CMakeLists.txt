@@ -206,6 +206,11 @@ install(TARGETS ${SABOT_INSTALL_LIBS} EXPORT sabotTargets
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
         RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(TARGETS sabot_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+# sabot-mpirun: mpirun with Ctrl-C passed on to the ranks (Open MPI's mpirun cannot forward
+# SIGINT), so an MPI campaign stops as a threaded one does, exit 130
+if(SABOT_MPI AND MPI_C_FOUND)
+  install(PROGRAMS scripts/sabot-mpirun DESTINATION ${CMAKE_INSTALL_BINDIR})
+endif()
 install(EXPORT sabotTargets NAMESPACE sabot:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/sabot)
 include(CMakePackageConfigHelpers)
 if(SABOT_MPI AND MPI_C_FOUND)

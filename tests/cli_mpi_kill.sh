@@ -13,6 +13,7 @@
 # the journal then holding each of its evaluation keys exactly once. A SIGINT
 # that reaches the ranks ends the job with exit 130, the outputs written and marked interrupted,
 # their history tables holding every journalled evaluation (as a threaded run's do).
+# scripts/sabot-mpirun, sent Ctrl-C, passes SIGINT on to the ranks: the same exit 130.
 # Skipped ("skipped: no mpirun") only when the binary was built without MPI.
 # usage: bash tests/cli_mpi_kill.sh /path/to/sabot /path/to/source
 set -u
@@ -137,6 +138,34 @@ rc=$?
 check "SIGINT to mpirun: the job ends ($rc: Open MPI's mpirun exits 1 on its own signal), the journal keeps the finished evaluations ($(lines "$d") lines)" \
     "[ $rc -ne 0 ] && kept $d"
 resumed "SIGINT to mpirun" "$d" mpi
+
+# ---- Ctrl-C to scripts/sabot-mpirun (SIGINT to its process group, as a terminal sends it):
+# it passes SIGINT on to the ranks, so the job ends as a threaded run does, exit 130. The
+# launcher runs in a process group of its own (set -m), as a terminal's foreground job does:
+# a background job of a shell without job control would ignore SIGINT ----
+d="$T/launcher"
+set -m
+MPIRUN="${MPIRUN[0]}" "$SRC/scripts/sabot-mpirun" "${MPIRUN[@]:1}" "$SABOT" campaign "$T/camp.yaml" \
+    --out "$d" --quiet >"$d.out" 2>"$d.err" &
+pid=$!
+set +m
+for _ in $(seq 1 4000); do
+    [ "$(lines "$d")" -ge "$MIN_LINES" ] && break
+    kill -0 $pid 2>/dev/null || break
+    sleep 0.005
+done
+kill -INT -- -$pid
+wait $pid
+rc=$?
+check "Ctrl-C to sabot-mpirun: exit 130 ($rc), says interrupted, campaign.csv marked interrupted" \
+    "[ $rc -eq 130 ] && grep -q 'interrupted: what was done is written; --resume continues' $d.err && grep -q ',interrupted,' $d/campaign.csv"
+check "Ctrl-C to sabot-mpirun: the journal keeps the finished evaluations ($(lines "$d") lines)" \
+    "kept $d"
+resumed "Ctrl-C to sabot-mpirun" "$d" mpi
+MPIRUN=/nonexistent/mpirun "$SRC/scripts/sabot-mpirun" -n 2 true >"$T/nolauncher.err" 2>&1
+rc=$?
+check "sabot-mpirun without a launcher: exit 2 ($rc), names it ($(cat "$T/nolauncher.err"))" \
+    "[ $rc -eq 2 ] && grep -q \"'/nonexistent/mpirun' not found\" $T/nolauncher.err"
 
 # ---- SIGINT to every rank (as srun forwards Ctrl-C): exit 130, outputs marked interrupted ----
 d="$T/intranks"
