@@ -16,6 +16,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
+#include <unistd.h>
 
 #include "kernel_testutil.h"
 #include "sabot/design.h"
@@ -312,6 +313,39 @@ static void test_a_validated_run_is_the_same_run(void **state)
     }
 }
 
+/* The library never prints: SUNDIALS' own error message goes into the caller's err. A design
+ * that skips the check (validated set, a contract the header says the caller keeps) with a
+ * negative output interval makes CVODE refuse its maximum step; its message, which CVODE's
+ * default handler prints to stderr, must be in err and stderr must stay empty. */
+static void test_a_cvode_error_reaches_err_not_stderr(void **state)
+{
+    (void)state;
+    sb_design d;
+    load("conventional", &d);
+    d.run.output_interval = -1;
+    char err[1024] = "";
+    sb_result r;
+    sb_run_opts trusted = {.metrics_only = 1, .validated = 1};
+    fflush(stderr);
+    FILE *cap = tmpfile();
+    assert_non_null(cap);
+    int saved = dup(fileno(stderr));
+    assert_true(saved >= 0);
+    assert_true(dup2(fileno(cap), fileno(stderr)) >= 0);
+    int st = sb_run_with(&d, &trusted, &r, err, sizeof err);
+    fflush(stderr);
+    assert_true(dup2(saved, fileno(stderr)) >= 0);
+    close(saved);
+    long printed = ftell(cap) >= 0 ? (fseek(cap, 0, SEEK_END), ftell(cap)) : -1;
+    fclose(cap);
+    if (st == SB_OK) sb_result_free(&r);
+    print_message("status %d, err: %s; %ld bytes on stderr\n", st, err, printed);
+    assert_int_not_equal(st, SB_OK);
+    assert_non_null(strstr(err, "CVodeSetMaxStep"));
+    assert_non_null(strstr(err, "hmax < 0 illegal"));
+    assert_int_equal(printed, 0);
+}
+
 /* An objective evaluation the stop flag ends records nothing: it returns SB_ERR_INTERRUPTED
  * (the optimiser and the journal then stop instead of storing a failed point). */
 static void test_an_interrupted_evaluation_is_not_a_result(void **state)
@@ -353,6 +387,7 @@ int main(void)
         cmocka_unit_test(test_max_wall_s_is_a_design_key_with_a_range),
         cmocka_unit_test(test_a_run_refuses_an_invalid_design_built_in_code),
         cmocka_unit_test(test_a_validated_run_is_the_same_run),
+        cmocka_unit_test(test_a_cvode_error_reaches_err_not_stderr),
         cmocka_unit_test(test_file_and_command_line_ranges_are_one_table),
         cmocka_unit_test(test_output_samples_are_bounded),
         cmocka_unit_test(test_integer_keys_are_known),
