@@ -330,6 +330,74 @@ static void resumed_wall_time_is_the_computation_and_tables_hold_numbers(void **
     free(t);
 }
 
+/* ---- a budget set in code is part of the journal's fingerprint ----
+ * A campaign run under sb_campaign_set_maxeval(6) resumes under the same budget (nothing to
+ * redo: the runner is not called) and is refused at once, before any evaluation, under
+ * another budget or none, with a message naming sb_campaign_set_maxeval; the refused resumes
+ * leave the complete set byte for byte. */
+static atomic_int budget_calls;
+static int counting_basin(const sb_design *d, const sb_run_opts *opts, const char *const *names,
+                          size_t n, double *values, int *reached, char *err, size_t errlen,
+                          void *ud)
+{
+    atomic_fetch_add(&budget_calls, 1);
+    return basin_runner(d, opts, names, n, values, reached, err, errlen, ud);
+}
+
+static int run_budget(int maxeval, int resume, char *err, size_t errlen)
+{
+    char path[512], od[512];
+    snprintf(path, sizeof path, "%s/b.yaml", dir);
+    snprintf(od, sizeof od, "%s/b-out", dir);
+    sb_campaign *c = NULL;
+    int st = sb_campaign_load(path, &c, err, errlen);
+    if (st) return st;
+    sb_campaign_set_runner(c, counting_basin, NULL);
+    if (maxeval > 0) sb_campaign_set_maxeval(c, maxeval);
+    sb_campaign_opts o;
+    sb_campaign_opts_default(&o);
+    o.jobs = 2;
+    o.resume = resume;
+    o.force = !resume;
+    o.log = NULL;
+    st = sb_campaign_run(c, od, &o, err, errlen);
+    sb_campaign_free(c);
+    return st;
+}
+
+static void a_resume_under_another_budget_is_refused_at_once(void **state)
+{
+    (void)state;
+    objective_file("bo.yaml", "  contact_time_s: {weight: 1, scale: 1.0e-3}\n", "",
+                   "{algorithm: LN_COBYLA, strategy: starts, maxeval: 30, seed: 3}");
+    write_in("b.yaml", "name: b\nstudies:\n  - {name: o, kind: optimize, objective: bo.yaml}\n");
+    char err[4096] = "";
+    int st = run_budget(6, 0, err, sizeof err);
+    if (st) fprintf(stderr, "%s\n", err);
+    assert_int_equal(st, SB_OK);
+    char *csv = read_out("b-out/campaign.csv"), *hist = read_out("b-out/o/history.csv");
+    assert_true(atomic_load(&budget_calls) > 0);
+    atomic_store(&budget_calls, 0);
+    assert_int_equal(run_budget(6, 1, err, sizeof err), SB_OK);
+    assert_int_equal(atomic_load(&budget_calls), 0);
+    const int other[] = {4, 0};
+    for (size_t i = 0; i < 2; i++) {
+        err[0] = '\0';
+        st = run_budget(other[i], 1, err, sizeof err);
+        print_message("maxeval %d: status %d: %s\n", other[i], st, err);
+        assert_int_equal(st, SB_ERR_INPUT);
+        assert_non_null(strstr(err, "sb_campaign_set_maxeval"));
+        assert_int_equal(atomic_load(&budget_calls), 0);
+        char *c2 = read_out("b-out/campaign.csv"), *h2 = read_out("b-out/o/history.csv");
+        assert_string_equal(c2, csv);
+        assert_string_equal(h2, hist);
+        free(c2);
+        free(h2);
+    }
+    free(csv);
+    free(hist);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -340,6 +408,8 @@ int main(void)
         cmocka_unit_test_setup_teardown(sensitivities_match_the_derivatives, setup, teardown),
         cmocka_unit_test_setup_teardown(
             resumed_wall_time_is_the_computation_and_tables_hold_numbers, setup, teardown),
+        cmocka_unit_test_setup_teardown(a_resume_under_another_budget_is_refused_at_once, setup,
+                                        teardown),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -57,7 +57,8 @@ SB_API int sb_campaign_single(const char *objective_path, sb_study_kind kind, in
 SB_API void sb_campaign_free(sb_campaign *c);
 SB_API const char *sb_campaign_name(const sb_campaign *c);
 /* Overrides the evaluation budget (maxeval per start, per Pareto phase) of every study; for a
- * quick look at an objective file. n >= 1. */
+ * quick look at an objective file. n >= 1 (others: nothing changes). The budget is part of the
+ * journal's fingerprint: a resume under another budget, or none, is refused at load. */
 SB_API void sb_campaign_set_maxeval(sb_campaign *c, int n);
 /* Replaces the trajectory kernel of every study (tests). */
 SB_API void sb_campaign_set_runner(sb_campaign *c, sb_metric_runner fn, void *user_data);

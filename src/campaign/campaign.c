@@ -41,6 +41,7 @@ const char *sb_campaign_name(const sb_campaign *c)
 
 void sb_campaign_set_maxeval(sb_campaign *c, int n)
 {
+    if (n >= 1) c->maxeval = n;
     for (size_t i = 0; n >= 1 && i < c->n; i++)
         c->studies[i].maxeval = n;
 }
@@ -103,6 +104,11 @@ uint64_t sbi_camp_fingerprint(const sb_campaign *c)
     for (size_t i = 0; i < c->n; i++) {
         h = sb_hash_sep(sb_hash(h, c->studies[i].name));
         h = c->studies[i].ops->hash(&c->studies[i], h);
+    }
+    if (c->maxeval > 0) { /* a budget set in code: a resume under another one is refused at once */
+        char b[32];
+        snprintf(b, sizeof b, "maxeval=%d", c->maxeval);
+        h = sb_hash_sep(sb_hash(h, b));
     }
     return h;
 }

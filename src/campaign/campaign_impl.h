@@ -191,6 +191,7 @@ struct sb_campaign {
     study *studies;
     size_t n;
     int single;
+    int maxeval; /* the budget sb_campaign_set_maxeval set on every study (0: the files') */
 };
 
 /* The options of a run beyond sb_campaign_opts (the MPI rounds, mpi_campaign.c). */

@@ -247,7 +247,8 @@ int sbi_journal_read_header(const json_t *o, const char *path, uint64_t fp, char
         return sb_fail(err, errlen, SB_ERR_INPUT,
                        "%s:1: error: the journal was written for other files "
                        "(fingerprint %.32s, this campaign %s: a campaign, objective or "
-                       "design file changed) " JOURNAL_REFUSED,
+                       "design file changed, or the budget set in code by "
+                       "sb_campaign_set_maxeval) " JOURNAL_REFUSED,
                        path, f ? f : "none", hex);
     return SB_OK;
 }
