@@ -6,7 +6,8 @@
 # table on stdout); each evaluation is computed once (the journal holds as many evaluations
 # as the threaded one); an output folder with results is refused without --force under MPI
 # too (exit 2); a journal cut part-way resumes under MPI to the same tables, and a journal of
-# other files is refused there too; a campaign of uncertainty studies gives the tables of
+# other files is refused there too, as are ranks started with different files (rank 1's
+# message reaching rank 0); a campaign of uncertainty studies gives the tables of
 # --jobs 1 under MPI and resumes there from a cut journal. Skipped ("0 passed, 0 failed") only
 # when the binary was built without MPI.
 # usage: bash tests/cli_mpi.sh /path/to/sabot /path/to/source
@@ -116,6 +117,22 @@ sed -i '1s/"fingerprint":"[0-9a-f]*"/"fingerprint":"0000000000000000"/' "$T/cut/
 rc=$?
 check "a journal of other files under MPI: exit 2, located at DIR/journal.jsonl:1 (got $rc)" \
     "[ $rc -eq 2 ] && grep -q '$T/cut/journal.jsonl:1: error: the journal was written for other files' $T/e"
+
+# ranks started with different files (Open MPI's MPMD form: rank 1 gets a campaign whose grid
+# has 4 points): refused before anything is written, exit 2, rank 1's message reaching rank 0's
+# stderr (the library prints nothing; rank 0's caller does), the old folder untouched
+sed 's/points: 3}/points: 4}/' "$T/camp.yaml" >"$T/camp4.yaml"
+cp -r "$T/thr" "$T/keep"
+before=$(ls -A "$T")
+mpirun --allow-run-as-root --oversubscribe -n 1 "$SABOT" campaign "$T/camp.yaml" --out "$T/keep" \
+    --force --quiet : -n 1 "$SABOT" campaign "$T/camp4.yaml" --out "$T/keep" --force --quiet \
+    >/dev/null 2>"$T/e"
+rc=$?
+check "ranks with different files: exit 2 ($rc), rank 1's message on rank 0's stderr, once ($(head -c 300 "$T/e"))" \
+    "[ $rc -eq 2 ] && [ \$(grep -c \"rank 1: $T/camp4.yaml: error: this rank's campaign is not rank 0's\" $T/e) -eq 1 ]"
+check "ranks with different files: the folder is untouched" "diff -r $T/thr $T/keep >/dev/null"
+check "ranks with different files: nothing new beside it (no staging folder)" \
+    '[ "$(ls -A "$T")" = "$before" ]'
 
 # uncertainty studies (their rows dealt to the ranks in tasks of 4, each row a journal record):
 # the tables of --jobs 1, each row journalled once, and a cut journal resumed under MPI

@@ -339,6 +339,25 @@ static int final_round(sb_campaign *c, const char *dir, const sb_campaign_opts *
     return sbi_camp_run(c, dir, &fo, &h, err, errlen);
 }
 
+/* Every rank runs the same campaign (its files' texts: the fingerprint), or none starts: a rank
+ * started with other files would evaluate other points and be taken for an edited journal.
+ * Before anything is written; the message of the first rank that differs, on every rank. */
+static int same_campaign(const sb_campaign *c, int me, char *err, size_t errlen)
+{
+    unsigned long long fp = sbi_camp_fingerprint(c), fp0 = fp;
+    MPI_Bcast(&fp0, 1, MPI_UNSIGNED_LONG_LONG, 0, MPI_COMM_WORLD);
+    int st = fp == fp0 ? SB_OK
+                       : sb_fail(err, errlen, SB_ERR_INPUT,
+                                 "%s: error: this rank's campaign is not rank 0's (fingerprint "
+                                 "%016llx, rank 0's %016llx: a campaign, objective or design "
+                                 "file differs) (allowed: every rank started with the same "
+                                 "files)",
+                                 c->path, fp, fp0);
+    int all = agree(st);
+    if (all) share_failure(st, me, err, errlen);
+    return all;
+}
+
 /* Rank 0: the output folder of sb_campaign_run (locked and checked: core/outset.h) and its
  * journal *file, opened as a threaded run opens it (--resume: read; appended to from now on). */
 static int start_journal(sb_campaign *c, const char *dir, const sb_campaign_opts *o, journal **file,
@@ -413,6 +432,8 @@ static int campaign_run_mpi_in_c(sb_campaign *c, const char *dir, const sb_campa
     if (errlen) err[0] = '\0';
     journal *j = sbi_journal_new(), *file = NULL; /* file: rank 0's journal of DIR */
     int st = j ? SB_OK : sb_fail(err, errlen, SB_ERR_NOMEM, "out of memory");
+    st = agree(st);
+    if (!st) st = same_campaign(c, me, err, errlen);
     sb_outset *os = NULL; /* rank 0's */
     if (!st && me == 0) st = start_journal(c, dir, o, &file, &os, err, errlen);
     stream s;
