@@ -120,7 +120,7 @@ static const bad_case cases[] = {
      "unknown NLopt algorithm 'LN_COBYLO', did you mean 'LN_COBYLA'?"},
     {"unknown metric, nearest suggested", 7, "  contact_tme_s: {weight: 1, scale: 1.0e-3}",
      "bad.yaml:7:3: error: objective.contact_tme_s:",
-     "unknown key 'contact_tme_s': did you mean 'contact_time_s'?"},
+     "unknown metric 'contact_tme_s': did you mean 'contact_time_s'?"},
     {"unknown design key, nearest suggested", 4,
      "  geometry.scoop.positon_mm: {lower: 8, upper: 16}",
      "bad.yaml:4:3: error: variables.geometry.scoop.positon_mm:",

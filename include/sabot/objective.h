@@ -227,6 +227,9 @@ SB_API const char *sb_objective_text(const sb_objective *obj);
 SB_API const char *sb_objective_base_text(const sb_objective *obj);
 /* The text of the uncertainty file of the objective's robust term (NULL: no robust term). */
 SB_API const char *sb_objective_robust_text(const sb_objective *obj);
+/* The text of the perturbation file of the nominal discard (section discard: {perturb}; NULL:
+ * none, the default set-up). */
+SB_API const char *sb_objective_discard_text(const sb_objective *obj);
 
 #ifdef __cplusplus
 }

@@ -187,6 +187,8 @@ uint64_t sbi_study_hash_objective(const study *s, uint64_t h)
     h = sb_hash_sep(sb_hash(h, sb_objective_base_text(s->obj)));
     const char *ut = sb_objective_robust_text(s->obj); /* a robust term's file */
     if (ut) h = sb_hash_sep(sb_hash(h, ut));
+    const char *dt = sb_objective_discard_text(s->obj); /* the nominal discard's file */
+    if (dt) h = sb_hash_sep(sb_hash(h, dt));
     return h;
 }
 

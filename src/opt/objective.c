@@ -194,10 +194,12 @@ static int validate_cases(const sb_objective *o, const sb_design *d, char *err, 
 }
 
 /* The kernel's metrics of the design d in every case, case c into metrics + c nbase, each
- * case's design checked by validate_cases (so the kernel does not check it again). A failure
- * names its case when there are several. */
+ * case's design checked by validate_cases (so the kernel does not check it again), then the
+ * discard outputs and robust statistics the file names (objective_metrics.c). A failure names
+ * its case when there are several. keep: the robust sample of case 0 when its design is d
+ * (sbi_obj_case_extras; the robust term takes it). */
 static int run_cases(const sb_objective *o, const sb_design *d, double *metrics, int *reached,
-                     char *err, size_t errlen)
+                     sb_uq_table *keep, char *err, size_t errlen)
 {
     for (size_t c = 0; c < o->ncases; c++) {
         sb_design dc;
@@ -206,8 +208,12 @@ static int run_cases(const sb_objective *o, const sb_design *d, double *metrics,
         /* the kernel's run options reach it through the runner's own argument */
         sb_run_opts ro = {.stop = o->stop, .metrics_only = 1, .validated = 1};
         if (!st)
-            st = o->runner(&dc, &ro, o->base_names, o->nbase, metrics + c * o->nbase,
+            st = o->runner(&dc, &ro, o->base_names, o->nkernel, metrics + c * o->nbase,
                            reached + c * o->nbase, e2, sizeof e2, o->runner_ud);
+        if (!st && o->nextra)
+            st = sbi_obj_case_extras(o, &dc, metrics + c * o->nbase, reached + c * o->nbase,
+                                     o->ncases == 1 && o->cases[0].nset == 0 ? keep : NULL, e2,
+                                     sizeof e2);
         if (st) {
             if (o->ncases > 1)
                 snprintf(err, errlen, "case %s: %s", o->cases[c].name, e2);
@@ -241,6 +247,51 @@ static void fill_responses(const sb_objective *o, const double *metrics, const i
     }
 }
 
+/* The rest of an evaluation once the cases ran (st, why e2): the margins, the objective and
+ * the robust term (from sample when it holds rows, else drawn at d). */
+static int finish(const sb_objective *o, const sb_design *d, const sb_margins *ms, int st,
+                  const char *e2, const sb_uq_table *sample, sb_eval *ev)
+{
+    /* a run the stop flag ended is no result: nothing is recorded, the caller stops */
+    if (st == SB_ERR_INTERRUPTED)
+        return sb_fail(ev->reason, sizeof ev->reason, SB_ERR_INTERRUPTED, "%s", e2);
+    /* the mass margins: the kernel's own mass when it ran (it built the section), so the
+     * evaluation builds the petal once; another runner's, or a failed run: built here */
+    double m = NAN;
+    int im = sbi_obj_base_index(o, "mass_kg");
+    if (st == SB_OK && o->runner_is_kernel && im >= 0 && ev->reached[im]) m = ev->metrics[im];
+    if (!isfinite(m)) m = petal_mass_of(d, ms);
+    fill_margins(o, ms, m, ev->margins);
+    if (st) {
+        ev->status = SB_EVAL_FAILURE;
+        ev->objective = o->pen_failure;
+        snprintf(ev->reason, sizeof ev->reason, "%s: %.480s", sb_status_name(st),
+                 e2[0] ? e2 : "no reason given");
+        return SB_OK;
+    }
+    fill_responses(o, ev->metrics, ev->reached, ev->margins);
+    double f = 0;
+    if (sb_objective_value(o, ev->metrics, ev->reached, &f, ev->reason, sizeof ev->reason)) {
+        ev->status = SB_EVAL_FAILURE;
+        ev->objective = o->pen_failure;
+        return SB_OK;
+    }
+    double term = 0, stat = 0;
+    if (o->robust && sample->nrows)
+        st = sbi_obj_robust_term(o, sample, &term, &stat, ev->reason, sizeof ev->reason);
+    else if (o->robust)
+        st = sbi_obj_robust_value(o, d, &term, &stat, ev->reason, sizeof ev->reason);
+    if (st == SB_ERR_INTERRUPTED) return st; /* as a stopped kernel run above */
+    if (st) {
+        ev->status = SB_EVAL_FAILURE;
+        ev->objective = o->pen_failure;
+        return SB_OK;
+    }
+    ev->status = SB_EVAL_OK;
+    ev->objective = f + term;
+    return SB_OK;
+}
+
 int sb_objective_evaluate(sb_eval *ev, void *user_data)
 {
     const sb_objective *o = user_data;
@@ -271,43 +322,12 @@ int sb_objective_evaluate(sb_eval *ev, void *user_data)
         return SB_OK;
     }
     e2[0] = '\0';
-    int st = run_cases(o, &d, ev->metrics, ev->reached, e2, sizeof e2);
-    /* a run the stop flag ended is no result: nothing is recorded, the caller stops */
-    if (st == SB_ERR_INTERRUPTED)
-        return sb_fail(ev->reason, sizeof ev->reason, SB_ERR_INTERRUPTED, "%s", e2);
-    /* the mass margins: the kernel's own mass when it ran (it built the section), so the
-     * evaluation builds the petal once; another runner's, or a failed run: built here */
-    double m = NAN;
-    int im = sbi_obj_base_index(o, "mass_kg");
-    if (st == SB_OK && o->runner_is_kernel && im >= 0 && ev->reached[im]) m = ev->metrics[im];
-    if (!isfinite(m)) m = petal_mass_of(&d, &ms);
-    fill_margins(o, &ms, m, ev->margins);
-    if (st) {
-        ev->status = SB_EVAL_FAILURE;
-        ev->objective = o->pen_failure;
-        snprintf(ev->reason, sizeof ev->reason, "%s: %.480s", sb_status_name(st),
-                 e2[0] ? e2 : "no reason given");
-        return SB_OK;
-    }
-    fill_responses(o, ev->metrics, ev->reached, ev->margins);
-    double f = 0;
-    if (sb_objective_value(o, ev->metrics, ev->reached, &f, ev->reason, sizeof ev->reason)) {
-        ev->status = SB_EVAL_FAILURE;
-        ev->objective = o->pen_failure;
-        return SB_OK;
-    }
-    double term = 0, stat = 0;
-    st = o->robust ? sbi_obj_robust_value(o, &d, &term, &stat, ev->reason, sizeof ev->reason)
-                   : SB_OK;
-    if (st == SB_ERR_INTERRUPTED) return st; /* as a stopped kernel run above */
-    if (st) {
-        ev->status = SB_EVAL_FAILURE;
-        ev->objective = o->pen_failure;
-        return SB_OK;
-    }
-    ev->status = SB_EVAL_OK;
-    ev->objective = f + term;
-    return SB_OK;
+    sb_uq_table sample; /* the robust sample of the point's design, when the metrics drew it */
+    memset(&sample, 0, sizeof sample);
+    int st = run_cases(o, &d, ev->metrics, ev->reached, &sample, e2, sizeof e2);
+    st = finish(o, &d, &ms, st, e2, &sample, ev);
+    sb_uq_table_free(&sample);
+    return st;
 }
 
 int sb_objective_metric_value(const sb_objective *o, const char *metric, const double *metrics,
@@ -374,8 +394,9 @@ int sb_objective_require_terms(const sb_objective *o, const char *const *metrics
                            "weight 0 keeps it out of the weighted sum) (allowed: add "
                            "'%s: {weight: 0, scale: ...%s}')",
                            o->path, o->obj_line, o->obj_col, why, metrics[i],
-                           sb_metric_reachable(metrics[i]) ? " and if_not_reached" : "", metrics[i],
-                           sb_metric_reachable(metrics[i]) ? ", if_not_reached: ..." : "");
+                           sbi_obj_metric_reachable(metrics[i]) ? " and if_not_reached" : "",
+                           metrics[i],
+                           sbi_obj_metric_reachable(metrics[i]) ? ", if_not_reached: ..." : "");
     }
     return SB_OK;
 }

@@ -24,10 +24,11 @@
 #define DEFAULT_CON_TOL 1e-6
 #define DEFAULT_PETALS 3
 
-/* separation_* and the re-approach metrics, which exist only once the petal separated */
+/* separation_* and the re-approach metrics, which exist only once the petal separated (a
+ * discard's too: objective_metrics.c) */
 static int is_separation_metric(const char *m)
 {
-    return sb_metric_reachable(m);
+    return sbi_obj_metric_reachable(m);
 }
 
 int sbi_obj_add_con(sb_objective *o, con_kind k, const char *name, double bound, double scale)
@@ -129,7 +130,7 @@ static const sb_key root_keys[] = {
 };
 static const char *const root_sections[] = {
     "fixed",  "variables", "objective", "penalties", "constraints", "response_constraints",
-    "method", "pareto",    "evaluate",  "robust",    NULL};
+    "method", "pareto",    "evaluate",  "robust",    "discard",              NULL};
 static const sb_keytable root_table = {root_keys, SB_NKEYS(root_keys), root_sections};
 
 static int parse_variables(sb_objective *o, sb_ynode root, char *err, size_t errlen)
@@ -378,6 +379,7 @@ static int parse(sb_objective *o, sb_yaml_doc *doc, char *err, size_t errlen)
     if (!st) st = sbi_obj_parse_responses(o, root, err, errlen);
     if (!st) st = sbi_obj_parse_method(o, root, err, errlen);
     if (!st) st = sbi_obj_parse_robust(o, root, err, errlen);
+    if (!st) st = sbi_obj_check_robust_metrics(o, err, errlen);
     return st;
 }
 
@@ -393,6 +395,7 @@ static int load_common(const char *text, const char *name, const char *dir, sb_o
     o->base_names = sb_metric_names();
     while (o->base_names[o->nbase])
         o->nbase++;
+    o->nkernel = o->nbase;
     o->runner = sb_objective_default_runner;
     o->runner_is_kernel = 1;
     o->text = malloc(strlen(text) + 1);
@@ -449,6 +452,8 @@ void sb_objective_free(sb_objective *obj)
     free(obj->base_text);
     free(obj->mnames);
     free(obj->mnames_buf);
+    free(obj->names_own);
+    free(obj->discard_text);
     sbi_obj_robust_free(obj);
     free(obj);
 }

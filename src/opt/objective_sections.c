@@ -195,7 +195,8 @@ int sbi_obj_parse_evaluate(sb_objective *o, sb_ynode root, char *err, size_t err
                                      : parse_cases(o, seq, err, errlen);
         if (st) return st;
     }
-    return make_names(o, err, errlen);
+    int st = sbi_obj_scan_metrics(o, root, err, errlen);
+    return st ? st : make_names(o, err, errlen);
 }
 
 /* ---- response_constraints: METRIC: {max, min, scale, if_not_reached} ---- */
@@ -255,7 +256,7 @@ static int parse_response(sb_objective *o, sb_ynode kn, sb_ynode vn, const char 
     if (present[RESP_SCALE] && !(row.scale > 0))
         return sb_yerr(sb_ymap_get(vn, "scale"), ctx, err, errlen,
                        "scale %g (allowed: > 0, in the metric's units)", row.scale);
-    if (!present[RESP_NR] && sb_metric_reachable(metric))
+    if (!present[RESP_NR] && sbi_obj_metric_reachable(metric))
         return sb_yerr(kn, ctx, err, errlen,
                        "missing if_not_reached: the value this metric counts as when separation "
                        "is not reached within the run (allowed: a number in the metric's units)");
