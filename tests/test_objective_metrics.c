@@ -104,9 +104,8 @@ static double sabot_discard(double angle_deg, double mach, const char *pert, con
     sb_design d;
     load("conventional", &d);
     char err[1024], path[512];
-    assert_int_equal(sb_design_set_number(&d, "geometry.scoop.angle_deg", angle_deg, err,
-                                          sizeof err),
-                     SB_OK);
+    assert_int_equal(
+        sb_design_set_number(&d, "geometry.scoop.angle_deg", angle_deg, err, sizeof err), SB_OK);
     if (mach > 0)
         assert_int_equal(sb_design_set_number(&d, "flight.mach", mach, err, sizeof err), SB_OK);
     sb_discard_setup s;
@@ -141,8 +140,9 @@ static void assert_bits(double got, double want, const char *what)
 static void discard_outputs_equal_sabot_discard_to_the_bit(void **state)
 {
     (void)state;
-    write_file("pert.yaml", "shared: {run.until_downrange_m: 1.5}\n"
-                            "petal:\n  - {initial.q_degps: 200}\n  - {}\n  - {initial.w_mps: 0.3}\n");
+    write_file("pert.yaml",
+               "shared: {run.until_downrange_m: 1.5}\n"
+               "petal:\n  - {initial.q_degps: 200}\n  - {}\n  - {initial.w_mps: 0.3}\n");
     char text[2048];
     snprintf(text, sizeof text,
              "base_design: %s/designs/conventional.yaml\n"
@@ -224,8 +224,8 @@ static void each_case_records_the_discard_of_its_design(void **state)
 /* Petal 1's mass uniform +-1 g about the candidate's m over n = 16 Sobol draws, one in each
  * 1/n of the range: mean m (0.1 %), sd 1 g / sqrt(3) (2 %), p95 the type-7 quantile of n
  * stratified points, m + (2 u - 1) g with u = ((n - 1) 0.95 + 1/2) / n (within half a
- * stratum, g / n), mean_plus_k_sigma mean + 2 sd exactly; the robust term (the same statistic of the same output) is the recorded
- * mean_plus_k_sigma / scale to the bit: one sample serves both. */
+ * stratum, g / n), mean_plus_k_sigma mean + 2 sd exactly; the robust term (the same statistic of
+ * the same output) is the recorded mean_plus_k_sigma / scale to the bit: one sample serves both. */
 static void robust_statistics_are_those_of_the_draws(void **state)
 {
     (void)state;
@@ -283,15 +283,15 @@ static void bad_name(const char *line5, const char *extra, const char *want)
 {
     char text[2048], err[2048] = "";
     snprintf(text, sizeof text,
-             "base_design: %s/designs/conventional.yaml\n"                    /* 1 */
-             "variables:\n"                                                   /* 2 */
-             "  geometry.scoop.angle_deg: {lower: 20, upper: 60}\n"           /* 3 */
-             "objective:\n"                                                   /* 4 */
-             "%s\n"                                                           /* 5 */
-             "  contact_time_s: {weight: 1, scale: 1.0e-3}\n"                 /* 6 */
-             "penalties: {infeasible: 100, kernel_failure: 100}\n"            /* 7 */
-             "method: {algorithm: LN_COBYLA, maxeval: 10}\n"                  /* 8 */
-             "%s",                                                            /* 9 */
+             "base_design: %s/designs/conventional.yaml\n"          /* 1 */
+             "variables:\n"                                         /* 2 */
+             "  geometry.scoop.angle_deg: {lower: 20, upper: 60}\n" /* 3 */
+             "objective:\n"                                         /* 4 */
+             "%s\n"                                                 /* 5 */
+             "  contact_time_s: {weight: 1, scale: 1.0e-3}\n"       /* 6 */
+             "penalties: {infeasible: 100, kernel_failure: 100}\n"  /* 7 */
+             "method: {algorithm: LN_COBYLA, maxeval: 10}\n"        /* 8 */
+             "%s",                                                  /* 9 */
              src_dir(), line5, extra);
     sb_objective *o = NULL;
     int st = sb_objective_load_string(text, "bad.yaml", tmpdir, &o, err, sizeof err);
@@ -338,9 +338,9 @@ static void bad_metric_names_are_located(void **state)
 static void files_without_them_record_the_kernel_list(void **state)
 {
     (void)state;
-    const char *files[] = {"balanced",         "conventional-balanced", "conventional-robust",
-                           "lift-balanced",    "lift-hole-strength",    "lift-robust",
-                           "min-contact",      "min-separation",        NULL};
+    const char *files[] = {"balanced",      "conventional-balanced", "conventional-robust",
+                           "lift-balanced", "lift-hole-strength",    "lift-robust",
+                           "min-contact",   "min-separation",        NULL};
     const char *const *k = sb_metric_names();
     size_t nk = nkernel();
     for (size_t f = 0; files[f]; f++) {

@@ -130,7 +130,7 @@ static const sb_key root_keys[] = {
 };
 static const char *const root_sections[] = {
     "fixed",  "variables", "objective", "penalties", "constraints", "response_constraints",
-    "method", "pareto",    "evaluate",  "robust",    "discard",              NULL};
+    "method", "pareto",    "evaluate",  "robust",    "discard",     NULL};
 static const sb_keytable root_table = {root_keys, SB_NKEYS(root_keys), root_sections};
 
 static int parse_variables(sb_objective *o, sb_ynode root, char *err, size_t errlen)

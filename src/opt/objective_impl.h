@@ -77,9 +77,9 @@ typedef struct extra_def {
     char name[KEY_MAX];   /* as the file names it: OUTPUT or OUTPUT.STAT */
     char output[KEY_MAX]; /* the discard output */
     extra_kind kind;
-    rstat_kind stat;   /* EXTRA_ROBUST */
-    int line, col;     /* where the file first names it (for messages) */
-    char field[64];    /* the section that names it there */
+    rstat_kind stat; /* EXTRA_ROBUST */
+    int line, col;   /* where the file first names it (for messages) */
+    char field[64];  /* the section that names it there */
 } extra_def;
 
 typedef struct term_def {
@@ -105,9 +105,9 @@ struct sb_objective {
     size_t nbase, nkernel;
     size_t nextra;
     extra_def extra[OBJ_MAX_EXTRA];
-    const char **names_own; /* base_names when the file names extras (owned) */
-    sb_discard_setup discard;  /* the nominal discard's set-up (section discard: {perturb}) */
-    char *discard_text;        /* its perturbation file's text (NULL: the default set-up) */
+    const char **names_own;   /* base_names when the file names extras (owned) */
+    sb_discard_setup discard; /* the nominal discard's set-up (section discard: {perturb}) */
+    char *discard_text;       /* its perturbation file's text (NULL: the default set-up) */
     const char **mnames;
     char *mnames_buf;
     size_t nmetrics;

@@ -25,8 +25,8 @@
 #define ALLOWED_METRICS                                                                            \
     "a metric of the run (contact_time_s, separation_distance_m, ...: docs/model.md section 9), "  \
     "an output of the discard (dart_impulse_Ns, dart_peak_force_N, sabot_contact_time_s, ..., "    \
-    "petalK.METRIC: docs/robust.md) or, with a robust section, OUTPUT.STAT of one (STAT: "         \
-    STAT_WORDS ")"
+    "petalK.METRIC: docs/robust.md) or, with a robust section, OUTPUT.STAT of one "                \
+    "(STAT: " STAT_WORDS ")"
 
 static int in_list(const char *const *list, const char *name)
 {
@@ -98,8 +98,7 @@ static int parse_discard(sb_objective *o, sb_ynode root, char *err, size_t errle
     if (!c) return sb_fail(err, errlen, SB_ERR_NOMEM, "out of memory");
     st = sb_discard_build(&o->discard, &o->base, c, e2, sizeof e2);
     free(c);
-    if (st)
-        return sb_yerr(at, "discard.perturb", err, errlen, "the base design's discard: %s", e2);
+    if (st) return sb_yerr(at, "discard.perturb", err, errlen, "the base design's discard: %s", e2);
     return SB_OK;
 }
 
@@ -161,8 +160,7 @@ static int unknown_metric(sb_ynode n, const char *field, const char *name, char 
 /* Registers name (met at node n of field) when it is a discard output or a statistic of one.
  * strict: a name that is neither is a located error (else left to the section's own check). */
 static int register_metric(sb_objective *o, sb_ynode root, sb_ynode n, const char *field,
-                           const char *name, int strict, char ***outputs, char *err,
-                           size_t errlen)
+                           const char *name, int strict, char ***outputs, char *err, size_t errlen)
 {
     for (size_t i = 0; i < o->nextra; i++)
         if (!strcmp(o->extra[i].name, name)) return SB_OK;
@@ -275,8 +273,8 @@ int sbi_obj_check_robust_metrics(const sb_objective *o, char *err, size_t errlen
 
 /* The discard outputs of case design dc: its nominal discard, run here (no thread of its own),
  * polling the objective's stop flag. */
-static int discard_outputs(const sb_objective *o, const sb_design *dc, double *values,
-                           int *reached, char *why, size_t whylen)
+static int discard_outputs(const sb_objective *o, const sb_design *dc, double *values, int *reached,
+                           char *why, size_t whylen)
 {
     sb_discard *c = malloc(sizeof *c);
     if (!c) return sb_fail(why, whylen, SB_ERR_NOMEM, "out of memory");

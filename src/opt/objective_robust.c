@@ -28,7 +28,7 @@ struct obj_robust {
     rstat_kind stat;
     double k, weight, scale;
     int npetals; /* of its discard of the base design */
-    char *text; /* the uncertainty file's text (the campaign's fingerprint covers it) */
+    char *text;  /* the uncertainty file's text (the campaign's fingerprint covers it) */
 };
 
 void sbi_obj_robust_free(sb_objective *o)
@@ -92,7 +92,8 @@ int sbi_obj_parse_robust(sb_objective *o, sb_ynode root, char *err, size_t errle
         st = sb_ynode_integer(nn, "robust.samples", 2, 100000, &n, err, errlen);
     if (!st)
         st = sb_yget_string_opt(sec, "metric", "robust", r->metric, sizeof r->metric, err, errlen);
-    if (!st) st = sb_yget_enum_opt(sec, "statistic", "robust", sbi_obj_stat_words, &stat, err, errlen);
+    if (!st)
+        st = sb_yget_enum_opt(sec, "statistic", "robust", sbi_obj_stat_words, &stat, err, errlen);
     if (!st) st = sb_yget_number_opt(sec, "k", "robust", 0.0, 10.0, &r->k, err, errlen);
     if (!st) st = sb_yget_number_opt(sec, "weight", "robust", 0.0, 1e12, &r->weight, err, errlen);
     if (!st) st = sb_yget_number(sec, "scale", "robust", 1e-300, 1e300, &r->scale, err, errlen);
@@ -153,13 +154,12 @@ int sbi_obj_robust_stat(const sb_objective *o, const sb_uq_table *t, const char 
     sb_stats s;
     if (col >= 0) sb_stats_compute(t->values + col, t->nrows, t->nout, &s);
     if (failed || col < 0 || s.nmissing || s.n < 2)
-        return sb_fail(why, whylen, SB_ERR_SOLVER,
-                       "robust: %zu of %zu samples failed, %zu without %s%s%.400s", failed,
-                       t->nrows, col >= 0 ? s.nmissing : t->nrows, output,
-                       failed ? "; the first: " : "",
-                       failed && t->message[first] ? t->message[first] : "");
+        return sb_fail(
+            why, whylen, SB_ERR_SOLVER, "robust: %zu of %zu samples failed, %zu without %s%s%.400s",
+            failed, t->nrows, col >= 0 ? s.nmissing : t->nrows, output,
+            failed ? "; the first: " : "", failed && t->message[first] ? t->message[first] : "");
     double k = o->robust->k;
-    *v = stat == RSTAT_MEAN ? s.mean
+    *v = stat == RSTAT_MEAN  ? s.mean
          : stat == RSTAT_P95 ? s.p95
          : stat == RSTAT_SD  ? s.sd
                              : s.mean + k * s.sd;
