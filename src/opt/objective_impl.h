@@ -148,6 +148,10 @@ int sbi_obj_base_index(const sb_objective *o, const char *name);
 int sbi_obj_scan_metrics(sb_objective *o, sb_ynode root, char *err, size_t errlen);
 int sbi_obj_check_robust_metrics(const sb_objective *o, char *err, size_t errlen);
 int sbi_obj_metric_reachable(const char *name);
+/* The located line for a name that is no metric: "FILE:LINE:COL: error: FIELD: unknown metric
+ * 'X': did you mean 'Y'? (allowed: ...)" at node n (for the pareto section's own check). */
+int sbi_obj_unknown_metric(const sb_objective *o, sb_ynode n, const char *field, const char *name,
+                           char *err, size_t errlen);
 int sbi_obj_case_extras(const sb_objective *o, const sb_design *dc, double *metrics, int *reached,
                         sb_uq_table *keep, char *why, size_t whylen);
 

@@ -157,6 +157,16 @@ static int unknown_metric(sb_ynode n, const char *field, const char *name, char 
     return st;
 }
 
+int sbi_obj_unknown_metric(const sb_objective *o, sb_ynode n, const char *field, const char *name,
+                           char *err, size_t errlen)
+{
+    char why[512];
+    char **outputs = discard_names(o, why, sizeof why);
+    int st = unknown_metric(n, field, name, outputs, err, errlen);
+    sb_discard_metric_names_free(outputs);
+    return st;
+}
+
 /* Registers name (met at node n of field) when it is a discard output or a statistic of one.
  * strict: a name that is neither is a located error (else left to the section's own check). */
 static int register_metric(sb_objective *o, sb_ynode root, sb_ynode n, const char *field,
