@@ -265,3 +265,9 @@ foreach(script ${SABOT_CLI_TESTS})
   set_tests_properties(${name} PROPERTIES ENVIRONMENT "SABOT_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
   sabot_test_labels(${name} cli)
 endforeach()
+
+# ---- the Python module (python/, docs/python.md): over the shared libraries ----
+option(SABOT_PYTHON "Build, install and test the Python module sabot (needs SABOT_SHARED)" ON)
+if(SABOT_PYTHON)
+  add_subdirectory(python)
+endif()
