@@ -1,6 +1,9 @@
 #!/usr/bin/env bash
 # Installs every Debian 12 package sabot builds, tests and plots with. Run as root.
-# libsundials-dev pulls in PETSc and Open MPI (about 1.4 GB, about two minutes).
+# libsundials-dev pulls in PETSc and Open MPI (about 1.4 GB, about two minutes). The python3-*
+# packages: the Python module's arrays (numpy), its tests (pytest) and examples (matplotlib,
+# scipy) with the system's Python (docs/python.md); python3-pandas, if installed, gives tables
+# as DataFrames.
 set -euo pipefail
 export DEBIAN_FRONTEND=noninteractive
 SUDO=""
@@ -11,4 +14,5 @@ $SUDO apt-get install -y --no-install-recommends \
   libnlopt-dev libsundials-dev libyaml-dev libjansson-dev libcmocka-dev \
   libplplot-dev plplot-driver-cairo libgsl-dev jq \
   strace locales \
+  python3-numpy python3-pytest python3-matplotlib python3-scipy \
   clang clang-format clang-tidy libclang-rt-14-dev   # fuzz harnesses, format and tidy checks; strace: kills injected by cli_outputs.sh; locales: the de_DE source test_locale.c builds with localedef

@@ -66,6 +66,18 @@ if grep -q ' sb_campaign_run_mpi$' "$out_ex"; then
   grep -q ' sb_campaign_run_mpi$' "$out_ex"
 fi
 echo "sabot: the program built from app/ against the installed tree (pkg-config, shared) and ran as the in-tree one"
+# the Python module from the installed tree (docs/python.md), by the system's Python: it loads
+# the prefix's libraries and its run is the program's, byte for byte but the wall time
+pydir=$(echo "$prefix"/lib/python3*/dist-packages)
+if [ -f "$pydir/sabot/__init__.py" ] && /usr/bin/python3 -c 'import numpy' 2>/dev/null; then
+  PYTHONPATH="$pydir" /usr/bin/python3 -c '
+import sys, sabot
+assert sabot.library_dir() == sys.argv[1], sabot.library_dir()
+print(sabot.run("designs/lift.yaml").summary_text())' "$prefix/lib" >"$prefix/run-py.json"
+  sed -i -E 's/"wall_time_s":[^,}]*,?//' "$prefix/run-py.json"
+  cmp "$prefix/run-py.json" "$prefix/run-tree.json"
+  echo "python: the module installed in $pydir ran as the in-tree program"
+fi
 
 if [ "${SABOT_SKIP_SANITIZE:-0}" != "1" ]; then
   cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Debug -DSABOT_WERROR=ON -DSABOT_SANITIZE=ON

@@ -13,7 +13,7 @@ batch (sweep, sample), objective (Objective), gas (the compressible-flow calcula
 (read_results: campaign and uncertainty folders), errors (SabotError and its kinds).
 """
 
-from . import gas
+from . import _lib, gas
 from ._lib import F as _F
 from ._layout import VERSION as __version__
 from .batch import sample, sweep, unit_points
@@ -25,6 +25,11 @@ from .results import Results, read_csv, read_results
 from .run import METRICS, Result, coeffs, regime_name, run
 
 
+def library_dir():
+    """The folder the shared libraries were loaded from."""
+    return _lib.LIBRARY_DIR
+
+
 def library_version():
     """The version of the shared library the module runs with (sb_version())."""
     return _F.sb_version().decode()
@@ -34,5 +39,5 @@ __all__ = [
     "Design", "run", "coeffs", "Result", "METRICS", "regime_name", "sweep", "sample",
     "unit_points", "Objective", "Evaluation", "gas", "read_results", "read_csv", "Results",
     "SabotError", "InputError", "DomainError", "SolverError", "FileError", "NoMemoryError",
-    "StoppedError", "library_version",
+    "StoppedError", "library_version", "library_dir",
 ]

@@ -24,8 +24,11 @@ def _library_dir():
     return os.environ.get("SABOT_LIBRARY_DIR") or _paths.LIBRARY_DIR
 
 
+LIBRARY_DIR = os.path.abspath(_library_dir())
+
+
 def _load():
-    folder = _library_dir()
+    folder = LIBRARY_DIR
     libs = []
     # the kernel first, by its path: libsabot.so needs it by soname, which the loader then
     # finds among the loaded objects whatever the library path says
