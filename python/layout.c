@@ -9,7 +9,8 @@
 
 #include "sabot/sabot.h"
 
-/* One field (a member of a member as a.b): its name, offset and ctypes code: d double, i int, l long, z size_t, p pointer. */
+/* One field (a member of a member as a.b): its name, offset and code: d double, i int, z size_t,
+ * p pointer, c a char array. */
 #define FIELD(type, field, code)                                                                   \
     fprintf(f, "        (\"%s\", %zu, \"%s\"),\n", #field, offsetof(type, field), code)
 #define BEGIN(type) fprintf(f, "    \"%s\": (%zu, [\n", #type, sizeof(type))
