@@ -181,7 +181,7 @@ check_run "pareto: SVG" is_svg "$T/par/pareto.svg"
 check_run "pareto: PNG" is_png "$T/par/pareto.png"
 check_run "pareto: labels, legend, baselines" svg_has "$T/par/pareto.svg" "contact time (ms)" \
     "separation distance (m)" "Pareto front (5 designs)" "baseline design" conventional lift-hole \
-    "not shown, separation not reached: 1 front row"
+    "not shown, separation distance not reached: 1 front row"
 own "$T/par3" pareto pareto.csv baselines.csv && cp "$T/par/pareto.csv" "$T/par3/"
 printf 'design,contact_time_s,separation_distance_m\r\n"lift, ""v2""",0.0009,3.1\r\n\r\nplain,0.001,null\r\n' >"$T/par3/baselines.csv"
 check_run "pareto: quoted fields and CRLF in baselines.csv" "$SABOT" plot pareto "$T/par3" --format svg

@@ -71,10 +71,27 @@ SB_API int sb_plot_design(const sb_design *d, const char *out_dir, int formats, 
 SB_API int sb_plot_optimize(const char *dir, const char *out_dir, int formats, char *err,
                             size_t errlen);
 
-/* Pareto front of dir (pareto.csv: contact_time_s, separation_distance_m, ...): out_dir/pareto,
- * points sorted by contact time and joined; rows whose separation was not reached (empty,
- * null, nan) are left out and counted in the legend. When dir/baselines.csv exists (columns
- * design, contact_time_s, separation_distance_m) its designs are marked and labelled. */
+/* The Pareto front of dir, written by `sabot pareto` or a campaign's pareto study:
+ * out_dir/pareto. The front's metrics are summary.json's "pareto.metrics" (two or three names
+ * of the objective's metric namespace); a folder without that object (no summary.json, or one
+ * written before fronts named their metrics) is a contact_time_s / separation_distance_m
+ * front. Reads dir/pareto.csv (required: one column per metric, `point` numbering the points
+ * when present, `<M>_reached` flags when present), dir/baselines.csv (optional: `design` and
+ * the metrics) and dir/history.csv (optional: the metrics and `status`, `feasible` when
+ * present). Drawn in the units of sb_plot_quantity_of: the front's points in colour, numbered
+ * as in pareto.csv (two metrics: joined in the order of M1), the knee (summary.json
+ * "pareto.knee") ringed and named in the legend, the baselines marked and labelled, and every
+ * evaluation of history.csv with status ok (and feasible 1) in grey behind them as "dominated /
+ * other evaluations". Three metrics: three panels (M1-M2, M1-M3, M2-M3) on one page, the
+ * legend in the fourth place. The title says "No trade-off" when "pareto.tradeoff" is false,
+ * the verdict ("pareto.verdict") is written under it, and the hypervolume (display units and
+ * normalised), its reference point and source and the spread go to the legend. A row with a
+ * metric not reached (empty, null, nan, or `<M>_reached` 0) cannot be placed: it is left out
+ * and counted under the title. Axis ranges follow the data (front, baselines, cloud, the
+ * reference point when near them) with a margin; a single value gets +- 10 % of itself or
+ * the quantity's smallest span (sb_plot_quantity_pad). SB_ERR_INPUT, naming the file and the
+ * key or column, for a malformed "pareto" object, a metric column missing from a file that is
+ * read, a knee that is no point of pareto.csv, a front without a placeable row. */
 SB_API int sb_plot_pareto(const char *dir, const char *out_dir, int formats, char *err,
                           size_t errlen);
 
@@ -182,11 +199,39 @@ SB_API void sb_legend_draw(sb_fig *f, const sb_legend *lg);
  * columns. */
 SB_API void sb_legend_draw_at(sb_fig *f, const sb_legend *lg, int position, double x, double y,
                               int ncolumn);
+/* Same below the axes of the current viewport, its top 4.5 character heights under the axis
+ * (clear of the tick and axis labels), in ncolumn columns. */
+SB_API void sb_legend_draw_below(sb_fig *f, const sb_legend *lg, int ncolumn);
 /* Fraction of the page height a legend of ncolumn columns needs (estimate). */
 SB_API double sb_legend_height_frac(const sb_legend *lg, int ncolumn);
 /* The viewport of a single-panel figure: from x = left (fraction of the page) to the legend's
  * edge, y from bottom to top. */
 SB_API void sb_fig_viewport(const sb_legend *lg, double left, double bottom, double top);
+
+/* How a figure shows a metric: one table (src/plot/plot_quantity.c) from a metric's name to
+ * its label and engineering unit. metric: a name of the objective's metric namespace, with its
+ * decorations: petalK.METRIC ("petal K ..."), OUTPUT.mean / .sd / .p95 / .mean_plus_k_sigma
+ * ("mean ...", "s.d. of ...", ...) and METRIC@CASE (", case CASE"). A name the table does not
+ * list is shown by its unit suffix (_s in ms, _m in mm, _Ns in N s, ...), or else as written
+ * in si_unit (NULL: dimensionless) with factor 1. Units: times in ms, small lengths in mm but
+ * the distances flown (separation, contact, downrange) in m, angles in deg, impulses in N s,
+ * forces in N, velocities in m/s, stresses in MPa, margins dimensionless (unit ""). */
+typedef struct sb_plot_quantity {
+    char label[192]; /* "contact time", "mean dart lateral impulse, case heel" */
+    char unit[24];   /* display unit, "" dimensionless */
+    double factor;   /* display value = SI value * factor */
+    double min_span; /* smallest axis span worth drawing, display units (> 0) */
+    int nonnegative; /* the quantity is never negative */
+} sb_plot_quantity;
+
+SB_API void sb_plot_quantity_of(const char *metric, const char *si_unit, sb_plot_quantity *q);
+/* The axis label "LABEL (UNIT)", "LABEL (-)" when dimensionless, into buf (n bytes). */
+SB_API void sb_plot_quantity_axis(const sb_plot_quantity *q, char *buf, size_t n);
+/* An axis range for display values lo..hi: padded by frac of the span; a degenerate range (a
+ * single value) becomes +- 10 % of the value or +- half the quantity's min_span, whichever
+ * is wider, and for a non-negative quantity reaches at most 5 % of the span below zero (never
+ * the -1..1 of a value 0). Non-finite or reversed bounds give 0..min_span. */
+SB_API void sb_plot_quantity_pad(const sb_plot_quantity *q, double *lo, double *hi, double frac);
 
 /* Style of run i of a set: colour, tint, line style. */
 SB_API int sb_run_colour(size_t i);

@@ -318,6 +318,19 @@ void sb_legend_draw_at(sb_fig *f, const sb_legend *lg, int position, double x, d
              (const char *const *)lg->symbol);
 }
 
+#define LEGEND_DROP_CHARS 4.5 /* legend top below the axis, character heights */
+
+void sb_legend_draw_below(sb_fig *f, const sb_legend *lg, int ncolumn)
+{
+    PLFLT def, ht, vx0, vx1, vy0, vy1, sx0, sx1, sy0, sy1;
+    plgchr(&def, &ht);
+    plgvpd(&vx0, &vx1, &vy0, &vy1);
+    plgspa(&sx0, &sx1, &sy0, &sy1);
+    double vp_h = (vy1 - vy0) * (sy1 - sy0);
+    sb_legend_draw_at(f, lg, PL_POSITION_BOTTOM | PL_POSITION_OUTSIDE, 0.0,
+                      vp_h > 0.0 ? LEGEND_DROP_CHARS * ht / vp_h : 0.2, ncolumn);
+}
+
 void sb_legend_draw(sb_fig *f, const sb_legend *lg)
 {
     sb_legend_draw_at(f, lg, PL_POSITION_RIGHT | PL_POSITION_OUTSIDE, 0.015, 0.0, 1);

@@ -23,8 +23,7 @@
 #define FIG_W 1000
 #define FIG_H 600
 #define LEGEND_COLUMNS 2
-#define XLABEL_SPACE 0.09     /* page fraction under the axis for the tick and axis labels */
-#define LEGEND_DROP_CHARS 4.5 /* legend top below the axis, character heights */
+#define XLABEL_SPACE 0.09 /* page fraction under the axis for the tick and axis labels */
 #define FACE_WIDTH 3.0
 #define CAVITY_POINTS 97
 
@@ -51,19 +50,6 @@ typedef struct design_fig {
     const sb_design *d;
     const sb_petal *p;
 } design_fig;
-
-/* The legend lg below the axes of the current viewport, its top LEGEND_DROP_CHARS character
- * heights under the axis (clear of the x label), in LEGEND_COLUMNS columns. */
-static void legend_below_axes(sb_fig *f, const sb_legend *lg)
-{
-    PLFLT def, ht, vx0, vx1, vy0, vy1, sx0, sx1, sy0, sy1;
-    plgchr(&def, &ht);
-    plgvpd(&vx0, &vx1, &vy0, &vy1);
-    plgspa(&sx0, &sx1, &sy0, &sy1);
-    double vp_h = (vy1 - vy0) * (sy1 - sy0);
-    sb_legend_draw_at(f, lg, PL_POSITION_BOTTOM | PL_POSITION_OUTSIDE, 0.0,
-                      vp_h > 0.0 ? LEGEND_DROP_CHARS * ht / vp_h : 0.2, LEGEND_COLUMNS);
-}
 
 /* Over 80 lines: one drawing sequence (faces, cavity, web, labels, dimensions) on one set of
  * PLplot state; each step is a few calls and reads top to bottom. */
@@ -212,7 +198,7 @@ static void draw_design(sb_fig *f, void *vctx)
     sb_plot_escape(esc, sizeof esc, sub);
     plmtex("t", 0.9, 0.5, 0.5, esc);
     sb_fig_note(f, sub);
-    legend_below_axes(f, &lg);
+    sb_legend_draw_below(f, &lg, LEGEND_COLUMNS);
 }
 
 /* ---- the launch loads: axial stress along the petal ---- */
@@ -337,7 +323,7 @@ static void draw_launch(sb_fig *f, void *vctx)
     plmtex("t", 1.0, 0.5, 0.5, esc);
     sb_fig_note(f, sub);
     sb_fig_char(1.0);
-    legend_below_axes(f, &lg);
+    sb_legend_draw_below(f, &lg, LEGEND_COLUMNS);
 }
 
 /* The launch figure of d on its built petal p, when d has a launch section. */

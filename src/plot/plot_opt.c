@@ -1,7 +1,7 @@
 /* plot_opt.c: figures of an optimisation (plot.h sb_plot_optimize: convergence and the design
- * variables against the evaluation) and of a Pareto front (sb_plot_pareto, with the baseline
- * designs). Depends on csvread.h (history.csv, pareto.csv, baselines.csv), jansson
- * (summary.json) and design.h (the numeric design keys that can be variables). */
+ * variables against the evaluation; the Pareto front is plot_pareto.c's). Depends on
+ * csvread.h (history.csv), jansson (summary.json) and design.h (the numeric design keys that
+ * can be variables). */
 #include "sabot/plot.h"
 
 #include <jansson.h>
@@ -19,7 +19,6 @@
 #define FIG_H 620
 #define PANEL_H 190 /* page height per variable panel */
 #define MAX_VARS 16
-#define S_TO_MS 1e3
 #define CURVE_WIDTH 2.0
 
 /* ---------------- optimize ---------------- */
@@ -342,180 +341,4 @@ static int plot_optimize_in_c(const char *dir, const char *out_dir, int formats,
 int sb_plot_optimize(const char *dir, const char *out_dir, int formats, char *err, size_t errlen)
 {
     SBI_IN_C_NUMBERS(int, plot_optimize_in_c(dir, out_dir, formats, err, errlen));
-}
-
-/* ---------------- pareto ---------------- */
-
-typedef struct pt {
-    double t, s; /* contact time (ms), separation distance (m) */
-} pt;
-
-typedef struct pareto_data {
-    pt *front;
-    size_t n, left_out;
-    pt *base;
-    char (*base_name)[SB_NAME_MAX];
-    size_t nbase, base_left_out;
-} pareto_data;
-
-static int by_time(const void *a, const void *b)
-{
-    const pt *p = a, *q = b;
-    return (p->t > q->t) - (p->t < q->t);
-}
-
-/* Reads the two objective columns of path into *out (rows whose separation was not reached,
- * i.e. not a finite number, are counted in *left_out). names: the design column, or NULL. */
-static int read_points(const char *path, pt **out, size_t *n, size_t *left_out,
-                       char (**names)[SB_NAME_MAX], char *err, size_t errlen)
-{
-    sb_csv *c = NULL;
-    int st = sb_csv_read(path, &c, err, errlen);
-    if (st != SB_OK) return st == SB_ERR_IO ? SB_ERR_INPUT : st;
-    int ct, cs, cd = -1;
-    if ((st = sb_csv_require(c, "contact_time_s", &ct, err, errlen)) == SB_OK &&
-        (st = sb_csv_require(c, "separation_distance_m", &cs, err, errlen)) == SB_OK && names)
-        st = sb_csv_require(c, "design", &cd, err, errlen);
-    size_t rows = st == SB_OK ? sb_csv_nrows(c) : 0;
-    if (st == SB_OK && rows == 0) {
-        sb_fail(err, errlen, SB_ERR_INPUT, "%s: no data rows", path);
-        st = SB_ERR_INPUT;
-    }
-    if (st == SB_OK && rows > 0) {
-        *out = malloc(rows * sizeof **out);
-        if (names) *names = malloc(rows * sizeof **names);
-        if (!*out || (names && !*names)) {
-            sb_fail(err, errlen, SB_ERR_NOMEM, "out of memory");
-            st = SB_ERR_NOMEM;
-        }
-    }
-    *n = *left_out = 0;
-    for (size_t i = 0; i < rows && st == SB_OK; i++) {
-        double t, s;
-        if ((st = sb_csv_number_req(c, i, ct, &t, err, errlen)) != SB_OK) break;
-        if (sb_csv_number(c, i, cs, &s) != SB_OK) {
-            (*left_out)++;
-            continue;
-        }
-        (*out)[*n].t = t * S_TO_MS;
-        (*out)[*n].s = s;
-        if (names) snprintf((*names)[*n], SB_NAME_MAX, "%s", sb_csv_text(c, i, cd));
-        (*n)++;
-    }
-    if (st == SB_OK && *n == 0)
-        st = sb_fail(err, errlen, SB_ERR_INPUT,
-                     "%s: no row with a separation distance (all %zu not reached)", path, rows);
-    sb_csv_free(c);
-    return st;
-}
-
-static void draw_pareto(sb_fig *f, void *vctx)
-{
-    const pareto_data *p = vctx;
-    double x0 = INFINITY, x1 = -INFINITY, y0 = INFINITY, y1 = -INFINITY;
-    for (size_t i = 0; i < p->n + p->nbase; i++) {
-        const pt *q = i < p->n ? &p->front[i] : &p->base[i - p->n];
-        if (q->t < x0) x0 = q->t;
-        if (q->t > x1) x1 = q->t;
-        if (q->s < y0) y0 = q->s;
-        if (q->s > y1) y1 = q->s;
-    }
-    sb_plot_pad(&x0, &x1, 0.08);
-    sb_plot_pad(&y0, &y1, 0.08);
-    sb_legend lg;
-    sb_legend_init(&lg);
-    char text[SB_LEGEND_TEXT];
-    snprintf(text, sizeof text, "Pareto front (%zu designs)", p->n);
-    sb_legend_line_symbol(&lg, text, sb_run_colour(0), 1, CURVE_WIDTH, "●", 0.8);
-    if (p->nbase) sb_legend_symbol(&lg, "baseline design", sb_run_colour(1), "■", 1.0);
-    /* rows without a separation distance cannot be placed: say how many under the title */
-    char note[SB_LEGEND_TEXT] = "";
-    if (p->left_out || p->base_left_out)
-        snprintf(note, sizeof note, "not shown, separation not reached: %zu front row%s%s",
-                 p->left_out, p->left_out == 1 ? "" : "s",
-                 p->base_left_out ? (p->base_left_out == 1 ? ", 1 baseline" : ", baselines") : "");
-    if (p->base_left_out > 1) {
-        size_t l = strlen(note);
-        snprintf(note + l, sizeof note - l, " (%zu)", p->base_left_out);
-    }
-    sb_fig_viewport(&lg, 0.1, 0.11, 0.9);
-    plwind(x0, x1, y0, y1);
-    sb_fig_axes();
-    PLFLT *xs = malloc((p->n ? p->n : 1) * sizeof *xs),
-          *ys = malloc((p->n ? p->n : 1) * sizeof *ys);
-    if (xs && ys) {
-        for (size_t i = 0; i < p->n; i++) {
-            xs[i] = p->front[i].t;
-            ys[i] = p->front[i].s;
-        }
-        plcol0(sb_run_colour(0));
-        plwidth(CURVE_WIDTH);
-        plline((PLINT)p->n, xs, ys);
-        plwidth(1.0);
-        sb_fig_char(0.8);
-        plstring((PLINT)p->n, xs, ys, "●");
-        sb_fig_char(1.0);
-    }
-    free(xs);
-    free(ys);
-    for (size_t i = 0; i < p->nbase; i++) {
-        PLFLT bx = p->base[i].t, by = p->base[i].s;
-        plcol0(sb_run_colour(1));
-        plstring(1, &bx, &by, "■");
-        char esc[SB_NAME_MAX * 2 + 8], lab[SB_NAME_MAX + 8];
-        int right_half = bx > 0.5 * (x0 + x1); /* label towards the middle, never clipped */
-        snprintf(lab, sizeof lab, right_half ? "%s   " : "   %s", p->base_name[i]);
-        sb_plot_escape(esc, sizeof esc, lab);
-        plcol0(SB_COL_FG);
-        sb_fig_char(0.9);
-        plptex(bx, by, 1.0, 0.0, right_half ? 1.0 : 0.0, esc);
-        sb_fig_char(1.0);
-        sb_fig_note(f, p->base_name[i]);
-    }
-    sb_fig_label(f, "contact time (ms)", "separation distance (m)",
-                 "Pareto front: contact time against separation distance");
-    if (note[0]) {
-        char esc[SB_LEGEND_TEXT * 2];
-        sb_plot_escape(esc, sizeof esc, note);
-        sb_fig_char(0.85);
-        plmtex("t", 0.7, 1.0, 1.0, esc);
-        sb_fig_char(1.0);
-        sb_fig_note(f, note);
-    }
-    sb_legend_draw(f, &lg);
-}
-
-static int plot_pareto_in_c(const char *dir, const char *out_dir, int formats, char *err,
-                            size_t errlen)
-{
-    if (!sb_path_exists(dir)) return sb_fail(err, errlen, SB_ERR_INPUT, "%s: no such folder", dir);
-    char path[SB_PATH_MAX + 32], bpath[SB_PATH_MAX + 32];
-    sb_path_join(path, sizeof path, dir, "pareto.csv");
-    sb_path_join(bpath, sizeof bpath, dir, "baselines.csv");
-    if (!sb_path_exists(path)) return sb_fail(err, errlen, SB_ERR_INPUT, "%s: no such file", path);
-    pareto_data p;
-    memset(&p, 0, sizeof p);
-    int st = read_points(path, &p.front, &p.n, &p.left_out, NULL, err, errlen);
-    if (st == SB_OK && sb_path_exists(bpath))
-        st = read_points(bpath, &p.base, &p.nbase, &p.base_left_out, &p.base_name, err, errlen);
-    if (st == SB_OK) {
-        qsort(p.front, p.n, sizeof *p.front, by_time);
-        st = sb_mkdir_p(out_dir, err, errlen);
-    }
-    if (st == SB_OK) {
-        sb_figset fs;
-        sb_figset_init(&fs, out_dir, formats);
-        st = sb_figset_render(&fs, "pareto", FIG_W, FIG_H, draw_pareto, &p, err, errlen);
-        if (st == SB_OK) st = sb_figset_commit(&fs, err, errlen);
-        if (st != SB_OK) sb_figset_abort(&fs);
-    }
-    free(p.front);
-    free(p.base);
-    free(p.base_name);
-    return st;
-}
-
-int sb_plot_pareto(const char *dir, const char *out_dir, int formats, char *err, size_t errlen)
-{
-    SBI_IN_C_NUMBERS(int, plot_pareto_in_c(dir, out_dir, formats, err, errlen));
 }
