@@ -47,6 +47,7 @@
 #define TITLE_CHAR 1.1
 #define LINE_STEP 1.5 /* line pitch under the title, in their character heights */
 #define COL_CLOUD SB_COL_SCRATCH
+#define AXIS_DIGITS 6 /* tick labels of up to this many digits before an exponent is split off */
 
 static const char *const default_metrics[] = {"contact_time_s", "separation_distance_m"};
 
@@ -539,6 +540,7 @@ typedef struct header {
     char lines[SUB_LINES][VERDICT_MAX];
     int ntitle, nlines;
     char full_title[256];
+    char said[3][VERDICT_MAX]; /* the lines' texts unwrapped, for the SVG's <desc> */
 } header;
 
 /* The title (wrapped) and the lines under it: the verdict, the measures, the rows left out. */
@@ -548,12 +550,12 @@ static void make_header(const front_fig *p, header *h)
     title_text(p, h->full_title, sizeof h->full_title);
     h->ntitle = wrap(h->full_title, chars_across(TITLE_CHAR), h->title, TITLE_LINES);
     size_t width = chars_across(SUB_CHAR);
-    char text[VERDICT_MAX];
-    if (p->verdict[0]) h->nlines += wrap(p->verdict, width, h->lines + h->nlines, 2);
-    measures_text(p, text, sizeof text);
-    if (text[0]) h->nlines += wrap(text, width, h->lines + h->nlines, 2);
-    left_out_note(p, text, sizeof text);
-    if (text[0]) h->nlines += wrap(text, width, h->lines + h->nlines, 1);
+    snprintf(h->said[0], sizeof h->said[0], "%s", p->verdict);
+    measures_text(p, h->said[1], sizeof h->said[1]);
+    left_out_note(p, h->said[2], sizeof h->said[2]);
+    static const int max_lines[3] = {2, 2, 1};
+    for (int k = 0; k < 3; k++)
+        if (h->said[k][0]) h->nlines += wrap(h->said[k], width, h->lines + h->nlines, max_lines[k]);
 }
 
 /* Height of the header in mm (def: the default character height, mm). */
@@ -589,7 +591,6 @@ static void draw_header(sb_fig *f, const header *h, double top)
         sb_fig_char(SUB_CHAR);
         sb_plot_escape(esc, sizeof esc, h->lines[i]);
         plmtex("t", y / (base * SUB_CHAR), 0.5, 0.5, esc);
-        sb_fig_note(f, h->lines[i]);
         y += base * SUB_CHAR * LINE_STEP;
     }
     y += 0.3 * base;
@@ -601,6 +602,8 @@ static void draw_header(sb_fig *f, const header *h, double top)
     }
     sb_fig_char(1.0);
     snprintf(f->title, sizeof f->title, "%s", h->full_title);
+    for (int k = 0; k < 3; k++)
+        sb_fig_note(f, h->said[k]);
     plvpor(vx0, vx1, vy0, vy1);
 }
 
@@ -668,6 +671,7 @@ typedef struct placer {
 } placer;
 
 #define MARKER_MM 1.3    /* half the size of a point's marker */
+#define BASE_MM 1.8      /* half the size of a baseline's square */
 #define KNEE_MM 4.0      /* the radius of the knee's ring */
 #define LABEL_GAP_MM 0.6 /* between a marker and its label */
 
@@ -760,7 +764,7 @@ static void label_points(sb_fig *f, front_fig *p, int i, int j)
     for (size_t k = 0; k < fr->n; k++)
         add_marker(&pl, fr->v[i][k], fr->v[j][k], (int)k == p->knee ? KNEE_MM : MARKER_MM);
     for (size_t k = 0; k < b->n; k++)
-        add_marker(&pl, b->v[i][k], b->v[j][k], MARKER_MM);
+        add_marker(&pl, b->v[i][k], b->v[j][k], BASE_MM);
     char num[16];
     plcol0(sb_run_colour(0));
     if (p->knee >= 0) {
@@ -769,7 +773,7 @@ static void label_points(sb_fig *f, front_fig *p, int i, int j)
     }
     plcol0(SB_COL_FG);
     for (size_t k = 0; k < b->n; k++) {
-        place_label(&pl, b->v[i][k], b->v[j][k], MARKER_MM, b->name[k], 0.9);
+        place_label(&pl, b->v[i][k], b->v[j][k], BASE_MM, b->name[k], 0.9);
         if (i == 0 && j == 1) sb_fig_note(f, b->name[k]);
     }
     plcol0(sb_run_colour(0));
@@ -802,6 +806,8 @@ static void ring(const front_fig *p, int i, int j, PLFLT x, PLFLT y)
 static void draw_panel(sb_fig *f, front_fig *p, int i, int j)
 {
     plwind(p->lo[i], p->hi[i], p->lo[j], p->hi[j]);
+    plsxax(AXIS_DIGITS, 0); /* 0.025 rather than 2.5 and a separate (x10^-2) */
+    plsyax(AXIS_DIGITS, 0);
     sb_fig_axes();
     /* grey first: everything else is drawn over it */
     plcol0(COL_CLOUD);
