@@ -105,6 +105,7 @@ static void print_summary(const sb_study_result *r, const char *dir, int written
     if (r->front_points >= 0)
         printf("%-26s %lld non-dominated designs (pareto.csv)\n", "front",
                (long long)r->front_points);
+    if (r->front_verdict) printf("%-26s %s\n", "verdict", r->front_verdict);
     print_diagnostics(r);
     printf("%-26s %.2f s of evaluations, %.2f s elapsed%s\n", "wall time", r->wall_time_s,
            r->elapsed_s, r->interrupted ? " (interrupted)" : "");
@@ -181,9 +182,13 @@ static int single_study(int argc, char **argv, sb_study_kind kind)
         if (is_help(a)) {
             printf("usage: %s\n", usage);
             if (kind == SB_STUDY_PARETO)
-                printf("Traces the trade-off between contact time and separation distance "
-                       "(epsilon-constraint: min contact time with separation distance <= eps, "
-                       "over N bounds spanning the range of the two single-objective ends).\n"
+                printf("Traces the trade-off between the metrics of OBJECTIVE.yaml's pareto "
+                       "section (pareto: {metrics: [M1, M2(, M3)]}; default contact_time_s and "
+                       "separation_distance_m) by epsilon-constraint: min M1 with M2 <= eps over "
+                       "N bounds spanning the range of the single-objective ends (3 metrics: a "
+                       "grid of N x N bounds on M2 and M3), and says whether they conflict (a "
+                       "trade-off, or one design minimising all of them), with the front's "
+                       "hypervolume, spread and knee.\n"
                        "Writes DIR/pareto.csv, DIR/front-NN.yaml, DIR/history.csv, "
                        "DIR/summary.json, DIR/best.yaml. Default DIR: results/pareto/NAME.\n");
             else

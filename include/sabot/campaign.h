@@ -1,6 +1,7 @@
 /* campaign.h: studies and campaigns. A study is an optimisation of an objective file (possibly
  * multi-started), a parameter study of a design (grid or Latin hypercube over named keys), or
- * a Pareto front of contact time against separation distance (epsilon-constraint). A campaign
+ * a Pareto front of the 2 or 3 metrics its objective's pareto section names (default contact
+ * time against separation distance; epsilon-constraint), with its verdict. A campaign
  * file (objectives/NAME.yaml with a `studies:` list) runs many studies side by side on N
  * threads, with an append-only journal that lets a killed campaign resume.
  * `sabot optimize` and `sabot pareto` are one-study campaigns written flat into their folder.
@@ -12,13 +13,14 @@
  *                 order of completion): eval, start, start_eval, the variables (by key),
  *                 every metric, objective, margin_<constraint>..., feasible, status, reason.
  *                 start -1 is the base design as given, -2 the re-evaluation of the best
- *                 point; a Pareto front's "start" is its phase (0 min contact time, 1 min
- *                 separation distance, 2.. the bounded runs). No timing column.
+ *                 point; a Pareto front's "start" is its phase (0 .. n-1 min each of its n
+ *                 metrics, n.. the bounded runs). No timing column.
  *   best.yaml     the best design (sb_design_write), which `sabot run` takes as it is
  *   summary.json  best, objective, baseline_objective, metrics, max_constraint_violation,
  *                 feasible, nlopt_result, algorithm, evaluations, failures, seed, wall_time_s,
  *                 interrupted, ...
- *   pareto.csv, front-NN.yaml, baselines.csv   (Pareto fronts)
+ *   pareto.csv, front-NN.yaml, baselines.csv   (Pareto fronts; summary.json "pareto": the
+ *                 metrics, the verdict, the hypervolume, spread and knee, docs/optimizer.md)
  * and for a campaign DIR/campaign.csv (one row per study, in file order) and
  * DIR/journal.jsonl (one JSON line per finished evaluation, written with one write() and an
  * fsync, keyed by study, task, evaluation index and the variables as %.17g text).
@@ -138,6 +140,10 @@ typedef struct sb_study_result {
     const int *metric_not_reached;
     size_t evaluations, failures, infeasible_points;
     int front_points;   /* Pareto fronts: the non-dominated designs (pareto.csv); else -1 */
+    int front_tradeoff; /* Pareto fronts: 1 when the metrics conflict (two points or more) */
+    const char *front_verdict; /* Pareto fronts: "trade-off: N non-dominated designs, ..." or
+                                  "no trade-off: X and Y are minimised together at ..."; else
+                                  NULL */
     double wall_time_s; /* the time its evaluations took to compute: the sum of each
                            evaluation's wall-clock time, kept in the journal, so a resumed
                            study reports its computation, not the replay */

@@ -149,6 +149,22 @@ SB_API double sb_objective_con_tol(const sb_objective *obj); /* feasibility tole
  *                  points (the only strategy of a global algorithm). */
 typedef enum { SB_STRATEGY_SAMPLE_POLISH = 0, SB_STRATEGY_STARTS = 1 } sb_strategy;
 
+/* The pareto section's front (docs/optimizer.md): the metrics it traces, 2 or 3 recorded
+ * names (sb_objective_metric_name; default contact_time_s, separation_distance_m), each one's
+ * scale (pareto.scales, else its objective term's; 0 until known: the default pair's scales
+ * are its terms', which a Pareto study requires), and the reference point of its hypervolume
+ * (pareto.reference, SI; has_reference 0: the front's nadir + 10 % of each range). */
+#define SB_PARETO_MAX_METRICS 3
+#define SB_PARETO_NAME_MAX 128
+typedef struct sb_pareto_spec {
+    int nmetrics;
+    int named; /* 1: pareto.metrics given (checked at load) */
+    char metrics[SB_PARETO_MAX_METRICS][SB_PARETO_NAME_MAX];
+    double scale[SB_PARETO_MAX_METRICS];
+    int has_reference;
+    double reference[SB_PARETO_MAX_METRICS];
+} sb_pareto_spec;
+
 /* The method section. */
 typedef struct sb_method {
     int strategy;              /* sb_strategy */
@@ -166,7 +182,9 @@ typedef struct sb_method {
     double initial_step;       /* in scaled variables (fraction of each range); 0 = NLopt's */
     unsigned long seed;
     int starts;        /* >= 1 */
-    int pareto_points; /* epsilon-constraint bounds for `sabot pareto` (default 5) */
+    int pareto_points; /* epsilon-constraint bounds for `sabot pareto` (default 5; with 3
+                          metrics a grid of points x points) */
+    sb_pareto_spec pareto;
 } sb_method;
 SB_API const sb_method *sb_objective_method(const sb_objective *obj);
 SB_API sb_method *sb_objective_method_mut(sb_objective *obj);

@@ -40,7 +40,9 @@
 #define MAX_PARAM_POINTS 10000
 #define SENS_MAX_VARS 64 /* the variables of an objective (objective_impl.h OBJ_MAX_VARS) */
 #define KEY_MAX 96
-#define MAX_FRONT 128 /* Pareto phases (2 ends + at most 100 bounds) and front points */
+#define MAX_FRONT 128 /* Pareto phases (2 ends + at most 100 bounds, or 3 ends + a grid of at
+                       most 10 x 10) and front points */
+#define FRONT_GRID_MAX 10 /* points of a 3-metric front: points x points bounded runs */
 #define LOG_EVERY 10  /* a progress line every this many evaluations */
 /* The phases of a run (the task pool runs one after the other; MPI: one round each):
  *   1 baselines; the global sample (sample-polish) or the starts; parameter points; a front's
@@ -73,11 +75,38 @@ typedef struct eval_ctx {
     size_t nvars, nmetrics, ncons;
 } eval_ctx;
 
+/* A phase of a front of n metrics M1 .. Mn (front_metrics): 0 .. n-1 the ends, min M(p+1);
+ * >= n bounded: min M1 with M(k+2) <= eps[k] (NAN: no bound on that metric). */
 typedef struct pareto_phase {
     struct study *s;
-    int phase;  /* 0: min contact time, 1: min separation distance, >= 2: bounded */
-    double eps; /* phases >= 2: separation distance <= eps (m) */
+    int phase;
+    double eps[SB_PARETO_MAX_METRICS - 1];
 } pareto_phase;
+
+/* The metrics of a front (pareto.c, from the objective's pareto section): their names, indices
+ * among the recorded metrics, scales and values counted when not reached (their terms'), and
+ * the names of the bounds' margins. */
+typedef struct front_metrics {
+    int n; /* 2 or 3 */
+    const char *name[SB_PARETO_MAX_METRICS];
+    int idx[SB_PARETO_MAX_METRICS];
+    double scale[SB_PARETO_MAX_METRICS];
+    int has_nr[SB_PARETO_MAX_METRICS];
+    double nr[SB_PARETO_MAX_METRICS];
+    char bound_name[SB_PARETO_MAX_METRICS - 1][SB_PARETO_NAME_MAX + 8];
+} front_metrics;
+
+/* What a front says (pareto.c): whether its metrics conflict, in one sentence, and its
+ * measures (front.h): the hypervolume against the reference point (the file's or the nadir +
+ * 10 % of each range), normalised to [ideal, reference], the spread and the knee. */
+typedef struct front_verdict {
+    int tradeoff;
+    char text[1024];
+    double ref[SB_PARETO_MAX_METRICS];
+    const char *ref_source; /* "file" or "nadir+10%" */
+    double hv, hv_norm, spread;
+    int knee; /* index in the front, -1: none */
+} front_verdict;
 
 /* The sensitivities at a study's best point (strategy.c): for each variable its step, its
  * scheme and two evaluations (at +-h for central, +h and +2h forward, -h and -2h backward). */
@@ -114,9 +143,9 @@ typedef struct diag {
 typedef struct front_pt {
     int phase;
     const sb_eval *ev;
-    double ct, sd;  /* contact time, separation distance */
-    int sd_reached; /* separation reached (not the if_not_reached value) */
-    double f;       /* the objective file's weighted objective at the point (NAN: none) */
+    double v[SB_PARETO_MAX_METRICS]; /* the front's metrics, as counted (if_not_reached) */
+    int reached[SB_PARETO_MAX_METRICS];
+    double f; /* the objective file's weighted objective at the point (NAN: none) */
 } front_pt;
 
 struct uqc; /* an uncertainty study (uq_campaign.c) */
@@ -144,7 +173,7 @@ typedef struct study {
     int pgrid[MAX_PARAM_VARS];
     /* pareto */
     int points;
-    double s_sd; /* the separation term's scale */
+    front_metrics fm;
     /* runtime */
     sb_optimizer *ev_opt; /* evaluator: the objective's shape (baseline, parameter points) */
     eval_ctx ev_ctx;
@@ -172,8 +201,9 @@ typedef struct study {
     const sb_eval *best_ev;    /* the reported record of the best point (NULL: none) */
     const sb_eval *best_rec;   /* optimize: the best record (best_ev is its re-evaluation) */
     int best_start, best_id;   /* optimize: its start; its history.csv row (-1: none) */
-    front_pt front[MAX_FRONT]; /* pareto: the non-dominated points, by contact time */
+    front_pt front[MAX_FRONT]; /* pareto: the non-dominated points, by their first metric */
     int nfront, front_best;    /* front_best: the point reported as best (-1: none) */
+    front_verdict fv;
     const char **res_names;    /* res.var_names then res.metric_names (one block) */
     int *res_not_reached;
     char *summary_text;
@@ -183,6 +213,14 @@ typedef struct study {
     double *sens_obj;      /* d objective / d variable at the best point (res) */
     struct uqc *uq;        /* kind uncertainty: its file, sample and rows (obj is NULL) */
 } study;
+
+/* The scale of margin i of a study's optimizers: the objective's, or a front's bound's (the
+ * bounded metric's scale). */
+static inline double sbi_study_con_scale(const study *s, size_t i)
+{
+    size_t nobj = sb_objective_ncons(s->obj);
+    return i < nobj ? sb_objective_con_scale(s->obj, i) : s->fm.scale[1 + (i - nobj)];
+}
 
 struct sb_campaign {
     char name[SB_NAME_MAX];
@@ -245,7 +283,7 @@ uint64_t sbi_camp_fingerprint(const sb_campaign *c); /* of the files the campaig
 /* study.c */
 void sbi_study_clear(study *s); /* drops what a run made (optimizers, records, results) */
 int sbi_study_prepare(crun *r, study *s, char *err, size_t errlen); /* clears, then its kind's */
-/* An optimizer over the study's objective; extra: one more constraint (a Pareto bound). */
+/* An optimizer over the study's objective; extra: more constraints (a front's bounds). */
 sb_optimizer *sbi_study_optimizer(crun *r, study *s, int extra, eval_ctx *ctx, sb_eval_fn inner,
                                   void *inner_ud, char *err, size_t errlen);
 
@@ -296,14 +334,18 @@ void sbi_strategy_clear(study *s);
 void sbi_pool_run(crun *r, task *tasks, size_t n, int phase);
 
 /* pareto.c */
-int sbi_pareto_setup(study *s, char *err, size_t errlen); /* at load: terms, scale, points */
+int sbi_pareto_setup(study *s, char *err, size_t errlen); /* at load: metrics, scales, points */
 int sbi_pareto_prepare(crun *r, study *s, char *err, size_t errlen); /* the two ends */
 int sbi_pareto_bounds(crun *r, study *s, char *err, size_t errlen);  /* the bounded phases */
 int sbi_pareto_front(const study *s, front_pt *out, int cap);
+/* The SI unit of a front's metric from its name ("" dimensionless). */
+const char *sbi_front_unit(const char *name);
 /* sample-polish: the start points of phase p's polishes from the study's sample. */
 int sbi_pareto_polish_starts(study *s, int p, char *err, size_t errlen);
-/* The front point with the lowest weighted objective of the file (-1: none); fills front. */
+/* The front point with the lowest weighted objective of the file (-1: none); fills front and
+ * its verdict s->fv. */
 int sbi_pareto_best(study *s);
+
 
 /* sampling.c: the points of a parameter study (grid or Latin hypercube) into s->pts. */
 int sbi_sampling_points(study *s);
@@ -425,6 +467,8 @@ void sbi_csv_num(FILE *f, double v, const char *fmt);
 int sbi_metric_reachable(const char *name);
 
 /* reports.c: campaign.csv and campaign.md; a study's sensitivity.csv. */
+/* The unit of a metric or key from its name's suffix ("N s", "m", "deg"; "1": none). */
+const char *sbi_unit_of(const char *name);
 int sbi_write_campaign_csv(const sb_campaign *c, const char *dir, char *err, size_t errlen);
 int sbi_write_sensitivity(const study *s, const char *dir, char *err, size_t errlen);
 /* history.csv ids: the baseline is row 0, the evaluations count from 1. */

@@ -97,17 +97,18 @@ static int tally_search(study *s, tally *t)
             if (k < (int)(sizeof g->flat_start / sizeof g->flat_start[0]))
                 g->flat_start[k] = tally_flat(&one);
         }
-    /* a front's phases minimise different objectives: its sample decides, or both its ends
+    /* a front's phases minimise different objectives: its sample decides, or all its ends
      * (one end flat, e.g. a contact time of 0 everywhere, leaves a front of one point) */
     if (s->ph && !sbi_study_uses_sample(s)) {
-        tally ends[2] = {{0}, {0}};
-        for (int p = 0; p < 2 && p < s->nph_run; p++)
+        tally ends[SB_PARETO_MAX_METRICS] = {{0}, {0}, {0}};
+        int all = 1;
+        for (int p = 0; p < s->fm.n && p < s->nph_run; p++)
             for (int k = 0; k < sb_optimizer_starts(s->ph[p]); k++)
                 tally_optimizer(&ends[p], s->ph[p], k);
-        for (int p = 0; p < 2; p++)
-            g->flat_start[p] = tally_flat(&ends[p]);
+        for (int p = 0; p < s->fm.n; p++)
+            all &= g->flat_start[p] = tally_flat(&ends[p]);
         *t = ends[1];
-        return g->flat_start[0] && g->flat_start[1];
+        return all;
     }
     return tally_flat(t);
 }
@@ -178,8 +179,7 @@ static void bounds_and_constraints(study *s, const sb_eval *ev)
         for (size_t i = 0; i < nc && g->nactive < cap; i++) {
             int is_mass = i < nobj && !strcmp(sb_objective_con_kind(s->obj, i), "mass");
             if (is_mass != mass_pass || isnan(ev->margins[i]) || !margin_varies(s, i)) continue;
-            double scale = sb_objective_con_scale(s->obj, i);
-            if (i >= nobj) scale = s->s_sd; /* a front's separation bound */
+            double scale = sbi_study_con_scale(s, i); /* a front's bounds too */
             if (ev->margins[i] / scale <= ACTIVE_TOL) g->active_con[g->nactive++] = (int)i;
         }
 }

@@ -49,7 +49,7 @@ static void split_name(const char *name, char *base, size_t blen, char *cas, siz
     snprintf(base, blen, "%.*s", (int)n, name);
 }
 
-static const char *unit_of(const char *name)
+const char *sbi_unit_of(const char *name)
 {
     char b[160], c[64];
     const char *u;
@@ -270,7 +270,8 @@ static void md_num(FILE *f, double v)
         fputs(" |", f);
 }
 
-/* One study's note: status, variables at bounds, active constraints, flatness. */
+/* One study's note: status, variables at bounds, active constraints, flatness, a front's
+ * verdict. */
 static void md_note(FILE *f, const study *s)
 {
     const sb_study_result *r = &s->res;
@@ -289,7 +290,9 @@ static void md_note(FILE *f, const study *s)
     }
     if (!r->nat_bounds && !r->nactive) fputs(" no variable at a bound, no active constraint;", f);
     if (r->flat) fputs(" the objective is flat: not an optimum;", f);
-    fprintf(f, " %zu evaluations.\n", r->evaluations);
+    fprintf(f, " %zu evaluations.", r->evaluations);
+    if (r->front_verdict) fprintf(f, " Front: %s.", r->front_verdict);
+    fputc('\n', f);
 }
 
 /* Metric column i in the Markdown table: the report's metrics, those of one case (METRIC@CASE)
@@ -395,8 +398,8 @@ int sbi_write_sensitivity(const study *s, const char *dir, char *err, size_t err
         for (size_t q = 0; q < sbi_strategy_nquantities(s); q++) {
             char qn[256], unit[64];
             sbi_strategy_quantity_name(s, q, qn, sizeof qn);
-            const char *qu = q == 0 ? "1" : unit_of(strncmp(qn, "margin_", 7) ? qn : qn + 7);
-            snprintf(unit, sizeof unit, "%s/%s", qu, unit_of(var));
+            const char *qu = q == 0 ? "1" : sbi_unit_of(strncmp(qn, "margin_", 7) ? qn : qn + 7);
+            snprintf(unit, sizeof unit, "%s/%s", qu, sbi_unit_of(var));
             double d = sbi_strategy_derivative(s, j, q);
             sbi_csv_text(f, var);
             fprintf(f, ",%.10g,%.10g,%.10g,%.6g,%s,", p->at->x[j], lo, hi, p->step[j],

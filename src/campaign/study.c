@@ -97,8 +97,7 @@ static int study_eval(sb_eval *ev, void *user_data)
 static int configure(sb_optimizer *o, const study *s, int extra, char *err, size_t errlen)
 {
     const sb_objective *obj = s->obj;
-    size_t nv = sb_objective_nvars(obj), nm = sb_objective_nmetrics(obj),
-           nc = sb_objective_ncons(obj) + (size_t)extra;
+    size_t nv = sb_objective_nvars(obj), nm = sb_objective_nmetrics(obj);
     int st = SB_OK;
     for (size_t i = 0; i < nv && !st; i++) {
         double lo, hi, x0;
@@ -110,8 +109,9 @@ static int configure(sb_optimizer *o, const study *s, int extra, char *err, size
     for (size_t i = 0; i < sb_objective_ncons(obj) && !st; i++)
         st = sb_optimizer_set_constraint(o, i, sb_objective_con_name(obj, i),
                                          sb_objective_con_scale(obj, i), err, errlen);
-    if (!st && extra)
-        st = sb_optimizer_set_constraint(o, nc - 1, "separation_bound_m", s->s_sd, err, errlen);
+    for (int k = 0; k < extra && !st; k++) /* a front's bounds */
+        st = sb_optimizer_set_constraint(o, sb_objective_ncons(obj) + (size_t)k,
+                                         s->fm.bound_name[k], s->fm.scale[k + 1], err, errlen);
     sb_optimizer_set_constraint_tol(o, sb_objective_con_tol(obj));
     const sb_method *m = sb_objective_method(obj);
     if (!st) st = sb_optimizer_set_algorithm(o, m->algorithm, m->local_algorithm, err, errlen);

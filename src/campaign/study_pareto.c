@@ -1,21 +1,24 @@
-/* study_pareto.c: the study kind `pareto` (docs/optimizer.md), the Pareto front of contact time
- * against separation distance of an objective file by the epsilon-constraint method (pareto.c):
- * its campaign-file fields, its tasks by phase (the baseline and the sample or the two ends;
- * the ends' polishes or the bounded runs; the bounded runs after a sample; the sensitivities),
- * its best point (the front point with the lowest weighted objective of the file), its tables
- * (pareto.csv, front-NN.yaml, baselines.csv), its history rows and its summary.json. Its table
- * of operations is sbi_pareto_ops (study_kind.h).
+/* study_pareto.c: the study kind `pareto` (docs/optimizer.md), the Pareto front of the metrics
+ * an objective file's pareto section names (default contact time against separation distance)
+ * by the epsilon-constraint method (pareto.c): its campaign-file fields, its tasks by phase (the
+ * baseline and the sample or the ends; the ends' polishes or the bounded runs; the bounded runs
+ * after a sample; the sensitivities), its best point (the front point with the lowest weighted
+ * objective of the file), its verdict (a trade-off or none, in the log and summary.json), its
+ * tables (pareto.csv, front-NN.yaml, baselines.csv), its history rows and its summary.json.
+ * Its table of operations is sbi_pareto_ops (study_kind.h).
  * Depends on study_kind.h (study, phases, strategy, tables, summary, study_outputs), pareto.c,
  * optimizer.h, objective.h, jansson. */
 #include "campaign/study_kind.h"
 
 #include <jansson.h>
+#include <math.h>
 
 static const sb_key pareto_keys[] = {
     ROW_NAME,
     ROW_KIND,
     ROW_OBJECTIVE,
-    SB_KEY_INT("points", study_row, points, 1, 100, 0, "bounds between the two ends"),
+    SB_KEY_INT("points", study_row, points, 1, 100, 0,
+               "bounds between the ends (3 metrics: per metric, at most 10)"),
     ROW_SEED,
     ROW_MAXEVAL,
     ROW_SAMPLE,
@@ -43,19 +46,19 @@ static int pareto_prepare(crun *r, study *s, char *err, size_t errlen)
     return st;
 }
 
-/* The bounded runs of a front, after its two ends. */
+/* The bounded runs of a front, after its ends. */
 static int add_bounded(crun *r, study *s, sbi_tasks *l, char *err, size_t errlen)
 {
-    for (int p = 0; p < 2; p++)
+    for (int p = 0; p < s->fm.n; p++)
         sb_optimizer_finish(s->ph[p], 0, NULL, 0);
     int st = sbi_pareto_bounds(r, s, err, errlen);
-    for (int p = 2; p < s->nph_run && !st; p++)
+    for (int p = s->fm.n; p < s->nph_run && !st; p++)
         st = sbi_tasks_phase(l, s, p);
     return st;
 }
 
 /* With sample-polish: 1 the baseline and the sample, 2 the ends' polishes, 3 the bounded runs;
- * with starts: 1 the baseline and the two ends, 2 the bounded runs; 4 the sensitivities. */
+ * with starts: 1 the baseline and the ends, 2 the bounded runs; 4 the sensitivities. */
 static int pareto_tasks(crun *r, study *s, int phase, sbi_tasks *l, char *err, size_t errlen)
 {
     int sample = sbi_study_uses_sample(s), st = SB_OK;
@@ -65,12 +68,12 @@ static int pareto_tasks(crun *r, study *s, int phase, sbi_tasks *l, char *err, s
         st = sbi_tasks_add(l, (task){.s = s, .kind = T_BASELINE});
         if (st) return st;
         if (sample) return sbi_tasks_points(l, s);
-        for (int p = 0; p < 2 && !st; p++)
+        for (int p = 0; p < s->fm.n && !st; p++)
             st = sbi_tasks_phase(l, s, p);
         return st;
     case 2:
         if (!sample) return add_bounded(r, s, l, err, errlen);
-        for (int p = 0; p < 2 && !st; p++) {
+        for (int p = 0; p < s->fm.n && !st; p++) {
             st = sbi_pareto_polish_starts(s, p, err, errlen);
             if (!st) st = sbi_tasks_phase(l, s, p);
         }
@@ -82,11 +85,14 @@ static int pareto_tasks(crun *r, study *s, int phase, sbi_tasks *l, char *err, s
     }
 }
 
+/* The files, then the verdict on the log. */
 static int pareto_outputs(crun *r, study *s, const char *dir, char *err, size_t errlen)
 {
     for (int p = 0; p < s->nph_run; p++)
         sb_optimizer_finish(s->ph[p], 0, NULL, 0);
-    return sbi_study_outputs(r, s, dir, err, errlen);
+    int st = sbi_study_outputs(r, s, dir, err, errlen);
+    if (!st && s->has_res) sbi_camp_log(r, "%s: %s", s->name, s->fv.text);
+    return st;
 }
 
 /* The front, each point's weighted objective (of the objective file), and its best point:
@@ -107,6 +113,8 @@ static void pareto_results(study *s)
     res->algorithm_note = sb_optimizer_algorithm_note(s->ph[0]);
     res->refine_algorithm = sb_optimizer_refine_desc(s->ph[0]);
     res->front_points = s->nfront;
+    res->front_verdict = s->fv.text;
+    res->front_tradeoff = s->fv.tradeoff;
     for (int p = 0; p < s->nph_run; p++) {
         size_t np, fp, ip;
         sb_optimizer_counts(s->ph[p], &np, &fp, &ip);
@@ -136,26 +144,49 @@ static void pareto_history(sbi_hist *h, const study *s)
         sbi_history_starts(h, "phase", s->ph[p]);
 }
 
-/* One line of a front's phases: its problem, bound, result, evaluations, best. */
+/* One line of a front's phases: its problem, bounds (by metric; null for an end), result,
+ * evaluations, best. */
 static json_t *phase_json(const study *s, int p)
 {
+    const front_metrics *fm = &s->fm;
     size_t np, fp, ip;
     sb_optimizer_counts(s->ph[p], &np, &fp, &ip);
     int feas = 0;
     const sb_eval *b = sb_optimizer_best(s->ph[p], NULL, &feas, NULL);
-    char what[160];
-    if (p == 0)
-        snprintf(what, sizeof what, "min %s", CONTACT_METRIC);
-    else if (p == 1)
-        snprintf(what, sizeof what, "min %s", SEPARATION_METRIC);
-    else
-        snprintf(what, sizeof what, "min %s, %s <= %.6g", CONTACT_METRIC, SEPARATION_METRIC,
-                 s->pp[p].eps);
-    return json_pack("{s:i, s:s, s:o, s:o, s:i, s:o, s:b}", "phase", p, "problem", what,
-                     "separation_bound_m", p >= 2 ? json_real(s->pp[p].eps) : json_null(),
-                     "nlopt_result", sbi_json_nlopt_name(sb_optimizer_start_result(s->ph[p], 0)),
-                     "evaluations", (int)np, "best_objective",
-                     b ? json_real(b->objective) : json_null(), "feasible", feas);
+    char what[512];
+    json_t *bounds = p < fm->n ? json_null() : json_object();
+    size_t w = (size_t)snprintf(what, sizeof what, "min %s", fm->name[p < fm->n ? p : 0]);
+    for (int k = 0; p >= fm->n && k < fm->n - 1; k++) {
+        double e = s->pp[p].eps[k];
+        if (isnan(e)) continue;
+        json_object_set_new(bounds, fm->name[k + 1], json_real(e));
+        if (w < sizeof what)
+            w += (size_t)snprintf(what + w, sizeof what - w, ", %s <= %.6g", fm->name[k + 1], e);
+    }
+    return json_pack("{s:i, s:s, s:o, s:o, s:i, s:o, s:b}", "phase", p, "problem", what, "bounds",
+                     bounds, "nlopt_result",
+                     sbi_json_nlopt_name(sb_optimizer_start_result(s->ph[p], 0)), "evaluations",
+                     (int)np, "best_objective", b ? json_real(b->objective) : json_null(),
+                     "feasible", feas);
+}
+
+/* summary.json's "pareto": the front's metrics and units, its verdict and measures. */
+static json_t *verdict_json(const study *s)
+{
+    const front_verdict *fv = &s->fv;
+    json_t *names = json_array(), *units = json_array(), *ref = json_array();
+    for (int k = 0; k < s->fm.n; k++) {
+        json_array_append_new(names, json_string(s->fm.name[k]));
+        json_array_append_new(units, json_string(sbi_front_unit(s->fm.name[k])));
+        json_array_append_new(ref, sbi_json_num(fv->ref[k]));
+    }
+    return json_pack("{s:o, s:o, s:b, s:s, s:o, s:s, s:o, s:o, s:o, s:o, s:i}", "metrics", names,
+                     "units", units, "tradeoff", fv->tradeoff, "verdict", fv->text, "reference",
+                     ref, "reference_source", fv->ref_source, "hypervolume", sbi_json_num(fv->hv),
+                     "hypervolume_normalised", sbi_json_num(fv->hv_norm), "spread",
+                     sbi_json_num(fv->spread), "knee",
+                     fv->knee >= 0 ? json_integer(fv->knee + 1) : json_null(), "points",
+                     s->nfront);
 }
 
 static json_t *front_json(const study *s)
@@ -201,6 +232,7 @@ static json_t *pareto_summary(const study *s)
     json_object_set_new(j, "phases", phases);
     json_object_set_new(j, "front", front_json(s));
     json_object_set_new(j, "front_points", json_integer(s->nfront));
+    json_object_set_new(j, "pareto", verdict_json(s));
     json_object_set_new(j, "bounds", json_integer(s->points));
     json_object_set_new(j, "nlopt_result", json_null());
     sbi_summary_counts(j, &s->res);

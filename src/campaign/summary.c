@@ -66,7 +66,7 @@ static json_t *diagnostics_json(const study *s)
     int mass = 0;
     for (size_t i = 0; ev && i < g->nactive; i++) {
         size_t c = (size_t)g->active_con[i];
-        double scale = c < sb_objective_ncons(s->obj) ? sb_objective_con_scale(s->obj, c) : s->s_sd;
+        double scale = sbi_study_con_scale(s, c);
         mass |= !strcmp(r->active_kinds[i], "mass");
         json_array_append_new(a, json_pack("{s:s, s:s, s:f, s:f}", "constraint",
                                            r->active_constraints[i], "kind", r->active_kinds[i],

@@ -159,8 +159,9 @@ int sbi_write_history(const study *s, const char *dir, char *err, size_t errlen)
 
 /* ---- design files ---- */
 
-int sbi_write_design(const study *s, const double *x, const char *dir, const char *file,
-                     const char *suffix, char *err, size_t errlen)
+/* A design file of the study's objective at x; header: a comment line above it (NULL: none). */
+static int write_design_file(const study *s, const double *x, const char *dir, const char *file,
+                             const char *suffix, const char *header, char *err, size_t errlen)
 {
     sb_design d;
     char e2[512];
@@ -171,12 +172,19 @@ int sbi_write_design(const study *s, const double *x, const char *dir, const cha
     sb_atomic_file af;
     int st = sbi_camp_open_out(&af, dir, file, err, errlen);
     if (st) return st;
+    if (header) fprintf(af.f, "# %s\n", header);
     st = sb_design_write(&d, af.f, err, errlen);
     if (st) {
         sb_atomic_abort(&af);
         return st;
     }
     return sbi_camp_close_out(&af, err, errlen);
+}
+
+int sbi_write_design(const study *s, const double *x, const char *dir, const char *file,
+                     const char *suffix, char *err, size_t errlen)
+{
+    return write_design_file(s, x, dir, file, suffix, NULL, err, errlen);
 }
 
 /* ---- a Pareto front: pareto.csv, front-NN.yaml, baselines.csv ---- */
@@ -188,28 +196,46 @@ static void pareto_metric_cell(FILE *f, double v, int reached)
     if (reached && isfinite(v)) fprintf(f, "%.12g", v);
 }
 
+/* The front's metric columns, then a reached flag column for each that may be not reached. */
+static void pareto_metric_header(FILE *f, const front_metrics *fm)
+{
+    for (int k = 0; k < fm->n; k++)
+        fprintf(f, ",%s", fm->name[k]);
+    for (int k = 0; k < fm->n; k++)
+        if (sbi_metric_reachable(fm->name[k])) fprintf(f, ",%s_reached", fm->name[k]);
+}
+
+/* A record's cells under pareto_metric_header (ok: the record has values). */
+static void pareto_metric_row(FILE *f, const front_metrics *fm, const sb_eval *ev, int ok)
+{
+    for (int k = 0; k < fm->n; k++) {
+        double v = ev->metrics[fm->idx[k]];
+        int reached = sbi_metric_reachable(fm->name[k]) ? ev->reached[fm->idx[k]] : !isnan(v);
+        pareto_metric_cell(f, v, ok && reached);
+    }
+    for (int k = 0; k < fm->n; k++)
+        if (sbi_metric_reachable(fm->name[k])) fprintf(f, ",%d", ok && ev->reached[fm->idx[k]]);
+}
+
 /* baselines.csv: the base design, for the plot. */
-static int write_baselines(const study *s, const char *dir, int ict, int isd, char *err,
-                           size_t errlen)
+static int write_baselines(const study *s, const char *dir, char *err, size_t errlen)
 {
     sb_atomic_file af;
     int st = sbi_camp_open_out(&af, dir, "baselines.csv", err, errlen);
     if (st) return st;
-    fprintf(af.f, "design,%s,%s,%s_reached\n", CONTACT_METRIC, SEPARATION_METRIC,
-            SEPARATION_METRIC);
+    fputs("design", af.f);
+    pareto_metric_header(af.f, &s->fm);
+    fputc('\n', af.f);
     sbi_csv_text(af.f, sb_objective_base(s->obj)->name);
-    int ok = s->base.status == SB_EVAL_OK;
-    pareto_metric_cell(af.f, s->base.metrics[ict], ok && !isnan(s->base.metrics[ict]));
-    pareto_metric_cell(af.f, s->base.metrics[isd], ok && s->base.reached[isd]);
-    fprintf(af.f, ",%d\n", ok && s->base.reached[isd]);
+    pareto_metric_row(af.f, &s->fm, &s->base, s->base.status == SB_EVAL_OK);
+    fputc('\n', af.f);
     return sbi_camp_close_out(&af, err, errlen);
 }
 
-/* pareto.csv and one design file per point (front-NN.yaml), then baselines.csv. */
+/* pareto.csv and one design file per point (front-NN.yaml, its first line the point and the
+ * front's verdict), then baselines.csv. */
 int sbi_write_pareto_tables(const study *s, const char *dir, char *err, size_t errlen)
 {
-    int isd = sb_objective_metric_index(s->obj, SEPARATION_METRIC);
-    int ict = sb_objective_metric_index(s->obj, CONTACT_METRIC);
     const sb_optimizer *shape = s->ph[0];
     sb_atomic_file af;
     int st = sbi_camp_open_out(&af, dir, "pareto.csv", err, errlen);
@@ -217,28 +243,29 @@ int sbi_write_pareto_tables(const study *s, const char *dir, char *err, size_t e
     fprintf(af.f, "point,phase");
     for (size_t i = 0; i < sb_optimizer_nvars(shape); i++)
         fprintf(af.f, ",%s", sb_optimizer_var_name(shape, i));
-    fprintf(af.f, ",%s,%s,%s_reached,objective,design\n", CONTACT_METRIC, SEPARATION_METRIC,
-            SEPARATION_METRIC);
+    pareto_metric_header(af.f, &s->fm);
+    fputs(",objective,design\n", af.f);
     for (int i = 0; i < s->nfront && !st; i++) {
         const front_pt *p = &s->front[i];
-        char file[64], suffix[SB_NAME_MAX];
+        char file[64], suffix[SB_NAME_MAX], header[1200];
         snprintf(file, sizeof file, "front-%02d.yaml", i + 1);
         snprintf(suffix, sizeof suffix, "%.100s-front-%02d", s->name, i + 1);
+        snprintf(header, sizeof header, "point %d of %d of the front of study %.100s: %s", i + 1,
+                 s->nfront, s->name, s->fv.text);
         fprintf(af.f, "%d,%d", i + 1, p->phase);
         for (size_t k = 0; k < sb_optimizer_nvars(shape); k++)
             fprintf(af.f, ",%.17g", p->ev->x[k]);
-        pareto_metric_cell(af.f, p->ev->metrics[ict], 1);
-        pareto_metric_cell(af.f, p->ev->metrics[isd], p->sd_reached);
-        fprintf(af.f, ",%d,", p->sd_reached);
+        pareto_metric_row(af.f, &s->fm, p->ev, 1);
+        fputc(',', af.f);
         sbi_csv_num(af.f, p->f, "%.12g");
         fprintf(af.f, ",%s\n", file);
-        st = sbi_write_design(s, p->ev->x, dir, file, suffix, err, errlen);
+        st = write_design_file(s, p->ev->x, dir, file, suffix, header, err, errlen);
     }
     if (st) {
         sb_atomic_abort(&af);
         return st;
     }
     st = sbi_camp_close_out(&af, err, errlen);
-    if (!st && s->has_base) st = write_baselines(s, dir, ict, isd, err, errlen);
+    if (!st && s->has_base) st = write_baselines(s, dir, err, errlen);
     return st;
 }

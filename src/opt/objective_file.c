@@ -378,6 +378,7 @@ static int parse(sb_objective *o, sb_yaml_doc *doc, char *err, size_t errlen)
     if (!st) st = sbi_obj_parse_responses(o, root, err, errlen);
     if (!st) st = sbi_obj_parse_method(o, root, err, errlen);
     if (!st) st = sbi_obj_parse_robust(o, root, err, errlen);
+    if (!st) st = sbi_obj_parse_pareto(o, root, err, errlen);
     return st;
 }
 

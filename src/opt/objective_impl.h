@@ -112,9 +112,11 @@ int sbi_obj_base_index(const sb_objective *o, const char *name);
  * section (after the cases). Located errors as every parser. */
 int sbi_obj_parse_evaluate(sb_objective *o, sb_ynode root, char *err, size_t errlen);
 int sbi_obj_parse_responses(sb_objective *o, sb_ynode root, char *err, size_t errlen);
-/* objective_method.c: the method and pareto sections (after the constraints: the default
+/* objective_method.c: the method section (after the constraints: the default
  * refining session depends on them). */
 int sbi_obj_parse_method(sb_objective *o, sb_ynode root, char *err, size_t errlen);
+/* The pareto section into o->method.pareto (last: it names recorded metrics). */
+int sbi_obj_parse_pareto(sb_objective *o, sb_ynode root, char *err, size_t errlen);
 /* Sets case c's settings on d (the design at a point). */
 int sbi_obj_apply_case(const sb_objective *o, size_t c, sb_design *d, char *err, size_t errlen);
 

@@ -1,9 +1,11 @@
 /* objective_method.c: the method section of an objective file (see objective.h, sb_method):
  * the strategy (sample-polish or starts) and its defaults, the NLopt algorithm checked through
  * optimizer.h (sb_algo_check, sb_algo_properties), the stopping criteria, the refining
- * session, the sensitivity step; and the pareto section. Read with core/keytable.h; located
- * errors as every parser.
- * Depends on objective_impl.h, keytable.h, yamlutil.h, optimizer.h. */
+ * session, the sensitivity step; and the pareto section (its bounds, the metrics of the front,
+ * checked against the recorded ones, their scales and the hypervolume's reference point), read
+ * last, once every recorded metric is known. Read with core/keytable.h; located errors as every
+ * parser.
+ * Depends on objective_impl.h, keytable.h, yamlutil.h, kernel.h, optimizer.h. */
 #include "opt/objective_impl.h"
 
 #include <math.h>
@@ -12,6 +14,7 @@
 
 #include "core/keytable.h"
 #include "core/yamlutil.h"
+#include "sabot/kernel.h" /* sb_metric_reachable */
 #include "sabot/optimizer.h"
 
 #define DEFAULT_PARETO_POINTS 5
@@ -74,11 +77,14 @@ enum {
 };
 static const sb_keytable method_table = {method_keys, SB_NKEYS(method_keys), NULL};
 
-/* pareto: {points} */
+/* pareto: {points, metrics, scales, reference} (the lists read by hand) */
+static const char *const pareto_lists[] = {"metrics", "scales", "reference", NULL};
 static const sb_key pareto_keys[] = {
-    SB_KEY_INT("points", sb_method, pareto_points, 1, 100, 0, "bounds of sabot pareto"),
+    SB_KEY_INT("points", sb_method, pareto_points, 1, 100, 0,
+               "bounds of sabot pareto (3 metrics: per metric, at most 10)"),
 };
-static const sb_keytable pareto_table = {pareto_keys, SB_NKEYS(pareto_keys), NULL};
+static const sb_keytable pareto_table = {pareto_keys, SB_NKEYS(pareto_keys), pareto_lists};
+#define PARETO_GRID_MAX 10 /* points of a 3-metric front: points x points bounded runs */
 
 /* The strategy (given, or: starts when the file gives starts or a global algorithm, else
  * sample-polish) and its fields; the sample's default size. */
@@ -192,11 +198,170 @@ int sbi_obj_parse_method(sb_objective *o, sb_ynode root, char *err, size_t errle
             snprintf(f, sizeof f, "method");
         return sb_yerr(at, f, err, errlen, "%s", msg);
     }
-    sb_ynode p = sb_ymap_get(root, "pareto");
-    if (sb_ynode_present(p)) {
-        if (!sb_ynode_is_map(p)) return sb_yerr(p, "pareto", err, errlen, "expected a map");
-        st = sb_keytable_apply(p, &pareto_table, "pareto", me, NULL, err, errlen);
-        if (st) return st;
-    }
     return SB_OK;
+}
+
+/* ---- pareto ---- */
+
+/* The recorded metrics a front may name, for messages: every name, or with several cases
+ * those of the first case without their @CASE. */
+static void front_metric_list(const sb_objective *o, char *buf, size_t len)
+{
+    size_t w = 0;
+    buf[0] = '\0';
+    const char *c0 = o->ncases > 1 ? o->cases[0].name : NULL;
+    for (size_t i = 0; i < o->nmetrics && w < len; i++) {
+        const char *m = o->mnames[i], *at = strchr(m, '@');
+        if (c0 && (!at || strcmp(at + 1, c0))) continue;
+        int n = at ? (int)(at - m) : (int)strlen(m);
+        int k = snprintf(buf + w, len - w, "%s%.*s", w ? ", " : "", n, m);
+        w += k > 0 ? (size_t)k : 0;
+    }
+}
+
+/* pareto.metrics[i] = name is a recorded metric, or a located reason why not. */
+static int check_front_metric(const sb_objective *o, sb_ynode n, const char *field,
+                              const char *name, char *err, size_t errlen)
+{
+    if (sb_objective_metric_index(o, name) >= 0) return SB_OK;
+    char list[2048], cases[OBJ_MAX_CASES * (CASE_NAME_MAX + 2)] = "", base[SB_PARETO_NAME_MAX];
+    front_metric_list(o, list, sizeof list);
+    for (size_t c = 0; c < o->ncases; c++)
+        snprintf(cases + strlen(cases), sizeof cases - strlen(cases), "%s%s", c ? ", " : "",
+                 o->cases[c].name);
+    const char *at = strchr(name, '@');
+    snprintf(base, sizeof base, "%.*s", at ? (int)(at - name) : (int)strlen(name), name);
+    char with0[SB_PARETO_NAME_MAX + CASE_NAME_MAX + 2];
+    snprintf(with0, sizeof with0, "%s@%s", base, o->cases[0].name);
+    int base_known = o->ncases == 1 ? sb_objective_metric_index(o, base) >= 0
+                                    : sb_objective_metric_index(o, with0) >= 0;
+    if (at && o->ncases == 1 && base_known)
+        return sb_yerr(n, field, err, errlen,
+                       "'%s': this objective has one case, its metrics carry no @CASE "
+                       "(allowed: %s)",
+                       name, base);
+    if (at && base_known)
+        return sb_yerr(n, field, err, errlen, "unknown case '%s' in '%s' (allowed: %s@CASE, CASE "
+                       "one of %s)", at + 1, name, base, cases);
+    if (!at && base_known)
+        return sb_yerr(n, field, err, errlen,
+                       "'%s' is recorded per case in this objective (allowed: %s@CASE, CASE one "
+                       "of %s)",
+                       name, name, cases);
+    return sb_yerr(n, field, err, errlen, "unknown metric '%s' (allowed: %s%s%s)", name, list,
+                   o->ncases > 1 ? ", each as METRIC@CASE, CASE one of " : "",
+                   o->ncases > 1 ? cases : "");
+}
+
+/* pareto.KEY: a list of want entries (0: the metrics, 2 or 3). */
+static int front_list(sb_ynode p, const char *key, size_t want, sb_ynode *seq, char *err,
+                      size_t errlen)
+{
+    char f[64];
+    snprintf(f, sizeof f, "pareto.%s", key);
+    *seq = sb_ymap_get(p, key);
+    if (!sb_ynode_is_seq(*seq))
+        return sb_yerr(*seq, f, err, errlen, "expected a list [...], found %s",
+                       sb_ynode_kind(*seq));
+    size_t n = sb_yseq_len(*seq);
+    if (want == 0 && (n < 2 || n > SB_PARETO_MAX_METRICS))
+        return sb_yerr(*seq, f, err, errlen,
+                       "%zu metric%s (allowed: 2 or 3 metrics, e.g. [separation_distance_m, "
+                       "max_theta_to_separation_deg])",
+                       n, n == 1 ? "" : "s");
+    if (want && n != want)
+        return sb_yerr(*seq, f, err, errlen, "%zu values for %zu metrics (allowed: one per metric)",
+                       n, want);
+    return SB_OK;
+}
+
+/* The front's metrics: recorded, distinct, each with a scale (pareto.scales or its term) and,
+ * when it may be not reached, its term's if_not_reached. */
+static int parse_front_metrics(sb_objective *o, sb_ynode p, sb_pareto_spec *ps, char *err,
+                               size_t errlen)
+{
+    sb_ynode seq, sc = sb_ymap_get(p, "scales");
+    int st = front_list(p, "metrics", 0, &seq, err, errlen);
+    if (st) return st;
+    ps->nmetrics = (int)sb_yseq_len(seq);
+    ps->named = 1;
+    if (sb_ynode_present(sc)) st = front_list(p, "scales", (size_t)ps->nmetrics, &sc, err, errlen);
+    for (int i = 0; i < ps->nmetrics && !st; i++) {
+        char f[64];
+        snprintf(f, sizeof f, "pareto.metrics[%d]", i);
+        sb_ynode n = sb_yseq_at(seq, (size_t)i);
+        st = sb_ynode_string(n, f, ps->metrics[i], sizeof ps->metrics[i], err, errlen);
+        if (!st) st = check_front_metric(o, n, f, ps->metrics[i], err, errlen);
+        for (int j = 0; j < i && !st; j++)
+            if (!strcmp(ps->metrics[j], ps->metrics[i]))
+                st = sb_yerr(n, f, err, errlen, "'%s' is metrics[%d] too (allowed: distinct metrics)",
+                             ps->metrics[i], j);
+        if (st) break;
+        char base[SB_PARETO_NAME_MAX];
+        snprintf(base, sizeof base, "%.*s", (int)strcspn(ps->metrics[i], "@"), ps->metrics[i]);
+        double ts = 0, nr;
+        int has_nr = 0, term = sb_objective_term_for(o, base, &ts, &has_nr, &nr);
+        if (sb_metric_reachable(base) && !(term && has_nr))
+            return sb_yerr(n, f, err, errlen,
+                           "'%s' may be not reached: the front counts its term's if_not_reached "
+                           "(allowed: add '%s: {weight: 0, scale: ..., if_not_reached: ...}' to "
+                           "objective)",
+                           ps->metrics[i], base);
+        if (sb_ynode_present(sc)) {
+            snprintf(f, sizeof f, "pareto.scales[%d]", i);
+            sb_ynode v = sb_yseq_at(sc, (size_t)i);
+            st = sb_ynode_number(v, f, &ps->scale[i], err, errlen);
+            if (!st && !(ps->scale[i] > 0))
+                st = sb_yerr(v, f, err, errlen, "scale %g (allowed: > 0, in the metric's units)",
+                             ps->scale[i]);
+        } else if (term) {
+            ps->scale[i] = ts;
+        } else {
+            st = sb_yerr(n, f, err, errlen,
+                         "'%s' has no scale (allowed: pareto.scales: [...], one per metric, or "
+                         "the term '%s: {weight: 0, scale: ...}' in objective)",
+                         ps->metrics[i], base);
+        }
+    }
+    return st;
+}
+
+int sbi_obj_parse_pareto(sb_objective *o, sb_ynode root, char *err, size_t errlen)
+{
+    sb_method *me = &o->method;
+    sb_pareto_spec *ps = &me->pareto;
+    memset(ps, 0, sizeof *ps);
+    ps->nmetrics = 2;
+    snprintf(ps->metrics[0], sizeof ps->metrics[0], "contact_time_s");
+    snprintf(ps->metrics[1], sizeof ps->metrics[1], "separation_distance_m");
+    sb_ynode p = sb_ymap_get(root, "pareto");
+    if (!sb_ynode_present(p)) return SB_OK;
+    if (!sb_ynode_is_map(p)) return sb_yerr(p, "pareto", err, errlen, "expected a map");
+    unsigned char present[SB_NKEYS(pareto_keys)];
+    int st = sb_keytable_apply(p, &pareto_table, "pareto", me, present, err, errlen);
+    if (st) return st;
+    if (sb_ynode_present(sb_ymap_get(p, "metrics"))) {
+        st = parse_front_metrics(o, p, ps, err, errlen);
+    } else if (sb_ynode_present(sb_ymap_get(p, "scales"))) {
+        return sb_yerr(sb_ymap_get(p, "scales"), "pareto.scales", err, errlen,
+                       "scales without metrics (allowed: give pareto.metrics, or leave the "
+                       "default pair to its terms' scales)");
+    }
+    if (st) return st;
+    if (ps->nmetrics == 3 && present[0] && me->pareto_points > PARETO_GRID_MAX)
+        return sb_yerr(sb_ymap_get(p, "points"), "pareto.points", err, errlen,
+                       "%d points with 3 metrics are %d bounded runs (allowed: 1 .. %d with 3 "
+                       "metrics, a grid of points x points)",
+                       me->pareto_points, me->pareto_points * me->pareto_points,
+                       PARETO_GRID_MAX);
+    sb_ynode ref = sb_ymap_get(p, "reference");
+    if (!sb_ynode_present(ref)) return SB_OK;
+    st = front_list(p, "reference", (size_t)ps->nmetrics, &ref, err, errlen);
+    for (int i = 0; i < ps->nmetrics && !st; i++) {
+        char f[64];
+        snprintf(f, sizeof f, "pareto.reference[%d]", i);
+        st = sb_ynode_number(sb_yseq_at(ref, (size_t)i), f, &ps->reference[i], err, errlen);
+    }
+    ps->has_reference = !st;
+    return st;
 }
