@@ -2,7 +2,8 @@
 # (one optimisation study each, with the variables that make sense for each), the conventional
 # petal again in two run modes with response constraints, the petal with holes again against its
 # launch-load strength instead of a mass floor, sweeps the cavity of the petal with holes, and
-# traces a small contact-time / separation-distance front.
+# traces the conventional petal's front of separation distance against the pitch reached by
+# separation (a real trade-off: contact time and separation distance are minimised together).
 #
 #   sabot campaign objectives/default-campaign.yaml --out results/campaign --force
 #   sabot campaign objectives/default-campaign.yaml --out results/campaign --resume  # after a kill
@@ -49,9 +50,10 @@ studies:
       geometry.cavity.amplitude_mm: {lower: 1.0, upper: 5.0, points: 3}
       geometry.cavity.start_mm: {lower: 22.0, upper: 28.0, points: 2}
 
-  # a Pareto front: min contact time with separation distance <= eps over `points` bounds
-  - name: lift-hole-front
+  # a Pareto front of the metrics of the objective's pareto section: min separation distance
+  # with the pitch at separation <= eps over `points` bounds (docs/optimizer.md)
+  - name: conventional-front
     kind: pareto
-    objective: balanced.yaml
-    points: 2
-    maxeval: 40                    # per polish of each phase (2 ends + 2 bounds, 4 polishes)
+    objective: conventional-front.yaml
+    points: 5
+    maxeval: 40                    # per polish of each phase (2 ends + 5 bounds, 4 polishes)
