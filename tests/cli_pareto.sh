@@ -114,6 +114,7 @@ fi
 t0=$(date +%s.%N)
 "$SABOT" campaign "$T/camp.yaml" --out "$T/ref" --jobs 2 --quiet >/dev/null 2>&1
 LEN=$(awk -v a="$t0" -v b="$(date +%s.%N)" 'BEGIN { printf "%.3f", b - a }')
+midway=0
 for frac in 0.2 0.5 0.8; do
     d="$T/k$frac"
     "$SABOT" campaign "$T/camp.yaml" --out "$d" --jobs 2 --quiet >/dev/null 2>&1 &
@@ -121,10 +122,13 @@ for frac in 0.2 0.5 0.8; do
     sleep "$(awk -v f="$frac" -v L="$LEN" 'BEGIN { printf "%.3f", f * L }')"
     kill -9 "$pid" 2>/dev/null
     wait "$pid" 2>/dev/null
+    nl=$(cat "$d/journal.jsonl" 2>/dev/null | wc -l)
+    [ "$nl" -gt 1 ] && [ "$nl" -lt "$(wc -l <"$T/ref/journal.jsonl")" ] && midway=$((midway + 1))
     "$SABOT" campaign "$T/camp.yaml" --out "$d" --resume --jobs 2 --quiet >/dev/null 2>"$d.err"
     check "killed at $frac of the run ($LEN s) and resumed: the same tables" \
         "[ \$? -eq 0 ] && same $T/ref $d"
 done
+check "a kill landed part-way ($midway of 3 left a part of the journal)" "[ $midway -ge 1 ]"
 
 # ---- bad pareto sections: exit 2, one located line each ----
 bad_section() { # bad_section WHAT PARETO PATTERN [EXTRA]
