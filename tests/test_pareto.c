@@ -117,8 +117,7 @@ static void set_metrics(const char *const *names, size_t n, double *values, int 
 
 /* f1 = u^2 + w^2, f2 = (u - 1)^2 + w^2 */
 static int convex_runner(const sb_design *d, const sb_run_opts *opts, const char *const *names,
-                         size_t n, double *values, int *reached, char *err, size_t errlen,
-                         void *ud)
+                         size_t n, double *values, int *reached, char *err, size_t errlen, void *ud)
 {
     (void)opts, (void)err, (void)errlen, (void)ud;
     double u = u_of(d), w = w_of(d);
@@ -190,8 +189,9 @@ static size_t front_points(json_t *j, size_t d, double *p, double *uw)
         for (size_t k = 0; k < d; k++)
             p[i * d + k] = json_real_value(json_object_get(m, names[k]));
         if (uw) {
-            uw[2 * i] = (json_real_value(json_object_get(v, "geometry.scoop.position_mm")) -
-                         XI_LO) / (XI_HI - XI_LO);
+            uw[2 * i] =
+                (json_real_value(json_object_get(v, "geometry.scoop.position_mm")) - XI_LO) /
+                (XI_HI - XI_LO);
             uw[2 * i + 1] =
                 (json_real_value(json_object_get(v, "mass.petal_mass_kg")) - M_LO) / (M_HI - M_LO);
         }
@@ -337,7 +337,8 @@ static void three_metric_front_lies_in_the_pareto_set(void **state)
     }
     double hv = json_real_value(json_object_get(json_object_get(j, "pareto"), "hypervolume"));
     printf("3-D front: %zu points against %zu non-dominated sample points: IGD %.4f, "
-           "hypervolume %.4f\n", n, nd, igd, hv);
+           "hypervolume %.4f\n",
+           n, nd, igd, hv);
     assert_false(dominated);
     assert_true(igd < IGD_MAX);
     json_decref(j);
@@ -348,8 +349,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test_setup_teardown(convex_front_lies_on_the_analytic_front, setup, teardown),
         cmocka_unit_test_setup_teardown(aligned_objectives_are_no_tradeoff, setup, teardown),
-        cmocka_unit_test_setup_teardown(three_metric_front_lies_in_the_pareto_set, setup,
-                                        teardown),
+        cmocka_unit_test_setup_teardown(three_metric_front_lies_in_the_pareto_set, setup, teardown),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

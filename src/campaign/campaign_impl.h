@@ -40,10 +40,11 @@
 #define MAX_PARAM_POINTS 10000
 #define SENS_MAX_VARS 64 /* the variables of an objective (objective_impl.h OBJ_MAX_VARS) */
 #define KEY_MAX 96
-#define MAX_FRONT 128 /* Pareto phases (2 ends + at most 100 bounds, or 3 ends + a grid of at
-                       most 10 x 10) and front points */
+#define MAX_FRONT                                                                                  \
+    128                   /* Pareto phases (2 ends + at most 100 bounds, or 3 ends + a grid of at  \
+                           most 10 x 10) and front points */
 #define FRONT_GRID_MAX 10 /* points of a 3-metric front: points x points bounded runs */
-#define LOG_EVERY 10  /* a progress line every this many evaluations */
+#define LOG_EVERY 10      /* a progress line every this many evaluations */
 /* The phases of a run (the task pool runs one after the other; MPI: one round each):
  *   1 baselines; the global sample (sample-polish) or the starts; parameter points; a front's
  *     sample or its two ends
@@ -204,7 +205,7 @@ typedef struct study {
     front_pt front[MAX_FRONT]; /* pareto: the non-dominated points, by their first metric */
     int nfront, front_best;    /* front_best: the point reported as best (-1: none) */
     front_verdict fv;
-    const char **res_names;    /* res.var_names then res.metric_names (one block) */
+    const char **res_names; /* res.var_names then res.metric_names (one block) */
     int *res_not_reached;
     char *summary_text;
     diag dg;
@@ -345,7 +346,6 @@ int sbi_pareto_polish_starts(study *s, int p, char *err, size_t errlen);
 /* The front point with the lowest weighted objective of the file (-1: none); fills front and
  * its verdict s->fv. */
 int sbi_pareto_best(study *s);
-
 
 /* sampling.c: the points of a parameter study (grid or Latin hypercube) into s->pts. */
 int sbi_sampling_points(study *s);

@@ -20,9 +20,10 @@
 
 #include "campaign/front.h"
 
-#define ENDS_TOL 1e-9      /* an end's range of a bounded metric, relative to its least value */
-#define TRADEOFF_TOL 1e-6  /* front points closer than this in each metric (of its scale) are one */
-#define REFERENCE_PAD 0.1  /* the default reference point: the nadir + 10 % of each range */
+#define ENDS_TOL 1e-9     /* an end's range of a bounded metric, relative to its least value */
+#define TRADEOFF_TOL 1e-6 /* front points closer than this in each metric (of its scale) are one   \
+                           */
+#define REFERENCE_PAD 0.1 /* the default reference point: the nadir + 10 % of each range */
 
 /* The front's metrics from the objective: named (checked at load) or the default pair, whose
  * terms a front requires (they give the scales). */
@@ -57,8 +58,7 @@ static int front_metrics_of(study *s, char *err, size_t errlen)
         if (!strcmp(fm->name[k], SEPARATION_METRIC))
             snprintf(fm->bound_name[k - 1], sizeof fm->bound_name[k - 1], "separation_bound_m");
         else
-            snprintf(fm->bound_name[k - 1], sizeof fm->bound_name[k - 1], "bound_%s",
-                     fm->name[k]);
+            snprintf(fm->bound_name[k - 1], sizeof fm->bound_name[k - 1], "bound_%s", fm->name[k]);
     }
     return SB_OK;
 }
@@ -72,8 +72,7 @@ int sbi_pareto_setup(study *s, char *err, size_t errlen)
         return sb_fail(err, errlen, SB_ERR_INPUT,
                        "%s: error: points: %d with 3 metrics are %d bounded runs (allowed: 1 .. "
                        "%d points with 3 metrics, a grid of points x points)",
-                       sb_objective_path(s->obj), s->points, s->points * s->points,
-                       FRONT_GRID_MAX);
+                       sb_objective_path(s->obj), s->points, s->points * s->points, FRONT_GRID_MAX);
     return SB_OK;
 }
 
@@ -229,8 +228,8 @@ static const sb_eval *nearest_end(const study *s, int p, const sb_eval *const *e
 }
 
 /* One bounded phase p with bounds eps (n - 1 values): its optimizer and its starts. */
-static int add_bounded_phase(crun *r, study *s, int p, const double *eps, const sb_eval *const *ends,
-                             char *err, size_t errlen)
+static int add_bounded_phase(crun *r, study *s, int p, const double *eps,
+                             const sb_eval *const *ends, char *err, size_t errlen)
 {
     for (int k = 0; k < s->fm.n - 1; k++)
         s->pp[p].eps[k] = eps[k];
@@ -353,8 +352,8 @@ static void point_text(const study *s, const front_pt *p, char *buf, size_t len)
     buf[0] = '\0';
     for (int k = 0; k < s->fm.n && w < len; k++) {
         const char *u = sbi_front_unit(s->fm.name[k]);
-        int c = snprintf(buf + w, len - w, "%s%s = %.4g%s%s", k ? ", " : "", s->fm.name[k],
-                         p->v[k], *u ? " " : "", u);
+        int c = snprintf(buf + w, len - w, "%s%s = %.4g%s%s", k ? ", " : "", s->fm.name[k], p->v[k],
+                         *u ? " " : "", u);
         w += c > 0 ? (size_t)c : 0;
     }
 }
@@ -407,8 +406,10 @@ static void judge(study *s)
     char names[3 * SB_PARETO_NAME_MAX + 16], at[1024];
     names_text(s, names, sizeof names);
     if (s->nfront == 0) {
-        snprintf(fv->text, sizeof fv->text, "no front: no phase found a feasible design with a "
-                 "value of %s", names);
+        snprintf(fv->text, sizeof fv->text,
+                 "no front: no phase found a feasible design with a "
+                 "value of %s",
+                 names);
         return;
     }
     double pts[MAX_FRONT * SB_PARETO_MAX_METRICS];

@@ -163,11 +163,10 @@ static json_t *phase_json(const study *s, int p)
         if (w < sizeof what)
             w += (size_t)snprintf(what + w, sizeof what - w, ", %s <= %.6g", fm->name[k + 1], e);
     }
-    return json_pack("{s:i, s:s, s:o, s:o, s:i, s:o, s:b}", "phase", p, "problem", what, "bounds",
-                     bounds, "nlopt_result",
-                     sbi_json_nlopt_name(sb_optimizer_start_result(s->ph[p], 0)), "evaluations",
-                     (int)np, "best_objective", b ? json_real(b->objective) : json_null(),
-                     "feasible", feas);
+    return json_pack(
+        "{s:i, s:s, s:o, s:o, s:i, s:o, s:b}", "phase", p, "problem", what, "bounds", bounds,
+        "nlopt_result", sbi_json_nlopt_name(sb_optimizer_start_result(s->ph[p], 0)), "evaluations",
+        (int)np, "best_objective", b ? json_real(b->objective) : json_null(), "feasible", feas);
 }
 
 /* summary.json's "pareto": the front's metrics and units, its verdict and measures. */
@@ -185,8 +184,7 @@ static json_t *verdict_json(const study *s)
                      ref, "reference_source", fv->ref_source, "hypervolume", sbi_json_num(fv->hv),
                      "hypervolume_normalised", sbi_json_num(fv->hv_norm), "spread",
                      sbi_json_num(fv->spread), "knee",
-                     fv->knee >= 0 ? json_integer(fv->knee + 1) : json_null(), "points",
-                     s->nfront);
+                     fv->knee >= 0 ? json_integer(fv->knee + 1) : json_null(), "points", s->nfront);
 }
 
 static json_t *front_json(const study *s)

@@ -241,8 +241,10 @@ static int check_front_metric(const sb_objective *o, sb_ynode n, const char *fie
                        "(allowed: %s)",
                        name, base);
     if (at && base_known)
-        return sb_yerr(n, field, err, errlen, "unknown case '%s' in '%s' (allowed: %s@CASE, CASE "
-                       "one of %s)", at + 1, name, base, cases);
+        return sb_yerr(n, field, err, errlen,
+                       "unknown case '%s' in '%s' (allowed: %s@CASE, CASE "
+                       "one of %s)",
+                       at + 1, name, base, cases);
     if (!at && base_known)
         return sb_yerr(n, field, err, errlen,
                        "'%s' is recorded per case in this objective (allowed: %s@CASE, CASE one "
@@ -294,8 +296,9 @@ static int parse_front_metrics(sb_objective *o, sb_ynode p, sb_pareto_spec *ps, 
         if (!st) st = check_front_metric(o, n, f, ps->metrics[i], err, errlen);
         for (int j = 0; j < i && !st; j++)
             if (!strcmp(ps->metrics[j], ps->metrics[i]))
-                st = sb_yerr(n, f, err, errlen, "'%s' is metrics[%d] too (allowed: distinct metrics)",
-                             ps->metrics[i], j);
+                st = sb_yerr(n, f, err, errlen,
+                             "'%s' is metrics[%d] too (allowed: distinct metrics)", ps->metrics[i],
+                             j);
         if (st) break;
         char base[SB_PARETO_NAME_MAX];
         snprintf(base, sizeof base, "%.*s", (int)strcspn(ps->metrics[i], "@"), ps->metrics[i]);
@@ -352,8 +355,7 @@ int sbi_obj_parse_pareto(sb_objective *o, sb_ynode root, char *err, size_t errle
         return sb_yerr(sb_ymap_get(p, "points"), "pareto.points", err, errlen,
                        "%d points with 3 metrics are %d bounded runs (allowed: 1 .. %d with 3 "
                        "metrics, a grid of points x points)",
-                       me->pareto_points, me->pareto_points * me->pareto_points,
-                       PARETO_GRID_MAX);
+                       me->pareto_points, me->pareto_points * me->pareto_points, PARETO_GRID_MAX);
     sb_ynode ref = sb_ymap_get(p, "reference");
     if (!sb_ynode_present(ref)) return SB_OK;
     st = front_list(p, "reference", (size_t)ps->nmetrics, &ref, err, errlen);
