@@ -139,17 +139,17 @@ typedef struct sb_study_result {
     const double *metrics;
     const int *metric_not_reached;
     size_t evaluations, failures, infeasible_points;
-    int front_points;          /* Pareto fronts: the non-dominated designs (pareto.csv); else -1 */
-    int front_tradeoff;        /* Pareto fronts: 1 when the metrics conflict (two points or more) */
-    const char *front_verdict; /* Pareto fronts: "trade-off: N non-dominated designs, ..." or
-                                  "no trade-off: X and Y are minimised together at ..."; else
-                                  NULL */
-    double wall_time_s;        /* the time its evaluations took to compute: the sum of each
-                                  evaluation's wall-clock time, kept in the journal, so a resumed
-                                  study reports its computation, not the replay */
-    double elapsed_s;          /* this run: from its start to the study's last task */
-    int interrupted;           /* the stop flag ended it before its work was done */
-    int failed;                /* a task failed: error holds the first message ("" otherwise) */
+    int front_points;   /* Pareto fronts: the non-dominated designs (pareto.csv); else -1 */
+    int front_tradeoff; /* Pareto fronts: 1 when the metrics conflict (two points or more) */
+    /* Pareto fronts: "trade-off: N non-dominated designs, ..." or "no trade-off: X and Y are
+     * minimised together at ..."; else NULL */
+    const char *front_verdict;
+    double wall_time_s; /* the time its evaluations took to compute: the sum of each
+                           evaluation's wall-clock time, kept in the journal, so a resumed
+                           study reports its computation, not the replay */
+    double elapsed_s;   /* this run: from its start to the study's last task */
+    int interrupted;    /* the stop flag ended it before its work was done */
+    int failed;         /* a task failed: error holds the first message ("" otherwise) */
     const char *error;
     const char *summary_json; /* the text of its summary.json (without the last newline) */
     /* diagnostics (summary.json "diagnostics"; docs/optimizer.md) */

@@ -20,8 +20,9 @@
 
 #include "campaign/front.h"
 
-#define ENDS_TOL 1e-9     /* an end's range of a bounded metric, relative to its least value */
-#define TRADEOFF_TOL 1e-6 /* front points closer than this in each metric (of its scale) are one   \
+#define ENDS_TOL 1e-9 /* an end's range of a bounded metric, relative to its least value */
+#define TRADEOFF_TOL                                                                               \
+    1e-6                  /* front points closer than this in each metric (of its scale) are one   \
                            */
 #define REFERENCE_PAD 0.1 /* the default reference point: the nadir + 10 % of each range */
 
