@@ -20,11 +20,12 @@
 
 #include "campaign/front.h"
 
-#define ENDS_TOL 1e-9 /* an end's range of a bounded metric, relative to its least value */
-#define TRADEOFF_TOL                                                                               \
-    1e-6                  /* front points closer than this in each metric (of its scale) are one   \
-                           */
-#define REFERENCE_PAD 0.1 /* the default reference point: the nadir + 10 % of each range */
+/* an end's range of a bounded metric, relative to its least value, that counts */
+#define ENDS_TOL 1e-9
+/* front points closer than this in every metric (a fraction of its scale) are one design */
+#define TRADEOFF_TOL 1e-6
+/* the default reference point: the nadir + 10 % of each range */
+#define REFERENCE_PAD 0.1
 
 /* The front's metrics from the objective: named (checked at load) or the default pair, whose
  * terms a front requires (they give the scales). */
