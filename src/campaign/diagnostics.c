@@ -101,11 +101,11 @@ static int tally_search(study *s, tally *t)
      * (one end flat, e.g. a contact time of 0 everywhere, leaves a front of one point) */
     if (s->ph && !sbi_study_uses_sample(s)) {
         tally ends[SB_PARETO_MAX_METRICS] = {{0}, {0}, {0}};
-        int all = 1;
-        for (int p = 0; p < s->fm.n && p < s->nph_run; p++)
+        int all = 1, n = s->fm.n == 3 ? 3 : 2;
+        for (int p = 0; p < n && p < s->nph_run; p++)
             for (int k = 0; k < sb_optimizer_starts(s->ph[p]); k++)
                 tally_optimizer(&ends[p], s->ph[p], k);
-        for (int p = 0; p < s->fm.n; p++)
+        for (int p = 0; p < n; p++)
             all &= g->flat_start[p] = tally_flat(&ends[p]);
         *t = ends[1];
         return all;

@@ -78,6 +78,12 @@ int sbi_pareto_setup(study *s, char *err, size_t errlen)
     return SB_OK;
 }
 
+/* The front's number of metrics, 2 or 3 (for the bounds of the arrays below). */
+static int front_n(const study *s)
+{
+    return s->fm.n == 3 ? 3 : 2;
+}
+
 /* Metric k of the front at a record as the objective counts it (its term's if_not_reached
  * when not reached); 1 when it has no value. */
 static int front_value(const study *s, const sb_eval *ev, int k, double *v)
@@ -97,7 +103,7 @@ static int front_value(const study *s, const sb_eval *ev, int k, double *v)
 /* Every metric of the front at a record (0), or 1 when one has no value. */
 static int front_values(const study *s, const sb_eval *ev, double *v)
 {
-    for (int k = 0; k < s->fm.n; k++)
+    for (int k = 0; k < front_n(s); k++)
         if (front_value(s, ev, k, &v[k])) return 1;
     return 0;
 }
@@ -115,7 +121,7 @@ static int pareto_eval(sb_eval *ev, void *user_data)
     if (st) return st;
     size_t nb = sb_objective_ncons(obj);
     int bounded = p->phase >= fm->n;
-    for (int k = 0; bounded && k < fm->n - 1; k++)
+    for (int k = 0; bounded && k < front_n(s) - 1; k++)
         ev->margins[nb + (size_t)k] = NAN;
     if (ev->status != SB_EVAL_OK) return SB_OK; /* the stated penalty stands */
     double v[SB_PARETO_MAX_METRICS] = {0};
@@ -132,7 +138,7 @@ static int pareto_eval(sb_eval *ev, void *user_data)
     }
     int k0 = bounded ? 0 : p->phase;
     ev->objective = v[k0] / fm->scale[k0];
-    for (int k = 0; bounded && k < fm->n - 1; k++)
+    for (int k = 0; bounded && k < front_n(s) - 1; k++)
         ev->margins[nb + (size_t)k] = isnan(p->eps[k]) ? fm->scale[k + 1] : p->eps[k] - v[k + 1];
     return SB_OK;
 }
@@ -166,7 +172,7 @@ static double score_phase(const sb_eval *ev, void *ud, int *ok)
     double v[SB_PARETO_MAX_METRICS] = {NAN, NAN, NAN};
     *ok = sb_optimizer_feasible(s->ev_opt, ev) && !front_values(s, ev, v);
     int bounded = ps->pp->phase >= s->fm.n;
-    for (int k = 0; bounded && *ok && k < s->fm.n - 1; k++)
+    for (int k = 0; bounded && *ok && k < front_n(s) - 1; k++)
         if (!isnan(ps->pp->eps[k])) *ok = v[k + 1] <= ps->pp->eps[k];
     return v[bounded ? 0 : ps->pp->phase];
 }
@@ -179,9 +185,10 @@ int sbi_pareto_polish_starts(study *s, int p, char *err, size_t errlen)
 
 /* A bounded phase's polishes: from the ends after the first and the sample points that meet its
  * bounds, by M1. */
-static int bounded_starts(study *s, int p, const sb_eval *const *ends, char *err, size_t errlen)
+static int bounded_starts(study *s, int p, const sb_eval *const *ends, int n, char *err,
+                          size_t errlen)
 {
-    size_t ne = (size_t)s->fm.n - 1;
+    size_t ne = n == 3 ? 2 : 1;
     sb_eval *cand = calloc(s->npts + ne, sizeof *cand);
     if (!cand) return sb_fail(err, errlen, SB_ERR_NOMEM, "out of memory");
     for (size_t e = 0; e < ne; e++)
@@ -211,14 +218,14 @@ int sbi_pareto_prepare(crun *r, study *s, char *err, size_t errlen)
 
 /* starts: the end after the first that comes nearest to meeting phase p's bounds (scaled; the
  * first of equals), where its run starts. */
-static const sb_eval *nearest_end(const study *s, int p, const sb_eval *const *ends)
+static const sb_eval *nearest_end(const study *s, int p, const sb_eval *const *ends, int n)
 {
     const sb_eval *best = ends[1];
     double bv = INFINITY;
-    for (int e = 1; e < s->fm.n; e++) {
+    for (int e = 1; e < n; e++) {
         double v[SB_PARETO_MAX_METRICS], viol = 0;
         if (front_values(s, ends[e], v)) continue;
-        for (int k = 0; k < s->fm.n - 1; k++)
+        for (int k = 0; k < n - 1; k++)
             if (!isnan(s->pp[p].eps[k]))
                 viol = fmax(viol, (v[k + 1] - s->pp[p].eps[k]) / s->fm.scale[k + 1]);
         if (viol < bv) {
@@ -229,18 +236,19 @@ static const sb_eval *nearest_end(const study *s, int p, const sb_eval *const *e
     return best;
 }
 
-/* One bounded phase p with bounds eps (n - 1 values): its optimizer and its starts. */
+/* One bounded phase p with bounds eps (n - 1 values; ends: the n ends): its optimizer and its
+ * starts. */
 static int add_bounded_phase(crun *r, study *s, int p, const double *eps,
-                             const sb_eval *const *ends, char *err, size_t errlen)
+                             const sb_eval *const *ends, int n, char *err, size_t errlen)
 {
-    for (int k = 0; k < s->fm.n - 1; k++)
+    for (int k = 0; k < n - 1; k++)
         s->pp[p].eps[k] = eps[k];
     int st = make_phase(r, s, p, 1, err, errlen);
     if (st) return st;
     s->nph_run = p + 1;
-    if (sbi_study_uses_sample(s)) return bounded_starts(s, p, ends, err, errlen);
+    if (sbi_study_uses_sample(s)) return bounded_starts(s, p, ends, n, err, errlen);
     char e2[1024];
-    if (sb_optimizer_set_initial(s->ph[p], nearest_end(s, p, ends)->x, e2, sizeof e2))
+    if (sb_optimizer_set_initial(s->ph[p], nearest_end(s, p, ends, n)->x, e2, sizeof e2))
         return sb_fail(err, errlen, SB_ERR_INPUT, "%s: %s", s->name, e2);
     return SB_OK;
 }
@@ -249,10 +257,10 @@ static int add_bounded_phase(crun *r, study *s, int p, const double *eps,
  * metrics (the payoff table), or none without a trade-off. */
 int sbi_pareto_bounds(crun *r, study *s, char *err, size_t errlen)
 {
-    const front_metrics *fm = &s->fm;
-    const sb_eval *ends[SB_PARETO_MAX_METRICS];
-    double pay[SB_PARETO_MAX_METRICS][SB_PARETO_MAX_METRICS];
-    for (int p = 0; p < fm->n; p++) {
+    int n = front_n(s);
+    const sb_eval *ends[SB_PARETO_MAX_METRICS] = {NULL};
+    double pay[SB_PARETO_MAX_METRICS][SB_PARETO_MAX_METRICS] = {{0}};
+    for (int p = 0; p < n; p++) {
         int f = 0;
         ends[p] = sb_optimizer_best(s->ph[p], NULL, &f, NULL);
         if (!ends[p] || !f) {
@@ -260,33 +268,32 @@ int sbi_pareto_bounds(crun *r, study *s, char *err, size_t errlen)
             return SB_OK;
         }
     }
-    for (int p = 0; p < fm->n; p++)
+    for (int p = 0; p < n; p++)
         if (front_values(s, ends[p], pay[p])) return SB_OK;
     /* bounded metric k + 1 between its own end's value (ideal) and the worst end's (nadir) */
     double lo[SB_PARETO_MAX_METRICS - 1], hi[SB_PARETO_MAX_METRICS - 1];
     int nk[SB_PARETO_MAX_METRICS - 1], any = 0;
-    for (int k = 0; k < fm->n - 1; k++) {
+    for (int k = 0; k < n - 1; k++) {
         lo[k] = pay[k + 1][k + 1];
         hi[k] = lo[k];
-        for (int p = 0; p < fm->n; p++)
+        for (int p = 0; p < n; p++)
             hi[k] = fmax(hi[k], pay[p][k + 1]);
         nk[k] = hi[k] > lo[k] + ENDS_TOL * fabs(lo[k]) ? s->points : 0;
         any |= nk[k] > 0;
     }
     if (!any) {
         sbi_camp_log(r, "%s: the %s ends coincide (no trade-off), no bounded runs", s->name,
-                     fm->n == 2 ? "two" : "three");
+                     n == 2 ? "two" : "three");
         return SB_OK;
     }
-    int p = fm->n;
-    int n2 = nk[0] ? nk[0] : 1, n3 = fm->n == 3 ? (nk[1] ? nk[1] : 1) : 1;
+    int p = n;
+    int n2 = nk[0] ? nk[0] : 1, n3 = n == 3 ? (nk[1] ? nk[1] : 1) : 1;
     for (int i = 1; i <= n2; i++)
         for (int j = 1; j <= n3; j++) {
             double eps[SB_PARETO_MAX_METRICS - 1] = {NAN, NAN};
             if (nk[0]) eps[0] = lo[0] + (double)i / (double)(nk[0] + 1) * (hi[0] - lo[0]);
-            if (fm->n == 3 && nk[1])
-                eps[1] = lo[1] + (double)j / (double)(nk[1] + 1) * (hi[1] - lo[1]);
-            int st = add_bounded_phase(r, s, p++, eps, ends, err, errlen);
+            if (n == 3 && nk[1]) eps[1] = lo[1] + (double)j / (double)(nk[1] + 1) * (hi[1] - lo[1]);
+            int st = add_bounded_phase(r, s, p++, eps, ends, n, err, errlen);
             if (st) return st;
         }
     return SB_OK;
@@ -302,7 +309,7 @@ static int by_first(const void *a, const void *b)
 /* 1 when the points differ by more than TRADEOFF_TOL of its scale in some metric. */
 static int spans(const study *s, const front_pt *pts, int n)
 {
-    for (int k = 0; k < s->fm.n; k++)
+    for (int k = 0; k < front_n(s); k++)
         for (int i = 1; i < n; i++)
             if (fabs(pts[i].v[k] - pts[0].v[k]) > TRADEOFF_TOL * s->fm.scale[k]) return 1;
     return 0;
@@ -314,7 +321,7 @@ int sbi_pareto_front(const study *s, front_pt *out, int cap)
 {
     front_pt cand[MAX_FRONT];
     double v[MAX_FRONT * SB_PARETO_MAX_METRICS] = {0};
-    int keep[MAX_FRONT], nc = 0, d = s->fm.n;
+    int keep[MAX_FRONT], nc = 0, d = front_n(s);
     for (int p = 0; p < s->nph_run && nc < MAX_FRONT; p++) {
         int feas = 0;
         const sb_eval *b = sb_optimizer_best(s->ph[p], NULL, &feas, NULL);
@@ -352,7 +359,7 @@ static void point_text(const study *s, const front_pt *p, char *buf, size_t len)
 {
     size_t w = 0;
     buf[0] = '\0';
-    for (int k = 0; k < s->fm.n && w < len; k++) {
+    for (int k = 0; k < front_n(s) && w < len; k++) {
         const char *u = sbi_front_unit(s->fm.name[k]);
         int c = snprintf(buf + w, len - w, "%s%s = %.4g%s%s", k ? ", " : "", s->fm.name[k], p->v[k],
                          *u ? " " : "", u);
