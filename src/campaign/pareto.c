@@ -22,8 +22,10 @@
 
 /* an end's range of a bounded metric, relative to its least value, that counts */
 #define ENDS_TOL 1e-9
-/* front points closer than this in every metric (a fraction of its scale) are one design */
-#define TRADEOFF_TOL 1e-6
+/* front points closer than this in every metric (a fraction of its scale, the size of a change
+ * that matters) are one design: polishes that stop on a flat optimum a little apart are no
+ * trade-off (the robust front of objectives/lift-robust-front.yaml: 0.2 % and 0.4 %) */
+#define TRADEOFF_TOL 1e-2
 /* the default reference point: the nadir + 10 % of each range */
 #define REFERENCE_PAD 0.1
 
