@@ -432,8 +432,10 @@ static void judge(study *s)
     fv->tradeoff = s->nfront > 1;
     if (!fv->tradeoff) {
         point_text(s, &s->front[0], at, sizeof at);
-        snprintf(fv->text, sizeof fv->text,
-                 "no trade-off: %s are minimised together at point 1 (%s)", names, at);
+        if (snprintf(fv->text, sizeof fv->text,
+                     "no trade-off: %s are minimised together at point 1 (%s)", names,
+                     at) >= (int)sizeof fv->text)
+            fv->text[sizeof fv->text - 1] = '\0'; /* cut: the numbers are in the files */
         return;
     }
     double lo[SBI_FRONT_DIM], hi[SBI_FRONT_DIM];

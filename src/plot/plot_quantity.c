@@ -158,7 +158,9 @@ void sb_plot_quantity_of(const char *metric, const char *si_unit, sb_plot_quanti
     if (petal > 0) snprintf(who, sizeof who, "petal %d ", petal);
     char where[SB_NAME_MAX + 16] = "";
     if (at) snprintf(where, sizeof where, ", case %s", at + 1);
-    snprintf(q->label, sizeof q->label, "%s%s%s%s", stat, who, label, where);
+    if (snprintf(q->label, sizeof q->label, "%s%s%s%s", stat, who, label, where) >=
+        (int)sizeof q->label)
+        q->label[sizeof q->label - 1] = '\0'; /* a label longer than a figure shows: cut */
     if (r) {
         snprintf(q->unit, sizeof q->unit, "%s", r->unit);
         q->factor = r->factor;
