@@ -43,5 +43,10 @@ int sb_cli_finish(const char *cmd, int status);
  * failed commit leaves the old set as it was), "... DIR keeps journal.jsonl (--resume
  * continues from it)", "... DIR was not created" or "... DIR holds none of its results". */
 void sb_cli_report_kept(const char *cmd, const char *dir, int had);
+/* What rotation mode m is (design.h sb_mode), said where a run's or a discard's summary names
+ * it: mode cg does not hold the heel out of the dart, so its contact time is interference. */
+const char *sb_cli_mode_note(int mode);
+/* The label of a contact time in mode m: "interference" in mode cg, else "contact". */
+const char *sb_cli_contact_word(int mode);
 
 #endif

@@ -82,26 +82,31 @@ static void discard_usage(FILE *f)
             "velocity kick and the angle it turns the flight velocity by. FILE gives each\n"
             "petal's own values (docs/robust.md). With --out DIR: petalK.csv, dart_force.csv,\n"
             "summary.json and the figure discard (an existing DIR with results needs --force).\n"
+            "--json prints summary.json's content (one line) instead of the table.\n"
             "Ctrl-C, SIGTERM or SIGHUP stop it (exit 130) and write nothing.\n");
 }
 
 static void print_discard(const sb_discard *c, const sb_discard_result *r)
 {
-    printf("design                 %s, %d petals, mode %s, gap reaction %s\n", c->petal[0].name,
-           r->npetals, sb_mode_name(c->petal[0].run.mode), sb_gap_reaction_name(c->gap_reaction));
+    int mode = c->petal[0].run.mode;
+    printf("design                 %s, %d petals, gap reaction %s\n", c->petal[0].name,
+           r->npetals, sb_gap_reaction_name(c->gap_reaction));
+    printf("rotation mode          %s: %s\n", sb_mode_name(mode), sb_cli_mode_note(mode));
     printf("dart                   %.4f kg, %.1f mm; V = %.2f m/s\n", r->dart.mass,
            r->dart.length * SB_MM_PER_M, r->velocity);
     for (int i = 0; i < r->npetals; i++) {
         const sb_result *p = &r->petal[i];
-        printf("petal %d (%5.1f deg)    contact %.4f ms, separation %s%.4f m, max pitch to "
+        printf("petal %d (%5.1f deg)    %s %.4f ms, separation %s%.4f m, max pitch to "
                "separation %.3f deg\n",
-               i + 1, r->azimuth[i] * SB_DEG_PER_RAD, p->contact_time * 1e3,
+               i + 1, r->azimuth[i] * SB_DEG_PER_RAD, sb_cli_contact_word(mode),
+               p->contact_time * 1e3,
                p->separation_reached ? "" : "not reached by ",
                p->separation_reached ? p->separation_distance : p->final_downrange,
                p->max_theta_to_sep * SB_DEG_PER_RAD);
     }
-    printf("dart lateral impulse   %.6e N s at azimuth %.2f deg (contact %.4e, gap %.4e)\n", r->J,
-           r->J_azimuth * SB_DEG_PER_RAD, r->J_contact, r->J_gap);
+    printf("dart lateral impulse   %.6e N s at azimuth %.2f deg (contact %.4e, gap %.4e)%s\n",
+           r->J, r->J_azimuth * SB_DEG_PER_RAD, r->J_contact, r->J_gap,
+           mode == SB_MODE_CG ? "; mode cg: no contact force reaches the dart" : "");
     printf("asymmetry              %.4e (impulse / sum of the petals' radial impulses %.4e N s)\n",
            r->J_radial_sum > 0 ? r->J / r->J_radial_sum : 0.0, r->J_radial_sum);
     printf("peak lateral force     %.3f N at t = %.4g ms\n", r->F_peak, r->t_peak * 1e3);
@@ -216,7 +221,14 @@ int sb_cli_discard(int argc, char **argv)
     } else {
         sb_robust_output_close(os);
     }
-    if (st == SB_OK) print_discard(c, &r);
+    if (st == SB_OK && a.json) {
+        char *text = sb_discard_summary_text(c, &r, 0); /* summary.json's keys, compact */
+        if (text) printf("%s\n", text);
+        else st = SB_ERR_NOMEM;
+        free(text);
+    } else if (st == SB_OK) {
+        print_discard(c, &r);
+    }
     sb_discard_result_free(&r);
     free(c);
     return exit_of(st);

@@ -29,19 +29,24 @@ static void run_usage(FILE *f)
 static void print_summary(const sb_design *d, const sb_result *r)
 {
     printf("design                 %s\n", d->name);
-    printf("mode                   %s%s\n", sb_mode_name(r->mode),
-           r->mode == SB_MODE_HEEL ? " (a unilateral pivot at the heel, then contact)" : "");
+    printf("rotation mode          %s: %s\n", sb_mode_name(r->mode), sb_cli_mode_note(r->mode));
     printf("integrator             %s\n", sb_integrator_name(r->integrator));
     printf("Mach / velocity        %.3f / %.2f m/s\n", r->mach, r->velocity);
     printf("mass                   %.4f g\n", r->mp.mass * 1e3);
     printf("I_yy (about CG)        %.6e kg m^2\n", r->mp.Iyy);
     printf("CG (xi, r)             %.3f mm, %.3f mm\n", r->mp.xi_cg * 1e3, r->mp.r_cg * 1e3);
-    printf("contact time           %.6f ms  (%s%s)\n", r->contact_time * 1e3,
+    char lt[48], ld[48]; /* mode cg: interference time and distance */
+    snprintf(lt, sizeof lt, "%s time", sb_cli_contact_word(r->mode));
+    snprintf(ld, sizeof ld, "%s distance", sb_cli_contact_word(r->mode));
+    printf("%-22s %.6f ms  (%s%s%s)\n", lt, r->contact_time * 1e3,
            r->contact_point == SB_POINT_HEEL    ? "heel"
            : r->contact_point == SB_POINT_FRONT ? "front contact point"
                                                 : "no contact",
-           r->in_contact_at_end ? ", still in contact at the end" : "");
-    printf("contact distance       %.4f m\n", r->contact_distance);
+           r->in_contact_at_end ? ", still in contact at the end" : "",
+           r->mode == SB_MODE_CG && r->contact_point >= 0
+               ? " inside the dart, not held out: --mode contact gives the contact time"
+               : "");
+    printf("%-22s %.4f m\n", ld, r->contact_distance);
     if (r->separation_reached)
         printf("separation distance    %.4f m  (clearance %.2f mm)\n", r->separation_distance,
                d->run.separation_clearance * 1e3);

@@ -1,7 +1,7 @@
 /* cli_util.c: what the subcommands share: strict numbers (the library's one reading of number
  * text, input.h), an option given without its value, the check of an --out folder's name, the
- * stop flag the signal handlers set, and the last check of standard output (every byte
- * written, or a message and a failed exit). Depends on cli.h, sabot/input.h, sabot/design.h
+ * stop flag the signal handlers set, the last check of standard output (every byte
+ * written, or a message and a failed exit), and the words a summary says a rotation mode in. Depends on cli.h, sabot/input.h, sabot/design.h
  * (SB_PATH_MAX). */
 #include <errno.h>
 #include <signal.h>
@@ -138,4 +138,24 @@ int sb_cli_finish(const char *cmd, int status)
     fprintf(stderr, "sabot %s: error: cannot write to standard output: %s\n", cmd,
             e ? strerror(e) : "a write failed");
     return status ? status : 1;
+}
+
+const char *sb_cli_mode_note(int mode)
+{
+    switch (mode) {
+    case SB_MODE_CG:
+        return "a free body about its CG; contact is not enforced: the heel is not held out "
+               "of the dart, so a contact time is interference (mode contact gives the contact)";
+    case SB_MODE_HEEL:
+        return "a unilateral pivot at the heel, then penalty contact";
+    case SB_MODE_CONTACT:
+        return "a free body with penalty contact at the heel and the front point";
+    default:
+        return "?";
+    }
+}
+
+const char *sb_cli_contact_word(int mode)
+{
+    return mode == SB_MODE_CG ? "interference" : "contact";
 }

@@ -935,11 +935,48 @@ static void test_runner_gets_the_stop_flag_and_run_options(void **st)
     sb_objective_free(o);
 }
 
+/* Without a method section (docs/optimizer.md: optional) the documented defaults hold, the
+ * same as an empty one: strategy sample-polish, 20 sample points per variable (at least 20),
+ * 4 polishes by LN_NELDERMEAD, 80 evaluations each from a first step of 10 % of each range,
+ * xtol_rel 1e-6, seed 1, sensitivity step 0.01, and (the objective has constraints, which
+ * Nelder-Mead cannot take) a LN_COBYLA refining session of 40 evaluations. */
+static void method_section_is_optional_with_the_documented_defaults(void **state)
+{
+    (void)state;
+    char text[4096], err[4096] = "";
+    const char *forms[] = {NULL, "method: {}"};
+    for (int f = 0; f < 2; f++) {
+        edited(text, sizeof text, 11, forms[f]);
+        sb_objective *o = NULL;
+        int st = load(text, &o, err, sizeof err);
+        if (st) fprintf(stderr, "%s\n", err);
+        assert_int_equal(st, SB_OK);
+        const sb_method *m = sb_objective_method(o);
+        assert_int_equal(m->strategy, SB_STRATEGY_SAMPLE_POLISH);
+        assert_string_equal(m->algorithm, "LN_NELDERMEAD");
+        assert_int_equal(m->sample_points, 40); /* 2 variables x 20 */
+        assert_int_equal(m->polish, 4);
+        assert_int_equal(m->maxeval, 80);
+        assert_true(m->xtol_rel == 1e-6 && m->initial_step == 0.1);
+        assert_true(m->seed == 1 && m->sensitivity_step == 0.01);
+        assert_string_equal(m->refine_algorithm, "LN_COBYLA");
+        assert_int_equal(m->refine_maxeval, 40);
+        assert_int_equal(m->pareto_points, 5);
+        sb_objective_free(o);
+    }
+    /* present but not a section: located at its value */
+    edited(text, sizeof text, 11, "method: 3");
+    sb_objective *o = NULL;
+    assert_int_equal(load(text, &o, err, sizeof err), SB_ERR_INPUT);
+    assert_non_null(strstr(err, "bad.yaml:11:9: error: method: expected a section"));
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test_setup(test_runner_gets_the_stop_flag_and_run_options, setup),
         cmocka_unit_test_setup(base_file_is_valid, setup),
+        cmocka_unit_test_setup(method_section_is_optional_with_the_documented_defaults, setup),
         cmocka_unit_test_setup(each_bad_file_gives_its_located_message, setup),
         cmocka_unit_test_setup(yaml_syntax_error_is_located, setup),
         cmocka_unit_test_setup(fixed_evaluate_and_response_constraints, setup),

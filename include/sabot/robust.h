@@ -441,6 +441,11 @@ SB_API void sb_robust_output_close(sb_robust_output *o);
 SB_API int sb_discard_write_files(const sb_discard *c, const sb_discard_result *res,
                                   const char *dir, char *err, size_t errlen);
 SB_API int sb_uq_write_files(const sb_uq_study *st, const char *dir, char *err, size_t errlen);
+/* A discard's summary.json as JSON text (its set-up, dart, outputs and each petal's run summary),
+ * compact, or indented with pretty != 0: what `sabot discard --json` prints. Returns a malloc'd
+ * string the caller frees, or NULL when out of memory. */
+SB_API char *sb_discard_summary_text(const sb_discard *c, const sb_discard_result *res,
+                                     int pretty);
 
 /* The figures of a discard and of an uncertainty study are plot.h's (sb_plot_discard,
  * sb_plot_uncertainty; library sabot_plot). */

@@ -163,9 +163,11 @@ static int check_refine(sb_objective *o, sb_ynode m, const unsigned char *presen
 
 int sbi_obj_parse_method(sb_objective *o, sb_ynode root, char *err, size_t errlen)
 {
-    sb_ynode m;
-    int st = sb_ymap_require_map(root, "method", "", &m, err, errlen);
-    if (st) return st;
+    sb_ynode m = sb_ymap_get(root, "method"); /* optional: every field has its default */
+    if (sb_ynode_present(m) && !sb_ynode_is_map(m))
+        return sb_yerr(m, "method", err, errlen, "expected a section (a mapping), found %s",
+                       sb_ynode_kind(m));
+    int st;
     sb_method *me = &o->method;
     memset(me, 0, sizeof *me);
     me->seed = 1;
@@ -175,7 +177,9 @@ int sbi_obj_parse_method(sb_objective *o, sb_ynode root, char *err, size_t errle
     me->sensitivity_step = DEFAULT_SENSITIVITY_STEP;
     snprintf(me->algorithm, sizeof me->algorithm, "%s", DEFAULT_POLISHER);
     unsigned char present[SB_NKEYS(method_keys)];
-    st = sb_keytable_apply(m, &method_table, "method", me, present, err, errlen);
+    memset(present, 0, sizeof present);
+    st = sb_ynode_present(m) ? sb_keytable_apply(m, &method_table, "method", me, present, err, errlen)
+                             : SB_OK;
     if (!st) st = check_strategy(o, m, present, err, errlen);
     if (!st) st = check_refine(o, m, present, err, errlen);
     if (st) return st;
@@ -185,7 +189,7 @@ int sbi_obj_parse_method(sb_objective *o, sb_ynode root, char *err, size_t errle
                        me->ftol_rel, &field, msg, sizeof msg);
     if (st) {
         sb_ynode at = sb_ymap_get(m, field);
-        if (!sb_ynode_present(at)) at = m;
+        if (!sb_ynode_present(at)) at = sb_ynode_present(m) ? m : root;
         char f[64];
         snprintf(f, sizeof f, "method.%s", field);
         if (!strcmp(field, "maxeval") && !sb_ynode_present(sb_ymap_get(m, "maxeval")))

@@ -2,7 +2,8 @@
  * output set, sb_discard_output_*, sb_discard_write_outputs): each petal's trajectory
  * (petalK.csv, the columns of `sabot run`'s trajectory.csv), the dart's lateral force history
  * (dart_force.csv) and summary.json (the set-up, the dart, every output of
- * sb_discard_metric_names, each petal's run summary). Depends on robust_impl.h (the files, the
+ * sb_discard_metric_names, each petal's run summary; sb_discard_summary_text gives the same as
+ * text, what `sabot discard --json` prints). Depends on robust_impl.h (the files, the
  * set), output.h (the trajectory CSV and run summary), jansson, units.h. */
 #include "robust/robust_impl.h"
 
@@ -84,6 +85,22 @@ static json_t *summary_json(const sb_discard *c, const sb_discard_result *r)
         json_array_append_new(pa, petal_json(c, r, i));
     json_object_set_new(o, "petal", pa);
     return o;
+}
+
+static char *discard_summary_text_in_c(const sb_discard *c, const sb_discard_result *res,
+                                       int pretty)
+{
+    json_t *sum = summary_json(c, res);
+    char *text = sum ? json_dumps(sum, (pretty ? JSON_INDENT(2) : JSON_COMPACT) |
+                                           JSON_REAL_PRECISION(12))
+                     : NULL;
+    json_decref(sum);
+    return text;
+}
+
+char *sb_discard_summary_text(const sb_discard *c, const sb_discard_result *res, int pretty)
+{
+    SBI_IN_C_NUMBERS(char *, discard_summary_text_in_c(c, res, pretty));
 }
 
 static int discard_write_files_in_c(const sb_discard *c, const sb_discard_result *res,
