@@ -335,7 +335,8 @@ static int plot_uncertainty_studies(const sb_campaign *c, const char *dir, int f
     int rc = 0;
     for (size_t i = 0; i < sb_campaign_nstudies(c); i++) {
         const sb_study_result *r = sb_campaign_study_result(c, i);
-        if (!r || r->kind != SB_STUDY_UNCERTAINTY || all_failed(r)) continue; /* nothing to draw */
+        if (!r || r->kind != SB_STUDY_UNCERTAINTY || all_failed(r) || r->evaluations == 0)
+            continue; /* nothing to draw: every row failed, or none was done (not started) */
         char sdir[SB_PATH_MAX], err[2048] = "";
         size_t n = strlen(dir);
         int w =

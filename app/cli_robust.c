@@ -7,6 +7,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 #include <unistd.h>
 
 #include "cli.h"
@@ -242,7 +243,7 @@ static void uq_usage(FILE *f)
             "usage: sabot uncertainty FILE.yaml [--samples N] [--jobs N] [--seed S]\n"
             "                         [--sampling sobol|lhs] [--sensitivity|--no-sensitivity]\n"
             "                         [--out DIR] [--force] [--format svg|png|both] [--no-plot]\n"
-            "                         [--quiet]\n"
+            "                         [--resume] [--quiet]\n"
             "Runs N discards of the file's design with its uncertain inputs drawn by a Sobol\n"
             "sequence or a Latin hypercube (seeded; the same results on any --jobs), and prints\n"
             "the mean, standard deviation and 5/50/95 percentiles of every output and the\n"
@@ -252,13 +253,15 @@ static void uq_usage(FILE *f)
             "are added. With --out DIR: samples.csv, statistics.csv, convergence.csv,\n"
             "summary.json, sobol_indices.csv/.md and the figures (docs/robust.md).\n"
             "Ctrl-C, SIGTERM or SIGHUP stop it within a trajectory (exit 130): the rows done\n"
-            "are written, the others marked interrupted.\n");
+            "are written, the others marked interrupted; --resume with the same file, options\n"
+            "and --out DIR takes the rows done from DIR and runs the others.\n"
+            "On a terminal, progress goes to stderr with the time left (not with --quiet).\n");
 }
 
 typedef struct uq_args {
     const char *file, *out;
     long samples, jobs, seed;
-    int sampling, sensitivity, force, plot, quiet, formats;
+    int sampling, sensitivity, force, resume, plot, quiet, formats;
 } uq_args;
 
 /* The figures of a study, drawn into its set (robust.h sb_robust_extra_fn). */
@@ -319,6 +322,8 @@ static int uq_options(int argc, char **argv, uq_args *a)
             a->plot = 0;
         } else if (!strcmp(s, "--quiet")) {
             a->quiet = 1;
+        } else if (!strcmp(s, "--resume")) {
+            a->resume = 1;
         } else if (!strcmp(s, "--sensitivity") || !strcmp(s, "--no-sensitivity")) {
             a->sensitivity = !strcmp(s, "--sensitivity");
         } else if (s[0] == '-' && i + 1 < argc) {
@@ -348,16 +353,53 @@ static int uq_options(int argc, char **argv, uq_args *a)
         uq_usage(stderr);
         return 2;
     }
+    if (a->resume && (a->force || !a->out)) {
+        fprintf(stderr, "sabot uncertainty: --resume %s (allowed: --resume --out DIR, the folder "
+                        "of the interrupted run)\n",
+                a->force ? "and --force exclude each other" : "needs --out DIR");
+        return 2;
+    }
     return -1;
 }
 
+static double now_s(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+/* The progress of a study on a terminal: its start (now_s) and whether a line is left open. */
+typedef struct uq_progress {
+    double t0;
+    int open;
+} uq_progress;
+
+/* The progress line of a study on a terminal: rows done of those to run, the time since the
+ * study began (ud: its uq_progress) and the time left at that rate. */
 static void progress(size_t done, size_t total, void *ud)
 {
-    (void)ud;
-    if (done == total || done % 16 == 0) {
-        fprintf(stderr, "\rsabot uncertainty: %zu / %zu discards", done, total);
-        if (done == total) fputc('\n', stderr);
-    }
+    if (done != total && done % 16 != 0) return;
+    uq_progress *p = ud;
+    p->open = done < total;
+    double el = now_s() - p->t0;
+    fprintf(stderr, "\rsabot uncertainty: %zu / %zu discards, %.1f s", done, total, el);
+    if (done < total && done > 0)
+        fprintf(stderr, ", ~%.0f s left  ", el * (double)(total - done) / (double)done);
+    else
+        fputs("              ", stderr);
+    if (done == total) fputc('\n', stderr);
+}
+
+/* --resume: the rows done that DIR holds taken into the study begun (a note says how many). */
+static int resume_rows(const uq_args *a, sb_uq_study *study, char *err, size_t errlen)
+{
+    size_t kept = 0;
+    int st = sb_uq_study_resume(study, a->out, &kept, err, errlen);
+    if (st == SB_OK && !a->quiet)
+        fprintf(stderr, "sabot uncertainty: resuming: %zu of %zu discards taken from %s\n", kept,
+                study->table.nrows, a->out);
+    return st;
 }
 
 /* The rows a stop left unevaluated. */
@@ -410,7 +452,16 @@ int sb_cli_uncertainty(int argc, char **argv)
     }
     sb_robust_output *os = NULL;
     int had = a.out && sb_dir_has_results(a.out);
-    if (open_out("uncertainty", a.out, a.force, sb_uq_output_open, &os)) {
+    if (a.resume && !had) {
+        fprintf(stderr,
+                "sabot uncertainty: --resume: %s holds no results of an earlier run (allowed: "
+                "the --out DIR of an interrupted run)\n",
+                a.out);
+        free(s);
+        return 2;
+    }
+    /* a resume replaces the folder's set, whose rows it reads before the commit */
+    if (open_out("uncertainty", a.out, a.force || a.resume, sb_uq_output_open, &os)) {
         free(s);
         return 2;
     }
@@ -422,16 +473,24 @@ int sb_cli_uncertainty(int argc, char **argv)
     sb_uq_study study;
     s->stop = sb_cli_stop_flag(); /* a stop leaves its rows interrupted; what is done is written */
     int show = !a.quiet && isatty(STDERR_FILENO);
-    st = sb_uq_study_run(s, s->samples, (int)a.jobs, show ? progress : NULL, NULL, &study, err,
-                         sizeof err);
+    uq_progress pr = {now_s(), 0};
+    st = sb_uq_study_begin(s, s->samples, &study, err, sizeof err);
+    if (st == SB_OK && a.resume) st = resume_rows(&a, &study, err, sizeof err);
+    if (st == SB_OK)
+        st = sb_uq_study_eval_pending(&study, (int)a.jobs, show ? progress : NULL, &pr, err,
+                                      sizeof err);
+    if (pr.open) fputc('\n', stderr); /* a stop cut the line short */
+    if (st == SB_OK) st = sb_uq_study_end(&study, err, sizeof err);
     if (st != SB_OK) fprintf(stderr, "sabot uncertainty: %s\n", err);
     const char *first = NULL;
     /* every discard failed: the tables record it, there is nothing to draw or to sum up */
     int none =
         st == SB_OK && study.table.nrows > 0 && failed_rows(&study, &first) == study.table.nrows;
+    /* a stop before the first discard finished: the tables say so, there is nothing to draw */
+    int begun = st == SB_OK && unevaluated(&study) < study.table.nrows;
     if (st == SB_OK && os) {
-        st = sb_uq_output_commit(os, &study, a.plot && !none ? uq_figures : NULL, &a, err,
-                                 sizeof err);
+        st = sb_uq_output_commit(os, &study, a.plot && !none && begun ? uq_figures : NULL, &a,
+                                 err, sizeof err);
         st = commit_out("uncertainty", os, st, err, a.out, had);
     } else {
         sb_robust_output_close(os);
@@ -446,10 +505,16 @@ int sb_cli_uncertainty(int argc, char **argv)
     }
     if (st == SB_OK) sb_uq_print_summary(&study, stdout);
     if (st == SB_OK && unevaluated(&study)) {
-        fprintf(stderr,
-                "sabot uncertainty: interrupted: %zu of %zu rows not evaluated (written as "
-                "interrupted; samples.csv marks them)\n",
-                unevaluated(&study), study.table.nrows);
+        if (a.out)
+            fprintf(stderr,
+                    "sabot uncertainty: interrupted: %zu of %zu discards not evaluated, marked "
+                    "so in %s/samples.csv; the same command with --resume runs them\n",
+                    unevaluated(&study), study.table.nrows, a.out);
+        else
+            fprintf(stderr,
+                    "sabot uncertainty: interrupted: %zu of %zu discards not evaluated (nothing "
+                    "written without --out)\n",
+                    unevaluated(&study), study.table.nrows);
         st = SB_ERR_INTERRUPTED;
     }
     sb_uq_study_free(&study);

@@ -2,7 +2,14 @@
 # cli_edges.sh: the rough edges of issue #26 through the program: `sabot discard --json` prints
 # its summary.json (jq reads it: the impulse it prints is the one --out writes); `sabot run` and
 # `sabot discard` name their rotation mode on a line of its own and call a mode-cg contact time
-# interference, with a pointer to mode contact.
+# interference, with a pointer to mode contact. `sabot uncertainty` stopped by SIGINT counts
+# only the rows done, its header says how many samples the statistics use ("not started" when
+# none), and --resume completes it to the tables of an uninterrupted run (refused for another
+# study); on a terminal (a pseudo-terminal, python3's pty) the uncertainty studies of a campaign
+# print progress lines whose elapsed time is the study's own (the second study began after the
+# first: its elapsed is below the time since the campaign started) and whose time left is that
+# elapsed at the study's rate; the lines after the outputs name the final folders, never the
+# staging folder, and "none" for a study without a baseline.
 # usage: bash tests/cli_edges.sh /path/to/sabot /path/to/source
 set -u
 SABOT=${1:?usage: cli_edges.sh SABOT SOURCE_DIR}
@@ -35,5 +42,117 @@ check "discard: the rotation mode on line 2; mode cg: each petal's interference,
     "sed -n 2p $T/dcg | grep -q '^rotation mode  *cg: .*mode contact gives the contact' && [ \$(grep -c '^petal [123] .*interference [0-9.]* ms' $T/dcg) -eq 3 ] && grep -q 'mode cg: no contact force reaches the dart' $T/dcg"
 check "discard in mode contact: contact, no interference" \
     "sed -n 2p $T/dct | grep -q '^rotation mode  *contact: ' && [ \$(grep -c '^petal [123] .*) *contact [0-9.]* ms' $T/dct) -eq 3 ] && ! grep -q interference $T/dct"
+
+# ---- a pseudo-terminal: each line of the output with the time it arrived ----
+cat >"$T/onterm.py" <<'EOF2'
+import os, pty, select, signal, sys, time
+# onterm.py SECONDS CMD...: CMD on a pseudo-terminal (SIGINT after SECONDS; 0: never); prints each
+# line (a carriage return ends one too) as "ARRIVAL_S<TAB>LINE" and exits with CMD's status.
+t, cmd = float(sys.argv[1]), sys.argv[2:]
+pid, fd = pty.fork()
+if pid == 0:
+    os.execvp(cmd[0], cmd)
+start, sent, buf = time.monotonic(), False, b''
+def flush(final):
+    global buf
+    parts = buf.replace(b'\r', b'\n').split(b'\n')
+    buf = b'' if final else parts.pop()
+    for p in parts:
+        if p.strip():
+            print('%.3f\t%s' % (time.monotonic() - start, p.decode(errors='replace')))
+while True:
+    if t > 0 and not sent and time.monotonic() - start > t:
+        os.kill(pid, signal.SIGINT)
+        sent = True
+    r, _, _ = select.select([fd], [], [], 0.02)
+    if r:
+        try:
+            d = os.read(fd, 65536)
+        except OSError:
+            break
+        if not d:
+            break
+        buf += d
+        flush(False)
+flush(True)
+_, status = os.waitpid(pid, 0)
+sys.exit(os.waitstatus_to_exitcode(status))
+EOF2
+
+# ---- sabot uncertainty: an interrupted study, its header, its resume ----
+cat >"$T/uq.yaml" <<EOF2
+name: edges
+design: $D/lift-hole.yaml
+discard: {output_interval_mm: 1}
+shared: {run.until_downrange_m: 0.8}
+inputs:
+  - {key: initial.q_degps, petals: each, distribution: normal, mean: 0, sd: 300}
+sampling: {method: lhs, samples: 96, seed: 5}
+sensitivity: {enabled: false}
+EOF2
+"$SABOT" uncertainty "$T/uq.yaml" --jobs 2 --out "$T/uref" --no-plot >"$T/uref.txt" 2>&1
+"$SABOT" uncertainty "$T/uq.yaml" --jobs 2 --out "$T/us" --no-plot >"$T/us.txt" 2>"$T/us.err" &
+pid=$!
+for _ in $(seq 1 4000); do # the study under way (its staging folder made), then the signal
+    ls -a "$T" | grep -q '^\.us\.sabot-new' && break
+    kill -0 $pid 2>/dev/null || break
+    sleep 0.005
+done
+sleep 0.3
+kill -INT $pid 2>/dev/null
+wait $pid
+rc=$?
+n_done=$(jq '.discards - .not_evaluated' "$T/us/summary.json" 2>/dev/null)
+n_ok=$(awk -F, 'NR > 1 && $3 == "ok"' "$T/us/samples.csv" 2>/dev/null | wc -l)
+check "SIGINT: exit 130, $n_done of 96 discards done, each an ok row of samples.csv" \
+    "[ $rc -eq 130 ] && [ $n_done -gt 0 ] && [ $n_done -lt 96 ] && [ $n_ok -eq $n_done ]"
+check "SIGINT: the header counts the rows done only and says the statistics use them" \
+    "grep -q '^96 samples (lhs), $n_done of 96 discards done ($((96 - n_done)) not evaluated: interrupted), 0 failed' $T/us.txt && grep -q '^statistics over $n_done of the 96 samples' $T/us.txt && grep -q 'over $n_done samples\$' $T/us.txt"
+check "SIGINT: the message names --out's folder and --resume, not the staging folder" \
+    "grep -q '^sabot uncertainty: interrupted: $((96 - n_done)) of 96 discards not evaluated, marked so in $T/us/samples.csv; the same command with --resume runs them\$' $T/us.err && ! grep -q sabot-new $T/us.err $T/us.txt"
+"$SABOT" uncertainty "$T/uq.yaml" --jobs 1 --out "$T/us" --no-plot --resume >"$T/ur.txt" 2>"$T/ur.err"
+rc=$?
+check "--resume: exit 0, takes the $n_done rows done, the tables of an uninterrupted run byte for byte" \
+    "[ $rc -eq 0 ] && grep -q '^sabot uncertainty: resuming: $n_done of 96 discards taken from $T/us\$' $T/ur.err && (for f in samples.csv statistics.csv convergence.csv; do cmp -s $T/uref/\$f $T/us/\$f || exit 1; done) && [ \$(jq .not_evaluated $T/us/summary.json) -eq 0 ]"
+check "--resume: the summary's statistics are the uninterrupted run's" \
+    "diff <(sed -n '/^output/,\$p' $T/uref.txt) <(sed -n '/^output/,\$p' $T/ur.txt) >/dev/null"
+cp -r "$T/us" "$T/us2"
+"$SABOT" uncertainty "$T/uq.yaml" --seed 6 --out "$T/us2" --no-plot --resume >/dev/null 2>"$T/e"
+check "--resume with another seed: exit 2, one line naming summary.json's fingerprint, the folder kept" \
+    "[ $? -eq 2 ] && [ \$(wc -l <$T/e) -eq 1 ] && grep -q '^sabot uncertainty: $T/us2/summary.json: fingerprint [0-9a-f]*, this study.s [0-9a-f]*: not the folder of an interrupted run of this study' $T/e && cmp -s $T/us/samples.csv $T/us2/samples.csv"
+"$SABOT" uncertainty "$T/uq.yaml" --resume >/dev/null 2>"$T/e"
+check "--resume without --out: exit 2, one line" "[ $? -eq 2 ] && [ \$(wc -l <$T/e) -eq 1 ] && grep -q -- '--resume needs --out DIR' $T/e"
+"$SABOT" uncertainty "$T/uq.yaml" --resume --force --out "$T/us" >/dev/null 2>"$T/e"
+check "--resume with --force: exit 2, one line" "[ $? -eq 2 ] && [ \$(wc -l <$T/e) -eq 1 ] && grep -q -- '--resume and --force exclude each other' $T/e"
+# a stop before any discard finished (each takes about 0.15 s here): "not started", no
+# statistics, no figure
+sed -e 's/until_downrange_m: 0.8/until_downrange_m: 2.0/' -e 's/output_interval_mm: 1/output_interval_mm: 0.5/' \
+    "$T/uq.yaml" >"$T/slow.yaml"
+python3 "$T/onterm.py" 0.05 "$SABOT" uncertainty "$T/slow.yaml" --jobs 1 --out "$T/u0" >"$T/u0.txt"
+rc=$?
+check "SIGINT before the first discard: exit 130, 'statistics not started', no nan, no figure" \
+    "[ $rc -eq 130 ] && grep -q 'statistics not started: no discard of the sample was done before the interruption' $T/u0.txt && ! grep -qi nan $T/u0.txt && [ \$(jq .not_evaluated $T/u0/summary.json) -eq 96 ] && [ ! -e $T/u0/impulse_histogram.svg ]"
+
+# ---- progress on a terminal: sabot uncertainty, then a campaign's uncertainty studies ----
+python3 "$T/onterm.py" 0 "$SABOT" uncertainty "$T/uq.yaml" --jobs 1 --out "$T/up" --no-plot >"$T/up.txt"
+check "uncertainty on a terminal: progress lines 'N / 96 discards, E s, ~L s left', E within the time since the start" \
+    "[ \$(grep -c 'sabot uncertainty: [0-9]* / 96 discards, [0-9.]* s, ~[0-9]* s left' $T/up.txt) -ge 4 ] && awk -F'\t' '/sabot uncertainty: .* discards, / { split(\$2, a, \", \"); e = a[2] + 0; if (e > \$1 + 0.05) bad = 1; n++ } END { exit bad || !n }' $T/up.txt"
+sed -e 's/samples: 96/samples: 40/' -e 's/until_downrange_m: 0.8/until_downrange_m: 1.2/' \
+    -e 's/output_interval_mm: 1/output_interval_mm: 0.5/' "$T/uq.yaml" >"$T/uq40.yaml"
+printf 'name: edges\nstudies:\n  - {name: first, kind: uncertainty, uncertainty: uq40.yaml}\n  - {name: second, kind: uncertainty, uncertainty: uq40.yaml, design: %s}\n' \
+    "$D/conventional.yaml" >"$T/camp.yaml"
+python3 "$T/onterm.py" 0 "$SABOT" campaign "$T/camp.yaml" --jobs 1 --out "$T/cp" --no-plot >"$T/cp.txt"
+rc=$?
+# each progress line: its arrival, then "NAME: n/40 discards, E s since the study began, ~L s left"
+awk -F'\t' '/discards, .* since the study began/ { split($2, a, /[ :\/,~]+/); print $1, a[2], a[3], a[4], a[6], a[12] }' "$T/cp.txt" >"$T/lines"
+t_first_end=$(awk '$2 == "first" { t = $1 } END { print t }' "$T/lines")
+check "campaign on a terminal: both uncertainty studies print progress (n/40 discards) with the time left" \
+    "[ $rc -eq 0 ] && [ \$(awk '\$2 == \"first\"' $T/lines | wc -l) -ge 3 ] && [ \$(awk '\$2 == \"second\"' $T/lines | wc -l) -ge 3 ] && awk '\$4 != 40 { bad = 1 } END { exit bad }' $T/lines"
+check "campaign: the second study's elapsed is its own (below the time since the campaign began less the first study's $t_first_end s)" \
+    "awk -v t1=$t_first_end '\$2 == \"second\" { if (\$5 > \$1 - t1 + 0.2 || \$5 <= 0) bad = 1; n++ } END { exit bad || !n }' $T/lines"
+check "campaign: the time left is the study's elapsed at its own rate, E (40 - n) / n (to 1 s)" \
+    "awk '{ want = \$5 * (40 - \$3) / \$3; d = \$6 - want; if (d < 0) d = -d; if (d > 1) bad = 1; n++ } END { exit bad || n < 6 }' $T/lines"
+check "campaign: the lines after the outputs name the final folders and 'baseline none', never the staging folder or nan" \
+    "grep -q 'first: ok, objective [0-9.e-]* (baseline none), $T/cp/first\$' $T/cp.txt && grep -q 'second: ok, objective [0-9.e-]* (baseline none), $T/cp/second\$' $T/cp.txt && ! grep -q 'sabot-new' $T/cp.txt && ! grep -qi nan $T/cp.txt && grep -q 'first: lateral impulse mean .* (over 40 of 40 samples)' $T/cp.txt"
 
 finish

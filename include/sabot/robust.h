@@ -330,7 +330,8 @@ typedef struct sb_uq_table {
  * points u (nrows x dims, dims = sb_uq_dims), on jobs threads; results in row order, the same
  * to the digit whatever jobs is. Passing the same u for several designs gives common random
  * numbers. A row whose discard fails is recorded (status, message) and is not an error of the
- * study. progress (may be NULL) is called from the workers under a lock with the rows done.
+ * study. progress (may be NULL) is called from the workers under a lock with the rows done
+ * (a row a stop left, status SB_ERR_INTERRUPTED, is not done and not counted).
  * SB_OK, SB_ERR_NOMEM, or SB_ERR_INPUT when the design cannot make a discard. */
 SB_API int sb_uq_evaluate(const sb_uq_spec *s, const sb_design *design, const double *u,
                           size_t nrows, int jobs,
@@ -355,6 +356,10 @@ typedef struct sb_uq_study {
     double *variance;
     double wall_time;
     int jobs;
+    /* of the study's inputs (sb_uq_study_begin): the texts of the uncertainty and design files
+     * (s->source, s->design_path; empty when unreadable), the sampling, seed, sample size and
+     * sensitivity. summary.json's "fingerprint"; a resume needs the same. */
+    uint64_t fingerprint;
 } sb_uq_study;
 
 /* Runs the study of spec: n samples (statistics) or the Saltelli design of n base rows. */
@@ -375,6 +380,23 @@ SB_API int sb_uq_study_begin(const sb_uq_spec *s, long n, sb_uq_study *st, char 
 SB_API size_t sb_uq_study_nrows(const sb_uq_study *st);
 SB_API int sb_uq_study_eval_rows(sb_uq_study *st, size_t r0, size_t r1, char *err, size_t errlen);
 SB_API int sb_uq_study_end(sb_uq_study *st, char *err, size_t errlen);
+/* After begin (and a resume): the rows not done yet (status SB_ERR_INTERRUPTED) on jobs
+ * threads, progress (may be NULL) counting them as sb_uq_evaluate does. sb_uq_study_run is
+ * begin, this, end. */
+SB_API int sb_uq_study_eval_pending(sb_uq_study *st, int jobs,
+                                    void (*progress)(size_t done, size_t total, void *ud),
+                                    void *ud, char *err, size_t errlen);
+/* The resume of an interrupted study (`sabot uncertainty --resume`): after begin, the rows that
+ * an earlier run of the same study wrote into dir with status ok (dir/samples.csv, as
+ * sb_uq_write_files writes it: its values at 17 digits, read back to the same doubles) are
+ * taken into st's table; the others stay to be evaluated (sb_uq_study_eval_pending), so the
+ * resumed study's tables are those of an uninterrupted run. *kept: the rows taken. Refused with
+ * SB_ERR_INPUT, the file and what differs named, when dir's study is not this one: its
+ * summary.json's fingerprint differs (another uncertainty or design file, sampling, seed,
+ * sample size or sensitivity), or samples.csv's columns, rows or points differ; SB_ERR_IO
+ * when a file cannot be read. */
+SB_API int sb_uq_study_resume(sb_uq_study *st, const char *dir, size_t *kept, char *err,
+                              size_t errlen);
 /* Over the statistics rows: the fraction of the successful rows where output name is > 0
  * (NAN when none succeeded; *nok: those rows, may be NULL), and the statistics of output name
  * (SB_ERR_INPUT for an unknown name, SB_ERR_NOMEM). */

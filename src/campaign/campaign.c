@@ -132,9 +132,25 @@ static int run_phases(crun *r, char *err, size_t errlen)
     return st;
 }
 
-/* The outputs in study order, then campaign.csv; *failed / *interrupted: of any study. */
-static int run_outputs(crun *r, const char *dir, int outputs, int *failed, int *interrupted,
-                       char *err, size_t errlen)
+/* The line of a study whose outputs are written: its status, objective and baseline (or none)
+ * and its folder under shown, where the set will be (never the staging folder). */
+static void log_outputs(crun *r, const study *s, const sb_study_result *res, const char *shown)
+{
+    char obj[48] = "none", base[48] = "none", where[SB_PATH_MAX];
+    if (res && isfinite(res->objective)) snprintf(obj, sizeof obj, "%.6g", res->objective);
+    if (s->has_base && isfinite(s->base.objective))
+        snprintf(base, sizeof base, "%.6g", s->base.objective);
+    if (r->o->flat ? sb_path_copy(where, sizeof where, shown)
+                   : sb_path_join(where, sizeof where, shown, s->name))
+        snprintf(where, sizeof where, "%s", shown);
+    sbi_camp_log(r, "%s: %s, objective %s (baseline %s), %s", s->name, sbi_study_status(s), obj,
+                 base, where);
+}
+
+/* The outputs in study order into dir, then campaign.csv; *failed / *interrupted: of any
+ * study. shown: the folder the lines name (the set's, dir being its staging folder). */
+static int run_outputs(crun *r, const char *dir, const char *shown, int outputs, int *failed,
+                       int *interrupted, char *err, size_t errlen)
 {
     sb_campaign *c = r->c;
     int st = SB_OK;
@@ -148,11 +164,7 @@ static int run_outputs(crun *r, const char *dir, int outputs, int *failed, int *
         *failed |= s->failed;
         *interrupted |= s->interrupted;
         if (!outputs) continue;
-        const sb_study_result *res = sb_campaign_study_result(c, i);
-        int has = res && isfinite(res->objective);
-        sbi_camp_log(r, "%s: %s, objective %s%.6g (baseline %.6g), %s", s->name,
-                     sbi_study_status(s), has ? "" : "none ", has ? res->objective : 0.0,
-                     s->has_base ? s->base.objective : NAN, sdir);
+        log_outputs(r, s, sb_campaign_study_result(c, i), shown);
         if (s->failed) sbi_camp_log(r, "%s: failed: %s", s->name, s->message);
     }
     if (!st && outputs && !r->o->flat) st = sbi_write_campaign_csv(c, dir, err, errlen);
@@ -235,7 +247,7 @@ int sbi_camp_run(sb_campaign *c, const char *dir, const sb_campaign_opts *o, con
     /* a journal that does not match the run refuses it before any output (put back as it was) */
     if (!st && r.jr) st = sbi_journal_verdict(r.jr, run_complete(&r), err, errlen);
     if (!st) st = sbi_journal_sync(r.jr, err, errlen);
-    if (!st) st = run_outputs(&r, wdir, outputs, &failed, &interrupted, err, errlen);
+    if (!st) st = run_outputs(&r, wdir, dir, outputs, &failed, &interrupted, err, errlen);
     if (!st && outputs) st = sb_outset_commit(os, err, errlen); /* the new set, all at once */
     if (st && os) sb_outset_tell(os, err, errlen);
     if (r.jr) {

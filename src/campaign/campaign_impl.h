@@ -161,7 +161,9 @@ typedef struct study {
     pareto_phase *pp;
     eval_ctx *pctx;
     int nph, nph_run;
-    atomic_size_t nevals; /* for progress lines */
+    atomic_size_t nevals; /* for progress lines: evaluations (rows) done, replayed or not */
+    atomic_size_t nfresh; /* those computed by this run (not replayed): the rate of the ETA */
+    _Atomic double t_start; /* when its first task began (0: not yet): the ETA's origin */
     int failed, interrupted;
     char message[1024];
     double t_end;
@@ -245,6 +247,11 @@ uint64_t sbi_camp_fingerprint(const sb_campaign *c); /* of the files the campaig
 
 /* study.c */
 void sbi_study_clear(study *s); /* drops what a run made (optimizers, records, results) */
+/* One evaluation (an objective's, or a row of an uncertainty table) of s done; fresh: computed
+ * by this run, not replayed from the journal. Every LOG_EVERY of them a progress line: the
+ * count, of the kind's budget where it has one, what (NULL: nothing), the time since the
+ * study's first task began and the time left at the study's own rate. */
+void sbi_study_progress(crun *r, study *s, int fresh, const char *what);
 int sbi_study_prepare(crun *r, study *s, char *err, size_t errlen); /* clears, then its kind's */
 /* An optimizer over the study's objective; extra: one more constraint (a Pareto bound). */
 sb_optimizer *sbi_study_optimizer(crun *r, study *s, int extra, eval_ctx *ctx, sb_eval_fn inner,

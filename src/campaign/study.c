@@ -42,24 +42,37 @@ void sbi_study_clear(study *s)
     s->failed = s->interrupted = 0;
     s->message[0] = '\0';
     atomic_store(&s->nevals, 0);
+    atomic_store(&s->nfresh, 0);
+    atomic_store(&s->t_start, 0.0);
 }
 
-/* A progress line every LOG_EVERY evaluations: evaluations, elapsed and, from the study's
- * evaluation budget where it has one, the remaining time at the rate so far. */
-static void progress(crun *r, study *s, const sb_eval *ev)
+void sbi_study_progress(crun *r, study *s, int fresh, const char *what)
 {
     size_t n = atomic_fetch_add(&s->nevals, 1) + 1;
+    size_t nf = fresh ? atomic_fetch_add(&s->nfresh, 1) + 1 : atomic_load(&s->nfresh);
     if (n % LOG_EVERY != 0) return;
-    double el = sb_clock_now() - r->t0;
+    double t0 = atomic_load(&s->t_start), el = t0 > 0 ? sb_clock_now() - t0 : 0.0;
     size_t budget = s->ops->budget ? s->ops->budget(s) : 0; /* 0: not known in advance */
-    if (budget > n)
-        sbi_camp_log(r,
-                     "%s: %zu/%zu evaluations, objective %.6g (%s), %.1f s elapsed, ~%.1f s left",
-                     s->name, n, budget, ev->objective, sb_eval_status_name(ev->status), el,
-                     el * (double)(budget - n) / (double)n);
+    char left[64] = "";
+    /* the rest at the rate of this run's own evaluations since the study began */
+    if (budget > n && nf > 0 && el > 0)
+        snprintf(left, sizeof left, ", ~%.0f s left", el * (double)(budget - n) / (double)nf);
+    char count[48];
+    if (budget >= n)
+        snprintf(count, sizeof count, "%zu/%zu", n, budget);
     else
-        sbi_camp_log(r, "%s: %zu evaluations, objective %.6g (%s), %.1f s elapsed", s->name, n,
-                     ev->objective, sb_eval_status_name(ev->status), el);
+        snprintf(count, sizeof count, "%zu", n);
+    sbi_camp_log(r, "%s: %s %s%s%s, %.1f s since the study began%s", s->name, count,
+                 s->uq ? "discards" : "evaluations", what ? ", " : "", what ? what : "", el, left);
+}
+
+/* A progress line every LOG_EVERY evaluations: sbi_study_progress with the objective. */
+static void progress(crun *r, study *s, const sb_eval *ev, int fresh)
+{
+    char what[96];
+    snprintf(what, sizeof what, "objective %.6g (%s)", ev->objective,
+             sb_eval_status_name(ev->status));
+    sbi_study_progress(r, s, fresh, what);
 }
 
 /* The callback of every optimizer of a study (sb_eval_fn). */
@@ -89,7 +102,7 @@ static int study_eval(sb_eval *ev, void *user_data)
             if (st) return sb_fail(ev->reason, sizeof ev->reason, st, "%s", e2);
         }
     }
-    progress(r, c->s, ev);
+    progress(r, c->s, ev, !got);
     return SB_OK;
 }
 
@@ -224,6 +237,8 @@ void sbi_study_run_task(crun *r, task *t)
 {
     study *s = t->s;
     t->err[0] = '\0';
+    double unset = 0.0; /* the study's start: when its first task begins */
+    atomic_compare_exchange_strong(&s->t_start, &unset, sb_clock_now());
     int st = SB_OK;
     switch (t->kind) {
     case T_BASELINE:

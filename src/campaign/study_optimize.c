@@ -53,7 +53,13 @@ static size_t optimize_budget(const study *s)
     int maxeval = s->maxeval > 0 ? s->maxeval : m->maxeval;
     int starts = starts_of(s);
     size_t sample = sbi_study_uses_sample(s) ? s->npts : 0;
-    return maxeval > 0 ? sample + (size_t)maxeval * (size_t)(starts > 0 ? starts : 1) : 0;
+    /* each start's refining session, then the re-evaluation and the 2 per variable of the
+     * sensitivities (they may stop short: the line's count then passes it, without an ETA) */
+    size_t refine = m->refine_algorithm[0] ? (size_t)m->refine_maxeval : 0;
+    size_t after = 1 + 2 * sb_objective_nvars(s->obj);
+    return maxeval > 0
+               ? sample + ((size_t)maxeval + refine) * (size_t)(starts > 0 ? starts : 1) + after
+               : 0;
 }
 
 static int optimize_prepare(crun *r, study *s, char *err, size_t errlen)

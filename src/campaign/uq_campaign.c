@@ -10,8 +10,9 @@
  * interrupted, and the study's outputs say so. Its table of operations is sbi_uncertainty_ops
  * (study_kind.h): its campaign-file keys (uncertainty, design, samples, sensitivity after the
  * name), its fingerprint (the two files' texts), its preparation (the sample and an empty table,
- * s->npts tasks of rows in phase 1, nothing after), a task's rows, and its outputs (no objective
- * file, so none of the objective kinds' parts).
+ * s->npts tasks of rows in phase 1, nothing after), a task's rows (each a progress line's count,
+ * its budget the table's rows), and its outputs (no objective file, so none of the objective
+ * kinds' parts).
  * Depends on campaign_impl.h, study_kind.h (study_file, phases, results, journal, camp_log),
  * robust.h, yamlutil.h, fsutil.h. */
 #include "campaign/campaign_impl.h"
@@ -164,6 +165,11 @@ static int uqc_prepare(crun *r, study *s, char *err, size_t errlen)
     return SB_OK;
 }
 
+static size_t uqc_budget(const study *s)
+{
+    return s->uq->begun ? sb_uq_study_nrows(&s->uq->st) : 0;
+}
+
 static void uqc_set_stop(study *s, const atomic_int *stop)
 {
     s->uq->spec.stop = stop; /* polled by every discard */
@@ -234,9 +240,10 @@ static int uqc_task(crun *r, study *s, int k, char *err, size_t errlen)
     int st = SB_OK;
     for (size_t row = r0; row < r1 && !st; row++) {
         st = replay_row(r, s, row, err, errlen);
-        if (st == 0) st = eval_row(r, s, row, err, errlen);
+        int fresh = st == 0;
+        if (fresh) st = eval_row(r, s, row, err, errlen);
         if (st == 1) st = SB_OK;
-        if (!st) atomic_fetch_add(&s->nevals, 1);
+        if (!st) sbi_study_progress(r, s, fresh, NULL); /* a progress line every LOG_EVERY */
     }
     return st;
 }
@@ -302,8 +309,16 @@ static int uqc_outputs(crun *r, study *s, const char *dir, char *err, size_t err
     if (n && s->summary_text[n - 1] == '\n') s->summary_text[n - 1] = '\0';
     s->res.summary_json = s->summary_text;
     s->has_res = 1;
-    sbi_camp_log(r, "%s: lateral impulse mean %.4g N s, p95 %.4g N s; probability of contact %.3f",
-                 s->name, u->metric[0], u->metric[1], u->metric[2]);
+    size_t nok = 0;
+    sb_uq_study_probability(&u->st, UQ_CONTACT, &nok);
+    if (nok == 0)
+        sbi_camp_log(r, "%s: statistics not started: no discard of the sample done%s", s->name,
+                     s->interrupted ? " (interrupted)" : "");
+    else
+        sbi_camp_log(r,
+                     "%s: lateral impulse mean %.4g N s, p95 %.4g N s; probability of contact "
+                     "%.3f (over %zu of %zu samples)",
+                     s->name, u->metric[0], u->metric[1], u->metric[2], nok, u->st.n);
     return SB_OK;
 }
 
@@ -317,6 +332,7 @@ const sbi_study_ops sbi_uncertainty_ops = {
     .prepare = uqc_prepare,
     .tasks = uqc_tasks,
     .point = uqc_task,
+    .budget = uqc_budget,
     .outputs = uqc_outputs,
     .columns = uqc_columns,
     .free = uqc_free,

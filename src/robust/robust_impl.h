@@ -28,6 +28,14 @@ int sbi_robust_setup_parse(sb_ynode root, sb_discard_setup *s, char *err, size_t
  * SB_ERR_INPUT with "FILE:LINE: error: inputs[N].PARAM: the DIST draws reach KEY = V ...". */
 int sbi_uq_check_reach(const sb_uq_spec *s, const sb_discard *nominal, char *err, size_t errlen);
 /* (sb_uq_spec_check, robust.h, is this about the spec's own design.) */
+
+/* samples.csv's parts (uq_output.c), which a resume (uq_resume.c) reads back: the input values
+ * of every row in the keys' units (nrows x dims, malloc'd; NULL with err filled), the header
+ * line (with its newline), and row's block ("sample", or "A", "B", "AB1", ... of a Saltelli
+ * design; in buf when numbered). Each value is written "%.17g". */
+double *sbi_uq_input_values(const sb_uq_study *st, char *err, size_t errlen);
+void sbi_uq_samples_header(const sb_uq_study *st, FILE *f);
+const char *sbi_uq_block_name(const sb_uq_study *st, size_t row, char *buf, size_t len);
 int sbi_robust_resolve_path(char *out, size_t len, const char *file, const char *rel);
 
 /* The output files of a discard or a study, opened in dir one by one: each is written into

@@ -108,6 +108,7 @@ static void *worker_in_c(void *arg)
         pthread_mutex_unlock(&p->lock);
         if (stop) break;
         eval_row(p, r, c, e);
+        if (p->t->status[r] == SB_ERR_INTERRUPTED) continue; /* stopped: not done */
         pthread_mutex_lock(&p->lock);
         p->done++;
         if (p->progress) p->progress(p->done, p->t->nrows, p->ud);

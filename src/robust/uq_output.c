@@ -41,8 +41,7 @@ static size_t unevaluated_rows(const sb_uq_study *st)
     return k;
 }
 
-/* The input values of every row, in the keys' units (nrows x dims). */
-static double *input_values(const sb_uq_study *st, char *err, size_t errlen)
+double *sbi_uq_input_values(const sb_uq_study *st, char *err, size_t errlen)
 {
     const sb_uq_spec *s = st->spec;
     size_t nr = st->table.nrows, d = st->dims;
@@ -67,7 +66,7 @@ static double *input_values(const sb_uq_study *st, char *err, size_t errlen)
     return x;
 }
 
-static const char *block_name(const sb_uq_study *st, size_t row, char *buf, size_t len)
+const char *sbi_uq_block_name(const sb_uq_study *st, size_t row, char *buf, size_t len)
 {
     if (!st->saltelli) return "sample";
     size_t b = row % (st->dims + 2);
@@ -76,10 +75,8 @@ static const char *block_name(const sb_uq_study *st, size_t row, char *buf, size
     return buf;
 }
 
-static int write_samples(const sb_uq_study *st, FILE *f, char *err, size_t errlen)
+void sbi_uq_samples_header(const sb_uq_study *st, FILE *f)
 {
-    double *x = input_values(st, err, errlen);
-    if (!x) return SB_ERR_NOMEM;
     fprintf(f, "row,block,status");
     for (size_t j = 0; j < st->dims; j++) {
         char label[128];
@@ -89,9 +86,16 @@ static int write_samples(const sb_uq_study *st, FILE *f, char *err, size_t errle
     for (size_t k = 0; k < st->table.nout; k++)
         fprintf(f, ",%s", st->table.names[k]);
     fputc('\n', f);
+}
+
+static int write_samples(const sb_uq_study *st, FILE *f, char *err, size_t errlen)
+{
+    double *x = sbi_uq_input_values(st, err, errlen);
+    if (!x) return SB_ERR_NOMEM;
+    sbi_uq_samples_header(st, f);
     for (size_t r = 0; r < st->table.nrows; r++) {
         char b[32];
-        fprintf(f, "%zu,%s,%s", r, block_name(st, r, b, sizeof b),
+        fprintf(f, "%zu,%s,%s", r, sbi_uq_block_name(st, r, b, sizeof b),
                 sb_status_name(st->table.status[r]));
         for (size_t j = 0; j < st->dims; j++)
             fprintf(f, ",%.17g", x[r * st->dims + j]);
@@ -287,6 +291,9 @@ static json_t *summary_json(const sb_uq_study *st)
     json_object_set_new(o, "sampling",
                         json_string(s->sampling == SB_SAMPLING_SOBOL ? "sobol" : "lhs"));
     json_object_set_new(o, "seed", json_integer((json_int_t)s->seed));
+    char fp[32]; /* what a resume checks (robust.h sb_uq_study_resume) */
+    snprintf(fp, sizeof fp, "%016llx", (unsigned long long)st->fingerprint);
+    json_object_set_new(o, "fingerprint", json_string(fp));
     json_object_set_new(o, "samples", json_integer((json_int_t)st->n));
     json_object_set_new(o, "discards", json_integer((json_int_t)st->table.nrows));
     json_object_set_new(o, "failed", json_integer((json_int_t)failed_rows(st)));
@@ -395,20 +402,41 @@ static void uq_print_summary_in_c(const sb_uq_study *st, FILE *f)
     const sb_uq_spec *s = st->spec;
     fprintf(f, "study %s: design %s, %d petals, %zu inputs (%zu dimensions)\n", s->name,
             s->design.name, st->npetals, s->ninputs, st->dims);
-    fprintf(f, "%zu samples (%s), %zu discards, %zu failed, %.1f s on %d jobs\n", st->n,
-            s->sampling == SB_SAMPLING_SOBOL ? "sobol" : "lhs", st->table.nrows, failed_rows(st),
-            st->wall_time, st->jobs);
+    size_t skipped = unevaluated_rows(st), ok = 0;
+    if (!skipped)
+        fprintf(f, "%zu samples (%s), %zu discards, %zu failed, %.1f s on %d jobs\n", st->n,
+                s->sampling == SB_SAMPLING_SOBOL ? "sobol" : "lhs", st->table.nrows,
+                failed_rows(st), st->wall_time, st->jobs);
+    else /* interrupted: the rows a stop left are not done */
+        fprintf(f,
+                "%zu samples (%s), %zu of %zu discards done (%zu not evaluated: interrupted), "
+                "%zu failed, %.1f s on %d jobs\n",
+                st->n, s->sampling == SB_SAMPLING_SOBOL ? "sobol" : "lhs",
+                st->table.nrows - skipped, st->table.nrows, skipped, failed_rows(st),
+                st->wall_time, st->jobs);
+    double pc = sb_uq_study_probability(st, "sabot_contact_time_s", &ok);
+    if (skipped || ok < st->n)
+        fprintf(f, "statistics over %zu of the %zu samples (the others %s)\n", ok, st->n,
+                skipped ? "not evaluated or failed" : "failed");
+    if (ok == 0) { /* nothing to sum up: no row of the sample done */
+        fprintf(f, "statistics not started: no discard of the sample %s\n",
+                skipped ? "was done before the interruption" : "succeeded");
+        return;
+    }
     fprintf(f, "%-36s %12s %12s %12s %12s %12s\n", "output", "mean", "sd", "p5", "p50", "p95");
     for (size_t k = 0; k < st->table.nout; k++) {
         const char *name = st->table.names[k];
         if (!strncmp(name, "petal", 5)) continue; /* statistics.csv has every petal's */
         sb_stats x;
         stats_of(st, (int)k, st->n, &x);
+        if (x.n == 0) { /* no value of this output in the rows done */
+            fprintf(f, "%-36s %12s %12s %12s %12s %12s\n", name, "none", "none", "none", "none",
+                    "none");
+            continue;
+        }
         fprintf(f, "%-36s %12.5g %12.5g %12.5g %12.5g %12.5g\n", name, x.mean, x.sd, x.p5, x.p50,
                 x.p95);
     }
-    size_t ok = 0;
-    double pc = sb_uq_study_probability(st, "sabot_contact_time_s", &ok);
     fprintf(f, "probability of contact (any petal) %.4f over %zu samples\n", pc, ok);
     double pf = sb_uq_study_failure(st, "sabot_strength_margin", &ok);
     if (ok)

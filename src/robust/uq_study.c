@@ -1,6 +1,8 @@
 /* uq_study.c: a study of an uncertainty file (robust.h sb_uq_study_run): the sample (n points,
  * or Saltelli's design of n base rows when the sensitivity is wanted), its discards, and the
- * Sobol indices of each output the file names. Depends on robust.h, core/util.h (the clock). */
+ * Sobol indices of each output the file names; the fingerprint of its inputs and the run of the
+ * rows not done yet (all of them, or those a resume left, uq_resume.c). Depends on robust.h,
+ * core/util.h (the clock, the hash), core/fsutil.h (the files' texts). */
 #include "robust/robust_impl.h"
 
 #include <math.h>
@@ -92,6 +94,23 @@ size_t sb_uq_study_nrows(const sb_uq_study *st)
     return st->saltelli ? st->n * (st->dims + 2) : st->n;
 }
 
+/* The fingerprint of the study's inputs (robust.h sb_uq_study.fingerprint). */
+static uint64_t fingerprint(const sb_uq_study *st)
+{
+    const sb_uq_spec *s = st->spec;
+    uint64_t h = 0xcbf29ce484222325ull; /* FNV-1a's offset basis */
+    const char *paths[2] = {s->source, s->design_path};
+    for (int i = 0; i < 2; i++) {
+        char e[8], *text = paths[i][0] ? sb_read_text(paths[i], e, sizeof e) : NULL;
+        h = sb_hash_sep(sb_hash(h, text ? text : ""));
+        free(text);
+    }
+    char nums[96];
+    snprintf(nums, sizeof nums, "%d %llu %zu %d", (int)s->sampling, (unsigned long long)s->seed,
+             st->n, st->saltelli);
+    return sb_hash_sep(sb_hash(h, nums));
+}
+
 int sb_uq_study_begin(const sb_uq_spec *s, long n, sb_uq_study *st, char *err, size_t errlen)
 {
     memset(st, 0, sizeof *st);
@@ -108,6 +127,7 @@ int sb_uq_study_begin(const sb_uq_spec *s, long n, sb_uq_study *st, char *err, s
     free(nominal);
     if (rc != SB_OK) return rc;
     st->dims = sb_uq_dims(s, st->npetals);
+    st->fingerprint = fingerprint(st);
     rc = study_points(s, st, err, errlen);
     if (rc == SB_OK && table_alloc(&st->table, st->npetals, sb_uq_study_nrows(st)) != SB_OK)
         rc = sb_fail(err, errlen, SB_ERR_NOMEM, "out of memory");
@@ -141,17 +161,53 @@ int sb_uq_study_end(sb_uq_study *st, char *err, size_t errlen)
     return rc;
 }
 
+int sb_uq_study_eval_pending(sb_uq_study *st, int jobs,
+                             void (*progress)(size_t done, size_t total, void *ud), void *ud,
+                             char *err, size_t errlen)
+{
+    sb_uq_table *t = &st->table;
+    size_t np = 0, d = st->dims;
+    st->jobs = jobs;
+    for (size_t r = 0; r < t->nrows; r++)
+        np += t->status[r] == SB_ERR_INTERRUPTED;
+    if (np == 0) return SB_OK;
+    /* the pending rows' points, one after the other: a row's result depends on its point only */
+    size_t *row = malloc(np * sizeof *row);
+    double *u = malloc(np * (d ? d : 1) * sizeof *u);
+    int rc = row && u ? SB_OK : sb_fail(err, errlen, SB_ERR_NOMEM, "out of memory");
+    for (size_t r = 0, k = 0; rc == SB_OK && r < t->nrows; r++)
+        if (t->status[r] == SB_ERR_INTERRUPTED) {
+            row[k] = r;
+            memcpy(u + k * d, st->u + r * d, d * sizeof *u);
+            k++;
+        }
+    sb_uq_table sub;
+    memset(&sub, 0, sizeof sub);
+    if (rc == SB_OK)
+        rc = sb_uq_evaluate(st->spec, NULL, u, np, jobs, progress, ud, &sub, err, errlen);
+    if (rc == SB_OK && sub.nout != t->nout)
+        rc = sb_fail(err, errlen, SB_ERR_INPUT, "the table's columns changed");
+    for (size_t k = 0; rc == SB_OK && k < np; k++) {
+        memcpy(t->values + row[k] * t->nout, sub.values + k * t->nout,
+               t->nout * sizeof *t->values);
+        t->status[row[k]] = sub.status[k];
+        free(t->message[row[k]]);
+        t->message[row[k]] = sub.message[k];
+        sub.message[k] = NULL;
+    }
+    sb_uq_table_free(&sub);
+    free(row);
+    free(u);
+    return rc;
+}
+
 int sb_uq_study_run(const sb_uq_spec *s, long n, int jobs,
                     void (*progress)(size_t done, size_t total, void *ud), void *ud,
                     sb_uq_study *st, char *err, size_t errlen)
 {
     int rc = sb_uq_study_begin(s, n, st, err, errlen);
     st->jobs = jobs;
-    if (rc == SB_OK) {
-        sb_uq_table_free(&st->table);
-        rc = sb_uq_evaluate(s, NULL, st->u, sb_uq_study_nrows(st), jobs, progress, ud, &st->table,
-                            err, errlen);
-    }
+    if (rc == SB_OK) rc = sb_uq_study_eval_pending(st, jobs, progress, ud, err, errlen);
     if (rc == SB_OK) rc = sb_uq_study_end(st, err, errlen);
     return rc;
 }
