@@ -9,7 +9,9 @@
 # print progress lines whose elapsed time is the study's own (the second study began after the
 # first: its elapsed is below the time since the campaign started) and whose time left is that
 # elapsed at the study's rate; the lines after the outputs name the final folders, never the
-# staging folder, and "none" for a study without a baseline.
+# staging folder, and "none" for a study without a baseline. A design's flight condition by
+# flight.velocity_mps runs at V / a_inf; with flight.mach too, or out of the Mach range, one
+# located line and exit 2; mach: 1650 asks "did you mean flight.velocity_mps?".
 # usage: bash tests/cli_edges.sh /path/to/sabot /path/to/source
 set -u
 SABOT=${1:?usage: cli_edges.sh SABOT SOURCE_DIR}
@@ -42,6 +44,26 @@ check "discard: the rotation mode on line 2; mode cg: each petal's interference,
     "sed -n 2p $T/dcg | grep -q '^rotation mode  *cg: .*mode contact gives the contact' && [ \$(grep -c '^petal [123] .*interference [0-9.]* ms' $T/dcg) -eq 3 ] && grep -q 'mode cg: no contact force reaches the dart' $T/dcg"
 check "discard in mode contact: contact, no interference" \
     "sed -n 2p $T/dct | grep -q '^rotation mode  *contact: ' && [ \$(grep -c '^petal [123] .*) *contact [0-9.]* ms' $T/dct) -eq 3 ] && ! grep -q interference $T/dct"
+
+# ---- flight.velocity_mps in place of flight.mach ----
+n_mach=$(grep -n '^  mach: 3 ' "$D/conventional.yaml" | cut -d: -f1)
+flight() { sed "s/^  mach: 3 .*/$1/" "$D/conventional.yaml" >"$T/$2.yaml"; }
+flight '  velocity_mps: 1000' v
+"$SABOT" run "$T/v.yaml" >"$T/v.txt" 2>&1
+check "velocity_mps: 1000 runs at Mach 2.939 (V / sqrt(1.4 x 287.05 x 288.15 K) = 1000 / 340.29)" \
+    "[ $? -eq 0 ] && grep -q '^Mach / velocity  *2.939 / 1000.00 m/s' $T/v.txt"
+flight '  mach: 3\n  velocity_mps: 1000' both
+"$SABOT" run "$T/both.yaml" >"$T/out" 2>"$T/e"
+check "velocity_mps with mach: exit 2, one located line naming both, nothing on stdout" \
+    "[ $? -eq 2 ] && [ \$(wc -l <$T/e) -eq 1 ] && [ ! -s $T/out ] && grep -q '^$T/both.yaml:$((n_mach + 1)):17: error: flight.velocity_mps: given with flight.mach (line $n_mach)' $T/e"
+flight '  velocity_mps: 300' slowv
+"$SABOT" run "$T/slowv.yaml" >"$T/out" 2>"$T/e"
+check "velocity_mps: 300 (Mach 0.88): exit 2, one located line with the allowed velocities" \
+    "[ $? -eq 2 ] && [ \$(wc -l <$T/e) -eq 1 ] && grep -q '^$T/slowv.yaml:$n_mach:17: error: flight.velocity_mps: 300 m/s is Mach 0.8816 .*(allowed: above 340.3 and at most 10208.8 m/s here' $T/e"
+flight '  mach: 1650' m1650
+"$SABOT" run "$T/m1650.yaml" >"$T/out" 2>"$T/e"
+check "mach: 1650: exit 2, one located line asking 'did you mean flight.velocity_mps: 1650'" \
+    "[ $? -eq 2 ] && [ \$(wc -l <$T/e) -eq 1 ] && grep -q '^$T/m1650.yaml:$n_mach:9: error: flight.mach: 1650 is out of range (allowed: (1, 30\]); did you mean flight.velocity_mps: 1650 (Mach 4.85 at T_inf = 288.15 K)?' $T/e"
 
 # ---- a pseudo-terminal: each line of the output with the time it arrived ----
 cat >"$T/onterm.py" <<'EOF2'

@@ -1,6 +1,7 @@
 /* test_design.c: design files (design.h): the shipped designs load to the reference values of
  * docs/model.md s11 in SI, the defaults, the write/load round trip is bit-identical, get/set by key
- * path, and a catalogue of bad inputs each reported at its exact FILE:LINE:COL with its field. */
+ * path, the flight condition by velocity (written back as the Mach number), and a catalogue of
+ * bad inputs each reported at its exact FILE:LINE:COL with its field. */
 #include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>
@@ -688,9 +689,57 @@ static const bad_case bad_cases[] = {
     {"zero-depth cavity still placed on the inner face", 11, 1, CAVITY("5", "12", "0"),
      "t.yaml:13:15: error: geometry.cavity.start_mm: ", "the cavity starts off the inner face"},
     {"empty name", 1, 1, "name: \"\"", "t.yaml:1:7: error: name: ", "empty"},
+    {"velocity with mach", 13, 1, "  mach: 3\n  velocity_mps: 1000",
+     "t.yaml:14:17: error: flight.velocity_mps: ", "given with flight.mach (line 13)"},
+    /* 340.29 m/s is Mach 1 at 288.15 K (gamma 1.4, R 287.05): below it, and above Mach 30 */
+    {"velocity below Mach 1", 13, 1, "  velocity_mps: 300", "t.yaml:13:17: error: flight.velocity_mps: ",
+     "300 m/s is Mach 0.8816 at T_inf = 288.15 K (a_inf = 340.29 m/s) (allowed: above 340.3 and "
+     "at most 10208.8 m/s here, Mach (1, 30])"},
+    {"velocity above Mach 30", 13, 1, "  velocity_mps: 10300",
+     "t.yaml:13:17: error: flight.velocity_mps: ", "10300 m/s is Mach 30.27"},
+    {"velocity not a number", 13, 1, "  velocity_mps: fast",
+     "t.yaml:13:17: error: flight.velocity_mps: ", "'fast' is not a number"},
+    {"neither mach nor velocity", 13, 1, NULL, "t.yaml:13:3: error: flight.mach: ",
+     "missing required field (allowed: flight.mach, or flight.velocity_mps)"},
+    {"a velocity written as a Mach number", 13, 1, "  mach: 1650",
+     "t.yaml:13:9: error: flight.mach: ",
+     "1650 is out of range (allowed: (1, 30]); did you mean flight.velocity_mps: 1650 (Mach 4.85 "
+     "at T_inf = 288.15 K)?"},
     {"top level is a list", 1, 15, "- a\n- b",
      "t.yaml:1:1: error: document: ", "expected a design (a mapping of sections), found a list"},
 };
+
+/* flight.velocity_mps in place of flight.mach: the Mach number V / sqrt(gamma R T_inf)
+ * (1000 m/s at 288.15 K, gamma 1.4, R 287.05 J/(kg K): a_inf = 340.29228686527705 m/s, Mach
+ * 2.93865020924175, computed apart), the rest of the design as with the Mach number; the design
+ * written back gives flight.mach (the one value the design holds), not the velocity, and reads
+ * back to the same bits. */
+static void test_velocity_gives_the_mach_number_and_writes_back_as_mach(void **state)
+{
+    (void)state;
+    char text[4096];
+    build(text, sizeof text, 13, 1, "  velocity_mps: 1000");
+    sb_design d, back, ref;
+    int rc = sb_design_load_string(text, "t.yaml", &d, err, sizeof err);
+    if (rc != SB_OK) fail_msg("%s", err);
+    assert_near(d.flight.mach, 2.93865020924175, 1e-14);
+    build(text, sizeof text, 13, 1, "  mach: 2.93865020924175");
+    assert_int_equal(sb_design_load_string(text, "t.yaml", &ref, err, sizeof err), SB_OK);
+    ref.flight.mach = d.flight.mach; /* the rest as with a Mach number */
+    assert_same_design(&d, &ref);
+    char *buf = NULL;
+    size_t len = 0;
+    FILE *f = open_memstream(&buf, &len);
+    assert_non_null(f);
+    assert_int_equal(sb_design_write(&d, f, err, sizeof err), SB_OK);
+    fclose(f);
+    assert_non_null(strstr(buf, "\n  mach: 2.93865020924175"));
+    assert_null(strstr(buf, "velocity_mps:"));
+    free(buf);
+    round_trip(&d, &back);
+    assert_same_design(&d, &back);
+    assert_true(same_bits(d.flight.mach, back.flight.mach));
+}
 
 static void test_bad_inputs_report_file_line_col_and_field(void **state)
 {
@@ -817,6 +866,7 @@ int main(void)
         cmocka_unit_test(test_round_trip_keeps_every_optional_setting),
         cmocka_unit_test(test_round_trip_of_many_values_in_scaled_units),
         cmocka_unit_test(test_get_and_set_by_key_in_file_units),
+        cmocka_unit_test(test_velocity_gives_the_mach_number_and_writes_back_as_mach),
         cmocka_unit_test(test_number_keys_cover_the_optimizer_variables),
         cmocka_unit_test(test_mode_and_integrator_names),
         cmocka_unit_test(test_base_of_the_catalogue_is_valid),

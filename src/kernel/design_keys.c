@@ -50,7 +50,9 @@ static const char *const integrator_words[] = {"cvode", "rk4", NULL};
 
 /* X-macro over every key and section of a design file, in the order the writer writes them
  * (a section before its keys):
- *   TXT(path, doc)                                         a free comment, not stored
+ *   TXT(path, doc)                                         a key the table does not store (a free
+ *                                                          comment; flight.velocity_mps, which
+ *                                                          design_parse.c turns into flight.mach)
  *   SEC(path, flags, doc)                                  a section
  *   SWS(path, member, flags, doc)                          a section that sets int member
  *   NUM(path, member, scale, default, range, flags, doc)   double, file units * scale = SI
@@ -133,7 +135,9 @@ static const char *const integrator_words[] = {"cvode", "rk4", NULL};
     INT("launch.petals", launch.n, 0, CLOSED(0, 64), OPT,                                          \
         "n, petals of the launch package (0: 360 deg / sector angle)")                             \
     SEC("flight", REQ, "free-stream condition")                                                    \
-    NUM("flight.mach", flight.mach, 1.0, 3.0, LOPEN(1, 30), REQ, "free-stream Mach number")        \
+    NUM("flight.mach", flight.mach, 1.0, 3.0, LOPEN(1, 30), OPT, "free-stream Mach number")        \
+    TXT("flight.velocity_mps",                                                                     \
+        "free-stream velocity instead of flight.mach (one of the two): M = V / sqrt(gamma R T_inf)")\
     NUM("flight.p_inf_Pa", flight.p_inf, 1.0, 101325.0, CLOSED(1e-6, 1e8), REQ,                    \
         "free-stream pressure (1e-6 Pa: low Earth orbit; 1e8 Pa: a gun chamber)")                  \
     NUM("flight.T_inf_K", flight.T_inf, 1.0, 288.15, CLOSED(1, 5000), REQ,                         \
