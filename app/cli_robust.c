@@ -90,8 +90,8 @@ static void discard_usage(FILE *f)
 static void print_discard(const sb_discard *c, const sb_discard_result *r)
 {
     int mode = c->petal[0].run.mode;
-    printf("design                 %s, %d petals, gap reaction %s\n", c->petal[0].name,
-           r->npetals, sb_gap_reaction_name(c->gap_reaction));
+    printf("design                 %s, %d petals, gap reaction %s\n", c->petal[0].name, r->npetals,
+           sb_gap_reaction_name(c->gap_reaction));
     printf("rotation mode          %s: %s\n", sb_mode_name(mode), sb_cli_mode_note(mode));
     printf("dart                   %.4f kg, %.1f mm; V = %.2f m/s\n", r->dart.mass,
            r->dart.length * SB_MM_PER_M, r->velocity);
@@ -100,13 +100,12 @@ static void print_discard(const sb_discard *c, const sb_discard_result *r)
         printf("petal %d (%5.1f deg)    %s %.4f ms, separation %s%.4f m, max pitch to "
                "separation %.3f deg\n",
                i + 1, r->azimuth[i] * SB_DEG_PER_RAD, sb_cli_contact_word(mode),
-               p->contact_time * 1e3,
-               p->separation_reached ? "" : "not reached by ",
+               p->contact_time * 1e3, p->separation_reached ? "" : "not reached by ",
                p->separation_reached ? p->separation_distance : p->final_downrange,
                p->max_theta_to_sep * SB_DEG_PER_RAD);
     }
-    printf("dart lateral impulse   %.6e N s at azimuth %.2f deg (contact %.4e, gap %.4e)%s\n",
-           r->J, r->J_azimuth * SB_DEG_PER_RAD, r->J_contact, r->J_gap,
+    printf("dart lateral impulse   %.6e N s at azimuth %.2f deg (contact %.4e, gap %.4e)%s\n", r->J,
+           r->J_azimuth * SB_DEG_PER_RAD, r->J_contact, r->J_gap,
            mode == SB_MODE_CG ? "; mode cg: no contact force reaches the dart" : "");
     printf("asymmetry              %.4e (impulse / sum of the petals' radial impulses %.4e N s)\n",
            r->J_radial_sum > 0 ? r->J / r->J_radial_sum : 0.0, r->J_radial_sum);
@@ -224,8 +223,10 @@ int sb_cli_discard(int argc, char **argv)
     }
     if (st == SB_OK && a.json) {
         char *text = sb_discard_summary_text(c, &r, 0); /* summary.json's keys, compact */
-        if (text) printf("%s\n", text);
-        else st = SB_ERR_NOMEM;
+        if (text)
+            printf("%s\n", text);
+        else
+            st = SB_ERR_NOMEM;
         free(text);
     } else if (st == SB_OK) {
         print_discard(c, &r);
@@ -354,8 +355,9 @@ static int uq_options(int argc, char **argv, uq_args *a)
         return 2;
     }
     if (a->resume && (a->force || !a->out)) {
-        fprintf(stderr, "sabot uncertainty: --resume %s (allowed: --resume --out DIR, the folder "
-                        "of the interrupted run)\n",
+        fprintf(stderr,
+                "sabot uncertainty: --resume %s (allowed: --resume --out DIR, the folder "
+                "of the interrupted run)\n",
                 a->force ? "and --force exclude each other" : "needs --out DIR");
         return 2;
     }
@@ -489,8 +491,8 @@ int sb_cli_uncertainty(int argc, char **argv)
     /* a stop before the first discard finished: the tables say so, there is nothing to draw */
     int begun = st == SB_OK && unevaluated(&study) < study.table.nrows;
     if (st == SB_OK && os) {
-        st = sb_uq_output_commit(os, &study, a.plot && !none && begun ? uq_figures : NULL, &a,
-                                 err, sizeof err);
+        st = sb_uq_output_commit(os, &study, a.plot && !none && begun ? uq_figures : NULL, &a, err,
+                                 sizeof err);
         st = commit_out("uncertainty", os, st, err, a.out, had);
     } else {
         sb_robust_output_close(os);

@@ -1,8 +1,8 @@
 /* cli_util.c: what the subcommands share: strict numbers (the library's one reading of number
  * text, input.h), an option given without its value, the check of an --out folder's name, the
  * stop flag the signal handlers set, the last check of standard output (every byte
- * written, or a message and a failed exit), and the words a summary says a rotation mode in. Depends on cli.h, sabot/input.h, sabot/design.h
- * (SB_PATH_MAX). */
+ * written, or a message and a failed exit), and the words a summary says a rotation mode in.
+ * Depends on cli.h, sabot/input.h, sabot/design.h (SB_PATH_MAX). */
 #include <errno.h>
 #include <signal.h>
 #include <stdio.h>

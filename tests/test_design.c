@@ -692,7 +692,8 @@ static const bad_case bad_cases[] = {
     {"velocity with mach", 13, 1, "  mach: 3\n  velocity_mps: 1000",
      "t.yaml:14:17: error: flight.velocity_mps: ", "given with flight.mach (line 13)"},
     /* 340.29 m/s is Mach 1 at 288.15 K (gamma 1.4, R 287.05): below it, and above Mach 30 */
-    {"velocity below Mach 1", 13, 1, "  velocity_mps: 300", "t.yaml:13:17: error: flight.velocity_mps: ",
+    {"velocity below Mach 1", 13, 1, "  velocity_mps: 300",
+     "t.yaml:13:17: error: flight.velocity_mps: ",
      "300 m/s is Mach 0.8816 at T_inf = 288.15 K (a_inf = 340.29 m/s) (allowed: above 340.3 and "
      "at most 10208.8 m/s here, Mach (1, 30])"},
     {"velocity above Mach 30", 13, 1, "  velocity_mps: 10300",

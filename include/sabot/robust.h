@@ -384,8 +384,8 @@ SB_API int sb_uq_study_end(sb_uq_study *st, char *err, size_t errlen);
  * threads, progress (may be NULL) counting them as sb_uq_evaluate does. sb_uq_study_run is
  * begin, this, end. */
 SB_API int sb_uq_study_eval_pending(sb_uq_study *st, int jobs,
-                                    void (*progress)(size_t done, size_t total, void *ud),
-                                    void *ud, char *err, size_t errlen);
+                                    void (*progress)(size_t done, size_t total, void *ud), void *ud,
+                                    char *err, size_t errlen);
 /* The resume of an interrupted study (`sabot uncertainty --resume`): after begin, the rows that
  * an earlier run of the same study wrote into dir with status ok (dir/samples.csv, as
  * sb_uq_write_files writes it: its values at 17 digits, read back to the same doubles) are
@@ -466,8 +466,7 @@ SB_API int sb_uq_write_files(const sb_uq_study *st, const char *dir, char *err, 
 /* A discard's summary.json as JSON text (its set-up, dart, outputs and each petal's run summary),
  * compact, or indented with pretty != 0: what `sabot discard --json` prints. Returns a malloc'd
  * string the caller frees, or NULL when out of memory. */
-SB_API char *sb_discard_summary_text(const sb_discard *c, const sb_discard_result *res,
-                                     int pretty);
+SB_API char *sb_discard_summary_text(const sb_discard *c, const sb_discard_result *res, int pretty);
 
 /* The figures of a discard and of an uncertainty study are plot.h's (sb_plot_discard,
  * sb_plot_uncertainty; library sabot_plot). */

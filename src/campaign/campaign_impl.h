@@ -161,8 +161,8 @@ typedef struct study {
     pareto_phase *pp;
     eval_ctx *pctx;
     int nph, nph_run;
-    atomic_size_t nevals; /* for progress lines: evaluations (rows) done, replayed or not */
-    atomic_size_t nfresh; /* those computed by this run (not replayed): the rate of the ETA */
+    atomic_size_t nevals;   /* for progress lines: evaluations (rows) done, replayed or not */
+    atomic_size_t nfresh;   /* those computed by this run (not replayed): the rate of the ETA */
     _Atomic double t_start; /* when its first task began (0: not yet): the ETA's origin */
     int failed, interrupted;
     char message[1024];

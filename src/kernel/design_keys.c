@@ -136,8 +136,7 @@ static const char *const integrator_words[] = {"cvode", "rk4", NULL};
         "n, petals of the launch package (0: 360 deg / sector angle)")                             \
     SEC("flight", REQ, "free-stream condition")                                                    \
     NUM("flight.mach", flight.mach, 1.0, 3.0, LOPEN(1, 30), OPT, "free-stream Mach number")        \
-    TXT("flight.velocity_mps",                                                                     \
-        "free-stream velocity instead of flight.mach (one of the two): M = V / sqrt(gamma R T_inf)")\
+    TXT("flight.velocity_mps", "free-stream velocity in place of mach: M = V / sqrt(gamma R T)")   \
     NUM("flight.p_inf_Pa", flight.p_inf, 1.0, 101325.0, CLOSED(1e-6, 1e8), REQ,                    \
         "free-stream pressure (1e-6 Pa: low Earth orbit; 1e8 Pa: a gun chamber)")                  \
     NUM("flight.T_inf_K", flight.T_inf, 1.0, 288.15, CLOSED(1, 5000), REQ,                         \

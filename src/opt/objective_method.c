@@ -178,8 +178,9 @@ int sbi_obj_parse_method(sb_objective *o, sb_ynode root, char *err, size_t errle
     snprintf(me->algorithm, sizeof me->algorithm, "%s", DEFAULT_POLISHER);
     unsigned char present[SB_NKEYS(method_keys)];
     memset(present, 0, sizeof present);
-    st = sb_ynode_present(m) ? sb_keytable_apply(m, &method_table, "method", me, present, err, errlen)
-                             : SB_OK;
+    st = sb_ynode_present(m)
+             ? sb_keytable_apply(m, &method_table, "method", me, present, err, errlen)
+             : SB_OK;
     if (!st) st = check_strategy(o, m, present, err, errlen);
     if (!st) st = check_refine(o, m, present, err, errlen);
     if (st) return st;

@@ -91,9 +91,9 @@ static char *discard_summary_text_in_c(const sb_discard *c, const sb_discard_res
                                        int pretty)
 {
     json_t *sum = summary_json(c, res);
-    char *text = sum ? json_dumps(sum, (pretty ? JSON_INDENT(2) : JSON_COMPACT) |
-                                           JSON_REAL_PRECISION(12))
-                     : NULL;
+    char *text =
+        sum ? json_dumps(sum, (pretty ? JSON_INDENT(2) : JSON_COMPACT) | JSON_REAL_PRECISION(12))
+            : NULL;
     json_decref(sum);
     return text;
 }

@@ -412,8 +412,8 @@ static void uq_print_summary_in_c(const sb_uq_study *st, FILE *f)
                 "%zu samples (%s), %zu of %zu discards done (%zu not evaluated: interrupted), "
                 "%zu failed, %.1f s on %d jobs\n",
                 st->n, s->sampling == SB_SAMPLING_SOBOL ? "sobol" : "lhs",
-                st->table.nrows - skipped, st->table.nrows, skipped, failed_rows(st),
-                st->wall_time, st->jobs);
+                st->table.nrows - skipped, st->table.nrows, skipped, failed_rows(st), st->wall_time,
+                st->jobs);
     double pc = sb_uq_study_probability(st, "sabot_contact_time_s", &ok);
     if (skipped || ok < st->n)
         fprintf(f, "statistics over %zu of the %zu samples (the others %s)\n", ok, st->n,

@@ -53,65 +53,57 @@ static char *next_line(char **p)
     return l;
 }
 
-static int row_fields(sb_uq_study *st, const double *x, size_t r, char *l, char **field, size_t nf,
-                      char *what, size_t wlen);
+/* The next comma-separated field of *p (its comma replaced by NUL), or NULL after the last. */
+static const char *next_field(char **p)
+{
+    if (!*p) return NULL;
+    char *f = *p, *c = strchr(f, ',');
+    if (c) *c = '\0';
+    *p = c ? c + 1 : NULL;
+    return f;
+}
 
 /* Row r of samples.csv (line l, split in place) against the study: its number, block and
  * points; 1 with its outputs taken when its status is ok, 0 when it stays pending, -1 (what
- * filled) when it is another study's. */
+ * filled) when it is another study's (its outputs may then be half taken: the caller drops
+ * them). */
 static int take_row(sb_uq_study *st, const double *x, size_t r, char *l, char *what, size_t wlen)
 {
-    size_t nf = 3 + st->dims + st->table.nout;
-    char **field = malloc(nf * sizeof *field);
-    if (!field) {
-        snprintf(what, wlen, "out of memory");
-        return -1;
-    }
-    int took = row_fields(st, x, r, l, field, nf, what, wlen);
-    free(field);
-    return took;
-}
-
-static int row_fields(sb_uq_study *st, const double *x, size_t r, char *l, char **field, size_t nf,
-                      char *what, size_t wlen)
-{
     sb_uq_table *t = &st->table;
-    size_t k = 0;
-    for (char *p = l; k < nf; k++) {
-        field[k] = p;
-        p = strchr(p, ',');
-        if (!p) {
-            k++;
-            break;
-        }
-        *p++ = '\0';
-    }
-    char want[64], b[32];
+    char *p = l, want[64], b[32];
+    const char *num = next_field(&p), *block = next_field(&p), *status = next_field(&p);
     snprintf(want, sizeof want, "%zu", r);
-    if (k != nf || strcmp(field[0], want) || strcmp(field[1], sbi_uq_block_name(st, r, b, sizeof b))) {
-        snprintf(what, wlen, "row %zu: %s", r, k != nf ? "another number of columns" : "another row");
+    if (!status || strcmp(num, want) || strcmp(block, sbi_uq_block_name(st, r, b, sizeof b))) {
+        snprintf(what, wlen, "row %zu: %s", r, status ? "another row" : "too few columns");
         return -1;
     }
     for (size_t j = 0; j < st->dims; j++) {
+        const char *f = next_field(&p);
         snprintf(want, sizeof want, "%.17g", x[r * st->dims + j]);
-        if (strcmp(field[3 + j], want)) {
+        if (!f || strcmp(f, want)) {
             snprintf(what, wlen, "row %zu: input %zu is %s, this study's %s", r, j + 1,
-                     field[3 + j], want);
+                     f ? f : "missing", want);
             return -1;
         }
     }
-    if (strcmp(field[2], sb_status_name(SB_OK))) return 0; /* failed or not evaluated: again */
+    int ok = !strcmp(status, sb_status_name(SB_OK)); /* failed or not evaluated: run again */
     for (size_t o = 0; o < t->nout; o++) {
-        char *end;
-        double v = strtod(field[3 + st->dims + o], &end);
-        if (end == field[3 + st->dims + o] || *end) {
-            snprintf(what, wlen, "row %zu: output %s is not a number", r, t->names[o]);
+        const char *f = next_field(&p);
+        char *end = NULL;
+        double v = f ? strtod(f, &end) : NAN;
+        if (!f || end == f || *end) {
+            snprintf(what, wlen, "row %zu: output %s is %s", r, t->names[o],
+                     f ? "not a number" : "missing");
             return -1;
         }
-        t->values[r * t->nout + o] = v;
+        if (ok) t->values[r * t->nout + o] = v;
     }
-    t->status[r] = SB_OK;
-    return 1;
+    if (p) {
+        snprintf(what, wlen, "row %zu: more columns than the study's", r);
+        return -1;
+    }
+    if (ok) t->status[r] = SB_OK;
+    return ok;
 }
 
 static int resume_in_c(sb_uq_study *st, const char *dir, size_t *kept, char *err, size_t errlen)
@@ -143,8 +135,8 @@ static int resume_in_c(sb_uq_study *st, const char *dir, size_t *kept, char *err
     size_t r = 0;
     for (; !what[0] && (l = next_line(&p)) != NULL; r++) {
         int took = r < st->table.nrows ? take_row(st, x, r, l, what, sizeof what) : -1;
-        if (took < 0 && !what[0]) snprintf(what, sizeof what, "more rows than the study's %zu",
-                                           st->table.nrows);
+        if (took < 0 && !what[0])
+            snprintf(what, sizeof what, "more rows than the study's %zu", st->table.nrows);
         if (took > 0) (*kept)++;
     }
     if (!what[0] && r != st->table.nrows)

@@ -79,7 +79,7 @@ static int table_alloc(sb_uq_table *t, int npetals, size_t nrows)
     t->nout = k;
     t->nrows = nrows;
     t->values = malloc((nrows ? nrows : 1) * (k ? k : 1) * sizeof *t->values);
-    t->status = malloc((nrows ? nrows : 1) * sizeof *t->status);
+    t->status = calloc(nrows ? nrows : 1, sizeof *t->status);
     t->message = calloc(nrows ? nrows : 1, sizeof *t->message);
     if (!t->names || !t->values || !t->status || !t->message) return SB_ERR_NOMEM;
     for (size_t i = 0; i < nrows * k; i++)
@@ -174,8 +174,13 @@ int sb_uq_study_eval_pending(sb_uq_study *st, int jobs,
     /* the pending rows' points, one after the other: a row's result depends on its point only */
     size_t *row = malloc(np * sizeof *row);
     double *u = malloc(np * (d ? d : 1) * sizeof *u);
-    int rc = row && u ? SB_OK : sb_fail(err, errlen, SB_ERR_NOMEM, "out of memory");
-    for (size_t r = 0, k = 0; rc == SB_OK && r < t->nrows; r++)
+    if (!row || !u) {
+        free(row);
+        free(u);
+        return sb_fail(err, errlen, SB_ERR_NOMEM, "out of memory");
+    }
+    int rc = SB_OK;
+    for (size_t r = 0, k = 0; r < t->nrows && k < np; r++)
         if (t->status[r] == SB_ERR_INTERRUPTED) {
             row[k] = r;
             memcpy(u + k * d, st->u + r * d, d * sizeof *u);
@@ -188,8 +193,7 @@ int sb_uq_study_eval_pending(sb_uq_study *st, int jobs,
     if (rc == SB_OK && sub.nout != t->nout)
         rc = sb_fail(err, errlen, SB_ERR_INPUT, "the table's columns changed");
     for (size_t k = 0; rc == SB_OK && k < np; k++) {
-        memcpy(t->values + row[k] * t->nout, sub.values + k * t->nout,
-               t->nout * sizeof *t->values);
+        memcpy(t->values + row[k] * t->nout, sub.values + k * t->nout, t->nout * sizeof *t->values);
         t->status[row[k]] = sub.status[k];
         free(t->message[row[k]]);
         t->message[row[k]] = sub.message[k];
