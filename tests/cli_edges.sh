@@ -65,12 +65,17 @@ flight '  mach: 1650' m1650
 check "mach: 1650: exit 2, one located line asking 'did you mean flight.velocity_mps: 1650'" \
     "[ $? -eq 2 ] && [ \$(wc -l <$T/e) -eq 1 ] && grep -q '^$T/m1650.yaml:$n_mach:9: error: flight.mach: 1650 is out of range (allowed: (1, 30\]); did you mean flight.velocity_mps: 1650 (Mach 4.85 at T_inf = 288.15 K)?' $T/e"
 
+
 # ---- a pseudo-terminal: each line of the output with the time it arrived ----
 cat >"$T/onterm.py" <<'EOF2'
-import os, pty, select, signal, sys, time
-# onterm.py SECONDS CMD...: CMD on a pseudo-terminal (SIGINT after SECONDS; 0: never); prints each
-# line (a carriage return ends one too) as "ARRIVAL_S<TAB>LINE" and exits with CMD's status.
-t, cmd = float(sys.argv[1]), sys.argv[2:]
+import glob, os, pty, select, signal, sys, time
+# onterm.py WHEN CMD...: CMD on a pseudo-terminal, SIGINT when WHEN comes (SECONDS after the
+# start, 0: never; @GLOB: as soon as a path matches GLOB; %TEXT: as soon as CMD has printed
+# TEXT); prints each line (a carriage return ends one too) as "ARRIVAL_S<TAB>LINE" and exits
+# with CMD's status.
+when, cmd = sys.argv[1], sys.argv[2:]
+t = 0.0 if when[:1] in '@%' else float(when)
+seen = b''
 pid, fd = pty.fork()
 if pid == 0:
     os.execvp(cmd[0], cmd)
@@ -83,10 +88,16 @@ def flush(final):
         if p.strip():
             print('%.3f\t%s' % (time.monotonic() - start, p.decode(errors='replace')))
 while True:
-    if t > 0 and not sent and time.monotonic() - start > t:
+    if when[:1] == '@':
+        due = glob.glob(when[1:])
+    elif when[:1] == '%':
+        due = when[1:].encode() in seen
+    else:
+        due = t > 0 and time.monotonic() - start > t
+    if due and not sent:
         os.kill(pid, signal.SIGINT)
         sent = True
-    r, _, _ = select.select([fd], [], [], 0.02)
+    r, _, _ = select.select([fd], [], [], 0.005)
     if r:
         try:
             d = os.read(fd, 65536)
@@ -95,6 +106,7 @@ while True:
         if not d:
             break
         buf += d
+        seen = (seen + d)[-4096:]
         flush(False)
 flush(True)
 _, status = os.waitpid(pid, 0)
@@ -113,17 +125,13 @@ sampling: {method: lhs, samples: 96, seed: 5}
 sensitivity: {enabled: false}
 EOF2
 "$SABOT" uncertainty "$T/uq.yaml" --jobs 2 --out "$T/uref" --no-plot >"$T/uref.txt" 2>&1
-"$SABOT" uncertainty "$T/uq.yaml" --jobs 2 --out "$T/us" --no-plot >"$T/us.txt" 2>"$T/us.err" &
-pid=$!
-for _ in $(seq 1 4000); do # the study under way (its staging folder made), then the signal
-    ls -a "$T" | grep -q '^\.us\.sabot-new' && break
-    kill -0 $pid 2>/dev/null || break
-    sleep 0.005
-done
-sleep 0.3
-kill -INT $pid 2>/dev/null
-wait $pid
+# the signal once 16 rows are done (the terminal's progress line says so); stdout and stderr
+# share the terminal
+python3 "$T/onterm.py" "%16 / 96 discards" "$SABOT" uncertainty "$T/uq.yaml" --jobs 2 \
+    --out "$T/us" --no-plot >"$T/us.pty"
 rc=$?
+cut -f2- "$T/us.pty" >"$T/us.txt"
+cp "$T/us.txt" "$T/us.err"
 n_done=$(jq '.discards - .not_evaluated' "$T/us/summary.json" 2>/dev/null)
 n_ok=$(awk -F, 'NR > 1 && $3 == "ok"' "$T/us/samples.csv" 2>/dev/null | wc -l)
 check "SIGINT: exit 130, $n_done of 96 discards done, each an ok row of samples.csv" \
@@ -146,11 +154,11 @@ check "--resume with another seed: exit 2, one line naming summary.json's finger
 check "--resume without --out: exit 2, one line" "[ $? -eq 2 ] && [ \$(wc -l <$T/e) -eq 1 ] && grep -q -- '--resume needs --out DIR' $T/e"
 "$SABOT" uncertainty "$T/uq.yaml" --resume --force --out "$T/us" >/dev/null 2>"$T/e"
 check "--resume with --force: exit 2, one line" "[ $? -eq 2 ] && [ \$(wc -l <$T/e) -eq 1 ] && grep -q -- '--resume and --force exclude each other' $T/e"
-# a stop before any discard finished (each takes about 0.15 s here): "not started", no
-# statistics, no figure
+# a stop before any discard finished (each takes about 0.15 s here; the signal as soon as the
+# study has taken its folder): "not started", no statistics, no figure
 sed -e 's/until_downrange_m: 0.8/until_downrange_m: 2.0/' -e 's/output_interval_mm: 1/output_interval_mm: 0.5/' \
     "$T/uq.yaml" >"$T/slow.yaml"
-python3 "$T/onterm.py" 0.05 "$SABOT" uncertainty "$T/slow.yaml" --jobs 1 --out "$T/u0" >"$T/u0.txt"
+python3 "$T/onterm.py" "@$T/.u0.sabot-new.*" "$SABOT" uncertainty "$T/slow.yaml" --jobs 1 --out "$T/u0" >"$T/u0.txt"
 rc=$?
 check "SIGINT before the first discard: exit 130, 'statistics not started', no nan, no figure" \
     "[ $rc -eq 130 ] && grep -q 'statistics not started: no discard of the sample was done before the interruption' $T/u0.txt && ! grep -qi nan $T/u0.txt && [ \$(jq .not_evaluated $T/u0/summary.json) -eq 96 ] && [ ! -e $T/u0/impulse_histogram.svg ]"
