@@ -60,7 +60,8 @@ pkg_check_modules(PLPLOT REQUIRED IMPORTED_TARGET plplot)
 #   sabot         src/io, src/opt, src/campaign, src/robust: run outputs, objectives, the NLopt
 #                 driver, campaigns, robust design (jansson, NLopt, GSL, pthreads, optional MPI)
 #                 over sabot_kernel
-#   sabot_plot    src/plot: figures from the outputs (PLplot) over sabot
+#   sabot_plot    src/plot, src/report: figures from the outputs (PLplot) and the HTML report
+#                 over sabot
 #   app/          the command-line program `sabot` and its benchmarks
 include(GNUInstallDirs)
 macro(sabot_sources var)
@@ -72,7 +73,7 @@ macro(sabot_sources var)
 endmacro()
 sabot_sources(SABOT_KERNEL_SOURCES core physics kernel)
 sabot_sources(SABOT_LIB_SOURCES io opt campaign robust)
-sabot_sources(SABOT_PLOT_SOURCES plot)
+sabot_sources(SABOT_PLOT_SOURCES plot report)
 # MPI (optional): src/campaign/mpi_*.c spread `sabot campaign` over the ranks of an MPI job.
 list(FILTER SABOT_LIB_SOURCES EXCLUDE REGEX "/mpi_[^/]*\\.c$")
 option(SABOT_MPI "Build MPI support when MPI is found" ON)
@@ -156,6 +157,15 @@ if(SABOT_SHARED)
 endif()
 sabot_layer(sabot_plot SOURCES ${SABOT_PLOT_SOURCES} PUBLIC sabot
             SHARED_PUBLIC ${SABOT_PLOT_SHARED_PUBLIC} PRIVATE PkgConfig::PLPLOT PkgConfig::JANSSON)
+# The commit the build comes from, for the report's provenance (sb_report_commit): written at
+# every build by cmake/commit.cmake, rewritten only when it changed.
+set(SABOT_COMMIT_H ${CMAKE_BINARY_DIR}/generated/sabot_commit.h)
+add_custom_target(sabot_commit_id
+  COMMAND ${CMAKE_COMMAND} -DSRC=${CMAKE_SOURCE_DIR} -DOUT=${SABOT_COMMIT_H}
+          -P ${CMAKE_SOURCE_DIR}/cmake/commit.cmake
+  BYPRODUCTS ${SABOT_COMMIT_H} COMMENT "sabot_commit.h: the build's commit" VERBATIM)
+add_dependencies(sabot_plot_objects sabot_commit_id)
+target_include_directories(sabot_plot_objects PRIVATE ${CMAKE_BINARY_DIR}/generated)
 
 # src/core's internals (files, YAML, key tables, output sets, numbers) serve every layer, but
 # only the public functions leave libsabot_kernel.so: the upper shared libraries carry their own

@@ -15,6 +15,7 @@ int sb_cli_campaign(int argc, char **argv); /* cli_opt.c */
 int sb_cli_compare(int argc, char **argv);  /* cli_opt.c */
 int sb_cli_plot(int argc, char **argv);     /* cli_plot.c */
 int sb_cli_bench(int argc, char **argv);    /* cli_bench.c */
+int sb_cli_report(int argc, char **argv);   /* cli_report.c */
 
 /* ---- cli_util.c ---- */
 

@@ -29,6 +29,7 @@ static void usage(FILE *f)
         "  bench      benchmarks: trajectories/s, ns per load, RK4 vs CVODE, optimisations\n"
         "  discard    discard every petal of one sabot: the dart's lateral impulse\n"
         "  uncertainty statistics and Sobol indices of the discard under uncertain inputs\n"
+        "  report     one self-contained HTML page of an output folder, for a design review\n"
         "\n"
         "`sabot COMMAND --help` describes each command; `sabot --version` prints the version.\n",
         sb_version());
@@ -64,12 +65,13 @@ int main(int argc, char **argv)
         {"bench", sb_cli_bench},
         {"discard", sb_cli_discard},
         {"uncertainty", sb_cli_uncertainty},
+        {"report", sb_cli_report},
     };
     for (size_t i = 0; i < sizeof cmds / sizeof cmds[0]; i++)
         if (!strcmp(cmd, cmds[i].name)) return sb_cli_finish(cmd, cmds[i].fn(argc - 1, argv + 1));
     fprintf(stderr,
             "sabot: unknown command '%s' (allowed: gas, run, coeffs, optimize, pareto, "
-            "campaign, compare, plot, bench, discard, uncertainty; see sabot --help)\n",
+            "campaign, compare, plot, bench, discard, uncertainty, report; see sabot --help)\n",
             cmd);
     return 2;
 }
