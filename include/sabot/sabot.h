@@ -1,8 +1,8 @@
 /* sabot.h: the umbrella header of the sabot library: the trajectory kernel (design, geometry,
  * launch loads, gas dynamics, aerodynamic loads, runs and their outputs) and the layers above
- * it (objectives, the optimizer, campaigns, design comparison, robust design, plots). Link
- * sabot::sabot_kernel for the first group alone, sabot::sabot for the optimizer and campaigns,
- * sabot::sabot_plot for the figures.
+ * it (objectives, the optimizer, campaigns, design comparison, robust design, plots, the HTML
+ * report). Link sabot::sabot_kernel for the first group alone, sabot::sabot for the optimizer
+ * and campaigns, sabot::sabot_plot for the figures and the report.
  * Arguments: the rule status.h states for every header (no NULL pointer unless allowed; err
  * NULL or errlen 0 not written, errlen 1 the NUL only; NaN numbers refused; C-locale numbers). */
 #ifndef SB_SABOT_H
@@ -25,6 +25,7 @@
 #include "compare.h"
 #include "robust.h"
 #include "plot.h"
+#include "report.h"
 #ifdef __cplusplus
 extern "C" {
 #endif

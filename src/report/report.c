@@ -501,10 +501,10 @@ int sb_report_write(const char *dir, const char *out_file, int force,
             return sb_path_too_long(err, errlen, dir, SB_PATH_MAX - 64);
         out_file = deflt;
     }
-    int rc = split_out(out_file, folder, sizeof folder, name, sizeof name, err, errlen);
-    if (rc != SB_OK) return rc;
     sb_report_kind kind;
-    if ((rc = sb_report_kind_of(dir, &kind, err, errlen)) != SB_OK) return rc;
+    int rc = sb_report_kind_of(dir, &kind, err, errlen);
+    if (rc == SB_OK) rc = split_out(out_file, folder, sizeof folder, name, sizeof name, err, errlen);
+    if (rc != SB_OK) return rc;
     if (!force && sb_path_exists(out_file))
         return sb_fail(err, errlen, SB_ERR_INPUT,
                        "%s: error: exists (--force replaces it; nothing written)", out_file);
