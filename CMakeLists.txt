@@ -253,7 +253,7 @@ endforeach()
 # ctest -j2 on 2 cores, measured: cli_fuzz 93 s, cli_kill 71 s, cli_bench 29 s, ...). The fast
 # suite: ctest -L unit -LE slow.
 set(SABOT_SLOW_TESTS test_continuity cli_badinput cli_bench cli_check cli_fuzz cli_journal cli_kill
-    cli_mpi cli_mpi_kill cli_opt cli_outputs cli_plot cli_resource cli_robust cli_truth)
+    cli_mpi cli_mpi_kill cli_opt cli_outputs cli_plot cli_report cli_resource cli_robust cli_truth)
 macro(sabot_test_labels name kind)
   if(${name} IN_LIST SABOT_SLOW_TESTS)
     set_tests_properties(${name} PROPERTIES LABELS "${kind};slow")

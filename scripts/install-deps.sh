@@ -11,4 +11,5 @@ $SUDO apt-get install -y --no-install-recommends \
   libnlopt-dev libsundials-dev libyaml-dev libjansson-dev libcmocka-dev \
   libplplot-dev plplot-driver-cairo libgsl-dev jq \
   strace locales \
-  clang clang-format clang-tidy libclang-rt-14-dev   # fuzz harnesses, format and tidy checks; strace: kills injected by cli_outputs.sh; locales: the de_DE source test_locale.c builds with localedef
+  clang clang-format clang-tidy libclang-rt-14-dev \
+  chromium tidy python3-pil   # fuzz harnesses, format and tidy checks; strace: kills injected by cli_outputs.sh; locales: the de_DE source test_locale.c builds with localedef; chromium, tidy, python3-pil: cli_report.sh loads each report in headless Chromium, validates it as HTML5 and checks the screenshot

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The README's main command: installs the dependencies, builds sabot (Release), and runs the main
 # job: the optimisation campaign on the shipped designs (objectives/default-campaign.yaml), the
-# baseline trajectories of the shipped designs, their comparison table and the figures.
+# baseline trajectories of the shipped designs, their comparison table, the figures and the
+# campaign's report (results/campaign/report.html, whose path it prints last).
 # Everything is written under results/ (results/campaign, results/runs, results/figures,
 # results/comparison.md); earlier main-job results there are replaced (--force).
 set -euo pipefail
@@ -39,6 +40,8 @@ done
 for s in results/campaign/*/; do
   if [ -f "$s/pareto.csv" ]; then $S plot pareto "$s"; elif [ -f "$s/history.csv" ]; then $S plot optimize "$s"; fi
 done
+echo "== report -> results/campaign/report.html"
+$S report results/campaign --force >/dev/null
 echo "== comparison table -> results/comparison.md"
 $S compare designs/conventional.yaml designs/lift.yaml designs/lift-hole.yaml \
   results/campaign/conventional/best.yaml results/campaign/conventional-robust/best.yaml \
@@ -53,3 +56,4 @@ cat results/campaign/campaign.md
 echo
 cat results/comparison.md
 echo "done: results/campaign/campaign.csv and campaign.md, results/comparison.md, results/figures/"
+echo "report: results/campaign/report.html (one self-contained page for a design review)"

@@ -8,6 +8,9 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
 jobs=$(nproc)
+# the report's browser checks (tests/cli_report.sh) fail here without chromium and tidy,
+# instead of being skipped as on a developer's machine without them
+export SABOT_REQUIRE_BROWSER=1
 bash scripts/check-format.sh
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DSABOT_WERROR=ON
 cmake --build build -j"$jobs"
