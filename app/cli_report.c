@@ -12,26 +12,27 @@
 
 static void usage(FILE *f)
 {
-    fprintf(f,
-            "usage: sabot report DIR [--out FILE] [--force] [--design DESIGN.yaml]\n"
-            "\n"
-            "One self-contained HTML page (no network: figures inline as SVG, no external\n"
-            "style, script or font) for a design review of DIR, the --out folder of `sabot run`,\n"
-            "`optimize`, `pareto`, `campaign` (every study) or `uncertainty`, or a campaign's\n"
-            "study folder: the design drawings, the variables with their bounds, the active\n"
-            "constraints, the sensitivities, the metrics in engineering units (ms, mm, g, deg,\n"
-            "m/s, N s, MPa), a campaign's table of studies, every figure of the folder (those it\n"
-            "lacks drawn), the model's settings, the version and commit, and what the model\n"
-            "leaves out.\n"
-            "  --out FILE     the page (default DIR/report.html; a name ending in .html)\n"
-            "  --force        replace an existing page\n"
-            "  --design FILE  a run folder's design file, drawn on the page (a run's folder\n"
-            "                 does not hold its design)\n"
-            "\n"
-            "An existing page is refused without --force (exit 2). The page is written whole or\n"
-            "not at all; in a folder of sabot's outputs it joins the folder's set (the folder is\n"
-            "locked while it is written). Exit status: 0 written, 1 a failed write, 2 bad usage\n"
-            "or input (a folder that is no sabot output, a malformed file of it: the file named).\n");
+    fprintf(
+        f,
+        "usage: sabot report DIR [--out FILE] [--force] [--design DESIGN.yaml]\n"
+        "\n"
+        "One self-contained HTML page (no network: figures inline as SVG, no external\n"
+        "style, script or font) for a design review of DIR, the --out folder of `sabot run`,\n"
+        "`optimize`, `pareto`, `campaign` (every study) or `uncertainty`, or a campaign's\n"
+        "study folder: the design drawings, the variables with their bounds, the active\n"
+        "constraints, the sensitivities, the metrics in engineering units (ms, mm, g, deg,\n"
+        "m/s, N s, MPa), a campaign's table of studies, every figure of the folder (those it\n"
+        "lacks drawn), the model's settings, the version and commit, and what the model\n"
+        "leaves out.\n"
+        "  --out FILE     the page (default DIR/report.html; a name ending in .html)\n"
+        "  --force        replace an existing page\n"
+        "  --design FILE  a run folder's design file, drawn on the page (a run's folder\n"
+        "                 does not hold its design)\n"
+        "\n"
+        "An existing page is refused without --force (exit 2). The page is written whole or\n"
+        "not at all; in a folder of sabot's outputs it joins the folder's set (the folder is\n"
+        "locked while it is written). Exit status: 0 written, 1 a failed write, 2 bad usage\n"
+        "or input (a folder that is no sabot output, a malformed file of it: the file named).\n");
 }
 
 int sb_cli_report(int argc, char **argv)
@@ -67,7 +68,7 @@ int sb_cli_report(int argc, char **argv)
         return 2;
     }
     char program[64], err[4096] = "";
-    sb_report_kind kind;
+    sb_report_kind kind = 0;
     if (design && sb_report_kind_of(dir, &kind, err, sizeof err) == SB_OK &&
         kind != SB_REPORT_RUN) {
         fprintf(stderr,

@@ -26,12 +26,18 @@ const char *sb_report_commit(void)
 const char *sb_report_kind_name(sb_report_kind kind)
 {
     switch (kind) {
-    case SB_REPORT_RUN: return "run";
-    case SB_REPORT_OPTIMIZE: return "optimize";
-    case SB_REPORT_PARAMETER: return "parameter";
-    case SB_REPORT_PARETO: return "pareto";
-    case SB_REPORT_UNCERTAINTY: return "uncertainty";
-    case SB_REPORT_CAMPAIGN: return "campaign";
+    case SB_REPORT_RUN:
+        return "run";
+    case SB_REPORT_OPTIMIZE:
+        return "optimize";
+    case SB_REPORT_PARAMETER:
+        return "parameter";
+    case SB_REPORT_PARETO:
+        return "pareto";
+    case SB_REPORT_UNCERTAINTY:
+        return "uncertainty";
+    case SB_REPORT_CAMPAIGN:
+        return "campaign";
     }
     return "?";
 }
@@ -58,6 +64,7 @@ static sb_report_kind kind_of_summary(const char *dir, json_t *sum)
 
 int sb_report_kind_of(const char *dir, sb_report_kind *kind, char *err, size_t errlen)
 {
+    *kind = 0;
     struct stat st;
     if (stat(dir, &st) != 0)
         return sb_fail(err, errlen, SB_ERR_INPUT, "%s: error: cannot open: %s (%s)", dir,
@@ -84,8 +91,8 @@ int sb_report_kind_of(const char *dir, sb_report_kind *kind, char *err, size_t e
         return SB_OK;
     }
     return sb_fail(err, errlen, SB_ERR_INPUT,
-                   "%s: error: not a sabot output folder (no summary.json or campaign.csv; %s)", dir,
-                   ALLOWED_FOLDERS);
+                   "%s: error: not a sabot output folder (no summary.json or campaign.csv; %s)",
+                   dir, ALLOWED_FOLDERS);
 }
 
 /* ---- the page ---- */
@@ -346,8 +353,7 @@ static void contents(sbi_rep *r, const char *dir, sb_report_kind kind)
         sb_csv *csv = NULL;
         int cs;
         if (sb_path_join(p, sizeof p, dir, "campaign.csv") == SB_OK &&
-            sb_csv_read(p, &csv, err, sizeof err) == SB_OK &&
-            (cs = sb_csv_find(csv, "study")) >= 0)
+            sb_csv_read(p, &csv, err, sizeof err) == SB_OK && (cs = sb_csv_find(csv, "study")) >= 0)
             for (size_t i = 0; i < sb_csv_nrows(csv); i++) {
                 char id[256];
                 sbi_h_id(id, sizeof id, "study", sb_csv_text(csv, i, cs));
@@ -371,7 +377,7 @@ static void contents(sbi_rep *r, const char *dir, sb_report_kind kind)
 /* The page into r->f. */
 static int page(sbi_rep *r, const char *dir)
 {
-    sb_report_kind kind;
+    sb_report_kind kind = 0;
     if (sb_report_kind_of(dir, &kind, r->err, sizeof r->err) != SB_OK) return SB_ERR_INPUT;
     json_t *sum = NULL;
     char p[SB_PATH_MAX];
@@ -418,8 +424,7 @@ static int page(sbi_rep *r, const char *dir)
 }
 
 /* The page written to stream out (a memory stream). */
-static int build(const char *dir, const sb_report_options *opt, FILE *out, char *err,
-                 size_t errlen)
+static int build(const char *dir, const sb_report_options *opt, FILE *out, char *err, size_t errlen)
 {
     static const sb_report_options defaults = {NULL, NULL};
     sbi_rep *r = calloc(1, sizeof *r);
@@ -428,7 +433,8 @@ static int build(const char *dir, const sb_report_options *opt, FILE *out, char 
     r->opt = opt ? opt : &defaults;
     int rc = page(r, dir);
     sbi_rep_scratch_free(r);
-    if (rc == SB_OK && ferror(out)) rc = sb_fail(r->err, sizeof r->err, SB_ERR_NOMEM, "out of memory");
+    if (rc == SB_OK && ferror(out))
+        rc = sb_fail(r->err, sizeof r->err, SB_ERR_NOMEM, "out of memory");
     if (rc != SB_OK) sb_fail(err, errlen, rc, "%s", r->err);
     free(r);
     return rc;
@@ -458,7 +464,8 @@ int sb_report_html(const char *dir, const sb_report_options *opt, char **html, s
 static int split_out(const char *out, char *folder, size_t fn, char *name, size_t nn, char *err,
                      size_t errlen)
 {
-    if (strlen(out) >= SB_PATH_MAX - 64) return sb_path_too_long(err, errlen, out, SB_PATH_MAX - 64);
+    if (strlen(out) >= SB_PATH_MAX - 64)
+        return sb_path_too_long(err, errlen, out, SB_PATH_MAX - 64);
     sb_dirname(out, folder, fn);
     const char *b = strrchr(out, '/');
     snprintf(name, nn, "%s", b ? b + 1 : out);
@@ -492,8 +499,8 @@ static int write_file(const char *dir, const sb_report_options *opt, const char 
     return sb_atomic_close(&af, err, errlen);
 }
 
-int sb_report_write(const char *dir, const char *out_file, int force,
-                    const sb_report_options *opt, char *err, size_t errlen)
+int sb_report_write(const char *dir, const char *out_file, int force, const sb_report_options *opt,
+                    char *err, size_t errlen)
 {
     char deflt[SB_PATH_MAX], folder[SB_PATH_MAX], name[SB_PATH_MAX];
     if (!out_file) {
@@ -501,9 +508,10 @@ int sb_report_write(const char *dir, const char *out_file, int force,
             return sb_path_too_long(err, errlen, dir, SB_PATH_MAX - 64);
         out_file = deflt;
     }
-    sb_report_kind kind;
+    sb_report_kind kind = 0;
     int rc = sb_report_kind_of(dir, &kind, err, errlen);
-    if (rc == SB_OK) rc = split_out(out_file, folder, sizeof folder, name, sizeof name, err, errlen);
+    if (rc == SB_OK)
+        rc = split_out(out_file, folder, sizeof folder, name, sizeof name, err, errlen);
     if (rc != SB_OK) return rc;
     if (!force && sb_path_exists(out_file))
         return sb_fail(err, errlen, SB_ERR_INPUT,

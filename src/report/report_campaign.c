@@ -12,11 +12,20 @@
 
 /* The columns of the campaign table, those campaign.csv has with a value in some row. */
 static const char *const table_cols[] = {
-    "study",          "kind",                  "status",
-    "best_objective", "baseline_objective",    "evaluations",
-    "contact_time_s", "separation_distance_m", "max_theta_to_separation_deg",
-    "mass_kg",        "strength_margin",       "dart_impulse_mean_Ns",
-    "dart_impulse_p95_Ns", "contact_probability",
+    "study",
+    "kind",
+    "status",
+    "best_objective",
+    "baseline_objective",
+    "evaluations",
+    "contact_time_s",
+    "separation_distance_m",
+    "max_theta_to_separation_deg",
+    "mass_kg",
+    "strength_margin",
+    "dart_impulse_mean_Ns",
+    "dart_impulse_p95_Ns",
+    "contact_probability",
 };
 #define NCOLS ((int)(sizeof table_cols / sizeof table_cols[0]))
 #define MAX_STUDIES 256

@@ -18,11 +18,21 @@
 
 /* The order of a review: the figures a command writes, in the order its docs list them. */
 static const char *const order[] = {
-    "design",         "launch",           "cg_displacement",
-    "pitch",          "heel_clearance",   "axial_velocity",
-    "regime",         "convergence",      "variables",
-    "pareto",         "impulse_histogram", "contact_time_histogram",
-    "impulse_polar",  "sobol_indices",    "discard",
+    "design",
+    "launch",
+    "cg_displacement",
+    "pitch",
+    "heel_clearance",
+    "axial_velocity",
+    "regime",
+    "convergence",
+    "variables",
+    "pareto",
+    "impulse_histogram",
+    "contact_time_histogram",
+    "impulse_polar",
+    "sobol_indices",
+    "discard",
 };
 
 static int rank_of(const char *stem)

@@ -12,12 +12,23 @@ void sbi_h_text(FILE *f, const char *s)
 {
     for (; s && *s; s++) {
         switch (*s) {
-        case '&': fputs("&amp;", f); break;
-        case '<': fputs("&lt;", f); break;
-        case '>': fputs("&gt;", f); break;
-        case '"': fputs("&quot;", f); break;
-        case '\'': fputs("&#39;", f); break;
-        default: fputc(*s, f);
+        case '&':
+            fputs("&amp;", f);
+            break;
+        case '<':
+            fputs("&lt;", f);
+            break;
+        case '>':
+            fputs("&gt;", f);
+            break;
+        case '"':
+            fputs("&quot;", f);
+            break;
+        case '\'':
+            fputs("&#39;", f);
+            break;
+        default:
+            fputc(*s, f);
         }
     }
 }
@@ -44,8 +55,8 @@ void sbi_h_num(FILE *f, double v)
             ex < 0 ? "&minus;" : "", abs(ex));
 }
 
-void sbi_h_table(FILE *f, const char *id, const char *caption, const char *const *heads,
-                 int nheads, int num_from)
+void sbi_h_table(FILE *f, const char *id, const char *caption, const char *const *heads, int nheads,
+                 int num_from)
 {
     fputs("<div class=\"tablewrap\"><table", f);
     if (id) {
@@ -130,8 +141,7 @@ void sbi_h_base64(FILE *f, const unsigned char *p, size_t n)
 
 void sbi_h_id(char *dst, size_t n, const char *prefix, const char *name)
 {
-    int k = snprintf(dst, n, "%s%s%s", prefix ? prefix : "", prefix && prefix[0] ? "-" : "",
-                     name);
+    int k = snprintf(dst, n, "%s%s%s", prefix ? prefix : "", prefix && prefix[0] ? "-" : "", name);
     (void)k;
     for (char *p = dst; *p; p++)
         if (!((*p >= 'a' && *p <= 'z') || (*p >= 'A' && *p <= 'Z') || (*p >= '0' && *p <= '9') ||

@@ -15,13 +15,13 @@
 
 /* The page being written. */
 typedef struct sbi_rep {
-    FILE *f;                       /* the page (a memory stream) */
-    const sb_report_options *opt;  /* never NULL */
-    char tmp[SB_PATH_MAX];         /* temporary folder of drawn figures, "" until made */
-    int ndrawn;                    /* its subfolders */
-    int nfig;                      /* figures placed */
-    int in_campaign;               /* a campaign's study: its baseline is drawn once above */
-    char err[2048];                /* the first failure */
+    FILE *f;                      /* the page (a memory stream) */
+    const sb_report_options *opt; /* never NULL */
+    char tmp[SB_PATH_MAX];        /* temporary folder of drawn figures, "" until made */
+    int ndrawn;                   /* its subfolders */
+    int nfig;                     /* figures placed */
+    int in_campaign;              /* a campaign's study: its baseline is drawn once above */
+    char err[2048];               /* the first failure */
 } sbi_rep;
 
 /* ---- report_html.c: HTML text ---- */
@@ -33,8 +33,8 @@ void sbi_h_text(FILE *f, const char *s);
 void sbi_h_num(FILE *f, double v);
 /* Opens <table id="ID"> with a caption (escaped; NULL: none) and the head row: heads[i], the
  * columns from num_from on right-aligned (numbers). */
-void sbi_h_table(FILE *f, const char *id, const char *caption, const char *const *heads,
-                 int nheads, int num_from);
+void sbi_h_table(FILE *f, const char *id, const char *caption, const char *const *heads, int nheads,
+                 int num_from);
 void sbi_h_table_end(FILE *f);
 /* A cell: text (escaped), a number, or a quantity's display value of the SI value si. */
 void sbi_h_td(FILE *f, const char *text);

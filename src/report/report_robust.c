@@ -75,7 +75,8 @@ static void inputs(sbi_rep *r, json_t *sum, const char *prefix)
         sbi_h_td(f, sbi_jstr(e, "distribution"));
         sbi_h_td(f, q.unit);
         static const char *const cols[] = {"mean", "sd", "min", "max"};
-        for (int c = 0; c < 4; c++) sbi_h_td_num(f, sbi_jnum(e, cols[c]) * q.factor);
+        for (int c = 0; c < 4; c++)
+            sbi_h_td_num(f, sbi_jnum(e, cols[c]) * q.factor);
         fputs("</tr>\n", f);
     }
     sbi_h_table_end(f);
@@ -118,17 +119,17 @@ static int statistics(sbi_rep *r, const char *dir, const char *prefix)
         return sb_fail(r->err, sizeof r->err, SB_ERR_INPUT, "%s", err);
     static const char *const cols[] = {"n", "mean", "sd", "p5", "p50", "p95", "min", "max"};
     int ci[8], co = sb_csv_find(csv, "output");
-    for (int c = 0; c < 8; c++) ci[c] = sb_csv_find(csv, cols[c]);
-    static const char *const heads[] = {"output", "unit", "n", "mean", "s.d.", "5 %",
-                                        "median", "95 %", "min",  "max"};
+    for (int c = 0; c < 8; c++)
+        ci[c] = sb_csv_find(csv, cols[c]);
+    static const char *const heads[] = {"output", "unit",   "n",    "mean", "s.d.",
+                                        "5 %",    "median", "95 %", "min",  "max"};
     FILE *f = r->f;
     for (int petals = 0; petals < 2; petals++) {
         char id[256];
         sbi_h_id(id, sizeof id, prefix, petals ? "statistics-petals" : "statistics");
         if (petals) fputs("<details><summary>Statistics of each petal's metrics</summary>\n", f);
-        sbi_h_table(f, id,
-                    petals ? NULL : "Statistics of the discard's outputs over the samples", heads,
-                    10, 2);
+        sbi_h_table(f, id, petals ? NULL : "Statistics of the discard's outputs over the samples",
+                    heads, 10, 2);
         for (size_t i = 0; co >= 0 && i < sb_csv_nrows(csv); i++) {
             const char *name = sb_csv_text(csv, i, co);
             if ((strncmp(name, "petal", 5) == 0) != petals) continue;
@@ -159,12 +160,13 @@ static int sobol(sbi_rep *r, const char *dir, const char *prefix)
     sb_csv *csv = NULL;
     if (sb_csv_read(path, &csv, err, sizeof err) != SB_OK)
         return sb_fail(r->err, sizeof r->err, SB_ERR_INPUT, "%s", err);
-    static const char *const cols[] = {"output", "input", "S1", "S1_lo", "S1_hi",
+    static const char *const cols[] = {"output", "input", "S1",    "S1_lo",    "S1_hi",
                                        "ST",     "ST_lo", "ST_hi", "rows_used"};
     int ci[9];
-    for (int c = 0; c < 9; c++) ci[c] = sb_csv_find(csv, cols[c]);
-    static const char *const heads[] = {"output", "input", "S1", "S1 95 % interval",
-                                        "ST",     "ST 95 % interval", "rows used"};
+    for (int c = 0; c < 9; c++)
+        ci[c] = sb_csv_find(csv, cols[c]);
+    static const char *const heads[] = {
+        "output", "input", "S1", "S1 95 % interval", "ST", "ST 95 % interval", "rows used"};
     char id[256];
     sbi_h_id(id, sizeof id, prefix, "sobol");
     FILE *f = r->f;
@@ -198,8 +200,8 @@ int sbi_rep_uncertainty(sbi_rep *r, const char *dir, json_t *sum, const char *pr
     FILE *f = r->f;
     char id[256], design[SB_PATH_MAX];
     facts(r, sum, prefix);
-    int have_design = sbi_rep_find_file(dir, sbi_jstr(sum, "design_file"), design,
-                                        sizeof design) == 0;
+    int have_design =
+        sbi_rep_find_file(dir, sbi_jstr(sum, "design_file"), design, sizeof design) == 0;
     sbi_h_id(id, sizeof id, prefix, "designs");
     sbi_h_heading(f, level, id, "Design");
     if (have_design) {

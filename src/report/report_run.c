@@ -12,9 +12,9 @@
 #include "sabot/plot.h"
 
 /* Keys of a run's summary that are settings or bookkeeping, not metrics. */
-static const char *const not_metrics[] = {"mach",     "velocity_mps", "rhs_evals",
-                                          "steps",    "events",       "wall_time_s",
-                                          "gap_threshold_m", "separation_clearance_m"};
+static const char *const not_metrics[] = {
+    "mach",   "velocity_mps", "rhs_evals",       "steps",
+    "events", "wall_time_s",  "gap_threshold_m", "separation_clearance_m"};
 
 static int is_metric(const char *key)
 {

@@ -14,9 +14,12 @@
 #include "sabot/plot.h"
 
 /* The metrics the sensitivity table shows (with any @CASE), after the objective. */
-static const char *const sens_metrics[] = {"contact_time_s", "separation_distance_m",
-                                           "max_theta_to_separation_deg", "peak_contact_force_N",
-                                           "mass_kg", "strength_margin"};
+static const char *const sens_metrics[] = {"contact_time_s",
+                                           "separation_distance_m",
+                                           "max_theta_to_separation_deg",
+                                           "peak_contact_force_N",
+                                           "mass_kg",
+                                           "strength_margin"};
 #define SENS_COLS 8
 
 static void facts_row(FILE *f, const char *what, const char *value)
@@ -50,8 +53,8 @@ static void facts(sbi_rep *r, json_t *sum, const char *prefix)
     facts_row(f, "kind", sbi_jstr(sum, "kind"));
     facts_row(f, "status", sbi_jstr(sum, "status"));
     const json_t *feas = json_object_get(sum, "feasible");
-    facts_row(f, "best design feasible", json_is_boolean(feas) ? (json_is_true(feas) ? "yes" : "no")
-                                                               : "");
+    facts_row(f, "best design feasible",
+              json_is_boolean(feas) ? (json_is_true(feas) ? "yes" : "no") : "");
     facts_num(f, "objective, best", sbi_jnum(sum, "objective"), "");
     facts_num(f, "objective, baseline", sbi_jnum(sum, "baseline_objective"), "");
     facts_row(f, "objective file", sbi_jstr(sum, "objective_file"));
@@ -87,7 +90,8 @@ static void facts(sbi_rep *r, json_t *sum, const char *prefix)
 /* The bound a variable is at ("lower", "upper"), or "". */
 static const char *at_bound(const json_t *sum, const char *var)
 {
-    const json_t *list = json_object_get(json_object_get(sum, "diagnostics"), "variables_at_bounds");
+    const json_t *list =
+        json_object_get(json_object_get(sum, "diagnostics"), "variables_at_bounds");
     size_t i;
     const json_t *e;
     json_array_foreach(list, i, e)
@@ -120,8 +124,8 @@ static void variables(sbi_rep *r, json_t *sum, const sb_csv *sens, const char *p
     FILE *f = r->f;
     char id[256];
     sbi_h_id(id, sizeof id, prefix, "variables");
-    static const char *const heads[] = {"variable", "unit", "best", "lower bound", "upper bound",
-                                        "at a bound"};
+    static const char *const heads[] = {"variable",    "unit",        "best",
+                                        "lower bound", "upper bound", "at a bound"};
     sbi_h_table(f, id, "Design variables of the best design, with their bounds", heads, 6, 2);
     const char *key;
     const json_t *v;
@@ -227,7 +231,8 @@ static void sensitivities(sbi_rep *r, json_t *sum, const char *prefix)
         sbi_qty_of(cols[c], &q);
         sbi_qty_head(&q, heads_buf[c + 3], sizeof heads_buf[c + 3]);
     }
-    for (int c = 0; c < nc + 3; c++) heads[c] = heads_buf[c];
+    for (int c = 0; c < nc + 3; c++)
+        heads[c] = heads_buf[c];
     sbi_h_id(id, sizeof id, prefix, "sensitivity");
     sbi_h_table(f, id,
                 "Sensitivities at the best design: the change of each quantity per unit of "
@@ -265,10 +270,18 @@ static void sensitivities(sbi_rep *r, json_t *sum, const char *prefix)
 
 /* The metrics a review reads first (any @CASE); the others are collapsed. */
 static const char *const review_metrics[] = {
-    "contact_time_s",          "separation_distance_m",       "separation_time_s",
-    "max_theta_to_separation_deg", "axial_velocity_lost_mps", "contact_impulse_Ns",
-    "peak_contact_force_N",    "min_contact_clearance_m",     "min_clearance_after_separation_m",
-    "mass_kg",                 "strength_margin",             "groove_shear_MPa",
+    "contact_time_s",
+    "separation_distance_m",
+    "separation_time_s",
+    "max_theta_to_separation_deg",
+    "axial_velocity_lost_mps",
+    "contact_impulse_Ns",
+    "peak_contact_force_N",
+    "min_contact_clearance_m",
+    "min_clearance_after_separation_m",
+    "mass_kg",
+    "strength_margin",
+    "groove_shear_MPa",
     "wall_stress_MPa",
 };
 
@@ -357,7 +370,9 @@ static int csv_table(sbi_rep *r, const char *path, const char *id, const char *c
         if (strstr(sb_csv_colname(csv, c), "_reached") || !q.unit[0])
             snprintf(h, sizeof h, "%s", sb_csv_colname(csv, c));
         else
-            snprintf(h, sizeof h, "%s [%s]", strchr(sb_csv_colname(csv, c), '.') ? sb_csv_colname(csv, c) : q.label, q.unit);
+            snprintf(h, sizeof h, "%s [%s]",
+                     strchr(sb_csv_colname(csv, c), '.') ? sb_csv_colname(csv, c) : q.label,
+                     q.unit);
         fputs("<th>", f);
         sbi_h_text(f, h);
         fputs("</th>", f);
