@@ -117,7 +117,7 @@ for d in r o u c; do
 done
 # (the commit of the source; "-dirty" aside: the tree may have changed since the build)
 commit=$(git -C "$SRC" describe --always --abbrev=12 2>/dev/null || true)
-check "the build's commit (${commit:-unknown}) is on the page" \
+check "the build's commit (${commit:-unknown}; a build older than the last commit fails here) is on the page" \
     "grep -q -E \"build commit</th><td>${commit:-unknown}(-dirty)?</td>\" o/report.html"
 check "a page ends in </body> and </html> (the probe below goes before them)" \
     "[ \"\$(tail -n 2 o/report.html | tr '\n' ' ')\" = '</body> </html> ' ]"

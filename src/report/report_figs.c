@@ -158,16 +158,15 @@ static void collect(const char *dir, int png, fig_entry *list, int *n)
         for (int i = 0; i < *n; i++)
             if (!strcmp(list[i].stem, stem)) at = i;
         if (at >= 0 && (list[at].svg || !svg)) continue;
+        char path[SB_PATH_MAX];
+        if (sb_path_join(path, sizeof path, dir, name) != SB_OK) continue;
         if (at < 0) {
             if (*n >= MAX_FIGS) continue;
             at = (*n)++;
         }
         fig_entry *fe = &list[at];
         snprintf(fe->stem, sizeof fe->stem, "%s", stem);
-        if (sb_path_join(fe->path, sizeof fe->path, dir, name)) {
-            (*n)--;
-            continue;
-        }
+        memcpy(fe->path, path, sizeof fe->path);
         fe->svg = svg;
     }
     closedir(d);

@@ -141,8 +141,7 @@ void sbi_h_base64(FILE *f, const unsigned char *p, size_t n)
 
 void sbi_h_id(char *dst, size_t n, const char *prefix, const char *name)
 {
-    int k = snprintf(dst, n, "%s%s%s", prefix ? prefix : "", prefix && prefix[0] ? "-" : "", name);
-    (void)k;
+    snprintf(dst, n, "%s%s%s", prefix ? prefix : "", prefix && prefix[0] ? "-" : "", name);
     for (char *p = dst; *p; p++)
         if (!((*p >= 'a' && *p <= 'z') || (*p >= 'A' && *p <= 'Z') || (*p >= '0' && *p <= '9') ||
               *p == '-' || *p == '_'))

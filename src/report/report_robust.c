@@ -206,7 +206,9 @@ int sbi_rep_uncertainty(sbi_rep *r, const char *dir, json_t *sum, const char *pr
     sbi_h_heading(f, level, id, "Design");
     if (have_design) {
         sbi_h_id(id, sizeof id, prefix, "design");
+        fputs("<div class=\"figrow\">\n", f);
         sbi_rep_design(r, design, "Design", id);
+        fputs("</div>\n", f);
     } else {
         fputs("<p class=\"missing\">Design not drawn: ", f);
         sbi_h_text(f, design);

@@ -76,7 +76,9 @@ int sbi_rep_run(sbi_rep *r, const char *dir, json_t *sum)
 
     sbi_h_heading(f, 2, "run-designs", "Design");
     if (r->opt->design_file) {
+        fputs("<div class=\"figrow\">\n", f);
         sbi_rep_design(r, r->opt->design_file, "Design", "run-design");
+        fputs("</div>\n", f);
     } else {
         char p[SB_PATH_MAX];
         if (sb_path_join(p, sizeof p, dir, "design.svg") != SB_OK || !sb_path_exists(p))
