@@ -347,48 +347,78 @@ static void metrics(sbi_rep *r, json_t *sum, const char *prefix)
     }
 }
 
+/* A column head of a table read from CSV: a key (geometry.scoop.position_mm) as written, with
+ * a break allowed after each '.', else the quantity's label; its unit in brackets. */
+static void csv_head(FILE *f, const char *col)
+{
+    sbi_qty q;
+    sbi_qty_of(col, &q);
+    int key = strchr(col, '.') != NULL;
+    char text[256];
+    snprintf(text, sizeof text, "%s", key ? col : q.label);
+    for (char *p = text, *dot; p && *p; p = dot ? dot + 1 : NULL) {
+        dot = strchr(p, '.');
+        if (dot) *dot = '\0';
+        sbi_h_text(f, p);
+        if (dot) fputs(".<wbr>", f);
+    }
+    if (q.unit[0]) {
+        fputs(" [", f);
+        sbi_h_text(f, q.unit);
+        fputs("]", f);
+    }
+}
+
+static int ends_with(const char *s, const char *suffix)
+{
+    size_t n = strlen(s), k = strlen(suffix);
+    return n >= k && !strcmp(s + n - k, suffix);
+}
+
 /* A CSV table in engineering units: every column named as a metric or key is converted
- * (sbi_qty_of); text columns as they are. */
+ * (sbi_qty_of), text columns as they are; a metric whose column M_reached is 0 reads "not
+ * reached" (the M_reached columns are not shown). */
 static int csv_table(sbi_rep *r, const char *path, const char *id, const char *caption)
 {
     sb_csv *csv = NULL;
     char err[1024];
-    if (sb_csv_read(path, &csv, err, sizeof err) != SB_OK) {
+    if (sb_csv_read(path, &csv, err, sizeof err) != SB_OK)
         return sb_fail(r->err, sizeof r->err, SB_ERR_INPUT, "%s", err);
-    }
     FILE *f = r->f;
-    size_t nc = sb_csv_ncols(csv);
+    int nc = (int)sb_csv_ncols(csv);
     fputs("<div class=\"tablewrap\"><table id=\"", f);
     sbi_h_text(f, id);
     fputs("\"><caption>", f);
     sbi_h_text(f, caption);
     fputs("</caption>\n<thead><tr>", f);
-    for (size_t c = 0; c < nc; c++) {
-        sbi_qty q;
-        char h[256];
-        sbi_qty_of(sb_csv_colname(csv, c), &q);
-        if (strstr(sb_csv_colname(csv, c), "_reached") || !q.unit[0])
-            snprintf(h, sizeof h, "%s", sb_csv_colname(csv, c));
-        else
-            snprintf(h, sizeof h, "%s [%s]",
-                     strchr(sb_csv_colname(csv, c), '.') ? sb_csv_colname(csv, c) : q.label,
-                     q.unit);
-        fputs("<th>", f);
-        sbi_h_text(f, h);
+    for (int c = 0; c < nc; c++) {
+        const char *col = sb_csv_colname(csv, (size_t)c);
+        if (ends_with(col, "_reached")) continue;
+        fputs(sb_csv_nrows(csv) && sb_csv_number(csv, 0, c, &(double){0}) == SB_OK
+                  ? "<th class=\"num\">"
+                  : "<th>",
+              f);
+        csv_head(f, col);
         fputs("</th>", f);
     }
     fputs("</tr></thead>\n<tbody>\n", f);
     for (size_t i = 0; i < sb_csv_nrows(csv); i++) {
         fputs("<tr>", f);
-        for (size_t c = 0; c < nc; c++) {
+        for (int c = 0; c < nc; c++) {
+            const char *col = sb_csv_colname(csv, (size_t)c);
+            if (ends_with(col, "_reached")) continue;
+            char rn[256];
+            snprintf(rn, sizeof rn, "%s_reached", col);
+            int rc = sb_csv_find(csv, rn);
             double v;
             sbi_qty q;
-            sbi_qty_of(sb_csv_colname(csv, c), &q);
-            if (strstr(sb_csv_colname(csv, c), "_reached")) q.factor = 1.0;
-            if (sb_csv_number(csv, i, (int)c, &v) == SB_OK)
+            sbi_qty_of(col, &q);
+            if (rc >= 0 && !strcmp(sb_csv_text(csv, i, rc), "0"))
+                sbi_h_td(f, "not reached");
+            else if (sb_csv_number(csv, i, c, &v) == SB_OK)
                 sbi_h_td_num(f, v * q.factor);
             else
-                sbi_h_td(f, sb_csv_text(csv, i, (int)c));
+                sbi_h_td(f, sb_csv_text(csv, i, c));
         }
         fputs("</tr>\n", f);
     }
