@@ -15,4 +15,5 @@ $SUDO apt-get install -y --no-install-recommends \
   libplplot-dev plplot-driver-cairo libgsl-dev jq \
   strace locales \
   python3-numpy python3-pytest python3-matplotlib python3-scipy \
-  clang clang-format clang-tidy libclang-rt-14-dev   # fuzz harnesses, format and tidy checks; strace: kills injected by cli_outputs.sh; locales: the de_DE source test_locale.c builds with localedef
+  clang clang-format clang-tidy libclang-rt-14-dev \
+  chromium tidy python3-pil   # fuzz harnesses, format and tidy checks; strace: kills injected by cli_outputs.sh; locales: the de_DE source test_locale.c builds with localedef; chromium, tidy, python3-pil: cli_report.sh loads each report in headless Chromium, validates it as HTML5 and checks the screenshot
