@@ -139,7 +139,7 @@ typedef struct sb_figset {
 typedef struct sb_fig {
     int width, height; /* page, px (PNG) or pt (SVG) */
     char title[256];
-    char meta[4096]; /* "; "-separated axis labels and legend entries */
+    char meta[8192]; /* "; "-separated axis labels, tick labels and legend entries */
 } sb_fig;
 
 typedef void (*sb_fig_draw_fn)(sb_fig *fig, void *ctx);
@@ -162,8 +162,26 @@ SB_API void sb_fig_label(sb_fig *f, const char *xlabel, const char *ylabel, cons
 SB_API void sb_fig_note(sb_fig *f, const char *text);
 /* Character height relative to the figures' base size (plschr). */
 SB_API void sb_fig_char(double rel);
-/* Axes: light grey grid, black box with ticks and numeric labels (y labels horizontal). */
-SB_API void sb_fig_axes(void);
+/* Axes of the current window: light grey grid, black box with ticks and numeric labels (y
+ * labels horizontal), as sb_fig_box(f, "gbcnst", "gbcnstv"). */
+SB_API void sb_fig_axes(sb_fig *f);
+/* Box of the current window with PLplot's plbox options xopt / yopt ("" draws no axis; 'g'
+ * the grid, in light grey under the box): major ticks every sb_plot_tick_step of the span, numeric labels ('n' or 'm') written
+ * by sb_plot_tick_text, never with PLplot's separate "(x10^k)" exponent; the labels drawn are
+ * recorded in the figure's metadata as "x ticks: 0, 2, 4" and "y ticks: ...". */
+SB_API void sb_fig_box(sb_fig *f, const char *xopt, const char *yopt);
+/* The major tick step over span (> 0): 1, 2 or 5 x 10^k, about five ticks; 1 for a span that
+ * is not a positive number. */
+SB_API double sb_plot_tick_step(double span);
+/* The decimals that write step exactly (0.25: 2, 0.5: 1, 5: 0), at most 9. */
+SB_API int sb_plot_tick_decimals(double step);
+/* A tick label: value with the decimals of step, plain (no exponent), "0" for a value within
+ * 1e-9 steps of zero (never "-0"). Into buf (n bytes). */
+SB_API void sb_plot_tick_text(double value, double step, char *buf, size_t n);
+/* A number for a title or a legend: sig significant digits (1 to 9) in plain decimals, never
+ * an exponent (1100 at 3 digits reads "1100", 0.0118 "0.0118", 9.96 at 2 digits "10");
+ * "nan", "inf", "-inf" for the non-finite. Into buf (n bytes). */
+SB_API void sb_plot_format(char *buf, size_t n, double v, int sig);
 /* Lower and upper bounds of a window padded by frac of the span (or a sensible span when the
  * data are constant). lo/hi in, padded values out. */
 SB_API void sb_plot_pad(double *lo, double *hi, double frac);
@@ -227,6 +245,11 @@ typedef struct sb_plot_quantity {
 SB_API void sb_plot_quantity_of(const char *metric, const char *si_unit, sb_plot_quantity *q);
 /* The axis label "LABEL (UNIT)", "LABEL (-)" when dimensionless, into buf (n bytes). */
 SB_API void sb_plot_quantity_axis(const sb_plot_quantity *q, char *buf, size_t n);
+/* A value of the quantity for a title or legend: the SI value si in the display unit, sig
+ * significant digits (sb_plot_format) and the unit: "1100 g", "1.63 kg mm²", "0.343 ms", "2.05"
+ * when dimensionless. Into buf (n bytes). */
+SB_API void sb_plot_quantity_text(const sb_plot_quantity *q, double si, int sig, char *buf,
+                                  size_t n);
 /* An axis range for display values lo..hi: padded by frac of the span; a degenerate range (a
  * single value) becomes +- 10 % of the value or +- half the quantity's min_span, whichever
  * is wider, and for a non-negative quantity reaches at most 5 % of the span below zero (never

@@ -145,15 +145,123 @@ void sb_fig_char(double rel)
     plschr(0.0, FIG_CHAR_SCALE * rel);
 }
 
-void sb_fig_axes(void)
+/* ---- axes: ticks of 1, 2 or 5 x 10^k, labelled in plain decimals ---- */
+
+#define TICKS_TARGET 5.0    /* about this many major ticks over a span */
+#define TICK_ZERO_REL 1e-9  /* a tick this close to 0 (in steps) reads 0, never -0 */
+#define TICK_DECIMALS_MAX 9 /* beyond this the unit is wrong, not the format */
+
+double sb_plot_tick_step(double span)
 {
-    plcol0(SB_COL_LIGHT);
-    plwidth(0.5);
+    if (!isfinite(span) || !(span > 0.0)) return 1.0;
+    double raw = span / TICKS_TARGET, p = pow(10.0, floor(log10(raw))), m = raw / p;
+    return (m < 1.5 ? 1.0 : m < 3.5 ? 2.0 : m < 7.5 ? 5.0 : 10.0) * p;
+}
+
+int sb_plot_tick_decimals(double step)
+{
+    if (!isfinite(step) || !(step > 0.0)) return 0;
+    int d = 0;
+    double scaled = step;
+    /* the fewest decimals that write the step exactly (0.25 needs 2, 0.5 one, 5 none) */
+    while (d < TICK_DECIMALS_MAX && fabs(scaled - round(scaled)) > 1e-6 * scaled) {
+        scaled *= 10.0;
+        d++;
+    }
+    return d;
+}
+
+void sb_plot_tick_text(double value, double step, char *buf, size_t n)
+{
+    if (n == 0) return;
+    if (isfinite(step) && step > 0.0 && fabs(value) < TICK_ZERO_REL * step) value = 0.0;
+    snprintf(buf, n, "%.*f", sb_plot_tick_decimals(step), value);
+}
+
+void sb_plot_format(char *buf, size_t n, double v, int sig)
+{
+    if (n == 0) return;
+    if (!isfinite(v)) {
+        snprintf(buf, n, "%s", isnan(v) ? "nan" : v > 0 ? "inf" : "-inf");
+        return;
+    }
+    if (sig < 1) sig = 1;
+    if (sig > TICK_DECIMALS_MAX) sig = TICK_DECIMALS_MAX;
+    /* the exponent of v rounded to sig digits (9.96 at 2 digits is 1.0e+01: "10") */
+    char e_form[48];
+    snprintf(e_form, sizeof e_form, "%.*e", sig - 1, v);
+    const char *ep = strchr(e_form, 'e');
+    int e = ep ? atoi(ep + 1) : 0, d = sig - 1 - e;
+    if (d < 0) d = 0;
+    if (d > 2 * TICK_DECIMALS_MAX) d = 2 * TICK_DECIMALS_MAX;
+    snprintf(buf, n, "%.*f", d, v == 0.0 ? 0.0 : v);
+}
+
+/* What the labelling callback needs: the axes' steps and the labels drawn (for <desc>). */
+typedef struct tick_ctx {
+    double step[2];
+    char text[2][1024];
+} tick_ctx;
+
+static void tick_label(PLINT axis, PLFLT value, char *label, PLINT length, PLPointer data)
+{
+    tick_ctx *c = data;
+    int k = axis == PL_Y_AXIS ? 1 : 0;
+    sb_plot_tick_text(value, c->step[k], label, (size_t)length);
+    size_t l = strlen(c->text[k]);
+    if (l + 2 < sizeof c->text[k])
+        snprintf(c->text[k] + l, sizeof c->text[k] - l, "%s%s", l ? ", " : "", label);
+}
+
+/* opt without its grid ('g', drawn apart in light grey) and with 'o' (the labels of
+ * tick_label) where it asks for numeric labels ('n' or 'm'), into buf (n > 1 bytes). */
+static void custom_opt(const char *opt, char *buf, size_t n)
+{
+    size_t k = 0;
+    int labels = 0;
+    for (; *opt && k + 2 < n; opt++) {
+        if (*opt == 'g' || *opt == 'o') continue;
+        labels |= *opt == 'n' || *opt == 'm';
+        buf[k++] = *opt;
+    }
+    if (labels) buf[k++] = 'o';
+    buf[k] = '\0';
+}
+
+void sb_fig_box(sb_fig *f, const char *xopt, const char *yopt)
+{
+    PLFLT x0, x1, y0, y1;
+    plgvpw(&x0, &x1, &y0, &y1);
+    tick_ctx c;
+    memset(&c, 0, sizeof c);
+    c.step[0] = sb_plot_tick_step(fabs(x1 - x0));
+    c.step[1] = sb_plot_tick_step(fabs(y1 - y0));
+    double xt = c.step[0], yt = c.step[1];
     pllsty(1);
-    plbox("g", 0.0, 0, "g", 0.0, 0);
+    if (strchr(xopt, 'g') || strchr(yopt, 'g')) {
+        plcol0(SB_COL_LIGHT);
+        plwidth(0.5);
+        plbox(strchr(xopt, 'g') ? "g" : "", xt, 0, strchr(yopt, 'g') ? "g" : "", yt, 0);
+    }
     plcol0(SB_COL_FG);
     plwidth(1.0);
-    plbox("bcnst", 0.0, 0, "bcnstv", 0.0, 0);
+    char xo[32], yo[32];
+    custom_opt(xopt, xo, sizeof xo);
+    custom_opt(yopt, yo, sizeof yo);
+    plslabelfunc(tick_label, &c);
+    plbox(xo, xt, 0, yo, yt, 0);
+    plslabelfunc(NULL, NULL);
+    char note[1100];
+    for (int k = 0; k < 2; k++)
+        if (c.text[k][0]) {
+            snprintf(note, sizeof note, "%c ticks: %s", k ? 'y' : 'x', c.text[k]);
+            sb_fig_note(f, note);
+        }
+}
+
+void sb_fig_axes(sb_fig *f)
+{
+    sb_fig_box(f, "gbcnst", "gbcnstv");
 }
 
 void sb_plot_pad(double *lo, double *hi, double frac)

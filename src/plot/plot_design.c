@@ -129,7 +129,7 @@ static void draw_design(sb_fig *f, void *vctx)
         plfill(CAVITY_POINTS, cx, cy);
     }
 
-    sb_fig_axes();
+    sb_fig_axes(f);
     /* projectile surface and bore */
     PLFLT lx[2] = {x0, x1}, ly[2] = {r_p, r_p};
     plcol0(SB_COL_FG);
@@ -262,7 +262,7 @@ static void draw_launch(sb_fig *f, void *vctx)
         band(g0, g1, y0, y1, COL_SOLID);
     }
     band(lo->xi_check_end * M_TO_MM, L, y0, y1, COL_WEB);
-    sb_fig_axes();
+    sb_fig_axes(f);
 
     /* the stress, the allowed stress and zero */
     plcol0(SB_COL_RUN + 0);

@@ -20,28 +20,51 @@
 #define PANEL_H 190 /* page height per variable panel */
 #define MAX_VARS 16
 #define CURVE_WIDTH 2.0
+#define LEGEND_COLUMNS 2
+#define XLABEL_SPACE 0.09 /* page fraction under the axis for the tick and axis labels */
 
 /* ---------------- optimize ---------------- */
+
+/* What an evaluation is, as the figures mark it. */
+typedef enum row_kind {
+    ROW_FEASIBLE, /* status ok, constraints met (feasible 1, or no feasible column) */
+    ROW_VIOLATES, /* status ok, a constraint broken (feasible 0) */
+    ROW_INFEASIBLE, /* status infeasible: the design cannot be built (penalised objective) */
+    ROW_FAILED,     /* any other status (kernel-failure): penalised objective */
+    NKINDS
+} row_kind;
+
+static const struct {
+    const char *legend, *symbol;
+    int colour;
+    double scale;
+} kind_style[NKINDS] = {
+    [ROW_FEASIBLE] = {"feasible", "●", SB_COL_RUN + 0, 0.8},
+    [ROW_VIOLATES] = {"constraint violated (status ok, feasible 0)", "○", SB_COL_RUN + 1, 0.9},
+    [ROW_INFEASIBLE] = {"infeasible design (status infeasible)", "×", SB_COL_RUN + 3, 1.0},
+    [ROW_FAILED] = {"failed (status kernel-failure)", "▲", SB_COL_RUN + 6, 0.8},
+};
 
 typedef struct opt_data {
     size_t n;
     double *eval; /* evaluation number */
     double *obj;  /* objective, NAN when missing */
-    int *ok;      /* status == "ok" */
+    int *kind;    /* row_kind */
+    size_t count[NKINDS];
     int nvars;
     char var[MAX_VARS][SB_LEGEND_TEXT];
-    double *val[MAX_VARS]; /* NAN when missing */
+    sb_plot_quantity q[MAX_VARS]; /* each variable's display unit (by its key's suffix) */
+    double *val[MAX_VARS];        /* NAN when missing */
     double best_val[MAX_VARS];
-    int has_best_eval;
+    int has_best_obj; /* a feasible row exists: best_obj, best_eval are its best */
     double best_eval, best_obj;
-    int has_best_obj;
 } opt_data;
 
 static void opt_free(opt_data *o)
 {
     free(o->eval);
     free(o->obj);
-    free(o->ok);
+    free(o->kind);
     for (int k = 0; k < o->nvars; k++)
         free(o->val[k]);
 }
@@ -106,7 +129,8 @@ static int read_history(const char *dir, opt_data *o, char *err, size_t errlen)
             }
             if (o->nvars >= MAX_VARS) break;
             snprintf(o->var[o->nvars], sizeof o->var[o->nvars], "%s", key);
-            o->best_val[o->nvars] = json_number_value(v);
+            sb_plot_quantity_of(key, NULL, &o->q[o->nvars]);
+            o->best_val[o->nvars] = json_number_value(v) * o->q[o->nvars].factor;
             cvar[o->nvars++] = col;
         }
         if (st == SB_OK && o->nvars == 0)
@@ -114,11 +138,6 @@ static int read_history(const char *dir, opt_data *o, char *err, size_t errlen)
                          "%s: 'best' names no design variable (numeric design keys such as "
                          "geometry.scoop.position_mm)",
                          spath);
-        json_t *be = json_object_get(best, "eval");
-        if (json_is_number(be)) {
-            o->has_best_eval = 1;
-            o->best_eval = json_number_value(be);
-        }
     }
     size_t n = st == SB_OK ? sb_csv_nrows(c) : 0;
     if (st == SB_OK && n == 0) {
@@ -129,8 +148,8 @@ static int read_history(const char *dir, opt_data *o, char *err, size_t errlen)
         o->n = n;
         o->eval = malloc(n * sizeof *o->eval);
         o->obj = malloc(n * sizeof *o->obj);
-        o->ok = malloc(n * sizeof *o->ok);
-        int bad = !o->eval || !o->obj || !o->ok;
+        o->kind = malloc(n * sizeof *o->kind);
+        int bad = !o->eval || !o->obj || !o->kind;
         for (int k = 0; k < o->nvars; k++)
             bad |= !(o->val[k] = malloc(n * sizeof(double)));
         if (bad) {
@@ -138,85 +157,135 @@ static int read_history(const char *dir, opt_data *o, char *err, size_t errlen)
             st = SB_ERR_NOMEM;
         }
     }
-    size_t nok = 0;
+    /* feasible: 1 when the row met every constraint (sb_optimizer_feasible); a history
+     * written before the column was there counts every ok row as feasible */
+    int cfeas = st == SB_OK ? sb_csv_find(c, "feasible") : -1;
     for (size_t i = 0; i < n && st == SB_OK; i++) {
         if ((st = sb_csv_number_req(c, i, ce, &o->eval[i], err, errlen)) != SB_OK) break;
-        o->ok[i] = !strcmp(sb_csv_text(c, i, cst), "ok");
+        const char *status = sb_csv_text(c, i, cst);
+        int ok = !strcmp(status, "ok");
+        double feas = 1.0;
+        if (ok && cfeas >= 0 && (st = sb_csv_number_req(c, i, cfeas, &feas, err, errlen)) != SB_OK)
+            break;
+        o->kind[i] = ok ? (feas != 0.0 ? ROW_FEASIBLE : ROW_VIOLATES)
+                     : !strcmp(status, "infeasible") ? ROW_INFEASIBLE
+                                                     : ROW_FAILED;
+        o->count[o->kind[i]]++;
         if (sb_csv_number(c, i, cobj, &o->obj[i]) != SB_OK) {
-            if (o->ok[i]) {
+            if (ok) {
                 st = sb_csv_number_req(c, i, cobj, &o->obj[i], err, errlen);
                 break;
             }
             o->obj[i] = NAN;
         }
-        if (o->ok[i]) {
-            if (!o->has_best_obj || o->obj[i] < o->best_obj) o->best_obj = o->obj[i];
+        /* the best as the optimizer picks it (optimizer.c): feasible first, then the
+         * smallest objective; the earliest of equal ones */
+        if (o->kind[i] == ROW_FEASIBLE && (!o->has_best_obj || o->obj[i] < o->best_obj)) {
+            o->best_obj = o->obj[i];
+            o->best_eval = o->eval[i];
             o->has_best_obj = 1;
-            nok++;
         }
         for (int k = 0; k < o->nvars; k++)
-            if (sb_csv_number(c, i, cvar[k], &o->val[k][i]) != SB_OK) o->val[k][i] = NAN;
+            if (sb_csv_number(c, i, cvar[k], &o->val[k][i]) != SB_OK)
+                o->val[k][i] = NAN;
+            else
+                o->val[k][i] *= o->q[k].factor;
     }
     sb_csv_free(c);
     json_decref(root);
     return st;
 }
 
+#define RUG_FRAC 0.04 /* rows without a comparable objective: a strip this far below the top */
+
+/* The windows: x over every evaluation, y over the status-ok rows (feasible or not: the
+ * penalised objectives of the other statuses may be far off), with room at the top for the
+ * strip of the rows of other statuses. */
 static void obj_ranges(const opt_data *o, double *x0, double *x1, double *y0, double *y1)
 {
     *x0 = INFINITY, *x1 = -INFINITY, *y0 = INFINITY, *y1 = -INFINITY;
-    int any_ok = o->has_best_obj;
+    int any_ok = o->count[ROW_FEASIBLE] + o->count[ROW_VIOLATES] > 0;
     for (size_t i = 0; i < o->n; i++) {
         if (o->eval[i] < *x0) *x0 = o->eval[i];
         if (o->eval[i] > *x1) *x1 = o->eval[i];
-        /* the y range follows the status-ok rows (penalised failures may be far off) */
-        if (!isfinite(o->obj[i]) || (any_ok && !o->ok[i])) continue;
+        int ok = o->kind[i] == ROW_FEASIBLE || o->kind[i] == ROW_VIOLATES;
+        if (!isfinite(o->obj[i]) || (any_ok && !ok)) continue;
         if (o->obj[i] < *y0) *y0 = o->obj[i];
         if (o->obj[i] > *y1) *y1 = o->obj[i];
     }
     sb_plot_pad(x0, x1, 0.02);
     sb_plot_pad(y0, y1, 0.06);
+    if (o->count[ROW_INFEASIBLE] + o->count[ROW_FAILED] > 0) *y1 += 2.0 * RUG_FRAC * (*y1 - *y0);
 }
 
-/* Points of rows (ok == want_ok) with a finite y. */
-static void points(const opt_data *o, const double *y, int want_ok, const char *sym, int colour)
+/* The rows of kind k: at y (display values; NULL: on the strip at the top, y_strip). */
+static void points(const opt_data *o, const double *y, int k, double y_strip)
 {
-    plcol0(colour);
+    plcol0(kind_style[k].colour);
+    sb_fig_char(kind_style[k].scale);
     for (size_t i = 0; i < o->n; i++) {
-        if (!isfinite(y[i]) || o->ok[i] != want_ok) continue;
-        PLFLT px = o->eval[i], py = y[i];
-        plstring(1, &px, &py, sym);
+        if (o->kind[i] != k) continue;
+        PLFLT px = o->eval[i], py = y ? y[i] : y_strip;
+        if (isfinite(py)) plstring(1, &px, &py, kind_style[k].symbol);
+    }
+    sb_fig_char(1.0);
+}
+
+/* Every kind's points, the feasible last (on top); on the convergence figure (y == NULL) the
+ * statuses without a comparable objective on the strip at the top. */
+static void all_points(const opt_data *o, const double *y, double y_strip)
+{
+    static const int order[NKINDS] = {ROW_FAILED, ROW_INFEASIBLE, ROW_VIOLATES, ROW_FEASIBLE};
+    for (int j = 0; j < NKINDS; j++) {
+        int k = order[j];
+        int strip = !y && (k == ROW_INFEASIBLE || k == ROW_FAILED);
+        points(o, y ? y : strip ? NULL : o->obj, k, y_strip);
     }
 }
+
+/* One legend entry per kind present; strip: the convergence figure's wording. */
+static void kind_legend(const opt_data *o, sb_legend *lg, int strip)
+{
+    char text[SB_LEGEND_TEXT];
+    for (int k = 0; k < NKINDS; k++) {
+        if (!o->count[k]) continue;
+        snprintf(text, sizeof text, "%s: %zu%s", kind_style[k].legend, o->count[k],
+                 strip && (k == ROW_INFEASIBLE || k == ROW_FAILED) ? ", along the top" : "");
+        sb_legend_symbol(lg, text, kind_style[k].colour, kind_style[k].symbol,
+                         kind_style[k].scale);
+    }
+}
+
+#define BEST_SYMBOL "★"
+#define BEST_SCALE 1.6
 
 static void draw_convergence(sb_fig *f, void *vctx)
 {
     const opt_data *o = vctx;
     double x0, x1, y0, y1;
     obj_ranges(o, &x0, &x1, &y0, &y1);
-    int nfail = 0; /* rows of another status that still have an objective to show */
-    for (size_t i = 0; i < o->n; i++)
-        nfail += !o->ok[i] && isfinite(o->obj[i]);
     sb_legend lg;
     sb_legend_init(&lg);
-    sb_legend_symbol(&lg, "objective (status ok)", sb_run_colour(0), "●", 0.8);
-    if (nfail) sb_legend_symbol(&lg, "objective (other status)", sb_run_colour(1), "×", 1.0);
-    if (o->has_best_obj) sb_legend_line(&lg, "best so far (status ok)", SB_COL_FG, 1, CURVE_WIDTH);
-    sb_fig_viewport(&lg, 0.1, 0.11, 0.9);
+    kind_legend(o, &lg, 1);
+    char text[SB_LEGEND_TEXT], num[48];
+    if (o->has_best_obj) {
+        sb_legend_line(&lg, "best so far over the feasible evaluations", SB_COL_FG, 1,
+                       CURVE_WIDTH);
+        snprintf(text, sizeof text, "best design (evaluation %.0f)", o->best_eval);
+        sb_legend_symbol(&lg, text, SB_COL_FG, BEST_SYMBOL, BEST_SCALE);
+    }
+    plvpor(0.1, 0.96, 0.04 + sb_legend_height_frac(&lg, LEGEND_COLUMNS) + XLABEL_SPACE, 0.9);
     plwind(x0, x1, y0, y1);
-    sb_fig_axes();
-    sb_fig_char(0.8);
-    points(o, o->obj, 0, "×", sb_run_colour(1));
-    points(o, o->obj, 1, "●", sb_run_colour(0));
-    sb_fig_char(1.0);
-    /* best so far over the ok rows, as a step line */
+    sb_fig_axes(f);
+    all_points(o, NULL, y1 - RUG_FRAC * (y1 - y0));
+    /* best so far over the feasible rows, as a step line */
     if (o->has_best_obj && o->n > 0) {
         PLFLT *xs = malloc(2 * o->n * sizeof *xs), *ys = malloc(2 * o->n * sizeof *ys);
         if (xs && ys) {
             size_t m = 0;
             double best = INFINITY;
             for (size_t i = 0; i < o->n; i++) {
-                if (!o->ok[i] || !isfinite(o->obj[i])) continue;
+                if (o->kind[i] != ROW_FEASIBLE || !isfinite(o->obj[i])) continue;
                 if (m > 0) {
                     xs[m] = o->eval[i];
                     ys[m] = best;
@@ -239,15 +308,22 @@ static void draw_convergence(sb_fig *f, void *vctx)
         }
         free(xs);
         free(ys);
+        PLFLT bx = o->best_eval, by = o->best_obj;
+        plcol0(SB_COL_FG);
+        sb_fig_char(BEST_SCALE);
+        plstring(1, &bx, &by, BEST_SYMBOL);
+        sb_fig_char(1.0);
     }
     char title[160];
-    if (o->has_best_obj)
-        snprintf(title, sizeof title, "Convergence (minimisation): best objective %.6g",
-                 o->best_obj);
-    else
-        snprintf(title, sizeof title, "Convergence (minimisation): no evaluation with status ok");
+    if (o->has_best_obj) {
+        sb_plot_format(num, sizeof num, o->best_obj, 6);
+        snprintf(title, sizeof title, "Convergence (minimisation): best feasible objective %s",
+                 num);
+    } else {
+        snprintf(title, sizeof title, "Convergence (minimisation): no feasible evaluation");
+    }
     sb_fig_label(f, "evaluation", "objective (-)", title);
-    sb_legend_draw(f, &lg);
+    sb_legend_draw_below(f, &lg, LEGEND_COLUMNS);
 }
 
 static void draw_variables(sb_fig *f, void *vctx)
@@ -255,15 +331,12 @@ static void draw_variables(sb_fig *f, void *vctx)
     const opt_data *o = vctx;
     double x0, x1, y0, y1;
     obj_ranges(o, &x0, &x1, &y0, &y1);
-    int nfail = 0;
-    for (size_t i = 0; i < o->n; i++)
-        nfail += !o->ok[i];
     sb_legend lg;
     sb_legend_init(&lg);
-    sb_legend_symbol(&lg, "evaluation (status ok)", sb_run_colour(0), "●", 0.8);
-    if (nfail) sb_legend_symbol(&lg, "evaluation (other status)", sb_run_colour(1), "×", 1.0);
+    kind_legend(o, &lg, 0);
     sb_legend_line(&lg, "best design", SB_COL_FG, 2, 1.0);
-    double top = 0.9, bottom = 0.08, gap = 0.06;
+    double top = 0.9, gap = 0.06;
+    double bottom = 0.03 + sb_legend_height_frac(&lg, LEGEND_COLUMNS) + 0.5 * XLABEL_SPACE;
     double h = (top - bottom - gap * (o->nvars - 1)) / o->nvars;
     for (int k = 0; k < o->nvars; k++) {
         double pt = top - k * (h + gap), pb = pt - h;
@@ -275,27 +348,23 @@ static void draw_variables(sb_fig *f, void *vctx)
         }
         if (o->best_val[k] < v0) v0 = o->best_val[k];
         if (o->best_val[k] > v1) v1 = o->best_val[k];
-        sb_plot_pad(&v0, &v1, 0.08);
-        sb_fig_viewport(&lg, 0.1, pb, pt);
+        sb_plot_quantity_pad(&o->q[k], &v0, &v1, 0.08);
+        plvpor(0.1, 0.96, pb, pt);
         plwind(x0, x1, v0, v1);
-        plcol0(SB_COL_LIGHT);
-        plwidth(0.5);
-        plbox("g", 0.0, 0, "g", 0.0, 0);
-        plcol0(SB_COL_FG);
-        plwidth(1.0);
-        plbox(k == o->nvars - 1 ? "bcnst" : "bcst", 0.0, 0, "bcfnstv", 0.0, 0);
-        sb_fig_char(0.8);
-        points(o, o->val[k], 0, "×", sb_run_colour(1));
-        points(o, o->val[k], 1, "●", sb_run_colour(0));
+        sb_fig_box(f, k == o->nvars - 1 ? "gbcnst" : "gbcst", "gbcnstv");
+        all_points(o, o->val[k], 0.0);
         PLFLT bx[2] = {x0, x1}, by[2] = {o->best_val[k], o->best_val[k]};
         plcol0(SB_COL_FG);
         pllsty(2);
         plline(2, bx, by);
         pllsty(1);
-        char esc[SB_LEGEND_TEXT + 16];
-        sb_plot_escape(esc, sizeof esc, o->var[k]);
-        plmtex("t", 0.8, 0.0, 0.0, esc); /* the key names the panel (its unit is in the key) */
-        sb_fig_note(f, o->var[k]);
+        char name[SB_LEGEND_TEXT + 32], esc[2 * SB_LEGEND_TEXT + 64];
+        /* a key names its SI unit; shown in another (mass in g), the panel says so */
+        snprintf(name, sizeof name, o->q[k].factor != 1.0 ? "%s (shown in %s)" : "%s (%s)",
+                 o->var[k], o->q[k].unit[0] ? o->q[k].unit : "-");
+        sb_plot_escape(esc, sizeof esc, name);
+        plmtex("t", 0.8, 0.0, 0.0, esc); /* the key names the panel, in its display unit */
+        sb_fig_note(f, name);
         if (k == 0) {
             char title[160];
             snprintf(title, sizeof title, "Design variables against the evaluation (%zu rows)",
@@ -305,11 +374,11 @@ static void draw_variables(sb_fig *f, void *vctx)
             plmtex("t", 2.2, 0.5, 0.5, esc);
             sb_fig_char(1.0);
             snprintf(f->title, sizeof f->title, "%s", title);
-            sb_legend_draw(f, &lg);
         }
         if (k == o->nvars - 1) {
             plmtex("b", 3.0, 0.5, 0.5, "evaluation");
             sb_fig_note(f, "evaluation");
+            sb_legend_draw_below(f, &lg, LEGEND_COLUMNS);
         }
     }
 }
@@ -325,7 +394,7 @@ static int plot_optimize_in_c(const char *dir, const char *out_dir, int formats,
     if (st == SB_OK) {
         sb_figset fs;
         sb_figset_init(&fs, out_dir, formats);
-        int vh = 120 + PANEL_H * o.nvars;
+        int vh = 200 + PANEL_H * o.nvars; /* the legend below the panels */
         if (vh < FIG_H) vh = FIG_H;
         if ((st = sb_figset_render(&fs, "convergence", FIG_W, FIG_H, draw_convergence, &o, err,
                                    errlen)) == SB_OK &&

@@ -808,7 +808,7 @@ static void draw_panel(sb_fig *f, front_fig *p, int i, int j)
     plwind(p->lo[i], p->hi[i], p->lo[j], p->hi[j]);
     plsxax(AXIS_DIGITS, 0); /* 0.025 rather than 2.5 and a separate (x10^-2) */
     plsyax(AXIS_DIGITS, 0);
-    sb_fig_axes();
+    sb_fig_axes(f);
     /* grey first: everything else is drawn over it */
     plcol0(COL_CLOUD);
     sb_fig_char(0.45);

@@ -87,6 +87,7 @@ static const quantity_row rows[] = {
     {"*_deg", NULL, "deg", 1.0, 1.0, 0},
     {"*_kg", NULL, "g", G_PER_KG, 0.5, 0},
     {"*_s", NULL, "ms", MS_PER_S, 0.1, 0},
+    {"*_mm", NULL, "mm", 1.0, 0.1, 0}, /* design keys (geometry.scoop.position_mm) */
     {"*_m", NULL, "mm", MM_PER_M, 1.0, 0},
     {"*_margin", NULL, "", 1.0, 0.05, 0},
 };
@@ -176,6 +177,14 @@ void sb_plot_quantity_axis(const sb_plot_quantity *q, char *buf, size_t n)
 {
     if (n == 0) return;
     snprintf(buf, n, "%s (%s)", q->label, q->unit[0] ? q->unit : "-");
+}
+
+void sb_plot_quantity_text(const sb_plot_quantity *q, double si, int sig, char *buf, size_t n)
+{
+    if (n == 0) return;
+    char num[64];
+    sb_plot_format(num, sizeof num, si * q->factor, sig);
+    snprintf(buf, n, "%s%s%s", num, q->unit[0] ? " " : "", q->unit);
 }
 
 /* Degenerate: no span worth drawing against the values' size. */

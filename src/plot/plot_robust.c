@@ -119,7 +119,7 @@ static void panel(sb_fig *f, double x0, double x1, double y0, double y1, double 
     plvpor(vx0, vx1, vy0, vy1);
     sb_plot_pad(&y0, &y1, 0.05);
     plwind(x0, x1, y0, y1);
-    sb_fig_axes();
+    sb_fig_axes(f);
     sb_fig_label(f, xl, yl, title);
 }
 
@@ -385,7 +385,7 @@ static void draw_histogram(sb_fig *f, void *vctx)
         plcol0(sb_run_colour(0));
         plline(4, bx, by);
     }
-    sb_fig_axes();
+    sb_fig_axes(f);
     PLFLT mx[2] = {mean, mean}, my[2] = {0, (double)cmax * 1.08};
     plcol0(SB_COL_FG);
     pllsty(2);
@@ -432,8 +432,7 @@ static void draw_polar(sb_fig *f, void *vctx)
         sb_fig_note(f, lab);
     }
     sb_fig_char(1.0);
-    plcol0(SB_COL_FG);
-    plbox("bcnst", 0, 0, "bcnstv", 0, 0);
+    sb_fig_box(f, "bcnst", "bcnstv");
     plcol0(sb_run_colour(1));
     for (size_t i = 0; i < u->n; i++) {
         PLFLT px = x[i] * NS_TO_MNS, py = y[i] * NS_TO_MNS;
@@ -476,8 +475,7 @@ static void draw_indices(sb_fig *f, void *vctx)
         y0 = y1 - unit * (double)(ni + 1);
         plvpor(VP_LEFT, VP_RIGHT, y0, y1);
         plwind(xlo, xhi, -0.5, (double)ni - 0.5);
-        plcol0(SB_COL_LIGHT);
-        plbox("g", xhi - xlo > 1.3 ? 0.5 : 0.2, 0, "", 0, 0);
+        sb_fig_box(f, "g", ""); /* the grid under the bars */
         for (size_t j = 0; j < ni; j++) {
             const double *x = u->idx[o][j];
             double yc = (double)(ni - 1 - j);
@@ -498,9 +496,7 @@ static void draw_indices(sb_fig *f, void *vctx)
             plmtex("lv", 0.8, ((double)(ni - 1 - j) + 0.5) / (double)ni, 1.0, esc);
             sb_fig_note(f, u->in_name[o][j]);
         }
-        plcol0(SB_COL_FG);
-        double tick = xhi - xlo > 1.3 ? 0.5 : 0.2;
-        plbox("bcnst", tick, 0, "bc", 0, 0);
+        sb_fig_box(f, "bcnst", "bc");
         char esc[200];
         sb_plot_escape(esc, sizeof esc, u->out_name[o]);
         plmtex("t", 0.9, 0.5, 0.5, esc);

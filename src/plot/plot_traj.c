@@ -313,7 +313,7 @@ static void draw_simple(sb_fig *f, void *vctx)
     if (c->mark_separation) separation_legend(c->t, c->which, &lg);
     sb_fig_viewport(&lg, 0.1, 0.11, 0.9);
     plwind(x0, x1, y0, y1);
-    sb_fig_axes();
+    sb_fig_axes(f);
     draw_curves(c->t, c->which);
     if (c->mark_separation) draw_separation(c->t, c->which);
     char title[256];
@@ -388,7 +388,7 @@ static void draw_heel(sb_fig *f, void *vctx)
             plfill(4, bx, by);
         }
     }
-    sb_fig_axes();
+    sb_fig_axes(f);
     PLFLT zx[2] = {x0, x1}, zy[2] = {0.0, 0.0};
     plcol0(SB_COL_FG);
     pllsty(2);
@@ -426,10 +426,9 @@ static void draw_regime(sb_fig *f, void *vctx)
     plwind(x0, x1, -0.5, SB_REGIME_COUNT - 0.5);
     plcol0(SB_COL_LIGHT);
     plwidth(0.5);
-    plbox("g", 0.0, 0, "g", 1.0, 0);
-    plcol0(SB_COL_FG);
-    plwidth(1.0);
-    plbox("bcnst", 0.0, 0, "bc", 1.0, 0);
+    plbox("", 0.0, 0, "g", 1.0, 0);
+    sb_fig_box(f, "gbcnst", "");
+    plbox("", 0.0, 0, "bc", 1.0, 0);
     plslabelfunc(regime_label, NULL);
     plbox("", 0.0, 0, "tnvo", 1.0, 0);
     plslabelfunc(NULL, NULL);
