@@ -4,6 +4,8 @@
  * an --out folder refused, 1 a failed write or no memory). The figures join the set of the
  * --out folder (an output set, output.h, SB_OUTPUT_ADD): locked, drawn into its staging folder,
  * committed whole. Depends on plot.h, design.h, output.h. */
+#include <errno.h>
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -26,7 +28,9 @@ static const char *const traj_names[] = {"cg_displacement.svg",
                                          "regime.svg",
                                          "regime.png",
                                          NULL};
-static const char *const design_names[] = {"design.svg", "design.png", NULL};
+/* plot design: DESIGN-design and DESIGN-launch (sb_plot_design_basename) */
+static const char *const design_names[] = {"*-design.svg", "*-design.png", "*-launch.svg",
+                                           "*-launch.png", NULL};
 static const char *const opt_names[] = {"convergence.svg", "convergence.png", "variables.svg",
                                         "variables.png", NULL};
 static const char *const pareto_names[] = {"pareto.svg", "pareto.png", NULL};
@@ -34,7 +38,8 @@ static const char *const pareto_names[] = {"pareto.svg", "pareto.png", NULL};
 static void usage(FILE *f)
 {
     fprintf(f,
-            "usage: sabot plot trajectory RUN_DIR... --out DIR [--format svg|png|both] [--force]\n"
+            "usage: sabot plot trajectory RUN_DIR... --out DIR [--xlim A,B] [--ylim A,B]\n"
+            "                             [--format svg|png|both] [--force]\n"
             "       sabot plot design DESIGN.yaml --out DIR [--format svg|png|both] [--force]\n"
             "       sabot plot optimize DIR [--out DIR] [--format svg|png|both] [--force]\n"
             "       sabot plot pareto DIR [--out DIR] [--format svg|png|both] [--force]\n"
@@ -42,8 +47,13 @@ static void usage(FILE *f)
             "Figures (PLplot, cairo driver) as SVG and/or PNG; --format defaults to both.\n"
             "  trajectory  runs written by `sabot run DESIGN --out RUN_DIR` (trajectory.csv,\n"
             "              summary.json), one curve per run: cg_displacement, pitch,\n"
-            "              heel_clearance (contact intervals shaded), axial_velocity, regime\n"
-            "  design      the petal's section to scale on the projectile: design\n"
+            "              heel_clearance (contact intervals shaded, a close-up in mm up to\n"
+            "              separation), axial_velocity, regime; curves outside the model's\n"
+            "              validity dashed. --xlim A,B: the downrange window (m) of every\n"
+            "              figure; --ylim A,B: the vertical window of every figure but\n"
+            "              regime and the close-up, in its unit (mm, deg, m/s)\n"
+            "  design      the petal's section to scale on the projectile: DESIGN-design, and\n"
+            "              DESIGN-launch for a design with a launch section (DESIGN: its name)\n"
             "  optimize    a `sabot optimize` folder (history.csv, summary.json): convergence,\n"
             "              variables (written into DIR unless --out is given)\n"
             "  pareto      a `sabot pareto` or campaign pareto folder (pareto.csv; optional\n"
@@ -65,11 +75,11 @@ static int exit_code(int st)
 }
 
 /* The figures of subcommand sub drawn into the staging folder stage. */
-static int draw(const char *sub, const char **pos, size_t npos, const char *stage, int formats,
-                char *err, size_t errlen)
+static int draw(const char *sub, const char **pos, size_t npos, const char *stage,
+                const sb_plot_traj_opts *o, char *err, size_t errlen)
 {
-    if (!strcmp(sub, "trajectory"))
-        return sb_plot_trajectory(pos, npos, stage, formats, err, errlen);
+    int formats = o->formats;
+    if (!strcmp(sub, "trajectory")) return sb_plot_trajectory_opts(pos, npos, stage, o, err, errlen);
     if (!strcmp(sub, "optimize")) return sb_plot_optimize(pos[0], stage, formats, err, errlen);
     if (!strcmp(sub, "pareto")) return sb_plot_pareto(pos[0], stage, formats, err, errlen);
     sb_design *d = malloc(sizeof *d);
@@ -94,8 +104,8 @@ static void drop_open_set(void)
 }
 
 /* The figures into out as one set (output.h): locked, checked, staged, committed. */
-static int plot_into(const char *sub, const char **pos, size_t npos, const char *out, int formats,
-                     int force)
+static int plot_into(const char *sub, const char **pos, size_t npos, const char *out,
+                     const sb_plot_traj_opts *o, int force)
 {
     const char *const *names = !strcmp(sub, "trajectory") ? traj_names
                                : !strcmp(sub, "design")   ? design_names
@@ -111,7 +121,7 @@ static int plot_into(const char *sub, const char **pos, size_t npos, const char 
     }
     open_set = os;
     atexit(drop_open_set);
-    st = draw(sub, pos, npos, sb_output_dir(os), formats, err, sizeof err);
+    st = draw(sub, pos, npos, sb_output_dir(os), o, err, sizeof err);
     if (st == SB_OK) st = sb_output_commit(os, err, sizeof err);
     if (st != SB_OK) {
         sb_output_tell(os, err, sizeof err);
@@ -119,6 +129,35 @@ static int plot_into(const char *sub, const char **pos, size_t npos, const char 
     }
     drop_open_set();
     return exit_code(st);
+}
+
+/* --xlim / --ylim A,B into lim: two finite numbers, the first below the second; 2 with a
+ * message naming the option and the value otherwise. */
+static int parse_window(const char *sub, const char *opt, const char *v, double lim[2])
+{
+    char *end = NULL;
+    errno = 0;
+    lim[0] = strtod(v, &end);
+    int ok = end != v && *end == ',' && errno == 0;
+    if (ok) {
+        const char *b = end + 1;
+        lim[1] = strtod(b, &end);
+        ok = end != b && *end == '\0' && errno == 0;
+    }
+    const char *unit = !strcmp(opt, "--xlim") ? "downrange in m"
+                                              : "in the figure's unit: mm, deg, m/s";
+    if (!ok || !isfinite(lim[0]) || !isfinite(lim[1])) {
+        fprintf(stderr,
+                "sabot plot %s: %s '%s': not two numbers A,B (allowed: A,B with A < B, %s)\n", sub,
+                opt, v, unit);
+        return 2;
+    }
+    if (!(lim[0] < lim[1])) {
+        fprintf(stderr, "sabot plot %s: %s '%s': A must be below B (allowed: A,B with A < B, %s)\n",
+                sub, opt, v, unit);
+        return 2;
+    }
+    return 0;
 }
 
 /* Over 80 lines: one branch per subcommand and option of `sabot plot`. */
@@ -142,7 +181,9 @@ int sb_cli_plot(int argc, char **argv)
         return 2;
     }
     const char *out = NULL;
-    int formats = SB_PLOT_BOTH, force = 0;
+    int force = 0;
+    sb_plot_traj_opts topts;
+    sb_plot_traj_opts_init(&topts);
     const char **pos = calloc((size_t)argc, sizeof *pos);
     if (!pos) {
         fprintf(stderr, "sabot plot: out of memory\n");
@@ -159,25 +200,38 @@ int sb_cli_plot(int argc, char **argv)
         }
         if (!strcmp(a, "--force")) {
             force = 1;
-        } else if (!strcmp(a, "--out") || !strcmp(a, "--format")) {
+        } else if (!strcmp(a, "--out") || !strcmp(a, "--format") || !strcmp(a, "--xlim") ||
+                   !strcmp(a, "--ylim")) {
             if (i + 1 >= argc || !argv[i + 1][0]) {
                 fprintf(stderr, "sabot plot %s: %s needs a value\n", sub, a);
                 rc = 2;
                 break;
             }
             const char *v = argv[++i];
+            int xl = !strcmp(a, "--xlim");
             if (!strcmp(a, "--out")) {
                 out = v;
                 if (sb_cli_check_out("plot", out)) rc = 2;
-            } else if ((formats = sb_plot_format_parse(v)) < 0) {
+            } else if (xl || !strcmp(a, "--ylim")) {
+                if (strcmp(sub, "trajectory")) {
+                    fprintf(stderr,
+                            "sabot plot %s: %s applies to plot trajectory only (allowed here: "
+                            "--out, --format, --force)\n",
+                            sub, a);
+                    rc = 2;
+                } else {
+                    rc = parse_window(sub, a, v, xl ? topts.xlim : topts.ylim);
+                    *(xl ? &topts.has_xlim : &topts.has_ylim) = 1;
+                }
+            } else if ((topts.formats = sb_plot_format_parse(v)) < 0) {
                 fprintf(stderr, "sabot plot %s: --format '%s' unknown (allowed: svg, png, both)\n",
                         sub, v);
                 rc = 2;
             }
         } else if (a[0] == '-' && a[1] != '\0') {
             fprintf(stderr,
-                    "sabot plot %s: unknown option '%s' (allowed: --out, --format, --force)\n", sub,
-                    a);
+                    "sabot plot %s: unknown option '%s' (allowed: --out, --format, --force%s)\n",
+                    sub, a, strcmp(sub, "trajectory") ? "" : ", --xlim, --ylim");
             rc = 2;
         } else {
             pos[npos++] = a;
@@ -212,7 +266,7 @@ int sb_cli_plot(int argc, char **argv)
         free(pos);
         return 2;
     }
-    rc = plot_into(sub, pos, npos, out ? out : pos[0], formats, force);
+    rc = plot_into(sub, pos, npos, out ? out : pos[0], &topts, force);
     free(pos);
     return rc;
 }

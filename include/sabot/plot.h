@@ -57,11 +57,37 @@ SB_API int sb_plot_format_parse(const char *s);
 SB_API int sb_plot_trajectory(const char *const *run_dirs, size_t nruns, const char *out_dir,
                               int formats, char *err, size_t errlen);
 
-/* The petal's meridian section of design d drawn to scale on the projectile: out_dir/design.
- * Builds the section with sb_petal_build(); faces coloured by kind, cavity drawn as
- * r = r_p + d(xi), CG and heel marked, projectile surface at r_p and bore at R_b. */
+/* Options of sb_plot_trajectory_opts; sb_plot_traj_opts_init sets formats SB_PLOT_BOTH and no
+ * limits. */
+typedef struct sb_plot_traj_opts {
+    int formats;            /* SB_PLOT_* bit set */
+    int has_xlim, has_ylim; /* 1: the window below replaces the data's */
+    double xlim[2];         /* downrange, m: every figure (the close-up starts at xlim[0]) */
+    double ylim[2];         /* the vertical axis of every figure but regime and the close-up,
+                               in the figure's unit (mm, deg, m/s) */
+} sb_plot_traj_opts;
+
+SB_API void sb_plot_traj_opts_init(sb_plot_traj_opts *o);
+/* sb_plot_trajectory with options. Also on every figure: the parts of a curve outside the
+ * model's validity dashed (mode cg with the heel inside the dart: interference; a tumbling
+ * petal, |theta| > 90 deg: quasi-steady loads; docs/model.md s13) with a legend entry; on
+ * heel_clearance each run's shaded intervals named in the legend ("interference" in mode cg,
+ * "in contact" otherwise) and, below the whole run, a close-up up to separation in mm where
+ * the heel's penetration shows. SB_ERR_INPUT for a window whose bounds are not finite or not
+ * increasing ("xlim (downrange, m): 3 to 1 is not a window ..."). */
+SB_API int sb_plot_trajectory_opts(const char *const *run_dirs, size_t nruns, const char *out_dir,
+                                   const sb_plot_traj_opts *opts, char *err, size_t errlen);
+
+/* The petal's meridian section of design d drawn to scale on the projectile:
+ * out_dir/BASE-design, BASE = sb_plot_design_basename(d); with a launch section also
+ * out_dir/BASE-launch (the axial stress at peak base pressure). Builds the section with
+ * sb_petal_build(); faces coloured by kind, cavity drawn as r = r_p + d(xi), CG and heel
+ * marked, projectile surface at r_p and bore at R_b. */
 SB_API int sb_plot_design(const sb_design *d, const char *out_dir, int formats, char *err,
                           size_t errlen);
+/* The figures' base name of design d: its name ("design" when empty), every character other
+ * than letters, digits, '-', '_' and a '.' not leading written '_'. Into buf (n bytes). */
+SB_API void sb_plot_design_basename(const sb_design *d, char *buf, size_t n);
 
 /* Optimisation history of dir (history.csv, summary.json written by `sabot optimize`):
  * out_dir/convergence (objective per evaluation and best-so-far over status "ok" rows;

@@ -79,7 +79,9 @@ static void draw_design(sb_fig *f, void *vctx)
     sb_legend_box(&lg, "petal section", COL_SOLID);
     char webtext[96];
     if (web) {
-        snprintf(webtext, sizeof webtext, "web (%.2g of the volume it spans)", g->web_fraction);
+        char frac[32];
+        sb_plot_format(frac, sizeof frac, g->web_fraction, 2);
+        snprintf(webtext, sizeof webtext, "web (%s of the volume it spans)", frac);
         sb_legend_box(&lg, webtext, COL_WEB);
     }
     sb_legend_box(&lg, "projectile", COL_PROJ);
@@ -184,17 +186,27 @@ static void draw_design(sb_fig *f, void *vctx)
     plptex(0.5 * (x0 + x1), 0.45 * r_p, 1.0, 0.0, 0.5, "projectile");
     sb_fig_char(1.0);
 
-    char name[SB_NAME_MAX + 64], sub[256];
+    char name[SB_NAME_MAX + 64], sub[320];
     snprintf(name, sizeof name, "Petal section of %s, to scale", d->name[0] ? d->name : "design");
     sb_fig_label(f, "ξ, rearward from the leading edge (mm)", "r, radius (mm)", "");
-    char esc[300];
+    char esc[700];
     sb_plot_escape(esc, sizeof esc, name);
     sb_fig_char(1.15);
     plmtex("t", 2.4, 0.5, 0.5, esc);
     sb_fig_char(1.0);
     snprintf(f->title, sizeof f->title, "%s", name);
-    snprintf(sub, sizeof sub, "mass %.3g g, I_yy %.3g kg m², r_p %.3g mm, R_b %.3g mm, L %.3g mm",
-             p->mp.mass * 1e3, p->mp.Iyy, r_p, R_b, L);
+    /* in the units of every figure (plot_quantity.c), plain numbers: "mass 1100 g" */
+    sb_plot_quantity qm, qi, ql;
+    sb_plot_quantity_of("mass_kg", NULL, &qm);
+    sb_plot_quantity_of("Iyy_kg_m2", NULL, &qi);
+    sb_plot_quantity_of("r_cg_m", NULL, &ql);
+    char tm[48], ti[48], tr[48], tb[48], tl[48];
+    sb_plot_quantity_text(&qm, p->mp.mass, 3, tm, sizeof tm);
+    sb_plot_quantity_text(&qi, p->mp.Iyy, 3, ti, sizeof ti);
+    sb_plot_quantity_text(&ql, g->r_p, 3, tr, sizeof tr);
+    sb_plot_quantity_text(&ql, g->R_b, 3, tb, sizeof tb);
+    sb_plot_quantity_text(&ql, g->L, 3, tl, sizeof tl);
+    snprintf(sub, sizeof sub, "mass %s, I_yy %s, r_p %s, R_b %s, L %s", tm, ti, tr, tb, tl);
     sb_plot_escape(esc, sizeof esc, sub);
     plmtex("t", 0.9, 0.5, 0.5, esc);
     sb_fig_note(f, sub);
@@ -307,9 +319,16 @@ static void draw_launch(sb_fig *f, void *vctx)
     sb_fig_char(1.15);
     plmtex("t", 4.2, 0.5, 0.5, esc);
     sb_fig_char(0.9);
+    sb_plot_quantity qm;
+    sb_plot_quantity_of("mass_kg", NULL, &qm);
+    char dart[48], sf[32];
+    sb_plot_quantity_text(&qm, in->m_d, 3, dart, sizeof dart);
+    sb_plot_format(sf, sizeof sf, in->SF, 3);
     snprintf(sub, sizeof sub,
-             "p_b %.0f MPa, dart %.3g kg, %d petals: setback %.0f g; σ_y %.0f MPa, SF %.3g",
-             in->p_b * SB_MPA_PER_PA, in->m_d, in->n, lo->a_g, in->sigma_y * SB_MPA_PER_PA, in->SF);
+             "p_b %.0f MPa, dart %s, %d petals: setback %.0f km/s² (%.0f × g); σ_y %.0f MPa, "
+             "SF %s",
+             in->p_b * SB_MPA_PER_PA, dart, in->n, lo->a * 1e-3, lo->a_g,
+             in->sigma_y * SB_MPA_PER_PA, sf);
     sb_plot_escape(esc, sizeof esc, sub);
     plmtex("t", 2.5, 0.5, 0.5, esc);
     sb_fig_note(f, sub);
@@ -327,9 +346,11 @@ static void draw_launch(sb_fig *f, void *vctx)
 }
 
 /* The launch figure of d on its built petal p, when d has a launch section. */
-static int render_launch(sb_figset *fs, const sb_design *d, const sb_petal *p, char *err,
-                         size_t errlen)
+static int render_launch(sb_figset *fs, const sb_design *d, const sb_petal *p, const char *base,
+                         char *err, size_t errlen)
 {
+    char name[SB_NAME_MAX + 16];
+    snprintf(name, sizeof name, "%s-launch", base);
     if (!d->launch.has_launch) return SB_OK;
     sb_launch_in in;
     sb_launch_out *lo = malloc(sizeof *lo);
@@ -341,9 +362,23 @@ static int render_launch(sb_figset *fs, const sb_design *d, const sb_petal *p, c
         st = sb_fail(err, errlen, st, "%s: %s", d->source[0] ? d->source : d->name, msg);
     launch_fig c = {d, &in, lo};
     if (st == SB_OK)
-        st = sb_figset_render(fs, "launch", FIG_W, FIG_H, draw_launch, &c, err, errlen);
+        st = sb_figset_render(fs, name, FIG_W, FIG_H, draw_launch, &c, err, errlen);
     free(lo);
     return st;
+}
+
+void sb_plot_design_basename(const sb_design *d, char *buf, size_t n)
+{
+    if (n == 0) return;
+    const char *name = d->name[0] ? d->name : "design";
+    size_t k = 0;
+    for (; name[k] && k + 1 < n; k++) {
+        char ch = name[k];
+        int keep = (ch >= 'a' && ch <= 'z') || (ch >= 'A' && ch <= 'Z') || (ch >= '0' && ch <= '9') ||
+                   ch == '-' || ch == '_' || (ch == '.' && k > 0);
+        buf[k] = keep ? ch : '_';
+    }
+    buf[k] = '\0';
 }
 
 static int plot_design_in_c(const sb_design *d, const char *out_dir, int formats, char *err,
@@ -359,8 +394,11 @@ static int plot_design_in_c(const sb_design *d, const char *out_dir, int formats
     design_fig c = {d, &p};
     sb_figset fs;
     sb_figset_init(&fs, out_dir, formats);
-    st = sb_figset_render(&fs, "design", FIG_W, FIG_H, draw_design, &c, err, errlen);
-    if (st == SB_OK) st = render_launch(&fs, d, &p, err, errlen);
+    char base[SB_NAME_MAX], name[SB_NAME_MAX + 16];
+    sb_plot_design_basename(d, base, sizeof base);
+    snprintf(name, sizeof name, "%s-design", base);
+    st = sb_figset_render(&fs, name, FIG_W, FIG_H, draw_design, &c, err, errlen);
+    if (st == SB_OK) st = render_launch(&fs, d, &p, base, err, errlen);
     if (st == SB_OK) st = sb_figset_commit(&fs, err, errlen);
     if (st != SB_OK) sb_figset_abort(&fs);
     return st;

@@ -23,6 +23,7 @@
 #define FIG_W 1100
 #define FIG_H 620
 #define REGIME_FIG_H 660
+#define HEEL_FIG_H 900 /* the whole run above, the close-up up to separation below */
 #define CURVE_WIDTH 2.0
 #define REGIME_OFFSET_STEP 0.1 /* vertical offset between runs on the regime figure */
 
@@ -39,14 +40,24 @@ typedef struct traj_run {
     double *vx;        /* m/s */
     double *reg;       /* regime index */
     double *force;     /* contact force (N; 0 without the column: mode cg) */
+    unsigned char *beyond; /* per sample: VALID_*, outside the model's validity (0: within) */
     double sep_s;      /* separation distance, m; NAN: not reached, or not given in summary.json */
     double sep_clr_mm; /* clearance that counts as separated, mm; NAN: not given */
 } traj_run;
+
+/* Why a sample lies outside the model's validity (docs/model.md s13): the heel inside the
+ * dart in mode cg, which does not enforce contact (item 7), or a tumbling petal, pitched past
+ * TUMBLE_DEG, whose quasi-steady loads are the model's least credible (item 3; the gap model
+ * is off beyond 85 deg, regime far-field). */
+enum { VALID_INTERFERENCE = 1, VALID_TUMBLING = 2 };
+#define TUMBLE_DEG 90.0
 
 typedef struct traj_set {
     traj_run *runs;
     size_t nruns;
     char mode_title[96]; /* "rotation about the CG", ... */
+    const sb_plot_traj_opts *opts;
+    int beyond; /* VALID_* of any sample of any run */
 } traj_set;
 
 static const char *mode_phrase(const char *mode)
@@ -58,6 +69,7 @@ static const char *mode_phrase(const char *mode)
 
 static void run_free(traj_run *r)
 {
+    free(r->beyond);
     free(r->s); /* one block holds every column */
     memset(r, 0, sizeof *r);
 }
@@ -135,9 +147,11 @@ static int read_trajectory(traj_run *r, char *err, size_t errlen)
     if (st == SB_OK && n == 0) st = sb_fail(err, errlen, SB_ERR_INPUT, "%s: no data rows", path);
     if (st == SB_OK) {
         double *block = calloc(7 * n, sizeof *block);
-        if (!block)
+        r->beyond = calloc(n, 1);
+        if (!block || !r->beyond) {
+            free(block); /* r->beyond is freed with the run */
             st = sb_fail(err, errlen, SB_ERR_NOMEM, "%s: out of memory", path);
-        else {
+        } else {
             r->n = n;
             r->s = block;
             r->dz = block + n;
@@ -164,6 +178,10 @@ static int read_trajectory(traj_run *r, char *err, size_t errlen)
         if (c_force >= 0 && sb_csv_number(c, i, c_force, &r->force[i]) != SB_OK) r->force[i] = 0.0;
         r->dz[i] = (z - z0) * M_TO_MM;
         r->heel[i] *= M_TO_MM;
+        r->beyond[i] = (unsigned char)((!strcmp(r->mode, "cg") && r->heel[i] < 0.0
+                                            ? VALID_INTERFERENCE
+                                            : 0) |
+                                       (fabs(r->theta[i]) > TUMBLE_DEG ? VALID_TUMBLING : 0));
         const char *w = sb_csv_text(c, i, col[C_REG]);
         int ri = regime_index(w);
         if (ri < 0) {
@@ -184,24 +202,42 @@ static int read_trajectory(traj_run *r, char *err, size_t errlen)
     return st;
 }
 
-/* x range over every run and y range of one column (selected by offset into the block). */
+/* The x range over every run (or the --xlim window), and the y range of one column (selected
+ * by offset into the block) over the samples inside that x range. */
 static void ranges(const traj_set *t, int which, double *x0, double *x1, double *y0, double *y1)
 {
     *x0 = INFINITY;
     *x1 = -INFINITY;
     *y0 = INFINITY;
     *y1 = -INFINITY;
+    const sb_plot_traj_opts *o = t->opts;
     for (size_t k = 0; k < t->nruns; k++) {
         const traj_run *r = &t->runs[k];
         const double *y = r->s + (size_t)which * r->n;
         for (size_t i = 0; i < r->n; i++) {
             if (r->s[i] < *x0) *x0 = r->s[i];
             if (r->s[i] > *x1) *x1 = r->s[i];
+            if (o->has_xlim && (r->s[i] < o->xlim[0] || r->s[i] > o->xlim[1])) continue;
             if (y[i] < *y0) *y0 = y[i];
             if (y[i] > *y1) *y1 = y[i];
         }
     }
+    if (o->has_xlim) {
+        *x0 = o->xlim[0];
+        *x1 = o->xlim[1];
+    }
     if (!(*x1 > *x0)) sb_plot_pad(x0, x1, 0.0);
+}
+
+/* The y window of a figure: the data's, padded, or the --ylim window. */
+static void y_window(const traj_set *t, double *y0, double *y1, double frac)
+{
+    if (t->opts->has_ylim) {
+        *y0 = t->opts->ylim[0];
+        *y1 = t->opts->ylim[1];
+    } else {
+        sb_plot_pad(y0, y1, frac);
+    }
 }
 
 static void run_legend(const traj_set *t, sb_legend *lg)
@@ -210,14 +246,39 @@ static void run_legend(const traj_set *t, sb_legend *lg)
         sb_legend_line(lg, t->runs[k].label, sb_run_colour(k), sb_run_style(k), CURVE_WIDTH);
 }
 
+#define BEYOND_STYLE 2 /* dashed: outside the model's validity */
+
+/* The legend entries of the dashed parts: one per reason a sample of a run has. */
+static void validity_legend(const traj_set *t, sb_legend *lg)
+{
+    if (t->beyond & VALID_INTERFERENCE)
+        sb_legend_line(lg, "beyond validity: heel in the dart", SB_COL_GREY, BEYOND_STYLE,
+                       CURVE_WIDTH);
+    if (t->beyond & VALID_TUMBLING)
+        sb_legend_line(lg, "beyond validity: tumbling, |θ| > 90°", SB_COL_GREY, BEYOND_STYLE,
+                       CURVE_WIDTH);
+}
+
+/* Each run's curve of column which, in its style where the samples are within the model's
+ * validity and dashed where a segment's end is not. */
 static void draw_curves(const traj_set *t, int which)
 {
     plwidth(CURVE_WIDTH);
     for (size_t k = 0; k < t->nruns; k++) {
         const traj_run *r = &t->runs[k];
+        const double *y = r->s + (size_t)which * r->n;
         plcol0(sb_run_colour(k));
-        pllsty(sb_run_style(k));
-        plline((PLINT)r->n, r->s, r->s + (size_t)which * r->n);
+        size_t i = 0;
+        while (i + 1 < r->n) { /* pieces of segments [j, j + 1] of one kind */
+            int bad = r->beyond[i] || r->beyond[i + 1];
+            size_t j = i + 1;
+            while (j + 1 < r->n && (r->beyond[j] || r->beyond[j + 1]) == bad)
+                j++;
+            pllsty(bad ? BEYOND_STYLE : sb_run_style(k));
+            plline((PLINT)(j - i + 1), r->s + i, y + i);
+            i = j;
+        }
+        if (r->n == 1) plline(1, r->s, y);
     }
     pllsty(1);
     plwidth(1.0);
@@ -306,11 +367,12 @@ static void draw_simple(sb_fig *f, void *vctx)
     const simple_fig *c = vctx;
     double x0, x1, y0, y1;
     ranges(c->t, c->which, &x0, &x1, &y0, &y1);
-    sb_plot_pad(&y0, &y1, 0.05);
+    y_window(c->t, &y0, &y1, 0.05);
     sb_legend lg;
     sb_legend_init(&lg);
     run_legend(c->t, &lg);
     if (c->mark_separation) separation_legend(c->t, c->which, &lg);
+    validity_legend(c->t, &lg);
     sb_fig_viewport(&lg, 0.1, 0.11, 0.9);
     plwind(x0, x1, y0, y1);
     sb_fig_axes(f);
@@ -354,29 +416,32 @@ static int next_contact(const traj_run *r, size_t *i, double *a, double *b)
     return 1;
 }
 
-static void draw_heel(sb_fig *f, void *vctx)
+/* What a run's shaded intervals are: in mode cg the heel passes into the dart (nothing holds
+ * it out: interference), in modes heel and contact a contact force acts. */
+static const char *contact_phrase(const traj_run *r)
 {
-    const traj_set *t = vctx;
-    double x0, x1, y0, y1;
-    ranges(t, W_HEEL, &x0, &x1, &y0, &y1);
-    if (y0 > 0.0) y0 = 0.0;
-    if (y1 < 0.0) y1 = 0.0;
-    sb_plot_pad(&y0, &y1, 0.05);
-    sb_legend lg;
-    sb_legend_init(&lg);
-    run_legend(t, &lg);
-    sb_legend_line(&lg, "projectile surface (clearance 0)", SB_COL_FG, 2, 1.0);
-    /* one entry for the shading: each run's intervals are tinted in the run's colour */
+    if (!strcmp(r->mode, "cg")) return "interference";
+    if (!strcmp(r->mode, "heel")) return "pinned or in contact";
+    return "in contact";
+}
+
+/* One legend entry per run with shaded intervals, in the run's tint. */
+static void contact_legend(const traj_set *t, sb_legend *lg)
+{
+    char text[2 * SB_LEGEND_TEXT]; /* cut to SB_LEGEND_TEXT by the legend */
     for (size_t k = 0; k < t->nruns; k++) {
         size_t i = 0;
         double a, b;
-        if (next_contact(&t->runs[k], &i, &a, &b)) {
-            sb_legend_box(&lg, "contact interval (clearance < 0 or contact force)", sb_run_tint(k));
-            break;
-        }
+        if (!next_contact(&t->runs[k], &i, &a, &b)) continue;
+        snprintf(text, sizeof text, "%s: %s", t->runs[k].label, contact_phrase(&t->runs[k]));
+        sb_legend_box(lg, text, sb_run_tint(k));
     }
-    separation_legend(t, W_HEEL, &lg);
-    sb_fig_viewport(&lg, 0.1, 0.11, 0.9);
+}
+
+/* The heel clearance in the current viewport over window x0..x1, y0..y1: the shaded
+ * intervals, axes, zero line, curves and separation markers. */
+static void heel_panel(sb_fig *f, const traj_set *t, double x0, double x1, double y0, double y1)
+{
     plwind(x0, x1, y0, y1);
     /* contact intervals first, so that curves and axes lie on top */
     for (size_t k = 0; k < t->nruns; k++) {
@@ -384,6 +449,9 @@ static void draw_heel(sb_fig *f, void *vctx)
         double a, b;
         plcol0(sb_run_tint(k));
         while (next_contact(&t->runs[k], &i, &a, &b)) {
+            a = fmax(a, x0);
+            b = fmin(b, x1);
+            if (!(b > a)) continue;
             PLFLT bx[4] = {a, b, b, a}, by[4] = {y0, y0, y1, y1};
             plfill(4, bx, by);
         }
@@ -392,14 +460,85 @@ static void draw_heel(sb_fig *f, void *vctx)
     PLFLT zx[2] = {x0, x1}, zy[2] = {0.0, 0.0};
     plcol0(SB_COL_FG);
     pllsty(2);
+    plwidth(1.0);
     plline(2, zx, zy);
     pllsty(1);
     draw_curves(t, W_HEEL);
     draw_separation(t, W_HEEL);
+}
+
+#define ZOOM_PAST_SEPARATION 1.25 /* the close-up runs this far past the last separation */
+#define ZOOM_SEP_LEVELS 3.0       /* and up to this many separation clearances */
+#define ZOOM_DEPTHS 1.5           /* or this many of the deepest penetration */
+#define ZOOM_MIN_MM 0.5           /* at least this high, mm */
+
+/* The close-up's window: from the start of the x window to past the last separation (or the
+ * last contact's end), up to a few separation clearances and down to the deepest
+ * penetration there. 0 when it would show nothing the main panel does not. */
+static int zoom_window(const traj_set *t, double x0, double x1, double *zx1, double *zy0,
+                       double *zy1)
+{
+    double end = -INFINITY, level = NAN, lo = 0.0;
+    for (size_t k = 0; k < t->nruns; k++) {
+        const traj_run *r = &t->runs[k];
+        if (isfinite(r->sep_s)) end = fmax(end, r->sep_s);
+        size_t i = 0;
+        double a, b;
+        while (next_contact(r, &i, &a, &b))
+            end = fmax(end, b);
+        if (isfinite(r->sep_clr_mm)) level = isfinite(level) ? fmax(level, r->sep_clr_mm) : r->sep_clr_mm;
+    }
+    if (!isfinite(end) || !(end > x0)) return 0;
+    *zx1 = fmin(x1, x0 + ZOOM_PAST_SEPARATION * (end - x0));
+    for (size_t k = 0; k < t->nruns; k++) {
+        const traj_run *r = &t->runs[k];
+        for (size_t i = 0; i < r->n; i++)
+            if (r->s[i] >= x0 && r->s[i] <= *zx1) lo = fmin(lo, r->heel[i]);
+    }
+    double hi = ZOOM_SEP_LEVELS * (isfinite(level) && level > 0.0 ? level : 1.0);
+    hi = fmax(fmax(hi, ZOOM_DEPTHS * -lo), ZOOM_MIN_MM);
+    *zy0 = lo - 0.08 * (hi - lo);
+    *zy1 = hi;
+    return 1;
+}
+
+#define HEEL_LEGEND_COLUMNS 2
+#define XLABEL_SPACE 0.07 /* page fraction under an axis for its tick and axis labels */
+#define PANEL_GAP 0.1     /* between the whole run and the close-up: labels and sub-title */
+
+static void draw_heel(sb_fig *f, void *vctx)
+{
+    const traj_set *t = vctx;
+    double x0, x1, y0, y1, zx1 = 0.0, zy0 = 0.0, zy1 = 0.0;
+    ranges(t, W_HEEL, &x0, &x1, &y0, &y1);
+    if (y0 > 0.0) y0 = 0.0;
+    if (y1 < 0.0) y1 = 0.0;
+    y_window(t, &y0, &y1, 0.05);
+    int zoom = zoom_window(t, x0, x1, &zx1, &zy0, &zy1);
+    sb_legend lg;
+    sb_legend_init(&lg);
+    run_legend(t, &lg);
+    sb_legend_line(&lg, "projectile surface (clearance 0)", SB_COL_FG, 2, 1.0);
+    contact_legend(t, &lg);
+    separation_legend(t, W_HEEL, &lg);
+    validity_legend(t, &lg);
+    /* the panels over the page's width, the legend in two columns below them */
+    double bottom = 0.03 + sb_legend_height_frac(&lg, HEEL_LEGEND_COLUMNS) + XLABEL_SPACE;
+    double top = 0.93, h = zoom ? (top - bottom - PANEL_GAP) * 0.5 : top - bottom;
+    plvpor(0.09, 0.97, top - h, top);
+    heel_panel(f, t, x0, x1, y0, y1);
     char title[256];
     snprintf(title, sizeof title, "Heel clearance, %s", t->mode_title);
     sb_fig_label(f, "downrange distance (m)", "heel radial clearance (mm)", title);
-    sb_legend_draw(f, &lg);
+    if (zoom) {
+        plvpor(0.09, 0.97, bottom, bottom + h);
+        heel_panel(f, t, x0, zx1, zy0, zy1);
+        sb_fig_label(f, "downrange distance (m)", "heel radial clearance (mm)", "");
+        const char *sub = "Close-up up to separation: the heel's penetration into the dart (mm)";
+        plmtex("t", 1.0, 0.5, 0.5, sub);
+        sb_fig_note(f, sub);
+    }
+    sb_legend_draw_below(f, &lg, HEEL_LEGEND_COLUMNS);
 }
 
 static void regime_label(PLINT axis, PLFLT value, char *label, PLINT length, PLPointer data)
@@ -508,15 +647,30 @@ static void set_titles(traj_set *t)
     }
 }
 
+/* A window of opts: finite bounds, the lower below the upper. */
+static int check_limits(const char *what, const double lim[2], char *err, size_t errlen)
+{
+    if (!isfinite(lim[0]) || !isfinite(lim[1]) || !(lim[0] < lim[1]))
+        return sb_fail(err, errlen, SB_ERR_INPUT,
+                       "%s: %g to %g is not a window (allowed: finite numbers, the first below "
+                       "the second)",
+                       what, lim[0], lim[1]);
+    return SB_OK;
+}
+
 static int plot_trajectory_in_c(const char *const *run_dirs, size_t nruns, const char *out_dir,
-                                int formats, char *err, size_t errlen)
+                                const sb_plot_traj_opts *opts, char *err, size_t errlen)
 {
     if (nruns == 0) return sb_fail(err, errlen, SB_ERR_INPUT, "no run folder given");
+    int st = SB_OK;
+    if (opts->has_xlim) st = check_limits("xlim (downrange, m)", opts->xlim, err, errlen);
+    if (st == SB_OK && opts->has_ylim) st = check_limits("ylim", opts->ylim, err, errlen);
+    if (st != SB_OK) return st;
     traj_set t;
     memset(&t, 0, sizeof t);
+    t.opts = opts;
     t.runs = calloc(nruns, sizeof *t.runs);
     if (!t.runs) return sb_fail(err, errlen, SB_ERR_NOMEM, "out of memory");
-    int st = SB_OK;
     for (size_t k = 0; k < nruns && st == SB_OK; k++) {
         traj_run *r = &t.runs[k];
         t.nruns = k + 1;
@@ -528,13 +682,15 @@ static int plot_trajectory_in_c(const char *const *run_dirs, size_t nruns, const
             st = sb_fail(err, errlen, SB_ERR_INPUT, "%s: no such run folder", r->dir);
         else if ((st = read_summary(r, err, errlen)) == SB_OK)
             st = read_trajectory(r, err, errlen);
+        for (size_t i = 0; st == SB_OK && i < r->n; i++)
+            t.beyond |= r->beyond[i];
     }
     if (st == SB_OK) {
         set_titles(&t);
         st = sb_mkdir_p(out_dir, err, errlen);
     }
     sb_figset fs;
-    sb_figset_init(&fs, out_dir, formats);
+    sb_figset_init(&fs, out_dir, opts->formats);
     if (st == SB_OK) {
         simple_fig cgz = {&t, W_DZ, "CG radial displacement z - z0 (mm)", "CG radial displacement",
                           1};
@@ -545,7 +701,7 @@ static int plot_trajectory_in_c(const char *const *run_dirs, size_t nruns, const
                                    errlen)) == SB_OK &&
             (st = sb_figset_render(&fs, "pitch", FIG_W, FIG_H, draw_simple, &pitch, err, errlen)) ==
                 SB_OK &&
-            (st = sb_figset_render(&fs, "heel_clearance", FIG_W, FIG_H, draw_heel, &t, err,
+            (st = sb_figset_render(&fs, "heel_clearance", FIG_W, HEEL_FIG_H, draw_heel, &t, err,
                                    errlen)) == SB_OK &&
             (st = sb_figset_render(&fs, "axial_velocity", FIG_W, FIG_H, draw_simple, &vx, err,
                                    errlen)) == SB_OK &&
@@ -560,8 +716,23 @@ static int plot_trajectory_in_c(const char *const *run_dirs, size_t nruns, const
     return st;
 }
 
+void sb_plot_traj_opts_init(sb_plot_traj_opts *o)
+{
+    memset(o, 0, sizeof *o);
+    o->formats = SB_PLOT_BOTH;
+}
+
+int sb_plot_trajectory_opts(const char *const *run_dirs, size_t nruns, const char *out_dir,
+                            const sb_plot_traj_opts *opts, char *err, size_t errlen)
+{
+    SBI_IN_C_NUMBERS(int, plot_trajectory_in_c(run_dirs, nruns, out_dir, opts, err, errlen));
+}
+
 int sb_plot_trajectory(const char *const *run_dirs, size_t nruns, const char *out_dir, int formats,
                        char *err, size_t errlen)
 {
-    SBI_IN_C_NUMBERS(int, plot_trajectory_in_c(run_dirs, nruns, out_dir, formats, err, errlen));
+    sb_plot_traj_opts o;
+    sb_plot_traj_opts_init(&o);
+    o.formats = formats;
+    return sb_plot_trajectory_opts(run_dirs, nruns, out_dir, &o, err, errlen);
 }
