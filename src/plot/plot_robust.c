@@ -22,8 +22,6 @@
 
 #define PI 3.14159265358979323846
 #define M_TO_MM 1e3
-#define NS_TO_MNS 1e3
-#define S_TO_MS 1e3
 #define CURVE_WIDTH 2.0
 #define MAX_PETALS SB_DISCARD_MAX_PETALS
 #define MAX_BARS_OUTPUTS 6
@@ -325,10 +323,10 @@ typedef struct uq_fig {
     char out_name[MAX_BARS_OUTPUTS][96];
     char in_name[MAX_BARS_OUTPUTS][MAX_INPUTS][96];
     double idx[MAX_BARS_OUTPUTS][MAX_INPUTS][6]; /* S1, lo, hi, ST, lo, hi */
-    /* histogram being drawn */
+    /* histogram being drawn: its values (SI) and how they are shown */
     const double *hv;
-    const char *hx, *htitle, *hunit;
-    double hscale;
+    const char *htitle;
+    sb_plot_quantity hq;
 } uq_fig;
 
 /* The statistics rows of samples.csv: blocks "sample" or "A", status ok. */
@@ -346,8 +344,8 @@ static void draw_histogram(sb_fig *f, void *vctx)
     size_t n = u->n;
     double lo, hi;
     minmax(u->hv, n, &lo, &hi);
-    lo *= u->hscale;
-    hi *= u->hscale;
+    lo *= u->hq.factor;
+    hi *= u->hq.factor;
     if (lo > 0.0) lo = 0.0; /* non-negative quantities from 0 */
     int nbin = (int)ceil(sqrt((double)n));
     if (nbin < 5) nbin = 5;
@@ -356,7 +354,7 @@ static void draw_histogram(sb_fig *f, void *vctx)
     double w = (hi - lo) / nbin, mean = 0.0;
     size_t count[40] = {0}, cmax = 1, m = 0;
     for (size_t i = 0; i < n; i++) {
-        double x = u->hv[i] * u->hscale;
+        double x = u->hv[i] * u->hq.factor;
         if (!isfinite(x)) continue;
         int b = (int)floor((x - lo) / w);
         if (b >= nbin) b = nbin - 1;
@@ -373,7 +371,9 @@ static void draw_histogram(sb_fig *f, void *vctx)
     char text[SB_LEGEND_TEXT];
     snprintf(text, sizeof text, "%zu samples", m);
     sb_legend_box(&lg, text, sb_run_tint(0));
-    snprintf(text, sizeof text, "mean %.4g %s", mean, u->hunit);
+    char num[48];
+    sb_plot_quantity_text(&u->hq, mean / u->hq.factor, 4, num, sizeof num);
+    snprintf(text, sizeof text, "mean %s", num);
     sb_legend_line(&lg, text, SB_COL_FG, 2, 1.5);
     sb_fig_viewport(&lg, 0.1, 0.11, 0.9);
     plwind(lo, hi, 0.0, (double)cmax * 1.08);
@@ -393,28 +393,38 @@ static void draw_histogram(sb_fig *f, void *vctx)
     plline(2, mx, my);
     pllsty(1);
     plwidth(1.0);
-    sb_fig_label(f, u->hx, "samples per bin", u->htitle);
+    char xl[sizeof u->hq.label + 32];
+    sb_plot_quantity_axis(&u->hq, xl, sizeof xl);
+    sb_fig_label(f, xl, "samples per bin", u->htitle);
     sb_legend_draw(f, &lg);
 }
+
+#define POLAR_RINGS_MAX 12
 
 static void draw_polar(sb_fig *f, void *vctx)
 {
     const uq_fig *u = vctx;
     const double *x = u->col + u->n, *y = u->col + 2 * u->n;
+    sb_plot_quantity q; /* the impulse, in the unit of every figure */
+    sb_plot_quantity_of("dart_impulse_Ns", NULL, &q);
     double rmax = 0.0;
     for (size_t i = 0; i < u->n; i++)
-        if (isfinite(x[i]) && isfinite(y[i])) rmax = fmax(rmax, hypot(x[i], y[i]) * NS_TO_MNS);
-    if (!(rmax > 0.0)) rmax = 1.0;
-    rmax *= 1.1;
+        if (isfinite(x[i]) && isfinite(y[i])) rmax = fmax(rmax, hypot(x[i], y[i]) * q.factor);
+    if (!(rmax > 0.0)) rmax = q.min_span;
+    double ring = sb_plot_tick_step(rmax); /* rings at round values */
+    while (rmax / ring > POLAR_RINGS_MAX)
+        ring *= 2.0;
+    double rdata = rmax;
+    rmax = fmax(ceil(rdata / ring - 1e-9), 1.0) * ring * 1.05;
     plvpas(0.1, 0.9, 0.1, 0.88, 1.0);
     plwind(-rmax, rmax, -rmax, rmax);
     /* rings and the petals' spokes */
     PLFLT cx[181], cy[181];
     plcol0(SB_COL_LIGHT);
-    for (int ring = 1; ring <= 4; ring++) {
+    for (double r = ring; r <= rmax; r += ring) {
         for (int k = 0; k <= 180; k++) {
-            cx[k] = rmax / 1.1 * ring / 4.0 * cos(2.0 * PI * k / 180.0);
-            cy[k] = rmax / 1.1 * ring / 4.0 * sin(2.0 * PI * k / 180.0);
+            cx[k] = r * cos(2.0 * PI * k / 180.0);
+            cy[k] = r * sin(2.0 * PI * k / 180.0);
         }
         plline(181, cx, cy);
     }
@@ -435,14 +445,16 @@ static void draw_polar(sb_fig *f, void *vctx)
     sb_fig_box(f, "bcnst", "bcnstv");
     plcol0(sb_run_colour(1));
     for (size_t i = 0; i < u->n; i++) {
-        PLFLT px = x[i] * NS_TO_MNS, py = y[i] * NS_TO_MNS;
+        PLFLT px = x[i] * q.factor, py = y[i] * q.factor;
         if (isfinite(px) && isfinite(py)) plstring(1, &px, &py, "●");
     }
-    char title[200];
-    snprintf(title, sizeof title,
-             "Dart lateral impulse vectors, %zu samples (rings every %.3g mN s)", u->n,
-             rmax / 1.1 / 4.0);
-    sb_fig_label(f, "impulse along azimuth 0 (mN s)", "impulse along azimuth 90 deg (mN s)", title);
+    char title[200], every[48], xl[96], yl[96];
+    sb_plot_tick_text(ring, ring, every, sizeof every);
+    snprintf(title, sizeof title, "Dart lateral impulse vectors, %zu samples (rings every %s %s)",
+             u->n, every, q.unit);
+    snprintf(xl, sizeof xl, "impulse along azimuth 0° (%s)", q.unit);
+    snprintf(yl, sizeof yl, "impulse along azimuth 90° (%s)", q.unit);
+    sb_fig_label(f, xl, yl, title);
 }
 
 static void draw_indices(sb_fig *f, void *vctx)
@@ -585,17 +597,13 @@ static int plot_uncertainty_in_c(const char *dir, const char *out_dir, int forma
     if (st == SB_OK) st = sb_mkdir_p(out_dir, err, errlen);
     if (st == SB_OK) {
         u->hv = u->col;
-        u->hscale = NS_TO_MNS;
-        u->hx = "dart lateral impulse (mN s)";
-        u->hunit = "mN s";
+        sb_plot_quantity_of("dart_impulse_Ns", NULL, &u->hq);
         u->htitle = "Dart lateral impulse over the sample";
         st = sb_figset_render(&fs, "impulse_histogram", 1000, 620, draw_histogram, u, err, errlen);
     }
     if (st == SB_OK) {
         u->hv = u->col + 3 * u->n;
-        u->hscale = S_TO_MS;
-        u->hx = "contact time, longest of the petals (ms)";
-        u->hunit = "ms";
+        sb_plot_quantity_of("sabot_contact_time_s", NULL, &u->hq);
         u->htitle = "Contact time of the sabot over the sample";
         st = sb_figset_render(&fs, "contact_time_histogram", 1000, 620, draw_histogram, u, err,
                               errlen);
