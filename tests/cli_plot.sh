@@ -56,19 +56,26 @@ make_run "$T/run_lift" lift cg 1.6
 make_run "$T/run_heel_c" conventional heel 0.6
 make_run "$T/run_heel_l" lift heel 0.9
 make_run "$T/run_contact" lift-hole contact 1.2
+make_run "$T/run_tumble" lift contact 2.0 # pitches past 90 deg beyond 5 m
 
 own "$T/opt" optimize history.csv summary.json
+# rows 9, 18, 27, 36 infeasible designs (penalised), row 20 a kernel failure, every 7th ok row
+# breaks a constraint (feasible 0) with an objective below every feasible one: the figure's
+# best must be the feasible rows' best, as summary.json reports it
 {
-    echo "eval,objective,status,contact_time_s,geometry.scoop.position_mm,geometry.cavity.amplitude_mm,mass.petal_mass_kg"
+    echo "eval,objective,status,contact_time_s,geometry.scoop.position_mm,geometry.cavity.amplitude_mm,mass.petal_mass_kg,feasible"
     awk 'BEGIN { for (i = 1; i <= 40; i++) {
         p = 10 + 8 * sin(i * 0.7); a = 1.5 + sin(i * 1.3); m = 0.004 + 0.001 * cos(i);
-        st = (i % 9 == 0) ? "infeasible" : "ok"
+        st = (i % 9 == 0) ? "infeasible" : (i == 20 ? "kernel-failure" : "ok")
+        feas = (st == "ok" && i % 7 != 0) ? 1 : 0
         obj = (st == "ok") ? sprintf("%.6g", 1 + (p - 14)^2 / 20 + (a - 2)^2 + 10 / i) : (i == 18 ? "" : sprintf("%.6g", 8 + i / 10))
-        printf "%d,%s,%s,0.001,%.6g,%.6g,%.6g\n", i, obj, st, p, a, m } }'
+        if (st == "ok" && !feas) obj = sprintf("%.6g", 0.5 + i / 1000)
+        printf "%d,%s,%s,0.001,%.6g,%.6g,%.6g,%d\n", i, obj, st, p, a, m, feas } }'
 } >"$T/opt/history.csv"
-cat >"$T/opt/summary.json" <<'EOF'
-{"objective": 1.23, "best": {"eval": 33, "objective": 1.23, "contact_time_s": 0.001,
- "geometry.scoop.position_mm": 14.1, "geometry.cavity.amplitude_mm": 2.05,
+feasible_best=$(awk -F, 'NR > 1 && $3 == "ok" && $8 == 1 && (m == "" || $2 + 0 < m + 0) { m = $2 } END { print m }' "$T/opt/history.csv")
+cat >"$T/opt/summary.json" <<EOF
+{"objective": $feasible_best, "feasible": true, "best": {"eval": 33, "objective": $feasible_best,
+ "contact_time_s": 0.001, "geometry.scoop.position_mm": 14.1, "geometry.cavity.amplitude_mm": 2.05,
  "mass.petal_mass_kg": 0.0042}}
 EOF
 
@@ -136,12 +143,48 @@ check_run "trajectory: y labels with units" svg_has "$O/cg_displacement.svg" "CG
 check_run "trajectory: pitch label" svg_has "$O/pitch.svg" "pitch angle θ (deg)"
 check_run "trajectory: clearance label, zero line, contact legend" svg_has "$O/heel_clearance.svg" \
     "heel radial clearance (mm)" "projectile surface (clearance 0)" \
-    "contact interval (clearance &lt; 0 or contact force)"
+    "conventional, about CG: interference"
 check_run "trajectory: axial velocity label" svg_has "$O/axial_velocity.svg" \
     "axial velocity relative to the projectile vx (m/s)"
 check_run "trajectory: regime names on the axis" svg_has "$O/regime.svg" "flow regime" no-gap \
     attached mach-reflection detached unstarted closed
 check_run "trajectory: no temporaries left" [ -z "$(find "$O" -name '*.tmp.*')" ]
+
+check_run "trajectory: every shaded interval named, the run's in mode cg interference" svg_has "$O/heel_clearance.svg" \
+    "conventional, about CG: interference" "lift, about CG: interference"
+check_run "trajectory: the close-up up to separation in mm" svg_has "$O/heel_clearance.svg" \
+    "Close-up up to separation: the heel's penetration into the dart (mm)"
+# the synthetic heels go 0.4 mm into the dart: the close-up's axis reads below -0.4 mm
+check_run "trajectory: the close-up's ticks reach the 0.4 mm penetration" bash -c \
+    "grep -o 'y ticks: [^;]*' '$O/heel_clearance.svg' | sed -n 2p | grep -qE -- '-0\.4|-0\.5'"
+check_run "trajectory: mode cg interference dashed, in the legend" svg_has "$O/cg_displacement.svg" \
+    "beyond validity: heel in the dart"
+O=$T/fig_tumble
+check_run "trajectory tumbling: exit 0" "$SABOT" plot trajectory "$T/run_tumble" --out "$O" --format svg
+check_run "trajectory tumbling: past 90 deg dashed, in the legend; contact named" svg_has "$O/pitch.svg" \
+    "beyond validity: tumbling, |θ| &gt; 90°"
+check_run "trajectory contact: its interval named as contact" svg_has "$O/heel_clearance.svg" \
+    "lift, contact: in contact"
+check_run "trajectory: no interference entry without a mode cg run" bash -c "! grep -q 'heel in the dart' '$O/pitch.svg'"
+
+# ---- --xlim / --ylim ----
+O=$T/fig_lim
+check_run "trajectory --xlim 0,2 --ylim -20,40: exit 0" "$SABOT" plot trajectory "$T/run_conv" --xlim 0,2 --ylim -20,40 --out "$O" --format svg
+for f in cg_displacement pitch axial_velocity; do
+    check_run "trajectory --xlim/--ylim: $f's ticks span the windows" bash -c \
+        "grep -q 'x ticks: 0.0, 0.5, 1.0, 1.5, 2.0; y ticks: -20, -10, 0, 10, 20, 30, 40' '$O/$f.svg'"
+done
+check_run "trajectory --xlim: the regime figure's downrange window too" grep -q 'x ticks: 0.0, 0.5, 1.0, 1.5, 2.0;' "$O/regime.svg"
+check_run "trajectory without limits: the data's window (0 to 6 m)" grep -q 'x ticks: 0, 1, 2, 3, 4, 5, 6;' "$T/fig_traj/pitch.svg"
+for v in 3,1 2,2 a,1 1 1,2,3 nan,1 1,inf ,1; do
+    expect_2 "trajectory --xlim '$v' refused" "--xlim '$v': (A must be below B|not two numbers A,B) \(allowed: A,B with A < B, downrange in m\)" \
+        "$SABOT" plot trajectory "$T/run_conv" --xlim "$v" --out "$T/e_lim"
+done
+expect_2 "trajectory --ylim '5,-5' refused" "--ylim '5,-5': A must be below B .*mm, deg, m/s" \
+    "$SABOT" plot trajectory "$T/run_conv" --ylim 5,-5 --out "$T/e_lim"
+expect_2 "trajectory --ylim without a value" "--ylim needs a value" "$SABOT" plot trajectory "$T/run_conv" --out "$T/e_lim" --ylim
+expect_2 "optimize --xlim refused" "--xlim applies to plot trajectory only" "$SABOT" plot optimize "$T/opt" --xlim 0,1
+check_run "refused limits: nothing written" no_files "$T/e_lim"
 
 O=$T/fig_heel
 check_run "trajectory heel: --format svg exit 0" "$SABOT" plot trajectory "$T/run_heel_c" "$T/run_heel_l" --out "$O" --format svg
@@ -164,11 +207,28 @@ for f in convergence variables; do
     check_run "optimize: $f.svg" is_svg "$T/opt/$f.svg"
     check_run "optimize: $f.png" is_png "$T/opt/$f.png"
 done
-check_run "optimize: convergence labels and legend" svg_has "$T/opt/convergence.svg" evaluation \
-    "objective (-)" "objective (status ok)" "best so far (status ok)" "objective (other status)"
-best=$(awk -F, 'NR > 1 && $3 == "ok" && (m == "" || $2 + 0 < m + 0) { m = $2 } END { print m }' "$T/opt/history.csv")
-check_run "optimize: title gives the best objective over the ok rows ($best)" \
-    svg_has "$T/opt/convergence.svg" "best objective $best"
+check_run "optimize: convergence labels and legend, each kind of row counted" \
+    svg_has "$T/opt/convergence.svg" evaluation "objective (-)" "feasible: 30" \
+    "constraint violated (status ok, feasible 0): 5" "infeasible design (status infeasible): 4, along the top" \
+    "failed (status kernel-failure): 1, along the top" "best so far over the feasible evaluations"
+ok_best=$(awk -F, 'NR > 1 && $3 == "ok" && (m == "" || $2 + 0 < m + 0) { m = $2 } END { print m }' "$T/opt/history.csv")
+summary_best=$(jq -r .objective "$T/opt/summary.json")
+title_best=$(grep -o '<title>Convergence (minimisation): best feasible objective [^<]*' "$T/opt/convergence.svg" | awk '{ print $NF }')
+check_run "optimize: a violating row ($ok_best) beats the feasible best ($summary_best): the case is real" \
+    awk -v a="$ok_best" -v b="$summary_best" 'BEGIN { exit !(a + 0 < b + 0) }'
+check_run "optimize: the title's best ($title_best) is summary.json's feasible best ($summary_best)" \
+    awk -v a="$title_best" -v b="$summary_best" 'BEGIN { d = a - b; exit !(a != "" && (d < 0 ? -d : d) <= 1e-6 * b) }'
+best_eval=$(awk -F, -v b="$summary_best" 'NR > 1 && $3 == "ok" && $8 == 1 && $2 + 0 == b + 0 { print $1; exit }' "$T/opt/history.csv")
+check_run "optimize: the best design starred at its evaluation ($best_eval)" \
+    svg_has "$T/opt/convergence.svg" "best design (evaluation $best_eval)"
+check_run "optimize: variables in their display units, the kinds of rows told apart" \
+    svg_has "$T/opt/variables.svg" "geometry.scoop.position_mm (mm)" "mass.petal_mass_kg (shown in g)" \
+    "constraint violated (status ok, feasible 0): 5" "infeasible design (status infeasible): 4"
+h_old=$T/opt_nofeas
+own "$h_old" optimize history.csv summary.json && cut -d, -f1-7 "$T/opt/history.csv" >"$h_old/history.csv" && cp "$T/opt/summary.json" "$h_old/"
+check_run "optimize: a history without the feasible column (older sabot): exit 0" "$SABOT" plot optimize "$h_old" --format svg
+check_run "optimize: without the column every ok row counts as feasible" \
+    svg_has "$h_old/convergence.svg" "best feasible objective $ok_best" "feasible: 35"
 check_run "optimize: one panel per variable, metrics are not variables" svg_has "$T/opt/variables.svg" \
     geometry.scoop.position_mm geometry.cavity.amplitude_mm mass.petal_mass_kg "best design"
 check_run "optimize: contact_time_s is not a variable panel" bash -c "! grep -q 'contact_time_s' '$T/opt/variables.svg'"
@@ -194,17 +254,26 @@ check_run "pareto: without baselines PNG" is_png "$T/par2/pareto.png"
 # ---- plot design ----
 D=$SRC/designs/conventional.yaml
 check_run "design: exit 0" "$SABOT" plot design "$D" --out "$T/fig_design"
-check_run "design: SVG" is_svg "$T/fig_design/design.svg"
-check_run "design: PNG" is_png "$T/fig_design/design.png"
-check_run "design: axes in mm, face kinds, CG and heel" svg_has "$T/fig_design/design.svg" \
+check_run "design: files named after the design" bash -c \
+    "[ \"\$(ls '$T/fig_design' | grep -v '^\.' | tr '\n' ' ')\" = 'conventional-design.png conventional-design.svg conventional-launch.png conventional-launch.svg ' ]"
+check_run "design: SVG" is_svg "$T/fig_design/conventional-design.svg"
+check_run "design: PNG" is_png "$T/fig_design/conventional-design.png"
+check_run "design: axes in mm, face kinds, CG and heel" svg_has "$T/fig_design/conventional-design.svg" \
     "rearward from the leading edge (mm)" "r, radius (mm)" "chamber face" "exposed face" \
     "windward inner face" "centre of gravity (CG)" "heel" "bore R_b" "projectile surface r_p"
+check_run "design: mass, I_yy and lengths in g, kg mm², mm, plain numbers" svg_has "$T/fig_design/conventional-design.svg" \
+    "mass 17.9 g, I_yy 2.97 kg mm², r_p 4.00 mm, R_b 12.5 mm, L 45.0 mm"
+check_run "design: the launch figure's dart mass in g, setback in km/s²" svg_has "$T/fig_design/conventional-launch.svg" \
+    "dart 191 g" "km/s² (71558 × g)"
 for n in lift lift-hole; do
     check_run "design $n: exit 0" "$SABOT" plot design "$SRC/designs/$n.yaml" --out "$T/fig_$n" --format svg
-    check_run "design $n: SVG" is_svg "$T/fig_$n/design.svg"
+    check_run "design $n: SVG" is_svg "$T/fig_$n/$n-design.svg"
 done
-check_run "design lift-hole: cavity, vented face and web" svg_has "$T/fig_lift-hole/design.svg" \
+check_run "design lift-hole: cavity, vented face and web" svg_has "$T/fig_lift-hole/lift-hole-design.svg" \
     "cavity d = h sin" "vented face" "web ("
+mkdir -p "$T/odd" && sed 's/^name: .*/name: "my design\/v2"/' "$SRC/designs/lift.yaml" >"$T/odd/odd.yaml"
+check_run "design: a name with a slash and a space is written safely" bash -c \
+    "'$SABOT' plot design '$T/odd/odd.yaml' --out '$T/fig_odd' --format svg && [ -s '$T/fig_odd/my_design_v2-design.svg' ]"
 mkdir -p "$T/bad_design"
 printf 'name: broken\ngeometry: {projectile_radius_mm: -4}\n' >"$T/bad_design/broken.yaml"
 expect_2 "design: invalid design file" "broken.yaml" "$SABOT" plot design "$T/bad_design/broken.yaml" --out "$T/e_design"
@@ -344,7 +413,7 @@ check_run "refused: nothing written" no_files "$T/designs_copy"
 ino=$(stat -c %i "$T/designs_copy/lift.yaml")
 check_run "with --force: written beside them" "$SABOT" plot design "$SRC/designs/lift.yaml" --out "$T/designs_copy" --force --format svg
 check_run "with --force: the user's file left alone (same inode)" [ "$(stat -c %i "$T/designs_copy/lift.yaml")" = "$ino" ]
-check_run "with --force: the figure is sabot's" grep -qx design.svg "$T/designs_copy/.sabot-outputs"
+check_run "with --force: the figure is sabot's" grep -qx lift-design.svg "$T/designs_copy/.sabot-outputs"
 mkdir -p "$T/theirs" && echo mine >"$T/theirs/pitch.svg"
 expect_2 "--force never replaces a user's file of a figure's name" "theirs/pitch.svg: not sabot's" \
     "$SABOT" plot trajectory "$T/run_conv" --out "$T/theirs" --force
@@ -424,6 +493,13 @@ if [ "$(id -u)" -eq 0 ] && mkdir -p "$T/small" && mount -t tmpfs -o size=128k tm
 else
     echo "not root or no tmpfs: the full-tmpfs case is skipped"
 fi
+
+# every figure the test drew: no exponent in its text (titles, labels, legends, ticks)
+nsvg=$(find "$T" -name '*.svg' | wc -l)
+check_run "no '(x10^k)' nor e+NN in the text of any of the $nsvg SVGs" bash -c \
+    "! find '$T' -name '*.svg' -exec sed -n '/<title>/,/<\/desc>/p' {} + | grep -E 'x10|10\^|[0-9]e[-+][0-9]'"
+check_run "every figure records its tick labels" bash -c \
+    "[ -z \"\$(find '$T' -name '*.svg' ! -name '*.tmp.*' ! -path '*/theirs/*' -exec grep -L 'ticks: ' {} +)\" ]"
 
 check_run "plot --help exits 0" bash -c "'$SABOT' plot --help >/dev/null"
 check_run "plot --help names the subcommands" bash -c "'$SABOT' plot --help | grep -q 'plot pareto DIR'"

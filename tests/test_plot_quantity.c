@@ -213,6 +213,67 @@ static void test_a_span_is_padded_by_its_fraction(void **state)
     assert_float_equal(hi, q.min_span, 0.0);
 }
 
+/* Numbers in titles: significant digits in plain decimals, the rounding carried. */
+static void test_title_numbers_are_plain_decimals(void **state)
+{
+    (void)state;
+    static const struct {
+        double v;
+        int sig;
+        const char *text;
+    } cases[] = {
+        {1100.0, 3, "1100"},  {1.1e3, 2, "1100"}, {0.0118, 3, "0.0118"}, {9.96, 2, "10"},
+        {-0.00042, 2, "-0.00042"}, {0.0, 3, "0"}, {2.97, 3, "2.97"}, {75534.09, 3, "75534"},
+        {1.0, 3, "1.00"},     {-0.0, 2, "0"},
+    };
+    char buf[64];
+    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+        sb_plot_format(buf, sizeof buf, cases[i].v, cases[i].sig);
+        assert_string_equal(buf, cases[i].text);
+        assert_null(strchr(buf, 'e'));
+    }
+    sb_plot_quantity q;
+    sb_plot_quantity_of("mass_kg", NULL, &q); /* the "mass 1.1e+03 g" */
+    sb_plot_quantity_text(&q, 1.1, 3, buf, sizeof buf);
+    assert_string_equal(buf, "1100 g");
+    sb_plot_quantity_of("Iyy_kg_m2", NULL, &q);
+    sb_plot_quantity_text(&q, 1.92e-6, 3, buf, sizeof buf);
+    assert_string_equal(buf, "1.92 kg mm²");
+    sb_plot_quantity_of("strength_margin", NULL, &q);
+    sb_plot_quantity_text(&q, 0.186, 3, buf, sizeof buf);
+    assert_string_equal(buf, "0.186");
+}
+
+/* Ticks: 1, 2 or 5 x 10^k, about five over the span, labels with the step's decimals and no
+ * exponent (the issue's "(x10^-2) ms" axis: contact times of 0.2 to 0.35 ms). */
+static void test_ticks_are_round_steps_labelled_plainly(void **state)
+{
+    (void)state;
+    static const struct {
+        double span, step;
+        int decimals;
+    } steps[] = {
+        {0.35, 0.05, 2}, {6.0, 1.0, 0}, {190.0, 50.0, 0}, {0.011, 0.002, 3},
+        {540.0, 100.0, 0}, {2.5e-5, 5e-6, 6}, {1.0, 0.2, 1},
+    };
+    for (size_t i = 0; i < sizeof steps / sizeof steps[0]; i++) {
+        assert_float_equal(sb_plot_tick_step(steps[i].span), steps[i].step,
+                           1e-12 * steps[i].step);
+        assert_int_equal(sb_plot_tick_decimals(steps[i].step), steps[i].decimals);
+    }
+    assert_float_equal(sb_plot_tick_step(0.0), 1.0, 0.0);
+    assert_float_equal(sb_plot_tick_step(NAN), 1.0, 0.0);
+    char buf[32];
+    sb_plot_tick_text(0.30000000000000004, 0.05, buf, sizeof buf);
+    assert_string_equal(buf, "0.30");
+    sb_plot_tick_text(-1e-17, 0.05, buf, sizeof buf); /* never "-0.00" */
+    assert_string_equal(buf, "0.00");
+    sb_plot_tick_text(0.002, 0.002, buf, sizeof buf);
+    assert_string_equal(buf, "0.002");
+    sb_plot_tick_text(-1500.0, 500.0, buf, sizeof buf);
+    assert_string_equal(buf, "-1500");
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -223,6 +284,8 @@ int main(void)
         cmocka_unit_test(test_unlisted_names_fall_back_on_their_unit_suffix),
         cmocka_unit_test(test_a_single_value_gets_ten_percent_or_the_smallest_span),
         cmocka_unit_test(test_a_span_is_padded_by_its_fraction),
+        cmocka_unit_test(test_title_numbers_are_plain_decimals),
+        cmocka_unit_test(test_ticks_are_round_steps_labelled_plainly),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

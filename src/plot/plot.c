@@ -187,6 +187,10 @@ void sb_plot_format(char *buf, size_t n, double v, int sig)
     }
     if (sig < 1) sig = 1;
     if (sig > TICK_DECIMALS_MAX) sig = TICK_DECIMALS_MAX;
+    if (v == 0.0) {
+        snprintf(buf, n, "0");
+        return;
+    }
     /* the exponent of v rounded to sig digits (9.96 at 2 digits is 1.0e+01: "10") */
     char e_form[48];
     snprintf(e_form, sizeof e_form, "%.*e", sig - 1, v);
@@ -194,7 +198,7 @@ void sb_plot_format(char *buf, size_t n, double v, int sig)
     int e = ep ? atoi(ep + 1) : 0, d = sig - 1 - e;
     if (d < 0) d = 0;
     if (d > 2 * TICK_DECIMALS_MAX) d = 2 * TICK_DECIMALS_MAX;
-    snprintf(buf, n, "%.*f", d, v == 0.0 ? 0.0 : v);
+    snprintf(buf, n, "%.*f", d, v);
 }
 
 /* What the labelling callback needs: the axes' steps and the labels drawn (for <desc>). */
