@@ -79,7 +79,8 @@ static int draw(const char *sub, const char **pos, size_t npos, const char *stag
                 const sb_plot_traj_opts *o, char *err, size_t errlen)
 {
     int formats = o->formats;
-    if (!strcmp(sub, "trajectory")) return sb_plot_trajectory_opts(pos, npos, stage, o, err, errlen);
+    if (!strcmp(sub, "trajectory"))
+        return sb_plot_trajectory_opts(pos, npos, stage, o, err, errlen);
     if (!strcmp(sub, "optimize")) return sb_plot_optimize(pos[0], stage, formats, err, errlen);
     if (!strcmp(sub, "pareto")) return sb_plot_pareto(pos[0], stage, formats, err, errlen);
     sb_design *d = malloc(sizeof *d);
@@ -144,8 +145,8 @@ static int parse_window(const char *sub, const char *opt, const char *v, double 
         lim[1] = strtod(b, &end);
         ok = end != b && *end == '\0' && errno == 0;
     }
-    const char *unit = !strcmp(opt, "--xlim") ? "downrange in m"
-                                              : "in the figure's unit: mm, deg, m/s";
+    const char *unit =
+        !strcmp(opt, "--xlim") ? "downrange in m" : "in the figure's unit: mm, deg, m/s";
     if (!ok || !isfinite(lim[0]) || !isfinite(lim[1])) {
         fprintf(stderr,
                 "sabot plot %s: %s '%s': not two numbers A,B (allowed: A,B with A < B, %s)\n", sub,

@@ -222,9 +222,10 @@ static void test_title_numbers_are_plain_decimals(void **state)
         int sig;
         const char *text;
     } cases[] = {
-        {1100.0, 3, "1100"},  {1.1e3, 2, "1100"}, {0.0118, 3, "0.0118"}, {9.96, 2, "10"},
-        {-0.00042, 2, "-0.00042"}, {0.0, 3, "0"}, {2.97, 3, "2.97"}, {75534.09, 3, "75534"},
-        {1.0, 3, "1.00"},     {-0.0, 2, "0"},
+        {1100.0, 3, "1100"}, {1.1e3, 2, "1100"},        {0.0118, 3, "0.0118"},
+        {9.96, 2, "10"},     {-0.00042, 2, "-0.00042"}, {0.0, 3, "0"},
+        {2.97, 3, "2.97"},   {75534.09, 3, "75534"},    {1.0, 3, "1.00"},
+        {-0.0, 2, "0"},
     };
     char buf[64];
     for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
@@ -253,12 +254,11 @@ static void test_ticks_are_round_steps_labelled_plainly(void **state)
         double span, step;
         int decimals;
     } steps[] = {
-        {0.35, 0.05, 2}, {6.0, 1.0, 0}, {190.0, 50.0, 0}, {0.011, 0.002, 3},
+        {0.35, 0.05, 2},   {6.0, 1.0, 0},     {190.0, 50.0, 0}, {0.011, 0.002, 3},
         {540.0, 100.0, 0}, {2.5e-5, 5e-6, 6}, {1.0, 0.2, 1},
     };
     for (size_t i = 0; i < sizeof steps / sizeof steps[0]; i++) {
-        assert_float_equal(sb_plot_tick_step(steps[i].span), steps[i].step,
-                           1e-12 * steps[i].step);
+        assert_float_equal(sb_plot_tick_step(steps[i].span), steps[i].step, 1e-12 * steps[i].step);
         assert_int_equal(sb_plot_tick_decimals(steps[i].step), steps[i].decimals);
     }
     assert_float_equal(sb_plot_tick_step(0.0), 1.0, 0.0);

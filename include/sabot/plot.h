@@ -192,9 +192,10 @@ SB_API void sb_fig_char(double rel);
  * labels horizontal), as sb_fig_box(f, "gbcnst", "gbcnstv"). */
 SB_API void sb_fig_axes(sb_fig *f);
 /* Box of the current window with PLplot's plbox options xopt / yopt ("" draws no axis; 'g'
- * the grid, in light grey under the box): major ticks every sb_plot_tick_step of the span, numeric labels ('n' or 'm') written
- * by sb_plot_tick_text, never with PLplot's separate "(x10^k)" exponent; the labels drawn are
- * recorded in the figure's metadata as "x ticks: 0, 2, 4" and "y ticks: ...". */
+ * the grid, in light grey under the box): major ticks every sb_plot_tick_step of the span, numeric
+ * labels ('n' or 'm') written by sb_plot_tick_text, never with PLplot's separate "(x10^k)"
+ * exponent; the labels drawn are recorded in the figure's metadata as "x ticks: 0, 2, 4" and "y
+ * ticks: ...". */
 SB_API void sb_fig_box(sb_fig *f, const char *xopt, const char *yopt);
 /* The major tick step over span (> 0): 1, 2 or 5 x 10^k, about five ticks; 1 for a span that
  * is not a positive number. */

@@ -361,8 +361,7 @@ static int render_launch(sb_figset *fs, const sb_design *d, const sb_petal *p, c
     if (st != SB_OK)
         st = sb_fail(err, errlen, st, "%s: %s", d->source[0] ? d->source : d->name, msg);
     launch_fig c = {d, &in, lo};
-    if (st == SB_OK)
-        st = sb_figset_render(fs, name, FIG_W, FIG_H, draw_launch, &c, err, errlen);
+    if (st == SB_OK) st = sb_figset_render(fs, name, FIG_W, FIG_H, draw_launch, &c, err, errlen);
     free(lo);
     return st;
 }
@@ -374,8 +373,8 @@ void sb_plot_design_basename(const sb_design *d, char *buf, size_t n)
     size_t k = 0;
     for (; name[k] && k + 1 < n; k++) {
         char ch = name[k];
-        int keep = (ch >= 'a' && ch <= 'z') || (ch >= 'A' && ch <= 'Z') || (ch >= '0' && ch <= '9') ||
-                   ch == '-' || ch == '_' || (ch == '.' && k > 0);
+        int keep = (ch >= 'a' && ch <= 'z') || (ch >= 'A' && ch <= 'Z') ||
+                   (ch >= '0' && ch <= '9') || ch == '-' || ch == '_' || (ch == '.' && k > 0);
         buf[k] = keep ? ch : '_';
     }
     buf[k] = '\0';

@@ -27,8 +27,8 @@
 
 /* What an evaluation is, as the figures mark it. */
 typedef enum row_kind {
-    ROW_FEASIBLE, /* status ok, constraints met (feasible 1, or no feasible column) */
-    ROW_VIOLATES, /* status ok, a constraint broken (feasible 0) */
+    ROW_FEASIBLE,   /* status ok, constraints met (feasible 1, or no feasible column) */
+    ROW_VIOLATES,   /* status ok, a constraint broken (feasible 0) */
     ROW_INFEASIBLE, /* status infeasible: the design cannot be built (penalised objective) */
     ROW_FAILED,     /* any other status (kernel-failure): penalised objective */
     NKINDS
@@ -167,7 +167,7 @@ static int read_history(const char *dir, opt_data *o, char *err, size_t errlen)
         double feas = 1.0;
         if (ok && cfeas >= 0 && (st = sb_csv_number_req(c, i, cfeas, &feas, err, errlen)) != SB_OK)
             break;
-        o->kind[i] = ok ? (feas != 0.0 ? ROW_FEASIBLE : ROW_VIOLATES)
+        o->kind[i] = ok                              ? (feas != 0.0 ? ROW_FEASIBLE : ROW_VIOLATES)
                      : !strcmp(status, "infeasible") ? ROW_INFEASIBLE
                                                      : ROW_FAILED;
         o->count[o->kind[i]]++;
@@ -251,8 +251,7 @@ static void kind_legend(const opt_data *o, sb_legend *lg, int strip)
         if (!o->count[k]) continue;
         snprintf(text, sizeof text, "%s: %zu%s", kind_style[k].legend, o->count[k],
                  strip && (k == ROW_INFEASIBLE || k == ROW_FAILED) ? ", along the top" : "");
-        sb_legend_symbol(lg, text, kind_style[k].colour, kind_style[k].symbol,
-                         kind_style[k].scale);
+        sb_legend_symbol(lg, text, kind_style[k].colour, kind_style[k].symbol, kind_style[k].scale);
     }
 }
 
@@ -269,8 +268,7 @@ static void draw_convergence(sb_fig *f, void *vctx)
     kind_legend(o, &lg, 1);
     char text[SB_LEGEND_TEXT], num[48];
     if (o->has_best_obj) {
-        sb_legend_line(&lg, "best so far over the feasible evaluations", SB_COL_FG, 1,
-                       CURVE_WIDTH);
+        sb_legend_line(&lg, "best so far over the feasible evaluations", SB_COL_FG, 1, CURVE_WIDTH);
         snprintf(text, sizeof text, "best design (evaluation %.0f)", o->best_eval);
         sb_legend_symbol(&lg, text, SB_COL_FG, BEST_SYMBOL, BEST_SCALE);
     }

@@ -33,13 +33,13 @@ typedef struct traj_run {
     char mode[16];
     char label[SB_LEGEND_TEXT];
     size_t n;
-    double *s;         /* downrange, m */
-    double *dz;        /* z - z0, mm */
-    double *theta;     /* deg */
-    double *heel;      /* heel clearance, mm */
-    double *vx;        /* m/s */
-    double *reg;       /* regime index */
-    double *force;     /* contact force (N; 0 without the column: mode cg) */
+    double *s;             /* downrange, m */
+    double *dz;            /* z - z0, mm */
+    double *theta;         /* deg */
+    double *heel;          /* heel clearance, mm */
+    double *vx;            /* m/s */
+    double *reg;           /* regime index */
+    double *force;         /* contact force (N; 0 without the column: mode cg) */
     unsigned char *beyond; /* per sample: VALID_*, outside the model's validity (0: within) */
     double sep_s;      /* separation distance, m; NAN: not reached, or not given in summary.json */
     double sep_clr_mm; /* clearance that counts as separated, mm; NAN: not given */
@@ -178,10 +178,9 @@ static int read_trajectory(traj_run *r, char *err, size_t errlen)
         if (c_force >= 0 && sb_csv_number(c, i, c_force, &r->force[i]) != SB_OK) r->force[i] = 0.0;
         r->dz[i] = (z - z0) * M_TO_MM;
         r->heel[i] *= M_TO_MM;
-        r->beyond[i] = (unsigned char)((!strcmp(r->mode, "cg") && r->heel[i] < 0.0
-                                            ? VALID_INTERFERENCE
-                                            : 0) |
-                                       (fabs(r->theta[i]) > TUMBLE_DEG ? VALID_TUMBLING : 0));
+        r->beyond[i] =
+            (unsigned char)((!strcmp(r->mode, "cg") && r->heel[i] < 0.0 ? VALID_INTERFERENCE : 0) |
+                            (fabs(r->theta[i]) > TUMBLE_DEG ? VALID_TUMBLING : 0));
         const char *w = sb_csv_text(c, i, col[C_REG]);
         int ri = regime_index(w);
         if (ri < 0) {
@@ -486,7 +485,8 @@ static int zoom_window(const traj_set *t, double x0, double x1, double *zx1, dou
         double a, b;
         while (next_contact(r, &i, &a, &b))
             end = fmax(end, b);
-        if (isfinite(r->sep_clr_mm)) level = isfinite(level) ? fmax(level, r->sep_clr_mm) : r->sep_clr_mm;
+        if (isfinite(r->sep_clr_mm))
+            level = isfinite(level) ? fmax(level, r->sep_clr_mm) : r->sep_clr_mm;
     }
     if (!isfinite(end) || !(end > x0)) return 0;
     *zx1 = fmin(x1, x0 + ZOOM_PAST_SEPARATION * (end - x0));
