@@ -421,7 +421,8 @@ static void draw_polar(sb_fig *f, void *vctx)
     /* rings and the petals' spokes */
     PLFLT cx[181], cy[181];
     plcol0(SB_COL_LIGHT);
-    for (double r = ring; r <= rmax; r += ring) {
+    for (int j = 1; j * ring <= rmax; j++) {
+        double r = j * ring;
         for (int k = 0; k <= 180; k++) {
             cx[k] = r * cos(2.0 * PI * k / 180.0);
             cy[k] = r * sin(2.0 * PI * k / 180.0);
