@@ -57,11 +57,37 @@ SB_API int sb_plot_format_parse(const char *s);
 SB_API int sb_plot_trajectory(const char *const *run_dirs, size_t nruns, const char *out_dir,
                               int formats, char *err, size_t errlen);
 
-/* The petal's meridian section of design d drawn to scale on the projectile: out_dir/design.
- * Builds the section with sb_petal_build(); faces coloured by kind, cavity drawn as
- * r = r_p + d(xi), CG and heel marked, projectile surface at r_p and bore at R_b. */
+/* Options of sb_plot_trajectory_opts; sb_plot_traj_opts_init sets formats SB_PLOT_BOTH and no
+ * limits. */
+typedef struct sb_plot_traj_opts {
+    int formats;            /* SB_PLOT_* bit set */
+    int has_xlim, has_ylim; /* 1: the window below replaces the data's */
+    double xlim[2];         /* downrange, m: every figure (the close-up starts at xlim[0]) */
+    double ylim[2];         /* the vertical axis of every figure but regime and the close-up,
+                               in the figure's unit (mm, deg, m/s) */
+} sb_plot_traj_opts;
+
+SB_API void sb_plot_traj_opts_init(sb_plot_traj_opts *o);
+/* sb_plot_trajectory with options. Also on every figure: the parts of a curve outside the
+ * model's validity dashed (mode cg with the heel inside the dart: interference; a tumbling
+ * petal, |theta| > 90 deg: quasi-steady loads; docs/model.md s13) with a legend entry; on
+ * heel_clearance each run's shaded intervals named in the legend ("interference" in mode cg,
+ * "in contact" otherwise) and, below the whole run, a close-up up to separation in mm where
+ * the heel's penetration shows. SB_ERR_INPUT for a window whose bounds are not finite or not
+ * increasing ("xlim (downrange, m): 3 to 1 is not a window ..."). */
+SB_API int sb_plot_trajectory_opts(const char *const *run_dirs, size_t nruns, const char *out_dir,
+                                   const sb_plot_traj_opts *opts, char *err, size_t errlen);
+
+/* The petal's meridian section of design d drawn to scale on the projectile:
+ * out_dir/BASE-design, BASE = sb_plot_design_basename(d); with a launch section also
+ * out_dir/BASE-launch (the axial stress at peak base pressure). Builds the section with
+ * sb_petal_build(); faces coloured by kind, cavity drawn as r = r_p + d(xi), CG and heel
+ * marked, projectile surface at r_p and bore at R_b. */
 SB_API int sb_plot_design(const sb_design *d, const char *out_dir, int formats, char *err,
                           size_t errlen);
+/* The figures' base name of design d: its name ("design" when empty), every character other
+ * than letters, digits, '-', '_' and a '.' not leading written '_'. Into buf (n bytes). */
+SB_API void sb_plot_design_basename(const sb_design *d, char *buf, size_t n);
 
 /* Optimisation history of dir (history.csv, summary.json written by `sabot optimize`):
  * out_dir/convergence (objective per evaluation and best-so-far over status "ok" rows;
@@ -139,7 +165,7 @@ typedef struct sb_figset {
 typedef struct sb_fig {
     int width, height; /* page, px (PNG) or pt (SVG) */
     char title[256];
-    char meta[4096]; /* "; "-separated axis labels and legend entries */
+    char meta[8192]; /* "; "-separated axis labels, tick labels and legend entries */
 } sb_fig;
 
 typedef void (*sb_fig_draw_fn)(sb_fig *fig, void *ctx);
@@ -162,8 +188,27 @@ SB_API void sb_fig_label(sb_fig *f, const char *xlabel, const char *ylabel, cons
 SB_API void sb_fig_note(sb_fig *f, const char *text);
 /* Character height relative to the figures' base size (plschr). */
 SB_API void sb_fig_char(double rel);
-/* Axes: light grey grid, black box with ticks and numeric labels (y labels horizontal). */
-SB_API void sb_fig_axes(void);
+/* Axes of the current window: light grey grid, black box with ticks and numeric labels (y
+ * labels horizontal), as sb_fig_box(f, "gbcnst", "gbcnstv"). */
+SB_API void sb_fig_axes(sb_fig *f);
+/* Box of the current window with PLplot's plbox options xopt / yopt ("" draws no axis; 'g'
+ * the grid, in light grey under the box): major ticks every sb_plot_tick_step of the span, numeric
+ * labels ('n' or 'm') written by sb_plot_tick_text, never with PLplot's separate "(x10^k)"
+ * exponent; the labels drawn are recorded in the figure's metadata as "x ticks: 0, 2, 4" and "y
+ * ticks: ...". */
+SB_API void sb_fig_box(sb_fig *f, const char *xopt, const char *yopt);
+/* The major tick step over span (> 0): 1, 2 or 5 x 10^k, about five ticks; 1 for a span that
+ * is not a positive number. */
+SB_API double sb_plot_tick_step(double span);
+/* The decimals that write step exactly (0.25: 2, 0.5: 1, 5: 0), at most 9. */
+SB_API int sb_plot_tick_decimals(double step);
+/* A tick label: value with the decimals of step, plain (no exponent), "0" for a value within
+ * 1e-9 steps of zero (never "-0"). Into buf (n bytes). */
+SB_API void sb_plot_tick_text(double value, double step, char *buf, size_t n);
+/* A number for a title or a legend: sig significant digits (1 to 9) in plain decimals, never
+ * an exponent (1100 at 3 digits reads "1100", 0.0118 "0.0118", 9.96 at 2 digits "10");
+ * "nan", "inf", "-inf" for the non-finite. Into buf (n bytes). */
+SB_API void sb_plot_format(char *buf, size_t n, double v, int sig);
 /* Lower and upper bounds of a window padded by frac of the span (or a sensible span when the
  * data are constant). lo/hi in, padded values out. */
 SB_API void sb_plot_pad(double *lo, double *hi, double frac);
@@ -227,6 +272,11 @@ typedef struct sb_plot_quantity {
 SB_API void sb_plot_quantity_of(const char *metric, const char *si_unit, sb_plot_quantity *q);
 /* The axis label "LABEL (UNIT)", "LABEL (-)" when dimensionless, into buf (n bytes). */
 SB_API void sb_plot_quantity_axis(const sb_plot_quantity *q, char *buf, size_t n);
+/* A value of the quantity for a title or legend: the SI value si in the display unit, sig
+ * significant digits (sb_plot_format) and the unit: "1100 g", "1.63 kg mm²", "0.343 ms", "2.05"
+ * when dimensionless. Into buf (n bytes). */
+SB_API void sb_plot_quantity_text(const sb_plot_quantity *q, double si, int sig, char *buf,
+                                  size_t n);
 /* An axis range for display values lo..hi: padded by frac of the span; a degenerate range (a
  * single value) becomes +- 10 % of the value or +- half the quantity's min_span, whichever
  * is wider, and for a non-negative quantity reaches at most 5 % of the span below zero (never
