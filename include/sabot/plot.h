@@ -33,6 +33,7 @@
 #include <stddef.h>
 #include "design.h"
 #include "status.h"
+#include "units.h"
 #include "export.h"
 
 #ifdef __cplusplus
@@ -208,21 +209,13 @@ SB_API double sb_legend_height_frac(const sb_legend *lg, int ncolumn);
  * edge, y from bottom to top. */
 SB_API void sb_fig_viewport(const sb_legend *lg, double left, double bottom, double top);
 
-/* How a figure shows a metric: one table (src/plot/plot_quantity.c) from a metric's name to
- * its label and engineering unit. metric: a name of the objective's metric namespace, with its
- * decorations: petalK.METRIC ("petal K ..."), OUTPUT.mean / .sd / .p95 / .mean_plus_k_sigma
- * ("mean ...", "s.d. of ...", ...) and METRIC@CASE (", case CASE"). A name the table does not
- * list is shown by its unit suffix (_s in ms, _m in mm, _Ns in N s, ...), or else as written
- * in si_unit (NULL: dimensionless) with factor 1. Units: times in ms, small lengths in mm but
- * the distances flown (separation, contact, downrange) in m, angles in deg, impulses in N s,
- * forces in N, velocities in m/s, stresses in MPa, margins dimensionless (unit ""). */
-typedef struct sb_plot_quantity {
-    char label[192]; /* "contact time", "mean dart lateral impulse, case heel" */
-    char unit[24];   /* display unit, "" dimensionless */
-    double factor;   /* display value = SI value * factor */
-    double min_span; /* smallest axis span worth drawing, display units (> 0) */
-    int nonnegative; /* the quantity is never negative */
-} sb_plot_quantity;
+/* How a figure shows a metric: units.h's one table (sb_quantity_of, src/kernel/quantity.c),
+ * which the tables (campaign.md, `sabot compare`) read too, so that a figure and a table show
+ * a quantity in the same unit. metric: a name of the objective's metric namespace, with its
+ * decorations (petalK.METRIC, OUTPUT.mean / .sd / .p95 / .mean_plus_k_sigma, METRIC@CASE); a
+ * name the table does not list is shown by its unit suffix, or else as written in si_unit
+ * (NULL: dimensionless) with factor 1 (units.h gives the units). */
+typedef sb_quantity sb_plot_quantity;
 
 SB_API void sb_plot_quantity_of(const char *metric, const char *si_unit, sb_plot_quantity *q);
 /* The axis label "LABEL (UNIT)", "LABEL (-)" when dimensionless, into buf (n bytes). */
