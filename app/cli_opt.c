@@ -456,10 +456,11 @@ int sb_cli_campaign(int argc, char **argv)
 
 int sb_cli_compare(int argc, char **argv)
 {
-    const char *usage = "sabot compare DESIGN.yaml... [--format md|csv|json] [--at-downrange X_M]";
+    const char *usage =
+        "sabot compare DESIGN.yaml... [--format md|csv|json] [--compact] [--at-downrange X_M]";
     sb_compare_format fmt = SB_COMPARE_MD;
     double at = 1.0; /* m: default downrange of the displacement and pitch columns */
-    int n = 0;
+    int n = 0, compact = 0;
     const char **paths = calloc((size_t)argc + 1, sizeof *paths);
     if (!paths) return 1;
     for (int i = 1; i < argc; i++) {
@@ -474,7 +475,9 @@ int sb_cli_compare(int argc, char **argv)
                    "studies whose summary.json lies beside a file (best.yaml), mass, I_yy, CG, "
                    "C_D, C_L, C_M, contact time and distance, separation distance, max pitch, "
                    "CG radial displacement and pitch at X_M metres downrange (default 1), "
-                   "axial velocity lost.\n",
+                   "axial velocity lost, strength margin. --compact: Markdown with a few key "
+                   "columns (mass, contact time, separation distance, max pitch, axial velocity "
+                   "lost, strength margin), at most 100 characters wide, for a slide.\n",
                    usage);
             free(paths);
             return 0;
@@ -491,6 +494,8 @@ int sb_cli_compare(int argc, char **argv)
                 return bad_usage("compare", "--format: unknown format (allowed: md, csv, json)",
                                  usage);
             }
+        } else if (!strcmp(a, "--compact")) {
+            compact = 1;
         } else if (!strcmp(a, "--at-downrange")) {
             if (sb_cli_number("compare", a, argv[++i], &at)) {
                 free(paths);
@@ -503,7 +508,8 @@ int sb_cli_compare(int argc, char **argv)
             }
         } else if (a[0] == '-') {
             char m[256];
-            snprintf(m, sizeof m, "unknown option '%s' (allowed: --format, --at-downrange)", a);
+            snprintf(m, sizeof m,
+                     "unknown option '%s' (allowed: --format, --compact, --at-downrange)", a);
             free(paths);
             return bad_usage("compare", m, usage);
         } else {
@@ -514,6 +520,11 @@ int sb_cli_compare(int argc, char **argv)
         free(paths);
         return bad_usage("compare", "missing DESIGN.yaml", usage);
     }
+    if (compact && fmt != SB_COMPARE_MD) {
+        free(paths);
+        return bad_usage("compare", "--compact: a Markdown form (allowed: --format md)", usage);
+    }
+    if (compact) fmt = SB_COMPARE_MD_COMPACT;
     sb_compare_row *rows = calloc((size_t)n, sizeof *rows);
     if (!rows) {
         free(paths);

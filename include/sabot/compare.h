@@ -19,7 +19,15 @@
 extern "C" {
 #endif
 
-typedef enum { SB_COMPARE_MD = 0, SB_COMPARE_CSV = 1, SB_COMPARE_JSON = 2 } sb_compare_format;
+/* SB_COMPARE_MD_COMPACT: Markdown with a few key columns (mass, contact time, separation
+ * distance, max pitch, axial velocity lost, strength margin), short headers, names cut at 24
+ * characters: at most 100 characters wide, for a slide. */
+typedef enum {
+    SB_COMPARE_MD = 0,
+    SB_COMPARE_CSV = 1,
+    SB_COMPARE_JSON = 2,
+    SB_COMPARE_MD_COMPACT = 3
+} sb_compare_format;
 
 /* One design's row, SI units. */
 #define SB_COMPARE_MAX_VARS 16
@@ -61,9 +69,10 @@ SB_API int sb_compare_design(const char *path, double at_downrange, sb_compare_r
                              size_t errlen);
 
 /* Writes the table of n rows: a column per variable of any row (empty where the design has no
- * such section: no cavity, no ring, no petal mass set). Markdown: units in the header, columns
- * aligned, notes on the coefficient references and on values marked by a footnote sign. CSV:
- * numbers or empty cells in numeric columns, a separation_reached flag. */
+ * such section: no cavity, no ring, no petal mass set). Markdown: units in the header (those
+ * units.h's sb_quantity_of gives: g, mm, ms, deg, m/s), columns aligned, notes on the
+ * coefficient references and on values marked by a footnote sign. CSV: numbers or empty cells
+ * in numeric columns, the units in the names, a separation_reached flag. JSON: SI keys. */
 SB_API int sb_compare_write(const sb_compare_row *rows, size_t n, sb_compare_format fmt, FILE *f);
 
 #ifdef __cplusplus

@@ -80,8 +80,17 @@ typedef struct pareto_phase {
 } pareto_phase;
 
 /* The sensitivities at a study's best point (strategy.c): for each variable its step, its
- * scheme and two evaluations (at +-h for central, +h and +2h forward, -h and -2h backward). */
-typedef enum { SENS_CENTRAL = 0, SENS_FORWARD = 1, SENS_BACKWARD = 2 } sens_scheme;
+ * scheme and two evaluations (at +-h for central, +h and +2h forward, -h and -2h backward).
+ * The first-order one-sided schemes are what a planned one becomes when a point of it is not
+ * ok (infeasible, as the step across an active geometric constraint is, or failed): the
+ * difference between x and the ok point at distance h. */
+typedef enum {
+    SENS_CENTRAL = 0,
+    SENS_FORWARD = 1,
+    SENS_BACKWARD = 2,
+    SENS_FORWARD1 = 3, /* (f(x + h) - f(x)) / h */
+    SENS_BACKWARD1 = 4 /* (f(x) - f(x - h)) / h */
+} sens_scheme;
 typedef struct sens_plan {
     const sb_eval *at; /* the best point's record (its metrics are f(x)) */
     const sb_optimizer *shape;
@@ -283,8 +292,12 @@ int sbi_strategy_starts(sb_optimizer *o, const sb_eval *recs, size_t n, score_fn
 /* The sensitivity points around the record at (of the optimizer shape), into s->sens. */
 int sbi_strategy_sens_plan(study *s, const sb_optimizer *shape, const sb_eval *at, char *err,
                            size_t errlen);
+/* The scheme variable j's derivatives use: the planned one, or the first-order one-sided
+ * difference towards the ok point at distance h when the other point of the plan is not ok. */
+sens_scheme sbi_strategy_scheme(const study *s, size_t j);
 /* d q / d x_j of quantity q (0: objective, 1..nmetrics: metrics, then the margins) for
- * variable j; NAN when a point of its scheme is not ok or a metric not reached. */
+ * variable j, by sbi_strategy_scheme; NAN when no point at distance h is ok or a metric is not
+ * reached at a point the scheme uses. */
 double sbi_strategy_derivative(const study *s, size_t j, size_t q);
 size_t sbi_strategy_nquantities(const study *s);
 const char *sbi_strategy_quantity_name(const study *s, size_t q, char *buf, size_t len);

@@ -1,5 +1,7 @@
-/* compare.c: the design comparison table (see compare.h).
- * Depends on kernel.h, design.h, fsutil.h (reading a study's summary.json) and jansson. */
+/* compare.c: the design comparison table (see compare.h), in full or compact (a slide's few
+ * columns); its Markdown in the units a person reads (units.h, the figures' table).
+ * Depends on kernel.h, design.h, units.h, fsutil.h (reading a study's summary.json) and
+ * jansson. */
 #include "sabot/compare.h"
 #include "sabot/units.h"
 
@@ -12,10 +14,6 @@
 #include "core/fsutil.h"
 #include "core/numloc.h"
 
-#define KG_TO_G 1e3
-#define M_TO_MM 1e3
-#define S_TO_MS 1e3
-#define KGM2_TO_KGMM2 1e6
 #define NCOLS 18
 #define NVAR_MAX ((size_t)4 * SB_COMPARE_MAX_VARS) /* variable columns of a table */
 
@@ -93,31 +91,62 @@ int sb_compare_design(const char *path, double at_downrange, sb_compare_row *row
 
 /* ---- cells ---- */
 
+/* A fixed column: its Markdown label (the unit is the quantity's, units.h), its CSV header /
+ * JSON key, the quantity whose display unit it shows (NULL: dimensionless) and the decimals
+ * of its Markdown cell. */
 typedef struct col {
-    const char *md;  /* Markdown header, with units */
-    const char *csv; /* CSV header / JSON key, units in the name */
+    const char *md;
+    const char *csv;
+    const char *quantity;
+    int decimals;
 } col;
 
 static const col cols[NCOLS] = {
-    {"design", "design"},
-    {"mass [g]", "mass_g"},
-    {"I_yy [kg mm^2]", "Iyy_kg_mm2"},
-    {"CG xi [mm]", "x_cg_mm"},
-    {"CG r [mm]", "r_cg_mm"},
-    {"C_D", "C_D"},
-    {"C_L", "C_L"},
-    {"C_M", "C_M"},
-    {"contact time [ms]", "contact_time_ms"},
-    {"contact distance [m]", "contact_distance_m"},
-    {"separation distance [m]", "separation_distance_m"},
-    {"max pitch [deg]", "max_pitch_deg"},
-    {"CG radial displacement at X [mm]", "z_displacement_at_X_mm"},
-    {"pitch at X [deg]", "pitch_at_X_deg"},
-    {"axial velocity lost [m/s]", "axial_velocity_lost_mps"},
-    {"run end [m]", "run_end_m"},
-    {"strength margin (governs)", "strength_margin"},
-    {"setback [g]", "setback_g"},
+    {"design", "design", NULL, 0},
+    {"mass", "mass_g", "mass_kg", 3},
+    {"I_yy", "Iyy_kg_mm2", "Iyy_kg_m2", 4},
+    {"CG xi", "x_cg_mm", "x_cg_m", 3},
+    {"CG r", "r_cg_mm", "r_cg_m", 3},
+    {"C_D", "C_D", NULL, 4},
+    {"C_L", "C_L", NULL, 4},
+    {"C_M", "C_M", NULL, 4},
+    {"contact time", "contact_time_ms", "contact_time_s", 4},
+    {"contact distance", "contact_distance_m", "contact_distance_m", 4},
+    {"separation distance", "separation_distance_m", "separation_distance_m", 4},
+    {"max pitch", "max_pitch_deg", "max_theta_deg", 2},
+    {"CG radial displacement at X", "z_displacement_at_X_mm", "z_displacement_m", 3},
+    {"pitch at X", "pitch_at_X_deg", "pitch_deg", 3},
+    {"axial velocity lost", "axial_velocity_lost_mps", "axial_velocity_lost_mps", 3},
+    {"run end", "run_end_m", "final_downrange_m", 3},
+    {"strength margin (governs)", "strength_margin", "strength_margin", 4},
+    {"setback", "setback_g", "setback_g", 0},
 };
+
+/* The display factor of fixed column j (units.h), from the value in its quantity's unit. */
+static double col_factor(int j)
+{
+    if (!cols[j].quantity) return 1.0;
+    sb_quantity q;
+    sb_quantity_of(cols[j].quantity, NULL, &q);
+    return q.factor;
+}
+
+/* The Markdown header of fixed column j: "LABEL [UNIT]" (the quantity's display unit). */
+static void col_header(int j, double at, char *buf, size_t len)
+{
+    char label[96];
+    if (j == 12 || j == 13)
+        snprintf(label, sizeof label, "%s at %g m", j == 12 ? "CG radial displacement" : "pitch",
+                 at);
+    else
+        snprintf(label, sizeof label, "%s", cols[j].md);
+    sb_quantity q;
+    if (cols[j].quantity) sb_quantity_of(cols[j].quantity, NULL, &q);
+    if (cols[j].quantity && q.unit[0])
+        snprintf(buf, len, "%s [%s]", label, q.unit);
+    else
+        snprintf(buf, len, "%s", label);
+}
 
 /* The variable columns of a table: every row's study variables, in row order. */
 typedef struct layout {
@@ -148,19 +177,17 @@ static int var_of(const sb_design *d, const char *key, double *v)
     return sb_design_get_number(d, key, v) == SB_OK;
 }
 
-/* "scoop.position [mm]" (md) for a design key. */
-static void var_header(const char *key, int md, char *buf, size_t len)
+/* The header of a variable's column: its key (CSV), "scoop.position [mm]" (md, in the unit
+ * units.h gives it); *factor: from the key's unit to that. */
+static void var_header(const char *key, int md, char *buf, size_t len, double *factor)
 {
-    if (!md) {
-        snprintf(buf, len, "%s", key);
-        return;
-    }
-    const char *k = strncmp(key, "geometry.", 9) ? key : key + 9;
-    const char *u = strrchr(k, '_');
-    if (u && (!strcmp(u, "_mm") || !strcmp(u, "_deg") || !strcmp(u, "_kg") || !strcmp(u, "_m")))
-        snprintf(buf, len, "%.*s [%s]", (int)(u - k), k, u + 1);
+    sb_quantity q;
+    sb_quantity_of(key, NULL, &q);
+    *factor = md ? q.factor : 1.0;
+    if (md)
+        sb_quantity_header(&q, buf, len);
     else
-        snprintf(buf, len, "%s", k);
+        snprintf(buf, len, "%s", key);
 }
 
 static int cell_fixed(const sb_compare_row *r, int j, int md, char *buf, size_t len);
@@ -171,13 +198,48 @@ static int cell(const sb_compare_row *r, const layout *L, int j, int md, char *b
 {
     buf[0] = '\0';
     if (j >= 1 && (size_t)j <= L->nv) {
-        double v;
+        double v, factor;
+        char h[128];
         if (!var_of(&r->design, L->keys[j - 1], &v)) return 0;
-        snprintf(buf, len, md ? "%.6g" : "%.10g", v);
+        var_header(L->keys[j - 1], md, h, sizeof h, &factor);
+        snprintf(buf, len, md ? "%.6g" : "%.10g", v * factor);
         return 1;
     }
     if (j > 0) j -= (int)L->nv;
     return cell_fixed(r, j, md, buf, len);
+}
+
+/* The value of fixed column j in its quantity's file unit (kernel.h gives SI, angles in rad);
+ * 0 when the row has none (buf says why). */
+static int fixed_value(const sb_compare_row *r, int j, double *v, char *buf, size_t len)
+{
+    if (j <= 4) {
+        if (!(r->mp.mass > 0)) return snprintf(buf, len, "n/a"), 0;
+        *v = j == 1 ? r->mp.mass : j == 2 ? r->mp.Iyy : j == 3 ? r->mp.xi_cg : r->mp.r_cg;
+        return 1;
+    }
+    if (j <= 7) {
+        if (!r->coeffs_ok) return snprintf(buf, len, "n/a"), 0;
+        *v = j == 5 ? r->co.CD : j == 6 ? r->co.CL : r->co.CM;
+        return 1;
+    }
+    if (!r->ok) return snprintf(buf, len, j == 8 ? "run failed" : "n/a"), 0;
+    if (j == 10 && !r->separation_reached) return snprintf(buf, len, "not reached"), 0;
+    if (j >= 16 && !r->launch_computed) return snprintf(buf, len, "not computed"), 0;
+    const double by_col[] = {
+        [8] = r->contact_time,
+        [9] = r->contact_distance,
+        [10] = r->separation_distance,
+        [11] = r->max_theta * SB_DEG_PER_RAD,
+        [12] = r->z_disp_at,
+        [13] = r->theta_at * SB_DEG_PER_RAD,
+        [14] = r->vlost,
+        [15] = r->final_downrange,
+        [16] = r->strength_margin,
+        [17] = r->setback_g,
+    };
+    *v = by_col[j];
+    return 1;
 }
 
 /* Cell j of the fixed columns (cols[]). */
@@ -187,92 +249,56 @@ static int cell_fixed(const sb_compare_row *r, int j, int md, char *buf, size_t 
         snprintf(buf, len, "%s", r->name);
         return 0;
     }
-    if (j <= 4 && r->mp.mass > 0) {
-        double v = j == 1   ? r->mp.mass * KG_TO_G
-                   : j == 2 ? r->mp.Iyy * KGM2_TO_KGMM2
-                   : j == 3 ? r->mp.xi_cg * M_TO_MM
-                            : r->mp.r_cg * M_TO_MM;
-        snprintf(buf, len, j == 2 ? "%.4f" : "%.3f", v);
-        return 1;
+    double v;
+    if (!fixed_value(r, j, &v, buf, len)) return 0;
+    v *= col_factor(j);
+    if (j == 16 && !md) {
+        snprintf(buf, len, "%.6g", v);
+    } else {
+        int n = snprintf(buf, len, "%.*f", cols[j].decimals, v);
+        const char *mark = "";
+        if (md && j == 8 && r->in_contact_at_end) mark = " (b)";
+        if (md && (j == 12 || j == 13) && r->at_clamped < r->at_downrange) mark = " (c)";
+        if (md && j == 16) mark = r->strength_governing ? " (wall)" : " (grooves)";
+        if (n >= 0 && (size_t)n < len) snprintf(buf + n, len - (size_t)n, "%s", mark);
     }
-    if (j >= 5 && j <= 7) {
-        if (!r->coeffs_ok) {
-            snprintf(buf, len, "n/a");
-            return 0;
-        }
-        snprintf(buf, len, "%.4f", j == 5 ? r->co.CD : j == 6 ? r->co.CL : r->co.CM);
-        return 1;
-    }
-    if (j <= 4) {
-        snprintf(buf, len, "n/a");
-        return 0;
-    }
-    if (!r->ok) {
-        snprintf(buf, len, j == 8 ? "run failed" : "n/a");
-        return 0;
-    }
-    switch (j) {
-    case 8:
-        snprintf(buf, len, "%.4f%s", r->contact_time * S_TO_MS,
-                 md && r->in_contact_at_end ? " (b)" : "");
-        return 1;
-    case 9:
-        snprintf(buf, len, "%.4f", r->contact_distance);
-        return 1;
-    case 10:
-        if (!r->separation_reached) {
-            snprintf(buf, len, "not reached");
-            return 0;
-        }
-        snprintf(buf, len, "%.4f", r->separation_distance);
-        return 1;
-    case 11:
-        snprintf(buf, len, "%.2f", r->max_theta * SB_DEG_PER_RAD);
-        return 1;
-    case 12:
-    case 13:
-        snprintf(buf, len, "%.3f%s",
-                 j == 12 ? r->z_disp_at * M_TO_MM : r->theta_at * SB_DEG_PER_RAD,
-                 md && r->at_clamped < r->at_downrange ? " (c)" : "");
-        return 1;
-    case 14:
-        snprintf(buf, len, "%.3f", r->vlost);
-        return 1;
-    case 15:
-        snprintf(buf, len, "%.3f", r->final_downrange);
-        return 1;
-    case 16:
-    case 17:
-        if (!r->launch_computed) {
-            snprintf(buf, len, "not computed");
-            return 0;
-        }
-        if (j == 17)
-            snprintf(buf, len, "%.0f", r->setback_g);
-        else if (md)
-            snprintf(buf, len, "%.4f (%s)", r->strength_margin,
-                     r->strength_governing ? "wall" : "grooves");
-        else
-            snprintf(buf, len, "%.6g", r->strength_margin);
-        return 1;
-    }
-    return 0;
+    return 1;
 }
 
 /* The header of column j (the design, the variables, the fixed columns). */
 static void header(const layout *L, int j, int md, double at, char *buf, size_t len)
 {
     if (j >= 1 && (size_t)j <= L->nv) {
-        var_header(L->keys[j - 1], md, buf, len);
+        double factor;
+        var_header(L->keys[j - 1], md, buf, len, &factor);
         return;
     }
     if (j > 0) j -= (int)L->nv;
-    if (md && j == 12)
-        snprintf(buf, len, "CG radial displacement at %g m [mm]", at);
-    else if (md && j == 13)
-        snprintf(buf, len, "pitch at %g m [deg]", at);
+    if (md)
+        col_header(j, at, buf, len);
     else
-        snprintf(buf, len, "%s", md ? cols[j].md : cols[j].csv);
+        snprintf(buf, len, "%s", cols[j].csv);
+}
+
+/* The characters of UTF-8 text s (a unit's "²" is one). */
+static size_t width(const char *s)
+{
+    size_t n = 0;
+    for (; *s; s++)
+        n += ((unsigned char)*s & 0xC0) != 0x80;
+    return n;
+}
+
+/* " TEXT |", TEXT padded to w characters (right: aligned right). */
+static void put_cell(FILE *f, const char *text, size_t w, int right)
+{
+    size_t pad = w > width(text) ? w - width(text) : 0;
+    fputc(' ', f);
+    if (!right) fputs(text, f);
+    for (size_t i = 0; i < pad; i++)
+        fputc(' ', f);
+    if (right) fputs(text, f);
+    fputs(" |", f);
 }
 
 static void write_md(const sb_compare_row *rows, size_t n, FILE *f)
@@ -285,18 +311,18 @@ static void write_md(const sb_compare_row *rows, size_t n, FILE *f)
     double at = n ? rows[0].at_downrange : 0;
     for (int j = 0; j < nc; j++) {
         header(&L, j, 1, at, hdr[j], sizeof hdr[j]);
-        w[j] = strlen(hdr[j]);
+        w[j] = width(hdr[j]);
         if (w[j] < 3) w[j] = 3;
     }
     char buf[256];
     for (size_t i = 0; i < n; i++)
         for (int j = 0; j < nc; j++) {
             cell(&rows[i], &L, j, 1, buf, sizeof buf);
-            if (strlen(buf) > w[j]) w[j] = strlen(buf);
+            if (width(buf) > w[j]) w[j] = width(buf);
         }
     fputc('|', f);
     for (int j = 0; j < nc; j++)
-        fprintf(f, " %-*s |", (int)w[j], hdr[j]);
+        put_cell(f, hdr[j], w[j], 0);
     fputs("\n|", f);
     for (int j = 0; j < nc; j++) {
         fputc(j == 0 ? ':' : '-', f);
@@ -310,10 +336,7 @@ static void write_md(const sb_compare_row *rows, size_t n, FILE *f)
         fputc('|', f);
         for (int j = 0; j < nc; j++) {
             int num = cell(&rows[i], &L, j, 1, buf, sizeof buf);
-            if (j == 0 || !num)
-                fprintf(f, " %-*s |", (int)w[j], buf);
-            else
-                fprintf(f, " %*s |", (int)w[j], buf);
+            put_cell(f, buf, w[j], j != 0 && num);
         }
         fputc('\n', f);
         any_b |= rows[i].ok && rows[i].in_contact_at_end;
@@ -331,6 +354,88 @@ static void write_md(const sb_compare_row *rows, size_t n, FILE *f)
         for (size_t i = 0; i < n; i++)
             if (!rows[i].ok || !rows[i].coeffs_ok)
                 fprintf(f, "%s: %s\n", rows[i].name, rows[i].err);
+}
+
+/* ---- the compact form: a few key metrics, short headers, for a slide ---- */
+
+#define COMPACT_NAME_MAX 24 /* characters of a design's name; longer ones are cut */
+
+static const struct {
+    int col;           /* the fixed column (cols[]) */
+    const char *label; /* its short header */
+    int decimals;
+} compact[] = {
+    {1, "mass", 1}, {8, "contact", 3}, {10, "sep.", 3}, {11, "pitch", 1}, {14, "dv", 1},
+    {16, "margin", 3},
+};
+#define NCOMPACT (sizeof compact / sizeof compact[0])
+
+/* Compact cell k of row r; 1 for a number. */
+static int compact_cell(const sb_compare_row *r, size_t k, char *buf, size_t len)
+{
+    double v;
+    int j = compact[k].col;
+    if (!fixed_value(r, j, &v, buf, len)) {
+        snprintf(buf, len, "%s",
+                 !strcmp(buf, "not reached") ? "n.r." : !strcmp(buf, "run failed") ? "failed"
+                                                                                     : "-");
+        return 0;
+    }
+    snprintf(buf, len, "%.*f%s", compact[k].decimals, v * col_factor(j),
+             j == 8 && r->in_contact_at_end ? " (b)" : "");
+    return 1;
+}
+
+static void write_compact(const sb_compare_row *rows, size_t n, FILE *f)
+{
+    char hdr[NCOMPACT][48], buf[64], name[4 * COMPACT_NAME_MAX + 1];
+    size_t w[NCOMPACT], wn = strlen("design");
+    for (size_t k = 0; k < NCOMPACT; k++) {
+        sb_quantity q;
+        sb_quantity_of(cols[compact[k].col].quantity, NULL, &q);
+        snprintf(hdr[k], sizeof hdr[k], q.unit[0] ? "%s [%s]" : "%s", compact[k].label, q.unit);
+        w[k] = width(hdr[k]);
+    }
+    for (size_t i = 0; i < n; i++) {
+        size_t ln = width(rows[i].name);
+        wn = ln > wn ? (ln < COMPACT_NAME_MAX ? ln : COMPACT_NAME_MAX) : wn;
+        for (size_t k = 0; k < NCOMPACT; k++) {
+            compact_cell(&rows[i], k, buf, sizeof buf);
+            if (width(buf) > w[k]) w[k] = width(buf);
+        }
+    }
+    fputc('|', f);
+    put_cell(f, "design", wn, 0);
+    for (size_t k = 0; k < NCOMPACT; k++)
+        put_cell(f, hdr[k], w[k], 0);
+    fprintf(f, "\n|:%.*s-|", (int)wn, "------------------------------");
+    for (size_t k = 0; k < NCOMPACT; k++)
+        fprintf(f, "-%.*s:|", (int)w[k], "------------------------------");
+    fputc('\n', f);
+    int any_b = 0;
+    for (size_t i = 0; i < n; i++) {
+        snprintf(name, sizeof name, "%s", rows[i].name);
+        if (width(name) > COMPACT_NAME_MAX) { /* its first characters, then "..." */
+            size_t b = 0;
+            for (size_t c = 0; name[b] && c < COMPACT_NAME_MAX - 3; c++)
+                do
+                    b++;
+                while (((unsigned char)name[b] & 0xC0) == 0x80);
+            snprintf(name + b, sizeof name - b, "...");
+        }
+        fputc('|', f);
+        put_cell(f, name, wn, 0);
+        for (size_t k = 0; k < NCOMPACT; k++) {
+            int num = compact_cell(&rows[i], k, buf, sizeof buf);
+            put_cell(f, buf, w[k], num);
+        }
+        fputc('\n', f);
+        any_b |= rows[i].ok && rows[i].in_contact_at_end;
+    }
+    fputs("\nmass: petal; contact: contact time; sep.: separation distance (n.r. not reached);\n"
+          "pitch: max pitch; dv: axial velocity lost; margin: launch strength (-: not computed).\n",
+          f);
+    if (any_b) fputs("(b) still in contact when the run ended: the time so far.\n", f);
 }
 
 static void csv_field(FILE *f, const char *s)
@@ -441,6 +546,8 @@ static int compare_write_in_c(const sb_compare_row *rows, size_t n, sb_compare_f
 {
     if (fmt == SB_COMPARE_MD)
         write_md(rows, n, f);
+    else if (fmt == SB_COMPARE_MD_COMPACT)
+        write_compact(rows, n, f);
     else if (fmt == SB_COMPARE_CSV)
         write_csv(rows, n, f);
     else

@@ -3,12 +3,15 @@
  *   per design variable of any study (empty where a study does not vary it), the seated
  *   coefficients of its best design, every metric (units in the names, empty when not
  *   reached, with a reached flag) - numbers or nothing in numeric columns;
- * - DIR/campaign.md: the same as a Markdown table (the main metrics), with a note per study
- *   on its variables at bounds, active constraints and flat objective;
+ * - DIR/campaign.md: the same as a Markdown table (the main metrics, an uncertainty study's
+ *   statistics), in the units a person reads (units.h: ms, mm, g, deg, m/s, N s, MPa), with a
+ *   note per study on its variables at bounds, active constraints and flat objective;
  * - DIR/<study>/sensitivity.csv: d(quantity)/d(variable) at the best point, its step, scheme
- *   and units, and the change over the variable's range.
+ *   and units (the files' units, SI or the key's own), and the change over the variable's
+ *   range.
  * A study's columns are those its kind names (ops->columns).
- * Depends on campaign_impl.h, study_kind.h (results, strategy, tables), objective.h, fsutil.h. */
+ * Depends on campaign_impl.h, study_kind.h (results, strategy, tables), objective.h, units.h,
+ * fsutil.h. */
 #include "campaign/campaign_impl.h"
 
 #include <math.h>
@@ -16,58 +19,26 @@
 #include <string.h>
 
 #include "campaign/study_kind.h"
+#include "sabot/units.h"
 
-/* ---- units from names ---- */
+/* ---- units from names (units.h, the figures' table) ---- */
 
-static const struct {
-    const char *suffix, *unit;
-} units[] = {
-    {"_kg_m2", "kg m^2"}, {"_kg_m3", "kg/m^3"}, {"_m_s", "m s"},
-    {"_Ns_m", "N s/m"},   {"_N_m", "N/m"},      {"_J_kgK", "J/(kg K)"},
-    {"_degps", "deg/s"},  {"_mps", "m/s"},      {"_Ns", "N s"},
-    {"_mm", "mm"},        {"_deg", "deg"},      {"_kg", "kg"},
-    {"_Pa", "Pa"},        {"_K", "K"},          {"_N", "N"},
-    {"_s", "s"},          {"_m", "m"},
-};
-
-/* A name's base (its unit suffix and @case cut), case ("" or "@cg") and unit ("1": none). */
-static void split_name(const char *name, char *base, size_t blen, char *cas, size_t clen,
-                       const char **unit)
+/* The unit of quantity or design key `name` in the files ("1": none). A margin (margin_NAME)
+ * is in its constraint's unit: a response constraint's (METRIC_min, METRIC_max, @CASE) is its
+ * metric's. */
+static void si_unit_of(const char *name, char *buf, size_t len)
 {
-    const char *at = strchr(name, '@');
-    size_t n = at ? (size_t)(at - name) : strlen(name);
-    snprintf(cas, clen, "%s", at ? at : "");
-    *unit = "1";
-    for (size_t i = 0; i < sizeof units / sizeof units[0]; i++) {
-        size_t ls = strlen(units[i].suffix);
-        if (n > ls && !strncmp(name + n - ls, units[i].suffix, ls)) {
-            *unit = units[i].unit;
-            n -= ls;
-            break;
-        }
+    char m[256];
+    if (!strncmp(name, "margin_", 7)) name += 7;
+    snprintf(m, sizeof m, "%.*s", (int)strcspn(name, "@"), name);
+    size_t n = strlen(m);
+    sb_quantity q;
+    sb_quantity_of(m, NULL, &q);
+    if (!q.si_unit[0] && n > 4 && (!strcmp(m + n - 4, "_min") || !strcmp(m + n - 4, "_max"))) {
+        m[n - 4] = '\0';
+        sb_quantity_of(m, NULL, &q);
     }
-    snprintf(base, blen, "%.*s", (int)n, name);
-}
-
-static const char *unit_of(const char *name)
-{
-    char b[160], c[64];
-    const char *u;
-    split_name(name, b, sizeof b, c, sizeof c, &u);
-    return u;
-}
-
-/* "scoop.position [mm]", "contact_time@cg [s]" (a design key loses its geometry. section). */
-static void md_header(const char *name, char *buf, size_t len)
-{
-    char b[160], c[64];
-    const char *u;
-    split_name(name, b, sizeof b, c, sizeof c, &u);
-    const char *shown = strncmp(b, "geometry.", 9) ? b : b + 9;
-    if (strcmp(u, "1"))
-        snprintf(buf, len, "%s%s [%s]", shown, c, u);
-    else
-        snprintf(buf, len, "%s%s", shown, c);
+    snprintf(buf, len, "%s", q.si_unit[0] ? q.si_unit : "1");
 }
 
 /* ---- the columns: every study's variables and metrics, in study order ---- */
@@ -251,6 +222,10 @@ static const char *const md_metrics[] = {"contact_time_s",
                                          "peak_contact_force_N",
                                          "mass_kg",
                                          "strength_margin",
+                                         /* an uncertainty study's (uq_campaign.c) */
+                                         "dart_impulse_mean_Ns",
+                                         "dart_impulse_p95_Ns",
+                                         "contact_probability",
                                          NULL};
 
 static int md_metric(const char *name)
@@ -268,6 +243,16 @@ static void md_num(FILE *f, double v)
         fprintf(f, " %.4g |", v);
     else
         fputs(" |", f);
+}
+
+/* Column `name` of the Markdown table: its header in the unit a person reads (units.h) and the
+ * factor to it from the files' value. */
+static double md_column_head(const char *name, char *h, size_t len)
+{
+    sb_quantity q;
+    sb_quantity_of(name, NULL, &q);
+    sb_quantity_header(&q, h, len);
+    return q.factor;
 }
 
 /* One study's note: status, variables at bounds, active constraints, flatness. */
@@ -314,13 +299,13 @@ static void md_table(FILE *f, const sb_campaign *c, const columns *cols, int per
     size_t ncol = per_case ? 0 : cols->nv + 3;
     fprintf(f, "| study | status | objective | baseline |");
     for (size_t i = 0; !per_case && i < cols->nv; i++) {
-        md_header(cols->vars[i], h, sizeof h);
+        md_column_head(cols->vars[i], h, sizeof h);
         fprintf(f, " %s |", h);
     }
     if (!per_case) fprintf(f, " C_D | C_L | C_M |");
     for (size_t i = 0; i < cols->nm; i++)
         if (md_column(cols, i, per_case)) {
-            md_header(cols->metrics[i], h, sizeof h);
+            md_column_head(cols->metrics[i], h, sizeof h);
             fprintf(f, " %s |", h);
             ncol++;
         }
@@ -336,7 +321,7 @@ static void md_table(FILE *f, const sb_campaign *c, const columns *cols, int per
         md_num(f, r->objective);
         md_num(f, r->baseline_objective);
         for (size_t i = 0; !per_case && i < cols->nv; i++)
-            md_num(f, var_value(r, cols->vars[i]));
+            md_num(f, var_value(r, cols->vars[i]) * md_column_head(cols->vars[i], h, sizeof h));
         for (int j = 0; !per_case && j < 3; j++)
             md_num(f, r->coeffs[j]);
         for (size_t i = 0; i < cols->nm; i++) {
@@ -346,7 +331,7 @@ static void md_table(FILE *f, const sb_campaign *c, const columns *cols, int per
             if (reached == 0)
                 fputs(" not reached |", f);
             else
-                md_num(f, v);
+                md_num(f, v * md_column_head(cols->metrics[i], h, sizeof h));
         }
         fputc('\n', f);
     }
@@ -393,14 +378,18 @@ int sbi_write_sensitivity(const study *s, const char *dir, char *err, size_t err
         sb_optimizer_var_bounds(p->shape, j, &lo, &hi);
         const char *var = sb_optimizer_var_name(p->shape, j);
         for (size_t q = 0; q < sbi_strategy_nquantities(s); q++) {
-            char qn[256], unit[64];
+            char qn[256], qu[32], vu[32], unit[80];
             sbi_strategy_quantity_name(s, q, qn, sizeof qn);
-            const char *qu = q == 0 ? "1" : unit_of(strncmp(qn, "margin_", 7) ? qn : qn + 7);
-            snprintf(unit, sizeof unit, "%s/%s", qu, unit_of(var));
+            if (q == 0)
+                snprintf(qu, sizeof qu, "1");
+            else
+                si_unit_of(qn, qu, sizeof qu);
+            si_unit_of(var, vu, sizeof vu);
+            snprintf(unit, sizeof unit, "%s/%s", qu, vu);
             double d = sbi_strategy_derivative(s, j, q);
             sbi_csv_text(f, var);
             fprintf(f, ",%.10g,%.10g,%.10g,%.6g,%s,", p->at->x[j], lo, hi, p->step[j],
-                    sbi_sens_scheme_name(p->scheme[j]));
+                    sbi_sens_scheme_name(sbi_strategy_scheme(s, j)));
             sbi_csv_text(f, qn);
             fputc(',', f);
             sbi_csv_num(f, sbi_strategy_quantity_value(s, q), "%.10g");

@@ -10,7 +10,9 @@
  * - The sensitivities: for each variable a step h = sensitivity_step x its range and two
  *   evaluations: central (x + h, x - h) inside the bounds, else second-order one-sided
  *   (x + h, x + 2h or x - h, x - 2h) at a bound; d q / dx for the objective, every metric and
- *   every margin.
+ *   every margin. A point of the plan that is not ok (x - h across an active geometric
+ *   constraint is infeasible: the kernel does not run) leaves the first-order one-sided
+ *   difference between x and the point at distance h on the other side, when that one is ok.
  * Depends on campaign_impl.h (study, sbi_lhs_unit), study_kind.h (ops->sample_polish),
  * optimizer.h, objective.h, core/util.h. */
 #include "campaign/campaign_impl.h"
@@ -159,7 +161,9 @@ int sbi_strategy_starts(sb_optimizer *o, const sb_eval *recs, size_t n, score_fn
 
 const char *sbi_sens_scheme_name(sens_scheme sc)
 {
-    return sc == SENS_CENTRAL ? "central" : sc == SENS_FORWARD ? "forward" : "backward";
+    static const char *const names[] = {"central", "forward", "backward", "forward-first-order",
+                                        "backward-first-order"};
+    return names[sc];
 }
 
 void sbi_strategy_clear(study *s)
@@ -247,6 +251,25 @@ double sbi_strategy_quantity_value(const study *s, size_t q)
     return quantity(s, s->sens.at, q, s->sens.f0);
 }
 
+static int usable(const sb_eval *ev)
+{
+    return ev->mem && ev->status == SB_EVAL_OK;
+}
+
+sens_scheme sbi_strategy_scheme(const study *s, size_t j)
+{
+    const sens_plan *p = &s->sens;
+    int a = usable(&p->recs[2 * j]), b = usable(&p->recs[2 * j + 1]); /* a: at distance h */
+    switch (p->scheme[j]) {
+    case SENS_CENTRAL: /* a: x + h, b: x - h */
+        return a && !b ? SENS_FORWARD1 : b && !a ? SENS_BACKWARD1 : SENS_CENTRAL;
+    case SENS_FORWARD: /* x + h, x + 2h */
+        return a && !b ? SENS_FORWARD1 : SENS_FORWARD;
+    default: /* x - h, x - 2h */
+        return a && !b ? SENS_BACKWARD1 : SENS_BACKWARD;
+    }
+}
+
 double sbi_strategy_derivative(const study *s, size_t j, size_t q)
 {
     const sens_plan *p = &s->sens;
@@ -254,12 +277,16 @@ double sbi_strategy_derivative(const study *s, size_t j, size_t q)
     double f1 = quantity(s, &p->recs[2 * j], q, p->f0);
     double f2 = quantity(s, &p->recs[2 * j + 1], q, p->f0);
     double h = p->step[j];
-    switch (p->scheme[j]) {
+    switch (sbi_strategy_scheme(s, j)) { /* NAN propagates */
     case SENS_CENTRAL:
-        return (f1 - f2) / (2 * h); /* NAN propagates */
+        return (f1 - f2) / (2 * h);
     case SENS_FORWARD:
         return (-3 * f0 + 4 * f1 - f2) / (2 * h);
-    default:
+    case SENS_BACKWARD:
         return (3 * f0 - 4 * f1 + f2) / (2 * h);
+    case SENS_FORWARD1: /* x + h is the first point of a central or forward plan */
+        return (f1 - f0) / h;
+    default: /* x - h: the second point of a central plan, the first of a backward one */
+        return (f0 - (p->scheme[j] == SENS_CENTRAL ? f2 : f1)) / h;
     }
 }

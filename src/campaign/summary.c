@@ -107,7 +107,7 @@ static json_t *sensitivity_json(const study *s)
                               json_pack("{s:s, s:f, s:f, s:s, s:o}", "variable",
                                         sb_optimizer_var_name(p->shape, v), "value", p->at->x[v],
                                         "step", p->step[v], "scheme",
-                                        sbi_sens_scheme_name(p->scheme[v]), "derivatives", d));
+                                        sbi_sens_scheme_name(sbi_strategy_scheme(s, v)), "derivatives", d));
     }
     return json_pack("{s:f, s:s, s:o}", "step_fraction",
                      sb_objective_method(s->obj)->sensitivity_step, "table", "sensitivity.csv",
