@@ -16,6 +16,10 @@ int sb_cli_compare(int argc, char **argv);  /* cli_opt.c */
 int sb_cli_plot(int argc, char **argv);     /* cli_plot.c */
 int sb_cli_bench(int argc, char **argv);    /* cli_bench.c */
 
+/* The figures `sabot plot SUB` writes (NAME.svg, NAME.png ..., NULL-terminated): the names of
+ * its set (output.h), for "trajectory", "design", "optimize" and "pareto". cli_plot.c */
+const char *const *sb_cli_plot_names(const char *sub);
+
 /* ---- cli_util.c ---- */
 
 /* Strict number parsing for command-line values, the one reading of file numbers too

@@ -1,10 +1,11 @@
 /* cli_opt.c: `sabot optimize`, `sabot pareto`, `sabot campaign` and `sabot compare`: thin
  * command-line layers over campaign.h and compare.h (and plot.h, output.h: the figures of a
- * campaign's uncertainty studies, added to each study folder's set; campaign.h's
- * sb_campaign_run_mpi under mpirun, when the library was built with MPI: SABOT_HAVE_MPI). SIGINT /
- * SIGTERM set a flag that the optimizer polls (nlopt_force_stop); what was done is still written,
- * marked interrupted. Exit status: 0 done, 1 a failed computation (a study failed, or no feasible
- * design was found), 2 bad usage or input (nothing written), 130 interrupted. */
+ * campaign's studies, added to each study folder's set; units.h: the units of the summaries;
+ * campaign.h's sb_campaign_run_mpi under mpirun, when the library was built with MPI:
+ * SABOT_HAVE_MPI). SIGINT / SIGTERM set a flag that the optimizer polls (nlopt_force_stop);
+ * what was done is still written, marked interrupted. Exit status: 0 done, 1 a failed
+ * computation (a study failed, or no feasible design was found), 2 bad usage or input
+ * (nothing written), 130 interrupted. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -17,6 +18,7 @@
 #include "sabot/output.h"
 #include "sabot/plot.h"
 #include "sabot/robust.h"
+#include "sabot/units.h"
 
 #define EXIT_INTERRUPTED 130
 
@@ -31,6 +33,17 @@ static int bad_usage(const char *cmd, const char *what, const char *usage)
     return 2;
 }
 
+/* "NAME  VALUE UNIT": a variable or metric in the unit a person reads (units.h: ms, mm, g, deg,
+ * m/s, N s, MPa), named by its stem (the name without its unit suffix). */
+static void print_quantity(const char *name, double v, const char *fmt, const char *tail)
+{
+    sb_quantity q;
+    sb_quantity_of(name, NULL, &q);
+    char num[48];
+    snprintf(num, sizeof num, fmt, v * q.factor);
+    printf("  %-30s %s%s%s%s\n", q.stem, num, q.unit[0] ? " " : "", q.unit, tail);
+}
+
 /* The best point's variables, each marked when at a bound, and its metrics. */
 static void print_best_point(const sb_study_result *r)
 {
@@ -40,21 +53,35 @@ static void print_best_point(const sb_study_result *r)
             if (!strcmp(r->at_bound_vars[b], r->var_names[i]))
                 side = strcmp(r->at_bound_sides[b], "upper") ? "  (at its lower bound)"
                                                              : "  (at its upper bound)";
-        printf("  %-30s %.10g%s\n", r->var_names[i], r->best_x[i], side);
+        print_quantity(r->var_names[i], r->best_x[i], "%.10g", side);
     }
     if (!r->has_best) return;
     printf("%-26s\n", "metrics of the best design");
     for (size_t i = 0; i < r->nmetrics; i++) {
+        sb_quantity q;
+        sb_quantity_of(r->metric_names[i], NULL, &q);
         if (r->metric_not_reached[i])
-            printf("  %-30s not reached\n", r->metric_names[i]);
+            printf("  %-30s not reached\n", q.stem);
         else if (isfinite(r->metrics[i]))
-            printf("  %-30s %.6g\n", r->metric_names[i], r->metrics[i]);
+            print_quantity(r->metric_names[i], r->metrics[i], "%.6g", "");
         else
-            printf("  %-30s not computed\n", r->metric_names[i]);
+            printf("  %-30s not computed\n", q.stem);
     }
     if (isfinite(r->coeffs[0]))
         printf("%-26s C_D %.4f, C_L %.4f, C_M %.4f (seated)\n", "coefficients", r->coeffs[0],
                r->coeffs[1], r->coeffs[2]);
+}
+
+/* d objective / d variable per the variable's display unit ("-0.0185 per mm"), or why none. */
+static void print_sensitivity(const char *var, double d)
+{
+    sb_quantity q;
+    sb_quantity_of(var, NULL, &q);
+    if (isfinite(d))
+        printf("  %-30s %.4g%s%s\n", q.stem, d / q.factor, q.unit[0] ? " per " : "", q.unit);
+    else
+        printf("  %-30s none: no point at distance h is ok (history.csv, stage sensitivity)\n",
+               q.stem);
 }
 
 /* What to know before trusting the answer: bounds, active constraints, flatness, failures,
@@ -76,7 +103,7 @@ static void print_diagnostics(const sb_study_result *r)
     if (r->sensitivity_objective) {
         printf("%-26s (sensitivity.csv: every metric and margin)\n", "d objective / d variable");
         for (size_t i = 0; i < r->nvars; i++)
-            printf("  %-30s %.4g\n", r->var_names[i], r->sensitivity_objective[i]);
+            print_sensitivity(r->var_names[i], r->sensitivity_objective[i]);
     }
 }
 
@@ -294,18 +321,41 @@ static void print_campaign_table(const sb_campaign *c, const char *dir, int writ
         printf("written to %s (campaign.csv, campaign.md, one folder per study)\n", dir);
 }
 
-/* The figures of an uncertainty study into its folder sdir, added to the campaign's set there
- * (output.h, SB_OUTPUT_ADD: the folder's manifest lists them, so that the campaign's next
- * --force or --resume knows them for its own). */
-static int plot_uncertainty_into(const char *sdir, int formats, char *err, size_t errlen)
+/* The figures of a study, by kind, as `sabot plot` and `sabot uncertainty` draw them: an
+ * optimisation's and a parameter study's convergence and variables, a front's pareto, an
+ * uncertainty study's histograms, polar plot and Sobol indices. */
+typedef int (*draw_fn)(const char *dir, const char *out_dir, int formats, char *err,
+                       size_t errlen);
+static const char *const uq_figures[] = {
+    "impulse_histogram.svg",      "impulse_histogram.png", "contact_time_histogram.svg",
+    "contact_time_histogram.png", "impulse_polar.svg",     "impulse_polar.png",
+    "sobol_indices.svg",          "sobol_indices.png",     NULL};
+static const struct {
+    sb_study_kind kind;
+    const char *plot; /* the `sabot plot` subcommand whose figures these are (NULL: none) */
+    draw_fn draw;
+} study_figures[] = {
+    {SB_STUDY_OPTIMIZE, "optimize", sb_plot_optimize},
+    {SB_STUDY_PARAMETER, "optimize", sb_plot_optimize},
+    {SB_STUDY_PARETO, "pareto", sb_plot_pareto},
+    {SB_STUDY_UNCERTAINTY, NULL, sb_plot_uncertainty},
+};
+
+/* The figures of study r into its folder sdir, added to the campaign's set there (output.h,
+ * SB_OUTPUT_ADD: the folder's manifest lists them, so that the campaign's next --force or
+ * --resume knows them for its own). */
+static int plot_study_into(const sb_study_result *r, const char *sdir, int formats, char *err,
+                           size_t errlen)
 {
-    static const char *const names[] = {
-        "impulse_histogram.svg",      "impulse_histogram.png", "contact_time_histogram.svg",
-        "contact_time_histogram.png", "impulse_polar.svg",     "impulse_polar.png",
-        "sobol_indices.svg",          "sobol_indices.png",     NULL};
+    size_t k = 0, n = sizeof study_figures / sizeof study_figures[0];
+    while (k < n && study_figures[k].kind != r->kind)
+        k++;
+    if (k == n) return SB_OK; /* a kind without figures */
+    const char *const *names =
+        study_figures[k].plot ? sb_cli_plot_names(study_figures[k].plot) : uq_figures;
     sb_output *os = NULL;
     int st = sb_output_open(sdir, "plot", SB_OUTPUT_ADD, names, &os, err, errlen);
-    if (st == SB_OK) st = sb_plot_uncertainty(sdir, sb_output_dir(os), formats, err, errlen);
+    if (st == SB_OK) st = study_figures[k].draw(sdir, sb_output_dir(os), formats, err, errlen);
     if (st == SB_OK) st = sb_output_commit(os, err, errlen);
     if (st != SB_OK) sb_output_tell(os, err, errlen);
     sb_output_close(os);
@@ -328,20 +378,20 @@ static int report_all_failed(const sb_campaign *c, const char *dir)
     return rc;
 }
 
-/* The figures of every uncertainty study whose outputs were written (into its folder, beside
- * its tables), as `sabot uncertainty` draws them; after the commit. */
-static int plot_uncertainty_studies(const sb_campaign *c, const char *dir, int formats)
+/* The figures of every study whose outputs were written (into its folder, beside its tables),
+ * as `sabot plot` and `sabot uncertainty` draw them; after the commit. */
+static int plot_studies(const sb_campaign *c, const char *dir, int formats)
 {
     int rc = 0;
     for (size_t i = 0; i < sb_campaign_nstudies(c); i++) {
         const sb_study_result *r = sb_campaign_study_result(c, i);
-        if (!r || r->kind != SB_STUDY_UNCERTAINTY || all_failed(r)) continue; /* nothing to draw */
+        if (!r || r->failed || all_failed(r)) continue; /* nothing to draw */
         char sdir[SB_PATH_MAX], err[2048] = "";
         size_t n = strlen(dir);
         int w =
             snprintf(sdir, sizeof sdir, "%s%s%s", dir, n && dir[n - 1] == '/' ? "" : "/", r->study);
         if (w < 0 || (size_t)w >= sizeof sdir ||
-            plot_uncertainty_into(sdir, formats, err, sizeof err) != SB_OK) {
+            plot_study_into(r, sdir, formats, err, sizeof err) != SB_OK) {
             fprintf(stderr, "sabot campaign: study %s: figures: %s\n", r->study,
                     err[0] ? err : "path too long");
             rc = 1;
@@ -368,8 +418,11 @@ int sb_cli_campaign(int argc, char **argv)
                    "fronts, uncertainty studies) on N threads. Writes DIR/campaign.csv and "
                    "DIR/campaign.md (a row per study), DIR/STUDY/... and the journal "
                    "DIR/journal.jsonl; --resume continues a campaign that was stopped or "
-                   "killed. An uncertainty study's folder gets its figures too (--format, "
-                   "default both; --no-plot: none). Default DIR: results/campaign/NAME.\n",
+                   "killed. Each study's folder gets its figures too, as sabot plot and sabot "
+                   "uncertainty draw them (optimize and parameter: convergence, variables; "
+                   "pareto: pareto; uncertainty: its histograms, polar plot, Sobol indices; "
+                   "--format, default both; --no-plot: none). Default DIR: "
+                   "results/campaign/NAME.\n",
                    usage);
             return 0;
         } else if (!strcmp(a, "--format")) {
@@ -446,7 +499,7 @@ int sb_cli_campaign(int argc, char **argv)
     /* the outputs are committed unless the run failed before them */
     int drawn = !plot || (st != SB_OK && st != SB_ERR_INTERRUPTED && st != SB_ERR_SOLVER)
                     ? 0
-                    : plot_uncertainty_studies(c, dir, formats);
+                    : plot_studies(c, dir, formats);
     int failed = st == SB_OK || st == SB_ERR_INTERRUPTED ? report_all_failed(c, dir) : 0;
     sb_campaign_free(c);
     int rc = exit_for(st, "campaign", err);

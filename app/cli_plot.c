@@ -31,6 +31,14 @@ static const char *const opt_names[] = {"convergence.svg", "convergence.png", "v
                                         "variables.png", NULL};
 static const char *const pareto_names[] = {"pareto.svg", "pareto.png", NULL};
 
+const char *const *sb_cli_plot_names(const char *sub)
+{
+    return !strcmp(sub, "trajectory") ? traj_names
+           : !strcmp(sub, "design")   ? design_names
+           : !strcmp(sub, "optimize") ? opt_names
+                                      : pareto_names;
+}
+
 static void usage(FILE *f)
 {
     fprintf(f,
@@ -97,10 +105,7 @@ static void drop_open_set(void)
 static int plot_into(const char *sub, const char **pos, size_t npos, const char *out, int formats,
                      int force)
 {
-    const char *const *names = !strcmp(sub, "trajectory") ? traj_names
-                               : !strcmp(sub, "design")   ? design_names
-                               : !strcmp(sub, "optimize") ? opt_names
-                                                          : pareto_names;
+    const char *const *names = sb_cli_plot_names(sub);
     char err[2048] = "";
     sb_output *os = NULL;
     int st = sb_output_open(out, "plot", SB_OUTPUT_ADD | (force ? SB_OUTPUT_FORCE : 0), names, &os,

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The README's main command: installs the dependencies, builds sabot (Release), and runs the main
-# job: the optimisation campaign on the shipped designs (objectives/default-campaign.yaml), the
-# baseline trajectories of the shipped designs, their comparison table and the figures.
+# job: the optimisation campaign on the shipped designs (objectives/default-campaign.yaml, which
+# draws each study's figures into its folder), the baseline trajectories of the shipped designs,
+# their comparison table and the figures of the runs and designs.
 # Everything is written under results/ (results/campaign, results/runs, results/figures,
 # results/comparison.md); earlier main-job results there are replaced (--force).
 set -euo pipefail
@@ -35,9 +36,6 @@ $S plot trajectory results/runs/conventional-heel results/runs/lift-heel results
 $S plot trajectory results/runs/hvp016 --out results/figures/hvp016
 for d in conventional lift lift-hole; do
   $S plot design "designs/$d.yaml" --out "results/figures/design-$d"
-done
-for s in results/campaign/*/; do
-  if [ -f "$s/pareto.csv" ]; then $S plot pareto "$s"; elif [ -f "$s/history.csv" ]; then $S plot optimize "$s"; fi
 done
 echo "== comparison table -> results/comparison.md"
 $S compare designs/conventional.yaml designs/lift.yaml designs/lift-hole.yaml \

@@ -21,7 +21,8 @@ typedef struct suffix_row {
     double min_span;  /* display units */
 } suffix_row;
 
-/* One metric the tables and figures know by name. */
+/* One metric the tables and figures know by name; its unit in the files is its suffix's (or
+ * si_named's). */
 typedef struct quantity_row {
     const char *name;
     const char *label;
@@ -57,7 +58,6 @@ static const suffix_row suffixes[] = {
     {"_kg", "kg", "g", G_PER_KG, 0.5},
     {"_K", "K", "K", 1.0, 1.0},
     {"_N", "N", "N", 1.0, 10.0},
-    {"_g", "g", "g", 1.0, 1.0}, /* an acceleration in standard gravities (setback_g) */
     {"_s", "s", "ms", MS_PER_S, 0.1},
     {"_m", "m", "mm", MM_PER_M, 1.0},
     {"_margin", "", "", 1.0, 0.05},
@@ -114,6 +114,13 @@ static const quantity_row rows[] = {
     {"dart_impulse_mean_Ns", "mean dart lateral impulse", "N s", 1.0, 0.01, 1},
     {"dart_impulse_p95_Ns", "95th percentile of dart lateral impulse", "N s", 1.0, 0.01, 1},
     {"contact_probability", "probability of contact", "", 1.0, 0.1, 1},
+};
+
+/* The metrics whose suffix is no unit of suffixes[] (their stem keeps it): their file unit. */
+static const struct {
+    const char *name, *si;
+} si_named[] = {
+    {"setback_g", "g"}, /* standard gravities */
 };
 
 /* The robust statistics of a discard output (objective.h), as the label reads them. */
@@ -216,7 +223,10 @@ void sb_quantity_of(const char *name, const char *si_unit, sb_quantity *q)
         q->factor = 1.0;
         q->min_span = DEFAULT_MIN_SPAN;
     }
-    snprintf(q->si_unit, sizeof q->si_unit, "%s", sx ? sx->si : si_unit ? si_unit : "");
+    const char *si = sx ? sx->si : si_unit ? si_unit : "";
+    for (size_t i = 0; r && i < sizeof si_named / sizeof si_named[0]; i++)
+        if (!strcmp(r->name, si_named[i].name)) si = si_named[i].si;
+    snprintf(q->si_unit, sizeof q->si_unit, "%s", si);
     if (!strcmp(stat, "s.d. of ")) q->nonnegative = 1; /* whatever the output */
 }
 
