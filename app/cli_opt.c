@@ -324,8 +324,7 @@ static void print_campaign_table(const sb_campaign *c, const char *dir, int writ
 /* The figures of a study, by kind, as `sabot plot` and `sabot uncertainty` draw them: an
  * optimisation's and a parameter study's convergence and variables, a front's pareto, an
  * uncertainty study's histograms, polar plot and Sobol indices. */
-typedef int (*draw_fn)(const char *dir, const char *out_dir, int formats, char *err,
-                       size_t errlen);
+typedef int (*draw_fn)(const char *dir, const char *out_dir, int formats, char *err, size_t errlen);
 static const char *const uq_figures[] = {
     "impulse_histogram.svg",      "impulse_histogram.png", "contact_time_histogram.svg",
     "contact_time_histogram.png", "impulse_polar.svg",     "impulse_polar.png",
@@ -379,7 +378,9 @@ static int report_all_failed(const sb_campaign *c, const char *dir)
 }
 
 /* The figures of every study whose outputs were written (into its folder, beside its tables),
- * as `sabot plot` and `sabot uncertainty` draw them; after the commit. */
+ * as `sabot plot` and `sabot uncertainty` draw them; after the commit. 1 when one could not be
+ * written; a study whose data no figure can show (SB_ERR_INPUT: a front whose every point has
+ * a metric not reached) gets a note on stderr instead, its tables say what happened. */
 static int plot_studies(const sb_campaign *c, const char *dir, int formats)
 {
     int rc = 0;
@@ -390,12 +391,15 @@ static int plot_studies(const sb_campaign *c, const char *dir, int formats)
         size_t n = strlen(dir);
         int w =
             snprintf(sdir, sizeof sdir, "%s%s%s", dir, n && dir[n - 1] == '/' ? "" : "/", r->study);
-        if (w < 0 || (size_t)w >= sizeof sdir ||
-            plot_study_into(r, sdir, formats, err, sizeof err) != SB_OK) {
+        int st = w < 0 || (size_t)w >= sizeof sdir
+                     ? SB_ERR_IO
+                     : plot_study_into(r, sdir, formats, err, sizeof err);
+        if (st == SB_ERR_INPUT) /* data a figure cannot show (a front of no placeable point) */
+            fprintf(stderr, "sabot campaign: study %s: no figures: %s\n", r->study, err);
+        else if (st != SB_OK)
             fprintf(stderr, "sabot campaign: study %s: figures: %s\n", r->study,
                     err[0] ? err : "path too long");
-            rc = 1;
-        }
+        rc |= st != SB_OK && st != SB_ERR_INPUT;
     }
     return rc;
 }

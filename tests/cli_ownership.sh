@@ -6,7 +6,7 @@
 # survives `campaign --force` and `--resume` (refused by name). (3) An --out inside another
 # command's set (a campaign into a study's folder, a run inside a campaign's, figures into a
 # subfolder of an optimisation's) is refused, and the set stays byte-identical; figures into a
-# study's own folder (what `sabot plot optimize` and the main job do) still work. Each
+# study's own folder (what `sabot plot optimize` does, and the campaign itself) still work. Each
 # "byte-identical" compares a sha256 listing of the whole tree (names, types and contents).
 # usage: bash tests/cli_ownership.sh /path/to/sabot /path/to/source
 set -u
@@ -95,13 +95,13 @@ snap O
 check "figures into a subfolder of an optimisation's set: refused, the set byte-identical" \
     "[ $? -eq 2 ] && one_line 'O/figs lies inside' && same O"
 "$SABOT" plot optimize C/s >/dev/null 2>"$T/err"
-check "figures into a study's own folder (as the main job draws them): written" \
+check "figures into a study's own folder (as sabot plot draws them): written" \
     "[ $? -eq 0 ] && [ -s C/s/convergence.svg ] && grep -qx convergence.svg C/s/.sabot-outputs"
 camp --out C --resume
 check "the campaign with its study's figures: --resume ends it with the same table" \
     "[ $? -eq 0 ] && cmp -s C/campaign.csv $T/c.csv"
-camp --out C --force
-check "... and --force replaces the whole set, figures with it" \
+camp --out C --force --no-plot
+check "... and --force (--no-plot) replaces the whole set, figures with it" \
     "[ $? -eq 0 ] && cmp -s C/campaign.csv $T/c.csv && [ ! -e C/s/convergence.svg ]"
 
 finish

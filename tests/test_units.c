@@ -37,8 +37,8 @@ static void test_metrics_have_their_file_unit_and_display_header(void **state)
            1e3);
     expect("mass_kg", "kg", "mass", "mass [g]", 1e3);
     expect("Iyy_kg_m2", "kg m^2", "Iyy", "Iyy [kg mm²]", 1e6);
-    expect("penetration_integral_m_s", "m s", "penetration_integral", "penetration_integral [mm ms]",
-           1e6);
+    expect("penetration_integral_m_s", "m s", "penetration_integral",
+           "penetration_integral [mm ms]", 1e6);
     expect("groove_shear_MPa", "MPa", "groove_shear", "groove_shear [MPa]", 1.0);
     expect("setback_mps2", "m/s^2", "setback", "setback [km/s²]", 1e-3);
     expect("setback_g", "g", "setback_g", "setback_g [g]", 1.0); /* standard gravities */

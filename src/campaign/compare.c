@@ -365,8 +365,8 @@ static const struct {
     const char *label; /* its short header */
     int decimals;
 } compact[] = {
-    {1, "mass", 1}, {8, "contact", 3}, {10, "sep.", 3}, {11, "pitch", 1}, {14, "dv", 1},
-    {16, "margin", 3},
+    {1, "mass", 1},   {8, "contact", 3}, {10, "sep.", 3},
+    {11, "pitch", 1}, {14, "dv", 1},     {16, "margin", 3},
 };
 #define NCOMPACT (sizeof compact / sizeof compact[0])
 
@@ -377,8 +377,9 @@ static int compact_cell(const sb_compare_row *r, size_t k, char *buf, size_t len
     int j = compact[k].col;
     if (!fixed_value(r, j, &v, buf, len)) {
         snprintf(buf, len, "%s",
-                 !strcmp(buf, "not reached") ? "n.r." : !strcmp(buf, "run failed") ? "failed"
-                                                                                     : "-");
+                 !strcmp(buf, "not reached")  ? "n.r."
+                 : !strcmp(buf, "run failed") ? "failed"
+                                              : "-");
         return 0;
     }
     snprintf(buf, len, "%.*f%s", compact[k].decimals, v * col_factor(j),

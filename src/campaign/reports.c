@@ -210,7 +210,8 @@ int sbi_write_campaign_csv(const sb_campaign *c, const char *dir, char *err, siz
 
 /* ---- campaign.md ---- */
 
-/* The metrics of the Markdown table (each case of a multi-case objective): the report's. */
+/* The metrics of the Markdown table (each case of a multi-case objective): the report's, and
+ * the three statistics of an uncertainty study (uq_campaign.c). */
 static const char *const md_metrics[] = {"contact_time_s",
                                          "separation_distance_m",
                                          "max_theta_deg",
@@ -222,7 +223,6 @@ static const char *const md_metrics[] = {"contact_time_s",
                                          "peak_contact_force_N",
                                          "mass_kg",
                                          "strength_margin",
-                                         /* an uncertainty study's (uq_campaign.c) */
                                          "dart_impulse_mean_Ns",
                                          "dart_impulse_p95_Ns",
                                          "contact_probability",

@@ -103,11 +103,11 @@ static json_t *sensitivity_json(const study *s)
             json_object_set_new(d, sbi_strategy_quantity_name(s, q, name, sizeof name),
                                 sbi_json_num(sbi_strategy_derivative(s, v, q)));
         }
-        json_array_append_new(vars,
-                              json_pack("{s:s, s:f, s:f, s:s, s:o}", "variable",
-                                        sb_optimizer_var_name(p->shape, v), "value", p->at->x[v],
-                                        "step", p->step[v], "scheme",
-                                        sbi_sens_scheme_name(sbi_strategy_scheme(s, v)), "derivatives", d));
+        json_array_append_new(vars, json_pack("{s:s, s:f, s:f, s:s, s:o}", "variable",
+                                              sb_optimizer_var_name(p->shape, v), "value",
+                                              p->at->x[v], "step", p->step[v], "scheme",
+                                              sbi_sens_scheme_name(sbi_strategy_scheme(s, v)),
+                                              "derivatives", d));
     }
     return json_pack("{s:f, s:s, s:o}", "step_fraction",
                      sb_objective_method(s->obj)->sensitivity_step, "table", "sensitivity.csv",
