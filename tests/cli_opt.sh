@@ -270,8 +270,9 @@ rc=$?
 check "compare exits 0" "[ $rc -eq 0 ]"
 check "compare md: units in the header" \
     "head -1 $T/cmp.md | grep -q 'mass \[g\]' && head -1 $T/cmp.md | grep -q 'separation distance \[m\]' && head -1 $T/cmp.md | grep -q 'pitch at 1 m \[deg\]' && head -1 $T/cmp.md | grep -q 'C_D'"
+# aligned in characters (a unit's "²" is two bytes)
 check "compare md: a row per design, columns aligned" \
-    "[ \$(grep -c '^|' $T/cmp.md) -eq 5 ] && [ \$(grep '^|' $T/cmp.md | awk '{ print length(\$0) }' | sort -u | wc -l) -eq 1 ]"
+    "[ \$(grep -c '^|' $T/cmp.md) -eq 5 ] && [ \$(grep '^|' $T/cmp.md | while IFS= read -r l; do printf '%s' \"\$l\" | LC_ALL=C.UTF-8 wc -m; done | sort -u | wc -l) -eq 1 ]"
 check "compare md: separation 'not reached' or a number" \
     "grep '^| lift' $T/cmp.md | grep -Eq '\| (not reached|[0-9.]+) +\|'"
 "$SABOT" compare "$SRC/designs/lift.yaml" --format csv >"$T/cmp.csv" 2>/dev/null

@@ -7,7 +7,8 @@
 # an optimum on an active geometric constraint (the petal with holes, its scoop run back to the
 # cavity: x + h is infeasible) is a number, the one-sided difference computed here by hand from
 # history.csv; `sabot campaign` draws every study's figures into its folder's set, `--no-plot`
-# none, and a --resume keeps them while a --force replaces them with the rest of the set.
+# none, and a --resume keeps them (and clears what a kill while they were drawn left) while a
+# --force replaces them with the rest of the set.
 # usage: bash tests/cli_tables.sh /path/to/sabot /path/to/source
 set -u
 SABOT=${1:?usage: cli_tables.sh SABOT SOURCE_DIR}
@@ -146,9 +147,13 @@ check "optimize prints its metrics in ms and mm, by their stems" \
 camp --out "$T/N" --no-plot
 check "--no-plot: the same tables, no figure" \
     "[ $? -eq 0 ] && cmp -s $T/C/campaign.csv $T/N/campaign.csv && cmp -s $T/C/campaign.md $T/N/campaign.md && [ -z \"\$(find $T/N -name '*.png' -o -name '*.svg')\" ]"
+# what a kill -9 while the figures were drawn leaves: the staging folder beside the study's
+L=$T/C/.act.sabot-new.4242
+mkdir "$L" && printf '# staging folder of sabot plot\nstaging plot\n' >"$L/.sabot-outputs" &&
+    echo half >"$L/convergence.png.tmp.4242"
 camp --out "$T/C" --resume
-check "--resume over the campaign with its figures: exit 0, the same table, the figures still the set's" \
-    "[ $? -eq 0 ] && cmp -s $T/C/campaign.csv $T/N/campaign.csv && figs_ok $T/C/act convergence variables && figs_ok $T/C/uq impulse_polar"
+check "--resume over the campaign with its figures and a killed drawing's staging folder: exit 0, the same table, the figures still the set's, the staging folder gone" \
+    "[ $? -eq 0 ] && cmp -s $T/C/campaign.csv $T/N/campaign.csv && figs_ok $T/C/act convergence variables && figs_ok $T/C/uq impulse_polar && [ ! -e $L ]"
 camp --out "$T/C" --force --format svg
 check "--force: exit 0, the figures drawn again (svg only: the png of the old set went with it)" \
     "[ $? -eq 0 ] && [ -s $T/C/act/convergence.svg ] && [ ! -e $T/C/act/convergence.png ] && [ ! -e $T/C/front/pareto.png ]"

@@ -343,6 +343,32 @@ static int check_entries(sb_outset *o, const char *const *names, const char *con
     return rc;
 }
 
+/* What a command killed while it added to one of the set's folders left in DIR (the staging
+ * folder ".NAME.sabot-new.PID" beside a campaign's study folder NAME, where `sabot campaign`
+ * and `sabot plot` draw its figures; its old set after the swap, or the folder itself moved
+ * aside by a cut swap): restored and retired as what is left beside DIR is, unless the
+ * command still runs (its lock held). */
+static int retire_inside(const sb_outset *o, char *err, size_t errlen)
+{
+    strlist listed = {0};
+    int rc = SB_OK;
+    if (sbi_ot_read_manifest(o->real, &listed) == MF_SET)
+        for (size_t i = 0; rc == SB_OK && i < listed.n; i++) {
+            char p[ENTRY_PATH], pid[32];
+            struct stat st;
+            if (sb_path_join(p, sizeof p, o->real, listed.v[i]) != SB_OK) continue;
+            if (sbi_ot_beside_held(o->real, listed.v[i], pid, sizeof pid)) {
+                rc = in_use(p, pid, err, errlen);
+                break;
+            }
+            if (lstat(p, &st) != 0) sbi_ot_restore_beside(o->real, listed.v[i], p);
+            if (lstat(p, &st) == 0 && S_ISDIR(st.st_mode))
+                sbi_ot_retire_beside(o->real, listed.v[i], p);
+        }
+    sbi_ot_list_free(&listed);
+    return rc;
+}
+
 static int make_stage(sb_outset *o, char *err, size_t errlen)
 {
     if (sbi_ot_beside_path(o->stage, sizeof o->stage, o->real, STAGE_TAG) != SB_OK)
@@ -388,6 +414,7 @@ int sb_outset_open(const char *dir, const char *command, sb_out_mode mode, const
     if (!rc) rc = take_lock(o, err, errlen);
     if (!rc) sbi_ot_remove_manifest_tmp(o->real);
     if (!rc) sbi_ot_retire_beside(o->parent, o->base, o->real);
+    if (!rc) rc = retire_inside(o, err, errlen);
     if (!rc) rc = check_entries(o, names, adopt, err, errlen);
     if (!rc) rc = make_stage(o, err, errlen);
     if (!rc) note_pid(o);
