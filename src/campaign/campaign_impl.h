@@ -110,8 +110,17 @@ typedef struct front_verdict {
 } front_verdict;
 
 /* The sensitivities at a study's best point (strategy.c): for each variable its step, its
- * scheme and two evaluations (at +-h for central, +h and +2h forward, -h and -2h backward). */
-typedef enum { SENS_CENTRAL = 0, SENS_FORWARD = 1, SENS_BACKWARD = 2 } sens_scheme;
+ * scheme and two evaluations (at +-h for central, +h and +2h forward, -h and -2h backward).
+ * The first-order one-sided schemes are what a planned one becomes when a point of it is not
+ * ok (infeasible, as the step across an active geometric constraint is, or failed): the
+ * difference between x and the ok point at distance h. */
+typedef enum {
+    SENS_CENTRAL = 0,
+    SENS_FORWARD = 1,
+    SENS_BACKWARD = 2,
+    SENS_FORWARD1 = 3, /* (f(x + h) - f(x)) / h */
+    SENS_BACKWARD1 = 4 /* (f(x) - f(x - h)) / h */
+} sens_scheme;
 typedef struct sens_plan {
     const sb_eval *at; /* the best point's record (its metrics are f(x)) */
     const sb_optimizer *shape;
@@ -329,8 +338,12 @@ int sbi_strategy_starts(sb_optimizer *o, const sb_eval *recs, size_t n, score_fn
 /* The sensitivity points around the record at (of the optimizer shape), into s->sens. */
 int sbi_strategy_sens_plan(study *s, const sb_optimizer *shape, const sb_eval *at, char *err,
                            size_t errlen);
+/* The scheme variable j's derivatives use: the planned one, or the first-order one-sided
+ * difference towards the ok point at distance h when the other point of the plan is not ok. */
+sens_scheme sbi_strategy_scheme(const study *s, size_t j);
 /* d q / d x_j of quantity q (0: objective, 1..nmetrics: metrics, then the margins) for
- * variable j; NAN when a point of its scheme is not ok or a metric not reached. */
+ * variable j, by sbi_strategy_scheme; NAN when no point at distance h is ok or a metric is not
+ * reached at a point the scheme uses. */
 double sbi_strategy_derivative(const study *s, size_t j, size_t q);
 size_t sbi_strategy_nquantities(const study *s);
 const char *sbi_strategy_quantity_name(const study *s, size_t q, char *buf, size_t len);
@@ -347,8 +360,8 @@ int sbi_pareto_setup(study *s, char *err, size_t errlen); /* at load: metrics, s
 int sbi_pareto_prepare(crun *r, study *s, char *err, size_t errlen); /* the two ends */
 int sbi_pareto_bounds(crun *r, study *s, char *err, size_t errlen);  /* the bounded phases */
 int sbi_pareto_front(const study *s, front_pt *out, int cap);
-/* The SI unit of a front's metric from its name ("" dimensionless). */
-const char *sbi_front_unit(const char *name);
+/* The SI unit of a front's metric from its name into u ("" dimensionless; units.h). */
+void sbi_front_unit(const char *name, char *u, size_t len);
 /* sample-polish: the start points of phase p's polishes from the study's sample. */
 int sbi_pareto_polish_starts(study *s, int p, char *err, size_t errlen);
 /* The front point with the lowest weighted objective of the file (-1: none); fills front and
@@ -475,8 +488,6 @@ void sbi_csv_num(FILE *f, double v, const char *fmt);
 int sbi_metric_reachable(const char *name);
 
 /* reports.c: campaign.csv and campaign.md; a study's sensitivity.csv. */
-/* The unit of a metric or key from its name's suffix ("N s", "m", "deg"; "1": none). */
-const char *sbi_unit_of(const char *name);
 int sbi_write_campaign_csv(const sb_campaign *c, const char *dir, char *err, size_t errlen);
 int sbi_write_sensitivity(const study *s, const char *dir, char *err, size_t errlen);
 /* history.csv ids: the baseline is row 0, the evaluations count from 1. */

@@ -10,13 +10,15 @@
  * the sample points best for its own problem; a bounded phase also from the ends after the
  * first); with starts, the ends start at the initial point and the bounded phases at the end
  * after the first nearest to meeting their bounds.
- * Depends on campaign_impl.h (study, sbi_study_optimizer, sbi_camp_log, sbi_unit_of), front.h,
+ * Depends on campaign_impl.h (study, sbi_study_optimizer, sbi_camp_log), units.h (sb_quantity_of), front.h,
  * objective.h, optimizer.h. */
 #include "campaign/campaign_impl.h"
 
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+
+#include "sabot/units.h"
 
 #include "campaign/front.h"
 
@@ -346,14 +348,22 @@ int sbi_pareto_front(const study *s, front_pt *out, int cap)
 
 /* ---- the verdict ---- */
 
-/* The SI unit of a front metric ("" dimensionless): its name's suffix, before @CASE and a
- * statistic's .mean, .p95, ... */
-const char *sbi_front_unit(const char *name)
+/* The SI unit of a front metric ("" dimensionless), as the files hold it (units.h; a
+ * statistic's .mean, .p95, ... and @CASE keep their base's unit). */
+void sbi_front_unit(const char *name, char *u, size_t len)
 {
-    char base[SB_PARETO_NAME_MAX];
-    snprintf(base, sizeof base, "%.*s", (int)strcspn(name, "@."), name);
-    const char *u = sbi_unit_of(base);
-    return strcmp(u, "1") ? u : "";
+    sb_quantity q;
+    sb_quantity_of(name, NULL, &q);
+    snprintf(u, len, "%s", q.si_unit);
+}
+
+/* A front metric's value as a person reads it: "contact time 0.12 ms" (units.h). */
+static int shown(char *buf, size_t len, const char *sep, const char *name, double v)
+{
+    sb_quantity q;
+    sb_quantity_of(name, NULL, &q);
+    return snprintf(buf, len, "%s%s %.4g%s%s", sep, q.label, v * q.factor, q.unit[0] ? " " : "",
+                    q.unit);
 }
 
 /* "X = 0.0012 s, Y = 0.40 m" of front point i into buf. */
@@ -362,9 +372,7 @@ static void point_text(const study *s, const front_pt *p, char *buf, size_t len)
     size_t w = 0;
     buf[0] = '\0';
     for (int k = 0; k < front_n(s) && w < len; k++) {
-        const char *u = sbi_front_unit(s->fm.name[k]);
-        int c = snprintf(buf + w, len - w, "%s%s = %.4g%s%s", k ? ", " : "", s->fm.name[k], p->v[k],
-                         *u ? " " : "", u);
+        int c = shown(buf + w, len - w, k ? ", " : "", s->fm.name[k], p->v[k]);
         w += c > 0 ? (size_t)c : 0;
     }
 }
@@ -443,9 +451,10 @@ static void judge(study *s)
     size_t w = (size_t)snprintf(fv->text, sizeof fv->text, "trade-off: %d non-dominated designs",
                                 s->nfront);
     for (size_t k = 0; k < d && w < sizeof fv->text; k++) {
-        const char *u = sbi_front_unit(s->fm.name[k]);
-        int c = snprintf(fv->text + w, sizeof fv->text - w, ", %s from %.4g to %.4g%s%s",
-                         s->fm.name[k], lo[k], hi[k], *u ? " " : "", u);
+        sb_quantity q;
+        sb_quantity_of(s->fm.name[k], NULL, &q);
+        int c = snprintf(fv->text + w, sizeof fv->text - w, ", %s from %.4g to %.4g%s%s", q.label,
+                         lo[k] * q.factor, hi[k] * q.factor, q.unit[0] ? " " : "", q.unit);
         w += c > 0 ? (size_t)c : 0;
     }
     if (w < sizeof fv->text) {

@@ -176,7 +176,9 @@ static json_t *verdict_json(const study *s)
     json_t *names = json_array(), *units = json_array(), *ref = json_array();
     for (int k = 0; k < s->fm.n; k++) {
         json_array_append_new(names, json_string(s->fm.name[k]));
-        json_array_append_new(units, json_string(sbi_front_unit(s->fm.name[k])));
+        char u[32];
+        sbi_front_unit(s->fm.name[k], u, sizeof u);
+        json_array_append_new(units, json_string(u));
         json_array_append_new(ref, sbi_json_num(fv->ref[k]));
     }
     return json_pack("{s:o, s:o, s:b, s:s, s:o, s:s, s:o, s:o, s:o, s:o, s:i}", "metrics", names,
