@@ -205,7 +205,9 @@ void sb_quantity_of(const char *name, const char *si_unit, sb_quantity *q)
     if (petal > 0) snprintf(who, sizeof who, "petal %d ", petal);
     char where[sizeof q->label] = "";
     if (at) snprintf(where, sizeof where, ", case %s", at + 1);
-    snprintf(q->label, sizeof q->label, "%s%s%s%s", stat, who, label, where);
+    if (snprintf(q->label, sizeof q->label, "%s%s%s%s", stat, who, label, where) >=
+        (int)sizeof q->label)
+        q->label[sizeof q->label - 1] = '\0'; /* a label longer than a table shows: cut */
     /* the stem: the name with its unit suffix cut (a suffix that is a unit) */
     size_t cut = sx && sx->si[0] ? strlen(sx->suffix) : 0, end = off + n;
     snprintf(q->stem, sizeof q->stem, "%.*s%s", (int)(end - cut), name, name + end);
