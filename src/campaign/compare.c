@@ -415,7 +415,8 @@ static void write_compact(const sb_compare_row *rows, size_t n, FILE *f)
     fputc('\n', f);
     int any_b = 0;
     for (size_t i = 0; i < n; i++) {
-        snprintf(name, sizeof name, "%s", rows[i].name);
+        if (snprintf(name, sizeof name, "%s", rows[i].name) >= (int)sizeof name)
+            name[sizeof name - 1] = '\0';     /* cut below to COMPACT_NAME_MAX anyway */
         if (width(name) > COMPACT_NAME_MAX) { /* its first characters, then "..." */
             size_t b = 0;
             for (size_t c = 0; name[b] && c < COMPACT_NAME_MAX - 3; c++)

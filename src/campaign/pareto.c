@@ -10,8 +10,8 @@
  * the sample points best for its own problem; a bounded phase also from the ends after the
  * first); with starts, the ends start at the initial point and the bounded phases at the end
  * after the first nearest to meeting their bounds.
- * Depends on campaign_impl.h (study, sbi_study_optimizer, sbi_camp_log), units.h (sb_quantity_of), front.h,
- * objective.h, optimizer.h. */
+ * Depends on campaign_impl.h (study, sbi_study_optimizer, sbi_camp_log), units.h (sb_quantity_of),
+ * front.h, objective.h, optimizer.h. */
 #include "campaign/campaign_impl.h"
 
 #include <math.h>
