@@ -232,6 +232,13 @@ check_run "optimize: without the column every ok row counts as feasible" \
 check_run "optimize: one panel per variable, metrics are not variables" svg_has "$T/opt/variables.svg" \
     geometry.scoop.position_mm geometry.cavity.amplitude_mm mass.petal_mass_kg "best design"
 check_run "optimize: contact_time_s is not a variable panel" bash -c "! grep -q 'contact_time_s' '$T/opt/variables.svg'"
+# a baseline row whose petal mass is 0 (unset: the base design's mass comes from its geometry)
+# is no value of the key: not drawn at 0 g, and the panel says so
+h_un=$T/opt_unset
+own "$h_un" optimize history.csv summary.json && cp "$T/opt/summary.json" "$h_un/" &&
+    { head -1 "$T/opt/history.csv"; echo "0,2.5,ok,0.001,12,1.5,0,1"; tail -n +2 "$T/opt/history.csv"; } >"$h_un/history.csv"
+check_run "optimize: an unset petal mass (0) is not drawn and the panel says so" \
+    bash -c "'$SABOT' plot optimize '$h_un' --format svg && grep -q 'mass.petal_mass_kg (shown in g); 1 row unset, not drawn' '$h_un/variables.svg'"
 check_run "optimize: --out elsewhere" "$SABOT" plot optimize "$T/opt" --out "$T/opt_out" --format svg
 check_run "optimize: --out folder used" is_svg "$T/opt_out/variables.svg"
 

@@ -12,6 +12,7 @@
 #include <string.h>
 
 #include "plot/csvread.h"
+#include "sabot/design.h"
 #include "core/fsutil.h"
 #include "core/numloc.h"
 
@@ -56,7 +57,9 @@ typedef struct opt_data {
     sb_plot_quantity q[MAX_VARS]; /* each variable's display unit (by its key's suffix) */
     double *val[MAX_VARS];        /* NAN when missing */
     double best_val[MAX_VARS];
-    int has_best_obj; /* a feasible row exists: best_obj, best_eval are its best */
+    size_t unset[MAX_VARS]; /* rows whose value the key cannot take (0 = unset: the base design's
+                               petal mass from its geometry), not drawn */
+    int has_best_obj;       /* a feasible row exists: best_obj, best_eval are its best */
     double best_eval, best_obj;
 } opt_data;
 
@@ -358,8 +361,11 @@ static void draw_variables(sb_fig *f, void *vctx)
         pllsty(1);
         char name[SB_LEGEND_TEXT + 32], esc[2 * SB_LEGEND_TEXT + 64];
         /* a key names its SI unit; shown in another (mass in g), the panel says so */
-        snprintf(name, sizeof name, o->q[k].factor != 1.0 ? "%s (shown in %s)" : "%s (%s)",
-                 o->var[k], o->q[k].unit[0] ? o->q[k].unit : "-");
+        int w = snprintf(name, sizeof name, o->q[k].factor != 1.0 ? "%s (shown in %s)" : "%s (%s)",
+                         o->var[k], o->q[k].unit[0] ? o->q[k].unit : "-");
+        if (o->unset[k] && w > 0 && (size_t)w < sizeof name) /* e.g. the baseline's own mass */
+            snprintf(name + w, sizeof name - (size_t)w, "; %zu row%s unset, not drawn", o->unset[k],
+                     o->unset[k] == 1 ? "" : "s");
         sb_plot_escape(esc, sizeof esc, name);
         plmtex("t", 0.8, 0.0, 0.0, esc); /* the key names the panel, in its display unit */
         sb_fig_note(f, name);
@@ -388,6 +394,12 @@ static int plot_optimize_in_c(const char *dir, const char *out_dir, int formats,
     opt_data o;
     memset(&o, 0, sizeof o);
     int st = read_history(dir, &o, err, errlen);
+    for (int k = 0; st == SB_OK && k < o.nvars; k++) /* "unset" is no value to draw */
+        for (size_t i = 0; i < o.n; i++)
+            if (isfinite(o.val[k][i]) && sb_design_check_range(o.var[k], o.val[k][i], NULL, 0)) {
+                o.val[k][i] = NAN;
+                o.unset[k]++;
+            }
     if (st == SB_OK) st = sb_mkdir_p(out_dir, err, errlen);
     if (st == SB_OK) {
         sb_figset fs;
