@@ -274,10 +274,25 @@ foreach(src ${SABOT_UNIT_TESTS})
   sabot_test_labels(${name} unit)
 endforeach()
 file(GLOB SABOT_CLI_TESTS CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/cli_*.sh)
+# Under LeakSanitizer every command that draws a figure (plot, discard, uncertainty, and a
+# campaign, which draws its studies') reports the process-wide caches of fontconfig, pango,
+# cairo and glib, which they never free: those libraries only are suppressed for every CLI test
+# (tests/testlib.sh's lsan_font_caches writes the same list), so a leak in sabot still fails.
+set(SABOT_CLI_ENV "SABOT_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
+if(SABOT_SANITIZE)
+  set(supp "")
+  foreach(lib libfontconfig.so libpango-1.0.so libpangocairo-1.0.so libpangoft2-1.0.so
+              libcairo.so libglib-2.0.so libgobject-2.0.so libharfbuzz.so libfreetype.so)
+    string(APPEND supp "leak:${lib}\n")
+  endforeach()
+  file(WRITE ${CMAKE_BINARY_DIR}/lsan-font-caches.supp "${supp}")
+  list(APPEND SABOT_CLI_ENV
+       "LSAN_OPTIONS=suppressions=${CMAKE_BINARY_DIR}/lsan-font-caches.supp:print_suppressions=0")
+endif()
 foreach(script ${SABOT_CLI_TESTS})
   get_filename_component(name ${script} NAME_WE)
   add_test(NAME ${name} COMMAND bash ${script} $<TARGET_FILE:sabot_cli> ${CMAKE_SOURCE_DIR})
-  set_tests_properties(${name} PROPERTIES ENVIRONMENT "SABOT_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
+  set_tests_properties(${name} PROPERTIES ENVIRONMENT "${SABOT_CLI_ENV}")
   sabot_test_labels(${name} cli)
 endforeach()
 

@@ -338,7 +338,7 @@ static void test_a_cvode_error_reaches_err_not_stderr(void **state)
     close(saved);
     long printed = ftell(cap) >= 0 ? (fseek(cap, 0, SEEK_END), ftell(cap)) : -1;
     fclose(cap);
-    if (st == SB_OK) sb_result_free(&r);
+    sb_result_free(&r); /* a failed run holds what it computed (kernel.h): freed too */
     print_message("status %d, err: %s; %ld bytes on stderr\n", st, err, printed);
     assert_int_not_equal(st, SB_OK);
     assert_non_null(strstr(err, "CVodeSetMaxStep"));
