@@ -37,7 +37,8 @@ static void usage(FILE *f)
             "usage: sabot plot trajectory RUN_DIR... --out DIR [--format svg|png|both] [--force]\n"
             "       sabot plot design DESIGN.yaml --out DIR [--format svg|png|both] [--force]\n"
             "       sabot plot optimize DIR [--out DIR] [--format svg|png|both] [--force]\n"
-            "       sabot plot pareto DIR [--out DIR] [--format svg|png|both] [--force]\n"
+            "       sabot plot pareto DIR [--out DIR] [--view front|all] [--format svg|png|both]\n"
+            "                         [--force]\n"
             "\n"
             "Figures (PLplot, cairo driver) as SVG and/or PNG; --format defaults to both.\n"
             "  trajectory  runs written by `sabot run DESIGN --out RUN_DIR` (trajectory.csv,\n"
@@ -49,7 +50,8 @@ static void usage(FILE *f)
             "  pareto      a `sabot pareto` or campaign pareto folder (pareto.csv; optional\n"
             "              summary.json \"pareto\" naming 2 or 3 metrics, baselines.csv,\n"
             "              history.csv): pareto, the front numbered, its knee, the baselines\n"
-            "              and the other evaluations in grey, in engineering units\n"
+            "              and the other evaluations in grey, in engineering units; --view\n"
+            "              front (default) frames the front, all every evaluation\n"
             "\n"
             "Every figure of a command is written, or none: a missing folder, file or column or\n"
             "empty data stops the command with exit status 2 before anything is written, a\n"
@@ -66,12 +68,13 @@ static int exit_code(int st)
 
 /* The figures of subcommand sub drawn into the staging folder stage. */
 static int draw(const char *sub, const char **pos, size_t npos, const char *stage, int formats,
-                char *err, size_t errlen)
+                int view, char *err, size_t errlen)
 {
     if (!strcmp(sub, "trajectory"))
         return sb_plot_trajectory(pos, npos, stage, formats, err, errlen);
     if (!strcmp(sub, "optimize")) return sb_plot_optimize(pos[0], stage, formats, err, errlen);
-    if (!strcmp(sub, "pareto")) return sb_plot_pareto(pos[0], stage, formats, err, errlen);
+    if (!strcmp(sub, "pareto"))
+        return sb_plot_pareto_view(pos[0], stage, formats, view, err, errlen);
     sb_design *d = malloc(sizeof *d);
     if (!d) return sb_fail(err, errlen, SB_ERR_NOMEM, "out of memory");
     int st = sb_design_load(pos[0], d, err, errlen);
@@ -95,7 +98,7 @@ static void drop_open_set(void)
 
 /* The figures into out as one set (output.h): locked, checked, staged, committed. */
 static int plot_into(const char *sub, const char **pos, size_t npos, const char *out, int formats,
-                     int force)
+                     int view, int force)
 {
     const char *const *names = !strcmp(sub, "trajectory") ? traj_names
                                : !strcmp(sub, "design")   ? design_names
@@ -111,7 +114,7 @@ static int plot_into(const char *sub, const char **pos, size_t npos, const char 
     }
     open_set = os;
     atexit(drop_open_set);
-    st = draw(sub, pos, npos, sb_output_dir(os), formats, err, sizeof err);
+    st = draw(sub, pos, npos, sb_output_dir(os), formats, view, err, sizeof err);
     if (st == SB_OK) st = sb_output_commit(os, err, sizeof err);
     if (st != SB_OK) {
         sb_output_tell(os, err, sizeof err);
@@ -142,7 +145,7 @@ int sb_cli_plot(int argc, char **argv)
         return 2;
     }
     const char *out = NULL;
-    int formats = SB_PLOT_BOTH, force = 0;
+    int formats = SB_PLOT_BOTH, force = 0, view = SB_PLOT_VIEW_FRONT;
     const char **pos = calloc((size_t)argc, sizeof *pos);
     if (!pos) {
         fprintf(stderr, "sabot plot: out of memory\n");
@@ -159,7 +162,8 @@ int sb_cli_plot(int argc, char **argv)
         }
         if (!strcmp(a, "--force")) {
             force = 1;
-        } else if (!strcmp(a, "--out") || !strcmp(a, "--format")) {
+        } else if (!strcmp(a, "--out") || !strcmp(a, "--format") ||
+                   (!strcmp(a, "--view") && !strcmp(sub, "pareto"))) {
             if (i + 1 >= argc || !argv[i + 1][0]) {
                 fprintf(stderr, "sabot plot %s: %s needs a value\n", sub, a);
                 rc = 2;
@@ -169,6 +173,12 @@ int sb_cli_plot(int argc, char **argv)
             if (!strcmp(a, "--out")) {
                 out = v;
                 if (sb_cli_check_out("plot", out)) rc = 2;
+            } else if (!strcmp(a, "--view")) {
+                if ((view = sb_plot_pareto_view_parse(v)) < 0) {
+                    fprintf(stderr,
+                            "sabot plot pareto: --view '%s' unknown (allowed: front, all)\n", v);
+                    rc = 2;
+                }
             } else if ((formats = sb_plot_format_parse(v)) < 0) {
                 fprintf(stderr, "sabot plot %s: --format '%s' unknown (allowed: svg, png, both)\n",
                         sub, v);
@@ -176,8 +186,8 @@ int sb_cli_plot(int argc, char **argv)
             }
         } else if (a[0] == '-' && a[1] != '\0') {
             fprintf(stderr,
-                    "sabot plot %s: unknown option '%s' (allowed: --out, --format, --force)\n", sub,
-                    a);
+                    "sabot plot %s: unknown option '%s' (allowed: --out, --format%s, --force)\n",
+                    sub, a, !strcmp(sub, "pareto") ? ", --view" : "");
             rc = 2;
         } else {
             pos[npos++] = a;
@@ -212,7 +222,7 @@ int sb_cli_plot(int argc, char **argv)
         free(pos);
         return 2;
     }
-    rc = plot_into(sub, pos, npos, out ? out : pos[0], formats, force);
+    rc = plot_into(sub, pos, npos, out ? out : pos[0], formats, view, force);
     free(pos);
     return rc;
 }

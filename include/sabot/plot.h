@@ -71,27 +71,43 @@ SB_API int sb_plot_design(const sb_design *d, const char *out_dir, int formats, 
 SB_API int sb_plot_optimize(const char *dir, const char *out_dir, int formats, char *err,
                             size_t errlen);
 
+/* What a Pareto figure frames (sb_plot_pareto_view). SB_PLOT_VIEW_FRONT: the axes span the
+ * front's points (the knee among them) with a margin of 20 % of their range (a single value:
+ * sb_plot_quantity_pad), widened to the reference point and to a baseline lying within half a
+ * frame's width of that on every axis; grey evaluations beyond the axes are not drawn and are
+ * counted in the legend ("N other evaluations beyond the axes"), and a baseline beyond them is
+ * drawn at their edge, labelled "NAME: x UNIT, y UNIT" with an arrow towards it.
+ * SB_PLOT_VIEW_ALL: the axes span everything read (front, baselines, grey cloud, the reference
+ * point when near) with a 7 % margin. */
+enum { SB_PLOT_VIEW_FRONT = 0, SB_PLOT_VIEW_ALL = 1 };
+
+/* Parses "front" or "all" into SB_PLOT_VIEW_*; -1 for anything else. */
+SB_API int sb_plot_pareto_view_parse(const char *s);
+
 /* The Pareto front of dir, written by `sabot pareto` or a campaign's pareto study:
- * out_dir/pareto. The front's metrics are summary.json's "pareto.metrics" (two or three names
- * of the objective's metric namespace); a folder without that object (no summary.json, or one
- * written before fronts named their metrics) is a contact_time_s / separation_distance_m
- * front. Reads dir/pareto.csv (required: one column per metric, `point` numbering the points
- * when present, `<M>_reached` flags when present), dir/baselines.csv (optional: `design` and
- * the metrics) and dir/history.csv (optional: the metrics and `status`, `feasible` when
- * present). Drawn in the units of sb_plot_quantity_of: the front's points in colour, numbered
- * as in pareto.csv (two metrics: joined in the order of M1), the knee (summary.json
- * "pareto.knee") ringed and named in the legend, the baselines marked and labelled, and every
- * evaluation of history.csv with status ok (and feasible 1) in grey behind them as "dominated /
- * other evaluations". Three metrics: three panels (M1-M2, M1-M3, M2-M3) on one page, the
- * legend in the fourth place. The title says "No trade-off" when "pareto.tradeoff" is false,
- * the verdict ("pareto.verdict") is written under it, and the hypervolume (display units and
- * normalised), its reference point and source and the spread go to the legend. A row with a
- * metric not reached (empty, null, nan, or `<M>_reached` 0) cannot be placed: it is left out
- * and counted under the title. Axis ranges follow the data (front, baselines, cloud, the
- * reference point when near them) with a margin; a single value gets +- 10 % of itself or
- * the quantity's smallest span (sb_plot_quantity_pad). SB_ERR_INPUT, naming the file and the
- * key or column, for a malformed "pareto" object, a metric column missing from a file that is
- * read, a knee that is no point of pareto.csv, a front without a placeable row. */
+ * out_dir/pareto, framed as view says (SB_PLOT_VIEW_*; another value is SB_ERR_INPUT). The
+ * front's metrics are summary.json's "pareto.metrics" (two or three names of the objective's
+ * metric namespace); a folder without that object (no summary.json, or one written before
+ * fronts named their metrics) is a contact_time_s / separation_distance_m front. Reads
+ * dir/pareto.csv (required: one column per metric, `point` numbering the points when present,
+ * `<M>_reached` flags when present), dir/baselines.csv (optional: `design` and the metrics) and
+ * dir/history.csv (optional: the metrics and `status`, `feasible` when present). Drawn in the
+ * units of sb_plot_quantity_of: the front's points in colour, numbered as in pareto.csv (two
+ * metrics: joined in the order of M1), the knee (summary.json "pareto.knee") ringed and named
+ * in the legend, the baselines marked and labelled, and every evaluation of history.csv with
+ * status ok (and feasible 1) in grey behind them as "dominated / other evaluations". Three
+ * metrics: three panels (M1-M2, M1-M3, M2-M3) on one page, framed alike, the legend in the
+ * fourth place. The title says "No trade-off" when "pareto.tradeoff" is false; under it a
+ * sentence composed from the front's rows in the axes' labels and units ("7 non-dominated
+ * designs: separation distance 1.00-1.40 m, pitch reached at separation 2.48-5.40 deg; knee:
+ * point 6"), then the hypervolume (display units and normalised), its reference point and
+ * source and the spread. A row with a metric not reached (empty, null, nan, or `<M>_reached`
+ * 0) cannot be placed: it is left out and counted under the title. SB_ERR_INPUT, naming the
+ * file and the key or column, for a malformed "pareto" object, a metric column missing from a
+ * file that is read, a knee that is no point of pareto.csv, a front without a placeable row. */
+SB_API int sb_plot_pareto_view(const char *dir, const char *out_dir, int formats, int view,
+                               char *err, size_t errlen);
+/* sb_plot_pareto_view with SB_PLOT_VIEW_FRONT. */
 SB_API int sb_plot_pareto(const char *dir, const char *out_dir, int formats, char *err,
                           size_t errlen);
 

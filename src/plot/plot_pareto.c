@@ -1,9 +1,10 @@
 /* plot_pareto.c: the figure of a Pareto front over any two or three metrics (plot.h
- * sb_plot_pareto): the front numbered as in pareto.csv, its knee, the baseline designs and the
- * other evaluations of the study in grey, on axes in the engineering units of the quantity
- * table (plot_quantity.c), with the verdict, hypervolume, reference point and spread of
- * summary.json's "pareto" object. Depends on csvread.h (pareto.csv, baselines.csv,
- * history.csv), jansson (summary.json), fsutil.h and plot.h's figure machinery. */
+ * sb_plot_pareto_view): the front numbered as in pareto.csv, its knee, the baseline designs and
+ * the other evaluations of the study in grey, on axes in the engineering units of the quantity
+ * table (plot_quantity.c) framed on the front (or on everything read), with a sentence on the
+ * front composed from its numbers, the hypervolume, reference point and spread of summary.json's
+ * "pareto" object. Depends on csvread.h (pareto.csv, baselines.csv, history.csv), jansson
+ * (summary.json), fsutil.h and plot.h's figure machinery. */
 #include "sabot/plot.h"
 
 #include <jansson.h>
@@ -41,8 +42,13 @@
 #define FIG_CHAR_MM_SCALE 0.8 /* plot.c's FIG_CHAR_SCALE: sb_fig_char(1) in default heights */
 #define GLYPH_W 0.72          /* mean glyph width / character height (DejaVu Sans, generous) */
 #define CURVE_WIDTH 2.0
-#define PAD_FRAC 0.07
-#define REF_NEAR 1.0  /* the reference point is drawn when within this many spans of the data */
+#define PAD_FRAC 0.07 /* view all: the margin round everything read */
+#define REF_NEAR 1.0  /* view all: the reference point is drawn within this many spans of the data \
+                       */
+#define VIEW_PAD 0.2  /* view front: the margin round the front, of its range */
+#define VIEW_NEAR                                                                                  \
+    0.5               /* view front: a baseline or the reference point within this many widths     \
+                         of the front's padded frame (on every axis) joins the frame */
 #define SUB_CHAR 0.85 /* character height of the lines under the title */
 #define TITLE_CHAR 1.1
 #define LINE_STEP 1.5 /* line pitch under the title, in their character heights */
@@ -69,8 +75,9 @@ typedef struct front_fig {
     table front, base, cloud;
     int missing[MAX_METRICS]; /* some row left out for this metric */
     int tradeoff;             /* 1, 0, or -1 when not said */
-    char verdict[VERDICT_MAX];
-    int knee_point, knee; /* the knee's point number (0: none) and its front row (-1: none) */
+    int view;                 /* SB_PLOT_VIEW_FRONT or SB_PLOT_VIEW_ALL */
+    size_t cloud_beyond;      /* grey evaluations outside the axes (view front), not drawn */
+    int knee_point, knee;     /* the knee's point number (0: none) and its front row (-1: none) */
     int has_hv, has_hvn, has_spread, has_ref, ref_shown;
     double hv, hvn, spread;
     PLFLT ref[MAX_METRICS]; /* display units */
@@ -139,10 +146,9 @@ static int read_measures(const char *path, json_t *pj, front_fig *p, char *err, 
     if (t && !json_is_boolean(t))
         return bad_key(path, "tradeoff", "expected true or false", err, errlen);
     p->tradeoff = t ? json_is_true(t) : -1;
-    json_t *v = json_object_get(pj, "verdict");
+    json_t *v = json_object_get(pj, "verdict"); /* checked; the figure composes its own */
     if (v && !json_is_string(v))
         return bad_key(path, "verdict", "expected a sentence", err, errlen);
-    if (v) snprintf(p->verdict, sizeof p->verdict, "%s", json_string_value(v));
     static const struct {
         const char *key;
         size_t off_v, off_has;
@@ -366,8 +372,9 @@ static int sort_front(front_fig *p, char *err, size_t errlen)
     return SB_OK;
 }
 
-/* The axis ranges: the data with a margin, the reference point when it is near them. */
-static void ranges(front_fig *p)
+/* View all: the axis ranges of everything read with a margin, the reference point when it is
+ * near them. */
+static void frame_all(front_fig *p)
 {
     const table *ts[] = {&p->front, &p->base, &p->cloud};
     for (int k = 0; k < p->nm; k++) {
@@ -395,6 +402,86 @@ static void ranges(front_fig *p)
         p->lo[k] = lo;
         p->hi[k] = hi;
     }
+}
+
+/* x (one value per metric) lies within VIEW_NEAR widths of the frame lo..hi on every axis. */
+static int near_frame(const front_fig *p, const double *lo, const double *hi, const PLFLT *x)
+{
+    for (int k = 0; k < p->nm; k++) {
+        double w = VIEW_NEAR * (hi[k] - lo[k]);
+        if (!(x[k] >= lo[k] - w && x[k] <= hi[k] + w)) return 0;
+    }
+    return 1;
+}
+
+/* View front: the ranges of the front's points (the knee among them) padded by VIEW_PAD of
+ * their range (a single value as sb_plot_quantity_pad makes it), widened to the reference point
+ * and the baselines near that frame. */
+static void frame_front(front_fig *p)
+{
+    double lo[MAX_METRICS], hi[MAX_METRICS], flo[MAX_METRICS], fhi[MAX_METRICS];
+    const table *fr = &p->front;
+    for (int k = 0; k < p->nm; k++) {
+        lo[k] = INFINITY;
+        hi[k] = -INFINITY;
+        for (size_t i = 0; i < fr->n; i++) {
+            lo[k] = fmin(lo[k], fr->v[k][i]);
+            hi[k] = fmax(hi[k], fr->v[k][i]);
+        }
+        flo[k] = lo[k];
+        fhi[k] = hi[k];
+        sb_plot_quantity_pad(&p->q[k], &flo[k], &fhi[k], VIEW_PAD);
+    }
+    PLFLT x[MAX_METRICS];
+    p->ref_shown = p->has_ref && near_frame(p, flo, fhi, p->ref);
+    for (int k = 0; k < p->nm && p->ref_shown; k++) {
+        lo[k] = fmin(lo[k], p->ref[k]);
+        hi[k] = fmax(hi[k], p->ref[k]);
+    }
+    for (size_t i = 0; i < p->base.n; i++) {
+        for (int k = 0; k < p->nm; k++)
+            x[k] = p->base.v[k][i];
+        if (!near_frame(p, flo, fhi, x)) continue;
+        for (int k = 0; k < p->nm; k++) {
+            lo[k] = fmin(lo[k], x[k]);
+            hi[k] = fmax(hi[k], x[k]);
+        }
+    }
+    for (int k = 0; k < p->nm; k++) {
+        sb_plot_quantity_pad(&p->q[k], &lo[k], &hi[k], VIEW_PAD);
+        p->lo[k] = lo[k];
+        p->hi[k] = hi[k];
+    }
+}
+
+/* View front: the grey evaluations inside the axes on every metric kept, the others counted in
+ * cloud_beyond (a baseline outside is drawn at the edge instead, see draw_baselines). */
+static void clip_cloud(front_fig *p)
+{
+    table *c = &p->cloud;
+    size_t n = 0;
+    for (size_t i = 0; i < c->n; i++) {
+        int in = 1;
+        for (int k = 0; k < p->nm && in; k++)
+            in = c->v[k][i] >= p->lo[k] && c->v[k][i] <= p->hi[k];
+        if (!in) continue;
+        for (int k = 0; k < p->nm; k++)
+            c->v[k][n] = c->v[k][i];
+        n++;
+    }
+    p->cloud_beyond = c->n - n;
+    c->n = n;
+}
+
+/* The axis ranges of the view. */
+static void ranges(front_fig *p)
+{
+    if (p->view == SB_PLOT_VIEW_ALL) {
+        frame_all(p);
+        return;
+    }
+    frame_front(p);
+    clip_cloud(p);
 }
 
 /* ---------------- drawing ---------------- */
@@ -488,6 +575,70 @@ static void number_text(char *buf, size_t n, double v)
     snprintf(buf, n, "%.3g", v);
 }
 
+#define RANGE_DIGITS 3     /* significant digits of the larger end of a range */
+#define RANGE_MORE 3       /* decimals added at most to tell the two ends apart */
+#define RANGE_FIXED_MAX 6  /* beyond 10^6 (or under 10^-4) in %.3g */
+#define RANGE_FIXED_MIN -4 /* ... */
+
+/* "lo-hi" with as many decimals for both as RANGE_DIGITS significant digits of the larger
+ * (more when the ends would read the same), one value when they do anyway, "lo to hi" when an
+ * end is negative. */
+static void range_text(char *buf, size_t n, double lo, double hi)
+{
+    double mag = fmax(fabs(lo), fabs(hi));
+    int e = mag > 0.0 ? (int)floor(log10(mag)) : 0;
+    char a[48], b[48];
+    if (e >= RANGE_FIXED_MAX || e < RANGE_FIXED_MIN) {
+        number_text(a, sizeof a, lo);
+        number_text(b, sizeof b, hi);
+    } else {
+        int dec = e >= RANGE_DIGITS - 1 ? 0 : RANGE_DIGITS - 1 - e;
+        for (int more = 0; more <= RANGE_MORE; more++) {
+            snprintf(a, sizeof a, "%.*f", dec + more, lo);
+            snprintf(b, sizeof b, "%.*f", dec + more, hi);
+            if (strcmp(a, b)) break;
+        }
+        if (lo == 0.0) snprintf(a, sizeof a, "0");
+    }
+    if (lo == hi || !strcmp(a, b))
+        snprintf(buf, n, "%s", a);
+    else
+        snprintf(buf, n, "%s%s%s", a, lo < 0.0 || hi < 0.0 ? " to " : "-", b);
+}
+
+/* The sentence under the title, from the front's numbers in the axes' labels and units:
+ * "7 non-dominated designs: separation distance 1.00-1.40 m, pitch reached at separation
+ * 2.48-5.40 deg; knee: point 6", or without a trade-off "1 design minimises both: contact time
+ * 0 ms, separation distance 0.405 m (point 1)". The ranges are the placed rows'. */
+static void front_sentence(const front_fig *p, char *buf, size_t n)
+{
+    const table *fr = &p->front;
+    size_t rows = fr->n + fr->left_out;
+    const char *all = p->nm == 2 ? "both" : "all three";
+    if (p->tradeoff == 0)
+        snprintf(buf, n, "%zu design%s minimise%s %s: ", rows, rows == 1 ? "" : "s",
+                 rows == 1 ? "s" : "", all);
+    else
+        snprintf(buf, n, "%zu non-dominated design%s: ", rows, rows == 1 ? "" : "s");
+    for (int k = 0; k < p->nm; k++) {
+        double lo = INFINITY, hi = -INFINITY;
+        for (size_t i = 0; i < fr->n; i++) {
+            lo = fmin(lo, fr->v[k][i]);
+            hi = fmax(hi, fr->v[k][i]);
+        }
+        char r[112];
+        range_text(r, sizeof r, lo, hi);
+        size_t l = strlen(buf);
+        snprintf(buf + l, n - l, "%s%s %s%s%s", k ? ", " : "", p->q[k].label, r,
+                 p->q[k].unit[0] ? " " : "", p->q[k].unit);
+    }
+    size_t l = strlen(buf);
+    if (p->tradeoff == 0 && fr->n == 1)
+        snprintf(buf + l, n - l, " (point %d)", fr->point[0]);
+    else if (p->knee_point)
+        snprintf(buf + l, n - l, "; knee: point %d", p->knee_point);
+}
+
 /* "hypervolume H UNIT (normalised h) against the reference point (r1 u1, r2 u2), SOURCE;
  * spread s": the parts summary.json gives; "" when it gives none. */
 static void measures_text(const front_fig *p, char *buf, size_t n)
@@ -543,14 +694,15 @@ typedef struct header {
     char said[3][VERDICT_MAX]; /* the lines' texts unwrapped, for the SVG's <desc> */
 } header;
 
-/* The title (wrapped) and the lines under it: the verdict, the measures, the rows left out. */
+/* The title (wrapped) and the lines under it: the front's sentence, the measures, the rows
+ * left out. */
 static void make_header(const front_fig *p, header *h)
 {
     memset(h, 0, sizeof *h);
     title_text(p, h->full_title, sizeof h->full_title);
     h->ntitle = wrap(h->full_title, chars_across(TITLE_CHAR), h->title, TITLE_LINES);
     size_t width = chars_across(SUB_CHAR);
-    snprintf(h->said[0], sizeof h->said[0], "%s", p->verdict);
+    front_sentence(p, h->said[0], sizeof h->said[0]);
     measures_text(p, h->said[1], sizeof h->said[1]);
     left_out_note(p, h->said[2], sizeof h->said[2]);
     static const int max_lines[3] = {2, 2, 1};
@@ -642,6 +794,11 @@ static int make_legend(const front_fig *p, sb_legend *lg)
         snprintf(text, sizeof text, "dominated / other evaluations (%zu)", p->cloud.n);
         sb_legend_symbol(lg, text, COL_CLOUD, "●", 0.5);
     }
+    if (p->cloud_beyond) {
+        snprintf(text, sizeof text, "%zu other evaluation%s beyond the axes", p->cloud_beyond,
+                 p->cloud_beyond == 1 ? "" : "s");
+        sb_legend_text(lg, text);
+    }
     if (p->ref_shown) sb_legend_symbol(lg, "reference point", SB_COL_GREY, "+", 1.2);
     if (n < 2) return -1;
     sb_legend_text(lg, NUMBERS_TEXT);
@@ -673,6 +830,7 @@ typedef struct placer {
 #define MARKER_MM 1.3    /* half the size of a point's marker */
 #define BASE_MM 1.8      /* half the size of a baseline's square */
 #define KNEE_MM 4.0      /* the radius of the knee's ring */
+#define EDGE_MM 3.0      /* a baseline beyond the axes: its square this far inside the edge */
 #define LABEL_GAP_MM 0.6 /* between a marker and its label */
 
 static int placer_init(placer *pl, const front_fig *p, int i, int j, size_t cap)
@@ -721,10 +879,38 @@ static void add_marker(placer *pl, PLFLT x, PLFLT y, double r)
     add_box(pl, (box){mx - r, mx + r, my - r, my + r});
 }
 
-/* Text (plain) of height rel beside (x, y), clear of its marker (r mm across its middle),
- * where it is free; left out (counted) otherwise. */
-static void place_label(placer *pl, PLFLT x, PLFLT y, double r, const char *text, double rel)
+/* A label's look: its colour, height (of the default) and whether it is drawn on white (over
+ * the grey cloud). */
+typedef struct label_style {
+    int colour;
+    double rel;
+    int backed;
+} label_style;
+
+#define BACK_MM 0.5 /* the white round a backed label */
+
+/* The window coordinates of mm (mx, my) of the viewport. */
+static void from_mm(const placer *pl, double mx, double my, PLFLT *x, PLFLT *y)
 {
+    *x = pl->xlo + mx / pl->w * (pl->xhi - pl->xlo);
+    *y = pl->ylo + my / pl->h * (pl->yhi - pl->ylo);
+}
+
+static void back_box(const placer *pl, const box *b)
+{
+    PLFLT x[4], y[4];
+    from_mm(pl, b->x0 - BACK_MM, b->y0 - BACK_MM, &x[0], &y[0]);
+    from_mm(pl, b->x1 + BACK_MM, b->y1 + BACK_MM, &x[2], &y[2]);
+    x[1] = x[2], y[1] = y[0], x[3] = x[0], y[3] = y[2];
+    plcol0(SB_COL_BG);
+    plfill(4, x, y);
+}
+
+/* Text (plain) beside (x, y), clear of its marker (r mm across its middle), where it is free
+ * (1); left out (counted) otherwise (0). */
+static int place_label(placer *pl, PLFLT x, PLFLT y, double r, const char *text, label_style ls)
+{
+    double rel = ls.rel;
     PLFLT def, ht;
     sb_fig_char(rel);
     plgchr(&def, &ht);
@@ -742,16 +928,76 @@ static void place_label(placer *pl, PLFLT x, PLFLT y, double r, const char *text
     for (int k = 0; k < 4; k++) {
         if (!box_free(pl, &cand[k])) continue;
         add_box(pl, cand[k]);
-        char esc[2 * SB_NAME_MAX + 16];
+        if (ls.backed) back_box(pl, &cand[k]);
+        char esc[2 * SB_NAME_MAX + 128];
         sb_plot_escape(esc, sizeof esc, text);
-        double cx = 0.5 * (cand[k].x0 + cand[k].x1), cy = 0.5 * (cand[k].y0 + cand[k].y1);
-        plptex(pl->xlo + cx / pl->w * (pl->xhi - pl->xlo),
-               pl->ylo + cy / pl->h * (pl->yhi - pl->ylo), 1.0, 0.0, 0.5, esc);
+        PLFLT tx, ty;
+        from_mm(pl, 0.5 * (cand[k].x0 + cand[k].x1), 0.5 * (cand[k].y0 + cand[k].y1), &tx, &ty);
+        plcol0(ls.colour);
+        plptex(tx, ty, 1.0, 0.0, 0.5, esc);
         sb_fig_char(1.0);
-        return;
+        return 1;
     }
     pl->skipped++;
     sb_fig_char(1.0);
+    return 0;
+}
+
+/* The window's units per mm of the current viewport across (ux) and up (uy); 0 when the
+ * viewport has no size. */
+static int units_per_mm(const front_fig *p, int i, int j, double *ux, double *uy)
+{
+    PLFLT vx0, vx1, vy0, vy1, sx0, sx1, sy0, sy1;
+    plgvpd(&vx0, &vx1, &vy0, &vy1);
+    plgspa(&sx0, &sx1, &sy0, &sy1);
+    double w = (vx1 - vx0) * (sx1 - sx0), h = (vy1 - vy0) * (sy1 - sy0);
+    if (!(w > 0.0) || !(h > 0.0)) return 0;
+    *ux = (p->hi[i] - p->lo[i]) / w;
+    *uy = (p->hi[j] - p->lo[j]) / h;
+    return 1;
+}
+
+/* Where a baseline is drawn in a panel: at its place, or EDGE_MM inside the edge of the axes
+ * it lies beyond; sx, sy: the side it lies beyond across and up (-1, 0 inside, +1). */
+typedef struct spot {
+    PLFLT x, y;
+    int sx, sy;
+} spot;
+
+static void clamp_to(PLFLT *v, int *side, double lo, double hi, double inset)
+{
+    *side = *v < lo ? -1 : *v > hi ? 1 : 0;
+    if (*side) *v = *side < 0 ? lo + inset : hi - inset;
+}
+
+static spot baseline_spot(const front_fig *p, int i, int j, size_t k)
+{
+    spot s = {p->base.v[i][k], p->base.v[j][k], 0, 0};
+    double ux, uy;
+    if (!units_per_mm(p, i, j, &ux, &uy)) return s;
+    clamp_to(&s.x, &s.sx, p->lo[i], p->hi[i], EDGE_MM * ux);
+    clamp_to(&s.y, &s.sy, p->lo[j], p->hi[j], EDGE_MM * uy);
+    return s;
+}
+
+/* The label of baseline k at spot s: its name, or beyond the axes "NAME: x UNIT, y UNIT" and an
+ * arrow towards where it lies. */
+static void baseline_text(const front_fig *p, int i, int j, size_t k, spot s, char *buf, size_t n)
+{
+    if (!s.sx && !s.sy) {
+        snprintf(buf, n, "%s", p->base.name[k]);
+        return;
+    }
+    static const char *const arrow[3][3] = {
+        {"↙", "↓", "↘"}, /* below */
+        {"←", "", "→"},
+        {"↖", "↑", "↗"}, /* above */
+    };
+    char a[32], b[32];
+    number_text(a, sizeof a, p->base.v[i][k]);
+    number_text(b, sizeof b, p->base.v[j][k]);
+    snprintf(buf, n, "%s: %s%s%s, %s%s%s %s", p->base.name[k], a, p->q[i].unit[0] ? " " : "",
+             p->q[i].unit, b, p->q[j].unit[0] ? " " : "", p->q[j].unit, arrow[s.sy + 1][s.sx + 1]);
 }
 
 /* The labels of a panel: the knee's number first, the baselines' names, the ends' numbers,
@@ -760,28 +1006,33 @@ static void label_points(sb_fig *f, front_fig *p, int i, int j)
 {
     const table *fr = &p->front, *b = &p->base;
     placer pl;
-    if (!placer_init(&pl, p, i, j, 2 * (fr->n + b->n) + 1)) return;
+    if (!placer_init(&pl, p, i, j, 2 * (fr->n + b->n) + 2)) return;
+    if (p->ref_shown) add_marker(&pl, p->ref[i], p->ref[j], MARKER_MM);
     for (size_t k = 0; k < fr->n; k++)
         add_marker(&pl, fr->v[i][k], fr->v[j][k], (int)k == p->knee ? KNEE_MM : MARKER_MM);
-    for (size_t k = 0; k < b->n; k++)
-        add_marker(&pl, b->v[i][k], b->v[j][k], BASE_MM);
+    for (size_t k = 0; k < b->n; k++) {
+        spot s = baseline_spot(p, i, j, k);
+        add_marker(&pl, s.x, s.y, BASE_MM);
+    }
     char num[16];
-    plcol0(sb_run_colour(0));
+    const label_style number = {sb_run_colour(0), 0.75, 0};
     if (p->knee >= 0) {
         snprintf(num, sizeof num, "%d", fr->point[p->knee]);
-        place_label(&pl, fr->v[i][p->knee], fr->v[j][p->knee], KNEE_MM, num, 0.75);
+        place_label(&pl, fr->v[i][p->knee], fr->v[j][p->knee], KNEE_MM, num, number);
     }
-    plcol0(SB_COL_FG);
     for (size_t k = 0; k < b->n; k++) {
-        place_label(&pl, b->v[i][k], b->v[j][k], BASE_MM, b->name[k], 0.9);
+        spot s = baseline_spot(p, i, j, k);
+        char text[SB_NAME_MAX + 96];
+        baseline_text(p, i, j, k, s, text, sizeof text);
+        const label_style name = {SB_COL_FG, 0.9, s.sx || s.sy};
+        if (place_label(&pl, s.x, s.y, BASE_MM, text, name) && name.backed) sb_fig_note(f, text);
         if (i == 0 && j == 1) sb_fig_note(f, b->name[k]);
     }
-    plcol0(sb_run_colour(0));
     for (size_t r = 0; r < fr->n; r++) {
         size_t k = r == 0 ? 0 : r == 1 ? fr->n - 1 : r - 1; /* the ends first */
         if ((int)k == p->knee || (r >= 2 && k == fr->n - 1)) continue;
         snprintf(num, sizeof num, "%d", fr->point[k]);
-        place_label(&pl, fr->v[i][k], fr->v[j][k], MARKER_MM, num, 0.75);
+        place_label(&pl, fr->v[i][k], fr->v[j][k], MARKER_MM, num, number);
     }
     p->labels_skipped += pl.skipped;
     free(pl.b);
@@ -790,15 +1041,11 @@ static void label_points(sb_fig *f, front_fig *p, int i, int j)
 /* The knee's ring: a circle KNEE_MM in radius round (x, y), whatever the axes' scales. */
 static void ring(const front_fig *p, int i, int j, PLFLT x, PLFLT y)
 {
-    PLFLT vx0, vx1, vy0, vy1, sx0, sx1, sy0, sy1;
-    plgvpd(&vx0, &vx1, &vy0, &vy1);
-    plgspa(&sx0, &sx1, &sy0, &sy1);
-    double w = (vx1 - vx0) * (sx1 - sx0), h = (vy1 - vy0) * (sy1 - sy0);
-    if (!(w > 0.0) || !(h > 0.0)) return;
+    double ux, uy;
+    if (!units_per_mm(p, i, j, &ux, &uy)) return;
     plcol0(sb_run_colour(2));
     plwidth(2.0);
-    plarc(x, y, KNEE_MM / w * (p->hi[i] - p->lo[i]), KNEE_MM / h * (p->hi[j] - p->lo[j]), 0.0,
-          360.0, 0.0, 0);
+    plarc(x, y, KNEE_MM * ux, KNEE_MM * uy, 0.0, 360.0, 0.0, 0);
     plwidth(1.0);
 }
 
@@ -827,20 +1074,36 @@ static void draw_panel(sb_fig *f, front_fig *p, int i, int j)
         plline((PLINT)fr->n, fr->v[i], fr->v[j]);
         plwidth(1.0);
     }
-    for (size_t k = 0; k < p->base.n; k++) {
-        plcol0(sb_run_colour(1));
-        plstring(1, &p->base.v[i][k], &p->base.v[j][k], "■");
-    }
     plcol0(sb_run_colour(0));
     sb_fig_char(0.8);
     plstring((PLINT)fr->n, fr->v[i], fr->v[j], "●");
     sb_fig_char(1.0);
     if (p->knee >= 0) ring(p, i, j, fr->v[i][p->knee], fr->v[j][p->knee]);
     label_points(f, p, i, j);
+    for (size_t k = 0; k < p->base.n; k++) { /* over the labels' white; beyond the axes: at
+                                                their edge */
+        spot s = baseline_spot(p, i, j, k);
+        plcol0(sb_run_colour(1));
+        plstring(1, &s.x, &s.y, "■");
+    }
     char xl[sizeof p->q[0].label + 32], yl[sizeof p->q[0].label + 32];
     sb_plot_quantity_axis(&p->q[i], xl, sizeof xl);
     sb_plot_quantity_axis(&p->q[j], yl, sizeof yl);
     sb_fig_label(f, xl, yl, "");
+}
+
+/* The axes' ranges in the SVG's <desc> (its tick labels are glyph outlines): "separation
+ * distance axis from 0.92 to 1.48 m". */
+static void axes_said(sb_fig *f, const front_fig *p)
+{
+    for (int k = 0; k < p->nm; k++) {
+        char a[32], b[32], text[sizeof p->q[0].label + 96];
+        snprintf(a, sizeof a, "%.4g", p->lo[k]);
+        snprintf(b, sizeof b, "%.4g", p->hi[k]);
+        snprintf(text, sizeof text, "%s axis from %s to %s%s%s", p->q[k].label, a, b,
+                 p->q[k].unit[0] ? " " : "", p->q[k].unit);
+        sb_fig_note(f, text);
+    }
 }
 
 static void draw_front2(sb_fig *f, void *vctx)
@@ -855,6 +1118,7 @@ static void draw_front2(sb_fig *f, void *vctx)
     double top = 1.0 - header_frac(&h);
     plvpor(LEFT, RIGHT, BOTTOM + sb_legend_height_frac(&lg, LEGEND_COLUMNS) + XLABEL_SPACE, top);
     draw_panel(f, p, 0, 1);
+    axes_said(f, p);
     draw_header(f, &h, top);
     numbers_said(p, &lg, numbers);
     sb_legend_draw_below(f, &lg, LEGEND_COLUMNS);
@@ -886,6 +1150,7 @@ static void draw_front3(sb_fig *f, void *vctx)
         plvpor(x0, x0 + w, y1 - hgt, y1);
         draw_panel(f, p, pair[k][0], pair[k][1]);
     }
+    axes_said(f, p);
     draw_header(f, &h, top);
     plvpor(left + w + gap_x, right, bottom, bottom + hgt);
     numbers_said(p, &lg, numbers);
@@ -893,9 +1158,12 @@ static void draw_front3(sb_fig *f, void *vctx)
                       1);
 }
 
-static int plot_pareto_in_c(const char *dir, const char *out_dir, int formats, char *err,
+static int plot_pareto_in_c(const char *dir, const char *out_dir, int formats, int view, char *err,
                             size_t errlen)
 {
+    if (view != SB_PLOT_VIEW_FRONT && view != SB_PLOT_VIEW_ALL)
+        return sb_fail(err, errlen, SB_ERR_INPUT,
+                       "view %d unknown (allowed: SB_PLOT_VIEW_FRONT, SB_PLOT_VIEW_ALL)", view);
     if (!sb_path_exists(dir)) return sb_fail(err, errlen, SB_ERR_INPUT, "%s: no such folder", dir);
     char path[SB_PATH_MAX + 32], bpath[SB_PATH_MAX + 32], hpath[SB_PATH_MAX + 32];
     sb_path_join(path, sizeof path, dir, "pareto.csv");
@@ -904,6 +1172,7 @@ static int plot_pareto_in_c(const char *dir, const char *out_dir, int formats, c
     if (!sb_path_exists(path)) return sb_fail(err, errlen, SB_ERR_INPUT, "%s: no such file", path);
     front_fig *p = calloc(1, sizeof *p);
     if (!p) return sb_fail(err, errlen, SB_ERR_NOMEM, "out of memory");
+    p->view = view;
     int st = read_summary(dir, p, err, errlen);
     if (st == SB_OK) st = read_table(p, path, T_POINT | T_NONEMPTY, &p->front, err, errlen);
     if (st == SB_OK && sb_path_exists(bpath))
@@ -937,7 +1206,18 @@ static int plot_pareto_in_c(const char *dir, const char *out_dir, int formats, c
     return st;
 }
 
+int sb_plot_pareto_view(const char *dir, const char *out_dir, int formats, int view, char *err,
+                        size_t errlen)
+{
+    SBI_IN_C_NUMBERS(int, plot_pareto_in_c(dir, out_dir, formats, view, err, errlen));
+}
+
 int sb_plot_pareto(const char *dir, const char *out_dir, int formats, char *err, size_t errlen)
 {
-    SBI_IN_C_NUMBERS(int, plot_pareto_in_c(dir, out_dir, formats, err, errlen));
+    return sb_plot_pareto_view(dir, out_dir, formats, SB_PLOT_VIEW_FRONT, err, errlen);
+}
+
+int sb_plot_pareto_view_parse(const char *s)
+{
+    return !strcmp(s, "front") ? SB_PLOT_VIEW_FRONT : !strcmp(s, "all") ? SB_PLOT_VIEW_ALL : -1;
 }
