@@ -1,12 +1,17 @@
 #!/usr/bin/env bash
 # cli_plot_pareto.sh: `sabot plot pareto` on hand-written front folders of the shapes
 # `sabot pareto` and a campaign's pareto study write (docs/plots.md): a two-metric front with a
-# knee, a front without a trade-off, a three-metric front and a folder written before fronts
-# named their metrics. Each plots to SVG and PNG; the SVG's <title>/<desc> carry the axis labels
-# in engineering units, the verdict, the knee, the measures converted from SI, and the count of
-# grey evaluations (computed here from history.csv). A folder whose summary.json names a metric
-# a file lacks, or whose "pareto" object is malformed, exits 2 with one line naming the file and
-# the key or column, and writes nothing (an earlier figure stays as it was).
+# knee, a front without a trade-off, a three-metric front, a folder written before fronts named
+# their metrics, and a front whose grey cloud and baselines lie far beyond it (the main job's
+# shape). Each plots to SVG and PNG; the SVG's <title>/<desc> carry the axis labels in
+# engineering units, the sentence on the front composed in those labels and units (never the
+# metric names), the knee, the measures converted from SI, the axes' ranges, and the counts of
+# grey evaluations drawn and beyond the axes (computed here from history.csv and those ranges).
+# The default view frames the front (its tick labels span the front, not the cloud; a baseline
+# beyond is labelled at the edge with its coordinates), --view all everything. A folder whose
+# summary.json names a metric a file lacks, or whose "pareto" object is malformed, exits 2 with
+# one line naming the file and the key or column, and writes nothing (an earlier figure stays
+# as it was).
 # usage: bash tests/cli_plot_pareto.sh /path/to/sabot /path/to/source
 # (KEEP_PLOT_TMP=1 keeps the temporary folder, to look at the figures.)
 set -u
@@ -57,16 +62,36 @@ expect_2() { # expect_2 NAME PATTERN COMMAND...: exit 2, one stderr line matchin
     fi
     ok "$name"
 }
-# grey N: the evaluations of DIR/history.csv drawn in grey: status ok, feasible 1 and every
-# named column a number (the columns given by name)
+# axis SVG LABEL: "LO HI" of the axis LABEL (display units) from the SVG's <desc>
+axis() {
+    grep -o "$2 axis from [-0-9.e+]* to [-0-9.e+]*" "$1" | head -1 | awk '{ print $(NF - 2), $NF }'
+}
+# grey DIR COLUMN FACTOR [LO HI] ...: the evaluations of DIR/history.csv drawn in grey (status
+# ok, feasible 1 and every named column a number) whose COLUMN * FACTOR lies in LO..HI for each
+# column given with a range (a column given as COLUMN FACTOR - - has no range)
 grey() {
     local h=$1/history.csv
     shift
     awk -F, -v want="$*" 'NR == 1 { for (i = 1; i <= NF; i++) col[$i] = i; n = split(want, m, " "); next }
         $col["status"] == "ok" && $col["feasible"] == "1" {
-            for (k = 1; k <= n; k++) if ($col[m[k]] == "") next
+            for (k = 1; k <= n; k += 4) {
+                v = $col[m[k]]
+                if (v == "") next
+                if (m[k + 2] != "-" && (v * m[k + 1] < m[k + 2] + 0 || v * m[k + 1] > m[k + 3] + 0)) next
+            }
             c++ }
         END { print c + 0 }' "$h"
+}
+# grey_in SVG DIR COLUMN FACTOR LABEL ...: grey DIR over the ranges of the SVG's axes LABEL
+grey_in() {
+    local svg=$1 dir=$2 args=()
+    shift 2
+    while [ $# -gt 0 ]; do
+        # shellcheck disable=SC2046
+        args+=("$1" "$2" $(axis "$svg" "$3"))
+        shift 3
+    done
+    grey "$dir" "${args[@]}"
 }
 
 # ---- a two-metric front with a knee: contact time against contact impulse (mode contact) ----
@@ -105,14 +130,18 @@ cat >"$F/summary.json" <<'EOF'
  "front": []}
 EOF
 hv=$(awk 'BEGIN { printf "%.3g", 0.003065 * 1000 }') # s * N s -> ms * N s
-n_grey=$(grey "$F" contact_time_s contact_impulse_Ns)
 check_run "knee: exit 0" "$SABOT" plot pareto "$F"
+n_grey=$(grey_in "$F/pareto.svg" "$F" contact_time_s 1000 "contact time" contact_impulse_Ns 1 "contact impulse")
+n_all=$(grey "$F" contact_time_s 1000 - - contact_impulse_Ns 1 - -)
 check_run "knee: SVG" is_svg "$F/pareto.svg"
 check_run "knee: PNG" is_png "$F/pareto.png"
 check_run "knee: axes in engineering units, title, verdict" svg_has "$F/pareto.svg" \
     "contact time (ms)" "contact impulse (N s)" \
     "Pareto front: contact time against contact impulse" \
-    "trade-off: 5 non-dominated designs, contact_time_s from 0.0002 to 0.0012 and contact_impulse_Ns from 0.55 to 4.1"
+    "5 non-dominated designs: contact time 0.20-1.20 ms, contact impulse 0.55-4.10 N s; knee: point 3"
+check_run "knee: summary.json's sentence with metric names not shown" \
+    bash -c "! grep -qE 'contact_time_s|contact_impulse_Ns|trade-off: 5' '$F/pareto.svg'"
+check_run "knee: every grey evaluation ($n_all) near the front, so all in the frame" [ "$n_grey" = "$n_all" ]
 check_run "knee: the knee named, the front, baselines and $n_grey grey evaluations in the legend" \
     svg_has "$F/pareto.svg" "knee (point 3)" "Pareto front (5 designs)" "baseline design" \
     conventional "dominated / other evaluations ($n_grey)" "point numbers of pareto.csv"
@@ -121,6 +150,7 @@ check_run "knee: hypervolume in display units ($hv ms·N s), reference point fro
     "hypervolume $hv ms·N s (normalised 0.62) against the reference point (1.3 ms, 4.5 N s), from the objective file; spread 0.35" \
     "reference point"
 check_run "knee: the grey count ($n_grey) is some of the rows, not all" bash -c "[ $n_grey -gt 0 ] && [ $n_grey -lt 31 ]"
+check_run "knee: nothing beyond the axes" bash -c "! grep -qF 'beyond the axes' '$F/pareto.svg'"
 
 # ---- no trade-off: one design minimises both ----
 F=$T/none
@@ -139,14 +169,21 @@ cat >"$F/summary.json" <<'EOF'
  "reference": [0, 0.445], "reference_source": "nadir+10%", "hypervolume": 0,
  "hypervolume_normalised": 0, "spread": 0, "knee": null, "points": 1}}
 EOF
-n_grey=$(grey "$F" contact_time_s separation_distance_m)
 check_run "no trade-off: exit 0 (SVG and PNG)" "$SABOT" plot pareto "$F" --out "$T/none_fig"
 check_run "no trade-off: PNG" is_png "$T/none_fig/pareto.png"
+G=$T/none_fig/pareto.svg
+n_grey=$(grey_in "$G" "$F" contact_time_s 1000 "contact time" separation_distance_m 1 "separation distance")
+n_all=$(grey "$F" contact_time_s 1000 - - separation_distance_m 1 - -)
 check_run "no trade-off: said in the title, the verdict under it, the one design" \
-    svg_has "$T/none_fig/pareto.svg" "No trade-off: contact time and separation distance" \
-    "no trade-off: contact_time_s and separation_distance_m are minimised together at point 1" \
+    svg_has "$G" "No trade-off: contact time and separation distance" \
+    "1 design minimises both: contact time 0 ms, separation distance 0.405 m (point 1)" \
     "design minimising both (point 1)" "dominated / other evaluations ($n_grey)" \
-    "the nadir + 10 % of each range"
+    "$((n_all - n_grey)) other evaluations beyond the axes" "the nadir + 10 % of each range"
+# one point: the quantity's smallest span round it (contact time 0: -0.01 to 0.19 ms)
+check_run "no trade-off: one point framed by the quantity's span (contact time -0.01 to 0.19 ms)" \
+    [ "$(axis "$G" "contact time")" = "-0.01 0.19" ]
+check_run "no trade-off: some grey shown ($n_grey), some beyond ($((n_all - n_grey)))" \
+    bash -c "[ $n_grey -gt 0 ] && [ $n_grey -lt $n_all ]"
 check_run "no trade-off: no front drawn as one (no 'Pareto front (' entry)" \
     bash -c "! grep -qF 'Pareto front (' '$T/none_fig/pareto.svg'"
 
@@ -174,6 +211,7 @@ check_run "three metrics: PNG" is_png "$F/pareto.png"
 check_run "three metrics: the three axes, knee, the row left out" svg_has "$F/pareto.svg" \
     "separation distance (m)" "pitch reached at separation (deg)" "mean dart lateral impulse (N s)" \
     "knee (point 2)" "not shown, separation distance not reached: 1 front row" \
+    "5 non-dominated designs: separation distance 0.410-0.580 m, pitch reached at separation 2.40-4.90 deg, mean dart lateral impulse 0.0220-0.0350 N s; knee: point 2" \
     "Pareto front: separation distance, pitch reached at separation and mean dart lateral impulse" \
     "hypervolume 0.0012 m·deg·N s (normalised 0.41)"
 check_run "three metrics: the front's own panels (three x labels)" \
@@ -186,12 +224,87 @@ printf 'point,phase,geometry.scoop.position_mm,contact_time_s,separation_distanc
 printf 'design,contact_time_s,separation_distance_m,separation_distance_m_reached\nlift-hole,0,0.514909663847,1\n' >"$F/baselines.csv"
 cp "$T/none/history.csv" "$F/"
 echo '{"study": "lift-hole-front", "kind": "pareto", "front": []}' >"$F/summary.json"
-n_grey=$(grey "$F" contact_time_s separation_distance_m)
 check_run "old folder: exit 0" "$SABOT" plot pareto "$F"
+n_grey=$(grey_in "$F/pareto.svg" "$F" contact_time_s 1000 "contact time" separation_distance_m 1 "separation distance")
 check_run "old folder: contact time against separation distance, the grey cloud" svg_has "$F/pareto.svg" \
     "Pareto front: contact time against separation distance" "contact time (ms)" \
-    "separation distance (m)" "Pareto front (1 design)" lift-hole "dominated / other evaluations ($n_grey)"
+    "separation distance (m)" "Pareto front (1 design)" "dominated / other evaluations ($n_grey)" \
+    "1 non-dominated design: contact time 0 ms, separation distance 0.405 m" \
+    "lift-hole: 0 ms, 0.515 m ↑"
 check_run "old folder: PNG" is_png "$F/pareto.png"
+
+# ---- the main job's shape: a front squeezed by a far grey cloud and a far baseline ----
+# separation distance 1.00-1.40 m against pitch 5.40-2.48 deg, knee at point 6; the cloud reaches
+# 1.9 m and 100 deg, the baselines 22.6 deg (above the frame) and 0.5 m, 0.5 deg (below left)
+F=$T/far
+own "$F" pareto.csv baselines.csv history.csv summary.json
+{
+    echo "point,phase,geometry.scoop.radius_mm,separation_distance_m,max_theta_to_separation_deg,separation_distance_m_reached,objective,design"
+    echo "1,0,8.9,1.0017,5.4039,1,1.86,front-01.yaml"
+    echo "2,6,8.6,1.0032,4.9158,1,1.86,front-02.yaml"
+    echo "3,5,8.3,1.0094,4.4298,1,1.87,front-03.yaml"
+    echo "4,4,7.8,1.0219,3.9427,1,1.89,front-04.yaml"
+    echo "5,3,7.3,1.0465,3.4557,1,1.94,front-05.yaml"
+    echo "6,2,6.7,1.0944,2.9686,1,2.03,front-06.yaml"
+    echo "7,1,6,1.4021,2.4815,1,2.61,front-07.yaml"
+} >"$F/pareto.csv"
+printf 'design,separation_distance_m,max_theta_to_separation_deg,separation_distance_m_reached\nconventional,1.4597,22.641,1\nlift,0.5,0.5,1\n' >"$F/baselines.csv"
+{
+    echo "eval,stage,geometry.scoop.radius_mm,separation_distance_m,separation_distance_m_reached,max_theta_to_separation_deg,objective,feasible,status"
+    awk 'BEGIN { split("1.0017 1.0032 1.0094 1.0219 1.0465 1.0944 1.4021", fs, " ")
+        split("5.4039 4.9158 4.4298 3.9427 3.4557 2.9686 2.4815", fp, " ")
+        for (i = 1; i <= 40; i++) { # near the front, each dominated by a point of it
+            k = 1 + i % 7; sd = fs[k] + 0.004 * (1 + i % 5); th = fp[k] + 0.05 * (1 + i % 4)
+            printf "%d,sample,7,%.6g,1,%.6g,%.6g,1,%s\n", i, sd, th, sd, (i % 9 == 0) ? "kernel-failure" : "ok" }
+        for (i = 1; i <= 15; i++) { # far off: the cloud that squeezed the front
+            sd = 1.1 + 0.055 * i; th = 8 + 6.2 * i
+            printf "%d,sample,7,%.6g,1,%.6g,%.6g,%d,ok\n", 40 + i, sd, th, sd, (i == 3) ? 0 : 1 } }'
+} >"$F/history.csv"
+cat >"$F/summary.json" <<'EOF'
+{"pareto": {"metrics": ["separation_distance_m", "max_theta_to_separation_deg"], "units": ["m", "deg"],
+ "tradeoff": true,
+ "verdict": "trade-off: 7 non-dominated designs, separation_distance_m from 1.002 to 1.402 m, max_theta_to_separation_deg from 2.482 to 5.404 deg; knee at point 6",
+ "reference": [1.44217, 5.69618], "reference_source": "nadir+10%", "hypervolume": 1.13966,
+ "hypervolume_normalised": 0.8048, "spread": 0.6069, "knee": 6, "points": 7}}
+EOF
+check_run "far cloud: exit 0" "$SABOT" plot pareto "$F"
+check_run "far cloud: PNG" is_png "$F/pareto.png"
+G=$F/pareto.svg
+read -r xlo xhi <<<"$(axis "$G" "separation distance")"
+read -r ylo yhi <<<"$(axis "$G" "pitch reached at separation")"
+# the frame: the front (and the reference point, which is near) with 15-25 % of the range round
+# it, so its tick labels span the front, not the cloud (1.9 m, 100 deg) nor the baseline (22.6 deg)
+check_run "far cloud: separation distance axis $xlo-$xhi m spans the front and reference point only" \
+    awk -v lo="$xlo" -v hi="$xhi" 'BEGIN { r = 1.44217 - 1.0017
+        exit !(lo <= 1.0017 - 0.15 * r && lo >= 1.0017 - 0.25 * r && hi >= 1.44217 + 0.15 * r && hi <= 1.44217 + 0.25 * r) }'
+check_run "far cloud: pitch axis $ylo-$yhi deg spans the front and reference point only" \
+    awk -v lo="$ylo" -v hi="$yhi" 'BEGIN { r = 5.69618 - 2.4815
+        exit !(lo <= 2.4815 - 0.15 * r && lo >= 2.4815 - 0.25 * r && hi >= 5.69618 + 0.15 * r && hi <= 5.69618 + 0.25 * r) }'
+n_grey=$(grey_in "$G" "$F" separation_distance_m 1 "separation distance" max_theta_to_separation_deg 1 "pitch reached at separation")
+n_all=$(grey "$F" separation_distance_m 1 - - max_theta_to_separation_deg 1 - -)
+check_run "far cloud: $n_grey grey drawn, the $((n_all - n_grey)) beyond the axes counted, baselines at the edge" \
+    svg_has "$G" "dominated / other evaluations ($n_grey)" "$((n_all - n_grey)) other evaluations beyond the axes" \
+    "conventional: 1.46 m, 22.6 deg ↑" "lift: 0.5 m, 0.5 deg ↙" "knee (point 6)" "reference point"
+check_run "far cloud: the far ones (14 of the $n_all) are the ones beyond" [ "$((n_all - n_grey))" -eq 14 ]
+check_run "far cloud: the sentence in the axes' labels and display units" svg_has "$G" \
+    "7 non-dominated designs: separation distance 1.00-1.40 m, pitch reached at separation 2.48-5.40 deg; knee: point 6" \
+    "hypervolume 1.14 m·deg (normalised 0.805) against the reference point (1.44 m, 5.7 deg), the nadir + 10 % of each range; spread 0.607"
+check_run "far cloud: no metric name in the figure's text" \
+    bash -c "! grep -qE 'separation_distance_m|max_theta_to_separation_deg' '$G'"
+check_run "--view all: exit 0" "$SABOT" plot pareto "$F" --view all --out "$T/far_all"
+G=$T/far_all/pareto.svg
+read -r ylo yhi <<<"$(axis "$G" "pitch reached at separation")"
+check_run "--view all: the pitch axis reaches the cloud's 101 deg ($ylo-$yhi)" \
+    awk -v hi="$yhi" 'BEGIN { exit !(hi >= 8 + 6.2 * 15) }'
+check_run "--view all: every grey evaluation drawn, baselines by name at their place" svg_has "$G" \
+    "dominated / other evaluations ($n_all)" conventional lift
+check_run "--view all: nothing beyond the axes, no edge label" \
+    bash -c "! grep -qE 'beyond the axes|conventional: ' '$G'"
+expect_2 "--view wide: exit 2" "^sabot plot pareto: --view 'wide' unknown \(allowed: front, all\)$" \
+    "$SABOT" plot pareto "$F" --view wide --out "$T/far_bad"
+check_run "... nothing written" no_files "$T/far_bad"
+expect_2 "--view on another figure: exit 2" "sabot plot optimize: unknown option '--view'" \
+    "$SABOT" plot optimize "$F" --view all --out "$T/far_bad"
 
 # ---- bad folders: one located line, exit 2, nothing written ----
 "$SABOT" plot pareto "$T/knee" --out "$T/keep" --format both

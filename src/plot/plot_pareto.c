@@ -43,9 +43,10 @@
 #define GLYPH_W 0.72          /* mean glyph width / character height (DejaVu Sans, generous) */
 #define CURVE_WIDTH 2.0
 #define PAD_FRAC 0.07 /* view all: the margin round everything read */
-#define REF_NEAR 1.0  /* view all: the reference point is drawn within this many spans of the data \
-                       */
-#define VIEW_PAD 0.2  /* view front: the margin round the front, of its range */
+#define REF_NEAR                                                                                   \
+    1.0              /* view all: the reference point is drawn within this many spans of the data  \
+                      */
+#define VIEW_PAD 0.2 /* view front: the margin round the front, of its range */
 #define VIEW_NEAR                                                                                  \
     0.5               /* view front: a baseline or the reference point within this many widths     \
                          of the front's padded frame (on every axis) joins the frame */
@@ -593,7 +594,7 @@ static void range_text(char *buf, size_t n, double lo, double hi)
         number_text(b, sizeof b, hi);
     } else {
         int dec = e >= RANGE_DIGITS - 1 ? 0 : RANGE_DIGITS - 1 - e;
-        for (int more = 0; more <= RANGE_MORE; more++) {
+        for (int more = 0; more <= (lo == hi ? 0 : RANGE_MORE); more++) {
             snprintf(a, sizeof a, "%.*f", dec + more, lo);
             snprintf(b, sizeof b, "%.*f", dec + more, hi);
             if (strcmp(a, b)) break;
