@@ -576,10 +576,10 @@ static void number_text(char *buf, size_t n, double v)
     snprintf(buf, n, "%.3g", v);
 }
 
-#define RANGE_DIGITS 3     /* significant digits of the larger end of a range */
-#define RANGE_MORE 3       /* decimals added at most to tell the two ends apart */
-#define RANGE_FIXED_MAX 6  /* beyond 10^6 (or under 10^-4) in %.3g */
-#define RANGE_FIXED_MIN -4 /* ... */
+#define RANGE_DIGITS 3    /* significant digits of the larger end of a range */
+#define RANGE_MORE 3      /* decimals added at most to tell the two ends apart */
+#define RANGE_FIXED_MAX 6 /* from 10^6 up (or under 10^RANGE_FIXED_MIN) in %.3g */
+#define RANGE_FIXED_MIN (-4)
 
 /* "lo-hi" with as many decimals for both as RANGE_DIGITS significant digits of the larger
  * (more when the ends would read the same), one value when they do anyway, "lo to hi" when an
