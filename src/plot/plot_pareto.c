@@ -1098,7 +1098,7 @@ static void draw_panel(sb_fig *f, front_fig *p, int i, int j)
 static void axes_said(sb_fig *f, const front_fig *p)
 {
     for (int k = 0; k < p->nm; k++) {
-        char a[32], b[32], text[sizeof p->q[0].label + 96];
+        char a[32], b[32], text[sizeof p->q[0].label + sizeof p->q[0].unit + 2 * sizeof a + 16];
         snprintf(a, sizeof a, "%.4g", p->lo[k]);
         snprintf(b, sizeof b, "%.4g", p->hi[k]);
         snprintf(text, sizeof text, "%s axis from %s to %s%s%s", p->q[k].label, a, b,
