@@ -50,7 +50,8 @@ static void usage(FILE *f)
             "                             [--format svg|png|both] [--force]\n"
             "       sabot plot design DESIGN.yaml --out DIR [--format svg|png|both] [--force]\n"
             "       sabot plot optimize DIR [--out DIR] [--format svg|png|both] [--force]\n"
-            "       sabot plot pareto DIR [--out DIR] [--format svg|png|both] [--force]\n"
+            "       sabot plot pareto DIR [--out DIR] [--view front|all] [--format svg|png|both]\n"
+            "                         [--force]\n"
             "\n"
             "Figures (PLplot, cairo driver) as SVG and/or PNG; --format defaults to both.\n"
             "  trajectory  runs written by `sabot run DESIGN --out RUN_DIR` (trajectory.csv,\n"
@@ -67,7 +68,8 @@ static void usage(FILE *f)
             "  pareto      a `sabot pareto` or campaign pareto folder (pareto.csv; optional\n"
             "              summary.json \"pareto\" naming 2 or 3 metrics, baselines.csv,\n"
             "              history.csv): pareto, the front numbered, its knee, the baselines\n"
-            "              and the other evaluations in grey, in engineering units\n"
+            "              and the other evaluations in grey, in engineering units; --view\n"
+            "              front (default) frames the front, all every evaluation\n"
             "\n"
             "Every figure of a command is written, or none: a missing folder, file or column or\n"
             "empty data stops the command with exit status 2 before anything is written, a\n"
@@ -84,13 +86,14 @@ static int exit_code(int st)
 
 /* The figures of subcommand sub drawn into the staging folder stage. */
 static int draw(const char *sub, const char **pos, size_t npos, const char *stage,
-                const sb_plot_traj_opts *o, char *err, size_t errlen)
+                const sb_plot_traj_opts *o, int view, char *err, size_t errlen)
 {
     int formats = o->formats;
     if (!strcmp(sub, "trajectory"))
         return sb_plot_trajectory_opts(pos, npos, stage, o, err, errlen);
     if (!strcmp(sub, "optimize")) return sb_plot_optimize(pos[0], stage, formats, err, errlen);
-    if (!strcmp(sub, "pareto")) return sb_plot_pareto(pos[0], stage, formats, err, errlen);
+    if (!strcmp(sub, "pareto"))
+        return sb_plot_pareto_view(pos[0], stage, formats, view, err, errlen);
     sb_design *d = malloc(sizeof *d);
     if (!d) return sb_fail(err, errlen, SB_ERR_NOMEM, "out of memory");
     int st = sb_design_load(pos[0], d, err, errlen);
@@ -114,7 +117,7 @@ static void drop_open_set(void)
 
 /* The figures into out as one set (output.h): locked, checked, staged, committed. */
 static int plot_into(const char *sub, const char **pos, size_t npos, const char *out,
-                     const sb_plot_traj_opts *o, int force)
+                     const sb_plot_traj_opts *o, int view, int force)
 {
     const char *const *names = sb_cli_plot_names(sub);
     char err[2048] = "";
@@ -127,7 +130,7 @@ static int plot_into(const char *sub, const char **pos, size_t npos, const char 
     }
     open_set = os;
     atexit(drop_open_set);
-    st = draw(sub, pos, npos, sb_output_dir(os), o, err, sizeof err);
+    st = draw(sub, pos, npos, sb_output_dir(os), o, view, err, sizeof err);
     if (st == SB_OK) st = sb_output_commit(os, err, sizeof err);
     if (st != SB_OK) {
         sb_output_tell(os, err, sizeof err);
@@ -187,7 +190,7 @@ int sb_cli_plot(int argc, char **argv)
         return 2;
     }
     const char *out = NULL;
-    int force = 0;
+    int force = 0, view = SB_PLOT_VIEW_FRONT;
     sb_plot_traj_opts topts;
     sb_plot_traj_opts_init(&topts);
     const char **pos = calloc((size_t)argc, sizeof *pos);
@@ -207,7 +210,7 @@ int sb_cli_plot(int argc, char **argv)
         if (!strcmp(a, "--force")) {
             force = 1;
         } else if (!strcmp(a, "--out") || !strcmp(a, "--format") || !strcmp(a, "--xlim") ||
-                   !strcmp(a, "--ylim")) {
+                   !strcmp(a, "--ylim") || (!strcmp(a, "--view") && !strcmp(sub, "pareto"))) {
             if (i + 1 >= argc || !argv[i + 1][0]) {
                 fprintf(stderr, "sabot plot %s: %s needs a value\n", sub, a);
                 rc = 2;
@@ -229,6 +232,12 @@ int sb_cli_plot(int argc, char **argv)
                     rc = parse_window(sub, a, v, xl ? topts.xlim : topts.ylim);
                     *(xl ? &topts.has_xlim : &topts.has_ylim) = 1;
                 }
+            } else if (!strcmp(a, "--view")) {
+                if ((view = sb_plot_pareto_view_parse(v)) < 0) {
+                    fprintf(stderr, "sabot plot pareto: --view '%s' unknown (allowed: front, all)\n",
+                            v);
+                    rc = 2;
+                }
             } else if ((topts.formats = sb_plot_format_parse(v)) < 0) {
                 fprintf(stderr, "sabot plot %s: --format '%s' unknown (allowed: svg, png, both)\n",
                         sub, v);
@@ -237,7 +246,10 @@ int sb_cli_plot(int argc, char **argv)
         } else if (a[0] == '-' && a[1] != '\0') {
             fprintf(stderr,
                     "sabot plot %s: unknown option '%s' (allowed: --out, --format, --force%s)\n",
-                    sub, a, strcmp(sub, "trajectory") ? "" : ", --xlim, --ylim");
+                    sub, a,
+                    !strcmp(sub, "trajectory") ? ", --xlim, --ylim"
+                    : !strcmp(sub, "pareto")   ? ", --view"
+                                               : "");
             rc = 2;
         } else {
             pos[npos++] = a;
@@ -272,7 +284,7 @@ int sb_cli_plot(int argc, char **argv)
         free(pos);
         return 2;
     }
-    rc = plot_into(sub, pos, npos, out ? out : pos[0], &topts, force);
+    rc = plot_into(sub, pos, npos, out ? out : pos[0], &topts, view, force);
     free(pos);
     return rc;
 }
