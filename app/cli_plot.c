@@ -234,8 +234,8 @@ int sb_cli_plot(int argc, char **argv)
                 }
             } else if (!strcmp(a, "--view")) {
                 if ((view = sb_plot_pareto_view_parse(v)) < 0) {
-                    fprintf(stderr, "sabot plot pareto: --view '%s' unknown (allowed: front, all)\n",
-                            v);
+                    fprintf(stderr,
+                            "sabot plot pareto: --view '%s' unknown (allowed: front, all)\n", v);
                     rc = 2;
                 }
             } else if ((topts.formats = sb_plot_format_parse(v)) < 0) {
