@@ -56,6 +56,13 @@ check "optimize writes history.csv, best.yaml, summary.json" \
 check "summary: feasible" "grep -q '\"feasible\": true' $T/o1/summary.json"
 f=$(jnum "$T/o1/summary.json" objective)
 f0=$(jnum "$T/o1/summary.json" baseline_objective)
+# summary.json's best_eval names the best's history.csv row (after the baseline and the
+# sample's rows): a polish row whose objective is the summary's
+be=$(jq -r .best_eval "$T/o1/summary.json")
+row=$(awk -F, -v e="$be" 'NR == 1 { for (i = 1; i <= NF; i++) c[$i] = i; next }
+    $c["eval"] == e { print $c["stage"], $c["objective"] }' "$T/o1/history.csv")
+check "best_eval $be is the best's history row ($row; summary objective $f)" \
+    "[ \"\${row%% *}\" = polish ] && awk -v a=\"\${row#* }\" -v b='$f' 'BEGIN { d = a - b; exit !(d < 1e-11 && d > -1e-11) }'"
 check "optimised objective $f is below the baseline's $f0" \
     "awk -v a='$f' -v b='$f0' 'BEGIN { exit !(a != \"\" && b != \"\" && a < b) }'"
 check "summary names nlopt_result, algorithm, evaluations, seed, wall_time_s, interrupted" \

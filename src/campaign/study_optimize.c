@@ -116,7 +116,9 @@ static void optimize_results(study *s)
     s->best_rec = best;
     s->best_start = bstart;
     if (best) {
-        int id = HISTORY_FIRST_ID;
+        int id = HISTORY_FIRST_ID; /* history.csv: the baseline, the sample, then the starts */
+        for (size_t i = 0; s->prec && i < s->npts; i++)
+            id += s->prec[i].mem != NULL;
         for (int j = 0; j < bstart; j++)
             id += (int)sb_optimizer_nrecords(s->opt, j);
         for (size_t i = 0; i < sb_optimizer_nrecords(s->opt, bstart); i++)
