@@ -223,7 +223,7 @@ check "each study has sensitivity.csv with its step and scheme" \
 check "best.yaml is named after its study" "grep -q '^name: .opt-best.' $T/c1/opt/best.yaml"
 "$SABOT" compare "$SRC/designs/lift-hole.yaml" "$T/c1/opt/best.yaml" "$T/c1/sweep/best.yaml" --format csv >"$T/cmpc.csv" 2>/dev/null
 check "compare: the studies' variables as columns, rows named by study" \
-    "head -1 $T/cmpc.csv | grep -q '^design,geometry.scoop.position_mm,geometry.cavity.amplitude_mm,mass.petal_mass_kg,mass_g,' && cut -d, -f1 $T/cmpc.csv | tr '\n' ' ' | grep -q 'design lift-hole opt-best sweep-best '"
+    "head -1 $T/cmpc.csv | grep -q '^design,geometry.scoop.position_mm,geometry.cavity.amplitude_mm,mass.petal_mass_kg,mass_kg,' && cut -d, -f1 $T/cmpc.csv | tr '\n' ' ' | grep -q 'design lift-hole opt-best sweep-best '"
 check "compare csv: numbers or nothing in numeric columns, a separation_reached flag" \
     "! grep -q 'not reached\|n/a' $T/cmpc.csv && head -1 $T/cmpc.csv | grep -q ',separation_reached,'"
 
@@ -284,7 +284,7 @@ check "compare md: separation 'not reached' or a number" \
     "grep '^| lift' $T/cmp.md | grep -Eq '\| (not reached|[0-9.]+) +\|'"
 "$SABOT" compare "$SRC/designs/lift.yaml" --format csv >"$T/cmp.csv" 2>/dev/null
 check "compare csv: header with units and one row" \
-    "[ \$(wc -l <$T/cmp.csv) -eq 2 ] && head -1 $T/cmp.csv | grep -q '^design,mass_g,Iyy_kg_mm2,'"
+    "[ \$(wc -l <$T/cmp.csv) -eq 2 ] && head -1 $T/cmp.csv | grep -q '^design,mass_kg,Iyy_kg_m2,'"
 "$SABOT" compare "$SRC/designs/lift.yaml" --format json >"$T/cmp.json" 2>/dev/null
 check "compare json: an array with separation_reached" "head -c 1 $T/cmp.json | grep -q '\[' && grep -q '\"separation_reached\"' $T/cmp.json"
 "$SABOT" compare "$T/nope.yaml" >/dev/null 2>"$T/e"

@@ -103,18 +103,18 @@ typedef struct col {
 
 static const col cols[NCOLS] = {
     {"design", "design", NULL, 0},
-    {"mass", "mass_g", "mass_kg", 3},
-    {"I_yy", "Iyy_kg_mm2", "Iyy_kg_m2", 4},
-    {"CG xi", "x_cg_mm", "x_cg_m", 3},
-    {"CG r", "r_cg_mm", "r_cg_m", 3},
+    {"mass", "mass_kg", "mass_kg", 3},
+    {"I_yy", "Iyy_kg_m2", "Iyy_kg_m2", 4},
+    {"CG xi", "x_cg_m", "x_cg_m", 3},
+    {"CG r", "r_cg_m", "r_cg_m", 3},
     {"C_D", "C_D", NULL, 4},
     {"C_L", "C_L", NULL, 4},
     {"C_M", "C_M", NULL, 4},
-    {"contact time", "contact_time_ms", "contact_time_s", 4},
+    {"contact time", "contact_time_s", "contact_time_s", 4},
     {"contact distance", "contact_distance_m", "contact_distance_m", 4},
     {"separation distance", "separation_distance_m", "separation_distance_m", 4},
     {"max pitch", "max_pitch_deg", "max_theta_deg", 2},
-    {"CG radial displacement at X", "z_displacement_at_X_mm", "z_displacement_m", 3},
+    {"CG radial displacement at X", "z_displacement_at_X_m", "z_displacement_m", 3},
     {"pitch at X", "pitch_at_X_deg", "pitch_deg", 3},
     {"axial velocity lost", "axial_velocity_lost_mps", "axial_velocity_lost_mps", 3},
     {"run end", "run_end_m", "final_downrange_m", 3},
@@ -251,10 +251,12 @@ static int cell_fixed(const sb_compare_row *r, int j, int md, char *buf, size_t 
     }
     double v;
     if (!fixed_value(r, j, &v, buf, len)) return 0;
+    if (!md) { /* CSV: the file unit (SI, angles in deg), every digit that counts */
+        snprintf(buf, len, "%.10g", v);
+        return 1;
+    }
     v *= col_factor(j);
-    if (j == 16 && !md) {
-        snprintf(buf, len, "%.6g", v);
-    } else {
+    {
         int n = snprintf(buf, len, "%.*f", cols[j].decimals, v);
         const char *mark = "";
         if (md && j == 8 && r->in_contact_at_end) mark = " (b)";
