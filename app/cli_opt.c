@@ -499,8 +499,13 @@ int sb_cli_campaign(int argc, char **argv)
     int st = sb_mpi_launched() ? sb_campaign_run_mpi(c, dir, &o, &mpi_rank, err, sizeof err)
                                : sb_campaign_run(c, dir, &o, err, sizeof err);
     if (mpi_rank != 0) {
+        /* rank 0 reports the job's status (every rank has the same st): a non-zero exit here
+         * would make mpirun end the job at once, killing rank 0 while it still draws the
+         * figures and prints the last lines; its exit is the job's (mpirun, srun: the
+         * highest) */
+        (void)st;
         sb_campaign_free(c);
-        return st == SB_OK ? 0 : st == SB_ERR_INPUT ? 2 : st == SB_ERR_INTERRUPTED ? 130 : 1;
+        return 0;
     }
 #else
     int st = sb_campaign_run(c, dir, &o, err, sizeof err);

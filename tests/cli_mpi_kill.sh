@@ -159,6 +159,8 @@ wait $pid
 rc=$?
 check "Ctrl-C to sabot-mpirun: exit 130 ($rc), says interrupted, campaign.csv marked interrupted" \
     "[ $rc -eq 130 ] && grep -q 'interrupted: what was done is written; --resume continues' $d.err && grep -q ',interrupted,' $d/campaign.csv"
+grep -q 'interrupted: what was done is written' "$d.err" && grep -q ',interrupted,' "$d/campaign.csv" ||
+    { echo "--- $d.err:"; tail -5 "$d.err"; echo "--- campaign.csv:"; cut -c1-80 "$d/campaign.csv"; }
 check "Ctrl-C to sabot-mpirun: the journal keeps the finished evaluations ($(lines "$d") lines)" \
     "kept $d"
 resumed "Ctrl-C to sabot-mpirun" "$d" mpi
