@@ -1,4 +1,5 @@
-/* util.c: the project's one clock, random generator, hash and number reader (core/util.h): run
+/* util.c: the project's one clock, random generator, hash, number reader and XML text escaping
+ * (core/util.h): run
  * and campaign wall times, the multi-start points and the Latin hypercube, the journal's hash
  * table and the campaign's fingerprint, the numbers of files and of the command line.
  * Depends on POSIX clock_gettime only. */
@@ -11,6 +12,28 @@
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
+
+void sb_xml_text(FILE *f, const char *s)
+{
+    for (; s && *s; s++) {
+        switch (*s) {
+        case '&':
+            fputs("&amp;", f);
+            break;
+        case '<':
+            fputs("&lt;", f);
+            break;
+        case '>':
+            fputs("&gt;", f);
+            break;
+        case '"':
+            fputs("&quot;", f);
+            break;
+        default:
+            fputc(*s, f);
+        }
+    }
+}
 
 double sb_clock_now(void)
 {

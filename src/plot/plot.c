@@ -5,6 +5,7 @@
  * memfd_create (without it the figure is rendered into its temporary and checked there). */
 #include "sabot/plot.h"
 #include "core/fsutil.h"
+#include "core/util.h"
 
 #include <errno.h>
 #include <fcntl.h>
@@ -568,29 +569,6 @@ static const char *incomplete(const char *b, size_t n, int png)
     return NULL;
 }
 
-/* XML text escaping for the SVG metadata, into a memory stream. */
-static void xml_put(FILE *f, const char *s)
-{
-    for (; *s; s++) {
-        switch (*s) {
-        case '&':
-            fputs("&amp;", f);
-            break;
-        case '<':
-            fputs("&lt;", f);
-            break;
-        case '>':
-            fputs("&gt;", f);
-            break;
-        case '"':
-            fputs("&quot;", f);
-            break;
-        default:
-            fputc(*s, f);
-        }
-    }
-}
-
 /* The <title> and <desc> of the figure (NULL without memory). */
 static char *svg_metadata(const sb_fig *fig, size_t *len)
 {
@@ -598,9 +576,9 @@ static char *svg_metadata(const sb_fig *fig, size_t *len)
     FILE *f = open_memstream(&out, len);
     if (!f) return NULL;
     fputs("\n<title>", f);
-    xml_put(f, fig->title);
+    sb_xml_text(f, fig->title);
     fputs("</title>\n<desc>", f);
-    xml_put(f, fig->meta);
+    sb_xml_text(f, fig->meta);
     fputs("</desc>", f);
     int bad = ferror(f) != 0;
     if (fclose(f) != 0 || bad) {

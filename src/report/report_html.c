@@ -1,36 +1,17 @@
 /* report_html.c: the HTML pieces of the report (report_impl.h): escaped text, numbers as the
  * tables show them, tables, headings, base64 for the inline figures, ids. Depends on
- * report_impl.h and jansson (the summaries' values). */
+ * report_impl.h, core/util.h (the escaping) and jansson (the summaries' values). */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include "core/util.h"
 #include "report/report_impl.h"
 
 void sbi_h_text(FILE *f, const char *s)
 {
-    for (; s && *s; s++) {
-        switch (*s) {
-        case '&':
-            fputs("&amp;", f);
-            break;
-        case '<':
-            fputs("&lt;", f);
-            break;
-        case '>':
-            fputs("&gt;", f);
-            break;
-        case '"':
-            fputs("&quot;", f);
-            break;
-        case '\'':
-            fputs("&#39;", f);
-            break;
-        default:
-            fputc(*s, f);
-        }
-    }
+    sb_xml_text(f, s);
 }
 
 void sbi_h_num(FILE *f, double v)
