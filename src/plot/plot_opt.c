@@ -337,7 +337,10 @@ static void draw_variables(sb_fig *f, void *vctx)
     kind_legend(o, &lg, 0);
     sb_legend_line(&lg, "best design", SB_COL_FG, 2, 1.0);
     double top = 0.9, gap = 0.06;
-    double bottom = 0.03 + sb_legend_height_frac(&lg, LEGEND_COLUMNS) + 0.5 * XLABEL_SPACE;
+    /* a few entries: one column (two of the long "constraint violated ..." entry overflow the
+     * page's width on a tall figure) */
+    int lcols = lg.n <= 3 ? 1 : LEGEND_COLUMNS;
+    double bottom = 0.03 + sb_legend_height_frac(&lg, lcols) + 0.5 * XLABEL_SPACE;
     double h = (top - bottom - gap * (o->nvars - 1)) / o->nvars;
     for (int k = 0; k < o->nvars; k++) {
         double pt = top - k * (h + gap), pb = pt - h;
@@ -382,7 +385,7 @@ static void draw_variables(sb_fig *f, void *vctx)
         if (k == o->nvars - 1) {
             plmtex("b", 3.0, 0.5, 0.5, "evaluation");
             sb_fig_note(f, "evaluation");
-            sb_legend_draw_below(f, &lg, LEGEND_COLUMNS);
+            sb_legend_draw_below(f, &lg, lcols);
         }
     }
 }
