@@ -34,6 +34,7 @@ trap 'rm -rf "$T"' EXIT
 # Open MPI itself leaks at exit (not our code): leak checking is off for the MPI runs
 export ASAN_OPTIONS="${ASAN_OPTIONS:+$ASAN_OPTIONS:}detect_leaks=0"
 MPIRUN=(mpirun --allow-run-as-root --oversubscribe -n 2)
+LAUNCH=("${MPIRUN[@]}") # what start() runs the campaign under
 MIN_LINES=40
 
 cat >"$T/camp.yaml" <<EOF
@@ -67,13 +68,13 @@ kept() {
 complete() { # the reference's evaluation keys, each exactly once
     [ "$(keys "$1/journal.jsonl" | sort)" = "$(keys "$T/ref/journal.jsonl" | sort)" ]
 }
-# start DIR [MIN [OPTION...]]: the campaign under mpirun (with OPTIONs) into DIR, in the
+# start DIR [MIN [OPTION...]]: the campaign under LAUNCH (mpirun; with OPTIONs) into DIR, in the
 # background (pid in $pid), returning once DIR's journal holds MIN lines (MIN_LINES; or the job
 # has ended)
 start() {
     local d=$1 min=${2:-$MIN_LINES}
     shift $(($# < 2 ? $# : 2))
-    "${MPIRUN[@]}" "$@" "$SABOT" campaign "$T/camp.yaml" --out "$d" --quiet >"$d.out" 2>"$d.err" &
+    "${LAUNCH[@]}" "$@" "$SABOT" campaign "$T/camp.yaml" --out "$d" --quiet >"$d.out" 2>"$d.err" &
     pid=$!
     for _ in $(seq 1 4000); do
         [ "$(lines "$d")" -ge "$min" ] && return 0
@@ -145,21 +146,19 @@ resumed "SIGINT to mpirun" "$d" mpi
 # a background job of a shell without job control would ignore SIGINT ----
 d="$T/launcher"
 set -m
-MPIRUN="${MPIRUN[0]}" "$SRC/scripts/sabot-mpirun" "${MPIRUN[@]:1}" "$SABOT" campaign "$T/camp.yaml" \
-    --out "$d" --quiet >"$d.out" 2>"$d.err" &
-pid=$!
+LAUNCH=(env MPIRUN="${MPIRUN[0]}" "$SRC/scripts/sabot-mpirun" "${MPIRUN[@]:1}")
+start "$d"
+LAUNCH=("${MPIRUN[@]}")
 set +m
-for _ in $(seq 1 4000); do
-    [ "$(lines "$d")" -ge "$MIN_LINES" ] && break
-    kill -0 $pid 2>/dev/null || break
-    sleep 0.005
-done
 kill -INT -- -$pid
 wait $pid
 rc=$?
+said=0
+grep -q 'interrupted: what was done is written; --resume continues' "$d.err" &&
+    grep -q ',interrupted,' "$d/campaign.csv" && said=1
 check "Ctrl-C to sabot-mpirun: exit 130 ($rc), says interrupted, campaign.csv marked interrupted" \
-    "[ $rc -eq 130 ] && grep -q 'interrupted: what was done is written; --resume continues' $d.err && grep -q ',interrupted,' $d/campaign.csv"
-grep -q 'interrupted: what was done is written' "$d.err" && grep -q ',interrupted,' "$d/campaign.csv" ||
+    "[ $rc -eq 130 ] && [ $said -eq 1 ]"
+[ $said -eq 1 ] ||
     { echo "--- $d.err:"; tail -5 "$d.err"; echo "--- campaign.csv:"; cut -c1-80 "$d/campaign.csv"; }
 check "Ctrl-C to sabot-mpirun: the journal keeps the finished evaluations ($(lines "$d") lines)" \
     "kept $d"
